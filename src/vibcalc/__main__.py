@@ -1,0 +1,3 @@
+from vibcalc.cli import main
+
+main()

@@ -1,0 +1,1 @@
+"""The problem language: grammar, syntax tree and the builder of the model."""
