@@ -21,7 +21,8 @@ import sympy as sp
 from vibcalc import model as m
 from vibcalc.budget import attempt
 from vibcalc.errors import VibcalcError
-from vibcalc.mechanics import Mechanics, applied_functions
+from vibcalc.mechanics import Mechanics, applied_functions, tidy
+from vibcalc.steps import Labelled, partial
 
 SYMBOLIC_DOF_LIMIT = 3  # closed forms are sought up to this many DOF
 SOLVE_SECONDS = 4.0
@@ -508,7 +509,7 @@ class Analysis:
         self.steps.add(
             "equilibrium",
             "Static equations",
-            [sp.Eq(sp.Symbol(f"∂{V}/∂{q}"), g) for q, g in zip(self.q, self.gradient)]
+            [_partial_label(str(V), str(q), tidy(g)) for q, g in zip(self.q, self.gradient)]
             + [sp.Eq(g, 0) for g in self.constraint_functions],
             "the equilibrium makes the effective potential stationary"
             + (" (V_eff = V − T₀, T₀ the velocity-free part of T)" if str(V) == "V_eff" else "")
@@ -526,7 +527,7 @@ class Analysis:
             self.steps.add(
                 "equilibrium",
                 "Static deflection",
-                [sp.Eq(sp.Symbol(f"stretch({text})"), value) for text, value in deflections],
+                [Labelled(f"stretch of '{text}'", value) for text, value in deflections],
                 "how far each spring is stretched at the equilibrium",
             )
 
@@ -727,7 +728,7 @@ class Analysis:
 
     def _symbolic_mode(self, index: int, w2) -> Mode:
         if w2 == 0:
-            return Mode(index + 1, "rigid-body", omega_squared=w2, closed_form=sp.Integer(0))
+            return Mode(index + 1, "rigid-body", omega=0.0, omega_squared=w2, closed_form=sp.Integer(0))
         kind = "unstable" if w2.is_negative else "oscillatory"
         omega = sp.sqrt(w2, evaluate=False) if not w2.is_negative else sp.sqrt(-w2, evaluate=False)
         return Mode(index + 1, kind, omega_squared=w2, closed_form=omega)
@@ -812,6 +813,11 @@ class Analysis:
 
 
 # ---- helpers ---------------------------------------------------------------------------
+
+
+def _partial_label(of: str, wrt: str, expr) -> Labelled:
+    text, latex = partial(of, wrt)
+    return Labelled(text, expr, latex)
 
 
 def _trig_time(expr, t):

@@ -15,7 +15,7 @@ from sympy.core.function import AppliedUndef
 
 from vibcalc import model as m
 from vibcalc.errors import VibcalcError
-from vibcalc.steps import StepLog
+from vibcalc.steps import Labelled, StepLog, partial
 
 
 def applied_functions(expr) -> set:
@@ -389,13 +389,14 @@ class Mechanics:
                     rhs_terms.append(lam * coefficient)
             rhs = Q + sp.Add(*rhs_terms)
             equation = sp.Eq(tidy(lhs), tidy(rhs))
+            name = q.func.__name__
             self.steps.add(
                 "lagrange",
-                f"∂L/∂{q.func.__name__}' and its time derivative",
+                f"Lagrange's equation for {name}",
                 [
-                    sp.Eq(sp.Symbol(f"∂L/∂{q.func.__name__}'"), dL_dqd),
-                    sp.Eq(sp.Symbol(f"d/dt ∂L/∂{q.func.__name__}'"), ddt),
-                    sp.Eq(sp.Symbol(f"∂L/∂{q.func.__name__}"), dL_dq),
+                    _labelled(partial("L", name, velocity=True), dL_dqd),
+                    _labelled(partial("L", name, velocity=True, time_derivative=True), ddt),
+                    _labelled(partial("L", name), dL_dq),
                 ],
                 explanation,
             )
@@ -419,9 +420,9 @@ class Mechanics:
         self.steps.add(
             "constraints",
             "Coordinates and constraints",
-            formulas or [sp.Symbol("none")],
-            f"n = {n} coordinates ({names}), m = {mm} holonomic constraints: "
-            f"s = n − m = {reduction.degrees_of_freedom} degrees of freedom",
+            formulas,
+            f"n = {n} coordinate{'s' * (n != 1)} ({names}), m = {mm} holonomic constraint{'s' * (mm != 1)}: "
+            f"s = n − m = {reduction.degrees_of_freedom} degree{'s' * (reduction.degrees_of_freedom != 1)} of freedom",
         )
         if reduction.eliminated:
             self.steps.add(
@@ -459,7 +460,7 @@ class Mechanics:
         self.steps.add(
             "energies",
             "Potential energy",
-            sp.Eq(V, tidy(self.potential_energy)),
+            sp.Eq(V, self.potential_energy),
             "gravity, springs, torsion springs, cables and written-out terms",
         )
         if self.dissipation != 0:
@@ -479,9 +480,14 @@ class Mechanics:
         self.steps.add(
             "energies",
             "Lagrangian",
-            sp.Eq(sp.Symbol("L"), tidy(self.lagrangian)),
+            sp.Eq(sp.Symbol("L"), self.lagrangian),
             "L = T − V",
         )
+
+
+def _labelled(label: tuple[str, str], expr) -> Labelled:
+    text, latex = label
+    return Labelled(text, expr, latex)
 
 
 def tidy(expr, budget_ops: int = 400):
@@ -490,7 +496,7 @@ def tidy(expr, budget_ops: int = 400):
         return expr
     out = sp.expand(expr)
     if out.count_ops() <= budget_ops:
-        trig = sp.trigsimp(out) if out.has(sp.sin, sp.cos) else out
+        trig = sp.expand(sp.trigsimp(out)) if out.has(sp.sin, sp.cos) else out
         if trig.count_ops() <= out.count_ops():
             out = trig
     accelerations = sorted(out.atoms(sp.Derivative), key=sp.default_sort_key, reverse=True)

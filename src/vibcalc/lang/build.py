@@ -78,12 +78,14 @@ class _Entry:
 
 
 class Builder:
-    def __init__(self, program: syn.Program, overrides: dict[str, str] | None = None):
+    def __init__(self, program: syn.Program, overrides: dict[str, str] | None = None,
+                 about: dict[str, str] | None = None):
         self.program = program
         self.source = program.source
         self.names: dict[str, _Entry] = {}
         self.declared_later: dict[str, Span] = {}
         self.overrides = dict(overrides or {})
+        self.about_overrides = dict(about or {})
         self.coordinates: list[m.Coordinate] = []
         self.parameters: list[m.Parameter] = []
         self.points: list[m.Point] = []
@@ -471,6 +473,7 @@ class Builder:
             handler = getattr(self, "stmt_" + statement.kind)
             handler(statement)
         self.check_overrides()
+        self.apply_about_overrides()
         self.check_coordinates_used()
         self.check_gravity()
         return m.Problem(
@@ -559,6 +562,25 @@ class Builder:
                     hint=f"did you mean '{close[0]}'?" if close else
                     "its parameters are: " + (", ".join(known) or "none"),
                 )
+
+    def apply_about_overrides(self) -> None:
+        """``--about name=value``: starting values that replace the file's 'about'."""
+        for name, text in self.about_overrides.items():
+            expression_source = Source(f"--about {name}={text}", text)
+            entry = self.names.get(name)
+            if entry is None or entry.kind != "coordinate":
+                close = difflib.get_close_matches(name, [c.name for c in self.coordinates], n=1)
+                raise VibcalcError(
+                    f"--about {name}=...: '{name}' is not a coordinate of {self.source.name}",
+                    hint=f"did you mean '{close[0]}'?" if close else
+                    "its coordinates are: " + ", ".join(c.name for c in self.coordinates),
+                )
+            saved, self.source = self.source, expression_source
+            try:
+                node = syn.parse_expression(text, expression_source)
+                self.about[name] = self.constant(node, f"the value of '{name}'")
+            finally:
+                self.source = saved
 
     def stmt_let(self, st: syn.Statement) -> None:
         name, span = st.parts["name"]
@@ -817,12 +839,19 @@ class Builder:
                 )
 
 
-def build(program: syn.Program, overrides: dict[str, str] | None = None) -> m.Problem:
-    """Validate a parsed program and build its model."""
-    return Builder(program, overrides).build()
+def build(program: syn.Program, overrides: dict[str, str] | None = None,
+          about: dict[str, str] | None = None) -> m.Problem:
+    """Validate a parsed program and build its model.
+
+    ``overrides`` replace parameter values (``--set``), ``about`` the starting
+    point of the equilibrium search (``--about``); both map names to text in
+    the problem language.
+    """
+    return Builder(program, overrides, about).build()
 
 
-def load(text: str, name: str = "<stdin>", overrides: dict[str, str] | None = None) -> m.Problem:
+def load(text: str, name: str = "<stdin>", overrides: dict[str, str] | None = None,
+         about: dict[str, str] | None = None) -> m.Problem:
     """Parse and build a problem from its text."""
     source = Source(name, text)
-    return build(syn.parse(source), overrides)
+    return build(syn.parse(source), overrides, about)

@@ -1,0 +1,149 @@
+"""JSON output, schema ``vibcalc/1`` (docs/json.md, vibcalc/schema.json).
+
+Numbers are JSON numbers; closed forms are objects with a sympy-readable
+``expr`` and a ``latex`` form; anything that has no number is ``null``, never
+NaN.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import sympy as sp
+
+from vibcalc.render import RenderOptions
+from vibcalc.render import text as tx
+from vibcalc.steps import Labelled
+
+SCHEMA = "vibcalc/1"
+
+
+def _values(report) -> dict:
+    return {sp.Symbol(name, positive=True): value for name, value in report.parameters if value is not None}
+
+
+def _number(expr, values) -> float | None:
+    if expr is None:
+        return None
+    try:
+        number = complex(sp.N(sp.sympify(expr).xreplace(values)))
+    except (TypeError, ValueError):
+        return None
+    if abs(number.imag) > 1e-12 * max(1.0, abs(number.real)) or not math.isfinite(number.real):
+        return None
+    return float(number.real)
+
+
+def expression(expr, values=None) -> dict | None:
+    if expr is None:
+        return None
+    out = {"expr": tx.sympy_string(expr), "latex": tx.latex(expr)}
+    if values is not None:
+        out["value"] = _number(expr, values)
+    return out
+
+
+def _float(x):
+    if x is None:
+        return None
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def _matrix(matrix, values):
+    if matrix is None:
+        return None
+    rows = [[tx.sympy_string(matrix[i, j]) for j in range(matrix.shape[1])] for i in range(matrix.shape[0])]
+    numeric = [[_number(matrix[i, j], values) for j in range(matrix.shape[1])] for i in range(matrix.shape[0])]
+    if any(v is None for row in numeric for v in row):
+        numeric = None
+    return {"expr": rows, "latex": tx.latex(matrix), "value": numeric}
+
+
+def _formula(formula):
+    if isinstance(formula, Labelled):
+        return {"label": formula.label, "label_latex": formula.latex, **expression(formula.expr)}
+    if isinstance(formula, list):
+        return [_formula(f) for f in formula]
+    return expression(formula)
+
+
+def _equilibrium(eq, values):
+    return {
+        "values": {name: expression(v, values) for name, v in eq.named().items()},
+        "multipliers": {str(k): expression(v, values) for k, v in eq.multipliers.items()},
+        "stability": eq.stability,
+        "chosen": eq.chosen,
+    }
+
+
+def _mode(mode, options):
+    return {
+        "index": mode.index,
+        "kind": mode.kind,
+        "omega_rad_s": _float(mode.omega),
+        "f_hz": _float(mode.frequency_hz),
+        "rpm": _float(tx.in_unit(mode.omega, "rpm")),
+        "frequency": {"value": _float(tx.in_unit(mode.omega, options.unit)), "unit": options.unit},
+        "period_s": _float(mode.period),
+        "zeta": _float(mode.zeta),
+        "omega_d_rad_s": _float(mode.omega_d),
+        "growth_rate_per_s": _float(mode.growth_rate),
+        "closed_form": expression(mode.closed_form),
+        "omega_squared": expression(mode.omega_squared),
+        "zeta_closed_form": expression(mode.zeta_closed_form),
+        "shape": None if mode.shape is None else [_float(x) for x in mode.shape],
+        "shape_mass_normalised": None if mode.shape_mass_normalised is None
+        else [_float(x) for x in mode.shape_mass_normalised],
+    }
+
+
+def report_dict(report, options: RenderOptions) -> dict:
+    values = _values(report)
+    out = {
+        "schema": SCHEMA,
+        "command": report.command,
+        "file": report.file,
+        "title": report.title,
+        "coordinates": report.coordinates,
+        "generalized_coordinates": report.generalized,
+        "constraints": report.constraints,
+        "dof": report.dof,
+        "parameters": {
+            name: {"value": _number(value, {}) if value is not None else None,
+                   "expr": tx.sympy_string(value) if value is not None else None}
+            for name, value in report.parameters
+        },
+        "elements": [{"kind": kind, "statement": text} for kind, text in report.elements],
+        "notes": report.notes,
+        "warnings": [w.to_dict() for w in report.warnings],
+    }
+    if report.equilibria:
+        out["equilibrium"] = _equilibrium(report.equilibrium, values)
+        out["equilibria"] = [_equilibrium(eq, values) for eq in report.equilibria]
+        out["static_deflections"] = [
+            {"element": text, **expression(value, values)} for text, value in report.deflections
+        ]
+    if report.mass_matrix is not None:
+        out["matrices"] = {
+            "coordinates": report.modal_coordinates,
+            "mass": _matrix(report.mass_matrix, values),
+            "stiffness": _matrix(report.stiffness_matrix, values),
+            "damping": _matrix(report.damping_matrix, values),
+            "gyroscopic": _matrix(report.gyroscopic_matrix, values),
+        }
+    if report.modes:
+        out["modes"] = [_mode(md, options) for md in report.modes]
+    if report.equations:
+        out["equations"] = [expression(eq) for eq in report.equations]
+    if report.show_steps:
+        out["steps"] = [
+            {"stage": st.stage, "title": st.title, "formula": _formula(st.formula), "explanation": st.explanation}
+            for st in report.steps
+        ]
+    return out
+
+
+def render_json(report, options: RenderOptions) -> str:
+    return json.dumps(report_dict(report, options), ensure_ascii=False, allow_nan=False) + "\n"

@@ -1,0 +1,132 @@
+"""Formatting of expressions, numbers and units shared by the renderers."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import sympy as sp
+from sympy.physics.vector.printing import VectorLatexPrinter, VectorPrettyPrinter, VectorStrPrinter
+
+GREEK = {
+    name: sp.pretty(sp.Symbol(name), use_unicode=True)
+    for name in (
+        "alpha beta gamma delta epsilon zeta eta theta iota kappa lambda mu nu xi "
+        "omicron pi rho sigma tau upsilon phi chi psi omega Gamma Delta Theta Lambda "
+        "Xi Pi Sigma Upsilon Phi Psi Omega"
+    ).split()
+}
+SUPERSCRIPTS = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
+
+UNIT_LABELS = {"rad/s": "ω [rad/s]", "hz": "f [Hz]", "rpm": "n [rpm]"}
+UNIT_SHORT = {"rad/s": "rad/s", "hz": "Hz", "rpm": "rpm"}
+
+
+def in_unit(omega: float | None, unit: str) -> float | None:
+    """Convert a circular frequency ω [rad/s] to the chosen unit."""
+    if omega is None:
+        return None
+    if unit == "hz":
+        return omega / (2 * math.pi)
+    if unit == "rpm":
+        return omega * 60 / (2 * math.pi)
+    return omega
+
+
+def plural(n: int, word: str) -> str:
+    return f"{n} {word}" + ("" if n == 1 else "s")
+
+
+def dof_sentence(report) -> str:
+    """'3 coordinates (x, theta, y), 2 constraints: 1 degree of freedom'."""
+    return (
+        f"{plural(len(report.coordinates), 'coordinate')} ({', '.join(report.coordinates)}), "
+        f"{plural(len(report.constraints), 'constraint')}: {plural(report.dof, 'degree')} of freedom"
+    )
+
+
+def value_text(value, fmt=None) -> str:
+    """A parameter value: decimals as decimals (0.1, not 1/10), exact forms kept (π/6)."""
+    fmt = fmt or compact
+    if value is None:
+        return "-"
+    if value.is_Rational and not value.is_Integer:
+        return number(float(value), 12)
+    return fmt(value)
+
+
+def number(value: float | None, digits: int = 6) -> str:
+    if value is None:
+        return "-"
+    if value == 0:
+        return "0"
+    return f"{value:.{digits}g}"
+
+
+def plain(expr) -> str:
+    """One-line form with x' for time derivatives: ``T = m*x'**2/2``."""
+    if isinstance(expr, sp.Equality):
+        return f"{plain(expr.lhs)} = {plain(expr.rhs)}"
+    if isinstance(expr, sp.MatrixBase):
+        rows = [", ".join(plain(expr[i, j]) for j in range(expr.shape[1])) for i in range(expr.shape[0])]
+        return "[" + ", ".join(f"[{row}]" for row in rows) + "]"
+    return VectorStrPrinter().doprint(expr)
+
+
+def sympy_string(expr) -> str:
+    """A string that ``sympy.sympify`` reads back (for JSON consumers)."""
+    return sp.sstr(expr)
+
+
+def latex(expr) -> str:
+    """LaTeX with dots for time derivatives."""
+    return VectorLatexPrinter({"mul_symbol": None}).doprint(expr)
+
+
+def pretty(expr) -> str:
+    """sympy's 2-D Unicode form, with dots for time derivatives."""
+    return VectorPrettyPrinter({"use_unicode": True, "wrap_line": False}).doprint(expr)
+
+
+def _greek_word(match: re.Match) -> str:
+    word = match.group(0)
+    head, _, tail = word.partition("_")
+    if head in GREEK:
+        return GREEK[head] + ("_" + tail if tail else "")
+    digits = re.fullmatch(r"([A-Za-z]+?)(\d+)", head)
+    if digits and digits.group(1) in GREEK:
+        return GREEK[digits.group(1)] + digits.group(2) + ("_" + tail if tail else "")
+    return word
+
+
+def compact(expr) -> str:
+    """A one-line Unicode form for tables: √(k/(m + I_c/a²)), θ', 2·m."""
+    if isinstance(expr, sp.Equality):
+        return f"{compact(expr.lhs)} = {compact(expr.rhs)}"
+    text = plain(expr)
+    text = re.sub(r"\*\*(-?\d+)\b", lambda mm: mm.group(1).translate(SUPERSCRIPTS), text)
+    text = text.replace("**", "^").replace("*", "·")
+    text = text.replace("sqrt(", "√(")
+    text = re.sub(r"[A-Za-z_][A-Za-z0-9_]*", _greek_word, text)
+    return text
+
+
+def matrix_rows(matrix, fmt=compact) -> list[list[str]]:
+    return [[fmt(matrix[i, j]) for j in range(matrix.shape[1])] for i in range(matrix.shape[0])]
+
+
+def mode_kind_words(kind: str) -> str:
+    return {
+        "oscillatory": "oscillatory",
+        "rigid-body": "rigid-body mode (ω = 0): moves freely, no restoring force",
+        "unstable": "unstable (ω² < 0): small motions grow",
+        "overdamped": "overdamped: returns without oscillating",
+    }.get(kind, kind)
+
+
+def equilibrium_text(report, fmt=compact) -> str:
+    eq = report.equilibrium
+    if eq is None:
+        return ""
+    parts = [f"{fmt(sp.Symbol(name))} = {fmt(value)}" for name, value in eq.named().items()]
+    return ", ".join(parts) + f" ({eq.stability})"
