@@ -387,6 +387,7 @@ class Analysis:
                 lam.update(extra)
             if not all(_maybe_real(v, self.values) for v in point.values()):
                 continue
+            point = {q: _prettier_angle(v, self.values) for q, v in point.items()}
             key = tuple(sp.srepr(v) for v in point.values())
             if key in seen:
                 continue
@@ -493,8 +494,10 @@ class Analysis:
             best = min(found, key=lambda e: _distance(e.values, start, self.values))
             best.chosen = True
             return
+        # among equals, prefer the equilibrium whose coordinates are not negative
+        ordered = sorted(found, key=lambda e: _negativity(e.values, self.values))
         for preference in ("stable", "neutral", "unknown"):
-            for eq in found:
+            for eq in ordered:
                 if eq.stability == preference:
                     eq.chosen = True
                     return
@@ -669,10 +672,22 @@ class Analysis:
         n = M.shape[0]
         if n == 0 or n > SYMBOLIC_DOF_LIMIT or not self.symbolic:
             return None
+        # det(K − ω²M) gives the natural frequencies exactly only without
+        # gyroscopic coupling, and with damping only for one degree of freedom
+        if any(e != 0 for e in self.gyroscopic_matrix):
+            return None
+        if n > 1 and any(e != 0 for e in self.damping_matrix):
+            return None
         lam = sp.Symbol("omega", positive=True) ** 2
         w2 = sp.Symbol("ω²")
         if M.is_diagonal() and K.is_diagonal():
-            roots = [_tidy_ratio(K[i, i], M[i, i]) for i in range(n)]
+            roots = []
+            for i in range(n):
+                ratio = _tidy_ratio(K[i, i], M[i, i])
+                if ratio.has(sp.sin, sp.cos, sp.atan, sp.acos, sp.asin):
+                    simplified, ok = attempt(SIMPLIFY_SECONDS, _simplify_trig, ratio)
+                    ratio = simplified if ok else ratio
+                roots.append(ratio)
             self.steps.add(
                 "modes",
                 "Characteristic equation",
@@ -685,13 +700,14 @@ class Analysis:
             self.notes.append("the characteristic polynomial took too long; frequencies are numeric")
             return None
         self.steps.add("modes", "Characteristic equation", sp.Eq(char, 0), "det(K − ω²M) = 0")
-        roots, ok = attempt(ROOTS_SECONDS, sp.roots, sp.Poly(char, w2))
+        # factors and quadratics only: Cardano's formulas are no textbook closed form
+        roots, ok = attempt(ROOTS_SECONDS, sp.roots, sp.Poly(char, w2), cubics=False, quartics=False)
         if not ok or roots is None or sum(roots.values()) != n:
             self.notes.append("the characteristic equation has no closed-form roots; frequencies are numeric")
             return None
         out = []
         for root, multiplicity in roots.items():
-            simplified, ok = attempt(SIMPLIFY_SECONDS, sp.simplify, root)
+            simplified, ok = attempt(SIMPLIFY_SECONDS, _simplify_trig, root)
             out.extend([simplified if ok else root] * multiplicity)
         del lam
         return out
@@ -815,6 +831,43 @@ class Analysis:
 # ---- helpers ---------------------------------------------------------------------------
 
 
+def _simplify_trig(expr):
+    """simplify, after expanding trig functions of sums and multiples
+    (cos(2·atan(u)) becomes rational in u)."""
+    if expr.has(sp.sin, sp.cos, sp.tan):
+        candidate = sp.simplify(sp.expand_trig(expr))
+        plain_simplified = sp.simplify(expr)
+        return min((candidate, plain_simplified), key=sp.count_ops)
+    return sp.simplify(expr)
+
+
+_TEST_POINT = (2.7182818, 3.1415927, 1.4142136, 1.7320508, 2.2360680, 2.6457513)
+
+
+def _test_values(expr, values):
+    """Numbers for the symbols of ``expr``: the problem's values, else a fixed
+    generic positive point (for checking that two forms agree)."""
+    point = dict(values or {})
+    for i, symbol in enumerate(sorted(expr.free_symbols - set(point), key=str)):
+        point[symbol] = _TEST_POINT[i % len(_TEST_POINT)] * (1 + i // len(_TEST_POINT))
+    return point
+
+
+def _prettier_angle(value, values):
+    """An angle found as ``-2·atan(u)`` is often ``-acos(c)`` with a simple c."""
+    if not value.free_symbols or not value.has(sp.atan, sp.asin):
+        return value
+    cosine, ok = attempt(SIMPLIFY_SECONDS, lambda: sp.simplify(sp.expand_trig(sp.cos(value))))
+    if not ok or cosine.has(sp.sin, sp.cos, sp.tan, sp.atan):
+        return value
+    point = _test_values(value, values)
+    number = complex(sp.N(value.xreplace(point)))
+    candidate = sp.acos(cosine) if number.real >= 0 else -sp.acos(cosine)
+    if abs(complex(sp.N(candidate.xreplace(point))) - number) > 1e-9 * max(1.0, abs(number)):
+        return value
+    return candidate if sp.count_ops(candidate) < sp.count_ops(value) else value
+
+
 def _partial_label(of: str, wrt: str, expr) -> Labelled:
     text, latex = partial(of, wrt)
     return Labelled(text, expr, latex)
@@ -852,6 +905,14 @@ def _maybe_real(value, values) -> bool:
         if abs(number.imag) > 1e-9 * max(1.0, abs(number.real)):
             return False
     return True
+
+
+def _negativity(point: dict, values) -> int:
+    count = 0
+    for v in point.values():
+        number = complex(sp.N(v.xreplace(_test_values(v, values))))
+        count += number.real < -1e-12
+    return count
 
 
 def _distance(point: dict, start: dict, values) -> float:
