@@ -101,7 +101,9 @@ class Analysis:
 
     def static(self, expr):
         if not hasattr(expr, "xreplace"):
-            return sp.sympify(expr) if isinstance(expr, (int, float)) else expr
+            if isinstance(expr, int):
+                return sp.Integer(expr)
+            return sp.Float(expr) if isinstance(expr, float) else expr
         velocity, position = self._replacements
         out = expr.xreplace(velocity).xreplace(position)
         if not self.symbolic and self.values:

@@ -411,6 +411,8 @@ def _describe_expected(expected: set[str]) -> str:
 def _token_text(token) -> str:
     if token.type == "$END":
         return "end of line"
+    if "'" in str(token):
+        return f'"{token}"'
     return f"'{token}'"
 
 
@@ -431,13 +433,11 @@ def _syntax_error(exc, line: int, text: str) -> VibcalcError:
             hint = "'==' is not needed: a constraint is written 'constraint lhs = rhs'"
         elif char in "@$!?`~;&%<>\\":
             hint = "only + - * / ^ ( ) , . and ' are operators here"
-        allowed = getattr(exc, "allowed", None) or set()
-        return VibcalcError(
-            f"unexpected character '{char}'",
-            span,
-            expected=_describe_expected(allowed) if allowed else None,
-            hint=hint,
-        )
+        elif not char.isascii():
+            hint = "names use letters (Latin or Greek), digits and '_'"
+        # lark's set of allowed terminals here is that of a merged LALR state,
+        # too broad to help; the hint says what to write instead
+        return VibcalcError(f"unexpected character '{char}'", span, hint=hint)
     if isinstance(exc, UnexpectedToken):
         token = exc.token
         expected = set(exc.expected)
@@ -460,6 +460,8 @@ def _syntax_error(exc, line: int, text: str) -> VibcalcError:
             hint = "separate the items of a list with ','"
         elif token.type == "LPAR" and previous and previous[-1].isdigit():
             hint = "write multiplication with '*': 2*(x + y)"
+        elif token.type == "PRIME":
+            hint = "vibcalc has no strings; ' after a name is a time derivative (x')"
         elif token.type == "EQUAL":
             hint = "an equation belongs in 'constraint lhs = rhs'; values go in 'parameters: k = 100'"
         elif token.type == "COMMA" and "RPAR" not in expected:

@@ -27,7 +27,8 @@ def _number(expr, values) -> float | None:
     if expr is None:
         return None
     try:
-        number = complex(sp.N(sp.sympify(expr).xreplace(values)))
+        expr = sp.Integer(expr) if isinstance(expr, int) else expr
+        number = complex(sp.N(expr.xreplace(values)))
     except (TypeError, ValueError):
         return None
     if abs(number.imag) > 1e-12 * max(1.0, abs(number.real)) or not math.isfinite(number.real):

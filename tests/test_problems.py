@@ -1,0 +1,81 @@
+"""Every bundled problem: it checks, and `freq` gives the answer in its header.
+
+The answers come from the lecture note, a textbook closed form, or numbers
+computed from such a closed form (see each file's header).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from conftest import PROBLEMS, agree, expected_answers, load
+
+IDS = [p.stem for p in PROBLEMS]
+
+
+def test_library_is_large_and_indexed():
+    from conftest import PROBLEMS_DIR
+
+    assert len(PROBLEMS) >= 25
+    index = (PROBLEMS_DIR / "README.md").read_text(encoding="utf-8")
+    for path in PROBLEMS:
+        assert f"{path.name}" in index, f"{path.name} is missing from problems/README.md"
+
+
+@pytest.mark.parametrize("path", PROBLEMS, ids=IDS)
+def test_header_names_source_and_answer(path):
+    text = path.read_text(encoding="utf-8")
+    assert text.startswith("# Source:"), "each problem names its source first"
+    expected = expected_answers(path)
+    assert expected.dof is not None
+    assert expected.omegas or expected.omega_numbers or expected.kind
+
+
+@pytest.mark.parametrize("path", PROBLEMS, ids=IDS)
+def test_check(path):
+    from vibcalc import report
+
+    problem = load(path)
+    summary = report.check(problem)
+    assert summary.dof == expected_answers(path).dof
+
+
+@pytest.mark.parametrize("path", PROBLEMS, ids=IDS)
+def test_freq_matches_header(path):
+    from vibcalc import report
+
+    expected = expected_answers(path)
+    problem = load(path)
+    result = report.frequencies(problem)
+    values = problem.values
+    assert len(result.modes) == expected.dof
+
+    if expected.omegas:
+        closed = [md.closed_form for md in result.modes]
+        assert all(c is not None for c in closed), "a closed form was expected"
+        remaining = list(closed)
+        for omega in expected.omegas:
+            match = next((c for c in remaining if agree(c, omega, values)), None)
+            assert match is not None, f"no mode has ω = {omega}; got {closed}"
+            remaining.remove(match)
+
+    if expected.omega_numbers:
+        got = sorted(md.omega for md in result.modes)
+        assert got == pytest.approx(sorted(expected.omega_numbers), rel=2e-5, abs=1e-9)
+
+    if expected.zetas:
+        assert agree(result.modes[0].zeta_closed_form, expected.zetas[0], values)
+    if expected.zeta_numbers:
+        assert [md.zeta for md in result.modes] == pytest.approx(expected.zeta_numbers, rel=1e-6)
+    if expected.omega_d_numbers:
+        assert [md.omega_d for md in result.modes] == pytest.approx(expected.omega_d_numbers, rel=1e-5)
+
+    if expected.kind:
+        assert [md.kind for md in result.modes] == [expected.kind]
+    if expected.growth is not None:
+        assert result.modes[0].growth_rate == pytest.approx(expected.growth, rel=1e-6)
+
+    if expected.equilibrium:
+        chosen = result.equilibrium.named()
+        for name, value in expected.equilibrium.items():
+            assert agree(chosen[name], value, values), f"{name} = {chosen[name]}, expected {value}"
