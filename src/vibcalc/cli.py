@@ -136,17 +136,21 @@ class Job:
 def _read(env: Environment, name: str) -> str:
     if name == "-":
         return env.stdin.read()
+    from vibcalc.errors import Source
+
+    where = Source(name, "")
     try:
         with open(name, encoding="utf-8") as handle:
             return handle.read()
     except FileNotFoundError:
-        raise VibcalcError(f"{name}: no such file", hint="run 'vibcalc examples' to see the bundled problems") from None
+        raise VibcalcError("no such file", hint="'vibcalc examples' lists the bundled problems",
+                           source=where) from None
     except IsADirectoryError:
-        raise VibcalcError(f"{name}: is a directory, not a problem file") from None
+        raise VibcalcError("is a directory, not a problem file", source=where) from None
     except UnicodeDecodeError:
-        raise VibcalcError(f"{name}: is not UTF-8 text") from None
+        raise VibcalcError("is not UTF-8 text", source=where) from None
     except OSError as exc:
-        raise VibcalcError(f"{name}: {exc.strerror}") from None
+        raise VibcalcError(exc.strerror or "cannot be read", source=where) from None
 
 
 def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):

@@ -97,15 +97,18 @@ class VibcalcError(Exception):
         return self
 
     @property
-    def location(self) -> str:
-        name = self.source.name if self.source else "<input>"
+    def location(self) -> str | None:
+        if self.source is None:
+            return None
         if self.span is None:
-            return name
-        return f"{name}:{self.span.line}:{self.span.col}"
+            return self.source.name
+        return f"{self.source.name}:{self.span.line}:{self.span.col}"
 
     def format(self) -> str:
         """The message as a person reads it: location, excerpt with caret, hint."""
-        head = f"{self.location}: {self.severity}: {self.message}"
+        head = f"{self.severity}: {self.message}"
+        if self.location:
+            head = f"{self.location}: {head}"
         if self.expected:
             head += f"; expected {self.expected}"
         lines = [head, *_excerpt(self.source, self.span)]

@@ -1,0 +1,249 @@
+"""The command line, through typer's CliRunner and through real pipes."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from conftest import PROBLEMS_DIR, ROOT
+from vibcalc.cli import app
+
+PULLEY = str(PROBLEMS_DIR / "pulley.txt")
+PENDULUM = str(PROBLEMS_DIR / "spring-pendulum.txt")
+BAD = "coordinates: x\nparameters: m = 1, k = 4\nmass m at x\nspring kk stretch x\n"
+
+
+def vibcalc(*args, input=None, env=None):
+    """Run the installed console script as a user would, with pipes."""
+    return subprocess.run(
+        [sys.executable, "-m", "vibcalc", *args],
+        input=input,
+        capture_output=True,
+        text=True,
+        env={**os.environ, **(env or {})},
+        cwd=ROOT,
+        timeout=300,
+    )
+
+
+# ---- CliRunner ---------------------------------------------------------------------
+
+
+def test_freq_default_is_plain_when_not_a_terminal(runner):
+    result = runner.invoke(app, ["freq", PULLEY])
+    assert result.exit_code == 0
+    rows = [line for line in result.stdout.splitlines() if not line.startswith("#")]
+    assert rows[0].split()[:3] == ["1", "oscillatory", "14.14213562"]
+    assert "╭" not in result.stdout and "│" not in result.stdout
+
+
+def test_table_format_escapes_unit_brackets(runner):
+    result = runner.invoke(app, ["freq", PULLEY, "--format", "table"])
+    assert result.exit_code == 0
+    assert "ω [rad/s]" in result.stdout and "f [Hz]" in result.stdout
+    assert "√(k/(I_c/a² + m))" in result.stdout
+
+
+def test_stdin_dash_and_json(runner):
+    text = open(PULLEY, encoding="utf-8").read()
+    result = runner.invoke(app, ["freq", "-", "--json"], input=text)
+    assert result.exit_code == 0
+    data = json.loads(result.stdout)
+    assert data["file"] == "<stdin>"
+    assert data["modes"][0]["omega_rad_s"] == pytest.approx(14.142135623730951)
+
+
+def test_derive_without_file_reads_stdin(runner):
+    text = open(PENDULUM, encoding="utf-8").read()
+    result = runner.invoke(app, ["derive", "--show-steps", "--format", "plain"], input=text)
+    assert result.exit_code == 0
+    assert "d/dt(∂L/∂θ̇) = m*r**2*theta'' + 2*m*r*r'*theta'" in result.stdout
+
+
+def test_error_goes_to_stderr_and_nothing_to_stdout(runner):
+    result = runner.invoke(app, ["freq", "-"], input=BAD)
+    assert result.exit_code == 1
+    assert result.stdout == ""
+    assert result.stderr.startswith("<stdin>:4:8: error: undefined name 'kk'")
+    assert "Traceback" not in result.stderr
+
+
+def test_batch_reports_bad_file_and_runs_the_rest(runner, tmp_path):
+    bad = tmp_path / "bad.txt"
+    bad.write_text(BAD, encoding="utf-8")
+    result = runner.invoke(app, ["freq", str(bad), PULLEY, PENDULUM, "--json"])
+    assert result.exit_code == 1
+    lines = result.stdout.splitlines()
+    assert [json.loads(line)["file"] for line in lines] == [PULLEY, PENDULUM]
+    assert "bad.txt:4:8: error" in result.stderr
+
+
+def test_quiet_prints_only_numbers_in_the_unit(runner):
+    result = runner.invoke(app, ["freq", PULLEY, "-q", "--unit", "hz"])
+    assert result.exit_code == 0
+    assert [float(x) for x in result.stdout.split()] == pytest.approx([14.142135623730951 / (2 * 3.141592653589793)])
+
+
+def test_set_overrides_a_value(runner):
+    result = runner.invoke(app, ["freq", PULLEY, "-q", "--set", "k=1800"])
+    assert float(result.stdout) == pytest.approx((1800 / 4) ** 0.5)
+
+
+def test_about_picks_the_equilibrium(runner):
+    path = str(PROBLEMS_DIR / "simple-pendulum.txt")
+    result = runner.invoke(app, ["freq", path, "--about", "theta=pi", "--json"])
+    assert result.exit_code == 0
+    data = json.loads(result.stdout)
+    assert data["equilibrium"]["values"]["theta"]["expr"] == "pi"
+    assert data["equilibrium"]["stability"] == "unstable"
+    assert data["modes"][0]["kind"] == "unstable"
+    assert data["modes"][0]["growth_rate_per_s"] == pytest.approx(9.81**0.5)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["freq", PULLEY, "--unit", "furlongs"],
+        ["freq", PULLEY, "--set", "k"],
+        ["freq", PULLEY, "--format", "yaml"],
+        ["nonsense"],
+    ],
+)
+def test_usage_errors_exit_2(runner, args):
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2
+    assert result.stdout == ""
+
+
+def test_unknown_about_or_set_name_is_a_problem_error(runner):
+    result = runner.invoke(app, ["freq", PULLEY, "--about", "q=1"])
+    assert result.exit_code == 1
+    assert "'q' is not a coordinate" in result.stderr
+    result = runner.invoke(app, ["freq", PULLEY, "--set", "kk=1"])
+    assert "did you mean 'k'?" in result.stderr
+
+
+def test_missing_file(runner):
+    result = runner.invoke(app, ["check", "no-such-file.txt"])
+    assert result.exit_code == 1
+    assert result.stderr.startswith("no-such-file.txt: error: no such file")
+
+
+def test_check_summary(runner):
+    result = runner.invoke(app, ["check", PULLEY, "--format", "table"])
+    assert result.exit_code == 0
+    assert "n − m = 3 − 2 = 1 degree of freedom" in result.stdout
+
+
+def test_warnings_go_to_stderr(runner):
+    result = runner.invoke(app, ["check", "-"], input="coordinates: x\nparameters: m, g\nmass m at x\ngravity g\n")
+    assert result.exit_code == 0
+    assert "warning: gravity cannot act" in result.stderr
+    assert "warning" not in result.stdout
+
+
+def test_rigid_body_mode_in_words(runner):
+    result = runner.invoke(app, ["freq", str(PROBLEMS_DIR / "cylinder-on-wedge.txt"), "--format", "table"])
+    assert result.exit_code == 0
+    assert "rigid-body" in result.stdout
+
+
+def test_modes_show_shapes(runner):
+    result = runner.invoke(app, ["modes", str(PROBLEMS_DIR / "two-mass-three-springs.txt"), "--json"])
+    modes = json.loads(result.stdout)["modes"]
+    assert modes[0]["shape"] == pytest.approx([1.0, 1.0])
+    assert modes[1]["shape"] == pytest.approx([1.0, -1.0]) or modes[1]["shape"] == pytest.approx([-1.0, 1.0])
+    # mass-normalised: φᵀ M φ = 1 with M = I
+    for mode in modes:
+        assert sum(x * x for x in mode["shape_mass_normalised"]) == pytest.approx(1.0)
+
+
+def test_examples_list_and_print(runner):
+    listing = runner.invoke(app, ["examples"])
+    assert listing.exit_code == 0
+    assert "pulley" in listing.stdout
+    one = runner.invoke(app, ["examples", "pulley"])
+    assert one.stdout == open(PULLEY, encoding="utf-8").read()
+    missing = runner.invoke(app, ["examples", "pully"])
+    assert missing.exit_code == 1
+    assert "did you mean 'pulley'?" in missing.stderr
+
+
+@pytest.mark.parametrize("command", ["check", "freq", "modes", "derive", "verify", "examples"])
+def test_help_has_purpose_and_examples(runner, command):
+    result = runner.invoke(app, [command, "--help"])
+    assert result.exit_code == 0
+    assert "Examples:" in result.stdout
+    assert f"vibcalc {command}" in result.stdout.split("Examples:")[1]
+
+
+def test_version(runner):
+    from vibcalc import __version__
+
+    result = runner.invoke(app, ["--version"])
+    assert result.stdout.strip() == f"vibcalc {__version__}"
+
+
+def test_main_help_lists_exit_codes(runner):
+    result = runner.invoke(app, ["--help"])
+    assert "Exit codes: 0 success, 1 a problem in the input or the physics, 2 wrong usage." in " ".join(result.stdout.split())
+
+
+# ---- real processes and pipes ----------------------------------------------------------------
+
+
+def test_help_imports_neither_sympy_nor_numpy():
+    code = (
+        "import sys\n"
+        "sys.argv = ['vibcalc', '--help']\n"
+        "from vibcalc.cli import main\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+        "heavy = [m for m in ('sympy', 'numpy', 'scipy', 'lark') if m in sys.modules]\n"
+        "sys.stderr.write(repr(heavy))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert done.stderr.strip().endswith("[]")
+
+
+def test_json_through_a_pipe():
+    text = open(PULLEY, encoding="utf-8").read()
+    done = vibcalc("freq", "-", "--json", input=text)
+    assert done.returncode == 0
+    assert json.loads(done.stdout)["dof"] == 1
+
+
+def test_plain_output_splits_with_awk():
+    done = subprocess.run(
+        f"{sys.executable} -m vibcalc freq problems/two-mass-three-springs.txt | awk '!/^#/ {{print $3}}'",
+        shell=True, capture_output=True, text=True, cwd=ROOT, timeout=300,
+    )
+    assert [float(x) for x in done.stdout.split()] == pytest.approx([10.0, 17.320508075688775])
+
+
+def test_no_color_output_has_no_escape_codes():
+    done = vibcalc("freq", PULLEY, "--format", "table", env={"NO_COLOR": "1"})
+    assert "\x1b[" not in done.stdout
+    assert "ω [rad/s]" in done.stdout
+
+
+def test_batch_exit_code_through_a_process(tmp_path):
+    bad = tmp_path / "bad.txt"
+    bad.write_text(BAD, encoding="utf-8")
+    done = vibcalc("freq", str(bad), PULLEY, "-q")
+    assert done.returncode == 1
+    assert float(done.stdout) == pytest.approx(14.142135623730951)
+    assert "error: undefined name 'kk'" in done.stderr
+
+
+def test_closed_pipe_ends_quietly():
+    done = subprocess.run(
+        f"{sys.executable} -m vibcalc freq problems/*.txt --json | head -1",
+        shell=True, capture_output=True, text=True, cwd=ROOT, timeout=600,
+    )
+    assert json.loads(done.stdout)["schema"] == "vibcalc/1"
+    assert "Traceback" not in done.stderr
+    assert "BrokenPipe" not in done.stderr
