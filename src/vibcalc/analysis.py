@@ -56,6 +56,7 @@ class Mode:
     growth_rate: float | None = None  # for unstable modes: e^{σt}
     shape: list | None = None  # largest component 1
     shape_mass_normalised: list | None = None
+    initial_state: list | None = None  # (q, q') in the generalized coordinates
 
     @property
     def frequency_hz(self) -> float | None:
@@ -779,16 +780,20 @@ class Analysis:
         except ValueError as exc:
             raise VibcalcError(str(exc), hint="every coordinate must carry inertia (a mass, body, rotor or kinetic term)",
                                source=self.problem.source) from None
+        import numpy as np
+
         N = self.tangent_basis
         modes = []
         for i, r in enumerate(results):
             shape = r.shape
+            state = r.initial_state
             if N is not None and shape is not None:
-                import numpy as np
-
                 Nn = _to_numpy(N, self.values)
                 shape = Nn @ np.asarray(shape)
-                shape = shape / shape[np.argmax(np.abs(shape))]
+                scale = shape[np.argmax(np.abs(shape))]
+                shape = shape / scale
+                half = len(state) // 2
+                state = np.concatenate([Nn @ state[:half], Nn @ state[half:]]) / scale
             modes.append(
                 Mode(
                     i + 1,
@@ -800,6 +805,7 @@ class Analysis:
                     shape=None if shape is None else [float(x) for x in shape],
                     shape_mass_normalised=None if r.shape_mass_normalised is None or N is not None
                     else [float(x) for x in r.shape_mass_normalised],
+                    initial_state=None if state is None else [float(x) for x in state],
                 )
             )
         return modes

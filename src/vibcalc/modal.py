@@ -24,6 +24,8 @@ class ModeNumbers:
     growth_rate: float | None = None
     shape: np.ndarray | None = None
     shape_mass_normalised: np.ndarray | None = None
+    # a real initial state (q, q') that excites this mode alone
+    initial_state: np.ndarray | None = None
 
 
 def _unit_largest(vector: np.ndarray) -> np.ndarray:
@@ -85,8 +87,17 @@ def _undamped(M, K) -> list[ModeNumbers]:
             mode = ModeNumbers("oscillatory", float(np.sqrt(value)), zeta=None)
         mode.shape = _unit_largest(vector)
         mode.shape_mass_normalised = mass_norm * (1 if mass_norm @ mode.shape >= 0 else -1)
+        mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
         out.append(mode)
     return out
+
+
+def _real_state(vector: np.ndarray, n: int) -> np.ndarray:
+    """Re(v e^{iα}) with α chosen so the largest displacement is real and 1:
+    starting there excites one complex mode pair and nothing else."""
+    k = int(np.argmax(np.abs(vector[:n])))
+    scaled = vector / vector[k]
+    return scaled.real
 
 
 def _state_space(M, K, C) -> list[ModeNumbers]:
@@ -111,6 +122,7 @@ def _state_space(M, K, C) -> list[ModeNumbers]:
         if kind == "unstable":
             mode.growth_rate = float(s[j].real)
         mode.shape = _unit_largest(vectors[:n, j])
+        mode.initial_state = _real_state(vectors[:, j], n)
         out.append(mode)
     rest = [j for j in range(len(s)) if not used[j] and abs(s[j].imag) <= tol]
     rest.sort(key=lambda j: abs(s[j].real))
@@ -129,6 +141,7 @@ def _state_space(M, K, C) -> list[ModeNumbers]:
             wn = float(np.sqrt(s1 * s2))
             mode = ModeNumbers("overdamped", wn, zeta=float(-(s1 + s2) / (2 * wn)))
         mode.shape = shape
+        mode.initial_state = np.concatenate([shape, np.zeros_like(shape)])
         out.append(mode)
     out.sort(key=lambda md: (md.kind != "unstable", md.omega if md.omega is not None else 0.0))
     return out[:n]

@@ -50,7 +50,8 @@ class Report:
     stiffness_matrix: Any = None
     damping_matrix: Any = None
     gyroscopic_matrix: Any = None
-    modal_coordinates: list[str] = field(default_factory=list)
+    modal_coordinates: list[str] = field(default_factory=list)  # the entries of a mode shape
+    matrix_coordinates: list[str] = field(default_factory=list)  # the rows of M, C, G, K
     modes: list = field(default_factory=list)  # analysis.Mode
     equations: list = field(default_factory=list)  # sympy Eq in q(t)
     steps: list = field(default_factory=list)  # steps.Step
@@ -58,6 +59,9 @@ class Report:
     warnings: list = field(default_factory=list)  # errors.ProblemWarning
     deflections: list = field(default_factory=list)
     show_steps: bool = False
+    checks: list = field(default_factory=list)  # verify.ModeCheck
+    tolerance: float | None = None
+    passed: bool | None = None  # verify: did every mode agree with the simulation?
 
     @property
     def equilibrium(self):
@@ -113,10 +117,11 @@ def _fill_analysis(report: Report, analysis) -> None:
     report.stiffness_matrix = analysis.stiffness_matrix
     report.damping_matrix = analysis.damping_matrix
     report.gyroscopic_matrix = analysis.gyroscopic_matrix
+    report.modal_coordinates = analysis.coordinate_names
     if analysis.tangent_basis is None:
-        report.modal_coordinates = analysis.coordinate_names
-    else:
-        report.modal_coordinates = [f"u{j + 1}" for j in range(analysis.mass_matrix.shape[0])]
+        report.matrix_coordinates = analysis.coordinate_names
+    else:  # M and K live on the constraints' tangent space
+        report.matrix_coordinates = [f"u{j + 1}" for j in range(analysis.mass_matrix.shape[0])]
     report.notes.extend(analysis.notes)
 
 

@@ -128,14 +128,27 @@ def report_dict(report, options: RenderOptions) -> dict:
         ]
     if report.mass_matrix is not None:
         out["matrices"] = {
-            "coordinates": report.modal_coordinates,
+            "coordinates": report.matrix_coordinates,
             "mass": _matrix(report.mass_matrix, values),
             "stiffness": _matrix(report.stiffness_matrix, values),
             "damping": _matrix(report.damping_matrix, values),
             "gyroscopic": _matrix(report.gyroscopic_matrix, values),
         }
     if report.modes:
+        out["mode_coordinates"] = report.modal_coordinates
         out["modes"] = [_mode(md, options) for md in report.modes]
+    if report.command == "verify":
+        out["verification"] = {
+            "tolerance": report.tolerance,
+            "passed": report.passed,
+            "modes": [
+                {"index": c.index, "kind": c.kind, "quantity": c.quantity, "predicted": _float(c.predicted),
+                 "simulated": _float(c.simulated), "relative_error": _float(c.error),
+                 "zeta_predicted": _float(c.zeta_predicted), "zeta_simulated": _float(c.zeta_simulated),
+                 "zeta_relative_error": _float(c.zeta_error), "passed": c.passed, "detail": c.detail}
+                for c in report.checks
+            ],
+        }
     if report.equations:
         out["equations"] = [expression(eq) for eq in report.equations]
     if report.show_steps:

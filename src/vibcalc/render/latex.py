@@ -102,7 +102,7 @@ def render_latex(report, options: RenderOptions) -> str:
     elif report.command == "derive":
         lines.append(r"\subsection*{Equations of motion}")
         lines.extend(align(report.equations))
-    elif report.command in ("freq", "modes"):
+    elif report.command in ("freq", "modes", "verify"):
         if report.equilibrium is not None:
             lines.append(r"\subsection*{Equilibrium}")
             lines.extend(align([sp.Eq(sp.Symbol(k), v) for k, v in report.equilibrium.named().items()]))

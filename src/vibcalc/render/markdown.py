@@ -75,6 +75,13 @@ def render_markdown(report, options: RenderOptions) -> str:
                 for i, name in enumerate(report.modal_coordinates):
                     lines.append(f"| {name} | " + " | ".join(tx.number(md.shape[i], 5) for md in shaped) + " |")
                 lines.append("")
+    elif report.command == "verify":
+        lines += ["| mode | quantity | predicted | simulated | rel. error | verdict |", "|---:|---|---:|---:|---:|---|"]
+        for c in report.checks:
+            verdict = "pass" if c.passed else ("not measured" if c.passed is None else "**FAIL**")
+            lines.append(f"| {c.index} | {c.quantity} | {tx.number(c.predicted, 8)} | {tx.number(c.simulated, 8)} | "
+                         f"{tx.number(c.error, 2)} | {verdict} |")
+        lines.append("")
     elif report.command == "check":
         lines += ["| kind | statement |", "|---|---|"]
         lines += [f"| {kind} | `{_cell(text)}` |" for kind, text in report.elements]

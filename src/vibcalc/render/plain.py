@@ -101,6 +101,16 @@ def render_plain(report, options: RenderOptions, tsv: bool = False) -> str:
                 lines.append(_join(header, sep) if tsv else "# shapes " + " ".join(header))
                 for i, name in enumerate(report.modal_coordinates):
                     lines.append(_join([name] + [tx.number(md.shape[i], 10) for md in shaped], sep))
+    elif report.command == "verify":
+        header = ["mode", "quantity", "predicted", "simulated", "rel_error", "zeta_predicted",
+                  "zeta_simulated", "verdict"]
+        lines.append(_join(header, sep) if tsv else "# " + " ".join(header))
+        for c in report.checks:
+            verdict = "pass" if c.passed else ("not-measured" if c.passed is None else "FAIL")
+            lines.append(_join([str(c.index), c.quantity.replace(" ", "_"), tx.number(c.predicted, 10),
+                                tx.number(c.simulated, 10), tx.number(c.error, 3), tx.number(c.zeta_predicted, 8),
+                                tx.number(c.zeta_simulated, 8), verdict], sep))
+        comment("passed" if report.passed else "FAILED")
     elif report.command == "derive":
         if report.show_steps:
             for step in report.steps:

@@ -105,6 +105,23 @@ def _mass_normalised_table(report) -> Table | None:
     return table
 
 
+def _verify_table(report) -> Table:
+    table = Table(box=box.ROUNDED, header_style="bold",
+                  title=Text(f"predicted vs simulated (tolerance {tx.number(report.tolerance)})"))
+    for name, justify in (("mode", "right"), ("quantity", "left"), ("predicted", "right"),
+                          ("simulated", "right"), ("rel. error", "right"), ("ζ predicted", "right"),
+                          ("ζ simulated", "right"), ("verdict", "left")):
+        table.add_column(Text(name), justify=justify)
+    for c in report.checks:
+        verdict = "pass" if c.passed else ("not measured" if c.passed is None else "FAIL")
+        if c.detail and not c.passed:
+            verdict += f": {c.detail}"
+        table.add_row(*[Text(x) for x in (
+            str(c.index), c.quantity, tx.number(c.predicted, 8), tx.number(c.simulated, 8),
+            tx.number(c.error, 2), tx.number(c.zeta_predicted, 6), tx.number(c.zeta_simulated, 6), verdict)])
+    return table
+
+
 def _check_tables(report):
     params = Table(box=box.SIMPLE, header_style="bold", title=Text("parameters"))
     params.add_column(Text("name"))
@@ -157,6 +174,11 @@ def render_table(report, options: RenderOptions) -> str:
                     console.print(table)
         for text, value in report.deflections:
             console.print(Text(f"static stretch of '{text}': {tx.compact(value)}"))
+    elif report.command == "verify":
+        console.print(_modes_table(report, options))
+        console.print(_verify_table(report))
+        console.print(Text("all modes agree with the simulation" if report.passed
+                           else "some modes disagree with the simulation", style="bold"))
     elif report.command == "derive":
         if report.show_steps:
             for step in report.steps:

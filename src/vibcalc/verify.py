@@ -1,0 +1,254 @@
+"""Verification: predicted modes against a simulation of the full nonlinear
+equations of motion (scipy's solve_ivp).
+
+For each mode the system starts at the equilibrium displaced a little along
+that mode (with the matching velocities for complex, damped or gyroscopic
+modes, so that one mode is excited alone). The simulated frequency comes from
+the times of the zero crossings of the most-moving coordinate, found on the
+dense solution with a root finder; the damping ratio from the logarithmic
+decrement of successive peaks; an unstable mode's growth rate from the slope
+of log|x(t)|. Implicit constraints are enforced with their second derivative
+and Baumgarte stabilisation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import sympy as sp
+
+from vibcalc import model as m
+from vibcalc.errors import VibcalcError
+from vibcalc.report import Report, frequencies
+
+BAUMGARTE = 20.0
+
+
+@dataclass
+class ModeCheck:
+    index: int
+    kind: str
+    quantity: str  # "omega_d", "omega_n", "growth rate", "rest"
+    predicted: float | None
+    simulated: float | None
+    error: float | None  # relative error (or, for "rest", the drift relative to the start)
+    zeta_predicted: float | None = None
+    zeta_simulated: float | None = None
+    zeta_error: float | None = None
+    passed: bool | None = None  # None: not measurable (overdamped)
+    detail: str = ""
+
+
+@dataclass
+class Simulation:
+    """The full equations as first-order numeric functions of (t, q, q')."""
+
+    n: int
+    rhs: object  # f(t, y) -> y'
+    constraints: object | None  # g(q) -> residual, for the start point
+    constraint_jacobian: object | None
+
+
+def _free_vibration_equations(mech):
+    """Lagrange's equations without the explicitly time-dependent forcing."""
+    t = mech.t
+    eqs = [eq.lhs - eq.rhs for eq in mech.equations_of_motion]
+    static = {qt: sp.Symbol(f"_q{i}") for i, qt in enumerate(mech.q)}
+    velocity = {qt.diff(t): sp.Symbol(f"_v{i}") for i, qt in enumerate(mech.q)}
+    for i, Q in enumerate(mech.generalized_forces):
+        for term in sp.Add.make_args(sp.expand(Q)):
+            frozen = term.xreplace(velocity).xreplace(static)
+            if frozen.has(t):
+                eqs[i] += term  # remove the excitation from Q
+    return eqs
+
+
+def build_simulation(mech) -> Simulation:
+    t = mech.t
+    n = len(mech.q)
+    q = sp.symbols(f"q0:{n}", real=True)
+    v = sp.symbols(f"v0:{n}", real=True)
+    a = sp.symbols(f"a0:{n}", real=True)
+    lam = sp.symbols(f"l0:{len(mech.multipliers)}", real=True)
+    values = mech.problem.values
+    replace = {}
+    for qt, qs, vs, as_ in zip(mech.q, q, v, a):
+        replace[qt.diff(t, 2)] = as_
+        replace[qt.diff(t)] = vs
+    positions = dict(zip(mech.q, q))
+    multipliers = dict(zip(mech.multipliers, lam))
+
+    def numeric(expr):
+        return expr.xreplace(replace).xreplace(positions).xreplace(multipliers).xreplace(values)
+
+    eqs = [numeric(e) for e in _free_vibration_equations(mech)]
+    unknowns = list(a) + list(lam)
+    rows = list(eqs)
+    constraint_fn = jacobian_fn = None
+    if mech.reduction.implicit:
+        gs = [numeric(g) for g, _ in mech.reduction.implicit]
+        for g in gs:
+            gradient = [g.diff(qi) for qi in q]
+            g_dot = sum(gr * vi for gr, vi in zip(gradient, v)) + g.diff(t)
+            g_ddot = sum(g_dot.diff(qi) * vi for qi, vi in zip(q, v)) + sum(
+                gr * ai for gr, ai in zip(gradient, a)) + g_dot.diff(t)
+            rows.append(g_ddot + 2 * BAUMGARTE * g_dot + BAUMGARTE**2 * g)
+        constraint_fn = sp.lambdify([q], gs, modules="numpy")
+        jacobian_fn = sp.lambdify([q], sp.Matrix(gs).jacobian(q), modules="numpy")
+    system = sp.Matrix(rows)
+    A = system.jacobian(unknowns)
+    b = -system.xreplace({u: 0 for u in unknowns})
+    leftover = (A.free_symbols | b.free_symbols) - set(q) - set(v) - {t}
+    if leftover:
+        raise VibcalcError(
+            "verify needs numbers for: " + ", ".join(sorted(map(str, leftover))),
+            hint="give them values in 'parameters:' or with --set",
+            source=mech.problem.source,
+        )
+    A_fn = sp.lambdify([t, q, v], A, modules="numpy")
+    b_fn = sp.lambdify([t, q, v], b, modules="numpy")
+
+    import numpy as np
+
+    def rhs(time, y):
+        qs, vs = y[:n], y[n:]
+        solution = np.linalg.solve(np.asarray(A_fn(time, qs, vs), dtype=float),
+                                   np.asarray(b_fn(time, qs, vs), dtype=float).ravel())
+        return np.concatenate([vs, solution[:n]])
+
+    return Simulation(n, rhs, constraint_fn, jacobian_fn)
+
+
+def _project_onto_constraints(sim: Simulation, q0):
+    import numpy as np
+
+    q = np.array(q0, dtype=float)
+    for _ in range(50):
+        g = np.atleast_1d(np.asarray(sim.constraints(q), dtype=float))
+        if np.max(np.abs(g)) < 1e-14:
+            break
+        J = np.atleast_2d(np.asarray(sim.constraint_jacobian(q), dtype=float))
+        q = q - J.T @ np.linalg.solve(J @ J.T, g)
+    return q
+
+
+def _crossings(solution, k, offset, t_end, samples):
+    """Times where q_k(t) - offset changes sign upward, refined on the dense output."""
+    import numpy as np
+    from scipy.optimize import brentq
+
+    times = np.linspace(0.0, t_end, samples)
+    signal = solution.sol(times)[k] - offset
+    out = []
+    for i in range(len(times) - 1):
+        if signal[i] < 0 <= signal[i + 1]:
+            out.append(brentq(lambda s: solution.sol(s)[k] - offset, times[i], times[i + 1], xtol=1e-14))
+    return out
+
+
+def _peaks(solution, k, n, offset, t_end, samples):
+    """Maxima of q_k(t) - offset (where q'_k crosses zero downward)."""
+    import numpy as np
+    from scipy.optimize import brentq
+
+    times = np.linspace(0.0, t_end, samples)
+    velocity = solution.sol(times)[n + k]
+    out = []
+    for i in range(len(times) - 1):
+        if velocity[i] > 0 >= velocity[i + 1]:
+            s = brentq(lambda s: solution.sol(s)[n + k], times[i], times[i + 1], xtol=1e-14)
+            out.append(solution.sol(s)[k] - offset)
+    return out
+
+
+def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    n = sim.n
+    state = np.asarray(mode.initial_state, dtype=float)
+    q0 = q_eq + amplitude * state[:n]
+    v0 = amplitude * state[n:]
+    if sim.constraints is not None:
+        q0 = _project_onto_constraints(sim, q0)
+    y0 = np.concatenate([q0, v0])
+    k = int(np.argmax(np.abs(state[:n])))
+
+    if mode.kind == "overdamped":
+        return ModeCheck(mode.index, mode.kind, "omega_n", mode.omega, None, None,
+                         detail="overdamped: no oscillation to time")
+    if mode.kind == "rigid-body":
+        t_end = 1.0
+        solution = solve_ivp(sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-10, atol=1e-13)
+        drift = float(np.max(np.abs(solution.y[:n] - q0[:, None]))) / amplitude
+        return ModeCheck(mode.index, mode.kind, "rest", 0.0, drift, drift, passed=drift <= tolerance,
+                         detail="released at rest along the mode, it should stay put")
+    if mode.kind == "unstable":
+        sigma = mode.growth_rate
+        t_end = math.log(1e3) / sigma  # grow by a thousand, still small
+        small = amplitude * 1e-3
+        y0 = np.concatenate([q_eq + small * state[:n], small * state[n:]])
+        solution = solve_ivp(sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-11, atol=1e-15, dense_output=True)
+        times = np.linspace(0.5 * t_end, t_end, 50)
+        displacement = np.abs(solution.sol(times)[k] - q_eq[k])
+        slope = float(np.polyfit(times, np.log(displacement), 1)[0])
+        error = abs(slope - sigma) / sigma
+        return ModeCheck(mode.index, mode.kind, "growth rate", sigma, slope, error, passed=error <= tolerance)
+
+    omega_d = mode.omega_d if mode.omega_d is not None else mode.omega
+    period = 2 * math.pi / omega_d
+    t_end = periods * period
+    samples = int(periods * 64) + 1
+    solution = solve_ivp(sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-11, atol=1e-14 * max(1.0, amplitude),
+                         dense_output=True)
+    if solution.status != 0:
+        return ModeCheck(mode.index, mode.kind, "omega_d", omega_d, None, None, passed=False,
+                         detail=f"the integration failed: {solution.message}")
+    crossings = _crossings(solution, k, q_eq[k], t_end, samples)
+    if len(crossings) < 3:
+        return ModeCheck(mode.index, mode.kind, "omega_d", omega_d, None, None, passed=False,
+                         detail="the simulated motion does not oscillate about the equilibrium")
+    simulated_period = (crossings[-1] - crossings[0]) / (len(crossings) - 1)
+    simulated = 2 * math.pi / simulated_period
+    error = abs(simulated - omega_d) / omega_d
+    check = ModeCheck(mode.index, mode.kind, "omega_d" if mode.zeta else "omega_n", omega_d, simulated, error,
+                      passed=error <= tolerance)
+    if mode.zeta:
+        peaks = [p for p in _peaks(solution, k, n, q_eq[k], t_end, samples) if p > 0]
+        if len(peaks) >= 2:
+            cycles = len(peaks) - 1
+            delta = math.log(peaks[0] / peaks[-1]) / cycles
+            zeta = delta / math.sqrt(4 * math.pi**2 + delta**2)
+            check.zeta_predicted, check.zeta_simulated = mode.zeta, zeta
+            check.zeta_error = abs(zeta - mode.zeta) / mode.zeta
+            check.passed = check.passed and check.zeta_error <= max(tolerance, 1e-2)
+    return check
+
+
+def verification(problem: m.Problem, amplitude: float = 1e-3, periods: float = 20.0,
+                 tolerance: float = 1e-3) -> Report:
+    """Predicted modes and a simulation of each; ``report.passed`` says if all agree."""
+    import numpy as np
+
+    missing = [p.name for p in problem.parameters if p.value is None]
+    if missing:
+        raise VibcalcError(
+            "verify simulates the motion, so every parameter needs a value; missing: " + ", ".join(missing),
+            hint="give them values in 'parameters:' or with --set " + " ".join(f"{n}=..." for n in missing),
+            source=problem.source,
+        )
+    if amplitude <= 0 or periods <= 0 or tolerance <= 0:
+        raise VibcalcError("--amplitude, --periods and --tolerance must be positive")
+    report = frequencies(problem, command="verify")
+    from vibcalc.mechanics import Mechanics
+
+    mech = Mechanics(problem)
+    sim = build_simulation(mech)
+    eq = report.equilibrium
+    q_eq = np.array([float(sp.N(eq.values[s].xreplace(problem.values)))
+                     for s in (sp.Symbol(c.name, real=True) for c in mech.reduction.generalized)])
+    report.checks = [_check_mode(sim, mode, q_eq, amplitude, periods, tolerance) for mode in report.modes]
+    report.tolerance = tolerance
+    report.passed = all(c.passed is not False for c in report.checks)
+    return report
