@@ -681,8 +681,8 @@ class Analysis:
             return None
         if n > 1 and any(e != 0 for e in self.damping_matrix):
             return None
-        lam = sp.Symbol("omega", positive=True) ** 2
-        w2 = sp.Symbol("ω²")
+        w2 = sp.Dummy("omega2")  # ω², the unknown of det(K − ω²M) = 0
+        shown = {w2: sp.Symbol("omega", positive=True) ** 2}
         if M.is_diagonal() and K.is_diagonal():
             roots = []
             for i in range(n):
@@ -691,10 +691,11 @@ class Analysis:
                     simplified, ok = attempt(SIMPLIFY_SECONDS, _simplify_trig, ratio)
                     ratio = simplified if ok else ratio
                 roots.append(ratio)
+            product = sp.Mul(*[(K[i, i] - w2 * M[i, i]) for i in range(n)], evaluate=False)
             self.steps.add(
                 "modes",
                 "Characteristic equation",
-                sp.Eq(sp.Mul(*[(K[i, i] - w2 * M[i, i]) for i in range(n)], evaluate=False), 0),
+                sp.Eq(product.xreplace(shown), 0),
                 "det(K − ω²M) = 0; M and K are diagonal, so the coordinates are already modal",
             )
             return roots
@@ -702,7 +703,7 @@ class Analysis:
         if not ok:
             self.notes.append("the characteristic polynomial took too long; frequencies are numeric")
             return None
-        self.steps.add("modes", "Characteristic equation", sp.Eq(char, 0), "det(K − ω²M) = 0")
+        self.steps.add("modes", "Characteristic equation", sp.Eq(char.xreplace(shown), 0), "det(K − ω²M) = 0")
         # factors and quadratics only: Cardano's formulas are no textbook closed form
         roots, ok = attempt(ROOTS_SECONDS, sp.roots, sp.Poly(char, w2), cubics=False, quartics=False)
         if not ok or roots is None or sum(roots.values()) != n:
@@ -712,7 +713,6 @@ class Analysis:
         for root, multiplicity in roots.items():
             simplified, ok = attempt(SIMPLIFY_SECONDS, _simplify_trig, root)
             out.extend([simplified if ok else root] * multiplicity)
-        del lam
         return out
 
     @cached_property

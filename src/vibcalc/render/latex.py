@@ -96,7 +96,7 @@ def render_latex(report, options: RenderOptions) -> str:
         for step in report.steps:
             lines.append(rf"\subsection*{{{escape(step.title)}}}")
             if step.explanation:
-                lines.append(escape(step.explanation[0].upper() + step.explanation[1:]) + ".")
+                lines.append(r"\emph{" + escape(step.explanation) + "}")
             lines.extend(align(step.formula))
             lines.append("")
     elif report.command == "derive":
