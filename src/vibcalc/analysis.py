@@ -83,6 +83,8 @@ class Analysis:
             symbolic = dof <= SYMBOLIC_DOF_LIMIT or not self.problem.fully_numeric
         self.symbolic = symbolic
         self.values = self.problem.values
+        self._mass_cache: dict = {}  # per equilibrium (by id): the matrices before projection
+        self._stiffness_cache: dict = {}
 
     # ---- static symbols ------------------------------------------------------------
     @cached_property
@@ -438,6 +440,12 @@ class Analysis:
         return sp.Matrix.hstack(*basis) if basis else sp.zeros(len(self.q), 0)
 
     def stiffness_at(self, eq: Equilibrium) -> sp.Matrix:
+        key = id(eq)
+        if key not in self._stiffness_cache:
+            self._stiffness_cache[key] = self._stiffness_at(eq)
+        return self._stiffness_cache[key]
+
+    def _stiffness_at(self, eq: Equilibrium) -> sp.Matrix:
         point = {**eq.values, **eq.multipliers}
         K = self.hessian.xreplace(point)
         _, full = self.forces
@@ -515,7 +523,7 @@ class Analysis:
         self.steps.add(
             "equilibrium",
             "Static equations",
-            [_partial_label(str(V), str(q), tidy(g)) for q, g in zip(self.q, self.gradient)]
+            lambda: [_partial_label(str(V), str(q), tidy(g)) for q, g in zip(self.q, self.gradient)]
             + [sp.Eq(g, 0) for g in self.constraint_functions],
             "the equilibrium makes the effective potential stationary"
             + (" (V_eff = V − T₀, T₀ the velocity-free part of T)" if str(V) == "V_eff" else "")
@@ -551,6 +559,13 @@ class Analysis:
 
     # ---- linearization ------------------------------------------------------------------
     def mass_matrix_at(self, eq: Equilibrium, N=None) -> sp.Matrix:
+        key = id(eq)
+        if key not in self._mass_cache:
+            self._mass_cache[key] = self._mass_matrix_at(eq)
+        M = self._mass_cache[key]
+        return N.T * M * N if N is not None else M
+
+    def _mass_matrix_at(self, eq: Equilibrium) -> sp.Matrix:
         n = len(self.q)
         M = sp.zeros(n, n)
         point = eq.values
@@ -567,10 +582,7 @@ class Analysis:
                 for j, vj in enumerate(self.v):
                     if dTi.has(vj):
                         M[i, j] += dTi.diff(vj).xreplace({v: 0 for v in self.v}).xreplace(point)
-        M = M.applyfunc(lambda e: _trig_time(e, self.mech.t))
-        if N is not None:
-            M = N.T * M * N
-        return M
+        return M.applyfunc(lambda e: _trig_time(e, self.mech.t))
 
     @cached_property
     def tangent_basis(self):

@@ -160,7 +160,7 @@ class Mechanics:
     """The energies and equations of a problem in its generalized coordinates."""
 
     problem: m.Problem
-    steps: StepLog = field(default_factory=StepLog)
+    steps: StepLog = field(default_factory=StepLog)  # StepLog(recording=False) to skip the working
 
     # ---- coordinates -----------------------------------------------------
     @cached_property

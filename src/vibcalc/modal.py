@@ -1,7 +1,10 @@
 """Numeric modal analysis of M q'' + C q' + K q = 0 (numpy/scipy).
 
 Undamped symmetric systems use the generalized symmetric eigenproblem
-(``scipy.linalg.eigh``), which returns mass-normalised shapes. With damping
+K φ = ω² M φ, reduced with the Cholesky factor M = L Lᵀ to the standard
+problem (L⁻¹ K L⁻ᵀ) ψ = ω² ψ, φ = L⁻ᵀ ψ — what LAPACK's sygvd (behind
+``scipy.linalg.eigh(K, M)``) does, here in numpy so that ``freq`` need not
+import scipy (0.2 s); the shapes come out mass-normalised. With damping
 or gyroscopic terms the first-order (state-space) form is solved; each mode
 gets ω_n = |s|, ζ = −Re(s)/|s| and ω_d = |Im(s)|.
 """
@@ -64,12 +67,19 @@ def modal_analysis(M, K, C=None) -> list[ModeNumbers]:
     return _state_space(M, K, np.atleast_2d(np.asarray(C, dtype=float)))
 
 
-def _undamped(M, K) -> list[ModeNumbers]:
-    from scipy.linalg import eigh
+def symmetric_generalized_eigh(K, M):
+    """Eigenvalues (ascending) and M-orthonormal eigenvectors of K φ = λ M φ."""
+    L = np.linalg.cholesky((M + M.T) / 2)
+    Linv = np.linalg.inv(L)
+    A = Linv @ ((K + K.T) / 2) @ Linv.T
+    w2, psi = np.linalg.eigh((A + A.T) / 2)
+    return w2, Linv.T @ psi
 
+
+def _undamped(M, K) -> list[ModeNumbers]:
     symmetric = np.allclose(K, K.T, rtol=1e-10, atol=1e-12 * max(1.0, np.max(np.abs(K))))
     if symmetric:
-        w2, vectors = eigh((K + K.T) / 2, (M + M.T) / 2)
+        w2, vectors = symmetric_generalized_eigh(K, M)
     else:
         w2, vectors = np.linalg.eig(np.linalg.solve(M, K))
         order = np.argsort(w2.real)

@@ -98,11 +98,12 @@ def check(problem: m.Problem) -> Report:
     return report
 
 
-def _analysis(problem: m.Problem, about: dict | None):
+def _analysis(problem: m.Problem, about: dict | None, record_steps: bool = True):
     from vibcalc.analysis import Analysis
     from vibcalc.mechanics import Mechanics
+    from vibcalc.steps import StepLog
 
-    return Analysis(Mechanics(problem), about)
+    return Analysis(Mechanics(problem, StepLog(recording=record_steps)), about)
 
 
 def _fill_analysis(report: Report, analysis) -> None:
@@ -125,10 +126,14 @@ def _fill_analysis(report: Report, analysis) -> None:
     report.notes.extend(analysis.notes)
 
 
-def frequencies(problem: m.Problem, about: dict | None = None, command: str = "freq") -> Report:
-    """Equilibrium, M/C/K there and the natural frequencies — no equations of motion."""
+def frequencies(problem: m.Problem, about: dict | None = None, command: str = "freq",
+                show_steps: bool = False) -> Report:
+    """Equilibrium, M/C/K there and the natural frequencies — no equations of motion.
+
+    The working is recorded only with ``show_steps``."""
     report = _base(problem, command)
-    analysis = _analysis(problem, about)
+    report.show_steps = show_steps
+    analysis = _analysis(problem, about, record_steps=show_steps)
     _fill_analysis(report, analysis)
     report.steps = list(analysis.steps)
     return report
@@ -143,7 +148,7 @@ def derivation(problem: m.Problem, about: dict | None = None, show_steps: bool =
     """Lagrange's equations; with ``show_steps`` the whole working to the frequencies."""
     report = _base(problem, "derive")
     report.show_steps = show_steps
-    analysis = _analysis(problem, about)
+    analysis = _analysis(problem, about, record_steps=show_steps)
     mech = analysis.mech
     report.equations = mech.equations_of_motion
     reduction = mech.reduction

@@ -53,9 +53,22 @@ def partial(of: str, wrt: str, velocity: bool = False, time_derivative: bool = F
 
 
 class StepLog(list):
-    """An ordered list of :class:`Step` with a convenience ``add``."""
+    """An ordered list of :class:`Step`.
 
-    def add(self, stage: str, title: str, formula: Any, explanation: str = "") -> Step:
+    ``add`` takes the formula, or a function that makes it: with recording
+    off (a command that shows no working) the function is never called, so
+    no time goes into tidying formulas nobody reads.
+    """
+
+    def __init__(self, recording: bool = True):
+        super().__init__()
+        self.recording = recording
+
+    def add(self, stage: str, title: str, formula: Any, explanation: str = "") -> Step | None:
+        if not self.recording:
+            return None
+        if callable(formula):
+            formula = formula()
         step = Step(title, formula, explanation, stage)
         self.append(step)
         return step

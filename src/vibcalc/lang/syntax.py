@@ -172,6 +172,26 @@ def normalise_name(name: str) -> str:
 # --------------------------------------------------------------------------
 
 
+def _cache_file(grammar: str) -> str | bool:
+    """Where lark keeps the built LALR tables between runs (saves ~0.2 s a run).
+
+    A file named by the grammar's hash and lark's version in the user cache
+    directory; when that cannot be written, lark's default temp-dir cache."""
+    import hashlib
+    import os
+
+    import lark
+
+    key = hashlib.sha256((grammar + lark.__version__).encode()).hexdigest()[:16]
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    folder = os.path.join(base, "vibcalc")
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError:
+        return True
+    return os.path.join(folder, f"grammar-{key}.lark.cache")
+
+
 @lru_cache(maxsize=1)
 def _parser():
     from lark import Lark
@@ -184,6 +204,7 @@ def _parser():
         propagate_positions=True,
         maybe_placeholders=True,
         start=["start", "expression"],
+        cache=_cache_file(grammar),
     )
 
 

@@ -6,16 +6,12 @@ import math
 import re
 
 import sympy as sp
-from sympy.physics.vector.printing import VectorLatexPrinter, VectorPrettyPrinter, VectorStrPrinter
 
-GREEK = {
-    name: sp.pretty(sp.Symbol(name), use_unicode=True)
-    for name in (
-        "alpha beta gamma delta epsilon zeta eta theta iota kappa lambda mu nu xi "
-        "omicron pi rho sigma tau upsilon phi chi psi omega Gamma Delta Theta Lambda "
-        "Xi Pi Sigma Upsilon Phi Psi Omega"
-    ).split()
-}
+GREEK = dict(zip(
+    "alpha beta gamma delta epsilon zeta eta theta iota kappa lambda mu nu xi omicron pi rho sigma "
+    "tau upsilon phi chi psi omega Gamma Delta Theta Lambda Xi Pi Sigma Upsilon Phi Psi Omega".split(),
+    "αβγδεζηθικλμνξοπρστυφχψωΓΔΘΛΞΠΣΥΦΨΩ",
+))
 SUPERSCRIPTS = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
 
 UNIT_LABELS = {"rad/s": "ω [rad/s]", "hz": "f [Hz]", "rpm": "n [rpm]"}
@@ -70,6 +66,8 @@ def plain(expr) -> str:
     if isinstance(expr, sp.MatrixBase):
         rows = [", ".join(plain(expr[i, j]) for j in range(expr.shape[1])) for i in range(expr.shape[0])]
         return "[" + ", ".join(f"[{row}]" for row in rows) + "]"
+    from sympy.physics.vector.printing import VectorStrPrinter
+
     return VectorStrPrinter().doprint(expr)
 
 
@@ -80,11 +78,15 @@ def sympy_string(expr) -> str:
 
 def latex(expr) -> str:
     """LaTeX with dots for time derivatives."""
+    from sympy.physics.vector.printing import VectorLatexPrinter
+
     return VectorLatexPrinter({"mul_symbol": None}).doprint(expr)
 
 
 def pretty(expr) -> str:
     """sympy's 2-D Unicode form, with dots for time derivatives."""
+    from sympy.physics.vector.printing import VectorPrettyPrinter
+
     return VectorPrettyPrinter({"use_unicode": True, "wrap_line": False}).doprint(expr)
 
 
