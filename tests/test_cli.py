@@ -247,3 +247,33 @@ def test_closed_pipe_ends_quietly():
     assert json.loads(done.stdout)["schema"] == "vibcalc/1"
     assert "Traceback" not in done.stderr
     assert "BrokenPipe" not in done.stderr
+
+
+def test_version_imports_neither_sympy_nor_numpy():
+    code = (
+        "import sys\nsys.argv = ['vibcalc', '--version']\nfrom vibcalc.cli import main\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+        "sys.stderr.write(repr([m for m in ('sympy', 'numpy') if m in sys.modules]))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert done.stderr.strip().endswith("[]")
+
+
+def test_shell_completion_completes_commands():
+    from pathlib import Path
+
+    script = Path(sys.executable).with_name("vibcalc")
+    done = subprocess.run([str(script)], capture_output=True, text=True, timeout=60,
+                          env={**os.environ, "_VIBCALC_COMPLETE": "complete_bash",
+                               "COMP_WORDS": "vibcalc fr", "COMP_CWORD": "1"})
+    assert "freq" in done.stdout.split()
+
+
+def test_other_equilibria_are_listed_and_classified(runner):
+    result = runner.invoke(app, ["freq", str(PROBLEMS_DIR / "double-pendulum.txt")])
+    others = [line for line in result.stdout.splitlines() if line.startswith("# other-equilibrium")]
+    assert sorted(others) == sorted([
+        "# other-equilibrium theta1=0 theta2=pi unstable",
+        "# other-equilibrium theta1=pi theta2=0 unstable",
+        "# other-equilibrium theta1=pi theta2=pi unstable",
+    ])

@@ -300,7 +300,7 @@ class Analysis:
             if ok and solutions:
                 result = self._from_solutions(solutions, start)
                 if result:
-                    return result
+                    return result + self._half_turn_equilibria(result)
             if not ok:
                 self.notes.append("the symbolic equilibrium search ran out of time; numbers were used")
         # 3. the starting point itself (hanging pendulums, symmetric systems)
@@ -321,6 +321,37 @@ class Analysis:
             "numerically, or say where to start with 'about'",
             source=self.problem.source,
         )
+
+    @cached_property
+    def angle_coordinates(self) -> list:
+        """Coordinates that appear inside sin or cos of the static equations."""
+        return [q for q in self.q if any(f.has(q) for g in self.gradient for f in g.atoms(sp.sin, sp.cos))]
+
+    def _half_turn_equilibria(self, found: list[Equilibrium]) -> list[Equilibrium]:
+        """Equilibria that differ from a found one by half a turn of an angle.
+
+        sympy's solve reaches trigonometric equations through tan(θ/2), which
+        cannot represent θ = π, so the hoop's top would be lost; try each
+        numeric angle shifted by π and keep the shift if the statics hold."""
+        angles = self.angle_coordinates
+        known = {tuple(sp.srepr(v) for v in eq.values.values()) for eq in found}
+        extra = []
+        for eq in found:
+            for q in angles:
+                value = eq.values[q]
+                if not (value / sp.pi).is_rational:
+                    continue
+                shifted = value + sp.pi if (value / sp.pi) <= 0 else value - sp.pi
+                point = {**eq.values, q: shifted}
+                key = tuple(sp.srepr(v) for v in point.values())
+                if key in known:
+                    continue
+                multipliers = self._multipliers_at(point)
+                if multipliers is None or not self._residual_zero({**point, **multipliers}):
+                    continue
+                known.add(key)
+                extra.append(Equilibrium(point, multipliers, how="symbolic"))
+        return extra
 
     def _multipliers_at(self, point: dict):
         if not self.lam:
@@ -392,7 +423,8 @@ class Analysis:
                 lam.update(extra)
             if not all(_maybe_real(v, self.values) for v in point.values()):
                 continue
-            point = {q: _prettier_angle(v, self.values) for q, v in point.items()}
+            point = {q: _wrap_angle(_prettier_angle(v, self.values), self.values)
+                     if q in self.angle_coordinates else v for q, v in point.items()}
             key = tuple(sp.srepr(v) for v in point.values())
             if key in seen:
                 continue
@@ -925,6 +957,14 @@ def _maybe_real(value, values) -> bool:
         if abs(number.imag) > 1e-9 * max(1.0, abs(number.real)):
             return False
     return True
+
+
+def _wrap_angle(value, values):
+    """The same angle in (−π, π]: −acos(c) + 2π becomes −acos(c)."""
+    number = complex(sp.N(value.xreplace(_test_values(value, values)))).real
+    turns = math.floor((number + math.pi) / (2 * math.pi) - 1e-12) if number > math.pi else (
+        math.ceil((number - math.pi) / (2 * math.pi)) if number <= -math.pi else 0)
+    return value - 2 * sp.pi * turns if turns else value
 
 
 def _negativity(point: dict, values) -> int:

@@ -66,6 +66,9 @@ def render_markdown(report, options: RenderOptions) -> str:
             eq = report.equilibrium
             values = ", ".join(_math(sp.Eq(sp.Symbol(k), v)) for k, v in eq.named().items())
             lines += [f"Equilibrium: {values} ({eq.stability}).", ""]
+            for other in tx.other_equilibria(report):
+                values = ", ".join(_math(sp.Eq(sp.Symbol(k), v)) for k, v in other.named().items())
+                lines += [f"Other equilibrium: {values} ({other.stability}).", ""]
         lines += ["## Natural frequencies", ""] + _modes_table(report, options) + [""]
         if report.command == "modes":
             shaped = [md for md in report.modes if md.shape is not None]

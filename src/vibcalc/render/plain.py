@@ -80,6 +80,9 @@ def render_plain(report, options: RenderOptions, tsv: bool = False) -> str:
         eq = report.equilibrium
         comment("equilibrium " + " ".join(f"{k}={_expr(v)}" for k, v in eq.named().items())
                 + f" {eq.stability}")
+        for other in tx.other_equilibria(report):
+            comment("other-equilibrium " + " ".join(f"{k}={_expr(v)}" for k, v in other.named().items())
+                    + f" {other.stability}")
     if report.command == "check":
         lines.append(_join(["kind", "statement"], sep) if tsv else "# kind statement")
         for name, value in report.parameters:

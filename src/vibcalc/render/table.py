@@ -42,6 +42,9 @@ def _header(report) -> Text:
     if report.equilibrium is not None:
         out.append("\nequilibrium: ")
         out.append(tx.equilibrium_text(report))
+        for eq in tx.other_equilibria(report):
+            out.append("\nother equilibrium: ", style="dim")
+            out.append(tx.equilibrium_text(report, eq=eq), style="dim")
     return out
 
 

@@ -126,9 +126,13 @@ def mode_kind_words(kind: str) -> str:
     }.get(kind, kind)
 
 
-def equilibrium_text(report, fmt=compact) -> str:
-    eq = report.equilibrium
+def equilibrium_text(report, fmt=compact, eq=None) -> str:
+    eq = eq or report.equilibrium
     if eq is None:
         return ""
     parts = [f"{fmt(sp.Symbol(name))} = {fmt(value)}" for name, value in eq.named().items()]
     return ", ".join(parts) + f" ({eq.stability})"
+
+
+def other_equilibria(report) -> list:
+    return [eq for eq in report.equilibria if not eq.chosen]
