@@ -270,42 +270,38 @@ def check(
     _finish(Job("check", files or [], fmt, as_json, sets=sets, quiet=quiet, no_color=no_color, debug=debug))
 
 
-@app.command(
-    epilog="\b\nExamples:\n  vibcalc freq problems/pulley.txt\n  vibcalc freq problems/pulley.txt --set k=1200 -q\n"
-    "  vibcalc freq problems/*.txt --json | jq .modes[0].omega_rad_s",
-)
-def freq(
-    files: FilesArg = None,
-    sets: SetOpt = None,
-    about: AboutOpt = None,
-    unit: UnitOpt = Unit.rad_s,
-    quiet: QuietOpt = False,
-    fmt: FormatOpt = None,
-    as_json: JsonOpt = False,
-    no_color: NoColorOpt = False,
-    debug: DebugOpt = False,
-) -> None:
-    """Natural frequencies about the equilibrium: closed form where one exists, numbers always."""
-    _finish(Job("freq", files or [], fmt, as_json, sets, about, unit, quiet, no_color, debug))
+def _modal_command(name: str, summary: str, examples: list[str]) -> None:
+    """Register ``freq`` or ``modes``: the same options, different reports."""
+
+    def command(
+        files: FilesArg = None,
+        sets: SetOpt = None,
+        about: AboutOpt = None,
+        unit: UnitOpt = Unit.rad_s,
+        quiet: QuietOpt = False,
+        fmt: FormatOpt = None,
+        as_json: JsonOpt = False,
+        no_color: NoColorOpt = False,
+        debug: DebugOpt = False,
+    ) -> None:
+        _finish(Job(name, files or [], fmt, as_json, sets, about, unit, quiet, no_color, debug))
+
+    command.__doc__ = summary
+    epilog = "\b\nExamples:\n" + "".join(f"  {line}\n" for line in examples)
+    app.command(name=name, epilog=epilog.rstrip("\n"))(command)
 
 
-@app.command(
-    epilog="\b\nExamples:\n  vibcalc modes problems/double-pendulum.txt\n"
-    "  vibcalc modes problems/three-mass-chain.txt --format tsv",
+_modal_command(
+    "freq",
+    "Natural frequencies about the equilibrium: closed form where one exists, numbers always.",
+    ["vibcalc freq problems/pulley.txt", "vibcalc freq problems/pulley.txt --set k=1200 -q",
+     "vibcalc freq problems/*.txt --json | jq .modes[0].omega_rad_s"],
 )
-def modes(
-    files: FilesArg = None,
-    sets: SetOpt = None,
-    about: AboutOpt = None,
-    unit: UnitOpt = Unit.rad_s,
-    quiet: QuietOpt = False,
-    fmt: FormatOpt = None,
-    as_json: JsonOpt = False,
-    no_color: NoColorOpt = False,
-    debug: DebugOpt = False,
-) -> None:
-    """Mode shapes (largest component 1, and mass-normalised) with the frequencies."""
-    _finish(Job("modes", files or [], fmt, as_json, sets, about, unit, quiet, no_color, debug))
+_modal_command(
+    "modes",
+    "Mode shapes (largest component 1, and mass-normalised) with the frequencies.",
+    ["vibcalc modes problems/double-pendulum.txt", "vibcalc modes problems/three-mass-chain.txt --format tsv"],
+)
 
 
 @app.command(

@@ -820,23 +820,20 @@ class Builder:
                 continue
             scalar = not isinstance(element.position, m.Vec)
             if scalar and g.line_axis is None:
-                self.warnings.append(
-                    ProblemWarning(
-                        "gravity cannot act on a mass at a scalar position: its line has no stated direction",
-                        element.span,
-                        hint="say which way is down, e.g. 'gravity g along x', or give the mass a 2-D point",
-                        source=self.source,
-                    )
+                self.warn(
+                    "gravity cannot act on a mass at a scalar position: its line has no stated direction",
+                    element.span,
+                    "say which way is down, e.g. 'gravity g along x', or give the mass a 2-D point",
                 )
             elif not scalar and g.line_axis is not None and element.position.components:
-                self.warnings.append(
-                    ProblemWarning(
-                        "gravity along a coordinate acts only on scalar positions, not on this point",
-                        element.span,
-                        hint="give a direction vector instead, e.g. 'gravity g along (0, -1)'",
-                        source=self.source,
-                    )
+                self.warn(
+                    "gravity along a coordinate acts only on scalar positions, not on this point",
+                    element.span,
+                    "give a direction vector instead, e.g. 'gravity g along (0, -1)'",
                 )
+
+    def warn(self, message: str, span: Span, hint: str) -> None:
+        self.warnings.append(ProblemWarning(message, span, hint=hint, source=self.source))
 
 
 def build(program: syn.Program, overrides: dict[str, str] | None = None,

@@ -82,29 +82,17 @@ def _modes_table(report, options: RenderOptions) -> Table:
     return table
 
 
-def _shapes_table(report) -> Table | None:
-    modes = [md for md in report.modes if md.shape is not None]
+def _shapes_table(report, attribute: str, title: str) -> Table | None:
+    """Mode shapes, one column a mode; ``attribute`` picks the normalisation."""
+    modes = [md for md in report.modes if getattr(md, attribute) is not None]
     if not modes:
         return None
-    table = Table(box=box.ROUNDED, header_style="bold", title=Text("mode shapes (largest component 1)"))
+    table = Table(box=box.ROUNDED, header_style="bold", title=Text(title))
     table.add_column(Text("coordinate"))
     for mode in modes:
         table.add_column(Text(f"mode {mode.index}"), justify="right")
     for i, name in enumerate(report.modal_coordinates):
-        table.add_row(Text(name), *[Text(tx.number(md.shape[i], 5)) for md in modes])
-    return table
-
-
-def _mass_normalised_table(report) -> Table | None:
-    modes = [md for md in report.modes if md.shape_mass_normalised is not None]
-    if not modes:
-        return None
-    table = Table(box=box.ROUNDED, header_style="bold", title=Text("mass-normalised shapes (φᵀMφ = 1)"))
-    table.add_column(Text("coordinate"))
-    for mode in modes:
-        table.add_column(Text(f"mode {mode.index}"), justify="right")
-    for i, name in enumerate(report.modal_coordinates):
-        table.add_row(Text(name), *[Text(tx.number(md.shape_mass_normalised[i], 5)) for md in modes])
+        table.add_row(Text(name), *[Text(tx.number(getattr(md, attribute)[i], 5)) for md in modes])
     return table
 
 
@@ -172,7 +160,8 @@ def render_table(report, options: RenderOptions) -> str:
     elif report.command in ("freq", "modes"):
         console.print(_modes_table(report, options))
         if report.command == "modes":
-            for table in (_shapes_table(report), _mass_normalised_table(report)):
+            for table in (_shapes_table(report, "shape", "mode shapes (largest component 1)"),
+                          _shapes_table(report, "shape_mass_normalised", "mass-normalised shapes (φᵀMφ = 1)")):
                 if table is not None:
                     console.print(table)
         for text, value in report.deflections:
