@@ -21,7 +21,7 @@ import sympy as sp
 from vibcalc import model as m
 from vibcalc.budget import attempt
 from vibcalc.errors import VibcalcError
-from vibcalc.mechanics import Mechanics, applied_functions, tidy
+from vibcalc.mechanics import Mechanics, tidy
 from vibcalc.steps import Labelled, partial
 
 SYMBOLIC_DOF_LIMIT = 3  # closed forms are sought up to this many DOF
@@ -367,10 +367,6 @@ class Analysis:
         zero = {q: 0 for q in self.q}
         rhs = sp.Matrix([-g.xreplace(zero) for g in self.gradient])
         n = len(self.q)
-        free = [j for j in range(n) if all(H[i, j] == 0 for i in range(n))]
-        if free and all(rhs[j] == 0 for j in free):
-            # rigid-body directions: those coordinates stay where they start
-            pass
         rank = H.rank() if n <= 12 else _numeric_rank(H, self.values)
         if rank < n:
             values = self._least_squares_statics(H, rhs, start)
@@ -1009,5 +1005,3 @@ def _numeric_rank(H, values) -> int:
 def analyse(problem: m.Problem, about: dict | None = None) -> Analysis:
     return Analysis(Mechanics(problem), about)
 
-
-_ = applied_functions  # re-exported for the engine's users

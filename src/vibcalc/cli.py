@@ -231,7 +231,7 @@ def _finish(job: Job) -> None:
         code = run(job)
     except KeyboardInterrupt:
         sys.stderr.write("\ninterrupted\n")
-        raise typer.Exit(ExitCode.INTERRUPTED)
+        raise typer.Exit(ExitCode.INTERRUPTED) from None
     raise typer.Exit(code)
 
 

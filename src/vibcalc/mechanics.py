@@ -40,7 +40,7 @@ class Reduction:
         return len(self.generalized) - len(self.implicit)
 
 
-def _linear_solution(difference, coordinate, coordinates):
+def _linear_solution(difference, coordinate):
     """Solve ``difference = 0`` for ``coordinate`` if it appears linearly with a
     coefficient free of all coordinates; else None."""
     coefficient = sp.expand(difference).coeff(coordinate, 1)
@@ -48,8 +48,6 @@ def _linear_solution(difference, coordinate, coordinates):
         return None
     rest = sp.expand(difference - coefficient * coordinate)
     if rest.has(coordinate) or applied_functions(coefficient) or coefficient.has(sp.Derivative):
-        return None
-    if any(c.has(coordinate) for c in [rest]):
         return None
     return sp.simplify(-rest / coefficient) if rest.count_ops() < 40 else -rest / coefficient
 
@@ -94,7 +92,7 @@ def reduce_constraints(problem: m.Problem) -> Reduction:
         if target is None:
             for candidate in reversed(order):
                 if candidate in present and candidate not in eliminated:
-                    solution = _linear_solution(difference, candidate, order)
+                    solution = _linear_solution(difference, candidate)
                     if solution is not None:
                         target = candidate
                         break
@@ -366,7 +364,7 @@ class Mechanics:
     @cached_property
     def equations_of_motion(self) -> list:
         """d/dt(∂L/∂q̇) − ∂L/∂q + ∂D/∂q̇ − Q − Σλ ∂g/∂q = 0 for each q, tidied."""
-        self.reduction  # records the constraint steps first
+        _ = self.reduction  # records the constraint steps before the energies
         self._record_energies()
         L = self.lagrangian
         D = self.dissipation

@@ -73,7 +73,7 @@ def build_simulation(mech) -> Simulation:
     lam = sp.symbols(f"l0:{len(mech.multipliers)}", real=True)
     values = mech.problem.values
     replace = {}
-    for qt, qs, vs, as_ in zip(mech.q, q, v, a):
+    for qt, vs, as_ in zip(mech.q, v, a):
         replace[qt.diff(t, 2)] = as_
         replace[qt.diff(t)] = vs
     positions = dict(zip(mech.q, q))
