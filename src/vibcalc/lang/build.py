@@ -68,6 +68,17 @@ def _describe(value) -> str:
     return "a point or vector" if isinstance(value, m.Vec) else "a number"
 
 
+def parameter_symbol(name: str, value=None) -> sp.Symbol:
+    """A parameter's symbol. Without a value it is taken as positive (masses,
+    lengths, stiffnesses), which lets sympy simplify √(k²) to k; with a value,
+    the sign of the value decides, so symbolic work stays true for it."""
+    if value is None or value > 0:
+        return sp.Symbol(name, positive=True)
+    if value < 0:
+        return sp.Symbol(name, negative=True)
+    return sp.Symbol(name, real=True)
+
+
 class _Entry:
     __slots__ = ("kind", "value", "span")
 
@@ -509,12 +520,12 @@ class Builder:
 
     def stmt_parameters(self, st: syn.Statement) -> None:
         for binding in st.parts["bindings"]:
-            symbol = sp.Symbol(binding.name, positive=True)
             value = None
             if binding.name in self.overrides:
                 value = self.override_value(binding.name)
             elif binding.value is not None:
                 value = self.parameter_value(binding.value, binding.name)
+            symbol = parameter_symbol(binding.name, value)
             self.declare(binding.name, binding.span, "parameter", symbol)
             self.parameters.append(m.Parameter(binding.name, symbol, value, binding.span))
 

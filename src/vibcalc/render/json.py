@@ -20,7 +20,9 @@ SCHEMA = "vibcalc/1"
 
 
 def _values(report) -> dict:
-    return {sp.Symbol(name, positive=True): value for name, value in report.parameters if value is not None}
+    """Parameter name → value (symbols are matched by name: their sign
+    assumptions depend on their values)."""
+    return {name: value for name, value in report.parameters if value is not None}
 
 
 def _number(expr, values) -> float | None:
@@ -28,7 +30,8 @@ def _number(expr, values) -> float | None:
         return None
     try:
         expr = sp.Integer(expr) if isinstance(expr, int) else expr
-        number = complex(sp.N(expr.xreplace(values)))
+        by_name = {s: values[s.name] for s in expr.free_symbols if s.name in values}
+        number = complex(sp.N(expr.xreplace(by_name)))
     except (TypeError, ValueError):
         return None
     if abs(number.imag) > 1e-12 * max(1.0, abs(number.real)) or not math.isfinite(number.real):

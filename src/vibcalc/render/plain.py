@@ -73,7 +73,7 @@ def render_plain(report, options: RenderOptions, tsv: bool = False) -> str:
         if not tsv:
             lines.append(f"# {text}")
 
-    comment(f"{report.title} ({report.file})")
+    comment(report.title if report.title == report.file else f"{report.title} ({report.file})")
     comment(f"dof {report.dof} coordinates {','.join(report.coordinates)}"
             + (f" generalized {','.join(report.generalized)}" if report.generalized else ""))
     if report.equilibrium is not None:

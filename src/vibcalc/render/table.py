@@ -35,7 +35,7 @@ def _console(options: RenderOptions) -> Console:
 def _header(report) -> Text:
     out = Text()
     out.append(report.title, style="bold")
-    out.append(f"  ({report.file})\n", style="dim")
+    out.append(f"  ({report.file})\n" if report.title != report.file else "\n", style="dim")
     out.append(tx.dof_sentence(report))
     if report.generalized:
         out.append(f"; generalized coordinates: {', '.join(report.generalized)}")

@@ -1,0 +1,128 @@
+"""Equilibrium, linearization and modal analysis on cases the library does not cover."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from conftest import load
+from vibcalc import report
+from vibcalc.errors import VibcalcError
+
+
+def test_velocity_dependent_force_acts_as_a_damper():
+    damper = "coordinates: x\nparameters: m = 2, k = 200, c = 4\nmass m at x\nspring k stretch x\ndamper c rate x'\n"
+    force = "coordinates: x\nparameters: m = 2, k = 200, c = 4\nmass m at x\nspring k stretch x\nforce -c*x' on x\n"
+    a, b = report.frequencies(load(damper)).modes[0], report.frequencies(load(force)).modes[0]
+    assert a.zeta == pytest.approx(4 / (2 * math.sqrt(200 * 2)))
+    assert (b.omega, b.zeta) == pytest.approx((a.omega, a.zeta))
+
+
+def test_negative_parameter_values_keep_symbolic_work_true():
+    text = "coordinates: x\nparameters: m = 4, k = 400, P = -20\nmass m at x\nspring k stretch x\nforce P on x\n"
+    result = report.frequencies(load(text))
+    assert result.equilibrium.named()["x"].xreplace({s: -20 for s in result.equilibrium.named()["x"].free_symbols
+                                                     if s.name == "P"}).xreplace(
+        {s: 400 for s in result.equilibrium.named()["x"].free_symbols if s.name == "k"}) == sp.Rational(-1, 20)
+    from vibcalc.render import RenderOptions
+    from vibcalc.render.json import report_dict
+
+    assert report_dict(result, RenderOptions())["equilibrium"]["values"]["x"]["value"] == pytest.approx(-0.05)
+
+
+def test_overdamped_mode():
+    text = "coordinates: x\nparameters: m = 1, k = 100, c = 50\nmass m at x\nspring k stretch x\ndamper c rate x'\n"
+    (mode,) = report.frequencies(load(text)).modes
+    assert mode.kind == "overdamped"
+    assert mode.omega == pytest.approx(10.0)
+    assert mode.zeta == pytest.approx(2.5)
+    assert mode.zeta_closed_form is not None
+
+
+def test_singular_mass_matrix_is_a_clear_error():
+    text = "coordinates: x, y\nparameters: m = 1, k = 1\nmass m at x\nspring k stretch y - x\nspring k stretch x\n"
+    with pytest.raises(VibcalcError, match="mass matrix is singular"):
+        report.frequencies(load(text))
+
+
+def test_no_equilibrium_is_a_clear_error():
+    text = "coordinates: x\nparameters: m = 1, F = 1\nmass m at x\nforce F on x\n"
+    with pytest.raises(VibcalcError, match="no static equilibrium"):
+        report.frequencies(load(text))
+
+
+def test_tilted_pendulum():
+    # a pendulum pushed sideways by a constant force: tan(θ0) = F/(m g), ω² = √(g² + (F/m)²)/l
+    text = ("coordinates: theta\nparameters: m = 1, l = 1, g = 9.81, F = 3\n"
+            "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
+            "potential -F*P.x\n")
+    problem = load(text)
+    result = report.frequencies(problem)
+    theta = float(sp.N(result.equilibrium.named()["theta"].xreplace(problem.values)))
+    assert theta == pytest.approx(math.atan(3 / 9.81))
+    # ω² = (g/l)/cos θ0 for the tilted pendulum
+    assert result.modes[0].omega == pytest.approx(math.sqrt(math.hypot(9.81, 3)))
+
+
+def test_about_on_an_eliminated_coordinate_says_so():
+    text = "coordinates: x, theta\nparameters: m = 1, a = 1, k = 1\nmass m at x\nspring k stretch x\n" \
+           "constraint theta = x/a\nabout theta = 1\n"
+    with pytest.raises(VibcalcError, match="the constraint on line 5 eliminates"):
+        report.frequencies(load(text))
+
+
+def test_time_dependent_linearization_is_refused():
+    text = ("coordinates: x\nparameters: m = 1, k = 1, w = 1\nmass m at x\n"
+            "spring k*(2 + cos(w*t)) stretch x\n")
+    with pytest.raises(VibcalcError):
+        report.frequencies(load(text))
+
+
+def test_symbolic_budget_falls_back_to_numbers(monkeypatch):
+    from vibcalc import analysis
+
+    monkeypatch.setattr(analysis, "SOLVE_SECONDS", 1e-6)
+    result = report.frequencies(load("coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
+                                     "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"))
+    assert any("ran out of time" in note for note in result.notes)
+    assert result.modes[0].omega == pytest.approx(math.sqrt(9.81 / 2))
+
+
+def test_time_budget_interrupts():
+    import time
+
+    from vibcalc.budget import attempt
+
+    start = time.perf_counter()
+    result, ok = attempt(0.05, time.sleep, 5)
+    assert (result, ok) == (None, False)
+    assert time.perf_counter() - start < 1.0
+
+
+def test_modal_analysis_against_closed_forms():
+    from vibcalc.modal import modal_analysis
+
+    # two equal masses, three equal springs: sqrt(k/m), sqrt(3k/m); shapes (1, 1), (1, -1)
+    M, K = np.eye(2), np.array([[2.0, -1.0], [-1.0, 2.0]]) * 100
+    modes = modal_analysis(M, K)
+    assert [md.omega for md in modes] == pytest.approx([10.0, math.sqrt(300)])
+    assert abs(modes[1].shape[0] + modes[1].shape[1]) < 1e-12
+    for md in modes:
+        assert md.shape_mass_normalised @ M @ md.shape_mass_normalised == pytest.approx(1.0)
+    # rigid body and instability
+    modes = modal_analysis(np.eye(2), np.diag([0.0, -4.0]))
+    assert [md.kind for md in modes] == ["unstable", "rigid-body"]
+    assert modes[0].growth_rate == pytest.approx(2.0)
+    with pytest.raises(ValueError, match="singular"):
+        modal_analysis(np.diag([1.0, 0.0]), np.eye(2))
+
+
+def test_state_space_damped_single_dof():
+    from vibcalc.modal import modal_analysis
+
+    (mode,) = modal_analysis(np.array([[2.0]]), np.array([[800.0]]), np.array([[8.0]]))
+    wn, zeta = 20.0, 8.0 / (2 * math.sqrt(800 * 2))
+    assert (mode.omega, mode.zeta, mode.omega_d) == pytest.approx((wn, zeta, wn * math.sqrt(1 - zeta**2)))
