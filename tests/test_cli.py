@@ -277,3 +277,9 @@ def test_other_equilibria_are_listed_and_classified(runner):
         "# other-equilibrium theta1=pi theta2=0 unstable",
         "# other-equilibrium theta1=pi theta2=pi unstable",
     ])
+
+
+def test_closed_form_mode_shapes(runner):
+    result = runner.invoke(app, ["modes", str(PROBLEMS_DIR / "double-pendulum.txt"), "--json"])
+    shapes = [[x["expr"] for x in md["shape_closed_form"]] for md in json.loads(result.stdout)["modes"]]
+    assert shapes == [["1", "sqrt(2)"], ["1", "-sqrt(2)"]]  # the textbook's (1, ±√2)

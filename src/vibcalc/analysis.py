@@ -57,6 +57,7 @@ class Mode:
     shape: list | None = None  # largest component 1
     shape_mass_normalised: list | None = None
     initial_state: list | None = None  # (q, q') in the generalized coordinates
+    shape_closed_form: list | None = None  # null vector of K − ω²M, first nonzero entry 1
 
     @property
     def frequency_hz(self) -> float | None:
@@ -777,6 +778,8 @@ class Analysis:
                 hint="give the parameters values (in the file or with --set) to get numbers",
                 source=self.problem.source,
             )
+        if closed is not None:
+            self._attach_symbolic_shapes(modes)
         if n == 1 and self.damped and closed is not None:
             C = self.damping_matrix[0, 0]
             if self.gyroscopic_matrix[0, 0] == 0:
@@ -784,6 +787,26 @@ class Analysis:
                 modes[0].zeta_closed_form = zeta
         self._record_modes(modes)
         return modes
+
+    def _attach_symbolic_shapes(self, modes: list[Mode]) -> None:
+        """Closed-form shapes: the null vector of K − ω²M for each closed-form ω²,
+        mapped to the coordinates (through the tangent basis for implicit
+        constraints), scaled so that the first nonzero entry is 1."""
+        M, K = self.mass_matrix, self.stiffness_matrix
+        N = self.tangent_basis
+        for mode in modes:
+            if mode.omega_squared is None:
+                continue
+            basis, ok = attempt(SIMPLIFY_SECONDS, lambda: (K - mode.omega_squared * M).nullspace(simplify=True))
+            if not ok or len(basis) != 1:
+                continue  # repeated frequencies have no single shape
+            vector = N * basis[0] if N is not None else basis[0]
+            pivot = next((x for x in vector if x != 0), None)
+            if pivot is None:
+                continue
+            shape, ok = attempt(SIMPLIFY_SECONDS, lambda: [sp.simplify(x / pivot) for x in vector])
+            if ok:
+                mode.shape_closed_form = shape
 
     def _symbolic_mode(self, index: int, w2) -> Mode:
         if w2 == 0:

@@ -98,6 +98,8 @@ def _mode(mode, options):
         "omega_squared": expression(mode.omega_squared),
         "zeta_closed_form": expression(mode.zeta_closed_form),
         "shape": None if mode.shape is None else [_float(x) for x in mode.shape],
+        "shape_closed_form": None if mode.shape_closed_form is None
+        else [expression(x) for x in mode.shape_closed_form],
         "shape_mass_normalised": None if mode.shape_mass_normalised is None
         else [_float(x) for x in mode.shape_mass_normalised],
     }

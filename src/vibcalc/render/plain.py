@@ -98,12 +98,15 @@ def render_plain(report, options: RenderOptions, tsv: bool = False) -> str:
         for mode in report.modes:
             lines.append(_join(_mode_fields(report, mode, options), sep))
         if report.command == "modes":
-            shaped = [md for md in report.modes if md.shape is not None]
-            if shaped:
+            for attribute, label, cell in (("shape", "shapes", lambda x: tx.number(x, 10)),
+                                           ("shape_closed_form", "closed-form-shapes", _expr)):
+                shaped = [md for md in report.modes if getattr(md, attribute) is not None]
+                if not shaped:
+                    continue
                 header = ["coordinate"] + [f"mode{md.index}" for md in shaped]
-                lines.append(_join(header, sep) if tsv else "# shapes " + " ".join(header))
+                lines.append(_join(header, sep) if tsv else f"# {label} " + " ".join(header))
                 for i, name in enumerate(report.modal_coordinates):
-                    lines.append(_join([name] + [tx.number(md.shape[i], 10) for md in shaped], sep))
+                    lines.append(_join([name] + [cell(getattr(md, attribute)[i]) for md in shaped], sep))
     elif report.command == "verify":
         header = ["mode", "quantity", "predicted", "simulated", "rel_error", "zeta_predicted",
                   "zeta_simulated", "verdict"]

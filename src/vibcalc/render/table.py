@@ -87,12 +87,13 @@ def _shapes_table(report, attribute: str, title: str) -> Table | None:
     modes = [md for md in report.modes if getattr(md, attribute) is not None]
     if not modes:
         return None
+    cell = tx.compact if attribute == "shape_closed_form" else (lambda x: tx.number(x, 5))
     table = Table(box=box.ROUNDED, header_style="bold", title=Text(title))
     table.add_column(Text("coordinate"))
     for mode in modes:
         table.add_column(Text(f"mode {mode.index}"), justify="right")
     for i, name in enumerate(report.modal_coordinates):
-        table.add_row(Text(name), *[Text(tx.number(getattr(md, attribute)[i], 5)) for md in modes])
+        table.add_row(Text(name), *[Text(cell(getattr(md, attribute)[i])) for md in modes])
     return table
 
 
@@ -160,7 +161,8 @@ def render_table(report, options: RenderOptions) -> str:
     elif report.command in ("freq", "modes"):
         console.print(_modes_table(report, options))
         if report.command == "modes":
-            for table in (_shapes_table(report, "shape", "mode shapes (largest component 1)"),
+            for table in (_shapes_table(report, "shape_closed_form", "closed-form shapes"),
+                          _shapes_table(report, "shape", "mode shapes (largest component 1)"),
                           _shapes_table(report, "shape_mass_normalised", "mass-normalised shapes (φᵀMφ = 1)")):
                 if table is not None:
                     console.print(table)
