@@ -283,3 +283,10 @@ def test_closed_form_mode_shapes(runner):
     result = runner.invoke(app, ["modes", str(PROBLEMS_DIR / "double-pendulum.txt"), "--json"])
     shapes = [[x["expr"] for x in md["shape_closed_form"]] for md in json.loads(result.stdout)["modes"]]
     assert shapes == [["1", "sqrt(2)"], ["1", "-sqrt(2)"]]  # the textbook's (1, ±√2)
+
+
+def test_user_text_is_never_read_as_markup(runner):
+    text = "title: [bold red]Alarm[/] [rad/s]\ncoordinates: x\nparameters: m = 1, k = 4\nmass m at x\nspring k stretch x\n"
+    result = runner.invoke(app, ["freq", "-", "--format", "table"], input=text)
+    assert "[bold red]Alarm[/] [rad/s]" in result.stdout
+    assert "ω [rad/s]" in result.stdout

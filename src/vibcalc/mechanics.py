@@ -488,16 +488,42 @@ def _labelled(label: tuple[str, str], expr) -> Labelled:
     return Labelled(text, expr, latex)
 
 
-def tidy(expr, budget_ops: int = 400):
-    """Simplify an expression the way a person would write it, within reason."""
+TIDY_SECONDS = 3.0  # per expression, across all its coefficients
+
+
+def tidy(expr, budget_ops: int = 300, seconds: float = TIDY_SECONDS):
+    """Write an expression the way a person would: grouped by its velocity and
+    acceleration monomials (ẍ, ẋ², ẋθ̇, ...), each coefficient simplified on
+    its own. Simplifying the small coefficients separately is what keeps a
+    10-link pendulum's equations quick; past the time budget the remaining
+    coefficients are left expanded."""
+    import time
+
+    from vibcalc.budget import attempt
+
     if not isinstance(expr, sp.Expr) or expr == 0:
         return expr
-    out = sp.expand(expr)
-    if out.count_ops() <= budget_ops:
-        trig = sp.expand(sp.trigsimp(out)) if out.has(sp.sin, sp.cos) else out
-        if trig.count_ops() <= out.count_ops():
-            out = trig
-    accelerations = sorted(out.atoms(sp.Derivative), key=sp.default_sort_key, reverse=True)
-    if accelerations:
-        out = sp.collect(out, accelerations)
-    return out
+    groups: dict = {}
+    for term in sp.Add.make_args(sp.expand(expr)):
+        motion, rest = [], []
+        for factor in sp.Mul.make_args(term):
+            base = factor.base if factor.is_Pow else factor
+            (motion if isinstance(base, sp.Derivative) else rest).append(factor)
+        groups.setdefault(sp.Mul(*motion), []).append(sp.Mul(*rest))
+    deadline = time.monotonic() + seconds
+    pieces = []
+    for monomial in sorted(groups, key=_motion_order):
+        coefficient = sp.Add(*groups[monomial])
+        left = deadline - time.monotonic()
+        if left > 0 and coefficient.has(sp.sin, sp.cos) and coefficient.count_ops() <= budget_ops:
+            simplified, ok = attempt(left, lambda c=coefficient: sp.expand(sp.trigsimp(c)))
+            if ok and simplified.count_ops() <= coefficient.count_ops():
+                coefficient = simplified
+        pieces.append(coefficient * monomial)
+    return sp.Add(*pieces)
+
+
+def _motion_order(monomial):
+    """Accelerations first, then velocities, then the rest (as a person writes)."""
+    orders = [d.derivative_count for d in monomial.atoms(sp.Derivative)]
+    return (-max(orders, default=0), sp.default_sort_key(monomial))
