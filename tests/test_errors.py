@@ -12,6 +12,12 @@ H = "coordinates: x\nparameters: m = 1, k = 4\n"
 
 CASES = [
     pytest.param(
+        H + "mass m at x\ncable k between 0 and x",
+        "p.txt:4:17: error: a cable joins two points\n  4 | cable k between 0 and x\n    |                 ^\n"
+        "  hint: write its ends as points, e.g. 'cable Tn between (0, 0) and P'",
+        id="cable-scalar-ends",
+    ),
+    pytest.param(
         'masss m at x',
         "p.txt:1:1: error: unknown statement 'masss'\n  1 | masss m at x\n    | ^^^^^\n  hint: did you mean 'mass'?",
         id='unknown-statement',

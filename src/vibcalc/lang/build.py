@@ -688,7 +688,13 @@ class Builder:
 
     def stmt_cable(self, st: syn.Statement) -> None:
         tension = self.scalar(st.parts["tension"], "a tension", coordinates=False, time=False)
-        a, b, along = self._between(st)
+        a, b, _ = self._between(st)
+        if not isinstance(a, m.Vec):
+            raise self.error(
+                "a cable joins two points",
+                st.parts["a"].span,
+                hint="write its ends as points, e.g. 'cable Tn between (0, 0) and P'",
+            )
         self.elements.append(m.Cable(st.span, self.text(st), tension, a, b))
 
     def stmt_gravity(self, st: syn.Statement) -> None:
