@@ -150,3 +150,15 @@ def test_no_eval_of_user_text_in_the_source():
         for banned in (r"\beval\(", r"\bexec\(", r"sympify\(", r"parse_expr\(", r"\bS\("):
             found = re.search(banned, text)
             assert found is None, f"{path.name} calls {banned}"
+
+
+def test_byte_order_mark_and_crlf_are_accepted():
+    problem = load("\ufeffcoordinates: x\r\nparameters: m = 1, k = 1\r\nmass m at x\r\nspring k stretch x\r\n")
+    assert [c.name for c in problem.coordinates] == ["x"]
+
+
+@pytest.mark.parametrize("text", ["", "title: only a title\n", "parameters: m = 1\n", "# just a comment\n"])
+def test_a_problem_needs_coordinates(text):
+    with pytest.raises(VibcalcError, match="declares no coordinates") as info:
+        load(text, "p.txt")
+    assert info.value.format().startswith("p.txt: error: the problem declares no coordinates")

@@ -120,9 +120,6 @@ class Analysis:
             )
         return out
 
-    def numeric_value(self, expr):
-        return expr.xreplace(self.values) if self.values else expr
-
     # ---- quadratic forms -------------------------------------------------------------
     @cached_property
     def inertial(self) -> list:
@@ -1023,8 +1020,3 @@ def _numeric_rank(H, values) -> int:
     import numpy as np
 
     return int(np.linalg.matrix_rank(_to_numpy(H, values)))
-
-
-def analyse(problem: m.Problem, about: dict | None = None) -> Analysis:
-    return Analysis(Mechanics(problem), about)
-

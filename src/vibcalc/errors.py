@@ -33,9 +33,6 @@ class Span:
     col: int
     end_col: int | None = None
 
-    def to_dict(self) -> dict:
-        return {"line": self.line, "col": self.col, "end_col": self.end_col}
-
 
 @dataclass
 class Source:

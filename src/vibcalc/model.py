@@ -172,9 +172,6 @@ class Problem:
     def coordinate(self, name: str) -> Coordinate | None:
         return next((c for c in self.coordinates if c.name == name), None)
 
-    def parameter(self, name: str) -> Parameter | None:
-        return next((p for p in self.parameters if p.name == name), None)
-
     @property
     def values(self) -> dict:
         """Parameter symbol → value, for the parameters that have one."""

@@ -483,6 +483,12 @@ class Builder:
         for statement in self.program.statements:
             handler = getattr(self, "stmt_" + statement.kind)
             handler(statement)
+        if not self.coordinates:
+            raise self.error(
+                "the problem declares no coordinates",
+                None,
+                hint="start with a line such as 'coordinates: x, theta' (see 'vibcalc examples')",
+            )
         self.check_overrides()
         self.apply_about_overrides()
         self.check_coordinates_used()
@@ -866,6 +872,6 @@ def build(program: syn.Program, overrides: dict[str, str] | None = None,
 
 def load(text: str, name: str = "<stdin>", overrides: dict[str, str] | None = None,
          about: dict[str, str] | None = None) -> m.Problem:
-    """Parse and build a problem from its text."""
-    source = Source(name, text)
+    """Parse and build a problem from its text (a leading byte-order mark is ignored)."""
+    source = Source(name, text.removeprefix("\ufeff"))
     return build(syn.parse(source), overrides, about)
