@@ -809,7 +809,7 @@ class Analysis:
         if w2 == 0:
             return Mode(index + 1, "rigid-body", omega=0.0, omega_squared=w2, closed_form=sp.Integer(0))
         kind = "unstable" if w2.is_negative else "oscillatory"
-        omega = sp.sqrt(w2, evaluate=False) if not w2.is_negative else sp.sqrt(-w2, evaluate=False)
+        omega = sp.sqrt(w2, evaluate=False) if not w2.is_negative else sp.sqrt(_negated(w2), evaluate=False)
         return Mode(index + 1, kind, omega_squared=w2, closed_form=omega)
 
     def _attach_closed_forms(self, modes: list[Mode], closed: list) -> None:
@@ -824,7 +824,7 @@ class Analysis:
             if w2 == 0:
                 mode.closed_form = sp.Integer(0)
             elif number < 0:
-                mode.closed_form = sp.sqrt(-w2, evaluate=False)
+                mode.closed_form = sp.sqrt(_negated(w2), evaluate=False)
             else:
                 mode.closed_form = sp.sqrt(w2, evaluate=False)
 
@@ -955,6 +955,12 @@ def _tidy_ratio(k, mass):
         if cancelled.count_ops() < ratio.count_ops():
             return cancelled
     return ratio
+
+
+def _negated(w2):
+    """−ω² (the squared growth rate of an unstable mode) in its simplest form."""
+    candidates = [-w2, sp.expand(-w2), sp.cancel(-w2)]
+    return min(candidates, key=sp.count_ops)
 
 
 def _signed_w2(mode: Mode) -> float:

@@ -79,7 +79,7 @@ def _modes_table(report, options) -> list[str]:
         closed = f"${tx.latex(mode.closed_form)}$" if mode.closed_form is not None else "--"
         lines.append(
             f"{mode.index} & {closed} & {tx.number(tx.in_unit(mode.omega, unit))} & "
-            f"{tx.number(mode.period)} & {escape(mode.kind)} \\\\"
+            f"{tx.number(mode.period)} & {escape(tx.mode_kind_short(mode))} \\\\"
         )
     lines.append(r"\end{tabular}")
     return lines

@@ -33,7 +33,7 @@ def _modes_table(report, options) -> list[str]:
         closed = f"${tx.latex(mode.closed_form)}$" if mode.closed_form is not None else "–"
         lines.append(
             f"| {mode.index} | {_cell(closed)} | {tx.number(tx.in_unit(mode.omega, unit))} | "
-            f"{tx.number(mode.period)} | {mode.kind} |"
+            f"{tx.number(mode.period)} | {tx.mode_kind_short(mode)} |"
         )
     return lines
 

@@ -44,6 +44,7 @@ def _mode_fields(report, mode, options):
         tx.number(mode.period, 10),
         tx.number(mode.zeta, 10),
         tx.number(mode.omega_d, 10),
+        tx.number(mode.growth_rate, 10),
         _expr(mode.closed_form) if mode.closed_form is not None else "-",
     ]
 
@@ -57,6 +58,7 @@ def _mode_header(options):
         "period_s",
         "zeta",
         "omega_d_rad_s",
+        "growth_per_s",
         "closed_form",
     ]
 

@@ -74,10 +74,7 @@ def _modes_table(report, options: RenderOptions) -> Table:
             zeta = tx.number(mode.zeta) if mode.zeta is not None else (
                 tx.compact(mode.zeta_closed_form) if mode.zeta_closed_form is not None else "-")
             row += [zeta, tx.number(mode.omega_d)]
-        kind = mode.kind
-        if mode.kind == "unstable" and mode.growth_rate is not None:
-            kind += f" (grows as e^({tx.number(mode.growth_rate)}·t))"
-        row.append(kind)
+        row.append(tx.mode_kind_short(mode))
         table.add_row(*[Text(cell) for cell in row])
     return table
 

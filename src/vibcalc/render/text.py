@@ -117,13 +117,11 @@ def matrix_rows(matrix, fmt=compact) -> list[list[str]]:
     return [[fmt(matrix[i, j]) for j in range(matrix.shape[1])] for i in range(matrix.shape[0])]
 
 
-def mode_kind_words(kind: str) -> str:
-    return {
-        "oscillatory": "oscillatory",
-        "rigid-body": "rigid-body mode (ω = 0): moves freely, no restoring force",
-        "unstable": "unstable (ω² < 0): small motions grow",
-        "overdamped": "overdamped: returns without oscillating",
-    }.get(kind, kind)
+def mode_kind_short(mode) -> str:
+    """'oscillatory', or 'unstable (grows as e^(3.13·t))' with the growth rate."""
+    if mode.kind == "unstable" and mode.growth_rate is not None:
+        return f"unstable (grows as e^({number(mode.growth_rate)}·t))"
+    return mode.kind
 
 
 def equilibrium_text(report, fmt=compact, eq=None) -> str:
