@@ -62,6 +62,7 @@ class Environment:
     stdout_isatty: bool
     stderr_isatty: bool
     color: bool  # colour allowed at all (NO_COLOR, TERM=dumb, --no-color)
+    stdin_isatty: bool = False
 
     @classmethod
     def from_system(cls, no_color: bool = False) -> "Environment":
@@ -72,7 +73,7 @@ class Environment:
                 return False
 
         color = not (no_color or "NO_COLOR" in os.environ or os.environ.get("TERM") == "dumb")
-        return cls(sys.stdin, sys.stdout, sys.stderr, tty(sys.stdout), tty(sys.stderr), color)
+        return cls(sys.stdin, sys.stdout, sys.stderr, tty(sys.stdout), tty(sys.stderr), color, tty(sys.stdin))
 
     def say(self, text: str) -> None:
         """Talk: warnings, notes, errors — to stderr."""
@@ -135,6 +136,9 @@ class Job:
 
 def _read(env: Environment, name: str) -> str:
     if name == "-":
+        if env.stdin_isatty:
+            env.say("vibcalc: reading a problem from standard input; end it with Ctrl-D "
+                    "(or give a file: vibcalc examples lists some)")
         return env.stdin.read()
     from vibcalc.errors import Source
 
