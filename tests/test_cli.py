@@ -196,10 +196,11 @@ def test_main_help_lists_exit_codes(runner):
 # ---- real processes and pipes ----------------------------------------------------------------
 
 
-def test_help_imports_neither_sympy_nor_numpy():
+@pytest.mark.parametrize("flag", ["--help", "--version"])
+def test_help_and_version_import_no_heavy_module(flag):
     code = (
         "import sys\n"
-        "sys.argv = ['vibcalc', '--help']\n"
+        f"sys.argv = ['vibcalc', '{flag}']\n"
         "from vibcalc.cli import main\n"
         "try:\n    main()\nexcept SystemExit:\n    pass\n"
         "heavy = [m for m in ('sympy', 'numpy', 'scipy', 'lark') if m in sys.modules]\n"
@@ -247,16 +248,6 @@ def test_closed_pipe_ends_quietly():
     assert json.loads(done.stdout)["schema"] == "vibcalc/1"
     assert "Traceback" not in done.stderr
     assert "BrokenPipe" not in done.stderr
-
-
-def test_version_imports_neither_sympy_nor_numpy():
-    code = (
-        "import sys\nsys.argv = ['vibcalc', '--version']\nfrom vibcalc.cli import main\n"
-        "try:\n    main()\nexcept SystemExit:\n    pass\n"
-        "sys.stderr.write(repr([m for m in ('sympy', 'numpy') if m in sys.modules]))\n"
-    )
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
-    assert done.stderr.strip().endswith("[]")
 
 
 def test_shell_completion_completes_commands():
