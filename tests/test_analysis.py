@@ -87,7 +87,8 @@ def test_symbolic_budget_falls_back_to_numbers(monkeypatch):
     monkeypatch.setattr(analysis, "SOLVE_SECONDS", 1e-6)
     result = report.frequencies(load("coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
                                      "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"))
-    assert any("ran out of time" in note for note in result.notes)
+    assert "the symbolic search for every equilibrium ran out of time; one was found at the starting point" \
+        in result.notes
     assert result.modes[0].omega == pytest.approx(math.sqrt(9.81 / 2))
 
 

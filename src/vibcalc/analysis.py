@@ -288,7 +288,6 @@ class Analysis:
         start = self.start()
         unknowns = list(self.q) + list(self.lam)
         equations = list(self.gradient) + list(self.constraint_functions)
-        # a gradient that vanishes identically leaves its coordinate free (rigid-body motion)
         # 1. linear statics (springs and loads): one equilibrium, solved exactly
         if not self.lam and not any(h.free_symbols & set(self.q) for h in self.hessian):
             return [self._linear_equilibrium(start)]
@@ -299,20 +298,28 @@ class Analysis:
                 result = self._from_solutions(solutions, start)
                 if result:
                     return result + self._half_turn_equilibria(result)
-            if not ok:
-                self.notes.append("the symbolic equilibrium search ran out of time; numbers were used")
+            timed_out = not ok
+        else:
+            timed_out = False
+        found = self._start_or_numeric_equilibrium(start)
+        if timed_out:
+            how = "at the starting point" if found.how == "start" else "numerically"
+            self.notes.append(f"the symbolic search for every equilibrium ran out of time; one was found {how}")
+        return [found]
+
+    def _start_or_numeric_equilibrium(self, start: dict) -> Equilibrium:
         # 3. the starting point itself (hanging pendulums, symmetric systems)
         if not self.lam:
             if self._residual_zero(start):
-                return [Equilibrium(dict(start), how="start")]
+                return Equilibrium(dict(start), how="start")
         else:
             point = dict(start)
             lam_solution = self._multipliers_at(point)
             if lam_solution is not None and self._residual_zero({**point, **lam_solution}):
-                return [Equilibrium(point, lam_solution, how="start")]
+                return Equilibrium(point, lam_solution, how="start")
         # 4. numbers from the start
         if self.problem.fully_numeric:
-            return [self._numeric_equilibrium(start)]
+            return self._numeric_equilibrium(start)
         raise VibcalcError(
             "could not find an equilibrium symbolically",
             hint="give the parameters values (in the file or with --set) so it can be found "
