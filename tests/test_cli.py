@@ -281,3 +281,10 @@ def test_user_text_is_never_read_as_markup(runner):
     result = runner.invoke(app, ["freq", "-", "--format", "table"], input=text)
     assert "[bold red]Alarm[/] [rad/s]" in result.stdout
     assert "ω [rad/s]" in result.stdout
+
+
+def test_rigid_body_and_unstable_modes_are_said_in_words(runner):
+    rigid = runner.invoke(app, ["freq", str(PROBLEMS_DIR / "cylinder-on-wedge.txt")])
+    assert "# mode 1 is a rigid-body mode (ω = 0): nothing restores the motion" in rigid.stdout
+    unstable = runner.invoke(app, ["freq", str(PROBLEMS_DIR / "inverted-pendulum.txt"), "--format", "table"])
+    assert "mode 1 is unstable (ω² < 0): a small disturbance grows" in unstable.stdout

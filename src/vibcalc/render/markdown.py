@@ -70,6 +70,7 @@ def render_markdown(report, options: RenderOptions) -> str:
                 values = ", ".join(_math(sp.Eq(sp.Symbol(k), v)) for k, v in other.named().items())
                 lines += [f"Other equilibrium: {values} ({other.stability}).", ""]
         lines += ["## Natural frequencies", ""] + _modes_table(report, options) + [""]
+        lines += [f"{sentence[0].upper()}{sentence[1:]}." for sentence in tx.mode_sentences(report)]
         if report.command == "modes":
             shaped = [md for md in report.modes if md.shape is not None]
             if shaped:

@@ -99,6 +99,8 @@ def render_plain(report, options: RenderOptions, tsv: bool = False) -> str:
         lines.append(_join(header, sep) if tsv else "# " + _join(header, " "))
         for mode in report.modes:
             lines.append(_join(_mode_fields(report, mode, options), sep))
+        for sentence in tx.mode_sentences(report):
+            comment(sentence)
         if report.command == "modes":
             for attribute, label, cell in (("shape", "shapes", lambda x: tx.number(x, 10)),
                                            ("shape_closed_form", "closed-form-shapes", _expr)):

@@ -157,6 +157,8 @@ def render_table(report, options: RenderOptions) -> str:
             console.print(part)
     elif report.command in ("freq", "modes"):
         console.print(_modes_table(report, options))
+        for sentence in tx.mode_sentences(report):
+            console.print(Text(sentence))
         if report.command == "modes":
             for table in (_shapes_table(report, "shape_closed_form", "closed-form shapes"),
                           _shapes_table(report, "shape", "mode shapes (largest component 1)"),

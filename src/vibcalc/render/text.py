@@ -124,6 +124,18 @@ def mode_kind_short(mode) -> str:
     return mode.kind
 
 
+MODE_WORDS = {
+    "rigid-body": "a rigid-body mode (ω = 0): nothing restores the motion, the system moves along it freely",
+    "unstable": "unstable (ω² < 0): a small disturbance grows instead of oscillating",
+    "overdamped": "overdamped (ζ > 1): it returns to the equilibrium without oscillating",
+}
+
+
+def mode_sentences(report) -> list[str]:
+    """One sentence for each mode that is not a plain oscillation."""
+    return [f"mode {mode.index} is {MODE_WORDS[mode.kind]}" for mode in report.modes if mode.kind in MODE_WORDS]
+
+
 def equilibrium_text(report, fmt=compact, eq=None) -> str:
     eq = eq or report.equilibrium
     if eq is None:
