@@ -91,11 +91,14 @@ def check(problem: m.Problem) -> Report:
     from vibcalc.mechanics import reduce_constraints
 
     report = _base(problem, "check")
-    reduction = reduce_constraints(problem)
+    _fill_coordinates(report, reduce_constraints(problem))
+    return report
+
+
+def _fill_coordinates(report: Report, reduction) -> None:
     report.generalized = [c.name for c in reduction.generalized]
     report.eliminated = [(str(k.func.__name__), v) for k, v in reduction.eliminated.items()]
     report.implicit = len(reduction.implicit)
-    return report
 
 
 def _analysis(problem: m.Problem, about: dict | None, record_steps: bool = True):
@@ -107,10 +110,7 @@ def _analysis(problem: m.Problem, about: dict | None, record_steps: bool = True)
 
 
 def _fill_analysis(report: Report, analysis) -> None:
-    reduction = analysis.mech.reduction
-    report.generalized = [c.name for c in reduction.generalized]
-    report.eliminated = [(str(k.func.__name__), v) for k, v in reduction.eliminated.items()]
-    report.implicit = len(reduction.implicit)
+    _fill_coordinates(report, analysis.mech.reduction)
     report.equilibria = analysis.equilibria
     report.deflections = analysis.static_deflections(analysis.equilibrium)
     report.modes = analysis.modes
@@ -131,12 +131,19 @@ def frequencies(problem: m.Problem, about: dict | None = None, command: str = "f
     """Equilibrium, M/C/K there and the natural frequencies — no equations of motion.
 
     The working is recorded only with ``show_steps``."""
+    return analysed(problem, about, command, show_steps)[0]
+
+
+def analysed(problem: m.Problem, about: dict | None = None, command: str = "freq",
+             show_steps: bool = False):
+    """:func:`frequencies`' report together with the analysis behind it, for
+    callers (verify) that go on to use the same mechanics."""
     report = _base(problem, command)
     report.show_steps = show_steps
     analysis = _analysis(problem, about, record_steps=show_steps)
     _fill_analysis(report, analysis)
     report.steps = list(analysis.steps)
-    return report
+    return report, analysis
 
 
 def mode_shapes(problem: m.Problem, about: dict | None = None) -> Report:
@@ -151,10 +158,7 @@ def derivation(problem: m.Problem, about: dict | None = None, show_steps: bool =
     analysis = _analysis(problem, about, record_steps=show_steps)
     mech = analysis.mech
     report.equations = mech.equations_of_motion
-    reduction = mech.reduction
-    report.generalized = [c.name for c in reduction.generalized]
-    report.eliminated = [(str(k.func.__name__), v) for k, v in reduction.eliminated.items()]
-    report.implicit = len(reduction.implicit)
+    _fill_coordinates(report, mech.reduction)
     if show_steps:
         try:
             _fill_analysis(report, analysis)

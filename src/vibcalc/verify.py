@@ -20,7 +20,7 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.errors import VibcalcError
-from vibcalc.report import Report, frequencies
+from vibcalc.report import Report, analysed
 
 BAUMGARTE = 20.0
 
@@ -240,14 +240,10 @@ def verification(problem: m.Problem, amplitude: float = 1e-3, periods: float = 2
         )
     if amplitude <= 0 or periods <= 0 or tolerance <= 0:
         raise VibcalcError("--amplitude, --periods and --tolerance must be positive")
-    report = frequencies(problem, command="verify")
-    from vibcalc.mechanics import Mechanics
-
-    mech = Mechanics(problem)
-    sim = build_simulation(mech)
+    report, analysis = analysed(problem, command="verify")
+    sim = build_simulation(analysis.mech)  # the same mechanics: reduction and energies are not redone
     eq = report.equilibrium
-    q_eq = np.array([float(sp.N(eq.values[s].xreplace(problem.values)))
-                     for s in (sp.Symbol(c.name, real=True) for c in mech.reduction.generalized)])
+    q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.q])
     report.checks = [_check_mode(sim, mode, q_eq, amplitude, periods, tolerance) for mode in report.modes]
     report.tolerance = tolerance
     report.passed = all(c.passed is not False for c in report.checks)
