@@ -173,12 +173,28 @@ def test_examples_list_and_print(runner):
     assert "did you mean 'pulley'?" in missing.stderr
 
 
-@pytest.mark.parametrize("command", ["check", "freq", "modes", "derive", "verify", "examples"])
+@pytest.mark.parametrize("command", ["check", "freq", "modes", "derive", "verify", "examples", "docs"])
 def test_help_has_purpose_and_examples(runner, command):
     result = runner.invoke(app, [command, "--help"])
     assert result.exit_code == 0
     assert "Examples:" in result.stdout
     assert f"vibcalc {command}" in result.stdout.split("Examples:")[1]
+
+
+@pytest.mark.parametrize("topic, path", [("format", "docs/format.md"), ("json", "docs/json.md")])
+def test_docs_print_the_references(runner, topic, path):
+    result = runner.invoke(app, ["docs", topic])
+    assert result.exit_code == 0
+    assert result.stdout == (ROOT / path).read_text(encoding="utf-8")
+    assert runner.invoke(app, ["docs", "yaml"]).exit_code == 2
+
+
+def test_docs_open_launches_a_viewer(runner, monkeypatch):
+    opened = []
+    monkeypatch.setattr("typer.launch", lambda url, **kw: opened.append(url) or 0)
+    result = runner.invoke(app, ["docs", "json", "--open"])
+    assert result.exit_code == 0 and result.stdout == ""
+    assert opened and opened[0].endswith("json.md")
 
 
 def test_version(runner):

@@ -385,6 +385,31 @@ def examples(
     env.stdout.write(path.read_text(encoding="utf-8"))
 
 
+class Topic(str, Enum):
+    format = "format"
+    json = "json"
+
+
+@app.command(
+    epilog="\b\nExamples:\n  vibcalc docs format\n  vibcalc docs json | less\n  vibcalc docs format --open",
+)
+def docs(
+    topic: Annotated[Topic, typer.Argument(help="format: the problem language; json: the JSON schema.")],
+    open_: Annotated[bool, typer.Option("--open", help="Open the reference in the default viewer instead.")] = False,
+) -> None:
+    """Print a bundled reference: the problem-file language or the JSON output."""
+    from vibcalc.examples import reference
+
+    env = Environment.from_system()
+    path = reference(topic.value)
+    if open_:
+        if typer.launch(str(path)) != 0:
+            env.say(f"{path}: error: could not open a viewer\n  hint: 'vibcalc docs {topic.value}' prints it")
+            raise typer.Exit(ExitCode.PROBLEM)
+        return
+    env.stdout.write(path.read_text(encoding="utf-8"))
+
+
 def main() -> None:
     """Entry point: a closed pipe or Ctrl-C ends quietly."""
     try:

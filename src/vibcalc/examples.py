@@ -1,4 +1,4 @@
-"""The bundled example problems (``vibcalc examples``)."""
+"""The bundled example problems and references (``vibcalc examples``, ``vibcalc docs``)."""
 
 from __future__ import annotations
 
@@ -12,6 +12,17 @@ def problems_dir() -> Path:
     if packaged.is_dir():
         return packaged
     return Path(__file__).resolve().parents[2] / "problems"
+
+
+REFERENCES = {"format": "format.md", "json": "json.md"}
+
+
+def reference(topic: str) -> Path:
+    """The path of a bundled reference: ``format`` (the language) or ``json`` (the schema)."""
+    packaged = Path(__file__).with_name("docs") / REFERENCES[topic]
+    if packaged.is_file():
+        return packaged
+    return Path(__file__).resolve().parents[2] / "docs" / REFERENCES[topic]
 
 
 def _title(path: Path) -> str:
