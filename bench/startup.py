@@ -1,38 +1,108 @@
-"""Time `vibcalc --help` and `vibcalc --version` (whole process), median of N runs.
+"""Start-up cost of vibcalc (whole process), with and without compiled bytecode.
 
-    uv run python bench/startup.py [--runs 15]
+    uv run python bench/startup.py [--runs 5] [--skip-installs]
 
-Target: under 100 ms; neither imports sympy nor numpy (a test checks that).
+1. In the project's environment: `vibcalc --help`, `--version` and
+   `freq problems/pulley.txt`, median of N runs (bytecode cache warm).
+2. Two fresh project environments (UV_PROJECT_ENVIRONMENT in a temporary
+   directory), synced with uv's compile-bytecode off (`--no-config`) and on
+   (`[tool.uv] compile-bytecode = true` in pyproject.toml): the
+   `uv sync` time, then `freq problems/pulley.txt` through `uv run` and called
+   directly, with `PYTHONDONTWRITEBYTECODE=1` (containers, CI: nothing cached is
+   ever written, so what was not compiled at install is compiled on every run)
+   and with a writable cache (first run, later runs).
+
+Target: `--help` under 100 ms, importing neither sympy nor numpy (a test checks that).
+The dependencies come from uv's cache; run `uv sync` first.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+PULLEY = str(ROOT / "problems" / "pulley.txt")
+
+
+def _uv() -> list[str]:
+    found = shutil.which("uv")
+    return [found] if found else [sys.executable, "-m", "uv"]
+
+
+def _env(dont_write: bool, **extra: str) -> dict[str, str]:
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("PYTHONDONTWRITEBYTECODE", "VIRTUAL_ENV", "UV_COMPILE_BYTECODE")}
+    if dont_write:
+        env["PYTHONDONTWRITEBYTECODE"] = "1"
+    env.update(extra)
+    return env
+
+
+def _time(command: list[str], env: dict[str, str], cwd: Path | str = ROOT) -> float:
+    start = time.perf_counter()
+    subprocess.run(command, capture_output=True, env=env, cwd=cwd, check=True)
+    return time.perf_counter() - start
+
+
+def _median(command: list[str], env: dict[str, str], runs: int, cwd: Path | str = ROOT) -> tuple[float, float]:
+    times = [_time(command, env, cwd) for _ in range(runs)]
+    return statistics.median(times), min(times)
+
+
+def _row(label: str, seconds: tuple[float, float] | float) -> None:
+    if isinstance(seconds, tuple):
+        print(f"  {label:<58} {seconds[0]:7.3f} s  (min {seconds[1]:.3f})")
+    else:
+        print(f"  {label:<58} {seconds:7.3f} s")
+
+
+def project_env(runs: int) -> None:
+    print("project environment (bytecode cache warm):")
+    for args in (["--help"], ["--version"], ["freq", PULLEY]):
+        command = [sys.executable, "-m", "vibcalc", *args]
+        subprocess.run(command, capture_output=True, env=_env(False))  # warm the cache
+        _row("vibcalc " + " ".join(a if a != PULLEY else "problems/pulley.txt" for a in args),
+             _median(command, _env(False), runs))
+    _row("bare python -c pass (for scale)", _median([sys.executable, "-c", "pass"], _env(False), runs))
+
+
+def project_envs(runs: int) -> None:
+    for compiled in (False, True):
+        with tempfile.TemporaryDirectory(prefix="vibcalc-bench-") as scratch:
+            env = {**_env(False), "UV_PROJECT_ENVIRONMENT": str(Path(scratch) / "venv")}
+            # off: --no-config ignores [tool.uv] (UV_COMPILE_BYTECODE=0 does not override it)
+            config = [] if compiled else ["--no-config"]
+            print("fresh project environment, "
+                  + ("compile-bytecode = true (pyproject.toml):" if compiled else "--no-config (uv compiles nothing):"))
+            _row("uv sync (dependencies from uv's cache)", _time([*_uv(), "sync", "--quiet", *config], env))
+            direct = [str(Path(scratch) / "venv" / "bin" / "vibcalc"), "freq", PULLEY]
+            through_uv = [*_uv(), "run", "--quiet", *config, "vibcalc", "freq", PULLEY]
+            dont_write = {**env, "PYTHONDONTWRITEBYTECODE": "1"}
+            _row("uv run vibcalc freq pulley, PYTHONDONTWRITEBYTECODE=1", _median(through_uv, dont_write, runs))
+            _row("     vibcalc freq pulley, PYTHONDONTWRITEBYTECODE=1", _median(direct, dont_write, runs))
+            _row("     vibcalc freq pulley, cache writable: first run", _time(direct, env))
+            _row("     vibcalc freq pulley, cache writable: later runs", _median(direct, env, runs))
+            _row("uv run vibcalc freq pulley, cache writable: later runs", _median(through_uv, env, runs))
+            _row("uv run vibcalc --version, cache writable",
+                 _median([*_uv(), "run", "--quiet", *config, "vibcalc", "--version"], env, runs))
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--runs", type=int, default=15)
-    runs = parser.parse_args().runs
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-    for args in (["--help"], ["--version"]):
-        command = [sys.executable, "-m", "vibcalc", *args]
-        subprocess.run(command, capture_output=True, env=env)  # warm the bytecode cache
-        times = []
-        for _ in range(runs):
-            start = time.perf_counter()
-            subprocess.run(command, capture_output=True, env=env, check=True)
-            times.append(time.perf_counter() - start)
-        print(f"vibcalc {' '.join(args):<10} median {1000 * statistics.median(times):6.1f} ms "
-              f"(min {1000 * min(times):.1f}, max {1000 * max(times):.1f}, {runs} runs)")
-    start = time.perf_counter()
-    subprocess.run([sys.executable, "-c", "pass"], env=env, check=True)
-    print(f"bare python -c pass     {1000 * (time.perf_counter() - start):6.1f} ms (for scale)")
+    parser.add_argument("--runs", type=int, default=5)
+    parser.add_argument("--skip-installs", action="store_true", help="only the project environment")
+    args = parser.parse_args()
+    project_env(args.runs)
+    if not args.skip_installs:
+        project_envs(args.runs)
 
 
 if __name__ == "__main__":

@@ -304,3 +304,62 @@ def test_rigid_body_and_unstable_modes_are_said_in_words(runner):
     assert "# mode 1 is a rigid-body mode (ω = 0): nothing restores the motion" in rigid.stdout
     unstable = runner.invoke(app, ["freq", str(PROBLEMS_DIR / "inverted-pendulum.txt"), "--format", "table"])
     assert "mode 1 is unstable (ω² < 0): a small disturbance grows" in unstable.stdout
+
+
+# ---- options are checked before any work ---------------------------------------------------
+
+
+@pytest.mark.parametrize("option, value", [
+    ("--periods", "nan"), ("--periods", "inf"), ("--periods", "1e9"), ("--periods", "0"), ("--periods", "1"),
+    ("--amplitude", "nan"), ("--amplitude", "-1"), ("--amplitude", "0"), ("--amplitude", "inf"),
+    ("--tolerance", "nan"), ("--tolerance", "0"), ("--tolerance", "1"),
+    ("--timeout", "nan"), ("--timeout", "0"), ("--timeout", "-5"), ("--timeout", "1e9"),
+])
+def test_bad_verify_options_are_usage_errors(runner, option, value):
+    result = runner.invoke(app, ["verify", PULLEY, option, value])
+    assert result.exit_code == 2
+    assert result.stdout == ""
+    assert f"Invalid value for '{option}'" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize("command", ["check", "freq", "modes", "derive", "verify"])
+def test_timeout_is_documented_with_its_default(runner, command):
+    result = runner.invoke(app, [command, "--help"])
+    text = " ".join(result.stdout.split())
+    assert "--timeout SECONDS" in text and "default: 60" in text
+    assert runner.invoke(app, [command, PULLEY, "--timeout", "0"]).exit_code == 2
+
+
+def test_timeout_reaches_a_core_that_takes_it(runner, monkeypatch):
+    from vibcalc import report as core
+
+    seen = {}
+    original = core.frequencies
+
+    def frequencies(problem, timeout=None):
+        seen["timeout"] = timeout
+        return original(problem)
+
+    monkeypatch.setattr(core, "frequencies", frequencies)
+    result = runner.invoke(app, ["freq", PULLEY, "-q", "--timeout", "7.5"])
+    assert result.exit_code == 0
+    assert seen == {"timeout": 7.5}
+    assert float(result.stdout) == pytest.approx(14.142135623730951)
+
+
+def test_every_error_in_a_batch_names_its_file(runner, monkeypatch, tmp_path):
+    from vibcalc import report as core
+    from vibcalc.errors import VibcalcError
+
+    def frequencies(problem, **kw):  # the core raises some errors without knowing the file
+        raise VibcalcError("numbers need values for: k", hint="give them values")
+
+    second = tmp_path / "second.txt"
+    second.write_text(open(PULLEY, encoding="utf-8").read(), encoding="utf-8")
+    monkeypatch.setattr(core, "frequencies", frequencies)
+    result = runner.invoke(app, ["freq", PULLEY, str(second), "-q"])
+    assert result.exit_code == 1
+    errors = [line for line in result.stderr.splitlines() if "error:" in line]
+    assert errors == [f"{PULLEY}: error: numbers need values for: k",
+                      f"{second}: error: numbers need values for: k"]

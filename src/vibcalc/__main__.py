@@ -1,3 +1,30 @@
-from vibcalc.cli import main
+"""The console script (and ``python -m vibcalc``).
 
-main()
+Ctrl-C must end quietly with exit 130 at any moment, even while the first
+imports run, so the handler is installed here before anything else is imported.
+"""
+
+import os
+import signal
+import sys
+
+
+def _interrupted(signum, frame):  # pragma: no cover - exercised through a real process
+    try:
+        if sys.stderr is not None and sys.stderr.isatty():
+            os.write(2, b"\x1b[?25h")  # a spinner may have hidden the cursor
+        os.write(2, b"\ninterrupted\n")
+    except OSError:
+        pass
+    os._exit(130)  # no traceback, wherever the signal lands (an import, a thread's join)
+
+
+def main() -> None:
+    signal.signal(signal.SIGINT, _interrupted)
+    from vibcalc.cli import main as run
+
+    sys.exit(run())
+
+
+if __name__ == "__main__":
+    main()

@@ -8,6 +8,7 @@ inside the commands, so ``vibcalc --help`` starts fast.
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 from dataclasses import dataclass
@@ -54,31 +55,161 @@ class Unit(str, Enum):
 # ---- the environment (swapped by tests) ----------------------------------------------
 
 
+class OutputError(Exception):
+    """Standard output cannot take the result (closed, disk full, an I/O error)."""
+
+
+def _isatty(stream) -> bool:
+    try:
+        return bool(stream is not None and stream.isatty())
+    except (AttributeError, ValueError, OSError):
+        return False
+
+
+def _ascii_form(char: str) -> str:
+    """A stand-in for a character the output stream cannot encode."""
+    import unicodedata
+
+    if char in ASCII_FORMS:
+        return ASCII_FORMS[char]
+    name = unicodedata.name(char, "")
+    if name.startswith("GREEK "):  # ω -> omega, Ω -> Omega
+        word = name.split()[-1].lower()
+        return word.capitalize() if "CAPITAL" in name else word
+    if name.startswith("BOX DRAWINGS"):
+        return "-" if "HORIZONTAL" in name and "VERTICAL" not in name else (
+            "|" if "VERTICAL" in name and "HORIZONTAL" not in name else "+")
+    if name.startswith("SUPERSCRIPT"):
+        return "^" + unicodedata.normalize("NFKD", char)
+    decomposed = unicodedata.normalize("NFKD", char)
+    if decomposed != char:
+        return "".join(_ascii_form(c) if ord(c) > 127 else c for c in decomposed)
+    if unicodedata.combining(char):
+        return ""
+    return "?"
+
+
+ASCII_FORMS = {
+    "\u2212": "-", "\u2013": "-", "\u2014": "--", "\u00b7": "*", "\u22c5": "*", "\u00d7": "x",
+    "\u221a": "sqrt", "\u2202": "d", "\u2248": "~", "\u2026": "...", "\u2264": "<=", "\u2265": ">=",
+    "\u2260": "!=", "\u2192": "->", "\u00b1": "+/-", "\u221e": "inf", "\u2211": "sum",
+    "\u0307": "'", "\u0308": "''",  # combining dots: time derivatives
+    "\u1d40": "^T", "\u2207": "grad", "\u2032": "'", "\u2033": "''",
+    "\u2018": "'", "\u2019": "'", "\u201c": '"', "\u201d": '"', "\u00a0": " ",
+}
+
+
+def fit(text: str, stream) -> str:
+    """``text`` as the stream's encoding can take it: characters it cannot
+    encode become ASCII forms (− -> -, ω -> omega, θ̇ -> theta'), never an error."""
+    encoding = getattr(stream, "encoding", None) or "utf-8"
+    try:
+        text.encode(encoding)
+        return text
+    except UnicodeEncodeError:
+        pass
+    except LookupError:
+        encoding = "ascii"
+
+    def takes(char: str) -> bool:
+        try:
+            char.encode(encoding)
+            return True
+        except UnicodeEncodeError:
+            return False
+
+    out = []
+    for char in text:
+        if takes(char):
+            out.append(char)
+        else:
+            form = _ascii_form(char)
+            out.append(form if takes(form) else "?")
+    return "".join(out)
+
+
 @dataclass
 class Environment:
-    stdin: TextIO
-    stdout: TextIO
-    stderr: TextIO
+    """Where vibcalc reads and writes, and what it may assume about the terminal.
+
+    The CLI takes everything from here (never from ``sys`` directly), so tests
+    swap in a fake terminal: streams, TTY flags, colour and width.
+    """
+
+    stdin: Optional[TextIO]
+    stdout: Optional[TextIO]
+    stderr: Optional[TextIO]
     stdout_isatty: bool
     stderr_isatty: bool
     color: bool  # colour allowed at all (NO_COLOR, TERM=dumb, --no-color)
     stdin_isatty: bool = False
+    width: int = 100  # columns for tables (the terminal's, on a terminal)
+    system: bool = False  # the process's own streams (file descriptors 0, 1, 2)
 
     @classmethod
     def from_system(cls, no_color: bool = False) -> "Environment":
-        def tty(stream) -> bool:
-            try:
-                return stream.isatty()
-            except (AttributeError, ValueError):
-                return False
+        import shutil
 
         color = not (no_color or "NO_COLOR" in os.environ or os.environ.get("TERM") == "dumb")
-        return cls(sys.stdin, sys.stdout, sys.stderr, tty(sys.stdout), tty(sys.stderr), color, tty(sys.stdin))
+        stdout_isatty = _isatty(sys.stdout)
+        width = shutil.get_terminal_size((100, 24)).columns if stdout_isatty else 100
+        return cls(sys.stdin, sys.stdout, sys.stderr, stdout_isatty, _isatty(sys.stderr), color,
+                   _isatty(sys.stdin), width, system=True)
+
+    def without_color(self) -> "Environment":
+        from dataclasses import replace
+
+        return replace(self, color=False)
+
+    @property
+    def spinner(self) -> bool:
+        """A progress spinner only on a terminal's stderr, and never without colour
+        (NO_COLOR, --no-color, TERM=dumb): a notebook cell or a log gets no frames."""
+        return self.stderr_isatty and self.color and self.stderr is not None
+
+    def write(self, text: str) -> None:
+        """Data: results, to stdout. A closed pipe raises BrokenPipeError (the
+        caller ends quietly); any other failure raises :class:`OutputError`."""
+        if self.stdout is None:
+            raise OutputError("standard output is closed")
+        try:
+            self.stdout.write(fit(text, self.stdout))
+            self.stdout.flush()
+        except BrokenPipeError:
+            raise
+        except (OSError, ValueError) as exc:  # ValueError: write to a closed file
+            raise OutputError(getattr(exc, "strerror", None) or str(exc)) from None
 
     def say(self, text: str) -> None:
-        """Talk: warnings, notes, errors — to stderr."""
-        self.stderr.write(text.rstrip("\n") + "\n")
-        self.stderr.flush()
+        """Talk: warnings, notes, errors — to stderr (dropped if stderr is gone)."""
+        if self.stderr is None:
+            return
+        try:
+            self.stderr.write(fit(text.rstrip("\n") + "\n", self.stderr))
+            self.stderr.flush()
+        except (OSError, ValueError):
+            pass
+
+    def discard_stdout(self) -> None:
+        """After a failed write: point the process's stdout at /dev/null, so that
+        Python's final flush of what is still buffered cannot fail again."""
+        if not self.system:
+            return
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, 1)
+            os.close(devnull)
+        except OSError:
+            pass
+
+
+_ENVIRONMENT: Environment | None = None  # set by main(env=...) in tests
+
+
+def environment(no_color: bool = False) -> Environment:
+    """The environment of this run: the one handed to :func:`main`, else the system's."""
+    env = _ENVIRONMENT or Environment.from_system()
+    return env.without_color() if no_color else env
 
 
 # ---- shared options ----------------------------------------------------------------------
@@ -106,6 +237,22 @@ QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="Only the numbers:
 NoColorOpt = Annotated[bool, typer.Option("--no-color", help="No colour (NO_COLOR and TERM=dumb do the same).")]
 DebugOpt = Annotated[bool, typer.Option("--debug", help="Show a traceback for internal errors.")]
 
+MAX_TIMEOUT = 86400.0
+
+
+def _timeout(value: float) -> float:
+    if not (math.isfinite(value) and 0 < value <= MAX_TIMEOUT):
+        raise typer.BadParameter(f"must be a number of seconds above 0 and at most {MAX_TIMEOUT:g}, got {value}")
+    return value
+
+
+TimeoutOpt = Annotated[
+    float,
+    typer.Option("--timeout", metavar="SECONDS", callback=_timeout,
+                 help="The run's deadline: symbolic work that passes its share goes on numerically, and a "
+                      "run that cannot finish in time stops with an error saying which step was too big."),
+]
+
 
 def _assignments(texts: list[str] | None, option: str) -> dict[str, str]:
     out: dict[str, str] = {}
@@ -132,20 +279,34 @@ class Job:
     debug: bool = False
     show_steps: bool = False
     verify_options: dict | None = None
+    timeout: float = 60.0
 
 
 def _read(env: Environment, name: str) -> str:
+    """The text of a problem file, or of standard input for '-'.
+
+    Both reads go through ``_read_text`` below: the one place to bound them.
+    """
+    from vibcalc.errors import Source
+
+    where = Source("<stdin>" if name == "-" else name, "")
     if name == "-":
+        if env.stdin is None:
+            raise VibcalcError("standard input is closed", hint="give a problem file", source=where)
         if env.stdin_isatty:
             env.say("vibcalc: reading a problem from standard input; end it with Ctrl-D "
                     "(or give a file: vibcalc examples lists some)")
-        return env.stdin.read()
-    from vibcalc.errors import Source
-
-    where = Source(name, "")
+        try:
+            # the bytes, decoded as UTF-8 like a file: not in the locale's or
+            # PYTHONIOENCODING's encoding, which is for the terminal
+            return _read_text(getattr(env.stdin, "buffer", None) or env.stdin)
+        except UnicodeDecodeError:
+            raise VibcalcError("is not UTF-8 text", source=where) from None
+        except OSError as exc:
+            raise VibcalcError(exc.strerror or "cannot be read", source=where) from None
     try:
         with open(name, encoding="utf-8") as handle:
-            return handle.read()
+            return _read_text(handle)
     except FileNotFoundError:
         raise VibcalcError("no such file", hint="'vibcalc examples' lists the bundled problems",
                            source=where) from None
@@ -157,34 +318,63 @@ def _read(env: Environment, name: str) -> str:
         raise VibcalcError(exc.strerror or "cannot be read", source=where) from None
 
 
+def _read_text(handle) -> str:
+    # TODO(lead): the lang helper's bounded reader (10 MB cap) replaces this call.
+    data = handle.read()
+    return data.decode("utf-8") if isinstance(data, bytes) else data
+
+
+def _call(function, *args, timeout: float, **kwargs):
+    """Call a report function, handing it the deadline if it takes one.
+
+    TODO(lead): once report.frequencies/mode_shapes/derivation/verification (and
+    check) all take ``timeout=``, pass it unconditionally and drop the inspection.
+    """
+    import inspect
+
+    try:
+        parameters = inspect.signature(function).parameters
+    except (TypeError, ValueError):
+        parameters = {}
+    if "timeout" in parameters or any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters.values()):
+        kwargs["timeout"] = timeout
+    return function(*args, **kwargs)
+
+
 def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
     from vibcalc import report as core
     from vibcalc.lang.build import load
 
     problem = load(text, name, overrides, about)
+    deadline = job.timeout
     if job.command == "check":
-        return core.check(problem)
+        return _call(core.check, problem, timeout=deadline)
     if job.command == "freq":
-        return core.frequencies(problem)
+        return _call(core.frequencies, problem, timeout=deadline)
     if job.command == "modes":
-        return core.mode_shapes(problem)
+        return _call(core.mode_shapes, problem, timeout=deadline)
     if job.command == "derive":
-        return core.derivation(problem, show_steps=job.show_steps)
+        return _call(core.derivation, problem, show_steps=job.show_steps, timeout=deadline)
     if job.command == "verify":
         from vibcalc.verify import verification
 
-        return verification(problem, **(job.verify_options or {}))
+        return _call(verification, problem, timeout=deadline, **(job.verify_options or {}))
     raise AssertionError(job.command)
 
 
 def run(job: Job, env: Environment | None = None) -> int:
-    """Work through every file of a job; return the exit code."""
-    import shutil
+    """Work through every file of a job; return the exit code.
 
+    Raises BrokenPipeError when the reader of stdout has gone, and
+    :class:`OutputError` when stdout cannot take the result.
+    """
+    from vibcalc.errors import Source
     from vibcalc.progress import delayed_spinner
     from vibcalc.render import RenderOptions, render
 
-    env = env or Environment.from_system(job.no_color)
+    env = env or environment()
+    if job.no_color:
+        env = env.without_color()
     fmt = Format.json if job.as_json else job.fmt
     if fmt is None:
         fmt = Format.table if env.stdout_isatty else Format.plain
@@ -194,18 +384,20 @@ def run(job: Job, env: Environment | None = None) -> int:
         unit=job.unit.value,
         quiet=job.quiet,
         color=env.color and env.stdout_isatty and fmt == Format.table,
-        width=shutil.get_terminal_size((100, 24)).columns if env.stdout_isatty else 100,
+        width=env.width,
     )
     files = job.files or ["-"]
     failed = False
     for index, name in enumerate(files):
+        shown = "<stdin>" if name == "-" else name
+        text = ""
         try:
             text = _read(env, name)
-            with delayed_spinner(env.stderr if env.stderr_isatty else None, f"working on {name}"):
-                report = _compute(job, text, "<stdin>" if name == "-" else name, overrides, about)
+            with delayed_spinner(env.stderr if env.spinner else None, f"working on {shown}"):
+                report = _compute(job, text, shown, overrides, about)
             output = render(report, fmt.value, options)
         except VibcalcError as exc:
-            env.say(exc.format())
+            env.say(exc.with_source(Source(shown, text)).format())  # every error names its file
             failed = True
             continue
         except KeyboardInterrupt:
@@ -213,15 +405,15 @@ def run(job: Job, env: Environment | None = None) -> int:
         except Exception as exc:  # a bug in vibcalc, not in the input
             if job.debug:
                 raise
-            env.say(f"{name}: internal error: {type(exc).__name__}: {exc}\n  hint: run again with --debug for a traceback")
+            env.say(f"{shown}: internal error: {type(exc).__name__}: {exc}\n"
+                    "  hint: run again with --debug for a traceback")
             failed = True
             continue
         if fmt == Format.table and len(files) > 1 and index > 0:
-            env.stdout.write("\n")
-        env.stdout.write(output)
-        env.stdout.flush()
+            output = "\n" + output
+        env.write(output)
         for warning in report.warnings:
-            env.say(warning.format())
+            env.say(warning.with_source(Source(shown, text)).format())
         if fmt in (Format.table, Format.plain, Format.tsv) or job.quiet:
             for note in report.notes:
                 env.say(f"{report.file}: note: {note}")
@@ -230,13 +422,27 @@ def run(job: Job, env: Environment | None = None) -> int:
     return ExitCode.PROBLEM if failed else ExitCode.OK
 
 
-def _finish(job: Job) -> None:
+def _writing(env: Environment, produce) -> None:
+    """Run ``produce()`` (which writes to ``env``) and end the command by the
+    output's fate: a closed pipe ends quietly with 0, a failed write is an error (1)."""
     try:
-        code = run(job)
+        code = produce()
+    except BrokenPipeError:
+        env.discard_stdout()
+        raise typer.Exit(ExitCode.OK) from None
+    except OutputError as exc:
+        env.discard_stdout()
+        env.say(f"error: cannot write the output: {exc}")
+        raise typer.Exit(ExitCode.PROBLEM) from None
     except KeyboardInterrupt:
-        sys.stderr.write("\ninterrupted\n")
+        env.say("\ninterrupted")
         raise typer.Exit(ExitCode.INTERRUPTED) from None
-    raise typer.Exit(code)
+    raise typer.Exit(code or ExitCode.OK)
+
+
+def _finish(job: Job) -> None:
+    env = environment()
+    _writing(env, lambda: run(job, env))
 
 
 # ---- commands ------------------------------------------------------------------------------
@@ -267,11 +473,13 @@ def check(
     fmt: FormatOpt = None,
     as_json: JsonOpt = False,
     quiet: QuietOpt = False,
+    timeout: TimeoutOpt = 60.0,
     no_color: NoColorOpt = False,
     debug: DebugOpt = False,
 ) -> None:
     """Validate a problem file and summarise it: coordinates, parameters, elements, DOF."""
-    _finish(Job("check", files or [], fmt, as_json, sets=sets, quiet=quiet, no_color=no_color, debug=debug))
+    _finish(Job("check", files or [], fmt, as_json, sets=sets, quiet=quiet, no_color=no_color, debug=debug,
+                timeout=timeout))
 
 
 def _modal_command(name: str, summary: str, examples: list[str]) -> None:
@@ -285,10 +493,11 @@ def _modal_command(name: str, summary: str, examples: list[str]) -> None:
         quiet: QuietOpt = False,
         fmt: FormatOpt = None,
         as_json: JsonOpt = False,
+        timeout: TimeoutOpt = 60.0,
         no_color: NoColorOpt = False,
         debug: DebugOpt = False,
     ) -> None:
-        _finish(Job(name, files or [], fmt, as_json, sets, about, unit, quiet, no_color, debug))
+        _finish(Job(name, files or [], fmt, as_json, sets, about, unit, quiet, no_color, debug, timeout=timeout))
 
     command.__doc__ = summary
     epilog = "\b\nExamples:\n" + "".join(f"  {line}\n" for line in examples)
@@ -321,6 +530,7 @@ def derive(
     unit: UnitOpt = Unit.rad_s,
     fmt: FormatOpt = None,
     as_json: JsonOpt = False,
+    timeout: TimeoutOpt = 60.0,
     no_color: NoColorOpt = False,
     debug: DebugOpt = False,
 ) -> None:
@@ -328,7 +538,35 @@ def derive(
 
     With no FILE, reads the problem from standard input.
     """
-    _finish(Job("derive", files or [], fmt, as_json, sets, about, unit, False, no_color, debug, show_steps))
+    _finish(Job("derive", files or [], fmt, as_json, sets, about, unit, False, no_color, debug, show_steps,
+                timeout=timeout))
+
+
+MIN_PERIODS, MAX_PERIODS = 2.0, 200.0
+
+
+def _finite(value: float) -> float:
+    if not math.isfinite(value):
+        raise typer.BadParameter(f"must be a finite number, got {value}")
+    return value
+
+
+def _amplitude(value: float) -> float:
+    if _finite(value) <= 0:
+        raise typer.BadParameter(f"must be above 0, got {value:g}")
+    return value
+
+
+def _periods(value: float) -> float:
+    if not MIN_PERIODS <= _finite(value) <= MAX_PERIODS:
+        raise typer.BadParameter(f"must be from {MIN_PERIODS:g} to {MAX_PERIODS:g}, got {value:g}")
+    return value
+
+
+def _tolerance(value: float) -> float:
+    if not 0 < _finite(value) < 1:
+        raise typer.BadParameter(f"must be above 0 and below 1, got {value:g}")
+    return value
 
 
 @app.command(
@@ -339,12 +577,17 @@ def verify(
     files: FilesArg = None,
     sets: SetOpt = None,
     about: AboutOpt = None,
-    amplitude: Annotated[float, typer.Option(help="Initial displacement along each mode, relative to the "
-                                                  "system's size (or in radians for angles).")] = 1e-3,
-    periods: Annotated[float, typer.Option(help="How many periods of each mode to simulate.")] = 20.0,
-    tolerance: Annotated[float, typer.Option(help="Largest relative error that passes.")] = 1e-3,
+    amplitude: Annotated[float, typer.Option(callback=_amplitude, help="Initial displacement along each mode, "
+                                             "relative to the system's size (or in radians for angles); above 0.")
+                         ] = 1e-3,
+    periods: Annotated[float, typer.Option(callback=_periods, help=f"How many periods of each mode to simulate, "
+                                           f"{MIN_PERIODS:g} to {MAX_PERIODS:g}: the frequency is timed between "
+                                           "zero crossings, and more periods cost run time, not accuracy.")] = 20.0,
+    tolerance: Annotated[float, typer.Option(callback=_tolerance, help="Largest relative error that passes, "
+                                             "above 0 and below 1.")] = 1e-3,
     fmt: FormatOpt = None,
     as_json: JsonOpt = False,
+    timeout: TimeoutOpt = 60.0,
     no_color: NoColorOpt = False,
     debug: DebugOpt = False,
 ) -> None:
@@ -352,7 +595,8 @@ def verify(
 
     Exits 1 if any mode's simulated frequency (or damping) disagrees beyond the tolerance.
     """
-    job = Job("verify", files or [], fmt, as_json, sets, about, Unit.rad_s, False, no_color, debug)
+    job = Job("verify", files or [], fmt, as_json, sets, about, Unit.rad_s, False, no_color, debug,
+              timeout=timeout)
     job.verify_options = {"amplitude": amplitude, "periods": periods, "tolerance": tolerance}
     _finish(job)
 
@@ -366,13 +610,11 @@ def examples(
     """List the bundled example problems, or print one to start from."""
     from vibcalc.examples import bundled, find
 
-    env = Environment.from_system()
+    env = environment()
     if name is None:
         rows = bundled()
         width = max((len(p.stem) for p, _ in rows), default=0)
-        for path, title in rows:
-            env.stdout.write(f"{path.stem:<{width}}  {title}\n")
-        return
+        _writing(env, lambda: env.write("".join(f"{path.stem:<{width}}  {title}\n" for path, title in rows)))
     path = find(name)
     if path is None:
         import difflib
@@ -382,7 +624,7 @@ def examples(
         env.say(f"error: no bundled problem '{name}'" + (f"\n  hint: did you mean '{close[0]}'?" if close else
                 "\n  hint: 'vibcalc examples' lists them"))
         raise typer.Exit(ExitCode.PROBLEM)
-    env.stdout.write(path.read_text(encoding="utf-8"))
+    _writing(env, lambda: env.write(path.read_text(encoding="utf-8")))
 
 
 class Topic(str, Enum):
@@ -400,24 +642,36 @@ def docs(
     """Print a bundled reference: the problem-file language or the JSON output."""
     from vibcalc.examples import reference
 
-    env = Environment.from_system()
+    env = environment()
     path = reference(topic.value)
     if open_:
         if typer.launch(str(path)) != 0:
             env.say(f"{path}: error: could not open a viewer\n  hint: 'vibcalc docs {topic.value}' prints it")
             raise typer.Exit(ExitCode.PROBLEM)
         return
-    env.stdout.write(path.read_text(encoding="utf-8"))
+    _writing(env, lambda: env.write(path.read_text(encoding="utf-8")))
 
 
-def main() -> None:
-    """Entry point: a closed pipe or Ctrl-C ends quietly."""
+def main(argv: list[str] | None = None, env: Environment | None = None) -> int:
+    """Run the command line on ``argv`` (default: the process's) and return the exit code.
+
+    ``env`` replaces the system's streams and terminal (tests pass a fake one).
+    A closed pipe ends quietly with 0 and Ctrl-C with 130; the console script
+    (``vibcalc.__main__``) installs the Ctrl-C handler before anything is imported.
+    """
+    global _ENVIRONMENT
+    previous, _ENVIRONMENT = _ENVIRONMENT, env
     try:
-        app()
+        app(args=argv, prog_name="vibcalc", standalone_mode=True)
+    except SystemExit as exc:
+        code = exc.code
+        return code if isinstance(code, int) else (0 if code is None else ExitCode.PROBLEM)
     except BrokenPipeError:
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-        sys.exit(ExitCode.OK)
+        (env or Environment.from_system()).discard_stdout()
+        return ExitCode.OK
     except KeyboardInterrupt:
-        sys.stderr.write("\ninterrupted\n")
-        sys.exit(ExitCode.INTERRUPTED)
+        (env or Environment.from_system()).say("\ninterrupted")
+        return ExitCode.INTERRUPTED
+    finally:
+        _ENVIRONMENT = previous
+    return ExitCode.OK

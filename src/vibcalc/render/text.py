@@ -86,8 +86,15 @@ def latex(expr) -> str:
 def pretty(expr) -> str:
     """sympy's 2-D Unicode form, with dots for time derivatives."""
     from sympy.physics.vector.printing import VectorPrettyPrinter
+    from sympy.printing.pretty.pretty_symbology import pretty_use_unicode
 
-    return VectorPrettyPrinter({"use_unicode": True, "wrap_line": False}).doprint(expr)
+    # the symbol names (θ, ω₁) follow sympy's global flag, which sympy set from
+    # sys.stdout at import time; say Unicode explicitly, whatever stdout was then
+    previous = pretty_use_unicode(True)
+    try:
+        return VectorPrettyPrinter({"use_unicode": True, "wrap_line": False}).doprint(expr)
+    finally:
+        pretty_use_unicode(previous)
 
 
 def _greek_word(match: re.Match) -> str:
