@@ -279,3 +279,18 @@ def test_no_spinner_when_stderr_is_not_a_terminal():
     os.close(master)
     assert done.returncode == 0
     assert done.stderr == b""
+
+
+# ---- the CI profile ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("ci, derandomized", [("true", True), ("", False)])
+def test_ci_profile_derandomizes_hypothesis(ci, derandomized):
+    code = "import conftest\nfrom hypothesis import settings\nprint(settings.default.derandomize)"
+    env = {k: v for k, v in os.environ.items() if k != "CI"}
+    if ci:
+        env["CI"] = ci
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
+                          cwd=ROOT / "tests", env=env)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == str(derandomized)
