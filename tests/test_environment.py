@@ -134,6 +134,17 @@ def test_narrow_encodings_get_ascii_forms(encoding, args, expected):
 
 
 @pytest.mark.parametrize("encoding", ["ascii", "cp1252"])
+def test_json_on_a_narrow_encoding_escapes_exactly(encoding):
+    import json
+
+    text = "title: ω and 𝜔\ncoordinates: x\nparameters: m = 1, k = 4\nmass m at x\nspring k stretch x\n"
+    code, out, err = invoke(["freq", "-", "--json"], fake(stdin=text, encoding=encoding))
+    assert code == 0, err
+    out.encode(encoding)
+    assert json.loads(out)["title"] == "ω and 𝜔"
+
+
+@pytest.mark.parametrize("encoding", ["ascii", "cp1252"])
 def test_narrow_encodings_through_a_process(encoding):
     done = subprocess.run([sys.executable, "-m", "vibcalc", "derive", PENDULUM, "--show-steps"],
                           capture_output=True, cwd=ROOT, timeout=300,

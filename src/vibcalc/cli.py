@@ -99,9 +99,10 @@ ASCII_FORMS = {
 }
 
 
-def fit(text: str, stream) -> str:
+def fit(text: str, stream, json: bool = False) -> str:
     """``text`` as the stream's encoding can take it: characters it cannot
-    encode become ASCII forms (− -> -, ω -> omega, θ̇ -> theta'), never an error."""
+    encode become ASCII forms (− -> -, ω -> omega, θ̇ -> theta'), never an error.
+    In JSON (``json=True``) they become ``\\uXXXX`` escapes, which read back the same."""
     encoding = getattr(stream, "encoding", None) or "utf-8"
     try:
         text.encode(encoding)
@@ -122,6 +123,13 @@ def fit(text: str, stream) -> str:
     for char in text:
         if takes(char):
             out.append(char)
+        elif json:  # non-ASCII appears only inside JSON strings, where escapes are exact
+            code = ord(char)
+            if code > 0xFFFF:
+                code -= 0x10000
+                out.append(f"\\u{0xD800 + (code >> 10):04x}\\u{0xDC00 + (code & 0x3FF):04x}")
+            else:
+                out.append(f"\\u{code:04x}")
         else:
             form = _ascii_form(char)
             out.append(form if takes(form) else "?")
@@ -167,13 +175,13 @@ class Environment:
         (NO_COLOR, --no-color, TERM=dumb): a notebook cell or a log gets no frames."""
         return self.stderr_isatty and self.color and self.stderr is not None
 
-    def write(self, text: str) -> None:
+    def write(self, text: str, json: bool = False) -> None:
         """Data: results, to stdout. A closed pipe raises BrokenPipeError (the
         caller ends quietly); any other failure raises :class:`OutputError`."""
         if self.stdout is None:
             raise OutputError("standard output is closed")
         try:
-            self.stdout.write(fit(text, self.stdout))
+            self.stdout.write(fit(text, self.stdout, json=json))
             self.stdout.flush()
         except BrokenPipeError:
             raise
@@ -411,7 +419,7 @@ def run(job: Job, env: Environment | None = None) -> int:
             continue
         if fmt == Format.table and len(files) > 1 and index > 0:
             output = "\n" + output
-        env.write(output)
+        env.write(output, json=fmt == Format.json)
         for warning in report.warnings:
             env.say(warning.with_source(Source(shown, text)).format())
         if fmt in (Format.table, Format.plain, Format.tsv) or job.quiet:
