@@ -163,9 +163,10 @@ def run_shell(command: str, timeout: float = 300) -> subprocess.CompletedProcess
                           executable="/bin/bash")
 
 
-@pytest.mark.parametrize("command", ["freq", "examples", "docs"])
+@pytest.mark.parametrize("command", ["freq", "examples", "docs", "version"])
 def test_closed_stdout_is_an_error(command):
-    args = {"freq": f"freq {PULLEY}", "examples": "examples pulley", "docs": "docs format"}[command]
+    args = {"freq": f"freq {PULLEY}", "examples": "examples pulley", "docs": "docs format",
+            "version": "--version"}[command]
     done = run_shell(f"{sys.executable} -m vibcalc {args} >&-")
     assert done.returncode == 1
     assert "error: cannot write the output: standard output is closed" in done.stderr

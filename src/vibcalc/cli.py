@@ -458,8 +458,8 @@ def _finish(job: Job) -> None:
 
 def _version(value: bool) -> None:
     if value:
-        typer.echo(f"vibcalc {__version__}")
-        raise typer.Exit()
+        env = environment()
+        _writing(env, lambda: env.write(f"vibcalc {__version__}\n"))
 
 
 @app.callback()
