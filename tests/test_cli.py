@@ -363,3 +363,16 @@ def test_every_error_in_a_batch_names_its_file(runner, monkeypatch, tmp_path):
     errors = [line for line in result.stderr.splitlines() if "error:" in line]
     assert errors == [f"{PULLEY}: error: numbers need values for: k",
                       f"{second}: error: numbers need values for: k"]
+
+
+def test_a_command_does_not_import_pydantic():
+    # typer 0.29 coerces every option through pydantic (+0.3 s a run); pyproject.toml bounds it
+    code = (
+        "import sys\n"
+        f"sys.argv = ['vibcalc', 'freq', {PULLEY!r}, '-q']\n"
+        "from vibcalc.cli import main\n"
+        "code = main()\n"
+        "sys.stderr.write(repr((int(code), 'pydantic' in sys.modules)))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert done.stderr.strip().endswith("(0, False)"), done.stderr
