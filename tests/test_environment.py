@@ -190,10 +190,17 @@ def test_closed_pipe_exits_0_quietly(args):
 # ---- Ctrl-C --------------------------------------------------------------------------------
 
 
-def _interrupt_after(delay: float) -> tuple[int, bytes, bytes]:
+def _interrupt_after(delay: float, close_stdin: bool) -> tuple[int, bytes, bytes]:
+    """Ctrl-C a `vibcalc verify -` after ``delay`` seconds; with ``close_stdin`` it is
+    busy (importing, then working), else it waits for the end of its input."""
     script = os.path.join(os.path.dirname(sys.executable), "vibcalc")
-    proc = subprocess.Popen([script, "freq", str(PROBLEMS_DIR / "double-pendulum.txt")],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT)
+    proc = subprocess.Popen([script, "verify", "-"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, cwd=ROOT)
+    proc.stdin.write((PROBLEMS_DIR / "double-pendulum.txt").read_bytes())
+    proc.stdin.flush()
+    if close_stdin:
+        proc.stdin.close()
+        proc.stdin = None  # communicate() must not flush it again
     time.sleep(delay)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=120)
@@ -208,10 +215,10 @@ def _before_vibcalc_ran(code: int, err: bytes) -> bool:
         "bin/vibcalc" in f or "<frozen" in f for f in frames)
 
 
-@pytest.mark.parametrize("delay", [0.03, 0.06, 0.15, 0.4, 1.0])
-def test_ctrl_c_at_any_moment_ends_quietly_with_130(delay):
+@pytest.mark.parametrize("delay, busy", [(0.03, True), (0.06, True), (0.15, True), (0.4, True), (1.0, False)])
+def test_ctrl_c_at_any_moment_ends_quietly_with_130(delay, busy):
     for _ in range(6):  # on a busy machine the interpreter's own start-up may outlast the delay
-        code, out, err = _interrupt_after(delay)
+        code, out, err = _interrupt_after(delay, busy)
         if not _before_vibcalc_ran(code, err):
             break
         delay *= 1.5
