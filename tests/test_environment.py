@@ -110,6 +110,18 @@ def test_stdin_is_read_through_the_environment():
     assert code == 0 and float(out) == pytest.approx(14.142135623730951)
 
 
+def test_examples_and_docs_write_through_the_environment():
+    code, out, _ = invoke(["examples"], fake())
+    assert code == 0 and out.splitlines()[0].split()[0] == "atwood-spring"
+    code, out, _ = invoke(["examples", "pulley"], fake())
+    assert code == 0 and out == (PROBLEMS_DIR / "pulley.txt").read_text(encoding="utf-8")
+    code, out, err = invoke(["examples", "pully"], fake())
+    assert code == 1 and out == "" and "did you mean 'pulley'?" in err
+    code, out, _ = invoke(["docs", "json"], fake(encoding="ascii"))
+    assert code == 0 and out.startswith("# JSON output")
+    out.encode("ascii")
+
+
 # ---- encodings ----------------------------------------------------------------------------
 
 
