@@ -236,6 +236,7 @@ def test_errors_serialise_to_a_dict():
         load(H + "spring kk stretch x", "p.txt")
     assert info.value.to_dict() == {
         "severity": "error",
+        "code": "E201",
         "message": "undefined name 'kk'",
         "file": "p.txt",
         "line": 3,

@@ -162,3 +162,31 @@ def test_a_problem_needs_coordinates(text):
     with pytest.raises(VibcalcError, match="declares no coordinates") as info:
         load(text, "p.txt")
     assert info.value.format().startswith("p.txt: error: the problem declares no coordinates")
+
+
+def test_every_statement_rule_has_its_typed_class():
+    import re
+    from pathlib import Path
+
+    from vibcalc.lang import nodes
+
+    grammar = Path(nodes.__file__).with_name("grammar.lark").read_text(encoding="utf-8")
+    statement_rules = set(re.findall(r"-> (\w+)", grammar.split("name_list:")[0]))
+    assert len(statement_rules) == 19
+    for rule in statement_rules:
+        cls = getattr(nodes, "".join(word.capitalize() for word in rule.split("_")))
+        assert issubclass(cls, nodes._Statement) and cls("span", *[None] * (len(cls.__dataclass_fields__) - 1)).kind == rule
+
+
+def test_statements_parse_to_typed_nodes_with_options_in_any_order():
+    from vibcalc.errors import Source
+    from vibcalc.lang import nodes
+    from vibcalc.lang.syntax import parse
+
+    program = parse(Source("p", "spring k between P and Q along (1, 0) length L\nforce F on x\nabout x = 1"))
+    spring, force, about = program.statements
+    assert isinstance(spring, nodes.SpringBetween) and spring.length.id == "L" and isinstance(spring.along, nodes.Vector)
+    assert isinstance(force, nodes.Force) and force.on.id == "x" and force.on.span.col == 12
+    assert isinstance(about, nodes.About) and about.bindings[0].name == "x"
+    with pytest.raises(VibcalcError, match="'length' is given twice"):
+        parse(Source("p", "spring k between P and Q length L length L"))

@@ -12,6 +12,7 @@ way compilers do::
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from enum import IntEnum
 
@@ -34,6 +35,38 @@ class Span:
     end_col: int | None = None
 
 
+_LINE_BREAK = re.compile(r"\r\n|\r|\n")
+# What a terminal may act on: C0 and C1 controls and DEL, the Unicode line and
+# paragraph separators, and the bidirectional overrides that reorder text.
+_UNSAFE = re.compile("[\x00-\x1f\x7f-\x9f\u2028\u2029\u202a-\u202e\u2066-\u2069]")
+SHOW_CODES = False
+EXCERPT_WIDTH = 120  # characters of a long line shown around the caret
+
+
+def split_lines(text: str) -> list[str]:
+    r"""Lines as ``cat`` and editors count them: broken at \n, \r\n and \r only.
+
+    (``str.splitlines`` also breaks at U+0085, U+2028, \x1c..., which would let
+    a comment hide a statement and shift every later line number.)"""
+    lines = _LINE_BREAK.split(text)
+    if lines and lines[-1] == "":
+        lines.pop()
+    return lines
+
+
+def _escaped_char(char: str) -> str:
+    code = ord(char)
+    return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}"
+
+
+def escape(text: str) -> str:
+    r"""``text`` with every control character written as an escape (ESC as \x1b).
+
+    Everything echoed from a problem file or an option goes through this, so a
+    file cannot retitle the terminal, clear it or hide text."""
+    return _UNSAFE.sub(lambda match: _escaped_char(match.group()), text)
+
+
 @dataclass
 class Source:
     """The text of a problem file and the name used to report on it."""
@@ -43,7 +76,7 @@ class Source:
     lines: list[str] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        self.lines = self.text.splitlines()
+        self.lines = split_lines(self.text)
 
     def line(self, number: int) -> str:
         if 1 <= number <= len(self.lines):
@@ -51,26 +84,47 @@ class Source:
         return ""
 
 
+def _shown(char: str) -> str:
+    return " " if char == "\t" else escape(char)
+
+
 def _excerpt(source: Source | None, span: Span | None) -> list[str]:
+    """The line under the caret, cut to a window around the column when long."""
     if source is None or span is None:
         return []
-    text = source.line(span.line).expandtabs(1).rstrip("\n")
+    pieces = [_shown(c) for c in source.line(span.line)]
+    col = min(max(span.col - 1, 0), len(pieces))
     width = 1
     if span.end_col is not None and span.end_col > span.col:
         width = span.end_col - span.col
-    width = max(1, min(width, max(1, len(text) - span.col + 1)))
+    width = max(1, min(width, len(pieces) - col))
+    start, end = 0, len(pieces)
+    if sum(len(p) for p in pieces) > EXCERPT_WIDTH:
+        start = max(0, col - EXCERPT_WIDTH // 2)
+        end = min(len(pieces), start + EXCERPT_WIDTH)
+        start = max(0, end - EXCERPT_WIDTH)
+    before = "\u2026" if start > 0 else ""
+    after = "\u2026" if end < len(pieces) else ""
+    text = before + "".join(pieces[start:end]) + after
+    pad = len(before) + sum(len(p) for p in pieces[start:col])
+    carets = max(1, sum(len(p) for p in pieces[col : min(col + width, end)]))
     gutter = str(span.line)
-    pad = " " * len(gutter)
     return [
         f"  {gutter} | {text}",
-        f"  {pad} | {' ' * (span.col - 1)}{'^' * width}",
+        f"  {' ' * len(gutter)} | {' ' * pad}{'^' * carets}",
     ]
 
 
 class VibcalcError(Exception):
-    """A problem with the user's input or physics, reported without a traceback."""
+    """A problem with the user's input or physics, reported without a traceback.
+
+    The root of vibcalc's errors; scripts and the API tell them apart by the
+    subclass (:class:`ParseError`, :class:`ModelError`, :class:`PhysicsError`,
+    :class:`UsageError`) or by the stable ``code`` (``E101``...; see
+    docs/format.md). ``VibcalcError(...)`` itself stays constructible."""
 
     severity = "error"
+    default_code: str | None = None
 
     def __init__(
         self,
@@ -80,6 +134,7 @@ class VibcalcError(Exception):
         hint: str | None = None,
         expected: str | None = None,
         source: Source | None = None,
+        code: str | None = None,
     ) -> None:
         super().__init__(message)
         self.message = message
@@ -87,8 +142,9 @@ class VibcalcError(Exception):
         self.hint = hint
         self.expected = expected
         self.source = source
+        self.code = code or self.default_code
 
-    def with_source(self, source: Source) -> "VibcalcError":
+    def with_source(self, source: Source) -> VibcalcError:
         if self.source is None:
             self.source = source
         return self
@@ -108,14 +164,17 @@ class VibcalcError(Exception):
             head = f"{self.location}: {head}"
         if self.expected:
             head += f"; expected {self.expected}"
-        lines = [head, *_excerpt(self.source, self.span)]
+        if self.code and SHOW_CODES:
+            head += f" [{self.code}]"
+        lines = [escape(head), *_excerpt(self.source, self.span)]
         if self.hint:
-            lines.append(f"  hint: {self.hint}")
+            lines.append(escape(f"  hint: {self.hint}"))
         return "\n".join(lines)
 
     def to_dict(self) -> dict:
         return {
             "severity": self.severity,
+            "code": self.code,
             "message": self.message,
             "file": self.source.name if self.source else None,
             "line": self.span.line if self.span else None,
@@ -126,6 +185,30 @@ class VibcalcError(Exception):
 
     def __str__(self) -> str:  # pragma: no cover - used only in debugging
         return self.format()
+
+
+class ParseError(VibcalcError):
+    """The text is not a statement of the language (E1xx)."""
+
+    default_code = "E100"
+
+
+class ModelError(VibcalcError):
+    """Well-formed statements that do not make a model (E2xx): names, types, values."""
+
+    default_code = "E200"
+
+
+class PhysicsError(VibcalcError):
+    """A model vibcalc cannot analyse correctly (E3xx): no equilibrium, singular M..."""
+
+    default_code = "E300"
+
+
+class UsageError(VibcalcError):
+    """Wrong command-line use (E4xx): an unknown ``--set`` name, a bad option value."""
+
+    default_code = "E400"
 
 
 class ProblemWarning(VibcalcError):

@@ -1,0 +1,137 @@
+"""Turn lark's exceptions into messages for people: what was expected, and a hint.
+
+The hints come from the mistakes people make (checked in tests/test_errors.py);
+lark's own sets of allowed terminals are translated into words.
+"""
+
+from __future__ import annotations
+
+from vibcalc.errors import ParseError, Span
+
+_TERMINAL_WORDS = {
+    "NAME": "a name",
+    "NUMBER": "a number",
+    "PRIME": "'",
+    "POW": "'^'",
+    "$END": "end of line",
+}
+
+_EXPRESSION_START = {"NAME", "NUMBER", "LPAR", "MINUS", "PLUS"}
+_OPERATORS = {"PLUS", "MINUS", "STAR", "SLASH", "POW", "PRIME", "DOT"}
+
+
+def describe_expected(expected: set[str], parser) -> str:
+    """``{'NAME', 'NUMBER', ...}`` as words: "an expression or ')'"."""
+    expected = set(expected)
+    words = []
+    if _EXPRESSION_START <= expected:
+        words.append("an expression")
+        expected -= _EXPRESSION_START
+    # operators that may continue an expression are noise next to other words
+    has_ops = bool(expected & _OPERATORS) and len(expected - _OPERATORS) > 0
+    if has_ops:
+        expected -= _OPERATORS
+    for name in sorted(expected):
+        if name in _TERMINAL_WORDS:
+            words.append(_TERMINAL_WORDS[name])
+            continue
+        try:
+            pattern = parser.get_terminal(name).pattern
+            words.append(f"'{pattern.value}'")
+        except KeyError:
+            words.append(name.lower())
+    if has_ops:
+        words.append("an operator")
+    words = sorted(set(words), key=lambda w: (not w.startswith("an "), w))
+    if len(words) > 1:
+        return ", ".join(words[:-1]) + " or " + words[-1]
+    return words[0] if words else "something else"
+
+
+def _token_text(token) -> str:
+    if token.type == "$END":
+        return "end of line"
+    if "'" in str(token):
+        return f'"{token}"'
+    return f"'{token}'"
+
+
+def _character_hint(char: str) -> str | None:
+    if char in "\"'":
+        return "vibcalc has no strings; ' after a name is a time derivative (x')"
+    if char == "|":
+        return "write the length of a vector as norm(v) and a distance as dist(A, B)"
+    if char in "[]{}":
+        return "vectors and points are written with round brackets: (x, y)"
+    if char == "=":
+        return "'==' is not needed: a constraint is written 'constraint lhs = rhs'"
+    if char in "@$!?`~;&%<>\\":
+        return "only + - * / ^ ( ) , . and ' are operators here"
+    if not char.isascii():
+        return "names use letters (Latin or Greek), digits and '_'"
+    return None
+
+
+def _token_hint(token, expected: set[str], text: str) -> str | None:
+    previous = text[: (token.column or 1) - 1]
+    if token.type == "NAME" and previous and (previous[-1].isdigit() or previous[-1] == ")"):
+        return "write multiplication with '*': 2*x, not 2x"
+    if token.type == "NAME" and "COMMA" in expected:
+        return "separate the items of a list with ','"
+    if token.type == "LPAR" and previous and previous[-1].isdigit():
+        return "write multiplication with '*': 2*(x + y)"
+    if token.type == "PRIME":
+        return "vibcalc has no strings; ' after a name is a time derivative (x')"
+    if token.type == "EQUAL":
+        return "an equation belongs in 'constraint lhs = rhs'; values go in 'parameters: k = 100'"
+    if token.type == "COMMA" and "RPAR" not in expected:
+        return "a list of several values or a vector needs round brackets: (x, y)"
+    if "$END" in expected and token.type != "$END":
+        return "one statement per line; use '#' for comments"
+    return None
+
+
+def syntax_error(exc, line: int, text: str, parser) -> ParseError:
+    """The :class:`ParseError` for lark's exception ``exc`` on line ``line``."""
+    from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
+
+    if isinstance(exc, UnexpectedCharacters):
+        char = text[exc.column - 1] if exc.column - 1 < len(text) else ""
+        # lark's set of allowed terminals here is that of a merged LALR state,
+        # too broad to help; the hint says what to write instead
+        return ParseError(
+            f"unexpected character '{char}'",
+            Span(line, exc.column, exc.column + 1),
+            hint=_character_hint(char),
+            code="E102",
+        )
+    if isinstance(exc, UnexpectedToken):
+        token = exc.token
+        expected = set(exc.expected)
+        interactive = getattr(exc, "interactive_parser", None)
+        if interactive is not None:
+            try:
+                expected = set(interactive.accepts()) or expected
+            except Exception:  # pragma: no cover - fall back to lark's own set
+                pass
+        if token.type == "$END":
+            col = len(text.rstrip()) + 1
+            span = Span(line, col, col + 1)
+        else:
+            span = Span(line, token.column, token.end_column)
+        return ParseError(
+            f"unexpected {_token_text(token)}",
+            span,
+            expected=describe_expected(expected, parser),
+            hint=_token_hint(token, expected, text),
+            code="E101",
+        )
+    if isinstance(exc, UnexpectedEOF):
+        col = len(text.rstrip()) + 1
+        return ParseError(
+            "unexpected end of line",
+            Span(line, col, col + 1),
+            expected=describe_expected(set(exc.expected), parser),
+            code="E101",
+        )
+    raise exc  # pragma: no cover - lark raises only the three above

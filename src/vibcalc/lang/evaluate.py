@@ -1,0 +1,381 @@
+"""Evaluate expressions of the problem language into sympy expressions or points.
+
+Only whitelisted sympy constructors are called (the operator table and the
+function tables below); user text is never handed to ``sympify`` or ``eval``.
+Every value is bounded as it is built (number sizes, exponents, expression
+size and depth), as pint's ``pint_eval`` bounds its operators, so no input
+can make the builder hang or recurse past Python's limit. The bounds are
+documented in docs/format.md ("Limits").
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from fractions import Fraction
+
+import sympy as sp
+
+from vibcalc import model as m
+from vibcalc.errors import ModelError, Source, Span
+from vibcalc.lang import nodes as syn
+from vibcalc.lang.functions import (
+    ALL_FUNCTIONS,
+    AXES,
+    GEOMETRY_FUNCTIONS,
+    SCALAR_FUNCTIONS,
+    TWO_ARGUMENT_FUNCTIONS,
+)
+
+TIME = sp.Symbol("t")
+MAX_EXPONENT = 1000  # |n| in x^n
+MAX_NUMBER_DIGITS = 60
+MAX_RESULT_DIGITS = 2000  # a number^number may not grow past this
+MAX_VALUE_DIGITS = 2000  # digits of any exact number built (numerator or denominator)
+MAX_EXPRESSION_NODES = 2000  # nodes of any value's expression tree
+MAX_EXPRESSION_DEPTH = 60  # levels of any value's expression tree
+_MAX_VALUE_BITS = int(MAX_VALUE_DIGITS * math.log2(10))
+
+RESERVED = {"O": "the origin", "t": "time", "pi": "the number π"}
+
+
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}" + ("" if n == 1 else "s")
+
+
+def _describe(value) -> str:
+    return "a point or vector" if isinstance(value, m.Vec) else "a number"
+
+
+def parameter_symbol(name: str, value=None) -> sp.Symbol:
+    """A parameter's symbol. Without a value it is taken as positive (masses,
+    lengths, stiffnesses), which lets sympy simplify √(k²) to k; with a value,
+    the sign of the value decides, so symbolic work stays true for it."""
+    if value is None or value > 0:
+        return sp.Symbol(name, positive=True)
+    if value < 0:
+        return sp.Symbol(name, negative=True)
+    return sp.Symbol(name, real=True)
+
+
+class _Entry:
+    __slots__ = ("kind", "span", "value")
+
+    def __init__(self, kind: str, value, span: Span):
+        self.kind = kind  # coordinate, parameter, let, point
+        self.value = value
+        self.span = span
+
+
+class Evaluator:
+    """The name table and the evaluation of syntax nodes against it."""
+
+    def __init__(self, source: Source):
+        self.source = source
+        self.names: dict[str, _Entry] = {}
+        self.declared_later: dict[str, Span] = {}
+        self.coordinates: list[m.Coordinate] = []
+        self.dimension: int | None = None
+        self.dimension_span: Span | None = None
+
+    # ---------------------------------------------------------------- errors
+    def error(self, message: str, span: Span | None, **kw) -> ModelError:
+        return ModelError(message, span, source=self.source, **kw)
+
+    # ----------------------------------------------------------------- names
+    def declare(self, name: str, span: Span, kind: str, value) -> None:
+        if name in RESERVED:
+            raise self.error(
+                f"'{name}' is predefined ({RESERVED[name]}) and cannot be redefined",
+                span,
+                hint="choose another name",
+            )
+        if name in ALL_FUNCTIONS:
+            raise self.error(
+                f"'{name}' is the name of a function and cannot be redefined",
+                span,
+                hint="choose another name",
+            )
+        if name in self.names:
+            first = self.names[name]
+            raise self.error(
+                f"'{name}' is declared twice",
+                span,
+                hint=f"it is already a {first.kind} on line {first.span.line}",
+            )
+        self.names[name] = _Entry(kind, value, span)
+
+    def undefined(self, name: str, span: Span) -> ModelError:
+        if name in self.declared_later:
+            line = self.declared_later[name].line
+            return self.error(
+                f"'{name}' is used before it is defined",
+                span,
+                hint=f"it is defined on line {line}; move that line up",
+            )
+        candidates = list(self.names) + list(RESERVED)
+        close = difflib.get_close_matches(name, candidates, n=1, cutoff=0.5)
+        if close:
+            hint = f"did you mean '{close[0]}'?"
+        else:
+            hint = "declare it in 'parameters:' or 'coordinates:', or define it with 'let' or 'point'"
+        return self.error(f"undefined name '{name}'", span, hint=hint, code="E201")
+
+    # ----------------------------------------------------------- expressions
+    def number(self, node: syn.Number):
+        digits = node.text.lower().split("e")[0].replace(".", "").lstrip("0")
+        exponent = int(node.text.lower().split("e")[1]) if "e" in node.text.lower() else 0
+        if len(digits) > MAX_NUMBER_DIGITS or abs(exponent) > 300:
+            raise self.error(
+                "number is too large or too precise",
+                node.span,
+                hint=f"at most {MAX_NUMBER_DIGITS} digits and exponents up to e300",
+            )
+        value = Fraction(node.text)
+        return sp.Rational(value.numerator, value.denominator)
+
+    def expr(self, node):
+        """Evaluate a syntax node to a sympy expression or a :class:`Vec`, within the bounds."""
+        method = getattr(self, "_expr_" + type(node).__name__)
+        value = method(node)
+        if not isinstance(node, (syn.Name, syn.Number)):
+            self.bound(value, node)
+        return value
+
+    def bound(self, value, node) -> None:
+        """Refuse values too large to work with: huge exact numbers, huge or deep trees.
+
+        Checked as each value is built, so chains of ``let`` lines that double a
+        value's size per line stop at once instead of running for minutes."""
+        parts = value.components if isinstance(value, m.Vec) else (value,)
+        nodes, deepest = 0, 0
+        stack = [(part, 1) for part in parts]
+        while stack:
+            item, depth = stack.pop()
+            nodes += 1
+            deepest = max(deepest, depth)
+            if item.is_Rational and max(abs(item.p), item.q).bit_length() > _MAX_VALUE_BITS:
+                raise self.error(
+                    f"this number is too large (more than {MAX_VALUE_DIGITS} digits)",
+                    node.span,
+                    hint="vibcalc bounds the numbers it builds so that an expression cannot hang it",
+                    code="E205",
+                )
+            if nodes > MAX_EXPRESSION_NODES or deepest > MAX_EXPRESSION_DEPTH:
+                raise self.error(
+                    f"this expression is too large (more than {MAX_EXPRESSION_NODES} terms"
+                    f" or {MAX_EXPRESSION_DEPTH} levels)",
+                    node.span,
+                    hint="write it in fewer, simpler terms; vibcalc bounds expressions so that none can hang it",
+                    code="E205",
+                )
+            stack.extend((arg, depth + 1) for arg in item.args)
+
+    def _expr_Number(self, node):
+        return self.number(node)
+
+    def _expr_Name(self, node: syn.Name):
+        name = node.id
+        if name == "pi":
+            return sp.pi
+        if name == "t":
+            return TIME
+        if name == "O":
+            return m.Vec(())
+        entry = self.names.get(name)
+        if entry is None:
+            if name in ALL_FUNCTIONS:
+                raise self.error(
+                    f"'{name}' is a function and needs arguments",
+                    node.span,
+                    hint=f"write {name}(...)",
+                )
+            raise self.undefined(name, node.span)
+        return entry.value
+
+    def _expr_Vector(self, node: syn.Vector):
+        items = []
+        for item in node.items:
+            value = self.expr(item)
+            if isinstance(value, m.Vec):
+                raise self.error(
+                    "a component of a vector must be a number, not a point",
+                    item.span,
+                    hint="write points as (x, y) with scalar components",
+                )
+            items.append(value)
+        if len(items) > 3:
+            raise self.error(f"a point has 2 or 3 components, not {len(items)}", node.span)
+        return m.Vec(tuple(items))
+
+    def _expr_Neg(self, node: syn.Neg):
+        value = self.expr(node.operand)
+        if isinstance(value, m.Vec):
+            return m.Vec(tuple(-c for c in value.components))
+        return -value
+
+    def _combine_vectors(self, node, left: m.Vec, right: m.Vec, sign: int) -> m.Vec:
+        if not left.components:
+            return right if sign > 0 else m.Vec(tuple(-c for c in right.components))
+        if not right.components:
+            return left
+        if len(left.components) != len(right.components):
+            raise self.error(
+                f"cannot combine a {len(left.components)}-D and a {len(right.components)}-D vector",
+                node.span,
+                hint="all points of a problem are either 2-D or 3-D",
+            )
+        return m.Vec(tuple(a + sign * b for a, b in zip(left.components, right.components)))
+
+    def _expr_BinOp(self, node: syn.BinOp):
+        left = self.expr(node.left)
+        right = self.expr(node.right)
+        lvec, rvec = isinstance(left, m.Vec), isinstance(right, m.Vec)
+        op = node.op
+        if op in "+-":
+            if lvec and rvec:
+                return self._combine_vectors(node, left, right, 1 if op == "+" else -1)
+            if lvec or rvec:
+                raise self.error(
+                    f"cannot {'add' if op == '+' else 'subtract'} {_describe(left)} and {_describe(right)}",
+                    node.span,
+                    hint="use P.x, P.y or P.z for a point's components",
+                )
+            return left + right if op == "+" else left - right
+        if op == "*":
+            if lvec and rvec:
+                raise self.error("cannot multiply two vectors", node.span, hint="use dot(u, v)")
+            if lvec:
+                return m.Vec(tuple(c * right for c in left.components))
+            if rvec:
+                return m.Vec(tuple(left * c for c in right.components))
+            return left * right
+        if op == "/":
+            if rvec:
+                raise self.error("cannot divide by a vector", node.right.span)
+            if right == 0:
+                raise self.error("division by zero", node.right.span)
+            if lvec:
+                return m.Vec(tuple(c / right for c in left.components))
+            return left / right
+        # power
+        if lvec or rvec:
+            raise self.error(
+                "cannot raise a vector to a power, or by one",
+                node.span,
+                hint="use norm(v)^2 or dot(v, v)",
+            )
+        return self.power(node, left, right)
+
+    def power(self, node: syn.BinOp, base, exponent):
+        if exponent.is_number:
+            value = complex(exponent.evalf(20))
+            if abs(value) > MAX_EXPONENT:
+                raise self.error(
+                    f"exponent is too large (|exponent| ≤ {MAX_EXPONENT})",
+                    node.right.span,
+                    hint="vibcalc bounds powers so that an expression cannot hang it",
+                )
+            if base.is_number and base != 0:
+                size = abs(value.real) * abs(math.log10(abs(complex(base.evalf(20)))) or 1)
+                if size > MAX_RESULT_DIGITS:
+                    raise self.error(
+                        "this power is too large to compute",
+                        node.span,
+                        hint=f"results are bounded to about 10^{MAX_RESULT_DIGITS}",
+                    )
+            if base == 0 and value.real < 0:
+                raise self.error("division by zero (0 to a negative power)", node.span)
+        return sp.Pow(base, exponent)
+
+    def _expr_Call(self, node: syn.Call):
+        name = node.func
+        args = [self.expr(a) for a in node.args]
+        wanted = (
+            1 if name in SCALAR_FUNCTIONS else 2 if name in TWO_ARGUMENT_FUNCTIONS else GEOMETRY_FUNCTIONS.get(name)
+        )
+        if wanted is None:
+            close = difflib.get_close_matches(name, sorted(ALL_FUNCTIONS), n=1, cutoff=0.5)
+            if name in self.names:
+                hint = "multiplication is written with '*': " + f"{name}*(...)"
+            elif close:
+                hint = f"did you mean '{close[0]}'?"
+            else:
+                hint = "functions: " + ", ".join(sorted(ALL_FUNCTIONS))
+            raise self.error(f"unknown function '{name}'", node.func_span, hint=hint)
+        if len(args) != wanted:
+            raise self.error(
+                f"{name}() takes {_plural(wanted, 'argument')}, not {len(args)}",
+                node.span,
+            )
+        if name in GEOMETRY_FUNCTIONS:
+            return self.geometry(node, name, args)
+        for arg, arg_node in zip(args, node.args):
+            if isinstance(arg, m.Vec):
+                raise self.error(
+                    f"{name}() takes numbers, not a point or vector",
+                    arg_node.span,
+                    hint="use norm(v) or dist(A, B) for lengths",
+                )
+        if name in SCALAR_FUNCTIONS:
+            if name == "log" and args[0] == 0:
+                raise self.error("log(0) is undefined", node.span)
+            return SCALAR_FUNCTIONS[name](args[0])
+        return TWO_ARGUMENT_FUNCTIONS[name](*args)
+
+    def geometry(self, node: syn.Call, name: str, args):
+        for arg, arg_node in zip(args, node.args):
+            if not isinstance(arg, m.Vec):
+                raise self.error(
+                    f"{name}() takes points or vectors, not a number",
+                    arg_node.span,
+                    hint="a point is written (x, y) or named with 'point'",
+                )
+        if name == "norm":
+            return sp.sqrt(sum(c**2 for c in args[0].components))
+        if name == "dist":
+            diff = self._combine_vectors(node, args[1], args[0], -1)
+            return sp.sqrt(sum(c**2 for c in diff.components))
+        a, b = args
+        if not a.components or not b.components:
+            return sp.Integer(0)
+        if len(a.components) != len(b.components):
+            raise self.error("dot() of vectors of different dimensions", node.span)
+        return sum(x * y for x, y in zip(a.components, b.components))
+
+    def _expr_Component(self, node: syn.Component):
+        value = self.expr(node.operand)
+        if not isinstance(value, m.Vec):
+            raise self.error(f"'.{node.axis}' takes a point or vector, not a number", node.operand.span)
+        if node.axis not in AXES:
+            raise self.error(
+                f"unknown component '.{node.axis}'",
+                node.axis_span,
+                hint="components are .x, .y and .z",
+            )
+        index = AXES[node.axis]
+        if not value.components:
+            return sp.Integer(0)
+        if index >= len(value.components):
+            raise self.error(
+                f"a {len(value.components)}-D point has no '.{node.axis}' component",
+                node.axis_span,
+            )
+        return value.components[index]
+
+    def _expr_Derivative(self, node: syn.Derivative):
+        value = self.expr(node.operand)
+        parts = value.components if isinstance(value, m.Vec) else (value,)
+        moving = any(p.has(TIME) for p in parts)
+        if not moving:
+            params = sorted({str(s) for p in parts for s in p.free_symbols})
+            if params:
+                raise self.error(
+                    f"derivative of a parameter ('{params[0]}' is constant in time)",
+                    node.span,
+                    hint="only coordinates and expressions of them change with time",
+                )
+            raise self.error("derivative of a constant", node.span)
+        if isinstance(value, m.Vec):
+            return m.Vec(tuple(sp.diff(c, TIME, node.order) for c in value.components))
+        return sp.diff(value, TIME, node.order)

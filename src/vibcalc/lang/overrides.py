@@ -1,0 +1,70 @@
+"""``--set name=value`` and ``--about name=value``: values from the command line.
+
+Their text is parsed with the problem language's own expression parser (never
+``eval``) and reported against a source named after the option, so an error
+points into the option (``--set k=2x:1:2: error: ...``).
+"""
+
+from __future__ import annotations
+
+import difflib
+from contextlib import contextmanager
+from typing import TYPE_CHECKING
+
+from vibcalc.errors import Source, UsageError, VibcalcError
+from vibcalc.lang import syntax as syn
+
+if TYPE_CHECKING:  # pragma: no cover
+    from vibcalc.lang.build import Builder
+
+
+@contextmanager
+def _reporting_against(builder: Builder, source: Source):
+    saved, builder.source = builder.source, source
+    try:
+        yield
+    except VibcalcError as exc:
+        exc.source = source
+        raise
+    finally:
+        builder.source = saved
+
+
+def override_value(builder: Builder, name: str):
+    """The value given on the command line (``--set name=text``)."""
+    text = builder.overrides[name]
+    source = Source(f"--set {name}={text}", text)
+    with _reporting_against(builder, source):
+        node = syn.parse_expression(text, source)
+        return builder.parameter_value(node, name)
+
+
+def check_overrides(builder: Builder) -> None:
+    """Every ``--set`` name must be a parameter of the file."""
+    known = [p.name for p in builder.parameters]
+    for name in builder.overrides:
+        if name not in known:
+            close = difflib.get_close_matches(name, known, n=1)
+            raise UsageError(
+                f"--set {name}=...: '{name}' is not a parameter of {builder.source.name}",
+                hint=f"did you mean '{close[0]}'?" if close else "its parameters are: " + (", ".join(known) or "none"),
+                code="E401",
+            )
+
+
+def apply_about_overrides(builder: Builder) -> None:
+    """``--about name=value``: starting values that replace the file's 'about'."""
+    coordinates = [c.name for c in builder.coordinates]
+    for name, text in builder.about_overrides.items():
+        entry = builder.names.get(name)
+        if entry is None or entry.kind != "coordinate":
+            close = difflib.get_close_matches(name, coordinates, n=1)
+            raise UsageError(
+                f"--about {name}=...: '{name}' is not a coordinate of {builder.source.name}",
+                hint=f"did you mean '{close[0]}'?" if close else "its coordinates are: " + ", ".join(coordinates),
+                code="E402",
+            )
+        source = Source(f"--about {name}={text}", text)
+        with _reporting_against(builder, source):
+            node = syn.parse_expression(text, source)
+            builder.about[name] = builder.about_value(node, name)

@@ -1,0 +1,117 @@
+"""Bounds on what is read and parsed: file size, line length, characters, nesting.
+
+A problem file is a few kilobytes; these limits (documented with their reasons
+in docs/format.md, "Limits") make every input end quickly with a clean error,
+whatever is thrown at vibcalc (``/dev/zero``, a binary, a generated monster).
+"""
+
+from __future__ import annotations
+
+import re
+from typing import BinaryIO
+
+from vibcalc.errors import ParseError, Source, Span, escape
+
+MAX_FILE_BYTES = 10 * 1024 * 1024  # 10 MB
+MAX_LINES = 20_000
+MAX_LINE_LENGTH = 1000
+MAX_NESTING = 40
+MAX_OPERATORS = 250  # + - * / ^ and ' in one line
+
+# Control characters, the Unicode line/paragraph separators and the bidi
+# overrides: they can hide text from `cat` and editors. Tab is allowed.
+_FORBIDDEN = re.compile("[\x00-\x08\x0a-\x1f\x7f-\x9f\u2028\u2029\u202a-\u202e\u2066-\u2069]")
+_OPERATOR = re.compile(r"\*\*|[-+*/^']")
+
+
+def read_bounded(stream: BinaryIO, name: str, limit: int = MAX_FILE_BYTES) -> str:
+    """Read at most ``limit`` bytes of a problem (a file or stdin) as UTF-8 text.
+
+    Reads ``limit + 1`` bytes at most, so ``/dev/zero`` or ``/dev/urandom`` end
+    at once; refuses text beyond the limit, NUL bytes and anything not UTF-8.
+    cli.py calls ``read_bounded(open(name, 'rb'), name)`` or
+    ``read_bounded(sys.stdin.buffer, '<stdin>')``."""
+    where = Source(name, "")
+    data = stream.read(limit + 1)
+    if len(data) > limit:
+        raise ParseError(
+            f"is larger than {limit // (1024 * 1024)} MB; a problem file is a few kilobytes",
+            source=where,
+            hint="is this the right file?",
+            code="E108",
+        )
+    if b"\x00" in data:
+        raise ParseError("is not a text file (it contains NUL bytes)", source=where, code="E108")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise ParseError(f"is not UTF-8 text (byte {exc.start + 1}, line {line})", source=where, code="E108") from None
+
+
+def check_characters(source: Source) -> None:
+    """Refuse control characters anywhere, comments included, with their place.
+
+    Only \\n, \\r\\n and \\r end a line (see :func:`vibcalc.errors.split_lines`);
+    a \\x1c, U+0085 or ESC inside a comment would otherwise hide a statement
+    from ``cat`` and ``grep``, or act on the terminal."""
+    if len(source.lines) > MAX_LINES:
+        raise ParseError(
+            f"the file has more than {MAX_LINES} lines",
+            Span(MAX_LINES + 1, 1, 2),
+            source=source,
+            hint="a problem file is a few dozen lines; is this the right file?",
+            code="E103",
+        )
+    for number, line in enumerate(source.lines, start=1):
+        if len(line) > MAX_LINE_LENGTH:
+            raise ParseError(
+                f"line is too long ({len(line)} characters, at most {MAX_LINE_LENGTH})",
+                Span(number, MAX_LINE_LENGTH + 1, MAX_LINE_LENGTH + 2),
+                source=source,
+                hint="split the expression with 'let' definitions",
+                code="E103",
+            )
+        match = _FORBIDDEN.search(line)
+        if match:
+            col = match.start() + 1
+            raise ParseError(
+                f"control character {escape(match.group())} in the text",
+                Span(number, col, col + 1),
+                source=source,
+                hint="only tabs and line breaks may appear besides printable text; remove it",
+                code="E104",
+            )
+
+
+def check_line_size(text: str, line: int) -> None:
+    """Bounds that keep parsing and building a line from recursing too deep."""
+    if len(text) > MAX_LINE_LENGTH:
+        raise ParseError(
+            f"line is too long ({len(text)} characters, at most {MAX_LINE_LENGTH})",
+            Span(line, MAX_LINE_LENGTH + 1, MAX_LINE_LENGTH + 2),
+            hint="split the expression with 'let' definitions",
+            code="E103",
+        )
+    depth = 0
+    for index, char in enumerate(text):
+        depth += char == "("
+        depth -= char == ")"
+        if depth > MAX_NESTING:
+            raise ParseError(
+                f"brackets are nested too deeply (more than {MAX_NESTING} levels)",
+                Span(line, index + 1, index + 2),
+                hint="split the expression with 'let' definitions",
+                code="E103",
+            )
+    operators = 0
+    for match in _OPERATOR.finditer(text):
+        operators += 1
+        if operators > MAX_OPERATORS:
+            col = match.start() + 1
+            raise ParseError(
+                f"too many operators in one line (more than {MAX_OPERATORS})",
+                Span(line, col, col + 1),
+                hint="split the expression with 'let' definitions",
+                code="E103",
+            )

@@ -1,0 +1,102 @@
+"""Typed evaluation: a value that must be a number, a point, or a constant.
+
+The statement handlers ask for "a mass" or "the position of a body"; these
+checks say in those words what is wrong (a vector where a number belongs, a
+velocity in a stiffness, a coordinate in a parameter value).
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from vibcalc import model as m
+from vibcalc.errors import Span
+from vibcalc.lang.evaluate import TIME, Evaluator
+
+
+class TypedEvaluator(Evaluator):
+    """:class:`Evaluator` with the checks of what kind of value a place takes."""
+
+    def scalar(self, node, what: str, *, velocities=False, coordinates=True, time=True):
+        value = self.expr(node)
+        if isinstance(value, m.Vec):
+            raise self.error(
+                f"{what} must be a number, not a point or vector",
+                node.span,
+                hint="use P.x, norm(v) or dist(A, B) to get a number from points",
+            )
+        self.check_dependence(node, value, what, velocities, coordinates, time)
+        return value
+
+    def vector(self, node, what: str, *, time=True):
+        value = self.expr(node)
+        if not isinstance(value, m.Vec):
+            raise self.error(
+                f"{what} must be a point or vector, not a number",
+                node.span,
+                hint="a point is written (x, y) or (x, y, z), or named with 'point'",
+            )
+        for component in value.components:
+            self.check_dependence(node, component, what, False, True, time)
+        self.note_dimension(value, node.span)
+        return value
+
+    def position(self, node, what: str):
+        value = self.expr(node)
+        if isinstance(value, m.Vec):
+            return self.vector(node, what)
+        self.check_dependence(node, value, what, False, True, True)
+        return value
+
+    def check_dependence(self, node, value, what, velocities, coordinates, time):
+        if not velocities and value.has(sp.Derivative):
+            raise self.error(
+                f"{what} cannot depend on velocities",
+                node.span,
+                hint="velocities (x') belong in 'kinetic', 'damper ... rate' and forces",
+            )
+        if not coordinates:
+            moving = [f for f in value.atoms(sp.core.function.AppliedUndef)]
+            if moving:
+                raise self.error(
+                    f"{what} cannot depend on the coordinate '{moving[0].func.__name__}'",
+                    node.span,
+                )
+        if not time and value.has(TIME):
+            raise self.error(f"{what} cannot depend on time", node.span)
+
+    def note_dimension(self, vec: m.Vec, span: Span) -> None:
+        dim = vec.dimension
+        if dim is None:
+            return
+        if dim < 2:
+            raise self.error(
+                "a point has 2 or 3 components",
+                span,
+                hint="a position along one line is written as a number, e.g. 'mass m at x'",
+            )
+        if self.dimension is None:
+            self.dimension, self.dimension_span = dim, span
+        elif dim != self.dimension:
+            raise self.error(
+                f"this point is {dim}-D but the problem is {self.dimension}-D",
+                span,
+                hint=f"the first {self.dimension}-D point is on line {self.dimension_span.line}",
+            )
+
+    def constant(self, node, what: str):
+        """A parameter value or an 'about' value: no coordinates, no time."""
+        value = self.expr(node)
+        if isinstance(value, m.Vec):
+            raise self.error(f"{what} must be a number, not a point", node.span)
+        moving = value.atoms(sp.core.function.AppliedUndef)
+        if moving or value.has(sp.Derivative):
+            name = next(iter(moving)).func.__name__ if moving else "a velocity"
+            raise self.error(
+                f"{what} refers to the coordinate '{name}'",
+                node.span,
+                hint="a value must be a constant expression of numbers and parameters",
+            )
+        if value.has(TIME):
+            raise self.error(f"{what} cannot depend on time", node.span)
+        return value
