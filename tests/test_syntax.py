@@ -190,3 +190,174 @@ def test_statements_parse_to_typed_nodes_with_options_in_any_order():
     assert isinstance(about, nodes.About) and about.bindings[0].name == "x"
     with pytest.raises(VibcalcError, match="'length' is given twice"):
         parse(Source("p", "spring k between P and Q length L length L"))
+
+
+# ---- hostile input (issue 14): every input ends quickly with a clean error ---------------------
+
+HOSTILE_HEAD = "coordinates: x\nparameters: m = 1, k = 4\nmass m at x\nspring k stretch x\n"
+
+
+def _chain(first: str, step: str, count: int) -> str:
+    return HOSTILE_HEAD + first + "\n" + "".join(step.format(i=i, j=i + 1) + "\n" for i in range(count))
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        (_chain("let b0 = 10^200", "let b{j} = b{i}*b{i}", 18), "number is too large"),
+        (_chain("let a0 = x", "let a{j} = (a{i}+x)*(a{i}-x)", 22), "expression is too large"),
+        (_chain("let a0 = x", "let a{j} = sin(a{i})", 200), "nested more than"),
+        (_chain("let a0 = x", "let a{j} = a{i}^2", 200), "exponent is too large"),
+        (_chain("let a0 = x", "let a{j} = a{i} + x*a{i}", 200), "expression is too large"),
+        (HOSTILE_HEAD + "potential " + "+".join(["x"] * 481), "too many operators"),
+        (HOSTILE_HEAD + "potential " + "-" * 500 + "x", "too many operators"),
+        (HOSTILE_HEAD + "potential " + "^".join(["x"] * 240), "expression is too large"),
+        ("coordinates: x\nparameters: m = 9^999*9^999*9^999*9^999*9^999\n", "number is too large"),
+        ("coordinates: x\nparameters: k = 800 + sqrt(-1)*1e-13\n", "not a real number"),
+    ],
+    ids=["square-chain", "product-chain", "sin-200-deep", "power-chain", "sum-chain", "480-operators",
+         "500-minus", "power-tower", "9^999-product", "tiny-imaginary"],
+)
+def test_values_and_expressions_are_bounded(text, message):
+    import time
+
+    start = time.perf_counter()
+    with pytest.raises(VibcalcError, match=message):
+        load(text, "p.txt")
+    assert time.perf_counter() - start < 5
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "potential " + "+".join(["x"] * 240),
+        "potential " + "-" * 240 + "x",
+        "potential " + "*".join(["x"] * 240),
+        "let a0 = x\n" + "".join(f"let a{i + 1} = -(a{i})\n" for i in range(200)),
+    ],
+    ids=["240-plus", "240-minus", "240-times", "200-let-nesting"],
+)
+def test_long_but_allowed_lines_build_without_recursion_errors(text):
+    load(HOSTILE_HEAD + text, "p.txt")
+
+
+@pytest.mark.parametrize(
+    "about, message",
+    [({"x": "1e300"}, "too large"), ({"x": "sqrt(-1)"}, "not a real number"), ({"x": "acos(2)"}, "not a real")],
+)
+def test_about_values_must_be_real_and_finite(about, message):
+    with pytest.raises(VibcalcError, match=message) as info:
+        load(HOSTILE_HEAD, "p.txt", about=about)
+    assert info.value.format().startswith(f"--about x={about['x']}:1:1: error:")
+
+
+def test_about_in_the_file_is_checked_the_same_way():
+    with pytest.raises(VibcalcError, match="not a real number"):
+        load(HOSTILE_HEAD + "about x = sqrt(-1)", "p.txt")
+
+
+@pytest.mark.parametrize("device", ["/dev/zero", "/dev/urandom"])
+def test_endless_devices_end_quickly_and_cleanly(device):
+    import os
+    import time
+
+    from vibcalc.lang.reading import read_bounded
+
+    if not os.path.exists(device):
+        pytest.skip(f"no {device} here")
+    start = time.perf_counter()
+    with open(device, "rb") as handle, pytest.raises(VibcalcError) as info:
+        read_bounded(handle, device)
+    assert time.perf_counter() - start < 5
+    assert info.value.format().startswith(f"{device}: error: ")
+
+
+def test_reading_is_capped_and_checked():
+    import io
+
+    from vibcalc.lang.reading import MAX_FILE_BYTES, read_bounded
+
+    class Counting(io.BytesIO):
+        asked: list[int] = []
+
+        def read(self, size=-1):
+            self.asked.append(size)
+            return super().read(size)
+
+    big = Counting(b"# " + b"x" * MAX_FILE_BYTES)
+    with pytest.raises(VibcalcError, match="larger than 10 MB") as info:
+        read_bounded(big, "-")
+    assert big.asked == [MAX_FILE_BYTES + 1]
+    assert info.value.format().startswith("<stdin>: error: is larger than 10 MB")
+    with pytest.raises(VibcalcError, match=r"not UTF-8 text \(byte 4, line 2\)"):
+        read_bounded(io.BytesIO(b"a\nb\xff"), "p.txt")
+    assert read_bounded(io.StringIO("coordinates: x\n"), "-") == "coordinates: x\n"
+    assert read_bounded(io.BytesIO("θ\n".encode()), "p.txt") == "θ\n"
+
+
+def test_the_first_over_long_line_stops_the_parse():
+    text = "coordinates: " + ", ".join(f"q{i}" for i in range(1000))
+    with pytest.raises(VibcalcError) as info:
+        load(text + "\n" + "x" * 10**6, "p.txt")
+    message = info.value.format()
+    assert message.startswith("p.txt:1:1001: error: line is too long (5901 characters, at most 1000)")
+    first, caret = message.splitlines()[1:3]
+    assert len(first) < 140 and first.count("\u2026") == 2
+    assert first[caret.index("^")] == text[1000]  # the caret still points at column 1001
+
+
+@pytest.mark.parametrize(
+    "text, line, col, char",
+    [
+        (HOSTILE_HEAD + "# from the catalogue\x1cspring 1e6 stretch x\n", 5, 21, "\\x1c"),
+        (HOSTILE_HEAD + "# a comment\x85spring 1e6 stretch x\n", 5, 12, "\\x85"),
+        ("title: a\x1b]0;owned\x07\n" + HOSTILE_HEAD, 1, 9, "\\x1b"),
+        (HOSTILE_HEAD + "spring k\x0bstretch x\n", 5, 9, "\\x0b"),
+        (HOSTILE_HEAD + "# ok \u2028spring 1e6 stretch x\n", 5, 6, "\\u2028"),
+        (HOSTILE_HEAD + "potential x # \u202e hidden\n", 5, 15, "\\u202e"),
+    ],
+    ids=["x1c-in-comment", "nel-in-comment", "esc-bel-in-title", "vertical-tab", "line-separator", "bidi-override"],
+)
+def test_control_characters_are_refused_where_they_stand(text, line, col, char):
+    with pytest.raises(VibcalcError) as info:
+        load(text, "p.txt")
+    message = info.value.format()
+    assert message.startswith(f"p.txt:{line}:{col}: error: control character {char} in the text")
+    assert "\x1b" not in message and "\x07" not in message and "\x85" not in message
+
+
+def test_lines_are_counted_as_cat_counts_them():
+    # \n, \r\n and \r end lines; the error on the last line is reported at line 6 of `cat -A`
+    text = "coordinates: x\r\nparameters: m = 1, k = 4\rmass m at x\nspring k stretch x\r\n# note\nspring kk stretch x\n"
+    with pytest.raises(VibcalcError) as info:
+        load(text, "p.txt")
+    assert info.value.format().startswith("p.txt:6:8: error: undefined name 'kk'")
+
+
+def test_echoed_option_text_is_escaped():
+    with pytest.raises(VibcalcError) as info:
+        load(HOSTILE_HEAD, "p.txt", overrides={"k": "\x1b]0;owned\x07"})
+    message = info.value.format()
+    assert "\x1b" not in message and "\x07" not in message
+    assert message.startswith("--set k=\\x1b]0;owned\\x07:1:1: error: control character \\x1b")
+
+
+def test_long_lines_are_shown_as_a_window_around_the_caret():
+    from vibcalc.errors import Source, Span, VibcalcError as Error
+
+    line = "a" * 300 + "BAD" + "b" * 300
+    message = Error("bad", Span(1, 301, 304), source=Source("p.txt", line)).format()
+    shown, caret = message.splitlines()[1:]
+    assert shown.startswith("  1 | \u2026") and shown.endswith("\u2026")
+    assert len(shown) <= 6 + 2 + 120
+    assert shown[caret.index("^"): caret.index("^") + 3] == "BAD" and caret.count("^") == 3
+    short = Error("bad", Span(1, 3, 4), source=Source("p.txt", "ab\x1bc")).format()
+    assert short.splitlines()[1:] == ["  1 | ab\\x1bc", "    |   ^^^^"]
+
+
+def test_too_many_lines_are_refused_before_parsing():
+    from vibcalc.lang.reading import MAX_LINES
+
+    with pytest.raises(VibcalcError, match=f"more than {MAX_LINES} lines") as info:
+        load("coordinates: x\n" * (MAX_LINES + 1), "p.txt")
+    assert info.value.span.line == MAX_LINES + 1

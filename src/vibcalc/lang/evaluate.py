@@ -161,10 +161,19 @@ class Evaluator:
                     hint="vibcalc bounds the numbers it builds so that an expression cannot hang it",
                     code="E205",
                 )
-            if nodes > MAX_EXPRESSION_NODES or deepest > MAX_EXPRESSION_DEPTH:
+            if item.is_Pow and item.exp.is_Number and abs(item.exp) > MAX_EXPONENT:
                 raise self.error(
-                    f"this expression is too large (more than {MAX_EXPRESSION_NODES} terms"
-                    f" or {MAX_EXPRESSION_DEPTH} levels)",
+                    f"exponent is too large (|exponent| ≤ {MAX_EXPONENT})",
+                    node.span,
+                    hint="vibcalc bounds powers so that an expression cannot hang it",
+                    code="E205",
+                )
+            if nodes > MAX_EXPRESSION_NODES or deepest > MAX_EXPRESSION_DEPTH:
+                size = f"more than {MAX_EXPRESSION_NODES} terms" if nodes > MAX_EXPRESSION_NODES else (
+                    f"nested more than {MAX_EXPRESSION_DEPTH} levels deep"
+                )
+                raise self.error(
+                    f"this expression is too large ({size})",
                     node.span,
                     hint="write it in fewer, simpler terms; vibcalc bounds expressions so that none can hang it",
                     code="E205",

@@ -8,12 +8,12 @@ whatever is thrown at vibcalc (``/dev/zero``, a binary, a generated monster).
 from __future__ import annotations
 
 import re
-from typing import BinaryIO
+from typing import BinaryIO, TextIO
 
 from vibcalc.errors import ParseError, Source, Span, escape
 
 MAX_FILE_BYTES = 10 * 1024 * 1024  # 10 MB
-MAX_LINES = 20_000
+MAX_LINES = 5000
 MAX_LINE_LENGTH = 1000
 MAX_NESTING = 40
 MAX_OPERATORS = 250  # + - * / ^ and ' in one line
@@ -24,15 +24,20 @@ _FORBIDDEN = re.compile("[\x00-\x08\x0a-\x1f\x7f-\x9f\u2028\u2029\u202a-\u202e\u
 _OPERATOR = re.compile(r"\*\*|[-+*/^']")
 
 
-def read_bounded(stream: BinaryIO, name: str, limit: int = MAX_FILE_BYTES) -> str:
+def read_bounded(stream: BinaryIO | TextIO, name: str, limit: int = MAX_FILE_BYTES) -> str:
     """Read at most ``limit`` bytes of a problem (a file or stdin) as UTF-8 text.
 
     Reads ``limit + 1`` bytes at most, so ``/dev/zero`` or ``/dev/urandom`` end
     at once; refuses text beyond the limit, NUL bytes and anything not UTF-8.
-    cli.py calls ``read_bounded(open(name, 'rb'), name)`` or
-    ``read_bounded(sys.stdin.buffer, '<stdin>')``."""
-    where = Source(name, "")
+    A text stream is read through its binary buffer when it has one. cli.py
+    calls ``read_bounded(env.stdin, "-")`` and, for a file,
+    ``with open(name, "rb") as handle: return read_bounded(handle, name)``."""
+    where = Source("<stdin>" if name == "-" else name, "")
+    stream = getattr(stream, "buffer", stream)
     data = stream.read(limit + 1)
+    if isinstance(data, str):  # a text stream without a buffer (tests, notebooks)
+        text = data
+        data = text.encode("utf-8", "surrogatepass")
     if len(data) > limit:
         raise ParseError(
             f"is larger than {limit // (1024 * 1024)} MB; a problem file is a few kilobytes",
@@ -46,7 +51,9 @@ def read_bounded(stream: BinaryIO, name: str, limit: int = MAX_FILE_BYTES) -> st
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = data[: exc.start].count(b"\n") + 1
-        raise ParseError(f"is not UTF-8 text (byte {exc.start + 1}, line {line})", source=where, code="E108") from None
+        raise ParseError(
+            f"is not UTF-8 text (byte {exc.start + 1}, line {line})", source=where, code="E108"
+        ) from None
 
 
 def check_characters(source: Source) -> None:
