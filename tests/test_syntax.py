@@ -361,3 +361,63 @@ def test_too_many_lines_are_refused_before_parsing():
     with pytest.raises(VibcalcError, match=f"more than {MAX_LINES} lines") as info:
         load("coordinates: x\n" * (MAX_LINES + 1), "p.txt")
     assert info.value.span.line == MAX_LINES + 1
+
+
+# ---- parser tables (issue 11): shipped in the package, never a pickle -----------------------------
+
+
+def test_shipped_parser_tables_match_the_grammar_and_lark():
+    import lark
+
+    from vibcalc.lang import _grammar_tables as shipped
+    from vibcalc.lang import tables
+
+    assert shipped.GRAMMAR_SHA256 == tables.grammar_digest(), "grammar.lark changed: run python -m vibcalc.lang.tables"
+    assert shipped.LARK_VERSION == lark.__version__, "lark changed: run python -m vibcalc.lang.tables"
+    # (lark numbers its states differently from run to run, so the text itself is not compared;
+    # the next test compares what the tables do)
+
+
+def test_the_shipped_parser_parses_as_one_built_from_the_grammar():
+    from lark import Lark
+
+    from vibcalc.lang import tables
+
+    from conftest import PROBLEMS
+
+    fresh = Lark(tables.GRAMMAR.read_text(encoding="utf-8"), cache=False, **tables.OPTIONS)
+    lines = ["spring k between (0, 0) and P along -y length l0", "about x = -2^-3^2, theta = pi/2",
+             "kinetic m*(x'^2 + (r*theta')**2)/2 + P.x", "force F*cos(Omega*t) on x"]
+    for problem in PROBLEMS:
+        lines += [line.split("#")[0] for line in problem.read_text(encoding="utf-8").splitlines()
+                  if line.split("#")[0].strip() and not line.startswith("title")]
+    for line in lines:
+        assert tables.parser().parse(line, start="start") == fresh.parse(line, start="start")
+    for bad in ["mass m at", "spring 2k stretch x", "mass m at (x, y"]:
+        errors = []
+        for parser in (tables.parser(), fresh):
+            try:
+                parser.parse(bad, start="start")
+            except Exception as exc:  # noqa: BLE001 - comparing lark's own exceptions
+                errors.append((type(exc), getattr(exc, "column", None), sorted(getattr(exc, "expected", ()))))
+        assert len(errors) == 2 and errors[0] == errors[1]
+
+
+def test_no_pickle_and_no_cache_file_anywhere(tmp_path, monkeypatch):
+    import re
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    import vibcalc.lang
+
+    for path in Path(vibcalc.lang.__file__).parent.glob("*.py"):
+        text = path.read_text(encoding="utf-8")
+        assert not re.search(r"import pickle|pickle\.load|cache=True|cache=_", text), path.name
+    # a fresh process that parses writes nothing in the cache or temporary directories
+    env = {"XDG_CACHE_HOME": str(tmp_path / "cache"), "HOME": str(tmp_path), "TMPDIR": str(tmp_path / "tmp"),
+           "PATH": "/usr/bin:/bin"}
+    (tmp_path / "tmp").mkdir()
+    code = "from vibcalc.lang.build import load; load('coordinates: x\\nmass 1 at x\\nspring 1 stretch x\\n')"
+    subprocess.run([sys.executable, "-c", code], env=env, check=True)
+    assert list((tmp_path / "tmp").iterdir()) == [] and not (tmp_path / "cache").exists()
