@@ -13,208 +13,208 @@ H = "coordinates: x\nparameters: m = 1, k = 4\n"
 CASES = [
     pytest.param(
         H + "mass m at x\ncable k between 0 and x",
-        "p.txt:4:17: error: a cable joins two points\n  4 | cable k between 0 and x\n    |                 ^\n"
+        "p.txt:4:17: error: a cable joins two points [E202]\n  4 | cable k between 0 and x\n    |                 ^\n"
         "  hint: write its ends as points, e.g. 'cable Tn between (0, 0) and P'",
         id="cable-scalar-ends",
     ),
     pytest.param(
         'masss m at x',
-        "p.txt:1:1: error: unknown statement 'masss'\n  1 | masss m at x\n    | ^^^^^\n  hint: did you mean 'mass'?",
+        "p.txt:1:1: error: unknown statement 'masss' [E106]\n  1 | masss m at x\n    | ^^^^^\n  hint: did you mean 'mass'?",
         id='unknown-statement',
     ),
     pytest.param(
         H + 'mass m at x\nspring kk stretch x',
-        "p.txt:4:8: error: undefined name 'kk'\n  4 | spring kk stretch x\n    |        ^^\n  hint: did you mean 'k'?",
+        "p.txt:4:8: error: undefined name 'kk' [E201]\n  4 | spring kk stretch x\n    |        ^^\n  hint: did you mean 'k'?",
         id='undefined-name',
     ),
     pytest.param(
         'coordinates: x\nmass m at x\nparameters: m',
-        "p.txt:2:6: error: 'm' is used before it is defined\n  2 | mass m at x\n    |      ^\n  hint: it is defined on line 3; move that line up",
+        "p.txt:2:6: error: 'm' is used before it is defined [E201]\n  2 | mass m at x\n    |      ^\n  hint: it is defined on line 3; move that line up",
         id='used-before-defined',
     ),
     pytest.param(
         'coordinates: x, x',
-        "p.txt:1:17: error: 'x' is declared twice\n  1 | coordinates: x, x\n    |                 ^\n  hint: it is already a coordinate on line 1",
+        "p.txt:1:17: error: 'x' is declared twice [E201]\n  1 | coordinates: x, x\n    |                 ^\n  hint: it is already a coordinate on line 1",
         id='declared-twice',
     ),
     pytest.param(
         'coordinates: x\nparameters: x',
-        "p.txt:2:13: error: 'x' is declared twice\n  2 | parameters: x\n    |             ^\n  hint: it is already a coordinate on line 1",
+        "p.txt:2:13: error: 'x' is declared twice [E201]\n  2 | parameters: x\n    |             ^\n  hint: it is already a coordinate on line 1",
         id='param-and-coordinate',
     ),
     pytest.param(
         'coordinates: x, y\nparameters: m\nmass m at x',
-        "p.txt:1:17: error: nothing depends on the coordinate 'y'\n  1 | coordinates: x, y\n    |                 ^\n  hint: use it in a position, an element or a constraint, or remove it",
+        "p.txt:1:17: error: nothing depends on the coordinate 'y' [E207]\n  1 | coordinates: x, y\n    |                 ^\n  hint: use it in a position, an element or a constraint, or remove it",
         id='unused-coordinate',
     ),
     pytest.param(
         'coordinates: x\nparameters: m = x',
-        "p.txt:2:17: error: the value of 'm' refers to the coordinate 'x'\n  2 | parameters: m = x\n    |                 ^\n  hint: a value must be a constant expression of numbers and parameters",
+        "p.txt:2:17: error: the value of 'm' refers to the coordinate 'x' [E202]\n  2 | parameters: m = x\n    |                 ^\n  hint: a value must be a constant expression of numbers and parameters",
         id='value-refers-to-coordinate',
     ),
     pytest.param(
         'coordinates: x\nparameters: d, J = pi*d^4/32',
-        "p.txt:2:20: error: the value of 'J' refers to 'd', which has no value\n  2 | parameters: d, J = pi*d^4/32\n    |                    ^^^^^^^^^\n  hint: give 'd' a value first, or leave 'J' without one",
+        "p.txt:2:20: error: the value of 'J' refers to 'd', which has no value [E204]\n  2 | parameters: d, J = pi*d^4/32\n    |                    ^^^^^^^^^\n  hint: give 'd' a value first, or leave 'J' without one",
         id='value-refers-to-symbol',
     ),
     pytest.param(
         'coordinates: x\nparameters: m = sqrt(-1)',
-        "p.txt:2:17: error: the value of 'm' is not a real number (I)\n  2 | parameters: m = sqrt(-1)\n    |                 ^^^^^^^^",
+        "p.txt:2:17: error: the value of 'm' is not a real number (I) [E204]\n  2 | parameters: m = sqrt(-1)\n    |                 ^^^^^^^^",
         id='value-not-real',
     ),
     pytest.param(
         'coordinates: x\nparameters: m\npoint P = (x, 0)\npoint Q = (x, 0, 1)',
-        'p.txt:4:11: error: this point is 3-D but the problem is 2-D\n  4 | point Q = (x, 0, 1)\n    |           ^^^^^^^^^\n  hint: the first 2-D point is on line 3',
+        'p.txt:4:11: error: this point is 3-D but the problem is 2-D [E202]\n  4 | point Q = (x, 0, 1)\n    |           ^^^^^^^^^\n  hint: the first 2-D point is on line 3',
         id='wrong-dimension',
     ),
     pytest.param(
         'coordinates: x\nparameters: m\npoint P = (x)\nmass m at P + 1',
-        "p.txt:3:12: error: point P must be a point or vector, not a number\n  3 | point P = (x)\n    |            ^\n  hint: a point is written (x, y) or (x, y, z), or named with 'point'",
+        "p.txt:3:12: error: point P must be a point or vector, not a number [E202]\n  3 | point P = (x)\n    |            ^\n  hint: a point is written (x, y) or (x, y, z), or named with 'point'",
         id='one-component',
     ),
     pytest.param(
         H + "mass m at x\ndamper k rate m'",
-        "p.txt:4:15: error: derivative of a parameter ('m' is constant in time)\n  4 | damper k rate m'\n    |               ^^\n  hint: only coordinates and expressions of them change with time",
+        "p.txt:4:15: error: derivative of a parameter ('m' is constant in time) [E202]\n  4 | damper k rate m'\n    |               ^^\n  hint: only coordinates and expressions of them change with time",
         id='derivative-of-parameter',
     ),
     pytest.param(
         H + 'mass m at x\nabout k = 0',
-        "p.txt:4:7: error: 'k' is not a coordinate\n  4 | about k = 0\n    |       ^\n  hint: 'about' gives starting values of coordinates: about theta = pi",
+        "p.txt:4:7: error: 'k' is not a coordinate [E202]\n  4 | about k = 0\n    |       ^\n  hint: 'about' gives starting values of coordinates: about theta = pi",
         id='about-not-coordinate',
     ),
     pytest.param(
         'coordinates: x\nparameters: O',
-        "p.txt:2:13: error: 'O' is predefined (the origin) and cannot be redefined\n  2 | parameters: O\n    |             ^\n  hint: choose another name",
+        "p.txt:2:13: error: 'O' is predefined (the origin) and cannot be redefined [E201]\n  2 | parameters: O\n    |             ^\n  hint: choose another name",
         id='redefine-origin',
     ),
     pytest.param(
         'coordinates: t',
-        "p.txt:1:14: error: 't' is predefined (time) and cannot be redefined\n  1 | coordinates: t\n    |              ^\n  hint: choose another name",
+        "p.txt:1:14: error: 't' is predefined (time) and cannot be redefined [E201]\n  1 | coordinates: t\n    |              ^\n  hint: choose another name",
         id='redefine-time',
     ),
     pytest.param(
         H + 'spring 2k stretch x',
-        "p.txt:3:9: error: unexpected 'k'; expected an operator, 'between' or 'stretch'\n  3 | spring 2k stretch x\n    |         ^\n  hint: write multiplication with '*': 2*x, not 2x",
+        "p.txt:3:9: error: unexpected 'k'; expected an operator, 'between' or 'stretch' [E101]\n  3 | spring 2k stretch x\n    |         ^\n  hint: write multiplication with '*': 2*x, not 2x",
         id='multiplication',
     ),
     pytest.param(
         H + 'mass m x',
-        "p.txt:3:8: error: unexpected 'x'; expected an operator, '(' or 'at'\n  3 | mass m x\n    |        ^",
+        "p.txt:3:8: error: unexpected 'x'; expected an operator, '(' or 'at' [E101]\n  3 | mass m x\n    |        ^",
         id='missing-at',
     ),
     pytest.param(
         H + 'mass m at',
-        'p.txt:3:10: error: unexpected end of line; expected an expression\n  3 | mass m at\n    |          ^',
+        'p.txt:3:10: error: unexpected end of line; expected an expression [E101]\n  3 | mass m at\n    |          ^',
         id='end-of-line',
     ),
     pytest.param(
         H + 'mass m at "x"',
-        'p.txt:3:11: error: unexpected character \'"\'\n  3 | mass m at "x"\n    |           ^\n  hint: vibcalc has no strings; \' after a name is a time derivative (x\')',
+        'p.txt:3:11: error: unexpected character \'"\' [E102]\n  3 | mass m at "x"\n    |           ^\n  hint: vibcalc has no strings; \' after a name is a time derivative (x\')',
         id='string-literal',
     ),
     pytest.param(
         H + "mass __import__('os').system('echo pwned') at x",
-        'p.txt:3:17: error: unexpected "\'"; expected an expression or \')\'\n  3 | mass __import__(\'os\').system(\'echo pwned\') at x\n    |                 ^\n  hint: vibcalc has no strings; \' after a name is a time derivative (x\')',
+        'p.txt:3:17: error: unexpected "\'"; expected an expression or \')\' [E101]\n  3 | mass __import__(\'os\').system(\'echo pwned\') at x\n    |                 ^\n  hint: vibcalc has no strings; \' after a name is a time derivative (x\')',
         id='injection-import',
     ),
     pytest.param(
         H + 'mass m at x\npotential sinn(x)',
-        "p.txt:4:11: error: unknown function 'sinn'\n  4 | potential sinn(x)\n    |           ^^^^\n  hint: did you mean 'sin'?",
+        "p.txt:4:11: error: unknown function 'sinn' [E203]\n  4 | potential sinn(x)\n    |           ^^^^\n  hint: did you mean 'sin'?",
         id='unknown-function',
     ),
     pytest.param(
         H + 'mass m at x\npotential atan2(x)',
-        'p.txt:4:11: error: atan2() takes 2 arguments, not 1\n  4 | potential atan2(x)\n    |           ^^^^^^^^',
+        'p.txt:4:11: error: atan2() takes 2 arguments, not 1 [E203]\n  4 | potential atan2(x)\n    |           ^^^^^^^^',
         id='function-wrong-arity',
     ),
     pytest.param(
         H + 'mass m at x\npotential 9^9^9',
-        'p.txt:4:13: error: exponent is too large (|exponent| ≤ 1000)\n  4 | potential 9^9^9\n    |             ^^^\n  hint: vibcalc bounds powers so that an expression cannot hang it',
+        'p.txt:4:13: error: exponent is too large (|exponent| ≤ 1000) [E205]\n  4 | potential 9^9^9\n    |             ^^^\n  hint: vibcalc bounds powers so that an expression cannot hang it',
         id='huge-exponent',
     ),
     pytest.param(
         H + 'mass m at (x + 1',
-        "p.txt:3:17: error: unexpected end of line; expected ')' or ','\n  3 | mass m at (x + 1\n    |                 ^",
+        "p.txt:3:17: error: unexpected end of line; expected ')' or ',' [E101]\n  3 | mass m at (x + 1\n    |                 ^",
         id='unbalanced',
     ),
     pytest.param(
         H + 'mass m at x)',
-        "p.txt:3:12: error: unexpected ')'; expected end of line\n  3 | mass m at x)\n    |            ^\n  hint: one statement per line; use '#' for comments",
+        "p.txt:3:12: error: unexpected ')'; expected end of line [E101]\n  3 | mass m at x)\n    |            ^\n  hint: one statement per line; use '#' for comments",
         id='extra-paren',
     ),
     pytest.param(
         'coordinates: x\nparameters: m\npoint P = (x, 0)\nmass P at P',
-        'p.txt:4:6: error: a mass must be a number, not a point or vector\n  4 | mass P at P\n    |      ^\n  hint: use P.x, norm(v) or dist(A, B) to get a number from points',
+        'p.txt:4:6: error: a mass must be a number, not a point or vector [E202]\n  4 | mass P at P\n    |      ^\n  hint: use P.x, norm(v) or dist(A, B) to get a number from points',
         id='vector-in-scalar',
     ),
     pytest.param(
         H + "mass m at x'",
-        "p.txt:3:11: error: the position of a mass cannot depend on velocities\n  3 | mass m at x'\n    |           ^^\n  hint: velocities (x') belong in 'kinetic', 'damper ... rate' and forces",
+        "p.txt:3:11: error: the position of a mass cannot depend on velocities [E202]\n  3 | mass m at x'\n    |           ^^\n  hint: velocities (x') belong in 'kinetic', 'damper ... rate' and forces",
         id='velocity-in-position',
     ),
     pytest.param(
         H + "mass m at x\npotential k*x'^2",
-        "p.txt:4:11: error: a potential energy cannot depend on velocities\n  4 | potential k*x'^2\n    |           ^^^^^^\n  hint: velocities (x') belong in 'kinetic', 'damper ... rate' and forces",
+        "p.txt:4:11: error: a potential energy cannot depend on velocities [E202]\n  4 | potential k*x'^2\n    |           ^^^^^^\n  hint: velocities (x') belong in 'kinetic', 'damper ... rate' and forces",
         id='velocity-in-potential',
     ),
     pytest.param(
         H + 'mass m at x\nforce 1 on k',
-        "p.txt:4:12: error: 'k' is not a coordinate\n  4 | force 1 on k\n    |            ^\n  hint: a generalized force acts 'on' a coordinate",
+        "p.txt:4:12: error: 'k' is not a coordinate [E202]\n  4 | force 1 on k\n    |            ^\n  hint: a generalized force acts 'on' a coordinate",
         id='force-on-parameter',
     ),
     pytest.param(
         'coordinates: x\nparameters: m\npoint P = (x, 0)\nmass m at P.w',
-        "p.txt:4:13: error: unknown component '.w'\n  4 | mass m at P.w\n    |             ^\n  hint: components are .x, .y and .z",
+        "p.txt:4:13: error: unknown component '.w' [E203]\n  4 | mass m at P.w\n    |             ^\n  hint: components are .x, .y and .z",
         id='bad-component',
     ),
     pytest.param(
         H + 'mass m at x\ngravity 9.81 along x\ngravity 9.81 along x',
-        'p.txt:5:1: error: gravity is given twice\n  5 | gravity 9.81 along x\n    | ^^^^^^^^^^^^^^^^^^^^\n  hint: the first is on line 4',
+        'p.txt:5:1: error: gravity is given twice [E206]\n  5 | gravity 9.81 along x\n    | ^^^^^^^^^^^^^^^^^^^^\n  hint: the first is on line 4',
         id='gravity-twice',
     ),
     pytest.param(
         H + 'mass m at x\nconstraint m = 1',
-        "p.txt:4:1: error: this constraint involves no coordinate\n  4 | constraint m = 1\n    | ^^^^^^^^^^^^^^^^\n  hint: a constraint relates coordinates, e.g. 'constraint theta = x/a'",
+        "p.txt:4:1: error: this constraint involves no coordinate [E207]\n  4 | constraint m = 1\n    | ^^^^^^^^^^^^^^^^\n  hint: a constraint relates coordinates, e.g. 'constraint theta = x/a'",
         id='constraint-without-coordinate',
     ),
     pytest.param(
         H + 'mass m at x\npotential k*x@2',
-        "p.txt:4:14: error: unexpected character '@'\n  4 | potential k*x@2\n    |              ^\n  hint: only + - * / ^ ( ) , . and ' are operators here",
+        "p.txt:4:14: error: unexpected character '@' [E102]\n  4 | potential k*x@2\n    |              ^\n  hint: only + - * / ^ ( ) , . and ' are operators here",
         id='bad-character',
     ),
     pytest.param(
         'coordinates: x\nparameters: m✓ = 1',
-        "p.txt:2:14: error: unexpected character '✓'\n  2 | parameters: m✓ = 1\n    |              ^\n  hint: names use letters (Latin or Greek), digits and '_'",
+        "p.txt:2:14: error: unexpected character '✓' [E102]\n  2 | parameters: m✓ = 1\n    |              ^\n  hint: names use letters (Latin or Greek), digits and '_'",
         id='bad-greek-char',
     ),
     pytest.param(
         'title: a\ntitle: b',
-        'p.txt:2:1: error: the title is given twice\n  2 | title: b\n    | ^^^^^^^^\n  hint: the first title is on line 1',
+        'p.txt:2:1: error: the title is given twice [E107]\n  2 | title: b\n    | ^^^^^^^^\n  hint: the first title is on line 1',
         id='title-twice',
     ),
     pytest.param(
         'coordinates: x y',
-        "p.txt:1:16: error: unexpected 'y'; expected ',' or end of line\n  1 | coordinates: x y\n    |                ^\n  hint: separate the items of a list with ','",
+        "p.txt:1:16: error: unexpected 'y'; expected ',' or end of line [E101]\n  1 | coordinates: x y\n    |                ^\n  hint: separate the items of a list with ','",
         id='comma-list',
     ),
     pytest.param(
         H + 'mass m at x/0',
-        'p.txt:3:13: error: division by zero\n  3 | mass m at x/0\n    |             ^',
+        'p.txt:3:13: error: division by zero [E204]\n  3 | mass m at x/0\n    |             ^',
         id='division-by-zero',
     ),
     pytest.param(
         H + 'mass m at ((((((((((((((((((((((((((((((((((((((((((((((((((x))))))))))))))))))))))))))))))))))))))))))))))))))',
-        "p.txt:3:51: error: brackets are nested too deeply (more than 40 levels)\n  3 | mass m at ((((((((((((((((((((((((((((((((((((((((((((((((((x))))))))))))))))))))))))))))))))))))))))))))))))))\n    |                                                   ^\n  hint: split the expression with 'let' definitions",
+        "p.txt:3:51: error: brackets are nested too deeply (more than 40 levels) [E103]\n  3 | mass m at ((((((((((((((((((((((((((((((((((((((((((((((((((x))))))))))))))))))))))))))))))))))))))))))))))))))\n    |                                                   ^\n  hint: split the expression with 'let' definitions",
         id='deep-nesting',
     ),
     pytest.param(
         H + 'mass m at lambda: x',
-        "p.txt:3:17: error: unexpected ':'; expected an operator, '(' or end of line\n  3 | mass m at lambda: x\n    |                 ^\n  hint: one statement per line; use '#' for comments",
+        "p.txt:3:17: error: unexpected ':'; expected an operator, '(' or end of line [E101]\n  3 | mass m at lambda: x\n    |                 ^\n  hint: one statement per line; use '#' for comments",
         id='lambda',
     ),
     pytest.param(
         H + 'mass m at x.__class__',
-        "p.txt:3:11: error: '.__class__' takes a point or vector, not a number\n  3 | mass m at x.__class__\n    |           ^",
+        "p.txt:3:11: error: '.__class__' takes a point or vector, not a number [E202]\n  3 | mass m at x.__class__\n    |           ^",
         id='attribute-access',
     ),
 ]
@@ -245,3 +245,48 @@ def test_errors_serialise_to_a_dict():
         "hint": "did you mean 'k'?",
     }
 
+
+
+@pytest.mark.parametrize(
+    "text, kw, cls, code",
+    [
+        (H + "mass m at", {}, "ParseError", "E101"),
+        (H + "mass m at $", {}, "ParseError", "E102"),
+        (H + "masss m at x", {}, "ParseError", "E106"),
+        (H + "mass m at x # \x1b", {}, "ParseError", "E104"),
+        (H + "mass mm at x", {}, "ModelError", "E201"),
+        (H + "mass (1, 2) at x", {}, "ModelError", "E202"),
+        (H + "mass m at x\nspring k stretch x", {"overrides": {"kk": "1"}}, "UsageError", "E401"),
+        (H + "mass m at x\nspring k stretch x", {"about": {"y": "1"}}, "UsageError", "E402"),
+    ],
+)
+def test_errors_have_a_class_and_a_stable_code(text, kw, cls, code):
+    import vibcalc.errors as errors
+
+    with pytest.raises(getattr(errors, cls)) as info:
+        load(text, "p.txt", **kw)
+    assert info.value.code == code and info.value.to_dict()["code"] == code
+    assert f"[{code}]" in info.value.format().splitlines()[0]
+    assert issubclass(getattr(errors, cls), VibcalcError)
+
+
+def test_the_root_error_stays_constructible_as_before():
+    from vibcalc.errors import PhysicsError, Span
+
+    plain = VibcalcError("no equilibrium found", Span(1, 1, 2), hint="give 'about'")
+    assert plain.code is None and plain.format() == "error: no equilibrium found\n  hint: give 'about'"
+    assert PhysicsError("singular mass matrix").format() == "error: singular mass matrix [E300]"
+    assert PhysicsError("x", code="E301").to_dict()["code"] == "E301"
+
+
+def test_every_code_used_in_lang_is_documented():
+    import re
+    from pathlib import Path
+
+    import vibcalc.lang
+
+    used = set()
+    for path in Path(vibcalc.lang.__file__).parent.glob("*.py"):
+        used |= set(re.findall(r'code="([EW]\d{3})"', path.read_text(encoding="utf-8")))
+    docs = (Path(__file__).parent.parent / "docs" / "format.md").read_text(encoding="utf-8")
+    assert used and {code for code in used if f"`{code}`" not in docs} == set()

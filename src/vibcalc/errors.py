@@ -39,7 +39,6 @@ _LINE_BREAK = re.compile(r"\r\n|\r|\n")
 # What a terminal may act on: C0 and C1 controls and DEL, the Unicode line and
 # paragraph separators, and the bidirectional overrides that reorder text.
 _UNSAFE = re.compile("[\x00-\x1f\x7f-\x9f\u2028\u2029\u202a-\u202e\u2066-\u2069]")
-SHOW_CODES = False
 EXCERPT_WIDTH = 120  # characters of a long line shown around the caret
 
 
@@ -164,7 +163,7 @@ class VibcalcError(Exception):
             head = f"{self.location}: {head}"
         if self.expected:
             head += f"; expected {self.expected}"
-        if self.code and SHOW_CODES:
+        if self.code:
             head += f" [{self.code}]"
         lines = [escape(head), *_excerpt(self.source, self.span)]
         if self.hint:
@@ -215,3 +214,4 @@ class ProblemWarning(VibcalcError):
     """A remark about the input that does not stop the work."""
 
     severity = "warning"
+    default_code = "W200"

@@ -57,6 +57,7 @@ class Builder(TypedEvaluator):
                 "the problem declares no coordinates",
                 None,
                 hint="start with a line such as 'coordinates: x, theta' (see 'vibcalc examples')",
+                code="E207",
             )
         overrides.check_overrides(self)
         overrides.apply_about_overrides(self)
@@ -115,6 +116,7 @@ class Builder(TypedEvaluator):
                 f"the value of '{name}' refers to '{missing[0]}', which has no value",
                 node.span,
                 hint=f"give '{missing[0]}' a value first, or leave '{name}' without one",
+                code="E204",
             )
         value = value.subs(values) if values else value
         self.real_number(value, node, f"the value of '{name}'")
@@ -184,6 +186,7 @@ class Builder(TypedEvaluator):
                 raise self.error(
                     "the two ends must both be points or both be positions along a line",
                     scalar_end.span,
+                    code="E202",
                 )
             # O between a scalar position: the origin of the line
             a = sp.Integer(0) if isinstance(a, m.Vec) else a
@@ -193,9 +196,9 @@ class Builder(TypedEvaluator):
         if along_node is not None:
             along = self.vector(st.along, "a direction", time=False)
             if not along.components or all(c == 0 for c in along.components):
-                raise self.error("the direction is the zero vector", st.along.span)
+                raise self.error("the direction is the zero vector", st.along.span, code="E207")
             if not isinstance(a, m.Vec):
-                raise self.error("'along' needs the ends to be points", st.along.span)
+                raise self.error("'along' needs the ends to be points", st.along.span, code="E202")
         return a, b, along
 
     def stmt_spring_between(self, st: syn.SpringBetween) -> None:
@@ -229,6 +232,7 @@ class Builder(TypedEvaluator):
                 "the rate of a damper is a velocity",
                 st.rate.span,
                 hint="write the rate with a derivative, e.g. 'damper c rate x''",
+                code="E202",
             )
         self.elements.append(m.Damper(st.span, self.text(st), c, rate=rate))
 
@@ -240,6 +244,7 @@ class Builder(TypedEvaluator):
                 "a cable joins two points",
                 st.a.span,
                 hint="write its ends as points, e.g. 'cable Tn between (0, 0) and P'",
+                code="E202",
             )
         self.elements.append(m.Cable(st.span, self.text(st), tension, a, b))
 
@@ -250,6 +255,7 @@ class Builder(TypedEvaluator):
                 "gravity is given twice",
                 st.span,
                 hint=f"the first is on line {first.span.line}",
+                code="E206",
             )
         g = self.scalar(st.g, "gravity", coordinates=False, time=False)
         node = st.along
@@ -275,7 +281,7 @@ class Builder(TypedEvaluator):
         if isinstance(value, m.Vec):
             vec = self.vector(node, "the direction of gravity", time=False)
             if not vec.components or all(c == 0 for c in vec.components):
-                raise self.error("the direction of gravity is the zero vector", node.span)
+                raise self.error("the direction of gravity is the zero vector", node.span, code="E207")
             return vec, None
         coords = {c.symbol for c in self.coordinates}
         if value in coords or (value.could_extract_minus_sign() and -value in coords):
@@ -284,6 +290,7 @@ class Builder(TypedEvaluator):
             "gravity is along a direction vector, an axis, or a coordinate",
             node.span,
             hint="e.g. 'gravity g along (0, -1)', 'gravity g along -y' or 'gravity g along x'",
+            code="E207",
         )
 
     def elements_of_kind(self, kind):
@@ -307,6 +314,7 @@ class Builder(TypedEvaluator):
                     f"'{name}' is not a coordinate",
                     span,
                     hint="a generalized force acts 'on' a coordinate",
+                    code="E202",
                 )
             raise self.undefined(name, span)
         self.elements.append(m.Force(st.span, self.text(st), amplitude, coordinate))
@@ -320,6 +328,7 @@ class Builder(TypedEvaluator):
                 "this constraint involves no coordinate",
                 st.span,
                 hint="a constraint relates coordinates, e.g. 'constraint theta = x/a'",
+                code="E207",
             )
         self.constraints.append(m.Constraint(lhs, rhs, st.span, self.text(st)))
 
@@ -330,6 +339,7 @@ class Builder(TypedEvaluator):
                 st.span,
                 hint=f"list all coordinates in one line: about x = 0, theta = pi "
                 f"(first on line {self.about_span.line})",
+                code="E206",
             )
         self.about_span = st.span
         for binding in st.bindings:
@@ -341,13 +351,14 @@ class Builder(TypedEvaluator):
                     f"'{binding.name}' is not a coordinate",
                     binding.span,
                     hint="'about' gives starting values of coordinates: about theta = pi",
+                    code="E202",
                 )
             if binding.name in self.about:
-                raise self.error(f"'{binding.name}' is given twice", binding.span)
+                raise self.error(f"'{binding.name}' is given twice", binding.span, code="E206")
             self.about[binding.name] = self.about_value(binding.value, binding.name)
 
-    def warn(self, message: str, span: Span, hint: str) -> None:
-        self.warnings.append(ProblemWarning(message, span, hint=hint, source=self.source))
+    def warn(self, message: str, span: Span, hint: str, code: str = "W201") -> None:
+        self.warnings.append(ProblemWarning(message, span, hint=hint, source=self.source, code=code))
 
 
 def build(

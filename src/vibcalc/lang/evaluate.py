@@ -89,12 +89,14 @@ class Evaluator:
                 f"'{name}' is predefined ({RESERVED[name]}) and cannot be redefined",
                 span,
                 hint="choose another name",
+                code="E201",
             )
         if name in ALL_FUNCTIONS:
             raise self.error(
                 f"'{name}' is the name of a function and cannot be redefined",
                 span,
                 hint="choose another name",
+                code="E201",
             )
         if name in self.names:
             first = self.names[name]
@@ -102,6 +104,7 @@ class Evaluator:
                 f"'{name}' is declared twice",
                 span,
                 hint=f"it is already a {first.kind} on line {first.span.line}",
+                code="E201",
             )
         self.names[name] = _Entry(kind, value, span)
 
@@ -112,6 +115,7 @@ class Evaluator:
                 f"'{name}' is used before it is defined",
                 span,
                 hint=f"it is defined on line {line}; move that line up",
+                code="E201",
             )
         candidates = list(self.names) + list(RESERVED)
         close = difflib.get_close_matches(name, candidates, n=1, cutoff=0.5)
@@ -130,6 +134,7 @@ class Evaluator:
                 "number is too large or too precise",
                 node.span,
                 hint=f"at most {MAX_NUMBER_DIGITS} digits and exponents up to e300",
+                code="E205",
             )
         value = Fraction(node.text)
         return sp.Rational(value.numerator, value.denominator)
@@ -169,8 +174,10 @@ class Evaluator:
                     code="E205",
                 )
             if nodes > MAX_EXPRESSION_NODES or deepest > MAX_EXPRESSION_DEPTH:
-                size = f"more than {MAX_EXPRESSION_NODES} terms" if nodes > MAX_EXPRESSION_NODES else (
-                    f"nested more than {MAX_EXPRESSION_DEPTH} levels deep"
+                size = (
+                    f"more than {MAX_EXPRESSION_NODES} terms"
+                    if nodes > MAX_EXPRESSION_NODES
+                    else (f"nested more than {MAX_EXPRESSION_DEPTH} levels deep")
                 )
                 raise self.error(
                     f"this expression is too large ({size})",
@@ -198,6 +205,7 @@ class Evaluator:
                     f"'{name}' is a function and needs arguments",
                     node.span,
                     hint=f"write {name}(...)",
+                    code="E201",
                 )
             raise self.undefined(name, node.span)
         return entry.value
@@ -211,10 +219,11 @@ class Evaluator:
                     "a component of a vector must be a number, not a point",
                     item.span,
                     hint="write points as (x, y) with scalar components",
+                    code="E202",
                 )
             items.append(value)
         if len(items) > 3:
-            raise self.error(f"a point has 2 or 3 components, not {len(items)}", node.span)
+            raise self.error(f"a point has 2 or 3 components, not {len(items)}", node.span, code="E202")
         return m.Vec(tuple(items))
 
     def _expr_Neg(self, node: syn.Neg):
@@ -233,6 +242,7 @@ class Evaluator:
                 f"cannot combine a {len(left.components)}-D and a {len(right.components)}-D vector",
                 node.span,
                 hint="all points of a problem are either 2-D or 3-D",
+                code="E202",
             )
         return m.Vec(tuple(a + sign * b for a, b in zip(left.components, right.components)))
 
@@ -249,11 +259,12 @@ class Evaluator:
                     f"cannot {'add' if op == '+' else 'subtract'} {_describe(left)} and {_describe(right)}",
                     node.span,
                     hint="use P.x, P.y or P.z for a point's components",
+                    code="E202",
                 )
             return left + right if op == "+" else left - right
         if op == "*":
             if lvec and rvec:
-                raise self.error("cannot multiply two vectors", node.span, hint="use dot(u, v)")
+                raise self.error("cannot multiply two vectors", node.span, hint="use dot(u, v)", code="E202")
             if lvec:
                 return m.Vec(tuple(c * right for c in left.components))
             if rvec:
@@ -261,9 +272,9 @@ class Evaluator:
             return left * right
         if op == "/":
             if rvec:
-                raise self.error("cannot divide by a vector", node.right.span)
+                raise self.error("cannot divide by a vector", node.right.span, code="E202")
             if right == 0:
-                raise self.error("division by zero", node.right.span)
+                raise self.error("division by zero", node.right.span, code="E204")
             if lvec:
                 return m.Vec(tuple(c / right for c in left.components))
             return left / right
@@ -273,6 +284,7 @@ class Evaluator:
                 "cannot raise a vector to a power, or by one",
                 node.span,
                 hint="use norm(v)^2 or dot(v, v)",
+                code="E202",
             )
         return self.power(node, left, right)
 
@@ -284,6 +296,7 @@ class Evaluator:
                     f"exponent is too large (|exponent| ≤ {MAX_EXPONENT})",
                     node.right.span,
                     hint="vibcalc bounds powers so that an expression cannot hang it",
+                    code="E205",
                 )
             if base.is_number and base != 0:
                 size = abs(value.real) * abs(math.log10(abs(complex(base.evalf(20)))) or 1)
@@ -292,9 +305,10 @@ class Evaluator:
                         "this power is too large to compute",
                         node.span,
                         hint=f"results are bounded to about 10^{MAX_RESULT_DIGITS}",
+                        code="E205",
                     )
             if base == 0 and value.real < 0:
-                raise self.error("division by zero (0 to a negative power)", node.span)
+                raise self.error("division by zero (0 to a negative power)", node.span, code="E204")
         return sp.Pow(base, exponent)
 
     def _expr_Call(self, node: syn.Call):
@@ -311,11 +325,12 @@ class Evaluator:
                 hint = f"did you mean '{close[0]}'?"
             else:
                 hint = "functions: " + ", ".join(sorted(ALL_FUNCTIONS))
-            raise self.error(f"unknown function '{name}'", node.func_span, hint=hint)
+            raise self.error(f"unknown function '{name}'", node.func_span, hint=hint, code="E203")
         if len(args) != wanted:
             raise self.error(
                 f"{name}() takes {_plural(wanted, 'argument')}, not {len(args)}",
                 node.span,
+                code="E203",
             )
         if name in GEOMETRY_FUNCTIONS:
             return self.geometry(node, name, args)
@@ -325,10 +340,11 @@ class Evaluator:
                     f"{name}() takes numbers, not a point or vector",
                     arg_node.span,
                     hint="use norm(v) or dist(A, B) for lengths",
+                    code="E202",
                 )
         if name in SCALAR_FUNCTIONS:
             if name == "log" and args[0] == 0:
-                raise self.error("log(0) is undefined", node.span)
+                raise self.error("log(0) is undefined", node.span, code="E204")
             return SCALAR_FUNCTIONS[name](args[0])
         return TWO_ARGUMENT_FUNCTIONS[name](*args)
 
@@ -339,6 +355,7 @@ class Evaluator:
                     f"{name}() takes points or vectors, not a number",
                     arg_node.span,
                     hint="a point is written (x, y) or named with 'point'",
+                    code="E202",
                 )
         if name == "norm":
             return sp.sqrt(sum(c**2 for c in args[0].components))
@@ -349,18 +366,19 @@ class Evaluator:
         if not a.components or not b.components:
             return sp.Integer(0)
         if len(a.components) != len(b.components):
-            raise self.error("dot() of vectors of different dimensions", node.span)
+            raise self.error("dot() of vectors of different dimensions", node.span, code="E202")
         return sum(x * y for x, y in zip(a.components, b.components))
 
     def _expr_Component(self, node: syn.Component):
         value = self.expr(node.operand)
         if not isinstance(value, m.Vec):
-            raise self.error(f"'.{node.axis}' takes a point or vector, not a number", node.operand.span)
+            raise self.error(f"'.{node.axis}' takes a point or vector, not a number", node.operand.span, code="E202")
         if node.axis not in AXES:
             raise self.error(
                 f"unknown component '.{node.axis}'",
                 node.axis_span,
                 hint="components are .x, .y and .z",
+                code="E203",
             )
         index = AXES[node.axis]
         if not value.components:
@@ -369,6 +387,7 @@ class Evaluator:
             raise self.error(
                 f"a {len(value.components)}-D point has no '.{node.axis}' component",
                 node.axis_span,
+                code="E202",
             )
         return value.components[index]
 
@@ -383,8 +402,9 @@ class Evaluator:
                     f"derivative of a parameter ('{params[0]}' is constant in time)",
                     node.span,
                     hint="only coordinates and expressions of them change with time",
+                    code="E202",
                 )
-            raise self.error("derivative of a constant", node.span)
+            raise self.error("derivative of a constant", node.span, code="E202")
         if isinstance(value, m.Vec):
             return m.Vec(tuple(sp.diff(c, TIME, node.order) for c in value.components))
         return sp.diff(value, TIME, node.order)

@@ -51,9 +51,7 @@ def read_bounded(stream: BinaryIO | TextIO, name: str, limit: int = MAX_FILE_BYT
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = data[: exc.start].count(b"\n") + 1
-        raise ParseError(
-            f"is not UTF-8 text (byte {exc.start + 1}, line {line})", source=where, code="E108"
-        ) from None
+        raise ParseError(f"is not UTF-8 text (byte {exc.start + 1}, line {line})", source=where, code="E108") from None
 
 
 def check_characters(source: Source) -> None:

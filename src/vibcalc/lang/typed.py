@@ -24,6 +24,7 @@ class TypedEvaluator(Evaluator):
                 f"{what} must be a number, not a point or vector",
                 node.span,
                 hint="use P.x, norm(v) or dist(A, B) to get a number from points",
+                code="E202",
             )
         self.check_dependence(node, value, what, velocities, coordinates, time)
         return value
@@ -35,6 +36,7 @@ class TypedEvaluator(Evaluator):
                 f"{what} must be a point or vector, not a number",
                 node.span,
                 hint="a point is written (x, y) or (x, y, z), or named with 'point'",
+                code="E202",
             )
         for component in value.components:
             self.check_dependence(node, component, what, False, True, time)
@@ -54,6 +56,7 @@ class TypedEvaluator(Evaluator):
                 f"{what} cannot depend on velocities",
                 node.span,
                 hint="velocities (x') belong in 'kinetic', 'damper ... rate' and forces",
+                code="E202",
             )
         if not coordinates:
             moving = [f for f in value.atoms(sp.core.function.AppliedUndef)]
@@ -61,9 +64,10 @@ class TypedEvaluator(Evaluator):
                 raise self.error(
                     f"{what} cannot depend on the coordinate '{moving[0].func.__name__}'",
                     node.span,
+                    code="E202",
                 )
         if not time and value.has(TIME):
-            raise self.error(f"{what} cannot depend on time", node.span)
+            raise self.error(f"{what} cannot depend on time", node.span, code="E202")
 
     def note_dimension(self, vec: m.Vec, span: Span) -> None:
         dim = vec.dimension
@@ -74,6 +78,7 @@ class TypedEvaluator(Evaluator):
                 "a point has 2 or 3 components",
                 span,
                 hint="a position along one line is written as a number, e.g. 'mass m at x'",
+                code="E202",
             )
         if self.dimension is None:
             self.dimension, self.dimension_span = dim, span
@@ -82,13 +87,14 @@ class TypedEvaluator(Evaluator):
                 f"this point is {dim}-D but the problem is {self.dimension}-D",
                 span,
                 hint=f"the first {self.dimension}-D point is on line {self.dimension_span.line}",
+                code="E202",
             )
 
     def constant(self, node, what: str):
         """A parameter value or an 'about' value: no coordinates, no time."""
         value = self.expr(node)
         if isinstance(value, m.Vec):
-            raise self.error(f"{what} must be a number, not a point", node.span)
+            raise self.error(f"{what} must be a number, not a point", node.span, code="E202")
         moving = value.atoms(sp.core.function.AppliedUndef)
         if moving or value.has(sp.Derivative):
             name = next(iter(moving)).func.__name__ if moving else "a velocity"
@@ -96,7 +102,8 @@ class TypedEvaluator(Evaluator):
                 f"{what} refers to the coordinate '{name}'",
                 node.span,
                 hint="a value must be a constant expression of numbers and parameters",
+                code="E202",
             )
         if value.has(TIME):
-            raise self.error(f"{what} cannot depend on time", node.span)
+            raise self.error(f"{what} cannot depend on time", node.span, code="E202")
         return value

@@ -37,6 +37,7 @@ def check_coordinates_used(builder: Builder) -> None:
                 f"nothing depends on the coordinate '{coordinate.name}'",
                 coordinate.span,
                 hint="use it in a position, an element or a constraint, or remove it",
+                code="E207",
             )
 
 
