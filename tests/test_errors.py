@@ -9,6 +9,7 @@ from vibcalc.errors import VibcalcError
 from vibcalc.lang.build import load
 
 H = "coordinates: x\nparameters: m = 1, k = 4\n"
+P = "coordinates: theta\nparameters: m = 1, g = 9.81, l = 2\n"
 
 CASES = [
     pytest.param(
@@ -99,12 +100,14 @@ CASES = [
     ),
     pytest.param(
         H + 'mass m x',
-        "p.txt:3:8: error: unexpected 'x'; expected an operator, '(' or 'at' [E101]\n  3 | mass m x\n    |        ^",
+        "p.txt:3:8: error: unexpected 'x'; expected an operator, '(' or 'at' [E101]\n  3 | mass m x\n    |        ^\n"
+        "  hint: a mass is written 'mass m at P' (P a point, or a scalar position such as x)",
         id='missing-at',
     ),
     pytest.param(
         H + 'mass m at',
-        'p.txt:3:10: error: unexpected end of line; expected an expression [E101]\n  3 | mass m at\n    |          ^',
+        'p.txt:3:10: error: unexpected end of line; expected an expression [E101]\n  3 | mass m at\n    |          ^\n'
+        "  hint: a mass is written 'mass m at P' (P a point, or a scalar position such as x)",
         id='end-of-line',
     ),
     pytest.param(
@@ -134,7 +137,8 @@ CASES = [
     ),
     pytest.param(
         H + 'mass m at (x + 1',
-        "p.txt:3:17: error: unexpected end of line; expected ')' or ',' [E101]\n  3 | mass m at (x + 1\n    |                 ^",
+        "p.txt:3:17: error: unexpected end of line; expected ')' or ',' [E101]\n  3 | mass m at (x + 1\n    |                 ^\n"
+        "  hint: the '(' at column 11 is not closed",
         id='unbalanced',
     ),
     pytest.param(
@@ -217,6 +221,42 @@ CASES = [
         "p.txt:3:11: error: '.__class__' takes a point or vector, not a number [E202]\n  3 | mass m at x.__class__\n    |           ^",
         id='attribute-access',
     ),
+    # beginner mistakes (issue 9, 8b): each gets the hint that says what to write instead
+    pytest.param(
+        P + "mass m at (l*sin theta, -l*cos(theta))",
+        "p.txt:3:18: error: unexpected 'theta'; expected an operator, '(', ')' or ',' [E101]\n  3 | mass m at (l*sin theta, -l*cos(theta))\n    |                  ^^^^^\n  hint: a function's argument goes in brackets: sin(theta)",
+        id='sin-without-brackets',
+    ),
+    pytest.param(
+        "coordinates: x\nparameters: m = 2 kg, k = 4",
+        "p.txt:2:19: error: unexpected 'kg'; expected an operator, ',' or end of line [E101]\n  2 | parameters: m = 2 kg, k = 4\n    |                   ^^\n  hint: units are not supported yet: write the value in SI units as a plain number (m = 2 for 2 kg, l = 0.3 for 30 cm, angles in radians)",
+        id='units-in-a-value',
+    ),
+    pytest.param(
+        P + "mass m at (l*sin(theta), -l*cos(theta))\ngravity 9.81 down",
+        "p.txt:4:14: error: unexpected 'down'; expected an operator, 'along' or end of line [E101]\n  4 | gravity 9.81 down\n    |              ^^^^\n  hint: gravity acts along -y unless told otherwise: write 'gravity 9.81', or 'gravity 9.81 along (0, -1)'",
+        id='gravity-down',
+    ),
+    pytest.param(
+        "coordinates: x\nm: 1",
+        "p.txt:2:1: error: unknown statement 'm' [E106]\n  2 | m: 1\n    | ^\n  hint: values are given in the parameters line: 'parameters: m = ...' (or 'let m = ...')",
+        id='name-colon-value',
+    ),
+    pytest.param(
+        H + "mass m at x\nkinetic m*diff(x,t)^2/2",
+        "p.txt:4:11: error: unknown function 'diff' [E203]\n  4 | kinetic m*diff(x,t)^2/2\n    |           ^^^^\n  hint: time derivatives are written with a prime: x' for dx/dt, x'' for the second derivative",
+        id='diff-for-derivative',
+    ),
+    pytest.param(
+        H + "mass m at x\nkinetic m*x_dot^2/2",
+        "p.txt:4:11: error: undefined name 'x_dot' [E201]\n  4 | kinetic m*x_dot^2/2\n    |           ^^^^^\n  hint: time derivatives are written with a prime: x' (and x'' for the acceleration)",
+        id='x_dot-for-velocity',
+    ),
+    pytest.param(
+        H + "point G = (x, 0)\nbody m at G",
+        "p.txt:4:8: error: unexpected 'at'; expected ',' [E101]\n  4 | body m at G\n    |        ^^\n  hint: a body needs its mass, its moment of inertia about its centre, its centre and its angle: 'body m, J at G angle phi'",
+        id='body-without-inertia',
+    ),
 ]
 
 
@@ -290,3 +330,49 @@ def test_every_code_used_in_lang_is_documented():
         used |= set(re.findall(r'code="([EW]\d{3})"', path.read_text(encoding="utf-8")))
     docs = (Path(__file__).parent.parent / "docs" / "format.md").read_text(encoding="utf-8")
     assert used and {code for code in used if f"`{code}`" not in docs} == set()
+
+
+PENDULUM = P + "mass m at (l*sin(theta), -l*cos(theta))\ngravity g\n"
+
+
+@pytest.mark.parametrize(
+    "text, about, expected",
+    [
+        (
+            PENDULUM + "about theta = 180",
+            {},
+            "p.txt:5:15: warning: about theta = 180: angles are in radians (180 rad is 28.6 turns) [W202]\n"
+            "  5 | about theta = 180\n    |               ^^^\n  hint: for 180° write pi",
+        ),
+        (
+            PENDULUM,
+            {"theta": "90"},
+            "--about theta=90:1:1: warning: about theta = 90: angles are in radians (90 rad is 14.3 turns) [W202]\n"
+            "  1 | 90\n    | ^^\n  hint: for 90° write pi/2",
+        ),
+        (
+            PENDULUM + "potential m*g*l*sin(30)*theta",
+            {},
+            "p.txt:5:17: warning: sin(30): the argument is in radians (30 rad is 4.8 turns) [W202]\n"
+            "  5 | potential m*g*l*sin(30)*theta\n    |                 ^^^^^^^\n  hint: for 30° write sin(pi/6)",
+        ),
+    ],
+    ids=["about-180", "--about-90", "sin-30"],
+)
+def test_degrees_used_as_radians_get_a_warning(text, about, expected):
+    problem = load(text, "p.txt", about=about)
+    assert [w.format() for w in problem.warnings] == [expected]
+
+
+@pytest.mark.parametrize("text", [PENDULUM + "about theta = pi", PENDULUM + "potential sin(3)*theta",
+                                  "coordinates: x\nparameters: m = 1, k = 1\nmass m at x\nspring k stretch x\n"
+                                  "about x = 180"])
+def test_radians_and_non_angles_get_no_degree_warning(text):
+    assert load(text, "p.txt").warnings == []
+
+
+def test_the_parser_knows_every_function_name():
+    from vibcalc.lang.diagnose import FUNCTION_NAMES
+    from vibcalc.lang.functions import ALL_FUNCTIONS
+
+    assert set(FUNCTION_NAMES) == ALL_FUNCTIONS

@@ -49,6 +49,26 @@ def test_token_soup_raises_only_vibcalc_errors(text):
     _load_only_our_errors(text)
 
 
+CONTROL = st.sampled_from([chr(c) for c in [*range(0, 9), *range(11, 32), *range(127, 160)]] + ["\u2028", "\u202e"])
+
+
+@FAST
+@given(st.sampled_from(VALID), st.data())
+def test_a_control_character_anywhere_is_refused_at_its_place(text, data):
+    # the truth is where the character was put; lines as cat counts them (\n only in the bundled files)
+    lines = text.split("\n")
+    line = data.draw(st.integers(0, len(lines) - 1))
+    col = data.draw(st.integers(0, len(lines[line])))
+    char = data.draw(CONTROL)
+    if char in "\r":
+        return
+    lines[line] = lines[line][:col] + char + lines[line][col:]
+    with pytest.raises(VibcalcError) as info:
+        load("\n".join(lines), "p.txt")
+    assert (info.value.span.line, info.value.span.col) == (line + 1, col + 1)
+    assert info.value.code == "E104"
+
+
 @st.composite
 def mutated_problem(draw):
     text = draw(st.sampled_from(VALID))

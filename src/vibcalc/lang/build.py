@@ -13,7 +13,7 @@ import math
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.errors import ProblemWarning, Source, Span
+from vibcalc.errors import Source, Span
 from vibcalc.lang import nodes as syn
 from vibcalc.lang import overrides, validate
 from vibcalc.lang.evaluate import AXES, TIME, parameter_symbol
@@ -39,7 +39,7 @@ class Builder(TypedEvaluator):
         self.constraints: list[m.Constraint] = []
         self.about: dict[str, sp.Expr] = {}
         self.about_span: Span | None = None
-        self.warnings: list[ProblemWarning] = []
+        self.about_places: dict[str, tuple[Span, Source]] = {}
 
     def text(self, statement: syn.Statement) -> str:
         return self.source.line(statement.span.line).split("#")[0].strip()
@@ -63,6 +63,7 @@ class Builder(TypedEvaluator):
         overrides.apply_about_overrides(self)
         validate.check_coordinates_used(self)
         validate.check_gravity(self)
+        validate.check_degrees(self)
         return m.Problem(
             source=self.source,
             title=self.program.title,
@@ -145,6 +146,7 @@ class Builder(TypedEvaluator):
         """A starting value of the equilibrium search (file or ``--about``): real and finite."""
         value = self.constant(node, f"the value of '{name}'")
         self.real_number(value, node, f"the value of '{name}'", limit=MAX_ABOUT)
+        self.about_places[name] = (node.span, self.source)
         return value
 
     def stmt_let(self, st: syn.Let) -> None:
@@ -356,9 +358,6 @@ class Builder(TypedEvaluator):
             if binding.name in self.about:
                 raise self.error(f"'{binding.name}' is given twice", binding.span, code="E206")
             self.about[binding.name] = self.about_value(binding.value, binding.name)
-
-    def warn(self, message: str, span: Span, hint: str, code: str = "W201") -> None:
-        self.warnings.append(ProblemWarning(message, span, hint=hint, source=self.source, code=code))
 
 
 def build(

@@ -6,6 +6,8 @@ lark's own sets of allowed terminals are translated into words.
 
 from __future__ import annotations
 
+import re
+
 from vibcalc.errors import ParseError, Span
 
 _TERMINAL_WORDS = {
@@ -17,6 +19,102 @@ _TERMINAL_WORDS = {
 }
 
 _EXPRESSION_START = {"NAME", "NUMBER", "LPAR", "MINUS", "PLUS"}
+
+# the names of lang/functions.py (a test keeps the two equal; parsing stays free of sympy)
+FUNCTION_NAMES = frozenset(
+    {
+        "sqrt",
+        "sin",
+        "cos",
+        "tan",
+        "asin",
+        "acos",
+        "atan",
+        "sinh",
+        "cosh",
+        "tanh",
+        "exp",
+        "log",
+        "abs",
+        "atan2",
+        "rod",
+        "rod_end",
+        "disc",
+        "cylinder",
+        "ring",
+        "sphere",
+        "shell",
+        "dist",
+        "norm",
+        "dot",
+    }
+)
+# words people write after a number expecting a unit
+UNIT_WORDS = frozenset(
+    {
+        "kg",
+        "g",
+        "mg",
+        "t",
+        "m",
+        "cm",
+        "mm",
+        "km",
+        "um",
+        "s",
+        "ms",
+        "min",
+        "h",
+        "N",
+        "kN",
+        "MN",
+        "mN",
+        "Pa",
+        "kPa",
+        "MPa",
+        "GPa",
+        "J",
+        "kJ",
+        "W",
+        "kW",
+        "Hz",
+        "rad",
+        "deg",
+        "degree",
+        "degrees",
+        "rpm",
+        "lb",
+        "lbs",
+        "in",
+        "ft",
+        "kgm",
+        "Nm",
+    }
+)
+DIRECTION_WORDS = frozenset(
+    {"down", "up", "downward", "downwards", "upward", "upwards", "vertical", "horizontal", "left", "right"}
+)
+
+# how each statement is written, for a syntax error with nothing more specific to say
+STATEMENT_FORMS = {
+    "mass": "a mass is written 'mass m at P' (P a point, or a scalar position such as x)",
+    "body": "a body needs its mass, its moment of inertia about its centre, its centre and its angle: "
+    "'body m, J at G angle phi'",
+    "rotor": "a rotor is written 'rotor J angle phi'",
+    "spring": "a spring is written 'spring k between A and B' (optionally 'length l0', 'along (1, 0)') "
+    "or 'spring k stretch x - l0'",
+    "torsion": "a torsion spring is written 'torsion kt angle theta1 - theta2'",
+    "damper": "a damper is written 'damper c between A and B' or 'damper c rate x''",
+    "cable": "a cable is written 'cable Tn between A and B'",
+    "gravity": "gravity is written 'gravity g' (along -y) or 'gravity g along (0, -1)'",
+    "force": "a force is written 'force F on x' (x a coordinate)",
+    "constraint": "a constraint is written 'constraint lhs = rhs'",
+    "about": "starting values are written 'about x = 0, theta = pi'",
+    "point": "a point is written 'point P = (x, y)'",
+    "let": "a definition is written 'let name = expression'",
+    "coordinates": "coordinates are listed as 'coordinates: x, theta'",
+    "parameters": "parameters are listed as 'parameters: m = 1.5, k, g = 9.81'",
+}
 _OPERATORS = {"PLUS", "MINUS", "STAR", "SLASH", "POW", "PRIME", "DOT"}
 
 
@@ -72,10 +170,40 @@ def _character_hint(char: str) -> str | None:
     return None
 
 
+def _unclosed_bracket(text: str) -> str | None:
+    opened = []
+    for index, char in enumerate(text):
+        if char == "(":
+            opened.append(index)
+        elif char == ")" and opened:
+            opened.pop()
+    if opened:
+        return f"the '(' at column {opened[-1] + 1} is not closed"
+    return None
+
+
+def _form_hint(text: str) -> str | None:
+    """At the end of a line: an unclosed bracket, else how the statement is written."""
+    return _unclosed_bracket(text) or STATEMENT_FORMS.get(text.split()[0] if text.split() else "")
+
+
 def _token_hint(token, expected: set[str], text: str) -> str | None:
     previous = text[: (token.column or 1) - 1]
+    before = previous.rstrip()
+    last_word = re.search(r"[A-Za-z_]\w*$", before)
+    last_word = last_word.group() if last_word else ""
+    keyword = text.split()[0] if text.split() else ""
+    if token.type == "NAME" and before and before[-1].isdigit() and str(token) in UNIT_WORDS:
+        return (
+            "units are not supported yet: write the value in SI units as a plain number "
+            "(m = 2 for 2 kg, l = 0.3 for 30 cm, angles in radians)"
+        )
     if token.type == "NAME" and previous and (previous[-1].isdigit() or previous[-1] == ")"):
         return "write multiplication with '*': 2*x, not 2x"
+    if token.type in ("NAME", "NUMBER") and previous != before and last_word in FUNCTION_NAMES:
+        return f"a function's argument goes in brackets: {last_word}({token})"
+    if keyword == "gravity" and token.type == "NAME" and str(token).lower() in DIRECTION_WORDS:
+        return "gravity acts along -y unless told otherwise: write 'gravity 9.81', or 'gravity 9.81 along (0, -1)'"
     if token.type == "NAME" and "COMMA" in expected:
         return "separate the items of a list with ','"
     if token.type == "LPAR" and previous and previous[-1].isdigit():
@@ -88,7 +216,9 @@ def _token_hint(token, expected: set[str], text: str) -> str | None:
         return "a list of several values or a vector needs round brackets: (x, y)"
     if "$END" in expected and token.type != "$END":
         return "one statement per line; use '#' for comments"
-    return None
+    if token.type == "$END":
+        return _form_hint(text)
+    return STATEMENT_FORMS.get(keyword)
 
 
 def syntax_error(exc, line: int, text: str, parser) -> ParseError:
@@ -112,7 +242,7 @@ def syntax_error(exc, line: int, text: str, parser) -> ParseError:
         if interactive is not None:
             try:
                 expected = set(interactive.accepts()) or expected
-            except Exception:  # pragma: no cover - fall back to lark's own set
+            except Exception:  # noqa: BLE001, S110  # pragma: no cover - fall back to lark's own set
                 pass
         if token.type == "$END":
             col = len(text.rstrip()) + 1
@@ -132,6 +262,7 @@ def syntax_error(exc, line: int, text: str, parser) -> ParseError:
             "unexpected end of line",
             Span(line, col, col + 1),
             expected=describe_expected(set(exc.expected), parser),
+            hint=_form_hint(text),
             code="E101",
         )
     raise exc  # pragma: no cover - lark raises only the three above

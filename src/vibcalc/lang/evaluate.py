@@ -12,13 +12,15 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 from fractions import Fraction
 
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.errors import ModelError, Source, Span
+from vibcalc.errors import ModelError, ProblemWarning, Source, Span
 from vibcalc.lang import nodes as syn
+from vibcalc.lang.bounds import MAX_EXPONENT, MAX_NUMBER_DIGITS, MAX_RESULT_DIGITS, too_large
 from vibcalc.lang.functions import (
     ALL_FUNCTIONS,
     AXES,
@@ -28,13 +30,6 @@ from vibcalc.lang.functions import (
 )
 
 TIME = sp.Symbol("t")
-MAX_EXPONENT = 1000  # |n| in x^n
-MAX_NUMBER_DIGITS = 60
-MAX_RESULT_DIGITS = 2000  # a number^number may not grow past this
-MAX_VALUE_DIGITS = 2000  # digits of any exact number built (numerator or denominator)
-MAX_EXPRESSION_NODES = 2000  # nodes of any value's expression tree
-MAX_EXPRESSION_DEPTH = 60  # levels of any value's expression tree
-_MAX_VALUE_BITS = int(MAX_VALUE_DIGITS * math.log2(10))
 
 RESERVED = {"O": "the origin", "t": "time", "pi": "the number π"}
 
@@ -77,6 +72,7 @@ class Evaluator:
         self.coordinates: list[m.Coordinate] = []
         self.dimension: int | None = None
         self.dimension_span: Span | None = None
+        self.warnings: list[ProblemWarning] = []
 
     # ---------------------------------------------------------------- errors
     def error(self, message: str, span: Span | None, **kw) -> ModelError:
@@ -117,6 +113,16 @@ class Evaluator:
                 hint=f"it is defined on line {line}; move that line up",
                 code="E201",
             )
+        dotted = re.fullmatch(r"(\w+?)_?(d?dot)", name)
+        if dotted and dotted.group(1) in self.names and self.names[dotted.group(1)].kind == "coordinate":
+            base, primes = dotted.group(1), "'" * (len(dotted.group(2)) - 2)
+            return self.error(
+                f"undefined name '{name}'",
+                span,
+                hint=f"time derivatives are written with a prime: {base}{primes}"
+                + (f" (and {base}'' for the acceleration)" if len(primes) == 1 else ""),
+                code="E201",
+            )
         candidates = list(self.names) + list(RESERVED)
         close = difflib.get_close_matches(name, candidates, n=1, cutoff=0.5)
         if close:
@@ -148,44 +154,12 @@ class Evaluator:
         return value
 
     def bound(self, value, node) -> None:
-        """Refuse values too large to work with: huge exact numbers, huge or deep trees.
-
-        Checked as each value is built, so chains of ``let`` lines that double a
-        value's size per line stop at once instead of running for minutes."""
+        """Refuse values too large to work with (see :func:`vibcalc.lang.bounds.too_large`)."""
         parts = value.components if isinstance(value, m.Vec) else (value,)
-        nodes, deepest = 0, 0
-        stack = [(part, 1) for part in parts]
-        while stack:
-            item, depth = stack.pop()
-            nodes += 1
-            deepest = max(deepest, depth)
-            if item.is_Rational and max(abs(item.p), item.q).bit_length() > _MAX_VALUE_BITS:
-                raise self.error(
-                    f"this number is too large (more than {MAX_VALUE_DIGITS} digits)",
-                    node.span,
-                    hint="vibcalc bounds the numbers it builds so that an expression cannot hang it",
-                    code="E205",
-                )
-            if item.is_Pow and item.exp.is_Number and abs(item.exp) > MAX_EXPONENT:
-                raise self.error(
-                    f"exponent is too large (|exponent| ≤ {MAX_EXPONENT})",
-                    node.span,
-                    hint="vibcalc bounds powers so that an expression cannot hang it",
-                    code="E205",
-                )
-            if nodes > MAX_EXPRESSION_NODES or deepest > MAX_EXPRESSION_DEPTH:
-                size = (
-                    f"more than {MAX_EXPRESSION_NODES} terms"
-                    if nodes > MAX_EXPRESSION_NODES
-                    else (f"nested more than {MAX_EXPRESSION_DEPTH} levels deep")
-                )
-                raise self.error(
-                    f"this expression is too large ({size})",
-                    node.span,
-                    hint="write it in fewer, simpler terms; vibcalc bounds expressions so that none can hang it",
-                    code="E205",
-                )
-            stack.extend((arg, depth + 1) for arg in item.args)
+        problem = too_large(parts)
+        if problem is not None:
+            message, hint = problem
+            raise self.error(message, node.span, hint=hint, code="E205")
 
     def _expr_Number(self, node):
         return self.number(node)
@@ -319,7 +293,9 @@ class Evaluator:
         )
         if wanted is None:
             close = difflib.get_close_matches(name, sorted(ALL_FUNCTIONS), n=1, cutoff=0.5)
-            if name in self.names:
+            if name in ("diff", "d", "der", "derivative", "Derivative", "ddt", "dt"):
+                hint = "time derivatives are written with a prime: x' for dx/dt, x'' for the second derivative"
+            elif name in self.names:
                 hint = "multiplication is written with '*': " + f"{name}*(...)"
             elif close:
                 hint = f"did you mean '{close[0]}'?"
@@ -343,10 +319,34 @@ class Evaluator:
                     code="E202",
                 )
         if name in SCALAR_FUNCTIONS:
+            if name in ("sin", "cos", "tan"):
+                self.check_radians(node)
             if name == "log" and args[0] == 0:
                 raise self.error("log(0) is undefined", node.span, code="E204")
             return SCALAR_FUNCTIONS[name](args[0])
         return TWO_ARGUMENT_FUNCTIONS[name](*args)
+
+    def check_radians(self, node: syn.Call) -> None:
+        """``sin(30)``: a bare number beyond a turn is most likely meant in degrees."""
+        arg = node.args[0]
+        sign = 1
+        if isinstance(arg, syn.Neg):
+            sign, arg = -1, arg.operand
+        if isinstance(arg, syn.Number):
+            value = sign * self.number(arg)
+            if abs(value) > 2 * sp.pi:
+                self.warn(
+                    f"{node.func}({sp.sstr(value)}): the argument is in radians ({sp.sstr(value)} rad is "
+                    f"{float(abs(value) / (2 * sp.pi)):.1f} turns)",
+                    node.span,
+                    f"for {sp.sstr(value)}° write {node.func}({sp.sstr(value * sp.pi / 180)})",
+                    code="W202",
+                )
+
+    def warn(self, message: str, span: Span, hint: str, code: str = "W201") -> None:
+        warning = ProblemWarning(message, span, hint=hint, source=self.source, code=code)
+        if not any(w.message == message and w.span == span for w in self.warnings):  # a value may be read twice
+            self.warnings.append(warning)
 
     def geometry(self, node: syn.Call, name: str, args):
         for arg, arg_node in zip(args, node.args):

@@ -109,9 +109,7 @@ def check_line_size(text: str, line: int) -> None:
                 hint="split the expression with 'let' definitions",
                 code="E103",
             )
-    operators = 0
-    for match in _OPERATOR.finditer(text):
-        operators += 1
+    for operators, match in enumerate(_OPERATOR.finditer(text), start=1):
         if operators > MAX_OPERATORS:
             col = match.start() + 1
             raise ParseError(

@@ -223,7 +223,14 @@ def _unknown_statement(text: str, line: int) -> VibcalcError | None:
     if word in STATEMENT_KEYWORDS:
         return None
     close = difflib.get_close_matches(word, STATEMENT_KEYWORDS, n=1, cutoff=0.6)
-    hint = f"did you mean '{close[0]}'?" if close else "a line starts with one of: " + ", ".join(STATEMENT_KEYWORDS)
+    rest = text[match.end(1) :].lstrip()
+    if rest.startswith((":", "=")) and not close:
+        name = word.rstrip(":")
+        hint = f"values are given in the parameters line: 'parameters: {name} = ...' (or 'let {name} = ...')"
+    elif close:
+        hint = f"did you mean '{close[0]}'?"
+    else:
+        hint = "a line starts with one of: " + ", ".join(STATEMENT_KEYWORDS)
     col = match.start(1) + 1
     return ParseError(f"unknown statement '{word}'", Span(line, col, col + len(word)), hint=hint, code="E106")
 

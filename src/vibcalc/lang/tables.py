@@ -23,13 +23,13 @@ from pathlib import Path
 
 GRAMMAR = Path(__file__).with_name("grammar.lark")
 TABLES = Path(__file__).with_name("_grammar_tables.py")
-OPTIONS = dict(
-    parser="lalr",
-    lexer="contextual",
-    propagate_positions=True,
-    maybe_placeholders=True,
-    start=["start", "expression"],
-)
+OPTIONS = {
+    "parser": "lalr",
+    "lexer": "contextual",
+    "propagate_positions": True,
+    "maybe_placeholders": True,
+    "start": ["start", "expression"],
+}
 
 
 def grammar_digest(text: str | None = None) -> str:

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 import sympy as sp
 
 from vibcalc import model as m
+from vibcalc.errors import ProblemWarning
 
 if TYPE_CHECKING:  # pragma: no cover
     from vibcalc.lang.build import Builder
@@ -63,3 +64,48 @@ def check_gravity(builder: Builder) -> None:
                 element.span,
                 "give a direction vector instead, e.g. 'gravity g along (0, -1)'",
             )
+
+
+def _angle_coordinates(builder: Builder) -> set:
+    """Coordinates used as angles: inside sin/cos/tan, or as the angle of a body, rotor or torsion."""
+    symbols = {c.symbol: c for c in builder.coordinates}
+    angles = set()
+
+    def collect(value):
+        if isinstance(value, m.Vec):
+            for c in value.components:
+                collect(c)
+        elif value is not None and hasattr(value, "atoms"):
+            for call in value.atoms(sp.sin, sp.cos, sp.tan):
+                angles.update(s for s in call.atoms(sp.core.function.AppliedUndef) if s in symbols)
+
+    for element in builder.elements:
+        for attr in vars(element).values():
+            collect(attr)
+        angle = getattr(element, "angle", None)
+        if angle is not None and hasattr(angle, "atoms"):
+            angles.update(s for s in angle.atoms(sp.core.function.AppliedUndef) if s in symbols)
+    for constraint in builder.constraints:
+        collect(constraint.lhs)
+        collect(constraint.rhs)
+    return {symbols[s].name for s in angles}
+
+
+def check_degrees(builder: Builder) -> None:
+    """``about theta = 180``: a starting angle beyond a turn is most likely meant in degrees."""
+    angles = _angle_coordinates(builder) if builder.about else set()
+    for name, value in builder.about.items():
+        if name not in angles or value.free_symbols or abs(value) <= 2 * sp.pi:
+            continue
+        span, source = builder.about_places[name]
+        shown = sp.sstr(value)
+        builder.warnings.append(
+            ProblemWarning(
+                f"about {name} = {shown}: angles are in radians ({shown} rad is"
+                f" {float(abs(value) / (2 * sp.pi)):.1f} turns)",
+                span,
+                hint=f"for {shown}° write {sp.sstr(value * sp.pi / 180)}",
+                source=source,
+                code="W202",
+            )
+        )
