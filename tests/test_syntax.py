@@ -421,3 +421,14 @@ def test_no_pickle_and_no_cache_file_anywhere(tmp_path, monkeypatch):
     code = "from vibcalc.lang.build import load; load('coordinates: x\\nmass 1 at x\\nspring 1 stretch x\\n')"
     subprocess.run([sys.executable, "-c", code], env=env, check=True)
     assert list((tmp_path / "tmp").iterdir()) == [] and not (tmp_path / "cache").exists()
+
+
+@pytest.mark.parametrize(
+    "value, message",
+    [("1e300*1e300", "too large to compute with"), ("exp(1000)", "too large to compute with"),
+     ("log(-1)", r"not a real number \(I\*pi\)"), ("acos(2)", "not a real number")],
+)
+def test_parameter_values_must_be_real_and_representable(value, message):
+    with pytest.raises(VibcalcError, match=message) as info:
+        load(HOSTILE_HEAD, "p.txt", overrides={"k": value})
+    assert info.value.format().startswith(f"--set k={value}:1:1: error:")

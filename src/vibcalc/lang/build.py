@@ -129,18 +129,27 @@ class Builder(TypedEvaluator):
         value = value.subs(values) if values else value
         if value.free_symbols:
             return None
-        number = complex(value.evalf(30))
-        if number.imag != 0 or not math.isfinite(number.real):
+        exact = value.evalf(30)
+        real, imag = exact.as_real_imag()
+        if imag != 0 or not real.is_finite:
             shown = sp.sstr(value) if len(sp.sstr(value)) < 60 else "a complex or infinite number"
             raise self.error(f"{what} is not a real number ({shown})", node.span, code="E204")
-        if abs(number.real) > limit:
+        number = float(real) if abs(real) < 1e308 else None
+        if number is None:
+            raise self.error(
+                f"{what} is too large to compute with (above 1e308)",
+                node.span,
+                hint="values are in SI units; no physical value is this large",
+                code="E205",
+            )
+        if abs(number) > limit:
             raise self.error(
                 f"{what} is too large (|value| > {limit:g})",
                 node.span,
                 hint="a starting value is a position or an angle in SI units (radians)",
                 code="E205",
             )
-        return number.real
+        return number
 
     def about_value(self, node, name: str):
         """A starting value of the equilibrium search (file or ``--about``): real and finite."""
@@ -196,11 +205,11 @@ class Builder(TypedEvaluator):
         along = None
         along_node = getattr(st, "along", None)
         if along_node is not None:
-            along = self.vector(st.along, "a direction", time=False)
+            along = self.vector(along_node, "a direction", time=False)
             if not along.components or all(c == 0 for c in along.components):
-                raise self.error("the direction is the zero vector", st.along.span, code="E207")
+                raise self.error("the direction is the zero vector", along_node.span, code="E207")
             if not isinstance(a, m.Vec):
-                raise self.error("'along' needs the ends to be points", st.along.span, code="E202")
+                raise self.error("'along' needs the ends to be points", along_node.span, code="E202")
         return a, b, along
 
     def stmt_spring_between(self, st: syn.SpringBetween) -> None:

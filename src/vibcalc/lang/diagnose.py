@@ -190,8 +190,8 @@ def _form_hint(text: str) -> str | None:
 def _token_hint(token, expected: set[str], text: str) -> str | None:
     previous = text[: (token.column or 1) - 1]
     before = previous.rstrip()
-    last_word = re.search(r"[A-Za-z_]\w*$", before)
-    last_word = last_word.group() if last_word else ""
+    word_match = re.search(r"[A-Za-z_]\w*$", before)
+    last_word = word_match.group() if word_match else ""
     keyword = text.split()[0] if text.split() else ""
     if token.type == "NAME" and before and before[-1].isdigit() and str(token) in UNIT_WORDS:
         return (

@@ -199,7 +199,9 @@ def _statement_factory(inline: bool, meta: bool):
 
 def transformer(line: int = 1) -> ToSyntax:
     """A transformer for one parse (it keeps the current line number)."""
-    return ast_utils.create_transformer(nodes, ToSyntax(line), decorator_factory=_statement_factory)
+    worker = ToSyntax(line)
+    ast_utils.create_transformer(nodes, worker, decorator_factory=_statement_factory)
+    return worker
 
 
 # --------------------------------------------------------------------------

@@ -86,7 +86,9 @@ class TypedEvaluator(Evaluator):
             raise self.error(
                 f"this point is {dim}-D but the problem is {self.dimension}-D",
                 span,
-                hint=f"the first {self.dimension}-D point is on line {self.dimension_span.line}",
+                hint=f"the first {self.dimension}-D point is on line {self.dimension_span.line}"
+                if self.dimension_span
+                else None,
                 code="E202",
             )
 
