@@ -293,9 +293,10 @@ class Job:
 def _read(env: Environment, name: str) -> str:
     """The text of a problem file, or of standard input for '-'.
 
-    Both reads go through ``_read_text`` below: the one place to bound them.
+    Both reads go through ``lang.reading.read_bounded``: at most 10 MB, UTF-8, no NUL bytes.
     """
     from vibcalc.errors import Source
+    from vibcalc.lang.reading import read_bounded
 
     where = Source("<stdin>" if name == "-" else name, "")
     if name == "-":
@@ -307,29 +308,19 @@ def _read(env: Environment, name: str) -> str:
         try:
             # the bytes, decoded as UTF-8 like a file: not in the locale's or
             # PYTHONIOENCODING's encoding, which is for the terminal
-            return _read_text(getattr(env.stdin, "buffer", None) or env.stdin)
-        except UnicodeDecodeError:
-            raise VibcalcError("is not UTF-8 text", source=where) from None
+            return read_bounded(env.stdin, "-")
         except OSError as exc:
             raise VibcalcError(exc.strerror or "cannot be read", source=where) from None
     try:
-        with open(name, encoding="utf-8") as handle:
-            return _read_text(handle)
+        with open(name, "rb") as handle:
+            return read_bounded(handle, name)
     except FileNotFoundError:
         raise VibcalcError("no such file", hint="'vibcalc examples' lists the bundled problems",
                            source=where) from None
     except IsADirectoryError:
         raise VibcalcError("is a directory, not a problem file", source=where) from None
-    except UnicodeDecodeError:
-        raise VibcalcError("is not UTF-8 text", source=where) from None
     except OSError as exc:
         raise VibcalcError(exc.strerror or "cannot be read", source=where) from None
-
-
-def _read_text(handle) -> str:
-    # TODO(lead): the lang helper's bounded reader (10 MB cap) replaces this call.
-    data = handle.read()
-    return data.decode("utf-8") if isinstance(data, bytes) else data
 
 
 def _call(function, *args, timeout: float, **kwargs):
