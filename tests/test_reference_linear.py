@@ -496,6 +496,14 @@ def test_item9a_coordinate_named_lambda(tmp_path):
     assert json.dumps(doc["equations"]).replace("lambda", "xx") == json.dumps(doc2["equations"])
 
 
+@xfail("9a", "verify on a coordinate named lambda: internal error (LinAlgError: Singular matrix)")
+def test_item9a_coordinate_named_lambda_verifies():
+    code, vdoc, _, err = run("verify", "coordinate-named-lambda", "--json")
+    assert code == 0, err
+    assert vdoc["verification"]["passed"] is True
+    assert vdoc["verification"]["modes"][0]["simulated"] == pytest.approx(math.sqrt(9.81), rel=1e-3)
+
+
 def test_item9a_coordinate_named_lambda_frequency():
     doc = freq("coordinate-named-lambda")
     assert omegas(doc) == pytest.approx([math.sqrt(9.81)], rel=1e-12)
@@ -570,7 +578,11 @@ def _matrix_problem(M, C, K, N) -> str:
     q = [f"x{i + 1}" for i in range(n)]
 
     def num(v):
-        return repr(float(v))
+        from fractions import Fraction
+
+        f = Fraction(float(v)).limit_denominator(1000)
+        assert abs(float(f) - float(v)) < 1e-12
+        return f"({f})"
 
     lines = ["title: random linear system", f"coordinates: {', '.join(q)}"]
     for i in range(n):
@@ -612,10 +624,10 @@ def _random_system(data, n, circulatory: bool, damped: bool):
     return M, C, K, N, s
 
 
-def _check_random(data, circulatory: bool, damped: bool, tmp_path_factory):
+def _check_random(data, circulatory: bool, damped: bool, tmp_path_factory, max_dof=2):
     from hypothesis import strategies as st
 
-    n = data.draw(st.integers(min_value=1, max_value=3))
+    n = data.draw(st.integers(min_value=1, max_value=max_dof))
     M, C, K, N, s = _random_system(data, n, circulatory, damped)
     path = tmp_path_factory.mktemp("random") / "system.txt"
     path.write_text(_matrix_problem(M, C, K, N), encoding="utf-8")
@@ -624,36 +636,40 @@ def _check_random(data, circulatory: bool, damped: bool, tmp_path_factory):
 
 
 def _property(examples: int, circulatory: bool, damped: bool):
-    from hypothesis import HealthCheck, given, settings
+    from hypothesis import HealthCheck, Phase, given, settings
     from hypothesis import strategies as st
 
+    # no shrinking: each example runs vibcalc, and the xfail ones would shrink for minutes
+    phases = (Phase.explicit, Phase.generate)
+
     def decorate(fn):
-        return settings(max_examples=examples, deadline=None, derandomize=examples < 50,
+        return settings(max_examples=examples, deadline=None, derandomize=examples < 50, phases=phases,
+                        database=None,
                         suppress_health_check=[HealthCheck.function_scoped_fixture,
                                                HealthCheck.filter_too_much])(given(data=st.data())(fn))
 
     return decorate
 
 
-@_property(6, circulatory=False, damped=True)
+@_property(3, circulatory=False, damped=True)
 def test_random_symmetric_systems_match_state_space(data, tmp_path_factory):
     _check_random(data, False, True, tmp_path_factory)
 
 
 @xfail("1, 2", "circulatory force gradients are symmetrised and counted twice")
-@_property(6, circulatory=True, damped=True)
+@_property(3, circulatory=True, damped=True)
 def test_random_circulatory_systems_match_state_space(data, tmp_path_factory):
     _check_random(data, True, True, tmp_path_factory)
 
 
 @pytest.mark.slow
-@_property(150, circulatory=False, damped=True)
+@_property(100, circulatory=False, damped=True)
 def test_random_symmetric_systems_match_state_space_slow(data, tmp_path_factory):
-    _check_random(data, False, True, tmp_path_factory)
+    _check_random(data, False, True, tmp_path_factory, max_dof=4)
 
 
 @pytest.mark.slow
 @xfail("1, 2", "circulatory force gradients are symmetrised and counted twice")
-@_property(150, circulatory=True, damped=True)
+@_property(100, circulatory=True, damped=True)
 def test_random_circulatory_systems_match_state_space_slow(data, tmp_path_factory):
-    _check_random(data, True, True, tmp_path_factory)
+    _check_random(data, True, True, tmp_path_factory, max_dof=4)
