@@ -56,6 +56,12 @@ def freq(name_or_path, *extra: str) -> dict:
     return doc
 
 
+def line_of(name: str, start: str) -> int:
+    """The 1-based line of a problem file that starts with `start`."""
+    lines = problem(name).read_text(encoding="utf-8").splitlines()
+    return next(i for i, text in enumerate(lines, 1) if text.startswith(start))
+
+
 def numbers_in(node) -> list[float]:
     """Every number anywhere in a JSON document (to find a value whatever its field name)."""
     if isinstance(node, bool):
@@ -345,7 +351,7 @@ def test_item7_gravity_on_nothing_is_an_error():
     code, _, out, err = run("freq", "gravity-on-nothing")
     assert code == 1
     assert out == ""
-    assert "gravity-on-nothing.txt:8:" in err  # names the gravity line
+    assert f"gravity-on-nothing.txt:{line_of('gravity-on-nothing', 'gravity g')}:" in err
 
 
 @xfail("7", "cylinder on a wedge: the characteristic equation prints as 'False'")
@@ -472,7 +478,8 @@ def test_item9a_rigid_body_shape_with_damper():
 def test_item9a_time_dependent_constraint():
     code, doc, out, err = run("freq", "time-dependent-constraint", "--json")
     if code == 1:  # a refusal is acceptable if it names the constraint's line
-        assert "time-dependent-constraint.txt:15:" in err and out == ""
+        line = line_of("time-dependent-constraint", "constraint y")
+        assert f"time-dependent-constraint.txt:{line}:" in err and out == ""
         return
     assert code == 0, err
     values = doc["equilibrium"]["values"]
@@ -481,19 +488,15 @@ def test_item9a_time_dependent_constraint():
 
 
 @xfail("9a", "a coordinate named lambda is the multiplier: m*lambda'' = 2*lambda**2")
-def test_item9a_coordinate_named_lambda(tmp_path):
-    # Lagrange with a multiplier mu: m lambda'' = 2 mu lambda, m y'' + m g = 2 mu y; renaming
-    # the coordinate must not change the equations.
+def test_item9a_coordinate_named_lambda():
+    # Lagrange with a multiplier mu: m lambda'' = 2 mu lambda and m y'' + m g = 2 mu y: the
+    # coordinate enters its own equation linearly (it is not the multiplier).
     code, doc, _, err = run("derive", "coordinate-named-lambda", "--json")
     assert code == 0, err
-    renamed = problem("coordinate-named-lambda").read_text(encoding="utf-8").replace("lambda", "xx")
-    path = tmp_path / "renamed.txt"
-    path.write_text(renamed, encoding="utf-8")
-    code2, doc2, _, err2 = run("derive", path, "--json")
-    assert code2 == 0, err2
-    first = json.dumps(doc["equations"][0])
-    assert "lambda**2" not in first
-    assert json.dumps(doc["equations"]).replace("lambda", "xx") == json.dumps(doc2["equations"])
+    first, second = (eq["expr"] for eq in doc["equations"])
+    assert "Derivative(lambda(t), (t, 2))" in first
+    assert "lambda(t)**2" not in first
+    assert "lambda(t)*y(t)" not in second  # the multiplier times y is not the coordinate times y
 
 
 @xfail("9a", "verify on a coordinate named lambda: internal error (LinAlgError: Singular matrix)")
@@ -673,3 +676,13 @@ def test_random_symmetric_systems_match_state_space_slow(data, tmp_path_factory)
 @_property(100, circulatory=True, damped=True)
 def test_random_circulatory_systems_match_state_space_slow(data, tmp_path_factory):
     _check_random(data, True, True, tmp_path_factory, max_dof=4)
+
+
+@pytest.mark.parametrize("path", sorted(REF_PROBLEMS.glob("*.txt")), ids=lambda p: p.stem)
+def test_reference_problem_headers(path):
+    """Each waiting problem has the library's header, so a fixer can move it to problems/."""
+    from conftest import expected_answers
+
+    assert path.read_text(encoding="utf-8").startswith("# Source:")
+    assert expected_answers(path).dof is not None
+    assert not (LIBRARY / path.name).exists(), "a problem lives in one place"
