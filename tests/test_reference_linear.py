@@ -568,6 +568,38 @@ def test_cap11_spherical_pendulum_steady_motion():
 
 
 # --------------------------------------------------------------------------
+# "Also": verify agrees on flutter and Floquet cases (simulate, measure)
+# --------------------------------------------------------------------------
+
+def verify_doc(name):
+    code, doc, _, err = run("verify", name, "--json")
+    assert code == 0, err
+    return doc
+
+
+@xfail("2", "verify predicts divergence rates 3.162, 2.236 and fails against the simulation")
+def test_verify_measures_flutter_growth():
+    growth = max(x.real for x in ref.ziegler_pendulum(25, m=1, l=1, k=10))
+    doc = verify_doc("ziegler-P25")
+    assert doc["verification"]["passed"] is True
+    assert any(m["predicted"] == pytest.approx(growth, rel=1e-6) for m in doc["verification"]["modes"])
+
+
+@xfail("4", "verify predicts the frozen growth sqrt(g/l) for Kapitza's pendulum and fails")
+def test_verify_kapitza_stable():
+    doc = verify_doc("kapitza-stable")
+    assert doc["verification"]["passed"] is True
+
+
+@xfail("4", "verify predicts omega = sqrt(g/l) under parametric resonance and fails")
+def test_verify_parametric_resonance():
+    _, exponents, _ = ref.shaken_pendulum_floquet(l=1, g=9.81, a=0.1, W=6.26418391, upright=False)
+    doc = verify_doc("shaken-pendulum-resonance")
+    assert doc["verification"]["passed"] is True
+    assert has_number(doc["verification"], max(exponents), rel=1e-4)
+
+
+# --------------------------------------------------------------------------
 # "Done when": random linear systems against numpy's state-space eigenvalues
 # --------------------------------------------------------------------------
 
