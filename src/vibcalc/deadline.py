@@ -1,0 +1,296 @@
+"""One time budget per run: :class:`Deadline`.
+
+A run (one command on one problem) creates a ``Deadline`` and passes it down
+to every stage. Each risky symbolic step (``solve``, ``simplify``, ``roots``,
+``rank``, ``nullspace``, ``det``, ``factor``, ``trigsimp``...) goes through
+:meth:`Deadline.attempt`, which gives it a share of the time (never more than
+is left of the run) and returns ``(result, ok)``; on ``ok`` false the caller
+falls back to numbers, or to the unsimplified expression, and says so in a
+note. Any exception sympy raises inside the step (``NotImplementedError``,
+``RecursionError``, a ``PolynomialError``...) counts as a failed attempt too,
+never as an internal error.
+
+How the limit is enforced:
+
+* In the main thread on POSIX, with ``setitimer``/``SIGALRM``. The alarm
+  raises :class:`DeadlineExpired`, which derives from ``BaseException`` so no
+  ``except Exception`` inside sympy swallows it. A caller's own timer is
+  honoured: it fires at its own time (during the step if it is due first) and
+  is re-armed with what is left of it afterwards. Once the step's time is up
+  the alarm repeats every few milliseconds until the step has exited, so an
+  alarm that lands in a finalizer (where Python prints and drops exceptions)
+  does not let the step run on.
+* Elsewhere (a worker thread, or a system without ``SIGALRM`` but with
+  ``fork``), the step runs in a forked child process; the parent waits at
+  most the step's share, kills the child if it overruns, and unpickles the
+  result otherwise. A result that cannot be pickled counts as a failure.
+* Without either (Windows off the main thread) the step is not run: the
+  attempt fails at once and the caller goes straight to numbers.
+
+>>> Deadline(5.0).attempt(sum, [1, 2, 3], share=1.0)
+(6, True)
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import signal
+import threading
+import time
+from dataclasses import dataclass
+from typing import Any, Callable
+
+DEFAULT_SECONDS = 60.0  # the whole run
+
+
+@dataclass(frozen=True)
+class Shares:
+    """Seconds one symbolic step of each kind may take (each capped by what is left of the run)."""
+
+    solve: float = 4.0  # sympy.solve for the equilibria or the multipliers
+    roots: float = 4.0  # the characteristic polynomial and its roots
+    simplify: float = 2.0  # one simplify, rank, nullspace or det
+    tidy: float = 3.0  # tidying one expression of the working, all its coefficients together
+
+    def scaled(self, factor: float) -> Shares:
+        """Every share times ``factor`` (a short budget for tests).
+
+        >>> Shares().scaled(0.5).solve
+        2.0
+        """
+        return Shares(self.solve * factor, self.roots * factor, self.simplify * factor, self.tidy * factor)
+
+
+class DeadlineExpired(BaseException):
+    """The time of a step (or of the whole run) is up.
+
+    A ``BaseException``, like ``KeyboardInterrupt``, so that ``except
+    Exception`` in library code does not swallow it. :meth:`Deadline.attempt`
+    catches its own; :meth:`Deadline.check` raises it when the run is over.
+    """
+
+
+class _StepExpired(DeadlineExpired):
+    def __init__(self, token: object):
+        super().__init__("the symbolic step ran out of time")
+        self.token = token
+
+
+class Outcome(tuple):
+    """``(result, ok)`` of an attempt; ``reason`` says why it failed ("" when ok)."""
+
+    reason: str
+
+    def __new__(cls, value: Any, ok: bool, reason: str = "") -> Outcome:
+        self = super().__new__(cls, (value, ok))
+        self.reason = reason
+        return self
+
+    @property
+    def value(self) -> Any:
+        return self[0]
+
+    @property
+    def ok(self) -> bool:
+        return bool(self[1])
+
+
+TIMED_OUT = "ran out of time"
+REPEAT = 0.005  # seconds between repeated alarms once a step's time is up
+
+
+class Deadline:
+    """The time budget of one run.
+
+    ``seconds`` is the whole run's budget; ``shares`` the most one symbolic
+    step of each kind may take. ``clock`` is injectable for tests.
+
+    >>> d = Deadline(60.0)
+    >>> d.remaining() > 59
+    True
+    """
+
+    def __init__(self, seconds: float = DEFAULT_SECONDS, shares: Shares | None = None,
+                 clock: Callable[[], float] = time.monotonic):
+        self.seconds = seconds
+        self.shares = shares or Shares()
+        self._clock = clock
+        self._end = clock() + seconds
+
+    def remaining(self) -> float:
+        """Seconds left of the run (negative once it is over)."""
+        return self._end - self._clock()
+
+    @property
+    def expired(self) -> bool:
+        return self.remaining() <= 0
+
+    def check(self) -> None:
+        """Raise :class:`DeadlineExpired` if the run's time is up."""
+        if self.expired:
+            raise DeadlineExpired(f"the analysis took longer than its time budget of {self.seconds:g} s")
+
+    def attempt(self, fn: Callable[..., Any], *args: Any, share: float, **kwargs: Any) -> Outcome:
+        """Run ``fn(*args, **kwargs)`` for at most ``share`` seconds (and no longer than the run has left).
+
+        Returns ``(result, True)``, or ``(None, False)`` when the step ran out
+        of time or sympy raised; ``.reason`` of the outcome says which.
+
+        >>> import time
+        >>> Deadline(5.0).attempt(time.sleep, 2, share=0.05)
+        (None, False)
+        """
+        limit = min(share, self.remaining())
+        if limit <= 0:
+            return Outcome(None, False, TIMED_OUT)
+        if hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread():
+            return _with_alarm(limit, fn, args, kwargs)
+        if hasattr(os, "fork"):
+            return _in_child(limit, fn, args, kwargs)
+        return Outcome(None, False, "no way to bound the time of a step here")
+
+
+def unlimited() -> Deadline:
+    """A deadline for callers that set none: the default budget from now."""
+    return Deadline()
+
+
+# ---- main thread: SIGALRM -----------------------------------------------------------------
+
+
+def _failure(exc: BaseException) -> Outcome:
+    name = type(exc).__name__
+    text = str(exc).strip().splitlines()[0][:120] if str(exc).strip() else ""
+    return Outcome(None, False, f"sympy raised {name}" + (f": {text}" if text else ""))
+
+
+class _Alarm:
+    """One armed step: our handler, the caller's handler and timer to restore."""
+
+    def __init__(self, limit: float):
+        self.token = object()
+        self.done = False
+        now = time.monotonic()
+        self.end = now + limit
+        self.previous = signal.getsignal(signal.SIGALRM)
+        delay, interval = signal.getitimer(signal.ITIMER_REAL)
+        self.caller_end = now + delay if delay > 0 else None
+        self.caller_interval = interval
+        self.caller_fired = False
+        self.caller_exception: BaseException | None = None
+        signal.signal(signal.SIGALRM, self.handler)
+        first = limit if self.caller_end is None else min(limit, delay)
+        signal.setitimer(signal.ITIMER_REAL, max(first, 1e-6), REPEAT)
+
+    def handler(self, signum: int, frame: Any) -> None:
+        if self.done or (frame is not None and frame.f_code in _OWN_CODE):
+            return  # the step has returned: we are cleaning up
+        now = time.monotonic()
+        if self.caller_end is not None and not self.caller_fired and now >= self.caller_end:
+            # the caller's timer is due first: deliver it at its time
+            self.caller_fired = True
+            previous = self.previous
+            if callable(previous):
+                try:
+                    previous(signum, frame)
+                except BaseException as exc:
+                    self.caller_exception = exc  # the caller's, to pass through untouched
+                    raise
+            elif previous == signal.SIG_DFL:
+                self.restore()
+                signal.raise_signal(signal.SIGALRM)
+            if now < self.end:
+                signal.setitimer(signal.ITIMER_REAL, max(self.end - time.monotonic(), 1e-6), REPEAT)
+            return
+        if now >= self.end:
+            raise _StepExpired(self.token)
+
+    def restore(self) -> None:
+        self.done = True
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, self.previous)
+        if self.caller_end is not None:
+            if self.caller_fired:
+                if self.caller_interval > 0:  # a periodic timer goes on
+                    signal.setitimer(signal.ITIMER_REAL, self.caller_interval, self.caller_interval)
+            else:  # due now at the latest: not delayed by the step
+                left = max(self.caller_end - time.monotonic(), 1e-6)
+                signal.setitimer(signal.ITIMER_REAL, left, self.caller_interval)
+
+
+def _with_alarm(limit: float, fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
+    alarm = None
+    try:
+        try:
+            alarm = _Alarm(limit)
+            value = fn(*args, **kwargs)
+            alarm.done = True
+            return Outcome(value, True)
+        finally:
+            if alarm is not None:
+                alarm.restore()
+    except _StepExpired as exc:
+        if alarm is None or exc.token is not alarm.token:
+            raise
+        return Outcome(None, False, TIMED_OUT)
+    except Exception as exc:  # sympy gave up on this step (RecursionError included): the caller uses numbers
+        if alarm is not None and exc is alarm.caller_exception:
+            raise
+        return _failure(exc)
+
+
+_OWN_CODE = {_with_alarm.__code__, _Alarm.restore.__code__, _Alarm.__init__.__code__, _Alarm.handler.__code__}
+
+
+# ---- a worker thread: a forked child ---------------------------------------------------------
+
+
+def _in_child(limit: float, fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
+    import select
+    import warnings
+
+    read_end, write_end = os.pipe()
+    with warnings.catch_warnings():  # fork from a threaded process: the child only computes and exits
+        warnings.simplefilter("ignore", DeprecationWarning)
+        pid = os.fork()
+    if pid == 0:  # the child
+        os.close(read_end)
+        try:
+            try:
+                payload = pickle.dumps(("ok", fn(*args, **kwargs)))
+            except BaseException as exc:  # noqa: BLE001 - reported to the parent as a failure
+                payload = pickle.dumps(("error", type(exc).__name__, str(exc)[:200]))
+            with os.fdopen(write_end, "wb") as pipe:
+                pipe.write(payload)
+        finally:
+            os._exit(0)
+    os.close(write_end)
+    chunks = []
+    end = time.monotonic() + limit
+    try:
+        with os.fdopen(read_end, "rb") as pipe:
+            while True:
+                left = end - time.monotonic()
+                if left <= 0:
+                    return Outcome(None, False, TIMED_OUT)
+                ready, _, _ = select.select([pipe], [], [], left)
+                if not ready:
+                    continue
+                chunk = os.read(pipe.fileno(), 1 << 16)
+                if not chunk:
+                    break
+                chunks.append(chunk)
+    finally:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        os.waitpid(pid, 0)
+    try:
+        message = pickle.loads(b"".join(chunks))
+    except Exception:  # the child died, or its result does not pickle
+        return Outcome(None, False, "the step's result could not be brought back from its worker process")
+    if message[0] == "ok":
+        return Outcome(message[1], True)
+    return Outcome(None, False, f"sympy raised {message[1]}" + (f": {message[2]}" if message[2] else ""))

@@ -1,0 +1,176 @@
+"""The run's deadline: it holds in a thread, against `except Exception`, nested, and keeps a caller's timer."""
+
+from __future__ import annotations
+
+import signal
+import threading
+import time
+
+import pytest
+
+from vibcalc.deadline import Deadline, DeadlineExpired, Shares
+
+posix_timer = pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="needs setitimer")
+
+
+def slow(seconds: float = 3.0) -> str:
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        time.sleep(0.001)
+    return "finished"
+
+
+def stubborn(seconds: float = 3.0) -> str:
+    """Library code that swallows every Exception."""
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        try:
+            time.sleep(0.001)
+            sum(range(1000))
+        except Exception:  # noqa: BLE001 - the point of the test
+            pass
+    return "finished"
+
+
+def test_a_fast_step_returns_its_result():
+    assert Deadline(5).attempt(sorted, [3, 1, 2], share=1.0) == ([1, 2, 3], True)
+
+
+def test_a_slow_step_is_interrupted_in_the_main_thread():
+    start = time.monotonic()
+    outcome = Deadline(5).attempt(slow, share=0.05)
+    assert outcome == (None, False) and "time" in outcome.reason
+    assert time.monotonic() - start < 1.0
+
+
+def test_except_exception_does_not_swallow_the_expiry():
+    assert issubclass(DeadlineExpired, BaseException) and not issubclass(DeadlineExpired, Exception)
+    start = time.monotonic()
+    assert Deadline(5).attempt(stubborn, share=0.05) == (None, False)
+    assert time.monotonic() - start < 1.0
+
+
+def test_the_budget_holds_in_a_worker_thread():
+    results = {}
+
+    def work():
+        start = time.monotonic()
+        results["slow"] = Deadline(5).attempt(slow, share=0.1)
+        results["slow_seconds"] = time.monotonic() - start
+        results["fast"] = Deadline(5).attempt(sorted, [2, 1], share=5.0)
+
+    thread = threading.Thread(target=work)
+    thread.start()
+    thread.join(10)
+    assert results["slow"] == (None, False)
+    assert results["slow_seconds"] < 1.5
+    assert results["fast"] == ([1, 2], True)
+
+
+def test_sympy_results_come_back_from_a_worker_thread():
+    import sympy as sp
+
+    x = sp.Symbol("x")
+    out = {}
+    thread = threading.Thread(target=lambda: out.update(r=Deadline(5).attempt(sp.solve, x**2 - 4, x, share=5.0)))
+    thread.start()
+    thread.join(20)
+    assert out["r"] == ([-2, 2], True)
+
+
+def test_nested_attempts_each_keep_their_limit():
+    deadline = Deadline(10)
+
+    def outer():
+        inner = deadline.attempt(slow, share=0.05)  # the inner one expires first
+        assert inner == (None, False)
+        return slow(3.0)  # then the outer one must still expire
+
+    start = time.monotonic()
+    assert deadline.attempt(outer, share=0.3) == (None, False)
+    assert time.monotonic() - start < 1.5
+
+    def outer_short():
+        return deadline.attempt(slow, share=5.0)  # inner asks more than the outer has
+
+    start = time.monotonic()
+    assert deadline.attempt(outer_short, share=0.1) == (None, False)
+    assert time.monotonic() - start < 1.0
+
+
+class CallersAlarm(Exception):
+    pass
+
+
+@posix_timer
+def test_a_callers_timer_is_restored_and_not_delayed():
+    fired = []
+
+    def handler(signum, frame):
+        fired.append(time.monotonic())
+        raise CallersAlarm()
+
+    previous = signal.signal(signal.SIGALRM, handler)
+    try:
+        # a quick step leaves the caller's timer running with what was left of it
+        signal.setitimer(signal.ITIMER_REAL, 0.5)
+        assert Deadline(5).attempt(sum, [1, 2], share=2.0) == (3, True)
+        left, _ = signal.getitimer(signal.ITIMER_REAL)
+        assert 0.3 < left <= 0.5
+        assert signal.getsignal(signal.SIGALRM) is handler
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        # a caller's timer due during a long step fires at its own time
+        start = time.monotonic()
+        signal.setitimer(signal.ITIMER_REAL, 0.1)
+        with pytest.raises(CallersAlarm):
+            Deadline(5).attempt(slow, share=2.0)
+        assert fired and fired[0] - start < 0.5
+        assert signal.getsignal(signal.SIGALRM) is handler
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def test_an_exception_from_sympy_is_a_failed_attempt():
+    def not_implemented():
+        raise NotImplementedError("no algorithm for this")
+
+    outcome = Deadline(5).attempt(not_implemented, share=1.0)
+    assert outcome == (None, False)
+    assert "NotImplementedError" in outcome.reason
+
+
+def test_the_run_budget_caps_every_share():
+    now = [0.0]
+    deadline = Deadline(10, clock=lambda: now[0])
+    now[0] = 11.0
+    assert deadline.attempt(sum, [1], share=5.0) == (None, False)
+    with pytest.raises(DeadlineExpired):
+        deadline.check()
+
+
+def test_an_alarm_in_a_finalizer_does_not_let_the_step_run_on():
+    class Swallows:
+        def __del__(self):
+            time.sleep(0.08)  # the alarm lands here: Python prints and drops the exception
+
+    def step():
+        Swallows()  # finalised at once, while the alarm is due
+        return slow(3.0)
+
+    import sys
+
+    dropped = []
+    hook, sys.unraisablehook = sys.unraisablehook, lambda unraisable: dropped.append(unraisable.exc_type)
+    try:
+        start = time.monotonic()
+        assert Deadline(5).attempt(step, share=0.05) == (None, False)
+        assert time.monotonic() - start < 1.0
+    finally:
+        sys.unraisablehook = hook
+    assert dropped, "the first alarm should have landed in the finalizer"
+
+
+
+def test_shares_scale_for_short_budgets():
+    assert Shares().scaled(0.001).solve == pytest.approx(0.004)
