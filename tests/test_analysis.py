@@ -81,12 +81,15 @@ def test_time_dependent_linearization_is_refused():
         report.frequencies(load(text))
 
 
-def test_symbolic_budget_falls_back_to_numbers(monkeypatch):
-    from vibcalc import analysis
+def test_symbolic_budget_falls_back_to_numbers():
+    from dataclasses import replace
 
-    monkeypatch.setattr(analysis, "SOLVE_SECONDS", 1e-6)
+    from vibcalc.deadline import Deadline, Shares
+
+    deadline = Deadline(60, replace(Shares(), solve=1e-6))
     result = report.frequencies(load("coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
-                                     "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"))
+                                     "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"),
+                                deadline=deadline)
     assert "the symbolic search for every equilibrium ran out of time; one was found at the starting point" \
         in result.notes
     assert result.modes[0].omega == pytest.approx(math.sqrt(9.81 / 2))
@@ -95,16 +98,16 @@ def test_symbolic_budget_falls_back_to_numbers(monkeypatch):
 def test_time_budget_interrupts():
     import time
 
-    from vibcalc.budget import attempt
+    from vibcalc.deadline import Deadline
 
     start = time.perf_counter()
-    result, ok = attempt(0.05, time.sleep, 5)
+    result, ok = Deadline(60).attempt(time.sleep, 5, share=0.05)
     assert (result, ok) == (None, False)
     assert time.perf_counter() - start < 1.0
 
 
 def test_modal_analysis_against_closed_forms():
-    from vibcalc.modal import modal_analysis
+    from vibcalc.analysis.modal import modal_analysis
 
     # two equal masses, three equal springs: sqrt(k/m), sqrt(3k/m); shapes (1, 1), (1, -1)
     M, K = np.eye(2), np.array([[2.0, -1.0], [-1.0, 2.0]]) * 100
@@ -122,7 +125,7 @@ def test_modal_analysis_against_closed_forms():
 
 
 def test_state_space_damped_single_dof():
-    from vibcalc.modal import modal_analysis
+    from vibcalc.analysis.modal import modal_analysis
 
     (mode,) = modal_analysis(np.array([[2.0]]), np.array([[800.0]]), np.array([[8.0]]))
     wn, zeta = 20.0, 8.0 / (2 * math.sqrt(800 * 2))

@@ -39,7 +39,10 @@ def test_tutorial_2_2_equations_9_and_10():
     note_10 = m * r**2 * theta.diff(t, 2) + 2 * m * r * r.diff(t) * theta.diff(t) + m * g * r * sp.sin(theta)
     same(eqs, [note_9, note_10])
     # the working includes d/dt(m r² θ') = m r² θ'' + 2 m r r' θ'
-    ddt = [f.expr for st in mech.steps for f in (st.formula if isinstance(st.formula, list) else [])
+    from vibcalc.working import working
+
+    ddt = [f.expr for st in working(mech, stages=["lagrange"])
+           for f in (st.formula if isinstance(st.formula, list) else [])
            if getattr(f, "label", "").startswith("d/dt(∂L/∂θ")]
     assert ddt and sp.expand(ddt[0] - (m * r**2 * theta.diff(t, 2) + 2 * m * r * r.diff(t) * theta.diff(t))) == 0
 

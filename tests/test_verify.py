@@ -33,17 +33,17 @@ def test_every_problem_verifies(path):
 
 def test_a_wrong_prediction_fails(monkeypatch):
     """The simulation is independent of the prediction: perturb the prediction by 1%."""
-    from vibcalc import analysis, verify
+    from dataclasses import replace
 
-    original = analysis.Analysis._numeric_modes
+    from vibcalc import verify
+    from vibcalc.analysis import modal
 
-    def off_by_one_percent(self):
-        modes = original(self)
-        for mode in modes:
-            mode.omega *= 1.01
-        return modes
+    original = modal.numeric_modes
 
-    monkeypatch.setattr(analysis.Analysis, "_numeric_modes", off_by_one_percent)
+    def off_by_one_percent(*args):
+        return [replace(mode, omega=mode.omega * 1.01) for mode in original(*args)]
+
+    monkeypatch.setattr(modal, "numeric_modes", off_by_one_percent)
     report = verify.verification(load(PROBLEMS_DIR / "two-mass-three-springs.txt"))
     assert report.passed is False
     assert all(c.passed is False for c in report.checks)

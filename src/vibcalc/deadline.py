@@ -170,22 +170,31 @@ class _Alarm:
 
     def __init__(self, limit: float):
         self.token = object()
-        self.done = False
+        self.limit = limit
+        self.done = False  # the step has returned or raised: the handler does nothing more
+        self.restored = False
+        self.caller_fired = False
+        self.caller_exception: BaseException | None = None
+        self.caller_end: float | None = None
+        self.caller_interval = 0.0
+        self.previous: Any = None
+        self.end = 0.0
+
+    def arm(self) -> None:
         now = time.monotonic()
-        self.end = now + limit
+        self.end = now + self.limit
         self.previous = signal.getsignal(signal.SIGALRM)
         delay, interval = signal.getitimer(signal.ITIMER_REAL)
         self.caller_end = now + delay if delay > 0 else None
         self.caller_interval = interval
-        self.caller_fired = False
-        self.caller_exception: BaseException | None = None
         signal.signal(signal.SIGALRM, self.handler)
-        first = limit if self.caller_end is None else min(limit, delay)
+        first = self.limit if self.caller_end is None else min(self.limit, delay)
+        # after the first alarm, repeat every few ms until the step exits (an alarm may land in a finalizer)
         signal.setitimer(signal.ITIMER_REAL, max(first, 1e-6), REPEAT)
 
     def handler(self, signum: int, frame: Any) -> None:
-        if self.done or (frame is not None and frame.f_code in _OWN_CODE):
-            return  # the step has returned: we are cleaning up
+        if self.done:
+            return
         now = time.monotonic()
         if self.caller_end is not None and not self.caller_fired and now >= self.caller_end:
             # the caller's timer is due first: deliver it at its time
@@ -200,16 +209,18 @@ class _Alarm:
             elif previous == signal.SIG_DFL:
                 self.restore()
                 signal.raise_signal(signal.SIGALRM)
-            if now < self.end:
-                signal.setitimer(signal.ITIMER_REAL, max(self.end - time.monotonic(), 1e-6), REPEAT)
             return
         if now >= self.end:
             raise _StepExpired(self.token)
 
     def restore(self) -> None:
         self.done = True
+        if self.restored:
+            return
+        self.restored = True
         signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, self.previous)
+        if self.previous is not None:
+            signal.signal(signal.SIGALRM, self.previous)
         if self.caller_end is not None:
             if self.caller_fired:
                 if self.caller_interval > 0:  # a periodic timer goes on
@@ -220,27 +231,28 @@ class _Alarm:
 
 
 def _with_alarm(limit: float, fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
-    alarm = None
+    alarm = _Alarm(limit)
     try:
         try:
-            alarm = _Alarm(limit)
+            alarm.arm()
             value = fn(*args, **kwargs)
-            alarm.done = True
-            return Outcome(value, True)
         finally:
-            if alarm is not None:
-                alarm.restore()
+            alarm.done = True
+            alarm.restore()
+        return Outcome(value, True)
     except _StepExpired as exc:
-        if alarm is None or exc.token is not alarm.token:
+        alarm.restore()  # again, in case the alarm interrupted the first
+        if exc.token is not alarm.token:
             raise
         return Outcome(None, False, TIMED_OUT)
     except Exception as exc:  # sympy gave up on this step (RecursionError included): the caller uses numbers
-        if alarm is not None and exc is alarm.caller_exception:
+        alarm.restore()
+        if exc is alarm.caller_exception:
             raise
         return _failure(exc)
-
-
-_OWN_CODE = {_with_alarm.__code__, _Alarm.restore.__code__, _Alarm.__init__.__code__, _Alarm.handler.__code__}
+    except BaseException:
+        alarm.restore()
+        raise
 
 
 # ---- a worker thread: a forked child ---------------------------------------------------------

@@ -2,16 +2,24 @@
 
 ``check``, ``frequencies``, ``mode_shapes`` and ``derivation`` run the core
 stages each command needs — and only those — and return a :class:`Report`
-that every renderer draws from. Nothing here prints.
+that every renderer draws from. Nothing here prints. Each call is one run
+with one :class:`~vibcalc.deadline.Deadline` (``timeout`` seconds overall,
+or the ``deadline`` given), passed down to every stage.
 """
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any, Callable, TypeVar
 
 from vibcalc import model as m
+from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
 from vibcalc.errors import VibcalcError
+
+if TYPE_CHECKING:
+    from vibcalc.analysis import Analysis
+    from vibcalc.mechanics import Reduction
 
 ELEMENT_KINDS = {
     m.Mass: "mass",
@@ -27,6 +35,7 @@ ELEMENT_KINDS = {
 
 
 def element_kind(element: m.Element) -> str:
+    """The element's kind as the problem file writes it (mass, spring, ...)."""
     if isinstance(element, m.EnergyTerm):
         return element.kind
     return ELEMENT_KINDS[type(element)]
@@ -34,6 +43,8 @@ def element_kind(element: m.Element) -> str:
 
 @dataclass
 class Report:
+    """A command's results and working, for the renderers."""
+
     command: str
     file: str
     title: str
@@ -86,76 +97,127 @@ def _base(problem: m.Problem, command: str) -> Report:
     )
 
 
-def check(problem: m.Problem) -> Report:
-    """Validate a problem and summarise it (no physics beyond the DOF count)."""
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def _one_run(fn: F) -> F:
+    """The run's deadline expired outside a guarded step: say so, as an error for people."""
+
+    @functools.wraps(fn)
+    def run(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return fn(*args, **kwargs)
+        except DeadlineExpired as exc:
+            raise VibcalcError(
+                str(exc) or "the analysis ran out of time",
+                hint="give the parameters values (in the file or with --set) so numbers can be used",
+            ) from None
+
+    return run  # type: ignore[return-value]
+
+
+def _deadline(timeout: float, deadline: Deadline | None) -> Deadline:
+    return deadline if deadline is not None else Deadline(timeout)
+
+
+@_one_run
+def check(problem: m.Problem, timeout: float = DEFAULT_SECONDS, deadline: Deadline | None = None) -> Report:
+    """Validate a problem and summarise it (no physics beyond the DOF count).
+
+    >>> from vibcalc.lang.build import load
+    >>> check(load("coordinates: x, y\\nparameters: m\\nmass m at x\\nmass m at y\\nconstraint y = x")).dof
+    1
+    """
     from vibcalc.mechanics import reduce_constraints
 
     report = _base(problem, "check")
-    _fill_coordinates(report, reduce_constraints(problem))
+    _fill_coordinates(report, reduce_constraints(problem, _deadline(timeout, deadline)))
     return report
 
 
-def _fill_coordinates(report: Report, reduction) -> None:
+def _fill_coordinates(report: Report, reduction: Reduction) -> None:
     report.generalized = [c.name for c in reduction.generalized]
     report.eliminated = [(str(k.func.__name__), v) for k, v in reduction.eliminated.items()]
     report.implicit = len(reduction.implicit)
 
 
-def _analysis(problem: m.Problem, about: dict | None, record_steps: bool = True):
+def _analysis(problem: m.Problem, about: dict | None, deadline: Deadline) -> Analysis:
     from vibcalc.analysis import Analysis
     from vibcalc.mechanics import Mechanics
-    from vibcalc.steps import StepLog
 
-    return Analysis(Mechanics(problem, StepLog(recording=record_steps)), about)
+    return Analysis(Mechanics(problem, deadline), about)
 
 
-def _fill_analysis(report: Report, analysis) -> None:
+def _fill_analysis(report: Report, analysis: Analysis) -> None:
     _fill_coordinates(report, analysis.mech.reduction)
     report.equilibria = analysis.equilibria
-    report.deflections = analysis.static_deflections(analysis.equilibrium)
+    report.deflections = list(analysis.search.deflections)
     report.modes = analysis.modes
-    report.mass_matrix = analysis.mass_matrix
-    report.stiffness_matrix = analysis.stiffness_matrix
-    report.damping_matrix = analysis.damping_matrix
-    report.gyroscopic_matrix = analysis.gyroscopic_matrix
+    linearization = analysis.linearization
+    report.mass_matrix = linearization.mass_matrix
+    report.stiffness_matrix = linearization.stiffness_matrix
+    report.damping_matrix = linearization.damping_matrix
+    report.gyroscopic_matrix = linearization.gyroscopic_matrix
     report.modal_coordinates = analysis.coordinate_names
-    if analysis.tangent_basis is None:
-        report.matrix_coordinates = analysis.coordinate_names
-    else:  # M and K live on the constraints' tangent space
-        report.matrix_coordinates = [f"u{j + 1}" for j in range(analysis.mass_matrix.shape[0])]
+    report.matrix_coordinates = list(linearization.coordinates)  # u1, u2... on a constraint's tangent space
     report.notes.extend(analysis.notes)
 
 
+ANALYSIS_STAGES = ("constraints", "equilibrium", "linearization", "modes")
+
+
 def frequencies(problem: m.Problem, about: dict | None = None, command: str = "freq",
-                show_steps: bool = False) -> Report:
+                show_steps: bool = False, timeout: float = DEFAULT_SECONDS,
+                deadline: Deadline | None = None) -> Report:
     """Equilibrium, M/C/K there and the natural frequencies — no equations of motion.
 
-    The working is recorded only with ``show_steps``."""
-    return analysed(problem, about, command, show_steps)[0]
+    The working is built only with ``show_steps``. ``timeout`` is the run's
+    time budget in seconds (or pass a ``deadline``).
+
+    >>> from vibcalc.lang.build import load
+    >>> frequencies(load("coordinates: x\\nparameters: m = 1, k = 4\\nmass m at x\\nspring k stretch x")).modes[0].omega
+    2.0
+    """
+    return analysed(problem, about, command, show_steps, timeout, deadline)[0]
 
 
+@_one_run
 def analysed(problem: m.Problem, about: dict | None = None, command: str = "freq",
-             show_steps: bool = False):
+             show_steps: bool = False, timeout: float = DEFAULT_SECONDS,
+             deadline: Deadline | None = None) -> tuple[Report, Analysis]:
     """:func:`frequencies`' report together with the analysis behind it, for
     callers (verify) that go on to use the same mechanics."""
+    from vibcalc.working import working
+
     report = _base(problem, command)
     report.show_steps = show_steps
-    analysis = _analysis(problem, about, record_steps=show_steps)
+    analysis = _analysis(problem, about, _deadline(timeout, deadline))
     _fill_analysis(report, analysis)
-    report.steps = list(analysis.steps)
+    if show_steps:
+        report.steps = working(analysis.mech, analysis, ANALYSIS_STAGES)
     return report, analysis
 
 
-def mode_shapes(problem: m.Problem, about: dict | None = None) -> Report:
+def mode_shapes(problem: m.Problem, about: dict | None = None, timeout: float = DEFAULT_SECONDS,
+                deadline: Deadline | None = None) -> Report:
     """Like :func:`frequencies`; the renderers add the mode shapes."""
-    return frequencies(problem, about, command="modes")
+    return frequencies(problem, about, command="modes", timeout=timeout, deadline=deadline)
 
 
-def derivation(problem: m.Problem, about: dict | None = None, show_steps: bool = False) -> Report:
-    """Lagrange's equations; with ``show_steps`` the whole working to the frequencies."""
+@_one_run
+def derivation(problem: m.Problem, about: dict | None = None, show_steps: bool = False,
+               timeout: float = DEFAULT_SECONDS, deadline: Deadline | None = None) -> Report:
+    """Lagrange's equations; with ``show_steps`` the whole working to the frequencies.
+
+    >>> from vibcalc.lang.build import load
+    >>> derivation(load("coordinates: x\\nparameters: m, k\\nmass m at x\\nspring k stretch x")).equations
+    [Eq(k*x(t) + m*Derivative(x(t), (t, 2)), 0)]
+    """
+    from vibcalc.working import working
+
     report = _base(problem, "derive")
     report.show_steps = show_steps
-    analysis = _analysis(problem, about, record_steps=show_steps)
+    analysis = _analysis(problem, about, _deadline(timeout, deadline))
     mech = analysis.mech
     report.equations = mech.equations_of_motion
     _fill_coordinates(report, mech.reduction)
@@ -164,5 +226,5 @@ def derivation(problem: m.Problem, about: dict | None = None, show_steps: bool =
             _fill_analysis(report, analysis)
         except VibcalcError as exc:
             report.notes.append(f"the small-oscillation analysis stopped: {exc.message}")
-    report.steps = list(mech.steps)
+        report.steps = working(mech, analysis)
     return report

@@ -1,4 +1,4 @@
-"""Steps of the working: data recorded by the core, drawn by the renderers."""
+"""Steps of the working: plain data built by :mod:`vibcalc.working`, drawn by the renderers."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import Any
 
 
-@dataclass
+@dataclass(frozen=True)
 class Step:
     """One line of the blackboard: a title, a formula (sympy object, or a list
     of them shown one per line) and a one-line explanation."""
@@ -17,7 +17,7 @@ class Step:
     stage: str = ""  # e.g. "constraints", "energies", "lagrange", "equilibrium"
 
 
-@dataclass
+@dataclass(frozen=True)
 class Labelled:
     """``label = expr`` where the label is not an expression: words, or a
     partial derivative written as a person writes it. ``latex`` is the
@@ -29,7 +29,11 @@ class Labelled:
 
 
 def dotted(name: str, order: int = 1) -> str:
-    """``x`` → ``ẋ``, ``theta`` → ``θ̇`` (combining dots), for labels."""
+    """``x`` → ``ẋ``, ``theta`` → ``θ̇`` (combining dots), for labels.
+
+    >>> dotted("x") == "x\u0307"
+    True
+    """
     import sympy as sp
 
     base = sp.pretty(sp.Symbol(name), use_unicode=True)
@@ -37,7 +41,11 @@ def dotted(name: str, order: int = 1) -> str:
 
 
 def partial(of: str, wrt: str, velocity: bool = False, time_derivative: bool = False) -> tuple[str, str]:
-    """Text and LaTeX of ∂of/∂wrt (∂L/∂ẋ), optionally inside d/dt( )."""
+    """Text and LaTeX of ∂of/∂wrt (∂L/∂ẋ), optionally inside d/dt( ).
+
+    >>> print(partial("L", "x")[1])
+    \\frac{\\partial L}{\\partial x}
+    """
     import sympy as sp
 
     wrt_text = dotted(wrt) if velocity else sp.pretty(sp.Symbol(wrt), use_unicode=True)
@@ -50,25 +58,3 @@ def partial(of: str, wrt: str, velocity: bool = False, time_derivative: bool = F
         text = f"d/dt({text})"
         latex = rf"\frac{{d}}{{dt}} {latex}"
     return text, latex
-
-
-class StepLog(list):
-    """An ordered list of :class:`Step`.
-
-    ``add`` takes the formula, or a function that makes it: with recording
-    off (a command that shows no working) the function is never called, so
-    no time goes into tidying formulas nobody reads.
-    """
-
-    def __init__(self, recording: bool = True):
-        super().__init__()
-        self.recording = recording
-
-    def add(self, stage: str, title: str, formula: Any, explanation: str = "") -> Step | None:
-        if not self.recording:
-            return None
-        if callable(formula):
-            formula = formula()
-        step = Step(title, formula, explanation, stage)
-        self.append(step)
-        return step

@@ -19,7 +19,9 @@ from dataclasses import dataclass
 import sympy as sp
 
 from vibcalc import model as m
+from vibcalc.deadline import DEFAULT_SECONDS
 from vibcalc.errors import VibcalcError
+from vibcalc.mechanics import Mechanics
 from vibcalc.report import Report, analysed
 
 BAUMGARTE = 20.0
@@ -50,7 +52,7 @@ class Simulation:
     constraint_jacobian: object | None
 
 
-def _free_vibration_equations(mech):
+def _free_vibration_equations(mech: Mechanics) -> list:
     """Lagrange's equations without the explicitly time-dependent forcing."""
     t = mech.t
     eqs = [eq.lhs - eq.rhs for eq in mech.equations_of_motion]
@@ -64,7 +66,9 @@ def _free_vibration_equations(mech):
     return eqs
 
 
-def build_simulation(mech) -> Simulation:
+def build_simulation(mech: Mechanics) -> Simulation:
+    """Lagrange's equations of ``mech`` as y' = f(t, y), y = (q, q'), solved for the accelerations
+    (and the multipliers, with the constraints' second derivative stabilised à la Baumgarte)."""
     t = mech.t
     n = len(mech.q)
     q = sp.symbols(f"q0:{n}", real=True)
@@ -227,8 +231,10 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
 
 
 def verification(problem: m.Problem, amplitude: float = 1e-3, periods: float = 20.0,
-                 tolerance: float = 1e-3) -> Report:
-    """Predicted modes and a simulation of each; ``report.passed`` says if all agree."""
+                 tolerance: float = 1e-3, timeout: float = DEFAULT_SECONDS) -> Report:
+    """Predicted modes and a simulation of each; ``report.passed`` says if all agree.
+
+    ``timeout`` bounds the symbolic analysis (the simulation is numbers only)."""
     import numpy as np
 
     missing = [p.name for p in problem.parameters if p.value is None]
@@ -240,10 +246,10 @@ def verification(problem: m.Problem, amplitude: float = 1e-3, periods: float = 2
         )
     if amplitude <= 0 or periods <= 0 or tolerance <= 0:
         raise VibcalcError("--amplitude, --periods and --tolerance must be positive")
-    report, analysis = analysed(problem, command="verify")
+    report, analysis = analysed(problem, command="verify", timeout=timeout)
     sim = build_simulation(analysis.mech)  # the same mechanics: reduction and energies are not redone
-    eq = report.equilibrium
-    q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.q])
+    eq = analysis.search.chosen
+    q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
     report.checks = [_check_mode(sim, mode, q_eq, amplitude, periods, tolerance) for mode in report.modes]
     report.tolerance = tolerance
     report.passed = all(c.passed is not False for c in report.checks)

@@ -1,0 +1,187 @@
+"""The energies at rest: T, V, D, Q and the constraints in plain symbols, and the static equations.
+
+Coordinates are plain real symbols here (``x`` for ``x(t)``) and velocities
+internal symbols (``_v_x``), so that the equilibrium and the
+small-oscillation matrices come from ordinary derivatives of the quadratic
+forms. :func:`static_forms` returns them as one plain :class:`StaticForms`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import sympy as sp
+
+from vibcalc.deadline import Deadline
+from vibcalc.errors import Source, VibcalcError
+from vibcalc.mechanics import Mechanics
+from vibcalc.analysis.support import trig_time
+
+
+@dataclass(frozen=True)
+class StaticForms:
+    """The system written in plain symbols, ready for statics and linearization."""
+
+    q: tuple  # the generalized coordinates as real symbols
+    v: tuple  # their velocities as internal symbols
+    lam: tuple  # one multiplier per implicit constraint
+    t: sp.Symbol
+    values: dict  # the problem's parameter values
+    symbolic: bool  # False: the parameter values are substituted from the start
+    inertial: tuple  # (weight, components r(q, t)) per inertial part
+    kinetic_user: sp.Expr  # the written-out kinetic terms
+    T0: sp.Expr  # the velocity-free part of T (steady rotation)
+    linear_b: tuple  # coefficients of the part of T linear in the velocities
+    potential: sp.Expr  # V
+    dissipation: sp.Expr  # D
+    static_loads: tuple  # Q0(q): the constant part of each generalized force
+    forces: tuple  # the full Q(q, v), for the linear terms
+    constraint_functions: tuple  # g(q) = 0
+    gradient: tuple  # ∂V_eff/∂q − Q0 − Σ λ ∂g/∂q
+    hessian: sp.Matrix  # ∂(gradient)/∂q
+    angle_coordinates: tuple  # coordinates inside sin or cos of the static equations
+    notes: tuple[str, ...]
+
+    @property
+    def effective_potential(self) -> sp.Expr:
+        """V_eff = V − T₀."""
+        return self.potential - self.T0
+
+    @property
+    def names(self) -> list[str]:
+        return [str(q) for q in self.q]
+
+
+class _Static:
+    """Rewrites expressions of q(t) in plain symbols."""
+
+    def __init__(self, mech: Mechanics, q: tuple, v: tuple, symbolic: bool):
+        t = mech.t
+        self.velocity = {qt.diff(t): vs for qt, vs in zip(mech.q, v)}
+        self.position = dict(zip(mech.q, q))
+        self.values = mech.problem.values if not symbolic else None
+        self.source: Source | None = mech.problem.source
+
+    def __call__(self, expr: Any) -> Any:
+        if not hasattr(expr, "xreplace"):
+            if isinstance(expr, int):
+                return sp.Integer(expr)
+            return sp.Float(expr) if isinstance(expr, float) else expr
+        out = expr.xreplace(self.velocity).xreplace(self.position)
+        if self.values:
+            out = out.xreplace(self.values)
+        if out.has(sp.Derivative):
+            raise VibcalcError(
+                "accelerations or higher derivatives appear in an energy or force",
+                hint="energies may contain coordinates and their first derivatives only",
+                source=self.source,
+            )
+        return out
+
+
+def static_symbols(mech: Mechanics) -> tuple[tuple, tuple]:
+    """The generalized coordinates and velocities as plain real symbols."""
+    generalized = mech.reduction.generalized
+    return (tuple(sp.Symbol(c.name, real=True) for c in generalized),
+            tuple(sp.Symbol(f"_v_{c.name}", real=True) for c in generalized))
+
+
+def to_static(mech: Mechanics, expr: Any, symbolic: bool = True) -> Any:
+    """``expr`` of q(t) in the plain symbols of :func:`static_forms`."""
+    q, v = static_symbols(mech)
+    return _Static(mech, q, v, symbolic)(expr)
+
+
+def static_forms(mech: Mechanics, symbolic: bool, deadline: Deadline) -> StaticForms:
+    """T, V, D, Q and the constraints in plain symbols; the static equations and their Hessian.
+
+    >>> from vibcalc.lang.build import load
+    >>> from vibcalc.deadline import Deadline
+    >>> mech = Mechanics(load("coordinates: x\\nparameters: m, k, F\\nmass m at x\\nspring k stretch x\\nforce F on x"))
+    >>> static_forms(mech, True, Deadline()).gradient
+    (-F + k*x,)
+    """
+    q, v = static_symbols(mech)
+    static = _Static(mech, q, v, symbolic)
+    t = mech.t
+    problem = mech.problem
+    inertial = tuple((static(part.weight), tuple(static(c) for c in part.components)) for part in mech.inertial_parts)
+    kinetic_user = sp.Add(*[static(term.expr) for term in mech.kinetic_terms])
+
+    # T0 (the part of T without velocities) and b (coefficients of the linear part)
+    T0 = sp.Integer(0)
+    b = [sp.Integer(0)] * len(q)
+    zero_v = {vi: 0 for vi in v}
+    for weight, comps in inertial:
+        rates = [c.diff(t) for c in comps]
+        if any(r != 0 for r in rates):
+            T0 += weight * sum(r**2 for r in rates) / 2
+            for i, qi in enumerate(q):
+                b[i] += weight * sum(c.diff(qi) * r for c, r in zip(comps, rates) if c.has(qi))
+    if kinetic_user != 0:
+        T0 += kinetic_user.xreplace(zero_v)
+        for i, vi in enumerate(v):
+            b[i] += kinetic_user.diff(vi).xreplace(zero_v)
+    T0 = trig_time(T0, t, deadline)
+    b = [trig_time(x, t, deadline) for x in b]
+
+    potential = static(mech.potential_energy)
+
+    # static loads Q0(q), and the full Q(q, v) for the linear terms
+    notes = []
+    static_loads = []
+    full = []
+    excitation = False
+    for f in mech.generalized_forces:
+        f = static(f)
+        full.append(f)
+        at_rest = f.xreplace(zero_v)
+        constant_part = sp.Add(*[a for a in sp.Add.make_args(sp.expand(at_rest)) if not a.has(t)])
+        if sp.expand(at_rest - constant_part) != 0:
+            excitation = True
+        static_loads.append(constant_part)
+    if excitation:
+        notes.append(
+            "time-dependent forces are excitation: they do not change the natural "
+            "frequencies and are left out of the free-vibration analysis"
+        )
+
+    constraint_functions = []
+    for g, constraint in mech.reduction.implicit:
+        gs = static(g)
+        if gs.has(t):
+            raise VibcalcError(
+                "an implicit constraint that moves with time is not supported",
+                constraint.span,
+                hint="write it explicitly, solved for one coordinate",
+                source=problem.source,
+            )
+        constraint_functions.append(gs)
+    lam = tuple(sp.Symbol(f"lambda{j + 1}" if len(constraint_functions) > 1 else "lambda")
+                for j in range(len(constraint_functions)))
+
+    # static equations ∂V_eff/∂q − Q0 − Σ λ ∂g/∂q, and their Hessian (only where a coordinate appears)
+    V_eff = potential - T0
+    gradient = []
+    for i, qi in enumerate(q):
+        gi = V_eff.diff(qi) - static_loads[i]
+        for lam_j, g in zip(lam, constraint_functions):
+            gi -= lam_j * g.diff(qi)
+        gradient.append(gi)
+    n = len(q)
+    H = sp.zeros(n, n)
+    for i, gi in enumerate(gradient):
+        present = gi.free_symbols
+        for j, qj in enumerate(q):
+            if qj in present:
+                H[i, j] = gi.diff(qj)
+    angles = tuple(qi for qi in q if any(f.has(qi) for g in gradient for f in g.atoms(sp.sin, sp.cos)))
+    return StaticForms(
+        q=q, v=v, lam=lam, t=t, values=problem.values, symbolic=symbolic,
+        inertial=inertial, kinetic_user=kinetic_user, T0=T0, linear_b=tuple(b),
+        potential=potential, dissipation=static(mech.dissipation),
+        static_loads=tuple(static_loads), forces=tuple(full),
+        constraint_functions=tuple(constraint_functions), gradient=tuple(gradient), hessian=H,
+        angle_coordinates=angles, notes=tuple(notes),
+    )

@@ -1,0 +1,208 @@
+"""Linearization about an equilibrium: M q̈ + (C + G) q̇ + K q = 0.
+
+The matrices come straight from the quadratic forms at the equilibrium,
+without deriving the nonlinear equations of motion — exact for small
+oscillations and cheap:
+
+* M = Σ w JᵀJ (J the Jacobian of each position) + ∂²T_user/∂q̇∂q̇;
+* C = ∂²D/∂q̇∂q̇ − ∂Q/∂q̇;
+* G = B − Bᵀ from the part of T linear in the velocities, B = ∂b/∂q;
+* K = K_V + K_Q: the potential part K_V = ∂²V_eff/∂q∂q (+ λ ∂²g/∂q∂q),
+  symmetric, and the circulatory part K_Q = −∂Q/∂q of position-dependent
+  forces, which need not be. Both are kept apart in :class:`Linearization`
+  so that a later stage can treat a non-symmetric K on its own.
+
+With implicit constraints every matrix is projected onto the constraints'
+tangent space, X → NᵀXN with N a basis of the null space of ∂g/∂q.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from vibcalc.analysis.forms import StaticForms
+from vibcalc.analysis.support import trig_time
+from vibcalc.deadline import Deadline
+from vibcalc.errors import Source, VibcalcError
+from vibcalc.mechanics import Reduction
+
+
+@dataclass(frozen=True)
+class PointMatrices:
+    """M and K at one equilibrium in all generalized coordinates, and the tangent basis there."""
+
+    tangent_basis: sp.Matrix | None  # N, or None without implicit constraints
+    mass: sp.Matrix  # before projection
+    potential_stiffness: sp.Matrix  # K_V, before projection
+    circulatory: sp.Matrix  # K_Q, before projection
+    stiffness: sp.Matrix  # K = K_V + K_Q, before projection
+
+    def project(self, matrix: sp.Matrix) -> sp.Matrix:
+        N = self.tangent_basis
+        return N.T * matrix * N if N is not None else matrix
+
+
+@dataclass(frozen=True)
+class Linearization:
+    """The small-oscillation matrices at the chosen equilibrium (rows: ``coordinates``)."""
+
+    coordinates: tuple[str, ...]  # the generalized coordinates, or u1, u2, ... on a tangent space
+    mass_matrix: sp.Matrix
+    damping_matrix: sp.Matrix
+    gyroscopic_matrix: sp.Matrix
+    stiffness_matrix: sp.Matrix  # K = K_V + K_Q
+    potential_stiffness: sp.Matrix  # K_V = ∂²V_eff/∂q∂q (+ λ ∂²g/∂q∂q), symmetric
+    circulatory: sp.Matrix  # K_Q = −∂Q/∂q
+    tangent_basis: sp.Matrix | None
+    with_multipliers: bool
+
+    @property
+    def damped(self) -> bool:
+        """Damping or gyroscopic coupling present."""
+        return any(e != 0 for e in self.damping_matrix) or any(e != 0 for e in self.gyroscopic_matrix)
+
+
+def tangent_basis(forms: StaticForms, point: dict, reduction: Reduction, source: Source | None,
+                  deadline: Deadline) -> sp.Matrix | None:
+    """N: a basis of the directions the implicit constraints allow at ``point`` (None without them)."""
+    if not forms.constraint_functions:
+        return None
+    A = sp.Matrix([[g.diff(q) for q in forms.q] for g in forms.constraint_functions]).xreplace(point)
+    share = deadline.shares.simplify
+    A = A.applyfunc(lambda e: _or(deadline.attempt(sp.simplify, e, share=share), e) if e.free_symbols else e)
+    rank, ok = deadline.attempt(lambda: A.rank(simplify=True), share=share)
+    if not ok:
+        raise VibcalcError("the constraints' tangent space could not be found symbolically in time",
+                           hint="give the parameters values (in the file or with --set)", source=source)
+    if rank < len(forms.constraint_functions):
+        lines = ", ".join(str(c.span.line) for _, c in reduction.implicit)
+        raise VibcalcError(
+            f"the constraints on lines {lines} are not independent at the equilibrium",
+            hint="one of them is redundant there (their gradients are parallel)",
+            source=source,
+        )
+    basis, ok = deadline.attempt(lambda: A.nullspace(simplify=True), share=share)
+    if not ok:
+        raise VibcalcError("the constraints' tangent space could not be found symbolically in time",
+                           hint="give the parameters values (in the file or with --set)", source=source)
+    return sp.Matrix.hstack(*basis) if basis else sp.zeros(len(forms.q), 0)
+
+
+def _or(outcome: tuple, fallback: sp.Expr) -> sp.Expr:
+    value, ok = outcome
+    return value if ok else fallback
+
+
+def _trig_time(matrix: sp.Matrix, forms: StaticForms, deadline: Deadline) -> sp.Matrix:
+    return matrix.applyfunc(lambda e: trig_time(e, forms.t, deadline))
+
+
+def mass_matrix_at(forms: StaticForms, point: dict, deadline: Deadline) -> sp.Matrix:
+    """M = Σ w JᵀJ + ∂²T_user/∂q̇∂q̇ at ``point``, in all generalized coordinates."""
+    n = len(forms.q)
+    M = sp.zeros(n, n)
+    for weight, comps in forms.inertial:
+        for c in comps:
+            row = [c.diff(q).xreplace(point) if c.has(q) else 0 for q in forms.q]
+            nz = [(i, r) for i, r in enumerate(row) if r != 0]
+            for i, ri in nz:
+                for j, rj in nz:
+                    M[i, j] += weight * ri * rj
+    if forms.kinetic_user != 0:
+        for i, vi in enumerate(forms.v):
+            dTi = forms.kinetic_user.diff(vi)
+            for j, vj in enumerate(forms.v):
+                if dTi.has(vj):
+                    M[i, j] += dTi.diff(vj).xreplace({v: 0 for v in forms.v}).xreplace(point)
+    return _trig_time(M, forms, deadline)
+
+
+def potential_stiffness_at(forms: StaticForms, point: dict) -> sp.Matrix:
+    """K_V = ∂²V_eff/∂q∂q (+ λ ∂²g/∂q∂q) at ``point`` (values and multipliers)."""
+    return forms.hessian.xreplace(point)
+
+
+def circulatory_at(forms: StaticForms, point: dict) -> sp.Matrix:
+    """K_Q = −∂Q/∂q at rest at ``point``: the stiffness of position-dependent forces."""
+    n = len(forms.q)
+    K = sp.zeros(n, n)
+    zero_v = {v: 0 for v in forms.v}
+    for i, Qi in enumerate(forms.forces):
+        for j, qj in enumerate(forms.q):
+            if Qi.has(qj):
+                K[i, j] -= Qi.diff(qj).xreplace(zero_v).xreplace(point)
+    return K
+
+
+def matrices_at(forms: StaticForms, values: dict, multipliers: dict, reduction: Reduction,
+                source: Source | None, deadline: Deadline) -> PointMatrices:
+    """M and K (both parts) and the tangent basis at one equilibrium."""
+    point = {**values, **multipliers}
+    K_V = potential_stiffness_at(forms, point)
+    K_Q = circulatory_at(forms, point)
+    K = _trig_time(K_V + K_Q, forms, deadline)
+    N = tangent_basis(forms, values, reduction, source, deadline)
+    return PointMatrices(N, mass_matrix_at(forms, values, deadline), K_V, K_Q, K)
+
+
+def damping_matrix_at(forms: StaticForms, point: dict, deadline: Deadline) -> sp.Matrix:
+    """C = ∂²D/∂q̇∂q̇ − ∂Q/∂q̇ at ``point``, in all generalized coordinates."""
+    n = len(forms.q)
+    C = sp.zeros(n, n)
+    zero_v = {v: 0 for v in forms.v}
+    D = forms.dissipation
+    if D != 0:
+        for i, vi in enumerate(forms.v):
+            dDi = D.diff(vi)
+            for j, vj in enumerate(forms.v):
+                if dDi.has(vj):
+                    C[i, j] += dDi.diff(vj).xreplace(zero_v).xreplace(point)
+    for i, Qi in enumerate(forms.forces):
+        for j, vj in enumerate(forms.v):
+            if Qi.has(vj):
+                C[i, j] -= Qi.diff(vj).xreplace(zero_v).xreplace(point)
+    return _trig_time(C, forms, deadline)
+
+
+def gyroscopic_matrix_at(forms: StaticForms, point: dict, deadline: Deadline) -> sp.Matrix:
+    """G = B − Bᵀ, B_ij = ∂b_i/∂q_j, from the part of T linear in the velocities."""
+    n = len(forms.q)
+    B = sp.zeros(n, n)
+    for i, bi in enumerate(forms.linear_b):
+        for j, qj in enumerate(forms.q):
+            if bi.has(qj):
+                B[i, j] = bi.diff(qj).xreplace(point)
+    return (B - B.T).applyfunc(lambda e: trig_time(sp.expand(e), forms.t, deadline))
+
+
+def linearize(forms: StaticForms, values: dict, at: PointMatrices, source: Source | None,
+              deadline: Deadline) -> Linearization:
+    """M, C, G and K at the equilibrium ``values`` (``at``: its M and K from the classification).
+
+    Refuses when a matrix still depends on time (prescribed motion that is not steady).
+    """
+    project = at.project
+    linearization = Linearization(
+        coordinates=tuple(forms.names) if at.tangent_basis is None
+        else tuple(f"u{j + 1}" for j in range(at.tangent_basis.shape[1])),
+        mass_matrix=project(at.mass),
+        damping_matrix=project(damping_matrix_at(forms, values, deadline)),
+        gyroscopic_matrix=project(gyroscopic_matrix_at(forms, values, deadline)),
+        stiffness_matrix=project(at.stiffness),
+        potential_stiffness=project(at.potential_stiffness),
+        circulatory=project(at.circulatory),
+        tangent_basis=at.tangent_basis,
+        with_multipliers=bool(forms.lam),
+    )
+    for name, matrix in (("mass", linearization.mass_matrix), ("stiffness", linearization.stiffness_matrix),
+                         ("damping", linearization.damping_matrix),
+                         ("gyroscopic", linearization.gyroscopic_matrix)):
+        if matrix.has(forms.t):
+            raise VibcalcError(
+                f"the linearized {name} matrix depends on time",
+                hint="prescribed motion must be steady (e.g. constant rotation) for natural frequencies to exist",
+                source=source,
+            )
+    return linearization

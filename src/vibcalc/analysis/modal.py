@@ -1,0 +1,397 @@
+"""Modes: natural frequencies, damping and shapes of M q̈ + (C + G) q̇ + K q = 0.
+
+* **Closed forms** (:func:`closed_forms`): the roots ω² of det(K − ω²M) = 0,
+  by factors and quadratics only (Cardano's formulas are no textbook closed
+  form), up to three degrees of freedom, when there is no gyroscopic
+  coupling (and damping only with one degree of freedom).
+* **Undamped, numbers** (:func:`modal_analysis` without C): the generalized
+  symmetric eigenproblem K φ = ω² M φ, reduced with the Cholesky factor
+  M = L Lᵀ to (L⁻¹ K L⁻ᵀ) ψ = ω² ψ, φ = L⁻ᵀ ψ — what LAPACK's sygvd (behind
+  ``scipy.linalg.eigh(K, M)``) does, here in numpy so that ``freq`` need not
+  import scipy (0.2 s); the shapes come out mass-normalised. A non-symmetric
+  K (circulatory forces) goes to the general eigenproblem of M⁻¹K.
+* **Damped or gyroscopic, numbers** (the state space): the first-order form
+  is solved; each mode gets ω_n = |s|, ζ = −Re(s)/|s| and ω_d = |Im(s)|.
+
+:func:`modes` joins them into plain :class:`Mode` results.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+import sympy as sp
+
+from vibcalc.analysis import support as su
+from vibcalc.analysis.linearize import Linearization
+from vibcalc.deadline import TIMED_OUT, Deadline
+from vibcalc.errors import Source, VibcalcError
+
+SYMBOLIC_DOF_LIMIT = 3  # closed forms are sought up to this many DOF
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One mode of vibration: its kind, frequency, damping and shape."""
+
+    index: int
+    kind: str  # oscillatory, rigid-body, unstable, overdamped
+    omega: float | None = None  # natural frequency ω_n [rad/s]
+    omega_squared: sp.Expr | None = None  # closed form of ω² (undamped)
+    closed_form: sp.Expr | None = None  # closed form of ω
+    zeta: float | None = None
+    zeta_closed_form: sp.Expr | None = None
+    omega_d: float | None = None
+    growth_rate: float | None = None  # for unstable modes: e^{σt}
+    shape: list | None = None  # largest component 1
+    shape_mass_normalised: list | None = None
+    initial_state: list | None = None  # (q, q') in the generalized coordinates
+    shape_closed_form: list | None = None  # null vector of K − ω²M, first nonzero entry 1
+
+    @property
+    def frequency_hz(self) -> float | None:
+        return None if self.omega is None else self.omega / (2 * math.pi)
+
+    @property
+    def period(self) -> float | None:
+        if self.omega is None or self.omega <= 0:
+            return None
+        return 2 * math.pi / self.omega
+
+
+@dataclass(frozen=True)
+class ClosedForms:
+    """ω² of each mode in closed form (``roots`` None when there is none) and det(K − ω²M) = 0."""
+
+    roots: tuple | None
+    characteristic: sp.Eq | None  # shown with ω² for the unknown
+    diagonal: bool  # M and K diagonal: the coordinates are already modal
+    notes: tuple[str, ...] = ()
+
+
+def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> ClosedForms:
+    """ω² for each mode, symbolically, when the characteristic equation allows.
+
+    >>> M, K = sp.Matrix([[sp.Symbol("m")]]), sp.Matrix([[sp.Symbol("k")]])
+    >>> z = sp.zeros(1, 1)
+    >>> closed_forms(Linearization(("x",), M, z, z, K, K, z, None, False), True, Deadline()).roots
+    (k/m,)
+    """
+    M, K = lin.mass_matrix, lin.stiffness_matrix
+    n = M.shape[0]
+    none = ClosedForms(None, None, False)
+    if n == 0 or n > SYMBOLIC_DOF_LIMIT or not symbolic:
+        return none
+    # det(K − ω²M) gives the natural frequencies exactly only without
+    # gyroscopic coupling, and with damping only for one degree of freedom
+    if any(e != 0 for e in lin.gyroscopic_matrix):
+        return none
+    if n > 1 and any(e != 0 for e in lin.damping_matrix):
+        return none
+    w2 = sp.Dummy("omega2")  # ω², the unknown of det(K − ω²M) = 0
+    shown = {w2: sp.Symbol("omega", positive=True) ** 2}
+    if M.is_diagonal() and K.is_diagonal():
+        roots = []
+        for i in range(n):
+            ratio = su.tidy_ratio(K[i, i], M[i, i])
+            if ratio.has(sp.sin, sp.cos, sp.atan, sp.acos, sp.asin):
+                ratio = su.simplified(ratio, deadline, su.simplify_trig)
+            roots.append(ratio)
+        product = sp.Mul(*[(K[i, i] - w2 * M[i, i]) for i in range(n)], evaluate=False)
+        return ClosedForms(tuple(roots), sp.Eq(product.xreplace(shown), 0), True)
+    outcome = deadline.attempt(lambda: sp.factor((K - w2 * M).det()), share=deadline.shares.roots)
+    char, ok = outcome
+    if not ok:
+        why = "took too long" if outcome.reason == TIMED_OUT else f"could not be formed ({outcome.reason})"
+        return ClosedForms(None, None, False, (f"the characteristic polynomial {why}; frequencies are numeric",))
+    characteristic = sp.Eq(char.xreplace(shown), 0)
+    # factors and quadratics only: Cardano's formulas are no textbook closed form
+    roots, ok = deadline.attempt(lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False),
+                                 share=deadline.shares.roots)
+    if not ok or roots is None or sum(roots.values()) != n:
+        note = "the characteristic equation has no closed-form roots; frequencies are numeric"
+        return ClosedForms(None, characteristic, False, (note,))
+    out = []
+    for root, multiplicity in roots.items():
+        out.extend([su.simplified(root, deadline, su.simplify_trig)] * multiplicity)
+    return ClosedForms(tuple(out), characteristic, False)
+
+
+def modes(lin: Linearization, closed: ClosedForms, values: dict, fully_numeric: bool, source: Source | None,
+          deadline: Deadline) -> tuple[Mode, ...]:
+    """The modes: numbers whenever the parameters have values, closed forms attached where found."""
+    M, K = lin.mass_matrix, lin.stiffness_matrix
+    n = M.shape[0]
+    roots = list(closed.roots) if closed.roots is not None else None
+    numeric = fully_numeric or not (
+        M.free_symbols | K.free_symbols | lin.damping_matrix.free_symbols | lin.gyroscopic_matrix.free_symbols
+    )
+    if numeric:
+        found = numeric_modes(lin, values, source)
+        if roots is not None:
+            found = _attach_closed_forms(found, roots, values)
+    elif roots is not None:
+        found = [_symbolic_mode(i, w2) for i, w2 in enumerate(roots)]
+    else:
+        raise VibcalcError(
+            f"no closed form was found for this {n}-degree-of-freedom system",
+            hint="give the parameters values (in the file or with --set) to get numbers",
+            source=source,
+        )
+    if roots is not None:
+        found = _attach_symbolic_shapes(found, lin, deadline)
+    if n == 1 and lin.damped and roots is not None and lin.gyroscopic_matrix[0, 0] == 0:
+        C = lin.damping_matrix[0, 0]
+        zeta = su.simplified(C / (2 * sp.sqrt(K[0, 0] * M[0, 0])), deadline)
+        found[0] = replace(found[0], zeta_closed_form=zeta)
+    return tuple(found)
+
+
+def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Deadline) -> list[Mode]:
+    """Closed-form shapes: the null vector of K − ω²M for each closed-form ω²,
+    mapped to the coordinates (through the tangent basis for implicit
+    constraints), scaled so that the first nonzero entry is 1."""
+    M, K = lin.mass_matrix, lin.stiffness_matrix
+    N = lin.tangent_basis
+    share = deadline.shares.simplify
+    out = []
+    for mode in found:
+        if mode.omega_squared is not None:
+            w2 = mode.omega_squared
+            basis, ok = deadline.attempt(lambda: (K - w2 * M).nullspace(simplify=True), share=share)
+            if ok and len(basis) == 1:  # repeated frequencies have no single shape
+                vector = N * basis[0] if N is not None else basis[0]
+                pivot = next((x for x in vector if x != 0), None)
+                if pivot is not None:
+                    shape, ok = deadline.attempt(lambda: [sp.simplify(x / pivot) for x in vector], share=share)
+                    if ok:
+                        mode = replace(mode, shape_closed_form=shape)
+        out.append(mode)
+    return out
+
+
+def _symbolic_mode(index: int, w2: sp.Expr) -> Mode:
+    if w2 == 0:
+        return Mode(index + 1, "rigid-body", omega=0.0, omega_squared=w2, closed_form=sp.Integer(0))
+    kind = "unstable" if w2.is_negative else "oscillatory"
+    omega = sp.sqrt(w2, evaluate=False) if not w2.is_negative else sp.sqrt(su.negated(w2), evaluate=False)
+    return Mode(index + 1, kind, omega_squared=w2, closed_form=omega)
+
+
+def _signed_w2(mode: Mode) -> float:
+    if mode.kind == "rigid-body":
+        return 0.0
+    if mode.kind == "unstable":
+        return -(mode.growth_rate or 0.0) ** 2
+    return (mode.omega or 0.0) ** 2
+
+
+def _attach_closed_forms(found: list[Mode], roots: list, values: dict) -> list[Mode]:
+    numbers = []
+    for w2 in roots:
+        number = complex(sp.N(w2.xreplace(values)))
+        numbers.append((number.real, w2))
+    numbers.sort(key=lambda pair: pair[0])
+    out = list(found)
+    by_kind = sorted(range(len(found)), key=lambda i: _signed_w2(found[i]))
+    for i, (number, w2) in zip(by_kind, numbers):
+        if w2 == 0:
+            closed_form = sp.Integer(0)
+        elif number < 0:
+            closed_form = sp.sqrt(su.negated(w2), evaluate=False)
+        else:
+            closed_form = sp.sqrt(w2, evaluate=False)
+        out[i] = replace(out[i], omega_squared=w2, closed_form=closed_form)
+    return out
+
+
+def numeric_modes(lin: Linearization, values: dict, source: Source | None) -> list[Mode]:
+    """The modes in numbers (shapes mapped back to the coordinates through the tangent basis)."""
+    M = su.to_numpy(lin.mass_matrix, values)
+    K = su.to_numpy(lin.stiffness_matrix, values)
+    C = su.to_numpy(lin.damping_matrix, values)
+    G = su.to_numpy(lin.gyroscopic_matrix, values)
+    try:
+        results = modal_analysis(M, K, C + G if lin.damped else None)
+    except ValueError as exc:
+        raise VibcalcError(str(exc), hint="every coordinate must carry inertia (a mass, body, rotor or kinetic term)",
+                           source=source) from None
+    N = lin.tangent_basis
+    out = []
+    for i, r in enumerate(results):
+        shape = r.shape
+        state = r.initial_state
+        if N is not None and shape is not None and state is not None:
+            Nn = su.to_numpy(N, values)
+            shape = Nn @ np.asarray(shape)
+            scale = shape[np.argmax(np.abs(shape))]
+            shape = shape / scale
+            half = len(state) // 2
+            state = np.concatenate([Nn @ state[:half], Nn @ state[half:]]) / scale
+        out.append(
+            Mode(
+                i + 1,
+                r.kind,
+                omega=r.omega,
+                zeta=r.zeta,
+                omega_d=r.omega_d,
+                growth_rate=r.growth_rate,
+                shape=None if shape is None else [float(x) for x in shape],
+                shape_mass_normalised=None if r.shape_mass_normalised is None or N is not None
+                else [float(x) for x in r.shape_mass_normalised],
+                initial_state=None if state is None else [float(x) for x in state],
+            )
+        )
+    return out
+
+
+# ---- numbers: numpy ------------------------------------------------------------------------------
+
+ZERO_TOLERANCE = 1e-9
+
+
+@dataclass
+class ModeNumbers:
+    """The numbers of one mode from the numeric eigenproblem."""
+
+    kind: str  # oscillatory, rigid-body, unstable, overdamped
+    omega: float | None
+    zeta: float | None = None
+    omega_d: float | None = None
+    growth_rate: float | None = None
+    shape: np.ndarray | None = None
+    shape_mass_normalised: np.ndarray | None = None
+    # a real initial state (q, q') that excites this mode alone
+    initial_state: np.ndarray | None = None
+
+
+def _unit_largest(vector: np.ndarray) -> np.ndarray:
+    vector = np.asarray(vector)
+    if np.iscomplexobj(vector):
+        k = int(np.argmax(np.abs(vector)))
+        vector = vector / vector[k]
+        vector = vector.real
+    k = int(np.argmax(np.abs(vector)))
+    if vector[k] == 0:
+        return vector
+    out = vector / vector[k]
+    out[np.abs(out) < 1e-12] = 0.0
+    return out
+
+
+def _check_mass(M: np.ndarray) -> None:
+    if M.size == 0:
+        return
+    eig = np.linalg.eigvalsh((M + M.T) / 2)
+    scale = max(1.0, float(np.max(np.abs(eig))))
+    if np.min(eig) <= 1e-12 * scale:
+        raise ValueError("the mass matrix is singular: some coordinate has no inertia")
+
+
+def modal_analysis(M, K, C=None) -> list[ModeNumbers]:
+    """Modes of M q̈ + C q̇ + K q = 0 sorted by natural frequency (unstable ones first, by growth).
+
+    >>> [round(md.omega, 6) for md in modal_analysis([[1.0]], [[4.0]])]
+    [2.0]
+    """
+    M = np.atleast_2d(np.asarray(M, dtype=float))
+    K = np.atleast_2d(np.asarray(K, dtype=float))
+    n = M.shape[0]
+    if n == 0:
+        return []
+    _check_mass(M)
+    if C is None or not np.any(C):
+        return _undamped(M, K)
+    return _state_space(M, K, np.atleast_2d(np.asarray(C, dtype=float)))
+
+
+def symmetric_generalized_eigh(K, M):
+    """Eigenvalues (ascending) and M-orthonormal eigenvectors of K φ = λ M φ."""
+    L = np.linalg.cholesky((M + M.T) / 2)
+    Linv = np.linalg.inv(L)
+    A = Linv @ ((K + K.T) / 2) @ Linv.T
+    w2, psi = np.linalg.eigh((A + A.T) / 2)
+    return w2, Linv.T @ psi
+
+
+def _undamped(M, K) -> list[ModeNumbers]:
+    symmetric = np.allclose(K, K.T, rtol=1e-10, atol=1e-12 * max(1.0, np.max(np.abs(K))))
+    if symmetric:
+        w2, vectors = symmetric_generalized_eigh(K, M)
+    else:
+        w2, vectors = np.linalg.eig(np.linalg.solve(M, K))
+        order = np.argsort(w2.real)
+        w2, vectors = w2[order].real, vectors[:, order].real
+    scale = max(1.0, float(np.max(np.abs(w2))))
+    out = []
+    for j, value in enumerate(w2):
+        vector = vectors[:, j]
+        mass_norm = vector / np.sqrt(abs(vector @ M @ vector))
+        if abs(value) <= ZERO_TOLERANCE * scale:
+            mode = ModeNumbers("rigid-body", 0.0)
+        elif value < 0:
+            mode = ModeNumbers("unstable", None, growth_rate=float(np.sqrt(-value)))
+        else:
+            mode = ModeNumbers("oscillatory", float(np.sqrt(value)), zeta=None)
+        mode.shape = _unit_largest(vector)
+        mode.shape_mass_normalised = mass_norm * (1 if mass_norm @ mode.shape >= 0 else -1)
+        mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
+        out.append(mode)
+    return out
+
+
+def _real_state(vector: np.ndarray, n: int) -> np.ndarray:
+    """Re(v e^{iα}) with α chosen so the largest displacement is real and 1:
+    starting there excites one complex mode pair and nothing else."""
+    k = int(np.argmax(np.abs(vector[:n])))
+    scaled = vector / vector[k]
+    return scaled.real
+
+
+def _state_space(M, K, C) -> list[ModeNumbers]:
+    n = M.shape[0]
+    Minv = np.linalg.inv(M)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
+    s, vectors = np.linalg.eig(A)
+    scale = max(1.0, float(np.max(np.abs(s))))
+    tol = 1e-9 * scale
+    used = np.zeros(len(s), dtype=bool)
+    out: list[ModeNumbers] = []
+    # underdamped pairs: complex conjugates, take Im > 0
+    for j in np.argsort(np.abs(s)):
+        if used[j] or s[j].imag <= tol:
+            continue
+        k = int(np.argmin(np.abs(s - np.conj(s[j])) + used * 1e300))
+        used[j] = used[k] = True
+        wn = abs(s[j])
+        zeta = -s[j].real / wn
+        kind = "unstable" if s[j].real > tol else "oscillatory"
+        mode = ModeNumbers(kind, float(wn), zeta=float(zeta), omega_d=float(abs(s[j].imag)))
+        if kind == "unstable":
+            mode.growth_rate = float(s[j].real)
+        mode.shape = _unit_largest(vectors[:n, j])
+        mode.initial_state = _real_state(vectors[:, j], n)
+        out.append(mode)
+    rest = [j for j in range(len(s)) if not used[j] and abs(s[j].imag) <= tol]
+    rest.sort(key=lambda j: abs(s[j].real))
+    # real roots pair into overdamped (or rigid-body, or unstable) modes
+    while rest:
+        j = rest.pop(0)
+        k = rest.pop(0) if rest else None
+        s1 = s[j].real
+        s2 = s[k].real if k is not None else 0.0
+        shape = _unit_largest(vectors[:n, k if k is not None and abs(s1) <= tol else j])
+        if abs(s1) <= tol:
+            mode = ModeNumbers("rigid-body", 0.0)
+        elif s1 > tol or s2 > tol:
+            mode = ModeNumbers("unstable", None, growth_rate=float(max(s1, s2)))
+        else:
+            wn = float(np.sqrt(s1 * s2))
+            mode = ModeNumbers("overdamped", wn, zeta=float(-(s1 + s2) / (2 * wn)))
+        mode.shape = shape
+        mode.initial_state = np.concatenate([shape, np.zeros_like(shape)])
+        out.append(mode)
+    out.sort(key=lambda md: (md.kind != "unstable", md.omega if md.omega is not None else 0.0))
+    return out[:n]

@@ -1,0 +1,148 @@
+"""Small algebra and number helpers shared by the analysis stages."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import sympy as sp
+
+from vibcalc.deadline import Deadline
+from vibcalc.errors import VibcalcError
+
+
+def simplify_trig(expr: sp.Expr) -> sp.Expr:
+    """simplify, after expanding trig functions of sums and multiples
+    (cos(2·atan(u)) becomes rational in u)."""
+    if expr.has(sp.sin, sp.cos, sp.tan):
+        candidate = sp.simplify(sp.expand_trig(expr))
+        plain_simplified = sp.simplify(expr)
+        return min((candidate, plain_simplified), key=sp.count_ops)
+    return sp.simplify(expr)
+
+
+def simplified(expr: Any, deadline: Deadline, fn: Any = sp.simplify) -> Any:
+    """``fn(expr)`` within the deadline's simplify share, else ``expr`` unchanged."""
+    value, ok = deadline.attempt(fn, expr, share=deadline.shares.simplify)
+    return value if ok else expr
+
+
+_TEST_POINT = (2.7182818, 3.1415927, 1.4142136, 1.7320508, 2.2360680, 2.6457513)
+
+
+def test_values(expr: sp.Expr, values: dict | None) -> dict:
+    """Numbers for the symbols of ``expr``: the problem's values, else a fixed
+    generic positive point (for checking that two forms agree)."""
+    point = dict(values or {})
+    for i, symbol in enumerate(sorted(expr.free_symbols - set(point), key=str)):
+        point[symbol] = _TEST_POINT[i % len(_TEST_POINT)] * (1 + i // len(_TEST_POINT))
+    return point
+
+
+test_values.__test__ = False  # type: ignore[attr-defined]  # not a pytest test
+
+
+def prettier_angle(value: sp.Expr, values: dict | None, deadline: Deadline) -> sp.Expr:
+    """An angle found as ``-2·atan(u)`` is often ``-acos(c)`` with a simple c."""
+    if not value.free_symbols or not value.has(sp.atan, sp.asin):
+        return value
+    cosine, ok = deadline.attempt(lambda: sp.simplify(sp.expand_trig(sp.cos(value))), share=deadline.shares.simplify)
+    if not ok or cosine.has(sp.sin, sp.cos, sp.tan, sp.atan):
+        return value
+    point = test_values(value, values)
+    number = complex(sp.N(value.xreplace(point)))
+    candidate = sp.acos(cosine) if number.real >= 0 else -sp.acos(cosine)
+    if abs(complex(sp.N(candidate.xreplace(point))) - number) > 1e-9 * max(1.0, abs(number)):
+        return value
+    return candidate if sp.count_ops(candidate) < sp.count_ops(value) else value
+
+
+def trig_time(expr: Any, t: sp.Symbol, deadline: Deadline) -> Any:
+    """Combine trig functions of the time (sin²Ωt + cos²Ωt = 1) so that steady
+    rotation leaves no t behind; unchanged if that takes too long."""
+    if hasattr(expr, "has") and expr.has(t):
+        return simplified(expr, deadline, lambda e: sp.trigsimp(sp.expand(e)))
+    return expr
+
+
+def tidy_ratio(k: sp.Expr, mass: sp.Expr) -> sp.Expr:
+    """k/m in the shape a textbook prints: the fewer operations, as written on a tie."""
+    ratio = k / mass
+    if ratio.count_ops() < 60:
+        cancelled = sp.cancel(ratio)
+        if cancelled.count_ops() < ratio.count_ops():
+            return cancelled
+    return ratio
+
+
+def negated(w2: sp.Expr) -> sp.Expr:
+    """−ω² (the squared growth rate of an unstable mode) in its simplest form."""
+    candidates = [-w2, sp.expand(-w2), sp.cancel(-w2)]
+    return min(candidates, key=sp.count_ops)
+
+
+def maybe_real(value: sp.Expr, values: dict | None) -> bool:
+    """False if ``value`` is certainly not real (or not real with the problem's numbers)."""
+    if value.is_real is False:
+        return False
+    if values:
+        number = complex(sp.N(value.xreplace(values)))
+        if abs(number.imag) > 1e-9 * max(1.0, abs(number.real)):
+            return False
+    return True
+
+
+def wrap_angle(value: sp.Expr, values: dict | None) -> sp.Expr:
+    """The same angle in (−π, π]: −acos(c) + 2π becomes −acos(c)."""
+    number = complex(sp.N(value.xreplace(test_values(value, values)))).real
+    turns = math.floor((number + math.pi) / (2 * math.pi) - 1e-12) if number > math.pi else (
+        math.ceil((number - math.pi) / (2 * math.pi)) if number <= -math.pi else 0)
+    return value - 2 * sp.pi * turns if turns else value
+
+
+def negativity(point: dict, values: dict | None) -> int:
+    """How many coordinates of ``point`` are negative (at a generic test point)."""
+    count = 0
+    for v in point.values():
+        number = complex(sp.N(v.xreplace(test_values(v, values))))
+        count += number.real < -1e-12
+    return count
+
+
+def distance(point: dict, start: dict, values: dict | None) -> float:
+    """Squared distance of an equilibrium from the starting point (unknown symbols taken as 1)."""
+    total = 0.0
+    for q, v in point.items():
+        expr = (v - start[q]).xreplace(values or {})
+        expr = expr.xreplace({s: 1 for s in expr.free_symbols})
+        total += abs(complex(sp.N(expr))) ** 2
+    return total
+
+
+def to_numpy(matrix: sp.Matrix, values: dict | None) -> Any:
+    """A numeric matrix with the problem's values; refuses if a symbol has none.
+
+    >>> to_numpy(sp.Matrix([[sp.Symbol("k"), 0], [0, 1]]), {sp.Symbol("k"): 2})
+    array([[2., 0.],
+           [0., 1.]])
+    """
+    import numpy as np
+
+    if matrix.shape[0] == 0:
+        return np.zeros((0, 0))
+    numeric = matrix.xreplace(values) if values else matrix
+    try:
+        return np.array(numeric.evalf(), dtype=float)
+    except TypeError:
+        missing = sorted(str(s) for s in numeric.free_symbols)
+        raise VibcalcError(
+            "numbers need values for: " + ", ".join(missing),
+            hint="give them values in 'parameters:' or with --set",
+        ) from None
+
+
+def numeric_rank(H: sp.Matrix, values: dict | None) -> int:
+    """The rank of ``H`` with the problem's numbers."""
+    import numpy as np
+
+    return int(np.linalg.matrix_rank(to_numpy(H, values)))

@@ -1,0 +1,129 @@
+"""Holonomic constraints: which coordinates they eliminate, which stay implicit.
+
+The result is a :class:`Reduction`: the generalized coordinates, the
+dependent coordinates written in them, and the implicit constraints
+g(q, t) = 0 kept with Lagrange multipliers.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import sympy as sp
+from sympy.core.function import AppliedUndef
+
+from vibcalc import model as m
+from vibcalc.deadline import Deadline, unlimited
+from vibcalc.errors import VibcalcError
+
+
+def applied_functions(expr: Any) -> set:
+    """The coordinates q(t) (applied undefined functions) in ``expr``."""
+    return expr.atoms(AppliedUndef) if hasattr(expr, "atoms") else set()
+
+
+@dataclass(frozen=True)
+class Reduction:
+    """How the problem's coordinates reduce to generalized coordinates."""
+
+    coordinates: tuple[m.Coordinate, ...]  # all n, as declared
+    generalized: tuple[m.Coordinate, ...]  # the s + (implicit) kept
+    eliminated: dict  # dependent q(t) -> expression of the kept q(t) and t
+    eliminated_by: dict  # dependent q(t) -> the Constraint that removed it
+    implicit: tuple[tuple[sp.Expr, m.Constraint], ...]  # g(q, t) = 0 kept with multipliers
+
+    @property
+    def degrees_of_freedom(self) -> int:
+        """s = n − m: the generalized coordinates less the implicit constraints."""
+        return len(self.generalized) - len(self.implicit)
+
+
+def _simplified(expr: sp.Expr, deadline: Deadline) -> sp.Expr:
+    value, ok = deadline.attempt(sp.simplify, expr, share=deadline.shares.simplify)
+    return value if ok else expr
+
+
+def _linear_solution(difference: sp.Expr, coordinate: sp.Expr, deadline: Deadline) -> sp.Expr | None:
+    """Solve ``difference = 0`` for ``coordinate`` if it appears linearly with a
+    coefficient free of all coordinates; else None."""
+    coefficient = sp.expand(difference).coeff(coordinate, 1)
+    if coefficient == 0:
+        return None
+    rest = sp.expand(difference - coefficient * coordinate)
+    if rest.has(coordinate) or applied_functions(coefficient) or coefficient.has(sp.Derivative):
+        return None
+    return _simplified(-rest / coefficient, deadline) if rest.count_ops() < 40 else -rest / coefficient
+
+
+def reduce_constraints(problem: m.Problem, deadline: Deadline | None = None) -> Reduction:
+    """Eliminate explicit constraints by substitution; keep the rest implicit.
+
+    ``constraint theta = x/a`` removes ``theta``; a constraint in which some
+    coordinate appears linearly (``x1 + x2 = L``) removes the last such
+    coordinate; anything else (``x^2 + y^2 = R^2``) stays implicit and is
+    handled with a Lagrange multiplier.
+
+    >>> from vibcalc.lang.build import load
+    >>> reduce_constraints(load("coordinates: x, theta\\nparameters: a\\nconstraint theta = x/a")).degrees_of_freedom
+    1
+    """
+    deadline = deadline or unlimited()
+    eliminated: dict = {}
+    eliminated_by: dict = {}
+    implicit: list = []
+    order = [c.symbol for c in problem.coordinates]
+    for constraint in problem.constraints:
+        lhs = constraint.lhs.xreplace(eliminated)
+        rhs = constraint.rhs.xreplace(eliminated)
+        difference = sp.expand(lhs - rhs)
+        present = applied_functions(difference)
+        if not present:
+            simplified = _simplified(difference, deadline)
+            if simplified == 0:
+                raise VibcalcError(
+                    "this constraint is redundant: the constraints above it already imply it",
+                    constraint.span,
+                    hint="remove it; each constraint must remove one degree of freedom",
+                    source=problem.source,
+                )
+            raise VibcalcError(
+                "this constraint contradicts the constraints above it",
+                constraint.span,
+                hint=f"after substituting them it says {sp.sstr(simplified)} = 0",
+                source=problem.source,
+            )
+        target = solution = None
+        for side, other in ((lhs, rhs), (rhs, lhs)):
+            if side in present and side in order and not other.has(side):
+                target, solution = side, other
+                break
+        if target is None:
+            for candidate in reversed(order):
+                if candidate in present and candidate not in eliminated:
+                    solution = _linear_solution(difference, candidate, deadline)
+                    if solution is not None:
+                        target = candidate
+                        break
+        if target is None:
+            implicit.append((difference, constraint))
+            continue
+        eliminated = {k: v.xreplace({target: solution}) for k, v in eliminated.items()}
+        eliminated[target] = solution
+        eliminated_by[target] = constraint
+        implicit = [(g.xreplace({target: solution}), c) for g, c in implicit]
+    kept = tuple(c for c in problem.coordinates if c.symbol not in eliminated)
+    for g, constraint in implicit:
+        if not applied_functions(g):
+            raise VibcalcError(
+                "this constraint is redundant or contradicts the others",
+                constraint.span,
+                source=problem.source,
+            )
+    if len(kept) - len(implicit) < 0:
+        raise VibcalcError(
+            "there are more constraints than coordinates",
+            problem.constraints[-1].span,
+            source=problem.source,
+        )
+    return Reduction(tuple(problem.coordinates), kept, eliminated, eliminated_by, tuple(implicit))

@@ -1,0 +1,308 @@
+"""Energies: the elements of a problem as T, V, D and Q in its generalized coordinates.
+
+:class:`Mechanics` is the problem written in the generalized coordinates
+q(t) (``q.diff(t)`` is the generalized velocity): the constraint
+:class:`~vibcalc.mechanics.constraints.Reduction`, each element's inertial,
+potential and dissipative term, and the virtual work of the forces. Each
+piece is computed once, on first use. :func:`energies` collects the totals
+T, V, D, Q and L = T − V as a plain :class:`Energies`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
+
+import sympy as sp
+
+from vibcalc import model as m
+from vibcalc.deadline import Deadline, unlimited
+from vibcalc.mechanics.constraints import Reduction, reduce_constraints
+from vibcalc.mechanics.tidy import tidy
+
+if TYPE_CHECKING:
+    from vibcalc.mechanics.lagrange import LagrangesEquations
+
+
+# ------------------------------------------------------------------- elements
+
+
+@dataclass(frozen=True)
+class InertialPart:
+    """A term w/2 |d/dt r|^2 of T: a mass with its position, or a rotation."""
+
+    weight: sp.Expr
+    components: tuple  # r(q(t), t)
+    element: m.Element
+
+
+@dataclass(frozen=True)
+class ScalarTerm:
+    """c/2 * rate^2 of D, or a potential term, tagged with its element."""
+
+    expr: sp.Expr
+    element: m.Element
+
+
+def _components(position: Any) -> tuple:
+    if isinstance(position, m.Vec):
+        return position.components
+    return (position,)
+
+
+def _norm(components: Any) -> sp.Expr:
+    squared = sum(c**2 for c in components)
+    if squared == 0:
+        return sp.Integer(0)
+    return sp.sqrt(squared)
+
+
+class Mechanics:
+    """A problem in its generalized coordinates: the pieces of T, V, D and Q.
+
+    >>> from vibcalc.lang.build import load
+    >>> Mechanics(load("coordinates: x\\nparameters: m, k\\nmass m at x\\nspring k stretch x")).potential_energy
+    k*x(t)**2/2
+    """
+
+    def __init__(self, problem: m.Problem, deadline: Deadline | None = None):
+        self.problem = problem
+        self.deadline = deadline or unlimited()
+
+    # ---- coordinates -----------------------------------------------------
+    @cached_property
+    def reduction(self) -> Reduction:
+        """The constraints eliminated or kept implicit."""
+        return reduce_constraints(self.problem, self.deadline)
+
+    @property
+    def t(self):
+        return self.problem.time
+
+    @cached_property
+    def q(self) -> list:
+        return [c.symbol for c in self.reduction.generalized]
+
+    @cached_property
+    def qd(self) -> list:
+        return [c.diff(self.t) for c in self.q]
+
+    def substitute(self, expr):
+        """Express ``expr`` in the generalized coordinates."""
+        eliminated = self.reduction.eliminated
+        if not eliminated or not hasattr(expr, "has"):
+            return expr
+        if expr.has(sp.Derivative):
+            return expr.subs(eliminated).doit()
+        return expr.xreplace(eliminated)
+
+    def substitute_all(self, components) -> tuple:
+        return tuple(self.substitute(c) for c in components)
+
+    def reference(self, expr):
+        """``expr`` in the reference configuration: every coordinate 0, t = 0."""
+        zero = {c.symbol: 0 for c in self.problem.coordinates}
+        return expr.xreplace(zero).xreplace({self.t: 0})
+
+    # ---- elements to energies ---------------------------------------------
+    @cached_property
+    def gravity(self) -> m.Gravity | None:
+        found = self.problem.elements_of(m.Gravity)
+        return found[0] if found else None
+
+    def down(self, dimension: int):
+        g = self.gravity
+        if g is None or g.line_axis is not None:
+            return None
+        if g.direction is not None:
+            comps = g.direction.components
+            return tuple(c / _norm(comps) for c in comps)
+        return (0, -1) if dimension == 2 else (0, 0, -1)
+
+    @cached_property
+    def inertial_parts(self) -> list[InertialPart]:
+        parts = []
+        for element in self.problem.elements:
+            if isinstance(element, (m.Mass, m.Body)):
+                comps = self.substitute_all(_components(element.position))
+                if comps:
+                    parts.append(InertialPart(element.mass, comps, element))
+            if isinstance(element, (m.Body, m.Rotor)):
+                parts.append(
+                    InertialPart(element.inertia, (self.substitute(element.angle),), element)
+                )
+        return parts
+
+    @cached_property
+    def kinetic_terms(self) -> list[ScalarTerm]:
+        return [
+            ScalarTerm(self.substitute(e.expr), e)
+            for e in self.problem.elements_of(m.EnergyTerm)
+            if e.kind == "kinetic"
+        ]
+
+    def spring_stretch(self, spring: m.Spring):
+        """The stretch of a spring in the original coordinates."""
+        if spring.stretch is not None:
+            return spring.stretch
+        return self._extension(spring.a, spring.b, spring.along, spring.natural_length)
+
+    def _extension(self, a, b, along, natural_length):
+        if isinstance(a, m.Vec) or isinstance(b, m.Vec):
+            a_c, b_c = _components(a), _components(b)
+            dim = max(len(a_c), len(b_c))
+            a_c = a_c or (0,) * dim
+            b_c = b_c or (0,) * dim
+            diff = tuple(bb - aa for aa, bb in zip(a_c, b_c))
+            if along is not None:
+                u = along.components
+                length = sum(d * c for d, c in zip(diff, u)) / _norm(u)
+            else:
+                length = _norm(diff)
+        else:
+            length = b - a
+        if natural_length is None:
+            natural_length = self.reference(length)
+        return length - natural_length
+
+    @cached_property
+    def potential_terms(self) -> list[ScalarTerm]:
+        terms = []
+        g = self.gravity
+        for element in self.problem.elements:
+            if isinstance(element, (m.Mass, m.Body)) and g is not None:
+                height = self._gravity_height(element.position)
+                if height is not None:
+                    terms.append(ScalarTerm(self.substitute(-element.mass * g.g * height), g))
+            if isinstance(element, m.Spring):
+                stretch = self.substitute(self.spring_stretch(element))
+                terms.append(ScalarTerm(element.stiffness * stretch**2 / 2, element))
+            elif isinstance(element, m.Torsion):
+                angle = self.substitute(element.angle)
+                terms.append(ScalarTerm(element.stiffness * angle**2 / 2, element))
+            elif isinstance(element, m.Cable):
+                length = self.substitute(self._extension(element.a, element.b, None, 0))
+                terms.append(ScalarTerm(element.tension * length, element))
+            elif isinstance(element, m.EnergyTerm) and element.kind == "potential":
+                terms.append(ScalarTerm(self.substitute(element.expr), element))
+        return terms
+
+    def _gravity_height(self, position):
+        """The distance travelled along gravity's direction (V = -m g · this)."""
+        g = self.gravity
+        if isinstance(position, m.Vec):
+            if not position.components:
+                return None
+            down = self.down(len(position.components))
+            if down is None:
+                return None
+            return sum(c * d for c, d in zip(position.components, down))
+        if g.line_axis is None:
+            return None
+        sign = -1 if g.line_axis.could_extract_minus_sign() else 1
+        return sign * position
+
+    @cached_property
+    def dissipation_terms(self) -> list[ScalarTerm]:
+        terms = []
+        for element in self.problem.elements_of(m.Damper):
+            if element.rate is not None:
+                rate = self.substitute(element.rate)
+            else:
+                extension = self.substitute(
+                    self._extension(element.a, element.b, element.along, 0)
+                )
+                rate = extension.diff(self.t)
+            terms.append(ScalarTerm(element.coefficient * rate**2 / 2, element))
+        return terms
+
+    @cached_property
+    def virtual_work(self) -> list[tuple[sp.Expr, sp.Expr, m.Force]]:
+        """(force, moved coordinate as expression of q, element) for each force."""
+        out = []
+        for force in self.problem.elements_of(m.Force):
+            out.append(
+                (self.substitute(force.amplitude), self.substitute(force.coordinate.symbol), force)
+            )
+        return out
+
+    # ---- totals ------------------------------------------------------------
+    @cached_property
+    def potential_energy(self) -> sp.Expr:
+        """V, the sum of the potential terms."""
+        return sp.Add(*[term.expr for term in self.potential_terms])
+
+    @cached_property
+    def dissipation(self) -> sp.Expr:
+        """D, Rayleigh's dissipation function."""
+        return sp.Add(*[term.expr for term in self.dissipation_terms])
+
+    @cached_property
+    def generalized_forces(self) -> list:
+        """Q_i = Σ F ∂x/∂q_i for each generalized coordinate."""
+        forces = []
+        for q in self.q:
+            total = sp.Integer(0)
+            for amplitude, moved, _ in self.virtual_work:
+                total += amplitude * moved.diff(q)
+            forces.append(total)
+        return forces
+
+    @cached_property
+    def multipliers(self) -> list:
+        """λ(t), one per implicit constraint."""
+        n = len(self.reduction.implicit)
+        if n == 0:
+            return []
+        if n == 1:
+            return [sp.Function("lambda")(self.t)]
+        return [sp.Function(f"lambda{j + 1}")(self.t) for j in range(n)]
+
+    @cached_property
+    def energies(self) -> Energies:
+        """T, V, D, Q and L as written in the working."""
+        return energies(self)
+
+    @cached_property
+    def lagrange(self) -> LagrangesEquations:
+        """Lagrange's equations and the derivatives they are made of."""
+        from vibcalc.mechanics.lagrange import lagranges_equations
+
+        return lagranges_equations(self, self.energies)
+
+    @property
+    def equations_of_motion(self) -> list:
+        """d/dt(∂L/∂q̇) − ∂L/∂q + ∂D/∂q̇ − Q − Σλ ∂g/∂q = 0 for each q, tidied."""
+        return self.lagrange.equations
+
+
+@dataclass(frozen=True)
+class Energies:
+    """The totals of a system in its generalized coordinates q(t)."""
+
+    kinetic_energy: sp.Expr  # T, tidied
+    potential_energy: sp.Expr  # V
+    dissipation: sp.Expr  # D
+    dissipation_tidied: sp.Expr
+    generalized_forces: tuple  # Q_i, one per generalized coordinate
+    lagrangian: sp.Expr  # L = T − V
+
+
+def energies(mech: Mechanics) -> Energies:
+    """T = Σ m/2 |v|² + Σ I/2 φ̇² (+ written-out terms), V, D, Q and L = T − V.
+
+    >>> from vibcalc.lang.build import load
+    >>> energies(Mechanics(load("coordinates: x\\nparameters: m, k\\nmass m at x\\nspring k stretch x"))).lagrangian
+    -k*x(t)**2/2 + m*Derivative(x(t), t)**2/2
+    """
+    total = sp.Integer(0)
+    for part in mech.inertial_parts:
+        speed2 = sum(c.diff(mech.t) ** 2 for c in part.components)
+        total += part.weight * speed2 / 2
+    for term in mech.kinetic_terms:
+        total += term.expr
+    T = tidy(total, mech.deadline)
+    V = mech.potential_energy
+    D = mech.dissipation
+    return Energies(T, V, D, tidy(D, mech.deadline), tuple(mech.generalized_forces), T - V)

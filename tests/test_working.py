@@ -1,0 +1,90 @@
+"""The working is built from the stages' results in one fixed order: reading them in any order gives the same."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+import sympy as sp
+
+from conftest import PROBLEMS_DIR, load
+
+# damped, gyroscopic, constrained, symbolic: problems whose working has every kind of step
+NAMES = ["pulley", "spring-pendulum", "damped-oscillator", "bead-on-ellipse", "rotating-hoop", "double-pendulum"]
+
+READS = [
+    lambda a: a.modes,
+    lambda a: a.closed_forms,
+    lambda a: a.mass_matrix,
+    lambda a: a.stiffness_matrix,
+    lambda a: a.damping_matrix,
+    lambda a: a.gyroscopic_matrix,
+    lambda a: a.equilibria,
+    lambda a: a.notes,
+    lambda a: a.forms,
+    lambda a: a.mech.equations_of_motion,
+    lambda a: a.mech.energies,
+    lambda a: a.mech.reduction,
+]
+
+
+def _fresh(name):
+    from vibcalc.analysis import Analysis
+    from vibcalc.mechanics import Mechanics
+
+    return Analysis(Mechanics(load(PROBLEMS_DIR / f"{name}.txt")))
+
+
+def _shape(steps):
+    """What a renderer draws, comparable across runs (sympy's Dummy aside)."""
+
+    def text(formula):
+        if isinstance(formula, list):
+            return [text(f) for f in formula]
+        if hasattr(formula, "label"):
+            return (formula.label, sp.srepr(formula.expr))
+        return sp.srepr(formula)
+
+    return [(s.stage, s.title, s.explanation, str(text(s.formula))) for s in steps]
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_any_order_of_reading_gives_the_same_working(name):
+    from vibcalc.working import working
+
+    reference = _fresh(name)
+    expected = _shape(working(reference.mech, reference))
+    expected_notes = reference.notes
+    assert [s[0] for s in expected] == sorted((s[0] for s in expected), key=[
+        "constraints", "energies", "lagrange", "equilibrium", "linearization", "modes"].index)
+    for seed in range(3):
+        order = list(READS)
+        random.Random(seed).shuffle(order)
+        analysis = _fresh(name)
+        for read in order:
+            read(analysis)
+        assert _shape(working(analysis.mech, analysis)) == expected, f"order {seed}"
+        assert analysis.notes == expected_notes
+
+
+def test_closed_forms_first_does_not_move_the_characteristic_equation():
+    """The case issue 12 names: reading closed_forms first put det(K − ω²M) = 0 ahead of M."""
+    from vibcalc.working import working
+
+    analysis = _fresh("double-pendulum")
+    analysis.closed_forms
+    titles = [s.title for s in working(analysis.mech, analysis)]
+    assert titles.index("Mass matrix") < titles.index("Characteristic equation") < titles.index("Natural frequencies")
+
+
+def test_a_refusing_stage_ends_the_working_there():
+    from vibcalc import report
+
+    # symbolic, damped, two degrees of freedom: no closed form, no numbers, so the modes refuse
+    text = ("coordinates: x1, x2\nparameters: m, k, c\nmass m at x1\nmass m at x2\n"
+            "spring k stretch x1\nspring k stretch x2 - x1\ndamper c rate x1'\n")
+    result = report.derivation(load(text), show_steps=True)
+    stages = [s.stage for s in result.steps]
+    assert {"constraints", "energies", "lagrange", "equilibrium", "linearization"} <= set(stages)
+    assert "modes" not in stages
+    assert any("stopped" in n for n in result.notes)
