@@ -130,3 +130,49 @@ def test_state_space_damped_single_dof():
     (mode,) = modal_analysis(np.array([[2.0]]), np.array([[800.0]]), np.array([[8.0]]))
     wn, zeta = 20.0, 8.0 / (2 * math.sqrt(800 * 2))
     assert (mode.omega, mode.zeta, mode.omega_d) == pytest.approx((wn, zeta, wn * math.sqrt(1 - zeta**2)))
+
+
+def test_an_exception_inside_sympy_falls_back_to_numbers_with_a_note(monkeypatch):
+    import sympy
+
+    def refuses(*args, **kwargs):
+        raise NotImplementedError("no algorithm for this system")
+
+    monkeypatch.setattr(sympy, "solve", refuses)
+    result = report.frequencies(load("coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
+                                     "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"))
+    assert any("failed (sympy raised NotImplementedError" in note for note in result.notes), result.notes
+    assert result.modes[0].omega == pytest.approx(math.sqrt(9.81 / 2))
+
+
+def test_an_exception_in_the_characteristic_polynomial_leaves_numbers(monkeypatch):
+    import sympy
+
+    def refuses(*args, **kwargs):
+        raise sympy.PolynomialError("not a polynomial")
+
+    monkeypatch.setattr(sympy, "roots", refuses)
+    from conftest import PROBLEMS_DIR
+
+    result = report.frequencies(load(PROBLEMS_DIR / "two-mass-three-springs.txt"))
+    assert "the characteristic equation has no closed-form roots; frequencies are numeric" in result.notes
+    assert all(md.closed_form is None and md.omega > 0 for md in result.modes)
+
+
+def test_the_analysis_in_a_worker_thread_gives_the_main_threads_answers():
+    """Off the main thread every symbolic step runs in a forked child: same answers."""
+    import threading
+
+    from conftest import PROBLEMS_DIR
+
+    problem = PROBLEMS_DIR / "pulley.txt"
+    main = report.frequencies(load(problem), show_steps=True)
+    out = {}
+    thread = threading.Thread(target=lambda: out.update(r=report.frequencies(load(problem), show_steps=True)))
+    thread.start()
+    thread.join(120)
+    worker = out["r"]
+    assert [md.closed_form for md in worker.modes] == [md.closed_form for md in main.modes]
+    assert [md.omega for md in worker.modes] == [md.omega for md in main.modes]
+    assert [(s.title, str(s.formula)) for s in worker.steps] == [(s.title, str(s.formula)) for s in main.steps]
+    assert worker.notes == main.notes

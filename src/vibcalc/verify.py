@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.deadline import DEFAULT_SECONDS
+from vibcalc.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
 from vibcalc.report import Report, analysed
@@ -231,10 +231,11 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
 
 
 def verification(problem: m.Problem, amplitude: float = 1e-3, periods: float = 20.0,
-                 tolerance: float = 1e-3, timeout: float = DEFAULT_SECONDS) -> Report:
+                 tolerance: float = 1e-3, timeout: float = DEFAULT_SECONDS,
+                 deadline: Deadline | None = None) -> Report:
     """Predicted modes and a simulation of each; ``report.passed`` says if all agree.
 
-    ``timeout`` bounds the symbolic analysis (the simulation is numbers only)."""
+    ``timeout`` (or a ``deadline``) bounds the symbolic analysis; the simulation is numbers only."""
     import numpy as np
 
     missing = [p.name for p in problem.parameters if p.value is None]
@@ -246,7 +247,7 @@ def verification(problem: m.Problem, amplitude: float = 1e-3, periods: float = 2
         )
     if amplitude <= 0 or periods <= 0 or tolerance <= 0:
         raise VibcalcError("--amplitude, --periods and --tolerance must be positive")
-    report, analysis = analysed(problem, command="verify", timeout=timeout)
+    report, analysis = analysed(problem, command="verify", timeout=timeout, deadline=deadline)
     sim = build_simulation(analysis.mech)  # the same mechanics: reduction and energies are not redone
     eq = analysis.search.chosen
     q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
