@@ -176,3 +176,10 @@ def test_the_analysis_in_a_worker_thread_gives_the_main_threads_answers():
     assert [md.omega for md in worker.modes] == [md.omega for md in main.modes]
     assert [(s.title, str(s.formula)) for s in worker.steps] == [(s.title, str(s.formula)) for s in main.steps]
     assert worker.notes == main.notes
+
+
+def test_a_spent_run_budget_is_an_error_for_people():
+    from conftest import PROBLEMS_DIR
+
+    with pytest.raises(VibcalcError, match="time budget of 0 s"):
+        report.frequencies(load(PROBLEMS_DIR / "pulley.txt"), timeout=0)

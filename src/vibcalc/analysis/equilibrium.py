@@ -272,7 +272,11 @@ def _least_squares_statics(ctx: _Context, H: sp.Matrix, start: dict) -> dict:
     forms = ctx.forms
     n = len(forms.q)
     values = dict(start)
-    pivots = H.rref()[1]
+    reduced, ok = ctx.deadline.attempt(H.rref, share=ctx.deadline.shares.simplify)
+    if not ok:
+        raise VibcalcError("the singular static equations took too long to reduce symbolically",
+                           hint="give the parameters values (in the file or with --set)", source=ctx.problem.source)
+    pivots = reduced[1]
     free = [j for j in range(n) if j not in pivots]
     known = {forms.q[j]: start[forms.q[j]] for j in free}
     unknowns = [forms.q[j] for j in pivots]

@@ -20,14 +20,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
-import numpy as np
 import sympy as sp
 
 from vibcalc.analysis import support as su
 from vibcalc.analysis.linearize import Linearization
 from vibcalc.deadline import TIMED_OUT, Deadline
 from vibcalc.errors import Source, VibcalcError
+
+if TYPE_CHECKING:
+    import numpy as np
 
 SYMBOLIC_DOF_LIMIT = 3  # closed forms are sought up to this many DOF
 
@@ -209,6 +212,8 @@ def _attach_closed_forms(found: list[Mode], roots: list, values: dict) -> list[M
 
 def numeric_modes(lin: Linearization, values: dict, source: Source | None) -> list[Mode]:
     """The modes in numbers (shapes mapped back to the coordinates through the tangent basis)."""
+    import numpy as np
+
     M = su.to_numpy(lin.mass_matrix, values)
     K = su.to_numpy(lin.stiffness_matrix, values)
     C = su.to_numpy(lin.damping_matrix, values)
@@ -268,6 +273,8 @@ class ModeNumbers:
 
 
 def _unit_largest(vector: np.ndarray) -> np.ndarray:
+    import numpy as np
+
     vector = np.asarray(vector)
     if np.iscomplexobj(vector):
         k = int(np.argmax(np.abs(vector)))
@@ -282,6 +289,8 @@ def _unit_largest(vector: np.ndarray) -> np.ndarray:
 
 
 def _check_mass(M: np.ndarray) -> None:
+    import numpy as np
+
     if M.size == 0:
         return
     eig = np.linalg.eigvalsh((M + M.T) / 2)
@@ -296,6 +305,8 @@ def modal_analysis(M, K, C=None) -> list[ModeNumbers]:
     >>> [round(md.omega, 6) for md in modal_analysis([[1.0]], [[4.0]])]
     [2.0]
     """
+    import numpy as np
+
     M = np.atleast_2d(np.asarray(M, dtype=float))
     K = np.atleast_2d(np.asarray(K, dtype=float))
     n = M.shape[0]
@@ -309,6 +320,8 @@ def modal_analysis(M, K, C=None) -> list[ModeNumbers]:
 
 def symmetric_generalized_eigh(K, M):
     """Eigenvalues (ascending) and M-orthonormal eigenvectors of K φ = λ M φ."""
+    import numpy as np
+
     L = np.linalg.cholesky((M + M.T) / 2)
     Linv = np.linalg.inv(L)
     A = Linv @ ((K + K.T) / 2) @ Linv.T
@@ -317,6 +330,8 @@ def symmetric_generalized_eigh(K, M):
 
 
 def _undamped(M, K) -> list[ModeNumbers]:
+    import numpy as np
+
     symmetric = np.allclose(K, K.T, rtol=1e-10, atol=1e-12 * max(1.0, np.max(np.abs(K))))
     if symmetric:
         w2, vectors = symmetric_generalized_eigh(K, M)
@@ -345,12 +360,16 @@ def _undamped(M, K) -> list[ModeNumbers]:
 def _real_state(vector: np.ndarray, n: int) -> np.ndarray:
     """Re(v e^{iα}) with α chosen so the largest displacement is real and 1:
     starting there excites one complex mode pair and nothing else."""
+    import numpy as np
+
     k = int(np.argmax(np.abs(vector[:n])))
     scaled = vector / vector[k]
     return scaled.real
 
 
 def _state_space(M, K, C) -> list[ModeNumbers]:
+    import numpy as np
+
     n = M.shape[0]
     Minv = np.linalg.inv(M)
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
