@@ -152,7 +152,7 @@ def test_the_run_budget_caps_every_share():
 def test_an_alarm_in_a_finalizer_does_not_let_the_step_run_on():
     class Swallows:
         def __del__(self):
-            time.sleep(0.08)  # the alarm lands here: Python prints and drops the exception
+            time.sleep(0.4)  # the alarm lands here: Python prints and drops the exception
 
     def step():
         Swallows()  # finalised at once, while the alarm is due

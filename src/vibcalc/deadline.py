@@ -12,6 +12,10 @@ never as an internal error.
 
 How the limit is enforced:
 
+* A step's share is **CPU time** (``time.process_time``), so that the answers
+  do not depend on how busy the machine is; it is also stopped after
+  ``WALL_FACTOR`` times its share in wall time, and never runs past the end
+  of the run (wall time).
 * In the main thread on POSIX, with ``setitimer``/``SIGALRM``. The alarm
   raises :class:`DeadlineExpired`, which derives from ``BaseException`` so no
   ``except Exception`` inside sympy swallows it. A caller's own timer is
@@ -98,6 +102,9 @@ class Outcome(tuple):
 
 TIMED_OUT = "ran out of time"
 REPEAT = 0.005  # seconds between repeated alarms once a step's time is up
+# A share is CPU time, so that a busy machine does not change the answers; a step that waits
+# (or shares the CPU with many others) is stopped after this many times its share in wall time.
+WALL_FACTOR = 3.0
 
 
 class Deadline:
@@ -132,7 +139,8 @@ class Deadline:
             raise DeadlineExpired(f"the analysis took longer than its time budget of {self.seconds:g} s")
 
     def attempt(self, fn: Callable[..., Any], *args: Any, share: float, **kwargs: Any) -> Outcome:
-        """Run ``fn(*args, **kwargs)`` for at most ``share`` seconds (and no longer than the run has left).
+        """Run ``fn(*args, **kwargs)`` for at most ``share`` seconds of CPU time, ``WALL_FACTOR`` times
+        that in wall time, and no longer than the run has left.
 
         Returns ``(result, True)``, or ``(None, False)`` when the step ran out
         of time or sympy raised; ``.reason`` of the outcome says which.
@@ -141,13 +149,15 @@ class Deadline:
         >>> Deadline(5.0).attempt(time.sleep, 2, share=0.05)
         (None, False)
         """
-        limit = min(share, self.remaining())
-        if limit <= 0:
+        left = self.remaining()
+        cpu = min(share, left)
+        wall = min(WALL_FACTOR * share, left)
+        if cpu <= 0 or wall <= 0:
             return Outcome(None, False, TIMED_OUT)
         if hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread():
-            return _with_alarm(limit, fn, args, kwargs)
+            return _with_alarm(cpu, wall, fn, args, kwargs)
         if hasattr(os, "fork"):
-            return _in_child(limit, fn, args, kwargs)
+            return _in_child(wall, fn, args, kwargs)
         return Outcome(None, False, "no way to bound the time of a step here")
 
 
@@ -168,9 +178,10 @@ def _failure(exc: BaseException) -> Outcome:
 class _Alarm:
     """One armed step: our handler, the caller's handler and timer to restore."""
 
-    def __init__(self, limit: float):
+    def __init__(self, cpu_limit: float, wall_limit: float):
         self.token = object()
-        self.limit = limit
+        self.cpu_limit = cpu_limit
+        self.wall_limit = wall_limit
         self.done = False  # the step has returned or raised: the handler does nothing more
         self.restored = False
         self.caller_fired = False
@@ -179,18 +190,27 @@ class _Alarm:
         self.caller_interval = 0.0
         self.previous: Any = None
         self.end = 0.0
+        self.cpu_end = 0.0
 
     def arm(self) -> None:
         now = time.monotonic()
-        self.end = now + self.limit
+        self.end = now + self.wall_limit
+        self.cpu_end = time.process_time() + self.cpu_limit
         self.previous = signal.getsignal(signal.SIGALRM)
         delay, interval = signal.getitimer(signal.ITIMER_REAL)
         self.caller_end = now + delay if delay > 0 else None
         self.caller_interval = interval
         signal.signal(signal.SIGALRM, self.handler)
-        first = self.limit if self.caller_end is None else min(self.limit, delay)
-        # after the first alarm, repeat every few ms until the step exits (an alarm may land in a finalizer)
-        signal.setitimer(signal.ITIMER_REAL, max(first, 1e-6), REPEAT)
+        self._next(now)
+
+    def _next(self, now: float) -> None:
+        """Arm the real-time timer for the first of: the CPU share, the wall cap, the caller's timer.
+
+        After that, it repeats every few ms until the step exits (an alarm may land in a finalizer)."""
+        wait = min(self.end - now, max(self.cpu_end - time.process_time(), 0.0))
+        if self.caller_end is not None and not self.caller_fired:
+            wait = min(wait, self.caller_end - now)
+        signal.setitimer(signal.ITIMER_REAL, max(wait, 1e-4), REPEAT)
 
     def handler(self, signum: int, frame: Any) -> None:
         if self.done:
@@ -209,9 +229,18 @@ class _Alarm:
             elif previous == signal.SIG_DFL:
                 self.restore()
                 signal.raise_signal(signal.SIGALRM)
+                return
+            # the caller's handler may have armed its timer again (an outer step not yet over)
+            delay, interval = signal.getitimer(signal.ITIMER_REAL)
+            if delay > 0 or self.caller_interval > 0:
+                self.caller_end = now + (delay if delay > 0 else self.caller_interval)
+                self.caller_interval = interval if delay > 0 else self.caller_interval
+                self.caller_fired = False
+            self._next(time.monotonic())
             return
-        if now >= self.end:
+        if now >= self.end or time.process_time() >= self.cpu_end:
             raise _StepExpired(self.token)
+        self._next(now)  # the step waited rather than computed: its CPU share is not used up yet
 
     def restore(self) -> None:
         self.done = True
@@ -230,8 +259,8 @@ class _Alarm:
                 signal.setitimer(signal.ITIMER_REAL, left, self.caller_interval)
 
 
-def _with_alarm(limit: float, fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
-    alarm = _Alarm(limit)
+def _with_alarm(cpu_limit: float, wall_limit: float, fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
+    alarm = _Alarm(cpu_limit, wall_limit)
     try:
         try:
             alarm.arm()
