@@ -93,10 +93,12 @@ class Outcome(tuple):
 
     @property
     def value(self) -> Any:
+        """The result (None on failure)."""
         return self[0]
 
     @property
     def ok(self) -> bool:
+        """Whether the step finished."""
         return bool(self[1])
 
 
@@ -131,6 +133,7 @@ class Deadline:
 
     @property
     def expired(self) -> bool:
+        """Whether the run's time is up."""
         return self.remaining() <= 0
 
     def check(self) -> None:

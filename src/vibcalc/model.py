@@ -27,6 +27,7 @@ class Vec:
 
     @property
     def dimension(self) -> int | None:
+        """The number of components."""
         return len(self.components) or None
 
 
@@ -35,6 +36,8 @@ Position = Union[Vec, Expr]  # a point, or a scalar position along one line
 
 @dataclass
 class Coordinate:
+    """A coordinate q(t) of the problem."""
+
     name: str
     symbol: Expr  # q(t)
     span: Span
@@ -42,6 +45,8 @@ class Coordinate:
 
 @dataclass
 class Parameter:
+    """A named constant, with its value when given."""
+
     name: str
     symbol: Expr
     value: Expr | None
@@ -50,6 +55,8 @@ class Parameter:
 
 @dataclass
 class Point:
+    """A named position."""
+
     name: str
     position: Vec
     span: Span
@@ -65,12 +72,16 @@ class Element:
 
 @dataclass
 class Mass(Element):
+    """A point mass m at a position."""
+
     mass: Expr
     position: Position
 
 
 @dataclass
 class Body(Element):
+    """A rigid body: mass at a position, inertia about an angle."""
+
     mass: Expr
     inertia: Expr
     position: Position
@@ -79,6 +90,8 @@ class Body(Element):
 
 @dataclass
 class Rotor(Element):
+    """A rotating inertia I about an angle."""
+
     inertia: Expr
     angle: Expr
 
@@ -98,12 +111,16 @@ class Spring(Element):
 
 @dataclass
 class Torsion(Element):
+    """A torsion spring k_t on an angle."""
+
     stiffness: Expr
     angle: Expr
 
 
 @dataclass
 class Damper(Element):
+    """A viscous damper c."""
+
     coefficient: Expr
     a: Position | None = None
     b: Position | None = None
@@ -113,6 +130,8 @@ class Damper(Element):
 
 @dataclass
 class Cable(Element):
+    """An inextensible cable under constant tension."""
+
     tension: Expr
     a: Position
     b: Position
@@ -130,18 +149,24 @@ class Gravity(Element):
 
 @dataclass
 class EnergyTerm(Element):
+    """A term of T or V written out in the file."""
+
     kind: str  # "kinetic" or "potential"
     expr: Expr
 
 
 @dataclass
 class Force(Element):
+    """A generalized force on a coordinate."""
+
     amplitude: Expr
     coordinate: Coordinate
 
 
 @dataclass
 class Constraint:
+    """A holonomic constraint lhs = rhs."""
+
     lhs: Expr
     rhs: Expr
     span: Span
@@ -167,9 +192,11 @@ class Problem:
 
     @property
     def name(self) -> str:
+        """The problem's title, or its file name."""
         return self.title or self.source.name
 
     def coordinate(self, name: str) -> Coordinate | None:
+        """The coordinate of that name, if any."""
         return next((c for c in self.coordinates if c.name == name), None)
 
     @property
@@ -179,11 +206,14 @@ class Problem:
 
     @property
     def fully_numeric(self) -> bool:
+        """Whether every parameter has a value."""
         return all(p.value is not None for p in self.parameters)
 
     def elements_of(self, kind: type) -> list:
+        """The elements of one kind."""
         return [e for e in self.elements if isinstance(e, kind)]
 
     @property
     def degrees_of_freedom(self) -> int:
+        """s = n − m: coordinates less constraints."""
         return len(self.coordinates) - len(self.constraints)

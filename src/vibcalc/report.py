@@ -76,10 +76,12 @@ class Report:
 
     @property
     def equilibrium(self):
+        """The equilibrium analysed."""
         return next((e for e in self.equilibria if e.chosen), None)
 
     @property
     def damped(self) -> bool:
+        """Whether any mode has a damping ratio."""
         return any(md.zeta is not None or md.zeta_closed_form is not None for md in self.modes)
 
 

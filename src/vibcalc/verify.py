@@ -29,6 +29,8 @@ BAUMGARTE = 20.0
 
 @dataclass
 class ModeCheck:
+    """One mode: predicted against simulated frequency (and damping ratio)."""
+
     index: int
     kind: str
     quantity: str  # "omega_d", "omega_n", "growth rate", "rest"

@@ -81,25 +81,30 @@ class Analysis:
     # ---- the stages, in order ----------------------------------------------------------------
     @property
     def forms(self) -> StaticForms:
+        """The energies in plain symbols and the static equations."""
         return self._once("forms", lambda: static_forms(self.mech, self.symbolic, self.deadline))
 
     @property
     def search(self) -> EquilibriumSearch:
+        """Every equilibrium, classified, one chosen."""
         return self._once("search", lambda: find_equilibria(self.forms, self.mech, self.about_override,
                                                             self.deadline))
 
     @property
     def linearization(self) -> Linearization:
+        """M, C, G and K at the chosen equilibrium."""
         return self._once("linearization", lambda: linearize(self.forms, self.search.chosen.values,
                                                              self.search.matrices, self.problem.source,
                                                              self.deadline))
 
     @property
     def closed_forms(self) -> ClosedForms:
+        """ω² in closed form, where det(K − ω²M) = 0 allows."""
         return self._once("closed_forms", lambda: closed_forms(self.linearization, self.symbolic, self.deadline))
 
     @property
     def modes(self) -> list[Mode]:
+        """The modes of vibration about the chosen equilibrium."""
         return list(self._once("modes", lambda: modes(self.linearization, self.closed_forms, self.values,
                                                       self.problem.fully_numeric, self.problem.source,
                                                       self.deadline)))
@@ -116,36 +121,45 @@ class Analysis:
 
     @property
     def equilibria(self) -> list[Equilibrium]:
+        """Every equilibrium found."""
         return list(self.search.equilibria)
 
     @property
     def equilibrium(self) -> Equilibrium:
+        """The equilibrium analysed."""
         return self.search.chosen
 
     @property
     def q(self) -> list:
+        """The generalized coordinates as plain symbols."""
         return list(self.forms.q)
 
     @property
     def coordinate_names(self) -> list[str]:
+        """The names of the generalized coordinates (the entries of a mode shape)."""
         return [c.name for c in self.mech.reduction.generalized]
 
     @property
     def tangent_basis(self) -> sp.Matrix | None:
+        """N, a basis of the constraints' tangent space (None without implicit constraints)."""
         return self.linearization.tangent_basis
 
     @property
     def mass_matrix(self) -> sp.Matrix:
+        """M at the equilibrium."""
         return self.linearization.mass_matrix
 
     @property
     def stiffness_matrix(self) -> sp.Matrix:
+        """K = K_V + K_Q at the equilibrium."""
         return self.linearization.stiffness_matrix
 
     @property
     def damping_matrix(self) -> sp.Matrix:
+        """C at the equilibrium."""
         return self.linearization.damping_matrix
 
     @property
     def gyroscopic_matrix(self) -> sp.Matrix:
+        """G at the equilibrium."""
         return self.linearization.gyroscopic_matrix

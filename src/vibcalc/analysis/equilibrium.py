@@ -62,6 +62,7 @@ class EquilibriumSearch:
 
     @property
     def chosen(self) -> Equilibrium:
+        """The equilibrium analysed."""
         return next(e for e in self.equilibria if e.chosen)
 
 

@@ -50,6 +50,7 @@ class StaticForms:
 
     @property
     def names(self) -> list[str]:
+        """The generalized coordinates by name."""
         return [str(q) for q in self.q]
 
 

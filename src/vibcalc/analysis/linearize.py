@@ -40,6 +40,7 @@ class PointMatrices:
     stiffness: sp.Matrix  # K = K_V + K_Q, before projection
 
     def project(self, matrix: sp.Matrix) -> sp.Matrix:
+        """NᵀXN on the tangent space (X itself without implicit constraints)."""
         N = self.tangent_basis
         return N.T * matrix * N if N is not None else matrix
 

@@ -55,10 +55,12 @@ class Mode:
 
     @property
     def frequency_hz(self) -> float | None:
+        """f = ω/2π [Hz]."""
         return None if self.omega is None else self.omega / (2 * math.pi)
 
     @property
     def period(self) -> float | None:
+        """T = 2π/ω [s] (None for ω = 0)."""
         if self.omega is None or self.omega <= 0:
             return None
         return 2 * math.pi / self.omega

@@ -78,14 +78,17 @@ class Mechanics:
 
     @property
     def t(self):
+        """The time symbol."""
         return self.problem.time
 
     @cached_property
     def q(self) -> list:
+        """The generalized coordinates q(t)."""
         return [c.symbol for c in self.reduction.generalized]
 
     @cached_property
     def qd(self) -> list:
+        """The generalized velocities q̇(t)."""
         return [c.diff(self.t) for c in self.q]
 
     def substitute(self, expr):
@@ -98,6 +101,7 @@ class Mechanics:
         return expr.xreplace(eliminated)
 
     def substitute_all(self, components) -> tuple:
+        """Each component in the generalized coordinates."""
         return tuple(self.substitute(c) for c in components)
 
     def reference(self, expr):
@@ -108,10 +112,12 @@ class Mechanics:
     # ---- elements to energies ---------------------------------------------
     @cached_property
     def gravity(self) -> m.Gravity | None:
+        """The problem's gravity element, if any."""
         found = self.problem.elements_of(m.Gravity)
         return found[0] if found else None
 
     def down(self, dimension: int):
+        """The unit vector of gravity in ``dimension`` dimensions (None along a line)."""
         g = self.gravity
         if g is None or g.line_axis is not None:
             return None
@@ -122,6 +128,7 @@ class Mechanics:
 
     @cached_property
     def inertial_parts(self) -> list[InertialPart]:
+        """w/2 |ṙ|² terms of T: each mass with its position, each rotation with its angle."""
         parts = []
         for element in self.problem.elements:
             if isinstance(element, (m.Mass, m.Body)):
@@ -136,6 +143,7 @@ class Mechanics:
 
     @cached_property
     def kinetic_terms(self) -> list[ScalarTerm]:
+        """The written-out kinetic-energy terms."""
         return [
             ScalarTerm(self.substitute(e.expr), e)
             for e in self.problem.elements_of(m.EnergyTerm)
@@ -168,6 +176,7 @@ class Mechanics:
 
     @cached_property
     def potential_terms(self) -> list[ScalarTerm]:
+        """The terms of V: gravity, springs, torsion springs, cables, written-out terms."""
         terms = []
         g = self.gravity
         for element in self.problem.elements:
@@ -205,6 +214,7 @@ class Mechanics:
 
     @cached_property
     def dissipation_terms(self) -> list[ScalarTerm]:
+        """c/2 (rate)² of each damper."""
         terms = []
         for element in self.problem.elements_of(m.Damper):
             if element.rate is not None:

@@ -30,6 +30,7 @@ class LagrangesEquations:
 
     @property
     def equations(self) -> list[sp.Eq]:
+        """The equations, one per generalized coordinate."""
         return [e.equation for e in self.per_coordinate]
 
 
