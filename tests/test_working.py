@@ -9,6 +9,12 @@ import sympy as sp
 
 from conftest import PROBLEMS_DIR, load
 
+
+def notes(analysis):
+    from vibcalc.working import notes
+
+    return notes(analysis)
+
 # damped, gyroscopic, constrained, symbolic: problems whose working has every kind of step
 NAMES = ["pulley", "spring-pendulum", "damped-oscillator", "bead-on-ellipse", "rotating-hoop", "double-pendulum"]
 
@@ -20,7 +26,7 @@ READS = [
     lambda a: a.damping_matrix,
     lambda a: a.gyroscopic_matrix,
     lambda a: a.equilibria,
-    lambda a: a.notes,
+    lambda a: notes(a),
     lambda a: a.forms,
     lambda a: a.mech.equations_of_motion,
     lambda a: a.mech.energies,
@@ -54,7 +60,7 @@ def test_any_order_of_reading_gives_the_same_working(name):
 
     reference = _fresh(name)
     expected = _shape(working(reference.mech, reference))
-    expected_notes = reference.notes
+    expected_notes = notes(reference)
     assert [s[0] for s in expected] == sorted((s[0] for s in expected), key=[
         "constraints", "energies", "lagrange", "equilibrium", "linearization", "modes"].index)
     for seed in range(3):
@@ -64,7 +70,7 @@ def test_any_order_of_reading_gives_the_same_working(name):
         for read in order:
             read(analysis)
         assert _shape(working(analysis.mech, analysis)) == expected, f"order {seed}"
-        assert analysis.notes == expected_notes
+        assert notes(analysis) == expected_notes
 
 
 def test_closed_forms_first_does_not_move_the_characteristic_equation():

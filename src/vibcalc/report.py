@@ -151,6 +151,8 @@ def _analysis(problem: m.Problem, about: dict | None, deadline: Deadline) -> Ana
 
 
 def _fill_analysis(report: Report, analysis: Analysis) -> None:
+    from vibcalc.working import notes
+
     _fill_coordinates(report, analysis.mech.reduction)
     report.equilibria = analysis.equilibria
     report.deflections = list(analysis.search.deflections)
@@ -162,7 +164,7 @@ def _fill_analysis(report: Report, analysis: Analysis) -> None:
     report.gyroscopic_matrix = linearization.gyroscopic_matrix
     report.modal_coordinates = analysis.coordinate_names
     report.matrix_coordinates = list(linearization.coordinates)  # u1, u2... on a constraint's tangent space
-    report.notes.extend(analysis.notes)
+    report.notes.extend(notes(analysis))
 
 
 ANALYSIS_STAGES = ("constraints", "equilibrium", "linearization", "modes")

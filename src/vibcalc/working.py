@@ -186,6 +186,40 @@ def frequency_steps(modes: Iterable[Mode]) -> list[Step]:
                  "; ".join(words) or "ω = √(ω²) for each root of the characteristic equation", "modes")]
 
 
+# ---- the notes under the answers ---------------------------------------------------------------
+
+
+def notes(analysis: Analysis) -> list[str]:
+    """What the reader should know about how the answers were found, from the stages that have run, in order."""
+    from vibcalc.deadline import TIMED_OUT
+
+    out = []
+    if analysis.has("forms") and analysis.forms.excitation:
+        out.append("time-dependent forces are excitation: they do not change the natural "
+                   "frequencies and are left out of the free-vibration analysis")
+    if analysis.has("search"):
+        search = analysis.search
+        if search.symbolic_failure:
+            how = "at the starting point" if search.equilibria[0].how == "start" else "numerically"
+            if search.symbolic_failure == TIMED_OUT:
+                out.append(f"the symbolic search for every equilibrium ran out of time; one was found {how}")
+            else:
+                out.append(f"the symbolic search for every equilibrium failed ({search.symbolic_failure}); "
+                           f"one was found {how}")
+        if search.none_stable:
+            out.append("no stable equilibrium was found; the one analysed is unstable")
+    if analysis.has("closed_forms"):
+        closed = analysis.closed_forms
+        if closed.polynomial_failure == TIMED_OUT:
+            out.append("the characteristic polynomial took too long; frequencies are numeric")
+        elif closed.polynomial_failure:
+            out.append(f"the characteristic polynomial could not be formed ({closed.polynomial_failure}); "
+                       "frequencies are numeric")
+        if closed.no_closed_roots:
+            out.append("the characteristic equation has no closed-form roots; frequencies are numeric")
+    return out
+
+
 # ---- the order --------------------------------------------------------------------------------
 
 Builder = Callable[["Mechanics", "Analysis | None"], list[Step]]

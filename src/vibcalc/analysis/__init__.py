@@ -111,15 +111,6 @@ class Analysis:
 
     # ---- what the report reads -----------------------------------------------------------------
     @property
-    def notes(self) -> list[str]:
-        """The notes of the stages that have run, in the stages' order."""
-        out: list[str] = []
-        for name in ("forms", "search", "closed_forms"):
-            if self.has(name):
-                out.extend(self._results[name].notes)
-        return out
-
-    @property
     def equilibria(self) -> list[Equilibrium]:
         """Every equilibrium found."""
         return list(self.search.equilibria)

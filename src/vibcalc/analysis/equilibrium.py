@@ -58,7 +58,8 @@ class EquilibriumSearch:
     equilibria: tuple[Equilibrium, ...]
     matrices: PointMatrices  # M and K at the chosen equilibrium
     deflections: tuple[tuple[str, sp.Expr], ...]  # (spring, stretch at the chosen equilibrium)
-    notes: tuple[str, ...]
+    symbolic_failure: str = ""  # why the symbolic search for every equilibrium failed ("" if it did not)
+    none_stable: bool = False  # no equilibrium is stable: the one analysed is not
 
     @property
     def chosen(self) -> Equilibrium:
@@ -96,17 +97,17 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
     merged = dict(mech.problem.about)
     merged.update(about or {})
     ctx = _Context(forms, mech, merged, deadline)
-    notes: list[str] = []
-    found = _search(ctx, notes)
+    found, failure = _search(ctx)
     classified = []
     matrices = []
     for eq in found:
         at = matrices_at(forms, eq.values, eq.multipliers, mech.reduction, mech.problem.source, deadline)
         classified.append(_classify(ctx, eq, at))
         matrices.append(at)
-    chosen = _choose(ctx, classified, notes)
+    chosen, none_stable = _choose(ctx, classified)
     equilibria = tuple(replace(eq, chosen=True) if i == chosen else eq for i, eq in enumerate(classified))
-    return EquilibriumSearch(equilibria, matrices[chosen], static_deflections(ctx, equilibria[chosen]), tuple(notes))
+    return EquilibriumSearch(equilibria, matrices[chosen], static_deflections(ctx, equilibria[chosen]),
+                             failure, none_stable)
 
 
 def starting_point(forms: StaticForms, mech: Mechanics, about: dict) -> dict:
@@ -134,14 +135,14 @@ def starting_point(forms: StaticForms, mech: Mechanics, about: dict) -> dict:
 # ---- the search --------------------------------------------------------------------------------
 
 
-def _search(ctx: _Context, notes: list[str]) -> list[Equilibrium]:
+def _search(ctx: _Context) -> tuple[list[Equilibrium], str]:
     forms = ctx.forms
     start = starting_point(forms, ctx.mech, ctx.about)
     unknowns = list(forms.q) + list(forms.lam)
     equations = list(forms.gradient) + list(forms.constraint_functions)
     # 1. linear statics (springs and loads): one equilibrium, solved exactly
     if not forms.lam and not any(h.free_symbols & set(forms.q) for h in forms.hessian):
-        return [_linear_equilibrium(ctx, start)]
+        return [_linear_equilibrium(ctx, start)], ""
     # 2. a few coordinates: all equilibria symbolically, within a time budget
     why = ""
     if len(unknowns) <= 4 and forms.symbolic:
@@ -150,16 +151,9 @@ def _search(ctx: _Context, notes: list[str]) -> list[Equilibrium]:
         if ok and solutions:
             result = _from_solutions(ctx, solutions, start)
             if result:
-                return result + _half_turn_equilibria(ctx, result)
+                return result + _half_turn_equilibria(ctx, result), ""
         why = "" if ok else outcome.reason
-    found = _start_or_numeric_equilibrium(ctx, start)
-    if why:
-        how = "at the starting point" if found.how == "start" else "numerically"
-        if why == "ran out of time":
-            notes.append(f"the symbolic search for every equilibrium ran out of time; one was found {how}")
-        else:
-            notes.append(f"the symbolic search for every equilibrium failed ({why}); one was found {how}")
-    return [found]
+    return [_start_or_numeric_equilibrium(ctx, start)], why
 
 
 def _residual_zero(ctx: _Context, point: dict) -> bool:
@@ -404,19 +398,19 @@ def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices) -> Equilibrium:
     return replace(eq, stability=stability)
 
 
-def _choose(ctx: _Context, found: list[Equilibrium], notes: list[str]) -> int:
+def _choose(ctx: _Context, found: list[Equilibrium]) -> tuple[int, bool]:
+    """The index of the equilibrium to analyse, and whether none is stable."""
     values = ctx.forms.values
     if ctx.about and len(found) > 1:
         start = starting_point(ctx.forms, ctx.mech, ctx.about)
-        return min(range(len(found)), key=lambda i: su.distance(found[i].values, start, values))
+        return min(range(len(found)), key=lambda i: su.distance(found[i].values, start, values)), False
     # among equals, prefer the equilibrium whose coordinates are not negative
     ordered = sorted(range(len(found)), key=lambda i: su.negativity(found[i].values, values))
     for preference in ("stable", "neutral", "unknown"):
         for i in ordered:
             if found[i].stability == preference:
-                return i
-    notes.append("no stable equilibrium was found; the one analysed is unstable")
-    return 0
+                return i, False
+    return 0, True
 
 
 def static_deflections(ctx: _Context, eq: Equilibrium) -> tuple[tuple[str, sp.Expr], ...]:

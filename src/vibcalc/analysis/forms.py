@@ -41,7 +41,7 @@ class StaticForms:
     gradient: tuple  # ∂V_eff/∂q − Q0 − Σ λ ∂g/∂q
     hessian: sp.Matrix  # ∂(gradient)/∂q
     angle_coordinates: tuple  # coordinates inside sin or cos of the static equations
-    notes: tuple[str, ...]
+    excitation: bool  # some force depends on time explicitly (left out of the free vibration)
 
     @property
     def effective_potential(self) -> sp.Expr:
@@ -130,7 +130,6 @@ def static_forms(mech: Mechanics, symbolic: bool, deadline: Deadline) -> StaticF
     potential = static(mech.potential_energy)
 
     # static loads Q0(q), and the full Q(q, v) for the linear terms
-    notes = []
     static_loads = []
     full = []
     excitation = False
@@ -142,11 +141,6 @@ def static_forms(mech: Mechanics, symbolic: bool, deadline: Deadline) -> StaticF
         if sp.expand(at_rest - constant_part) != 0:
             excitation = True
         static_loads.append(constant_part)
-    if excitation:
-        notes.append(
-            "time-dependent forces are excitation: they do not change the natural "
-            "frequencies and are left out of the free-vibration analysis"
-        )
 
     constraint_functions = []
     for g, constraint in mech.reduction.implicit:
@@ -184,5 +178,5 @@ def static_forms(mech: Mechanics, symbolic: bool, deadline: Deadline) -> StaticF
         potential=potential, dissipation=static(mech.dissipation),
         static_loads=tuple(static_loads), forces=tuple(full),
         constraint_functions=tuple(constraint_functions), gradient=tuple(gradient), hessian=H,
-        angle_coordinates=angles, notes=tuple(notes),
+        angle_coordinates=angles, excitation=excitation,
     )

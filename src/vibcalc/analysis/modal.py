@@ -26,7 +26,7 @@ import sympy as sp
 
 from vibcalc.analysis import support as su
 from vibcalc.analysis.linearize import Linearization
-from vibcalc.deadline import TIMED_OUT, Deadline
+from vibcalc.deadline import Deadline
 from vibcalc.errors import Source, VibcalcError
 
 if TYPE_CHECKING:
@@ -73,7 +73,8 @@ class ClosedForms:
     roots: tuple | None
     characteristic: sp.Eq | None  # shown with ω² for the unknown
     diagonal: bool  # M and K diagonal: the coordinates are already modal
-    notes: tuple[str, ...] = ()
+    polynomial_failure: str = ""  # why det(K − ω²M) could not be formed ("" if it was, or was not tried)
+    no_closed_roots: bool = False  # det(K − ω²M) = 0 was formed but has no roots in closed form
 
 
 def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> ClosedForms:
@@ -109,15 +110,13 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
     outcome = deadline.attempt(lambda: sp.factor((K - w2 * M).det()), share=deadline.shares.roots)
     char, ok = outcome
     if not ok:
-        why = "took too long" if outcome.reason == TIMED_OUT else f"could not be formed ({outcome.reason})"
-        return ClosedForms(None, None, False, (f"the characteristic polynomial {why}; frequencies are numeric",))
+        return ClosedForms(None, None, False, polynomial_failure=outcome.reason)
     characteristic = sp.Eq(char.xreplace(shown), 0)
     # factors and quadratics only: Cardano's formulas are no textbook closed form
     roots, ok = deadline.attempt(lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False),
                                  share=deadline.shares.roots)
     if not ok or roots is None or sum(roots.values()) != n:
-        note = "the characteristic equation has no closed-form roots; frequencies are numeric"
-        return ClosedForms(None, characteristic, False, (note,))
+        return ClosedForms(None, characteristic, False, no_closed_roots=True)
     out = []
     for root, multiplicity in roots.items():
         out.extend([su.simplified(root, deadline, su.simplify_trig)] * multiplicity)
