@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any, Callable
 
 import sympy as sp
 
@@ -49,9 +50,9 @@ class Simulation:
     """The full equations as first-order numeric functions of (t, q, q')."""
 
     n: int
-    rhs: object  # f(t, y) -> y'
-    constraints: object | None  # g(q) -> residual, for the start point
-    constraint_jacobian: object | None
+    rhs: Callable[..., Any]  # f(t, y) -> y'
+    constraints: Callable[..., Any] | None  # g(q) -> residual, for the start point
+    constraint_jacobian: Callable[..., Any] | None
 
 
 def _free_vibration_equations(mech: Mechanics) -> list:
@@ -129,12 +130,14 @@ def build_simulation(mech: Mechanics) -> Simulation:
 def _project_onto_constraints(sim: Simulation, q0):
     import numpy as np
 
-    q = np.array(q0, dtype=float)
+    constraints, jacobian = sim.constraints, sim.constraint_jacobian
+    assert constraints is not None and jacobian is not None
+    q = np.array(q0, dtype=np.float64)
     for _ in range(50):
-        g = np.atleast_1d(np.asarray(sim.constraints(q), dtype=float))
+        g = np.atleast_1d(np.asarray(constraints(q), dtype=np.float64))
         if np.max(np.abs(g)) < 1e-14:
             break
-        J = np.atleast_2d(np.asarray(sim.constraint_jacobian(q), dtype=float))
+        J = np.atleast_2d(np.asarray(jacobian(q), dtype=np.float64))
         q = q - J.T @ np.linalg.solve(J @ J.T, g)
     return q
 

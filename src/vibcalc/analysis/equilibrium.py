@@ -30,7 +30,7 @@ from vibcalc import model as m
 from vibcalc.analysis import support as su
 from vibcalc.analysis.forms import StaticForms, to_static
 from vibcalc.analysis.linearize import PointMatrices, matrices_at
-from vibcalc.deadline import Deadline
+from vibcalc.deadline import Deadline, Outcome
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
 
@@ -78,10 +78,10 @@ class _Context:
     def problem(self) -> m.Problem:
         return self.mech.problem
 
-    def solve(self, *args: Any) -> tuple[Any, bool]:
+    def solve(self, *args: Any) -> Outcome:
         return self.deadline.attempt(sp.solve, *args, dict=True, share=self.deadline.shares.solve)
 
-    def simplify(self, expr: sp.Expr) -> tuple[Any, bool]:
+    def simplify(self, expr: sp.Expr) -> Outcome:
         return self.deadline.attempt(sp.simplify, expr, share=self.deadline.shares.simplify)
 
 
@@ -372,7 +372,7 @@ def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices) -> Equilibrium:
         minor, ok = ctx.deadline.attempt(K[:k, :k].det, share=share)
         minors.append(minor if ok else None)
         simplified, ok = ctx.simplify(minor) if ok else (None, False)
-        signs.append(simplified.is_positive if ok else None)
+        signs.append(simplified.is_positive if ok and simplified is not None else None)
 
     def last_simplified() -> Any:
         if not minors or minors[-1] is None:

@@ -399,10 +399,10 @@ def _state_space(M, K, C) -> list[ModeNumbers]:
     # real roots pair into overdamped (or rigid-body, or unstable) modes
     while rest:
         j = rest.pop(0)
-        k = rest.pop(0) if rest else None
+        other = rest.pop(0) if rest else None
         s1 = s[j].real
-        s2 = s[k].real if k is not None else 0.0
-        shape = _unit_largest(vectors[:n, k if k is not None and abs(s1) <= tol else j])
+        s2 = s[other].real if other is not None else 0.0
+        shape = _unit_largest(vectors[:n, other if other is not None and abs(s1) <= tol else j])
         if abs(s1) <= tol:
             mode = ModeNumbers("rigid-body", 0.0)
         elif s1 > tol or s2 > tol:

@@ -26,7 +26,8 @@ def tidy(expr: Any, deadline: Deadline | None = None, budget_ops: int = 300) -> 
     deadline = deadline or unlimited()
     groups: dict = {}
     for term in sp.Add.make_args(sp.expand(expr)):
-        motion, rest = [], []
+        motion: list = []
+        rest: list = []
         for factor in sp.Mul.make_args(term):
             base = factor.base if factor.is_Pow else factor
             (motion if isinstance(base, sp.Derivative) else rest).append(factor)
