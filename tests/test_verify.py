@@ -20,7 +20,7 @@ def overrides(path):
 
 # sympy.solve cannot find every equilibrium of these within its share: the analysis falls back to the
 # starting point either way, so give the search a short share instead of waiting it out
-SOLVE_TIMES_OUT = {"coupled-pendulums", "pendulum-horizontal-spring", "planar-two-springs"}
+SOLVE_TIMES_OUT = {"coupled-pendulums", "planar-two-springs"}
 
 
 @pytest.mark.parametrize("path", PROBLEMS, ids=[p.stem for p in PROBLEMS])
