@@ -15,11 +15,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any, Callable
 
 import sympy as sp
 
 from vibcalc import model as m
+from vibcalc.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.errors import VibcalcError
+from vibcalc.mechanics import Mechanics
 from vibcalc.report import Report, analysed
 
 BAUMGARTE = 20.0
@@ -27,6 +30,8 @@ BAUMGARTE = 20.0
 
 @dataclass
 class ModeCheck:
+    """One mode: predicted against simulated frequency (and damping ratio)."""
+
     index: int
     kind: str
     quantity: str  # "omega_d", "omega_n", "growth rate", "rest"
@@ -45,12 +50,12 @@ class Simulation:
     """The full equations as first-order numeric functions of (t, q, q')."""
 
     n: int
-    rhs: object  # f(t, y) -> y'
-    constraints: object | None  # g(q) -> residual, for the start point
-    constraint_jacobian: object | None
+    rhs: Callable[..., Any]  # f(t, y) -> y'
+    constraints: Callable[..., Any] | None  # g(q) -> residual, for the start point
+    constraint_jacobian: Callable[..., Any] | None
 
 
-def _free_vibration_equations(mech):
+def _free_vibration_equations(mech: Mechanics) -> list:
     """Lagrange's equations without the explicitly time-dependent forcing."""
     t = mech.t
     eqs = [eq.lhs - eq.rhs for eq in mech.equations_of_motion]
@@ -64,7 +69,9 @@ def _free_vibration_equations(mech):
     return eqs
 
 
-def build_simulation(mech) -> Simulation:
+def build_simulation(mech: Mechanics) -> Simulation:
+    """Lagrange's equations of ``mech`` as y' = f(t, y), y = (q, q'), solved for the accelerations
+    (and the multipliers, with the constraints' second derivative stabilised à la Baumgarte)."""
     t = mech.t
     n = len(mech.q)
     q = sp.symbols(f"q0:{n}", real=True)
@@ -123,12 +130,14 @@ def build_simulation(mech) -> Simulation:
 def _project_onto_constraints(sim: Simulation, q0):
     import numpy as np
 
-    q = np.array(q0, dtype=float)
+    constraints, jacobian = sim.constraints, sim.constraint_jacobian
+    assert constraints is not None and jacobian is not None
+    q = np.array(q0, dtype=np.float64)
     for _ in range(50):
-        g = np.atleast_1d(np.asarray(sim.constraints(q), dtype=float))
+        g = np.atleast_1d(np.asarray(constraints(q), dtype=np.float64))
         if np.max(np.abs(g)) < 1e-14:
             break
-        J = np.atleast_2d(np.asarray(sim.constraint_jacobian(q), dtype=float))
+        J = np.atleast_2d(np.asarray(jacobian(q), dtype=np.float64))
         q = q - J.T @ np.linalg.solve(J @ J.T, g)
     return q
 
@@ -227,8 +236,11 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
 
 
 def verification(problem: m.Problem, amplitude: float = 1e-3, periods: float = 20.0,
-                 tolerance: float = 1e-3) -> Report:
-    """Predicted modes and a simulation of each; ``report.passed`` says if all agree."""
+                 tolerance: float = 1e-3, timeout: float = DEFAULT_SECONDS,
+                 deadline: Deadline | None = None) -> Report:
+    """Predicted modes and a simulation of each; ``report.passed`` says if all agree.
+
+    ``timeout`` (or a ``deadline``) bounds the symbolic analysis; the simulation is numbers only."""
     import numpy as np
 
     missing = [p.name for p in problem.parameters if p.value is None]
@@ -240,10 +252,10 @@ def verification(problem: m.Problem, amplitude: float = 1e-3, periods: float = 2
         )
     if amplitude <= 0 or periods <= 0 or tolerance <= 0:
         raise VibcalcError("--amplitude, --periods and --tolerance must be positive")
-    report, analysis = analysed(problem, command="verify")
+    report, analysis = analysed(problem, command="verify", timeout=timeout, deadline=deadline)
     sim = build_simulation(analysis.mech)  # the same mechanics: reduction and energies are not redone
-    eq = report.equilibrium
-    q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.q])
+    eq = analysis.search.chosen
+    q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
     report.checks = [_check_mode(sim, mode, q_eq, amplitude, periods, tolerance) for mode in report.modes]
     report.tolerance = tolerance
     report.passed = all(c.passed is not False for c in report.checks)
