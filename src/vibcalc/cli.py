@@ -323,41 +323,24 @@ def _read(env: Environment, name: str) -> str:
         raise VibcalcError(exc.strerror or "cannot be read", source=where) from None
 
 
-def _call(function, *args, timeout: float, **kwargs):
-    """Call a report function, handing it the deadline if it takes one.
-
-    TODO(lead): once report.frequencies/mode_shapes/derivation/verification (and
-    check) all take ``timeout=``, pass it unconditionally and drop the inspection.
-    """
-    import inspect
-
-    try:
-        parameters = inspect.signature(function).parameters
-    except (TypeError, ValueError):
-        parameters = {}
-    if "timeout" in parameters or any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters.values()):
-        kwargs["timeout"] = timeout
-    return function(*args, **kwargs)
-
-
 def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
     from vibcalc import report as core
     from vibcalc.lang.build import load
 
     problem = load(text, name, overrides, about)
-    deadline = job.timeout
+    timeout = job.timeout
     if job.command == "check":
-        return _call(core.check, problem, timeout=deadline)
+        return core.check(problem, timeout=timeout)
     if job.command == "freq":
-        return _call(core.frequencies, problem, timeout=deadline)
+        return core.frequencies(problem, timeout=timeout)
     if job.command == "modes":
-        return _call(core.mode_shapes, problem, timeout=deadline)
+        return core.mode_shapes(problem, timeout=timeout)
     if job.command == "derive":
-        return _call(core.derivation, problem, show_steps=job.show_steps, timeout=deadline)
+        return core.derivation(problem, show_steps=job.show_steps, timeout=timeout)
     if job.command == "verify":
         from vibcalc.verify import verification
 
-        return _call(verification, problem, timeout=deadline, **(job.verify_options or {}))
+        return verification(problem, timeout=timeout, **(job.verify_options or {}))
     raise AssertionError(job.command)
 
 
