@@ -29,12 +29,20 @@ def main() -> None:
         path = folder / f"pendulum-{n}.txt"
         path.write_text(pendulum(n), encoding="utf-8")
         start = time.perf_counter()
-        done = subprocess.run([sys.executable, "-m", "vibcalc", "derive", str(path), "--format", "plain"],
-                              capture_output=True, text=True, env=env, check=True)
+        done = subprocess.run(
+            [sys.executable, "-m", "vibcalc", "derive", str(path), "--format", "plain"],
+            capture_output=True,
+            text=True,
+            env=env,
+            check=True,
+        )
         elapsed = time.perf_counter() - start
         equations = [line for line in done.stdout.splitlines() if not line.startswith("#")]
-        print(f"derive {n:>3}-link pendulum: {elapsed:6.2f} s, {len(equations)} equations, "
-              f"{sum(map(len, equations))} characters", flush=True)
+        print(
+            f"derive {n:>3}-link pendulum: {elapsed:6.2f} s, {len(equations)} equations, "
+            f"{sum(map(len, equations))} characters",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

@@ -28,7 +28,7 @@ sys.path.insert(0, str(HERE))
 
 from problems import chain, pendulum  # noqa: E402
 
-PEER = r'''
+PEER = r"""
 import sys
 import numpy as np
 import sympy as sp
@@ -70,7 +70,7 @@ A = np.array(A.subs(op).evalf(), dtype=float)
 s = np.linalg.eigvals(A)
 omega = np.sort(np.abs(s.imag[s.imag > 1e-9]))
 print("\n".join(repr(float(w)) for w in omega))
-'''
+"""
 
 
 def run(args, timeout):

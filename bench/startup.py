@@ -38,8 +38,11 @@ def _uv() -> list[str]:
 
 
 def _env(dont_write: bool, **extra: str) -> dict[str, str]:
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("PYTHONDONTWRITEBYTECODE", "VIRTUAL_ENV", "UV_COMPILE_BYTECODE")}
+    env = {
+        k: v
+        for k, v in os.environ.items()
+        if k not in ("PYTHONDONTWRITEBYTECODE", "VIRTUAL_ENV", "UV_COMPILE_BYTECODE")
+    }
     if dont_write:
         env["PYTHONDONTWRITEBYTECODE"] = "1"
     env.update(extra)
@@ -69,8 +72,10 @@ def project_env(runs: int) -> None:
     for args in (["--help"], ["--version"], ["freq", PULLEY]):
         command = [sys.executable, "-m", "vibcalc", *args]
         subprocess.run(command, capture_output=True, env=_env(False))  # warm the cache
-        _row("vibcalc " + " ".join(a if a != PULLEY else "problems/pulley.txt" for a in args),
-             _median(command, _env(False), runs))
+        _row(
+            "vibcalc " + " ".join(a if a != PULLEY else "problems/pulley.txt" for a in args),
+            _median(command, _env(False), runs),
+        )
     _row("bare python -c pass (for scale)", _median([sys.executable, "-c", "pass"], _env(False), runs))
 
 
@@ -80,8 +85,10 @@ def project_envs(runs: int) -> None:
             env = {**_env(False), "UV_PROJECT_ENVIRONMENT": str(Path(scratch) / "venv")}
             # off: --no-config ignores [tool.uv] (UV_COMPILE_BYTECODE=0 does not override it)
             config = [] if compiled else ["--no-config"]
-            print("fresh project environment, "
-                  + ("compile-bytecode = true (pyproject.toml):" if compiled else "--no-config (uv compiles nothing):"))
+            print(
+                "fresh project environment, "
+                + ("compile-bytecode = true (pyproject.toml):" if compiled else "--no-config (uv compiles nothing):")
+            )
             _row("uv sync (dependencies from uv's cache)", _time([*_uv(), "sync", "--quiet", *config], env))
             direct = [str(Path(scratch) / "venv" / "bin" / "vibcalc"), "freq", PULLEY]
             through_uv = [*_uv(), "run", "--quiet", *config, "vibcalc", "freq", PULLEY]
@@ -91,8 +98,10 @@ def project_envs(runs: int) -> None:
             _row("     vibcalc freq pulley, cache writable: first run", _time(direct, env))
             _row("     vibcalc freq pulley, cache writable: later runs", _median(direct, env, runs))
             _row("uv run vibcalc freq pulley, cache writable: later runs", _median(through_uv, env, runs))
-            _row("uv run vibcalc --version, cache writable",
-                 _median([*_uv(), "run", "--quiet", *config, "vibcalc", "--version"], env, runs))
+            _row(
+                "uv run vibcalc --version, cache writable",
+                _median([*_uv(), "run", "--quiet", *config, "vibcalc", "--version"], env, runs),
+            )
 
 
 def main() -> None:

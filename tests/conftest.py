@@ -71,8 +71,11 @@ def header_expression(text: str, names):
 def expected_answers(path: Path) -> Expected:
     text = path.read_text(encoding="utf-8")
     declared = re.findall(r"^\s*(?:parameters|coordinates)\s*:(.*)$", text, re.MULTILINE)
-    names = [re.match(r"\s*([A-Za-z_][A-Za-z0-9_]*)", item).group(1)
-             for line in declared for item in _split_top(line.split("#")[0])]
+    names = [
+        re.match(r"\s*([A-Za-z_][A-Za-z0-9_]*)", item).group(1)
+        for line in declared
+        for item in _split_top(line.split("#")[0])
+    ]
     out = Expected()
     for key, value in re.findall(r"^#\s*expect\s+([^:]+):\s*(.+)$", text, re.MULTILINE):
         key = key.strip()

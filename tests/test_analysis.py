@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
-
 from conftest import load
+
 from vibcalc import report
 from vibcalc.errors import VibcalcError
 
@@ -24,9 +24,9 @@ def test_velocity_dependent_force_acts_as_a_damper():
 def test_negative_parameter_values_keep_symbolic_work_true():
     text = "coordinates: x\nparameters: m = 4, k = 400, P = -20\nmass m at x\nspring k stretch x\nforce P on x\n"
     result = report.frequencies(load(text))
-    assert result.equilibrium.named()["x"].xreplace({s: -20 for s in result.equilibrium.named()["x"].free_symbols
-                                                     if s.name == "P"}).xreplace(
-        {s: 400 for s in result.equilibrium.named()["x"].free_symbols if s.name == "k"}) == sp.Rational(-1, 20)
+    assert result.equilibrium.named()["x"].xreplace(
+        {s: -20 for s in result.equilibrium.named()["x"].free_symbols if s.name == "P"}
+    ).xreplace({s: 400 for s in result.equilibrium.named()["x"].free_symbols if s.name == "k"}) == sp.Rational(-1, 20)
     from vibcalc.render import RenderOptions
     from vibcalc.render.json import report_dict
 
@@ -56,9 +56,11 @@ def test_no_equilibrium_is_a_clear_error():
 
 def test_tilted_pendulum():
     # a pendulum pushed sideways by a constant force: tan(θ0) = F/(m g), ω² = √(g² + (F/m)²)/l
-    text = ("coordinates: theta\nparameters: m = 1, l = 1, g = 9.81, F = 3\n"
-            "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
-            "potential -F*P.x\n")
+    text = (
+        "coordinates: theta\nparameters: m = 1, l = 1, g = 9.81, F = 3\n"
+        "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
+        "potential -F*P.x\n"
+    )
     problem = load(text)
     result = report.frequencies(problem)
     theta = float(sp.N(result.equilibrium.named()["theta"].xreplace(problem.values)))
@@ -68,15 +70,16 @@ def test_tilted_pendulum():
 
 
 def test_about_on_an_eliminated_coordinate_says_so():
-    text = "coordinates: x, theta\nparameters: m = 1, a = 1, k = 1\nmass m at x\nspring k stretch x\n" \
-           "constraint theta = x/a\nabout theta = 1\n"
+    text = (
+        "coordinates: x, theta\nparameters: m = 1, a = 1, k = 1\nmass m at x\nspring k stretch x\n"
+        "constraint theta = x/a\nabout theta = 1\n"
+    )
     with pytest.raises(VibcalcError, match="the constraint on line 5 eliminates"):
         report.frequencies(load(text))
 
 
 def test_time_dependent_linearization_is_refused():
-    text = ("coordinates: x\nparameters: m = 1, k = 1, w = 1\nmass m at x\n"
-            "spring k*(2 + cos(w*t)) stretch x\n")
+    text = "coordinates: x\nparameters: m = 1, k = 1, w = 1\nmass m at x\nspring k*(2 + cos(w*t)) stretch x\n"
     with pytest.raises(VibcalcError):
         report.frequencies(load(text))
 
@@ -87,11 +90,16 @@ def test_symbolic_budget_falls_back_to_numbers():
     from vibcalc.deadline import Deadline, Shares
 
     deadline = Deadline(60, replace(Shares(), solve=1e-6))
-    result = report.frequencies(load("coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
-                                     "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"),
-                                deadline=deadline)
-    assert "the symbolic search for every equilibrium ran out of time; one was found at the starting point" \
-        in result.notes
+    result = report.frequencies(
+        load(
+            "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
+            "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
+        ),
+        deadline=deadline,
+    )
+    assert (
+        "the symbolic search for every equilibrium ran out of time; one was found at the starting point" in result.notes
+    )
     assert result.modes[0].omega == pytest.approx(math.sqrt(9.81 / 2))
 
 
@@ -139,8 +147,12 @@ def test_an_exception_inside_sympy_falls_back_to_numbers_with_a_note(monkeypatch
         raise NotImplementedError("no algorithm for this system")
 
     monkeypatch.setattr(sympy, "solve", refuses)
-    result = report.frequencies(load("coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
-                                     "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"))
+    result = report.frequencies(
+        load(
+            "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
+            "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
+        )
+    )
     assert any("failed (sympy raised NotImplementedError" in note for note in result.notes), result.notes
     assert result.modes[0].omega == pytest.approx(math.sqrt(9.81 / 2))
 

@@ -8,8 +8,8 @@ import subprocess
 import sys
 
 import pytest
-
 from conftest import PROBLEMS_DIR, ROOT
+
 from vibcalc.cli import app
 
 PULLEY = str(PROBLEMS_DIR / "pulley.txt")
@@ -206,7 +206,9 @@ def test_version(runner):
 
 def test_main_help_lists_exit_codes(runner):
     result = runner.invoke(app, ["--help"])
-    assert "Exit codes: 0 success, 1 a problem in the input or the physics, 2 wrong usage." in " ".join(result.stdout.split())
+    assert "Exit codes: 0 success, 1 a problem in the input or the physics, 2 wrong usage." in " ".join(
+        result.stdout.split()
+    )
 
 
 # ---- real processes and pipes ----------------------------------------------------------------
@@ -236,7 +238,11 @@ def test_json_through_a_pipe():
 def test_plain_output_splits_with_awk():
     done = subprocess.run(
         f"{sys.executable} -m vibcalc freq problems/two-mass-three-springs.txt | awk '!/^#/ {{print $3}}'",
-        shell=True, capture_output=True, text=True, cwd=ROOT, timeout=300,
+        shell=True,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=300,
     )
     assert [float(x) for x in done.stdout.split()] == pytest.approx([10.0, 17.320508075688775])
 
@@ -259,7 +265,11 @@ def test_batch_exit_code_through_a_process(tmp_path):
 def test_closed_pipe_ends_quietly():
     done = subprocess.run(
         f"{sys.executable} -m vibcalc freq problems/*.txt --json | head -1",
-        shell=True, capture_output=True, text=True, cwd=ROOT, timeout=600,
+        shell=True,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=600,
     )
     assert json.loads(done.stdout)["schema"] == "vibcalc/1"
     assert "Traceback" not in done.stderr
@@ -270,20 +280,26 @@ def test_shell_completion_completes_commands():
     from pathlib import Path
 
     script = Path(sys.executable).with_name("vibcalc")
-    done = subprocess.run([str(script)], capture_output=True, text=True, timeout=60,
-                          env={**os.environ, "_VIBCALC_COMPLETE": "complete_bash",
-                               "COMP_WORDS": "vibcalc fr", "COMP_CWORD": "1"})
+    done = subprocess.run(
+        [str(script)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env={**os.environ, "_VIBCALC_COMPLETE": "complete_bash", "COMP_WORDS": "vibcalc fr", "COMP_CWORD": "1"},
+    )
     assert "freq" in done.stdout.split()
 
 
 def test_other_equilibria_are_listed_and_classified(runner):
     result = runner.invoke(app, ["freq", str(PROBLEMS_DIR / "double-pendulum.txt")])
     others = [line for line in result.stdout.splitlines() if line.startswith("# other-equilibrium")]
-    assert sorted(others) == sorted([
-        "# other-equilibrium theta1=0 theta2=pi unstable",
-        "# other-equilibrium theta1=pi theta2=0 unstable",
-        "# other-equilibrium theta1=pi theta2=pi unstable",
-    ])
+    assert sorted(others) == sorted(
+        [
+            "# other-equilibrium theta1=0 theta2=pi unstable",
+            "# other-equilibrium theta1=pi theta2=0 unstable",
+            "# other-equilibrium theta1=pi theta2=pi unstable",
+        ]
+    )
 
 
 def test_closed_form_mode_shapes(runner):
@@ -293,7 +309,9 @@ def test_closed_form_mode_shapes(runner):
 
 
 def test_user_text_is_never_read_as_markup(runner):
-    text = "title: [bold red]Alarm[/] [rad/s]\ncoordinates: x\nparameters: m = 1, k = 4\nmass m at x\nspring k stretch x\n"
+    text = (
+        "title: [bold red]Alarm[/] [rad/s]\ncoordinates: x\nparameters: m = 1, k = 4\nmass m at x\nspring k stretch x\n"
+    )
     result = runner.invoke(app, ["freq", "-", "--format", "table"], input=text)
     assert "[bold red]Alarm[/] [rad/s]" in result.stdout
     assert "ω [rad/s]" in result.stdout
@@ -309,12 +327,27 @@ def test_rigid_body_and_unstable_modes_are_said_in_words(runner):
 # ---- options are checked before any work ---------------------------------------------------
 
 
-@pytest.mark.parametrize("option, value", [
-    ("--periods", "nan"), ("--periods", "inf"), ("--periods", "1e9"), ("--periods", "0"), ("--periods", "1"),
-    ("--amplitude", "nan"), ("--amplitude", "-1"), ("--amplitude", "0"), ("--amplitude", "inf"),
-    ("--tolerance", "nan"), ("--tolerance", "0"), ("--tolerance", "1"),
-    ("--timeout", "nan"), ("--timeout", "0"), ("--timeout", "-5"), ("--timeout", "1e9"),
-])
+@pytest.mark.parametrize(
+    "option, value",
+    [
+        ("--periods", "nan"),
+        ("--periods", "inf"),
+        ("--periods", "1e9"),
+        ("--periods", "0"),
+        ("--periods", "1"),
+        ("--amplitude", "nan"),
+        ("--amplitude", "-1"),
+        ("--amplitude", "0"),
+        ("--amplitude", "inf"),
+        ("--tolerance", "nan"),
+        ("--tolerance", "0"),
+        ("--tolerance", "1"),
+        ("--timeout", "nan"),
+        ("--timeout", "0"),
+        ("--timeout", "-5"),
+        ("--timeout", "1e9"),
+    ],
+)
 def test_bad_verify_options_are_usage_errors(runner, option, value):
     result = runner.invoke(app, ["verify", PULLEY, option, value])
     assert result.exit_code == 2
@@ -361,8 +394,7 @@ def test_every_error_in_a_batch_names_its_file(runner, monkeypatch, tmp_path):
     result = runner.invoke(app, ["freq", PULLEY, str(second), "-q"])
     assert result.exit_code == 1
     errors = [line for line in result.stderr.splitlines() if "error:" in line]
-    assert errors == [f"{PULLEY}: error: numbers need values for: k",
-                      f"{second}: error: numbers need values for: k"]
+    assert errors == [f"{PULLEY}: error: numbers need values for: k", f"{second}: error: numbers need values for: k"]
 
 
 def test_a_command_does_not_import_pydantic():

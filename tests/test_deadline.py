@@ -171,6 +171,5 @@ def test_an_alarm_in_a_finalizer_does_not_let_the_step_run_on():
     assert dropped, "the first alarm should have landed in the finalizer"
 
 
-
 def test_shares_scale_for_short_budgets():
     assert Shares().scaled(0.001).solve == pytest.approx(0.004)

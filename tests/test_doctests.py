@@ -8,10 +8,20 @@ import importlib
 import pytest
 
 MODULES = [
-    "vibcalc.deadline", "vibcalc.steps", "vibcalc.working", "vibcalc.report",
-    "vibcalc.mechanics.constraints", "vibcalc.mechanics.energies", "vibcalc.mechanics.lagrange",
-    "vibcalc.mechanics.tidy", "vibcalc.analysis", "vibcalc.analysis.forms", "vibcalc.analysis.equilibrium",
-    "vibcalc.analysis.linearize", "vibcalc.analysis.modal", "vibcalc.analysis.support",
+    "vibcalc.deadline",
+    "vibcalc.steps",
+    "vibcalc.working",
+    "vibcalc.report",
+    "vibcalc.mechanics.constraints",
+    "vibcalc.mechanics.energies",
+    "vibcalc.mechanics.lagrange",
+    "vibcalc.mechanics.tidy",
+    "vibcalc.analysis",
+    "vibcalc.analysis.forms",
+    "vibcalc.analysis.equilibrium",
+    "vibcalc.analysis.linearize",
+    "vibcalc.analysis.modal",
+    "vibcalc.analysis.support",
 ]
 
 

@@ -12,8 +12,8 @@ import sys
 import time
 
 import pytest
-
 from conftest import PROBLEMS_DIR, ROOT
+
 from vibcalc import cli
 from vibcalc.cli import Environment, fit
 
@@ -35,8 +35,16 @@ class Stream(io.StringIO):
 
 
 def fake(tty: bool = False, color: bool = True, width: int = 100, stdin: str = "", encoding: str = "utf-8"):
-    return Environment(Stream(stdin), Stream(encoding=encoding), Stream(encoding=encoding),
-                       stdout_isatty=tty, stderr_isatty=tty, color=color, stdin_isatty=False, width=width)
+    return Environment(
+        Stream(stdin),
+        Stream(encoding=encoding),
+        Stream(encoding=encoding),
+        stdout_isatty=tty,
+        stderr_isatty=tty,
+        color=color,
+        stdin_isatty=False,
+        width=width,
+    )
 
 
 def invoke(args, env):
@@ -60,10 +68,13 @@ def test_a_terminal_gets_a_coloured_table():
     assert "ω [rad/s]" in out and "\x1b[" in out
 
 
-@pytest.mark.parametrize("args, env", [
-    (["freq", PULLEY], fake(tty=True, color=False)),  # NO_COLOR / TERM=dumb
-    (["freq", PULLEY, "--no-color"], fake(tty=True, color=True)),
-])
+@pytest.mark.parametrize(
+    "args, env",
+    [
+        (["freq", PULLEY], fake(tty=True, color=False)),  # NO_COLOR / TERM=dumb
+        (["freq", PULLEY, "--no-color"], fake(tty=True, color=True)),
+    ],
+)
 def test_no_colour_table_has_no_escapes(args, env):
     code, out, _ = invoke(args, env)
     assert code == 0
@@ -95,8 +106,9 @@ def test_system_environment_reads_the_variables(monkeypatch):
     assert not Environment.from_system(no_color=True).color
 
 
-@pytest.mark.parametrize("stderr_tty, color, spins", [(True, True, True), (False, True, False),
-                                                      (True, False, False), (False, False, False)])
+@pytest.mark.parametrize(
+    "stderr_tty, color, spins", [(True, True, True), (False, True, False), (True, False, False), (False, False, False)]
+)
 def test_the_spinner_needs_a_terminal_and_colour(stderr_tty, color, spins):
     env = fake(tty=False, color=color)
     env.stderr_isatty = stderr_tty
@@ -132,12 +144,15 @@ def test_fit_keeps_what_the_encoding_takes_and_spells_out_the_rest():
 
 
 @pytest.mark.parametrize("encoding", ["ascii", "cp1252"])
-@pytest.mark.parametrize("args, expected", [
-    (["derive", PENDULUM, "--show-steps"], "omega_1 = sqrt(k/m)"),
-    (["derive", PENDULUM, "--format", "markdown"], r"m r^{2} \ddot{\theta}"),
-    (["freq", PULLEY, "--format", "markdown"], "| 14.1421 |"),
-    (["modes", PULLEY, "--format", "table"], "| sqrt(k/(I_c/a"),
-])
+@pytest.mark.parametrize(
+    "args, expected",
+    [
+        (["derive", PENDULUM, "--show-steps"], "omega_1 = sqrt(k/m)"),
+        (["derive", PENDULUM, "--format", "markdown"], r"m r^{2} \ddot{\theta}"),
+        (["freq", PULLEY, "--format", "markdown"], "| 14.1421 |"),
+        (["modes", PULLEY, "--format", "table"], "| sqrt(k/(I_c/a"),
+    ],
+)
 def test_narrow_encodings_get_ascii_forms(encoding, args, expected):
     code, out, err = invoke(args, fake(encoding=encoding, tty=args[-1] == "table"))
     assert code == 0, err
@@ -158,9 +173,13 @@ def test_json_on_a_narrow_encoding_escapes_exactly(encoding):
 
 @pytest.mark.parametrize("encoding", ["ascii", "cp1252"])
 def test_narrow_encodings_through_a_process(encoding):
-    done = subprocess.run([sys.executable, "-m", "vibcalc", "derive", PENDULUM, "--show-steps"],
-                          capture_output=True, cwd=ROOT, timeout=300,
-                          env={**os.environ, "PYTHONIOENCODING": encoding})
+    done = subprocess.run(
+        [sys.executable, "-m", "vibcalc", "derive", PENDULUM, "--show-steps"],
+        capture_output=True,
+        cwd=ROOT,
+        timeout=300,
+        env={**os.environ, "PYTHONIOENCODING": encoding},
+    )
     assert done.returncode == 0, done.stderr
     assert b"Traceback" not in done.stderr
     text = done.stdout.decode(encoding)
@@ -171,14 +190,16 @@ def test_narrow_encodings_through_a_process(encoding):
 
 
 def run_shell(command: str, timeout: float = 300) -> subprocess.CompletedProcess:
-    return subprocess.run(command, shell=True, capture_output=True, text=True, cwd=ROOT, timeout=timeout,
-                          executable="/bin/bash")
+    return subprocess.run(
+        command, shell=True, capture_output=True, text=True, cwd=ROOT, timeout=timeout, executable="/bin/bash"
+    )
 
 
 @pytest.mark.parametrize("command", ["freq", "examples", "docs", "version"])
 def test_closed_stdout_is_an_error(command):
-    args = {"freq": f"freq {PULLEY}", "examples": "examples pulley", "docs": "docs format",
-            "version": "--version"}[command]
+    args = {"freq": f"freq {PULLEY}", "examples": "examples pulley", "docs": "docs format", "version": "--version"}[
+        command
+    ]
     done = run_shell(f"{sys.executable} -m vibcalc {args} >&-")
     assert done.returncode == 1
     assert "error: cannot write the output: standard output is closed" in done.stderr
@@ -193,8 +214,9 @@ def test_full_disk_is_an_error():
 
 @pytest.mark.parametrize("args", ["freq problems/*.txt", "freq problems/*.txt --json", "examples", "docs format"])
 def test_closed_pipe_exits_0_quietly(args):
-    done = run_shell(f"set -o pipefail; {sys.executable} -m vibcalc {args} | head -c 1 > /dev/null; "
-                     "echo ${PIPESTATUS[0]}")
+    done = run_shell(
+        f"set -o pipefail; {sys.executable} -m vibcalc {args} | head -c 1 > /dev/null; echo ${{PIPESTATUS[0]}}"
+    )
     assert done.stdout.strip() == "0"
     assert done.stderr == ""
 
@@ -206,8 +228,9 @@ def _interrupt_after(delay: float, close_stdin: bool) -> tuple[int, bytes, bytes
     """Ctrl-C a `vibcalc verify -` after ``delay`` seconds; with ``close_stdin`` it is
     busy (importing, then working), else it waits for the end of its input."""
     script = os.path.join(os.path.dirname(sys.executable), "vibcalc")
-    proc = subprocess.Popen([script, "verify", "-"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, cwd=ROOT)
+    proc = subprocess.Popen(
+        [script, "verify", "-"], stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT
+    )
     proc.stdin.write((PROBLEMS_DIR / "double-pendulum.txt").read_bytes())
     proc.stdin.flush()
     if close_stdin:
@@ -223,8 +246,7 @@ def _before_vibcalc_ran(code: int, err: bytes) -> bool:
     """The signal came while the interpreter was still starting, before the
     console script's first line reached vibcalc's own code: Python's doing, not ours."""
     frames = [line for line in err.decode(errors="replace").splitlines() if line.strip().startswith("File ")]
-    return code == -signal.SIGINT and bool(frames) and all(
-        "bin/vibcalc" in f or "<frozen" in f for f in frames)
+    return code == -signal.SIGINT and bool(frames) and all("bin/vibcalc" in f or "<frozen" in f for f in frames)
 
 
 @pytest.mark.parametrize("delay, busy", [(0.03, True), (0.06, True), (0.15, True), (0.4, True), (1.0, False)])
@@ -272,8 +294,10 @@ def run_in_pty(argv, env, timeout=300):
 
 # the spinner starts at once, while sympy is still being imported (as it does when
 # importing takes over 0.8 s, e.g. with no bytecode cache)
-EAGER_SPINNER = ("import sys, vibcalc.progress as p; p.DELAY_SECONDS = 0; "
-                 "sys.argv = ['vibcalc'] + sys.argv[1:]; from vibcalc.cli import main; sys.exit(main())")
+EAGER_SPINNER = (
+    "import sys, vibcalc.progress as p; p.DELAY_SECONDS = 0; "
+    "sys.argv = ['vibcalc'] + sys.argv[1:]; from vibcalc.cli import main; sys.exit(main())"
+)
 
 
 def _pty_env(**extra):
@@ -283,8 +307,7 @@ def _pty_env(**extra):
 
 
 def test_formulas_stay_unicode_on_a_terminal_while_the_spinner_runs():
-    code, out = run_in_pty([sys.executable, "-c", EAGER_SPINNER, "derive", PENDULUM, "--format", "table"],
-                           _pty_env())
+    code, out = run_in_pty([sys.executable, "-c", EAGER_SPINNER, "derive", PENDULUM, "--format", "table"], _pty_env())
     assert code == 0, out
     assert any(frame in out for frame in SPINNER_FRAMES)  # the spinner did run
     assert "m⋅r̈ = 0" in out and "θ̇" in out
@@ -304,8 +327,14 @@ def test_no_spinner_when_stderr_is_not_a_terminal():
     import pty
 
     master, slave = pty.openpty()
-    done = subprocess.run([sys.executable, "-c", EAGER_SPINNER, "freq", PULLEY], stdout=slave,
-                          stderr=subprocess.PIPE, env=_pty_env(), cwd=ROOT, timeout=300)
+    done = subprocess.run(
+        [sys.executable, "-c", EAGER_SPINNER, "freq", PULLEY],
+        stdout=slave,
+        stderr=subprocess.PIPE,
+        env=_pty_env(),
+        cwd=ROOT,
+        timeout=300,
+    )
     os.close(slave)
     os.close(master)
     assert done.returncode == 0
@@ -321,7 +350,8 @@ def test_ci_profile_derandomizes_hypothesis(ci, derandomized):
     env = {k: v for k, v in os.environ.items() if k != "CI"}
     if ci:
         env["CI"] = ci
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
-                          cwd=ROOT / "tests", env=env)
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=ROOT / "tests", env=env
+    )
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == str(derandomized)

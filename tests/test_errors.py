@@ -19,243 +19,244 @@ CASES = [
         id="cable-scalar-ends",
     ),
     pytest.param(
-        'masss m at x',
+        "masss m at x",
         "p.txt:1:1: error: unknown statement 'masss' [E106]\n  1 | masss m at x\n    | ^^^^^\n  hint: did you mean 'mass'?",
-        id='unknown-statement',
+        id="unknown-statement",
     ),
     pytest.param(
-        H + 'mass m at x\nspring kk stretch x',
+        H + "mass m at x\nspring kk stretch x",
         "p.txt:4:8: error: undefined name 'kk' [E201]\n  4 | spring kk stretch x\n    |        ^^\n  hint: did you mean 'k'?",
-        id='undefined-name',
+        id="undefined-name",
     ),
     pytest.param(
-        'coordinates: x\nmass m at x\nparameters: m',
+        "coordinates: x\nmass m at x\nparameters: m",
         "p.txt:2:6: error: 'm' is used before it is defined [E201]\n  2 | mass m at x\n    |      ^\n  hint: it is defined on line 3; move that line up",
-        id='used-before-defined',
+        id="used-before-defined",
     ),
     pytest.param(
-        'coordinates: x, x',
+        "coordinates: x, x",
         "p.txt:1:17: error: 'x' is declared twice [E201]\n  1 | coordinates: x, x\n    |                 ^\n  hint: it is already a coordinate on line 1",
-        id='declared-twice',
+        id="declared-twice",
     ),
     pytest.param(
-        'coordinates: x\nparameters: x',
+        "coordinates: x\nparameters: x",
         "p.txt:2:13: error: 'x' is declared twice [E201]\n  2 | parameters: x\n    |             ^\n  hint: it is already a coordinate on line 1",
-        id='param-and-coordinate',
+        id="param-and-coordinate",
     ),
     pytest.param(
-        'coordinates: x, y\nparameters: m\nmass m at x',
+        "coordinates: x, y\nparameters: m\nmass m at x",
         "p.txt:1:17: error: nothing depends on the coordinate 'y' [E207]\n  1 | coordinates: x, y\n    |                 ^\n  hint: use it in a position, an element or a constraint, or remove it",
-        id='unused-coordinate',
+        id="unused-coordinate",
     ),
     pytest.param(
-        'coordinates: x\nparameters: m = x',
+        "coordinates: x\nparameters: m = x",
         "p.txt:2:17: error: the value of 'm' refers to the coordinate 'x' [E202]\n  2 | parameters: m = x\n    |                 ^\n  hint: a value must be a constant expression of numbers and parameters",
-        id='value-refers-to-coordinate',
+        id="value-refers-to-coordinate",
     ),
     pytest.param(
-        'coordinates: x\nparameters: d, J = pi*d^4/32',
+        "coordinates: x\nparameters: d, J = pi*d^4/32",
         "p.txt:2:20: error: the value of 'J' refers to 'd', which has no value [E204]\n  2 | parameters: d, J = pi*d^4/32\n    |                    ^^^^^^^^^\n  hint: give 'd' a value first, or leave 'J' without one",
-        id='value-refers-to-symbol',
+        id="value-refers-to-symbol",
     ),
     pytest.param(
-        'coordinates: x\nparameters: m = sqrt(-1)',
+        "coordinates: x\nparameters: m = sqrt(-1)",
         "p.txt:2:17: error: the value of 'm' is not a real number (I) [E204]\n  2 | parameters: m = sqrt(-1)\n    |                 ^^^^^^^^",
-        id='value-not-real',
+        id="value-not-real",
     ),
     pytest.param(
-        'coordinates: x\nparameters: m\npoint P = (x, 0)\npoint Q = (x, 0, 1)',
-        'p.txt:4:11: error: this point is 3-D but the problem is 2-D [E202]\n  4 | point Q = (x, 0, 1)\n    |           ^^^^^^^^^\n  hint: the first 2-D point is on line 3',
-        id='wrong-dimension',
+        "coordinates: x\nparameters: m\npoint P = (x, 0)\npoint Q = (x, 0, 1)",
+        "p.txt:4:11: error: this point is 3-D but the problem is 2-D [E202]\n  4 | point Q = (x, 0, 1)\n    |           ^^^^^^^^^\n  hint: the first 2-D point is on line 3",
+        id="wrong-dimension",
     ),
     pytest.param(
-        'coordinates: x\nparameters: m\npoint P = (x)\nmass m at P + 1',
+        "coordinates: x\nparameters: m\npoint P = (x)\nmass m at P + 1",
         "p.txt:3:12: error: point P must be a point or vector, not a number [E202]\n  3 | point P = (x)\n    |            ^\n  hint: a point is written (x, y) or (x, y, z), or named with 'point'",
-        id='one-component',
+        id="one-component",
     ),
     pytest.param(
         H + "mass m at x\ndamper k rate m'",
         "p.txt:4:15: error: derivative of a parameter ('m' is constant in time) [E202]\n  4 | damper k rate m'\n    |               ^^\n  hint: only coordinates and expressions of them change with time",
-        id='derivative-of-parameter',
+        id="derivative-of-parameter",
     ),
     pytest.param(
-        H + 'mass m at x\nabout k = 0',
+        H + "mass m at x\nabout k = 0",
         "p.txt:4:7: error: 'k' is not a coordinate [E202]\n  4 | about k = 0\n    |       ^\n  hint: 'about' gives starting values of coordinates: about theta = pi",
-        id='about-not-coordinate',
+        id="about-not-coordinate",
     ),
     pytest.param(
-        'coordinates: x\nparameters: O',
+        "coordinates: x\nparameters: O",
         "p.txt:2:13: error: 'O' is predefined (the origin) and cannot be redefined [E201]\n  2 | parameters: O\n    |             ^\n  hint: choose another name",
-        id='redefine-origin',
+        id="redefine-origin",
     ),
     pytest.param(
-        'coordinates: t',
+        "coordinates: t",
         "p.txt:1:14: error: 't' is predefined (time) and cannot be redefined [E201]\n  1 | coordinates: t\n    |              ^\n  hint: choose another name",
-        id='redefine-time',
+        id="redefine-time",
     ),
     pytest.param(
-        H + 'spring 2k stretch x',
+        H + "spring 2k stretch x",
         "p.txt:3:9: error: unexpected 'k'; expected an operator, 'between' or 'stretch' [E101]\n  3 | spring 2k stretch x\n    |         ^\n  hint: write multiplication with '*': 2*x, not 2x",
-        id='multiplication',
+        id="multiplication",
     ),
     pytest.param(
-        H + 'mass m x',
+        H + "mass m x",
         "p.txt:3:8: error: unexpected 'x'; expected an operator, '(' or 'at' [E101]\n  3 | mass m x\n    |        ^\n"
         "  hint: a mass is written 'mass m at P' (P a point, or a scalar position such as x)",
-        id='missing-at',
+        id="missing-at",
     ),
     pytest.param(
-        H + 'mass m at',
-        'p.txt:3:10: error: unexpected end of line; expected an expression [E101]\n  3 | mass m at\n    |          ^\n'
+        H + "mass m at",
+        "p.txt:3:10: error: unexpected end of line; expected an expression [E101]\n  3 | mass m at\n    |          ^\n"
         "  hint: a mass is written 'mass m at P' (P a point, or a scalar position such as x)",
-        id='end-of-line',
+        id="end-of-line",
     ),
     pytest.param(
         H + 'mass m at "x"',
-        'p.txt:3:11: error: unexpected character \'"\' [E102]\n  3 | mass m at "x"\n    |           ^\n  hint: vibcalc has no strings; \' after a name is a time derivative (x\')',
-        id='string-literal',
+        "p.txt:3:11: error: unexpected character '\"' [E102]\n  3 | mass m at \"x\"\n    |           ^\n  hint: vibcalc has no strings; ' after a name is a time derivative (x')",
+        id="string-literal",
     ),
     pytest.param(
         H + "mass __import__('os').system('echo pwned') at x",
-        'p.txt:3:17: error: unexpected "\'"; expected an expression or \')\' [E101]\n  3 | mass __import__(\'os\').system(\'echo pwned\') at x\n    |                 ^\n  hint: vibcalc has no strings; \' after a name is a time derivative (x\')',
-        id='injection-import',
+        "p.txt:3:17: error: unexpected \"'\"; expected an expression or ')' [E101]\n  3 | mass __import__('os').system('echo pwned') at x\n    |                 ^\n  hint: vibcalc has no strings; ' after a name is a time derivative (x')",
+        id="injection-import",
     ),
     pytest.param(
-        H + 'mass m at x\npotential sinn(x)',
+        H + "mass m at x\npotential sinn(x)",
         "p.txt:4:11: error: unknown function 'sinn' [E203]\n  4 | potential sinn(x)\n    |           ^^^^\n  hint: did you mean 'sin'?",
-        id='unknown-function',
+        id="unknown-function",
     ),
     pytest.param(
-        H + 'mass m at x\npotential atan2(x)',
-        'p.txt:4:11: error: atan2() takes 2 arguments, not 1 [E203]\n  4 | potential atan2(x)\n    |           ^^^^^^^^',
-        id='function-wrong-arity',
+        H + "mass m at x\npotential atan2(x)",
+        "p.txt:4:11: error: atan2() takes 2 arguments, not 1 [E203]\n  4 | potential atan2(x)\n    |           ^^^^^^^^",
+        id="function-wrong-arity",
     ),
     pytest.param(
-        H + 'mass m at x\npotential 9^9^9',
-        'p.txt:4:13: error: exponent is too large (|exponent| ≤ 1000) [E205]\n  4 | potential 9^9^9\n    |             ^^^\n  hint: vibcalc bounds powers so that an expression cannot hang it',
-        id='huge-exponent',
+        H + "mass m at x\npotential 9^9^9",
+        "p.txt:4:13: error: exponent is too large (|exponent| ≤ 1000) [E205]\n  4 | potential 9^9^9\n    |             ^^^\n  hint: vibcalc bounds powers so that an expression cannot hang it",
+        id="huge-exponent",
     ),
     pytest.param(
-        H + 'mass m at (x + 1',
+        H + "mass m at (x + 1",
         "p.txt:3:17: error: unexpected end of line; expected ')' or ',' [E101]\n  3 | mass m at (x + 1\n    |                 ^\n"
         "  hint: the '(' at column 11 is not closed",
-        id='unbalanced',
+        id="unbalanced",
     ),
     pytest.param(
-        H + 'mass m at x)',
+        H + "mass m at x)",
         "p.txt:3:12: error: unexpected ')'; expected end of line [E101]\n  3 | mass m at x)\n    |            ^\n  hint: one statement per line; use '#' for comments",
-        id='extra-paren',
+        id="extra-paren",
     ),
     pytest.param(
-        'coordinates: x\nparameters: m\npoint P = (x, 0)\nmass P at P',
-        'p.txt:4:6: error: a mass must be a number, not a point or vector [E202]\n  4 | mass P at P\n    |      ^\n  hint: use P.x, norm(v) or dist(A, B) to get a number from points',
-        id='vector-in-scalar',
+        "coordinates: x\nparameters: m\npoint P = (x, 0)\nmass P at P",
+        "p.txt:4:6: error: a mass must be a number, not a point or vector [E202]\n  4 | mass P at P\n    |      ^\n  hint: use P.x, norm(v) or dist(A, B) to get a number from points",
+        id="vector-in-scalar",
     ),
     pytest.param(
         H + "mass m at x'",
         "p.txt:3:11: error: the position of a mass cannot depend on velocities [E202]\n  3 | mass m at x'\n    |           ^^\n  hint: velocities (x') belong in 'kinetic', 'damper ... rate' and forces",
-        id='velocity-in-position',
+        id="velocity-in-position",
     ),
     pytest.param(
         H + "mass m at x\npotential k*x'^2",
         "p.txt:4:11: error: a potential energy cannot depend on velocities [E202]\n  4 | potential k*x'^2\n    |           ^^^^^^\n  hint: velocities (x') belong in 'kinetic', 'damper ... rate' and forces",
-        id='velocity-in-potential',
+        id="velocity-in-potential",
     ),
     pytest.param(
-        H + 'mass m at x\nforce 1 on k',
+        H + "mass m at x\nforce 1 on k",
         "p.txt:4:12: error: 'k' is not a coordinate [E202]\n  4 | force 1 on k\n    |            ^\n  hint: a generalized force acts 'on' a coordinate",
-        id='force-on-parameter',
+        id="force-on-parameter",
     ),
     pytest.param(
-        'coordinates: x\nparameters: m\npoint P = (x, 0)\nmass m at P.w',
+        "coordinates: x\nparameters: m\npoint P = (x, 0)\nmass m at P.w",
         "p.txt:4:13: error: unknown component '.w' [E203]\n  4 | mass m at P.w\n    |             ^\n  hint: components are .x, .y and .z",
-        id='bad-component',
+        id="bad-component",
     ),
     pytest.param(
-        H + 'mass m at x\ngravity 9.81 along x\ngravity 9.81 along x',
-        'p.txt:5:1: error: gravity is given twice [E206]\n  5 | gravity 9.81 along x\n    | ^^^^^^^^^^^^^^^^^^^^\n  hint: the first is on line 4',
-        id='gravity-twice',
+        H + "mass m at x\ngravity 9.81 along x\ngravity 9.81 along x",
+        "p.txt:5:1: error: gravity is given twice [E206]\n  5 | gravity 9.81 along x\n    | ^^^^^^^^^^^^^^^^^^^^\n  hint: the first is on line 4",
+        id="gravity-twice",
     ),
     pytest.param(
-        H + 'mass m at x\nconstraint m = 1',
+        H + "mass m at x\nconstraint m = 1",
         "p.txt:4:1: error: this constraint involves no coordinate [E207]\n  4 | constraint m = 1\n    | ^^^^^^^^^^^^^^^^\n  hint: a constraint relates coordinates, e.g. 'constraint theta = x/a'",
-        id='constraint-without-coordinate',
+        id="constraint-without-coordinate",
     ),
     pytest.param(
-        H + 'mass m at x\npotential k*x@2',
+        H + "mass m at x\npotential k*x@2",
         "p.txt:4:14: error: unexpected character '@' [E102]\n  4 | potential k*x@2\n    |              ^\n  hint: only + - * / ^ ( ) , . and ' are operators here",
-        id='bad-character',
+        id="bad-character",
     ),
     pytest.param(
-        'coordinates: x\nparameters: m✓ = 1',
+        "coordinates: x\nparameters: m✓ = 1",
         "p.txt:2:14: error: unexpected character '✓' [E102]\n  2 | parameters: m✓ = 1\n    |              ^\n  hint: names use letters (Latin or Greek), digits and '_'",
-        id='bad-greek-char',
+        id="bad-greek-char",
     ),
     pytest.param(
-        'title: a\ntitle: b',
-        'p.txt:2:1: error: the title is given twice [E107]\n  2 | title: b\n    | ^^^^^^^^\n  hint: the first title is on line 1',
-        id='title-twice',
+        "title: a\ntitle: b",
+        "p.txt:2:1: error: the title is given twice [E107]\n  2 | title: b\n    | ^^^^^^^^\n  hint: the first title is on line 1",
+        id="title-twice",
     ),
     pytest.param(
-        'coordinates: x y',
+        "coordinates: x y",
         "p.txt:1:16: error: unexpected 'y'; expected ',' or end of line [E101]\n  1 | coordinates: x y\n    |                ^\n  hint: separate the items of a list with ','",
-        id='comma-list',
+        id="comma-list",
     ),
     pytest.param(
-        H + 'mass m at x/0',
-        'p.txt:3:13: error: division by zero [E204]\n  3 | mass m at x/0\n    |             ^',
-        id='division-by-zero',
+        H + "mass m at x/0",
+        "p.txt:3:13: error: division by zero [E204]\n  3 | mass m at x/0\n    |             ^",
+        id="division-by-zero",
     ),
     pytest.param(
-        H + 'mass m at ((((((((((((((((((((((((((((((((((((((((((((((((((x))))))))))))))))))))))))))))))))))))))))))))))))))',
+        H
+        + "mass m at ((((((((((((((((((((((((((((((((((((((((((((((((((x))))))))))))))))))))))))))))))))))))))))))))))))))",
         "p.txt:3:51: error: brackets are nested too deeply (more than 40 levels) [E103]\n  3 | mass m at ((((((((((((((((((((((((((((((((((((((((((((((((((x))))))))))))))))))))))))))))))))))))))))))))))))))\n    |                                                   ^\n  hint: split the expression with 'let' definitions",
-        id='deep-nesting',
+        id="deep-nesting",
     ),
     pytest.param(
-        H + 'mass m at lambda: x',
+        H + "mass m at lambda: x",
         "p.txt:3:17: error: unexpected ':'; expected an operator, '(' or end of line [E101]\n  3 | mass m at lambda: x\n    |                 ^\n  hint: one statement per line; use '#' for comments",
-        id='lambda',
+        id="lambda",
     ),
     pytest.param(
-        H + 'mass m at x.__class__',
+        H + "mass m at x.__class__",
         "p.txt:3:11: error: '.__class__' takes a point or vector, not a number [E202]\n  3 | mass m at x.__class__\n    |           ^",
-        id='attribute-access',
+        id="attribute-access",
     ),
     # beginner mistakes (issue 9, 8b): each gets the hint that says what to write instead
     pytest.param(
         P + "mass m at (l*sin theta, -l*cos(theta))",
         "p.txt:3:18: error: unexpected 'theta'; expected an operator, '(', ')' or ',' [E101]\n  3 | mass m at (l*sin theta, -l*cos(theta))\n    |                  ^^^^^\n  hint: a function's argument goes in brackets: sin(theta)",
-        id='sin-without-brackets',
+        id="sin-without-brackets",
     ),
     pytest.param(
         "coordinates: x\nparameters: m = 2 kg, k = 4",
         "p.txt:2:19: error: unexpected 'kg'; expected an operator, ',' or end of line [E101]\n  2 | parameters: m = 2 kg, k = 4\n    |                   ^^\n  hint: units are not supported yet: write the value in SI units as a plain number (m = 2 for 2 kg, l = 0.3 for 30 cm, angles in radians)",
-        id='units-in-a-value',
+        id="units-in-a-value",
     ),
     pytest.param(
         P + "mass m at (l*sin(theta), -l*cos(theta))\ngravity 9.81 down",
         "p.txt:4:14: error: unexpected 'down'; expected an operator, 'along' or end of line [E101]\n  4 | gravity 9.81 down\n    |              ^^^^\n  hint: gravity acts along -y unless told otherwise: write 'gravity 9.81', or 'gravity 9.81 along (0, -1)'",
-        id='gravity-down',
+        id="gravity-down",
     ),
     pytest.param(
         "coordinates: x\nm: 1",
         "p.txt:2:1: error: unknown statement 'm' [E106]\n  2 | m: 1\n    | ^\n  hint: values are given in the parameters line: 'parameters: m = ...' (or 'let m = ...')",
-        id='name-colon-value',
+        id="name-colon-value",
     ),
     pytest.param(
         H + "mass m at x\nkinetic m*diff(x,t)^2/2",
         "p.txt:4:11: error: unknown function 'diff' [E203]\n  4 | kinetic m*diff(x,t)^2/2\n    |           ^^^^\n  hint: time derivatives are written with a prime: x' for dx/dt, x'' for the second derivative",
-        id='diff-for-derivative',
+        id="diff-for-derivative",
     ),
     pytest.param(
         H + "mass m at x\nkinetic m*x_dot^2/2",
         "p.txt:4:11: error: undefined name 'x_dot' [E201]\n  4 | kinetic m*x_dot^2/2\n    |           ^^^^^\n  hint: time derivatives are written with a prime: x' (and x'' for the acceleration)",
-        id='x_dot-for-velocity',
+        id="x_dot-for-velocity",
     ),
     pytest.param(
         H + "point G = (x, 0)\nbody m at G",
         "p.txt:4:8: error: unexpected 'at'; expected ',' [E101]\n  4 | body m at G\n    |        ^^\n  hint: a body needs its mass, its moment of inertia about its centre, its centre and its angle: 'body m, J at G angle phi'",
-        id='body-without-inertia',
+        id="body-without-inertia",
     ),
 ]
 
@@ -284,7 +285,6 @@ def test_errors_serialise_to_a_dict():
         "expected": None,
         "hint": "did you mean 'k'?",
     }
-
 
 
 @pytest.mark.parametrize(
@@ -364,9 +364,14 @@ def test_degrees_used_as_radians_get_a_warning(text, about, expected):
     assert [w.format() for w in problem.warnings] == [expected]
 
 
-@pytest.mark.parametrize("text", [PENDULUM + "about theta = pi", PENDULUM + "potential sin(3)*theta",
-                                  "coordinates: x\nparameters: m = 1, k = 1\nmass m at x\nspring k stretch x\n"
-                                  "about x = 180"])
+@pytest.mark.parametrize(
+    "text",
+    [
+        PENDULUM + "about theta = pi",
+        PENDULUM + "potential sin(3)*theta",
+        "coordinates: x\nparameters: m = 1, k = 1\nmass m at x\nspring k stretch x\nabout x = 180",
+    ],
+)
 def test_radians_and_non_angles_get_no_degree_warning(text):
     assert load(text, "p.txt").warnings == []
 

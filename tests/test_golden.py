@@ -58,8 +58,15 @@ def test_latex_compiles(tmp_path):
     for name in regenerate.TUTORIALS:
         fragment = (HERE / f"{name}.steps.tex").read_text(encoding="utf-8")
         doc = tmp_path / f"{name}.tex"
-        doc.write_text("\\documentclass{article}\n\\usepackage{amsmath}\n\\begin{document}\n"
-                       + fragment + "\\end{document}\n", encoding="utf-8")
-        done = subprocess.run([engine, "-interaction=nonstopmode", "-halt-on-error", doc.name],
-                              cwd=tmp_path, capture_output=True, text=True, timeout=120)
+        doc.write_text(
+            "\\documentclass{article}\n\\usepackage{amsmath}\n\\begin{document}\n" + fragment + "\\end{document}\n",
+            encoding="utf-8",
+        )
+        done = subprocess.run(
+            [engine, "-interaction=nonstopmode", "-halt-on-error", doc.name],
+            cwd=tmp_path,
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
         assert done.returncode == 0, done.stdout[-2000:]

@@ -7,8 +7,8 @@ from importlib import resources
 
 import jsonschema
 import pytest
-
 from conftest import PROBLEMS_DIR
+
 from vibcalc.cli import app
 
 SCHEMA = json.loads(resources.files("vibcalc").joinpath("schema.json").read_text(encoding="utf-8"))
@@ -49,9 +49,19 @@ def test_steps_validate(runner):
     VALIDATOR.validate(data)
     titles = [step["title"] for step in data["steps"]]
     # the order of the lecture note's Solution 1
-    order = ["Coordinates and constraints", "Kinetic energy", "Potential energy", "Lagrangian",
-             "Lagrange's equation for x", "Lagrange's equations", "Static equations", "Mass matrix",
-             "Stiffness matrix", "Characteristic equation", "Natural frequencies"]
+    order = [
+        "Coordinates and constraints",
+        "Kinetic energy",
+        "Potential energy",
+        "Lagrangian",
+        "Lagrange's equation for x",
+        "Lagrange's equations",
+        "Static equations",
+        "Mass matrix",
+        "Stiffness matrix",
+        "Characteristic equation",
+        "Natural frequencies",
+    ]
     positions = [titles.index(t) for t in order]
     assert positions == sorted(positions)
 

@@ -6,7 +6,6 @@ from __future__ import annotations
 import pytest
 import sympy as sp
 import sympy.physics.mechanics as me
-
 from conftest import PROBLEMS_DIR, load
 
 
@@ -41,9 +40,12 @@ def test_tutorial_2_2_equations_9_and_10():
     # the working includes d/dt(m r² θ') = m r² θ'' + 2 m r r' θ'
     from vibcalc.working import working
 
-    ddt = [f.expr for st in working(mech, stages=["lagrange"])
-           for f in (st.formula if isinstance(st.formula, list) else [])
-           if getattr(f, "label", "").startswith("d/dt(∂L/∂θ")]
+    ddt = [
+        f.expr
+        for st in working(mech, stages=["lagrange"])
+        for f in (st.formula if isinstance(st.formula, list) else [])
+        if getattr(f, "label", "").startswith("d/dt(∂L/∂θ")
+    ]
     assert ddt and sp.expand(ddt[0] - (m * r**2 * theta.diff(t, 2) + 2 * m * r * r.diff(t) * theta.diff(t))) == 0
 
 

@@ -14,7 +14,6 @@ import zipfile
 from pathlib import Path
 
 import pytest
-
 from conftest import PROBLEMS, PROBLEMS_DIR, ROOT
 
 
@@ -37,13 +36,25 @@ def installed(tmp_path_factory) -> Path:
     base = tmp_path_factory.mktemp("installed")
     dist = base / "dist"
     env = _clean_env()
-    subprocess.run([*_uv(), "build", "--wheel", "--out-dir", str(dist), str(ROOT)], check=True,
-                   capture_output=True, env=env, cwd=base, timeout=300)
+    subprocess.run(
+        [*_uv(), "build", "--wheel", "--out-dir", str(dist), str(ROOT)],
+        check=True,
+        capture_output=True,
+        env=env,
+        cwd=base,
+        timeout=300,
+    )
     wheels = list(dist.glob("vibcalc-*.whl"))
     assert len(wheels) == 1
     venv = base / "venv"
-    subprocess.run([*_uv(), "venv", "--python", sys.executable, str(venv)], check=True, capture_output=True,
-                   env=env, cwd=base, timeout=120)
+    subprocess.run(
+        [*_uv(), "venv", "--python", sys.executable, str(venv)],
+        check=True,
+        capture_output=True,
+        env=env,
+        cwd=base,
+        timeout=120,
+    )
     python = venv / "bin" / "python"
     install = [*_uv(), "pip", "install", "--python", str(python), str(wheels[0])]
     # the dependencies are in uv's cache after `uv sync`; go to the index only if they are not
@@ -54,8 +65,15 @@ def installed(tmp_path_factory) -> Path:
 
 
 def _run(bin_dir: Path, *args: str, input: str | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([str(bin_dir / "vibcalc"), *args], input=input, capture_output=True, text=True,
-                          env=_clean_env(), cwd=bin_dir.parent.parent, timeout=300)
+    return subprocess.run(
+        [str(bin_dir / "vibcalc"), *args],
+        input=input,
+        capture_output=True,
+        text=True,
+        env=_clean_env(),
+        cwd=bin_dir.parent.parent,
+        timeout=300,
+    )
 
 
 def test_installed_version(installed):
@@ -91,8 +109,14 @@ def test_installed_docs_print_the_references(installed, topic, path):
 
 def test_installed_package_is_not_the_checkout(installed):
     code = "import vibcalc, sys; sys.stdout.write(vibcalc.__file__)"
-    done = subprocess.run([str(installed / "python"), "-c", code], capture_output=True, text=True,
-                          env=_clean_env(), cwd=installed.parent.parent, timeout=60)
+    done = subprocess.run(
+        [str(installed / "python"), "-c", code],
+        capture_output=True,
+        text=True,
+        env=_clean_env(),
+        cwd=installed.parent.parent,
+        timeout=60,
+    )
     assert done.returncode == 0, done.stderr
     assert not Path(done.stdout).resolve().is_relative_to(ROOT)
 
@@ -102,6 +126,10 @@ def test_wheel_contents(installed):
     names = set(zipfile.ZipFile(wheel).namelist())
     for problem in PROBLEMS:
         assert f"vibcalc/problems/{problem.name}" in names
-    for needed in ("vibcalc/docs/format.md", "vibcalc/docs/json.md", "vibcalc/schema.json",
-                   "vibcalc/lang/grammar.lark"):
+    for needed in (
+        "vibcalc/docs/format.md",
+        "vibcalc/docs/json.md",
+        "vibcalc/schema.json",
+        "vibcalc/lang/grammar.lark",
+    ):
         assert needed in names

@@ -7,7 +7,6 @@ computed from such a closed form (see each file's header).
 from __future__ import annotations
 
 import pytest
-
 from conftest import PROBLEMS, agree, expected_answers, load
 
 IDS = [p.stem for p in PROBLEMS]

@@ -11,10 +11,10 @@ import math
 
 import numpy as np
 import pytest
+from conftest import PROBLEMS, load
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from conftest import PROBLEMS, load
 from vibcalc.errors import VibcalcError
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -23,8 +23,10 @@ PHYSICS_FAST = settings(max_examples=12, deadline=None, suppress_health_check=[H
 PHYSICS_SLOW = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 VALID = [p.read_text(encoding="utf-8") for p in PROBLEMS]
-ALPHABET = st.sampled_from(list("abxyzkmtO θ0123456789.+-*/^()',=:#_\n") + ["mass ", "spring ", " at ",
-                           "point ", "coordinates: ", "parameters: ", "constraint ", "'", "sqrt(", "dist("])
+ALPHABET = st.sampled_from(
+    list("abxyzkmtO θ0123456789.+-*/^()',=:#_\n")
+    + ["mass ", "spring ", " at ", "point ", "coordinates: ", "parameters: ", "constraint ", "'", "sqrt(", "dist("]
+)
 
 
 def _load_only_our_errors(text):
@@ -79,7 +81,7 @@ def mutated_problem(draw):
         action = draw(st.sampled_from(["delete-char", "insert", "drop-line", "swap-lines", "duplicate"]))
         if action == "delete-char" and line:
             at = draw(st.integers(0, len(line) - 1))
-            lines[index] = line[:at] + line[at + 1:]
+            lines[index] = line[:at] + line[at + 1 :]
         elif action == "insert":
             at = draw(st.integers(0, len(line)))
             lines[index] = line[:at] + draw(ALPHABET) + line[at:]
@@ -247,8 +249,9 @@ def test_elements_and_written_energies_give_the_same_equations(n):
     kinetic = " + ".join(f"m{i + 1}*{x}'^2/2" for i, x in enumerate(names))
     stretches = [names[0]] + [f"({names[i]} - {names[i - 1]})" for i in range(1, n)] + [f"(-{names[-1]})"]
     potential = " + ".join(f"k{i + 1}*{s}^2/2" for i, s in enumerate(stretches))
-    energies = (f"coordinates: {', '.join(names)}\nparameters: {', '.join(params)}\n"
-                f"kinetic {kinetic}\npotential {potential}\n")
+    energies = (
+        f"coordinates: {', '.join(names)}\nparameters: {', '.join(params)}\nkinetic {kinetic}\npotential {potential}\n"
+    )
     a = [eq.lhs - eq.rhs for eq in Mechanics(load(elements)).equations_of_motion]
     b = [eq.lhs - eq.rhs for eq in Mechanics(load(energies)).equations_of_motion]
     assert all(sp.expand(x - y) == 0 for x, y in zip(a, b))

@@ -19,7 +19,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from reference import systems as ref
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -124,6 +123,7 @@ def xfail(item: str, why: str):
 # the reference module reproduces the numbers stated in the issue
 # --------------------------------------------------------------------------
 
+
 def test_reference_numbers_match_the_issue():
     assert ref.pendulum_horizontal_force()[1] == pytest.approx(3.318241, abs=1e-6)
     s10 = upper(ref.ziegler_pendulum(10))
@@ -166,6 +166,7 @@ def test_reference_floquet_reproduces_kapitza():
 # item 1: a position-dependent force is counted once in K
 # --------------------------------------------------------------------------
 
+
 @xfail("1", "K subtracts dQ/dq twice: sqrt(2k/m) instead of sqrt(k/m)")
 def test_item1_spring_written_as_force():
     doc = freq("force-spring-as-force")
@@ -191,6 +192,7 @@ def test_item1_same_force_as_potential_is_right():
 # item 2: circulatory stiffness, flutter
 # --------------------------------------------------------------------------
 
+
 @xfail("2", "non-symmetric K is symmetrised (and dQ/dq counted twice): 2.236, 3.162")
 def test_item2_ziegler_stable():
     doc = freq("ziegler-P10")
@@ -206,8 +208,10 @@ def test_item2_ziegler_flutter():
     assert doc["equilibrium"]["stability"] == "unstable"
     flutter = [md for md in doc["modes"] if md["kind"] == "flutter"]
     assert flutter, [md["kind"] for md in doc["modes"]]
-    assert any(md["growth_rate_per_s"] == pytest.approx(growing.real, rel=1e-6)
-               and has_number(md, abs(growing.imag), rel=1e-6) for md in flutter)
+    assert any(
+        md["growth_rate_per_s"] == pytest.approx(growing.real, rel=1e-6) and has_number(md, abs(growing.imag), rel=1e-6)
+        for md in flutter
+    )
 
 
 @xfail("2", "'flutter' is not a word vibcalc knows")
@@ -234,6 +238,7 @@ def test_item2_flutter_onset():
 # item 3: damping under prescribed motion
 # --------------------------------------------------------------------------
 
+
 @xfail("3", "C and the circulatory c*Omega terms of stationary dampers are lost: zeta 0.102/0.055")
 def test_item3_shaft_with_stationary_dampers():
     M, C, K, s = ref.shaft_stationary_dampers(m=1, kx=4, ky=1, c=0.2, Omega=0.5)
@@ -245,6 +250,7 @@ def test_item3_shaft_with_stationary_dampers():
 # --------------------------------------------------------------------------
 # item 4: time-periodic linearizations (Floquet)
 # --------------------------------------------------------------------------
+
 
 @xfail("4", "frozen-time answer: upright called unstable at sqrt(g/l)")
 def test_item4_kapitza_upright_is_stable():
@@ -277,6 +283,7 @@ def test_item4_parametric_resonance_is_unstable():
 # --------------------------------------------------------------------------
 # item 5: 'about' reaches an equilibrium the symbolic solve missed
 # --------------------------------------------------------------------------
+
 
 @xfail("5", "equal-mass swinging Atwood: 'mass matrix is singular'")
 def test_item5_swinging_atwood_about_r1():
@@ -333,6 +340,7 @@ def test_item6_spring_between_origin_and_scalar():
 # item 7: silently wrong physics from the language
 # --------------------------------------------------------------------------
 
+
 @xfail("7", "'gravity g along x' with no coordinate x applies no gravity: sag 0")
 def test_item7_gravity_along_x():
     doc = freq("gravity-along-x")
@@ -367,6 +375,7 @@ def test_item7_wedge_characteristic_equation_is_not_false(fmt):
 # item 8: undamped natural frequencies beside the damped quantities
 # --------------------------------------------------------------------------
 
+
 def test_item8_quarter_car_damped_quantities():
     _, s = ref.quarter_car()
     doc = freq("quarter-car")
@@ -384,6 +393,7 @@ def test_item8_quarter_car_undamped_natural_frequencies():
 # --------------------------------------------------------------------------
 # item 9a: more confident wrong answers
 # --------------------------------------------------------------------------
+
 
 @xfail("9a", "Cartesian spring pendulum analysed about the unstable y = L - mg/k")
 def test_item9a_cartesian_spring_pendulum_hangs():
@@ -530,6 +540,7 @@ def test_item9a_coordinate_named_arctan():
 # new capabilities 9-11
 # --------------------------------------------------------------------------
 
+
 @xfail("9", "no 'force (Fx, Fy) at P' statement")
 def test_cap9_force_vector_at_point():
     theta0, omega = ref.pendulum_horizontal_force(m=1, l=1, g=9.81, F=5)
@@ -571,6 +582,7 @@ def test_cap11_spherical_pendulum_steady_motion():
 # "Also": verify agrees on flutter and Floquet cases (simulate, measure)
 # --------------------------------------------------------------------------
 
+
 def verify_doc(name):
     code, doc, _, err = run("verify", name, "--json")
     assert code == 0, err
@@ -602,6 +614,7 @@ def test_verify_parametric_resonance():
 # --------------------------------------------------------------------------
 # "Done when": random linear systems against numpy's state-space eigenvalues
 # --------------------------------------------------------------------------
+
 
 def _matrix_problem(M, C, K, N) -> str:
     """A problem file whose linearization is M q'' + C q' + (K + N) q = 0.
@@ -678,10 +691,14 @@ def _property(examples: int, circulatory: bool, damped: bool):
     phases = (Phase.explicit, Phase.generate)
 
     def decorate(fn):
-        return settings(max_examples=examples, deadline=None, derandomize=examples < 50, phases=phases,
-                        database=None,
-                        suppress_health_check=[HealthCheck.function_scoped_fixture,
-                                               HealthCheck.filter_too_much])(given(data=st.data())(fn))
+        return settings(
+            max_examples=examples,
+            deadline=None,
+            derandomize=examples < 50,
+            phases=phases,
+            database=None,
+            suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.filter_too_much],
+        )(given(data=st.data())(fn))
 
     return decorate
 

@@ -8,8 +8,8 @@ import json
 import math
 
 import pytest
-
 from conftest import PROBLEMS_DIR
+
 from vibcalc.cli import app
 
 TWO = str(PROBLEMS_DIR / "two-mass-three-springs.txt")

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import sympy as sp
-
 import pytest
-
+import sympy as sp
 from conftest import load
+
 from vibcalc.errors import VibcalcError
 from vibcalc.lang.syntax import normalise_name
 
@@ -50,29 +49,35 @@ def test_inertia_helpers():
         "rotor I angle x\n"
     )
     m, R = sp.symbols("m R", positive=True)
-    expected = m * R**2 * (sp.Rational(1, 12) + sp.Rational(1, 3) + sp.Rational(1, 2) * 2 + 1
-                           + sp.Rational(2, 5) + sp.Rational(2, 3))
+    expected = (
+        m
+        * R**2
+        * (sp.Rational(1, 12) + sp.Rational(1, 3) + sp.Rational(1, 2) * 2 + 1 + sp.Rational(2, 5) + sp.Rational(2, 3))
+    )
     assert sp.simplify(problem.elements[0].inertia - expected) == 0
 
 
 def test_points_add_and_the_origin_adapts():
-    problem = load("coordinates: a, b\nparameters: m\npoint P = O + (a, 0, 0)\npoint Q = P + (0, b, 0)\n"
-                   "mass m at Q\n")
+    problem = load("coordinates: a, b\nparameters: m\npoint P = O + (a, 0, 0)\npoint Q = P + (0, b, 0)\nmass m at Q\n")
     assert problem.points[1].position.components == (problem.coordinates[0].symbol, problem.coordinates[1].symbol, 0)
     assert problem.dimension == 3
 
 
 def test_time_derivatives_and_prescribed_motion():
-    problem = load("coordinates: x\nparameters: m, W\npoint P = (x*cos(W*t), x*sin(W*t))\nmass m at P\n"
-                   "kinetic m*x'^2/2\ndamper m rate x' + P.x'\n")
+    problem = load(
+        "coordinates: x\nparameters: m, W\npoint P = (x*cos(W*t), x*sin(W*t))\nmass m at P\n"
+        "kinetic m*x'^2/2\ndamper m rate x' + P.x'\n"
+    )
     x = problem.coordinates[0].symbol
     t = problem.time
     assert problem.elements[1].expr == problem.parameters[0].symbol * x.diff(t) ** 2 / 2
 
 
 def test_comments_blank_lines_and_title():
-    problem = load("# a comment\n\ntitle: A # title with a hash is cut at the hash? no: titles keep it\n"
-                   "coordinates: x   # trailing\nparameters: m\nmass m at x\n")
+    problem = load(
+        "# a comment\n\ntitle: A # title with a hash is cut at the hash? no: titles keep it\n"
+        "coordinates: x   # trailing\nparameters: m\nmass m at x\n"
+    )
     assert problem.title.startswith("A # title")
 
 
@@ -175,7 +180,10 @@ def test_every_statement_rule_has_its_typed_class():
     assert len(statement_rules) == 19
     for rule in statement_rules:
         cls = getattr(nodes, "".join(word.capitalize() for word in rule.split("_")))
-        assert issubclass(cls, nodes._Statement) and cls("span", *[None] * (len(cls.__dataclass_fields__) - 1)).kind == rule
+        assert (
+            issubclass(cls, nodes._Statement)
+            and cls("span", *[None] * (len(cls.__dataclass_fields__) - 1)).kind == rule
+        )
 
 
 def test_statements_parse_to_typed_nodes_with_options_in_any_order():
@@ -185,7 +193,9 @@ def test_statements_parse_to_typed_nodes_with_options_in_any_order():
 
     program = parse(Source("p", "spring k between P and Q along (1, 0) length L\nforce F on x\nabout x = 1"))
     spring, force, about = program.statements
-    assert isinstance(spring, nodes.SpringBetween) and spring.length.id == "L" and isinstance(spring.along, nodes.Vector)
+    assert (
+        isinstance(spring, nodes.SpringBetween) and spring.length.id == "L" and isinstance(spring.along, nodes.Vector)
+    )
     assert isinstance(force, nodes.Force) and force.on.id == "x" and force.on.span.col == 12
     assert isinstance(about, nodes.About) and about.bindings[0].name == "x"
     with pytest.raises(VibcalcError, match="'length' is given twice"):
@@ -215,8 +225,18 @@ def _chain(first: str, step: str, count: int) -> str:
         ("coordinates: x\nparameters: m = 9^999*9^999*9^999*9^999*9^999\n", "number is too large"),
         ("coordinates: x\nparameters: k = 800 + sqrt(-1)*1e-13\n", "not a real number"),
     ],
-    ids=["square-chain", "product-chain", "sin-200-deep", "power-chain", "sum-chain", "480-operators",
-         "500-minus", "power-tower", "9^999-product", "tiny-imaginary"],
+    ids=[
+        "square-chain",
+        "product-chain",
+        "sin-200-deep",
+        "power-chain",
+        "sum-chain",
+        "480-operators",
+        "500-minus",
+        "power-tower",
+        "9^999-product",
+        "tiny-imaginary",
+    ],
 )
 def test_values_and_expressions_are_bounded(text, message):
     import time
@@ -328,7 +348,9 @@ def test_control_characters_are_refused_where_they_stand(text, line, col, char):
 
 def test_lines_are_counted_as_cat_counts_them():
     # \n, \r\n and \r end lines; the error on the last line is reported at line 6 of `cat -A`
-    text = "coordinates: x\r\nparameters: m = 1, k = 4\rmass m at x\nspring k stretch x\r\n# note\nspring kk stretch x\n"
+    text = (
+        "coordinates: x\r\nparameters: m = 1, k = 4\rmass m at x\nspring k stretch x\r\n# note\nspring kk stretch x\n"
+    )
     with pytest.raises(VibcalcError) as info:
         load(text, "p.txt")
     assert info.value.format().startswith("p.txt:6:8: error: undefined name 'kk'")
@@ -343,14 +365,15 @@ def test_echoed_option_text_is_escaped():
 
 
 def test_long_lines_are_shown_as_a_window_around_the_caret():
-    from vibcalc.errors import Source, Span, VibcalcError as Error
+    from vibcalc.errors import Source, Span
+    from vibcalc.errors import VibcalcError as Error
 
     line = "a" * 300 + "BAD" + "b" * 300
     message = Error("bad", Span(1, 301, 304), source=Source("p.txt", line)).format()
     shown, caret = message.splitlines()[1:]
     assert shown.startswith("  1 | \u2026") and shown.endswith("\u2026")
     assert len(shown) <= 6 + 2 + 120
-    assert shown[caret.index("^"): caret.index("^") + 3] == "BAD" and caret.count("^") == 3
+    assert shown[caret.index("^") : caret.index("^") + 3] == "BAD" and caret.count("^") == 3
     short = Error("bad", Span(1, 3, 4), source=Source("p.txt", "ab\x1bc")).format()
     assert short.splitlines()[1:] == ["  1 | ab\\x1bc", "    |   ^^^^"]
 
@@ -379,18 +402,24 @@ def test_shipped_parser_tables_match_the_grammar_and_lark():
 
 
 def test_the_shipped_parser_parses_as_one_built_from_the_grammar():
+    from conftest import PROBLEMS
     from lark import Lark
 
     from vibcalc.lang import tables
 
-    from conftest import PROBLEMS
-
     fresh = Lark(tables.GRAMMAR.read_text(encoding="utf-8"), cache=False, **tables.OPTIONS)
-    lines = ["spring k between (0, 0) and P along -y length l0", "about x = -2^-3^2, theta = pi/2",
-             "kinetic m*(x'^2 + (r*theta')**2)/2 + P.x", "force F*cos(Omega*t) on x"]
+    lines = [
+        "spring k between (0, 0) and P along -y length l0",
+        "about x = -2^-3^2, theta = pi/2",
+        "kinetic m*(x'^2 + (r*theta')**2)/2 + P.x",
+        "force F*cos(Omega*t) on x",
+    ]
     for problem in PROBLEMS:
-        lines += [line.split("#")[0] for line in problem.read_text(encoding="utf-8").splitlines()
-                  if line.split("#")[0].strip() and not line.startswith("title")]
+        lines += [
+            line.split("#")[0]
+            for line in problem.read_text(encoding="utf-8").splitlines()
+            if line.split("#")[0].strip() and not line.startswith("title")
+        ]
     for line in lines:
         assert tables.parser().parse(line, start="start") == fresh.parse(line, start="start")
     for bad in ["mass m at", "spring 2k stretch x", "mass m at (x, y"]:
@@ -415,8 +444,12 @@ def test_no_pickle_and_no_cache_file_anywhere(tmp_path, monkeypatch):
         text = path.read_text(encoding="utf-8")
         assert not re.search(r"import pickle|pickle\.load|cache=True|cache=_", text), path.name
     # a fresh process that parses writes nothing in the cache or temporary directories
-    env = {"XDG_CACHE_HOME": str(tmp_path / "cache"), "HOME": str(tmp_path), "TMPDIR": str(tmp_path / "tmp"),
-           "PATH": "/usr/bin:/bin"}
+    env = {
+        "XDG_CACHE_HOME": str(tmp_path / "cache"),
+        "HOME": str(tmp_path),
+        "TMPDIR": str(tmp_path / "tmp"),
+        "PATH": "/usr/bin:/bin",
+    }
     (tmp_path / "tmp").mkdir()
     code = "from vibcalc.lang.build import load; load('coordinates: x\\nmass 1 at x\\nspring 1 stretch x\\n')"
     subprocess.run([sys.executable, "-c", code], env=env, check=True)
@@ -425,8 +458,12 @@ def test_no_pickle_and_no_cache_file_anywhere(tmp_path, monkeypatch):
 
 @pytest.mark.parametrize(
     "value, message",
-    [("1e300*1e300", "too large to compute with"), ("exp(1000)", "too large to compute with"),
-     ("log(-1)", r"not a real number \(I\*pi\)"), ("acos(2)", "not a real number")],
+    [
+        ("1e300*1e300", "too large to compute with"),
+        ("exp(1000)", "too large to compute with"),
+        ("log(-1)", r"not a real number \(I\*pi\)"),
+        ("acos(2)", "not a real number"),
+    ],
 )
 def test_parameter_values_must_be_real_and_representable(value, message):
     with pytest.raises(VibcalcError, match=message) as info:

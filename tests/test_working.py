@@ -6,7 +6,6 @@ import random
 
 import pytest
 import sympy as sp
-
 from conftest import PROBLEMS_DIR, load
 
 
@@ -14,6 +13,7 @@ def notes(analysis):
     from vibcalc.working import notes
 
     return notes(analysis)
+
 
 # damped, gyroscopic, constrained, symbolic: problems whose working has every kind of step
 NAMES = ["pulley", "spring-pendulum", "damped-oscillator", "bead-on-ellipse", "rotating-hoop", "double-pendulum"]
@@ -61,8 +61,10 @@ def test_any_order_of_reading_gives_the_same_working(name):
     reference = _fresh(name)
     expected = _shape(working(reference.mech, reference))
     expected_notes = notes(reference)
-    assert [s[0] for s in expected] == sorted((s[0] for s in expected), key=[
-        "constraints", "energies", "lagrange", "equilibrium", "linearization", "modes"].index)
+    assert [s[0] for s in expected] == sorted(
+        (s[0] for s in expected),
+        key=["constraints", "energies", "lagrange", "equilibrium", "linearization", "modes"].index,
+    )
     for seed in range(3):
         order = list(READS)
         random.Random(seed).shuffle(order)
@@ -78,7 +80,7 @@ def test_closed_forms_first_does_not_move_the_characteristic_equation():
     from vibcalc.working import working
 
     analysis = _fresh("double-pendulum")
-    analysis.closed_forms
+    _ = analysis.closed_forms
     titles = [s.title for s in working(analysis.mech, analysis)]
     assert titles.index("Mass matrix") < titles.index("Characteristic equation") < titles.index("Natural frequencies")
 
@@ -87,8 +89,10 @@ def test_a_refusing_stage_ends_the_working_there():
     from vibcalc import report
 
     # symbolic, damped, two degrees of freedom: no closed form, no numbers, so the modes refuse
-    text = ("coordinates: x1, x2\nparameters: m, k, c\nmass m at x1\nmass m at x2\n"
-            "spring k stretch x1\nspring k stretch x2 - x1\ndamper c rate x1'\n")
+    text = (
+        "coordinates: x1, x2\nparameters: m, k, c\nmass m at x1\nmass m at x2\n"
+        "spring k stretch x1\nspring k stretch x2 - x1\ndamper c rate x1'\n"
+    )
     result = report.derivation(load(text), show_steps=True)
     stages = [s.stage for s in result.steps]
     assert {"constraints", "energies", "lagrange", "equilibrium", "linearization"} <= set(stages)

@@ -13,7 +13,7 @@ import os
 import sys
 from dataclasses import dataclass
 from enum import Enum
-from typing import Annotated, Optional, TextIO
+from typing import Annotated, TextIO
 
 import typer
 
@@ -77,8 +77,11 @@ def _ascii_form(char: str) -> str:
         word = name.split()[-1].lower()
         return word.capitalize() if "CAPITAL" in name else word
     if name.startswith("BOX DRAWINGS"):
-        return "-" if "HORIZONTAL" in name and "VERTICAL" not in name else (
-            "|" if "VERTICAL" in name and "HORIZONTAL" not in name else "+")
+        return (
+            "-"
+            if "HORIZONTAL" in name and "VERTICAL" not in name
+            else ("|" if "VERTICAL" in name and "HORIZONTAL" not in name else "+")
+        )
     if name.startswith("SUPERSCRIPT"):
         return "^" + unicodedata.normalize("NFKD", char)
     decomposed = unicodedata.normalize("NFKD", char)
@@ -90,12 +93,34 @@ def _ascii_form(char: str) -> str:
 
 
 ASCII_FORMS = {
-    "\u2212": "-", "\u2013": "-", "\u2014": "--", "\u00b7": "*", "\u22c5": "*", "\u00d7": "x",
-    "\u221a": "sqrt", "\u2202": "d", "\u2248": "~", "\u2026": "...", "\u2264": "<=", "\u2265": ">=",
-    "\u2260": "!=", "\u2192": "->", "\u00b1": "+/-", "\u221e": "inf", "\u2211": "sum",
-    "\u0307": "'", "\u0308": "''",  # combining dots: time derivatives
-    "\u1d40": "^T", "\u2207": "grad", "\u2032": "'", "\u2033": "''",
-    "\u2018": "'", "\u2019": "'", "\u201c": '"', "\u201d": '"', "\u00a0": " ",
+    "\u2212": "-",
+    "\u2013": "-",
+    "\u2014": "--",
+    "\u00b7": "*",
+    "\u22c5": "*",
+    "\u00d7": "x",
+    "\u221a": "sqrt",
+    "\u2202": "d",
+    "\u2248": "~",
+    "\u2026": "...",
+    "\u2264": "<=",
+    "\u2265": ">=",
+    "\u2260": "!=",
+    "\u2192": "->",
+    "\u00b1": "+/-",
+    "\u221e": "inf",
+    "\u2211": "sum",
+    "\u0307": "'",
+    "\u0308": "''",  # combining dots: time derivatives
+    "\u1d40": "^T",
+    "\u2207": "grad",
+    "\u2032": "'",
+    "\u2033": "''",
+    "\u2018": "'",
+    "\u2019": "'",
+    "\u201c": '"',
+    "\u201d": '"',
+    "\u00a0": " ",
 }
 
 
@@ -144,9 +169,9 @@ class Environment:
     swap in a fake terminal: streams, TTY flags, colour and width.
     """
 
-    stdin: Optional[TextIO]
-    stdout: Optional[TextIO]
-    stderr: Optional[TextIO]
+    stdin: TextIO | None
+    stdout: TextIO | None
+    stderr: TextIO | None
     stdout_isatty: bool
     stderr_isatty: bool
     color: bool  # colour allowed at all (NO_COLOR, TERM=dumb, --no-color)
@@ -155,16 +180,25 @@ class Environment:
     system: bool = False  # the process's own streams (file descriptors 0, 1, 2)
 
     @classmethod
-    def from_system(cls, no_color: bool = False) -> "Environment":
+    def from_system(cls, no_color: bool = False) -> Environment:
         import shutil
 
         color = not (no_color or "NO_COLOR" in os.environ or os.environ.get("TERM") == "dumb")
         stdout_isatty = _isatty(sys.stdout)
         width = shutil.get_terminal_size((100, 24)).columns if stdout_isatty else 100
-        return cls(sys.stdin, sys.stdout, sys.stderr, stdout_isatty, _isatty(sys.stderr), color,
-                   _isatty(sys.stdin), width, system=True)
+        return cls(
+            sys.stdin,
+            sys.stdout,
+            sys.stderr,
+            stdout_isatty,
+            _isatty(sys.stderr),
+            color,
+            _isatty(sys.stdin),
+            width,
+            system=True,
+        )
 
-    def without_color(self) -> "Environment":
+    def without_color(self) -> Environment:
         from dataclasses import replace
 
         return replace(self, color=False)
@@ -223,22 +257,23 @@ def environment(no_color: bool = False) -> Environment:
 # ---- shared options ----------------------------------------------------------------------
 
 FilesArg = Annotated[
-    Optional[list[str]],
+    list[str] | None,
     typer.Argument(help="Problem files; '-' reads standard input.", show_default=False),
 ]
 FormatOpt = Annotated[
-    Optional[Format],
+    Format | None,
     typer.Option("--format", "-f", help="Output format [default: table on a terminal, plain otherwise]."),
 ]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Short for --format json (one object a line).")]
 SetOpt = Annotated[
-    Optional[list[str]],
+    list[str] | None,
     typer.Option("--set", "-s", help="Override a parameter's value: --set k=1200 (repeatable).", metavar="NAME=VALUE"),
 ]
 AboutOpt = Annotated[
-    Optional[list[str]],
-    typer.Option("--about", "-a", help="Start the equilibrium search here: --about theta=pi (repeatable).",
-                 metavar="COORD=VALUE"),
+    list[str] | None,
+    typer.Option(
+        "--about", "-a", help="Start the equilibrium search here: --about theta=pi (repeatable).", metavar="COORD=VALUE"
+    ),
 ]
 UnitOpt = Annotated[Unit, typer.Option("--unit", "-u", help="Frequency unit.")]
 QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="Only the numbers: one frequency a line.")]
@@ -256,9 +291,13 @@ def _timeout(value: float) -> float:
 
 TimeoutOpt = Annotated[
     float,
-    typer.Option("--timeout", metavar="SECONDS", callback=_timeout,
-                 help="The run's deadline: symbolic work that passes its share goes on numerically, and a "
-                      "run that cannot finish in time stops with an error saying which step was too big."),
+    typer.Option(
+        "--timeout",
+        metavar="SECONDS",
+        callback=_timeout,
+        help="The run's deadline: symbolic work that passes its share goes on numerically, and a "
+        "run that cannot finish in time stops with an error saying which step was too big.",
+    ),
 ]
 
 
@@ -303,8 +342,10 @@ def _read(env: Environment, name: str) -> str:
         if env.stdin is None:
             raise VibcalcError("standard input is closed", hint="give a problem file", source=where)
         if env.stdin_isatty:
-            env.say("vibcalc: reading a problem from standard input; end it with Ctrl-D "
-                    "(or give a file: vibcalc examples lists some)")
+            env.say(
+                "vibcalc: reading a problem from standard input; end it with Ctrl-D "
+                "(or give a file: vibcalc examples lists some)"
+            )
         try:
             # the bytes, decoded as UTF-8 like a file: not in the locale's or
             # PYTHONIOENCODING's encoding, which is for the terminal
@@ -315,8 +356,7 @@ def _read(env: Environment, name: str) -> str:
         with open(name, "rb") as handle:
             return read_bounded(handle, name)
     except FileNotFoundError:
-        raise VibcalcError("no such file", hint="'vibcalc examples' lists the bundled problems",
-                           source=where) from None
+        raise VibcalcError("no such file", hint="'vibcalc examples' lists the bundled problems", source=where) from None
     except IsADirectoryError:
         raise VibcalcError("is a directory, not a problem file", source=where) from None
     except OSError as exc:
@@ -387,8 +427,9 @@ def run(job: Job, env: Environment | None = None) -> int:
         except Exception as exc:  # a bug in vibcalc, not in the input
             if job.debug:
                 raise
-            env.say(f"{shown}: internal error: {type(exc).__name__}: {exc}\n"
-                    "  hint: run again with --debug for a traceback")
+            env.say(
+                f"{shown}: internal error: {type(exc).__name__}: {exc}\n  hint: run again with --debug for a traceback"
+            )
             failed = True
             continue
         if fmt == Format.table and len(files) > 1 and index > 0:
@@ -460,8 +501,9 @@ def check(
     debug: DebugOpt = False,
 ) -> None:
     """Validate a problem file and summarise it: coordinates, parameters, elements, DOF."""
-    _finish(Job("check", files or [], fmt, as_json, sets=sets, quiet=quiet, no_color=no_color, debug=debug,
-                timeout=timeout))
+    _finish(
+        Job("check", files or [], fmt, as_json, sets=sets, quiet=quiet, no_color=no_color, debug=debug, timeout=timeout)
+    )
 
 
 def _modal_command(name: str, summary: str, examples: list[str]) -> None:
@@ -489,8 +531,11 @@ def _modal_command(name: str, summary: str, examples: list[str]) -> None:
 _modal_command(
     "freq",
     "Natural frequencies about the equilibrium: closed form where one exists, numbers always.",
-    ["vibcalc freq problems/pulley.txt", "vibcalc freq problems/pulley.txt --set k=1200 -q",
-     "vibcalc freq problems/*.txt --json | jq .modes[0].omega_rad_s"],
+    [
+        "vibcalc freq problems/pulley.txt",
+        "vibcalc freq problems/pulley.txt --set k=1200 -q",
+        "vibcalc freq problems/*.txt --json | jq .modes[0].omega_rad_s",
+    ],
 )
 _modal_command(
     "modes",
@@ -520,8 +565,9 @@ def derive(
 
     With no FILE, reads the problem from standard input.
     """
-    _finish(Job("derive", files or [], fmt, as_json, sets, about, unit, False, no_color, debug, show_steps,
-                timeout=timeout))
+    _finish(
+        Job("derive", files or [], fmt, as_json, sets, about, unit, False, no_color, debug, show_steps, timeout=timeout)
+    )
 
 
 MIN_PERIODS, MAX_PERIODS = 2.0, 200.0
@@ -559,14 +605,26 @@ def verify(
     files: FilesArg = None,
     sets: SetOpt = None,
     about: AboutOpt = None,
-    amplitude: Annotated[float, typer.Option(callback=_amplitude, help="Initial displacement along each mode, "
-                                             "relative to the system's size (or in radians for angles); above 0.")
-                         ] = 1e-3,
-    periods: Annotated[float, typer.Option(callback=_periods, help=f"How many periods of each mode to simulate, "
-                                           f"{MIN_PERIODS:g} to {MAX_PERIODS:g}: the frequency is timed between "
-                                           "zero crossings, and more periods cost run time, not accuracy.")] = 20.0,
-    tolerance: Annotated[float, typer.Option(callback=_tolerance, help="Largest relative error that passes, "
-                                             "above 0 and below 1.")] = 1e-3,
+    amplitude: Annotated[
+        float,
+        typer.Option(
+            callback=_amplitude,
+            help="Initial displacement along each mode, "
+            "relative to the system's size (or in radians for angles); above 0.",
+        ),
+    ] = 1e-3,
+    periods: Annotated[
+        float,
+        typer.Option(
+            callback=_periods,
+            help=f"How many periods of each mode to simulate, "
+            f"{MIN_PERIODS:g} to {MAX_PERIODS:g}: the frequency is timed between "
+            "zero crossings, and more periods cost run time, not accuracy.",
+        ),
+    ] = 20.0,
+    tolerance: Annotated[
+        float, typer.Option(callback=_tolerance, help="Largest relative error that passes, above 0 and below 1.")
+    ] = 1e-3,
     fmt: FormatOpt = None,
     as_json: JsonOpt = False,
     timeout: TimeoutOpt = 60.0,
@@ -577,8 +635,7 @@ def verify(
 
     Exits 1 if any mode's simulated frequency (or damping) disagrees beyond the tolerance.
     """
-    job = Job("verify", files or [], fmt, as_json, sets, about, Unit.rad_s, False, no_color, debug,
-              timeout=timeout)
+    job = Job("verify", files or [], fmt, as_json, sets, about, Unit.rad_s, False, no_color, debug, timeout=timeout)
     job.verify_options = {"amplitude": amplitude, "periods": periods, "tolerance": tolerance}
     _finish(job)
 
@@ -587,7 +644,7 @@ def verify(
     epilog="\b\nExamples:\n  vibcalc examples\n  vibcalc examples pulley > my.txt",
 )
 def examples(
-    name: Annotated[Optional[str], typer.Argument(help="A bundled problem to print.", show_default=False)] = None,
+    name: Annotated[str | None, typer.Argument(help="A bundled problem to print.", show_default=False)] = None,
 ) -> None:
     """List the bundled example problems, or print one to start from."""
     from vibcalc.examples import bundled, find
@@ -597,20 +654,23 @@ def examples(
         rows = bundled()
         width = max((len(p.stem) for p, _ in rows), default=0)
         _writing(env, lambda: env.write("".join(f"{path.stem:<{width}}  {title}\n" for path, title in rows)))
+        return
     path = find(name)
     if path is None:
         import difflib
 
         names = [p.stem for p, _ in bundled()]
         close = difflib.get_close_matches(name, names, n=1, cutoff=0.4)
-        env.say(f"error: no bundled problem '{name}'" + (f"\n  hint: did you mean '{close[0]}'?" if close else
-                "\n  hint: 'vibcalc examples' lists them"))
+        env.say(
+            f"error: no bundled problem '{name}'"
+            + (f"\n  hint: did you mean '{close[0]}'?" if close else "\n  hint: 'vibcalc examples' lists them")
+        )
         raise typer.Exit(ExitCode.PROBLEM)
     _writing(env, lambda: env.write(path.read_text(encoding="utf-8")))
 
 
 class Topic(str, Enum):
-    format = "format"
+    language = "format"  # not `format`: that name is str.format
     json = "json"
 
 

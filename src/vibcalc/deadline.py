@@ -42,8 +42,9 @@ import pickle
 import signal
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 DEFAULT_SECONDS = 60.0  # the whole run
 
@@ -120,8 +121,12 @@ class Deadline:
     True
     """
 
-    def __init__(self, seconds: float = DEFAULT_SECONDS, shares: Shares | None = None,
-                 clock: Callable[[], float] = time.monotonic):
+    def __init__(
+        self,
+        seconds: float = DEFAULT_SECONDS,
+        shares: Shares | None = None,
+        clock: Callable[[], float] = time.monotonic,
+    ):
         self.seconds = seconds
         self.shares = shares or Shares()
         self._clock = clock

@@ -12,7 +12,7 @@ positive symbols.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Union
+from typing import Any
 
 from vibcalc.errors import ProblemWarning, Source, Span
 
@@ -31,7 +31,7 @@ class Vec:
         return len(self.components) or None
 
 
-Position = Union[Vec, Expr]  # a point, or a scalar position along one line
+Position = Vec | Expr  # a point, or a scalar position along one line
 
 
 @dataclass

@@ -26,8 +26,14 @@ def delayed_spinner(stream, message: str):
     # redirect_stdout=False: rich would otherwise swap sys.stdout for a proxy with
     # no encoding while the spinner runs, and sympy, imported meanwhile, would
     # then turn its Unicode pretty printing off for the whole run.
-    live = Live(Spinner("dots", text=message), console=console, transient=True,
-                redirect_stdout=False, redirect_stderr=False, refresh_per_second=12.5)
+    live = Live(
+        Spinner("dots", text=message),
+        console=console,
+        transient=True,
+        redirect_stdout=False,
+        redirect_stderr=False,
+        refresh_per_second=12.5,
+    )
     started = threading.Event()
     lock = threading.Lock()
     done = False

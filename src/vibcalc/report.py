@@ -10,8 +10,9 @@ or the ``deadline`` given), passed down to every stage.
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Callable, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from vibcalc import model as m
 from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
@@ -170,9 +171,14 @@ def _fill_analysis(report: Report, analysis: Analysis) -> None:
 ANALYSIS_STAGES = ("constraints", "equilibrium", "linearization", "modes")
 
 
-def frequencies(problem: m.Problem, about: dict | None = None, command: str = "freq",
-                show_steps: bool = False, timeout: float = DEFAULT_SECONDS,
-                deadline: Deadline | None = None) -> Report:
+def frequencies(
+    problem: m.Problem,
+    about: dict | None = None,
+    command: str = "freq",
+    show_steps: bool = False,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> Report:
     """Equilibrium, M/C/K there and the natural frequencies — no equations of motion.
 
     The working is built only with ``show_steps``. ``timeout`` is the run's
@@ -186,9 +192,14 @@ def frequencies(problem: m.Problem, about: dict | None = None, command: str = "f
 
 
 @_one_run
-def analysed(problem: m.Problem, about: dict | None = None, command: str = "freq",
-             show_steps: bool = False, timeout: float = DEFAULT_SECONDS,
-             deadline: Deadline | None = None) -> tuple[Report, Analysis]:
+def analysed(
+    problem: m.Problem,
+    about: dict | None = None,
+    command: str = "freq",
+    show_steps: bool = False,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> tuple[Report, Analysis]:
     """:func:`frequencies`' report together with the analysis behind it, for
     callers (verify) that go on to use the same mechanics."""
     from vibcalc.working import working
@@ -202,15 +213,21 @@ def analysed(problem: m.Problem, about: dict | None = None, command: str = "freq
     return report, analysis
 
 
-def mode_shapes(problem: m.Problem, about: dict | None = None, timeout: float = DEFAULT_SECONDS,
-                deadline: Deadline | None = None) -> Report:
+def mode_shapes(
+    problem: m.Problem, about: dict | None = None, timeout: float = DEFAULT_SECONDS, deadline: Deadline | None = None
+) -> Report:
     """Like :func:`frequencies`; the renderers add the mode shapes."""
     return frequencies(problem, about, command="modes", timeout=timeout, deadline=deadline)
 
 
 @_one_run
-def derivation(problem: m.Problem, about: dict | None = None, show_steps: bool = False,
-               timeout: float = DEFAULT_SECONDS, deadline: Deadline | None = None) -> Report:
+def derivation(
+    problem: m.Problem,
+    about: dict | None = None,
+    show_steps: bool = False,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> Report:
     """Lagrange's equations; with ``show_steps`` the whole working to the frequencies.
 
     >>> from vibcalc.lang.build import load

@@ -14,8 +14,9 @@ and Baumgarte stabilisation.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 import sympy as sp
 
@@ -98,8 +99,11 @@ def build_simulation(mech: Mechanics) -> Simulation:
         for g in gs:
             gradient = [g.diff(qi) for qi in q]
             g_dot = sum(gr * vi for gr, vi in zip(gradient, v)) + g.diff(t)
-            g_ddot = sum(g_dot.diff(qi) * vi for qi, vi in zip(q, v)) + sum(
-                gr * ai for gr, ai in zip(gradient, a)) + g_dot.diff(t)
+            g_ddot = (
+                sum(g_dot.diff(qi) * vi for qi, vi in zip(q, v))
+                + sum(gr * ai for gr, ai in zip(gradient, a))
+                + g_dot.diff(t)
+            )
             rows.append(g_ddot + 2 * BAUMGARTE * g_dot + BAUMGARTE**2 * g)
         constraint_fn = sp.lambdify([q], gs, modules="numpy")
         jacobian_fn = sp.lambdify([q], sp.Matrix(gs).jacobian(q), modules="numpy")
@@ -120,8 +124,9 @@ def build_simulation(mech: Mechanics) -> Simulation:
 
     def rhs(time, y):
         qs, vs = y[:n], y[n:]
-        solution = np.linalg.solve(np.asarray(A_fn(time, qs, vs), dtype=float),
-                                   np.asarray(b_fn(time, qs, vs), dtype=float).ravel())
+        solution = np.linalg.solve(
+            np.asarray(A_fn(time, qs, vs), dtype=float), np.asarray(b_fn(time, qs, vs), dtype=float).ravel()
+        )
         return np.concatenate([vs, solution[:n]])
 
     return Simulation(n, rhs, constraint_fn, jacobian_fn)
@@ -185,14 +190,23 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
     k = int(np.argmax(np.abs(state[:n])))
 
     if mode.kind == "overdamped":
-        return ModeCheck(mode.index, mode.kind, "omega_n", mode.omega, None, None,
-                         detail="overdamped: no oscillation to time")
+        return ModeCheck(
+            mode.index, mode.kind, "omega_n", mode.omega, None, None, detail="overdamped: no oscillation to time"
+        )
     if mode.kind == "rigid-body":
         t_end = 1.0
         solution = solve_ivp(sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-10, atol=1e-13)
         drift = float(np.max(np.abs(solution.y[:n] - q0[:, None]))) / amplitude
-        return ModeCheck(mode.index, mode.kind, "rest", 0.0, drift, drift, passed=drift <= tolerance,
-                         detail="released at rest along the mode, it should stay put")
+        return ModeCheck(
+            mode.index,
+            mode.kind,
+            "rest",
+            0.0,
+            drift,
+            drift,
+            passed=drift <= tolerance,
+            detail="released at rest along the mode, it should stay put",
+        )
     if mode.kind == "unstable":
         sigma = mode.growth_rate
         t_end = math.log(1e3) / sigma  # grow by a thousand, still small
@@ -209,20 +223,44 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
     period = 2 * math.pi / omega_d
     t_end = periods * period
     samples = int(periods * 64) + 1
-    solution = solve_ivp(sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-11, atol=1e-14 * max(1.0, amplitude),
-                         dense_output=True)
+    solution = solve_ivp(
+        sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-11, atol=1e-14 * max(1.0, amplitude), dense_output=True
+    )
     if solution.status != 0:
-        return ModeCheck(mode.index, mode.kind, "omega_d", omega_d, None, None, passed=False,
-                         detail=f"the integration failed: {solution.message}")
+        return ModeCheck(
+            mode.index,
+            mode.kind,
+            "omega_d",
+            omega_d,
+            None,
+            None,
+            passed=False,
+            detail=f"the integration failed: {solution.message}",
+        )
     crossings = _crossings(solution, k, q_eq[k], t_end, samples)
     if len(crossings) < 3:
-        return ModeCheck(mode.index, mode.kind, "omega_d", omega_d, None, None, passed=False,
-                         detail="the simulated motion does not oscillate about the equilibrium")
+        return ModeCheck(
+            mode.index,
+            mode.kind,
+            "omega_d",
+            omega_d,
+            None,
+            None,
+            passed=False,
+            detail="the simulated motion does not oscillate about the equilibrium",
+        )
     simulated_period = (crossings[-1] - crossings[0]) / (len(crossings) - 1)
     simulated = 2 * math.pi / simulated_period
     error = abs(simulated - omega_d) / omega_d
-    check = ModeCheck(mode.index, mode.kind, "omega_d" if mode.zeta else "omega_n", omega_d, simulated, error,
-                      passed=error <= tolerance)
+    check = ModeCheck(
+        mode.index,
+        mode.kind,
+        "omega_d" if mode.zeta else "omega_n",
+        omega_d,
+        simulated,
+        error,
+        passed=error <= tolerance,
+    )
     if mode.zeta:
         peaks = [p for p in _peaks(solution, k, n, q_eq[k], t_end, samples) if p > 0]
         if len(peaks) >= 2:
@@ -235,9 +273,14 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
     return check
 
 
-def verification(problem: m.Problem, amplitude: float = 1e-3, periods: float = 20.0,
-                 tolerance: float = 1e-3, timeout: float = DEFAULT_SECONDS,
-                 deadline: Deadline | None = None) -> Report:
+def verification(
+    problem: m.Problem,
+    amplitude: float = 1e-3,
+    periods: float = 20.0,
+    tolerance: float = 1e-3,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> Report:
     """Predicted modes and a simulation of each; ``report.passed`` says if all agree.
 
     ``timeout`` (or a ``deadline``) bounds the symbolic analysis; the simulation is numbers only."""

@@ -10,7 +10,8 @@ working there: the steps before it stay.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Callable, Iterable
+from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
@@ -35,25 +36,30 @@ def constraint_steps(problem: m.Problem, reduction: Reduction) -> list[Step]:
     n, mm = len(problem.coordinates), len(problem.constraints)
     names = ", ".join(c.name for c in problem.coordinates)
     s = reduction.degrees_of_freedom
-    steps = [Step(
-        "Coordinates and constraints",
-        [sp.Eq(c.lhs, c.rhs) for c in problem.constraints],
-        f"n = {n} {_plural(n, 'coordinate')} ({names}), m = {mm} holonomic {_plural(mm, 'constraint')}: "
-        f"s = n − m = {s} {_plural(s, 'degree')} of freedom",
-        "constraints",
-    )]
-    if reduction.eliminated:
-        steps.append(Step(
-            "Eliminated by substitution",
-            [sp.Eq(k, v) for k, v in reduction.eliminated.items()],
-            "each explicit constraint removes its dependent coordinate",
+    steps = [
+        Step(
+            "Coordinates and constraints",
+            [sp.Eq(c.lhs, c.rhs) for c in problem.constraints],
+            f"n = {n} {_plural(n, 'coordinate')} ({names}), m = {mm} holonomic {_plural(mm, 'constraint')}: "
+            f"s = n − m = {s} {_plural(s, 'degree')} of freedom",
             "constraints",
-        ))
+        )
+    ]
+    if reduction.eliminated:
+        steps.append(
+            Step(
+                "Eliminated by substitution",
+                [sp.Eq(k, v) for k, v in reduction.eliminated.items()],
+                "each explicit constraint removes its dependent coordinate",
+                "constraints",
+            )
+        )
     explanation = "generalized coordinates: " + ", ".join(c.name for c in reduction.generalized)
     if reduction.implicit:
         explanation += f"; {len(reduction.implicit)} implicit constraint(s) kept with Lagrange multipliers"
-    steps.append(Step("Generalized coordinates", [sp.Symbol(c.name) for c in reduction.generalized],
-                      explanation, "constraints"))
+    steps.append(
+        Step("Generalized coordinates", [sp.Symbol(c.name) for c in reduction.generalized], explanation, "constraints")
+    )
     return steps
 
 
@@ -61,21 +67,34 @@ def energy_steps(energies: Energies, coordinates: Iterable[str]) -> list[Step]:
     """T, V, D (if any), Q (if any) and L = T − V."""
     T, V, D = sp.Symbol("T"), sp.Symbol("V"), sp.Symbol("D")
     steps = [
-        Step("Kinetic energy", sp.Eq(T, energies.kinetic_energy),
-             "T = Σ m/2 |v|² + Σ I/2 φ'² (+ terms written out)", "energies"),
-        Step("Potential energy", sp.Eq(V, energies.potential_energy),
-             "gravity, springs, torsion springs, cables and written-out terms", "energies"),
+        Step(
+            "Kinetic energy",
+            sp.Eq(T, energies.kinetic_energy),
+            "T = Σ m/2 |v|² + Σ I/2 φ'² (+ terms written out)",
+            "energies",
+        ),
+        Step(
+            "Potential energy",
+            sp.Eq(V, energies.potential_energy),
+            "gravity, springs, torsion springs, cables and written-out terms",
+            "energies",
+        ),
     ]
     if energies.dissipation != 0:
-        steps.append(Step("Rayleigh dissipation function", sp.Eq(D, energies.dissipation_tidied),
-                          "D = Σ c/2 (rate)²", "energies"))
+        steps.append(
+            Step(
+                "Rayleigh dissipation function", sp.Eq(D, energies.dissipation_tidied), "D = Σ c/2 (rate)²", "energies"
+            )
+        )
     if any(f != 0 for f in energies.generalized_forces):
-        steps.append(Step(
-            "Generalized forces",
-            [sp.Eq(sp.Symbol(f"Q_{name}"), f) for name, f in zip(coordinates, energies.generalized_forces)],
-            "Q_i = Σ F ∂x/∂q_i (virtual work of the non-conservative forces)",
-            "energies",
-        ))
+        steps.append(
+            Step(
+                "Generalized forces",
+                [sp.Eq(sp.Symbol(f"Q_{name}"), f) for name, f in zip(coordinates, energies.generalized_forces)],
+                "Q_i = Σ F ∂x/∂q_i (virtual work of the non-conservative forces)",
+                "energies",
+            )
+        )
     steps.append(Step("Lagrangian", sp.Eq(sp.Symbol("L"), energies.lagrangian), "L = T − V", "energies"))
     return steps
 
@@ -90,23 +109,28 @@ def lagrange_steps(lagrange: LagrangesEquations) -> list[Step]:
     steps = []
     for e in lagrange.per_coordinate:
         name = e.coordinate
-        steps.append(Step(
-            f"Lagrange's equation for {name}",
-            [
-                _labelled(partial("L", name, velocity=True), e.dL_dqdot),
-                _labelled(partial("L", name, velocity=True, time_derivative=True), e.ddt_dL_dqdot),
-                _labelled(partial("L", name), e.dL_dq),
-            ],
-            f"for the generalized coordinate {name}",
+        steps.append(
+            Step(
+                f"Lagrange's equation for {name}",
+                [
+                    _labelled(partial("L", name, velocity=True), e.dL_dqdot),
+                    _labelled(partial("L", name, velocity=True, time_derivative=True), e.ddt_dL_dqdot),
+                    _labelled(partial("L", name), e.dL_dq),
+                ],
+                f"for the generalized coordinate {name}",
+                "lagrange",
+            )
+        )
+    steps.append(
+        Step(
+            "Lagrange's equations",
+            lagrange.equations,
+            "d/dt(∂L/∂q') − ∂L/∂q + ∂D/∂q' = Q"
+            + (" + λ ∂g/∂q" if lagrange.multipliers else "")
+            + ", in full nonlinear form",
             "lagrange",
-        ))
-    steps.append(Step(
-        "Lagrange's equations",
-        lagrange.equations,
-        "d/dt(∂L/∂q') − ∂L/∂q + ∂D/∂q' = Q" + (" + λ ∂g/∂q" if lagrange.multipliers else "")
-        + ", in full nonlinear form",
-        "lagrange",
-    ))
+        )
+    )
     return steps
 
 
@@ -115,44 +139,68 @@ def equilibrium_steps(forms: StaticForms, search: EquilibriumSearch, tidy_with: 
     V = sp.Symbol("V_eff") if forms.T0 != 0 else sp.Symbol("V")
     statics = [_labelled(partial(str(V), str(q)), tidy_with(g)) for q, g in zip(forms.q, forms.gradient)]
     statics += [sp.Eq(g, 0) for g in forms.constraint_functions]
-    steps = [Step(
-        "Static equations",
-        statics,
-        "the equilibrium makes the effective potential stationary"
-        + (" (V_eff = V − T₀, T₀ the velocity-free part of T)" if str(V) == "V_eff" else "")
-        + (" on the constraints" if forms.lam else ""),
-        "equilibrium",
-    )]
+    steps = [
+        Step(
+            "Static equations",
+            statics,
+            "the equilibrium makes the effective potential stationary"
+            + (" (V_eff = V − T₀, T₀ the velocity-free part of T)" if str(V) == "V_eff" else "")
+            + (" on the constraints" if forms.lam else ""),
+            "equilibrium",
+        )
+    ]
     formulas = [[sp.Eq(q, v) for q, v in eq.values.items()] for eq in search.equilibria]
-    explanation = "; ".join(f"{i + 1}: {eq.stability}{' (analysed)' if eq.chosen else ''}"
-                            for i, eq in enumerate(search.equilibria))
+    explanation = "; ".join(
+        f"{i + 1}: {eq.stability}{' (analysed)' if eq.chosen else ''}" for i, eq in enumerate(search.equilibria)
+    )
     steps.append(Step("Equilibria", formulas, explanation, "equilibrium"))
     if search.deflections:
-        steps.append(Step(
-            "Static deflection",
-            [Labelled(f"stretch of '{text}'", value) for text, value in search.deflections],
-            "how far each spring is stretched at the equilibrium",
-            "equilibrium",
-        ))
+        steps.append(
+            Step(
+                "Static deflection",
+                [Labelled(f"stretch of '{text}'", value) for text, value in search.deflections],
+                "how far each spring is stretched at the equilibrium",
+                "equilibrium",
+            )
+        )
     return steps
 
 
 def linearization_steps(lin: Linearization) -> list[Step]:
     """M and K, and C and G where they are not zero."""
     steps = [
-        Step("Mass matrix", sp.Eq(sp.Symbol("M"), lin.mass_matrix, evaluate=False),
-             "M = Σ m JᵀJ + Σ I ∇φ∇φᵀ at the equilibrium (J: Jacobian of each position)"
-             + (", on the constraint's tangent space" if lin.tangent_basis is not None else ""), "linearization"),
-        Step("Stiffness matrix", sp.Eq(sp.Symbol("K"), lin.stiffness_matrix, evaluate=False),
-             "K = ∂²V_eff/∂q∂q at the equilibrium" + (" (+ λ ∂²g/∂q∂q)" if lin.with_multipliers else ""),
-             "linearization"),
+        Step(
+            "Mass matrix",
+            sp.Eq(sp.Symbol("M"), lin.mass_matrix, evaluate=False),
+            "M = Σ m JᵀJ + Σ I ∇φ∇φᵀ at the equilibrium (J: Jacobian of each position)"
+            + (", on the constraint's tangent space" if lin.tangent_basis is not None else ""),
+            "linearization",
+        ),
+        Step(
+            "Stiffness matrix",
+            sp.Eq(sp.Symbol("K"), lin.stiffness_matrix, evaluate=False),
+            "K = ∂²V_eff/∂q∂q at the equilibrium" + (" (+ λ ∂²g/∂q∂q)" if lin.with_multipliers else ""),
+            "linearization",
+        ),
     ]
     if lin.damping_matrix != sp.zeros(*lin.damping_matrix.shape):
-        steps.append(Step("Damping matrix", sp.Eq(sp.Symbol("C"), lin.damping_matrix, evaluate=False),
-                          "C = ∂²D/∂q'∂q' at the equilibrium", "linearization"))
+        steps.append(
+            Step(
+                "Damping matrix",
+                sp.Eq(sp.Symbol("C"), lin.damping_matrix, evaluate=False),
+                "C = ∂²D/∂q'∂q' at the equilibrium",
+                "linearization",
+            )
+        )
     if lin.gyroscopic_matrix != sp.zeros(*lin.gyroscopic_matrix.shape):
-        steps.append(Step("Gyroscopic matrix", sp.Eq(sp.Symbol("G"), lin.gyroscopic_matrix, evaluate=False),
-                          "from the terms of T linear in the velocities", "linearization"))
+        steps.append(
+            Step(
+                "Gyroscopic matrix",
+                sp.Eq(sp.Symbol("G"), lin.gyroscopic_matrix, evaluate=False),
+                "from the terms of T linear in the velocities",
+                "linearization",
+            )
+        )
     return steps
 
 
@@ -182,8 +230,14 @@ def frequency_steps(modes: Iterable[Mode]) -> list[Step]:
             words.append(f"mode {mode.index} is a rigid-body mode (ω = 0): the system moves freely along it")
         elif mode.kind == "unstable":
             words.append(f"mode {mode.index} is unstable (ω² < 0): small motions grow")
-    return [Step("Natural frequencies", formulas,
-                 "; ".join(words) or "ω = √(ω²) for each root of the characteristic equation", "modes")]
+    return [
+        Step(
+            "Natural frequencies",
+            formulas,
+            "; ".join(words) or "ω = √(ω²) for each root of the characteristic equation",
+            "modes",
+        )
+    ]
 
 
 # ---- the notes under the answers ---------------------------------------------------------------
@@ -195,8 +249,10 @@ def notes(analysis: Analysis) -> list[str]:
 
     out = []
     if analysis.has("forms") and analysis.forms.excitation:
-        out.append("time-dependent forces are excitation: they do not change the natural "
-                   "frequencies and are left out of the free-vibration analysis")
+        out.append(
+            "time-dependent forces are excitation: they do not change the natural "
+            "frequencies and are left out of the free-vibration analysis"
+        )
     if analysis.has("search"):
         search = analysis.search
         if search.symbolic_failure:
@@ -204,8 +260,9 @@ def notes(analysis: Analysis) -> list[str]:
             if search.symbolic_failure == TIMED_OUT:
                 out.append(f"the symbolic search for every equilibrium ran out of time; one was found {how}")
             else:
-                out.append(f"the symbolic search for every equilibrium failed ({search.symbolic_failure}); "
-                           f"one was found {how}")
+                out.append(
+                    f"the symbolic search for every equilibrium failed ({search.symbolic_failure}); one was found {how}"
+                )
         if search.none_stable:
             out.append("no stable equilibrium was found; the one analysed is unstable")
     if analysis.has("closed_forms"):
@@ -213,8 +270,10 @@ def notes(analysis: Analysis) -> list[str]:
         if closed.polynomial_failure == TIMED_OUT:
             out.append("the characteristic polynomial took too long; frequencies are numeric")
         elif closed.polynomial_failure:
-            out.append(f"the characteristic polynomial could not be formed ({closed.polynomial_failure}); "
-                       "frequencies are numeric")
+            out.append(
+                f"the characteristic polynomial could not be formed ({closed.polynomial_failure}); "
+                "frequencies are numeric"
+            )
         if closed.no_closed_roots:
             out.append("the characteristic equation has no closed-form roots; frequencies are numeric")
     return out
@@ -235,8 +294,12 @@ ORDER: tuple[tuple[str, Builder], ...] = (
     ("constraints", lambda mech, a: constraint_steps(mech.problem, mech.reduction)),
     ("energies", lambda mech, a: energy_steps(mech.energies, [q.func.__name__ for q in mech.q])),
     ("lagrange", lambda mech, a: lagrange_steps(mech.lagrange)),
-    ("equilibrium", lambda mech, a: equilibrium_steps(
-        _analysis(a).forms, _analysis(a).search, lambda g: tidy(g, _analysis(a).deadline))),
+    (
+        "equilibrium",
+        lambda mech, a: equilibrium_steps(
+            _analysis(a).forms, _analysis(a).search, lambda g: tidy(g, _analysis(a).deadline)
+        ),
+    ),
     ("linearization", lambda mech, a: linearization_steps(_analysis(a).linearization)),
     ("modes", lambda mech, a: characteristic_steps(_analysis(a).closed_forms)),
     ("modes", lambda mech, a: frequency_steps(_analysis(a).modes)),

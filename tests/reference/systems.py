@@ -11,10 +11,10 @@ import math
 
 import numpy as np
 
-
 # --------------------------------------------------------------------------
 # linear algebra shared by every system
 # --------------------------------------------------------------------------
+
 
 def state_space_eigenvalues(M, C, K):
     """Eigenvalues s of M q'' + C q' + K q = 0 (K may be non-symmetric).
@@ -26,8 +26,7 @@ def state_space_eigenvalues(M, C, K):
     n = M.shape[0]
     C = np.zeros((n, n)) if C is None else np.asarray(C, dtype=float)
     K = np.asarray(K, dtype=float)
-    A = np.block([[np.zeros((n, n)), np.eye(n)],
-                  [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
     return np.linalg.eigvals(A)
 
 
@@ -49,6 +48,7 @@ def modal_summary(s):
 # --------------------------------------------------------------------------
 # item 1 and capability 9: constant horizontal force on a pendulum
 # --------------------------------------------------------------------------
+
 
 def pendulum_horizontal_force(m=1.0, l=1.0, g=9.81, F=5.0):
     """(theta0, omega) of a pendulum pushed by a constant horizontal force F.
@@ -74,7 +74,11 @@ def pendulum_horizontal_force(m=1.0, l=1.0, g=9.81, F=5.0):
     lm = me.LagrangesMethod(L, [th], forcelist=[(P, F * N.x)], frame=N)
     lm.form_lagranges_equations()
     # static equation: the EOM with theta' = theta'' = 0
-    static = lm.eom[0].subs([(th.diff(me.dynamicsymbols._t, 2), 0), (th.diff(me.dynamicsymbols._t), 0)]).subs(th, sp.Symbol("x"))
+    static = (
+        lm.eom[0]
+        .subs([(th.diff(me.dynamicsymbols._t, 2), 0), (th.diff(me.dynamicsymbols._t), 0)])
+        .subs(th, sp.Symbol("x"))
+    )
     x = sp.Symbol("x")
     theta0 = float(sp.nsolve(static, x, math.atan2(F, m * g)))
     Mlin = lm.mass_matrix[0, 0].subs(th, theta0)
@@ -122,6 +126,7 @@ def pendulum_constant_moment(m=1.0, l=1.0, g=9.81, M0=3.0):
 # item 2: Ziegler's follower-force double pendulum
 # --------------------------------------------------------------------------
 
+
 def ziegler_matrices(P=None, m=None, l=None, k=None):
     """Linearized (M, K) of Ziegler's double pendulum about the upright position.
 
@@ -149,13 +154,13 @@ def ziegler_matrices(P=None, m=None, l=None, k=None):
     pa.potential_energy = k_ / 2 * q1**2
     pb.potential_energy = k_ / 2 * (q2 - q1) ** 2
     direction = -(B.pos_from(A)) / l_  # from the tip towards the middle joint
-    lm = me.LagrangesMethod(me.Lagrangian(N, pa, pb), [q1, q2],
-                            forcelist=[(B, P_ * direction)], frame=N)
+    lm = me.LagrangesMethod(me.Lagrangian(N, pa, pb), [q1, q2], forcelist=[(B, P_ * direction)], frame=N)
     lm.form_lagranges_equations()
     tt = me.dynamicsymbols._t
     op = {q1: 0, q2: 0, q1.diff(tt): 0, q2.diff(tt): 0, q1.diff(tt, 2): 0, q2.diff(tt, 2): 0}
-    A_lin, _, _ = lm.linearize(q_ind=[q1, q2], qd_ind=[q1.diff(tt), q2.diff(tt)],
-                               op_point=op, A_and_B=True, simplify=True)
+    A_lin, _, _ = lm.linearize(
+        q_ind=[q1, q2], qd_ind=[q1.diff(tt), q2.diff(tt)], op_point=op, A_and_B=True, simplify=True
+    )
     # x' = A_lin x with x = (q, q'), so q'' = A_lin[2:, :2] q and K = -M A_lin[2:, :2]
     Mq = lm.mass_matrix.subs(op)
     Kq = -Mq * A_lin[2:, :2]
@@ -191,6 +196,7 @@ def ziegler_flutter_onset():
 # --------------------------------------------------------------------------
 # item 3: asymmetric shaft with stationary dampers
 # --------------------------------------------------------------------------
+
 
 def shaft_stationary_dampers(m=1.0, kx=4.0, ky=1.0, c=0.2, Omega=0.5):
     """(M, C, K) in the turning frame and the state-space eigenvalues.
@@ -234,6 +240,7 @@ def shaft_stationary_dampers(m=1.0, kx=4.0, ky=1.0, c=0.2, Omega=0.5):
 # --------------------------------------------------------------------------
 # item 4: pendulum with a vertically shaken pivot (Floquet)
 # --------------------------------------------------------------------------
+
 
 def shaken_pendulum_floquet(l=1.0, g=9.81, a=0.1, W=60.0, upright=True):
     """Floquet multipliers of the pendulum whose pivot moves as y = a cos(W t).
@@ -286,6 +293,7 @@ def shaken_pendulum_floquet(l=1.0, g=9.81, a=0.1, W=60.0, upright=True):
 # --------------------------------------------------------------------------
 # item 5, 6, 8, 9a, 10, 11: hand-built matrices and closed forms
 # --------------------------------------------------------------------------
+
 
 def swinging_atwood(M=1.0, m=1.0, g=9.81, r=1.0):
     """Frequencies of the swinging Atwood machine about theta = 0 at radius r, M = m.

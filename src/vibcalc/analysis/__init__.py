@@ -19,7 +19,8 @@ same results.
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import sympy as sp
 
@@ -35,8 +36,19 @@ from vibcalc.mechanics import Mechanics
 _to_numpy = to_numpy  # the name tests/test_properties.py imports
 
 __all__ = [
-    "Analysis", "ClosedForms", "Equilibrium", "EquilibriumSearch", "Linearization", "Mode", "StaticForms",
-    "closed_forms", "find_equilibria", "linearize", "modes", "static_forms", "to_numpy",
+    "Analysis",
+    "ClosedForms",
+    "Equilibrium",
+    "EquilibriumSearch",
+    "Linearization",
+    "Mode",
+    "StaticForms",
+    "closed_forms",
+    "find_equilibria",
+    "linearize",
+    "modes",
+    "static_forms",
+    "to_numpy",
 ]
 
 
@@ -49,8 +61,13 @@ class Analysis:
     2.0
     """
 
-    def __init__(self, mechanics: Mechanics, about: dict | None = None, symbolic: bool | None = None,
-                 deadline: Deadline | None = None):
+    def __init__(
+        self,
+        mechanics: Mechanics,
+        about: dict | None = None,
+        symbolic: bool | None = None,
+        deadline: Deadline | None = None,
+    ):
         self.mech = mechanics
         self.problem = mechanics.problem
         self.deadline = deadline or mechanics.deadline
@@ -87,15 +104,17 @@ class Analysis:
     @property
     def search(self) -> EquilibriumSearch:
         """Every equilibrium, classified, one chosen."""
-        return self._once("search", lambda: find_equilibria(self.forms, self.mech, self.about_override,
-                                                            self.deadline))
+        return self._once("search", lambda: find_equilibria(self.forms, self.mech, self.about_override, self.deadline))
 
     @property
     def linearization(self) -> Linearization:
         """M, C, G and K at the chosen equilibrium."""
-        return self._once("linearization", lambda: linearize(self.forms, self.search.chosen.values,
-                                                             self.search.matrices, self.problem.source,
-                                                             self.deadline))
+        return self._once(
+            "linearization",
+            lambda: linearize(
+                self.forms, self.search.chosen.values, self.search.matrices, self.problem.source, self.deadline
+            ),
+        )
 
     @property
     def closed_forms(self) -> ClosedForms:
@@ -105,9 +124,19 @@ class Analysis:
     @property
     def modes(self) -> list[Mode]:
         """The modes of vibration about the chosen equilibrium."""
-        return list(self._once("modes", lambda: modes(self.linearization, self.closed_forms, self.values,
-                                                      self.problem.fully_numeric, self.problem.source,
-                                                      self.deadline)))
+        return list(
+            self._once(
+                "modes",
+                lambda: modes(
+                    self.linearization,
+                    self.closed_forms,
+                    self.values,
+                    self.problem.fully_numeric,
+                    self.problem.source,
+                    self.deadline,
+                ),
+            )
+        )
 
     # ---- what the report reads -----------------------------------------------------------------
     @property

@@ -106,8 +106,9 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
         matrices.append(at)
     chosen, none_stable = _choose(ctx, classified)
     equilibria = tuple(replace(eq, chosen=True) if i == chosen else eq for i, eq in enumerate(classified))
-    return EquilibriumSearch(equilibria, matrices[chosen], static_deflections(ctx, equilibria[chosen]),
-                             failure, none_stable)
+    return EquilibriumSearch(
+        equilibria, matrices[chosen], static_deflections(ctx, equilibria[chosen]), failure, none_stable
+    )
 
 
 def starting_point(forms: StaticForms, mech: Mechanics, about: dict) -> dict:
@@ -126,8 +127,9 @@ def starting_point(forms: StaticForms, mech: Mechanics, about: dict) -> dict:
                     hint="give the starting value of a generalized coordinate: " + ", ".join(names),
                     source=problem.source,
                 )
-            raise VibcalcError(f"'about' names '{name}', which is not a coordinate", problem.about_span,
-                               source=problem.source)
+            raise VibcalcError(
+                f"'about' names '{name}', which is not a coordinate", problem.about_span, source=problem.source
+            )
         start[names[name]] = value
     return start
 
@@ -238,22 +240,28 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
             rank = None
     if rank is None:
         if not ctx.problem.fully_numeric:
-            raise VibcalcError("the rank of the linear static equations took too long to find symbolically",
-                               hint="give the parameters values (in the file or with --set)",
-                               source=ctx.problem.source)
+            raise VibcalcError(
+                "the rank of the linear static equations took too long to find symbolically",
+                hint="give the parameters values (in the file or with --set)",
+                source=ctx.problem.source,
+            )
         rank = su.numeric_rank(H, forms.values)
     if rank < n:
         return Equilibrium(_least_squares_statics(ctx, H, start), how="linear")
     if n <= 12 or forms.symbolic:
         solution, ok = ctx.deadline.attempt(H.LUsolve, rhs, share=ctx.deadline.shares.solve)
         if ok:
-            values = {q: su.simplified(s, ctx.deadline, lambda e: sp.factor(sp.cancel(e))) if s.free_symbols else s
-                      for q, s in zip(forms.q, solution)}
+            values = {
+                q: su.simplified(s, ctx.deadline, lambda e: sp.factor(sp.cancel(e))) if s.free_symbols else s
+                for q, s in zip(forms.q, solution)
+            }
             return Equilibrium(values, how="linear")
         if not ctx.problem.fully_numeric:
-            raise VibcalcError("the linear static equations took too long to solve symbolically",
-                               hint="give the parameters values (in the file or with --set)",
-                               source=ctx.problem.source)
+            raise VibcalcError(
+                "the linear static equations took too long to solve symbolically",
+                hint="give the parameters values (in the file or with --set)",
+                source=ctx.problem.source,
+            )
     import numpy as np
 
     Hn = np.array(H.xreplace(forms.values).evalf(), dtype=float)
@@ -269,8 +277,11 @@ def _least_squares_statics(ctx: _Context, H: sp.Matrix, start: dict) -> dict:
     values = dict(start)
     reduced, ok = ctx.deadline.attempt(H.rref, share=ctx.deadline.shares.simplify)
     if not ok:
-        raise VibcalcError("the singular static equations took too long to reduce symbolically",
-                           hint="give the parameters values (in the file or with --set)", source=ctx.problem.source)
+        raise VibcalcError(
+            "the singular static equations took too long to reduce symbolically",
+            hint="give the parameters values (in the file or with --set)",
+            source=ctx.problem.source,
+        )
     pivots = reduced[1]
     free = [j for j in range(n) if j not in pivots]
     known = {forms.q[j]: start[forms.q[j]] for j in free}
@@ -305,8 +316,12 @@ def _from_solutions(ctx: _Context, solutions: list, start: dict) -> list[Equilib
             lam.update(extra)
         if not all(su.maybe_real(v, forms.values) for v in point.values()):
             continue
-        point = {q: su.wrap_angle(su.prettier_angle(v, forms.values, ctx.deadline), forms.values)
-                 if q in forms.angle_coordinates else v for q, v in point.items()}
+        point = {
+            q: su.wrap_angle(su.prettier_angle(v, forms.values, ctx.deadline), forms.values)
+            if q in forms.angle_coordinates
+            else v
+            for q, v in point.items()
+        }
         key = tuple(sp.srepr(v) for v in point.values())
         if key in seen:
             continue
@@ -325,8 +340,13 @@ def _numeric_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
     f = sp.lambdify([unknowns], equations, modules="numpy")
     jac = sp.lambdify([unknowns], sp.Matrix(equations).jacobian(unknowns), modules="numpy")
     x0 = [float(start[q].xreplace(forms.values)) for q in forms.q] + [0.0] * len(forms.lam)
-    result = root(lambda x: np.asarray(f(x), dtype=float), x0,
-                  jac=lambda x: np.asarray(jac(x), dtype=float), method="hybr", tol=1e-12)
+    result = root(
+        lambda x: np.asarray(f(x), dtype=float),
+        x0,
+        jac=lambda x: np.asarray(jac(x), dtype=float),
+        method="hybr",
+        tol=1e-12,
+    )
     residual = np.max(np.abs(np.asarray(f(result.x), dtype=float))) if len(x0) else 0.0
     if not result.success and residual > 1e-8:
         raise VibcalcError(
@@ -335,7 +355,7 @@ def _numeric_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
             source=ctx.problem.source,
         )
     values = {q: sp.Float(x, 15) for q, x in zip(forms.q, result.x)}
-    lam = {l_: sp.Float(x, 15) for l_, x in zip(forms.lam, result.x[len(forms.q):])}
+    lam = {l_: sp.Float(x, 15) for l_, x in zip(forms.lam, result.x[len(forms.q) :])}
     return Equilibrium(values, lam, how="numeric")
 
 
@@ -362,8 +382,9 @@ def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices) -> Equilibrium:
             stability = "neutral"
         else:
             stability = "stable"
-        numeric = {str(q): float(v.xreplace(values)) for q, v in eq.values.items()
-                   if not v.xreplace(values).free_symbols}
+        numeric = {
+            str(q): float(v.xreplace(values)) for q, v in eq.values.items() if not v.xreplace(values).free_symbols
+        }
         return replace(eq, stability=stability, numeric=numeric)
     share = ctx.deadline.shares.simplify
     signs = []

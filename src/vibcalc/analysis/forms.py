@@ -13,10 +13,10 @@ from typing import Any
 
 import sympy as sp
 
+from vibcalc.analysis.support import trig_time
 from vibcalc.deadline import Deadline
 from vibcalc.errors import Source, VibcalcError
 from vibcalc.mechanics import Mechanics
-from vibcalc.analysis.support import trig_time
 
 
 @dataclass(frozen=True)
@@ -84,8 +84,10 @@ class _Static:
 def static_symbols(mech: Mechanics) -> tuple[tuple, tuple]:
     """The generalized coordinates and velocities as plain real symbols."""
     generalized = mech.reduction.generalized
-    return (tuple(sp.Symbol(c.name, real=True) for c in generalized),
-            tuple(sp.Symbol(f"_v_{c.name}", real=True) for c in generalized))
+    return (
+        tuple(sp.Symbol(c.name, real=True) for c in generalized),
+        tuple(sp.Symbol(f"_v_{c.name}", real=True) for c in generalized),
+    )
 
 
 def to_static(mech: Mechanics, expr: Any, symbolic: bool = True) -> Any:
@@ -153,8 +155,10 @@ def static_forms(mech: Mechanics, symbolic: bool, deadline: Deadline) -> StaticF
                 source=problem.source,
             )
         constraint_functions.append(gs)
-    lam = tuple(sp.Symbol(f"lambda{j + 1}" if len(constraint_functions) > 1 else "lambda")
-                for j in range(len(constraint_functions)))
+    lam = tuple(
+        sp.Symbol(f"lambda{j + 1}" if len(constraint_functions) > 1 else "lambda")
+        for j in range(len(constraint_functions))
+    )
 
     # static equations ∂V_eff/∂q − Q0 − Σ λ ∂g/∂q, and their Hessian (only where a coordinate appears)
     V_eff = potential - T0
@@ -173,10 +177,23 @@ def static_forms(mech: Mechanics, symbolic: bool, deadline: Deadline) -> StaticF
                 H[i, j] = gi.diff(qj)
     angles = tuple(qi for qi in q if any(f.has(qi) for g in gradient for f in g.atoms(sp.sin, sp.cos)))
     return StaticForms(
-        q=q, v=v, lam=lam, t=t, values=problem.values, symbolic=symbolic,
-        inertial=inertial, kinetic_user=kinetic_user, T0=T0, linear_b=tuple(b),
-        potential=potential, dissipation=static(mech.dissipation),
-        static_loads=tuple(static_loads), forces=tuple(full),
-        constraint_functions=tuple(constraint_functions), gradient=tuple(gradient), hessian=H,
-        angle_coordinates=angles, excitation=excitation,
+        q=q,
+        v=v,
+        lam=lam,
+        t=t,
+        values=problem.values,
+        symbolic=symbolic,
+        inertial=inertial,
+        kinetic_user=kinetic_user,
+        T0=T0,
+        linear_b=tuple(b),
+        potential=potential,
+        dissipation=static(mech.dissipation),
+        static_loads=tuple(static_loads),
+        forces=tuple(full),
+        constraint_functions=tuple(constraint_functions),
+        gradient=tuple(gradient),
+        hessian=H,
+        angle_coordinates=angles,
+        excitation=excitation,
     )

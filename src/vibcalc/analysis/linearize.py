@@ -65,8 +65,9 @@ class Linearization:
         return any(e != 0 for e in self.damping_matrix) or any(e != 0 for e in self.gyroscopic_matrix)
 
 
-def tangent_basis(forms: StaticForms, point: dict, reduction: Reduction, source: Source | None,
-                  deadline: Deadline) -> sp.Matrix | None:
+def tangent_basis(
+    forms: StaticForms, point: dict, reduction: Reduction, source: Source | None, deadline: Deadline
+) -> sp.Matrix | None:
     """N: a basis of the directions the implicit constraints allow at ``point`` (None without them)."""
     if not forms.constraint_functions:
         return None
@@ -75,8 +76,11 @@ def tangent_basis(forms: StaticForms, point: dict, reduction: Reduction, source:
     A = A.applyfunc(lambda e: _or(deadline.attempt(sp.simplify, e, share=share), e) if e.free_symbols else e)
     rank, ok = deadline.attempt(lambda: A.rank(simplify=True), share=share)
     if not ok:
-        raise VibcalcError("the constraints' tangent space could not be found symbolically in time",
-                           hint="give the parameters values (in the file or with --set)", source=source)
+        raise VibcalcError(
+            "the constraints' tangent space could not be found symbolically in time",
+            hint="give the parameters values (in the file or with --set)",
+            source=source,
+        )
     if rank < len(forms.constraint_functions):
         lines = ", ".join(str(c.span.line) for _, c in reduction.implicit)
         raise VibcalcError(
@@ -86,8 +90,11 @@ def tangent_basis(forms: StaticForms, point: dict, reduction: Reduction, source:
         )
     basis, ok = deadline.attempt(lambda: A.nullspace(simplify=True), share=share)
     if not ok:
-        raise VibcalcError("the constraints' tangent space could not be found symbolically in time",
-                           hint="give the parameters values (in the file or with --set)", source=source)
+        raise VibcalcError(
+            "the constraints' tangent space could not be found symbolically in time",
+            hint="give the parameters values (in the file or with --set)",
+            source=source,
+        )
     return sp.Matrix.hstack(*basis) if basis else sp.zeros(len(forms.q), 0)
 
 
@@ -137,8 +144,9 @@ def circulatory_at(forms: StaticForms, point: dict) -> sp.Matrix:
     return K
 
 
-def matrices_at(forms: StaticForms, values: dict, multipliers: dict, reduction: Reduction,
-                source: Source | None, deadline: Deadline) -> PointMatrices:
+def matrices_at(
+    forms: StaticForms, values: dict, multipliers: dict, reduction: Reduction, source: Source | None, deadline: Deadline
+) -> PointMatrices:
     """M and K (both parts) and the tangent basis at one equilibrium."""
     point = {**values, **multipliers}
     K_V = potential_stiffness_at(forms, point)
@@ -178,15 +186,17 @@ def gyroscopic_matrix_at(forms: StaticForms, point: dict, deadline: Deadline) ->
     return (B - B.T).applyfunc(lambda e: trig_time(sp.expand(e), forms.t, deadline))
 
 
-def linearize(forms: StaticForms, values: dict, at: PointMatrices, source: Source | None,
-              deadline: Deadline) -> Linearization:
+def linearize(
+    forms: StaticForms, values: dict, at: PointMatrices, source: Source | None, deadline: Deadline
+) -> Linearization:
     """M, C, G and K at the equilibrium ``values`` (``at``: its M and K from the classification).
 
     Refuses when a matrix still depends on time (prescribed motion that is not steady).
     """
     project = at.project
     linearization = Linearization(
-        coordinates=tuple(forms.names) if at.tangent_basis is None
+        coordinates=tuple(forms.names)
+        if at.tangent_basis is None
         else tuple(f"u{j + 1}" for j in range(at.tangent_basis.shape[1])),
         mass_matrix=project(at.mass),
         damping_matrix=project(damping_matrix_at(forms, values, deadline)),
@@ -197,9 +207,12 @@ def linearize(forms: StaticForms, values: dict, at: PointMatrices, source: Sourc
         tangent_basis=at.tangent_basis,
         with_multipliers=bool(forms.lam),
     )
-    for name, matrix in (("mass", linearization.mass_matrix), ("stiffness", linearization.stiffness_matrix),
-                         ("damping", linearization.damping_matrix),
-                         ("gyroscopic", linearization.gyroscopic_matrix)):
+    for name, matrix in (
+        ("mass", linearization.mass_matrix),
+        ("stiffness", linearization.stiffness_matrix),
+        ("damping", linearization.damping_matrix),
+        ("gyroscopic", linearization.gyroscopic_matrix),
+    ):
         if matrix.has(forms.t):
             raise VibcalcError(
                 f"the linearized {name} matrix depends on time",

@@ -113,8 +113,9 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
         return ClosedForms(None, None, False, polynomial_failure=outcome.reason)
     characteristic = sp.Eq(char.xreplace(shown), 0)
     # factors and quadratics only: Cardano's formulas are no textbook closed form
-    roots, ok = deadline.attempt(lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False),
-                                 share=deadline.shares.roots)
+    roots, ok = deadline.attempt(
+        lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False), share=deadline.shares.roots
+    )
     if not ok or roots is None or sum(roots.values()) != n:
         return ClosedForms(None, characteristic, False, no_closed_roots=True)
     out = []
@@ -123,8 +124,14 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
     return ClosedForms(tuple(out), characteristic, False)
 
 
-def modes(lin: Linearization, closed: ClosedForms, values: dict, fully_numeric: bool, source: Source | None,
-          deadline: Deadline) -> tuple[Mode, ...]:
+def modes(
+    lin: Linearization,
+    closed: ClosedForms,
+    values: dict,
+    fully_numeric: bool,
+    source: Source | None,
+    deadline: Deadline,
+) -> tuple[Mode, ...]:
     """The modes: numbers whenever the parameters have values, closed forms attached where found."""
     M, K = lin.mass_matrix, lin.stiffness_matrix
     n = M.shape[0]
@@ -164,12 +171,12 @@ def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Dea
     for mode in found:
         if mode.omega_squared is not None:
             w2 = mode.omega_squared
-            basis, ok = deadline.attempt(lambda: (K - w2 * M).nullspace(simplify=True), share=share)
+            basis, ok = deadline.attempt(lambda w2=w2: (K - w2 * M).nullspace(simplify=True), share=share)
             if ok and len(basis) == 1:  # repeated frequencies have no single shape
                 vector = N * basis[0] if N is not None else basis[0]
                 pivot = next((x for x in vector if x != 0), None)
                 if pivot is not None:
-                    shape, ok = deadline.attempt(lambda: [sp.simplify(x / pivot) for x in vector], share=share)
+                    shape, ok = deadline.attempt(lambda p=pivot, v=vector: [sp.simplify(x / p) for x in v], share=share)
                     if ok:
                         mode = replace(mode, shape_closed_form=shape)
         out.append(mode)
@@ -188,7 +195,7 @@ def _signed_w2(mode: Mode) -> float:
     if mode.kind == "rigid-body":
         return 0.0
     if mode.kind == "unstable":
-        return -(mode.growth_rate or 0.0) ** 2
+        return -((mode.growth_rate or 0.0) ** 2)
     return (mode.omega or 0.0) ** 2
 
 
@@ -222,8 +229,9 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None) -> li
     try:
         results = modal_analysis(M, K, C + G if lin.damped else None)
     except ValueError as exc:
-        raise VibcalcError(str(exc), hint="every coordinate must carry inertia (a mass, body, rotor or kinetic term)",
-                           source=source) from None
+        raise VibcalcError(
+            str(exc), hint="every coordinate must carry inertia (a mass, body, rotor or kinetic term)", source=source
+        ) from None
     N = lin.tangent_basis
     out = []
     for i, r in enumerate(results):
@@ -245,7 +253,8 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None) -> li
                 omega_d=r.omega_d,
                 growth_rate=r.growth_rate,
                 shape=None if shape is None else [float(x) for x in shape],
-                shape_mass_normalised=None if r.shape_mass_normalised is None or N is not None
+                shape_mass_normalised=None
+                if r.shape_mass_normalised is None or N is not None
                 else [float(x) for x in r.shape_mass_normalised],
                 initial_state=None if state is None else [float(x) for x in state],
             )

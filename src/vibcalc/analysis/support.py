@@ -95,8 +95,11 @@ def maybe_real(value: sp.Expr, values: dict | None) -> bool:
 def wrap_angle(value: sp.Expr, values: dict | None) -> sp.Expr:
     """The same angle in (−π, π]: −acos(c) + 2π becomes −acos(c)."""
     number = complex(sp.N(value.xreplace(test_values(value, values)))).real
-    turns = math.floor((number + math.pi) / (2 * math.pi) - 1e-12) if number > math.pi else (
-        math.ceil((number - math.pi) / (2 * math.pi)) if number <= -math.pi else 0)
+    turns = (
+        math.floor((number + math.pi) / (2 * math.pi) - 1e-12)
+        if number > math.pi
+        else (math.ceil((number - math.pi) / (2 * math.pi)) if number <= -math.pi else 0)
+    )
     return value - 2 * sp.pi * turns if turns else value
 
 

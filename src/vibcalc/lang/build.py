@@ -17,10 +17,10 @@ from vibcalc.errors import Source, Span
 from vibcalc.lang import nodes as syn
 from vibcalc.lang import overrides, validate
 from vibcalc.lang.evaluate import AXES, TIME, parameter_symbol
+from vibcalc.lang.syntax import parse
 from vibcalc.lang.typed import TypedEvaluator
 
 MAX_ABOUT = 1e9  # |starting value|: beyond it float positions and angles are noise
-from vibcalc.lang.syntax import parse
 
 
 class Builder(TypedEvaluator):

@@ -19,6 +19,16 @@ from vibcalc.mechanics.lagrange import LagrangeEquation, LagrangesEquations, lag
 from vibcalc.mechanics.tidy import tidy
 
 __all__ = [
-    "Energies", "InertialPart", "LagrangeEquation", "LagrangesEquations", "Mechanics", "Reduction", "ScalarTerm",
-    "applied_functions", "energies", "lagranges_equations", "reduce_constraints", "tidy",
+    "Energies",
+    "InertialPart",
+    "LagrangeEquation",
+    "LagrangesEquations",
+    "Mechanics",
+    "Reduction",
+    "ScalarTerm",
+    "applied_functions",
+    "energies",
+    "lagranges_equations",
+    "reduce_constraints",
+    "tidy",
 ]

@@ -136,9 +136,7 @@ class Mechanics:
                 if comps:
                     parts.append(InertialPart(element.mass, comps, element))
             if isinstance(element, (m.Body, m.Rotor)):
-                parts.append(
-                    InertialPart(element.inertia, (self.substitute(element.angle),), element)
-                )
+                parts.append(InertialPart(element.inertia, (self.substitute(element.angle),), element))
         return parts
 
     @cached_property
@@ -220,9 +218,7 @@ class Mechanics:
             if element.rate is not None:
                 rate = self.substitute(element.rate)
             else:
-                extension = self.substitute(
-                    self._extension(element.a, element.b, element.along, 0)
-                )
+                extension = self.substitute(self._extension(element.a, element.b, element.along, 0))
                 rate = extension.diff(self.t)
             terms.append(ScalarTerm(element.coefficient * rate**2 / 2, element))
         return terms
@@ -232,9 +228,7 @@ class Mechanics:
         """(force, moved coordinate as expression of q, element) for each force."""
         out = []
         for force in self.problem.elements_of(m.Force):
-            out.append(
-                (self.substitute(force.amplitude), self.substitute(force.coordinate.symbol), force)
-            )
+            out.append((self.substitute(force.amplitude), self.substitute(force.coordinate.symbol), force))
         return out
 
     # ---- totals ------------------------------------------------------------

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+from typing import Any
 
 import sympy as sp
 
@@ -42,7 +43,7 @@ def _number(expr, values) -> float | None:
 def expression(expr, values=None) -> dict | None:
     if expr is None:
         return None
-    out = {"expr": tx.sympy_string(expr), "latex": tx.latex(expr)}
+    out: dict[str, Any] = {"expr": tx.sympy_string(expr), "latex": tx.latex(expr)}
     if values is not None:
         out["value"] = _number(expr, values)
     return out
@@ -98,9 +99,11 @@ def _mode(mode, options):
         "omega_squared": expression(mode.omega_squared),
         "zeta_closed_form": expression(mode.zeta_closed_form),
         "shape": None if mode.shape is None else [_float(x) for x in mode.shape],
-        "shape_closed_form": None if mode.shape_closed_form is None
+        "shape_closed_form": None
+        if mode.shape_closed_form is None
         else [expression(x) for x in mode.shape_closed_form],
-        "shape_mass_normalised": None if mode.shape_mass_normalised is None
+        "shape_mass_normalised": None
+        if mode.shape_mass_normalised is None
         else [_float(x) for x in mode.shape_mass_normalised],
     }
 
@@ -117,8 +120,10 @@ def report_dict(report, options: RenderOptions) -> dict:
         "constraints": report.constraints,
         "dof": report.dof,
         "parameters": {
-            name: {"value": _number(value, {}) if value is not None else None,
-                   "expr": tx.sympy_string(value) if value is not None else None}
+            name: {
+                "value": _number(value, {}) if value is not None else None,
+                "expr": tx.sympy_string(value) if value is not None else None,
+            }
             for name, value in report.parameters
         },
         "elements": [{"kind": kind, "statement": text} for kind, text in report.elements],
@@ -129,7 +134,7 @@ def report_dict(report, options: RenderOptions) -> dict:
         out["equilibrium"] = _equilibrium(report.equilibrium, values)
         out["equilibria"] = [_equilibrium(eq, values) for eq in report.equilibria]
         out["static_deflections"] = [
-            {"element": text, **expression(value, values)} for text, value in report.deflections
+            {"element": text, **(expression(value, values) or {})} for text, value in report.deflections
         ]
     if report.mass_matrix is not None:
         out["matrices"] = {
@@ -147,10 +152,19 @@ def report_dict(report, options: RenderOptions) -> dict:
             "tolerance": report.tolerance,
             "passed": report.passed,
             "modes": [
-                {"index": c.index, "kind": c.kind, "quantity": c.quantity, "predicted": _float(c.predicted),
-                 "simulated": _float(c.simulated), "relative_error": _float(c.error),
-                 "zeta_predicted": _float(c.zeta_predicted), "zeta_simulated": _float(c.zeta_simulated),
-                 "zeta_relative_error": _float(c.zeta_error), "passed": c.passed, "detail": c.detail}
+                {
+                    "index": c.index,
+                    "kind": c.kind,
+                    "quantity": c.quantity,
+                    "predicted": _float(c.predicted),
+                    "simulated": _float(c.simulated),
+                    "relative_error": _float(c.error),
+                    "zeta_predicted": _float(c.zeta_predicted),
+                    "zeta_simulated": _float(c.zeta_simulated),
+                    "zeta_relative_error": _float(c.zeta_error),
+                    "passed": c.passed,
+                    "detail": c.detail,
+                }
                 for c in report.checks
             ],
         }

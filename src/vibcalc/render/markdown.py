@@ -74,8 +74,12 @@ def render_markdown(report, options: RenderOptions) -> str:
         if report.command == "modes":
             shaped = [md for md in report.modes if md.shape is not None]
             if shaped:
-                lines += ["## Mode shapes", "", "| coordinate | " + " | ".join(f"mode {md.index}" for md in shaped) + " |",
-                          "|---|" + "---:|" * len(shaped)]
+                lines += [
+                    "## Mode shapes",
+                    "",
+                    "| coordinate | " + " | ".join(f"mode {md.index}" for md in shaped) + " |",
+                    "|---|" + "---:|" * len(shaped),
+                ]
                 for i, name in enumerate(report.modal_coordinates):
                     lines.append(f"| {name} | " + " | ".join(tx.number(md.shape[i], 5) for md in shaped) + " |")
                 lines.append("")
@@ -83,8 +87,10 @@ def render_markdown(report, options: RenderOptions) -> str:
         lines += ["| mode | quantity | predicted | simulated | rel. error | verdict |", "|---:|---|---:|---:|---:|---|"]
         for c in report.checks:
             verdict = "pass" if c.passed else ("not measured" if c.passed is None else "**FAIL**")
-            lines.append(f"| {c.index} | {c.quantity} | {tx.number(c.predicted, 8)} | {tx.number(c.simulated, 8)} | "
-                         f"{tx.number(c.error, 2)} | {verdict} |")
+            lines.append(
+                f"| {c.index} | {c.quantity} | {tx.number(c.predicted, 8)} | {tx.number(c.simulated, 8)} | "
+                f"{tx.number(c.error, 2)} | {verdict} |"
+            )
         lines.append("")
     elif report.command == "check":
         lines += ["| kind | statement |", "|---|---|"]

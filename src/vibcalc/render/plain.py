@@ -76,15 +76,19 @@ def render_plain(report, options: RenderOptions, tsv: bool = False) -> str:
             lines.append(f"# {text}")
 
     comment(report.title if report.title == report.file else f"{report.title} ({report.file})")
-    comment(f"dof {report.dof} coordinates {','.join(report.coordinates)}"
-            + (f" generalized {','.join(report.generalized)}" if report.generalized else ""))
+    comment(
+        f"dof {report.dof} coordinates {','.join(report.coordinates)}"
+        + (f" generalized {','.join(report.generalized)}" if report.generalized else "")
+    )
     if report.equilibrium is not None:
         eq = report.equilibrium
-        comment("equilibrium " + " ".join(f"{k}={_expr(v)}" for k, v in eq.named().items())
-                + f" {eq.stability}")
+        comment("equilibrium " + " ".join(f"{k}={_expr(v)}" for k, v in eq.named().items()) + f" {eq.stability}")
         for other in tx.other_equilibria(report):
-            comment("other-equilibrium " + " ".join(f"{k}={_expr(v)}" for k, v in other.named().items())
-                    + f" {other.stability}")
+            comment(
+                "other-equilibrium "
+                + " ".join(f"{k}={_expr(v)}" for k, v in other.named().items())
+                + f" {other.stability}"
+            )
     if report.command == "check":
         lines.append(_join(["kind", "statement"], sep) if tsv else "# kind statement")
         for name, value in report.parameters:
@@ -102,8 +106,10 @@ def render_plain(report, options: RenderOptions, tsv: bool = False) -> str:
         for sentence in tx.mode_sentences(report):
             comment(sentence)
         if report.command == "modes":
-            for attribute, label, cell in (("shape", "shapes", lambda x: tx.number(x, 10)),
-                                           ("shape_closed_form", "closed-form-shapes", _expr)):
+            for attribute, label, cell in (
+                ("shape", "shapes", lambda x: tx.number(x, 10)),
+                ("shape_closed_form", "closed-form-shapes", _expr),
+            ):
                 shaped = [md for md in report.modes if getattr(md, attribute) is not None]
                 if not shaped:
                     continue
@@ -112,14 +118,34 @@ def render_plain(report, options: RenderOptions, tsv: bool = False) -> str:
                 for i, name in enumerate(report.modal_coordinates):
                     lines.append(_join([name] + [cell(getattr(md, attribute)[i]) for md in shaped], sep))
     elif report.command == "verify":
-        header = ["mode", "quantity", "predicted", "simulated", "rel_error", "zeta_predicted",
-                  "zeta_simulated", "verdict"]
+        header = [
+            "mode",
+            "quantity",
+            "predicted",
+            "simulated",
+            "rel_error",
+            "zeta_predicted",
+            "zeta_simulated",
+            "verdict",
+        ]
         lines.append(_join(header, sep) if tsv else "# " + " ".join(header))
         for c in report.checks:
             verdict = "pass" if c.passed else ("not-measured" if c.passed is None else "FAIL")
-            lines.append(_join([str(c.index), c.quantity.replace(" ", "_"), tx.number(c.predicted, 10),
-                                tx.number(c.simulated, 10), tx.number(c.error, 3), tx.number(c.zeta_predicted, 8),
-                                tx.number(c.zeta_simulated, 8), verdict], sep))
+            lines.append(
+                _join(
+                    [
+                        str(c.index),
+                        c.quantity.replace(" ", "_"),
+                        tx.number(c.predicted, 10),
+                        tx.number(c.simulated, 10),
+                        tx.number(c.error, 3),
+                        tx.number(c.zeta_predicted, 8),
+                        tx.number(c.zeta_simulated, 8),
+                        verdict,
+                    ],
+                    sep,
+                )
+            )
         comment("passed" if report.passed else "FAILED")
     elif report.command == "derive":
         if report.show_steps:

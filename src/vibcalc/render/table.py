@@ -7,9 +7,10 @@ brackets like ``[rad/s]`` and the user's own text are shown as written.
 from __future__ import annotations
 
 import io
+from typing import cast
 
 from rich import box
-from rich.console import Console, Group
+from rich.console import Console, Group, JustifyMethod
 from rich.panel import Panel
 from rich.table import Table
 from rich.text import Text
@@ -71,8 +72,11 @@ def _modes_table(report, options: RenderOptions) -> Table:
             row.append(tx.number(mode.frequency_hz))
         row.append(tx.number(mode.period))
         if damped:
-            zeta = tx.number(mode.zeta) if mode.zeta is not None else (
-                tx.compact(mode.zeta_closed_form) if mode.zeta_closed_form is not None else "-")
+            zeta = (
+                tx.number(mode.zeta)
+                if mode.zeta is not None
+                else (tx.compact(mode.zeta_closed_form) if mode.zeta_closed_form is not None else "-")
+            )
             row += [zeta, tx.number(mode.omega_d)]
         row.append(tx.mode_kind_short(mode))
         table.add_row(*[Text(cell) for cell in row])
@@ -95,19 +99,41 @@ def _shapes_table(report, attribute: str, title: str) -> Table | None:
 
 
 def _verify_table(report) -> Table:
-    table = Table(box=box.ROUNDED, header_style="bold",
-                  title=Text(f"predicted vs simulated (tolerance {tx.number(report.tolerance)})"))
-    for name, justify in (("mode", "right"), ("quantity", "left"), ("predicted", "right"),
-                          ("simulated", "right"), ("rel. error", "right"), ("ζ predicted", "right"),
-                          ("ζ simulated", "right"), ("verdict", "left")):
-        table.add_column(Text(name), justify=justify)
+    table = Table(
+        box=box.ROUNDED,
+        header_style="bold",
+        title=Text(f"predicted vs simulated (tolerance {tx.number(report.tolerance)})"),
+    )
+    for name, justify in (
+        ("mode", "right"),
+        ("quantity", "left"),
+        ("predicted", "right"),
+        ("simulated", "right"),
+        ("rel. error", "right"),
+        ("ζ predicted", "right"),
+        ("ζ simulated", "right"),
+        ("verdict", "left"),
+    ):
+        table.add_column(Text(name), justify=cast(JustifyMethod, justify))
     for c in report.checks:
         verdict = "pass" if c.passed else ("not measured" if c.passed is None else "FAIL")
         if c.detail and not c.passed:
             verdict += f": {c.detail}"
-        table.add_row(*[Text(x) for x in (
-            str(c.index), c.quantity, tx.number(c.predicted, 8), tx.number(c.simulated, 8),
-            tx.number(c.error, 2), tx.number(c.zeta_predicted, 6), tx.number(c.zeta_simulated, 6), verdict)])
+        table.add_row(
+            *[
+                Text(x)
+                for x in (
+                    str(c.index),
+                    c.quantity,
+                    tx.number(c.predicted, 8),
+                    tx.number(c.simulated, 8),
+                    tx.number(c.error, 2),
+                    tx.number(c.zeta_predicted, 6),
+                    tx.number(c.zeta_simulated, 6),
+                    verdict,
+                )
+            ]
+        )
     return table
 
 
@@ -160,9 +186,11 @@ def render_table(report, options: RenderOptions) -> str:
         for sentence in tx.mode_sentences(report):
             console.print(Text(sentence))
         if report.command == "modes":
-            for table in (_shapes_table(report, "shape_closed_form", "closed-form shapes"),
-                          _shapes_table(report, "shape", "mode shapes (largest component 1)"),
-                          _shapes_table(report, "shape_mass_normalised", "mass-normalised shapes (φᵀMφ = 1)")):
+            for table in (
+                _shapes_table(report, "shape_closed_form", "closed-form shapes"),
+                _shapes_table(report, "shape", "mode shapes (largest component 1)"),
+                _shapes_table(report, "shape_mass_normalised", "mass-normalised shapes (φᵀMφ = 1)"),
+            ):
                 if table is not None:
                     console.print(table)
         for text, value in report.deflections:
@@ -170,8 +198,12 @@ def render_table(report, options: RenderOptions) -> str:
     elif report.command == "verify":
         console.print(_modes_table(report, options))
         console.print(_verify_table(report))
-        console.print(Text("all modes agree with the simulation" if report.passed
-                           else "some modes disagree with the simulation", style="bold"))
+        console.print(
+            Text(
+                "all modes agree with the simulation" if report.passed else "some modes disagree with the simulation",
+                style="bold",
+            )
+        )
     elif report.command == "derive":
         if report.show_steps:
             for step in report.steps:
@@ -182,4 +214,4 @@ def render_table(report, options: RenderOptions) -> str:
             console.print(Text("Equations of motion", style="bold"))
             for eq in report.equations:
                 console.print(Panel(Text(tx.pretty(eq)), box=box.ROUNDED))
-    return console.file.getvalue()
+    return cast(io.StringIO, console.file).getvalue()
