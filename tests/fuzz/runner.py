@@ -1,0 +1,174 @@
+"""Run vibcalc's commands on a problem text in a forked, time-limited child.
+
+A hang or a crash of the interpreter in the child cannot block or kill the
+test session: the parent waits on a pipe with a wall-clock limit and kills the
+child when it passes. Each command's CPU time is measured in the child, so
+the 2 s property does not depend on how loaded the machine is.
+
+Only public entry points are used (the same calls as ``cli._compute`` makes):
+``lang.build.load``, ``report.check/frequencies/mode_shapes/derivation``,
+``verify.verification`` and ``render.render``. This module is the one place
+to adapt if those names change.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import select
+import signal
+import time
+from dataclasses import dataclass, field
+
+COMMANDS = ("check", "freq", "modes", "derive", "verify")
+CPU_LIMIT = 2.0  # seconds of CPU per command (the issue's bound)
+WALL_LIMIT = 30.0  # seconds of wall clock for all commands of one input, then the child is killed
+MEMORY_LIMIT = 2 * 1024**3  # bytes of address space for the child
+
+
+def _compute(command: str, text: str):
+    """What ``vibcalc COMMAND FILE --json`` computes, in-process."""
+    from vibcalc import report as core
+    from vibcalc.lang.build import load
+    from vibcalc.render import RenderOptions, render
+
+    problem = load(text, "fuzz.txt", {}, {})
+    if command == "check":
+        rep = core.check(problem)
+    elif command == "freq":
+        rep = core.frequencies(problem)
+    elif command == "modes":
+        rep = core.mode_shapes(problem)
+    elif command == "derive":
+        rep = core.derivation(problem)
+    elif command == "verify":
+        from vibcalc.verify import verification
+
+        rep = verification(problem)
+    else:
+        raise AssertionError(command)
+    return render(rep, "json", RenderOptions(unit="rad/s", quiet=False, color=False, width=100))
+
+
+@dataclass
+class Outcome:
+    command: str
+    kind: str  # "ok", "clean" (a VibcalcError), "internal", "hang", "died"
+    cpu: float = 0.0
+    type: str = ""
+    message: str = ""
+    where: str = ""  # the innermost vibcalc frame of an internal error
+    json: dict | None = None
+
+    @property
+    def slow(self) -> bool:
+        return self.cpu > CPU_LIMIT
+
+    def klass(self) -> str:
+        """A crash class: the exception and the innermost vibcalc function it came from."""
+        if self.kind in ("hang", "died"):
+            return f"{self.kind}: {self.command}"
+        return f"{self.kind}: {self.type} @ {self.where}"
+
+
+def _child(text: str, commands, fd: int) -> None:
+    import resource
+    import sys
+    import traceback
+    import warnings
+
+    from vibcalc.errors import VibcalcError
+
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    os.dup2(devnull, 2)
+    warnings.simplefilter("ignore")
+    sys.setrecursionlimit(max(sys.getrecursionlimit(), 1000))
+    try:
+        resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
+    except (ValueError, OSError):
+        pass
+
+    def send(obj):
+        os.write(fd, (json.dumps(obj) + "\n").encode())
+
+    for command in commands:
+        send({"start": command})
+        start = time.process_time()
+        out = {"command": command}
+        try:
+            rendered = _compute(command, text)
+            out["kind"] = "ok"
+            if command == "freq":
+                out["json"] = json.loads(rendered)
+        except VibcalcError as exc:
+            out["kind"] = "clean"
+            out["type"] = type(exc).__name__
+            out["message"] = exc.message
+        except BaseException as exc:  # noqa: BLE001 - the point is to catch everything
+            out["kind"] = "internal"
+            out["type"] = type(exc).__name__
+            out["message"] = str(exc)[:300]
+            frames = [f for f in traceback.extract_tb(exc.__traceback__) if "vibcalc" in f.filename
+                      and "tests" not in f.filename]
+            if frames:
+                f = frames[-1]
+                out["where"] = f"{os.path.basename(f.filename)}:{f.name}"
+        out["cpu"] = time.process_time() - start
+        send(out)
+    os.close(fd)
+
+
+def run(text: str, commands=COMMANDS, wall_limit: float = WALL_LIMIT) -> list[Outcome]:
+    """Every command's outcome on ``text``; a child that does not finish in
+    ``wall_limit`` seconds is killed and its running command reported as a hang."""
+    read_fd, write_fd = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child
+        os.close(read_fd)
+        try:
+            _child(text, commands, write_fd)
+        finally:
+            os._exit(0)
+    os.close(write_fd)
+    outcomes: list[Outcome] = []
+    running = None
+    buffer = b""
+    deadline = time.monotonic() + wall_limit
+    started = time.process_time()
+    timed_out = False
+    while True:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            timed_out = True
+            break
+        ready, _, _ = select.select([read_fd], [], [], left)
+        if not ready:
+            continue
+        chunk = os.read(read_fd, 1 << 20)
+        if not chunk:
+            break
+        buffer += chunk
+        while b"\n" in buffer:
+            line, buffer = buffer.split(b"\n", 1)
+            msg = json.loads(line)
+            if "start" in msg:
+                running = msg["start"]
+                started = time.monotonic()
+            else:
+                running = None
+                outcomes.append(Outcome(msg["command"], msg["kind"], msg.get("cpu", 0.0), msg.get("type", ""),
+                                        msg.get("message", ""), msg.get("where", ""), msg.get("json")))
+    if timed_out:
+        os.kill(pid, signal.SIGKILL)
+    os.close(read_fd)
+    _, status = os.waitpid(pid, 0)
+    if running is not None:
+        if timed_out:
+            outcomes.append(Outcome(running, "hang", time.monotonic() - started, "Timeout",
+                                    f"no answer within {wall_limit:g} s"))
+        else:
+            sig = -os.waitstatus_to_exitcode(status) if os.WIFSIGNALED(status) else 0
+            outcomes.append(Outcome(running, "died", 0.0, f"signal {sig}", "the child process died"))
+    return outcomes
