@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 COMMANDS = ("check", "freq", "modes", "derive", "verify")
 CPU_LIMIT = 2.0  # seconds of CPU per command (the issue's bound)
-WALL_LIMIT = 30.0  # seconds of wall clock for all commands of one input, then the child is killed
+WALL_LIMIT = 60.0  # seconds of wall clock for one command (the issue's default --timeout), then the child is killed
 MEMORY_LIMIT = 2 * 1024**3  # bytes of address space for the child
 
 
@@ -120,9 +120,24 @@ def _child(text: str, commands, fd: int) -> None:
     os.close(fd)
 
 
+WARM_UP = "coordinates: x\nparameters: m = 1, k = 4\nmass m at x\nspring k stretch x\n"
+_warm = False
+
+
+def warm_up() -> None:
+    """Import and exercise every stage once in this process, so that each child
+    (a fork) starts warm and its CPU time is the input's, not Python's imports."""
+    global _warm
+    if not _warm:
+        for command in COMMANDS:
+            _compute(command, WARM_UP)
+        _warm = True
+
+
 def run(text: str, commands=COMMANDS, wall_limit: float = WALL_LIMIT) -> list[Outcome]:
-    """Every command's outcome on ``text``; a child that does not finish in
-    ``wall_limit`` seconds is killed and its running command reported as a hang."""
+    """Every command's outcome on ``text``; a command that does not finish in
+    ``wall_limit`` seconds is killed and reported as a hang."""
+    warm_up()
     read_fd, write_fd = os.pipe()
     pid = os.fork()
     if pid == 0:  # the child
@@ -156,6 +171,7 @@ def run(text: str, commands=COMMANDS, wall_limit: float = WALL_LIMIT) -> list[Ou
             if "start" in msg:
                 running = msg["start"]
                 started = time.monotonic()
+                deadline = started + wall_limit
             else:
                 running = None
                 outcomes.append(Outcome(msg["command"], msg["kind"], msg.get("cpu", 0.0), msg.get("type", ""),

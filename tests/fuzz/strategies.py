@@ -25,6 +25,8 @@ NUMBERS = ["1", "2", "3", "0.5", "1.5", "0.25", "10", "9.81", "100", "4"]
 EDGE_NUMBERS = ["0", "1e-3", "1e3", "1e-9", "1e9", "0.1", "1000", "2.5e2"]
 LENGTH_NAMES = ["x", "y", "s", "r", "z1", "x2", "u"]
 ANGLE_NAMES = ["theta", "phi", "psi", "alpha1", "beta"]
+POINT_FEATURES = {"O": "point at O", "(0,q)": "vertical point", "(q,q)": "collinear point",
+                  "(q1,q2)": "point of two coordinates", "polar": "polar point", "chain": "chain"}
 TRANSCENDENTAL = ["sin", "atan", "abs", "exp", "tanh", "sinh", "cos", "log", "sqrt", "asin", "cosh"]
 
 
@@ -87,6 +89,7 @@ class _Writer:
         self.coords: list[tuple[str, str, sp.Symbol, sp.Symbol]] = []
         self.masses: list[tuple[object, Point]] = []  # for gravity
         self.has_inertia = False
+        self.exclude: frozenset = frozenset()
 
     # -- parameters and numbers
     def number(self) -> Ex:
@@ -139,9 +142,12 @@ class _Writer:
 
     def point_expr(self) -> Point:
         """A 2-D point built from the coordinates (collinear, vertical, at O...)."""
-        form = self.draw(st.sampled_from(
-            ["O", "const", "(q,0)", "(0,q)", "(q,c)", "(c,q)", "(q,q)", "(q1,q2)", "pendulum", "chain", "polar",
-             "pendulum", "chain"]))
+        forms = ["O", "const", "(q,0)", "(0,q)", "(q,c)", "(c,q)", "(q,q)", "(q1,q2)", "pendulum", "chain", "polar",
+                 "pendulum", "chain"]
+        forms = [f for f in forms if POINT_FEATURES.get(f) not in self.exclude]
+        form = self.draw(st.sampled_from(forms))
+        if form in POINT_FEATURES:
+            self.features.add(POINT_FEATURES[form])
         if form == "O":
             return Point("O", (sp.Integer(0), sp.Integer(0)))
         if form == "const":
@@ -191,7 +197,10 @@ class _Writer:
     def stretch(self) -> Ex:
         """A spring's stretch written directly, sometimes transcendental."""
         c = self.coord_ex(self.coordinate())
-        form = self.draw(st.sampled_from(["q", "q-c", "q1-q2", "fn", "fn", "fn-c", "q^2", "th*R"]))
+        forms = ["q", "q-c", "q1-q2", "fn", "fn", "fn-c", "q^2", "th*R"]
+        if "transcendental" in self.exclude:
+            forms = [f for f in forms if not f.startswith("fn")]
+        form = self.draw(st.sampled_from(forms))
         if form == "q":
             return c
         if form == "q-c":
@@ -271,8 +280,10 @@ class _Writer:
         self.features.add("kinetic")
 
     def spring_between(self, word: str = "spring"):
+        if word == "spring" and "spring_between" in self.exclude:
+            return self.spring_stretch()
         k = self.positive("k" if word == "spring" else "c")
-        if self.draw(st.integers(0, 2)) == 0:  # positions along a line
+        if "scalar between" not in self.exclude and self.draw(st.integers(0, 2)) == 0:  # along a line
             self.features.add("scalar between")
             a = self.draw(st.sampled_from(["O", "0", "pos"]))
             a_ex = Ex("O", sp.Integer(0)) if a == "O" else Ex("0", sp.Integer(0)) if a == "0" else self.scalar_position()
@@ -285,7 +296,7 @@ class _Writer:
             line = f"{word} {k.text} between {a.text} and {b.text}"
             diff = [bb - aa for aa, bb in zip(a.comps, b.comps)]
             along = None
-            if self.draw(st.integers(0, 3)) == 0:
+            if "along" not in self.exclude and self.draw(st.integers(0, 3)) == 0:
                 along = self.draw(st.sampled_from([(1, 0), (0, 1), (1, 1), (3, -4)]))
                 length = (diff[0] * along[0] + diff[1] * along[1]) / sp.sqrt(along[0] ** 2 + along[1] ** 2)
                 self.features.add("along")
@@ -431,12 +442,17 @@ ORACLE_ELEMENTS = ["mass", "mass", "mass", "body", "rotor", "kinetic", "spring_b
 
 
 @st.composite
-def problems(draw, oracle: bool = False, max_coordinates: int = 3, max_elements: int = 7) -> Generated:
+def problems(draw, oracle: bool = False, max_coordinates: int = 3, max_elements: int = 7,
+             exclude: frozenset = frozenset()) -> Generated:
     """A well-formed problem file. With ``oracle``, every value is given and only
-    elements whose T and V this module writes down are used."""
-    all_values = oracle or draw(st.booleans())
-    edge = (not oracle) and draw(st.integers(0, 3)) == 0
+    elements whose T and V this module writes down are used. ``exclude`` names
+    features (see ``Generated.features``) never to generate."""
+    all_values = oracle or "symbolic" in exclude or draw(st.booleans())
+    edge = (not oracle) and "edge numbers" not in exclude and draw(st.integers(0, 3)) == 0
     w = _Writer(draw, all_values, edge)
+    w.exclude = exclude
+    if edge:
+        w.features.add("edge numbers")
     n = draw(st.integers(1, max_coordinates))
     lengths = list(LENGTH_NAMES)
     angles = list(ANGLE_NAMES)
@@ -447,7 +463,7 @@ def problems(draw, oracle: bool = False, max_coordinates: int = 3, max_elements:
         pool.remove(name)
         w.coords.append((name, kind, sp.Symbol(name, real=True), sp.Symbol(name + "_dot", real=True)))
     about: dict = {}
-    kinds = ORACLE_ELEMENTS if oracle else ELEMENTS
+    kinds = [k for k in (ORACLE_ELEMENTS if oracle else ELEMENTS) if k not in exclude]
     chosen = draw(st.lists(st.sampled_from(kinds), min_size=1, max_size=max_elements))
     # something to move and something to restore, in the usual order: inertia, springs, gravity last
     chosen = ["mass"] + chosen if draw(st.integers(0, 5)) else chosen
@@ -464,6 +480,16 @@ def problems(draw, oracle: bool = False, max_coordinates: int = 3, max_elements:
             about_done = True
             continue
         getattr(w, kind)()
+    if draw(st.integers(0, 3)):  # mostly: every coordinate moves something and is held by something
+        for c in w.coords:
+            if c[3] not in w.T.free_symbols:
+                k = w.positive("m")
+                w.lines.append(f"kinetic {k.text}*{c[0]}'^2/2")
+                w.T += k.sym * c[3] ** 2 / 2
+            if c[2] not in w.V.free_symbols and c[2] not in w.T.free_symbols:
+                k = w.positive("k")
+                w.lines.append(f"spring {k.text} stretch {c[0]}")
+                w.V += k.sym * c[2] ** 2 / 2
     if gravity_done:
         w.gravity()
     if about_done:

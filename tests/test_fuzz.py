@@ -1,0 +1,125 @@
+"""The generative fuzzer (issue 14, "Fuzzing that reaches the engine").
+
+Problems are written from the grammar by tests/fuzz/strategies.py and run
+through check, freq, modes, derive and verify in a forked child with a time
+limit (tests/fuzz/runner.py), so a hang is reported, not waited for.
+
+1. Every command ends with a result or a clean VibcalcError, never another
+   exception, within 2 s of CPU (or a clean deadline error).
+2. Where every value is given and T and V are the whole system (no
+   constraints, damping or forces), the reported equilibrium makes the
+   generator's own ∇V vanish and freq's ω² are numpy's eigenvalues of the
+   generator's own K and M there.
+
+The default run is a small derandomized sample; `uv run pytest -m slow`
+runs ≥ 100,000 inputs. Parts of the space that crash today are listed in
+tests/fuzz/FINDINGS.md, kept out of the default sample (TODAY_CRASHING) and
+pinned by tests/test_fuzz_regressions.py.
+"""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+from hypothesis import HealthCheck, Phase, given, settings
+
+from fuzz import oracle, runner
+from fuzz.strategies import problems
+
+# Features of the generated space that crash today (see FINDINGS.md); the slow
+# run keeps them, the default run leaves them out so that it stays green.
+TODAY_CRASHING = frozenset({
+    "transcendental", "scalar between", "polar point", "collinear point", "point at O", "vertical point",
+    "point of two coordinates", "edge numbers", "symbolic", "cable", "constraint",
+})
+# Also over 2 s of CPU today (derive, verify) on dampers between pendulum points and on chains.
+TODAY_SLOW = frozenset({"damper", "chain"})
+
+# Derandomized and without shrinking, so the default run is bounded (shrinking one
+# slow failure can take many minutes); tests/fuzz/campaign.py shrinks.
+DEFAULT = dict(deadline=None, derandomize=True, database=None, phases=[Phase.explicit, Phase.generate],
+               suppress_health_check=list(HealthCheck), print_blob=True)
+SLOW_EXAMPLES = int(os.environ.get("VIBCALC_FUZZ_EXAMPLES", "100000"))
+
+
+def _problems_failures(generated, commands=runner.COMMANDS):
+    outcomes = runner.run(generated.text, commands)
+    failures = [o for o in outcomes if o.kind not in ("ok", "clean") or o.slow]
+    return outcomes, failures
+
+
+def _describe(generated, failures) -> str:
+    lines = [f"{o.command}: {o.kind} {o.type}: {o.message} (cpu {o.cpu:.2f} s, at {o.where})" for o in failures]
+    return "\n".join(lines) + "\n--- input ---\n" + generated.text
+
+
+def _assert_clean(generated, commands=runner.COMMANDS):
+    outcomes, failures = _problems_failures(generated, commands)
+    assert len(outcomes) == len(commands), _describe(generated, failures)
+    assert not failures, _describe(generated, failures)
+    return outcomes
+
+
+def _assert_oracle(generated):
+    outcomes = _assert_clean(generated, ("freq",))
+    freq = outcomes[0]
+    if freq.kind != "ok" or not generated.oracle:
+        return
+    problem = oracle.compare(generated, freq.json)
+    assert problem is None, problem + "\n--- input ---\n" + generated.text
+
+
+# ---- the default run: small, bounded, green today ---------------------------------------
+
+
+@settings(max_examples=15, **DEFAULT)
+@given(problems(exclude=TODAY_CRASHING | TODAY_SLOW))
+def test_every_command_ends_cleanly(generated):
+    _assert_clean(generated)
+
+
+@settings(max_examples=20, **DEFAULT)
+@given(problems(oracle=True, exclude=TODAY_CRASHING))
+def test_freq_agrees_with_our_own_energies(generated):
+    _assert_oracle(generated)
+
+
+def test_the_runner_reports_an_internal_error_and_a_hang():
+    """The harness itself can fail: an exception that is not ours, and a hang."""
+    import fuzz.runner as r
+
+    original = r._compute
+    try:
+        r._compute = lambda command, text: (_ for _ in ()).throw(KeyError("boom"))
+        [o] = r.run("coordinates: x\n", ("check",))
+        assert (o.kind, o.type) == ("internal", "KeyError")
+
+        def forever(command, text):
+            while True:
+                pass
+
+        r._compute = forever
+        [o] = r.run("coordinates: x\n", ("check",), wall_limit=1.0)
+        assert (o.kind, o.command) == ("hang", "check")
+    finally:
+        r._compute = original
+
+
+# ---- the long run -----------------------------------------------------------------------------
+
+
+@pytest.mark.slow
+@settings(max_examples=SLOW_EXAMPLES, **{**DEFAULT, "derandomize": False,
+                                          "phases": [Phase.generate, Phase.shrink]})
+@given(problems())
+def test_slow_every_command_ends_cleanly(generated):
+    _assert_clean(generated)
+
+
+@pytest.mark.slow
+@settings(max_examples=SLOW_EXAMPLES // 10, **{**DEFAULT, "derandomize": False,
+                                               "phases": [Phase.generate, Phase.shrink]})
+@given(problems(oracle=True))
+def test_slow_freq_agrees_with_our_own_energies(generated):
+    _assert_oracle(generated)
