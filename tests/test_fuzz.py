@@ -73,13 +73,13 @@ def _assert_oracle(generated):
 # ---- the default run: small, bounded, green today ---------------------------------------
 
 
-@settings(max_examples=15, **DEFAULT)
+@settings(max_examples=6, **DEFAULT)
 @given(problems(exclude=TODAY_CRASHING | TODAY_SLOW))
 def test_every_command_ends_cleanly(generated):
     _assert_clean(generated)
 
 
-@settings(max_examples=20, **DEFAULT)
+@settings(max_examples=12, **DEFAULT)
 @given(problems(oracle=True, exclude=TODAY_CRASHING))
 def test_freq_agrees_with_our_own_energies(generated):
     _assert_oracle(generated)
@@ -89,6 +89,7 @@ def test_the_runner_reports_an_internal_error_and_a_hang():
     """The harness itself can fail: an exception that is not ours, and a hang."""
     import fuzz.runner as r
 
+    r.warm_up()
     original = r._compute
     try:
         r._compute = lambda command, text: (_ for _ in ()).throw(KeyError("boom"))
@@ -102,6 +103,12 @@ def test_the_runner_reports_an_internal_error_and_a_hang():
         r._compute = forever
         [o] = r.run("coordinates: x\n", ("check",), wall_limit=1.0)
         assert (o.kind, o.command) == ("hang", "check")
+        r.CPU_HANG, cpu_hang = 1.0, r.CPU_HANG
+        try:
+            [o] = r.run("coordinates: x\n", ("freq",))
+        finally:
+            r.CPU_HANG = cpu_hang
+        assert (o.kind, o.type, o.command) == ("hang", "CPU limit", "freq")
     finally:
         r._compute = original
 

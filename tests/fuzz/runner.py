@@ -23,7 +23,8 @@ from dataclasses import dataclass, field
 
 COMMANDS = ("check", "freq", "modes", "derive", "verify")
 CPU_LIMIT = 2.0  # seconds of CPU per command (the bound)
-WALL_LIMIT = 60.0  # seconds of wall clock for one command (the default --timeout), then the child is killed
+CPU_HANG = 20.0  # seconds of CPU for one command, then the child is stopped (SIGXCPU) and it is a hang
+WALL_LIMIT = 300.0  # seconds of wall clock for one command: a backstop (a shared machine may throttle us)
 MEMORY_LIMIT = 2 * 1024**3  # bytes of address space for the child
 
 
@@ -93,9 +94,15 @@ def _child(text: str, commands, fd: int) -> None:
     def send(obj):
         os.write(fd, (json.dumps(obj) + "\n").encode())
 
+    _, hard = resource.getrlimit(resource.RLIMIT_CPU)
     for command in commands:
         send({"start": command})
         start = time.process_time()
+        limit = int(start + CPU_HANG) + 1
+        try:
+            resource.setrlimit(resource.RLIMIT_CPU, (limit if hard == resource.RLIM_INFINITY else min(limit, hard), hard))
+        except (ValueError, OSError):
+            pass
         out = {"command": command}
         try:
             rendered = _compute(command, text)
@@ -185,6 +192,9 @@ def run(text: str, commands=COMMANDS, wall_limit: float = WALL_LIMIT) -> list[Ou
             outcomes.append(Outcome(running, "hang", time.monotonic() - started, "Timeout",
                                     f"no answer within {wall_limit:g} s"))
         else:
-            sig = -os.waitstatus_to_exitcode(status) if os.WIFSIGNALED(status) else 0
-            outcomes.append(Outcome(running, "died", 0.0, f"signal {sig}", "the child process died"))
+            sig = os.WTERMSIG(status) if os.WIFSIGNALED(status) else 0
+            if sig == signal.SIGXCPU:
+                outcomes.append(Outcome(running, "hang", CPU_HANG, "CPU limit", f"over {CPU_HANG:g} s of CPU"))
+            else:
+                outcomes.append(Outcome(running, "died", 0.0, f"signal {sig}", "the child process died"))
     return outcomes
