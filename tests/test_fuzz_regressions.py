@@ -26,6 +26,15 @@ def _case(text, command, reason=None):
 SCALAR_END_ZERO = "coordinates: x\nmass 1 at x\nspring 3 between 0 and x\n"
 EXP_STRETCH = "coordinates: psi\nmass 1 at psi\nspring 1 stretch exp(psi) - 4\npotential psi^2/2\n"
 
+VERTICAL_SPRING = "coordinates: y\nmass 1 at (0, y)\nspring 2 between (0, 0) and (0, y) length 1\n"
+ABS_STRETCH = "coordinates: x\nmass 1 at x\nspring 2 stretch abs(x)\n"
+CABLE_THROUGH_O = "coordinates: x\nmass 1 at (x, 0)\ncable 2 between O and (x, 0)\nspring 1 stretch x - 1\n"
+SYMBOLIC_PENDULUM_SPRING = (
+    "coordinates: theta, phi\nparameters: m1, m2, l1, l2, g\n"
+    "point P1 = (l1*sin(theta), -l1*cos(theta))\npoint P2 = P1 + (l2*sin(phi), -l2*cos(phi))\n"
+    "mass m1 at P1\nmass m2 at P2\nspring 1 between (1, 0) and P2\ngravity g\n"
+)
+
 CASES = [
     # F1: a literal number as an end of a `between` spring on a line
     _case(SCALAR_END_ZERO, "check"),
@@ -36,6 +45,19 @@ CASES = [
     _case(EXP_STRETCH, "derive"),
     *[_case(EXP_STRETCH, c, "F2: NotImplementedError 'could not solve' escapes budget.attempt")
       for c in ("freq", "modes", "verify")],
+    # F3: a vertical spring between points: |y| becomes a Piecewise that solve refuses
+    _case(VERTICAL_SPRING, "check"),
+    _case(VERTICAL_SPRING, "derive"),
+    *[_case(VERTICAL_SPRING, c, "F3: NotImplementedError 'could not solve Piecewise(...)' (vertical spring)")
+      for c in ("freq", "modes", "verify")],
+    # F4: abs() in a stretch: the simulation cannot print Derivative(Abs)
+    _case(ABS_STRETCH, "freq"),
+    _case(ABS_STRETCH, "verify", "F4: PrintMethodNotImplementedError for Derivative in verify.build_simulation"),
+    # F5: a cable whose length |x| has a kink at the equilibrium search: DiracDelta in lambdified code
+    _case(CABLE_THROUGH_O, "derive"),
+    _case(CABLE_THROUGH_O, "freq", "F5: NameError name 'DiracDelta' is not defined (analysis, lambdified)"),
+    # F6: a symbolic double pendulum with one spring between a fixed point and the bob: > 2 s of CPU
+    _case(SYMBOLIC_PENDULUM_SPRING, "freq", "F6: 3-6 s of CPU in symbolic work (the bound is 2 s)"),
 ]
 
 
