@@ -3,7 +3,7 @@ distinct crash class with its shortest input, then shrink each with hypothesis.
 
     uv run python tests/fuzz/campaign.py --minutes 30 --out /tmp/fuzz-findings.jsonl
 
-Each line of the output is one class: {"class", "command", "type", "message",
+Each line of the output (and, once shrunk, of OUT.shrunk) is one class: {"class", "command", "type", "message",
 "count", "text", "minimal"}. tests/fuzz/FINDINGS.md is written from it by hand.
 """
 
@@ -35,7 +35,7 @@ def label(outcome) -> str:
     return outcome.klass() if outcome.kind != "ok" and outcome.kind != "clean" else f"slow: {outcome.command}"
 
 
-def collect(minutes: float, oracle_share: int, seed: int):
+def collect(minutes: float):
     classes: dict[str, dict] = {}
     counts = {"inputs": 0, "runs": 0}
     stop_at = time.monotonic() + minutes * 60
@@ -91,15 +91,15 @@ def main() -> None:
     parser.add_argument("--out", default="fuzz-findings.jsonl")
     args = parser.parse_args()
     t0 = time.monotonic()
-    classes, counts = collect(args.minutes, 0, 0)
+    classes, counts = collect(args.minutes)
     print(f"{counts['inputs']} inputs, {counts['runs']} command runs, {len(classes)} classes "
           f"in {time.monotonic() - t0:.0f} s", flush=True)
     with open(args.out, "w") as out:
         for entry in sorted(classes.values(), key=lambda e: -e["count"]):
             out.write(json.dumps(entry) + "\n")
             out.flush()
-    if args.shrink_seconds > 0:
-        with open(args.out, "w") as out:
+    if args.shrink_seconds > 0:  # the unshrunk list stays in --out; the shrunk one goes next to it
+        with open(args.out + ".shrunk", "w") as out:
             for entry in sorted(classes.values(), key=lambda e: -e["count"]):
                 entry["minimal"] = shrink(entry, args.shrink_seconds)
                 print(entry["class"], "->", repr(entry["minimal"]), flush=True)
