@@ -80,7 +80,8 @@ def compare(generated, freq: dict) -> str | None:
     theirs = np.sort(np.array(theirs, dtype=float))
     if len(theirs) != len(ours):
         return f"{len(theirs)} modes, expected {len(ours)}"
-    scale = max(1e-300, float(np.max(np.abs(ours))))
+    # a floor for systems whose K vanishes (rigid-body modes): 1e-10 of the largest entry of M⁻¹K's scale
+    scale = max(float(np.max(np.abs(ours))), 1e-10 * float(np.max(np.abs(K))) / float(np.min(w)), 1e-12)
     if not np.allclose(theirs, ours, rtol=EIGEN_RTOL, atol=EIGEN_RTOL * scale):
         return f"ω² = {theirs.tolist()}, numpy's eigenvalues of (K, M) are {ours.tolist()}"
     if any(math.isnan(x) for x in theirs):
