@@ -35,6 +35,19 @@ SYMBOLIC_PENDULUM_SPRING = (
     "mass m1 at P1\nmass m2 at P2\nspring 1 between (1, 0) and P2\ngravity g\n"
 )
 
+NUMERIC_THREE_SPRINGS = (
+    "coordinates: psi, theta, r\n"
+    "mass 9.81 at 2*psi\n"
+    "point P1 = (9.81*sin(theta), -9.81*cos(theta))\n"
+    "spring 4 between (r, 0) and P1 length 0.5\n"
+    "rotor 4 angle theta/9.81\n"
+    "spring 1.5 stretch 1.5*r\n"
+    "spring 2 between (9.81, -0.25) and (4*sin(psi), -4*cos(psi))\n"
+    "kinetic 3*r'^2/2\n"
+    "gravity 1.5\n"
+    "about theta = -1\n"
+)
+
 CASES = [
     # F1: a literal number as an end of a `between` spring on a line
     _case(SCALAR_END_ZERO, "check"),
@@ -58,6 +71,8 @@ CASES = [
     _case(CABLE_THROUGH_O, "freq", "F5: NameError name 'DiracDelta' is not defined (analysis, lambdified)"),
     # F6: a symbolic double pendulum with one spring between a fixed point and the bob: > 2 s of CPU
     _case(SYMBOLIC_PENDULUM_SPRING, "freq", "F6: 3-6 s of CPU in symbolic work (the bound is 2 s)"),
+    # F7: every value given, three coordinates, two springs between pendulum points: 8.5 s of CPU
+    _case(NUMERIC_THREE_SPRINGS, "freq", "F7: 8.5 s of CPU for a numeric 3-coordinate system (the bound is 2 s)"),
 ]
 
 
