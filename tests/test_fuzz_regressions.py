@@ -13,7 +13,8 @@ from fuzz import runner
 
 
 def _assert_clean(text: str, command: str) -> None:
-    [outcome] = runner.run(text, (command,))
+    # stopped at 3 s of CPU: past the 2 s bound, so a slow case fails without running to its end
+    [outcome] = runner.run(text, (command,), cpu_hang=3.0)
     assert outcome.kind in ("ok", "clean"), f"{outcome.kind}: {outcome.type}: {outcome.message} at {outcome.where}"
     assert outcome.cpu <= runner.CPU_LIMIT, f"{outcome.cpu:.2f} s of CPU"
 
@@ -72,7 +73,19 @@ CASES = [
     # F6: a symbolic double pendulum with one spring between a fixed point and the bob: > 2 s of CPU
     _case(SYMBOLIC_PENDULUM_SPRING, "freq", "F6: 3-6 s of CPU in symbolic work (the bound is 2 s)"),
     # F7: every value given, three coordinates, two springs between pendulum points: 8.5 s of CPU
-    _case(NUMERIC_THREE_SPRINGS, "freq", "F7: 8.5 s of CPU for a numeric 3-coordinate system (the bound is 2 s)"),
+    _case(NUMERIC_THREE_SPRINGS, "freq", "F7: 6-8.5 s of CPU for a numeric 3-coordinate system (the bound is 2 s)"),
+    # F8: a symbolic stretch of a coordinate without inertia, next to an eliminated one
+    _case(NAN_STIFFNESS, "check"),
+    _case(NAN_STIFFNESS, "freq", "F8: TypeError MutableDenseMatrix + NaN (analysis, lambdified)"),
+    # F9: two cables and a pendulum: verify's simulation takes 4.5 s of CPU
+    _case(TWO_CABLES, "verify", "F9: 4.5 s of CPU in verify (the bound is 2 s)"),
+    # F11: a symbolic cable tension to a polar point: a symbolic value reaches float()
+    _case(NOT_A_FLOAT, "check"),
+    _case(NOT_A_FLOAT, "freq", "F11: TypeError 'Cannot convert expression to float' in analysis._maybe_real"),
+    # F10: a constraint that pins the only coordinate (x = x/2 means x = 0): no DOF left
+    _case(NO_DEGREE_OF_FREEDOM, "freq"),
+    _case(NO_DEGREE_OF_FREEDOM, "verify", "F10: TypeError '``self`` must be a row or a column matrix' "
+                                          "in verify.build_simulation"),
 ]
 
 

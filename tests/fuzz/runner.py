@@ -73,7 +73,7 @@ class Outcome:
         return f"{self.kind}: {self.type} @ {self.where}"
 
 
-def _child(text: str, commands, fd: int) -> None:
+def _child(text: str, commands, fd: int, cpu_hang: float) -> None:
     import resource
     import sys
     import traceback
@@ -98,7 +98,7 @@ def _child(text: str, commands, fd: int) -> None:
     for command in commands:
         send({"start": command})
         start = time.process_time()
-        limit = int(start + CPU_HANG) + 1
+        limit = int(start + cpu_hang) + 1
         try:
             resource.setrlimit(resource.RLIMIT_CPU, (limit if hard == resource.RLIM_INFINITY else min(limit, hard), hard))
         except (ValueError, OSError):
@@ -141,16 +141,18 @@ def warm_up() -> None:
         _warm = True
 
 
-def run(text: str, commands=COMMANDS, wall_limit: float = WALL_LIMIT) -> list[Outcome]:
-    """Every command's outcome on ``text``; a command that does not finish in
-    ``wall_limit`` seconds is killed and reported as a hang."""
+def run(text: str, commands=COMMANDS, wall_limit: float = WALL_LIMIT, cpu_hang: float | None = None) -> list[Outcome]:
+    """Every command's outcome on ``text``; a command that passes ``cpu_hang``
+    seconds of CPU (default CPU_HANG) or ``wall_limit`` seconds is stopped and
+    reported as a hang."""
+    cpu_hang = CPU_HANG if cpu_hang is None else cpu_hang
     warm_up()
     read_fd, write_fd = os.pipe()
     pid = os.fork()
     if pid == 0:  # the child
         os.close(read_fd)
         try:
-            _child(text, commands, write_fd)
+            _child(text, commands, write_fd, cpu_hang)
         finally:
             os._exit(0)
     os.close(write_fd)
@@ -194,7 +196,7 @@ def run(text: str, commands=COMMANDS, wall_limit: float = WALL_LIMIT) -> list[Ou
         else:
             sig = os.WTERMSIG(status) if os.WIFSIGNALED(status) else 0
             if sig == signal.SIGXCPU:
-                outcomes.append(Outcome(running, "hang", CPU_HANG, "CPU limit", f"over {CPU_HANG:g} s of CPU"))
+                outcomes.append(Outcome(running, "hang", cpu_hang, "CPU limit", f"over {cpu_hang:g} s of CPU"))
             else:
                 outcomes.append(Outcome(running, "died", 0.0, f"signal {sig}", "the child process died"))
     return outcomes
