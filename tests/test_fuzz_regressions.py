@@ -49,6 +49,28 @@ NUMERIC_THREE_SPRINGS = (
     "about theta = -1\n"
 )
 
+NAN_STIFFNESS = (
+    "coordinates: s, alpha1, phi\nparameters: m1 = 9.81, L2 = 0.25, k3\n"
+    "point P1 = (s, s)\nmass m1 at P1\nconstraint phi + phi = L2\nspring k3 stretch sin(alpha1) - (1)\n"
+)
+TWO_CABLES = (
+    "coordinates: phi, y\nmass 1000 at y + 2.5e2\nspring 9.81 stretch y - 1000\n"
+    "point P2 = (10*sin(phi), -10*cos(phi))\ncable 10 between (phi, phi) and P2\nmass 1 at P2\n"
+    "kinetic 2*y'^2/2\ncable 1.5 between P2 and (0, y)\n"
+)
+NO_DEGREE_OF_FREEDOM = "coordinates: x\nmass 1 at x\nconstraint x = x/2\nspring 1 stretch x\n"
+NOT_A_FLOAT = (
+    "coordinates: beta, psi\nparameters: m1, F2 = 3, m3 = 9.81, Tn4\npoint P1 = O\nmass m1 at P1\n"
+    "spring 9.81 between (psi, 1000) and P1\nforce F2 on beta\nmass m3 at P1\n"
+    "point P2 = (beta*sin(psi), -beta*cos(psi))\ncable Tn4 between P1 and P2\npotential 1e-9*beta^2/2\n"
+)
+HANG = (
+    "coordinates: x, phi\nparameters: m1 = 3, L2 = 1e3, k3 = 3, k4 = 0.5, k5 = 0.1, F6 = 10\n"
+    "mass m1 at (x*sin(phi), -x*cos(phi))\ntorsion 1000 angle phi\npoint P1 = (x, x)\n"
+    "spring 2.5e2 between P1 and P1 length 1e9\nconstraint phi + x = L2\npotential k3*(x^2 + x^4)\n"
+    "spring k4 between O and phi + 2.5e2\nspring k5 between x and x + 2 length 4\nforce -F6*phi' on phi\n"
+)
+
 CASES = [
     # F1: a literal number as an end of a `between` spring on a line
     _case(SCALAR_END_ZERO, "check"),
@@ -82,6 +104,9 @@ CASES = [
     # F11: a symbolic cable tension to a polar point: a symbolic value reaches float()
     _case(NOT_A_FLOAT, "check"),
     _case(NOT_A_FLOAT, "freq", "F11: TypeError 'Cannot convert expression to float' in analysis._maybe_real"),
+    # F12: more than 20 s of CPU in freq (stopped here at 3 s)
+    _case(HANG, "check"),
+    _case(HANG, "freq", "F12: freq runs past 20 s of CPU (a hang) with no deadline error"),
     # F10: a constraint that pins the only coordinate (x = x/2 means x = 0): no DOF left
     _case(NO_DEGREE_OF_FREEDOM, "freq"),
     _case(NO_DEGREE_OF_FREEDOM, "verify", "F10: TypeError '``self`` must be a row or a column matrix' "
