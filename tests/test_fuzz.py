@@ -13,7 +13,8 @@ limit (tests/fuzz/runner.py), so a hang is reported, not waited for.
 
 The default run is a small derandomized sample; `uv run pytest -m slow`
 runs ≥ 100,000 inputs. Parts of the space that crash today are listed in
-tests/fuzz/FINDINGS.md, kept out of the default sample (TODAY_CRASHING) and
+tests/fuzz/FINDINGS.md, kept out of the default sample (TODAY_CRASHING, TODAY_SLOW, two coordinates,
+four elements, a 10 s CPU bound) and
 pinned by tests/test_fuzz_regressions.py.
 """
 
@@ -39,7 +40,7 @@ TODAY_CRASHING = frozenset({
 TODAY_SLOW = frozenset({"damper", "chain"})
 
 # Derandomized and without shrinking, so the default run is bounded (shrinking one
-# slow failure can take many minutes); tests/fuzz/campaign.py shrinks.
+# slow failure can take many minutes); tests/fuzz/campaign.py collects classes and tries to shrink them.
 DEFAULT = dict(deadline=None, derandomize=True, database=None, phases=[Phase.explicit, Phase.generate],
                suppress_health_check=list(HealthCheck), print_blob=True)
 SLOW_EXAMPLES = int(os.environ.get("VIBCALC_FUZZ_EXAMPLES", "100000"))
