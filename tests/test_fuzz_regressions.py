@@ -1,0 +1,119 @@
+"""Minimal reproducers of the crash classes the generative fuzzer found
+(tests/fuzz/FINDINGS.md). Each runs in the fuzzer's forked, time-limited
+child and asserts the fuzz property: a result or a clean VibcalcError, within
+2 s of CPU. Those that fail today are strict xfails: a fix flips them to
+XPASS, which fails the run until the marker is removed.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from fuzz import runner
+
+
+def _assert_clean(text: str, command: str) -> None:
+    # stopped at 3 s of CPU: past the 2 s bound, so a slow case fails without running to its end
+    [outcome] = runner.run(text, (command,), cpu_hang=3.0)
+    assert outcome.kind in ("ok", "clean"), f"{outcome.kind}: {outcome.type}: {outcome.message} at {outcome.where}"
+    assert outcome.cpu <= runner.CPU_LIMIT, f"{outcome.cpu:.2f} s of CPU"
+
+
+def _case(text, command, reason=None):
+    marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
+    return pytest.param(text, command, marks=marks, id=f"{command}:{text.splitlines()[-1][:40]}")
+
+
+SCALAR_END_ZERO = "coordinates: x\nmass 1 at x\nspring 3 between 0 and x\n"
+EXP_STRETCH = "coordinates: psi\nmass 1 at psi\nspring 1 stretch exp(psi) - 4\npotential psi^2/2\n"
+
+VERTICAL_SPRING = "coordinates: y\nmass 1 at (0, y)\nspring 2 between (0, 0) and (0, y) length 1\n"
+ABS_STRETCH = "coordinates: x\nmass 1 at x\nspring 2 stretch abs(x)\n"
+CABLE_THROUGH_O = "coordinates: x\nmass 1 at (x, 0)\ncable 2 between O and (x, 0)\nspring 1 stretch x - 1\n"
+SYMBOLIC_PENDULUM_SPRING = (
+    "coordinates: theta, phi\nparameters: m1, m2, l1, l2, g\n"
+    "point P1 = (l1*sin(theta), -l1*cos(theta))\npoint P2 = P1 + (l2*sin(phi), -l2*cos(phi))\n"
+    "mass m1 at P1\nmass m2 at P2\nspring 1 between (1, 0) and P2\ngravity g\n"
+)
+
+NUMERIC_THREE_SPRINGS = (
+    "coordinates: psi, theta, r\n"
+    "mass 9.81 at 2*psi\n"
+    "point P1 = (9.81*sin(theta), -9.81*cos(theta))\n"
+    "spring 4 between (r, 0) and P1 length 0.5\n"
+    "rotor 4 angle theta/9.81\n"
+    "spring 1.5 stretch 1.5*r\n"
+    "spring 2 between (9.81, -0.25) and (4*sin(psi), -4*cos(psi))\n"
+    "kinetic 3*r'^2/2\n"
+    "gravity 1.5\n"
+    "about theta = -1\n"
+)
+
+NAN_STIFFNESS = (
+    "coordinates: s, alpha1, phi\nparameters: m1 = 9.81, L2 = 0.25, k3\n"
+    "point P1 = (s, s)\nmass m1 at P1\nconstraint phi + phi = L2\nspring k3 stretch sin(alpha1) - (1)\n"
+)
+TWO_CABLES = (
+    "coordinates: phi, y\nmass 1000 at y + 2.5e2\nspring 9.81 stretch y - 1000\n"
+    "point P2 = (10*sin(phi), -10*cos(phi))\ncable 10 between (phi, phi) and P2\nmass 1 at P2\n"
+    "kinetic 2*y'^2/2\ncable 1.5 between P2 and (0, y)\n"
+)
+NO_DEGREE_OF_FREEDOM = "coordinates: x\nmass 1 at x\nconstraint x = x/2\nspring 1 stretch x\n"
+NOT_A_FLOAT = (
+    "coordinates: beta, psi\nparameters: m1, F2 = 3, m3 = 9.81, Tn4\npoint P1 = O\nmass m1 at P1\n"
+    "spring 9.81 between (psi, 1000) and P1\nforce F2 on beta\nmass m3 at P1\n"
+    "point P2 = (beta*sin(psi), -beta*cos(psi))\ncable Tn4 between P1 and P2\npotential 1e-9*beta^2/2\n"
+)
+HANG = (
+    "coordinates: x, phi\nparameters: m1 = 3, L2 = 1e3, k3 = 3, k4 = 0.5, k5 = 0.1, F6 = 10\n"
+    "mass m1 at (x*sin(phi), -x*cos(phi))\ntorsion 1000 angle phi\npoint P1 = (x, x)\n"
+    "spring 2.5e2 between P1 and P1 length 1e9\nconstraint phi + x = L2\npotential k3*(x^2 + x^4)\n"
+    "spring k4 between O and phi + 2.5e2\nspring k5 between x and x + 2 length 4\nforce -F6*phi' on phi\n"
+)
+
+CASES = [
+    # F1: a literal number as an end of a `between` spring on a line
+    _case(SCALAR_END_ZERO, "check"),
+    *[_case(SCALAR_END_ZERO, c, "F1: AttributeError 'int' object has no attribute 'xreplace' (mechanics.reference)")
+      for c in ("freq", "modes", "derive", "verify")],
+    # F2: a transcendental stretch whose equilibrium sympy cannot solve
+    _case(EXP_STRETCH, "check"),
+    _case(EXP_STRETCH, "derive"),
+    *[_case(EXP_STRETCH, c, "F2: NotImplementedError 'could not solve' escapes budget.attempt")
+      for c in ("freq", "modes", "verify")],
+    # F3: a vertical spring between points: |y| becomes a Piecewise that solve refuses
+    _case(VERTICAL_SPRING, "check"),
+    _case(VERTICAL_SPRING, "derive"),
+    *[_case(VERTICAL_SPRING, c, "F3: NotImplementedError 'could not solve Piecewise(...)' (vertical spring)")
+      for c in ("freq", "modes", "verify")],
+    # F4: abs() in a stretch: the simulation cannot print Derivative(Abs)
+    _case(ABS_STRETCH, "freq"),
+    _case(ABS_STRETCH, "verify", "F4: PrintMethodNotImplementedError for Derivative in verify.build_simulation"),
+    # F5: a cable whose length |x| has a kink at the equilibrium search: DiracDelta in lambdified code
+    _case(CABLE_THROUGH_O, "derive"),
+    _case(CABLE_THROUGH_O, "freq", "F5: NameError name 'DiracDelta' is not defined (analysis, lambdified)"),
+    # F6: a symbolic double pendulum with one spring between a fixed point and the bob: > 2 s of CPU
+    _case(SYMBOLIC_PENDULUM_SPRING, "freq", "F6: 3-6 s of CPU in symbolic work (the bound is 2 s)"),
+    # F7: every value given, three coordinates, two springs between pendulum points: 8.5 s of CPU
+    _case(NUMERIC_THREE_SPRINGS, "freq", "F7: 6-8.5 s of CPU for a numeric 3-coordinate system (the bound is 2 s)"),
+    # F8: a symbolic stretch of a coordinate without inertia, next to an eliminated one
+    _case(NAN_STIFFNESS, "check"),
+    _case(NAN_STIFFNESS, "freq", "F8: TypeError MutableDenseMatrix + NaN (analysis, lambdified)"),
+    # F9: two cables and a pendulum: verify's simulation takes 4.5 s of CPU
+    _case(TWO_CABLES, "verify", "F9: 4.5 s of CPU in verify (the bound is 2 s)"),
+    # F11: a symbolic cable tension to a polar point: a symbolic value reaches float()
+    _case(NOT_A_FLOAT, "check"),
+    _case(NOT_A_FLOAT, "freq", "F11: TypeError 'Cannot convert expression to float' in analysis._maybe_real"),
+    # F12: more than 20 s of CPU in freq (stopped here at 3 s)
+    _case(HANG, "check"),
+    _case(HANG, "freq", "F12: freq runs past 20 s of CPU (a hang) with no deadline error"),
+    # F10: a constraint that pins the only coordinate (x = x/2 means x = 0): no DOF left
+    _case(NO_DEGREE_OF_FREEDOM, "freq"),
+    _case(NO_DEGREE_OF_FREEDOM, "verify", "F10: TypeError '``self`` must be a row or a column matrix' "
+                                          "in verify.build_simulation"),
+]
+
+
+@pytest.mark.parametrize("text, command", CASES)
+def test_fuzz_reproducer(text, command):
+    _assert_clean(text, command)
