@@ -23,17 +23,27 @@ from __future__ import annotations
 import os
 
 import pytest
-from hypothesis import HealthCheck, Phase, given, settings
-
 from fuzz import oracle, runner
 from fuzz.strategies import problems
+from hypothesis import HealthCheck, Phase, given, settings
 
 # Features of the generated space that crash today (see FINDINGS.md); the slow
 # run keeps them, the default run leaves them out so that it stays green.
-TODAY_CRASHING = frozenset({
-    "transcendental", "scalar between", "polar point", "collinear point", "point at O", "vertical point",
-    "point of two coordinates", "edge numbers", "symbolic", "cable", "constraint",
-})
+TODAY_CRASHING = frozenset(
+    {
+        "transcendental",
+        "scalar between",
+        "polar point",
+        "collinear point",
+        "point at O",
+        "vertical point",
+        "point of two coordinates",
+        "edge numbers",
+        "symbolic",
+        "cable",
+        "constraint",
+    }
+)
 # Also over 2 s of CPU today (freq, derive, verify) on dampers between pendulum points, on chains
 # and on three coordinates with springs between pendulum points (F6, F7): the default run keeps to
 # two coordinates and four elements.
@@ -41,8 +51,14 @@ TODAY_SLOW = frozenset({"damper", "chain"})
 
 # Derandomized and without shrinking, so the default run is bounded (shrinking one
 # slow failure can take many minutes); tests/fuzz/campaign.py collects classes and tries to shrink them.
-DEFAULT = dict(deadline=None, derandomize=True, database=None, phases=[Phase.explicit, Phase.generate],
-               suppress_health_check=list(HealthCheck), print_blob=True)
+DEFAULT = dict(
+    deadline=None,
+    derandomize=True,
+    database=None,
+    phases=[Phase.explicit, Phase.generate],
+    suppress_health_check=list(HealthCheck),
+    print_blob=True,
+)
 SLOW_EXAMPLES = int(os.environ.get("VIBCALC_FUZZ_EXAMPLES", "100000"))
 
 
@@ -128,16 +144,16 @@ def test_the_runner_reports_an_internal_error_and_a_hang():
 
 
 @pytest.mark.slow
-@settings(max_examples=SLOW_EXAMPLES, **{**DEFAULT, "derandomize": False,
-                                          "phases": [Phase.generate, Phase.shrink]})
+@settings(max_examples=SLOW_EXAMPLES, **{**DEFAULT, "derandomize": False, "phases": [Phase.generate, Phase.shrink]})
 @given(problems())
 def test_slow_every_command_ends_cleanly(generated):
     _assert_clean(generated)
 
 
 @pytest.mark.slow
-@settings(max_examples=SLOW_EXAMPLES // 10, **{**DEFAULT, "derandomize": False,
-                                               "phases": [Phase.generate, Phase.shrink]})
+@settings(
+    max_examples=SLOW_EXAMPLES // 10, **{**DEFAULT, "derandomize": False, "phases": [Phase.generate, Phase.shrink]}
+)
 @given(problems(oracle=True))
 def test_slow_freq_agrees_with_our_own_energies(generated):
     _assert_oracle(generated)

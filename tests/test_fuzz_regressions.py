@@ -8,7 +8,6 @@ XPASS, which fails the run until the marker is removed.
 from __future__ import annotations
 
 import pytest
-
 from fuzz import runner
 
 
@@ -74,18 +73,24 @@ HANG = (
 CASES = [
     # F1: a literal number as an end of a `between` spring on a line
     _case(SCALAR_END_ZERO, "check"),
-    *[_case(SCALAR_END_ZERO, c, "F1: AttributeError 'int' object has no attribute 'xreplace' (mechanics.reference)")
-      for c in ("freq", "modes", "derive", "verify")],
+    *[
+        _case(SCALAR_END_ZERO, c, "F1: AttributeError 'int' object has no attribute 'xreplace' (mechanics.reference)")
+        for c in ("freq", "modes", "derive", "verify")
+    ],
     # F2: a transcendental stretch whose equilibrium sympy cannot solve
     _case(EXP_STRETCH, "check"),
     _case(EXP_STRETCH, "derive"),
-    *[_case(EXP_STRETCH, c, "F2: NotImplementedError 'could not solve' escapes budget.attempt")
-      for c in ("freq", "modes", "verify")],
+    *[
+        _case(EXP_STRETCH, c, "F2: NotImplementedError 'could not solve' escapes budget.attempt")
+        for c in ("freq", "modes", "verify")
+    ],
     # F3: a vertical spring between points: |y| becomes a Piecewise that solve refuses
     _case(VERTICAL_SPRING, "check"),
     _case(VERTICAL_SPRING, "derive"),
-    *[_case(VERTICAL_SPRING, c, "F3: NotImplementedError 'could not solve Piecewise(...)' (vertical spring)")
-      for c in ("freq", "modes", "verify")],
+    *[
+        _case(VERTICAL_SPRING, c, "F3: NotImplementedError 'could not solve Piecewise(...)' (vertical spring)")
+        for c in ("freq", "modes", "verify")
+    ],
     # F4: abs() in a stretch: the simulation cannot print Derivative(Abs)
     _case(ABS_STRETCH, "freq"),
     _case(ABS_STRETCH, "verify", "F4: PrintMethodNotImplementedError for Derivative in verify.build_simulation"),
@@ -109,8 +114,11 @@ CASES = [
     _case(HANG, "freq", "F12: freq runs past 20 s of CPU (a hang) with no deadline error"),
     # F10: a constraint that pins the only coordinate (x = x/2 means x = 0): no DOF left
     _case(NO_DEGREE_OF_FREEDOM, "freq"),
-    _case(NO_DEGREE_OF_FREEDOM, "verify", "F10: TypeError '``self`` must be a row or a column matrix' "
-                                          "in verify.build_simulation"),
+    _case(
+        NO_DEGREE_OF_FREEDOM,
+        "verify",
+        "F10: TypeError '``self`` must be a row or a column matrix' in verify.build_simulation",
+    ),
 ]
 
 

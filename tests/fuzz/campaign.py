@@ -40,8 +40,13 @@ def collect(minutes: float):
     counts = {"inputs": 0, "runs": 0}
     stop_at = time.monotonic() + minutes * 60
 
-    @settings(max_examples=10**9, deadline=None, database=None, phases=[Phase.generate],
-              suppress_health_check=list(HealthCheck))
+    @settings(
+        max_examples=10**9,
+        deadline=None,
+        database=None,
+        phases=[Phase.generate],
+        suppress_health_check=list(HealthCheck),
+    )
     @given(problems())
     def generate(g):
         if time.monotonic() > stop_at:
@@ -52,8 +57,10 @@ def collect(minutes: float):
             if not bad(o):
                 continue
             key = label(o)
-            entry = classes.setdefault(key, {"class": key, "command": o.command, "type": o.type,
-                                             "message": o.message, "count": 0, "text": g.text})
+            entry = classes.setdefault(
+                key,
+                {"class": key, "command": o.command, "type": o.type, "message": o.message, "count": 0, "text": g.text},
+            )
             entry["count"] += 1
             if len(g.text) < len(entry["text"]):
                 entry.update(text=g.text, command=o.command, message=o.message)
@@ -77,8 +84,11 @@ def shrink(entry, seconds: float):
         return any(bad(o) and label(o) == key for o in runner.run(g.text, (command,)))
 
     try:
-        g = find(problems(), same, settings=settings(max_examples=400, deadline=None, database=None,
-                                                      suppress_health_check=list(HealthCheck)))
+        g = find(
+            problems(),
+            same,
+            settings=settings(max_examples=400, deadline=None, database=None, suppress_health_check=list(HealthCheck)),
+        )
         return g.text
     except Exception:  # noqa: BLE001 - not found again in time: keep the shortest seen
         return None
@@ -92,8 +102,11 @@ def main() -> None:
     args = parser.parse_args()
     t0 = time.monotonic()
     classes, counts = collect(args.minutes)
-    print(f"{counts['inputs']} inputs, {counts['runs']} command runs, {len(classes)} classes "
-          f"in {time.monotonic() - t0:.0f} s", flush=True)
+    print(
+        f"{counts['inputs']} inputs, {counts['runs']} command runs, {len(classes)} classes "
+        f"in {time.monotonic() - t0:.0f} s",
+        flush=True,
+    )
     with open(args.out, "w") as out:
         for entry in sorted(classes.values(), key=lambda e: -e["count"]):
             out.write(json.dumps(entry) + "\n")

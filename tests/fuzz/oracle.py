@@ -74,7 +74,7 @@ def compare(generated, freq: dict) -> str | None:
         elif kind == "unstable":
             if mode.get("growth_rate_per_s") is None:
                 return f"an unstable mode without a growth rate: {mode}"
-            theirs.append(-mode["growth_rate_per_s"] ** 2)
+            theirs.append(-(mode["growth_rate_per_s"] ** 2))
         else:
             return f"a {kind} mode in an undamped system"
     theirs = np.sort(np.array(theirs, dtype=float))

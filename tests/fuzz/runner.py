@@ -15,11 +15,10 @@ from __future__ import annotations
 
 import json
 import os
-import re
 import select
 import signal
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 COMMANDS = ("check", "freq", "modes", "derive", "verify")
 CPU_LIMIT = 2.0  # seconds of CPU per command (the bound)
@@ -100,7 +99,9 @@ def _child(text: str, commands, fd: int, cpu_hang: float) -> None:
         start = time.process_time()
         limit = int(start + cpu_hang) + 1
         try:
-            resource.setrlimit(resource.RLIMIT_CPU, (limit if hard == resource.RLIM_INFINITY else min(limit, hard), hard))
+            resource.setrlimit(
+                resource.RLIMIT_CPU, (limit if hard == resource.RLIM_INFINITY else min(limit, hard), hard)
+            )
         except (ValueError, OSError):
             pass
         out = {"command": command}
@@ -117,8 +118,11 @@ def _child(text: str, commands, fd: int, cpu_hang: float) -> None:
             out["kind"] = "internal"
             out["type"] = type(exc).__name__
             out["message"] = str(exc)[:300]
-            frames = [f for f in traceback.extract_tb(exc.__traceback__) if "vibcalc" in f.filename
-                      and "tests" not in f.filename]
+            frames = [
+                f
+                for f in traceback.extract_tb(exc.__traceback__)
+                if "vibcalc" in f.filename and "tests" not in f.filename
+            ]
             if frames:
                 f = frames[-1]
                 out["where"] = f"{os.path.basename(f.filename)}:{f.name}"
@@ -183,16 +187,26 @@ def run(text: str, commands=COMMANDS, wall_limit: float = WALL_LIMIT, cpu_hang: 
                 deadline = started + wall_limit
             else:
                 running = None
-                outcomes.append(Outcome(msg["command"], msg["kind"], msg.get("cpu", 0.0), msg.get("type", ""),
-                                        msg.get("message", ""), msg.get("where", ""), msg.get("json")))
+                outcomes.append(
+                    Outcome(
+                        msg["command"],
+                        msg["kind"],
+                        msg.get("cpu", 0.0),
+                        msg.get("type", ""),
+                        msg.get("message", ""),
+                        msg.get("where", ""),
+                        msg.get("json"),
+                    )
+                )
     if timed_out:
         os.kill(pid, signal.SIGKILL)
     os.close(read_fd)
     _, status = os.waitpid(pid, 0)
     if running is not None:
         if timed_out:
-            outcomes.append(Outcome(running, "hang", time.monotonic() - started, "Timeout",
-                                    f"no answer within {wall_limit:g} s"))
+            outcomes.append(
+                Outcome(running, "hang", time.monotonic() - started, "Timeout", f"no answer within {wall_limit:g} s")
+            )
         else:
             sig = os.WTERMSIG(status) if os.WIFSIGNALED(status) else 0
             if sig == signal.SIGXCPU:

@@ -25,8 +25,14 @@ NUMBERS = ["1", "2", "3", "0.5", "1.5", "0.25", "10", "9.81", "100", "4"]
 EDGE_NUMBERS = ["0", "1e-3", "1e3", "1e-9", "1e9", "0.1", "1000", "2.5e2"]
 LENGTH_NAMES = ["x", "y", "s", "r", "z1", "x2", "u"]
 ANGLE_NAMES = ["theta", "phi", "psi", "alpha1", "beta"]
-POINT_FEATURES = {"O": "point at O", "(0,q)": "vertical point", "(q,q)": "collinear point",
-                  "(q1,q2)": "point of two coordinates", "polar": "polar point", "chain": "chain"}
+POINT_FEATURES = {
+    "O": "point at O",
+    "(0,q)": "vertical point",
+    "(q,q)": "collinear point",
+    "(q1,q2)": "point of two coordinates",
+    "polar": "polar point",
+    "chain": "chain",
+}
 TRANSCENDENTAL = ["sin", "atan", "abs", "exp", "tanh", "sinh", "cos", "log", "sqrt", "asin", "cosh"]
 
 
@@ -37,13 +43,13 @@ class Ex:
     text: str
     sym: object
 
-    def __add__(self, other: "Ex") -> "Ex":
+    def __add__(self, other: Ex) -> Ex:
         return Ex(f"{self.text} + {other.text}", self.sym + other.sym)
 
-    def __sub__(self, other: "Ex") -> "Ex":
+    def __sub__(self, other: Ex) -> Ex:
         return Ex(f"{self.text} - ({other.text})", self.sym - other.sym)
 
-    def __mul__(self, other: "Ex") -> "Ex":
+    def __mul__(self, other: Ex) -> Ex:
         return Ex(f"({self.text})*({other.text})", self.sym * other.sym)
 
 
@@ -142,8 +148,21 @@ class _Writer:
 
     def point_expr(self) -> Point:
         """A 2-D point built from the coordinates (collinear, vertical, at O...)."""
-        forms = ["O", "const", "(q,0)", "(0,q)", "(q,c)", "(c,q)", "(q,q)", "(q1,q2)", "pendulum", "chain", "polar",
-                 "pendulum", "chain"]
+        forms = [
+            "O",
+            "const",
+            "(q,0)",
+            "(0,q)",
+            "(q,c)",
+            "(c,q)",
+            "(q,q)",
+            "(q1,q2)",
+            "pendulum",
+            "chain",
+            "polar",
+            "pendulum",
+            "chain",
+        ]
         forms = [f for f in forms if POINT_FEATURES.get(f) not in self.exclude]
         form = self.draw(st.sampled_from(forms))
         if form in POINT_FEATURES:
@@ -244,9 +263,15 @@ class _Writer:
         m = self.positive("m")
         R = self.positive("R")
         kind = self.draw(st.sampled_from(["disc", "rod", "rod_end", "ring", "sphere", "shell", "cylinder", "I"]))
-        factors = {"disc": sp.Rational(1, 2), "rod": sp.Rational(1, 12), "rod_end": sp.Rational(1, 3),
-                   "ring": 1, "sphere": sp.Rational(2, 5), "shell": sp.Rational(2, 3),
-                   "cylinder": sp.Rational(1, 2)}
+        factors = {
+            "disc": sp.Rational(1, 2),
+            "rod": sp.Rational(1, 12),
+            "rod_end": sp.Rational(1, 3),
+            "ring": 1,
+            "sphere": sp.Rational(2, 5),
+            "shell": sp.Rational(2, 3),
+            "cylinder": sp.Rational(1, 2),
+        }
         if kind == "I":
             inertia = self.positive("I")
         else:
@@ -286,7 +311,9 @@ class _Writer:
         if "scalar between" not in self.exclude and self.draw(st.integers(0, 2)) == 0:  # along a line
             self.features.add("scalar between")
             a = self.draw(st.sampled_from(["O", "0", "pos"]))
-            a_ex = Ex("O", sp.Integer(0)) if a == "O" else Ex("0", sp.Integer(0)) if a == "0" else self.scalar_position()
+            a_ex = (
+                Ex("O", sp.Integer(0)) if a == "O" else Ex("0", sp.Integer(0)) if a == "0" else self.scalar_position()
+            )
             b_ex = self.scalar_position()
             line = f"{word} {k.text} between {a_ex.text} and {b_ex.text}"
             length = b_ex.sym - a_ex.sym
@@ -434,16 +461,48 @@ class _Writer:
         self.lines.append(f"about {c[0]} = {value}")
 
 
-ELEMENTS = ["mass", "mass", "mass", "body", "rotor", "kinetic", "spring_between", "spring_between",
-            "spring_stretch", "spring_stretch", "torsion", "potential", "gravity", "cable", "damper", "force",
-            "constraint", "about"]
-ORACLE_ELEMENTS = ["mass", "mass", "mass", "body", "rotor", "kinetic", "spring_between", "spring_between",
-                   "spring_stretch", "spring_stretch", "torsion", "potential", "gravity", "about"]
+ELEMENTS = [
+    "mass",
+    "mass",
+    "mass",
+    "body",
+    "rotor",
+    "kinetic",
+    "spring_between",
+    "spring_between",
+    "spring_stretch",
+    "spring_stretch",
+    "torsion",
+    "potential",
+    "gravity",
+    "cable",
+    "damper",
+    "force",
+    "constraint",
+    "about",
+]
+ORACLE_ELEMENTS = [
+    "mass",
+    "mass",
+    "mass",
+    "body",
+    "rotor",
+    "kinetic",
+    "spring_between",
+    "spring_between",
+    "spring_stretch",
+    "spring_stretch",
+    "torsion",
+    "potential",
+    "gravity",
+    "about",
+]
 
 
 @st.composite
-def problems(draw, oracle: bool = False, max_coordinates: int = 3, max_elements: int = 7,
-             exclude: frozenset = frozenset()) -> Generated:
+def problems(
+    draw, oracle: bool = False, max_coordinates: int = 3, max_elements: int = 7, exclude: frozenset = frozenset()
+) -> Generated:
     """A well-formed problem file. With ``oracle``, every value is given and only
     elements whose T and V this module writes down are used. ``exclude`` names
     features (see ``Generated.features``) never to generate."""
@@ -456,7 +515,7 @@ def problems(draw, oracle: bool = False, max_coordinates: int = 3, max_elements:
     n = draw(st.integers(1, max_coordinates))
     lengths = list(LENGTH_NAMES)
     angles = list(ANGLE_NAMES)
-    for i in range(n):
+    for _i in range(n):
         kind = draw(st.sampled_from(["length", "angle"]))
         pool = lengths if kind == "length" else angles
         name = draw(st.sampled_from(pool))
@@ -494,12 +553,14 @@ def problems(draw, oracle: bool = False, max_coordinates: int = 3, max_elements:
         w.gravity()
     if about_done:
         w.about(about)
-    header = [f"title: generated ({', '.join(sorted(w.features)) or 'plain'})",
-              "coordinates: " + ", ".join(c[0] for c in w.coords)]
+    header = [
+        f"title: generated ({', '.join(sorted(w.features)) or 'plain'})",
+        "coordinates: " + ", ".join(c[0] for c in w.coords),
+    ]
     if w.params:
         header.append("parameters: " + ", ".join(n if v is None else f"{n} = {v}" for n, v in w.params))
     text = "\n".join(header + w.lines) + "\n"
-    q = {c[0]: c[2] for c in w.coords}
+    {c[0]: c[2] for c in w.coords}
     about_values = {}
     for name, value in about.items():
         about_values[name] = float(sp.pi if value == "pi" else sp.pi / 2 if value == "pi/2" else sp.Rational(value))
