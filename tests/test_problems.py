@@ -49,8 +49,9 @@ def test_freq_matches_header(path):
     values = problem.values
     assert len(result.modes) == expected.dof
 
+    vibrating = [md for md in result.modes if md.kind != "massless"]  # condensed statically: no ω of its own
     if expected.omegas:
-        closed = [md.closed_form for md in result.modes]
+        closed = [md.closed_form for md in vibrating]
         assert all(c is not None for c in closed), "a closed form was expected"
         remaining = list(closed)
         for omega in expected.omegas:
@@ -59,7 +60,7 @@ def test_freq_matches_header(path):
             remaining.remove(match)
 
     if expected.omega_numbers:
-        got = sorted(md.omega for md in result.modes)
+        got = sorted(md.omega for md in vibrating)
         assert got == pytest.approx(sorted(expected.omega_numbers), rel=2e-5, abs=1e-9)
 
     if expected.zetas:

@@ -563,7 +563,6 @@ def test_cap9_moment():
     assert omegas(doc) == pytest.approx([omega], rel=1e-9)
 
 
-@xfail("10", "massless slider: 'the mass matrix is singular' instead of static condensation")
 def test_cap10_massless_slider():
     doc = freq("massless-slider-pendulum")
     finite = [md["omega_rad_s"] for md in doc["modes"] if md["omega_rad_s"]]

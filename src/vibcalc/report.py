@@ -74,6 +74,7 @@ class Report:
     checks: list = field(default_factory=list)  # verify.ModeCheck
     tolerance: float | None = None
     passed: bool | None = None  # verify: did every mode agree with the simulation?
+    condensation: Any = None  # analysis.Condensation: coordinates without inertia, condensed statically
 
     @property
     def equilibrium(self):
@@ -165,6 +166,7 @@ def _fill_analysis(report: Report, analysis: Analysis) -> None:
     report.gyroscopic_matrix = linearization.gyroscopic_matrix
     report.modal_coordinates = analysis.coordinate_names
     report.matrix_coordinates = list(linearization.coordinates)  # u1, u2... on a constraint's tangent space
+    report.condensation = analysis.condensation
     report.notes.extend(notes(analysis))
 
 

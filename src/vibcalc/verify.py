@@ -70,9 +70,12 @@ def _free_vibration_equations(mech: Mechanics) -> list:
     return eqs
 
 
-def build_simulation(mech: Mechanics) -> Simulation:
+def build_simulation(mech: Mechanics, extra_inertia: Any = None) -> Simulation:
     """Lagrange's equations of ``mech`` as y' = f(t, y), y = (q, q'), solved for the accelerations
-    (and the multipliers, with the constraints' second derivative stabilised à la Baumgarte)."""
+    (and the multipliers, with the constraints' second derivative stabilised à la Baumgarte).
+
+    ``extra_inertia`` (an n×n array, or None) is added to the mass matrix: a small mass along the
+    directions without inertia, so that a condensed system can be simulated as its limit."""
     t = mech.t
     n = len(mech.q)
     q = sp.symbols(f"q0:{n}", real=True)
@@ -91,6 +94,8 @@ def build_simulation(mech: Mechanics) -> Simulation:
         return expr.xreplace(replace).xreplace(positions).xreplace(multipliers).xreplace(values)
 
     eqs = [numeric(e) for e in _free_vibration_equations(mech)]
+    if extra_inertia is not None:
+        eqs = [e + sum(float(extra_inertia[i][j]) * a[j] for j in range(n)) for i, e in enumerate(eqs)]
     unknowns = list(a) + list(lam)
     rows = list(eqs)
     constraint_fn = jacobian_fn = None
@@ -273,6 +278,42 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
     return check
 
 
+FAST = 100.0  # the regularised massless direction vibrates this many times faster than the fastest mode
+
+
+def _massless_inertia(analysis: Any, report: Report) -> Any:
+    """A small mass along each direction without inertia (None without any): ε Z Zᵀ with ε chosen so
+    that the direction's own mode is FAST times the fastest mode. The condensed modes are the limit
+    ε → 0; their frequencies move by about (1/FAST)² = 1e-4, inside the tolerance."""
+    condensation = analysis.condensation
+    if condensation is None:
+        return None
+    import numpy as np
+
+    from vibcalc.analysis.support import to_numpy
+
+    values = analysis.problem.values
+    K = to_numpy(analysis.linearization.stiffness_matrix, values)
+    if analysis.linearization.tangent_basis is not None:
+        raise VibcalcError(
+            "verify cannot simulate a condensed system with implicit constraints yet",
+            hint="the frequencies from 'vibcalc freq' stand; only the simulation is missing",
+            source=analysis.problem.source,
+        )
+    fastest = max((md.omega or md.growth_rate or 0.0) for md in report.modes if md.kind != "massless") or 1.0
+    extra = np.zeros_like(K)
+    for direction in condensation.massless_directions:
+        z = np.array([float(sp.N(x.xreplace(values))) for x in direction])
+        z = z / np.linalg.norm(z)
+        epsilon = float(z @ K @ z) / (FAST * fastest) ** 2
+        extra += epsilon * np.outer(z, z)
+    report.notes.append(
+        "the simulation gives each direction without inertia a small mass (its own mode "
+        f"{FAST:g} times faster than the fastest mode): the condensed answer is the limit of a vanishing mass"
+    )
+    return extra
+
+
 def verification(
     problem: m.Problem,
     amplitude: float = 1e-3,
@@ -296,10 +337,18 @@ def verification(
     if amplitude <= 0 or periods <= 0 or tolerance <= 0:
         raise VibcalcError("--amplitude, --periods and --tolerance must be positive")
     report, analysis = analysed(problem, command="verify", timeout=timeout, deadline=deadline)
-    sim = build_simulation(analysis.mech)  # the same mechanics: reduction and energies are not redone
+    extra = _massless_inertia(analysis, report)
+    sim = build_simulation(analysis.mech, extra)  # the same mechanics: reduction and energies are not redone
     eq = analysis.search.chosen
     q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
-    report.checks = [_check_mode(sim, mode, q_eq, amplitude, periods, tolerance) for mode in report.modes]
+    report.checks = [
+        _check_mode(sim, mode, q_eq, amplitude, periods, tolerance)
+        if mode.kind != "massless"
+        else ModeCheck(
+            mode.index, mode.kind, "rest", None, None, None, detail="no inertia: condensed statically, no vibration"
+        )
+        for mode in report.modes
+    ]
     report.tolerance = tolerance
     report.passed = all(c.passed is not False for c in report.checks)
     return report

@@ -21,7 +21,15 @@ from vibcalc.steps import Labelled, Step, partial
 
 if TYPE_CHECKING:
     from vibcalc import model as m
-    from vibcalc.analysis import Analysis, ClosedForms, EquilibriumSearch, Linearization, Mode, StaticForms
+    from vibcalc.analysis import (
+        Analysis,
+        ClosedForms,
+        Condensation,
+        EquilibriumSearch,
+        Linearization,
+        Mode,
+        StaticForms,
+    )
 
 
 def _plural(n: int, word: str) -> str:
@@ -204,6 +212,29 @@ def linearization_steps(lin: Linearization) -> list[Step]:
     return steps
 
 
+def condensation_steps(condensation: Condensation | None) -> list[Step]:
+    """The coordinates without inertia, fixed statically by the others (Guyan's static condensation)."""
+    if condensation is None:
+        return []
+    where = "at every configuration" if condensation.everywhere else "at this configuration"
+    reduced = condensation.reduced
+    return [
+        Step(
+            "Static condensation",
+            [
+                *condensation.relations,
+                sp.Eq(sp.Symbol("M_c"), reduced.mass_matrix, evaluate=False),
+                sp.Eq(sp.Symbol("K_c"), reduced.stiffness_matrix, evaluate=False),
+            ],
+            f"M is singular {where}: {', '.join(condensation.condensed)} carries no inertia along "
+            "its direction, so its equation is static, Zᵀ K q = 0 (M Z = 0); it fixes "
+            f"{', '.join(condensation.condensed)} through {', '.join(condensation.kept)} (q = T u), and "
+            "M_c = Tᵀ M T, K_c = Tᵀ K T remain",
+            "linearization",
+        )
+    ]
+
+
 def characteristic_steps(closed: ClosedForms) -> list[Step]:
     """det(K − ω²M) = 0, when it was formed."""
     if closed.characteristic is None:
@@ -265,6 +296,14 @@ def notes(analysis: Analysis) -> list[str]:
                 )
         if search.none_stable:
             out.append("no stable equilibrium was found; the one analysed is unstable")
+    if analysis.has("condensation") and (condensation := analysis.condensation) is not None:
+        out.append(
+            "the mass matrix is singular"
+            + (" (at every configuration)" if condensation.everywhere else " at this configuration")
+            + f": a direction moves no mass, so {', '.join(condensation.condensed)} is condensed out statically "
+            "(springs in series); that direction has no vibration of its own (an infinite frequency in the "
+            "limit of a vanishing mass)"
+        )
     if analysis.has("closed_forms"):
         closed = analysis.closed_forms
         if closed.polynomial_failure == TIMED_OUT:
@@ -301,6 +340,7 @@ ORDER: tuple[tuple[str, Builder], ...] = (
         ),
     ),
     ("linearization", lambda mech, a: linearization_steps(_analysis(a).linearization)),
+    ("linearization", lambda mech, a: condensation_steps(_analysis(a).condensation)),
     ("modes", lambda mech, a: characteristic_steps(_analysis(a).closed_forms)),
     ("modes", lambda mech, a: frequency_steps(_analysis(a).modes)),
 )

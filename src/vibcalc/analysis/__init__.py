@@ -24,6 +24,7 @@ from typing import Any
 
 import sympy as sp
 
+from vibcalc.analysis.condense import Condensation, condense, massless_modes
 from vibcalc.analysis.equilibrium import Equilibrium, EquilibriumSearch, find_equilibria
 from vibcalc.analysis.forms import StaticForms, static_forms
 from vibcalc.analysis.linearize import Linearization, linearize
@@ -38,6 +39,7 @@ _to_numpy = to_numpy  # the name tests/test_properties.py imports
 __all__ = [
     "Analysis",
     "ClosedForms",
+    "Condensation",
     "Equilibrium",
     "EquilibriumSearch",
     "Linearization",
@@ -117,9 +119,30 @@ class Analysis:
         )
 
     @property
+    def condensation(self) -> Condensation | None:
+        """The coordinates without inertia condensed out statically (None when M is not singular)."""
+        return self._once(
+            "condensation",
+            lambda: condense(
+                self.forms,
+                self.search.chosen.values,
+                self.linearization,
+                self.values,
+                self.problem.source,
+                self.deadline,
+            ),
+        )
+
+    @property
+    def reduced(self) -> Linearization:
+        """The linearization the modes come from: after static condensation, if any."""
+        condensation = self.condensation
+        return condensation.reduced if condensation is not None else self.linearization
+
+    @property
     def closed_forms(self) -> ClosedForms:
         """ω² in closed form, where det(K − ω²M) = 0 allows."""
-        return self._once("closed_forms", lambda: closed_forms(self.linearization, self.symbolic, self.deadline))
+        return self._once("closed_forms", lambda: closed_forms(self.reduced, self.symbolic, self.deadline))
 
     @property
     def modes(self) -> list[Mode]:
@@ -127,16 +150,22 @@ class Analysis:
         return list(
             self._once(
                 "modes",
-                lambda: modes(
-                    self.linearization,
-                    self.closed_forms,
-                    self.values,
-                    self.problem.fully_numeric,
-                    self.problem.source,
-                    self.deadline,
+                lambda: self._with_massless(
+                    modes(
+                        self.reduced,
+                        self.closed_forms,
+                        self.values,
+                        self.problem.fully_numeric,
+                        self.problem.source,
+                        self.deadline,
+                    )
                 ),
             )
         )
+
+    def _with_massless(self, found: tuple[Mode, ...]) -> tuple[Mode, ...]:
+        condensation = self.condensation
+        return massless_modes(found, condensation, self.values) if condensation is not None else found
 
     # ---- what the report reads -----------------------------------------------------------------
     @property

@@ -372,6 +372,8 @@ def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices) -> Equilibrium:
         Kn = su.to_numpy(K, values)
         Mn = su.to_numpy(M, values)
         try:
+            if len(Mn) and np.linalg.cond(Mn) > 1e12:  # a massless coordinate: V alone decides (analysis.condense)
+                raise np.linalg.LinAlgError
             lam = np.linalg.eigvals(np.linalg.solve(Mn, Kn)).real if len(Kn) else np.array([])
         except np.linalg.LinAlgError:
             lam = np.linalg.eigvalsh(Kn) if len(Kn) else np.array([])

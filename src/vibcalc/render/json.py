@@ -144,6 +144,16 @@ def report_dict(report, options: RenderOptions) -> dict:
             "damping": _matrix(report.damping_matrix, values),
             "gyroscopic": _matrix(report.gyroscopic_matrix, values),
         }
+    if report.condensation is not None:
+        condensation = report.condensation
+        out["condensed"] = {
+            "coordinates": list(condensation.condensed),
+            "kept": list(condensation.kept),
+            "everywhere": condensation.everywhere,
+            "relations": [expression(eq) for eq in condensation.relations],
+            "mass": _matrix(condensation.reduced.mass_matrix, values),
+            "stiffness": _matrix(condensation.reduced.stiffness_matrix, values),
+        }
     if report.modes:
         out["mode_coordinates"] = report.modal_coordinates
         out["modes"] = [_mode(md, options) for md in report.modes]

@@ -1,0 +1,228 @@
+"""Static condensation of coordinates without inertia (massless sliders, springs in series).
+
+Where the mass matrix at the equilibrium is singular, M Z = 0 for a basis Z
+of the directions that carry no inertia, and the linearized equations
+M q̈ + C q̇ + K q = 0 say along Z only Zᵀ K q = 0 (when no damper or
+gyroscopic term acts along Z): an algebraic relation, not a vibration. It
+fixes the massless coordinates in terms of the others, q = T u (Guyan's
+static condensation), and the remaining equations are
+Tᵀ M T ü + Tᵀ C T u̇ + Tᵀ K T u = 0. This is the limit of a vanishing mass:
+the massless direction's own mode has an infinite frequency.
+
+It needs Zᵀ K Z non-singular (a spring must hold each massless direction).
+When nothing holds it — a truly massless coordinate with no stiffness, or a
+coordinate singularity such as the pole of spherical coordinates, where the
+mass matrix is singular only at that configuration and the direction moves
+nothing at all — the analysis refuses with the reason.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, replace
+
+import sympy as sp
+
+from vibcalc.analysis import support as su
+from vibcalc.analysis.forms import StaticForms
+from vibcalc.analysis.linearize import Linearization, mass_matrix_at
+from vibcalc.analysis.modal import Mode
+from vibcalc.deadline import Deadline
+from vibcalc.errors import Source, VibcalcError
+
+RANK_TOLERANCE = 1e-10  # relative to the largest eigenvalue of M
+
+
+@dataclass(frozen=True)
+class Condensation:
+    """The coordinates condensed out of a singular mass matrix, and the system that remains."""
+
+    condensed: tuple[str, ...]  # the coordinates expressed through the others
+    kept: tuple[str, ...]  # the coordinates of the reduced system
+    relations: tuple  # sp.Eq(condensed coordinate, its expression in the kept ones)
+    massless_directions: tuple  # columns of Z in every coordinate, largest entry 1
+    everywhere: bool  # the mass matrix is singular at every configuration (not only here)
+    reduced: Linearization  # Tᵀ M T, Tᵀ C T, Tᵀ G T, Tᵀ K T; tangent_basis maps u to every coordinate
+
+
+def _numbers(matrix: sp.Matrix, values: dict):
+    import numpy as np
+
+    if matrix.shape[0] == 0:
+        return np.zeros((0, 0))
+    point = su.test_values(sp.Tuple(*matrix), values)
+    return np.array(matrix.xreplace(point).evalf(), dtype=complex).real
+
+
+def _nullity(matrix) -> int:
+    import numpy as np
+
+    if matrix.size == 0:
+        return 0
+    eig = np.abs(np.linalg.eigvalsh((matrix + matrix.T) / 2))
+    scale = float(np.max(eig)) if eig.size else 0.0
+    if scale == 0.0:
+        return matrix.shape[0]
+    return int(np.sum(eig <= RANK_TOLERANCE * scale))
+
+
+def _generic_point(forms: StaticForms, point: dict) -> dict:
+    """A configuration near ``point`` but not on any special angle."""
+    return {q: point.get(q, 0) + sp.Rational(3, 10) + sp.Rational(1, 7) * i for i, q in enumerate(forms.q)}
+
+
+def condense(
+    forms: StaticForms, point: dict, lin: Linearization, values: dict, source: Source | None, deadline: Deadline
+) -> Condensation | None:
+    """Condense the directions without inertia out of ``lin`` (None when M is not singular)."""
+    import numpy as np
+
+    M = lin.mass_matrix
+    n = M.shape[0]
+    nullity = _nullity(_numbers(M, values))
+    if n == 0 or nullity == 0:
+        return None
+    # is M singular everywhere, or only at this configuration?
+    M_generic = mass_matrix_at(forms, _generic_point(forms, point), deadline)
+    if lin.tangent_basis is not None:
+        M_generic = lin.tangent_basis.T * M_generic * lin.tangent_basis
+    everywhere = _nullity(_numbers(M_generic, values)) >= nullity
+    names = list(lin.coordinates)
+
+    symbolic = lin
+    Z_list, ok = deadline.attempt(lambda: M.nullspace(simplify=True), share=deadline.shares.simplify)
+    if not ok or len(Z_list) != nullity:
+        # singular only with the parameters' numbers (or too slow symbolically): work with numbers
+        symbolic = replace(
+            lin,
+            mass_matrix=lin.mass_matrix.xreplace(values),
+            damping_matrix=lin.damping_matrix.xreplace(values),
+            gyroscopic_matrix=lin.gyroscopic_matrix.xreplace(values),
+            stiffness_matrix=lin.stiffness_matrix.xreplace(values),
+            potential_stiffness=lin.potential_stiffness.xreplace(values),
+            circulatory=lin.circulatory.xreplace(values),
+        )
+        Mn = _numbers(symbolic.mass_matrix, values)
+        w, vectors = np.linalg.eigh((Mn + Mn.T) / 2)
+        order = np.argsort(np.abs(w))[:nullity]
+        Z_list = [sp.Matrix([sp.Float(float(x), 15) for x in vectors[:, j]]) for j in order]
+    Z = sp.Matrix.hstack(*Z_list)
+    if nullity == n:
+        raise VibcalcError(
+            "no coordinate carries inertia: there is nothing to vibrate",
+            hint="every vibration needs a mass, body, rotor or kinetic term",
+            source=source,
+        )
+    K, C, G = symbolic.stiffness_matrix, symbolic.damping_matrix, symbolic.gyroscopic_matrix
+    moving = ", ".join(names[i] for i in range(n) if any(Z[i, j] != 0 for j in range(nullity)))
+
+    for name, matrix in (("a damper", C), ("a gyroscopic (velocity-coupling) term", G)):
+        if np.max(np.abs(_numbers(Z.T * matrix, values)), initial=0.0) > 1e-12 * max(
+            1.0, float(np.max(np.abs(_numbers(matrix, values)), initial=0.0))
+        ):
+            raise VibcalcError(
+                f"{name} acts along the direction without inertia ({moving}): "
+                "its motion is then of first order, which static condensation cannot describe",
+                hint="give that coordinate a mass, or move the damper to a coordinate with inertia",
+                source=source,
+            )
+    A = Z.T * K  # Zᵀ K q = 0: the massless directions' equations, static
+    ZKZ = _numbers(A * Z, values)
+    held = ZKZ.size and abs(np.linalg.det(ZKZ)) > 1e-10 * max(1.0, float(np.max(np.abs(ZKZ)))) ** nullity
+    if not held:
+        if everywhere:
+            raise VibcalcError(
+                f"no inertia and no stiffness along {moving}: nothing fixes that motion",
+                hint="give the coordinate a mass, or a spring that holds it (a massless coordinate "
+                "is condensed out only when a spring acts on it)",
+                source=source,
+            )
+        raise VibcalcError(
+            f"the mass matrix is singular only at this configuration, along {moving}, and nothing "
+            "holds that direction: a coordinate singularity (like the pole of spherical coordinates), "
+            "where the coordinates do not describe the motion",
+            hint="use coordinates that are regular at this configuration (e.g. Cartesian ones near the pole)",
+            source=source,
+        )
+
+    if np.min(np.linalg.eigvalsh((ZKZ + ZKZ.T) / 2)) < 0:
+        raise VibcalcError(
+            f"the direction without inertia ({moving}) sits at a maximum of the potential: "
+            "with any small mass it would diverge at once",
+            hint="the equilibrium is unstable; check the springs that hold the massless coordinate",
+            source=source,
+        )
+
+    # which coordinates to condense: massless rows first, then lengths before angles, then the best-conditioned
+    An = _numbers(A, values)
+    Mn = _numbers(symbolic.mass_matrix, values)
+    angles = {str(q) for q in forms.angle_coordinates}
+
+    def preference(subset: tuple[int, ...]) -> tuple[int, int, float]:
+        det = float(abs(np.linalg.det(An[:, list(subset)])))
+        return (
+            -sum(int(not np.any(Mn[i])) for i in subset),
+            sum(int(names[i] in angles) for i in subset),
+            -det,
+        )
+
+    candidates: list[tuple[int, ...]] = [
+        s for s in itertools.combinations(range(n), nullity) if abs(np.linalg.det(An[:, list(s)])) > 1e-12
+    ]
+    elim = list(min(candidates, key=lambda subset: preference(tuple(subset))))
+    kept = [i for i in range(n) if i not in elim]
+    A_e = A.extract(list(range(nullity)), elim)
+    A_k = A.extract(list(range(nullity)), kept)
+    solved, ok = deadline.attempt(lambda: -A_e.LUsolve(A_k), share=deadline.shares.simplify)
+    if not ok:
+        raise VibcalcError("the static condensation took too long symbolically", hint="give the parameters values")
+    solved = solved.applyfunc(lambda e: su.simplified(e, deadline) if e.free_symbols else e)
+    T = sp.zeros(n, len(kept))
+    for col, i in enumerate(kept):
+        T[i, col] = 1
+    for row, i in enumerate(elim):
+        for col in range(len(kept)):
+            T[i, col] = solved[row, col]
+
+    def project(matrix: sp.Matrix) -> sp.Matrix:
+        return (T.T * matrix * T).applyfunc(lambda e: su.simplified(e, deadline) if e.free_symbols else e)
+
+    basis = T if lin.tangent_basis is None else lin.tangent_basis * T
+    reduced = Linearization(
+        coordinates=tuple(names[i] for i in kept),
+        mass_matrix=project(symbolic.mass_matrix),
+        damping_matrix=project(C),
+        gyroscopic_matrix=project(G),
+        stiffness_matrix=project(K),
+        potential_stiffness=project(symbolic.potential_stiffness),
+        circulatory=project(symbolic.circulatory),
+        tangent_basis=basis,
+        with_multipliers=lin.with_multipliers,
+    )
+    kept_symbols = [sp.Symbol(names[i]) for i in kept]
+    relations = tuple(
+        sp.Eq(sp.Symbol(names[i]), sum((T[i, c] * kept_symbols[c] for c in range(len(kept))), sp.Integer(0)))
+        for i in elim
+    )
+    directions = []
+    for j in range(nullity):
+        column = Z[:, j] if lin.tangent_basis is None else lin.tangent_basis * Z[:, j]
+        big = max(range(column.shape[0]), key=lambda i: abs(complex(_numbers(sp.Matrix([column[i]]), values)[0, 0])))
+        directions.append(tuple((column / column[big]).applyfunc(lambda e: su.simplified(e, deadline))))
+    return Condensation(
+        condensed=tuple(names[i] for i in elim),
+        kept=tuple(names[i] for i in kept),
+        relations=relations,
+        massless_directions=tuple(directions),
+        everywhere=everywhere,
+        reduced=reduced,
+    )
+
+
+def massless_modes(found: tuple[Mode, ...] | list[Mode], condensation: Condensation, values: dict) -> tuple[Mode, ...]:
+    """The modes of the reduced system, then one entry per condensed direction (no vibration of its own)."""
+    out = list(found)
+    for direction in condensation.massless_directions:
+        numbers = _numbers(sp.Matrix(direction), values)
+        out.append(Mode(len(out) + 1, "massless", shape=[float(x) for x in numbers[:, 0]]))
+    return tuple(replace(md, index=i + 1) for i, md in enumerate(out))
