@@ -570,7 +570,6 @@ def test_cap10_massless_slider():
     assert "condens" in json.dumps(doc).lower()
 
 
-@xfail("11", "steady conical motion of the spherical pendulum: 'no inertia'")
 def test_cap11_spherical_pendulum_steady_motion():
     doc = freq("spherical-pendulum-steady")
     want = ref.spherical_pendulum_steady(l=1, g=9.81, theta0=0.6)

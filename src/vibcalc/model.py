@@ -189,6 +189,8 @@ class Problem:
     about_span: Span | None = None
     dimension: int | None = None
     warnings: list[ProblemWarning] = field(default_factory=list)
+    steady: tuple[str, ...] = ()  # cyclic coordinates of a steady motion ('steady phi')
+    steady_span: Span | None = None
 
     @property
     def name(self) -> str:

@@ -75,6 +75,7 @@ class Report:
     tolerance: float | None = None
     passed: bool | None = None  # verify: did every mode agree with the simulation?
     condensation: Any = None  # analysis.Condensation: coordinates without inertia, condensed statically
+    steady: Any = None  # analysis.SteadyMotion: a steady motion about a cyclic coordinate (Routh)
 
     @property
     def equilibrium(self):
@@ -167,6 +168,7 @@ def _fill_analysis(report: Report, analysis: Analysis) -> None:
     report.modal_coordinates = analysis.coordinate_names
     report.matrix_coordinates = list(linearization.coordinates)  # u1, u2... on a constraint's tangent space
     report.condensation = analysis.condensation
+    report.steady = analysis.steady
     report.notes.extend(notes(analysis))
 
 

@@ -278,6 +278,52 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
     return check
 
 
+def _check_steady(sim, analysis, report, q_eq, amplitude, periods, tolerance) -> list[ModeCheck]:
+    """Modes about a steady motion: the cyclic coordinate starts at the rate its conserved momentum gives
+    at the displaced position (so the momentum is that of the steady motion), and the rigid-body mode of
+    the cyclic coordinate checks that the steady motion stays steady in the full equations."""
+    from dataclasses import replace
+
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    steady = analysis.steady
+    forms = analysis.forms
+    values = analysis.problem.values
+    n = sim.n
+    c = forms.names.index(steady.cyclic)
+    rate = sp.lambdify([forms.q, forms.v], steady.rate_law.xreplace(values), modules="numpy")
+    checks = []
+    for mode in report.modes:
+        state = np.array(mode.initial_state, dtype=float)
+        q0 = q_eq + amplitude * state[:n]
+        v0 = amplitude * state[n:]
+        v0[c] = float(rate(q0, v0))
+        if mode.kind == "rigid-body" and state[c] != 0:
+            period = 2 * math.pi / abs(v0[c]) if v0[c] else 1.0
+            solution = solve_ivp(
+                sim.rhs, (0, period), np.concatenate([q0, v0]), method="DOP853", rtol=1e-11, atol=1e-14
+            )
+            others = [i for i in range(n) if i != c]
+            drift = float(np.max(np.abs(solution.y[others] - q0[others, None]))) / amplitude
+            checks.append(
+                ModeCheck(
+                    mode.index,
+                    mode.kind,
+                    "rest",
+                    0.0,
+                    drift,
+                    drift,
+                    passed=drift <= tolerance,
+                    detail=f"the steady motion, shifted in {steady.cyclic}, stays steady for one turn",
+                )
+            )
+            continue
+        state[n:] = v0 / amplitude
+        checks.append(_check_mode(sim, replace(mode, initial_state=list(state)), q_eq, amplitude, periods, tolerance))
+    return checks
+
+
 FAST = 100.0  # the regularised massless direction vibrates this many times faster than the fastest mode
 
 
@@ -341,14 +387,17 @@ def verification(
     sim = build_simulation(analysis.mech, extra)  # the same mechanics: reduction and energies are not redone
     eq = analysis.search.chosen
     q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
-    report.checks = [
-        _check_mode(sim, mode, q_eq, amplitude, periods, tolerance)
-        if mode.kind != "massless"
-        else ModeCheck(
-            mode.index, mode.kind, "rest", None, None, None, detail="no inertia: condensed statically, no vibration"
-        )
-        for mode in report.modes
-    ]
+    if analysis.steady is not None:
+        report.checks = _check_steady(sim, analysis, report, q_eq, amplitude, periods, tolerance)
+    else:
+        report.checks = [
+            _check_mode(sim, mode, q_eq, amplitude, periods, tolerance)
+            if mode.kind != "massless"
+            else ModeCheck(
+                mode.index, mode.kind, "rest", None, None, None, detail="no inertia: condensed statically, no vibration"
+            )
+            for mode in report.modes
+        ]
     report.tolerance = tolerance
     report.passed = all(c.passed is not False for c in report.checks)
     return report

@@ -29,6 +29,7 @@ if TYPE_CHECKING:
         Linearization,
         Mode,
         StaticForms,
+        SteadyMotion,
     )
 
 
@@ -174,6 +175,43 @@ def equilibrium_steps(forms: StaticForms, search: EquilibriumSearch, tidy_with: 
     return steps
 
 
+def steady_steps(steady: SteadyMotion, tidy_with: Callable[[Any], Any]) -> list[Step]:
+    """Routh's procedure: the conserved momentum, the Routhian, the steady motion it allows."""
+    p, name = steady.momentum_symbol, steady.cyclic
+    rate = sp.Symbol(f"{name}'")
+    kept = ", ".join(steady.kept)
+    velocities = {sp.Symbol(f"_v_{n}", real=True): sp.Symbol(f"{n}'") for n in (name, *steady.kept)}
+    return [
+        Step(
+            "Conserved momentum",
+            sp.Eq(p, tidy_with(steady.momentum).xreplace(velocities)),
+            f"{name} is cyclic (L contains only its velocity), so p_{name} = ∂L/∂{name}' is constant",
+            "equilibrium",
+        ),
+        Step(
+            "Routhian",
+            [
+                sp.Eq(sp.Symbol("R"), tidy_with(steady.routhian).xreplace(velocities)),
+                sp.Eq(sp.Symbol("V_R"), tidy_with(steady.effective_potential)),
+            ],
+            f"R = L − p_{name} {name}' with {name}' eliminated through p_{name}; Lagrange's equations of R "
+            f"govern {kept}, with the effective potential V_R",
+            "equilibrium",
+        ),
+        Step(
+            "Steady motion",
+            [
+                *(sp.Eq(sp.Symbol(str(q)), v) for q, v in steady.search.chosen.values.items() if str(q) != name),
+                sp.Eq(p**2, steady.momentum_squared),
+                sp.Eq(rate, steady.rate),
+            ],
+            f"V_R is stationary at the given {kept}: that fixes p_{name}², and {name} turns at a steady rate; "
+            f"{kept} then oscillate with p_{name} held fixed ({steady.search.chosen.stability})",
+            "equilibrium",
+        ),
+    ]
+
+
 def linearization_steps(lin: Linearization) -> list[Step]:
     """M and K, and C and G where they are not zero."""
     steps = [
@@ -296,6 +334,13 @@ def notes(analysis: Analysis) -> list[str]:
                 )
         if search.none_stable:
             out.append("no stable equilibrium was found; the one analysed is unstable")
+    if analysis.problem.steady and analysis.has("steady") and (steady := analysis.steady) is not None:
+        out.append(
+            f"{steady.cyclic} is cyclic: it is eliminated through its conserved momentum (Routh's procedure) "
+            f"and the steady motion turns at {steady.cyclic}' = {sp.sstr(steady.rate)}; mode shapes show "
+            f"{', '.join(steady.kept)} ({steady.cyclic} follows from p_{steady.cyclic}), and {steady.cyclic} "
+            "itself is a rigid-body mode"
+        )
     if analysis.has("condensation") and (condensation := analysis.condensation) is not None:
         out.append(
             "the mass matrix is singular"
@@ -329,15 +374,21 @@ def _analysis(analysis: Analysis | None) -> Analysis:
     return analysis
 
 
+def _statics(analysis: Analysis) -> list[Step]:
+    """The equilibrium's steps, or with 'steady' those of the steady motion (Routh)."""
+    steady = analysis.steady
+    if steady is not None:
+        return steady_steps(steady, lambda g: tidy(g, analysis.deadline))
+    return equilibrium_steps(analysis.forms, analysis.search, lambda g: tidy(g, analysis.deadline))
+
+
 ORDER: tuple[tuple[str, Builder], ...] = (
     ("constraints", lambda mech, a: constraint_steps(mech.problem, mech.reduction)),
     ("energies", lambda mech, a: energy_steps(mech.energies, [q.func.__name__ for q in mech.q])),
     ("lagrange", lambda mech, a: lagrange_steps(mech.lagrange)),
     (
         "equilibrium",
-        lambda mech, a: equilibrium_steps(
-            _analysis(a).forms, _analysis(a).search, lambda g: tidy(g, _analysis(a).deadline)
-        ),
+        lambda mech, a: _statics(_analysis(a)),
     ),
     ("linearization", lambda mech, a: linearization_steps(_analysis(a).linearization)),
     ("linearization", lambda mech, a: condensation_steps(_analysis(a).condensation)),

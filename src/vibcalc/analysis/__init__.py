@@ -29,6 +29,7 @@ from vibcalc.analysis.equilibrium import Equilibrium, EquilibriumSearch, find_eq
 from vibcalc.analysis.forms import StaticForms, static_forms
 from vibcalc.analysis.linearize import Linearization, linearize
 from vibcalc.analysis.modal import SYMBOLIC_DOF_LIMIT, ClosedForms, Mode, closed_forms, modes
+from vibcalc.analysis.routh import SteadyMotion, cyclic_mode_shape, steady_motion
 from vibcalc.analysis.support import to_numpy
 from vibcalc.deadline import Deadline
 from vibcalc.errors import VibcalcError
@@ -45,6 +46,7 @@ __all__ = [
     "Linearization",
     "Mode",
     "StaticForms",
+    "SteadyMotion",
     "closed_forms",
     "find_equilibria",
     "linearize",
@@ -104,13 +106,27 @@ class Analysis:
         return self._once("forms", lambda: static_forms(self.mech, self.symbolic, self.deadline))
 
     @property
+    def steady(self) -> SteadyMotion | None:
+        """The steady motion about the cyclic coordinates of 'steady' (Routh), or None without them."""
+        if not self.problem.steady:
+            return None
+        about = {**self.problem.about, **(self.about_override or {})}
+        return self._once(
+            "steady", lambda: steady_motion(self.forms, self.problem, about, self.problem.source, self.deadline)
+        )
+
+    @property
     def search(self) -> EquilibriumSearch:
-        """Every equilibrium, classified, one chosen."""
+        """Every equilibrium, classified, one chosen (with 'steady': the steady motion)."""
+        if (steady := self.steady) is not None:
+            return steady.search
         return self._once("search", lambda: find_equilibria(self.forms, self.mech, self.about_override, self.deadline))
 
     @property
     def linearization(self) -> Linearization:
-        """M, C, G and K at the chosen equilibrium."""
+        """M, C, G and K at the chosen equilibrium (with 'steady': Routh's reduced system)."""
+        if (steady := self.steady) is not None:
+            return steady.linearization
         return self._once(
             "linearization",
             lambda: linearize(
@@ -165,7 +181,15 @@ class Analysis:
 
     def _with_massless(self, found: tuple[Mode, ...]) -> tuple[Mode, ...]:
         condensation = self.condensation
-        return massless_modes(found, condensation, self.values) if condensation is not None else found
+        found = massless_modes(found, condensation, self.values) if condensation is not None else found
+        if (steady := self.steady) is not None:  # the cyclic coordinate moves freely: φ → φ + c
+            shape = cyclic_mode_shape(steady, self.coordinate_names)
+            zero = sp.Integer(0)
+            cyclic = Mode(
+                len(found) + 1, "rigid-body", 0.0, zero, zero, shape=shape, initial_state=shape + [0.0] * len(shape)
+            )
+            found = (*found, cyclic)
+        return found
 
     # ---- what the report reads -----------------------------------------------------------------
     @property

@@ -40,6 +40,8 @@ class Builder(TypedEvaluator):
         self.about: dict[str, sp.Expr] = {}
         self.about_span: Span | None = None
         self.about_places: dict[str, tuple[Span, Source]] = {}
+        self.steady: list[str] = []
+        self.steady_span: Span | None = None
 
     def text(self, statement: syn.Statement) -> str:
         return self.source.line(statement.span.line).split("#")[0].strip()
@@ -77,6 +79,8 @@ class Builder(TypedEvaluator):
             about_span=self.about_span,
             dimension=self.dimension,
             warnings=self.warnings,
+            steady=tuple(self.steady),
+            steady_span=self.steady_span,
         )
 
     @staticmethod
@@ -367,6 +371,30 @@ class Builder(TypedEvaluator):
             if binding.name in self.about:
                 raise self.error(f"'{binding.name}' is given twice", binding.span, code="E206")
             self.about[binding.name] = self.about_value(binding.value, binding.name)
+
+    def stmt_steady(self, st: syn.Steady) -> None:
+        if self.steady_span is not None:
+            raise self.error(
+                "'steady' is given twice",
+                st.span,
+                hint=f"list every cyclic coordinate in one line (first on line {self.steady_span.line})",
+                code="E206",
+            )
+        self.steady_span = st.span
+        for ident in st.names:
+            entry = self.names.get(ident.id)
+            if entry is None or entry.kind != "coordinate":
+                if entry is None and ident.id not in self.declared_later:
+                    raise self.undefined(ident.id, ident.span)
+                raise self.error(
+                    f"'{ident.id}' is not a coordinate",
+                    ident.span,
+                    hint="'steady' names the cyclic coordinates of a steady motion: steady phi",
+                    code="E202",
+                )
+            if ident.id in self.steady:
+                raise self.error(f"'{ident.id}' is given twice", ident.span, code="E206")
+            self.steady.append(ident.id)
 
 
 def build(

@@ -110,6 +110,7 @@ STATEMENT_FORMS = {
     "force": "a force is written 'force F on x' (x a coordinate)",
     "constraint": "a constraint is written 'constraint lhs = rhs'",
     "about": "starting values are written 'about x = 0, theta = pi'",
+    "steady": "a steady motion names its cyclic coordinates: 'steady phi' (with 'about theta = 0.6')",
     "point": "a point is written 'point P = (x, y)'",
     "let": "a definition is written 'let name = expression'",
     "coordinates": "coordinates are listed as 'coordinates: x, theta'",

@@ -158,6 +158,11 @@ class About(Parameters):
 
 
 @dataclass(frozen=True)
+class Steady(Coordinates):
+    """``steady phi``: φ is cyclic, analysed about a steady motion through its conserved momentum."""
+
+
+@dataclass(frozen=True)
 class Let(_Statement):
     span: Span
     name: Ident
@@ -302,4 +307,5 @@ STATEMENT_KEYWORDS = (
     "force",
     "constraint",
     "about",
+    "steady",
 )

@@ -144,6 +144,16 @@ def report_dict(report, options: RenderOptions) -> dict:
             "damping": _matrix(report.damping_matrix, values),
             "gyroscopic": _matrix(report.gyroscopic_matrix, values),
         }
+    if report.steady is not None:
+        steady = report.steady
+        out["steady"] = {
+            "cyclic": steady.cyclic,
+            "momentum": expression(steady.momentum),
+            "momentum_squared": expression(steady.momentum_squared, values),
+            "rate": expression(steady.rate, values),
+            "routhian": expression(steady.routhian),
+            "effective_potential": expression(steady.effective_potential),
+        }
     if report.condensation is not None:
         condensation = report.condensation
         out["condensed"] = {
