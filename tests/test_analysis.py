@@ -43,9 +43,18 @@ def test_overdamped_mode():
 
 
 def test_singular_mass_matrix_is_a_clear_error():
-    text = "coordinates: x, y\nparameters: m = 1, k = 1\nmass m at x\nspring k stretch y - x\nspring k stretch x\n"
-    with pytest.raises(VibcalcError, match="mass matrix is singular"):
+    # y has neither inertia nor stiffness: nothing fixes it (a massless coordinate held by a spring is condensed)
+    text = "coordinates: x, y\nparameters: m = 1, k = 1\nmass m at x\nspring k stretch x\npotential k*y^4\n"
+    with pytest.raises(VibcalcError, match="no inertia and no stiffness along y"):
         report.frequencies(load(text))
+
+
+def test_dangling_massless_spring_carries_no_force():
+    # y is massless and held only by the spring to x: it follows x, that spring stays unstretched, ω = √(k/m)
+    text = "coordinates: x, y\nparameters: m = 1, k = 4\nmass m at x\nspring k stretch y - x\nspring k stretch x\n"
+    modes = report.frequencies(load(text)).modes
+    assert [md.kind for md in modes] == ["oscillatory", "massless"]
+    assert modes[0].omega == pytest.approx(2.0, rel=1e-12)
 
 
 def test_no_equilibrium_is_a_clear_error():

@@ -219,7 +219,7 @@ def linearization_steps(lin: Linearization) -> list[Step]:
             "Mass matrix",
             sp.Eq(sp.Symbol("M"), lin.mass_matrix, evaluate=False),
             "M = Σ m JᵀJ + Σ I ∇φ∇φᵀ at the equilibrium (J: Jacobian of each position)"
-            + (", on the constraint's tangent space" if lin.tangent_basis is not None else ""),
+            + (", on the constraint's tangent space" if lin.with_multipliers else ""),
             "linearization",
         ),
         Step(
