@@ -563,7 +563,6 @@ def test_cap9_moment():
     assert omegas(doc) == pytest.approx([omega], rel=1e-9)
 
 
-@xfail("10", "massless slider: 'the mass matrix is singular' instead of static condensation")
 def test_cap10_massless_slider():
     doc = freq("massless-slider-pendulum")
     finite = [md["omega_rad_s"] for md in doc["modes"] if md["omega_rad_s"]]
@@ -571,7 +570,6 @@ def test_cap10_massless_slider():
     assert "condens" in json.dumps(doc).lower()
 
 
-@xfail("11", "steady conical motion of the spherical pendulum: 'no inertia'")
 def test_cap11_spherical_pendulum_steady_motion():
     doc = freq("spherical-pendulum-steady")
     want = ref.spherical_pendulum_steady(l=1, g=9.81, theta0=0.6)

@@ -70,9 +70,12 @@ def _free_vibration_equations(mech: Mechanics) -> list:
     return eqs
 
 
-def build_simulation(mech: Mechanics) -> Simulation:
+def build_simulation(mech: Mechanics, extra_inertia: Any = None) -> Simulation:
     """Lagrange's equations of ``mech`` as y' = f(t, y), y = (q, q'), solved for the accelerations
-    (and the multipliers, with the constraints' second derivative stabilised à la Baumgarte)."""
+    (and the multipliers, with the constraints' second derivative stabilised à la Baumgarte).
+
+    ``extra_inertia`` (an n×n array, or None) is added to the mass matrix: a small mass along the
+    directions without inertia, so that a condensed system can be simulated as its limit."""
     t = mech.t
     n = len(mech.q)
     q = sp.symbols(f"q0:{n}", real=True)
@@ -91,6 +94,8 @@ def build_simulation(mech: Mechanics) -> Simulation:
         return expr.xreplace(replace).xreplace(positions).xreplace(multipliers).xreplace(values)
 
     eqs = [numeric(e) for e in _free_vibration_equations(mech)]
+    if extra_inertia is not None:
+        eqs = [e + sum(float(extra_inertia[i][j]) * a[j] for j in range(n)) for i, e in enumerate(eqs)]
     unknowns = list(a) + list(lam)
     rows = list(eqs)
     constraint_fn = jacobian_fn = None
@@ -273,6 +278,88 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
     return check
 
 
+def _check_steady(sim, analysis, report, q_eq, amplitude, periods, tolerance) -> list[ModeCheck]:
+    """Modes about a steady motion: the cyclic coordinate starts at the rate its conserved momentum gives
+    at the displaced position (so the momentum is that of the steady motion), and the rigid-body mode of
+    the cyclic coordinate checks that the steady motion stays steady in the full equations."""
+    from dataclasses import replace
+
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    steady = analysis.steady
+    forms = analysis.forms
+    values = analysis.problem.values
+    n = sim.n
+    c = forms.names.index(steady.cyclic)
+    rate = sp.lambdify([forms.q, forms.v], steady.rate_law.xreplace(values), modules="numpy")
+    checks = []
+    for mode in report.modes:
+        state = np.array(mode.initial_state, dtype=float)
+        q0 = q_eq + amplitude * state[:n]
+        v0 = amplitude * state[n:]
+        v0[c] = float(rate(q0, v0))
+        if mode.kind == "rigid-body" and state[c] != 0:
+            period = 2 * math.pi / abs(v0[c]) if v0[c] else 1.0
+            solution = solve_ivp(
+                sim.rhs, (0, period), np.concatenate([q0, v0]), method="DOP853", rtol=1e-11, atol=1e-14
+            )
+            others = [i for i in range(n) if i != c]
+            drift = float(np.max(np.abs(solution.y[others] - q0[others, None]))) / amplitude
+            checks.append(
+                ModeCheck(
+                    mode.index,
+                    mode.kind,
+                    "rest",
+                    0.0,
+                    drift,
+                    drift,
+                    passed=drift <= tolerance,
+                    detail=f"the steady motion, shifted in {steady.cyclic}, stays steady for one turn",
+                )
+            )
+            continue
+        state[n:] = v0 / amplitude
+        checks.append(_check_mode(sim, replace(mode, initial_state=list(state)), q_eq, amplitude, periods, tolerance))
+    return checks
+
+
+FAST = 100.0  # the regularised massless direction vibrates this many times faster than the fastest mode
+
+
+def _massless_inertia(analysis: Any, report: Report) -> Any:
+    """A small mass along each direction without inertia (None without any): ε Z Zᵀ with ε chosen so
+    that the direction's own mode is FAST times the fastest mode. The condensed modes are the limit
+    ε → 0; their frequencies move by about (1/FAST)² = 1e-4, inside the tolerance."""
+    condensation = analysis.condensation
+    if condensation is None:
+        return None
+    import numpy as np
+
+    from vibcalc.analysis.support import to_numpy
+
+    values = analysis.problem.values
+    K = to_numpy(analysis.linearization.stiffness_matrix, values)
+    if analysis.linearization.tangent_basis is not None:
+        raise VibcalcError(
+            "verify cannot simulate a condensed system with implicit constraints yet",
+            hint="the frequencies from 'vibcalc freq' stand; only the simulation is missing",
+            source=analysis.problem.source,
+        )
+    fastest = max((md.omega or md.growth_rate or 0.0) for md in report.modes if md.kind != "massless") or 1.0
+    extra = np.zeros_like(K)
+    for direction in condensation.massless_directions:
+        z = np.array([float(sp.N(x.xreplace(values))) for x in direction])
+        z = z / np.linalg.norm(z)
+        epsilon = float(z @ K @ z) / (FAST * fastest) ** 2
+        extra += epsilon * np.outer(z, z)
+    report.notes.append(
+        "the simulation gives each direction without inertia a small mass (its own mode "
+        f"{FAST:g} times faster than the fastest mode): the condensed answer is the limit of a vanishing mass"
+    )
+    return extra
+
+
 def verification(
     problem: m.Problem,
     amplitude: float = 1e-3,
@@ -296,10 +383,21 @@ def verification(
     if amplitude <= 0 or periods <= 0 or tolerance <= 0:
         raise VibcalcError("--amplitude, --periods and --tolerance must be positive")
     report, analysis = analysed(problem, command="verify", timeout=timeout, deadline=deadline)
-    sim = build_simulation(analysis.mech)  # the same mechanics: reduction and energies are not redone
+    extra = _massless_inertia(analysis, report)
+    sim = build_simulation(analysis.mech, extra)  # the same mechanics: reduction and energies are not redone
     eq = analysis.search.chosen
     q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
-    report.checks = [_check_mode(sim, mode, q_eq, amplitude, periods, tolerance) for mode in report.modes]
+    if analysis.steady is not None:
+        report.checks = _check_steady(sim, analysis, report, q_eq, amplitude, periods, tolerance)
+    else:
+        report.checks = [
+            _check_mode(sim, mode, q_eq, amplitude, periods, tolerance)
+            if mode.kind != "massless"
+            else ModeCheck(
+                mode.index, mode.kind, "rest", None, None, None, detail="no inertia: condensed statically, no vibration"
+            )
+            for mode in report.modes
+        ]
     report.tolerance = tolerance
     report.passed = all(c.passed is not False for c in report.checks)
     return report

@@ -24,10 +24,12 @@ from typing import Any
 
 import sympy as sp
 
+from vibcalc.analysis.condense import Condensation, condense, massless_modes
 from vibcalc.analysis.equilibrium import Equilibrium, EquilibriumSearch, find_equilibria
 from vibcalc.analysis.forms import StaticForms, static_forms
 from vibcalc.analysis.linearize import Linearization, linearize
 from vibcalc.analysis.modal import SYMBOLIC_DOF_LIMIT, ClosedForms, Mode, closed_forms, modes
+from vibcalc.analysis.routh import SteadyMotion, cyclic_mode_shape, steady_motion
 from vibcalc.analysis.support import to_numpy
 from vibcalc.deadline import Deadline
 from vibcalc.errors import VibcalcError
@@ -38,11 +40,13 @@ _to_numpy = to_numpy  # the name tests/test_properties.py imports
 __all__ = [
     "Analysis",
     "ClosedForms",
+    "Condensation",
     "Equilibrium",
     "EquilibriumSearch",
     "Linearization",
     "Mode",
     "StaticForms",
+    "SteadyMotion",
     "closed_forms",
     "find_equilibria",
     "linearize",
@@ -102,13 +106,27 @@ class Analysis:
         return self._once("forms", lambda: static_forms(self.mech, self.symbolic, self.deadline))
 
     @property
+    def steady(self) -> SteadyMotion | None:
+        """The steady motion about the cyclic coordinates of 'steady' (Routh), or None without them."""
+        if not self.problem.steady:
+            return None
+        about = {**self.problem.about, **(self.about_override or {})}
+        return self._once(
+            "steady", lambda: steady_motion(self.forms, self.problem, about, self.problem.source, self.deadline)
+        )
+
+    @property
     def search(self) -> EquilibriumSearch:
-        """Every equilibrium, classified, one chosen."""
+        """Every equilibrium, classified, one chosen (with 'steady': the steady motion)."""
+        if (steady := self.steady) is not None:
+            return steady.search
         return self._once("search", lambda: find_equilibria(self.forms, self.mech, self.about_override, self.deadline))
 
     @property
     def linearization(self) -> Linearization:
-        """M, C, G and K at the chosen equilibrium."""
+        """M, C, G and K at the chosen equilibrium (with 'steady': Routh's reduced system)."""
+        if (steady := self.steady) is not None:
+            return steady.linearization
         return self._once(
             "linearization",
             lambda: linearize(
@@ -117,9 +135,30 @@ class Analysis:
         )
 
     @property
+    def condensation(self) -> Condensation | None:
+        """The coordinates without inertia condensed out statically (None when M is not singular)."""
+        return self._once(
+            "condensation",
+            lambda: condense(
+                self.forms,
+                self.search.chosen.values,
+                self.linearization,
+                self.values,
+                self.problem.source,
+                self.deadline,
+            ),
+        )
+
+    @property
+    def reduced(self) -> Linearization:
+        """The linearization the modes come from: after static condensation, if any."""
+        condensation = self.condensation
+        return condensation.reduced if condensation is not None else self.linearization
+
+    @property
     def closed_forms(self) -> ClosedForms:
         """ω² in closed form, where det(K − ω²M) = 0 allows."""
-        return self._once("closed_forms", lambda: closed_forms(self.linearization, self.symbolic, self.deadline))
+        return self._once("closed_forms", lambda: closed_forms(self.reduced, self.symbolic, self.deadline))
 
     @property
     def modes(self) -> list[Mode]:
@@ -127,16 +166,30 @@ class Analysis:
         return list(
             self._once(
                 "modes",
-                lambda: modes(
-                    self.linearization,
-                    self.closed_forms,
-                    self.values,
-                    self.problem.fully_numeric,
-                    self.problem.source,
-                    self.deadline,
+                lambda: self._with_massless(
+                    modes(
+                        self.reduced,
+                        self.closed_forms,
+                        self.values,
+                        self.problem.fully_numeric,
+                        self.problem.source,
+                        self.deadline,
+                    )
                 ),
             )
         )
+
+    def _with_massless(self, found: tuple[Mode, ...]) -> tuple[Mode, ...]:
+        condensation = self.condensation
+        found = massless_modes(found, condensation, self.values) if condensation is not None else found
+        if (steady := self.steady) is not None:  # the cyclic coordinate moves freely: φ → φ + c
+            shape = cyclic_mode_shape(steady, self.coordinate_names)
+            zero = sp.Integer(0)
+            cyclic = Mode(
+                len(found) + 1, "rigid-body", 0.0, zero, zero, shape=shape, initial_state=shape + [0.0] * len(shape)
+            )
+            found = (*found, cyclic)
+        return found
 
     # ---- what the report reads -----------------------------------------------------------------
     @property
