@@ -555,7 +555,6 @@ def test_cap9_follower_force():
     assert_eigenvalues(doc, ref.ziegler_pendulum(10, m=1, l=1, k=10))
 
 
-@xfail("9", "no 'moment M0 on theta' statement")
 def test_cap9_moment():
     theta0, omega = ref.pendulum_constant_moment(m=1, l=1, g=9.81, M0=3)
     doc = freq("pendulum-constant-moment")

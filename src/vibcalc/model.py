@@ -164,6 +164,26 @@ class Force(Element):
 
 
 @dataclass
+class PointForce(Element):
+    """A force vector acting at a point (virtual work F · ∂P/∂q).
+
+    ``follower``: the direction is given by the configuration (``along`` an
+    expression of the coordinates), so it turns with the body."""
+
+    force: Vec | Expr  # components F(q, t); a scalar along a line
+    point: Position
+    follower: bool = False
+
+
+@dataclass
+class Moment(Element):
+    """A moment M turning an angle (virtual work M δφ)."""
+
+    moment: Expr
+    angle: Expr
+
+
+@dataclass
 class Constraint:
     """A holonomic constraint lhs = rhs."""
 

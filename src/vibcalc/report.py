@@ -32,6 +32,8 @@ ELEMENT_KINDS = {
     m.Cable: "cable",
     m.Gravity: "gravity",
     m.Force: "force",
+    m.PointForce: "force",
+    m.Moment: "moment",
 }
 
 

@@ -330,6 +330,51 @@ class Builder(TypedEvaluator):
             raise self.undefined(name, span)
         self.elements.append(m.Force(st.span, self.text(st), amplitude, coordinate))
 
+    def stmt_force_at(self, st: syn.ForceAt) -> None:
+        point = self.position(st.at, "the point a force acts at")
+        if st.along is None:
+            force = self.expr(st.force)
+            if isinstance(point, m.Vec):
+                force = self.vector(st.force, "a force acting at a point")
+                if len(force.components) != len(point.components):
+                    raise self.error(
+                        f"the force has {len(force.components)} components and the point {len(point.components)}",
+                        st.force.span,
+                        code="E202",
+                    )
+            else:
+                force = self.scalar(st.force, "a force along a line")
+            self.elements.append(m.PointForce(st.span, self.text(st), force, point))
+            return
+        magnitude = self.scalar(st.force, "the magnitude of a force")
+        if not isinstance(point, m.Vec):
+            raise self.error("'along' needs the force to act at a point", st.along.span, code="E202")
+        direction = self.vector(st.along, "the direction of a force")
+        if len(direction.components) != len(point.components):
+            raise self.error(
+                f"the direction has {len(direction.components)} components and the point {len(point.components)}",
+                st.along.span,
+                code="E202",
+            )
+        if all(c == 0 for c in direction.components):
+            raise self.error("the direction is the zero vector", st.along.span, code="E207")
+        length = sp.sqrt(sum(c**2 for c in direction.components))
+        force = m.Vec(tuple(magnitude * c / length for c in direction.components))
+        follower = any(c.atoms(sp.core.function.AppliedUndef) for c in direction.components)
+        self.elements.append(m.PointForce(st.span, self.text(st), force, point, follower=follower))
+
+    def stmt_moment(self, st: syn.Moment) -> None:
+        moment = self.scalar(st.moment, "a moment", velocities=True)
+        angle = self.scalar(st.on, "the angle a moment turns")
+        if not angle.atoms(sp.core.function.AppliedUndef):
+            raise self.error(
+                "a moment turns an angle that involves a coordinate",
+                st.on.span,
+                hint="write the angle it turns, e.g. 'moment M0 on theta' or 'moment M0 on theta2 - theta1'",
+                code="E207",
+            )
+        self.elements.append(m.Moment(st.span, self.text(st), moment, angle))
+
     def stmt_constraint(self, st: syn.Constraint) -> None:
         lhs = self.scalar(st.lhs, "a constraint")
         rhs = self.scalar(st.rhs, "a constraint")

@@ -107,7 +107,9 @@ STATEMENT_FORMS = {
     "damper": "a damper is written 'damper c between A and B' or 'damper c rate x''",
     "cable": "a cable is written 'cable Tn between A and B'",
     "gravity": "gravity is written 'gravity g' (along -y) or 'gravity g along (0, -1)'",
-    "force": "a force is written 'force F on x' (x a coordinate)",
+    "force": "a force is written 'force F on x' (x a coordinate), 'force (Fx, Fy) at P' "
+    "or 'force F0 at P along (A - P)'",
+    "moment": "a moment is written 'moment M0 on phi' (phi the angle it turns)",
     "constraint": "a constraint is written 'constraint lhs = rhs'",
     "about": "starting values are written 'about x = 0, theta = pi'",
     "point": "a point is written 'point P = (x, y)'",

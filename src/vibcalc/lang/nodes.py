@@ -266,6 +266,21 @@ class Force(_Statement):
 
 
 @dataclass(frozen=True)
+class ForceAt(_Statement):
+    span: Span
+    force: Node
+    at: Node
+    along: Node | None = None
+
+
+@dataclass(frozen=True)
+class Moment(_Statement):
+    span: Span
+    moment: Node
+    on: Node
+
+
+@dataclass(frozen=True)
 class Constraint(_Statement):
     span: Span
     lhs: Node
@@ -300,6 +315,7 @@ STATEMENT_KEYWORDS = (
     "kinetic",
     "potential",
     "force",
+    "moment",
     "constraint",
     "about",
 )

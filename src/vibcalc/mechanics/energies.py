@@ -224,11 +224,23 @@ class Mechanics:
         return terms
 
     @cached_property
-    def virtual_work(self) -> list[tuple[sp.Expr, sp.Expr, m.Force]]:
-        """(force, moved coordinate as expression of q, element) for each force."""
-        out = []
-        for force in self.problem.elements_of(m.Force):
-            out.append((self.substitute(force.amplitude), self.substitute(force.coordinate.symbol), force))
+    def virtual_work(self) -> list[tuple[sp.Expr, sp.Expr, m.Element]]:
+        """(force, displacement it works on as expression of q, element): δW = Σ force · δdisplacement.
+
+        A force on a coordinate works on that coordinate, a moment on its angle,
+        a force vector at a point on each of the point's components (F · δP)."""
+        out: list[tuple[sp.Expr, sp.Expr, m.Element]] = []
+        for element in self.problem.elements:
+            if isinstance(element, m.Force):
+                out.append((self.substitute(element.amplitude), self.substitute(element.coordinate.symbol), element))
+            elif isinstance(element, m.Moment):
+                out.append((self.substitute(element.moment), self.substitute(element.angle), element))
+            elif isinstance(element, m.PointForce):
+                forces = self.substitute_all(_components(element.force))
+                moved = self.substitute_all(_components(element.point))
+                for f, x in zip(forces, moved):
+                    if f != 0:
+                        out.append((f, x, element))
         return out
 
     # ---- totals ------------------------------------------------------------
@@ -244,7 +256,7 @@ class Mechanics:
 
     @cached_property
     def generalized_forces(self) -> list:
-        """Q_i = Σ F ∂x/∂q_i for each generalized coordinate."""
+        """Q_i = Σ F ∂x/∂q_i for each generalized coordinate (F · ∂P/∂q_i for a force vector at P)."""
         forces = []
         for q in self.q:
             total = sp.Integer(0)
