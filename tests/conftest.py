@@ -42,6 +42,7 @@ class Expected:
     omega_d_numbers: list = field(default_factory=list)
     kind: str | None = None
     growth: float | None = None
+    floquet: str | None = None  # periodic coefficients: "stable" or "unstable" from the Floquet multipliers
 
 
 def _split_top(text: str) -> list[str]:
@@ -101,6 +102,8 @@ def expected_answers(path: Path) -> Expected:
             out.kind = value
         elif key == "growth [1/s]":
             out.growth = float(value)
+        elif key == "floquet":
+            out.floquet = value
         else:
             raise ValueError(f"{path.name}: unknown expectation '{key}'")
     return out

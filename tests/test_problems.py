@@ -27,7 +27,7 @@ def test_header_names_source_and_answer(path):
     assert text.startswith("# Source:"), "each problem names its source first"
     expected = expected_answers(path)
     assert expected.dof is not None
-    assert expected.omegas or expected.omega_numbers or expected.kind
+    assert expected.omegas or expected.omega_numbers or expected.kind or expected.floquet
 
 
 @pytest.mark.parametrize("path", PROBLEMS, ids=IDS)
@@ -47,6 +47,11 @@ def test_freq_matches_header(path):
     problem = load(path)
     result = report.frequencies(problem)
     values = problem.values
+    if expected.floquet:  # periodic coefficients: Floquet multipliers instead of modes
+        assert result.modes == [] and result.floquet.stability == expected.floquet
+        if expected.growth is not None:
+            assert result.floquet.growth_rate == pytest.approx(expected.growth, rel=1e-6)
+        return
     assert len(result.modes) == expected.dof
 
     if expected.omegas:

@@ -252,7 +252,6 @@ def test_item3_shaft_with_stationary_dampers():
 # --------------------------------------------------------------------------
 
 
-@xfail("4", "frozen-time answer: upright called unstable at sqrt(g/l)")
 def test_item4_kapitza_upright_is_stable():
     _, _, stable = ref.shaken_pendulum_floquet(l=1, g=9.81, a=0.1, W=60, upright=True)
     assert stable
@@ -261,7 +260,6 @@ def test_item4_kapitza_upright_is_stable():
     assert "floquet" in json.dumps(doc).lower()
 
 
-@xfail("4", "frozen-time growth rate sqrt(g/l) = 3.13 instead of the Floquet exponent 2.331")
 def test_item4_kapitza_below_threshold_floquet_exponent():
     _, exponents, stable = ref.shaken_pendulum_floquet(l=1, g=9.81, a=0.1, W=30, upright=True)
     assert not stable
@@ -271,7 +269,6 @@ def test_item4_kapitza_below_threshold_floquet_exponent():
     assert "floquet" in json.dumps(doc).lower()
 
 
-@xfail("4", "parametric resonance reported as 'stable, omega = sqrt(g/l)'")
 def test_item4_parametric_resonance_is_unstable():
     _, exponents, stable = ref.shaken_pendulum_floquet(l=1, g=9.81, a=0.1, W=6.26418391, upright=False)
     assert not stable
@@ -596,13 +593,11 @@ def test_verify_measures_flutter_growth():
     assert any(m["predicted"] == pytest.approx(growth, rel=1e-6) for m in doc["verification"]["modes"])
 
 
-@xfail("4", "verify predicts the frozen growth sqrt(g/l) for Kapitza's pendulum and fails")
 def test_verify_kapitza_stable():
     doc = verify_doc("kapitza-stable")
     assert doc["verification"]["passed"] is True
 
 
-@xfail("4", "verify predicts omega = sqrt(g/l) under parametric resonance and fails")
 def test_verify_parametric_resonance():
     _, exponents, _ = ref.shaken_pendulum_floquet(l=1, g=9.81, a=0.1, W=6.26418391, upright=False)
     doc = verify_doc("shaken-pendulum-resonance")

@@ -76,6 +76,8 @@ class Report:
     checks: list = field(default_factory=list)  # verify.ModeCheck
     tolerance: float | None = None
     passed: bool | None = None  # verify: did every mode agree with the simulation?
+    floquet: Any = None  # analysis.floquet.Floquet: periodic coefficients, no natural frequencies
+    time_variation: str = "none"  # none, steady, forced, periodic
 
     @property
     def equilibrium(self):
@@ -160,6 +162,12 @@ def _fill_analysis(report: Report, analysis: Analysis) -> None:
     report.equilibria = analysis.equilibria
     report.deflections = list(analysis.search.deflections)
     report.modes = analysis.modes
+    report.time_variation = analysis.time_variation.kind
+    report.floquet = analysis.floquet
+    if report.floquet is not None:  # periodic coefficients: no time-free M, C, G, K to show
+        report.modal_coordinates = analysis.coordinate_names
+        report.notes.extend(notes(analysis))
+        return
     linearization = analysis.linearization
     report.mass_matrix = linearization.mass_matrix
     report.stiffness_matrix = linearization.stiffness_matrix

@@ -273,6 +273,56 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
     return check
 
 
+def _check_floquet(sim, result, q_eq, amplitude, periods, tolerance) -> ModeCheck:
+    """Periodic coefficients: the growth of a small motion, sampled once a period (Poincaré map)."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    n, T, sigma = sim.n, result.period, result.growth_rate
+    direction = np.concatenate([np.ones(n) / math.sqrt(n), np.zeros(n)])
+    if result.stability == "unstable":
+        count = max(12, math.ceil(math.log(1e4) / (sigma * T)))
+        if count > 5000:
+            return ModeCheck(1, "floquet", "growth rate", sigma, None, None, detail="growth too slow to measure")
+        start = amplitude * math.exp(-sigma * T * count)  # ends at about the amplitude: still small
+    else:
+        slow = 2 * math.pi / max(1e-9, max(abs(e.imag) for e in result.exponents))  # the slow oscillation
+        count = min(max(20, math.ceil(min(periods, 5.0) * slow / T)), 20000)
+        start = amplitude
+    y0 = np.concatenate([q_eq, np.zeros(n)]) + start * direction
+    times = T * np.arange(count + 1)
+    solution = solve_ivp(sim.rhs, (0.0, times[-1]), y0, method="DOP853", rtol=1e-11, atol=1e-16 * start, t_eval=times)
+    if solution.status != 0 or solution.y.shape[1] != count + 1:
+        return ModeCheck(1, "floquet", "growth rate", sigma, None, None, detail="not measured: the integration failed")
+    deviation = solution.y - np.concatenate([q_eq, np.zeros(n)])[:, None]
+    sizes = np.log(np.linalg.norm(deviation, axis=0))
+    half = count // 2
+    slope = float(np.polyfit(times[half:], sizes[half:], 1)[0])
+    if result.stability == "unstable":
+        error = abs(slope - sigma) / sigma
+        return ModeCheck(
+            1,
+            "floquet",
+            "growth rate",
+            sigma,
+            slope,
+            error,
+            passed=error <= tolerance,
+            detail=f"sampled once a period T = {T:.6g} s over {count} periods",
+        )
+    bounded = float(np.max(sizes) - sizes[0])  # log of the largest growth over the run
+    return ModeCheck(
+        1,
+        "floquet",
+        "bounded",
+        sigma,
+        slope,
+        None,
+        passed=bounded <= math.log(20.0),
+        detail=f"stable: over {count} periods (T = {T:.6g} s) the motion grew at most {math.exp(bounded):.3g}-fold",
+    )
+
+
 def verification(
     problem: m.Problem,
     amplitude: float = 1e-3,
@@ -300,6 +350,8 @@ def verification(
     eq = analysis.search.chosen
     q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
     report.checks = [_check_mode(sim, mode, q_eq, amplitude, periods, tolerance) for mode in report.modes]
+    if analysis.floquet is not None:
+        report.checks = [_check_floquet(sim, analysis.floquet, q_eq, amplitude, periods, tolerance)]
     report.tolerance = tolerance
     report.passed = all(c.passed is not False for c in report.checks)
     return report

@@ -265,6 +265,7 @@ def notes(analysis: Analysis) -> list[str]:
                 )
         if search.none_stable:
             out.append("no stable equilibrium was found; the one analysed is unstable")
+        out.extend(time_notes(analysis))
     if analysis.has("closed_forms"):
         closed = analysis.closed_forms
         if closed.polynomial_failure == TIMED_OUT:
@@ -277,6 +278,62 @@ def notes(analysis: Analysis) -> list[str]:
         if closed.no_closed_roots:
             out.append("the characteristic equation has no closed-form roots; frequencies are numeric")
     return out
+
+
+def time_notes(analysis: Analysis) -> list[str]:
+    """What the time dependence of the linearization means for the answers."""
+    variation = analysis.time_variation
+    if variation.kind == "forced" and not analysis.forms.excitation:
+        return [
+            "the prescribed motion forces the system without changing its coefficients: forced vibration; "
+            "the natural frequencies are those of the free part"
+        ]
+    result = analysis.floquet
+    if result is None:
+        return []
+    multipliers = ", ".join(_complex(mu) for mu in result.multipliers)
+    exponents = ", ".join(_complex(e) for e in result.exponents)
+    growth = f"{result.growth_rate:.6g}"
+    verdict = (
+        f"unstable: small motions grow like exp({growth} t)"
+        if result.stability == "unstable"
+        else "stable: every |μ| ≤ 1"
+    )
+    return [
+        f"Floquet analysis: the linearized coefficients are periodic in t (period T = {result.period:.6g} s), "
+        "so there are no natural frequencies; "
+        f"multipliers μ = {multipliers}; characteristic exponents ln(μ)/T = {exponents} 1/s; {verdict}"
+    ]
+
+
+def floquet_steps(analysis: Analysis) -> list[Step]:
+    """Periodic coefficients: the monodromy matrix's eigenvalues over one period (none otherwise)."""
+    result = analysis.floquet
+    if result is None:
+        return []
+    formulas = [
+        Labelled(f"μ_{i + 1}", sp.Float(mu.real, 10) + sp.I * sp.Float(mu.imag, 10), rf"\mu_{i + 1}")
+        for i, mu in enumerate(result.multipliers)
+    ]
+    return [
+        Step(
+            "Floquet multipliers",
+            formulas,
+            f"the linearized equations have coefficients of period T = {result.period:.6g} s: the eigenvalues μ of "
+            f"the monodromy matrix (x' = A(t) x integrated over one period) decide stability; "
+            f"largest |μ| = {result.largest_multiplier:.6g}, {result.stability}",
+            "equilibrium",
+        )
+    ]
+
+
+def _complex(z: complex) -> str:
+    if abs(z.real) <= 1e-9 * max(1.0, abs(z)):
+        z = complex(0.0, z.imag)  # round-off of an undamped system
+    if abs(z.imag) <= 1e-12 * max(1.0, abs(z)):
+        return f"{z.real:.6g}"
+    sign = "+" if z.imag >= 0 else "−"
+    return f"{z.real:.6g} {sign} {abs(z.imag):.6g}i"
 
 
 # ---- the order --------------------------------------------------------------------------------
@@ -300,6 +357,7 @@ ORDER: tuple[tuple[str, Builder], ...] = (
             _analysis(a).forms, _analysis(a).search, lambda g: tidy(g, _analysis(a).deadline)
         ),
     ),
+    ("equilibrium", lambda mech, a: floquet_steps(_analysis(a))),
     ("linearization", lambda mech, a: linearization_steps(_analysis(a).linearization)),
     ("modes", lambda mech, a: characteristic_steps(_analysis(a).closed_forms)),
     ("modes", lambda mech, a: frequency_steps(_analysis(a).modes)),

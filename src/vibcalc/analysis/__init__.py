@@ -25,6 +25,13 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.analysis.equilibrium import Equilibrium, EquilibriumSearch, find_equilibria
+from vibcalc.analysis.floquet import (
+    Floquet,
+    TimeVariation,
+    check_time_free,
+    time_variation,
+    with_floquet_stability,
+)
 from vibcalc.analysis.forms import StaticForms, static_forms
 from vibcalc.analysis.linearize import Linearization, linearize
 from vibcalc.analysis.modal import SYMBOLIC_DOF_LIMIT, ClosedForms, Mode, closed_forms, modes
@@ -103,18 +110,45 @@ class Analysis:
 
     @property
     def search(self) -> EquilibriumSearch:
-        """Every equilibrium, classified, one chosen."""
-        return self._once("search", lambda: find_equilibria(self.forms, self.mech, self.about_override, self.deadline))
+        """Every equilibrium, classified (by Floquet when the coefficients are periodic), one chosen."""
+        return self._once("search", self._search)
+
+    def _search(self) -> EquilibriumSearch:
+        found = find_equilibria(self.forms, self.mech, self.about_override, self.deadline)
+        variation = time_variation(self.forms, found, self.problem)
+        self._results["time_variation"] = variation
+        return with_floquet_stability(found, variation)
+
+    @property
+    def time_variation(self) -> TimeVariation:
+        """How the linearization depends on t: none, steady, forced, or periodic (with Floquet results)."""
+        _ = self.search  # the search works it out
+        return self._results["time_variation"]
+
+    @property
+    def floquet(self) -> Floquet | None:
+        """The Floquet analysis at the chosen equilibrium, when the coefficients are periodic."""
+        variation = self.time_variation
+        if not variation.periodic:
+            return None
+        return variation.floquet[self.search.equilibria.index(self.search.chosen)]
 
     @property
     def linearization(self) -> Linearization:
         """M, C, G and K at the chosen equilibrium."""
-        return self._once(
-            "linearization",
-            lambda: linearize(
-                self.forms, self.search.chosen.values, self.search.matrices, self.problem.source, self.deadline
-            ),
-        )
+        return self._once("linearization", self._linearize)
+
+    def _linearize(self) -> Linearization:
+        if self.floquet is not None:
+            raise VibcalcError(
+                "the linearized coefficients are periodic in time: there are no time-free M, C, G, K",
+                hint="the Floquet multipliers say whether the equilibrium is stable",
+                source=self.problem.source,
+            )
+        lin = linearize(self.forms, self.search.chosen.values, self.search.matrices, self.problem.source, self.deadline)
+        index = self.search.equilibria.index(self.search.chosen)
+        check_time_free(lin, self.time_variation, index, self.values, self.problem)
+        return lin
 
     @property
     def closed_forms(self) -> ClosedForms:
@@ -123,7 +157,9 @@ class Analysis:
 
     @property
     def modes(self) -> list[Mode]:
-        """The modes of vibration about the chosen equilibrium."""
+        """The modes of vibration about the chosen equilibrium (none when its coefficients are periodic)."""
+        if self.floquet is not None:
+            return []
         return list(
             self._once(
                 "modes",

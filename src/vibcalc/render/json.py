@@ -108,6 +108,21 @@ def _mode(mode, options):
     }
 
 
+def _complex(z) -> dict:
+    return {"re": _float(z.real), "im": _float(z.imag)}
+
+
+def _floquet(result) -> dict:
+    return {
+        "period_s": _float(result.period),
+        "multipliers": [_complex(mu) for mu in result.multipliers],
+        "multiplier_moduli": [_float(abs(mu)) for mu in result.multipliers],
+        "exponents_per_s": [_complex(e) for e in result.exponents],
+        "growth_rate_per_s": _float(result.growth_rate),
+        "stability": result.stability,
+    }
+
+
 def report_dict(report, options: RenderOptions) -> dict:
     values = _values(report)
     out = {
@@ -144,6 +159,8 @@ def report_dict(report, options: RenderOptions) -> dict:
             "damping": _matrix(report.damping_matrix, values),
             "gyroscopic": _matrix(report.gyroscopic_matrix, values),
         }
+    if report.floquet is not None:
+        out["floquet"] = _floquet(report.floquet)
     if report.modes:
         out["mode_coordinates"] = report.modal_coordinates
         out["modes"] = [_mode(md, options) for md in report.modes]

@@ -1,0 +1,140 @@
+"""Time-varying linearizations (issue 8 item 4): never frozen.
+
+Independent truths: Liouville's formula (the product of the Floquet
+multipliers is exp(-∫ tr(M⁻¹C) dt) over a period), the Mathieu stability
+chart (x'' + (δ + ε cos t) x = 0 is unstable inside the tongue at δ = 1/4 and
+stable at δ = 0.4, ε = 0.1), the effective gravity of a uniformly accelerated
+pivot, and refusals that name the line bringing t in.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from conftest import load
+
+from vibcalc.errors import VibcalcError
+
+
+def mathieu(delta: float, epsilon: float, c: float = 0.0) -> str:
+    return f"""title: Mathieu
+coordinates: x
+parameters: d = {delta}, e = {epsilon}, c = {c}
+kinetic x'^2/2
+potential (d + e*cos(t))*x^2/2
+damper c rate x'
+"""
+
+
+def analysis(text: str):
+    from vibcalc.analysis import Analysis
+    from vibcalc.mechanics import Mechanics
+
+    return Analysis(Mechanics(load(text)))
+
+
+def test_mathieu_inside_the_principal_tongue_is_unstable():
+    a = analysis(mathieu(0.25, 0.1))
+    assert a.time_variation.kind == "periodic"
+    assert a.floquet.period == pytest.approx(2 * math.pi, rel=1e-12)
+    assert a.floquet.stability == "unstable" and a.equilibrium.stability == "unstable"
+    assert a.modes == []
+    # Landau & Lifshitz, Mechanics, sec. 27: x'' + ω0²(1 + h cos 2ω0 t) x = 0 grows at s = h ω0/4
+    # to first order in h; here ω0 = 1/2 and h = ε/ω0² = 0.4, so s = 0.05
+    assert a.floquet.growth_rate == pytest.approx(0.05, rel=0.02)
+
+
+def test_mathieu_outside_the_tongues_is_stable_on_the_unit_circle():
+    a = analysis(mathieu(0.4, 0.1))
+    assert a.floquet.stability == "stable"
+    assert all(abs(abs(mu) - 1) < 1e-8 for mu in a.floquet.multipliers)
+
+
+def test_damped_mathieu_obeys_liouville():
+    c = 0.1
+    a = analysis(mathieu(0.25, 0.1, c))
+    mu1, mu2 = a.floquet.multipliers
+    assert abs(mu1 * mu2) == pytest.approx(math.exp(-c * 2 * math.pi), rel=1e-8)
+
+
+def test_every_equilibrium_is_classified_by_floquet():
+    text = """coordinates: theta
+parameters: m = 1, l = 1, g = 9.81, a = 0.1, W = 60
+point S = (0, a*cos(W*t))
+point P = S + (l*sin(theta), -l*cos(theta))
+mass m at P
+gravity g
+"""
+    a = analysis(text)
+    assert [e.stability for e in a.equilibria] == ["stable", "stable"]  # Kapitza: upright too
+
+
+def test_steady_rotation_is_not_periodic():
+    from conftest import PROBLEMS_DIR
+
+    a = analysis((PROBLEMS_DIR / "turntable-oscillator.txt").read_text(encoding="utf-8"))
+    assert a.time_variation.kind == "steady" and a.floquet is None and a.modes
+
+
+def test_excitation_is_forced_vibration():
+    a = analysis(
+        "coordinates: x\nparameters: m = 1, k = 4, F = 1\nmass m at x\nspring k stretch x\nforce F*sin(3*t) on x"
+    )
+    assert a.time_variation.kind == "forced"
+    assert [md.omega for md in a.modes] == pytest.approx([2.0])
+
+
+def test_frozen_matrices_that_miss_a_term_are_refused():
+    """A pivot accelerated uniformly (y = a t²) feels g + 2a: the time-free K misses 2a."""
+    text = """coordinates: theta
+parameters: m = 1, l = 1, g = 9.81, a = 1
+point S = (0, a*t^2)
+point P = S + (l*sin(theta), -l*cos(theta))
+mass m at P
+gravity g
+"""
+    with pytest.raises(VibcalcError) as info:
+        _ = analysis(text).modes
+    assert info.value.span.line == 3
+
+
+@pytest.mark.parametrize(
+    ("shaking", "message"),
+    [
+        ("a*t*cos(W*t)", "not periodically"),
+        ("a*exp(-t)", "not periodically"),
+        ("a*cos(W*t) + a*cos(sqrt(2)*W*t)", "not periodically"),
+    ],
+)
+def test_time_dependence_that_is_not_periodic_is_refused_on_its_line(shaking, message):
+    text = f"""coordinates: theta
+parameters: m = 1, l = 1, g = 9.81, a = 0.1, W = 60
+point S = (0, {shaking})
+point P = S + (l*sin(theta), -l*cos(theta))
+mass m at P
+gravity g
+"""
+    with pytest.raises(VibcalcError) as info:
+        _ = analysis(text).modes
+    assert message in info.value.message
+    assert info.value.span.line == 3
+
+
+def test_floquet_needs_numbers():
+    text = mathieu(0.25, 0.1).replace("d = 0.25", "d")
+    with pytest.raises(VibcalcError) as info:
+        _ = analysis(text).modes
+    assert "needs numbers for d" in info.value.message
+
+
+def test_floquet_in_every_format():
+    from conftest import PROBLEMS_DIR
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    for fmt in ("table", "plain", "tsv", "json", "markdown", "latex"):
+        result = CliRunner().invoke(app, ["freq", str(PROBLEMS_DIR / "kapitza-unstable.txt"), "-f", fmt])
+        assert result.exit_code == 0, result.stderr
+        assert "floquet" in (result.stdout + result.stderr).lower(), fmt
