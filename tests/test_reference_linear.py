@@ -481,7 +481,6 @@ def test_item9a_rigid_body_shape_with_damper():
     assert rigid[0]["shape"] == pytest.approx([0.0, 1.0], abs=1e-12)
 
 
-@xfail("9a", "time-dependent constraint gives 'equilibrium x = -sin(t)/2 stable'")
 def test_item9a_time_dependent_constraint():
     code, doc, out, err = run("freq", "time-dependent-constraint", "--json")
     if code == 1:  # a refusal is acceptable if it names the constraint's line

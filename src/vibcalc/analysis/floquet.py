@@ -141,18 +141,26 @@ def _nonzero(r: sp.Matrix, t: sp.Symbol, values: dict, scale: sp.Matrix) -> bool
     return any(abs(x) > 1e-9 * size for time in SAMPLE_TIMES for x in _numbers(r, t, values, time))
 
 
+def _explicit(expr: Any, t: sp.Symbol) -> bool:
+    """Whether ``expr`` contains t other than through the coordinates q(t)."""
+    if not hasattr(expr, "has") or not expr.has(t):
+        return False
+    moving = {f: sp.Dummy() for f in expr.atoms(sp.core.function.AppliedUndef)}
+    return expr.subs(moving).has(t) if moving else True
+
+
 def _time_line(problem: m.Problem, t: sp.Symbol) -> Any:
-    """The span of the first point or element that brings t in (for refusals)."""
+    """The span of the first point, element or constraint that brings t in explicitly (for refusals)."""
     for point in problem.points:
-        if any(hasattr(c, "has") and c.has(t) for c in point.position.components):
+        if any(_explicit(c, t) for c in point.position.components):
             return point.span
     for element in problem.elements:
         for value in vars(element).values():
             items = value.components if isinstance(value, m.Vec) else (value,)
-            if any(hasattr(c, "has") and c.has(t) for c in items):
+            if any(_explicit(c, t) for c in items):
                 return element.span
     for constraint in problem.constraints:
-        if (constraint.lhs - constraint.rhs).has(t):
+        if _explicit(constraint.lhs - constraint.rhs, t):
             return constraint.span
     return None
 
