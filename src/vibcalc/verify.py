@@ -273,6 +273,41 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
     return check
 
 
+def verification(
+    problem: m.Problem,
+    amplitude: float = 1e-3,
+    periods: float = 20.0,
+    tolerance: float = 1e-3,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> Report:
+    """Predicted modes and a simulation of each; ``report.passed`` says if all agree.
+
+    ``timeout`` (or a ``deadline``) bounds the symbolic analysis; the simulation is numbers only."""
+    import numpy as np
+
+    missing = [p.name for p in problem.parameters if p.value is None]
+    if missing:
+        raise VibcalcError(
+            "verify simulates the motion, so every parameter needs a value; missing: " + ", ".join(missing),
+            hint="give them values in 'parameters:' or with --set " + " ".join(f"{n}=..." for n in missing),
+            source=problem.source,
+        )
+    if amplitude <= 0 or periods <= 0 or tolerance <= 0:
+        raise VibcalcError("--amplitude, --periods and --tolerance must be positive")
+    report, analysis = analysed(problem, command="verify", timeout=timeout, deadline=deadline)
+    sim = build_simulation(analysis.mech)  # the same mechanics: reduction and energies are not redone
+    eq = analysis.search.chosen
+    q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
+    report.checks = [_check_mode(sim, mode, q_eq, amplitude, periods, tolerance) for mode in report.modes]
+    report.tolerance = tolerance
+    report.passed = all(c.passed is not False for c in report.checks)
+    if analysis.floquet is not None:  # periodic coefficients: no modes, one check of the growth
+        report.checks = [_check_floquet(sim, analysis.floquet, q_eq, amplitude, periods, tolerance)]
+        report.passed = report.checks[0].passed is not False
+    return report
+
+
 def _check_floquet(sim, result, q_eq, amplitude, periods, tolerance) -> ModeCheck:
     """Periodic coefficients: the growth of a small motion, sampled once a period (Poincaré map)."""
     import numpy as np
@@ -321,37 +356,3 @@ def _check_floquet(sim, result, q_eq, amplitude, periods, tolerance) -> ModeChec
         passed=bounded <= math.log(20.0),
         detail=f"stable: over {count} periods (T = {T:.6g} s) the motion grew at most {math.exp(bounded):.3g}-fold",
     )
-
-
-def verification(
-    problem: m.Problem,
-    amplitude: float = 1e-3,
-    periods: float = 20.0,
-    tolerance: float = 1e-3,
-    timeout: float = DEFAULT_SECONDS,
-    deadline: Deadline | None = None,
-) -> Report:
-    """Predicted modes and a simulation of each; ``report.passed`` says if all agree.
-
-    ``timeout`` (or a ``deadline``) bounds the symbolic analysis; the simulation is numbers only."""
-    import numpy as np
-
-    missing = [p.name for p in problem.parameters if p.value is None]
-    if missing:
-        raise VibcalcError(
-            "verify simulates the motion, so every parameter needs a value; missing: " + ", ".join(missing),
-            hint="give them values in 'parameters:' or with --set " + " ".join(f"{n}=..." for n in missing),
-            source=problem.source,
-        )
-    if amplitude <= 0 or periods <= 0 or tolerance <= 0:
-        raise VibcalcError("--amplitude, --periods and --tolerance must be positive")
-    report, analysis = analysed(problem, command="verify", timeout=timeout, deadline=deadline)
-    sim = build_simulation(analysis.mech)  # the same mechanics: reduction and energies are not redone
-    eq = analysis.search.chosen
-    q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
-    report.checks = [_check_mode(sim, mode, q_eq, amplitude, periods, tolerance) for mode in report.modes]
-    if analysis.floquet is not None:
-        report.checks = [_check_floquet(sim, analysis.floquet, q_eq, amplitude, periods, tolerance)]
-    report.tolerance = tolerance
-    report.passed = all(c.passed is not False for c in report.checks)
-    return report
