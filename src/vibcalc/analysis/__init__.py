@@ -139,6 +139,8 @@ class Analysis:
     @property
     def time_variation(self) -> TimeVariation:
         """How the linearization depends on t: none, steady, forced, or periodic (with Floquet results)."""
+        if self.steady is not None:  # steady motion refuses time-dependent systems
+            return TimeVariation("none")
         _ = self.search  # the search works it out
         return self._results["time_variation"]
 
