@@ -70,7 +70,7 @@ class Analysis:
     ):
         self.mech = mechanics
         self.problem = mechanics.problem
-        self.deadline = deadline or mechanics.deadline
+        self.deadline: Deadline = deadline or mechanics.deadline
         self.about_override = about  # name -> sympy value, from --about
         dof = mechanics.reduction.degrees_of_freedom
         if symbolic is None:
