@@ -192,3 +192,37 @@ def test_api_module_docstring_examples_run():
 
     result = doctest.testmod(vibcalc.api, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_the_notebook_runs(tmp_path, monkeypatch):
+    """docs/api.ipynb executed in a kernel of this interpreter: a kernel spec made for the
+    test in a private directory (JUPYTER_PATH), so no kernel the user installed is used."""
+    import nbclient
+    import nbformat
+
+    prefix = tmp_path / "jupyter"
+    done = subprocess.run(
+        [sys.executable, "-m", "ipykernel", "install", "--prefix", str(prefix), "--name", "vibcalc-test"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr
+    monkeypatch.setenv("JUPYTER_PATH", str(prefix / "share" / "jupyter"))
+    monkeypatch.setenv("JUPYTER_PLATFORM_DIRS", "1")
+    notebook = nbformat.read(ROOT / "docs" / "api.ipynb", as_version=4)
+    client = nbclient.NotebookClient(
+        notebook,
+        kernel_name="vibcalc-test",
+        timeout=300,
+        resources={"metadata": {"path": str(ROOT / "docs")}},
+    )
+    client.execute()
+    outputs = [out for cell in notebook.cells if cell.cell_type == "code" for out in cell.outputs]
+    assert not [out for out in outputs if out.output_type == "error"]
+    assert not [out for out in outputs if out.output_type == "stream" and out.name == "stderr"]
+    html = [out.data["text/html"] for out in outputs if "text/html" in out.get("data", {})]
+    latex = [out.data["text/latex"] for out in outputs if "text/latex" in out.get("data", {})]
+    assert any("<table>" in page and "14.1421" in page for page in html)
+    assert any("\\ddot{x}" in text for text in latex)
+    assert "\x1b" not in json.dumps([out for out in outputs])
