@@ -1,8 +1,8 @@
-"""JSON output, schema ``vibcalc/1`` (docs/json.md, vibcalc/schema.json).
+"""JSON output, schema ``vibcalc/2`` (docs/json.md, vibcalc/schema.json).
 
-Numbers are JSON numbers; closed forms are objects with a sympy-readable
-``expr`` and a ``latex`` form; anything that has no number is ``null``, never
-NaN.
+Numbers are JSON numbers; closed forms are objects with an ``expr`` that reads
+back exactly with the document's ``symbols`` table (render/exact.py) and a
+``latex`` form; anything that has no number is ``null``, never NaN.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from vibcalc.render import RenderOptions
 from vibcalc.render import text as tx
 from vibcalc.steps import Labelled
 
-SCHEMA = "vibcalc/1"
+SCHEMA = "vibcalc/2"
 
 
 def _values(report) -> dict:
@@ -109,6 +109,14 @@ def _mode(mode, options):
 
 
 def report_dict(report, options: RenderOptions) -> dict:
+    from vibcalc.render.exact import exact_document
+
+    out, symbols = exact_document(lambda: _report_dict(report, options))
+    out["symbols"] = symbols
+    return out
+
+
+def _report_dict(report, options: RenderOptions) -> dict:
     values = _values(report)
     out = {
         "schema": SCHEMA,

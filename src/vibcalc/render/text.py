@@ -74,8 +74,10 @@ def plain(expr) -> str:
 
 
 def sympy_string(expr) -> str:
-    """A string that ``sympy.sympify`` reads back (for JSON consumers)."""
-    return sp.sstr(expr)
+    """The JSON ``expr`` form: reads back exactly with the document's ``symbols`` table (render/exact.py)."""
+    from vibcalc.render.exact import sympy_string as exact
+
+    return exact(expr)
 
 
 def latex(expr) -> str:
