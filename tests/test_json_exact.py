@@ -121,3 +121,12 @@ def test_floats_keep_every_bit():
     third = sp.Float(1 / 3)
     text = exact.exact_string(third)
     assert sp.Float(parse_expr(text)) == third and float(parse_expr(text)) == 1 / 3
+
+
+def test_a_double_underscore_is_not_a_superscript():
+    data = vibcalc.parse("coordinates: x\nparameters: m, k__2\nmass m at x\nspring k__2 stretch x\n").freq().to_dict()
+    closed = data["modes"][0]["closed_form"]
+    assert closed["latex"] == r"\sqrt{\frac{k\_\_2}{m}}"
+    assert read_back(closed["expr"], data["symbols"]) == sp.sqrt(
+        sp.Symbol("k__2", positive=True) / sp.Symbol("m", positive=True)
+    )

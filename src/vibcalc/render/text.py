@@ -81,10 +81,17 @@ def sympy_string(expr) -> str:
 
 
 def latex(expr) -> str:
-    """LaTeX with dots for time derivatives."""
+    """LaTeX with dots for time derivatives; a name with ``__`` is written as it is
+    (sympy would make ``k__2`` a superscript: k²)."""
     from sympy.physics.vector.printing import VectorLatexPrinter
 
-    return VectorLatexPrinter({"mul_symbol": None}).doprint(expr)
+    class Printer(VectorLatexPrinter):
+        def _deal_with_super_sub(self, string: str, style: str = "plain") -> str:
+            if "__" in string:
+                return string.replace("_", r"\_")
+            return super()._deal_with_super_sub(string, style)
+
+    return Printer({"mul_symbol": None}).doprint(expr)
 
 
 def pretty(expr) -> str:
