@@ -154,9 +154,9 @@ def test_errors_name_the_file_and_carry_a_code():
         vibcalc.load(PULLEY).freq(set={"k": float("nan")})
     with pytest.raises(vibcalc.UsageError):
         vibcalc.load(PULLEY).freq(set={"k": [1]})  # type: ignore[dict-item]
-    with pytest.raises(vibcalc.UsageError) as info:
+    with pytest.raises(vibcalc.ParseError) as info:
         vibcalc.load(ROOT / "no-such-file.txt")
-    assert "no-such-file.txt" in info.value.format()
+    assert info.value.code == "E109" and "no-such-file.txt" in info.value.format()
 
 
 def test_a_value_given_is_parsed_by_the_language_never_evaluated():
@@ -226,3 +226,31 @@ def test_the_notebook_runs(tmp_path, monkeypatch):
     assert any("<table>" in page and "14.1421" in page for page in html)
     assert any("\\ddot{x}" in text for text in latex)
     assert "\x1b" not in json.dumps([out for out in outputs])
+
+
+SYMBOLIC = "coordinates: x\nparameters: m, k\nmass m at x\nspring k stretch x\n"
+
+
+def test_every_error_names_its_file_and_code_in_a_batch(tmp_path):
+    symbolic = tmp_path / "symbolic.txt"
+    symbolic.write_text(SYMBOLIC, encoding="utf-8")
+    out, err = io.StringIO(), io.StringIO()
+    env = Environment(None, out, err, False, False, False)
+    code = main(["verify", str(symbolic), str(PULLEY), str(tmp_path / "missing.txt"), "--json"], env=env)
+    assert code == 1
+    errors = [line for line in err.getvalue().splitlines() if ": error: " in line]
+    assert len(errors) == 2
+    assert errors[0].startswith(f"{symbolic}: error: ") and errors[0].endswith("[E300]")
+    assert errors[1].startswith(f"{tmp_path / 'missing.txt'}: error: no such file [E109]")
+    assert [json.loads(line)["file"] for line in out.getvalue().splitlines()] == [str(PULLEY)]
+    with pytest.raises(vibcalc.VibcalcError) as info:
+        vibcalc.parse(SYMBOLIC, name="symbolic.txt").verify()
+    assert info.value.code == "E300" and info.value.to_dict()["file"] == "symbolic.txt"
+
+
+@pytest.mark.parametrize("option", [["--set", "kk=1"], ["--about", "q=1"]])
+def test_usage_errors_exit_2_even_in_a_batch(option):
+    out, err = io.StringIO(), io.StringIO()
+    env = Environment(None, out, err, False, False, False)
+    assert main(["freq", str(PULLEY), str(TWO_MASS), *option], env=env) == 2
+    assert "[E40" in err.getvalue() and out.getvalue() == ""

@@ -119,9 +119,9 @@ def test_usage_errors_exit_2(runner, args):
     assert result.stdout == ""
 
 
-def test_unknown_about_or_set_name_is_a_problem_error(runner):
+def test_unknown_about_or_set_name_is_a_usage_error(runner):
     result = runner.invoke(app, ["freq", PULLEY, "--about", "q=1"])
-    assert result.exit_code == 1
+    assert result.exit_code == 2
     assert "'q' is not a coordinate" in result.stderr
     result = runner.invoke(app, ["freq", PULLEY, "--set", "kk=1"])
     assert "did you mean 'k'?" in result.stderr
@@ -394,7 +394,8 @@ def test_every_error_in_a_batch_names_its_file(runner, monkeypatch, tmp_path):
     result = runner.invoke(app, ["freq", PULLEY, str(second), "-q"])
     assert result.exit_code == 1
     errors = [line for line in result.stderr.splitlines() if "error:" in line]
-    assert errors == [f"{PULLEY}: error: numbers need values for: k", f"{second}: error: numbers need values for: k"]
+    expected = "error: numbers need values for: k [E300]"  # and its code: a plain core error is a physics error
+    assert errors == [f"{PULLEY}: {expected}", f"{second}: {expected}"]
 
 
 def test_a_command_does_not_import_pydantic():

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from vibcalc.deadline import DEFAULT_SECONDS
-from vibcalc.errors import Source, UsageError, VibcalcError
+from vibcalc.errors import ParseError, Source, UsageError, VibcalcError
 
 __all__ = ["Problem", "Result", "Mode", "Matrices", "load", "parse"]
 
@@ -321,6 +321,8 @@ class Problem:
         try:
             return work()
         except VibcalcError as exc:
+            if exc.code is None:  # the core's plain errors are physics errors (E3xx) until they say which
+                exc.code = "E300"
             raise exc.with_source(Source(self.name, self.text)) from None
 
     def _report(self, command: str, values: Values | None, about: Values | None, run: Callable[[Any], Any]) -> Result:
@@ -419,7 +421,9 @@ def load(path: str | os.PathLike[str]) -> Problem:
     except VibcalcError as exc:
         raise exc.with_source(Source(name, "")) from None
     except FileNotFoundError:
-        raise UsageError("no such file", source=Source(name, ""), code="E404") from None
+        raise ParseError("no such file", source=Source(name, ""), code="E109") from None
+    except IsADirectoryError:
+        raise ParseError("is a directory, not a problem file", source=Source(name, ""), code="E109") from None
     except OSError as exc:
-        raise UsageError(exc.strerror or "cannot be read", source=Source(name, ""), code="E404") from None
+        raise ParseError(exc.strerror or "cannot be read", source=Source(name, ""), code="E109") from None
     return Problem(text, name)

@@ -334,13 +334,13 @@ def _read(env: Environment, name: str) -> str:
 
     Both reads go through ``lang.reading.read_bounded``: at most 10 MB, UTF-8, no NUL bytes.
     """
-    from vibcalc.errors import Source
+    from vibcalc.errors import ParseError, Source
     from vibcalc.lang.reading import read_bounded
 
     where = Source("<stdin>" if name == "-" else name, "")
     if name == "-":
         if env.stdin is None:
-            raise VibcalcError("standard input is closed", hint="give a problem file", source=where)
+            raise ParseError("standard input is closed", hint="give a problem file", source=where, code="E109")
         if env.stdin_isatty:
             env.say(
                 "vibcalc: reading a problem from standard input; end it with Ctrl-D "
@@ -351,16 +351,18 @@ def _read(env: Environment, name: str) -> str:
             # PYTHONIOENCODING's encoding, which is for the terminal
             return read_bounded(env.stdin, "-")
         except OSError as exc:
-            raise VibcalcError(exc.strerror or "cannot be read", source=where) from None
+            raise ParseError(exc.strerror or "cannot be read", source=where, code="E109") from None
     try:
         with open(name, "rb") as handle:
             return read_bounded(handle, name)
     except FileNotFoundError:
-        raise VibcalcError("no such file", hint="'vibcalc examples' lists the bundled problems", source=where) from None
+        raise ParseError(
+            "no such file", hint="'vibcalc examples' lists the bundled problems", source=where, code="E109"
+        ) from None
     except IsADirectoryError:
-        raise VibcalcError("is a directory, not a problem file", source=where) from None
+        raise ParseError("is a directory, not a problem file", source=where, code="E109") from None
     except OSError as exc:
-        raise VibcalcError(exc.strerror or "cannot be read", source=where) from None
+        raise ParseError(exc.strerror or "cannot be read", source=where, code="E109") from None
 
 
 def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
@@ -390,7 +392,7 @@ def run(job: Job, env: Environment | None = None) -> int:
     Raises BrokenPipeError when the reader of stdout has gone, and
     :class:`OutputError` when stdout cannot take the result.
     """
-    from vibcalc.errors import Source
+    from vibcalc.errors import Source, UsageError
     from vibcalc.progress import delayed_spinner
     from vibcalc.render import RenderOptions, render
 
@@ -409,7 +411,7 @@ def run(job: Job, env: Environment | None = None) -> int:
         width=env.width,
     )
     files = job.files or ["-"]
-    failed = False
+    failed = usage = False
     for index, name in enumerate(files):
         shown = "<stdin>" if name == "-" else name
         text = ""
@@ -419,8 +421,11 @@ def run(job: Job, env: Environment | None = None) -> int:
                 report = _compute(job, text, shown, overrides, about)
             output = render(report, fmt.value, options)
         except VibcalcError as exc:
+            if exc.code is None:  # the core's plain errors are physics errors (E3xx) until they say which
+                exc.code = "E300"
             env.say(exc.with_source(Source(shown, text)).format())  # every error names its file
             failed = True
+            usage = usage or isinstance(exc, UsageError)
             continue
         except KeyboardInterrupt:
             raise
@@ -442,6 +447,8 @@ def run(job: Job, env: Environment | None = None) -> int:
                 env.say(f"{report.file}: note: {note}")
         if getattr(report, "passed", True) is False:
             failed = True
+    if usage:  # a wrong --set/--about name is wrong usage, whatever else the batch did
+        return ExitCode.USAGE
     return ExitCode.PROBLEM if failed else ExitCode.OK
 
 
