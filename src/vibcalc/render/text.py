@@ -74,15 +74,24 @@ def plain(expr) -> str:
 
 
 def sympy_string(expr) -> str:
-    """A string that ``sympy.sympify`` reads back (for JSON consumers)."""
-    return sp.sstr(expr)
+    """The JSON ``expr`` form: reads back exactly with the document's ``symbols`` table (render/exact.py)."""
+    from vibcalc.render.exact import sympy_string as exact
+
+    return exact(expr)
 
 
 def latex(expr) -> str:
-    """LaTeX with dots for time derivatives."""
+    """LaTeX with dots for time derivatives; a name with ``__`` is written as it is
+    (sympy would make ``k__2`` a superscript: k²)."""
     from sympy.physics.vector.printing import VectorLatexPrinter
 
-    return VectorLatexPrinter({"mul_symbol": None}).doprint(expr)
+    class Printer(VectorLatexPrinter):
+        def _deal_with_super_sub(self, string: str, style: str = "plain") -> str:
+            if "__" in string:
+                return string.replace("_", r"\_")
+            return super()._deal_with_super_sub(string, style)
+
+    return Printer({"mul_symbol": None}).doprint(expr)
 
 
 def pretty(expr) -> str:
