@@ -77,20 +77,14 @@ CASES = [
         _case(SCALAR_END_ZERO, c, "F1: AttributeError 'int' object has no attribute 'xreplace' (mechanics.reference)")
         for c in ("freq", "modes", "derive", "verify")
     ],
-    # F2: a transcendental stretch whose equilibrium sympy cannot solve
+    # F2: a transcendental stretch whose equilibrium sympy cannot solve (the core now falls back on numbers)
     _case(EXP_STRETCH, "check"),
     _case(EXP_STRETCH, "derive"),
-    *[
-        _case(EXP_STRETCH, c, "F2: NotImplementedError 'could not solve' escapes budget.attempt")
-        for c in ("freq", "modes", "verify")
-    ],
+    *[_case(EXP_STRETCH, c) for c in ("freq", "modes", "verify")],
     # F3: a vertical spring between points: |y| becomes a Piecewise that solve refuses
     _case(VERTICAL_SPRING, "check"),
     _case(VERTICAL_SPRING, "derive"),
-    *[
-        _case(VERTICAL_SPRING, c, "F3: NotImplementedError 'could not solve Piecewise(...)' (vertical spring)")
-        for c in ("freq", "modes", "verify")
-    ],
+    *[_case(VERTICAL_SPRING, c) for c in ("freq", "modes", "verify")],
     # F4: abs() in a stretch: the simulation cannot print Derivative(Abs)
     _case(ABS_STRETCH, "freq"),
     _case(ABS_STRETCH, "verify", "F4: PrintMethodNotImplementedError for Derivative in verify.build_simulation"),
@@ -103,7 +97,7 @@ CASES = [
     _case(NUMERIC_THREE_SPRINGS, "freq", "F7: 6-8.5 s of CPU for a numeric 3-coordinate system (the bound is 2 s)"),
     # F8: a symbolic stretch of a coordinate without inertia, next to an eliminated one
     _case(NAN_STIFFNESS, "check"),
-    _case(NAN_STIFFNESS, "freq", "F8: TypeError MutableDenseMatrix + NaN (analysis, lambdified)"),
+    _case(NAN_STIFFNESS, "freq"),
     # F9: two cables and a pendulum: verify's simulation takes 4.5 s of CPU
     _case(TWO_CABLES, "verify", "F9: 4.5 s of CPU in verify (the bound is 2 s)"),
     # F11: a symbolic cable tension to a polar point: a symbolic value reaches float()
