@@ -87,35 +87,46 @@ CASES = [
     *[_case(VERTICAL_SPRING, c) for c in ("freq", "modes", "verify")],
     # F4: abs() in a stretch: the simulation cannot print Derivative(Abs)
     _case(ABS_STRETCH, "freq"),
-    _case(ABS_STRETCH, "verify", "F4: PrintMethodNotImplementedError for Derivative in verify.build_simulation"),
+    _case(ABS_STRETCH, "verify"),
     # F5: a cable whose length |x| has a kink at the equilibrium search: DiracDelta in lambdified code
     _case(CABLE_THROUGH_O, "derive"),
-    _case(CABLE_THROUGH_O, "freq", "F5: NameError name 'DiracDelta' is not defined (analysis, lambdified)"),
+    _case(CABLE_THROUGH_O, "freq"),
     # F6: a symbolic double pendulum with one spring between a fixed point and the bob: > 2 s of CPU
-    _case(SYMBOLIC_PENDULUM_SPRING, "freq", "F6: 3-6 s of CPU in symbolic work (the bound is 2 s)"),
+    _case(SYMBOLIC_PENDULUM_SPRING, "freq"),
     # F7: every value given, three coordinates, two springs between pendulum points: 8.5 s of CPU
-    _case(NUMERIC_THREE_SPRINGS, "freq", "F7: 6-8.5 s of CPU for a numeric 3-coordinate system (the bound is 2 s)"),
+    _case(NUMERIC_THREE_SPRINGS, "freq"),
     # F8: a symbolic stretch of a coordinate without inertia, next to an eliminated one
     _case(NAN_STIFFNESS, "check"),
     _case(NAN_STIFFNESS, "freq"),
     # F9: two cables and a pendulum: verify's simulation takes 4.5 s of CPU
-    _case(TWO_CABLES, "verify", "F9: 4.5 s of CPU in verify (the bound is 2 s)"),
+    _case(TWO_CABLES, "verify"),
     # F11: a symbolic cable tension to a polar point: a symbolic value reaches float()
     _case(NOT_A_FLOAT, "check"),
-    _case(NOT_A_FLOAT, "freq", "F11: TypeError 'Cannot convert expression to float' in analysis._maybe_real"),
+    _case(NOT_A_FLOAT, "freq"),
     # F12: more than 20 s of CPU in freq (stopped here at 3 s)
     _case(HANG, "check"),
-    _case(HANG, "freq", "F12: freq runs past 20 s of CPU (a hang) with no deadline error"),
+    _case(HANG, "freq"),
     # F10: a constraint that pins the only coordinate (x = x/2 means x = 0): no DOF left
     _case(NO_DEGREE_OF_FREEDOM, "freq"),
-    _case(
-        NO_DEGREE_OF_FREEDOM,
-        "verify",
-        "F10: TypeError '``self`` must be a row or a column matrix' in verify.build_simulation",
-    ),
+    _case(NO_DEGREE_OF_FREEDOM, "verify"),
 ]
 
 
 @pytest.mark.parametrize("text, command", CASES)
 def test_fuzz_reproducer(text, command):
     _assert_clean(text, command)
+
+
+def test_abs_stretch_frequency_is_the_smooth_one():
+    # |x|^2 = x^2: V = 2 x^2 / 2 with m = 1, so omega^2 = 2 by hand (and verify's simulation agrees)
+    [freq, verify] = runner.run(ABS_STRETCH, ("freq", "verify"))
+    assert freq.kind == "ok" and abs(freq.json["modes"][0]["omega_rad_s"] - 2**0.5) < 1e-9
+    assert verify.kind == "ok"
+
+
+@pytest.mark.parametrize("text, coordinate", [(NAN_STIFFNESS, "alpha1"), (NOT_A_FLOAT, "beta")])
+def test_a_coordinate_without_inertia_is_named_not_given_a_nan_frequency(text, coordinate):
+    # alpha1 (F8) and beta (F11) appear in no mass: their row of M is zero, so K/M is no frequency
+    [outcome] = runner.run(text, ("freq",))
+    assert outcome.kind == "clean", outcome
+    assert f"coordinate {coordinate} has no inertia" in outcome.message

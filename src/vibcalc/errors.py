@@ -204,6 +204,12 @@ class PhysicsError(VibcalcError):
     default_code = "E300"
 
 
+# E3xx codes with a meaning of their own (E300 is any other physics refusal)
+OUT_OF_TIME = "E301"  # the run's deadline (--timeout) passed
+NOT_SMOOTH = "E302"  # a kink (|x|, a cable through its end point) where the numbers must differentiate
+OUT_OF_MEMORY = "E303"  # the run passed its memory limit (--max-memory)
+
+
 class UsageError(VibcalcError):
     """Wrong command-line use (E4xx): an unknown ``--set`` name, a bad option value."""
 

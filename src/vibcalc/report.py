@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 from vibcalc import model as m
 from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
-from vibcalc.errors import VibcalcError
+from vibcalc.errors import OUT_OF_TIME, PhysicsError, VibcalcError
 
 if TYPE_CHECKING:
     from vibcalc.analysis import Analysis
@@ -111,9 +111,14 @@ def _one_run(fn: F) -> F:
         try:
             return fn(*args, **kwargs)
         except DeadlineExpired as exc:
-            raise VibcalcError(
+            problem = next((a for a in args if isinstance(a, m.Problem)), None)
+            numeric = problem is not None and problem.fully_numeric
+            raise PhysicsError(
                 str(exc) or "the analysis ran out of time",
-                hint="give the parameters values (in the file or with --set) so numbers can be used",
+                hint="give a larger --timeout, or analyse fewer degrees of freedom"
+                if numeric
+                else "give the parameters values (in the file or with --set) so numbers can be used",
+                code=OUT_OF_TIME,
             ) from None
 
     return run  # type: ignore[return-value]

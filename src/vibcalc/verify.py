@@ -21,8 +21,9 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline
-from vibcalc.errors import VibcalcError
+from vibcalc.analysis.support import NUMERIC_MODULES
+from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
+from vibcalc.errors import OUT_OF_TIME, PhysicsError, VibcalcError
 from vibcalc.mechanics import Mechanics
 from vibcalc.report import Report, analysed
 
@@ -88,7 +89,9 @@ def build_simulation(mech: Mechanics) -> Simulation:
     multipliers = dict(zip(mech.multipliers, lam))
 
     def numeric(expr):
-        return expr.xreplace(replace).xreplace(positions).xreplace(multipliers).xreplace(values)
+        expr = expr.xreplace(replace).xreplace(positions).xreplace(multipliers).xreplace(values)
+        # d|q|/dq and the like stay unevaluated on functions of t; on the real q they become sign(q)
+        return expr.doit() if expr.has(sp.Derivative) else expr
 
     eqs = [numeric(e) for e in _free_vibration_equations(mech)]
     unknowns = list(a) + list(lam)
@@ -105,8 +108,8 @@ def build_simulation(mech: Mechanics) -> Simulation:
                 + g_dot.diff(t)
             )
             rows.append(g_ddot + 2 * BAUMGARTE * g_dot + BAUMGARTE**2 * g)
-        constraint_fn = sp.lambdify([q], gs, modules="numpy")
-        jacobian_fn = sp.lambdify([q], sp.Matrix(gs).jacobian(q), modules="numpy")
+        constraint_fn = sp.lambdify([q], gs, modules=NUMERIC_MODULES)
+        jacobian_fn = sp.lambdify([q], sp.Matrix(gs).jacobian(q), modules=NUMERIC_MODULES)
     system = sp.Matrix(rows)
     A = system.jacobian(unknowns)
     b = -system.xreplace({u: 0 for u in unknowns})
@@ -117,8 +120,8 @@ def build_simulation(mech: Mechanics) -> Simulation:
             hint="give them values in 'parameters:' or with --set",
             source=mech.problem.source,
         )
-    A_fn = sp.lambdify([t, q, v], A, modules="numpy")
-    b_fn = sp.lambdify([t, q, v], b, modules="numpy")
+    A_fn = sp.lambdify([t, q, v], A, modules=NUMERIC_MODULES)
+    b_fn = sp.lambdify([t, q, v], b, modules=NUMERIC_MODULES)
 
     import numpy as np
 
@@ -295,11 +298,30 @@ def verification(
         )
     if amplitude <= 0 or periods <= 0 or tolerance <= 0:
         raise VibcalcError("--amplitude, --periods and --tolerance must be positive")
-    report, analysis = analysed(problem, command="verify", timeout=timeout, deadline=deadline)
-    sim = build_simulation(analysis.mech)  # the same mechanics: reduction and energies are not redone
-    eq = analysis.search.chosen
-    q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
-    report.checks = [_check_mode(sim, mode, q_eq, amplitude, periods, tolerance) for mode in report.modes]
+    deadline = deadline if deadline is not None else Deadline(timeout)
+    report, analysis = analysed(problem, command="verify", deadline=deadline)
+    if not report.modes:  # no degree of freedom left: nothing moves, nothing to simulate
+        report.checks, report.tolerance, report.passed = [], tolerance, True
+        return report
+    try:
+        sim = build_simulation(analysis.mech)  # the same mechanics: reduction and energies are not redone
+        eq = analysis.search.chosen
+        q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
+        rhs = sim.rhs
+
+        def bounded(time, y):  # the simulation is numbers only, but it runs within the run's deadline too
+            deadline.check()
+            return rhs(time, y)
+
+        sim.rhs = bounded
+        report.checks = [_check_mode(sim, mode, q_eq, amplitude, periods, tolerance) for mode in report.modes]
+    except DeadlineExpired:
+        raise PhysicsError(
+            f"the simulation took longer than the run's time budget of {deadline.seconds:g} s",
+            hint="simulate fewer periods (--periods), give a larger --timeout, or verify a smaller system",
+            source=problem.source,
+            code=OUT_OF_TIME,
+        ) from None
     report.tolerance = tolerance
     report.passed = all(c.passed is not False for c in report.checks)
     return report

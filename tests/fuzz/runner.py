@@ -7,7 +7,7 @@ the 2 s property does not depend on how loaded the machine is.
 
 Only public entry points are used (the same calls as ``cli._compute`` makes):
 ``lang.build.load``, ``report.check/frequencies/mode_shapes/derivation``,
-``verify.verification`` and ``render.render``. This module is the one place
+``verify.verification`` (each with a ``deadline.Deadline``) and ``render.render``. This module is the one place
 to adapt if those names change.
 """
 
@@ -25,27 +25,33 @@ CPU_LIMIT = 2.0  # seconds of CPU per command (the issue's bound)
 CPU_HANG = 20.0  # seconds of CPU for one command, then the child is stopped (SIGXCPU) and it is a hang
 WALL_LIMIT = 300.0  # seconds of wall clock for one command: a backstop (a shared machine may throttle us)
 MEMORY_LIMIT = 2 * 1024**3  # bytes of address space for the child
+# Each command runs with a deadline of this many seconds of CPU (the core's Deadline on the process clock,
+# so that a loaded machine does not turn answers into deadline errors): under CPU_LIMIT, leaving time to
+# stop cleanly. The property is "a result or a clean error within 2 s", a deadline error included.
+RUN_SECONDS = 1.5
 
 
 def _compute(command: str, text: str):
     """What ``vibcalc COMMAND FILE --json`` computes, in-process."""
     from vibcalc import report as core
+    from vibcalc.deadline import Deadline
     from vibcalc.lang.build import load
     from vibcalc.render import RenderOptions, render
 
     problem = load(text, "fuzz.txt", {}, {})
+    deadline = Deadline(RUN_SECONDS, clock=time.process_time)
     if command == "check":
-        rep = core.check(problem)
+        rep = core.check(problem, deadline=deadline)
     elif command == "freq":
-        rep = core.frequencies(problem)
+        rep = core.frequencies(problem, deadline=deadline)
     elif command == "modes":
-        rep = core.mode_shapes(problem)
+        rep = core.mode_shapes(problem, deadline=deadline)
     elif command == "derive":
-        rep = core.derivation(problem)
+        rep = core.derivation(problem, deadline=deadline)
     elif command == "verify":
         from vibcalc.verify import verification
 
-        rep = verification(problem)
+        rep = verification(problem, deadline=deadline)
     else:
         raise AssertionError(command)
     return render(rep, "json", RenderOptions(unit="rad/s", quiet=False, color=False, width=100))

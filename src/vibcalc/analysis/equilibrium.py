@@ -337,8 +337,8 @@ def _numeric_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
     forms = ctx.forms
     unknowns = list(forms.q) + list(forms.lam)
     equations = [e.xreplace(forms.values) for e in list(forms.gradient) + list(forms.constraint_functions)]
-    f = sp.lambdify([unknowns], equations, modules="numpy")
-    jac = sp.lambdify([unknowns], sp.Matrix(equations).jacobian(unknowns), modules="numpy")
+    f = sp.lambdify([unknowns], equations, modules=su.NUMERIC_MODULES)
+    jac = sp.lambdify([unknowns], sp.Matrix(equations).jacobian(unknowns), modules=su.NUMERIC_MODULES)
     x0 = [float(start[q].xreplace(forms.values)) for q in forms.q] + [0.0] * len(forms.lam)
     result = root(
         lambda x: np.asarray(f(x), dtype=float),

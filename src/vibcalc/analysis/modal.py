@@ -139,6 +139,8 @@ def modes(
     numeric = fully_numeric or not (
         M.free_symbols | K.free_symbols | lin.damping_matrix.free_symbols | lin.gyroscopic_matrix.free_symbols
     )
+    if not numeric:
+        _check_symbolic_mass(lin, roots, source)
     if numeric:
         found = numeric_modes(lin, values, source)
         if roots is not None:
@@ -158,6 +160,24 @@ def modes(
         zeta = su.simplified(C / (2 * sp.sqrt(K[0, 0] * M[0, 0])), deadline)
         found[0] = replace(found[0], zeta_closed_form=zeta)
     return tuple(found)
+
+
+def _check_symbolic_mass(lin: Linearization, roots: list | None, source: Source | None) -> None:
+    """A coordinate whose row of M is zero has no inertia: ω² = K/M would be zoo or nan, not a mode."""
+    M = lin.mass_matrix
+    for i, name in enumerate(lin.coordinates):
+        if all(M[i, j] == 0 for j in range(M.shape[1])):
+            raise VibcalcError(
+                f"the mass matrix is singular: coordinate {name} has no inertia",
+                hint="every coordinate must carry inertia (a mass, body, rotor or kinetic term)",
+                source=source,
+            )
+    if roots is not None and any(isinstance(r, sp.Basic) and r.has(sp.nan, sp.zoo, sp.oo, -sp.oo) for r in roots):
+        raise VibcalcError(
+            "the mass matrix is singular: some coordinate has no inertia",
+            hint="every coordinate must carry inertia (a mass, body, rotor or kinetic term)",
+            source=source,
+        )
 
 
 def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Deadline) -> list[Mode]:

@@ -81,12 +81,26 @@ def negated(w2: sp.Expr) -> sp.Expr:
     return min(candidates, key=sp.count_ops)
 
 
+def _delta(x: Any, *order: Any) -> Any:
+    import numpy as np
+
+    return np.zeros_like(np.asarray(x, dtype=float))
+
+
+# lambdify's modules for the numeric paths: the derivatives of |x| and sign(x) (kinks, cables
+# through an end point) have no numpy printer; away from the kink DiracDelta is 0
+NUMERIC_MODULES: list = [{"DiracDelta": _delta}, "numpy"]
+
+
 def maybe_real(value: sp.Expr, values: dict | None) -> bool:
     """False if ``value`` is certainly not real (or not real with the problem's numbers)."""
     if value.is_real is False:
         return False
     if values:
-        number = complex(sp.N(value.xreplace(values)))
+        value = value.xreplace(values)
+        if value.free_symbols:  # a parameter without a value: cannot be decided here
+            return True
+        number = complex(sp.N(value))
         if abs(number.imag) > 1e-9 * max(1.0, abs(number.real)):
             return False
     return True
