@@ -276,7 +276,15 @@ AboutOpt = Annotated[
     ),
 ]
 UnitOpt = Annotated[Unit, typer.Option("--unit", "-u", help="Frequency unit.")]
-QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="Only the numbers: one frequency a line.")]
+QuietOpt = Annotated[
+    bool,
+    typer.Option(
+        "--quiet",
+        "-q",
+        help="Only the numbers: one frequency a line. An unstable mode (ω² = −s²) prints −s, its growth "
+        "rate negated, so every line is a number; a mode without a number prints nan.",
+    ),
+]
 NoColorOpt = Annotated[bool, typer.Option("--no-color", help="No colour (NO_COLOR and TERM=dumb do the same).")]
 DebugOpt = Annotated[bool, typer.Option("--debug", help="Show a traceback for internal errors.")]
 
@@ -299,6 +307,52 @@ TimeoutOpt = Annotated[
         "run that cannot finish in time stops with an error saying which step was too big.",
     ),
 ]
+
+# The run's address space, in MiB (RLIMIT_AS where the system has it): vibcalc with sympy, numpy and
+# scipy loaded takes ~350 MiB, the largest analyses that finish within the default deadline well under
+# 1 GiB; a runaway simplify (a 15-link symbolic pendulum reached 2.15 GB) stops at 4 GiB with a clean
+# error, before the machine swaps or the OOM killer ends the process.
+DEFAULT_MAX_MEMORY = 4096
+MIN_MAX_MEMORY = 512  # below this the imports themselves do not fit
+
+
+def _max_memory(value: int) -> int:
+    if value != 0 and value < MIN_MAX_MEMORY:
+        raise typer.BadParameter(f"must be 0 (no limit) or at least {MIN_MAX_MEMORY} MiB, got {value}")
+    return value
+
+
+MaxMemoryOpt = Annotated[
+    int,
+    typer.Option(
+        "--max-memory",
+        metavar="MIB",
+        callback=_max_memory,
+        help=f"The run's memory limit in MiB (address space; 0: none). An analysis that needs more stops "
+        f"with an 'out of memory' error [E303]. Default {DEFAULT_MAX_MEMORY}.",
+    ),
+]
+
+
+def _limit_memory(mebibytes: int):
+    """Lower the soft address-space limit to ``mebibytes`` for this run; return a function that
+    restores the previous limit (does nothing where ``resource`` or RLIMIT_AS is missing)."""
+    try:
+        import resource
+
+        soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    except (ImportError, AttributeError, OSError, ValueError):
+        return lambda: None
+    new = mebibytes * 1024**2
+    if mebibytes == 0 or (hard != resource.RLIM_INFINITY and hard < new):
+        new = hard
+    if soft != resource.RLIM_INFINITY and soft <= new:
+        return lambda: None  # a tighter limit set by the caller stays
+    try:
+        resource.setrlimit(resource.RLIMIT_AS, (new, hard))
+    except (ValueError, OSError):
+        return lambda: None
+    return lambda: resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
 
 
 def _assignments(texts: list[str] | None, option: str) -> dict[str, str]:
@@ -327,6 +381,7 @@ class Job:
     show_steps: bool = False
     verify_options: dict | None = None
     timeout: float = 60.0
+    max_memory: int = DEFAULT_MAX_MEMORY
 
 
 def _read(env: Environment, name: str) -> str:
@@ -390,9 +445,7 @@ def run(job: Job, env: Environment | None = None) -> int:
     Raises BrokenPipeError when the reader of stdout has gone, and
     :class:`OutputError` when stdout cannot take the result.
     """
-    from vibcalc.errors import Source
-    from vibcalc.progress import delayed_spinner
-    from vibcalc.render import RenderOptions, render
+    from vibcalc.render import RenderOptions
 
     env = env or environment()
     if job.no_color:
@@ -409,6 +462,18 @@ def run(job: Job, env: Environment | None = None) -> int:
         width=env.width,
     )
     files = job.files or ["-"]
+    restore = _limit_memory(job.max_memory)
+    try:
+        return _run_files(job, env, files, fmt, options, overrides, about)
+    finally:
+        restore()
+
+
+def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about) -> int:
+    from vibcalc.errors import OUT_OF_MEMORY, PhysicsError, Source
+    from vibcalc.progress import delayed_spinner
+    from vibcalc.render import render
+
     failed = False
     for index, name in enumerate(files):
         shown = "<stdin>" if name == "-" else name
@@ -424,6 +489,17 @@ def run(job: Job, env: Environment | None = None) -> int:
             continue
         except KeyboardInterrupt:
             raise
+        except MemoryError:
+            limit = f" of {job.max_memory} MiB" if job.max_memory else ""
+            error = PhysicsError(
+                f"out of memory: the analysis needed more than the run's limit{limit}",
+                hint="give the parameters values (numbers need far less memory), analyse fewer degrees "
+                "of freedom, or raise --max-memory",
+                code=OUT_OF_MEMORY,
+            )
+            env.say(error.with_source(Source(shown, text)).format())
+            failed = True
+            continue
         except Exception as exc:  # a bug in vibcalc, not in the input
             if job.debug:
                 raise
@@ -497,12 +573,24 @@ def check(
     as_json: JsonOpt = False,
     quiet: QuietOpt = False,
     timeout: TimeoutOpt = 60.0,
+    max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
     no_color: NoColorOpt = False,
     debug: DebugOpt = False,
 ) -> None:
     """Validate a problem file and summarise it: coordinates, parameters, elements, DOF."""
     _finish(
-        Job("check", files or [], fmt, as_json, sets=sets, quiet=quiet, no_color=no_color, debug=debug, timeout=timeout)
+        Job(
+            "check",
+            files or [],
+            fmt,
+            as_json,
+            sets=sets,
+            quiet=quiet,
+            no_color=no_color,
+            debug=debug,
+            timeout=timeout,
+            max_memory=max_memory,
+        )
     )
 
 
@@ -518,10 +606,26 @@ def _modal_command(name: str, summary: str, examples: list[str]) -> None:
         fmt: FormatOpt = None,
         as_json: JsonOpt = False,
         timeout: TimeoutOpt = 60.0,
+        max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
         no_color: NoColorOpt = False,
         debug: DebugOpt = False,
     ) -> None:
-        _finish(Job(name, files or [], fmt, as_json, sets, about, unit, quiet, no_color, debug, timeout=timeout))
+        _finish(
+            Job(
+                name,
+                files or [],
+                fmt,
+                as_json,
+                sets,
+                about,
+                unit,
+                quiet,
+                no_color,
+                debug,
+                timeout=timeout,
+                max_memory=max_memory,
+            )
+        )
 
     command.__doc__ = summary
     epilog = "\b\nExamples:\n" + "".join(f"  {line}\n" for line in examples)
@@ -558,6 +662,7 @@ def derive(
     fmt: FormatOpt = None,
     as_json: JsonOpt = False,
     timeout: TimeoutOpt = 60.0,
+    max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
     no_color: NoColorOpt = False,
     debug: DebugOpt = False,
 ) -> None:
@@ -566,7 +671,21 @@ def derive(
     With no FILE, reads the problem from standard input.
     """
     _finish(
-        Job("derive", files or [], fmt, as_json, sets, about, unit, False, no_color, debug, show_steps, timeout=timeout)
+        Job(
+            "derive",
+            files or [],
+            fmt,
+            as_json,
+            sets,
+            about,
+            unit,
+            False,
+            no_color,
+            debug,
+            show_steps,
+            timeout=timeout,
+            max_memory=max_memory,
+        )
     )
 
 
@@ -628,6 +747,7 @@ def verify(
     fmt: FormatOpt = None,
     as_json: JsonOpt = False,
     timeout: TimeoutOpt = 60.0,
+    max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
     no_color: NoColorOpt = False,
     debug: DebugOpt = False,
 ) -> None:
@@ -635,7 +755,20 @@ def verify(
 
     Exits 1 if any mode's simulated frequency (or damping) disagrees beyond the tolerance.
     """
-    job = Job("verify", files or [], fmt, as_json, sets, about, Unit.rad_s, False, no_color, debug, timeout=timeout)
+    job = Job(
+        "verify",
+        files or [],
+        fmt,
+        as_json,
+        sets,
+        about,
+        Unit.rad_s,
+        False,
+        no_color,
+        debug,
+        timeout=timeout,
+        max_memory=max_memory,
+    )
     job.verify_options = {"amplitude": amplitude, "periods": periods, "tolerance": tolerance}
     _finish(job)
 

@@ -1,0 +1,78 @@
+"""Issue 14's bounds on a run, through the console script: memory (--max-memory), the deadline, -q."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import pytest
+from conftest import ROOT
+
+# A command whose analysis really asks for 2 GiB, under a 1 GiB limit: the allocation fails
+# with MemoryError inside the run, which must end as a clean error (exit 1), not a traceback.
+GREEDY = """
+import sys
+from vibcalc import cli
+
+def greedy(job, text, name, overrides, about):
+    block = bytearray(2 * 1024**3)
+    return block
+
+cli._compute = greedy
+sys.argv = ["vibcalc", "freq", "-", "--max-memory", "1024"]
+sys.exit(cli.main())
+"""
+
+SPRING = "coordinates: x\nparameters: m = 2, k = 8\nmass m at x\nspring k stretch x\n"
+
+
+def _python(code: str, input: str, *args: str):
+    return subprocess.run(
+        [sys.executable, "-c", code, *args],
+        input=input,
+        capture_output=True,
+        text=True,
+        env=os.environ.copy(),
+        cwd=ROOT,
+        timeout=300,
+    )
+
+
+@pytest.mark.skipif(not hasattr(os, "fork") or sys.platform == "darwin", reason="RLIMIT_AS is a Linux limit")
+def test_running_out_of_memory_is_a_clean_error():
+    done = _python(GREEDY, SPRING)
+    assert done.returncode == 1, done.stderr
+    assert done.stdout == ""
+    assert "out of memory" in done.stderr and "[E303]" in done.stderr and "1024 MiB" in done.stderr
+    assert "Traceback" not in done.stderr and "internal error" not in done.stderr
+
+
+def test_the_memory_limit_leaves_room_for_an_ordinary_run():
+    done = subprocess.run(
+        [sys.executable, "-m", "vibcalc", "freq", "-", "-q", "--max-memory", "512"],
+        input=SPRING,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    assert float(done.stdout) == pytest.approx(2.0)  # sqrt(k/m) = sqrt(8/2)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # V = -2 x^2, m = 1: x'' = 4 x, so x grows as e^(2t); -q prints -2 (omega^2 = -s^2, s = 2)
+        ("coordinates: x\nmass 1 at x\npotential -2*x^2\n", "-2.0"),
+        ("coordinates: x\nparameters: m, a\nmass m at x\npotential -a*x^2\n", "-sqrt(2*a/m)"),
+    ],
+)
+def test_quiet_prints_a_signed_number_for_an_unstable_mode(text, expected):
+    done = subprocess.run(
+        [sys.executable, "-m", "vibcalc", "freq", "-", "-q"], input=text, capture_output=True, text=True, cwd=ROOT
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == [expected]
+    assert "unstable" not in done.stdout
