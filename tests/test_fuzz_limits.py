@@ -76,3 +76,21 @@ def test_quiet_prints_a_signed_number_for_an_unstable_mode(text, expected):
     assert done.returncode == 0, done.stderr
     assert done.stdout.split() == [expected]
     assert "unstable" not in done.stdout
+
+
+@pytest.mark.parametrize("c, kind", [(4, "critically-damped"), (4.02, "overdamped"), (3.98, "oscillatory")])
+def test_critical_damping_is_its_own_word(c, kind):
+    # m = 1, k = 4: zeta = c / (2 sqrt(k m)) = c / 4 by hand, so c = 4 is zeta = 1 exactly
+    done = subprocess.run(
+        [sys.executable, "-m", "vibcalc", "freq", "-", "--format", "plain"],
+        input=f"coordinates: x\nmass 1 at x\nspring 4 stretch x\ndamper {c} rate x'\n",
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert done.returncode == 0, done.stderr
+    [row] = [line.split() for line in done.stdout.splitlines() if not line.startswith("#")]
+    assert row[1] == kind
+    assert float(row[5]) == pytest.approx(c / 4, abs=1e-9)
+    if kind == "critically-damped":
+        assert "ζ > 1" not in done.stdout and "critically damped (ζ = 1)" in done.stdout

@@ -192,9 +192,9 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
     y0 = np.concatenate([q0, v0])
     k = int(np.argmax(np.abs(state[:n])))
 
-    if mode.kind == "overdamped":
+    if mode.kind in ("overdamped", "critically-damped"):
         return ModeCheck(
-            mode.index, mode.kind, "omega_n", mode.omega, None, None, detail="overdamped: no oscillation to time"
+            mode.index, mode.kind, "omega_n", mode.omega, None, None, detail=f"{mode.kind}: no oscillation to time"
         )
     if mode.kind == "rigid-body":
         t_end = 1.0

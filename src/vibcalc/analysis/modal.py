@@ -40,7 +40,7 @@ class Mode:
     """One mode of vibration: its kind, frequency, damping and shape."""
 
     index: int
-    kind: str  # oscillatory, rigid-body, unstable, overdamped
+    kind: str  # oscillatory, rigid-body, unstable, overdamped, critically-damped
     omega: float | None = None  # natural frequency ω_n [rad/s]
     omega_squared: sp.Expr | None = None  # closed form of ω² (undamped)
     closed_form: sp.Expr | None = None  # closed form of ω
@@ -291,7 +291,7 @@ ZERO_TOLERANCE = 1e-9
 class ModeNumbers:
     """The numbers of one mode from the numeric eigenproblem."""
 
-    kind: str  # oscillatory, rigid-body, unstable, overdamped
+    kind: str  # oscillatory, rigid-body, unstable, overdamped, critically-damped
     omega: float | None
     zeta: float | None = None
     omega_d: float | None = None
@@ -316,6 +316,10 @@ def _unit_largest(vector: np.ndarray) -> np.ndarray:
     out = vector / vector[k]
     out[np.abs(out) < 1e-12] = 0.0
     return out
+
+
+# |ζ − 1| within this is ζ = 1: the double root −ω of critical damping splits by ~1e-8 in floating point
+CRITICAL = 1e-6
 
 
 def _check_mass(M: np.ndarray) -> None:
@@ -417,6 +421,12 @@ def _state_space(M, K, C) -> list[ModeNumbers]:
         wn = abs(s[j])
         zeta = -s[j].real / wn
         kind = "unstable" if s[j].real > tol else "oscillatory"
+        if kind == "oscillatory" and abs(zeta - 1) <= CRITICAL:  # a double real root split by rounding
+            mode = ModeNumbers("critically-damped", float(wn), zeta=1.0)
+            mode.shape = _unit_largest(vectors[:n, j].real)
+            mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
+            out.append(mode)
+            continue
         mode = ModeNumbers(kind, float(wn), zeta=float(zeta), omega_d=float(abs(s[j].imag)))
         if kind == "unstable":
             mode.growth_rate = float(s[j].real)
@@ -438,7 +448,11 @@ def _state_space(M, K, C) -> list[ModeNumbers]:
             mode = ModeNumbers("unstable", None, growth_rate=float(max(s1, s2)))
         else:
             wn = float(np.sqrt(s1 * s2))
-            mode = ModeNumbers("overdamped", wn, zeta=float(-(s1 + s2) / (2 * wn)))
+            zeta = float(-(s1 + s2) / (2 * wn))
+            if abs(zeta - 1) <= CRITICAL:
+                mode = ModeNumbers("critically-damped", wn, zeta=1.0)
+            else:
+                mode = ModeNumbers("overdamped", wn, zeta=zeta)
         mode.shape = shape
         mode.initial_state = np.concatenate([shape, np.zeros_like(shape)])
         out.append(mode)
