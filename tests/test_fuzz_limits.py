@@ -94,3 +94,36 @@ def test_critical_damping_is_its_own_word(c, kind):
     assert float(row[5]) == pytest.approx(c / 4, abs=1e-9)
     if kind == "critically-damped":
         assert "ζ > 1" not in done.stdout and "critically damped (ζ = 1)" in done.stdout
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("coordinates: x\nmass -1 at x\nspring 4 stretch x\n", "a mass must be positive, and -1 is negative"),
+        ("coordinates: x\nparameters: m, k\nmass -m at x\nspring k stretch x\n", "-m is negative"),
+        # sqrt(-m) with m > 0 is i*sqrt(m): no mass, though the old run called the system oscillatory
+        ("coordinates: x\nparameters: m, k\nmass sqrt(-m) at x\nspring k stretch x\n", "is not a real number"),
+        ("coordinates: x\nkinetic -x'^2/2\nspring 4 stretch x\n", "the kinetic energy is negative"),
+        # at r = 0 the angle moves no mass, though everywhere else it does: the coordinates, not the model
+        (
+            "coordinates: r, theta\nmass 1 at (r*cos(theta), r*sin(theta))\nspring 4 stretch r\ntorsion 1 angle theta\n",
+            "the coordinates are singular at the equilibrium",
+        ),
+    ],
+)
+def test_inertia_that_is_not_positive_is_named(text, message):
+    from vibcalc import report
+    from vibcalc.errors import VibcalcError
+    from vibcalc.lang.build import load
+
+    with pytest.raises(VibcalcError) as caught:
+        report.frequencies(load(text))
+    assert message in caught.value.message
+    assert "no inertia" not in caught.value.message
+
+
+def test_a_mass_of_undecided_sign_is_said():
+    from vibcalc.lang.build import load
+
+    problem = load("coordinates: x\nparameters: a, b, k\nmass a - b at x\nspring k stretch x\n")
+    assert [w.code for w in problem.warnings] == ["W203"]

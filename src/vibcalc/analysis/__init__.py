@@ -124,19 +124,42 @@ class Analysis:
     @property
     def modes(self) -> list[Mode]:
         """The modes of vibration about the chosen equilibrium."""
-        return list(
-            self._once(
-                "modes",
-                lambda: modes(
-                    self.linearization,
-                    self.closed_forms,
-                    self.values,
-                    self.problem.fully_numeric,
-                    self.problem.source,
-                    self.deadline,
-                ),
+        return list(self._once("modes", self._modes))
+
+    def _modes(self) -> tuple[Mode, ...]:
+        try:
+            return modes(
+                self.linearization,
+                self.closed_forms,
+                self.values,
+                self.problem.fully_numeric,
+                self.problem.source,
+                self.deadline,
             )
-        )
+        except VibcalcError as exc:
+            if exc.message.startswith("the mass matrix is singular") and self._inertia_elsewhere():
+                point = ", ".join(f"{q} = {sp.sstr(v)}" for q, v in self.search.chosen.values.items())
+                raise VibcalcError(
+                    f"the coordinates are singular at the equilibrium ({point}): the mass matrix is singular "
+                    "there but not elsewhere (like an angle about a point at zero distance)",
+                    hint="describe the motion with other coordinates there (x, y instead of r, θ), "
+                    "or study another equilibrium with 'about'",
+                    source=self.problem.source,
+                ) from None
+            raise
+
+    def _inertia_elsewhere(self) -> bool:
+        """Whether M is regular at a generic point (so its singularity at the equilibrium is the coordinates')."""
+        import numpy as np
+
+        from vibcalc.analysis.linearize import mass_matrix_at
+
+        point = {q: sp.Float(0.6180339887 + 0.1 * i) for i, q in enumerate(self.forms.q)}
+        try:
+            M = to_numpy(mass_matrix_at(self.forms, point, self.deadline), self.values)
+            return bool(M.size) and float(np.min(np.linalg.eigvalsh((M + M.T) / 2))) > 1e-9 * max(1.0, np.abs(M).max())
+        except (TypeError, ValueError, np.linalg.LinAlgError):
+            return False
 
     # ---- what the report reads -----------------------------------------------------------------
     @property

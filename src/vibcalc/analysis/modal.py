@@ -249,8 +249,13 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None) -> li
     try:
         results = modal_analysis(M, K, C + G if lin.damped else None)
     except ValueError as exc:
+        negative = "negative" in str(exc)
         raise VibcalcError(
-            str(exc), hint="every coordinate must carry inertia (a mass, body, rotor or kinetic term)", source=source
+            str(exc),
+            hint="check the signs of the kinetic terms (T = ½ q̇ᵀMq̇ must be positive for every motion)"
+            if negative
+            else "every coordinate must carry inertia (a mass, body, rotor or kinetic term)",
+            source=source,
         ) from None
     N = lin.tangent_basis
     out = []
@@ -329,6 +334,8 @@ def _check_mass(M: np.ndarray) -> None:
         return
     eig = np.linalg.eigvalsh((M + M.T) / 2)
     scale = max(1.0, float(np.max(np.abs(eig))))
+    if np.min(eig) < -1e-12 * scale:
+        raise ValueError("the kinetic energy is negative for some motion: the mass matrix is not positive definite")
     if np.min(eig) <= 1e-12 * scale:
         raise ValueError("the mass matrix is singular: some coordinate has no inertia")
 

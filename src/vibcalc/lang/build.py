@@ -64,6 +64,7 @@ class Builder(TypedEvaluator):
         validate.check_coordinates_used(self)
         validate.check_gravity(self)
         validate.check_degrees(self)
+        validate.check_inertias(self)
         return m.Problem(
             source=self.source,
             title=self.program.title,

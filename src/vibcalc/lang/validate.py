@@ -109,3 +109,34 @@ def check_degrees(builder: Builder) -> None:
                 code="W202",
             )
         )
+
+
+def check_inertias(builder: Builder) -> None:
+    """A mass or moment of inertia must be positive: one that is certainly negative or not real is
+    refused with its line (M would not be positive definite, and every frequency wrong); one whose
+    sign cannot be decided from the parameters (taken positive) is warned about."""
+    values = {p.symbol: p.value for p in builder.parameters if p.value is not None}
+    for element in builder.elements:
+        for attr, what in (("mass", "mass"), ("inertia", "moment of inertia")):
+            value = getattr(element, attr, None) if isinstance(element, (m.Mass, m.Body, m.Rotor)) else None
+            if not isinstance(value, sp.Basic) or value.atoms(sp.core.function.AppliedUndef):
+                continue
+            value = value.xreplace(values)
+            if value.is_extended_real is False or value.is_negative:
+                why = "is not a real number" if value.is_extended_real is False else "is negative"
+                raise builder.error(
+                    f"a {what} must be positive, and {sp.sstr(value)} {why}",
+                    element.span,
+                    hint="parameters without values are taken as positive; check the signs and square roots",
+                    code="E204",
+                )
+            if value.is_positive is None and not value.is_zero:
+                builder.warnings.append(
+                    ProblemWarning(
+                        f"the sign of the {what} {sp.sstr(value)} cannot be decided: it is taken as positive",
+                        element.span,
+                        hint="give the parameters values to check it",
+                        source=builder.source,
+                        code="W203",
+                    )
+                )
