@@ -137,7 +137,7 @@ MODE_WORDS = {
     "rigid-body": "a rigid-body mode (ω = 0): nothing restores the motion, the system moves along it freely",
     "unstable": "unstable (ω² < 0): a small disturbance grows instead of oscillating",
     "overdamped": "overdamped (ζ > 1): it returns to the equilibrium without oscillating",
-    "critically-damped": "critically damped (ζ = 1): it returns to the equilibrium as fast as it can without oscillating",
+    "critically-damped": "critically damped (ζ = 1): it returns to the equilibrium fastest without oscillating",
 }
 
 
