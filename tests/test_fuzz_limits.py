@@ -128,3 +128,27 @@ def test_a_mass_of_undecided_sign_is_said():
 
     problem = load("coordinates: x\nparameters: a, b, k\nmass a - b at x\nspring k stretch x\n")
     assert [w.code for w in problem.warnings] == ["W203"]
+
+
+def _nested(depth: int) -> str:
+    x = "x"
+    for _ in range(depth):
+        x = f"sin(cos({x}))"
+    return f"coordinates: x\nparameters: m, k\nmass m at x\npotential k*{x}\n"
+
+
+def test_symbolic_work_too_big_for_the_deadline_says_which_step():
+    # potential sin(cos(...(x)...)) with symbolic m, k: no closed form within the deadline, no numbers to go on
+    done = subprocess.run(
+        [sys.executable, "-m", "vibcalc", "freq", "-", "--timeout", "3"],
+        input=_nested(12),
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+    )
+    assert done.returncode == 1, done.stdout
+    assert done.stdout == ""
+    assert "[E301]" in done.stderr and "did not finish in time" in done.stderr
+    assert "hint: give the parameters values" in done.stderr
+    assert "Traceback" not in done.stderr

@@ -29,7 +29,7 @@ from vibcalc.analysis.forms import StaticForms, static_forms
 from vibcalc.analysis.linearize import Linearization, linearize
 from vibcalc.analysis.modal import SYMBOLIC_DOF_LIMIT, ClosedForms, Mode, closed_forms, modes
 from vibcalc.analysis.support import to_numpy
-from vibcalc.deadline import Deadline
+from vibcalc.deadline import Deadline, DeadlineExpired
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
 
@@ -50,6 +50,25 @@ __all__ = [
     "static_forms",
     "to_numpy",
 ]
+
+
+# what each stage does, for the error that says which step was too big for the deadline
+STAGE_WORDS = {
+    "forms": "the energies in plain symbols (∇V and the Hessian)",
+    "search": "the search for the equilibria",
+    "linearization": "the linearization (M, C, G, K at the equilibrium)",
+    "closed_forms": "the closed forms of ω²",
+    "modes": "the modes",
+}
+
+
+def _in_step(exc: DeadlineExpired, name: str) -> DeadlineExpired:
+    """The same expiry, saying which stage it happened in (once: the innermost stage names it)."""
+    if getattr(exc, "step", None):
+        return exc
+    named = DeadlineExpired(f"{exc}: {STAGE_WORDS.get(name, name)} did not finish in time")
+    named.step = name  # type: ignore[attr-defined]
+    return named
 
 
 class Analysis:
@@ -78,14 +97,21 @@ class Analysis:
         self.symbolic = symbolic
         self.values = self.problem.values
         self._results: dict[str, Any] = {}
+        self._last_stage: str | None = None
 
     def _once(self, name: str, compute: Callable[[], Any]) -> Any:
         if name not in self._results:
-            self.deadline.check()
+            try:
+                self.deadline.check()
+            except DeadlineExpired as exc:  # the stages before this one used the time up
+                raise _in_step(exc, self._last_stage or name) from None
             try:
                 self._results[name] = compute()
             except VibcalcError as exc:
                 self._results[name] = exc
+            except DeadlineExpired as exc:
+                raise _in_step(exc, name) from None
+            self._last_stage = name
         result = self._results[name]
         if isinstance(result, VibcalcError):
             raise result
