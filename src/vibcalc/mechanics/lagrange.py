@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from vibcalc.deadline import TIMED_OUT, DeadlineExpired
 from vibcalc.mechanics.energies import Energies, Mechanics
 from vibcalc.mechanics.tidy import tidy
 
@@ -47,10 +48,24 @@ def lagranges_equations(mech: Mechanics, energies: Energies) -> LagrangesEquatio
     D = energies.dissipation
     t = mech.t
     per_coordinate = []
+    deadline = mech.deadline
+
+    def bounded(fn, done: int):
+        """A derivative within what is left of the run (one of a 15-link chain takes seconds)."""
+        outcome = deadline.attempt(fn, share=max(deadline.remaining(), 0.0))
+        if outcome.ok:
+            return outcome.value
+        if outcome.reason == TIMED_OUT:
+            raise DeadlineExpired(
+                f"the analysis took longer than its time budget of {deadline.seconds:g} s: Lagrange's "
+                f"equations did not finish in time ({done} of {len(mech.q)} coordinates done)"
+            )
+        return fn()  # sympy's own failure: let it show as it did before
+
     for i, (q, qd) in enumerate(zip(mech.q, mech.qd)):
-        dL_dqd = tidy(L.diff(qd), mech.deadline)
-        ddt = tidy(dL_dqd.diff(t), mech.deadline)
-        dL_dq = tidy(L.diff(q), mech.deadline)
+        dL_dqd = tidy(bounded(lambda: L.diff(qd), i), deadline)
+        ddt = tidy(bounded(lambda: dL_dqd.diff(t), i), deadline)
+        dL_dq = tidy(bounded(lambda: L.diff(q), i), deadline)
         lhs = ddt - dL_dq
         if D != 0:
             dD = tidy(D.diff(qd), mech.deadline)
