@@ -63,9 +63,9 @@ def lagranges_equations(mech: Mechanics, energies: Energies) -> LagrangesEquatio
         return fn()  # sympy's own failure: let it show as it did before
 
     for i, (q, qd) in enumerate(zip(mech.q, mech.qd)):
-        dL_dqd = tidy(bounded(lambda: L.diff(qd), i), deadline)
-        ddt = tidy(bounded(lambda: dL_dqd.diff(t), i), deadline)
-        dL_dq = tidy(bounded(lambda: L.diff(q), i), deadline)
+        dL_dqd = tidy(bounded(lambda qd=qd: L.diff(qd), i), deadline)
+        ddt = tidy(bounded(lambda d=dL_dqd: d.diff(t), i), deadline)
+        dL_dq = tidy(bounded(lambda q=q: L.diff(q), i), deadline)
         lhs = ddt - dL_dq
         if D != 0:
             dD = tidy(D.diff(qd), mech.deadline)
