@@ -12,10 +12,12 @@ limit (tests/fuzz/runner.py), so a hang is reported, not waited for.
    generator's own K and M there.
 
 The default run is a small derandomized sample; `uv run pytest -m slow`
-runs ≥ 100,000 inputs. Parts of the space that crash today are listed in
-tests/fuzz/FINDINGS.md, kept out of the default sample (TODAY_CRASHING, TODAY_SLOW, two coordinates,
-four elements, a 10 s CPU bound) and
-pinned by tests/test_fuzz_regressions.py.
+runs ≥ 100,000 inputs. Each command runs with the runner's deadline (1.5 s of
+CPU), so a slow input ends as a result or a clean deadline error. Parts of the
+space that crash today are listed in tests/fuzz/FINDINGS.md, kept out of the
+default sample (TODAY_CRASHING: only F1's scalar `between` now; two
+coordinates, four elements, a 10 s CPU bound) and pinned by
+tests/test_fuzz_regressions.py.
 """
 
 from __future__ import annotations
@@ -29,25 +31,9 @@ from hypothesis import HealthCheck, Phase, given, settings
 
 # Features of the generated space that crash today (see FINDINGS.md); the slow
 # run keeps them, the default run leaves them out so that it stays green.
-TODAY_CRASHING = frozenset(
-    {
-        "transcendental",
-        "scalar between",
-        "polar point",
-        "collinear point",
-        "point at O",
-        "vertical point",
-        "point of two coordinates",
-        "edge numbers",
-        "symbolic",
-        "cable",
-        "constraint",
-    }
-)
-# Also over 2 s of CPU today (freq, derive, verify) on dampers between pendulum points, on chains
-# and on three coordinates with springs between pendulum points (F6, F7): the default run keeps to
-# two coordinates and four elements.
-TODAY_SLOW = frozenset({"damper", "chain"})
+TODAY_CRASHING = frozenset({"scalar between"})  # F1, the equilibrium helper's
+# Slow classes (F6, F7, F9, F12) now end within the runner's CPU deadline (a result or a clean E301 error).
+TODAY_SLOW: frozenset = frozenset()
 
 # Derandomized and without shrinking, so the default run is bounded (shrinking one
 # slow failure can take many minutes); tests/fuzz/campaign.py collects classes and tries to shrink them.

@@ -152,3 +152,28 @@ def test_symbolic_work_too_big_for_the_deadline_says_which_step():
     assert "[E301]" in done.stderr and "did not finish in time" in done.stderr
     assert "hint: give the parameters values" in done.stderr
     assert "Traceback" not in done.stderr
+
+
+# numpy's RuntimeWarning from inside the analysis (as lambdified code raises it on a bad trial point)
+WARNING = """
+import sys
+import numpy as np
+from vibcalc import cli
+
+real = cli._compute
+
+def noisy(*args):
+    np.log(np.array([-1.0]))  # RuntimeWarning: invalid value encountered in log
+    return real(*args)
+
+cli._compute = noisy
+sys.argv = ["vibcalc", "freq", "-", "-q"]
+sys.exit(cli.main())
+"""
+
+
+def test_numpy_runtime_warnings_do_not_reach_stderr():
+    done = _python(WARNING, SPRING)
+    assert done.returncode == 0, done.stderr
+    assert float(done.stdout) == pytest.approx(2.0)
+    assert "RuntimeWarning" not in done.stderr and "np.log" not in done.stderr

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+import warnings
 from dataclasses import dataclass
 from enum import Enum
 from typing import Annotated, TextIO
@@ -480,7 +481,10 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         text = ""
         try:
             text = _read(env, name)
-            with delayed_spinner(env.stderr if env.spinner else None, f"working on {shown}"):
+            with delayed_spinner(env.stderr if env.spinner else None, f"working on {shown}"), warnings.catch_warnings():
+                # numpy's RuntimeWarnings (overflow, invalid value) from lambdified code are not for people:
+                # a bad number ends as a clean error or a note, never as a source line on stderr
+                warnings.simplefilter("ignore", RuntimeWarning)
                 report = _compute(job, text, shown, overrides, about)
             output = render(report, fmt.value, options)
         except VibcalcError as exc:
