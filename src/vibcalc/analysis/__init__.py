@@ -38,7 +38,7 @@ from vibcalc.analysis.linearize import Linearization, linearize
 from vibcalc.analysis.modal import SYMBOLIC_DOF_LIMIT, ClosedForms, Mode, closed_forms, modes
 from vibcalc.analysis.routh import SteadyMotion, cyclic_mode_shape, steady_motion
 from vibcalc.analysis.support import to_numpy
-from vibcalc.deadline import Deadline
+from vibcalc.deadline import Deadline, DeadlineExpired
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
 
@@ -61,6 +61,25 @@ __all__ = [
     "static_forms",
     "to_numpy",
 ]
+
+
+# what each stage does, for the error that says which step was too big for the deadline
+STAGE_WORDS = {
+    "forms": "the energies in plain symbols (∇V and the Hessian)",
+    "search": "the search for the equilibria",
+    "linearization": "the linearization (M, C, G, K at the equilibrium)",
+    "closed_forms": "the closed forms of ω²",
+    "modes": "the modes",
+}
+
+
+def _in_step(exc: DeadlineExpired, name: str) -> DeadlineExpired:
+    """The same expiry, saying which stage it happened in (once: the innermost stage names it)."""
+    if getattr(exc, "step", None):
+        return exc
+    named = DeadlineExpired(f"{exc}: {STAGE_WORDS.get(name, name)} did not finish in time")
+    named.step = name  # type: ignore[attr-defined]
+    return named
 
 
 class Analysis:
@@ -89,14 +108,21 @@ class Analysis:
         self.symbolic = symbolic
         self.values = self.problem.values
         self._results: dict[str, Any] = {}
+        self._last_stage: str | None = None
 
     def _once(self, name: str, compute: Callable[[], Any]) -> Any:
         if name not in self._results:
-            self.deadline.check()
+            try:
+                self.deadline.check()
+            except DeadlineExpired as exc:  # the stages before this one used the time up
+                raise _in_step(exc, self._last_stage or name) from None
             try:
                 self._results[name] = compute()
             except VibcalcError as exc:
                 self._results[name] = exc
+            except DeadlineExpired as exc:
+                raise _in_step(exc, name) from None
+            self._last_stage = name
         result = self._results[name]
         if isinstance(result, VibcalcError):
             raise result
@@ -202,21 +228,42 @@ class Analysis:
         """The modes of vibration about the chosen equilibrium (none when its coefficients are periodic)."""
         if self.floquet is not None:
             return []
-        return list(
-            self._once(
-                "modes",
-                lambda: self._with_massless(
-                    modes(
-                        self.reduced,
-                        self.closed_forms,
-                        self.values,
-                        self.problem.fully_numeric,
-                        self.problem.source,
-                        self.deadline,
-                    )
-                ),
+        return list(self._once("modes", lambda: self._with_massless(self._modes())))
+
+    def _modes(self) -> tuple[Mode, ...]:
+        try:
+            return modes(
+                self.reduced,
+                self.closed_forms,
+                self.values,
+                self.problem.fully_numeric,
+                self.problem.source,
+                self.deadline,
             )
-        )
+        except VibcalcError as exc:
+            if exc.message.startswith("the mass matrix is singular") and self._inertia_elsewhere():
+                point = ", ".join(f"{q} = {sp.sstr(v)}" for q, v in self.search.chosen.values.items())
+                raise VibcalcError(
+                    f"the coordinates are singular at the equilibrium ({point}): the mass matrix is singular "
+                    "there but not elsewhere (like an angle about a point at zero distance)",
+                    hint="describe the motion with other coordinates there (x, y instead of r, θ), "
+                    "or study another equilibrium with 'about'",
+                    source=self.problem.source,
+                ) from None
+            raise
+
+    def _inertia_elsewhere(self) -> bool:
+        """Whether M is regular at a generic point (so its singularity at the equilibrium is the coordinates')."""
+        import numpy as np
+
+        from vibcalc.analysis.linearize import mass_matrix_at
+
+        point = {q: sp.Float(0.6180339887 + 0.1 * i) for i, q in enumerate(self.forms.q)}
+        try:
+            M = to_numpy(mass_matrix_at(self.forms, point, self.deadline), self.values)
+            return bool(M.size) and float(np.min(np.linalg.eigvalsh((M + M.T) / 2))) > 1e-9 * max(1.0, np.abs(M).max())
+        except (TypeError, ValueError, np.linalg.LinAlgError):
+            return False
 
     def _with_massless(self, found: tuple[Mode, ...]) -> tuple[Mode, ...]:
         condensation = self.condensation

@@ -40,7 +40,7 @@ class Mode:
     """One mode of vibration: its kind, frequency, damping and shape."""
 
     index: int
-    kind: str  # oscillatory, rigid-body, unstable, overdamped
+    kind: str  # oscillatory, rigid-body, unstable, overdamped, critically-damped
     omega: float | None = None  # natural frequency ω_n [rad/s]
     omega_squared: sp.Expr | None = None  # closed form of ω² (undamped)
     closed_form: sp.Expr | None = None  # closed form of ω
@@ -139,6 +139,8 @@ def modes(
     numeric = fully_numeric or not (
         M.free_symbols | K.free_symbols | lin.damping_matrix.free_symbols | lin.gyroscopic_matrix.free_symbols
     )
+    if not numeric:
+        _check_symbolic_mass(lin, roots, source)
     if numeric:
         found = numeric_modes(lin, values, source)
         if roots is not None:
@@ -158,6 +160,24 @@ def modes(
         zeta = su.simplified(C / (2 * sp.sqrt(K[0, 0] * M[0, 0])), deadline)
         found[0] = replace(found[0], zeta_closed_form=zeta)
     return tuple(found)
+
+
+def _check_symbolic_mass(lin: Linearization, roots: list | None, source: Source | None) -> None:
+    """A coordinate whose row of M is zero has no inertia: ω² = K/M would be zoo or nan, not a mode."""
+    M = lin.mass_matrix
+    for i, name in enumerate(lin.coordinates):
+        if all(M[i, j] == 0 for j in range(M.shape[1])):
+            raise VibcalcError(
+                f"the mass matrix is singular: coordinate {name} has no inertia",
+                hint="every coordinate must carry inertia (a mass, body, rotor or kinetic term)",
+                source=source,
+            )
+    if roots is not None and any(isinstance(r, sp.Basic) and r.has(sp.nan, sp.zoo, sp.oo, -sp.oo) for r in roots):
+        raise VibcalcError(
+            "the mass matrix is singular: some coordinate has no inertia",
+            hint="every coordinate must carry inertia (a mass, body, rotor or kinetic term)",
+            source=source,
+        )
 
 
 def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Deadline) -> list[Mode]:
@@ -229,8 +249,13 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None) -> li
     try:
         results = modal_analysis(M, K, C + G if lin.damped else None)
     except ValueError as exc:
+        negative = "negative" in str(exc)
         raise VibcalcError(
-            str(exc), hint="every coordinate must carry inertia (a mass, body, rotor or kinetic term)", source=source
+            str(exc),
+            hint="check the signs of the kinetic terms (T = ½ q̇ᵀMq̇ must be positive for every motion)"
+            if negative
+            else "every coordinate must carry inertia (a mass, body, rotor or kinetic term)",
+            source=source,
         ) from None
     N = lin.tangent_basis
     out = []
@@ -271,7 +296,7 @@ ZERO_TOLERANCE = 1e-9
 class ModeNumbers:
     """The numbers of one mode from the numeric eigenproblem."""
 
-    kind: str  # oscillatory, rigid-body, unstable, overdamped
+    kind: str  # oscillatory, rigid-body, unstable, overdamped, critically-damped
     omega: float | None
     zeta: float | None = None
     omega_d: float | None = None
@@ -298,6 +323,10 @@ def _unit_largest(vector: np.ndarray) -> np.ndarray:
     return out
 
 
+# |ζ − 1| within this is ζ = 1: the double root −ω of critical damping splits by ~1e-8 in floating point
+CRITICAL = 1e-6
+
+
 def _check_mass(M: np.ndarray) -> None:
     import numpy as np
 
@@ -305,6 +334,8 @@ def _check_mass(M: np.ndarray) -> None:
         return
     eig = np.linalg.eigvalsh((M + M.T) / 2)
     scale = max(1.0, float(np.max(np.abs(eig))))
+    if np.min(eig) < -1e-12 * scale:
+        raise ValueError("the kinetic energy is negative for some motion: the mass matrix is not positive definite")
     if np.min(eig) <= 1e-12 * scale:
         raise ValueError("the mass matrix is singular: some coordinate has no inertia")
 
@@ -397,6 +428,12 @@ def _state_space(M, K, C) -> list[ModeNumbers]:
         wn = abs(s[j])
         zeta = -s[j].real / wn
         kind = "unstable" if s[j].real > tol else "oscillatory"
+        if kind == "oscillatory" and abs(zeta - 1) <= CRITICAL:  # a double real root split by rounding
+            mode = ModeNumbers("critically-damped", float(wn), zeta=1.0)
+            mode.shape = _unit_largest(vectors[:n, j].real)
+            mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
+            out.append(mode)
+            continue
         mode = ModeNumbers(kind, float(wn), zeta=float(zeta), omega_d=float(abs(s[j].imag)))
         if kind == "unstable":
             mode.growth_rate = float(s[j].real)
@@ -418,7 +455,11 @@ def _state_space(M, K, C) -> list[ModeNumbers]:
             mode = ModeNumbers("unstable", None, growth_rate=float(max(s1, s2)))
         else:
             wn = float(np.sqrt(s1 * s2))
-            mode = ModeNumbers("overdamped", wn, zeta=float(-(s1 + s2) / (2 * wn)))
+            zeta = float(-(s1 + s2) / (2 * wn))
+            if abs(zeta - 1) <= CRITICAL:
+                mode = ModeNumbers("critically-damped", wn, zeta=1.0)
+            else:
+                mode = ModeNumbers("overdamped", wn, zeta=zeta)
         mode.shape = shape
         mode.initial_state = np.concatenate([shape, np.zeros_like(shape)])
         out.append(mode)

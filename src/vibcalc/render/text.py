@@ -147,6 +147,7 @@ MODE_WORDS = {
     "unstable": "unstable (ω² < 0): a small disturbance grows instead of oscillating",
     "overdamped": "overdamped (ζ > 1): it returns to the equilibrium without oscillating",
     "massless": "a direction without inertia, condensed statically: it has no vibration of its own",
+    "critically-damped": "critically damped (ζ = 1): it returns to the equilibrium fastest without oscillating",
 }
 
 

@@ -1,0 +1,179 @@
+"""Issue 14's bounds on a run, through the console script: memory (--max-memory), the deadline, -q."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import pytest
+from conftest import ROOT
+
+# A command whose analysis really asks for 2 GiB, under a 1 GiB limit: the allocation fails
+# with MemoryError inside the run, which must end as a clean error (exit 1), not a traceback.
+GREEDY = """
+import sys
+from vibcalc import cli
+
+def greedy(job, text, name, overrides, about):
+    block = bytearray(2 * 1024**3)
+    return block
+
+cli._compute = greedy
+sys.argv = ["vibcalc", "freq", "-", "--max-memory", "1024"]
+sys.exit(cli.main())
+"""
+
+SPRING = "coordinates: x\nparameters: m = 2, k = 8\nmass m at x\nspring k stretch x\n"
+
+
+def _python(code: str, input: str, *args: str):
+    return subprocess.run(
+        [sys.executable, "-c", code, *args],
+        input=input,
+        capture_output=True,
+        text=True,
+        env=os.environ.copy(),
+        cwd=ROOT,
+        timeout=300,
+    )
+
+
+@pytest.mark.skipif(not hasattr(os, "fork") or sys.platform == "darwin", reason="RLIMIT_AS is a Linux limit")
+def test_running_out_of_memory_is_a_clean_error():
+    done = _python(GREEDY, SPRING)
+    assert done.returncode == 1, done.stderr
+    assert done.stdout == ""
+    assert "out of memory" in done.stderr and "[E303]" in done.stderr and "1024 MiB" in done.stderr
+    assert "Traceback" not in done.stderr and "internal error" not in done.stderr
+
+
+def test_the_memory_limit_leaves_room_for_an_ordinary_run():
+    done = subprocess.run(
+        [sys.executable, "-m", "vibcalc", "freq", "-", "-q", "--max-memory", "512"],
+        input=SPRING,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    assert float(done.stdout) == pytest.approx(2.0)  # sqrt(k/m) = sqrt(8/2)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        # V = -2 x^2, m = 1: x'' = 4 x, so x grows as e^(2t); -q prints -2 (omega^2 = -s^2, s = 2)
+        ("coordinates: x\nmass 1 at x\npotential -2*x^2\n", "-2.0"),
+        ("coordinates: x\nparameters: m, a\nmass m at x\npotential -a*x^2\n", "-sqrt(2*a/m)"),
+    ],
+)
+def test_quiet_prints_a_signed_number_for_an_unstable_mode(text, expected):
+    done = subprocess.run(
+        [sys.executable, "-m", "vibcalc", "freq", "-", "-q"], input=text, capture_output=True, text=True, cwd=ROOT
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == [expected]
+    assert "unstable" not in done.stdout
+
+
+@pytest.mark.parametrize("c, kind", [(4, "critically-damped"), (4.02, "overdamped"), (3.98, "oscillatory")])
+def test_critical_damping_is_its_own_word(c, kind):
+    # m = 1, k = 4: zeta = c / (2 sqrt(k m)) = c / 4 by hand, so c = 4 is zeta = 1 exactly
+    done = subprocess.run(
+        [sys.executable, "-m", "vibcalc", "freq", "-", "--format", "plain"],
+        input=f"coordinates: x\nmass 1 at x\nspring 4 stretch x\ndamper {c} rate x'\n",
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert done.returncode == 0, done.stderr
+    [row] = [line.split() for line in done.stdout.splitlines() if not line.startswith("#")]
+    assert row[1] == kind
+    assert float(row[5]) == pytest.approx(c / 4, abs=1e-9)
+    if kind == "critically-damped":
+        assert "ζ > 1" not in done.stdout and "critically damped (ζ = 1)" in done.stdout
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("coordinates: x\nmass -1 at x\nspring 4 stretch x\n", "a mass must be positive, and -1 is negative"),
+        ("coordinates: x\nparameters: m, k\nmass -m at x\nspring k stretch x\n", "-m is negative"),
+        # sqrt(-m) with m > 0 is i*sqrt(m): no mass, though the old run called the system oscillatory
+        ("coordinates: x\nparameters: m, k\nmass sqrt(-m) at x\nspring k stretch x\n", "is not a real number"),
+        ("coordinates: x\nkinetic -x'^2/2\nspring 4 stretch x\n", "the kinetic energy is negative"),
+        # at r = 0 the angle moves no mass, though everywhere else it does: the coordinates, not the model
+        (
+            "coordinates: r, theta\nmass 1 at (r*cos(theta), r*sin(theta))\n"
+            "spring 4 stretch r\ntorsion 1 angle theta\n",
+            "the coordinates are singular at the equilibrium",
+        ),
+    ],
+)
+def test_inertia_that_is_not_positive_is_named(text, message):
+    from vibcalc import report
+    from vibcalc.errors import VibcalcError
+    from vibcalc.lang.build import load
+
+    with pytest.raises(VibcalcError) as caught:
+        report.frequencies(load(text))
+    assert message in caught.value.message
+    assert "no inertia" not in caught.value.message
+
+
+def test_a_mass_of_undecided_sign_is_said():
+    from vibcalc.lang.build import load
+
+    problem = load("coordinates: x\nparameters: a, b, k\nmass a - b at x\nspring k stretch x\n")
+    assert [w.code for w in problem.warnings] == ["W203"]
+
+
+def _nested(depth: int) -> str:
+    x = "x"
+    for _ in range(depth):
+        x = f"sin(cos({x}))"
+    return f"coordinates: x\nparameters: m, k\nmass m at x\npotential k*{x}\n"
+
+
+def test_symbolic_work_too_big_for_the_deadline_says_which_step():
+    # potential sin(cos(...(x)...)) with symbolic m, k: no closed form within the deadline, no numbers to go on
+    done = subprocess.run(
+        [sys.executable, "-m", "vibcalc", "freq", "-", "--timeout", "3"],
+        input=_nested(12),
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=120,
+    )
+    assert done.returncode == 1, done.stdout
+    assert done.stdout == ""
+    assert "[E301]" in done.stderr and "did not finish in time" in done.stderr
+    assert "hint: give the parameters values" in done.stderr
+    assert "Traceback" not in done.stderr
+
+
+# numpy's RuntimeWarning from inside the analysis (as lambdified code raises it on a bad trial point)
+WARNING = """
+import sys
+import numpy as np
+from vibcalc import cli
+
+real = cli._compute
+
+def noisy(*args):
+    np.log(np.array([-1.0]))  # RuntimeWarning: invalid value encountered in log
+    return real(*args)
+
+cli._compute = noisy
+sys.argv = ["vibcalc", "freq", "-", "-q"]
+sys.exit(cli.main())
+"""
+
+
+def test_numpy_runtime_warnings_do_not_reach_stderr():
+    done = _python(WARNING, SPRING)
+    assert done.returncode == 0, done.stderr
+    assert float(done.stdout) == pytest.approx(2.0)
+    assert "RuntimeWarning" not in done.stderr and "np.log" not in done.stderr
