@@ -106,9 +106,8 @@ def test_critical_damping_is_its_own_word(c, kind):
         ("coordinates: x\nkinetic -x'^2/2\nspring 4 stretch x\n", "the kinetic energy is negative"),
         # at r = 0 the angle moves no mass, though everywhere else it does: the coordinates, not the model
         (
-            "coordinates: r, theta\nmass 1 at (r*cos(theta), r*sin(theta))\n"
-            "spring 4 stretch r\ntorsion 1 angle theta\n",
-            "the coordinates are singular at the equilibrium",
+            "coordinates: r, theta\nmass 1 at (r*cos(theta), r*sin(theta))\nspring 4 stretch r\n",
+            "a coordinate singularity at the equilibrium",
         ),
     ],
 )

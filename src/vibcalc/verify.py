@@ -391,7 +391,7 @@ def verification(
         report.checks, report.tolerance, report.passed = [], tolerance, True
         return report
     try:
-        extra = _massless_inertia(analysis, report)
+        extra = None if analysis.floquet is not None else _massless_inertia(analysis, report)
         sim = build_simulation(analysis.mech, extra)  # the same mechanics: reduction and energies are not redone
         eq = analysis.search.chosen
         q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])

@@ -244,7 +244,7 @@ class Analysis:
             if exc.message.startswith("the mass matrix is singular") and self._inertia_elsewhere():
                 point = ", ".join(f"{q} = {sp.sstr(v)}" for q, v in self.search.chosen.values.items())
                 raise VibcalcError(
-                    f"the coordinates are singular at the equilibrium ({point}): the mass matrix is singular "
+                    f"a coordinate singularity at the equilibrium ({point}): the mass matrix is singular "
                     "there but not elsewhere (like an angle about a point at zero distance)",
                     hint="describe the motion with other coordinates there (x, y instead of r, θ), "
                     "or study another equilibrium with 'about'",
