@@ -85,22 +85,36 @@ def test_time_dependent_linearization_is_refused():
 
 
 def test_symbolic_budget_falls_back_to_numbers():
+    """With values, the numbers come first: no symbolic budget changes the equilibria or the numbers."""
     from dataclasses import replace
 
     from vibcalc.deadline import Deadline, Shares
 
-    deadline = Deadline(60, replace(Shares(), solve=1e-6))
-    result = report.frequencies(
-        load(
-            "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
-            "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
-        ),
-        deadline=deadline,
+    text = (
+        "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
+        "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
     )
-    assert (
-        "the symbolic search for every equilibrium ran out of time; one was found at the starting point" in result.notes
+    tiny = report.frequencies(load(text), deadline=Deadline(60, replace(Shares(), solve=1e-6, simplify=1e-6)))
+    full = report.frequencies(load(text))
+    assert tiny.modes[0].omega == pytest.approx(math.sqrt(9.81 / 2), rel=1e-12)  # sqrt(g/l), by hand
+    assert [e.numeric for e in tiny.equilibria] == [e.numeric for e in full.equilibria]
+    assert sorted(e.numeric["theta"] for e in full.equilibria) == pytest.approx([0.0, math.pi])
+
+
+def test_numbers_first_when_solve_ran_out_of_time():
+    """A spring pendulum in x, y whose solve cannot finish in a microsecond: both branches in numbers, a note."""
+    from dataclasses import replace
+
+    from vibcalc.deadline import Deadline, Shares
+
+    text = (
+        "coordinates: x, y\nparameters: m = 1, k = 100, L = 1, g = 9.81\nmass m at (x, y)\n"
+        "spring k between O and (x, y) length L\ngravity g\n"
     )
-    assert result.modes[0].omega == pytest.approx(math.sqrt(9.81 / 2))
+    result = report.frequencies(load(text), deadline=Deadline(60, replace(Shares(), solve=1e-6)))
+    # y = -(L + mg/k) hanging, y = L - mg/k upside down (x = 0 for both)
+    assert sorted(e.numeric["y"] for e in result.equilibria) == pytest.approx([-1.0981, 0.9019], rel=1e-12)
+    assert any("closed forms" in n and "ran out of time" in n for n in result.notes), result.notes
 
 
 def test_time_budget_interrupts():
@@ -147,14 +161,16 @@ def test_an_exception_inside_sympy_falls_back_to_numbers_with_a_note(monkeypatch
         raise NotImplementedError("no algorithm for this system")
 
     monkeypatch.setattr(sympy, "solve", refuses)
+    # a pendulum pushed sideways: tan θ0 = F/(m g) is no snap-to value, so the closed form needs solve
     result = report.frequencies(
         load(
-            "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
-            "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
+            "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81, F = 5\n"
+            "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\npotential -F*l*sin(theta)\n"
         )
     )
     assert any("failed (sympy raised NotImplementedError" in note for note in result.notes), result.notes
-    assert result.modes[0].omega == pytest.approx(math.sqrt(9.81 / 2))
+    # K = l sqrt((m g)^2 + F^2), M = m l^2
+    assert result.modes[0].omega == pytest.approx(math.sqrt(math.hypot(9.81, 5) / 2), rel=1e-12)
 
 
 def test_an_exception_in_the_characteristic_polynomial_leaves_numbers(monkeypatch):

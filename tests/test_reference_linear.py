@@ -285,7 +285,6 @@ def test_item4_parametric_resonance_is_unstable():
 # --------------------------------------------------------------------------
 
 
-@xfail("5", "equal-mass swinging Atwood: 'mass matrix is singular'")
 def test_item5_swinging_atwood_about_r1():
     want = ref.swinging_atwood(M=1, m=1, g=9.81, r=1)
     doc = freq("swinging-atwood")
@@ -330,7 +329,6 @@ def test_item6_cylinder_spring_at_top_symbolic_never_crashes(tmp_path):
     assert sp.simplify(value**2 - 8 * k / (3 * m)) == 0
 
 
-@xfail("6", "spring between O and a scalar x: AttributeError ('int' has no xreplace)")
 def test_item6_spring_between_origin_and_scalar():
     doc = freq("spring-between-origin-scalar")
     assert omegas(doc) == pytest.approx([10.0], rel=1e-12)
@@ -395,7 +393,6 @@ def test_item8_quarter_car_undamped_natural_frequencies():
 # --------------------------------------------------------------------------
 
 
-@xfail("9a", "Cartesian spring pendulum analysed about the unstable y = L - mg/k")
 def test_item9a_cartesian_spring_pendulum_hangs():
     y0, w = ref.cartesian_spring_pendulum(m=1, k=100, L=1, g=9.81)
     doc = freq("cartesian-spring-pendulum")
@@ -405,7 +402,6 @@ def test_item9a_cartesian_spring_pendulum_hangs():
     assert omegas(doc) == pytest.approx(sorted(w), rel=1e-9)
 
 
-@xfail("9a", "potential x^n with n = 3 as a parameter loses the stable x = 0")
 def test_item9a_power_given_by_a_parameter():
     # V = k x^2/2 + a x^3: V' = 0 at x = 0 (V'' = k) and x = -k/(3a) (V'' = -k)
     doc = freq("potential-power-parameter")
@@ -440,7 +436,6 @@ def test_item9a_gyroscopic_frequencies_are_right_already():
     assert omegas(doc) == pytest.approx([abs(x) for x in upper(ref.rotating_frame_oscillator())], rel=1e-9)
 
 
-@xfail("9a", "'about theta = 2*pi' analyses theta = pi (no angle wrapping)")
 def test_item9a_about_two_pi():
     doc = freq("pendulum-about-2pi")
     theta = equilibrium_value(doc, "theta")
@@ -484,7 +479,6 @@ def test_item9a_rigid_body_shape_with_damper():
     assert rigid[0]["shape"] == pytest.approx([0.0, 1.0], abs=1e-12)
 
 
-@xfail("9a", "time-dependent constraint gives 'equilibrium x = -sin(t)/2 stable'")
 def test_item9a_time_dependent_constraint():
     code, doc, out, err = run("freq", "time-dependent-constraint", "--json")
     if code == 1:  # a refusal is acceptable if it names the constraint's line

@@ -255,7 +255,10 @@ def notes(analysis: Analysis) -> list[str]:
         )
     if analysis.has("search"):
         search = analysis.search
-        if search.symbolic_failure:
+        if search.symbolic_failure and search.numbers_first:
+            why = "ran out of time" if search.symbolic_failure == TIMED_OUT else f"failed ({search.symbolic_failure})"
+            out.append(f"the symbolic solve for the equilibria's closed forms {why}; they are given in numbers")
+        elif search.symbolic_failure:
             how = "at the starting point" if search.equilibria[0].how == "start" else "numerically"
             if search.symbolic_failure == TIMED_OUT:
                 out.append(f"the symbolic search for every equilibrium ran out of time; one was found {how}")

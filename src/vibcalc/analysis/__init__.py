@@ -28,7 +28,7 @@ from vibcalc.analysis.equilibrium import Equilibrium, EquilibriumSearch, find_eq
 from vibcalc.analysis.forms import StaticForms, static_forms
 from vibcalc.analysis.linearize import Linearization, linearize
 from vibcalc.analysis.modal import SYMBOLIC_DOF_LIMIT, ClosedForms, Mode, closed_forms, modes
-from vibcalc.analysis.support import to_numpy
+from vibcalc.analysis.support import symbolic_power_of_coordinate, to_numpy
 from vibcalc.deadline import Deadline
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
@@ -75,6 +75,9 @@ class Analysis:
         dof = mechanics.reduction.degrees_of_freedom
         if symbolic is None:
             symbolic = dof <= SYMBOLIC_DOF_LIMIT or not self.problem.fully_numeric
+            # q^n with n a parameter: ∂(q^n)/∂q = n q^n/q is 0/0 at q = 0 until n has its value
+            if self.problem.fully_numeric and symbolic_power_of_coordinate(mechanics):
+                symbolic = False
         self.symbolic = symbolic
         self.values = self.problem.values
         self._results: dict[str, Any] = {}
@@ -119,7 +122,9 @@ class Analysis:
     @property
     def closed_forms(self) -> ClosedForms:
         """ω² in closed form, where det(K − ω²M) = 0 allows."""
-        return self._once("closed_forms", lambda: closed_forms(self.linearization, self.symbolic, self.deadline))
+        # an equilibrium known only in numbers has no closed form to build on
+        symbolic = self.symbolic and self.search.chosen.how != "numeric"
+        return self._once("closed_forms", lambda: closed_forms(self.linearization, symbolic, self.deadline))
 
     @property
     def modes(self) -> list[Mode]:

@@ -21,6 +21,7 @@ their small helpers and read best together.)
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -60,6 +61,7 @@ class EquilibriumSearch:
     deflections: tuple[tuple[str, sp.Expr], ...]  # (spring, stretch at the chosen equilibrium)
     symbolic_failure: str = ""  # why the symbolic search for every equilibrium failed ("" if it did not)
     none_stable: bool = False  # no equilibrium is stable: the one analysed is not
+    numbers_first: bool = False  # every equilibrium was found in numbers; symbols only gave closed forms
 
     @property
     def chosen(self) -> Equilibrium:
@@ -98,16 +100,22 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
     merged.update(about or {})
     ctx = _Context(forms, mech, merged, deadline)
     found, failure = _search(ctx)
-    classified = []
-    matrices = []
-    for eq in found:
-        at = matrices_at(forms, eq.values, eq.multipliers, mech.reduction, mech.problem.source, deadline)
-        classified.append(_classify(ctx, eq, at))
-        matrices.append(at)
+    matrices = [
+        matrices_at(forms, eq.values, eq.multipliers, mech.reduction, mech.problem.source, deadline) for eq in found
+    ]
+    spectra = [_eigenvalues(ctx, at) for at in matrices]
+    # zero is judged against the stiffest equilibrium of the problem, not each one's own scale
+    scale = max([1.0] + [float(max(abs(x) for x in lam)) for lam in spectra if lam is not None and len(lam)])
+    classified = [_classify(ctx, eq, at, lam, scale) for eq, at, lam in zip(found, matrices, spectra)]
     chosen, none_stable = _choose(ctx, classified)
     equilibria = tuple(replace(eq, chosen=True) if i == chosen else eq for i, eq in enumerate(classified))
     return EquilibriumSearch(
-        equilibria, matrices[chosen], static_deflections(ctx, equilibria[chosen]), failure, none_stable
+        equilibria,
+        matrices[chosen],
+        static_deflections(ctx, equilibria[chosen]),
+        failure,
+        none_stable,
+        numbers_first=mech.problem.fully_numeric,
     )
 
 
@@ -137,15 +145,24 @@ def starting_point(forms: StaticForms, mech: Mechanics, about: dict) -> dict:
 # ---- the search --------------------------------------------------------------------------------
 
 
+def _has_time(expr: Any, t: sp.Symbol) -> bool:
+    return hasattr(expr, "free_symbols") and any(str(s) == str(t) for s in expr.free_symbols)
+
+
 def _search(ctx: _Context) -> tuple[list[Equilibrium], str]:
     forms = ctx.forms
+    _refuse_time_dependent(ctx)
     start = starting_point(forms, ctx.mech, ctx.about)
     unknowns = list(forms.q) + list(forms.lam)
     equations = list(forms.gradient) + list(forms.constraint_functions)
     # 1. linear statics (springs and loads): one equilibrium, solved exactly
     if not forms.lam and not any(h.free_symbols & set(forms.q) for h in forms.hessian):
         return [_linear_equilibrium(ctx, start)], ""
-    # 2. a few coordinates: all equilibria symbolically, within a time budget
+    # 2. numbers first when the parameters have values: every equilibrium, numerically;
+    #    the symbolic solve only gives closed forms to some of them
+    if ctx.problem.fully_numeric:
+        return _numbers_first(ctx, start)
+    # 3. symbols only: all equilibria symbolically, within a time budget
     why = ""
     if len(unknowns) <= 4 and forms.symbolic:
         outcome = ctx.solve(equations, unknowns)
@@ -156,6 +173,299 @@ def _search(ctx: _Context) -> tuple[list[Equilibrium], str]:
                 return result + _half_turn_equilibria(ctx, result), ""
         why = "" if ok else outcome.reason
     return [_start_or_numeric_equilibrium(ctx, start)], why
+
+
+def _refuse_time_dependent(ctx: _Context) -> None:
+    """An equilibrium that moves with time is no equilibrium: refuse, naming the line responsible."""
+    t = ctx.forms.t
+    if not any(g.has(t) for g in ctx.forms.gradient):
+        return
+    problem = ctx.problem
+    span = next((c.span for c in problem.constraints if _has_time(c.lhs, t) or _has_time(c.rhs, t)), None)
+    raise VibcalcError(
+        "the static equations depend on time: there is no equilibrium to vibrate about",
+        span,
+        hint="a constraint or a potential that moves with time forces the motion; "
+        "write the time-dependent part as a force on a coordinate (excitation)",
+        source=problem.source,
+    )
+
+
+# ---- numbers first ---------------------------------------------------------------------------------
+
+SYMBOLIC_SHARE = 0.3  # CPU seconds the symbolic solve may add closed forms in when the numbers are known
+
+
+@dataclass
+class _Numeric:
+    """The static equations with the problem's values, as numpy functions of u = (q, λ)."""
+
+    ctx: _Context
+    f: Any
+    jac: Any
+    angles: list  # indices of the angle coordinates in u
+    n: int  # number of coordinates
+
+    def residual(self, u: Any) -> float:
+        import numpy as np
+
+        with np.errstate(all="ignore"):
+            r = np.asarray(self.f(u), dtype=float).ravel()
+        if not r.size:
+            return 0.0
+        return float(np.max(np.abs(r))) if np.all(np.isfinite(r)) else math.inf
+
+    def wrapped(self, u: Any) -> Any:
+        import numpy as np
+
+        u = np.array(u, dtype=float)
+        for i in self.angles:
+            u[i] = math.remainder(u[i], 2 * math.pi)
+            if u[i] <= -math.pi + 1e-12:
+                u[i] += 2 * math.pi
+        return u
+
+
+def _numeric_system(ctx: _Context) -> _Numeric:
+    forms = ctx.forms
+    unknowns = list(forms.q) + list(forms.lam)
+    equations = [e.xreplace(forms.values) for e in list(forms.gradient) + list(forms.constraint_functions)]
+    f = sp.lambdify([unknowns], equations, modules="numpy")
+    jac = sp.lambdify([unknowns], sp.Matrix(equations).jacobian(unknowns), modules="numpy")
+    angles = [i for i, q in enumerate(forms.q) if q in forms.angle_coordinates]
+    return _Numeric(ctx, f, jac, angles, len(forms.q))
+
+
+def _starts(ctx: _Context, system: _Numeric, start: dict) -> list:
+    """The starting points: the reference one, half-turns of its angles, zero, and a spread scaled to the problem."""
+    import itertools
+
+    import numpy as np
+
+    forms = ctx.forms
+    n = system.n
+    first = np.array([float(sp.N(start[q].xreplace(forms.values))) for q in forms.q], dtype=float)
+    points = [first, np.zeros(n)]
+    for k in range(1, min(len(system.angles), 4) + 1):
+        for chosen in itertools.combinations(system.angles, k):
+            for base in (first, np.zeros(n)):
+                p = base.copy()
+                p[list(chosen)] += math.pi
+                points.append(p)
+    magnitudes = {1.0} | {abs(float(v)) for v in forms.values.values() if _is_number(v) and float(v) != 0}
+    magnitudes |= {abs(x) for x in first if x != 0}
+    scales = sorted(magnitudes)
+    rng = np.random.default_rng(20260)  # fixed: the same starts on every run
+    for scale in scales[:8]:
+        for _ in range(6):
+            p = rng.uniform(-scale, scale, n)
+            for i in system.angles:
+                p[i] = rng.uniform(-math.pi, math.pi)
+            points.append(first + p if scale == 1.0 else p)
+    return points
+
+
+def _is_number(v: Any) -> bool:
+    try:
+        float(v)
+    except (TypeError, ValueError):
+        return False
+    return math.isfinite(float(v))
+
+
+def _initial_multipliers(system: _Numeric, q0: Any, m: int) -> Any:
+    """λ minimising the static residual at q0 (the equations are linear in λ)."""
+    import numpy as np
+
+    u = np.concatenate([q0, np.zeros(m)])
+    if not m:
+        return u
+    with np.errstate(all="ignore"):
+        r = np.asarray(system.f(u), dtype=float).ravel()[: system.n]
+        J = np.asarray(system.jac(u), dtype=float)[: system.n, system.n :]
+    if np.all(np.isfinite(r)) and np.all(np.isfinite(J)):
+        u[system.n :] = np.linalg.lstsq(J, -r, rcond=None)[0]
+    return u
+
+
+def _solve_from(system: _Numeric, u0: Any, found: list) -> Any | None:
+    """Newton (scipy's hybrid method) from u0, deflated away from the roots already found."""
+    import numpy as np
+    from scipy.optimize import root
+
+    def f(u: Any) -> Any:
+        with np.errstate(all="ignore"):
+            r = np.asarray(system.f(u), dtype=float).ravel()
+        for known in found:
+            r = r * (1.0 / float(np.sum((system.wrapped(u) - known) ** 2) + 1e-300) + 1.0)
+        return r
+
+    try:
+        with np.errstate(all="ignore"):
+            if found:
+                result = root(f, u0, method="hybr", tol=1e-13)
+            else:
+                result = root(
+                    f, u0, jac=lambda u: np.asarray(system.jac(u), dtype=float), method="hybr", tol=1e-13
+                )
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+        return None
+    u = result.x
+    if not np.all(np.isfinite(u)):
+        return None
+    # polish without deflation
+    try:
+        with np.errstate(all="ignore"):
+            polished = root(
+                lambda x: np.asarray(system.f(x), dtype=float).ravel(),
+                u,
+                jac=lambda x: np.asarray(system.jac(x), dtype=float),
+                method="hybr",
+                tol=1e-14,
+            )
+        if np.all(np.isfinite(polished.x)) and system.residual(polished.x) <= system.residual(u):
+            u = polished.x
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+        pass
+    return u
+
+
+def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
+    """Every equilibrium the starts reach, wrapped, without repeats (a continuum only where it meets the start)."""
+    import numpy as np
+
+    m = len(ctx.forms.lam)
+    starts = _starts(ctx, system, start)
+    scale = max([1.0] + [r for p in starts[:2] if math.isfinite(r := system.residual(_initial_multipliers(system, p, m)))])
+    tolerance = 1e-9 * scale
+    roots: list = []
+    isolated: list[bool] = []
+
+    def add(u: Any, from_reference: bool) -> None:
+        if u is None or system.residual(u) > tolerance:
+            return
+        w = system.wrapped(u)
+        size = 1.0 + float(np.max(np.abs(w[: system.n]))) if system.n else 1.0
+        for r in roots:
+            if float(np.max(np.abs(r[: system.n] - w[: system.n]))) <= 1e-7 * size:
+                return
+        with np.errstate(all="ignore"):
+            J = np.asarray(system.jac(w), dtype=float)
+        single = bool(np.all(np.isfinite(J))) and np.linalg.matrix_rank(J, tol=1e-9 * max(1.0, np.abs(J).max())) == len(w)
+        if not single and not from_reference:
+            return  # a point of a continuum of equilibria: only the one nearest the start is kept
+        roots.append(w)
+        isolated.append(single)
+
+    for i, p in enumerate(starts):
+        u0 = _initial_multipliers(system, p, m)
+        add(u0 if system.residual(u0) <= tolerance else _solve_from(system, u0, []), i == 0)
+    # deflation from the reference start: roots the plain starts did not reach
+    first = _initial_multipliers(system, starts[0], m)
+    for _ in range(4):
+        before = len(roots)
+        add(_solve_from(system, first, [r for r in roots]), False)
+        if len(roots) == before:
+            break
+    return roots
+
+
+def _numbers_first(ctx: _Context, start: dict) -> tuple[list[Equilibrium], str]:
+    """Every equilibrium found numerically; closed forms attached where a short symbolic solve gives them."""
+    import numpy as np
+
+    forms = ctx.forms
+    system = _numeric_system(ctx)
+    roots = _numeric_roots(ctx, system, start)
+    if not roots:
+        raise VibcalcError(
+            "no equilibrium was found",
+            hint="give a better start with 'about' (or --about), or check the forces",
+            source=ctx.problem.source,
+        )
+    found = [_snapped(ctx, system, u, start) for u in roots]
+    why = ""
+    inexact = [i for i, eq in enumerate(found) if eq.how == "numeric"]
+    unknowns = list(forms.q) + list(forms.lam)
+    if inexact and forms.symbolic and len(unknowns) <= 4:
+        equations = list(forms.gradient) + list(forms.constraint_functions)
+        outcome = ctx.deadline.attempt(sp.solve, equations, unknowns, dict=True, share=min(SYMBOLIC_SHARE, ctx.deadline.shares.solve))
+        if outcome.ok and outcome.value:
+            symbolic = _from_solutions(ctx, outcome.value, start)
+            symbolic += _half_turn_equilibria(ctx, symbolic)
+            for i in inexact:
+                match = _matching(system, symbolic, roots[i])
+                if match is not None:
+                    found[i] = match
+        elif not outcome.ok:
+            why = outcome.reason
+    del np
+    return found, why
+
+
+def _point_numbers(system: _Numeric, eq: Equilibrium) -> Any | None:
+    import numpy as np
+
+    forms = system.ctx.forms
+    try:
+        u = [complex(sp.N(eq.values[q].xreplace(forms.values))) for q in forms.q]
+    except (TypeError, ValueError):
+        return None
+    if any(abs(x.imag) > 1e-9 * max(1.0, abs(x.real)) for x in u):
+        return None
+    return system.wrapped(np.array([x.real for x in u]))[: system.n]
+
+
+def _matching(system: _Numeric, symbolic: list[Equilibrium], u: Any) -> Equilibrium | None:
+    import numpy as np
+
+    target = u[: system.n]
+    size = 1.0 + float(np.max(np.abs(target))) if system.n else 1.0
+    for eq in symbolic:
+        p = _point_numbers(system, eq)
+        if p is not None and float(np.max(np.abs(p - target))) <= 1e-7 * size:
+            return eq
+    return None
+
+
+def _snapped(ctx: _Context, system: _Numeric, u: Any, start: dict) -> Equilibrium:
+    """The numeric root, with coordinates that are 0, the start's value or a multiple of π/2 made exact."""
+    import numpy as np
+
+    forms = ctx.forms
+    values: dict = {}
+    exact = True
+    for i, q in enumerate(forms.q):
+        x = float(u[i])
+        candidates = [sp.Integer(0)]
+        wrapped_start = start[q]
+        if q in forms.angle_coordinates and not wrapped_start.free_symbols:
+            wrapped_start = su.wrap_angle(wrapped_start, forms.values)
+        if not wrapped_start.xreplace(forms.values).free_symbols:
+            candidates.append(wrapped_start)
+        if q in forms.angle_coordinates:
+            candidates += [sp.pi, sp.pi / 2, -sp.pi / 2]
+        for c in candidates:
+            cx = float(sp.N(c.xreplace(forms.values)))
+            if abs(cx - x) <= 1e-9 * (1.0 + abs(x)):
+                values[q] = c
+                break
+        else:
+            values[q] = sp.Float(x, 15)
+            exact = False
+    u_exact = np.array(u, dtype=float)
+    for i, q in enumerate(forms.q):
+        u_exact[i] = float(sp.N(values[q].xreplace(forms.values)))
+    if not exact:
+        lam = {l_: sp.Float(float(x), 15) for l_, x in zip(forms.lam, u[system.n :])}
+        return Equilibrium(values, lam, how="numeric")
+    if forms.lam:
+        multipliers = _multipliers_at(ctx, values)
+        if multipliers is None:
+            lam = {l_: sp.Float(float(x), 15) for l_, x in zip(forms.lam, u[system.n :])}
+            return Equilibrium(values, lam, how="numeric")
+        return Equilibrium(values, multipliers, how="start")
+    return Equilibrium(values, {}, how="start")
 
 
 def _residual_zero(ctx: _Context, point: dict) -> bool:
@@ -362,23 +672,38 @@ def _numeric_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
 # ---- stability and the choice ------------------------------------------------------------------
 
 
-def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices) -> Equilibrium:
+def _eigenvalues(ctx: _Context, at: PointMatrices) -> Any:
+    """The real parts of the eigenvalues of M⁻¹K on the tangent space, in numbers (None with free symbols)."""
     values = ctx.forms.values
     K = at.project(at.stiffness)
     M = at.project(at.mass)
-    if not (K.xreplace(values).free_symbols | M.xreplace(values).free_symbols):
+    if K.xreplace(values).free_symbols | M.xreplace(values).free_symbols:
+        return None
+    import numpy as np
+
+    Kn = su.to_numpy(K, values)
+    Mn = su.to_numpy(M, values)
+    if not len(Kn):
+        return np.array([])
+    if not (np.all(np.isfinite(Kn)) and np.all(np.isfinite(Mn))):
+        return None
+    try:
+        return np.linalg.eigvals(np.linalg.solve(Mn, Kn)).real
+    except np.linalg.LinAlgError:
+        return np.linalg.eigvalsh(Kn)
+
+
+def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices, lam: Any, scale: float) -> Equilibrium:
+    values = ctx.forms.values
+    K = at.project(at.stiffness)
+    if lam is not None:
         import numpy as np
 
-        Kn = su.to_numpy(K, values)
-        Mn = su.to_numpy(M, values)
-        try:
-            lam = np.linalg.eigvals(np.linalg.solve(Mn, Kn)).real if len(Kn) else np.array([])
-        except np.linalg.LinAlgError:
-            lam = np.linalg.eigvalsh(Kn) if len(Kn) else np.array([])
-        scale = max(1.0, float(np.max(np.abs(lam)))) if len(lam) else 1.0
-        if np.any(lam < -1e-9 * scale):
+        # a root found by numbers is accurate to ~√ε where it is degenerate: zero is wider there
+        zero = (1e-6 if eq.how == "numeric" else 1e-9) * scale
+        if np.any(lam < -zero):
             stability = "unstable"
-        elif np.any(np.abs(lam) <= 1e-9 * scale):
+        elif np.any(np.abs(lam) <= zero):
             stability = "neutral"
         else:
             stability = "stable"
@@ -424,7 +749,8 @@ def _choose(ctx: _Context, found: list[Equilibrium]) -> tuple[int, bool]:
     values = ctx.forms.values
     if ctx.about and len(found) > 1:
         start = starting_point(ctx.forms, ctx.mech, ctx.about)
-        return min(range(len(found)), key=lambda i: su.distance(found[i].values, start, values)), False
+        angles = set(ctx.forms.angle_coordinates)
+        return min(range(len(found)), key=lambda i: su.distance(found[i].values, start, values, angles)), False
     # among equals, prefer the equilibrium whose coordinates are not negative
     ordered = sorted(range(len(found)), key=lambda i: su.negativity(found[i].values, values))
     for preference in ("stable", "neutral", "unknown"):

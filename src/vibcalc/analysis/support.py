@@ -112,13 +112,17 @@ def negativity(point: dict, values: dict | None) -> int:
     return count
 
 
-def distance(point: dict, start: dict, values: dict | None) -> float:
-    """Squared distance of an equilibrium from the starting point (unknown symbols taken as 1)."""
+def distance(point: dict, start: dict, values: dict | None, angles: set | frozenset = frozenset()) -> float:
+    """Squared distance of an equilibrium from the starting point (unknown symbols taken as 1;
+    angles compared modulo a turn, so that θ = 2π is θ = 0)."""
     total = 0.0
     for q, v in point.items():
         expr = (v - start[q]).xreplace(values or {})
         expr = expr.xreplace({s: 1 for s in expr.free_symbols})
-        total += abs(complex(sp.N(expr))) ** 2
+        number = complex(sp.N(expr))
+        if q in angles:
+            number = complex(math.remainder(number.real, 2 * math.pi), number.imag)
+        total += abs(number) ** 2
     return total
 
 
@@ -149,3 +153,18 @@ def numeric_rank(H: sp.Matrix, values: dict | None) -> int:
     import numpy as np
 
     return int(np.linalg.matrix_rank(to_numpy(H, values)))
+
+
+def symbolic_power_of_coordinate(mech: Any) -> bool:
+    """Whether an energy or force raises a coordinate to a power that is a symbol (``x^n``)."""
+    from vibcalc.mechanics.constraints import applied_functions
+
+    parts = [mech.potential_energy, mech.dissipation, *mech.generalized_forces]
+    parts += [term.expr for term in mech.kinetic_terms]
+    for expr in parts:
+        if not hasattr(expr, "atoms"):
+            continue
+        for power in expr.atoms(sp.Pow):
+            if power.exp.free_symbols and applied_functions(power.base):
+                return True
+    return False

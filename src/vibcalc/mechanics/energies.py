@@ -106,8 +106,8 @@ class Mechanics:
 
     def reference(self, expr):
         """``expr`` in the reference configuration: every coordinate 0, t = 0."""
-        zero = {c.symbol: 0 for c in self.problem.coordinates}
-        return expr.xreplace(zero).xreplace({self.t: 0})
+        zero = {c.symbol: sp.Integer(0) for c in self.problem.coordinates}  # x(t) -> 0 stays a sympy 0
+        return expr.xreplace(zero).xreplace({self.t: sp.Integer(0)})
 
     # ---- elements to energies ---------------------------------------------
     @cached_property
