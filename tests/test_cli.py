@@ -140,7 +140,8 @@ def test_check_summary(runner):
 
 
 def test_warnings_go_to_stderr(runner):
-    result = runner.invoke(app, ["check", "-"], input="coordinates: x\nparameters: m, g\nmass m at x\ngravity g\n")
+    text = "coordinates: x, y\nparameters: m, g\nmass m at x\nmass m at (0, y)\ngravity g\n"
+    result = runner.invoke(app, ["check", "-"], input=text)
     assert result.exit_code == 0
     assert "warning: gravity cannot act" in result.stderr
     assert "warning" not in result.stdout

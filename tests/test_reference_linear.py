@@ -297,21 +297,12 @@ def test_item5_swinging_atwood_about_r1():
 # item 6: crashes
 # --------------------------------------------------------------------------
 
-SPEED_DEPENDENT = pytest.mark.xfail(
-    strict=False,
-    reason="issue 8 item 6 and 'must not depend on machine speed': sp.solve raises "
-    "NotImplementedError when it gets that far inside its time budget (internal error), "
-    "and the answer is right when the budget runs out first",
-)
 
-
-@SPEED_DEPENDENT
 def test_item6_cylinder_spring_at_top_of_rim():
     doc = freq("cylinder-spring-at-top")
     assert omegas(doc) == pytest.approx([ref.rolling_cylinder_spring_at_top(m=1, k=100)], rel=1e-9)
 
 
-@SPEED_DEPENDENT
 def test_item6_cylinder_spring_at_top_symbolic_never_crashes(tmp_path):
     """Without values the same file must give the closed form or a note, never an internal error."""
     text = problem("cylinder-spring-at-top").read_text(encoding="utf-8")
@@ -339,7 +330,6 @@ def test_item6_spring_between_origin_and_scalar():
 # --------------------------------------------------------------------------
 
 
-@xfail("7", "'gravity g along x' with no coordinate x applies no gravity: sag 0")
 def test_item7_gravity_along_x():
     doc = freq("gravity-along-x")
     assert equilibrium_value(doc, "x1") == pytest.approx(2 * 9.81 / 800, rel=1e-12)
@@ -352,7 +342,6 @@ def test_item7_gravity_along_the_coordinate_name():
     assert omegas(doc) == pytest.approx([20.0], rel=1e-12)
 
 
-@xfail("7", "gravity that acts on nothing is accepted silently")
 def test_item7_gravity_on_nothing_is_an_error():
     code, _, out, err = run("freq", "gravity-on-nothing")
     assert code == 1
@@ -360,7 +349,6 @@ def test_item7_gravity_on_nothing_is_an_error():
     assert f"gravity-on-nothing.txt:{line_of('gravity-on-nothing', 'gravity g')}:" in err
 
 
-@xfail("7", "cylinder on a wedge: the characteristic equation prints as 'False'")
 @pytest.mark.parametrize("fmt", ["table", "plain", "json", "markdown", "latex"])
 def test_item7_wedge_characteristic_equation_is_not_false(fmt):
     code, _, out, err = run("derive", LIBRARY / "cylinder-on-wedge.txt", "--show-steps", "-f", fmt)
@@ -491,7 +479,6 @@ def test_item9a_time_dependent_constraint():
     assert omegas(doc) == pytest.approx([10.0], rel=1e-12)  # 2m x'' + 2k x = forcing
 
 
-@xfail("9a", "a coordinate named lambda is the multiplier: m*lambda'' = 2*lambda**2")
 def test_item9a_coordinate_named_lambda():
     # Lagrange with a multiplier mu: m lambda'' = 2 mu lambda and m y'' + m g = 2 mu y: the
     # coordinate enters its own equation linearly (it is not the multiplier).
@@ -503,7 +490,6 @@ def test_item9a_coordinate_named_lambda():
     assert "lambda(t)*y(t)" not in second  # the multiplier times y is not the coordinate times y
 
 
-@xfail("9a", "verify on a coordinate named lambda: internal error (LinAlgError: Singular matrix)")
 def test_item9a_coordinate_named_lambda_verifies():
     code, vdoc, _, err = run("verify", "coordinate-named-lambda", "--json")
     assert code == 0, err

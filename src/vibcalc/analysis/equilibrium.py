@@ -305,9 +305,7 @@ def _solve_from(system: _Numeric, u0: Any, found: list) -> Any | None:
             if found:
                 result = root(f, u0, method="hybr", tol=1e-13)
             else:
-                result = root(
-                    f, u0, jac=lambda u: np.asarray(system.jac(u), dtype=float), method="hybr", tol=1e-13
-                )
+                result = root(f, u0, jac=lambda u: np.asarray(system.jac(u), dtype=float), method="hybr", tol=1e-13)
     except (ValueError, ArithmeticError, np.linalg.LinAlgError):
         return None
     u = result.x
@@ -336,7 +334,9 @@ def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
 
     m = len(ctx.forms.lam)
     starts = _starts(ctx, system, start)
-    scale = max([1.0] + [r for p in starts[:2] if math.isfinite(r := system.residual(_initial_multipliers(system, p, m)))])
+    scale = max(
+        [1.0] + [r for p in starts[:2] if math.isfinite(r := system.residual(_initial_multipliers(system, p, m)))]
+    )
     tolerance = 1e-9 * scale
     roots: list = []
     isolated: list[bool] = []
@@ -351,7 +351,9 @@ def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
                 return
         with np.errstate(all="ignore"):
             J = np.asarray(system.jac(w), dtype=float)
-        single = bool(np.all(np.isfinite(J))) and np.linalg.matrix_rank(J, tol=1e-9 * max(1.0, np.abs(J).max())) == len(w)
+        single = bool(np.all(np.isfinite(J))) and np.linalg.matrix_rank(J, tol=1e-9 * max(1.0, np.abs(J).max())) == len(
+            w
+        )
         if not single and not from_reference:
             return  # a point of a continuum of equilibria: only the one nearest the start is kept
         roots.append(w)
@@ -389,7 +391,9 @@ def _numbers_first(ctx: _Context, start: dict) -> tuple[list[Equilibrium], str]:
     unknowns = list(forms.q) + list(forms.lam)
     if inexact and forms.symbolic and len(unknowns) <= 4:
         equations = list(forms.gradient) + list(forms.constraint_functions)
-        outcome = ctx.deadline.attempt(sp.solve, equations, unknowns, dict=True, share=min(SYMBOLIC_SHARE, ctx.deadline.shares.solve))
+        outcome = ctx.deadline.attempt(
+            sp.solve, equations, unknowns, dict=True, share=min(SYMBOLIC_SHARE, ctx.deadline.shares.solve)
+        )
         if outcome.ok and outcome.value:
             symbolic = _from_solutions(ctx, outcome.value, start)
             symbolic += _half_turn_equilibria(ctx, symbolic)

@@ -17,6 +17,7 @@ from vibcalc.analysis.support import trig_time
 from vibcalc.deadline import Deadline
 from vibcalc.errors import Source, VibcalcError
 from vibcalc.mechanics import Mechanics
+from vibcalc.mechanics.constraints import multiplier_names
 
 
 @dataclass(frozen=True)
@@ -155,10 +156,7 @@ def static_forms(mech: Mechanics, symbolic: bool, deadline: Deadline) -> StaticF
                 source=problem.source,
             )
         constraint_functions.append(gs)
-    lam = tuple(
-        sp.Symbol(f"lambda{j + 1}" if len(constraint_functions) > 1 else "lambda")
-        for j in range(len(constraint_functions))
-    )
+    lam = tuple(sp.Symbol(name) for name in multiplier_names(problem, len(constraint_functions)))
 
     # static equations ∂V_eff/∂q − Q0 − Σ λ ∂g/∂q, and their Hessian (only where a coordinate appears)
     V_eff = potential - T0

@@ -106,12 +106,12 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
                 ratio = su.simplified(ratio, deadline, su.simplify_trig)
             roots.append(ratio)
         product = sp.Mul(*[(K[i, i] - w2 * M[i, i]) for i in range(n)], evaluate=False)
-        return ClosedForms(tuple(roots), sp.Eq(product.xreplace(shown), 0), True)
+        return ClosedForms(tuple(roots), sp.Eq(product.xreplace(shown), 0, evaluate=False), True)
     outcome = deadline.attempt(lambda: sp.factor((K - w2 * M).det()), share=deadline.shares.roots)
     char, ok = outcome
     if not ok:
         return ClosedForms(None, None, False, polynomial_failure=outcome.reason)
-    characteristic = sp.Eq(char.xreplace(shown), 0)
+    characteristic = sp.Eq(char.xreplace(shown), 0, evaluate=False)  # ω > 0 must not decide it
     # factors and quadratics only: Cardano's formulas are no textbook closed form
     roots, ok = deadline.attempt(
         lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False), share=deadline.shares.roots

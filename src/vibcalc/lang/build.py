@@ -287,7 +287,8 @@ class Builder(TypedEvaluator):
             comps[index] = sp.Integer(sign)
             vec = m.Vec(tuple(comps))
             self.note_dimension(vec, node.span)
-            return vec, None
+            # `along x` also says that lines (masses at scalar positions) point down (docs/format.md)
+            return vec, (sp.Integer(sign) if index == 0 else None)
         value = self.expr(node)
         if isinstance(value, m.Vec):
             vec = self.vector(node, "the direction of gravity", time=False)

@@ -48,6 +48,7 @@ def check_gravity(builder: Builder) -> None:
     if not gravity:
         return
     g = gravity[0]
+    acts = False
     for element in builder.elements:
         if not isinstance(element, (m.Mass, m.Body)):
             continue
@@ -58,12 +59,24 @@ def check_gravity(builder: Builder) -> None:
                 element.span,
                 "say which way is down, e.g. 'gravity g along x', or give the mass a 2-D point",
             )
-        elif not scalar and g.line_axis is not None and element.position.components:
+        elif not scalar and g.line_axis is not None and g.direction is None and element.position.components:
             builder.warn(
                 "gravity along a coordinate acts only on scalar positions, not on this point",
                 element.span,
                 "give a direction vector instead, e.g. 'gravity g along (0, -1)'",
             )
+        elif not scalar and not element.position.components:
+            continue
+        else:
+            acts = True
+    if not acts:
+        raise builder.error(
+            "gravity acts on nothing: no mass or body it can pull",
+            g.span,
+            hint="give the masses positions gravity acts on (a 2-D point, or a line with 'gravity g along x'), "
+            "or remove the line",
+            code="E207",
+        )
 
 
 def _angle_coordinates(builder: Builder) -> set:

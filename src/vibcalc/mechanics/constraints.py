@@ -39,6 +39,25 @@ class Reduction:
         return len(self.generalized) - len(self.implicit)
 
 
+def multiplier_names(problem: m.Problem, count: int) -> list[str]:
+    """Names for the Lagrange multipliers that no coordinate, parameter or point of the problem has.
+
+    λ when free; else μ, ν, ... (a coordinate may be named ``lambda``).
+    """
+    taken = {c.name for c in problem.coordinates} | {p.name for p in problem.parameters}
+    taken |= {p.name for p in problem.points}
+    for base in ("lambda", "mu", "nu", "kappa", "lambda_c"):
+        names = [base] if count == 1 else [f"{base}{j + 1}" for j in range(count)]
+        if not taken & set(names):
+            return names
+    return [f"lambda_c{j + 1}" for j in range(count)]  # pragma: no cover
+
+
+def multiplier_functions(problem: m.Problem, t: sp.Symbol, count: int) -> list:
+    """λ(t) per implicit constraint: functions no name in the file can forge (their class carries a marker)."""
+    return [sp.Function(name, multiplier=True)(t) for name in multiplier_names(problem, count)]
+
+
 def _simplified(expr: sp.Expr, deadline: Deadline) -> sp.Expr:
     value, ok = deadline.attempt(sp.simplify, expr, share=deadline.shares.simplify)
     return value if ok else expr

@@ -119,7 +119,7 @@ class Mechanics:
     def down(self, dimension: int):
         """The unit vector of gravity in ``dimension`` dimensions (None along a line)."""
         g = self.gravity
-        if g is None or g.line_axis is not None:
+        if g is None or (g.line_axis is not None and g.direction is None):
             return None
         if g.direction is not None:
             comps = g.direction.components
@@ -256,12 +256,9 @@ class Mechanics:
     @cached_property
     def multipliers(self) -> list:
         """λ(t), one per implicit constraint."""
-        n = len(self.reduction.implicit)
-        if n == 0:
-            return []
-        if n == 1:
-            return [sp.Function("lambda")(self.t)]
-        return [sp.Function(f"lambda{j + 1}")(self.t) for j in range(n)]
+        from vibcalc.mechanics.constraints import multiplier_functions
+
+        return multiplier_functions(self.problem, self.t, len(self.reduction.implicit))
 
     @cached_property
     def energies(self) -> Energies:
