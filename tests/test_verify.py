@@ -17,22 +17,12 @@ def overrides(path):
     return {name.strip(): value.strip() for name, value in pairs}
 
 
-# sympy.solve cannot find every equilibrium of these within its share: the analysis falls back to the
-# starting point either way, so give the search a short share instead of waiting it out
-SOLVE_TIMES_OUT = {"coupled-pendulums", "planar-two-springs"}
-
-
 @pytest.mark.parametrize("path", PROBLEMS, ids=[p.stem for p in PROBLEMS])
 def test_every_problem_verifies(path):
-    from dataclasses import replace
-
-    from vibcalc.deadline import Deadline, Shares
     from vibcalc.verify import verification
 
-    deadline = Deadline(60, replace(Shares(), solve=0.01)) if path.stem in SOLVE_TIMES_OUT else None
-    report = verification(load(path, overrides=overrides(path)), deadline=deadline)
-    if deadline is not None:
-        assert any("ran out of time; one was found at the starting point" in n for n in report.notes)
+    # with values the equilibria come from numbers first: no problem waits out a symbolic budget
+    report = verification(load(path, overrides=overrides(path)))
     assert report.checks, "no mode was checked"
     measured = [c for c in report.checks if c.passed is not None]
     assert measured, "nothing could be measured"

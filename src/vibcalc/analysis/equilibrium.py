@@ -229,9 +229,14 @@ class _Numeric:
 def _numeric_system(ctx: _Context) -> _Numeric:
     forms = ctx.forms
     unknowns = list(forms.q) + list(forms.lam)
-    equations = [e.xreplace(forms.values) for e in list(forms.gradient) + list(forms.constraint_functions)]
-    f = sp.lambdify([unknowns], equations, modules="numpy")
-    jac = sp.lambdify([unknowns], sp.Matrix(equations).jacobian(unknowns), modules="numpy")
+    # the generated code sees only internal names: a coordinate named 'arctan' must not shadow numpy's
+    internal = [sp.Dummy(f"u{i}") for i in range(len(unknowns))]
+    renamed = dict(zip(unknowns, internal))
+    equations = [
+        e.xreplace(forms.values).xreplace(renamed) for e in list(forms.gradient) + list(forms.constraint_functions)
+    ]
+    f = sp.lambdify([internal], equations, modules="numpy")
+    jac = sp.lambdify([internal], sp.Matrix(equations).jacobian(internal), modules="numpy")
     angles = [i for i, q in enumerate(forms.q) if q in forms.angle_coordinates]
     return _Numeric(ctx, f, jac, angles, len(forms.q))
 
@@ -387,6 +392,10 @@ def _numbers_first(ctx: _Context, start: dict) -> tuple[list[Equilibrium], str]:
         )
     found = [_snapped(ctx, system, u, start) for u in roots]
     why = ""
+    # closed forms, one coordinate at a time, from the factors of the static equations
+    for i, eq in enumerate(found):
+        if eq.how == "numeric":
+            found[i] = _closed_by_factors(ctx, system, eq, roots[i]) or eq
     inexact = [i for i, eq in enumerate(found) if eq.how == "numeric"]
     unknowns = list(forms.q) + list(forms.lam)
     if inexact and forms.symbolic and len(unknowns) <= 4:
@@ -405,6 +414,71 @@ def _numbers_first(ctx: _Context, start: dict) -> tuple[list[Equilibrium], str]:
             why = outcome.reason
     del np
     return found, why
+
+
+def _closed_by_factors(ctx: _Context, system: _Numeric, eq: Equilibrium, u: Any) -> Equilibrium | None:
+    """The numeric root in closed form, where each remaining coordinate is the root of a factor of a
+    static equation in that coordinate alone (the hoop's cos θ = g/(RΩ²)); None if some is not."""
+    import time
+
+    forms = ctx.forms
+    if forms.lam or not forms.symbolic:
+        return None
+    share = min(SYMBOLIC_SHARE, ctx.deadline.shares.solve)
+    end = time.process_time() + 2 * share  # a closed form is an addition: a small, bounded effort
+    known = {q: v for q, v in eq.values.items() if not isinstance(v, sp.Float)}
+    numbers = {q: float(u[i]) for i, q in enumerate(forms.q)}
+    progress = True
+    while len(known) < len(forms.q) and progress and time.process_time() < end:
+        progress = False
+        for g in forms.gradient:
+            expr = g.xreplace(known)
+            factored, ok = ctx.deadline.attempt(sp.factor_terms, expr, share=share)
+            if not ok:
+                continue
+            for factor in sp.Mul.make_args(factored):
+                unknown = (factor.free_symbols & set(forms.q)) - set(known)
+                if len(unknown) != 1 or time.process_time() >= end:
+                    continue
+                q = unknown.pop()
+                solutions, ok = ctx.deadline.attempt(sp.solve, factor, q, share=share)
+                if not ok or not isinstance(solutions, list):
+                    continue
+                value = _matching_value(forms, q, solutions, numbers[q])
+                if value is not None:
+                    known[q] = value
+                    progress = True
+                    break
+            if progress:
+                break
+    if len(known) < len(forms.q):
+        return None
+    point = {q: known[q] for q in forms.q}
+    check = [complex(sp.N(g.xreplace(point).xreplace(forms.values))) for g in forms.gradient]
+    if any(abs(c) > 1e-9 * max(1.0, system.residual(u)) for c in check if c == c):
+        return None
+    return Equilibrium(point, {}, how="symbolic")
+
+
+def _matching_value(forms: StaticForms, q: sp.Symbol, solutions: list, x: float) -> sp.Expr | None:
+    """The solution equal to the number x (an angle up to whole turns), wrapped and in its plainest form."""
+    for solution in solutions:
+        if not isinstance(solution, sp.Expr):
+            continue
+        try:
+            number = complex(sp.N(solution.xreplace(forms.values)))
+        except (TypeError, ValueError):
+            continue
+        if abs(number.imag) > 1e-9 * max(1.0, abs(number.real)):
+            continue
+        diff = x - number.real
+        turns = round(diff / (2 * math.pi)) if q in forms.angle_coordinates else 0
+        if abs(diff - 2 * math.pi * turns) <= 1e-8 * (1.0 + abs(x)):
+            value = solution + 2 * sp.pi * turns if turns else solution
+            if q in forms.angle_coordinates:
+                value = su.wrap_angle(value, forms.values)
+            return value
+    return None
 
 
 def _point_numbers(system: _Numeric, eq: Equilibrium) -> Any | None:
@@ -494,9 +568,6 @@ def _start_or_numeric_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
         lam_solution = _multipliers_at(ctx, point)
         if lam_solution is not None and _residual_zero(ctx, {**point, **lam_solution}):
             return Equilibrium(point, lam_solution, how="start")
-    # 4. numbers from the start
-    if ctx.problem.fully_numeric:
-        return _numeric_equilibrium(ctx, start)
     raise VibcalcError(
         "could not find an equilibrium symbolically",
         hint="give the parameters values (in the file or with --set) so it can be found "
@@ -642,35 +713,6 @@ def _from_solutions(ctx: _Context, solutions: list, start: dict) -> list[Equilib
         seen.add(key)
         out.append(Equilibrium(point, lam, how="symbolic"))
     return out
-
-
-def _numeric_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
-    import numpy as np
-    from scipy.optimize import root
-
-    forms = ctx.forms
-    unknowns = list(forms.q) + list(forms.lam)
-    equations = [e.xreplace(forms.values) for e in list(forms.gradient) + list(forms.constraint_functions)]
-    f = sp.lambdify([unknowns], equations, modules="numpy")
-    jac = sp.lambdify([unknowns], sp.Matrix(equations).jacobian(unknowns), modules="numpy")
-    x0 = [float(start[q].xreplace(forms.values)) for q in forms.q] + [0.0] * len(forms.lam)
-    result = root(
-        lambda x: np.asarray(f(x), dtype=float),
-        x0,
-        jac=lambda x: np.asarray(jac(x), dtype=float),
-        method="hybr",
-        tol=1e-12,
-    )
-    residual = np.max(np.abs(np.asarray(f(result.x), dtype=float))) if len(x0) else 0.0
-    if not result.success and residual > 1e-8:
-        raise VibcalcError(
-            "no equilibrium was found near the starting point",
-            hint="give a better start with 'about' (or --about), or check the forces",
-            source=ctx.problem.source,
-        )
-    values = {q: sp.Float(x, 15) for q, x in zip(forms.q, result.x)}
-    lam = {l_: sp.Float(x, 15) for l_, x in zip(forms.lam, result.x[len(forms.q) :])}
-    return Equilibrium(values, lam, how="numeric")
 
 
 # ---- stability and the choice ------------------------------------------------------------------
