@@ -211,3 +211,44 @@ def test_a_spent_run_budget_is_an_error_for_people():
 
     with pytest.raises(VibcalcError, match="time budget of 0 s"):
         report.frequencies(load(PROBLEMS_DIR / "pulley.txt"), timeout=0)
+
+
+def test_equilibria_analysed_first_singular_marked_and_conditions():
+    """Issue 9 item 6, spring pendulum in (r, theta), by hand: M = diag(m, m r^2) is singular at r = 0;
+    at theta = pi, K = diag(k, -m g (l0 - m g/k)) is positive exactly when m g > k l0."""
+    import sympy as sp
+
+    from vibcalc.analysis import Analysis
+    from vibcalc.mechanics import Mechanics
+
+    text = (
+        "coordinates: r, theta\nparameters: m, k, l0, g\n"
+        "point P = (r*sin(theta), -r*cos(theta))\nmass m at P\nspring k stretch r - l0\ngravity g\n"
+    )
+    analysis = Analysis(Mechanics(load(text)))
+    found = analysis.equilibria
+    assert found[0].chosen and found[0].stability == "stable"
+    singular = [e for e in found if e.values[sp.Symbol("r", real=True)] == 0]
+    assert singular and all(e.stability == "singular" for e in singular)
+    (upright,) = [e for e in found if e.values[sp.Symbol("theta", real=True)] == sp.pi]
+    assert upright.stability == "conditional"
+    names = {str(s): s for s in upright.condition.free_symbols}
+    for m, k, l0, g, stable in [(1, 100, 0.05, 9.81, True), (1, 100, 0.2, 9.81, False)]:
+        point = {names["m"]: m, names["k"]: k, names["l0"]: l0, names["g"]: g}
+        assert bool(upright.condition.xreplace(point)) is (m * g > k * l0) is stable
+
+
+def test_stability_condition_on_a_turning_rod():
+    """A bead on a spring along a rod turning at Omega: V_eff = k x^2/2 - m Omega^2 x^2/2, stable iff k > m Omega^2."""
+    from vibcalc.analysis import Analysis
+    from vibcalc.mechanics import Mechanics
+
+    text = (
+        "coordinates: x\nparameters: m, k, Omega\n"
+        "point P = (x*cos(Omega*t), x*sin(Omega*t))\nmass m at P\nspring k stretch x\n"
+    )
+    (eq,) = Analysis(Mechanics(load(text))).equilibria
+    assert eq.stability == "conditional"
+    names = {str(s): s for s in eq.condition.free_symbols}
+    assert bool(eq.condition.xreplace({names["m"]: 1, names["k"]: 5, names["Omega"]: 2})) is True
+    assert bool(eq.condition.xreplace({names["m"]: 1, names["k"]: 3, names["Omega"]: 2})) is False

@@ -150,8 +150,16 @@ def equilibrium_steps(forms: StaticForms, search: EquilibriumSearch, tidy_with: 
         )
     ]
     formulas = [[sp.Eq(q, v) for q, v in eq.values.items()] for eq in search.equilibria]
+
+    def stability(eq: Any) -> str:
+        if eq.stability == "conditional" and eq.condition is not None:
+            return f"stable if {sp.sstr(eq.condition)}"
+        if eq.stability == "singular":
+            return "at a coordinate singularity (the mass matrix is singular there)"
+        return eq.stability
+
     explanation = "; ".join(
-        f"{i + 1}: {eq.stability}{' (analysed)' if eq.chosen else ''}" for i, eq in enumerate(search.equilibria)
+        f"{i + 1}: {stability(eq)}{' (analysed)' if eq.chosen else ''}" for i, eq in enumerate(search.equilibria)
     )
     steps.append(Step("Equilibria", formulas, explanation, "equilibrium"))
     if search.deflections:

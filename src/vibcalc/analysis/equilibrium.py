@@ -42,10 +42,11 @@ class Equilibrium:
 
     values: dict  # static coordinate symbol -> expression
     multipliers: dict = field(default_factory=dict)
-    stability: str = "unknown"  # stable, unstable, neutral, unknown
+    stability: str = "unknown"  # stable, unstable, neutral, conditional, singular, unknown
     numeric: dict | None = None  # name -> float, when parameter values are known
     chosen: bool = False
     how: str = ""  # symbolic, numeric, linear, start
+    condition: Any = None  # when "conditional": the parameters' condition for stability (a sympy relation)
 
     def named(self) -> dict:
         """The coordinate values by name."""
@@ -108,7 +109,11 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
     scale = max([1.0] + [float(max(abs(x) for x in lam)) for lam in spectra if lam is not None and len(lam)])
     classified = [_classify(ctx, eq, at, lam, scale) for eq, at, lam in zip(found, matrices, spectra)]
     chosen, none_stable = _choose(ctx, classified)
-    equilibria = tuple(replace(eq, chosen=True) if i == chosen else eq for i, eq in enumerate(classified))
+    # the analysed equilibrium first, the others in the order found
+    order = [chosen] + [i for i in range(len(classified)) if i != chosen]
+    equilibria = tuple(replace(classified[i], chosen=True) if i == chosen else classified[i] for i in order)
+    matrices = [matrices[i] for i in order]
+    chosen = 0
     return EquilibriumSearch(
         equilibria,
         matrices[chosen],
@@ -742,6 +747,9 @@ def _eigenvalues(ctx: _Context, at: PointMatrices) -> Any:
 def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices, lam: Any, scale: float) -> Equilibrium:
     values = ctx.forms.values
     K = at.project(at.stiffness)
+    M = at.project(at.mass)
+    if _singular_mass(ctx, M):
+        return replace(eq, stability="singular", numeric=_numbers(eq, values))
     if lam is not None:
         import numpy as np
 
@@ -779,15 +787,69 @@ def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices, lam: Any, scale
                 return True
         return False
 
+    condition = None
     if all(s is True for s in signs):
         stability = "stable"
     elif minors and ((last := last_simplified()) is not None and last.is_negative or negative_diagonal()):
         stability = "unstable"
     elif minors and last is not None and last == 0:
         stability = "neutral"
+    elif M.is_diagonal() and all(m_.is_nonnegative for m_ in M.diagonal()) and None not in minors:
+        # Sylvester: stable exactly when every leading minor of K is positive
+        condition = _positive(ctx, [mi for mi, sign in zip(minors, signs) if sign is not True])
+        stability = "conditional" if condition is not None else "unknown"
     else:
         stability = "unknown"
-    return replace(eq, stability=stability)
+    return replace(eq, stability=stability, condition=condition)
+
+
+def _positive(ctx: _Context, exprs: list) -> Any:
+    """``e > 0`` for each expression, written as a textbook does (k > m Ω², not k − m Ω² > 0)."""
+    relations = []
+    for e in exprs:
+        e, ok = ctx.simplify(sp.factor(e))
+        if not ok:
+            return None
+        # drop factors known positive (m, R², ...)
+        kept = [f for f in sp.Mul.make_args(e) if not f.is_positive]
+        e = sp.Mul(*kept)
+        if e.is_number:
+            return None
+        e = sp.expand(e)
+        terms = sp.Add.make_args(e)
+        positive = sp.Add(*[t for t in terms if not t.could_extract_minus_sign()])
+        negative = sp.Add(*[-t for t in terms if t.could_extract_minus_sign()])
+        relations.append(sp.StrictGreaterThan(positive, negative, evaluate=False))
+    if not relations:
+        return None
+    return relations[0] if len(relations) == 1 else sp.And(*relations, evaluate=False)
+
+
+def _numbers(eq: Equilibrium, values: dict) -> dict:
+    return {str(q): float(v.xreplace(values)) for q, v in eq.values.items() if not v.xreplace(values).free_symbols}
+
+
+def _singular_mass(ctx: _Context, M: sp.Matrix) -> bool:
+    """Whether M is singular at the equilibrium (a coordinate singularity: r = 0 of polar coordinates)."""
+    if M.shape[0] == 0:
+        return False
+    values = ctx.forms.values
+    numeric = M.xreplace(values)
+    if not numeric.free_symbols:
+        import numpy as np
+
+        Mn = su.to_numpy(M, values)
+        if not np.all(np.isfinite(Mn)):
+            return False
+        scale = float(np.max(np.abs(Mn))) if Mn.size else 0.0
+        if scale == 0.0:
+            return True
+        return bool(np.linalg.matrix_rank(Mn / scale, tol=1e-12) < Mn.shape[0])
+    det, ok = ctx.deadline.attempt(M.det, share=ctx.deadline.shares.simplify)
+    if not ok:
+        return False
+    det, ok = ctx.simplify(det)
+    return bool(ok and det == 0)
 
 
 def _choose(ctx: _Context, found: list[Equilibrium]) -> tuple[int, bool]:
@@ -799,7 +861,7 @@ def _choose(ctx: _Context, found: list[Equilibrium]) -> tuple[int, bool]:
         return min(range(len(found)), key=lambda i: su.distance(found[i].values, start, values, angles)), False
     # among equals, prefer the equilibrium whose coordinates are not negative
     ordered = sorted(range(len(found)), key=lambda i: su.negativity(found[i].values, values))
-    for preference in ("stable", "neutral", "unknown"):
+    for preference in ("stable", "conditional", "neutral", "unknown"):
         for i in ordered:
             if found[i].stability == preference:
                 return i, False
