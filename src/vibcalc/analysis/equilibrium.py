@@ -31,7 +31,7 @@ from vibcalc import model as m
 from vibcalc.analysis import support as su
 from vibcalc.analysis.forms import StaticForms, to_static
 from vibcalc.analysis.linearize import PointMatrices, matrices_at
-from vibcalc.deadline import Deadline, Outcome
+from vibcalc.deadline import TIMED_OUT, Deadline, Outcome
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
 
@@ -198,7 +198,29 @@ def _refuse_time_dependent(ctx: _Context) -> None:
 
 # ---- numbers first ---------------------------------------------------------------------------------
 
-SYMBOLIC_SHARE = 0.3  # CPU seconds the symbolic solve may add closed forms in when the numbers are known
+SYMBOLIC_SHARE = 0.3  # CPU seconds, all told, for the closed forms of equilibria found in numbers
+
+
+class _Budget:
+    """What is left of the closed forms' CPU time; every attempt within it goes through the deadline."""
+
+    def __init__(self, deadline: Deadline, seconds: float):
+        self.deadline = deadline
+        self.left = seconds
+        self.reason = ""
+
+    def attempt(self, fn: Any, *args: Any, **kwargs: Any) -> Outcome:
+        import time
+
+        if self.left <= 0.01:
+            self.reason = self.reason or TIMED_OUT
+            return Outcome(None, False, TIMED_OUT)
+        start = time.process_time()
+        outcome = self.deadline.attempt(fn, *args, share=self.left, **kwargs)
+        self.left -= time.process_time() - start
+        if not outcome.ok and not self.reason:
+            self.reason = outcome.reason
+        return outcome
 
 
 @dataclass
@@ -396,18 +418,16 @@ def _numbers_first(ctx: _Context, start: dict) -> tuple[list[Equilibrium], str]:
             source=ctx.problem.source,
         )
     found = [_snapped(ctx, system, u, start) for u in roots]
-    why = ""
+    budget = _Budget(ctx.deadline, min(SYMBOLIC_SHARE, ctx.deadline.shares.solve))
     # closed forms, one coordinate at a time, from the factors of the static equations
     for i, eq in enumerate(found):
         if eq.how == "numeric":
-            found[i] = _closed_by_factors(ctx, system, eq, roots[i]) or eq
+            found[i] = _closed_by_factors(ctx, system, eq, roots[i], budget) or eq
     inexact = [i for i, eq in enumerate(found) if eq.how == "numeric"]
     unknowns = list(forms.q) + list(forms.lam)
     if inexact and forms.symbolic and len(unknowns) <= 4:
         equations = list(forms.gradient) + list(forms.constraint_functions)
-        outcome = ctx.deadline.attempt(
-            sp.solve, equations, unknowns, dict=True, share=min(SYMBOLIC_SHARE, ctx.deadline.shares.solve)
-        )
+        outcome = budget.attempt(sp.solve, equations, unknowns, dict=True)
         if outcome.ok and outcome.value:
             symbolic = _from_solutions(ctx, outcome.value, start)
             symbolic += _half_turn_equilibria(ctx, symbolic)
@@ -415,38 +435,33 @@ def _numbers_first(ctx: _Context, start: dict) -> tuple[list[Equilibrium], str]:
                 match = _matching(system, symbolic, roots[i])
                 if match is not None:
                     found[i] = match
-        elif not outcome.ok:
-            why = outcome.reason
+    why = budget.reason if any(eq.how == "numeric" for eq in found) else ""
     del np
     return found, why
 
 
-def _closed_by_factors(ctx: _Context, system: _Numeric, eq: Equilibrium, u: Any) -> Equilibrium | None:
+def _closed_by_factors(ctx: _Context, system: _Numeric, eq: Equilibrium, u: Any, budget: _Budget) -> Equilibrium | None:
     """The numeric root in closed form, where each remaining coordinate is the root of a factor of a
     static equation in that coordinate alone (the hoop's cos θ = g/(RΩ²)); None if some is not."""
-    import time
-
     forms = ctx.forms
     if forms.lam or not forms.symbolic:
         return None
-    share = min(SYMBOLIC_SHARE, ctx.deadline.shares.solve)
-    end = time.process_time() + 2 * share  # a closed form is an addition: a small, bounded effort
     known = {q: v for q, v in eq.values.items() if not isinstance(v, sp.Float)}
     numbers = {q: float(u[i]) for i, q in enumerate(forms.q)}
     progress = True
-    while len(known) < len(forms.q) and progress and time.process_time() < end:
+    while len(known) < len(forms.q) and progress and budget.left > 0.01:
         progress = False
         for g in forms.gradient:
             expr = g.xreplace(known)
-            factored, ok = ctx.deadline.attempt(sp.factor_terms, expr, share=share)
+            factored, ok = budget.attempt(sp.factor_terms, expr)
             if not ok:
                 continue
             for factor in sp.Mul.make_args(factored):
                 unknown = (factor.free_symbols & set(forms.q)) - set(known)
-                if len(unknown) != 1 or time.process_time() >= end:
+                if len(unknown) != 1:
                     continue
                 q = unknown.pop()
-                solutions, ok = ctx.deadline.attempt(sp.solve, factor, q, share=share)
+                solutions, ok = budget.attempt(sp.solve, factor, q)
                 if not ok or not isinstance(solutions, list):
                     continue
                 value = _matching_value(forms, q, solutions, numbers[q])
