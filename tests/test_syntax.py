@@ -90,9 +90,27 @@ def test_gravity_directions():
 
 
 def test_gravity_that_cannot_act_is_reported():
-    problem = load("coordinates: x\nparameters: m, g\nmass m at x\ngravity g\n")
+    problem = load("coordinates: x, y\nparameters: m, g\nmass m at x\nmass m at (0, y)\ngravity g\n")
     assert len(problem.warnings) == 1
     assert "scalar position" in problem.warnings[0].message
+
+
+def test_gravity_that_acts_on_nothing_is_an_error():
+    with pytest.raises(VibcalcError, match="gravity acts on nothing") as info:
+        load("coordinates: x\nparameters: m, g\nmass m at x\ngravity g\n")
+    assert info.value.span.line == 4
+
+
+def test_gravity_along_the_x_axis_points_lines_down():
+    """'along x' with no coordinate x: a mass at a scalar position on a spring sags by m g/k (by hand)."""
+    from vibcalc import report
+
+    result = report.frequencies(
+        load(
+            "coordinates: u\nparameters: m = 2, k = 800, g = 9.81\nmass m at u\nspring k stretch u\ngravity g along x\n"
+        )
+    )
+    assert result.equilibrium.numeric["u"] == pytest.approx(2 * 9.81 / 800, rel=1e-12)
 
 
 def test_overrides_change_values_and_their_dependents():
