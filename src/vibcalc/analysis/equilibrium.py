@@ -278,12 +278,17 @@ def _starts(ctx: _Context, system: _Numeric, start: dict) -> list:
     n = system.n
     first = np.array([float(sp.N(start[q].xreplace(forms.values))) for q in forms.q], dtype=float)
     points = [first, np.zeros(n)]
-    for k in range(1, min(len(system.angles), 4) + 1):
-        for chosen in itertools.combinations(system.angles, k):
-            for base in (first, np.zeros(n)):
-                p = base.copy()
-                p[list(chosen)] += math.pi
-                points.append(p)
+    # half-turns of the angles: every combination for a few angles, single ones and all at once for many
+    flips = (
+        [c for k in range(1, len(system.angles) + 1) for c in itertools.combinations(system.angles, k)]
+        if len(system.angles) <= 4
+        else [(a,) for a in system.angles] + [tuple(system.angles)]
+    )
+    for chosen in flips:
+        for base in (first, np.zeros(n)):
+            p = base.copy()
+            p[list(chosen)] += math.pi
+            points.append(p)
     magnitudes = {1.0} | {abs(float(v)) for v in forms.values.values() if _is_number(v) and float(v) != 0}
     magnitudes |= {abs(x) for x in first if x != 0}
     scales = sorted(magnitudes)

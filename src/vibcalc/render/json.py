@@ -79,6 +79,8 @@ def _equilibrium(eq, values):
         "values": {name: expression(v, values) for name, v in eq.named().items()},
         "multipliers": {str(k): expression(v, values) for k, v in eq.multipliers.items()},
         "stability": eq.stability,
+        # stable exactly when this holds (stability "conditional")
+        **({"condition": expression(eq.condition)} if getattr(eq, "condition", None) is not None else {}),
         "chosen": eq.chosen,
     }
 
