@@ -379,10 +379,17 @@ def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
     isolated: list[bool] = []
 
     def add(u: Any, from_reference: bool) -> None:
-        if u is None or system.residual(u) > tolerance:
+        if u is None:
             return
         w = system.wrapped(u)
         size = 1.0 + float(np.max(np.abs(w[: system.n]))) if system.n else 1.0
+        residual = system.residual(u)
+        if residual > tolerance:
+            # stiff problems: round-off in F is of the order of |J| |u| ε, not of 1
+            with np.errstate(all="ignore"):
+                J0 = np.asarray(system.jac(u), dtype=float)
+            if not (np.all(np.isfinite(J0)) and residual <= 1e-9 * float(np.abs(J0).max()) * size):
+                return
         for r in roots:
             if float(np.max(np.abs(r[: system.n] - w[: system.n]))) <= 1e-7 * size:
                 return
