@@ -4,19 +4,24 @@ The static equations ∂V_eff/∂q = Q0 (+ Σ λ ∂g/∂q, g = 0) are solved, i
 order of preference:
 
 1. linear statics (springs and loads): one equilibrium, exactly;
-2. a few coordinates: every equilibrium with ``sympy.solve``, within the
-   deadline's ``solve`` share (plus the half-turn partners ``solve`` misses);
-3. the starting point (``about``, else all zero) if it satisfies them;
-4. numbers, from the starting point (``scipy.optimize.root``).
+2. parameters with values — numbers first: every equilibrium by multi-start
+   Newton (the ``about`` point, the reference configuration, half-turns of
+   its angles, a fixed spread scaled to the parameters, deflation), values
+   that are 0, the start or a multiple of π/2 made exact; closed forms are
+   added within one short CPU budget (factor by factor, then ``sympy.solve``)
+   and never change the set of equilibria or the numbers;
+3. symbols only: every equilibrium with ``sympy.solve`` within the deadline's
+   ``solve`` share (plus the half-turn partners ``solve`` misses), else the
+   starting point if it satisfies them.
 
-Each equilibrium is classified from the eigenvalues of M⁻¹K on the
-constraints' tangent space (numbers), or from the leading principal minors of
-K (symbols). The one analysed is the one nearest ``about`` when given, else
-the first stable one. :func:`find_equilibria` returns an
-:class:`EquilibriumSearch`.
-
-(A little over 400 lines: the four strategies and the classification share
-their small helpers and read best together.)
+Static equations that depend on time are refused. Each equilibrium is
+classified from the eigenvalues of M⁻¹K on the constraints' tangent space
+(numbers, zero judged against the stiffest equilibrium), or from the leading
+principal minors of K (symbols: stable, unstable, neutral, or stable under a
+condition on the parameters); one where M is singular is a coordinate
+singularity. The one analysed is the one nearest ``about`` when given (angles
+modulo a turn), else the first stable one, and is listed first.
+:func:`find_equilibria` returns an :class:`EquilibriumSearch`.
 """
 
 from __future__ import annotations
