@@ -94,22 +94,36 @@ def test_time_dependent_linearization_is_refused():
 
 
 def test_symbolic_budget_falls_back_to_numbers():
+    """With values, the numbers come first: no symbolic budget changes the equilibria or the numbers."""
     from dataclasses import replace
 
     from vibcalc.deadline import Deadline, Shares
 
-    deadline = Deadline(60, replace(Shares(), solve=1e-6))
-    result = report.frequencies(
-        load(
-            "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
-            "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
-        ),
-        deadline=deadline,
+    text = (
+        "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
+        "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
     )
-    assert (
-        "the symbolic search for every equilibrium ran out of time; one was found at the starting point" in result.notes
+    tiny = report.frequencies(load(text), deadline=Deadline(60, replace(Shares(), solve=1e-6, simplify=1e-6)))
+    full = report.frequencies(load(text))
+    assert tiny.modes[0].omega == pytest.approx(math.sqrt(9.81 / 2), rel=1e-12)  # sqrt(g/l), by hand
+    assert [e.numeric for e in tiny.equilibria] == [e.numeric for e in full.equilibria]
+    assert sorted(e.numeric["theta"] for e in full.equilibria) == pytest.approx([0.0, math.pi])
+
+
+def test_numbers_first_when_solve_ran_out_of_time():
+    """A spring pendulum in x, y whose solve cannot finish in a microsecond: both branches in numbers, a note."""
+    from dataclasses import replace
+
+    from vibcalc.deadline import Deadline, Shares
+
+    text = (
+        "coordinates: x, y\nparameters: m = 1, k = 100, L = 1, g = 9.81\nmass m at (x, y)\n"
+        "spring k between O and (x, y) length L\ngravity g\n"
     )
-    assert result.modes[0].omega == pytest.approx(math.sqrt(9.81 / 2))
+    result = report.frequencies(load(text), deadline=Deadline(60, replace(Shares(), solve=1e-6)))
+    # y = -(L + mg/k) hanging, y = L - mg/k upside down (x = 0 for both)
+    assert sorted(e.numeric["y"] for e in result.equilibria) == pytest.approx([-1.0981, 0.9019], rel=1e-12)
+    assert any("closed forms" in n and "ran out of time" in n for n in result.notes), result.notes
 
 
 def test_time_budget_interrupts():
@@ -156,14 +170,16 @@ def test_an_exception_inside_sympy_falls_back_to_numbers_with_a_note(monkeypatch
         raise NotImplementedError("no algorithm for this system")
 
     monkeypatch.setattr(sympy, "solve", refuses)
+    # a pendulum pushed sideways: tan θ0 = F/(m g) is no snap-to value, so the closed form needs solve
     result = report.frequencies(
         load(
-            "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
-            "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
+            "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81, F = 5\n"
+            "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\npotential -F*l*sin(theta)\n"
         )
     )
     assert any("failed (sympy raised NotImplementedError" in note for note in result.notes), result.notes
-    assert result.modes[0].omega == pytest.approx(math.sqrt(9.81 / 2))
+    # K = l sqrt((m g)^2 + F^2), M = m l^2
+    assert result.modes[0].omega == pytest.approx(math.sqrt(math.hypot(9.81, 5) / 2), rel=1e-12)
 
 
 def test_an_exception_in_the_characteristic_polynomial_leaves_numbers(monkeypatch):
@@ -204,3 +220,44 @@ def test_a_spent_run_budget_is_an_error_for_people():
 
     with pytest.raises(VibcalcError, match="time budget of 0 s"):
         report.frequencies(load(PROBLEMS_DIR / "pulley.txt"), timeout=0)
+
+
+def test_equilibria_analysed_first_singular_marked_and_conditions():
+    """Issue 9 item 6, spring pendulum in (r, theta), by hand: M = diag(m, m r^2) is singular at r = 0;
+    at theta = pi, K = diag(k, -m g (l0 - m g/k)) is positive exactly when m g > k l0."""
+    import sympy as sp
+
+    from vibcalc.analysis import Analysis
+    from vibcalc.mechanics import Mechanics
+
+    text = (
+        "coordinates: r, theta\nparameters: m, k, l0, g\n"
+        "point P = (r*sin(theta), -r*cos(theta))\nmass m at P\nspring k stretch r - l0\ngravity g\n"
+    )
+    analysis = Analysis(Mechanics(load(text)))
+    found = analysis.equilibria
+    assert found[0].chosen and found[0].stability == "stable"
+    singular = [e for e in found if e.values[sp.Symbol("r", real=True)] == 0]
+    assert singular and all(e.stability == "singular" for e in singular)
+    (upright,) = [e for e in found if e.values[sp.Symbol("theta", real=True)] == sp.pi]
+    assert upright.stability == "conditional"
+    names = {str(s): s for s in upright.condition.free_symbols}
+    for m, k, l0, g, stable in [(1, 100, 0.05, 9.81, True), (1, 100, 0.2, 9.81, False)]:
+        point = {names["m"]: m, names["k"]: k, names["l0"]: l0, names["g"]: g}
+        assert bool(upright.condition.xreplace(point)) is (m * g > k * l0) is stable
+
+
+def test_stability_condition_on_a_turning_rod():
+    """A bead on a spring along a rod turning at Omega: V_eff = k x^2/2 - m Omega^2 x^2/2, stable iff k > m Omega^2."""
+    from vibcalc.analysis import Analysis
+    from vibcalc.mechanics import Mechanics
+
+    text = (
+        "coordinates: x\nparameters: m, k, Omega\n"
+        "point P = (x*cos(Omega*t), x*sin(Omega*t))\nmass m at P\nspring k stretch x\n"
+    )
+    (eq,) = Analysis(Mechanics(load(text))).equilibria
+    assert eq.stability == "conditional"
+    names = {str(s): s for s in eq.condition.free_symbols}
+    assert bool(eq.condition.xreplace({names["m"]: 1, names["k"]: 5, names["Omega"]: 2})) is True
+    assert bool(eq.condition.xreplace({names["m"]: 1, names["k"]: 3, names["Omega"]: 2})) is False

@@ -159,8 +159,16 @@ def equilibrium_steps(forms: StaticForms, search: EquilibriumSearch, tidy_with: 
         )
     ]
     formulas = [[sp.Eq(q, v) for q, v in eq.values.items()] for eq in search.equilibria]
+
+    def stability(eq: Any) -> str:
+        if eq.stability == "conditional" and eq.condition is not None:
+            return f"stable if {sp.sstr(eq.condition)}"
+        if eq.stability == "singular":
+            return "at a coordinate singularity (the mass matrix is singular there)"
+        return eq.stability
+
     explanation = "; ".join(
-        f"{i + 1}: {eq.stability}{' (analysed)' if eq.chosen else ''}" for i, eq in enumerate(search.equilibria)
+        f"{i + 1}: {stability(eq)}{' (analysed)' if eq.chosen else ''}" for i, eq in enumerate(search.equilibria)
     )
     steps.append(Step("Equilibria", formulas, explanation, "equilibrium"))
     if search.deflections:
@@ -324,7 +332,10 @@ def notes(analysis: Analysis) -> list[str]:
         )
     if analysis.has("search"):
         search = analysis.search
-        if search.symbolic_failure:
+        if search.symbolic_failure and search.numbers_first:
+            why = "ran out of time" if search.symbolic_failure == TIMED_OUT else f"failed ({search.symbolic_failure})"
+            out.append(f"the symbolic solve for the equilibria's closed forms {why}; they are given in numbers")
+        elif search.symbolic_failure:
             how = "at the starting point" if search.equilibria[0].how == "start" else "numerically"
             if search.symbolic_failure == TIMED_OUT:
                 out.append(f"the symbolic search for every equilibrium ran out of time; one was found {how}")

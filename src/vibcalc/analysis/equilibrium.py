@@ -4,23 +4,29 @@ The static equations ∂V_eff/∂q = Q0 (+ Σ λ ∂g/∂q, g = 0) are solved, i
 order of preference:
 
 1. linear statics (springs and loads): one equilibrium, exactly;
-2. a few coordinates: every equilibrium with ``sympy.solve``, within the
-   deadline's ``solve`` share (plus the half-turn partners ``solve`` misses);
-3. the starting point (``about``, else all zero) if it satisfies them;
-4. numbers, from the starting point (``scipy.optimize.root``).
+2. parameters with values — numbers first: every equilibrium by multi-start
+   Newton (the ``about`` point, the reference configuration, half-turns of
+   its angles, a fixed spread scaled to the parameters, deflation), values
+   that are 0, the start or a multiple of π/2 made exact; closed forms are
+   added within one short CPU budget (factor by factor, then ``sympy.solve``)
+   and never change the set of equilibria or the numbers;
+3. symbols only: every equilibrium with ``sympy.solve`` within the deadline's
+   ``solve`` share (plus the half-turn partners ``solve`` misses), else the
+   starting point if it satisfies them.
 
-Each equilibrium is classified from the eigenvalues of M⁻¹K on the
-constraints' tangent space (numbers), or from the leading principal minors of
-K (symbols). The one analysed is the one nearest ``about`` when given, else
-the first stable one. :func:`find_equilibria` returns an
-:class:`EquilibriumSearch`.
-
-(A little over 400 lines: the four strategies and the classification share
-their small helpers and read best together.)
+Static equations that depend on time are refused. Each equilibrium is
+classified from the eigenvalues of M⁻¹K on the constraints' tangent space
+(numbers, zero judged against the stiffest equilibrium), or from the leading
+principal minors of K (symbols: stable, unstable, neutral, or stable under a
+condition on the parameters); one where M is singular is a coordinate
+singularity. The one analysed is the one nearest ``about`` when given (angles
+modulo a turn), else the first stable one, and is listed first.
+:func:`find_equilibria` returns an :class:`EquilibriumSearch`.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -30,7 +36,7 @@ from vibcalc import model as m
 from vibcalc.analysis import support as su
 from vibcalc.analysis.forms import StaticForms, to_static
 from vibcalc.analysis.linearize import PointMatrices, matrices_at
-from vibcalc.deadline import Deadline, Outcome
+from vibcalc.deadline import TIMED_OUT, Deadline, Outcome
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
 
@@ -41,10 +47,11 @@ class Equilibrium:
 
     values: dict  # static coordinate symbol -> expression
     multipliers: dict = field(default_factory=dict)
-    stability: str = "unknown"  # stable, unstable, neutral, unknown
+    stability: str = "unknown"  # stable, unstable, neutral, conditional, singular, unknown
     numeric: dict | None = None  # name -> float, when parameter values are known
     chosen: bool = False
     how: str = ""  # symbolic, numeric, linear, start
+    condition: Any = None  # when "conditional": the parameters' condition for stability (a sympy relation)
 
     def named(self) -> dict:
         """The coordinate values by name."""
@@ -60,6 +67,7 @@ class EquilibriumSearch:
     deflections: tuple[tuple[str, sp.Expr], ...]  # (spring, stretch at the chosen equilibrium)
     symbolic_failure: str = ""  # why the symbolic search for every equilibrium failed ("" if it did not)
     none_stable: bool = False  # no equilibrium is stable: the one analysed is not
+    numbers_first: bool = False  # every equilibrium was found in numbers; symbols only gave closed forms
 
     @property
     def chosen(self) -> Equilibrium:
@@ -98,16 +106,26 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
     merged.update(about or {})
     ctx = _Context(forms, mech, merged, deadline)
     found, failure = _search(ctx)
-    classified = []
-    matrices = []
-    for eq in found:
-        at = matrices_at(forms, eq.values, eq.multipliers, mech.reduction, mech.problem.source, deadline)
-        classified.append(_classify(ctx, eq, at))
-        matrices.append(at)
+    matrices = [
+        matrices_at(forms, eq.values, eq.multipliers, mech.reduction, mech.problem.source, deadline) for eq in found
+    ]
+    spectra = [_eigenvalues(ctx, at) for at in matrices]
+    # zero is judged against the stiffest equilibrium of the problem, not each one's own scale
+    scale = max([1.0] + [float(max(abs(x) for x in lam)) for lam in spectra if lam is not None and len(lam)])
+    classified = [_classify(ctx, eq, at, lam, scale) for eq, at, lam in zip(found, matrices, spectra)]
     chosen, none_stable = _choose(ctx, classified)
-    equilibria = tuple(replace(eq, chosen=True) if i == chosen else eq for i, eq in enumerate(classified))
+    # the analysed equilibrium first, the others in the order found
+    order = [chosen] + [i for i in range(len(classified)) if i != chosen]
+    equilibria = tuple(replace(classified[i], chosen=True) if i == chosen else classified[i] for i in order)
+    matrices = [matrices[i] for i in order]
+    chosen = 0
     return EquilibriumSearch(
-        equilibria, matrices[chosen], static_deflections(ctx, equilibria[chosen]), failure, none_stable
+        equilibria,
+        matrices[chosen],
+        static_deflections(ctx, equilibria[chosen]),
+        failure,
+        none_stable,
+        numbers_first=mech.problem.fully_numeric,
     )
 
 
@@ -137,15 +155,24 @@ def starting_point(forms: StaticForms, mech: Mechanics, about: dict) -> dict:
 # ---- the search --------------------------------------------------------------------------------
 
 
+def _has_time(expr: Any, t: sp.Symbol) -> bool:
+    return hasattr(expr, "free_symbols") and any(str(s) == str(t) for s in expr.free_symbols)
+
+
 def _search(ctx: _Context) -> tuple[list[Equilibrium], str]:
     forms = ctx.forms
+    _refuse_time_dependent(ctx)
     start = starting_point(forms, ctx.mech, ctx.about)
     unknowns = list(forms.q) + list(forms.lam)
     equations = list(forms.gradient) + list(forms.constraint_functions)
     # 1. linear statics (springs and loads): one equilibrium, solved exactly
     if not forms.lam and not any(h.free_symbols & set(forms.q) for h in forms.hessian):
         return [_linear_equilibrium(ctx, start)], ""
-    # 2. a few coordinates: all equilibria symbolically, within a time budget
+    # 2. numbers first when the parameters have values: every equilibrium, numerically;
+    #    the symbolic solve only gives closed forms to some of them
+    if ctx.problem.fully_numeric:
+        return _numbers_first(ctx, start)
+    # 3. symbols only: all equilibria symbolically, within a time budget
     why = ""
     if len(unknowns) <= 4 and forms.symbolic:
         outcome = ctx.solve(equations, unknowns)
@@ -156,6 +183,404 @@ def _search(ctx: _Context) -> tuple[list[Equilibrium], str]:
                 return result + _half_turn_equilibria(ctx, result), ""
         why = "" if ok else outcome.reason
     return [_start_or_numeric_equilibrium(ctx, start)], why
+
+
+def _refuse_time_dependent(ctx: _Context) -> None:
+    """An equilibrium that moves with time is no equilibrium: refuse, naming the line responsible."""
+    t = ctx.forms.t
+    if not any(g.has(t) for g in ctx.forms.gradient):
+        return
+    problem = ctx.problem
+    span = next((c.span for c in problem.constraints if _has_time(c.lhs, t) or _has_time(c.rhs, t)), None)
+    raise VibcalcError(
+        "the static equations depend on time: there is no equilibrium to vibrate about",
+        span,
+        hint="a constraint or a potential that moves with time forces the motion; "
+        "write the time-dependent part as a force on a coordinate (excitation)",
+        source=problem.source,
+    )
+
+
+# ---- numbers first ---------------------------------------------------------------------------------
+
+SYMBOLIC_SHARE = 0.3  # CPU seconds, all told, for the closed forms of equilibria found in numbers
+
+
+class _Budget:
+    """What is left of the closed forms' CPU time; every attempt within it goes through the deadline."""
+
+    def __init__(self, deadline: Deadline, seconds: float):
+        self.deadline = deadline
+        self.left = seconds
+        self.reason = ""
+
+    def attempt(self, fn: Any, *args: Any, **kwargs: Any) -> Outcome:
+        import time
+
+        if self.left <= 0.01:
+            self.reason = self.reason or TIMED_OUT
+            return Outcome(None, False, TIMED_OUT)
+        start = time.process_time()
+        outcome = self.deadline.attempt(fn, *args, share=self.left, **kwargs)
+        self.left -= time.process_time() - start
+        if not outcome.ok and not self.reason:
+            self.reason = outcome.reason
+        return outcome
+
+
+@dataclass
+class _Numeric:
+    """The static equations with the problem's values, as numpy functions of u = (q, λ)."""
+
+    ctx: _Context
+    f: Any
+    jac: Any
+    angles: list  # indices of the angle coordinates in u
+    n: int  # number of coordinates
+
+    def residual(self, u: Any) -> float:
+        import numpy as np
+
+        with np.errstate(all="ignore"):
+            r = np.asarray(self.f(u), dtype=float).ravel()
+        if not r.size:
+            return 0.0
+        return float(np.max(np.abs(r))) if np.all(np.isfinite(r)) else math.inf
+
+    def wrapped(self, u: Any) -> Any:
+        import numpy as np
+
+        u = np.array(u, dtype=float)
+        for i in self.angles:
+            u[i] = math.remainder(u[i], 2 * math.pi)
+            if u[i] <= -math.pi + 1e-12:
+                u[i] += 2 * math.pi
+        return u
+
+
+def _numeric_system(ctx: _Context) -> _Numeric:
+    forms = ctx.forms
+    unknowns = list(forms.q) + list(forms.lam)
+    # the generated code sees only internal names: a coordinate named 'arctan' must not shadow numpy's
+    internal = [sp.Dummy(f"u{i}") for i in range(len(unknowns))]
+    renamed = dict(zip(unknowns, internal))
+    equations = [
+        e.xreplace(forms.values).xreplace(renamed) for e in list(forms.gradient) + list(forms.constraint_functions)
+    ]
+    f = sp.lambdify([internal], equations, modules=su.NUMERIC_MODULES)
+    jac = sp.lambdify([internal], sp.Matrix(equations).jacobian(internal), modules=su.NUMERIC_MODULES)
+    angles = [i for i, q in enumerate(forms.q) if q in forms.angle_coordinates]
+    return _Numeric(ctx, f, jac, angles, len(forms.q))
+
+
+def _starts(ctx: _Context, system: _Numeric, start: dict) -> list:
+    """The starting points: the reference one, half-turns of its angles, zero, and a spread scaled to the problem."""
+    import itertools
+
+    import numpy as np
+
+    forms = ctx.forms
+    n = system.n
+    first = np.array([float(sp.N(start[q].xreplace(forms.values))) for q in forms.q], dtype=float)
+    points = [first, np.zeros(n)]
+    # half-turns of the angles: every combination for a few angles, single ones and all at once for many
+    flips = (
+        [c for k in range(1, len(system.angles) + 1) for c in itertools.combinations(system.angles, k)]
+        if len(system.angles) <= 4
+        else [(a,) for a in system.angles] + [tuple(system.angles)]
+    )
+    for chosen in flips:
+        for base in (first, np.zeros(n)):
+            p = base.copy()
+            p[list(chosen)] += math.pi
+            points.append(p)
+    magnitudes = {1.0} | {abs(float(v)) for v in forms.values.values() if _is_number(v) and float(v) != 0}
+    magnitudes |= {abs(x) for x in first if x != 0}
+    scales = sorted(magnitudes)
+    rng = np.random.default_rng(20260)  # fixed: the same starts on every run
+    for scale in scales[:8]:
+        for _ in range(6):
+            p = rng.uniform(-scale, scale, n)
+            for i in system.angles:
+                p[i] = rng.uniform(-math.pi, math.pi)
+            points.append(first + p if scale == 1.0 else p)
+    return points
+
+
+def _is_number(v: Any) -> bool:
+    try:
+        float(v)
+    except (TypeError, ValueError):
+        return False
+    return math.isfinite(float(v))
+
+
+def _initial_multipliers(system: _Numeric, q0: Any, m: int) -> Any:
+    """λ minimising the static residual at q0 (the equations are linear in λ)."""
+    import numpy as np
+
+    u = np.concatenate([q0, np.zeros(m)])
+    if not m:
+        return u
+    with np.errstate(all="ignore"):
+        r = np.asarray(system.f(u), dtype=float).ravel()[: system.n]
+        J = np.asarray(system.jac(u), dtype=float)[: system.n, system.n :]
+    if np.all(np.isfinite(r)) and np.all(np.isfinite(J)):
+        u[system.n :] = np.linalg.lstsq(J, -r, rcond=None)[0]
+    return u
+
+
+def _solve_from(system: _Numeric, u0: Any, found: list) -> Any | None:
+    """Newton (scipy's hybrid method) from u0, deflated away from the roots already found."""
+    import numpy as np
+    from scipy.optimize import root
+
+    def f(u: Any) -> Any:
+        with np.errstate(all="ignore"):
+            r = np.asarray(system.f(u), dtype=float).ravel()
+        for known in found:
+            r = r * (1.0 / float(np.sum((system.wrapped(u) - known) ** 2) + 1e-300) + 1.0)
+        return r
+
+    try:
+        with np.errstate(all="ignore"):
+            if found:
+                result = root(f, u0, method="hybr", tol=1e-13)
+            else:
+                result = root(f, u0, jac=lambda u: np.asarray(system.jac(u), dtype=float), method="hybr", tol=1e-13)
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+        return None
+    u = result.x
+    if not np.all(np.isfinite(u)):
+        return None
+    # polish without deflation
+    try:
+        with np.errstate(all="ignore"):
+            polished = root(
+                lambda x: np.asarray(system.f(x), dtype=float).ravel(),
+                u,
+                jac=lambda x: np.asarray(system.jac(x), dtype=float),
+                method="hybr",
+                tol=1e-14,
+            )
+        if np.all(np.isfinite(polished.x)) and system.residual(polished.x) <= system.residual(u):
+            u = polished.x
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+        pass
+    return u
+
+
+def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
+    """Every equilibrium the starts reach, wrapped, without repeats (a continuum only where it meets the start)."""
+    import numpy as np
+
+    m = len(ctx.forms.lam)
+    starts = _starts(ctx, system, start)
+    scale = max(
+        [1.0] + [r for p in starts[:2] if math.isfinite(r := system.residual(_initial_multipliers(system, p, m)))]
+    )
+    tolerance = 1e-9 * scale
+    roots: list = []
+    isolated: list[bool] = []
+
+    def add(u: Any, from_reference: bool) -> None:
+        if u is None:
+            return
+        w = system.wrapped(u)
+        size = 1.0 + float(np.max(np.abs(w[: system.n]))) if system.n else 1.0
+        residual = system.residual(u)
+        if residual > tolerance:
+            # stiff problems: round-off in F is of the order of |J| |u| ε, not of 1
+            with np.errstate(all="ignore"):
+                J0 = np.asarray(system.jac(u), dtype=float)
+            if not (np.all(np.isfinite(J0)) and residual <= 1e-9 * float(np.abs(J0).max()) * size):
+                return
+        for r in roots:
+            if float(np.max(np.abs(r[: system.n] - w[: system.n]))) <= 1e-7 * size:
+                return
+        with np.errstate(all="ignore"):
+            J = np.asarray(system.jac(w), dtype=float)
+        single = bool(np.all(np.isfinite(J))) and np.linalg.matrix_rank(J, tol=1e-9 * max(1.0, np.abs(J).max())) == len(
+            w
+        )
+        if not single and not from_reference:
+            return  # a point of a continuum of equilibria: only the one nearest the start is kept
+        roots.append(w)
+        isolated.append(single)
+
+    for i, p in enumerate(starts):
+        u0 = _initial_multipliers(system, p, m)
+        add(u0 if system.residual(u0) <= tolerance else _solve_from(system, u0, []), i == 0)
+    # deflation from the reference start: roots the plain starts did not reach
+    first = _initial_multipliers(system, starts[0], m)
+    for _ in range(4):
+        before = len(roots)
+        add(_solve_from(system, first, [r for r in roots]), False)
+        if len(roots) == before:
+            break
+    return roots
+
+
+def _numbers_first(ctx: _Context, start: dict) -> tuple[list[Equilibrium], str]:
+    """Every equilibrium found numerically; closed forms attached where a short symbolic solve gives them."""
+    import numpy as np
+
+    forms = ctx.forms
+    system = _numeric_system(ctx)
+    roots = _numeric_roots(ctx, system, start)
+    if not roots:
+        raise VibcalcError(
+            "no equilibrium was found",
+            hint="give a better start with 'about' (or --about), or check the forces",
+            source=ctx.problem.source,
+        )
+    found = [_snapped(ctx, system, u, start) for u in roots]
+    budget = _Budget(ctx.deadline, min(SYMBOLIC_SHARE, ctx.deadline.shares.solve))
+    # closed forms, one coordinate at a time, from the factors of the static equations
+    for i, eq in enumerate(found):
+        if eq.how == "numeric":
+            found[i] = _closed_by_factors(ctx, system, eq, roots[i], budget) or eq
+    inexact = [i for i, eq in enumerate(found) if eq.how == "numeric"]
+    unknowns = list(forms.q) + list(forms.lam)
+    if inexact and forms.symbolic and len(unknowns) <= 4:
+        equations = list(forms.gradient) + list(forms.constraint_functions)
+        outcome = budget.attempt(sp.solve, equations, unknowns, dict=True)
+        if outcome.ok and outcome.value:
+            symbolic = _from_solutions(ctx, outcome.value, start)
+            symbolic += _half_turn_equilibria(ctx, symbolic)
+            for i in inexact:
+                match = _matching(system, symbolic, roots[i])
+                if match is not None:
+                    found[i] = match
+    why = budget.reason if any(eq.how == "numeric" for eq in found) else ""
+    del np
+    return found, why
+
+
+def _closed_by_factors(ctx: _Context, system: _Numeric, eq: Equilibrium, u: Any, budget: _Budget) -> Equilibrium | None:
+    """The numeric root in closed form, where each remaining coordinate is the root of a factor of a
+    static equation in that coordinate alone (the hoop's cos θ = g/(RΩ²)); None if some is not."""
+    forms = ctx.forms
+    if forms.lam or not forms.symbolic:
+        return None
+    known = {q: v for q, v in eq.values.items() if not isinstance(v, sp.Float)}
+    numbers = {q: float(u[i]) for i, q in enumerate(forms.q)}
+    progress = True
+    while len(known) < len(forms.q) and progress and budget.left > 0.01:
+        progress = False
+        for g in forms.gradient:
+            expr = g.xreplace(known)
+            factored, ok = budget.attempt(sp.factor_terms, expr)
+            if not ok:
+                continue
+            for factor in sp.Mul.make_args(factored):
+                unknown = (factor.free_symbols & set(forms.q)) - set(known)
+                if len(unknown) != 1:
+                    continue
+                q = unknown.pop()
+                solutions, ok = budget.attempt(sp.solve, factor, q)
+                if not ok or not isinstance(solutions, list):
+                    continue
+                value = _matching_value(forms, q, solutions, numbers[q])
+                if value is not None:
+                    known[q] = value
+                    progress = True
+                    break
+            if progress:
+                break
+    if len(known) < len(forms.q):
+        return None
+    point = {q: known[q] for q in forms.q}
+    check = [complex(sp.N(g.xreplace(point).xreplace(forms.values))) for g in forms.gradient]
+    if any(abs(c) > 1e-9 * max(1.0, system.residual(u)) for c in check if c == c):
+        return None
+    return Equilibrium(point, {}, how="symbolic")
+
+
+def _matching_value(forms: StaticForms, q: sp.Symbol, solutions: list, x: float) -> sp.Expr | None:
+    """The solution equal to the number x (an angle up to whole turns), wrapped and in its plainest form."""
+    for solution in solutions:
+        if not isinstance(solution, sp.Expr):
+            continue
+        try:
+            number = complex(sp.N(solution.xreplace(forms.values)))
+        except (TypeError, ValueError):
+            continue
+        if abs(number.imag) > 1e-9 * max(1.0, abs(number.real)):
+            continue
+        diff = x - number.real
+        turns = round(diff / (2 * math.pi)) if q in forms.angle_coordinates else 0
+        if abs(diff - 2 * math.pi * turns) <= 1e-8 * (1.0 + abs(x)):
+            value = solution + 2 * sp.pi * turns if turns else solution
+            if q in forms.angle_coordinates:
+                value = su.wrap_angle(value, forms.values)
+            return value
+    return None
+
+
+def _point_numbers(system: _Numeric, eq: Equilibrium) -> Any | None:
+    import numpy as np
+
+    forms = system.ctx.forms
+    try:
+        u = [complex(sp.N(eq.values[q].xreplace(forms.values))) for q in forms.q]
+    except (TypeError, ValueError):
+        return None
+    if any(abs(x.imag) > 1e-9 * max(1.0, abs(x.real)) for x in u):
+        return None
+    return system.wrapped(np.array([x.real for x in u]))[: system.n]
+
+
+def _matching(system: _Numeric, symbolic: list[Equilibrium], u: Any) -> Equilibrium | None:
+    import numpy as np
+
+    target = u[: system.n]
+    size = 1.0 + float(np.max(np.abs(target))) if system.n else 1.0
+    for eq in symbolic:
+        p = _point_numbers(system, eq)
+        if p is not None and float(np.max(np.abs(p - target))) <= 1e-7 * size:
+            return eq
+    return None
+
+
+def _snapped(ctx: _Context, system: _Numeric, u: Any, start: dict) -> Equilibrium:
+    """The numeric root, with coordinates that are 0, the start's value or a multiple of π/2 made exact."""
+    import numpy as np
+
+    forms = ctx.forms
+    values: dict = {}
+    exact = True
+    for i, q in enumerate(forms.q):
+        x = float(u[i])
+        candidates = [sp.Integer(0)]
+        wrapped_start = start[q]
+        if q in forms.angle_coordinates and not wrapped_start.free_symbols:
+            wrapped_start = su.wrap_angle(wrapped_start, forms.values)
+        if not wrapped_start.xreplace(forms.values).free_symbols:
+            candidates.append(wrapped_start)
+        if q in forms.angle_coordinates:
+            candidates += [sp.pi, sp.pi / 2, -sp.pi / 2]
+        for c in candidates:
+            cx = float(sp.N(c.xreplace(forms.values)))
+            if abs(cx - x) <= 1e-9 * (1.0 + abs(x)):
+                values[q] = c
+                break
+        else:
+            values[q] = sp.Float(x, 15)
+            exact = False
+    u_exact = np.array(u, dtype=float)
+    for i, q in enumerate(forms.q):
+        u_exact[i] = float(sp.N(values[q].xreplace(forms.values)))
+    if not exact:
+        lam = {l_: sp.Float(float(x), 15) for l_, x in zip(forms.lam, u[system.n :])}
+        return Equilibrium(values, lam, how="numeric")
+    if forms.lam:
+        multipliers = _multipliers_at(ctx, values)
+        if multipliers is None:
+            lam = {l_: sp.Float(float(x), 15) for l_, x in zip(forms.lam, u[system.n :])}
+            return Equilibrium(values, lam, how="numeric")
+        return Equilibrium(values, multipliers, how="start")
+    return Equilibrium(values, {}, how="start")
 
 
 def _residual_zero(ctx: _Context, point: dict) -> bool:
@@ -180,9 +605,6 @@ def _start_or_numeric_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
         lam_solution = _multipliers_at(ctx, point)
         if lam_solution is not None and _residual_zero(ctx, {**point, **lam_solution}):
             return Equilibrium(point, lam_solution, how="start")
-    # 4. numbers from the start
-    if ctx.problem.fully_numeric:
-        return _numeric_equilibrium(ctx, start)
     raise VibcalcError(
         "could not find an equilibrium symbolically",
         hint="give the parameters values (in the file or with --set) so it can be found "
@@ -330,57 +752,46 @@ def _from_solutions(ctx: _Context, solutions: list, start: dict) -> list[Equilib
     return out
 
 
-def _numeric_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
-    import numpy as np
-    from scipy.optimize import root
-
-    forms = ctx.forms
-    unknowns = list(forms.q) + list(forms.lam)
-    equations = [e.xreplace(forms.values) for e in list(forms.gradient) + list(forms.constraint_functions)]
-    f = sp.lambdify([unknowns], equations, modules=su.NUMERIC_MODULES)
-    jac = sp.lambdify([unknowns], sp.Matrix(equations).jacobian(unknowns), modules=su.NUMERIC_MODULES)
-    x0 = [float(start[q].xreplace(forms.values)) for q in forms.q] + [0.0] * len(forms.lam)
-    result = root(
-        lambda x: np.asarray(f(x), dtype=float),
-        x0,
-        jac=lambda x: np.asarray(jac(x), dtype=float),
-        method="hybr",
-        tol=1e-12,
-    )
-    residual = np.max(np.abs(np.asarray(f(result.x), dtype=float))) if len(x0) else 0.0
-    if not result.success and residual > 1e-8:
-        raise VibcalcError(
-            "no equilibrium was found near the starting point",
-            hint="give a better start with 'about' (or --about), or check the forces",
-            source=ctx.problem.source,
-        )
-    values = {q: sp.Float(x, 15) for q, x in zip(forms.q, result.x)}
-    lam = {l_: sp.Float(x, 15) for l_, x in zip(forms.lam, result.x[len(forms.q) :])}
-    return Equilibrium(values, lam, how="numeric")
-
-
 # ---- stability and the choice ------------------------------------------------------------------
 
 
-def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices) -> Equilibrium:
+def _eigenvalues(ctx: _Context, at: PointMatrices) -> Any:
+    """The real parts of the eigenvalues of M⁻¹K on the tangent space, in numbers (None with free symbols)."""
     values = ctx.forms.values
     K = at.project(at.stiffness)
     M = at.project(at.mass)
-    if not (K.xreplace(values).free_symbols | M.xreplace(values).free_symbols):
+    if K.xreplace(values).free_symbols | M.xreplace(values).free_symbols:
+        return None
+    import numpy as np
+
+    Kn = su.to_numpy(K, values)
+    Mn = su.to_numpy(M, values)
+    if not len(Kn):
+        return np.array([])
+    if not (np.all(np.isfinite(Kn)) and np.all(np.isfinite(Mn))):
+        return None
+    try:
+        if np.linalg.cond(Mn) > 1e12:  # a massless coordinate: V alone decides (analysis.condense)
+            raise np.linalg.LinAlgError
+        return np.linalg.eigvals(np.linalg.solve(Mn, Kn)).real
+    except np.linalg.LinAlgError:
+        return np.linalg.eigvalsh((Kn + Kn.T) / 2)
+
+
+def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices, lam: Any, scale: float) -> Equilibrium:
+    values = ctx.forms.values
+    K = at.project(at.stiffness)
+    M = at.project(at.mass)
+    if _singular_mass(ctx, M):
+        return replace(eq, stability="singular", numeric=_numbers(eq, values))
+    if lam is not None:
         import numpy as np
 
-        Kn = su.to_numpy(K, values)
-        Mn = su.to_numpy(M, values)
-        try:
-            if len(Mn) and np.linalg.cond(Mn) > 1e12:  # a massless coordinate: V alone decides (analysis.condense)
-                raise np.linalg.LinAlgError
-            lam = np.linalg.eigvals(np.linalg.solve(Mn, Kn)).real if len(Kn) else np.array([])
-        except np.linalg.LinAlgError:
-            lam = np.linalg.eigvalsh(Kn) if len(Kn) else np.array([])
-        scale = max(1.0, float(np.max(np.abs(lam)))) if len(lam) else 1.0
-        if np.any(lam < -1e-9 * scale):
+        # a root found by numbers is accurate to ~√ε where it is degenerate: zero is wider there
+        zero = (1e-6 if eq.how == "numeric" else 1e-9) * scale
+        if np.any(lam < -zero):
             stability = "unstable"
-        elif np.any(np.abs(lam) <= 1e-9 * scale):
+        elif np.any(np.abs(lam) <= zero):
             stability = "neutral"
         else:
             stability = "stable"
@@ -410,15 +821,69 @@ def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices) -> Equilibrium:
                 return True
         return False
 
+    condition = None
     if all(s is True for s in signs):
         stability = "stable"
     elif minors and ((last := last_simplified()) is not None and last.is_negative or negative_diagonal()):
         stability = "unstable"
     elif minors and last is not None and last == 0:
         stability = "neutral"
+    elif M.is_diagonal() and all(m_.is_nonnegative for m_ in M.diagonal()) and None not in minors:
+        # Sylvester: stable exactly when every leading minor of K is positive
+        condition = _positive(ctx, [mi for mi, sign in zip(minors, signs) if sign is not True])
+        stability = "conditional" if condition is not None else "unknown"
     else:
         stability = "unknown"
-    return replace(eq, stability=stability)
+    return replace(eq, stability=stability, condition=condition)
+
+
+def _positive(ctx: _Context, exprs: list) -> Any:
+    """``e > 0`` for each expression, written as a textbook does (k > m Ω², not k − m Ω² > 0)."""
+    relations = []
+    for e in exprs:
+        e, ok = ctx.simplify(sp.factor(e))
+        if not ok:
+            return None
+        # drop factors known positive (m, R², ...)
+        kept = [f for f in sp.Mul.make_args(e) if not f.is_positive]
+        e = sp.Mul(*kept)
+        if e.is_number:
+            return None
+        e = sp.expand(e)
+        terms = sp.Add.make_args(e)
+        positive = sp.Add(*[t for t in terms if not t.could_extract_minus_sign()])
+        negative = sp.Add(*[-t for t in terms if t.could_extract_minus_sign()])
+        relations.append(sp.StrictGreaterThan(positive, negative, evaluate=False))
+    if not relations:
+        return None
+    return relations[0] if len(relations) == 1 else sp.And(*relations, evaluate=False)
+
+
+def _numbers(eq: Equilibrium, values: dict) -> dict:
+    return {str(q): float(v.xreplace(values)) for q, v in eq.values.items() if not v.xreplace(values).free_symbols}
+
+
+def _singular_mass(ctx: _Context, M: sp.Matrix) -> bool:
+    """Whether M is singular at the equilibrium (a coordinate singularity: r = 0 of polar coordinates)."""
+    if M.shape[0] == 0:
+        return False
+    values = ctx.forms.values
+    numeric = M.xreplace(values)
+    if not numeric.free_symbols:
+        import numpy as np
+
+        Mn = su.to_numpy(M, values)
+        if not np.all(np.isfinite(Mn)):
+            return False
+        scale = float(np.max(np.abs(Mn))) if Mn.size else 0.0
+        if scale == 0.0:
+            return True
+        return bool(np.linalg.matrix_rank(Mn / scale, tol=1e-12) < Mn.shape[0])
+    det, ok = ctx.deadline.attempt(M.det, share=ctx.deadline.shares.simplify)
+    if not ok:
+        return False
+    det, ok = ctx.simplify(det)
+    return bool(ok and det == 0)
 
 
 def _choose(ctx: _Context, found: list[Equilibrium]) -> tuple[int, bool]:
@@ -426,10 +891,11 @@ def _choose(ctx: _Context, found: list[Equilibrium]) -> tuple[int, bool]:
     values = ctx.forms.values
     if ctx.about and len(found) > 1:
         start = starting_point(ctx.forms, ctx.mech, ctx.about)
-        return min(range(len(found)), key=lambda i: su.distance(found[i].values, start, values)), False
+        angles = set(ctx.forms.angle_coordinates)
+        return min(range(len(found)), key=lambda i: su.distance(found[i].values, start, values, angles)), False
     # among equals, prefer the equilibrium whose coordinates are not negative
     ordered = sorted(range(len(found)), key=lambda i: su.negativity(found[i].values, values))
-    for preference in ("stable", "neutral", "unknown"):
+    for preference in ("stable", "conditional", "neutral", "unknown"):
         for i in ordered:
             if found[i].stability == preference:
                 return i, False

@@ -106,8 +106,8 @@ class Mechanics:
 
     def reference(self, expr):
         """``expr`` in the reference configuration: every coordinate 0, t = 0."""
-        zero = {c.symbol: 0 for c in self.problem.coordinates}
-        return expr.xreplace(zero).xreplace({self.t: 0})
+        zero = {c.symbol: sp.Integer(0) for c in self.problem.coordinates}  # x(t) -> 0 stays a sympy 0
+        return expr.xreplace(zero).xreplace({self.t: sp.Integer(0)})
 
     # ---- elements to energies ---------------------------------------------
     @cached_property
@@ -119,7 +119,7 @@ class Mechanics:
     def down(self, dimension: int):
         """The unit vector of gravity in ``dimension`` dimensions (None along a line)."""
         g = self.gravity
-        if g is None or g.line_axis is not None:
+        if g is None or (g.line_axis is not None and g.direction is None):
             return None
         if g.direction is not None:
             comps = g.direction.components
@@ -268,12 +268,9 @@ class Mechanics:
     @cached_property
     def multipliers(self) -> list:
         """λ(t), one per implicit constraint."""
-        n = len(self.reduction.implicit)
-        if n == 0:
-            return []
-        if n == 1:
-            return [sp.Function("lambda")(self.t)]
-        return [sp.Function(f"lambda{j + 1}")(self.t) for j in range(n)]
+        from vibcalc.mechanics.constraints import multiplier_functions
+
+        return multiplier_functions(self.problem, self.t, len(self.reduction.implicit))
 
     @cached_property
     def energies(self) -> Energies:
