@@ -104,8 +104,25 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
     """
     merged = dict(mech.problem.about)
     merged.update(about or {})
-    ctx = _Context(forms, mech, merged, deadline)
+    t = forms.t
+    timed = any(_has_time(g, t) for g in (*forms.gradient, *forms.constraint_functions))
+    if timed:  # search at t = 0, then keep the rest positions that stay put at every t (Mathieu, Kapitza)
+        at_zero = {s_: sp.Integer(0) for s_ in _time_symbols(forms, t)}
+        search_forms = replace(
+            forms,
+            gradient=tuple(g.xreplace(at_zero) for g in forms.gradient),
+            constraint_functions=tuple(c.xreplace(at_zero) for c in forms.constraint_functions),
+            hessian=forms.hessian.xreplace(at_zero),
+        )
+        ctx = _Context(search_forms, mech, merged, deadline)
+    else:
+        ctx = _Context(forms, mech, merged, deadline)
     found, failure = _search(ctx)
+    if timed:
+        found = [eq for eq in found if _rests_at_every_time(forms, eq, t, deadline)]
+        if not found:
+            _refuse_time_dependent(_Context(forms, mech, merged, deadline))
+        ctx = _Context(forms, mech, merged, deadline)
     matrices = [
         matrices_at(forms, eq.values, eq.multipliers, mech.reduction, mech.problem.source, deadline) for eq in found
     ]
@@ -183,6 +200,32 @@ def _search(ctx: _Context) -> tuple[list[Equilibrium], str]:
                 return result + _half_turn_equilibria(ctx, result), ""
         why = "" if ok else outcome.reason
     return [_start_or_numeric_equilibrium(ctx, start)], why
+
+
+def _time_symbols(forms: StaticForms, t: sp.Symbol) -> set:
+    """The symbols that are time in the static forms (t itself, or a copy with its name)."""
+    parts = (*forms.gradient, *forms.constraint_functions)
+    return {s_ for e in parts if hasattr(e, "free_symbols") for s_ in e.free_symbols if str(s_) == str(t)}
+
+
+def _rests_at_every_time(forms: StaticForms, eq: Equilibrium, t: sp.Symbol, deadline: Deadline) -> bool:
+    """Whether the static equations hold at ``eq`` for every t, not only at t = 0."""
+    point = {**eq.values, **eq.multipliers}
+    residuals = [g.xreplace(point).xreplace(forms.values) for g in (*forms.gradient, *forms.constraint_functions)]
+    times = _time_symbols(forms, t)
+    for r in residuals:
+        if not (r.free_symbols & times):
+            continue
+        if r.free_symbols - times:  # symbols without values: decide symbolically
+            zero, ok = deadline.attempt(lambda r=r: sp.simplify(r) == 0, share=deadline.shares.simplify)
+            if not (ok and zero):
+                return False
+            continue
+        for when in (0.37, 1.13, 2.71, 5.3):
+            value = complex(r.xreplace({s_: sp.Float(when) for s_ in times}).evalf())
+            if abs(value) > 1e-9:
+                return False
+    return True
 
 
 def _refuse_time_dependent(ctx: _Context) -> None:
