@@ -19,8 +19,19 @@ def _interrupted(signum, frame):  # pragma: no cover - exercised through a real 
     os._exit(130)  # no traceback, wherever the signal lands (an import, a thread's join)
 
 
+def _one_blas_thread() -> None:
+    """One BLAS thread unless the user chose otherwise, set before numpy loads.
+
+    vibcalc's matrices are small or banded: on a shared 2-core machine OpenBLAS's threads made a 300-mass
+    chain's eigensolves cost 1.4 s of CPU instead of 0.5 s (bench/blas_threads.py), and gained nothing alone.
+    """
+    for name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(name, "1")
+
+
 def main() -> None:
     signal.signal(signal.SIGINT, _interrupted)
+    _one_blas_thread()
     from vibcalc.cli import main as run
 
     sys.exit(run())

@@ -143,7 +143,8 @@ def _search(ctx: _Context) -> tuple[list[Equilibrium], str]:
     unknowns = list(forms.q) + list(forms.lam)
     equations = list(forms.gradient) + list(forms.constraint_functions)
     # 1. linear statics (springs and loads): one equilibrium, solved exactly
-    if not forms.lam and not any(h.free_symbols & set(forms.q) for h in forms.hessian):
+    coordinates = set(forms.q)
+    if not forms.lam and not any(h.free_symbols & coordinates for h in forms.hessian if h != 0):
         return [_linear_equilibrium(ctx, start)], ""
     # 2. a few coordinates: all equilibria symbolically, within a time budget
     why = ""

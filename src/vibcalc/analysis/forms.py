@@ -8,6 +8,7 @@ forms. :func:`static_forms` returns them as one plain :class:`StaticForms`.
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 from typing import Any
 
@@ -42,6 +43,7 @@ class StaticForms:
     hessian: sp.Matrix  # ∂(gradient)/∂q
     angle_coordinates: tuple  # coordinates inside sin or cos of the static equations
     excitation: bool  # some force depends on time explicitly (left out of the free vibration)
+    jacobians: tuple = ()  # per inertial part, per component: {coordinate index: ∂r/∂q} (only the nonzero ones)
 
     @property
     def effective_potential(self) -> sp.Expr:
@@ -81,6 +83,59 @@ class _Static:
         return out
 
 
+def sparse_derivatives(expr: Any, index: dict) -> dict[int, Any]:
+    """{i: ∂expr/∂q_i} for the coordinates (``index``: symbol → i) that appear in ``expr``.
+
+    Each term of the sum is differentiated only by the coordinates it contains: the same sums
+    ``expr.diff(q_i)`` gives (sympy differentiates an Add term by term), at a cost that grows with the
+    number of terms times the coordinates each holds instead of the terms times all coordinates.
+
+    >>> x, y = sp.symbols("x y")
+    >>> sparse_derivatives(x**2 + x*y + 3, {x: 0, y: 1})
+    {0: 2*x + y, 1: x}
+    """
+    if not hasattr(expr, "free_symbols"):
+        return {}
+    parts: dict[int, list] = {}
+    for term in sp.Add.make_args(expr):
+        for symbol in term.free_symbols:
+            i = index.get(symbol)
+            if i is not None:
+                parts.setdefault(i, []).append(term.diff(symbol))
+    out = {i: sp.Add(*terms) for i, terms in sorted(parts.items())}
+    return {i: d for i, d in out.items() if d != 0}
+
+
+def mass_matrix(forms: StaticForms, point: dict) -> Any:
+    """M = Σ w JᵀJ + ∂²T_user/∂q̇∂q̇ at ``point``, assembled from the sparse Jacobians.
+
+    Each entry is summed once from its contributions, in the order the inertial parts come.
+    """
+    n = len(forms.q)
+    entries: dict[tuple[int, int], list] = {}
+    for (weight, _), jacobian in zip(forms.inertial, forms.jacobians):
+        for row in jacobian:
+            nz = [(i, r.xreplace(point)) for i, r in row.items()]
+            nz = [(i, r) for i, r in nz if r != 0]
+            for i, ri in nz:
+                for j, rj in nz:
+                    entries.setdefault((i, j), []).append(weight * ri * rj)
+    if forms.kinetic_user != 0:
+        zero_v = {v: 0 for v in forms.v}
+        for i, vi in enumerate(forms.v):
+            dTi = forms.kinetic_user.diff(vi)
+            for j, vj in enumerate(forms.v):
+                if dTi.has(vj):
+                    entries.setdefault((i, j), []).append(dTi.diff(vj).xreplace(zero_v).xreplace(point))
+    M = sp.zeros(n, n)
+    for (i, j), terms in entries.items():
+        M[i, j] = sp.Add(*terms)
+    return M
+
+
+_REWRITERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
 def static_symbols(mech: Mechanics) -> tuple[tuple, tuple]:
     """The generalized coordinates and velocities as plain real symbols."""
     generalized = mech.reduction.generalized
@@ -92,8 +147,12 @@ def static_symbols(mech: Mechanics) -> tuple[tuple, tuple]:
 
 def to_static(mech: Mechanics, expr: Any, symbolic: bool = True) -> Any:
     """``expr`` of q(t) in the plain symbols of :func:`static_forms`."""
-    q, v = static_symbols(mech)
-    return _Static(mech, q, v, symbolic)(expr)
+    # one rewriter per problem: building it differentiates every coordinate, once per call adds up to n²
+    rewriters = _REWRITERS.setdefault(mech, {})
+    if symbolic not in rewriters:
+        q, v = static_symbols(mech)
+        rewriters[symbolic] = _Static(mech, q, v, symbolic)
+    return rewriters[symbolic](expr)
 
 
 def static_forms(mech: Mechanics, symbolic: bool, deadline: Deadline) -> StaticForms:
@@ -160,22 +219,26 @@ def static_forms(mech: Mechanics, symbolic: bool, deadline: Deadline) -> StaticF
         for j in range(len(constraint_functions))
     )
 
-    # static equations ∂V_eff/∂q − Q0 − Σ λ ∂g/∂q, and their Hessian (only where a coordinate appears)
+    # static equations ∂V_eff/∂q − Q0 − Σ λ ∂g/∂q, and their Hessian: each term is differentiated only by
+    # the coordinates it contains (a chain's or a pendulum's terms hold one or two), never the whole sum by all
     V_eff = potential - T0
+    index = {qi: i for i, qi in enumerate(q)}
+    gradient_parts = sparse_derivatives(V_eff, index)
     gradient = []
     for i, qi in enumerate(q):
-        gi = V_eff.diff(qi) - static_loads[i]
+        gi = gradient_parts.get(i, sp.Integer(0)) - static_loads[i]
         for lam_j, g in zip(lam, constraint_functions):
             gi -= lam_j * g.diff(qi)
         gradient.append(gi)
     n = len(q)
     H = sp.zeros(n, n)
     for i, gi in enumerate(gradient):
-        present = gi.free_symbols
-        for j, qj in enumerate(q):
-            if qj in present:
-                H[i, j] = gi.diff(qj)
-    angles = tuple(qi for qi in q if any(f.has(qi) for g in gradient for f in g.atoms(sp.sin, sp.cos)))
+        for j, entry in sparse_derivatives(gi, index).items():
+            H[i, j] = entry
+    trig = set().union(*(g.atoms(sp.sin, sp.cos) for g in gradient)) if gradient else set()
+    inside = set().union(*(f.free_symbols for f in trig)) if trig else set()
+    angles = tuple(qi for qi in q if qi in inside)
+    jacobians = tuple(tuple(sparse_derivatives(c, index) for c in comps) for _, comps in inertial)
     return StaticForms(
         q=q,
         v=v,
@@ -196,4 +259,5 @@ def static_forms(mech: Mechanics, symbolic: bool, deadline: Deadline) -> StaticF
         hessian=H,
         angle_coordinates=angles,
         excitation=excitation,
+        jacobians=jacobians,
     )

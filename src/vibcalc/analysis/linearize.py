@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from vibcalc.analysis.forms import StaticForms
+from vibcalc.analysis.forms import StaticForms, mass_matrix
 from vibcalc.analysis.support import trig_time
 from vibcalc.deadline import Deadline
 from vibcalc.errors import Source, VibcalcError
@@ -109,21 +109,7 @@ def _trig_time(matrix: sp.Matrix, forms: StaticForms, deadline: Deadline) -> sp.
 
 def mass_matrix_at(forms: StaticForms, point: dict, deadline: Deadline) -> sp.Matrix:
     """M = Σ w JᵀJ + ∂²T_user/∂q̇∂q̇ at ``point``, in all generalized coordinates."""
-    n = len(forms.q)
-    M = sp.zeros(n, n)
-    for weight, comps in forms.inertial:
-        for c in comps:
-            row = [c.diff(q).xreplace(point) if c.has(q) else 0 for q in forms.q]
-            nz = [(i, r) for i, r in enumerate(row) if r != 0]
-            for i, ri in nz:
-                for j, rj in nz:
-                    M[i, j] += weight * ri * rj
-    if forms.kinetic_user != 0:
-        for i, vi in enumerate(forms.v):
-            dTi = forms.kinetic_user.diff(vi)
-            for j, vj in enumerate(forms.v):
-                if dTi.has(vj):
-                    M[i, j] += dTi.diff(vj).xreplace({v: 0 for v in forms.v}).xreplace(point)
+    M = mass_matrix(forms, point)  # from the sparse Jacobians
     return _trig_time(M, forms, deadline)
 
 

@@ -134,6 +134,12 @@ def to_numpy(matrix: sp.Matrix, values: dict | None) -> Any:
     if matrix.shape[0] == 0:
         return np.zeros((0, 0))
     numeric = matrix.xreplace(values) if values else matrix
+    entries = numeric.todok()  # the nonzero entries: a big system's matrices are mostly zeros
+    if all(e.is_Number for e in entries.values()):
+        out = np.zeros(numeric.shape)
+        for (i, j), e in entries.items():
+            out[i, j] = float(e)
+        return out
     try:
         return np.array(numeric.evalf(), dtype=float)
     except TypeError:

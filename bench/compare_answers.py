@@ -1,0 +1,101 @@
+"""Check that a change leaves the answers alone: every bundled problem's `freq --json`, before and after.
+
+    uv run python bench/compare_answers.py --save /tmp/before    # on the old code
+    uv run python bench/compare_answers.py --against /tmp/before # on the new code: exit 1 on any difference
+
+Frequencies (ω, and the damping ratio and growth rate where given) must agree to 1e-10 relative, the
+closed forms, the equilibria's expressions, the stability and the matrices' expressions exactly. Each
+problem runs in its own `vibcalc freq --json` process; a file whose run fails is compared by its exit
+code and first line of stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+RELATIVE = 1e-10
+
+
+def answers(path: Path) -> dict:
+    """The run's answer for one problem file, as comparable JSON."""
+    done = subprocess.run(
+        [sys.executable, "-m", "vibcalc", "freq", "--json", str(path)], capture_output=True, text=True, cwd=ROOT
+    )
+    if done.returncode != 0:
+        first = done.stderr.strip().splitlines()[:1]
+        return {"exit": done.returncode, "stderr": first}
+    data = json.loads(done.stdout)
+    return {"exit": 0, "json": data}
+
+
+def numbers_differ(a: object, b: object) -> bool:
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return abs(a - b) > RELATIVE * max(abs(a), abs(b), 1e-300)
+    return a != b
+
+
+def compare(before: dict, after: dict) -> list[str]:
+    """What differs between two runs of one problem."""
+    if before["exit"] != after["exit"] or before.get("stderr") != after.get("stderr"):
+        return [f"exit/stderr {before.get('exit')} {before.get('stderr')} -> {after.get('exit')} {after.get('stderr')}"]
+    if before["exit"] != 0:
+        return []
+    old, new = before["json"], after["json"]
+    problems = []
+    if len(old["modes"]) != len(new["modes"]):
+        return [f"{len(old['modes'])} modes -> {len(new['modes'])}"]
+    for m_old, m_new in zip(old["modes"], new["modes"]):
+        for key in ("omega_rad_s", "zeta", "growth_rate_per_s", "omega_d_rad_s"):
+            if numbers_differ(m_old.get(key), m_new.get(key)):
+                problems.append(f"mode {m_old['index']} {key}: {m_old.get(key)!r} -> {m_new.get(key)!r}")
+        for key in ("kind", "closed_form", "omega_squared", "zeta_closed_form"):
+            if m_old.get(key) != m_new.get(key):
+                problems.append(f"mode {m_old['index']} {key}: {m_old.get(key)} -> {m_new.get(key)}")
+    for key in ("equilibrium", "equilibria", "dof", "generalized_coordinates", "static_deflections"):
+        if json.dumps(old.get(key), sort_keys=True) != json.dumps(new.get(key), sort_keys=True):
+            problems.append(f"{key} differs")
+    for name, matrix in (old.get("matrices") or {}).items():
+        if name == "coordinates":
+            continue
+        other = (new.get("matrices") or {}).get(name) or {}
+        if matrix.get("expr") != other.get("expr"):
+            problems.append(f"{name} matrix expression differs")
+    return problems
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    group = parser.add_mutually_exclusive_group(required=True)
+    group.add_argument("--save", type=Path, help="write the answers to this folder")
+    group.add_argument("--against", type=Path, help="compare with the answers saved in this folder")
+    options = parser.parse_args()
+    files = sorted((ROOT / "problems").glob("*.txt"))
+    failed = 0
+    for path in files:
+        result = answers(path)
+        if options.save:
+            options.save.mkdir(parents=True, exist_ok=True)
+            (options.save / f"{path.stem}.json").write_text(json.dumps(result, sort_keys=True), encoding="utf-8")
+            print(f"saved   {path.name}")
+            continue
+        saved = options.against / f"{path.stem}.json"
+        if not saved.exists():
+            print(f"new     {path.name} (no saved answer)")
+            continue
+        differences = compare(json.loads(saved.read_text(encoding="utf-8")), result)
+        failed += bool(differences)
+        print(f"{'DIFFER' if differences else 'same':<7} {path.name}")
+        for line in differences:
+            print(f"          {line}")
+    if options.against:
+        print(f"# {len(files) - failed} of {len(files)} problems unchanged (frequencies to {RELATIVE:g} relative)")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
