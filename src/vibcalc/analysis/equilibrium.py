@@ -144,7 +144,7 @@ def _search(ctx: _Context) -> tuple[list[Equilibrium], str]:
     equations = list(forms.gradient) + list(forms.constraint_functions)
     # 1. linear statics (springs and loads): one equilibrium, solved exactly
     coordinates = set(forms.q)
-    if not forms.lam and not any(h.free_symbols & coordinates for h in forms.hessian if h != 0):
+    if not forms.lam and not any(h.free_symbols & coordinates for h in forms.hessian.values()):
         return [_linear_equilibrium(ctx, start)], ""
     # 2. a few coordinates: all equilibria symbolically, within a time budget
     why = ""
@@ -265,8 +265,8 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
             )
     import numpy as np
 
-    Hn = np.array(H.xreplace(forms.values).evalf(), dtype=float)
-    bn = np.array(rhs.xreplace(forms.values).evalf(), dtype=float).ravel()
+    Hn = su.to_numpy(H, forms.values)
+    bn = su.to_numpy(rhs, forms.values).ravel()
     numbers = np.linalg.solve(Hn, bn)
     return Equilibrium({q: sp.Float(s, 15) for q, s in zip(forms.q, numbers)}, how="linear")
 

@@ -62,7 +62,8 @@ class Linearization:
     @property
     def damped(self) -> bool:
         """Damping or gyroscopic coupling present."""
-        return any(e != 0 for e in self.damping_matrix) or any(e != 0 for e in self.gyroscopic_matrix)
+        # .values(): the nonzero entries only (a big system's matrices are mostly zeros)
+        return any(e != 0 for e in self.damping_matrix.values()) or any(e != 0 for e in self.gyroscopic_matrix.values())
 
 
 def tangent_basis(

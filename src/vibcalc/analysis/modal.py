@@ -339,11 +339,46 @@ def symmetric_generalized_eigh(K, M):
     return w2, Linv.T @ psi
 
 
+BANDED_FROM = 64  # below this many coordinates the dense solver is as quick and needs no scipy
+
+
+def _banded_eigh(K, M):
+    """K φ = λ M φ for a diagonal M and a banded K (a chain), with LAPACK's banded solver; None otherwise.
+
+    D^(-1/2) K D^(-1/2) keeps K's band; the eigenvectors come back M-orthonormal like
+    :func:`symmetric_generalized_eigh`'s. A tridiagonal K goes to ``eigh_tridiagonal``.
+    """
+    import numpy as np
+
+    n = M.shape[0]
+    if n < BANDED_FROM or np.count_nonzero(M - np.diag(np.diag(M))) or np.min(np.diag(M)) <= 0:
+        return None
+    rows, cols = np.nonzero(K)
+    band = int(np.max(np.abs(rows - cols))) if len(rows) else 0
+    if band > n // 8:
+        return None
+    from scipy.linalg import eig_banded, eigh_tridiagonal
+
+    scale = 1.0 / np.sqrt(np.diag(M))
+    A = (K + K.T) / 2 * scale[:, None] * scale[None, :]
+    if band <= 1:
+        w2, psi = eigh_tridiagonal(np.diag(A).copy(), np.diag(A, -1).copy())
+    else:
+        lower = np.zeros((band + 1, n))
+        for d in range(band + 1):
+            lower[d, : n - d] = np.diag(A, -d)
+        w2, psi = eig_banded(lower, lower=True)
+    return w2, scale[:, None] * psi
+
+
 def _undamped(M, K) -> list[ModeNumbers]:
     import numpy as np
 
     symmetric = np.allclose(K, K.T, rtol=1e-10, atol=1e-12 * max(1.0, np.max(np.abs(K))))
-    if symmetric:
+    banded = _banded_eigh(K, M) if symmetric else None
+    if banded is not None:
+        w2, vectors = banded
+    elif symmetric:
         w2, vectors = symmetric_generalized_eigh(K, M)
     else:
         w2, vectors = np.linalg.eig(np.linalg.solve(M, K))
