@@ -214,7 +214,7 @@ CASES = [
     ),
     pytest.param(
         H + "mass m at lambda: x",
-        "p.txt:3:17: error: unexpected ':'; expected an operator, '(' or end of line [E101]\n  3 | mass m at lambda: x\n    |                 ^\n  hint: one statement per line; use '#' for comments",
+        "p.txt:3:17: error: unexpected ':'; expected end of line [E101]\n  3 | mass m at lambda: x\n    |                 ^\n  hint: one statement per line; use '#' for comments",
         id="lambda",
     ),
     pytest.param(

@@ -177,7 +177,7 @@ def test_every_statement_rule_has_its_typed_class():
 
     grammar = Path(nodes.__file__).with_name("grammar.lark").read_text(encoding="utf-8")
     statement_rules = set(re.findall(r"-> (\w+)", grammar.split("name_list:")[0]))
-    assert len(statement_rules) == 19
+    assert len(statement_rules) == 21  # with point_item and for_loop (indexed families and loops)
     for rule in statement_rules:
         cls = getattr(nodes, "".join(word.capitalize() for word in rule.split("_")))
         assert (

@@ -21,6 +21,9 @@ from vibcalc.lang.syntax import parse
 from vibcalc.lang.typed import TypedEvaluator
 
 MAX_ABOUT = 1e9  # |starting value|: beyond it float positions and angles are noise
+# Statements that families and loops may expand to: each builds sympy expressions (≈ 1 ms) and adds terms the
+# analysis differentiates; 10,000 is a 5,000-mass chain, past which the run is minutes, not a problem file.
+MAX_EXPANDED = 10_000
 
 
 class Builder(TypedEvaluator):
@@ -40,6 +43,8 @@ class Builder(TypedEvaluator):
         self.about: dict[str, sp.Expr] = {}
         self.about_span: Span | None = None
         self.about_places: dict[str, tuple[Span, Source]] = {}
+        self.families: dict[str, str] = {}  # family name -> kind (coordinate, point)
+        self.expanded = 0  # members and loop bodies built so far (≤ MAX_EXPANDED)
 
     def text(self, statement: syn.Statement) -> str:
         return self.source.line(statement.span.line).split("#")[0].strip()
@@ -83,7 +88,8 @@ class Builder(TypedEvaluator):
     def defined_names(statement: syn.Statement):
         if isinstance(statement, syn.Coordinates):
             for ident in statement.names:
-                yield ident.id, ident.span
+                if isinstance(ident, syn.Ident):
+                    yield ident.id, ident.span
         elif isinstance(statement, syn.Parameters) and not isinstance(statement, syn.About):
             for binding in statement.bindings:
                 yield binding.name, binding.span
@@ -91,10 +97,113 @@ class Builder(TypedEvaluator):
             yield statement.name.id, statement.name.span
 
     def stmt_coordinates(self, st: syn.Coordinates) -> None:
-        for name, span in ((ident.id, ident.span) for ident in st.names):
+        for item in st.names:
+            if isinstance(item, syn.Family):
+                self.coordinate_family(item)
+                continue
+            symbol = sp.Function(item.id)(TIME)
+            self.declare(item.id, item.span, "coordinate", symbol)
+            self.coordinates.append(m.Coordinate(item.id, symbol, item.span))
+
+    # ------------------------------------------------------------ families and loops
+    def whole_number(self, node, what: str) -> int:
+        """A constant whole number: a loop bound, a family's range, an index."""
+        value = self.constant(node, what)
+        values = {p.symbol: p.value for p in self.parameters if p.value is not None}
+        value = value.xreplace(values)
+        if not value.is_Integer:
+            raise self.error(
+                f"{what} must be a whole number, not {value}",
+                node.span,
+                hint="indices and bounds are whole numbers, made of numbers, parameters with values and loop variables",
+                code="E202",
+            )
+        return int(value)
+
+    def count_expanded(self, n: int, span: Span) -> None:
+        self.expanded += n
+        if self.expanded > MAX_EXPANDED:
+            raise self.error(
+                f"families and loops expand to more than {MAX_EXPANDED} members and statements",
+                span,
+                hint="vibcalc bounds the expansion so that a file cannot hang it; write a smaller system",
+                code="E205",
+            )
+
+    def coordinate_family(self, family: syn.Family) -> None:
+        first = self.whole_number(family.first, f"the first index of '{family.id}'")
+        last = self.whole_number(family.last, f"the last index of '{family.id}'")
+        if last < first:
+            raise self.error(
+                f"the family {family.id}[{first}..{last}] is empty",
+                family.span,
+                hint="write the smaller index first, e.g. x[1..N]",
+                code="E207",
+            )
+        self.count_expanded(last - first + 1, family.span)
+        self.declare_family(family.id, family.span, "coordinate")
+        for k in range(first, last + 1):
+            name = f"{family.id}{k}"
             symbol = sp.Function(name)(TIME)
-            self.declare(name, span, "coordinate", symbol)
-            self.coordinates.append(m.Coordinate(name, symbol, span))
+            self.declare(name, family.span, "coordinate", symbol)
+            self.coordinates.append(m.Coordinate(name, symbol, family.span))
+
+    def declare_family(self, name: str, span: Span, kind: str) -> None:
+        if name in self.names:
+            self.declare(name, span, kind, None)  # the error: declared twice
+        known = self.families.setdefault(name, kind)
+        if known != kind:
+            raise self.error(f"'{name}' is already a family of {known}s", span, code="E201")
+
+    def member(self, name: str, index_node, span: Span) -> str:
+        """The name of ``name[index]``, checked: x[3] is x3."""
+        if name not in self.families:
+            hint = (
+                f"'{name}' is a single {self.names[name].kind}, not a family"
+                if name in self.names
+                else "declare a family first, e.g. 'coordinates: x[1..N]' or 'point P[0] = O'"
+            )
+            raise self.error(f"'{name}' is not an indexed family", span, hint=hint, code="E201")
+        return f"{name}{self.whole_number(index_node, f'the index of {name}')}"
+
+    def _expr_Index(self, node: syn.Index):
+        name = self.member(node.id, node.index, node.id_span)
+        entry = self.names.get(name)
+        if entry is None:
+            members = sorted(
+                int(n[len(node.id) :])
+                for n in self.names
+                if n.startswith(node.id) and n[len(node.id) :].lstrip("-").isdigit()
+            )
+            have = f"{node.id}[{members[0]}..{members[-1]}]" if members else "none yet"
+            raise self.error(
+                f"{node.id}[{name[len(node.id) :]}] is not defined",
+                node.span,
+                hint=f"the family '{node.id}' has {have}",
+                code="E201",
+            )
+        return entry.value
+
+    def stmt_point_item(self, st: syn.PointItem) -> None:
+        if st.name.id not in self.families:
+            self.declare_family(st.name.id, st.name.span, "point")
+        name = self.member(st.name.id, st.index, st.name.span)
+        self.count_expanded(1, st.span)
+        value = self.vector(st.expr, f"point {name}")
+        self.declare(name, st.name.span, "point", value)
+        self.points.append(m.Point(name, value, st.name.span))
+
+    def stmt_for_loop(self, st: syn.ForLoop) -> None:
+        first = self.whole_number(st.first, "the loop's first value")
+        last = self.whole_number(st.last, "the loop's last value")
+        self.count_expanded(max(0, last - first + 1), st.span)
+        handler = getattr(self, "stmt_" + st.body.kind)
+        for k in range(first, last + 1):
+            self.declare(st.var.id, st.var.span, "loop variable", sp.Integer(k))
+            try:
+                handler(st.body)
+            finally:
+                del self.names[st.var.id]
 
     def stmt_parameters(self, st: syn.Parameters) -> None:
         for binding in st.bindings:

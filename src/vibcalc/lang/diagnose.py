@@ -125,6 +125,9 @@ def describe_expected(expected: set[str], parser) -> str:
     if _EXPRESSION_START <= expected:
         words.append("an expression")
         expected -= _EXPRESSION_START
+    # an index bracket (x[i]) may follow any name: noise next to other words
+    if "LSQB" in expected and len(expected) > 1:
+        expected.discard("LSQB")
     # operators that may continue an expression are noise next to other words
     has_ops = bool(expected & _OPERATORS) and len(expected - _OPERATORS) > 0
     if has_ops:

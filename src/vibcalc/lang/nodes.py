@@ -81,6 +81,25 @@ class Component(Node):
 
 
 @dataclass(frozen=True)
+class Index(Node):
+    """``x[i]``: one member of an indexed family (coordinates or points)."""
+
+    id: str
+    id_span: Span
+    index: Node
+
+
+@dataclass(frozen=True)
+class Family:
+    """``x[1..N]`` in a ``coordinates:`` list: the names x1 … xN."""
+
+    id: str
+    span: Span
+    first: Node
+    last: Node
+
+
+@dataclass(frozen=True)
 class Binding:
     """``name = expr`` (or a bare name) in parameters and about lists."""
 
@@ -135,7 +154,7 @@ class _ListStatement(_Statement, ast_utils.AsList):
 @dataclass(frozen=True)
 class Coordinates(_ListStatement):
     span: Span
-    names: list[Ident]
+    names: list[Ident | Family]
 
     @classmethod
     def from_children(cls, span, children):
@@ -272,6 +291,27 @@ class Constraint(_Statement):
     rhs: Node
 
 
+@dataclass(frozen=True)
+class PointItem(_Statement):
+    """``point P[i] = expr``: one member of a family of points."""
+
+    span: Span
+    name: Ident
+    index: Node
+    expr: Node
+
+
+@dataclass(frozen=True)
+class ForLoop(_Statement):
+    """``for i in a..b: statement``: the statement once for each whole number i from a to b."""
+
+    span: Span
+    var: Ident
+    first: Node
+    last: Node
+    body: _Statement
+
+
 Statement = _Statement
 
 
@@ -302,4 +342,5 @@ STATEMENT_KEYWORDS = (
     "force",
     "constraint",
     "about",
+    "for",
 )

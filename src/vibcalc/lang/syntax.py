@@ -25,7 +25,9 @@ from vibcalc.lang.nodes import (
     Call,
     Component,
     Derivative,
+    Family,
     Ident,
+    Index,
     Name,
     Neg,
     Number,
@@ -167,6 +169,16 @@ class ToSyntax(Transformer_NonRecursive):
     def component(self, meta, children):
         operand, ident = children
         return Component(self.span(meta), operand, ident.id, ident.span)
+
+    @v_args(meta=True)
+    def index(self, meta, children):
+        ident, position = children
+        return Index(self.span(meta), ident.id, ident.span, position)
+
+    @v_args(meta=True)
+    def family(self, meta, children):
+        ident, first, last = children
+        return Family(ident.id, self.span(meta), first, last)
 
     def name_list(self, children):
         return list(children)
