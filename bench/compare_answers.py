@@ -73,8 +73,11 @@ def main() -> int:
     group = parser.add_mutually_exclusive_group(required=True)
     group.add_argument("--save", type=Path, help="write the answers to this folder")
     group.add_argument("--against", type=Path, help="compare with the answers saved in this folder")
+    parser.add_argument("names", nargs="*", help="only these problems (file stems), e.g. pulley")
     options = parser.parse_args()
     files = sorted((ROOT / "problems").glob("*.txt"))
+    if options.names:
+        files = [f for f in files if f.stem in options.names]
     failed = 0
     for path in files:
         result = answers(path)

@@ -68,6 +68,7 @@ def main() -> None:
     peer = folder / "peer.py"
     peer.write_text(PEER, encoding="utf-8")
     vibcalc = [sys.executable, "-m", "vibcalc"]
+    timeout = ["--timeout", "600"]  # the deadline must not cut a run the load slowed down
 
     def file(name: str, text: str) -> str:
         path = folder / name
@@ -79,24 +80,24 @@ def main() -> None:
         (
             "freq",
             "10-link pendulum",
-            vibcalc + ["freq", "-q", file("p10.txt", pendulum(10))],
+            vibcalc + ["freq", "-q", *timeout, file("p10.txt", pendulum(10))],
             [sys.executable, str(peer), "pendulum", "10"],
         ),
-        ("freq", "40-link pendulum", vibcalc + ["freq", "-q", file("p40.txt", pendulum(40))], None),
-        ("freq", "80-link pendulum", vibcalc + ["freq", "-q", file("p80.txt", pendulum(80))], None),
-        ("freq", "160-link pendulum", vibcalc + ["freq", "-q", file("p160.txt", pendulum(160))], None),
+        ("freq", "40-link pendulum", vibcalc + ["freq", "-q", *timeout, file("p40.txt", pendulum(40))], None),
+        ("freq", "80-link pendulum", vibcalc + ["freq", "-q", *timeout, file("p80.txt", pendulum(80))], None),
+        ("freq", "160-link pendulum", vibcalc + ["freq", "-q", *timeout, file("p160.txt", pendulum(160))], None),
         (
             "freq",
             "chain of 100 masses",
-            vibcalc + ["freq", "-q", file("c100.txt", chain(100))],
+            vibcalc + ["freq", "-q", *timeout, file("c100.txt", chain(100))],
             [sys.executable, str(peer), "chain", "100"],
         ),
-        ("freq", "chain of 300 masses", vibcalc + ["freq", "-q", file("c300.txt", chain(300))], None),
-        ("freq", "chain of 1000 masses", vibcalc + ["freq", "-q", file("c1000.txt", chain(1000))], None),
-        ("derive", "derive 10-link pendulum", vibcalc + ["derive", str(folder / "p10.txt")], None),
-        ("derive", "derive 20-link pendulum", vibcalc + ["derive", file("p20.txt", pendulum(20))], None),
-        ("verify", "verify 10-link pendulum", vibcalc + ["verify", str(folder / "p10.txt")], None),
-        ("verify", "verify 40-mass chain", vibcalc + ["verify", file("c40.txt", chain(40))], None),
+        ("freq", "chain of 300 masses", vibcalc + ["freq", "-q", *timeout, file("c300.txt", chain(300))], None),
+        ("freq", "chain of 1000 masses", vibcalc + ["freq", "-q", *timeout, file("c1000.txt", chain(1000))], None),
+        ("derive", "derive 10-link pendulum", vibcalc + ["derive", *timeout, str(folder / "p10.txt")], None),
+        ("derive", "derive 20-link pendulum", vibcalc + ["derive", *timeout, file("p20.txt", pendulum(20))], None),
+        ("verify", "verify 10-link pendulum", vibcalc + ["verify", *timeout, str(folder / "p10.txt")], None),
+        ("verify", "verify 40-mass chain", vibcalc + ["verify", *timeout, file("c40.txt", chain(40))], None),
         (
             "batch",
             "bundled problems, one call",

@@ -112,14 +112,18 @@ def mass_matrix(forms: StaticForms, point: dict) -> Any:
     Each entry is summed once from its contributions, in the order the inertial parts come.
     """
     n = len(forms.q)
-    entries: dict[tuple[int, int], list] = {}
+    rows = []
     for (weight, _), jacobian in zip(forms.inertial, forms.jacobians):
         for row in jacobian:
             nz = [(i, r.xreplace(point)) for i, r in row.items()]
-            nz = [(i, r) for i, r in nz if r != 0]
-            for i, ri in nz:
-                for j, rj in nz:
-                    entries.setdefault((i, j), []).append(weight * ri * rj)
+            rows.append((weight, [(i, r) for i, r in nz if r != 0]))
+    if forms.kinetic_user == 0 and all(w.is_Rational and all(r.is_Rational for _, r in nz) for w, nz in rows):
+        return _exact_mass_matrix(n, rows)
+    entries: dict[tuple[int, int], list] = {}
+    for weight, nz in rows:
+        for i, ri in nz:
+            for j, rj in nz:
+                entries.setdefault((i, j), []).append(weight * ri * rj)
     if forms.kinetic_user != 0:
         zero_v = {v: 0 for v in forms.v}
         for i, vi in enumerate(forms.v):
@@ -131,6 +135,19 @@ def mass_matrix(forms: StaticForms, point: dict) -> Any:
     for (i, j), terms in entries.items():
         M[i, j] = sp.Add(*terms)
     return M
+
+
+def _exact_mass_matrix(n: int, rows: list) -> sp.Matrix:
+    """Σ w JᵀJ in exact rational arithmetic (the same numbers as the sums of sympy Rationals), as
+    sparse matrix products: an N-link pendulum's M has N³/3 contributions."""
+    from sympy.polys.domains import QQ
+    from sympy.polys.matrices import DomainMatrix
+
+    J = {k: {i: QQ(int(r.p), int(r.q)) for i, r in nz} for k, (_, nz) in enumerate(rows) if nz}
+    WJ = {k: {i: QQ(int(w.p), int(w.q)) * v for i, v in J[k].items()} for k, (w, _) in enumerate(rows) if k in J}
+    shape = (len(rows), n)
+    product = DomainMatrix(WJ, shape, QQ).transpose() * DomainMatrix(J, shape, QQ)
+    return product.to_Matrix()
 
 
 _REWRITERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
