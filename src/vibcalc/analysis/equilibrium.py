@@ -183,7 +183,8 @@ def _search(ctx: _Context) -> tuple[list[Equilibrium], str]:
     unknowns = list(forms.q) + list(forms.lam)
     equations = list(forms.gradient) + list(forms.constraint_functions)
     # 1. linear statics (springs and loads): one equilibrium, solved exactly
-    if not forms.lam and not any(h.free_symbols & set(forms.q) for h in forms.hessian):
+    coordinates = set(forms.q)
+    if not forms.lam and not any(h.free_symbols & coordinates for h in forms.hessian.values()):
         return [_linear_equilibrium(ctx, start)], ""
     # 2. numbers first when the parameters have values: every equilibrium, numerically;
     #    the symbolic solve only gives closed forms to some of them
@@ -729,8 +730,8 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
             )
     import numpy as np
 
-    Hn = np.array(H.xreplace(forms.values).evalf(), dtype=float)
-    bn = np.array(rhs.xreplace(forms.values).evalf(), dtype=float).ravel()
+    Hn = su.to_numpy(H, forms.values)
+    bn = su.to_numpy(rhs, forms.values).ravel()
     numbers = np.linalg.solve(Hn, bn)
     return Equilibrium({q: sp.Float(s, 15) for q, s in zip(forms.q, numbers)}, how="linear")
 
