@@ -107,7 +107,10 @@ def upper(s) -> list[complex]:
 def assert_eigenvalues(doc, s, rel=1e-6):
     got, want = reported_eigenvalues(doc), upper(s)
     assert len(got) == len(want), f"modes {got} vs state space {want}"
-    for a, b in zip(got, want):
+    # match each eigenvalue with its nearest (equal moduli, as at flutter, leave the order to round-off)
+    for b in want:
+        a = min(got, key=lambda x: abs(x - b))
+        got.remove(a)
         assert abs(a - b) <= rel * abs(b), f"vibcalc s = {a}, state space s = {b}"
 
 
@@ -167,13 +170,11 @@ def test_reference_floquet_reproduces_kapitza():
 # --------------------------------------------------------------------------
 
 
-@xfail("1", "K subtracts dQ/dq twice: sqrt(2k/m) instead of sqrt(k/m)")
 def test_item1_spring_written_as_force():
     doc = freq("force-spring-as-force")
     assert omegas(doc) == pytest.approx([math.sqrt(100 / 1)], rel=1e-9)
 
 
-@xfail("1", "F*l*cos(theta) on theta gives 3.6443, not 3.318241")
 def test_item1_pendulum_horizontal_force():
     theta0, omega = ref.pendulum_horizontal_force(m=1, l=1, g=9.81, F=5)
     doc = freq("pendulum-horizontal-force")
@@ -193,14 +194,12 @@ def test_item1_same_force_as_potential_is_right():
 # --------------------------------------------------------------------------
 
 
-@xfail("2", "non-symmetric K is symmetrised (and dQ/dq counted twice): 2.236, 3.162")
 def test_item2_ziegler_stable():
     doc = freq("ziegler-P10")
     assert_eigenvalues(doc, ref.ziegler_pendulum(10, m=1, l=1, k=10))
     assert doc["equilibrium"]["stability"] == "stable"
 
 
-@xfail("2", "flutter is reported as two 'unstable' divergence modes with wrong rates")
 def test_item2_ziegler_flutter():
     s = ref.ziegler_pendulum(25, m=1, l=1, k=10)
     growing = max(s, key=lambda x: (x.real, x.imag))
@@ -214,7 +213,6 @@ def test_item2_ziegler_flutter():
     )
 
 
-@xfail("2", "'flutter' is not a word vibcalc knows")
 @pytest.mark.parametrize("fmt", ["table", "plain", "tsv", "json", "markdown", "latex"])
 def test_item2_flutter_named_in_every_format(fmt):
     code, _, out, err = run("freq", "ziegler-P25", "-f", fmt)
@@ -222,7 +220,6 @@ def test_item2_flutter_named_in_every_format(fmt):
     assert "flutter" in out.lower()
 
 
-@xfail("2", "the onset is not where K - w M loses real roots")
 def test_item2_flutter_onset():
     onset = float(ref.ziegler_flutter_onset())  # P l/k = 7/2 - sqrt(2) = 2.0858
     text = problem("ziegler-P10")
@@ -416,7 +413,6 @@ def test_item9a_power_given_by_a_parameter():
     assert found == pytest.approx([-10 / 3, 0.0], abs=1e-12)
 
 
-@xfail("9a", "negative damper: equilibrium called 'stable' beside a growing mode")
 def test_item9a_negative_damper_is_unstable():
     s = ref.state_space_eigenvalues([[1.0]], [[-2.0]], [[100.0]])
     assert max(s.real) == pytest.approx(1.0)
@@ -426,7 +422,6 @@ def test_item9a_negative_damper_is_unstable():
     assert doc["modes"][0]["omega_d_rad_s"] == pytest.approx(math.sqrt(99), rel=1e-12)
 
 
-@xfail("9a", "gyroscopically stabilised oscillator called 'unstable' (K alone decides)")
 def test_item9a_gyroscopic_stabilisation():
     s = ref.rotating_frame_oscillator(m=1, kx=1, ky=2, Omega=3)
     assert np.all(np.abs(s.real) < 1e-9)
@@ -449,7 +444,6 @@ def test_item9a_about_two_pi():
     assert omegas(doc) == pytest.approx([math.sqrt(9.81)], rel=1e-12)
 
 
-@xfail("9a", "absolute threshold: soft mode of a stiff link reported as rigid-body")
 def test_item9a_stiff_link():
     want = ref.undamped_frequencies(np.eye(2), [[100 + 1e11, -1e11], [-1e11, 1e11]])
     doc = freq("stiff-link")
@@ -457,20 +451,17 @@ def test_item9a_stiff_link():
     assert omegas(doc) == pytest.approx(sorted(want), rel=1e-6)
 
 
-@xfail("9a", "m = 1e-12 refused as 'no inertia'")
 def test_item9a_mems_resonator():
     doc = freq("mems-resonator")
     assert omegas(doc) == pytest.approx([1e6], rel=1e-9)
 
 
-@xfail("9a", "m = 1e30, k = 1e-30 called rigid-body")
 def test_item9a_huge_mass_tiny_spring():
     doc = freq("huge-mass-tiny-spring")
     assert doc["modes"][0]["kind"] == "oscillatory"
     assert omegas(doc) == pytest.approx([1e-30], rel=1e-9)
 
 
-@xfail("9a", "rigid-body mode shape of a damped system is (-0.04, 1), not (0, 1)")
 def test_item9a_rigid_body_shape_with_damper():
     # K v = 0 and C v = 0 with v = (0, 1)?  C v = c(-1, 1) != 0, but s = 0 solves
     # (s^2 M + s C + K) v = K v = 0, so the s = 0 eigenvector is the null vector of K.
@@ -708,7 +699,6 @@ def test_random_symmetric_systems_match_state_space(data, tmp_path_factory):
     _check_random(data, False, True, tmp_path_factory)
 
 
-@xfail("1, 2", "circulatory force gradients are symmetrised and counted twice")
 @_property(3, circulatory=True, damped=True)
 def test_random_circulatory_systems_match_state_space(data, tmp_path_factory):
     _check_random(data, True, True, tmp_path_factory)

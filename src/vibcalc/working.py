@@ -263,7 +263,7 @@ def notes(analysis: Analysis) -> list[str]:
                 out.append(
                     f"the symbolic search for every equilibrium failed ({search.symbolic_failure}); one was found {how}"
                 )
-        if search.none_stable:
+        if search.none_stable and analysis.equilibrium.stability != "stable":
             out.append("no stable equilibrium was found; the one analysed is unstable")
     if analysis.has("closed_forms"):
         closed = analysis.closed_forms

@@ -20,6 +20,7 @@ same results.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 import sympy as sp
@@ -27,7 +28,7 @@ import sympy as sp
 from vibcalc.analysis.equilibrium import Equilibrium, EquilibriumSearch, find_equilibria
 from vibcalc.analysis.forms import StaticForms, static_forms
 from vibcalc.analysis.linearize import Linearization, linearize
-from vibcalc.analysis.modal import SYMBOLIC_DOF_LIMIT, ClosedForms, Mode, closed_forms, modes
+from vibcalc.analysis.modal import SYMBOLIC_DOF_LIMIT, ClosedForms, Mode, closed_forms, modes, stability
 from vibcalc.analysis.support import to_numpy
 from vibcalc.deadline import Deadline
 from vibcalc.errors import VibcalcError
@@ -141,13 +142,26 @@ class Analysis:
     # ---- what the report reads -----------------------------------------------------------------
     @property
     def equilibria(self) -> list[Equilibrium]:
-        """Every equilibrium found."""
-        return list(self.search.equilibria)
+        """Every equilibrium found (the analysed one's stability from its full eigenvalues, when known)."""
+        word = self.dynamic_stability
+        return [replace(eq, stability=word) if eq.chosen and word else eq for eq in self.search.equilibria]
 
     @property
     def equilibrium(self) -> Equilibrium:
         """The equilibrium analysed."""
-        return self.search.chosen
+        return next(eq for eq in self.equilibria if eq.chosen)
+
+    @property
+    def dynamic_stability(self) -> str | None:
+        """Stable, neutral or unstable from the eigenvalues of M, C, G and K (circulatory part
+        included), when the modes are numbers; None otherwise (K alone has decided)."""
+        try:
+            found = self.modes
+        except VibcalcError:
+            return None
+        if not found or any(md.omega is None and md.growth_rate is None for md in found):
+            return None
+        return stability(found)
 
     @property
     def q(self) -> list:

@@ -128,8 +128,20 @@ def mass_matrix_at(forms: StaticForms, point: dict, deadline: Deadline) -> sp.Ma
 
 
 def potential_stiffness_at(forms: StaticForms, point: dict) -> sp.Matrix:
-    """K_V = ∂²V_eff/∂q∂q (+ λ ∂²g/∂q∂q) at ``point`` (values and multipliers)."""
-    return forms.hessian.xreplace(point)
+    """K_V = ∂²V_eff/∂q∂q (+ λ ∂²g/∂q∂q) at ``point`` (values and multipliers).
+
+    The static equations' Hessian also holds −∂Q0/∂q (Q0 the forces at
+    rest); that part is added back here, since the circulatory part K_Q
+    counts every force's gradient once.
+    """
+    H = forms.hessian
+    n = len(forms.q)
+    loads = sp.zeros(n, n)
+    for i, Q0 in enumerate(forms.static_loads):
+        for j, qj in enumerate(forms.q):
+            if Q0.has(qj):
+                loads[i, j] = Q0.diff(qj)
+    return (H + loads).applyfunc(sp.expand).xreplace(point) if loads.free_symbols or any(loads) else H.xreplace(point)
 
 
 def circulatory_at(forms: StaticForms, point: dict) -> sp.Matrix:

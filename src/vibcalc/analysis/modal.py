@@ -40,8 +40,8 @@ class Mode:
     """One mode of vibration: its kind, frequency, damping and shape."""
 
     index: int
-    kind: str  # oscillatory, rigid-body, unstable, overdamped
-    omega: float | None = None  # natural frequency ω_n [rad/s]
+    kind: str  # oscillatory, rigid-body, unstable (divergence), flutter, overdamped
+    omega: float | None = None  # the mode's frequency [rad/s]: ω undamped, |s| damped
     omega_squared: sp.Expr | None = None  # closed form of ω² (undamped)
     closed_form: sp.Expr | None = None  # closed form of ω
     zeta: float | None = None
@@ -52,6 +52,8 @@ class Mode:
     shape_mass_normalised: list | None = None
     initial_state: list | None = None  # (q, q') in the generalized coordinates
     shape_closed_form: list | None = None  # null vector of K − ω²M, first nonzero entry 1
+    omega_n: float | None = None  # undamped natural frequency from det(K − ω²M) = 0 [rad/s]
+    modulus: float | None = None  # |s| of a damped (or circulatory) eigenvalue [rad/s]
 
     @property
     def frequency_hz(self) -> float | None:
@@ -141,6 +143,8 @@ def modes(
     )
     if numeric:
         found = numeric_modes(lin, values, source)
+        if any(md.kind == "flutter" for md in found):
+            roots = None  # det(K − ω²M) has complex roots: no real ω² to attach
         if roots is not None:
             found = _attach_closed_forms(found, roots, values)
     elif roots is not None:
@@ -158,6 +162,20 @@ def modes(
         zeta = su.simplified(C / (2 * sp.sqrt(K[0, 0] * M[0, 0])), deadline)
         found[0] = replace(found[0], zeta_closed_form=zeta)
     return tuple(found)
+
+
+def stability(found: tuple[Mode, ...] | list[Mode]) -> str:
+    """The equilibrium's stability from the full eigenvalues (M, C, G, K with its circulatory part).
+
+    Unstable when some mode grows (divergence or flutter), neutral with a
+    rigid-body mode, stable otherwise.
+    """
+    kinds = {md.kind for md in found}
+    if kinds & {"unstable", "flutter"}:
+        return "unstable"
+    if "rigid-body" in kinds:
+        return "neutral"
+    return "stable"
 
 
 def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Deadline) -> list[Mode]:
@@ -257,6 +275,8 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None) -> li
                 if r.shape_mass_normalised is None or N is not None
                 else [float(x) for x in r.shape_mass_normalised],
                 initial_state=None if state is None else [float(x) for x in state],
+                omega_n=r.omega_n,
+                modulus=r.modulus,
             )
         )
     return out
@@ -264,14 +284,21 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None) -> li
 
 # ---- numbers: numpy ------------------------------------------------------------------------------
 
-ZERO_TOLERANCE = 1e-9
+# Tolerances are relative: the matrices are scaled (M to unit size, time to
+# the system's own fastest rate) before any comparison, so that a MEMS
+# resonator (m = 1e-12) or a huge slow mass (m = 1e30, k = 1e-30) is judged
+# like a unit oscillator. ZERO_TOLERANCE: |ω²| (or |s|) below this fraction of
+# the largest is zero; it sits far above round-off (~1e-16 · n) yet far below
+# any physical ratio a problem file is likely to hold (a stiff link, 1e-9).
+ZERO_TOLERANCE = 1e-11
+ROUND_OFF_ZETA = 1e-9  # |ζ| below this is round-off and is reported as 0
 
 
 @dataclass
 class ModeNumbers:
     """The numbers of one mode from the numeric eigenproblem."""
 
-    kind: str  # oscillatory, rigid-body, unstable, overdamped
+    kind: str  # oscillatory, rigid-body, unstable (divergence), flutter, overdamped
     omega: float | None
     zeta: float | None = None
     omega_d: float | None = None
@@ -280,6 +307,8 @@ class ModeNumbers:
     shape_mass_normalised: np.ndarray | None = None
     # a real initial state (q, q') that excites this mode alone
     initial_state: np.ndarray | None = None
+    omega_n: float | None = None  # undamped natural frequency, det(K − ω²M) = 0
+    modulus: float | None = None  # |s| of the damped eigenvalue
 
 
 def _unit_largest(vector: np.ndarray) -> np.ndarray:
@@ -304,13 +333,24 @@ def _check_mass(M: np.ndarray) -> None:
     if M.size == 0:
         return
     eig = np.linalg.eigvalsh((M + M.T) / 2)
-    scale = max(1.0, float(np.max(np.abs(eig))))
-    if np.min(eig) <= 1e-12 * scale:
+    top = float(np.max(np.abs(eig)))
+    if top == 0 or np.min(eig) <= 1e-12 * top:
         raise ValueError("the mass matrix is singular: some coordinate has no inertia")
+
+
+def _symmetric(K) -> bool:
+    import numpy as np
+
+    top = float(np.max(np.abs(K))) if K.size else 0.0
+    return bool(np.all(np.abs(K - K.T) <= 1e-12 * top))
 
 
 def modal_analysis(M, K, C=None) -> list[ModeNumbers]:
     """Modes of M q̈ + C q̇ + K q = 0 sorted by natural frequency (unstable ones first, by growth).
+
+    ``C`` holds damping and gyroscopic terms; ``K`` may be non-symmetric
+    (circulatory forces). A complex eigenvalue pair with a positive real part is
+    ``flutter``, a positive real eigenvalue ``unstable`` (divergence).
 
     >>> [round(md.omega, 6) for md in modal_analysis([[1.0]], [[4.0]])]
     [2.0]
@@ -323,9 +363,29 @@ def modal_analysis(M, K, C=None) -> list[ModeNumbers]:
     if n == 0:
         return []
     _check_mass(M)
-    if C is None or not np.any(C):
-        return _undamped(M, K)
-    return _state_space(M, K, np.atleast_2d(np.asarray(C, dtype=float)))
+    # scale to M of unit size: the answers do not change, the tolerances become relative
+    mass_scale = float(np.max(np.abs(np.linalg.eigvalsh((M + M.T) / 2))))
+    M, K = M / mass_scale, K / mass_scale
+    Cn = None if C is None else np.atleast_2d(np.asarray(C, dtype=float)) / mass_scale
+    if Cn is None or not np.any(Cn):
+        out = _undamped(M, K) if _symmetric(K) else _circulatory(M, K)
+    else:
+        out = _state_space(M, K, Cn)
+        if _symmetric(K) and not np.any(Cn - Cn.T):  # no gyroscopic coupling: ω_n from det(K − ω²M)
+            _attach_undamped(out, _undamped(M, K))
+    for md in out:
+        if md.shape_mass_normalised is not None:
+            md.shape_mass_normalised = md.shape_mass_normalised / np.sqrt(mass_scale)
+    return out
+
+
+def _attach_undamped(damped: list[ModeNumbers], undamped: list[ModeNumbers]) -> None:
+    """ω_n of the undamped system beside each damped mode, in the order of the frequencies."""
+    if any(md.kind != "oscillatory" for md in undamped):
+        return
+    order = sorted(range(len(damped)), key=lambda i: damped[i].modulus or damped[i].omega or 0.0)
+    for i, u in zip(order, sorted(undamped, key=lambda md: md.omega or 0.0)):
+        damped[i].omega_n = u.omega
 
 
 def symmetric_generalized_eigh(K, M):
@@ -339,17 +399,18 @@ def symmetric_generalized_eigh(K, M):
     return w2, Linv.T @ psi
 
 
+def _w2_scale(M, K) -> float:
+    """The size of M⁻¹K, against which an ω² is zero."""
+    import numpy as np
+
+    return float(np.max(np.abs(np.linalg.solve(M, K)))) if K.size else 0.0
+
+
 def _undamped(M, K) -> list[ModeNumbers]:
     import numpy as np
 
-    symmetric = np.allclose(K, K.T, rtol=1e-10, atol=1e-12 * max(1.0, np.max(np.abs(K))))
-    if symmetric:
-        w2, vectors = symmetric_generalized_eigh(K, M)
-    else:
-        w2, vectors = np.linalg.eig(np.linalg.solve(M, K))
-        order = np.argsort(w2.real)
-        w2, vectors = w2[order].real, vectors[:, order].real
-    scale = max(1.0, float(np.max(np.abs(w2))))
+    w2, vectors = symmetric_generalized_eigh(K, M)
+    scale = max(_w2_scale(M, K), float(np.max(np.abs(w2))))
     out = []
     for j, value in enumerate(w2):
         vector = vectors[:, j]
@@ -360,11 +421,74 @@ def _undamped(M, K) -> list[ModeNumbers]:
             mode = ModeNumbers("unstable", None, growth_rate=float(np.sqrt(-value)))
         else:
             mode = ModeNumbers("oscillatory", float(np.sqrt(value)), zeta=None)
+        mode.omega_n = mode.omega if mode.kind == "oscillatory" else None
         mode.shape = _unit_largest(vector)
         mode.shape_mass_normalised = mass_norm * (1 if mass_norm @ mode.shape >= 0 else -1)
         mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
         out.append(mode)
     return out
+
+
+def _circulatory(M, K) -> list[ModeNumbers]:
+    """M q̈ + K q = 0 with K ≠ Kᵀ: the eigenvalues λ = ω² of M⁻¹K.
+
+    A real λ > 0 is an oscillation, λ < 0 a divergence; a complex pair λ, λ̄
+    gives s = ±a ± ib: one growing oscillation (flutter) and one decaying.
+    """
+    import numpy as np
+
+    lam, vectors = np.linalg.eig(np.linalg.solve(M, K))
+    scale = max(_w2_scale(M, K), float(np.max(np.abs(lam))))
+    tol = ZERO_TOLERANCE * scale
+    complex_tol = 1e-9 * scale  # Im λ below this: a real λ (a double root splits by √ε)
+    out: list[ModeNumbers] = []
+    used = np.zeros(len(lam), dtype=bool)
+    for j in range(len(lam)):
+        if used[j]:
+            continue
+        used[j] = True
+        value = lam[j]
+        if abs(value.imag) > complex_tol:
+            k = int(np.argmin(np.abs(lam - np.conj(value)) + used * 1e300))
+            used[k] = True
+            s = np.sqrt(-complex(value))  # one root of s² = −λ
+            a, b = abs(s.real), abs(s.imag)
+            modulus = float(abs(s))
+            vector = vectors[:, j]
+            for growing in (True, False):
+                root = complex(a if growing else -a, b)
+                mode = ModeNumbers(
+                    "flutter" if growing else "oscillatory",
+                    modulus,
+                    zeta=float(-root.real / modulus),
+                    omega_d=float(b),
+                    growth_rate=float(a) if growing else None,
+                    modulus=modulus,
+                )
+                mode.shape = _unit_largest(vector)
+                state = np.concatenate([vector, root * vector])
+                mode.initial_state = _real_state(state, len(vector))
+                out.append(mode)
+            continue
+        w2 = float(value.real)
+        vector = vectors[:, j].real
+        if abs(w2) <= tol:
+            mode = ModeNumbers("rigid-body", 0.0)
+        elif w2 < 0:
+            mode = ModeNumbers("unstable", None, growth_rate=float(np.sqrt(-w2)))
+        else:
+            mode = ModeNumbers("oscillatory", float(np.sqrt(w2)))
+            mode.omega_n = mode.omega
+        mode.shape = _unit_largest(vector)
+        mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
+        out.append(mode)
+    out.sort(key=_order)
+    return out
+
+
+def _order(md: ModeNumbers) -> tuple:
+    unstable = md.kind in ("unstable", "flutter")
+    return (not unstable, -(md.growth_rate or 0.0) if unstable else (md.omega if md.omega is not None else 0.0))
 
 
 def _real_state(vector: np.ndarray, n: int) -> np.ndarray:
@@ -378,49 +502,55 @@ def _real_state(vector: np.ndarray, n: int) -> np.ndarray:
 
 
 def _state_space(M, K, C) -> list[ModeNumbers]:
+    """The first-order form, time scaled by the fastest rate so that the tolerances are relative."""
     import numpy as np
 
     n = M.shape[0]
     Minv = np.linalg.inv(M)
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
     s, vectors = np.linalg.eig(A)
-    scale = max(1.0, float(np.max(np.abs(s))))
-    tol = 1e-9 * scale
+    scale = float(np.max(np.abs(s)))
+    tol = ZERO_TOLERANCE * scale
     used = np.zeros(len(s), dtype=bool)
     out: list[ModeNumbers] = []
-    # underdamped pairs: complex conjugates, take Im > 0
+    # complex pairs: take Im > 0
     for j in np.argsort(np.abs(s)):
-        if used[j] or s[j].imag <= tol:
+        if used[j] or s[j].imag <= 1e-9 * scale:
             continue
         k = int(np.argmin(np.abs(s - np.conj(s[j])) + used * 1e300))
         used[j] = used[k] = True
-        wn = abs(s[j])
-        zeta = -s[j].real / wn
-        kind = "unstable" if s[j].real > tol else "oscillatory"
-        mode = ModeNumbers(kind, float(wn), zeta=float(zeta), omega_d=float(abs(s[j].imag)))
-        if kind == "unstable":
+        wn = float(abs(s[j]))
+        zeta = float(-s[j].real / wn)
+        if abs(zeta) <= ROUND_OFF_ZETA:
+            zeta = 0.0  # round-off: the mode neither grows nor decays
+        kind = "flutter" if zeta < 0 else "oscillatory"
+        mode = ModeNumbers(kind, wn, zeta=zeta, omega_d=float(abs(s[j].imag)), modulus=wn)
+        if kind == "flutter":
             mode.growth_rate = float(s[j].real)
         mode.shape = _unit_largest(vectors[:n, j])
         mode.initial_state = _real_state(vectors[:, j], n)
         out.append(mode)
-    rest = [j for j in range(len(s)) if not used[j] and abs(s[j].imag) <= tol]
+    rest = [j for j in range(len(s)) if not used[j]]
     rest.sort(key=lambda j: abs(s[j].real))
-    # real roots pair into overdamped (or rigid-body, or unstable) modes
+    # real roots pair into overdamped (or rigid-body, or divergent) modes
     while rest:
         j = rest.pop(0)
         other = rest.pop(0) if rest else None
         s1 = s[j].real
         s2 = s[other].real if other is not None else 0.0
-        shape = _unit_largest(vectors[:n, other if other is not None and abs(s1) <= tol else j])
+        # for s = 0 the shape is the null vector of K (the rigid-body motion itself)
+        shape = _unit_largest(vectors[:n, j].real)
         if abs(s1) <= tol:
             mode = ModeNumbers("rigid-body", 0.0)
         elif s1 > tol or s2 > tol:
             mode = ModeNumbers("unstable", None, growth_rate=float(max(s1, s2)))
+            if s2 > s1 and other is not None:
+                shape = _unit_largest(vectors[:n, other].real)
         else:
             wn = float(np.sqrt(s1 * s2))
-            mode = ModeNumbers("overdamped", wn, zeta=float(-(s1 + s2) / (2 * wn)))
+            mode = ModeNumbers("overdamped", wn, zeta=float(-(s1 + s2) / (2 * wn)), modulus=wn)
         mode.shape = shape
         mode.initial_state = np.concatenate([shape, np.zeros_like(shape)])
         out.append(mode)
-    out.sort(key=lambda md: (md.kind != "unstable", md.omega if md.omega is not None else 0.0))
+    out.sort(key=_order)
     return out[:n]
