@@ -271,7 +271,7 @@ def test_closed_pipe_ends_quietly():
         cwd=ROOT,
         timeout=600,
     )
-    assert json.loads(done.stdout)["schema"] == "vibcalc/1"
+    assert json.loads(done.stdout)["schema"] == "vibcalc/2"
     assert "Traceback" not in done.stderr
     assert "BrokenPipe" not in done.stderr
 

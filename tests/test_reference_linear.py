@@ -236,7 +236,6 @@ def test_item2_flutter_onset():
 # --------------------------------------------------------------------------
 
 
-@xfail("3", "C and the circulatory c*Omega terms of stationary dampers are lost: zeta 0.102/0.055")
 def test_item3_shaft_with_stationary_dampers():
     M, C, K, s = ref.shaft_stationary_dampers(m=1, kx=4, ky=1, c=0.2, Omega=0.5)
     doc = freq("shaft-stationary-dampers")
@@ -379,7 +378,6 @@ def test_item8_quarter_car_damped_quantities():
     assert_eigenvalues(doc, s)
 
 
-@xfail("8", "only |lambda| = 7.699, 65.72 is given as 'omega'; omega_n 7.622595, 66.37692 missing")
 def test_item8_quarter_car_undamped_natural_frequencies():
     wn, _ = ref.quarter_car()
     doc = freq("quarter-car")
@@ -580,7 +578,6 @@ def verify_doc(name):
     return doc
 
 
-@xfail("2", "verify predicts divergence rates 3.162, 2.236 and fails against the simulation")
 def test_verify_measures_flutter_growth():
     growth = max(x.real for x in ref.ziegler_pendulum(25, m=1, l=1, k=10))
     doc = verify_doc("ziegler-P25")

@@ -176,7 +176,7 @@ def _peaks(solution, k, n, offset, t_end, samples):
     return out
 
 
-def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
+def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0) -> ModeCheck:
     import numpy as np
     from scipy.integrate import solve_ivp
 
@@ -219,9 +219,26 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
         error = abs(slope - sigma) / sigma
         return ModeCheck(mode.index, mode.kind, "growth rate", sigma, slope, error, passed=error <= tolerance)
 
+    if mode.kind == "flutter":
+        return _check_flutter(sim, mode, state, q_eq, k, amplitude, periods, tolerance)
+
     omega_d = mode.omega_d if mode.omega_d is not None else mode.omega
     period = 2 * math.pi / omega_d
-    t_end = periods * period
+    t_end = _window(mode.zeta, periods) * period
+    if growing > 0 and mode.zeta and mode.zeta > 0:
+        # beside a growing mode, whatever the nonlinear terms put into it (~1e-6) outgrows this decaying one
+        outgrown = 1e-6 * math.exp((growing + mode.zeta * (mode.omega or omega_d)) * 3 * period)
+        if outgrown > 1e-3:
+            return ModeCheck(
+                mode.index,
+                mode.kind,
+                "omega_d",
+                omega_d,
+                None,
+                None,
+                zeta_predicted=mode.zeta,
+                detail="decays while another mode grows: the growing one swamps it in the simulation",
+            )
     samples = int(periods * 64) + 1
     solution = solve_ivp(
         sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-11, atol=1e-14 * max(1.0, amplitude), dense_output=True
@@ -261,6 +278,10 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
         error,
         passed=error <= tolerance,
     )
+    if mode.zeta == 0.0 and mode.omega_d is not None:
+        check.detail = "zeta is zero to round-off: the mode neither decays nor grows"
+    elif t_end < periods * period * (1 - 1e-12):
+        check.detail = f"measured over {t_end / period:.3g} periods: by then the motion has decayed a millionfold"
     if mode.zeta:
         peaks = [p for p in _peaks(solution, k, n, q_eq[k], t_end, samples) if p > 0]
         if len(peaks) >= 2:
@@ -271,6 +292,70 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
             check.zeta_error = abs(zeta - mode.zeta) / mode.zeta
             check.passed = check.passed and check.zeta_error <= max(tolerance, 1e-2)
     return check
+
+
+DECAY = 1e-6  # a damped mode is measured until it has decayed this far (then round-off would dominate)
+
+
+def _window(zeta: float | None, periods: float) -> float:
+    """How many periods to measure: ``periods``, but no longer than the motion takes to decay by
+    :data:`DECAY` (at least 3 periods, so that there are crossings to time)."""
+    if not zeta or zeta <= 0 or zeta >= 1:
+        return periods
+    decrement = 2 * math.pi * zeta / math.sqrt(1 - zeta * zeta)  # log decay per period
+    return min(periods, max(3.0, math.log(1 / DECAY) / decrement))
+
+
+def _check_flutter(sim, mode, state, q_eq, k, amplitude, periods, tolerance) -> ModeCheck:
+    """A growing oscillation: its growth rate from the envelope of the peaks, its frequency from the crossings."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    n = sim.n
+    sigma, omega_d = mode.growth_rate, mode.omega_d
+    period = 2 * math.pi / omega_d
+    t_end = max(3.0 * period, min(math.log(1e4) / sigma, periods * period))
+    small = amplitude / math.exp(sigma * t_end)  # grows to ``amplitude``: still small at the end
+    y0 = np.concatenate([q_eq + small * state[:n], small * state[n:]])
+    samples = int(t_end / period * 64) + 1
+    solution = solve_ivp(sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-11, atol=small * 1e-9, dense_output=True)
+    peaks_t = []
+    times = np.linspace(0.0, t_end, samples)
+    velocity = solution.sol(times)[n + k]
+    from scipy.optimize import brentq
+
+    for i in range(len(times) - 1):
+        if velocity[i] > 0 >= velocity[i + 1]:
+            peaks_t.append(brentq(lambda s: solution.sol(s)[n + k], times[i], times[i + 1], xtol=1e-14))
+    peaks = [(t, solution.sol(t)[k] - q_eq[k]) for t in peaks_t]
+    peaks = [(t, p) for t, p in peaks if p > 0]
+    crossings = _crossings(solution, k, q_eq[k], t_end, samples)
+    if solution.status != 0 or len(peaks) < 2 or len(crossings) < 2:
+        return ModeCheck(
+            mode.index,
+            mode.kind,
+            "growth rate",
+            sigma,
+            None,
+            None,
+            passed=False,
+            detail="the simulated motion does not oscillate about the equilibrium",
+        )
+    slope = float(np.polyfit([t for t, _ in peaks], np.log([p for _, p in peaks]), 1)[0])
+    error = abs(slope - sigma) / sigma
+    simulated_omega = 2 * math.pi * (len(crossings) - 1) / (crossings[-1] - crossings[0])
+    omega_error = abs(simulated_omega - omega_d) / omega_d
+    return ModeCheck(
+        mode.index,
+        mode.kind,
+        "growth rate",
+        sigma,
+        slope,
+        error,
+        passed=error <= tolerance and omega_error <= tolerance,
+        detail=f"flutter: grows as e^({sigma:.6g} t) while it oscillates at {omega_d:.6g} rad/s "
+        f"(simulated {simulated_omega:.6g} rad/s, relative error {omega_error:.2g})",
+    )
 
 
 def verification(
@@ -299,7 +384,8 @@ def verification(
     sim = build_simulation(analysis.mech)  # the same mechanics: reduction and energies are not redone
     eq = analysis.search.chosen
     q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
-    report.checks = [_check_mode(sim, mode, q_eq, amplitude, periods, tolerance) for mode in report.modes]
+    growing = max([md.growth_rate for md in report.modes if md.growth_rate is not None], default=0.0)
+    report.checks = [_check_mode(sim, mode, q_eq, amplitude, periods, tolerance, growing) for mode in report.modes]
     report.tolerance = tolerance
     report.passed = all(c.passed is not False for c in report.checks)
     return report

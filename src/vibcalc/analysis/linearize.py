@@ -145,7 +145,12 @@ def potential_stiffness_at(forms: StaticForms, point: dict) -> sp.Matrix:
 
 
 def circulatory_at(forms: StaticForms, point: dict) -> sp.Matrix:
-    """K_Q = −∂Q/∂q at rest at ``point``: the stiffness of position-dependent forces."""
+    """K_Q = −∂Q/∂q at rest at ``point``: the stiffness of position-dependent forces.
+
+    The damping force Q_D = −∂D/∂q̇ counts too: under prescribed motion
+    (a damper that stands still beside a turning shaft) D mixes q and q̇, and
+    −∂Q_D/∂q = ∂²D/∂q̇∂q is a circulatory stiffness (the ±cΩ terms).
+    """
     n = len(forms.q)
     K = sp.zeros(n, n)
     zero_v = {v: 0 for v in forms.v}
@@ -153,7 +158,27 @@ def circulatory_at(forms: StaticForms, point: dict) -> sp.Matrix:
         for j, qj in enumerate(forms.q):
             if Qi.has(qj):
                 K[i, j] -= Qi.diff(qj).xreplace(zero_v).xreplace(point)
+    D = forms.dissipation
+    if D != 0:
+        for i, vi in enumerate(forms.v):
+            dDi = D.diff(vi)
+            for j, qj in enumerate(forms.q):
+                if dDi.has(qj):
+                    K[i, j] += dDi.diff(qj).xreplace(zero_v).xreplace(point)
     return K
+
+
+def damping_at_rest(forms: StaticForms, point: dict, deadline: Deadline) -> list[sp.Expr]:
+    """∂D/∂q̇ at rest at ``point``: the steady part of the damping force (zero unless a damper is driven)."""
+    D = forms.dissipation
+    if D == 0:
+        return [sp.Integer(0)] * len(forms.q)
+    zero_v = {v: 0 for v in forms.v}
+    out = []
+    for vi in forms.v:
+        value = trig_time(sp.expand(D.diff(vi).xreplace(zero_v).xreplace(point)), forms.t, deadline)
+        out.append(sp.Add(*[a for a in sp.Add.make_args(sp.expand(value)) if not a.has(forms.t)]))
+    return out
 
 
 def matrices_at(
@@ -219,6 +244,12 @@ def linearize(
         tangent_basis=at.tangent_basis,
         with_multipliers=bool(forms.lam),
     )
+    if any(f != 0 for f in damping_at_rest(forms, values, deadline)):
+        raise VibcalcError(
+            "a damper pushes with a steady force at the equilibrium (it is driven by prescribed motion)",
+            hint="the static equations leave that force out; such a system is not supported yet",
+            source=source,
+        )
     for name, matrix in (
         ("mass", linearization.mass_matrix),
         ("stiffness", linearization.stiffness_matrix),

@@ -455,8 +455,9 @@ def _circulatory(M, K) -> list[ModeNumbers]:
             a, b = abs(s.real), abs(s.imag)
             modulus = float(abs(s))
             vector = vectors[:, j]
+            grow = s if s.real > 0 else -s  # ±s belong to this eigenvector (±s̄ to its conjugate)
             for growing in (True, False):
-                root = complex(a if growing else -a, b)
+                root = grow if growing else -grow
                 mode = ModeNumbers(
                     "flutter" if growing else "oscillatory",
                     modulus,

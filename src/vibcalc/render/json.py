@@ -1,4 +1,4 @@
-"""JSON output, schema ``vibcalc/1`` (docs/json.md, vibcalc/schema.json).
+"""JSON output, schema ``vibcalc/2`` (docs/json.md, vibcalc/schema.json).
 
 Numbers are JSON numbers; closed forms are objects with a sympy-readable
 ``expr`` and a ``latex`` form; anything that has no number is ``null``, never
@@ -17,7 +17,7 @@ from vibcalc.render import RenderOptions
 from vibcalc.render import text as tx
 from vibcalc.steps import Labelled
 
-SCHEMA = "vibcalc/1"
+SCHEMA = "vibcalc/2"
 
 
 def _values(report) -> dict:
@@ -95,6 +95,8 @@ def _mode(mode, options):
         "zeta": _float(mode.zeta),
         "omega_d_rad_s": _float(mode.omega_d),
         "growth_rate_per_s": _float(mode.growth_rate),
+        "omega_n_rad_s": _float(mode.omega_n),
+        "eigenvalue_modulus_rad_s": _float(mode.modulus),
         "closed_form": expression(mode.closed_form),
         "omega_squared": expression(mode.omega_squared),
         "zeta_closed_form": expression(mode.zeta_closed_form),

@@ -30,6 +30,7 @@ _UNICODE = {
     "ω": r"$\omega$",
     "λ": r"$\lambda$",
     "ζ": r"$\zeta$",
+    "±": r"$\pm$",
     "Σ": r"$\Sigma$",
     "∂": r"$\partial$",
     "∇": r"$\nabla$",
@@ -105,7 +106,9 @@ def _modes_table(report, options) -> list[str]:
         closed = f"${tx.latex(mode.closed_form)}$" if mode.closed_form is not None else "--"
         lines.append(
             f"{mode.index} & {closed} & {tx.number(tx.in_unit(mode.omega, unit))} & "
-            f"{tx.number(mode.period)} & {escape(tx.mode_kind_short(mode))} \\\\"
+            f"{tx.number(mode.period)} & {escape(tx.mode_kind_short(mode))}"
+            + (f"; {escape(tx.damped_mode_text(mode))}" if mode.modulus is not None else "")
+            + " \\\\"
         )
     lines.append(r"\end{tabular}")
     return lines

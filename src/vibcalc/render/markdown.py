@@ -33,7 +33,9 @@ def _modes_table(report, options) -> list[str]:
         closed = f"${tx.latex(mode.closed_form)}$" if mode.closed_form is not None else "–"
         lines.append(
             f"| {mode.index} | {_cell(closed)} | {tx.number(tx.in_unit(mode.omega, unit))} | "
-            f"{tx.number(mode.period)} | {tx.mode_kind_short(mode)} |"
+            f"{tx.number(mode.period)} | {tx.mode_kind_short(mode)}"
+            + (f"; {_cell(tx.damped_mode_text(mode))}" if mode.modulus is not None else "")
+            + " |"
         )
     return lines
 

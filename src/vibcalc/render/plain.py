@@ -46,10 +46,10 @@ def _mode_fields(report, mode, options):
         tx.number(mode.omega_d, 10),
         tx.number(mode.growth_rate, 10),
         _expr(mode.closed_form) if mode.closed_form is not None else "-",
-    ]
+    ] + ([tx.number(mode.omega_n, 10)] if report.damped else [])
 
 
-def _mode_header(options):
+def _mode_header(options, damped=False):
     return [
         "mode",
         "kind",
@@ -60,7 +60,7 @@ def _mode_header(options):
         "omega_d_rad_s",
         "growth_per_s",
         "closed_form",
-    ]
+    ] + (["omega_n_rad_s"] if damped else [])
 
 
 def _join(fields, sep):
@@ -99,7 +99,7 @@ def render_plain(report, options: RenderOptions, tsv: bool = False) -> str:
             lines.append(_join(["constraint", c], sep))
         lines.append(_join(["dof", str(report.dof)], sep))
     elif report.command in ("freq", "modes"):
-        header = _mode_header(options)
+        header = _mode_header(options, report.damped)
         lines.append(_join(header, sep) if tsv else "# " + _join(header, " "))
         for mode in report.modes:
             lines.append(_join(_mode_fields(report, mode, options), sep))

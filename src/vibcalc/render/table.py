@@ -62,6 +62,7 @@ def _modes_table(report, options: RenderOptions) -> Table:
     if damped:
         table.add_column(Text("ζ"), justify="right")
         table.add_column(Text("ω_d [rad/s]"), justify="right")
+        table.add_column(Text("ω_n undamped [rad/s]"), justify="right")
     table.add_column(Text("kind"))
     for mode in report.modes:
         closed = tx.compact(mode.closed_form) if mode.closed_form is not None else "-"
@@ -77,7 +78,7 @@ def _modes_table(report, options: RenderOptions) -> Table:
                 if mode.zeta is not None
                 else (tx.compact(mode.zeta_closed_form) if mode.zeta_closed_form is not None else "-")
             )
-            row += [zeta, tx.number(mode.omega_d)]
+            row += [zeta, tx.number(mode.omega_d), tx.number(mode.omega_n)]
         row.append(tx.mode_kind_short(mode))
         table.add_row(*[Text(cell) for cell in row])
     return table

@@ -130,13 +130,31 @@ def mode_kind_short(mode) -> str:
     """'oscillatory', or 'unstable (grows as e^(3.13·t))' with the growth rate."""
     if mode.kind == "unstable" and mode.growth_rate is not None:
         return f"unstable (grows as e^({number(mode.growth_rate)}·t))"
+    if mode.kind == "flutter" and mode.growth_rate is not None:
+        return f"flutter (grows as e^({number(mode.growth_rate)}·t) at ω_d = {number(mode.omega_d)} rad/s)"
     return mode.kind
+
+
+def damped_mode_text(mode) -> str:
+    """'s = -1.676 ± 7.514i (ω = modulus 7.699), ζ = 0.2177, ω_d = 7.514 rad/s, ω_n = 7.623 rad/s
+    (undamped)' for a damped mode ('' otherwise)."""
+    if mode.modulus is None:
+        return ""
+    if mode.omega_d is not None and mode.zeta is not None:
+        s = f"s = {number(-mode.zeta * mode.modulus)} ± {number(mode.omega_d)}i (ω = modulus {number(mode.modulus)})"
+    else:
+        s = f"ω = modulus of s = {number(mode.modulus)}"
+    parts = [s, f"ζ = {number(mode.zeta)}", f"ω_d = {number(mode.omega_d)} rad/s"]
+    if mode.omega_n is not None:
+        parts.append(f"ω_n = {number(mode.omega_n)} rad/s (undamped)")
+    return ", ".join(parts)
 
 
 MODE_WORDS = {
     "rigid-body": "a rigid-body mode (ω = 0): nothing restores the motion, the system moves along it freely",
     "unstable": "unstable (ω² < 0): a small disturbance grows instead of oscillating",
     "overdamped": "overdamped (ζ > 1): it returns to the equilibrium without oscillating",
+    "flutter": "flutter (complex s with Re s > 0): a small disturbance oscillates with a growing amplitude",
 }
 
 
