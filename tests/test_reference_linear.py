@@ -722,3 +722,48 @@ def test_reference_problem_headers(path):
     assert path.read_text(encoding="utf-8").startswith("# Source:")
     assert expected_answers(path).dof is not None
     assert not (LIBRARY / path.name).exists(), "a problem lives in one place"
+
+
+# --------------------------------------------------------------------------
+# "Also": verify must not cry wolf
+# --------------------------------------------------------------------------
+
+STRONGLY_DAMPED_CHAIN = """title: strongly damped 3-DOF chain
+coordinates: x1, x2, x3
+parameters: m = 1, k = 10, c = 2
+mass m at x1
+mass m at x2
+mass m at x3
+spring k stretch x1
+spring k stretch x2 - x1
+spring k stretch x3 - x2
+damper c rate x1'
+damper c rate x2' - x1'
+damper c rate x3' - x2'
+"""
+
+
+def test_verify_strongly_damped_modes_pass_at_default_settings(tmp_path):
+    """zeta = 0.14, 0.39, 0.57: at the default 20 periods the motion would decay into round-off."""
+    K = 10 * np.array([[2.0, -1, 0], [-1, 2, -1], [0, -1, 1]])
+    s = ref.state_space_eigenvalues(np.eye(3), K / 5, K)  # C = (c/k) K, c = 2
+    zetas = sorted(-x.real / abs(x) for x in upper(s))
+    assert zetas[1] > 0.34 and zetas[2] > 0.41
+    path = tmp_path / "chain.txt"
+    path.write_text(STRONGLY_DAMPED_CHAIN, encoding="utf-8")
+    doc = freq(path)
+    assert_eigenvalues(doc, s)
+    code, vdoc, _, err = run("verify", path, "--json")
+    assert code == 0, err
+    checks = vdoc["verification"]["modes"]
+    assert vdoc["verification"]["passed"] is True, checks
+    assert sorted(c["zeta_simulated"] for c in checks) == pytest.approx(zetas, rel=1e-3)
+
+
+def test_verify_round_off_zeta_is_zero_and_said_so():
+    """An undamped gyroscopic system: Re s is round-off, so zeta is 0 and verify says so."""
+    doc = freq("turntable-oscillator")
+    assert all(md["zeta"] in (None, 0) for md in doc["modes"])
+    vdoc = verify_doc("turntable-oscillator")
+    assert vdoc["verification"]["passed"] is True
+    assert any("round-off" in c["detail"] for c in vdoc["verification"]["modes"])

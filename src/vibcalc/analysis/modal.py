@@ -380,12 +380,18 @@ def modal_analysis(M, K, C=None) -> list[ModeNumbers]:
 
 
 def _attach_undamped(damped: list[ModeNumbers], undamped: list[ModeNumbers]) -> None:
-    """ω_n of the undamped system beside each damped mode, in the order of the frequencies."""
-    if any(md.kind != "oscillatory" for md in undamped):
+    """ω_n of the undamped system (det(K − ω²M) = 0) for each damped mode, in the order of the
+    frequencies; it becomes the mode's ω, as textbooks name the natural frequencies (|s| stays in
+    ``modulus``)."""
+    if len(damped) != len(undamped) or any(md.kind == "unstable" for md in undamped + damped):
         return
-    order = sorted(range(len(damped)), key=lambda i: damped[i].modulus or damped[i].omega or 0.0)
+    order = sorted(range(len(damped)), key=lambda i: damped[i].omega or 0.0)
     for i, u in zip(order, sorted(undamped, key=lambda md: md.omega or 0.0)):
-        damped[i].omega_n = u.omega
+        if (u.kind == "rigid-body") != (damped[i].kind == "rigid-body"):
+            return  # the orders do not correspond
+    for i, u in zip(order, sorted(undamped, key=lambda md: md.omega or 0.0)):
+        if u.kind == "oscillatory":
+            damped[i].omega_n = damped[i].omega = u.omega
 
 
 def symmetric_generalized_eigh(K, M):
