@@ -176,7 +176,12 @@ def _peaks(solution, k, n, offset, t_end, samples):
     return out
 
 
-def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0) -> ModeCheck:
+MAX_FAST_CYCLES = 2e4  # an explicit integrator must follow the fastest mode: beyond this many of its cycles, skip
+
+
+def _check_mode(
+    sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0, fastest: float = 0.0
+) -> ModeCheck:
     import numpy as np
     from scipy.integrate import solve_ivp
 
@@ -219,6 +224,18 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance, growing: float =
         error = abs(slope - sigma) / sigma
         return ModeCheck(mode.index, mode.kind, "growth rate", sigma, slope, error, passed=error <= tolerance)
 
+    rate = mode.omega_d or mode.omega or mode.growth_rate or 0.0
+    if rate > 0 and fastest / rate * periods > MAX_FAST_CYCLES:
+        return ModeCheck(
+            mode.index,
+            mode.kind,
+            "omega_d" if mode.omega_d else "omega_n",
+            rate,
+            None,
+            None,
+            detail=f"not simulated: another mode is {fastest / rate:.3g} times faster (a stiff system), "
+            "too many steps for an explicit integrator",
+        )
     if mode.kind == "flutter":
         return _check_flutter(sim, mode, state, q_eq, k, amplitude, periods, tolerance)
 
@@ -385,7 +402,10 @@ def verification(
     eq = analysis.search.chosen
     q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
     growing = max([md.growth_rate for md in report.modes if md.growth_rate is not None], default=0.0)
-    report.checks = [_check_mode(sim, mode, q_eq, amplitude, periods, tolerance, growing) for mode in report.modes]
+    fastest = max([md.omega_d or md.omega or md.growth_rate or 0.0 for md in report.modes], default=0.0)
+    report.checks = [
+        _check_mode(sim, mode, q_eq, amplitude, periods, tolerance, growing, fastest) for mode in report.modes
+    ]
     report.tolerance = tolerance
     report.passed = all(c.passed is not False for c in report.checks)
     return report
