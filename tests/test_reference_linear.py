@@ -107,7 +107,10 @@ def upper(s) -> list[complex]:
 def assert_eigenvalues(doc, s, rel=1e-6):
     got, want = reported_eigenvalues(doc), upper(s)
     assert len(got) == len(want), f"modes {got} vs state space {want}"
-    for a, b in zip(got, want):
+    # match each eigenvalue with its nearest (equal moduli, as at flutter, leave the order to round-off)
+    for b in want:
+        a = min(got, key=lambda x: abs(x - b))
+        got.remove(a)
         assert abs(a - b) <= rel * abs(b), f"vibcalc s = {a}, state space s = {b}"
 
 
@@ -167,13 +170,11 @@ def test_reference_floquet_reproduces_kapitza():
 # --------------------------------------------------------------------------
 
 
-@xfail("1", "K subtracts dQ/dq twice: sqrt(2k/m) instead of sqrt(k/m)")
 def test_item1_spring_written_as_force():
     doc = freq("force-spring-as-force")
     assert omegas(doc) == pytest.approx([math.sqrt(100 / 1)], rel=1e-9)
 
 
-@xfail("1", "F*l*cos(theta) on theta gives 3.6443, not 3.318241")
 def test_item1_pendulum_horizontal_force():
     theta0, omega = ref.pendulum_horizontal_force(m=1, l=1, g=9.81, F=5)
     doc = freq("pendulum-horizontal-force")
@@ -193,14 +194,12 @@ def test_item1_same_force_as_potential_is_right():
 # --------------------------------------------------------------------------
 
 
-@xfail("2", "non-symmetric K is symmetrised (and dQ/dq counted twice): 2.236, 3.162")
 def test_item2_ziegler_stable():
     doc = freq("ziegler-P10")
     assert_eigenvalues(doc, ref.ziegler_pendulum(10, m=1, l=1, k=10))
     assert doc["equilibrium"]["stability"] == "stable"
 
 
-@xfail("2", "flutter is reported as two 'unstable' divergence modes with wrong rates")
 def test_item2_ziegler_flutter():
     s = ref.ziegler_pendulum(25, m=1, l=1, k=10)
     growing = max(s, key=lambda x: (x.real, x.imag))
@@ -214,7 +213,6 @@ def test_item2_ziegler_flutter():
     )
 
 
-@xfail("2", "'flutter' is not a word vibcalc knows")
 @pytest.mark.parametrize("fmt", ["table", "plain", "tsv", "json", "markdown", "latex"])
 def test_item2_flutter_named_in_every_format(fmt):
     code, _, out, err = run("freq", "ziegler-P25", "-f", fmt)
@@ -222,7 +220,6 @@ def test_item2_flutter_named_in_every_format(fmt):
     assert "flutter" in out.lower()
 
 
-@xfail("2", "the onset is not where K - w M loses real roots")
 def test_item2_flutter_onset():
     onset = float(ref.ziegler_flutter_onset())  # P l/k = 7/2 - sqrt(2) = 2.0858
     text = problem("ziegler-P10")
@@ -239,7 +236,6 @@ def test_item2_flutter_onset():
 # --------------------------------------------------------------------------
 
 
-@xfail("3", "C and the circulatory c*Omega terms of stationary dampers are lost: zeta 0.102/0.055")
 def test_item3_shaft_with_stationary_dampers():
     M, C, K, s = ref.shaft_stationary_dampers(m=1, kx=4, ky=1, c=0.2, Omega=0.5)
     doc = freq("shaft-stationary-dampers")
@@ -365,7 +361,6 @@ def test_item8_quarter_car_damped_quantities():
     assert_eigenvalues(doc, s)
 
 
-@xfail("8", "only |lambda| = 7.699, 65.72 is given as 'omega'; omega_n 7.622595, 66.37692 missing")
 def test_item8_quarter_car_undamped_natural_frequencies():
     wn, _ = ref.quarter_car()
     doc = freq("quarter-car")
@@ -397,7 +392,6 @@ def test_item9a_power_given_by_a_parameter():
     assert found == pytest.approx([-10 / 3, 0.0], abs=1e-12)
 
 
-@xfail("9a", "negative damper: equilibrium called 'stable' beside a growing mode")
 def test_item9a_negative_damper_is_unstable():
     s = ref.state_space_eigenvalues([[1.0]], [[-2.0]], [[100.0]])
     assert max(s.real) == pytest.approx(1.0)
@@ -407,7 +401,6 @@ def test_item9a_negative_damper_is_unstable():
     assert doc["modes"][0]["omega_d_rad_s"] == pytest.approx(math.sqrt(99), rel=1e-12)
 
 
-@xfail("9a", "gyroscopically stabilised oscillator called 'unstable' (K alone decides)")
 def test_item9a_gyroscopic_stabilisation():
     s = ref.rotating_frame_oscillator(m=1, kx=1, ky=2, Omega=3)
     assert np.all(np.abs(s.real) < 1e-9)
@@ -429,7 +422,6 @@ def test_item9a_about_two_pi():
     assert omegas(doc) == pytest.approx([math.sqrt(9.81)], rel=1e-12)
 
 
-@xfail("9a", "absolute threshold: soft mode of a stiff link reported as rigid-body")
 def test_item9a_stiff_link():
     want = ref.undamped_frequencies(np.eye(2), [[100 + 1e11, -1e11], [-1e11, 1e11]])
     doc = freq("stiff-link")
@@ -437,20 +429,17 @@ def test_item9a_stiff_link():
     assert omegas(doc) == pytest.approx(sorted(want), rel=1e-6)
 
 
-@xfail("9a", "m = 1e-12 refused as 'no inertia'")
 def test_item9a_mems_resonator():
     doc = freq("mems-resonator")
     assert omegas(doc) == pytest.approx([1e6], rel=1e-9)
 
 
-@xfail("9a", "m = 1e30, k = 1e-30 called rigid-body")
 def test_item9a_huge_mass_tiny_spring():
     doc = freq("huge-mass-tiny-spring")
     assert doc["modes"][0]["kind"] == "oscillatory"
     assert omegas(doc) == pytest.approx([1e-30], rel=1e-9)
 
 
-@xfail("9a", "rigid-body mode shape of a damped system is (-0.04, 1), not (0, 1)")
 def test_item9a_rigid_body_shape_with_damper():
     # K v = 0 and C v = 0 with v = (0, 1)?  C v = c(-1, 1) != 0, but s = 0 solves
     # (s^2 M + s C + K) v = K v = 0, so the s = 0 eigenvector is the null vector of K.
@@ -563,7 +552,6 @@ def verify_doc(name):
     return doc
 
 
-@xfail("2", "verify predicts divergence rates 3.162, 2.236 and fails against the simulation")
 def test_verify_measures_flutter_growth():
     growth = max(x.real for x in ref.ziegler_pendulum(25, m=1, l=1, k=10))
     doc = verify_doc("ziegler-P25")
@@ -680,7 +668,6 @@ def test_random_symmetric_systems_match_state_space(data, tmp_path_factory):
     _check_random(data, False, True, tmp_path_factory)
 
 
-@xfail("1, 2", "circulatory force gradients are symmetrised and counted twice")
 @_property(3, circulatory=True, damped=True)
 def test_random_circulatory_systems_match_state_space(data, tmp_path_factory):
     _check_random(data, True, True, tmp_path_factory)
@@ -707,3 +694,48 @@ def test_reference_problem_headers(path):
     assert path.read_text(encoding="utf-8").startswith("# Source:")
     assert expected_answers(path).dof is not None
     assert not (LIBRARY / path.name).exists(), "a problem lives in one place"
+
+
+# --------------------------------------------------------------------------
+# "Also": verify must not cry wolf
+# --------------------------------------------------------------------------
+
+STRONGLY_DAMPED_CHAIN = """title: strongly damped 3-DOF chain
+coordinates: x1, x2, x3
+parameters: m = 1, k = 10, c = 2
+mass m at x1
+mass m at x2
+mass m at x3
+spring k stretch x1
+spring k stretch x2 - x1
+spring k stretch x3 - x2
+damper c rate x1'
+damper c rate x2' - x1'
+damper c rate x3' - x2'
+"""
+
+
+def test_verify_strongly_damped_modes_pass_at_default_settings(tmp_path):
+    """zeta = 0.14, 0.39, 0.57: at the default 20 periods the motion would decay into round-off."""
+    K = 10 * np.array([[2.0, -1, 0], [-1, 2, -1], [0, -1, 1]])
+    s = ref.state_space_eigenvalues(np.eye(3), K / 5, K)  # C = (c/k) K, c = 2
+    zetas = sorted(-x.real / abs(x) for x in upper(s))
+    assert zetas[1] > 0.34 and zetas[2] > 0.41
+    path = tmp_path / "chain.txt"
+    path.write_text(STRONGLY_DAMPED_CHAIN, encoding="utf-8")
+    doc = freq(path)
+    assert_eigenvalues(doc, s)
+    code, vdoc, _, err = run("verify", path, "--json")
+    assert code == 0, err
+    checks = vdoc["verification"]["modes"]
+    assert vdoc["verification"]["passed"] is True, checks
+    assert sorted(c["zeta_simulated"] for c in checks) == pytest.approx(zetas, rel=1e-3)
+
+
+def test_verify_round_off_zeta_is_zero_and_said_so():
+    """An undamped gyroscopic system: Re s is round-off, so zeta is 0 and verify says so."""
+    doc = freq("turntable-oscillator")
+    assert all(md["zeta"] in (None, 0) for md in doc["modes"])
+    vdoc = verify_doc("turntable-oscillator")
+    assert vdoc["verification"]["passed"] is True
+    assert any("round-off" in c["detail"] for c in vdoc["verification"]["modes"])

@@ -184,7 +184,12 @@ def _peaks(solution, k, n, offset, t_end, samples):
     return out
 
 
-def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
+MAX_FAST_CYCLES = 2e4  # an explicit integrator must follow the fastest mode: beyond this many of its cycles, skip
+
+
+def _check_mode(
+    sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0, fastest: float = 0.0
+) -> ModeCheck:
     import numpy as np
     from scipy.integrate import solve_ivp
 
@@ -227,9 +232,38 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
         error = abs(slope - sigma) / sigma
         return ModeCheck(mode.index, mode.kind, "growth rate", sigma, slope, error, passed=error <= tolerance)
 
+    rate = mode.omega_d or mode.omega or mode.growth_rate or 0.0
+    if rate > 0 and fastest / rate * periods > MAX_FAST_CYCLES:
+        return ModeCheck(
+            mode.index,
+            mode.kind,
+            "omega_d" if mode.omega_d else "omega_n",
+            rate,
+            None,
+            None,
+            detail=f"not simulated: another mode is {fastest / rate:.3g} times faster (a stiff system), "
+            "too many steps for an explicit integrator",
+        )
+    if mode.kind == "flutter":
+        return _check_flutter(sim, mode, state, q_eq, k, amplitude, periods, tolerance)
+
     omega_d = mode.omega_d if mode.omega_d is not None else mode.omega
     period = 2 * math.pi / omega_d
-    t_end = periods * period
+    t_end = _window(mode.zeta, periods) * period
+    if growing > 0 and mode.zeta and mode.zeta > 0:
+        # beside a growing mode, whatever the nonlinear terms put into it (~1e-6) outgrows this decaying one
+        outgrown = 1e-6 * math.exp((growing + mode.zeta * (mode.omega or omega_d)) * 3 * period)
+        if outgrown > 1e-3:
+            return ModeCheck(
+                mode.index,
+                mode.kind,
+                "omega_d",
+                omega_d,
+                None,
+                None,
+                zeta_predicted=mode.zeta,
+                detail="decays while another mode grows: the growing one swamps it in the simulation",
+            )
     samples = int(periods * 64) + 1
     solution = solve_ivp(
         sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-11, atol=1e-14 * max(1.0, amplitude), dense_output=True
@@ -269,6 +303,10 @@ def _check_mode(sim, mode, q_eq, amplitude, periods, tolerance) -> ModeCheck:
         error,
         passed=error <= tolerance,
     )
+    if mode.zeta == 0.0 and mode.omega_d is not None:
+        check.detail = "zeta is zero to round-off: the mode neither decays nor grows"
+    elif t_end < periods * period * (1 - 1e-12):
+        check.detail = f"measured over {t_end / period:.3g} periods: by then the motion has decayed a millionfold"
     if mode.zeta:
         peaks = [p for p in _peaks(solution, k, n, q_eq[k], t_end, samples) if p > 0]
         if len(peaks) >= 2:
@@ -363,6 +401,70 @@ def _massless_inertia(analysis: Any, report: Report) -> Any:
     return extra
 
 
+DECAY = 1e-6  # a damped mode is measured until it has decayed this far (then round-off would dominate)
+
+
+def _window(zeta: float | None, periods: float) -> float:
+    """How many periods to measure: ``periods``, but no longer than the motion takes to decay by
+    :data:`DECAY` (at least 3 periods, so that there are crossings to time)."""
+    if not zeta or zeta <= 0 or zeta >= 1:
+        return periods
+    decrement = 2 * math.pi * zeta / math.sqrt(1 - zeta * zeta)  # log decay per period
+    return min(periods, max(3.0, math.log(1 / DECAY) / decrement))
+
+
+def _check_flutter(sim, mode, state, q_eq, k, amplitude, periods, tolerance) -> ModeCheck:
+    """A growing oscillation: its growth rate from the envelope of the peaks, its frequency from the crossings."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    n = sim.n
+    sigma, omega_d = mode.growth_rate, mode.omega_d
+    period = 2 * math.pi / omega_d
+    t_end = max(3.0 * period, min(math.log(1e4) / sigma, periods * period))
+    small = amplitude / math.exp(sigma * t_end)  # grows to ``amplitude``: still small at the end
+    y0 = np.concatenate([q_eq + small * state[:n], small * state[n:]])
+    samples = int(t_end / period * 64) + 1
+    solution = solve_ivp(sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-11, atol=small * 1e-9, dense_output=True)
+    peaks_t = []
+    times = np.linspace(0.0, t_end, samples)
+    velocity = solution.sol(times)[n + k]
+    from scipy.optimize import brentq
+
+    for i in range(len(times) - 1):
+        if velocity[i] > 0 >= velocity[i + 1]:
+            peaks_t.append(brentq(lambda s: solution.sol(s)[n + k], times[i], times[i + 1], xtol=1e-14))
+    peaks = [(t, solution.sol(t)[k] - q_eq[k]) for t in peaks_t]
+    peaks = [(t, p) for t, p in peaks if p > 0]
+    crossings = _crossings(solution, k, q_eq[k], t_end, samples)
+    if solution.status != 0 or len(peaks) < 2 or len(crossings) < 2:
+        return ModeCheck(
+            mode.index,
+            mode.kind,
+            "growth rate",
+            sigma,
+            None,
+            None,
+            passed=False,
+            detail="the simulated motion does not oscillate about the equilibrium",
+        )
+    slope = float(np.polyfit([t for t, _ in peaks], np.log([p for _, p in peaks]), 1)[0])
+    error = abs(slope - sigma) / sigma
+    simulated_omega = 2 * math.pi * (len(crossings) - 1) / (crossings[-1] - crossings[0])
+    omega_error = abs(simulated_omega - omega_d) / omega_d
+    return ModeCheck(
+        mode.index,
+        mode.kind,
+        "growth rate",
+        sigma,
+        slope,
+        error,
+        passed=error <= tolerance and omega_error <= tolerance,
+        detail=f"flutter: grows as e^({sigma:.6g} t) while it oscillates at {omega_d:.6g} rad/s "
+        f"(simulated {simulated_omega:.6g} rad/s, relative error {omega_error:.2g})",
+    )
+
+
 def verification(
     problem: m.Problem,
     amplitude: float = 1e-3,
@@ -402,13 +504,15 @@ def verification(
             return rhs(time, y)
 
         sim.rhs = bounded
+        growing = max([md.growth_rate for md in report.modes if md.growth_rate is not None], default=0.0)
+        fastest = max([md.omega_d or md.omega or md.growth_rate or 0.0 for md in report.modes], default=0.0)
         if analysis.floquet is not None:  # periodic coefficients: no modes, one check of the growth
             report.checks = [_check_floquet(sim, analysis.floquet, q_eq, amplitude, periods, tolerance)]
         elif analysis.steady is not None:
             report.checks = _check_steady(sim, analysis, report, q_eq, amplitude, periods, tolerance)
         else:
             report.checks = [
-                _check_mode(sim, mode, q_eq, amplitude, periods, tolerance)
+                _check_mode(sim, mode, q_eq, amplitude, periods, tolerance, growing, fastest)
                 if mode.kind != "massless"
                 else ModeCheck(
                     mode.index,

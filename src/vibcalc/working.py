@@ -343,7 +343,7 @@ def notes(analysis: Analysis) -> list[str]:
                 out.append(
                     f"the symbolic search for every equilibrium failed ({search.symbolic_failure}); one was found {how}"
                 )
-        if search.none_stable:
+        if search.none_stable and analysis.equilibrium.stability != "stable":
             out.append("no stable equilibrium was found; the one analysed is unstable")
         out.extend(time_notes(analysis))
     if analysis.problem.steady and analysis.has("steady") and (steady := analysis.steady) is not None:

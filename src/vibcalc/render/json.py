@@ -97,6 +97,8 @@ def _mode(mode, options):
         "zeta": _float(mode.zeta),
         "omega_d_rad_s": _float(mode.omega_d),
         "growth_rate_per_s": _float(mode.growth_rate),
+        "omega_n_rad_s": _float(mode.omega_n),
+        "eigenvalue_modulus_rad_s": _float(mode.modulus),
         "closed_form": expression(mode.closed_form),
         "omega_squared": expression(mode.omega_squared),
         "zeta_closed_form": expression(mode.zeta_closed_form),
