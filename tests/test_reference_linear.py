@@ -346,7 +346,8 @@ def test_item7_gravity_on_nothing_is_an_error():
 def test_item7_wedge_characteristic_equation_is_not_false(fmt):
     code, _, out, err = run("derive", LIBRARY / "cylinder-on-wedge.txt", "--show-steps", "-f", fmt)
     assert code == 0, err
-    assert "False" not in out
+    # JSON's exact expressions keep equations unevaluated with `evaluate=False`: that is not the answer False
+    assert "False" not in out.replace("evaluate=False", "")
     assert "haracteristic" in out
 
 
