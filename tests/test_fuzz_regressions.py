@@ -74,10 +74,7 @@ HANG = (
 CASES = [
     # F1: a literal number as an end of a `between` spring on a line
     _case(SCALAR_END_ZERO, "check"),
-    *[
-        _case(SCALAR_END_ZERO, c, "F1: AttributeError 'int' object has no attribute 'xreplace' (mechanics.reference)")
-        for c in ("freq", "modes", "derive", "verify")
-    ],
+    *[_case(SCALAR_END_ZERO, c) for c in ("freq", "modes", "derive", "verify")],
     # F2: a transcendental stretch whose equilibrium sympy cannot solve (the core now falls back on numbers)
     _case(EXP_STRETCH, "check"),
     _case(EXP_STRETCH, "derive"),

@@ -311,8 +311,9 @@ def _numeric_system(ctx: _Context) -> _Numeric:
     equations = [
         e.xreplace(forms.values).xreplace(renamed) for e in list(forms.gradient) + list(forms.constraint_functions)
     ]
-    f = sp.lambdify([internal], equations, modules=su.NUMERIC_MODULES)
-    jac = sp.lambdify([internal], sp.Matrix(equations).jacobian(internal), modules=su.NUMERIC_MODULES)
+    jacobian = sp.Matrix(equations).jacobian(internal).applyfunc(su.numeric_ready)
+    f = sp.lambdify([internal], [su.numeric_ready(e) for e in equations], modules=su.NUMERIC_MODULES)
+    jac = sp.lambdify([internal], jacobian, modules=su.NUMERIC_MODULES)
     angles = [i for i, q in enumerate(forms.q) if q in forms.angle_coordinates]
     return _Numeric(ctx, f, jac, angles, len(forms.q))
 

@@ -92,6 +92,15 @@ def _delta(x: Any, *order: Any) -> Any:
 NUMERIC_MODULES: list = [{"DiracDelta": _delta}, "numpy"]
 
 
+def numeric_ready(expr: Any) -> Any:
+    """``expr`` ready for lambdify: unevaluated derivatives of kinks (d sign(x)/dx) done, and what
+    is left of them 0 — away from the kink, where every numeric search and simulation runs."""
+    if not (hasattr(expr, "has") and expr.has(sp.Derivative)):
+        return expr
+    expr = expr.doit()
+    return expr.replace(lambda e: isinstance(e, sp.Derivative), lambda e: sp.Integer(0))
+
+
 def maybe_real(value: sp.Expr, values: dict | None) -> bool:
     """False if ``value`` is certainly not real (or not real with the problem's numbers)."""
     if value.is_real is False:
