@@ -61,7 +61,7 @@ def test_derive_without_file_reads_stdin(runner):
     text = open(PENDULUM, encoding="utf-8").read()
     result = runner.invoke(app, ["derive", "--show-steps", "--format", "plain"], input=text)
     assert result.exit_code == 0
-    assert "d/dt(∂L/∂θ̇) = m*r**2*theta'' + 2*m*r*r'*theta'" in result.stdout
+    assert "d/dt(∂L/∂θ̇) = m·r²·θ̈ + 2·m·r·ṙ·θ̇" in result.stdout
 
 
 def test_error_goes_to_stderr_and_nothing_to_stdout(runner):
@@ -295,9 +295,9 @@ def test_other_equilibria_are_listed_and_classified(runner):
     others = [line for line in result.stdout.splitlines() if line.startswith("# other-equilibrium")]
     assert sorted(others) == sorted(
         [
-            "# other-equilibrium theta1=0 theta2=pi unstable",
-            "# other-equilibrium theta1=pi theta2=0 unstable",
-            "# other-equilibrium theta1=pi theta2=pi unstable",
+            "# other-equilibrium theta1=0 theta2=π unstable",
+            "# other-equilibrium theta1=π theta2=0 unstable",
+            "# other-equilibrium theta1=π theta2=π unstable",
         ]
     )
 

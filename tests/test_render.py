@@ -54,5 +54,5 @@ def test_latex_escapes_user_text(runner):
 
 def test_markdown_shapes_table(runner):
     result = runner.invoke(app, ["modes", TWO, "--format", "markdown"])
-    assert "## Mode shapes" in result.stdout
-    assert "| x1 | 1 | " in result.stdout
+    assert "**Mode shapes (largest component 1)**" in result.stdout
+    assert "| $x_{1}$ | 1 | 1 |" in result.stdout

@@ -124,6 +124,15 @@ ASCII_FORMS = {
 }
 
 
+def _takes_unicode(stream) -> bool:
+    """Whether the stream's encoding can write the working's symbols (ω, θ̇, ²)."""
+    try:
+        "ω̇²√".encode(getattr(stream, "encoding", None) or "utf-8")
+    except (UnicodeEncodeError, LookupError):
+        return False
+    return True
+
+
 def fit(text: str, stream, json: bool = False) -> str:
     """``text`` as the stream's encoding can take it: characters it cannot
     encode become ASCII forms (− -> -, ω -> omega, θ̇ -> theta'), never an error.
@@ -279,6 +288,10 @@ UnitOpt = Annotated[Unit, typer.Option("--unit", "-u", help="Frequency unit.")]
 QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="Only the numbers: one frequency a line.")]
 NoColorOpt = Annotated[bool, typer.Option("--no-color", help="No colour (NO_COLOR and TERM=dumb do the same).")]
 DebugOpt = Annotated[bool, typer.Option("--debug", help="Show a traceback for internal errors.")]
+AsciiOpt = Annotated[bool, typer.Option("--ascii", help="Plain output in pure ASCII (x'**2, theta), not Unicode.")]
+FragmentOpt = Annotated[
+    bool, typer.Option("--fragment", help="LaTeX: the body only (needs amsmath), not a complete document.")
+]
 
 MAX_TIMEOUT = 86400.0
 
@@ -327,6 +340,8 @@ class Job:
     show_steps: bool = False
     verify_options: dict | None = None
     timeout: float = 60.0
+    ascii: bool = False
+    fragment: bool = False
 
 
 def _read(env: Environment, name: str) -> str:
@@ -407,6 +422,8 @@ def run(job: Job, env: Environment | None = None) -> int:
         quiet=job.quiet,
         color=env.color and env.stdout_isatty and fmt == Format.table,
         width=env.width,
+        ascii=job.ascii or not _takes_unicode(env.stdout),
+        fragment=job.fragment,
     )
     files = job.files or ["-"]
     failed = False
@@ -499,11 +516,15 @@ def check(
     timeout: TimeoutOpt = 60.0,
     no_color: NoColorOpt = False,
     debug: DebugOpt = False,
+    ascii: AsciiOpt = False,
+    fragment: FragmentOpt = False,
 ) -> None:
     """Validate a problem file and summarise it: coordinates, parameters, elements, DOF."""
-    _finish(
-        Job("check", files or [], fmt, as_json, sets=sets, quiet=quiet, no_color=no_color, debug=debug, timeout=timeout)
+    job = Job(
+        "check", files or [], fmt, as_json, sets=sets, quiet=quiet, no_color=no_color, debug=debug, timeout=timeout
     )
+    job.ascii, job.fragment = ascii, fragment
+    _finish(job)
 
 
 def _modal_command(name: str, summary: str, examples: list[str]) -> None:
@@ -520,8 +541,12 @@ def _modal_command(name: str, summary: str, examples: list[str]) -> None:
         timeout: TimeoutOpt = 60.0,
         no_color: NoColorOpt = False,
         debug: DebugOpt = False,
+        ascii: AsciiOpt = False,
+        fragment: FragmentOpt = False,
     ) -> None:
-        _finish(Job(name, files or [], fmt, as_json, sets, about, unit, quiet, no_color, debug, timeout=timeout))
+        job = Job(name, files or [], fmt, as_json, sets, about, unit, quiet, no_color, debug, timeout=timeout)
+        job.ascii, job.fragment = ascii, fragment
+        _finish(job)
 
     command.__doc__ = summary
     epilog = "\b\nExamples:\n" + "".join(f"  {line}\n" for line in examples)
@@ -560,14 +585,18 @@ def derive(
     timeout: TimeoutOpt = 60.0,
     no_color: NoColorOpt = False,
     debug: DebugOpt = False,
+    ascii: AsciiOpt = False,
+    fragment: FragmentOpt = False,
 ) -> None:
     """Lagrange's equations of motion; with --show-steps the working from T and V to ω.
 
     With no FILE, reads the problem from standard input.
     """
-    _finish(
-        Job("derive", files or [], fmt, as_json, sets, about, unit, False, no_color, debug, show_steps, timeout=timeout)
+    job = Job(
+        "derive", files or [], fmt, as_json, sets, about, unit, False, no_color, debug, show_steps, timeout=timeout
     )
+    job.ascii, job.fragment = ascii, fragment
+    _finish(job)
 
 
 MIN_PERIODS, MAX_PERIODS = 2.0, 200.0
@@ -630,12 +659,15 @@ def verify(
     timeout: TimeoutOpt = 60.0,
     no_color: NoColorOpt = False,
     debug: DebugOpt = False,
+    ascii: AsciiOpt = False,
+    fragment: FragmentOpt = False,
 ) -> None:
     """Check each predicted mode by integrating the full nonlinear equations of motion.
 
     Exits 1 if any mode's simulated frequency (or damping) disagrees beyond the tolerance.
     """
     job = Job("verify", files or [], fmt, as_json, sets, about, Unit.rad_s, False, no_color, debug, timeout=timeout)
+    job.ascii, job.fragment = ascii, fragment
     job.verify_options = {"amplitude": amplitude, "periods": periods, "tolerance": tolerance}
     _finish(job)
 

@@ -28,16 +28,35 @@ class Labelled:
     latex: str | None = None
 
 
-def dotted(name: str, order: int = 1) -> str:
-    """``x`` → ``ẋ``, ``theta`` → ``θ̇`` (combining dots), for labels.
+def symbol_text(name: str) -> str:
+    """A coordinate or parameter name as a person writes it: ``theta`` → θ, ``l0`` → l₀, ``omega_1`` → ω₁.
 
-    >>> dotted("x") == "x\u0307"
+    >>> symbol_text("l0") == "l\u2080"
     True
     """
     import sympy as sp
+    from sympy.printing.pretty.pretty_symbology import pretty_use_unicode
 
-    base = sp.pretty(sp.Symbol(name), use_unicode=True)
-    return base + ("\u0307" if order == 1 else "\u0308")
+    previous = pretty_use_unicode(True)  # whatever sympy decided from stdout at import time
+    try:
+        return sp.pretty(sp.Symbol(name), use_unicode=True)
+    finally:
+        pretty_use_unicode(previous)
+
+
+def dotted(name: str, order: int = 1) -> str:
+    """``x`` → ``ẋ``, ``theta`` → ``θ̇`` (combining dots), for labels.
+
+    >>> dotted("x") == "\u1e8b" and dotted("x1") == "\u1e8b\u2081"
+    True
+    """
+    import unicodedata
+
+    shown = symbol_text(name)
+    # the dot sits on the base letter, before a subscript: ẋ₁, I_c → İ_c
+    split = shown.index("_") if "_" in shown else len(shown.rstrip("₀₁₂₃₄₅₆₇₈₉ₐₑₒₓₕₖₗₘₙₚₛₜᵢⱼᵣᵤᵥ"))
+    dot = "\u0307" if order == 1 else "\u0308"
+    return unicodedata.normalize("NFC", shown[:split] + dot + shown[split:])
 
 
 def partial(of: str, wrt: str, velocity: bool = False, time_derivative: bool = False) -> tuple[str, str]:
@@ -48,7 +67,7 @@ def partial(of: str, wrt: str, velocity: bool = False, time_derivative: bool = F
     """
     import sympy as sp
 
-    wrt_text = dotted(wrt) if velocity else sp.pretty(sp.Symbol(wrt), use_unicode=True)
+    wrt_text = dotted(wrt) if velocity else symbol_text(wrt)
     wrt_latex = sp.latex(sp.Symbol(wrt))
     if velocity:
         wrt_latex = rf"\dot{{{wrt_latex}}}"

@@ -17,7 +17,7 @@ import sympy as sp
 
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Energies, LagrangesEquations, Mechanics, Reduction, tidy
-from vibcalc.steps import Labelled, Step, partial
+from vibcalc.steps import Labelled, Step, partial, symbol_text
 
 if TYPE_CHECKING:
     from vibcalc import model as m
@@ -34,7 +34,7 @@ def _plural(n: int, word: str) -> str:
 def constraint_steps(problem: m.Problem, reduction: Reduction) -> list[Step]:
     """Coordinates and constraints, what they eliminate, the generalized coordinates."""
     n, mm = len(problem.coordinates), len(problem.constraints)
-    names = ", ".join(c.name for c in problem.coordinates)
+    names = ", ".join(symbol_text(c.name) for c in problem.coordinates)
     s = reduction.degrees_of_freedom
     steps = [
         Step(
@@ -54,7 +54,7 @@ def constraint_steps(problem: m.Problem, reduction: Reduction) -> list[Step]:
                 "constraints",
             )
         )
-    explanation = "generalized coordinates: " + ", ".join(c.name for c in reduction.generalized)
+    explanation = "generalized coordinates: " + ", ".join(symbol_text(c.name) for c in reduction.generalized)
     if reduction.implicit:
         explanation += f"; {len(reduction.implicit)} implicit constraint(s) kept with Lagrange multipliers"
     steps.append(
@@ -70,7 +70,7 @@ def energy_steps(energies: Energies, coordinates: Iterable[str]) -> list[Step]:
         Step(
             "Kinetic energy",
             sp.Eq(T, energies.kinetic_energy),
-            "T = Σ m/2 |v|² + Σ I/2 φ'² (+ terms written out)",
+            "T = Σ ½ m v² + Σ ½ I φ̇² (+ terms written out)",
             "energies",
         ),
         Step(
@@ -111,13 +111,13 @@ def lagrange_steps(lagrange: LagrangesEquations) -> list[Step]:
         name = e.coordinate
         steps.append(
             Step(
-                f"Lagrange's equation for {name}",
+                f"Lagrange's equation for {symbol_text(name)}",
                 [
                     _labelled(partial("L", name, velocity=True), e.dL_dqdot),
                     _labelled(partial("L", name, velocity=True, time_derivative=True), e.ddt_dL_dqdot),
                     _labelled(partial("L", name), e.dL_dq),
                 ],
-                f"for the generalized coordinate {name}",
+                f"for the generalized coordinate {symbol_text(name)}",
                 "lagrange",
             )
         )
@@ -125,13 +125,18 @@ def lagrange_steps(lagrange: LagrangesEquations) -> list[Step]:
         Step(
             "Lagrange's equations",
             lagrange.equations,
-            "d/dt(∂L/∂q') − ∂L/∂q + ∂D/∂q' = Q"
+            "d/dt(∂L/∂q̇) − ∂L/∂q + ∂D/∂q̇ = Q"
             + (" + λ ∂g/∂q" if lagrange.multipliers else "")
             + ", in full nonlinear form",
             "lagrange",
         )
     )
     return steps
+
+
+def _element_name(text: str) -> str:
+    """``spring k stretch r - l0`` → ``spring k``: the element, not the file's syntax."""
+    return text.split(" stretch ")[0].split(" angle ")[0].strip()
 
 
 def equilibrium_steps(forms: StaticForms, search: EquilibriumSearch, tidy_with: Callable[[Any], Any]) -> list[Step]:
@@ -158,7 +163,7 @@ def equilibrium_steps(forms: StaticForms, search: EquilibriumSearch, tidy_with: 
         steps.append(
             Step(
                 "Static deflection",
-                [Labelled(f"stretch of '{text}'", value) for text, value in search.deflections],
+                [Labelled(f"stretch of {_element_name(text)}", value) for text, value in search.deflections],
                 "how far each spring is stretched at the equilibrium",
                 "equilibrium",
             )
@@ -188,7 +193,7 @@ def linearization_steps(lin: Linearization) -> list[Step]:
             Step(
                 "Damping matrix",
                 sp.Eq(sp.Symbol("C"), lin.damping_matrix, evaluate=False),
-                "C = ∂²D/∂q'∂q' at the equilibrium",
+                "C = ∂²D/∂q̇∂q̇ at the equilibrium",
                 "linearization",
             )
         )

@@ -14,6 +14,8 @@ class RenderOptions:
     quiet: bool = False
     color: bool = False
     width: int | None = None  # terminal width for tables; None lets rich decide
+    ascii: bool = False  # plain: pure ASCII (x'**2), not Unicode (ẋ²)
+    fragment: bool = False  # latex: the body only, not a complete document
 
 
 def render(report, fmt: str, options: RenderOptions) -> str:
@@ -22,24 +24,31 @@ def render(report, fmt: str, options: RenderOptions) -> str:
         from vibcalc.render.plain import render_quiet
 
         return render_quiet(report, options)
-    if fmt == "table":
-        from vibcalc.render.table import render_table
-
-        return render_table(report, options)
-    if fmt in ("plain", "tsv"):
-        from vibcalc.render.plain import render_plain
-
-        return render_plain(report, options, tsv=fmt == "tsv")
     if fmt == "json":
         from vibcalc.render.json import render_json
 
         return render_json(report, options)
+    from vibcalc.document import document
+
+    return draw(document(report, options.unit), fmt, options)
+
+
+def draw(doc, fmt: str, options: RenderOptions) -> str:
+    """A :class:`~vibcalc.document.Document` in a human or tabular format."""
+    if fmt == "table":
+        from vibcalc.render.table import render_table
+
+        return render_table(doc, options)
+    if fmt in ("plain", "tsv"):
+        from vibcalc.render.plain import render_plain
+
+        return render_plain(doc, options, tsv=fmt == "tsv")
     if fmt == "markdown":
         from vibcalc.render.markdown import render_markdown
 
-        return render_markdown(report, options)
+        return render_markdown(doc, options)
     if fmt == "latex":
         from vibcalc.render.latex import render_latex
 
-        return render_latex(report, options)
+        return render_latex(doc, options)
     raise ValueError(fmt)

@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-import sympy as sp
-
+from vibcalc import document as d
 from vibcalc.render import RenderOptions
 from vibcalc.render import text as tx
 from vibcalc.steps import Labelled
@@ -23,81 +22,56 @@ def _math(formula) -> str:
     return f"${tx.latex(formula)}$"
 
 
-def _modes_table(report, options) -> list[str]:
-    unit = options.unit
-    lines = [
-        f"| mode | ω closed form | {tx.UNIT_LABELS[unit]} | period [s] | kind |",
-        "|---:|---|---:|---:|---|",
-    ]
-    for mode in report.modes:
-        closed = f"${tx.latex(mode.closed_form)}$" if mode.closed_form is not None else "–"
-        lines.append(
-            f"| {mode.index} | {_cell(closed)} | {tx.number(tx.in_unit(mode.omega, unit))} | "
-            f"{tx.number(mode.period)} | {tx.mode_kind_short(mode)} |"
-        )
-    return lines
+def _expr_cell(expr) -> str:
+    return f"${tx.latex(expr)}$"
 
 
-def render_markdown(report, options: RenderOptions) -> str:
+def _table(block: d.Table) -> list[str]:
+    shown = block.shown_columns()
+    columns = [block.columns[i] for i in shown]
     lines = [
-        f"# {report.title}",
+        f"**{block.title[0].upper()}{block.title[1:]}**",
         "",
-        f"`{report.file}` — {tx.dof_sentence(report)}.",
-        "",
+        "| " + " | ".join(_cell(c.heading) for c in columns) + " |",
+        "|" + "".join("---:|" if c.kind == "number" else "---|" for c in columns),
     ]
-    if report.command == "derive" and report.show_steps:
-        for number, step in enumerate(report.steps, start=1):
-            lines.append(f"## {number}. {step.title}")
-            lines.append("")
-            if step.explanation:
-                lines.append(f"*{step.explanation}*")
-                lines.append("")
-            formulas = step.formula if isinstance(step.formula, list) else [step.formula]
-            for formula in formulas:
-                lines.append(f"- {_math(formula)}")
-            lines.append("")
-    elif report.command == "derive":
-        lines.append("## Equations of motion")
-        lines.append("")
-        lines.extend(f"- {_math(eq)}" for eq in report.equations)
-        lines.append("")
-    elif report.command in ("freq", "modes"):
-        if report.equilibrium is not None:
-            eq = report.equilibrium
-            values = ", ".join(_math(sp.Eq(sp.Symbol(k), v)) for k, v in eq.named().items())
-            lines += [f"Equilibrium: {values} ({eq.stability}).", ""]
-            for other in tx.other_equilibria(report):
-                values = ", ".join(_math(sp.Eq(sp.Symbol(k), v)) for k, v in other.named().items())
-                lines += [f"Other equilibrium: {values} ({other.stability}).", ""]
-        lines += ["## Natural frequencies", ""] + _modes_table(report, options) + [""]
-        lines += [f"{sentence[0].upper()}{sentence[1:]}." for sentence in tx.mode_sentences(report)]
-        if report.command == "modes":
-            shaped = [md for md in report.modes if md.shape is not None]
-            if shaped:
-                lines += [
-                    "## Mode shapes",
-                    "",
-                    "| coordinate | " + " | ".join(f"mode {md.index}" for md in shaped) + " |",
-                    "|---|" + "---:|" * len(shaped),
-                ]
-                for i, name in enumerate(report.modal_coordinates):
-                    lines.append(f"| {name} | " + " | ".join(tx.number(md.shape[i], 5) for md in shaped) + " |")
-                lines.append("")
-    elif report.command == "verify":
-        lines += ["| mode | quantity | predicted | simulated | rel. error | verdict |", "|---:|---|---:|---:|---:|---|"]
-        for c in report.checks:
-            verdict = "pass" if c.passed else ("not measured" if c.passed is None else "**FAIL**")
-            lines.append(
-                f"| {c.index} | {c.quantity} | {tx.number(c.predicted, 8)} | {tx.number(c.simulated, 8)} | "
-                f"{tx.number(c.error, 2)} | {verdict} |"
-            )
-        lines.append("")
-    elif report.command == "check":
-        lines += ["| kind | statement |", "|---|---|"]
-        lines += [f"| {kind} | `{_cell(text)}` |" for kind, text in report.elements]
-        lines.append("")
-    if report.modes and report.command == "derive":
-        lines += ["## Natural frequencies", ""] + _modes_table(report, options) + [""]
-    for note in report.notes:
-        lines.append(f"> Note: {note}")
+    for row in block.rows:
+        cells = []
+        for i, c in zip(shown, columns):
+            text = tx.cell_text(c, row[i], _expr_cell)
+            cells.append(f"`{text}`" if c.kind == "code" and row[i] is not None else text)
+        lines.append("| " + " | ".join(_cell(x) for x in cells) + " |")
+    return lines + [""]
+
+
+def render_markdown(doc: d.Document, options: RenderOptions) -> str:
+    """Headings, ``$…$`` math and pipe tables."""
+    lines: list[str] = []
+    number = 0
+    for block in doc.blocks:
+        if isinstance(block, d.Summary):
+            lines += [f"# {block.title}", "", f"`{block.file}` — {block.sentence}.", ""]
+        elif isinstance(block, d.Statement):
+            values = ", ".join(_math(f) for f in block.formulas)
+            label = block.label[0].upper() + block.label[1:]
+            lines += [f"{label}: {values}" + (f" ({block.words})." if block.words else "."), ""]
+        elif isinstance(block, d.Table):
+            lines += _table(block)
+        elif isinstance(block, d.Heading):
+            lines += [f"## {block.text}", ""]
+        elif isinstance(block, d.Equations):
+            number += 1
+            lines += [f"## {number}. {block.title}", ""]
+            if block.explanation:
+                lines += [f"*{block.explanation}*", ""]
+            lines += [f"- {_math(f)}" for f in block.formulas] + [""]
+        elif isinstance(block, d.Matrix):
+            lines += [f"$${block.symbol} = {tx.latex(block.matrix)}$$", ""]
+        elif isinstance(block, d.Note):
+            lines += [
+                f"> Note: {block.text}" if block.kind == "note" else block.text[0].upper() + block.text[1:] + ".",
+                "",
+            ]
+        elif isinstance(block, d.Verdict):
+            lines += [f"**Verdict: {'pass' if block.passed else 'FAIL'}** — {block.text}.", ""]
     return "\n".join(lines).rstrip("\n") + "\n"

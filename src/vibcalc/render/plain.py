@@ -7,6 +7,7 @@ one field. TSV has one header row and tab-separated fields.
 
 from __future__ import annotations
 
+from vibcalc import document as d
 from vibcalc.render import RenderOptions
 from vibcalc.render import text as tx
 from vibcalc.steps import Labelled
@@ -14,6 +15,10 @@ from vibcalc.steps import Labelled
 
 def _expr(expr) -> str:
     return tx.plain(expr).replace(" ", "")
+
+
+def _unicode(expr) -> str:
+    return tx.compact(expr).replace(" ", "")
 
 
 def render_quiet(report, options: RenderOptions) -> str:
@@ -34,132 +39,67 @@ def render_quiet(report, options: RenderOptions) -> str:
     return "\n".join(lines) + ("\n" if lines else "")
 
 
-def _mode_fields(report, mode, options):
-    unit = options.unit
-    return [
-        str(mode.index),
-        mode.kind,
-        tx.number(tx.in_unit(mode.omega, unit), 10),
-        tx.number(mode.frequency_hz, 10) if unit == "rad/s" else None,
-        tx.number(mode.period, 10),
-        tx.number(mode.zeta, 10),
-        tx.number(mode.omega_d, 10),
-        tx.number(mode.growth_rate, 10),
-        _expr(mode.closed_form) if mode.closed_form is not None else "-",
-    ]
-
-
-def _mode_header(options):
-    return [
-        "mode",
-        "kind",
-        {"rad/s": "omega_rad_s", "hz": "f_hz", "rpm": "n_rpm"}[options.unit],
-        "f_hz" if options.unit == "rad/s" else None,
-        "period_s",
-        "zeta",
-        "omega_d_rad_s",
-        "growth_per_s",
-        "closed_form",
-    ]
-
-
 def _join(fields, sep):
     return sep.join(f for f in fields if f is not None)
 
 
-def render_plain(report, options: RenderOptions, tsv: bool = False) -> str:
+def render_plain(doc: d.Document, options: RenderOptions, tsv: bool = False) -> str:
+    """Comment lines (``#``) for words, whitespace- or tab-separated fields for data."""
     sep = "\t" if tsv else " "
+    field = _expr if options.ascii or tsv else _unicode
+    spaced = tx.plain if options.ascii else tx.compact
     lines: list[str] = []
+    tables = doc.of(d.Table)
 
     def comment(text):
         if not tsv:
             lines.append(f"# {text}")
 
-    comment(report.title if report.title == report.file else f"{report.title} ({report.file})")
-    comment(
-        f"dof {report.dof} coordinates {','.join(report.coordinates)}"
-        + (f" generalized {','.join(report.generalized)}" if report.generalized else "")
-    )
-    if report.equilibrium is not None:
-        eq = report.equilibrium
-        comment("equilibrium " + " ".join(f"{k}={_expr(v)}" for k, v in eq.named().items()) + f" {eq.stability}")
-        for other in tx.other_equilibria(report):
+    def formula(f) -> str:
+        if isinstance(f, Labelled):
+            return f"{f.label} = {spaced(f.expr)}"
+        if isinstance(f, list):
+            return ", ".join(spaced(x) for x in f)
+        return spaced(f)
+
+    for block in doc.blocks:
+        if isinstance(block, d.Summary):
+            comment(block.title if block.title == block.file else f"{block.title} ({block.file})")
             comment(
-                "other-equilibrium "
-                + " ".join(f"{k}={_expr(v)}" for k, v in other.named().items())
-                + f" {other.stability}"
+                f"dof {block.dof} coordinates {','.join(block.coordinates)}"
+                + (f" generalized {','.join(block.generalized)}" if block.generalized else "")
             )
-    if report.command == "check":
-        lines.append(_join(["kind", "statement"], sep) if tsv else "# kind statement")
-        for name, value in report.parameters:
-            lines.append(_join(["parameter", f"{name}={tx.value_text(value, _expr)}"], sep))
-        for kind, text in report.elements:
-            lines.append(_join([kind, text], sep if tsv else " "))
-        for c in report.constraints:
-            lines.append(_join(["constraint", c], sep))
-        lines.append(_join(["dof", str(report.dof)], sep))
-    elif report.command in ("freq", "modes"):
-        header = _mode_header(options)
-        lines.append(_join(header, sep) if tsv else "# " + _join(header, " "))
-        for mode in report.modes:
-            lines.append(_join(_mode_fields(report, mode, options), sep))
-        for sentence in tx.mode_sentences(report):
-            comment(sentence)
-        if report.command == "modes":
-            for attribute, label, cell in (
-                ("shape", "shapes", lambda x: tx.number(x, 10)),
-                ("shape_closed_form", "closed-form-shapes", _expr),
-            ):
-                shaped = [md for md in report.modes if getattr(md, attribute) is not None]
-                if not shaped:
-                    continue
-                header = ["coordinate"] + [f"mode{md.index}" for md in shaped]
-                lines.append(_join(header, sep) if tsv else f"# {label} " + " ".join(header))
-                for i, name in enumerate(report.modal_coordinates):
-                    lines.append(_join([name] + [cell(getattr(md, attribute)[i]) for md in shaped], sep))
-    elif report.command == "verify":
-        header = [
-            "mode",
-            "quantity",
-            "predicted",
-            "simulated",
-            "rel_error",
-            "zeta_predicted",
-            "zeta_simulated",
-            "verdict",
-        ]
-        lines.append(_join(header, sep) if tsv else "# " + " ".join(header))
-        for c in report.checks:
-            verdict = "pass" if c.passed else ("not-measured" if c.passed is None else "FAIL")
-            lines.append(
-                _join(
-                    [
-                        str(c.index),
-                        c.quantity.replace(" ", "_"),
-                        tx.number(c.predicted, 10),
-                        tx.number(c.simulated, 10),
-                        tx.number(c.error, 3),
-                        tx.number(c.zeta_predicted, 8),
-                        tx.number(c.zeta_simulated, 8),
-                        verdict,
-                    ],
-                    sep,
-                )
-            )
-        comment("passed" if report.passed else "FAILED")
-    elif report.command == "derive":
-        if report.show_steps:
-            for step in report.steps:
-                comment(f"{step.title}: {step.explanation}" if step.explanation else step.title)
-                formulas = step.formula if isinstance(step.formula, list) else [step.formula]
-                for formula in formulas:
-                    if isinstance(formula, Labelled):
-                        lines.append(f"{formula.label} = {tx.plain(formula.expr)}")
-                    elif isinstance(formula, list):
-                        lines.append(", ".join(tx.plain(f) for f in formula))
-                    else:
-                        lines.append(tx.plain(formula))
-        else:
-            for eq in report.equations:
-                lines.append(tx.plain(eq))
+        elif isinstance(block, d.Statement):
+            values = " ".join(f"{_expr(f.lhs)}={field(f.rhs)}" for f in block.formulas)  # names stay keys
+            comment(f"{block.key} {values}" + (f" {block.words}" if block.words else ""))
+        elif isinstance(block, d.Table):
+            keys = [c.key for c in block.columns]
+            if tsv:
+                if len(tables) > 1:  # several tables: a blank line and the table's name before each
+                    if lines:
+                        lines.append("")
+                    lines.append(f"[{block.key}]")
+                lines.append(_join(keys, sep))
+            else:
+                name = "" if block is tables[0] else f"{block.key} "
+                lines.append("# " + name + " ".join(keys))
+            for row in block.rows:
+                cells = [tx.cell_text(c, v, field, digits=max(c.digits, 10)) for c, v in zip(block.columns, row)]
+                if not tsv:
+                    cells = [
+                        cell.replace(" ", "_") if c.kind != "code" else cell for c, cell in zip(block.columns, cells)
+                    ]
+                lines.append(_join(cells, sep))
+        elif isinstance(block, d.Heading):
+            comment(block.text)
+        elif isinstance(block, d.Equations):
+            comment(f"{block.title}: {block.explanation}" if block.explanation else block.title)
+            lines.extend(formula(f) for f in block.formulas)
+        elif isinstance(block, d.Matrix):
+            lines.append(f"{block.symbol} = {field(block.matrix)}")
+        elif isinstance(block, d.Note):
+            if block.kind == "sentence":
+                comment(block.text)
+        elif isinstance(block, d.Verdict):
+            comment("passed" if block.passed else "FAILED")
     return "\n".join(lines) + "\n"

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import re
+import unicodedata
 
 import sympy as sp
 
@@ -99,27 +100,41 @@ def pretty(expr) -> str:
         pretty_use_unicode(previous)
 
 
-def _greek_word(match: re.Match) -> str:
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*('*)")
+_FUNCTIONS = {"sqrt", "sin", "cos", "tan", "exp", "log", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "Abs"}
+
+
+def _name(match: re.Match) -> str:
     word = match.group(0)
-    head, _, tail = word.partition("_")
-    if head in GREEK:
-        return GREEK[head] + ("_" + tail if tail else "")
-    digits = re.fullmatch(r"([A-Za-z]+?)(\d+)", head)
-    if digits and digits.group(1) in GREEK:
-        return GREEK[digits.group(1)] + digits.group(2) + ("_" + tail if tail else "")
-    return word
+    primes = len(match.group(1))
+    name = word[: len(word) - primes]
+    if name in _FUNCTIONS:
+        return word
+    from vibcalc.steps import dotted, symbol_text
+
+    if primes in (1, 2):
+        return dotted(name, primes)
+    return symbol_text(name) + "'" * primes
 
 
 def compact(expr) -> str:
-    """A one-line Unicode form for tables: √(k/(m + I_c/a²)), θ', 2·m."""
+    """A one-line Unicode form for tables: √(k/(m + I_c/a²)), θ̇, 2·m, l₀."""
     if isinstance(expr, sp.Equality):
         return f"{compact(expr.lhs)} = {compact(expr.rhs)}"
+    if isinstance(expr, sp.Mul) and sp.I in expr.args:
+        rest = sp.Mul(*[a for a in expr.args if a != sp.I])
+        return "i·" + compact(rest)
     text = plain(expr)
     text = re.sub(r"\*\*(-?\d+)\b", lambda mm: mm.group(1).translate(SUPERSCRIPTS), text)
     text = text.replace("**", "^").replace("*", "·")
     text = text.replace("sqrt(", "√(")
-    text = re.sub(r"[A-Za-z_][A-Za-z0-9_]*", _greek_word, text)
-    return text
+    text = _NAME.sub(_name, text)
+    return unicodedata.normalize("NFC", text)  # ṙ as one character where Unicode has one
+
+
+def ascii_plain(expr) -> str:
+    """Pure ASCII: ``m*r**2*theta'**2/2`` (for ``--ascii``)."""
+    return plain(expr)
 
 
 def matrix_rows(matrix, fmt=compact) -> list[list[str]]:
@@ -155,3 +170,18 @@ def equilibrium_text(report, fmt=compact, eq=None) -> str:
 
 def other_equilibria(report) -> list:
     return [eq for eq in report.equilibria if not eq.chosen]
+
+
+def cell_text(column, value, expr_fmt=compact, digits: int | None = None) -> str:
+    """One table cell as text: numbers to ``column.digits`` (or ``digits``), expressions by ``expr_fmt``."""
+    if value is None:
+        return "-"
+    if column.kind == "number":
+        if isinstance(value, sp.Basic) and not value.is_number:
+            return expr_fmt(value)
+        return number(float(value), digits or column.digits)
+    if column.kind == "expr":
+        if isinstance(value, float):
+            return number(value, 12)
+        return expr_fmt(value)
+    return str(value)

@@ -1,0 +1,404 @@
+"""The document: a report as typed blocks, built once per command, drawn by every renderer.
+
+:func:`document` decides *what* is shown — which tables, columns, equations,
+notes and verdict — so that every format shows the same results; the
+renderers in :mod:`vibcalc.render` decide only *how* each kind of block is
+drawn, and never look at the command. Adding a result to every format is
+one block (or one column) here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from vibcalc.steps import Labelled, symbol_text
+
+# ---- the blocks -------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Summary:
+    """The document's head: title, file, the DOF count in words and in fields."""
+
+    title: str
+    file: str
+    dof: int
+    coordinates: tuple[str, ...]
+    generalized: tuple[str, ...]
+    sentence: str
+
+
+@dataclass(frozen=True)
+class Heading:
+    text: str
+
+
+@dataclass(frozen=True)
+class Statement:
+    """``label: a = 1, b = 2 (words)`` on one line; ``key`` names it in plain output."""
+
+    key: str
+    label: str
+    formulas: tuple  # sympy Eq
+    words: str = ""
+    muted: bool = False
+
+
+@dataclass(frozen=True)
+class Equations:
+    """A titled group of equations (one step of the working): sympy objects,
+    :class:`~vibcalc.steps.Labelled` or a list of them shown on one line."""
+
+    title: str
+    formulas: tuple
+    explanation: str = ""
+    numbered: bool = True
+
+
+@dataclass(frozen=True)
+class Matrix:
+    symbol: str
+    matrix: Any
+    coordinates: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Column:
+    """A table column: ``key`` for plain/TSV headers, ``label`` and ``unit`` for people.
+
+    ``kind`` is "number" (float or None), "expr" (sympy or None), "text" or
+    "code" (the user's own statement). A ``sparse`` column is left out of the
+    human formats when it is empty in every row (the data formats keep it)."""
+
+    key: str
+    label: str
+    unit: str = ""
+    kind: str = "text"
+    digits: int = 6
+    sparse: bool = False
+
+    @property
+    def heading(self) -> str:
+        return f"{self.label} [{self.unit}]" if self.unit else self.label
+
+
+@dataclass(frozen=True)
+class Table:
+    key: str
+    title: str
+    columns: tuple[Column, ...]
+    rows: tuple[tuple, ...]
+
+    def shown_columns(self) -> list[int]:
+        """The columns a person sees: the sparse ones only when they hold something."""
+        return [
+            i
+            for i, column in enumerate(self.columns)
+            if not column.sparse or any(row[i] is not None for row in self.rows)
+        ]
+
+
+@dataclass(frozen=True)
+class Note:
+    """A sentence under the results; ``kind`` is "sentence" (part of the answer) or "note"."""
+
+    text: str
+    kind: str = "sentence"
+
+
+@dataclass(frozen=True)
+class Verdict:
+    passed: bool | None
+    text: str
+
+
+Block = Summary | Heading | Statement | Equations | Matrix | Table | Note | Verdict
+
+
+@dataclass
+class Document:
+    command: str
+    title: str
+    file: str
+    blocks: list = field(default_factory=list)
+
+    def of(self, kind: type) -> list:
+        return [b for b in self.blocks if isinstance(b, kind)]
+
+
+# ---- building ---------------------------------------------------------------------------------
+
+UNIT_COLUMNS = {  # unit → (plain key, label, unit)
+    "rad/s": ("omega_rad_s", "ω", "rad/s"),
+    "hz": ("f_hz", "f", "Hz"),
+    "rpm": ("n_rpm", "n", "rpm"),
+}
+
+MODE_WORDS = {
+    "rigid-body": "a rigid-body mode (ω = 0): nothing restores the motion, the system moves along it freely",
+    "unstable": "unstable (ω² < 0): a small disturbance grows instead of oscillating",
+    "overdamped": "overdamped (ζ > 1): it returns to the equilibrium without oscillating",
+}
+
+
+def _in_unit(omega: float | None, unit: str) -> float | None:
+    import math
+
+    if omega is None:
+        return None
+    return {"rad/s": omega, "hz": omega / (2 * math.pi), "rpm": omega * 60 / (2 * math.pi)}[unit]
+
+
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}" + ("" if n == 1 else "s")
+
+
+def _names(names) -> str:
+    return ", ".join(symbol_text(n) for n in names)
+
+
+def _summary(report) -> Summary:
+    sentence = (
+        f"{_plural(len(report.coordinates), 'coordinate')} ({_names(report.coordinates)}), "
+        f"{_plural(len(report.constraints), 'constraint')}: {_plural(report.dof, 'degree')} of freedom"
+    )
+    if report.generalized:
+        sentence += f"; generalized coordinates: {_names(report.generalized)}"
+    return Summary(
+        report.title, report.file, report.dof, tuple(report.coordinates), tuple(report.generalized), sentence
+    )
+
+
+def _equilibria(report) -> list[Statement]:
+    import sympy as sp
+
+    out = []
+    ordered = [e for e in report.equilibria if e.chosen] + [e for e in report.equilibria if not e.chosen]
+    for eq in ordered:
+        formulas = tuple(sp.Eq(sp.Symbol(name), value) for name, value in eq.named().items())
+        if eq.chosen:
+            out.append(Statement("equilibrium", "equilibrium", formulas, eq.stability))
+        else:
+            out.append(Statement("other-equilibrium", "other equilibrium", formulas, eq.stability, muted=True))
+    return out
+
+
+def unstable_closed_form(mode) -> Any:
+    """ω of an unstable mode is imaginary: i·√(…), the same in every format."""
+    import sympy as sp
+
+    if mode.closed_form is None:
+        return None
+    if mode.kind == "unstable":
+        return sp.Mul(sp.I, mode.closed_form, evaluate=False) if not mode.closed_form.has(sp.I) else mode.closed_form
+    return mode.closed_form
+
+
+def kind_text(mode) -> str:
+    """'oscillatory', or 'unstable (grows as e^(3.13·t))' with the growth rate."""
+    if mode.kind == "unstable" and mode.growth_rate is not None:
+        return f"unstable (grows as e^({mode.growth_rate:.6g}·t))"
+    return mode.kind
+
+
+def modes_table(report, unit: str) -> Table:
+    """One row a mode: closed form, the frequency in the chosen unit, f, period, damping, growth, kind."""
+    key, label, unit_text = UNIT_COLUMNS[unit]
+    columns = [
+        Column("mode", "mode", kind="text"),
+        Column("kind", "kind", kind="text"),
+        Column(key, label, unit_text, kind="number"),
+    ]
+    if unit == "rad/s":
+        columns.append(Column("f_hz", "f", "Hz", kind="number"))
+    columns += [
+        Column("period_s", "period", "s", kind="number"),
+        Column("zeta", "ζ", kind="number", sparse=True),
+        Column("omega_d_rad_s", "ω_d", "rad/s", kind="number", sparse=True),
+        Column("growth_per_s", "growth rate σ", "1/s", kind="number", sparse=True),
+        Column("closed_form", "ω closed form", kind="expr", sparse=True),
+        Column("zeta_closed_form", "ζ closed form", kind="expr", sparse=True),
+    ]
+    rows = []
+    for mode in report.modes:
+        row: list[Any] = [str(mode.index), mode.kind, _in_unit(mode.omega, unit)]
+        if unit == "rad/s":
+            row.append(mode.frequency_hz)
+        zeta_closed = mode.zeta_closed_form if mode.zeta is None else None
+        row += [mode.period, mode.zeta, mode.omega_d, mode.growth_rate, unstable_closed_form(mode), zeta_closed]
+        rows.append(tuple(row))
+    return Table("modes", "natural frequencies", tuple(columns), tuple(rows))
+
+
+def _shape_tables(report) -> list[Table]:
+    import sympy as sp
+
+    out = []
+    for attribute, key, title, kind in (
+        ("shape_closed_form", "closed-form-shapes", "closed-form shapes", "expr"),
+        ("shape", "shapes", "mode shapes (largest component 1)", "number"),
+        ("shape_mass_normalised", "mass-normalised-shapes", "mass-normalised shapes (φᵀMφ = 1)", "number"),
+    ):
+        shaped = [md for md in report.modes if getattr(md, attribute) is not None]
+        if not shaped:
+            continue
+        columns = (Column("coordinate", "coordinate", kind="expr"),) + tuple(
+            Column(f"mode{md.index}", f"mode {md.index}", kind=kind, digits=6) for md in shaped
+        )
+        rows = tuple(
+            (sp.Symbol(name), *[getattr(md, attribute)[i] for md in shaped])
+            for i, name in enumerate(report.modal_coordinates)
+        )
+        out.append(Table(key, title, columns, rows))
+    return out
+
+
+QUANTITIES = {"omega_d": "ω_d", "omega_n": "ω_n"}
+
+
+def _verdict_word(check) -> str:
+    if check.passed is None:
+        return "not measured"
+    return "pass" if check.passed else "FAIL"
+
+
+def _verify_table(report) -> Table:
+    columns = (
+        Column("mode", "mode"),
+        Column("quantity", "quantity"),
+        Column("predicted", "predicted", kind="number", digits=8),
+        Column("simulated", "simulated", kind="number", digits=8),
+        Column("rel_error", "rel. error", kind="number", digits=3),
+        Column("zeta_predicted", "ζ predicted", kind="number", digits=8, sparse=True),
+        Column("zeta_simulated", "ζ simulated", kind="number", digits=8, sparse=True),
+        Column("verdict", "verdict"),
+    )
+    rows = []
+    for c in report.checks:
+        verdict = _verdict_word(c)
+        if c.detail and not c.passed:
+            verdict += f": {c.detail}"
+        rows.append(
+            (
+                str(c.index),
+                QUANTITIES.get(c.quantity, c.quantity),
+                c.predicted,
+                c.simulated,
+                c.error,
+                c.zeta_predicted,
+                c.zeta_simulated,
+                verdict,
+            )
+        )
+    title = "predicted vs simulated" + (f" (tolerance {report.tolerance:g})" if report.tolerance is not None else "")
+    return Table("verification", title, columns, tuple(rows))
+
+
+def _parameter_value(value):
+    if value is None:
+        return None
+    if value.is_Rational and not value.is_Integer:
+        return float(value)
+    return value
+
+
+def _check_blocks(report) -> list:
+    import sympy as sp
+
+    blocks: list = [
+        Table(
+            "parameters",
+            "parameters",
+            (Column("name", "name", kind="expr"), Column("value", "value", kind="expr")),
+            tuple((sp.Symbol(name), _parameter_value(value)) for name, value in report.parameters),
+        ),
+        Table(
+            "elements",
+            "elements",
+            (Column("kind", "kind"), Column("statement", "statement", kind="code")),
+            tuple(report.elements),
+        ),
+    ]
+    if report.constraints:
+        blocks.append(
+            Table(
+                "constraints",
+                "constraints",
+                (Column("constraint", "constraint", kind="code"),),
+                tuple((c,) for c in report.constraints),
+            )
+        )
+    n, mm = len(report.coordinates), len(report.constraints)
+    blocks.append(Note(f"n − m = {n} − {mm} = {_plural(report.dof, 'degree')} of freedom"))
+    return blocks
+
+
+def _mode_notes(report) -> list[Note]:
+    return [Note(f"mode {md.index} is {MODE_WORDS[md.kind]}") for md in report.modes if md.kind in MODE_WORDS]
+
+
+def _step_blocks(steps) -> list[Equations]:
+    out = []
+    for step in steps:
+        formulas = step.formula if isinstance(step.formula, list) else [step.formula]
+        out.append(Equations(step.title, tuple(formulas), step.explanation))
+    return out
+
+
+def _deflections(report) -> list[Statement]:
+    import sympy as sp
+
+    return [
+        Statement("static-stretch", f"static stretch of {text}", (sp.Eq(sp.Symbol("delta_st"), value),))
+        for text, value in report.deflections
+    ]
+
+
+def document(report, unit: str = "rad/s") -> Document:
+    """The blocks of a report, in reading order, for the chosen frequency unit."""
+    doc = Document(report.command, report.title, report.file, [_summary(report)])
+    add = doc.blocks.extend
+    command = report.command
+    if command != "derive":
+        add(_equilibria(report))
+    if command == "check":
+        add(_check_blocks(report))
+    elif command in ("freq", "modes", "verify"):
+        add([modes_table(report, unit)])
+        add(_mode_notes(report))
+        if command == "modes":
+            add(_shape_tables(report))
+        if command in ("freq", "modes"):
+            add(_deflections(report))
+        if command == "verify":
+            add([_verify_table(report)])
+            text = "all modes agree with the simulation" if report.passed else "some modes disagree with the simulation"
+            add([Verdict(report.passed, text)])
+    elif command == "derive":
+        if report.show_steps:
+            add(_step_blocks(report.steps))
+            if report.modes:
+                add([modes_table(report, unit)])
+                add(_mode_notes(report))
+        else:
+            add([Equations("Equations of motion", tuple(report.equations))])
+    add(Note(note, "note") for note in report.notes)
+    return doc
+
+
+__all__ = [
+    "Block",
+    "Column",
+    "Document",
+    "Equations",
+    "Heading",
+    "Labelled",
+    "Matrix",
+    "Note",
+    "Statement",
+    "Summary",
+    "Table",
+    "Verdict",
+    "document",
+]
