@@ -37,7 +37,8 @@ def test_latex_is_balanced():
             depth -= char == "}"
             assert depth >= 0
         assert depth == 0
-        assert body.count(r"\begin{align*}") == body.count(r"\end{align*}")
+        assert body.count(r"\begin{align}") == body.count(r"\end{align}") > 0
+        assert body.startswith(r"\documentclass") and body.rstrip().endswith(r"\end{document}")
         assert body.count(r"\left") == body.count(r"\right")
 
 
@@ -48,7 +49,7 @@ def _tex_engine():
 
 
 def test_latex_compiles(tmp_path):
-    """With a TeX engine (CI installs texlive-latex-base), the fragment compiles."""
+    """With a TeX engine (CI installs texlive-latex-base), the document compiles as written."""
     engine = _tex_engine()
     if engine is None:
         import os
@@ -56,12 +57,8 @@ def test_latex_compiles(tmp_path):
         assert not os.environ.get("CI"), "CI must install a TeX engine (see .ci/run)"
         pytest.skip("no TeX engine on this machine; .ci/run installs one")
     for name in regenerate.TUTORIALS:
-        fragment = (HERE / f"{name}.steps.tex").read_text(encoding="utf-8")
         doc = tmp_path / f"{name}.tex"
-        doc.write_text(
-            "\\documentclass{article}\n\\usepackage{amsmath}\n\\begin{document}\n" + fragment + "\\end{document}\n",
-            encoding="utf-8",
-        )
+        doc.write_text((HERE / f"{name}.steps.tex").read_text(encoding="utf-8"), encoding="utf-8")
         done = subprocess.run(
             [engine, "-interaction=nonstopmode", "-halt-on-error", doc.name],
             cwd=tmp_path,
@@ -70,3 +67,5 @@ def test_latex_compiles(tmp_path):
             timeout=120,
         )
         assert done.returncode == 0, done.stdout[-2000:]
+        log = (tmp_path / f"{name}.log").read_text(encoding="utf-8", errors="replace")
+        assert "Undefined control sequence" not in log

@@ -56,3 +56,117 @@ def test_markdown_shapes_table(runner):
     result = runner.invoke(app, ["modes", TWO, "--format", "markdown"])
     assert "**Mode shapes (largest component 1)**" in result.stdout
     assert "| $x_{1}$ | 1 | 1 |" in result.stdout
+
+
+# ---- issue 9 item 2: every format draws the same document -----------------------------------
+
+DAMPED = str(PROBLEMS_DIR / "damped-oscillator.txt")
+INVERTED = str(PROBLEMS_DIR / "inverted-pendulum.txt")
+PULLEY = str(PROBLEMS_DIR / "pulley.txt")
+SPRING_PENDULUM = str(PROBLEMS_DIR / "spring-pendulum.txt")
+
+
+@pytest.mark.parametrize("fmt", ["markdown", "latex"])
+def test_damped_freq_shows_zeta_and_omega_d(runner, fmt):
+    # damped-oscillator: m = 1, k = 100, c = 2 → ζ = c/(2√(km)) = 0.1, ω_d = 10·√(1 − 0.01)
+    out = runner.invoke(app, ["freq", DAMPED, "--format", fmt]).stdout
+    assert "0.1 " in out or "| 0.1 |" in out
+    assert f"{10 * math.sqrt(0.99):.6g}" in out
+    assert "zeta" in out or "ζ" in out
+
+
+@pytest.mark.parametrize("fmt", ["markdown", "latex"])
+def test_f_in_hz_is_shown(runner, fmt):
+    out = runner.invoke(app, ["freq", TWO, "--format", fmt]).stdout
+    assert "[Hz]" in out and f"{10 / (2 * math.pi):.6g}" in out
+
+
+def test_latex_verify_shows_predicted_simulated_and_verdict(runner):
+    out = runner.invoke(app, ["verify", DAMPED, "--format", "latex"]).stdout
+    assert "predicted" in out and "simulated" in out
+    assert f"{10 * math.sqrt(0.99):.8g}" in out
+    assert "Verdict: pass" in out
+
+
+def test_markdown_verify_has_a_verdict(runner):
+    out = runner.invoke(app, ["verify", DAMPED, "--format", "markdown"]).stdout
+    assert "**Verdict: pass**" in out and "| pass |" in out
+
+
+def test_latex_modes_shows_mode_shapes(runner):
+    out = runner.invoke(app, ["modes", TWO, "--format", "latex"]).stdout
+    assert "Mode shapes" in out and "0.707107" in out and "-0.707107" in out
+
+
+def test_markdown_check_lists_parameters(runner):
+    out = runner.invoke(app, ["check", PULLEY, "--format", "markdown"]).stdout
+    assert "**Parameters**" in out
+    assert "| $I_{c}$ | 0.02 |" in out and "| $k$ | $800$ |" in out
+
+
+def test_modes_tsv_labels_its_tables(runner):
+    out = runner.invoke(app, ["modes", TWO, "--format", "tsv"]).stdout
+    blocks = out.strip().split("\n\n")
+    assert [b.splitlines()[0] for b in blocks] == [
+        "[modes]",
+        "[closed-form-shapes]",
+        "[shapes]",
+        "[mass-normalised-shapes]",
+    ]
+    for b in blocks:
+        rows = [line.split("\t") for line in b.splitlines()[1:]]
+        assert all(len(row) == len(rows[0]) for row in rows)
+
+
+@pytest.mark.parametrize(
+    "fmt, form",
+    [
+        ("table", "i·√(g/l)"),
+        ("plain", "i·√(g/l)"),
+        ("tsv", "I*sqrt(g/l)"),
+        ("markdown", r"i \sqrt{\frac{g}{l}}"),
+        ("latex", r"i \sqrt{\frac{g}{l}}"),
+    ],
+)
+def test_unstable_closed_form_is_imaginary_everywhere(runner, fmt, form):
+    text = "coordinates: theta\nparameters: m, l, g\npoint P = (l*sin(theta), -l*cos(theta))\n"
+    text += "mass m at P\ngravity g\nabout theta = pi\n"
+    out = runner.invoke(app, ["freq", "-", "--format", fmt], input=text).stdout
+    assert form in out
+
+
+# ---- item 3: notation ----------------------------------------------------------------------
+
+
+def test_plain_uses_superscripts_and_dots_and_ascii_on_request(runner):
+    out = runner.invoke(app, ["derive", SPRING_PENDULUM, "--show-steps", "--format", "plain"]).stdout
+    assert "**" not in out and "theta'" not in out
+    assert "T = m·r²·θ̇²/2 + m·ṙ²/2" in out
+    assert "l0" not in out.replace("l0 ", "")  # l₀, not l0, in the working (the file's own text aside)
+    ascii_out = runner.invoke(app, ["derive", SPRING_PENDULUM, "--show-steps", "--format", "plain", "--ascii"]).stdout
+    assert "T = m*r**2*theta'**2/2 + m*r'**2/2" in ascii_out
+
+
+def test_headings_are_in_greek(runner):
+    out = runner.invoke(app, ["derive", SPRING_PENDULUM, "--show-steps", "--format", "markdown"]).stdout
+    assert "Lagrange's equation for θ" in out and "equation for theta" not in out
+    table = runner.invoke(app, ["freq", SPRING_PENDULUM, "--format", "table"]).stdout
+    assert "l₀" in table and "l0" not in table.split("\n", 1)[1].replace("stretch r - l0", "")
+
+
+# ---- item 8: LaTeX -------------------------------------------------------------------------
+
+
+def test_latex_is_a_complete_document_unless_a_fragment_is_asked_for(runner):
+    full = runner.invoke(app, ["derive", PULLEY, "--show-steps", "--format", "latex"]).stdout
+    assert r"\documentclass{article}" in full and full.rstrip().endswith(r"\end{document}")
+    assert r"\begin{align}" in full  # numbered equations
+    body = runner.invoke(app, ["derive", PULLEY, "--show-steps", "--format", "latex", "--fragment"]).stdout
+    assert r"\documentclass" not in body and r"\end{document}" not in body
+    assert "'spring" not in full and r"\surd" not in full
+    assert (
+        r"V_{\mathrm{eff}}"
+        in runner.invoke(
+            app, ["derive", str(PROBLEMS_DIR / "rotating-hoop.txt"), "--show-steps", "--format", "latex"]
+        ).stdout
+    )

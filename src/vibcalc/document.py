@@ -303,6 +303,13 @@ def _parameter_value(value):
     return value
 
 
+def _approximate(value) -> float | None:
+    """The number of an exact form that is not already a number as written (π/6 ≈ 0.5236)."""
+    if value is None or value.is_Rational or value.is_Float or not value.is_number:
+        return None
+    return float(value)
+
+
 def _check_blocks(report) -> list:
     import sympy as sp
 
@@ -310,8 +317,12 @@ def _check_blocks(report) -> list:
         Table(
             "parameters",
             "parameters",
-            (Column("name", "name", kind="expr"), Column("value", "value", kind="expr")),
-            tuple((sp.Symbol(name), _parameter_value(value)) for name, value in report.parameters),
+            (
+                Column("name", "name", kind="expr"),
+                Column("value", "value", kind="expr"),
+                Column("number", "≈", kind="number", sparse=True),
+            ),
+            tuple((sp.Symbol(name), _parameter_value(value), _approximate(value)) for name, value in report.parameters),
         ),
         Table(
             "elements",

@@ -79,7 +79,7 @@ def escape(text: str) -> str:
     return "".join(out)
 
 
-_SUBSCRIPTS = dict(zip("₀₁₂₃₄₅₆₇₈₉", "0123456789"))
+_SUBSCRIPTS = dict(zip("₀₁₂₃₄₅₆₇₈₉ₐₑₒₓₕₖₗₘₙₚₛₜᵢⱼᵣᵤᵥ", "0123456789aeoxhklmnpstijruv"))
 _IDENT = re.compile(r"([A-Za-zα-ωΑ-Ω])_([A-Za-z0-9]+)\b")
 
 
@@ -89,6 +89,10 @@ def math_text(text: str) -> str:
     out: list[str] = []
     i = 0
     while i < len(text):
+        if text.startswith("d/dt", i):
+            out.append(r"$\frac{d}{dt}$")
+            i += 4
+            continue
         ident = _IDENT.match(text, i)
         before = text[i - 1] if i else " "
         if ident and not (before.isascii() and before.isalnum()):
@@ -101,7 +105,8 @@ def math_text(text: str) -> str:
         char = text[i]
         nxt = text[i + 1] if i + 1 < len(text) else ""
         after = text[i + 1 : i + 2] or " "
-        if char.isascii() and char.isalpha() and char != "a" and not (before.isascii() and before.isalnum()):
+        in_word = (before.isascii() and before.isalnum()) or before in "'’"
+        if char.isascii() and char.isalpha() and char != "a" and not in_word:
             if not (after.isascii() and after.isalnum()) and after not in ("\u0307", "\u0308", "_"):
                 out.append(f"${char}$")  # a lone letter is a symbol: T, V, q, n
                 i += 1
@@ -129,7 +134,8 @@ def math_text(text: str) -> str:
         else:
             out.append(escape(char))
         i += 1
-    return re.sub(r"\$\s*\$", " ", "".join(out))  # neighbouring symbols share one $…$
+    joined = re.sub(r"\$\s*\$", " ", "".join(out))  # neighbouring symbols share one $…$
+    return re.sub(r"\$(\s*[=+/-]\s*)\$", r"\1", joined)  # and so do the operators between them
 
 
 def _line(formula) -> str:

@@ -83,7 +83,9 @@ def latex(expr) -> str:
     """LaTeX with dots for time derivatives."""
     from sympy.physics.vector.printing import VectorLatexPrinter
 
-    return VectorLatexPrinter({"mul_symbol": None}).doprint(expr)
+    text = VectorLatexPrinter({"mul_symbol": None}).doprint(expr)
+    # a name that starts with "_" (``_v_x``) would start a subscript: print the underscore
+    return re.sub(r"(^|[\s{(\[,=&])_", r"\1\\_", text)
 
 
 def pretty(expr) -> str:

@@ -1,0 +1,198 @@
+"""Parity: every number and every verdict of the JSON appears in every human and tabular format.
+
+One report per problem and command is computed once (cached) and drawn in
+all formats from the same object, so the cost is the analysis, not the
+rendering. The full cross product is ``slow``; a representative subset
+(oscillatory, damped, unstable, rigid-body, constrained, 3-DOF) runs by default.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+import re
+
+import pytest
+from conftest import PROBLEMS, load
+
+from vibcalc import report as rp
+from vibcalc.errors import VibcalcError
+from vibcalc.render import RenderOptions, render
+from vibcalc.render.json import report_dict
+
+FORMATS = ("table", "plain", "tsv", "markdown", "latex")
+COMMANDS = ("check", "freq", "modes", "verify", "derive")
+DEFAULT = {
+    "pulley",
+    "spring-pendulum",
+    "damped-oscillator",
+    "damped-two-dof",
+    "two-mass-three-springs",
+    "inverted-pendulum",
+    "free-shaft",
+    "point-on-circle",
+    "three-mass-chain",
+    "torsional-damper",
+}
+NUMBER = re.compile(r"[-−]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+VERDICTS = {True: "pass", False: "FAIL"}
+
+
+@functools.cache
+def _report(name: str, command: str):
+    problem = load(next(p for p in PROBLEMS if p.stem == name))
+    try:
+        if command == "check":
+            return rp.check(problem)
+        if command in ("freq", "modes"):
+            return dataclasses.replace(_report(name, "analysis"), command=command)
+        if command == "analysis":
+            return rp.frequencies(problem)
+        if command == "derive":
+            return rp.derivation(problem, show_steps=True)
+        from vibcalc.verify import verification
+
+        return verification(problem)
+    except VibcalcError:
+        return None  # refused for every format alike: nothing to compare
+
+
+def _numbers(text: str) -> list[float]:
+    return [float(x.replace("−", "-")) for x in NUMBER.findall(text)]
+
+
+class Rough(float):
+    """A number shown to 3 significant digits."""
+
+
+def _appears(value: float, found: list[float]) -> bool:
+    tol = 5e-3 if isinstance(value, Rough) else 1e-5
+    return any(math.isclose(value, x, rel_tol=tol, abs_tol=1e-12) for x in found)
+
+
+def expected(data: dict, tables_only: bool = False) -> tuple[list[float], list[str]]:
+    """The JSON's numbers and words a reader must find in every format
+    (``tables_only``: in TSV, which carries the tables and nothing else)."""
+    numbers: list[float] = [] if tables_only else [data["dof"]]
+    words: list[str] = []
+    if data["command"] == "check":
+        numbers += [p["value"] for p in data["parameters"].values() if p["value"] is not None]
+    for mode in data.get("modes", []):
+        words.append(mode["kind"])
+        for key in ("period_s", "zeta", "omega_d_rad_s", "growth_rate_per_s"):
+            if mode[key] is not None:
+                numbers.append(mode[key])
+        if mode["frequency"]["value"] is not None:
+            numbers.append(mode["frequency"]["value"])
+        if mode["f_hz"] is not None:
+            numbers.append(mode["f_hz"])
+        if data["command"] == "modes":
+            for key in ("shape", "shape_mass_normalised"):
+                numbers += [x for x in mode[key] or [] if x is not None]
+    if "equilibrium" in data and data["command"] != "derive" and not tables_only:
+        words.append(data["equilibrium"]["stability"])
+    verification = data.get("verification")
+    if verification:
+        for check in verification["modes"]:
+            for key in ("predicted", "simulated", "zeta_predicted", "zeta_simulated"):
+                if check[key] is not None:
+                    numbers.append(check[key])
+            if check["relative_error"] is not None:  # shown to 3 digits
+                numbers.append(Rough(check["relative_error"]))
+            if check["passed"] is not None:
+                words.append(VERDICTS[check["passed"]])
+    return numbers, words
+
+
+def _cases(names):
+    return [(name, command) for name in names for command in COMMANDS]
+
+
+ALL = sorted(p.stem for p in PROBLEMS)
+
+
+def _check(name: str, command: str) -> None:
+    report = _report(name, command)
+    if report is None:
+        pytest.skip(f"{name}: {command} refuses (the same refusal in every format)")
+    data = report_dict(report, RenderOptions())
+    for fmt in FORMATS:
+        numbers, words = expected(data, tables_only=fmt == "tsv")
+        text = render(report, fmt, RenderOptions(width=400))
+        found = _numbers(text)
+        missing = [x for x in numbers if not _appears(x, found)]
+        assert not missing, f"{name} {command} -f {fmt}: missing {missing}"
+        absent = [w for w in words if w not in text and w.replace(" ", "_") not in text]
+        assert not absent, f"{name} {command} -f {fmt}: missing {absent}"
+        if report.command == "verify" and fmt != "tsv":
+            assert ("all modes agree" in text or "passed" in text) == bool(report.passed), fmt
+
+
+@pytest.mark.parametrize("name, command", _cases(sorted(DEFAULT)))
+def test_every_format_shows_every_result(name, command):
+    _check(name, command)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, command", _cases([n for n in ALL if n not in DEFAULT]))
+def test_every_format_shows_every_result_for_every_problem(name, command):
+    _check(name, command)
+
+
+def test_the_parity_check_can_fail():
+    """A format that drops ζ is caught (the check is not vacuous)."""
+    report = _report("damped-oscillator", "freq")
+    numbers, _ = expected(report_dict(report, RenderOptions()))
+    zeta = report.modes[0].zeta
+    assert zeta in numbers
+    text = render(report, "markdown", RenderOptions()).replace(f"{zeta:.6g}", "")
+    assert not _appears(zeta, _numbers(text))
+
+
+# ---- the LaTeX of every problem compiles, with no undefined control sequence --------------------
+
+
+def _compile(text: str, tmp_path, stem: str) -> None:
+    import shutil
+    import subprocess
+
+    engine = shutil.which("pdflatex")
+    if engine is None:
+        import os
+
+        assert not os.environ.get("CI"), "CI must install a TeX engine (see .ci/run)"
+        pytest.skip("no TeX engine on this machine; .ci/run installs one")
+    (tmp_path / f"{stem}.tex").write_text(text, encoding="utf-8")
+    done = subprocess.run(
+        [engine, "-interaction=nonstopmode", "-halt-on-error", f"{stem}.tex"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    log = (tmp_path / f"{stem}.log").read_text(encoding="utf-8", errors="replace")
+    assert done.returncode == 0, done.stdout[-2000:]
+    assert "Undefined control sequence" not in log, log[-2000:]
+    assert "Missing $ inserted" not in log, log[-2000:]
+
+
+def _latex_cases(names):
+    return [(name, command) for name in names for command in ("derive", "modes", "verify", "check")]
+
+
+@pytest.mark.parametrize("name, command", _latex_cases(sorted(DEFAULT)))
+def test_latex_of_every_command_compiles(name, command, tmp_path):
+    report = _report(name, command)
+    if report is None:
+        pytest.skip(f"{name}: {command} refuses")
+    _compile(render(report, "latex", RenderOptions()), tmp_path, f"{name}-{command}")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, command", _latex_cases([n for n in ALL if n not in DEFAULT]))
+def test_latex_of_every_problem_compiles(name, command, tmp_path):
+    report = _report(name, command)
+    if report is None:
+        pytest.skip(f"{name}: {command} refuses")
+    _compile(render(report, "latex", RenderOptions()), tmp_path, f"{name}-{command}")
