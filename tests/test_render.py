@@ -170,3 +170,37 @@ def test_latex_is_a_complete_document_unless_a_fragment_is_asked_for(runner):
             app, ["derive", str(PROBLEMS_DIR / "rotating-hoop.txt"), "--show-steps", "--format", "latex"]
         ).stdout
     )
+
+
+# ---- item 4: the linearization step, as the note's Eqs. 11–13 ----------------------------------
+
+
+def _steps(runner, path):
+    data = json.loads(runner.invoke(app, ["derive", path, "--show-steps", "--json"]).stdout)
+    return {step["title"]: step["formula"] for step in data["steps"]}
+
+
+def test_linearization_shows_deviation_and_the_linear_equations_of_the_note(runner):
+    import sympy as sp
+
+    steps = _steps(runner, SPRING_PENDULUM)
+    titles = list(steps)
+    assert titles.index("Deviation from the equilibrium") < titles.index("Linearized equations of motion")
+    assert titles.index("Linearized equations of motion") < titles.index("Characteristic equation")
+    m, k, g, l0, r, t = sp.symbols("m k g l0 r t")
+    (deviation,) = steps["Deviation from the equilibrium"]
+    lhs, rhs = deviation["expr"].removeprefix("Eq(").removesuffix(")").split(", ", 1)
+    assert lhs == "delta_r" and sp.simplify(sp.sympify(rhs) - (r - l0 - m * g / k)) == 0  # ρ = r − l₀ − mg/k
+    rho, theta = sp.Function("delta_r")(t), sp.Function("theta")(t)
+    note = [m * rho.diff(t, 2) + k * rho, (l0 + m * g / k) * theta.diff(t, 2) + g * theta]  # Eqs. 12, 13
+    for formula, expected in zip(steps["Linearized equations of motion"], note):
+        ours = sp.sympify(formula["expr"], locals={"delta_r": sp.Function("delta_r"), "theta": sp.Function("theta")})
+        ratio = sp.simplify(ours.lhs / expected)
+        assert ratio.free_symbols <= {m, k, g, l0} and not ratio.has(t)  # the same equation, up to a factor
+
+
+def test_lagrange_equations_in_textbook_order(runner):
+    out = runner.invoke(app, ["derive", SPRING_PENDULUM, "--show-steps", "--format", "plain"]).stdout
+    # the note's Eq. 9: m r̈ − m r θ̇² + k(r − l₀) − m g cos θ = 0: inertia first, loads last
+    line = next(x for x in out.splitlines() if x.startswith("m·r̈"))
+    assert line.index("θ̇²") < line.index("k·r") and line.endswith("- k·l₀ = 0")

@@ -28,6 +28,59 @@ class Labelled:
     latex: str | None = None
 
 
+_ORDERED: list = []
+
+
+def ordered_sum(terms: list) -> Any:
+    """A sum printed in the order given (textbook order: inertia, damping, stiffness, loads),
+    which sympy's printers would otherwise sort. It reads back (``sstr``) as an ordinary sum."""
+    if len(terms) == 1:
+        return terms[0]
+    if not _ORDERED:
+        _ORDERED.append(_ordered_class())
+    return _ORDERED[0](*terms)
+
+
+def _ordered_class() -> type:
+    import sympy as sp
+    from sympy.printing.pretty.stringpict import prettyForm
+
+    def split(term):
+        coeff, _ = term.as_coeff_Mul()
+        return (" - ", -term) if coeff.is_negative else (" + ", term)
+
+    class OrderedSum(sp.Expr):
+        def doit(self, **hints):
+            return sp.Add(*self.args)
+
+        def _eval_subs(self, old, new):
+            return None
+
+        def _sympystr(self, printer):
+            out = printer._print(self.args[0])
+            for term in self.args[1:]:
+                sign, shown = split(term)
+                text = printer._print(shown)
+                out += sign + (f"({text})" if isinstance(shown, sp.Add) else text)
+            return out
+
+        def _latex(self, printer):
+            out = printer._print(self.args[0])
+            for term in self.args[1:]:
+                sign, shown = split(term)
+                out += sign + printer._print(shown)
+            return out
+
+        def _pretty(self, printer):
+            out = printer._print(self.args[0])
+            for term in self.args[1:]:
+                sign, shown = split(term)
+                out = prettyForm(*out.right(sign, printer._print(shown)))
+            return out
+
+    return OrderedSum
+
+
 def symbol_text(name: str) -> str:
     """A coordinate or parameter name as a person writes it: ``theta`` → θ, ``l0`` → l₀, ``omega_1`` → ω₁.
 
@@ -68,7 +121,8 @@ def partial(of: str, wrt: str, velocity: bool = False, time_derivative: bool = F
     import sympy as sp
 
     wrt_text = dotted(wrt) if velocity else symbol_text(wrt)
-    wrt_latex = sp.latex(sp.Symbol(wrt))
+    # a name that starts with "_" would start a subscript in LaTeX
+    wrt_latex = r"\_" + sp.latex(sp.Symbol(wrt[1:])) if wrt.startswith("_") else sp.latex(sp.Symbol(wrt))
     if velocity:
         wrt_latex = rf"\dot{{{wrt_latex}}}"
     text = f"∂{of}/∂{wrt_text}"

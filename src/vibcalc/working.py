@@ -17,7 +17,7 @@ import sympy as sp
 
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Energies, LagrangesEquations, Mechanics, Reduction, tidy
-from vibcalc.steps import Labelled, Step, partial, symbol_text
+from vibcalc.steps import Labelled, Step, ordered_sum, partial, symbol_text
 
 if TYPE_CHECKING:
     from vibcalc import model as m
@@ -104,7 +104,7 @@ def _labelled(label: tuple[str, str], expr: Any) -> Labelled:
     return Labelled(text, expr, latex)
 
 
-def lagrange_steps(lagrange: LagrangesEquations) -> list[Step]:
+def lagrange_steps(lagrange: LagrangesEquations, q: Iterable[Any] = ()) -> list[Step]:
     """∂L/∂q̇, d/dt(∂L/∂q̇), ∂L/∂q for each coordinate, then the equations."""
     steps = []
     for e in lagrange.per_coordinate:
@@ -124,7 +124,7 @@ def lagrange_steps(lagrange: LagrangesEquations) -> list[Step]:
     steps.append(
         Step(
             "Lagrange's equations",
-            lagrange.equations,
+            [textbook_order(eq, q) for eq in lagrange.equations],
             "d/dt(∂L/∂q̇) − ∂L/∂q + ∂D/∂q̇ = Q"
             + (" + λ ∂g/∂q" if lagrange.multipliers else "")
             + ", in full nonlinear form",
@@ -169,6 +169,108 @@ def equilibrium_steps(forms: StaticForms, search: EquilibriumSearch, tidy_with: 
             )
         )
     return steps
+
+
+def textbook_order(expr: Any, q: Iterable[Any]) -> Any:
+    """The terms of an equation's left side as a textbook orders them: inertia (q̈),
+    then velocity terms (q̇), stiffness (q), loads — ``m·r̈ − m·r·θ̇² + k·r − k·l₀ − m·g·cos θ``."""
+    if isinstance(expr, sp.Equality):
+        return sp.Eq(textbook_order(expr.lhs, q), expr.rhs, evaluate=False)
+    t = sp.Symbol("t")
+    q = list(q)
+    accelerations = {c.diff(t, 2) for c in q}
+    velocities = {c.diff(t) for c in q}
+
+    def rank(term: Any) -> int:
+        derivatives = term.atoms(sp.Derivative)
+        if derivatives & accelerations:
+            return 0
+        if derivatives & velocities:
+            return 1
+        if any(term.has(c) for c in q):
+            return 2
+        return 3
+
+    terms = sp.Add.make_args(expr)
+    if len(terms) < 2:
+        return expr
+    ordered = sorted(sp.Add(*terms).as_ordered_terms(), key=rank)  # stable: within a group, sympy's order
+    return ordered_sum(ordered)
+
+
+def deviation_steps(lin: Linearization, equilibrium: Any) -> list[Step]:
+    """The equilibrium substitution q = q₀ + δq and the deviations the linear equations are written in
+    (the note's ρ = r − l₀ − mg/k), when the matrices' rows are the generalized coordinates."""
+    if lin.tangent_basis is not None or equilibrium is None:
+        return []
+    values = equilibrium.named()
+    formulas = []
+    for name in lin.coordinates:
+        value = values.get(name, 0)
+        if value != 0:
+            deviation = ordered_sum([sp.Symbol(name), *sp.Add(-value).as_ordered_terms()])  # r − l₀ − mg/k
+            formulas.append(sp.Eq(sp.Symbol(f"delta_{name}"), deviation, evaluate=False))
+    if not formulas:
+        return []
+    return [
+        Step(
+            "Deviation from the equilibrium",
+            formulas,
+            "the coordinates measured from the equilibrium (one whose equilibrium value is 0 is its own deviation)",
+            "linearization",
+        )
+    ]
+
+
+def _deviation_name(name: str, equilibrium: Any) -> str:
+    value = equilibrium.named().get(name, 0) if equilibrium is not None else 0
+    return f"delta_{name}" if value != 0 else name
+
+
+def _common_factor(coefficients: list) -> Any:
+    """The factor every coefficient of a row shares (a row may be divided by it, as the note's
+    Eq. 13 is by m(l₀ + mg/k)); 1 when there is none to take out."""
+    import functools
+
+    try:
+        common = functools.reduce(sp.gcd, [sp.factor(c) for c in coefficients])
+    except (sp.PolynomialError, TypeError, ValueError):
+        return sp.Integer(1)
+    if common == 0 or not common.free_symbols and not common.is_positive:
+        return sp.Integer(1)
+    return common
+
+
+def _divided(c: Any, common: Any) -> Any:
+    quotient = sp.cancel(c / common)
+    return min((quotient, sp.expand(quotient)), key=sp.count_ops)
+
+
+def linear_equation_steps(lin: Linearization, equilibrium: Any) -> list[Step]:
+    """M q̈ + C q̇ + K q = 0 written out, one equation a row, in the deviations."""
+    t = sp.Symbol("t")
+    tangent = lin.tangent_basis is not None
+    q = [sp.Function(name if tangent else _deviation_name(name, equilibrium))(t) for name in lin.coordinates]
+    velocity = lin.damping_matrix + lin.gyroscopic_matrix
+    n = len(q)
+    formulas = []
+    for i in range(n):
+        row = [(lin.mass_matrix[i, j], q[j].diff(t, 2)) for j in range(n) if lin.mass_matrix[i, j] != 0]
+        row += [(velocity[i, j], q[j].diff(t)) for j in range(n) if velocity[i, j] != 0]
+        row += [(lin.stiffness_matrix[i, j], q[j]) for j in range(n) if lin.stiffness_matrix[i, j] != 0]
+        if row:
+            common = _common_factor([c for c, _ in row])
+            terms = [(c if common == 1 else _divided(c, common)) * x for c, x in row]
+            formulas.append(sp.Eq(ordered_sum(terms), 0, evaluate=False))
+    gyro = " + G" if any(e != 0 for e in lin.gyroscopic_matrix) else ""
+    return [
+        Step(
+            "Linearized equations of motion",
+            formulas,
+            f"M q̈ + (C{gyro}) q̇ + K q = 0: Lagrange's equations to first order in the deviations",
+            "linearization",
+        )
+    ]
 
 
 def linearization_steps(lin: Linearization) -> list[Step]:
@@ -298,14 +400,16 @@ def _analysis(analysis: Analysis | None) -> Analysis:
 ORDER: tuple[tuple[str, Builder], ...] = (
     ("constraints", lambda mech, a: constraint_steps(mech.problem, mech.reduction)),
     ("energies", lambda mech, a: energy_steps(mech.energies, [q.func.__name__ for q in mech.q])),
-    ("lagrange", lambda mech, a: lagrange_steps(mech.lagrange)),
+    ("lagrange", lambda mech, a: lagrange_steps(mech.lagrange, mech.q)),
     (
         "equilibrium",
         lambda mech, a: equilibrium_steps(
             _analysis(a).forms, _analysis(a).search, lambda g: tidy(g, _analysis(a).deadline)
         ),
     ),
+    ("linearization", lambda mech, a: deviation_steps(_analysis(a).linearization, _analysis(a).equilibrium)),
     ("linearization", lambda mech, a: linearization_steps(_analysis(a).linearization)),
+    ("linearization", lambda mech, a: linear_equation_steps(_analysis(a).linearization, _analysis(a).equilibrium)),
     ("modes", lambda mech, a: characteristic_steps(_analysis(a).closed_forms)),
     ("modes", lambda mech, a: frequency_steps(_analysis(a).modes)),
 )

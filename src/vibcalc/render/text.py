@@ -79,13 +79,30 @@ def sympy_string(expr) -> str:
     return sp.sstr(expr)
 
 
+_MARK = "ZQXUNDERSCOREZQX"
+
+
+def _underscored(expr):
+    """Names that start with "_" (``_v_x``) renamed so the printer does not read a subscript."""
+    if not isinstance(expr, sp.Basic):
+        return expr
+    swap: dict = {}
+    for atom in expr.atoms(sp.Symbol):
+        if atom.name.startswith("_"):
+            swap[atom] = sp.Symbol(_MARK + atom.name[1:])
+    for call in expr.atoms(sp.core.function.AppliedUndef):
+        name = call.func.__name__
+        if name.startswith("_"):
+            swap[call] = sp.Function(_MARK + name[1:])(*call.args)
+    return expr.xreplace(swap) if swap else expr
+
+
 def latex(expr) -> str:
     """LaTeX with dots for time derivatives."""
     from sympy.physics.vector.printing import VectorLatexPrinter
 
-    text = VectorLatexPrinter({"mul_symbol": None}).doprint(expr)
-    # a name that starts with "_" (``_v_x``) would start a subscript: print the underscore
-    return re.sub(r"(^|[\s{(\[,=&])_", r"\1\\_", text)
+    text = VectorLatexPrinter({"mul_symbol": None}).doprint(_underscored(expr))
+    return text.replace(_MARK, r"\_")
 
 
 def pretty(expr) -> str:
