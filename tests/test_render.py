@@ -204,3 +204,27 @@ def test_lagrange_equations_in_textbook_order(runner):
     # the note's Eq. 9: m r̈ − m r θ̇² + k(r − l₀) − m g cos θ = 0: inertia first, loads last
     line = next(x for x in out.splitlines() if x.startswith("m·r̈"))
     assert line.index("θ̇²") < line.index("k·r") and line.endswith("- k·l₀ = 0")
+
+
+# ---- item 10: T and V element by element, then summed (the note's Solution 1) -----------------
+
+
+def test_energies_element_by_element_then_summed(runner):
+    import sympy as sp
+
+    steps = _steps(runner, PULLEY)
+    titles = list(steps)
+    assert titles.index("Kinetic energy of each element") + 1 == titles.index("Kinetic energy")
+    assert titles.index("Potential energy of each element") + 1 == titles.index("Potential energy")
+    m, k, g, a, I_c, t = sp.symbols("m k g a I_c t")
+    x = sp.Function("x")(t)
+    names = {"x": sp.Function("x"), "Derivative": sp.Derivative}
+
+    def terms(title):
+        return {f["label"]: sp.sympify(f["expr"], locals=names) for f in steps[title]}
+
+    kinetic, potential = terms("Kinetic energy of each element"), terms("Potential energy of each element")
+    assert sp.simplify(kinetic["mass m at x"] - m * x.diff(t) ** 2 / 2) == 0  # ½ m ẋ²
+    assert sp.simplify(kinetic["rotor I_c angle theta"] - I_c * (x.diff(t) / a) ** 2 / 2) == 0  # ½ I_c (ẋ/a)²
+    assert sp.simplify(potential["gravity g along x"] + m * g * x) == 0  # V₁ = −m g x
+    assert sp.simplify(potential["spring k stretch y"] - k * x**2 / 2) == 0  # V₂ = ½ k y², y = x

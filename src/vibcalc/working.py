@@ -63,6 +63,35 @@ def constraint_steps(problem: m.Problem, reduction: Reduction) -> list[Step]:
     return steps
 
 
+def element_steps(mech: Mechanics) -> list[Step]:
+    """T and V element by element, as the note writes them before summing: ½ m (ẋ² + ẏ²), ½ k (r − l₀)²."""
+    t = mech.t
+    kinetic = [
+        Labelled(part.element.text, tidy(part.weight * sum(c.diff(t) ** 2 for c in part.components) / 2, mech.deadline))
+        for part in mech.inertial_parts
+    ]
+    kinetic += [Labelled(term.element.text, term.expr) for term in mech.kinetic_terms]
+    potential = [Labelled(term.element.text, term.expr) for term in mech.potential_terms]
+    steps = []
+    if len(kinetic) > 1:
+        steps.append(Step("Kinetic energy of each element", kinetic, "then summed: T = Σ T_i", "energies"))
+    if len(potential) > 1:
+        steps.append(Step("Potential energy of each element", potential, "then summed: V = Σ V_i", "energies"))
+    return steps
+
+
+def _energies_by_element(mech: Mechanics) -> list[Step]:
+    """Each element's T before the total T, each element's V before the total V."""
+    totals = energy_steps(mech.energies, [q.func.__name__ for q in mech.q])
+    parts = {step.title.split(" of ")[0]: step for step in element_steps(mech)}
+    out = []
+    for step in totals:
+        if step.title in parts:
+            out.append(parts[step.title])
+        out.append(step)
+    return out
+
+
 def energy_steps(energies: Energies, coordinates: Iterable[str]) -> list[Step]:
     """T, V, D (if any), Q (if any) and L = T − V."""
     T, V, D = sp.Symbol("T"), sp.Symbol("V"), sp.Symbol("D")
@@ -399,7 +428,7 @@ def _analysis(analysis: Analysis | None) -> Analysis:
 
 ORDER: tuple[tuple[str, Builder], ...] = (
     ("constraints", lambda mech, a: constraint_steps(mech.problem, mech.reduction)),
-    ("energies", lambda mech, a: energy_steps(mech.energies, [q.func.__name__ for q in mech.q])),
+    ("energies", lambda mech, a: _energies_by_element(mech)),
     ("lagrange", lambda mech, a: lagrange_steps(mech.lagrange, mech.q)),
     (
         "equilibrium",
