@@ -54,5 +54,177 @@ def test_latex_escapes_user_text(runner):
 
 def test_markdown_shapes_table(runner):
     result = runner.invoke(app, ["modes", TWO, "--format", "markdown"])
-    assert "## Mode shapes" in result.stdout
-    assert "| x1 | 1 | " in result.stdout
+    assert "**Mode shapes (largest component 1)**" in result.stdout
+    assert "| $x_{1}$ | 1 | 1 |" in result.stdout
+
+
+# ---- issue 9 item 2: every format draws the same document -----------------------------------
+
+DAMPED = str(PROBLEMS_DIR / "damped-oscillator.txt")
+INVERTED = str(PROBLEMS_DIR / "inverted-pendulum.txt")
+PULLEY = str(PROBLEMS_DIR / "pulley.txt")
+SPRING_PENDULUM = str(PROBLEMS_DIR / "spring-pendulum.txt")
+
+
+@pytest.mark.parametrize("fmt", ["markdown", "latex"])
+def test_damped_freq_shows_zeta_and_omega_d(runner, fmt):
+    # damped-oscillator: m = 1, k = 100, c = 2 → ζ = c/(2√(km)) = 0.1, ω_d = 10·√(1 − 0.01)
+    out = runner.invoke(app, ["freq", DAMPED, "--format", fmt]).stdout
+    assert "0.1 " in out or "| 0.1 |" in out
+    assert f"{10 * math.sqrt(0.99):.6g}" in out
+    assert "zeta" in out or "ζ" in out
+
+
+@pytest.mark.parametrize("fmt", ["markdown", "latex"])
+def test_f_in_hz_is_shown(runner, fmt):
+    out = runner.invoke(app, ["freq", TWO, "--format", fmt]).stdout
+    assert "[Hz]" in out and f"{10 / (2 * math.pi):.6g}" in out
+
+
+def test_latex_verify_shows_predicted_simulated_and_verdict(runner):
+    out = runner.invoke(app, ["verify", DAMPED, "--format", "latex"]).stdout
+    assert "predicted" in out and "simulated" in out
+    assert f"{10 * math.sqrt(0.99):.8g}" in out
+    assert "Verdict: pass" in out
+
+
+def test_markdown_verify_has_a_verdict(runner):
+    out = runner.invoke(app, ["verify", DAMPED, "--format", "markdown"]).stdout
+    assert "**Verdict: pass**" in out and "| pass |" in out
+
+
+def test_latex_modes_shows_mode_shapes(runner):
+    out = runner.invoke(app, ["modes", TWO, "--format", "latex"]).stdout
+    assert "Mode shapes" in out and "0.707107" in out and "-0.707107" in out
+
+
+def test_markdown_check_lists_parameters(runner):
+    out = runner.invoke(app, ["check", PULLEY, "--format", "markdown"]).stdout
+    assert "**Parameters**" in out
+    assert "| $I_{c}$ | 0.02 |" in out and "| $k$ | $800$ |" in out
+
+
+def test_modes_tsv_labels_its_tables(runner):
+    out = runner.invoke(app, ["modes", TWO, "--format", "tsv"]).stdout
+    blocks = out.strip().split("\n\n")
+    assert [b.splitlines()[0] for b in blocks] == [
+        "[modes]",
+        "[closed-form-shapes]",
+        "[shapes]",
+        "[mass-normalised-shapes]",
+    ]
+    for b in blocks:
+        rows = [line.split("\t") for line in b.splitlines()[1:]]
+        assert all(len(row) == len(rows[0]) for row in rows)
+
+
+@pytest.mark.parametrize(
+    "fmt, form",
+    [
+        ("table", "i·√(g/l)"),
+        ("plain", "i·√(g/l)"),
+        ("tsv", "I*sqrt(g/l)"),
+        ("markdown", r"i \sqrt{\frac{g}{l}}"),
+        ("latex", r"i \sqrt{\frac{g}{l}}"),
+    ],
+)
+def test_unstable_closed_form_is_imaginary_everywhere(runner, fmt, form):
+    text = "coordinates: theta\nparameters: m, l, g\npoint P = (l*sin(theta), -l*cos(theta))\n"
+    text += "mass m at P\ngravity g\nabout theta = pi\n"
+    out = runner.invoke(app, ["freq", "-", "--format", fmt], input=text).stdout
+    assert form in out
+
+
+# ---- item 3: notation ----------------------------------------------------------------------
+
+
+def test_plain_uses_superscripts_and_dots_and_ascii_on_request(runner):
+    out = runner.invoke(app, ["derive", SPRING_PENDULUM, "--show-steps", "--format", "plain"]).stdout
+    assert "**" not in out and "theta'" not in out
+    assert "T = m·r²·θ̇²/2 + m·ṙ²/2" in out
+    assert "l0" not in out.replace("l0 ", "")  # l₀, not l0, in the working (the file's own text aside)
+    ascii_out = runner.invoke(app, ["derive", SPRING_PENDULUM, "--show-steps", "--format", "plain", "--ascii"]).stdout
+    assert "T = m*r**2*theta'**2/2 + m*r'**2/2" in ascii_out
+
+
+def test_headings_are_in_greek(runner):
+    out = runner.invoke(app, ["derive", SPRING_PENDULUM, "--show-steps", "--format", "markdown"]).stdout
+    assert "Lagrange's equation for θ" in out and "equation for theta" not in out
+    table = runner.invoke(app, ["freq", SPRING_PENDULUM, "--format", "table"]).stdout
+    assert "l₀" in table and "l0" not in table.split("\n", 1)[1].replace("stretch r - l0", "")
+
+
+# ---- item 8: LaTeX -------------------------------------------------------------------------
+
+
+def test_latex_is_a_complete_document_unless_a_fragment_is_asked_for(runner):
+    full = runner.invoke(app, ["derive", PULLEY, "--show-steps", "--format", "latex"]).stdout
+    assert r"\documentclass{article}" in full and full.rstrip().endswith(r"\end{document}")
+    assert r"\begin{align}" in full  # numbered equations
+    body = runner.invoke(app, ["derive", PULLEY, "--show-steps", "--format", "latex", "--fragment"]).stdout
+    assert r"\documentclass" not in body and r"\end{document}" not in body
+    assert "'spring" not in full and r"\surd" not in full
+    assert (
+        r"V_{\mathrm{eff}}"
+        in runner.invoke(
+            app, ["derive", str(PROBLEMS_DIR / "rotating-hoop.txt"), "--show-steps", "--format", "latex"]
+        ).stdout
+    )
+
+
+# ---- item 4: the linearization step, as the note's Eqs. 11–13 ----------------------------------
+
+
+def _steps(runner, path):
+    data = json.loads(runner.invoke(app, ["derive", path, "--show-steps", "--json"]).stdout)
+    return {step["title"]: step["formula"] for step in data["steps"]}
+
+
+def test_linearization_shows_deviation_and_the_linear_equations_of_the_note(runner):
+    import sympy as sp
+
+    steps = _steps(runner, SPRING_PENDULUM)
+    titles = list(steps)
+    assert titles.index("Deviation from the equilibrium") < titles.index("Linearized equations of motion")
+    assert titles.index("Linearized equations of motion") < titles.index("Characteristic equation")
+    m, k, g, l0, r, t = sp.symbols("m k g l0 r t")
+    (deviation,) = steps["Deviation from the equilibrium"]
+    lhs, rhs = deviation["expr"].removeprefix("Eq(").removesuffix(")").split(", ", 1)
+    assert lhs == "delta_r" and sp.simplify(sp.sympify(rhs) - (r - l0 - m * g / k)) == 0  # ρ = r − l₀ − mg/k
+    rho, theta = sp.Function("delta_r")(t), sp.Function("theta")(t)
+    note = [m * rho.diff(t, 2) + k * rho, (l0 + m * g / k) * theta.diff(t, 2) + g * theta]  # Eqs. 12, 13
+    for formula, expected in zip(steps["Linearized equations of motion"], note):
+        ours = sp.sympify(formula["expr"], locals={"delta_r": sp.Function("delta_r"), "theta": sp.Function("theta")})
+        ratio = sp.simplify(ours.lhs / expected)
+        assert ratio.free_symbols <= {m, k, g, l0} and not ratio.has(t)  # the same equation, up to a factor
+
+
+def test_lagrange_equations_in_textbook_order(runner):
+    out = runner.invoke(app, ["derive", SPRING_PENDULUM, "--show-steps", "--format", "plain"]).stdout
+    # the note's Eq. 9: m r̈ − m r θ̇² + k(r − l₀) − m g cos θ = 0: inertia first, loads last
+    line = next(x for x in out.splitlines() if x.startswith("m·r̈"))
+    assert line.index("θ̇²") < line.index("k·r") and line.endswith("- k·l₀ = 0")
+
+
+# ---- item 10: T and V element by element, then summed (the note's Solution 1) -----------------
+
+
+def test_energies_element_by_element_then_summed(runner):
+    import sympy as sp
+
+    steps = _steps(runner, PULLEY)
+    titles = list(steps)
+    assert titles.index("Kinetic energy of each element") + 1 == titles.index("Kinetic energy")
+    assert titles.index("Potential energy of each element") + 1 == titles.index("Potential energy")
+    m, k, g, a, I_c, t = sp.symbols("m k g a I_c t")
+    x = sp.Function("x")(t)
+    names = {"x": sp.Function("x"), "Derivative": sp.Derivative}
+
+    def terms(title):
+        return {f["label"]: sp.sympify(f["expr"], locals=names) for f in steps[title]}
+
+    kinetic, potential = terms("Kinetic energy of each element"), terms("Potential energy of each element")
+    assert sp.simplify(kinetic["mass m at x"] - m * x.diff(t) ** 2 / 2) == 0  # ½ m ẋ²
+    assert sp.simplify(kinetic["rotor I_c angle theta"] - I_c * (x.diff(t) / a) ** 2 / 2) == 0  # ½ I_c (ẋ/a)²
+    assert sp.simplify(potential["gravity g along x"] + m * g * x) == 0  # V₁ = −m g x
+    assert sp.simplify(potential["spring k stretch y"] - k * x**2 / 2) == 0  # V₂ = ½ k y², y = x

@@ -125,6 +125,15 @@ ASCII_FORMS = {
 }
 
 
+def _takes_unicode(stream) -> bool:
+    """Whether the stream's encoding can write the working's symbols (ω, θ̇, ²)."""
+    try:
+        "ω̇²√".encode(getattr(stream, "encoding", None) or "utf-8")
+    except (UnicodeEncodeError, LookupError):
+        return False
+    return True
+
+
 def fit(text: str, stream, json: bool = False) -> str:
     """``text`` as the stream's encoding can take it: characters it cannot
     encode become ASCII forms (− -> -, ω -> omega, θ̇ -> theta'), never an error.
@@ -288,6 +297,10 @@ QuietOpt = Annotated[
 ]
 NoColorOpt = Annotated[bool, typer.Option("--no-color", help="No colour (NO_COLOR and TERM=dumb do the same).")]
 DebugOpt = Annotated[bool, typer.Option("--debug", help="Show a traceback for internal errors.")]
+AsciiOpt = Annotated[bool, typer.Option("--ascii", help="Plain output in pure ASCII (x'**2, theta), not Unicode.")]
+FragmentOpt = Annotated[
+    bool, typer.Option("--fragment", help="LaTeX: the body only (needs amsmath), not a complete document.")
+]
 
 MAX_TIMEOUT = 86400.0
 
@@ -383,6 +396,8 @@ class Job:
     verify_options: dict | None = None
     timeout: float = 60.0
     max_memory: int = DEFAULT_MAX_MEMORY
+    ascii: bool = False
+    fragment: bool = False
 
 
 def _read(env: Environment, name: str) -> str:
@@ -463,6 +478,8 @@ def run(job: Job, env: Environment | None = None) -> int:
         quiet=job.quiet,
         color=env.color and env.stdout_isatty and fmt == Format.table,
         width=env.width,
+        ascii=job.ascii or not _takes_unicode(env.stdout),
+        fragment=job.fragment,
     )
     files = job.files or ["-"]
     restore = _limit_memory(job.max_memory)
@@ -587,22 +604,24 @@ def check(
     max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
     no_color: NoColorOpt = False,
     debug: DebugOpt = False,
+    ascii: AsciiOpt = False,
+    fragment: FragmentOpt = False,
 ) -> None:
     """Validate a problem file and summarise it: coordinates, parameters, elements, DOF."""
-    _finish(
-        Job(
-            "check",
-            files or [],
-            fmt,
-            as_json,
-            sets=sets,
-            quiet=quiet,
-            no_color=no_color,
-            debug=debug,
-            timeout=timeout,
-            max_memory=max_memory,
-        )
+    job = Job(
+        "check",
+        files or [],
+        fmt,
+        as_json,
+        sets=sets,
+        quiet=quiet,
+        no_color=no_color,
+        debug=debug,
+        timeout=timeout,
+        max_memory=max_memory,
     )
+    job.ascii, job.fragment = ascii, fragment
+    _finish(job)
 
 
 def _modal_command(name: str, summary: str, examples: list[str]) -> None:
@@ -620,23 +639,25 @@ def _modal_command(name: str, summary: str, examples: list[str]) -> None:
         max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
         no_color: NoColorOpt = False,
         debug: DebugOpt = False,
+        ascii: AsciiOpt = False,
+        fragment: FragmentOpt = False,
     ) -> None:
-        _finish(
-            Job(
-                name,
-                files or [],
-                fmt,
-                as_json,
-                sets,
-                about,
-                unit,
-                quiet,
-                no_color,
-                debug,
-                timeout=timeout,
-                max_memory=max_memory,
-            )
+        job = Job(
+            name,
+            files or [],
+            fmt,
+            as_json,
+            sets,
+            about,
+            unit,
+            quiet,
+            no_color,
+            debug,
+            timeout=timeout,
+            max_memory=max_memory,
         )
+        job.ascii, job.fragment = ascii, fragment
+        _finish(job)
 
     command.__doc__ = summary
     epilog = "\b\nExamples:\n" + "".join(f"  {line}\n" for line in examples)
@@ -676,28 +697,30 @@ def derive(
     max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
     no_color: NoColorOpt = False,
     debug: DebugOpt = False,
+    ascii: AsciiOpt = False,
+    fragment: FragmentOpt = False,
 ) -> None:
     """Lagrange's equations of motion; with --show-steps the working from T and V to ω.
 
     With no FILE, reads the problem from standard input.
     """
-    _finish(
-        Job(
-            "derive",
-            files or [],
-            fmt,
-            as_json,
-            sets,
-            about,
-            unit,
-            False,
-            no_color,
-            debug,
-            show_steps,
-            timeout=timeout,
-            max_memory=max_memory,
-        )
+    job = Job(
+        "derive",
+        files or [],
+        fmt,
+        as_json,
+        sets,
+        about,
+        unit,
+        False,
+        no_color,
+        debug,
+        show_steps,
+        timeout=timeout,
+        max_memory=max_memory,
     )
+    job.ascii, job.fragment = ascii, fragment
+    _finish(job)
 
 
 MIN_PERIODS, MAX_PERIODS = 2.0, 200.0
@@ -761,6 +784,8 @@ def verify(
     max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
     no_color: NoColorOpt = False,
     debug: DebugOpt = False,
+    ascii: AsciiOpt = False,
+    fragment: FragmentOpt = False,
 ) -> None:
     """Check each predicted mode by integrating the full nonlinear equations of motion.
 
@@ -780,6 +805,7 @@ def verify(
         timeout=timeout,
         max_memory=max_memory,
     )
+    job.ascii, job.fragment = ascii, fragment
     job.verify_options = {"amplitude": amplitude, "periods": periods, "tolerance": tolerance}
     _finish(job)
 

@@ -28,16 +28,88 @@ class Labelled:
     latex: str | None = None
 
 
-def dotted(name: str, order: int = 1) -> str:
-    """``x`` → ``ẋ``, ``theta`` → ``θ̇`` (combining dots), for labels.
+_ORDERED: list = []
 
-    >>> dotted("x") == "x\u0307"
+
+def ordered_sum(terms: list) -> Any:
+    """A sum printed in the order given (textbook order: inertia, damping, stiffness, loads),
+    which sympy's printers would otherwise sort. It reads back (``sstr``) as an ordinary sum."""
+    if len(terms) == 1:
+        return terms[0]
+    if not _ORDERED:
+        _ORDERED.append(_ordered_class())
+    return _ORDERED[0](*terms)
+
+
+def _ordered_class() -> type:
+    import sympy as sp
+    from sympy.printing.pretty.stringpict import prettyForm
+
+    def split(term):
+        coeff, _ = term.as_coeff_Mul()
+        return (" - ", -term) if coeff.is_negative else (" + ", term)
+
+    class OrderedSum(sp.Expr):
+        def doit(self, **hints):
+            return sp.Add(*self.args)
+
+        def _eval_subs(self, old, new):
+            return None
+
+        def _sympystr(self, printer):
+            out = printer._print(self.args[0])
+            for term in self.args[1:]:
+                sign, shown = split(term)
+                text = printer._print(shown)
+                out += sign + (f"({text})" if isinstance(shown, sp.Add) else text)
+            return out
+
+        def _latex(self, printer):
+            out = printer._print(self.args[0])
+            for term in self.args[1:]:
+                sign, shown = split(term)
+                out += sign + printer._print(shown)
+            return out
+
+        def _pretty(self, printer):
+            out = printer._print(self.args[0])
+            for term in self.args[1:]:
+                sign, shown = split(term)
+                out = prettyForm(*out.right(sign, printer._print(shown)))
+            return out
+
+    return OrderedSum
+
+
+def symbol_text(name: str) -> str:
+    """A coordinate or parameter name as a person writes it: ``theta`` → θ, ``l0`` → l₀, ``omega_1`` → ω₁.
+
+    >>> symbol_text("l0") == "l\u2080"
     True
     """
     import sympy as sp
+    from sympy.printing.pretty.pretty_symbology import pretty_use_unicode
 
-    base = sp.pretty(sp.Symbol(name), use_unicode=True)
-    return base + ("\u0307" if order == 1 else "\u0308")
+    previous = pretty_use_unicode(True)  # whatever sympy decided from stdout at import time
+    try:
+        return sp.pretty(sp.Symbol(name), use_unicode=True)
+    finally:
+        pretty_use_unicode(previous)
+
+
+def dotted(name: str, order: int = 1) -> str:
+    """``x`` → ``ẋ``, ``theta`` → ``θ̇`` (combining dots), for labels.
+
+    >>> dotted("x") == "\u1e8b" and dotted("x1") == "\u1e8b\u2081"
+    True
+    """
+    import unicodedata
+
+    shown = symbol_text(name)
+    # the dot sits on the base letter, before a subscript: ẋ₁, I_c → İ_c
+    split = shown.index("_") if "_" in shown else len(shown.rstrip("₀₁₂₃₄₅₆₇₈₉ₐₑₒₓₕₖₗₘₙₚₛₜᵢⱼᵣᵤᵥ"))
+    dot = "\u0307" if order == 1 else "\u0308"
+    return unicodedata.normalize("NFC", shown[:split] + dot + shown[split:])
 
 
 def partial(of: str, wrt: str, velocity: bool = False, time_derivative: bool = False) -> tuple[str, str]:
@@ -48,8 +120,9 @@ def partial(of: str, wrt: str, velocity: bool = False, time_derivative: bool = F
     """
     import sympy as sp
 
-    wrt_text = dotted(wrt) if velocity else sp.pretty(sp.Symbol(wrt), use_unicode=True)
-    wrt_latex = sp.latex(sp.Symbol(wrt))
+    wrt_text = dotted(wrt) if velocity else symbol_text(wrt)
+    # a name that starts with "_" would start a subscript in LaTeX
+    wrt_latex = r"\_" + sp.latex(sp.Symbol(wrt[1:])) if wrt.startswith("_") else sp.latex(sp.Symbol(wrt))
     if velocity:
         wrt_latex = rf"\dot{{{wrt_latex}}}"
     text = f"∂{of}/∂{wrt_text}"

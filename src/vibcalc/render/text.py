@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import re
+import unicodedata
 
 import sympy as sp
 
@@ -80,18 +81,31 @@ def sympy_string(expr) -> str:
     return exact(expr)
 
 
+_MARK = "ZQXUNDERSCOREZQX"
+
+
+def _underscored(expr):
+    """Names that start with "_" (``_v_x``) renamed so the printer does not read a subscript."""
+    if not isinstance(expr, sp.Basic):
+        return expr
+    swap: dict = {}
+    for atom in expr.atoms(sp.Symbol):
+        if atom.name.startswith("_"):
+            swap[atom] = sp.Symbol(_MARK + atom.name[1:])
+    for call in expr.atoms(sp.core.function.AppliedUndef):
+        name = call.func.__name__
+        if name.startswith("_"):
+            swap[call] = sp.Function(_MARK + name[1:])(*call.args)
+    return expr.xreplace(swap) if swap else expr
+
+
 def latex(expr) -> str:
     """LaTeX with dots for time derivatives; a name with ``__`` is written as it is
     (sympy would make ``k__2`` a superscript: k²)."""
     from sympy.physics.vector.printing import VectorLatexPrinter
 
-    class Printer(VectorLatexPrinter):
-        def _deal_with_super_sub(self, string: str, style: str = "plain") -> str:
-            if "__" in string:
-                return string.replace("_", r"\_")
-            return super()._deal_with_super_sub(string, style)
-
-    return Printer({"mul_symbol": None}).doprint(expr)
+    text = VectorLatexPrinter({"mul_symbol": None}).doprint(_underscored(expr))
+    return text.replace(_MARK, r"\_")
 
 
 def pretty(expr) -> str:
@@ -108,27 +122,41 @@ def pretty(expr) -> str:
         pretty_use_unicode(previous)
 
 
-def _greek_word(match: re.Match) -> str:
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*('*)")
+_FUNCTIONS = {"sqrt", "sin", "cos", "tan", "exp", "log", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "Abs"}
+
+
+def _name(match: re.Match) -> str:
     word = match.group(0)
-    head, _, tail = word.partition("_")
-    if head in GREEK:
-        return GREEK[head] + ("_" + tail if tail else "")
-    digits = re.fullmatch(r"([A-Za-z]+?)(\d+)", head)
-    if digits and digits.group(1) in GREEK:
-        return GREEK[digits.group(1)] + digits.group(2) + ("_" + tail if tail else "")
-    return word
+    primes = len(match.group(1))
+    name = word[: len(word) - primes]
+    if name in _FUNCTIONS:
+        return word
+    from vibcalc.steps import dotted, symbol_text
+
+    if primes in (1, 2):
+        return dotted(name, primes)
+    return symbol_text(name) + "'" * primes
 
 
 def compact(expr) -> str:
-    """A one-line Unicode form for tables: √(k/(m + I_c/a²)), θ', 2·m."""
+    """A one-line Unicode form for tables: √(k/(m + I_c/a²)), θ̇, 2·m, l₀."""
     if isinstance(expr, sp.Equality):
         return f"{compact(expr.lhs)} = {compact(expr.rhs)}"
+    if isinstance(expr, sp.Mul) and sp.I in expr.args:
+        rest = sp.Mul(*[a for a in expr.args if a != sp.I])
+        return "i·" + compact(rest)
     text = plain(expr)
     text = re.sub(r"\*\*(-?\d+)\b", lambda mm: mm.group(1).translate(SUPERSCRIPTS), text)
     text = text.replace("**", "^").replace("*", "·")
     text = text.replace("sqrt(", "√(")
-    text = re.sub(r"[A-Za-z_][A-Za-z0-9_]*", _greek_word, text)
-    return text
+    text = _NAME.sub(_name, text)
+    return unicodedata.normalize("NFC", text)  # ṙ as one character where Unicode has one
+
+
+def ascii_plain(expr) -> str:
+    """Pure ASCII: ``m*r**2*theta'**2/2`` (for ``--ascii``)."""
+    return plain(expr)
 
 
 def matrix_rows(matrix, fmt=compact) -> list[list[str]]:
@@ -184,3 +212,18 @@ def equilibrium_text(report, fmt=compact, eq=None) -> str:
 
 def other_equilibria(report) -> list:
     return [eq for eq in report.equilibria if not eq.chosen]
+
+
+def cell_text(column, value, expr_fmt=compact, digits: int | None = None) -> str:
+    """One table cell as text: numbers to ``column.digits`` (or ``digits``), expressions by ``expr_fmt``."""
+    if value is None:
+        return "-"
+    if column.kind == "number":
+        if isinstance(value, sp.Basic) and not value.is_number:
+            return expr_fmt(value)
+        return number(float(value), digits or column.digits)
+    if column.kind == "expr":
+        if isinstance(value, float):
+            return number(value, 12)
+        return expr_fmt(value)
+    return str(value)
