@@ -261,3 +261,22 @@ def test_stability_condition_on_a_turning_rod():
     names = {str(s): s for s in eq.condition.free_symbols}
     assert bool(eq.condition.xreplace({names["m"]: 1, names["k"]: 5, names["Omega"]: 2})) is True
     assert bool(eq.condition.xreplace({names["m"]: 1, names["k"]: 3, names["Omega"]: 2})) is False
+
+
+def test_a_coordinate_inside_sin_and_outside_is_not_wrapped_as_an_angle():
+    """β in sin(β) and in β²: its equilibria are not 2π-periodic, so no root may be wrapped by 2π.
+    By hand: V = −1000(β + 100) + β² + 50 sin²β, so every equilibrium has −1000 + 2β + 50 sin 2β = 0."""
+    import math
+
+    from vibcalc.lang.build import load
+    from vibcalc.report import frequencies
+
+    text = (
+        "coordinates: beta\nparameters: m1 = 1.5, m2 = 10, g3 = 100\nmass m1 at (0, beta)\n"
+        "spring 100 stretch sin(beta)\nspring 1 between (0, beta) and (beta, 0)\nmass m2 at beta + 100\n"
+        "gravity g3 along beta\n"
+    )
+    report = frequencies(load(text, "p.txt"))
+    for eq in report.equilibria:
+        beta = float(next(iter(eq.values.values())))
+        assert abs(-1000 + 2 * beta + 50 * math.sin(2 * beta)) < 1e-6 * 1000

@@ -173,6 +173,24 @@ def to_static(mech: Mechanics, expr: Any, symbolic: bool = True) -> Any:
     return rewriters[symbolic](expr)
 
 
+def periodic_coordinates(q: Any, gradient: Any) -> tuple:
+    """The coordinates the static equations are 2π-periodic in: each appears only inside sin or cos,
+    as a whole multiple (θ, 2θ, θ₁ − θ₂). Only those are angles whose values may be wrapped by 2π:
+    β in sin(β) + β² is not one (wrapping it would move a root off the equations)."""
+    trig = set().union(*(g.atoms(sp.sin, sp.cos) for g in gradient)) if gradient else set()
+    stand_ins = {f: sp.Dummy() for f in trig}
+    rest = set().union(*(g.xreplace(stand_ins).free_symbols for g in gradient)) if gradient else set()
+    out = []
+    for qi in q:
+        inside = [f for f in trig if f.has(qi)]
+        if not inside or qi in rest:
+            continue
+        slopes = [f.args[0].diff(qi) for f in inside]
+        if all(slope.is_integer for slope in slopes):
+            out.append(qi)
+    return tuple(out)
+
+
 def static_forms(mech: Mechanics, symbolic: bool, deadline: Deadline) -> StaticForms:
     """T, V, D, Q and the constraints in plain symbols; the static equations and their Hessian.
 
@@ -250,9 +268,7 @@ def static_forms(mech: Mechanics, symbolic: bool, deadline: Deadline) -> StaticF
     for i, gi in enumerate(gradient):
         for j, entry in sparse_derivatives(gi, index).items():
             H[i, j] = entry
-    trig = set().union(*(g.atoms(sp.sin, sp.cos) for g in gradient)) if gradient else set()
-    inside = set().union(*(f.free_symbols for f in trig)) if trig else set()
-    angles = tuple(qi for qi in q if qi in inside)
+    angles = periodic_coordinates(q, gradient)
     jacobians = tuple(tuple(sparse_derivatives(c, index) for c in comps) for _, comps in inertial)
     return StaticForms(
         q=q,
