@@ -139,6 +139,9 @@ MODE_WORDS = {
     "rigid-body": "a rigid-body mode (ω = 0): nothing restores the motion, the system moves along it freely",
     "unstable": "unstable (ω² < 0): a small disturbance grows instead of oscillating",
     "overdamped": "overdamped (ζ > 1): it returns to the equilibrium without oscillating",
+    "massless": "a direction without inertia, condensed statically: it has no vibration of its own",
+    "critically-damped": "critically damped (ζ = 1): it returns to the equilibrium fastest without oscillating",
+    "flutter": "flutter (complex s with Re s > 0): a small disturbance oscillates with a growing amplitude",
 }
 
 

@@ -84,19 +84,37 @@ def sympy_string(expr) -> str:
 _MARK = "ZQXUNDERSCOREZQX"
 
 
+_LITERALS: dict[str, str] = {}  # stand-in → the name as LaTeX writes it
+
+
+def _literal(name: str) -> str:
+    stand_in = "ZQXLIT" + "".join(chr(ord("a") + int(d)) for d in str(len(_LITERALS))) + "ZQX"
+    stand_in = next((k for k, v in _LITERALS.items() if v == name.replace("_", r"\_")), stand_in)
+    _LITERALS[stand_in] = name.replace("_", r"\_")
+    return stand_in
+
+
 def _underscored(expr):
-    """Names that start with "_" (``_v_x``) renamed so the printer does not read a subscript."""
+    """Names that start with "_" (``_v_x``) or hold "__" (``k__2``) renamed so the printer reads no
+    subscript or superscript in them."""
     if not isinstance(expr, sp.Basic):
         return expr
     swap: dict = {}
     for atom in expr.atoms(sp.Symbol):
-        if atom.name.startswith("_"):
-            swap[atom] = sp.Symbol(_MARK + atom.name[1:])
+        if "__" in atom.name:  # k__2 is a name, not k²: a letters-only stand-in, put back after printing
+            swap[atom] = sp.Symbol(_literal(atom.name), **atom.assumptions0)
+        elif atom.name.startswith("_"):
+            swap[atom] = sp.Symbol(_MARK + atom.name[1:], **atom.assumptions0)
     for call in expr.atoms(sp.core.function.AppliedUndef):
         name = call.func.__name__
-        if name.startswith("_"):
+        if "__" in name:
+            swap[call] = sp.Function(_literal(name))(*call.args)
+        elif name.startswith("_"):
             swap[call] = sp.Function(_MARK + name[1:])(*call.args)
-    return expr.xreplace(swap) if swap else expr
+    if not swap:
+        return expr
+    with sp.evaluate(False):  # a renamed symbol must not re-evaluate the form shown (√(k/m) stays whole)
+        return expr.xreplace(swap)
 
 
 def latex(expr) -> str:
@@ -105,6 +123,8 @@ def latex(expr) -> str:
     from sympy.physics.vector.printing import VectorLatexPrinter
 
     text = VectorLatexPrinter({"mul_symbol": None}).doprint(_underscored(expr))
+    for stand_in, literal in _LITERALS.items():
+        text = text.replace(stand_in, literal)
     return text.replace(_MARK, r"\_")
 
 
@@ -185,21 +205,6 @@ def damped_mode_text(mode) -> str:
     if mode.omega_n is not None:
         parts.append(f"ω_n = {number(mode.omega_n)} rad/s (undamped)")
     return ", ".join(parts)
-
-
-MODE_WORDS = {
-    "rigid-body": "a rigid-body mode (ω = 0): nothing restores the motion, the system moves along it freely",
-    "unstable": "unstable (ω² < 0): a small disturbance grows instead of oscillating",
-    "overdamped": "overdamped (ζ > 1): it returns to the equilibrium without oscillating",
-    "massless": "a direction without inertia, condensed statically: it has no vibration of its own",
-    "critically-damped": "critically damped (ζ = 1): it returns to the equilibrium fastest without oscillating",
-    "flutter": "flutter (complex s with Re s > 0): a small disturbance oscillates with a growing amplitude",
-}
-
-
-def mode_sentences(report) -> list[str]:
-    """One sentence for each mode that is not a plain oscillation."""
-    return [f"mode {mode.index} is {MODE_WORDS[mode.kind]}" for mode in report.modes if mode.kind in MODE_WORDS]
 
 
 def equilibrium_text(report, fmt=compact, eq=None) -> str:
