@@ -42,6 +42,8 @@ def evaluated(expr):
     args = [evaluated(a) for a in expr.args]
     if isinstance(expr, sp.Equality):
         return sp.Eq(*args, evaluate=False)
+    if type(expr).__name__ == "OrderedSum":  # a sum kept in textbook order for display: a sum
+        return sp.Add(*args)
     return expr.func(*args)
 
 
