@@ -6,6 +6,7 @@ import csv
 import io
 import json
 import math
+import re
 
 import pytest
 from conftest import PROBLEMS_DIR
@@ -177,7 +178,20 @@ def test_latex_is_a_complete_document_unless_a_fragment_is_asked_for(runner):
 
 def _steps(runner, path):
     data = json.loads(runner.invoke(app, ["derive", path, "--show-steps", "--json"]).stdout)
-    return {step["title"]: step["formula"] for step in data["steps"]}
+    names = {key: entry["name"] for key, entry in data.get("symbols", {}).items()}
+
+    def named(formula):  # expr strings use the keys of the JSON's symbol table (docs/json.md)
+        if isinstance(formula, list):
+            return [named(f) for f in formula]
+        if isinstance(formula, dict) and "expr" in formula:
+            text = formula["expr"]
+            for key in sorted(names, key=len, reverse=True):
+                if key != names[key]:
+                    text = re.sub(rf"\b{re.escape(key)}\b", names[key], text)
+            return {**formula, "expr": text}
+        return formula
+
+    return {step["title"]: named(step["formula"]) for step in data["steps"]}
 
 
 def test_linearization_shows_deviation_and_the_linear_equations_of_the_note(runner):

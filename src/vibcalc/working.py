@@ -196,7 +196,7 @@ def equilibrium_steps(forms: StaticForms, search: EquilibriumSearch, tidy_with: 
 
     def stability(eq: Any) -> str:
         if eq.stability == "conditional" and eq.condition is not None:
-            return f"stable if {sp.sstr(eq.condition)}"
+            return f"stable if {_words(eq.condition)}"
         if eq.stability == "singular":
             return "at a coordinate singularity (the mass matrix is singular there)"
         return eq.stability
@@ -215,6 +215,12 @@ def equilibrium_steps(forms: StaticForms, search: EquilibriumSearch, tidy_with: 
             )
         )
     return steps
+
+
+def _words(expr: Any) -> str:
+    """A short condition as a sentence writes it (g·m > k·l₀), on one line."""
+    text = sp.pretty(expr, use_unicode=True)
+    return text.replace("⋅", "·") if "\n" not in text else sp.sstr(expr)
 
 
 def steady_steps(steady: SteadyMotion, tidy_with: Callable[[Any], Any]) -> list[Step]:
