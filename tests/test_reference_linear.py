@@ -472,9 +472,11 @@ def test_item9a_coordinate_named_lambda():
     code, doc, _, err = run("derive", "coordinate-named-lambda", "--json")
     assert code == 0, err
     first, second = (eq["expr"] for eq in doc["equations"])
-    assert "Derivative(lambda(t), (t, 2))" in first
-    assert "lambda(t)**2" not in first
-    assert "lambda(t)*y(t)" not in second  # the multiplier times y is not the coordinate times y
+    # JSON writes each name under its key in the symbol table (lambda is a Python keyword: docs/json.md)
+    lam = next(key for key, entry in doc["symbols"].items() if entry["name"] == "lambda")
+    assert f"Derivative({lam}(t), (t, 2))" in first
+    assert f"{lam}(t)**2" not in first
+    assert f"{lam}(t)*y(t)" not in second  # the multiplier times y is not the coordinate times y
 
 
 def test_item9a_coordinate_named_lambda_verifies():
@@ -508,7 +510,6 @@ def test_item9a_coordinate_named_arctan():
 # --------------------------------------------------------------------------
 
 
-@xfail("9", "no 'force (Fx, Fy) at P' statement")
 def test_cap9_force_vector_at_point():
     theta0, omega = ref.pendulum_horizontal_force(m=1, l=1, g=9.81, F=5)
     doc = freq("pendulum-horizontal-force-vector")
@@ -516,7 +517,6 @@ def test_cap9_force_vector_at_point():
     assert omegas(doc) == pytest.approx([omega], rel=1e-9)
 
 
-@xfail("9", "no follower force 'force P0 at B along (A - B)'")
 def test_cap9_follower_force():
     doc = freq("ziegler-follower")
     assert_eigenvalues(doc, ref.ziegler_pendulum(10, m=1, l=1, k=10))
