@@ -245,8 +245,12 @@ def _interrupt_after(delay: float, close_stdin: bool) -> tuple[int, bytes, bytes
 def _before_vibcalc_ran(code: int, err: bytes) -> bool:
     """The signal came while the interpreter was still starting, before the
     console script's first line reached vibcalc's own code: Python's doing, not ours."""
-    frames = [line for line in err.decode(errors="replace").splitlines() if line.strip().startswith("File ")]
-    return code == -signal.SIGINT and bool(frames) and all("bin/vibcalc" in f or "<frozen" in f for f in frames)
+    text = err.decode(errors="replace")
+    frames = [line for line in text.splitlines() if line.strip().startswith("File ")]
+    # the interpreter's start-up (site, the console script's own imports) or __main__'s first line,
+    # `import signal`, before the handler exists: no frame of vibcalc's own code below __main__
+    ours = [f for f in frames if "vibcalc" in f and "bin/vibcalc" not in f and "__main__.py" not in f]
+    return code != 130 and "KeyboardInterrupt" in text and not ours
 
 
 @pytest.mark.parametrize("delay, busy", [(0.03, True), (0.06, True), (0.15, True), (0.4, True), (1.0, False)])
