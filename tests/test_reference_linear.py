@@ -681,7 +681,6 @@ def test_random_symmetric_systems_match_state_space_slow(data, tmp_path_factory)
 
 
 @pytest.mark.slow
-@xfail("1, 2", "circulatory force gradients are symmetrised and counted twice")
 @_property(100, circulatory=True, damped=True)
 def test_random_circulatory_systems_match_state_space_slow(data, tmp_path_factory):
     _check_random(data, True, True, tmp_path_factory, max_dof=4)
