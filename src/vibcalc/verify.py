@@ -47,6 +47,11 @@ class ModeCheck:
     detail: str = ""
 
 
+def _unsimulated(mode, quantity: str, predicted: float | None, **outcome) -> ModeCheck:
+    """A mode with no simulated value: not measured (``passed`` None) or failed, and why (``detail``)."""
+    return ModeCheck(mode.index, mode.kind, quantity, predicted, None, None, **outcome)
+
+
 @dataclass
 class Simulation:
     """The full equations as first-order numeric functions of (t, q, q')."""
@@ -254,13 +259,10 @@ def _check_mode(
         # beside a growing mode, whatever the nonlinear terms put into it (~1e-6) outgrows this decaying one
         outgrown = 1e-6 * math.exp((growing + mode.zeta * (mode.omega or omega_d)) * 3 * period)
         if outgrown > 1e-3:
-            return ModeCheck(
-                mode.index,
-                mode.kind,
+            return _unsimulated(
+                mode,
                 "omega_d",
                 omega_d,
-                None,
-                None,
                 zeta_predicted=mode.zeta,
                 detail="decays while another mode grows: the growing one swamps it in the simulation",
             )
@@ -269,25 +271,15 @@ def _check_mode(
         sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-11, atol=1e-14 * max(1.0, amplitude), dense_output=True
     )
     if solution.status != 0:
-        return ModeCheck(
-            mode.index,
-            mode.kind,
-            "omega_d",
-            omega_d,
-            None,
-            None,
-            passed=False,
-            detail=f"the integration failed: {solution.message}",
+        return _unsimulated(
+            mode, "omega_d", omega_d, passed=False, detail=f"the integration failed: {solution.message}"
         )
     crossings = _crossings(solution, k, q_eq[k], t_end, samples)
     if len(crossings) < 3:
-        return ModeCheck(
-            mode.index,
-            mode.kind,
+        return _unsimulated(
+            mode,
             "omega_d",
             omega_d,
-            None,
-            None,
             passed=False,
             detail="the simulated motion does not oscillate about the equilibrium",
         )
@@ -438,13 +430,10 @@ def _check_flutter(sim, mode, state, q_eq, k, amplitude, periods, tolerance) -> 
     peaks = [(t, p) for t, p in peaks if p > 0]
     crossings = _crossings(solution, k, q_eq[k], t_end, samples)
     if solution.status != 0 or len(peaks) < 2 or len(crossings) < 2:
-        return ModeCheck(
-            mode.index,
-            mode.kind,
+        return _unsimulated(
+            mode,
             "growth rate",
             sigma,
-            None,
-            None,
             passed=False,
             detail="the simulated motion does not oscillate about the equilibrium",
         )
@@ -514,15 +503,7 @@ def verification(
             report.checks = [
                 _check_mode(sim, mode, q_eq, amplitude, periods, tolerance, growing, fastest)
                 if mode.kind != "massless"
-                else ModeCheck(
-                    mode.index,
-                    mode.kind,
-                    "rest",
-                    None,
-                    None,
-                    None,
-                    detail="no inertia: condensed statically, no vibration",
-                )
+                else _unsimulated(mode, "rest", None, detail="no inertia: condensed statically, no vibration")
                 for mode in report.modes
             ]
     except DeadlineExpired:
