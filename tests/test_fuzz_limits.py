@@ -14,12 +14,13 @@ from conftest import ROOT
 GREEDY = """
 import sys
 from vibcalc import cli
+from vibcalc.cli import running
 
 def greedy(job, text, name, overrides, about):
     block = bytearray(2 * 1024**3)
     return block
 
-cli._compute = greedy
+running._compute = greedy
 sys.argv = ["vibcalc", "freq", "-", "--max-memory", "1024"]
 sys.exit(cli.main())
 """
@@ -158,14 +159,15 @@ WARNING = """
 import sys
 import numpy as np
 from vibcalc import cli
+from vibcalc.cli import running
 
-real = cli._compute
+real = running._compute
 
 def noisy(*args):
     np.log(np.array([-1.0]))  # RuntimeWarning: invalid value encountered in log
     return real(*args)
 
-cli._compute = noisy
+running._compute = noisy
 sys.argv = ["vibcalc", "freq", "-", "-q"]
 sys.exit(cli.main())
 """

@@ -1,0 +1,62 @@
+"""The options every command shares, and the choices they take (formats, units)."""
+
+from __future__ import annotations
+
+from enum import Enum
+from typing import Annotated
+
+import typer
+
+
+class Format(str, Enum):
+    table = "table"
+    plain = "plain"
+    tsv = "tsv"
+    json = "json"
+    markdown = "markdown"
+    latex = "latex"
+
+
+class Unit(str, Enum):
+    rad_s = "rad/s"
+    hz = "hz"
+    rpm = "rpm"
+
+
+# ---- shared options ----------------------------------------------------------------------
+
+FilesArg = Annotated[
+    list[str] | None,
+    typer.Argument(help="Problem files; '-' reads standard input.", show_default=False),
+]
+FormatOpt = Annotated[
+    Format | None,
+    typer.Option("--format", "-f", help="Output format [default: table on a terminal, plain otherwise]."),
+]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Short for --format json (one object a line).")]
+SetOpt = Annotated[
+    list[str] | None,
+    typer.Option("--set", "-s", help="Override a parameter's value: --set k=1200 (repeatable).", metavar="NAME=VALUE"),
+]
+AboutOpt = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--about", "-a", help="Start the equilibrium search here: --about theta=pi (repeatable).", metavar="COORD=VALUE"
+    ),
+]
+UnitOpt = Annotated[Unit, typer.Option("--unit", "-u", help="Frequency unit.")]
+QuietOpt = Annotated[
+    bool,
+    typer.Option(
+        "--quiet",
+        "-q",
+        help="Only the numbers: one frequency a line. An unstable mode (ω² = −s²) prints −s, its growth "
+        "rate negated, so every line is a number; a mode without a number prints nan.",
+    ),
+]
+NoColorOpt = Annotated[bool, typer.Option("--no-color", help="No colour (NO_COLOR and TERM=dumb do the same).")]
+DebugOpt = Annotated[bool, typer.Option("--debug", help="Show a traceback for internal errors.")]
+AsciiOpt = Annotated[bool, typer.Option("--ascii", help="Plain output in pure ASCII (x'**2, theta), not Unicode.")]
+FragmentOpt = Annotated[
+    bool, typer.Option("--fragment", help="LaTeX: the body only (needs amsmath), not a complete document.")
+]

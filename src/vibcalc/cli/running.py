@@ -1,0 +1,220 @@
+"""Running a command: read each file, compute its report, render it, write it.
+
+Results go to stdout only once a file has been fully worked out (nothing is half-written); errors,
+warnings, notes and the progress spinner go to stderr.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import typer
+
+from vibcalc.cli.environment import Environment, OutputError, _takes_unicode, environment
+from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, _limit_memory
+from vibcalc.cli.options import Format, Unit
+from vibcalc.errors import ExitCode, VibcalcError
+
+
+def _assignments(texts: list[str] | None, option: str) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for text in texts or []:
+        name, sep, value = text.partition("=")
+        name = name.strip()
+        if not sep or not name or not value.strip():
+            raise typer.BadParameter(f"expected NAME=VALUE, got '{text}'", param_hint=option)
+        out[name] = value.strip()
+    return out
+
+
+@dataclass
+class Job:
+    command: str
+    files: list[str]
+    fmt: Format | None
+    as_json: bool
+    sets: list[str] | None = None
+    about: list[str] | None = None
+    unit: Unit = Unit.rad_s
+    quiet: bool = False
+    no_color: bool = False
+    debug: bool = False
+    show_steps: bool = False
+    verify_options: dict | None = None
+    timeout: float = 60.0
+    max_memory: int = DEFAULT_MAX_MEMORY
+    ascii: bool = False
+    fragment: bool = False
+
+
+def _read(env: Environment, name: str) -> str:
+    """The text of a problem file, or of standard input for '-'.
+
+    Both reads go through ``lang.reading.read_bounded``: at most 10 MB, UTF-8, no NUL bytes.
+    """
+    from vibcalc.errors import ParseError, Source
+    from vibcalc.lang.reading import read_bounded
+
+    where = Source("<stdin>" if name == "-" else name, "")
+    if name == "-":
+        if env.stdin is None:
+            raise ParseError("standard input is closed", hint="give a problem file", source=where, code="E109")
+        if env.stdin_isatty:
+            env.say(
+                "vibcalc: reading a problem from standard input; end it with Ctrl-D "
+                "(or give a file: vibcalc examples lists some)"
+            )
+        try:
+            # the bytes, decoded as UTF-8 like a file: not in the locale's or
+            # PYTHONIOENCODING's encoding, which is for the terminal
+            return read_bounded(env.stdin, "-")
+        except OSError as exc:
+            raise ParseError(exc.strerror or "cannot be read", source=where, code="E109") from None
+    try:
+        with open(name, "rb") as handle:
+            return read_bounded(handle, name)
+    except FileNotFoundError:
+        raise ParseError(
+            "no such file", hint="'vibcalc examples' lists the bundled problems", source=where, code="E109"
+        ) from None
+    except IsADirectoryError:
+        raise ParseError("is a directory, not a problem file", source=where, code="E109") from None
+    except OSError as exc:
+        raise ParseError(exc.strerror or "cannot be read", source=where, code="E109") from None
+
+
+def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
+    from vibcalc import report as core
+    from vibcalc.lang.build import load
+
+    problem = load(text, name, overrides, about)
+    timeout = job.timeout
+    if job.command == "check":
+        return core.check(problem, timeout=timeout)
+    if job.command == "freq":
+        return core.frequencies(problem, timeout=timeout)
+    if job.command == "modes":
+        return core.mode_shapes(problem, timeout=timeout)
+    if job.command == "derive":
+        return core.derivation(problem, show_steps=job.show_steps, timeout=timeout)
+    if job.command == "verify":
+        from vibcalc.verify import verification
+
+        return verification(problem, timeout=timeout, **(job.verify_options or {}))
+    raise AssertionError(job.command)
+
+
+def run(job: Job, env: Environment | None = None) -> int:
+    """Work through every file of a job; return the exit code.
+
+    Raises BrokenPipeError when the reader of stdout has gone, and
+    :class:`OutputError` when stdout cannot take the result.
+    """
+    from vibcalc.render import RenderOptions
+
+    env = env or environment()
+    if job.no_color:
+        env = env.without_color()
+    fmt = Format.json if job.as_json else job.fmt
+    if fmt is None:
+        fmt = Format.table if env.stdout_isatty else Format.plain
+    overrides = _assignments(job.sets, "--set")
+    about = _assignments(job.about, "--about")
+    options = RenderOptions(
+        unit=job.unit.value,
+        quiet=job.quiet,
+        color=env.color and env.stdout_isatty and fmt == Format.table,
+        width=env.width,
+        ascii=job.ascii or not _takes_unicode(env.stdout),
+        fragment=job.fragment,
+    )
+    files = job.files or ["-"]
+    restore = _limit_memory(job.max_memory)
+    try:
+        return _run_files(job, env, files, fmt, options, overrides, about)
+    finally:
+        restore()
+
+
+def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about) -> int:
+    from vibcalc.errors import OUT_OF_MEMORY, PhysicsError, Source, UsageError
+    from vibcalc.progress import delayed_spinner
+    from vibcalc.render import render
+
+    failed = usage = False
+    for index, name in enumerate(files):
+        shown = "<stdin>" if name == "-" else name
+        text = ""
+        try:
+            text = _read(env, name)
+            with delayed_spinner(env.stderr if env.spinner else None, f"working on {shown}"), warnings.catch_warnings():
+                # numpy's RuntimeWarnings (overflow, invalid value) from lambdified code are not for people:
+                # a bad number ends as a clean error or a note, never as a source line on stderr
+                warnings.simplefilter("ignore", RuntimeWarning)
+                report = _compute(job, text, shown, overrides, about)
+            output = render(report, fmt.value, options)
+        except VibcalcError as exc:
+            if exc.code is None:  # the core's plain errors are physics errors (E3xx) until they say which
+                exc.code = "E300"
+            env.say(exc.with_source(Source(shown, text)).format())  # every error names its file
+            failed = True
+            usage = usage or isinstance(exc, UsageError)
+            continue
+        except KeyboardInterrupt:
+            raise
+        except MemoryError:
+            limit = f" of {job.max_memory} MiB" if job.max_memory else ""
+            error = PhysicsError(
+                f"out of memory: the analysis needed more than the run's limit{limit}",
+                hint="give the parameters values (numbers need far less memory), analyse fewer degrees "
+                "of freedom, or raise --max-memory",
+                code=OUT_OF_MEMORY,
+            )
+            env.say(error.with_source(Source(shown, text)).format())
+            failed = True
+            continue
+        except Exception as exc:  # a bug in vibcalc, not in the input
+            if job.debug:
+                raise
+            env.say(
+                f"{shown}: internal error: {type(exc).__name__}: {exc}\n  hint: run again with --debug for a traceback"
+            )
+            failed = True
+            continue
+        if fmt == Format.table and len(files) > 1 and index > 0:
+            output = "\n" + output
+        env.write(output, json=fmt == Format.json)
+        for warning in report.warnings:
+            env.say(warning.with_source(Source(shown, text)).format())
+        if fmt in (Format.table, Format.plain, Format.tsv) or job.quiet:
+            for note in report.notes:
+                env.say(f"{report.file}: note: {note}")
+        if getattr(report, "passed", True) is False:
+            failed = True
+    if usage:  # a wrong --set/--about name is wrong usage, whatever else the batch did
+        return ExitCode.USAGE
+    return ExitCode.PROBLEM if failed else ExitCode.OK
+
+
+def _writing(env: Environment, produce) -> None:
+    """Run ``produce()`` (which writes to ``env``) and end the command by the
+    output's fate: a closed pipe ends quietly with 0, a failed write is an error (1)."""
+    try:
+        code = produce()
+    except BrokenPipeError:
+        env.discard_stdout()
+        raise typer.Exit(ExitCode.OK) from None
+    except OutputError as exc:
+        env.discard_stdout()
+        env.say(f"error: cannot write the output: {exc}")
+        raise typer.Exit(ExitCode.PROBLEM) from None
+    except KeyboardInterrupt:
+        env.say("\ninterrupted")
+        raise typer.Exit(ExitCode.INTERRUPTED) from None
+    raise typer.Exit(code or ExitCode.OK)
+
+
+def _finish(job: Job) -> None:
+    env = environment()
+    _writing(env, lambda: run(job, env))
