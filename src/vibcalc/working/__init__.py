@@ -1,0 +1,132 @@
+"""The working: the steps of the blackboard, built from the stages' plain results.
+
+The physics stages write no prose; this module turns their results into
+:class:`~vibcalc.steps.Step` data (title, formula, explanation, stage) that
+the renderers draw. The order is textbook order, fixed by :data:`ORDER`
+alone, so it does not depend on which result was computed or read first.
+A stage that refuses (a :class:`~vibcalc.errors.VibcalcError`) ends the
+working there: the steps before it stay.
+
+The package, by stage of the working: ``model`` (constraints, elements, energies), ``lagrange``, ``statics``
+(equilibria, steady motion, Floquet), ``linearization``, ``modes``, and ``answer_notes`` (the notes under the
+answers); this module holds the one :data:`ORDER` and :func:`working`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING
+
+from vibcalc.errors import VibcalcError
+from vibcalc.mechanics import Mechanics, tidy
+from vibcalc.steps import Step
+
+if TYPE_CHECKING:
+    from vibcalc.analysis import Analysis
+
+from vibcalc.working.answer_notes import _complex, notes, time_notes
+from vibcalc.working.lagrange import _labelled, lagrange_steps, textbook_order
+from vibcalc.working.linearization import (
+    _common_factor,
+    _deviation_name,
+    _divided,
+    condensation_steps,
+    deviation_steps,
+    linear_equation_steps,
+    linearization_steps,
+)
+from vibcalc.working.model import _energies_by_element, _plural, constraint_steps, element_steps, energy_steps
+from vibcalc.working.modes import characteristic_steps, frequency_steps
+from vibcalc.working.statics import _element_name, _words, equilibrium_steps, floquet_steps, steady_steps
+
+# ---- the order --------------------------------------------------------------------------------
+
+Builder = Callable[["Mechanics", "Analysis | None"], list[Step]]
+
+
+def _analysis(analysis: Analysis | None) -> Analysis:
+    if analysis is None:
+        raise VibcalcError("no analysis")  # a derivation without the small-oscillation analysis ends here
+    return analysis
+
+
+def _statics(analysis: Analysis) -> list[Step]:
+    """The equilibrium's steps, or with 'steady' those of the steady motion (Routh)."""
+    steady = analysis.steady
+    if steady is not None:
+        return steady_steps(steady, lambda g: tidy(g, analysis.deadline))
+    return equilibrium_steps(analysis.forms, analysis.search, lambda g: tidy(g, analysis.deadline))
+
+
+ORDER: tuple[tuple[str, Builder], ...] = (
+    ("constraints", lambda mech, a: constraint_steps(mech.problem, mech.reduction)),
+    ("energies", lambda mech, a: _energies_by_element(mech)),
+    ("lagrange", lambda mech, a: lagrange_steps(mech.lagrange, mech.q)),
+    (
+        "equilibrium",
+        lambda mech, a: _statics(_analysis(a)),
+    ),
+    ("equilibrium", lambda mech, a: floquet_steps(_analysis(a))),
+    ("linearization", lambda mech, a: deviation_steps(_analysis(a).linearization, _analysis(a).equilibrium)),
+    ("linearization", lambda mech, a: linearization_steps(_analysis(a).linearization)),
+    ("linearization", lambda mech, a: condensation_steps(_analysis(a).condensation)),
+    ("linearization", lambda mech, a: linear_equation_steps(_analysis(a).linearization, _analysis(a).equilibrium)),
+    ("modes", lambda mech, a: characteristic_steps(_analysis(a).closed_forms)),
+    ("modes", lambda mech, a: frequency_steps(_analysis(a).modes)),
+)
+"""The textbook order of the working: (stage, builder) pairs."""
+
+STAGES = tuple(dict.fromkeys(stage for stage, _ in ORDER))
+
+
+def working(mech: Mechanics, analysis: Analysis | None = None, stages: Iterable[str] = STAGES) -> list[Step]:
+    """The steps of ``stages`` in textbook order, up to the first stage that refuses.
+
+    >>> from vibcalc.lang.build import load
+    >>> mech = Mechanics(load("coordinates: x\\nparameters: m, k\\nmass m at x\\nspring k stretch x"))
+    >>> [step.title for step in working(mech, stages=["energies"])]
+    ['Kinetic energy', 'Potential energy', 'Lagrangian']
+    """
+    wanted = set(stages)
+    steps: list[Step] = []
+    for stage, build in ORDER:
+        if stage not in wanted:
+            continue
+        try:
+            steps.extend(build(mech, analysis))
+        except VibcalcError:
+            break
+    return steps
+
+
+__all__ = [
+    "ORDER",
+    "STAGES",
+    "Builder",
+    "characteristic_steps",
+    "condensation_steps",
+    "constraint_steps",
+    "deviation_steps",
+    "element_steps",
+    "energy_steps",
+    "equilibrium_steps",
+    "floquet_steps",
+    "frequency_steps",
+    "lagrange_steps",
+    "linear_equation_steps",
+    "linearization_steps",
+    "notes",
+    "steady_steps",
+    "textbook_order",
+    "time_notes",
+    "working",
+    "_common_factor",
+    "_complex",
+    "_deviation_name",
+    "_divided",
+    "_element_name",
+    "_energies_by_element",
+    "_labelled",
+    "_plural",
+    "_words",
+]

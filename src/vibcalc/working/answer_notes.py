@@ -1,0 +1,125 @@
+"""The notes under the answers: how they were found, from the stages that have run, in stage order."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import sympy as sp
+
+from vibcalc.steps import Labelled, Step
+
+if TYPE_CHECKING:
+    from vibcalc.analysis import (
+        Analysis,
+    )
+
+
+def notes(analysis: Analysis) -> list[str]:
+    """What the reader should know about how the answers were found, from the stages that have run, in order."""
+    from vibcalc.deadline import TIMED_OUT
+
+    out = []
+    if analysis.has("forms") and analysis.forms.excitation:
+        out.append(
+            "time-dependent forces are excitation: they do not change the natural "
+            "frequencies and are left out of the free-vibration analysis"
+        )
+    if analysis.has("search"):
+        search = analysis.search
+        if search.symbolic_failure and search.numbers_first:
+            why = "ran out of time" if search.symbolic_failure == TIMED_OUT else f"failed ({search.symbolic_failure})"
+            out.append(f"the symbolic solve for the equilibria's closed forms {why}; they are given in numbers")
+        elif search.symbolic_failure:
+            how = "at the starting point" if search.equilibria[0].how == "start" else "numerically"
+            if search.symbolic_failure == TIMED_OUT:
+                out.append(f"the symbolic search for every equilibrium ran out of time; one was found {how}")
+            else:
+                out.append(
+                    f"the symbolic search for every equilibrium failed ({search.symbolic_failure}); one was found {how}"
+                )
+        if search.none_stable and analysis.equilibrium.stability != "stable":
+            out.append("no stable equilibrium was found; the one analysed is unstable")
+        out.extend(time_notes(analysis))
+    if analysis.problem.steady and analysis.has("steady") and (steady := analysis.steady) is not None:
+        out.append(
+            f"{steady.cyclic} is cyclic: it is eliminated through its conserved momentum (Routh's procedure) "
+            f"and the steady motion turns at {steady.cyclic}' = {sp.sstr(steady.rate)}; mode shapes show "
+            f"{', '.join(steady.kept)} ({steady.cyclic} follows from p_{steady.cyclic}), and {steady.cyclic} "
+            "itself is a rigid-body mode"
+        )
+    if analysis.has("condensation") and (condensation := analysis.condensation) is not None:
+        out.append(
+            "the mass matrix is singular"
+            + (" (at every configuration)" if condensation.everywhere else " at this configuration")
+            + f": a direction moves no mass, so {', '.join(condensation.condensed)} is condensed out statically "
+            "(springs in series); that direction has no vibration of its own (an infinite frequency in the "
+            "limit of a vanishing mass)"
+        )
+    if analysis.has("closed_forms"):
+        closed = analysis.closed_forms
+        if closed.polynomial_failure == TIMED_OUT:
+            out.append("the characteristic polynomial took too long; frequencies are numeric")
+        elif closed.polynomial_failure:
+            out.append(
+                f"the characteristic polynomial could not be formed ({closed.polynomial_failure}); "
+                "frequencies are numeric"
+            )
+        if closed.no_closed_roots:
+            out.append("the characteristic equation has no closed-form roots; frequencies are numeric")
+    return out
+
+
+def time_notes(analysis: Analysis) -> list[str]:
+    """What the time dependence of the linearization means for the answers."""
+    variation = analysis.time_variation
+    if variation.kind == "forced" and not analysis.forms.excitation:
+        return [
+            "the prescribed motion forces the system without changing its coefficients: forced vibration; "
+            "the natural frequencies are those of the free part"
+        ]
+    result = analysis.floquet
+    if result is None:
+        return []
+    multipliers = ", ".join(_complex(mu) for mu in result.multipliers)
+    exponents = ", ".join(_complex(e) for e in result.exponents)
+    growth = f"{result.growth_rate:.6g}"
+    verdict = (
+        f"unstable: small motions grow like exp({growth} t)"
+        if result.stability == "unstable"
+        else "stable: every |μ| ≤ 1"
+    )
+    return [
+        f"Floquet analysis: the linearized coefficients are periodic in t (period T = {result.period:.6g} s), "
+        "so there are no natural frequencies; "
+        f"multipliers μ = {multipliers}; characteristic exponents ln(μ)/T = {exponents} 1/s; {verdict}"
+    ]
+
+
+def floquet_steps(analysis: Analysis) -> list[Step]:
+    """Periodic coefficients: the monodromy matrix's eigenvalues over one period (none otherwise)."""
+    result = analysis.floquet
+    if result is None:
+        return []
+    formulas = [
+        Labelled(f"μ_{i + 1}", sp.Float(mu.real, 10) + sp.I * sp.Float(mu.imag, 10), rf"\mu_{i + 1}")
+        for i, mu in enumerate(result.multipliers)
+    ]
+    return [
+        Step(
+            "Floquet multipliers",
+            formulas,
+            f"the linearized equations have coefficients of period T = {result.period:.6g} s: the eigenvalues μ of "
+            f"the monodromy matrix (x' = A(t) x integrated over one period) decide stability; "
+            f"largest |μ| = {result.largest_multiplier:.6g}, {result.stability}",
+            "equilibrium",
+        )
+    ]
+
+
+def _complex(z: complex) -> str:
+    if abs(z.real) <= 1e-9 * max(1.0, abs(z)):
+        z = complex(0.0, z.imag)  # round-off of an undamped system
+    if abs(z.imag) <= 1e-12 * max(1.0, abs(z)):
+        return f"{z.real:.6g}"
+    sign = "+" if z.imag >= 0 else "−"
+    return f"{z.real:.6g} {sign} {abs(z.imag):.6g}i"

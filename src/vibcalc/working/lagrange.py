@@ -1,0 +1,73 @@
+"""The working of Lagrange's equations, one per generalized coordinate."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Any
+
+import sympy as sp
+
+from vibcalc.mechanics import LagrangesEquations
+from vibcalc.steps import Labelled, Step, ordered_sum, partial, symbol_text
+
+
+def _labelled(label: tuple[str, str], expr: Any) -> Labelled:
+    text, latex = label
+    return Labelled(text, expr, latex)
+
+
+def lagrange_steps(lagrange: LagrangesEquations, q: Iterable[Any] = ()) -> list[Step]:
+    """∂L/∂q̇, d/dt(∂L/∂q̇), ∂L/∂q for each coordinate, then the equations."""
+    steps = []
+    for e in lagrange.per_coordinate:
+        name = e.coordinate
+        steps.append(
+            Step(
+                f"Lagrange's equation for {symbol_text(name)}",
+                [
+                    _labelled(partial("L", name, velocity=True), e.dL_dqdot),
+                    _labelled(partial("L", name, velocity=True, time_derivative=True), e.ddt_dL_dqdot),
+                    _labelled(partial("L", name), e.dL_dq),
+                ],
+                f"for the generalized coordinate {symbol_text(name)}",
+                "lagrange",
+            )
+        )
+    steps.append(
+        Step(
+            "Lagrange's equations",
+            [textbook_order(eq, q) for eq in lagrange.equations],
+            "d/dt(∂L/∂q̇) − ∂L/∂q + ∂D/∂q̇ = Q"
+            + (" + λ ∂g/∂q" if lagrange.multipliers else "")
+            + ", in full nonlinear form",
+            "lagrange",
+        )
+    )
+    return steps
+
+
+def textbook_order(expr: Any, q: Iterable[Any]) -> Any:
+    """The terms of an equation's left side as a textbook orders them: inertia (q̈),
+    then velocity terms (q̇), stiffness (q), loads — ``m·r̈ − m·r·θ̇² + k·r − k·l₀ − m·g·cos θ``."""
+    if isinstance(expr, sp.Equality):
+        return sp.Eq(textbook_order(expr.lhs, q), expr.rhs, evaluate=False)
+    t = sp.Symbol("t")
+    q = list(q)
+    accelerations = {c.diff(t, 2) for c in q}
+    velocities = {c.diff(t) for c in q}
+
+    def rank(term: Any) -> int:
+        derivatives = term.atoms(sp.Derivative)
+        if derivatives & accelerations:
+            return 0
+        if derivatives & velocities:
+            return 1
+        if any(term.has(c) for c in q):
+            return 2
+        return 3
+
+    terms = sp.Add.make_args(expr)
+    if len(terms) < 2:
+        return expr
+    ordered = sorted(sp.Add(*terms).as_ordered_terms(), key=rank)  # stable: within a group, sympy's order
+    return ordered_sum(ordered)

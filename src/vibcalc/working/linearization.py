@@ -1,0 +1,151 @@
+"""The working of the linearization: the deviations, M, C, G, K, a condensed direction, the linear equations."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import sympy as sp
+
+from vibcalc.steps import Step, ordered_sum
+
+if TYPE_CHECKING:
+    from vibcalc.analysis import (
+        Condensation,
+        Linearization,
+    )
+
+
+def deviation_steps(lin: Linearization, equilibrium: Any) -> list[Step]:
+    """The equilibrium substitution q = q₀ + δq and the deviations the linear equations are written in
+    (the note's ρ = r − l₀ − mg/k), when the matrices' rows are the generalized coordinates."""
+    if lin.tangent_basis is not None or equilibrium is None:
+        return []
+    values = equilibrium.named()
+    formulas = []
+    for name in lin.coordinates:
+        value = values.get(name, 0)
+        if value != 0:
+            deviation = ordered_sum([sp.Symbol(name), *sp.Add(-value).as_ordered_terms()])  # r − l₀ − mg/k
+            formulas.append(sp.Eq(sp.Symbol(f"delta_{name}"), deviation, evaluate=False))
+    if not formulas:
+        return []
+    return [
+        Step(
+            "Deviation from the equilibrium",
+            formulas,
+            "the coordinates measured from the equilibrium (one whose equilibrium value is 0 is its own deviation)",
+            "linearization",
+        )
+    ]
+
+
+def _deviation_name(name: str, equilibrium: Any) -> str:
+    value = equilibrium.named().get(name, 0) if equilibrium is not None else 0
+    return f"delta_{name}" if value != 0 else name
+
+
+def _common_factor(coefficients: list) -> Any:
+    """The factor every coefficient of a row shares (a row may be divided by it, as the note's
+    Eq. 13 is by m(l₀ + mg/k)); 1 when there is none to take out."""
+    import functools
+
+    try:
+        common = functools.reduce(sp.gcd, [sp.factor(c) for c in coefficients])
+    except (sp.PolynomialError, TypeError, ValueError):
+        return sp.Integer(1)
+    if common == 0 or not common.free_symbols and not common.is_positive:
+        return sp.Integer(1)
+    return common
+
+
+def _divided(c: Any, common: Any) -> Any:
+    quotient = sp.cancel(c / common)
+    return min((quotient, sp.expand(quotient)), key=sp.count_ops)
+
+
+def linear_equation_steps(lin: Linearization, equilibrium: Any) -> list[Step]:
+    """M q̈ + C q̇ + K q = 0 written out, one equation a row, in the deviations."""
+    t = sp.Symbol("t")
+    tangent = lin.tangent_basis is not None
+    q = [sp.Function(name if tangent else _deviation_name(name, equilibrium))(t) for name in lin.coordinates]
+    velocity = lin.damping_matrix + lin.gyroscopic_matrix
+    n = len(q)
+    formulas = []
+    for i in range(n):
+        row = [(lin.mass_matrix[i, j], q[j].diff(t, 2)) for j in range(n) if lin.mass_matrix[i, j] != 0]
+        row += [(velocity[i, j], q[j].diff(t)) for j in range(n) if velocity[i, j] != 0]
+        row += [(lin.stiffness_matrix[i, j], q[j]) for j in range(n) if lin.stiffness_matrix[i, j] != 0]
+        if row:
+            common = _common_factor([c for c, _ in row])
+            terms = [(c if common == 1 else _divided(c, common)) * x for c, x in row]
+            formulas.append(sp.Eq(ordered_sum(terms), 0, evaluate=False))
+    gyro = " + G" if any(e != 0 for e in lin.gyroscopic_matrix) else ""
+    return [
+        Step(
+            "Linearized equations of motion",
+            formulas,
+            f"M q̈ + (C{gyro}) q̇ + K q = 0: Lagrange's equations to first order in the deviations",
+            "linearization",
+        )
+    ]
+
+
+def linearization_steps(lin: Linearization) -> list[Step]:
+    """M and K, and C and G where they are not zero."""
+    steps = [
+        Step(
+            "Mass matrix",
+            sp.Eq(sp.Symbol("M"), lin.mass_matrix, evaluate=False),
+            "M = Σ m JᵀJ + Σ I ∇φ∇φᵀ at the equilibrium (J: Jacobian of each position)"
+            + (", on the constraint's tangent space" if lin.with_multipliers else ""),
+            "linearization",
+        ),
+        Step(
+            "Stiffness matrix",
+            sp.Eq(sp.Symbol("K"), lin.stiffness_matrix, evaluate=False),
+            "K = ∂²V_eff/∂q∂q at the equilibrium" + (" (+ λ ∂²g/∂q∂q)" if lin.with_multipliers else ""),
+            "linearization",
+        ),
+    ]
+    if lin.damping_matrix != sp.zeros(*lin.damping_matrix.shape):
+        steps.append(
+            Step(
+                "Damping matrix",
+                sp.Eq(sp.Symbol("C"), lin.damping_matrix, evaluate=False),
+                "C = ∂²D/∂q̇∂q̇ at the equilibrium",
+                "linearization",
+            )
+        )
+    if lin.gyroscopic_matrix != sp.zeros(*lin.gyroscopic_matrix.shape):
+        steps.append(
+            Step(
+                "Gyroscopic matrix",
+                sp.Eq(sp.Symbol("G"), lin.gyroscopic_matrix, evaluate=False),
+                "from the terms of T linear in the velocities",
+                "linearization",
+            )
+        )
+    return steps
+
+
+def condensation_steps(condensation: Condensation | None) -> list[Step]:
+    """The coordinates without inertia, fixed statically by the others (Guyan's static condensation)."""
+    if condensation is None:
+        return []
+    where = "at every configuration" if condensation.everywhere else "at this configuration"
+    reduced = condensation.reduced
+    return [
+        Step(
+            "Static condensation",
+            [
+                *condensation.relations,
+                sp.Eq(sp.Symbol("M_c"), reduced.mass_matrix, evaluate=False),
+                sp.Eq(sp.Symbol("K_c"), reduced.stiffness_matrix, evaluate=False),
+            ],
+            f"M is singular {where}: {', '.join(condensation.condensed)} carries no inertia along "
+            "its direction, so its equation is static, Zᵀ K q = 0 (M Z = 0); it fixes "
+            f"{', '.join(condensation.condensed)} through {', '.join(condensation.kept)} (q = T u), and "
+            "M_c = Tᵀ M T, K_c = Tᵀ K T remain",
+            "linearization",
+        )
+    ]

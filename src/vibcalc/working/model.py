@@ -1,0 +1,118 @@
+"""The working of the model: constraints and reduction, the elements, T, V, D and L."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
+import sympy as sp
+
+from vibcalc.mechanics import Energies, Mechanics, Reduction, tidy
+from vibcalc.steps import Labelled, Step, symbol_text
+
+if TYPE_CHECKING:
+    from vibcalc import model as m
+
+
+def _plural(n: int, word: str) -> str:
+    return f"{word}{'s' * (n != 1)}"
+
+
+# ---- one function per stage, from its plain results -------------------------------------------
+
+
+def constraint_steps(problem: m.Problem, reduction: Reduction) -> list[Step]:
+    """Coordinates and constraints, what they eliminate, the generalized coordinates."""
+    n, mm = len(problem.coordinates), len(problem.constraints)
+    names = ", ".join(symbol_text(c.name) for c in problem.coordinates)
+    s = reduction.degrees_of_freedom
+    steps = [
+        Step(
+            "Coordinates and constraints",
+            [sp.Eq(c.lhs, c.rhs) for c in problem.constraints],
+            f"n = {n} {_plural(n, 'coordinate')} ({names}), m = {mm} holonomic {_plural(mm, 'constraint')}: "
+            f"s = n − m = {s} {_plural(s, 'degree')} of freedom",
+            "constraints",
+        )
+    ]
+    if reduction.eliminated:
+        steps.append(
+            Step(
+                "Eliminated by substitution",
+                [sp.Eq(k, v) for k, v in reduction.eliminated.items()],
+                "each explicit constraint removes its dependent coordinate",
+                "constraints",
+            )
+        )
+    explanation = "generalized coordinates: " + ", ".join(symbol_text(c.name) for c in reduction.generalized)
+    if reduction.implicit:
+        explanation += f"; {len(reduction.implicit)} implicit constraint(s) kept with Lagrange multipliers"
+    steps.append(
+        Step("Generalized coordinates", [sp.Symbol(c.name) for c in reduction.generalized], explanation, "constraints")
+    )
+    return steps
+
+
+def element_steps(mech: Mechanics) -> list[Step]:
+    """T and V element by element, as the note writes them before summing: ½ m (ẋ² + ẏ²), ½ k (r − l₀)²."""
+    t = mech.t
+    kinetic = [
+        Labelled(part.element.text, tidy(part.weight * sum(c.diff(t) ** 2 for c in part.components) / 2, mech.deadline))
+        for part in mech.inertial_parts
+    ]
+    kinetic += [Labelled(term.element.text, term.expr) for term in mech.kinetic_terms]
+    potential = [Labelled(term.element.text, term.expr) for term in mech.potential_terms]
+    steps = []
+    if len(kinetic) > 1:
+        steps.append(Step("Kinetic energy of each element", kinetic, "then summed: T = Σ T_i", "energies"))
+    if len(potential) > 1:
+        steps.append(Step("Potential energy of each element", potential, "then summed: V = Σ V_i", "energies"))
+    return steps
+
+
+def _energies_by_element(mech: Mechanics) -> list[Step]:
+    """Each element's T before the total T, each element's V before the total V."""
+    totals = energy_steps(mech.energies, [q.func.__name__ for q in mech.q])
+    parts = {step.title.split(" of ")[0]: step for step in element_steps(mech)}
+    out = []
+    for step in totals:
+        if step.title in parts:
+            out.append(parts[step.title])
+        out.append(step)
+    return out
+
+
+def energy_steps(energies: Energies, coordinates: Iterable[str]) -> list[Step]:
+    """T, V, D (if any), Q (if any) and L = T − V."""
+    T, V, D = sp.Symbol("T"), sp.Symbol("V"), sp.Symbol("D")
+    steps = [
+        Step(
+            "Kinetic energy",
+            sp.Eq(T, energies.kinetic_energy),
+            "T = Σ ½ m v² + Σ ½ I φ̇² (+ terms written out)",
+            "energies",
+        ),
+        Step(
+            "Potential energy",
+            sp.Eq(V, energies.potential_energy),
+            "gravity, springs, torsion springs, cables and written-out terms",
+            "energies",
+        ),
+    ]
+    if energies.dissipation != 0:
+        steps.append(
+            Step(
+                "Rayleigh dissipation function", sp.Eq(D, energies.dissipation_tidied), "D = Σ c/2 (rate)²", "energies"
+            )
+        )
+    if any(f != 0 for f in energies.generalized_forces):
+        steps.append(
+            Step(
+                "Generalized forces",
+                [sp.Eq(sp.Symbol(f"Q_{name}"), f) for name, f in zip(coordinates, energies.generalized_forces)],
+                "Q_i = Σ F ∂x/∂q_i (virtual work of the non-conservative forces)",
+                "energies",
+            )
+        )
+    steps.append(Step("Lagrangian", sp.Eq(sp.Symbol("L"), energies.lagrangian), "L = T − V", "energies"))
+    return steps
