@@ -21,6 +21,7 @@ MODULES = [
     "vibcalc.analysis.equilibrium",
     "vibcalc.analysis.linearize",
     "vibcalc.analysis.modal",
+    "vibcalc.analysis.closed_forms",
     "vibcalc.analysis.support",
 ]
 

@@ -9,8 +9,11 @@ is a module with one job and returns a plain frozen result:
   choice (:class:`EquilibriumSearch`);
 * :mod:`~vibcalc.analysis.linearize` — M, C, G and K = K_V + K_Q
   (:class:`Linearization`);
-* :mod:`~vibcalc.analysis.modal` — closed forms, undamped, damped and
-  state-space modes (:class:`ClosedForms`, :class:`Mode`).
+* :mod:`~vibcalc.analysis.closed_forms` — det(K − ω²M) = 0 and its roots
+  (:class:`ClosedForms`);
+* :mod:`~vibcalc.analysis.modal` — the modes (:class:`Mode`): the undamped
+  path, with :mod:`~vibcalc.analysis.state_space` for damped, gyroscopic and
+  circulatory systems (flutter).
 
 :class:`Analysis` runs them in order, each once, on first use: it only
 remembers results (and a stage's refusal), so any order of reading gives the

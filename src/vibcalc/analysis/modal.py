@@ -1,6 +1,6 @@
 """Modes: natural frequencies, damping and shapes of M q̈ + (C + G) q̇ + K q = 0.
 
-* **Closed forms** (:func:`closed_forms`): the roots ω² of det(K − ω²M) = 0,
+* **Closed forms** (:func:`~vibcalc.analysis.closed_forms.closed_forms`): the roots ω² of det(K − ω²M) = 0,
   by factors and quadratics only (Cardano's formulas are no textbook closed
   form), up to three degrees of freedom, when there is no gyroscopic
   coupling (and damping only with one degree of freedom).
@@ -13,7 +13,10 @@
 * **Damped or gyroscopic, numbers** (the state space): the first-order form
   is solved; each mode gets ω_n = |s|, ζ = −Re(s)/|s| and ω_d = |Im(s)|.
 
-:func:`modes` joins them into plain :class:`Mode` results.
+:func:`modes` joins them into plain :class:`Mode` results. The closed forms live in
+:mod:`~vibcalc.analysis.closed_forms`, the circulatory and state-space solvers in
+:mod:`~vibcalc.analysis.state_space` (with :mod:`~vibcalc.analysis.mode_numbers`, what they share);
+this module is the entry point, with the undamped path.
 """
 
 from __future__ import annotations
@@ -25,14 +28,24 @@ from typing import TYPE_CHECKING
 import sympy as sp
 
 from vibcalc.analysis import support as su
+from vibcalc.analysis.closed_forms import SYMBOLIC_DOF_LIMIT, ClosedForms, closed_forms
 from vibcalc.analysis.linearize import Linearization
+from vibcalc.analysis.mode_numbers import (
+    CRITICAL,
+    ROUND_OFF_ZETA,
+    ZERO_TOLERANCE,
+    ModeNumbers,
+    _order,
+    _real_state,
+    _unit_largest,
+    _w2_scale,
+)
+from vibcalc.analysis.state_space import _circulatory, _state_space
 from vibcalc.deadline import Deadline
 from vibcalc.errors import Source, VibcalcError
 
 if TYPE_CHECKING:
     import numpy as np
-
-SYMBOLIC_DOF_LIMIT = 3  # closed forms are sought up to this many DOF
 
 
 @dataclass(frozen=True)
@@ -66,64 +79,6 @@ class Mode:
         if self.omega is None or self.omega <= 0:
             return None
         return 2 * math.pi / self.omega
-
-
-@dataclass(frozen=True)
-class ClosedForms:
-    """ω² of each mode in closed form (``roots`` None when there is none) and det(K − ω²M) = 0."""
-
-    roots: tuple | None
-    characteristic: sp.Eq | None  # shown with ω² for the unknown
-    diagonal: bool  # M and K diagonal: the coordinates are already modal
-    polynomial_failure: str = ""  # why det(K − ω²M) could not be formed ("" if it was, or was not tried)
-    no_closed_roots: bool = False  # det(K − ω²M) = 0 was formed but has no roots in closed form
-
-
-def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> ClosedForms:
-    """ω² for each mode, symbolically, when the characteristic equation allows.
-
-    >>> M, K = sp.Matrix([[sp.Symbol("m")]]), sp.Matrix([[sp.Symbol("k")]])
-    >>> z = sp.zeros(1, 1)
-    >>> closed_forms(Linearization(("x",), M, z, z, K, K, z, None, False), True, Deadline()).roots
-    (k/m,)
-    """
-    M, K = lin.mass_matrix, lin.stiffness_matrix
-    n = M.shape[0]
-    none = ClosedForms(None, None, False)
-    if n == 0 or n > SYMBOLIC_DOF_LIMIT or not symbolic:
-        return none
-    # det(K − ω²M) gives the natural frequencies exactly only without
-    # gyroscopic coupling, and with damping only for one degree of freedom
-    if any(e != 0 for e in lin.gyroscopic_matrix):
-        return none
-    if n > 1 and any(e != 0 for e in lin.damping_matrix):
-        return none
-    w2 = sp.Dummy("omega2")  # ω², the unknown of det(K − ω²M) = 0
-    shown = {w2: sp.Symbol("omega", positive=True) ** 2}
-    if M.is_diagonal() and K.is_diagonal():
-        roots = []
-        for i in range(n):
-            ratio = su.tidy_ratio(K[i, i], M[i, i])
-            if ratio.has(sp.sin, sp.cos, sp.atan, sp.acos, sp.asin):
-                ratio = su.simplified(ratio, deadline, su.simplify_trig)
-            roots.append(ratio)
-        product = sp.Mul(*[(K[i, i] - w2 * M[i, i]) for i in range(n)], evaluate=False)
-        return ClosedForms(tuple(roots), sp.Eq(product.xreplace(shown), 0, evaluate=False), True)
-    outcome = deadline.attempt(lambda: sp.factor((K - w2 * M).det()), share=deadline.shares.roots)
-    char, ok = outcome
-    if not ok:
-        return ClosedForms(None, None, False, polynomial_failure=outcome.reason)
-    characteristic = sp.Eq(char.xreplace(shown), 0, evaluate=False)  # ω > 0 must not decide it
-    # factors and quadratics only: Cardano's formulas are no textbook closed form
-    roots, ok = deadline.attempt(
-        lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False), share=deadline.shares.roots
-    )
-    if not ok or roots is None or sum(roots.values()) != n:
-        return ClosedForms(None, characteristic, False, no_closed_roots=True)
-    out = []
-    for root, multiplicity in roots.items():
-        out.extend([su.simplified(root, deadline, su.simplify_trig)] * multiplicity)
-    return ClosedForms(tuple(out), characteristic, False)
 
 
 def modes(
@@ -307,53 +262,7 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None) -> li
     return out
 
 
-# ---- numbers: numpy ------------------------------------------------------------------------------
-
-# Tolerances are relative: the matrices are scaled (M to unit size, time to
-# the system's own fastest rate) before any comparison, so that a MEMS
-# resonator (m = 1e-12) or a huge slow mass (m = 1e30, k = 1e-30) is judged
-# like a unit oscillator. ZERO_TOLERANCE: |ω²| (or |s|) below this fraction of
-# the largest is zero; it sits far above round-off (~1e-16 · n) yet far below
-# any physical ratio a problem file is likely to hold (a stiff link, 1e-9).
-ZERO_TOLERANCE = 1e-11
-ROUND_OFF_ZETA = 1e-9  # |ζ| below this is round-off and is reported as 0
-
-
-@dataclass
-class ModeNumbers:
-    """The numbers of one mode from the numeric eigenproblem."""
-
-    kind: str  # oscillatory, rigid-body, unstable (divergence), flutter, overdamped, critically-damped
-    omega: float | None
-    zeta: float | None = None
-    omega_d: float | None = None
-    growth_rate: float | None = None
-    shape: np.ndarray | None = None
-    shape_mass_normalised: np.ndarray | None = None
-    # a real initial state (q, q') that excites this mode alone
-    initial_state: np.ndarray | None = None
-    omega_n: float | None = None  # undamped natural frequency, det(K − ω²M) = 0
-    modulus: float | None = None  # |s| of the damped eigenvalue
-
-
-def _unit_largest(vector: np.ndarray) -> np.ndarray:
-    import numpy as np
-
-    vector = np.asarray(vector)
-    if np.iscomplexobj(vector):
-        k = int(np.argmax(np.abs(vector)))
-        vector = vector / vector[k]
-        vector = vector.real
-    k = int(np.argmax(np.abs(vector)))
-    if vector[k] == 0:
-        return vector
-    out = vector / vector[k]
-    out[np.abs(out) < 1e-12] = 0.0
-    return out
-
-
-# |ζ − 1| within this is ζ = 1: the double root −ω of critical damping splits by ~1e-8 in floating point
-CRITICAL = 1e-6
+# ---- numbers: numpy, the undamped path ----------------------------------------------------------
 
 
 def _check_mass(M: np.ndarray) -> None:
@@ -468,13 +377,6 @@ def _banded_eigh(K, M):
     return w2, scale[:, None] * psi
 
 
-def _w2_scale(M, K) -> float:
-    """The size of M⁻¹K, against which an ω² is zero."""
-    import numpy as np
-
-    return float(np.max(np.abs(np.linalg.solve(M, K)))) if K.size else 0.0
-
-
 def _undamped(M, K) -> list[ModeNumbers]:
     import numpy as np
 
@@ -507,139 +409,25 @@ def _undamped(M, K) -> list[ModeNumbers]:
     return out
 
 
-def _circulatory(M, K) -> list[ModeNumbers]:
-    """M q̈ + K q = 0 with K ≠ Kᵀ: the eigenvalues λ = ω² of M⁻¹K.
-
-    A real λ > 0 is an oscillation, λ < 0 a divergence; a complex pair λ, λ̄
-    gives s = ±a ± ib: one growing oscillation (flutter) and one decaying.
-    """
-    import numpy as np
-
-    lam, vectors = np.linalg.eig(np.linalg.solve(M, K))
-    scale = max(_w2_scale(M, K), float(np.max(np.abs(lam))))
-    tol = ZERO_TOLERANCE * scale
-    complex_tol = 1e-9 * scale  # Im λ below this: a real λ (a double root splits by √ε)
-    out: list[ModeNumbers] = []
-    used = np.zeros(len(lam), dtype=bool)
-    for j in range(len(lam)):
-        if used[j]:
-            continue
-        used[j] = True
-        value = lam[j]
-        if abs(value.imag) > complex_tol:
-            k = int(np.argmin(np.abs(lam - np.conj(value)) + used * 1e300))
-            used[k] = True
-            s = np.sqrt(-complex(value))  # one root of s² = −λ
-            a, b = abs(s.real), abs(s.imag)
-            modulus = float(abs(s))
-            vector = vectors[:, j]
-            grow = s if s.real > 0 else -s  # ±s belong to this eigenvector (±s̄ to its conjugate)
-            for growing in (True, False):
-                root = grow if growing else -grow
-                mode = ModeNumbers(
-                    "flutter" if growing else "oscillatory",
-                    modulus,
-                    zeta=float(-root.real / modulus),
-                    omega_d=float(b),
-                    growth_rate=float(a) if growing else None,
-                    modulus=modulus,
-                )
-                mode.shape = _unit_largest(vector)
-                state = np.concatenate([vector, root * vector])
-                mode.initial_state = _real_state(state, len(vector))
-                out.append(mode)
-            continue
-        w2 = float(value.real)
-        vector = vectors[:, j].real
-        if abs(w2) <= tol:
-            mode = ModeNumbers("rigid-body", 0.0)
-        elif w2 < 0:
-            mode = ModeNumbers("unstable", None, growth_rate=float(np.sqrt(-w2)))
-        else:
-            mode = ModeNumbers("oscillatory", float(np.sqrt(w2)))
-            mode.omega_n = mode.omega
-        mode.shape = _unit_largest(vector)
-        mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
-        out.append(mode)
-    out.sort(key=_order)
-    return out
-
-
-def _order(md: ModeNumbers) -> tuple:
-    unstable = md.kind in ("unstable", "flutter")
-    return (not unstable, -(md.growth_rate or 0.0) if unstable else (md.omega if md.omega is not None else 0.0))
-
-
-def _real_state(vector: np.ndarray, n: int) -> np.ndarray:
-    """Re(v e^{iα}) with α chosen so the largest displacement is real and 1:
-    starting there excites one complex mode pair and nothing else."""
-    import numpy as np
-
-    k = int(np.argmax(np.abs(vector[:n])))
-    scaled = vector / vector[k]
-    return scaled.real
-
-
-def _state_space(M, K, C) -> list[ModeNumbers]:
-    """The first-order form, time scaled by the fastest rate so that the tolerances are relative."""
-    import numpy as np
-
-    n = M.shape[0]
-    Minv = np.linalg.inv(M)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
-    s, vectors = np.linalg.eig(A)
-    scale = float(np.max(np.abs(s)))
-    tol = ZERO_TOLERANCE * scale
-    used = np.zeros(len(s), dtype=bool)
-    out: list[ModeNumbers] = []
-    # complex pairs: take Im > 0
-    for j in np.argsort(np.abs(s)):
-        if used[j] or s[j].imag <= 1e-9 * scale:
-            continue
-        k = int(np.argmin(np.abs(s - np.conj(s[j])) + used * 1e300))
-        used[j] = used[k] = True
-        wn = float(abs(s[j]))
-        zeta = float(-s[j].real / wn)
-        if abs(zeta) <= ROUND_OFF_ZETA:
-            zeta = 0.0  # round-off: the mode neither grows nor decays
-        kind = "flutter" if zeta < 0 else "oscillatory"
-        if kind == "oscillatory" and abs(zeta - 1) <= CRITICAL:  # a double real root split by rounding
-            mode = ModeNumbers("critically-damped", wn, zeta=1.0, modulus=wn)
-            mode.shape = _unit_largest(vectors[:n, j].real)
-            mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
-            out.append(mode)
-            continue
-        mode = ModeNumbers(kind, wn, zeta=zeta, omega_d=float(abs(s[j].imag)), modulus=wn)
-        if kind == "flutter":
-            mode.growth_rate = float(s[j].real)
-        mode.shape = _unit_largest(vectors[:n, j])
-        mode.initial_state = _real_state(vectors[:, j], n)
-        out.append(mode)
-    rest = [j for j in range(len(s)) if not used[j]]
-    rest.sort(key=lambda j: abs(s[j].real))
-    # real roots pair into overdamped (or rigid-body, or divergent) modes
-    while rest:
-        j = rest.pop(0)
-        other = rest.pop(0) if rest else None
-        s1 = s[j].real
-        s2 = s[other].real if other is not None else 0.0
-        # for s = 0 the shape is the null vector of K (the rigid-body motion itself)
-        shape = _unit_largest(vectors[:n, j].real)
-        if abs(s1) <= tol:
-            mode = ModeNumbers("rigid-body", 0.0)
-        elif s1 > tol or s2 > tol:
-            mode = ModeNumbers("unstable", None, growth_rate=float(max(s1, s2)))
-            if s2 > s1 and other is not None:
-                shape = _unit_largest(vectors[:n, other].real)
-        else:
-            wn = float(np.sqrt(s1 * s2))
-            zeta = float(-(s1 + s2) / (2 * wn))
-            if abs(zeta - 1) <= CRITICAL:
-                mode = ModeNumbers("critically-damped", wn, zeta=1.0, modulus=wn)
-            else:
-                mode = ModeNumbers("overdamped", wn, zeta=zeta, modulus=wn)
-        mode.shape = shape
-        mode.initial_state = np.concatenate([shape, np.zeros_like(shape)])
-        out.append(mode)
-    out.sort(key=_order)
-    return out[:n]
+__all__ = [
+    "BANDED_FROM",
+    "CRITICAL",
+    "ROUND_OFF_ZETA",
+    "SYMBOLIC_DOF_LIMIT",
+    "ZERO_TOLERANCE",
+    "ClosedForms",
+    "Mode",
+    "ModeNumbers",
+    "closed_forms",
+    "modal_analysis",
+    "modes",
+    "numeric_modes",
+    "stability",
+    "symmetric_generalized_eigh",
+    "_circulatory",
+    "_order",
+    "_real_state",
+    "_state_space",
+    "_unit_largest",
+    "_w2_scale",
+]

@@ -1,0 +1,73 @@
+"""Closed forms of the modes: the roots ω² of det(K − ω²M) = 0, by factors and quadratics only (Cardano's
+formulas are no textbook closed form), up to three degrees of freedom, when there is no gyroscopic coupling
+(and damping only with one degree of freedom)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from vibcalc.analysis import support as su
+from vibcalc.analysis.linearize import Linearization
+from vibcalc.deadline import Deadline
+
+SYMBOLIC_DOF_LIMIT = 3  # closed forms are sought up to this many DOF
+
+
+@dataclass(frozen=True)
+class ClosedForms:
+    """ω² of each mode in closed form (``roots`` None when there is none) and det(K − ω²M) = 0."""
+
+    roots: tuple | None
+    characteristic: sp.Eq | None  # shown with ω² for the unknown
+    diagonal: bool  # M and K diagonal: the coordinates are already modal
+    polynomial_failure: str = ""  # why det(K − ω²M) could not be formed ("" if it was, or was not tried)
+    no_closed_roots: bool = False  # det(K − ω²M) = 0 was formed but has no roots in closed form
+
+
+def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> ClosedForms:
+    """ω² for each mode, symbolically, when the characteristic equation allows.
+
+    >>> M, K = sp.Matrix([[sp.Symbol("m")]]), sp.Matrix([[sp.Symbol("k")]])
+    >>> z = sp.zeros(1, 1)
+    >>> closed_forms(Linearization(("x",), M, z, z, K, K, z, None, False), True, Deadline()).roots
+    (k/m,)
+    """
+    M, K = lin.mass_matrix, lin.stiffness_matrix
+    n = M.shape[0]
+    none = ClosedForms(None, None, False)
+    if n == 0 or n > SYMBOLIC_DOF_LIMIT or not symbolic:
+        return none
+    # det(K − ω²M) gives the natural frequencies exactly only without
+    # gyroscopic coupling, and with damping only for one degree of freedom
+    if any(e != 0 for e in lin.gyroscopic_matrix):
+        return none
+    if n > 1 and any(e != 0 for e in lin.damping_matrix):
+        return none
+    w2 = sp.Dummy("omega2")  # ω², the unknown of det(K − ω²M) = 0
+    shown = {w2: sp.Symbol("omega", positive=True) ** 2}
+    if M.is_diagonal() and K.is_diagonal():
+        roots = []
+        for i in range(n):
+            ratio = su.tidy_ratio(K[i, i], M[i, i])
+            if ratio.has(sp.sin, sp.cos, sp.atan, sp.acos, sp.asin):
+                ratio = su.simplified(ratio, deadline, su.simplify_trig)
+            roots.append(ratio)
+        product = sp.Mul(*[(K[i, i] - w2 * M[i, i]) for i in range(n)], evaluate=False)
+        return ClosedForms(tuple(roots), sp.Eq(product.xreplace(shown), 0, evaluate=False), True)
+    outcome = deadline.attempt(lambda: sp.factor((K - w2 * M).det()), share=deadline.shares.roots)
+    char, ok = outcome
+    if not ok:
+        return ClosedForms(None, None, False, polynomial_failure=outcome.reason)
+    characteristic = sp.Eq(char.xreplace(shown), 0, evaluate=False)  # ω > 0 must not decide it
+    # factors and quadratics only: Cardano's formulas are no textbook closed form
+    roots, ok = deadline.attempt(
+        lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False), share=deadline.shares.roots
+    )
+    if not ok or roots is None or sum(roots.values()) != n:
+        return ClosedForms(None, characteristic, False, no_closed_roots=True)
+    out = []
+    for root, multiplicity in roots.items():
+        out.extend([su.simplified(root, deadline, su.simplify_trig)] * multiplicity)
+    return ClosedForms(tuple(out), characteristic, False)

@@ -1,0 +1,79 @@
+"""The numbers of one mode from a numeric eigenproblem (:class:`ModeNumbers`), and what the undamped and the
+state-space solvers share: the relative tolerances, shape scaling, ordering."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    import numpy as np
+
+
+# Tolerances are relative: the matrices are scaled (M to unit size, time to
+# the system's own fastest rate) before any comparison, so that a MEMS
+# resonator (m = 1e-12) or a huge slow mass (m = 1e30, k = 1e-30) is judged
+# like a unit oscillator. ZERO_TOLERANCE: |ω²| (or |s|) below this fraction of
+# the largest is zero; it sits far above round-off (~1e-16 · n) yet far below
+# any physical ratio a problem file is likely to hold (a stiff link, 1e-9).
+ZERO_TOLERANCE = 1e-11
+ROUND_OFF_ZETA = 1e-9  # |ζ| below this is round-off and is reported as 0
+
+
+@dataclass
+class ModeNumbers:
+    """The numbers of one mode from the numeric eigenproblem."""
+
+    kind: str  # oscillatory, rigid-body, unstable (divergence), flutter, overdamped, critically-damped
+    omega: float | None
+    zeta: float | None = None
+    omega_d: float | None = None
+    growth_rate: float | None = None
+    shape: np.ndarray | None = None
+    shape_mass_normalised: np.ndarray | None = None
+    # a real initial state (q, q') that excites this mode alone
+    initial_state: np.ndarray | None = None
+    omega_n: float | None = None  # undamped natural frequency, det(K − ω²M) = 0
+    modulus: float | None = None  # |s| of the damped eigenvalue
+
+
+def _unit_largest(vector: np.ndarray) -> np.ndarray:
+    import numpy as np
+
+    vector = np.asarray(vector)
+    if np.iscomplexobj(vector):
+        k = int(np.argmax(np.abs(vector)))
+        vector = vector / vector[k]
+        vector = vector.real
+    k = int(np.argmax(np.abs(vector)))
+    if vector[k] == 0:
+        return vector
+    out = vector / vector[k]
+    out[np.abs(out) < 1e-12] = 0.0
+    return out
+
+
+# |ζ − 1| within this is ζ = 1: the double root −ω of critical damping splits by ~1e-8 in floating point
+CRITICAL = 1e-6
+
+
+def _w2_scale(M, K) -> float:
+    """The size of M⁻¹K, against which an ω² is zero."""
+    import numpy as np
+
+    return float(np.max(np.abs(np.linalg.solve(M, K)))) if K.size else 0.0
+
+
+def _order(md: ModeNumbers) -> tuple:
+    unstable = md.kind in ("unstable", "flutter")
+    return (not unstable, -(md.growth_rate or 0.0) if unstable else (md.omega if md.omega is not None else 0.0))
+
+
+def _real_state(vector: np.ndarray, n: int) -> np.ndarray:
+    """Re(v e^{iα}) with α chosen so the largest displacement is real and 1:
+    starting there excites one complex mode pair and nothing else."""
+    import numpy as np
+
+    k = int(np.argmax(np.abs(vector[:n])))
+    scaled = vector / vector[k]
+    return scaled.real
