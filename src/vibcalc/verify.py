@@ -7,27 +7,28 @@ modes, so that one mode is excited alone). The simulated frequency comes from
 the times of the zero crossings of the most-moving coordinate, found on the
 dense solution with a root finder; the damping ratio from the logarithmic
 decrement of successive peaks; an unstable mode's growth rate from the slope
-of log|x(t)|. Implicit constraints are enforced with their second derivative
-and Baumgarte stabilisation.
+of log|x(t)|. The integrator (the right-hand side of the full equations, implicit
+constraints enforced with their second derivative and Baumgarte stabilisation,
+the crossings and peaks) is :mod:`vibcalc.integrate`.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.analysis.support import NUMERIC_MODULES
 from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
 from vibcalc.errors import OUT_OF_TIME, PhysicsError, VibcalcError
-from vibcalc.mechanics import Mechanics
+from vibcalc.integrate import BAUMGARTE, Simulation, build_simulation, within
+from vibcalc.integrate import crossings as _crossings
+from vibcalc.integrate import free_vibration_equations as _free_vibration_equations
+from vibcalc.integrate import peaks as _peaks
+from vibcalc.integrate import project_onto_constraints as _project_onto_constraints
 from vibcalc.report import Report, analysed
-
-BAUMGARTE = 20.0
 
 
 @dataclass
@@ -50,143 +51,6 @@ class ModeCheck:
 def _unsimulated(mode, quantity: str, predicted: float | None, **outcome) -> ModeCheck:
     """A mode with no simulated value: not measured (``passed`` None) or failed, and why (``detail``)."""
     return ModeCheck(mode.index, mode.kind, quantity, predicted, None, None, **outcome)
-
-
-@dataclass
-class Simulation:
-    """The full equations as first-order numeric functions of (t, q, q')."""
-
-    n: int
-    rhs: Callable[..., Any]  # f(t, y) -> y'
-    constraints: Callable[..., Any] | None  # g(q) -> residual, for the start point
-    constraint_jacobian: Callable[..., Any] | None
-
-
-def _free_vibration_equations(mech: Mechanics) -> list:
-    """Lagrange's equations without the explicitly time-dependent forcing."""
-    t = mech.t
-    eqs = [eq.lhs - eq.rhs for eq in mech.equations_of_motion]
-    static = {qt: sp.Symbol(f"_q{i}") for i, qt in enumerate(mech.q)}
-    velocity = {qt.diff(t): sp.Symbol(f"_v{i}") for i, qt in enumerate(mech.q)}
-    for i, Q in enumerate(mech.generalized_forces):
-        for term in sp.Add.make_args(sp.expand(Q)):
-            frozen = term.xreplace(velocity).xreplace(static)
-            if frozen.has(t):
-                eqs[i] += term  # remove the excitation from Q
-    return eqs
-
-
-def build_simulation(mech: Mechanics, extra_inertia: Any = None) -> Simulation:
-    """Lagrange's equations of ``mech`` as y' = f(t, y), y = (q, q'), solved for the accelerations
-    (and the multipliers, with the constraints' second derivative stabilised à la Baumgarte).
-
-    ``extra_inertia`` (an n×n array, or None) is added to the mass matrix: a small mass along the
-    directions without inertia, so that a condensed system can be simulated as its limit."""
-    t = mech.t
-    n = len(mech.q)
-    q = sp.symbols(f"q0:{n}", real=True)
-    v = sp.symbols(f"v0:{n}", real=True)
-    a = sp.symbols(f"a0:{n}", real=True)
-    lam = sp.symbols(f"l0:{len(mech.multipliers)}", real=True)
-    values = mech.problem.values
-    replace = {}
-    for qt, vs, as_ in zip(mech.q, v, a):
-        replace[qt.diff(t, 2)] = as_
-        replace[qt.diff(t)] = vs
-    positions = dict(zip(mech.q, q))
-    multipliers = dict(zip(mech.multipliers, lam))
-
-    def numeric(expr):
-        expr = expr.xreplace(replace).xreplace(positions).xreplace(multipliers).xreplace(values)
-        # d|q|/dq and the like stay unevaluated on functions of t; on the real q they become sign(q)
-        return expr.doit() if expr.has(sp.Derivative) else expr
-
-    eqs = [numeric(e) for e in _free_vibration_equations(mech)]
-    if extra_inertia is not None:
-        eqs = [e + sum(float(extra_inertia[i][j]) * a[j] for j in range(n)) for i, e in enumerate(eqs)]
-    unknowns = list(a) + list(lam)
-    rows = list(eqs)
-    constraint_fn = jacobian_fn = None
-    if mech.reduction.implicit:
-        gs = [numeric(g) for g, _ in mech.reduction.implicit]
-        for g in gs:
-            gradient = [g.diff(qi) for qi in q]
-            g_dot = sum(gr * vi for gr, vi in zip(gradient, v)) + g.diff(t)
-            g_ddot = (
-                sum(g_dot.diff(qi) * vi for qi, vi in zip(q, v))
-                + sum(gr * ai for gr, ai in zip(gradient, a))
-                + g_dot.diff(t)
-            )
-            rows.append(g_ddot + 2 * BAUMGARTE * g_dot + BAUMGARTE**2 * g)
-        constraint_fn = sp.lambdify([q], gs, modules=NUMERIC_MODULES)
-        jacobian_fn = sp.lambdify([q], sp.Matrix(gs).jacobian(q), modules=NUMERIC_MODULES)
-    system = sp.Matrix(rows)
-    A = system.jacobian(unknowns)
-    b = -system.xreplace({u: 0 for u in unknowns})
-    leftover = (A.free_symbols | b.free_symbols) - set(q) - set(v) - {t}
-    if leftover:
-        raise VibcalcError(
-            "verify needs numbers for: " + ", ".join(sorted(map(str, leftover))),
-            hint="give them values in 'parameters:' or with --set",
-            source=mech.problem.source,
-        )
-    A_fn = sp.lambdify([t, q, v], A, modules=NUMERIC_MODULES)
-    b_fn = sp.lambdify([t, q, v], b, modules=NUMERIC_MODULES)
-
-    import numpy as np
-
-    def rhs(time, y):
-        qs, vs = y[:n], y[n:]
-        solution = np.linalg.solve(
-            np.asarray(A_fn(time, qs, vs), dtype=float), np.asarray(b_fn(time, qs, vs), dtype=float).ravel()
-        )
-        return np.concatenate([vs, solution[:n]])
-
-    return Simulation(n, rhs, constraint_fn, jacobian_fn)
-
-
-def _project_onto_constraints(sim: Simulation, q0):
-    import numpy as np
-
-    constraints, jacobian = sim.constraints, sim.constraint_jacobian
-    assert constraints is not None and jacobian is not None
-    q = np.array(q0, dtype=np.float64)
-    for _ in range(50):
-        g = np.atleast_1d(np.asarray(constraints(q), dtype=np.float64))
-        if np.max(np.abs(g)) < 1e-14:
-            break
-        J = np.atleast_2d(np.asarray(jacobian(q), dtype=np.float64))
-        q = q - J.T @ np.linalg.solve(J @ J.T, g)
-    return q
-
-
-def _crossings(solution, k, offset, t_end, samples):
-    """Times where q_k(t) - offset changes sign upward, refined on the dense output."""
-    import numpy as np
-    from scipy.optimize import brentq
-
-    times = np.linspace(0.0, t_end, samples)
-    signal = solution.sol(times)[k] - offset
-    out = []
-    for i in range(len(times) - 1):
-        if signal[i] < 0 <= signal[i + 1]:
-            out.append(brentq(lambda s: solution.sol(s)[k] - offset, times[i], times[i + 1], xtol=1e-14))
-    return out
-
-
-def _peaks(solution, k, n, offset, t_end, samples):
-    """Maxima of q_k(t) - offset (where q'_k crosses zero downward)."""
-    import numpy as np
-    from scipy.optimize import brentq
-
-    times = np.linspace(0.0, t_end, samples)
-    velocity = solution.sol(times)[n + k]
-    out = []
-    for i in range(len(times) - 1):
-        if velocity[i] > 0 >= velocity[i + 1]:
-            s = brentq(lambda s: solution.sol(s)[n + k], times[i], times[i + 1], xtol=1e-14)
-            out.append(solution.sol(s)[k] - offset)
-    return out
 
 
 MAX_FAST_CYCLES = 2e4  # an explicit integrator must follow the fastest mode: beyond this many of its cycles, skip
@@ -483,16 +347,10 @@ def verification(
         return report
     try:
         extra = None if analysis.floquet is not None else _massless_inertia(analysis, report)
-        sim = build_simulation(analysis.mech, extra)  # the same mechanics: reduction and energies are not redone
+        # the same mechanics: reduction and energies are not redone
+        sim = within(build_simulation(analysis.mech, extra), deadline)
         eq = analysis.search.chosen
         q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
-        rhs = sim.rhs
-
-        def bounded(time, y):  # the simulation is numbers only, but it runs within the run's deadline too
-            deadline.check()
-            return rhs(time, y)
-
-        sim.rhs = bounded
         growing = max([md.growth_rate for md in report.modes if md.growth_rate is not None], default=0.0)
         fastest = max([md.omega_d or md.omega or md.growth_rate or 0.0 for md in report.modes], default=0.0)
         if analysis.floquet is not None:  # periodic coefficients: no modes, one check of the growth
@@ -566,3 +424,16 @@ def _check_floquet(sim, result, q_eq, amplitude, periods, tolerance) -> ModeChec
         passed=bounded <= math.log(20.0),
         detail=f"stable: over {count} periods (T = {T:.6g} s) the motion grew at most {math.exp(bounded):.3g}-fold",
     )
+
+
+__all__ = [
+    "BAUMGARTE",
+    "ModeCheck",
+    "Simulation",
+    "build_simulation",
+    "verification",
+    "_crossings",
+    "_free_vibration_equations",
+    "_peaks",
+    "_project_onto_constraints",
+]

@@ -1,0 +1,171 @@
+"""Integrating the full nonlinear equations of motion: Lagrange's equations as y' = f(t, y), y = (q, q'),
+solved for the accelerations (and the multipliers of implicit constraints, whose second derivative is
+enforced with Baumgarte stabilisation), the start point projected onto the constraints, and the
+measurements on scipy's dense solution (upward crossings, peaks). ``verify`` uses it to check the modes;
+the right-hand side is plain numbers (numpy), so any solve_ivp method can integrate it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import sympy as sp
+
+from vibcalc.analysis.support import NUMERIC_MODULES
+from vibcalc.deadline import Deadline
+from vibcalc.errors import VibcalcError
+from vibcalc.mechanics import Mechanics
+
+BAUMGARTE = 20.0  # the constraints' stabilisation: g'' + 2 B g' + B² g = 0
+
+
+@dataclass
+class Simulation:
+    """The full equations as first-order numeric functions of (t, q, q')."""
+
+    n: int
+    rhs: Callable[..., Any]  # f(t, y) -> y'
+    constraints: Callable[..., Any] | None  # g(q) -> residual, for the start point
+    constraint_jacobian: Callable[..., Any] | None
+
+
+def free_vibration_equations(mech: Mechanics) -> list:
+    """Lagrange's equations without the explicitly time-dependent forcing."""
+    t = mech.t
+    eqs = [eq.lhs - eq.rhs for eq in mech.equations_of_motion]
+    static = {qt: sp.Symbol(f"_q{i}") for i, qt in enumerate(mech.q)}
+    velocity = {qt.diff(t): sp.Symbol(f"_v{i}") for i, qt in enumerate(mech.q)}
+    for i, Q in enumerate(mech.generalized_forces):
+        for term in sp.Add.make_args(sp.expand(Q)):
+            frozen = term.xreplace(velocity).xreplace(static)
+            if frozen.has(t):
+                eqs[i] += term  # remove the excitation from Q
+    return eqs
+
+
+def build_simulation(mech: Mechanics, extra_inertia: Any = None) -> Simulation:
+    """Lagrange's equations of ``mech`` as y' = f(t, y), y = (q, q'), solved for the accelerations
+    (and the multipliers, with the constraints' second derivative stabilised à la Baumgarte).
+
+    ``extra_inertia`` (an n×n array, or None) is added to the mass matrix: a small mass along the
+    directions without inertia, so that a condensed system can be simulated as its limit."""
+    t = mech.t
+    n = len(mech.q)
+    q = sp.symbols(f"q0:{n}", real=True)
+    v = sp.symbols(f"v0:{n}", real=True)
+    a = sp.symbols(f"a0:{n}", real=True)
+    lam = sp.symbols(f"l0:{len(mech.multipliers)}", real=True)
+    values = mech.problem.values
+    replace = {}
+    for qt, vs, as_ in zip(mech.q, v, a):
+        replace[qt.diff(t, 2)] = as_
+        replace[qt.diff(t)] = vs
+    positions = dict(zip(mech.q, q))
+    multipliers = dict(zip(mech.multipliers, lam))
+
+    def numeric(expr):
+        expr = expr.xreplace(replace).xreplace(positions).xreplace(multipliers).xreplace(values)
+        # d|q|/dq and the like stay unevaluated on functions of t; on the real q they become sign(q)
+        return expr.doit() if expr.has(sp.Derivative) else expr
+
+    eqs = [numeric(e) for e in free_vibration_equations(mech)]
+    if extra_inertia is not None:
+        eqs = [e + sum(float(extra_inertia[i][j]) * a[j] for j in range(n)) for i, e in enumerate(eqs)]
+    unknowns = list(a) + list(lam)
+    rows = list(eqs)
+    constraint_fn = jacobian_fn = None
+    if mech.reduction.implicit:
+        gs = [numeric(g) for g, _ in mech.reduction.implicit]
+        for g in gs:
+            gradient = [g.diff(qi) for qi in q]
+            g_dot = sum(gr * vi for gr, vi in zip(gradient, v)) + g.diff(t)
+            g_ddot = (
+                sum(g_dot.diff(qi) * vi for qi, vi in zip(q, v))
+                + sum(gr * ai for gr, ai in zip(gradient, a))
+                + g_dot.diff(t)
+            )
+            rows.append(g_ddot + 2 * BAUMGARTE * g_dot + BAUMGARTE**2 * g)
+        constraint_fn = sp.lambdify([q], gs, modules=NUMERIC_MODULES)
+        jacobian_fn = sp.lambdify([q], sp.Matrix(gs).jacobian(q), modules=NUMERIC_MODULES)
+    system = sp.Matrix(rows)
+    A = system.jacobian(unknowns)
+    b = -system.xreplace({u: 0 for u in unknowns})
+    leftover = (A.free_symbols | b.free_symbols) - set(q) - set(v) - {t}
+    if leftover:
+        raise VibcalcError(
+            "verify needs numbers for: " + ", ".join(sorted(map(str, leftover))),
+            hint="give them values in 'parameters:' or with --set",
+            source=mech.problem.source,
+        )
+    A_fn = sp.lambdify([t, q, v], A, modules=NUMERIC_MODULES)
+    b_fn = sp.lambdify([t, q, v], b, modules=NUMERIC_MODULES)
+
+    import numpy as np
+
+    def rhs(time, y):
+        qs, vs = y[:n], y[n:]
+        solution = np.linalg.solve(
+            np.asarray(A_fn(time, qs, vs), dtype=float), np.asarray(b_fn(time, qs, vs), dtype=float).ravel()
+        )
+        return np.concatenate([vs, solution[:n]])
+
+    return Simulation(n, rhs, constraint_fn, jacobian_fn)
+
+
+def project_onto_constraints(sim: Simulation, q0):
+    import numpy as np
+
+    constraints, jacobian = sim.constraints, sim.constraint_jacobian
+    assert constraints is not None and jacobian is not None
+    q = np.array(q0, dtype=np.float64)
+    for _ in range(50):
+        g = np.atleast_1d(np.asarray(constraints(q), dtype=np.float64))
+        if np.max(np.abs(g)) < 1e-14:
+            break
+        J = np.atleast_2d(np.asarray(jacobian(q), dtype=np.float64))
+        q = q - J.T @ np.linalg.solve(J @ J.T, g)
+    return q
+
+
+def crossings(solution, k, offset, t_end, samples):
+    """Times where q_k(t) - offset changes sign upward, refined on the dense output."""
+    import numpy as np
+    from scipy.optimize import brentq
+
+    times = np.linspace(0.0, t_end, samples)
+    signal = solution.sol(times)[k] - offset
+    out = []
+    for i in range(len(times) - 1):
+        if signal[i] < 0 <= signal[i + 1]:
+            out.append(brentq(lambda s: solution.sol(s)[k] - offset, times[i], times[i + 1], xtol=1e-14))
+    return out
+
+
+def peaks(solution, k, n, offset, t_end, samples):
+    """Maxima of q_k(t) - offset (where q'_k crosses zero downward)."""
+    import numpy as np
+    from scipy.optimize import brentq
+
+    times = np.linspace(0.0, t_end, samples)
+    velocity = solution.sol(times)[n + k]
+    out = []
+    for i in range(len(times) - 1):
+        if velocity[i] > 0 >= velocity[i + 1]:
+            s = brentq(lambda s: solution.sol(s)[n + k], times[i], times[i + 1], xtol=1e-14)
+            out.append(solution.sol(s)[k] - offset)
+    return out
+
+
+def within(sim: Simulation, deadline: Deadline) -> Simulation:
+    """``sim`` with a right-hand side that checks the run's deadline at every evaluation: the integration
+    is numbers only, but it runs within the run's time budget too (``DeadlineExpired`` when it is up)."""
+    rhs = sim.rhs
+
+    def bounded(time, y):
+        deadline.check()
+        return rhs(time, y)
+
+    sim.rhs = bounded
+    return sim
