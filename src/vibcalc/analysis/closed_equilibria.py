@@ -1,0 +1,254 @@
+"""Equilibria in closed form: exact linear statics, ``sympy.solve`` on the static equations, and closed forms
+for equilibria found in numbers (factor by factor, within one short CPU budget).
+
+Every symbolic call goes through the run's deadline; the closed forms of
+numeric roots share :data:`SYMBOLIC_SHARE` CPU seconds all told (:class:`_Budget`).
+``solve`` reaches trigonometric equations through tan(θ/2) and misses θ = π:
+:func:`_half_turn_equilibria` adds the half-turn partners.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import sympy as sp
+
+from vibcalc.analysis import support as su
+from vibcalc.analysis.forms import StaticForms
+from vibcalc.analysis.newton import _Numeric
+from vibcalc.analysis.static_problem import Equilibrium, _Context, _multipliers_at, _residual_zero
+from vibcalc.deadline import TIMED_OUT, Deadline, Outcome
+from vibcalc.errors import VibcalcError
+
+SYMBOLIC_SHARE = 0.3  # CPU seconds, all told, for the closed forms of equilibria found in numbers
+
+
+class _Budget:
+    """What is left of the closed forms' CPU time; every attempt within it goes through the deadline."""
+
+    def __init__(self, deadline: Deadline, seconds: float):
+        self.deadline = deadline
+        self.left = seconds
+        self.reason = ""
+
+    def attempt(self, fn: Any, *args: Any, **kwargs: Any) -> Outcome:
+        import time
+
+        if self.left <= 0.01:
+            self.reason = self.reason or TIMED_OUT
+            return Outcome(None, False, TIMED_OUT)
+        start = time.process_time()
+        outcome = self.deadline.attempt(fn, *args, share=self.left, **kwargs)
+        self.left -= time.process_time() - start
+        if not outcome.ok and not self.reason:
+            self.reason = outcome.reason
+        return outcome
+
+
+def _closed_by_factors(ctx: _Context, system: _Numeric, eq: Equilibrium, u: Any, budget: _Budget) -> Equilibrium | None:
+    """The numeric root in closed form, where each remaining coordinate is the root of a factor of a
+    static equation in that coordinate alone (the hoop's cos θ = g/(RΩ²)); None if some is not."""
+    forms = ctx.forms
+    if forms.lam or not forms.symbolic:
+        return None
+    known = {q: v for q, v in eq.values.items() if not isinstance(v, sp.Float)}
+    numbers = {q: float(u[i]) for i, q in enumerate(forms.q)}
+    progress = True
+    while len(known) < len(forms.q) and progress and budget.left > 0.01:
+        progress = False
+        for g in forms.gradient:
+            expr = g.xreplace(known)
+            factored, ok = budget.attempt(sp.factor_terms, expr)
+            if not ok:
+                continue
+            for factor in sp.Mul.make_args(factored):
+                unknown = (factor.free_symbols & set(forms.q)) - set(known)
+                if len(unknown) != 1:
+                    continue
+                q = unknown.pop()
+                solutions, ok = budget.attempt(sp.solve, factor, q)
+                if not ok or not isinstance(solutions, list):
+                    continue
+                value = _matching_value(forms, q, solutions, numbers[q])
+                if value is not None:
+                    known[q] = value
+                    progress = True
+                    break
+            if progress:
+                break
+    if len(known) < len(forms.q):
+        return None
+    point = {q: known[q] for q in forms.q}
+    check = [complex(sp.N(g.xreplace(point).xreplace(forms.values))) for g in forms.gradient]
+    if any(abs(c) > 1e-9 * max(1.0, system.residual(u)) for c in check if c == c):
+        return None
+    return Equilibrium(point, {}, how="symbolic")
+
+
+def _matching_value(forms: StaticForms, q: sp.Symbol, solutions: list, x: float) -> sp.Expr | None:
+    """The solution equal to the number x (an angle up to whole turns), wrapped and in its plainest form."""
+    for solution in solutions:
+        if not isinstance(solution, sp.Expr):
+            continue
+        try:
+            number = complex(sp.N(solution.xreplace(forms.values)))
+        except (TypeError, ValueError):
+            continue
+        if abs(number.imag) > 1e-9 * max(1.0, abs(number.real)):
+            continue
+        diff = x - number.real
+        turns = round(diff / (2 * math.pi)) if q in forms.angle_coordinates else 0
+        if abs(diff - 2 * math.pi * turns) <= 1e-8 * (1.0 + abs(x)):
+            value = solution + 2 * sp.pi * turns if turns else solution
+            if q in forms.angle_coordinates:
+                value = su.wrap_angle(value, forms.values)
+            return value
+    return None
+
+
+def _start_or_numeric_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
+    # 3. the starting point itself (hanging pendulums, symmetric systems)
+    if not ctx.forms.lam:
+        if _residual_zero(ctx, start):
+            return Equilibrium(dict(start), how="start")
+    else:
+        point = dict(start)
+        lam_solution = _multipliers_at(ctx, point)
+        if lam_solution is not None and _residual_zero(ctx, {**point, **lam_solution}):
+            return Equilibrium(point, lam_solution, how="start")
+    raise VibcalcError(
+        "could not find an equilibrium symbolically",
+        hint="give the parameters values (in the file or with --set) so it can be found "
+        "numerically, or say where to start with 'about'",
+        source=ctx.problem.source,
+    )
+
+
+def _half_turn_equilibria(ctx: _Context, found: list[Equilibrium]) -> list[Equilibrium]:
+    """Equilibria that differ from a found one by half a turn of an angle.
+
+    sympy's solve reaches trigonometric equations through tan(θ/2), which
+    cannot represent θ = π, so the hoop's top would be lost; try each
+    numeric angle shifted by π and keep the shift if the statics hold."""
+    known = {tuple(sp.srepr(v) for v in eq.values.values()) for eq in found}
+    extra = []
+    for eq in found:
+        for q in ctx.forms.angle_coordinates:
+            value = eq.values[q]
+            if not (value / sp.pi).is_rational:
+                continue
+            shifted = value + sp.pi if (value / sp.pi) <= 0 else value - sp.pi
+            point = {**eq.values, q: shifted}
+            key = tuple(sp.srepr(v) for v in point.values())
+            if key in known:
+                continue
+            multipliers = _multipliers_at(ctx, point)
+            if multipliers is None or not _residual_zero(ctx, {**point, **multipliers}):
+                continue
+            known.add(key)
+            extra.append(Equilibrium(point, multipliers, how="symbolic"))
+    return extra
+
+
+def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
+    forms = ctx.forms
+    H = forms.hessian
+    zero = {q: 0 for q in forms.q}
+    rhs = sp.Matrix([-g.xreplace(zero) for g in forms.gradient])
+    n = len(forms.q)
+    rank = None
+    if n <= 12:
+        rank, ok = ctx.deadline.attempt(H.rank, share=ctx.deadline.shares.simplify)
+        if not ok:
+            rank = None
+    if rank is None:
+        if not ctx.problem.fully_numeric:
+            raise VibcalcError(
+                "the rank of the linear static equations took too long to find symbolically",
+                hint="give the parameters values (in the file or with --set)",
+                source=ctx.problem.source,
+            )
+        rank = su.numeric_rank(H, forms.values)
+    if rank < n:
+        return Equilibrium(_least_squares_statics(ctx, H, start), how="linear")
+    if n <= 12 or forms.symbolic:
+        solution, ok = ctx.deadline.attempt(H.LUsolve, rhs, share=ctx.deadline.shares.solve)
+        if ok:
+            values = {
+                q: su.simplified(s, ctx.deadline, lambda e: sp.factor(sp.cancel(e))) if s.free_symbols else s
+                for q, s in zip(forms.q, solution)
+            }
+            return Equilibrium(values, how="linear")
+        if not ctx.problem.fully_numeric:
+            raise VibcalcError(
+                "the linear static equations took too long to solve symbolically",
+                hint="give the parameters values (in the file or with --set)",
+                source=ctx.problem.source,
+            )
+    import numpy as np
+
+    Hn = su.to_numpy(H, forms.values)
+    bn = su.to_numpy(rhs, forms.values).ravel()
+    numbers = np.linalg.solve(Hn, bn)
+    return Equilibrium({q: sp.Float(s, 15) for q, s in zip(forms.q, numbers)}, how="linear")
+
+
+def _least_squares_statics(ctx: _Context, H: sp.Matrix, start: dict) -> dict:
+    """Singular statics: keep free directions at their start, solve the rest."""
+    forms = ctx.forms
+    n = len(forms.q)
+    values = dict(start)
+    reduced, ok = ctx.deadline.attempt(H.rref, share=ctx.deadline.shares.simplify)
+    if not ok:
+        raise VibcalcError(
+            "the singular static equations took too long to reduce symbolically",
+            hint="give the parameters values (in the file or with --set)",
+            source=ctx.problem.source,
+        )
+    pivots = reduced[1]
+    free = [j for j in range(n) if j not in pivots]
+    known = {forms.q[j]: start[forms.q[j]] for j in free}
+    unknowns = [forms.q[j] for j in pivots]
+    equations = [g.xreplace(known) for g in forms.gradient]
+    solution, ok = ctx.solve(equations, unknowns)
+    if not ok or (not solution and any(su.simplified(e, ctx.deadline) != 0 for e in equations)):
+        raise VibcalcError(
+            "there is no static equilibrium: a load acts along a direction nothing resists",
+            hint="check the springs and constraints, or the direction of gravity",
+            source=ctx.problem.source,
+        )
+    if solution:
+        values.update(solution[0])
+    return values
+
+
+def _from_solutions(ctx: _Context, solutions: list, start: dict) -> list[Equilibrium]:
+    forms = ctx.forms
+    out = []
+    seen = set()
+    for solution in solutions:
+        point = {q: solution.get(q, start[q]) for q in forms.q}
+        free = {s for v in point.values() for s in v.free_symbols} & set(forms.q)
+        if free:
+            point = {q: v.xreplace({f: start[f] for f in free}) for q, v in point.items()}
+        lam = {l_: solution[l_].xreplace(point) for l_ in forms.lam if l_ in solution}
+        if len(lam) < len(forms.lam):
+            extra = _multipliers_at(ctx, point)
+            if extra is None:
+                continue
+            lam.update(extra)
+        if not all(su.maybe_real(v, forms.values) for v in point.values()):
+            continue
+        point = {
+            q: su.wrap_angle(su.prettier_angle(v, forms.values, ctx.deadline), forms.values)
+            if q in forms.angle_coordinates
+            else v
+            for q, v in point.items()
+        }
+        key = tuple(sp.srepr(v) for v in point.values())
+        if key in seen:
+            continue
+        seen.add(key)
+        out.append(Equilibrium(point, lam, how="symbolic"))
+    return out

@@ -1,0 +1,279 @@
+"""Equilibria in numbers: multi-start Newton with deflation on the static equations with the problem's values.
+
+The starts are the ``about`` point, zero, half-turns of the angles and a fixed
+spread scaled to the parameters; deflation from the reference start finds the
+roots the plain starts miss. A root is snapped to exact values where a
+coordinate is 0, the start's value or a multiple of π/2. The sweep reuses
+:func:`_numeric_system`, :func:`_initial_multipliers` and :func:`_solve_from`
+for warm-started solves point by point: keep their signatures.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import sympy as sp
+
+from vibcalc.analysis import support as su
+from vibcalc.analysis.static_problem import Equilibrium, _Context, _multipliers_at
+
+
+@dataclass
+class _Numeric:
+    """The static equations with the problem's values, as numpy functions of u = (q, λ)."""
+
+    ctx: _Context
+    f: Any
+    jac: Any
+    angles: list  # indices of the angle coordinates in u
+    n: int  # number of coordinates
+
+    def residual(self, u: Any) -> float:
+        import numpy as np
+
+        with np.errstate(all="ignore"):
+            r = np.asarray(self.f(u), dtype=float).ravel()
+        if not r.size:
+            return 0.0
+        return float(np.max(np.abs(r))) if np.all(np.isfinite(r)) else math.inf
+
+    def wrapped(self, u: Any) -> Any:
+        import numpy as np
+
+        u = np.array(u, dtype=float)
+        for i in self.angles:
+            u[i] = math.remainder(u[i], 2 * math.pi)
+            if u[i] <= -math.pi + 1e-12:
+                u[i] += 2 * math.pi
+        return u
+
+
+def _numeric_system(ctx: _Context) -> _Numeric:
+    forms = ctx.forms
+    unknowns = list(forms.q) + list(forms.lam)
+    # the generated code sees only internal names: a coordinate named 'arctan' must not shadow numpy's
+    internal = [sp.Dummy(f"u{i}") for i in range(len(unknowns))]
+    renamed = dict(zip(unknowns, internal))
+    equations = [
+        e.xreplace(forms.values).xreplace(renamed) for e in list(forms.gradient) + list(forms.constraint_functions)
+    ]
+    jacobian = sp.Matrix(equations).jacobian(internal).applyfunc(su.numeric_ready)
+    f = sp.lambdify([internal], [su.numeric_ready(e) for e in equations], modules=su.NUMERIC_MODULES)
+    jac = sp.lambdify([internal], jacobian, modules=su.NUMERIC_MODULES)
+    angles = [i for i, q in enumerate(forms.q) if q in forms.angle_coordinates]
+    return _Numeric(ctx, f, jac, angles, len(forms.q))
+
+
+def _starts(ctx: _Context, system: _Numeric, start: dict) -> list:
+    """The starting points: the reference one, half-turns of its angles, zero, and a spread scaled to the problem."""
+    import itertools
+
+    import numpy as np
+
+    forms = ctx.forms
+    n = system.n
+    first = np.array([float(sp.N(start[q].xreplace(forms.values))) for q in forms.q], dtype=float)
+    points = [first, np.zeros(n)]
+    # half-turns of the angles: every combination for a few angles, single ones and all at once for many
+    flips = (
+        [c for k in range(1, len(system.angles) + 1) for c in itertools.combinations(system.angles, k)]
+        if len(system.angles) <= 4
+        else [(a,) for a in system.angles] + [tuple(system.angles)]
+    )
+    for chosen in flips:
+        for base in (first, np.zeros(n)):
+            p = base.copy()
+            p[list(chosen)] += math.pi
+            points.append(p)
+    magnitudes = {1.0} | {abs(float(v)) for v in forms.values.values() if _is_number(v) and float(v) != 0}
+    magnitudes |= {abs(x) for x in first if x != 0}
+    scales = sorted(magnitudes)
+    rng = np.random.default_rng(20260)  # fixed: the same starts on every run
+    for scale in scales[:8]:
+        for _ in range(6):
+            p = rng.uniform(-scale, scale, n)
+            for i in system.angles:
+                p[i] = rng.uniform(-math.pi, math.pi)
+            points.append(first + p if scale == 1.0 else p)
+    return points
+
+
+def _is_number(v: Any) -> bool:
+    try:
+        float(v)
+    except (TypeError, ValueError):
+        return False
+    return math.isfinite(float(v))
+
+
+def _initial_multipliers(system: _Numeric, q0: Any, m: int) -> Any:
+    """λ minimising the static residual at q0 (the equations are linear in λ)."""
+    import numpy as np
+
+    u = np.concatenate([q0, np.zeros(m)])
+    if not m:
+        return u
+    with np.errstate(all="ignore"):
+        r = np.asarray(system.f(u), dtype=float).ravel()[: system.n]
+        J = np.asarray(system.jac(u), dtype=float)[: system.n, system.n :]
+    if np.all(np.isfinite(r)) and np.all(np.isfinite(J)):
+        u[system.n :] = np.linalg.lstsq(J, -r, rcond=None)[0]
+    return u
+
+
+def _solve_from(system: _Numeric, u0: Any, found: list) -> Any | None:
+    """Newton (scipy's hybrid method) from u0, deflated away from the roots already found."""
+    import numpy as np
+    from scipy.optimize import root
+
+    def f(u: Any) -> Any:
+        with np.errstate(all="ignore"):
+            r = np.asarray(system.f(u), dtype=float).ravel()
+        for known in found:
+            r = r * (1.0 / float(np.sum((system.wrapped(u) - known) ** 2) + 1e-300) + 1.0)
+        return r
+
+    try:
+        with np.errstate(all="ignore"):
+            if found:
+                result = root(f, u0, method="hybr", tol=1e-13)
+            else:
+                result = root(f, u0, jac=lambda u: np.asarray(system.jac(u), dtype=float), method="hybr", tol=1e-13)
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+        return None
+    u = result.x
+    if not np.all(np.isfinite(u)):
+        return None
+    # polish without deflation
+    try:
+        with np.errstate(all="ignore"):
+            polished = root(
+                lambda x: np.asarray(system.f(x), dtype=float).ravel(),
+                u,
+                jac=lambda x: np.asarray(system.jac(x), dtype=float),
+                method="hybr",
+                tol=1e-14,
+            )
+        if np.all(np.isfinite(polished.x)) and system.residual(polished.x) <= system.residual(u):
+            u = polished.x
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+        pass
+    return u
+
+
+def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
+    """Every equilibrium the starts reach, wrapped, without repeats (a continuum only where it meets the start)."""
+    import numpy as np
+
+    m = len(ctx.forms.lam)
+    starts = _starts(ctx, system, start)
+    scale = max(
+        [1.0] + [r for p in starts[:2] if math.isfinite(r := system.residual(_initial_multipliers(system, p, m)))]
+    )
+    tolerance = 1e-9 * scale
+    roots: list = []
+    isolated: list[bool] = []
+
+    def add(u: Any, from_reference: bool) -> None:
+        if u is None:
+            return
+        w = system.wrapped(u)
+        size = 1.0 + float(np.max(np.abs(w[: system.n]))) if system.n else 1.0
+        residual = system.residual(u)
+        if residual > tolerance:
+            # stiff problems: round-off in F is of the order of |J| |u| ε, not of 1
+            with np.errstate(all="ignore"):
+                J0 = np.asarray(system.jac(u), dtype=float)
+            if not (np.all(np.isfinite(J0)) and residual <= 1e-9 * float(np.abs(J0).max()) * size):
+                return
+        for r in roots:
+            if float(np.max(np.abs(r[: system.n] - w[: system.n]))) <= 1e-7 * size:
+                return
+        with np.errstate(all="ignore"):
+            J = np.asarray(system.jac(w), dtype=float)
+        single = bool(np.all(np.isfinite(J))) and np.linalg.matrix_rank(J, tol=1e-9 * max(1.0, np.abs(J).max())) == len(
+            w
+        )
+        if not single and not from_reference:
+            return  # a point of a continuum of equilibria: only the one nearest the start is kept
+        roots.append(w)
+        isolated.append(single)
+
+    for i, p in enumerate(starts):
+        u0 = _initial_multipliers(system, p, m)
+        add(u0 if system.residual(u0) <= tolerance else _solve_from(system, u0, []), i == 0)
+    # deflation from the reference start: roots the plain starts did not reach
+    first = _initial_multipliers(system, starts[0], m)
+    for _ in range(4):
+        before = len(roots)
+        add(_solve_from(system, first, [r for r in roots]), False)
+        if len(roots) == before:
+            break
+    return roots
+
+
+def _point_numbers(system: _Numeric, eq: Equilibrium) -> Any | None:
+    import numpy as np
+
+    forms = system.ctx.forms
+    try:
+        u = [complex(sp.N(eq.values[q].xreplace(forms.values))) for q in forms.q]
+    except (TypeError, ValueError):
+        return None
+    if any(abs(x.imag) > 1e-9 * max(1.0, abs(x.real)) for x in u):
+        return None
+    return system.wrapped(np.array([x.real for x in u]))[: system.n]
+
+
+def _matching(system: _Numeric, symbolic: list[Equilibrium], u: Any) -> Equilibrium | None:
+    import numpy as np
+
+    target = u[: system.n]
+    size = 1.0 + float(np.max(np.abs(target))) if system.n else 1.0
+    for eq in symbolic:
+        p = _point_numbers(system, eq)
+        if p is not None and float(np.max(np.abs(p - target))) <= 1e-7 * size:
+            return eq
+    return None
+
+
+def _snapped(ctx: _Context, system: _Numeric, u: Any, start: dict) -> Equilibrium:
+    """The numeric root, with coordinates that are 0, the start's value or a multiple of π/2 made exact."""
+    import numpy as np
+
+    forms = ctx.forms
+    values: dict = {}
+    exact = True
+    for i, q in enumerate(forms.q):
+        x = float(u[i])
+        candidates = [sp.Integer(0)]
+        wrapped_start = start[q]
+        if q in forms.angle_coordinates and not wrapped_start.free_symbols:
+            wrapped_start = su.wrap_angle(wrapped_start, forms.values)
+        if not wrapped_start.xreplace(forms.values).free_symbols:
+            candidates.append(wrapped_start)
+        if q in forms.angle_coordinates:
+            candidates += [sp.pi, sp.pi / 2, -sp.pi / 2]
+        for c in candidates:
+            cx = float(sp.N(c.xreplace(forms.values)))
+            if abs(cx - x) <= 1e-9 * (1.0 + abs(x)):
+                values[q] = c
+                break
+        else:
+            values[q] = sp.Float(x, 15)
+            exact = False
+    u_exact = np.array(u, dtype=float)
+    for i, q in enumerate(forms.q):
+        u_exact[i] = float(sp.N(values[q].xreplace(forms.values)))
+    if not exact:
+        lam = {l_: sp.Float(float(x), 15) for l_, x in zip(forms.lam, u[system.n :])}
+        return Equilibrium(values, lam, how="numeric")
+    if forms.lam:
+        multipliers = _multipliers_at(ctx, values)
+        if multipliers is None:
+            lam = {l_: sp.Float(float(x), 15) for l_, x in zip(forms.lam, u[system.n :])}
+            return Equilibrium(values, lam, how="numeric")
+        return Equilibrium(values, multipliers, how="start")
+    return Equilibrium(values, {}, how="start")

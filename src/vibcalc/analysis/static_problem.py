@@ -1,0 +1,165 @@
+"""The static problem: the equilibrium results, the search's context and the checks every search shares.
+
+:class:`Equilibrium` and :class:`EquilibriumSearch` are the results of
+:mod:`~vibcalc.analysis.equilibrium`; the context holds the static forms, the
+mechanics, the ``about`` point and the run's deadline. Here too: where the
+search starts (:func:`starting_point`), the refusal of static equations that
+depend on time, the multipliers at a point and the exact check of a point.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import sympy as sp
+
+from vibcalc import model as m
+from vibcalc.analysis.forms import StaticForms
+from vibcalc.analysis.linearize import PointMatrices
+from vibcalc.deadline import Deadline, Outcome
+from vibcalc.errors import VibcalcError
+from vibcalc.mechanics import Mechanics
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """One static equilibrium: coordinate values, multipliers and stability."""
+
+    values: dict  # static coordinate symbol -> expression
+    multipliers: dict = field(default_factory=dict)
+    stability: str = "unknown"  # stable, unstable, neutral, conditional, singular, unknown
+    numeric: dict | None = None  # name -> float, when parameter values are known
+    chosen: bool = False
+    how: str = ""  # symbolic, numeric, linear, start
+    condition: Any = None  # when "conditional": the parameters' condition for stability (a sympy relation)
+
+    def named(self) -> dict:
+        """The coordinate values by name."""
+        return {str(k): v for k, v in self.values.items()}
+
+
+@dataclass(frozen=True)
+class EquilibriumSearch:
+    """Every equilibrium found, classified, with the chosen one's matrices and spring deflections."""
+
+    equilibria: tuple[Equilibrium, ...]
+    matrices: PointMatrices  # M and K at the chosen equilibrium
+    deflections: tuple[tuple[str, sp.Expr], ...]  # (spring, stretch at the chosen equilibrium)
+    symbolic_failure: str = ""  # why the symbolic search for every equilibrium failed ("" if it did not)
+    none_stable: bool = False  # no equilibrium is stable: the one analysed is not
+    numbers_first: bool = False  # every equilibrium was found in numbers; symbols only gave closed forms
+
+    @property
+    def chosen(self) -> Equilibrium:
+        """The equilibrium analysed."""
+        return next(e for e in self.equilibria if e.chosen)
+
+
+@dataclass(frozen=True)
+class _Context:
+    forms: StaticForms
+    mech: Mechanics
+    about: dict  # the file's 'about', updated with --about
+    deadline: Deadline
+
+    @property
+    def problem(self) -> m.Problem:
+        return self.mech.problem
+
+    def solve(self, *args: Any) -> Outcome:
+        return self.deadline.attempt(sp.solve, *args, dict=True, share=self.deadline.shares.solve)
+
+    def simplify(self, expr: sp.Expr) -> Outcome:
+        return self.deadline.attempt(sp.simplify, expr, share=self.deadline.shares.simplify)
+
+
+def starting_point(forms: StaticForms, mech: Mechanics, about: dict) -> dict:
+    """Where the search starts: ``about``'s values, every other coordinate 0."""
+    problem = mech.problem
+    names = {str(q): q for q in forms.q}
+    start = {q: sp.Integer(0) for q in forms.q}
+    for name, value in about.items():
+        if name not in names:
+            coordinate = problem.coordinate(name)
+            if coordinate is not None and coordinate.symbol in mech.reduction.eliminated:
+                constraint = mech.reduction.eliminated_by[coordinate.symbol]
+                raise VibcalcError(
+                    f"'about' names '{name}', which the constraint on line {constraint.span.line} eliminates",
+                    problem.about_span,
+                    hint="give the starting value of a generalized coordinate: " + ", ".join(names),
+                    source=problem.source,
+                )
+            raise VibcalcError(
+                f"'about' names '{name}', which is not a coordinate", problem.about_span, source=problem.source
+            )
+        start[names[name]] = value
+    return start
+
+
+def _has_time(expr: Any, t: sp.Symbol) -> bool:
+    return hasattr(expr, "free_symbols") and any(str(s) == str(t) for s in expr.free_symbols)
+
+
+def _time_symbols(forms: StaticForms, t: sp.Symbol) -> set:
+    """The symbols that are time in the static forms (t itself, or a copy with its name)."""
+    parts = (*forms.gradient, *forms.constraint_functions)
+    return {s_ for e in parts if hasattr(e, "free_symbols") for s_ in e.free_symbols if str(s_) == str(t)}
+
+
+def _rests_at_every_time(forms: StaticForms, eq: Equilibrium, t: sp.Symbol, deadline: Deadline) -> bool:
+    """Whether the static equations hold at ``eq`` for every t, not only at t = 0."""
+    point = {**eq.values, **eq.multipliers}
+    residuals = [g.xreplace(point).xreplace(forms.values) for g in (*forms.gradient, *forms.constraint_functions)]
+    times = _time_symbols(forms, t)
+    for r in residuals:
+        if not (r.free_symbols & times):
+            continue
+        if r.free_symbols - times:  # symbols without values: decide symbolically
+            zero, ok = deadline.attempt(lambda r=r: sp.simplify(r) == 0, share=deadline.shares.simplify)
+            if not (ok and zero):
+                return False
+            continue
+        for when in (0.37, 1.13, 2.71, 5.3):
+            value = complex(r.xreplace({s_: sp.Float(when) for s_ in times}).evalf())
+            if abs(value) > 1e-9:
+                return False
+    return True
+
+
+def _refuse_time_dependent(ctx: _Context) -> None:
+    """An equilibrium that moves with time is no equilibrium: refuse, naming the line responsible."""
+    t = ctx.forms.t
+    if not any(g.has(t) for g in ctx.forms.gradient):
+        return
+    problem = ctx.problem
+    span = next((c.span for c in problem.constraints if _has_time(c.lhs, t) or _has_time(c.rhs, t)), None)
+    raise VibcalcError(
+        "the static equations depend on time: there is no equilibrium to vibrate about",
+        span,
+        hint="a constraint or a potential that moves with time forces the motion; "
+        "write the time-dependent part as a force on a coordinate (excitation)",
+        source=problem.source,
+    )
+
+
+def _residual_zero(ctx: _Context, point: dict) -> bool:
+    equations = [g.xreplace(point) for g in ctx.forms.gradient]
+    equations += [c.xreplace(point) for c in ctx.forms.constraint_functions]
+    for e in equations:
+        if e == 0:
+            continue
+        simplified, ok = ctx.simplify(e)
+        if not ok or simplified != 0:
+            return False
+    return True
+
+
+def _multipliers_at(ctx: _Context, point: dict) -> dict | None:
+    if not ctx.forms.lam:
+        return {}
+    equations = [g.xreplace(point) for g in ctx.forms.gradient]
+    solution, ok = ctx.solve(equations, list(ctx.forms.lam))
+    if ok and solution:
+        return solution[0]
+    return None
