@@ -27,7 +27,7 @@ This module is the entry point and the choice; the parts live beside it:
 :mod:`~vibcalc.analysis.static_problem` (the results, the context, the start,
 time), :mod:`~vibcalc.analysis.newton` (the search in numbers),
 :mod:`~vibcalc.analysis.closed_equilibria` (the search in symbols) and
-:mod:`~vibcalc.analysis.stability` (the classification).
+:mod:`~vibcalc.analysis.classify` (the classification).
 """
 
 from __future__ import annotations
@@ -38,6 +38,7 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis import support as su
+from vibcalc.analysis.classify import _classify, _eigenvalues, _numbers, _positive, _singular_mass
 from vibcalc.analysis.closed_equilibria import (
     SYMBOLIC_SHARE,
     _Budget,
@@ -63,7 +64,6 @@ from vibcalc.analysis.newton import (
     _solve_from,
     _starts,
 )
-from vibcalc.analysis.stability import _classify, _eigenvalues, _numbers, _positive, _singular_mass
 from vibcalc.analysis.static_problem import (
     Equilibrium,
     EquilibriumSearch,
