@@ -15,6 +15,11 @@ they show as HTML tables, and the working as LaTeX.
 Errors are :class:`~vibcalc.errors.VibcalcError` (or its subclasses
 ``ParseError``, ``ModelError``, ``PhysicsError``, ``UsageError``), each naming
 the problem's file and carrying a stable ``code``.
+
+Why it is over 400 lines: it is the whole public Python surface in one place
+(what ``import vibcalc`` offers), and a fifth of it is the notebook view of
+the results (``_repr_html_``, ``_repr_latex_``), which belongs to the result
+objects it draws.
 """
 
 from __future__ import annotations

@@ -5,6 +5,12 @@ notes and verdict — so that every format shows the same results; the
 renderers in :mod:`vibcalc.render` decide only *how* each kind of block is
 drawn, and never look at the command. Adding a result to every format is
 one block (or one column) here.
+
+Why it is over 400 lines: the block types and the builder of every command's
+blocks are kept together on purpose, so that adding a command's results to
+every format is one place; the new commands (response, sweep, simulate) add
+their builders here in parallel branches, and the builders are to move into a
+module per command once those have landed.
 """
 
 from __future__ import annotations

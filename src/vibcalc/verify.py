@@ -10,6 +10,11 @@ decrement of successive peaks; an unstable mode's growth rate from the slope
 of log|x(t)|. The integrator (the right-hand side of the full equations, implicit
 constraints enforced with their second derivative and Baumgarte stabilisation,
 the crossings and peaks) is :mod:`vibcalc.integrate`.
+
+Why it is over 400 lines: it is one job, checking each predicted mode against
+the simulation; the checks for an oscillating mode, a steady motion, flutter
+and a Floquet multiplier share the start along the mode, the window and the
+tolerances, and the integrator they run on is already apart.
 """
 
 from __future__ import annotations

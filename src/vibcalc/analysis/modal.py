@@ -17,6 +17,12 @@
 :mod:`~vibcalc.analysis.closed_forms`, the circulatory and state-space solvers in
 :mod:`~vibcalc.analysis.state_space` (with :mod:`~vibcalc.analysis.mode_numbers`, what they share);
 this module is the entry point, with the undamped path.
+
+Why it is over 400 lines: what is left is one job, the undamped eigenproblem
+and the joining of its numbers with the closed forms into :class:`Mode`
+results (with the mass checks and the banded solver for long chains); the
+other solvers already live in their own modules, and cutting the undamped
+path further would part the Cholesky reduction from the checks that guard it.
 """
 
 from __future__ import annotations

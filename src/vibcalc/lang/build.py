@@ -4,6 +4,11 @@ One handler per statement class of :mod:`vibcalc.lang.nodes` (``stmt_mass``
 for :class:`~vibcalc.lang.nodes.Mass`), then the checks of the whole model.
 Expressions are evaluated by :mod:`vibcalc.lang.evaluate`; the command-line
 values by :mod:`vibcalc.lang.overrides`.
+
+Why it is over 400 lines: it is one class, :class:`Builder`, with one short
+handler per statement of the language and the checks of the whole model;
+the evaluator, the overrides and validation are already apart, and scattering
+the handlers over modules would hide the one table of what each statement does.
 """
 
 from __future__ import annotations

@@ -6,6 +6,10 @@ Every value is bounded as it is built (number sizes, exponents, expression
 size and depth), as pint's ``pint_eval`` bounds its operators, so no input
 can make the builder hang or recurse past Python's limit. The bounds are
 documented in docs/format.md ("Limits").
+
+Why it is over 400 lines: it is one job, the name table and the evaluation of
+every kind of expression node, and each node's bound is checked where its
+value is built; the typed wrappers are already in :mod:`vibcalc.lang.typed`.
 """
 
 from __future__ import annotations
