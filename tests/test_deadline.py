@@ -149,26 +149,92 @@ def test_the_run_budget_caps_every_share():
         deadline.check()
 
 
-def test_an_alarm_in_a_finalizer_does_not_let_the_step_run_on():
-    class Swallows:
-        def __del__(self):
-            time.sleep(0.4)  # the alarm lands here: Python prints and drops the exception
-
-    def step():
-        Swallows()  # finalised at once, while the alarm is due
-        return slow(3.0)
-
+def _unraisables(step, share: float = 0.05):
+    """Run ``step`` as an attempt; the outcome, its wall time, and what Python printed and dropped."""
     import sys
 
     dropped = []
-    hook, sys.unraisablehook = sys.unraisablehook, lambda unraisable: dropped.append(unraisable.exc_type)
+
+    def ours(unraisable):
+        dropped.append(unraisable.exc_type)
+
+    hook, sys.unraisablehook = sys.unraisablehook, ours
     try:
         start = time.monotonic()
-        assert Deadline(5).attempt(step, share=0.05) == (None, False)
-        assert time.monotonic() - start < 1.0
+        outcome = Deadline(5).attempt(step, share=share)
+        took = time.monotonic() - start
+        assert sys.unraisablehook is ours, "the attempt did not give the hook back"
     finally:
         sys.unraisablehook = hook
-    assert dropped, "the first alarm should have landed in the finalizer"
+    return outcome, took, dropped
+
+
+@posix_timer
+def test_an_alarm_in_a_finalizer_waits_for_it_and_still_stops_the_step():
+    # the step's wall cap (3 x 0.05 s) passes while the finalizer sleeps: the alarm lands inside __del__,
+    # where Python would print the exception and drop it (PytestUnraisableExceptionWarning in the suite)
+    finished = []
+
+    class Slow:
+        def __del__(self):
+            time.sleep(0.4)
+            finished.append(True)
+
+    def step():
+        Slow()  # finalised at once, while the alarm is due
+        return slow(3.0)
+
+    outcome, took, dropped = _unraisables(step)
+    assert outcome == (None, False)
+    assert took < 1.0
+    assert dropped == [], "the alarm was raised inside the finalizer and dropped"
+    assert finished == [True], "the finalizer was interrupted"
+
+
+@posix_timer
+def test_an_alarm_in_a_gc_callback_waits_for_it_and_still_stops_the_step():
+    import gc
+
+    finished = []
+
+    def callback(phase, info):  # as hypothesis's gc timer is
+        if phase == "start":
+            time.sleep(0.4)
+            finished.append(True)
+
+    def step():
+        gc.collect()
+        return slow(3.0)
+
+    gc.callbacks.insert(0, callback)
+    try:
+        outcome, took, dropped = _unraisables(step)
+    finally:
+        gc.callbacks.remove(callback)
+    assert outcome == (None, False)
+    assert took < 1.0
+    assert dropped == []
+    assert finished == [True]
+
+
+@posix_timer
+def test_an_alarm_in_a_weakref_callback_is_not_dropped_and_still_stops_the_step():
+    import weakref
+
+    class Thing:
+        pass
+
+    def step():
+        thing = Thing()
+        ref = weakref.ref(thing, lambda _: time.sleep(0.4))
+        del thing  # the callback runs here; the alarm may land in it
+        assert ref() is None
+        return slow(3.0)
+
+    outcome, took, dropped = _unraisables(step)
+    assert outcome == (None, False)
+    assert took < 1.0
+    assert dropped == []
 
 
 def test_shares_scale_for_short_budgets():

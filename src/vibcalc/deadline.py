@@ -21,9 +21,13 @@ How the limit is enforced:
   ``except Exception`` inside sympy swallows it. A caller's own timer is
   honoured: it fires at its own time (during the step if it is due first) and
   is re-armed with what is left of it afterwards. Once the step's time is up
-  the alarm repeats every few milliseconds until the step has exited, so an
-  alarm that lands in a finalizer (where Python prints and drops exceptions)
-  does not let the step run on.
+  the alarm repeats every few milliseconds until the step has exited. An
+  alarm that lands in a finalizer (``__del__``, a ``gc.callbacks`` function,
+  ``weakref.finalize``), where Python would print the exception and drop it,
+  raises nothing there: the next alarm, a few milliseconds later, stops the
+  step outside it. Where the handler cannot tell (a plain weakref callback),
+  the dropped expiry is kept out of ``sys.unraisablehook`` and the repeat
+  stops the step all the same.
 * Elsewhere (a worker thread, or a system without ``SIGALRM`` but with
   ``fork``), the step runs in a forked child process; the parent waits at
   most the step's share, kills the child if it overruns, and unpickles the
@@ -37,14 +41,17 @@ How the limit is enforced:
 
 from __future__ import annotations
 
+import gc
 import os
 import pickle
 import signal
+import sys
 import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
+from weakref import finalize as weakref_finalize
 
 DEFAULT_SECONDS = 60.0  # the whole run
 
@@ -183,11 +190,29 @@ def _failure(exc: BaseException) -> Outcome:
     return Outcome(None, False, f"sympy raised {name}" + (f": {text}" if text else ""))
 
 
+def _code_of(fn: Any) -> Any:
+    return getattr(fn, "__code__", None) or getattr(getattr(fn, "__func__", None), "__code__", None)
+
+
+def _in_finalizer(frame: Any, home: Any) -> bool:
+    """Whether ``frame`` runs inside a finalizer called from the step (between ``frame`` and ``home``,
+    the attempt's own frame): an exception raised there would be printed and dropped, not stop the step."""
+    finalizers = {_code_of(cb) for cb in gc.callbacks} | {_code_of(weakref_finalize.__call__)}
+    while frame is not None and frame is not home:
+        code = frame.f_code
+        if code.co_name == "__del__" or code in finalizers:
+            return True
+        frame = frame.f_back
+    return False
+
+
 class _Alarm:
     """One armed step: our handler, the caller's handler and timer to restore."""
 
-    def __init__(self, cpu_limit: float, wall_limit: float):
+    def __init__(self, cpu_limit: float, wall_limit: float, home: Any = None):
         self.token = object()
+        self.home = home  # the frame of the attempt: the step runs below it
+        self.unraisable_hook: Any = None
         self.cpu_limit = cpu_limit
         self.wall_limit = wall_limit
         self.done = False  # the step has returned or raised: the handler does nothing more
@@ -208,8 +233,16 @@ class _Alarm:
         delay, interval = signal.getitimer(signal.ITIMER_REAL)
         self.caller_end = now + delay if delay > 0 else None
         self.caller_interval = interval
+        self.unraisable_hook = sys.unraisablehook
+        sys.unraisablehook = self.unraisable
         signal.signal(signal.SIGALRM, self.handler)
         self._next(now)
+
+    def unraisable(self, unraisable: Any) -> None:
+        """Python drops what a finalizer raises: an expiry dropped so is not news (the alarm repeats)."""
+        if isinstance(unraisable.exc_value, _StepExpired):
+            return
+        self.unraisable_hook(unraisable)
 
     def _next(self, now: float) -> None:
         """Arm the real-time timer for the first of: the CPU share, the wall cap, the caller's timer.
@@ -247,6 +280,8 @@ class _Alarm:
             self._next(time.monotonic())
             return
         if now >= self.end or time.process_time() >= self.cpu_end:
+            if _in_finalizer(frame, self.home):
+                return  # raised here it would be dropped: the repeat comes back after the finalizer
             raise _StepExpired(self.token)
         self._next(now)  # the step waited rather than computed: its CPU share is not used up yet
 
@@ -256,6 +291,8 @@ class _Alarm:
             return
         self.restored = True
         signal.setitimer(signal.ITIMER_REAL, 0)
+        if self.unraisable_hook is not None and sys.unraisablehook == self.unraisable:
+            sys.unraisablehook = self.unraisable_hook
         if self.previous is not None:
             signal.signal(signal.SIGALRM, self.previous)
         if self.caller_end is not None:
@@ -268,7 +305,7 @@ class _Alarm:
 
 
 def _with_alarm(cpu_limit: float, wall_limit: float, fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
-    alarm = _Alarm(cpu_limit, wall_limit)
+    alarm = _Alarm(cpu_limit, wall_limit, sys._getframe())
     try:
         try:
             alarm.arm()
