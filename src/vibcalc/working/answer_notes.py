@@ -6,8 +6,6 @@ from typing import TYPE_CHECKING
 
 import sympy as sp
 
-from vibcalc.steps import Labelled, Step
-
 if TYPE_CHECKING:
     from vibcalc.analysis import (
         Analysis,
@@ -92,27 +90,6 @@ def time_notes(analysis: Analysis) -> list[str]:
         f"Floquet analysis: the linearized coefficients are periodic in t (period T = {result.period:.6g} s), "
         "so there are no natural frequencies; "
         f"multipliers μ = {multipliers}; characteristic exponents ln(μ)/T = {exponents} 1/s; {verdict}"
-    ]
-
-
-def floquet_steps(analysis: Analysis) -> list[Step]:
-    """Periodic coefficients: the monodromy matrix's eigenvalues over one period (none otherwise)."""
-    result = analysis.floquet
-    if result is None:
-        return []
-    formulas = [
-        Labelled(f"μ_{i + 1}", sp.Float(mu.real, 10) + sp.I * sp.Float(mu.imag, 10), rf"\mu_{i + 1}")
-        for i, mu in enumerate(result.multipliers)
-    ]
-    return [
-        Step(
-            "Floquet multipliers",
-            formulas,
-            f"the linearized equations have coefficients of period T = {result.period:.6g} s: the eigenvalues μ of "
-            f"the monodromy matrix (x' = A(t) x integrated over one period) decide stability; "
-            f"largest |μ| = {result.largest_multiplier:.6g}, {result.stability}",
-            "equilibrium",
-        )
     ]
 
 
