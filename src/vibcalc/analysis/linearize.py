@@ -19,6 +19,7 @@ tangent space, X → NᵀXN with N a basis of the null space of ∂g/∂q.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import sympy as sp
 
@@ -138,21 +139,22 @@ def circulatory_at(forms: StaticForms, point: dict) -> sp.Matrix:
     (a damper that stands still beside a turning shaft) D mixes q and q̇, and
     −∂Q_D/∂q = ∂²D/∂q̇∂q is a circulatory stiffness (the ±cΩ terms).
     """
-    n = len(forms.q)
-    K = sp.zeros(n, n)
-    zero_v = {v: 0 for v in forms.v}
-    for i, Qi in enumerate(forms.forces):
-        for j, qj in enumerate(forms.q):
-            if Qi.has(qj):
-                K[i, j] -= Qi.diff(qj).xreplace(zero_v).xreplace(point)
+    K = -_jacobian_at_rest(forms, forms.forces, forms.q, point)
     D = forms.dissipation
     if D != 0:
-        for i, vi in enumerate(forms.v):
-            dDi = D.diff(vi)
-            for j, qj in enumerate(forms.q):
-                if dDi.has(qj):
-                    K[i, j] += dDi.diff(qj).xreplace(zero_v).xreplace(point)
+        K += _jacobian_at_rest(forms, [D.diff(vi) for vi in forms.v], forms.q, point)
     return K
+
+
+def _jacobian_at_rest(forms: StaticForms, rows: Any, wrt: Any, point: dict) -> sp.Matrix:
+    """∂row_i/∂w_j at rest (q̇ = 0) at ``point``; an entry a row does not hold is not differentiated."""
+    J = sp.zeros(len(forms.q), len(wrt))
+    zero_v = {v: 0 for v in forms.v}
+    for i, row in enumerate(rows):
+        for j, w in enumerate(wrt):
+            if row.has(w):
+                J[i, j] = row.diff(w).xreplace(zero_v).xreplace(point)
+    return J
 
 
 def damping_at_rest(forms: StaticForms, point: dict, deadline: Deadline) -> list[sp.Expr]:
@@ -182,20 +184,10 @@ def matrices_at(
 
 def damping_matrix_at(forms: StaticForms, point: dict, deadline: Deadline) -> sp.Matrix:
     """C = ∂²D/∂q̇∂q̇ − ∂Q/∂q̇ at ``point``, in all generalized coordinates."""
-    n = len(forms.q)
-    C = sp.zeros(n, n)
-    zero_v = {v: 0 for v in forms.v}
     D = forms.dissipation
+    C = -_jacobian_at_rest(forms, forms.forces, forms.v, point)
     if D != 0:
-        for i, vi in enumerate(forms.v):
-            dDi = D.diff(vi)
-            for j, vj in enumerate(forms.v):
-                if dDi.has(vj):
-                    C[i, j] += dDi.diff(vj).xreplace(zero_v).xreplace(point)
-    for i, Qi in enumerate(forms.forces):
-        for j, vj in enumerate(forms.v):
-            if Qi.has(vj):
-                C[i, j] -= Qi.diff(vj).xreplace(zero_v).xreplace(point)
+        C = _jacobian_at_rest(forms, [D.diff(vi) for vi in forms.v], forms.v, point) + C
     return _trig_time(C, forms, deadline)
 
 
