@@ -160,3 +160,40 @@ def test_refusals(text, words, tmp_path):
     assert code == 1
     assert words in err
     assert "Traceback" not in err
+
+
+POLAR_AT_THE_POLE = (
+    "coordinates: r, theta\nparameters: m = 1, k = 4, kt = 2\n"
+    "point P = (r*cos(theta), r*sin(theta))\nmass m at P\n"
+    "spring k stretch r\ntorsion kt angle theta\n"
+)
+
+
+def test_the_pole_of_polar_coordinates_is_refused_even_when_a_torsion_spring_holds_the_angle(tmp_path):
+    # Independent truth: at r = 0 the map (r, θ) -> (x, y) = (r cos θ, r sin θ) has rank 1, so the
+    # linearization in (r, θ) sees the mass move along x only and loses its motion along y; the torsion
+    # spring's ½ kt θ² is no spring on a massless coordinate (θ carries m r² θ̇²/2 at any r > 0) but a
+    # potential that is not even continuous at the origin in x, y. No small-vibration answer exists in
+    # these coordinates: condensing θ out (one mode, ω = √(k/m)) would be a wrong answer.
+    import sympy as sp
+
+    r, theta = sp.symbols("r theta", real=True)
+    jacobian = sp.Matrix([r * sp.cos(theta), r * sp.sin(theta)]).jacobian([r, theta])
+    assert jacobian.subs({r: 0, theta: 0}).rank() == 1
+    assert jacobian.subs({r: sp.Rational(3, 10), theta: 0}).rank() == 2
+    code, doc, err = run(POLAR_AT_THE_POLE, tmp_path=tmp_path)
+    assert code == 1, doc
+    assert "coordinate singularity" in err
+    assert "theta" in err
+    assert "Traceback" not in err
+
+
+def test_polar_coordinates_away_from_the_pole_are_analysed(tmp_path):
+    # the same mass at r0 = 1 on a spring of natural length 1 (held there): M = diag(m, m r0²),
+    # K = diag(k, kt), so ω = √(k/m) and √(kt/(m r0²)) — numpy's eigenvalues of M⁻¹K built by hand
+    text = POLAR_AT_THE_POLE.replace("spring k stretch r", "spring k stretch r - 1")
+    code, doc, err = run(text, tmp_path=tmp_path)
+    assert code == 0, err
+    M, K = np.diag([1.0, 1.0]), np.diag([4.0, 2.0])
+    want = sorted(np.sqrt(np.linalg.eigvals(np.linalg.solve(M, K)).real))
+    assert finite(doc) == pytest.approx(want, rel=1e-9)

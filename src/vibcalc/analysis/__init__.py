@@ -216,8 +216,19 @@ class Analysis:
                 self.values,
                 self.problem.source,
                 self.deadline,
+                self._geometry,
             ),
         )
+
+    def _geometry(self) -> tuple:
+        """Every point's coordinates and every spring's stretch, in the static symbols (for condense)."""
+        from vibcalc import model as m
+        from vibcalc.analysis.forms import to_static
+
+        mech = self.mech
+        exprs = [c for p in self.problem.points for c in p.position.components]
+        exprs += [mech.spring_stretch(s) for s in self.problem.elements_of(m.Spring)]
+        return tuple(to_static(mech, mech.substitute(e), self.forms.symbolic) for e in exprs if hasattr(e, "has"))
 
     @property
     def reduced(self) -> Linearization:

@@ -9,16 +9,18 @@ static condensation), and the remaining equations are
 Tᵀ M T ü + Tᵀ C T u̇ + Tᵀ K T u = 0. This is the limit of a vanishing mass:
 the massless direction's own mode has an infinite frequency.
 
-It needs Zᵀ K Z non-singular (a spring must hold each massless direction).
-When nothing holds it — a truly massless coordinate with no stiffness, or a
-coordinate singularity such as the pole of spherical coordinates, where the
+It needs Zᵀ K Z non-singular (a spring must hold each massless direction);
+a truly massless coordinate with no stiffness is refused. So is a coordinate
+singularity such as the pole of polar or spherical coordinates, where the
 mass matrix is singular only at that configuration and the direction moves
-nothing at all — the analysis refuses with the reason.
+nothing at all, even when a spring holds that coordinate (a torsion spring on
+the polar angle at r = 0): the coordinates lose a direction of the motion there.
 """
 
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import sympy as sp
@@ -71,10 +73,34 @@ def _generic_point(forms: StaticForms, point: dict) -> dict:
     return {q: point.get(q, 0) + sp.Rational(3, 10) + sp.Rational(1, 7) * i for i, q in enumerate(forms.q)}
 
 
+def _moves_nothing(
+    geometry: Callable[[], tuple] | None, forms: StaticForms, point: dict, direction: sp.Matrix, values: dict
+) -> bool:
+    """Whether ``direction`` (in every coordinate) moves no point and stretches no spring to first order."""
+    import numpy as np
+
+    exprs = geometry() if geometry is not None else ()
+    if not exprs:
+        return False
+    J = sp.Matrix(list(exprs)).jacobian(list(forms.q)).xreplace(point)
+    rates = _numbers(J * direction, values)
+    scale = max(1.0, float(np.max(np.abs(_numbers(J, values)), initial=0.0)))
+    return bool(np.all(np.isfinite(rates))) and float(np.max(np.abs(rates), initial=0.0)) <= 1e-9 * scale
+
+
 def condense(
-    forms: StaticForms, point: dict, lin: Linearization, values: dict, source: Source | None, deadline: Deadline
+    forms: StaticForms,
+    point: dict,
+    lin: Linearization,
+    values: dict,
+    source: Source | None,
+    deadline: Deadline,
+    geometry: Callable[[], tuple] | None = None,
 ) -> Condensation | None:
-    """Condense the directions without inertia out of ``lin`` (None when M is not singular)."""
+    """Condense the directions without inertia out of ``lin`` (None when M is not singular).
+
+    ``geometry()``: the model's point coordinates and spring stretches (static symbols), to tell a
+    massless part (a slider: its direction moves a point) from a coordinate singularity (moves nothing)."""
     import numpy as np
 
     M = lin.mass_matrix
@@ -129,19 +155,27 @@ def condense(
     A = Z.T * K  # Zᵀ K q = 0: the massless directions' equations, static
     ZKZ = _numbers(A * Z, values)
     held = ZKZ.size and abs(np.linalg.det(ZKZ)) > 1e-10 * max(1.0, float(np.max(np.abs(ZKZ)))) ** nullity
-    if not held:
-        if everywhere:
-            raise VibcalcError(
-                f"no inertia and no stiffness along {moving}: nothing fixes that motion",
-                hint="give the coordinate a mass, or a spring that holds it (a massless coordinate "
-                "is condensed out only when a spring acts on it)",
-                source=source,
-            )
+    full = Z if lin.tangent_basis is None else lin.tangent_basis * Z
+    if not everywhere and (not held or _moves_nothing(geometry, forms, point, full, values)):
+        # inertia at every nearby configuration, and here the direction moves no point at all: not a massless
+        # part (a slider, whose direction moves its point) but a direction the coordinates stop describing
+        # (the pole of polar or spherical coordinates). A spring on that coordinate (a torsion spring on the
+        # polar angle at r = 0) does not make condensation right: the linear equations lose a direction of
+        # the motion, whatever holds the coordinate.
         raise VibcalcError(
-            f"the mass matrix is singular only at this configuration, along {moving}, and nothing "
-            "holds that direction: a coordinate singularity (like the pole of spherical coordinates), "
+            f"the mass matrix is singular only at this configuration, along {moving}"
+            + ("" if held else ", and nothing holds that direction")
+            + ": a coordinate singularity (like the pole of polar or spherical coordinates), "
             "where the coordinates do not describe the motion",
             hint="use coordinates that are regular at this configuration (e.g. Cartesian ones near the pole)",
+            source=source,
+        )
+    if not held:
+        raise VibcalcError(
+            f"no inertia and no stiffness along {moving}: nothing fixes that motion"
+            + ("" if everywhere else " (the mass matrix is singular only at this configuration)"),
+            hint="give the coordinate a mass, or a spring that holds it (a massless coordinate "
+            "is condensed out only when a spring acts on it)",
             source=source,
         )
 
