@@ -2,11 +2,14 @@
 
     uv run python bench/compare_answers.py --save /tmp/before    # on the old code
     uv run python bench/compare_answers.py --against /tmp/before # on the new code: exit 1 on any difference
+    uv run python bench/compare_answers.py --command derive --save /tmp/derive-before   # the equations of motion
+
 
 Frequencies (ω, and the damping ratio and growth rate where given) must agree to 1e-10 relative, the
 closed forms, the equilibria's expressions, the stability and the matrices' expressions exactly. Each
 problem runs in its own `vibcalc freq --json` process; a file whose run fails is compared by its exit
-code and first line of stderr.
+code and first line of stderr. With ``--command derive`` the equations of motion are compared: the same
+text, or else (reported as "rewritten") equal as expressions, which this script checks with sympy.
 """
 
 from __future__ import annotations
@@ -21,10 +24,10 @@ ROOT = Path(__file__).resolve().parent.parent
 RELATIVE = 1e-10
 
 
-def answers(path: Path) -> dict:
+def answers(path: Path, command: str = "freq") -> dict:
     """The run's answer for one problem file, as comparable JSON."""
     done = subprocess.run(
-        [sys.executable, "-m", "vibcalc", "freq", "--json", str(path)], capture_output=True, text=True, cwd=ROOT
+        [sys.executable, "-m", "vibcalc", command, "--json", str(path)], capture_output=True, text=True, cwd=ROOT
     )
     if done.returncode != 0:
         first = done.stderr.strip().splitlines()[:1]
@@ -46,6 +49,8 @@ def compare(before: dict, after: dict) -> list[str]:
     if before["exit"] != 0:
         return []
     old, new = before["json"], after["json"]
+    if old.get("command") == "derive":
+        return compare_equations(old["equations"], new["equations"])
     problems = []
     if len(old["modes"]) != len(new["modes"]):
         return [f"{len(old['modes'])} modes -> {len(new['modes'])}"]
@@ -68,11 +73,31 @@ def compare(before: dict, after: dict) -> list[str]:
     return problems
 
 
+def compare_equations(old: list[dict], new: list[dict]) -> list[str]:
+    """Equations of motion: the same text, or equal as expressions (then one line saying "rewritten")."""
+    if len(old) != len(new):
+        return [f"{len(old)} equations -> {len(new)}"]
+    problems = []
+    for i, (a, b) in enumerate(zip(old, new)):
+        if a["expr"] == b["expr"]:
+            continue
+        import sympy as sp  # only here: the bench's own JSON, never a problem file's text
+
+        first, second = (sp.sympify(e["expr"]) for e in (a, b))
+        difference = (first.lhs - first.rhs) - (second.lhs - second.rhs)
+        if sp.simplify(sp.expand_trig(difference)) == 0:
+            problems.append(f"rewritten equation {i + 1} (equal): {b['expr'][:200]}")
+        else:
+            problems.append(f"equation {i + 1}: {a['expr'][:200]} -> {b['expr'][:200]}")
+    return problems
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     group = parser.add_mutually_exclusive_group(required=True)
     group.add_argument("--save", type=Path, help="write the answers to this folder")
     group.add_argument("--against", type=Path, help="compare with the answers saved in this folder")
+    parser.add_argument("--command", choices=["freq", "derive"], default="freq")
     parser.add_argument("names", nargs="*", help="only these problems (file stems), e.g. pulley")
     options = parser.parse_args()
     files = sorted((ROOT / "problems").glob("*.txt"))
@@ -80,7 +105,7 @@ def main() -> int:
         files = [f for f in files if f.stem in options.names]
     failed = 0
     for path in files:
-        result = answers(path)
+        result = answers(path, options.command)
         if options.save:
             options.save.mkdir(parents=True, exist_ok=True)
             (options.save / f"{path.stem}.json").write_text(json.dumps(result, sort_keys=True), encoding="utf-8")
@@ -91,12 +116,14 @@ def main() -> int:
             print(f"new     {path.name} (no saved answer)")
             continue
         differences = compare(json.loads(saved.read_text(encoding="utf-8")), result)
-        failed += bool(differences)
-        print(f"{'DIFFER' if differences else 'same':<7} {path.name}")
+        rewritten = bool(differences) and all(d.startswith("rewritten") for d in differences)
+        failed += bool(differences) and not rewritten
+        print(f"{'rewrite' if rewritten else 'DIFFER' if differences else 'same':<7} {path.name}")
         for line in differences:
             print(f"          {line}")
     if options.against:
-        print(f"# {len(files) - failed} of {len(files)} problems unchanged (frequencies to {RELATIVE:g} relative)")
+        what = "equations equal" if options.command == "derive" else f"frequencies to {RELATIVE:g} relative"
+        print(f"# {len(files) - failed} of {len(files)} problems unchanged ({what})")
     return 1 if failed else 0
 
 

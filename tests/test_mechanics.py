@@ -197,6 +197,66 @@ def test_two_masses_three_springs_against_lagranges_method():
     same(equations("two-mass-three-springs")[1], _lagranges([a, b], [x1, x2], frame=N))
 
 
+def _equations_of(text: str):
+    from vibcalc.lang.build import load as load_text
+    from vibcalc.mechanics import Mechanics
+
+    return [eq.lhs - eq.rhs for eq in Mechanics(load_text(text)).equations_of_motion]
+
+
+def test_four_link_pendulum_against_lagranges_method():
+    # Lagrange's equations are differentiated in plain symbols and tidied without trigsimp where the
+    # coefficients are already combined: the result must still be LagrangesMethod's
+    m, l, g = P("m", "l", "g")
+    q = me.dynamicsymbols("theta1:5")
+    N, O = _frame()
+    parts, previous = [], O
+    lines = ["coordinates: theta1, theta2, theta3, theta4", "parameters: m, l, g"]
+    for i, qi in enumerate(q, start=1):
+        point = previous.locatenew(f"P{i}", l * sp.sin(qi) * N.x - l * sp.cos(qi) * N.y)
+        parts.append(_particle(f"p{i}", point, m, N, O, g, -N.y))
+        lines += [
+            f"point P{i} = {'O' if i == 1 else f'P{i - 1}'} + (l*sin(theta{i}), -l*cos(theta{i}))",
+            f"mass m at P{i}",
+        ]
+        previous = point
+    lines.append("gravity g")
+    same(_equations_of("\n".join(lines) + "\n"), _lagranges(parts, list(q), frame=N))
+
+
+def test_shaken_pivot_against_lagranges_method():
+    # the time in the position (∂/∂t in d/dt ∂L/∂q̇) and a kinetic term written out
+    m, l, g, a, W, c = P("m", "l", "g", "a", "W", "c")
+    theta = me.dynamicsymbols("theta")
+    t = me.dynamicsymbols._t
+    N, O = _frame()
+    pivot = O.locatenew("S", a * sp.cos(W * t) * N.y)
+    bob = pivot.locatenew("B", l * sp.sin(theta) * N.x - l * sp.cos(theta) * N.y)
+    particle = _particle("b", bob, m, N, O, g, -N.y)
+    ours = _equations_of(
+        "coordinates: theta\nparameters: m, l, g, a, W, c\npoint S = (0, a*cos(W*t))\n"
+        "point P = S + (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
+        "kinetic c*sin(theta)**2*theta'**2/2\n"
+    )
+    L = me.Lagrangian(N, particle) + c * sp.sin(theta) ** 2 * theta.diff(t) ** 2 / 2
+    theirs = list(me.LagrangesMethod(L, [theta], frame=N).form_lagranges_equations())
+    same(ours, theirs)
+
+
+def test_tidy_still_combines_sum_formulas():
+    from vibcalc.mechanics import tidy
+
+    t = sp.Symbol("t")
+    a, b = (sp.Function(n)(t) for n in "ab")
+    v = a.diff(t)
+    # cos(a+b) + cos(a-b) = 2 cos a cos b: terms with one cosine each, that trigsimp still combines
+    out = tidy((sp.cos(a + b) + sp.cos(a - b)) * v)
+    assert sp.simplify(out - (sp.cos(a + b) + sp.cos(a - b)) * v) == 0
+    assert out == 2 * sp.cos(a) * sp.cos(b) * v
+    # sin a sin b + cos a cos b is combined to cos(a - b)
+    assert tidy((sp.sin(a) * sp.sin(b) + sp.cos(a) * sp.cos(b)) * v) == sp.cos(a - b) * v
+
+
 def test_forces_map_through_eliminated_coordinates():
     from vibcalc.mechanics import Mechanics
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 from vibcalc.deadline import TIMED_OUT, DeadlineExpired
 from vibcalc.mechanics.energies import Energies, Mechanics
@@ -62,10 +63,24 @@ def lagranges_equations(mech: Mechanics, energies: Energies) -> LagrangesEquatio
             )
         return fn()  # sympy's own failure: let it show as it did before
 
+    plain = _PlainLagrangian.of(L, mech.q, mech.qd, t)
     for i, (q, qd) in enumerate(zip(mech.q, mech.qd)):
-        dL_dqd = tidy(bounded(lambda qd=qd: L.diff(qd), i), deadline)
-        ddt = tidy(bounded(lambda d=dL_dqd: d.diff(t), i), deadline)
-        dL_dq = tidy(bounded(lambda q=q: L.diff(q), i), deadline)
+        done = None
+        if plain is not None:
+            # d/dt of the tidied ∂L/∂q̇, as before: the same expression the working shows is differentiated
+            try:
+                dL_dqd = tidy(plain.back(bounded(lambda i=i, p=plain: p.by_velocity(i), i)), deadline)
+                rate = bounded(lambda d=dL_dqd, p=plain: p.rate(p.forward(d)), i)
+                by_coordinate = bounded(lambda i=i, p=plain: p.by_coordinate(i), i)
+                done = dL_dqd, tidy(plain.back(rate), deadline), tidy(plain.back(by_coordinate), deadline)
+            except _NotPlain:
+                plain = None
+        if done is not None:
+            dL_dqd, ddt, dL_dq = done
+        else:
+            dL_dqd = tidy(bounded(lambda qd=qd: L.diff(qd), i), deadline)
+            ddt = tidy(bounded(lambda d=dL_dqd: d.diff(t), i), deadline)
+            dL_dq = tidy(bounded(lambda q=q: L.diff(q), i), deadline)
         lhs = ddt - dL_dq
         if D != 0:
             dD = tidy(D.diff(qd), mech.deadline)
@@ -80,3 +95,79 @@ def lagranges_equations(mech: Mechanics, energies: Energies) -> LagrangesEquatio
         equation = sp.Eq(tidy(lhs, mech.deadline), tidy(rhs, mech.deadline))
         per_coordinate.append(LagrangeEquation(q.func.__name__, dL_dqd, ddt, dL_dq, equation))
     return LagrangesEquations(tuple(per_coordinate), tuple(mech.multipliers))
+
+
+class _PlainLagrangian:
+    """L with q(t), q̇(t) written as plain symbols, differentiated term by term.
+
+    sympy differentiates by q̇(t) or q(t) by substituting a dummy, and d/dt builds Derivative
+    objects with assumption queries at every step; in plain symbols the same derivatives cost a
+    fraction (a 10-link pendulum: 15 s of a profile go to Derivative objects), and each term is
+    differentiated only by the coordinates it holds. d/dt f = Σ ∂f/∂q_j q̇_j + ∂f/∂q̇_j q̈_j + ∂f/∂t.
+    """
+
+    def __init__(self, L: sp.Expr, q: list, qd: list, t: sp.Symbol, Q: tuple, U: tuple, A: tuple):
+        self.L, self.t, self.Q, self.U, self.A = L, t, Q, U, A
+        self.coordinate_of = {s: i for i, s in enumerate(Q)}
+        self.velocity_of = {s: i for i, s in enumerate(U)}
+        self.forward_velocity = dict(zip(qd, U))
+        self.forward_position = dict(zip(q, Q))
+        self.back_map = {**dict(zip(Q, q)), **dict(zip(U, qd)), **{a: x.diff(t, 2) for a, x in zip(A, q)}}
+        self.q = set(q)
+
+    @classmethod
+    def of(cls, L: sp.Expr, q: list, qd: list, t: sp.Symbol) -> _PlainLagrangian | None:
+        """The plain form of L, or None when L holds anything else of t than q(t), q̇(t) and t itself
+        (then the derivatives are taken as before)."""
+        if not isinstance(L, sp.Expr):
+            return None
+        Q = tuple(sp.Dummy(f"q{i}") for i in range(len(q)))
+        U = tuple(sp.Dummy(f"u{i}") for i in range(len(q)))
+        A = tuple(sp.Dummy(f"a{i}") for i in range(len(q)))
+        plain = L.xreplace(dict(zip(qd, U))).xreplace(dict(zip(q, Q)))
+        if plain.has(sp.Derivative, sp.Subs) or plain.atoms(AppliedUndef):
+            return None
+        return cls(plain, q, qd, t, Q, U, A)
+
+    def forward(self, expr: sp.Expr) -> sp.Expr:
+        """``expr`` of q(t), q̇(t) in the plain symbols."""
+        out = expr.xreplace(self.forward_velocity).xreplace(self.forward_position)
+        if out.has(sp.Derivative, sp.Subs) or out.atoms(AppliedUndef):
+            raise _NotPlain
+        return out
+
+    def _by(self, expr: sp.Expr, symbol: sp.Symbol) -> sp.Expr:
+        return sp.Add(*[term.diff(symbol) for term in sp.Add.make_args(expr) if term.has(symbol)])
+
+    def by_velocity(self, i: int) -> sp.Expr:
+        """∂L/∂q̇_i in plain symbols."""
+        return self._by(self.L, self.U[i])
+
+    def by_coordinate(self, i: int) -> sp.Expr:
+        """∂L/∂q_i in plain symbols."""
+        return self._by(self.L, self.Q[i])
+
+    def rate(self, expr: sp.Expr) -> sp.Expr:
+        """d/dt of ``expr`` (plain symbols; q̈ as the acceleration symbols)."""
+        parts = []
+        for term in sp.Add.make_args(expr):
+            for symbol in term.free_symbols:
+                if symbol in self.coordinate_of:
+                    parts.append(term.diff(symbol) * self.U[self.coordinate_of[symbol]])
+                elif symbol in self.velocity_of:
+                    parts.append(term.diff(symbol) * self.A[self.velocity_of[symbol]])
+                elif symbol == self.t:
+                    parts.append(term.diff(symbol))
+        return sp.Add(*parts)
+
+    def back(self, expr: sp.Expr) -> sp.Expr:
+        """``expr`` in q(t), q̇(t), q̈(t) again; a derivative sympy could not take in plain symbols
+        (an unevaluated Derivative or Subs of a symbol) is taken again in q(t)."""
+        out = expr.xreplace(self.back_map)
+        if out.has(sp.Subs) or any(d.expr not in self.q for d in out.atoms(sp.Derivative)):
+            raise _NotPlain
+        return out
+
+
+class _NotPlain(Exception):
+    """A derivative in plain symbols left something unevaluated."""

@@ -38,11 +38,60 @@ def tidy(expr: Any, deadline: Deadline | None = None, budget_ops: int = 300) -> 
         coefficient = sp.Add(*groups[monomial])
         left = deadline.remaining() - end
         if left > 0 and coefficient.has(sp.sin, sp.cos) and coefficient.count_ops() <= budget_ops:
-            simplified, ok = deadline.attempt(lambda c=coefficient: sp.expand(sp.trigsimp(c)), share=left)
+            simplified, ok = deadline.attempt(lambda c=coefficient: _simplify_trig(c), share=left)
             if ok and simplified.count_ops() <= coefficient.count_ops():
                 coefficient = simplified
         pieces.append(coefficient * monomial)
     return sp.Add(*pieces)
+
+
+def _simplify_trig(coefficient: sp.Expr) -> sp.Expr:
+    """``coefficient`` with its trigonometric products combined, expanded.
+
+    ``trigsimp`` is what costs the time of a large derivation (a 10-link pendulum's
+    equations: 550 calls, 85 % of the run), mostly on coefficients it cannot improve.
+    A coefficient whose terms each hold at most one sine or cosine of a different
+    argument is already as a person writes it; sums of products of the kind
+    sin a·sin b + cos a·cos b (what |v|² of a chain of links is made of) are combined by
+    ``fu.TR10i`` alone; only what is left with a product, a power or two terms whose
+    sum formulas meet goes through ``trigsimp``.
+    """
+    if _trig_linear(coefficient):
+        return coefficient
+    from sympy.simplify.fu import TR10i
+
+    combined = sp.expand(TR10i(coefficient))
+    if _trig_linear(combined):
+        return combined
+    return sp.expand(sp.trigsimp(coefficient))
+
+
+def _trig_linear(expr: sp.Expr) -> bool:
+    """Each term holds at most one sin/cos (to the first power), and no two of them could be
+    combined by a sum formula (cos(a+b) + cos(a−b) = 2 cos a cos b: arguments that differ
+    by the sign of one part)."""
+    arguments = []
+    for term in sp.Add.make_args(expr):
+        trig = [f for f in sp.Mul.make_args(term) if f.has(sp.sin, sp.cos)]
+        if not trig:
+            continue
+        if len(trig) > 1 or not isinstance(trig[0], (sp.sin, sp.cos)) or trig[0].args[0].has(sp.sin, sp.cos):
+            return False
+        arguments.append(trig[0].args[0])
+    for i, first in enumerate(arguments):
+        parts = set(sp.Add.make_args(first))
+        for second in arguments[i + 1 :]:
+            others = set(sp.Add.make_args(second))
+            if first != second and parts - others and len(parts ^ others) <= 4 and _signed_alike(parts, others):
+                return False
+    return True
+
+
+def _signed_alike(parts: set, others: set) -> bool:
+    """Whether two sums' parts are the same up to the sign of some of them (a + b and a − b)."""
+    return {sp.Abs(p) if p.is_number else p.as_coeff_Mul()[1] for p in parts} == {
+        sp.Abs(p) if p.is_number else p.as_coeff_Mul()[1] for p in others
+    }
 
 
 def _motion_order(monomial: sp.Expr) -> tuple:
