@@ -7,6 +7,7 @@ imports run, so the handler is installed here before anything else is imported.
 import os
 import signal
 import sys
+import types
 
 
 def _interrupted(signum, frame):  # pragma: no cover - exercised through a real process
@@ -29,9 +30,62 @@ def _one_blas_thread() -> None:
         os.environ.setdefault(name, "1")
 
 
+class _UnitsNotLoaded(types.ModuleType):
+    """Stands in for ``sympy.physics.units`` in the console script's process.
+
+    ``sympy.simplify`` (and ``solve``) import ``Quantity``/``Unit`` from it on every call, only to ask
+    whether the expression holds one; importing it loads every unit system (≈ 0.1 s of CPU, a sixth
+    of a 1-DOF run). vibcalc makes no quantities, so until something asks for anything else the
+    answer is a class nothing is an instance of; any other name loads the real module, which then
+    takes this one's place.
+    """
+
+    def __getattr__(self, name: str):
+        real = sys.modules.get(self.__name__)
+        if real is not None and real is not self:  # loaded since: this name stands for the real one
+            return getattr(real, name)
+        if name in ("Quantity", "Unit") and sys._getframe(1).f_globals.get("__name__") in _ONLY_ASKING:
+            if name not in _STAND_INS:
+                from sympy import Basic
+
+                _STAND_INS[name] = type(f"_No{name}", (Basic,), {"__doc__": "Nothing is one: no units loaded."})
+            return _STAND_INS[name]
+        if name.startswith("__"):
+            raise AttributeError(name)
+        import importlib
+
+        sys.meta_path[:] = [f for f in sys.meta_path if not isinstance(f, _UnitsFinder)]
+        del sys.modules[self.__name__]
+        return getattr(importlib.import_module(self.__name__), name)
+
+
+_STAND_INS: dict[str, type] = {}
+_ONLY_ASKING = ("sympy.simplify.simplify", "sympy.solvers.solvers")  # `expr.has(Quantity)`, nothing more
+
+
+class _UnitsFinder:
+    """Gives ``sympy.physics.units`` as :class:`_UnitsNotLoaded` (through the import system, so that
+    ``sympy.physics`` itself is imported as usual)."""
+
+    def find_spec(self, name: str, path=None, target=None):
+        if name != "sympy.physics.units":
+            return None
+        import importlib.machinery
+
+        return importlib.machinery.ModuleSpec(name, self)
+
+    def create_module(self, spec) -> types.ModuleType:
+        return _UnitsNotLoaded(spec.name)
+
+    def exec_module(self, module: types.ModuleType) -> None:
+        pass
+
+
 def main() -> None:
     signal.signal(signal.SIGINT, _interrupted)
     _one_blas_thread()
+    if "sympy.physics.units" not in sys.modules:
+        sys.meta_path.insert(0, _UnitsFinder())
     from vibcalc.cli import main as run
 
     sys.exit(run())

@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 import re
 import unicodedata
+from pathlib import Path
+from typing import Any
 
 import sympy as sp
 
@@ -62,6 +64,34 @@ def number(value: float | None, digits: int = 6) -> str:
     return f"{value:.{digits}g}"
 
 
+def _vector_printing() -> Any:
+    """sympy's printers with x' and dots for time derivatives (``sympy.physics.vector.printing``),
+    without importing ``sympy.physics``: that package's ``__init__`` loads ``sympy.physics.units``,
+    whose unit systems cost as much start-up time as sympy itself (0.3–0.5 s) and are never used.
+    The module imports only from sympy's core and printing, so its file is loaded on its own."""
+    import sys
+
+    name = "sympy.physics.vector.printing"
+    if name in sys.modules:
+        return sys.modules[name]
+    own = "vibcalc.render._vector_printing"
+    if own not in sys.modules:
+        import importlib.util
+
+        import sympy
+
+        path = Path(sympy.__file__).parent / "physics" / "vector" / "printing.py"
+        spec = importlib.util.spec_from_file_location(own, path)
+        if spec is None or spec.loader is None:  # an unusual install: import it the ordinary way
+            import sympy.physics.vector.printing as module
+
+            return module
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        sys.modules[own] = module
+    return sys.modules[own]
+
+
 def plain(expr) -> str:
     """One-line form with x' for time derivatives: ``T = m*x'**2/2``."""
     if isinstance(expr, sp.Equality):
@@ -69,9 +99,7 @@ def plain(expr) -> str:
     if isinstance(expr, sp.MatrixBase):
         rows = [", ".join(plain(expr[i, j]) for j in range(expr.shape[1])) for i in range(expr.shape[0])]
         return "[" + ", ".join(f"[{row}]" for row in rows) + "]"
-    from sympy.physics.vector.printing import VectorStrPrinter
-
-    return VectorStrPrinter().doprint(expr)
+    return _vector_printing().VectorStrPrinter().doprint(expr)
 
 
 def sympy_string(expr) -> str:
@@ -120,9 +148,7 @@ def _underscored(expr):
 def latex(expr) -> str:
     """LaTeX with dots for time derivatives; a name with ``__`` is written as it is
     (sympy would make ``k__2`` a superscript: k²)."""
-    from sympy.physics.vector.printing import VectorLatexPrinter
-
-    text = VectorLatexPrinter({"mul_symbol": None}).doprint(_underscored(expr))
+    text = _vector_printing().VectorLatexPrinter({"mul_symbol": None}).doprint(_underscored(expr))
     for stand_in, literal in _LITERALS.items():
         text = text.replace(stand_in, literal)
     return text.replace(_MARK, r"\_")
@@ -130,8 +156,9 @@ def latex(expr) -> str:
 
 def pretty(expr) -> str:
     """sympy's 2-D Unicode form, with dots for time derivatives."""
-    from sympy.physics.vector.printing import VectorPrettyPrinter
     from sympy.printing.pretty.pretty_symbology import pretty_use_unicode
+
+    VectorPrettyPrinter = _vector_printing().VectorPrettyPrinter
 
     # the symbol names (θ, ω₁) follow sympy's global flag, which sympy set from
     # sys.stdout at import time; say Unicode explicitly, whatever stdout was then

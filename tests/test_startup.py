@@ -1,0 +1,57 @@
+"""Start-up: what the console script's process imports, and that its shortcuts change no answer."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+from conftest import PROBLEMS_DIR
+
+PULLEY = str(PROBLEMS_DIR / "pulley.txt")
+
+RUN_AND_LIST = (
+    "import sys\n"
+    "sys.argv = ['vibcalc', 'freq', {path!r}, '-q']\n"
+    "from vibcalc.__main__ import main\n"
+    "try:\n    main()\nexcept SystemExit as done:\n    code = done.code\n"
+    "units = sys.modules.get('sympy.physics.units')\n"
+    "loaded = [m for m in ('scipy', 'rich', 'sympy.physics.vector', 'sympy.physics.mechanics') if m in sys.modules]\n"
+    "sys.stderr.write(repr((int(code), type(units).__name__, loaded)))\n"
+)
+
+
+def test_a_plain_run_loads_no_units_scipy_rich_or_vector_package():
+    done = subprocess.run(
+        [sys.executable, "-c", RUN_AND_LIST.format(path=PULLEY)], capture_output=True, text=True, timeout=300
+    )
+    assert done.stderr.strip().endswith("(0, '_UnitsNotLoaded', [])"), done.stderr
+
+
+def test_the_units_stand_in_answers_as_sympy_does():
+    code = (
+        "import sys\n"
+        "from vibcalc.__main__ import _UnitsFinder\n"
+        "sys.meta_path.insert(0, _UnitsFinder())\n"
+        "import sympy as sp\n"
+        "x = sp.Symbol('x')\n"
+        "print(sp.simplify(sp.sin(x)**2 + sp.cos(x)**2), sp.solve(x**2 - 4, x))\n"
+        "import sympy.physics.units as u\n"  # asked for anything else: the real module, from then on
+        "from sympy.physics.units import Quantity\n"
+        "print(sp.simplify(3*u.meter + 2*u.meter), u.Quantity is Quantity, isinstance(u.meter, Quantity))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.stdout.split("\n")[:2] == ["1 [-2, 2]", "5*meter True True"], done.stderr
+
+
+def test_the_console_script_gives_the_same_json_as_a_plain_import(runner):
+    from vibcalc.cli import app
+
+    for name in ("pulley", "double-pendulum", "rotating-hoop"):
+        path = str(PROBLEMS_DIR / f"{name}.txt")
+        ours = subprocess.run(
+            [sys.executable, "-m", "vibcalc", "freq", "--json", path], capture_output=True, text=True, timeout=300
+        )
+        plain = runner.invoke(app, ["freq", "--json", path])
+        assert ours.returncode == 0 and plain.exit_code == 0
+        assert json.loads(ours.stdout) == json.loads(plain.stdout)
