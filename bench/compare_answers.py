@@ -52,16 +52,17 @@ def compare(before: dict, after: dict) -> list[str]:
     if old.get("command") == "derive":
         return compare_equations(old["equations"], new["equations"])
     problems = []
-    if len(old["modes"]) != len(new["modes"]):
-        return [f"{len(old['modes'])} modes -> {len(new['modes'])}"]
-    for m_old, m_new in zip(old["modes"], new["modes"]):
+    old_modes, new_modes = old.get("modes") or [], new.get("modes") or []
+    if len(old_modes) != len(new_modes):
+        return [f"{len(old_modes)} modes -> {len(new_modes)}"]
+    for m_old, m_new in zip(old_modes, new_modes):
         for key in ("omega_rad_s", "zeta", "growth_rate_per_s", "omega_d_rad_s"):
             if numbers_differ(m_old.get(key), m_new.get(key)):
                 problems.append(f"mode {m_old['index']} {key}: {m_old.get(key)!r} -> {m_new.get(key)!r}")
         for key in ("kind", "closed_form", "omega_squared", "zeta_closed_form"):
             if m_old.get(key) != m_new.get(key):
                 problems.append(f"mode {m_old['index']} {key}: {m_old.get(key)} -> {m_new.get(key)}")
-    for key in ("equilibrium", "equilibria", "dof", "generalized_coordinates", "static_deflections"):
+    for key in ("equilibrium", "equilibria", "dof", "generalized_coordinates", "static_deflections", "floquet"):
         if json.dumps(old.get(key), sort_keys=True) != json.dumps(new.get(key), sort_keys=True):
             problems.append(f"{key} differs")
     for name, matrix in (old.get("matrices") or {}).items():
