@@ -72,7 +72,7 @@ class _UnitsFinder:
             return None
         import importlib.machinery
 
-        return importlib.machinery.ModuleSpec(name, self)
+        return importlib.machinery.ModuleSpec(name, self)  # type: ignore[arg-type]  # a Loader by its methods
 
     def create_module(self, spec) -> types.ModuleType:
         return _UnitsNotLoaded(spec.name)
