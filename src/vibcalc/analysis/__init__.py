@@ -161,7 +161,17 @@ class Analysis:
         return self._once("search", self._search)
 
     def _search(self) -> EquilibriumSearch:
-        found = find_equilibria(self.forms, self.mech, self.about_override, self.deadline)
+        try:
+            found = find_equilibria(self.forms, self.mech, self.about_override, self.deadline)
+        except VibcalcError as refusal:  # a support moving harmonically: vibrate about its mean position
+            from vibcalc.analysis.response import mean_forms
+
+            mean = mean_forms(self.forms, self.problem) if "depend on time" in refusal.message else None
+            if mean is None:
+                raise
+            found = find_equilibria(mean, self.mech, self.about_override, self.deadline)
+            if time_variation(self.forms, found, self.problem).kind != "forced":
+                raise refusal from None  # the coefficients vary too: no fixed equilibrium to vibrate about
         variation = time_variation(self.forms, found, self.problem)
         self._results["time_variation"] = variation
         return with_floquet_stability(found, variation)
