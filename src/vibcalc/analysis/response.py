@@ -350,8 +350,8 @@ def mean_forms(forms: StaticForms, problem: Any) -> StaticForms | None:
             return {k: still(v) for k, v in value.items()}
         return value.xreplace(mapping) if hasattr(value, "xreplace") else value
 
-    changed = ("inertial", "kinetic_user", "T0", "linear_b", "potential", "dissipation", "static_loads", "forces")
-    changed += ("gradient", "hessian", "jacobians")
+    changed: tuple[str, ...] = ("inertial", "kinetic_user", "T0", "linear_b", "potential", "dissipation")
+    changed += ("static_loads", "forces", "gradient", "hessian", "jacobians")
     for name in changed:
         collect(getattr(forms, name))
     if not mapping:
