@@ -196,3 +196,49 @@ def test_latex_of_every_problem_compiles(name, command, tmp_path):
     if report is None:
         pytest.skip(f"{name}: {command} refuses")
     _compile(render(report, "latex", RenderOptions()), tmp_path, f"{name}-{command}")
+
+
+# ---- vibcalc response: every number of the JSON's response in every format ------------------------
+
+RESPONSE = ("forced-oscillator", "vibration-absorber", "base-excited-oscillator")
+
+
+@functools.cache
+def _response(name: str):
+    problem = load(next(p for p in PROBLEMS if p.stem == name))
+    return rp.forced_response(problem, points=40)
+
+
+def response_expected(data: dict) -> tuple[list[float], list[str]]:
+    """The response's numbers and words a reader must find in every format."""
+    numbers, words = expected(data, tables_only=True)
+    r = data["response"]
+    numbers += r["omega_rad_s"] + r["f_hz"]
+    for curve in r["curves"].values():
+        numbers += [x for x in curve["amplitude"] + curve["phase_deg"] + (curve["transmissibility"] or []) if x is not None]
+    for peak in r["peaks"]:
+        numbers += [x for x in (peak["omega_rad_s"], peak["f_hz"], peak["amplitude"], peak["phase_deg"]) if x is not None]
+        words.append(peak["kind"])
+        if peak["unbounded"]:
+            words.append("unbounded")
+    at = r["at_forcing"]
+    if at is not None:
+        numbers.append(at["omega_rad_s"])
+        for part in ("amplitude", "phase_deg", "transmissibility"):
+            numbers += [x for x in (at[part] or {}).values() if x is not None]
+    return numbers, words
+
+
+@pytest.mark.parametrize("name", RESPONSE)
+def test_response_shows_every_result_in_every_format(name):
+    report = _response(name)
+    data = report_dict(report, RenderOptions())
+    assert data["command"] == "response" and data["response"]["peaks"]
+    numbers, words = response_expected(data)
+    for fmt in FORMATS:
+        text = render(report, fmt, RenderOptions(width=400))
+        found = _numbers(text)
+        missing = [x for x in numbers if not _appears(x, found)]
+        assert not missing, f"{name} response -f {fmt}: missing {missing[:5]}"
+        absent = [w for w in words if w not in text and w.replace(" ", "_") not in text]
+        assert not absent, f"{name} response -f {fmt}: missing {absent}"

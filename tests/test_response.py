@@ -273,3 +273,25 @@ def test_bode_figure_holds_the_printed_numbers():
     assert phase["series"][0]["y"] == list(r.phase[0])
     assert transmissibility["series"][0]["y"] == list(r.transmissibility[0])
     assert [m["x"] for m in magnitude["markers"]] == [p.omega for p in r.peaks if p.kind == "resonance"]
+
+
+@pytest.mark.parametrize("name", ["forced-oscillator.txt", "vibration-absorber.txt", "base-excited-oscillator.txt"])
+def test_response_json_follows_the_schema_and_holds_the_results(name):
+    import json
+    from importlib import resources
+
+    import jsonschema
+
+    from vibcalc import report as rp
+    from vibcalc.render import RenderOptions
+    from vibcalc.render.json import render_json
+
+    path = PROBLEMS / name
+    report = rp.forced_response(load(path.read_text(encoding="utf-8"), str(path)), points=50)
+    data = json.loads(render_json(report, RenderOptions()))
+    schema = json.loads(resources.files("vibcalc").joinpath("schema.json").read_text(encoding="utf-8"))
+    jsonschema.Draft202012Validator(schema).validate(data)
+    r = report.response
+    assert data["response"]["omega_rad_s"] == list(r.omega)
+    for j, coordinate in enumerate(r.coordinates):
+        assert data["response"]["curves"][coordinate]["amplitude"] == list(r.amplitude[j])

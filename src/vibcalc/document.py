@@ -9,6 +9,7 @@ one block (or one column) here.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -373,6 +374,95 @@ def _deflections(report) -> list[Statement]:
     ]
 
 
+def _finite(x: float | None) -> float | None:
+    return x if x is not None and math.isfinite(x) else None
+
+
+def _unbounded(amplitude: float) -> str | None:
+    return "unbounded (undamped)" if amplitude == math.inf else None
+
+
+def _response_blocks(result) -> list:
+    """The forced response: the excitation, closed form, peaks, the steady state at the file's
+    frequency, and the response over the range, one row a frequency."""
+    names = result.coordinates
+    two_pi = 2 * math.pi
+    blocks: list = [
+        Note(
+            f"excitation ({result.kind}, {result.frequency} swept): " + "; ".join(result.lines)
+            if result.lines
+            else f"excitation ({result.kind}, {result.frequency} swept)"
+        ),
+        Note(
+            "steady state q_i(t) = X_i cos(Ωt − φ_i): X_i the amplitude, φ_i the phase lag behind cos(Ωt) "
+            "of the excitation; X solves (K − Ω²M + iΩ(C + G)) X = F"
+        ),
+    ]
+    if result.closed_form is not None:
+        magnitude, phase = result.closed_form
+        formulas = [Labelled(f"amplitude |{names[0]}|", magnitude)]
+        if phase is not None:
+            formulas.append(Labelled("φ", phase, r"\varphi"))
+        blocks.append(Equations(f"Closed form (ω = {result.frequency})", tuple(formulas), numbered=False))
+    peak_rows = tuple(
+        (p.coordinate, p.kind, p.omega, p.omega / two_pi, _finite(p.amplitude), p.phase, _unbounded(p.amplitude))
+        for p in result.peaks
+    )
+    blocks.append(
+        Table(
+            "peaks",
+            "resonances and anti-resonances (refined)",
+            (
+                Column("coordinate", "coordinate"),
+                Column("kind", "kind"),
+                Column("omega_rad_s", "ω", "rad/s", kind="number", digits=9),
+                Column("f_hz", "f", "Hz", kind="number", digits=9),
+                Column("amplitude", "amplitude", kind="number"),
+                Column("phase_deg", "phase lag", "deg", kind="number"),
+                Column("note", "note", sparse=True),
+            ),
+            peak_rows,
+        )
+    )
+    if result.forcing is not None:
+        at = result.forcing
+        columns = [
+            Column("coordinate", "coordinate"),
+            Column("omega_rad_s", "ω", "rad/s", kind="number"),
+            Column("amplitude", "amplitude", kind="number"),
+            Column("phase_deg", "phase lag", "deg", kind="number"),
+        ]
+        steady: list[list] = [
+            [name, at.omega, _finite(a), ph] for name, a, ph in zip(names, at.amplitude, at.phase)
+        ]
+        if at.transmissibility is not None:
+            columns.append(Column("transmissibility", "transmissibility X/Y", kind="number"))
+            for line, tr in zip(steady, at.transmissibility):
+                line.append(_finite(tr))
+        title = f"steady state at the file's frequency {result.frequency} = {at.omega:g} rad/s"
+        blocks.append(Table("steady_state", title, tuple(columns), tuple(tuple(r) for r in steady)))
+    if result.support_amplitude is not None:
+        blocks.append(Note(f"support amplitude Y = {result.support_amplitude:.6g}; transmissibility = X/Y"))
+    columns = [Column("omega_rad_s", "ω", "rad/s", kind="number"), Column("f_hz", "f", "Hz", kind="number")]
+    for name in names:
+        columns += [
+            Column(f"amplitude_{name}", f"|{name}|", kind="number"),
+            Column(f"phase_{name}_deg", f"φ {name}", "deg", kind="number"),
+        ]
+        if result.transmissibility is not None:
+            columns.append(Column(f"transmissibility_{name}", f"T {name}", kind="number"))
+    rows: list[tuple] = []
+    for k, w in enumerate(result.omega):
+        row: list = [w, w / two_pi]
+        for j in range(len(names)):
+            row += [_finite(result.amplitude[j][k]), result.phase[j][k]]
+            if result.transmissibility is not None:
+                row.append(_finite(result.transmissibility[j][k]))
+        rows.append(tuple(row))
+    blocks.append(Table("response", "frequency response", tuple(columns), tuple(rows)))
+    return blocks
+
+
 def document(report, unit: str = "rad/s") -> Document:
     """The blocks of a report, in reading order, for the chosen frequency unit."""
     doc = Document(report.command, report.title, report.file, [_summary(report)])
@@ -393,6 +483,9 @@ def document(report, unit: str = "rad/s") -> Document:
             add([_verify_table(report)])
             text = "all modes agree with the simulation" if report.passed else "some modes disagree with the simulation"
             add([Verdict(report.passed, text)])
+    elif command == "response":
+        add([modes_table(report, unit)])
+        add(_response_blocks(report.response))
     elif command == "derive":
         if report.show_steps:
             add(_step_blocks(report.steps))

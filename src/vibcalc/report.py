@@ -80,6 +80,7 @@ class Report:
     time_variation: str = "none"  # none, steady, forced, periodic
     condensation: Any = None  # analysis.Condensation: coordinates without inertia, condensed statically
     steady: Any = None  # analysis.SteadyMotion: a steady motion about a cyclic coordinate (Routh)
+    response: Any = None  # analysis.response.Response: the forced response (vibcalc response)
 
     @property
     def equilibrium(self):
@@ -237,6 +238,35 @@ def mode_shapes(
 ) -> Report:
     """Like :func:`frequencies`; the renderers add the mode shapes."""
     return frequencies(problem, about, command="modes", timeout=timeout, deadline=deadline)
+
+
+@_one_run
+def forced_response(
+    problem: m.Problem,
+    about: dict | None = None,
+    start: float | None = None,
+    stop: float | None = None,
+    points: int | None = None,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> Report:
+    """The frequency response to the file's harmonic excitation (``vibcalc response``).
+
+    >>> from vibcalc.lang.build import load
+    >>> text = "coordinates: x\nparameters: m = 1, k = 4, F0 = 2, w = 1\nmass m at x\nspring k stretch x\n"
+    >>> round(forced_response(load(text + "force F0*cos(w*t) on x")).response.forcing.amplitude[0], 12)
+    0.666666666667
+    """
+    from vibcalc.analysis.response import DEFAULT_POINTS
+    from vibcalc.analysis.response import forced_response as respond
+
+    report = _base(problem, "response")
+    analysis = _analysis(problem, about, _deadline(timeout, deadline))
+    _fill_analysis(report, analysis)
+    report.response = respond(analysis, start, stop, points or DEFAULT_POINTS)
+    # the free-vibration notes say the excitation is left out: here it is the answer
+    report.notes = [note for note in report.notes if "left out of the free-vibration" not in note]
+    return report
 
 
 @_one_run

@@ -57,7 +57,7 @@ class SteadyState:
 
     omega: float  # rad/s
     amplitude: tuple[float, ...]  # |X̂ᵢ| per coordinate
-    phase: tuple[float, ...]  # φᵢ in degrees: qᵢ = |X̂ᵢ| cos(Ωt − φᵢ)
+    phase: tuple[float | None, ...]  # φᵢ in degrees: qᵢ = |X̂ᵢ| cos(Ωt − φᵢ); None for a coordinate at rest
     transmissibility: tuple[float, ...] | None = None  # |X̂ᵢ|/Y under base excitation
 
 
@@ -98,7 +98,9 @@ class ForcedSystem:
 
         X = self.amplitudes([omega])[0]
         amplitude = tuple(float(a) for a in np.abs(X))
-        phase = tuple(_phase(x) for x in X)
+        largest = max(amplitude, default=0.0)
+        # a coordinate standing still (an absorber's main mass) has no phase, only round-off
+        phase = tuple(_phase(x) if abs(x) > 1e-12 * largest else None for x in X)
         trans = tuple(a / support for a in amplitude) if support else None
         return SteadyState(float(omega), amplitude, phase, trans)
 
@@ -207,7 +209,7 @@ def excitation(analysis: Analysis) -> Excitation:
     force = -r
     rates = _rates(force, t, "") if force.has(t) else set()
     moving = _support_points(problem, t)
-    lines = tuple(e.text for e in problem.elements if any(_explicit(v, t) for v in _element_values(e))) + tuple(
+    lines = tuple(e.text for e in problem.elements if any(_timed(v, t) for v in _element_values(e))) + tuple(
         f"point {p.name}" for p, _ in moving
     )
     if not rates:
@@ -358,6 +360,14 @@ def mean_forms(forms: StaticForms, problem: Any) -> StaticForms | None:
         return None
     names = {f.name for f in fields(forms)}
     return replace(forms, **{name: still(getattr(forms, name)) for name in changed if name in names})
+
+
+def _timed(expr: Any, t: sp.Symbol) -> bool:
+    """Whether ``expr`` contains t other than through the coordinates and their rates."""
+    if not hasattr(expr, "has") or not expr.has(t):
+        return False
+    rates = {d: sp.Dummy() for d in expr.atoms(sp.Derivative)}
+    return _explicit(expr.xreplace(rates), t)
 
 
 def _force_types() -> tuple:

@@ -127,6 +127,63 @@ def _floquet(result) -> dict:
     }
 
 
+def _response(result) -> dict:
+    names = result.coordinates
+    two_pi = 2 * math.pi
+
+    def by_name(values):
+        return {name: _float(v) for name, v in zip(names, values)} if values is not None else None
+
+    at = result.forcing
+    closed = None
+    if result.closed_form is not None:
+        magnitude, phase = result.closed_form
+        closed = {"amplitude": expression(magnitude), "phase": expression(phase)}
+    return {
+        "frequency_symbol": result.frequency,
+        "kind": result.kind,
+        "excitation": list(result.lines),
+        "coordinates": list(names),
+        "natural_frequencies_rad_s": list(result.natural),
+        "damped": result.damped,
+        "omega_rad_s": list(result.omega),
+        "f_hz": [w / two_pi for w in result.omega],
+        "curves": {
+            name: {
+                "amplitude": [_float(x) for x in result.amplitude[j]],
+                "phase_deg": [_float(x) for x in result.phase[j]],
+                "transmissibility": [_float(x) for x in result.transmissibility[j]]
+                if result.transmissibility is not None
+                else None,
+            }
+            for j, name in enumerate(names)
+        },
+        "peaks": [
+            {
+                "coordinate": p.coordinate,
+                "kind": p.kind,
+                "omega_rad_s": p.omega,
+                "f_hz": p.omega / two_pi,
+                "amplitude": _float(p.amplitude),
+                "phase_deg": _float(p.phase),
+                "unbounded": p.amplitude == math.inf,
+            }
+            for p in result.peaks
+        ],
+        "at_forcing": {
+            "omega_rad_s": at.omega,
+            "f_hz": at.omega / two_pi,
+            "amplitude": by_name(at.amplitude),
+            "phase_deg": by_name(at.phase),
+            "transmissibility": by_name(at.transmissibility),
+        }
+        if at is not None
+        else None,
+        "support_amplitude": result.support_amplitude,
+        "closed_form": closed,
+    }
+
+
 def report_dict(report, options: RenderOptions) -> dict:
     from vibcalc.render.exact import exact_document
 
@@ -173,6 +230,8 @@ def _report_dict(report, options: RenderOptions) -> dict:
         }
     if report.floquet is not None:
         out["floquet"] = _floquet(report.floquet)
+    if report.response is not None:
+        out["response"] = _response(report.response)
     if report.steady is not None:
         steady = report.steady
         out["steady"] = {
