@@ -215,9 +215,13 @@ def response_expected(data: dict) -> tuple[list[float], list[str]]:
     r = data["response"]
     numbers += r["omega_rad_s"] + r["f_hz"]
     for curve in r["curves"].values():
-        numbers += [x for x in curve["amplitude"] + curve["phase_deg"] + (curve["transmissibility"] or []) if x is not None]
+        numbers += [
+            x for x in curve["amplitude"] + curve["phase_deg"] + (curve["transmissibility"] or []) if x is not None
+        ]
     for peak in r["peaks"]:
-        numbers += [x for x in (peak["omega_rad_s"], peak["f_hz"], peak["amplitude"], peak["phase_deg"]) if x is not None]
+        numbers += [
+            x for x in (peak["omega_rad_s"], peak["f_hz"], peak["amplitude"], peak["phase_deg"]) if x is not None
+        ]
         words.append(peak["kind"])
         if peak["unbounded"]:
             words.append("unbounded")

@@ -432,9 +432,7 @@ def _response_blocks(result) -> list:
             Column("amplitude", "amplitude", kind="number"),
             Column("phase_deg", "phase lag", "deg", kind="number"),
         ]
-        steady: list[list] = [
-            [name, at.omega, _finite(a), ph] for name, a, ph in zip(names, at.amplitude, at.phase)
-        ]
+        steady: list[list] = [[name, at.omega, _finite(a), ph] for name, a, ph in zip(names, at.amplitude, at.phase)]
         if at.transmissibility is not None:
             columns.append(Column("transmissibility", "transmissibility X/Y", kind="number"))
             for line, tr in zip(steady, at.transmissibility):
