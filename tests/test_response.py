@@ -295,3 +295,51 @@ def test_response_json_follows_the_schema_and_holds_the_results(name):
     assert data["response"]["omega_rad_s"] == list(r.omega)
     for j, coordinate in enumerate(r.coordinates):
         assert data["response"]["curves"][coordinate]["amplitude"] == list(r.amplitude[j])
+
+
+def test_force_vector_at_a_point_drives_a_pendulum():
+    text = """
+coordinates: theta
+parameters: m = 1, l = 1, g = 9.81, c = 0.5, F0 = 0.2, w = 2
+point B = (l*sin(theta), -l*cos(theta))
+mass m at B
+gravity g
+damper c rate theta'
+force (F0*cos(w*t), 0) at B
+"""
+    r = forced_response(analysis(text))
+    # m l² θ'' + c θ' + m g l θ = F0 l cos(wt): Q = F·∂B/∂θ at θ = 0
+    w = np.array(r.omega)
+    assert np.allclose(r.amplitude[0], 0.2 / np.sqrt((9.81 - w**2) ** 2 + (0.5 * w) ** 2), rtol=1e-10)
+
+
+def test_implicit_constraint_response_on_its_tangent():
+    text = """
+coordinates: x, y
+parameters: m = 1, R = 1, g = 9.81, c = 0.3, F0 = 0.1, w = 2
+point P = (x, y)
+mass m at P
+gravity g
+constraint x^2 + y^2 = R^2
+damper c rate x'
+force F0*cos(w*t) on x
+"""
+    r = forced_response(analysis(text))
+    # at the bottom the tangent is x: m x'' + c x' + (m g/R) x = F0 cos(wt), y still to first order
+    assert r.forcing.amplitude[0] == pytest.approx(0.1 / math.hypot(9.81 - 4, 0.6), rel=1e-10)
+    assert r.forcing.amplitude[1] == 0.0 and r.forcing.phase[1] is None
+
+
+def test_a_support_that_changes_the_stiffness_is_refused():
+    text = """
+coordinates: x, y
+parameters: m = 1, k = 100, l0 = 1, Y = 0.1, w = 3
+point S = (Y*cos(w*t), 2)
+point P = (x, y)
+mass m at P
+spring k between S and P length l0
+spring k stretch x
+spring k stretch y
+"""
+    with pytest.raises(VibcalcError, match="changes the linearized coefficients"):
+        forced_response(analysis(text))

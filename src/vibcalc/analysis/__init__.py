@@ -164,14 +164,21 @@ class Analysis:
         try:
             found = find_equilibria(self.forms, self.mech, self.about_override, self.deadline)
         except VibcalcError as refusal:  # a support moving harmonically: vibrate about its mean position
-            from vibcalc.analysis.response import mean_forms
+            from vibcalc.analysis.response import mean_forms, support_points
 
             mean = mean_forms(self.forms, self.problem) if "depend on time" in refusal.message else None
             if mean is None:
                 raise
             found = find_equilibria(mean, self.mech, self.about_override, self.deadline)
             if time_variation(self.forms, found, self.problem).kind != "forced":
-                raise refusal from None  # the coefficients vary too: no fixed equilibrium to vibrate about
+                raise VibcalcError(  # the coefficients vary too: the mean position is no equilibrium
+                    "the moving support changes the linearized coefficients and moves the rest position "
+                    "with time: there is no fixed equilibrium to vibrate about",
+                    support_points(self.problem, self.problem.time)[0][0].span,
+                    hint="a support moving harmonically is excitation when M, C and K stay constant "
+                    "(springs and dampers along its motion)",
+                    source=self.problem.source,
+                ) from None
         variation = time_variation(self.forms, found, self.problem)
         self._results["time_variation"] = variation
         return with_floquet_stability(found, variation)

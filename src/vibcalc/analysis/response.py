@@ -182,7 +182,8 @@ def _harmonic(column: sp.Matrix, t: sp.Symbol, W: sp.Symbol, values: dict) -> tu
     return A - sp.I * B, True
 
 
-def _support_points(problem: Any, t: sp.Symbol) -> list:
+def support_points(problem: Any, t: sp.Symbol) -> list:
+    """(point, components) of the points that move with t and hold no coordinate: moving supports."""
     moving = []
     coordinates = {c.symbol for c in problem.coordinates}
     for point in problem.points:
@@ -208,7 +209,7 @@ def excitation(analysis: Analysis) -> Excitation:
     _same_coefficients((M, C, K), mean, t, source)
     force = -r
     rates = _rates(force, t, "") if force.has(t) else set()
-    moving = _support_points(problem, t)
+    moving = support_points(problem, t)
     lines = tuple(e.text for e in problem.elements if any(_timed(v, t) for v in _element_values(e))) + tuple(
         f"point {p.name}" for p, _ in moving
     )
@@ -331,7 +332,7 @@ def mean_forms(forms: StaticForms, problem: Any) -> StaticForms | None:
     from dataclasses import fields, replace
 
     t = forms.t
-    if not _support_points(problem, problem.time):
+    if not support_points(problem, problem.time):
         return None
     q = set(forms.q)
     mapping: dict = {}
