@@ -253,7 +253,7 @@ def forced_response(
     """The frequency response to the file's harmonic excitation (``vibcalc response``).
 
     >>> from vibcalc.lang.build import load
-    >>> text = "coordinates: x\nparameters: m = 1, k = 4, F0 = 2, w = 1\nmass m at x\nspring k stretch x\n"
+    >>> text = "coordinates: x\\nparameters: m = 1, k = 4, F0 = 2, w = 1\\nmass m at x\\nspring k stretch x\\n"
     >>> round(forced_response(load(text + "force F0*cos(w*t) on x")).response.forcing.amplitude[0], 12)
     0.666666666667
     """
