@@ -150,18 +150,22 @@ class Excitation:
     support: sp.Expr | None  # the complex amplitude of the one moving support, when there is one
 
 
-def _rates(expr: sp.Expr, t: sp.Symbol, where: str) -> set:
+def _rates(expr: sp.Expr, t: sp.Symbol) -> set:
+    """The rates Ω of every sin(Ωt + φ) and cos(Ωt + φ) of the forcing (refuses any other t)."""
     rates = set()
     trig = [f for f in expr.atoms(sp.sin, sp.cos) if f.has(t)]
     for f in trig:
         arg = sp.expand(f.args[0])
         rate = arg.diff(t)
         if arg.diff(t, 2) != 0 or rate == 0 or rate.has(t):
-            raise PhysicsError(f"the excitation {where} is not harmonic in t (sin or cos of Ω·t)")
+            raise PhysicsError(
+                "the excitation is not harmonic in t: a sin or cos of something other than Ω·t + φ",
+                hint="a frequency response needs harmonic excitation, like F0*cos(w*t)",
+            )
         rates.add(-rate if rate.could_extract_minus_sign() else rate)
     if expr.xreplace({f: sp.Dummy() for f in trig}).has(t):
         raise PhysicsError(
-            f"the excitation {where} depends on t other than through sin and cos",
+            "the excitation depends on t other than through sin and cos",
             hint="a frequency response needs harmonic excitation, like F0*cos(w*t)",
         )
     return rates
@@ -208,7 +212,7 @@ def excitation(analysis: Analysis) -> Excitation:
     M, C, K, r = linear_time_varying(forms, point)
     _same_coefficients((M, C, K), mean, t, source)
     force = -r
-    rates = _rates(force, t, "") if force.has(t) else set()
+    rates = _rates(force, t) if force.has(t) else set()
     moving = support_points(problem, t)
     lines = tuple(e.text for e in problem.elements if any(_timed(v, t) for v in _element_values(e))) + tuple(
         f"point {p.name}" for p, _ in moving
