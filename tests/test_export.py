@@ -166,3 +166,36 @@ def test_csv_is_one_readable_file(tmp_path):
     text = target.read_text(encoding="utf-8")
     assert text.startswith("# vibcalc export: Two masses (two.txt)")
     assert "[M]\n,x1,x2\nx1," in text and "[A]\n,x1,x2,x1',x2'\n" in text
+
+
+# ---- the command line: vibcalc freq/modes --export -----------------------------------------------
+
+
+@pytest.mark.parametrize("command", ["freq", "modes"])
+@pytest.mark.parametrize("suffix", [".npz", ".mat", ".csv", ".json"])
+def test_cli_export_round_trip_reproduces_the_printed_eigenvalues(runner, tmp_path, command, suffix):
+    from vibcalc.cli import app
+
+    target = tmp_path / f"quarter-car{suffix}"
+    result = runner.invoke(app, [command, str(PROBLEMS / "quarter-car.txt"), "--json", "--export", str(target)])
+    assert result.exit_code == 0, result.stderr
+    assert f"wrote M, C, G, K, A to {target}" in result.stderr
+    printed = printed_eigenvalues(json.loads(result.stdout))
+    _match(np.linalg.eigvals(read(target)["A"]), printed)
+
+
+def test_cli_export_refusals(runner, tmp_path):
+    from vibcalc.cli import app
+
+    symbolic = runner.invoke(app, ["freq", str(PROBLEMS / "spring-pendulum.txt"), "--export", str(tmp_path / "s.npz")])
+    assert symbolic.exit_code == 1 and symbolic.stdout == ""
+    assert "cannot export M: it is symbolic" in symbolic.stderr
+    suffix = runner.invoke(app, ["freq", str(PROBLEMS / "pulley.txt"), "--export", str(tmp_path / "s.xlsx")])
+    assert suffix.exit_code == 2
+    two = runner.invoke(
+        app, ["freq", str(PROBLEMS / "pulley.txt"), str(PROBLEMS / "pulley.txt"), "--export", str(tmp_path / "s.npz")]
+    )
+    assert two.exit_code == 2
+    missing = runner.invoke(app, ["freq", str(PROBLEMS / "pulley.txt"), "--export", str(tmp_path / "no" / "s.npz")])
+    assert missing.exit_code == 1 and missing.stdout == "" and "cannot write" in missing.stderr
+    assert list(tmp_path.iterdir()) == []

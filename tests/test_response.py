@@ -343,3 +343,51 @@ spring k stretch y
 """
     with pytest.raises(VibcalcError, match="changes the linearized coefficients"):
         forced_response(analysis(text))
+
+
+# ---- the command line ----------------------------------------------------------------------------
+
+
+def test_cli_response_json_and_stdin(runner):
+    import json
+
+    from vibcalc.cli import app
+
+    text = (PROBLEMS / "forced-oscillator.txt").read_text(encoding="utf-8")
+    result = runner.invoke(app, ["response", "-", "--json", "--points", "30", "--set", "c=0"], input=text)
+    assert result.exit_code == 2  # c is not a parameter of that file: wrong usage
+    result = runner.invoke(app, ["response", "-", "--json", "--points", "30"], input=text)
+    assert result.exit_code == 0, result.stderr
+    data = json.loads(result.stdout)
+    assert data["command"] == "response" and data["file"] == "<stdin>"
+    # undamped: X = F0/|k − mω²| at the file's w = 15 (m = 0.5, k = 200, F0 = 10)
+    assert data["response"]["at_forcing"]["amplitude"]["x"] == pytest.approx(10 / (200 - 0.5 * 225), rel=1e-12)
+    assert len(data["response"]["omega_rad_s"]) == 30
+
+
+@pytest.mark.parametrize(
+    "arguments",
+    [
+        ["--points", "5"],
+        ["--points", "200000"],
+        ["--from", "0"],
+        ["--from", "-3"],
+        ["--to", "nan"],
+        ["--from", "10", "--to", "1"],
+    ],
+)
+def test_cli_response_bad_options_are_usage_errors(runner, arguments):
+    from vibcalc.cli import app
+
+    result = runner.invoke(app, ["response", str(PROBLEMS / "forced-oscillator.txt"), *arguments])
+    assert result.exit_code == 2
+    assert result.stdout == ""
+
+
+def test_cli_response_refusal_is_an_error_for_people(runner):
+    from vibcalc.cli import app
+
+    result = runner.invoke(app, ["response", str(PROBLEMS / "damped-oscillator.txt")])
+    assert result.exit_code == 1 and result.stdout == ""
+    assert "damped-oscillator.txt" in result.stderr and "nothing forces the system" in result.stderr
+    assert "Traceback" not in result.stderr

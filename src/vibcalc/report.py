@@ -81,6 +81,7 @@ class Report:
     condensation: Any = None  # analysis.Condensation: coordinates without inertia, condensed statically
     steady: Any = None  # analysis.SteadyMotion: a steady motion about a cyclic coordinate (Routh)
     response: Any = None  # analysis.response.Response: the forced response (vibcalc response)
+    linear_system: Any = None  # analysis.response.LinearSystem: the numbers --export writes
 
     @property
     def equilibrium(self):

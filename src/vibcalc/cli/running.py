@@ -7,7 +7,9 @@ warnings, notes and the progress spinner go to stderr.
 from __future__ import annotations
 
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import typer
 
@@ -46,6 +48,9 @@ class Job:
     max_memory: int = DEFAULT_MAX_MEMORY
     ascii: bool = False
     fragment: bool = False
+    # a command of its own module: (problem, timeout) -> Report, so running needs no branch for it
+    compute: Callable[..., Any] | None = None
+    export: str | None = None  # freq/modes --export PATH: the linear system written there
 
 
 def _read(env: Environment, name: str) -> str:
@@ -90,6 +95,14 @@ def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
 
     problem = load(text, name, overrides, about)
     timeout = job.timeout
+    if job.compute is not None:
+        return job.compute(problem, timeout)
+    if job.export is not None and job.command in ("freq", "modes"):
+        from vibcalc.analysis.response import linear_system
+
+        report, analysis = core.analysed(problem, command=job.command, timeout=timeout)
+        report.linear_system = linear_system(analysis)  # numbers or a refusal before anything is written
+        return report
     if job.command == "check":
         return core.check(problem, timeout=timeout)
     if job.command == "freq":
@@ -154,6 +167,10 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
                 warnings.simplefilter("ignore", RuntimeWarning)
                 report = _compute(job, text, shown, overrides, about)
             output = render(report, fmt.value, options)
+            if job.export is not None:  # the file first: a failed export leaves stdout untouched
+                from vibcalc.render.export import write_export
+
+                written = write_export(report.linear_system, job.export, report.title, report.file)
         except VibcalcError as exc:
             if exc.code is None:  # the core's plain errors are physics errors (E3xx) until they say which
                 exc.code = "E300"
@@ -185,6 +202,8 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         if fmt == Format.table and len(files) > 1 and index > 0:
             output = "\n" + output
         env.write(output, json=fmt == Format.json)
+        if job.export is not None:
+            env.say(f"{report.file}: note: wrote {written} to {job.export}")
         for warning in report.warnings:
             env.say(warning.with_source(Source(shown, text)).format())
         if fmt in (Format.table, Format.plain, Format.tsv) or job.quiet:

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Annotated
+
 import typer
 
 from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, MaxMemoryOpt, TimeoutOpt
@@ -21,6 +24,27 @@ from vibcalc.cli.options import (
 )
 from vibcalc.cli.running import Job, _finish
 
+EXPORT_SUFFIXES = (".npz", ".mat", ".csv", ".json")  # render/export.py's (not imported: --help stays light)
+
+
+def _export_path(value: str | None) -> str | None:
+    if value is not None and Path(value).suffix.lower() not in EXPORT_SUFFIXES:
+        raise typer.BadParameter(f"{value!r}: the file must end in " + ", ".join(EXPORT_SUFFIXES))
+    return value
+
+
+ExportOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--export",
+        callback=_export_path,
+        metavar="FILE",
+        help="Also write M, C, G, K, the state matrix A (and B for a harmonic force), the coordinates and the "
+        "equilibrium as numbers to FILE: .npz (numpy), .mat (MATLAB/Octave), .csv or .json. One problem file.",
+        show_default=False,
+    ),
+]
+
 
 def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]) -> None:
     """Register ``freq`` or ``modes``: the same options, different reports."""
@@ -39,7 +63,10 @@ def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]
         debug: DebugOpt = False,
         ascii: AsciiOpt = False,
         fragment: FragmentOpt = False,
+        export: ExportOpt = None,
     ) -> None:
+        if export is not None and len(files or []) > 1:
+            raise typer.BadParameter("--export writes one problem's matrices: give one file", param_hint="--export")
         job = Job(
             name,
             files or [],
@@ -55,6 +82,7 @@ def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]
             max_memory=max_memory,
         )
         job.ascii, job.fragment = ascii, fragment
+        job.export = export
         _finish(job)
 
     command.__doc__ = summary
@@ -71,6 +99,7 @@ def register(app: typer.Typer) -> None:
             "vibcalc freq problems/pulley.txt",
             "vibcalc freq problems/pulley.txt --set k=1200 -q",
             "vibcalc freq problems/*.txt --json | jq .modes[0].omega_rad_s",
+            "vibcalc freq problems/quarter-car.txt --export quarter-car.npz",
         ],
     )
     modal_command(

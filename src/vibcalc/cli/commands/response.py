@@ -1,0 +1,117 @@
+"""``vibcalc response``: the steady-state response to the file's harmonic excitation, swept over its frequency."""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated
+
+import typer
+
+from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, MaxMemoryOpt, TimeoutOpt
+from vibcalc.cli.options import (
+    AboutOpt,
+    AsciiOpt,
+    DebugOpt,
+    FilesArg,
+    FormatOpt,
+    FragmentOpt,
+    JsonOpt,
+    NoColorOpt,
+    SetOpt,
+    Unit,
+)
+from vibcalc.cli.running import Job, _finish
+
+# the same bounds as analysis.response (not imported: it would import sympy for --help)
+MIN_POINTS, MAX_POINTS = 10, 100_000
+
+
+def _frequency(value: float | None) -> float | None:
+    if value is not None and not (math.isfinite(value) and value > 0):
+        raise typer.BadParameter(f"must be a finite frequency above 0 rad/s, got {value:g}")
+    return value
+
+
+EPILOG = (
+    "\b\nExamples:\n  vibcalc response problems/vibration-absorber.txt\n"
+    "  vibcalc response problems/base-excited-oscillator.txt --from 1 --to 100 --points 200 --format tsv\n"
+    "  vibcalc response problems/forced-oscillator.txt --json | jq .response.at_forcing"
+)
+
+
+def response(
+    files: FilesArg = None,
+    start: Annotated[
+        float | None,
+        typer.Option(
+            "--from",
+            callback=_frequency,
+            help="Lowest frequency [rad/s] (default: a tenth of the lowest natural frequency).",
+            show_default=False,
+        ),
+    ] = None,
+    stop: Annotated[
+        float | None,
+        typer.Option(
+            "--to",
+            callback=_frequency,
+            help="Highest frequency [rad/s] (default: ten times the highest natural frequency).",
+            show_default=False,
+        ),
+    ] = None,
+    points: Annotated[
+        int,
+        typer.Option(
+            "--points",
+            min=MIN_POINTS,
+            max=MAX_POINTS,
+            help=f"Log-spaced frequencies, {MIN_POINTS} to {MAX_POINTS}.",
+        ),
+    ] = 400,
+    sets: SetOpt = None,
+    about: AboutOpt = None,
+    fmt: FormatOpt = None,
+    as_json: JsonOpt = False,
+    timeout: TimeoutOpt = 60.0,
+    max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
+    no_color: NoColorOpt = False,
+    debug: DebugOpt = False,
+    ascii: AsciiOpt = False,
+    fragment: FragmentOpt = False,
+) -> None:
+    """Forced response: amplitude and phase of every coordinate against the excitation frequency.
+
+    The excitation is the file's: 'force F0*cos(w*t) on x', 'force (F0*cos(w*t), 0) at P', or a support
+    moving as 'point S = (Y*cos(w*t), 0)' (base excitation, with the transmissibility). w, the parameter
+    multiplying t, is swept; resonances are refined between the frequencies, and the steady state at the
+    file's own w is given when w has a value.
+    """
+    if start is not None and stop is not None and start >= stop:
+        raise typer.BadParameter(f"--from {start:g} must be below --to {stop:g}", param_hint="--from/--to")
+    job = Job(
+        "response",
+        files or [],
+        fmt,
+        as_json,
+        sets,
+        about,
+        Unit.rad_s,
+        False,
+        no_color,
+        debug,
+        timeout=timeout,
+        max_memory=max_memory,
+    )
+    job.ascii, job.fragment = ascii, fragment
+
+    def compute(problem, timeout: float):
+        from vibcalc import report
+
+        return report.forced_response(problem, start=start, stop=stop, points=points, timeout=timeout)
+
+    job.compute = compute
+    _finish(job)
+
+
+def register(app: typer.Typer) -> None:
+    app.command(epilog=EPILOG)(response)
