@@ -65,6 +65,7 @@ class Panel:
     equal_aspect: bool = False  # mechanism drawings: metres are metres both ways
     bands: tuple[Band, ...] = ()
     markers: tuple[Marker, ...] = ()
+    xticks: tuple[tuple[float, str], ...] = ()  # named positions on x (a bar per coordinate); empty: numbers
 
 
 @dataclass(frozen=True)
@@ -89,6 +90,7 @@ class Figure:
                     "series": [{"label": s.label, "style": s.style, "x": list(s.x), "y": list(s.y)} for s in p.series],
                     "bands": [{"start": b.start, "stop": b.stop, "label": b.label} for b in p.bands],
                     "markers": [{"x": m.x, "y": m.y, "label": m.label} for m in p.markers],
+                    "xticks": [{"x": x, "label": name} for x, name in p.xticks],
                 }
                 for p in self.panels
             ],

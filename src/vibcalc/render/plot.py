@@ -1,0 +1,330 @@
+"""Draw a :class:`~vibcalc.figure.Figure`: a PNG/SVG/PDF file (matplotlib) or the terminal (uniplot).
+
+The figure holds the numbers; this module only draws them. matplotlib and
+uniplot are imported inside the functions that draw, never by ``vibcalc
+--help`` or a command run without ``--plot``.
+
+Targets:
+
+- ``NAME.png``, ``NAME.svg``, ``NAME.pdf``: matplotlib with the Agg canvas (no
+  display needed), written to a temporary file beside the target and renamed
+  over it only once complete, so a failure never leaves half a file.
+- ``term``: the same curves as text, for the terminal. :func:`draw` writes the
+  text to the stream it is given; the CLI passes stdout when stdout is a
+  terminal (after the results) and stderr otherwise, so a pipe's data are never
+  mixed with a picture. Colour (ANSI) only when ``color`` is true, which the
+  CLI sets only for a terminal without NO_COLOR; without colour the series are
+  told apart by ASCII marks (``+``, ``x``, ``o``...).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import IO, Any
+
+from vibcalc.errors import UsageError
+from vibcalc.figure import Figure, Panel, Series
+
+TERM = "term"
+FILE_FORMATS = {".png": "png", ".svg": "svg", ".pdf": "pdf"}
+TERM_WIDTH = 72  # characters of a terminal plot's frame (at most; the CLI passes the terminal's width)
+TERM_HEIGHT = 14
+SPRING_COILS = 6
+PANEL_SIZE = (7.0, 3.4)  # inches per panel (width, height)
+DPI = 100
+
+
+def plot_kind(target: str) -> str:
+    """``"term"`` or the file format (``"png"``, ``"svg"``, ``"pdf"``) of a ``--plot`` target.
+
+    Anything else is a usage error (exit 2), raised before any work is done."""
+    if target == TERM:
+        return TERM
+    suffix = Path(target).suffix.lower()
+    if suffix in FILE_FORMATS and Path(target).name[: -len(suffix)]:
+        return FILE_FORMATS[suffix]
+    raise UsageError(
+        f"--plot: cannot draw to {target!r}",
+        hint="give a file name ending in .png, .svg or .pdf, or 'term' for the terminal",
+        code="E420",
+    )
+
+
+def draw(
+    figure: Figure,
+    target: str,
+    *,
+    stream: IO[str] | None = None,
+    color: bool = False,
+    width: int | None = None,
+) -> str:
+    """Draw ``figure`` to ``target`` (see :func:`plot_kind`); returns the file written, or the terminal text.
+
+    For ``term`` the text is written to ``stream`` when one is given."""
+    kind = plot_kind(target)
+    if kind == TERM:
+        text = terminal_text(figure, color=color, width=width)
+        if stream is not None:
+            stream.write(text)
+            stream.flush()
+        return text
+    write_file(figure, Path(target), kind)
+    return target
+
+
+# --------------------------------------------------------------------- files
+
+
+def spring_zigzag(x0: float, y0: float, x1: float, y1: float, coils: int = SPRING_COILS) -> tuple[list, list]:
+    """The points of a zigzag spring from (x0, y0) to (x1, y1): straight leads, then ``coils`` teeth.
+
+    Its first and last points are the two ends exactly (the figure's numbers)."""
+    dx, dy = x1 - x0, y1 - y0
+    length = math.hypot(dx, dy)
+    if length == 0.0:
+        return [x0, x1], [y0, y1]
+    ux, uy = dx / length, dy / length  # along the spring
+    nx, ny = -uy, ux  # across it
+    amplitude = 0.08 * length
+    lead = 0.15
+    fractions = [0.0, lead]
+    offsets = [0.0, 0.0]
+    teeth = 2 * coils
+    for i in range(teeth):
+        fractions.append(lead + (1 - 2 * lead) * (i + 0.5) / teeth)
+        offsets.append(amplitude if i % 2 == 0 else -amplitude)
+    fractions += [1 - lead, 1.0]
+    offsets += [0.0, 0.0]
+    xs = [x0 + f * dx + o * nx for f, o in zip(fractions, offsets)]
+    ys = [y0 + f * dy + o * ny for f, o in zip(fractions, offsets)]
+    xs[-1], ys[-1] = x1, y1
+    return xs, ys
+
+
+def _spring_path(series: Series) -> tuple[list, list]:
+    """A spring series drawn as zigzags between consecutive points (NaN between pieces)."""
+    xs: list = []
+    ys: list = []
+    for i in range(len(series.x) - 1):
+        zx, zy = spring_zigzag(series.x[i], series.y[i], series.x[i + 1], series.y[i + 1])
+        if xs:
+            xs.append(math.nan)
+            ys.append(math.nan)
+        xs += zx
+        ys += zy
+    return xs, ys
+
+
+def _draw_series(ax: Any, series: Series, index: int) -> None:
+    label = series.label or None
+    common = {"label": label, "gid": f"series{index}"}
+    if series.style == "line":
+        ax.plot(series.x, series.y, "-", **common)
+    elif series.style == "dashed":
+        ax.plot(series.x, series.y, "--", **common)
+    elif series.style == "points":
+        ax.plot(series.x, series.y, "o", markersize=4, **common)
+    elif series.style == "spring":
+        xs, ys = _spring_path(series)
+        ax.plot(xs, ys, "-", linewidth=1.0, **common)
+    elif series.style == "bar":
+        ax.bar(series.x, series.y, **common)
+
+
+def _draw_panel(ax: Any, panel: Panel) -> None:
+    for index, series in enumerate(panel.series):
+        _draw_series(ax, series, index)
+    seen: set[str] = set()
+    for band in panel.bands:
+        label = band.label if band.label not in seen else None
+        seen.add(band.label)
+        ax.axvspan(band.start, band.stop, color="tab:red", alpha=0.15, label=label, gid="band")
+    for marker in panel.markers:
+        if marker.y is None:
+            ax.axvline(marker.x, color="0.4", linestyle=":", linewidth=1.0, gid="marker")
+            ax.annotate(
+                marker.label,
+                (marker.x, 1.0),
+                xycoords=("data", "axes fraction"),
+                xytext=(2, -2),
+                textcoords="offset points",
+                va="top",
+                fontsize=8,
+            )
+        else:
+            ax.plot([marker.x], [marker.y], "k.", gid="marker")
+            ax.annotate(marker.label, (marker.x, marker.y), xytext=(3, 3), textcoords="offset points", fontsize=8)
+    if panel.logx:
+        ax.set_xscale("log")
+    if panel.logy:
+        ax.set_yscale("log")
+    if panel.xticks:
+        ax.set_xticks([x for x, _ in panel.xticks], [name for _, name in panel.xticks])
+    if panel.equal_aspect:
+        ax.set_aspect("equal", adjustable="datalim")
+    ax.set_title(panel.title, fontsize=10)
+    ax.set_xlabel(panel.xlabel)
+    ax.set_ylabel(panel.ylabel)
+    ax.grid(True, which="major", alpha=0.3)
+    if any(s.label for s in panel.series) or panel.bands:
+        ax.legend(fontsize=8, loc="best")
+
+
+def matplotlib_figure(figure: Figure) -> Any:
+    """The figure as a :class:`matplotlib.figure.Figure` on an Agg canvas (not saved; tests inspect it).
+
+    No pyplot: nothing global, no display, no backend to choose."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure as MplFigure
+
+    count = max(1, len(figure.panels))
+    mpl = MplFigure(figsize=(PANEL_SIZE[0], PANEL_SIZE[1] * count), dpi=DPI, layout="constrained")
+    FigureCanvasAgg(mpl)
+    axes = mpl.subplots(count, 1, squeeze=False)[:, 0]
+    for ax, panel in zip(axes, figure.panels):
+        _draw_panel(ax, panel)
+    if figure.title:
+        mpl.suptitle(figure.title, fontsize=11)
+    return mpl
+
+
+def write_file(figure: Figure, path: Path, fmt: str) -> None:
+    """Save the figure to ``path`` in ``fmt``, atomically: a temporary file beside it, renamed when complete."""
+    from matplotlib import rc_context
+
+    mpl = matplotlib_figure(figure)
+    directory = path.parent if str(path.parent) else Path(".")
+    try:
+        handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=directory)
+    except OSError as exc:
+        raise UsageError(
+            f"--plot: cannot write {str(path)!r}: {exc.strerror or exc}",
+            hint="check that the directory exists and is writable",
+            code="E421",
+        ) from None
+    try:
+        with os.fdopen(handle, "wb") as out, rc_context({"svg.hashsalt": "vibcalc"}):
+            mpl.savefig(out, format=fmt, metadata=_metadata(fmt))
+        os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it private; a picture is an ordinary file
+        os.replace(temporary, path)
+    except BaseException as exc:
+        try:
+            os.unlink(temporary)
+        except OSError:
+            pass
+        if isinstance(exc, OSError):
+            raise UsageError(f"--plot: cannot write {str(path)!r}: {exc.strerror or exc}", code="E421") from None
+        raise
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def _metadata(fmt: str) -> dict:
+    # No creation date or software version in the files, so a regenerated
+    # picture (docs/make_pictures.py) changes only when the drawing does.
+    if fmt == "png":
+        return {"Software": None}
+    if fmt == "svg":
+        return {"Date": None, "Creator": None}
+    return {"CreationDate": None, "Producer": None, "Creator": None}
+
+
+# ------------------------------------------------------------------ terminal
+
+
+def _term_series(series: Series) -> tuple[list, list]:
+    if series.style == "spring":
+        xs: list = []
+        ys: list = []
+        for i in range(len(series.x) - 1):
+            zx, zy = spring_zigzag(series.x[i], series.y[i], series.x[i + 1], series.y[i + 1])
+            xs += zx
+            ys += zy
+        return xs, ys
+    return list(series.x), list(series.y)
+
+
+def _finite(values) -> bool:
+    return all(isinstance(v, int | float) and math.isfinite(v) for v in values)
+
+
+def _bar_text(panel: Panel, width: int) -> str:
+    """Bars as text: one line per bar, its length proportional to the value."""
+    lines = [panel.title, ""]
+    names = dict(panel.xticks)
+    bars = [(s.label, names.get(x, f"{x:g}"), y) for s in panel.series if s.style == "bar" for x, y in zip(s.x, s.y)]
+    biggest = max((abs(y) for _, _, y in bars), default=0.0) or 1.0
+    room = max(10, width - 32)
+    for label, x, y in bars:
+        length = round(room * abs(y) / biggest)
+        bar = ("-" if y < 0 else "#") * length
+        name = f"{label} {x}" if label else x
+        lines.append(f"  {name[:14]:<14} {y:>12.5g} {bar}")
+    return "\n".join(lines) + "\n"
+
+
+def _panel_text(panel: Panel, color: bool, width: int) -> str:
+    from uniplot import plot_to_string
+
+    if any(s.style == "bar" for s in panel.series):
+        return _bar_text(panel, width)
+    xs: list[list[float]] = []
+    ys: list[list[float]] = []
+    labels: list[str] = []
+    for series in panel.series:
+        x, y = _term_series(series)
+        keep = [
+            (a, b) for a, b in zip(x, y) if _finite((a, b)) and (not panel.logx or a > 0) and (not panel.logy or b > 0)
+        ]
+        if not keep:
+            continue
+        xs.append([a for a, _ in keep])
+        ys.append([b for _, b in keep])
+        labels.append(series.label or f"series {len(labels) + 1}")
+    if not xs:
+        return f"{panel.title}\n  (nothing to draw)\n"
+    gridlines = [m.x for m in panel.markers if m.y is None and math.isfinite(m.x)]
+    gridlines += [edge for band in panel.bands for edge in (band.start, band.stop) if math.isfinite(edge)]
+    if panel.logx:
+        gridlines = [g for g in gridlines if g > 0]
+    options: dict[str, Any] = {
+        "title": panel.title,
+        "lines": [s.style != "points" for s in panel.series][: len(xs)] or True,
+        "legend_labels": labels,
+        "width": max(20, width - 12),
+        "height": TERM_HEIGHT,
+        "x_as_log": panel.logx,
+        "y_as_log": panel.logy,
+        "x_gridlines": gridlines if (gridlines or panel.logx) else [0.0],
+        "x_unit": "",
+        "color": bool(color),
+    }
+    if panel.logy:
+        options["y_gridlines"] = []
+    if not color:
+        # Without colour, series are told apart by their mark only.
+        options["character_set"] = "ascii"
+    text = plot_to_string(ys, xs, **options)
+    notes = [f"  {panel.xlabel} → {panel.ylabel}"]
+    notes += [f"  │ {m.label} at {m.x:.6g}" for m in panel.markers if m.y is None]
+    notes += [f"  • {m.label} at ({m.x:.6g}, {m.y:.6g})" for m in panel.markers if m.y is not None]
+    notes += [f"  ░ {b.label}: {b.start:.6g} to {b.stop:.6g}" for b in panel.bands]
+    return text.rstrip("\n") + "\n" + "\n".join(notes) + "\n"
+
+
+def terminal_text(figure: Figure, *, color: bool = False, width: int | None = None) -> str:
+    """The figure as text for a terminal: one uniplot frame per panel (bars as text lines).
+
+    ANSI colour codes only when ``color`` is true."""
+    width = min(width or TERM_WIDTH, 160)
+    parts = [figure.title, ""] if figure.title else []
+    for panel in figure.panels:
+        parts.append(_panel_text(panel, color, width))
+    return "\n".join(parts)
