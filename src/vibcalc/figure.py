@@ -26,6 +26,7 @@ class Series:
     x: tuple[float, ...]
     y: tuple[float, ...]
     style: str = "line"
+    color: str = ""  # for file drawings: a matplotlib colour ("0.7" is grey); "" the next of the cycle
 
     def __post_init__(self) -> None:
         if len(self.x) != len(self.y):
@@ -87,7 +88,10 @@ class Figure:
                     "logx": p.logx,
                     "logy": p.logy,
                     "equal_aspect": p.equal_aspect,
-                    "series": [{"label": s.label, "style": s.style, "x": list(s.x), "y": list(s.y)} for s in p.series],
+                    "series": [
+                        {"label": s.label, "style": s.style, "color": s.color, "x": list(s.x), "y": list(s.y)}
+                        for s in p.series
+                    ],
                     "bands": [{"start": b.start, "stop": b.stop, "label": b.label} for b in p.bands],
                     "markers": [{"x": m.x, "y": m.y, "label": m.label} for m in p.markers],
                     "xticks": [{"x": x, "label": name} for x, name in p.xticks],

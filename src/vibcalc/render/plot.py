@@ -120,7 +120,9 @@ def _spring_path(series: Series) -> tuple[list, list]:
 
 def _draw_series(ax: Any, series: Series, index: int) -> None:
     label = series.label or None
-    common = {"label": label, "gid": f"series{index}"}
+    common: dict[str, Any] = {"label": label, "gid": f"series{index}"}
+    if series.color:
+        common["color"] = series.color
     if series.style == "line":
         ax.plot(series.x, series.y, "-", **common)
     elif series.style == "dashed":
@@ -270,6 +272,10 @@ def _bar_text(panel: Panel, width: int) -> str:
     return "\n".join(lines) + "\n"
 
 
+ASCII_MARKS = ("+", "x", "o", "*", "#", "=", "%", "@", "~", "&")
+TERM_COLORS = ("blue", "magenta", "green", "yellow", "cyan", "red")
+
+
 def _panel_text(panel: Panel, color: bool, width: int) -> str:
     from uniplot import plot_to_string
 
@@ -277,7 +283,10 @@ def _panel_text(panel: Panel, color: bool, width: int) -> str:
         return _bar_text(panel, width)
     xs: list[list[float]] = []
     ys: list[list[float]] = []
-    labels: list[str] = []
+    lines: list[bool] = []
+    groups: list[int] = []  # series drawn alike (a mechanism's rods, its springs) share a mark or colour
+    names: dict[tuple, int] = {}
+    legend: list[str] = []
     for series in panel.series:
         x, y = _term_series(series)
         keep = [
@@ -285,9 +294,16 @@ def _panel_text(panel: Panel, color: bool, width: int) -> str:
         ]
         if not keep:
             continue
+        kind = (series.style, series.color) if series.color else (series.style, series.color, series.label, len(xs))
+        if kind not in names:
+            names[kind] = len(names)
+            legend.append(series.label or f"series {len(legend) + 1}")
+        elif series.label and legend[names[kind]].startswith("series "):
+            legend[names[kind]] = series.label
         xs.append([a for a, _ in keep])
         ys.append([b for _, b in keep])
-        labels.append(series.label or f"series {len(labels) + 1}")
+        lines.append(series.style != "points")
+        groups.append(names[kind])
     if not xs:
         return f"{panel.title}\n  (nothing to draw)\n"
     gridlines = [m.x for m in panel.markers if m.y is None and math.isfinite(m.x)]
@@ -296,23 +312,27 @@ def _panel_text(panel: Panel, color: bool, width: int) -> str:
         gridlines = [g for g in gridlines if g > 0]
     options: dict[str, Any] = {
         "title": panel.title,
-        "lines": [s.style != "points" for s in panel.series][: len(xs)] or True,
-        "legend_labels": labels,
+        "lines": lines,
         "width": max(20, width - 12),
         "height": TERM_HEIGHT,
         "x_as_log": panel.logx,
         "y_as_log": panel.logy,
         "x_gridlines": gridlines if (gridlines or panel.logx) else [0.0],
-        "x_unit": "",
-        "color": bool(color),
     }
     if panel.logy:
         options["y_gridlines"] = []
-    if not color:
+    if color:
+        options["color"] = [TERM_COLORS[g % len(TERM_COLORS)] for g in groups]
+        keys = [TERM_COLORS[g % len(TERM_COLORS)] for g in range(len(legend))]
+    else:
         # Without colour, series are told apart by their mark only.
+        options["color"] = False
         options["character_set"] = "ascii"
+        options["force_ascii_characters"] = [ASCII_MARKS[g % len(ASCII_MARKS)] for g in groups]
+        keys = [ASCII_MARKS[g % len(ASCII_MARKS)] for g in range(len(legend))]
     text = plot_to_string(ys, xs, **options)
-    notes = [f"  {panel.xlabel} → {panel.ylabel}"]
+    notes = ["  " + "   ".join(f"{key} {label}" for key, label in zip(keys, legend))] if len(xs) > 1 else []
+    notes += [f"  {panel.xlabel} → {panel.ylabel}"]
     notes += [f"  │ {m.label} at {m.x:.6g}" for m in panel.markers if m.y is None]
     notes += [f"  • {m.label} at ({m.x:.6g}, {m.y:.6g})" for m in panel.markers if m.y is not None]
     notes += [f"  ░ {b.label}: {b.start:.6g} to {b.stop:.6g}" for b in panel.bands]

@@ -1,0 +1,269 @@
+"""Mode shapes drawn as the mechanism itself (``vibcalc modes --plot``).
+
+The places of the file — its points, the positions of its masses and bodies,
+the ends of its springs, dampers and cables — are evaluated at the analysed
+equilibrium and at the equilibrium displaced along each mode, q = q₀ + a·φ
+(the full positions, not their linearization, so a rod keeps its length).
+Links: springs as zigzags, dampers dashed, cables and rods as lines, where a
+rod joins two places whose distance no coordinate changes (a pendulum's bob and
+its pivot, two points of one body); a place's pivot is the part of its
+position that no coordinate moves. ``a`` is chosen so that the largest
+displacement is a sixth of the drawing's size, and each panel says it.
+
+A system whose coordinates are scalars (``mass m at x``) has no geometry to
+draw: each mode is a bar chart, one bar per coordinate.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import sympy as sp
+
+from vibcalc import model as m
+from vibcalc.analysis.support import NUMERIC_MODULES
+from vibcalc.figure import Figure, Panel, Series
+
+SHARE = 1 / 6  # the largest displacement drawn, as a share of the drawing's size
+RIGID = 1e-9  # relative change of a distance below which two places are rigidly linked
+
+
+@dataclass(frozen=True)
+class Place:
+    """A position of the mechanism: its label and its components as numeric functions of q."""
+
+    label: str
+    functions: tuple  # one callable of q per component
+    fixed: bool
+
+
+def _real_shape(state: Any, n: int) -> Any:
+    """The displacement part of a (possibly complex) mode state, turned so its largest entry is real."""
+    import numpy as np
+
+    shape = np.asarray(state, dtype=complex)[:n]
+    big = int(np.argmax(np.abs(shape)))
+    if abs(shape[big]) == 0:
+        return np.zeros(n)
+    phase = abs(shape[big]) / shape[big]
+    return np.real(shape * phase)
+
+
+class _Geometry:
+    def __init__(self, analysis: Any):
+        self.analysis = analysis
+        self.mech = analysis.mech
+        self.problem: m.Problem = analysis.problem
+        t = self.mech.t
+        self.q = list(analysis.forms.q)
+        self.positions = dict(zip(self.mech.q, self.q))
+        self.values = dict(self.problem.values)
+        self.values[t] = sp.Integer(0)  # a prescribed motion is drawn at t = 0
+        dimension = self.problem.dimension or 2
+        self.axes = (0, 1) if dimension == 2 else (0, 2)  # 3-D: the side view (x, z)
+        self.places: dict[tuple, Place] = {}
+        self.links: list[tuple[str, tuple, tuple]] = []  # (style, key a, key b)
+        self.anchors: list[tuple[tuple, tuple]] = []  # (pivot key, moving place key)
+
+    def numeric(self, expr: Any) -> Any:
+        expr = sp.sympify(self.mech.substitute(expr)).xreplace(self.positions).xreplace(self.values)
+        return expr.doit() if expr.has(sp.Derivative) else expr
+
+    def key(self, position: Any) -> tuple | None:
+        """The place of a position (a Vec), added once; None for a scalar position."""
+        if not isinstance(position, m.Vec):
+            return None
+        components = tuple(position.components) or (0, 0)
+        if len(components) not in (2, 3):
+            return None
+        picked = tuple(self.numeric(components[i]) if i < len(components) else sp.Integer(0) for i in self.axes)
+        key = tuple(sp.srepr(c) for c in picked)
+        if key not in self.places:
+            fixed = not any(c.free_symbols & set(self.q) for c in picked)
+            functions = tuple(sp.lambdify([self.q], c, modules=NUMERIC_MODULES) for c in picked)
+            self.places[key] = Place("", functions, fixed)
+            self._anchor(key, picked)
+        return key
+
+    def _anchor(self, key: tuple, picked: tuple) -> None:
+        """The pivot of a moving place: its position's part that no coordinate moves, if it is a rod away."""
+        if self.places[key].fixed:
+            return
+        base = []
+        for c in picked:
+            terms = sp.Add.make_args(sp.expand(c))
+            base.append(sp.Add(*[term for term in terms if not term.free_symbols & set(self.q)]))
+        base_key = tuple(sp.srepr(c) for c in base)
+        if base_key not in self.places:
+            functions = tuple(sp.lambdify([self.q], c, modules=NUMERIC_MODULES) for c in base)
+            self.places[base_key] = Place("pivot", functions, True)
+        self.anchors.append((base_key, key))
+
+    def at(self, key: tuple, q: Any) -> tuple[float, float]:
+        x, y = (float(f(q)) for f in self.places[key].functions)
+        return x, y
+
+
+def _collect(geometry: _Geometry) -> None:
+    problem = geometry.problem
+    for point in problem.points:
+        key = geometry.key(point.position)
+        if key is not None and not geometry.places[key].label:
+            geometry.places[key] = Place(point.name, geometry.places[key].functions, geometry.places[key].fixed)
+    for element in problem.elements:
+        if isinstance(element, (m.Mass, m.Body)):
+            geometry.key(element.position)
+        elif isinstance(element, m.Spring) and element.a is not None and element.b is not None:
+            a, b = geometry.key(element.a), geometry.key(element.b)
+            if a is not None and b is not None:
+                geometry.links.append(("spring", a, b))
+        elif isinstance(element, m.Damper) and element.a is not None and element.b is not None:
+            a, b = geometry.key(element.a), geometry.key(element.b)
+            if a is not None and b is not None:
+                geometry.links.append(("damper", a, b))
+        elif isinstance(element, m.Cable):
+            a, b = geometry.key(element.a), geometry.key(element.b)
+            if a is not None and b is not None:
+                geometry.links.append(("cable", a, b))
+
+
+def _rods(geometry: _Geometry, q_eq: Any) -> None:
+    """Pairs of places at a distance no coordinate changes (one of them moving): rods and bodies."""
+    import numpy as np
+
+    rng = np.random.default_rng(0)
+    trials = [q_eq] + [q_eq + 0.3 * rng.standard_normal(len(q_eq)) for _ in range(3)]
+    keys = list(geometry.places)
+    candidates = [(a, b) for i, a in enumerate(keys) for b in keys[i + 1 :]]
+    linked = {frozenset((a, b)) for _, a, b in geometry.links}
+    for a, b in candidates:
+        if geometry.places[a].fixed and geometry.places[b].fixed:
+            continue
+        if frozenset((a, b)) in linked:
+            continue
+        if geometry.places[a].label == "pivot" or geometry.places[b].label == "pivot":
+            if (a, b) not in geometry.anchors and (b, a) not in geometry.anchors:
+                continue
+        distances = []
+        for q in trials:
+            try:
+                (xa, ya), (xb, yb) = geometry.at(a, q), geometry.at(b, q)
+            except (TypeError, ValueError, ZeroDivisionError):
+                break
+            distances.append(math.hypot(xa - xb, ya - yb))
+        else:
+            size = max(distances)
+            if size > 0 and max(distances) - min(distances) <= RIGID * size:
+                first, second = (b, a) if geometry.places[b].fixed else (a, b)  # a rod from its pivot
+                geometry.links.append(("rod", first, second))
+                linked.add(frozenset((a, b)))
+
+
+def _scalar_figure(report: Any, title: str) -> Figure:
+    names = list(report.modal_coordinates)
+    panels = []
+    for md in report.modes:
+        if md.shape is None:
+            continue
+        values = _real_shape(md.shape, len(names))
+        panels.append(
+            Panel(
+                _mode_title(md),
+                "coordinate",
+                "shape (largest component 1)",
+                (
+                    Series(
+                        f"mode {md.index}", tuple(float(i) for i in range(len(names))), tuple(map(float, values)), "bar"
+                    ),
+                ),
+                xticks=tuple((float(i), name) for i, name in enumerate(names)),
+            )
+        )
+    return Figure(title, tuple(panels))
+
+
+def _mode_title(md: Any) -> str:
+    if md.omega is not None and md.kind == "oscillatory":
+        return f"mode {md.index}: ω = {md.omega:.6g} rad/s"
+    if md.growth_rate is not None and md.kind in ("unstable", "flutter"):
+        return f"mode {md.index} ({md.kind}): growth rate {md.growth_rate:.6g} 1/s"
+    return f"mode {md.index} ({md.kind})"
+
+
+def modes_figure(report: Any, analysis: Any) -> Figure:
+    """Each mode as the mechanism displaced along it (a bar chart per coordinate without geometry)."""
+    import numpy as np
+
+    title = f"mode shapes: {report.title}"
+    geometry = _Geometry(analysis)
+    _collect(geometry)
+    moving = [key for key, place in geometry.places.items() if not place.fixed]
+    if not moving or not report.modes:
+        return _scalar_figure(report, title)
+    eq = analysis.search.chosen
+    q_eq = np.array([float(sp.N(eq.values[q].xreplace(geometry.problem.values))) for q in geometry.q])
+    _rods(geometry, q_eq)
+    at_rest = {key: geometry.at(key, q_eq) for key in geometry.places}
+    xs = [p[0] for p in at_rest.values()]
+    ys = [p[1] for p in at_rest.values()]
+    size = max(max(xs) - min(xs), max(ys) - min(ys)) or 1.0
+    n = len(geometry.q)
+    panels = []
+    for md in report.modes:
+        if md.initial_state is None:
+            continue
+        shape = _real_shape(md.initial_state, n)
+        # the displacement of each place per unit of a, to first order (a small central difference)
+        h = 1e-6
+        rates = [
+            math.dist(geometry.at(key, q_eq + h * shape), geometry.at(key, q_eq - h * shape)) / (2 * h)
+            for key in moving
+        ]
+        fastest = max(rates, default=0.0)
+        if fastest == 0.0:
+            continue  # no place moves (a turning disc about its centre): nothing to draw for this mode
+        a = SHARE * size / fastest
+        displaced = {key: geometry.at(key, q_eq + a * shape) for key in geometry.places}
+        panels.append(
+            Panel(
+                f"{_mode_title(md)}, drawn at q = q₀ + {a:.3g}·φ",
+                "x",
+                "y" if geometry.axes == (0, 1) else "z",
+                _mechanism_series(geometry, at_rest, displaced),
+                equal_aspect=True,
+            )
+        )
+    if not panels:
+        return _scalar_figure(report, title)
+    return Figure(title, tuple(panels))
+
+
+LINK_STYLES = {"spring": "spring", "damper": "dashed", "cable": "line", "rod": "line"}
+LINK_COLORS = {"spring": "tab:blue", "damper": "tab:orange", "cable": "tab:green", "rod": "black"}
+EQUILIBRIUM_COLOR = "0.7"
+
+
+def _mechanism_series(geometry: _Geometry, at_rest: dict, displaced: dict) -> tuple[Series, ...]:
+    out: list[Series] = []
+    for i, (_kind, a, b) in enumerate(geometry.links):
+        (xa, ya), (xb, yb) = at_rest[a], at_rest[b]
+        out.append(Series("equilibrium" if i == 0 else "", (xa, xb), (ya, yb), "dashed", EQUILIBRIUM_COLOR))
+    labelled: set[str] = set()
+    for kind, a, b in geometry.links:
+        (xa, ya), (xb, yb) = displaced[a], displaced[b]
+        label = "" if kind in labelled else kind
+        out.append(Series(label, (xa, xb), (ya, yb), LINK_STYLES[kind], LINK_COLORS[kind]))
+        labelled.add(kind)
+    named = [key for key, place in geometry.places.items() if place.label != "pivot" or not place.fixed]
+    out.append(
+        Series(
+            "places",
+            tuple(displaced[key][0] for key in named),
+            tuple(displaced[key][1] for key in named),
+            "points",
+            "tab:red",
+        )
+    )
+    return tuple(out)

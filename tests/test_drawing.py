@@ -1,0 +1,116 @@
+"""Mode shapes drawn as the mechanism: the drawn places are the file's positions at q₀ + a·φ.
+
+The truths are independent of vibcalc: the mode shapes from scipy's eigh on
+M and K written by hand, the positions from the pendulum's geometry."""
+
+import math
+import re
+
+import numpy as np
+import pytest
+from conftest import load
+from scipy.linalg import eigh
+
+from vibcalc.drawing import modes_figure
+from vibcalc.report import analysed
+
+DOUBLE = """coordinates: theta1, theta2
+parameters: m = 1, l = 1.5, g = 9.81
+point P1 = (l*sin(theta1), -l*cos(theta1))
+point P2 = P1 + (l*sin(theta2), -l*cos(theta2))
+mass m at P1
+mass m at P2
+gravity g
+"""
+
+
+def _figure(text):
+    report, analysis = analysed(load(text), command="modes")
+    return report, modes_figure(report, analysis)
+
+
+def _scale(panel) -> float:
+    return float(re.search(r"q₀ \+ ([0-9.e+-]+)·φ", panel.title).group(1))
+
+
+def test_double_pendulum_is_drawn_displaced_along_each_mode():
+    l, g = 1.5, 9.81
+    M = np.array([[2.0, 1.0], [1.0, 1.0]]) * l * l
+    K = np.array([[2.0, 0.0], [0.0, 1.0]]) * g * l
+    omega2, shapes = eigh(K, M)
+    _, figure = _figure(DOUBLE)
+    assert len(figure.panels) == 2
+    for panel, w2, phi in zip(figure.panels, omega2, shapes.T):
+        assert panel.equal_aspect
+        assert f"ω = {math.sqrt(w2):.6g} rad/s" in panel.title
+        phi = phi / phi[np.argmax(np.abs(phi))]
+        a = _scale(panel)
+        rods = [s for s in panel.series if s.style == "line"]
+        assert len(rods) == 2  # O–P1 and P1–P2, nothing else (P2 is not at a fixed distance from O)
+        places = next(s for s in panel.series if s.style == "points")
+        drawn = sorted(zip(places.x, places.y), key=lambda p: p[1], reverse=True)
+        for sign in (1, -1):  # the mode's sign is a convention
+            t1, t2 = sign * a * phi
+            p1 = (l * math.sin(t1), -l * math.cos(t1))
+            p2 = (p1[0] + l * math.sin(t2), p1[1] - l * math.cos(t2))
+            if math.isclose(drawn[0][0], p1[0], abs_tol=1e-3 * l):
+                break
+        assert drawn[0] == pytest.approx(p1, rel=2e-3, abs=1e-3)
+        assert drawn[1] == pytest.approx(p2, rel=2e-3, abs=1e-3)
+        for rod in rods:  # rods keep their length: the positions are exact, not linearized
+            assert math.hypot(rod.x[1] - rod.x[0], rod.y[1] - rod.y[0]) == pytest.approx(l, rel=1e-9)
+        moved = max(math.hypot(x - x0, y - y0) for (x, y), (x0, y0) in zip(drawn, [(0, -l), (0, -2 * l)]))
+        assert moved == pytest.approx(2 * l / 6, rel=1e-2)  # the largest displacement: a sixth of the drawing
+
+
+def test_equilibrium_is_drawn_beside_the_displaced_mechanism():
+    _, figure = _figure(DOUBLE)
+    rest = [s for s in figure.panels[0].series if s.style == "dashed"]
+    ends = {(round(x, 9), round(y, 9)) for s in rest for x, y in zip(s.x, s.y)}
+    assert ends == {(0.0, 0.0), (0.0, -1.5), (0.0, -3.0)}
+
+
+def test_coupled_pendulums_have_their_spring_and_their_own_pivots():
+    text = """coordinates: theta1, theta2
+parameters: m = 1, l = 1, g = 9.81, k = 5, d = 0.5
+point P1 = (l*sin(theta1), -l*cos(theta1))
+point P2 = (d + l*sin(theta2), -l*cos(theta2))
+mass m at P1
+mass m at P2
+spring k between P1 and P2 length d
+gravity g
+"""
+    _, figure = _figure(text)
+    panel = figure.panels[1]
+    springs = [s for s in panel.series if s.style == "spring"]
+    rods = [s for s in panel.series if s.style == "line"]
+    assert len(springs) == 1 and len(rods) == 2
+    pivots = sorted((round(s.x[0], 12), round(s.y[0], 12)) for s in rods)
+    assert pivots == [(0.0, 0.0), (0.5, 0.0)]
+    bobs = {(round(s.x[1], 12), round(s.y[1], 12)) for s in rods}
+    assert {(round(x, 12), round(y, 12)) for x, y in zip(springs[0].x, springs[0].y)} == bobs
+
+
+def test_scalar_coordinates_get_a_bar_chart_of_each_shape():
+    text = """coordinates: x1, x2, x3
+parameters: m = 1, k = 100
+mass m at x1
+mass 2*m at x2
+mass m at x3
+spring k stretch x1
+spring k stretch x2 - x1
+spring k stretch x3 - x2
+spring k stretch x3
+"""
+    M = np.diag([1.0, 2.0, 1.0])
+    K = 100 * np.array([[2.0, -1, 0], [-1, 2, -1], [0, -1, 2]])
+    omega2, shapes = eigh(K, M)
+    report, figure = _figure(text)
+    assert len(figure.panels) == 3
+    for panel, w2, phi in zip(figure.panels, omega2, shapes.T):
+        (bars,) = panel.series
+        assert bars.style == "bar"
+        assert [name for _, name in panel.xticks] == ["x1", "x2", "x3"]
+        phi = phi / phi[np.argmax(np.abs(phi))]
+        assert f"{math.sqrt(w2):.6g}" in panel.title
+        assert np.allclose(bars.y, phi, atol=1e-9) or np.allclose(bars.y, -phi, atol=1e-9)
