@@ -47,7 +47,7 @@ def test_double_pendulum_is_drawn_displaced_along_each_mode():
         a = _scale(panel)
         rods = [s for s in panel.series if s.style == "line"]
         assert len(rods) == 2  # O–P1 and P1–P2, nothing else (P2 is not at a fixed distance from O)
-        places = next(s for s in panel.series if s.style == "points")
+        places = next(s for s in panel.series if s.label == "places")
         drawn = sorted(zip(places.x, places.y), key=lambda p: p[1], reverse=True)
         for sign in (1, -1):  # the mode's sign is a convention
             t1, t2 = sign * a * phi
@@ -114,3 +114,21 @@ spring k stretch x3
         phi = phi / phi[np.argmax(np.abs(phi))]
         assert f"{math.sqrt(w2):.6g}" in panel.title
         assert np.allclose(bars.y, phi, atol=1e-9) or np.allclose(bars.y, -phi, atol=1e-9)
+
+
+def test_symbolic_parameters_are_refused_with_the_names():
+    from vibcalc.errors import VibcalcError
+
+    report, analysis = analysed(load(DOUBLE.replace("l = 1.5", "l")), command="modes")
+    with pytest.raises(VibcalcError, match="missing: l"):
+        modes_figure(report, analysis)
+
+
+def test_periodic_coefficients_have_no_shapes_to_draw():
+    from conftest import PROBLEMS
+
+    from vibcalc.errors import VibcalcError
+
+    report, analysis = analysed(load(next(p for p in PROBLEMS if p.stem == "kapitza-stable")), command="modes")
+    with pytest.raises(VibcalcError, match="no mode shapes to draw: its coefficients vary periodically"):
+        modes_figure(report, analysis)

@@ -24,6 +24,7 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis.support import NUMERIC_MODULES
+from vibcalc.errors import VibcalcError
 from vibcalc.figure import Figure, Panel, Series
 
 SHARE = 1 / 6  # the largest displacement drawn, as a share of the drawing's size
@@ -66,6 +67,16 @@ class _Geometry:
         self.places: dict[tuple, Place] = {}
         self.links: list[tuple[str, tuple, tuple]] = []  # (style, key a, key b)
         self.anchors: list[tuple[tuple, tuple]] = []  # (pivot key, moving place key)
+        self.bodies: list[tuple[m.Body, tuple]] = []  # (body, the place of its centre)
+
+    def pointer(self, body: m.Body, length: float) -> tuple:
+        """A place on the body at ``length`` from its centre along its angle: it shows the body turn."""
+        assert isinstance(body.position, m.Vec)
+        cx, cy = body.position.components[:2]
+        angle = body.angle
+        key = self.key(m.Vec((cx + length * sp.cos(angle), cy + length * sp.sin(angle))))
+        assert key is not None
+        return key
 
     def numeric(self, expr: Any) -> Any:
         expr = sp.sympify(self.mech.substitute(expr)).xreplace(self.positions).xreplace(self.values)
@@ -114,7 +125,9 @@ def _collect(geometry: _Geometry) -> None:
             geometry.places[key] = Place(point.name, geometry.places[key].functions, geometry.places[key].fixed)
     for element in problem.elements:
         if isinstance(element, (m.Mass, m.Body)):
-            geometry.key(element.position)
+            key = geometry.key(element.position)
+            if isinstance(element, m.Body) and key is not None and geometry.axes == (0, 1):
+                geometry.bodies.append((element, key))
         elif isinstance(element, m.Spring) and element.a is not None and element.b is not None:
             a, b = geometry.key(element.a), geometry.key(element.b)
             if a is not None and b is not None:
@@ -194,8 +207,27 @@ def _mode_title(md: Any) -> str:
 
 def modes_figure(report: Any, analysis: Any) -> Figure:
     """Each mode as the mechanism displaced along it (a bar chart per coordinate without geometry)."""
+    figure = _modes_figure(report, analysis)
+    if not figure.panels:
+        why = (
+            "its coefficients vary periodically (Floquet multipliers, no modes)"
+            if report.floquet is not None
+            else "no mode has a shape"
+        )
+        raise VibcalcError(f"no mode shapes to draw: {why}", source=analysis.problem.source)
+    return figure
+
+
+def _modes_figure(report: Any, analysis: Any) -> Figure:
     import numpy as np
 
+    missing = [p.name for p in analysis.problem.parameters if p.value is None]
+    if missing:
+        raise VibcalcError(
+            "a picture of the modes needs a value for every parameter; missing: " + ", ".join(missing),
+            hint="give them values in 'parameters:' or with --set " + " ".join(f"{n}=..." for n in missing),
+            source=analysis.problem.source,
+        )
     title = f"mode shapes: {report.title}"
     geometry = _Geometry(analysis)
     _collect(geometry)
@@ -204,11 +236,14 @@ def modes_figure(report: Any, analysis: Any) -> Figure:
         return _scalar_figure(report, title)
     eq = analysis.search.chosen
     q_eq = np.array([float(sp.N(eq.values[q].xreplace(geometry.problem.values))) for q in geometry.q])
-    _rods(geometry, q_eq)
     at_rest = {key: geometry.at(key, q_eq) for key in geometry.places}
     xs = [p[0] for p in at_rest.values()]
     ys = [p[1] for p in at_rest.values()]
     size = max(max(xs) - min(xs), max(ys) - min(ys)) or 1.0
+    for body, centre in geometry.bodies:  # a radius drawn on each body, so that its turning shows
+        geometry.links.append(("body", centre, geometry.pointer(body, sp.Float(size / 5, 6))))
+    _rods(geometry, q_eq)
+    at_rest = {key: geometry.at(key, q_eq) for key in geometry.places}
     n = len(geometry.q)
     panels = []
     for md in report.modes:
@@ -240,8 +275,8 @@ def modes_figure(report: Any, analysis: Any) -> Figure:
     return Figure(title, tuple(panels))
 
 
-LINK_STYLES = {"spring": "spring", "damper": "dashed", "cable": "line", "rod": "line"}
-LINK_COLORS = {"spring": "tab:blue", "damper": "tab:orange", "cable": "tab:green", "rod": "black"}
+LINK_STYLES = {"spring": "spring", "damper": "dashed", "cable": "line", "rod": "line", "body": "line"}
+LINK_COLORS = {"spring": "tab:blue", "damper": "tab:orange", "cable": "tab:green", "rod": "black", "body": "tab:purple"}
 EQUILIBRIUM_COLOR = "0.7"
 
 
@@ -257,6 +292,15 @@ def _mechanism_series(geometry: _Geometry, at_rest: dict, displaced: dict) -> tu
         out.append(Series(label, (xa, xb), (ya, yb), LINK_STYLES[kind], LINK_COLORS[kind]))
         labelled.add(kind)
     named = [key for key, place in geometry.places.items() if place.label != "pivot" or not place.fixed]
+    out.append(
+        Series(
+            "" if geometry.links else "equilibrium",
+            tuple(at_rest[key][0] for key in named),
+            tuple(at_rest[key][1] for key in named),
+            "points",
+            EQUILIBRIUM_COLOR,
+        )
+    )
     out.append(
         Series(
             "places",
