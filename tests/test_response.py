@@ -391,3 +391,29 @@ def test_cli_response_refusal_is_an_error_for_people(runner):
     assert result.exit_code == 1 and result.stdout == ""
     assert "damped-oscillator.txt" in result.stderr and "nothing forces the system" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+def test_cli_response_plot_draws_the_printed_numbers(runner, tmp_path):
+    import json
+    import xml.etree.ElementTree as ET
+
+    from vibcalc.cli import app
+
+    target = tmp_path / "absorber.svg"
+    path = str(PROBLEMS / "vibration-absorber.txt")
+    result = runner.invoke(app, ["response", path, "--json", "--points", "60", "--plot", str(target)])
+    assert result.exit_code == 0, result.stderr
+    assert ET.parse(target).getroot().tag.endswith("svg")
+    assert f"to {target}" in result.stderr
+    data = json.loads(result.stdout)
+    # the figure the CLI drew is built from the report it printed
+    from vibcalc import report as rp
+
+    r = rp.forced_response(load((PROBLEMS / "vibration-absorber.txt").read_text(encoding="utf-8"), path), points=60)
+    figure = response_figure(r.response).to_dict()
+    assert figure["panels"][0]["series"][0]["y"] == data["response"]["curves"]["x"]["amplitude"]
+    assert figure["panels"][1]["series"][1]["y"] == data["response"]["curves"]["xa"]["phase_deg"]
+    term = runner.invoke(app, ["response", path, "--points", "30", "--plot", "term"])
+    assert term.exit_code == 0 and "amplitude" in term.stderr and "┌" not in term.stdout
+    bad = runner.invoke(app, ["response", path, "--plot", str(tmp_path / "x.gif")])
+    assert bad.exit_code == 2 and bad.stdout == ""

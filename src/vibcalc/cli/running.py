@@ -51,6 +51,8 @@ class Job:
     # a command of its own module: (problem, timeout) -> Report, so running needs no branch for it
     compute: Callable[..., Any] | None = None
     export: str | None = None  # freq/modes --export PATH: the linear system written there
+    plot: str | None = None  # --plot TARGET: a file (.png, .svg, .pdf) or "term"
+    figure: Callable[[Any], Any] | None = None  # the command's Figure of its report, for --plot
 
 
 def _read(env: Environment, name: str) -> str:
@@ -118,6 +120,19 @@ def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
     raise AssertionError(job.command)
 
 
+def _plot(job: Job, report: Any) -> str | None:
+    """Draw the report's figure for --plot: a file now (before stdout is written), or the terminal's text."""
+    if job.plot is None or job.figure is None:
+        return None
+    from vibcalc.render.plot import TERM, draw
+
+    figure = job.figure(report)
+    if job.plot == TERM:
+        return draw(figure, TERM)
+    draw(figure, job.plot)
+    return f"{report.file}: note: drew {figure.title} to {job.plot}"
+
+
 def run(job: Job, env: Environment | None = None) -> int:
     """Work through every file of a job; return the exit code.
 
@@ -171,6 +186,7 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
                 from vibcalc.render.export import write_export
 
                 written = write_export(report.linear_system, job.export, report.title, report.file)
+            picture = _plot(job, report)
         except VibcalcError as exc:
             if exc.code is None:  # the core's plain errors are physics errors (E3xx) until they say which
                 exc.code = "E300"
@@ -204,6 +220,8 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         env.write(output, json=fmt == Format.json)
         if job.export is not None:
             env.say(f"{report.file}: note: wrote {written} to {job.export}")
+        if picture is not None:  # the terminal drawing is for people: stderr, after the data
+            env.say(picture)
         for warning in report.warnings:
             env.say(warning.with_source(Source(shown, text)).format())
         if fmt in (Format.table, Format.plain, Format.tsv) or job.quiet:

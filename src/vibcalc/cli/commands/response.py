@@ -26,6 +26,18 @@ from vibcalc.cli.running import Job, _finish
 MIN_POINTS, MAX_POINTS = 10, 100_000
 
 
+def _plot_target(value: str | None) -> str | None:
+    if value is not None:
+        from vibcalc.errors import UsageError
+        from vibcalc.render.plot import plot_kind
+
+        try:
+            plot_kind(value)
+        except UsageError as exc:
+            raise typer.BadParameter(f"{exc.message}; {exc.hint}") from None
+    return value
+
+
 def _frequency(value: float | None) -> float | None:
     if value is not None and not (math.isfinite(value) and value > 0):
         raise typer.BadParameter(f"must be a finite frequency above 0 rad/s, got {value:g}")
@@ -35,7 +47,8 @@ def _frequency(value: float | None) -> float | None:
 EPILOG = (
     "\b\nExamples:\n  vibcalc response problems/vibration-absorber.txt\n"
     "  vibcalc response problems/base-excited-oscillator.txt --from 1 --to 100 --points 200 --format tsv\n"
-    "  vibcalc response problems/forced-oscillator.txt --json | jq .response.at_forcing"
+    "  vibcalc response problems/forced-oscillator.txt --json | jq .response.at_forcing\n"
+    "  vibcalc response problems/vibration-absorber.txt --plot absorber.svg"
 )
 
 
@@ -68,6 +81,17 @@ def response(
             help=f"Log-spaced frequencies, {MIN_POINTS} to {MAX_POINTS}.",
         ),
     ] = 400,
+    plot: Annotated[
+        str | None,
+        typer.Option(
+            "--plot",
+            callback=_plot_target,
+            metavar="TARGET",
+            help="Also draw the Bode plot (amplitude log-log, phase; transmissibility under base excitation): "
+            "a file .png, .svg or .pdf, or 'term' for the terminal (on stderr).",
+            show_default=False,
+        ),
+    ] = None,
     sets: SetOpt = None,
     about: AboutOpt = None,
     fmt: FormatOpt = None,
@@ -109,7 +133,13 @@ def response(
 
         return report.forced_response(problem, start=start, stop=stop, points=points, timeout=timeout)
 
+    def figure(report):
+        from vibcalc.analysis.response import response_figure
+
+        return response_figure(report.response)
+
     job.compute = compute
+    job.plot, job.figure = plot, figure
     _finish(job)
 
 
