@@ -22,7 +22,7 @@ from vibcalc.render import RenderOptions, render
 from vibcalc.render.json import report_dict
 
 FORMATS = ("table", "plain", "tsv", "markdown", "latex")
-COMMANDS = ("check", "freq", "modes", "verify", "derive")
+COMMANDS = ("check", "freq", "modes", "verify", "derive", "simulate")
 DEFAULT = {
     "pulley",
     "spring-pendulum",
@@ -51,6 +51,10 @@ def _report(name: str, command: str):
             return rp.frequencies(problem)
         if command == "derive":
             return rp.derivation(problem, show_steps=True)
+        if command == "simulate":
+            from vibcalc.time_response import time_response
+
+            return time_response(problem, until=1.0, every=0.1)
         from vibcalc.verify import verification
 
         return verification(problem)
@@ -102,6 +106,13 @@ def expected(data: dict, tables_only: bool = False) -> tuple[list[float], list[s
                 numbers.append(Rough(check["relative_error"]))
             if check["passed"] is not None:
                 words.append(VERDICTS[check["passed"]])
+    simulation = data.get("simulation")
+    if simulation:
+        numbers += [t for t in simulation["times_s"]]
+        numbers += [x for row in simulation["positions"] for x in row]
+        numbers += list(simulation["initial_positions"].values()) + list(simulation["initial_velocities"].values())
+        if simulation["energy_drift"] is not None and not tables_only:  # shown to 3 digits
+            numbers.append(Rough(simulation["energy_drift"]))
     return numbers, words
 
 
@@ -178,7 +189,7 @@ def _compile(text: str, tmp_path, stem: str) -> None:
 
 
 def _latex_cases(names):
-    return [(name, command) for name in names for command in ("derive", "modes", "verify", "check")]
+    return [(name, command) for name in names for command in ("derive", "modes", "verify", "check", "simulate")]
 
 
 @pytest.mark.parametrize("name, command", _latex_cases(sorted(DEFAULT)))

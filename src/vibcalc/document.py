@@ -364,6 +364,54 @@ def _step_blocks(steps) -> list[Equations]:
     return out
 
 
+def _time_response_blocks(report) -> list:
+    """simulate: where it starts, the table of t and every coordinate, and the energy's drift."""
+    import sympy as sp
+
+    r = report.time_response
+    start = Table(
+        "start",
+        "start (t = 0)",
+        (
+            Column("coordinate", "coordinate", kind="expr"),
+            Column("q0", "q(0)", kind="number", digits=8),
+            Column("v0", "q̇(0)", kind="number", digits=8),
+            Column("equilibrium", "equilibrium", kind="number", digits=8),
+        ),
+        tuple(
+            (sp.Symbol(name), q0, v0, eq)
+            for name, q0, v0, eq in zip(r.coordinates, r.initial_positions, r.initial_velocities, r.equilibrium)
+        ),
+    )
+    columns = (Column("t", "t", "s", kind="number", digits=6),) + tuple(
+        Column(name, symbol_text(name), kind="number", digits=6) for name in r.coordinates
+    )
+    rows = tuple((t, *row) for t, row in zip(r.times, r.positions))
+    table = Table("time-response", f"time response (every {r.every:g} s up to {r.until:g} s)", columns, rows)
+    blocks: list = [Note(f"start: {r.start}"), start, table]
+    if r.conservative and r.energy_drift is not None:
+        relative = (
+            f", {r.energy_relative_drift:.3g} of the motion's energy" if r.energy_relative_drift is not None else ""
+        )
+        blocks.append(
+            Note(
+                f"energy drift: {r.energy_drift:.3g} at most over the run{relative} "
+                "(h = Σ q̇ ∂L/∂q̇ − L, T + V when T is quadratic in the velocities; the exact motion keeps it)"
+            )
+        )
+    else:
+        why = "a time-dependent force acts" if r.forced else "a damper, a force or an explicit time acts"
+        blocks.append(Note(f"energy drift not reported: the energy is not conserved ({why})"))
+    blocks.append(
+        Note(
+            f"integrated with {r.method} (scipy's solve_ivp), rtol {r.rtol:g}, atol {r.atol:g}, "
+            f"{r.steps} evaluations of the equations",
+            "note",
+        )
+    )
+    return blocks
+
+
 def _deflections(report) -> list[Statement]:
     import sympy as sp
 
@@ -393,6 +441,11 @@ def document(report, unit: str = "rad/s") -> Document:
             add([_verify_table(report)])
             text = "all modes agree with the simulation" if report.passed else "some modes disagree with the simulation"
             add([Verdict(report.passed, text)])
+    elif command == "simulate":
+        if report.modes:  # the linearized modes: what to expect, and what a default start displaces along
+            add([modes_table(report, unit)])
+            add(_mode_notes(report))
+        add(_time_response_blocks(report))
     elif command == "derive":
         if report.show_steps:
             add(_step_blocks(report.steps))

@@ -45,9 +45,12 @@ def free_vibration_equations(mech: Mechanics) -> list:
     return eqs
 
 
-def build_simulation(mech: Mechanics, extra_inertia: Any = None) -> Simulation:
+def build_simulation(mech: Mechanics, extra_inertia: Any = None, forced: bool = False) -> Simulation:
     """Lagrange's equations of ``mech`` as y' = f(t, y), y = (q, q'), solved for the accelerations
     (and the multipliers, with the constraints' second derivative stabilised à la Baumgarte).
+
+    ``forced``: keep the file's time-dependent forces (``simulate``); without it, the free vibration
+    (``verify`` measures the modes).
 
     ``extra_inertia`` (an n×n array, or None) is added to the mass matrix: a small mass along the
     directions without inertia, so that a condensed system can be simulated as its limit."""
@@ -70,7 +73,8 @@ def build_simulation(mech: Mechanics, extra_inertia: Any = None) -> Simulation:
         # d|q|/dq and the like stay unevaluated on functions of t; on the real q they become sign(q)
         return expr.doit() if expr.has(sp.Derivative) else expr
 
-    eqs = [numeric(e) for e in free_vibration_equations(mech)]
+    equations = [eq.lhs - eq.rhs for eq in mech.equations_of_motion] if forced else free_vibration_equations(mech)
+    eqs = [numeric(e) for e in equations]
     if extra_inertia is not None:
         eqs = [e + sum(float(extra_inertia[i][j]) * a[j] for j in range(n)) for i, e in enumerate(eqs)]
     unknowns = list(a) + list(lam)

@@ -217,6 +217,8 @@ def _report_dict(report, options: RenderOptions) -> dict:
                 for c in report.checks
             ],
         }
+    if report.time_response is not None:
+        out["simulation"] = _time_response(report.time_response)
     if report.equations:
         out["equations"] = [expression(eq) for eq in report.equations]
     if report.show_steps:
@@ -225,6 +227,30 @@ def _report_dict(report, options: RenderOptions) -> dict:
             for st in report.steps
         ]
     return out
+
+
+def _time_response(r) -> dict:
+    return {
+        "coordinates": list(r.coordinates),
+        "start": r.start,
+        "initial_positions": dict(zip(r.coordinates, map(_float, r.initial_positions))),
+        "initial_velocities": dict(zip(r.coordinates, map(_float, r.initial_velocities))),
+        "equilibrium": dict(zip(r.coordinates, map(_float, r.equilibrium))),
+        "until_s": r.until,
+        "every_s": r.every,
+        "forced": r.forced,
+        "conservative": r.conservative,
+        "method": r.method,
+        "rtol": r.rtol,
+        "atol": r.atol,
+        "evaluations": r.steps,
+        "times_s": [_float(t) for t in r.times],
+        "positions": [[_float(x) for x in row] for row in r.positions],
+        "velocities": [[_float(x) for x in row] for row in r.velocities],
+        "energy": None if r.energy is None else [_float(h) for h in r.energy],
+        "energy_drift": _float(r.energy_drift),
+        "energy_relative_drift": _float(r.energy_relative_drift),
+    }
 
 
 def render_json(report, options: RenderOptions) -> str:

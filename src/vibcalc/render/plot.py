@@ -209,7 +209,8 @@ def write_file(figure: Figure, path: Path, fmt: str) -> None:
         ) from None
     try:
         with os.fdopen(handle, "wb") as out, rc_context({"svg.hashsalt": "vibcalc"}):
-            mpl.savefig(out, format=fmt, metadata=_metadata(fmt))
+            extra = {"pil_kwargs": {"optimize": True}} if fmt == "png" else {}
+            mpl.savefig(out, format=fmt, metadata=_metadata(fmt), **extra)
         os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it private; a picture is an ordinary file
         os.replace(temporary, path)
     except BaseException as exc:
