@@ -82,6 +82,7 @@ class Report:
     steady: Any = None  # analysis.SteadyMotion: a steady motion about a cyclic coordinate (Routh)
     response: Any = None  # analysis.response.Response: the forced response (vibcalc response)
     linear_system: Any = None  # analysis.response.LinearSystem: the numbers --export writes
+    time_response: Any = None  # time_response.TimeResponse: simulate's table of q(t)
 
     @property
     def equilibrium(self):
