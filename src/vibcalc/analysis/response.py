@@ -279,7 +279,7 @@ def excitation(analysis: Analysis) -> Excitation:
         )
     support = None
     if len(moving) == 1:
-        comps = [sp.sympify(c).xreplace(values).xreplace({symbol: W / scale}) for c in moving[0][1]]
+        comps = [_basic(c).xreplace(values).xreplace({symbol: W / scale}) for c in moving[0][1]]
         centred = sp.Matrix(comps) - (sp.Matrix(comps).xreplace({t: 0}) + sp.Matrix(comps).xreplace({t: sp.pi / W})) / 2
         hat, ok = _harmonic(centred, t, W, {})
         moving_parts = [h for h in hat if h != 0]
@@ -365,6 +365,13 @@ def mean_forms(forms: StaticForms, problem: Any) -> StaticForms | None:
         return None
     names = {f.name for f in fields(forms)}
     return replace(forms, **{name: still(getattr(forms, name)) for name in changed if name in names})
+
+
+def _basic(value: Any) -> Any:
+    """A model's number or expression as a sympy object (a point's component may be a plain 0)."""
+    if isinstance(value, sp.Basic):
+        return value
+    return sp.Integer(value) if isinstance(value, int) else sp.Float(value)
 
 
 def _timed(expr: Any, t: sp.Symbol) -> bool:
@@ -548,7 +555,7 @@ def forced_response(
     system, found, analysis = forced_system(analysis)
     natural = _natural(analysis)
     own = analysis.values.get(found.symbol)
-    own_omega = float(own * found.scale) if own is not None and not sp.sympify(own).free_symbols else None
+    own_omega = float(own * found.scale) if own is not None and not _basic(own).free_symbols else None
     around = [w for w in natural if w > 0] + ([own_omega] if own_omega else [])
     if (start is None or stop is None) and not around:
         raise UsageError("no natural frequency to centre the range on: give --from and --to (rad/s)")
@@ -654,7 +661,7 @@ def linear_system(analysis: Analysis) -> LinearSystem:
     eq = []
     for q, value in analysis.search.chosen.values.items():
         try:
-            eq.append((str(q), float(sp.sympify(value).xreplace(values))))
+            eq.append((str(q), float(_basic(value).xreplace(values))))
         except TypeError:
             raise PhysicsError(
                 f"cannot export the equilibrium: {q} = {sp.sstr(value)} is symbolic",
