@@ -22,7 +22,7 @@ from vibcalc.render import RenderOptions, render
 from vibcalc.render.json import report_dict
 
 FORMATS = ("table", "plain", "tsv", "markdown", "latex")
-COMMANDS = ("check", "freq", "modes", "verify", "derive")
+COMMANDS = ("check", "freq", "modes", "verify", "derive", "simulate")
 DEFAULT = {
     "pulley",
     "spring-pendulum",
@@ -51,6 +51,10 @@ def _report(name: str, command: str):
             return rp.frequencies(problem)
         if command == "derive":
             return rp.derivation(problem, show_steps=True)
+        if command == "simulate":
+            from vibcalc.time_response import time_response
+
+            return time_response(problem, until=1.0, every=0.1)
         from vibcalc.verify import verification
 
         return verification(problem)
@@ -102,6 +106,13 @@ def expected(data: dict, tables_only: bool = False) -> tuple[list[float], list[s
                 numbers.append(Rough(check["relative_error"]))
             if check["passed"] is not None:
                 words.append(VERDICTS[check["passed"]])
+    simulation = data.get("simulation")
+    if simulation:
+        numbers += [t for t in simulation["times_s"]]
+        numbers += [x for row in simulation["positions"] for x in row]
+        numbers += list(simulation["initial_positions"].values()) + list(simulation["initial_velocities"].values())
+        if simulation["energy_drift"] is not None and not tables_only:  # shown to 3 digits
+            numbers.append(Rough(simulation["energy_drift"]))
     return numbers, words
 
 
@@ -178,7 +189,7 @@ def _compile(text: str, tmp_path, stem: str) -> None:
 
 
 def _latex_cases(names):
-    return [(name, command) for name in names for command in ("derive", "modes", "verify", "check")]
+    return [(name, command) for name in names for command in ("derive", "modes", "verify", "check", "simulate")]
 
 
 @pytest.mark.parametrize("name, command", _latex_cases(sorted(DEFAULT)))
@@ -196,3 +207,53 @@ def test_latex_of_every_problem_compiles(name, command, tmp_path):
     if report is None:
         pytest.skip(f"{name}: {command} refuses")
     _compile(render(report, "latex", RenderOptions()), tmp_path, f"{name}-{command}")
+
+
+# ---- vibcalc response: every number of the JSON's response in every format ------------------------
+
+RESPONSE = ("forced-oscillator", "vibration-absorber", "base-excited-oscillator")
+
+
+@functools.cache
+def _response(name: str):
+    problem = load(next(p for p in PROBLEMS if p.stem == name))
+    return rp.forced_response(problem, points=40)
+
+
+def response_expected(data: dict) -> tuple[list[float], list[str]]:
+    """The response's numbers and words a reader must find in every format."""
+    numbers, words = expected(data, tables_only=True)
+    r = data["response"]
+    numbers += r["omega_rad_s"] + r["f_hz"]
+    for curve in r["curves"].values():
+        numbers += [
+            x for x in curve["amplitude"] + curve["phase_deg"] + (curve["transmissibility"] or []) if x is not None
+        ]
+    for peak in r["peaks"]:
+        numbers += [
+            x for x in (peak["omega_rad_s"], peak["f_hz"], peak["amplitude"], peak["phase_deg"]) if x is not None
+        ]
+        words.append(peak["kind"])
+        if peak["unbounded"]:
+            words.append("unbounded")
+    at = r["at_forcing"]
+    if at is not None:
+        numbers.append(at["omega_rad_s"])
+        for part in ("amplitude", "phase_deg", "transmissibility"):
+            numbers += [x for x in (at[part] or {}).values() if x is not None]
+    return numbers, words
+
+
+@pytest.mark.parametrize("name", RESPONSE)
+def test_response_shows_every_result_in_every_format(name):
+    report = _response(name)
+    data = report_dict(report, RenderOptions())
+    assert data["command"] == "response" and data["response"]["peaks"]
+    numbers, words = response_expected(data)
+    for fmt in FORMATS:
+        text = render(report, fmt, RenderOptions(width=400))
+        found = _numbers(text)
+        missing = [x for x in numbers if not _appears(x, found)]
+        assert not missing, f"{name} response -f {fmt}: missing {missing[:5]}"
+        absent = [w for w in words if w not in text and w.replace(" ", "_") not in text]
+        assert not absent, f"{name} response -f {fmt}: missing {absent}"

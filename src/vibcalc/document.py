@@ -15,6 +15,7 @@ module per command once those have landed.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -370,6 +371,54 @@ def _step_blocks(steps) -> list[Equations]:
     return out
 
 
+def _time_response_blocks(report) -> list:
+    """simulate: where it starts, the table of t and every coordinate, and the energy's drift."""
+    import sympy as sp
+
+    r = report.time_response
+    start = Table(
+        "start",
+        "start (t = 0)",
+        (
+            Column("coordinate", "coordinate", kind="expr"),
+            Column("q0", "q(0)", kind="number", digits=8),
+            Column("v0", "q̇(0)", kind="number", digits=8),
+            Column("equilibrium", "equilibrium", kind="number", digits=8),
+        ),
+        tuple(
+            (sp.Symbol(name), q0, v0, eq)
+            for name, q0, v0, eq in zip(r.coordinates, r.initial_positions, r.initial_velocities, r.equilibrium)
+        ),
+    )
+    columns = (Column("t", "t", "s", kind="number", digits=6),) + tuple(
+        Column(name, symbol_text(name), kind="number", digits=6) for name in r.coordinates
+    )
+    rows = tuple((t, *row) for t, row in zip(r.times, r.positions))
+    table = Table("time-response", f"time response (every {r.every:g} s up to {r.until:g} s)", columns, rows)
+    blocks: list = [Note(f"start: {r.start}"), start, table]
+    if r.conservative and r.energy_drift is not None:
+        relative = (
+            f", {r.energy_relative_drift:.3g} of the motion's energy" if r.energy_relative_drift is not None else ""
+        )
+        blocks.append(
+            Note(
+                f"energy drift: {r.energy_drift:.3g} at most over the run{relative} "
+                "(h = Σ q̇ ∂L/∂q̇ − L, T + V when T is quadratic in the velocities; the exact motion keeps it)"
+            )
+        )
+    else:
+        why = "a time-dependent force acts" if r.forced else "a damper, a force or an explicit time acts"
+        blocks.append(Note(f"energy drift not reported: the energy is not conserved ({why})"))
+    blocks.append(
+        Note(
+            f"integrated with {r.method} (scipy's solve_ivp), rtol {r.rtol:g}, atol {r.atol:g}, "
+            f"{r.steps} evaluations of the equations",
+            "note",
+        )
+    )
+    return blocks
+
+
 def _deflections(report) -> list[Statement]:
     import sympy as sp
 
@@ -377,6 +426,93 @@ def _deflections(report) -> list[Statement]:
         Statement("static-stretch", f"static stretch of {text}", (sp.Eq(sp.Symbol("delta_st"), value),))
         for text, value in report.deflections
     ]
+
+
+def _finite(x: float | None) -> float | None:
+    return x if x is not None and math.isfinite(x) else None
+
+
+def _unbounded(amplitude: float) -> str | None:
+    return "unbounded (undamped)" if amplitude == math.inf else None
+
+
+def _response_blocks(result) -> list:
+    """The forced response: the excitation, closed form, peaks, the steady state at the file's
+    frequency, and the response over the range, one row a frequency."""
+    names = result.coordinates
+    two_pi = 2 * math.pi
+    blocks: list = [
+        Note(
+            f"excitation ({result.kind}, {result.frequency} swept): " + "; ".join(result.lines)
+            if result.lines
+            else f"excitation ({result.kind}, {result.frequency} swept)"
+        ),
+        Note(
+            "steady state q_i(t) = X_i cos(Ωt − φ_i): X_i the amplitude, φ_i the phase lag behind cos(Ωt) "
+            "of the excitation; X solves (K − Ω²M + iΩ(C + G)) X = F"
+        ),
+    ]
+    if result.closed_form is not None:
+        magnitude, phase = result.closed_form
+        formulas = [Labelled(f"amplitude |{names[0]}|", magnitude)]
+        if phase is not None:
+            formulas.append(Labelled("φ", phase, r"\varphi"))
+        blocks.append(Equations(f"Closed form (ω = {result.frequency})", tuple(formulas), numbered=False))
+    peak_rows = tuple(
+        (p.coordinate, p.kind, p.omega, p.omega / two_pi, _finite(p.amplitude), p.phase, _unbounded(p.amplitude))
+        for p in result.peaks
+    )
+    blocks.append(
+        Table(
+            "peaks",
+            "resonances and anti-resonances (refined)",
+            (
+                Column("coordinate", "coordinate"),
+                Column("kind", "kind"),
+                Column("omega_rad_s", "ω", "rad/s", kind="number", digits=9),
+                Column("f_hz", "f", "Hz", kind="number", digits=9),
+                Column("amplitude", "amplitude", kind="number"),
+                Column("phase_deg", "phase lag", "deg", kind="number"),
+                Column("note", "note", sparse=True),
+            ),
+            peak_rows,
+        )
+    )
+    if result.forcing is not None:
+        at = result.forcing
+        columns = [
+            Column("coordinate", "coordinate"),
+            Column("omega_rad_s", "ω", "rad/s", kind="number"),
+            Column("amplitude", "amplitude", kind="number"),
+            Column("phase_deg", "phase lag", "deg", kind="number"),
+        ]
+        steady: list[list] = [[name, at.omega, _finite(a), ph] for name, a, ph in zip(names, at.amplitude, at.phase)]
+        if at.transmissibility is not None:
+            columns.append(Column("transmissibility", "transmissibility X/Y", kind="number"))
+            for line, tr in zip(steady, at.transmissibility):
+                line.append(_finite(tr))
+        title = f"steady state at the file's frequency {result.frequency} = {at.omega:g} rad/s"
+        blocks.append(Table("steady_state", title, tuple(columns), tuple(tuple(r) for r in steady)))
+    if result.support_amplitude is not None:
+        blocks.append(Note(f"support amplitude Y = {result.support_amplitude:.6g}; transmissibility = X/Y"))
+    columns = [Column("omega_rad_s", "ω", "rad/s", kind="number"), Column("f_hz", "f", "Hz", kind="number")]
+    for name in names:
+        columns += [
+            Column(f"amplitude_{name}", f"|{name}|", kind="number"),
+            Column(f"phase_{name}_deg", f"φ {name}", "deg", kind="number"),
+        ]
+        if result.transmissibility is not None:
+            columns.append(Column(f"transmissibility_{name}", f"T {name}", kind="number"))
+    rows: list[tuple] = []
+    for k, w in enumerate(result.omega):
+        row: list = [w, w / two_pi]
+        for j in range(len(names)):
+            row += [_finite(result.amplitude[j][k]), result.phase[j][k]]
+            if result.transmissibility is not None:
+                row.append(_finite(result.transmissibility[j][k]))
+        rows.append(tuple(row))
+    blocks.append(Table("response", "frequency response", tuple(columns), tuple(rows)))
+    return blocks
 
 
 def document(report, unit: str = "rad/s") -> Document:
@@ -399,6 +535,14 @@ def document(report, unit: str = "rad/s") -> Document:
             add([_verify_table(report)])
             text = "all modes agree with the simulation" if report.passed else "some modes disagree with the simulation"
             add([Verdict(report.passed, text)])
+    elif command == "response":
+        add([modes_table(report, unit)])
+        add(_response_blocks(report.response))
+    elif command == "simulate":
+        if report.modes:  # the linearized modes: what to expect, and what a default start displaces along
+            add([modes_table(report, unit)])
+            add(_mode_notes(report))
+        add(_time_response_blocks(report))
     elif command == "derive":
         if report.show_steps:
             add(_step_blocks(report.steps))
