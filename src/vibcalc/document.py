@@ -373,6 +373,81 @@ def _deflections(report) -> list[Statement]:
     ]
 
 
+def _finite(x) -> float | None:
+    import math
+
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def sweep_tables(result, unit: str = "rad/s") -> list:
+    """A sweep's blocks: one row a grid point (parameters, then ω, ζ, σ of each mode, stable or not),
+    and the refined points where the stability changes or a mode meets nΩ."""
+    _, label, unit_text = UNIT_COLUMNS[unit]
+    columns = [Column(name, name, kind="number", digits=8) for name in result.parameters]
+    for i in range(result.modes):
+        columns.append(Column(f"omega{i + 1}", f"{label}{i + 1}", unit_text, kind="number"))
+        if not result.undamped:
+            columns.append(Column(f"zeta{i + 1}", f"ζ{i + 1}", kind="number", sparse=True))
+        columns.append(Column(f"growth{i + 1}", f"σ{i + 1}", "1/s", kind="number", sparse=True))
+    columns.append(Column("stable", "stable"))
+    rows = []
+    for k in range(result.grid.shape[0]):
+        row: list[Any] = [float(v) for v in result.grid[k]]
+        for i in range(result.modes):
+            row.append(_in_unit(_finite(result.omega[k, i]), unit))
+            if not result.undamped:
+                row.append(_finite(result.zeta[k, i]))
+            growth = float(result.growth[k, i])
+            row.append(growth if growth > 0 else None)
+        row.append("yes" if result.stable[k] else "no")
+        rows.append(tuple(row))
+    axes = "; ".join(
+        f"{a.name} from {a.values[0]:g} to {a.values[-1]:g}, {len(a.values)} points{' (log)' if a.log else ''}"
+        for a in result.axes
+    )
+    blocks: list = [
+        Note(f"swept: {axes}; {_plural(result.grid.shape[0], 'grid point')}"),
+        Table("sweep", "modes over the grid", tuple(columns), tuple(rows)),
+    ]
+    cross_columns = (
+        Column("kind", "kind"),
+        Column("parameter", "parameter"),
+        Column("value", "value", kind="number", digits=12),
+        Column("how", "how"),
+        Column("at", "at", sparse=True),
+        Column("mode", "mode", sparse=True),
+        Column("omega", label, unit_text, kind="number", digits=10, sparse=True),
+    )
+    cross_rows = tuple(
+        (
+            c.kind,
+            c.parameter,
+            c.value,
+            c.how,
+            ", ".join(f"{n} = {v:g}" for n, v in c.fixed) or None,
+            str(c.mode) if c.mode is not None else None,
+            _in_unit(c.omega, unit),
+        )
+        for c in result.crossings
+    )
+    if cross_rows:
+        blocks.append(Table("crossings", "stability changes and critical speeds (refined)", cross_columns, cross_rows))
+    else:
+        blocks.append(
+            Note("no change of stability" + (" and no critical speed" if result.campbell else "") + " in the range")
+        )
+    if result.campbell:
+        orders = ", ".join(str(n) for n in result.orders)
+        blocks.append(
+            Note(
+                f"Campbell diagram: {result.campbell} is a rotation rate; "
+                f"critical speeds where ω = n·{result.campbell}, n = {orders}"
+            )
+        )
+    return blocks
+
+
 def document(report, unit: str = "rad/s") -> Document:
     """The blocks of a report, in reading order, for the chosen frequency unit."""
     doc = Document(report.command, report.title, report.file, [_summary(report)])
@@ -393,6 +468,8 @@ def document(report, unit: str = "rad/s") -> Document:
             add([_verify_table(report)])
             text = "all modes agree with the simulation" if report.passed else "some modes disagree with the simulation"
             add([Verdict(report.passed, text)])
+    elif command == "sweep":
+        add(sweep_tables(report.sweep, unit))
     elif command == "derive":
         if report.show_steps:
             add(_step_blocks(report.steps))

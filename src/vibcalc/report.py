@@ -80,6 +80,7 @@ class Report:
     time_variation: str = "none"  # none, steady, forced, periodic
     condensation: Any = None  # analysis.Condensation: coordinates without inertia, condensed statically
     steady: Any = None  # analysis.SteadyMotion: a steady motion about a cyclic coordinate (Routh)
+    sweep: Any = None  # analysis.sweep.SweepResult: ω, ζ, growth over a parameter grid
 
     @property
     def equilibrium(self):
@@ -267,4 +268,36 @@ def derivation(
         except VibcalcError as exc:
             report.notes.append(f"the small-oscillation analysis stopped: {exc.message}")
         report.steps = working(mech, analysis)
+    return report
+
+
+@_one_run
+def parameter_sweep(
+    problem: m.Problem,
+    axes: list,
+    campbell: str | bool | None = None,
+    orders: tuple[int, ...] = (1, 2),
+    mapper: Any = None,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> Report:
+    """ω, ζ and the growth rate of every mode over a grid of one or two parameters
+    (``problem``: the swept ones at their first grid value, see :func:`vibcalc.analysis.sweep.load_swept`).
+
+    >>> from vibcalc.lang.build import load
+    >>> from vibcalc.analysis.sweep import parse_axis
+    >>> r = parameter_sweep(load("coordinates: x\\nparameters: m = 1, k = 4\\nmass m at x\\nspring k stretch x"),
+    ...                     [parse_axis("k=4:16:3n")])
+    >>> [round(float(w), 12) for w in r.sweep.omega[:, 0]]
+    [2.0, 3.162277660168, 4.0]
+    """
+    from vibcalc.analysis.sweep import sweep
+    from vibcalc.mechanics import reduce_constraints
+
+    deadline = _deadline(timeout, deadline)
+    report = _base(problem, "sweep")
+    _fill_coordinates(report, reduce_constraints(problem, deadline))
+    report.sweep = sweep(problem, list(axes), campbell=campbell, orders=orders, mapper=mapper, deadline=deadline)
+    report.modal_coordinates = list(report.sweep.coordinates)
+    report.notes.extend(report.sweep.notes)
     return report

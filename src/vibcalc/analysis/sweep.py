@@ -156,6 +156,55 @@ def check_grid(axes: list[Axis]) -> None:
         )
 
 
+def load_swept(
+    text: str, name: str, overrides: dict[str, str] | None, about: dict[str, str] | None, axes: list[Axis]
+) -> m.Problem:
+    """The problem with the swept parameters at their first grid value (``--set`` for the others).
+
+    Refuses a swept parameter that another parameter's value is computed from
+    (``k = 4*m`` while sweeping ``m``): the file's values are numbers once read,
+    so ``k`` would stay at the file's number instead of following ``m``.
+    """
+    from vibcalc.lang.build import load
+
+    overrides = dict(overrides or {})
+    for axis in axes:
+        if axis.name in overrides:
+            raise UsageError(f"--set {axis.name}=...: '{axis.name}' is swept; give it one or the other")
+    plain = load(text, name, overrides, about)
+    known = {p.name for p in plain.parameters}
+    for axis in axes:
+        if axis.name not in known:
+            import difflib
+
+            close = difflib.get_close_matches(axis.name, sorted(known), n=1)
+            raise UsageError(
+                f"sweep {axis.name}=...: '{axis.name}' is not a parameter of {plain.source.name}",
+                hint=f"did you mean '{close[0]}'?" if close else "its parameters are: " + (", ".join(known) or "none"),
+                code="E401",
+            )
+    first = load(text, name, {**overrides, **{a.name: repr(float(a.values[0])) for a in axes}}, about)
+    last = load(text, name, {**overrides, **{a.name: repr(float(a.values[-1])) for a in axes}}, about)
+    swept = {a.name for a in axes}
+    for before, after in zip(first.parameters, last.parameters):
+        if before.name not in swept and before.value != after.value:
+            raise PhysicsError(
+                f"the value of '{before.name}' is computed from a swept parameter in the file: "
+                f"the sweep would keep '{before.name}' at one number instead of letting it follow",
+                before.span,
+                hint=f"write '{before.name}' without a value and its expression where it is used, "
+                f"or sweep '{before.name}' too",
+                source=first.source,
+            )
+    if len(first.coordinates) != len(last.coordinates) or len(first.elements) != len(last.elements):
+        raise PhysicsError(
+            "the swept parameter changes the model itself (a loop bound or a count)",
+            hint="sweep a parameter that is a physical value",
+            source=first.source,
+        )
+    return first
+
+
 # ---- the system in symbols ---------------------------------------------------------------------
 
 
@@ -371,7 +420,8 @@ class Chunk:
     omega_squared: np.ndarray  # λ of K φ = λ M φ (undamped systems; NaN otherwise)
 
 
-def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray) -> Chunk:
+def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw: bool = False) -> Chunk:
+    """The modes from stacked matrices; ``raw``: without rounding tiny real parts to zero (for root finding)."""
     import numpy as np
 
     count, n = M.shape[0], M.shape[1]
@@ -409,7 +459,8 @@ def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray) -> 
         omega = np.sqrt(np.abs(a) * np.abs(b))
         zeta = np.where(omega > 0, -(a.real + b.real) / (2 * np.where(omega > 0, omega, 1.0)), 0.0)
     growth = np.maximum(a.real, b.real)
-    growth = np.where(np.abs(growth) <= ZERO * scale, 0.0, growth)
+    if not raw:
+        growth = np.where(np.abs(growth) <= ZERO * scale, 0.0, growth)
     zeta = np.where(np.abs(zeta) <= ZERO, 0.0, zeta)
     divergent = (
         (np.minimum(a.real, b.real) < -ZERO * scale)
@@ -423,14 +474,14 @@ def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray) -> 
     return Chunk(pick(omega), pick(zeta), pick(growth), np.full((count, n), np.nan))
 
 
-def evaluate_chunk(system: SweepSystem, qs: np.ndarray, ps: np.ndarray) -> Chunk:
+def evaluate_chunk(system: SweepSystem, qs: np.ndarray, ps: np.ndarray, raw: bool = False) -> Chunk:
     """ω, ζ and the growth rate of every mode at the grid points ``ps`` (rows), the equilibrium at ``qs``.
 
     A pure function of its arguments: the same numbers in any process.
     """
     num = numeric(system)
     M, D, K = num.at(qs, ps)
-    return _eigen(system, M, D, K)
+    return _eigen(system, M, D, K, raw)
 
 
 # ---- the equilibrium along the grid --------------------------------------------------------------
@@ -685,8 +736,8 @@ class _Line:
             q = found if found is not None else np.full_like(q_near, np.nan)
         return q.reshape(1, -1), p.reshape(1, -1)
 
-    def chunk(self, x: float, q_near: np.ndarray) -> Chunk:
-        return evaluate_chunk(self.system, *self.point(x, q_near))
+    def chunk(self, x: float, q_near: np.ndarray, raw: bool = False) -> Chunk:
+        return evaluate_chunk(self.system, *self.point(x, q_near), raw=raw)
 
     def det_k(self, x: float, q_near: np.ndarray) -> float:
         import numpy as np
@@ -807,14 +858,21 @@ def _refine_stability(line: _Line, a: float, b: float, q_near: np.ndarray) -> tu
             return x, how
 
     def largest(x: float) -> float:
-        return float(np.max(line.chunk(x, q_near).growth))
+        return float(np.max(line.chunk(x, q_near, raw=True).growth))
 
-    ga, gb = float(np.max(ca.growth)), float(np.max(cb.growth))
+    def unstable(x: float) -> bool:
+        # raw real parts against a threshold far below the grid's: round-off is ~1e-16 of the scale,
+        # and a real part that grows from zero (linearly or as a square root) passes 1e-13 at once
+        c = line.chunk(x, q_near, raw=True)
+        scale = max(float(np.nanmax(np.abs(c.omega), initial=0.0)), float(np.max(np.abs(c.growth), initial=0.0)))
+        return bool(np.max(c.growth) > 1e-13 * max(scale, 1e-300))
+
+    ga, gb = largest(a), largest(b)
     if ga < 0 < gb or gb < 0 < ga:
         x = _root(largest, a, b, ga, gb)
         if x is not None:
             return x, how
-    return _bisect(lambda x: largest(x) > 0, a, b), how
+    return _bisect(unstable, a, b), how
 
 
 # ---- the figure --------------------------------------------------------------------------------

@@ -217,6 +217,8 @@ def _report_dict(report, options: RenderOptions) -> dict:
                 for c in report.checks
             ],
         }
+    if report.sweep is not None:
+        out["sweep"] = _sweep(report.sweep)
     if report.equations:
         out["equations"] = [expression(eq) for eq in report.equations]
     if report.show_steps:
@@ -225,6 +227,47 @@ def _report_dict(report, options: RenderOptions) -> dict:
             for st in report.steps
         ]
     return out
+
+
+def _column(values) -> list:
+    return [_float(x) for x in values]
+
+
+def _sweep(result) -> dict:
+    """The grid column by column (rows of the per-mode arrays: grid points), and the refined points."""
+    return {
+        "axes": [
+            {"name": a.name, "start": a.values[0], "stop": a.values[-1], "points": len(a.values), "log": a.log}
+            for a in result.axes
+        ],
+        "coordinates": list(result.coordinates),
+        "modes": result.modes,
+        "undamped": result.undamped,
+        "moving_equilibrium": result.moving_equilibrium,
+        "campbell": result.campbell,
+        "orders": list(result.orders),
+        "points": {
+            "parameters": {name: _column(result.grid[:, i]) for i, name in enumerate(result.parameters)},
+            "equilibrium": {name: _column(result.equilibrium[:, i]) for i, name in enumerate(result.coordinates)},
+            "omega_rad_s": [_column(row) for row in result.omega],
+            "zeta": [_column(row) for row in result.zeta],
+            "growth_rate_per_s": [_column(row) for row in result.growth],
+            "stable": [bool(x) for x in result.stable],
+        },
+        "crossings": [
+            {
+                "kind": c.kind,
+                "parameter": c.parameter,
+                "value": _float(c.value),
+                "how": c.how,
+                "at": dict(c.fixed),
+                "mode": c.mode,
+                "order": c.order,
+                "omega_rad_s": _float(c.omega),
+            }
+            for c in result.crossings
+        ],
+    }
 
 
 def render_json(report, options: RenderOptions) -> str:
