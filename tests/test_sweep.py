@@ -341,3 +341,38 @@ def test_implicit_constraints_are_refused_with_the_reason():
     )
     with pytest.raises(PhysicsError, match="implicit constraints"):
         swept(text, "g=1:2:3n")
+
+
+def test_two_parameter_crossings_one_per_line_of_the_other_parameter():
+    r = swept(UPRIGHT, "k=0:12:0.7", "m=0.5:2:4n").sweep
+    changes = [c for c in r.crossings if c.kind != "critical speed"]
+    assert len(changes) == 4
+    for c in changes:
+        ((name, m),) = c.fixed
+        assert name == "m" and c.parameter == "k"
+        assert abs(c.value - m * 9.81 * 0.5) < 1e-9
+
+
+def test_an_equilibrium_that_disappears_is_a_refusal_that_says_where():
+    # the constant moment M0 cannot be held beyond m g l = 9.81: no equilibrium there
+    with pytest.raises(PhysicsError, match="could not be followed to M0 = 1[0-9]"):
+        swept(problem_text("pendulum-constant-moment"), "M0=0:12:0.5", name="pcm")
+
+
+def test_ziegler_pendulum_flutters_at_the_classic_load():
+    # Ziegler (1952): masses 2m and m, springs k, links l, follower force: P_cr = (7/2 − √2) k/l
+    r = swept(problem_text("ziegler-follower"), "P0=0:40:1", name="ziegler").sweep
+    (change,) = r.crossings
+    assert change.kind == "unstable" and change.how == "flutter"
+    assert abs(change.value - (3.5 - math.sqrt(2)) * 10) < 1e-9 * 20
+
+
+def test_bead_on_a_turning_hoop_leaves_the_bottom_at_the_hand_speed():
+    # θ = 0 at the bottom of a hoop turning at Ω: ω² = g/R − Ω², unstable beyond Ω = √(g/R)
+    r = swept(problem_text("rotating-hoop"), "Omega=0:8:0.3", name="hoop").sweep
+    (change,) = [c for c in r.crossings if c.kind != "critical speed"]
+    assert change.kind == "unstable" and abs(change.value - math.sqrt(9.81 / 0.5)) < 1e-9
+    W = r.grid[:, 0]
+    below = W < math.sqrt(9.81 / 0.5)
+    assert np.allclose(r.omega[below, 0], np.sqrt(9.81 / 0.5 - W[below] ** 2), rtol=1e-10)
+    assert r.campbell == "Omega"

@@ -621,10 +621,10 @@ def is_rotation_rate(problem: m.Problem, system: SweepSystem, name: str) -> bool
     def exprs(obj: Any, depth: int = 0) -> Any:
         if isinstance(obj, sp.Basic):
             yield obj
-        elif depth < 3 and isinstance(obj, (list, tuple)):
+        elif depth < 6 and isinstance(obj, (list, tuple)):
             for item in obj:
                 yield from exprs(item, depth + 1)
-        elif depth < 3 and hasattr(obj, "__dataclass_fields__"):
+        elif depth < 6 and hasattr(obj, "__dataclass_fields__"):
             for name_ in obj.__dataclass_fields__:
                 yield from exprs(getattr(obj, name_), depth + 1)
 
@@ -860,15 +860,23 @@ def _refine_stability(line: _Line, a: float, b: float, q_near: np.ndarray) -> tu
     def largest(x: float) -> float:
         return float(np.max(line.chunk(x, q_near, raw=True).growth))
 
+    # raw real parts against a threshold far below the grid's. With damping, round-off is ~1e-16 of
+    # the scale and the real part crosses zero linearly: 1e-13 places the crossing to ~1e-13. Without
+    # damping the real part grows from zero as a square root where two frequencies meet (a nearly
+    # defective eigenvalue, whose round-off is larger, ~1e-13): 1e-10 costs nothing there.
+    threshold = 1e-13 if any(e != 0 for e in line.system.damping.values()) else 1e-10
+
     def unstable(x: float) -> bool:
-        # raw real parts against a threshold far below the grid's: round-off is ~1e-16 of the scale,
-        # and a real part that grows from zero (linearly or as a square root) passes 1e-13 at once
         c = line.chunk(x, q_near, raw=True)
         scale = max(float(np.nanmax(np.abs(c.omega), initial=0.0)), float(np.max(np.abs(c.growth), initial=0.0)))
-        return bool(np.max(c.growth) > 1e-13 * max(scale, 1e-300))
+        return bool(np.max(c.growth) > threshold * max(scale, 1e-300))
 
     ga, gb = largest(a), largest(b)
-    if ga < 0 < gb or gb < 0 < ga:
+    # brentq only where the stable end clearly decays (damping): an undamped system's real parts are
+    # round-off (±1e-16) on the stable side, and their sign changes there are no root
+    scale = max(float(np.nanmax(np.abs(ca.omega), initial=0.0)), float(np.nanmax(np.abs(cb.omega), initial=0.0)))
+    decays = min(ga, gb) < -ZERO * max(scale, 1e-300)
+    if decays and (ga < 0 < gb or gb < 0 < ga):
         x = _root(largest, a, b, ga, gb)
         if x is not None:
             return x, how
