@@ -196,3 +196,64 @@ def test_latex_of_every_problem_compiles(name, command, tmp_path):
     if report is None:
         pytest.skip(f"{name}: {command} refuses")
     _compile(render(report, "latex", RenderOptions()), tmp_path, f"{name}-{command}")
+
+
+# ---- sweep: every grid point's numbers and every refined crossing, in every format --------------
+
+SWEEPS = {  # problem → ranges: a Campbell diagram with a divergence range, damping, two parameters
+    "gyroscopic-stabilised": ("Omega=0:2:0.25",),
+    "damped-two-dof": None,
+    "two-mass-three-springs": None,
+}
+
+
+@functools.cache
+def _sweep_report(name: str):
+    from vibcalc.analysis.sweep import load_swept, parse_axis
+
+    path = next(p for p in PROBLEMS if p.stem == name)
+    text = path.read_text(encoding="utf-8")
+    ranges = SWEEPS[name]
+    if ranges is None:  # the first two parameters with values, each over a small range around it
+        problem = load(path)
+        named = [(p.name, float(p.value)) for p in problem.parameters if p.value is not None][:2]
+        ranges = tuple(f"{n}={v / 2!r}:{2 * v!r}:4n" for n, v in named)
+    axes = [parse_axis(r) for r in ranges]
+    return rp.parameter_sweep(load_swept(text, name, {}, {}, axes), axes)
+
+
+def sweep_expected(data: dict) -> tuple[list[float], list[str]]:
+    """The sweep's numbers a reader must find: each grid value, every ω, ζ and positive growth rate,
+    and every refined crossing with its ω."""
+    sweep = data["sweep"]
+    points = sweep["points"]
+    numbers = [x for values in points["parameters"].values() for x in values]
+    numbers += [x for row in points["omega_rad_s"] for x in row if x is not None]
+    if not sweep["undamped"]:
+        numbers += [x for row in points["zeta"] for x in row if x is not None]
+    numbers += [x for row in points["growth_rate_per_s"] for x in row if x is not None and x > 0]
+    for c in sweep["crossings"]:
+        numbers.append(c["value"])
+        if c["omega_rad_s"] is not None:
+            numbers.append(c["omega_rad_s"])
+    words = sorted(
+        {c["kind"] for c in sweep["crossings"]} | {c["how"] for c in sweep["crossings"] if c["order"] is None}
+    )
+    return numbers, words
+
+
+@pytest.mark.parametrize("name", sorted(SWEEPS))
+@pytest.mark.parametrize("fmt", FORMATS)
+def test_every_format_shows_every_sweep_result(name, fmt):
+    report = _sweep_report(name)
+    numbers, words = sweep_expected(report_dict(report, RenderOptions()))
+    text = render(report, fmt, RenderOptions(width=400))
+    found = _numbers(text)
+    missing = [x for x in numbers if not _appears(x, found)]
+    assert not missing, f"{name} sweep -f {fmt}: missing {missing[:10]}"
+    absent = [w for w in words if w not in text and w.replace(" ", "_") not in text]
+    assert not absent, f"{name} sweep -f {fmt}: missing {absent}"
+
+
+def test_the_sweep_latex_compiles(tmp_path):
+    _compile(render(_sweep_report("gyroscopic-stabilised"), "latex", RenderOptions()), tmp_path, "sweep")

@@ -291,22 +291,6 @@ def test_json_validates_and_holds_the_numbers():
     assert [c["value"] for c in sweep["crossings"]] == [c.value for c in r.crossings]
 
 
-@pytest.mark.parametrize("fmt", ["table", "plain", "tsv", "markdown", "latex"])
-def test_every_format_shows_every_point_and_crossing(fmt):
-    from test_parity import _appears, _numbers
-
-    report = swept(problem_text("gyroscopic-stabilised"), "Omega=0:2:0.25", name="gyro")
-    data = report_dict(report, RenderOptions())
-    text = render(report, fmt, RenderOptions(width=400))
-    found = _numbers(text)
-    points = data["sweep"]["points"]
-    expected = [x for row in points["omega_rad_s"] + points["growth_rate_per_s"] for x in row if x]
-    expected += [c["value"] for c in data["sweep"]["crossings"]]
-    missing = [x for x in expected if not _appears(x, found)]
-    assert not missing, f"{fmt}: missing {missing}"
-    assert "critical speed" in text and "divergence" in text
-
-
 def test_the_figure_holds_the_printed_numbers():
     report = swept(problem_text("gyroscopic-stabilised"), "Omega=0:3:0.05", name="gyro")
     r = report.sweep
