@@ -42,16 +42,16 @@ def main() -> None:
 
     axis = parse_axis(f"k=-50:1000:{args.points}n")
     problem = load(CHAIN, "chain", overrides={"k": repr(axis.values[0])})
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     build_system(problem, [axis])  # the symbolic part alone, for the breakdown
-    t1 = time.perf_counter()
+    t1, c1 = time.perf_counter(), time.process_time()
     result = sweep(problem, [axis])
-    t2 = time.perf_counter()
-    total = t2 - t1
-    print(f"symbolic build (M(k), K(k), lambdify): {t1 - t0:.3f} s")
+    t2, c2 = time.perf_counter(), time.process_time()
+    total = c2 - c1  # CPU time: a loaded machine does not change it much
+    print(f"symbolic build (M(k), K(k), lambdify): {c1 - c0:.3f} s CPU ({t1 - t0:.3f} s wall)")
     print(
-        f"sweep of {len(axis.values)} points, {result.modes} modes: {total:.3f} s in all, "
-        f"{1e6 * total / len(axis.values):.2f} µs per point"
+        f"sweep of {len(axis.values)} points, {result.modes} modes, build included: {total:.3f} s CPU "
+        f"({t2 - t1:.3f} s wall), {1e6 * total / len(axis.values):.2f} µs per point"
     )
     for c in result.crossings:
         print(f"  {c.kind} at k = {c.value:.12g} ({c.how})")

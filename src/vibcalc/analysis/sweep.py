@@ -840,6 +840,8 @@ def _crossings(
                             "critical speed", names[axis], x, _order_label(n, names[axis]), fixed, mode + 1, n, n * x
                         )
                     )
+    # per line of the other parameter: the stability changes, then the critical speeds, each in increasing order
+    out.sort(key=lambda c: (c.fixed, c.kind == "critical speed", c.value))
     return out
 
 
