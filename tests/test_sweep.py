@@ -235,8 +235,10 @@ def test_campbell_can_be_turned_off_or_chosen():
         swept(ONE_DOF, "k=1:100:10n", campbell="m")
 
 
-def test_a_stiffness_is_not_a_rotation_rate():
+def test_a_stiffness_or_a_mass_is_not_a_rotation_rate():
     assert swept(TWO_DOF, "k2=0:200:7n").sweep.campbell is None
+    # the turntable's G = 2mΩJ holds m too, but so does M
+    assert swept(problem_text("turntable-oscillator"), "m=0.5:2:4n", name="t").sweep.campbell is None
 
 
 # ---- the same numbers past one process ---------------------------------------------------------------

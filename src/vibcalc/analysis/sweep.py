@@ -610,11 +610,11 @@ def grid_points(axes: list[Axis] | tuple[Axis, ...]) -> np.ndarray:
 
 def is_rotation_rate(problem: m.Problem, system: SweepSystem, name: str) -> bool:
     """Whether ``name`` is a rotation rate: it multiplies the time inside a prescribed motion
-    (``cos(Omega*t)``), or the gyroscopic matrix depends on it."""
+    (``cos(Omega*t)``), or the gyroscopic matrix depends on it and the mass matrix does not."""
     symbol = next((s for s, n in zip(system.p, system.parameters) if n == name), None)
     if symbol is None:
         return False
-    if system.gyroscopic.has(symbol):
+    if system.gyroscopic.has(symbol) and not system.mass.has(symbol):  # a mass in G (2mΩ) is in M too
         return True
     t = problem.time
 
