@@ -443,7 +443,7 @@ def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw
         with np.errstate(invalid="ignore"):
             omega = np.where(lam >= 0, np.sqrt(np.abs(lam)), np.nan)
         growth = np.where(lam < 0, np.sqrt(np.abs(lam)), 0.0)
-        return Chunk(omega, np.zeros_like(omega), growth, lam)
+        return Chunk(omega, np.where(np.isnan(omega), np.nan, 0.0), growth, lam)
     Minv = np.linalg.inv(M)
     A = np.zeros((count, 2 * n, 2 * n))
     A[:, :n, n:] = np.eye(n)
