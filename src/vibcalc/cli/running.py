@@ -42,6 +42,7 @@ class Job:
     debug: bool = False
     show_steps: bool = False
     verify_options: dict | None = None
+    sweep_options: dict | None = None  # sweep: ranges, log, campbell, orders, jobs, dask
     timeout: float = 60.0
     max_memory: int = DEFAULT_MAX_MEMORY
     ascii: bool = False
@@ -88,6 +89,8 @@ def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
     from vibcalc import report as core
     from vibcalc.lang.build import load
 
+    if job.command == "sweep":
+        return _sweep(job, text, name, overrides, about)
     problem = load(text, name, overrides, about)
     timeout = job.timeout
     if job.command == "check":
@@ -103,6 +106,34 @@ def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
 
         return verification(problem, timeout=timeout, **(job.verify_options or {}))
     raise AssertionError(job.command)
+
+
+def _sweep(job: Job, text: str, name: str, overrides: dict, about: dict):
+    """The grid from the command line, the mapper for --jobs/--dask, the report."""
+    from vibcalc import report as core
+    from vibcalc.analysis.sweep import check_grid, load_swept, parse_axis
+
+    options = job.sweep_options or {}
+    axes = [parse_axis(text_, options.get("log", False)) for text_ in options.get("ranges", [])]
+    check_grid(axes)
+    mapper = None
+    if options.get("jobs"):
+        from vibcalc.parallel import process_mapper
+
+        mapper = process_mapper(options["jobs"])
+    elif options.get("dask"):
+        from vibcalc.parallel import dask_mapper
+
+        mapper = dask_mapper(options["dask"])
+    problem = load_swept(text, name, overrides, about, axes)
+    return core.parameter_sweep(
+        problem,
+        axes,
+        campbell=options.get("campbell"),
+        orders=options.get("orders", (1, 2)),
+        mapper=mapper,
+        timeout=job.timeout,
+    )
 
 
 def run(job: Job, env: Environment | None = None) -> int:
