@@ -310,8 +310,27 @@ def test_the_figure_holds_the_printed_numbers():
     assert [(b.start, b.stop) for b in panel.bands] == [(changes[0], changes[1])]
     speeds = [c for c in r.crossings if c.kind == "critical speed"]
     assert sorted(m.x for m in panel.markers if m.y is not None) == sorted(c.value for c in speeds)
-    printed = render(report, "tsv", RenderOptions())
-    assert f"{changes[1]:.12g}" in printed
+    # against the printed numbers themselves: the TSV tables, read back
+    tables = _tsv_tables(render(report, "tsv", RenderOptions()))
+    grid = tables["sweep"]
+    assert [float(row["Omega"]) for row in grid] == pytest.approx(list(modes[0].x), rel=1e-9)
+    for i, s in enumerate(modes):
+        printed = [float("nan") if row[f"omega{i + 1}"] == "-" else float(row[f"omega{i + 1}"]) for row in grid]
+        assert np.allclose(printed, s.y, rtol=1e-9, equal_nan=True)
+    printed_changes = [float(row["value"]) for row in tables["crossings"] if row["kind"] != "critical speed"]
+    assert printed_changes == pytest.approx([b for band in panel.bands for b in (band.start, band.stop)], rel=1e-11)
+    printed_speeds = sorted(float(row["value"]) for row in tables["crossings"] if row["kind"] == "critical speed")
+    assert printed_speeds == pytest.approx(sorted(m.x for m in panel.markers if m.y is not None), rel=1e-11)
+
+
+def _tsv_tables(text: str) -> dict[str, list[dict[str, str]]]:
+    tables: dict[str, list[dict[str, str]]] = {}
+    for chunk in text.split("\n\n"):
+        lines = [line for line in chunk.splitlines() if line]
+        if lines and lines[0].startswith("["):
+            header = lines[1].split("\t")
+            tables[lines[0].strip("[]")] = [dict(zip(header, line.split("\t"))) for line in lines[2:]]
+    return tables
 
 
 def test_figure_bands_reach_the_end_when_unstable_there():

@@ -892,8 +892,6 @@ def sweep_figure(result: SweepResult) -> Figure:
     """ω against the (first, or rotation-rate) parameter for every mode; unstable ranges as bands,
     the Campbell lines ω = nΩ dashed, the refined points as markers. On a 2-D grid, one curve per
     mode at the first value of the other parameter."""
-    import numpy as np
-
     names = result.parameters
     axis = names.index(result.campbell) if result.campbell else 0
     rows = _lines(list(result.axes), result.grid, axis)[0]
@@ -931,7 +929,6 @@ def sweep_figure(result: SweepResult) -> Figure:
         else:
             markers.append(Marker(c.value, f"{c.kind} at {c.value:.6g} ({c.how})"))
     title = f"{result.problem}: {'Campbell diagram' if result.campbell else 'ω against ' + names[axis]}{fixed}"
-    _ = np
     panel = Panel(
         title=title,
         xlabel=names[axis],
