@@ -192,3 +192,9 @@ spring K stretch x2 - x1
     with pytest.raises(PhysicsError, match="too many steps for the explicit integrator") as caught:
         time_response(load(text), until=10.0)
     assert "--until" in caught.value.hint
+
+
+def test_the_forcing_note_says_that_the_force_acts():
+    report = time_response(load(FORCED), until=0.5, every=0.1)
+    assert not any("left out" in note for note in report.notes)
+    assert any("forces act in the simulation" in note for note in report.notes)

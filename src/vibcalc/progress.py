@@ -55,3 +55,48 @@ def delayed_spinner(stream, message: str):
             done = True
             if started.is_set():
                 live.stop()
+
+
+@contextmanager
+def delayed_progress(stream, message: str):
+    """A progress bar on stderr for a long numeric run (a simulation), shown once it has taken more than
+    :data:`DELAY_SECONDS`; yields ``update(fraction)``, called with the share done (0 to 1).
+
+    ``stream`` None (a pipe, NO_COLOR, not a terminal): no bar, and ``update`` does nothing."""
+    if stream is None:
+        yield lambda fraction: None
+        return
+    import time
+
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TaskProgressColumn, TextColumn, TimeRemainingColumn
+
+    console = Console(file=stream, stderr=True, highlight=False)
+    bar = Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TaskProgressColumn(),
+        TimeRemainingColumn(),
+        console=console,
+        transient=True,
+        redirect_stdout=False,
+        redirect_stderr=False,
+    )
+    task = bar.add_task(message, total=1.0)
+    begun = time.monotonic()
+    shown = False
+
+    def update(fraction: float) -> None:
+        nonlocal shown
+        if not shown:
+            if time.monotonic() - begun < DELAY_SECONDS:
+                return
+            bar.start()
+            shown = True
+        bar.update(task, completed=max(0.0, min(1.0, fraction)))
+
+    try:
+        yield update
+    finally:
+        if shown:
+            bar.stop()

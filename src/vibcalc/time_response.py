@@ -332,6 +332,13 @@ def time_response(
         )
     if progress is not None:
         progress(1.0)
+    # the analysis's note says the forcing is left out of the free vibration; here it acts
+    report.notes = [
+        "the time-dependent forces act in the simulation; the modes shown are the free vibration's"
+        if note.startswith("time-dependent forces are excitation")
+        else note
+        for note in report.notes
+    ]
     n = len(names)
     ys = solution.y
     h = h_drift = h_relative = None

@@ -22,6 +22,7 @@ from vibcalc.cli.commands import check as _check_commands
 from vibcalc.cli.commands import derive as _derive_commands
 from vibcalc.cli.commands import modal as _modal_commands
 from vibcalc.cli.commands import reference as _reference_commands
+from vibcalc.cli.commands import simulate as _simulate_commands
 from vibcalc.cli.commands import verify as _verify_commands
 from vibcalc.cli.commands.check import check
 from vibcalc.cli.commands.derive import derive
@@ -61,7 +62,14 @@ app = typer.Typer(
 
 
 # The commands, in the order --help lists them: each module's register(app) adds its commands.
-COMMANDS = (_check_commands, _modal_commands, _derive_commands, _verify_commands, _reference_commands)
+COMMANDS = (
+    _check_commands,
+    _modal_commands,
+    _derive_commands,
+    _verify_commands,
+    _simulate_commands,
+    _reference_commands,
+)
 
 
 def _version(value: bool) -> None:

@@ -7,7 +7,9 @@ warnings, notes and the progress spinner go to stderr.
 from __future__ import annotations
 
 import warnings
+from contextlib import nullcontext
 from dataclasses import dataclass
+from typing import Any
 
 import typer
 
@@ -46,6 +48,10 @@ class Job:
     max_memory: int = DEFAULT_MAX_MEMORY
     ascii: bool = False
     fragment: bool = False
+    plot: str | None = None  # --plot TARGET (cli/plotting.py)
+    simulate_options: dict | None = None
+    figure: Any = None  # the picture of the file being run, when --plot asks for one
+    progress: Any = None  # simulate: update(fraction) of the progress bar
 
 
 def _read(env: Environment, name: str) -> str:
@@ -95,6 +101,12 @@ def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
     if job.command == "freq":
         return core.frequencies(problem, timeout=timeout)
     if job.command == "modes":
+        if job.plot is not None:
+            from vibcalc.drawing import modes_figure
+
+            report, analysis = core.analysed(problem, command="modes", timeout=timeout)
+            job.figure = modes_figure(report, analysis)
+            return report
         return core.mode_shapes(problem, timeout=timeout)
     if job.command == "derive":
         return core.derivation(problem, show_steps=job.show_steps, timeout=timeout)
@@ -102,6 +114,13 @@ def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
         from vibcalc.verify import verification
 
         return verification(problem, timeout=timeout, **(job.verify_options or {}))
+    if job.command == "simulate":
+        from vibcalc.time_response import time_response, time_response_figure
+
+        report = time_response(problem, timeout=timeout, progress=job.progress, **(job.simulate_options or {}))
+        if job.plot is not None:
+            job.figure = time_response_figure(report.time_response, f"time response: {report.title}")
+        return report
     raise AssertionError(job.command)
 
 
@@ -138,8 +157,9 @@ def run(job: Job, env: Environment | None = None) -> int:
 
 
 def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about) -> int:
+    from vibcalc.cli import plotting
     from vibcalc.errors import OUT_OF_MEMORY, PhysicsError, Source, UsageError
-    from vibcalc.progress import delayed_spinner
+    from vibcalc.progress import delayed_progress, delayed_spinner
     from vibcalc.render import render
 
     failed = usage = False
@@ -148,12 +168,19 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         text = ""
         try:
             text = _read(env, name)
-            with delayed_spinner(env.stderr if env.spinner else None, f"working on {shown}"), warnings.catch_warnings():
+            job.figure = None
+            stream = env.stderr if env.spinner else None
+            # a simulation shows a progress bar instead of the spinner (one live display at a time)
+            bar = delayed_progress(stream, f"simulating {shown}") if job.command == "simulate" else nullcontext()
+            spinner = delayed_spinner(None if job.command == "simulate" else stream, f"working on {shown}")
+            with spinner, bar as update, warnings.catch_warnings():
                 # numpy's RuntimeWarnings (overflow, invalid value) from lambdified code are not for people:
                 # a bad number ends as a clean error or a note, never as a source line on stderr
                 warnings.simplefilter("ignore", RuntimeWarning)
+                job.progress = update
                 report = _compute(job, text, shown, overrides, about)
             output = render(report, fmt.value, options)
+            plotting.draw_file(job.plot, job.figure)  # before the results: a failure leaves neither
         except VibcalcError as exc:
             if exc.code is None:  # the core's plain errors are physics errors (E3xx) until they say which
                 exc.code = "E300"
@@ -185,6 +212,7 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         if fmt == Format.table and len(files) > 1 and index > 0:
             output = "\n" + output
         env.write(output, json=fmt == Format.json)
+        plotting.show_in_terminal(env, job.plot, job.figure, fmt)
         for warning in report.warnings:
             env.say(warning.with_source(Source(shown, text)).format())
         if fmt in (Format.table, Format.plain, Format.tsv) or job.quiet:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import inspect
+
 import typer
 
 from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, MaxMemoryOpt, TimeoutOpt
@@ -19,11 +21,12 @@ from vibcalc.cli.options import (
     Unit,
     UnitOpt,
 )
+from vibcalc.cli.plotting import PlotOpt, check_batch
 from vibcalc.cli.running import Job, _finish
 
 
 def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]) -> None:
-    """Register ``freq`` or ``modes``: the same options, different reports."""
+    """Register ``freq`` or ``modes``: the same options, different reports (``modes`` also draws)."""
 
     def command(
         files: FilesArg = None,
@@ -39,7 +42,9 @@ def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]
         debug: DebugOpt = False,
         ascii: AsciiOpt = False,
         fragment: FragmentOpt = False,
+        plot: PlotOpt = None,
     ) -> None:
+        check_batch(plot, files or [])
         job = Job(
             name,
             files or [],
@@ -54,9 +59,12 @@ def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]
             timeout=timeout,
             max_memory=max_memory,
         )
-        job.ascii, job.fragment = ascii, fragment
+        job.ascii, job.fragment, job.plot = ascii, fragment, plot
         _finish(job)
 
+    if name != "modes":  # only the mode shapes have a picture
+        parameters = list(inspect.signature(command, eval_str=True).parameters.values())
+        command.__signature__ = inspect.Signature([p for p in parameters if p.name != "plot"])  # type: ignore[attr-defined]
     command.__doc__ = summary
     epilog = "\b\nExamples:\n" + "".join(f"  {line}\n" for line in examples)
     app.command(name=name, epilog=epilog.rstrip("\n"))(command)

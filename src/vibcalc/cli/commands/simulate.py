@@ -1,0 +1,129 @@
+"""``vibcalc simulate``: the time response of the full nonlinear equations from a start."""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated
+
+import typer
+
+from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, MaxMemoryOpt, TimeoutOpt
+from vibcalc.cli.options import (
+    AboutOpt,
+    AsciiOpt,
+    DebugOpt,
+    FilesArg,
+    FormatOpt,
+    FragmentOpt,
+    JsonOpt,
+    NoColorOpt,
+    SetOpt,
+    Unit,
+)
+from vibcalc.cli.plotting import PlotOpt, check_batch
+from vibcalc.cli.running import Job, _finish
+
+MAX_UNTIL = 1e6  # seconds of simulated time at most (the rows are bounded too: --every)
+
+
+def _positive(value: float | None) -> float | None:
+    if value is None:
+        return None
+    if not math.isfinite(value) or value <= 0:
+        raise typer.BadParameter(f"must be a positive number of seconds, got {value:g}")
+    return value
+
+
+def _until(value: float | None) -> float | None:
+    _positive(value)
+    if value is not None and value > MAX_UNTIL:
+        raise typer.BadParameter(f"must be at most {MAX_UNTIL:g} s, got {value:g}")
+    return value
+
+
+def _amplitude(value: float) -> float:
+    if not math.isfinite(value) or value <= 0:
+        raise typer.BadParameter(f"must be above 0, got {value:g}")
+    return value
+
+
+EPILOG = (
+    "\b\nExamples:\n"
+    "  vibcalc simulate problems/simple-pendulum.txt --until 10 --initial theta=0.1\n"
+    "  vibcalc simulate problems/forced-oscillator.txt --until 2 --every 0.01 --format tsv > x.tsv\n"
+    "  vibcalc simulate problems/double-pendulum.txt --initial theta1=2 --plot motion.png"
+)
+
+
+def simulate(
+    files: FilesArg = None,
+    until: Annotated[
+        float | None,
+        typer.Option(
+            callback=_until,
+            help="Simulate from t = 0 to this time [s] (default: 20 periods of the slowest mode, else 10 s).",
+            show_default=False,
+        ),
+    ] = None,
+    every: Annotated[
+        float | None,
+        typer.Option(
+            callback=_positive,
+            help="Output step [s] (default: about 200 rows, a step of 1, 2 or 5 × 10ⁿ); at most 100000 rows.",
+            show_default=False,
+        ),
+    ] = None,
+    initial: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--initial",
+            "-i",
+            metavar="COORD=VALUE",
+            help="Start value of a coordinate (theta=0.1) or of its velocity (theta'=0.5), a number; "
+            "the others start at the equilibrium at rest (repeatable). Default: the equilibrium "
+            "displaced along the first mode by --amplitude.",
+        ),
+    ] = None,
+    amplitude: Annotated[
+        float,
+        typer.Option(callback=_amplitude, help="Without --initial: the displacement along the first mode."),
+    ] = 0.01,
+    sets: SetOpt = None,
+    about: AboutOpt = None,
+    plot: PlotOpt = None,
+    fmt: FormatOpt = None,
+    as_json: JsonOpt = False,
+    timeout: TimeoutOpt = 60.0,
+    max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
+    no_color: NoColorOpt = False,
+    debug: DebugOpt = False,
+    ascii: AsciiOpt = False,
+    fragment: FragmentOpt = False,
+) -> None:
+    """Integrate the full nonlinear equations of motion from a start, with the file's forces.
+
+    Prints t and every coordinate; where nothing dissipates or drives the system, the drift of its
+    energy measures the integration's error. A progress bar shows on a terminal's stderr.
+    """
+    check_batch(plot, files or [])
+    job = Job(
+        "simulate",
+        files or [],
+        fmt,
+        as_json,
+        sets,
+        about,
+        Unit.rad_s,
+        False,
+        no_color,
+        debug,
+        timeout=timeout,
+        max_memory=max_memory,
+    )
+    job.ascii, job.fragment, job.plot = ascii, fragment, plot
+    job.simulate_options = {"until": until, "every": every, "initial": tuple(initial or ()), "amplitude": amplitude}
+    _finish(job)
+
+
+def register(app: typer.Typer) -> None:
+    app.command(epilog=EPILOG)(simulate)

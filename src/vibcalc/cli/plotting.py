@@ -1,0 +1,77 @@
+"""The shared ``--plot TARGET`` option: a picture of a command's results, drawn by :mod:`vibcalc.render.plot`.
+
+Targets: ``FILE.png``, ``FILE.svg``, ``FILE.pdf`` (matplotlib; the file is
+written whole or not at all, before the results go to stdout), or ``term``:
+the same curves as text. The terminal picture goes to stdout after the results
+when stdout is a terminal and the format is not JSON; otherwise to stderr, so
+a pipe's data never carry a picture. Colour (ANSI) only on a terminal and
+never with NO_COLOR, TERM=dumb or --no-color.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from vibcalc.cli.environment import Environment
+from vibcalc.cli.options import Format
+
+
+def _target(value: str | None) -> str | None:
+    """Checked before any work: an unknown target is wrong usage (exit 2)."""
+    if value is None:
+        return None
+    from vibcalc.errors import UsageError
+    from vibcalc.render.plot import plot_kind
+
+    try:
+        plot_kind(value)
+    except UsageError as exc:
+        raise typer.BadParameter(f"cannot draw to {value!r}: {exc.hint}") from None
+    return value
+
+
+PlotOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--plot",
+        metavar="TARGET",
+        callback=_target,
+        help="Draw a picture: FILE.png, FILE.svg or FILE.pdf, or 'term' for the terminal "
+        "(after the results on stdout when that is a terminal, else on stderr).",
+        show_default=False,
+    ),
+]
+
+
+def check_batch(target: str | None, files: list[str]) -> None:
+    """A picture file holds one problem's picture: with several files, only ``term``."""
+    if target is not None and target != "term" and len(files) > 1:
+        raise typer.BadParameter(
+            f"one picture file for {len(files)} problem files: give one file, or --plot term", param_hint="--plot"
+        )
+
+
+def draw_file(target: str | None, figure) -> None:
+    """Write the picture file (before the results are written: a failure leaves neither)."""
+    if target is None or target == "term" or figure is None:
+        return
+    from vibcalc.render.plot import draw
+
+    draw(figure, target)
+
+
+def show_in_terminal(env: Environment, target: str | None, figure, fmt: Format) -> None:
+    """The terminal picture, after the results: stdout on a terminal (not JSON), stderr otherwise."""
+    if target != "term" or figure is None:
+        return
+    from vibcalc.render.plot import terminal_text
+
+    to_stdout = env.stdout_isatty and fmt != Format.json
+    terminal = env.stdout_isatty if to_stdout else env.stderr_isatty
+    text = terminal_text(figure, color=env.color and terminal, width=env.width if terminal else None)
+    if to_stdout:
+        env.write("\n" + text)
+    else:
+        env.say(text)
