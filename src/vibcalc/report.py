@@ -81,6 +81,7 @@ class Report:
     condensation: Any = None  # analysis.Condensation: coordinates without inertia, condensed statically
     steady: Any = None  # analysis.SteadyMotion: a steady motion about a cyclic coordinate (Routh)
     sweep: Any = None  # analysis.sweep.SweepResult: ω, ζ, growth over a parameter grid
+    time_response: Any = None  # time_response.TimeResponse: simulate's table of q(t)
 
     @property
     def equilibrium(self):

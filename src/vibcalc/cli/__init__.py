@@ -22,6 +22,7 @@ from vibcalc.cli.commands import check as _check_commands
 from vibcalc.cli.commands import derive as _derive_commands
 from vibcalc.cli.commands import modal as _modal_commands
 from vibcalc.cli.commands import reference as _reference_commands
+from vibcalc.cli.commands import simulate as _simulate_commands
 from vibcalc.cli.commands import sweep as _sweep_commands
 from vibcalc.cli.commands import verify as _verify_commands
 from vibcalc.cli.commands.check import check
@@ -68,6 +69,7 @@ COMMANDS = (
     _derive_commands,
     _verify_commands,
     _sweep_commands,
+    _simulate_commands,
     _reference_commands,
 )
 
