@@ -3,7 +3,7 @@
     uv run python docs/make_pictures.py
 
 Each picture is what the command line draws (``vibcalc modes FILE --plot F.png``,
-``vibcalc simulate FILE ... --plot F.png``); the files carry no date, so they
+``vibcalc simulate FILE ... --plot F.png``, ``vibcalc sweep FILE RANGE --plot F.png``); the files carry no date, so they
 change only when the drawing does.
 """
 
@@ -11,10 +11,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from vibcalc.analysis.sweep import load_swept, parse_axis, sweep_figure
 from vibcalc.drawing import modes_figure
 from vibcalc.lang.build import load
 from vibcalc.render.plot import draw
-from vibcalc.report import analysed
+from vibcalc.report import analysed, parameter_sweep
 from vibcalc.time_response import time_response, time_response_figure
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -35,6 +36,12 @@ def main() -> None:
     report = time_response(_problem("coupled-pendulums"), until=20.0, every=0.02, initial=("theta1=0.2",))
     figure = time_response_figure(report.time_response, f"time response: {report.title}")
     draw(figure, str(OUT / "simulate-coupled-pendulums.png"))
+    # vibcalc sweep problems/gyroscopic-stabilised.txt Omega=0:3:0.01 --plot docs/pictures/sweep-gyroscopic.png
+    axes = [parse_axis("Omega=0:3:0.01")]
+    name = "problems/gyroscopic-stabilised.txt"
+    text = (ROOT / name).read_text(encoding="utf-8")
+    report = parameter_sweep(load_swept(text, name, {}, {}, axes), axes)
+    draw(sweep_figure(report.sweep), str(OUT / "sweep-gyroscopic.png"))
     for path in sorted(OUT.glob("*.png")):
         print(f"{path.relative_to(ROOT)}: {path.stat().st_size // 1024} KiB")
 

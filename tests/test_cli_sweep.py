@@ -84,3 +84,19 @@ def test_sweep_help_has_an_example_and_imports_nothing_heavy():
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert done.stderr.strip().endswith("[]")
     assert "vibcalc sweep problems/" in done.stdout and "1000000" in done.stdout
+
+
+def test_plot_writes_the_sweep_figure(runner, tmp_path):
+    from xml.etree import ElementTree
+
+    target = tmp_path / "campbell.svg"
+    result = runner.invoke(app, ["sweep", GYRO, "Omega=0:3:0.1", "--plot", str(target)])
+    assert result.exit_code == 0, result.stderr
+    root = ElementTree.parse(target).getroot()
+    assert root.tag.endswith("svg")
+    assert "critical speed" in result.stdout.replace("_", " ")
+
+
+def test_plot_to_an_unknown_target_is_wrong_usage(runner):
+    result = runner.invoke(app, ["sweep", "-", "k=1:2:3n", "--plot", "out.gif"], input=ONE_DOF)
+    assert result.exit_code == 2 and result.stdout == ""

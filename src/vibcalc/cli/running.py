@@ -145,7 +145,7 @@ def _sweep(job: Job, text: str, name: str, overrides: dict, about: dict):
 
         mapper = dask_mapper(options["dask"])
     problem = load_swept(text, name, overrides, about, axes)
-    return core.parameter_sweep(
+    report = core.parameter_sweep(
         problem,
         axes,
         campbell=options.get("campbell"),
@@ -153,6 +153,11 @@ def _sweep(job: Job, text: str, name: str, overrides: dict, about: dict):
         mapper=mapper,
         timeout=job.timeout,
     )
+    if job.plot is not None:
+        from vibcalc.analysis.sweep import sweep_figure
+
+        job.figure = sweep_figure(report.sweep)
+    return report
 
 
 def run(job: Job, env: Environment | None = None) -> int:

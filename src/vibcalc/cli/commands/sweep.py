@@ -19,6 +19,7 @@ from vibcalc.cli.options import (
     Unit,
     UnitOpt,
 )
+from vibcalc.cli.plotting import PlotOpt
 from vibcalc.cli.running import Job, _finish
 
 MAX_JOBS = 256
@@ -29,6 +30,7 @@ EPILOG = (
     "  vibcalc sweep problems/gyroscopic-stabilised.txt Omega=0:3:301n      # a Campbell diagram\n"
     "  vibcalc sweep problems/pulley.txt k=100:1e5:200n --log --format tsv\n"
     "  vibcalc sweep problems/two-mass-three-springs.txt k=10:100:10 m=1:2:0.25 --jobs 2\n"
+    "  vibcalc sweep problems/turntable-oscillator.txt Omega=0:30:0.1 --plot campbell.png\n"
     "\b\nA range is name=start:stop:step (stop included when the step lands on it), name=start:stop:Nn "
     "(N points) or name=start:stop (101 points); at most 1000000 points in all."
 )
@@ -93,6 +95,7 @@ def sweep(
             metavar="ADDRESS",
         ),
     ] = None,
+    plot: PlotOpt = None,
     unit: UnitOpt = Unit.rad_s,
     fmt: FormatOpt = None,
     as_json: JsonOpt = False,
@@ -116,7 +119,7 @@ def sweep(
     job = Job(
         "sweep", [file], fmt, as_json, sets, about, unit, False, no_color, debug, timeout=timeout, max_memory=max_memory
     )
-    job.ascii, job.fragment = ascii, fragment
+    job.ascii, job.fragment, job.plot = ascii, fragment, plot
     job.sweep_options = {
         "ranges": list(ranges),
         "log": log,
