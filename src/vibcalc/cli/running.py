@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Callable
+from contextlib import nullcontext
 from dataclasses import dataclass
 from typing import Any
 
@@ -44,6 +45,7 @@ class Job:
     debug: bool = False
     show_steps: bool = False
     verify_options: dict | None = None
+    sweep_options: dict | None = None  # sweep: ranges, log, campbell, orders, jobs, dask
     timeout: float = 60.0
     max_memory: int = DEFAULT_MAX_MEMORY
     ascii: bool = False
@@ -51,8 +53,11 @@ class Job:
     # a command of its own module: (problem, timeout) -> Report, so running needs no branch for it
     compute: Callable[..., Any] | None = None
     export: str | None = None  # freq/modes --export PATH: the linear system written there
-    plot: str | None = None  # --plot TARGET: a file (.png, .svg, .pdf) or "term"
-    figure: Callable[[Any], Any] | None = None  # the command's Figure of its report, for --plot
+    plot: str | None = None  # --plot TARGET (cli/plotting.py)
+    figure_of: Callable[[Any], Any] | None = None  # a command module's Figure of its report, for --plot
+    simulate_options: dict | None = None
+    figure: Any = None  # the picture of the file being run, when --plot asks for one
+    progress: Any = None  # simulate: update(fraction) of the progress bar
 
 
 def _read(env: Environment, name: str) -> str:
@@ -95,10 +100,15 @@ def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
     from vibcalc import report as core
     from vibcalc.lang.build import load
 
+    if job.command == "sweep":
+        return _sweep(job, text, name, overrides, about)
     problem = load(text, name, overrides, about)
     timeout = job.timeout
     if job.compute is not None:
-        return job.compute(problem, timeout)
+        report = job.compute(problem, timeout)
+        if job.plot is not None and job.figure_of is not None:
+            job.figure = job.figure_of(report)
+        return report
     if job.export is not None and job.command in ("freq", "modes"):
         from vibcalc.analysis.response import linear_system
 
@@ -110,6 +120,12 @@ def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
     if job.command == "freq":
         return core.frequencies(problem, timeout=timeout)
     if job.command == "modes":
+        if job.plot is not None:
+            from vibcalc.drawing import modes_figure
+
+            report, analysis = core.analysed(problem, command="modes", timeout=timeout)
+            job.figure = modes_figure(report, analysis)
+            return report
         return core.mode_shapes(problem, timeout=timeout)
     if job.command == "derive":
         return core.derivation(problem, show_steps=job.show_steps, timeout=timeout)
@@ -117,20 +133,47 @@ def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
         from vibcalc.verify import verification
 
         return verification(problem, timeout=timeout, **(job.verify_options or {}))
+    if job.command == "simulate":
+        from vibcalc.time_response import time_response, time_response_figure
+
+        report = time_response(problem, timeout=timeout, progress=job.progress, **(job.simulate_options or {}))
+        if job.plot is not None:
+            job.figure = time_response_figure(report.time_response, f"time response: {report.title}")
+        return report
     raise AssertionError(job.command)
 
 
-def _plot(job: Job, report: Any) -> str | None:
-    """Draw the report's figure for --plot: a file now (before stdout is written), or the terminal's text."""
-    if job.plot is None or job.figure is None:
-        return None
-    from vibcalc.render.plot import TERM, draw
+def _sweep(job: Job, text: str, name: str, overrides: dict, about: dict):
+    """The grid from the command line, the mapper for --jobs/--dask, the report."""
+    from vibcalc import report as core
+    from vibcalc.analysis.sweep import check_grid, load_swept, parse_axis
 
-    figure = job.figure(report)
-    if job.plot == TERM:
-        return draw(figure, TERM)
-    draw(figure, job.plot)
-    return f"{report.file}: note: drew {figure.title} to {job.plot}"
+    options = job.sweep_options or {}
+    axes = [parse_axis(text_, options.get("log", False)) for text_ in options.get("ranges", [])]
+    check_grid(axes)
+    mapper = None
+    if options.get("jobs"):
+        from vibcalc.parallel import process_mapper
+
+        mapper = process_mapper(options["jobs"])
+    elif options.get("dask"):
+        from vibcalc.parallel import dask_mapper
+
+        mapper = dask_mapper(options["dask"])
+    problem = load_swept(text, name, overrides, about, axes)
+    report = core.parameter_sweep(
+        problem,
+        axes,
+        campbell=options.get("campbell"),
+        orders=options.get("orders", (1, 2)),
+        mapper=mapper,
+        timeout=job.timeout,
+    )
+    if job.plot is not None:
+        from vibcalc.analysis.sweep import sweep_figure
+
+        job.figure = sweep_figure(report.sweep)
+    return report
 
 
 def run(job: Job, env: Environment | None = None) -> int:
@@ -166,8 +209,9 @@ def run(job: Job, env: Environment | None = None) -> int:
 
 
 def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about) -> int:
+    from vibcalc.cli import plotting
     from vibcalc.errors import OUT_OF_MEMORY, PhysicsError, Source, UsageError
-    from vibcalc.progress import delayed_spinner
+    from vibcalc.progress import delayed_progress, delayed_spinner
     from vibcalc.render import render
 
     failed = usage = False
@@ -176,17 +220,23 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         text = ""
         try:
             text = _read(env, name)
-            with delayed_spinner(env.stderr if env.spinner else None, f"working on {shown}"), warnings.catch_warnings():
+            job.figure = None
+            stream = env.stderr if env.spinner else None
+            # a simulation shows a progress bar instead of the spinner (one live display at a time)
+            bar = delayed_progress(stream, f"simulating {shown}") if job.command == "simulate" else nullcontext()
+            spinner = delayed_spinner(None if job.command == "simulate" else stream, f"working on {shown}")
+            with spinner, bar as update, warnings.catch_warnings():
                 # numpy's RuntimeWarnings (overflow, invalid value) from lambdified code are not for people:
                 # a bad number ends as a clean error or a note, never as a source line on stderr
                 warnings.simplefilter("ignore", RuntimeWarning)
+                job.progress = update
                 report = _compute(job, text, shown, overrides, about)
             output = render(report, fmt.value, options)
             if job.export is not None:  # the file first: a failed export leaves stdout untouched
                 from vibcalc.render.export import write_export
 
                 written = write_export(report.linear_system, job.export, report.title, report.file)
-            picture = _plot(job, report)
+            plotting.draw_file(job.plot, job.figure)  # before the results: a failure leaves neither
         except VibcalcError as exc:
             if exc.code is None:  # the core's plain errors are physics errors (E3xx) until they say which
                 exc.code = "E300"
@@ -220,8 +270,9 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         env.write(output, json=fmt == Format.json)
         if job.export is not None:
             env.say(f"{report.file}: note: wrote {written} to {job.export}")
-        if picture is not None:  # the terminal drawing is for people: stderr, after the data
-            env.say(picture)
+        if job.plot not in (None, "term") and job.figure is not None:
+            env.say(f"{report.file}: note: drew {job.figure.title} to {job.plot}")
+        plotting.show_in_terminal(env, job.plot, job.figure, fmt)
         for warning in report.warnings:
             env.say(warning.with_source(Source(shown, text)).format())
         if fmt in (Format.table, Format.plain, Format.tsv) or job.quiet:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 from pathlib import Path
 from typing import Annotated
 
@@ -22,6 +23,7 @@ from vibcalc.cli.options import (
     Unit,
     UnitOpt,
 )
+from vibcalc.cli.plotting import PlotOpt, check_batch
 from vibcalc.cli.running import Job, _finish
 
 EXPORT_SUFFIXES = (".npz", ".mat", ".csv", ".json")  # render/export.py's (not imported: --help stays light)
@@ -47,7 +49,7 @@ ExportOpt = Annotated[
 
 
 def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]) -> None:
-    """Register ``freq`` or ``modes``: the same options, different reports."""
+    """Register ``freq`` or ``modes``: the same options, different reports (``modes`` also draws)."""
 
     def command(
         files: FilesArg = None,
@@ -64,9 +66,11 @@ def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]
         ascii: AsciiOpt = False,
         fragment: FragmentOpt = False,
         export: ExportOpt = None,
+        plot: PlotOpt = None,
     ) -> None:
         if export is not None and len(files or []) > 1:
             raise typer.BadParameter("--export writes one problem's matrices: give one file", param_hint="--export")
+        check_batch(plot, files or [])
         job = Job(
             name,
             files or [],
@@ -81,10 +85,13 @@ def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]
             timeout=timeout,
             max_memory=max_memory,
         )
-        job.ascii, job.fragment = ascii, fragment
+        job.ascii, job.fragment, job.plot = ascii, fragment, plot
         job.export = export
         _finish(job)
 
+    if name != "modes":  # only the mode shapes have a picture
+        parameters = list(inspect.signature(command, eval_str=True).parameters.values())
+        command.__signature__ = inspect.Signature([p for p in parameters if p.name != "plot"])  # type: ignore[attr-defined]
     command.__doc__ = summary
     epilog = "\b\nExamples:\n" + "".join(f"  {line}\n" for line in examples)
     app.command(name=name, epilog=epilog.rstrip("\n"))(command)

@@ -139,7 +139,7 @@ def response(
         return response_figure(report.response)
 
     job.compute = compute
-    job.plot, job.figure = plot, figure
+    job.plot, job.figure_of = plot, figure
     _finish(job)
 
 
