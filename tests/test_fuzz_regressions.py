@@ -129,3 +129,28 @@ def test_a_coordinate_without_inertia_is_named_not_given_a_nan_frequency(text, c
     assert outcome.kind == "clean", outcome
     # named as a missing inertia (condensed or refused), never a frequency of nan
     assert "inertia" in outcome.message and "nan" not in outcome.message
+
+
+# Found by the long run (tests/fuzz/bulk.py): a damper of coefficient 1 has D = v²/2, whose ∂D/∂v is the
+# bare symbol v; xreplace({v: 0}) on a bare symbol returns the Python int 0, and the next xreplace failed.
+UNIT_DAMPER = "coordinates: x\nmass 1 at x\nspring 1 stretch x\ndamper 1 rate x'\n"
+UNIT_DAMPER_TWO_DOF = "coordinates: alpha1, phi\ndamper 2 between O and phi\ndamper 1 rate alpha1'\n"
+
+
+@pytest.mark.parametrize("command", ["freq", "modes", "derive", "verify"])
+def test_a_unit_damper_is_no_internal_error(command):
+    _assert_clean(UNIT_DAMPER, command)
+    _assert_clean(UNIT_DAMPER_TWO_DOF, command)
+
+
+def test_a_unit_damper_has_the_textbook_damped_frequency():
+    import numpy as np
+
+    # m x'' + c x' + k x = 0 with m = c = k = 1: the roots of s² + s + 1 (numpy), ζ = c / (2 √(k m)) = 1/2
+    roots = np.roots([1.0, 1.0, 1.0])
+    [freq] = runner.run(UNIT_DAMPER, ("freq",))
+    assert freq.kind == "ok", freq
+    [mode] = freq.json["modes"]
+    assert abs(mode["omega_d_rad_s"] - abs(roots[0].imag)) < 1e-9
+    assert abs(mode["zeta"] - 0.5) < 1e-9
+    assert abs(mode["omega_n_rad_s"] - abs(roots[0])) < 1e-9

@@ -126,7 +126,7 @@ def mass_matrix(forms: StaticForms, point: dict) -> Any:
             for j, rj in nz:
                 entries.setdefault((i, j), []).append(weight * ri * rj)
     if forms.kinetic_user != 0:
-        zero_v = {v: 0 for v in forms.v}
+        zero_v = {v: sp.Integer(0) for v in forms.v}
         for i, vi in enumerate(forms.v):
             dTi = forms.kinetic_user.diff(vi)
             for j, vj in enumerate(forms.v):

@@ -140,7 +140,7 @@ def circulatory_at(forms: StaticForms, point: dict) -> sp.Matrix:
     """
     n = len(forms.q)
     K = sp.zeros(n, n)
-    zero_v = {v: 0 for v in forms.v}
+    zero_v = {v: sp.Integer(0) for v in forms.v}
     for i, Qi in enumerate(forms.forces):
         for j, qj in enumerate(forms.q):
             if Qi.has(qj):
@@ -160,7 +160,7 @@ def damping_at_rest(forms: StaticForms, point: dict, deadline: Deadline) -> list
     D = forms.dissipation
     if D == 0:
         return [sp.Integer(0)] * len(forms.q)
-    zero_v = {v: 0 for v in forms.v}
+    zero_v = {v: sp.Integer(0) for v in forms.v}
     out = []
     for vi in forms.v:
         value = trig_time(sp.expand(D.diff(vi).xreplace(zero_v).xreplace(point)), forms.t, deadline)
@@ -184,7 +184,7 @@ def damping_matrix_at(forms: StaticForms, point: dict, deadline: Deadline) -> sp
     """C = ∂²D/∂q̇∂q̇ − ∂Q/∂q̇ at ``point``, in all generalized coordinates."""
     n = len(forms.q)
     C = sp.zeros(n, n)
-    zero_v = {v: 0 for v in forms.v}
+    zero_v = {v: sp.Integer(0) for v in forms.v}
     D = forms.dissipation
     if D != 0:
         for i, vi in enumerate(forms.v):
