@@ -154,3 +154,26 @@ def test_a_unit_damper_has_the_textbook_damped_frequency():
     assert abs(mode["omega_d_rad_s"] - abs(roots[0].imag)) < 1e-9
     assert abs(mode["zeta"] - 0.5) < 1e-9
     assert abs(mode["omega_n_rad_s"] - abs(roots[0])) < 1e-9
+
+
+# Found by the long run: two cables between the same two points, one coordinate without inertia. At the
+# equilibrium the cables have zero length, and the stiffness of T·|θ − φ| there is T·δ(0): not a number.
+# It reached float() in the static condensation; the expectation is a clean refusal naming the kink.
+CABLES_AT_THEIR_KINK = (
+    "coordinates: phi, theta, alpha1\nparameters: m1\nmass m1 at theta + 2\npoint P1 = (alpha1, phi)\n"
+    "point P2 = (alpha1, theta)\ncable 4 between P1 and P2\ncable 3 between P1 and P2\n"
+)
+
+
+@pytest.mark.parametrize("command", ["freq", "modes", "verify"])
+def test_a_stiffness_at_a_kink_is_a_clean_refusal(command):
+    from fuzz import bulk
+    from vibcalc.errors import VibcalcError
+
+    [outcome] = runner.run(CABLES_AT_THEIR_KINK, (command,))
+    assert outcome.kind == "clean", outcome
+    if command != "verify":  # verify first asks for m1's value
+        assert "kink" in outcome.message, outcome.message
+    # and with the long run's short deadline, where the symbolic null space gives up and numbers are used
+    with pytest.raises(VibcalcError):
+        bulk.compute(command, CABLES_AT_THEIR_KINK)

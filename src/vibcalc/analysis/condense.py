@@ -28,7 +28,7 @@ from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.linearize import Linearization, mass_matrix_at
 from vibcalc.analysis.modal import Mode
 from vibcalc.deadline import Deadline
-from vibcalc.errors import Source, VibcalcError
+from vibcalc.errors import NOT_SMOOTH, PhysicsError, Source, VibcalcError
 
 RANK_TOLERANCE = 1e-10  # relative to the largest eigenvalue of M
 
@@ -45,13 +45,24 @@ class Condensation:
     reduced: Linearization  # Tᵀ M T, Tᵀ C T, Tᵀ G T, Tᵀ K T; tangent_basis maps u to every coordinate
 
 
-def _numbers(matrix: sp.Matrix, values: dict):
+def _numbers(matrix: sp.Matrix, values: dict, source: Source | None = None):
     import numpy as np
 
     if matrix.shape[0] == 0:
         return np.zeros((0, 0))
     point = su.test_values(sp.Tuple(*matrix), values)
-    return np.array(matrix.xreplace(point).evalf(), dtype=complex).real
+    evaluated = matrix.xreplace(point).evalf()
+    try:
+        return np.array(evaluated, dtype=complex).real
+    except TypeError:  # not a number: DiracDelta(0), the stiffness of a kink at the point itself
+        kink = evaluated.has(sp.DiracDelta)
+        raise PhysicsError(
+            "the stiffness is not defined at the equilibrium: "
+            + ("a kink (|x|, a cable through its end point) sits there" if kink else "it is not a number there"),
+            hint="move the equilibrium off the kink (a cable or a spring whose two ends meet there)",
+            source=source,
+            code=NOT_SMOOTH if kink else None,
+        ) from None
 
 
 def _nullity(matrix) -> int:
@@ -127,7 +138,7 @@ def condense(
                 source=source,
             )
     A = Z.T * K  # Zᵀ K q = 0: the massless directions' equations, static
-    ZKZ = _numbers(A * Z, values)
+    ZKZ = _numbers(A * Z, values, source)
     held = ZKZ.size and abs(np.linalg.det(ZKZ)) > 1e-10 * max(1.0, float(np.max(np.abs(ZKZ)))) ** nullity
     if not held:
         if everywhere:
@@ -154,7 +165,7 @@ def condense(
         )
 
     # which coordinates to condense: massless rows first, then lengths before angles, then the best-conditioned
-    An = _numbers(A, values)
+    An = _numbers(A, values, source)
     Mn = _numbers(symbolic.mass_matrix, values)
     angles = {str(q) for q in forms.angle_coordinates}
 
