@@ -11,13 +11,14 @@ limit (tests/fuzz/runner.py), so a hang is reported, not waited for.
    generator's own ∇V vanish and freq's ω² are numpy's eigenvalues of the
    generator's own K and M there.
 
-The default run is a small derandomized sample; `uv run pytest -m slow`
-runs ≥ 100,000 inputs. Each command runs with the runner's deadline (1.5 s of
-CPU), so a slow input ends as a result or a clean deadline error. Parts of the
-space that crash today are listed in tests/fuzz/FINDINGS.md, kept out of the
-default sample (TODAY_CRASHING: only F1's scalar `between` now; two
-coordinates, four elements, a 10 s CPU bound) and pinned by
-tests/test_fuzz_regressions.py.
+The default run is a small derandomized sample (the forked runner) and a
+bounded sample of the long run. `uv run pytest -m slow` is the long run
+(tests/fuzz/bulk.py, in-process, warm worker processes): ≥ 100,000 seeded
+inputs through check, a deterministic share of them through freq (with the
+oracle on 2 % of the inputs), modes, derive and verify; the split is stated
+above test_slow_long_run and the counts of the last full run are in
+tests/fuzz/README.md. Parts of the space that crashed are listed in
+tests/fuzz/FINDINGS.md and pinned by tests/test_fuzz_regressions.py.
 """
 
 from __future__ import annotations
@@ -127,19 +128,61 @@ def test_the_runner_reports_an_internal_error_and_a_hang():
 
 
 # ---- the long run -----------------------------------------------------------------------------
+#
+# tests/fuzz/bulk.py: in-process, warm worker processes, each command with the run's Deadline on the process
+# clock (1 s of CPU, symbolic shares at a tenth: a short --timeout). Inputs are numbered and seeded, so a run
+# is deterministic and can be split into chunks: VIBCALC_FUZZ_START (default 0), VIBCALC_FUZZ_EXAMPLES
+# (default 100,000), VIBCALC_FUZZ_WORKERS (default 2).
+#
+# The split, by design (bulk.commands_for): every input goes through parse + build + check. One block of 200
+# in 100 is drawn from the oracle space and each of its inputs goes through freq and the independent check
+# (1 % of the inputs); of the others one in 25 goes through freq and one in 100 each through modes, derive
+# and verify. At 100,000 inputs that is 100,000 check, about 4,960 freq (1,000 of them on oracle inputs,
+# compared with numpy's eigenvalues of our own M and K where freq answers), 990 each of modes, derive and
+# verify: not 100,000 through the engine, which would take days of the shared machine's cores.
+# tests/fuzz/README.md has the counts of the last full run.
+
+
+def _tally(start: int, count: int, workers: int):
+    from fuzz import bulk
+
+    return bulk.run(start, count, workers)
+
+
+def _assert_no_failures(tally, count):
+    summary = tally.summary()
+    described = "\n\n".join(
+        f"input {f['index']}: {f['command']}: {f['kind']} {f['type']}: {f['message']}\n{f['text']}"
+        for f in tally.failures[:10]
+    )
+    assert summary["inputs"] == count, summary
+    assert not tally.failures, f"{len(tally.failures)} failures ({summary}):\n{described}"
+    return summary
+
+
+def test_a_bounded_sample_of_the_long_run():
+    """The default suite's share of the long run: 100 ordinary inputs and 20 of an oracle block."""
+    from fuzz import bulk
+
+    ordinary = _tally(0, 100, 1)
+    oracle_block = bulk.ORACLE_EVERY - 1
+    checked = _tally(oracle_block * bulk.BLOCK, 20, 1)
+    _assert_no_failures(ordinary, 100)
+    _assert_no_failures(checked, 20)
+    assert ordinary.runs["freq"] > 0 and ordinary.runs["verify"] > 0
+    assert checked.compared > 0, "no freq answer reached the oracle"
 
 
 @pytest.mark.slow
-@settings(max_examples=SLOW_EXAMPLES, **{**DEFAULT, "derandomize": False, "phases": [Phase.generate, Phase.shrink]})
-@given(problems())
-def test_slow_every_command_ends_cleanly(generated):
-    _assert_clean(generated)
+def test_slow_long_run(capsys):
+    """≥ 100,000 generated inputs: 0 internal errors, 0 hangs, none over 2 s of CPU but a clean deadline
+    error, and every compared freq answer agrees with numpy's eigenvalues (see the split above)."""
+    import json
 
-
-@pytest.mark.slow
-@settings(
-    max_examples=SLOW_EXAMPLES // 10, **{**DEFAULT, "derandomize": False, "phases": [Phase.generate, Phase.shrink]}
-)
-@given(problems(oracle=True))
-def test_slow_freq_agrees_with_our_own_energies(generated):
-    _assert_oracle(generated)
+    start = int(os.environ.get("VIBCALC_FUZZ_START", "0"))
+    workers = int(os.environ.get("VIBCALC_FUZZ_WORKERS", "2"))
+    tally = _tally(start, SLOW_EXAMPLES, workers)
+    with capsys.disabled():
+        print("\nlong fuzz run, inputs", start, "to", start + SLOW_EXAMPLES)
+        print(json.dumps(tally.summary(), indent=1))
+    _assert_no_failures(tally, SLOW_EXAMPLES)

@@ -168,6 +168,7 @@ CABLES_AT_THEIR_KINK = (
 @pytest.mark.parametrize("command", ["freq", "modes", "verify"])
 def test_a_stiffness_at_a_kink_is_a_clean_refusal(command):
     from fuzz import bulk
+
     from vibcalc.errors import VibcalcError
 
     [outcome] = runner.run(CABLES_AT_THEIR_KINK, (command,))

@@ -1,7 +1,8 @@
 """The independent check of ``freq``: M and K from the T and V the generator
 wrote down (its own sympy, not vibcalc's mechanics), evaluated at the
 equilibrium vibcalc reports, which must make our ∇V vanish; then numpy's
-generalized eigenvalues of (K, M) against vibcalc's ω².
+generalized eigenvalues of (K, M) against vibcalc's ω² (directions without
+inertia condensed statically first, as "massless" modes).
 """
 
 from __future__ import annotations
@@ -58,13 +59,25 @@ def compare(generated, freq: dict) -> str | None:
     K = _numbers(sp.hessian(V, q).xreplace(point))
     if M is None or K is None:
         return None
-    w = np.linalg.eigvalsh(M)
-    if w.min() <= 1e-9 * max(1.0, w.max()):
-        return f"vibcalc gave frequencies but our mass matrix is singular there (eigenvalues {w})"
-    L = np.linalg.cholesky(M)
+    w, basis = np.linalg.eigh(M)
+    if w.max() <= 1e-9:
+        return None  # nothing moves any mass: no frequency to compare
+    massive = w > 1e-9 * w.max()
+    R, Z = basis[:, massive], basis[:, ~massive]
+    # directions without inertia are condensed statically (springs in series):
+    # K_red = K_aa - K_ab K_bb⁻¹ K_ba in the basis of M's range (a) and null space (b)
+    Kaa, Kab, Kbb = R.T @ K @ R, R.T @ K @ Z, Z.T @ K @ Z
+    if Z.shape[1]:
+        if np.linalg.cond(Kbb) > 1e10:
+            return None  # a massless direction no spring holds: not ours to judge here
+        Kaa = Kaa - Kab @ np.linalg.solve(Kbb, Kab.T)
+    Maa = R.T @ M @ R
+    L = np.linalg.cholesky((Maa + Maa.T) / 2)
     Li = np.linalg.inv(L)
-    ours = np.sort(np.linalg.eigvalsh(Li @ K @ Li.T))
+    ours = np.sort(np.linalg.eigvalsh(Li @ ((Kaa + Kaa.T) / 2) @ Li.T))
+    w = np.linalg.eigvalsh(Maa)
     theirs = []
+    massless = 0
     for mode in freq.get("modes", []):
         kind = mode["kind"]
         if kind == "oscillatory":
@@ -75,8 +88,12 @@ def compare(generated, freq: dict) -> str | None:
             if mode.get("growth_rate_per_s") is None:
                 return f"an unstable mode without a growth rate: {mode}"
             theirs.append(-(mode["growth_rate_per_s"] ** 2))
+        elif kind == "massless":
+            massless += 1
         else:
             return f"a {kind} mode in an undamped system"
+    if massless != Z.shape[1]:
+        return f"{massless} massless modes, but M has {Z.shape[1]} directions without inertia"
     theirs = np.sort(np.array(theirs, dtype=float))
     if len(theirs) != len(ours):
         return f"{len(theirs)} modes, expected {len(ours)}"

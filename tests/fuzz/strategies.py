@@ -14,10 +14,44 @@ motion, cables or gravity whose effect the docs leave to the implementation.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import sympy as sp
-from hypothesis import strategies as st
+from hypothesis import strategies as _st
+
+
+class _Memoized:
+    """``hypothesis.strategies`` with ``sampled_from``, ``booleans`` and ``integers`` memoized: making and
+    validating a fresh strategy object for every draw cost more than the draw itself, and the long run
+    (tests/fuzz/bulk.py) draws millions. The draws, and so the generated problems, are the same."""
+
+    def __getattr__(self, name):
+        return getattr(_st, name)
+
+    @staticmethod
+    @functools.lru_cache(maxsize=4096)
+    def _sampled(options: tuple):
+        return _st.sampled_from(options)
+
+    def sampled_from(self, options):
+        try:
+            return self._sampled(tuple(options))
+        except TypeError:  # unhashable options (points): a fresh strategy
+            return _st.sampled_from(options)
+
+    @staticmethod
+    @functools.cache
+    def booleans():
+        return _st.booleans()
+
+    @staticmethod
+    @functools.lru_cache(maxsize=256)
+    def integers(min_value, max_value):
+        return _st.integers(min_value, max_value)
+
+
+st = _Memoized()
 
 # ---- the pieces -----------------------------------------------------------------------
 

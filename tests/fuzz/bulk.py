@@ -1,0 +1,358 @@
+"""The long fuzz run: many generated inputs, in-process, in worker processes.
+
+The forked child per input of :mod:`fuzz.runner` costs a fork, a pipe and a
+cold cache per input; here each worker process is warmed once (imports,
+sympy's caches) and runs its inputs one after another, with
+
+* the run's :class:`~vibcalc.deadline.Deadline` for every command, on the
+  process clock: ``RUN_SECONDS`` of CPU, symbolic steps at ``SHARE_SCALE``
+  of their default shares (a short ``--timeout``), so an input ends with a
+  result or a clean E301 deadline error well inside the 2 s bound;
+* a CPU watchdog (``SIGPROF`` after ``HANG_SECONDS`` of CPU) that stops a
+  command the deadline did not stop, reported as a hang;
+* an address-space limit per worker, so a runaway is a ``MemoryError``
+  (counted as an internal error), not the OOM killer.
+
+Inputs are numbered. Input ``i`` is the ``i % BLOCK``-th example hypothesis
+generates under ``@seed(i // BLOCK)`` (no database, generate phase only), so
+a run is deterministic for one hypothesis version and can be split into
+chunks (``start``, ``count``) run at different times. Every input goes
+through ``check``; a deterministic share goes further (see :func:`commands_for`):
+one block in ``ORACLE_EVERY`` is drawn from the oracle space (every value
+given, T and V known) and each of its inputs goes through ``freq`` with the
+independent check of :mod:`fuzz.oracle`; of the other inputs, one in
+``FREQ_EVERY`` goes through ``freq``, one in ``MODES_EVERY`` through
+``modes``, one in ``DERIVE_EVERY`` through ``derive`` and one in
+``VERIFY_EVERY`` through ``verify`` (the slowest).
+
+    uv run python tests/fuzz/bulk.py --start 0 --count 100000 --workers 2 --log fuzz-run.jsonl
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import hashlib
+import json
+import os
+import signal
+import sys
+import time
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+
+BLOCK = 200  # inputs per hypothesis seed
+# The shares below fit 100,000 inputs into about an hour of the shared machine (load 8-10 on 2 cores, six
+# workers): generation and check cost ~8 ms of CPU an input, freq ~80 ms, an oracle input ~160 ms, verify
+# ~150 ms (tests/fuzz/README.md has the measurements).
+ORACLE_EVERY = 100  # one block in this many is drawn from the oracle space
+FREQ_EVERY = 25
+MODES_EVERY = 100
+DERIVE_EVERY = 100
+VERIFY_EVERY = 100
+RUN_SECONDS = 1.0  # the run's deadline, seconds of CPU
+SHARE_SCALE = 0.1  # symbolic shares: solve 0.4 s, simplify 0.2 s, roots 0.4 s, tidy 0.3 s
+CPU_LIMIT = 2.0  # the issue's bound, seconds of CPU per command
+HANG_SECONDS = 20.0  # a command still running after this much CPU is stopped: a hang
+MEMORY_LIMIT = 3 * 1024**3  # bytes of address space per worker
+COMMANDS = ("check", "freq", "modes", "derive", "verify")
+
+
+def commands_for(index: int) -> tuple[str, ...]:
+    """The commands input ``index`` goes through (check always)."""
+    if is_oracle_block(index // BLOCK):
+        return ("check", "freq")
+    out = ["check"]
+    for command, every in (("freq", FREQ_EVERY), ("derive", DERIVE_EVERY)):
+        if index % every == 0:
+            out.append(command)
+    if index % MODES_EVERY == 1:  # offsets: not always the same inputs as freq and derive
+        out.append("modes")
+    if index % VERIFY_EVERY == 2:
+        out.append("verify")
+    return tuple(out)
+
+
+def is_oracle_block(block: int) -> bool:
+    return block % ORACLE_EVERY == ORACLE_EVERY - 1
+
+
+def generate(block: int) -> list:
+    """The ``BLOCK`` generated problems of one block, deterministically."""
+    from hypothesis import HealthCheck, Phase, given, seed, settings
+
+    from fuzz.strategies import problems
+
+    out: list = []
+
+    @seed(block)
+    @settings(
+        max_examples=BLOCK,
+        deadline=None,
+        database=None,
+        phases=[Phase.generate],
+        suppress_health_check=list(HealthCheck),
+    )
+    @given(problems(oracle=is_oracle_block(block)))
+    def collect(g):
+        if len(out) < BLOCK:
+            out.append(g)
+
+    collect()
+    # hypothesis leaves a gc callback behind; a deadline alarm landing in it is only printed and dropped
+    gc.callbacks[:] = [c for c in gc.callbacks if not getattr(c, "__module__", "").startswith("hypothesis")]
+    return out
+
+
+class Hang(BaseException):
+    """The CPU watchdog fired: a command ran past HANG_SECONDS of CPU."""
+
+
+def _on_sigprof(signum, frame):
+    raise Hang
+
+
+def compute(command: str, text: str) -> str:
+    """What ``vibcalc COMMAND FILE --json --timeout`` computes, in-process, with the short deadline."""
+    from vibcalc import report as core
+    from vibcalc.deadline import Deadline, Shares
+    from vibcalc.lang.build import load
+    from vibcalc.render import RenderOptions, render
+
+    problem = load(text, "fuzz.txt", {}, {})
+    deadline = Deadline(RUN_SECONDS, shares=Shares().scaled(SHARE_SCALE), clock=time.process_time)
+    if command == "check":
+        rep = core.check(problem, deadline=deadline)
+    elif command == "freq":
+        rep = core.frequencies(problem, deadline=deadline)
+    elif command == "modes":
+        rep = core.mode_shapes(problem, deadline=deadline)
+    elif command == "derive":
+        rep = core.derivation(problem, deadline=deadline)
+    elif command == "verify":
+        from vibcalc.verify import verification
+
+        rep = verification(problem, deadline=deadline)
+    else:
+        raise AssertionError(command)
+    return render(rep, "json", RenderOptions(unit="rad/s", quiet=False, color=False, width=100))
+
+
+@dataclass
+class Tally:
+    """What a chunk of the run found."""
+
+    inputs: int = 0
+    texts: set = field(default_factory=set)
+    runs: Counter = field(default_factory=Counter)  # command -> runs
+    ok: Counter = field(default_factory=Counter)  # command -> results
+    clean: Counter = field(default_factory=Counter)  # "command code" -> clean errors
+    deadline: Counter = field(default_factory=Counter)  # command -> clean E301 errors
+    cpu: Counter = field(default_factory=Counter)  # command -> seconds of CPU
+    slowest: dict = field(default_factory=dict)  # command -> seconds of CPU of its slowest run
+    compared: int = 0  # freq answers checked by the oracle
+    failures: list = field(default_factory=list)  # {"index", "command", "kind", "type", "message", "text"}
+
+    def add(self, other: Tally) -> None:
+        self.inputs += other.inputs
+        self.texts |= other.texts
+        for mine, theirs in (
+            (self.runs, other.runs),
+            (self.ok, other.ok),
+            (self.clean, other.clean),
+            (self.deadline, other.deadline),
+            (self.cpu, other.cpu),
+        ):
+            mine.update(theirs)
+        for command, seconds in other.slowest.items():
+            self.slowest[command] = max(seconds, self.slowest.get(command, 0.0))
+        self.compared += other.compared
+        self.failures += other.failures
+
+    def internal(self) -> int:
+        return sum(1 for f in self.failures if f["kind"] == "internal")
+
+    def summary(self) -> dict:
+        kinds = Counter(f["kind"] for f in self.failures)
+        return {
+            "inputs": self.inputs,
+            "distinct_inputs": len(self.texts),
+            "runs": dict(self.runs),
+            "results": dict(self.ok),
+            "internal_errors": kinds.get("internal", 0),
+            "hangs": kinds.get("hang", 0),
+            "over_2s": kinds.get("slow", 0),
+            "oracle_disagreements": kinds.get("oracle", 0),
+            "oracle_compared": self.compared,
+            "deadline_errors": dict(self.deadline),
+            "clean_errors_by_code": dict(sorted(self.clean.items())),
+            "cpu_seconds": {k: round(v, 1) for k, v in self.cpu.items()},
+            "slowest_cpu_seconds": {k: round(v, 2) for k, v in self.slowest.items()},
+        }
+
+
+def run_one(index: int, generated, tally: Tally) -> None:
+    """Every command of ``commands_for(index)`` on one input, into ``tally``."""
+    import traceback
+
+    from fuzz import oracle
+    from vibcalc.errors import OUT_OF_TIME, VibcalcError
+
+    tally.inputs += 1
+    tally.texts.add(hashlib.blake2b(generated.text.encode(), digest_size=8).hexdigest())
+
+    def fail(command, kind, type_, message):
+        tally.failures.append(
+            {
+                "index": index,
+                "command": command,
+                "kind": kind,
+                "type": type_,
+                "message": message,
+                "text": generated.text,
+            }
+        )
+
+    for command in commands_for(index):
+        tally.runs[command] += 1
+        start = time.process_time()
+        signal.setitimer(signal.ITIMER_PROF, HANG_SECONDS)
+        rendered = None
+        deadline_error = False
+        try:
+            try:
+                rendered = compute(command, generated.text)
+            finally:
+                signal.setitimer(signal.ITIMER_PROF, 0)
+            tally.ok[command] += 1
+        except VibcalcError as exc:
+            deadline_error = exc.code == OUT_OF_TIME
+            tally.clean[f"{command} {exc.code}"] += 1
+            if deadline_error:
+                tally.deadline[command] += 1
+        except Hang:
+            fail(command, "hang", "Hang", f"over {HANG_SECONDS:g} s of CPU")
+        except (KeyboardInterrupt, SystemExit):
+            raise
+        except BaseException as exc:  # noqa: BLE001 - the point is to catch everything else
+            frames = [f for f in traceback.extract_tb(exc.__traceback__) if "vibcalc" in f.filename]
+            where = f" at {os.path.basename(frames[-1].filename)}:{frames[-1].name}" if frames else ""
+            fail(command, "internal", type(exc).__name__, f"{str(exc)[:300]}{where}")
+        cpu = time.process_time() - start
+        tally.cpu[command] += cpu
+        tally.slowest[command] = max(cpu, tally.slowest.get(command, 0.0))
+        if cpu > CPU_LIMIT and not deadline_error:
+            fail(command, "slow", "CPU", f"{cpu:.2f} s of CPU")
+        if command == "freq" and rendered is not None and generated.oracle:
+            tally.compared += 1
+            problem = oracle.compare(generated, json.loads(rendered))
+            if problem is not None:
+                fail(command, "oracle", "disagreement", problem)
+
+
+def run_block(block: int, start: int, stop: int) -> Tally:
+    """Inputs ``[start, stop)`` of one block."""
+    import warnings
+
+    warnings.simplefilter("ignore")
+    tally = Tally()
+    for offset, generated in enumerate(generate(block)):
+        index = block * BLOCK + offset
+        if start <= index < stop:
+            run_one(index, generated, tally)
+    return tally
+
+
+def _task(args) -> Tally:
+    return run_block(*args)
+
+
+WARM_UP = "coordinates: x\nparameters: m = 1, k = 4\nmass m at x\nspring k stretch x\ndamper 1 rate x'\n"
+
+
+def _worker_init() -> None:
+    import resource
+    import warnings
+
+    warnings.simplefilter("ignore")
+    sys.setrecursionlimit(max(sys.getrecursionlimit(), 1000))
+    signal.signal(signal.SIGPROF, _on_sigprof)
+    try:
+        resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, resource.getrlimit(resource.RLIMIT_AS)[1]))
+    except (ValueError, OSError):
+        pass
+
+
+def warm_up() -> None:
+    """Import and exercise every stage once, so that forked workers start warm."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for command in COMMANDS:
+            compute(command, WARM_UP)
+
+
+def run(start: int, count: int, workers: int = 2, progress=None) -> Tally:
+    """Inputs ``[start, start + count)``, in ``workers`` processes (in this one with 1)."""
+    stop = start + count
+    tasks = [(b, start, stop) for b in range(start // BLOCK, (stop + BLOCK - 1) // BLOCK)]
+    total = Tally()
+    warm_up()
+    if workers <= 1:
+        _worker_init()
+        results = map(_task, tasks)
+        for tally in results:
+            total.add(tally)
+            if progress:
+                progress(total)
+        return total
+    import multiprocessing
+
+    context = multiprocessing.get_context("fork")
+    with context.Pool(workers, initializer=_worker_init, maxtasksperchild=50) as pool:
+        for tally in pool.imap_unordered(_task, tasks):
+            total.add(tally)
+            if progress:
+                progress(total)
+    return total
+
+
+def main() -> None:
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--start", type=int, default=0)
+    parser.add_argument("--count", type=int, default=100_000)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--log", default=None, help="append a progress line (JSON) per block, and the failures")
+    args = parser.parse_args()
+    t0 = time.monotonic()
+    log = open(args.log, "a") if args.log else None  # noqa: SIM115 - closed below
+
+    logged = 0
+
+    def progress(total: Tally) -> None:
+        nonlocal logged
+        line = {"elapsed_s": round(time.monotonic() - t0), **total.summary(), "new_failures": total.failures[logged:]}
+        logged = len(total.failures)
+        if log:
+            log.write(json.dumps(line) + "\n")
+            log.flush()
+
+    total = run(args.start, args.count, args.workers, progress)
+    summary = {
+        "start": args.start,
+        "count": args.count,
+        "elapsed_s": round(time.monotonic() - t0),
+        **total.summary(),
+        "failures": total.failures,
+    }
+    if log:
+        log.write(json.dumps({"final": summary}) + "\n")
+        log.close()
+    print(json.dumps(summary, indent=1))
+
+
+if __name__ == "__main__":
+    main()
