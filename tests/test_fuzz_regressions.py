@@ -178,3 +178,44 @@ def test_a_stiffness_at_a_kink_is_a_clean_refusal(command):
     # and with the long run's short deadline, where the symbolic null space gives up and numbers are used
     with pytest.raises(VibcalcError):
         bulk.compute(command, CABLES_AT_THEIR_KINK)
+
+
+# Found by the long run (input 4775): an end point at (1e3, 1e-9) puts the exact integer 10^24 + 1 under a
+# square root in the lambdified static equations; numpy has no sqrt of a Python int past 64 bits.
+HUGE_EXACT_NUMBER = "coordinates: beta\nkinetic beta'^2/2\nspring 1 between (1e3, 1e-9) and (beta, beta)\n"
+
+
+def test_an_exact_number_past_64_bits_reaches_numpy_as_a_float():
+    import numpy as np
+
+    # by hand: L(β) = |(β − 1000, β − 1e-9)|, rest length L(0), m = k = 1, so ω² = L'(0)² at β = 0
+    a, b = 1e3, 1e-9
+    omega2 = ((a + b) / np.hypot(a, b)) ** 2
+    [freq] = runner.run(HUGE_EXACT_NUMBER, ("freq",))
+    assert freq.kind == "ok", freq
+    assert freq.json["equilibrium"]["values"]["beta"]["value"] == 0.0
+    [mode] = freq.json["modes"]
+    assert abs(mode["omega_rad_s"] ** 2 - omega2) < 1e-9
+    from fuzz import bulk
+
+    bulk.compute("freq", HUGE_EXACT_NUMBER)  # the long run's short deadline takes the numeric path
+
+
+# Found by the long run (input 71675): k3 = 0 makes sympy's root x = -sqrt(-1/k3) of 2 k3 x³ + 2 x = 0
+# the complex infinity zoo, which was kept as "maybe real" and reached float(). Nothing carries inertia.
+ROOT_AT_ZOO = (
+    "coordinates: x, phi, alpha1\nparameters: m1, k3 = 0\nconstraint alpha1 = x/3\n"
+    "spring k3 stretch x^2\nspring 2 stretch x\npotential phi^2/2\n"
+)
+
+
+@pytest.mark.parametrize("command", ["freq", "modes"])
+def test_a_root_at_complex_infinity_is_no_equilibrium(command):
+    from fuzz import bulk
+
+    from vibcalc.errors import VibcalcError
+
+    with pytest.raises(VibcalcError, match="inertia"):
+        bulk.compute(command, ROOT_AT_ZOO)
+    [outcome] = runner.run(ROOT_AT_ZOO, (command,))
+    assert outcome.kind == "clean" and "inertia" in outcome.message, outcome

@@ -94,7 +94,13 @@ NUMERIC_MODULES: list = [{"DiracDelta": _delta}, "numpy"]
 
 def numeric_ready(expr: Any) -> Any:
     """``expr`` ready for lambdify: unevaluated derivatives of kinks (d sign(x)/dx) done, and what
-    is left of them 0 — away from the kink, where every numeric search and simulation runs."""
+    is left of them 0 — away from the kink, where every numeric search and simulation runs.
+    Exact numbers past 64 bits (edge values such as 1e-9 squared) become floats: numpy has no
+    sqrt of a Python int that large."""
+    if hasattr(expr, "atoms"):
+        huge = {r: sp.Float(r) for r in expr.atoms(sp.Rational) if max(abs(r.p), r.q) > 2**62}
+        if huge:
+            expr = expr.xreplace(huge)
     if not (hasattr(expr, "has") and expr.has(sp.Derivative)):
         return expr
     expr = expr.doit()
@@ -109,6 +115,8 @@ def maybe_real(value: sp.Expr, values: dict | None) -> bool:
         value = value.xreplace(values)
         if value.free_symbols:  # a parameter without a value: cannot be decided here
             return True
+        if value.has(sp.zoo, sp.nan, sp.oo, -sp.oo):  # -sqrt(-1/k) at k = 0: no number at all
+            return False
         number = complex(sp.N(value))
         if abs(number.imag) > 1e-9 * max(1.0, abs(number.real)):
             return False
