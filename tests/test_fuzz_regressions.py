@@ -123,8 +123,12 @@ def test_abs_stretch_frequency_is_the_smooth_one():
 
 
 @pytest.mark.parametrize("text, coordinate", [(NAN_STIFFNESS, "alpha1"), (NOT_A_FLOAT, "beta")])
-def test_a_coordinate_without_inertia_is_named_not_given_a_nan_frequency(text, coordinate):
-    # alpha1 (F8) and beta (F11) appear in no mass: their row of M is zero, so K/M is no frequency
+def test_a_coordinate_without_inertia_is_named_not_given_a_nan_frequency(text, coordinate, monkeypatch):
+    # alpha1 (F8) and beta (F11) appear in no mass: their row of M is zero, so K/M is no frequency.
+    # The symbolic solve must finish to get there: a symbolic step is also stopped after 3x its share in
+    # wall time, capped by what is left of the run, so on a loaded machine (load 13 on 2 cores) the
+    # runner's 1.5 s ended it after ~0.3 s of CPU ("could not find an equilibrium symbolically").
+    monkeypatch.setattr(runner, "RUN_SECONDS", 30.0)
     [outcome] = runner.run(text, ("freq",))
     assert outcome.kind == "clean", outcome
     # named as a missing inertia (condensed or refused), never a frequency of nan
