@@ -223,3 +223,9 @@ def test_a_root_at_complex_infinity_is_no_equilibrium(command):
         bulk.compute(command, ROOT_AT_ZOO)
     [outcome] = runner.run(ROOT_AT_ZOO, (command,))
     assert outcome.kind == "clean" and "inertia" in outcome.message, outcome
+
+
+def test_verify_simulates_with_an_exact_number_past_64_bits():
+    # input 42502 of the long run: the same sqrt(10^24 + 1) reached the simulation's right-hand side
+    [outcome] = runner.run(HUGE_EXACT_NUMBER, ("verify",))
+    assert outcome.kind == "ok", outcome

@@ -21,7 +21,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.analysis.support import NUMERIC_MODULES
+from vibcalc.analysis.support import NUMERIC_MODULES, floats_for_numpy
 from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
 from vibcalc.errors import OUT_OF_TIME, PhysicsError, VibcalcError
 from vibcalc.mechanics import Mechanics
@@ -99,7 +99,7 @@ def build_simulation(mech: Mechanics, extra_inertia: Any = None) -> Simulation:
     def numeric(expr):
         expr = expr.xreplace(replace).xreplace(positions).xreplace(multipliers).xreplace(values)
         # d|q|/dq and the like stay unevaluated on functions of t; on the real q they become sign(q)
-        return expr.doit() if expr.has(sp.Derivative) else expr
+        return floats_for_numpy(expr.doit() if expr.has(sp.Derivative) else expr)
 
     eqs = [numeric(e) for e in _free_vibration_equations(mech)]
     if extra_inertia is not None:

@@ -92,15 +92,20 @@ def _delta(x: Any, *order: Any) -> Any:
 NUMERIC_MODULES: list = [{"DiracDelta": _delta}, "numpy"]
 
 
-def numeric_ready(expr: Any) -> Any:
-    """``expr`` ready for lambdify: unevaluated derivatives of kinks (d sign(x)/dx) done, and what
-    is left of them 0 — away from the kink, where every numeric search and simulation runs.
-    Exact numbers past 64 bits (edge values such as 1e-9 squared) become floats: numpy has no
-    sqrt of a Python int that large."""
+def floats_for_numpy(expr: Any) -> Any:
+    """``expr`` with its exact numbers past 64 bits (edge values such as 1e-9 squared) as floats:
+    numpy has no sqrt of a Python int that large."""
     if hasattr(expr, "atoms"):
         huge = {r: sp.Float(r) for r in expr.atoms(sp.Rational) if max(abs(r.p), r.q) > 2**62}
         if huge:
             expr = expr.xreplace(huge)
+    return expr
+
+
+def numeric_ready(expr: Any) -> Any:
+    """``expr`` ready for lambdify: unevaluated derivatives of kinks (d sign(x)/dx) done, and what
+    is left of them 0 — away from the kink, where every numeric search and simulation runs."""
+    expr = floats_for_numpy(expr)
     if not (hasattr(expr, "has") and expr.has(sp.Derivative)):
         return expr
     expr = expr.doit()
