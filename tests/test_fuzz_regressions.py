@@ -229,3 +229,18 @@ def test_verify_simulates_with_an_exact_number_past_64_bits():
     # input 42502 of the long run: the same sqrt(10^24 + 1) reached the simulation's right-hand side
     [outcome] = runner.run(HUGE_EXACT_NUMBER, ("verify",))
     assert outcome.kind == "ok", outcome
+
+
+# Found by the long run's oracle (input 99995), a wrong answer: gravity along x on a mass nothing holds in
+# x, with g a parameter, was reported as an equilibrium at x = 0 with a rigid-body mode. By hand the
+# equation of x is 3 x'' = 3 g: x accelerates, there is no equilibrium (as with the literal 0.5, or with x
+# alone). sympy's solve dropped -3·g = 0 as a condition on g.
+UNRESISTED_LOAD = "coordinates: x, beta\nparameters: g = 0.5\nmass 3 at x\nspring 100 stretch beta\ngravity g along x\n"
+
+
+@pytest.mark.parametrize("parameters", ["parameters: g = 0.5\n", "parameters: g\n"])
+@pytest.mark.parametrize("command", ["freq", "modes"])
+def test_a_load_nothing_resists_has_no_equilibrium(parameters, command):
+    text = UNRESISTED_LOAD.replace("parameters: g = 0.5\n", parameters)
+    [outcome] = runner.run(text, (command,))
+    assert outcome.kind == "clean" and "no static equilibrium" in outcome.message, outcome

@@ -755,7 +755,20 @@ def _least_squares_statics(ctx: _Context, H: sp.Matrix, start: dict) -> dict:
     unknowns = [forms.q[j] for j in pivots]
     equations = [g.xreplace(known) for g in forms.gradient]
     solution, ok = ctx.solve(equations, unknowns)
-    if not ok or (not solution and any(su.simplified(e, ctx.deadline) != 0 for e in equations)):
+
+    def unbalanced(e: Any) -> bool:
+        e = sp.cancel(e.xreplace(forms.values))  # linear statics: a rational function, exactly 0 if balanced
+        if e.is_number:
+            return bool(abs(complex(e)) > 1e-9)
+        return bool(su.simplified(e, ctx.deadline) != 0)
+
+    # sympy's solve drops an equation free of the unknowns (-3·g = 0 from a load nothing resists) as a
+    # condition on the parameters: the solution must satisfy every equation
+    if (
+        not ok
+        or (not solution and any(su.simplified(e, ctx.deadline) != 0 for e in equations))
+        or (solution and any(unbalanced(e.xreplace(solution[0])) for e in equations))
+    ):
         raise VibcalcError(
             "there is no static equilibrium: a load acts along a direction nothing resists",
             hint="check the springs and constraints, or the direction of gravity",
