@@ -123,9 +123,124 @@ def test_abs_stretch_frequency_is_the_smooth_one():
 
 
 @pytest.mark.parametrize("text, coordinate", [(NAN_STIFFNESS, "alpha1"), (NOT_A_FLOAT, "beta")])
-def test_a_coordinate_without_inertia_is_named_not_given_a_nan_frequency(text, coordinate):
-    # alpha1 (F8) and beta (F11) appear in no mass: their row of M is zero, so K/M is no frequency
+def test_a_coordinate_without_inertia_is_named_not_given_a_nan_frequency(text, coordinate, monkeypatch):
+    # alpha1 (F8) and beta (F11) appear in no mass: their row of M is zero, so K/M is no frequency.
+    # The symbolic solve must finish to get there: a symbolic step is also stopped after 3x its share in
+    # wall time, capped by what is left of the run, so on a loaded machine (load 13 on 2 cores) the
+    # runner's 1.5 s ended it after ~0.3 s of CPU ("could not find an equilibrium symbolically").
+    monkeypatch.setattr(runner, "RUN_SECONDS", 30.0)
     [outcome] = runner.run(text, ("freq",))
     assert outcome.kind == "clean", outcome
     # named as a missing inertia (condensed or refused), never a frequency of nan
     assert "inertia" in outcome.message and "nan" not in outcome.message
+
+
+# Found by the long run (tests/fuzz/bulk.py): a damper of coefficient 1 has D = v²/2, whose ∂D/∂v is the
+# bare symbol v; xreplace({v: 0}) on a bare symbol returns the Python int 0, and the next xreplace failed.
+UNIT_DAMPER = "coordinates: x\nmass 1 at x\nspring 1 stretch x\ndamper 1 rate x'\n"
+UNIT_DAMPER_TWO_DOF = "coordinates: alpha1, phi\ndamper 2 between O and phi\ndamper 1 rate alpha1'\n"
+
+
+@pytest.mark.parametrize("command", ["freq", "modes", "derive", "verify"])
+def test_a_unit_damper_is_no_internal_error(command):
+    _assert_clean(UNIT_DAMPER, command)
+    _assert_clean(UNIT_DAMPER_TWO_DOF, command)
+
+
+def test_a_unit_damper_has_the_textbook_damped_frequency():
+    import numpy as np
+
+    # m x'' + c x' + k x = 0 with m = c = k = 1: the roots of s² + s + 1 (numpy), ζ = c / (2 √(k m)) = 1/2
+    roots = np.roots([1.0, 1.0, 1.0])
+    [freq] = runner.run(UNIT_DAMPER, ("freq",))
+    assert freq.kind == "ok", freq
+    [mode] = freq.json["modes"]
+    assert abs(mode["omega_d_rad_s"] - abs(roots[0].imag)) < 1e-9
+    assert abs(mode["zeta"] - 0.5) < 1e-9
+    assert abs(mode["omega_n_rad_s"] - abs(roots[0])) < 1e-9
+
+
+# Found by the long run: two cables between the same two points, one coordinate without inertia. At the
+# equilibrium the cables have zero length, and the stiffness of T·|θ − φ| there is T·δ(0): not a number.
+# It reached float() in the static condensation; the expectation is a clean refusal naming the kink.
+CABLES_AT_THEIR_KINK = (
+    "coordinates: phi, theta, alpha1\nparameters: m1\nmass m1 at theta + 2\npoint P1 = (alpha1, phi)\n"
+    "point P2 = (alpha1, theta)\ncable 4 between P1 and P2\ncable 3 between P1 and P2\n"
+)
+
+
+@pytest.mark.parametrize("command", ["freq", "modes", "verify"])
+def test_a_stiffness_at_a_kink_is_a_clean_refusal(command):
+    from fuzz import bulk
+
+    from vibcalc.errors import VibcalcError
+
+    [outcome] = runner.run(CABLES_AT_THEIR_KINK, (command,))
+    assert outcome.kind == "clean", outcome
+    if command != "verify":  # verify first asks for m1's value
+        assert "kink" in outcome.message, outcome.message
+    # and with the long run's short deadline, where the symbolic null space gives up and numbers are used
+    with pytest.raises(VibcalcError):
+        bulk.compute(command, CABLES_AT_THEIR_KINK)
+
+
+# Found by the long run (input 4775): an end point at (1e3, 1e-9) puts the exact integer 10^24 + 1 under a
+# square root in the lambdified static equations; numpy has no sqrt of a Python int past 64 bits.
+HUGE_EXACT_NUMBER = "coordinates: beta\nkinetic beta'^2/2\nspring 1 between (1e3, 1e-9) and (beta, beta)\n"
+
+
+def test_an_exact_number_past_64_bits_reaches_numpy_as_a_float():
+    import numpy as np
+
+    # by hand: L(β) = |(β − 1000, β − 1e-9)|, rest length L(0), m = k = 1, so ω² = L'(0)² at β = 0
+    a, b = 1e3, 1e-9
+    omega2 = ((a + b) / np.hypot(a, b)) ** 2
+    [freq] = runner.run(HUGE_EXACT_NUMBER, ("freq",))
+    assert freq.kind == "ok", freq
+    assert freq.json["equilibrium"]["values"]["beta"]["value"] == 0.0
+    [mode] = freq.json["modes"]
+    assert abs(mode["omega_rad_s"] ** 2 - omega2) < 1e-9
+    from fuzz import bulk
+
+    bulk.compute("freq", HUGE_EXACT_NUMBER)  # the long run's short deadline takes the numeric path
+
+
+# Found by the long run (input 71675): k3 = 0 makes sympy's root x = -sqrt(-1/k3) of 2 k3 x³ + 2 x = 0
+# the complex infinity zoo, which was kept as "maybe real" and reached float(). Nothing carries inertia.
+ROOT_AT_ZOO = (
+    "coordinates: x, phi, alpha1\nparameters: m1, k3 = 0\nconstraint alpha1 = x/3\n"
+    "spring k3 stretch x^2\nspring 2 stretch x\npotential phi^2/2\n"
+)
+
+
+@pytest.mark.parametrize("command", ["freq", "modes"])
+def test_a_root_at_complex_infinity_is_no_equilibrium(command):
+    from fuzz import bulk
+
+    from vibcalc.errors import VibcalcError
+
+    with pytest.raises(VibcalcError, match="inertia"):
+        bulk.compute(command, ROOT_AT_ZOO)
+    [outcome] = runner.run(ROOT_AT_ZOO, (command,))
+    assert outcome.kind == "clean" and "inertia" in outcome.message, outcome
+
+
+def test_verify_simulates_with_an_exact_number_past_64_bits():
+    # input 42502 of the long run: the same sqrt(10^24 + 1) reached the simulation's right-hand side
+    [outcome] = runner.run(HUGE_EXACT_NUMBER, ("verify",))
+    assert outcome.kind == "ok", outcome
+
+
+# Found by the long run's oracle (input 99995), a wrong answer: gravity along x on a mass nothing holds in
+# x, with g a parameter, was reported as an equilibrium at x = 0 with a rigid-body mode. By hand the
+# equation of x is 3 x'' = 3 g: x accelerates, there is no equilibrium (as with the literal 0.5, or with x
+# alone). sympy's solve dropped -3·g = 0 as a condition on g.
+UNRESISTED_LOAD = "coordinates: x, beta\nparameters: g = 0.5\nmass 3 at x\nspring 100 stretch beta\ngravity g along x\n"
+
+
+@pytest.mark.parametrize("parameters", ["parameters: g = 0.5\n", "parameters: g\n"])
+@pytest.mark.parametrize("command", ["freq", "modes"])
+def test_a_load_nothing_resists_has_no_equilibrium(parameters, command):
+    text = UNRESISTED_LOAD.replace("parameters: g = 0.5\n", parameters)
+    [outcome] = runner.run(text, (command,))
+    assert outcome.kind == "clean" and "no static equilibrium" in outcome.message, outcome

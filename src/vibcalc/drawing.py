@@ -23,7 +23,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.analysis.support import NUMERIC_MODULES
+from vibcalc.analysis.support import NUMERIC_MODULES, floats_for_numpy
 from vibcalc.errors import VibcalcError
 from vibcalc.figure import Figure, Panel, Series
 
@@ -83,7 +83,7 @@ class _Geometry:
         if not isinstance(expr, sp.Basic):  # a plain number (no sympify: tests/test_syntax.py bans it)
             expr = sp.Integer(expr) if isinstance(expr, int) else sp.Float(expr)
         expr = expr.xreplace(self.positions).xreplace(self.values)
-        return expr.doit() if expr.has(sp.Derivative) else expr
+        return floats_for_numpy(expr.doit() if expr.has(sp.Derivative) else expr)
 
     def key(self, position: Any) -> tuple | None:
         """The place of a position (a Vec), added once; None for a scalar position."""

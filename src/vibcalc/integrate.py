@@ -13,7 +13,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.analysis.support import NUMERIC_MODULES
+from vibcalc.analysis.support import NUMERIC_MODULES, floats_for_numpy
 from vibcalc.deadline import Deadline
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
@@ -71,7 +71,7 @@ def build_simulation(mech: Mechanics, extra_inertia: Any = None, forced: bool = 
     def numeric(expr):
         expr = expr.xreplace(replace).xreplace(positions).xreplace(multipliers).xreplace(values)
         # d|q|/dq and the like stay unevaluated on functions of t; on the real q they become sign(q)
-        return expr.doit() if expr.has(sp.Derivative) else expr
+        return floats_for_numpy(expr.doit() if expr.has(sp.Derivative) else expr)
 
     equations = [eq.lhs - eq.rhs for eq in mech.equations_of_motion] if forced else free_vibration_equations(mech)
     eqs = [numeric(e) for e in equations]

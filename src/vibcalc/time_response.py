@@ -20,7 +20,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.analysis.support import NUMERIC_MODULES
+from vibcalc.analysis.support import NUMERIC_MODULES, floats_for_numpy
 from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
 from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError, VibcalcError
 from vibcalc.figure import Figure, Panel, Series
@@ -132,7 +132,7 @@ def _numeric(mech: Any) -> tuple[list, list, Callable]:
 
     def numeric(expr):
         expr = expr.xreplace(velocity).xreplace(positions).xreplace(values)
-        return expr.doit() if expr.has(sp.Derivative) else expr
+        return floats_for_numpy(expr.doit() if expr.has(sp.Derivative) else expr)
 
     return q, v, numeric
 

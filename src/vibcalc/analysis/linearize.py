@@ -149,7 +149,7 @@ def circulatory_at(forms: StaticForms, point: dict) -> sp.Matrix:
 def _jacobian_at_rest(forms: StaticForms, rows: Any, wrt: Any, point: dict) -> sp.Matrix:
     """∂row_i/∂w_j at rest (q̇ = 0) at ``point``; an entry a row does not hold is not differentiated."""
     J = sp.zeros(len(forms.q), len(wrt))
-    zero_v = {v: 0 for v in forms.v}
+    zero_v = {v: sp.Integer(0) for v in forms.v}
     for i, row in enumerate(rows):
         for j, w in enumerate(wrt):
             if row.has(w):
@@ -162,7 +162,7 @@ def damping_at_rest(forms: StaticForms, point: dict, deadline: Deadline) -> list
     D = forms.dissipation
     if D == 0:
         return [sp.Integer(0)] * len(forms.q)
-    zero_v = {v: 0 for v in forms.v}
+    zero_v = {v: sp.Integer(0) for v in forms.v}
     out = []
     for vi in forms.v:
         value = trig_time(sp.expand(D.diff(vi).xreplace(zero_v).xreplace(point)), forms.t, deadline)
