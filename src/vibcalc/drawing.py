@@ -79,7 +79,10 @@ class _Geometry:
         return key
 
     def numeric(self, expr: Any) -> Any:
-        expr = sp.sympify(self.mech.substitute(expr)).xreplace(self.positions).xreplace(self.values)
+        expr = self.mech.substitute(expr)
+        if not isinstance(expr, sp.Basic):  # a plain 0 of a default position: a number, never text
+            expr = sp.Float(expr) if isinstance(expr, float) else sp.Integer(expr)
+        expr = expr.xreplace(self.positions).xreplace(self.values)
         return expr.doit() if expr.has(sp.Derivative) else expr
 
     def key(self, position: Any) -> tuple | None:
