@@ -80,8 +80,8 @@ class _Geometry:
 
     def numeric(self, expr: Any) -> Any:
         expr = self.mech.substitute(expr)
-        if not isinstance(expr, sp.Basic):  # a plain 0 of a default position: a number, never text
-            expr = sp.Float(expr) if isinstance(expr, float) else sp.Integer(expr)
+        if not isinstance(expr, sp.Basic):  # a plain number (no sympify: tests/test_syntax.py bans it)
+            expr = sp.Integer(expr) if isinstance(expr, int) else sp.Float(expr)
         expr = expr.xreplace(self.positions).xreplace(self.values)
         return expr.doit() if expr.has(sp.Derivative) else expr
 
