@@ -222,7 +222,7 @@ def test_help_and_version_import_no_heavy_module(flag):
         f"sys.argv = ['vibcalc', '{flag}']\n"
         "from vibcalc.cli import main\n"
         "try:\n    main()\nexcept SystemExit:\n    pass\n"
-        "heavy = [m for m in ('sympy', 'numpy', 'scipy', 'lark') if m in sys.modules]\n"
+        "heavy = [m for m in ('sympy', 'numpy', 'scipy', 'lark', 'pint') if m in sys.modules]\n"
         "sys.stderr.write(repr(heavy))\n"
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)

@@ -229,9 +229,9 @@ CASES = [
         id="sin-without-brackets",
     ),
     pytest.param(
-        "coordinates: x\nparameters: m = 2 kg, k = 4",
-        "p.txt:2:19: error: unexpected 'kg'; expected an operator, ',' or end of line [E101]\n  2 | parameters: m = 2 kg, k = 4\n    |                   ^^\n  hint: units are not supported yet: write the value in SI units as a plain number (m = 2 for 2 kg, l = 0.3 for 30 cm, angles in radians)",
-        id="units-in-a-value",
+        "coordinates: x\nmass 2 kg at x",
+        "p.txt:2:8: error: unexpected 'kg'; expected an operator or 'at' [E101]\n  2 | mass 2 kg at x\n    |        ^^\n  hint: units go on the values of parameters: 'parameters: m = 2 kg', then write the name here (a bare number in a statement is in SI units)",
+        id="units-in-a-statement",
     ),
     pytest.param(
         P + "mass m at (l*sin(theta), -l*cos(theta))\ngravity 9.81 down",
@@ -342,19 +342,19 @@ PENDULUM = P + "mass m at (l*sin(theta), -l*cos(theta))\ngravity g\n"
             PENDULUM + "about theta = 180",
             {},
             "p.txt:5:15: warning: about theta = 180: angles are in radians (180 rad is 28.6 turns) [W202]\n"
-            "  5 | about theta = 180\n    |               ^^^\n  hint: for 180° write pi",
+            "  5 | about theta = 180\n    |               ^^^\n  hint: for 180° write pi, or 180 deg",
         ),
         (
             PENDULUM,
             {"theta": "90"},
             "--about theta=90:1:1: warning: about theta = 90: angles are in radians (90 rad is 14.3 turns) [W202]\n"
-            "  1 | 90\n    | ^^\n  hint: for 90° write pi/2",
+            "  1 | 90\n    | ^^\n  hint: for 90° write pi/2, or 90 deg",
         ),
         (
             PENDULUM + "potential m*g*l*sin(30)*theta",
             {},
             "p.txt:5:17: warning: sin(30): the argument is in radians (30 rad is 4.8 turns) [W202]\n"
-            "  5 | potential m*g*l*sin(30)*theta\n    |                 ^^^^^^^\n  hint: for 30° write sin(pi/6)",
+            "  5 | potential m*g*l*sin(30)*theta\n    |                 ^^^^^^^\n  hint: for 30° write sin(pi/6), or name the angle: 'parameters: alpha = 30 deg'",
         ),
     ],
     ids=["about-180", "--about-90", "sin-30"],

@@ -127,7 +127,7 @@ def test_override_of_an_unknown_parameter():
 def test_override_with_a_bad_value_points_into_the_option():
     with pytest.raises(VibcalcError) as info:
         load("coordinates: x\nparameters: k = 1\nmass k at x\n", overrides={"k": "2x"})
-    assert info.value.format().startswith("--set k=2x:1:2: error: unexpected 'x'")
+    assert info.value.format().startswith("--set k=2x:1:2: error: unexpected 'x' after a number")
 
 
 @pytest.mark.parametrize(

@@ -12,11 +12,112 @@ positive symbols.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from fractions import Fraction
 from typing import Any
 
 from vibcalc.errors import ProblemWarning, Source, Span
 
 Expr = Any  # a sympy expression; kept loose so this module imports no sympy
+
+
+@dataclass(frozen=True)
+class Dimension:
+    """Exponents of mass, length and time (and of the angle, dimensionless in SI but kept for messages)."""
+
+    mass: Fraction = Fraction(0)
+    length: Fraction = Fraction(0)
+    time: Fraction = Fraction(0)
+    angle: Fraction = Fraction(0)
+
+    def __mul__(self, other: Dimension) -> Dimension:
+        return Dimension(
+            self.mass + other.mass, self.length + other.length, self.time + other.time, self.angle + other.angle
+        )
+
+    def __truediv__(self, other: Dimension) -> Dimension:
+        return self * other**-1
+
+    def __pow__(self, power) -> Dimension:
+        p = Fraction(power)
+        return Dimension(self.mass * p, self.length * p, self.time * p, self.angle * p)
+
+    def same(self, other: Dimension) -> bool:
+        """Equal in SI (an angle is dimensionless: rad·m is m)."""
+        return (self.mass, self.length, self.time) == (other.mass, other.length, other.time)
+
+    @property
+    def dimensionless(self) -> bool:
+        return self.same(NONE)
+
+    def si(self) -> str:
+        """The SI unit, by its name where it has a common one (N/m, J, W)."""
+        if self.dimensionless:
+            return "rad" if self.angle else "1 (dimensionless)"
+        named = _NAMED.get((self.mass, self.length, self.time))
+        if named and self.angle:
+            named = "N*m" if named == "J" else named
+            return f"{named}/rad" if self.angle < 0 else f"{named}*rad"
+        if named:
+            return named
+        up = [(s, e) for s, e in (("kg", self.mass), ("m", self.length), ("s", self.time)) if e > 0]
+        down = [(s, -e) for s, e in (("kg", self.mass), ("m", self.length), ("s", self.time)) if e < 0]
+
+        def word(items):
+            return "*".join(s if e == 1 else f"{s}^{e}" for s, e in items)
+
+        if self.angle == 1:
+            up.insert(0, ("rad", Fraction(1)))
+        elif self.angle == -1:
+            down.append(("rad", Fraction(1)))
+        if not up:
+            return "1/" + (word(down) if len(down) == 1 else f"({word(down)})")
+        return word(up) + ("" if not down else "/" + (word(down) if len(down) == 1 else f"({word(down)})"))
+
+    def describe(self) -> str:
+        """In words where the field has one: 'a length', 'an angle', 'an energy'."""
+        if self.dimensionless:
+            return "an angle" if self.angle else "dimensionless"
+        word = _WORDS.get((self.mass, self.length, self.time))
+        return f"{word} ({self.si()})" if word else f"in {self.si()}"
+
+
+NONE = Dimension()
+MASS = Dimension(mass=Fraction(1))
+LENGTH = Dimension(length=Fraction(1))
+DURATION = Dimension(time=Fraction(1))
+ANGLE = Dimension(angle=Fraction(1))
+ENERGY = MASS * LENGTH**2 / DURATION**2
+POWER = ENERGY / DURATION
+
+_F = Fraction
+_NAMED = {
+    (_F(1), _F(1), _F(-2)): "N",
+    (_F(1), _F(2), _F(-2)): "J",
+    (_F(1), _F(2), _F(-3)): "W",
+    (_F(1), _F(0), _F(-2)): "N/m",
+    (_F(1), _F(0), _F(-1)): "N*s/m",
+    (_F(1), _F(-1), _F(-2)): "Pa",
+}
+_WORDS = {
+    (_F(1), _F(0), _F(0)): "a mass",
+    (_F(0), _F(1), _F(0)): "a length",
+    (_F(0), _F(0), _F(1)): "a time",
+    (_F(1), _F(1), _F(-2)): "a force",
+    (_F(1), _F(2), _F(-2)): "an energy",
+    (_F(1), _F(2), _F(-3)): "a power",
+    (_F(1), _F(0), _F(-2)): "a stiffness",
+    (_F(1), _F(2), _F(0)): "a moment of inertia",
+    (_F(0), _F(1), _F(-2)): "an acceleration",
+    (_F(0), _F(1), _F(-1)): "a speed",
+    (_F(0), _F(0), _F(-1)): "a rate",
+}
+
+
+def _number(value) -> str:
+    """3/10 as 0.3 (a value converted from a unit is a decimal), π/6 as pi/6."""
+    if value.is_Rational and not value.is_Integer:
+        return f"{float(value):.15g}"
+    return str(value)
 
 
 @dataclass(frozen=True)
@@ -51,6 +152,8 @@ class Parameter:
     symbol: Expr
     value: Expr | None
     span: Span
+    dimension: Dimension | None = None  # from the unit its value was written with (None: no unit)
+    written: str | None = None  # that unit as written (kN/m); the value is in SI units
 
 
 @dataclass
@@ -216,6 +319,21 @@ class Problem:
     def name(self) -> str:
         """The problem's title, or its file name."""
         return self.title or self.source.name
+
+    @property
+    def units(self) -> dict[str, str]:
+        """The SI unit of each parameter whose value was written with a unit (its value is in it)."""
+        return {p.name: p.dimension.si() for p in self.parameters if p.dimension is not None}
+
+    def unit_notes(self) -> list[str]:
+        """One line saying that values written with units are used in SI units."""
+        converted = [
+            f"{p.name} = {_number(p.value)} {p.dimension.si()}"
+            + (f" (written in {p.written})" if p.written != p.dimension.si() else "")
+            for p in self.parameters
+            if p.dimension is not None and p.value is not None
+        ]
+        return ["values in SI units: " + ", ".join(converted)] if converted else []
 
     def coordinate(self, name: str) -> Coordinate | None:
         """The coordinate of that name, if any."""

@@ -70,6 +70,7 @@ class Report:
     equations: list = field(default_factory=list)  # sympy Eq in q(t)
     steps: list = field(default_factory=list)  # steps.Step
     notes: list[str] = field(default_factory=list)
+    units: dict[str, str] = field(default_factory=dict)  # parameter -> SI unit, for values written with a unit
     warnings: list = field(default_factory=list)  # errors.ProblemWarning
     deflections: list = field(default_factory=list)
     show_steps: bool = False
@@ -103,6 +104,8 @@ def _base(problem: m.Problem, command: str) -> Report:
         elements=[(element_kind(e), e.text) for e in problem.elements],
         dof=problem.degrees_of_freedom,
         warnings=list(problem.warnings),
+        notes=problem.unit_notes(),
+        units=problem.units,
     )
 
 

@@ -15,7 +15,7 @@ import sympy as sp
 from vibcalc import model as m
 from vibcalc.errors import Source, Span
 from vibcalc.lang import nodes as syn
-from vibcalc.lang import overrides, validate
+from vibcalc.lang import overrides, units, validate
 from vibcalc.lang.evaluate import AXES, TIME, parameter_symbol
 from vibcalc.lang.syntax import parse
 from vibcalc.lang.typed import TypedEvaluator
@@ -47,6 +47,7 @@ class Builder(TypedEvaluator):
         self.steady_span: Span | None = None
         self.families: dict[str, str] = {}  # family name -> kind (coordinate, point)
         self.expanded = 0  # members and loop bodies built so far (≤ MAX_EXPANDED)
+        self.quantities: dict[str, units.Quantity] = {}  # parameters and about values written with a unit
 
     def text(self, statement: syn.Statement) -> str:
         return self.source.line(statement.span.line).split("#")[0].strip()
@@ -215,15 +216,20 @@ class Builder(TypedEvaluator):
             value = None
             if binding.name in self.overrides:
                 value = overrides.override_value(self, binding.name)
+                units.inherit(self, binding)
             elif binding.value is not None:
                 value = self.parameter_value(binding.value, binding.name)
             symbol = parameter_symbol(binding.name, value)
             self.declare(binding.name, binding.span, "parameter", symbol)
-            self.parameters.append(m.Parameter(binding.name, symbol, value, binding.span))
+            quantity = self.quantities.get(binding.name)
+            self.parameters.append(m.Parameter(binding.name, symbol, value, binding.span, *units.as_written(quantity)))
 
     def parameter_value(self, node, name: str):
-        """A parameter's value: a real, finite constant of numbers and earlier values."""
-        value = self.constant(node, f"the value of '{name}'")
+        """A parameter's value: a real, finite constant of numbers and earlier values, in SI units."""
+        node, quantity = units.split(node, self.source)
+        value = self.constant(node, f"the value of '{name}'") * (quantity.factor if quantity else 1)
+        if quantity:
+            self.quantities[name] = quantity
         values = {p.symbol: p.value for p in self.parameters if p.value is not None}
         missing = sorted(str(s) for s in value.free_symbols if s not in values)
         if missing:
@@ -266,8 +272,11 @@ class Builder(TypedEvaluator):
         return number
 
     def about_value(self, node, name: str):
-        """A starting value of the equilibrium search (file or ``--about``): real and finite."""
-        value = self.constant(node, f"the value of '{name}'")
+        """A starting value of the equilibrium search (file or ``--about``): real and finite, in SI units."""
+        node, quantity = units.split(node, self.source)
+        value = self.constant(node, f"the value of '{name}'") * (quantity.factor if quantity else 1)
+        if quantity:
+            self.quantities["about " + name] = quantity
         self.real_number(value, node, f"the value of '{name}'", limit=MAX_ABOUT)
         self.about_places[name] = (node.span, self.source)
         return value

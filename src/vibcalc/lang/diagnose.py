@@ -201,8 +201,8 @@ def _token_hint(token, expected: set[str], text: str) -> str | None:
     keyword = text.split()[0] if text.split() else ""
     if token.type == "NAME" and before and before[-1].isdigit() and str(token) in UNIT_WORDS:
         return (
-            "units are not supported yet: write the value in SI units as a plain number "
-            "(m = 2 for 2 kg, l = 0.3 for 30 cm, angles in radians)"
+            "units go on the values of parameters: 'parameters: m = 2 kg', then write the name here "
+            "(a bare number in a statement is in SI units)"
         )
     if token.type == "NAME" and previous and (previous[-1].isdigit() or previous[-1] == ")"):
         return "write multiplication with '*': 2*x, not 2x"
@@ -227,7 +227,27 @@ def _token_hint(token, expected: set[str], text: str) -> str | None:
     return STATEMENT_FORMS.get(keyword)
 
 
-def syntax_error(exc, line: int, text: str, parser) -> ParseError:
+def _accepted_before(token, text: str, parser, start: str) -> set[str]:
+    """What the parser accepts just before ``token``, before the reductions it made on seeing it.
+
+    A name may follow a value (its unit: ``m = 2 kg``), so on a name LALR reduces a finished
+    expression before it finds that the statement takes no unit; asked before that token, the
+    parser still says that an operator could continue the expression."""
+    if token.type != "NAME":
+        return set()
+    from lark.exceptions import UnexpectedInput
+
+    interactive = parser.parse_interactive(text, start=start)
+    try:
+        for seen in interactive.iter_parse():
+            if seen.start_pos == token.start_pos and seen.type == token.type:
+                return set(interactive.accepts())
+    except UnexpectedInput:  # the lexer of this state has no name at all: lark's own set is right
+        pass
+    return set()
+
+
+def syntax_error(exc, line: int, text: str, parser, start: str = "start") -> ParseError:
     """The :class:`ParseError` for lark's exception ``exc`` on line ``line``."""
     from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
 
@@ -247,7 +267,7 @@ def syntax_error(exc, line: int, text: str, parser) -> ParseError:
         interactive = getattr(exc, "interactive_parser", None)
         if interactive is not None:
             try:
-                expected = set(interactive.accepts()) or expected
+                expected = (_accepted_before(token, text, parser, start) | set(interactive.accepts())) or expected
             except Exception:  # noqa: BLE001, S110  # pragma: no cover - fall back to lark's own set
                 pass
         if token.type == "$END":

@@ -339,7 +339,8 @@ class Evaluator:
                     f"{node.func}({sp.sstr(value)}): the argument is in radians ({sp.sstr(value)} rad is "
                     f"{float(abs(value) / (2 * sp.pi)):.1f} turns)",
                     node.span,
-                    f"for {sp.sstr(value)}° write {node.func}({sp.sstr(value * sp.pi / 180)})",
+                    f"for {sp.sstr(value)}° write {node.func}({sp.sstr(value * sp.pi / 180)}), or name the angle: "
+                    f"'parameters: alpha = {sp.sstr(value)} deg'",
                     code="W202",
                 )
 

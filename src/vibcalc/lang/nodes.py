@@ -90,6 +90,38 @@ class Index(Node):
 
 
 @dataclass(frozen=True)
+class UnitName(Node):
+    """One unit as written after a value: ``kN``, ``deg``."""
+
+    id: str
+
+
+@dataclass(frozen=True)
+class UnitPower(Node):
+    """``m^2``, ``s^-1``, ``(m/s)^2``: a unit to a whole power."""
+
+    base: Node
+    exponent: int
+
+
+@dataclass(frozen=True)
+class UnitProduct(Node):
+    """``kg*m``, ``N/m``: units multiplied or divided (``op`` is ``*`` or ``/``)."""
+
+    op: str
+    left: Node
+    right: Node
+
+
+@dataclass(frozen=True)
+class WithUnit(Node):
+    """A value and its unit: ``1.2 kN/m`` (in parameters, about and ``--set`` only)."""
+
+    value: Node
+    unit: Node
+
+
+@dataclass(frozen=True)
 class Family:
     """``x[1..N]`` in a ``coordinates:`` list: the names x1 … xN."""
 

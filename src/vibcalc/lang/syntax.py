@@ -34,7 +34,11 @@ from vibcalc.lang.nodes import (
     Option,
     Program,
     Statement,
+    UnitName,
+    UnitPower,
+    UnitProduct,
     Vector,
+    WithUnit,
 )
 from vibcalc.lang.reading import check_characters, check_line_size
 from vibcalc.lang.tables import parser as _parser
@@ -183,18 +187,64 @@ class ToSyntax(Transformer_NonRecursive):
     def name_list(self, children):
         return list(children)
 
+    # ------------------------------------------------------------ units after values
+    @staticmethod
+    def _with_unit(value, unit):
+        if unit is None:
+            return value
+        return WithUnit(Span(value.span.line, value.span.col, unit.span.end_col), value, unit)
+
     def param(self, children):
         ident = children[0]
-        return Binding(ident.id, ident.span, children[1] if len(children) > 1 else None)
+        value = children[1] if len(children) > 1 else None
+        unit = children[2] if len(children) > 2 else None
+        return Binding(ident.id, ident.span, self._with_unit(value, unit))
 
     assignment = param
     length = _option("length")
     along = _option("along")
 
+    def unit_name(self, children):
+        ident = children[0]
+        return UnitName(ident.span, ident.id)
+
+    @v_args(meta=True)
+    def unit_name_pow(self, meta, children):
+        ident, _, exponent = children
+        return UnitPower(self.span(meta), UnitName(ident.span, ident.id), exponent)
+
+    @v_args(meta=True)
+    def unit_pow(self, meta, children):
+        base, _, exponent = children
+        return UnitPower(self.span(meta), base, exponent)
+
+    @v_args(meta=True)
+    def unit_mul(self, meta, children):
+        return UnitProduct(self.span(meta), "*", children[0], children[1])
+
+    @v_args(meta=True)
+    def unit_div(self, meta, children):
+        return UnitProduct(self.span(meta), "/", children[0], children[1])
+
+    def unit_exponent(self, children):
+        token = children[0]
+        if not re.fullmatch(r"\d{1,2}", str(token)) or int(str(token)) == 0:
+            raise ParseError(
+                f"a unit's power is a whole number from 1 to 99, not {token}",
+                self.span(token),
+                hint="write m^2, s^-2 or (m/s)^2; a root of a unit is not supported",
+                code="E110",
+            )
+        return int(str(token))
+
+    def unit_negative_exponent(self, children):
+        return -self.unit_exponent(children)
+
     def start(self, children):
         return children[0]
 
-    expression = start
+    def expression(self, children):
+        return self._with_unit(children[0], children[1] if len(children) > 1 else None)
 
 
 def _statement_factory(inline: bool, meta: bool):
@@ -281,7 +331,7 @@ def parse_expression(text: str, source: Source):
         check_line_size(text, 1)
         tree = _parser().parse(text, start="expression")
     except UnexpectedInput as exc:
-        raise syntax_error(exc, 1, text, _parser()).with_source(source) from None
+        raise syntax_error(exc, 1, text, _parser(), "expression").with_source(source) from None
     except VibcalcError as exc:
         raise exc.with_source(source) from None
     return _transform(tree, 1, source)

@@ -108,7 +108,7 @@ def check_degrees(builder: Builder) -> None:
     """``about theta = 180``: a starting angle beyond a turn is most likely meant in degrees."""
     angles = _angle_coordinates(builder) if builder.about else set()
     for name, value in builder.about.items():
-        if name not in angles or value.free_symbols or abs(value) <= 2 * sp.pi:
+        if name not in angles or value.free_symbols or abs(value) <= 2 * sp.pi or "about " + name in builder.quantities:
             continue
         span, source = builder.about_places[name]
         shown = sp.sstr(value)
@@ -117,7 +117,7 @@ def check_degrees(builder: Builder) -> None:
                 f"about {name} = {shown}: angles are in radians ({shown} rad is"
                 f" {float(abs(value) / (2 * sp.pi)):.1f} turns)",
                 span,
-                hint=f"for {shown}° write {sp.sstr(value * sp.pi / 180)}",
+                hint=f"for {shown}° write {sp.sstr(value * sp.pi / 180)}, or {shown} deg",
                 source=source,
                 code="W202",
             )

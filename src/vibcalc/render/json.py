@@ -150,6 +150,7 @@ def _report_dict(report, options: RenderOptions) -> dict:
             name: {
                 "value": _number(value, {}) if value is not None else None,
                 "expr": tx.sympy_string(value) if value is not None else None,
+                **({"unit": report.units[name]} if name in report.units else {}),
             }
             for name, value in report.parameters
         },

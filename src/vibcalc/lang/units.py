@@ -1,0 +1,202 @@
+"""Units after values (``m = 2 kg``, ``--set "k=1.2 kN/m"``, ``about theta = 30 deg``), converted to SI.
+
+Our grammar parses the unit expression (names, ``*``, ``/``, whole powers,
+brackets) into :class:`~vibcalc.lang.nodes.UnitName`,
+:class:`~vibcalc.lang.nodes.UnitPower` and
+:class:`~vibcalc.lang.nodes.UnitProduct`; pint is used only as a table of unit
+names: each name, already a validated identifier, is looked up with
+``parse_unit_name`` and its root units read from a ``UnitsContainer`` built
+here. No file text ever reaches pint's string or expression parser, and pint
+is imported only when a file writes a unit.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import lru_cache
+from typing import TYPE_CHECKING
+
+import sympy as sp
+
+from vibcalc.errors import ParseError, ProblemWarning, Source
+from vibcalc.lang import nodes as syn
+from vibcalc.model import NONE, Dimension
+
+if TYPE_CHECKING:  # pragma: no cover
+    from vibcalc.lang.build import Builder
+
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+# pint's root units and the SI base dimensions of mechanics (the gram becomes the kilogram below)
+_ROOTS = {"gram": "mass", "meter": "length", "second": "time", "radian": "angle"}
+# names pint reads in a way a vibration problem never means
+_REFUSED = {
+    "Nm": "N*m is written with '*': N*m",
+    "kNm": "kN*m is written with '*': kN*m",
+    "Hz": "Hz counts cycles and vibcalc's rates are angular: write 2*pi*50 rad/s for 50 Hz (or 3000 rpm)",
+    "kHz": "Hz counts cycles and vibcalc's rates are angular: write 2*pi*f rad/s",
+    "G": "G is read as the gauss; for a shear modulus write GPa (G = 79.3 GPa)",
+}
+# the word for a dimensionless value: a damping ratio, a count
+DIMENSIONLESS = "dimensionless"
+COMMON_UNITS = (
+    "kg g mg t m cm mm um km s ms min h N kN MN mN Pa kPa MPa GPa J kJ W kW rad deg rpm turn "
+    "lb lbf inch ft dimensionless"
+).split()
+
+
+@lru_cache(maxsize=1)
+def registry():
+    """pint's registry of unit names (loaded on the first unit, ~0.3 s)."""
+    import pint
+
+    return pint.UnitRegistry()
+
+
+def _exact(factor: float, angle: Fraction) -> sp.Expr:
+    """pint's float factor as the exact number it stands for: 1/100, 0.3048, π/180."""
+    if angle:
+        ratio = sp.Rational(factor / float(sp.pi) ** float(angle)).limit_denominator(100_000)
+        if abs(float(ratio) * float(sp.pi) ** float(angle) - factor) <= 1e-14 * abs(factor):
+            return ratio * sp.pi ** sp.Rational(angle.numerator, angle.denominator)
+    return sp.Rational(f"{factor:.15g}")
+
+
+def _glued(node: syn.UnitName, source: Source | None) -> bool:
+    """``2x``: a name written against a number is a forgotten '*' more often than a unit."""
+    if source is None or node.span.col < 2:
+        return False
+    line = source.line(node.span.line)
+    return len(line) >= node.span.col - 1 and line[node.span.col - 2].isdigit()
+
+
+def _unknown(node: syn.UnitName, source: Source | None, hint: str | None = None) -> ParseError:
+    if hint is None and _glued(node, source):
+        return ParseError(
+            f"unexpected '{node.id}' after a number",
+            node.span,
+            hint=f"write multiplication with '*': 2*{node.id}, not 2{node.id} (a unit is written after a space: 2 kg)",
+            source=source,
+            code="E101",
+        )
+    if hint is None:
+        names = list(COMMON_UNITS)
+        close = [n for n in names if n.lower() == node.id.lower()] or difflib.get_close_matches(
+            node.id, names, n=1, cutoff=0.6
+        )
+        if close:
+            match = next((n for n in names if n.lower() == close[0].lower()), close[0])
+            hint = f"did you mean '{match}'?"
+        else:
+            hint = "units are SI and common ones, e.g. kg, m, cm, s, N, kN/m, N*m/rad, kg*m^2, deg, rpm"
+    return ParseError(f"unknown unit '{node.id}'", node.span, hint=hint, source=source, code="E110")
+
+
+def lookup(node: syn.UnitName, source: Source | None) -> tuple[sp.Expr, Dimension]:
+    """One unit name: its factor to SI and its dimension."""
+    name = node.id
+    if name == DIMENSIONLESS:
+        return sp.Integer(1), NONE
+    if name in _REFUSED:
+        raise ParseError(
+            f"vibcalc does not read the unit '{name}'", node.span, hint=_REFUSED[name], source=source, code="E110"
+        )
+    if not _IDENTIFIER.fullmatch(name):
+        raise _unknown(node, source)
+    ureg = registry()
+    from pint.util import UnitsContainer
+
+    parses = ureg.parse_unit_name(name)
+    if not parses:
+        raise _unknown(node, source)
+    prefix, unit, suffix = parses[0]
+    if len(parses) > 1 and prefix:  # 'ft': foot before femto-tonne; a prefixed reading alone is ambiguous
+        raise _unknown(node, source, f"'{name}' can be read {len(parses)} ways; write the unit's full name")
+    factor, root = ureg.get_root_units(UnitsContainer({prefix + unit: 1}))
+    dimension = NONE
+    for root_name, exponent in dict(root._units).items():
+        if root_name not in _ROOTS or Fraction(exponent).denominator != 1:
+            raise ParseError(
+                f"the unit '{name}' ({unit.replace('_', ' ')}) is not a unit of mechanics",
+                node.span,
+                hint="units of mass, length, time and angle: kg, m, s, rad and their combinations",
+                source=source,
+                code="E110",
+            )
+        dimension = dimension * Dimension(**{_ROOTS[root_name]: Fraction(1)}) ** int(exponent)
+    factor = float(factor) / 1000.0 ** float(dimension.mass)  # grams → kilograms
+    return _exact(factor, dimension.angle), dimension
+
+
+def evaluate(node, source: Source | None) -> tuple[sp.Expr, Dimension]:
+    """A unit expression: its factor to SI and its dimension (``kN/m`` → 1000, N/m)."""
+    if isinstance(node, syn.UnitName):
+        return lookup(node, source)
+    if isinstance(node, syn.UnitPower):
+        factor, dimension = evaluate(node.base, source)
+        return factor**node.exponent, dimension**node.exponent
+    if isinstance(node, syn.UnitProduct):
+        lf, ld = evaluate(node.left, source)
+        rf, rd = evaluate(node.right, source)
+        return (lf * rf, ld * rd) if node.op == "*" else (lf / rf, ld / rd)
+    raise TypeError(node)  # pragma: no cover - the grammar builds no other unit node
+
+
+def text(node) -> str:
+    """The unit as written, normalised: ``kg*m^2``, ``N/(m*s)``."""
+    if isinstance(node, syn.UnitName):
+        return node.id
+    if isinstance(node, syn.UnitPower):
+        base = text(node.base)
+        base = base if isinstance(node.base, syn.UnitName) else f"({base})"
+        return f"{base}^{node.exponent}"
+    right = text(node.right)
+    if isinstance(node.right, syn.UnitProduct):
+        right = f"({right})"
+    return f"{text(node.left)}{node.op}{right}"
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """What a value's unit said: its dimension, the unit as written, and the factor applied."""
+
+    dimension: Dimension
+    written: str
+    factor: sp.Expr
+
+
+def split(node, source: Source | None) -> tuple[object, Quantity | None]:
+    """A value node and what its unit says (None without a unit)."""
+    if not isinstance(node, syn.WithUnit):
+        return node, None
+    factor, dimension = evaluate(node.unit, source)
+    return node.value, Quantity(dimension, text(node.unit), factor)
+
+
+def inherit(builder: Builder, binding: syn.Binding) -> None:
+    """``--set k=1200`` for a file's ``k = 1.2 kN/m``: a bare number is SI, of the file's dimension.
+
+    Said on stderr when the file's unit is not SI itself, since 1.2 would otherwise be misread as 1.2 kN/m."""
+    if binding.name in builder.quantities or not isinstance(binding.value, syn.WithUnit):
+        return
+    factor, dimension = evaluate(binding.value.unit, builder.source)
+    builder.quantities[binding.name] = Quantity(dimension, dimension.si(), sp.Integer(1))
+    if factor != 1:
+        text_set = builder.overrides[binding.name]
+        builder.warnings.append(
+            ProblemWarning(
+                f"--set {binding.name}={text_set}: a value without a unit is in SI units ({dimension.si()}), "
+                f"not in the file's {text(binding.value.unit)}",
+                binding.value.span,
+                hint=f'write the unit: --set "{binding.name}={text_set} {text(binding.value.unit)}"',
+                source=builder.source,
+                code="W204",
+            )
+        )
+
+
+def as_written(quantity: Quantity | None) -> tuple[Dimension | None, str | None]:
+    """A parameter's dimension and its unit as written, for the model."""
+    return (quantity.dimension, quantity.written) if quantity else (None, None)
