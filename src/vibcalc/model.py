@@ -77,8 +77,9 @@ class Dimension:
         """In words where the field has one: 'a length', 'an angle', 'an energy'."""
         if self.dimensionless:
             return "an angle" if self.angle else "dimensionless"
+        plain = Dimension(self.mass, self.length, self.time)  # an angle's radians say nothing here
         word = _WORDS.get((self.mass, self.length, self.time))
-        return f"{word} ({self.si()})" if word else f"in {self.si()}"
+        return f"{word} ({plain.si()})" if word else f"in {plain.si()}"
 
 
 NONE = Dimension()

@@ -14,8 +14,8 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.errors import Source, Span
+from vibcalc.lang import dimensions, overrides, units, validate
 from vibcalc.lang import nodes as syn
-from vibcalc.lang import overrides, units, validate
 from vibcalc.lang.evaluate import AXES, TIME, parameter_symbol
 from vibcalc.lang.syntax import parse
 from vibcalc.lang.typed import TypedEvaluator
@@ -48,6 +48,7 @@ class Builder(TypedEvaluator):
         self.families: dict[str, str] = {}  # family name -> kind (coordinate, point)
         self.expanded = 0  # members and loop bodies built so far (≤ MAX_EXPANDED)
         self.quantities: dict[str, units.Quantity] = {}  # parameters and about values written with a unit
+        self.raw_values: dict[str, sp.Expr] = {}  # values without a unit, in the names they were written with
 
     def text(self, statement: syn.Statement) -> str:
         return self.source.line(statement.span.line).split("#")[0].strip()
@@ -73,6 +74,7 @@ class Builder(TypedEvaluator):
         validate.check_gravity(self)
         validate.check_degrees(self)
         validate.check_inertias(self)
+        dimensions.check(self)
         return m.Problem(
             source=self.source,
             title=self.program.title,
@@ -230,6 +232,8 @@ class Builder(TypedEvaluator):
         value = self.constant(node, f"the value of '{name}'") * (quantity.factor if quantity else 1)
         if quantity:
             self.quantities[name] = quantity
+        else:
+            self.raw_values[name] = value  # before the values go in: its dimension is that of its names
         values = {p.symbol: p.value for p in self.parameters if p.value is not None}
         missing = sorted(str(s) for s in value.free_symbols if s not in values)
         if missing:
