@@ -186,3 +186,18 @@ def test_a_units_problem_frequency_is_the_si_hand_formula():
     problem = load("coordinates: x\nparameters: m = 500 g, k = 1.2 kN/m\nmass m at x\nspring k stretch x\n", "p.txt")
     omega = frequencies(problem).modes[0].omega
     assert math.isclose(float(omega), math.sqrt(1200 / 0.5), rel_tol=1e-12)
+
+
+def test_api_set_with_a_unit_against_hand_built_matrices():
+    """m1 = 1.5 kg, m2 = 750 g, k = 2 kN/m (set), kc = 600 N/m: the eigenvalues of M⁻¹K, built by hand in SI."""
+    import numpy as np
+
+    import vibcalc
+    from conftest import PROBLEMS_DIR
+
+    problem = vibcalc.load(PROBLEMS_DIR / "units-two-masses.txt")
+    got = sorted(md.omega_rad_s for md in problem.freq(set={"k": "2 kN/m"}).modes)
+    M = np.diag([1.5, 0.75])
+    K = np.array([[2600.0, -600.0], [-600.0, 2600.0]])
+    want = sorted(np.sqrt(np.linalg.eigvals(np.linalg.solve(M, K)).real))
+    assert got == pytest.approx(want, rel=1e-10)

@@ -3,7 +3,16 @@
 One handler per statement class of :mod:`vibcalc.lang.nodes` (``stmt_mass``
 for :class:`~vibcalc.lang.nodes.Mass`), then the checks of the whole model.
 Expressions are evaluated by :mod:`vibcalc.lang.evaluate`; the command-line
-values by :mod:`vibcalc.lang.overrides`.
+values by :mod:`vibcalc.lang.overrides`, units by :mod:`vibcalc.lang.units`, the
+dimensional check by :mod:`vibcalc.lang.dimensions`.
+
+Why one class of ~580 lines: the handlers share one state (the names declared
+so far, the elements, the families, the current source for ``--set``) and are
+dispatched by statement kind, so each is a short method beside its siblings;
+split into modules they would pass that state around without making any one
+handler shorter. What is not a statement's handler lives elsewhere: the checks
+of the whole model (:mod:`~vibcalc.lang.validate`), values from the command
+line, units and dimensions.
 """
 
 from __future__ import annotations

@@ -117,8 +117,11 @@ class Dimensions:
 
     def _sum(self, e, terms=None):
         known = None
+        unknown = False
         for term in terms or e.args:
-            d = self.dim(term)
+            d = self.dim(term)  # once per term: nested sums stay linear in the size
+            if d is None:
+                unknown = True
             if d is None or d == _NUMBER:
                 continue
             if known is None:
@@ -128,7 +131,7 @@ class Dimensions:
                     f"{_show(known[0])} is {known[1].describe()} and {_show(term)} is {d.describe()}: "
                     "they cannot be added"
                 )
-        return known[1] if known else (None if any(self.dim(t) is None for t in terms or e.args) else _NUMBER)
+        return known[1] if known else (None if unknown else _NUMBER)
 
     @staticmethod
     def _dimensionless(arg, d, what: str) -> None:

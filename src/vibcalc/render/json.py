@@ -230,3 +230,9 @@ def _report_dict(report, options: RenderOptions) -> dict:
 
 def render_json(report, options: RenderOptions) -> str:
     return json.dumps(report_dict(report, options), ensure_ascii=False, allow_nan=False) + "\n"
+
+
+def render_error(error) -> str:
+    """An error under ``--json``: one line for stderr, ``{"schema", "error": {severity, code, message,
+    file, line, col, expected, hint}}`` (the schema's ``message``). stdout gets nothing from a failed file."""
+    return json.dumps({"schema": SCHEMA, "error": error.to_dict()}, ensure_ascii=False, allow_nan=False) + "\n"
