@@ -201,3 +201,25 @@ def test_api_set_with_a_unit_against_hand_built_matrices():
     K = np.array([[2600.0, -600.0], [-600.0, 2600.0]])
     want = sorted(np.sqrt(np.linalg.eigvals(np.linalg.solve(M, K)).real))
     assert got == pytest.approx(want, rel=1e-10)
+
+
+@pytest.mark.parametrize(
+    "written, words",
+    [
+        ("2*b c", "a unit follows a number"),  # c would be the speed of light: a forgotten '*'
+        ("2 c", "does not read 'c' as a unit"),
+        ("2 m*x", "does not read 'x' as a unit"),
+        ("2x", "after a number"),
+        ("2 kg m", "units are joined with '*' or '/': kg*m"),
+        ("2 (kg)", "a unit after a value starts with a name"),
+    ],
+)
+def test_a_forgotten_star_is_not_read_as_a_unit(written, words):
+    with pytest.raises(VibcalcError) as info:
+        load(HEAD + f"parameters: b = 1, a = {written}\n", "p.txt")
+    assert words in info.value.format()
+
+
+def test_a_constant_of_digits_and_pi_takes_a_unit():
+    assert value("a = 2*pi*50 rad/s").value == 100 * sp.pi
+    assert value("a = pi/6 rad").value == sp.pi / 6

@@ -188,6 +188,12 @@ def _unclosed_bracket(text: str) -> str | None:
     return None
 
 
+def _after_value(before: str) -> bool:
+    """``m = 2 kg`` so far: a number, a space and a name after the last '='."""
+    tail = before.rsplit("=", 1)[-1]
+    return bool(re.fullmatch(r"\s*[\d.]+(?:[eE][+-]?\d+)?\s+[A-Za-z_]\w*", tail))
+
+
 def _form_hint(text: str) -> str | None:
     """At the end of a line: an unclosed bracket, else how the statement is written."""
     return _unclosed_bracket(text) or STATEMENT_FORMS.get(text.split()[0] if text.split() else "")
@@ -204,6 +210,11 @@ def _token_hint(token, expected: set[str], text: str) -> str | None:
             "units go on the values of parameters: 'parameters: m = 2 kg', then write the name here "
             "(a bare number in a statement is in SI units)"
         )
+    if keyword in ("parameters:", "parameters", "about") and before and token.type in ("NAME", "LPAR"):
+        if token.type == "NAME" and last_word and before.endswith(last_word) and _after_value(before):
+            return f"units are joined with '*' or '/': {last_word}*{token}; items of a list are separated by ','"
+        if token.type == "LPAR" and before[-1].isdigit():
+            return "a unit after a value starts with a name (2 kg/(m*s)); to multiply write 2*(...)"
     if token.type == "NAME" and previous and (previous[-1].isdigit() or previous[-1] == ")"):
         return "write multiplication with '*': 2*x, not 2x"
     if token.type in ("NAME", "NUMBER") and previous != before and last_word in FUNCTION_NAMES:

@@ -39,6 +39,8 @@ _REFUSED = {
     "kHz": "Hz counts cycles and vibcalc's rates are angular: write 2*pi*f rad/s",
     "G": "G is read as the gauss; for a shear modulus write GPa (G = 79.3 GPa)",
 }
+# one-letter names read as units; pint has more (c, l, d, a...), which are more often a forgotten '*'
+_ONE_LETTER = frozenset("m g s t h N J W".split())
 # the word for a dimensionless value: a damping ratio, a count
 DIMENSIONLESS = "dimensionless"
 COMMON_UNITS = (
@@ -90,7 +92,10 @@ def _unknown(node: syn.UnitName, source: Source | None, hint: str | None = None)
             match = next((n for n in names if n.lower() == close[0].lower()), close[0])
             hint = f"did you mean '{match}'?"
         else:
-            hint = "units are SI and common ones, e.g. kg, m, cm, s, N, kN/m, N*m/rad, kg*m^2, deg, rpm"
+            hint = (
+                "units are SI and common ones, e.g. kg, m, cm, s, N, kN/m, N*m/rad, kg*m^2, deg, rpm; "
+                "a name after a number is read as its unit: to multiply, write '*' (2*m*x)"
+            )
     return ParseError(f"unknown unit '{node.id}'", node.span, hint=hint, source=source, code="E110")
 
 
@@ -105,6 +110,17 @@ def lookup(node: syn.UnitName, source: Source | None) -> tuple[sp.Expr, Dimensio
         )
     if not _IDENTIFIER.fullmatch(name):
         raise _unknown(node, source)
+    if len(name) == 1 and name not in _ONE_LETTER:
+        if _glued(node, source):
+            raise _unknown(node, source)  # 2x: a forgotten '*'
+        raise ParseError(
+            f"vibcalc does not read '{name}' as a unit",
+            node.span,
+            hint=f"one-letter units are {', '.join(sorted(_ONE_LETTER))}; others ('c' is the speed of light "
+            "to pint) are more likely a name with '*' forgotten",
+            source=source,
+            code="E110",
+        )
     ureg = registry()
     from pint.util import UnitsContainer
 
@@ -167,10 +183,35 @@ class Quantity:
     factor: sp.Expr
 
 
+def _numeric(node) -> bool:
+    """A number written with digits and pi only (``1.2``, ``-5``, ``2*pi*50``): what a unit may follow."""
+    if isinstance(node, syn.Number):
+        return True
+    if isinstance(node, syn.Name):
+        return node.id == "pi"
+    if isinstance(node, syn.Neg):
+        return _numeric(node.operand)
+    if isinstance(node, syn.BinOp):
+        return _numeric(node.left) and _numeric(node.right)
+    return False
+
+
 def split(node, source: Source | None) -> tuple[object, Quantity | None]:
     """A value node and what its unit says (None without a unit)."""
     if not isinstance(node, syn.WithUnit):
         return node, None
+    if not _numeric(node.value):
+        first = node.unit
+        while not isinstance(first, syn.UnitName):
+            first = first.left if isinstance(first, syn.UnitProduct) else first.base
+        raise ParseError(
+            f"a unit follows a number, and here '{first.id}' follows an expression of names",
+            node.unit.span,
+            hint=f"write '*' to multiply by '{first.id}'; a value with a unit is a number (of digits and pi) "
+            "and its unit: k = 1.2 kN/m, w = 2*pi*50 rad/s",
+            source=source,
+            code="E110",
+        )
     factor, dimension = evaluate(node.unit, source)
     return node.value, Quantity(dimension, text(node.unit), factor)
 
