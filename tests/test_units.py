@@ -93,6 +93,7 @@ def test_about_with_a_unit_converts_and_does_not_warn_about_degrees():
         ("Kg", "did you mean 'kg'?"),
         ("Nm", "N*m"),
         ("Hz", "rad/s"),
+        ("kilohertz", "rad/s"),
         ("degC", "mass, length, time and angle"),
         ("frobnitz", "units are SI"),
     ],

@@ -128,6 +128,10 @@ def lookup(node: syn.UnitName, source: Source | None) -> tuple[sp.Expr, Dimensio
     if not parses:
         raise _unknown(node, source)
     prefix, unit, suffix = parses[0]
+    if unit == "hertz":  # MHz, kilohertz...: cycles, as for Hz
+        raise ParseError(
+            f"vibcalc does not read the unit '{name}'", node.span, hint=_REFUSED["Hz"], source=source, code="E110"
+        )
     if len(parses) > 1 and prefix:  # 'ft': foot before femto-tonne; a prefixed reading alone is ambiguous
         raise _unknown(node, source, f"'{name}' can be read {len(parses)} ways; write the unit's full name")
     factor, root = ureg.get_root_units(UnitsContainer({prefix + unit: 1}))
