@@ -192,9 +192,9 @@ def test_a_units_problem_frequency_is_the_si_hand_formula():
 def test_api_set_with_a_unit_against_hand_built_matrices():
     """m1 = 1.5 kg, m2 = 750 g, k = 2 kN/m (set), kc = 600 N/m: the eigenvalues of M⁻¹K, built by hand in SI."""
     import numpy as np
+    from conftest import PROBLEMS_DIR
 
     import vibcalc
-    from conftest import PROBLEMS_DIR
 
     problem = vibcalc.load(PROBLEMS_DIR / "units-two-masses.txt")
     got = sorted(md.omega_rad_s for md in problem.freq(set={"k": "2 kN/m"}).modes)

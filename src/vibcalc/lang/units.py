@@ -205,9 +205,10 @@ def split(node, source: Source | None) -> tuple[object, Quantity | None]:
     if not isinstance(node, syn.WithUnit):
         return node, None
     if not _numeric(node.value):
-        first = node.unit
-        while not isinstance(first, syn.UnitName):
+        first: syn.Node = node.unit
+        while isinstance(first, (syn.UnitProduct, syn.UnitPower)):
             first = first.left if isinstance(first, syn.UnitProduct) else first.base
+        assert isinstance(first, syn.UnitName)  # the grammar starts every unit with a name
         raise ParseError(
             f"a unit follows a number, and here '{first.id}' follows an expression of names",
             node.unit.span,
