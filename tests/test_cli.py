@@ -79,7 +79,8 @@ def test_batch_reports_bad_file_and_runs_the_rest(runner, tmp_path):
     assert result.exit_code == 1
     lines = result.stdout.splitlines()
     assert [json.loads(line)["file"] for line in lines] == [PULLEY, PENDULUM]
-    assert "bad.txt:4:8: error" in result.stderr
+    [error] = [json.loads(line)["error"] for line in result.stderr.splitlines() if line.startswith("{")]
+    assert (error["file"], error["line"], error["col"], error["code"]) == (str(bad), 4, 8, "E201")  # docs/json.md
 
 
 def test_quiet_prints_only_numbers_in_the_unit(runner):

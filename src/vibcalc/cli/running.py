@@ -157,7 +157,7 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         except VibcalcError as exc:
             if exc.code is None:  # the core's plain errors are physics errors (E3xx) until they say which
                 exc.code = "E300"
-            env.say(exc.with_source(Source(shown, text)).format())  # every error names its file
+            _say_error(env, exc.with_source(Source(shown, text)), fmt)  # every error names its file
             failed = True
             usage = usage or isinstance(exc, UsageError)
             continue
@@ -171,7 +171,7 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
                 "of freedom, or raise --max-memory",
                 code=OUT_OF_MEMORY,
             )
-            env.say(error.with_source(Source(shown, text)).format())
+            _say_error(env, error.with_source(Source(shown, text)), fmt)
             failed = True
             continue
         except Exception as exc:  # a bug in vibcalc, not in the input
@@ -195,6 +195,16 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
     if usage:  # a wrong --set/--about name is wrong usage, whatever else the batch did
         return ExitCode.USAGE
     return ExitCode.PROBLEM if failed else ExitCode.OK
+
+
+def _say_error(env: Environment, error: VibcalcError, fmt) -> None:
+    """An error for people, or under --json one JSON line on stderr (docs/json.md, "Errors")."""
+    if fmt == Format.json:
+        from vibcalc.render.json import render_error
+
+        env.say(render_error(error).rstrip("\n"))
+    else:
+        env.say(error.format())
 
 
 def _writing(env: Environment, produce) -> None:
