@@ -238,10 +238,15 @@ def test_every_error_names_its_file_and_code_in_a_batch(tmp_path):
     env = Environment(None, out, err, False, False, False)
     code = main(["verify", str(symbolic), str(PULLEY), str(tmp_path / "missing.txt"), "--json"], env=env)
     assert code == 1
-    errors = [line for line in err.getvalue().splitlines() if ": error: " in line]
+    # under --json each error is one JSON line on stderr (docs/json.md, "Errors")
+    errors = [json.loads(line)["error"] for line in err.getvalue().splitlines() if line.startswith("{")]
     assert len(errors) == 2
-    assert errors[0].startswith(f"{symbolic}: error: ") and errors[0].endswith("[E300]")
-    assert errors[1].startswith(f"{tmp_path / 'missing.txt'}: error: no such file [E109]")
+    assert (errors[0]["file"], errors[0]["code"]) == (str(symbolic), "E300")
+    assert (errors[1]["file"], errors[1]["code"], errors[1]["message"]) == (
+        str(tmp_path / "missing.txt"),
+        "E109",
+        "no such file",
+    )
     assert [json.loads(line)["file"] for line in out.getvalue().splitlines()] == [str(PULLEY)]
     with pytest.raises(vibcalc.VibcalcError) as info:
         vibcalc.parse(SYMBOLIC, name="symbolic.txt").verify()
