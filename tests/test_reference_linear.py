@@ -458,7 +458,8 @@ def test_item9a_time_dependent_constraint():
     code, doc, out, err = run("freq", "time-dependent-constraint", "--json")
     if code == 1:  # a refusal is acceptable if it names the constraint's line
         line = line_of("time-dependent-constraint", "constraint y")
-        assert f"time-dependent-constraint.txt:{line}:" in err and out == ""
+        [error] = [json.loads(text)["error"] for text in err.splitlines() if text.startswith("{")]  # --json
+        assert error["file"].endswith("time-dependent-constraint.txt") and error["line"] == line and out == ""
         return
     assert code == 0, err
     values = doc["equilibrium"]["values"]
