@@ -3,12 +3,16 @@
 One handler per statement class of :mod:`vibcalc.lang.nodes` (``stmt_mass``
 for :class:`~vibcalc.lang.nodes.Mass`), then the checks of the whole model.
 Expressions are evaluated by :mod:`vibcalc.lang.evaluate`; the command-line
-values by :mod:`vibcalc.lang.overrides`.
+values by :mod:`vibcalc.lang.overrides`, units by :mod:`vibcalc.lang.units`, the
+dimensional check by :mod:`vibcalc.lang.dimensions`.
 
-Why it is over 400 lines: it is one class, :class:`Builder`, with one short
-handler per statement of the language and the checks of the whole model;
-the evaluator, the overrides and validation are already apart, and scattering
-the handlers over modules would hide the one table of what each statement does.
+Why it is over 400 lines: one class of ~580 lines, because the handlers share one state (the names declared
+so far, the elements, the families, the current source for ``--set``) and are
+dispatched by statement kind, so each is a short method beside its siblings;
+split into modules they would pass that state around without making any one
+handler shorter. What is not a statement's handler lives elsewhere: the checks
+of the whole model (:mod:`~vibcalc.lang.validate`), values from the command
+line, units and dimensions.
 """
 
 from __future__ import annotations
@@ -19,8 +23,8 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.errors import Source, Span
+from vibcalc.lang import dimensions, overrides, units, validate
 from vibcalc.lang import nodes as syn
-from vibcalc.lang import overrides, validate
 from vibcalc.lang.evaluate import AXES, TIME, parameter_symbol
 from vibcalc.lang.syntax import parse
 from vibcalc.lang.typed import TypedEvaluator
@@ -52,6 +56,8 @@ class Builder(TypedEvaluator):
         self.steady_span: Span | None = None
         self.families: dict[str, str] = {}  # family name -> kind (coordinate, point)
         self.expanded = 0  # members and loop bodies built so far (≤ MAX_EXPANDED)
+        self.quantities: dict[str, units.Quantity] = {}  # parameters and about values written with a unit
+        self.raw_values: dict[str, sp.Expr] = {}  # values without a unit, in the names they were written with
 
     def text(self, statement: syn.Statement) -> str:
         return self.source.line(statement.span.line).split("#")[0].strip()
@@ -77,6 +83,7 @@ class Builder(TypedEvaluator):
         validate.check_gravity(self)
         validate.check_degrees(self)
         validate.check_inertias(self)
+        dimensions.check(self)
         return m.Problem(
             source=self.source,
             title=self.program.title,
@@ -220,15 +227,22 @@ class Builder(TypedEvaluator):
             value = None
             if binding.name in self.overrides:
                 value = overrides.override_value(self, binding.name)
+                units.inherit(self, binding)
             elif binding.value is not None:
                 value = self.parameter_value(binding.value, binding.name)
             symbol = parameter_symbol(binding.name, value)
             self.declare(binding.name, binding.span, "parameter", symbol)
-            self.parameters.append(m.Parameter(binding.name, symbol, value, binding.span))
+            quantity = self.quantities.get(binding.name)
+            self.parameters.append(m.Parameter(binding.name, symbol, value, binding.span, *units.as_written(quantity)))
 
     def parameter_value(self, node, name: str):
-        """A parameter's value: a real, finite constant of numbers and earlier values."""
-        value = self.constant(node, f"the value of '{name}'")
+        """A parameter's value: a real, finite constant of numbers and earlier values, in SI units."""
+        node, quantity = units.split(node, self.source)
+        value = self.constant(node, f"the value of '{name}'") * (quantity.factor if quantity else 1)
+        if quantity:
+            self.quantities[name] = quantity
+        else:
+            self.raw_values[name] = value  # before the values go in: its dimension is that of its names
         values = {p.symbol: p.value for p in self.parameters if p.value is not None}
         missing = sorted(str(s) for s in value.free_symbols if s not in values)
         if missing:
@@ -271,8 +285,11 @@ class Builder(TypedEvaluator):
         return number
 
     def about_value(self, node, name: str):
-        """A starting value of the equilibrium search (file or ``--about``): real and finite."""
-        value = self.constant(node, f"the value of '{name}'")
+        """A starting value of the equilibrium search (file or ``--about``): real and finite, in SI units."""
+        node, quantity = units.split(node, self.source)
+        value = self.constant(node, f"the value of '{name}'") * (quantity.factor if quantity else 1)
+        if quantity:
+            self.quantities["about " + name] = quantity
         self.real_number(value, node, f"the value of '{name}'", limit=MAX_ABOUT)
         self.about_places[name] = (node.span, self.source)
         return value

@@ -188,6 +188,12 @@ def _unclosed_bracket(text: str) -> str | None:
     return None
 
 
+def _after_value(before: str) -> bool:
+    """``m = 2 kg`` so far: a number, a space and a name after the last '='."""
+    tail = before.rsplit("=", 1)[-1]
+    return bool(re.fullmatch(r"\s*[\d.]+(?:[eE][+-]?\d+)?\s+[A-Za-z_]\w*", tail))
+
+
 def _form_hint(text: str) -> str | None:
     """At the end of a line: an unclosed bracket, else how the statement is written."""
     return _unclosed_bracket(text) or STATEMENT_FORMS.get(text.split()[0] if text.split() else "")
@@ -201,9 +207,14 @@ def _token_hint(token, expected: set[str], text: str) -> str | None:
     keyword = text.split()[0] if text.split() else ""
     if token.type == "NAME" and before and before[-1].isdigit() and str(token) in UNIT_WORDS:
         return (
-            "units are not supported yet: write the value in SI units as a plain number "
-            "(m = 2 for 2 kg, l = 0.3 for 30 cm, angles in radians)"
+            "units go on the values of parameters: 'parameters: m = 2 kg', then write the name here "
+            "(a bare number in a statement is in SI units)"
         )
+    if keyword in ("parameters:", "parameters", "about") and before and token.type in ("NAME", "LPAR"):
+        if token.type == "NAME" and last_word and before.endswith(last_word) and _after_value(before):
+            return f"units are joined with '*' or '/': {last_word}*{token}; items of a list are separated by ','"
+        if token.type == "LPAR" and before[-1].isdigit():
+            return "a unit after a value starts with a name (2 kg/(m*s)); to multiply write 2*(...)"
     if token.type == "NAME" and previous and (previous[-1].isdigit() or previous[-1] == ")"):
         return "write multiplication with '*': 2*x, not 2x"
     if token.type in ("NAME", "NUMBER") and previous != before and last_word in FUNCTION_NAMES:
@@ -227,7 +238,27 @@ def _token_hint(token, expected: set[str], text: str) -> str | None:
     return STATEMENT_FORMS.get(keyword)
 
 
-def syntax_error(exc, line: int, text: str, parser) -> ParseError:
+def _accepted_before(token, text: str, parser, start: str) -> set[str]:
+    """What the parser accepts just before ``token``, before the reductions it made on seeing it.
+
+    A name may follow a value (its unit: ``m = 2 kg``), so on a name LALR reduces a finished
+    expression before it finds that the statement takes no unit; asked before that token, the
+    parser still says that an operator could continue the expression."""
+    if token.type != "NAME":
+        return set()
+    from lark.exceptions import UnexpectedInput
+
+    interactive = parser.parse_interactive(text, start=start)
+    try:
+        for seen in interactive.iter_parse():
+            if seen.start_pos == token.start_pos and seen.type == token.type:
+                return set(interactive.accepts())
+    except UnexpectedInput:  # the lexer of this state has no name at all: lark's own set is right
+        pass
+    return set()
+
+
+def syntax_error(exc, line: int, text: str, parser, start: str = "start") -> ParseError:
     """The :class:`ParseError` for lark's exception ``exc`` on line ``line``."""
     from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
 
@@ -247,7 +278,7 @@ def syntax_error(exc, line: int, text: str, parser) -> ParseError:
         interactive = getattr(exc, "interactive_parser", None)
         if interactive is not None:
             try:
-                expected = set(interactive.accepts()) or expected
+                expected = (_accepted_before(token, text, parser, start) | set(interactive.accepts())) or expected
             except Exception:  # noqa: BLE001, S110  # pragma: no cover - fall back to lark's own set
                 pass
         if token.type == "$END":
