@@ -102,6 +102,14 @@ def expected(data: dict, tables_only: bool = False) -> tuple[list[float], list[s
                 numbers.append(Rough(check["relative_error"]))
             if check["passed"] is not None:
                 words.append(VERDICTS[check["passed"]])
+    expectation = data.get("expectation")
+    if expectation:  # --expect: every answer's verdict and numbers, and the verdict of all
+        for row in expectation["frequencies"]:
+            words.append(row["verdict"])
+            numbers += [row[key] for key in ("omega_rad_s", "value_rad_s") if row[key] is not None]
+        words += [row["verdict"] for row in expectation["energies"]]
+        if not tables_only:  # the verdict's sentence
+            words.append("every answer agrees" if expectation["passed"] else "differ")
     return numbers, words
 
 
@@ -138,6 +146,33 @@ def test_every_format_shows_every_result(name, command):
 @pytest.mark.parametrize("name, command", _cases([n for n in ALL if n not in DEFAULT]))
 def test_every_format_shows_every_result_for_every_problem(name, command):
     _check(name, command)
+
+
+EXPECT_CASES = {
+    "pulley-right": ("pulley", ["sqrt(k/(m + I_c/a^2))"], "m*x'^2/2 + I_c*theta'^2/2", "-m*g*x + k*y^2/2"),
+    "pulley-wrong": ("pulley", ["sqrt(k/m)"], "m*x'^2/2", None),
+    "spring-pendulum": ("spring-pendulum", ["sqrt(k/m)", "sqrt(g/l0)"], None, None),
+    "two-mass": ("two-mass-three-springs", ["10.00", "sqrt(3*k/m)"], None, None),
+}
+
+
+@pytest.mark.parametrize("case", sorted(EXPECT_CASES))
+def test_every_format_shows_every_answer_checked(case, tmp_path):
+    from vibcalc.expect import expected as expected_report
+
+    name, answers, kinetic, potential = EXPECT_CASES[case]
+    problem = load(next(p for p in PROBLEMS if p.stem == name))
+    report = expected_report(problem, answers, kinetic, potential)
+    data = report_dict(report, RenderOptions())
+    assert data["expectation"]["passed"] is report.passed
+    for fmt in FORMATS:
+        numbers, words = expected(data, tables_only=fmt == "tsv")
+        text = render(report, fmt, RenderOptions(width=400))
+        missing = [x for x in numbers if not _appears(x, _numbers(text))]
+        assert not missing, f"{case} -f {fmt}: missing {missing}"
+        absent = [w for w in words if w not in text and w.replace(" ", "_") not in text]
+        assert not absent, f"{case} -f {fmt}: missing {absent}"
+    _compile(render(report, "latex", RenderOptions()), tmp_path, case)
 
 
 def test_the_parity_check_can_fail():

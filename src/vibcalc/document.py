@@ -373,6 +373,59 @@ def _deflections(report) -> list[Statement]:
     ]
 
 
+def _expectation_blocks(report) -> list:
+    """``--expect``: each answer, what it was compared with, how it was decided, and the verdict."""
+    expectation = report.expectation
+    blocks: list = []
+    if expectation.energies:
+        blocks.append(
+            Table(
+                "expected-energies",
+                "your energies",
+                (
+                    Column("quantity", "quantity"),
+                    Column("answer", "your answer", kind="code"),
+                    Column("vibcalc", "vibcalc's", kind="expr"),
+                    Column("verdict", "verdict"),
+                    Column("how", "how it was decided"),
+                ),
+                tuple((c.quantity, c.answer.text, c.vibcalc, c.verdict, c.how) for c in expectation.energies),
+            )
+        )
+    if expectation.frequencies:
+        blocks.append(
+            Table(
+                "expected-frequencies",
+                "your natural frequencies",
+                (
+                    Column("answer", "your answer", kind="code"),
+                    Column("mode", "mode"),
+                    Column("closed_form", "vibcalc's closed form", kind="expr", sparse=True),
+                    Column("omega_rad_s", "vibcalc's ω", "rad/s", kind="number", sparse=True),
+                    Column("value_rad_s", "your ω", "rad/s", kind="number", sparse=True),
+                    Column("verdict", "verdict"),
+                    Column("how", "how it was decided"),
+                ),
+                tuple(
+                    (
+                        c.answer.text,
+                        "-" if c.mode is None else str(c.mode),
+                        c.closed_form,
+                        c.omega,
+                        c.value,
+                        c.verdict,
+                        c.how,
+                    )
+                    for c in expectation.frequencies
+                ),
+            )
+        )
+    if expectation.unanswered:
+        blocks.append(Note("no answer was given for mode " + ", ".join(str(i) for i in expectation.unanswered)))
+    blocks.append(Verdict(expectation.passed, expectation.summary))
+    return blocks
+
+
 def document(report, unit: str = "rad/s") -> Document:
     """The blocks of a report, in reading order, for the chosen frequency unit."""
     doc = Document(report.command, report.title, report.file, [_summary(report)])
@@ -389,6 +442,8 @@ def document(report, unit: str = "rad/s") -> Document:
             add(_shape_tables(report))
         if command in ("freq", "modes"):
             add(_deflections(report))
+        if getattr(report, "expectation", None) is not None:
+            add(_expectation_blocks(report))
         if command == "verify":
             add([_verify_table(report)])
             text = "all modes agree with the simulation" if report.passed else "some modes disagree with the simulation"

@@ -80,6 +80,7 @@ class Report:
     time_variation: str = "none"  # none, steady, forced, periodic
     condensation: Any = None  # analysis.Condensation: coordinates without inertia, condensed statically
     steady: Any = None  # analysis.SteadyMotion: a steady motion about a cyclic coordinate (Routh)
+    expectation: Any = None  # expect.Expectation: the student's answers (--expect) checked
 
     @property
     def equilibrium(self):

@@ -217,6 +217,8 @@ def _report_dict(report, options: RenderOptions) -> dict:
                 for c in report.checks
             ],
         }
+    if getattr(report, "expectation", None) is not None:
+        out["expectation"] = _expectation(report.expectation, values)
     if report.equations:
         out["equations"] = [expression(eq) for eq in report.equations]
     if report.show_steps:
@@ -225,6 +227,38 @@ def _report_dict(report, options: RenderOptions) -> dict:
             for st in report.steps
         ]
     return out
+
+
+def _expectation(expectation, values) -> dict:
+    """``--expect``: each answer checked, the first step that differs, and whether all are right."""
+    return {
+        "passed": expectation.passed,
+        "summary": expectation.summary,
+        "first_difference": expectation.first_difference or None,
+        "unanswered_modes": list(expectation.unanswered),
+        "energies": [
+            {
+                "quantity": c.quantity,
+                "answer": c.answer.text,
+                "vibcalc": expression(c.vibcalc),
+                "verdict": c.verdict,
+                "how": c.how,
+            }
+            for c in expectation.energies
+        ],
+        "frequencies": [
+            {
+                "answer": c.answer.text,
+                "mode": c.mode,
+                "closed_form": None if c.closed_form is None else expression(c.closed_form),
+                "omega_rad_s": _float(c.omega),
+                "value_rad_s": _float(c.value),
+                "verdict": c.verdict,
+                "how": c.how,
+            }
+            for c in expectation.frequencies
+        ],
+    }
 
 
 def render_json(report, options: RenderOptions) -> str:

@@ -104,5 +104,5 @@ def render_plain(doc: d.Document, options: RenderOptions, tsv: bool = False) -> 
             if block.kind == "sentence":
                 comment(block.text)
         elif isinstance(block, d.Verdict):
-            comment("passed" if block.passed else "FAILED")
+            comment(("passed" if block.passed else "FAILED") + (f": {block.text}" if block.text else ""))
     return "\n".join(lines) + "\n"

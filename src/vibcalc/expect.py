@@ -1,0 +1,380 @@
+"""Check my answer: a student's natural frequencies (and T, V) against vibcalc's.
+
+``vibcalc freq FILE --expect 'sqrt(k/(m + I_c/a^2))'`` compares each answer
+with the modes: numerically at the file's values (when every symbol of the
+answer has one) and at random values of the parameters (of the sign their
+assumptions give), then symbolically (the difference simplified to 0 within
+the run's deadline). An answer is
+
+* **right** when it is proved equal to a mode's closed form, or — if sympy
+  cannot decide within its share — agrees with it at every random point
+  (said so: "not proved"), or, for a plain number (``--expect 14.14``), when
+  it is vibcalc's frequency rounded to the digits written;
+* **wrong** when it disagrees with every mode at some point;
+* **not decided** otherwise (no closed form and no values to compare at).
+
+``--expect-T`` and ``--expect-V`` compare the energies the same way (V up to
+an additive constant, which leaves the equations of motion unchanged), and
+the result names the first step — T, V, then the frequencies — where the
+student's working and vibcalc's part. The answers are read by the problem
+language (:mod:`vibcalc.lang.answer`), never by ``sympify``.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import sympy as sp
+
+from vibcalc import model as m
+from vibcalc.deadline import DEFAULT_SECONDS, Deadline
+from vibcalc.errors import UsageError
+from vibcalc.lang.answer import Answer, read_answer
+
+if TYPE_CHECKING:
+    from vibcalc.analysis import Analysis
+    from vibcalc.report import Report
+
+SAMPLES = 6  # random points at which an answer and vibcalc's closed form must agree
+AGREEMENT = 1e-9  # relative difference of two exact forms evaluated at the same point
+NUMERIC_AGREEMENT = 1e-7  # an exact answer against vibcalc's float frequency (eigenvalues of M⁻¹K)
+SEED = 20261213  # the random points are the same on every run: the verdict does not flicker
+
+RIGHT, WRONG, UNDECIDED = "right", "wrong", "not decided"
+
+
+@dataclass(frozen=True)
+class FrequencyCheck:
+    """One ``--expect`` answer against the modes."""
+
+    answer: Answer
+    mode: int | None  # the mode it equals, or the one it was shown against
+    closed_form: Any  # vibcalc's ω of that mode (sympy) or None
+    omega: float | None  # vibcalc's ω there [rad/s]
+    value: float | None  # the answer at the file's values [rad/s]
+    verdict: str  # right, wrong, not decided
+    how: str  # how it was decided, in words
+
+
+@dataclass(frozen=True)
+class EnergyCheck:
+    """``--expect-T`` or ``--expect-V`` against vibcalc's T or V in the generalized coordinates."""
+
+    quantity: str  # T or V
+    answer: Answer
+    vibcalc: Any  # sympy, in q(t)
+    verdict: str
+    how: str
+
+
+@dataclass(frozen=True)
+class Expectation:
+    """Every answer checked, the first step where the working parts, and the verdict."""
+
+    frequencies: tuple[FrequencyCheck, ...]
+    energies: tuple[EnergyCheck, ...]
+    unanswered: tuple[int, ...]  # modes no answer was matched with
+    first_difference: str  # "" when nothing differs
+    passed: bool  # every answer right (exit 0)
+    summary: str = field(default="")
+
+
+# ---- numbers at random points ------------------------------------------------------------------
+
+
+def _sample(symbol: sp.Symbol, rng: random.Random) -> sp.Rational:
+    """A random exact value of the symbol's sign: log-uniform in [0.2, 5] for a positive one."""
+    magnitude = sp.Rational(round(math.exp(rng.uniform(math.log(0.2), math.log(5.0))) * 10**6), 10**6)
+    if symbol.is_negative:
+        return -magnitude
+    if symbol.is_positive or symbol.is_nonnegative:
+        return magnitude
+    return magnitude if rng.random() < 0.5 else -magnitude
+
+
+def _number(expr, point: dict) -> complex | None:
+    """``expr`` at ``point`` as a complex number, None where it is undefined or not a number."""
+    try:
+        value = complex(sp.N(expr.xreplace(point), 30))
+    except (TypeError, ValueError, ZeroDivisionError):
+        return None
+    if not all(math.isfinite(part) for part in (value.real, value.imag)):
+        return None
+    return value
+
+
+def _close(a: complex, b: complex, tolerance: float) -> bool:
+    return abs(a - b) <= tolerance * max(abs(a), abs(b), 1e-300)
+
+
+def _plain(expr, t: sp.Symbol) -> tuple[Any, list]:
+    """``expr`` with every q(t), q̇(t) and t replaced by a plain symbol, and those symbols."""
+    derivatives = sorted(expr.atoms(sp.Derivative), key=lambda d: -d.derivative_count)
+    table: dict = {}
+    for i, d in enumerate(derivatives):
+        table[d] = sp.Dummy(f"v{i}", real=True)
+    out = expr.xreplace(table)
+    functions = out.atoms(sp.core.function.AppliedUndef)
+    more = {f: sp.Dummy(f"q{i}", real=True) for i, f in enumerate(sorted(functions, key=str))}
+    out = out.xreplace(more)
+    moving = list(table.values()) + list(more.values())
+    if out.has(t):
+        time = sp.Dummy("t", real=True)
+        out = out.xreplace({t: time})
+        moving.append(time)
+    return out, moving
+
+
+def _agree_at_random(a, b, rng: random.Random, moving=(), constant_offset: bool = False) -> bool | None:
+    """Whether ``a`` and ``b`` agree at random points (True/False), None with too few defined points.
+
+    With ``constant_offset`` they may differ by a constant: a − b must be the
+    same at every point that shares the parameters' values."""
+    symbols = sorted((a.free_symbols | b.free_symbols) - set(moving), key=str)
+    defined = 0
+    for _ in range(SAMPLES):
+        point = {s: _sample(s, rng) for s in symbols}
+        if constant_offset:
+            first = {v: sp.Rational(rng.randint(-900, 900), 1000) for v in moving}
+            second = {v: sp.Rational(rng.randint(-900, 900), 1000) for v in moving}
+            d1 = _number(a - b, {**point, **first})
+            d2 = _number(a - b, {**point, **second})
+            scale = [_number(a, {**point, **first}), _number(b, {**point, **first})]
+            if d1 is None or d2 is None or None in scale:
+                continue
+            defined += 1
+            size = max(abs(s) for s in scale if s is not None)
+            if abs(d1 - d2) > AGREEMENT * max(size, 1e-300) and abs(d1 - d2) > 1e-12:
+                return False
+            continue
+        point.update({v: sp.Rational(rng.randint(-900, 900), 1000) for v in moving})
+        x, y = _number(a, point), _number(b, point)
+        if x is None or y is None:
+            continue
+        defined += 1
+        if not _close(x, y, AGREEMENT) and abs(x - y) > 1e-12:
+            return False
+    return True if defined >= SAMPLES // 2 else None
+
+
+def _proved_equal(a, b, deadline: Deadline) -> bool:
+    """sympy shows a − b = 0 within the share of one simplification."""
+    difference = a - b
+    if difference == 0:
+        return True
+    result, ok = deadline.attempt(lambda: sp.simplify(difference), share=deadline.shares.simplify)
+    if ok and result == 0:
+        return True
+    # √ of a positive expression: compare the squares (both are ω ≥ 0)
+    result, ok = deadline.attempt(lambda: sp.simplify(a**2 - b**2), share=deadline.shares.simplify)
+    return bool(ok and result == 0 and (a.is_nonnegative and b.is_nonnegative))
+
+
+# ---- frequencies -------------------------------------------------------------------------------
+
+
+def _against_mode(answer: Answer, mode, values: dict, deadline: Deadline, rng: random.Random) -> tuple[str, str]:
+    """(verdict, how) of one answer against one mode."""
+    expr = answer.expr
+    value = _number(expr, values) if not (expr.free_symbols - set(values)) else None
+    omega = mode.omega
+    if answer.half_unit is not None:  # a number as written: vibcalc's ω rounded to its digits
+        if omega is None:
+            return UNDECIDED, "vibcalc has no number for this mode (give the parameters values)"
+        student = float(expr)
+        if abs(student - omega) <= answer.half_unit * (1 + 1e-9):
+            return RIGHT, f"ω = {omega:.10g} rounds to {answer.text}"
+        return WRONG, f"ω = {omega:.10g}, which does not round to {answer.text}"
+    if value is not None and omega is not None and mode.kind != "unstable":
+        if abs(value.imag) > NUMERIC_AGREEMENT * abs(value) or not _close(value.real, omega, NUMERIC_AGREEMENT):
+            return WRONG, f"at the file's values it is {_shown(value)}, vibcalc's ω = {omega:.10g}"
+    closed = mode.closed_form
+    if not expr.free_symbols:  # an exact number (sqrt(200)): only vibcalc's number can be compared with it
+        if value is not None and omega is not None and mode.kind != "unstable":
+            return RIGHT, f"equal to vibcalc's ω = {omega:.10g}"
+        if closed is not None and not closed.free_symbols:
+            agree = _agree_at_random(expr, closed, rng)
+            return (RIGHT, "equal to vibcalc's closed form") if agree else (WRONG, "differs from vibcalc's closed form")
+        return UNDECIDED, "a number cannot be compared with a closed form whose parameters have no values"
+    if closed is None:
+        if value is not None and omega is not None:
+            return RIGHT, "equal at the file's values (vibcalc has no closed form to compare with)"
+        return UNDECIDED, "vibcalc has no closed form for this mode and there are no values to compare at"
+    if mode.kind == "unstable":
+        closed = sp.I * closed if not closed.has(sp.I) else closed
+    agree = _agree_at_random(expr, closed, rng)
+    if agree is False:
+        return WRONG, "differs from vibcalc's closed form at random values of the parameters"
+    if _proved_equal(expr, closed, deadline):
+        return RIGHT, "equal: the difference simplifies to 0"
+    if agree:
+        return RIGHT, f"equal at {SAMPLES} random points (not proved: simplification did not finish)"
+    return UNDECIDED, "neither the simplification nor the random points decided it"
+
+
+def _shown(value: complex) -> str:
+    return f"{value.real:.10g}" if value.imag == 0 else f"{value.real:.6g}{value.imag:+.6g}i"
+
+
+def _frequencies(analysis: Analysis, answers: list[Answer], deadline: Deadline, rng: random.Random):
+    modes = analysis.modes
+    values = analysis.problem.values
+    taken: set[int] = set()
+    checks = []
+    for position, answer in enumerate(answers):
+        found = None
+        tried: list[tuple[Any, str, str]] = []
+        for mode in modes:
+            if mode.index in taken:
+                continue
+            verdict, how = _against_mode(answer, mode, values, deadline, rng)
+            tried.append((mode, verdict, how))
+            if verdict == RIGHT:
+                found = (mode, verdict, how)
+                break
+        if found is None:
+            undecided = [t for t in tried if t[1] == UNDECIDED]
+            same_place = [t for t in tried if t[0].index == position + 1]
+            found = undecided[0] if undecided else (same_place or tried or [(None, WRONG, "")])[0]
+            if found[0] is not None and found[1] == WRONG and len(tried) > 1:
+                found = (found[0], WRONG, f"equals none of the modes; against mode {found[0].index}: {found[2]}")
+        mode, verdict, how = found
+        if mode is None:
+            how = "the problem has no mode left to compare with"
+        elif verdict == RIGHT:
+            taken.add(mode.index)
+        value = None
+        if not (answer.expr.free_symbols - set(values)):
+            number = _number(answer.expr, values)
+            value = None if number is None or number.imag != 0 else number.real
+        checks.append(
+            FrequencyCheck(
+                answer,
+                None if mode is None else mode.index,
+                None if mode is None else mode.closed_form,
+                None if mode is None else mode.omega,
+                value,
+                verdict,
+                how,
+            )
+        )
+    shown = {c.mode for c in checks}
+    return checks, tuple(md.index for md in modes if md.index not in taken and md.index not in shown)
+
+
+# ---- energies ----------------------------------------------------------------------------------
+
+
+def _energy(analysis: Analysis, answer: Answer, deadline: Deadline, rng: random.Random) -> EnergyCheck:
+    mech = analysis.mech
+    quantity = "T" if answer.option == "--expect-T" else "V"
+    energies = mech.energies
+    vibcalc = energies.kinetic_energy if quantity == "T" else energies.potential_energy
+    if mech.reduction.implicit:
+        how = (
+            "not compared: coordinates tied by an implicit constraint (kept with a multiplier) can be written many ways"
+        )
+        return EnergyCheck(quantity, answer, vibcalc, UNDECIDED, how)
+    student = mech.substitute(answer.expr)
+    # one table of plain symbols for both, so that q(t) and q̇(t) are the same symbols in each
+    both, moving = _plain(sp.Tuple(student, vibcalc), mech.t)
+    a, b = both.args
+    offset = quantity == "V"
+    agree = _agree_at_random(a, b, rng, moving, constant_offset=offset)
+    if agree is False:
+        return EnergyCheck(quantity, answer, vibcalc, WRONG, "differs from vibcalc's at random values")
+    difference, ok = deadline.attempt(lambda: sp.simplify(a - b), share=deadline.shares.simplify)
+    if ok and difference == 0:
+        return EnergyCheck(quantity, answer, vibcalc, RIGHT, "equal: the difference simplifies to 0")
+    if ok and offset and not (difference.free_symbols & set(moving)):
+        how = f"equal up to the constant {sp.sstr(difference)}, which does not change the equations of motion"
+        return EnergyCheck(quantity, answer, vibcalc, RIGHT, how)
+    if agree:
+        return EnergyCheck(
+            quantity,
+            answer,
+            vibcalc,
+            RIGHT,
+            f"equal at {SAMPLES} random points (not proved: simplification did not finish)",
+        )
+    return EnergyCheck(
+        quantity, answer, vibcalc, UNDECIDED, "neither the simplification nor the random points decided it"
+    )
+
+
+# ---- the whole check ---------------------------------------------------------------------------
+
+STEP_NAMES = {"T": "the kinetic energy T", "V": "the potential energy V"}
+
+
+def check_answers(analysis: Analysis, answers: list[Answer], deadline: Deadline) -> Expectation:
+    """Each answer against vibcalc's results, and the first step where they part."""
+    rng = random.Random(SEED)
+    energy_answers = sorted((a for a in answers if a.option != "--expect"), key=lambda a: a.option != "--expect-T")
+    energies = tuple(_energy(analysis, a, deadline, rng) for a in energy_answers)
+    frequency_answers = [a for a in answers if a.option == "--expect"]
+    frequencies, unanswered = (
+        _frequencies(analysis, frequency_answers, deadline, rng) if frequency_answers else ([], ())
+    )
+    first = ""
+    for e in energies:
+        if e.verdict != RIGHT:
+            first = STEP_NAMES[e.quantity]
+            break
+    if not first and any(f.verdict != RIGHT for f in frequencies):
+        first = "the natural frequencies"
+    verdicts = [c.verdict for c in (*energies, *frequencies)]
+    passed = bool(verdicts) and all(v == RIGHT for v in verdicts)
+    summary = _summary(energies, frequencies, first, passed)
+    return Expectation(tuple(frequencies), energies, unanswered if frequencies else (), first, passed, summary)
+
+
+def _summary(energies, frequencies, first: str, passed: bool) -> str:
+    if passed:
+        return "every answer agrees with vibcalc's"
+    undecided = [c for c in (*energies, *frequencies) if c.verdict == UNDECIDED]
+    wrong = [c for c in (*energies, *frequencies) if c.verdict == WRONG]
+    if not wrong and undecided:
+        return "some answers could not be decided (see the table)"
+    right_energies = [e.quantity for e in energies if e.verdict == RIGHT]
+    if first == "the natural frequencies" and len(right_energies) == 2:
+        return (
+            "T and V agree with vibcalc's; the difference comes after them: in Lagrange's equations, "
+            "the equilibrium or the linearization"
+        )
+    return f"the first step that differs from vibcalc's: {first}"
+
+
+def read_answers(problem: m.Problem, expect=(), expect_t=None, expect_v=None) -> list[Answer]:
+    """The answers of ``--expect`` (repeatable: one a mode, any order), ``--expect-T``, ``--expect-V``."""
+    answers = [read_answer(problem, "--expect", text) for text in expect]
+    if expect_t is not None:
+        answers.append(read_answer(problem, "--expect-T", expect_t))
+    if expect_v is not None:
+        answers.append(read_answer(problem, "--expect-V", expect_v))
+    if not answers:
+        raise UsageError("nothing to check", hint="give --expect, --expect-T or --expect-V", code="E400")
+    return answers
+
+
+def expected(
+    problem: m.Problem,
+    expect=(),
+    expect_t: str | None = None,
+    expect_v: str | None = None,
+    about: dict | None = None,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> Report:
+    """``freq`` with the student's answers checked: ``report.expectation``, and ``report.passed`` for the exit code."""
+    from vibcalc.report import analysed
+
+    deadline = deadline if deadline is not None else Deadline(timeout)
+    answers = read_answers(problem, expect, expect_t, expect_v)
+    report, analysis = analysed(problem, about, deadline=deadline)
+    report.expectation = check_answers(analysis, answers, deadline)
+    report.passed = report.expectation.passed
+    return report

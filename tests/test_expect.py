@@ -1,0 +1,129 @@
+"""Check my answer (``--expect``): the student's answers against truths written here by hand.
+
+The right answers are the lecture note's closed forms (Tutorial 2.1's pulley,
+Solution 1: ω = √(k/(m + I_c/a²)); Tutorial 2.2's spring pendulum, Eqs. 12–13:
+√(k/m) and √(g/(l₀ + mg/k))) and a textbook 2-DOF chain (two masses, three
+springs k: √(k/m), √(3k/m)); the numbers are computed here with math.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from conftest import PROBLEMS, load
+
+from vibcalc import expect as ex
+from vibcalc.errors import VibcalcError
+
+
+def _problem(name: str):
+    return load(next(p for p in PROBLEMS if p.stem == name))
+
+
+def _check(name: str, expect=(), expect_t=None, expect_v=None):
+    return ex.expected(_problem(name), list(expect), expect_t, expect_v).expectation
+
+
+PULLEY_OMEGA = math.sqrt(800 / (2 + 0.02 / 0.1**2))  # the note's √(k/(m + I_c/a²)) at the file's values
+
+
+@pytest.mark.parametrize(
+    "answer",
+    [
+        "sqrt(k/(m + I_c/a^2))",
+        "sqrt(k*a^2/(m*a^2 + I_c))",
+        "1/sqrt((m + I_c/a^2)/k)",
+        "14.14",
+        "14.1421356",
+        "sqrt(200)",
+    ],
+)
+def test_the_pulley_right_answers(answer):
+    result = _check("pulley", [answer])
+    assert result.passed, result.frequencies[0].how
+    assert result.frequencies[0].verdict == ex.RIGHT
+    assert result.frequencies[0].omega == pytest.approx(PULLEY_OMEGA, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "answer",
+    ["sqrt(k/m)", "sqrt(k/(m + I_c*a^2))", "sqrt(k/(m + I_c/a))", "14.2", "14.15", "sqrt(201)", "k/(m + I_c/a^2)"],
+)
+def test_the_pulley_wrong_answers(answer):
+    result = _check("pulley", [answer])
+    assert not result.passed
+    assert result.frequencies[0].verdict == ex.WRONG
+    assert result.first_difference == "the natural frequencies"
+
+
+def test_a_symbolic_answer_is_checked_at_random_values_too():
+    """√(k/(m + I_c/a²)) · a/a·(a/0.1)^0 ... equal at the file's values but not in general: wrong."""
+    # equal at the file's values (a = 1/10, I_c = 1/50: I_c/a² = 2 = 100·I_c) but not as a formula
+    result = _check("pulley", ["sqrt(k/(m + 100*I_c))"])
+    assert result.frequencies[0].value == pytest.approx(PULLEY_OMEGA)
+    assert result.frequencies[0].verdict == ex.WRONG
+    assert "random" in result.frequencies[0].how
+
+
+def test_the_spring_pendulum_in_any_order():
+    right = _check("spring-pendulum", ["sqrt(g/(l0 + m*g/k))", "sqrt(k/m)"])
+    assert right.passed
+    assert sorted(c.mode for c in right.frequencies) == [1, 2]
+    wrong = _check("spring-pendulum", ["sqrt(g/l0)", "sqrt(k/m)"])  # forgetting the static stretch
+    assert not wrong.passed
+    assert [c.verdict for c in wrong.frequencies] == [ex.WRONG, ex.RIGHT]
+
+
+def test_the_spring_pendulum_energies_name_the_first_step_that_differs():
+    T = "m*(r'^2 + r^2*theta'^2)/2"  # the note's translation energy
+    V = "-m*g*r*cos(theta) + k*(r - l0)^2/2"  # the note's V1 + V2
+    assert _check("spring-pendulum", ["sqrt(k/m)"], T, V).passed
+    wrong_t = _check("spring-pendulum", ["sqrt(k/m)"], "m*(r'^2 + theta'^2)/2", V)
+    assert not wrong_t.passed and wrong_t.first_difference == "the kinetic energy T"
+    wrong_v = _check("spring-pendulum", ["sqrt(k/m)"], T, "m*g*r*cos(theta) + k*(r - l0)^2/2")
+    assert wrong_v.first_difference == "the potential energy V"
+    shifted = _check("spring-pendulum", [], None, V + " + 3*m*g*l0")  # V's zero level is free
+    assert shifted.passed and "constant" in shifted.energies[0].how
+
+
+def test_right_energies_and_a_wrong_frequency_say_where_to_look():
+    result = _check("pulley", ["sqrt(k/(m + I_c*a^2))"], "m*x'^2/2 + I_c*theta'^2/2", "-m*g*x + k*y^2/2")
+    assert [e.verdict for e in result.energies] == [ex.RIGHT, ex.RIGHT]
+    assert result.first_difference == "the natural frequencies"
+    assert "T and V agree" in result.summary
+
+
+def test_a_two_dof_chain():
+    m, k = 1.0, 100.0
+    assert _check("two-mass-three-springs", ["sqrt(3*k/m)", "sqrt(k/m)"]).passed
+    assert _check("two-mass-three-springs", [f"{math.sqrt(k / m):.4f}", f"{math.sqrt(3 * k / m):.4f}"]).passed
+    wrong = _check("two-mass-three-springs", ["sqrt(2*k/m)", "sqrt(k/m)"])
+    assert [c.verdict for c in wrong.frequencies] == [ex.WRONG, ex.RIGHT]
+    one = _check("two-mass-three-springs", ["sqrt(k/m)"])
+    assert one.passed and one.unanswered == (2,)
+
+
+@pytest.mark.parametrize(
+    "payload",
+    [
+        "__import__('os').system('true')",
+        '__import__("os")',
+        "exec('1')",
+        "eval(k)",
+        "k.__class__",
+        "lambda: 1",
+        "sqrt(k/m); import os",
+        "x",  # a coordinate is no frequency
+        "nosuchname",
+    ],
+)
+def test_an_injection_or_a_bad_name_is_refused(payload):
+    with pytest.raises(VibcalcError) as info:
+        _check("pulley", [payload])
+    assert info.value.source.name.startswith("--expect")
+
+
+def test_nothing_to_check_is_a_usage_error():
+    with pytest.raises(VibcalcError):
+        _check("pulley")
