@@ -168,16 +168,32 @@ def damping_at_rest(forms: StaticForms, point: dict, deadline: Deadline) -> list
     return out
 
 
+def inexact(point: dict) -> bool:
+    """Whether an equilibrium is known only in numbers (a float coordinate or multiplier)."""
+    return any(getattr(value, "has", None) is not None and value.has(sp.Float) for value in point.values())
+
+
+def in_numbers(matrix: sp.Matrix, forms: StaticForms, point: dict) -> sp.Matrix:
+    """A matrix at a numeric equilibrium, with the parameters' values put in too.
+
+    Half a formula (``0.454·F·l + 0.891·g·l·m``) would read as K's dependence on
+    the parameters, which it is not: the equilibrium's numbers hold only for
+    the file's values. At an exact equilibrium the matrix stays exact."""
+    if not inexact(point) or not forms.values:
+        return matrix
+    return matrix.xreplace(forms.values).applyfunc(lambda e: sp.Float(e) if e.is_number and e.is_real and e != 0 else e)
+
+
 def matrices_at(
     forms: StaticForms, values: dict, multipliers: dict, reduction: Reduction, source: Source | None, deadline: Deadline
 ) -> PointMatrices:
-    """M and K (both parts) and the tangent basis at one equilibrium."""
+    """M and K (both parts) and the tangent basis at one equilibrium (numbers at a numeric one)."""
     point = {**values, **multipliers}
-    K_V = potential_stiffness_at(forms, point)
-    K_Q = circulatory_at(forms, point)
+    K_V = in_numbers(potential_stiffness_at(forms, point), forms, point)
+    K_Q = in_numbers(circulatory_at(forms, point), forms, point)
     K = _trig_time(K_V + K_Q, forms, deadline)
     N = tangent_basis(forms, values, reduction, source, deadline)
-    return PointMatrices(N, mass_matrix_at(forms, values, deadline), K_V, K_Q, K)
+    return PointMatrices(N, in_numbers(mass_matrix_at(forms, values, deadline), forms, point), K_V, K_Q, K)
 
 
 def damping_matrix_at(forms: StaticForms, point: dict, deadline: Deadline) -> sp.Matrix:
@@ -223,8 +239,8 @@ def linearize(
         if at.tangent_basis is None
         else tuple(f"u{j + 1}" for j in range(at.tangent_basis.shape[1])),
         mass_matrix=project(at.mass),
-        damping_matrix=project(damping_matrix_at(forms, values, deadline)),
-        gyroscopic_matrix=project(gyroscopic_matrix_at(forms, values, deadline)),
+        damping_matrix=project(in_numbers(damping_matrix_at(forms, values, deadline), forms, values)),
+        gyroscopic_matrix=project(in_numbers(gyroscopic_matrix_at(forms, values, deadline), forms, values)),
         stiffness_matrix=project(at.stiffness),
         potential_stiffness=project(at.potential_stiffness),
         circulatory=project(at.circulatory),
