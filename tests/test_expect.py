@@ -127,3 +127,20 @@ def test_an_injection_or_a_bad_name_is_refused(payload):
 def test_nothing_to_check_is_a_usage_error():
     with pytest.raises(VibcalcError):
         _check("pulley")
+
+
+def test_the_json_of_an_expectation_validates():
+    import json
+    from importlib import resources
+
+    import jsonschema
+
+    from vibcalc.render import RenderOptions
+    from vibcalc.render.json import report_dict
+
+    schema = json.loads((resources.files("vibcalc") / "schema.json").read_text(encoding="utf-8"))
+    report = ex.expected(_problem("pulley"), ["sqrt(k/m)", "14.14"], "m*x'^2/2", "-m*g*x + k*y^2/2")
+    data = json.loads(json.dumps(report_dict(report, RenderOptions())))
+    jsonschema.Draft202012Validator(schema).validate(data)
+    assert data["expectation"]["passed"] is False
+    assert [row["verdict"] for row in data["expectation"]["frequencies"]] == ["wrong", "right"]
