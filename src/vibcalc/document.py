@@ -166,7 +166,12 @@ def _summary(report) -> Summary:
         f"{_plural(len(report.coordinates), 'coordinate')} ({_names(report.coordinates)}), "
         f"{_plural(len(report.constraints), 'constraint')}: {_plural(report.dof, 'degree')} of freedom"
     )
-    if report.generalized:
+    if report.generalized and report.implicit:  # x, y on a circle: kept, with the constraint and a multiplier
+        sentence += (
+            f"; coordinates kept: {_names(report.generalized)}, tied by {_plural(report.implicit, 'constraint')} "
+            f"kept with {'a multiplier' if report.implicit == 1 else 'multipliers'}"
+        )
+    elif report.generalized:
         sentence += f"; generalized coordinates: {_names(report.generalized)}"
     return Summary(
         report.title, report.file, report.dof, tuple(report.coordinates), tuple(report.generalized), sentence
@@ -373,6 +378,23 @@ def _deflections(report) -> list[Statement]:
     ]
 
 
+NO_CLOSED_ROOTS = (
+    "the roots ω² of the characteristic equation have no closed form (it has a factor of degree 3 or more "
+    "that does not split into factors and quadratics): give the parameters values to get the frequencies"
+)
+
+
+def _characteristic_blocks(report) -> list:
+    """A symbolic system whose roots have no closed form: what is known — M, K, det(K − ω²M) = 0 factored."""
+    coordinates = tuple(report.matrix_coordinates)
+    return [
+        Matrix("M", report.mass_matrix, coordinates),
+        Matrix("K", report.stiffness_matrix, coordinates),
+        Equations("Characteristic equation", (report.characteristic,), "det(K − ω²M) = 0, factored"),
+        Note(NO_CLOSED_ROOTS),
+    ]
+
+
 def _expectation_blocks(report) -> list:
     """``--expect``: each answer, what it was compared with, how it was decided, and the verdict."""
     expectation = report.expectation
@@ -437,6 +459,8 @@ def document(report, unit: str = "rad/s") -> Document:
         add(_check_blocks(report))
     elif command in ("freq", "modes", "verify"):
         add([modes_table(report, unit)])
+        if not report.modes and getattr(report, "characteristic", None) is not None:
+            add(_characteristic_blocks(report))
         add(_mode_notes(report))
         if command == "modes":
             add(_shape_tables(report))
