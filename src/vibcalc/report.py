@@ -81,6 +81,7 @@ class Report:
     condensation: Any = None  # analysis.Condensation: coordinates without inertia, condensed statically
     steady: Any = None  # analysis.SteadyMotion: a steady motion about a cyclic coordinate (Routh)
     expectation: Any = None  # expect.Expectation: the student's answers (--expect) checked
+    characteristic: Any = None  # det(K − ω²M) = 0, factored, when its roots have no closed form (no modes)
 
     @property
     def equilibrium(self):
@@ -185,6 +186,8 @@ def _fill_analysis(report: Report, analysis: Analysis) -> None:
     report.matrix_coordinates = list(linearization.coordinates)  # u1, u2... on a constraint's tangent space
     report.condensation = analysis.condensation
     report.steady = analysis.steady
+    if not report.modes and analysis.has("closed_forms"):
+        report.characteristic = analysis.closed_forms.characteristic
     report.notes.extend(notes(analysis))
 
 

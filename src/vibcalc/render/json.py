@@ -217,6 +217,8 @@ def _report_dict(report, options: RenderOptions) -> dict:
                 for c in report.checks
             ],
         }
+    if getattr(report, "characteristic", None) is not None:
+        out["characteristic"] = expression(report.characteristic)
     if getattr(report, "expectation", None) is not None:
         out["expectation"] = _expectation(report.expectation, values)
     if report.equations:
