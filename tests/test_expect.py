@@ -144,3 +144,47 @@ def test_the_json_of_an_expectation_validates():
     jsonschema.Draft202012Validator(schema).validate(data)
     assert data["expectation"]["passed"] is False
     assert [row["verdict"] for row in data["expectation"]["frequencies"]] == ["wrong", "right"]
+
+
+# ---- the command line ---------------------------------------------------------------------------
+
+
+def _cli(*args):
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    return CliRunner().invoke(app, ["freq", *args])
+
+
+def test_the_exit_code_says_right_or_wrong():
+    pulley = str(next(p for p in PROBLEMS if p.stem == "pulley"))
+    right = _cli(pulley, "--expect", "sqrt(k/(m + I_c/a^2))", "-f", "plain")
+    assert right.exit_code == 0, right.output
+    assert "right" in right.output and "passed" in right.output
+    wrong = _cli(pulley, "--expect", "sqrt(k/m)", "--expect-T", "m*x'^2/2", "-f", "plain")
+    assert wrong.exit_code == 1
+    assert "the kinetic energy T" in wrong.output
+    number = _cli(pulley, "--expect", "14.14", "--json")
+    assert number.exit_code == 0 and '"verdict": "right"' in number.output
+
+
+def test_an_injection_on_the_command_line_is_refused_with_nothing_on_stdout():
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    pulley = str(next(p for p in PROBLEMS if p.stem == "pulley"))
+    result = CliRunner().invoke(app, ["freq", pulley, "--expect", "__import__('os').system('echo pwned')"])
+    assert result.exit_code == 1
+    assert "pwned" not in result.stdout and result.stdout == ""
+    assert "--expect" in result.stderr
+
+
+def test_modes_has_no_expect():
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    result = CliRunner().invoke(app, ["modes", "x.txt", "--expect", "1"])
+    assert result.exit_code == 2

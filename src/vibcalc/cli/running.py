@@ -42,6 +42,7 @@ class Job:
     debug: bool = False
     show_steps: bool = False
     verify_options: dict | None = None
+    expect: dict | None = None  # freq --expect, --expect-T, --expect-V
     timeout: float = 60.0
     max_memory: int = DEFAULT_MAX_MEMORY
     ascii: bool = False
@@ -92,6 +93,10 @@ def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
     timeout = job.timeout
     if job.command == "check":
         return core.check(problem, timeout=timeout)
+    if job.command == "freq" and job.expect:
+        from vibcalc.expect import expected
+
+        return expected(problem, timeout=timeout, **job.expect)
     if job.command == "freq":
         return core.frequencies(problem, timeout=timeout)
     if job.command == "modes":

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Annotated
+
 import typer
 
 from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, MaxMemoryOpt, TimeoutOpt
@@ -21,9 +23,36 @@ from vibcalc.cli.options import (
 )
 from vibcalc.cli.running import Job, _finish
 
+ExpectOpt = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--expect",
+        help="Check my answer: a natural frequency [rad/s] in the problem language, "
+        "--expect 'sqrt(k/(m + I_c/a^2))' or --expect 14.14 (repeat once a mode, any order). "
+        "Exit 0 if every answer is right, 1 if any is wrong or cannot be decided.",
+        metavar="EXPR",
+        show_default=False,
+    ),
+]
+ExpectTOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--expect-T",
+        help="Check my kinetic energy T (x' for a velocity); the verdict names the first step that differs.",
+        metavar="EXPR",
+        show_default=False,
+    ),
+]
+ExpectVOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--expect-V", help="Check my potential energy V (up to a constant).", metavar="EXPR", show_default=False
+    ),
+]
+
 
 def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]) -> None:
-    """Register ``freq`` or ``modes``: the same options, different reports."""
+    """Register ``freq`` or ``modes``: the same options, different reports (``freq`` also checks answers)."""
 
     def command(
         files: FilesArg = None,
@@ -39,6 +68,9 @@ def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]
         debug: DebugOpt = False,
         ascii: AsciiOpt = False,
         fragment: FragmentOpt = False,
+        expect: ExpectOpt = None,
+        expect_t: ExpectTOpt = None,
+        expect_v: ExpectVOpt = None,
     ) -> None:
         job = Job(
             name,
@@ -55,11 +87,31 @@ def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]
             max_memory=max_memory,
         )
         job.ascii, job.fragment = ascii, fragment
+        if expect or expect_t is not None or expect_v is not None:
+            job.expect = {"expect": list(expect or []), "expect_t": expect_t, "expect_v": expect_v}
         _finish(job)
 
-    command.__doc__ = summary
+    def shapes(
+        files: FilesArg = None,
+        sets: SetOpt = None,
+        about: AboutOpt = None,
+        unit: UnitOpt = Unit.rad_s,
+        quiet: QuietOpt = False,
+        fmt: FormatOpt = None,
+        as_json: JsonOpt = False,
+        timeout: TimeoutOpt = 60.0,
+        max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
+        no_color: NoColorOpt = False,
+        debug: DebugOpt = False,
+        ascii: AsciiOpt = False,
+        fragment: FragmentOpt = False,
+    ) -> None:
+        command(files, sets, about, unit, quiet, fmt, as_json, timeout, max_memory, no_color, debug, ascii, fragment)
+
+    chosen = command if name == "freq" else shapes  # only freq checks answers
+    chosen.__doc__ = summary
     epilog = "\b\nExamples:\n" + "".join(f"  {line}\n" for line in examples)
-    app.command(name=name, epilog=epilog.rstrip("\n"))(command)
+    app.command(name=name, epilog=epilog.rstrip("\n"))(chosen)
 
 
 def register(app: typer.Typer) -> None:
@@ -71,6 +123,8 @@ def register(app: typer.Typer) -> None:
             "vibcalc freq problems/pulley.txt",
             "vibcalc freq problems/pulley.txt --set k=1200 -q",
             "vibcalc freq problems/*.txt --json | jq .modes[0].omega_rad_s",
+            "vibcalc freq problems/pulley.txt --expect 'sqrt(k/(m + I_c/a^2))'",
+            "vibcalc freq problems/spring-pendulum.txt --expect 'sqrt(k/m)' --expect 'sqrt(g/l0)'",
         ],
     )
     modal_command(
