@@ -98,3 +98,30 @@ def test_a_refusing_stage_ends_the_working_there():
     assert {"constraints", "energies", "lagrange", "equilibrium", "linearization"} <= set(stages)
     assert "modes" not in stages
     assert any("stopped" in n for n in result.notes)
+
+
+# ---- issue 9: the force method beside Lagrange's, Example 1's parametrization ------------------------
+
+
+def _steps(name):
+    from vibcalc import report as rp
+
+    return rp.derivation(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True).steps
+
+
+def test_the_pulley_working_has_newtons_equation_and_says_it_equals_lagranges():
+    steps = _steps("pulley")
+    titles = [s.title for s in steps]
+    newton = next(s for s in steps if s.title == "Force method (cross-check): Newton's equation")
+    assert titles.index(newton.title) == titles.index("Lagrange's equations") + 2  # forces, then the equation
+    m, k, g, a, I_c = sp.symbols("m k g a I_c", positive=True)
+    x = sp.Function("x")(sp.Symbol("t"))
+    (equation,) = newton.formula
+    hand = (m + I_c / a**2) * x.diff(sp.Symbol("t"), 2) - (m * g - k * x)  # the note's Solution 2
+    assert sp.simplify(equation.lhs - equation.rhs - hand) == 0
+    assert "equals Lagrange's equation" in newton.explanation and "simplifies to 0" in newton.explanation
+
+
+def test_where_the_force_method_is_not_available_the_working_says_why():
+    step = next(s for s in _steps("spring-pendulum") if s.title.startswith("Force method"))
+    assert "not available" in step.explanation and "2 degrees of freedom" in step.explanation

@@ -40,6 +40,7 @@ class ForceTerm:
     element: str  # the statement, as written
     kind: str  # "inertia" or "force"
     projected: sp.Expr  # m r̈·∂r/∂q, or F·∂r/∂q
+    what: str = "F·∂r/∂q"  # how the term is made: m·r̈·∂r/∂q, I·φ̈·∂φ/∂q, F·∂r/∂q, M·∂φ/∂q
 
 
 @dataclass(frozen=True)
@@ -64,6 +65,14 @@ REFUSED = {
     "force are not drawn here)",
     m.Cable: "it has a cable, whose tension acts only while it is taut",
     m.EnergyTerm: "it has an energy term written out in the file, which has no force to draw",
+}
+
+
+WHAT = {
+    m.Mass: "m·r̈·∂r/∂q",
+    m.Rotor: "I·φ̈·∂φ/∂q",
+    m.Torsion: "M·∂φ/∂q",
+    m.Moment: "M·∂φ/∂q",
 }
 
 
@@ -120,7 +129,7 @@ def force_method(mech: Mechanics) -> ForceMethod:
     def add(element: m.Element, kind: str, value) -> None:
         value = tidy(sp.expand(value), mech.deadline) if value != 0 else sp.Integer(0)
         if value != 0:
-            terms.append(ForceTerm(element.text, kind, value))
+            terms.append(ForceTerm(element.text, kind, value, WHAT.get(type(element), "F·∂r/∂q")))
 
     gravity = mech.gravity
     for element in problem.elements:
@@ -180,7 +189,7 @@ def force_method(mech: Mechanics) -> ForceMethod:
     difference = (inertia - forces) - (lagrange.lhs - lagrange.rhs)
     name = reduction.generalized[0].name
     if sp.expand(difference) == 0:
-        agrees, how = True, "their difference expands to 0"
+        agrees, how = True, "their difference simplifies to 0"
     else:
         result, ok = mech.deadline.attempt(lambda: sp.simplify(difference), share=mech.deadline.shares.simplify)
         if ok and result == 0:

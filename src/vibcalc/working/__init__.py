@@ -7,9 +7,10 @@ alone, so it does not depend on which result was computed or read first.
 A stage that refuses (a :class:`~vibcalc.errors.VibcalcError`) ends the
 working there: the steps before it stay.
 
-The package, by stage of the working: ``model`` (constraints, elements, energies), ``lagrange``, ``statics``
-(equilibria, steady motion, Floquet), ``linearization``, ``modes``, and ``answer_notes`` (the notes under the
-answers); this module holds the one :data:`ORDER` and :func:`working`.
+The package, by stage of the working: ``model`` (constraints, elements, energies), ``lagrange``, ``force``
+(Newton's equation beside Lagrange's), ``statics`` (equilibria, steady motion, Floquet), ``linearization``,
+``modes``, and ``answer_notes`` (the notes under the answers); this module holds the one :data:`ORDER` and
+:func:`working`.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ if TYPE_CHECKING:
     from vibcalc.analysis import Analysis
 
 from vibcalc.working.answer_notes import _complex, notes, time_notes
+from vibcalc.working.force import force_method_steps
 from vibcalc.working.lagrange import _labelled, lagrange_steps, textbook_order
 from vibcalc.working.linearization import (
     _common_factor,
@@ -62,6 +64,7 @@ ORDER: tuple[tuple[str, Builder], ...] = (
     ("constraints", lambda mech, a: constraint_steps(mech.problem, mech.reduction)),
     ("energies", lambda mech, a: _energies_by_element(mech)),
     ("lagrange", lambda mech, a: lagrange_steps(mech.lagrange, mech.q)),
+    ("lagrange", lambda mech, a: force_method_steps(mech)),  # the force method beside it (1 DOF)
     (
         "equilibrium",
         lambda mech, a: _statics(_analysis(a)),
@@ -111,6 +114,7 @@ __all__ = [
     "energy_steps",
     "equilibrium_steps",
     "floquet_steps",
+    "force_method_steps",
     "frequency_steps",
     "lagrange_steps",
     "linear_equation_steps",
