@@ -1,6 +1,7 @@
 """Closed forms of the modes: the roots ω² of det(K − ω²M) = 0, by factors and quadratics only (Cardano's
-formulas are no textbook closed form), up to three degrees of freedom, when there is no gyroscopic coupling
-(and damping only with one degree of freedom)."""
+formulas are no textbook closed form), up to three degrees of freedom (six without parameter values), when
+there is no gyroscopic coupling (and damping only with one degree of freedom); sorted by value where sympy
+proves the order."""
 
 from __future__ import annotations
 
@@ -10,9 +11,12 @@ import sympy as sp
 
 from vibcalc.analysis import support as su
 from vibcalc.analysis.linearize import Linearization
+from vibcalc.analysis.ordering import order_roots
 from vibcalc.deadline import Deadline
 
-SYMBOLIC_DOF_LIMIT = 3  # closed forms are sought up to this many DOF
+SYMBOLIC_DOF_LIMIT = 3  # closed forms are sought up to this many DOF when the parameters have values
+# without values there are no numbers to fall back on: det(K − ω²M) is formed (and factored) up to this many
+CHARACTERISTIC_DOF_LIMIT = 6
 
 
 @dataclass(frozen=True)
@@ -24,6 +28,7 @@ class ClosedForms:
     diagonal: bool  # M and K diagonal: the coordinates are already modal
     polynomial_failure: str = ""  # why det(K − ω²M) could not be formed ("" if it was, or was not tried)
     no_closed_roots: bool = False  # det(K − ω²M) = 0 was formed but has no roots in closed form
+    ordered: bool = True  # the roots are sorted by value (False: sympy could not prove their order)
 
 
 def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> ClosedForms:
@@ -37,7 +42,7 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
     M, K = lin.mass_matrix, lin.stiffness_matrix
     n = M.shape[0]
     none = ClosedForms(None, None, False)
-    if n == 0 or n > SYMBOLIC_DOF_LIMIT or not symbolic:
+    if n == 0 or n > CHARACTERISTIC_DOF_LIMIT or not symbolic:
         return none
     # det(K − ω²M) gives the natural frequencies exactly only without
     # gyroscopic coupling, and with damping only for one degree of freedom
@@ -55,7 +60,8 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
                 ratio = su.simplified(ratio, deadline, su.simplify_trig)
             roots.append(ratio)
         product = sp.Mul(*[(K[i, i] - w2 * M[i, i]) for i in range(n)], evaluate=False)
-        return ClosedForms(tuple(roots), sp.Eq(product.xreplace(shown), 0, evaluate=False), True)
+        ordered, decided = order_roots(tuple(roots), deadline)
+        return ClosedForms(ordered, sp.Eq(product.xreplace(shown), 0, evaluate=False), True, ordered=decided)
     outcome = deadline.attempt(lambda: sp.factor((K - w2 * M).det()), share=deadline.shares.roots)
     char, ok = outcome
     if not ok:
@@ -70,4 +76,5 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
     out = []
     for root, multiplicity in roots.items():
         out.extend([su.simplified(root, deadline, su.simplify_trig)] * multiplicity)
-    return ClosedForms(tuple(out), characteristic, False)
+    ordered, decided = order_roots(tuple(out), deadline)
+    return ClosedForms(ordered, characteristic, False, ordered=decided)

@@ -106,6 +106,8 @@ def modes(
             found = _attach_closed_forms(found, roots, values)
     elif roots is not None:
         found = [_symbolic_mode(i, w2) for i, w2 in enumerate(roots)]
+    elif closed.characteristic is not None:  # what is known is M, K and det(K − ω²M) = 0: no modes to list
+        return ()
     else:
         raise VibcalcError(
             f"no closed form was found for this {n}-degree-of-freedom system",

@@ -64,8 +64,14 @@ def notes(analysis: Analysis) -> list[str]:
                 f"the characteristic polynomial could not be formed ({closed.polynomial_failure}); "
                 "frequencies are numeric"
             )
-        if closed.no_closed_roots:
+        numbers = analysis.has("modes") and any(md.omega is not None for md in analysis.modes)
+        if closed.no_closed_roots and numbers:
             out.append("the characteristic equation has no closed-form roots; frequencies are numeric")
+        if closed.roots is not None and not closed.ordered and analysis.has("modes") and not numbers:
+            out.append(
+                "the order of the modes is not decided: sympy cannot prove which frequency is lower for every "
+                "value of the parameters (it depends on them); the modes are listed as found"
+            )
     return out
 
 
