@@ -125,3 +125,17 @@ def test_the_pulley_working_has_newtons_equation_and_says_it_equals_lagranges():
 def test_where_the_force_method_is_not_available_the_working_says_why():
     step = next(s for s in _steps("spring-pendulum") if s.title.startswith("Force method"))
     assert "not available" in step.explanation and "2 degrees of freedom" in step.explanation
+
+
+def test_example_1_shows_the_parametrization_the_multiplier_and_the_tangent_coordinate():
+    steps = _steps("point-on-circle")
+    by_title = {s.title: s for s in steps}
+    R, phi = sp.Symbol("R", positive=True), sp.Symbol("phi")
+    x_eq, y_eq, _ = by_title["Parametrization"].formula
+    assert sp.simplify(x_eq.rhs - R * sp.cos(phi)) == 0 and sp.simplify(y_eq.rhs - R * sp.sin(phi)) == 0
+    assert "multiplier" in by_title["Parametrization"].explanation
+    labels = [f.label for f in by_title["Static equations"].formula if hasattr(f, "label")]
+    assert labels == ["∂(V − λ·g)/∂x", "∂(V − λ·g)/∂y"]
+    assert "Tangent-space coordinates" in by_title
+    titles = [s.title for s in steps]
+    assert titles.index("Parametrization") < titles.index("Kinetic energy")

@@ -36,6 +36,7 @@ from vibcalc.working.linearization import (
     deviation_steps,
     linear_equation_steps,
     linearization_steps,
+    tangent_steps,
 )
 from vibcalc.working.model import _energies_by_element, _plural, constraint_steps, element_steps, energy_steps
 from vibcalc.working.modes import characteristic_steps, frequency_steps
@@ -71,6 +72,7 @@ ORDER: tuple[tuple[str, Builder], ...] = (
     ),
     ("equilibrium", lambda mech, a: floquet_steps(_analysis(a))),
     ("linearization", lambda mech, a: deviation_steps(_analysis(a).linearization, _analysis(a).equilibrium)),
+    ("linearization", lambda mech, a: tangent_steps(_analysis(a).linearization, _analysis(a).forms.names)),
     ("linearization", lambda mech, a: linearization_steps(_analysis(a).linearization)),
     ("linearization", lambda mech, a: condensation_steps(_analysis(a).condensation)),
     ("linearization", lambda mech, a: linear_equation_steps(_analysis(a).linearization, _analysis(a).equilibrium)),
@@ -121,6 +123,7 @@ __all__ = [
     "linearization_steps",
     "notes",
     "steady_steps",
+    "tangent_steps",
     "textbook_order",
     "time_notes",
     "working",

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.steps import Step, ordered_sum
+from vibcalc.steps import Step, ordered_sum, symbol_text
 
 if TYPE_CHECKING:
     from vibcalc.analysis import (
@@ -146,6 +146,26 @@ def condensation_steps(condensation: Condensation | None) -> list[Step]:
             "its direction, so its equation is static, Zᵀ K q = 0 (M Z = 0); it fixes "
             f"{', '.join(condensation.condensed)} through {', '.join(condensation.kept)} (q = T u), and "
             "M_c = Tᵀ M T, K_c = Tᵀ K T remain",
+            "linearization",
+        )
+    ]
+
+
+def tangent_steps(lin: Linearization, names: list[str]) -> list[Step]:
+    """On an implicit constraint's tangent space: the coordinates u used, δq = N u."""
+    N = lin.tangent_basis
+    if N is None:
+        return []
+    deviations = sp.Matrix([sp.Symbol(f"delta_{name}") for name in names])
+    u = sp.Matrix([sp.Symbol(name) for name in lin.coordinates])
+    along = ", ".join(symbol_text(str(s)) for s in u)
+    return [
+        Step(
+            "Tangent-space coordinates",
+            [sp.Eq(sp.Symbol("N"), N, evaluate=False)] + [sp.Eq(d, value) for d, value in zip(deviations, N * u)],
+            f"small motions stay on the constraint to first order: the deviations δq = N·u, N spanning the null "
+            f"space of ∂g/∂q at the equilibrium; {along} {'measures' if len(u) == 1 else 'measure'} the motion "
+            "along the constraint's tangent, and M, K below are NᵀMN, NᵀKN",
             "linearization",
         )
     ]

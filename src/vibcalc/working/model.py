@@ -35,6 +35,7 @@ def constraint_steps(problem: m.Problem, reduction: Reduction) -> list[Step]:
             "constraints",
         )
     ]
+    steps += parametrization_steps(problem, reduction)
     if reduction.eliminated:
         steps.append(
             Step(
@@ -44,13 +45,72 @@ def constraint_steps(problem: m.Problem, reduction: Reduction) -> list[Step]:
                 "constraints",
             )
         )
-    explanation = "generalized coordinates: " + ", ".join(symbol_text(c.name) for c in reduction.generalized)
+    kept = ", ".join(symbol_text(c.name) for c in reduction.generalized)
     if reduction.implicit:
-        explanation += f"; {len(reduction.implicit)} implicit constraint(s) kept with Lagrange multipliers"
+        count = len(reduction.implicit)
+        explanation = f"coordinates kept: {kept}, tied by {count} {_plural(count, 'constraint')} kept with " + (
+            "a Lagrange multiplier λ" if count == 1 else "Lagrange multipliers"
+        )
+    else:
+        explanation = "generalized coordinates: " + kept
     steps.append(
         Step("Generalized coordinates", [sp.Symbol(c.name) for c in reduction.generalized], explanation, "constraints")
     )
     return steps
+
+
+def _circle(g, coordinates) -> tuple | None:
+    """(x, y, a, b, R) when g = (x − a)² + (y − b)² − R² in two coordinates x, y, else None."""
+    from vibcalc.mechanics import applied_functions
+
+    moving = sorted(applied_functions(g), key=str)
+    if len(moving) != 2:
+        return None
+    x, y = moving
+    X, Y = sp.Dummy("x", real=True), sp.Dummy("y", real=True)
+    try:
+        poly = sp.Poly(sp.expand(g.xreplace({x: X, y: Y})), X, Y)
+    except sp.PolynomialError:
+        return None
+    if poly.total_degree() != 2:
+        return None
+    c = poly.coeff_monomial(X**2)
+    if c == 0 or poly.coeff_monomial(Y**2) != c or poly.coeff_monomial(X * Y) != 0:
+        return None
+    a, b = -poly.coeff_monomial(X) / (2 * c), -poly.coeff_monomial(Y) / (2 * c)
+    R2 = sp.expand(a**2 + b**2 - poly.coeff_monomial(1) / c)
+    if R2.free_symbols & {X, Y} or R2.is_positive is not True:
+        return None
+    return x, y, a, b, sp.sqrt(R2)
+
+
+def parametrization_steps(problem: m.Problem, reduction: Reduction) -> list[Step]:
+    """One implicit constraint tying two coordinates to a circle: the note's Example 1 parametrization
+    x = R cos φ, y = R sin φ, and what vibcalc keeps instead (x, y, and the constraint with a multiplier)."""
+    if len(reduction.implicit) != 1:
+        return []
+    g, _ = reduction.implicit[0]
+    circle = _circle(g, reduction.generalized)
+    if circle is None:
+        return []
+    x, y, a, b, R = circle
+    phi = sp.Symbol("phi")
+    xs, ys = sp.Symbol(x.func.__name__), sp.Symbol(y.func.__name__)
+    return [
+        Step(
+            "Parametrization",
+            [
+                sp.Eq(xs, a + R * sp.cos(phi)),
+                sp.Eq(ys, b + R * sp.sin(phi)),
+                sp.Eq(sp.Symbol("g"), g.xreplace({x: xs, y: ys})),
+            ],
+            "the constraint holds for every φ: one "
+            "coordinate, φ, describes the motion (1 degree of freedom, as in the note's Example 1); vibcalc keeps "
+            f"{symbol_text(str(xs))} and {symbol_text(str(ys))} instead and the constraint g = 0 with a Lagrange "
+            "multiplier λ, whose force λ ∂g/∂q enters Lagrange's equations",
+            "constraints",
+        )
+    ]
 
 
 def element_steps(mech: Mechanics) -> list[Step]:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.steps import Labelled, Step, partial
+from vibcalc.steps import Labelled, Step, partial, symbol_text
 from vibcalc.working.lagrange import _labelled
 
 if TYPE_CHECKING:
@@ -27,7 +27,19 @@ def _element_name(text: str) -> str:
 def equilibrium_steps(forms: StaticForms, search: EquilibriumSearch, tidy_with: Callable[[Any], Any]) -> list[Step]:
     """The static equations, every equilibrium with its stability, the static deflections."""
     V = sp.Symbol("V_eff") if forms.T0 != 0 else sp.Symbol("V")
-    statics = [_labelled(partial(str(V), str(q)), tidy_with(g)) for q, g in zip(forms.q, forms.gradient)]
+    if forms.lam:  # the gradient holds the constraint's force: ∂(V − λ·g)/∂q, not ∂V/∂q
+        of = f"({V} − λ·g)" if len(forms.lam) == 1 else f"({V} − Σλ·g)"
+        of_latex = rf"({sp.latex(V)} - \lambda g)" if len(forms.lam) == 1 else rf"({sp.latex(V)} - \sum \lambda g)"
+        statics = [
+            Labelled(
+                f"∂{of}/∂{symbol_text(str(q))}",
+                tidy_with(g),
+                rf"\frac{{\partial {of_latex}}}{{\partial {sp.latex(q)}}}",
+            )
+            for q, g in zip(forms.q, forms.gradient)
+        ]
+    else:
+        statics = [_labelled(partial(str(V), str(q)), tidy_with(g)) for q, g in zip(forms.q, forms.gradient)]
     statics += [sp.Eq(g, 0) for g in forms.constraint_functions]
     steps = [
         Step(
