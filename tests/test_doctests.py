@@ -23,6 +23,9 @@ MODULES = [
     "vibcalc.analysis.modal",
     "vibcalc.analysis.closed_forms",
     "vibcalc.analysis.support",
+    "vibcalc.analysis.ordering",
+    "vibcalc.mechanics.newton",
+    "vibcalc.lang.answer",
 ]
 
 

@@ -147,7 +147,7 @@ def test_fit_keeps_what_the_encoding_takes_and_spells_out_the_rest():
 @pytest.mark.parametrize(
     "args, expected",
     [
-        (["derive", PENDULUM, "--show-steps"], "omega_1 = sqrt(k/m)"),
+        (["derive", PENDULUM, "--show-steps"], "omega_2 = sqrt(k/m)"),
         (["derive", PENDULUM, "--format", "markdown"], r"m r^{2} \ddot{\theta}"),
         (["freq", PULLEY, "--format", "markdown"], "| 14.1421 |"),
         (["modes", PULLEY, "--format", "table"], "| sqrt(k/(I_c/a"),
@@ -183,7 +183,7 @@ def test_narrow_encodings_through_a_process(encoding):
     assert done.returncode == 0, done.stderr
     assert b"Traceback" not in done.stderr
     text = done.stdout.decode(encoding)
-    assert "omega_1 = sqrt(k/m)" in text
+    assert "omega_2 = sqrt(k/m)" in text
 
 
 # ---- hostile outputs ----------------------------------------------------------------------

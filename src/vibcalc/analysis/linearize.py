@@ -181,7 +181,7 @@ def in_numbers(matrix: sp.Matrix, forms: StaticForms, point: dict) -> sp.Matrix:
     the file's values. At an exact equilibrium the matrix stays exact."""
     if not inexact(point) or not forms.values:
         return matrix
-    return matrix.xreplace(forms.values).applyfunc(lambda e: sp.Float(e) if e.is_number and e.is_real and e != 0 else e)
+    return matrix.xreplace(forms.values).applyfunc(lambda e: e.evalf() if e.is_number and e != 0 else e)
 
 
 def matrices_at(
