@@ -173,7 +173,12 @@ def _summary(report) -> Summary:
         f"{_plural(len(report.coordinates), 'coordinate')} ({_names(report.coordinates)}), "
         f"{_plural(len(report.constraints), 'constraint')}: {_plural(report.dof, 'degree')} of freedom"
     )
-    if report.generalized:
+    if report.generalized and report.implicit:  # x, y on a circle: kept, with the constraint and a multiplier
+        sentence += (
+            f"; coordinates kept: {_names(report.generalized)}, tied by {_plural(report.implicit, 'constraint')} "
+            f"kept with {'a multiplier' if report.implicit == 1 else 'multipliers'}"
+        )
+    elif report.generalized:
         sentence += f"; generalized coordinates: {_names(report.generalized)}"
     return Summary(
         report.title, report.file, report.dof, tuple(report.coordinates), tuple(report.generalized), sentence
@@ -587,6 +592,76 @@ def sweep_tables(result, unit: str = "rad/s") -> list:
     return blocks
 
 
+NO_CLOSED_ROOTS = (
+    "the roots ω² of the characteristic equation have no closed form (it has a factor of degree 3 or more "
+    "that does not split into factors and quadratics): give the parameters values to get the frequencies"
+)
+
+
+def _characteristic_blocks(report) -> list:
+    """A symbolic system whose roots have no closed form: what is known — M, K, det(K − ω²M) = 0 factored."""
+    coordinates = tuple(report.matrix_coordinates)
+    return [
+        Matrix("M", report.mass_matrix, coordinates),
+        Matrix("K", report.stiffness_matrix, coordinates),
+        Equations("Characteristic equation", (report.characteristic,), "det(K − ω²M) = 0, factored"),
+        Note(NO_CLOSED_ROOTS),
+    ]
+
+
+def _expectation_blocks(report) -> list:
+    """``--expect``: each answer, what it was compared with, how it was decided, and the verdict."""
+    expectation = report.expectation
+    blocks: list = []
+    if expectation.energies:
+        blocks.append(
+            Table(
+                "expected-energies",
+                "your energies",
+                (
+                    Column("quantity", "quantity"),
+                    Column("answer", "your answer", kind="code"),
+                    Column("vibcalc", "vibcalc's", kind="expr"),
+                    Column("verdict", "verdict"),
+                    Column("how", "how it was decided"),
+                ),
+                tuple((c.quantity, c.answer.text, c.vibcalc, c.verdict, c.how) for c in expectation.energies),
+            )
+        )
+    if expectation.frequencies:
+        blocks.append(
+            Table(
+                "expected-frequencies",
+                "your natural frequencies",
+                (
+                    Column("answer", "your answer", kind="code"),
+                    Column("mode", "mode"),
+                    Column("closed_form", "vibcalc's closed form", kind="expr", sparse=True),
+                    Column("omega_rad_s", "vibcalc's ω", "rad/s", kind="number", sparse=True),
+                    Column("value_rad_s", "your ω", "rad/s", kind="number", sparse=True),
+                    Column("verdict", "verdict"),
+                    Column("how", "how it was decided"),
+                ),
+                tuple(
+                    (
+                        c.answer.text,
+                        "-" if c.mode is None else str(c.mode),
+                        c.closed_form,
+                        c.omega,
+                        c.value,
+                        c.verdict,
+                        c.how,
+                    )
+                    for c in expectation.frequencies
+                ),
+            )
+        )
+    if expectation.unanswered:
+        blocks.append(Note("no answer was given for mode " + ", ".join(str(i) for i in expectation.unanswered)))
+    blocks.append(Verdict(expectation.passed, expectation.summary))
+    return blocks
+
+
 def document(report, unit: str = "rad/s") -> Document:
     """The blocks of a report, in reading order, for the chosen frequency unit."""
     doc = Document(report.command, report.title, report.file, [_summary(report)])
@@ -598,11 +673,15 @@ def document(report, unit: str = "rad/s") -> Document:
         add(_check_blocks(report))
     elif command in ("freq", "modes", "verify"):
         add([modes_table(report, unit)])
+        if not report.modes and getattr(report, "characteristic", None) is not None:
+            add(_characteristic_blocks(report))
         add(_mode_notes(report))
         if command == "modes":
             add(_shape_tables(report))
         if command in ("freq", "modes"):
             add(_deflections(report))
+        if getattr(report, "expectation", None) is not None:
+            add(_expectation_blocks(report))
         if command == "verify":
             add([_verify_table(report)])
             text = "all modes agree with the simulation" if report.passed else "some modes disagree with the simulation"

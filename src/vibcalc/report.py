@@ -85,6 +85,8 @@ class Report:
     linear_system: Any = None  # analysis.response.LinearSystem: the numbers --export writes
     sweep: Any = None  # analysis.sweep.SweepResult: ω, ζ, growth over a parameter grid
     time_response: Any = None  # time_response.TimeResponse: simulate's table of q(t)
+    expectation: Any = None  # expect.Expectation: the student's answers (--expect) checked
+    characteristic: Any = None  # det(K − ω²M) = 0, factored, when its roots have no closed form (no modes)
 
     @property
     def equilibrium(self):
@@ -191,6 +193,8 @@ def _fill_analysis(report: Report, analysis: Analysis) -> None:
     report.matrix_coordinates = list(linearization.coordinates)  # u1, u2... on a constraint's tangent space
     report.condensation = analysis.condensation
     report.steady = analysis.steady
+    if not report.modes and analysis.has("closed_forms"):
+        report.characteristic = analysis.closed_forms.characteristic
     report.notes.extend(notes(analysis))
 
 

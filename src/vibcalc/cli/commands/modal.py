@@ -48,8 +48,37 @@ ExportOpt = Annotated[
 ]
 
 
+ExpectOpt = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--expect",
+        help="Check my answer: a natural frequency [rad/s] in the problem language, "
+        "--expect 'sqrt(k/(m + I_c/a^2))' or --expect 14.14 (repeat once a mode, any order). "
+        "Exit 0 if every answer is right, 1 if any is wrong or cannot be decided.",
+        metavar="EXPR",
+        show_default=False,
+    ),
+]
+ExpectTOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--expect-T",
+        help="Check my kinetic energy T (x' for a velocity); the verdict names the first step that differs.",
+        metavar="EXPR",
+        show_default=False,
+    ),
+]
+ExpectVOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--expect-V", help="Check my potential energy V (up to a constant).", metavar="EXPR", show_default=False
+    ),
+]
+
+
 def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]) -> None:
-    """Register ``freq`` or ``modes``: the same options, different reports (``modes`` also draws)."""
+    """Register ``freq`` or ``modes``: the same options, different reports (``freq`` also checks
+    answers, ``modes`` also draws)."""
 
     def command(
         files: FilesArg = None,
@@ -67,6 +96,9 @@ def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]
         fragment: FragmentOpt = False,
         export: ExportOpt = None,
         plot: PlotOpt = None,
+        expect: ExpectOpt = None,
+        expect_t: ExpectTOpt = None,
+        expect_v: ExpectVOpt = None,
     ) -> None:
         if export is not None and len(files or []) > 1:
             raise typer.BadParameter("--export writes one problem's matrices: give one file", param_hint="--export")
@@ -87,11 +119,14 @@ def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]
         )
         job.ascii, job.fragment, job.plot = ascii, fragment, plot
         job.export = export
+        if expect or expect_t is not None or expect_v is not None:
+            job.expect = {"expect": list(expect or []), "expect_t": expect_t, "expect_v": expect_v}
         _finish(job)
 
-    if name != "modes":  # only the mode shapes have a picture
-        parameters = list(inspect.signature(command, eval_str=True).parameters.values())
-        command.__signature__ = inspect.Signature([p for p in parameters if p.name != "plot"])  # type: ignore[attr-defined]
+    # freq checks answers, modes draws: each command shows only its own options
+    hidden = {"plot"} if name == "freq" else {"expect", "expect_t", "expect_v"}
+    parameters = list(inspect.signature(command, eval_str=True).parameters.values())
+    command.__signature__ = inspect.Signature([p for p in parameters if p.name not in hidden])  # type: ignore[attr-defined]
     command.__doc__ = summary
     epilog = "\b\nExamples:\n" + "".join(f"  {line}\n" for line in examples)
     app.command(name=name, epilog=epilog.rstrip("\n"))(command)
@@ -107,6 +142,8 @@ def register(app: typer.Typer) -> None:
             "vibcalc freq problems/pulley.txt --set k=1200 -q",
             "vibcalc freq problems/*.txt --json | jq .modes[0].omega_rad_s",
             "vibcalc freq problems/quarter-car.txt --export quarter-car.npz",
+            "vibcalc freq problems/pulley.txt --expect 'sqrt(k/(m + I_c/a^2))'",
+            "vibcalc freq problems/spring-pendulum.txt --expect 'sqrt(k/m)' --expect 'sqrt(g/l0)'",
         ],
     )
     modal_command(
