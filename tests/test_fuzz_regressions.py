@@ -244,3 +244,28 @@ def test_a_load_nothing_resists_has_no_equilibrium(parameters, command):
     text = UNRESISTED_LOAD.replace("parameters: g = 0.5\n", parameters)
     [outcome] = runner.run(text, (command,))
     assert outcome.kind == "clean" and "no static equilibrium" in outcome.message, outcome
+
+
+# Found by the re-run of the long run (input 85550): V = ½k(R·φ − x/2 − 2)² + ½kt(φ − x)², quadratic, so
+# linear statics; its Hessian is regular for a generic R but singular at the file's R = 1/2, where the
+# symbolic solution x = φ = −4/(2R − 1) is 4/0. It reached float(zoo) in the classification.
+SINGULAR_ONLY_AT_THE_VALUES = (
+    "coordinates: x2, phi\nparameters: m1 = 10, k2 = 10, R3 = 0.5, kt4 = 3, m5 = 1.5\nkinetic m1*phi'^2/2\n"
+    "spring k2 between R3*phi and 0.5*x2 length 2\ntorsion kt4 angle phi - (x2)\nkinetic m5*x2'^2/2\n"
+)
+
+
+def test_statics_singular_only_at_the_values_are_solved_at_the_values():
+    import numpy as np
+
+    [freq] = runner.run(SINGULAR_ONLY_AT_THE_VALUES, ("freq",))
+    assert freq.kind == "ok", freq
+    # by hand, with u = x2 − φ: V = 5(u/2 − 2)² + 1.5u², V'(u) = 5.5u − 10 = 0 at u = 20/11, V'' = 5.5;
+    # K = 5.5·[[1, −1], [−1, 1]], M = diag(m5, m1): one rigid-body mode along x2 = φ, one oscillation
+    equilibrium = freq.json["equilibrium"]["values"]
+    assert abs(equilibrium["x2"]["value"] - equilibrium["phi"]["value"] - 20 / 11) < 1e-9
+    K = 5.5 * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    M = np.diag([1.5, 10.0])
+    expected = np.sqrt(np.clip(np.sort(np.linalg.eigvals(np.linalg.solve(M, K)).real), 0, None))
+    got = [mode["omega_rad_s"] for mode in freq.json["modes"]]
+    assert np.allclose(got, expected, atol=1e-9)

@@ -170,6 +170,14 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
                 source=ctx.problem.source,
             )
         rank = su.numeric_rank(H, forms.values)
+    if rank == n and ctx.problem.fully_numeric:
+        # the generic rank need not be the rank at the file's values (k·(2R − 1) with R = 1/2): the values decide
+        at_values = H.xreplace(forms.values)
+        rank_at, ok = ctx.deadline.attempt(at_values.rank, share=ctx.deadline.shares.simplify)
+        if not ok:
+            rank_at = su.numeric_rank(H, forms.values)
+        if rank_at < n:
+            return Equilibrium(_least_squares_statics(ctx, at_values, start, at_values=True), how="linear")
     if rank < n:
         return Equilibrium(_least_squares_statics(ctx, H, start), how="linear")
     if n <= 12 or forms.symbolic:
@@ -194,8 +202,9 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
     return Equilibrium({q: sp.Float(s, 15) for q, s in zip(forms.q, numbers)}, how="linear")
 
 
-def _least_squares_statics(ctx: _Context, H: sp.Matrix, start: dict) -> dict:
-    """Singular statics: keep free directions at their start, solve the rest."""
+def _least_squares_statics(ctx: _Context, H: sp.Matrix, start: dict, at_values: bool = False) -> dict:
+    """Singular statics: keep free directions at their start, solve the rest (``at_values``: H is singular
+    only at the parameters' values, so the equations are solved at those values)."""
     forms = ctx.forms
     n = len(forms.q)
     values = dict(start)
@@ -211,6 +220,8 @@ def _least_squares_statics(ctx: _Context, H: sp.Matrix, start: dict) -> dict:
     known = {forms.q[j]: start[forms.q[j]] for j in free}
     unknowns = [forms.q[j] for j in pivots]
     equations = [g.xreplace(known) for g in forms.gradient]
+    if at_values:
+        equations = [e.xreplace(forms.values) for e in equations]
     solution, ok = ctx.solve(equations, unknowns)
 
     def unbalanced(e: Any) -> bool:
