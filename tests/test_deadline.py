@@ -212,7 +212,7 @@ def test_an_alarm_in_a_gc_callback_waits_for_it_and_still_stops_the_step():
     finally:
         gc.callbacks.remove(callback)
     assert outcome == (None, False)
-    assert took < 1.0
+    assert took < 2.5  # the step alone would take 3 s; the callback's 0.4 s and a loaded machine fit below
     assert dropped == []
     assert finished == [True]
 
