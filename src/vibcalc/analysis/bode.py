@@ -1,0 +1,23 @@
+"""The Bode plot of a frequency response, as a :class:`~vibcalc.figure.Figure` (plain numbers)."""
+
+from __future__ import annotations
+
+from vibcalc.analysis.frequency_response import Response
+from vibcalc.figure import Figure, Marker, Panel, Series
+
+
+def response_figure(result: Response) -> Figure:
+    """The Bode plot: amplitude against ω (log-log) and phase lag against ω, one curve per coordinate."""
+    magnitude = tuple(
+        Series(name, result.omega, amp) for name, amp in zip(result.coordinates, result.amplitude) if max(amp) > 0
+    )
+    phase = tuple(Series(name, result.omega, ph) for name, ph in zip(result.coordinates, result.phase))
+    markers = tuple(Marker(p.omega, f"{p.kind} {p.coordinate}") for p in result.peaks if p.kind == "resonance")
+    panels = [
+        Panel("amplitude", "ω [rad/s]", "|X|", magnitude, logx=True, logy=True, markers=markers),
+        Panel("phase", "ω [rad/s]", "φ [deg]", phase, logx=True),
+    ]
+    if result.transmissibility is not None:
+        series = tuple(Series(name, result.omega, tr) for name, tr in zip(result.coordinates, result.transmissibility))
+        panels.append(Panel("transmissibility", "ω [rad/s]", "|X|/Y", series, logx=True, logy=True))
+    return Figure(f"frequency response ({result.frequency} swept)", tuple(panels))

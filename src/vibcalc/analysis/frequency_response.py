@@ -1,0 +1,323 @@
+"""The frequency response: H(ω) = (K − ω²M + iω(C + G))⁻¹ F̂(ω) over a range, and its refined peaks.
+
+With the excitation F(t) = Re(F̂(Ω) e^{iΩt}) (:mod:`vibcalc.analysis.excitation`), the steady state is
+q(t) = Re(X̂ e^{iΩt}), X̂ = (K − Ω²M + iΩ(C + G))⁻¹ F̂. Each coordinate's amplitude is |X̂ᵢ| and its phase
+lag behind cos(Ωt) is φᵢ = −arg X̂ᵢ: qᵢ(t) = |X̂ᵢ| cos(Ωt − φᵢ). Resonances and anti-resonances are
+refined from the grid by bounded Brent; undamped resonances are the natural frequencies.
+
+Refused, with the reason (beside the excitation's own refusals): a steady motion, coefficients that vary
+with t (Floquet), an unstable equilibrium (no steady state), and matrices with parameters without values.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import sympy as sp
+
+from vibcalc.analysis.excitation import OMEGA, Excitation, _basic, excitation
+from vibcalc.analysis.support import to_numpy
+from vibcalc.errors import PhysicsError, UsageError, VibcalcError
+
+if TYPE_CHECKING:
+    from vibcalc.analysis import Analysis
+
+DEFAULT_POINTS = 400
+MIN_POINTS, MAX_POINTS = 10, 100_000
+DECADE = 10.0  # the default range: a decade below the lowest and above the highest natural frequency
+
+
+@dataclass(frozen=True)
+class Peak:
+    """A resonance (local maximum of one coordinate's amplitude) or anti-resonance (minimum), refined."""
+
+    coordinate: str
+    kind: str  # resonance, anti-resonance
+    omega: float  # rad/s
+    amplitude: float  # inf: an undamped resonance
+    phase: float | None  # degrees (None where the amplitude is unbounded)
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """The steady-state response at one excitation frequency."""
+
+    omega: float  # rad/s
+    amplitude: tuple[float, ...]  # |X̂ᵢ| per coordinate
+    phase: tuple[float | None, ...]  # φᵢ in degrees: qᵢ = |X̂ᵢ| cos(Ωt − φᵢ); None for a coordinate at rest
+    transmissibility: tuple[float, ...] | None = None  # |X̂ᵢ|/Y under base excitation
+
+
+@dataclass(frozen=True)
+class ForcedSystem:
+    """The numbers of M q̈ + (C + G) q̇ + K q = Re(F̂(Ω) e^{iΩt}) in the generalized coordinates."""
+
+    coordinates: tuple[str, ...]
+    mass: Any  # numpy (n, n), on the tangent space with implicit constraints
+    damping: Any  # C + G
+    stiffness: Any
+    basis: Any  # N: q = N u (identity without implicit constraints)
+    forcing: Any = field(compare=False)  # Ω (array) -> F̂ (len Ω, n) complex, in the generalized coordinates
+
+    def amplitudes(self, omega: Any) -> Any:
+        """X̂ for each frequency of ``omega`` (rad/s): complex array (len ω, n); inf where singular."""
+        import numpy as np
+
+        w = np.atleast_1d(np.asarray(omega, dtype=float))
+        F = self.forcing(w)  # (len w, n)
+        N = self.basis
+        Z = self.stiffness[None] - w[:, None, None] ** 2 * self.mass[None] + 1j * w[:, None, None] * self.damping[None]
+        rhs = F @ N  # Nᵀ F̂ for each ω (row vectors)
+        try:
+            u = np.linalg.solve(Z, rhs[:, :, None])[:, :, 0]
+        except np.linalg.LinAlgError:
+            u = np.empty_like(rhs)
+            for k in range(len(w)):
+                try:
+                    u[k] = np.linalg.solve(Z[k], rhs[k])
+                except np.linalg.LinAlgError:
+                    u[k] = np.inf
+        return u @ N.T
+
+    def steady_state(self, omega: float, support: float | None = None) -> SteadyState:
+        """|X̂ᵢ| and φᵢ at one frequency (and the transmissibility, given the support's amplitude)."""
+        import numpy as np
+
+        X = self.amplitudes([omega])[0]
+        amplitude = tuple(float(a) for a in np.abs(X))
+        largest = max(amplitude, default=0.0)
+        # a coordinate standing still (an absorber's main mass) has no phase, only round-off
+        phase = tuple(_phase(x) if abs(x) > 1e-12 * largest else None for x in X)
+        trans = tuple(a / support for a in amplitude) if support else None
+        return SteadyState(float(omega), amplitude, phase, trans)
+
+
+@dataclass(frozen=True)
+class Response:
+    """The frequency response of every coordinate over a log-spaced range, with its peaks."""
+
+    coordinates: tuple[str, ...]
+    frequency: str  # the file's frequency symbol (the one multiplying t)
+    kind: str  # force, base, force and base
+    lines: tuple[str, ...]  # the file's lines that bring the excitation in
+    omega: tuple[float, ...]  # rad/s, log-spaced
+    amplitude: tuple[tuple[float, ...], ...]  # [coordinate][point]
+    phase: tuple[tuple[float, ...], ...]  # degrees, lag behind cos(Ωt)
+    natural: tuple[float, ...]  # the natural frequencies (rad/s) of the modes, as freq gives them
+    damped: bool
+    peaks: tuple[Peak, ...]
+    forcing: SteadyState | None  # at the file's own frequency, when it has a value
+    support_amplitude: float | None = None  # Y, under base excitation by one support
+    transmissibility: tuple[tuple[float, ...], ...] | None = None  # |X̂ᵢ|/Y [coordinate][point]
+    closed_form: tuple[sp.Expr, sp.Expr | None] | None = None  # 1 DOF: |X̂|(ω) and φ(ω)
+    system: ForcedSystem | None = field(default=None, compare=False, repr=False)
+
+
+def _phase(x: complex) -> float:
+    """The lag −arg(x) in degrees, in (−180, 180]."""
+    if not math.isfinite(abs(x)) or x == 0:
+        return 0.0
+    lag = -math.degrees(math.atan2(x.imag, x.real))
+    return 180.0 if lag <= -180.0 else lag + 0.0  # + 0.0: no −0
+
+
+def _numbers(matrix: sp.Matrix, values: dict, what: str, source: Any) -> Any:
+    try:
+        return to_numpy(matrix, values)
+    except VibcalcError as exc:
+        raise PhysicsError(f"{what}: {exc.message}", hint=exc.hint, source=source) from None
+
+
+def forced_system(analysis: Analysis) -> tuple[ForcedSystem, Excitation, Analysis]:
+    """The numbers of the forced linear system about the analysed equilibrium (refusals: see the module)."""
+    import numpy as np
+
+    problem = analysis.problem
+    source = problem.source
+    if analysis.steady is not None:
+        raise PhysicsError(
+            "a forced response about a steady motion ('steady') is not supported",
+            problem.steady_span,
+            source=source,
+        )
+    if analysis.time_variation.kind == "periodic":
+        raise PhysicsError(
+            "the linearized M, C or K vary with time (parametric excitation): there is no frequency response",
+            hint="'vibcalc freq' gives the Floquet multipliers of this system",
+            source=source,
+        )
+    found = excitation(analysis)
+    lin = analysis.linearization
+    values = {k: v for k, v in analysis.values.items() if k != found.symbol}
+    M = _numbers(lin.mass_matrix, analysis.values, "the mass matrix", source)
+    C = _numbers(lin.damping_matrix + lin.gyroscopic_matrix, analysis.values, "the damping matrix", source)
+    K = _numbers(lin.stiffness_matrix, analysis.values, "the stiffness matrix", source)
+    n_full = len(analysis.forms.q)
+    N = (
+        _numbers(lin.tangent_basis, analysis.values, "the constraints' tangent basis", source)
+        if lin.tangent_basis is not None
+        else np.eye(n_full)
+    )
+    if analysis.dynamic_stability == "unstable":
+        raise PhysicsError(
+            "the equilibrium is unstable: a forced motion about it has no steady state",
+            hint="study a stable equilibrium with 'about'",
+            source=source,
+        )
+    F = sp.lambdify(OMEGA, list(found.amplitude.xreplace(values)), "numpy")
+
+    def forcing(w: Any) -> Any:
+        columns = [np.broadcast_to(np.asarray(c, dtype=complex), w.shape) for c in F(w)]
+        return np.stack(columns, axis=1)
+
+    names = tuple(str(q) for q in analysis.forms.q)
+    return ForcedSystem(names, M, C, K, N, forcing), found, analysis
+
+
+def _grid(start: float, stop: float, points: int) -> Any:
+    import numpy as np
+
+    return np.geomspace(start, stop, points)
+
+
+def _refine(system: ForcedSystem, j: int, lo: float, hi: float, sign: float) -> float:
+    """The frequency in [lo, hi] where |X̂ⱼ| is largest (sign −1) or smallest (sign +1), by bounded Brent."""
+    import numpy as np
+    from scipy.optimize import minimize_scalar
+
+    def objective(w: float) -> float:
+        a = float(np.abs(system.amplitudes([w])[0][j]))
+        if sign < 0:
+            return -math.log(a) if a > 0 else math.inf
+        return a
+
+    found = minimize_scalar(objective, bounds=(lo, hi), method="bounded", options={"xatol": 1e-11 * hi})
+    return float(found.x)
+
+
+def _peaks(system: ForcedSystem, omega: Any, amplitude: Any, natural: tuple, damped: bool) -> list[Peak]:
+    import numpy as np
+
+    peaks: list[Peak] = []
+    for j, name in enumerate(system.coordinates):
+        a = amplitude[:, j]
+        scale = float(np.max(a[np.isfinite(a)], initial=0.0))
+        if scale == 0.0:
+            continue
+        for k in range(1, len(a) - 1):
+            if damped and a[k] > a[k - 1] and a[k] >= a[k + 1]:
+                w = _refine(system, j, float(omega[k - 1]), float(omega[k + 1]), -1.0)
+                s = system.steady_state(w)
+                peaks.append(Peak(name, "resonance", w, s.amplitude[j], s.phase[j]))
+            elif a[k] < a[k - 1] and a[k] <= a[k + 1] and a[k] < 0.5 * max(a[k - 1], a[k + 1]):
+                w = _refine(system, j, float(omega[k - 1]), float(omega[k + 1]), 1.0)
+                s = system.steady_state(w)
+                peaks.append(Peak(name, "anti-resonance", w, s.amplitude[j], s.phase[j]))
+    if not damped:  # undamped: the resonances are the natural frequencies, unbounded where excited
+        lo, hi = float(omega[0]), float(omega[-1])
+        for w in natural:
+            if not lo <= w <= hi:
+                continue
+            near = np.abs(system.amplitudes([w * (1 - 1e-7), w * (1 + 1e-7)]))
+            far = np.abs(system.amplitudes([w * 0.9, w * 1.1]))
+            for j, name in enumerate(system.coordinates):
+                if np.min(near[:, j]) > 1e4 * max(float(np.max(far[:, j])), 1e-300):
+                    peaks.append(Peak(name, "resonance", float(w), math.inf, None))
+    order = {name: i for i, name in enumerate(system.coordinates)}
+    return sorted(peaks, key=lambda p: (order[p.coordinate], p.omega))
+
+
+def _closed_form(analysis: Analysis, found: Excitation) -> tuple[sp.Expr, sp.Expr | None] | None:
+    """1 DOF: |X̂| = |F̂|/√((k − mω²)² + (cω)²), φ = atan2(cω, k − mω²) (− arg F̂)."""
+    lin = analysis.linearization
+    if lin.mass_matrix.shape != (1, 1) or lin.tangent_basis is not None:
+        return None
+    m, c, k = (X[0, 0] for X in (lin.mass_matrix, lin.damping_matrix + lin.gyroscopic_matrix, lin.stiffness_matrix))
+    forms = analysis.forms
+    if not forms.symbolic:
+        return None
+    # the amplitude from the symbolic forms (the values were put in for the numbers: take them out again)
+    F = found.symbolic[0]
+    re, im = sp.re(F), sp.im(F)
+    size = sp.sqrt(sp.expand(re**2 + im**2)) if im != 0 else sp.Abs(re)
+    if size.has(sp.re, sp.im):
+        return None
+    magnitude = size / sp.sqrt((k - m * OMEGA**2) ** 2 + (c * OMEGA) ** 2)
+    phase = sp.atan2(c * OMEGA, k - m * OMEGA**2) if im == 0 and (re.is_positive or re.is_number and re > 0) else None
+    return magnitude, phase
+
+
+def _natural(analysis: Analysis) -> tuple[float, ...]:
+    """The natural frequencies of the vibrating modes (undamped ω_n where known), rad/s."""
+    out = []
+    for md in analysis.modes:
+        w = md.omega_n if md.omega_n is not None else (md.omega if md.kind == "oscillatory" else None)
+        if w is not None and w > 0:
+            out.append(float(w))
+    return tuple(out)
+
+
+def forced_response(
+    analysis: Analysis,
+    start: float | None = None,
+    stop: float | None = None,
+    points: int = DEFAULT_POINTS,
+) -> Response:
+    """The frequency response about the analysed equilibrium over [start, stop] rad/s, log-spaced.
+
+    The default range is a decade below the lowest natural frequency to a decade above the highest
+    (and the file's own forcing frequency inside it).
+    """
+    import numpy as np
+
+    if not MIN_POINTS <= points <= MAX_POINTS:
+        raise UsageError(f"--points must be between {MIN_POINTS} and {MAX_POINTS} (got {points})")
+    system, found, analysis = forced_system(analysis)
+    natural = _natural(analysis)
+    own = analysis.values.get(found.symbol)
+    own_omega = float(own * found.scale) if own is not None and not _basic(own).free_symbols else None
+    around = [w for w in natural if w > 0] + ([own_omega] if own_omega else [])
+    if (start is None or stop is None) and not around:
+        raise UsageError("no natural frequency to centre the range on: give --from and --to (rad/s)")
+    lo = start if start is not None else min(around) / DECADE
+    hi = stop if stop is not None else max(around) * DECADE
+    if start is not None and stop is None and hi <= lo:
+        hi = lo * DECADE**2
+    if stop is not None and start is None and lo >= hi:
+        lo = hi / DECADE**2
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        raise UsageError(f"the range must satisfy 0 < --from < --to (got {lo:g} to {hi:g} rad/s)")
+    omega = _grid(lo, hi, points)
+    X = system.amplitudes(omega)
+    amplitude = np.abs(X)
+    phase = np.vectorize(_phase, otypes=[float])(X)
+    damped = bool(np.any(system.damping + system.damping.T != 0))  # dissipation, not G alone
+    peaks = _peaks(system, omega, amplitude, natural, damped)
+    support = None
+    trans = None
+    if found.kind == "base" and found.support is not None:
+        Y = sp.lambdify(OMEGA, found.support, "numpy")
+        size = np.abs(np.broadcast_to(np.asarray(Y(omega), dtype=complex), omega.shape))
+        if np.all(size > 0) and np.allclose(size, size[0], rtol=1e-12):
+            support = float(size[0])
+            trans = tuple(tuple(float(x) for x in amplitude[:, j] / support) for j in range(amplitude.shape[1]))
+    forcing = system.steady_state(own_omega, support) if own_omega else None
+    return Response(
+        coordinates=system.coordinates,
+        frequency=str(found.symbol),
+        kind=found.kind,
+        lines=found.lines,
+        omega=tuple(float(w) for w in omega),
+        amplitude=tuple(tuple(float(x) for x in amplitude[:, j]) for j in range(amplitude.shape[1])),
+        phase=tuple(tuple(float(x) for x in phase[:, j]) for j in range(phase.shape[1])),
+        natural=natural,
+        damped=damped,
+        peaks=tuple(peaks),
+        forcing=forcing,
+        support_amplitude=support,
+        transmissibility=trans,
+        closed_form=_closed_form(analysis, found),
+        system=system,
+    )
