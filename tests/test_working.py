@@ -98,3 +98,44 @@ def test_a_refusing_stage_ends_the_working_there():
     assert {"constraints", "energies", "lagrange", "equilibrium", "linearization"} <= set(stages)
     assert "modes" not in stages
     assert any("stopped" in n for n in result.notes)
+
+
+# ---- issue 9: the force method beside Lagrange's, Example 1's parametrization ------------------------
+
+
+def _steps(name):
+    from vibcalc import report as rp
+
+    return rp.derivation(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True).steps
+
+
+def test_the_pulley_working_has_newtons_equation_and_says_it_equals_lagranges():
+    steps = _steps("pulley")
+    titles = [s.title for s in steps]
+    newton = next(s for s in steps if s.title == "Force method (cross-check): Newton's equation")
+    assert titles.index(newton.title) == titles.index("Lagrange's equations") + 2  # forces, then the equation
+    m, k, g, a, I_c = sp.symbols("m k g a I_c", positive=True)
+    x = sp.Function("x")(sp.Symbol("t"))
+    (equation,) = newton.formula
+    hand = (m + I_c / a**2) * x.diff(sp.Symbol("t"), 2) - (m * g - k * x)  # the note's Solution 2
+    assert sp.simplify(equation.lhs - equation.rhs - hand) == 0
+    assert "equals Lagrange's equation" in newton.explanation and "simplifies to 0" in newton.explanation
+
+
+def test_where_the_force_method_is_not_available_the_working_says_why():
+    step = next(s for s in _steps("spring-pendulum") if s.title.startswith("Force method"))
+    assert "not available" in step.explanation and "2 degrees of freedom" in step.explanation
+
+
+def test_example_1_shows_the_parametrization_the_multiplier_and_the_tangent_coordinate():
+    steps = _steps("point-on-circle")
+    by_title = {s.title: s for s in steps}
+    R, phi = sp.Symbol("R", positive=True), sp.Symbol("phi")
+    x_eq, y_eq, _ = by_title["Parametrization"].formula
+    assert sp.simplify(x_eq.rhs - R * sp.cos(phi)) == 0 and sp.simplify(y_eq.rhs - R * sp.sin(phi)) == 0
+    assert "multiplier" in by_title["Parametrization"].explanation
+    labels = [f.label for f in by_title["Static equations"].formula if hasattr(f, "label")]
+    assert labels == ["∂(V − λ·g)/∂x", "∂(V − λ·g)/∂y"]
+    assert "Tangent-space coordinates" in by_title
+    titles = [s.title for s in steps]
+    assert titles.index("Parametrization") < titles.index("Kinetic energy")

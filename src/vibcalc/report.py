@@ -70,6 +70,7 @@ class Report:
     equations: list = field(default_factory=list)  # sympy Eq in q(t)
     steps: list = field(default_factory=list)  # steps.Step
     notes: list[str] = field(default_factory=list)
+    units: dict[str, str] = field(default_factory=dict)  # parameter -> SI unit, for values written with a unit
     warnings: list = field(default_factory=list)  # errors.ProblemWarning
     deflections: list = field(default_factory=list)
     show_steps: bool = False
@@ -84,6 +85,8 @@ class Report:
     linear_system: Any = None  # analysis.response.LinearSystem: the numbers --export writes
     sweep: Any = None  # analysis.sweep.SweepResult: ω, ζ, growth over a parameter grid
     time_response: Any = None  # time_response.TimeResponse: simulate's table of q(t)
+    expectation: Any = None  # expect.Expectation: the student's answers (--expect) checked
+    characteristic: Any = None  # det(K − ω²M) = 0, factored, when its roots have no closed form (no modes)
 
     @property
     def equilibrium(self):
@@ -107,6 +110,8 @@ def _base(problem: m.Problem, command: str) -> Report:
         elements=[(element_kind(e), e.text) for e in problem.elements],
         dof=problem.degrees_of_freedom,
         warnings=list(problem.warnings),
+        notes=problem.unit_notes(),
+        units=problem.units,
     )
 
 
@@ -188,6 +193,8 @@ def _fill_analysis(report: Report, analysis: Analysis) -> None:
     report.matrix_coordinates = list(linearization.coordinates)  # u1, u2... on a constraint's tangent space
     report.condensation = analysis.condensation
     report.steady = analysis.steady
+    if not report.modes and analysis.has("closed_forms"):
+        report.characteristic = analysis.closed_forms.characteristic
     report.notes.extend(notes(analysis))
 
 
