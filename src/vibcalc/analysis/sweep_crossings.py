@@ -1,0 +1,210 @@
+"""The refined points of a sweep: where the stability changes, and the critical speeds of a Campbell diagram.
+
+Where the system changes stability between two neighbouring grid points the change is refined by root
+finding (``scipy.optimize.brentq``) on the lambdified functions: det K for a divergence (ω² through zero),
+the largest real part of the eigenvalues for damped flutter, and bisection on "some eigenvalue has a
+positive real part" where that part only grows from zero (flutter of an undamped gyroscopic or circulatory
+system). When a rotation rate is swept, the critical speeds where a mode's ω meets nΩ are refined the
+same way.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from vibcalc.analysis.sweep_build import SweepSystem, numeric
+from vibcalc.analysis.sweep_grid import Axis
+from vibcalc.analysis.sweep_numbers import ZERO, Chunk, _newton, evaluate_chunk
+
+if TYPE_CHECKING:  # pragma: no cover
+    import numpy as np
+
+
+@dataclass(frozen=True)
+class Crossing:
+    """A point where the stability changes or a mode meets an engine order, refined by root finding."""
+
+    kind: str  # "unstable" (stability lost), "stable" (regained), "critical speed"
+    parameter: str
+    value: float
+    how: str  # "divergence" (ω² through 0), "flutter", or "ω = nΩ"
+    fixed: tuple[tuple[str, float], ...] = ()  # the other swept parameter's value on a 2-D grid
+    mode: int | None = None  # the mode (1-based, by ω) of a critical speed
+    order: int | None = None  # n of ω = nΩ
+    omega: float | None = None  # ω there [rad/s]
+
+
+class _Line:
+    """The system along one grid line: one parameter varies, the other is fixed."""
+
+    def __init__(self, system: SweepSystem, axis: int, fixed: np.ndarray, moving: bool):
+        self.system = system
+        self.num = numeric(system)
+        self.axis = axis
+        self.fixed = fixed
+        self.moving = moving
+
+    def point(self, x: float, q_near: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        import numpy as np
+
+        p = self.fixed.copy()
+        p[self.axis] = x
+        q = q_near
+        if self.moving:
+            found = _newton(self.num, q_near, p)
+            q = found if found is not None else np.full_like(q_near, np.nan)
+        return q.reshape(1, -1), p.reshape(1, -1)
+
+    def chunk(self, x: float, q_near: np.ndarray, raw: bool = False) -> Chunk:
+        return evaluate_chunk(self.system, *self.point(x, q_near), raw=raw)
+
+    def det_k(self, x: float, q_near: np.ndarray) -> float:
+        import numpy as np
+
+        qs, ps = self.point(x, q_near)
+        M, _, K = self.num.at(qs, ps)
+        return float(np.linalg.det(np.linalg.solve(M[0], K[0])))
+
+
+def _root(f: Any, a: float, b: float, fa: float, fb: float) -> float | None:
+    from scipy.optimize import brentq
+
+    if not (math.isfinite(fa) and math.isfinite(fb)) or fa * fb > 0:
+        return None
+    if fa == 0:
+        return a
+    if fb == 0:
+        return b
+    return float(brentq(f, a, b, xtol=1e-14 * max(1.0, abs(a), abs(b)), rtol=1e-15, maxiter=200))
+
+
+def _bisect(unstable: Any, a: float, b: float) -> float:
+    """Where ``unstable`` flips between a (its value there) and b, to 1e-13 relative."""
+    ua = unstable(a)
+    for _ in range(200):
+        if abs(b - a) <= 1e-13 * max(1.0, abs(a), abs(b)):
+            break
+        mid = (a + b) / 2
+        if unstable(mid) == ua:
+            a = mid
+        else:
+            b = mid
+    return (a + b) / 2
+
+
+def _lines(axes: list[Axis], ps: np.ndarray, axis: int) -> list[np.ndarray]:
+    """The row indices of each grid line along ``axis`` (in increasing parameter order)."""
+    import numpy as np
+
+    if len(axes) == 1:
+        return [np.arange(ps.shape[0])]
+    other = 1 - axis
+    out = []
+    for v in axes[other].values:
+        rows = np.nonzero(ps[:, other] == v)[0]
+        rows = rows[np.argsort(ps[rows, axis], kind="stable")]
+        out.append(rows)
+    return out
+
+
+def _crossings(
+    system: SweepSystem,
+    axes: list[Axis],
+    ps: np.ndarray,
+    qs: np.ndarray,
+    moving: bool,
+    chunk: Chunk,
+    stable: np.ndarray,
+    rate: str | None,
+    orders: tuple[int, ...],
+) -> list[Crossing]:
+    import numpy as np
+
+    names = [a.name for a in axes]
+    axis = names.index(rate) if rate else 0
+    out: list[Crossing] = []
+    for rows in _lines(axes, ps, axis):
+        fixed_p = ps[rows[0]].copy()
+        line = _Line(system, axis, fixed_p, moving)
+        fixed = tuple((names[k], float(fixed_p[k])) for k in range(len(names)) if k != axis)
+        xs = ps[rows, axis]
+        for i in range(len(rows) - 1):
+            r0, r1 = rows[i], rows[i + 1]
+            if stable[r0] == stable[r1]:
+                continue
+            a, b = float(xs[i]), float(xs[i + 1])
+            q_near = qs[r0]
+            value, how = _refine_stability(line, a, b, q_near)
+            out.append(Crossing("stable" if stable[r1] else "unstable", names[axis], value, how, fixed))
+        if rate is None:
+            continue
+        for mode in range(chunk.omega.shape[1]):
+            w = chunk.omega[rows, mode]
+            for n in orders:
+                g = w - n * xs
+                for i in range(len(rows) - 1):
+                    if not (np.isfinite(g[i]) and np.isfinite(g[i + 1])) or g[i] * g[i + 1] > 0 or g[i] == 0 and i > 0:
+                        continue
+                    a, b = float(xs[i]), float(xs[i + 1])
+                    q_near = qs[rows[i]]
+
+                    def f(x: float, mode: int = mode, n: int = n, q_near: Any = q_near, line: _Line = line) -> float:
+                        return float(line.chunk(x, q_near).omega[0, mode] - n * x)
+
+                    x = _root(f, a, b, float(g[i]), float(g[i + 1]))
+                    if x is None or x == 0:
+                        continue
+                    out.append(
+                        Crossing(
+                            "critical speed", names[axis], x, _order_label(n, names[axis]), fixed, mode + 1, n, n * x
+                        )
+                    )
+    # per line of the other parameter: the stability changes, then the critical speeds, each in increasing order
+    out.sort(key=lambda c: (c.fixed, c.kind == "critical speed", c.value))
+    return out
+
+
+def _refine_stability(line: _Line, a: float, b: float, q_near: np.ndarray) -> tuple[float, str]:
+    """Where the stability changes between a and b, and how (divergence or flutter)."""
+    import numpy as np
+
+    ca, cb = line.chunk(a, q_near), line.chunk(b, q_near)
+    unstable_end = ca if np.any(ca.growth > 0) else cb
+    # a divergence: an unstable mode without a frequency (a real eigenvalue through zero)
+    how = "divergence" if np.any((unstable_end.growth > 0) & np.isnan(unstable_end.omega)) else "flutter"
+    da, db = line.det_k(a, q_near), line.det_k(b, q_near)
+    if how == "divergence" and math.isfinite(da) and math.isfinite(db) and da * db < 0:
+        x = _root(lambda x: line.det_k(x, q_near), a, b, da, db)
+        if x is not None:
+            return x, how
+
+    def largest(x: float) -> float:
+        return float(np.max(line.chunk(x, q_near, raw=True).growth))
+
+    # raw real parts against a threshold far below the grid's. With damping, round-off is ~1e-16 of
+    # the scale and the real part crosses zero linearly: 1e-13 places the crossing to ~1e-13. Without
+    # damping the real part grows from zero as a square root where two frequencies meet (a nearly
+    # defective eigenvalue, whose round-off is larger, ~1e-13): 1e-10 costs nothing there.
+    threshold = 1e-13 if any(e != 0 for e in line.system.damping.values()) else 1e-10
+
+    def unstable(x: float) -> bool:
+        c = line.chunk(x, q_near, raw=True)
+        scale = max(float(np.nanmax(np.abs(c.omega), initial=0.0)), float(np.max(np.abs(c.growth), initial=0.0)))
+        return bool(np.max(c.growth) > threshold * max(scale, 1e-300))
+
+    ga, gb = largest(a), largest(b)
+    # brentq only where the stable end clearly decays (damping): an undamped system's real parts are
+    # round-off (±1e-16) on the stable side, and their sign changes there are no root
+    scale = max(float(np.nanmax(np.abs(ca.omega), initial=0.0)), float(np.nanmax(np.abs(cb.omega), initial=0.0)))
+    decays = min(ga, gb) < -ZERO * max(scale, 1e-300)
+    if decays and (ga < 0 < gb or gb < 0 < ga):
+        x = _root(largest, a, b, ga, gb)
+        if x is not None:
+            return x, how
+    return _bisect(unstable, a, b), how
+
+
+def _order_label(n: int, rate: str) -> str:
+    return f"ω = {rate}" if n == 1 else f"ω = {n}·{rate}"

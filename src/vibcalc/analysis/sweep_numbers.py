@@ -1,0 +1,186 @@
+"""The stacked evaluation of a sweep: ω, ζ and the growth rate of every mode at many grid points at once.
+
+A chunk of the grid is evaluated as stacked numpy arrays ((points, n, n) matrices, one ``eigh``/``eig``
+call per chunk). :func:`evaluate_chunk` is a pure function of (:class:`SweepSystem`, chunk of the grid),
+so a caller may map it over processes or a cluster (:func:`evaluate_grid`); the results are the same
+numbers. When the equilibrium the analysis chose at the first grid point satisfies the static equations
+at every grid point it is kept; otherwise :func:`equilibria` follows it point by point by Newton's
+method, each point starting from the one before.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from vibcalc.analysis.sweep_build import SweepSystem, _Numeric, numeric
+from vibcalc.errors import PhysicsError
+
+if TYPE_CHECKING:  # pragma: no cover
+    import numpy as np
+
+
+#: Points per chunk of the vectorized evaluation (and per task with --jobs/--dask).
+CHUNK = 20_000
+
+
+#: Relative size below which an eigenvalue's real part (or ω²) is zero.
+ZERO = 1e-9
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """The numbers of a chunk of grid points (rows) for each mode (columns)."""
+
+    omega: np.ndarray  # ω [rad/s]: √λ undamped, |s| damped; NaN for a divergence (no oscillation)
+    zeta: np.ndarray  # ζ = −Re s/|s|
+    growth: np.ndarray  # the largest real part of the mode's eigenvalues [1/s] (> 0: unstable)
+    omega_squared: np.ndarray  # λ of K φ = λ M φ (undamped systems; NaN otherwise)
+
+
+def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw: bool = False) -> Chunk:
+    """The modes from stacked matrices; ``raw``: without rounding tiny real parts to zero (for root finding)."""
+    import numpy as np
+
+    count, n = M.shape[0], M.shape[1]
+    if n == 0:
+        empty = np.zeros((count, 0))
+        return Chunk(empty, empty, empty, empty)
+    try:
+        L = np.linalg.cholesky((M + np.swapaxes(M, 1, 2)) / 2)
+    except np.linalg.LinAlgError:
+        raise PhysicsError(
+            "the mass matrix is not positive definite at some grid point: some coordinate has no inertia there"
+        ) from None
+    if system.undamped:
+        Linv = np.linalg.inv(L)
+        A = Linv @ K @ np.swapaxes(Linv, 1, 2)
+        lam = np.linalg.eigvalsh((A + np.swapaxes(A, 1, 2)) / 2)
+        scale = np.maximum(np.max(np.abs(lam), axis=1, keepdims=True), 1e-300)
+        lam = np.where(np.abs(lam) <= ZERO * 1e-2 * scale, 0.0, lam)
+        with np.errstate(invalid="ignore"):
+            omega = np.where(lam >= 0, np.sqrt(np.abs(lam)), np.nan)
+        growth = np.where(lam < 0, np.sqrt(np.abs(lam)), 0.0)
+        return Chunk(omega, np.where(np.isnan(omega), np.nan, 0.0), growth, lam)
+    Minv = np.linalg.inv(M)
+    A = np.zeros((count, 2 * n, 2 * n))
+    A[:, :n, n:] = np.eye(n)
+    A[:, n:, :n] = -Minv @ K
+    A[:, n:, n:] = -Minv @ D
+    s = np.linalg.eigvals(A).astype(complex)
+    scale = np.maximum(np.max(np.abs(s), axis=1, keepdims=True), 1e-300)
+    is_complex = np.abs(s.imag) > ZERO * scale
+    order = np.lexsort((s.real, np.abs(s.imag), np.abs(s), is_complex), axis=-1)
+    s = np.take_along_axis(s, order, axis=1)
+    a, b = s[:, 0::2], s[:, 1::2]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        omega = np.sqrt(np.abs(a) * np.abs(b))
+        zeta = np.where(omega > 0, -(a.real + b.real) / (2 * np.where(omega > 0, omega, 1.0)), 0.0)
+    growth = np.maximum(a.real, b.real)
+    if not raw:
+        growth = np.where(np.abs(growth) <= ZERO * scale, 0.0, growth)
+    zeta = np.where(np.abs(zeta) <= ZERO, 0.0, zeta)
+    divergent = (
+        (np.minimum(a.real, b.real) < -ZERO * scale)
+        & (growth > 0)
+        & ~np.take_along_axis(is_complex, order, axis=1)[:, 0::2]
+    )
+    omega = np.where(divergent, np.nan, omega)
+    zeta = np.where(divergent, np.nan, zeta)
+    rank = np.argsort(np.where(np.isnan(omega), -1.0, omega), axis=1, kind="stable")
+    pick = lambda x: np.take_along_axis(x, rank, axis=1)  # noqa: E731
+    return Chunk(pick(omega), pick(zeta), pick(growth), np.full((count, n), np.nan))
+
+
+def evaluate_chunk(system: SweepSystem, qs: np.ndarray, ps: np.ndarray, raw: bool = False) -> Chunk:
+    """ω, ζ and the growth rate of every mode at the grid points ``ps`` (rows), the equilibrium at ``qs``.
+
+    A pure function of its arguments: the same numbers in any process.
+    """
+    num = numeric(system)
+    M, D, K = num.at(qs, ps)
+    return _eigen(system, M, D, K, raw)
+
+
+def _newton(num: _Numeric, q0: np.ndarray, p: np.ndarray) -> np.ndarray | None:
+    import numpy as np
+
+    q = q0.astype(float).copy()
+    pp = p.reshape(1, -1)
+    for _ in range(60):
+        qq = q.reshape(1, -1)
+        cols = num.columns(qq, pp)
+        r = num.stack(num.grad, cols, 1)[0, :, 0]
+        H = num.stack(num.hess, cols, 1)[0]
+        try:
+            dq = np.linalg.solve(H, -r)
+        except np.linalg.LinAlgError:
+            return None
+        if not np.all(np.isfinite(dq)):
+            return None
+        q += dq
+        if np.max(np.abs(dq)) <= 1e-13 * (1 + np.max(np.abs(q))):
+            return q
+    return q if np.max(np.abs(dq)) <= 1e-9 * (1 + np.max(np.abs(q))) else None
+
+
+def _residual(num: _Numeric, qs: np.ndarray, ps: np.ndarray) -> tuple[float, float]:
+    """max |∇V| at the points, and the size it is compared with (|H| (1 + |q|))."""
+    import numpy as np
+
+    cols = num.columns(qs, ps)
+    r = num.stack(num.grad, cols, ps.shape[0])
+    H = num.stack(num.hess, cols, ps.shape[0])
+    size = float(np.nanmax(np.abs(H))) if H.size else 0.0
+    return float(np.nanmax(np.abs(r))) if r.size else 0.0, size * (1 + float(np.max(np.abs(qs), initial=0.0)))
+
+
+def equilibria(system: SweepSystem, ps: np.ndarray, names: tuple[str, ...]) -> tuple[np.ndarray, bool]:
+    """The equilibrium at every grid point (rows of ``ps``, in an order where neighbours follow each
+    other), and whether it moves with the parameters."""
+    import numpy as np
+
+    num = numeric(system)
+    q0 = np.array(system.equilibrium, dtype=float)
+    qs = np.tile(q0, (ps.shape[0], 1))
+    if not system.q:
+        return qs, False
+    worst, size = _residual(num, qs, ps)
+    if worst <= 1e-10 * max(size, 1e-300):
+        return qs, False
+    q = q0
+    for i in range(ps.shape[0]):
+        found = _newton(num, q, ps[i])
+        if found is None:
+            at = ", ".join(f"{n} = {v:g}" for n, v in zip(names, ps[i]))
+            raise PhysicsError(
+                f"the equilibrium could not be followed to {at}: it moves with the swept parameters "
+                "and Newton's method lost it there",
+                hint="sweep a smaller range, or start the range where the equilibrium is known ('about')",
+            )
+        qs[i] = q = found
+    return qs, True
+
+
+Mapper = Any  # callable(fn, list of (qs, ps)) -> list of Chunk, in order
+
+
+def _serial(fn: Any, tasks: list) -> list:
+    return [fn(*task) for task in tasks]
+
+
+def evaluate_grid(system: SweepSystem, qs: np.ndarray, ps: np.ndarray, mapper: Mapper | None = None) -> Chunk:
+    """Every grid point, chunk by chunk, through ``mapper`` (serial by default)."""
+    import numpy as np
+
+    tasks = [(system, qs[i : i + CHUNK], ps[i : i + CHUNK]) for i in range(0, ps.shape[0], CHUNK)]
+    chunks = (mapper or _serial)(evaluate_chunk, tasks)
+    return Chunk(*(np.vstack([getattr(c, f) for c in chunks]) for f in ("omega", "zeta", "growth", "omega_squared")))
+
+
+def _stable(chunk: Chunk) -> np.ndarray:
+    import numpy as np
+
+    if chunk.growth.shape[1] == 0:
+        return np.ones(chunk.growth.shape[0], dtype=bool)
+    return ~np.any(chunk.growth > 0, axis=1)
