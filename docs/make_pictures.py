@@ -3,7 +3,8 @@
     uv run python docs/make_pictures.py
 
 Each picture is what the command line draws (``vibcalc modes FILE --plot F.png``,
-``vibcalc simulate FILE ... --plot F.png``, ``vibcalc sweep FILE RANGE --plot F.png``); the files carry no date, so they
+``vibcalc simulate FILE ... --plot F.png``, ``vibcalc sweep FILE RANGE --plot F.png``,
+``vibcalc response FILE --plot F.png``); the files carry no date, so they
 change only when the drawing does.
 """
 
@@ -11,11 +12,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from vibcalc.analysis.response import response_figure
 from vibcalc.analysis.sweep import load_swept, parse_axis, sweep_figure
 from vibcalc.drawing import modes_figure
 from vibcalc.lang.build import load
 from vibcalc.render.plot import draw
-from vibcalc.report import analysed, parameter_sweep
+from vibcalc.report import analysed, forced_response, parameter_sweep
 from vibcalc.time_response import time_response, time_response_figure
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -42,6 +44,9 @@ def main() -> None:
     text = (ROOT / name).read_text(encoding="utf-8")
     report = parameter_sweep(load_swept(text, name, {}, {}, axes), axes)
     draw(sweep_figure(report.sweep), str(OUT / "sweep-gyroscopic.png"))
+    # vibcalc response problems/vibration-absorber.txt --plot docs/pictures/response-vibration-absorber.png
+    report = forced_response(_problem("vibration-absorber"))
+    draw(response_figure(report.response), str(OUT / "response-vibration-absorber.png"))
     for path in sorted(OUT.glob("*.png")):
         print(f"{path.relative_to(ROOT)}: {path.stat().st_size // 1024} KiB")
 

@@ -191,3 +191,29 @@ def test_terminal_skips_what_a_log_axis_cannot_show():
     assert "p" in text and "nothing to draw" not in text
     empty = Figure("f", (Panel("p", "x", "y", (Series("s", (0.0,), (1.0,)),), logx=True),))
     assert "nothing to draw" in terminal_text(empty)
+
+
+def test_close_vertical_lines_share_one_label_and_every_line_is_drawn():
+    # the absorber's resonances: x and xa peak 0.3 % apart near each natural frequency
+    markers = (
+        Marker(17.0757, "resonance x"),
+        Marker(23.3965, "resonance x"),
+        Marker(17.1326, "resonance xa"),
+        Marker(23.2887, "resonance xa"),
+        Marker(50.0, "critical speed"),
+        Marker(1.0, "peak", 0.5),
+    )
+    assert plot._line_labels(markers) == [
+        (17.0757, "resonance x, xa"),
+        (23.2887, "resonance xa, x"),
+        (50.0, "critical speed"),
+    ]
+    figure = Figure("f", (Panel("p", "ω", "|X|", (Series("x", W, AMPLITUDE),), markers=markers),))
+    ax = matplotlib_figure(figure).axes[0]
+    lines = [line for line in ax.get_lines() if line.get_gid() == "marker"]
+    assert sorted(line.get_xdata()[0] for line in lines) == sorted(m.x for m in markers)
+    texts = [t.get_text() for t in ax.texts]
+    assert texts == ["peak", "resonance x, xa", "resonance xa, x", "critical speed"]
+    # the close labels sit on different rows
+    rows = [t.xyann[1] for t in ax.texts[1:]]
+    assert rows[0] != rows[1] and rows[0] == rows[2]

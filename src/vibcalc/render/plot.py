@@ -136,6 +136,25 @@ def _draw_series(ax: Any, series: Series, index: int) -> None:
         ax.bar(series.x, series.y, **common)
 
 
+def _line_labels(markers) -> list[tuple[float, str]]:
+    """The labels of the vertical lines in increasing x, one per place: lines within 1 % of each other in x
+    (the resonances of every coordinate near one natural frequency) share one label, "resonance x, xa"."""
+    places: list[tuple[float, list[str]]] = []
+    for marker in sorted((m for m in markers if m.y is None), key=lambda m: m.x):
+        if places and math.isclose(places[-1][0], marker.x, rel_tol=0.01):
+            places[-1][1].append(marker.label)
+        else:
+            places.append((marker.x, [marker.label]))
+    out = []
+    for x, labels in places:
+        first, _, _ = labels[0].partition(" ")
+        if len(labels) > 1 and all(label.startswith(first + " ") for label in labels):
+            out.append((x, first + " " + ", ".join(label[len(first) + 1 :] for label in labels)))
+        else:
+            out.append((x, ", ".join(dict.fromkeys(labels))))
+    return out
+
+
 def _draw_panel(ax: Any, panel: Panel) -> None:
     for index, series in enumerate(panel.series):
         _draw_series(ax, series, index)
@@ -147,18 +166,20 @@ def _draw_panel(ax: Any, panel: Panel) -> None:
     for marker in panel.markers:
         if marker.y is None:
             ax.axvline(marker.x, color="0.4", linestyle=":", linewidth=1.0, gid="marker")
-            ax.annotate(
-                marker.label,
-                (marker.x, 1.0),
-                xycoords=("data", "axes fraction"),
-                xytext=(2, -2),
-                textcoords="offset points",
-                va="top",
-                fontsize=8,
-            )
         else:
             ax.plot([marker.x], [marker.y], "k.", gid="marker")
             ax.annotate(marker.label, (marker.x, marker.y), xytext=(3, 3), textcoords="offset points", fontsize=8)
+    for row, (x, label) in enumerate(_line_labels(panel.markers)):
+        # successive labels alternate between two rows, so that close lines (two resonances) stay readable
+        ax.annotate(
+            label,
+            (x, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(2, -2 - 10 * (row % 2)),
+            textcoords="offset points",
+            va="top",
+            fontsize=8,
+        )
     if panel.logx:
         ax.set_xscale("log")
     if panel.logy:
