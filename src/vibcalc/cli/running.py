@@ -58,7 +58,7 @@ class Job:
     figure_of: Callable[[Any], Any] | None = None  # a command module's Figure of its report, for --plot
     simulate_options: dict | None = None
     figure: Any = None  # the picture of the file being run, when --plot asks for one
-    progress: Any = None  # simulate: update(fraction) of the progress bar
+    progress: Any = None  # simulate, sweep: update(fraction) of the progress bar
 
 
 def _read(env: Environment, name: str) -> str:
@@ -156,15 +156,15 @@ def _sweep(job: Job, text: str, name: str, overrides: dict, about: dict):
     options = job.sweep_options or {}
     axes = [parse_axis(text_, options.get("log", False)) for text_ in options.get("ranges", [])]
     check_grid(axes)
-    mapper = None
+    from vibcalc.parallel import dask_mapper, process_mapper, serial_mapper
+
+    # every finished chunk of the grid moves the progress bar (a no-op off a terminal)
     if options.get("jobs"):
-        from vibcalc.parallel import process_mapper
-
-        mapper = process_mapper(options["jobs"])
+        mapper = process_mapper(options["jobs"], progress=job.progress)
     elif options.get("dask"):
-        from vibcalc.parallel import dask_mapper
-
-        mapper = dask_mapper(options["dask"])
+        mapper = dask_mapper(options["dask"], progress=job.progress)
+    else:
+        mapper = serial_mapper(progress=job.progress)
     problem = load_swept(text, name, overrides, about, axes)
     report = core.parameter_sweep(
         problem,
@@ -213,6 +213,9 @@ def run(job: Job, env: Environment | None = None) -> int:
         restore()
 
 
+BARS = {"simulate": "simulating", "sweep": "sweeping"}  # the commands with a progress bar, and its words
+
+
 def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about) -> int:
     from vibcalc.cli import plotting
     from vibcalc.errors import OUT_OF_MEMORY, PhysicsError, Source, UsageError
@@ -227,9 +230,10 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
             text = _read(env, name)
             job.figure = None
             stream = env.stderr if env.spinner else None
-            # a simulation shows a progress bar instead of the spinner (one live display at a time)
-            bar = delayed_progress(stream, f"simulating {shown}") if job.command == "simulate" else nullcontext()
-            spinner = delayed_spinner(None if job.command == "simulate" else stream, f"working on {shown}")
+            # a simulation or a sweep shows a progress bar instead of the spinner (one live display at a time)
+            barred = job.command in BARS
+            bar = delayed_progress(stream, f"{BARS[job.command]} {shown}") if barred else nullcontext()
+            spinner = delayed_spinner(None if barred else stream, f"working on {shown}")
             with spinner, bar as update, warnings.catch_warnings():
                 # numpy's RuntimeWarnings (overflow, invalid value) from lambdified code are not for people:
                 # a bad number ends as a clean error or a note, never as a source line on stderr
