@@ -16,7 +16,7 @@ Errors are :class:`~vibcalc.errors.VibcalcError` (or its subclasses
 ``ParseError``, ``ModelError``, ``PhysicsError``, ``UsageError``), each naming
 the problem's file and carrying a stable ``code``.
 
-Why it is over 400 lines: it is the whole public Python surface in one place
+Why it is over 500 lines: it is the whole public Python surface in one place
 (what ``import vibcalc`` offers), and a fifth of it is the notebook view of
 the results (``_repr_html_``, ``_repr_latex_``), which belongs to the result
 objects it draws.
@@ -118,6 +118,9 @@ class Result:
     matrices: Matrices | None = None
     equations: tuple = ()  # sympy Eq in q(t) (derive)
     passed: bool | None = None  # verify: did every mode agree with the simulation?
+    response: Any = None  # response: analysis.response.Response (omega, amplitude, phase, peaks, forcing...)
+    sweep: Any = None  # sweep: analysis.sweep.SweepResult (grid, omega, zeta, growth, stable, crossings...)
+    time_response: Any = None  # simulate: time_response.TimeResponse (times, positions, velocities, energy...)
     notes: tuple[str, ...] = ()
     warnings: tuple[VibcalcError, ...] = ()
     report: Any = field(default=None, repr=False, compare=False)
@@ -281,6 +284,9 @@ def _result(report) -> Result:
         matrices=matrices,
         equations=tuple(report.equations),
         passed=report.passed,
+        response=report.response,
+        sweep=report.sweep,
+        time_response=report.time_response,
         notes=tuple(report.notes),
         warnings=tuple(report.warnings),
         report=report,
@@ -388,6 +394,109 @@ class Problem:
             lambda p: verification(
                 p, amplitude=amplitude, periods=periods, tolerance=tolerance, timeout=_seconds(timeout)
             ),
+        )
+
+    def response(
+        self,
+        start: float | None = None,
+        stop: float | None = None,
+        points: int = 400,
+        set: Values | None = None,
+        about: Values | None = None,
+        timeout: float = DEFAULT_SECONDS,
+    ) -> Result:
+        """The steady state under the file's harmonic excitation, swept over its frequency (``vibcalc
+        response``): ``start``/``stop`` are ``--from``/``--to`` in rad/s (default: a decade around the natural
+        frequencies), ``points`` log-spaced frequencies (10 to 100000); ``.response`` holds the curves."""
+        from vibcalc import report as core
+
+        for name, value in (("start", start), ("stop", stop)):
+            if value is not None:
+                _check_range(name, value, 0, math.inf)
+        if start is not None and stop is not None and start >= stop:
+            raise UsageError(f"start {start:g} must be below stop {stop:g}", code="E403")
+        if isinstance(points, bool) or not isinstance(points, numbers.Integral) or not 10 <= points <= 100_000:
+            raise UsageError(f"points: must be a whole number from 10 to 100000, got {points!r}", code="E403")
+        return self._report(
+            "response",
+            set,
+            about,
+            lambda p: core.forced_response(p, start=start, stop=stop, points=int(points), timeout=_seconds(timeout)),
+        )
+
+    def sweep(
+        self,
+        *ranges: str,
+        log: bool = False,
+        campbell: str | bool | None = None,
+        orders: tuple[int, ...] = (1, 2),
+        jobs: int | None = None,
+        set: Values | None = None,
+        about: Values | None = None,
+        timeout: float = DEFAULT_SECONDS,
+    ) -> Result:
+        """ω, ζ and the growth rate of every mode over a grid of one or two parameters (``vibcalc sweep``).
+
+        ``ranges`` are the command line's, ``"k=100:1000:50"``, ``"m=1:2:5n"``; ``log`` spaces ``:Nn``
+        points in log(value); ``campbell`` names the rotation rate (False: none; None: found);
+        ``orders`` the n of the lines ω = nΩ; ``jobs`` local processes (same numbers). ``.sweep``
+        holds the grid and the refined crossings."""
+        from vibcalc import report as core
+        from vibcalc.analysis.sweep import check_grid, load_swept, parse_axis
+
+        if not ranges or not all(isinstance(text, str) for text in ranges):
+            raise UsageError('sweep: give one or two ranges as text, like "k=100:1000:50"', code="E403")
+        if not all(isinstance(n, numbers.Integral) and not isinstance(n, bool) and 1 <= n <= 100 for n in orders):
+            raise UsageError(f"orders: each a whole number from 1 to 100, got {orders!r}", code="E403")
+        if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, numbers.Integral) or jobs < 1):
+            raise UsageError(f"jobs: must be a whole number from 1, got {jobs!r}", code="E403")
+        seconds = _seconds(timeout)
+
+        def run() -> Any:
+            axes = [parse_axis(text, log) for text in ranges]
+            check_grid(axes)
+            problem = load_swept(self.text, self.name, _texts("set", set), _texts("about", about), axes)
+            mapper = None
+            if jobs is not None:
+                from vibcalc.parallel import process_mapper
+
+                mapper = process_mapper(int(jobs))
+            return core.parameter_sweep(
+                problem, axes, campbell=campbell, orders=tuple(int(n) for n in orders), mapper=mapper, timeout=seconds
+            )
+
+        return _result(self._run(run))
+
+    def simulate(
+        self,
+        until: float | None = None,
+        every: float | None = None,
+        initial: Values | None = None,
+        amplitude: float = 0.01,
+        set: Values | None = None,
+        about: Values | None = None,
+        timeout: float = DEFAULT_SECONDS,
+    ) -> Result:
+        """The full nonlinear equations integrated from a start, with the file's forces (``vibcalc simulate``).
+
+        ``until`` and ``every`` in s (defaults: 20 periods of the slowest mode, about 200 rows);
+        ``initial`` like ``--initial``: ``{"theta1": 0.2, "theta1'": 0}`` (a coordinate, or with ' its
+        velocity; numbers); without it the equilibrium displaced along the first mode by ``amplitude``.
+        ``.time_response`` holds the table and the energy drift."""
+        from vibcalc.time_response import time_response
+
+        if until is not None:
+            _check_range("until", until, 0, 1e6, closed=False)
+        if every is not None:
+            _check_range("every", every, 0, math.inf)
+        _check_range("amplitude", amplitude, 0, math.inf)
+        starts = tuple(f"{name}={_value_text('initial', str(name), value)}" for name, value in (initial or {}).items())
+        seconds = _seconds(timeout)
+        return self._report(
+            "simulate",
+            set,
+            about,
+            lambda p: time_response(p, until=until, every=every, initial=starts, amplitude=amplitude, timeout=seconds),
         )
 
 
