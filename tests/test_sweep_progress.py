@@ -52,6 +52,19 @@ def test_process_progress_counts_every_chunk_and_keeps_the_order():
     assert told == [0.0, 1 / 3, 2 / 3, 1.0]  # counted as they finish, in any order: the shares only grow
 
 
+def test_dask_progress_counts_every_chunk_and_keeps_the_order():
+    from distributed import LocalCluster
+
+    from vibcalc.parallel import dask_mapper
+
+    system, qs, ps = _grid(50_001)
+    told: list[float] = []
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        remote = evaluate_grid(system, qs, ps, dask_mapper(cluster.scheduler_address, progress=told.append))
+    _same(evaluate_grid(system, qs, ps), remote)
+    assert told == [0.0, 1 / 3, 2 / 3, 1.0]
+
+
 def test_a_mapper_without_progress_is_unchanged():
     system, qs, ps = _grid(30_000)
     _same(evaluate_grid(system, qs, ps), evaluate_grid(system, qs, ps, serial_mapper()))

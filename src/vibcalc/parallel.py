@@ -81,7 +81,8 @@ def dask_mapper(address: str, timeout: float = 10.0, progress: Progress | None =
                 from distributed import as_completed
 
                 progress(0.0)
-                for done, _ in enumerate(as_completed(futures), 1):
+                # this client's loop: with set_as_default=False there is no default client to find it from
+                for done, _ in enumerate(as_completed(futures, loop=client.loop), 1):
                     progress(done / len(futures))
             return list(client.gather(futures))
         finally:
