@@ -98,6 +98,7 @@ def test_simulate_is_the_clis_and_the_small_swing_is_harmonic():
         lambda p: p.sweep("k=1:2:3n", orders=(0,)),
         lambda p: p.sweep("k=1:2:3n", jobs=0),
         lambda p: p.simulate(until=-1),
+        lambda p: p.simulate(until=2e6),
         lambda p: p.simulate(initial={"x": [1]}),
         lambda p: p.simulate(initial={"nope": 1}),
     ],

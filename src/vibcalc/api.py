@@ -486,7 +486,9 @@ class Problem:
         from vibcalc.time_response import time_response
 
         if until is not None:
-            _check_range("until", until, 0, 1e6, closed=False)
+            _check_range("until", until, 0, math.inf)
+            if until > 1e6:  # the CLI's bound on the simulated time
+                raise UsageError(f"until: must be at most 1e+06 s, got {until!r}", code="E403")
         if every is not None:
             _check_range("every", every, 0, math.inf)
         _check_range("amplitude", amplitude, 0, math.inf)
