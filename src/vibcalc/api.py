@@ -16,7 +16,7 @@ Errors are :class:`~vibcalc.errors.VibcalcError` (or its subclasses
 ``ParseError``, ``ModelError``, ``PhysicsError``, ``UsageError``), each naming
 the problem's file and carrying a stable ``code``.
 
-Why it is over 500 lines: it is the whole public Python surface in one place
+Why it is over 400 lines: it is the whole public Python surface in one place
 (what ``import vibcalc`` offers), and a fifth of it is the notebook view of
 the results (``_repr_html_``, ``_repr_latex_``), which belongs to the result
 objects it draws.
