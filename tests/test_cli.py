@@ -274,7 +274,7 @@ def test_closed_pipe_ends_quietly():
         cwd=ROOT,
         timeout=600,
     )
-    assert json.loads(done.stdout)["schema"] == "vibcalc/2"
+    assert json.loads(done.stdout)["schema"] == "vibcalc/3"
     assert "Traceback" not in done.stderr
     assert "BrokenPipe" not in done.stderr
 

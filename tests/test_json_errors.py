@@ -36,7 +36,7 @@ def test_a_parse_error_under_json_is_a_json_line_on_stderr_and_nothing_on_stdout
     assert done.returncode == 1 and done.stdout == ""
     [line] = done.stderr.strip().splitlines()
     record = json.loads(line)
-    assert record["schema"] == "vibcalc/2"
+    assert record["schema"] == "vibcalc/3"
     error = record["error"]
     jsonschema.validate(error, _message_schema())
     assert error == {

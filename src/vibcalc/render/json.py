@@ -1,4 +1,4 @@
-"""JSON output, schema ``vibcalc/2`` (docs/json.md, vibcalc/schema.json).
+"""JSON output, schema ``vibcalc/3`` (docs/json.md, vibcalc/schema.json).
 
 Numbers are JSON numbers; closed forms are objects with an ``expr`` that reads
 back exactly with the document's ``symbols`` table (render/exact.py) and a
@@ -17,7 +17,7 @@ from vibcalc.render import RenderOptions
 from vibcalc.render import text as tx
 from vibcalc.steps import Labelled
 
-SCHEMA = "vibcalc/2"
+SCHEMA = "vibcalc/3"
 
 
 def _values(report) -> dict:
