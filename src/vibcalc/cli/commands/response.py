@@ -88,7 +88,8 @@ def response(
             callback=_plot_target,
             metavar="TARGET",
             help="Also draw the Bode plot (amplitude log-log, phase; transmissibility under base excitation): "
-            "a file .png, .svg or .pdf, or 'term' for the terminal (on stderr).",
+            "a file .png, .svg or .pdf, or 'term' for the terminal (after the results on stdout when that is a "
+            "terminal, else on stderr).",
             show_default=False,
         ),
     ] = None,
