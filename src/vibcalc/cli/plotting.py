@@ -18,7 +18,7 @@ from vibcalc.cli.environment import Environment
 from vibcalc.cli.options import Format
 
 
-def _target(value: str | None) -> str | None:
+def plot_target(value: str | None) -> str | None:
     """Checked before any work: an unknown target is wrong usage (exit 2)."""
     if value is None:
         return None
@@ -37,7 +37,7 @@ PlotOpt = Annotated[
     typer.Option(
         "--plot",
         metavar="TARGET",
-        callback=_target,
+        callback=plot_target,
         help="Draw a picture: FILE.png, FILE.svg or FILE.pdf, or 'term' for the terminal "
         "(after the results on stdout when that is a terminal, else on stderr).",
         show_default=False,

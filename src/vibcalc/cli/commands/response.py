@@ -20,22 +20,11 @@ from vibcalc.cli.options import (
     SetOpt,
     Unit,
 )
+from vibcalc.cli.plotting import plot_target
 from vibcalc.cli.running import Job, _finish
 
 # the same bounds as analysis.response (not imported: it would import sympy for --help)
 MIN_POINTS, MAX_POINTS = 10, 100_000
-
-
-def _plot_target(value: str | None) -> str | None:
-    if value is not None:
-        from vibcalc.errors import UsageError
-        from vibcalc.render.plot import plot_kind
-
-        try:
-            plot_kind(value)
-        except UsageError as exc:
-            raise typer.BadParameter(f"{exc.message}; {exc.hint}") from None
-    return value
 
 
 def _frequency(value: float | None) -> float | None:
@@ -85,7 +74,7 @@ def response(
         str | None,
         typer.Option(
             "--plot",
-            callback=_plot_target,
+            callback=plot_target,
             metavar="TARGET",
             help="Also draw the Bode plot (amplitude log-log, phase; transmissibility under base excitation): "
             "a file .png, .svg or .pdf, or 'term' for the terminal (after the results on stdout when that is a "
