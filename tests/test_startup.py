@@ -10,14 +10,18 @@ from conftest import PROBLEMS_DIR
 
 PULLEY = str(PROBLEMS_DIR / "pulley.txt")
 
+# the console script ends with os._exit once its atexit handlers have run: the listing is one of them
 RUN_AND_LIST = (
-    "import sys\n"
+    "import atexit, gc, sys\n"
     "sys.argv = ['vibcalc', 'freq', {path!r}, '-q']\n"
     "from vibcalc.__main__ import main\n"
-    "try:\n    main()\nexcept SystemExit as done:\n    code = done.code\n"
-    "units = sys.modules.get('sympy.physics.units')\n"
-    "loaded = [m for m in ('scipy', 'rich', 'sympy.physics.vector', 'sympy.physics.mechanics') if m in sys.modules]\n"
-    "sys.stderr.write(repr((int(code), type(units).__name__, loaded)))\n"
+    "def listing():\n"
+    "    units = sys.modules.get('sympy.physics.units')\n"
+    "    loaded = [m for m in ('scipy', 'rich', 'sympy.physics.vector', 'sympy.physics.mechanics')\n"
+    "              if m in sys.modules]\n"
+    "    sys.stderr.write(repr((type(units).__name__, loaded, gc.isenabled())))\n"
+    "atexit.register(listing)\n"
+    "main()\n"
 )
 
 
@@ -25,7 +29,22 @@ def test_a_plain_run_loads_no_units_scipy_rich_or_vector_package():
     done = subprocess.run(
         [sys.executable, "-c", RUN_AND_LIST.format(path=PULLEY)], capture_output=True, text=True, timeout=300
     )
-    assert done.stderr.strip().endswith("(0, '_UnitsNotLoaded', [])"), done.stderr
+    assert done.returncode == 0
+    assert done.stderr.strip().endswith("('_UnitsNotLoaded', [], True)"), done.stderr  # collecting again
+
+
+def test_the_quick_exit_keeps_the_exit_code_and_every_output(tmp_path):
+    bad = tmp_path / "bad.txt"
+    bad.write_text("coordinates: x\nmass m at y\n", encoding="utf-8")
+    done = subprocess.run(
+        [sys.executable, "-m", "vibcalc", "freq", "-q", PULLEY, str(bad), PULLEY],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 1
+    assert done.stdout.split() == ["14.1421356237", "14.1421356237"]
+    assert "bad.txt:2:" in done.stderr
 
 
 def test_the_units_stand_in_answers_as_sympy_does():

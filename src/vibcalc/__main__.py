@@ -2,8 +2,15 @@
 
 Ctrl-C must end quietly with exit 130 at any moment, even while the first
 imports run, so the handler is installed here before anything else is imported.
+
+Two shortcuts of the process's own (bench/startup.py measures them; the README has the numbers):
+the cyclic garbage collector is off while the imports run and the import-time objects are then
+frozen out of it (:func:`_collect_from_now_on`), and the process ends with ``os._exit`` once the
+output is flushed and the ``atexit`` handlers have run (:func:`_end`), instead of tearing down
+the interpreter object by object. Both cost a 1-DOF run about a quarter of its CPU time.
 """
 
+import gc
 import os
 import signal
 import sys
@@ -81,14 +88,48 @@ class _UnitsFinder:
         pass
 
 
+def _collect_from_now_on() -> None:
+    """Called once the core is imported: freeze what the imports made, collect garbage again.
+
+    The imports make ~0.3 million objects that live as long as the process; collecting while they are
+    made, and walking them again in every later full collection, cost a 1-DOF run ~45 ms of CPU."""
+    gc.freeze()
+    gc.enable()
+
+
+def _end(code: int) -> None:
+    """End the process with ``code``: flush, run the ``atexit`` handlers, then ``os._exit``.
+
+    Tearing down an interpreter that holds sympy object by object takes ~90 ms of CPU and achieves
+    nothing for a process that ends. While a non-daemon thread runs, or when a stream cannot be
+    flushed, the usual ``sys.exit`` ends it (joining the thread, reporting the failure)."""
+    import threading
+
+    if any(t.is_alive() and not t.daemon for t in threading.enumerate() if t is not threading.main_thread()):
+        sys.exit(code)
+    try:
+        for stream in (sys.stdout, sys.stderr):
+            if stream is not None:
+                stream.flush()
+    except (OSError, ValueError):
+        sys.exit(code)
+    import atexit
+
+    atexit._run_exitfuncs()
+    os._exit(code)
+
+
 def main() -> None:
     signal.signal(signal.SIGINT, _interrupted)
+    gc.disable()  # until the core is imported (_collect_from_now_on)
     _one_blas_thread()
     if "sympy.physics.units" not in sys.modules:
         sys.meta_path.insert(0, _UnitsFinder())
     from vibcalc.cli import main as run
+    from vibcalc.cli import running
 
-    sys.exit(run())
+    running.ON_CORE_IMPORTED = _collect_from_now_on
+    _end(run())
 
 
 if __name__ == "__main__":

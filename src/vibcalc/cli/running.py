@@ -97,10 +97,23 @@ def _read(env: Environment, name: str) -> str:
         raise ParseError(exc.strerror or "cannot be read", source=where, code="E109") from None
 
 
+# Called once, when the core (sympy, the language, the report) has been imported: the console script
+# (vibcalc.__main__) sets it to freeze the import-time objects out of the garbage collector.
+ON_CORE_IMPORTED: Callable[[], None] | None = None
+
+
+def _core_imported() -> None:
+    global ON_CORE_IMPORTED
+    hook, ON_CORE_IMPORTED = ON_CORE_IMPORTED, None
+    if hook is not None:
+        hook()
+
+
 def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
     from vibcalc import report as core
     from vibcalc.lang.build import load
 
+    _core_imported()
     if job.command == "sweep":
         return _sweep(job, text, name, overrides, about)
     problem = load(text, name, overrides, about)
