@@ -88,3 +88,25 @@ def _numbers(data):
     if isinstance(data, list):
         return [_numbers(v) for v in data]
     return data
+
+
+def test_a_command_run_alone_answers_as_the_whole_command_line(runner):
+    """main() builds a command line with the one command it runs: its help and its errors are the same."""
+    from vibcalc import cli
+
+    assert set(cli._MODULE_OF) == {c.name for c in cli.app.registered_commands if c.name} | {
+        "check",
+        "derive",
+        "verify",
+        "response",
+        "sweep",
+        "simulate",
+        "examples",
+        "docs",
+    }
+    for name in cli._MODULE_OF:
+        for args in ([name, "--help"], [name, "--no-such-option"]):
+            alone = runner.invoke(cli._app_for(args), args)
+            whole = runner.invoke(cli.app, args)
+            assert (alone.exit_code, alone.stdout, alone.stderr) == (whole.exit_code, whole.stdout, whole.stderr)
+    assert cli._app_for(["--help"]) is cli.app and cli._app_for([]) is cli.app

@@ -48,19 +48,40 @@ from vibcalc.errors import ExitCode
 
 EXIT_CODES_HELP = "Exit codes: 0 success, 1 a problem in the input or the physics, 2 wrong usage."
 
-app = typer.Typer(
-    name="vibcalc",
-    help=(
-        "A calculator for mechanical vibrations: from a text description of a system "
-        "to Lagrange's equations, the equilibrium and the natural frequencies, with "
-        "the working shown.\n\n" + EXIT_CODES_HELP
-    ),
-    epilog="Start with: vibcalc examples pulley > my.txt; vibcalc freq my.txt",
-    no_args_is_help=True,
-    pretty_exceptions_enable=False,
-    rich_markup_mode=None,
-    context_settings={"help_option_names": ["-h", "--help"]},
-)
+
+def _app(modules) -> typer.Typer:
+    """The command line with the commands of ``modules``."""
+    built = typer.Typer(
+        name="vibcalc",
+        help=(
+            "A calculator for mechanical vibrations: from a text description of a system "
+            "to Lagrange's equations, the equilibrium and the natural frequencies, with "
+            "the working shown.\n\n" + EXIT_CODES_HELP
+        ),
+        epilog="Start with: vibcalc examples pulley > my.txt; vibcalc freq my.txt",
+        no_args_is_help=True,
+        pretty_exceptions_enable=False,
+        rich_markup_mode=None,
+        context_settings={"help_option_names": ["-h", "--help"]},
+    )
+    built.callback()(main_callback)
+    for module in modules:
+        module.register(built)
+    return built
+
+
+def _version(value: bool) -> None:
+    if value:
+        env = environment()
+        _writing(env, lambda: env.write(f"vibcalc {__version__}\n"))
+
+
+def main_callback(
+    version: Annotated[
+        bool, typer.Option("--version", "-V", callback=_version, is_eager=True, help="Show the version and exit.")
+    ] = False,
+) -> None:
+    pass
 
 
 # The commands, in the order --help lists them: each module's register(app) adds its commands.
@@ -75,24 +96,25 @@ COMMANDS = (
     _reference_commands,
 )
 
-
-def _version(value: bool) -> None:
-    if value:
-        env = environment()
-        _writing(env, lambda: env.write(f"vibcalc {__version__}\n"))
+app = _app(COMMANDS)
 
 
-@app.callback()
-def main_callback(
-    version: Annotated[
-        bool, typer.Option("--version", "-V", callback=_version, is_eager=True, help="Show the version and exit.")
-    ] = False,
-) -> None:
-    pass
+def _names(module) -> list[str]:
+    """The command names ``module`` registers."""
+    from typer.main import get_command_name
+
+    registered = _app([module]).registered_commands
+    return [info.name or get_command_name(info.callback.__name__) for info in registered if info.callback]
 
 
-for _module in COMMANDS:
-    _module.register(app)
+# Command name -> its module. Turning a Typer app into click commands costs ~1.5 ms a command, so a run of
+# one command builds a command line with that command alone (its --help and errors are the same).
+_MODULE_OF = {name: module for module in COMMANDS for name in _names(module)}
+
+
+def _app_for(args: list[str]) -> typer.Typer:
+    module = _MODULE_OF.get(args[0]) if args else None
+    return app if module is None else _app([module])
 
 
 def main(argv: list[str] | None = None, env: Environment | None = None) -> int:
@@ -102,9 +124,11 @@ def main(argv: list[str] | None = None, env: Environment | None = None) -> int:
     A closed pipe ends quietly with 0 and Ctrl-C with 130; the console script
     (``vibcalc.__main__``) installs the Ctrl-C handler before anything is imported.
     """
+    import sys
+
     previous = use_environment(env)
     try:
-        app(args=argv, prog_name="vibcalc", standalone_mode=True)
+        _app_for(sys.argv[1:] if argv is None else list(argv))(args=argv, prog_name="vibcalc", standalone_mode=True)
     except SystemExit as exc:
         code = exc.code
         return code if isinstance(code, int) else (0 if code is None else ExitCode.PROBLEM)

@@ -21,7 +21,7 @@ class RenderOptions:
 def render(report, fmt: str, options: RenderOptions) -> str:
     """The whole output of one report as a string (written only on success)."""
     if options.quiet:
-        from vibcalc.render.plain import render_quiet
+        from vibcalc.render.quiet import render_quiet
 
         return render_quiet(report, options)
     if fmt == "json":
