@@ -1,9 +1,14 @@
 """Start-up cost of vibcalc (whole process), with and without compiled bytecode.
 
-    uv run python bench/startup.py [--runs 5] [--skip-installs]
+    uv run python bench/startup.py [--runs 7] [--skip-installs]
+
+Every figure is CPU time (user + system of the process and its children, ``os.wait4``), not wall time:
+the machine is shared. Medians of N runs, and the smallest.
 
 1. In the project's environment: `vibcalc --help`, `--version` and
-   `freq problems/pulley.txt`, median of N runs (bytecode cache warm).
+   `freq -q problems/pulley.txt`, median of N runs (bytecode cache warm), beside the floor
+   (`python -c "import sympy"`) and the same run with `PYTHONDONTWRITEBYTECODE=1` and no cached
+   bytecode of vibcalc's own modules (an editable install: uv compiles only the dependencies).
 2. Two fresh project environments (UV_PROJECT_ENVIRONMENT in a temporary
    directory), synced with uv's compile-bytecode off (`--no-config`) and on
    (`[tool.uv] compile-bytecode = true` in pyproject.toml): the
@@ -25,7 +30,6 @@ import statistics
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -50,9 +54,12 @@ def _env(dont_write: bool, **extra: str) -> dict[str, str]:
 
 
 def _time(command: list[str], env: dict[str, str], cwd: Path | str = ROOT) -> float:
-    start = time.perf_counter()
-    subprocess.run(command, capture_output=True, env=env, cwd=cwd, check=True)
-    return time.perf_counter() - start
+    """CPU seconds (user + system) of the process and the children it waited for."""
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, cwd=cwd)
+    _, status, usage = os.wait4(process.pid, 0)
+    if os.waitstatus_to_exitcode(status) != 0:
+        raise subprocess.CalledProcessError(os.waitstatus_to_exitcode(status), command)
+    return usage.ru_utime + usage.ru_stime
 
 
 def _median(command: list[str], env: dict[str, str], runs: int, cwd: Path | str = ROOT) -> tuple[float, float]:
@@ -68,15 +75,24 @@ def _row(label: str, seconds: tuple[float, float] | float) -> None:
 
 
 def project_env(runs: int) -> None:
-    print("project environment (bytecode cache warm):")
-    for args in (["--help"], ["--version"], ["freq", PULLEY]):
+    print("project environment (bytecode cache warm), CPU seconds:")
+    for args in (["--help"], ["--version"], ["freq", "-q", PULLEY], ["freq", PULLEY]):
         command = [sys.executable, "-m", "vibcalc", *args]
         subprocess.run(command, capture_output=True, env=_env(False))  # warm the cache
         _row(
             "vibcalc " + " ".join(a if a != PULLEY else "problems/pulley.txt" for a in args),
             _median(command, _env(False), runs),
         )
+    _row("the floor: python -c 'import sympy'", _median([sys.executable, "-c", "import sympy"], _env(False), runs))
     _row("bare python -c pass (for scale)", _median([sys.executable, "-c", "pass"], _env(False), runs))
+    with tempfile.TemporaryDirectory(prefix="vibcalc-source-") as scratch:
+        # vibcalc's own modules with no bytecode (a copy of the sources), the dependencies' compiled as installed
+        shutil.copytree(ROOT / "src", Path(scratch) / "src", ignore=shutil.ignore_patterns("__pycache__"))
+        env = _env(True, PYTHONPATH=str(Path(scratch) / "src"))
+        _row(
+            "vibcalc freq -q pulley, PYTHONDONTWRITEBYTECODE=1",
+            _median([sys.executable, "-m", "vibcalc", "freq", "-q", PULLEY], env, runs),
+        )
 
 
 def project_envs(runs: int) -> None:
@@ -106,7 +122,7 @@ def project_envs(runs: int) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--runs", type=int, default=5)
+    parser.add_argument("--runs", type=int, default=7)
     parser.add_argument("--skip-installs", action="store_true", help="only the project environment")
     args = parser.parse_args()
     project_env(args.runs)
