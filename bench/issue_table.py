@@ -36,7 +36,7 @@ from freq_vs_peer import PEER  # noqa: E402
 from problems import chain, pendulum  # noqa: E402
 
 GROUPS = ("freq", "equilibrium", "derive", "verify", "batch")
-TIMED_OUT = "symbolic solve times out"  # the 2-DOF problems whose symbolic equilibrium solve ran out of time
+TIMED_OUT = "solve timed out"  # the 2-DOF problems whose symbolic equilibrium solve ran out of time
 SLOW_SOLVES = ("coupled-pendulums.txt", "planar-two-springs.txt")
 
 
@@ -89,6 +89,7 @@ class Row:
     peer_cpu_s: float | None = None
     peer_run: bool = False
     ratio: float | None = None
+    note: str = ""
 
 
 def measure(args: list[str], timeout: float) -> tuple[float | None, float]:
@@ -210,6 +211,8 @@ def run_rows(options: argparse.Namespace, on_row) -> list[Row]:
         ours, mb = median_cpu(ours_args, options.repeat, options.timeout)
         peer_run = bool(peer_args) and not options.no_peer
         theirs = median_cpu(peer_args, 1, options.timeout)[0] if peer_args and peer_run else None
+        # "with every equilibrium listed": how many are, and whether the symbolic solve still times out
+        note = _equilibria(ours_args, options.timeout) if group == "equilibrium" else ""
         row = Row(
             group,
             case,
@@ -221,10 +224,23 @@ def run_rows(options: argparse.Namespace, on_row) -> list[Row]:
             theirs,
             peer_run,
             theirs / ours if ours and theirs else None,
+            note,
         )
         rows.append(row)
         on_row(row)
     return rows
+
+
+def _equilibria(args: list[str], timeout: float) -> str:
+    """How many equilibria ``freq --json`` lists, and whether the symbolic solve still ran out of time."""
+    command = [a for a in args if a != "-q"] + ["--json"]
+    try:
+        done = subprocess.run(command, capture_output=True, text=True, cwd=ROOT, timeout=timeout)
+        report = json.loads(done.stdout)
+    except (subprocess.TimeoutExpired, ValueError):
+        return "no answer"
+    late = any("ran out of time" in note for note in report.get("notes", []))
+    return f"{len(report.get('equilibria', []))} equilibria" + (", closed forms timed out" if late else "")
 
 
 def _seconds(value: float | None, timed_out: str = "timeout") -> str:
@@ -247,15 +263,15 @@ def _ratio(row: Row) -> str:
 
 def text_line(row: Row) -> str:
     return (
-        f"  {row.case:<52} {row.issue:>18} {_seconds(row.vibcalc_cpu_s):>8} {row.peak_mb:>6.0f}"
-        f" {_peer(row):>8} {_ratio(row):>9}  {row.target:<22} {row.met}"
+        f"  {row.case:<44} {row.issue:>18} {_seconds(row.vibcalc_cpu_s):>8} {row.peak_mb:>6.0f}"
+        f" {_peer(row):>8} {_ratio(row):>9}  {row.target:<22} {row.met}" + (f"  ({row.note})" if row.note else "")
     )
 
 
 def text_header(options: argparse.Namespace, load: float) -> str:
     return (
         f"# CPU time [s] of whole processes, median of {options.repeat}; load {load:.1f} on {os.cpu_count()} cores\n"
-        f"# {'case':<52} {'issue':>18} {'vibcalc':>8} {'MB':>6} {'peer':>8} {'ratio':>9}  {'target':<22} met"
+        f"# {'case':<44} {'issue':>18} {'vibcalc':>8} {'MB':>6} {'peer':>8} {'ratio':>9}  {'target':<22} met"
     )
 
 
@@ -269,8 +285,8 @@ def markdown(rows: list[Row], options: argparse.Namespace, load: float) -> str:
     ]
     for row in rows:
         lines.append(
-            f"| {row.case} | {row.issue} | {_seconds(row.vibcalc_cpu_s)} | {row.peak_mb:.0f} | {_peer(row)} "
-            f"| {_ratio(row)} | {row.target} | {row.met} |"
+            f"| {row.case}{f' ({row.note})' if row.note else ''} | {row.issue} | {_seconds(row.vibcalc_cpu_s)} "
+            f"| {row.peak_mb:.0f} | {_peer(row)} | {_ratio(row)} | {row.target} | {row.met} |"
         )
     return "\n".join(lines) + "\n"
 
