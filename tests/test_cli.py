@@ -223,7 +223,8 @@ def test_help_and_version_import_no_heavy_module(flag):
         f"sys.argv = ['vibcalc', '{flag}']\n"
         "from vibcalc.cli import main\n"
         "try:\n    main()\nexcept SystemExit:\n    pass\n"
-        "heavy = [m for m in ('sympy', 'numpy', 'scipy', 'lark', 'matplotlib', 'uniplot', 'pint')\n"
+        "heavy = [m for m in ('sympy', 'mpmath', 'numpy', 'scipy', 'lark', 'matplotlib', 'uniplot', 'pint',\n"
+        "                     'pydantic')\n"
         "         if m in sys.modules]\n"
         "sys.stderr.write(repr(heavy))\n"
     )

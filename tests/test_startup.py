@@ -17,7 +17,7 @@ RUN_AND_LIST = (
     "from vibcalc.__main__ import main\n"
     "def listing():\n"
     "    units = sys.modules.get('sympy.physics.units')\n"
-    "    loaded = [m for m in ('scipy', 'rich', 'sympy.physics.vector', 'sympy.physics.mechanics')\n"
+    "    loaded = [m for m in ('scipy', 'rich', 'pydantic', 'sympy.physics.vector', 'sympy.physics.mechanics')\n"
     "              if m in sys.modules]\n"
     "    sys.stderr.write(repr((type(units).__name__, loaded, gc.isenabled())))\n"
     "atexit.register(listing)\n"
