@@ -52,12 +52,16 @@ def _numbers(matrix: sp.Matrix, values: dict, source: Source | None = None):
 
     if matrix.shape[0] == 0:
         return np.zeros((0, 0))
-    point = su.test_values(sp.Tuple(*matrix), values)
-    evaluated = matrix.xreplace(point).evalf()
+    entries = matrix.todok()  # the nonzero entries only: a big system's matrices are mostly zeros
+    point = su.test_values(sp.Tuple(*entries.values()), values)
+    out = np.zeros(matrix.shape)
     try:
-        return np.array(evaluated, dtype=complex).real
+        for (i, j), e in entries.items():
+            value = e.xreplace(point)  # a symbol alone becomes the test point's float
+            out[i, j] = complex(value.evalf() if isinstance(value, sp.Basic) else value).real
+        return out
     except TypeError:  # not a number: DiracDelta(0), the stiffness of a kink at the point itself
-        kink = evaluated.has(sp.DiracDelta)
+        kink = matrix.xreplace(point).has(sp.DiracDelta)
         raise PhysicsError(
             "the stiffness is not defined at the equilibrium: "
             + ("a kink (|x|, a cable through its end point) sits there" if kink else "it is not a number there"),

@@ -126,10 +126,18 @@ def potential_stiffness_at(forms: StaticForms, point: dict) -> sp.Matrix:
     n = len(forms.q)
     loads = sp.zeros(n, n)
     for i, Q0 in enumerate(forms.static_loads):
-        for j, qj in enumerate(forms.q):
-            if Q0.has(qj):
-                loads[i, j] = Q0.diff(qj)
-    return (H + loads).applyfunc(sp.expand).xreplace(point) if loads.free_symbols or any(loads) else H.xreplace(point)
+        for j, qj in _held(Q0, forms.q):
+            loads[i, j] = Q0.diff(qj)
+    return (H + loads).applyfunc(sp.expand).xreplace(point) if loads.todok() else H.xreplace(point)
+
+
+def _held(expr: Any, symbols: Any) -> list[tuple[int, Any]]:
+    """(j, s) for the ``symbols`` that ``expr`` holds, in their order: a big system's entry holds one or two,
+    and asking each entry about every symbol (n² questions) is what made large chains slow."""
+    free = getattr(expr, "free_symbols", None)
+    if not free:
+        return []
+    return [(j, s) for j, s in enumerate(symbols) if s in free and expr.has(s)]
 
 
 def circulatory_at(forms: StaticForms, point: dict) -> sp.Matrix:
@@ -151,9 +159,8 @@ def _jacobian_at_rest(forms: StaticForms, rows: Any, wrt: Any, point: dict) -> s
     J = sp.zeros(len(forms.q), len(wrt))
     zero_v = {v: sp.Integer(0) for v in forms.v}
     for i, row in enumerate(rows):
-        for j, w in enumerate(wrt):
-            if row.has(w):
-                J[i, j] = row.diff(w).xreplace(zero_v).xreplace(point)
+        for j, w in _held(row, wrt):
+            J[i, j] = row.diff(w).xreplace(zero_v).xreplace(point)
     return J
 
 
@@ -212,9 +219,8 @@ def gyroscopic_matrix_at(forms: StaticForms, point: dict, deadline: Deadline) ->
     n = len(forms.q)
     B = sp.zeros(n, n)
     for i, bi in enumerate(forms.linear_b):
-        for j, qj in enumerate(forms.q):
-            if bi.has(qj):
-                B[i, j] = bi.diff(qj).xreplace(point)
+        for j, qj in _held(bi, forms.q):
+            B[i, j] = bi.diff(qj).xreplace(point)
     return (B - B.T).applyfunc(lambda e: trig_time(sp.expand(e), forms.t, deadline))
 
 

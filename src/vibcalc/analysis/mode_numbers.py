@@ -61,7 +61,12 @@ def _w2_scale(M, K) -> float:
     """The size of M⁻¹K, against which an ω² is zero."""
     import numpy as np
 
-    return float(np.max(np.abs(np.linalg.solve(M, K)))) if K.size else 0.0
+    if not K.size:
+        return 0.0
+    diagonal = np.diag(M)
+    if not np.count_nonzero(M - np.diag(diagonal)):  # a chain's M: no n³ solve for what a division gives
+        return float(np.max(np.abs(K / diagonal[:, None])))
+    return float(np.max(np.abs(np.linalg.solve(M, K))))
 
 
 def _order(md: ModeNumbers) -> tuple:
