@@ -124,6 +124,7 @@ class Result:
     notes: tuple[str, ...] = ()
     warnings: tuple[VibcalcError, ...] = ()
     report: Any = field(default=None, repr=False, compare=False)
+    mode_selection: tuple[int, int] | None = None  # modes=N: (N, how many modes there are in all)
 
     @property
     def frequencies(self) -> tuple[float | None, ...]:
@@ -290,6 +291,7 @@ def _result(report) -> Result:
         notes=tuple(report.notes),
         warnings=tuple(report.warnings),
         report=report,
+        mode_selection=getattr(report, "mode_selection", None),
     )
 
 
@@ -346,17 +348,32 @@ class Problem:
 
         return self._report("check", set, None, lambda p: core.check(p, timeout=_seconds(timeout)))
 
-    def freq(self, set: Values | None = None, about: Values | None = None, timeout: float = DEFAULT_SECONDS) -> Result:
-        """The equilibrium, M/C/G/K there and the natural frequencies (``vibcalc freq``)."""
+    def freq(
+        self,
+        set: Values | None = None,
+        about: Values | None = None,
+        timeout: float = DEFAULT_SECONDS,
+        modes: int | None = None,
+    ) -> Result:
+        """The equilibrium, M/C/G/K there and the natural frequencies (``vibcalc freq``); ``modes=N``:
+        only the N lowest modes (``--modes N``: growing ones first, then by frequency)."""
         from vibcalc import report as core
 
-        return self._report("freq", set, about, lambda p: core.frequencies(p, timeout=_seconds(timeout)))
+        count = core.check_mode_count(modes)
+        return self._report("freq", set, about, lambda p: core.frequencies(p, timeout=_seconds(timeout), modes=count))
 
-    def modes(self, set: Values | None = None, about: Values | None = None, timeout: float = DEFAULT_SECONDS) -> Result:
+    def modes(
+        self,
+        set: Values | None = None,
+        about: Values | None = None,
+        timeout: float = DEFAULT_SECONDS,
+        modes: int | None = None,
+    ) -> Result:
         """Like :meth:`freq`, for the mode shapes (``vibcalc modes``)."""
         from vibcalc import report as core
 
-        return self._report("modes", set, about, lambda p: core.mode_shapes(p, timeout=_seconds(timeout)))
+        count = core.check_mode_count(modes)
+        return self._report("modes", set, about, lambda p: core.mode_shapes(p, timeout=_seconds(timeout), modes=count))
 
     def derive(
         self,

@@ -364,6 +364,18 @@ def _check_blocks(report) -> list:
     return blocks
 
 
+def _selection_notes(report) -> list[Note]:
+    """--modes N: which modes the table holds (growing modes first, then the lowest frequencies)."""
+    selection = getattr(report, "mode_selection", None)
+    if selection is None:
+        return []
+    requested, total = selection
+    if requested >= total:
+        return [Note(f"all {_plural(total, 'mode')} (--modes {requested} asks for at least as many as there are)")]
+    which = "the lowest" if requested == 1 else f"the {requested} lowest"
+    return [Note(f"{which} of {total} modes (--modes {requested}): growing modes first, then by frequency")]
+
+
 def _mode_notes(report) -> list[Note]:
     return [Note(f"mode {md.index} is {MODE_WORDS[md.kind]}") for md in report.modes if md.kind in MODE_WORDS]
 
@@ -673,6 +685,7 @@ def document(report, unit: str = "rad/s") -> Document:
         add(_check_blocks(report))
     elif command in ("freq", "modes", "verify"):
         add([modes_table(report, unit)])
+        add(_selection_notes(report))
         if not report.modes and getattr(report, "characteristic", None) is not None:
             add(_characteristic_blocks(report))
         add(_mode_notes(report))

@@ -87,6 +87,7 @@ class Report:
     time_response: Any = None  # time_response.TimeResponse: simulate's table of q(t)
     expectation: Any = None  # expect.Expectation: the student's answers (--expect) checked
     characteristic: Any = None  # det(K − ω²M) = 0, factored, when its roots have no closed form (no modes)
+    mode_selection: tuple[int, int] | None = None  # --modes N: (N, how many modes there are in all)
 
     @property
     def equilibrium(self):
@@ -164,11 +165,32 @@ def _fill_coordinates(report: Report, reduction: Reduction) -> None:
     report.implicit = len(reduction.implicit)
 
 
-def _analysis(problem: m.Problem, about: dict | None, deadline: Deadline) -> Analysis:
+def _analysis(problem: m.Problem, about: dict | None, deadline: Deadline, modes: int | None = None) -> Analysis:
     from vibcalc.analysis import Analysis
     from vibcalc.mechanics import Mechanics
 
-    return Analysis(Mechanics(problem, deadline), about)
+    analysis = Analysis(Mechanics(problem, deadline), about)
+    analysis.mode_count = check_mode_count(modes)
+    return analysis
+
+
+def check_mode_count(modes: Any) -> int | None:
+    """``--modes N``: N, a whole number ≥ 1 (None: every mode).
+
+    >>> check_mode_count(3)
+    3
+    """
+    if modes is None:
+        return None
+    if isinstance(modes, bool) or not isinstance(modes, int) or modes < 1:
+        from vibcalc.errors import UsageError
+
+        raise UsageError(
+            f"--modes takes a whole number of modes, 1 or more (got {modes!r})",
+            hint="--modes 5 lists the 5 lowest modes",
+            code="E403",
+        )
+    return modes
 
 
 def _fill_analysis(report: Report, analysis: Analysis) -> None:
@@ -195,6 +217,8 @@ def _fill_analysis(report: Report, analysis: Analysis) -> None:
     report.steady = analysis.steady
     if not report.modes and analysis.has("closed_forms"):
         report.characteristic = analysis.closed_forms.characteristic
+    if analysis.mode_count is not None and report.modes:
+        report.mode_selection = (analysis.mode_count, analysis.mode_total)
     report.notes.extend(notes(analysis))
 
 
@@ -208,17 +232,19 @@ def frequencies(
     show_steps: bool = False,
     timeout: float = DEFAULT_SECONDS,
     deadline: Deadline | None = None,
+    modes: int | None = None,
 ) -> Report:
     """Equilibrium, M/C/K there and the natural frequencies — no equations of motion.
 
     The working is built only with ``show_steps``. ``timeout`` is the run's
-    time budget in seconds (or pass a ``deadline``).
+    time budget in seconds (or pass a ``deadline``). ``modes``: only the N lowest
+    modes (:func:`vibcalc.analysis.modal.lowest` says which; ``vibcalc freq --modes N``).
 
     >>> from vibcalc.lang.build import load
     >>> frequencies(load("coordinates: x\\nparameters: m = 1, k = 4\\nmass m at x\\nspring k stretch x")).modes[0].omega
     2.0
     """
-    return analysed(problem, about, command, show_steps, timeout, deadline)[0]
+    return analysed(problem, about, command, show_steps, timeout, deadline, modes)[0]
 
 
 @_one_run
@@ -229,6 +255,7 @@ def analysed(
     show_steps: bool = False,
     timeout: float = DEFAULT_SECONDS,
     deadline: Deadline | None = None,
+    modes: int | None = None,
 ) -> tuple[Report, Analysis]:
     """:func:`frequencies`' report together with the analysis behind it, for
     callers (verify) that go on to use the same mechanics."""
@@ -236,7 +263,7 @@ def analysed(
 
     report = _base(problem, command)
     report.show_steps = show_steps
-    analysis = _analysis(problem, about, _deadline(timeout, deadline))
+    analysis = _analysis(problem, about, _deadline(timeout, deadline), modes)
     _fill_analysis(report, analysis)
     if show_steps:
         report.steps = working(analysis.mech, analysis, ANALYSIS_STAGES)
@@ -244,10 +271,14 @@ def analysed(
 
 
 def mode_shapes(
-    problem: m.Problem, about: dict | None = None, timeout: float = DEFAULT_SECONDS, deadline: Deadline | None = None
+    problem: m.Problem,
+    about: dict | None = None,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+    modes: int | None = None,
 ) -> Report:
     """Like :func:`frequencies`; the renderers add the mode shapes."""
-    return frequencies(problem, about, command="modes", timeout=timeout, deadline=deadline)
+    return frequencies(problem, about, command="modes", timeout=timeout, deadline=deadline, modes=modes)
 
 
 @_one_run

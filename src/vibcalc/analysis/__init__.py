@@ -39,7 +39,15 @@ from vibcalc.analysis.floquet import (
 )
 from vibcalc.analysis.forms import StaticForms, static_forms
 from vibcalc.analysis.linearize import Linearization, linearize
-from vibcalc.analysis.modal import SYMBOLIC_DOF_LIMIT, ClosedForms, Mode, closed_forms, modes, stability
+from vibcalc.analysis.modal import (
+    SYMBOLIC_DOF_LIMIT,
+    ClosedForms,
+    Mode,
+    closed_forms,
+    lowest,
+    modes,
+    stability,
+)
 from vibcalc.analysis.routh import SteadyMotion, cyclic_mode_shape, steady_motion
 from vibcalc.analysis.support import symbolic_power_of_coordinate, to_numpy
 from vibcalc.deadline import Deadline, DeadlineExpired
@@ -114,6 +122,7 @@ class Analysis:
                 symbolic = False
         self.symbolic = symbolic
         self.values = self.problem.values
+        self.mode_count: int | None = None  # --modes N: only the N lowest modes
         self._results: dict[str, Any] = {}
         self._last_stage: str | None = None
 
@@ -276,6 +285,7 @@ class Analysis:
                 self.problem.fully_numeric,
                 self.problem.source,
                 self.deadline,
+                self.mode_count,
             )
         except VibcalcError as exc:
             if exc.message.startswith("the mass matrix is singular") and self._inertia_elsewhere():
@@ -312,7 +322,15 @@ class Analysis:
                 len(found) + 1, "rigid-body", 0.0, zero, zero, shape=shape, initial_state=shape + [0.0] * len(shape)
             )
             found = (*found, cyclic)
-        return found
+        return lowest(found, self.mode_count)
+
+    @property
+    def mode_total(self) -> int:
+        """How many modes the whole list has (with --modes, more than are computed)."""
+        reduced = self.reduced
+        condensation = self.condensation
+        massless = len(condensation.massless_directions) if condensation is not None else 0
+        return reduced.mass_matrix.shape[0] + massless + (1 if self.steady is not None else 0)
 
     # ---- what the report reads -----------------------------------------------------------------
     @property

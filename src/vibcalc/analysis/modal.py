@@ -48,7 +48,7 @@ from vibcalc.analysis.mode_numbers import (
 )
 from vibcalc.analysis.state_space import _circulatory, _state_space
 from vibcalc.deadline import Deadline
-from vibcalc.errors import Source, VibcalcError
+from vibcalc.errors import Source, UsageError, VibcalcError
 
 if TYPE_CHECKING:
     import numpy as np
@@ -94,8 +94,12 @@ def modes(
     fully_numeric: bool,
     source: Source | None,
     deadline: Deadline,
+    count: int | None = None,
 ) -> tuple[Mode, ...]:
-    """The modes: numbers whenever the parameters have values, closed forms attached where found."""
+    """The modes: numbers whenever the parameters have values, closed forms attached where found.
+
+    ``count``: only the ``count`` lowest (:func:`lowest`); a big undamped system then solves for
+    those alone."""
     M, K = lin.mass_matrix, lin.stiffness_matrix
     n = M.shape[0]
     roots = list(closed.roots) if closed.roots is not None else None
@@ -105,12 +109,19 @@ def modes(
     if not numeric:
         _check_symbolic_mass(lin, roots, source)
     if numeric:
-        found = numeric_modes(lin, values, source)
+        found = numeric_modes(lin, values, source, count)
         if any(md.kind == "flutter" for md in found):
             roots = None  # det(K − ω²M) has complex roots: no real ω² to attach
         if roots is not None:
             found = _attach_closed_forms(found, roots, values)
     elif roots is not None:
+        if count is not None and count < len(roots) and not closed.ordered:
+            raise UsageError(
+                f"--modes {count}: which modes are the lowest depends on the parameters' values "
+                "(the order of the closed-form frequencies cannot be proved)",
+                hint="give the parameters values (in the file or with --set), or list every mode",
+                source=source,
+            )
         found = [_symbolic_mode(i, w2) for i, w2 in enumerate(roots)]
     elif closed.characteristic is not None:  # what is known is M, K and det(K − ω²M) = 0: no modes to list
         return ()
@@ -120,6 +131,7 @@ def modes(
             hint="give the parameters values (in the file or with --set) to get numbers",
             source=source,
         )
+    found = list(lowest(found, count))
     if roots is not None:
         found = _attach_symbolic_shapes(found, lin, deadline)
     if n == 1 and lin.damped and roots is not None and lin.gyroscopic_matrix[0, 0] == 0:
@@ -127,6 +139,32 @@ def modes(
         zeta = su.simplified(C / (2 * sp.sqrt(K[0, 0] * M[0, 0])), deadline)
         found[0] = replace(found[0], zeta_closed_form=zeta)
     return tuple(found)
+
+
+def _rank(mode: Mode) -> tuple:
+    """Where a mode stands in the order of the list: growing modes first (the fastest first), then by
+    frequency (ω undamped; |s|, the state-space eigenvalue's modulus, damped or gyroscopic); a massless
+    direction (no vibration, an infinite frequency) last."""
+    if mode.kind in ("unstable", "flutter"):
+        return (0, -(mode.growth_rate or 0.0))
+    if mode.kind == "massless":
+        return (2, 0.0)
+    frequency = mode.modulus if mode.modulus is not None else mode.omega
+    return (1, frequency if frequency is not None else 0.0)
+
+
+def lowest(found: tuple[Mode, ...] | list[Mode], count: int | None) -> tuple[Mode, ...]:
+    """The ``count`` lowest modes (all of them for None or a count above their number), in their order.
+
+    The modes come in the order :func:`_rank` gives (a steady motion's cyclic mode, ω = 0, is added
+    at the end), so this is the first ``count`` of them but for that one. Since growing modes come
+    first and rigid-body ones (ω = 0) before any oscillation, the stability read from the lowest modes is
+    that of all of them.
+    """
+    if count is None or count >= len(found):
+        return tuple(found)
+    keep = sorted(range(len(found)), key=lambda i: (_rank(found[i]), i))[:count]
+    return tuple(found[i] for i in sorted(keep))
 
 
 def _check_symbolic_mass(lin: Linearization, roots: list | None, source: Source | None) -> None:
@@ -219,8 +257,9 @@ def _attach_closed_forms(found: list[Mode], roots: list, values: dict) -> list[M
     return out
 
 
-def numeric_modes(lin: Linearization, values: dict, source: Source | None) -> list[Mode]:
-    """The modes in numbers (shapes mapped back to the coordinates through the tangent basis)."""
+def numeric_modes(lin: Linearization, values: dict, source: Source | None, count: int | None = None) -> list[Mode]:
+    """The modes in numbers (shapes mapped back to the coordinates through the tangent basis);
+    with ``count``, the lowest ``count`` of them at least (exactly those for a big undamped system)."""
     import numpy as np
 
     M = su.to_numpy(lin.mass_matrix, values)
@@ -228,7 +267,7 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None) -> li
     C = su.to_numpy(lin.damping_matrix, values)
     G = su.to_numpy(lin.gyroscopic_matrix, values)
     try:
-        results = modal_analysis(M, K, C + G if lin.damped else None)
+        results: list = modal_analysis(M, K, C + G if lin.damped else None, count=count)
     except ValueError as exc:
         negative = "negative" in str(exc)
         raise VibcalcError(
@@ -239,17 +278,20 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None) -> li
             source=source,
         ) from None
     N = lin.tangent_basis
+    Nn = su.to_numpy(N, values) if N is not None else None
     out = []
-    for i, r in enumerate(results):
+    for i in range(len(results)):
+        r = results[i]
+        results[i] = None  # each mode's arrays go once it is a Mode
         shape = r.shape
         state = r.initial_state
-        if N is not None and shape is not None and state is not None:
-            Nn = su.to_numpy(N, values)
+        if Nn is not None and shape is not None and state is not None:
             shape = Nn @ np.asarray(shape)
             scale = shape[np.argmax(np.abs(shape))]
             shape = shape / scale
             half = len(state) // 2
             state = np.concatenate([Nn @ state[:half], Nn @ state[half:]]) / scale
+        shape_list = None if shape is None else _floats(shape)
         out.append(
             Mode(
                 i + 1,
@@ -258,11 +300,11 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None) -> li
                 zeta=r.zeta,
                 omega_d=r.omega_d,
                 growth_rate=r.growth_rate,
-                shape=None if shape is None else [float(x) for x in shape],
+                shape=shape_list,
                 shape_mass_normalised=None
                 if r.shape_mass_normalised is None or N is not None
-                else [float(x) for x in r.shape_mass_normalised],
-                initial_state=None if state is None else [float(x) for x in state],
+                else _floats(r.shape_mass_normalised),
+                initial_state=None if state is None else _state_floats(state, shape, shape_list),
                 omega_n=r.omega_n,
                 modulus=r.modulus,
             )
@@ -270,7 +312,39 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None) -> li
     return out
 
 
+def _floats(vector) -> list:
+    """Python floats (``tolist`` gives the same numbers as ``float(x)`` each, at a fraction of the cost)."""
+    import numpy as np
+
+    return np.asarray(vector, dtype=float).tolist()
+
+
+def _state_floats(state, shape, shape_list: list | None) -> list:
+    """The initial state (q, q') as floats; a start at rest on the shape, (φ, 0), shares the shape's
+    float objects (a 1000-mass chain's 1000 states would otherwise hold two million floats more)."""
+    import numpy as np
+
+    state = np.asarray(state, dtype=float)
+    n = len(state) // 2
+    rest = state[n:]
+    at_rest = not np.any(rest) and not np.any(np.signbit(rest))  # +0.0 only: the same floats as tolist's
+    if shape_list is not None and at_rest and state[:n].tobytes() == np.asarray(shape, dtype=float).tobytes():
+        return shape_list + [0.0] * n
+    return state.tolist()
+
+
 # ---- numbers: numpy, the undamped path ----------------------------------------------------------
+
+
+def _mass_eigenvalues(M: np.ndarray) -> np.ndarray:
+    """The eigenvalues of the symmetric part of M, ascending; a diagonal M's are its diagonal (the
+    same numbers LAPACK returns, without an n³ solve for a long chain)."""
+    import numpy as np
+
+    diagonal = np.diag(M)
+    if not np.count_nonzero(M - np.diag(diagonal)):
+        return np.sort(diagonal)
+    return np.linalg.eigvalsh((M + M.T) / 2)
 
 
 def _check_mass(M: np.ndarray) -> None:
@@ -278,7 +352,7 @@ def _check_mass(M: np.ndarray) -> None:
 
     if M.size == 0:
         return
-    eig = np.linalg.eigvalsh((M + M.T) / 2)
+    eig = _mass_eigenvalues(M)
     top = float(np.max(np.abs(eig)))
     if top > 0 and np.min(eig) < -1e-12 * top:
         raise ValueError("the kinetic energy is negative for some motion: the mass matrix is not positive definite")
@@ -293,12 +367,16 @@ def _symmetric(K) -> bool:
     return bool(np.all(np.abs(K - K.T) <= 1e-12 * top))
 
 
-def modal_analysis(M, K, C=None) -> list[ModeNumbers]:
+def modal_analysis(M, K, C=None, count: int | None = None) -> list[ModeNumbers]:
     """Modes of M q̈ + C q̇ + K q = 0 sorted by natural frequency (unstable ones first, by growth).
 
     ``C`` holds damping and gyroscopic terms; ``K`` may be non-symmetric
     (circulatory forces). A complex eigenvalue pair with a positive real part is
     ``flutter``, a positive real eigenvalue ``unstable`` (divergence).
+
+    ``count``: the first ``count`` modes of that order only. A symmetric undamped system of
+    :data:`BANDED_FROM` coordinates or more solves for those alone (the lowest ω², which is the same
+    order); every other system is solved whole and cut.
 
     >>> [round(md.omega, 6) for md in modal_analysis([[1.0]], [[4.0]])]
     [2.0]
@@ -312,15 +390,16 @@ def modal_analysis(M, K, C=None) -> list[ModeNumbers]:
         return []
     _check_mass(M)
     # scale to M of unit size: the answers do not change, the tolerances become relative
-    mass_scale = float(np.max(np.abs(np.linalg.eigvalsh((M + M.T) / 2))))
+    mass_scale = float(np.max(np.abs(_mass_eigenvalues(M))))
     M, K = M / mass_scale, K / mass_scale
     Cn = None if C is None else np.atleast_2d(np.asarray(C, dtype=float)) / mass_scale
     if Cn is None or not np.any(Cn):
-        out = _undamped(M, K) if _symmetric(K) else _circulatory(M, K)
+        out = _undamped(M, K, count) if _symmetric(K) else _circulatory(M, K)
     else:
         out = _state_space(M, K, Cn)
         if _symmetric(K) and not np.any(Cn - Cn.T):  # no gyroscopic coupling: ω_n from det(K − ω²M)
             _attach_undamped(out, _undamped(M, K))
+    out = out[:count] if count is not None else out
     for md in out:
         if md.shape_mass_normalised is not None:
             md.shape_mass_normalised = md.shape_mass_normalised / np.sqrt(mass_scale)
@@ -342,25 +421,47 @@ def _attach_undamped(damped: list[ModeNumbers], undamped: list[ModeNumbers]) -> 
             damped[i].omega_n = damped[i].omega = u.omega
 
 
-def symmetric_generalized_eigh(K, M):
-    """Eigenvalues (ascending) and M-orthonormal eigenvectors of K φ = λ M φ."""
+def symmetric_generalized_eigh(K, M, count: int | None = None):
+    """Eigenvalues (ascending) and M-orthonormal eigenvectors of K φ = λ M φ (the ``count`` lowest only:
+    scipy's ``eigh`` with ``subset_by_index`` on the same reduced matrix)."""
     import numpy as np
 
     L = np.linalg.cholesky((M + M.T) / 2)
     Linv = np.linalg.inv(L)
     A = Linv @ ((K + K.T) / 2) @ Linv.T
-    w2, psi = np.linalg.eigh((A + A.T) / 2)
+    if count is None:
+        w2, psi = np.linalg.eigh((A + A.T) / 2)
+    else:
+        from scipy.linalg import eigh
+
+        w2, psi = eigh((A + A.T) / 2, subset_by_index=[0, count - 1])
     return w2, Linv.T @ psi
+
+
+def _largest_eigenvalue(K, M) -> float:
+    """The largest λ of K φ = λ M φ alone (what a cut solve leaves out of the zero tolerance's scale)."""
+    banded = _banded_eigh(K, M, top=True)
+    if banded is not None:
+        return float(banded[0][-1])
+    import numpy as np
+    from scipy.linalg import eigh
+
+    L = np.linalg.cholesky((M + M.T) / 2)
+    Linv = np.linalg.inv(L)
+    A = Linv @ ((K + K.T) / 2) @ Linv.T
+    n = A.shape[0]
+    return float(eigh((A + A.T) / 2, eigvals_only=True, subset_by_index=[n - 1, n - 1])[-1])
 
 
 BANDED_FROM = 64  # below this many coordinates the dense solver is as quick and needs no scipy
 
 
-def _banded_eigh(K, M):
+def _banded_eigh(K, M, count: int | None = None, top: bool = False):
     """K φ = λ M φ for a diagonal M and a banded K (a chain), with LAPACK's banded solver; None otherwise.
 
     D^(-1/2) K D^(-1/2) keeps K's band; the eigenvectors come back M-orthonormal like
-    :func:`symmetric_generalized_eigh`'s. A tridiagonal K goes to ``eigh_tridiagonal``.
+    :func:`symmetric_generalized_eigh`'s. A tridiagonal K goes to ``eigh_tridiagonal``. ``count``: the
+    ``count`` lowest only (``select='i'``); ``top``: the largest eigenvalue alone, no vectors.
     """
     import numpy as np
 
@@ -371,38 +472,56 @@ def _banded_eigh(K, M):
     band = int(np.max(np.abs(rows - cols))) if len(rows) else 0
     if band > n // 8:
         return None
-    from scipy.linalg import eig_banded, eigh_tridiagonal
+    from scipy.linalg import eig_banded, eigh_tridiagonal, eigvalsh_tridiagonal
 
     scale = 1.0 / np.sqrt(np.diag(M))
     A = (K + K.T) / 2 * scale[:, None] * scale[None, :]
+    select = {} if count is None else {"select": "i", "select_range": (0, count - 1)}
+    if top:
+        select = {"select": "i", "select_range": (n - 1, n - 1)}
     if band <= 1:
-        w2, psi = eigh_tridiagonal(np.diag(A).copy(), np.diag(A, -1).copy())
+        diagonal, off = np.diag(A).copy(), np.diag(A, -1).copy()
+        if top:
+            return eigvalsh_tridiagonal(diagonal, off, **select), None
+        w2, psi = eigh_tridiagonal(diagonal, off, **select)
     else:
         lower = np.zeros((band + 1, n))
         for d in range(band + 1):
             lower[d, : n - d] = np.diag(A, -d)
-        w2, psi = eig_banded(lower, lower=True)
+        if top:
+            return eig_banded(lower, lower=True, eigvals_only=True, **select), None
+        w2, psi = eig_banded(lower, lower=True, **select)
     return w2, scale[:, None] * psi
 
 
-def _undamped(M, K) -> list[ModeNumbers]:
+def _undamped(M, K, count: int | None = None) -> list[ModeNumbers]:
     import numpy as np
 
+    n = M.shape[0]
     symmetric = np.allclose(K, K.T, rtol=1e-10, atol=1e-12 * max(1.0, np.max(np.abs(K))))
-    banded = _banded_eigh(K, M) if symmetric else None
+    # a cut solve pays only from BANDED_FROM coordinates on: below, the whole one (numpy, no scipy) is cut
+    cut = count if count is not None and count < n and n >= BANDED_FROM and symmetric else None
+    banded = _banded_eigh(K, M, cut) if symmetric else None
     if banded is not None:
         w2, vectors = banded
     elif symmetric:
-        w2, vectors = symmetric_generalized_eigh(K, M)
+        w2, vectors = symmetric_generalized_eigh(K, M, cut)
     else:
         w2, vectors = np.linalg.eig(np.linalg.solve(M, K))
         order = np.argsort(w2.real)
         w2, vectors = w2[order].real, vectors[:, order].real
-    scale = max(_w2_scale(M, K), float(np.max(np.abs(w2))))
+    if count is not None and cut is None:
+        w2, vectors = w2[:count], vectors[:, :count]
+    # the zero tolerance's scale is that of the whole problem, whether solved whole or cut
+    largest = (
+        float(np.max(np.abs(w2))) if cut is None else max(float(np.max(np.abs(w2))), abs(_largest_eigenvalue(K, M)))
+    )
+    scale = max(_w2_scale(M, K), largest)
+    masses = np.einsum("ij,ij->j", vectors, M @ vectors)  # φᵀMφ of every mode at once
     out = []
     for j, value in enumerate(w2):
         vector = vectors[:, j]
-        mass_norm = vector / np.sqrt(abs(vector @ M @ vector))
+        mass_norm = vector / np.sqrt(abs(masses[j]))
         if abs(value) <= ZERO_TOLERANCE * scale:
             mode = ModeNumbers("rigid-body", 0.0)
         elif value < 0:
@@ -427,6 +546,7 @@ __all__ = [
     "Mode",
     "ModeNumbers",
     "closed_forms",
+    "lowest",
     "modal_analysis",
     "modes",
     "numeric_modes",

@@ -60,3 +60,15 @@ AsciiOpt = Annotated[bool, typer.Option("--ascii", help="Plain output in pure AS
 FragmentOpt = Annotated[
     bool, typer.Option("--fragment", help="LaTeX: the body only (needs amsmath), not a complete document.")
 ]
+ModesOpt = Annotated[
+    int | None,
+    typer.Option(
+        "--modes",
+        min=1,
+        metavar="N",
+        help="Only the N lowest modes: growing ones first, then by frequency (ω; |s| when damped or "
+        "gyroscopic). A big undamped system then solves for those alone. N above the number of modes lists "
+        "them all.",
+        show_default=False,
+    ),
+]

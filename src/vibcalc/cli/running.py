@@ -54,6 +54,7 @@ class Job:
     # a command of its own module: (problem, timeout) -> Report, so running needs no branch for it
     compute: Callable[..., Any] | None = None
     export: str | None = None  # freq/modes --export PATH: the linear system written there
+    modes: int | None = None  # freq/modes --modes N: the N lowest modes only
     plot: str | None = None  # --plot TARGET (cli/plotting.py)
     figure_of: Callable[[Any], Any] | None = None  # a command module's Figure of its report, for --plot
     simulate_options: dict | None = None
@@ -97,6 +98,11 @@ def _read(env: Environment, name: str) -> str:
         raise ParseError(exc.strerror or "cannot be read", source=where, code="E109") from None
 
 
+def _modes(job: Job) -> dict:
+    """``modes=N`` for the core, only when --modes was given."""
+    return {"modes": job.modes} if job.modes is not None else {}
+
+
 def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
     from vibcalc import report as core
     from vibcalc.lang.build import load
@@ -113,7 +119,7 @@ def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
     if job.export is not None and job.command in ("freq", "modes"):
         from vibcalc.analysis.response import linear_system
 
-        report, analysis = core.analysed(problem, command=job.command, timeout=timeout)
+        report, analysis = core.analysed(problem, command=job.command, timeout=timeout, **_modes(job))
         report.linear_system = linear_system(analysis)  # numbers or a refusal before anything is written
         return report
     if job.command == "check":
@@ -123,15 +129,15 @@ def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
 
         return expected(problem, timeout=timeout, **job.expect)
     if job.command == "freq":
-        return core.frequencies(problem, timeout=timeout)
+        return core.frequencies(problem, timeout=timeout, **_modes(job))
     if job.command == "modes":
         if job.plot is not None:
             from vibcalc.drawing import modes_figure
 
-            report, analysis = core.analysed(problem, command="modes", timeout=timeout)
+            report, analysis = core.analysed(problem, command="modes", timeout=timeout, **_modes(job))
             job.figure = modes_figure(report, analysis)
             return report
-        return core.mode_shapes(problem, timeout=timeout)
+        return core.mode_shapes(problem, timeout=timeout, **_modes(job))
     if job.command == "derive":
         return core.derivation(problem, show_steps=job.show_steps, timeout=timeout)
     if job.command == "verify":

@@ -256,6 +256,9 @@ def _report_dict(report, options: RenderOptions) -> dict:
     if report.modes:
         out["mode_coordinates"] = report.modal_coordinates
         out["modes"] = [_mode(md, options) for md in report.modes]
+    if getattr(report, "mode_selection", None) is not None:
+        requested, total = report.mode_selection
+        out["mode_selection"] = {"requested": requested, "listed": len(report.modes), "total": total}
     if report.command == "verify":
         out["verification"] = {
             "tolerance": report.tolerance,

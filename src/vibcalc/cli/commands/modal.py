@@ -17,6 +17,7 @@ from vibcalc.cli.options import (
     FormatOpt,
     FragmentOpt,
     JsonOpt,
+    ModesOpt,
     NoColorOpt,
     QuietOpt,
     SetOpt,
@@ -86,6 +87,7 @@ def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]
         about: AboutOpt = None,
         unit: UnitOpt = Unit.rad_s,
         quiet: QuietOpt = False,
+        modes: ModesOpt = None,
         fmt: FormatOpt = None,
         as_json: JsonOpt = False,
         timeout: TimeoutOpt = 60.0,
@@ -103,6 +105,10 @@ def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]
         if export is not None and len(files or []) > 1:
             raise typer.BadParameter("--export writes one problem's matrices: give one file", param_hint="--export")
         check_batch(plot, files or [])
+        if modes is not None and (expect or expect_t is not None or expect_v is not None):
+            raise typer.BadParameter(
+                "--expect checks an answer against every mode: leave out --modes", param_hint="--modes"
+            )
         job = Job(
             name,
             files or [],
@@ -119,6 +125,7 @@ def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]
         )
         job.ascii, job.fragment, job.plot = ascii, fragment, plot
         job.export = export
+        job.modes = modes
         if expect or expect_t is not None or expect_v is not None:
             job.expect = {"expect": list(expect or []), "expect_t": expect_t, "expect_v": expect_v}
         _finish(job)
@@ -143,6 +150,7 @@ def register(app: typer.Typer) -> None:
             "vibcalc freq problems/*.txt --json | jq .modes[0].omega_rad_s",
             "vibcalc freq problems/quarter-car.txt --export quarter-car.npz",
             "vibcalc freq problems/pulley.txt --expect 'sqrt(k/(m + I_c/a^2))'",
+            "vibcalc freq problems/n-link-pendulum.txt --modes 3",
             "vibcalc freq problems/spring-pendulum.txt --expect 'sqrt(k/m)' --expect 'sqrt(g/l0)'",
         ],
     )
