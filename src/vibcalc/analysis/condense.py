@@ -76,7 +76,11 @@ def _nullity(matrix) -> int:
 
     if matrix.size == 0:
         return 0
-    eig = np.abs(np.linalg.eigvalsh((matrix + matrix.T) / 2))
+    diagonal = np.diag(matrix)
+    if not np.count_nonzero(matrix - np.diag(diagonal)):  # a chain's M: its eigenvalues, without an n³ solve
+        eig = np.abs(diagonal)
+    else:
+        eig = np.abs(np.linalg.eigvalsh((matrix + matrix.T) / 2))
     scale = float(np.max(eig)) if eig.size else 0.0
     if scale == 0.0:
         return matrix.shape[0]
