@@ -170,16 +170,16 @@ def test_an_exception_inside_sympy_falls_back_to_numbers_with_a_note(monkeypatch
         raise NotImplementedError("no algorithm for this system")
 
     monkeypatch.setattr(sympy, "solve", refuses)
-    # a pendulum pushed sideways: tan θ0 = F/(m g) is no snap-to value, so the closed form needs solve
+    # a pendulum under a constant moment: sin θ0 = M0/(m g l) is no snap-to value, so the closed form needs solve
     result = report.frequencies(
         load(
-            "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81, F = 5\n"
-            "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\npotential -F*l*sin(theta)\n"
+            "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81, M0 = 5\n"
+            "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\npotential -M0*theta\n"
         )
     )
     assert any("failed (sympy raised NotImplementedError" in note for note in result.notes), result.notes
-    # K = l sqrt((m g)^2 + F^2), M = m l^2
-    assert result.modes[0].omega == pytest.approx(math.sqrt(math.hypot(9.81, 5) / 2), rel=1e-12)
+    # K = m g l cos θ0 = sqrt((m g l)^2 - M0^2), M = m l^2
+    assert result.modes[0].omega == pytest.approx(math.sqrt(math.sqrt((9.81 * 2) ** 2 - 25) / 4), rel=1e-12)
 
 
 def test_an_exception_in_the_characteristic_polynomial_leaves_numbers(monkeypatch):
@@ -280,3 +280,74 @@ def test_a_coordinate_inside_sin_and_outside_is_not_wrapped_as_an_angle():
     for eq in report.equilibria:
         beta = float(next(iter(eq.values.values())))
         assert abs(-1000 + 2 * beta + 50 * math.sin(2 * beta)) < 1e-6 * 1000
+
+
+def test_closed_forms_not_sought_where_solve_cannot_finish():
+    """F·cosθ − mg·sinθ = 0 goes through tan(θ/2) in twice the closed forms' budget: not handed to solve; the
+    numbers are the hand ones (tan θ0 = F/(m g), and the half-turn), and a note says why."""
+    import time
+
+    text = (
+        "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81, F = 5\n"
+        "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\npotential -F*l*sin(theta)\n"
+    )
+    start = time.process_time()
+    result = report.frequencies(load(text))
+    assert time.process_time() - start < 2.0  # the search does not wait out the budget (0.3 s was spent before)
+    angles = sorted(e.numeric["theta"] for e in result.equilibria)
+    assert angles == pytest.approx(sorted([math.atan2(5, 9.81), math.atan2(5, 9.81) - math.pi]), rel=1e-12)
+    assert any("not sought" in n and "sin and cos of theta" in n for n in result.notes), result.notes
+    assert result.modes[0].omega == pytest.approx(math.sqrt(math.hypot(9.81, 5) / 2), rel=1e-12)
+
+
+def test_beyond_solve_reasons():
+    import sympy as sp
+
+    from vibcalc.analysis.closed_equilibria import _beyond_solve
+
+    x, y, th, R, k, g, m = sp.symbols("x y theta R k g m")
+    assert "inside and outside" in _beyond_solve([x + R * sp.sin(x / R)], [x], single=True)
+    assert "sin and cos" in _beyond_solve([g * sp.sin(th) - k * sp.cos(th)], [th], single=True)
+    assert "square roots" in _beyond_solve([k * x * (1 - 1 / sp.sqrt(x**2 + y**2)), y], [x, y], single=False)
+    # what solve answers within the budget is still asked: a factor in cos θ alone, a polynomial system
+    assert _beyond_solve([g - R * k**2 * sp.cos(th)], [th], single=True) == ""
+    assert _beyond_solve([x**2 + y**2 - R**2, x * y], [x, y], single=False) == ""
+    assert _beyond_solve([g * m + k * y * (R - abs(y)) / abs(y)], [y], single=True) == ""
+
+
+def _ziegler_at_a_root():
+    import sympy as sp
+
+    P0, l, k, m = sp.symbols("P0 l k m")
+    M = sp.Matrix([[3 * l**2 * m, l**2 * m], [l**2 * m, l**2 * m]])
+    K = sp.Matrix([[-P0 * l + 2 * k, P0 * l - k], [-k, k]])
+    disc = sp.sqrt(4 * P0**2 * l**2 - 28 * P0 * k * l + 41 * k**2)
+    return K - (-2 * P0 * l + 7 * k - disc) / (4 * l**2 * m) * M
+
+
+def _small_matrices():
+    import sympy as sp
+
+    a, b, c, k1, k2, t = sp.symbols("a b c k1 k2 t")
+    return [
+        sp.Matrix([[0, 0], [0, k2 - k1]]),
+        sp.Matrix([[a, b], [2 * a, 2 * b]]),
+        sp.Matrix([[sp.sin(t) ** 2 + sp.cos(t) ** 2 - 1, a], [0, 0]]),
+        sp.Matrix([[a + b, c, 1], [a, b, c], [2 * a + b, b + c, c + 1]]),
+        sp.Matrix([[k1 / (k1 + k2) - 1 + k2 / (k1 + k2), a], [2 * (k1 / (k1 + k2) - 1 + k2 / (k1 + k2)), 2 * a]]),
+    ]
+
+
+@pytest.mark.parametrize("index", range(6))
+def test_nullspace_simplified_is_sympys(index):
+    """The null vectors of the mode shapes are exactly sympy's nullspace(simplify=True) (Ziegler's pendulum at a
+    root of det(K − ω²M): sqrt entries, where sympy's pivot search reaches equals(0))."""
+    import sympy as sp
+
+    from vibcalc.analysis.support import nullspace_simplified
+
+    A = _ziegler_at_a_root() if index == 0 else _small_matrices()[index - 1]
+    ours = nullspace_simplified(A)
+    theirs = A.nullspace(simplify=True)
+    assert [list(v) for v in ours] == [list(v) for v in theirs]
+    assert ours and all(sp.simplify(A * v) == sp.zeros(A.rows, 1) for v in ours)

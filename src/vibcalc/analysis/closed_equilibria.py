@@ -3,6 +3,11 @@ for equilibria found in numbers (factor by factor, within one short CPU budget).
 
 Every symbolic call goes through the run's deadline; the closed forms of
 numeric roots share :data:`SYMBOLIC_SHARE` CPU seconds all told (:class:`_Budget`).
+Within that budget each ``solve`` is asked once per problem (its outcome is kept), and
+equations it cannot answer in time are not handed to it (:func:`_beyond_solve`): a
+coordinate both inside and outside sin/cos (x + R·sin(x/R), no algorithm), sin and cos
+of one angle together (a·sinθ + b·cosθ, 0.5 s through tan(θ/2)), and a system with
+square roots of the coordinates (a spring's length: seconds, then nothing).
 ``solve`` reaches trigonometric equations through tan(θ/2) and misses θ = π:
 :func:`_half_turn_equilibria` adds the half-turn partners.
 """
@@ -31,6 +36,30 @@ class _Budget:
         self.deadline = deadline
         self.left = seconds
         self.reason = ""
+        self.solved: dict[tuple, Outcome] = {}  # (equation, unknown) -> the outcome of its one solve
+
+    def solve(self, expr: sp.Expr, q: sp.Symbol) -> Outcome:
+        """``sympy.solve(expr, q)`` within the budget, once per equation: every numeric root asks the same ones
+        (a failure is not retried, since what is left of the budget only shrinks); not tried when
+        :func:`_beyond_solve` says it cannot finish."""
+        key = (expr, q)
+        if key not in self.solved:
+            self.solved[key] = self._unless_beyond([expr], [q], True) or self.attempt(sp.solve, expr, q)
+        return self.solved[key]
+
+    def solve_system(self, equations: list, unknowns: list) -> Outcome:
+        """``sympy.solve(equations, unknowns, dict=True)`` within the budget, unless it cannot finish."""
+        return self._unless_beyond(equations, unknowns, False) or self.attempt(sp.solve, equations, unknowns, dict=True)
+
+    def _unless_beyond(self, equations: list, unknowns: list, single: bool) -> Outcome | None:
+        """The failed outcome of a solve not tried (once the budget is spent: out of time, as any attempt)."""
+        if self.left <= 0.01:
+            return None
+        why = _beyond_solve(equations, unknowns, single)
+        if not why:
+            return None
+        self.reason = self.reason or why
+        return Outcome(None, False, why)
 
     def attempt(self, fn: Any, *args: Any, **kwargs: Any) -> Outcome:
         import time
@@ -44,6 +73,34 @@ class _Budget:
         if not outcome.ok and not self.reason:
             self.reason = outcome.reason
         return outcome
+
+
+# what sympy's solve cannot do within the budget, and why: the reason becomes the note under the answers
+NOT_SOUGHT = "not sought"
+_TRIG = (sp.sin, sp.cos, sp.tan, sp.cot, sp.sec, sp.csc)
+
+
+def _beyond_solve(equations: list, unknowns: list, single: bool) -> str:
+    """Why ``sympy.solve`` finds no closed form of ``equations = 0`` within the closed forms' budget
+    ("" when it may). Measured on sympy 1.14 (CPU s, no limit): x + R·sin(x/R) raises NotImplementedError
+    after 1.9 s; F·cosθ − mg·sinθ is solved through tan(θ/2) in 0.5–0.6 s, twice the whole budget; the
+    statics of two pendulums joined by a spring (square roots of the coordinates) return [] after 30 s, of a
+    mass between two springs [] after 4.5 s, of a spring pendulum in x, y the answer after 0.8 s."""
+    for q in unknowns:
+        for e in equations:
+            if not e.has(q):
+                continue
+            trig = {f for f in e.atoms(*_TRIG) if f.has(q)}
+            if trig and e.xreplace({f: sp.Dummy() for f in trig}).has(q):
+                return f"{NOT_SOUGHT}: equations with {q} both inside and outside sin/cos"
+            if len({f.args[0] for f in trig}) > 1 or len({type(f) for f in trig}) > 1:
+                return f"{NOT_SOUGHT}: equations with sin and cos of {q} together"
+    if not single:
+        for e in equations:
+            for power in e.atoms(sp.Pow):
+                if not power.exp.is_Integer and any(power.base.has(q) for q in unknowns):
+                    return f"{NOT_SOUGHT}: equations with square roots of the coordinates"
+    return ""
 
 
 def _closed_by_factors(ctx: _Context, system: _Numeric, eq: Equilibrium, u: Any, budget: _Budget) -> Equilibrium | None:
@@ -67,7 +124,7 @@ def _closed_by_factors(ctx: _Context, system: _Numeric, eq: Equilibrium, u: Any,
                 if len(unknown) != 1:
                     continue
                 q = unknown.pop()
-                solutions, ok = budget.attempt(sp.solve, factor, q)
+                solutions, ok = budget.solve(factor, q)
                 if not ok or not isinstance(solutions, list):
                     continue
                 value = _matching_value(forms, q, solutions, numbers[q])
@@ -157,8 +214,14 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
     zero = {q: 0 for q in forms.q}
     rhs = sp.Matrix([-g.xreplace(zero) for g in forms.gradient])
     n = len(forms.q)
-    rank = None
-    if n <= 12:
+    rank = rank_at = None
+    if n <= 12 and ctx.problem.fully_numeric:
+        # the rank at the values is at most the generic rank: full there, it is full, without the symbolic rank
+        at_values = H.xreplace(forms.values)
+        rank_at, ok = ctx.deadline.attempt(at_values.rank, share=ctx.deadline.shares.simplify)
+        rank_at = rank_at if ok else None
+        rank = n if rank_at == n else None
+    if n <= 12 and rank is None:
         rank, ok = ctx.deadline.attempt(H.rank, share=ctx.deadline.shares.simplify)
         if not ok:
             rank = None
@@ -173,9 +236,10 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
     if rank == n and ctx.problem.fully_numeric:
         # the generic rank need not be the rank at the file's values (k·(2R − 1) with R = 1/2): the values decide
         at_values = H.xreplace(forms.values)
-        rank_at, ok = ctx.deadline.attempt(at_values.rank, share=ctx.deadline.shares.simplify)
-        if not ok:
-            rank_at = su.numeric_rank(H, forms.values)
+        if rank_at is None:
+            rank_at, ok = ctx.deadline.attempt(at_values.rank, share=ctx.deadline.shares.simplify)
+            if not ok:
+                rank_at = su.numeric_rank(H, forms.values)
         if rank_at < n:
             return Equilibrium(_least_squares_statics(ctx, at_values, start, at_values=True), how="linear")
     if rank < n:

@@ -8,8 +8,9 @@ order of preference:
    Newton (the ``about`` point, the reference configuration, half-turns of
    its angles, a fixed spread scaled to the parameters, deflation), values
    that are 0, the start or a multiple of π/2 made exact; closed forms are
-   added within one short CPU budget (factor by factor, then ``sympy.solve``)
-   and never change the set of equilibria or the numbers;
+   added within one short CPU budget (factor by factor, then ``sympy.solve``;
+   equations it cannot finish are not handed to it) and never change the set
+   of equilibria or the numbers;
 3. symbols only: every equilibrium with ``sympy.solve`` within the deadline's
    ``solve`` share (plus the half-turn partners ``solve`` misses), else the
    starting point if it satisfies them.
@@ -226,7 +227,7 @@ def _numbers_first(ctx: _Context, start: dict) -> tuple[list[Equilibrium], str]:
     unknowns = list(forms.q) + list(forms.lam)
     if inexact and forms.symbolic and len(unknowns) <= 4:
         equations = list(forms.gradient) + list(forms.constraint_functions)
-        outcome = budget.attempt(sp.solve, equations, unknowns, dict=True)
+        outcome = budget.solve_system(equations, unknowns)
         if outcome.ok and outcome.value:
             symbolic = _from_solutions(ctx, outcome.value, start)
             symbolic += _half_turn_equilibria(ctx, symbolic)

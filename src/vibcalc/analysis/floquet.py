@@ -85,6 +85,36 @@ def depends_on_time(forms: StaticForms) -> bool:
 
 def linear_time_varying(forms: StaticForms, point: dict) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.Matrix]:
     """M(t), C(t), K(t) and the residual r(t) of Lagrange's equations linearized at ``point``."""
+    rows, (dM, dC, dK), rest = _lagrange_rows(forms)
+    n = len(forms.q)
+
+    def at(expr):
+        return expr.xreplace(rest).xreplace(point)
+
+    M = sp.Matrix(n, n, lambda i, j: at(dM[i][j]))
+    C = sp.Matrix(n, n, lambda i, j: at(dC[i][j]))
+    K = sp.Matrix(n, n, lambda i, j: at(dK[i][j]))
+    r = sp.Matrix(n, 1, lambda i, _: at(rows[i]))
+    return M, C, K, r
+
+
+_ROWS: list = []  # [(forms, rows)]: the last few systems' Lagrange rows (every equilibrium asks for the same)
+
+
+def _lagrange_rows(forms: StaticForms) -> tuple[list, tuple, dict]:
+    """f_i = d/dt ∂L/∂q̇_i − ∂L/∂q_i + ∂D/∂q̇_i − Q_i (− Σ λ ∂g/∂q_i) with q̈ = a, the accelerations, their
+    derivatives by a, q̇ and q, and the substitution of rest (q̇ = q̈ = 0); built once per system, whatever
+    the point."""
+    for known, rows in _ROWS:
+        if known is forms:
+            return rows
+    built = _build_lagrange_rows(forms)
+    _ROWS.append((forms, built))
+    del _ROWS[:-4]
+    return built
+
+
+def _build_lagrange_rows(forms: StaticForms) -> tuple[list, tuple, dict]:
     t, q, v = forms.t, forms.q, forms.v
     n = len(q)
     a = tuple(sp.Dummy(f"a_{qi}") for qi in q)
@@ -101,15 +131,8 @@ def linear_time_varying(forms: StaticForms, point: dict) -> tuple[sp.Matrix, sp.
         f -= sum((lam * g.diff(q[i]) for lam, g in zip(forms.lam, forms.constraint_functions)), sp.Integer(0))
         rows.append(f)
     rest = {**{vi: 0 for vi in v}, **{ai: 0 for ai in a}}
-
-    def at(expr):
-        return expr.xreplace(rest).xreplace(point)
-
-    M = sp.Matrix(n, n, lambda i, j: at(rows[i].diff(a[j])))
-    C = sp.Matrix(n, n, lambda i, j: at(rows[i].diff(v[j])))
-    K = sp.Matrix(n, n, lambda i, j: at(rows[i].diff(q[j])))
-    r = sp.Matrix(n, 1, lambda i, _: at(rows[i]))
-    return M, C, K, r
+    derivatives = tuple([[f.diff(x[j]) for j in range(n)] for f in rows] for x in (a, v, q))
+    return rows, derivatives, rest
 
 
 def _varies(matrix: sp.Matrix, t: sp.Symbol, values: dict) -> bool:

@@ -172,7 +172,7 @@ def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Dea
     for mode in found:
         if mode.omega_squared is not None:
             w2 = mode.omega_squared
-            basis, ok = deadline.attempt(lambda w2=w2: (K - w2 * M).nullspace(simplify=True), share=share)
+            basis, ok = deadline.attempt(lambda w2=w2: su.nullspace_simplified(K - w2 * M), share=share)
             if ok and len(basis) == 1:  # repeated frequencies have no single shape
                 vector = N * basis[0] if N is not None else basis[0]
                 pivot = next((x for x in vector if x != 0), None)

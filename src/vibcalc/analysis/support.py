@@ -22,9 +22,38 @@ def simplify_trig(expr: sp.Expr) -> sp.Expr:
 
 
 def simplified(expr: Any, deadline: Deadline, fn: Any = sp.simplify) -> Any:
-    """``fn(expr)`` within the deadline's simplify share, else ``expr`` unchanged."""
+    """``fn(expr)`` within the deadline's simplify share, else ``expr`` unchanged.
+
+    A simplification that finished is kept (:data:`_SIMPLIFIED`): the stages ask for the same ones again
+    (the trig of the time in the forms and in each linearization, a symmetric matrix's twin entries, the
+    files of a batch), and a simplifier is a function of its expression alone."""
+    key = _simplified_key(fn, expr)
+    if key is not None and key in _SIMPLIFIED:
+        return _SIMPLIFIED[key]
     value, ok = deadline.attempt(fn, expr, share=deadline.shares.simplify)
-    return value if ok else expr
+    if not ok:
+        return expr
+    if key is not None:
+        if len(_SIMPLIFIED) >= _SIMPLIFIED_SIZE:
+            del _SIMPLIFIED[next(iter(_SIMPLIFIED))]  # the oldest
+        _SIMPLIFIED[key] = value
+    return value
+
+
+_SIMPLIFIED: dict = {}  # (simplifier, expression) -> its result, for every simplification that finished
+_SIMPLIFIED_SIZE = 2048
+
+
+def _simplified_key(fn: Any, expr: Any) -> tuple | None:
+    """The memo's key: a named function itself; a lambda by its code, when it holds no values (no
+    closure, no defaults); None (not kept) otherwise."""
+    if not isinstance(expr, sp.Basic):
+        return None
+    if getattr(fn, "__name__", "") != "<lambda>":
+        return (fn, expr)
+    if getattr(fn, "__closure__", None) is None and not getattr(fn, "__defaults__", None):
+        return (fn.__code__, expr)
+    return None
 
 
 _TEST_POINT = (2.7182818, 3.1415927, 1.4142136, 1.7320508, 2.2360680, 2.6457513)
@@ -210,3 +239,120 @@ def symbolic_power_of_coordinate(mech: Any) -> bool:
             if power.exp.free_symbols and applied_functions(power.base):
                 return True
     return False
+
+
+# ---- the null space of K − ω²M, as sympy's nullspace(simplify=True) gives it, in less time -------------------
+
+
+def nullspace_simplified(A: sp.Matrix) -> list:
+    """``A.nullspace(simplify=True)``, the same vectors, in less time.
+
+    sympy (1.14) row-reduces with a pivot search that asks ``simplify`` and
+    then ``equals(0)`` of every entry it cannot decide; ``equals`` only counts
+    when it proves a zero, and it is most of the time spent on a 2-DOF mode
+    shape (0.17 of 0.33 s for Ziegler's pendulum). Here an entry that is clearly
+    not 0 at a generic point (exact numbers, 30 digits) skips it: it cannot be
+    proved 0, so every pivot, every entry and the vectors are sympy's own. The
+    row reduction below is sympy's ``_row_reduce_list`` and
+    ``_find_reasonable_pivot`` with that one change.
+    """
+    try:
+        from sympy.matrices.utilities import _dotprodsimp, _get_intermediate_simp
+    except ImportError:  # another sympy: its own nullspace
+        return A.nullspace(simplify=True)
+    if A.rows == 0 or A.cols == 0 or not A.free_symbols or A.has(sp.Float):
+        return A.nullspace(simplify=True)  # numbers go through sympy's own domain arithmetic
+    isimp = _get_intermediate_simp(_dotprodsimp)
+    rows, cols = A.shape
+    mat = list(A)
+
+    def row_swap(i: int, j: int) -> None:
+        mat[i * cols : (i + 1) * cols], mat[j * cols : (j + 1) * cols] = (
+            mat[j * cols : (j + 1) * cols],
+            mat[i * cols : (i + 1) * cols],
+        )
+
+    def cross_cancel(a: Any, i: int, b: Any, j: int) -> None:
+        q = (j - i) * cols
+        for p in range(i * cols, (i + 1) * cols):
+            mat[p] = isimp(a * mat[p] - b * mat[p + q])
+
+    piv_row, piv_col = 0, 0
+    pivot_cols = []
+    while piv_col < cols and piv_row < rows:
+        offset, pivot_val, newly = _reasonable_pivot(mat[piv_col::cols][piv_row:])
+        for off, val in newly:
+            mat[(off + piv_row) * cols + piv_col] = val
+        if offset is None:
+            piv_col += 1
+            continue
+        pivot_cols.append(piv_col)
+        if offset != 0:
+            row_swap(piv_row, offset + piv_row)
+        for row in range(rows):
+            if row == piv_row:
+                continue
+            val = mat[row * cols + piv_col]
+            if val.is_zero:
+                continue
+            cross_cancel(pivot_val, row, val, piv_row)
+        piv_row += 1
+    for piv_i, piv_j in enumerate(pivot_cols):
+        pivot_val = mat[piv_i * cols + piv_j]
+        mat[piv_i * cols + piv_j] = sp.S.One
+        for p in range(piv_i * cols + piv_j + 1, (piv_i + 1) * cols):
+            mat[p] = isimp(mat[p] / pivot_val)
+    basis = []
+    for free in (c for c in range(cols) if c not in pivot_cols):
+        vec = [sp.S.Zero] * cols
+        vec[free] = sp.S.One
+        for r, c in enumerate(pivot_cols):
+            vec[c] -= mat[r * cols + free]
+        basis.append(sp.Matrix(cols, 1, vec))
+    return basis
+
+
+def _reasonable_pivot(col: list) -> tuple:
+    """sympy's ``_find_reasonable_pivot`` (is_zero, then simplify, then equals(0)), with equals skipped where a
+    generic point shows the entry is not 0. Returns (offset or None, pivot value, newly determined entries)."""
+    newly: list = []
+    possible = []  # (sympy's partial pivoting of a column of Floats is not needed: no Floats come here)
+    for i, x in enumerate(col):
+        is_zero = x.is_zero
+        if is_zero is False:
+            return i, x, newly
+        possible.append(is_zero)
+    if all(possible):
+        return None, None, newly
+    for i, x in enumerate(col):
+        if possible[i] is not None:
+            continue
+        simped = sp.simplify(x)
+        is_zero = simped.is_zero
+        if is_zero in (True, False):
+            newly.append((i, simped))
+        if is_zero is False:
+            return i, simped, newly
+        possible[i] = is_zero
+    if all(possible):
+        return None, None, newly
+    for i, x in enumerate(col):
+        if possible[i] is not None or _clearly_nonzero(x):
+            continue
+        if x.equals(sp.S.Zero):
+            possible[i] = True
+            newly.append((i, sp.S.Zero))
+    if all(possible):
+        return None, None, newly
+    i = possible.index(None)
+    return i, col[i], newly
+
+
+def _clearly_nonzero(x: sp.Expr) -> bool:
+    """Whether x is certainly not identically 0: far from 0 at a generic point, evaluated to 30 digits."""
+    point = {s: sp.Rational(str(v)) for s, v in test_values(x, None).items()}
+    try:
+        value = complex(sp.N(x.xreplace(point), 30))
+    except (TypeError, ValueError, ZeroDivisionError):
+        return False
+    return value == value and abs(value) > 1e-12

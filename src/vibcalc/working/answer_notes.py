@@ -14,6 +14,7 @@ if TYPE_CHECKING:
 
 def notes(analysis: Analysis) -> list[str]:
     """What the reader should know about how the answers were found, from the stages that have run, in order."""
+    from vibcalc.analysis.closed_equilibria import NOT_SOUGHT
     from vibcalc.deadline import TIMED_OUT
 
     out = []
@@ -24,7 +25,13 @@ def notes(analysis: Analysis) -> list[str]:
         )
     if analysis.has("search"):
         search = analysis.search
-        if search.symbolic_failure and search.numbers_first:
+        if search.symbolic_failure and search.numbers_first and search.symbolic_failure.startswith(NOT_SOUGHT):
+            detail = search.symbolic_failure.removeprefix(NOT_SOUGHT).lstrip(": ")
+            out.append(
+                "the equilibria's closed forms were not sought: sympy's solve gives none in time for "
+                f"{detail}; they are given in numbers"
+            )
+        elif search.symbolic_failure and search.numbers_first:
             why = "ran out of time" if search.symbolic_failure == TIMED_OUT else f"failed ({search.symbolic_failure})"
             out.append(f"the symbolic solve for the equilibria's closed forms {why}; they are given in numbers")
         elif search.symbolic_failure:
