@@ -161,25 +161,37 @@ def stability(found: tuple[Mode, ...] | list[Mode]) -> str:
     return "stable"
 
 
+SHAPES_SHARE = 1.0  # CPU seconds, all told, for the closed-form shapes of modes that have numbers
+
+
 def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Deadline) -> list[Mode]:
     """Closed-form shapes: the null vector of K − ω²M for each closed-form ω²,
     mapped to the coordinates (through the tangent basis for implicit
-    constraints), scaled so that the first nonzero entry is 1."""
+    constraints), scaled so that the first nonzero entry is 1. When the modes
+    have numbers the shapes share :data:`SHAPES_SHARE` (Ziegler's pendulum, the
+    dearest bundled problem, takes 0.2 s), so that they never hold the numbers up."""
+    import time
+
     M, K = lin.mass_matrix, lin.stiffness_matrix
     N = lin.tangent_basis
-    share = deadline.shares.simplify
+    numbers = any(mode.omega is not None or mode.growth_rate is not None for mode in found)
+    left = SHAPES_SHARE if numbers else math.inf
     out = []
     for mode in found:
-        if mode.omega_squared is not None:
+        if mode.omega_squared is not None and left > 0.01:
+            start = time.process_time()
+            share = min(deadline.shares.simplify, left)
             w2 = mode.omega_squared
             basis, ok = deadline.attempt(lambda w2=w2: su.nullspace_simplified(K - w2 * M), share=share)
             if ok and len(basis) == 1:  # repeated frequencies have no single shape
                 vector = N * basis[0] if N is not None else basis[0]
                 pivot = next((x for x in vector if x != 0), None)
                 if pivot is not None:
+                    share = min(deadline.shares.simplify, left - (time.process_time() - start))
                     shape, ok = deadline.attempt(lambda p=pivot, v=vector: [sp.simplify(x / p) for x in v], share=share)
                     if ok:
                         mode = replace(mode, shape_closed_form=shape)
+            left -= time.process_time() - start
         out.append(mode)
     return out
 
