@@ -49,20 +49,7 @@ def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices, lam: Any, scale
     if _singular_mass(ctx, M):
         return replace(eq, stability="singular", numeric=_numbers(eq, values))
     if lam is not None:
-        import numpy as np
-
-        # a root found by numbers is accurate to ~√ε where it is degenerate: zero is wider there
-        zero = (1e-6 if eq.how == "numeric" else 1e-9) * scale
-        if np.any(lam < -zero):
-            stability = "unstable"
-        elif np.any(np.abs(lam) <= zero):
-            stability = "neutral"
-        else:
-            stability = "stable"
-        numeric = {
-            str(q): float(v.xreplace(values)) for q, v in eq.values.items() if not v.xreplace(values).free_symbols
-        }
-        return replace(eq, stability=stability, numeric=numeric)
+        return replace(eq, stability=_from_eigenvalues(eq, lam, scale), numeric=_numbers(eq, values))
     share = ctx.deadline.shares.simplify
     signs = []
     minors = []
@@ -99,6 +86,19 @@ def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices, lam: Any, scale
     else:
         stability = "unknown"
     return replace(eq, stability=stability, condition=condition)
+
+
+def _from_eigenvalues(eq: Equilibrium, lam: Any, scale: float) -> str:
+    """Stable, unstable or neutral from the real parts of the eigenvalues of M⁻¹K (zero relative to ``scale``)."""
+    import numpy as np
+
+    # a root found by numbers is accurate to ~√ε where it is degenerate: zero is wider there
+    zero = (1e-6 if eq.how == "numeric" else 1e-9) * scale
+    if np.any(lam < -zero):
+        return "unstable"
+    if np.any(np.abs(lam) <= zero):
+        return "neutral"
+    return "stable"
 
 
 def _positive(ctx: _Context, exprs: list) -> Any:
@@ -148,3 +148,131 @@ def _singular_mass(ctx: _Context, M: sp.Matrix) -> bool:
         return False
     det, ok = ctx.simplify(det)
     return bool(ok and det == 0)
+
+
+# ---- many equilibria in numbers -------------------------------------------------------------------
+
+
+class _PointNumbers:
+    """M, K and the constraints' Jacobian in floats at any point of a problem whose parameters all have values.
+
+    Every distinct nonzero entry is lambdified once (an N-link pendulum's mass matrix has N³/3 contributions
+    but 2N distinct Jacobian entries); each equilibrium then costs a numpy evaluation, not the exact
+    rational matrices of :func:`~vibcalc.analysis.linearize.matrices_at`. Used to classify the equilibria
+    that are not analysed; the analysed one is classified from its exact matrices.
+    """
+
+    def __init__(self, ctx: _Context) -> None:
+        from vibcalc.analysis.linearize import circulatory_at, potential_stiffness_at
+
+        forms = ctx.forms
+        values = forms.values
+        self.n = len(forms.q)
+        unknowns = list(forms.q) + list(forms.lam)
+        internal = [sp.Dummy(f"u{i}") for i in range(len(unknowns))]
+        renamed = dict(zip(unknowns, internal))
+        self.usable = True
+        index: dict = {}
+        exprs: list = []
+
+        def slot(expr: Any) -> int:
+            e = sp.sympify(expr).xreplace(values).xreplace(renamed) if values else sp.sympify(expr).xreplace(renamed)
+            if e.free_symbols - set(internal):
+                self.usable = False  # time or a symbol without a value: the exact path decides
+            k = index.get(e)
+            if k is None:
+                k = index[e] = len(exprs)
+                exprs.append(e)
+            return k
+
+        # M = Σ w JᵀJ (+ ∂²T_user/∂q̇∂q̇): one row of J per component of each inertial part
+        self.rows: list[tuple[int, list[tuple[int, int]]]] = []
+        for (weight, _), jacobian in zip(forms.inertial, forms.jacobians):
+            for row in jacobian:
+                if row:
+                    self.rows.append((slot(weight), [(i, slot(r)) for i, r in row.items()]))
+        self.user: list[tuple[int, int, int]] = []
+        if forms.kinetic_user != 0:
+            zero_v = {v: sp.Integer(0) for v in forms.v}
+            for i, vi in enumerate(forms.v):
+                dTi = forms.kinetic_user.diff(vi)
+                for j, vj in enumerate(forms.v):
+                    if dTi.has(vj):
+                        self.user.append((i, j, slot(dTi.diff(vj).xreplace(zero_v))))
+        K = potential_stiffness_at(forms, {}) + circulatory_at(forms, {})
+        self.stiffness = [(i, j, slot(e)) for (i, j), e in K.todok().items() if e != 0]
+        self.constraints = [
+            (r, j, slot(g.diff(q)))
+            for r, g in enumerate(forms.constraint_functions)
+            for j, q in enumerate(forms.q)
+            if g.has(q)
+        ]
+        self.m = len(forms.constraint_functions)
+        self.evaluate = (
+            sp.lambdify([internal], [su.numeric_ready(e) for e in exprs], modules=su.NUMERIC_MODULES)
+            if self.usable
+            else None
+        )
+        self.forms = forms
+
+    def spectrum(self, eq: Equilibrium) -> tuple[bool, Any] | None:
+        """(M singular, the real parts of the eigenvalues of M⁻¹K on the tangent space) at ``eq``;
+        None where the numbers cannot decide (not finite, dependent constraints): the exact path does."""
+        import numpy as np
+
+        if self.evaluate is None:
+            return None
+        forms = self.forms
+        try:
+            u = [float(sp.N(eq.values[q].xreplace(forms.values))) for q in forms.q]
+            u += [float(sp.N(sp.sympify(eq.multipliers[l_]).xreplace(forms.values))) for l_ in forms.lam]
+        except (TypeError, ValueError, KeyError):
+            return None
+        with np.errstate(all="ignore"):
+            x = np.asarray(self.evaluate(u), dtype=float).ravel()
+        if not np.all(np.isfinite(x)):
+            return None
+        n = self.n
+        J = np.zeros((len(self.rows), n))
+        w = np.zeros(len(self.rows))
+        for k, (wk, entries) in enumerate(self.rows):
+            w[k] = x[wk]
+            for i, e in entries:
+                J[k, i] = x[e]
+        M = J.T @ (w[:, None] * J)
+        for i, j, e in self.user:
+            M[i, j] += x[e]
+        K = np.zeros((n, n))
+        for i, j, e in self.stiffness:
+            K[i, j] = x[e]
+        if self.m:
+            A = np.zeros((self.m, n))
+            for r, j, e in self.constraints:
+                A[r, j] = x[e]
+            _, s, vt = np.linalg.svd(A)
+            rank = int(np.sum(s > 1e-10 * max(1.0, float(s.max()) if s.size else 0.0)))
+            if rank < self.m:
+                return None  # the exact path says which constraints are dependent
+            N = vt[rank:].T
+            M, K = N.T @ M @ N, N.T @ K @ N
+        if not len(K):
+            return False, np.array([])
+        scale = float(np.max(np.abs(M)))
+        if scale == 0.0:
+            return True, None
+        if np.linalg.matrix_rank(M / scale, tol=1e-12) < M.shape[0]:
+            return True, None
+        try:
+            if np.linalg.cond(M) > 1e12:  # a massless coordinate: V alone decides (analysis.condense)
+                raise np.linalg.LinAlgError
+            return False, np.linalg.eigvals(np.linalg.solve(M, K)).real
+        except np.linalg.LinAlgError:
+            return False, np.linalg.eigvalsh((K + K.T) / 2)
+
+
+def _by_numbers(ctx: _Context, eq: Equilibrium, singular: bool, lam: Any, scale: float) -> Equilibrium:
+    """``eq`` classified from its spectrum in floats (see :class:`_PointNumbers`)."""
+    values = ctx.forms.values
+    if singular:
+        return replace(eq, stability="singular", numeric=_numbers(eq, values))
+    return replace(eq, stability=_from_eigenvalues(eq, lam, scale), numeric=_numbers(eq, values))

@@ -38,7 +38,15 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis import support as su
-from vibcalc.analysis.classify import _classify, _eigenvalues, _numbers, _positive, _singular_mass
+from vibcalc.analysis.classify import (
+    _by_numbers,
+    _classify,
+    _eigenvalues,
+    _numbers,
+    _PointNumbers,
+    _positive,
+    _singular_mass,
+)
 from vibcalc.analysis.closed_equilibria import (
     SYMBOLIC_SHARE,
     _Budget,
@@ -51,7 +59,7 @@ from vibcalc.analysis.closed_equilibria import (
     _start_or_numeric_equilibrium,
 )
 from vibcalc.analysis.forms import StaticForms, to_static
-from vibcalc.analysis.linearize import matrices_at
+from vibcalc.analysis.linearize import PointMatrices, matrices_at
 from vibcalc.analysis.newton import (
     _initial_multipliers,
     _is_number,
@@ -150,27 +158,59 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
         if not found:
             _refuse_time_dependent(_Context(forms, mech, merged, deadline))
         ctx = _Context(forms, mech, merged, deadline)
-    matrices = [
-        matrices_at(forms, eq.values, eq.multipliers, mech.reduction, mech.problem.source, deadline) for eq in found
-    ]
-    spectra = [_eigenvalues(ctx, at) for at in matrices]
-    # zero is judged against the stiffest equilibrium of the problem, not each one's own scale
-    scale = max([1.0] + [float(max(abs(x) for x in lam)) for lam in spectra if lam is not None and len(lam)])
-    classified = [_classify(ctx, eq, at, lam, scale) for eq, at, lam in zip(found, matrices, spectra)]
-    chosen, none_stable = _choose(ctx, classified)
+    classified, chosen, none_stable, at_chosen = _classified(ctx, found, timed)
     # the analysed equilibrium first, the others in the order found
     order = [chosen] + [i for i in range(len(classified)) if i != chosen]
     equilibria = tuple(replace(classified[i], chosen=True) if i == chosen else classified[i] for i in order)
-    matrices = [matrices[i] for i in order]
     chosen = 0
     return EquilibriumSearch(
         equilibria,
-        matrices[chosen],
+        at_chosen,
         static_deflections(ctx, equilibria[chosen]),
         failure,
         none_stable,
         numbers_first=mech.problem.fully_numeric,
     )
+
+
+def _classified(
+    ctx: _Context, found: list[Equilibrium], timed: bool
+) -> tuple[list[Equilibrium], int, bool, PointMatrices]:
+    """Every equilibrium classified, the index of the one analysed, whether none is stable, and its matrices.
+
+    With every parameter valued and several equilibria, each is classified from M and K in floats
+    (:class:`~vibcalc.analysis.classify._PointNumbers`) and only the analysed one from its exact matrices;
+    should the two disagree there, every equilibrium is classified exactly.
+    """
+    forms, mech, deadline = ctx.forms, ctx.mech, ctx.deadline
+
+    def exact(eq: Equilibrium) -> PointMatrices:
+        return matrices_at(forms, eq.values, eq.multipliers, mech.reduction, mech.problem.source, deadline)
+
+    numbers = _PointNumbers(ctx) if ctx.problem.fully_numeric and not timed and len(found) > 1 else None
+    floats = [numbers.spectrum(eq) for eq in found] if numbers is not None else [None] * len(found)
+    matrices: list[PointMatrices | None] = [exact(eq) if f is None else None for eq, f in zip(found, floats)]
+    spectra = [_eigenvalues(ctx, at) if at is not None else f[1] for at, f in zip(matrices, floats)]  # type: ignore[index]
+    # zero is judged against the stiffest equilibrium of the problem, not each one's own scale
+    scale = max([1.0] + [float(max(abs(x) for x in lam)) for lam in spectra if lam is not None and len(lam)])
+    classified = [
+        _classify(ctx, eq, at, lam, scale) if at is not None else _by_numbers(ctx, eq, f[0], lam, scale)  # type: ignore[index]
+        for eq, at, lam, f in zip(found, matrices, spectra, floats)
+    ]
+    chosen, none_stable = _choose(ctx, classified)
+    at = matrices[chosen]
+    if at is None:
+        at = exact(found[chosen])
+        checked = _classify(ctx, found[chosen], at, _eigenvalues(ctx, at), scale)
+        if checked != classified[chosen]:  # the floats did not decide as the exact matrices do: all exactly
+            matrices = [exact(eq) for eq in found]
+            spectra = [_eigenvalues(ctx, m_) for m_ in matrices]
+            scale = max([1.0] + [float(max(abs(x) for x in lam)) for lam in spectra if lam is not None and len(lam)])
+            classified = [_classify(ctx, eq, m_, lam, scale) for eq, m_, lam in zip(found, matrices, spectra)]
+            chosen, none_stable = _choose(ctx, classified)
+            at = matrices[chosen]
+    assert at is not None
+    return classified, chosen, none_stable, at
 
 
 # ---- the search --------------------------------------------------------------------------------
