@@ -51,6 +51,8 @@ class _Numeric:
 
 
 def _numeric_system(ctx: _Context) -> _Numeric:
+    from vibcalc.analysis.forms import sparse_derivatives
+
     forms = ctx.forms
     unknowns = list(forms.q) + list(forms.lam)
     # the generated code sees only internal names: a coordinate named 'arctan' must not shadow numpy's
@@ -59,9 +61,27 @@ def _numeric_system(ctx: _Context) -> _Numeric:
     equations = [
         e.xreplace(forms.values).xreplace(renamed) for e in list(forms.gradient) + list(forms.constraint_functions)
     ]
-    jacobian = sp.Matrix(equations).jacobian(internal).applyfunc(su.numeric_ready)
     f = sp.lambdify([internal], [su.numeric_ready(e) for e in equations], modules=su.NUMERIC_MODULES)
-    jac = sp.lambdify([internal], jacobian, modules=su.NUMERIC_MODULES)
+    # the Jacobian from its nonzero entries (each equation differentiated only by the unknowns it holds: the
+    # same entries as the dense jacobian), each distinct entry generated once
+    index = {u: j for j, u in enumerate(internal)}
+    distinct: dict = {}
+    places: list[tuple[int, int, int]] = []
+    for i, e in enumerate(equations):
+        for j, d in sparse_derivatives(e, index).items():
+            places.append((i, j, distinct.setdefault(d, len(distinct))))
+    entries = sp.lambdify([internal], [su.numeric_ready(d) for d in distinct], modules=su.NUMERIC_MODULES)
+    shape = (len(equations), len(internal))
+
+    def jac(u: Any) -> Any:
+        import numpy as np
+
+        values = entries(u)
+        out = np.zeros(shape)
+        for i, j, k in places:
+            out[i, j] = values[k]
+        return out
+
     angles = [i for i, q in enumerate(forms.q) if q in forms.angle_coordinates]
     return _Numeric(ctx, f, jac, angles, len(forms.q))
 
@@ -123,10 +143,60 @@ def _initial_multipliers(system: _Numeric, q0: Any, m: int) -> Any:
     return u
 
 
-def _solve_from(system: _Numeric, u0: Any, found: list) -> Any | None:
-    """Newton (scipy's hybrid method) from u0, deflated away from the roots already found."""
+_MINPACK: list = []
+
+
+def _minpack() -> Any:
+    """MINPACK's compiled hybrd/hybrj, the routines behind ``scipy.optimize.root(method="hybr")``.
+
+    Importing ``scipy.optimize`` costs about 0.26 s of CPU and 45 MB (it loads scipy.linalg, sparse,
+    special, linprog...) for two Fortran-derived routines: the extension module is loaded from its file
+    alone (11 ms), as scipy's own wrapper would call it; the package is imported only if that fails.
+    """
+    if _MINPACK:
+        return _MINPACK[0]
+    module = None
+    try:
+        import importlib.machinery
+        import importlib.util
+        import os
+
+        import scipy
+
+        folder = os.path.join(os.path.dirname(scipy.__file__), "optimize")
+        for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+            path = os.path.join(folder, "_minpack" + suffix)
+            if os.path.exists(path):
+                spec = importlib.util.spec_from_file_location("scipy.optimize._minpack", path)
+                if spec is not None and spec.loader is not None:
+                    candidate = importlib.util.module_from_spec(spec)
+                    spec.loader.exec_module(candidate)
+                    if hasattr(candidate, "_hybrd") and hasattr(candidate, "_hybrj"):
+                        module = candidate
+                break
+    except (ImportError, OSError, AttributeError):
+        module = None
+    if module is None:
+        from scipy.optimize import _minpack as module  # type: ignore[no-redef]
+    _MINPACK.append(module)
+    return module
+
+
+def _hybr(f: Any, u0: Any, tol: float, jac: Any = None) -> Any:
+    """The root ``scipy.optimize.root(f, u0, jac=jac, method="hybr", tol=tol).x`` gives (the same call
+    to MINPACK's modified Powell method, with scipy's defaults: factor 100, no scaling)."""
     import numpy as np
-    from scipy.optimize import root
+
+    x0 = np.asarray(u0, dtype=float).flatten()
+    n = len(x0)
+    if jac is None:
+        return _minpack()._hybrd(f, x0, (), 1, tol, 200 * (n + 1), -10, -10, np.finfo(float).eps, 100, None)[0]
+    return _minpack()._hybrj(f, jac, x0, (), 1, 0, tol, 100 * (n + 1), 100, None)[0]
+
+
+def _solve_from(system: _Numeric, u0: Any, found: list) -> Any | None:
+    """Newton (MINPACK's hybrid method) from u0, deflated away from the roots already found."""
+    import numpy as np
 
     def f(u: Any) -> Any:
         with np.errstate(all="ignore"):
@@ -135,29 +205,25 @@ def _solve_from(system: _Numeric, u0: Any, found: list) -> Any | None:
             r = r * (1.0 / float(np.sum((system.wrapped(u) - known) ** 2) + 1e-300) + 1.0)
         return r
 
+    def residual(x: Any) -> Any:
+        return np.asarray(system.f(x), dtype=float).ravel()
+
+    def jacobian(x: Any) -> Any:
+        return np.asarray(system.jac(x), dtype=float)
+
     try:
         with np.errstate(all="ignore"):
-            if found:
-                result = root(f, u0, method="hybr", tol=1e-13)
-            else:
-                result = root(f, u0, jac=lambda u: np.asarray(system.jac(u), dtype=float), method="hybr", tol=1e-13)
+            u = _hybr(f, u0, 1e-13) if found else _hybr(f, u0, 1e-13, jacobian)
     except (ValueError, ArithmeticError, np.linalg.LinAlgError):
         return None
-    u = result.x
     if not np.all(np.isfinite(u)):
         return None
     # polish without deflation
     try:
         with np.errstate(all="ignore"):
-            polished = root(
-                lambda x: np.asarray(system.f(x), dtype=float).ravel(),
-                u,
-                jac=lambda x: np.asarray(system.jac(x), dtype=float),
-                method="hybr",
-                tol=1e-14,
-            )
-        if np.all(np.isfinite(polished.x)) and system.residual(polished.x) <= system.residual(u):
-            u = polished.x
+            polished = _hybr(residual, u, 1e-14, jacobian)
+        if np.all(np.isfinite(polished)) and system.residual(polished) <= system.residual(u):
+            u = polished
     except (ValueError, ArithmeticError, np.linalg.LinAlgError):
         pass
     return u
