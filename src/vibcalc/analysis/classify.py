@@ -164,25 +164,32 @@ class _PointNumbers:
 
     def __init__(self, ctx: _Context) -> None:
         from vibcalc.analysis.linearize import circulatory_at, potential_stiffness_at
+        from vibcalc.analysis.newton import internal_symbols
 
         forms = ctx.forms
         values = forms.values
         self.n = len(forms.q)
         unknowns = list(forms.q) + list(forms.lam)
-        internal = [sp.Dummy(f"u{i}") for i in range(len(unknowns))]
+        internal = internal_symbols(len(unknowns))
         renamed = dict(zip(unknowns, internal))
         self.usable = True
         index: dict = {}
+        seen: dict = {}
         exprs: list = []
+        known = set(internal)
 
         def slot(expr: Any) -> int:
+            k = seen.get(expr)
+            if k is not None:
+                return k
             e = sp.sympify(expr).xreplace(values).xreplace(renamed) if values else sp.sympify(expr).xreplace(renamed)
-            if e.free_symbols - set(internal):
+            if e.free_symbols - known:
                 self.usable = False  # time or a symbol without a value: the exact path decides
             k = index.get(e)
             if k is None:
                 k = index[e] = len(exprs)
                 exprs.append(e)
+            seen[expr] = k
             return k
 
         # M = Σ w JᵀJ (+ ∂²T_user/∂q̇∂q̇): one row of J per component of each inertial part
@@ -214,6 +221,14 @@ class _PointNumbers:
             else None
         )
         self.forms = forms
+        self.numbers: dict = {}
+
+    def _number(self, value: Any) -> float:
+        # the equilibria share their few exact values (0, π, ±π/2): each is evaluated once
+        number = self.numbers.get(value)
+        if number is None:
+            number = self.numbers[value] = float(sp.N(sp.sympify(value).xreplace(self.forms.values)))
+        return number
 
     def spectrum(self, eq: Equilibrium) -> tuple[bool, Any] | None:
         """(M singular, the real parts of the eigenvalues of M⁻¹K on the tangent space) at ``eq``;
@@ -224,8 +239,8 @@ class _PointNumbers:
             return None
         forms = self.forms
         try:
-            u = [float(sp.N(eq.values[q].xreplace(forms.values))) for q in forms.q]
-            u += [float(sp.N(sp.sympify(eq.multipliers[l_]).xreplace(forms.values))) for l_ in forms.lam]
+            u = [self._number(eq.values[q]) for q in forms.q]
+            u += [self._number(eq.multipliers[l_]) for l_ in forms.lam]
         except (TypeError, ValueError, KeyError):
             return None
         with np.errstate(all="ignore"):
@@ -260,7 +275,18 @@ class _PointNumbers:
         scale = float(np.max(np.abs(M)))
         if scale == 0.0:
             return True, None
-        if np.linalg.matrix_rank(M / scale, tol=1e-12) < M.shape[0]:
+        if np.array_equal(M, M.T):  # the singular values of a symmetric M are |its eigenvalues|: one solve
+            sizes = np.abs(np.linalg.eigvalsh(M / scale))
+            if np.sum(sizes > 1e-12) < M.shape[0]:
+                return True, None
+            if np.array_equal(K, K.T) and float(sizes.max()) <= 1e12 * float(sizes.min()):
+                try:  # M = LLᵀ: M⁻¹K has the eigenvalues of the symmetric L⁻¹KL⁻ᵀ
+                    L = np.linalg.cholesky(M)
+                    A = np.linalg.solve(L, np.linalg.solve(L, K).T)
+                    return False, np.linalg.eigvalsh((A + A.T) / 2)
+                except np.linalg.LinAlgError:
+                    pass
+        elif np.linalg.matrix_rank(M / scale, tol=1e-12) < M.shape[0]:
             return True, None
         try:
             if np.linalg.cond(M) > 1e12:  # a massless coordinate: V alone decides (analysis.condense)

@@ -6,7 +6,8 @@ order of preference:
 1. linear statics (springs and loads): one equilibrium, exactly;
 2. parameters with values — numbers first: every equilibrium by multi-start
    Newton (the ``about`` point, the reference configuration, half-turns of
-   its angles, a fixed spread scaled to the parameters, deflation), values
+   its angles, a fixed spread scaled to the parameters, deflation; at most
+   ``EQUILIBRIA_LIMIT`` of them, with a note when the search stops there), values
    that are 0, the start or a multiple of π/2 made exact; closed forms are
    added within one short CPU budget (factor by factor, then ``sympy.solve``)
    and never change the set of equilibria or the numbers;
@@ -61,6 +62,7 @@ from vibcalc.analysis.closed_equilibria import (
 from vibcalc.analysis.forms import StaticForms, to_static
 from vibcalc.analysis.linearize import PointMatrices, matrices_at
 from vibcalc.analysis.newton import (
+    EQUILIBRIA_LIMIT,
     _initial_multipliers,
     _is_number,
     _matching,
@@ -90,6 +92,7 @@ from vibcalc.mechanics import Mechanics
 
 # the search's parts keep their names here: other modules (the sweep) and tests import them from this module
 __all__ = [
+    "EQUILIBRIA_LIMIT",
     "SYMBOLIC_SHARE",
     "Equilibrium",
     "EquilibriumSearch",
@@ -153,6 +156,7 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
     else:
         ctx = _Context(forms, mech, merged, deadline)
     found, failure = _search(ctx)
+    limited = EQUILIBRIA_LIMIT if mech.problem.fully_numeric and len(found) >= EQUILIBRIA_LIMIT else 0
     if timed:
         found = [eq for eq in found if _rests_at_every_time(forms, eq, t, deadline)]
         if not found:
@@ -170,6 +174,7 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
         failure,
         none_stable,
         numbers_first=mech.problem.fully_numeric,
+        search_limit=limited,
     )
 
 
@@ -187,30 +192,33 @@ def _classified(
     def exact(eq: Equilibrium) -> PointMatrices:
         return matrices_at(forms, eq.values, eq.multipliers, mech.reduction, mech.problem.source, deadline)
 
-    numbers = _PointNumbers(ctx) if ctx.problem.fully_numeric and not timed and len(found) > 1 else None
-    floats = [numbers.spectrum(eq) for eq in found] if numbers is not None else [None] * len(found)
-    matrices: list[PointMatrices | None] = [exact(eq) if f is None else None for eq, f in zip(found, floats)]
-    spectra = [_eigenvalues(ctx, at) if at is not None else f[1] for at, f in zip(matrices, floats)]  # type: ignore[index]
-    # zero is judged against the stiffest equilibrium of the problem, not each one's own scale
-    scale = max([1.0] + [float(max(abs(x) for x in lam)) for lam in spectra if lam is not None and len(lam)])
-    classified = [
-        _classify(ctx, eq, at, lam, scale) if at is not None else _by_numbers(ctx, eq, f[0], lam, scale)  # type: ignore[index]
-        for eq, at, lam, f in zip(found, matrices, spectra, floats)
-    ]
+    def all_exactly() -> tuple[list[Equilibrium], int, bool, PointMatrices]:
+        matrices = [exact(eq) for eq in found]
+        spectra = [_eigenvalues(ctx, at) for at in matrices]
+        scale = _scale(spectra)
+        classified = [_classify(ctx, eq, at, lam, scale) for eq, at, lam in zip(found, matrices, spectra)]
+        chosen, none_stable = _choose(ctx, classified)
+        return classified, chosen, none_stable, matrices[chosen]
+
+    if not (ctx.problem.fully_numeric and not timed and len(found) > 1):
+        return all_exactly()
+    numbers = _PointNumbers(ctx)
+    floats = [numbers.spectrum(eq) for eq in found]
+    if any(f is None for f in floats):  # the numbers cannot decide somewhere: the exact matrices do
+        return all_exactly()
+    decided = [f for f in floats if f is not None]
+    scale = _scale([lam for _, lam in decided])
+    classified = [_by_numbers(ctx, eq, singular, lam, scale) for eq, (singular, lam) in zip(found, decided)]
     chosen, none_stable = _choose(ctx, classified)
-    at = matrices[chosen]
-    if at is None:
-        at = exact(found[chosen])
-        checked = _classify(ctx, found[chosen], at, _eigenvalues(ctx, at), scale)
-        if checked != classified[chosen]:  # the floats did not decide as the exact matrices do: all exactly
-            matrices = [exact(eq) for eq in found]
-            spectra = [_eigenvalues(ctx, m_) for m_ in matrices]
-            scale = max([1.0] + [float(max(abs(x) for x in lam)) for lam in spectra if lam is not None and len(lam)])
-            classified = [_classify(ctx, eq, m_, lam, scale) for eq, m_, lam in zip(found, matrices, spectra)]
-            chosen, none_stable = _choose(ctx, classified)
-            at = matrices[chosen]
-    assert at is not None
+    at = exact(found[chosen])
+    if _classify(ctx, found[chosen], at, _eigenvalues(ctx, at), scale) != classified[chosen]:
+        return all_exactly()  # the floats did not decide as the exact matrices do
     return classified, chosen, none_stable, at
+
+
+def _scale(spectra: list) -> float:
+    """Zero is judged against the stiffest equilibrium of the problem, not each one's own scale."""
+    return max([1.0] + [float(max(abs(x) for x in lam)) for lam in spectra if lam is not None and len(lam)])
 
 
 # ---- the search --------------------------------------------------------------------------------

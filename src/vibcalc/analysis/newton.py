@@ -2,7 +2,10 @@
 
 The starts are the ``about`` point, zero, half-turns of the angles and a fixed
 spread scaled to the parameters; deflation from the reference start finds the
-roots the plain starts miss. A root is snapped to exact values where a
+roots the plain starts miss. The search stops at :data:`EQUILIBRIA_LIMIT`
+equilibria (an N-link pendulum has 2^N; the report says so). Newton is
+MINPACK's hybrid method, called as ``scipy.optimize.root`` would call it but
+without importing ``scipy.optimize`` (:func:`_minpack`). A root is snapped to exact values where a
 coordinate is 0, the start's value or a multiple of π/2. The sweep reuses
 :func:`_numeric_system`, :func:`_initial_multipliers` and :func:`_solve_from`
 for warm-started solves point by point: keep their signatures.
@@ -11,7 +14,7 @@ for warm-started solves point by point: keep their signatures.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import sympy as sp
@@ -29,6 +32,7 @@ class _Numeric:
     jac: Any
     angles: list  # indices of the angle coordinates in u
     n: int  # number of coordinates
+    candidates: dict = field(default_factory=dict)  # start -> per coordinate, the exact values a root snaps to
 
     def residual(self, u: Any) -> float:
         import numpy as np
@@ -56,7 +60,7 @@ def _numeric_system(ctx: _Context) -> _Numeric:
     forms = ctx.forms
     unknowns = list(forms.q) + list(forms.lam)
     # the generated code sees only internal names: a coordinate named 'arctan' must not shadow numpy's
-    internal = [sp.Dummy(f"u{i}") for i in range(len(unknowns))]
+    internal = internal_symbols(len(unknowns))
     renamed = dict(zip(unknowns, internal))
     equations = [
         e.xreplace(forms.values).xreplace(renamed) for e in list(forms.gradient) + list(forms.constraint_functions)
@@ -84,6 +88,17 @@ def _numeric_system(ctx: _Context) -> _Numeric:
 
     angles = [i for i, q in enumerate(forms.q) if q in forms.angle_coordinates]
     return _Numeric(ctx, f, jac, angles, len(forms.q))
+
+
+def internal_symbols(count: int) -> list:
+    """The unknowns' names in generated code, which no problem file can shadow ('arctan' as a coordinate).
+
+    Dummies for a few unknowns, as always (the generated code, and so every root to its last bit, stays
+    the same); for many, plain symbols with a leading underscore, which no problem file can name:
+    lambdify renames each Dummy argument by a substitution through all the expressions, N² work."""
+    if count <= 16:
+        return [sp.Dummy(f"u{i}") for i in range(count)]
+    return [sp.Symbol(f"_newton_u{i}") for i in range(count)]
 
 
 def _starts(ctx: _Context, system: _Numeric, start: dict) -> list:
@@ -229,8 +244,12 @@ def _solve_from(system: _Numeric, u0: Any, found: list) -> Any | None:
     return u
 
 
+EQUILIBRIA_LIMIT = 32  # the numeric search stops at this many equilibria (an N-link pendulum has 2^N)
+
+
 def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
-    """Every equilibrium the starts reach, wrapped, without repeats (a continuum only where it meets the start)."""
+    """Every equilibrium the starts reach, wrapped, without repeats (a continuum only where it meets the start),
+    up to :data:`EQUILIBRIA_LIMIT` of them: the search stops there (the reference start comes first)."""
     import numpy as np
 
     m = len(ctx.forms.lam)
@@ -268,11 +287,15 @@ def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
         isolated.append(single)
 
     for i, p in enumerate(starts):
+        if len(roots) >= EQUILIBRIA_LIMIT:
+            return roots
         u0 = _initial_multipliers(system, p, m)
         add(u0 if system.residual(u0) <= tolerance else _solve_from(system, u0, []), i == 0)
     # deflation from the reference start: roots the plain starts did not reach
     first = _initial_multipliers(system, starts[0], m)
     for _ in range(4):
+        if len(roots) >= EQUILIBRIA_LIMIT:
+            break
         before = len(roots)
         add(_solve_from(system, first, [r for r in roots]), False)
         if len(roots) == before:
@@ -307,32 +330,23 @@ def _matching(system: _Numeric, symbolic: list[Equilibrium], u: Any) -> Equilibr
 
 def _snapped(ctx: _Context, system: _Numeric, u: Any, start: dict) -> Equilibrium:
     """The numeric root, with coordinates that are 0, the start's value or a multiple of π/2 made exact."""
-    import numpy as np
-
     forms = ctx.forms
     values: dict = {}
     exact = True
+    # the candidates and their numbers are the same for every root: found once per start
+    key = tuple(start.items())
+    candidates = system.candidates.get(key)
+    if candidates is None:
+        candidates = system.candidates[key] = [_snap_candidates(forms, q, start[q]) for q in forms.q]
     for i, q in enumerate(forms.q):
         x = float(u[i])
-        candidates = [sp.Integer(0)]
-        wrapped_start = start[q]
-        if q in forms.angle_coordinates and not wrapped_start.free_symbols:
-            wrapped_start = su.wrap_angle(wrapped_start, forms.values)
-        if not wrapped_start.xreplace(forms.values).free_symbols:
-            candidates.append(wrapped_start)
-        if q in forms.angle_coordinates:
-            candidates += [sp.pi, sp.pi / 2, -sp.pi / 2]
-        for c in candidates:
-            cx = float(sp.N(c.xreplace(forms.values)))
+        for c, cx in candidates[i]:
             if abs(cx - x) <= 1e-9 * (1.0 + abs(x)):
                 values[q] = c
                 break
         else:
             values[q] = sp.Float(x, 15)
             exact = False
-    u_exact = np.array(u, dtype=float)
-    for i, q in enumerate(forms.q):
-        u_exact[i] = float(sp.N(values[q].xreplace(forms.values)))
     if not exact:
         lam = {l_: sp.Float(float(x), 15) for l_, x in zip(forms.lam, u[system.n :])}
         return Equilibrium(values, lam, how="numeric")
@@ -343,3 +357,16 @@ def _snapped(ctx: _Context, system: _Numeric, u: Any, start: dict) -> Equilibriu
             return Equilibrium(values, lam, how="numeric")
         return Equilibrium(values, multipliers, how="start")
     return Equilibrium(values, {}, how="start")
+
+
+def _snap_candidates(forms: Any, q: sp.Symbol, start: sp.Expr) -> list:
+    """(exact value, its number) that a root's coordinate ``q`` is made: 0, the start's value, ±π/2, π."""
+    candidates = [sp.Integer(0)]
+    wrapped_start = start
+    if q in forms.angle_coordinates and not wrapped_start.free_symbols:
+        wrapped_start = su.wrap_angle(wrapped_start, forms.values)
+    if not wrapped_start.xreplace(forms.values).free_symbols:
+        candidates.append(wrapped_start)
+    if q in forms.angle_coordinates:
+        candidates += [sp.pi, sp.pi / 2, -sp.pi / 2]
+    return [(c, float(sp.N(c.xreplace(forms.values)))) for c in candidates]

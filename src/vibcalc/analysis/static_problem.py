@@ -49,6 +49,7 @@ class EquilibriumSearch:
     symbolic_failure: str = ""  # why the symbolic search for every equilibrium failed ("" if it did not)
     none_stable: bool = False  # no equilibrium is stable: the one analysed is not
     numbers_first: bool = False  # every equilibrium was found in numbers; symbols only gave closed forms
+    search_limit: int = 0  # the numeric search stopped at this many equilibria: others may exist (0: it did not)
 
     @property
     def chosen(self) -> Equilibrium:

@@ -35,6 +35,8 @@ def notes(analysis: Analysis) -> list[str]:
                 out.append(
                     f"the symbolic search for every equilibrium failed ({search.symbolic_failure}); one was found {how}"
                 )
+        if search.search_limit:
+            out.append(f"the numeric search for equilibria stops at {search.search_limit} of them: others may exist")
         if search.none_stable and analysis.equilibrium.stability != "stable":
             out.append("no stable equilibrium was found; the one analysed is unstable")
         out.extend(time_notes(analysis))
