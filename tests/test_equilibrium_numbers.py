@@ -1,0 +1,153 @@
+"""The numbers-first equilibrium search at scale (issue 13): MINPACK's Newton without importing
+scipy.optimize, the equilibria that are not analysed classified from M and K in floats, and the bound on
+how many equilibria are searched, against statics and matrices worked out here by hand."""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from conftest import load
+
+from vibcalc import report
+from vibcalc.analysis import equilibrium as eqm
+from vibcalc.analysis import newton
+from vibcalc.analysis.classify import _PointNumbers
+from vibcalc.analysis.forms import static_forms
+from vibcalc.analysis.static_problem import Equilibrium, _Context
+from vibcalc.cli import app
+from vibcalc.deadline import Deadline
+from vibcalc.mechanics import Mechanics
+
+
+def pendulum(n: int) -> str:
+    """An n-link pendulum of unit masses and links (as bench/problems.py writes it)."""
+    names = [f"theta{i + 1}" for i in range(n)]
+    lines = [f"title: {n}-link pendulum", f"coordinates: {', '.join(names)}", "parameters: m = 1, l = 1, g = 9.81"]
+    previous = "O"
+    for i, name in enumerate(names, start=1):
+        lines += [f"point P{i} = {previous} + (l*sin({name}), -l*cos({name}))", f"mass m at P{i}"]
+        previous = f"P{i}"
+    return "\n".join([*lines, "gravity g"]) + "\n"
+
+
+def _hand_system(f, jac, n):
+    return newton._Numeric(ctx=None, f=f, jac=jac, angles=[], n=n)  # type: ignore[arg-type]
+
+
+def test_newton_solves_a_hand_built_system_and_deflation_finds_the_other_root():
+    """x² = 2, y = x: the roots ±(√2, √2). From (0.5, 0.5) Newton reaches (√2, √2); deflated away from
+    it, the search from the same start reaches (−√2, −√2)."""
+    f = lambda u: [u[0] ** 2 - 2.0, u[1] - u[0]]  # noqa: E731
+    jac = lambda u: np.array([[2.0 * u[0], 0.0], [-1.0, 1.0]])  # noqa: E731
+    system = _hand_system(f, jac, 2)
+    first = newton._solve_from(system, np.array([0.5, 0.5]), [])
+    assert first == pytest.approx([math.sqrt(2), math.sqrt(2)], rel=1e-14)
+    second = newton._solve_from(system, np.array([0.5, 0.5]), [first])
+    assert second == pytest.approx([-math.sqrt(2), -math.sqrt(2)], rel=1e-14)
+
+
+def test_the_newton_is_scipys_hybr_to_the_last_bit():
+    """The same MINPACK calls as scipy.optimize.root(method="hybr"): the same iterates, so the same roots
+    bit for bit (every bundled problem's equilibria are unchanged)."""
+    from scipy.optimize import root
+
+    def f(u):
+        return np.array([math.sin(u[0]) + 0.3 * u[1] - 0.1, u[0] * u[1] - 0.25 + u[2] ** 3, math.cos(u[2]) - u[0]])
+
+    def jac(u):
+        return np.array([[math.cos(u[0]), 0.3, 0.0], [u[1], u[0], 3 * u[2] ** 2], [-1.0, 0.0, -math.sin(u[2])]])
+
+    for start in ([0.5, 0.5, 0.5], [1.0, -2.0, 0.3], [-0.7, 0.1, 2.0]):
+        x0 = np.array(start)
+        assert np.array_equal(newton._hybr(f, x0, 1e-13, jac), root(f, x0, jac=jac, method="hybr", tol=1e-13).x)
+        assert np.array_equal(newton._hybr(f, x0, 1e-13), root(f, x0, method="hybr", tol=1e-13).x)
+
+
+def test_the_search_does_not_import_scipy_optimize():
+    """scipy.optimize costs about 0.26 s of CPU on every run with values; MINPACK is loaded alone."""
+    code = (
+        "import sys\nfrom vibcalc.analysis.newton import _minpack\nm = _minpack()\n"
+        "print(hasattr(m, '_hybrj'), 'scipy.optimize' in sys.modules)"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.split() == ["True", "False"]
+
+
+def test_every_half_turn_of_a_pendulum_and_only_the_hanging_one_stable():
+    """By hand: V = −m g l Σ (N − i + 1) cos θᵢ, so ∂V/∂θᵢ = 0 exactly at θᵢ ∈ {0, π}: a 4-link pendulum
+    has 16 equilibria. K = diag(m g l (N − i + 1) cos θᵢ) and M is positive definite, so by Sylvester's
+    law of inertia M⁻¹K has as many negative eigenvalues as links pointing up: only the hanging one is
+    stable. The 15 others are classified from floats, the hanging one from its exact matrices."""
+    result = report.frequencies(load(pendulum(4)))
+    combos = set()
+    for eq in result.equilibria:
+        angles = tuple(eq.numeric[f"theta{i}"] for i in range(1, 5))
+        assert all(a == pytest.approx(0.0, abs=1e-12) or a == pytest.approx(math.pi) for a in angles)
+        combos.add(tuple(round(a / math.pi) for a in angles))
+        up = any(round(a / math.pi) for a in angles)
+        assert eq.stability == ("unstable" if up else "stable")
+    assert combos == set(itertools.product((0, 1), repeat=4))
+    assert result.equilibria[0].chosen and all(v == 0 for v in result.equilibria[0].numeric.values())
+
+
+def _context(text: str) -> _Context:
+    mech = Mechanics(load(text))
+    return _Context(static_forms(mech, True, Deadline()), mech, {}, Deadline())
+
+
+@pytest.mark.parametrize("ups", [(), (1,), (0, 4), (1, 2, 5), (0, 1, 2, 3, 4, 5)])
+def test_the_float_spectrum_is_the_hand_built_one(ups):
+    """A 6-link pendulum at a half-turn combination: M_ij = m l² (N − max(i, j) + 1) cos(θᵢ − θⱼ) and
+    K = diag(m g l (N − i + 1) cos θᵢ), built here in numpy; the eigenvalues of M⁻¹K agree."""
+    import sympy as sp
+
+    n, g = 6, 9.81
+    ctx = _context(pendulum(n))
+    theta = np.array([math.pi if i in ups else 0.0 for i in range(n)])
+    M = np.array([[(n - max(i, j)) * math.cos(theta[i] - theta[j]) for j in range(n)] for i in range(n)])
+    K = np.diag([g * (n - i) * math.cos(theta[i]) for i in range(n)])
+    hand = np.sort(np.linalg.eigvals(np.linalg.solve(M, K)).real)
+    values = {q: (sp.pi if i in ups else sp.Integer(0)) for i, q in enumerate(ctx.forms.q)}
+    spectrum = _PointNumbers(ctx).spectrum(Equilibrium(values, {}, how="start"))
+    assert spectrum is not None
+    singular, lam = spectrum
+    assert not singular
+    assert np.sort(lam) == pytest.approx(hand, rel=1e-12, abs=1e-12)
+    assert int(np.sum(lam < 0)) == len(ups)  # Sylvester: as many negative as links up
+
+
+def test_the_search_stops_at_its_bound_and_says_so(monkeypatch):
+    """A triple pendulum has 8 equilibria (θᵢ ∈ {0, π}); with the bound at 5 the search lists 5, the
+    hanging one analysed, and a note says the search stopped there."""
+    text = pendulum(3)
+    full = report.frequencies(load(text))
+    assert len(full.equilibria) == 8
+    assert not any("search for equilibria stops" in note for note in full.notes)
+    monkeypatch.setattr(newton, "EQUILIBRIA_LIMIT", 5)
+    monkeypatch.setattr(eqm, "EQUILIBRIA_LIMIT", 5)
+    cut = report.frequencies(load(text))
+    assert len(cut.equilibria) == 5
+    assert "the numeric search for equilibria stops at 5 of them: others may exist" in cut.notes
+    assert cut.equilibria[0].stability == "stable" and all(v == 0 for v in cut.equilibria[0].numeric.values())
+    assert [m.omega for m in cut.modes] == pytest.approx([m.omega for m in full.modes], rel=1e-12)
+
+
+def test_a_40_link_pendulum_lists_32_equilibria_and_states_the_bound(runner, tmp_path):
+    """2^40 half-turn combinations are equilibria: the output lists the first 32 and says so, in the JSON
+    notes and on stderr; the hanging one is analysed."""
+    path = tmp_path / "p40.txt"
+    path.write_text(pendulum(40))
+    result = runner.invoke(app, ["freq", "--json", str(path)])
+    assert result.exit_code == 0, result.stderr
+    data = json.loads(result.stdout)
+    assert len(data["equilibria"]) == 32
+    assert "the numeric search for equilibria stops at 32 of them: others may exist" in data["notes"]
+    assert data["equilibria"][0]["stability"] == "stable"
+    plain = runner.invoke(app, ["freq", str(path)])
+    assert "note: the numeric search for equilibria stops at 32 of them" in plain.stderr
