@@ -202,8 +202,11 @@ def _classified(
 
     if not (ctx.problem.fully_numeric and not timed and len(found) > 1):
         return all_exactly()
-    numbers = _PointNumbers(ctx)
-    floats = [numbers.spectrum(eq) for eq in found]
+    try:
+        numbers = _PointNumbers(ctx)
+        floats = [numbers.spectrum(eq) for eq in found]
+    except (ArithmeticError, AttributeError, KeyError, NameError, TypeError, ValueError):
+        return all_exactly()  # the floats are only a shortcut: whatever they cannot do, the exact path does
     if any(f is None for f in floats):  # the numbers cannot decide somewhere: the exact matrices do
         return all_exactly()
     decided = [f for f in floats if f is not None]
