@@ -182,7 +182,7 @@ class _PointNumbers:
             k = seen.get(expr)
             if k is not None:
                 return k
-            e = sp.sympify(expr).xreplace(values).xreplace(renamed) if values else sp.sympify(expr).xreplace(renamed)
+            e = expr.xreplace(values).xreplace(renamed) if values else expr.xreplace(renamed)
             if e.free_symbols - known:
                 self.usable = False  # time or a symbol without a value: the exact path decides
             k = index.get(e)
@@ -227,7 +227,8 @@ class _PointNumbers:
         # the equilibria share their few exact values (0, π, ±π/2): each is evaluated once
         number = self.numbers.get(value)
         if number is None:
-            number = self.numbers[value] = float(sp.N(sp.sympify(value).xreplace(self.forms.values)))
+            exact = value if isinstance(value, sp.Basic) else sp.Float(value)
+            number = self.numbers[value] = float(sp.N(exact.xreplace(self.forms.values)))
         return number
 
     def spectrum(self, eq: Equilibrium) -> tuple[bool, Any] | None:
