@@ -6,7 +6,8 @@ order of preference:
 1. linear statics (springs and loads): one equilibrium, exactly;
 2. parameters with values — numbers first: every equilibrium by multi-start
    Newton (the ``about`` point, the reference configuration, half-turns of
-   its angles, a fixed spread scaled to the parameters, deflation), values
+   its angles, a fixed spread scaled to the parameters, deflation; at most
+   ``EQUILIBRIA_LIMIT`` of them, with a note when the search stops there), values
    that are 0, the start or a multiple of π/2 made exact; closed forms are
    added within one short CPU budget (factor by factor, then ``sympy.solve``;
    equations it cannot finish are not handed to it) and never change the set
@@ -39,7 +40,15 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis import support as su
-from vibcalc.analysis.classify import _classify, _eigenvalues, _numbers, _positive, _singular_mass
+from vibcalc.analysis.classify import (
+    _by_numbers,
+    _classify,
+    _eigenvalues,
+    _numbers,
+    _PointNumbers,
+    _positive,
+    _singular_mass,
+)
 from vibcalc.analysis.closed_equilibria import (
     SYMBOLIC_SHARE,
     _Budget,
@@ -52,8 +61,9 @@ from vibcalc.analysis.closed_equilibria import (
     _start_or_numeric_equilibrium,
 )
 from vibcalc.analysis.forms import StaticForms, to_static
-from vibcalc.analysis.linearize import matrices_at
+from vibcalc.analysis.linearize import PointMatrices, matrices_at
 from vibcalc.analysis.newton import (
+    EQUILIBRIA_LIMIT,
     _initial_multipliers,
     _is_number,
     _matching,
@@ -83,6 +93,7 @@ from vibcalc.mechanics import Mechanics
 
 # the search's parts keep their names here: other modules (the sweep) and tests import them from this module
 __all__ = [
+    "EQUILIBRIA_LIMIT",
     "SYMBOLIC_SHARE",
     "Equilibrium",
     "EquilibriumSearch",
@@ -146,32 +157,72 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
     else:
         ctx = _Context(forms, mech, merged, deadline)
     found, failure = _search(ctx)
+    limited = EQUILIBRIA_LIMIT if mech.problem.fully_numeric and len(found) >= EQUILIBRIA_LIMIT else 0
     if timed:
         found = [eq for eq in found if _rests_at_every_time(forms, eq, t, deadline)]
         if not found:
             _refuse_time_dependent(_Context(forms, mech, merged, deadline))
         ctx = _Context(forms, mech, merged, deadline)
-    matrices = [
-        matrices_at(forms, eq.values, eq.multipliers, mech.reduction, mech.problem.source, deadline) for eq in found
-    ]
-    spectra = [_eigenvalues(ctx, at) for at in matrices]
-    # zero is judged against the stiffest equilibrium of the problem, not each one's own scale
-    scale = max([1.0] + [float(max(abs(x) for x in lam)) for lam in spectra if lam is not None and len(lam)])
-    classified = [_classify(ctx, eq, at, lam, scale) for eq, at, lam in zip(found, matrices, spectra)]
-    chosen, none_stable = _choose(ctx, classified)
+    classified, chosen, none_stable, at_chosen = _classified(ctx, found, timed)
     # the analysed equilibrium first, the others in the order found
     order = [chosen] + [i for i in range(len(classified)) if i != chosen]
     equilibria = tuple(replace(classified[i], chosen=True) if i == chosen else classified[i] for i in order)
-    matrices = [matrices[i] for i in order]
     chosen = 0
     return EquilibriumSearch(
         equilibria,
-        matrices[chosen],
+        at_chosen,
         static_deflections(ctx, equilibria[chosen]),
         failure,
         none_stable,
         numbers_first=mech.problem.fully_numeric,
+        search_limit=limited,
     )
+
+
+def _classified(
+    ctx: _Context, found: list[Equilibrium], timed: bool
+) -> tuple[list[Equilibrium], int, bool, PointMatrices]:
+    """Every equilibrium classified, the index of the one analysed, whether none is stable, and its matrices.
+
+    With every parameter valued and several equilibria, each is classified from M and K in floats
+    (:class:`~vibcalc.analysis.classify._PointNumbers`) and only the analysed one from its exact matrices;
+    should the two disagree there, every equilibrium is classified exactly.
+    """
+    forms, mech, deadline = ctx.forms, ctx.mech, ctx.deadline
+
+    def exact(eq: Equilibrium) -> PointMatrices:
+        return matrices_at(forms, eq.values, eq.multipliers, mech.reduction, mech.problem.source, deadline)
+
+    def all_exactly() -> tuple[list[Equilibrium], int, bool, PointMatrices]:
+        matrices = [exact(eq) for eq in found]
+        spectra = [_eigenvalues(ctx, at) for at in matrices]
+        scale = _scale(spectra)
+        classified = [_classify(ctx, eq, at, lam, scale) for eq, at, lam in zip(found, matrices, spectra)]
+        chosen, none_stable = _choose(ctx, classified)
+        return classified, chosen, none_stable, matrices[chosen]
+
+    if not (ctx.problem.fully_numeric and not timed and len(found) > 1):
+        return all_exactly()
+    try:
+        numbers = _PointNumbers(ctx)
+        floats = [numbers.spectrum(eq) for eq in found]
+    except (ArithmeticError, AttributeError, KeyError, NameError, TypeError, ValueError):
+        return all_exactly()  # the floats are only a shortcut: whatever they cannot do, the exact path does
+    if any(f is None for f in floats):  # the numbers cannot decide somewhere: the exact matrices do
+        return all_exactly()
+    decided = [f for f in floats if f is not None]
+    scale = _scale([lam for _, lam in decided])
+    classified = [_by_numbers(ctx, eq, singular, lam, scale) for eq, (singular, lam) in zip(found, decided)]
+    chosen, none_stable = _choose(ctx, classified)
+    at = exact(found[chosen])
+    if _classify(ctx, found[chosen], at, _eigenvalues(ctx, at), scale) != classified[chosen]:
+        return all_exactly()  # the floats did not decide as the exact matrices do
+    return classified, chosen, none_stable, at
+
+
+def _scale(spectra: list) -> float:
+    """Zero is judged against the stiffest equilibrium of the problem, not each one's own scale."""
+    return max([1.0] + [float(max(abs(x) for x in lam)) for lam in spectra if lam is not None and len(lam)])
 
 
 # ---- the search --------------------------------------------------------------------------------
