@@ -3,6 +3,7 @@ of its full nonlinear equations of motion — and a wrong prediction fails."""
 
 from __future__ import annotations
 
+import math
 import re
 
 import pytest
@@ -78,3 +79,92 @@ def test_verify_cli_exit_codes(runner, monkeypatch):
     missing = runner.invoke(app, ["verify", str(PROBLEMS_DIR / "spring-pendulum.txt")])
     assert missing.exit_code == 1
     assert "--set m=..." in missing.stderr
+
+
+def _perturbed(monkeypatch, which: int, factor: float, field: str = "omega"):
+    """Every later analysis predicts mode ``which`` (1-based) ``factor`` times too fast, the others as they are."""
+    from dataclasses import replace
+
+    from vibcalc.analysis import modal
+
+    original = modal.numeric_modes
+
+    def off(*args):
+        return [
+            replace(mode, **{field: getattr(mode, field) * factor}) if i == which - 1 else mode
+            for i, mode in enumerate(original(*args))
+        ]
+
+    monkeypatch.setattr(modal, "numeric_modes", off)
+
+
+def test_one_wrong_mode_among_several_is_the_one_that_fails(monkeypatch):
+    """The modes are simulated together (one stacked integration, each mode on its own time scale):
+    a 1% error in one mode's frequency must show in that mode's check, and only there."""
+    from vibcalc.verify import verification
+
+    _perturbed(monkeypatch, 2, 1.01)
+    report = verification(load(PROBLEMS_DIR / "three-mass-chain.txt"))
+    assert report.passed is False
+    assert [c.passed for c in report.checks] == [True, False, True]
+    assert report.checks[1].error == pytest.approx(0.01 / 1.01, rel=1e-3)
+    # the simulated frequency is the true one, whatever was predicted: k/m = 100 in the file
+    truth = [10 * (2 * math.sin(j * math.pi / 8)) for j in (1, 2, 3)]
+    assert [c.simulated for c in report.checks] == pytest.approx(truth, rel=1e-9)
+
+
+def test_a_wrong_damped_frequency_fails(monkeypatch):
+    from vibcalc.verify import verification
+
+    _perturbed(monkeypatch, 1, 1.003, field="omega_d")
+    report = verification(load(PROBLEMS_DIR / "damped-two-dof.txt"))
+    assert [c.passed for c in report.checks] == [False, True]
+    assert report.checks[0].error == pytest.approx(0.003 / 1.003, rel=1e-3)
+
+
+@pytest.mark.parametrize("name", ["double-pendulum", "damped-two-dof", "bead-on-ellipse", "triple-pendulum"])
+def test_modes_simulated_together_measure_what_each_alone_measures(monkeypatch, name):
+    """The stacked integration against the modes integrated one by one (the way verify did it before):
+    the same simulated frequencies and damping ratios, far inside the tolerance."""
+    from vibcalc import verify
+
+    path = PROBLEMS_DIR / f"{name}.txt"
+    stacked = []
+    original = verify._check_together
+
+    def spy(*args):
+        stacked.append(original(*args))
+        return stacked[-1]
+
+    monkeypatch.setattr(verify, "_check_together", spy)
+    together = verify.verification(load(path, overrides=overrides(path)))
+    assert stacked and stacked[0] is not None, "the modes were not integrated together"
+    monkeypatch.setattr(verify, "_check_together", lambda *args: None)
+    alone = verify.verification(load(path, overrides=overrides(path)))
+    assert len(together.checks) == len(alone.checks) > 0
+    for a, b in zip(together.checks, alone.checks):
+        assert a.simulated == pytest.approx(b.simulated, rel=1e-8)
+        assert a.passed == b.passed
+        if b.zeta_simulated is not None:
+            assert a.zeta_simulated == pytest.approx(b.zeta_simulated, rel=1e-6)
+
+
+def test_stacked_rates_are_the_double_pendulums_textbook_equations():
+    """The right-hand side, evaluated for a stack of states at once, against the double pendulum's
+    equations written by hand (m = l = 1): M(θ) θ'' = b(θ, θ')."""
+    import numpy as np
+
+    from vibcalc.integrate import build_simulation
+    from vibcalc.report import analysed
+
+    _, analysis = analysed(load(PROBLEMS_DIR / "double-pendulum.txt"), command="verify")
+    sim = build_simulation(analysis.mech)
+    g = 9.81
+    states = np.random.default_rng(13).uniform(-2.0, 2.0, size=(7, 4))
+    stacked = sim.rates(np.linspace(0.0, 3.0, 7), states)
+    for row, (t1, t2, w1, w2) in zip(stacked, states):
+        d = t1 - t2
+        M = np.array([[2.0, math.cos(d)], [math.cos(d), 1.0]])
+        b = np.array([-math.sin(d) * w2**2 - 2 * g * math.sin(t1), math.sin(d) * w1**2 - g * math.sin(t2)])
+        assert row == pytest.approx([w1, w2, *np.linalg.solve(M, b)], rel=1e-12, abs=1e-12)
+    assert sim.rhs(0.0, states[3]) == pytest.approx(stacked[3], rel=1e-14, abs=1e-14)

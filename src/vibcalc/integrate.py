@@ -29,6 +29,8 @@ class Simulation:
     rhs: Callable[..., Any]  # f(t, y) -> y'
     constraints: Callable[..., Any] | None  # g(q) -> residual, for the start point
     constraint_jacobian: Callable[..., Any] | None
+    # F(t, Y) -> Y' for a stack of independent states, one a row (Y of shape (N, 2n)); t a number or one a row
+    rates: Callable[..., Any] | None = None
 
 
 def free_vibration_equations(mech: Mechanics) -> list:
@@ -103,19 +105,54 @@ def build_simulation(mech: Mechanics, extra_inertia: Any = None, forced: bool = 
             hint="give them values in 'parameters:' or with --set",
             source=mech.problem.source,
         )
-    A_fn = sp.lambdify([t, q, v], A, modules=NUMERIC_MODULES)
-    b_fn = sp.lambdify([t, q, v], b, modules=NUMERIC_MODULES)
-
-    import numpy as np
+    rates = _stacked_rates(t, q, v, A, b, n)
 
     def rhs(time, y):
-        qs, vs = y[:n], y[n:]
-        solution = np.linalg.solve(
-            np.asarray(A_fn(time, qs, vs), dtype=float), np.asarray(b_fn(time, qs, vs), dtype=float).ravel()
-        )
-        return np.concatenate([vs, solution[:n]])
+        return rates(time, y[None, :])[0]
 
-    return Simulation(n, rhs, constraint_fn, jacobian_fn)
+    return Simulation(n, rhs, constraint_fn, jacobian_fn, rates)
+
+
+def _stacked_rates(t, q, v, A: sp.Matrix, b: sp.Matrix, n: int) -> Callable[..., Any]:
+    """F(t, Y) -> Y' of the system A(t, q, v)·(a, λ) = b(t, q, v), for a stack of states Y (one a row).
+
+    The entries are generated once, as one numpy function with their common subexpressions shared,
+    and evaluated for every row at once; a constant A (a chain's mass matrix) is factorised once."""
+    import numpy as np
+    from scipy.linalg import lu_factor, lu_solve
+
+    size = A.shape[0]
+    cells = [(i, j) for i in range(size) for j in range(size) if A[i, j] != 0]
+    constant = not any(A[i, j].free_symbols for i, j in cells)
+    exprs = ([] if constant else [A[i, j] for i, j in cells]) + list(b)
+    evaluate = sp.lambdify([t, q, v], exprs, modules=NUMERIC_MODULES, cse=True)
+    skip = 0 if constant else len(cells)
+    if constant:
+        matrix = np.zeros((size, size))
+        for i, j in cells:
+            matrix[i, j] = float(A[i, j])
+        factors = lu_factor(matrix, check_finite=False)
+        singular = bool(np.any(np.diag(factors[0]) == 0))
+
+    def rates(time, Y):
+        Y = np.asarray(Y, dtype=float)
+        count = Y.shape[0]
+        values = evaluate(time, Y[:, :n].T, Y[:, n:].T)
+        right = np.empty((size, count))
+        for r, value in enumerate(values[skip:]):
+            right[r] = value
+        if constant:
+            if singular:
+                raise np.linalg.LinAlgError("Singular matrix")
+            accelerations = lu_solve(factors, right, check_finite=False)[:n].T
+        else:
+            left = np.zeros((count, size, size))
+            for (i, j), value in zip(cells, values):
+                left[:, i, j] = value
+            accelerations = np.linalg.solve(left, right.T[:, :, None])[:, :n, 0]
+        return np.concatenate([Y[:, n:], accelerations], axis=1)
+
+    return rates
 
 
 def project_onto_constraints(sim: Simulation, q0):
@@ -165,11 +202,17 @@ def peaks(solution, k, n, offset, t_end, samples):
 def within(sim: Simulation, deadline: Deadline) -> Simulation:
     """``sim`` with a right-hand side that checks the run's deadline at every evaluation: the integration
     is numbers only, but it runs within the run's time budget too (``DeadlineExpired`` when it is up)."""
-    rhs = sim.rhs
+    rhs, rates = sim.rhs, sim.rates
 
     def bounded(time, y):
         deadline.check()
         return rhs(time, y)
 
+    def bounded_rates(time, Y):
+        deadline.check()
+        return rates(time, Y)
+
     sim.rhs = bounded
+    if rates is not None:
+        sim.rates = bounded_rates
     return sim

@@ -9,7 +9,10 @@ dense solution with a root finder; the damping ratio from the logarithmic
 decrement of successive peaks; an unstable mode's growth rate from the slope
 of log|x(t)|. The integrator (the right-hand side of the full equations, implicit
 constraints enforced with their second derivative and Baumgarte stabilisation,
-the crossings and peaks) is :mod:`vibcalc.integrate`.
+the crossings and peaks) is :mod:`vibcalc.integrate`. The oscillating modes are
+integrated in one call, each as an independent block of a stacked system on its
+own time scale (:func:`_check_together`): one right-hand side evaluation serves
+every mode, and the crossings and peaks are the integration's events.
 
 Why it is over 400 lines: it is one job, checking each predicted mode against
 the simulation; the checks for an oscillating mode, a steady motion, flutter
@@ -61,9 +64,47 @@ def _unsimulated(mode, quantity: str, predicted: float | None, **outcome) -> Mod
 MAX_FAST_CYCLES = 2e4  # an explicit integrator must follow the fastest mode: beyond this many of its cycles, skip
 
 
+@dataclass
+class _Plan:
+    """An oscillating mode ready to integrate: its start, the coordinate timed and the window."""
+
+    mode: Any
+    y0: Any
+    k: int  # the most-moving coordinate, whose crossings are timed
+    offset: float  # its equilibrium value
+    omega_d: float  # predicted
+    t_end: float
+    atol: float
+
+
 def _check_mode(
     sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0, fastest: float = 0.0
 ) -> ModeCheck:
+    """One mode, integrated on its own."""
+    plan = _plan(sim, mode, q_eq, amplitude, periods, tolerance, growing, fastest)
+    if isinstance(plan, ModeCheck):
+        return plan
+    from scipy.integrate import solve_ivp
+
+    solution = solve_ivp(
+        sim.rhs, (0, plan.t_end), plan.y0, method="DOP853", rtol=RTOL, atol=plan.atol, dense_output=True
+    )
+    if solution.status != 0:
+        return _unsimulated(
+            mode, "omega_d", plan.omega_d, passed=False, detail=f"the integration failed: {solution.message}"
+        )
+    samples = int(periods * 64) + 1
+    crossings = _crossings(solution, plan.k, plan.offset, plan.t_end, samples)
+    peaks = _peaks(solution, plan.k, sim.n, plan.offset, plan.t_end, samples) if mode.zeta else []
+    return _judged(plan, crossings, peaks, periods, tolerance)
+
+
+RTOL = 1e-11  # the integration's relative tolerance for a mode's oscillation
+
+
+def _plan(sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0, fastest: float = 0.0):
+    """The start and window of an oscillating mode (a :class:`_Plan`), or the check itself when the
+    mode is not timed by its crossings (overdamped, rigid-body, unstable, flutter, skipped)."""
     import numpy as np
     from scipy.integrate import solve_ivp
 
@@ -135,15 +176,15 @@ def _check_mode(
                 zeta_predicted=mode.zeta,
                 detail="decays while another mode grows: the growing one swamps it in the simulation",
             )
-    samples = int(periods * 64) + 1
-    solution = solve_ivp(
-        sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-11, atol=1e-14 * max(1.0, amplitude), dense_output=True
-    )
-    if solution.status != 0:
-        return _unsimulated(
-            mode, "omega_d", omega_d, passed=False, detail=f"the integration failed: {solution.message}"
-        )
-    crossings = _crossings(solution, k, q_eq[k], t_end, samples)
+    return _Plan(mode, y0, k, float(q_eq[k]), omega_d, t_end, 1e-14 * max(1.0, amplitude))
+
+
+def _judged(plan: _Plan, crossings: list, peaks: list, periods: float, tolerance: float) -> ModeCheck:
+    """The check of a mode from the simulated upward crossings of its coordinate and its peaks
+    (displacements from the equilibrium at the maxima, in time order)."""
+    mode, omega_d = plan.mode, plan.omega_d
+    period = 2 * math.pi / omega_d
+    crossings, peaks = [float(c) for c in crossings], [float(p) for p in peaks]  # plain floats and bools out
     if len(crossings) < 3:
         return _unsimulated(
             mode,
@@ -166,10 +207,10 @@ def _check_mode(
     )
     if mode.zeta == 0.0 and mode.omega_d is not None:
         check.detail = "zeta is zero to round-off: the mode neither decays nor grows"
-    elif t_end < periods * period * (1 - 1e-12):
-        check.detail = f"measured over {t_end / period:.3g} periods: by then the motion has decayed a millionfold"
+    elif plan.t_end < periods * period * (1 - 1e-12):
+        check.detail = f"measured over {plan.t_end / period:.3g} periods: by then the motion has decayed a millionfold"
     if mode.zeta:
-        peaks = [p for p in _peaks(solution, k, n, q_eq[k], t_end, samples) if p > 0]
+        peaks = [p for p in peaks if p > 0]
         if len(peaks) >= 2:
             cycles = len(peaks) - 1
             delta = math.log(peaks[0] / peaks[-1]) / cycles
@@ -178,6 +219,61 @@ def _check_mode(
             check.zeta_error = abs(zeta - mode.zeta) / mode.zeta
             check.passed = check.passed and check.zeta_error <= max(tolerance, 1e-2)
     return check
+
+
+def _check_together(sim, plans: list[_Plan], periods: float, tolerance: float) -> list[ModeCheck] | None:
+    """The oscillating modes integrated in one call: each mode's motion is a block of one stacked
+    system, in its own time scale τ = t / t_end (so every window is τ in [0, 1] and the step
+    follows each mode's own period), its crossings and peaks found as events. The blocks do not
+    interact; the tolerances are divided by √(blocks), so that the stack's RMS error norm bounds
+    each block's by the tolerance it would have on its own. None when the integration fails
+    (then each mode is integrated alone and its own failure is reported)."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    rates = sim.rates
+    width = 2 * sim.n
+    count = len(plans)
+    scale = np.array([plan.t_end for plan in plans])
+
+    def stacked(tau, y):
+        return (rates(tau * scale, y.reshape(count, width)) * scale[:, None]).ravel()
+
+    events: list[Any] = []
+    for b, plan in enumerate(plans):
+        position, velocity = b * width + plan.k, b * width + sim.n + plan.k
+
+        def crossing(tau, y, i=position, offset=plan.offset):
+            return y[i] - offset
+
+        crossing.direction = 1.0  # type: ignore[attr-defined]
+        events.append(crossing)
+        if plan.mode.zeta:
+
+            def peak(tau, y, i=velocity):
+                return y[i]
+
+            peak.direction = -1.0  # type: ignore[attr-defined]
+            events.append(peak)
+    shrink = math.sqrt(count)
+    atol = np.repeat([plan.atol / shrink for plan in plans], width)
+    y0 = np.concatenate([plan.y0 for plan in plans])
+    solution = solve_ivp(
+        stacked, (0.0, 1.0), y0, method="DOP853", rtol=RTOL / shrink, atol=atol, events=events, t_eval=[1.0]
+    )
+    if solution.status != 0:
+        return None
+    checks = []
+    e = 0
+    for b, plan in enumerate(plans):
+        crossings = list(solution.t_events[e] * plan.t_end)
+        e += 1
+        peaks: list = []
+        if plan.mode.zeta:
+            peaks = list(solution.y_events[e][:, b * width + plan.k] - plan.offset)
+            e += 1
+        checks.append(_judged(plan, crossings, peaks, periods, tolerance))
+    return checks
 
 
 def _check_steady(sim, analysis, report, q_eq, amplitude, periods, tolerance) -> list[ModeCheck]:
@@ -363,12 +459,7 @@ def verification(
         elif analysis.steady is not None:
             report.checks = _check_steady(sim, analysis, report, q_eq, amplitude, periods, tolerance)
         else:
-            report.checks = [
-                _check_mode(sim, mode, q_eq, amplitude, periods, tolerance, growing, fastest)
-                if mode.kind != "massless"
-                else _unsimulated(mode, "rest", None, detail="no inertia: condensed statically, no vibration")
-                for mode in report.modes
-            ]
+            report.checks = _check_modes(sim, report.modes, q_eq, amplitude, periods, tolerance, growing, fastest)
     except DeadlineExpired:
         raise PhysicsError(
             f"the simulation took longer than the run's time budget of {deadline.seconds:g} s",
@@ -379,6 +470,22 @@ def verification(
     report.tolerance = tolerance
     report.passed = all(c.passed is not False for c in report.checks)
     return report
+
+
+def _check_modes(sim, modes, q_eq, amplitude, periods, tolerance, growing, fastest) -> list[ModeCheck]:
+    """Every mode's check, in order: the oscillating ones integrated together (:func:`_check_together`)."""
+    checks: list = []
+    for mode in modes:
+        if mode.kind == "massless":
+            checks.append(_unsimulated(mode, "rest", None, detail="no inertia: condensed statically, no vibration"))
+        else:
+            checks.append(_plan(sim, mode, q_eq, amplitude, periods, tolerance, growing, fastest))
+    plans = [c for c in checks if isinstance(c, _Plan)]
+    together = _check_together(sim, plans, periods, tolerance) if plans else []
+    if together is None:  # each on its own, so that the failing one says so
+        together = [_check_mode(sim, p.mode, q_eq, amplitude, periods, tolerance, growing, fastest) for p in plans]
+    done = iter(together)
+    return [next(done) if isinstance(c, _Plan) else c for c in checks]
 
 
 def _check_floquet(sim, result, q_eq, amplitude, periods, tolerance) -> ModeCheck:
