@@ -117,38 +117,51 @@ def _stacked_rates(t, q, v, A: sp.Matrix, b: sp.Matrix, n: int) -> Callable[...,
     """F(t, Y) -> Y' of the system A(t, q, v)·(a, λ) = b(t, q, v), for a stack of states Y (one a row).
 
     The entries are generated once, as one numpy function with their common subexpressions shared,
-    and evaluated for every row at once; a constant A (a chain's mass matrix) is factorised once."""
+    and evaluated for every row at once; A's constant entries are set once, and a constant A (a
+    chain's mass matrix) is factorised once."""
     import numpy as np
     from scipy.linalg import lu_factor, lu_solve
 
     size = A.shape[0]
     cells = [(i, j) for i in range(size) for j in range(size) if A[i, j] != 0]
-    constant = not any(A[i, j].free_symbols for i, j in cells)
-    exprs = ([] if constant else [A[i, j] for i, j in cells]) + list(b)
-    evaluate = sp.lambdify([t, q, v], exprs, modules=NUMERIC_MODULES, cse=True)
-    skip = 0 if constant else len(cells)
-    if constant:
-        matrix = np.zeros((size, size))
-        for i, j in cells:
-            matrix[i, j] = float(A[i, j])
-        factors = lu_factor(matrix, check_finite=False)
+    varying = [(i, j) for i, j in cells if A[i, j].free_symbols]
+    template = np.zeros((size, size))
+    for i, j in cells:
+        if not A[i, j].free_symbols:
+            template[i, j] = float(A[i, j])
+    rows = np.array([i for i, _ in varying], dtype=int)
+    cols = np.array([j for _, j in varying], dtype=int)
+    evaluate = sp.lambdify([t, q, v], [A[i, j] for i, j in varying] + list(b), modules=NUMERIC_MODULES, cse=True)
+    skip = len(varying)
+    if not varying:
+        factors = lu_factor(template, check_finite=False)
         singular = bool(np.any(np.diag(factors[0]) == 0))
+
+    def stacked(values: list, count: int) -> Any:
+        """The values as one (len(values), count) array: at once when every one is a full row."""
+        try:
+            out = np.array(values, dtype=float)
+            if out.shape == (len(values), count):
+                return out
+        except ValueError:  # numbers beside rows
+            pass
+        out = np.empty((len(values), count))
+        for r, value in enumerate(values):
+            out[r] = value
+        return out
 
     def rates(time, Y):
         Y = np.asarray(Y, dtype=float)
         count = Y.shape[0]
         values = evaluate(time, Y[:, :n].T, Y[:, n:].T)
-        right = np.empty((size, count))
-        for r, value in enumerate(values[skip:]):
-            right[r] = value
-        if constant:
+        right = stacked(values[skip:], count)
+        if not varying:
             if singular:
                 raise np.linalg.LinAlgError("Singular matrix")
             accelerations = lu_solve(factors, right, check_finite=False)[:n].T
         else:
-            left = np.zeros((count, size, size))
-            for (i, j), value in zip(cells, values):
-                left[:, i, j] = value
+            left = np.repeat(template[None], count, axis=0)
+            left[:, rows, cols] = stacked(values[:skip], count).T
             accelerations = np.linalg.solve(left, right.T[:, :, None])[:, :n, 0]
         return np.concatenate([Y[:, n:], accelerations], axis=1)
 
