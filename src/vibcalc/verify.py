@@ -225,8 +225,9 @@ def _check_together(sim, plans: list[_Plan], periods: float, tolerance: float) -
     """The oscillating modes integrated in one call: each mode's motion is a block of one stacked
     system, in its own time scale τ = t / t_end (so every window is τ in [0, 1] and the step
     follows each mode's own period), its crossings and peaks found as events. The blocks do not
-    interact; the tolerances are divided by √(blocks), so that the stack's RMS error norm bounds
-    each block's by the tolerance it would have on its own. None when the integration fails
+    interact; the tolerances are divided by √(blocks), so that one block's error cannot hide in the
+    stack's root-mean-square error norm (the step control sees each block at least as strictly as
+    alone, up to DOP853's mix of its two error estimates). None when the integration fails
     (then each mode is integrated alone and its own failure is reported)."""
     import numpy as np
     from scipy.integrate import solve_ivp
