@@ -29,6 +29,8 @@ class Simulation:
     rhs: Callable[..., Any]  # f(t, y) -> y'
     constraints: Callable[..., Any] | None  # g(q) -> residual, for the start point
     constraint_jacobian: Callable[..., Any] | None
+    # F(t, Y) -> Y' for a stack of independent states, one a row (Y of shape (N, 2n)); t a number or one a row
+    rates: Callable[..., Any] | None = None
 
 
 def free_vibration_equations(mech: Mechanics) -> list:
@@ -103,19 +105,67 @@ def build_simulation(mech: Mechanics, extra_inertia: Any = None, forced: bool = 
             hint="give them values in 'parameters:' or with --set",
             source=mech.problem.source,
         )
-    A_fn = sp.lambdify([t, q, v], A, modules=NUMERIC_MODULES)
-    b_fn = sp.lambdify([t, q, v], b, modules=NUMERIC_MODULES)
-
-    import numpy as np
+    rates = _stacked_rates(t, q, v, A, b, n)
 
     def rhs(time, y):
-        qs, vs = y[:n], y[n:]
-        solution = np.linalg.solve(
-            np.asarray(A_fn(time, qs, vs), dtype=float), np.asarray(b_fn(time, qs, vs), dtype=float).ravel()
-        )
-        return np.concatenate([vs, solution[:n]])
+        return rates(time, y[None, :])[0]
 
-    return Simulation(n, rhs, constraint_fn, jacobian_fn)
+    return Simulation(n, rhs, constraint_fn, jacobian_fn, rates)
+
+
+def _stacked_rates(t, q, v, A: sp.Matrix, b: sp.Matrix, n: int) -> Callable[..., Any]:
+    """F(t, Y) -> Y' of the system A(t, q, v)·(a, λ) = b(t, q, v), for a stack of states Y (one a row).
+
+    The entries are generated once, as one numpy function with their common subexpressions shared,
+    and evaluated for every row at once; A's constant entries are set once, and a constant A (a
+    chain's mass matrix) is factorised once."""
+    import numpy as np
+    from scipy.linalg import lu_factor, lu_solve
+
+    size = A.shape[0]
+    cells = [(i, j) for i in range(size) for j in range(size) if A[i, j] != 0]
+    varying = [(i, j) for i, j in cells if A[i, j].free_symbols]
+    template = np.zeros((size, size))
+    for i, j in cells:
+        if not A[i, j].free_symbols:
+            template[i, j] = float(A[i, j])
+    rows = np.array([i for i, _ in varying], dtype=int)
+    cols = np.array([j for _, j in varying], dtype=int)
+    evaluate = sp.lambdify([t, q, v], [A[i, j] for i, j in varying] + list(b), modules=NUMERIC_MODULES, cse=True)
+    skip = len(varying)
+    if not varying:
+        factors = lu_factor(template, check_finite=False)
+        singular = bool(np.any(np.diag(factors[0]) == 0))
+
+    def stacked(values: list, count: int) -> Any:
+        """The values as one (len(values), count) array: at once when every one is a full row."""
+        try:
+            out = np.array(values, dtype=float)
+            if out.shape == (len(values), count):
+                return out
+        except ValueError:  # numbers beside rows
+            pass
+        out = np.empty((len(values), count))
+        for r, value in enumerate(values):
+            out[r] = value
+        return out
+
+    def rates(time, Y):
+        Y = np.asarray(Y, dtype=float)
+        count = Y.shape[0]
+        values = evaluate(time, Y[:, :n].T, Y[:, n:].T)
+        right = stacked(values[skip:], count)
+        if not varying:
+            if singular:
+                raise np.linalg.LinAlgError("Singular matrix")
+            accelerations = lu_solve(factors, right, check_finite=False)[:n].T
+        else:
+            left = np.repeat(template[None], count, axis=0)
+            left[:, rows, cols] = stacked(values[:skip], count).T
+            accelerations = np.linalg.solve(left, right.T[:, :, None])[:, :n, 0]
+        return np.concatenate([Y[:, n:], accelerations], axis=1)
+
+    return rates
 
 
 def project_onto_constraints(sim: Simulation, q0):
@@ -165,11 +215,17 @@ def peaks(solution, k, n, offset, t_end, samples):
 def within(sim: Simulation, deadline: Deadline) -> Simulation:
     """``sim`` with a right-hand side that checks the run's deadline at every evaluation: the integration
     is numbers only, but it runs within the run's time budget too (``DeadlineExpired`` when it is up)."""
-    rhs = sim.rhs
+    rhs, rates = sim.rhs, sim.rates
 
     def bounded(time, y):
         deadline.check()
         return rhs(time, y)
 
+    def bounded_rates(time, Y):
+        deadline.check()
+        return rates(time, Y)
+
     sim.rhs = bounded
+    if rates is not None:
+        sim.rates = bounded_rates
     return sim
