@@ -196,9 +196,11 @@ def test_an_alarm_in_a_gc_callback_waits_for_it_and_still_stops_the_step():
     import gc
 
     finished = []
+    armed = [True]  # the first collection only: a loaded machine's step may trigger automatic ones too
 
     def callback(phase, info):  # as hypothesis's gc timer is
-        if phase == "start":
+        if phase == "start" and armed:
+            armed.clear()
             time.sleep(0.4)
             finished.append(True)
 
