@@ -250,6 +250,8 @@ def _before_vibcalc_ran(code: int, err: bytes) -> bool:
     # the interpreter's start-up (site, the console script's own imports) or __main__'s first line,
     # `import signal`, before the handler exists: no frame of vibcalc's own code below __main__
     ours = [f for f in frames if "vibcalc" in f and "bin/vibcalc" not in f and "__main__.py" not in f]
+    if code == -signal.SIGINT and not text.strip():
+        return True  # so early that Python had not yet installed its own SIGINT handler: the default one killed it
     return code != 130 and "KeyboardInterrupt" in text and not ours
 
 
