@@ -217,7 +217,7 @@ def test_a_massless_direction_counts_as_the_highest() -> None:
 def test_unprovable_order_of_closed_forms_is_refused() -> None:
     text = "coordinates: x, y\nparameters: m1, m2, k1, k2\nmass m1 at x\nmass m2 at y\n"
     text += "spring k1 stretch x\nspring k2 stretch y\n"
-    with pytest.raises(UsageError, match="depends on the parameters' values"):
+    with pytest.raises(UsageError, match="cannot prove which closed-form frequencies are the lowest"):
         rp.frequencies(load(text), modes=1)
     assert len(rp.frequencies(load(text), modes=2).modes) == 2  # every mode: no order needed
 

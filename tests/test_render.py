@@ -53,6 +53,14 @@ def test_latex_escapes_user_text(runner):
     assert r"\section*{50\% of a \$5 \& \#1 \{x\}}" in result.stdout
 
 
+def test_latex_keeps_an_options_two_hyphens_and_an_en_dash_its_own():
+    from vibcalc.render.latex import escape
+
+    assert escape("(--modes 2)") == "(-{}-modes 2)"  # TeX would set '--' as an en dash
+    assert escape("a–b") == "a--b"
+    assert "--modes" not in escape("the 2 lowest of 3 modes (--modes 2)")
+
+
 def test_markdown_shapes_table(runner):
     result = runner.invoke(app, ["modes", TWO, "--format", "markdown"])
     assert "**Mode shapes (largest component 1)**" in result.stdout

@@ -117,8 +117,8 @@ def modes(
     elif roots is not None:
         if count is not None and count < len(roots) and not closed.ordered:
             raise UsageError(
-                f"--modes {count}: which modes are the lowest depends on the parameters' values "
-                "(the order of the closed-form frequencies cannot be proved)",
+                f"--modes {count}: sympy cannot prove which closed-form frequencies are the lowest "
+                "for every value of the parameters",
                 hint="give the parameters values (in the file or with --set), or list every mode",
                 source=source,
             )

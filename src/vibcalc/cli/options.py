@@ -66,9 +66,9 @@ ModesOpt = Annotated[
         "--modes",
         min=1,
         metavar="N",
-        help="Only the N lowest modes: growing ones first, then by frequency (ω; |s| when damped or "
-        "gyroscopic). A big undamped system then solves for those alone. N above the number of modes lists "
-        "them all.",
+        help="Only the N lowest modes, in the full list's order: growing ones first, then rigid-body ones, "
+        "then by frequency (ω; |s| when damped or gyroscopic), a massless direction last. A big undamped "
+        "system then solves for those alone. N above the number of modes lists them all. Not with --expect.",
         show_default=False,
     ),
 ]

@@ -68,8 +68,11 @@ _UNICODE = {
 
 def escape(text: str) -> str:
     out = []
+    previous = ""
     for char in text:
-        if char in _SPECIAL:
+        if char == "-" and previous == "-":
+            out.append("{}-")  # TeX sets '--' as an en dash: an option's name (--modes) keeps its two hyphens
+        elif char in _SPECIAL:
             out.append(_SPECIAL[char])
         elif char in _UNICODE:
             out.append(_UNICODE[char])
@@ -77,6 +80,7 @@ def escape(text: str) -> str:
             out.append(char)
         else:
             out.append("?")
+        previous = char
     return "".join(out)
 
 

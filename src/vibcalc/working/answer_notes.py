@@ -77,7 +77,7 @@ def notes(analysis: Analysis) -> list[str]:
         if closed.roots is not None and not closed.ordered and analysis.has("modes") and not numbers:
             out.append(
                 "the order of the modes is not decided: sympy cannot prove which frequency is lower for every "
-                "value of the parameters (it depends on them); the modes are listed as found"
+                "value of the parameters; the modes are listed as found"
             )
     return out
 
