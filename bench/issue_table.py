@@ -119,6 +119,43 @@ def median_cpu(args: list[str], repeat: int, timeout: float) -> tuple[float | No
     return statistics.median(c for c in cpus if c is not None), max(r for _, r in runs)
 
 
+# the 32 bundled problems when issue 13 was filed (commit 89acc99): its batch row
+ISSUE_BATCH = (
+    "atwood-spring.txt",
+    "bar-on-two-springs.txt",
+    "bead-on-ellipse.txt",
+    "beaded-string.txt",
+    "compound-pendulum.txt",
+    "coupled-pendulums.txt",
+    "cylinder-on-wedge.txt",
+    "damped-oscillator.txt",
+    "damped-two-dof.txt",
+    "double-pendulum.txt",
+    "energy-method-pendulum.txt",
+    "forced-oscillator.txt",
+    "free-shaft.txt",
+    "geared-rotors.txt",
+    "hanging-mass.txt",
+    "inverted-pendulum.txt",
+    "mass-on-incline.txt",
+    "pendulum-horizontal-spring.txt",
+    "pendulum-on-cart.txt",
+    "planar-two-springs.txt",
+    "point-on-circle.txt",
+    "pulley.txt",
+    "rolling-cylinder-spring.txt",
+    "rotating-hoop.txt",
+    "simple-pendulum.txt",
+    "spring-pendulum.txt",
+    "static-load.txt",
+    "three-mass-chain.txt",
+    "torsional-damper.txt",
+    "triple-pendulum.txt",
+    "turntable-oscillator.txt",
+    "two-mass-three-springs.txt",
+)
+
+
 def cases(folder: Path) -> list[tuple[str, str, str, Target, list[str], list[str] | None]]:
     """(group, case, the issue's figure, target, vibcalc's command, the peer's command or None), in the
     issue's order."""
@@ -180,9 +217,18 @@ def cases(folder: Path) -> list[tuple[str, str, str, Target, list[str], list[str
         ("verify", "verify 40-mass chain", "46", Target(5), vibcalc + ["verify", *timeout, c40], None),
         (
             "batch",
-            f"{len(bundled)} bundled problems, one call",
-            "12.9 (32 problems)",
+            f"the issue's {len(ISSUE_BATCH)} bundled problems, one call",
+            "12.9",
             Target(5),
+            vibcalc + ["freq", "-q", *(f"problems/{name}" for name in ISSUE_BATCH)],
+            None,
+        ),
+        (
+            # every bundled problem today; the target is the issue's per problem (5 s for 32)
+            "batch",
+            f"all {len(bundled)} bundled problems, one call",
+            "–",
+            Target(round(5 * len(bundled) / len(ISSUE_BATCH), 1)),
             vibcalc + ["freq", "-q", *bundled],
             None,
         ),
