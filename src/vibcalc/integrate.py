@@ -13,7 +13,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.analysis.support import NUMERIC_MODULES, floats_for_numpy
+from vibcalc.analysis.support import floats_for_numpy, numeric_modules
 from vibcalc.deadline import Deadline
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
@@ -93,8 +93,8 @@ def build_simulation(mech: Mechanics, extra_inertia: Any = None, forced: bool = 
                 + g_dot.diff(t)
             )
             rows.append(g_ddot + 2 * BAUMGARTE * g_dot + BAUMGARTE**2 * g)
-        constraint_fn = sp.lambdify([q], gs, modules=NUMERIC_MODULES)
-        jacobian_fn = sp.lambdify([q], sp.Matrix(gs).jacobian(q), modules=NUMERIC_MODULES)
+        constraint_fn = sp.lambdify([q], gs, modules=numeric_modules())
+        jacobian_fn = sp.lambdify([q], sp.Matrix(gs).jacobian(q), modules=numeric_modules())
     system = sp.Matrix(rows)
     A = system.jacobian(unknowns)
     b = -system.xreplace({u: 0 for u in unknowns})
@@ -131,7 +131,7 @@ def _stacked_rates(t, q, v, A: sp.Matrix, b: sp.Matrix, n: int) -> Callable[...,
             template[i, j] = float(A[i, j])
     rows = np.array([i for i, _ in varying], dtype=int)
     cols = np.array([j for _, j in varying], dtype=int)
-    evaluate = sp.lambdify([t, q, v], [A[i, j] for i, j in varying] + list(b), modules=NUMERIC_MODULES, cse=True)
+    evaluate = sp.lambdify([t, q, v], [A[i, j] for i, j in varying] + list(b), modules=numeric_modules(), cse=True)
     skip = len(varying)
     if not varying:
         factors = lu_factor(template, check_finite=False)

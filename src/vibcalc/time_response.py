@@ -20,7 +20,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.analysis.support import NUMERIC_MODULES, floats_for_numpy
+from vibcalc.analysis.support import floats_for_numpy, numeric_modules
 from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
 from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError, VibcalcError
 from vibcalc.figure import Figure, Panel, Series
@@ -153,7 +153,7 @@ def _jacobi_integral(mech: Any) -> tuple[Callable | None, bool]:
     conservative = not (damped or forced or timed)
     if not conservative:
         return None, False
-    return sp.lambdify([q, v], h, modules=NUMERIC_MODULES), True
+    return sp.lambdify([q, v], h, modules=numeric_modules()), True
 
 
 def _has_time_forcing(mech: Any) -> bool:

@@ -216,7 +216,7 @@ class _PointNumbers:
         ]
         self.m = len(forms.constraint_functions)
         self.evaluate = (
-            sp.lambdify([internal], [su.numeric_ready(e) for e in exprs], modules=su.NUMERIC_MODULES)
+            sp.lambdify([internal], [su.numeric_ready(e) for e in exprs], modules=su.numeric_modules())
             if self.usable
             else None
         )

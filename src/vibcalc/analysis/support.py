@@ -118,7 +118,23 @@ def _delta(x: Any, *order: Any) -> Any:
 
 # lambdify's modules for the numeric paths: the derivatives of |x| and sign(x) (kinks, cables
 # through an end point) have no numpy printer; away from the kink DiracDelta is 0
-NUMERIC_MODULES: list = [{"DiracDelta": _delta}, "numpy"]
+def numpy_modules() -> list:
+    """lambdify's modules for numpy: the numpy module itself and the names sympy's "numpy" adds.
+
+    The string "numpy" makes lambdify run ``from numpy import *`` (with numpy.linalg's names) on every
+    call, which loads numpy.ma, numpy.testing and 160 more modules: ~90 ms of a run. The module object is
+    read from its ``__dict__`` instead; the generated code and the functions it calls are the same.
+    """
+    import numpy
+
+    names: dict = {name: getattr(numpy.linalg, name) for name in numpy.linalg.__all__}
+    names.update({"I": 1j, "Heaviside": numpy.heaviside})  # sympy's NUMPY_DEFAULT and NUMPY_TRANSLATIONS
+    return [names, numpy]
+
+
+def numeric_modules() -> list:
+    """lambdify's modules for the numeric paths (:func:`numpy_modules` with DiracDelta)."""
+    return [{"DiracDelta": _delta}, *numpy_modules()]
 
 
 def floats_for_numpy(expr: Any) -> Any:
