@@ -44,3 +44,28 @@ def test_sparse_derivatives_are_the_gradient():
     assert set(parts) == {0, 1}
     for s, i in index.items():
         assert sp.expand(parts.get(i, 0) - expr.diff(s)) == 0
+
+
+def test_exact_mass_matrix_is_the_sum_of_rationals():
+    import random
+
+    from vibcalc.analysis.forms import _exact_mass_matrix
+
+    rng = random.Random(7)
+    for _ in range(100):
+        n = rng.randint(1, 5)
+        rows = []
+        for _ in range(rng.randint(0, 7)):
+            w = sp.Rational(rng.randint(-3, 5), rng.choice([1, 1, 2, 3, 7]))
+            picked = sorted(rng.sample(range(n), rng.randint(0, n)))
+            rows.append(
+                (w, [(i, sp.Rational(rng.randint(1, 5) * rng.choice([-1, 1]), rng.choice([1, 2, 9]))) for i in picked])
+            )
+        expected = sp.zeros(n, n)
+        for w, nz in rows:
+            for i, ri in nz:
+                for j, rj in nz:
+                    expected[i, j] += w * ri * rj
+        got = _exact_mass_matrix(n, rows)
+        assert got == expected
+        assert all(sp.srepr(a) == sp.srepr(b) for a, b in zip(got, expected))

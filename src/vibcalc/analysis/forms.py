@@ -179,14 +179,27 @@ def mass_matrix(forms: StaticForms, point: dict) -> Any:
 def _exact_mass_matrix(n: int, rows: list) -> sp.Matrix:
     """Σ w JᵀJ in exact rational arithmetic (the same numbers as the sums of sympy Rationals), as
     sparse matrix products: an N-link pendulum's M has N³/3 contributions."""
-    from sympy.polys.domains import QQ
+    from math import lcm
+
+    from sympy.polys.domains import QQ, ZZ
     from sympy.polys.matrices import DomainMatrix
 
-    J = {k: {i: QQ(int(r.p), int(r.q)) for i, r in nz} for k, (_, nz) in enumerate(rows) if nz}
-    WJ = {k: {i: QQ(int(w.p), int(w.q)) * v for i, v in J[k].items()} for k, (w, _) in enumerate(rows) if k in J}
-    shape = (len(rows), n)
-    product = DomainMatrix(WJ, shape, QQ).transpose() * DomainMatrix(J, shape, QQ)
-    return product.to_Matrix()
+    # over the integers (one common denominator, divided out at the end): the same rationals, and Python
+    # integers multiply far faster than the rationals of QQ
+    used = [(w, nz) for w, nz in rows if nz]
+    scale = lcm(1, *(int(r.q) for _, nz in used for _, r in nz))
+    weight_scale = lcm(1, *(int(w.q) for w, _ in used))
+    J = {k: {i: ZZ(int(r.p) * (scale // int(r.q))) for i, r in nz} for k, (_, nz) in enumerate(used)}
+    WJ: dict = {}
+    for k, (w, _) in enumerate(used):
+        wk = ZZ(int(w.p) * (weight_scale // int(w.q)))
+        WJ[k] = {i: wk * v for i, v in J[k].items()} if wk else {}
+    shape = (len(used), n)
+    product = DomainMatrix(WJ, shape, ZZ).transpose() * DomainMatrix(J, shape, ZZ)
+    denominator = scale * scale * weight_scale
+    if denominator == 1:
+        return product.to_Matrix()
+    return (product.convert_to(QQ) * QQ(1, denominator)).to_Matrix()
 
 
 _REWRITERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
