@@ -17,20 +17,22 @@ RUN_AND_LIST = (
     "from vibcalc.__main__ import main\n"
     "def listing():\n"
     "    units = sys.modules.get('sympy.physics.units')\n"
+    "    tensor = sys.modules.get('sympy.tensor.tensor')\n"
     "    loaded = [m for m in ('scipy', 'rich', 'pydantic', 'sympy.physics.vector', 'sympy.physics.mechanics')\n"
     "              if m in sys.modules]\n"
-    "    sys.stderr.write(repr((type(units).__name__, loaded, gc.isenabled())))\n"
+    "    sys.stderr.write(repr((type(units).__name__, type(tensor).__name__, loaded, gc.isenabled())))\n"
     "atexit.register(listing)\n"
     "main()\n"
 )
 
 
-def test_a_plain_run_loads_no_units_scipy_rich_or_vector_package():
+def test_a_plain_run_loads_no_units_tensors_scipy_rich_or_vector_package():
     done = subprocess.run(
         [sys.executable, "-c", RUN_AND_LIST.format(path=PULLEY)], capture_output=True, text=True, timeout=300
     )
     assert done.returncode == 0
-    assert done.stderr.strip().endswith("('_UnitsNotLoaded', [], True)"), done.stderr  # collecting again
+    # both stand-ins were asked (simplify, Add.flatten) and nothing else; the collector runs again
+    assert done.stderr.strip().endswith("('_NotLoaded', '_NotLoaded', [], True)"), done.stderr
 
 
 def test_the_quick_exit_keeps_the_exit_code_and_every_output(tmp_path):
@@ -50,8 +52,9 @@ def test_the_quick_exit_keeps_the_exit_code_and_every_output(tmp_path):
 def test_the_units_stand_in_answers_as_sympy_does():
     code = (
         "import sys\n"
-        "from vibcalc.__main__ import _UnitsFinder\n"
-        "sys.meta_path.insert(0, _UnitsFinder())\n"
+        "from vibcalc.__main__ import _NotLoadedFinder\n"
+        "_NotLoadedFinder.names.add('sympy.physics.units')\n"
+        "sys.meta_path.insert(0, _NotLoadedFinder())\n"
         "import sympy as sp\n"
         "x = sp.Symbol('x')\n"
         "print(sp.simplify(sp.sin(x)**2 + sp.cos(x)**2), sp.solve(x**2 - 4, x))\n"
@@ -61,6 +64,23 @@ def test_the_units_stand_in_answers_as_sympy_does():
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert done.stdout.split("\n")[:2] == ["1 [-2, 2]", "5*meter True True"], done.stderr
+
+
+def test_the_tensor_stand_in_answers_as_sympy_does():
+    code = (
+        "import sys\n"
+        "from vibcalc.__main__ import _NotLoadedFinder\n"
+        "_NotLoadedFinder.names.add('sympy.tensor.tensor')\n"
+        "sys.meta_path.insert(0, _NotLoadedFinder())\n"
+        "import sympy as sp\n"
+        "x, y = sp.symbols('x y')\n"
+        "print(sp.expand((x + y)**2 - x*y), 'sympy.combinatorics' in sys.modules)\n"
+        "from sympy.tensor.tensor import TensorIndexType, tensor_indices, TensorHead\n"  # the real module now
+        "L = TensorIndexType('L'); i = tensor_indices('i', L); A = TensorHead('A', [L]); B = TensorHead('B', [L])\n"
+        "print(type(A(i) + B(i)).__name__, type(sys.modules['sympy.tensor.tensor']).__name__)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.stdout.split("\n")[:2] == ["x**2 + x*y + y**2 False", "TensAdd module"], done.stderr
 
 
 def test_the_console_script_gives_the_same_json_as_a_plain_import(runner):

@@ -37,13 +37,16 @@ def _one_blas_thread() -> None:
         os.environ.setdefault(name, "1")
 
 
-class _UnitsNotLoaded(types.ModuleType):
-    """Stands in for ``sympy.physics.units`` in the console script's process.
+class _NotLoaded(types.ModuleType):
+    """Stands in for a sympy module that sympy itself imports only to ask whether an object is one of its
+    classes, in the console script's process (:data:`_STANDING_IN`).
 
-    ``sympy.simplify`` (and ``solve``) import ``Quantity``/``Unit`` from it on every call, only to ask
-    whether the expression holds one; importing it loads every unit system (≈ 0.1 s of CPU, a sixth
-    of a 1-DOF run). vibcalc makes no quantities, so until something asks for anything else the
-    answer is a class nothing is an instance of; any other name loads the real module, which then
+    ``sympy.simplify`` (and ``solve``) import ``Quantity``/``Unit`` from ``sympy.physics.units`` on every
+    call, only to ask whether the expression holds one; importing it loads every unit system (≈ 0.1 s of
+    CPU, a sixth of a 1-DOF run). ``Add.flatten`` imports ``TensExpr``/``TensAdd`` from
+    ``sympy.tensor.tensor`` to ask whether a term is a tensor, which loads ``sympy.combinatorics``
+    (≈ 22 ms). vibcalc makes neither quantities nor tensors, so until something asks for anything else
+    the answer is a class nothing is an instance of; any other name loads the real module, which then
     takes this one's place.
     """
 
@@ -51,38 +54,46 @@ class _UnitsNotLoaded(types.ModuleType):
         real = sys.modules.get(self.__name__)
         if real is not None and real is not self:  # loaded since: this name stands for the real one
             return getattr(real, name)
-        if name in ("Quantity", "Unit") and sys._getframe(1).f_globals.get("__name__") in _ONLY_ASKING:
-            if name not in _STAND_INS:
+        names, asking = _STANDING_IN[self.__name__]
+        if name in names and sys._getframe(1).f_globals.get("__name__") in asking:
+            key = (self.__name__, name)
+            if key not in _STAND_INS:
                 from sympy import Basic
 
-                _STAND_INS[name] = type(f"_No{name}", (Basic,), {"__doc__": "Nothing is one: no units loaded."})
-            return _STAND_INS[name]
+                _STAND_INS[key] = type(f"_No{name}", (Basic,), {"__doc__": "Nothing is one: not loaded."})
+            return _STAND_INS[key]
         if name.startswith("__"):
             raise AttributeError(name)
         import importlib
 
-        sys.meta_path[:] = [f for f in sys.meta_path if not isinstance(f, _UnitsFinder)]
+        _NotLoadedFinder.names.discard(self.__name__)
         del sys.modules[self.__name__]
         return getattr(importlib.import_module(self.__name__), name)
 
 
-_STAND_INS: dict[str, type] = {}
-_ONLY_ASKING = ("sympy.simplify.simplify", "sympy.solvers.solvers")  # `expr.has(Quantity)`, nothing more
+_STAND_INS: dict[tuple[str, str], type] = {}
+# module -> (the names that get a stand-in, the sympy modules that only ask with them)
+_STANDING_IN = {
+    "sympy.physics.units": (("Quantity", "Unit"), ("sympy.simplify.simplify", "sympy.solvers.solvers")),
+    "sympy.tensor.tensor": (("TensExpr", "TensAdd"), ("sympy.core.add",)),
+}
 
 
-class _UnitsFinder:
-    """Gives ``sympy.physics.units`` as :class:`_UnitsNotLoaded` (through the import system, so that
-    ``sympy.physics`` itself is imported as usual)."""
+class _NotLoadedFinder:
+    """Gives the modules of :data:`_STANDING_IN` as :class:`_NotLoaded` (through the import system, so
+    that their packages are imported as usual)."""
+
+    names: set[str] = set()
 
     def find_spec(self, name: str, path=None, target=None):
-        if name != "sympy.physics.units":
+        if name not in self.names:
             return None
         import importlib.machinery
 
         return importlib.machinery.ModuleSpec(name, self)  # type: ignore[arg-type]  # a Loader by its methods
 
     def create_module(self, spec) -> types.ModuleType:
-        return _UnitsNotLoaded(spec.name)
+        return _NotLoaded(spec.name)
 
     def exec_module(self, module: types.ModuleType) -> None:
         pass
@@ -123,8 +134,9 @@ def main() -> None:
     signal.signal(signal.SIGINT, _interrupted)
     gc.disable()  # until the core is imported (_collect_from_now_on)
     _one_blas_thread()
-    if "sympy.physics.units" not in sys.modules:
-        sys.meta_path.insert(0, _UnitsFinder())
+    _NotLoadedFinder.names.update(name for name in _STANDING_IN if name not in sys.modules)
+    if _NotLoadedFinder.names:
+        sys.meta_path.insert(0, _NotLoadedFinder())
     from vibcalc.cli import main as run
     from vibcalc.cli import running
 
