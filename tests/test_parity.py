@@ -46,7 +46,8 @@ def _report(name: str, command: str):
         if command == "check":
             return rp.check(problem)
         if command in ("freq", "modes"):
-            return dataclasses.replace(_report(name, "analysis"), command=command)
+            base = _report(name, "analysis")
+            return base if isinstance(base, VibcalcError) else dataclasses.replace(base, command=command)
         if command == "analysis":
             return rp.frequencies(problem)
         if command == "derive":
@@ -58,8 +59,15 @@ def _report(name: str, command: str):
         from vibcalc.verify import verification
 
         return verification(problem)
-    except VibcalcError:
-        return None  # refused for every format alike: nothing to compare
+    except VibcalcError as refusal:
+        return refusal  # refused before any format is drawn: the refusal is checked instead
+
+
+def _refuses_for_people(refusal: VibcalcError) -> None:
+    """A command that refuses a problem does so with a coded, worded reason (the same in every format,
+    since no format is reached)."""
+    assert re.fullmatch(r"E\d{3}", refusal.code or ""), refusal
+    assert str(refusal).strip(), refusal.code
 
 
 def _numbers(text: str) -> list[float]:
@@ -133,8 +141,8 @@ ALL = sorted(p.stem for p in PROBLEMS)
 
 def _check(name: str, command: str) -> None:
     report = _report(name, command)
-    if report is None:
-        pytest.skip(f"{name}: {command} refuses (the same refusal in every format)")
+    if isinstance(report, VibcalcError):
+        return _refuses_for_people(report)
     data = report_dict(report, RenderOptions())
     for fmt in FORMATS:
         numbers, words = expected(data, tables_only=fmt == "tsv")
@@ -230,8 +238,8 @@ def _latex_cases(names):
 @pytest.mark.parametrize("name, command", _latex_cases(sorted(DEFAULT)))
 def test_latex_of_every_command_compiles(name, command, tmp_path):
     report = _report(name, command)
-    if report is None:
-        pytest.skip(f"{name}: {command} refuses")
+    if isinstance(report, VibcalcError):
+        return _refuses_for_people(report)
     _compile(render(report, "latex", RenderOptions()), tmp_path, f"{name}-{command}")
 
 
@@ -239,8 +247,8 @@ def test_latex_of_every_command_compiles(name, command, tmp_path):
 @pytest.mark.parametrize("name, command", _latex_cases([n for n in ALL if n not in DEFAULT]))
 def test_latex_of_every_problem_compiles(name, command, tmp_path):
     report = _report(name, command)
-    if report is None:
-        pytest.skip(f"{name}: {command} refuses")
+    if isinstance(report, VibcalcError):
+        return _refuses_for_people(report)
     _compile(render(report, "latex", RenderOptions()), tmp_path, f"{name}-{command}")
 
 
