@@ -22,7 +22,7 @@ import sympy as sp
 from vibcalc import model as m
 from vibcalc.analysis.support import floats_for_numpy, numeric_modules
 from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
-from vibcalc.errors import OUT_OF_TIME, ModelError, PhysicsError, UsageError
+from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError
 from vibcalc.figure import Figure, Panel, Series
 from vibcalc.report import Report, analysed
 
@@ -261,7 +261,7 @@ def time_response(
 
     missing = [p.name for p in problem.parameters if p.value is None]
     if missing:
-        raise ModelError(
+        raise PhysicsError(
             "simulate integrates the motion, so every parameter needs a value; missing: " + ", ".join(missing),
             hint="give them values in 'parameters:' or with --set " + " ".join(f"{n}=..." for n in missing),
             source=problem.source,

@@ -31,7 +31,7 @@ import sympy as sp
 from vibcalc import model as m
 from vibcalc.analysis.support import numpy_modules
 from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
-from vibcalc.errors import OUT_OF_TIME, ModelError, PhysicsError, UsageError, VibcalcError
+from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError, VibcalcError
 from vibcalc.integrate import BAUMGARTE, Simulation, build_simulation, within
 from vibcalc.integrate import crossings as _crossings
 from vibcalc.integrate import free_vibration_equations as _free_vibration_equations
@@ -436,7 +436,7 @@ def verification(
 
     missing = [p.name for p in problem.parameters if p.value is None]
     if missing:
-        raise ModelError(
+        raise PhysicsError(
             "verify simulates the motion, so every parameter needs a value; missing: " + ", ".join(missing),
             hint="give them values in 'parameters:' or with --set " + " ".join(f"{n}=..." for n in missing),
             source=problem.source,
