@@ -15,7 +15,7 @@ import sympy as sp
 
 from vibcalc.analysis.support import floats_for_numpy, numeric_modules
 from vibcalc.deadline import Deadline
-from vibcalc.errors import VibcalcError
+from vibcalc.errors import PhysicsError, VibcalcError
 from vibcalc.mechanics import Mechanics
 
 BAUMGARTE = 20.0  # the constraints' stabilisation: g'' + 2 B g' + B² g = 0
@@ -31,6 +31,17 @@ class Simulation:
     constraint_jacobian: Callable[..., Any] | None
     # F(t, Y) -> Y' for a stack of independent states, one a row (Y of shape (N, 2n)); t a number or one a row
     rates: Callable[..., Any] | None = None
+
+
+def require_values(problem, doing: str) -> None:
+    """Refuse a simulation of ``problem`` while a parameter has no value (``doing``: "verify simulates")."""
+    missing = [p.name for p in problem.parameters if p.value is None]
+    if missing:
+        raise PhysicsError(
+            f"{doing} the motion, so every parameter needs a value; missing: " + ", ".join(missing),
+            hint="give them values in 'parameters:' or with --set " + " ".join(f"{n}=..." for n in missing),
+            source=problem.source,
+        )
 
 
 def free_vibration_equations(mech: Mechanics) -> list:

@@ -257,15 +257,9 @@ def time_response(
     import numpy as np
     from scipy.integrate import solve_ivp
 
-    from vibcalc.integrate import build_simulation
+    from vibcalc.integrate import build_simulation, require_values
 
-    missing = [p.name for p in problem.parameters if p.value is None]
-    if missing:
-        raise PhysicsError(
-            "simulate integrates the motion, so every parameter needs a value; missing: " + ", ".join(missing),
-            hint="give them values in 'parameters:' or with --set " + " ".join(f"{n}=..." for n in missing),
-            source=problem.source,
-        )
+    require_values(problem, "simulate integrates")
     if not (math.isfinite(amplitude) and amplitude > 0):
         raise UsageError(f"--amplitude must be a positive number, got {amplitude:g}", code="E403")
     if until is not None:

@@ -32,7 +32,7 @@ from vibcalc import model as m
 from vibcalc.analysis.support import numpy_modules
 from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
 from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError, VibcalcError
-from vibcalc.integrate import BAUMGARTE, Simulation, build_simulation, within
+from vibcalc.integrate import BAUMGARTE, Simulation, build_simulation, require_values, within
 from vibcalc.integrate import crossings as _crossings
 from vibcalc.integrate import free_vibration_equations as _free_vibration_equations
 from vibcalc.integrate import peaks as _peaks
@@ -434,13 +434,7 @@ def verification(
     ``timeout`` (or a ``deadline``) bounds the symbolic analysis; the simulation is numbers only."""
     import numpy as np
 
-    missing = [p.name for p in problem.parameters if p.value is None]
-    if missing:
-        raise PhysicsError(
-            "verify simulates the motion, so every parameter needs a value; missing: " + ", ".join(missing),
-            hint="give them values in 'parameters:' or with --set " + " ".join(f"{n}=..." for n in missing),
-            source=problem.source,
-        )
+    require_values(problem, "verify simulates")
     if amplitude <= 0 or periods <= 0 or tolerance <= 0:
         raise UsageError("--amplitude, --periods and --tolerance must be positive", code="E403")
     deadline = deadline if deadline is not None else Deadline(timeout)

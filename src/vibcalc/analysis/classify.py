@@ -163,6 +163,7 @@ class _PointNumbers:
     """
 
     def __init__(self, ctx: _Context) -> None:
+        from vibcalc.analysis.forms import user_mass_entries
         from vibcalc.analysis.linearize import circulatory_at, potential_stiffness_at
         from vibcalc.analysis.newton import internal_symbols
 
@@ -198,14 +199,7 @@ class _PointNumbers:
             for row in jacobian:
                 if row:
                     self.rows.append((slot(weight), [(i, slot(r)) for i, r in row.items()]))
-        self.user: list[tuple[int, int, int]] = []
-        if forms.kinetic_user != 0:
-            zero_v = {v: sp.Integer(0) for v in forms.v}
-            for i, vi in enumerate(forms.v):
-                dTi = forms.kinetic_user.diff(vi)
-                for j, vj in enumerate(forms.v):
-                    if dTi.has(vj):
-                        self.user.append((i, j, slot(dTi.diff(vj).xreplace(zero_v))))
+        self.user = [(i, j, slot(entry)) for i, j, entry in user_mass_entries(forms)]
         K = potential_stiffness_at(forms, {}) + circulatory_at(forms, {})
         self.stiffness = [(i, j, slot(e)) for (i, j), e in K.todok().items() if e != 0]
         self.constraints = [

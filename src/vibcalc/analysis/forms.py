@@ -163,17 +163,26 @@ def mass_matrix(forms: StaticForms, point: dict) -> Any:
         for i, ri in nz:
             for j, rj in nz:
                 entries.setdefault((i, j), []).append(weight * ri * rj)
-    if forms.kinetic_user != 0:
-        zero_v = {v: sp.Integer(0) for v in forms.v}
-        for i, vi in enumerate(forms.v):
-            dTi = forms.kinetic_user.diff(vi)
-            for j, vj in enumerate(forms.v):
-                if dTi.has(vj):
-                    entries.setdefault((i, j), []).append(dTi.diff(vj).xreplace(zero_v).xreplace(point))
+    for i, j, entry in user_mass_entries(forms):
+        entries.setdefault((i, j), []).append(entry.xreplace(point))
     M = sp.zeros(n, n)
     for (i, j), terms in entries.items():
         M[i, j] = sp.Add(*terms)
     return M
+
+
+def user_mass_entries(forms) -> list[tuple[int, int, sp.Expr]]:
+    """(i, j, ∂²T_user/∂q̇ᵢ∂q̇ⱼ at q̇ = 0) for every nonzero entry of a user kinetic energy's mass matrix."""
+    if forms.kinetic_user == 0:
+        return []
+    zero_v = {v: sp.Integer(0) for v in forms.v}
+    out = []
+    for i, vi in enumerate(forms.v):
+        dTi = forms.kinetic_user.diff(vi)
+        for j, vj in enumerate(forms.v):
+            if dTi.has(vj):
+                out.append((i, j, dTi.diff(vj).xreplace(zero_v)))
+    return out
 
 
 def _exact_mass_matrix(n: int, rows: list) -> sp.Matrix:
