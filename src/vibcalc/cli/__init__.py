@@ -6,9 +6,9 @@ progress spinner go to stderr. Heavy modules (sympy, numpy) are imported
 inside the commands, so ``vibcalc --help`` starts fast.
 
 The package, by job: ``environment`` (streams, terminal, encodings), ``options`` and ``limits`` (the shared
-options), ``running`` (a job: read, compute, render, write), and ``commands/``, one module a command (or
-group of commands), each with a ``register(app)``. Adding a command is a new module in ``commands/`` and its
-name in ``COMMANDS`` below.
+options), ``command`` (a problem command's options, its Job, its run), ``running`` (a job: read, compute,
+render, write), and ``commands/``, one module a command (or group of commands), each with a
+``register(app)``. Adding a command is a new module in ``commands/`` and its name in ``COMMANDS`` below.
 """
 
 from __future__ import annotations

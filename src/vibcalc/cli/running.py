@@ -9,7 +9,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Callable
 from contextlib import nullcontext
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import typer
@@ -33,33 +33,48 @@ def _assignments(texts: list[str] | None, option: str) -> dict[str, str]:
 
 @dataclass
 class Job:
+    """One run of a command: the shared options (cli/command.py), what computes a file's report, and the
+    state of the file being worked on."""
+
     command: str
-    files: list[str]
-    fmt: Format | None
-    as_json: bool
+    files: list[str] = field(default_factory=list)
+    fmt: Format | None = None
+    as_json: bool = False
     sets: list[str] | None = None
     about: list[str] | None = None
     unit: Unit = Unit.rad_s
     quiet: bool = False
     no_color: bool = False
     debug: bool = False
-    show_steps: bool = False
-    verify_options: dict | None = None
-    sweep_options: dict | None = None  # sweep: ranges, log, campbell, orders, jobs, dask
-    expect: dict | None = None  # freq --expect, --expect-T, --expect-V
     timeout: float = 60.0
     max_memory: int = DEFAULT_MAX_MEMORY
     ascii: bool = False
     fragment: bool = False
-    # a command of its own module: (problem, timeout) -> Report, so running needs no branch for it
-    compute: Callable[..., Any] | None = None
-    export: str | None = None  # freq/modes --export PATH: the linear system written there
-    modes: int | None = None  # freq/modes --modes N: the N lowest modes only
     plot: str | None = None  # --plot TARGET (cli/plotting.py)
-    figure_of: Callable[[Any], Any] | None = None  # a command module's Figure of its report, for --plot
-    simulate_options: dict | None = None
+    export: str | None = None  # freq/modes --export PATH: the linear system written there
+    compute: Compute | None = None  # the command's work on one file
     figure: Any = None  # the picture of the file being run, when --plot asks for one
     progress: Any = None  # simulate, sweep: update(fraction) of the progress bar
+
+
+@dataclass(frozen=True)
+class ProblemInput:
+    """A problem file's text as read, with the run's --set and --about."""
+
+    text: str
+    name: str
+    overrides: dict
+    about: dict
+
+    def load(self):
+        """The problem (``lang.build.load``)."""
+        from vibcalc.lang.build import load
+
+        return load(self.text, self.name, self.overrides, self.about)
+
+
+# A command's work on one file: its report (it sets ``job.figure`` when ``job.plot`` asks for a picture).
+Compute = Callable[[Job, ProblemInput], Any]
 
 
 def _read(env: Environment, name: str) -> str:
@@ -110,94 +125,15 @@ def _core_imported() -> None:
         hook()
 
 
-def _modes(job: Job) -> dict:
-    """``modes=N`` for the core, only when --modes was given."""
-    return {"modes": job.modes} if job.modes is not None else {}
-
-
 def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
-    from vibcalc import report as core
-    from vibcalc.lang.build import load
+    """The report of one file: the job's own compute, once the core is imported."""
+    # the core, imported before the hook below (the job's compute imports what else it needs)
+    from vibcalc import report  # noqa: F401
+    from vibcalc.lang import build  # noqa: F401
 
     _core_imported()
-    if job.command == "sweep":
-        return _sweep(job, text, name, overrides, about)
-    problem = load(text, name, overrides, about)
-    timeout = job.timeout
-    if job.compute is not None:
-        report = job.compute(problem, timeout)
-        if job.plot is not None and job.figure_of is not None:
-            job.figure = job.figure_of(report)
-        return report
-    if job.export is not None and job.command in ("freq", "modes"):
-        from vibcalc.analysis.response import linear_system
-
-        report, analysis = core.analysed(problem, command=job.command, timeout=timeout, **_modes(job))
-        report.linear_system = linear_system(analysis)  # numbers or a refusal before anything is written
-        return report
-    if job.command == "check":
-        return core.check(problem, timeout=timeout)
-    if job.command == "freq" and job.expect:
-        from vibcalc.expect import expected
-
-        return expected(problem, timeout=timeout, **job.expect)
-    if job.command == "freq":
-        return core.frequencies(problem, timeout=timeout, **_modes(job))
-    if job.command == "modes":
-        if job.plot is not None:
-            from vibcalc.drawing import modes_figure
-
-            report, analysis = core.analysed(problem, command="modes", timeout=timeout, **_modes(job))
-            job.figure = modes_figure(report, analysis)
-            return report
-        return core.mode_shapes(problem, timeout=timeout, **_modes(job))
-    if job.command == "derive":
-        return core.derivation(problem, show_steps=job.show_steps, timeout=timeout)
-    if job.command == "verify":
-        from vibcalc.verify import verification
-
-        return verification(problem, timeout=timeout, **(job.verify_options or {}))
-    if job.command == "simulate":
-        from vibcalc.time_response import time_response, time_response_figure
-
-        report = time_response(problem, timeout=timeout, progress=job.progress, **(job.simulate_options or {}))
-        if job.plot is not None:
-            job.figure = time_response_figure(report.time_response, f"time response: {report.title}")
-        return report
-    raise AssertionError(job.command)
-
-
-def _sweep(job: Job, text: str, name: str, overrides: dict, about: dict):
-    """The grid from the command line, the mapper for --jobs/--dask, the report."""
-    from vibcalc import report as core
-    from vibcalc.analysis.sweep import check_grid, load_swept, parse_axis
-
-    options = job.sweep_options or {}
-    axes = [parse_axis(text_, options.get("log", False)) for text_ in options.get("ranges", [])]
-    check_grid(axes)
-    from vibcalc.parallel import dask_mapper, process_mapper, serial_mapper
-
-    # every finished chunk of the grid moves the progress bar (a no-op off a terminal)
-    if options.get("jobs"):
-        mapper = process_mapper(options["jobs"], progress=job.progress)
-    elif options.get("dask"):
-        mapper = dask_mapper(options["dask"], progress=job.progress)
-    else:
-        mapper = serial_mapper(progress=job.progress)
-    problem = load_swept(text, name, overrides, about, axes)
-    report = core.parameter_sweep(
-        problem,
-        axes,
-        campbell=options.get("campbell"),
-        orders=options.get("orders", (1, 2)),
-        mapper=mapper,
-        timeout=job.timeout,
-    )
-    if job.plot is not None:
-        from vibcalc.analysis.sweep import sweep_figure
-
-        job.figure = sweep_figure(report.sweep)
-    return report
+    assert job.compute is not None, job.command
+    return job.compute(job, ProblemInput(text, name, overrides, about))
 
 
 def run(job: Job, env: Environment | None = None) -> int:

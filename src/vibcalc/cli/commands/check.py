@@ -4,19 +4,8 @@ from __future__ import annotations
 
 import typer
 
-from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, MaxMemoryOpt, TimeoutOpt
-from vibcalc.cli.options import (
-    AsciiOpt,
-    DebugOpt,
-    FilesArg,
-    FormatOpt,
-    FragmentOpt,
-    JsonOpt,
-    NoColorOpt,
-    QuietOpt,
-    SetOpt,
-)
-from vibcalc.cli.running import Job, _finish
+from vibcalc.cli.command import FORMAT, RUN, problem_command
+from vibcalc.cli.running import Compute, Job, ProblemInput
 
 EPILOG = (
     "\b\nExamples:\n  vibcalc check problems/pulley.txt\n  cat my.txt | vibcalc check -\n"
@@ -24,35 +13,16 @@ EPILOG = (
 )
 
 
-def check(
-    files: FilesArg = None,
-    sets: SetOpt = None,
-    fmt: FormatOpt = None,
-    as_json: JsonOpt = False,
-    quiet: QuietOpt = False,
-    timeout: TimeoutOpt = 60.0,
-    max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
-    no_color: NoColorOpt = False,
-    debug: DebugOpt = False,
-    ascii: AsciiOpt = False,
-    fragment: FragmentOpt = False,
-) -> None:
+def check(job: Job) -> Compute:
     """Validate a problem file and summarise it: coordinates, parameters, elements, DOF."""
-    job = Job(
-        "check",
-        files or [],
-        fmt,
-        as_json,
-        sets=sets,
-        quiet=quiet,
-        no_color=no_color,
-        debug=debug,
-        timeout=timeout,
-        max_memory=max_memory,
-    )
-    job.ascii, job.fragment = ascii, fragment
-    _finish(job)
+    return _summary
+
+
+def _summary(job: Job, given: ProblemInput):
+    from vibcalc import report
+
+    return report.check(given.load(), timeout=job.timeout)
 
 
 def register(app: typer.Typer) -> None:
-    app.command(epilog=EPILOG)(check)
+    problem_command(app, check, ("files", "sets", *FORMAT, "quiet", *RUN), epilog=EPILOG)

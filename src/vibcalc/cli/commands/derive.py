@@ -2,25 +2,13 @@
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Annotated
 
 import typer
 
-from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, MaxMemoryOpt, TimeoutOpt
-from vibcalc.cli.options import (
-    AboutOpt,
-    AsciiOpt,
-    DebugOpt,
-    FilesArg,
-    FormatOpt,
-    FragmentOpt,
-    JsonOpt,
-    NoColorOpt,
-    SetOpt,
-    Unit,
-    UnitOpt,
-)
-from vibcalc.cli.running import Job, _finish
+from vibcalc.cli.command import OUTPUT, problem_command
+from vibcalc.cli.running import Compute, Job, ProblemInput
 
 EPILOG = (
     "\b\nExamples:\n  vibcalc derive problems/spring-pendulum.txt\n"
@@ -30,42 +18,21 @@ EPILOG = (
 
 
 def derive(
-    files: FilesArg = None,
+    job: Job,
     show_steps: Annotated[bool, typer.Option("--show-steps", help="The whole working, step by step.")] = False,
-    sets: SetOpt = None,
-    about: AboutOpt = None,
-    unit: UnitOpt = Unit.rad_s,
-    fmt: FormatOpt = None,
-    as_json: JsonOpt = False,
-    timeout: TimeoutOpt = 60.0,
-    max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
-    no_color: NoColorOpt = False,
-    debug: DebugOpt = False,
-    ascii: AsciiOpt = False,
-    fragment: FragmentOpt = False,
-) -> None:
+) -> Compute:
     """Lagrange's equations of motion; with --show-steps the working from T and V to ω.
 
     With no FILE, reads the problem from standard input.
     """
-    job = Job(
-        "derive",
-        files or [],
-        fmt,
-        as_json,
-        sets,
-        about,
-        unit,
-        False,
-        no_color,
-        debug,
-        show_steps,
-        timeout=timeout,
-        max_memory=max_memory,
-    )
-    job.ascii, job.fragment = ascii, fragment
-    _finish(job)
+    return partial(_derivation, show_steps=show_steps)
+
+
+def _derivation(job: Job, given: ProblemInput, show_steps: bool):
+    from vibcalc import report
+
+    return report.derivation(given.load(), show_steps=show_steps, timeout=job.timeout)
 
 
 def register(app: typer.Typer) -> None:
-    app.command(epilog=EPILOG)(derive)
+    problem_command(app, derive, ("files", "show_steps", "sets", "about", "unit", *OUTPUT), epilog=EPILOG)

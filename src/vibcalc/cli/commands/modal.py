@@ -2,30 +2,16 @@
 
 from __future__ import annotations
 
-import inspect
+from functools import partial
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
-from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, MaxMemoryOpt, TimeoutOpt
-from vibcalc.cli.options import (
-    AboutOpt,
-    AsciiOpt,
-    DebugOpt,
-    FilesArg,
-    FormatOpt,
-    FragmentOpt,
-    JsonOpt,
-    ModesOpt,
-    NoColorOpt,
-    QuietOpt,
-    SetOpt,
-    Unit,
-    UnitOpt,
-)
-from vibcalc.cli.plotting import PlotOpt, check_batch
-from vibcalc.cli.running import Job, _finish
+from vibcalc.cli.command import OUTPUT, problem_command
+from vibcalc.cli.options import ModesOpt
+from vibcalc.cli.plotting import check_batch
+from vibcalc.cli.running import Compute, Job, ProblemInput
 
 EXPORT_SUFFIXES = (".npz", ".mat", ".csv", ".json")  # render/export.py's (not imported: --help stays light)
 
@@ -77,74 +63,84 @@ ExpectVOpt = Annotated[
 ]
 
 
-def modal_command(app: typer.Typer, name: str, summary: str, examples: list[str]) -> None:
-    """Register ``freq`` or ``modes``: the same options, different reports (``freq`` also checks
-    answers, ``modes`` also draws)."""
-
-    def command(
-        files: FilesArg = None,
-        sets: SetOpt = None,
-        about: AboutOpt = None,
-        unit: UnitOpt = Unit.rad_s,
-        quiet: QuietOpt = False,
-        modes: ModesOpt = None,
-        fmt: FormatOpt = None,
-        as_json: JsonOpt = False,
-        timeout: TimeoutOpt = 60.0,
-        max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
-        no_color: NoColorOpt = False,
-        debug: DebugOpt = False,
-        ascii: AsciiOpt = False,
-        fragment: FragmentOpt = False,
-        export: ExportOpt = None,
-        plot: PlotOpt = None,
-        expect: ExpectOpt = None,
-        expect_t: ExpectTOpt = None,
-        expect_v: ExpectVOpt = None,
-    ) -> None:
-        if export is not None and len(files or []) > 1:
-            raise typer.BadParameter("--export writes one problem's matrices: give one file", param_hint="--export")
-        check_batch(plot, files or [])
-        if modes is not None and (expect or expect_t is not None or expect_v is not None):
-            raise typer.BadParameter(
-                "--expect checks an answer against every mode: leave out --modes", param_hint="--modes"
-            )
-        job = Job(
-            name,
-            files or [],
-            fmt,
-            as_json,
-            sets,
-            about,
-            unit,
-            quiet,
-            no_color,
-            debug,
-            timeout=timeout,
-            max_memory=max_memory,
+def modal(
+    job: Job,
+    modes: ModesOpt = None,
+    export: ExportOpt = None,
+    expect: ExpectOpt = None,
+    expect_t: ExpectTOpt = None,
+    expect_v: ExpectVOpt = None,
+) -> Compute:
+    """``freq`` and ``modes``: the same options, different reports (``freq`` also checks answers,
+    ``modes`` also draws)."""
+    if export is not None and len(job.files) > 1:
+        raise typer.BadParameter("--export writes one problem's matrices: give one file", param_hint="--export")
+    check_batch(job.plot, job.files)
+    if modes is not None and (expect or expect_t is not None or expect_v is not None):
+        raise typer.BadParameter(
+            "--expect checks an answer against every mode: leave out --modes", param_hint="--modes"
         )
-        job.ascii, job.fragment, job.plot = ascii, fragment, plot
-        job.export = export
-        job.modes = modes
-        if expect or expect_t is not None or expect_v is not None:
-            job.expect = {"expect": list(expect or []), "expect_t": expect_t, "expect_v": expect_v}
-        _finish(job)
+    job.export = export
+    if job.command == "modes":
+        return partial(_mode_shapes, modes=modes)
+    answers = None
+    if expect or expect_t is not None or expect_v is not None:
+        answers = {"expect": list(expect or []), "expect_t": expect_t, "expect_v": expect_v}
+    return partial(_frequencies, modes=modes, answers=answers)
 
-    # freq checks answers, modes draws: each command shows only its own options
-    hidden = {"plot"} if name == "freq" else {"expect", "expect_t", "expect_v"}
-    parameters = list(inspect.signature(command, eval_str=True).parameters.values())
-    command.__signature__ = inspect.Signature([p for p in parameters if p.name not in hidden])  # type: ignore[attr-defined]
-    command.__doc__ = summary
-    epilog = "\b\nExamples:\n" + "".join(f"  {line}\n" for line in examples)
-    app.command(name=name, epilog=epilog.rstrip("\n"))(command)
+
+def _frequencies(job: Job, given: ProblemInput, modes: int | None, answers: dict | None):
+    from vibcalc import report as core
+
+    problem = given.load()
+    if job.export is not None:
+        return _with_linear_system(job, problem, modes)
+    if answers is not None:
+        from vibcalc.expect import expected
+
+        return expected(problem, timeout=job.timeout, **answers)
+    return core.frequencies(problem, timeout=job.timeout, **_count(modes))
+
+
+def _mode_shapes(job: Job, given: ProblemInput, modes: int | None):
+    from vibcalc import report as core
+
+    problem = given.load()
+    if job.export is not None:  # then no picture, even with --plot
+        return _with_linear_system(job, problem, modes)
+    if job.plot is not None:
+        from vibcalc.drawing import modes_figure
+
+        report, analysis = core.analysed(problem, command="modes", timeout=job.timeout, **_count(modes))
+        job.figure = modes_figure(report, analysis)
+        return report
+    return core.mode_shapes(problem, timeout=job.timeout, **_count(modes))
+
+
+def _with_linear_system(job: Job, problem, modes: int | None):
+    """The report with the linear system for --export: numbers or a refusal before anything is written."""
+    from vibcalc import report as core
+    from vibcalc.analysis.response import linear_system
+
+    report, analysis = core.analysed(problem, command=job.command, timeout=job.timeout, **_count(modes))
+    report.linear_system = linear_system(analysis)
+    return report
+
+
+def _count(modes: int | None) -> dict:
+    """``modes=N`` for the core, only when --modes was given."""
+    return {"modes": modes} if modes is not None else {}
 
 
 def register(app: typer.Typer) -> None:
-    modal_command(
+    first = ("files", "sets", "about", "unit", "quiet", "modes", *OUTPUT, "export")
+    problem_command(
         app,
-        "freq",
-        "Natural frequencies about the equilibrium: closed form where one exists, numbers always.",
-        [
+        modal,
+        (*first, "expect", "expect_t", "expect_v"),
+        name="freq",
+        summary="Natural frequencies about the equilibrium: closed form where one exists, numbers always.",
+        epilog=_examples(
             "vibcalc freq problems/pulley.txt",
             "vibcalc freq problems/pulley.txt --set k=1200 -q",
             "vibcalc freq problems/*.txt --json | jq .modes[0].omega_rad_s",
@@ -152,11 +148,19 @@ def register(app: typer.Typer) -> None:
             "vibcalc freq problems/pulley.txt --expect 'sqrt(k/(m + I_c/a^2))'",
             "vibcalc freq problems/n-link-pendulum.txt --modes 3",
             "vibcalc freq problems/spring-pendulum.txt --expect 'sqrt(k/m)' --expect 'sqrt(g/l0)'",
-        ],
+        ),
     )
-    modal_command(
+    problem_command(
         app,
-        "modes",
-        "Mode shapes (largest component 1, and mass-normalised) with the frequencies.",
-        ["vibcalc modes problems/double-pendulum.txt", "vibcalc modes problems/three-mass-chain.txt --format tsv"],
+        modal,
+        (*first, "plot"),
+        name="modes",
+        summary="Mode shapes (largest component 1, and mass-normalised) with the frequencies.",
+        epilog=_examples(
+            "vibcalc modes problems/double-pendulum.txt", "vibcalc modes problems/three-mass-chain.txt --format tsv"
+        ),
     )
+
+
+def _examples(*lines: str) -> str:
+    return "\b\nExamples:\n" + "\n".join(f"  {line}" for line in lines)

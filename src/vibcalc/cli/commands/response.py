@@ -3,25 +3,14 @@
 from __future__ import annotations
 
 import math
+from functools import partial
 from typing import Annotated
 
 import typer
 
-from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, MaxMemoryOpt, TimeoutOpt
-from vibcalc.cli.options import (
-    AboutOpt,
-    AsciiOpt,
-    DebugOpt,
-    FilesArg,
-    FormatOpt,
-    FragmentOpt,
-    JsonOpt,
-    NoColorOpt,
-    SetOpt,
-    Unit,
-)
+from vibcalc.cli.command import OUTPUT, problem_command
 from vibcalc.cli.plotting import plot_target
-from vibcalc.cli.running import Job, _finish
+from vibcalc.cli.running import Compute, Job, ProblemInput
 
 # the same bounds as analysis.response (not imported: it would import sympy for --help)
 MIN_POINTS, MAX_POINTS = 10, 100_000
@@ -42,7 +31,7 @@ EPILOG = (
 
 
 def response(
-    files: FilesArg = None,
+    job: Job,
     start: Annotated[
         float | None,
         typer.Option(
@@ -82,17 +71,7 @@ def response(
             show_default=False,
         ),
     ] = None,
-    sets: SetOpt = None,
-    about: AboutOpt = None,
-    fmt: FormatOpt = None,
-    as_json: JsonOpt = False,
-    timeout: TimeoutOpt = 60.0,
-    max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
-    no_color: NoColorOpt = False,
-    debug: DebugOpt = False,
-    ascii: AsciiOpt = False,
-    fragment: FragmentOpt = False,
-) -> None:
+) -> Compute:
     """Forced response: amplitude and phase of every coordinate against the excitation frequency.
 
     The excitation is the file's: 'force F0*cos(w*t) on x', 'force (F0*cos(w*t), 0) at P', or a support
@@ -102,36 +81,21 @@ def response(
     """
     if start is not None and stop is not None and start >= stop:
         raise typer.BadParameter(f"--from {start:g} must be below --to {stop:g}", param_hint="--from/--to")
-    job = Job(
-        "response",
-        files or [],
-        fmt,
-        as_json,
-        sets,
-        about,
-        Unit.rad_s,
-        False,
-        no_color,
-        debug,
-        timeout=timeout,
-        max_memory=max_memory,
-    )
-    job.ascii, job.fragment = ascii, fragment
+    job.plot = plot
+    return partial(_forced_response, start=start, stop=stop, points=points)
 
-    def compute(problem, timeout: float):
-        from vibcalc import report
 
-        return report.forced_response(problem, start=start, stop=stop, points=points, timeout=timeout)
+def _forced_response(job: Job, given: ProblemInput, **sweep):
+    from vibcalc import report as core
 
-    def figure(report):
+    report = core.forced_response(given.load(), timeout=job.timeout, **sweep)
+    if job.plot is not None:
         from vibcalc.analysis.response import response_figure
 
-        return response_figure(report.response)
-
-    job.compute = compute
-    job.plot, job.figure_of = plot, figure
-    _finish(job)
+        job.figure = response_figure(report.response)
+    return report
 
 
 def register(app: typer.Typer) -> None:
-    app.command(epilog=EPILOG)(response)
+    layout = ("files", "start", "stop", "points", "plot", "sets", "about", *OUTPUT)
+    problem_command(app, response, layout, epilog=EPILOG)

@@ -3,25 +3,14 @@
 from __future__ import annotations
 
 import math
+from functools import partial
 from typing import Annotated
 
 import typer
 
-from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, MaxMemoryOpt, TimeoutOpt
-from vibcalc.cli.options import (
-    AboutOpt,
-    AsciiOpt,
-    DebugOpt,
-    FilesArg,
-    FormatOpt,
-    FragmentOpt,
-    JsonOpt,
-    NoColorOpt,
-    SetOpt,
-    Unit,
-)
-from vibcalc.cli.plotting import PlotOpt, check_batch
-from vibcalc.cli.running import Job, _finish
+from vibcalc.cli.command import OUTPUT, problem_command
+from vibcalc.cli.plotting import check_batch
+from vibcalc.cli.running import Compute, Job, ProblemInput
 
 MAX_UNTIL = 1e6  # seconds of simulated time at most (the rows are bounded too: --every)
 
@@ -56,7 +45,7 @@ EPILOG = (
 
 
 def simulate(
-    files: FilesArg = None,
+    job: Job,
     until: Annotated[
         float | None,
         typer.Option(
@@ -88,42 +77,26 @@ def simulate(
         float,
         typer.Option(callback=_amplitude, help="Without --initial: the displacement along the first mode."),
     ] = 0.01,
-    sets: SetOpt = None,
-    about: AboutOpt = None,
-    plot: PlotOpt = None,
-    fmt: FormatOpt = None,
-    as_json: JsonOpt = False,
-    timeout: TimeoutOpt = 60.0,
-    max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
-    no_color: NoColorOpt = False,
-    debug: DebugOpt = False,
-    ascii: AsciiOpt = False,
-    fragment: FragmentOpt = False,
-) -> None:
+) -> Compute:
     """Integrate the full nonlinear equations of motion from a start, with the file's forces.
 
     Prints t and every coordinate; where nothing dissipates or drives the system, the drift of its
     energy measures the integration's error. A progress bar shows on a terminal's stderr.
     """
-    check_batch(plot, files or [])
-    job = Job(
-        "simulate",
-        files or [],
-        fmt,
-        as_json,
-        sets,
-        about,
-        Unit.rad_s,
-        False,
-        no_color,
-        debug,
-        timeout=timeout,
-        max_memory=max_memory,
-    )
-    job.ascii, job.fragment, job.plot = ascii, fragment, plot
-    job.simulate_options = {"until": until, "every": every, "initial": tuple(initial or ()), "amplitude": amplitude}
-    _finish(job)
+    check_batch(job.plot, job.files)
+    return partial(_time_response, until=until, every=every, initial=tuple(initial or ()), amplitude=amplitude)
+
+
+def _time_response(job: Job, given: ProblemInput, **options):
+    problem = given.load()
+    from vibcalc.time_response import time_response, time_response_figure
+
+    report = time_response(problem, timeout=job.timeout, progress=job.progress, **options)
+    if job.plot is not None:
+        job.figure = time_response_figure(report.time_response, f"time response: {report.title}")
+    return report
 
 
 def register(app: typer.Typer) -> None:
-    app.command(epilog=EPILOG)(simulate)
+    layout = ("files", "until", "every", "initial", "amplitude", "sets", "about", "plot", *OUTPUT)
+    problem_command(app, simulate, layout, epilog=EPILOG)

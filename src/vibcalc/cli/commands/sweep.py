@@ -2,25 +2,13 @@
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Annotated
 
 import typer
 
-from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, MaxMemoryOpt, TimeoutOpt
-from vibcalc.cli.options import (
-    AboutOpt,
-    AsciiOpt,
-    DebugOpt,
-    FormatOpt,
-    FragmentOpt,
-    JsonOpt,
-    NoColorOpt,
-    SetOpt,
-    Unit,
-    UnitOpt,
-)
-from vibcalc.cli.plotting import PlotOpt
-from vibcalc.cli.running import Job, _finish
+from vibcalc.cli.command import OUTPUT, problem_command
+from vibcalc.cli.running import Compute, Job, ProblemInput
 
 MAX_JOBS = 256
 
@@ -53,6 +41,7 @@ def _orders(value: str) -> str:
 
 
 def sweep(
+    job: Job,
     file: Annotated[
         str, typer.Argument(help="The problem file; '-' reads standard input.", show_default=False, metavar="FILE")
     ],
@@ -64,8 +53,6 @@ def sweep(
             metavar="NAME=START:STOP[:STEP|:Nn]...",
         ),
     ],
-    sets: SetOpt = None,
-    about: AboutOpt = None,
     log: Annotated[
         bool, typer.Option("--log", help="Space the points evenly in log(value) (needs :Nn, start > 0).")
     ] = False,
@@ -95,17 +82,7 @@ def sweep(
             metavar="ADDRESS",
         ),
     ] = None,
-    plot: PlotOpt = None,
-    unit: UnitOpt = Unit.rad_s,
-    fmt: FormatOpt = None,
-    as_json: JsonOpt = False,
-    timeout: TimeoutOpt = 60.0,
-    max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
-    no_color: NoColorOpt = False,
-    debug: DebugOpt = False,
-    ascii: AsciiOpt = False,
-    fragment: FragmentOpt = False,
-) -> None:
+) -> Compute:
     """ω, ζ and the growth rate of every mode over a grid of one or two parameters.
 
     M, C, G and K are built once in symbols and evaluated for the whole grid in numpy. Where the
@@ -116,20 +93,56 @@ def sweep(
         raise typer.BadParameter("give --jobs or --dask, not both", param_hint="--dask")
     if campbell is not None and no_campbell:
         raise typer.BadParameter("give --campbell or --no-campbell, not both", param_hint="--campbell")
-    job = Job(
-        "sweep", [file], fmt, as_json, sets, about, unit, False, no_color, debug, timeout=timeout, max_memory=max_memory
+    job.files = [file]
+    return partial(
+        _parameter_sweep,
+        ranges=list(ranges),
+        log=log,
+        campbell=False if no_campbell else campbell,
+        orders=tuple(int(x) for x in orders.split(",")),
+        jobs=jobs,
+        dask=dask,
     )
-    job.ascii, job.fragment, job.plot = ascii, fragment, plot
-    job.sweep_options = {
-        "ranges": list(ranges),
-        "log": log,
-        "campbell": False if no_campbell else campbell,
-        "orders": tuple(int(x) for x in orders.split(",")),
-        "jobs": jobs,
-        "dask": dask,
-    }
-    _finish(job)
+
+
+def _parameter_sweep(job: Job, given: ProblemInput, *, ranges, log, campbell, orders, jobs, dask):
+    """The grid from the command line, the mapper for --jobs/--dask, the report."""
+    from vibcalc import report as core
+    from vibcalc.analysis.sweep import check_grid, load_swept, parse_axis
+
+    axes = [parse_axis(text, log) for text in ranges]
+    check_grid(axes)
+    from vibcalc.parallel import dask_mapper, process_mapper, serial_mapper
+
+    # every finished chunk of the grid moves the progress bar (a no-op off a terminal)
+    if jobs:
+        mapper = process_mapper(jobs, progress=job.progress)
+    elif dask:
+        mapper = dask_mapper(dask, progress=job.progress)
+    else:
+        mapper = serial_mapper(progress=job.progress)
+    problem = load_swept(given.text, given.name, given.overrides, given.about, axes)
+    report = core.parameter_sweep(problem, axes, campbell=campbell, orders=orders, mapper=mapper, timeout=job.timeout)
+    if job.plot is not None:
+        from vibcalc.analysis.sweep import sweep_figure
+
+        job.figure = sweep_figure(report.sweep)
+    return report
 
 
 def register(app: typer.Typer) -> None:
-    app.command(epilog=EPILOG)(sweep)
+    layout = (
+        "file",
+        "ranges",
+        "sets",
+        "about",
+        "log",
+        "campbell",
+        "no_campbell",
+        "orders",
+        "jobs",
+        "dask",
+        "plot",
+        "unit",
+    )
+    problem_command(app, sweep, layout + OUTPUT, epilog=EPILOG)

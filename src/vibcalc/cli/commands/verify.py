@@ -3,24 +3,13 @@
 from __future__ import annotations
 
 import math
+from functools import partial
 from typing import Annotated
 
 import typer
 
-from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, MaxMemoryOpt, TimeoutOpt
-from vibcalc.cli.options import (
-    AboutOpt,
-    AsciiOpt,
-    DebugOpt,
-    FilesArg,
-    FormatOpt,
-    FragmentOpt,
-    JsonOpt,
-    NoColorOpt,
-    SetOpt,
-    Unit,
-)
-from vibcalc.cli.running import Job, _finish
+from vibcalc.cli.command import OUTPUT, problem_command
+from vibcalc.cli.running import Compute, Job, ProblemInput
 
 MIN_PERIODS, MAX_PERIODS = 2.0, 200.0
 
@@ -56,9 +45,7 @@ EPILOG = (
 
 
 def verify(
-    files: FilesArg = None,
-    sets: SetOpt = None,
-    about: AboutOpt = None,
+    job: Job,
     amplitude: Annotated[
         float,
         typer.Option(
@@ -79,37 +66,22 @@ def verify(
     tolerance: Annotated[
         float, typer.Option(callback=_tolerance, help="Largest relative error that passes, above 0 and below 1.")
     ] = 1e-3,
-    fmt: FormatOpt = None,
-    as_json: JsonOpt = False,
-    timeout: TimeoutOpt = 60.0,
-    max_memory: MaxMemoryOpt = DEFAULT_MAX_MEMORY,
-    no_color: NoColorOpt = False,
-    debug: DebugOpt = False,
-    ascii: AsciiOpt = False,
-    fragment: FragmentOpt = False,
-) -> None:
+) -> Compute:
     """Check each predicted mode by integrating the full nonlinear equations of motion.
 
     Exits 1 if any mode's simulated frequency (or damping) disagrees beyond the tolerance.
     """
-    job = Job(
-        "verify",
-        files or [],
-        fmt,
-        as_json,
-        sets,
-        about,
-        Unit.rad_s,
-        False,
-        no_color,
-        debug,
-        timeout=timeout,
-        max_memory=max_memory,
-    )
-    job.ascii, job.fragment = ascii, fragment
-    job.verify_options = {"amplitude": amplitude, "periods": periods, "tolerance": tolerance}
-    _finish(job)
+    return partial(_verification, amplitude=amplitude, periods=periods, tolerance=tolerance)
+
+
+def _verification(job: Job, given: ProblemInput, **options):
+    problem = given.load()
+    from vibcalc.verify import verification
+
+    return verification(problem, timeout=job.timeout, **options)
 
 
 def register(app: typer.Typer) -> None:
-    app.command(epilog=EPILOG)(verify)
+    problem_command(
+        app, verify, ("files", "sets", "about", "amplitude", "periods", "tolerance", *OUTPUT), epilog=EPILOG
+    )
