@@ -5,7 +5,7 @@ test session: the parent waits on a pipe with a wall-clock limit and kills the
 child when it passes. Each command's CPU time is measured in the child, so
 the 2 s property does not depend on how loaded the machine is.
 
-Only public entry points are used (the same calls as ``cli._compute`` makes):
+Only public entry points are used (the same calls as the CLI commands' computes make):
 ``lang.build.load``, ``report.check/frequencies/mode_shapes/derivation``,
 ``verify.verification`` (each with a ``deadline.Deadline``) and ``render.render``. This module is the one place
 to adapt if those names change.
