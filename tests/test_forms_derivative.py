@@ -1,9 +1,10 @@
-"""The structural derivative of analysis.forms gives exactly sympy's ``diff`` (the same expression tree)."""
+"""The structural derivative of mechanics.derivatives gives exactly sympy's ``diff`` (the same expression tree)."""
 
 import pytest
 import sympy as sp
 
-from vibcalc.analysis.forms import _derivative, sparse_derivatives
+from vibcalc.mechanics.derivatives import derivative as _derivative
+from vibcalc.mechanics.derivatives import sparse_derivatives
 
 x, y, z = sp.symbols("x y z", real=True)
 k, l, m = sp.symbols("k l m", positive=True)

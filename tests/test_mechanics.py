@@ -255,6 +255,11 @@ def test_tidy_still_combines_sum_formulas():
     assert out == 2 * sp.cos(a) * sp.cos(b) * v
     # sin a sin b + cos a cos b is combined to cos(a - b)
     assert tidy((sp.sin(a) * sp.sin(b) + sp.cos(a) * sp.cos(b)) * v) == sp.cos(a - b) * v
+    # k sin²a + k cos²a = k (a link's own |v|², without trigsimp), and what is left of unequal weights
+    k = sp.Symbol("k", positive=True)
+    assert tidy((k * sp.sin(a) ** 2 + k * sp.cos(a) ** 2 + sp.cos(b)) * v**2) == (k + sp.cos(b)) * v**2
+    unequal = tidy((3 * sp.sin(a) ** 2 + sp.cos(a) ** 2) * v**2)
+    assert sp.simplify(unequal - (1 + 2 * sp.sin(a) ** 2) * v**2) == 0
 
 
 def test_forces_map_through_eliminated_coordinates():

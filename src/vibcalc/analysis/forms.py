@@ -19,6 +19,7 @@ from vibcalc.deadline import Deadline
 from vibcalc.errors import Source, VibcalcError
 from vibcalc.mechanics import Mechanics
 from vibcalc.mechanics.constraints import multiplier_names
+from vibcalc.mechanics.derivatives import sparse_derivatives
 
 
 @dataclass(frozen=True)
@@ -81,68 +82,6 @@ class _Static:
                 source=self.source,
             )
         return out
-
-
-def sparse_derivatives(expr: Any, index: dict) -> dict[int, Any]:
-    """{i: ∂expr/∂q_i} for the coordinates (``index``: symbol → i) that appear in ``expr``.
-
-    Each term of the sum is differentiated only by the coordinates it contains: the same sums
-    ``expr.diff(q_i)`` gives (sympy differentiates an Add term by term), at a cost that grows with the
-    number of terms times the coordinates each holds instead of the terms times all coordinates.
-
-    >>> x, y = sp.symbols("x y")
-    >>> sparse_derivatives(x**2 + x*y + 3, {x: 0, y: 1})
-    {0: 2*x + y, 1: x}
-    """
-    if not hasattr(expr, "free_symbols"):
-        return {}
-    parts: dict[int, list] = {}
-    for term in sp.Add.make_args(expr):
-        free = term.free_symbols
-        # a factor free of q makes its Leibniz term 0 (sympy's Mul only asks whether another factor is infinite)
-        finite = all(x.is_finite for x in free) and not term.has(sp.oo, -sp.oo, sp.zoo, sp.nan)
-        for symbol in free:
-            i = index.get(symbol)
-            if i is not None:
-                parts.setdefault(i, []).append(_derivative(term, symbol, {}, finite))
-    out = {i: sp.Add(*terms) for i, terms in sorted(parts.items())}
-    return {i: d for i, d in out.items() if d != 0}
-
-
-def _derivative(expr: Any, s: Any, memo: dict, finite: bool = False) -> Any:
-    """``expr.diff(s)``, the same expression, without sympy's generic machinery (``Derivative.__new__``'s
-    checks and its final ``is_zero`` query cost ~2 ms a term): sympy's own rules for Add, Mul, Pow and
-    sin/cos, applied in its order through the same constructors; anything else goes to ``diff``. With
-    ``finite`` (no factor can be infinite) the products with a zero factor are left out of the sums."""
-    if s not in expr.free_symbols:
-        return sp.S.Zero
-    if expr == s:
-        return sp.S.One
-    done = memo.get(expr)
-    if done is not None:
-        return done
-    if isinstance(expr, sp.Add):
-        out = sp.Add(*[_derivative(a, s, memo, finite) for a in expr.args])
-    elif isinstance(expr, sp.Mul):
-        # Mul._eval_derivative_n_times with n = 1: Leibniz, factor by factor in order
-        args = expr.args
-        terms = []
-        for i, factor in enumerate(args):
-            d = _derivative(factor, s, memo, finite)
-            if d is sp.S.Zero and finite:
-                continue
-            terms.append(sp.Mul(*[d if j == i else a for j, a in enumerate(args)]))
-        out = sp.Add(*terms)
-    elif isinstance(expr, sp.Pow) and expr.exp.is_Number:
-        # Pow._eval_derivative with a constant exponent: the 0*log(base) term vanishes
-        out = expr * (_derivative(expr.base, s, memo, finite) * expr.exp / expr.base)
-    elif isinstance(expr, (sp.sin, sp.cos)):
-        da = _derivative(expr.args[0], s, memo, finite)
-        out = sp.S.Zero if da.is_zero else sp.Add(expr.fdiff(1) * da)
-    else:
-        out = expr.diff(s)
-    memo[expr] = out
-    return out
 
 
 def mass_matrix(forms: StaticForms, point: dict) -> Any:

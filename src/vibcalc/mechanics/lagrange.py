@@ -8,6 +8,7 @@ import sympy as sp
 from sympy.core.function import AppliedUndef
 
 from vibcalc.deadline import TIMED_OUT, DeadlineExpired
+from vibcalc.mechanics.derivatives import term_derivative
 from vibcalc.mechanics.energies import Energies, Mechanics
 from vibcalc.mechanics.tidy import tidy
 
@@ -137,7 +138,7 @@ class _PlainLagrangian:
         return out
 
     def _by(self, expr: sp.Expr, symbol: sp.Symbol) -> sp.Expr:
-        return sp.Add(*[term.diff(symbol) for term in sp.Add.make_args(expr) if term.has(symbol)])
+        return sp.Add(*[term_derivative(term, symbol) for term in sp.Add.make_args(expr) if term.has(symbol)])
 
     def by_velocity(self, i: int) -> sp.Expr:
         """∂L/∂q̇_i in plain symbols."""
@@ -153,11 +154,11 @@ class _PlainLagrangian:
         for term in sp.Add.make_args(expr):
             for symbol in term.free_symbols:
                 if symbol in self.coordinate_of:
-                    parts.append(term.diff(symbol) * self.U[self.coordinate_of[symbol]])
+                    parts.append(term_derivative(term, symbol) * self.U[self.coordinate_of[symbol]])
                 elif symbol in self.velocity_of:
-                    parts.append(term.diff(symbol) * self.A[self.velocity_of[symbol]])
+                    parts.append(term_derivative(term, symbol) * self.A[self.velocity_of[symbol]])
                 elif symbol == self.t:
-                    parts.append(term.diff(symbol))
+                    parts.append(term_derivative(term, symbol))
         return sp.Add(*parts)
 
     def back(self, expr: sp.Expr) -> sp.Expr:

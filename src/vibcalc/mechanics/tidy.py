@@ -53,16 +53,20 @@ def _simplify_trig(coefficient: sp.Expr) -> sp.Expr:
     A coefficient whose terms each hold at most one sine or cosine of a different
     argument is already as a person writes it; sums of products of the kind
     sin a·sin b + cos a·cos b (what |v|² of a chain of links is made of) are combined by
-    ``fu.TR10i`` alone; only what is left with a product, a power or two terms whose
+    ``fu.TR10i`` alone, k sin²a + k cos²a by ``fu.TR5``; only what is left with a product, a power or two terms whose
     sum formulas meet goes through ``trigsimp``.
     """
     if _trig_linear(coefficient):
         return coefficient
-    from sympy.simplify.fu import TR10i
+    from sympy.simplify.fu import TR5, TR10i
 
     combined = sp.expand(TR10i(coefficient))
     if _trig_linear(combined):
         return combined
+    # k sin²a + k cos²a (a link's own |v|²): sin² = 1 − cos² leaves no square
+    pythagorean = sp.expand(TR5(combined))
+    if _trig_linear(pythagorean):
+        return pythagorean
     return sp.expand(sp.trigsimp(coefficient))
 
 
