@@ -13,11 +13,17 @@ def P(*names):
     return sp.symbols(names, positive=True)
 
 
-def equations(name: str):
+def equations(name: str, numbers: bool = False):
+    """The problem's Lagrange's equations as the working shows them (tidied), or with ``numbers`` the
+    untidied ones a simulation evaluates (``Mechanics.equations_for_numbers``): both must be right."""
     from vibcalc.mechanics import Mechanics
 
     mech = Mechanics(load(PROBLEMS_DIR / f"{name}.txt"))
-    return mech, [eq.lhs - eq.rhs for eq in mech.equations_of_motion]
+    chosen = mech.equations_for_numbers if numbers else mech.equations_of_motion
+    return mech, [eq.lhs - eq.rhs for eq in chosen]
+
+
+both = pytest.mark.parametrize("numbers", [False, True], ids=["tidied", "for-numbers"])
 
 
 def same(ours, theirs):
@@ -60,11 +66,12 @@ def test_tutorial_2_1_equation_of_motion():
     same(eqs, [(m + I_c / a**2) * x.diff(t, 2) + k * x - m * g])
 
 
-def test_example_1_keeps_the_circle_with_a_multiplier():
+@both
+def test_example_1_keeps_the_circle_with_a_multiplier(numbers):
     m, R, g = P("m", "R", "g")
     x, y = me.dynamicsymbols("x y")
     t = me.dynamicsymbols._t
-    mech, eqs = equations("point-on-circle")
+    mech, eqs = equations("point-on-circle", numbers)
     lam = mech.multipliers[0]
     same(eqs, [m * x.diff(t, 2) - 2 * lam * x, m * y.diff(t, 2) + m * g - 2 * lam * y])
     assert mech.reduction.degrees_of_freedom == 1
@@ -111,24 +118,26 @@ def test_simple_pendulum_against_lagranges_method():
     same(equations("simple-pendulum")[1], theirs)
 
 
-def test_double_pendulum_against_lagranges_method():
+@both
+def test_double_pendulum_against_lagranges_method(numbers):
     m, l, g = P("m", "l", "g")
     q1, q2 = me.dynamicsymbols("theta1 theta2")
     N, O = _frame()
     P1 = O.locatenew("P1", l * sp.sin(q1) * N.x - l * sp.cos(q1) * N.y)
     P2 = P1.locatenew("P2", l * sp.sin(q2) * N.x - l * sp.cos(q2) * N.y)
     parts = [_particle("a", P1, m, N, O, g, -N.y), _particle("b", P2, m, N, O, g, -N.y)]
-    same(equations("double-pendulum")[1], _lagranges(parts, [q1, q2], frame=N))
+    same(equations("double-pendulum", numbers)[1], _lagranges(parts, [q1, q2], frame=N))
 
 
-def test_spring_pendulum_against_lagranges_method():
+@both
+def test_spring_pendulum_against_lagranges_method(numbers):
     m, k, l0, g = P("m", "k", "l0", "g")
     r, theta = me.dynamicsymbols("r theta")
     N, O = _frame()
     bob = O.locatenew("B", r * sp.sin(theta) * N.x - r * sp.cos(theta) * N.y)
     particle = _particle("b", bob, m, N, O, g, -N.y)
     particle.potential_energy += k * (r - l0) ** 2 / 2
-    same(equations("spring-pendulum")[1], _lagranges([particle], [r, theta], frame=N))
+    same(equations("spring-pendulum", numbers)[1], _lagranges([particle], [r, theta], frame=N))
 
 
 def test_pendulum_on_cart_against_lagranges_method():
@@ -164,7 +173,8 @@ def test_coupled_pendulums_against_lagranges_method():
     same(equations("coupled-pendulums")[1], _lagranges([a, b], [q1, q2], frame=N))
 
 
-def test_damped_oscillator_against_lagranges_method():
+@both
+def test_damped_oscillator_against_lagranges_method(numbers):
     m, k, c = P("m", "k", "c")
     x = me.dynamicsymbols("x")
     N, O = _frame()
@@ -172,10 +182,11 @@ def test_damped_oscillator_against_lagranges_method():
     particle = _particle("b", B, m, N, O)
     particle.potential_energy = k * x**2 / 2
     damping = [(B, -c * x.diff(me.dynamicsymbols._t) * N.x)]
-    same(equations("damped-oscillator")[1], _lagranges([particle], [x], damping, frame=N))
+    same(equations("damped-oscillator", numbers)[1], _lagranges([particle], [x], damping, frame=N))
 
 
-def test_rotating_hoop_against_lagranges_method():
+@both
+def test_rotating_hoop_against_lagranges_method(numbers):
     m, R, g, W = P("m", "R", "g", "Omega")
     theta = me.dynamicsymbols("theta")
     t = me.dynamicsymbols._t
@@ -183,7 +194,7 @@ def test_rotating_hoop_against_lagranges_method():
     hoop = N.orientnew("H", "Axis", [W * t, N.z])  # the hoop's plane turns about the vertical z
     bead = O.locatenew("B", R * sp.sin(theta) * hoop.x - R * sp.cos(theta) * N.z)
     particle = _particle("b", bead, m, N, O, g, -N.z)
-    same(equations("rotating-hoop")[1], _lagranges([particle], [theta], frame=N))
+    same(equations("rotating-hoop", numbers)[1], _lagranges([particle], [theta], frame=N))
 
 
 def test_two_masses_three_springs_against_lagranges_method():
@@ -197,14 +208,16 @@ def test_two_masses_three_springs_against_lagranges_method():
     same(equations("two-mass-three-springs")[1], _lagranges([a, b], [x1, x2], frame=N))
 
 
-def _equations_of(text: str):
+def _equations_of(text: str, numbers: bool = False):
     from vibcalc.lang.build import load as load_text
     from vibcalc.mechanics import Mechanics
 
-    return [eq.lhs - eq.rhs for eq in Mechanics(load_text(text)).equations_of_motion]
+    mech = Mechanics(load_text(text))
+    return [eq.lhs - eq.rhs for eq in (mech.equations_for_numbers if numbers else mech.equations_of_motion)]
 
 
-def test_four_link_pendulum_against_lagranges_method():
+@both
+def test_four_link_pendulum_against_lagranges_method(numbers):
     # Lagrange's equations are differentiated in plain symbols and tidied without trigsimp where the
     # coefficients are already combined: the result must still be LagrangesMethod's
     m, l, g = P("m", "l", "g")
@@ -221,10 +234,11 @@ def test_four_link_pendulum_against_lagranges_method():
         ]
         previous = point
     lines.append("gravity g")
-    same(_equations_of("\n".join(lines) + "\n"), _lagranges(parts, list(q), frame=N))
+    same(_equations_of("\n".join(lines) + "\n", numbers), _lagranges(parts, list(q), frame=N))
 
 
-def test_shaken_pivot_against_lagranges_method():
+@both
+def test_shaken_pivot_against_lagranges_method(numbers):
     # the time in the position (∂/∂t in d/dt ∂L/∂q̇) and a kinetic term written out
     m, l, g, a, W, c = P("m", "l", "g", "a", "W", "c")
     theta = me.dynamicsymbols("theta")
@@ -236,7 +250,8 @@ def test_shaken_pivot_against_lagranges_method():
     ours = _equations_of(
         "coordinates: theta\nparameters: m, l, g, a, W, c\npoint S = (0, a*cos(W*t))\n"
         "point P = S + (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
-        "kinetic c*sin(theta)**2*theta'**2/2\n"
+        "kinetic c*sin(theta)**2*theta'**2/2\n",
+        numbers,
     )
     L = me.Lagrangian(N, particle) + c * sp.sin(theta) ** 2 * theta.diff(t) ** 2 / 2
     theirs = list(me.LagrangesMethod(L, [theta], frame=N).form_lagranges_equations())
@@ -262,7 +277,8 @@ def test_tidy_still_combines_sum_formulas():
     assert sp.simplify(unequal - (1 + 2 * sp.sin(a) ** 2) * v**2) == 0
 
 
-def test_forces_map_through_eliminated_coordinates():
+@both
+def test_forces_map_through_eliminated_coordinates(numbers):
     from vibcalc.mechanics import Mechanics
 
     text = """coordinates: x, theta
@@ -275,7 +291,8 @@ force F on theta
     m, a, F = P("m", "a", "F")
     x = me.dynamicsymbols("x")
     # virtual work F δθ = (F/a) δx
-    same([eq.lhs - eq.rhs for eq in mech.equations_of_motion], [m * x.diff(me.dynamicsymbols._t, 2) - F / a])
+    chosen = mech.equations_for_numbers if numbers else mech.equations_of_motion
+    same([eq.lhs - eq.rhs for eq in chosen], [m * x.diff(me.dynamicsymbols._t, 2) - F / a])
 
 
 @pytest.mark.parametrize(

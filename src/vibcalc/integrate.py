@@ -17,6 +17,7 @@ from vibcalc.analysis.support import floats_for_numpy, numeric_modules
 from vibcalc.deadline import Deadline
 from vibcalc.errors import PhysicsError, VibcalcError
 from vibcalc.mechanics import Mechanics
+from vibcalc.mechanics.derivatives import sparse_derivatives
 
 BAUMGARTE = 20.0  # the constraints' stabilisation: g'' + 2 B g' + B² g = 0
 
@@ -47,7 +48,7 @@ def require_values(problem, doing: str) -> None:
 def free_vibration_equations(mech: Mechanics) -> list:
     """Lagrange's equations without the explicitly time-dependent forcing."""
     t = mech.t
-    eqs = [eq.lhs - eq.rhs for eq in mech.equations_of_motion]
+    eqs = [eq.lhs - eq.rhs for eq in mech.equations_for_numbers]
     static = {qt: sp.Symbol(f"_q{i}") for i, qt in enumerate(mech.q)}
     velocity = {qt.diff(t): sp.Symbol(f"_v{i}") for i, qt in enumerate(mech.q)}
     for i, Q in enumerate(mech.generalized_forces):
@@ -86,7 +87,7 @@ def build_simulation(mech: Mechanics, extra_inertia: Any = None, forced: bool = 
         # d|q|/dq and the like stay unevaluated on functions of t; on the real q they become sign(q)
         return floats_for_numpy(expr.doit() if expr.has(sp.Derivative) else expr)
 
-    equations = [eq.lhs - eq.rhs for eq in mech.equations_of_motion] if forced else free_vibration_equations(mech)
+    equations = [eq.lhs - eq.rhs for eq in mech.equations_for_numbers] if forced else free_vibration_equations(mech)
     eqs = [numeric(e) for e in equations]
     if extra_inertia is not None:
         eqs = [e + sum(float(extra_inertia[i][j]) * a[j] for j in range(n)) for i, e in enumerate(eqs)]
@@ -107,7 +108,12 @@ def build_simulation(mech: Mechanics, extra_inertia: Any = None, forced: bool = 
         constraint_fn = sp.lambdify([q], gs, modules=numeric_modules())
         jacobian_fn = sp.lambdify([q], sp.Matrix(gs).jacobian(q), modules=numeric_modules())
     system = sp.Matrix(rows)
-    A = system.jacobian(unknowns)
+    # the rows are linear in the unknowns: A from each row's derivatives by the unknowns it holds
+    index = {u: j for j, u in enumerate(unknowns)}
+    A = sp.zeros(len(rows), len(unknowns))
+    for i, row in enumerate(rows):
+        for j, entry in sparse_derivatives(row, index).items():
+            A[i, j] = entry
     b = -system.xreplace({u: 0 for u in unknowns})
     leftover = (A.free_symbols | b.free_symbols) - set(q) - set(v) - {t}
     if leftover:

@@ -289,6 +289,17 @@ class Mechanics:
         """d/dt(∂L/∂q̇) − ∂L/∂q + ∂D/∂q̇ − Q − Σλ ∂g/∂q = 0 for each q, tidied."""
         return self.lagrange.equations
 
+    @cached_property
+    def equations_for_numbers(self) -> list:
+        """The same equations as :attr:`equations_of_motion`, derived from the same (tidied) L but not
+        tidied themselves: what a simulation evaluates, where the way a person writes them does not
+        matter. The tidied ones when they are already at hand."""
+        if "lagrange" in self.__dict__:
+            return self.equations_of_motion
+        from vibcalc.mechanics.lagrange import lagranges_equations
+
+        return lagranges_equations(self, self.energies, tidied=False).equations
+
 
 @dataclass(frozen=True)
 class Energies:

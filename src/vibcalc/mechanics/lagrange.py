@@ -10,7 +10,7 @@ from sympy.core.function import AppliedUndef
 from vibcalc.deadline import TIMED_OUT, DeadlineExpired
 from vibcalc.mechanics.derivatives import term_derivative
 from vibcalc.mechanics.energies import Energies, Mechanics
-from vibcalc.mechanics.tidy import tidy
+from vibcalc.mechanics.tidy import tidy as _tidy
 
 
 @dataclass(frozen=True)
@@ -37,8 +37,9 @@ class LagrangesEquations:
         return [e.equation for e in self.per_coordinate]
 
 
-def lagranges_equations(mech: Mechanics, energies: Energies) -> LagrangesEquations:
-    """d/dt(∂L/∂q̇) − ∂L/∂q + ∂D/∂q̇ = Q + Σλ ∂g/∂q for each generalized coordinate, tidied.
+def lagranges_equations(mech: Mechanics, energies: Energies, tidied: bool = True) -> LagrangesEquations:
+    """d/dt(∂L/∂q̇) − ∂L/∂q + ∂D/∂q̇ = Q + Σλ ∂g/∂q for each generalized coordinate, tidied (unless
+    ``tidied`` is False: the same equations, as the derivatives give them).
 
     >>> from vibcalc.lang.build import load
     >>> from vibcalc.mechanics import Mechanics
@@ -51,6 +52,7 @@ def lagranges_equations(mech: Mechanics, energies: Energies) -> LagrangesEquatio
     t = mech.t
     per_coordinate = []
     deadline = mech.deadline
+    tidy = _tidy if tidied else _as_it_is
 
     def bounded(fn, done: int):
         """A derivative within what is left of the run (one of a 15-link chain takes seconds)."""
@@ -93,9 +95,14 @@ def lagranges_equations(mech: Mechanics, energies: Energies) -> LagrangesEquatio
             if coefficient != 0:
                 rhs_terms.append(lam * coefficient)
         rhs = energies.generalized_forces[i] + sp.Add(*rhs_terms)
-        equation = sp.Eq(tidy(lhs, mech.deadline), tidy(rhs, mech.deadline))
+        # untidied, the equation is for numbers: Eq's own check whether the sides are equal is not needed
+        equation = sp.Eq(tidy(lhs, mech.deadline), tidy(rhs, mech.deadline), evaluate=tidied)
         per_coordinate.append(LagrangeEquation(q.func.__name__, dL_dqd, ddt, dL_dq, equation))
     return LagrangesEquations(tuple(per_coordinate), tuple(mech.multipliers))
+
+
+def _as_it_is(expr, deadline=None):
+    return expr
 
 
 class _PlainLagrangian:
