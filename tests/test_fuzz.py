@@ -32,7 +32,7 @@ from hypothesis import HealthCheck, Phase, given, settings
 
 # Features of the generated space that crash today (see FINDINGS.md); the slow
 # run keeps them, the default run leaves them out so that it stays green.
-TODAY_CRASHING = frozenset({"scalar between"})  # F1, the equilibrium helper's
+TODAY_CRASHING: frozenset = frozenset()  # F1 (scalar `between`) is fixed: the default sample keeps it
 # Slow classes (F6, F7, F9, F12) now end within the runner's CPU deadline (a result or a clean E301 error).
 TODAY_SLOW: frozenset = frozenset()
 
