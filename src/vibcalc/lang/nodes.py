@@ -8,24 +8,152 @@ them with no per-rule code. Nothing here knows sympy or physics.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import ClassVar
+import dataclasses
+from operator import attrgetter
+from typing import Any, ClassVar, TypeVar, dataclass_transform
 
 from lark import ast_utils
 
 from vibcalc.errors import Source, Span
+
+
+_C = TypeVar("_C", bound=type)
+
+
+@dataclass_transform(frozen_default=True)
+def node(cls: _C) -> _C:
+    """``@dataclass(frozen=True)`` for the syntax tree, without its per-class cost.
+
+    ``dataclass`` compiles six methods per class from source (≈ 0.25 ms each: 15–25 ms of every run's start
+    for these 43 classes). Here the same methods are shared and read the field names from the class:
+    the same constructor (positional or keyword, the same defaults), ``==`` and ``hash`` over the fields
+    in order, the same ``repr``, ``FrozenInstanceError`` on assignment, real ``dataclasses.Field``
+    objects (``fields``, ``replace`` and ``is_dataclass`` work) and the docstring ``dataclass`` would give
+    (tests/test_nodes.py compares every class with the real ``dataclass``).
+    """
+    fields: dict[str, dataclasses.Field] = {}
+    for base in reversed(cls.__mro__[1:]):
+        fields.update(base.__dict__.get("__dataclass_fields__", {}))
+    for name, annotation in cls.__dict__.get("__annotations__", {}).items():
+        if isinstance(annotation, str) and annotation.startswith(("ClassVar", "typing.ClassVar")):
+            continue
+        default = cls.__dict__.get(name, dataclasses.MISSING)
+        f: dataclasses.Field = dataclasses.field(default=default)
+        f.name, f.type = name, annotation
+        f.kw_only = False  # type: ignore[assignment]  # as dataclass sets it
+        f._field_type = dataclasses._FIELD  # type: ignore[attr-defined]  # what dataclasses.fields() selects
+        fields[name] = f
+    names = tuple(fields)
+    cls.__dataclass_fields__ = fields  # type: ignore[attr-defined]
+    cls._node_names = names  # type: ignore[attr-defined]
+    cls._node_defaults = {  # type: ignore[attr-defined]
+        n: f.default for n, f in fields.items() if f.default is not dataclasses.MISSING
+    }
+    get = attrgetter(*names)
+    cls._node_values = get if len(names) > 1 else staticmethod(lambda obj: (get(obj),))  # type: ignore[attr-defined]
+    cls.__match_args__ = names  # type: ignore[attr-defined, misc]
+    for method in (_init, _repr, _eq, _hash, _setattr, _delattr):
+        setattr(cls, method.__name__, method)
+    if cls.__dict__.get("__doc__") is None:
+        cls.__doc__ = cls.__name__ + _signature(fields)
+    return cls
+
+
+def _signature(fields: dict[str, dataclasses.Field]) -> str:
+    """``(span: 'Span', text: 'str')``: the text ``dataclass`` takes from ``inspect.signature``."""
+    parts = [
+        f"{n}: {f.type!r}" + ("" if f.default is dataclasses.MISSING else f" = {f.default!r}")
+        for n, f in fields.items()
+    ]
+    return "(" + ", ".join(parts) + ")"
+
+
+def _init(self, *args: Any, **kwargs: Any) -> None:
+    names = self._node_names
+    setter = object.__setattr__
+    if len(args) > len(names):
+        raise TypeError(
+            f"{type(self).__qualname__}.__init__() takes {len(names) + 1} positional arguments"
+            f" but {len(args) + 1} were given"
+        )
+    for name, value in zip(names, args):
+        setter(self, name, value)
+    if len(args) == len(names) and not kwargs:
+        return
+    for name in names[: len(args)]:
+        if name in kwargs:
+            raise TypeError(f"{type(self).__qualname__}.__init__() got multiple values for argument '{name}'")
+    defaults = self._node_defaults
+    missing = []
+    for name in names[len(args) :]:
+        if name in kwargs:
+            setter(self, name, kwargs.pop(name))
+        elif name in defaults:
+            setter(self, name, defaults[name])
+        else:
+            missing.append(name)
+    if kwargs:
+        raise TypeError(
+            f"{type(self).__qualname__}.__init__() got an unexpected keyword argument '{next(iter(kwargs))}'"
+        )
+    if missing:
+        raise TypeError(
+            f"{type(self).__qualname__}.__init__() missing {len(missing)} required argument(s): "
+            + ", ".join(f"'{n}'" for n in missing)
+        )
+
+
+_init.__name__ = "__init__"
+
+
+def _repr(self) -> str:
+    inner = ", ".join(f"{n}={getattr(self, n)!r}" for n in self._node_names)
+    return f"{type(self).__qualname__}({inner})"
+
+
+_repr.__name__ = "__repr__"
+
+
+def _eq(self, other: Any) -> Any:
+    if other.__class__ is self.__class__:
+        return self._node_values(self) == self._node_values(other)
+    return NotImplemented
+
+
+_eq.__name__ = "__eq__"
+
+
+def _hash(self) -> int:
+    return hash(self._node_values(self))
+
+
+_hash.__name__ = "__hash__"
+
+
+def _setattr(self, name: str, value: Any) -> None:
+    raise dataclasses.FrozenInstanceError(f"cannot assign to field {name!r}")
+
+
+_setattr.__name__ = "__setattr__"
+
+
+def _delattr(self, name: str) -> None:
+    raise dataclasses.FrozenInstanceError(f"cannot delete field {name!r}")
+
+
+_delattr.__name__ = "__delattr__"
 
 # --------------------------------------------------------------------------
 # Expressions (built by the transformer's own methods: they fold tokens)
 # --------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
+@node
 class Node:
     span: Span
 
 
-@dataclass(frozen=True)
+@node
 class Ident:
     """A name as written (Greek letters spelled out) and where it stands."""
 
@@ -33,54 +161,54 @@ class Ident:
     span: Span
 
 
-@dataclass(frozen=True)
+@node
 class Number(Node):
     text: str
 
 
-@dataclass(frozen=True)
+@node
 class Name(Node):
     id: str
 
 
-@dataclass(frozen=True)
+@node
 class BinOp(Node):
     op: str  # one of + - * / ^
     left: Node
     right: Node
 
 
-@dataclass(frozen=True)
+@node
 class Neg(Node):
     operand: Node
 
 
-@dataclass(frozen=True)
+@node
 class Call(Node):
     func: str
     func_span: Span
     args: tuple[Node, ...]
 
 
-@dataclass(frozen=True)
+@node
 class Vector(Node):
     items: tuple[Node, ...]
 
 
-@dataclass(frozen=True)
+@node
 class Derivative(Node):
     operand: Node
     order: int
 
 
-@dataclass(frozen=True)
+@node
 class Component(Node):
     operand: Node
     axis: str
     axis_span: Span
 
 
-@dataclass(frozen=True)
+@node
 class Index(Node):
     """``x[i]``: one member of an indexed family (coordinates or points)."""
 
@@ -89,14 +217,14 @@ class Index(Node):
     index: Node
 
 
-@dataclass(frozen=True)
+@node
 class UnitName(Node):
     """One unit as written after a value: ``kN``, ``deg``."""
 
     id: str
 
 
-@dataclass(frozen=True)
+@node
 class UnitPower(Node):
     """``m^2``, ``s^-1``, ``(m/s)^2``: a unit to a whole power."""
 
@@ -104,7 +232,7 @@ class UnitPower(Node):
     exponent: int
 
 
-@dataclass(frozen=True)
+@node
 class UnitProduct(Node):
     """``kg*m``, ``N/m``: units multiplied or divided (``op`` is ``*`` or ``/``)."""
 
@@ -113,7 +241,7 @@ class UnitProduct(Node):
     right: Node
 
 
-@dataclass(frozen=True)
+@node
 class WithUnit(Node):
     """A value and its unit: ``1.2 kN/m`` (in parameters, about and ``--set`` only)."""
 
@@ -121,7 +249,7 @@ class WithUnit(Node):
     unit: Node
 
 
-@dataclass(frozen=True)
+@node
 class Family:
     """``x[1..N]`` in a ``coordinates:`` list: the names x1 … xN."""
 
@@ -131,7 +259,7 @@ class Family:
     last: Node
 
 
-@dataclass(frozen=True)
+@node
 class Binding:
     """``name = expr`` (or a bare name) in parameters and about lists."""
 
@@ -140,7 +268,7 @@ class Binding:
     value: Node | None
 
 
-@dataclass(frozen=True)
+@node
 class Option:
     """A trailing ``length L`` or ``along v`` of a spring, damper or gravity."""
 
@@ -183,7 +311,7 @@ class _ListStatement(_Statement, ast_utils.AsList):
     """A statement whose operands are one list (of names or bindings)."""
 
 
-@dataclass(frozen=True)
+@node
 class Coordinates(_ListStatement):
     span: Span
     names: list[Ident | Family]
@@ -193,7 +321,7 @@ class Coordinates(_ListStatement):
         return cls(span, children[0])
 
 
-@dataclass(frozen=True)
+@node
 class Parameters(_ListStatement):
     span: Span
     bindings: list[Binding]
@@ -203,36 +331,36 @@ class Parameters(_ListStatement):
         return cls(span, list(children))
 
 
-@dataclass(frozen=True)
+@node
 class About(Parameters):
     pass
 
 
-@dataclass(frozen=True)
+@node
 class Steady(Coordinates):
     """``steady phi``: φ is cyclic, analysed about a steady motion through its conserved momentum."""
 
 
-@dataclass(frozen=True)
+@node
 class Let(_Statement):
     span: Span
     name: Ident
     expr: Node
 
 
-@dataclass(frozen=True)
+@node
 class Point(Let):
     pass
 
 
-@dataclass(frozen=True)
+@node
 class Mass(_Statement):
     span: Span
     mass: Node
     at: Node
 
 
-@dataclass(frozen=True)
+@node
 class Body(_Statement):
     span: Span
     mass: Node
@@ -241,14 +369,14 @@ class Body(_Statement):
     angle: Node
 
 
-@dataclass(frozen=True)
+@node
 class Rotor(_Statement):
     span: Span
     inertia: Node
     angle: Node
 
 
-@dataclass(frozen=True)
+@node
 class SpringBetween(_Statement):
     span: Span
     stiffness: Node
@@ -258,21 +386,21 @@ class SpringBetween(_Statement):
     along: Node | None = None
 
 
-@dataclass(frozen=True)
+@node
 class SpringStretch(_Statement):
     span: Span
     stiffness: Node
     stretch: Node
 
 
-@dataclass(frozen=True)
+@node
 class Torsion(_Statement):
     span: Span
     stiffness: Node
     angle: Node
 
 
-@dataclass(frozen=True)
+@node
 class DamperBetween(_Statement):
     span: Span
     coefficient: Node
@@ -281,14 +409,14 @@ class DamperBetween(_Statement):
     along: Node | None = None
 
 
-@dataclass(frozen=True)
+@node
 class DamperRate(_Statement):
     span: Span
     coefficient: Node
     rate: Node
 
 
-@dataclass(frozen=True)
+@node
 class Cable(_Statement):
     span: Span
     tension: Node
@@ -296,32 +424,32 @@ class Cable(_Statement):
     b: Node
 
 
-@dataclass(frozen=True)
+@node
 class Gravity(_Statement):
     span: Span
     g: Node
     along: Node | None = None
 
 
-@dataclass(frozen=True)
+@node
 class Kinetic(_Statement):
     span: Span
     expr: Node
 
 
-@dataclass(frozen=True)
+@node
 class Potential(Kinetic):
     pass
 
 
-@dataclass(frozen=True)
+@node
 class Force(_Statement):
     span: Span
     amplitude: Node
     on: Ident
 
 
-@dataclass(frozen=True)
+@node
 class ForceAt(_Statement):
     span: Span
     force: Node
@@ -329,21 +457,21 @@ class ForceAt(_Statement):
     along: Node | None = None
 
 
-@dataclass(frozen=True)
+@node
 class Moment(_Statement):
     span: Span
     moment: Node
     on: Node
 
 
-@dataclass(frozen=True)
+@node
 class Constraint(_Statement):
     span: Span
     lhs: Node
     rhs: Node
 
 
-@dataclass(frozen=True)
+@node
 class PointItem(_Statement):
     """``point P[i] = expr``: one member of a family of points."""
 
@@ -353,7 +481,7 @@ class PointItem(_Statement):
     expr: Node
 
 
-@dataclass(frozen=True)
+@node
 class ForLoop(_Statement):
     """``for i in a..b: statement``: the statement once for each whole number i from a to b."""
 
@@ -367,7 +495,7 @@ class ForLoop(_Statement):
 Statement = _Statement
 
 
-@dataclass
+@dataclasses.dataclass
 class Program:
     source: Source
     title: str | None
