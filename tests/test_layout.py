@@ -9,7 +9,7 @@ import vibcalc
 
 LIMIT = 420  # "~400": a few lines of slack before a module must say why it is long
 SOURCE = Path(vibcalc.__file__).parent
-GENERATED = {"lang/_grammar_tables.py"}
+GENERATED = {"lang/_grammar_tables.py", "lang/_lark_standalone.py"}
 
 
 def test_long_modules_state_their_reason():

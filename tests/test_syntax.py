@@ -446,8 +446,33 @@ def test_the_shipped_parser_parses_as_one_built_from_the_grammar():
             try:
                 parser.parse(bad, start="start")
             except Exception as exc:  # noqa: BLE001 - comparing lark's own exceptions
-                errors.append((type(exc), getattr(exc, "column", None), sorted(getattr(exc, "expected", ()))))
+                # the shipped code's classes are lark's, from its own module
+                errors.append((type(exc).__name__, getattr(exc, "column", None), sorted(getattr(exc, "expected", ()))))
         assert len(errors) == 2 and errors[0] == errors[1]
+
+
+def test_shipped_parser_code_is_what_lark_generates():
+    """_lark_standalone.py is exactly lark's standalone generator's code for the installed lark (its
+    tables stay in _grammar_tables.py, compared above), so regenerating gives the committed file."""
+    from vibcalc.lang import tables
+
+    assert tables.STANDALONE.read_text(encoding="utf-8") == tables.generate_standalone(), (
+        "lark changed: run python -m vibcalc.lang.tables"
+    )
+
+
+def test_parsing_does_not_import_the_lark_package():
+    """The shipped standalone parser replaces the lark package at run time (≈ 20 ms of every run)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\nfrom vibcalc.lang.build import load\n"
+        "load('coordinates: x\\nmass 1 at x\\nspring 1 stretch x\\n')\n"
+        "print(sorted(m for m in sys.modules if m == 'lark' or m.startswith('lark.')))"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == "[]"
 
 
 def test_no_pickle_and_no_cache_file_anywhere(tmp_path, monkeypatch):

@@ -246,7 +246,7 @@ def _accepted_before(token, text: str, parser, start: str) -> set[str]:
     parser still says that an operator could continue the expression."""
     if token.type != "NAME":
         return set()
-    from lark.exceptions import UnexpectedInput
+    from vibcalc.lang._lark_standalone import UnexpectedInput
 
     interactive = parser.parse_interactive(text, start=start)
     try:
@@ -260,7 +260,7 @@ def _accepted_before(token, text: str, parser, start: str) -> set[str]:
 
 def syntax_error(exc, line: int, text: str, parser, start: str = "start") -> ParseError:
     """The :class:`ParseError` for lark's exception ``exc`` on line ``line``."""
-    from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
+    from vibcalc.lang._lark_standalone import UnexpectedCharacters, UnexpectedEOF, UnexpectedToken
 
     if isinstance(exc, UnexpectedCharacters):
         char = text[exc.column - 1] if exc.column - 1 < len(text) else ""

@@ -4,17 +4,39 @@ Statements follow lark's ``ast_utils`` pattern: every public subclass of
 :class:`_Statement` is a rule of ``grammar.lark`` (``SpringBetween`` is the
 rule ``spring_between``), and :func:`vibcalc.lang.syntax.transformer` builds
 them with no per-rule code. Nothing here knows sympy or physics.
+
+Why it is over 400 lines: one class per expression form and per rule of the grammar
+(43 of them), read together, and the decorator (:func:`node`) that makes them frozen
+dataclasses without ``dataclass``'s start-up cost.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import re
 from operator import attrgetter
 from typing import Any, ClassVar, TypeVar, dataclass_transform
 
-from lark import ast_utils
-
 from vibcalc.errors import Source, Span
+
+
+# lark's ast_utils markers (that module imports the whole lark package): a statement class is an Ast,
+# built from one list (AsList) or from its children, with the tree's positions (WithMeta)
+class Ast:
+    """A class :func:`vibcalc.lang.syntax.transformer` makes a rule of (lark's ``ast_utils.Ast``)."""
+
+
+class AsList:
+    """Built from the rule's children as one list (lark's ``ast_utils.AsList``)."""
+
+
+class WithMeta:
+    """Built with the tree's positions (lark's ``ast_utils.WithMeta``)."""
+
+
+def camel_to_snake(name: str) -> str:
+    """``SpringBetween`` → ``spring_between`` (lark's ``ast_utils.camel_to_snake``)."""
+    return re.sub(r"(?<!^)(?=[A-Z])", "_", name).lower()
 
 
 _C = TypeVar("_C", bound=type)
@@ -281,7 +303,7 @@ class Option:
 # --------------------------------------------------------------------------
 
 
-class _Statement(ast_utils.Ast, ast_utils.WithMeta):
+class _Statement(Ast, WithMeta):
     """One line of the problem file; ``span`` covers the statement."""
 
     span: Span
@@ -290,7 +312,7 @@ class _Statement(ast_utils.Ast, ast_utils.WithMeta):
     @property
     def kind(self) -> str:
         """The rule name, e.g. ``spring_between``."""
-        return ast_utils.camel_to_snake(type(self).__name__)
+        return camel_to_snake(type(self).__name__)
 
     @classmethod
     def from_children(cls, span: Span, children: list):
@@ -307,7 +329,7 @@ class _Statement(ast_utils.Ast, ast_utils.WithMeta):
         return cls(span, *fixed, **given)  # type: ignore[call-arg]
 
 
-class _ListStatement(_Statement, ast_utils.AsList):
+class _ListStatement(_Statement, AsList):
     """A statement whose operands are one list (of names or bindings)."""
 
 

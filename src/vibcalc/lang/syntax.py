@@ -1,8 +1,8 @@
 """Parse problem text into the syntax tree of :mod:`vibcalc.lang.nodes`.
 
 The text is never executed: lark's LALR parser reads each line against
-``grammar.lark``; :class:`ToSyntax` folds the expression rules and lark's
-``ast_utils`` builds one typed class per statement. Nothing here knows sympy
+``grammar.lark``; :class:`ToSyntax` folds the expression rules and, as lark's
+``ast_utils`` would, builds one typed class per statement. Nothing here knows sympy
 or physics.
 """
 
@@ -12,11 +12,9 @@ import difflib
 import re
 import unicodedata
 
-from lark import Token, Transformer_NonRecursive, ast_utils, v_args
-from lark.exceptions import UnexpectedInput, VisitError
-
 from vibcalc.errors import ParseError, Source, Span, VibcalcError
 from vibcalc.lang import nodes
+from vibcalc.lang._lark_standalone import Token, Transformer_NonRecursive, UnexpectedInput, VisitError, v_args
 from vibcalc.lang.diagnose import syntax_error
 from vibcalc.lang.nodes import (
     STATEMENT_KEYWORDS,
@@ -262,7 +260,11 @@ def _statement_factory(inline: bool, meta: bool):
 def transformer(line: int = 1) -> ToSyntax:
     """A transformer for one parse (it keeps the current line number)."""
     worker = ToSyntax(line)
-    ast_utils.create_transformer(nodes, worker, decorator_factory=_statement_factory)
+    # lark's ast_utils.create_transformer (which needs the lark package itself): a method per statement class
+    for name, obj in vars(nodes).items():
+        if not name.startswith("_") and isinstance(obj, type) and issubclass(obj, nodes.Ast):
+            wrapper = _statement_factory(inline=not issubclass(obj, nodes.AsList), meta=issubclass(obj, nodes.WithMeta))
+            setattr(worker, nodes.camel_to_snake(name), wrapper(obj).__get__(worker))
     return worker
 
 
