@@ -210,7 +210,9 @@ class _PointNumbers:
         ]
         self.m = len(forms.constraint_functions)
         self.evaluate = (
-            sp.lambdify([internal], [su.numeric_ready(e) for e in exprs], modules=su.numeric_modules())
+            sp.lambdify(
+                [internal], [su.numeric_ready(e) for e in exprs], modules=su.numeric_modules(), docstring_limit=0
+            )
             if self.usable
             else None
         )

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 from typing import Any
 
 import sympy as sp
@@ -188,9 +189,16 @@ def negativity(point: dict, values: dict | None) -> int:
     """How many coordinates of ``point`` are negative (at a generic test point)."""
     count = 0
     for v in point.values():
-        number = complex(sp.N(v.xreplace(test_values(v, values))))
+        # the equilibria of a big system share a few closed values (0, π): each is evaluated once
+        number = _closed_number(v) if not v.free_symbols else complex(sp.N(v.xreplace(test_values(v, values))))
         count += number.real < -1e-12
     return count
+
+
+@lru_cache(maxsize=1024)
+def _closed_number(value: sp.Expr) -> complex:
+    """``complex(sp.N(value))`` of a value without symbols (what :func:`negativity` computes for it)."""
+    return complex(sp.N(value))
 
 
 def distance(point: dict, start: dict, values: dict | None, angles: set | frozenset = frozenset()) -> float:
