@@ -191,7 +191,9 @@ def _equilibria(report) -> list[Statement]:
     out = []
     ordered = [e for e in report.equilibria if e.chosen] + [e for e in report.equilibria if not e.chosen]
     for eq in ordered:
-        formulas = tuple(sp.Eq(sp.Symbol(name), value) for name, value in eq.named().items())
+        # a statement, not a question: Eq's check whether a name equals its value (≈ 0.2 ms each, 320 of them for a
+        # 10-link pendulum's 32 equilibria) could only ever turn one into True or False
+        formulas = tuple(sp.Eq(sp.Symbol(name), value, evaluate=False) for name, value in eq.named().items())
         if eq.chosen:
             out.append(Statement("equilibrium", "equilibrium", formulas, eq.stability))
         else:
@@ -440,7 +442,7 @@ def _deflections(report) -> list[Statement]:
     import sympy as sp
 
     return [
-        Statement("static-stretch", f"static stretch of {text}", (sp.Eq(sp.Symbol("delta_st"), value),))
+        Statement("static-stretch", f"static stretch of {text}", (sp.Eq(sp.Symbol("delta_st"), value, evaluate=False),))
         for text, value in report.deflections
     ]
 
