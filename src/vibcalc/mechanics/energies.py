@@ -204,7 +204,7 @@ class Mechanics:
             down = self.down(len(position.components))
             if down is None:
                 return None
-            return sum(c * d for c, d in zip(position.components, down))
+            return sp.Add(*[c * d for c, d in zip(position.components, down) if d != 0])
         if g.line_axis is None:
             return None
         sign = -1 if g.line_axis.could_extract_minus_sign() else 1
