@@ -86,6 +86,26 @@ def test_massless_slider_shape_and_working():
     assert any("condensed out statically" in note for note in doc["notes"])
 
 
+@pytest.mark.parametrize("about", [None, "theta=pi"])
+def test_massless_slider_stability_is_the_small_mass_limits(about, tmp_path):
+    """The analysed equilibrium of a pendulum on a massless slider is as stable as the same system with a
+    small mass ε on the slider, built here by hand: M_ε = [[m + ε, m l cos θ], [m l cos θ, m l²]] and
+    K = diag(k, m g l cos θ) (V = k x²/2 − m g l cos θ), ω² the eigenvalues of M_ε⁻¹K. Hanging, every ω² > 0
+    (stable: before, 'singular' and a note calling it unstable); upright, one ω² < 0 (unstable)."""
+    m, l, k, g = 0.5, 0.8, 50.0, 9.81
+    theta = math.pi if about else 0.0
+    M_eps = np.array([[m + 1e-6, m * l * math.cos(theta)], [m * l * math.cos(theta), m * l * l]])
+    K = np.diag([k, m * g * l * math.cos(theta)])
+    omega2 = np.linalg.eigvals(np.linalg.solve(M_eps, K)).real
+    truth = "stable" if np.all(omega2 > 0) else "unstable"
+    assert truth == ("unstable" if about else "stable")
+    text = (PROBLEMS_DIR / "massless-slider-pendulum.txt").read_text(encoding="utf-8")
+    code, doc, _ = run(text, *(["--about", about] if about else []), tmp_path=tmp_path)
+    assert code == 0 and doc is not None
+    assert doc["equilibrium"]["stability"] == truth
+    assert not any("the one analysed is unstable" in note for note in doc["notes"]) or truth == "unstable"
+
+
 def test_massless_node_between_two_masses():
     """A massless joint between two masses: hand-built 2x2 matrices with the series stiffness, solved by numpy."""
     m1, m2, k0, ka, kb = 2.0, 3.0, 40.0, 30.0, 60.0

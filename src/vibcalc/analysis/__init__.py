@@ -352,7 +352,10 @@ class Analysis:
             found = self.modes
         except VibcalcError:
             return None
-        if not found or any(md.omega is None and md.growth_rate is None for md in found):
+        # a condensed direction without inertia has no number of its own, and condensation holds it at a
+        # minimum of V (it refuses a maximum): the others decide
+        vibrating = [md for md in found if md.kind != "massless"]
+        if not vibrating or any(md.omega is None and md.growth_rate is None for md in vibrating):
             return None
         return stability(found)
 
