@@ -77,9 +77,28 @@ def test_a_command_without_an_option_keeps_its_default(runner, built):
 
 def test_a_commands_own_options_set_its_job(runner, built):
     assert runner.invoke(app, ["sweep", PULLEY, "k=1:2", "--plot", "term"]).exit_code == 0
-    assert runner.invoke(app, ["modes", PULLEY, "--export", "x.npz", "--plot", "term"]).exit_code == 0
+    assert runner.invoke(app, ["modes", PULLEY, "--export", "x.npz"]).exit_code == 0
+    assert runner.invoke(app, ["modes", PULLEY, "--plot", "term"]).exit_code == 0
     assert runner.invoke(app, ["response", PULLEY, "--plot", "term"]).exit_code == 0
-    sweep, modes, response = built
+    sweep, exported, drawn, response = built
     assert (sweep.files, sweep.plot) == ([PULLEY], "term")
-    assert (modes.export, modes.plot) == ("x.npz", "term")
+    assert (exported.export, exported.plot) == ("x.npz", None)
+    assert (drawn.export, drawn.plot) == (None, "term")
     assert response.plot == "term"
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["modes", PULLEY, "--export", "x.npz", "--plot", "term"], "--plot draws the modes"),
+        (["freq", PULLEY, "--export", "x.npz", "--expect", "14.1"], "--expect checks an answer"),
+        (["freq", PULLEY, "--export", "x.json", "--expect-V", "k*x**2/2"], "--expect checks an answer"),
+    ],
+)
+def test_export_beside_another_result_is_refused(runner, built, args, words, tmp_path, monkeypatch):
+    """Each writes its own result: before, --export silently left out the picture or the check."""
+    monkeypatch.chdir(tmp_path)
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2
+    assert words in result.stderr and "one at a time" in result.stderr
+    assert not built and not list(tmp_path.iterdir())

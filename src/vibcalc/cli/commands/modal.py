@@ -76,15 +76,27 @@ def modal(
     if export is not None and len(job.files) > 1:
         raise typer.BadParameter("--export writes one problem's matrices: give one file", param_hint="--export")
     check_batch(job.plot, job.files)
-    if modes is not None and (expect or expect_t is not None or expect_v is not None):
+    checking = bool(expect) or expect_t is not None or expect_v is not None
+    if modes is not None and checking:
         raise typer.BadParameter(
             "--expect checks an answer against every mode: leave out --modes", param_hint="--modes"
+        )
+    # each writes its own result: one at a time, rather than one of them silently left out
+    if export is not None and checking:
+        raise typer.BadParameter(
+            "--export writes the matrices and --expect checks an answer: run them one at a time",
+            param_hint="--export",
+        )
+    if export is not None and job.plot is not None:
+        raise typer.BadParameter(
+            "--export writes the matrices and --plot draws the modes: run them one at a time",
+            param_hint="--export",
         )
     job.export = export
     if job.command == "modes":
         return partial(_mode_shapes, modes=modes)
     answers = None
-    if expect or expect_t is not None or expect_v is not None:
+    if checking:
         answers = {"expect": list(expect or []), "expect_t": expect_t, "expect_v": expect_v}
     return partial(_frequencies, modes=modes, answers=answers)
 
@@ -106,7 +118,7 @@ def _mode_shapes(job: Job, given: ProblemInput, modes: int | None):
     from vibcalc import report as core
 
     problem = given.load()
-    if job.export is not None:  # then no picture, even with --plot
+    if job.export is not None:
         return _with_linear_system(job, problem, modes)
     if job.plot is not None:
         from vibcalc.drawing import modes_figure
