@@ -241,3 +241,57 @@ def test_an_alarm_in_a_weakref_callback_is_not_dropped_and_still_stops_the_step(
 
 def test_shares_scale_for_short_budgets():
     assert Shares().scaled(0.001).solve == pytest.approx(0.004)
+
+
+def _a_collection_longer_than(share: float):
+    """A step that only has the cyclic garbage collector walk a large heap (as a test process or a notebook
+    holds one), and the heap that makes that walk take longer than ``share`` of CPU time."""
+    import gc
+
+    heap = [[i] for i in range(400_000)]
+    while True:
+        start = time.process_time()
+        gc.collect()
+        if time.process_time() - start > 3 * share:
+            return heap, gc.collect
+        heap += [[i] for i in range(len(heap))]
+
+
+@posix_timer
+def test_a_pause_of_the_garbage_collector_does_not_use_up_a_share():
+    heap, collect = _a_collection_longer_than(0.02)
+    start = time.process_time()
+    outcome = Deadline(30).attempt(collect, share=0.02)
+    took = time.process_time() - start
+    assert took > 0.02  # the pause alone took longer than the share
+    assert outcome.ok, outcome.reason
+    del heap
+
+
+def test_a_pause_of_the_garbage_collector_does_not_use_up_the_closed_forms_budget():
+    from vibcalc.analysis.closed_equilibria import _Budget
+
+    heap, collect = _a_collection_longer_than(0.1)
+    budget = _Budget(Deadline(30), 0.1)
+    assert budget.attempt(collect).ok
+    assert budget.left > 0.05  # the walk of the heap is not the closed forms' work
+    del heap
+
+
+@posix_timer
+def test_the_run_still_ends_on_time_through_the_collectors_pauses():
+    import gc
+
+    def collecting():  # a third of its time or so in the collector's pauses
+        end = time.monotonic() + 3.0
+        while time.monotonic() < end:
+            gc.collect()
+            sum(range(200_000))
+        return "finished"
+
+    heap = [[i] for i in range(200_000)]
+    start = time.monotonic()
+    outcome = Deadline(0.3).attempt(collecting, share=5.0)
+    assert outcome == (None, False)
+    assert time.monotonic() - start < 1.5  # the run's end is wall time, pauses and all
+    del heap

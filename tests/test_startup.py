@@ -97,16 +97,20 @@ def test_the_console_script_gives_the_same_json_as_a_plain_import(runner):
 
 
 def _numbers(data):
-    """The results without their closed forms: whether a closed form is found within its short CPU budget
-    depends on how warm sympy's caches are (a fresh process against the test's), the numbers never do."""
+    """The results without their closed forms, numbers to 12 digits: whether a closed form is found within
+    its short CPU budget depends on how warm sympy's caches are (a fresh process against the test's), and a
+    matrix evaluated at a closed-form equilibrium (cos θ = g/(RΩ²)) is rounded once, at the number found for
+    it in the last digit or so."""
     if isinstance(data, dict):
         return {
             k: _numbers(v)
             for k, v in data.items()
-            if k not in ("expr", "latex", "notes", "symbols") and "closed_form" not in k
+            if k not in ("expr", "latex", "notes", "symbols", "omega_squared") and "closed_form" not in k
         }
     if isinstance(data, list):
         return [_numbers(v) for v in data]
+    if isinstance(data, float):
+        return float(f"{data:.12g}")
     return data
 
 

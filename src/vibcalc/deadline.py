@@ -15,7 +15,10 @@ How the limit is enforced:
 * A step's share is **CPU time** (``time.process_time``), so that the answers
   do not depend on how busy the machine is; it is also stopped after
   ``WALL_FACTOR`` times its share in wall time, and never runs past the end
-  of the run (wall time).
+  of the run (wall time). Neither counts the pauses of Python's cyclic
+  garbage collector (:func:`work_time`): how long one takes depends on every
+  object the process holds, not on the step (a test process or a notebook
+  holding a large heap pauses up to 0.3 s, as long as a whole short share).
 * In the main thread on POSIX, with ``setitimer``/``SIGALRM``. The alarm
   raises :class:`DeadlineExpired`, which derives from ``BaseException`` so no
   ``except Exception`` inside sympy swallows it. A caller's own timer is
@@ -117,6 +120,47 @@ REPEAT = 0.005  # seconds between repeated alarms once a step's time is up
 WALL_FACTOR = 3.0
 
 
+class _CollectorTime:
+    """CPU and wall seconds the cyclic garbage collector has paused this process for (a ``gc.callbacks``
+    entry, installed by the first :func:`work_time`)."""
+
+    def __init__(self) -> None:
+        self.cpu = 0.0
+        self.wall = 0.0
+        self._start = (0.0, 0.0)
+
+    def __call__(self, phase: str, info: dict) -> None:
+        if phase == "start":
+            self._start = (time.process_time(), time.monotonic())
+        else:
+            cpu, wall = self._start
+            self.cpu += time.process_time() - cpu
+            self.wall += time.monotonic() - wall
+
+
+_COLLECTOR = _CollectorTime()
+
+
+def _count_collections() -> None:
+    if _COLLECTOR not in gc.callbacks:
+        gc.callbacks.append(_COLLECTOR)
+
+
+def work_time() -> float:
+    """CPU seconds of this process, less the garbage collector's pauses: what a share measures.
+
+    >>> a = work_time(); _ = sum(range(10**5)); work_time() >= a
+    True
+    """
+    _count_collections()
+    return time.process_time() - _COLLECTOR.cpu
+
+
+def _wall_work_time() -> float:
+    """Wall seconds (monotonic), less the garbage collector's pauses."""
+    return time.monotonic() - _COLLECTOR.wall
+
+
 class Deadline:
     """The time budget of one run.
 
@@ -155,7 +199,8 @@ class Deadline:
 
     def attempt(self, fn: Callable[..., Any], *args: Any, share: float, **kwargs: Any) -> Outcome:
         """Run ``fn(*args, **kwargs)`` for at most ``share`` seconds of CPU time, ``WALL_FACTOR`` times
-        that in wall time, and no longer than the run has left.
+        that in wall time (neither counting the garbage collector's pauses), and no longer than the run
+        has left.
 
         Returns ``(result, True)``, or ``(None, False)`` when the step ran out
         of time or sympy raised; ``.reason`` of the outcome says which.
@@ -170,7 +215,7 @@ class Deadline:
         if cpu <= 0 or wall <= 0:
             return Outcome(None, False, TIMED_OUT)
         if hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread():
-            return _with_alarm(cpu, wall, fn, args, kwargs)
+            return _with_alarm(cpu, wall, left, fn, args, kwargs)
         if hasattr(os, "fork"):
             return _in_child(wall, fn, args, kwargs)
         return Outcome(None, False, "no way to bound the time of a step here")
@@ -191,7 +236,12 @@ def _failure(exc: BaseException) -> Outcome:
 
 
 def _code_of(fn: Any) -> Any:
-    return getattr(fn, "__code__", None) or getattr(getattr(fn, "__func__", None), "__code__", None)
+    """The code a callback runs: a function's, a method's, or a callable object's ``__call__``."""
+    for candidate in (fn, getattr(fn, "__func__", None), vars(type(fn)).get("__call__")):
+        code = getattr(candidate, "__code__", None)
+        if code is not None:
+            return code
+    return None
 
 
 def _in_finalizer(frame: Any, home: Any) -> bool:
@@ -209,9 +259,10 @@ def _in_finalizer(frame: Any, home: Any) -> bool:
 class _Alarm:
     """One armed step: our handler, the caller's handler and timer to restore."""
 
-    def __init__(self, cpu_limit: float, wall_limit: float, home: Any = None):
+    def __init__(self, cpu_limit: float, wall_limit: float, run_left: float, home: Any = None):
         self.token = object()
         self.home = home  # the frame of the attempt: the step runs below it
+        self.run_left = run_left  # what is left of the run, in wall time with the pauses
         self.unraisable_hook: Any = None
         self.cpu_limit = cpu_limit
         self.wall_limit = wall_limit
@@ -222,13 +273,16 @@ class _Alarm:
         self.caller_end: float | None = None
         self.caller_interval = 0.0
         self.previous: Any = None
-        self.end = 0.0
-        self.cpu_end = 0.0
+        self.end = 0.0  # in _wall_work_time
+        self.run_end = 0.0  # in time.monotonic
+        self.cpu_end = 0.0  # in work_time
 
     def arm(self) -> None:
+        _count_collections()
         now = time.monotonic()
-        self.end = now + self.wall_limit
-        self.cpu_end = time.process_time() + self.cpu_limit
+        self.end = _wall_work_time() + self.wall_limit
+        self.run_end = now + self.run_left  # the run's own end is wall time, the collector's pauses included
+        self.cpu_end = work_time() + self.cpu_limit
         self.previous = signal.getsignal(signal.SIGALRM)
         delay, interval = signal.getitimer(signal.ITIMER_REAL)
         self.caller_end = now + delay if delay > 0 else None
@@ -248,7 +302,7 @@ class _Alarm:
         """Arm the real-time timer for the first of: the CPU share, the wall cap, the caller's timer.
 
         After that, it repeats every few ms until the step exits (an alarm may land in a finalizer)."""
-        wait = min(self.end - now, max(self.cpu_end - time.process_time(), 0.0))
+        wait = min(self.end - _wall_work_time(), self.run_end - now, max(self.cpu_end - work_time(), 0.0))
         if self.caller_end is not None and not self.caller_fired:
             wait = min(wait, self.caller_end - now)
         signal.setitimer(signal.ITIMER_REAL, max(wait, 1e-4), REPEAT)
@@ -279,7 +333,7 @@ class _Alarm:
                 self.caller_fired = False
             self._next(time.monotonic())
             return
-        if now >= self.end or time.process_time() >= self.cpu_end:
+        if now >= self.run_end or _wall_work_time() >= self.end or work_time() >= self.cpu_end:
             if _in_finalizer(frame, self.home):
                 return  # raised here it would be dropped: the repeat comes back after the finalizer
             raise _StepExpired(self.token)
@@ -304,8 +358,10 @@ class _Alarm:
                 signal.setitimer(signal.ITIMER_REAL, left, self.caller_interval)
 
 
-def _with_alarm(cpu_limit: float, wall_limit: float, fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
-    alarm = _Alarm(cpu_limit, wall_limit, sys._getframe())
+def _with_alarm(
+    cpu_limit: float, wall_limit: float, run_left: float, fn: Callable[..., Any], args: tuple, kwargs: dict
+) -> Outcome:
+    alarm = _Alarm(cpu_limit, wall_limit, run_left, sys._getframe())
     try:
         try:
             alarm.arm()

@@ -23,10 +23,11 @@ from vibcalc.analysis import support as su
 from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.newton import _Numeric
 from vibcalc.analysis.static_problem import Equilibrium, _Context, _multipliers_at, _residual_zero
-from vibcalc.deadline import TIMED_OUT, Deadline, Outcome
+from vibcalc.deadline import TIMED_OUT, Deadline, Outcome, work_time
 from vibcalc.errors import VibcalcError
 
-SYMBOLIC_SHARE = 0.3  # CPU seconds, all told, for the closed forms of equilibria found in numbers
+# CPU seconds (less the garbage collector's pauses), all told, for the closed forms of equilibria found in numbers
+SYMBOLIC_SHARE = 0.3
 
 
 class _Budget:
@@ -62,14 +63,12 @@ class _Budget:
         return Outcome(None, False, why)
 
     def attempt(self, fn: Any, *args: Any, **kwargs: Any) -> Outcome:
-        import time
-
         if self.left <= 0.01:
             self.reason = self.reason or TIMED_OUT
             return Outcome(None, False, TIMED_OUT)
-        start = time.process_time()
+        start = work_time()
         outcome = self.deadline.attempt(fn, *args, share=self.left, **kwargs)
-        self.left -= time.process_time() - start
+        self.left -= work_time() - start
         if not outcome.ok and not self.reason:
             self.reason = outcome.reason
         return outcome

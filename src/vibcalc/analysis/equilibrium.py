@@ -10,8 +10,10 @@ order of preference:
    ``EQUILIBRIA_LIMIT`` of them, with a note when the search stops there), values
    that are 0, the start or a multiple of π/2 made exact; closed forms are
    added within one short CPU budget (factor by factor, then ``sympy.solve``;
-   equations it cannot finish are not handed to it) and never change the set
-   of equilibria or the numbers;
+   equations it cannot finish are not handed to it; the garbage collector's
+   pauses do not count) and never change the set of equilibria; the numbers
+   at a closed form are evaluated from it, so they may differ from the
+   numeric root's in the last digit;
 3. symbols only: every equilibrium with ``sympy.solve`` within the deadline's
    ``solve`` share (plus the half-turn partners ``solve`` misses), else the
    starting point if it satisfies them.

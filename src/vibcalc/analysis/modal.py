@@ -47,7 +47,7 @@ from vibcalc.analysis.mode_numbers import (
     _w2_scale,
 )
 from vibcalc.analysis.state_space import _circulatory, _state_space
-from vibcalc.deadline import Deadline
+from vibcalc.deadline import Deadline, work_time
 from vibcalc.errors import Source, UsageError, VibcalcError
 
 if TYPE_CHECKING:
@@ -199,7 +199,8 @@ def stability(found: tuple[Mode, ...] | list[Mode]) -> str:
     return "stable"
 
 
-SHAPES_SHARE = 1.0  # CPU seconds, all told, for the closed-form shapes of modes that have numbers
+# CPU seconds (less the garbage collector's pauses), all told, for the closed-form shapes of modes that have numbers
+SHAPES_SHARE = 1.0
 
 
 def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Deadline) -> list[Mode]:
@@ -208,8 +209,6 @@ def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Dea
     constraints), scaled so that the first nonzero entry is 1. When the modes
     have numbers the shapes share :data:`SHAPES_SHARE` (Ziegler's pendulum, the
     dearest bundled problem, takes 0.2 s), so that they never hold the numbers up."""
-    import time
-
     M, K = lin.mass_matrix, lin.stiffness_matrix
     N = lin.tangent_basis
     numbers = any(mode.omega is not None or mode.growth_rate is not None for mode in found)
@@ -217,7 +216,7 @@ def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Dea
     out = []
     for mode in found:
         if mode.omega_squared is not None and left > 0.01:
-            start = time.process_time()
+            start = work_time()
             share = min(deadline.shares.simplify, left)
             w2 = mode.omega_squared
             basis, ok = deadline.attempt(lambda w2=w2: su.nullspace_simplified(K - w2 * M), share=share)
@@ -225,11 +224,11 @@ def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Dea
                 vector = N * basis[0] if N is not None else basis[0]
                 pivot = next((x for x in vector if x != 0), None)
                 if pivot is not None:
-                    share = min(deadline.shares.simplify, left - (time.process_time() - start))
+                    share = min(deadline.shares.simplify, left - (work_time() - start))
                     shape, ok = deadline.attempt(lambda p=pivot, v=vector: [sp.simplify(x / p) for x in v], share=share)
                     if ok:
                         mode = replace(mode, shape_closed_form=shape)
-            left -= time.process_time() - start
+            left -= work_time() - start
         out.append(mode)
     return out
 
