@@ -134,3 +134,33 @@ def test_a_command_run_alone_answers_as_the_whole_command_line(runner):
             whole = runner.invoke(cli.app, args)
             assert (alone.exit_code, alone.stdout, alone.stderr) == (whole.exit_code, whole.stdout, whole.stderr)
     assert cli._app_for(["--help"]) is cli.app and cli._app_for([]) is cli.app
+
+
+# a fresh process using the API (no console-script stand-ins): which modules each closed-form attempt imported
+IMPORTS_IN_ATTEMPTS = (
+    "import json, sys\n"
+    "from vibcalc.analysis import closed_equilibria as ce\n"
+    "from vibcalc import api\n"
+    "original = ce._Budget.attempt\n"
+    "imported = []\n"
+    "def attempt(self, fn, *args, **kwargs):\n"
+    "    before = set(sys.modules)\n"
+    "    outcome = original(self, fn, *args, **kwargs)\n"
+    "    imported.extend(sorted(set(sys.modules) - before))\n"
+    "    return outcome\n"
+    "ce._Budget.attempt = attempt\n"
+    "api.load({path!r}).freq()\n"
+    "print(json.dumps(imported))\n"
+)
+
+
+def test_the_closed_forms_budget_is_not_spent_importing_the_units_package():
+    """sympy's simplify imports sympy.physics.units (≈ 0.13 s of CPU) on its first call: within the 0.3 s
+    budget for the equilibria's closed forms, that import alone made a slower machine miss acos(g/(RΩ²))."""
+    hoop = str(PROBLEMS_DIR / "rotating-hoop.txt")
+    done = subprocess.run(
+        [sys.executable, "-c", IMPORTS_IN_ATTEMPTS.format(path=hoop)], capture_output=True, text=True, timeout=300
+    )
+    assert done.returncode == 0, done.stderr
+    imported = json.loads(done.stdout)
+    assert not [name for name in imported if name.startswith("sympy.physics.units")], imported

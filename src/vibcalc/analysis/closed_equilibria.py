@@ -34,6 +34,11 @@ class _Budget:
     """What is left of the closed forms' CPU time; every attempt within it goes through the deadline."""
 
     def __init__(self, deadline: Deadline, seconds: float):
+        # sympy's simplify (inside solve) imports sympy.physics.units on its first call, ≈ 0.13 s of CPU
+        # in a process that has not (a third of the budget): imported here, outside it; the console
+        # script's stand-in for that module makes this free there
+        import sympy.physics.units  # noqa: F401
+
         self.deadline = deadline
         self.left = seconds
         self.reason = ""
