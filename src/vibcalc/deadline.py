@@ -38,6 +38,12 @@ How the limit is enforced:
 * Without either (Windows off the main thread) the step is not run: the
   attempt fails at once and the caller goes straight to numbers.
 
+Why it is over 400 lines: it is one mechanism, the limit on a step's time,
+whose parts only make sense together: the clocks that leave out the
+collector's pauses, the nested alarm that keeps a caller's timer and steps
+out of finalizers, and the forked child that stands in for it off the main
+thread.
+
 >>> Deadline(5.0).attempt(sum, [1, 2, 3], share=1.0)
 (6, True)
 """
