@@ -88,22 +88,31 @@ def test_massless_slider_shape_and_working():
 
 @pytest.mark.parametrize("about", [None, "theta=pi"])
 def test_massless_slider_stability_is_the_small_mass_limits(about, tmp_path):
-    """The analysed equilibrium of a pendulum on a massless slider is as stable as the same system with a
-    small mass ε on the slider, built here by hand: M_ε = [[m + ε, m l cos θ], [m l cos θ, m l²]] and
-    K = diag(k, m g l cos θ) (V = k x²/2 − m g l cos θ), ω² the eigenvalues of M_ε⁻¹K. Hanging, every ω² > 0
-    (stable: before, 'singular' and a note calling it unstable); upright, one ω² < 0 (unstable)."""
+    """Every equilibrium of a pendulum on a massless slider, analysed or only listed, is as stable as the
+    same system with a small mass ε on the slider, built here by hand: M_ε = [[m + ε, m l cos θ],
+    [m l cos θ, m l²]] and K = diag(k, m g l cos θ) (V = k x²/2 − m g l cos θ), ω² the eigenvalues of
+    M_ε⁻¹K. Hanging, every ω² > 0 (stable: before, 'singular' and a note calling it unstable); upright, one
+    ω² < 0 (unstable). The one not analysed used to be listed as 'singular'."""
     m, l, k, g = 0.5, 0.8, 50.0, 9.81
-    theta = math.pi if about else 0.0
-    M_eps = np.array([[m + 1e-6, m * l * math.cos(theta)], [m * l * math.cos(theta), m * l * l]])
-    K = np.diag([k, m * g * l * math.cos(theta)])
-    omega2 = np.linalg.eigvals(np.linalg.solve(M_eps, K)).real
-    truth = "stable" if np.all(omega2 > 0) else "unstable"
-    assert truth == ("unstable" if about else "stable")
+
+    def small_mass_limit(theta: float) -> str:
+        M_eps = np.array([[m + 1e-6, m * l * math.cos(theta)], [m * l * math.cos(theta), m * l * l]])
+        K = np.diag([k, m * g * l * math.cos(theta)])
+        omega2 = np.linalg.eigvals(np.linalg.solve(M_eps, K)).real
+        return "stable" if np.all(omega2 > 0) else "unstable"
+
+    assert [small_mass_limit(0.0), small_mass_limit(math.pi)] == ["stable", "unstable"]
     text = (PROBLEMS_DIR / "massless-slider-pendulum.txt").read_text(encoding="utf-8")
     code, doc, _ = run(text, *(["--about", about] if about else []), tmp_path=tmp_path)
     assert code == 0 and doc is not None
-    assert doc["equilibrium"]["stability"] == truth
-    assert not any("the one analysed is unstable" in note for note in doc["notes"]) or truth == "unstable"
+    listed = {round(eq["values"]["theta"]["value"], 9): eq for eq in doc["equilibria"]}
+    assert sorted(listed) == [0.0, round(math.pi, 9)]
+    for theta, eq in listed.items():
+        assert eq["stability"] == small_mass_limit(theta), theta
+    analysed = math.pi if about else 0.0
+    assert doc["equilibrium"]["values"]["theta"]["value"] == pytest.approx(analysed)
+    assert doc["equilibrium"]["stability"] == small_mass_limit(analysed)
+    assert not any("no stable equilibrium" in note for note in doc["notes"])  # the hanging one is stable
 
 
 def test_massless_node_between_two_masses():
@@ -217,3 +226,23 @@ def test_polar_coordinates_away_from_the_pole_are_analysed(tmp_path):
     M, K = np.diag([1.0, 1.0]), np.diag([4.0, 2.0])
     want = sorted(np.sqrt(np.linalg.eigvals(np.linalg.solve(M, K)).real))
     assert finite(doc) == pytest.approx(want, rel=1e-9)
+
+
+def test_the_pole_of_polar_coordinates_is_listed_singular_not_judged_from_k(tmp_path):
+    """At r = 0 a spring pendulum in (r, θ) has M = diag(m, 0): the θ direction moves nothing, a coordinate
+    singularity, not a massless part. K there is diag(k, 0), which would read 'neutral'. In Cartesian terms
+    the origin is a cusp of V = k(|P| − l0)²/2 + m g y: along the direction (sin φ, −cos φ), dV/dρ at ρ = 0⁺
+    is −k l0 − m g cos φ, negative straight down, so V falls away from it and neither 'neutral' nor
+    'stable' is right: it stays 'singular'."""
+    m, k, l0, g = 1.0, 100.0, 0.05, 9.81
+    assert -k * l0 - m * g * math.cos(0.0) < 0  # V decreases leaving the origin downwards: not a minimum
+    text = (
+        f"coordinates: r, theta\nparameters: m = {m}, k = {k}, l0 = {l0}, g = {g}\n"
+        "point P = (r*sin(theta), -r*cos(theta))\nmass m at P\nspring k stretch r - l0\ngravity g\n"
+    )
+    code, doc, _ = run(text, tmp_path=tmp_path)
+    assert code == 0 and doc is not None
+    poles = [eq for eq in doc["equilibria"] if eq["values"]["r"]["value"] == 0.0]
+    assert poles and all(eq["stability"] == "singular" for eq in poles)
+    hanging = [eq for eq in doc["equilibria"] if eq["values"]["r"]["value"] > 0]
+    assert [eq["stability"] for eq in hanging] == ["stable"]

@@ -28,7 +28,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.analysis.condense import Condensation, condense, massless_modes
+from vibcalc.analysis.condense import Condensation, condense, massless_modes, model_geometry
 from vibcalc.analysis.equilibrium import Equilibrium, EquilibriumSearch, find_equilibria
 from vibcalc.analysis.floquet import (
     Floquet,
@@ -248,13 +248,7 @@ class Analysis:
 
     def _geometry(self) -> tuple:
         """Every point's coordinates and every spring's stretch, in the static symbols (for condense)."""
-        from vibcalc import model as m
-        from vibcalc.analysis.forms import to_static
-
-        mech = self.mech
-        exprs = [c for p in self.problem.points for c in p.position.components]
-        exprs += [mech.spring_stretch(s) for s in self.problem.elements_of(m.Spring)]
-        return tuple(to_static(mech, mech.substitute(e), self.forms.symbolic) for e in exprs if hasattr(e, "has"))
+        return model_geometry(self.mech, self.forms)
 
     @property
     def reduced(self) -> Linearization:

@@ -3,8 +3,10 @@
 In numbers, from the real parts of the eigenvalues of M⁻¹K on the constraints'
 tangent space, zero judged against the stiffest equilibrium of the problem; in
 symbols, from the leading principal minors of K (Sylvester), with the condition
-for stability written as a textbook does. An equilibrium where M is singular is
-a coordinate singularity (r = 0 of polar coordinates).
+for stability written as a textbook does. An equilibrium where M is singular
+because a part carries no inertia takes the word of the limit of a vanishing
+mass there (K alone decides: :func:`~vibcalc.analysis.condense.massless_limit`);
+at a coordinate singularity (r = 0 of polar coordinates) it is "singular".
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.analysis import support as su
+from vibcalc.analysis.condense import massless_limit, model_geometry
 from vibcalc.analysis.linearize import PointMatrices
 from vibcalc.analysis.static_problem import Equilibrium, _Context
 
@@ -47,7 +50,12 @@ def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices, lam: Any, scale
     K = at.project(at.stiffness)
     M = at.project(at.mass)
     if _singular_mass(ctx, M):
-        return replace(eq, stability="singular", numeric=_numbers(eq, values))
+        forms, mech = ctx.forms, ctx.mech
+        point = {**eq.values, **eq.multipliers}
+        word = massless_limit(
+            forms, point, M, K, at.tangent_basis, values, lambda: model_geometry(mech, forms), ctx.deadline
+        )
+        return replace(eq, stability=word or "singular", numeric=_numbers(eq, values))
     if lam is not None:
         return replace(eq, stability=_from_eigenvalues(eq, lam, scale), numeric=_numbers(eq, values))
     share = ctx.deadline.shares.simplify
@@ -294,8 +302,7 @@ class _PointNumbers:
 
 
 def _by_numbers(ctx: _Context, eq: Equilibrium, singular: bool, lam: Any, scale: float) -> Equilibrium:
-    """``eq`` classified from its spectrum in floats (see :class:`_PointNumbers`)."""
+    """``eq`` classified from its spectrum in floats (see :class:`_PointNumbers`); M is not singular there
+    (where it is, the exact path decides)."""
     values = ctx.forms.values
-    if singular:
-        return replace(eq, stability="singular", numeric=_numbers(eq, values))
     return replace(eq, stability=_from_eigenvalues(eq, lam, scale), numeric=_numbers(eq, values))

@@ -22,6 +22,7 @@ from __future__ import annotations
 import itertools
 from collections.abc import Callable
 from dataclasses import dataclass, replace
+from typing import Any
 
 import sympy as sp
 
@@ -105,6 +106,68 @@ def _moves_nothing(
     rates = _numbers(J * direction, values)
     scale = max(1.0, float(np.max(np.abs(_numbers(J, values)), initial=0.0)))
     return bool(np.all(np.isfinite(rates))) and float(np.max(np.abs(rates), initial=0.0)) <= 1e-9 * scale
+
+
+def massless_limit(
+    forms: StaticForms,
+    point: dict,
+    mass: sp.Matrix,
+    stiffness: sp.Matrix,
+    tangent_basis: sp.Matrix | None,
+    values: dict,
+    geometry: Callable[[], tuple] | None,
+    deadline: Deadline,
+) -> str | None:
+    """Stable, unstable or neutral: an equilibrium where M (on the tangent space) is singular because a part
+    carries no inertia, as in the limit of a vanishing mass on it; None where that does not decide.
+
+    With M_ε = M + εI, M_ε⁻¹K is similar to M_ε^(-1/2) K M_ε^(-1/2), which has the signs of K's
+    eigenvalues (Sylvester's law of inertia) for every ε > 0: K alone decides, as condensation finds (a
+    massless direction at a maximum of V is refused there, unstable here). None for a coordinate
+    singularity (the direction moves nothing and M is regular nearby: the pole of polar coordinates, where
+    K says nothing about the motion), for circulatory forces (K not symmetric), or with symbols left."""
+    import numpy as np
+
+    if (mass.xreplace(values).free_symbols | stiffness.xreplace(values).free_symbols) or not mass.shape[0]:
+        return None
+    Mn, Kn = _numbers(mass, values), _numbers(stiffness, values)
+    if not (np.all(np.isfinite(Mn)) and np.all(np.isfinite(Kn))):
+        return None
+    if np.max(np.abs(Kn - Kn.T), initial=0.0) > 1e-12 * max(1.0, float(np.max(np.abs(Kn), initial=0.0))):
+        return None
+    w, vectors = np.linalg.eigh((Mn + Mn.T) / 2)
+    scale = max(float(np.max(np.abs(w))), 1e-300)
+    Z = vectors[:, np.abs(w) <= RANK_TOLERANCE * scale]
+    if not Z.shape[1]:
+        return None
+    M_generic = mass_matrix_at(forms, _generic_point(forms, point), deadline)
+    if tangent_basis is not None:
+        M_generic = tangent_basis.T * M_generic * tangent_basis
+    everywhere = _nullity(_numbers(M_generic, values)) >= Z.shape[1]
+    direction = sp.Matrix(Z.tolist()).applyfunc(lambda x: sp.Float(float(x), 15))
+    full = direction if tangent_basis is None else tangent_basis * direction
+    if not everywhere and _moves_nothing(geometry, forms, point, full, values):
+        return None
+    k = np.linalg.eigvalsh(Kn)
+    zero = 1e-9 * max(1.0, float(np.max(np.abs(k))))
+    held = np.linalg.eigvalsh(Z.T @ Kn @ Z)
+    if np.any(k < -zero) or np.any(held < -zero):
+        return "unstable"
+    if np.any(np.abs(held) <= zero):
+        return None  # nothing holds the direction without inertia (condensation refuses it)
+    return "neutral" if np.any(np.abs(k) <= zero) else "stable"
+
+
+def model_geometry(mech: Any, forms: StaticForms) -> tuple:
+    """Every point's coordinates and every spring's stretch, in the static symbols: what a direction
+    without inertia moves, if anything (a slider's moves its point; the pole of polar coordinates' nothing)."""
+    from vibcalc import model as m
+    from vibcalc.analysis.forms import to_static
+
+    problem = mech.problem
+    exprs = [c for p in problem.points for c in p.position.components]
+    exprs += [mech.spring_stretch(s) for s in problem.elements_of(m.Spring)]
+    return tuple(to_static(mech, mech.substitute(e), forms.symbolic) for e in exprs if hasattr(e, "has"))
 
 
 def condense(

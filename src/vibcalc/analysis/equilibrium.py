@@ -22,8 +22,10 @@ Static equations that depend on time are refused. Each equilibrium is
 classified from the eigenvalues of M⁻¹K on the constraints' tangent space
 (numbers, zero judged against the stiffest equilibrium), or from the leading
 principal minors of K (symbols: stable, unstable, neutral, or stable under a
-condition on the parameters); one where M is singular is a coordinate
-singularity. The one analysed is the one nearest ``about`` when given (angles
+condition on the parameters); one where M is singular takes the word of the
+limit of a vanishing mass on the part without inertia (K's eigenvalues decide,
+:func:`~vibcalc.analysis.condense.massless_limit`), or is "singular" at a
+coordinate singularity (the pole of polar coordinates). The one analysed is the one nearest ``about`` when given (angles
 modulo a turn), else the first stable one, and is listed first.
 :func:`find_equilibria` returns an :class:`EquilibriumSearch`.
 
@@ -210,7 +212,9 @@ def _classified(
         floats = [numbers.spectrum(eq) for eq in found]
     except (ArithmeticError, AttributeError, KeyError, NameError, TypeError, ValueError):
         return all_exactly()  # the floats are only a shortcut: whatever they cannot do, the exact path does
-    if any(f is None for f in floats):  # the numbers cannot decide somewhere: the exact matrices do
+    # the numbers cannot decide somewhere, or M is singular there (a massless part or a coordinate
+    # singularity, which the exact matrices tell apart): the exact matrices decide
+    if any(f is None or f[0] for f in floats):
         return all_exactly()
     decided = [f for f in floats if f is not None]
     scale = _scale([lam for _, lam in decided])
