@@ -69,6 +69,42 @@ def test_the_newton_is_scipys_hybr_to_the_last_bit():
         assert np.array_equal(newton._hybr(f, x0, 1e-13), root(f, x0, method="hybr", tol=1e-13).x)
 
 
+def test_without_scipys_private_minpack_the_public_root_gives_the_same_roots(monkeypatch):
+    """A scipy whose private routines moved: the search falls back to scipy.optimize.root, the same method,
+    and finds the same roots to the last bit (and the pendulum pushed sideways rests at tan θ = F/(m g))."""
+    from scipy.optimize import root
+
+    from vibcalc import api
+
+    def f(u):
+        return np.array([math.sin(u[0]) + 0.3 * u[1] - 0.1, u[0] * u[1] - 0.25])
+
+    def jac(u):
+        return np.array([[math.cos(u[0]), 0.3], [u[1], u[0]]])
+
+    monkeypatch.setattr(newton, "_MINPACK", [newton._PublicRoot()])
+    x0 = np.array([0.5, 0.5])
+    assert np.array_equal(newton._hybr(f, x0, 1e-13, jac), root(f, x0, jac=jac, method="hybr", tol=1e-13).x)
+    assert np.array_equal(newton._hybr(f, x0, 1e-13), root(f, x0, method="hybr", tol=1e-13).x)
+    result = api.parse(
+        "coordinates: theta\nparameters: m = 1, l = 1, g = 9.81, F = 5\npoint P = (l*sin(theta), -l*cos(theta))\n"
+        "mass m at P\ngravity g\nforce F*l*cos(theta) on theta\n"
+    ).freq()
+    theta = result.to_dict()["equilibrium"]["values"]["theta"]["value"]
+    assert theta == pytest.approx(math.atan2(5, 9.81), rel=1e-12)
+    # K = m g l cos θ + F l sin θ = l √((m g)² + F²) at the root, M = m l²
+    assert result.frequencies == pytest.approx([math.sqrt(math.hypot(9.81, 5))], rel=1e-12)
+
+
+def test_a_scipy_without_the_private_routines_gets_the_public_root(monkeypatch):
+    import importlib.machinery
+
+    monkeypatch.setattr(newton, "_MINPACK", [])
+    monkeypatch.setattr(importlib.machinery, "EXTENSION_SUFFIXES", [])  # the extension's file is not found
+    monkeypatch.setitem(sys.modules, "scipy.optimize._minpack", None)  # nor is the module: ImportError
+    assert isinstance(newton._minpack(), newton._PublicRoot)
+
+
 def test_the_search_does_not_import_scipy_optimize():
     """scipy.optimize costs about 0.26 s of CPU on every run with values; MINPACK is loaded alone."""
     code = (

@@ -196,9 +196,35 @@ def _minpack() -> Any:
     except (ImportError, OSError, AttributeError):
         module = None
     if module is None:
-        from scipy.optimize import _minpack as module  # type: ignore[no-redef]
+        try:
+            from scipy.optimize import _minpack as module  # type: ignore[no-redef]
+        except ImportError:
+            module = None
+    if module is None or not (hasattr(module, "_hybrd") and hasattr(module, "_hybrj")):
+        module = _PublicRoot()  # a scipy without these private routines: its public API, the same method
     _MINPACK.append(module)
     return module
+
+
+class _PublicRoot:
+    """``scipy.optimize.root(method="hybr")`` behind the private routines' calls, for a scipy that no longer
+    has them where :func:`_minpack` looks: the same MINPACK method through the public API, 0.26 s dearer."""
+
+    @staticmethod
+    def _hybrd(f: Any, x0: Any, args: tuple, full: int, xtol: float, maxfev: int, ml: int, mu: int, eps: float,
+               factor: float, diag: Any) -> tuple:  # fmt: skip
+        from scipy.optimize import root
+
+        options = {"xtol": xtol, "maxfev": maxfev, "eps": eps, "factor": factor}
+        return (root(f, x0, args=args, method="hybr", options=options).x,)
+
+    @staticmethod
+    def _hybrj(f: Any, jac: Any, x0: Any, args: tuple, full: int, col_deriv: int, xtol: float, maxfev: int,
+               factor: float, diag: Any) -> tuple:  # fmt: skip
+        from scipy.optimize import root
+
+        options = {"xtol": xtol, "maxfev": maxfev, "factor": factor, "col_deriv": bool(col_deriv)}
+        return (root(f, x0, args=args, jac=jac, method="hybr", options=options).x,)
 
 
 def _hybr(f: Any, u0: Any, tol: float, jac: Any = None) -> Any:
