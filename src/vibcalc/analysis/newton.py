@@ -174,7 +174,7 @@ def _minpack() -> Any:
     """
     if _MINPACK:
         return _MINPACK[0]
-    module = None
+    module: Any = None
     try:
         import importlib.machinery
         import importlib.util
