@@ -120,6 +120,22 @@ def test_usage_errors_exit_2(runner, args):
     assert result.stdout == ""
 
 
+@pytest.mark.parametrize(
+    "args, said",
+    [
+        (["freq", PULLEY, "--modes", "abc"], "'abc' is not a whole number"),
+        (["freq", PULLEY, "--modes", "2.5"], "'2.5' is not a whole number"),
+        (["freq", PULLEY, "--modes", "0"], "0 is out of range: 1 or more"),
+        (["response", str(PROBLEMS_DIR / "forced-oscillator.txt"), "--points", "5"], "5 is out of range: 10 to"),
+        (["response", str(PROBLEMS_DIR / "forced-oscillator.txt"), "--points", "1e3"], "'1e3' is not a whole"),
+    ],
+)
+def test_a_count_that_is_not_a_whole_number_in_range_is_said_in_words(runner, args, said):
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2 and result.stdout == ""
+    assert said in result.stderr and "int range" not in result.stderr
+
+
 def test_unknown_about_or_set_name_is_a_usage_error(runner):
     result = runner.invoke(app, ["freq", PULLEY, "--about", "q=1"])
     assert result.exit_code == 2

@@ -285,8 +285,8 @@ def test_json_with_modes_follows_the_schema(chain_file: str) -> None:
 @pytest.mark.parametrize(
     ("args", "message"),
     [
-        (["--modes", "0"], "0 is not in the range"),
-        (["--modes", "x"], "'x' is not a valid"),
+        (["--modes", "0"], "0 is out of range: 1 or more"),
+        (["--modes", "x"], "'x' is not a whole number"),
         (["--modes", "2", "--expect", "3"], "leave out --modes"),
     ],
 )

@@ -8,6 +8,24 @@ from typing import Annotated
 import typer
 
 
+def whole_number(low: int, high: int | None = None):
+    """A parser for an option that takes a whole number from ``low`` (to ``high``), with the error in words
+    ("'abc' is not a whole number", "0 is too small: 1 or more"), not click's "not a valid int range"."""
+
+    def whole(value: object) -> int:
+        text = str(value).strip()
+        digits = text[1:] if text[:1] in "+-" else text
+        if not (digits.isascii() and digits.isdigit()):
+            raise typer.BadParameter(f"{text!r} is not a whole number")
+        number = int(text)
+        if number < low or (high is not None and number > high):
+            span = f"{low} to {high}" if high is not None else f"{low} or more"
+            raise typer.BadParameter(f"{number} is out of range: {span}")
+        return number
+
+    return whole
+
+
 class Format(str, Enum):
     table = "table"
     plain = "plain"
@@ -64,7 +82,7 @@ ModesOpt = Annotated[
     int | None,
     typer.Option(
         "--modes",
-        min=1,
+        parser=whole_number(1),
         metavar="N",
         help="Only the N lowest modes, in the full list's order: growing ones first, then rigid-body ones, "
         "then by frequency (ω; |s| when damped or gyroscopic), a massless direction last. A big undamped "

@@ -9,6 +9,7 @@ from typing import Annotated
 import typer
 
 from vibcalc.cli.command import OUTPUT, problem_command
+from vibcalc.cli.options import whole_number
 from vibcalc.cli.plotting import plot_target
 from vibcalc.cli.running import Compute, Job, ProblemInput
 
@@ -54,8 +55,8 @@ def response(
         int,
         typer.Option(
             "--points",
-            min=MIN_POINTS,
-            max=MAX_POINTS,
+            parser=whole_number(MIN_POINTS, MAX_POINTS),
+            metavar="N",
             help=f"Log-spaced frequencies, {MIN_POINTS} to {MAX_POINTS}.",
         ),
     ] = 400,
