@@ -102,6 +102,8 @@ def test_a_scipy_without_the_private_routines_gets_the_public_root(monkeypatch):
     monkeypatch.setattr(newton, "_MINPACK", [])
     monkeypatch.setattr(importlib.machinery, "EXTENSION_SUFFIXES", [])  # the extension's file is not found
     monkeypatch.setitem(sys.modules, "scipy.optimize._minpack", None)  # nor is the module: ImportError
+    if "scipy.optimize" in sys.modules:  # loaded by an earlier test: its attribute would answer the import
+        monkeypatch.delattr(sys.modules["scipy.optimize"], "_minpack", raising=False)
     assert isinstance(newton._minpack(), newton._PublicRoot)
 
 
