@@ -512,3 +512,73 @@ def test_parameter_values_must_be_real_and_representable(value, message):
     with pytest.raises(VibcalcError, match=message) as info:
         load(HOSTILE_HEAD, "p.txt", overrides={"k": value})
     assert info.value.format().startswith(f"--set k={value}:1:1: error:")
+
+
+def test_gravity_along_minus_y_pulls_points_down_when_a_coordinate_is_named_y_too():
+    """Coordinates x, y of a point and 'gravity g along -y' mean the axis (it used to read y as the
+    coordinate, pull no point, and stop with "gravity acts on nothing"). By hand: a mass m on a spring k of
+    natural length l to the origin hangs at y = −(l + m g/k); it swings at ω² = g/L (L = l + m g/k, the
+    tension m g over L as stiffness, m as inertia) and bounces at ω² = k/m."""
+    import math
+
+    from vibcalc import report
+
+    m, k, g, l = 1.0, 100.0, 9.81, 1.0
+    text = (
+        f"coordinates: x, y\nparameters: m = {m}, k = {k}, g = {g}, l = {l}\nmass m at (x, y)\n"
+        "spring k between (x, y) and (0, 0) length l\ngravity g along -y\nabout y = -1\n"
+    )
+    result = report.frequencies(load(text))
+    L = l + m * g / k
+    assert result.equilibrium.numeric["y"] == pytest.approx(-L, rel=1e-12)
+    assert sorted(md.omega for md in result.modes) == pytest.approx([math.sqrt(g / L), math.sqrt(k / m)], rel=1e-12)
+
+
+def test_gravity_along_a_coordinate_named_y_still_points_lines_down():
+    """A mass on a line at the scalar position y, 'gravity g along -y': V = m g y, so a spring k sags to
+    y = −m g/k (by hand); 'along y' pulls the other way."""
+    from vibcalc import report
+
+    for along, sag in (("-y", -1), ("y", 1)):
+        text = (
+            "coordinates: y\nparameters: m = 2, k = 800, g = 9.81\nmass m at y\nspring k stretch y\n"
+            f"gravity g along {along}\n"
+        )
+        result = report.frequencies(load(text))
+        assert result.equilibrium.numeric["y"] == pytest.approx(sag * 2 * 9.81 / 800, rel=1e-12)
+
+
+@pytest.mark.parametrize("axis, coordinate", [("-x", "x"), ("-y", "y")])
+def test_gravity_along_an_axis_written_before_3d_points_fits_them(axis, coordinate):
+    """'gravity g along -x' on the line before a 3-D point was taken as a 2-D direction, and the point then
+    refused ("this point is 3-D but the problem is 2-D", naming the gravity line as a point). By hand: a mass
+    m held by springs k on each coordinate sags by m g/k along the axis; ω = √(k/m) twice."""
+    import math
+
+    from vibcalc import report
+
+    text = (
+        f"coordinates: x, y\nparameters: m = 2, k = 800, g = 9.81\ngravity g along {axis}\n"
+        "mass m at (x, y, 0)\nspring k stretch x\nspring k stretch y\n"
+    )
+    result = report.frequencies(load(text))
+    assert result.equilibrium.numeric[coordinate] == pytest.approx(-2 * 9.81 / 800, rel=1e-12)
+    other = "y" if coordinate == "x" else "x"
+    assert result.equilibrium.numeric[other] == 0
+    assert [md.omega for md in result.modes] == pytest.approx([math.sqrt(400)] * 2, rel=1e-12)
+
+
+def test_gravity_along_a_coordinate_named_z_pulls_lines_and_warns_for_plane_points():
+    """A coordinate named z is a line's, and 'along -z' points it down (the mass at z sags by m g/k = 0.1,
+    by hand); a point in the plane cannot be pulled along z: a warning, not a silent zero."""
+    from vibcalc import report
+
+    text = (
+        "coordinates: x, z\nmass 1 at (x, 0)\nmass 1 at z\nspring 100 stretch x\nspring 100 stretch z\n"
+        "gravity 10 along -z\n"
+    )
+    problem = load(text)
+    assert [w.message for w in problem.warnings] == ["gravity along z cannot act on a point in the plane"]
+    assert problem.warnings[0].span.line == 2
+    result = report.frequencies(problem)
+    assert result.equilibrium.numeric == pytest.approx({"x": 0.0, "z": -0.1}, rel=1e-12)

@@ -455,18 +455,25 @@ class _Writer:
             sign = self.draw(st.sampled_from(["", "-"]))
             self.lines.append(f"gravity {g.text} along {sign}{c.text}")
             s = -1 if sign else 1
+            # a coordinate named x or y names the axis for points too (docs/format.md); z fits no plane point
+            axis = {"x": 0, "y": 1}.get(c.text)
             for m, p in self.masses:
                 if p.comps is None:
                     self.V += -m * g.sym * s * p.scalar
-            if any(p.comps is not None for _, p in self.masses):
+                elif axis is not None and axis < len(p.comps):
+                    self.V += -m * g.sym * s * p.comps[axis]
+            if axis is None and any(p.comps is not None for _, p in self.masses):
                 self.features.add("gravity on points ignored")
             self.features.add("gravity along coordinate")
             return
         suffix = {"plain": "", "-y": " along -y", "(0,-1)": " along (0, -1)"}[choice]
         self.lines.append(f"gravity {g.text}{suffix}")
+        named_y = choice == "-y" and any(c[0] == "y" for c in self.coords)
         for m, p in self.masses:
             if p.comps is not None:
                 self.V += m * g.sym * p.comps[1]
+            elif named_y:  # `along -y` names the coordinate y too: lines point down along it (docs/format.md)
+                self.V += m * g.sym * p.scalar
         self.features.add("gravity")
 
     def constraint(self):

@@ -412,19 +412,30 @@ class Builder(TypedEvaluator):
         self.elements.append(m.Gravity(st.span, self.text(st), g, direction=direction, line_axis=line_axis))
 
     def gravity_direction(self, node):
-        # `along y` / `along -z`: an axis of the plane or space when not a name of ours
+        # `along y` / `along -z`: an axis of the plane or space when not a name of ours, or when it is a
+        # coordinate's (coordinates x, y of a point: `along -y` is the axis for points, and lines point down
+        # along the coordinate as `along x1` says)
         sign, inner = 1, node
         if isinstance(node, syn.Neg):
             sign, inner = -1, node.operand
-        if isinstance(inner, syn.Name) and inner.id in AXES and inner.id not in self.names:
+        coordinate_names = {c.name for c in self.coordinates}
+        if (
+            isinstance(inner, syn.Name)
+            and inner.id in AXES
+            and (inner.id not in self.names or inner.id in coordinate_names)
+        ):
             index = AXES[inner.id]
-            dim = max(self.dimension or 2, index + 1)
-            comps = [sp.Integer(0)] * dim
+            comps = [sp.Integer(0)] * max(2, index + 1)
             comps[index] = sp.Integer(sign)
             vec = m.Vec(tuple(comps))
-            self.note_dimension(vec, node.span)
-            # `along x` also says that lines (masses at scalar positions) point down (docs/format.md)
-            return vec, (sp.Integer(sign) if index == 0 else None)
+            if index == 2 and inner.id not in coordinate_names:
+                # z: the problem is 3-D; x or y fits the points of either (mechanics pads it), and so does
+                # a coordinate named z, which may be a line's in a plane problem (check_gravity warns there)
+                self.note_dimension(vec, node.span)
+            # `along x` (or the name of a coordinate) also says that lines (masses at scalar positions)
+            # point down (docs/format.md)
+            lines = index == 0 or inner.id in coordinate_names
+            return vec, (sp.Integer(sign) if lines else None)
         value = self.expr(node)
         if isinstance(value, m.Vec):
             vec = self.vector(node, "the direction of gravity", time=False)
