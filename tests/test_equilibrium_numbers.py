@@ -189,3 +189,32 @@ def test_a_40_link_pendulum_lists_32_equilibria_and_states_the_bound(runner, tmp
     assert data["equilibria"][0]["stability"] == "stable"
     plain = runner.invoke(app, ["freq", str(path)])
     assert "note: the numeric search for equilibria stops at 32 of them" in plain.stderr
+
+
+def test_a_closed_form_that_sympy_gives_as_a_piecewise_is_the_branch_that_holds_here():
+    """A mass m on a spring k of natural length l to the origin, in x and y under gravity: besides hanging at
+    y = −(l + m g/k) it balances upright at y = l − m g/k = (k − g m)/k (l = 1), the spring compressed by
+    m g/k, unstable as an inverted pendulum is (by hand). sympy's solve meets √(y²) and gives
+    Piecewise(((k − g m)/k, (k − g m)/k ≥ 0), (nan, True)); with the file's values the first branch holds."""
+    import sympy as sp
+
+    from vibcalc import api
+
+    m, k, g = 1.0, 100.0, 9.81
+    doc = (
+        api.parse(
+            f"coordinates: x, y\nparameters: m = {m}, k = {k}, g = {g}\nmass m at (x, y)\n"
+            "spring k between (x, y) and (0, 0) length 1\ngravity g\nabout y = -1\n"
+        )
+        .freq()
+        .to_dict()
+    )
+    upright = [eq for eq in doc["equilibria"] if eq["values"]["y"]["value"] > 0]
+    assert len(upright) == 1
+    (eq,) = upright
+    assert "Piecewise" not in eq["values"]["y"]["expr"] and "nan" not in eq["values"]["y"]["expr"]
+    assert eq["values"]["y"]["value"] == pytest.approx((k - g * m) / k, rel=1e-12)
+    assert eq["stability"] == "unstable"
+    symbols = {name: sp.Symbol(name, positive=True) for name in ("g", "m", "k")}
+    closed = sp.parse_expr(eq["values"]["y"]["expr"], local_dict=symbols)  # our own JSON, not user text
+    assert sp.simplify(closed - (symbols["k"] - symbols["g"] * symbols["m"]) / symbols["k"]) == 0

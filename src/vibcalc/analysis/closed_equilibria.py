@@ -147,11 +147,31 @@ def _closed_by_factors(ctx: _Context, system: _Numeric, eq: Equilibrium, u: Any,
     return Equilibrium(point, {}, how="symbolic")
 
 
+def _branch_at_values(expr: Any, values: dict) -> Any:
+    """A ``Piecewise`` solution as the branch that holds at the parameters' values: sympy's solve gives
+    ``Piecewise(((k − g m)/k, (k − g m)/k ≥ 0), (nan, True))`` where it meets √(y²) = |y|, and the
+    equilibria listed are the file's. Unchanged where a condition cannot be decided (symbols)."""
+    if not values or not isinstance(expr, sp.Basic) or not expr.has(sp.Piecewise):
+        return expr
+
+    def branch(piecewise: sp.Piecewise) -> Any:
+        for value, condition in piecewise.args:
+            holds = condition.xreplace(values) if isinstance(condition, sp.Basic) else condition
+            if holds is sp.true or holds is True:
+                return value
+            if not (holds is sp.false or holds is False):
+                return piecewise  # not decided by the values
+        return piecewise
+
+    return expr.replace(lambda e: isinstance(e, sp.Piecewise), branch)
+
+
 def _matching_value(forms: StaticForms, q: sp.Symbol, solutions: list, x: float) -> sp.Expr | None:
     """The solution equal to the number x (an angle up to whole turns), wrapped and in its plainest form."""
     for solution in solutions:
         if not isinstance(solution, sp.Expr):
             continue
+        solution = _branch_at_values(solution, forms.values)
         try:
             number = complex(sp.N(solution.xreplace(forms.values)))
         except (TypeError, ValueError):
@@ -320,7 +340,7 @@ def _from_solutions(ctx: _Context, solutions: list, start: dict) -> list[Equilib
     out = []
     seen = set()
     for solution in solutions:
-        point = {q: solution.get(q, start[q]) for q in forms.q}
+        point = {q: _branch_at_values(solution.get(q, start[q]), forms.values) for q in forms.q}
         free = {s for v in point.values() for s in v.free_symbols} & set(forms.q)
         if free:
             point = {q: v.xreplace({f: start[f] for f in free}) for q, v in point.items()}
