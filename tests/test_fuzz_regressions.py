@@ -269,3 +269,40 @@ def test_statics_singular_only_at_the_values_are_solved_at_the_values():
     expected = np.sqrt(np.clip(np.sort(np.linalg.eigvals(np.linalg.solve(M, K)).real), 0, None))
     got = [mode["omega_rad_s"] for mode in freq.json["modes"]]
     assert np.allclose(got, expected, atol=1e-9)
+
+
+# Fifth session, inputs 219813 and 243301: sympy's solve gave a Piecewise whose condition compares zoo, and
+# choosing its branch at the file's values raised TypeError; once that was fixed the equilibrium it analyses
+# sits on the kink of |α|, where K holds δ(0): the refusal says so, not "numbers need values for: " and
+# no name. (Off the kink V = ¾(|α| − 1.5)² + ¾α² rests at α = ±0.75, but nothing there has inertia.)
+KINK_PIECEWISE = (
+    "coordinates: alpha1\nparameters: k1 = 1.5\nspring k1 stretch abs(alpha1) - (1.5)\nspring 1.5 stretch alpha1\n"
+)
+KINK_GRAVITY = (
+    "coordinates: x, s\nparameters: k1 = 1, L2 = 1, m3 = 2\nspring k1 between O and (x, 0) length L2\n"
+    "mass 1 at (3, -3)\nmass 1 at O\npotential 1*x^2/2\nforce 1 on s\nkinetic 2*x'^2/2\nkinetic m3*s'^2/2\n"
+    "spring 1 stretch s\ngravity 1 along x\n"
+)
+
+
+@pytest.mark.parametrize("text", [KINK_PIECEWISE, KINK_GRAVITY])
+@pytest.mark.parametrize("command", ["freq", "modes"])
+def test_an_equilibrium_on_a_kink_is_refused_by_name(text, command):
+    [outcome] = runner.run(text, (command,))
+    assert outcome.kind == "clean" and "kink" in outcome.message, outcome
+
+
+# Fifth session, input 234325: a force F3 on u, whose only spring has k6 = 0. The statics are linear and
+# their generic rank is 2 of 3 (y has no stiffness at all), but at k6 = 0 it is 1: the generic solution
+# u = F3/k6 reached float(zoo). Nothing resists the load along u, so there is no equilibrium (by hand).
+LOAD_ON_A_ZERO_SPRING = (
+    "coordinates: u, y, z1\nparameters: m1 = 100, F3 = 9.81, m5 = 1e-9, k6 = 0, m7 = 1e-3, k8 = 9.81\n"
+    "mass m1 at (3*sin(y), -3*cos(y))\nforce F3 on u\nkinetic m5*u'^2/2\nspring k6 stretch u\n"
+    "kinetic m7*z1'^2/2\nspring k8 stretch z1\nabout y = -1\n"
+)
+
+
+@pytest.mark.parametrize("command", ["freq", "modes"])
+def test_statics_whose_rank_drops_further_at_the_values_are_solved_there(command):
+    [outcome] = runner.run(LOAD_ON_A_ZERO_SPRING, (command,))
+    assert outcome.kind == "clean" and "no static equilibrium" in outcome.message, outcome

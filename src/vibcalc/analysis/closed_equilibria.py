@@ -156,7 +156,10 @@ def _branch_at_values(expr: Any, values: dict) -> Any:
 
     def branch(piecewise: sp.Piecewise) -> Any:
         for value, condition in piecewise.args:
-            holds = condition.xreplace(values) if isinstance(condition, sp.Basic) else condition
+            try:
+                holds = condition.xreplace(values) if isinstance(condition, sp.Basic) else condition
+            except (TypeError, ValueError):  # a comparison sympy cannot make there (zoo ≥ 0): undecided
+                return piecewise
             if holds is sp.true or holds is True:
                 return value
             if not (holds is sp.false or holds is False):
@@ -256,15 +259,16 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
                 hint="give the parameters values (in the file or with --set)",
                 source=ctx.problem.source,
             )
-        rank = su.numeric_rank(H, forms.values)
-    if rank == n and ctx.problem.fully_numeric:
-        # the generic rank need not be the rank at the file's values (k·(2R − 1) with R = 1/2): the values decide
+        rank = rank_at = su.numeric_rank(H, forms.values)  # the rank at the values, as numbers
+    if ctx.problem.fully_numeric:
+        # the generic rank need not be the rank at the file's values (k·(2R − 1) with R = 1/2, or a spring
+        # k = 0 beside a coordinate nothing holds): the values decide
         at_values = H.xreplace(forms.values)
         if rank_at is None:
             rank_at, ok = ctx.deadline.attempt(at_values.rank, share=ctx.deadline.shares.simplify)
             if not ok:
                 rank_at = su.numeric_rank(H, forms.values)
-        if rank_at < n:
+        if rank_at < rank:
             return Equilibrium(_least_squares_statics(ctx, at_values, start, at_values=True), how="linear")
     if rank < n:
         return Equilibrium(_least_squares_statics(ctx, H, start), how="linear")

@@ -9,7 +9,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.deadline import Deadline
-from vibcalc.errors import VibcalcError
+from vibcalc.errors import NOT_SMOOTH, PhysicsError, VibcalcError
 
 
 def simplify_trig(expr: sp.Expr) -> sp.Expr:
@@ -237,6 +237,16 @@ def to_numpy(matrix: sp.Matrix, values: dict | None) -> Any:
         return np.array(numeric.evalf(), dtype=float)
     except TypeError:
         missing = sorted(str(s) for s in numeric.free_symbols)
+        if not missing:  # every value is given, yet an entry is no number: δ(0) at a kink of |x|, or worse
+            kink = numeric.has(sp.DiracDelta)
+            raise PhysicsError(
+                "the linearized equations are not defined at the equilibrium: "
+                + ("a kink (|x|, a cable through its end point) sits there" if kink else "an entry is not a number"),
+                hint="move the equilibrium off the kink (a spring of |x| or a cable whose two ends meet there)"
+                if kink
+                else "check the expressions for a division by zero at the equilibrium",
+                code=NOT_SMOOTH if kink else None,
+            ) from None
         raise VibcalcError(
             "numbers need values for: " + ", ".join(missing),
             hint="give them values in 'parameters:' or with --set",
