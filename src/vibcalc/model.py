@@ -250,6 +250,10 @@ class Gravity(Element):
     direction: Vec | None = None
     line_axis: Expr | None = None
 
+    def reaches(self, dimension: int) -> bool:
+        """Whether its direction lies in a space of ``dimension`` (along z, no point in the plane)."""
+        return self.direction is None or not any(c != 0 for c in self.direction.components[dimension:])
+
 
 @dataclass
 class EnergyTerm(Element):

@@ -301,7 +301,7 @@ class _PointNumbers:
             return False, np.linalg.eigvalsh((K + K.T) / 2)
 
 
-def _by_numbers(ctx: _Context, eq: Equilibrium, singular: bool, lam: Any, scale: float) -> Equilibrium:
+def _by_numbers(ctx: _Context, eq: Equilibrium, lam: Any, scale: float) -> Equilibrium:
     """``eq`` classified from its spectrum in floats (see :class:`_PointNumbers`); M is not singular there
     (where it is, the exact path decides)."""
     values = ctx.forms.values

@@ -93,6 +93,17 @@ def _generic_point(forms: StaticForms, point: dict) -> dict:
     return {q: point.get(q, 0) + sp.Rational(3, 10) + sp.Rational(1, 7) * i for i, q in enumerate(forms.q)}
 
 
+def _singular_everywhere(
+    forms: StaticForms, point: dict, tangent_basis: sp.Matrix | None, values: dict, deadline: Deadline, nullity: int
+) -> bool:
+    """Whether M (on the tangent space) is as singular at a configuration near ``point`` as it is there: a
+    part without inertia at every configuration, not only at this one."""
+    M_generic = mass_matrix_at(forms, _generic_point(forms, point), deadline)
+    if tangent_basis is not None:
+        M_generic = tangent_basis.T * M_generic * tangent_basis
+    return _nullity(_numbers(M_generic, values)) >= nullity
+
+
 def _moves_nothing(
     geometry: Callable[[], tuple] | None, forms: StaticForms, point: dict, direction: sp.Matrix, values: dict
 ) -> bool:
@@ -140,10 +151,7 @@ def massless_limit(
     Z = vectors[:, np.abs(w) <= RANK_TOLERANCE * scale]
     if not Z.shape[1]:
         return None
-    M_generic = mass_matrix_at(forms, _generic_point(forms, point), deadline)
-    if tangent_basis is not None:
-        M_generic = tangent_basis.T * M_generic * tangent_basis
-    everywhere = _nullity(_numbers(M_generic, values)) >= Z.shape[1]
+    everywhere = _singular_everywhere(forms, point, tangent_basis, values, deadline, Z.shape[1])
     direction = sp.Matrix(Z.tolist()).applyfunc(lambda x: sp.Float(float(x), 15))
     full = direction if tangent_basis is None else tangent_basis * direction
     if not everywhere and _moves_nothing(geometry, forms, point, full, values):
@@ -191,10 +199,7 @@ def condense(
     if n == 0 or nullity == 0:
         return None
     # is M singular everywhere, or only at this configuration?
-    M_generic = mass_matrix_at(forms, _generic_point(forms, point), deadline)
-    if lin.tangent_basis is not None:
-        M_generic = lin.tangent_basis.T * M_generic * lin.tangent_basis
-    everywhere = _nullity(_numbers(M_generic, values)) >= nullity
+    everywhere = _singular_everywhere(forms, point, lin.tangent_basis, values, deadline, nullity)
     names = list(lin.coordinates)
 
     symbolic = lin

@@ -25,8 +25,9 @@ principal minors of K (symbols: stable, unstable, neutral, or stable under a
 condition on the parameters); one where M is singular takes the word of the
 limit of a vanishing mass on the part without inertia (K's eigenvalues decide,
 :func:`~vibcalc.analysis.condense.massless_limit`), or is "singular" at a
-coordinate singularity (the pole of polar coordinates). The one analysed is the one nearest ``about`` when given (angles
-modulo a turn), else the first stable one, and is listed first.
+coordinate singularity (the pole of polar coordinates). The one analysed is
+the one nearest ``about`` when given (angles modulo a turn), else the first
+stable one, and is listed first.
 :func:`find_equilibria` returns an :class:`EquilibriumSearch`.
 
 This module is the entry point and the choice; the parts live beside it:
@@ -216,9 +217,9 @@ def _classified(
     # singularity, which the exact matrices tell apart): the exact matrices decide
     if any(f is None or f[0] for f in floats):
         return all_exactly()
-    decided = [f for f in floats if f is not None]
-    scale = _scale([lam for _, lam in decided])
-    classified = [_by_numbers(ctx, eq, singular, lam, scale) for eq, (singular, lam) in zip(found, decided)]
+    spectra = [f[1] for f in floats if f is not None]  # every one, none singular here
+    scale = _scale(spectra)
+    classified = [_by_numbers(ctx, eq, lam, scale) for eq, lam in zip(found, spectra)]
     chosen, none_stable = _choose(ctx, classified)
     at = exact(found[chosen])
     if _classify(ctx, found[chosen], at, _eigenvalues(ctx, at), scale) != classified[chosen]:

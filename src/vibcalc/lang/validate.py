@@ -67,11 +67,7 @@ def check_gravity(builder: Builder) -> None:
             )
         elif not scalar and not element.position.components:
             continue
-        elif (
-            not scalar
-            and g.direction is not None
-            and any(c != 0 for c in g.direction.components[len(element.position.components) :])
-        ):
+        elif not scalar and not g.reaches(len(element.position.components)):
             builder.warn(
                 "gravity along z cannot act on a point in the plane",
                 element.span,

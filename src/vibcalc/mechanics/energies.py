@@ -122,10 +122,10 @@ class Mechanics:
         if g is None or (g.line_axis is not None and g.direction is None):
             return None
         if g.direction is not None:
-            comps = tuple(g.direction.components)
-            if any(c != 0 for c in comps[dimension:]):
+            if not g.reaches(dimension):
                 return None  # along z, a coordinate's name, for a point in the plane: it cannot act there
-            comps = comps[:dimension] + (0,) * (dimension - len(comps))  # `along y` in space: (0, -1, 0)
+            comps = tuple(g.direction.components)[:dimension]
+            comps += (0,) * (dimension - len(comps))  # `along y` in space: (0, -1, 0)
             return tuple(c / _norm(comps) for c in comps)
         return (0, -1) if dimension == 2 else (0, 0, -1)
 
