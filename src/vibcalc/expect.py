@@ -225,7 +225,7 @@ def _frequencies(analysis: Analysis, answers: list[Answer], deadline: Deadline, 
     taken: set[int] = set()
     checks = []
     for position, answer in enumerate(answers):
-        found = None
+        found: tuple[Any, str, str] | None = None
         tried: list[tuple[Any, str, str]] = []
         for mode in modes:
             if mode.index in taken:
