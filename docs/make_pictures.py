@@ -17,8 +17,8 @@ from vibcalc.analysis.sweep import load_swept, parse_axis, sweep_figure
 from vibcalc.drawing import modes_figure
 from vibcalc.lang.build import load
 from vibcalc.render.plot import draw
-from vibcalc.report import analysed, forced_response, parameter_sweep
-from vibcalc.time_response import time_response, time_response_figure
+from vibcalc.answers import forced_response, parameter_sweep, shapes_analysed, simulation
+from vibcalc.time_response import time_response_figure
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "docs" / "pictures"
@@ -32,10 +32,10 @@ def _problem(name: str):
 def main() -> None:
     OUT.mkdir(exist_ok=True)
     # vibcalc modes problems/coupled-pendulums.txt --plot docs/pictures/modes-coupled-pendulums.png
-    report, analysis = analysed(_problem("coupled-pendulums"), command="modes")
-    draw(modes_figure(report, analysis), str(OUT / "modes-coupled-pendulums.png"))
+    answer, analysis = shapes_analysed(_problem("coupled-pendulums"))
+    draw(modes_figure(analysis, answer.title), str(OUT / "modes-coupled-pendulums.png"))
     # vibcalc simulate problems/coupled-pendulums.txt --until 20 --initial theta1=0.2 --plot ...
-    report = time_response(_problem("coupled-pendulums"), until=20.0, every=0.02, initial=("theta1=0.2",))
+    report = simulation(_problem("coupled-pendulums"), until=20.0, every=0.02, initial=("theta1=0.2",))
     figure = time_response_figure(report.time_response, f"time response: {report.title}")
     draw(figure, str(OUT / "simulate-coupled-pendulums.png"))
     # vibcalc sweep problems/gyroscopic-stabilised.txt Omega=0:3:0.01 --plot docs/pictures/sweep-gyroscopic.png

@@ -9,33 +9,33 @@ import pytest
 import sympy as sp
 from conftest import load
 
-from vibcalc import report
+from vibcalc import answers
 from vibcalc.errors import VibcalcError
 
 
 def test_velocity_dependent_force_acts_as_a_damper():
     damper = "coordinates: x\nparameters: m = 2, k = 200, c = 4\nmass m at x\nspring k stretch x\ndamper c rate x'\n"
     force = "coordinates: x\nparameters: m = 2, k = 200, c = 4\nmass m at x\nspring k stretch x\nforce -c*x' on x\n"
-    a, b = report.frequencies(load(damper)).modes[0], report.frequencies(load(force)).modes[0]
+    a, b = answers.frequencies(load(damper)).modes[0], answers.frequencies(load(force)).modes[0]
     assert a.zeta == pytest.approx(4 / (2 * math.sqrt(200 * 2)))
     assert (b.omega, b.zeta) == pytest.approx((a.omega, a.zeta))
 
 
 def test_negative_parameter_values_keep_symbolic_work_true():
     text = "coordinates: x\nparameters: m = 4, k = 400, P = -20\nmass m at x\nspring k stretch x\nforce P on x\n"
-    result = report.frequencies(load(text))
-    assert result.equilibrium.named()["x"].xreplace(
-        {s: -20 for s in result.equilibrium.named()["x"].free_symbols if s.name == "P"}
-    ).xreplace({s: 400 for s in result.equilibrium.named()["x"].free_symbols if s.name == "k"}) == sp.Rational(-1, 20)
-    from vibcalc.render import RenderOptions
-    from vibcalc.render.json import report_dict
+    result = answers.frequencies(load(text))
+    assert result.findings.equilibrium.named()["x"].xreplace(
+        {s: -20 for s in result.findings.equilibrium.named()["x"].free_symbols if s.name == "P"}
+    ).xreplace({s: 400 for s in result.findings.equilibrium.named()["x"].free_symbols if s.name == "k"}) == sp.Rational(
+        -1, 20
+    )
 
-    assert report_dict(result, RenderOptions())["equilibrium"]["values"]["x"]["value"] == pytest.approx(-0.05)
+    assert result.to_dict()["equilibrium"]["values"]["x"]["value"] == pytest.approx(-0.05)
 
 
 def test_overdamped_mode():
     text = "coordinates: x\nparameters: m = 1, k = 100, c = 50\nmass m at x\nspring k stretch x\ndamper c rate x'\n"
-    (mode,) = report.frequencies(load(text)).modes
+    (mode,) = answers.frequencies(load(text)).modes
     assert mode.kind == "overdamped"
     assert mode.omega == pytest.approx(10.0)
     assert mode.zeta == pytest.approx(2.5)
@@ -46,13 +46,13 @@ def test_singular_mass_matrix_is_a_clear_error():
     # y has neither inertia nor stiffness: nothing fixes it (a massless coordinate held by a spring is condensed)
     text = "coordinates: x, y\nparameters: m = 1, k = 1\nmass m at x\nspring k stretch x\npotential k*y^4\n"
     with pytest.raises(VibcalcError, match="no inertia and no stiffness along y"):
-        report.frequencies(load(text))
+        answers.frequencies(load(text))
 
 
 def test_dangling_massless_spring_carries_no_force():
     # y is massless and held only by the spring to x: it follows x, that spring stays unstretched, ω = √(k/m)
     text = "coordinates: x, y\nparameters: m = 1, k = 4\nmass m at x\nspring k stretch y - x\nspring k stretch x\n"
-    modes = report.frequencies(load(text)).modes
+    modes = answers.frequencies(load(text)).modes
     assert [md.kind for md in modes] == ["oscillatory", "massless"]
     assert modes[0].omega == pytest.approx(2.0, rel=1e-12)
 
@@ -60,7 +60,7 @@ def test_dangling_massless_spring_carries_no_force():
 def test_no_equilibrium_is_a_clear_error():
     text = "coordinates: x\nparameters: m = 1, F = 1\nmass m at x\nforce F on x\n"
     with pytest.raises(VibcalcError, match="no static equilibrium"):
-        report.frequencies(load(text))
+        answers.frequencies(load(text))
 
 
 def test_tilted_pendulum():
@@ -71,8 +71,8 @@ def test_tilted_pendulum():
         "potential -F*P.x\n"
     )
     problem = load(text)
-    result = report.frequencies(problem)
-    theta = float(sp.N(result.equilibrium.named()["theta"].xreplace(problem.values)))
+    result = answers.frequencies(problem)
+    theta = float(sp.N(result.findings.equilibrium.named()["theta"].xreplace(problem.values)))
     assert theta == pytest.approx(math.atan(3 / 9.81))
     # ω² = (g/l)/cos θ0 for the tilted pendulum
     assert result.modes[0].omega == pytest.approx(math.sqrt(math.hypot(9.81, 3)))
@@ -84,13 +84,13 @@ def test_about_on_an_eliminated_coordinate_says_so():
         "constraint theta = x/a\nabout theta = 1\n"
     )
     with pytest.raises(VibcalcError, match="the constraint on line 5 eliminates"):
-        report.frequencies(load(text))
+        answers.frequencies(load(text))
 
 
 def test_time_dependent_linearization_is_refused():
     text = "coordinates: x\nparameters: m = 1, k = 1, w = 1\nmass m at x\nspring k*(2 + cos(w*t)) stretch x\n"
     with pytest.raises(VibcalcError):
-        report.frequencies(load(text))
+        answers.frequencies(load(text))
 
 
 def test_symbolic_budget_falls_back_to_numbers():
@@ -103,11 +103,13 @@ def test_symbolic_budget_falls_back_to_numbers():
         "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
         "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
     )
-    tiny = report.frequencies(load(text), deadline=Deadline(60, replace(Shares(), solve=1e-6, simplify=1e-6)))
-    full = report.frequencies(load(text))
+    tiny = answers.frequencies(load(text), deadline=Deadline(60, replace(Shares(), solve=1e-6, simplify=1e-6)))
+    full = answers.frequencies(load(text))
     assert tiny.modes[0].omega == pytest.approx(math.sqrt(9.81 / 2), rel=1e-12)  # sqrt(g/l), by hand
-    assert [e.numeric for e in tiny.equilibria] == [e.numeric for e in full.equilibria]
-    assert sorted(e.numeric["theta"] for e in full.equilibria) == pytest.approx([0.0, math.pi])
+    assert [e.numeric for e in tiny.findings.statics.equilibria] == [
+        e.numeric for e in full.findings.statics.equilibria
+    ]
+    assert sorted(e.numeric["theta"] for e in full.findings.statics.equilibria) == pytest.approx([0.0, math.pi])
 
 
 def test_numbers_first_when_solve_ran_out_of_time():
@@ -120,10 +122,14 @@ def test_numbers_first_when_solve_ran_out_of_time():
         "coordinates: x, y\nparameters: m = 1, k = 100, L = 1, g = 9.81\nmass m at (x, y)\n"
         "spring k between O and (x, y) length L\ngravity g\n"
     )
-    result = report.frequencies(load(text), deadline=Deadline(60, replace(Shares(), solve=1e-6)))
+    result = answers.frequencies(load(text), deadline=Deadline(60, replace(Shares(), solve=1e-6)))
     # y = -(L + mg/k) hanging, y = L - mg/k upside down (x = 0 for both)
-    assert sorted(e.numeric["y"] for e in result.equilibria) == pytest.approx([-1.0981, 0.9019], rel=1e-12)
-    assert any("closed forms" in n and "ran out of time" in n for n in result.notes), result.notes
+    assert sorted(e.numeric["y"] for e in result.findings.statics.equilibria) == pytest.approx(
+        [-1.0981, 0.9019], rel=1e-12
+    )
+    assert any("closed forms" in n and "ran out of time" in n for n in [note.text for note in result.notes]), (
+        result.notes
+    )
 
 
 def test_time_budget_interrupts():
@@ -171,13 +177,15 @@ def test_an_exception_inside_sympy_falls_back_to_numbers_with_a_note(monkeypatch
 
     monkeypatch.setattr(sympy, "solve", refuses)
     # a pendulum under a constant moment: sin θ0 = M0/(m g l) is no snap-to value, so the closed form needs solve
-    result = report.frequencies(
+    result = answers.frequencies(
         load(
             "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81, M0 = 5\n"
             "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\npotential -M0*theta\n"
         )
     )
-    assert any("failed (sympy raised NotImplementedError" in note for note in result.notes), result.notes
+    assert any("failed (sympy raised NotImplementedError" in note for note in [note.text for note in result.notes]), (
+        result.notes
+    )
     # K = m g l cos θ0 = sqrt((m g l)^2 - M0^2), M = m l^2
     assert result.modes[0].omega == pytest.approx(math.sqrt(math.sqrt((9.81 * 2) ** 2 - 25) / 4), rel=1e-12)
 
@@ -191,8 +199,10 @@ def test_an_exception_in_the_characteristic_polynomial_leaves_numbers(monkeypatc
     monkeypatch.setattr(sympy, "roots", refuses)
     from conftest import PROBLEMS_DIR
 
-    result = report.frequencies(load(PROBLEMS_DIR / "two-mass-three-springs.txt"))
-    assert "the characteristic equation has no closed-form roots; frequencies are numeric" in result.notes
+    result = answers.frequencies(load(PROBLEMS_DIR / "two-mass-three-springs.txt"))
+    assert "the characteristic equation has no closed-form roots; frequencies are numeric" in [
+        note.text for note in result.notes
+    ]
     assert all(md.closed_form is None and md.omega > 0 for md in result.modes)
 
 
@@ -203,9 +213,9 @@ def test_the_analysis_in_a_worker_thread_gives_the_main_threads_answers():
     from conftest import PROBLEMS_DIR
 
     problem = PROBLEMS_DIR / "pulley.txt"
-    main = report.frequencies(load(problem), show_steps=True)
+    main = answers.frequencies(load(problem), show_steps=True)
     out = {}
-    thread = threading.Thread(target=lambda: out.update(r=report.frequencies(load(problem), show_steps=True)))
+    thread = threading.Thread(target=lambda: out.update(r=answers.frequencies(load(problem), show_steps=True)))
     thread.start()
     thread.join(120)
     worker = out["r"]
@@ -219,7 +229,7 @@ def test_a_spent_run_budget_is_an_error_for_people():
     from conftest import PROBLEMS_DIR
 
     with pytest.raises(VibcalcError, match="time budget of 0 s"):
-        report.frequencies(load(PROBLEMS_DIR / "pulley.txt"), timeout=0)
+        answers.frequencies(load(PROBLEMS_DIR / "pulley.txt"), timeout=0)
 
 
 def test_equilibria_analysed_first_singular_marked_and_conditions():
@@ -268,8 +278,8 @@ def test_a_coordinate_inside_sin_and_outside_is_not_wrapped_as_an_angle():
     By hand: V = −1000(β + 100) + β² + 50 sin²β, so every equilibrium has −1000 + 2β + 50 sin 2β = 0."""
     import math
 
+    from vibcalc.answers import frequencies
     from vibcalc.lang.build import load
-    from vibcalc.report import frequencies
 
     text = (
         "coordinates: beta\nparameters: m1 = 1.5, m2 = 10, g3 = 100\nmass m1 at (0, beta)\n"
@@ -277,7 +287,7 @@ def test_a_coordinate_inside_sin_and_outside_is_not_wrapped_as_an_angle():
         "gravity g3 along beta\n"
     )
     report = frequencies(load(text, "p.txt"))
-    for eq in report.equilibria:
+    for eq in report.findings.statics.equilibria:
         beta = float(next(iter(eq.values.values())))
         assert abs(-1000 + 2 * beta + 50 * math.sin(2 * beta)) < 1e-6 * 1000
 
@@ -292,11 +302,13 @@ def test_closed_forms_not_sought_where_solve_cannot_finish():
         "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\npotential -F*l*sin(theta)\n"
     )
     start = time.process_time()
-    result = report.frequencies(load(text))
+    result = answers.frequencies(load(text))
     assert time.process_time() - start < 2.0  # the search does not wait out the budget (0.3 s was spent before)
-    angles = sorted(e.numeric["theta"] for e in result.equilibria)
+    angles = sorted(e.numeric["theta"] for e in result.findings.statics.equilibria)
     assert angles == pytest.approx(sorted([math.atan2(5, 9.81), math.atan2(5, 9.81) - math.pi]), rel=1e-12)
-    assert any("not sought" in n and "sin and cos of theta" in n for n in result.notes), result.notes
+    assert any("not sought" in n and "sin and cos of theta" in n for n in [note.text for note in result.notes]), (
+        result.notes
+    )
     assert result.modes[0].omega == pytest.approx(math.sqrt(math.hypot(9.81, 5) / 2), rel=1e-12)
 
 

@@ -385,7 +385,7 @@ def test_timeout_is_documented_with_its_default(runner, command):
 
 
 def test_timeout_reaches_a_core_that_takes_it(runner, monkeypatch):
-    from vibcalc import report as core
+    from vibcalc import answers as core
 
     seen = {}
     original = core.frequencies
@@ -402,7 +402,7 @@ def test_timeout_reaches_a_core_that_takes_it(runner, monkeypatch):
 
 
 def test_every_error_in_a_batch_names_its_file(runner, monkeypatch, tmp_path):
-    from vibcalc import report as core
+    from vibcalc import answers as core
     from vibcalc.errors import VibcalcError
 
     def frequencies(problem, **kw):  # the core raises some errors without knowing the file

@@ -57,8 +57,8 @@ def test_springs_in_series(m, k1, k2):
 def test_springs_in_series_closed_form():
     import sympy as sp
 
+    from vibcalc.answers import frequencies
     from vibcalc.lang.build import load
-    from vibcalc.report import frequencies
 
     problem = load(
         "coordinates: x1, x2\nparameters: m, k1, k2\nmass m at x2\nspring k1 stretch x1\nspring k2 stretch x2 - x1"

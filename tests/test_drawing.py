@@ -11,8 +11,8 @@ import pytest
 from conftest import load
 from scipy.linalg import eigh
 
+from vibcalc.answers import shapes_analysed
 from vibcalc.drawing import modes_figure
-from vibcalc.report import analysed
 
 DOUBLE = """coordinates: theta1, theta2
 parameters: m = 1, l = 1.5, g = 9.81
@@ -25,8 +25,8 @@ gravity g
 
 
 def _figure(text):
-    report, analysis = analysed(load(text), command="modes")
-    return report, modes_figure(report, analysis)
+    answer, analysis = shapes_analysed(load(text))
+    return answer, modes_figure(analysis, answer.title)
 
 
 def _scale(panel) -> float:
@@ -119,9 +119,9 @@ spring k stretch x3
 def test_symbolic_parameters_are_refused_with_the_names():
     from vibcalc.errors import VibcalcError
 
-    report, analysis = analysed(load(DOUBLE.replace("l = 1.5", "l")), command="modes")
+    answer, analysis = shapes_analysed(load(DOUBLE.replace("l = 1.5", "l")))
     with pytest.raises(VibcalcError, match="missing: l"):
-        modes_figure(report, analysis)
+        modes_figure(analysis, answer.title)
 
 
 def test_periodic_coefficients_have_no_shapes_to_draw():
@@ -129,6 +129,6 @@ def test_periodic_coefficients_have_no_shapes_to_draw():
 
     from vibcalc.errors import VibcalcError
 
-    report, analysis = analysed(load(next(p for p in PROBLEMS if p.stem == "kapitza-stable")), command="modes")
+    answer, analysis = shapes_analysed(load(next(p for p in PROBLEMS if p.stem == "kapitza-stable")))
     with pytest.raises(VibcalcError, match="no mode shapes to draw: its coefficients vary periodically"):
-        modes_figure(report, analysis)
+        modes_figure(analysis, answer.title)

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from conftest import load
 
-from vibcalc import report
+from vibcalc import answers
 from vibcalc.analysis import equilibrium as eqm
 from vibcalc.analysis import newton
 from vibcalc.analysis.classify import _PointNumbers
@@ -122,16 +122,18 @@ def test_every_half_turn_of_a_pendulum_and_only_the_hanging_one_stable():
     has 16 equilibria. K = diag(m g l (N − i + 1) cos θᵢ) and M is positive definite, so by Sylvester's
     law of inertia M⁻¹K has as many negative eigenvalues as links pointing up: only the hanging one is
     stable. The 15 others are classified from floats, the hanging one from its exact matrices."""
-    result = report.frequencies(load(pendulum(4)))
+    result = answers.frequencies(load(pendulum(4)))
     combos = set()
-    for eq in result.equilibria:
+    for eq in result.findings.statics.equilibria:
         angles = tuple(eq.numeric[f"theta{i}"] for i in range(1, 5))
         assert all(a == pytest.approx(0.0, abs=1e-12) or a == pytest.approx(math.pi) for a in angles)
         combos.add(tuple(round(a / math.pi) for a in angles))
         up = any(round(a / math.pi) for a in angles)
         assert eq.stability == ("unstable" if up else "stable")
     assert combos == set(itertools.product((0, 1), repeat=4))
-    assert result.equilibria[0].chosen and all(v == 0 for v in result.equilibria[0].numeric.values())
+    assert result.findings.statics.equilibria[0].chosen and all(
+        v == 0 for v in result.findings.statics.equilibria[0].numeric.values()
+    )
 
 
 def _context(text: str) -> _Context:
@@ -164,15 +166,17 @@ def test_the_search_stops_at_its_bound_and_says_so(monkeypatch):
     """A triple pendulum has 8 equilibria (θᵢ ∈ {0, π}); with the bound at 5 the search lists 5, the
     hanging one analysed, and a note says the search stopped there."""
     text = pendulum(3)
-    full = report.frequencies(load(text))
-    assert len(full.equilibria) == 8
-    assert not any("search for equilibria stops" in note for note in full.notes)
+    full = answers.frequencies(load(text))
+    assert len(full.findings.statics.equilibria) == 8
+    assert not any("search for equilibria stops" in note for note in [note.text for note in full.notes])
     monkeypatch.setattr(newton, "EQUILIBRIA_LIMIT", 5)
     monkeypatch.setattr(eqm, "EQUILIBRIA_LIMIT", 5)
-    cut = report.frequencies(load(text))
-    assert len(cut.equilibria) == 5
-    assert "the numeric search for equilibria stops at 5 of them: others may exist" in cut.notes
-    assert cut.equilibria[0].stability == "stable" and all(v == 0 for v in cut.equilibria[0].numeric.values())
+    cut = answers.frequencies(load(text))
+    assert len(cut.findings.statics.equilibria) == 5
+    assert "the numeric search for equilibria stops at 5 of them: others may exist" in [note.text for note in cut.notes]
+    assert cut.findings.statics.equilibria[0].stability == "stable" and all(
+        v == 0 for v in cut.findings.statics.equilibria[0].numeric.values()
+    )
     assert [m.omega for m in cut.modes] == pytest.approx([m.omega for m in full.modes], rel=1e-12)
 
 

@@ -9,7 +9,7 @@ import pytest
 import sympy as sp
 from conftest import PROBLEMS, load
 
-from vibcalc import report as rp
+from vibcalc import answers as rp
 
 ROD = """title: Uniform rod hinged at one end, a spring at its tip
 coordinates: theta
@@ -29,7 +29,7 @@ def _floats(expr) -> set:
 )
 def test_closed_forms_and_matrices_hold_no_float(name):
     report = rp.frequencies(load(next(p for p in PROBLEMS if p.stem == name)))
-    for matrix in (report.mass_matrix, report.stiffness_matrix):
+    for matrix in (report.findings.linear.matrices.mass, report.findings.linear.matrices.stiffness):
         assert not _floats(matrix), matrix
     closed = [md.closed_form for md in report.modes if md.closed_form is not None]
     assert closed, "a closed form is expected"
@@ -42,8 +42,8 @@ def test_the_hinged_rod_with_a_spring_is_exact():
     problem = load(ROD)
     report = rp.frequencies(problem)
     m, L = (next(p.symbol for p in problem.parameters if p.name == n) for n in ("m", "L"))
-    assert report.mass_matrix[0, 0] == m * L**2 / 3
-    assert not _floats(report.stiffness_matrix) and not _floats(report.modes[0].closed_form)
+    assert report.findings.linear.matrices.mass[0, 0] == m * L**2 / 3
+    assert not _floats(report.findings.linear.matrices.stiffness) and not _floats(report.modes[0].closed_form)
 
 
 def test_a_numeric_equilibrium_gives_numbers_not_half_a_formula():
@@ -52,7 +52,7 @@ def test_a_numeric_equilibrium_gives_numbers_not_half_a_formula():
     Before: K = 0.454·F·l + 0.891·g·l·m, which reads as K's dependence on F and g and is not."""
     report = rp.frequencies(load(next(p for p in PROBLEMS if p.stem == "pendulum-horizontal-force")))
     m, l, g, F = 1.0, 1.0, 9.81, 5.0
-    K, M = report.stiffness_matrix[0, 0], report.mass_matrix[0, 0]
+    K, M = report.findings.linear.matrices.stiffness[0, 0], report.findings.linear.matrices.mass[0, 0]
     assert not K.free_symbols and not M.free_symbols
     assert float(K) == pytest.approx(l * math.hypot(m * g, F), rel=1e-10)
     assert float(M) == pytest.approx(m * l**2, rel=1e-12)

@@ -13,6 +13,7 @@ import math
 import pytest
 from conftest import PROBLEMS, load
 
+from vibcalc import answers
 from vibcalc import expect as ex
 from vibcalc.errors import VibcalcError
 
@@ -22,7 +23,7 @@ def _problem(name: str):
 
 
 def _check(name: str, expect=(), expect_t=None, expect_v=None):
-    return ex.expected(_problem(name), list(expect), expect_t, expect_v).expectation
+    return answers.expected(_problem(name), list(expect), expect_t, expect_v).expectation
 
 
 PULLEY_OMEGA = math.sqrt(800 / (2 + 0.02 / 0.1**2))  # the note's √(k/(m + I_c/a²)) at the file's values
@@ -135,12 +136,9 @@ def test_the_json_of_an_expectation_validates():
 
     import jsonschema
 
-    from vibcalc.render import RenderOptions
-    from vibcalc.render.json import report_dict
-
     schema = json.loads((resources.files("vibcalc") / "schema.json").read_text(encoding="utf-8"))
-    report = ex.expected(_problem("pulley"), ["sqrt(k/m)", "14.14"], "m*x'^2/2", "-m*g*x + k*y^2/2")
-    data = json.loads(json.dumps(report_dict(report, RenderOptions())))
+    report = answers.expected(_problem("pulley"), ["sqrt(k/m)", "14.14"], "m*x'^2/2", "-m*g*x + k*y^2/2")
+    data = json.loads(json.dumps(report.to_dict()))
     jsonschema.Draft202012Validator(schema).validate(data)
     assert data["expectation"]["passed"] is False
     assert [row["verdict"] for row in data["expectation"]["frequencies"]] == ["wrong", "right"]

@@ -15,15 +15,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from vibcalc import report as rp
+from vibcalc import answers as rp
 from vibcalc.analysis import Analysis
 from vibcalc.analysis.response import linear_system
 from vibcalc.errors import PhysicsError, UsageError
 from vibcalc.lang.build import load
 from vibcalc.mechanics import Mechanics
-from vibcalc.render import RenderOptions
 from vibcalc.render.export import write_export
-from vibcalc.render.json import report_dict
 
 PROBLEMS = Path(__file__).resolve().parent.parent / "problems"
 VALUES = {"point-on-circle": {"m": "1", "g": "9.81", "R": "2"}}  # an implicit constraint: u1 on its tangent
@@ -102,7 +100,7 @@ def _match(found, printed) -> None:
 def test_exported_matrices_reproduce_the_printed_eigenvalues(name, suffix, tmp_path):
     problem = _problem(name, **VALUES.get(name, {}))
     report, analysis = rp.analysed(problem)
-    data = report_dict(report, RenderOptions())
+    data = report.to_dict()
     target = tmp_path / f"out{suffix}"
     write_export(linear_system(analysis), str(target), report.title, report.file)
     exported = read(target)

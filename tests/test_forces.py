@@ -97,21 +97,21 @@ def test_moment_against_the_static_balance():
     """m g l sin θ0 = M0 and ω² = g cos θ0 / l (statics and small oscillations by hand)."""
     import math
 
-    from vibcalc import report
+    from vibcalc import answers
 
     text = (
         PENDULUM.replace("parameters: m, l, g, F", "parameters: m = 1, l = 2, g = 9.81, M0 = 4") + "moment M0 on theta"
     )
-    result = report.frequencies(load(text))
+    result = answers.frequencies(load(text))
     theta0 = math.asin(4 / (9.81 * 2))
-    assert float(result.equilibrium.numeric["theta"]) == pytest.approx(theta0, rel=1e-12)
+    assert float(result.findings.equilibrium.numeric["theta"]) == pytest.approx(theta0, rel=1e-12)
     assert result.modes[0].omega == pytest.approx(math.sqrt(9.81 * math.cos(theta0) / 2), rel=1e-12)
 
 
 def test_generalized_force_is_a_step_of_the_working():
-    from vibcalc import report
+    from vibcalc import answers
 
-    result = report.derivation(load(PENDULUM + "force (F, 0) at P"), show_steps=True)
+    result = answers.derivation(load(PENDULUM + "force (F, 0) at P"), show_steps=True)
     step = next(s for s in result.steps if s.title == "Generalized forces")
     assert "F" in str(step.formula) and "cos" in str(step.formula)
 

@@ -113,12 +113,12 @@ def test_critical_damping_is_its_own_word(c, kind):
     ],
 )
 def test_inertia_that_is_not_positive_is_named(text, message):
-    from vibcalc import report
+    from vibcalc import answers
     from vibcalc.errors import VibcalcError
     from vibcalc.lang.build import load
 
     with pytest.raises(VibcalcError) as caught:
-        report.frequencies(load(text))
+        answers.frequencies(load(text))
     assert message in caught.value.message
     assert "no inertia" not in caught.value.message
 

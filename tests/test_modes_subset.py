@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 from scipy.linalg import eigh
 
+from vibcalc import answers as rp
 from vibcalc import api
-from vibcalc import report as rp
 from vibcalc.analysis.modal import BANDED_FROM
 from vibcalc.errors import UsageError
 from vibcalc.lang.build import load
@@ -79,7 +79,7 @@ def test_long_chain_lowest_modes_match_the_full_eigenproblem(n: int, second: boo
     assert [md.index for md in report.modes] == list(range(1, count + 1))
     assert all(md.kind == "oscillatory" for md in report.modes)
     np.testing.assert_allclose([md.omega for md in report.modes], truth, rtol=1e-9)
-    assert report.mode_selection == (count, n)
+    assert report.findings.modal.selection == (count, n)
     # the mass-normalised shapes are those of the full problem (up to sign)
     _, vectors = eigh(K, M)
     for md, j in zip(report.modes, range(count)):
@@ -93,9 +93,9 @@ def test_a_cut_solve_gives_the_numbers_of_the_whole_one() -> None:
     problem = load(_chain_text(n))
     whole = rp.frequencies(problem)
     cut = rp.frequencies(load(_chain_text(n)), modes=7)
-    assert len(whole.modes) == n and whole.mode_selection is None
+    assert len(whole.modes) == n and whole.findings.modal.selection is None
     np.testing.assert_allclose([md.omega for md in cut.modes], [md.omega for md in whole.modes[:7]], rtol=1e-10)
-    assert cut.equilibrium.stability == whole.equilibrium.stability == "stable"
+    assert cut.findings.equilibrium.stability == whole.findings.equilibrium.stability == "stable"
 
 
 def _relative_chain(n: int) -> tuple[str, np.ndarray, np.ndarray]:
@@ -122,7 +122,7 @@ def test_dense_mass_matrix_uses_the_subset_of_the_full_eigh() -> None:
     text, M, K = _relative_chain(n)
     report = rp.frequencies(load(text), modes=3)
     np.testing.assert_allclose([md.omega for md in report.modes], _omegas(M, K)[:3], rtol=1e-9)
-    assert report.mode_selection == (3, n)
+    assert report.findings.modal.selection == (3, n)
 
 
 def test_free_chain_keeps_its_rigid_body_mode_and_stability() -> None:
@@ -134,21 +134,21 @@ def test_free_chain_keeps_its_rigid_body_mode_and_stability() -> None:
     assert [md.kind for md in report.modes] == ["rigid-body", "oscillatory", "oscillatory"]
     assert report.modes[0].omega == 0.0
     np.testing.assert_allclose([md.omega for md in report.modes[1:]], truth[1:3], rtol=1e-9)
-    assert report.equilibrium.stability == "neutral"
+    assert report.findings.equilibrium.stability == "neutral"
 
 
 def test_small_system_is_solved_whole_and_cut() -> None:
     M, K = _chain_matrices(4)
     report = rp.frequencies(load(_chain_text(4)), modes=2)
     np.testing.assert_allclose([md.omega for md in report.modes], _omegas(M, K)[:2], rtol=1e-10)
-    assert report.mode_selection == (2, 4)
+    assert report.findings.modal.selection == (2, 4)
 
 
 def test_more_modes_than_there_are_lists_them_all() -> None:
     M, K = _chain_matrices(3)
     report = rp.frequencies(load(_chain_text(3)), modes=10)
     np.testing.assert_allclose([md.omega for md in report.modes], _omegas(M, K), rtol=1e-10)
-    assert report.mode_selection == (10, 3)
+    assert report.findings.modal.selection == (10, 3)
 
 
 DAMPED = """parameters: m1 = 1, m2 = 2, m3 = 0.5, k = 400, c1 = 3, c2 = 8
@@ -198,7 +198,7 @@ def test_a_growing_mode_comes_first() -> None:
     report = rp.frequencies(load(UNSTABLE), modes=1)
     assert [md.kind for md in report.modes] == ["unstable"]
     assert report.modes[0].growth_rate == pytest.approx(np.sqrt(9.81), rel=1e-10)
-    assert report.equilibrium.stability == "unstable"
+    assert report.findings.equilibrium.stability == "unstable"
 
 
 def test_a_massless_direction_counts_as_the_highest() -> None:
@@ -211,7 +211,7 @@ def test_a_massless_direction_counts_as_the_highest() -> None:
     report = rp.frequencies(load(text), modes=1)
     assert [md.kind for md in report.modes] == ["oscillatory"]
     assert report.modes[0].omega == whole.modes[0].omega
-    assert report.mode_selection == (1, 2)
+    assert report.findings.modal.selection == (1, 2)
 
 
 def test_unprovable_order_of_closed_forms_is_refused() -> None:

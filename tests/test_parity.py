@@ -16,10 +16,9 @@ import re
 import pytest
 from conftest import PROBLEMS, load
 
-from vibcalc import report as rp
+from vibcalc import answers as rp
 from vibcalc.errors import VibcalcError
 from vibcalc.render import RenderOptions, render
-from vibcalc.render.json import report_dict
 
 FORMATS = ("table", "plain", "tsv", "markdown", "latex")
 COMMANDS = ("check", "freq", "modes", "verify", "derive", "simulate")
@@ -47,16 +46,17 @@ def _report(name: str, command: str):
             return rp.check(problem)
         if command in ("freq", "modes"):
             base = _report(name, "analysis")
-            return base if isinstance(base, VibcalcError) else dataclasses.replace(base, command=command)
+            if isinstance(base, VibcalcError) or command == "freq":
+                return base
+            # the same findings, asked as the modes question
+            return rp.ModeShapes(**{f.name: getattr(base, f.name) for f in dataclasses.fields(base)})
         if command == "analysis":
             return rp.frequencies(problem)
         if command == "derive":
             return rp.derivation(problem, show_steps=True)
         if command == "simulate":
-            from vibcalc.time_response import time_response
-
-            return time_response(problem, until=1.0, every=0.1)
-        from vibcalc.verify import verification
+            return rp.simulation(problem, until=1.0, every=0.1)
+        from vibcalc.answers import verification
 
         return verification(problem)
     except VibcalcError as refusal:
@@ -143,7 +143,7 @@ def _check(name: str, command: str) -> None:
     report = _report(name, command)
     if isinstance(report, VibcalcError):
         return _refuses_for_people(report)
-    data = report_dict(report, RenderOptions())
+    data = report.to_dict()
     for fmt in FORMATS:
         numbers, words = expected(data, tables_only=fmt == "tsv")
         text = render(report, fmt, RenderOptions(width=400))
@@ -177,12 +177,12 @@ EXPECT_CASES = {
 
 @pytest.mark.parametrize("case", sorted(EXPECT_CASES))
 def test_every_format_shows_every_answer_checked(case, tmp_path):
-    from vibcalc.expect import expected as expected_report
+    from vibcalc.answers import expected as expected_report
 
     name, answers, kinetic, potential = EXPECT_CASES[case]
     problem = load(next(p for p in PROBLEMS if p.stem == name))
     report = expected_report(problem, answers, kinetic, potential)
-    data = report_dict(report, RenderOptions())
+    data = report.to_dict()
     assert data["expectation"]["passed"] is report.passed
     for fmt in FORMATS:
         numbers, words = expected(data, tables_only=fmt == "tsv")
@@ -197,7 +197,7 @@ def test_every_format_shows_every_answer_checked(case, tmp_path):
 def test_the_parity_check_can_fail():
     """A format that drops ζ is caught (the check is not vacuous)."""
     report = _report("damped-oscillator", "freq")
-    numbers, _ = expected(report_dict(report, RenderOptions()))
+    numbers, _ = expected(report.to_dict())
     zeta = report.modes[0].zeta
     assert zeta in numbers
     text = render(report, "markdown", RenderOptions()).replace(f"{zeta:.6g}", "")
@@ -290,7 +290,7 @@ def response_expected(data: dict) -> tuple[list[float], list[str]]:
 @pytest.mark.parametrize("name", RESPONSE)
 def test_response_shows_every_result_in_every_format(name):
     report = _response(name)
-    data = report_dict(report, RenderOptions())
+    data = report.to_dict()
     assert data["command"] == "response" and data["response"]["peaks"]
     numbers, words = response_expected(data)
     for fmt in FORMATS:
@@ -350,7 +350,7 @@ def sweep_expected(data: dict) -> tuple[list[float], list[str]]:
 @pytest.mark.parametrize("fmt", FORMATS)
 def test_every_format_shows_every_sweep_result(name, fmt):
     report = _sweep_report(name)
-    numbers, words = sweep_expected(report_dict(report, RenderOptions()))
+    numbers, words = sweep_expected(report.to_dict())
     text = render(report, fmt, RenderOptions(width=400))
     found = _numbers(text)
     missing = [x for x in numbers if not _appears(x, found)]

@@ -32,25 +32,25 @@ def test_header_names_source_and_answer(path):
 
 @pytest.mark.parametrize("path", PROBLEMS, ids=IDS)
 def test_check(path):
-    from vibcalc import report
+    from vibcalc import answers
 
     problem = load(path)
-    summary = report.check(problem)
+    summary = answers.check(problem)
     assert summary.dof == expected_answers(path).dof
 
 
 @pytest.mark.parametrize("path", PROBLEMS, ids=IDS)
 def test_freq_matches_header(path):
-    from vibcalc import report
+    from vibcalc import answers
 
     expected = expected_answers(path)
     problem = load(path)
-    result = report.frequencies(problem)
+    result = answers.frequencies(problem)
     values = problem.values
     if expected.floquet:  # periodic coefficients: Floquet multipliers instead of modes
-        assert result.modes == [] and result.floquet.stability == expected.floquet
+        assert result.modes == () and result.findings.linear.floquet.stability == expected.floquet
         if expected.growth is not None:
-            assert result.floquet.growth_rate == pytest.approx(expected.growth, rel=1e-6)
+            assert result.findings.linear.floquet.growth_rate == pytest.approx(expected.growth, rel=1e-6)
         return
     assert len(result.modes) == expected.dof
 
@@ -81,6 +81,6 @@ def test_freq_matches_header(path):
         assert result.modes[0].growth_rate == pytest.approx(expected.growth, rel=1e-6)
 
     if expected.equilibrium:
-        chosen = result.equilibrium.named()
+        chosen = result.findings.equilibrium.named()
         for name, value in expected.equilibrium.items():
             assert agree(chosen[name], value, values), f"{name} = {chosen[name]}, expected {value}"

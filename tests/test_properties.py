@@ -172,9 +172,9 @@ def analysed(text):
 
 
 def omegas(text):
-    from vibcalc import report
+    from vibcalc import answers
 
-    return [md.omega for md in report.frequencies(load(text)).modes]
+    return [md.omega for md in answers.frequencies(load(text)).modes]
 
 
 def _check_against_numpy(chain):

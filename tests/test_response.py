@@ -282,7 +282,7 @@ def test_response_json_follows_the_schema_and_holds_the_results(name):
 
     import jsonschema
 
-    from vibcalc import report as rp
+    from vibcalc import answers as rp
     from vibcalc.render import RenderOptions
     from vibcalc.render.json import render_json
 
@@ -407,7 +407,7 @@ def test_cli_response_plot_draws_the_printed_numbers(runner, tmp_path):
     assert f"to {target}" in result.stderr
     data = json.loads(result.stdout)
     # the figure the CLI drew is built from the report it printed
-    from vibcalc import report as rp
+    from vibcalc import answers as rp
 
     r = rp.forced_response(load((PROBLEMS / "vibration-absorber.txt").read_text(encoding="utf-8"), path), points=60)
     figure = response_figure(r.response).to_dict()

@@ -76,7 +76,7 @@ def test_working_shows_momentum_and_routhian(tmp_path):
 def test_verify_simulates_the_steady_motion():
     from conftest import load
 
-    from vibcalc.verify import verification
+    from vibcalc.answers import verification
 
     report = verification(load(PROBLEMS_DIR / "spherical-pendulum-steady.txt"))
     assert report.passed

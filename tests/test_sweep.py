@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from conftest import PROBLEMS_DIR
 
-from vibcalc import report as rp
+from vibcalc import answers as rp
 from vibcalc.analysis.sweep import (
     MAX_POINTS,
     Axis,
@@ -31,7 +31,6 @@ from vibcalc.analysis.sweep import (
 from vibcalc.errors import PhysicsError, UsageError
 from vibcalc.parallel import dask_mapper, process_mapper
 from vibcalc.render import RenderOptions, render
-from vibcalc.render.json import report_dict
 
 SCHEMA = json.loads(resources.files("vibcalc").joinpath("schema.json").read_text(encoding="utf-8"))
 
@@ -283,7 +282,7 @@ def test_no_dask_scheduler_is_a_usage_error():
 
 def test_json_validates_and_holds_the_numbers():
     report = swept(problem_text("gyroscopic-stabilised"), "Omega=0:2:0.25", name="gyro")
-    data = report_dict(report, RenderOptions())
+    data = report.to_dict()
     jsonschema.validate(data, SCHEMA)
     sweep = data["sweep"]
     assert sweep["points"]["parameters"]["Omega"] == [0.25 * i for i in range(9)]

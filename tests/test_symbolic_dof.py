@@ -12,8 +12,8 @@ import re
 import sympy as sp
 from conftest import PROBLEMS_DIR, load
 
-from vibcalc import report as rp
-from vibcalc.document import Equations, Note, document
+from vibcalc import answers as rp
+from vibcalc.document import Equations, Note
 
 
 def _symbolic(name: str) -> str:
@@ -45,13 +45,15 @@ def test_a_symbolic_triple_pendulum_shows_what_is_known():
     problem = load(_symbolic("triple-pendulum"))
     m, l, g = _params(problem, "m", "l", "g")
     report = rp.frequencies(problem)
-    assert report.modes == []
-    assert sp.simplify(report.mass_matrix - m * l**2 * sp.Matrix([[3, 2, 1], [2, 2, 1], [1, 1, 1]])) == sp.zeros(3)
-    assert sp.simplify(report.stiffness_matrix - m * g * l * sp.diag(3, 2, 1)) == sp.zeros(3)
+    assert report.modes == ()
+    assert sp.simplify(
+        report.findings.linear.matrices.mass - m * l**2 * sp.Matrix([[3, 2, 1], [2, 2, 1], [1, 1, 1]])
+    ) == sp.zeros(3)
+    assert sp.simplify(report.findings.linear.matrices.stiffness - m * g * l * sp.diag(3, 2, 1)) == sp.zeros(3)
     omega = sp.Symbol("omega", positive=True)
     hand = -(m**3) * l**3 * (l**3 * omega**6 - 9 * g * l**2 * omega**4 + 18 * g**2 * l * omega**2 - 6 * g**3)
-    assert sp.expand(report.characteristic.lhs - hand) == 0
-    doc = document(report)
+    assert sp.expand(report.findings.modal.characteristic.lhs - hand) == 0
+    doc = report.document()
     texts = [b.text for b in doc.of(Note)]
     assert any("no closed form" in t for t in texts), texts
     assert any(b.title == "Characteristic equation" for b in doc.of(Equations))
@@ -77,7 +79,7 @@ def test_the_symbolic_three_mass_chain_is_sorted():
     expected = [(2 - sp.sqrt(2)) * k / m, 2 * k / m, (2 + sp.sqrt(2)) * k / m]
     got = [md.omega_squared for md in report.modes]
     assert all(sp.simplify(a - b) == 0 for a, b in zip(got, expected)), got
-    assert not any("order" in n for n in report.notes)
+    assert not any("order" in n for n in [note.text for note in report.notes])
 
 
 def test_a_symbolic_four_mass_chain_has_closed_forms():
@@ -98,4 +100,4 @@ def test_an_undecidable_order_is_said():
     )
     report = rp.frequencies(problem)
     assert len(report.modes) == 2
-    assert any("order" in n and "not decided" in n for n in report.notes), report.notes
+    assert any("order" in n and "not decided" in n for n in [note.text for note in report.notes]), report.notes

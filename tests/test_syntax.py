@@ -103,14 +103,14 @@ def test_gravity_that_acts_on_nothing_is_an_error():
 
 def test_gravity_along_the_x_axis_points_lines_down():
     """'along x' with no coordinate x: a mass at a scalar position on a spring sags by m g/k (by hand)."""
-    from vibcalc import report
+    from vibcalc import answers
 
-    result = report.frequencies(
+    result = answers.frequencies(
         load(
             "coordinates: u\nparameters: m = 2, k = 800, g = 9.81\nmass m at u\nspring k stretch u\ngravity g along x\n"
         )
     )
-    assert result.equilibrium.numeric["u"] == pytest.approx(2 * 9.81 / 800, rel=1e-12)
+    assert result.findings.equilibrium.numeric["u"] == pytest.approx(2 * 9.81 / 800, rel=1e-12)
 
 
 def test_overrides_change_values_and_their_dependents():
@@ -521,31 +521,31 @@ def test_gravity_along_minus_y_pulls_points_down_when_a_coordinate_is_named_y_to
     tension m g over L as stiffness, m as inertia) and bounces at ω² = k/m."""
     import math
 
-    from vibcalc import report
+    from vibcalc import answers
 
     m, k, g, l = 1.0, 100.0, 9.81, 1.0
     text = (
         f"coordinates: x, y\nparameters: m = {m}, k = {k}, g = {g}, l = {l}\nmass m at (x, y)\n"
         "spring k between (x, y) and (0, 0) length l\ngravity g along -y\nabout y = -1\n"
     )
-    result = report.frequencies(load(text))
+    result = answers.frequencies(load(text))
     L = l + m * g / k
-    assert result.equilibrium.numeric["y"] == pytest.approx(-L, rel=1e-12)
+    assert result.findings.equilibrium.numeric["y"] == pytest.approx(-L, rel=1e-12)
     assert sorted(md.omega for md in result.modes) == pytest.approx([math.sqrt(g / L), math.sqrt(k / m)], rel=1e-12)
 
 
 def test_gravity_along_a_coordinate_named_y_still_points_lines_down():
     """A mass on a line at the scalar position y, 'gravity g along -y': V = m g y, so a spring k sags to
     y = −m g/k (by hand); 'along y' pulls the other way."""
-    from vibcalc import report
+    from vibcalc import answers
 
     for along, sag in (("-y", -1), ("y", 1)):
         text = (
             "coordinates: y\nparameters: m = 2, k = 800, g = 9.81\nmass m at y\nspring k stretch y\n"
             f"gravity g along {along}\n"
         )
-        result = report.frequencies(load(text))
-        assert result.equilibrium.numeric["y"] == pytest.approx(sag * 2 * 9.81 / 800, rel=1e-12)
+        result = answers.frequencies(load(text))
+        assert result.findings.equilibrium.numeric["y"] == pytest.approx(sag * 2 * 9.81 / 800, rel=1e-12)
 
 
 @pytest.mark.parametrize("axis, coordinate", [("-x", "x"), ("-y", "y")])
@@ -555,23 +555,23 @@ def test_gravity_along_an_axis_written_before_3d_points_fits_them(axis, coordina
     m held by springs k on each coordinate sags by m g/k along the axis; ω = √(k/m) twice."""
     import math
 
-    from vibcalc import report
+    from vibcalc import answers
 
     text = (
         f"coordinates: x, y\nparameters: m = 2, k = 800, g = 9.81\ngravity g along {axis}\n"
         "mass m at (x, y, 0)\nspring k stretch x\nspring k stretch y\n"
     )
-    result = report.frequencies(load(text))
-    assert result.equilibrium.numeric[coordinate] == pytest.approx(-2 * 9.81 / 800, rel=1e-12)
+    result = answers.frequencies(load(text))
+    assert result.findings.equilibrium.numeric[coordinate] == pytest.approx(-2 * 9.81 / 800, rel=1e-12)
     other = "y" if coordinate == "x" else "x"
-    assert result.equilibrium.numeric[other] == 0
+    assert result.findings.equilibrium.numeric[other] == 0
     assert [md.omega for md in result.modes] == pytest.approx([math.sqrt(400)] * 2, rel=1e-12)
 
 
 def test_gravity_along_a_coordinate_named_z_pulls_lines_and_warns_for_plane_points():
     """A coordinate named z is a line's, and 'along -z' points it down (the mass at z sags by m g/k = 0.1,
     by hand); a point in the plane cannot be pulled along z: a warning, not a silent zero."""
-    from vibcalc import report
+    from vibcalc import answers
 
     text = (
         "coordinates: x, z\nmass 1 at (x, 0)\nmass 1 at z\nspring 100 stretch x\nspring 100 stretch z\n"
@@ -580,5 +580,5 @@ def test_gravity_along_a_coordinate_named_z_pulls_lines_and_warns_for_plane_poin
     problem = load(text)
     assert [w.message for w in problem.warnings] == ["gravity along z cannot act on a point in the plane"]
     assert problem.warnings[0].span.line == 2
-    result = report.frequencies(problem)
-    assert result.equilibrium.numeric == pytest.approx({"x": 0.0, "z": -0.1}, rel=1e-12)
+    result = answers.frequencies(problem)
+    assert result.findings.equilibrium.numeric == pytest.approx({"x": 0.0, "z": -0.1}, rel=1e-12)

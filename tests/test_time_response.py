@@ -12,8 +12,10 @@ import pytest
 from conftest import load
 from scipy.integrate import solve_ivp
 
+from vibcalc.answers import simulation as time_response
 from vibcalc.errors import PhysicsError, UsageError
-from vibcalc.time_response import nice_step, output_times, time_response, time_response_figure
+from vibcalc.time_response import nice_step, output_times, time_response_figure
+from vibcalc.working import NoteKind
 
 PENDULUM = """coordinates: theta
 parameters: m = 0.7, l = 1.2, g = 9.81
@@ -196,5 +198,7 @@ spring K stretch x2 - x1
 
 def test_the_forcing_note_says_that_the_force_acts():
     report = time_response(load(FORCED), until=0.5, every=0.1)
-    assert not any("left out" in note for note in report.notes)
-    assert any("forces act in the simulation" in note for note in report.notes)
+    assert not any("left out" in note.text for note in report.notes)
+    assert any("forces act in the simulation" in note.text for note in report.notes)
+    assert not any(note.kind is NoteKind.EXCITATION for note in report.notes)
+    assert [note.kind for note in report.notes].count(NoteKind.FORCES_ACT) == 1

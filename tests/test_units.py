@@ -182,7 +182,7 @@ def test_a_file_without_units_imports_no_pint():
 
 def test_a_units_problem_frequency_is_the_si_hand_formula():
     """k = 1.2 kN/m, m = 500 g: ω = sqrt(k/m) = sqrt(1200/0.5) rad/s."""
-    from vibcalc.report import frequencies
+    from vibcalc.answers import frequencies
 
     problem = load("coordinates: x\nparameters: m = 500 g, k = 1.2 kN/m\nmass m at x\nspring k stretch x\n", "p.txt")
     omega = frequencies(problem).modes[0].omega

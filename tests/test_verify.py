@@ -20,7 +20,7 @@ def overrides(path):
 
 @pytest.mark.parametrize("path", PROBLEMS, ids=[p.stem for p in PROBLEMS])
 def test_every_problem_verifies(path):
-    from vibcalc.verify import verification
+    from vibcalc.answers import verification
 
     # with values the equilibria come from numbers first: no problem waits out a symbolic budget
     report = verification(load(path, overrides=overrides(path)))
@@ -36,7 +36,7 @@ def test_a_wrong_prediction_fails(monkeypatch):
     """The simulation is independent of the prediction: perturb the prediction by 1%."""
     from dataclasses import replace
 
-    from vibcalc import verify
+    from vibcalc import answers
     from vibcalc.analysis import modal
 
     original = modal.numeric_modes
@@ -45,14 +45,14 @@ def test_a_wrong_prediction_fails(monkeypatch):
         return [replace(mode, omega=mode.omega * 1.01) for mode in original(*args)]
 
     monkeypatch.setattr(modal, "numeric_modes", off_by_one_percent)
-    report = verify.verification(load(PROBLEMS_DIR / "two-mass-three-springs.txt"))
+    report = answers.verification(load(PROBLEMS_DIR / "two-mass-three-springs.txt"))
     assert report.passed is False
     assert all(c.passed is False for c in report.checks)
     assert all(c.error == pytest.approx(0.01 / 1.01, rel=1e-3) for c in report.checks)
 
 
 def test_damping_ratio_is_measured():
-    from vibcalc.verify import verification
+    from vibcalc.answers import verification
 
     report = verification(load(PROBLEMS_DIR / "damped-oscillator.txt"))
     (check,) = report.checks
@@ -60,8 +60,8 @@ def test_damping_ratio_is_measured():
 
 
 def test_verify_needs_values():
+    from vibcalc.answers import verification
     from vibcalc.errors import VibcalcError
-    from vibcalc.verify import verification
 
     with pytest.raises(VibcalcError, match="missing: m, k, l0, g"):
         verification(load(PROBLEMS_DIR / "spring-pendulum.txt"))
@@ -101,7 +101,7 @@ def _perturbed(monkeypatch, which: int, factor: float, field: str = "omega"):
 def test_one_wrong_mode_among_several_is_the_one_that_fails(monkeypatch):
     """The modes are simulated together (one stacked integration, each mode on its own time scale):
     a 1% error in one mode's frequency must show in that mode's check, and only there."""
-    from vibcalc.verify import verification
+    from vibcalc.answers import verification
 
     _perturbed(monkeypatch, 2, 1.01)
     report = verification(load(PROBLEMS_DIR / "three-mass-chain.txt"))
@@ -114,7 +114,7 @@ def test_one_wrong_mode_among_several_is_the_one_that_fails(monkeypatch):
 
 
 def test_a_wrong_damped_frequency_fails(monkeypatch):
-    from vibcalc.verify import verification
+    from vibcalc.answers import verification
 
     _perturbed(monkeypatch, 1, 1.003, field="omega_d")
     report = verification(load(PROBLEMS_DIR / "damped-two-dof.txt"))
@@ -126,7 +126,7 @@ def test_a_wrong_damped_frequency_fails(monkeypatch):
 def test_modes_simulated_together_measure_what_each_alone_measures(monkeypatch, name):
     """The stacked integration against the modes integrated one by one (the way verify did it before):
     the same simulated frequencies and damping ratios, far inside the tolerance."""
-    from vibcalc import verify
+    from vibcalc import answers, verify
 
     path = PROBLEMS_DIR / f"{name}.txt"
     stacked = []
@@ -137,10 +137,10 @@ def test_modes_simulated_together_measure_what_each_alone_measures(monkeypatch, 
         return stacked[-1]
 
     monkeypatch.setattr(verify, "_check_together", spy)
-    together = verify.verification(load(path, overrides=overrides(path)))
+    together = answers.verification(load(path, overrides=overrides(path)))
     assert stacked and stacked[0] is not None, "the modes were not integrated together"
     monkeypatch.setattr(verify, "_check_together", lambda *args: None)
-    alone = verify.verification(load(path, overrides=overrides(path)))
+    alone = answers.verification(load(path, overrides=overrides(path)))
     assert len(together.checks) == len(alone.checks) > 0
     for a, b in zip(together.checks, alone.checks):
         assert a.simulated == pytest.approx(b.simulated, rel=1e-8)
@@ -154,10 +154,10 @@ def test_stacked_rates_are_the_double_pendulums_textbook_equations():
     equations written by hand (m = l = 1): M(θ) θ'' = b(θ, θ')."""
     import numpy as np
 
+    from vibcalc.answers import analysed
     from vibcalc.integrate import build_simulation
-    from vibcalc.report import analysed
 
-    _, analysis = analysed(load(PROBLEMS_DIR / "double-pendulum.txt"), command="verify")
+    _, analysis = analysed(load(PROBLEMS_DIR / "double-pendulum.txt"))
     sim = build_simulation(analysis.mech)
     g = 9.81
     states = np.random.default_rng(13).uniform(-2.0, 2.0, size=(7, 4))

@@ -86,25 +86,25 @@ def test_closed_forms_first_does_not_move_the_characteristic_equation():
 
 
 def test_a_refusing_stage_ends_the_working_there():
-    from vibcalc import report
+    from vibcalc import answers
 
     # symbolic, damped, two degrees of freedom: no closed form, no numbers, so the modes refuse
     text = (
         "coordinates: x1, x2\nparameters: m, k, c\nmass m at x1\nmass m at x2\n"
         "spring k stretch x1\nspring k stretch x2 - x1\ndamper c rate x1'\n"
     )
-    result = report.derivation(load(text), show_steps=True)
+    result = answers.derivation(load(text), show_steps=True)
     stages = [s.stage for s in result.steps]
     assert {"constraints", "energies", "lagrange", "equilibrium", "linearization"} <= set(stages)
     assert "modes" not in stages
-    assert any("stopped" in n for n in result.notes)
+    assert any("stopped" in n for n in [note.text for note in result.notes])
 
 
 # ---- issue 9: the force method beside Lagrange's, Example 1's parametrization ------------------------
 
 
 def _steps(name):
-    from vibcalc import report as rp
+    from vibcalc import answers as rp
 
     return rp.derivation(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True).steps
 

@@ -177,10 +177,10 @@ def _rods(geometry: _Geometry, q_eq: Any) -> None:
                 linked.add(frozenset((a, b)))
 
 
-def _scalar_figure(report: Any, title: str) -> Figure:
-    names = list(report.modal_coordinates)
+def _scalar_figure(analysis: Any, title: str) -> Figure:
+    names = list(analysis.coordinate_names)
     panels = []
-    for md in report.modes:
+    for md in analysis.modes:
         if md.shape is None:
             continue
         values = _real_shape(md.shape, len(names))
@@ -208,20 +208,21 @@ def _mode_title(md: Any) -> str:
     return f"mode {md.index} ({md.kind})"
 
 
-def modes_figure(report: Any, analysis: Any) -> Figure:
-    """Each mode as the mechanism displaced along it (a bar chart per coordinate without geometry)."""
-    figure = _modes_figure(report, analysis)
+def modes_figure(analysis: Any, title: str) -> Figure:
+    """Each mode of the analysis as the mechanism displaced along it (a bar chart per coordinate
+    without geometry); ``title``: the problem's."""
+    figure = _modes_figure(analysis, f"mode shapes: {title}")
     if not figure.panels:
         why = (
             "its coefficients vary periodically (Floquet multipliers, no modes)"
-            if report.floquet is not None
+            if analysis.floquet is not None
             else "no mode has a shape"
         )
         raise VibcalcError(f"no mode shapes to draw: {why}", source=analysis.problem.source)
     return figure
 
 
-def _modes_figure(report: Any, analysis: Any) -> Figure:
+def _modes_figure(analysis: Any, title: str) -> Figure:
     import numpy as np
 
     missing = [p.name for p in analysis.problem.parameters if p.value is None]
@@ -231,12 +232,11 @@ def _modes_figure(report: Any, analysis: Any) -> Figure:
             hint="give them values in 'parameters:' or with --set " + " ".join(f"{n}=..." for n in missing),
             source=analysis.problem.source,
         )
-    title = f"mode shapes: {report.title}"
     geometry = _Geometry(analysis)
     _collect(geometry)
     moving = [key for key, place in geometry.places.items() if not place.fixed]
-    if not moving or not report.modes:
-        return _scalar_figure(report, title)
+    if not moving or not analysis.modes:
+        return _scalar_figure(analysis, title)
     eq = analysis.search.chosen
     q_eq = np.array([float(sp.N(eq.values[q].xreplace(geometry.problem.values))) for q in geometry.q])
     at_rest = {key: geometry.at(key, q_eq) for key in geometry.places}
@@ -249,7 +249,7 @@ def _modes_figure(report: Any, analysis: Any) -> Figure:
     at_rest = {key: geometry.at(key, q_eq) for key in geometry.places}
     n = len(geometry.q)
     panels = []
-    for md in report.modes:
+    for md in analysis.modes:
         if md.initial_state is None:
             continue
         shape = _real_shape(md.initial_state, n)
@@ -274,7 +274,7 @@ def _modes_figure(report: Any, analysis: Any) -> Figure:
             )
         )
     if not panels:
-        return _scalar_figure(report, title)
+        return _scalar_figure(analysis, title)
     return Figure(title, tuple(panels))
 
 

@@ -30,13 +30,12 @@ from typing import TYPE_CHECKING, Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline
+from vibcalc.deadline import Deadline
 from vibcalc.errors import UsageError
 from vibcalc.lang.answer import Answer, read_answer
 
 if TYPE_CHECKING:
     from vibcalc.analysis import Analysis
-    from vibcalc.report import Report
 
 SAMPLES = 6  # random points at which an answer and vibcalc's closed form must agree
 AGREEMENT = 1e-9  # relative difference of two exact forms evaluated at the same point
@@ -358,23 +357,3 @@ def read_answers(problem: m.Problem, expect=(), expect_t=None, expect_v=None) ->
     if not answers:
         raise UsageError("nothing to check", hint="give --expect, --expect-T or --expect-V", code="E400")
     return answers
-
-
-def expected(
-    problem: m.Problem,
-    expect=(),
-    expect_t: str | None = None,
-    expect_v: str | None = None,
-    about: dict | None = None,
-    timeout: float = DEFAULT_SECONDS,
-    deadline: Deadline | None = None,
-) -> Report:
-    """``freq`` with the student's answers checked: ``report.expectation``, and ``report.passed`` for the exit code."""
-    from vibcalc.report import analysed
-
-    deadline = deadline if deadline is not None else Deadline(timeout)
-    answers = read_answers(problem, expect, expect_t, expect_v)
-    report, analysis = analysed(problem, about, deadline=deadline)
-    report.expectation = check_answers(analysis, answers, deadline)
-    report.passed = report.expectation.passed
-    return report

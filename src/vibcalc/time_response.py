@@ -21,10 +21,9 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis.support import floats_for_numpy, numeric_modules
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
+from vibcalc.deadline import Deadline, DeadlineExpired
 from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError
 from vibcalc.figure import Figure, Panel, Series
-from vibcalc.report import Report, analysed
 
 MAX_ROWS = 100_000  # rows of output at most: --every too small for --until is a usage error
 DEFAULT_ROWS = 200  # without --every: about this many steps, rounded to a step of 1, 2 or 5 × 10ⁿ
@@ -162,7 +161,7 @@ def _has_time_forcing(mech: Any) -> bool:
     return any(numeric(Q).has(t) for Q in mech.generalized_forces)
 
 
-def _start(report: Report, analysis: Any, sim: Any, q_eq, given: tuple[dict, dict], amplitude: float):
+def _start(modes: tuple, analysis: Any, sim: Any, q_eq, given: tuple[dict, dict], amplitude: float):
     import numpy as np
 
     from vibcalc.integrate import project_onto_constraints
@@ -184,7 +183,7 @@ def _start(report: Report, analysis: Any, sim: Any, q_eq, given: tuple[dict, dic
         if rest:
             words += "; " + ", ".join(rest) + " at the equilibrium"
     else:
-        first = next((md for md in report.modes if md.initial_state is not None and md.kind != "massless"), None)
+        first = next((md for md in modes if md.initial_state is not None and md.kind != "massless"), None)
         if first is None:
             q0 = q0 + amplitude * np.ones(n) / math.sqrt(n)
             words = f"the equilibrium displaced by {amplitude:g}/√{n} in every coordinate"
@@ -240,38 +239,44 @@ def _check_cycles(modes, until: float, source) -> None:
         )
 
 
-def time_response(
-    problem: m.Problem,
-    until: float | None = None,
-    every: float | None = None,
-    initial: tuple[str, ...] | list[str] = (),
-    amplitude: float = DEFAULT_AMPLITUDE,
-    timeout: float = DEFAULT_SECONDS,
-    deadline: Deadline | None = None,
-    progress: Callable[[float], None] | None = None,
-) -> Report:
-    """Integrate the full equations from the start; ``report.time_response`` holds the table.
-
-    ``until`` None: :func:`default_until`. ``progress``, when given, is called with the
-    fraction of ``until`` done (the CLI draws a bar from it; the core prints nothing)."""
-    import numpy as np
-    from scipy.integrate import solve_ivp
-
-    from vibcalc.integrate import build_simulation, require_values
+def check_options(problem: m.Problem, until: float | None, every: float | None, amplitude: float) -> None:
+    """What simulate needs before any work: values for every parameter, a positive amplitude, rows that fit."""
+    from vibcalc.integrate import require_values
 
     require_values(problem, "simulate integrates")
     if not (math.isfinite(amplitude) and amplitude > 0):
         raise UsageError(f"--amplitude must be a positive number, got {amplitude:g}", code="E403")
     if until is not None:
         output_times(until, every if every is not None else until)  # wrong usage fails before any work
-    deadline = deadline if deadline is not None else Deadline(timeout)
-    report, analysis = analysed(problem, command="simulate", deadline=deadline)
+
+
+def time_response(
+    analysis: Any,
+    modes: tuple,
+    deadline: Deadline,
+    until: float | None = None,
+    every: float | None = None,
+    initial: tuple[str, ...] | list[str] = (),
+    amplitude: float = DEFAULT_AMPLITUDE,
+    progress: Callable[[float], None] | None = None,
+) -> TimeResponse:
+    """Integrate the full equations of the analysed problem from the start (``modes``: the
+    linearized ones, for the default start and duration); :func:`check_options` first.
+
+    ``until`` None: :func:`default_until`. ``progress``, when given, is called with the
+    fraction of ``until`` done (the CLI draws a bar from it; the core prints nothing)."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    from vibcalc.integrate import build_simulation
+
+    problem = analysis.problem
     names = list(analysis.forms.names)
     given = parse_initial(list(initial), names)
-    until = until if until is not None else default_until(report.modes)
+    until = until if until is not None else default_until(modes)
     every = every if every is not None else nice_step(until)
     times = output_times(until, every)
-    _check_cycles(report.modes, until, problem.source)
+    _check_cycles(modes, until, problem.source)
     if analysis.floquet is None and analysis.condensation is not None:
         raise PhysicsError(
             "simulate cannot integrate a system with directions without inertia: "
@@ -287,7 +292,7 @@ def time_response(
         sim = build_simulation(mech, forced=True)
         eq = analysis.search.chosen
         q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
-        q0, v0, words = _start(report, analysis, sim, q_eq, given, amplitude)
+        q0, v0, words = _start(modes, analysis, sim, q_eq, given, amplitude)
         energy, conservative = _jacobi_integral(mech)
         rhs = sim.rhs
         calls = [0]
@@ -326,13 +331,6 @@ def time_response(
         )
     if progress is not None:
         progress(1.0)
-    # the analysis's note says the forcing is left out of the free vibration; here it acts
-    report.notes = [
-        "the time-dependent forces act in the simulation; the modes shown are the free vibration's"
-        if note.startswith("time-dependent forces are excitation")
-        else note
-        for note in report.notes
-    ]
     n = len(names)
     ys = solution.y
     h = h_drift = h_relative = None
@@ -342,7 +340,7 @@ def time_response(
         h_drift = float(np.max(np.abs(h_values - h_values[0])))
         motion = abs(h_values[0] - float(energy(q_eq, np.zeros(n))))
         h_relative = h_drift / motion if motion > 0 else None
-    report.time_response = TimeResponse(
+    return TimeResponse(
         coordinates=tuple(names),
         times=tuple(float(t) for t in solution.t),
         positions=tuple(tuple(float(x) for x in ys[:n, i]) for i in range(ys.shape[1])),
@@ -360,7 +358,6 @@ def time_response(
         energy_relative_drift=h_relative,
         steps=calls[0],
     )
-    return report
 
 
 def time_response_figure(result: TimeResponse, title: str = "") -> Figure:

@@ -115,7 +115,7 @@ def _on_sigprof(signum, frame):
 
 def compute(command: str, text: str) -> str:
     """What ``vibcalc COMMAND FILE --json --timeout`` computes, in-process, with the short deadline."""
-    from vibcalc import report as core
+    from vibcalc import answers as core
     from vibcalc.deadline import Deadline, Shares
     from vibcalc.lang.build import load
     from vibcalc.render import RenderOptions, render
@@ -131,7 +131,7 @@ def compute(command: str, text: str) -> str:
     elif command == "derive":
         rep = core.derivation(problem, deadline=deadline)
     elif command == "verify":
-        from vibcalc.verify import verification
+        from vibcalc.answers import verification
 
         rep = verification(problem, deadline=deadline)
     else:

@@ -33,7 +33,7 @@ RUN_SECONDS = 1.5
 
 def _compute(command: str, text: str):
     """What ``vibcalc COMMAND FILE --json`` computes, in-process."""
-    from vibcalc import report as core
+    from vibcalc import answers as core
     from vibcalc.deadline import Deadline
     from vibcalc.lang.build import load
     from vibcalc.render import RenderOptions, render
@@ -49,7 +49,7 @@ def _compute(command: str, text: str):
     elif command == "derive":
         rep = core.derivation(problem, deadline=deadline)
     elif command == "verify":
-        from vibcalc.verify import verification
+        from vibcalc.answers import verification
 
         rep = verification(problem, deadline=deadline)
     else:

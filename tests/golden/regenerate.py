@@ -22,7 +22,7 @@ VIEWS = (  # (command, format, file suffix)
 
 
 def render(name: str, command: str, fmt: str) -> str:
-    from vibcalc import report
+    from vibcalc import answers
     from vibcalc.lang.build import load
     from vibcalc.render import RenderOptions
     from vibcalc.render import render as draw
@@ -30,9 +30,9 @@ def render(name: str, command: str, fmt: str) -> str:
     path = ROOT / "problems" / f"{name}.txt"
     problem = load(path.read_text(encoding="utf-8"), f"problems/{name}.txt")
     if command == "freq":
-        result = report.frequencies(problem)
+        result = answers.frequencies(problem)
     else:
-        result = report.derivation(problem, show_steps=True)
+        result = answers.derivation(problem, show_steps=True)
     return draw(result, fmt, RenderOptions(width=100, color=False))
 
 

@@ -4,7 +4,8 @@ A command module writes only what is its own: a function ``(job, <own options>) 
 is the command's help) whose options are typer ``Annotated`` parameters, and the order of every option in
 ``--help``: the names of its own parameters and of the shared ones in :data:`SHARED`. The shared values become
 the :class:`Job`'s fields of the same names; the function checks its own options, may set more of the job
-(``plot``, ``export``, ``files``) and returns the job's ``compute`` (``(job, ProblemInput) -> Report``).
+(``plot``, ``export``, ``files``) and returns the job's ``compute`` (``(job, ProblemInput) -> Answer``,
+:mod:`vibcalc.answers`).
 """
 
 from __future__ import annotations
@@ -71,17 +72,19 @@ def problem_command(
     epilog: str,
     name: str | None = None,
     summary: str | None = None,
+    bar: str | None = None,
 ) -> None:
     """Register ``own`` as the command ``name`` (default: its function's name) with the options of
     ``layout`` in that order. Its own parameters (after ``job``) that ``layout`` leaves out keep their
-    defaults and are no options of this command; ``summary`` replaces its docstring as the help."""
+    defaults and are no options of this command; ``summary`` replaces its docstring as the help; ``bar``:
+    the words of its progress bar (a simulation, a sweep), shown instead of the spinner."""
     command = name or own.__name__
     parameters = inspect.signature(own, eval_str=True).parameters
     mine = [key for key in parameters if key != "job"]
     options = [parameters[key] if key in mine else SHARED[key] for key in layout]
 
     def run(**values) -> None:
-        job = Job(command, **{key: value for key, value in values.items() if key not in mine})
+        job = Job(command, bar=bar, **{key: value for key, value in values.items() if key not in mine})
         job.files = job.files or []
         job.compute = own(job, **{key: value for key, value in values.items() if key in mine})
         _finish(job)

@@ -1,4 +1,4 @@
-"""Running a command: read each file, compute its report, render it, write it.
+"""Running a command: read each file, compute its answer (:mod:`vibcalc.answers`), render it, write it.
 
 Results go to stdout only once a file has been fully worked out (nothing is half-written); errors,
 warnings, notes and the progress spinner go to stderr.
@@ -33,7 +33,7 @@ def _assignments(texts: list[str] | None, option: str) -> dict[str, str]:
 
 @dataclass
 class Job:
-    """One run of a command: the shared options (cli/command.py), what computes a file's report, and the
+    """One run of a command: the shared options (cli/command.py), what computes a file's answer, and the
     state of the file being worked on."""
 
     command: str
@@ -55,6 +55,7 @@ class Job:
     compute: Compute | None = None  # the command's work on one file
     figure: Any = None  # the picture of the file being run, when --plot asks for one
     progress: Any = None  # simulate, sweep: update(fraction) of the progress bar
+    bar: str | None = None  # the progress bar's words ("simulating"), for a command that shows one
 
 
 @dataclass(frozen=True)
@@ -73,7 +74,7 @@ class ProblemInput:
         return load(self.text, self.name, self.overrides, self.about)
 
 
-# A command's work on one file: its report (it sets ``job.figure`` when ``job.plot`` asks for a picture).
+# A command's work on one file: its answer (it sets ``job.figure`` when ``job.plot`` asks for a picture).
 Compute = Callable[[Job, ProblemInput], Any]
 
 
@@ -113,7 +114,7 @@ def _read(env: Environment, name: str) -> str:
         raise ParseError(exc.strerror or "cannot be read", source=where, code="E109") from None
 
 
-# Called once, when the core (sympy, the language, the report) has been imported: the console script
+# Called once, when the core (sympy, the language, the answers) has been imported: the console script
 # (vibcalc.__main__) sets it to freeze the import-time objects out of the garbage collector.
 ON_CORE_IMPORTED: Callable[[], None] | None = None
 
@@ -126,9 +127,9 @@ def _core_imported() -> None:
 
 
 def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
-    """The report of one file: the job's own compute, once the core is imported."""
+    """The answer of one file: the job's own compute, once the core is imported."""
     # the core, imported before the hook below (the job's compute imports what else it needs)
-    from vibcalc import report  # noqa: F401
+    from vibcalc import answers  # noqa: F401
     from vibcalc.lang import build  # noqa: F401
 
     _core_imported()
@@ -168,9 +169,6 @@ def run(job: Job, env: Environment | None = None) -> int:
         restore()
 
 
-BARS = {"simulate": "simulating", "sweep": "sweeping"}  # the commands with a progress bar, and its words
-
-
 def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about) -> int:
     from vibcalc.cli import plotting
     from vibcalc.errors import OUT_OF_MEMORY, PhysicsError, Source, UsageError
@@ -186,20 +184,20 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
             job.figure = None
             stream = env.stderr if env.spinner else None
             # a simulation or a sweep shows a progress bar instead of the spinner (one live display at a time)
-            barred = job.command in BARS
-            bar = delayed_progress(stream, f"{BARS[job.command]} {shown}") if barred else nullcontext()
+            barred = job.bar is not None
+            bar = delayed_progress(stream, f"{job.bar} {shown}") if barred else nullcontext()
             spinner = delayed_spinner(None if barred else stream, f"working on {shown}")
             with spinner, bar as update, warnings.catch_warnings():
                 # numpy's RuntimeWarnings (overflow, invalid value) from lambdified code are not for people:
                 # a bad number ends as a clean error or a note, never as a source line on stderr
                 warnings.simplefilter("ignore", RuntimeWarning)
                 job.progress = update
-                report = _compute(job, text, shown, overrides, about)
-            output = render(report, fmt.value, options)
+                answer = _compute(job, text, shown, overrides, about)
+            output = render(answer, fmt.value, options)
             if job.export is not None:  # the file first: a failed export leaves stdout untouched
                 from vibcalc.render.export import write_export
 
-                written = write_export(report.linear_system, job.export, report.title, report.file)
+                written = write_export(answer.linear_system, job.export, answer.title, answer.file)
             plotting.draw_file(job.plot, job.figure)  # before the results: a failure leaves neither
         except VibcalcError as exc:
             if exc.code is None:  # the core's plain errors are physics errors (E3xx) until they say which
@@ -233,16 +231,16 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
             output = "\n" + output
         env.write(output, json=fmt == Format.json)
         if job.export is not None:
-            env.say(f"{report.file}: note: wrote {written} to {job.export}")
+            env.say(f"{answer.file}: note: wrote {written} to {job.export}")
         if job.plot not in (None, "term") and job.figure is not None:
-            env.say(f"{report.file}: note: drew {job.figure.title} to {job.plot}")
+            env.say(f"{answer.file}: note: drew {job.figure.title} to {job.plot}")
         plotting.show_in_terminal(env, job.plot, job.figure, fmt)
-        for warning in report.warnings:
+        for warning in answer.warnings:
             env.say(warning.with_source(Source(shown, text)).format())
         if fmt in (Format.table, Format.plain, Format.tsv) or job.quiet:
-            for note in report.notes:
-                env.say(f"{report.file}: note: {note}")
-        if getattr(report, "passed", True) is False:
+            for note in answer.notes:
+                env.say(f"{answer.file}: note: {note.text}")
+        if answer.passed is False:
             failed = True
     if usage:  # a wrong --set/--about name is wrong usage, whatever else the batch did
         return ExitCode.USAGE

@@ -1,4 +1,5 @@
-"""Renderers: draw a :class:`~vibcalc.report.Report` as text. No physics here."""
+"""Renderers: draw an answer (:mod:`vibcalc.answers`) as text. No physics here, and no command:
+the JSON is the answer's ``to_dict()``, ``-q`` its ``quiet()`` lines, every other format its document's blocks."""
 
 from __future__ import annotations
 
@@ -18,19 +19,17 @@ class RenderOptions:
     fragment: bool = False  # latex: the body only, not a complete document
 
 
-def render(report, fmt: str, options: RenderOptions) -> str:
-    """The whole output of one report as a string (written only on success)."""
+def render(answer, fmt: str, options: RenderOptions) -> str:
+    """The whole output of one answer as a string (written only on success)."""
     if options.quiet:
         from vibcalc.render.quiet import render_quiet
 
-        return render_quiet(report, options)
+        return render_quiet(answer, options)
     if fmt == "json":
         from vibcalc.render.json import render_json
 
-        return render_json(report, options)
-    from vibcalc.document import document
-
-    return draw(document(report, options.unit), fmt, options)
+        return render_json(answer, options)
+    return draw(answer.document(options.unit), fmt, options)
 
 
 def draw(doc, fmt: str, options: RenderOptions) -> str:

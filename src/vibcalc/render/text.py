@@ -38,14 +38,6 @@ def plural(n: int, word: str) -> str:
     return f"{n} {word}" + ("" if n == 1 else "s")
 
 
-def dof_sentence(report) -> str:
-    """'3 coordinates (x, theta, y), 2 constraints: 1 degree of freedom'."""
-    return (
-        f"{plural(len(report.coordinates), 'coordinate')} ({', '.join(report.coordinates)}), "
-        f"{plural(len(report.constraints), 'constraint')}: {plural(report.dof, 'degree')} of freedom"
-    )
-
-
 def value_text(value, fmt=None) -> str:
     """A parameter value: decimals as decimals (0.1, not 1/10), exact forms kept (π/6)."""
     fmt = fmt or compact
@@ -232,18 +224,6 @@ def damped_mode_text(mode) -> str:
     if mode.omega_n is not None:
         parts.append(f"ω_n = {number(mode.omega_n)} rad/s (undamped)")
     return ", ".join(parts)
-
-
-def equilibrium_text(report, fmt=compact, eq=None) -> str:
-    eq = eq or report.equilibrium
-    if eq is None:
-        return ""
-    parts = [f"{fmt(sp.Symbol(name))} = {fmt(value)}" for name, value in eq.named().items()]
-    return ", ".join(parts) + f" ({eq.stability})"
-
-
-def other_equilibria(report) -> list:
-    return [eq for eq in report.equilibria if not eq.chosen]
 
 
 def cell_text(column, value, expr_fmt=compact, digits: int | None = None) -> str:

@@ -25,7 +25,7 @@ from vibcalc.steps import Step
 if TYPE_CHECKING:
     from vibcalc.analysis import Analysis
 
-from vibcalc.working.answer_notes import _complex, notes, time_notes
+from vibcalc.working.answer_notes import Note, NoteKind, _complex, notes, time_notes
 from vibcalc.working.force import force_method_steps
 from vibcalc.working.lagrange import _labelled, lagrange_steps, textbook_order
 from vibcalc.working.linearization import (
@@ -106,6 +106,8 @@ def working(mech: Mechanics, analysis: Analysis | None = None, stages: Iterable[
 
 __all__ = [
     "ORDER",
+    "Note",
+    "NoteKind",
     "STAGES",
     "Builder",
     "characteristic_steps",

@@ -1,7 +1,13 @@
-"""The notes under the answers: how they were found, from the stages that have run, in stage order."""
+"""The notes under the answers: how they were found, from the stages that have run, in stage order.
+
+Each note carries a :class:`NoteKind`, so that an answer keeps, leaves out or replaces a note by
+what it says about the analysis, never by its wording.
+"""
 
 from __future__ import annotations
 
+import enum
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import sympy as sp
@@ -12,72 +18,127 @@ if TYPE_CHECKING:
     )
 
 
-def notes(analysis: Analysis) -> list[str]:
+class NoteKind(enum.Enum):
+    """What a note is about (an answer selects notes by kind, never by their words)."""
+
+    UNITS = "units"  # values written with a unit, used in SI units
+    EXCITATION = "excitation"  # time-dependent forces left out of the free vibration
+    FORCES_ACT = "forces-act"  # the simulation integrates them (simulate's own word for EXCITATION)
+    EQUILIBRIA = "equilibria"  # how the equilibria were found
+    TIME = "time"  # the time dependence of the linearization (forced, Floquet)
+    STEADY = "steady"  # a cyclic coordinate eliminated (Routh)
+    CONDENSATION = "condensation"  # a direction without inertia condensed out
+    CLOSED_FORMS = "closed-forms"  # the characteristic polynomial and its roots
+    STOPPED = "stopped"  # derive --show-steps: the small-oscillation analysis refused
+    SIMULATION = "simulation"  # how verify simulates (a small mass for a massless direction)
+    SWEEP = "sweep"  # how a sweep computed its grid
+
+
+@dataclass(frozen=True)
+class Note:
+    """One note under the answers: its kind and its sentence.
+
+    >>> Note(NoteKind.UNITS, "values in SI units: m = 2 kg").text
+    'values in SI units: m = 2 kg'
+    """
+
+    kind: NoteKind
+    text: str
+
+
+EXCITATION_TEXT = (
+    "time-dependent forces are excitation: they do not change the natural "
+    "frequencies and are left out of the free-vibration analysis"
+)
+
+
+def notes(analysis: Analysis) -> list[Note]:
     """What the reader should know about how the answers were found, from the stages that have run, in order."""
+    return [Note(kind, text) for kind, text in _notes(analysis)]
+
+
+def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
     from vibcalc.analysis.closed_equilibria import NOT_SOUGHT
     from vibcalc.deadline import TIMED_OUT
 
-    out = []
+    out: list[tuple[NoteKind, str]] = []
+
+    def add(kind: NoteKind, text: str) -> None:
+        out.append((kind, text))
+
     if analysis.has("forms") and analysis.forms.excitation:
-        out.append(
-            "time-dependent forces are excitation: they do not change the natural "
-            "frequencies and are left out of the free-vibration analysis"
-        )
+        add(NoteKind.EXCITATION, EXCITATION_TEXT)
     if analysis.has("search"):
         search = analysis.search
         if search.symbolic_failure and search.numbers_first and search.symbolic_failure.startswith(NOT_SOUGHT):
             detail = search.symbolic_failure.removeprefix(NOT_SOUGHT).lstrip(": ")
-            out.append(
+            add(
+                NoteKind.EQUILIBRIA,
                 "the equilibria's closed forms were not sought: sympy's solve gives none in time for "
-                f"{detail}; they are given in numbers"
+                f"{detail}; they are given in numbers",
             )
         elif search.symbolic_failure and search.numbers_first:
             why = "ran out of time" if search.symbolic_failure == TIMED_OUT else f"failed ({search.symbolic_failure})"
-            out.append(f"the symbolic solve for the equilibria's closed forms {why}; they are given in numbers")
+            add(
+                NoteKind.EQUILIBRIA,
+                f"the symbolic solve for the equilibria's closed forms {why}; they are given in numbers",
+            )
         elif search.symbolic_failure:
             how = "at the starting point" if search.equilibria[0].how == "start" else "numerically"
             if search.symbolic_failure == TIMED_OUT:
-                out.append(f"the symbolic search for every equilibrium ran out of time; one was found {how}")
+                add(
+                    NoteKind.EQUILIBRIA,
+                    f"the symbolic search for every equilibrium ran out of time; one was found {how}",
+                )
             else:
-                out.append(
-                    f"the symbolic search for every equilibrium failed ({search.symbolic_failure}); one was found {how}"
+                add(
+                    NoteKind.EQUILIBRIA,
+                    f"the symbolic search for every equilibrium failed ({search.symbolic_failure}); "
+                    f"one was found {how}",
                 )
         if search.search_limit:
-            out.append(f"the numeric search for equilibria stops at {search.search_limit} of them: others may exist")
+            add(
+                NoteKind.EQUILIBRIA,
+                f"the numeric search for equilibria stops at {search.search_limit} of them: others may exist",
+            )
         if search.none_stable and analysis.equilibrium.stability != "stable":
-            out.append("no stable equilibrium was found; the one analysed is unstable")
-        out.extend(time_notes(analysis))
+            add(NoteKind.EQUILIBRIA, "no stable equilibrium was found; the one analysed is unstable")
+        out.extend((NoteKind.TIME, text) for text in time_notes(analysis))
     if analysis.problem.steady and analysis.has("steady") and (steady := analysis.steady) is not None:
-        out.append(
+        add(
+            NoteKind.STEADY,
             f"{steady.cyclic} is cyclic: it is eliminated through its conserved momentum (Routh's procedure) "
             f"and the steady motion turns at {steady.cyclic}' = {sp.sstr(steady.rate)}; mode shapes show "
             f"{', '.join(steady.kept)} ({steady.cyclic} follows from p_{steady.cyclic}), and {steady.cyclic} "
-            "itself is a rigid-body mode"
+            "itself is a rigid-body mode",
         )
     if analysis.has("condensation") and (condensation := analysis.condensation) is not None:
-        out.append(
+        add(
+            NoteKind.CONDENSATION,
             "the mass matrix is singular"
             + (" (at every configuration)" if condensation.everywhere else " at this configuration")
             + f": a direction moves no mass, so {', '.join(condensation.condensed)} is condensed out statically "
             "(springs in series); that direction has no vibration of its own (an infinite frequency in the "
-            "limit of a vanishing mass)"
+            "limit of a vanishing mass)",
         )
     if analysis.has("closed_forms"):
         closed = analysis.closed_forms
         if closed.polynomial_failure == TIMED_OUT:
-            out.append("the characteristic polynomial took too long; frequencies are numeric")
+            add(NoteKind.CLOSED_FORMS, "the characteristic polynomial took too long; frequencies are numeric")
         elif closed.polynomial_failure:
-            out.append(
+            add(
+                NoteKind.CLOSED_FORMS,
                 f"the characteristic polynomial could not be formed ({closed.polynomial_failure}); "
-                "frequencies are numeric"
+                "frequencies are numeric",
             )
         numbers = analysis.has("modes") and any(md.omega is not None for md in analysis.modes)
         if closed.no_closed_roots and numbers:
-            out.append("the characteristic equation has no closed-form roots; frequencies are numeric")
+            add(NoteKind.CLOSED_FORMS, "the characteristic equation has no closed-form roots; frequencies are numeric")
         if closed.roots is not None and not closed.ordered and analysis.has("modes") and not numbers:
-            out.append(
+            add(
+                NoteKind.CLOSED_FORMS,
                 "the order of the modes is not decided: sympy cannot prove which frequency is lower for every "
-                "value of the parameters; the modes are listed as found"
+                "value of the parameters; the modes are listed as found",
             )
     return out
 

@@ -19,9 +19,9 @@ def check(job: Job) -> Compute:
 
 
 def _summary(job: Job, given: ProblemInput):
-    from vibcalc import report
+    from vibcalc.answers import check
 
-    return report.check(given.load(), timeout=job.timeout)
+    return check(given.load(), timeout=job.timeout)
 
 
 def register(app: typer.Typer) -> None:

@@ -29,9 +29,9 @@ def derive(
 
 
 def _derivation(job: Job, given: ProblemInput, show_steps: bool):
-    from vibcalc import report
+    from vibcalc.answers import derivation
 
-    return report.derivation(given.load(), show_steps=show_steps, timeout=job.timeout)
+    return derivation(given.load(), show_steps=show_steps, timeout=job.timeout)
 
 
 def register(app: typer.Typer) -> None:

@@ -1,4 +1,4 @@
-"""``vibcalc freq`` and ``vibcalc modes``: one command shape, two reports."""
+"""``vibcalc freq`` and ``vibcalc modes``: one command shape, two answers."""
 
 from __future__ import annotations
 
@@ -63,20 +63,11 @@ ExpectVOpt = Annotated[
 ]
 
 
-def modal(
-    job: Job,
-    modes: ModesOpt = None,
-    export: ExportOpt = None,
-    expect: ExpectOpt = None,
-    expect_t: ExpectTOpt = None,
-    expect_v: ExpectVOpt = None,
-) -> Compute:
-    """``freq`` and ``modes``: the same options, different reports (``freq`` also checks answers,
-    ``modes`` also draws)."""
+def _checked(job: Job, modes, export, checking: bool) -> None:
+    """The options freq and modes share, checked against each other and the job's."""
     if export is not None and len(job.files) > 1:
         raise typer.BadParameter("--export writes one problem's matrices: give one file", param_hint="--export")
     check_batch(job.plot, job.files)
-    checking = bool(expect) or expect_t is not None or expect_v is not None
     if modes is not None and checking:
         raise typer.BadParameter(
             "--expect checks an answer against every mode: leave out --modes", param_hint="--modes"
@@ -93,50 +84,57 @@ def modal(
             param_hint="--export",
         )
     job.export = export
-    if job.command == "modes":
-        return partial(_mode_shapes, modes=modes)
+
+
+def freq(
+    job: Job,
+    modes: ModesOpt = None,
+    export: ExportOpt = None,
+    expect: ExpectOpt = None,
+    expect_t: ExpectTOpt = None,
+    expect_v: ExpectVOpt = None,
+) -> Compute:
+    """Natural frequencies about the equilibrium: closed form where one exists, numbers always."""
+    checking = bool(expect) or expect_t is not None or expect_v is not None
+    _checked(job, modes, export, checking)
     answers = None
     if checking:
         answers = {"expect": list(expect or []), "expect_t": expect_t, "expect_v": expect_v}
     return partial(_frequencies, modes=modes, answers=answers)
 
 
-def _frequencies(job: Job, given: ProblemInput, modes: int | None, answers: dict | None):
-    from vibcalc import report as core
+def modes(job: Job, modes: ModesOpt = None, export: ExportOpt = None) -> Compute:
+    """Mode shapes (largest component 1, and mass-normalised) with the frequencies."""
+    _checked(job, modes, export, checking=False)
+    return partial(_mode_shapes, modes=modes)
 
+
+def _frequencies(job: Job, given: ProblemInput, modes: int | None, answers: dict | None):
     problem = given.load()
-    if job.export is not None:
-        return _with_linear_system(job, problem, modes)
     if answers is not None:
-        from vibcalc.expect import expected
+        from vibcalc.answers import expected
 
         return expected(problem, timeout=job.timeout, **answers)
-    return core.frequencies(problem, timeout=job.timeout, **_count(modes))
+    from vibcalc.answers import frequencies
+
+    return frequencies(problem, timeout=job.timeout, **_export(job), **_count(modes))
 
 
 def _mode_shapes(job: Job, given: ProblemInput, modes: int | None):
-    from vibcalc import report as core
+    from vibcalc.answers import shapes_analysed
 
     problem = given.load()
-    if job.export is not None:
-        return _with_linear_system(job, problem, modes)
+    answer, analysis = shapes_analysed(problem, timeout=job.timeout, export=job.export is not None, **_count(modes))
     if job.plot is not None:
         from vibcalc.drawing import modes_figure
 
-        report, analysis = core.analysed(problem, command="modes", timeout=job.timeout, **_count(modes))
-        job.figure = modes_figure(report, analysis)
-        return report
-    return core.mode_shapes(problem, timeout=job.timeout, **_count(modes))
+        job.figure = modes_figure(analysis, answer.title)
+    return answer
 
 
-def _with_linear_system(job: Job, problem, modes: int | None):
-    """The report with the linear system for --export: numbers or a refusal before anything is written."""
-    from vibcalc import report as core
-    from vibcalc.analysis.response import linear_system
-
-    report, analysis = core.analysed(problem, command=job.command, timeout=job.timeout, **_count(modes))
-    report.linear_system = linear_system(analysis)
-    return report
+def _export(job: Job) -> dict:
+    """``export=True`` for the core, only with --export: the answer then holds the numbers it writes."""
+    return {"export": True} if job.export is not None else {}
 
 
 def _count(modes: int | None) -> dict:
@@ -148,10 +146,8 @@ def register(app: typer.Typer) -> None:
     first = ("files", "sets", "about", "unit", "quiet", "modes", *OUTPUT, "export")
     problem_command(
         app,
-        modal,
+        freq,
         (*first, "expect", "expect_t", "expect_v"),
-        name="freq",
-        summary="Natural frequencies about the equilibrium: closed form where one exists, numbers always.",
         epilog=_examples(
             "vibcalc freq problems/pulley.txt",
             "vibcalc freq problems/pulley.txt --set k=1200 -q",
@@ -164,10 +160,8 @@ def register(app: typer.Typer) -> None:
     )
     problem_command(
         app,
-        modal,
+        modes,
         (*first, "plot"),
-        name="modes",
-        summary="Mode shapes (largest component 1, and mass-normalised) with the frequencies.",
         epilog=_examples(
             "vibcalc modes problems/double-pendulum.txt", "vibcalc modes problems/three-mass-chain.txt --format tsv"
         ),

@@ -87,14 +87,14 @@ def response(
 
 
 def _forced_response(job: Job, given: ProblemInput, **sweep):
-    from vibcalc import report as core
+    from vibcalc.answers import forced_response
 
-    report = core.forced_response(given.load(), timeout=job.timeout, **sweep)
+    answer = forced_response(given.load(), timeout=job.timeout, **sweep)
     if job.plot is not None:
         from vibcalc.analysis.response import response_figure
 
-        job.figure = response_figure(report.response)
-    return report
+        job.figure = response_figure(answer.response)
+    return answer
 
 
 def register(app: typer.Typer) -> None:

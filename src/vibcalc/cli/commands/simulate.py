@@ -89,14 +89,15 @@ def simulate(
 
 def _time_response(job: Job, given: ProblemInput, **options):
     problem = given.load()
-    from vibcalc.time_response import time_response, time_response_figure
+    from vibcalc.answers import simulation
+    from vibcalc.time_response import time_response_figure
 
-    report = time_response(problem, timeout=job.timeout, progress=job.progress, **options)
+    answer = simulation(problem, timeout=job.timeout, progress=job.progress, **options)
     if job.plot is not None:
-        job.figure = time_response_figure(report.time_response, f"time response: {report.title}")
-    return report
+        job.figure = time_response_figure(answer.time_response, f"time response: {answer.title}")
+    return answer
 
 
 def register(app: typer.Typer) -> None:
     layout = ("files", "until", "every", "initial", "amplitude", "sets", "about", "plot", *OUTPUT)
-    problem_command(app, simulate, layout, epilog=EPILOG)
+    problem_command(app, simulate, layout, epilog=EPILOG, bar="simulating")

@@ -106,9 +106,9 @@ def sweep(
 
 
 def _parameter_sweep(job: Job, given: ProblemInput, *, ranges, log, campbell, orders, jobs, dask):
-    """The grid from the command line, the mapper for --jobs/--dask, the report."""
-    from vibcalc import report as core
+    """The grid from the command line, the mapper for --jobs/--dask, the answer."""
     from vibcalc.analysis.sweep import check_grid, load_swept, parse_axis
+    from vibcalc.answers import parameter_sweep
 
     axes = [parse_axis(text, log) for text in ranges]
     check_grid(axes)
@@ -122,12 +122,12 @@ def _parameter_sweep(job: Job, given: ProblemInput, *, ranges, log, campbell, or
     else:
         mapper = serial_mapper(progress=job.progress)
     problem = load_swept(given.text, given.name, given.overrides, given.about, axes)
-    report = core.parameter_sweep(problem, axes, campbell=campbell, orders=orders, mapper=mapper, timeout=job.timeout)
+    answer = parameter_sweep(problem, axes, campbell=campbell, orders=orders, mapper=mapper, timeout=job.timeout)
     if job.plot is not None:
         from vibcalc.analysis.sweep import sweep_figure
 
-        job.figure = sweep_figure(report.sweep)
-    return report
+        job.figure = sweep_figure(answer.sweep)
+    return answer
 
 
 def register(app: typer.Typer) -> None:
@@ -145,4 +145,4 @@ def register(app: typer.Typer) -> None:
         "plot",
         "unit",
     )
-    problem_command(app, sweep, layout + OUTPUT, epilog=EPILOG)
+    problem_command(app, sweep, layout + OUTPUT, epilog=EPILOG, bar="sweeping")

@@ -76,7 +76,7 @@ def verify(
 
 def _verification(job: Job, given: ProblemInput, **options):
     problem = given.load()
-    from vibcalc.verify import verification
+    from vibcalc.answers import verification
 
     return verification(problem, timeout=job.timeout, **options)
 

@@ -9,7 +9,8 @@ dense solution with a root finder; the damping ratio from the logarithmic
 decrement of successive peaks; an unstable mode's growth rate from the slope
 of log|x(t)|. The integrator (the right-hand side of the full equations, implicit
 constraints enforced with their second derivative and Baumgarte stabilisation,
-the crossings and peaks) is :mod:`vibcalc.integrate`. The oscillating modes are
+the crossings and peaks) is :mod:`vibcalc.integrate`; the checks of flutter and of a Floquet
+system's growth, and :class:`ModeCheck`, are :mod:`vibcalc.verify.growth`. The oscillating modes are
 integrated in one call, each as an independent block of a stacked system on its
 own time scale (:func:`_check_together`): one right-hand side evaluation serves
 every mode, and the crossings and peaks are the integration's events.
@@ -30,37 +31,15 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis.support import numpy_modules
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
+from vibcalc.deadline import Deadline, DeadlineExpired
 from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError, VibcalcError
 from vibcalc.integrate import BAUMGARTE, Simulation, build_simulation, require_values, within
 from vibcalc.integrate import crossings as _crossings
 from vibcalc.integrate import free_vibration_equations as _free_vibration_equations
 from vibcalc.integrate import peaks as _peaks
 from vibcalc.integrate import project_onto_constraints as _project_onto_constraints
-from vibcalc.report import Report, analysed
-
-
-@dataclass
-class ModeCheck:
-    """One mode: predicted against simulated frequency (and damping ratio)."""
-
-    index: int
-    kind: str
-    quantity: str  # "omega_d", "omega_n", "growth rate", "rest"
-    predicted: float | None
-    simulated: float | None
-    error: float | None  # relative error (or, for "rest", the drift relative to the start)
-    zeta_predicted: float | None = None
-    zeta_simulated: float | None = None
-    zeta_error: float | None = None
-    passed: bool | None = None  # None: not measurable (overdamped)
-    detail: str = ""
-
-
-def _unsimulated(mode, quantity: str, predicted: float | None, **outcome) -> ModeCheck:
-    """A mode with no simulated value: not measured (``passed`` None) or failed, and why (``detail``)."""
-    return ModeCheck(mode.index, mode.kind, quantity, predicted, None, None, **outcome)
-
+from vibcalc.verify.growth import ModeCheck, check_floquet, check_flutter, unsimulated
+from vibcalc.working.answer_notes import Note, NoteKind
 
 MAX_FAST_CYCLES = 2e4  # an explicit integrator must follow the fastest mode: beyond this many of its cycles, skip
 
@@ -91,7 +70,7 @@ def _check_mode(
         sim.rhs, (0, plan.t_end), plan.y0, method="DOP853", rtol=RTOL, atol=plan.atol, dense_output=True
     )
     if solution.status != 0:
-        return _unsimulated(
+        return unsimulated(
             mode, "omega_d", plan.omega_d, passed=False, detail=f"the integration failed: {solution.message}"
         )
     samples = int(periods * 64) + 1
@@ -161,7 +140,7 @@ def _plan(sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0, 
             "too many steps for an explicit integrator",
         )
     if mode.kind == "flutter":
-        return _check_flutter(sim, mode, state, q_eq, k, amplitude, periods, tolerance)
+        return check_flutter(sim, mode, state, q_eq, k, amplitude, periods, tolerance)
 
     omega_d = mode.omega_d if mode.omega_d is not None else mode.omega
     period = 2 * math.pi / omega_d
@@ -170,7 +149,7 @@ def _plan(sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0, 
         # beside a growing mode, whatever the nonlinear terms put into it (~1e-6) outgrows this decaying one
         outgrown = 1e-6 * math.exp((growing + mode.zeta * (mode.omega or omega_d)) * 3 * period)
         if outgrown > 1e-3:
-            return _unsimulated(
+            return unsimulated(
                 mode,
                 "omega_d",
                 omega_d,
@@ -187,7 +166,7 @@ def _judged(plan: _Plan, crossings: list, peaks: list, periods: float, tolerance
     period = 2 * math.pi / omega_d
     crossings, peaks = [float(c) for c in crossings], [float(p) for p in peaks]  # plain floats and bools out
     if len(crossings) < 3:
-        return _unsimulated(
+        return unsimulated(
             mode,
             "omega_d",
             omega_d,
@@ -197,29 +176,33 @@ def _judged(plan: _Plan, crossings: list, peaks: list, periods: float, tolerance
     simulated_period = (crossings[-1] - crossings[0]) / (len(crossings) - 1)
     simulated = 2 * math.pi / simulated_period
     error = abs(simulated - omega_d) / omega_d
-    check = ModeCheck(
-        mode.index,
-        mode.kind,
-        "omega_d" if mode.zeta else "omega_n",
-        omega_d,
-        simulated,
-        error,
-        passed=error <= tolerance,
-    )
+    passed = error <= tolerance
+    detail = ""
     if mode.zeta == 0.0 and mode.omega_d is not None:
-        check.detail = "zeta is zero to round-off: the mode neither decays nor grows"
+        detail = "zeta is zero to round-off: the mode neither decays nor grows"
     elif plan.t_end < periods * period * (1 - 1e-12):
-        check.detail = f"measured over {plan.t_end / period:.3g} periods: by then the motion has decayed a millionfold"
+        detail = f"measured over {plan.t_end / period:.3g} periods: by then the motion has decayed a millionfold"
+    damping: dict = {}
     if mode.zeta:
         peaks = [p for p in peaks if p > 0]
         if len(peaks) >= 2:
             cycles = len(peaks) - 1
             delta = math.log(peaks[0] / peaks[-1]) / cycles
             zeta = delta / math.sqrt(4 * math.pi**2 + delta**2)
-            check.zeta_predicted, check.zeta_simulated = mode.zeta, zeta
-            check.zeta_error = abs(zeta - mode.zeta) / mode.zeta
-            check.passed = check.passed and check.zeta_error <= max(tolerance, 1e-2)
-    return check
+            zeta_error = abs(zeta - mode.zeta) / mode.zeta
+            damping = {"zeta_predicted": mode.zeta, "zeta_simulated": zeta, "zeta_error": zeta_error}
+            passed = passed and zeta_error <= max(tolerance, 1e-2)
+    return ModeCheck(
+        mode.index,
+        mode.kind,
+        "omega_d" if mode.zeta else "omega_n",
+        omega_d,
+        simulated,
+        error,
+        passed=passed,
+        detail=detail,
+        **damping,
+    )
 
 
 def _check_together(sim, plans: list[_Plan], periods: float, tolerance: float) -> list[ModeCheck] | None:
@@ -278,7 +261,7 @@ def _check_together(sim, plans: list[_Plan], periods: float, tolerance: float) -
     return checks
 
 
-def _check_steady(sim, analysis, report, q_eq, amplitude, periods, tolerance) -> list[ModeCheck]:
+def _check_steady(sim, analysis, modes, q_eq, amplitude, periods, tolerance) -> list[ModeCheck]:
     """Modes about a steady motion: the cyclic coordinate starts at the rate its conserved momentum gives
     at the displaced position (so the momentum is that of the steady motion), and the rigid-body mode of
     the cyclic coordinate checks that the steady motion stays steady in the full equations."""
@@ -294,7 +277,7 @@ def _check_steady(sim, analysis, report, q_eq, amplitude, periods, tolerance) ->
     c = forms.names.index(steady.cyclic)
     rate = sp.lambdify([forms.q, forms.v], steady.rate_law.xreplace(values), modules=numpy_modules())
     checks = []
-    for mode in report.modes:
+    for mode in modes:
         state = np.array(mode.initial_state, dtype=float)
         q0 = q_eq + amplitude * state[:n]
         v0 = amplitude * state[n:]
@@ -327,13 +310,13 @@ def _check_steady(sim, analysis, report, q_eq, amplitude, periods, tolerance) ->
 FAST = 100.0  # the regularised massless direction vibrates this many times faster than the fastest mode
 
 
-def _massless_inertia(analysis: Any, report: Report) -> Any:
+def _massless_inertia(analysis: Any, modes: tuple) -> tuple[Any, Note | None]:
     """A small mass along each direction without inertia (None without any): ε Z Zᵀ with ε chosen so
     that the direction's own mode is FAST times the fastest mode. The condensed modes are the limit
     ε → 0; their frequencies move by about (1/FAST)² = 1e-4, inside the tolerance."""
     condensation = analysis.condensation
     if condensation is None:
-        return None
+        return None, None
     import numpy as np
 
     from vibcalc.analysis.support import to_numpy
@@ -346,18 +329,19 @@ def _massless_inertia(analysis: Any, report: Report) -> Any:
             hint="the frequencies from 'vibcalc freq' stand; only the simulation is missing",
             source=analysis.problem.source,
         )
-    fastest = max((md.omega or md.growth_rate or 0.0) for md in report.modes if md.kind != "massless") or 1.0
+    fastest = max((md.omega or md.growth_rate or 0.0) for md in modes if md.kind != "massless") or 1.0
     extra = np.zeros_like(K)
     for direction in condensation.massless_directions:
         z = np.array([float(sp.N(x.xreplace(values))) for x in direction])
         z = z / np.linalg.norm(z)
         epsilon = float(z @ K @ z) / (FAST * fastest) ** 2
         extra += epsilon * np.outer(z, z)
-    report.notes.append(
+    note = Note(
+        NoteKind.SIMULATION,
         "the simulation gives each direction without inertia a small mass (its own mode "
-        f"{FAST:g} times faster than the fastest mode): the condensed answer is the limit of a vanishing mass"
+        f"{FAST:g} times faster than the fastest mode): the condensed answer is the limit of a vanishing mass",
     )
-    return extra
+    return extra, note
 
 
 DECAY = 1e-6  # a damped mode is measured until it has decayed this far (then round-off would dominate)
@@ -372,90 +356,35 @@ def _window(zeta: float | None, periods: float) -> float:
     return min(periods, max(3.0, math.log(1 / DECAY) / decrement))
 
 
-def _check_flutter(sim, mode, state, q_eq, k, amplitude, periods, tolerance) -> ModeCheck:
-    """A growing oscillation: its growth rate from the envelope of the peaks, its frequency from the crossings."""
-    import numpy as np
-    from scipy.integrate import solve_ivp
-
-    n = sim.n
-    sigma, omega_d = mode.growth_rate, mode.omega_d
-    period = 2 * math.pi / omega_d
-    t_end = max(3.0 * period, min(math.log(1e4) / sigma, periods * period))
-    small = amplitude / math.exp(sigma * t_end)  # grows to ``amplitude``: still small at the end
-    y0 = np.concatenate([q_eq + small * state[:n], small * state[n:]])
-    samples = int(t_end / period * 64) + 1
-    solution = solve_ivp(sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-11, atol=small * 1e-9, dense_output=True)
-    peaks_t = []
-    times = np.linspace(0.0, t_end, samples)
-    velocity = solution.sol(times)[n + k]
-    from scipy.optimize import brentq
-
-    for i in range(len(times) - 1):
-        if velocity[i] > 0 >= velocity[i + 1]:
-            peaks_t.append(brentq(lambda s: solution.sol(s)[n + k], times[i], times[i + 1], xtol=1e-14))
-    peaks = [(t, solution.sol(t)[k] - q_eq[k]) for t in peaks_t]
-    peaks = [(t, p) for t, p in peaks if p > 0]
-    crossings = _crossings(solution, k, q_eq[k], t_end, samples)
-    if solution.status != 0 or len(peaks) < 2 or len(crossings) < 2:
-        return _unsimulated(
-            mode,
-            "growth rate",
-            sigma,
-            passed=False,
-            detail="the simulated motion does not oscillate about the equilibrium",
-        )
-    slope = float(np.polyfit([t for t, _ in peaks], np.log([p for _, p in peaks]), 1)[0])
-    error = abs(slope - sigma) / sigma
-    simulated_omega = 2 * math.pi * (len(crossings) - 1) / (crossings[-1] - crossings[0])
-    omega_error = abs(simulated_omega - omega_d) / omega_d
-    return ModeCheck(
-        mode.index,
-        mode.kind,
-        "growth rate",
-        sigma,
-        slope,
-        error,
-        passed=error <= tolerance and omega_error <= tolerance,
-        detail=f"flutter: grows as e^({sigma:.6g} t) while it oscillates at {omega_d:.6g} rad/s "
-        f"(simulated {simulated_omega:.6g} rad/s, relative error {omega_error:.2g})",
-    )
-
-
-def verification(
-    problem: m.Problem,
-    amplitude: float = 1e-3,
-    periods: float = 20.0,
-    tolerance: float = 1e-3,
-    timeout: float = DEFAULT_SECONDS,
-    deadline: Deadline | None = None,
-) -> Report:
-    """Predicted modes and a simulation of each; ``report.passed`` says if all agree.
-
-    ``timeout`` (or a ``deadline``) bounds the symbolic analysis; the simulation is numbers only."""
-    import numpy as np
-
+def check_options(problem: m.Problem, amplitude: float, periods: float, tolerance: float) -> None:
+    """What verify needs before any work: values for every parameter, positive options."""
     require_values(problem, "verify simulates")
     if amplitude <= 0 or periods <= 0 or tolerance <= 0:
         raise UsageError("--amplitude, --periods and --tolerance must be positive", code="E403")
-    deadline = deadline if deadline is not None else Deadline(timeout)
-    report, analysis = analysed(problem, command="verify", deadline=deadline)
-    if not report.modes and analysis.floquet is None:  # no degree of freedom left: nothing to simulate
-        report.checks, report.tolerance, report.passed = [], tolerance, True
-        return report
+
+
+def simulated_checks(
+    analysis: Any, modes: tuple, amplitude: float, periods: float, tolerance: float, deadline: Deadline
+) -> tuple[list[ModeCheck], tuple[Note, ...]]:
+    """Each predicted mode (or the Floquet growth) against a simulation of the full equations, and
+    the note on how it was simulated. ``deadline`` bounds the simulation; the analysis is done."""
+    import numpy as np
+
+    problem = analysis.problem
     try:
-        extra = None if analysis.floquet is not None else _massless_inertia(analysis, report)
+        extra, note = (None, None) if analysis.floquet is not None else _massless_inertia(analysis, modes)
         # the same mechanics: reduction and energies are not redone
         sim = within(build_simulation(analysis.mech, extra), deadline)
         eq = analysis.search.chosen
         q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
-        growing = max([md.growth_rate for md in report.modes if md.growth_rate is not None], default=0.0)
-        fastest = max([md.omega_d or md.omega or md.growth_rate or 0.0 for md in report.modes], default=0.0)
+        growing = max([md.growth_rate for md in modes if md.growth_rate is not None], default=0.0)
+        fastest = max([md.omega_d or md.omega or md.growth_rate or 0.0 for md in modes], default=0.0)
         if analysis.floquet is not None:  # periodic coefficients: no modes, one check of the growth
-            report.checks = [_check_floquet(sim, analysis.floquet, q_eq, amplitude, periods, tolerance)]
+            checks = [check_floquet(sim, analysis.floquet, q_eq, amplitude, periods, tolerance)]
         elif analysis.steady is not None:
-            report.checks = _check_steady(sim, analysis, report, q_eq, amplitude, periods, tolerance)
+            checks = _check_steady(sim, analysis, modes, q_eq, amplitude, periods, tolerance)
         else:
-            report.checks = _check_modes(sim, report.modes, q_eq, amplitude, periods, tolerance, growing, fastest)
+            checks = _check_modes(sim, modes, q_eq, amplitude, periods, tolerance, growing, fastest)
     except DeadlineExpired:
         raise PhysicsError(
             f"the simulation took longer than the run's time budget of {deadline.seconds:g} s",
@@ -463,9 +392,7 @@ def verification(
             source=problem.source,
             code=OUT_OF_TIME,
         ) from None
-    report.tolerance = tolerance
-    report.passed = all(c.passed is not False for c in report.checks)
-    return report
+    return checks, () if note is None else (note,)
 
 
 def _check_modes(sim, modes, q_eq, amplitude, periods, tolerance, growing, fastest) -> list[ModeCheck]:
@@ -473,7 +400,7 @@ def _check_modes(sim, modes, q_eq, amplitude, periods, tolerance, growing, faste
     checks: list = []
     for mode in modes:
         if mode.kind == "massless":
-            checks.append(_unsimulated(mode, "rest", None, detail="no inertia: condensed statically, no vibration"))
+            checks.append(unsimulated(mode, "rest", None, detail="no inertia: condensed statically, no vibration"))
         else:
             checks.append(_plan(sim, mode, q_eq, amplitude, periods, tolerance, growing, fastest))
     plans = [c for c in checks if isinstance(c, _Plan)]
@@ -484,62 +411,13 @@ def _check_modes(sim, modes, q_eq, amplitude, periods, tolerance, growing, faste
     return [next(done) if isinstance(c, _Plan) else c for c in checks]
 
 
-def _check_floquet(sim, result, q_eq, amplitude, periods, tolerance) -> ModeCheck:
-    """Periodic coefficients: the growth of a small motion, sampled once a period (Poincaré map)."""
-    import numpy as np
-    from scipy.integrate import solve_ivp
-
-    n, T, sigma = sim.n, result.period, result.growth_rate
-    direction = np.concatenate([np.ones(n) / math.sqrt(n), np.zeros(n)])
-    if result.stability == "unstable":
-        count = max(12, math.ceil(math.log(1e4) / (sigma * T)))
-        if count > 5000:
-            return ModeCheck(1, "floquet", "growth rate", sigma, None, None, detail="growth too slow to measure")
-        start = amplitude * math.exp(-sigma * T * count)  # ends at about the amplitude: still small
-    else:
-        slow = 2 * math.pi / max(1e-9, max(abs(e.imag) for e in result.exponents))  # the slow oscillation
-        count = min(max(20, math.ceil(min(periods, 5.0) * slow / T)), 20000)
-        start = amplitude
-    y0 = np.concatenate([q_eq, np.zeros(n)]) + start * direction
-    times = T * np.arange(count + 1)
-    solution = solve_ivp(sim.rhs, (0.0, times[-1]), y0, method="DOP853", rtol=1e-11, atol=1e-16 * start, t_eval=times)
-    if solution.status != 0 or solution.y.shape[1] != count + 1:
-        return ModeCheck(1, "floquet", "growth rate", sigma, None, None, detail="not measured: the integration failed")
-    deviation = solution.y - np.concatenate([q_eq, np.zeros(n)])[:, None]
-    sizes = np.log(np.linalg.norm(deviation, axis=0))
-    half = count // 2
-    slope = float(np.polyfit(times[half:], sizes[half:], 1)[0])
-    if result.stability == "unstable":
-        error = abs(slope - sigma) / sigma
-        return ModeCheck(
-            1,
-            "floquet",
-            "growth rate",
-            sigma,
-            slope,
-            error,
-            passed=error <= tolerance,
-            detail=f"sampled once a period T = {T:.6g} s over {count} periods",
-        )
-    bounded = float(np.max(sizes) - sizes[0])  # log of the largest growth over the run
-    return ModeCheck(
-        1,
-        "floquet",
-        "bounded",
-        sigma,
-        slope,
-        None,
-        passed=bounded <= math.log(20.0),
-        detail=f"stable: over {count} periods (T = {T:.6g} s) the motion grew at most {math.exp(bounded):.3g}-fold",
-    )
-
-
 __all__ = [
     "BAUMGARTE",
     "ModeCheck",
     "Simulation",
     "build_simulation",
-    "verification",
+    "check_options",
+    "simulated_checks",
     "_crossings",
     "_free_vibration_equations",
     "_peaks",

@@ -1,0 +1,232 @@
+"""The document blocks answers share: the summary, the equilibria, the modes table, the mode
+shapes, the notes on the modes, the working. Each answer (:mod:`vibcalc.answers`) puts the
+blocks it shows in reading order; the renderers draw them.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from vibcalc.document import Column, Equations, Matrix, Note, Statement, Summary, Table
+from vibcalc.steps import symbol_text
+
+UNIT_COLUMNS = {  # unit → (plain key, label, unit)
+    "rad/s": ("omega_rad_s", "ω", "rad/s"),
+    "hz": ("f_hz", "f", "Hz"),
+    "rpm": ("n_rpm", "n", "rpm"),
+}
+
+MODE_WORDS = {
+    "rigid-body": "a rigid-body mode (ω = 0): nothing restores the motion, the system moves along it freely",
+    "unstable": "unstable (ω² < 0): a small disturbance grows instead of oscillating",
+    "overdamped": "overdamped (ζ > 1): it returns to the equilibrium without oscillating",
+    "massless": "a direction without inertia, condensed statically: it has no vibration of its own",
+    "critically-damped": "critically damped (ζ = 1): it returns to the equilibrium fastest without oscillating",
+    "flutter": "flutter (complex s with Re s > 0): a small disturbance oscillates with a growing amplitude",
+}
+
+
+def in_unit(omega: float | None, unit: str) -> float | None:
+    """ω [rad/s] in the chosen unit."""
+    if omega is None:
+        return None
+    return {"rad/s": omega, "hz": omega / (2 * math.pi), "rpm": omega * 60 / (2 * math.pi)}[unit]
+
+
+def plural(n: int, word: str) -> str:
+    """'1 mode', '2 modes'."""
+    return f"{n} {word}" + ("" if n == 1 else "s")
+
+
+def names(texts) -> str:
+    """Names as people read them (θ₁, ω)."""
+    return ", ".join(symbol_text(n) for n in texts)
+
+
+def summary(problem, reduced) -> Summary:
+    """The head: title, file, the DOF count in words (and the coordinates kept)."""
+    generalized, implicit = reduced.generalized, reduced.implicit
+    sentence = (
+        f"{plural(len(problem.coordinates), 'coordinate')} ({names(problem.coordinates)}), "
+        f"{plural(len(problem.constraints), 'constraint')}: {plural(problem.dof, 'degree')} of freedom"
+    )
+    if generalized and implicit:  # x, y on a circle: kept, with the constraint and a multiplier
+        sentence += (
+            f"; coordinates kept: {names(generalized)}, tied by {plural(implicit, 'constraint')} "
+            f"kept with {'a multiplier' if implicit == 1 else 'multipliers'}"
+        )
+    elif generalized:
+        sentence += f"; generalized coordinates: {names(generalized)}"
+    return Summary(problem.title, problem.file, problem.dof, problem.coordinates, generalized, sentence)
+
+
+def equilibria(statics) -> list[Statement]:
+    """The chosen equilibrium first, then the others (muted)."""
+    import sympy as sp
+
+    if statics is None:
+        return []
+    out = []
+    ordered = [e for e in statics.equilibria if e.chosen] + [e for e in statics.equilibria if not e.chosen]
+    for eq in ordered:
+        # a statement, not a question: Eq's check whether a name equals its value (≈ 0.2 ms each, 320 of them for a
+        # 10-link pendulum's 32 equilibria) could only ever turn one into True or False
+        formulas = tuple(sp.Eq(sp.Symbol(name), value, evaluate=False) for name, value in eq.named().items())
+        if eq.chosen:
+            out.append(Statement("equilibrium", "equilibrium", formulas, eq.stability))
+        else:
+            out.append(Statement("other-equilibrium", "other equilibrium", formulas, eq.stability, muted=True))
+    return out
+
+
+def unstable_closed_form(mode) -> Any:
+    """ω of an unstable mode is imaginary: i·√(…), the same in every format."""
+    import sympy as sp
+
+    if mode.closed_form is None:
+        return None
+    if mode.kind == "unstable":
+        return sp.Mul(sp.I, mode.closed_form, evaluate=False) if not mode.closed_form.has(sp.I) else mode.closed_form
+    return mode.closed_form
+
+
+def kind_text(mode) -> str:
+    """'oscillatory', or 'unstable (grows as e^(3.13·t))' with the growth rate."""
+    if mode.kind == "unstable" and mode.growth_rate is not None:
+        return f"unstable (grows as e^({mode.growth_rate:.6g}·t))"
+    return mode.kind
+
+
+def modes_table(modes, unit: str) -> Table:
+    """One row a mode: closed form, the frequency in the chosen unit, f, period, damping, growth, kind."""
+    key, label, unit_text = UNIT_COLUMNS[unit]
+    columns = [
+        Column("mode", "mode", kind="text"),
+        Column("kind", "kind", kind="text"),
+        Column(key, label, unit_text, kind="number"),
+    ]
+    if unit == "rad/s":
+        columns.append(Column("f_hz", "f", "Hz", kind="number"))
+    columns += [
+        Column("period_s", "period", "s", kind="number"),
+        Column("zeta", "ζ", kind="number", sparse=True),
+        Column("omega_d_rad_s", "ω_d", "rad/s", kind="number", sparse=True),
+        Column("growth_per_s", "growth rate σ", "1/s", kind="number", sparse=True),
+        Column("closed_form", "ω closed form", kind="expr", sparse=True),
+        Column("zeta_closed_form", "ζ closed form", kind="expr", sparse=True),
+        # damped modes: the undamped natural frequency of det(K − ω²M) = 0 and the eigenvalue's modulus |s|
+        Column("omega_n_rad_s", "ω_n undamped", "rad/s", kind="number", sparse=True),
+        Column("eigenvalue_modulus_rad_s", "|s|", "rad/s", kind="number", sparse=True),
+    ]
+    rows = []
+    for mode in modes:
+        row: list[Any] = [str(mode.index), mode.kind, in_unit(mode.omega, unit)]
+        if unit == "rad/s":
+            row.append(mode.frequency_hz)
+        zeta_closed = mode.zeta_closed_form if mode.zeta is None else None
+        row += [mode.period, mode.zeta, mode.omega_d, mode.growth_rate, unstable_closed_form(mode), zeta_closed]
+        row += [mode.omega_n, mode.modulus]
+        rows.append(tuple(row))
+    return Table("modes", "natural frequencies", tuple(columns), tuple(rows))
+
+
+def shape_tables(modal) -> list[Table]:
+    """The mode shapes: closed forms, largest component 1, mass-normalised (one column a mode)."""
+    import sympy as sp
+
+    out = []
+    for attribute, key, title, kind in (
+        ("shape_closed_form", "closed-form-shapes", "closed-form shapes", "expr"),
+        ("shape", "shapes", "mode shapes (largest component 1)", "number"),
+        ("shape_mass_normalised", "mass-normalised-shapes", "mass-normalised shapes (φᵀMφ = 1)", "number"),
+    ):
+        shaped = [md for md in modal.modes if getattr(md, attribute) is not None]
+        if not shaped:
+            continue
+        columns = (Column("coordinate", "coordinate", kind="expr"),) + tuple(
+            Column(f"mode{md.index}", f"mode {md.index}", kind=kind, digits=6) for md in shaped
+        )
+        rows = tuple(
+            (sp.Symbol(name), *[getattr(md, attribute)[i] for md in shaped]) for i, name in enumerate(modal.coordinates)
+        )
+        out.append(Table(key, title, columns, rows))
+    return out
+
+
+def selection_notes(modal) -> list[Note]:
+    """--modes N: which modes the table holds (growing modes first, then the lowest frequencies)."""
+    selection = modal.selection
+    if selection is None:
+        return []
+    requested, total = selection
+    if requested >= total:
+        return [Note(f"all {plural(total, 'mode')} (--modes {requested} asks for at least as many as there are)")]
+    which = "the lowest" if requested == 1 else f"the {requested} lowest"
+    return [Note(f"{which} of {total} modes (--modes {requested}): growing modes first, then by frequency")]
+
+
+def mode_notes(modes) -> list[Note]:
+    """What a rigid-body, unstable, overdamped... mode means, in words."""
+    return [Note(f"mode {md.index} is {MODE_WORDS[md.kind]}") for md in modes if md.kind in MODE_WORDS]
+
+
+def step_blocks(steps) -> list[Equations]:
+    """The working, one block a step."""
+    out = []
+    for step in steps:
+        formulas = step.formula if isinstance(step.formula, list) else [step.formula]
+        out.append(Equations(step.title, tuple(formulas), step.explanation))
+    return out
+
+
+def deflections(statics) -> list[Statement]:
+    """The static stretch of each element at the equilibrium."""
+    import sympy as sp
+
+    if statics is None:
+        return []
+    return [
+        Statement("static-stretch", f"static stretch of {text}", (sp.Eq(sp.Symbol("delta_st"), value, evaluate=False),))
+        for text, value in statics.deflections
+    ]
+
+
+def finite(x) -> float | None:
+    """A number for a numeric column: None for a missing or non-finite one."""
+    if x is None:
+        return None
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+NO_CLOSED_ROOTS = (
+    "the roots ω² of the characteristic equation have no closed form (it has a factor of degree 3 or more "
+    "that does not split into factors and quadratics): give the parameters values to get the frequencies"
+)
+
+
+def characteristic_blocks(matrices, characteristic) -> list:
+    """A symbolic system whose roots have no closed form: what is known — M, K, det(K − ω²M) = 0 factored."""
+    coordinates = matrices.coordinates
+    return [
+        Matrix("M", matrices.mass, coordinates),
+        Matrix("K", matrices.stiffness, coordinates),
+        Equations("Characteristic equation", (characteristic,), "det(K − ω²M) = 0, factored"),
+        Note(NO_CLOSED_ROOTS),
+    ]
+
+
+def modal_blocks(findings, unit: str) -> list:
+    """freq's body: the modes table, which modes it holds, the characteristic equation when there
+    are no modes, and what the special modes mean."""
+    modal = findings.modal
+    out: list = [modes_table(modal.modes, unit), *selection_notes(modal)]
+    if not modal.modes and modal.characteristic is not None:
+        out += characteristic_blocks(findings.linear.matrices, modal.characteristic)
+    return out + mode_notes(modal.modes)
+
+
+def note_blocks(notes) -> list[Note]:
+    """The notes under the results (kind "note": stderr beside the plain formats)."""
+    return [Note(note.text, "note") for note in notes]

@@ -1,0 +1,97 @@
+"""``vibcalc check``: the problem validated and summarised (no physics beyond the DOF count)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from vibcalc import model as m
+from vibcalc.answers.answer import Answer
+from vibcalc.answers.blocks import plural
+from vibcalc.answers.parts import ProblemSummary, Reduced
+from vibcalc.answers.running import one_run, run_deadline
+from vibcalc.deadline import DEFAULT_SECONDS, Deadline
+
+
+@dataclass(frozen=True)
+class ProblemCheck(Answer):
+    """The problem as read: parameters, elements, constraints and the degrees of freedom."""
+
+    COMMAND = "check"
+
+    @property
+    def dof(self) -> int:
+        """The degrees of freedom."""
+        return self.problem.dof
+
+    def blocks(self, unit: str) -> list:
+        import sympy as sp
+
+        from vibcalc.document import Column, Note, Table
+
+        problem = self.problem
+        out: list = [
+            Table(
+                "parameters",
+                "parameters",
+                (
+                    Column("name", "name", kind="expr"),
+                    Column("value", "value", kind="expr"),
+                    Column("number", "≈", kind="number", sparse=True),
+                ),
+                tuple(
+                    (sp.Symbol(name), _parameter_value(value), _approximate(value))
+                    for name, value in problem.parameters
+                ),
+            ),
+            Table(
+                "elements",
+                "elements",
+                (Column("kind", "kind"), Column("statement", "statement", kind="code")),
+                tuple(problem.elements),
+            ),
+        ]
+        if problem.constraints:
+            out.append(
+                Table(
+                    "constraints",
+                    "constraints",
+                    (Column("constraint", "constraint", kind="code"),),
+                    tuple((c,) for c in problem.constraints),
+                )
+            )
+        n, mm = len(problem.coordinates), len(problem.constraints)
+        out.append(Note(f"n − m = {n} − {mm} = {plural(problem.dof, 'degree')} of freedom"))
+        return out
+
+    def quiet(self, unit: str) -> list[str]:
+        return [str(self.problem.dof)]
+
+
+def _parameter_value(value):
+    if value is None:
+        return None
+    if value.is_Rational and not value.is_Integer:
+        return float(value)
+    return value
+
+
+def _approximate(value) -> float | None:
+    """The number of an exact form that is not already a number as written (π/6 ≈ 0.5236)."""
+    if value is None or value.is_Rational or value.is_Float or not value.is_number:
+        return None
+    return float(value)
+
+
+@one_run
+def check(problem: m.Problem, timeout: float = DEFAULT_SECONDS, deadline: Deadline | None = None) -> ProblemCheck:
+    """Validate a problem and summarise it (no physics beyond the DOF count).
+
+    >>> from vibcalc.lang.build import load
+    >>> check(load("coordinates: x, y\\nparameters: m\\nmass m at x\\nmass m at y\\nconstraint y = x")).dof
+    1
+    """
+    from vibcalc.mechanics import reduce_constraints
+
+    summary = ProblemSummary.of(problem)
+    reduced = Reduced.of(reduce_constraints(problem, run_deadline(timeout, deadline)))
+    return ProblemCheck(summary, reduced, summary.unit_notes)

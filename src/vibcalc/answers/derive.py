@@ -1,0 +1,88 @@
+"""``vibcalc derive``: Lagrange's equations, and with ``--show-steps`` the whole working to the frequencies."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from vibcalc import model as m
+from vibcalc.answers import blocks as b
+from vibcalc.answers.answer import Answer
+from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather, quiet_expression, step_section
+from vibcalc.answers.running import analysis_of, one_run, run_deadline
+from vibcalc.deadline import DEFAULT_SECONDS, Deadline
+from vibcalc.errors import VibcalcError
+from vibcalc.working.answer_notes import Note, NoteKind
+
+
+@dataclass(frozen=True)
+class Derivation(Answer):
+    """The equations of motion in q(t); with the working (``steps``), what the small-oscillation
+    analysis found as far as it got."""
+
+    COMMAND = "derive"
+
+    equations: tuple  # sympy Eq in q(t)
+    findings: Findings = Findings()
+    steps: tuple | None = None  # the working (show_steps), else None
+
+    @property
+    def modes(self) -> tuple:
+        """The modes the working reached (analysis.Mode); none without it."""
+        return self.findings.modes
+
+    def sections(self, unit: str) -> dict:
+        from vibcalc.render import json as js
+
+        out = self.findings.sections(self.problem.values, unit)
+        if self.equations:
+            out["equations"] = [js.expression(eq) for eq in self.equations]
+        return {**out, **step_section(self.steps)}
+
+    def blocks(self, unit: str) -> list:
+        from vibcalc.document import Equations
+
+        if self.steps is None:
+            return [Equations("Equations of motion", tuple(self.equations))]
+        out: list = b.step_blocks(self.steps)
+        if self.modes:
+            out += [b.modes_table(self.modes, unit), *b.mode_notes(self.modes)]
+        return out
+
+    def quiet(self, unit: str) -> list[str]:
+        if self.modes:
+            return self.findings.modal.quiet(unit)
+        return [quiet_expression(eq) for eq in self.equations]
+
+
+@one_run
+def derivation(
+    problem: m.Problem,
+    about: dict | None = None,
+    show_steps: bool = False,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> Derivation:
+    """Lagrange's equations; with ``show_steps`` the whole working to the frequencies.
+
+    >>> from vibcalc.lang.build import load
+    >>> derivation(load("coordinates: x\\nparameters: m, k\\nmass m at x\\nspring k stretch x")).equations
+    (Eq(k*x(t) + m*Derivative(x(t), (t, 2)), 0),)
+    """
+    from vibcalc.working import notes, working
+
+    summary = ProblemSummary.of(problem)
+    analysis = analysis_of(problem, about, run_deadline(timeout, deadline))
+    mech = analysis.mech
+    equations = tuple(mech.equations_of_motion)
+    reduced = Reduced.of(mech.reduction)
+    found: dict = {}
+    said: list[Note] = list(summary.unit_notes)
+    steps = None
+    if show_steps:
+        try:
+            gather(analysis, found)
+            said += notes(analysis)
+        except VibcalcError as exc:
+            said.append(Note(NoteKind.STOPPED, f"the small-oscillation analysis stopped: {exc.message}"))
+        steps = tuple(working(mech, analysis))
+    return Derivation(summary, reduced, tuple(said), equations, findings(found), steps)

@@ -1,0 +1,108 @@
+"""``vibcalc freq``: the equilibrium, M, C, G, K there and the natural frequencies."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from vibcalc import model as m
+from vibcalc.answers import blocks as b
+from vibcalc.answers.answer import Answer
+from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather, step_section
+from vibcalc.answers.running import analysis_of, one_run, run_deadline
+from vibcalc.deadline import DEFAULT_SECONDS, Deadline
+
+if TYPE_CHECKING:
+    from vibcalc.analysis import Analysis
+
+ANALYSIS_STAGES = ("constraints", "equilibrium", "linearization", "modes")
+
+
+@dataclass(frozen=True)
+class Frequencies(Answer):
+    """The natural frequencies about the equilibrium, with the matrices and, when asked, the working.
+
+    ``linear_system`` holds the numbers ``--export`` writes, when they were asked for."""
+
+    COMMAND = "freq"
+
+    findings: Findings
+    steps: tuple | None = None  # the working up to the modes (show_steps), else None
+    linear_system: Any = None  # analysis.response.LinearSystem, for --export
+
+    @property
+    def modes(self) -> tuple[Any, ...]:
+        """The modes (analysis.Mode), lowest first."""
+        return self.findings.modes
+
+    def sections(self, unit: str) -> dict:
+        return {**self.findings.sections(self.problem.values, unit), **step_section(self.steps)}
+
+    def blocks(self, unit: str) -> list:
+        return [*b.equilibria(self.findings.statics), *b.modal_blocks(self.findings, unit), *self.more_blocks()]
+
+    def more_blocks(self) -> list:
+        """What follows the modes: the static stretch of each element."""
+        return b.deflections(self.findings.statics)
+
+    def quiet(self, unit: str) -> list[str]:
+        return self.findings.modal.quiet(unit)
+
+
+@one_run
+def analysed(
+    problem: m.Problem,
+    about: dict | None = None,
+    show_steps: bool = False,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+    modes: int | None = None,
+    kind: type[Frequencies] = Frequencies,
+    export: bool = False,
+) -> tuple[Frequencies, Analysis]:
+    """:func:`frequencies`' answer together with the analysis behind it, for the questions (verify,
+    simulate, --expect, a picture of the modes) that go on with the same mechanics. ``kind``: the
+    answer's class (:class:`~vibcalc.answers.modes.ModeShapes` for ``modes``); ``export``: with
+    the numbers of the linear system (refused when there are none)."""
+    from vibcalc.working import notes, working
+
+    analysis = analysis_of(problem, about, run_deadline(timeout, deadline), modes)
+    found: dict = {}
+    gather(analysis, found)
+    system = None
+    if export:
+        from vibcalc.analysis.response import linear_system
+
+        system = linear_system(analysis)
+    summary = ProblemSummary.of(problem)
+    answer = kind(
+        problem=summary,
+        reduced=Reduced.of(analysis.mech.reduction),
+        notes=(*summary.unit_notes, *notes(analysis)),
+        findings=findings(found),
+        steps=tuple(working(analysis.mech, analysis, ANALYSIS_STAGES)) if show_steps else None,
+        linear_system=system,
+    )
+    return answer, analysis
+
+
+def frequencies(
+    problem: m.Problem,
+    about: dict | None = None,
+    show_steps: bool = False,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+    modes: int | None = None,
+    export: bool = False,
+) -> Frequencies:
+    """Equilibrium, M/C/K there and the natural frequencies — no equations of motion.
+
+    The working is built only with ``show_steps``. ``timeout`` is the run's time budget in seconds
+    (or pass a ``deadline``). ``modes``: only the N lowest modes (:func:`vibcalc.analysis.modal.lowest`
+    says which; ``vibcalc freq --modes N``). ``export``: with the numbers ``--export`` writes.
+
+    >>> from vibcalc.lang.build import load
+    >>> frequencies(load("coordinates: x\\nparameters: m = 1, k = 4\\nmass m at x\\nspring k stretch x")).modes[0].omega
+    2.0
+    """
+    return analysed(problem, about, show_steps, timeout, deadline, modes, export=export)[0]

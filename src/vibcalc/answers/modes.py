@@ -1,0 +1,53 @@
+"""``vibcalc modes``: the frequencies with the mode shapes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from vibcalc import model as m
+from vibcalc.answers import blocks as b
+from vibcalc.answers.freq import Frequencies, analysed
+from vibcalc.deadline import DEFAULT_SECONDS, Deadline
+
+if TYPE_CHECKING:
+    from vibcalc.analysis import Analysis
+
+
+@dataclass(frozen=True)
+class ModeShapes(Frequencies):
+    """:class:`~vibcalc.answers.freq.Frequencies` with the shapes drawn as tables (closed form,
+    largest component 1, mass-normalised); the JSON holds the shapes in either."""
+
+    COMMAND = "modes"
+
+    def more_blocks(self) -> list:
+        return [*b.shape_tables(self.findings.modal), *b.deflections(self.findings.statics)]
+
+
+def mode_shapes(
+    problem: m.Problem,
+    about: dict | None = None,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+    modes: int | None = None,
+    export: bool = False,
+) -> ModeShapes:
+    """Like :func:`~vibcalc.answers.freq.frequencies`, with the mode shapes shown."""
+    return shapes_analysed(problem, about, timeout, deadline, modes, export)[0]
+
+
+def shapes_analysed(
+    problem: m.Problem,
+    about: dict | None = None,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+    modes: int | None = None,
+    export: bool = False,
+) -> tuple[ModeShapes, Analysis]:
+    """:func:`mode_shapes`' answer and the analysis behind it (for a picture of the modes)."""
+    answer, analysis = analysed(
+        problem, about, timeout=timeout, deadline=deadline, modes=modes, kind=ModeShapes, export=export
+    )
+    assert isinstance(answer, ModeShapes)
+    return answer, analysis

@@ -1,0 +1,223 @@
+"""``vibcalc response``: the steady-state response to the file's harmonic excitation, over its frequency."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from vibcalc import model as m
+from vibcalc.answers import blocks as b
+from vibcalc.answers.answer import Answer
+from vibcalc.answers.blocks import finite
+from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather
+from vibcalc.answers.running import analysis_of, one_run, run_deadline
+from vibcalc.deadline import DEFAULT_SECONDS, Deadline
+from vibcalc.document import Column, Equations, Note, Table
+from vibcalc.steps import Labelled
+from vibcalc.working.answer_notes import NoteKind
+
+
+@dataclass(frozen=True)
+class ForcedResponse(Answer):
+    """The free vibration's findings (equilibrium, matrices, modes) and the forced response
+    (:class:`vibcalc.analysis.response.Response`). The note that the excitation is left out of the
+    free vibration is left out here: the excitation is the answer."""
+
+    COMMAND = "response"
+
+    findings: Findings
+    response: Any  # analysis.response.Response
+
+    @property
+    def modes(self) -> tuple[Any, ...]:
+        """The natural modes (analysis.Mode)."""
+        return self.findings.modes
+
+    def sections(self, unit: str) -> dict:
+        return {**self.findings.sections(self.problem.values, unit), "response": response_object(self.response)}
+
+    def blocks(self, unit: str) -> list:
+        return [
+            *b.equilibria(self.findings.statics),
+            b.modes_table(self.findings.modes, unit),
+            *response_blocks(self.response),
+        ]
+
+    def quiet(self, unit: str) -> list[str]:
+        return self.findings.modal.quiet(unit)
+
+
+@one_run
+def forced_response(
+    problem: m.Problem,
+    about: dict | None = None,
+    start: float | None = None,
+    stop: float | None = None,
+    points: int | None = None,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> ForcedResponse:
+    """The frequency response to the file's harmonic excitation (``vibcalc response``).
+
+    >>> from vibcalc.lang.build import load
+    >>> text = "coordinates: x\\nparameters: m = 1, k = 4, F0 = 2, w = 1\\nmass m at x\\nspring k stretch x\\n"
+    >>> round(forced_response(load(text + "force F0*cos(w*t) on x")).response.forcing.amplitude[0], 12)
+    0.666666666667
+    """
+    from vibcalc.analysis.response import DEFAULT_POINTS
+    from vibcalc.analysis.response import forced_response as respond
+    from vibcalc.working import notes
+
+    summary = ProblemSummary.of(problem)
+    analysis = analysis_of(problem, about, run_deadline(timeout, deadline))
+    found: dict = {}
+    gather(analysis, found)
+    said = (*summary.unit_notes, *notes(analysis))
+    result = respond(analysis, start, stop, points or DEFAULT_POINTS)
+    # the free-vibration notes say the excitation is left out: here it is the answer
+    kept = tuple(note for note in said if note.kind is not NoteKind.EXCITATION)
+    return ForcedResponse(summary, Reduced.of(analysis.mech.reduction), kept, findings(found), result)
+
+
+def response_object(result) -> dict:
+    """The ``response`` object: the curves, the refined peaks, the steady state at the file's frequency."""
+    from vibcalc.render import json as js
+
+    names = result.coordinates
+    two_pi = 2 * math.pi
+
+    def by_name(values):
+        return {name: js.finite(v) for name, v in zip(names, values)} if values is not None else None
+
+    at = result.forcing
+    closed = None
+    if result.closed_form is not None:
+        magnitude, phase = result.closed_form
+        closed = {"amplitude": js.expression(magnitude), "phase": js.expression(phase)}
+    return {
+        "frequency_symbol": result.frequency,
+        "kind": result.kind,
+        "excitation": list(result.lines),
+        "coordinates": list(names),
+        "natural_frequencies_rad_s": list(result.natural),
+        "damped": result.damped,
+        "omega_rad_s": list(result.omega),
+        "f_hz": [w / two_pi for w in result.omega],
+        "curves": {
+            name: {
+                "amplitude": [js.finite(x) for x in result.amplitude[j]],
+                "phase_deg": [js.finite(x) for x in result.phase[j]],
+                "transmissibility": [js.finite(x) for x in result.transmissibility[j]]
+                if result.transmissibility is not None
+                else None,
+            }
+            for j, name in enumerate(names)
+        },
+        "peaks": [
+            {
+                "coordinate": p.coordinate,
+                "kind": p.kind,
+                "omega_rad_s": p.omega,
+                "f_hz": p.omega / two_pi,
+                "amplitude": js.finite(p.amplitude),
+                "phase_deg": js.finite(p.phase),
+                "unbounded": p.amplitude == math.inf,
+            }
+            for p in result.peaks
+        ],
+        "at_forcing": {
+            "omega_rad_s": at.omega,
+            "f_hz": at.omega / two_pi,
+            "amplitude": by_name(at.amplitude),
+            "phase_deg": by_name(at.phase),
+            "transmissibility": by_name(at.transmissibility),
+        }
+        if at is not None
+        else None,
+        "support_amplitude": result.support_amplitude,
+        "closed_form": closed,
+    }
+
+
+def _unbounded(amplitude: float) -> str | None:
+    return "unbounded (undamped)" if amplitude == math.inf else None
+
+
+def response_blocks(result) -> list:
+    """The forced response: the excitation, closed form, peaks, the steady state at the file's
+    frequency, and the response over the range, one row a frequency."""
+    names = result.coordinates
+    two_pi = 2 * math.pi
+    blocks: list = [
+        Note(
+            f"excitation ({result.kind}, {result.frequency} swept): " + "; ".join(result.lines)
+            if result.lines
+            else f"excitation ({result.kind}, {result.frequency} swept)"
+        ),
+        Note(
+            "steady state q_i(t) = X_i cos(Ωt − φ_i): X_i the amplitude, φ_i the phase lag behind cos(Ωt) "
+            "of the excitation; X solves (K − Ω²M + iΩ(C + G)) X = F"
+        ),
+    ]
+    if result.closed_form is not None:
+        magnitude, phase = result.closed_form
+        formulas = [Labelled(f"amplitude |{names[0]}|", magnitude)]
+        if phase is not None:
+            formulas.append(Labelled("φ", phase, r"\varphi"))
+        blocks.append(Equations(f"Closed form (ω = {result.frequency})", tuple(formulas), numbered=False))
+    peak_rows = tuple(
+        (p.coordinate, p.kind, p.omega, p.omega / two_pi, finite(p.amplitude), p.phase, _unbounded(p.amplitude))
+        for p in result.peaks
+    )
+    blocks.append(
+        Table(
+            "peaks",
+            "resonances and anti-resonances (refined)",
+            (
+                Column("coordinate", "coordinate"),
+                Column("kind", "kind"),
+                Column("omega_rad_s", "ω", "rad/s", kind="number", digits=9),
+                Column("f_hz", "f", "Hz", kind="number", digits=9),
+                Column("amplitude", "amplitude", kind="number"),
+                Column("phase_deg", "phase lag", "deg", kind="number"),
+                Column("note", "note", sparse=True),
+            ),
+            peak_rows,
+        )
+    )
+    if result.forcing is not None:
+        at = result.forcing
+        columns = [
+            Column("coordinate", "coordinate"),
+            Column("omega_rad_s", "ω", "rad/s", kind="number"),
+            Column("amplitude", "amplitude", kind="number"),
+            Column("phase_deg", "phase lag", "deg", kind="number"),
+        ]
+        steady: list[list] = [[name, at.omega, finite(a), ph] for name, a, ph in zip(names, at.amplitude, at.phase)]
+        if at.transmissibility is not None:
+            columns.append(Column("transmissibility", "transmissibility X/Y", kind="number"))
+            for line, tr in zip(steady, at.transmissibility):
+                line.append(finite(tr))
+        title = f"steady state at the file's frequency {result.frequency} = {at.omega:g} rad/s"
+        blocks.append(Table("steady_state", title, tuple(columns), tuple(tuple(r) for r in steady)))
+    if result.support_amplitude is not None:
+        blocks.append(Note(f"support amplitude Y = {result.support_amplitude:.6g}; transmissibility = X/Y"))
+    columns = [Column("omega_rad_s", "ω", "rad/s", kind="number"), Column("f_hz", "f", "Hz", kind="number")]
+    for name in names:
+        columns += [
+            Column(f"amplitude_{name}", f"|{name}|", kind="number"),
+            Column(f"phase_{name}_deg", f"φ {name}", "deg", kind="number"),
+        ]
+        if result.transmissibility is not None:
+            columns.append(Column(f"transmissibility_{name}", f"T {name}", kind="number"))
+    rows: list[tuple] = []
+    for k, w in enumerate(result.omega):
+        row: list = [w, w / two_pi]
+        for j in range(len(names)):
+            row += [finite(result.amplitude[j][k]), result.phase[j][k]]
+            if result.transmissibility is not None:
+                row.append(finite(result.transmissibility[j][k]))
+        rows.append(tuple(row))
+    blocks.append(Table("response", "frequency response", tuple(columns), tuple(rows)))
+    return blocks

@@ -1,0 +1,169 @@
+"""``vibcalc sweep``: ω, ζ and the growth rate of every mode over a grid of one or two parameters."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from vibcalc import model as m
+from vibcalc.answers.answer import Answer
+from vibcalc.answers.blocks import UNIT_COLUMNS, finite, in_unit, plural
+from vibcalc.answers.parts import ProblemSummary, Reduced
+from vibcalc.answers.running import one_run, run_deadline
+from vibcalc.deadline import DEFAULT_SECONDS, Deadline
+from vibcalc.document import Column, Note, Table
+from vibcalc.working.answer_notes import Note as AnswerNote
+from vibcalc.working.answer_notes import NoteKind
+
+
+@dataclass(frozen=True)
+class ParameterSweep(Answer):
+    """The sweep's grid and refined crossings (:class:`vibcalc.analysis.sweep.SweepResult`)."""
+
+    COMMAND = "sweep"
+
+    sweep: Any  # analysis.sweep.SweepResult
+
+    def sections(self, unit: str) -> dict:
+        return {"sweep": sweep_object(self.sweep)}
+
+    def blocks(self, unit: str) -> list:
+        return sweep_tables(self.sweep, unit)
+
+
+@one_run
+def parameter_sweep(
+    problem: m.Problem,
+    axes: list,
+    campbell: str | bool | None = None,
+    orders: tuple[int, ...] = (1, 2),
+    mapper: Any = None,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> ParameterSweep:
+    """ω, ζ and the growth rate of every mode over a grid of one or two parameters
+    (``problem``: the swept ones at their first grid value, see :func:`vibcalc.analysis.sweep.load_swept`).
+
+    >>> from vibcalc.lang.build import load
+    >>> from vibcalc.analysis.sweep import parse_axis
+    >>> r = parameter_sweep(load("coordinates: x\\nparameters: m = 1, k = 4\\nmass m at x\\nspring k stretch x"),
+    ...                     [parse_axis("k=4:16:3n")])
+    >>> [round(float(w), 12) for w in r.sweep.omega[:, 0]]
+    [2.0, 3.162277660168, 4.0]
+    """
+    from vibcalc.analysis.sweep import sweep
+    from vibcalc.mechanics import reduce_constraints
+
+    deadline = run_deadline(timeout, deadline)
+    summary = ProblemSummary.of(problem)
+    reduced = Reduced.of(reduce_constraints(problem, deadline))
+    result = sweep(problem, list(axes), campbell=campbell, orders=orders, mapper=mapper, deadline=deadline)
+    notes = (*summary.unit_notes, *(AnswerNote(NoteKind.SWEEP, text) for text in result.notes))
+    return ParameterSweep(summary, reduced, notes, result)
+
+
+def sweep_object(result) -> dict:
+    """The grid column by column (rows of the per-mode arrays: grid points), and the refined points."""
+    from vibcalc.render import json as js
+
+    return {
+        "axes": [
+            {"name": a.name, "start": a.values[0], "stop": a.values[-1], "points": len(a.values), "log": a.log}
+            for a in result.axes
+        ],
+        "coordinates": list(result.coordinates),
+        "modes": result.modes,
+        "undamped": result.undamped,
+        "moving_equilibrium": result.moving_equilibrium,
+        "campbell": result.campbell,
+        "orders": list(result.orders),
+        "points": {
+            "parameters": {name: js.column(result.grid[:, i]) for i, name in enumerate(result.parameters)},
+            "equilibrium": {name: js.column(result.equilibrium[:, i]) for i, name in enumerate(result.coordinates)},
+            "omega_rad_s": [js.column(row) for row in result.omega],
+            "zeta": [js.column(row) for row in result.zeta],
+            "growth_rate_per_s": [js.column(row) for row in result.growth],
+            "stable": [bool(x) for x in result.stable],
+        },
+        "crossings": [
+            {
+                "kind": c.kind,
+                "parameter": c.parameter,
+                "value": js.finite(c.value),
+                "how": c.how,
+                "at": dict(c.fixed),
+                "mode": c.mode,
+                "order": c.order,
+                "omega_rad_s": js.finite(c.omega),
+            }
+            for c in result.crossings
+        ],
+    }
+
+
+def sweep_tables(result, unit: str = "rad/s") -> list:
+    """A sweep's blocks: one row a grid point (parameters, then ω, ζ, σ of each mode, stable or not),
+    and the refined points where the stability changes or a mode meets nΩ."""
+    _, label, unit_text = UNIT_COLUMNS[unit]
+    columns = [Column(name, name, kind="number", digits=8) for name in result.parameters]
+    for i in range(result.modes):
+        columns.append(Column(f"omega{i + 1}", f"{label}{i + 1}", unit_text, kind="number"))
+        if not result.undamped:
+            columns.append(Column(f"zeta{i + 1}", f"ζ{i + 1}", kind="number", sparse=True))
+        columns.append(Column(f"growth{i + 1}", f"σ{i + 1}", "1/s", kind="number", sparse=True))
+    columns.append(Column("stable", "stable"))
+    rows = []
+    for k in range(result.grid.shape[0]):
+        row: list[Any] = [float(v) for v in result.grid[k]]
+        for i in range(result.modes):
+            row.append(in_unit(finite(result.omega[k, i]), unit))
+            if not result.undamped:
+                row.append(finite(result.zeta[k, i]))
+            growth = float(result.growth[k, i])
+            row.append(growth if growth > 0 else None)
+        row.append("yes" if result.stable[k] else "no")
+        rows.append(tuple(row))
+    axes = "; ".join(
+        f"{a.name} from {a.values[0]:g} to {a.values[-1]:g}, {len(a.values)} points{' (log)' if a.log else ''}"
+        for a in result.axes
+    )
+    blocks: list = [
+        Note(f"swept: {axes}; {plural(result.grid.shape[0], 'grid point')}"),
+        Table("sweep", "modes over the grid", tuple(columns), tuple(rows)),
+    ]
+    cross_columns = (
+        Column("kind", "kind"),
+        Column("parameter", "parameter"),
+        Column("value", "value", kind="number", digits=12),
+        Column("how", "how"),
+        Column("at", "at", sparse=True),
+        Column("mode", "mode", sparse=True),
+        Column("omega", label, unit_text, kind="number", digits=10, sparse=True),
+    )
+    cross_rows = tuple(
+        (
+            c.kind,
+            c.parameter,
+            c.value,
+            c.how,
+            ", ".join(f"{n} = {v:g}" for n, v in c.fixed) or None,
+            str(c.mode) if c.mode is not None else None,
+            in_unit(c.omega, unit),
+        )
+        for c in result.crossings
+    )
+    if cross_rows:
+        blocks.append(Table("crossings", "stability changes and critical speeds (refined)", cross_columns, cross_rows))
+    else:
+        blocks.append(
+            Note("no change of stability" + (" and no critical speed" if result.campbell else "") + " in the range")
+        )
+    if result.campbell:
+        orders = ", ".join(str(n) for n in result.orders)
+        blocks.append(
+            Note(
+                f"Campbell diagram: {result.campbell} is a rotation rate; "
+                f"critical speeds where ω = n·{result.campbell}, n = {orders}"
+            )
+        )
+    return blocks

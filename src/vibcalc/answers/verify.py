@@ -1,0 +1,132 @@
+"""``vibcalc verify``: each predicted mode checked against a simulation of the full nonlinear equations."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from vibcalc import model as m
+from vibcalc.answers import blocks as b
+from vibcalc.answers.answer import Answer
+from vibcalc.answers.freq import Frequencies, analysed
+from vibcalc.deadline import DEFAULT_SECONDS, Deadline
+
+QUANTITIES = {"omega_d": "ω_d", "omega_n": "ω_n"}
+
+
+@dataclass(frozen=True)
+class Verification(Answer):
+    """A :class:`~vibcalc.answers.freq.Frequencies` answer and the simulated check of each of its
+    modes (:class:`vibcalc.verify.ModeCheck`); :attr:`passed` says whether all agree."""
+
+    COMMAND = "verify"
+
+    frequencies: Frequencies
+    checks: tuple[Any, ...]  # verify.ModeCheck
+    tolerance: float
+    all_agree: bool
+
+    @property
+    def passed(self) -> bool:
+        return self.all_agree
+
+    @property
+    def modes(self) -> tuple[Any, ...]:
+        """The predicted modes (analysis.Mode)."""
+        return self.frequencies.modes
+
+    def sections(self, unit: str) -> dict:
+        from vibcalc.render.json import finite
+
+        return {
+            **self.frequencies.sections(unit),
+            "verification": {
+                "tolerance": self.tolerance,
+                "passed": self.all_agree,
+                "modes": [
+                    {
+                        "index": c.index,
+                        "kind": c.kind,
+                        "quantity": c.quantity,
+                        "predicted": finite(c.predicted),
+                        "simulated": finite(c.simulated),
+                        "relative_error": finite(c.error),
+                        "zeta_predicted": finite(c.zeta_predicted),
+                        "zeta_simulated": finite(c.zeta_simulated),
+                        "zeta_relative_error": finite(c.zeta_error),
+                        "passed": c.passed,
+                        "detail": c.detail,
+                    }
+                    for c in self.checks
+                ],
+            },
+        }
+
+    def blocks(self, unit: str) -> list:
+        from vibcalc.document import Verdict
+
+        findings = self.frequencies.findings
+        text = "all modes agree with the simulation" if self.all_agree else "some modes disagree with the simulation"
+        return [
+            *b.equilibria(findings.statics),
+            *b.modal_blocks(findings, unit),
+            self._table(),
+            Verdict(self.all_agree, text),
+        ]
+
+    def _table(self):
+        from vibcalc.document import Column, Table
+
+        columns = (
+            Column("mode", "mode"),
+            Column("quantity", "quantity"),
+            Column("predicted", "predicted", kind="number", digits=8),
+            Column("simulated", "simulated", kind="number", digits=8),
+            Column("rel_error", "rel. error", kind="number", digits=3),
+            Column("zeta_predicted", "ζ predicted", kind="number", digits=8, sparse=True),
+            Column("zeta_simulated", "ζ simulated", kind="number", digits=8, sparse=True),
+            Column("verdict", "verdict"),
+        )
+        rows = []
+        for c in self.checks:
+            verdict = "not measured" if c.passed is None else ("pass" if c.passed else "FAIL")
+            if c.detail and not c.passed:
+                verdict += f": {c.detail}"
+            row = (str(c.index), QUANTITIES.get(c.quantity, c.quantity), c.predicted, c.simulated, c.error)
+            rows.append((*row, c.zeta_predicted, c.zeta_simulated, verdict))
+        title = f"predicted vs simulated (tolerance {self.tolerance:g})"
+        return Table("verification", title, columns, tuple(rows))
+
+    def quiet(self, unit: str) -> list[str]:
+        return self.frequencies.quiet(unit)
+
+
+def verification(
+    problem: m.Problem,
+    amplitude: float = 1e-3,
+    periods: float = 20.0,
+    tolerance: float = 1e-3,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> Verification:
+    """Predicted modes and a simulation of each; ``.passed`` says if all agree.
+
+    ``timeout`` (or a ``deadline``) bounds the symbolic analysis; the simulation is numbers only."""
+    from vibcalc.verify import check_options, simulated_checks
+
+    check_options(problem, amplitude, periods, tolerance)
+    deadline = deadline if deadline is not None else Deadline(timeout)
+    frequencies, analysis = analysed(problem, deadline=deadline)
+    checks: list = []
+    said: tuple = ()
+    if frequencies.modes or analysis.floquet is not None:  # else no degree of freedom left: nothing to simulate
+        checks, said = simulated_checks(analysis, frequencies.modes, amplitude, periods, tolerance, deadline)
+    return Verification(
+        frequencies.problem,
+        frequencies.reduced,
+        (*frequencies.notes, *said),
+        frequencies,
+        tuple(checks),
+        tolerance,
+        all(c.passed is not False for c in checks),
+    )
