@@ -4,12 +4,21 @@ A mapper is ``mapper(fn, tasks) -> [fn(*task) for task in tasks]`` (in order);
 the sweep hands its chunks of the grid to one (:func:`vibcalc.analysis.sweep.evaluate_grid`).
 Each mapper takes an optional ``progress(fraction)``, called with 0 before the first task and with
 the share of tasks done as each one finishes (the CLI's progress bar); the results do not depend on it.
-No scheduling of our own: :mod:`concurrent.futures` for local processes, a Dask
+No scheduling of our own: a :mod:`multiprocessing` pool for local processes, a Dask
 ``distributed.Client`` for a cluster (imported only then: ``pip install 'vibcalc[dask]'``).
+
+Local workers end with their parent, however the parent ends (issue 27): a pool is terminated when
+the map fails or is interrupted, each worker asks the kernel for SIGKILL when its parent dies (Linux's
+``PR_SET_PDEATHSIG``) and watches its parent's pid as well (every other system, and the moment before
+the request took effect), and a worker lets go of the standard output at once, so that
+``vibcalc sweep … --jobs 2 | wc -c`` ends when the parent does.
 """
 
 from __future__ import annotations
 
+import os
+import sys
+import threading
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -19,8 +28,57 @@ Mapper = Callable[[Callable[..., Any], Sequence[tuple]], list]
 Progress = Callable[[float], None]
 
 
+WATCH_SECONDS = 0.2  # how often a local worker looks whether its parent is still there
+
+
 def _call(fn: Callable[..., Any], task: tuple) -> Any:
     return fn(*task)
+
+
+def _call_indexed(job: tuple[int, Callable[..., Any], tuple]) -> tuple[int, Any]:
+    index, fn, task = job
+    return index, fn(*task)
+
+
+def _ask_for_death_with_parent() -> None:
+    """Linux: the kernel sends this process SIGKILL when its parent dies (prctl PR_SET_PDEATHSIG)."""
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+        import signal
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # 1 is PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # no libc to ask: the watchdog below still ends the worker
+        pass
+
+
+def _watch_parent(parent: int) -> None:
+    """End this process as soon as ``parent`` is no longer its parent (re-parented: the parent died)."""
+    import time
+
+    while os.getppid() == parent:
+        time.sleep(WATCH_SECONDS)
+    os._exit(1)
+
+
+def start_worker(parent: int) -> None:
+    """A local worker's first act: let go of stdout, and end with the ``parent`` process, however it ends.
+
+    Workers write nothing to stdout (their results go back through the pool's pipes), so holding it
+    would only keep a reader such as ``| wc -c`` waiting after the parent has gone.
+    """
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, 1)
+        os.close(devnull)
+    except OSError:
+        pass
+    _ask_for_death_with_parent()
+    if os.getppid() != parent:  # the parent died before the request took effect
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent,), name="vibcalc-parent-watch", daemon=True).start()
 
 
 def serial_mapper(progress: Progress | None = None) -> Mapper:
@@ -48,15 +106,19 @@ def process_mapper(jobs: int, progress: Progress | None = None) -> Mapper:
     def mapper(fn: Callable[..., Any], tasks: Sequence[tuple]) -> list:
         if jobs == 1 or len(tasks) <= 1:
             return serial_mapper(progress)(fn, tasks)
-        from concurrent.futures import ProcessPoolExecutor, as_completed
+        import multiprocessing
 
-        with ProcessPoolExecutor(max_workers=min(jobs, len(tasks))) as pool:
-            futures = [pool.submit(_call, fn, task) for task in tasks]
+        results: list[Any] = [None] * len(tasks)
+        # leaving the block terminates the pool's workers: on an error or Ctrl-C nothing queued runs on
+        with multiprocessing.Pool(min(jobs, len(tasks)), initializer=start_worker, initargs=(os.getpid(),)) as pool:
             if progress is not None:
                 progress(0.0)
-                for done, _ in enumerate(as_completed(futures), 1):
-                    progress(done / len(futures))
-            return [future.result() for future in futures]
+            indexed = [(index, fn, task) for index, task in enumerate(tasks)]
+            for done, (index, result) in enumerate(pool.imap_unordered(_call_indexed, indexed), 1):
+                results[index] = result
+                if progress is not None:
+                    progress(done / len(tasks))
+        return results
 
     return mapper
 
