@@ -23,7 +23,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.analysis.support import floats_for_numpy, numeric_modules
+from vibcalc.analysis.support import floats_for_numpy, lambdify_numeric, numeric_modules
 from vibcalc.errors import VibcalcError
 from vibcalc.figure import Figure, Panel, Series
 
@@ -96,7 +96,7 @@ class _Geometry:
         key = tuple(sp.srepr(c) for c in picked)
         if key not in self.places:
             fixed = not any(c.free_symbols & set(self.q) for c in picked)
-            functions = tuple(sp.lambdify([self.q], c, modules=numeric_modules()) for c in picked)
+            functions = tuple(lambdify_numeric([self.q], c, modules=numeric_modules()) for c in picked)
             self.places[key] = Place("", functions, fixed)
             self._anchor(key, picked)
         return key
@@ -111,7 +111,7 @@ class _Geometry:
             base.append(sp.Add(*[term for term in terms if not term.free_symbols & set(self.q)]))
         base_key = tuple(sp.srepr(c) for c in base)
         if base_key not in self.places:
-            functions = tuple(sp.lambdify([self.q], c, modules=numeric_modules()) for c in base)
+            functions = tuple(lambdify_numeric([self.q], c, modules=numeric_modules()) for c in base)
             self.places[base_key] = Place("pivot", functions, True)
         self.anchors.append((base_key, key))
 

@@ -13,7 +13,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.analysis.support import floats_for_numpy, numeric_modules
+from vibcalc.analysis.support import floats_for_numpy, lambdify_numeric, numeric_modules
 from vibcalc.deadline import Deadline
 from vibcalc.errors import PhysicsError, VibcalcError
 from vibcalc.mechanics import Mechanics
@@ -105,8 +105,8 @@ def build_simulation(mech: Mechanics, extra_inertia: Any = None, forced: bool = 
                 + g_dot.diff(t)
             )
             rows.append(g_ddot + 2 * BAUMGARTE * g_dot + BAUMGARTE**2 * g)
-        constraint_fn = sp.lambdify([q], gs, modules=numeric_modules())
-        jacobian_fn = sp.lambdify([q], sp.Matrix(gs).jacobian(q), modules=numeric_modules())
+        constraint_fn = lambdify_numeric([q], gs, modules=numeric_modules())
+        jacobian_fn = lambdify_numeric([q], sp.Matrix(gs).jacobian(q), modules=numeric_modules())
     system = sp.Matrix(rows)
     # the rows are linear in the unknowns: A from each row's derivatives by the unknowns it holds
     index = {u: j for j, u in enumerate(unknowns)}
@@ -148,7 +148,7 @@ def _stacked_rates(t, q, v, A: sp.Matrix, b: sp.Matrix, n: int) -> Callable[...,
             template[i, j] = float(A[i, j])
     rows = np.array([i for i, _ in varying], dtype=int)
     cols = np.array([j for _, j in varying], dtype=int)
-    evaluate = sp.lambdify([t, q, v], [A[i, j] for i, j in varying] + list(b), modules=numeric_modules(), cse=True)
+    evaluate = lambdify_numeric([t, q, v], [A[i, j] for i, j in varying] + list(b), modules=numeric_modules(), cse=True)
     skip = len(varying)
     if not varying:
         factors = lu_factor(template, check_finite=False)

@@ -20,7 +20,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.analysis.support import floats_for_numpy, numeric_modules
+from vibcalc.analysis.support import floats_for_numpy, lambdify_numeric, numeric_modules
 from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
 from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError
 from vibcalc.figure import Figure, Panel, Series
@@ -153,7 +153,7 @@ def _jacobi_integral(mech: Any) -> tuple[Callable | None, bool]:
     conservative = not (damped or forced or timed)
     if not conservative:
         return None, False
-    return sp.lambdify([q, v], h, modules=numeric_modules()), True
+    return lambdify_numeric([q, v], h, modules=numeric_modules()), True
 
 
 def _has_time_forcing(mech: Any) -> bool:
@@ -196,10 +196,8 @@ def _start(report: Report, analysis: Any, sim: Any, q_eq, given: tuple[dict, dic
     if analysis.steady is not None:
         c = names.index(analysis.steady.cyclic)
         if analysis.steady.cyclic not in velocities:
-            rate = sp.lambdify(
-                [analysis.forms.q, analysis.forms.v],
-                analysis.steady.rate_law.xreplace(analysis.problem.values),
-                modules="numpy",
+            rate = lambdify_numeric(
+                [analysis.forms.q, analysis.forms.v], analysis.steady.rate_law.xreplace(analysis.problem.values)
             )
             v0[c] = float(rate(q0, v0))
             words += f"; {analysis.steady.cyclic}' = {v0[c]:.6g} from the steady motion's momentum"

@@ -29,7 +29,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.analysis.support import numpy_modules
+from vibcalc.analysis.support import lambdify_numeric, numpy_modules
 from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
 from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError, VibcalcError
 from vibcalc.integrate import BAUMGARTE, Simulation, build_simulation, require_values, within
@@ -292,7 +292,7 @@ def _check_steady(sim, analysis, report, q_eq, amplitude, periods, tolerance) ->
     values = analysis.problem.values
     n = sim.n
     c = forms.names.index(steady.cyclic)
-    rate = sp.lambdify([forms.q, forms.v], steady.rate_law.xreplace(values), modules=numpy_modules())
+    rate = lambdify_numeric([forms.q, forms.v], steady.rate_law.xreplace(values), modules=numpy_modules())
     checks = []
     for mode in report.modes:
         state = np.array(mode.initial_state, dtype=float)

@@ -218,7 +218,7 @@ class _PointNumbers:
         ]
         self.m = len(forms.constraint_functions)
         self.evaluate = (
-            sp.lambdify(
+            su.lambdify_numeric(
                 [internal], [su.numeric_ready(e) for e in exprs], modules=su.numeric_modules(), docstring_limit=0
             )
             if self.usable

@@ -32,7 +32,7 @@ import sympy as sp
 from vibcalc import model as m
 from vibcalc.analysis.equilibrium import EquilibriumSearch
 from vibcalc.analysis.forms import StaticForms
-from vibcalc.analysis.support import numpy_modules, test_values
+from vibcalc.analysis.support import lambdify_numeric, numpy_modules, test_values
 from vibcalc.errors import VibcalcError
 
 SAMPLE_TIMES = (0.0, 0.3183099, 0.7071068, 1.4142136, 2.7182818, 4.1231056)
@@ -235,7 +235,7 @@ def monodromy(M: sp.Matrix, C: sp.Matrix, K: sp.Matrix, t: sp.Symbol, period: fl
     from scipy.integrate import solve_ivp
 
     n = M.shape[0]
-    fM, fC, fK = (sp.lambdify(t, X, numpy_modules()) for X in (M, C, K))
+    fM, fC, fK = (lambdify_numeric(t, X, numpy_modules()) for X in (M, C, K))
 
     def A(time: float):
         Mt = np.array(fM(time), dtype=float)

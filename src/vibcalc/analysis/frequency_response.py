@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 import sympy as sp
 
 from vibcalc.analysis.excitation import OMEGA, Excitation, _basic, excitation
-from vibcalc.analysis.support import numpy_modules, to_numpy
+from vibcalc.analysis.support import lambdify_numeric, numpy_modules, to_numpy
 from vibcalc.errors import PhysicsError, UsageError, VibcalcError
 
 if TYPE_CHECKING:
@@ -166,7 +166,7 @@ def forced_system(analysis: Analysis) -> tuple[ForcedSystem, Excitation, Analysi
             hint="study a stable equilibrium with 'about'",
             source=source,
         )
-    F = sp.lambdify(OMEGA, list(found.amplitude.xreplace(values)), numpy_modules())
+    F = lambdify_numeric(OMEGA, list(found.amplitude.xreplace(values)), numpy_modules())
 
     def forcing(w: Any) -> Any:
         columns = [np.broadcast_to(np.asarray(c, dtype=complex), w.shape) for c in F(w)]
@@ -298,7 +298,7 @@ def forced_response(
     support = None
     trans = None
     if found.kind == "base" and found.support is not None:
-        Y = sp.lambdify(OMEGA, found.support, numpy_modules())
+        Y = lambdify_numeric(OMEGA, found.support, numpy_modules())
         size = np.abs(np.broadcast_to(np.asarray(Y(omega), dtype=complex), omega.shape))
         if np.all(size > 0) and np.allclose(size, size[0], rtol=1e-12):
             support = float(size[0])

@@ -65,7 +65,7 @@ def _numeric_system(ctx: _Context) -> _Numeric:
     equations = [
         e.xreplace(forms.values).xreplace(renamed) for e in list(forms.gradient) + list(forms.constraint_functions)
     ]
-    f = sp.lambdify(
+    f = su.lambdify_numeric(
         [internal], [su.numeric_ready(e) for e in equations], modules=su.numeric_modules(), docstring_limit=0
     )
     # the Jacobian from its nonzero entries (each equation differentiated only by the unknowns it holds: the
@@ -76,7 +76,7 @@ def _numeric_system(ctx: _Context) -> _Numeric:
     for i, e in enumerate(equations):
         for j, d in sparse_derivatives(e, index).items():
             places.append((i, j, distinct.setdefault(d, len(distinct))))
-    entries = sp.lambdify(
+    entries = su.lambdify_numeric(
         [internal], [su.numeric_ready(d) for d in distinct], modules=su.numeric_modules(), docstring_limit=0
     )
     shape = (len(equations), len(internal))

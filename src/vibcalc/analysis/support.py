@@ -148,6 +148,24 @@ def floats_for_numpy(expr: Any) -> Any:
     return expr
 
 
+def lambdify_numeric(args: Any, expr: Any, modules: Any = None, **options: Any) -> Any:
+    """:func:`sympy.lambdify` for every numeric path: the exact numbers past 64 bits in ``expr`` (an
+    expression, a Matrix, or a list or tuple of them) made floats first, since numpy has no log, atan or
+    sqrt of a Python int that large (``W = log(1e26)`` reaches lambdify as ``log(10**26)``); ``modules``
+    defaults to :func:`numpy_modules`. The one place vibcalc calls lambdify (tests/test_layout.py checks).
+
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x")
+    >>> round(float(lambdify_numeric([x], x * sp.log(sp.Integer(10) ** 26))(1.0)), 6)
+    59.867212
+    """
+    if isinstance(expr, list | tuple):
+        expr = type(expr)(floats_for_numpy(e) for e in expr)
+    else:
+        expr = floats_for_numpy(expr)
+    return sp.lambdify(args, expr, modules=numpy_modules() if modules is None else modules, **options)
+
+
 def numeric_ready(expr: Any) -> Any:
     """``expr`` ready for lambdify: unevaluated derivatives of kinks (d sign(x)/dx) done, and what
     is left of them 0 — away from the kink, where every numeric search and simulation runs."""

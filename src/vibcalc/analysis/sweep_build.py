@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.analysis.support import numpy_modules
+from vibcalc.analysis.support import lambdify_numeric, numpy_modules
 from vibcalc.analysis.sweep_grid import Axis
 from vibcalc.deadline import Deadline
 from vibcalc.errors import PhysicsError, UsageError
@@ -186,7 +186,7 @@ class _Numeric:
     @staticmethod
     def _compile(args: tuple, X: sp.Matrix) -> tuple:
         entries = [(i, j, X[i, j]) for i in range(X.shape[0]) for j in range(X.shape[1]) if X[i, j] != 0]
-        fn = sp.lambdify(args, [e for _, _, e in entries], modules=numpy_modules(), cse=True) if entries else None
+        fn = lambdify_numeric(args, [e for _, _, e in entries], modules=numpy_modules(), cse=True) if entries else None
         return X.shape, [(i, j) for i, j, _ in entries], fn
 
     @staticmethod
