@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from vibcalc.errors import PhysicsError, UsageError
+from vibcalc.lang.numerals import read_decimal, read_whole
 
 if TYPE_CHECKING:  # pragma: no cover
     import numpy as np
@@ -35,7 +36,7 @@ class Axis:
 
 def _number(text: str, what: str, spec: str) -> float:
     try:
-        value = float(text)
+        value = read_decimal(text)  # ASCII digits only, as in a problem file
     except ValueError:
         raise UsageError(
             f"sweep {spec}: {what} {text!r} is not a number",
@@ -79,7 +80,7 @@ def parse_axis(spec: str, log: bool = False) -> Axis:
     third = parts[2].strip() if len(parts) == 3 else "101n"
     if third.endswith("n"):
         try:
-            count = int(third[:-1])
+            count = read_whole(third[:-1])
         except ValueError:
             raise UsageError(f"sweep {spec}: {third!r} is not a count of points (like 50n)") from None
         if count < 2:
@@ -101,7 +102,12 @@ def parse_axis(spec: str, log: bool = False) -> Axis:
         step = _number(third, "the step", spec)
         if step <= 0:
             raise UsageError(f"sweep {spec}: the step must be positive")
-        count = math.floor((stop - start) / step * (1 + 1e-12)) + 1
+        steps = (stop - start) / step * (1 + 1e-12)  # inf for 0:1e308:1e-308
+        if not steps < MAX_POINTS:
+            raise UsageError(
+                f"sweep {spec}: the step gives more than {MAX_POINTS} points", hint="take a larger step, or Nn points"
+            )
+        count = math.floor(steps) + 1
         if count > MAX_POINTS:
             raise UsageError(f"sweep {spec}: {count} points is more than the cap of {MAX_POINTS}")
         if count < 2:

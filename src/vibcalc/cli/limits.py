@@ -7,6 +7,8 @@ from typing import Annotated
 
 import typer
 
+from vibcalc.cli.options import decimal_number, whole_number
+
 MAX_TIMEOUT = 86400.0
 
 
@@ -21,6 +23,7 @@ TimeoutOpt = Annotated[
     typer.Option(
         "--timeout",
         metavar="SECONDS",
+        parser=decimal_number,
         callback=_timeout,
         help="The run's deadline: symbolic work that passes its share goes on numerically, and a "
         "run that cannot finish in time stops with an error saying which step was too big.",
@@ -33,11 +36,12 @@ TimeoutOpt = Annotated[
 # error, before the machine swaps or the OOM killer ends the process.
 DEFAULT_MAX_MEMORY = 4096
 MIN_MAX_MEMORY = 512  # below this the imports themselves do not fit
+MAX_MAX_MEMORY = (2**63 - 1) // 2**20  # the largest address-space limit in bytes a 64-bit rlimit holds, in MiB
 
 
 def _max_memory(value: int) -> int:
-    if value != 0 and value < MIN_MAX_MEMORY:
-        raise typer.BadParameter(f"must be 0 (no limit) or at least {MIN_MAX_MEMORY} MiB, got {value}")
+    if value != 0 and not MIN_MAX_MEMORY <= value <= MAX_MAX_MEMORY:
+        raise typer.BadParameter(f"must be 0 (no limit) or from {MIN_MAX_MEMORY} to {MAX_MAX_MEMORY} MiB, got {value}")
     return value
 
 
@@ -46,6 +50,7 @@ MaxMemoryOpt = Annotated[
     typer.Option(
         "--max-memory",
         metavar="MIB",
+        parser=whole_number(0),
         callback=_max_memory,
         help=f"The run's memory limit in MiB (address space; 0: none). An analysis that needs more stops "
         f"with an 'out of memory' error [E303]. Default {DEFAULT_MAX_MEMORY}.",

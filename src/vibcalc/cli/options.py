@@ -7,6 +7,8 @@ from typing import Annotated
 
 import typer
 
+from vibcalc.lang.numerals import read_decimal, read_whole
+
 
 def whole_number(low: int, high: int | None = None):
     """A parser for an option that takes a whole number from ``low`` (to ``high``), with the error in words
@@ -14,16 +16,26 @@ def whole_number(low: int, high: int | None = None):
 
     def whole(value: object) -> int:
         text = str(value).strip()
-        digits = text[1:] if text[:1] in "+-" else text
-        if not (digits.isascii() and digits.isdigit()):
-            raise typer.BadParameter(f"{text!r} is not a whole number")
-        number = int(text)
+        try:
+            number = read_whole(text)
+        except ValueError:
+            raise typer.BadParameter(f"{text!r} is not a whole number") from None
         if number < low or (high is not None and number > high):
             span = f"{low} to {high}" if high is not None else f"{low} or more"
             raise typer.BadParameter(f"{number} is out of range: {span}")
         return number
 
     return whole
+
+
+def decimal_number(value: object) -> float:
+    """A parser for an option that takes a number: ASCII digits only, as in a problem file (click's float
+    also reads "৪" as 4, "1_0" as 10, and "nan")."""
+    text = str(value).strip()
+    try:
+        return read_decimal(text)
+    except ValueError:
+        raise typer.BadParameter(f"{text!r} is not a number (digits 0-9, e.g. 30 or 1.5e2)") from None
 
 
 class Format(str, Enum):

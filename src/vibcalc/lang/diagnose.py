@@ -7,6 +7,7 @@ lark's own sets of allowed terminals are translated into words.
 from __future__ import annotations
 
 import re
+import unicodedata
 
 from vibcalc.errors import ParseError, Span
 
@@ -171,9 +172,22 @@ def _character_hint(char: str) -> str | None:
         return "'==' is not needed: a constraint is written 'constraint lhs = rhs'"
     if char in "@$!?`~;&%<>\\":
         return "only + - * / ^ ( ) , . and ' are operators here"
+    if not char.isascii() and unicodedata.category(char) == "Nd":
+        return "numbers are written with the digits 0-9 only: this character only looks like one"
     if not char.isascii():
         return "names use letters (Latin or Greek), digits and '_'"
     return None
+
+
+def character_text(char: str) -> str:
+    """``char`` quoted for a message, with its Unicode name where it is not ASCII (a Bengali ৪ looks like 8).
+
+    >>> character_text("৪")
+    "'৪' (U+09EA BENGALI DIGIT FOUR)"
+    """
+    if char.isascii() or not char:
+        return f"'{char}'"
+    return f"'{char}' (U+{ord(char):04X} {unicodedata.name(char, 'unnamed character')})"
 
 
 def _unclosed_bracket(text: str) -> str | None:
@@ -267,7 +281,7 @@ def syntax_error(exc, line: int, text: str, parser, start: str = "start") -> Par
         # lark's set of allowed terminals here is that of a merged LALR state,
         # too broad to help; the hint says what to write instead
         return ParseError(
-            f"unexpected character '{char}'",
+            f"unexpected character {character_text(char)}",
             Span(line, exc.column, exc.column + 1),
             hint=_character_hint(char),
             code="E102",

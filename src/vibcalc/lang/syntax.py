@@ -226,7 +226,7 @@ class ToSyntax(Transformer_NonRecursive):
 
     def unit_exponent(self, children):
         token = children[0]
-        if not re.fullmatch(r"\d{1,2}", str(token)) or int(str(token)) == 0:
+        if not re.fullmatch(r"[0-9]{1,2}", str(token)) or int(str(token)) == 0:
             raise ParseError(
                 f"a unit's power is a whole number from 1 to 99, not {token}",
                 self.span(token),
