@@ -92,7 +92,7 @@ def test_the_largest_memory_limit_is_taken(tmp_path):
 @pytest.mark.parametrize(
     ("axis", "words"),
     [
-        ("k=0:1e308:1e-308", "more than 1000000 points"),
+        ("k=0:1e308:1e-308", "more points than the cap of 1000000"),
         ("k=1:৪:1", "'৪' is not a number"),
         ("k=1:2:৪n", "is not a count of points"),
         ("k=1:inf:1", "'inf' is not a number"),

@@ -90,7 +90,7 @@ def test_grid_forms():
         ("k=0:1:2", "the step is larger than the range"),
         ("k=0:1:1n", "at least 2 points"),
         ("k=0:1:xn", "is not a count"),
-        ("k=0:inf:1", "must be finite"),
+        ("k=0:inf:1", "'inf' is not a number"),
         (f"k=0:1:{MAX_POINTS + 1}n", "cap"),
         ("k=0:1:1e-7", "cap"),
     ],
