@@ -105,7 +105,8 @@ def parse_axis(spec: str, log: bool = False) -> Axis:
         steps = (stop - start) / step * (1 + 1e-12)  # inf for 0:1e308:1e-308
         if not steps < MAX_POINTS:
             raise UsageError(
-                f"sweep {spec}: the step gives more points than the cap of {MAX_POINTS}", hint="take a larger step, or Nn points"
+                f"sweep {spec}: the step gives more points than the cap of {MAX_POINTS}",
+                hint="take a larger step, or Nn points",
             )
         count = math.floor(steps) + 1
         if count > MAX_POINTS:
