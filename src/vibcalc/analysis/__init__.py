@@ -182,7 +182,7 @@ class Analysis:
             if mean is None:
                 raise
             found = find_equilibria(mean, self.mech, self.about_override, self.deadline)
-            if time_variation(self.forms, found, self.problem).kind != "forced":
+            if time_variation(self.forms, found, self.problem, self.deadline).kind != "forced":
                 raise VibcalcError(  # the coefficients vary too: the mean position is no equilibrium
                     "the moving support changes the linearized coefficients and moves the rest position "
                     "with time: there is no fixed equilibrium to vibrate about",
@@ -191,7 +191,7 @@ class Analysis:
                     "(springs and dampers along its motion)",
                     source=self.problem.source,
                 ) from None
-        variation = time_variation(self.forms, found, self.problem)
+        variation = time_variation(self.forms, found, self.problem, self.deadline)
         self._results["time_variation"] = variation
         return with_floquet_stability(found, variation)
 

@@ -33,6 +33,7 @@ from vibcalc import model as m
 from vibcalc.analysis.equilibrium import EquilibriumSearch
 from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.support import lambdify_numeric, numpy_modules, test_values
+from vibcalc.deadline import Deadline
 from vibcalc.errors import VibcalcError
 
 SAMPLE_TIMES = (0.0, 0.3183099, 0.7071068, 1.4142136, 2.7182818, 4.1231056)
@@ -229,8 +230,22 @@ def _period(frequencies: list[float]) -> float | None:
     return period
 
 
-def monodromy(M: sp.Matrix, C: sp.Matrix, K: sp.Matrix, t: sp.Symbol, period: float) -> Any:
-    """Φ(T) of x' = A(t) x, x = (q, q̇), A = [[0, I], [−M⁻¹K, −M⁻¹C]], integrated over one period."""
+# A(t) is stiff over a period when its fastest rate times the period passes this: an explicit method
+# would then take steps the size of the fastest decay (a damper of c = 1e4 took DOP853 a minute), so
+# the monodromy is integrated by Radau with A(t) as its Jacobian. Decided from A at fixed sample times,
+# a function of the problem alone; every bundled problem stays far below it (DOP853, as before).
+STIFF = 1000.0
+STIFF_SAMPLES = 16
+
+
+def monodromy(
+    M: sp.Matrix, C: sp.Matrix, K: sp.Matrix, t: sp.Symbol, period: float, deadline: Deadline | None = None
+) -> Any:
+    """Φ(T) of x' = A(t) x, x = (q, q̇), A = [[0, I], [−M⁻¹K, −M⁻¹C]], integrated over one period.
+
+    The run's ``deadline`` is checked at every evaluation of A (the integration stops with
+    :class:`~vibcalc.deadline.DeadlineExpired`, which the run reports as E301).
+    """
     import numpy as np
     from scipy.integrate import solve_ivp
 
@@ -238,6 +253,8 @@ def monodromy(M: sp.Matrix, C: sp.Matrix, K: sp.Matrix, t: sp.Symbol, period: fl
     fM, fC, fK = (lambdify_numeric(t, X, numpy_modules()) for X in (M, C, K))
 
     def A(time: float):
+        if deadline is not None:
+            deadline.check()
         Mt = np.array(fM(time), dtype=float)
         rhs = -np.linalg.solve(Mt, np.hstack([np.array(fK(time), dtype=float), np.array(fC(time), dtype=float)]))
         top = np.hstack([np.zeros((n, n)), np.eye(n)])
@@ -246,17 +263,29 @@ def monodromy(M: sp.Matrix, C: sp.Matrix, K: sp.Matrix, t: sp.Symbol, period: fl
     def flow(time, y):
         return (A(time) @ y.reshape(2 * n, 2 * n)).ravel()
 
-    solution = solve_ivp(flow, (0.0, period), np.eye(2 * n).ravel(), method="DOP853", rtol=1e-11, atol=1e-13)
+    samples = np.linspace(0.0, period, STIFF_SAMPLES, endpoint=False)
+    fastest = max(float(np.max(np.abs(np.linalg.eigvals(A(s))))) for s in samples)
+    start = np.eye(2 * n).ravel()
+    if fastest * period > STIFF:
+
+        def jacobian(time, y):
+            return np.kron(A(time), np.eye(2 * n))  # y is Φ row by row: d(AΦ)/dΦ
+
+        solution = solve_ivp(flow, (0.0, period), start, method="Radau", jac=jacobian, rtol=1e-10, atol=1e-12)
+    else:
+        solution = solve_ivp(flow, (0.0, period), start, method="DOP853", rtol=1e-11, atol=1e-13)
     if not solution.success:
         raise VibcalcError(f"the Floquet monodromy could not be integrated ({solution.message})")
     return solution.y[:, -1].reshape(2 * n, 2 * n)
 
 
-def floquet(M: sp.Matrix, C: sp.Matrix, K: sp.Matrix, t: sp.Symbol, period: float) -> Floquet:
+def floquet(
+    M: sp.Matrix, C: sp.Matrix, K: sp.Matrix, t: sp.Symbol, period: float, deadline: Deadline | None = None
+) -> Floquet:
     """Multipliers, characteristic exponents and stability of the periodic linearization."""
     import numpy as np
 
-    multipliers = tuple(complex(mu) for mu in np.linalg.eigvals(monodromy(M, C, K, t, period)))
+    multipliers = tuple(complex(mu) for mu in np.linalg.eigvals(monodromy(M, C, K, t, period, deadline)))
     exponents = tuple(cmath.log(mu) / period if mu != 0 else complex(-math.inf) for mu in multipliers)
     unstable = max(abs(mu) for mu in multipliers) > 1 + MULTIPLIER_TOLERANCE
     order = sorted(range(len(multipliers)), key=lambda i: -abs(multipliers[i]))
@@ -268,7 +297,9 @@ def floquet(M: sp.Matrix, C: sp.Matrix, K: sp.Matrix, t: sp.Symbol, period: floa
     )
 
 
-def time_variation(forms: StaticForms, search: EquilibriumSearch, problem: m.Problem) -> TimeVariation:
+def time_variation(
+    forms: StaticForms, search: EquilibriumSearch, problem: m.Problem, deadline: Deadline | None = None
+) -> TimeVariation:
     """How the linearizations at the equilibria found depend on time (see the module docstring).
 
     Refuses (naming the line that brings in t) when they vary but not periodically, or when
@@ -322,7 +353,7 @@ def time_variation(forms: StaticForms, search: EquilibriumSearch, problem: m.Pro
             "(sin and cos of commensurate multiples of t)",
             source=problem.source,
         )
-    results = tuple(floquet(M, C, K, t, period) for M, C, K in numeric)
+    results = tuple(floquet(M, C, K, t, period, deadline) for M, C, K in numeric)
     return TimeVariation("periodic", results, tuple(sorted(set(frequencies))))
 
 
