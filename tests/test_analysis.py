@@ -97,7 +97,7 @@ def test_symbolic_budget_falls_back_to_numbers():
     """With values, the numbers come first: no symbolic budget changes the equilibria or the numbers."""
     from dataclasses import replace
 
-    from vibcalc.deadline import Deadline, Shares
+    from vibcalc.runtime.deadline import Deadline, Shares
 
     text = (
         "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
@@ -114,7 +114,7 @@ def test_numbers_first_when_solve_ran_out_of_time():
     """A spring pendulum in x, y whose solve cannot finish in a microsecond: both branches in numbers, a note."""
     from dataclasses import replace
 
-    from vibcalc.deadline import Deadline, Shares
+    from vibcalc.runtime.deadline import Deadline, Shares
 
     text = (
         "coordinates: x, y\nparameters: m = 1, k = 100, L = 1, g = 9.81\nmass m at (x, y)\n"
@@ -129,7 +129,7 @@ def test_numbers_first_when_solve_ran_out_of_time():
 def test_time_budget_interrupts():
     import time
 
-    from vibcalc.deadline import Deadline
+    from vibcalc.runtime.deadline import Deadline
 
     start = time.perf_counter()
     result, ok = Deadline(60).attempt(time.sleep, 5, share=0.05)
@@ -138,7 +138,7 @@ def test_time_budget_interrupts():
 
 
 def test_modal_analysis_against_closed_forms():
-    from vibcalc.analysis.modal import modal_analysis
+    from vibcalc.analysis.modal.modes import modal_analysis
 
     # two equal masses, three equal springs: sqrt(k/m), sqrt(3k/m); shapes (1, 1), (1, -1)
     M, K = np.eye(2), np.array([[2.0, -1.0], [-1.0, 2.0]]) * 100
@@ -156,7 +156,7 @@ def test_modal_analysis_against_closed_forms():
 
 
 def test_state_space_damped_single_dof():
-    from vibcalc.analysis.modal import modal_analysis
+    from vibcalc.analysis.modal.modes import modal_analysis
 
     (mode,) = modal_analysis(np.array([[2.0]]), np.array([[800.0]]), np.array([[8.0]]))
     wn, zeta = 20.0, 8.0 / (2 * math.sqrt(800 * 2))
@@ -303,7 +303,7 @@ def test_closed_forms_not_sought_where_solve_cannot_finish():
 def test_beyond_solve_reasons():
     import sympy as sp
 
-    from vibcalc.analysis.closed_equilibria import _beyond_solve
+    from vibcalc.analysis.equilibria.closed import _beyond_solve
 
     x, y, th, R, k, g, m = sp.symbols("x y theta R k g m")
     assert "inside and outside" in _beyond_solve([x + R * sp.sin(x / R)], [x], single=True)

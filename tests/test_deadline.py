@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from vibcalc.deadline import Deadline, DeadlineExpired, Shares
+from vibcalc.runtime.deadline import Deadline, DeadlineExpired, Shares
 
 posix_timer = pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="needs setitimer")
 
@@ -269,7 +269,7 @@ def test_a_pause_of_the_garbage_collector_does_not_use_up_a_share():
 
 
 def test_a_pause_of_the_garbage_collector_does_not_use_up_the_closed_forms_budget():
-    from vibcalc.analysis.closed_equilibria import _Budget
+    from vibcalc.analysis.equilibria.closed import _Budget
 
     heap, collect = _a_collection_longer_than(0.02)
     budget = _Budget(Deadline(30), 0.02)

@@ -8,7 +8,7 @@ import importlib
 import pytest
 
 MODULES = [
-    "vibcalc.deadline",
+    "vibcalc.runtime.deadline",
     "vibcalc.steps",
     "vibcalc.working",
     "vibcalc.report",
@@ -18,12 +18,12 @@ MODULES = [
     "vibcalc.mechanics.tidy",
     "vibcalc.analysis",
     "vibcalc.analysis.forms",
-    "vibcalc.analysis.equilibrium",
-    "vibcalc.analysis.linearize",
-    "vibcalc.analysis.modal",
-    "vibcalc.analysis.closed_forms",
+    "vibcalc.analysis.equilibria.search",
+    "vibcalc.analysis.linear.linearize",
+    "vibcalc.analysis.modal.modes",
+    "vibcalc.analysis.modal.closed_forms",
     "vibcalc.analysis.support",
-    "vibcalc.analysis.ordering",
+    "vibcalc.analysis.modal.ordering",
     "vibcalc.mechanics.newton",
     "vibcalc.lang.answer",
 ]

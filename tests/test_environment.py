@@ -301,7 +301,7 @@ def run_in_pty(argv, env, timeout=300):
 # the spinner starts at once, while sympy is still being imported (as it does when
 # importing takes over 0.8 s, e.g. with no bytecode cache)
 EAGER_SPINNER = (
-    "import sys, vibcalc.progress as p; p.DELAY_SECONDS = 0; "
+    "import sys, vibcalc.runtime.progress as p; p.DELAY_SECONDS = 0; "
     "sys.argv = ['vibcalc'] + sys.argv[1:]; from vibcalc.cli import main; sys.exit(main())"
 )
 

@@ -15,14 +15,14 @@ import pytest
 from conftest import load
 
 from vibcalc import report
-from vibcalc.analysis import equilibrium as eqm
-from vibcalc.analysis import newton
-from vibcalc.analysis.classify import _PointNumbers
+from vibcalc.analysis.equilibria import newton
+from vibcalc.analysis.equilibria import search as eqm
+from vibcalc.analysis.equilibria.classify import _PointNumbers
+from vibcalc.analysis.equilibria.problem import Equilibrium, _Context
 from vibcalc.analysis.forms import static_forms
-from vibcalc.analysis.static_problem import Equilibrium, _Context
 from vibcalc.cli import app
-from vibcalc.deadline import Deadline
 from vibcalc.mechanics import Mechanics
+from vibcalc.runtime.deadline import Deadline
 
 
 def pendulum(n: int) -> str:
@@ -110,7 +110,7 @@ def test_a_scipy_without_the_private_routines_gets_the_public_root(monkeypatch):
 def test_the_search_does_not_import_scipy_optimize():
     """scipy.optimize costs about 0.26 s of CPU on every run with values; MINPACK is loaded alone."""
     code = (
-        "import sys\nfrom vibcalc.analysis.newton import _minpack\nm = _minpack()\n"
+        "import sys\nfrom vibcalc.analysis.equilibria.newton import _minpack\nm = _minpack()\n"
         "print(hasattr(m, '_hybrj'), 'scipy.optimize' in sys.modules)"
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -17,7 +17,7 @@ from scipy.linalg import eigh
 
 from vibcalc import api
 from vibcalc import report as rp
-from vibcalc.analysis.modal import BANDED_FROM
+from vibcalc.analysis.modal.eigen import BANDED_FROM
 from vibcalc.errors import UsageError
 from vibcalc.lang.build import load
 

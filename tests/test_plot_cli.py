@@ -156,7 +156,7 @@ def test_terminal_colour_only_without_no_color():
 # ---- the progress bar, on a real terminal ----------------------------------------------------------
 
 EAGER = (
-    "import sys, vibcalc.progress as p; p.DELAY_SECONDS = 0; "
+    "import sys, vibcalc.runtime.progress as p; p.DELAY_SECONDS = 0; "
     "sys.argv = ['vibcalc'] + sys.argv[1:]; from vibcalc.cli import main; sys.exit(main())"
 )
 LONG = ["simulate", DOUBLE, "--until", "30", "--every", "1", "--format", "plain"]

@@ -139,7 +139,7 @@ def test_a_command_run_alone_answers_as_the_whole_command_line(runner):
 # a fresh process using the API (no console-script stand-ins): which modules each closed-form attempt imported
 IMPORTS_IN_ATTEMPTS = (
     "import json, sys\n"
-    "from vibcalc.analysis import closed_equilibria as ce\n"
+    "from vibcalc.analysis.equilibria import closed as ce\n"
     "from vibcalc import api\n"
     "original = ce._Budget.attempt\n"
     "imported = []\n"

@@ -29,9 +29,9 @@ from vibcalc.analysis.sweep import (
     sweep_figure,
 )
 from vibcalc.errors import PhysicsError, UsageError
-from vibcalc.parallel import dask_mapper, process_mapper
 from vibcalc.render import RenderOptions, render
 from vibcalc.render.json import report_dict
+from vibcalc.runtime.parallel import dask_mapper, process_mapper
 
 SCHEMA = json.loads(resources.files("vibcalc").joinpath("schema.json").read_text(encoding="utf-8"))
 

@@ -13,7 +13,7 @@ from conftest import PROBLEMS_DIR
 from test_environment import ROOT, _pty_env, run_in_pty
 
 from vibcalc.analysis.sweep import Axis, build_system, evaluate_grid, grid_points, load_swept
-from vibcalc.parallel import process_mapper, serial_mapper
+from vibcalc.runtime.parallel import process_mapper, serial_mapper
 
 TWO_DOF = """\
 coordinates: x1, x2
@@ -55,7 +55,7 @@ def test_process_progress_counts_every_chunk_and_keeps_the_order():
 def test_dask_progress_counts_every_chunk_and_keeps_the_order():
     from distributed import LocalCluster
 
-    from vibcalc.parallel import dask_mapper
+    from vibcalc.runtime.parallel import dask_mapper
 
     system, qs, ps = _grid(50_001)
     told: list[float] = []
@@ -74,7 +74,7 @@ def test_a_mapper_without_progress_is_unchanged():
 # ---- on a real terminal ------------------------------------------------------------------------------
 
 EAGER = (
-    "import sys, vibcalc.progress as p; p.DELAY_SECONDS = 0; "
+    "import sys, vibcalc.runtime.progress as p; p.DELAY_SECONDS = 0; "
     "sys.argv = ['vibcalc'] + sys.argv[1:]; from vibcalc.cli import main; sys.exit(main())"
 )
 SWEEP = ["sweep", str(PROBLEMS_DIR / "two-mass-three-springs.txt"), "k=10:100:10", "--format", "tsv"]

@@ -32,8 +32,8 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from vibcalc.deadline import DEFAULT_SECONDS
 from vibcalc.errors import ParseError, Source, UsageError, VibcalcError
+from vibcalc.runtime.deadline import DEFAULT_SECONDS
 
 __all__ = ["Problem", "Result", "Mode", "Matrices", "load", "parse"]
 
@@ -475,7 +475,7 @@ class Problem:
             problem = load_swept(self.text, self.name, _texts("set", set), _texts("about", about), axes)
             mapper = None
             if jobs is not None:
-                from vibcalc.parallel import process_mapper
+                from vibcalc.runtime.parallel import process_mapper
 
                 mapper = process_mapper(int(jobs))
             return core.parameter_sweep(

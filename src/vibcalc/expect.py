@@ -30,9 +30,9 @@ from typing import TYPE_CHECKING, Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.errors import UsageError
 from vibcalc.lang.answer import Answer, read_answer
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 if TYPE_CHECKING:
     from vibcalc.analysis import Analysis

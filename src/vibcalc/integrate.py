@@ -14,10 +14,10 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.analysis.support import floats_for_numpy, numeric_modules
-from vibcalc.deadline import Deadline
 from vibcalc.errors import PhysicsError, VibcalcError
 from vibcalc.mechanics import Mechanics
 from vibcalc.mechanics.derivatives import sparse_derivatives
+from vibcalc.runtime.deadline import Deadline
 
 BAUMGARTE = 20.0  # the constraints' stabilisation: g'' + 2 B g' + B² g = 0
 

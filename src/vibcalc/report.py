@@ -3,7 +3,7 @@
 ``check``, ``frequencies``, ``mode_shapes`` and ``derivation`` run the core
 stages each command needs — and only those — and return a :class:`Report`
 that every renderer draws from. Nothing here prints. Each call is one run
-with one :class:`~vibcalc.deadline.Deadline` (``timeout`` seconds overall,
+with one :class:`~vibcalc.runtime.deadline.Deadline` (``timeout`` seconds overall,
 or the ``deadline`` given), passed down to every stage.
 """
 
@@ -15,8 +15,8 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from vibcalc import model as m
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
 from vibcalc.errors import OUT_OF_TIME, PhysicsError, VibcalcError
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
 
 if TYPE_CHECKING:
     from vibcalc.analysis import Analysis
@@ -238,7 +238,7 @@ def frequencies(
 
     The working is built only with ``show_steps``. ``timeout`` is the run's
     time budget in seconds (or pass a ``deadline``). ``modes``: only the N lowest
-    modes (:func:`vibcalc.analysis.modal.lowest` says which; ``vibcalc freq --modes N``).
+    modes (:func:`vibcalc.analysis.modal.modes.lowest` says which; ``vibcalc freq --modes N``).
 
     >>> from vibcalc.lang.build import load
     >>> frequencies(load("coordinates: x\\nparameters: m = 1, k = 4\\nmass m at x\\nspring k stretch x")).modes[0].omega

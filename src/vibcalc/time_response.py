@@ -21,10 +21,10 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis.support import floats_for_numpy, numeric_modules
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
 from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError
 from vibcalc.figure import Figure, Panel, Series
 from vibcalc.report import Report, analysed
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
 
 MAX_ROWS = 100_000  # rows of output at most: --every too small for --until is a usage error
 DEFAULT_ROWS = 200  # without --every: about this many steps, rounded to a step of 1, 2 or 5 × 10ⁿ

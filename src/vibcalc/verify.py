@@ -30,7 +30,6 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis.support import numpy_modules
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
 from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError, VibcalcError
 from vibcalc.integrate import BAUMGARTE, Simulation, build_simulation, require_values, within
 from vibcalc.integrate import crossings as _crossings
@@ -38,6 +37,7 @@ from vibcalc.integrate import free_vibration_equations as _free_vibration_equati
 from vibcalc.integrate import peaks as _peaks
 from vibcalc.integrate import project_onto_constraints as _project_onto_constraints
 from vibcalc.report import Report, analysed
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline, DeadlineExpired
 
 
 @dataclass

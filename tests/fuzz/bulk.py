@@ -4,7 +4,7 @@ The forked child per input of :mod:`fuzz.runner` costs a fork, a pipe and a
 cold cache per input; here each worker process is warmed once (imports,
 sympy's caches) and runs its inputs one after another, with
 
-* the run's :class:`~vibcalc.deadline.Deadline` for every command, on the
+* the run's :class:`~vibcalc.runtime.deadline.Deadline` for every command, on the
   process clock: ``RUN_SECONDS`` of CPU, symbolic steps at ``SHARE_SCALE``
   of their default shares (a short ``--timeout``), so an input ends with a
   result or a clean E301 deadline error well inside the 2 s bound;
@@ -116,9 +116,9 @@ def _on_sigprof(signum, frame):
 def compute(command: str, text: str) -> str:
     """What ``vibcalc COMMAND FILE --json --timeout`` computes, in-process, with the short deadline."""
     from vibcalc import report as core
-    from vibcalc.deadline import Deadline, Shares
     from vibcalc.lang.build import load
     from vibcalc.render import RenderOptions, render
+    from vibcalc.runtime.deadline import Deadline, Shares
 
     problem = load(text, "fuzz.txt", {}, {})
     deadline = Deadline(RUN_SECONDS, shares=Shares().scaled(SHARE_SCALE), clock=time.process_time)

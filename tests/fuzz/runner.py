@@ -34,9 +34,9 @@ RUN_SECONDS = 1.5
 def _compute(command: str, text: str):
     """What ``vibcalc COMMAND FILE --json`` computes, in-process."""
     from vibcalc import report as core
-    from vibcalc.deadline import Deadline
     from vibcalc.lang.build import load
     from vibcalc.render import RenderOptions, render
+    from vibcalc.runtime.deadline import Deadline
 
     problem = load(text, "fuzz.txt", {}, {})
     deadline = Deadline(RUN_SECONDS, clock=time.process_time)

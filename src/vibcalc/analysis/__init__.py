@@ -5,14 +5,14 @@ is a module with one job and returns a plain frozen result:
 
 * :mod:`~vibcalc.analysis.forms` — the energies in plain symbols and the
   static equations (:class:`StaticForms`);
-* :mod:`~vibcalc.analysis.equilibrium` — the search, the stability, the
+* :mod:`~vibcalc.analysis.equilibria.search` — the search, the stability, the
   choice (:class:`EquilibriumSearch`);
-* :mod:`~vibcalc.analysis.linearize` — M, C, G and K = K_V + K_Q
+* :mod:`~vibcalc.analysis.linear.linearize` — M, C, G and K = K_V + K_Q
   (:class:`Linearization`);
-* :mod:`~vibcalc.analysis.closed_forms` — det(K − ω²M) = 0 and its roots
+* :mod:`~vibcalc.analysis.modal.closed_forms` — det(K − ω²M) = 0 and its roots
   (:class:`ClosedForms`);
-* :mod:`~vibcalc.analysis.modal` — the modes (:class:`Mode`): the undamped
-  path, with :mod:`~vibcalc.analysis.state_space` for damped, gyroscopic and
+* :mod:`~vibcalc.analysis.modal.modes` — the modes (:class:`Mode`): the undamped
+  path, with :mod:`~vibcalc.analysis.modal.state_space` for damped, gyroscopic and
   circulatory systems (flutter).
 
 :class:`Analysis` runs them in order, each once, on first use: it only
@@ -28,18 +28,11 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.analysis.condense import Condensation, condense, massless_modes, model_geometry
-from vibcalc.analysis.equilibrium import Equilibrium, EquilibriumSearch, find_equilibria
-from vibcalc.analysis.floquet import (
-    Floquet,
-    TimeVariation,
-    check_time_free,
-    time_variation,
-    with_floquet_stability,
-)
+from vibcalc.analysis.equilibria.search import Equilibrium, EquilibriumSearch, find_equilibria
 from vibcalc.analysis.forms import StaticForms, static_forms
-from vibcalc.analysis.linearize import Linearization, linearize
-from vibcalc.analysis.modal import (
+from vibcalc.analysis.linear.condense import Condensation, condense, massless_modes, model_geometry
+from vibcalc.analysis.linear.linearize import Linearization, linearize
+from vibcalc.analysis.modal.modes import (
     SYMBOLIC_DOF_LIMIT,
     ClosedForms,
     Mode,
@@ -48,11 +41,18 @@ from vibcalc.analysis.modal import (
     modes,
     stability,
 )
-from vibcalc.analysis.routh import SteadyMotion, cyclic_mode_shape, steady_motion
+from vibcalc.analysis.periodic import (
+    Floquet,
+    TimeVariation,
+    check_time_free,
+    time_variation,
+    with_floquet_stability,
+)
+from vibcalc.analysis.steady import SteadyMotion, cyclic_mode_shape, steady_motion
 from vibcalc.analysis.support import symbolic_power_of_coordinate, to_numpy
-from vibcalc.deadline import Deadline, DeadlineExpired
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
+from vibcalc.runtime.deadline import Deadline, DeadlineExpired
 
 _to_numpy = to_numpy  # the name tests/test_properties.py imports
 
@@ -297,7 +297,7 @@ class Analysis:
         """Whether M is regular at a generic point (so its singularity at the equilibrium is the coordinates')."""
         import numpy as np
 
-        from vibcalc.analysis.linearize import mass_matrix_at
+        from vibcalc.analysis.linear.linearize import mass_matrix_at
 
         point = {q: sp.Float(0.6180339887 + 0.1 * i) for i, q in enumerate(self.forms.q)}
         try:

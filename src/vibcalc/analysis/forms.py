@@ -15,11 +15,11 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.analysis.support import trig_time
-from vibcalc.deadline import Deadline
 from vibcalc.errors import Source, VibcalcError
 from vibcalc.mechanics import Mechanics
 from vibcalc.mechanics.constraints import multiplier_names
 from vibcalc.mechanics.derivatives import sparse_derivatives
+from vibcalc.runtime.deadline import Deadline
 
 
 @dataclass(frozen=True)
@@ -194,7 +194,7 @@ def static_forms(mech: Mechanics, symbolic: bool, deadline: Deadline) -> StaticF
     """T, V, D, Q and the constraints in plain symbols; the static equations and their Hessian.
 
     >>> from vibcalc.lang.build import load
-    >>> from vibcalc.deadline import Deadline
+    >>> from vibcalc.runtime.deadline import Deadline
     >>> mech = Mechanics(load("coordinates: x\\nparameters: m, k, F\\nmass m at x\\nspring k stretch x\\nforce F on x"))
     >>> static_forms(mech, True, Deadline()).gradient
     (-F + k*x,)

@@ -8,8 +8,8 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.deadline import Deadline
 from vibcalc.errors import NOT_SMOOTH, PhysicsError, VibcalcError
+from vibcalc.runtime.deadline import Deadline
 
 
 def simplify_trig(expr: sp.Expr) -> sp.Expr:

@@ -174,8 +174,8 @@ BARS = {"simulate": "simulating", "sweep": "sweeping"}  # the commands with a pr
 def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about) -> int:
     from vibcalc.cli import plotting
     from vibcalc.errors import OUT_OF_MEMORY, PhysicsError, Source, UsageError
-    from vibcalc.progress import delayed_progress, delayed_spinner
     from vibcalc.render import render
+    from vibcalc.runtime.progress import delayed_progress, delayed_spinner
 
     failed = usage = False
     for index, name in enumerate(files):

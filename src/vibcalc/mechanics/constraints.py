@@ -14,8 +14,8 @@ import sympy as sp
 from sympy.core.function import AppliedUndef
 
 from vibcalc import model as m
-from vibcalc.deadline import Deadline, unlimited
 from vibcalc.errors import VibcalcError
+from vibcalc.runtime.deadline import Deadline, unlimited
 
 
 def applied_functions(expr: Any) -> set:

@@ -17,9 +17,9 @@ from typing import TYPE_CHECKING, Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.deadline import Deadline, unlimited
 from vibcalc.mechanics.constraints import Reduction, reduce_constraints
 from vibcalc.mechanics.tidy import tidy
+from vibcalc.runtime.deadline import Deadline, unlimited
 
 if TYPE_CHECKING:
     from vibcalc.mechanics.lagrange import LagrangesEquations

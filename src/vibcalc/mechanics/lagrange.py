@@ -7,10 +7,10 @@ from dataclasses import dataclass
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
-from vibcalc.deadline import TIMED_OUT, DeadlineExpired
 from vibcalc.mechanics.derivatives import term_derivative
 from vibcalc.mechanics.energies import Energies, Mechanics
 from vibcalc.mechanics.tidy import tidy as _tidy
+from vibcalc.runtime.deadline import TIMED_OUT, DeadlineExpired
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.deadline import Deadline, unlimited
+from vibcalc.runtime.deadline import Deadline, unlimited
 
 
 def tidy(expr: Any, deadline: Deadline | None = None, budget_ops: int = 300) -> Any:

@@ -14,8 +14,8 @@ if TYPE_CHECKING:
 
 def notes(analysis: Analysis) -> list[str]:
     """What the reader should know about how the answers were found, from the stages that have run, in order."""
-    from vibcalc.analysis.closed_equilibria import NOT_SOUGHT
-    from vibcalc.deadline import TIMED_OUT
+    from vibcalc.analysis.equilibria.closed import NOT_SOUGHT
+    from vibcalc.runtime.deadline import TIMED_OUT
 
     out = []
     if analysis.has("forms") and analysis.forms.excitation:

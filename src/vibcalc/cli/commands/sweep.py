@@ -112,7 +112,7 @@ def _parameter_sweep(job: Job, given: ProblemInput, *, ranges, log, campbell, or
 
     axes = [parse_axis(text, log) for text in ranges]
     check_grid(axes)
-    from vibcalc.parallel import dask_mapper, process_mapper, serial_mapper
+    from vibcalc.runtime.parallel import dask_mapper, process_mapper, serial_mapper
 
     # every finished chunk of the grid moves the progress bar (a no-op off a terminal)
     if jobs:

@@ -1,6 +1,6 @@
 """The frequency response: H(ω) = (K − ω²M + iω(C + G))⁻¹ F̂(ω) over a range, and its refined peaks.
 
-With the excitation F(t) = Re(F̂(Ω) e^{iΩt}) (:mod:`vibcalc.analysis.excitation`), the steady state is
+With the excitation F(t) = Re(F̂(Ω) e^{iΩt}) (:mod:`vibcalc.analysis.response.excitation`), the steady state is
 q(t) = Re(X̂ e^{iΩt}), X̂ = (K − Ω²M + iΩ(C + G))⁻¹ F̂. Each coordinate's amplitude is |X̂ᵢ| and its phase
 lag behind cos(Ωt) is φᵢ = −arg X̂ᵢ: qᵢ(t) = |X̂ᵢ| cos(Ωt − φᵢ). Resonances and anti-resonances are
 refined from the grid by bounded Brent; undamped resonances are the natural frequencies.
@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.analysis.excitation import OMEGA, Excitation, _basic, excitation
+from vibcalc.analysis.response.excitation import OMEGA, Excitation, _basic, excitation
 from vibcalc.analysis.support import numpy_modules, to_numpy
 from vibcalc.errors import PhysicsError, UsageError, VibcalcError
 

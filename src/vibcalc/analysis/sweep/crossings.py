@@ -14,9 +14,9 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from vibcalc.analysis.sweep_build import SweepSystem, numeric
-from vibcalc.analysis.sweep_grid import Axis
-from vibcalc.analysis.sweep_numbers import ZERO, Chunk, _newton, evaluate_chunk
+from vibcalc.analysis.sweep.build import SweepSystem, numeric
+from vibcalc.analysis.sweep.grid import Axis
+from vibcalc.analysis.sweep.numbers import ZERO, Chunk, _newton, evaluate_chunk
 
 if TYPE_CHECKING:  # pragma: no cover
     import numpy as np

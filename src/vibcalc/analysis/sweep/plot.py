@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from vibcalc.analysis.sweep_crossings import Crossing, _lines, _order_label
+from vibcalc.analysis.sweep.crossings import Crossing, _lines, _order_label
 from vibcalc.figure import Band, Figure, Marker, Panel, Series
 
 if TYPE_CHECKING:  # pragma: no cover

@@ -15,9 +15,9 @@ from typing import TYPE_CHECKING, Any
 import sympy as sp
 
 from vibcalc.analysis.support import numpy_modules
-from vibcalc.analysis.sweep_grid import Axis
-from vibcalc.deadline import Deadline
+from vibcalc.analysis.sweep.grid import Axis
 from vibcalc.errors import PhysicsError, UsageError
+from vibcalc.runtime.deadline import Deadline
 
 if TYPE_CHECKING:  # pragma: no cover
     import numpy as np
@@ -62,7 +62,7 @@ def build_system(base: m.Problem, axes: list[Axis], deadline: Deadline | None = 
     the swept ones at their first grid value (that is where the equilibrium is chosen)."""
     from vibcalc.analysis import Analysis
     from vibcalc.analysis.forms import static_forms
-    from vibcalc.analysis.linearize import (
+    from vibcalc.analysis.linear.linearize import (
         circulatory_at,
         damping_matrix_at,
         gyroscopic_matrix_at,

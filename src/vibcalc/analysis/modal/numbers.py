@@ -37,7 +37,7 @@ class ModeNumbers:
     modulus: float | None = None  # |s| of the damped eigenvalue
 
 
-def _unit_largest(vector: np.ndarray) -> np.ndarray:
+def unit_largest(vector: np.ndarray) -> np.ndarray:
     import numpy as np
 
     vector = np.asarray(vector)
@@ -57,7 +57,7 @@ def _unit_largest(vector: np.ndarray) -> np.ndarray:
 CRITICAL = 1e-6
 
 
-def _w2_scale(M, K) -> float:
+def w2_scale(M, K) -> float:
     """The size of M⁻¹K, against which an ω² is zero."""
     import numpy as np
 
@@ -69,12 +69,12 @@ def _w2_scale(M, K) -> float:
     return float(np.max(np.abs(np.linalg.solve(M, K))))
 
 
-def _order(md: ModeNumbers) -> tuple:
+def mode_order(md: ModeNumbers) -> tuple:
     unstable = md.kind in ("unstable", "flutter")
     return (not unstable, -(md.growth_rate or 0.0) if unstable else (md.omega if md.omega is not None else 0.0))
 
 
-def _real_state(vector: np.ndarray, n: int) -> np.ndarray:
+def real_state(vector: np.ndarray, n: int) -> np.ndarray:
     """Re(v e^{iα}) with α chosen so the largest displacement is real and 1:
     starting there excites one complex mode pair and nothing else."""
     import numpy as np

@@ -6,7 +6,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.deadline import Deadline
+from vibcalc.runtime.deadline import Deadline
 
 
 def _sign(difference: Any, deadline: Deadline) -> int | None:

@@ -4,7 +4,7 @@ The excitation comes from the file: a harmonic force (``force F0*cos(w*t) on x``
 ``force (F0*cos(w*t), 0) at P``) or prescribed support motion (``point S =
 (Y*cos(w*t), 0)`` with springs and dampers to it: base excitation). Lagrange's
 equations linearized about the equilibrium read M q̈ + (C + G) q̇ + K q = F(t)
-with F(t) = −r(t), the residual of :func:`~vibcalc.analysis.floquet.linear_time_varying`
+with F(t) = −r(t), the residual of :func:`~vibcalc.analysis.periodic.linear_time_varying`
 (so the support's spring, damper and inertia terms are all in it). F must be one
 harmonic of one frequency symbol Ω (the symbol multiplying t): F(t) = Re(F̂(Ω) e^{iΩt}).
 
@@ -21,8 +21,8 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.analysis.floquet import _explicit, _varies, linear_time_varying
 from vibcalc.analysis.forms import StaticForms, static_forms
+from vibcalc.analysis.periodic import _explicit, _varies, linear_time_varying
 from vibcalc.analysis.support import test_values
 from vibcalc.errors import PhysicsError
 

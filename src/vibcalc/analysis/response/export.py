@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.analysis.excitation import OMEGA, _basic, excitation
+from vibcalc.analysis.response.excitation import OMEGA, _basic, excitation
 from vibcalc.analysis.support import to_numpy
 from vibcalc.errors import PhysicsError, VibcalcError
 

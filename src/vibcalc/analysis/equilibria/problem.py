@@ -1,7 +1,7 @@
 """The static problem: the equilibrium results, the search's context and the checks every search shares.
 
 :class:`Equilibrium` and :class:`EquilibriumSearch` are the results of
-:mod:`~vibcalc.analysis.equilibrium`; the context holds the static forms, the
+:mod:`~vibcalc.analysis.equilibria.search`; the context holds the static forms, the
 mechanics, the ``about`` point and the run's deadline. Here too: where the
 search starts (:func:`starting_point`), the refusal of static equations that
 depend on time, the multipliers at a point and the exact check of a point.
@@ -16,10 +16,10 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis.forms import StaticForms
-from vibcalc.analysis.linearize import PointMatrices
-from vibcalc.deadline import Deadline, Outcome
+from vibcalc.analysis.linear.linearize import PointMatrices
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
+from vibcalc.runtime.deadline import Deadline, Outcome
 
 
 @dataclass(frozen=True)

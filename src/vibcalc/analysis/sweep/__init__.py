@@ -22,10 +22,10 @@ The per-chunk evaluation :func:`evaluate_chunk` is a pure function of
 processes or a cluster; the results are the same numbers.
 
 The core is split by job; this module is the driver (:func:`sweep`, :class:`SweepResult`) and keeps the one
-import path everyone uses: :mod:`~vibcalc.analysis.sweep_grid` (the ranges, their checks, the grid),
-:mod:`~vibcalc.analysis.sweep_build` (the system in symbols, lambdified), :mod:`~vibcalc.analysis.sweep_numbers`
-(the stacked evaluation, the equilibrium along the grid), :mod:`~vibcalc.analysis.sweep_crossings` (the
-refined stability changes and critical speeds) and :mod:`~vibcalc.analysis.sweep_plot` (the figure).
+import path everyone uses: :mod:`~vibcalc.analysis.sweep.grid` (the ranges, their checks, the grid),
+:mod:`~vibcalc.analysis.sweep.build` (the system in symbols, lambdified), :mod:`~vibcalc.analysis.sweep.numbers`
+(the stacked evaluation, the equilibrium along the grid), :mod:`~vibcalc.analysis.sweep.crossings` (the
+refined stability changes and critical speeds) and :mod:`~vibcalc.analysis.sweep.plot` (the figure).
 """
 
 from __future__ import annotations
@@ -33,10 +33,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from vibcalc.analysis.sweep_build import SweepSystem, build_system, is_rotation_rate, numeric
-from vibcalc.analysis.sweep_crossings import Crossing, _crossings
-from vibcalc.analysis.sweep_grid import MAX_POINTS, Axis, check_grid, grid_points, load_swept, parse_axis
-from vibcalc.analysis.sweep_numbers import (
+from vibcalc.analysis.sweep.build import SweepSystem, build_system, is_rotation_rate, numeric
+from vibcalc.analysis.sweep.crossings import Crossing, _crossings
+from vibcalc.analysis.sweep.grid import MAX_POINTS, Axis, check_grid, grid_points, load_swept, parse_axis
+from vibcalc.analysis.sweep.numbers import (
     CHUNK,
     ZERO,
     Chunk,
@@ -46,9 +46,9 @@ from vibcalc.analysis.sweep_numbers import (
     evaluate_chunk,
     evaluate_grid,
 )
-from vibcalc.analysis.sweep_plot import sweep_figure
-from vibcalc.deadline import Deadline
+from vibcalc.analysis.sweep.plot import sweep_figure
 from vibcalc.errors import UsageError
+from vibcalc.runtime.deadline import Deadline
 
 if TYPE_CHECKING:  # pragma: no cover
     import numpy as np

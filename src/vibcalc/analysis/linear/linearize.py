@@ -25,9 +25,9 @@ import sympy as sp
 
 from vibcalc.analysis.forms import StaticForms, mass_matrix
 from vibcalc.analysis.support import trig_time
-from vibcalc.deadline import Deadline
 from vibcalc.errors import Source, VibcalcError
 from vibcalc.mechanics import Reduction
+from vibcalc.runtime.deadline import Deadline
 
 
 @dataclass(frozen=True)

@@ -10,9 +10,9 @@ from dataclasses import dataclass
 import sympy as sp
 
 from vibcalc.analysis import support as su
-from vibcalc.analysis.linearize import Linearization
-from vibcalc.analysis.ordering import order_roots
-from vibcalc.deadline import Deadline
+from vibcalc.analysis.linear.linearize import Linearization
+from vibcalc.analysis.modal.ordering import order_roots
+from vibcalc.runtime.deadline import Deadline
 
 SYMBOLIC_DOF_LIMIT = 3  # closed forms are sought up to this many DOF when the parameters have values
 # without values there are no numbers to fall back on: det(K − ω²M) is formed (and factored) up to this many

@@ -2,20 +2,20 @@
 
 The core is split by job; this module keeps the one import path everyone uses:
 
-- :mod:`~vibcalc.analysis.excitation`: reading the harmonic forcing F(t) = Re(F̂(Ω) e^{iΩt}) from the
+- :mod:`~vibcalc.analysis.response.excitation`: reading the harmonic forcing F(t) = Re(F̂(Ω) e^{iΩt}) from the
   linearized equations (forces, moving supports), the checks and refusals, ``mean_forms``;
-- :mod:`~vibcalc.analysis.frequency_response`: the solve over a log-spaced range, the refined peaks,
+- :mod:`~vibcalc.analysis.response.frequency`: the solve over a log-spaced range, the refined peaks,
   the 1-DOF closed form (``forced_response``, ``Response``);
-- :mod:`~vibcalc.analysis.bode`: the figure (``response_figure``);
-- :mod:`~vibcalc.analysis.export_numbers`: the numbers ``--export`` writes (``linear_system``, ``LinearSystem``).
+- :mod:`~vibcalc.analysis.response.bode`: the figure (``response_figure``);
+- :mod:`~vibcalc.analysis.response.export`: the numbers ``--export`` writes (``linear_system``, ``LinearSystem``).
 """
 
 from __future__ import annotations
 
-from vibcalc.analysis.bode import response_figure
-from vibcalc.analysis.excitation import OMEGA, Excitation, excitation, mean_forms, support_points
-from vibcalc.analysis.export_numbers import LinearSystem, linear_system
-from vibcalc.analysis.frequency_response import (
+from vibcalc.analysis.response.bode import response_figure
+from vibcalc.analysis.response.excitation import OMEGA, Excitation, excitation, mean_forms, support_points
+from vibcalc.analysis.response.export import LinearSystem, linear_system
+from vibcalc.analysis.response.frequency import (
     DECADE,
     DEFAULT_POINTS,
     MAX_POINTS,

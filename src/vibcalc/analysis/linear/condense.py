@@ -28,10 +28,10 @@ import sympy as sp
 
 from vibcalc.analysis import support as su
 from vibcalc.analysis.forms import StaticForms
-from vibcalc.analysis.linearize import Linearization, mass_matrix_at
-from vibcalc.analysis.modal import Mode
-from vibcalc.deadline import Deadline
+from vibcalc.analysis.linear.linearize import Linearization, mass_matrix_at
+from vibcalc.analysis.modal.modes import Mode
 from vibcalc.errors import NOT_SMOOTH, PhysicsError, Source, VibcalcError
+from vibcalc.runtime.deadline import Deadline
 
 RANK_TOLERANCE = 1e-10  # relative to the largest eigenvalue of M
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from vibcalc.analysis.sweep_build import SweepSystem, _Numeric, numeric
+from vibcalc.analysis.sweep.build import SweepSystem, _Numeric, numeric
 from vibcalc.errors import PhysicsError
 
 if TYPE_CHECKING:  # pragma: no cover

@@ -20,18 +20,18 @@ from dataclasses import dataclass
 import sympy as sp
 
 from vibcalc.analysis import support as su
-from vibcalc.analysis.equilibrium import Equilibrium, EquilibriumSearch
+from vibcalc.analysis.equilibria.search import Equilibrium, EquilibriumSearch
 from vibcalc.analysis.forms import StaticForms
-from vibcalc.analysis.linearize import (
+from vibcalc.analysis.linear.linearize import (
     Linearization,
     PointMatrices,
     circulatory_at,
     damping_matrix_at,
     mass_matrix_at,
 )
-from vibcalc.deadline import Deadline
 from vibcalc.errors import Source, VibcalcError
 from vibcalc.model import Problem
+from vibcalc.runtime.deadline import Deadline
 
 
 @dataclass(frozen=True)

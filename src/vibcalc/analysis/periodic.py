@@ -30,7 +30,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.analysis.equilibrium import EquilibriumSearch
+from vibcalc.analysis.equilibria.search import EquilibriumSearch
 from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.support import numpy_modules, test_values
 from vibcalc.errors import VibcalcError

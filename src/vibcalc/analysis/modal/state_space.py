@@ -4,19 +4,19 @@ mode gets ω_n = |s|, ζ = −Re(s)/|s| and ω_d = |Im(s)|)."""
 
 from __future__ import annotations
 
-from vibcalc.analysis.mode_numbers import (
+from vibcalc.analysis.modal.numbers import (
     CRITICAL,
     ROUND_OFF_ZETA,
     ZERO_TOLERANCE,
     ModeNumbers,
-    _order,
-    _real_state,
-    _unit_largest,
-    _w2_scale,
+    mode_order,
+    real_state,
+    unit_largest,
+    w2_scale,
 )
 
 
-def _circulatory(M, K) -> list[ModeNumbers]:
+def circulatory_modes(M, K) -> list[ModeNumbers]:
     """M q̈ + K q = 0 with K ≠ Kᵀ: the eigenvalues λ = ω² of M⁻¹K.
 
     A real λ > 0 is an oscillation, λ < 0 a divergence; a complex pair λ, λ̄
@@ -25,7 +25,7 @@ def _circulatory(M, K) -> list[ModeNumbers]:
     import numpy as np
 
     lam, vectors = np.linalg.eig(np.linalg.solve(M, K))
-    scale = max(_w2_scale(M, K), float(np.max(np.abs(lam))))
+    scale = max(w2_scale(M, K), float(np.max(np.abs(lam))))
     tol = ZERO_TOLERANCE * scale
     complex_tol = 1e-9 * scale  # Im λ below this: a real λ (a double root splits by √ε)
     out: list[ModeNumbers] = []
@@ -53,9 +53,9 @@ def _circulatory(M, K) -> list[ModeNumbers]:
                     growth_rate=float(a) if growing else None,
                     modulus=modulus,
                 )
-                mode.shape = _unit_largest(vector)
+                mode.shape = unit_largest(vector)
                 state = np.concatenate([vector, root * vector])
-                mode.initial_state = _real_state(state, len(vector))
+                mode.initial_state = real_state(state, len(vector))
                 out.append(mode)
             continue
         w2 = float(value.real)
@@ -67,14 +67,14 @@ def _circulatory(M, K) -> list[ModeNumbers]:
         else:
             mode = ModeNumbers("oscillatory", float(np.sqrt(w2)))
             mode.omega_n = mode.omega
-        mode.shape = _unit_largest(vector)
+        mode.shape = unit_largest(vector)
         mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
         out.append(mode)
-    out.sort(key=_order)
+    out.sort(key=mode_order)
     return out
 
 
-def _state_space(M, K, C) -> list[ModeNumbers]:
+def state_space_modes(M, K, C) -> list[ModeNumbers]:
     """The first-order form, time scaled by the fastest rate so that the tolerances are relative."""
     import numpy as np
 
@@ -99,15 +99,15 @@ def _state_space(M, K, C) -> list[ModeNumbers]:
         kind = "flutter" if zeta < 0 else "oscillatory"
         if kind == "oscillatory" and abs(zeta - 1) <= CRITICAL:  # a double real root split by rounding
             mode = ModeNumbers("critically-damped", wn, zeta=1.0, modulus=wn)
-            mode.shape = _unit_largest(vectors[:n, j].real)
+            mode.shape = unit_largest(vectors[:n, j].real)
             mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
             out.append(mode)
             continue
         mode = ModeNumbers(kind, wn, zeta=zeta, omega_d=float(abs(s[j].imag)), modulus=wn)
         if kind == "flutter":
             mode.growth_rate = float(s[j].real)
-        mode.shape = _unit_largest(vectors[:n, j])
-        mode.initial_state = _real_state(vectors[:, j], n)
+        mode.shape = unit_largest(vectors[:n, j])
+        mode.initial_state = real_state(vectors[:, j], n)
         out.append(mode)
     rest = [j for j in range(len(s)) if not used[j]]
     rest.sort(key=lambda j: abs(s[j].real))
@@ -118,13 +118,13 @@ def _state_space(M, K, C) -> list[ModeNumbers]:
         s1 = s[j].real
         s2 = s[other].real if other is not None else 0.0
         # for s = 0 the shape is the null vector of K (the rigid-body motion itself)
-        shape = _unit_largest(vectors[:n, j].real)
+        shape = unit_largest(vectors[:n, j].real)
         if abs(s1) <= tol:
             mode = ModeNumbers("rigid-body", 0.0)
         elif s1 > tol or s2 > tol:
             mode = ModeNumbers("unstable", None, growth_rate=float(max(s1, s2)))
             if s2 > s1 and other is not None:
-                shape = _unit_largest(vectors[:n, other].real)
+                shape = unit_largest(vectors[:n, other].real)
         else:
             wn = float(np.sqrt(s1 * s2))
             zeta = float(-(s1 + s2) / (2 * wn))
@@ -135,5 +135,5 @@ def _state_space(M, K, C) -> list[ModeNumbers]:
         mode.shape = shape
         mode.initial_state = np.concatenate([shape, np.zeros_like(shape)])
         out.append(mode)
-    out.sort(key=_order)
+    out.sort(key=mode_order)
     return out[:n]

@@ -20,11 +20,11 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.analysis import support as su
+from vibcalc.analysis.equilibria.newton import _Numeric
+from vibcalc.analysis.equilibria.problem import Equilibrium, _Context, _multipliers_at, _residual_zero
 from vibcalc.analysis.forms import StaticForms
-from vibcalc.analysis.newton import _Numeric
-from vibcalc.analysis.static_problem import Equilibrium, _Context, _multipliers_at, _residual_zero
-from vibcalc.deadline import TIMED_OUT, Deadline, Outcome, work_time
 from vibcalc.errors import VibcalcError
+from vibcalc.runtime.deadline import TIMED_OUT, Deadline, Outcome, work_time
 
 # CPU seconds (less the garbage collector's pauses), all told, for the closed forms of equilibria found in numbers
 SYMBOLIC_SHARE = 0.3

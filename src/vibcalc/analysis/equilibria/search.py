@@ -24,17 +24,17 @@ classified from the eigenvalues of M⁻¹K on the constraints' tangent space
 principal minors of K (symbols: stable, unstable, neutral, or stable under a
 condition on the parameters); one where M is singular takes the word of the
 limit of a vanishing mass on the part without inertia (K's eigenvalues decide,
-:func:`~vibcalc.analysis.condense.massless_limit`), or is "singular" at a
+:func:`~vibcalc.analysis.linear.condense.massless_limit`), or is "singular" at a
 coordinate singularity (the pole of polar coordinates). The one analysed is
 the one nearest ``about`` when given (angles modulo a turn), else the first
 stable one, and is listed first.
 :func:`find_equilibria` returns an :class:`EquilibriumSearch`.
 
 This module is the entry point and the choice; the parts live beside it:
-:mod:`~vibcalc.analysis.static_problem` (the results, the context, the start,
-time), :mod:`~vibcalc.analysis.newton` (the search in numbers),
-:mod:`~vibcalc.analysis.closed_equilibria` (the search in symbols) and
-:mod:`~vibcalc.analysis.classify` (the classification).
+:mod:`~vibcalc.analysis.equilibria.problem` (the results, the context, the start,
+time), :mod:`~vibcalc.analysis.equilibria.newton` (the search in numbers),
+:mod:`~vibcalc.analysis.equilibria.closed` (the search in symbols) and
+:mod:`~vibcalc.analysis.equilibria.classify` (the classification).
 """
 
 from __future__ import annotations
@@ -45,7 +45,7 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis import support as su
-from vibcalc.analysis.classify import (
+from vibcalc.analysis.equilibria.classify import (
     _by_numbers,
     _classify,
     _eigenvalues,
@@ -54,7 +54,7 @@ from vibcalc.analysis.classify import (
     _positive,
     _singular_mass,
 )
-from vibcalc.analysis.closed_equilibria import (
+from vibcalc.analysis.equilibria.closed import (
     SYMBOLIC_SHARE,
     _Budget,
     _closed_by_factors,
@@ -65,9 +65,7 @@ from vibcalc.analysis.closed_equilibria import (
     _matching_value,
     _start_or_numeric_equilibrium,
 )
-from vibcalc.analysis.forms import StaticForms, to_static
-from vibcalc.analysis.linearize import PointMatrices, matrices_at
-from vibcalc.analysis.newton import (
+from vibcalc.analysis.equilibria.newton import (
     EQUILIBRIA_LIMIT,
     _initial_multipliers,
     _is_number,
@@ -80,7 +78,7 @@ from vibcalc.analysis.newton import (
     _solve_from,
     _starts,
 )
-from vibcalc.analysis.static_problem import (
+from vibcalc.analysis.equilibria.problem import (
     Equilibrium,
     EquilibriumSearch,
     _Context,
@@ -92,9 +90,11 @@ from vibcalc.analysis.static_problem import (
     _time_symbols,
     starting_point,
 )
-from vibcalc.deadline import Deadline
+from vibcalc.analysis.forms import StaticForms, to_static
+from vibcalc.analysis.linear.linearize import PointMatrices, matrices_at
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
+from vibcalc.runtime.deadline import Deadline
 
 # the search's parts keep their names here: other modules (the sweep) and tests import them from this module
 __all__ = [
@@ -190,7 +190,7 @@ def _classified(
     """Every equilibrium classified, the index of the one analysed, whether none is stable, and its matrices.
 
     With every parameter valued and several equilibria, each is classified from M and K in floats
-    (:class:`~vibcalc.analysis.classify._PointNumbers`) and only the analysed one from its exact matrices;
+    (:class:`~vibcalc.analysis.equilibria.classify._PointNumbers`) and only the analysed one from its exact matrices;
     should the two disagree there, every equilibrium is classified exactly.
     """
     forms, mech, deadline = ctx.forms, ctx.mech, ctx.deadline

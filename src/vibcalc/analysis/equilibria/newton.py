@@ -20,7 +20,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.analysis import support as su
-from vibcalc.analysis.static_problem import Equilibrium, _Context, _multipliers_at
+from vibcalc.analysis.equilibria.problem import Equilibrium, _Context, _multipliers_at
 
 
 @dataclass

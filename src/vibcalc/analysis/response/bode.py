@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from vibcalc.analysis.frequency_response import Response
+from vibcalc.analysis.response.frequency import Response
 from vibcalc.figure import Figure, Marker, Panel, Series
 
 

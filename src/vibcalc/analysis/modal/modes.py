@@ -14,8 +14,8 @@
   is solved; each mode gets ω_n = |s|, ζ = −Re(s)/|s| and ω_d = |Im(s)|.
 
 :func:`modes` joins them into plain :class:`Mode` results. The closed forms live in
-:mod:`~vibcalc.analysis.closed_forms`, the circulatory and state-space solvers in
-:mod:`~vibcalc.analysis.state_space` (with :mod:`~vibcalc.analysis.mode_numbers`, what they share);
+:mod:`~vibcalc.analysis.modal.closed_forms`, the circulatory and state-space solvers in
+:mod:`~vibcalc.analysis.modal.state_space` (with :mod:`~vibcalc.analysis.modal.numbers`, what they share);
 this module is the entry point, with the undamped path.
 
 Why it is over 400 lines: what is left is one job, the undamped eigenproblem
@@ -34,21 +34,18 @@ from typing import TYPE_CHECKING
 import sympy as sp
 
 from vibcalc.analysis import support as su
-from vibcalc.analysis.closed_forms import SYMBOLIC_DOF_LIMIT, ClosedForms, closed_forms
-from vibcalc.analysis.linearize import Linearization
-from vibcalc.analysis.mode_numbers import (
+from vibcalc.analysis.linear.linearize import Linearization
+from vibcalc.analysis.modal.closed_forms import SYMBOLIC_DOF_LIMIT, ClosedForms, closed_forms
+from vibcalc.analysis.modal.eigen import undamped_modes
+from vibcalc.analysis.modal.numbers import (
     CRITICAL,
     ROUND_OFF_ZETA,
     ZERO_TOLERANCE,
     ModeNumbers,
-    _order,
-    _real_state,
-    _unit_largest,
-    _w2_scale,
 )
-from vibcalc.analysis.state_space import _circulatory, _state_space
-from vibcalc.deadline import Deadline, work_time
+from vibcalc.analysis.modal.state_space import circulatory_modes, state_space_modes
 from vibcalc.errors import Source, UsageError, VibcalcError
+from vibcalc.runtime.deadline import Deadline, work_time
 
 if TYPE_CHECKING:
     import numpy as np
@@ -405,11 +402,11 @@ def modal_analysis(M, K, C=None, count: int | None = None) -> list[ModeNumbers]:
     M, K = M / mass_scale, K / mass_scale
     Cn = None if C is None else np.atleast_2d(np.asarray(C, dtype=float)) / mass_scale
     if Cn is None or not np.any(Cn):
-        out = _undamped(M, K, count) if _symmetric(K) else _circulatory(M, K)
+        out = undamped_modes(M, K, count) if _symmetric(K) else circulatory_modes(M, K)
     else:
-        out = _state_space(M, K, Cn)
+        out = state_space_modes(M, K, Cn)
         if _symmetric(K) and not np.any(Cn - Cn.T):  # no gyroscopic coupling: ω_n from det(K − ω²M)
-            _attach_undamped(out, _undamped(M, K))
+            _attach_undamped(out, undamped_modes(M, K))
     out = out[:count] if count is not None else out
     for md in out:
         if md.shape_mass_normalised is not None:
@@ -432,123 +429,7 @@ def _attach_undamped(damped: list[ModeNumbers], undamped: list[ModeNumbers]) -> 
             damped[i].omega_n = damped[i].omega = u.omega
 
 
-def symmetric_generalized_eigh(K, M, count: int | None = None):
-    """Eigenvalues (ascending) and M-orthonormal eigenvectors of K φ = λ M φ (the ``count`` lowest only:
-    scipy's ``eigh`` with ``subset_by_index`` on the same reduced matrix)."""
-    import numpy as np
-
-    L = np.linalg.cholesky((M + M.T) / 2)
-    Linv = np.linalg.inv(L)
-    A = Linv @ ((K + K.T) / 2) @ Linv.T
-    if count is None:
-        w2, psi = np.linalg.eigh((A + A.T) / 2)
-    else:
-        from scipy.linalg import eigh
-
-        w2, psi = eigh((A + A.T) / 2, subset_by_index=[0, count - 1])
-    return w2, Linv.T @ psi
-
-
-def _largest_eigenvalue(K, M) -> float:
-    """The largest λ of K φ = λ M φ alone (what a cut solve leaves out of the zero tolerance's scale)."""
-    banded = _banded_eigh(K, M, top=True)
-    if banded is not None:
-        return float(banded[0][-1])
-    import numpy as np
-    from scipy.linalg import eigh
-
-    L = np.linalg.cholesky((M + M.T) / 2)
-    Linv = np.linalg.inv(L)
-    A = Linv @ ((K + K.T) / 2) @ Linv.T
-    n = A.shape[0]
-    return float(eigh((A + A.T) / 2, eigvals_only=True, subset_by_index=[n - 1, n - 1])[-1])
-
-
-BANDED_FROM = 64  # below this many coordinates the dense solver is as quick and needs no scipy
-
-
-def _banded_eigh(K, M, count: int | None = None, top: bool = False):
-    """K φ = λ M φ for a diagonal M and a banded K (a chain), with LAPACK's banded solver; None otherwise.
-
-    D^(-1/2) K D^(-1/2) keeps K's band; the eigenvectors come back M-orthonormal like
-    :func:`symmetric_generalized_eigh`'s. A tridiagonal K goes to ``eigh_tridiagonal``. ``count``: the
-    ``count`` lowest only (``select='i'``); ``top``: the largest eigenvalue alone, no vectors.
-    """
-    import numpy as np
-
-    n = M.shape[0]
-    if n < BANDED_FROM or np.count_nonzero(M - np.diag(np.diag(M))) or np.min(np.diag(M)) <= 0:
-        return None
-    rows, cols = np.nonzero(K)
-    band = int(np.max(np.abs(rows - cols))) if len(rows) else 0
-    if band > n // 8:
-        return None
-    from scipy.linalg import eig_banded, eigh_tridiagonal, eigvalsh_tridiagonal
-
-    scale = 1.0 / np.sqrt(np.diag(M))
-    A = (K + K.T) / 2 * scale[:, None] * scale[None, :]
-    select = {} if count is None else {"select": "i", "select_range": (0, count - 1)}
-    if top:
-        select = {"select": "i", "select_range": (n - 1, n - 1)}
-    if band <= 1:
-        diagonal, off = np.diag(A).copy(), np.diag(A, -1).copy()
-        if top:
-            return eigvalsh_tridiagonal(diagonal, off, **select), None
-        w2, psi = eigh_tridiagonal(diagonal, off, **select)
-    else:
-        lower = np.zeros((band + 1, n))
-        for d in range(band + 1):
-            lower[d, : n - d] = np.diag(A, -d)
-        if top:
-            return eig_banded(lower, lower=True, eigvals_only=True, **select), None
-        w2, psi = eig_banded(lower, lower=True, **select)
-    return w2, scale[:, None] * psi
-
-
-def _undamped(M, K, count: int | None = None) -> list[ModeNumbers]:
-    import numpy as np
-
-    n = M.shape[0]
-    symmetric = np.allclose(K, K.T, rtol=1e-10, atol=1e-12 * max(1.0, np.max(np.abs(K))))
-    # a cut solve pays only from BANDED_FROM coordinates on: below, the whole one (numpy, no scipy) is cut
-    cut = count if count is not None and count < n and n >= BANDED_FROM and symmetric else None
-    banded = _banded_eigh(K, M, cut) if symmetric else None
-    if banded is not None:
-        w2, vectors = banded
-    elif symmetric:
-        w2, vectors = symmetric_generalized_eigh(K, M, cut)
-    else:
-        w2, vectors = np.linalg.eig(np.linalg.solve(M, K))
-        order = np.argsort(w2.real)
-        w2, vectors = w2[order].real, vectors[:, order].real
-    if count is not None and cut is None:
-        w2, vectors = w2[:count], vectors[:, :count]
-    # the zero tolerance's scale is that of the whole problem, whether solved whole or cut
-    largest = (
-        float(np.max(np.abs(w2))) if cut is None else max(float(np.max(np.abs(w2))), abs(_largest_eigenvalue(K, M)))
-    )
-    scale = max(_w2_scale(M, K), largest)
-    masses = np.einsum("ij,ij->j", vectors, M @ vectors)  # φᵀMφ of every mode at once
-    out = []
-    for j, value in enumerate(w2):
-        vector = vectors[:, j]
-        mass_norm = vector / np.sqrt(abs(masses[j]))
-        if abs(value) <= ZERO_TOLERANCE * scale:
-            mode = ModeNumbers("rigid-body", 0.0)
-        elif value < 0:
-            mode = ModeNumbers("unstable", None, growth_rate=float(np.sqrt(-value)))
-        else:
-            mode = ModeNumbers("oscillatory", float(np.sqrt(value)), zeta=None)
-        mode.omega_n = mode.omega if mode.kind == "oscillatory" else None
-        mode.shape = _unit_largest(vector)
-        mode.shape_mass_normalised = mass_norm * (1 if mass_norm @ mode.shape >= 0 else -1)
-        mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
-        out.append(mode)
-    return out
-
-
 __all__ = [
-    "BANDED_FROM",
     "CRITICAL",
     "ROUND_OFF_ZETA",
     "SYMBOLIC_DOF_LIMIT",
@@ -562,11 +443,4 @@ __all__ = [
     "modes",
     "numeric_modes",
     "stability",
-    "symmetric_generalized_eigh",
-    "_circulatory",
-    "_order",
-    "_real_state",
-    "_state_space",
-    "_unit_largest",
-    "_w2_scale",
 ]

@@ -5,7 +5,7 @@ tangent space, zero judged against the stiffest equilibrium of the problem; in
 symbols, from the leading principal minors of K (Sylvester), with the condition
 for stability written as a textbook does. An equilibrium where M is singular
 because a part carries no inertia takes the word of the limit of a vanishing
-mass there (K alone decides: :func:`~vibcalc.analysis.condense.massless_limit`);
+mass there (K alone decides: :func:`~vibcalc.analysis.linear.condense.massless_limit`);
 at a coordinate singularity (r = 0 of polar coordinates) it is "singular".
 """
 
@@ -17,9 +17,9 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.analysis import support as su
-from vibcalc.analysis.condense import massless_limit, model_geometry
-from vibcalc.analysis.linearize import PointMatrices
-from vibcalc.analysis.static_problem import Equilibrium, _Context
+from vibcalc.analysis.equilibria.problem import Equilibrium, _Context
+from vibcalc.analysis.linear.condense import massless_limit, model_geometry
+from vibcalc.analysis.linear.linearize import PointMatrices
 
 
 def _eigenvalues(ctx: _Context, at: PointMatrices) -> Any:
@@ -166,14 +166,14 @@ class _PointNumbers:
 
     Every distinct nonzero entry is lambdified once (an N-link pendulum's mass matrix has N³/3 contributions
     but 2N distinct Jacobian entries); each equilibrium then costs a numpy evaluation, not the exact
-    rational matrices of :func:`~vibcalc.analysis.linearize.matrices_at`. Used to classify the equilibria
+    rational matrices of :func:`~vibcalc.analysis.linear.linearize.matrices_at`. Used to classify the equilibria
     that are not analysed; the analysed one is classified from its exact matrices.
     """
 
     def __init__(self, ctx: _Context) -> None:
+        from vibcalc.analysis.equilibria.newton import internal_symbols
         from vibcalc.analysis.forms import user_mass_entries
-        from vibcalc.analysis.linearize import circulatory_at, potential_stiffness_at
-        from vibcalc.analysis.newton import internal_symbols
+        from vibcalc.analysis.linear.linearize import circulatory_at, potential_stiffness_at
 
         forms = ctx.forms
         values = forms.values

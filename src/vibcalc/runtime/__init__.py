@@ -1,0 +1,8 @@
+"""The run's infrastructure, no physics: its time budget, its spinner, its parallel map.
+
+* :mod:`~vibcalc.runtime.deadline` — one time budget per run (:class:`~vibcalc.runtime.deadline.Deadline`);
+* :mod:`~vibcalc.runtime.progress` — a spinner on stderr for long symbolic work (the shell's, never the core's);
+* :mod:`~vibcalc.runtime.parallel` — mapping a pure function over processes or a cluster (``--jobs``, ``--dask``).
+
+Errors stay in :mod:`vibcalc.errors`.
+"""
