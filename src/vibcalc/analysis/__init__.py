@@ -176,7 +176,7 @@ class Analysis:
         try:
             found = find_equilibria(self.forms, self.mech, self.about_override, self.deadline)
         except VibcalcError as refusal:  # a support moving harmonically: vibrate about its mean position
-            from vibcalc.analysis.response import mean_forms, support_points
+            from vibcalc.analysis.moving_supports import mean_forms, support_points
 
             mean = mean_forms(self.forms, self.problem) if "depend on time" in refusal.message else None
             if mean is None:

@@ -30,7 +30,7 @@ from vibcalc.errors import ProblemWarning
 from vibcalc.model import ANGLE, DURATION, ENERGY, LENGTH, MASS, NONE, POWER, Dimension
 
 if TYPE_CHECKING:  # pragma: no cover
-    from vibcalc.lang.build import Builder
+    from vibcalc.lang.draft import Draft
 
 _NUMBER = "number"  # a bare number: dimensionless in a product, any dimension in a sum
 _DIMENSIONLESS_ARGUMENT = (sp.sin, sp.cos, sp.tan, sp.sinh, sp.cosh, sp.tanh, sp.exp, sp.log)
@@ -49,7 +49,7 @@ class Mismatch(Exception):
 class Dimensions:
     """The dimension of every symbol the model uses, and the walk of an expression."""
 
-    def __init__(self, builder: Builder):
+    def __init__(self, builder: Draft):
         self.builder = builder
         self.of: dict = {}  # sympy symbol or coordinate q(t) -> Dimension
         self.names: dict = {}  # the same keys -> the name people wrote
@@ -224,7 +224,7 @@ def _coefficient(element):
     return None
 
 
-def check(builder: Builder) -> None:
+def check(builder: Draft) -> None:
     """Check the dimensions of the model when the file writes units; see the module's docstring."""
     if not builder.quantities:
         return
@@ -294,7 +294,7 @@ def check(builder: Builder) -> None:
         )
 
 
-def _run(builder: Builder, element, fn, dims: Dimensions | None = None) -> None:
+def _run(builder: Draft, element, fn, dims: Dimensions | None = None) -> None:
     try:
         fn()
     except Mismatch as exc:
@@ -338,7 +338,7 @@ def _require(dims: Dimensions, value, target: Dimension, what: str, solve: bool,
     raise Mismatch(f"{what} is {d.describe()}{because}")
 
 
-def _check_element(builder: Builder, dims: Dimensions, element, solve: bool) -> None:
+def _check_element(builder: Draft, dims: Dimensions, element, solve: bool) -> None:
     def body() -> None:
         for position in _positions(element):
             _require(dims, position, LENGTH, f"the position {_show(position)}", solve, ", not a length")

@@ -66,8 +66,8 @@ class _Entry:
         self.span = span
 
 
-class Evaluator:
-    """The name table and the evaluation of syntax nodes against it."""
+class NameTable:
+    """The name table: what is declared, of which kind and where, and the errors that name it."""
 
     def __init__(self, source: Source):
         self.source = source
@@ -134,6 +134,10 @@ class Evaluator:
         else:
             hint = "declare it in 'parameters:' or 'coordinates:', or define it with 'let' or 'point'"
         return self.error(f"undefined name '{name}'", span, hint=hint, code="E201")
+
+
+class Evaluator(NameTable):
+    """The evaluation of syntax nodes against the name table."""
 
     # ----------------------------------------------------------- expressions
     def number(self, node: syn.Number):

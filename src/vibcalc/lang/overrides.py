@@ -15,11 +15,11 @@ from vibcalc.errors import Source, UsageError, VibcalcError
 from vibcalc.lang import syntax as syn
 
 if TYPE_CHECKING:  # pragma: no cover
-    from vibcalc.lang.build import Builder
+    from vibcalc.lang.draft import Draft
 
 
 @contextmanager
-def _reporting_against(builder: Builder, source: Source):
+def _reporting_against(builder: Draft, source: Source):
     saved, builder.source = builder.source, source
     try:
         yield
@@ -30,7 +30,7 @@ def _reporting_against(builder: Builder, source: Source):
         builder.source = saved
 
 
-def override_value(builder: Builder, name: str):
+def override_value(builder: Draft, name: str):
     """The value given on the command line (``--set name=text``)."""
     text = builder.overrides[name]
     source = Source(f"--set {name}={text}", text)
@@ -39,7 +39,7 @@ def override_value(builder: Builder, name: str):
         return builder.parameter_value(node, name)
 
 
-def check_overrides(builder: Builder) -> None:
+def check_overrides(builder: Draft) -> None:
     """Every ``--set`` name must be a parameter of the file."""
     known = [p.name for p in builder.parameters]
     for name in builder.overrides:
@@ -52,7 +52,7 @@ def check_overrides(builder: Builder) -> None:
             )
 
 
-def apply_about_overrides(builder: Builder) -> None:
+def apply_about_overrides(builder: Draft) -> None:
     """``--about name=value``: starting values that replace the file's 'about'."""
     coordinates = [c.name for c in builder.coordinates]
     for name, text in builder.about_overrides.items():

@@ -13,7 +13,7 @@ import re
 import unicodedata
 
 from vibcalc.errors import ParseError, Source, Span, VibcalcError
-from vibcalc.lang import nodes
+from vibcalc.lang import frozen, nodes
 from vibcalc.lang._lark_standalone import Token, Transformer_NonRecursive, UnexpectedInput, VisitError, v_args
 from vibcalc.lang.diagnose import syntax_error
 from vibcalc.lang.nodes import (
@@ -262,9 +262,11 @@ def transformer(line: int = 1) -> ToSyntax:
     worker = ToSyntax(line)
     # lark's ast_utils.create_transformer (which needs the lark package itself): a method per statement class
     for name, obj in vars(nodes).items():
-        if not name.startswith("_") and isinstance(obj, type) and issubclass(obj, nodes.Ast):
-            wrapper = _statement_factory(inline=not issubclass(obj, nodes.AsList), meta=issubclass(obj, nodes.WithMeta))
-            setattr(worker, nodes.camel_to_snake(name), wrapper(obj).__get__(worker))
+        if not name.startswith("_") and isinstance(obj, type) and issubclass(obj, frozen.Ast):
+            wrapper = _statement_factory(
+                inline=not issubclass(obj, frozen.AsList), meta=issubclass(obj, frozen.WithMeta)
+            )
+            setattr(worker, frozen.camel_to_snake(name), wrapper(obj).__get__(worker))
     return worker
 
 

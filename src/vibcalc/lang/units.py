@@ -17,16 +17,13 @@ import re
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import sympy as sp
 
 from vibcalc.errors import ParseError, ProblemWarning, Source
 from vibcalc.lang import nodes as syn
 from vibcalc.model import NONE, Dimension
-
-if TYPE_CHECKING:  # pragma: no cover
-    from vibcalc.lang.build import Builder
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 # pint's root units and the SI base dimensions of mechanics (the gram becomes the kilogram below)
@@ -221,7 +218,20 @@ def split(node, source: Source | None) -> tuple[object, Quantity | None]:
     return node.value, Quantity(dimension, text(node.unit), factor)
 
 
-def inherit(builder: Builder, binding: syn.Binding) -> None:
+class SetValues(Protocol):
+    """What :func:`inherit` reads and writes of the problem being built (a :class:`~vibcalc.lang.draft.Draft`)."""
+
+    @property
+    def source(self) -> Source: ...
+    @property
+    def overrides(self) -> dict[str, str]: ...
+    @property
+    def quantities(self) -> dict[str, Quantity]: ...
+    @property
+    def warnings(self) -> list[ProblemWarning]: ...
+
+
+def inherit(builder: SetValues, binding: syn.Binding) -> None:
     """``--set k=1200`` for a file's ``k = 1.2 kN/m``: a bare number is SI, of the file's dimension.
 
     Said on stderr when the file's unit is not SI itself, since 1.2 would otherwise be misread as 1.2 kN/m."""

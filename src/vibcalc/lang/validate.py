@@ -10,10 +10,10 @@ from vibcalc import model as m
 from vibcalc.errors import ProblemWarning
 
 if TYPE_CHECKING:  # pragma: no cover
-    from vibcalc.lang.build import Builder
+    from vibcalc.lang.draft import Draft
 
 
-def check_coordinates_used(builder: Builder) -> None:
+def check_coordinates_used(builder: Draft) -> None:
     """Every coordinate must appear in some element or constraint."""
     used = set()
 
@@ -42,7 +42,7 @@ def check_coordinates_used(builder: Builder) -> None:
             )
 
 
-def check_gravity(builder: Builder) -> None:
+def check_gravity(builder: Draft) -> None:
     """Warn where gravity cannot act as written."""
     gravity = builder.elements_of_kind(m.Gravity)
     if not gravity:
@@ -85,7 +85,7 @@ def check_gravity(builder: Builder) -> None:
         )
 
 
-def _angle_coordinates(builder: Builder) -> set:
+def _angle_coordinates(builder: Draft) -> set:
     """Coordinates used as angles: inside sin/cos/tan, or as the angle of a body, rotor or torsion."""
     symbols = {c.symbol: c for c in builder.coordinates}
     angles = set()
@@ -110,7 +110,7 @@ def _angle_coordinates(builder: Builder) -> set:
     return {symbols[s].name for s in angles}
 
 
-def check_degrees(builder: Builder) -> None:
+def check_degrees(builder: Draft) -> None:
     """``about theta = 180``: a starting angle beyond a turn is most likely meant in degrees."""
     angles = _angle_coordinates(builder) if builder.about else set()
     for name, value in builder.about.items():
@@ -130,7 +130,7 @@ def check_degrees(builder: Builder) -> None:
         )
 
 
-def check_inertias(builder: Builder) -> None:
+def check_inertias(builder: Draft) -> None:
     """A mass or moment of inertia must be positive: one that is certainly negative or not real is
     refused with its line (M would not be positive definite, and every frequency wrong); one whose
     sign cannot be decided from the parameters (taken positive) is warned about."""

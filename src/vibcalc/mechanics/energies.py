@@ -12,18 +12,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.mechanics.constraints import Reduction, reduce_constraints
+from vibcalc.mechanics.lagrange import LagrangesEquations, lagranges_equations
 from vibcalc.mechanics.tidy import tidy
 from vibcalc.runtime.deadline import Deadline, unlimited
-
-if TYPE_CHECKING:
-    from vibcalc.mechanics.lagrange import LagrangesEquations
-
 
 # ------------------------------------------------------------------- elements
 
@@ -283,8 +280,6 @@ class Mechanics:
     @cached_property
     def lagrange(self) -> LagrangesEquations:
         """Lagrange's equations and the derivatives they are made of."""
-        from vibcalc.mechanics.lagrange import lagranges_equations
-
         return lagranges_equations(self, self.energies)
 
     @property
@@ -299,8 +294,6 @@ class Mechanics:
         matter. The tidied ones when they are already at hand."""
         if "lagrange" in self.__dict__:
             return self.equations_of_motion
-        from vibcalc.mechanics.lagrange import lagranges_equations
-
         return lagranges_equations(self, self.energies, tidied=False).equations
 
 

@@ -3,14 +3,44 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, Protocol
 
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
+from vibcalc.mechanics.constraints import Reduction
 from vibcalc.mechanics.derivatives import term_derivative
-from vibcalc.mechanics.energies import Energies, Mechanics
 from vibcalc.mechanics.tidy import tidy as _tidy
-from vibcalc.runtime.deadline import TIMED_OUT, DeadlineExpired
+from vibcalc.runtime.deadline import TIMED_OUT, Deadline, DeadlineExpired
+
+
+class GeneralizedSystem(Protocol):
+    """What Lagrange's equations read of a system in its generalized coordinates: a
+    :class:`~vibcalc.mechanics.energies.Mechanics`."""
+
+    @property
+    def t(self) -> Any: ...
+    @property
+    def q(self) -> list: ...
+    @property
+    def qd(self) -> list: ...
+    @property
+    def multipliers(self) -> list: ...
+    @property
+    def reduction(self) -> Reduction: ...
+    @property
+    def deadline(self) -> Deadline: ...
+
+
+class Totals(Protocol):
+    """What Lagrange's equations read of a system's totals: :class:`~vibcalc.mechanics.energies.Energies`."""
+
+    @property
+    def lagrangian(self) -> sp.Expr: ...
+    @property
+    def dissipation(self) -> sp.Expr: ...
+    @property
+    def generalized_forces(self) -> tuple: ...
 
 
 @dataclass(frozen=True)
@@ -37,7 +67,7 @@ class LagrangesEquations:
         return [e.equation for e in self.per_coordinate]
 
 
-def lagranges_equations(mech: Mechanics, energies: Energies, tidied: bool = True) -> LagrangesEquations:
+def lagranges_equations(mech: GeneralizedSystem, energies: Totals, tidied: bool = True) -> LagrangesEquations:
     """d/dt(∂L/∂q̇) − ∂L/∂q + ∂D/∂q̇ = Q + Σλ ∂g/∂q for each generalized coordinate, tidied (unless
     ``tidied`` is False: the same equations, as the derivatives give them).
 

@@ -2,20 +2,9 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from vibcalc.render.options import FORMATS, UNITS, RenderOptions
 
-FORMATS = ("table", "plain", "tsv", "json", "markdown", "latex")
-UNITS = ("rad/s", "hz", "rpm")
-
-
-@dataclass
-class RenderOptions:
-    unit: str = "rad/s"
-    quiet: bool = False
-    color: bool = False
-    width: int | None = None  # terminal width for tables; None lets rich decide
-    ascii: bool = False  # plain: pure ASCII (x'**2), not Unicode (ẋ²)
-    fragment: bool = False  # latex: the body only, not a complete document
+__all__ = ["FORMATS", "UNITS", "RenderOptions", "draw", "render"]
 
 
 def render(report, fmt: str, options: RenderOptions) -> str:

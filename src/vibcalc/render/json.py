@@ -13,8 +13,8 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.render import RenderOptions
 from vibcalc.render import text as tx
+from vibcalc.render.options import RenderOptions
 from vibcalc.steps import Labelled
 
 SCHEMA = "vibcalc/3"

@@ -12,8 +12,8 @@ import unicodedata
 import sympy as sp
 
 from vibcalc import document as d
-from vibcalc.render import RenderOptions
 from vibcalc.render import text as tx
+from vibcalc.render.options import RenderOptions
 from vibcalc.steps import Labelled
 
 _SPECIAL = {

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from vibcalc import document as d
-from vibcalc.render import RenderOptions
 from vibcalc.render import text as tx
+from vibcalc.render.options import RenderOptions
 from vibcalc.steps import Labelled
 
 

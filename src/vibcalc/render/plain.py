@@ -8,8 +8,8 @@ one field. TSV has one header row and tab-separated fields.
 from __future__ import annotations
 
 from vibcalc import document as d
-from vibcalc.render import RenderOptions
 from vibcalc.render import text as tx
+from vibcalc.render.options import RenderOptions
 from vibcalc.render.quiet import render_quiet  # noqa: F401  (its home before render/quiet.py)
 from vibcalc.steps import Labelled
 

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from vibcalc.render import RenderOptions
 from vibcalc.render import text as tx
+from vibcalc.render.options import RenderOptions
 
 
 def _expr(expr) -> str:

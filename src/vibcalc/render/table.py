@@ -16,8 +16,8 @@ from rich.table import Table
 from rich.text import Text
 
 from vibcalc import document as d
-from vibcalc.render import RenderOptions
 from vibcalc.render import text as tx
+from vibcalc.render.options import RenderOptions
 from vibcalc.steps import Labelled
 
 

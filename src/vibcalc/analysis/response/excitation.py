@@ -10,8 +10,8 @@ harmonic of one frequency symbol Ω (the symbol multiplying t): F(t) = Re(F̂(Ω
 
 Refused, with the reason: coefficients that vary with t (parametric excitation), several
 excitation frequencies or harmonics, a frequency that also changes M, C or K, and amplitudes
-with parameters without values. :func:`mean_forms` holds a moving support at its mean for the
-equilibrium search.
+with parameters without values. :func:`~vibcalc.analysis.moving_supports.mean_forms` holds a moving
+support at its mean for the equilibrium search.
 """
 
 from __future__ import annotations
@@ -21,7 +21,8 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.analysis.forms import StaticForms, static_forms
+from vibcalc.analysis.forms import static_forms
+from vibcalc.analysis.moving_supports import support_points
 from vibcalc.analysis.periodic import _explicit, _varies, linear_time_varying
 from vibcalc.analysis.support import test_values
 from vibcalc.errors import PhysicsError
@@ -79,18 +80,6 @@ def _harmonic(column: sp.Matrix, t: sp.Symbol, W: sp.Symbol, values: dict) -> tu
             if any(abs(complex(e.xreplace(point).evalf())) > 1e-9 * size for e in rest.xreplace({W: omega, t: time})):
                 return A - sp.I * B, False
     return A - sp.I * B, True
-
-
-def support_points(problem: Any, t: sp.Symbol) -> list:
-    """(point, components) of the points that move with t and hold no coordinate: moving supports."""
-    moving = []
-    coordinates = {c.symbol for c in problem.coordinates}
-    for point in problem.points:
-        comps = point.position.components if hasattr(point.position, "components") else (point.position,)
-        if any(hasattr(c, "has") and c.has(t) for c in comps):
-            if not any(c.has(*coordinates) for c in comps if hasattr(c, "has")):
-                moving.append((point, comps))
-    return moving
 
 
 def excitation(analysis: Analysis) -> Excitation:
@@ -217,49 +206,6 @@ def _same_coefficients(matrices: tuple, mean: Analysis, t: sp.Symbol, source: An
                 hint="a frequency response needs constant M, C, K about a fixed equilibrium",
                 source=source,
             )
-
-
-def mean_forms(forms: StaticForms, problem: Any) -> StaticForms | None:
-    """The forms with the moving supports held at their mean positions (None without moving supports).
-
-    A support ``point S = (Y*cos(w*t), 0)`` moves the static equations with t: the equilibrium to vibrate
-    about is the one of the mean support (every sin and cos of t alone replaced by its mean, 0), and the
-    motion about it is the excitation. The energies stay the file's own (a spring's natural length is the
-    one of the file's reference configuration); the analysis then checks that Lagrange's equations
-    linearized there have constant M, C, K (else it refuses).
-    """
-    from dataclasses import fields, replace
-
-    t = forms.t
-    if not support_points(problem, problem.time):
-        return None
-    q = set(forms.q)
-    mapping: dict = {}
-
-    def collect(value: Any) -> None:
-        if isinstance(value, (tuple, list)):
-            for v in value:
-                collect(v)
-        elif hasattr(value, "atoms"):
-            for f in value.atoms(sp.sin, sp.cos):
-                if f.has(t) and not f.free_symbols & q:
-                    mapping[f] = sp.Integer(0)
-
-    def still(value: Any) -> Any:
-        if isinstance(value, tuple):
-            return tuple(still(v) for v in value)
-        if isinstance(value, dict):
-            return {k: still(v) for k, v in value.items()}
-        return value.xreplace(mapping) if hasattr(value, "xreplace") else value
-
-    changed: tuple[str, ...] = ("inertial", "kinetic_user", "T0", "linear_b", "potential", "dissipation")
-    changed += ("static_loads", "forces", "gradient", "hessian", "jacobians")
-    for name in changed:
-        collect(getattr(forms, name))
-    if not mapping:
-        return None
-    names = {f.name for f in fields(forms)}
-    return replace(forms, **{name: still(getattr(forms, name)) for name in changed if name in names})
 
 
 def _basic(value: Any) -> Any:

@@ -25,12 +25,12 @@ The core is split by job; this module is the driver (:func:`sweep`, :class:`Swee
 import path everyone uses: :mod:`~vibcalc.analysis.sweep.grid` (the ranges, their checks, the grid),
 :mod:`~vibcalc.analysis.sweep.build` (the system in symbols, lambdified), :mod:`~vibcalc.analysis.sweep.numbers`
 (the stacked evaluation, the equilibrium along the grid), :mod:`~vibcalc.analysis.sweep.crossings` (the
-refined stability changes and critical speeds) and :mod:`~vibcalc.analysis.sweep.plot` (the figure).
+refined stability changes and critical speeds), :mod:`~vibcalc.analysis.sweep.result` (:class:`SweepResult`) and
+:mod:`~vibcalc.analysis.sweep.plot` (the figure).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from vibcalc.analysis.sweep.build import SweepSystem, build_system, is_rotation_rate, numeric
@@ -47,12 +47,11 @@ from vibcalc.analysis.sweep.numbers import (
     evaluate_grid,
 )
 from vibcalc.analysis.sweep.plot import sweep_figure
+from vibcalc.analysis.sweep.result import DEFAULT_ORDERS, SweepResult
 from vibcalc.errors import UsageError
 from vibcalc.runtime.deadline import Deadline
 
 if TYPE_CHECKING:  # pragma: no cover
-    import numpy as np
-
     from vibcalc import model as m
 
 __all__ = [
@@ -79,39 +78,6 @@ __all__ = [
     "sweep",
     "sweep_figure",
 ]
-
-
-#: ω = nΩ lines of a Campbell diagram, by default.
-DEFAULT_ORDERS = (1, 2)
-
-
-@dataclass(frozen=True)
-class SweepResult:
-    """A sweep's grid and numbers (rows: grid points, the first parameter varying fastest)."""
-
-    problem: str
-    coordinates: tuple[str, ...]
-    axes: tuple[Axis, ...]
-    grid: np.ndarray  # (points, parameters)
-    equilibrium: np.ndarray  # (points, coordinates)
-    omega: np.ndarray  # (points, modes)
-    zeta: np.ndarray
-    growth: np.ndarray
-    stable: np.ndarray  # (points,) bool
-    crossings: tuple[Crossing, ...]
-    undamped: bool
-    moving_equilibrium: bool
-    campbell: str | None = None  # the rotation rate of a Campbell diagram
-    orders: tuple[int, ...] = DEFAULT_ORDERS
-    notes: tuple[str, ...] = field(default_factory=tuple)
-
-    @property
-    def parameters(self) -> tuple[str, ...]:
-        return tuple(a.name for a in self.axes)
-
-    @property
-    def modes(self) -> int:
-        return int(self.omega.shape[1])
 
 
 def sweep(

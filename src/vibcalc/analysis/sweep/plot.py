@@ -10,7 +10,7 @@ from vibcalc.figure import Band, Figure, Marker, Panel, Series
 if TYPE_CHECKING:  # pragma: no cover
     import numpy as np
 
-    from vibcalc.analysis.sweep import SweepResult
+    from vibcalc.analysis.sweep.result import SweepResult
 
 
 def sweep_figure(result: SweepResult) -> Figure:

@@ -1,0 +1,44 @@
+"""The result of a sweep: its grid and the numbers at every grid point (:class:`SweepResult`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+from vibcalc.analysis.sweep.crossings import Crossing
+from vibcalc.analysis.sweep.grid import Axis
+
+if TYPE_CHECKING:  # pragma: no cover
+    import numpy as np
+
+#: ω = nΩ lines of a Campbell diagram, by default.
+DEFAULT_ORDERS = (1, 2)
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """A sweep's grid and numbers (rows: grid points, the first parameter varying fastest)."""
+
+    problem: str
+    coordinates: tuple[str, ...]
+    axes: tuple[Axis, ...]
+    grid: np.ndarray  # (points, parameters)
+    equilibrium: np.ndarray  # (points, coordinates)
+    omega: np.ndarray  # (points, modes)
+    zeta: np.ndarray
+    growth: np.ndarray
+    stable: np.ndarray  # (points,) bool
+    crossings: tuple[Crossing, ...]
+    undamped: bool
+    moving_equilibrium: bool
+    campbell: str | None = None  # the rotation rate of a Campbell diagram
+    orders: tuple[int, ...] = DEFAULT_ORDERS
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    @property
+    def parameters(self) -> tuple[str, ...]:
+        return tuple(a.name for a in self.axes)
+
+    @property
+    def modes(self) -> int:
+        return int(self.omega.shape[1])
