@@ -303,16 +303,16 @@ def test_closed_forms_not_sought_where_solve_cannot_finish():
 def test_beyond_solve_reasons():
     import sympy as sp
 
-    from vibcalc.analysis.equilibria.closed import _beyond_solve
+    from vibcalc.analysis.equilibria.closed import beyond_solve
 
     x, y, th, R, k, g, m = sp.symbols("x y theta R k g m")
-    assert "inside and outside" in _beyond_solve([x + R * sp.sin(x / R)], [x], single=True)
-    assert "sin and cos" in _beyond_solve([g * sp.sin(th) - k * sp.cos(th)], [th], single=True)
-    assert "square roots" in _beyond_solve([k * x * (1 - 1 / sp.sqrt(x**2 + y**2)), y], [x, y], single=False)
+    assert "inside and outside" in beyond_solve([x + R * sp.sin(x / R)], [x], single=True)
+    assert "sin and cos" in beyond_solve([g * sp.sin(th) - k * sp.cos(th)], [th], single=True)
+    assert "square roots" in beyond_solve([k * x * (1 - 1 / sp.sqrt(x**2 + y**2)), y], [x, y], single=False)
     # what solve answers within the budget is still asked: a factor in cos θ alone, a polynomial system
-    assert _beyond_solve([g - R * k**2 * sp.cos(th)], [th], single=True) == ""
-    assert _beyond_solve([x**2 + y**2 - R**2, x * y], [x, y], single=False) == ""
-    assert _beyond_solve([g * m + k * y * (R - abs(y)) / abs(y)], [y], single=True) == ""
+    assert beyond_solve([g - R * k**2 * sp.cos(th)], [th], single=True) == ""
+    assert beyond_solve([x**2 + y**2 - R**2, x * y], [x, y], single=False) == ""
+    assert beyond_solve([g * m + k * y * (R - abs(y)) / abs(y)], [y], single=True) == ""
 
 
 def _ziegler_at_a_root():

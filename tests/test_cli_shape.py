@@ -45,7 +45,7 @@ def built(monkeypatch):
     from vibcalc.cli import command
 
     jobs = []
-    monkeypatch.setattr(command, "_finish", jobs.append)
+    monkeypatch.setattr(command, "finish", jobs.append)
     return jobs
 
 

@@ -269,10 +269,10 @@ def test_a_pause_of_the_garbage_collector_does_not_use_up_a_share():
 
 
 def test_a_pause_of_the_garbage_collector_does_not_use_up_the_closed_forms_budget():
-    from vibcalc.analysis.equilibria.closed import _Budget
+    from vibcalc.analysis.equilibria.closed import ClosedFormBudget
 
     heap, collect = _a_collection_longer_than(0.02)
-    budget = _Budget(Deadline(30), 0.02)
+    budget = ClosedFormBudget(Deadline(30), 0.02)
     assert budget.attempt(collect).ok
     assert budget.left > 0.015  # the walk of the heap is not the closed forms' work
     del heap

@@ -17,8 +17,8 @@ from conftest import load
 from vibcalc import report
 from vibcalc.analysis.equilibria import newton
 from vibcalc.analysis.equilibria import search as eqm
-from vibcalc.analysis.equilibria.classify import _PointNumbers
-from vibcalc.analysis.equilibria.problem import Equilibrium, _Context
+from vibcalc.analysis.equilibria.classify import PointNumbers
+from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext
 from vibcalc.analysis.forms import static_forms
 from vibcalc.cli import app
 from vibcalc.mechanics import Mechanics
@@ -37,7 +37,7 @@ def pendulum(n: int) -> str:
 
 
 def _hand_system(f, jac, n):
-    return newton._Numeric(ctx=None, f=f, jac=jac, angles=[], n=n)  # type: ignore[arg-type]
+    return newton.NumericStatics(ctx=None, f=f, jac=jac, angles=[], n=n)  # type: ignore[arg-type]
 
 
 def test_newton_solves_a_hand_built_system_and_deflation_finds_the_other_root():
@@ -46,9 +46,9 @@ def test_newton_solves_a_hand_built_system_and_deflation_finds_the_other_root():
     f = lambda u: [u[0] ** 2 - 2.0, u[1] - u[0]]  # noqa: E731
     jac = lambda u: np.array([[2.0 * u[0], 0.0], [-1.0, 1.0]])  # noqa: E731
     system = _hand_system(f, jac, 2)
-    first = newton._solve_from(system, np.array([0.5, 0.5]), [])
+    first = newton.solve_from(system, np.array([0.5, 0.5]), [])
     assert first == pytest.approx([math.sqrt(2), math.sqrt(2)], rel=1e-14)
-    second = newton._solve_from(system, np.array([0.5, 0.5]), [first])
+    second = newton.solve_from(system, np.array([0.5, 0.5]), [first])
     assert second == pytest.approx([-math.sqrt(2), -math.sqrt(2)], rel=1e-14)
 
 
@@ -134,9 +134,9 @@ def test_every_half_turn_of_a_pendulum_and_only_the_hanging_one_stable():
     assert result.equilibria[0].chosen and all(v == 0 for v in result.equilibria[0].numeric.values())
 
 
-def _context(text: str) -> _Context:
+def _context(text: str) -> EquilibriumContext:
     mech = Mechanics(load(text))
-    return _Context(static_forms(mech, True, Deadline()), mech, {}, Deadline())
+    return EquilibriumContext(static_forms(mech, True, Deadline()), mech, {}, Deadline())
 
 
 @pytest.mark.parametrize("ups", [(), (1,), (0, 4), (1, 2, 5), (0, 1, 2, 3, 4, 5)])
@@ -152,7 +152,7 @@ def test_the_float_spectrum_is_the_hand_built_one(ups):
     K = np.diag([g * (n - i) * math.cos(theta[i]) for i in range(n)])
     hand = np.sort(np.linalg.eigvals(np.linalg.solve(M, K)).real)
     values = {q: (sp.pi if i in ups else sp.Integer(0)) for i, q in enumerate(ctx.forms.q)}
-    spectrum = _PointNumbers(ctx).spectrum(Equilibrium(values, {}, how="start"))
+    spectrum = PointNumbers(ctx).spectrum(Equilibrium(values, {}, how="start"))
     assert spectrum is not None
     singular, lam = spectrum
     assert not singular

@@ -50,7 +50,7 @@ def test_sparse_derivatives_are_the_gradient():
 def test_exact_mass_matrix_is_the_sum_of_rationals():
     import random
 
-    from vibcalc.analysis.forms import _exact_mass_matrix
+    from vibcalc.analysis.forms import exact_mass_matrix
 
     rng = random.Random(7)
     for _ in range(100):
@@ -67,6 +67,6 @@ def test_exact_mass_matrix_is_the_sum_of_rationals():
             for i, ri in nz:
                 for j, rj in nz:
                     expected[i, j] += w * ri * rj
-        got = _exact_mass_matrix(n, rows)
+        got = exact_mass_matrix(n, rows)
         assert got == expected
         assert all(sp.srepr(a) == sp.srepr(b) for a, b in zip(got, expected))

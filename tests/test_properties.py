@@ -162,13 +162,13 @@ def numpy_matrices(masses, springs, right_wall):
 
 
 def analysed(text):
-    from vibcalc.analysis import Analysis, _to_numpy
+    from vibcalc.analysis import Analysis, to_numpy
     from vibcalc.mechanics import Mechanics
 
     problem = load(text)
     analysis = Analysis(Mechanics(problem))
     values = problem.values
-    return analysis, _to_numpy(analysis.mass_matrix, values), _to_numpy(analysis.stiffness_matrix, values)
+    return analysis, to_numpy(analysis.mass_matrix, values), to_numpy(analysis.stiffness_matrix, values)
 
 
 def omegas(text):

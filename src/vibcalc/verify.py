@@ -33,7 +33,6 @@ from vibcalc.analysis.support import numpy_modules
 from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError, VibcalcError
 from vibcalc.integrate import BAUMGARTE, Simulation, build_simulation, require_values, within
 from vibcalc.integrate import crossings as _crossings
-from vibcalc.integrate import free_vibration_equations as _free_vibration_equations
 from vibcalc.integrate import peaks as _peaks
 from vibcalc.integrate import project_onto_constraints as _project_onto_constraints
 from vibcalc.report import Report, analysed
@@ -540,8 +539,4 @@ __all__ = [
     "Simulation",
     "build_simulation",
     "verification",
-    "_crossings",
-    "_free_vibration_equations",
-    "_peaks",
-    "_project_onto_constraints",
 ]

@@ -54,8 +54,6 @@ from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
 from vibcalc.runtime.deadline import Deadline, DeadlineExpired
 
-_to_numpy = to_numpy  # the name tests/test_properties.py imports
-
 __all__ = [
     "Analysis",
     "ClosedForms",

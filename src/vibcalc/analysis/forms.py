@@ -96,7 +96,7 @@ def mass_matrix(forms: StaticForms, point: dict) -> Any:
             nz = [(i, r.xreplace(point)) for i, r in row.items()]
             rows.append((weight, [(i, r) for i, r in nz if r != 0]))
     if forms.kinetic_user == 0 and all(w.is_Rational and all(r.is_Rational for _, r in nz) for w, nz in rows):
-        return _exact_mass_matrix(n, rows)
+        return exact_mass_matrix(n, rows)
     entries: dict[tuple[int, int], list] = {}
     for weight, nz in rows:
         for i, ri in nz:
@@ -124,7 +124,7 @@ def user_mass_entries(forms) -> list[tuple[int, int, sp.Expr]]:
     return out
 
 
-def _exact_mass_matrix(n: int, rows: list) -> sp.Matrix:
+def exact_mass_matrix(n: int, rows: list) -> sp.Matrix:
     """Σ w JᵀJ in exact rational arithmetic (the same numbers as the sums of sympy Rationals), as
     sparse matrix products: an N-link pendulum's M has N³/3 contributions."""
     from math import lcm

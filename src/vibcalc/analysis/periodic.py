@@ -135,7 +135,7 @@ def _build_lagrange_rows(forms: StaticForms) -> tuple[list, tuple, dict]:
     return rows, derivatives, rest
 
 
-def _varies(matrix: sp.Matrix, t: sp.Symbol, values: dict) -> bool:
+def varies_with_time(matrix: sp.Matrix, t: sp.Symbol, values: dict) -> bool:
     """Whether ``matrix`` changes with t (numbers at sample times; symbols at a generic point)."""
     if not matrix.has(t):
         return False
@@ -164,7 +164,7 @@ def _nonzero(r: sp.Matrix, t: sp.Symbol, values: dict, scale: sp.Matrix) -> bool
     return any(abs(x) > 1e-9 * size for time in SAMPLE_TIMES for x in _numbers(r, t, values, time))
 
 
-def _explicit(expr: Any, t: sp.Symbol) -> bool:
+def has_explicit_time(expr: Any, t: sp.Symbol) -> bool:
     """Whether ``expr`` contains t other than through the coordinates q(t)."""
     if not hasattr(expr, "has") or not expr.has(t):
         return False
@@ -175,15 +175,15 @@ def _explicit(expr: Any, t: sp.Symbol) -> bool:
 def _time_line(problem: m.Problem, t: sp.Symbol) -> Any:
     """The span of the first point, element or constraint that brings t in explicitly (for refusals)."""
     for point in problem.points:
-        if any(_explicit(c, t) for c in point.position.components):
+        if any(has_explicit_time(c, t) for c in point.position.components):
             return point.span
     for element in problem.elements:
         for value in vars(element).values():
             items = value.components if isinstance(value, m.Vec) else (value,)
-            if any(_explicit(c, t) for c in items):
+            if any(has_explicit_time(c, t) for c in items):
                 return element.span
     for constraint in problem.constraints:
-        if _explicit(constraint.lhs - constraint.rhs, t):
+        if has_explicit_time(constraint.lhs - constraint.rhs, t):
             return constraint.span
     return None
 
@@ -289,7 +289,7 @@ def time_variation(forms: StaticForms, search: EquilibriumSearch, problem: m.Pro
                 source=problem.source,
             )
         linear.append(linear_time_varying(forms, {**eq.values, **eq.multipliers}))
-    varying = [any(_varies(X, t, values) for X in (M, C, K)) for M, C, K, _ in linear]
+    varying = [any(varies_with_time(X, t, values) for X in (M, C, K)) for M, C, K, _ in linear]
     if not any(varying):
         forced = any(_nonzero(r, t, values, scale=K) for _, _, K, r in linear)
         constant = tuple(tuple(X.xreplace({t: 0}) for X in (M, C, K)) for M, C, K, _ in linear)

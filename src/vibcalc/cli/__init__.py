@@ -34,16 +34,13 @@ from vibcalc.cli.environment import (
     ASCII_FORMS,
     Environment,
     OutputError,
-    _ascii_form,
-    _isatty,
-    _takes_unicode,
     environment,
     fit,
     use_environment,
 )
-from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, MAX_TIMEOUT, MIN_MAX_MEMORY, _limit_memory
+from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, MAX_TIMEOUT, MIN_MAX_MEMORY
 from vibcalc.cli.options import Format, Unit
-from vibcalc.cli.running import Job, _assignments, _compute, _finish, _read, _run_files, _writing, run
+from vibcalc.cli.running import Job, run, writing
 from vibcalc.errors import ExitCode
 
 EXIT_CODES_HELP = "Exit codes: 0 success, 1 a problem in the input or the physics, 2 wrong usage."
@@ -73,7 +70,7 @@ def _app(modules) -> typer.Typer:
 def _version(value: bool) -> None:
     if value:
         env = environment()
-        _writing(env, lambda: env.write(f"vibcalc {__version__}\n"))
+        writing(env, lambda: env.write(f"vibcalc {__version__}\n"))
 
 
 def main_callback(
@@ -157,16 +154,6 @@ __all__ = [
     "OutputError",
     "Topic",
     "Unit",
-    "_ascii_form",
-    "_assignments",
-    "_compute",
-    "_finish",
-    "_isatty",
-    "_limit_memory",
-    "_read",
-    "_run_files",
-    "_takes_unicode",
-    "_writing",
     "app",
     "check",
     "derive",

@@ -30,7 +30,7 @@ from vibcalc.cli.options import (
     UnitOpt,
 )
 from vibcalc.cli.plotting import PlotOpt
-from vibcalc.cli.running import Compute, Job, _finish
+from vibcalc.cli.running import Compute, Job, finish
 
 
 def _shared(name: str, annotation, default) -> inspect.Parameter:
@@ -84,7 +84,7 @@ def problem_command(
         job = Job(command, **{key: value for key, value in values.items() if key not in mine})
         job.files = job.files or []
         job.compute = own(job, **{key: value for key, value in values.items() if key in mine})
-        _finish(job)
+        finish(job)
 
     run.__name__ = run.__qualname__ = command
     run.__doc__ = summary or own.__doc__

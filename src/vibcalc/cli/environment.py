@@ -78,7 +78,7 @@ ASCII_FORMS = {
 }
 
 
-def _takes_unicode(stream) -> bool:
+def takes_unicode(stream) -> bool:
     """Whether the stream's encoding can write the working's symbols (ω, θ̇, ²)."""
     try:
         "ω̇²√".encode(getattr(stream, "encoding", None) or "utf-8")

@@ -53,7 +53,7 @@ MaxMemoryOpt = Annotated[
 ]
 
 
-def _limit_memory(mebibytes: int):
+def limit_memory(mebibytes: int):
     """Lower the soft address-space limit to ``mebibytes`` for this run; return a function that
     restores the previous limit (does nothing where ``resource`` or RLIMIT_AS is missing)."""
     try:

@@ -14,8 +14,8 @@ from typing import Any
 
 import typer
 
-from vibcalc.cli.environment import Environment, OutputError, _takes_unicode, environment
-from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, _limit_memory
+from vibcalc.cli.environment import Environment, OutputError, environment, takes_unicode
+from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, limit_memory
 from vibcalc.cli.options import Format, Unit
 from vibcalc.errors import ExitCode, VibcalcError
 
@@ -157,11 +157,11 @@ def run(job: Job, env: Environment | None = None) -> int:
         quiet=job.quiet,
         color=env.color and env.stdout_isatty and fmt == Format.table,
         width=env.width,
-        ascii=job.ascii or not _takes_unicode(env.stdout),
+        ascii=job.ascii or not takes_unicode(env.stdout),
         fragment=job.fragment,
     )
     files = job.files or ["-"]
-    restore = _limit_memory(job.max_memory)
+    restore = limit_memory(job.max_memory)
     try:
         return _run_files(job, env, files, fmt, options, overrides, about)
     finally:
@@ -259,7 +259,7 @@ def _say_error(env: Environment, error: VibcalcError, fmt) -> None:
         env.say(error.format())
 
 
-def _writing(env: Environment, produce) -> None:
+def writing(env: Environment, produce) -> None:
     """Run ``produce()`` (which writes to ``env``) and end the command by the
     output's fate: a closed pipe ends quietly with 0, a failed write is an error (1)."""
     try:
@@ -277,6 +277,7 @@ def _writing(env: Environment, produce) -> None:
     raise typer.Exit(code or ExitCode.OK)
 
 
-def _finish(job: Job) -> None:
+def finish(job: Job) -> None:
+    """Run ``job`` in the current environment and end the command (the exit code, the output flushed)."""
     env = environment()
-    _writing(env, lambda: run(job, env))
+    writing(env, lambda: run(job, env))

@@ -16,7 +16,7 @@ from vibcalc import model as m
 from vibcalc.errors import Source
 from vibcalc.lang import nodes as syn
 from vibcalc.lang import syntax
-from vibcalc.lang.overrides import _reporting_against
+from vibcalc.lang.overrides import reporting_against
 
 FREQUENCY = "a natural frequency"
 ENERGY = "an energy"
@@ -66,7 +66,7 @@ def read_answer(problem: m.Problem, option: str, text: str) -> Answer:
         builder.declare(coordinate.name, coordinate.span, "coordinate", coordinate.symbol)
     for parameter in problem.parameters:
         builder.declare(parameter.name, parameter.span, "parameter", parameter.symbol)
-    with _reporting_against(builder, source):
+    with reporting_against(builder, source):
         node = syntax.parse_expression(text, source)
         if option == "--expect":
             value = builder.constant(node, FREQUENCY)

@@ -19,7 +19,8 @@ if TYPE_CHECKING:  # pragma: no cover
 
 
 @contextmanager
-def _reporting_against(builder: Draft, source: Source):
+def reporting_against(builder: Draft, source: Source):
+    """Within the block, errors point into ``source`` (the text of ``--set`` or ``--about``), not the file."""
     saved, builder.source = builder.source, source
     try:
         yield
@@ -34,7 +35,7 @@ def override_value(builder: Draft, name: str):
     """The value given on the command line (``--set name=text``)."""
     text = builder.overrides[name]
     source = Source(f"--set {name}={text}", text)
-    with _reporting_against(builder, source):
+    with reporting_against(builder, source):
         node = syn.parse_expression(text, source)
         return builder.parameter_value(node, name)
 
@@ -65,6 +66,6 @@ def apply_about_overrides(builder: Draft) -> None:
                 code="E402",
             )
         source = Source(f"--about {name}={text}", text)
-        with _reporting_against(builder, source):
+        with reporting_against(builder, source):
             node = syn.parse_expression(text, source)
             builder.about[name] = builder.about_value(node, name)

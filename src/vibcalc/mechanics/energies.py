@@ -42,13 +42,15 @@ class ScalarTerm:
     element: m.Element
 
 
-def _components(position: Any) -> tuple:
+def vector_components(position: Any) -> tuple:
+    """The components of a position: a vector's, or a scalar alone."""
     if isinstance(position, m.Vec):
         return position.components
     return (position,)
 
 
-def _norm(components: Any) -> sp.Expr:
+def vector_norm(components: Any) -> sp.Expr:
+    """|v| of the components (0 exactly when every component is 0)."""
     squared = sum(c**2 for c in components)
     if squared == 0:
         return sp.Integer(0)
@@ -123,7 +125,7 @@ class Mechanics:
                 return None  # along z, a coordinate's name, for a point in the plane: it cannot act there
             comps = tuple(g.direction.components)[:dimension]
             comps += (0,) * (dimension - len(comps))  # `along y` in space: (0, -1, 0)
-            return tuple(c / _norm(comps) for c in comps)
+            return tuple(c / vector_norm(comps) for c in comps)
         return (0, -1) if dimension == 2 else (0, 0, -1)
 
     @cached_property
@@ -132,7 +134,7 @@ class Mechanics:
         parts = []
         for element in self.problem.elements:
             if isinstance(element, (m.Mass, m.Body)):
-                comps = self.substitute_all(_components(element.position))
+                comps = self.substitute_all(vector_components(element.position))
                 if comps:
                     parts.append(InertialPart(element.mass, comps, element))
             if isinstance(element, (m.Body, m.Rotor)):
@@ -156,16 +158,16 @@ class Mechanics:
 
     def _extension(self, a, b, along, natural_length):
         if isinstance(a, m.Vec) or isinstance(b, m.Vec):
-            a_c, b_c = _components(a), _components(b)
+            a_c, b_c = vector_components(a), vector_components(b)
             dim = max(len(a_c), len(b_c))
             a_c = a_c or (0,) * dim
             b_c = b_c or (0,) * dim
             diff = tuple(bb - aa for aa, bb in zip(a_c, b_c))
             if along is not None:
                 u = along.components
-                length = sum(d * c for d, c in zip(diff, u)) / _norm(u)
+                length = sum(d * c for d, c in zip(diff, u)) / vector_norm(u)
             else:
-                length = _norm(diff)
+                length = vector_norm(diff)
         else:
             length = b - a
         if natural_length is None:
@@ -236,8 +238,8 @@ class Mechanics:
             elif isinstance(element, m.Moment):
                 out.append((self.substitute(element.moment), self.substitute(element.angle), element))
             elif isinstance(element, m.PointForce):
-                forces = self.substitute_all(_components(element.force))
-                moved = self.substitute_all(_components(element.point))
+                forces = self.substitute_all(vector_components(element.force))
+                moved = self.substitute_all(vector_components(element.point))
                 for f, x in zip(forces, moved):
                     if f != 0:
                         out.append((f, x, element))

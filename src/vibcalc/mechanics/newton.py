@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.mechanics.energies import Mechanics, _components, _norm
+from vibcalc.mechanics.energies import Mechanics, vector_components, vector_norm
 from vibcalc.mechanics.tidy import tidy
 
 
@@ -84,16 +84,16 @@ def _line(a, b, along) -> tuple[tuple, tuple, sp.Expr]:
     """(a, b components, unit vector along the line) of a spring or damper between a and b."""
     if not isinstance(a, m.Vec) and not isinstance(b, m.Vec):  # along one line: the signed length b − a
         return (a,), (b,), (sp.Integer(1),)
-    a_c, b_c = _components(a), _components(b)
+    a_c, b_c = vector_components(a), vector_components(b)
     dim = max(len(a_c), len(b_c))
     a_c = a_c or (0,) * dim
     b_c = b_c or (0,) * dim
     if along is not None:
         u = along.components
-        unit = tuple(c / _norm(u) for c in u)
+        unit = tuple(c / vector_norm(u) for c in u)
     else:
         diff = tuple(bb - aa for aa, bb in zip(a_c, b_c))
-        length = _norm(diff)
+        length = vector_norm(diff)
         unit = tuple(d / length for d in diff)
     return a_c, b_c, unit
 
@@ -134,7 +134,7 @@ def force_method(mech: Mechanics) -> ForceMethod:
     gravity = mech.gravity
     for element in problem.elements:
         if isinstance(element, m.Mass):
-            r = mech.substitute_all(_components(element.position))
+            r = mech.substitute_all(vector_components(element.position))
             if not r:
                 continue
             add(element, "inertia", element.mass * _dot([c.diff(t, 2) for c in r], [c.diff(q) for c in r]))
@@ -177,8 +177,8 @@ def force_method(mech: Mechanics) -> ForceMethod:
         elif isinstance(element, m.Force):
             add(element, "force", sub(element.amplitude) * moves(element.coordinate.symbol))
         elif isinstance(element, m.PointForce):
-            forces = mech.substitute_all(_components(element.force))
-            point = mech.substitute_all(_components(element.point))
+            forces = mech.substitute_all(vector_components(element.force))
+            point = mech.substitute_all(vector_components(element.point))
             add(element, "force", _dot(forces, [c.diff(q) for c in point]))
         elif isinstance(element, m.Moment):
             add(element, "force", sub(element.moment) * moves(element.angle))

@@ -25,22 +25,19 @@ from vibcalc.steps import Step
 if TYPE_CHECKING:
     from vibcalc.analysis import Analysis
 
-from vibcalc.working.answer_notes import _complex, notes, time_notes
+from vibcalc.working.answer_notes import notes, time_notes
 from vibcalc.working.force import force_method_steps
-from vibcalc.working.lagrange import _labelled, lagrange_steps, textbook_order
+from vibcalc.working.lagrange import lagrange_steps, textbook_order
 from vibcalc.working.linearization import (
-    _common_factor,
-    _deviation_name,
-    _divided,
     condensation_steps,
     deviation_steps,
     linear_equation_steps,
     linearization_steps,
     tangent_steps,
 )
-from vibcalc.working.model import _energies_by_element, _plural, constraint_steps, element_steps, energy_steps
+from vibcalc.working.model import constraint_steps, element_steps, energies_by_element, energy_steps
 from vibcalc.working.modes import characteristic_steps, frequency_steps
-from vibcalc.working.statics import _element_name, _words, equilibrium_steps, floquet_steps, steady_steps
+from vibcalc.working.statics import equilibrium_steps, floquet_steps, steady_steps
 
 # ---- the order --------------------------------------------------------------------------------
 
@@ -63,7 +60,7 @@ def _statics(analysis: Analysis) -> list[Step]:
 
 ORDER: tuple[tuple[str, Builder], ...] = (
     ("constraints", lambda mech, a: constraint_steps(mech.problem, mech.reduction)),
-    ("energies", lambda mech, a: _energies_by_element(mech)),
+    ("energies", lambda mech, a: energies_by_element(mech)),
     ("lagrange", lambda mech, a: lagrange_steps(mech.lagrange, mech.q)),
     ("lagrange", lambda mech, a: force_method_steps(mech)),  # the force method beside it (1 DOF)
     (
@@ -127,13 +124,4 @@ __all__ = [
     "textbook_order",
     "time_notes",
     "working",
-    "_common_factor",
-    "_complex",
-    "_deviation_name",
-    "_divided",
-    "_element_name",
-    "_energies_by_element",
-    "_labelled",
-    "_plural",
-    "_words",
 ]

@@ -11,7 +11,8 @@ from vibcalc.mechanics import LagrangesEquations
 from vibcalc.steps import Labelled, Step, ordered_sum, partial, symbol_text
 
 
-def _labelled(label: tuple[str, str], expr: Any) -> Labelled:
+def labelled(label: tuple[str, str], expr: Any) -> Labelled:
+    """A :class:`~vibcalc.steps.Labelled` expression from a (text, LaTeX) label."""
     text, latex = label
     return Labelled(text, expr, latex)
 
@@ -25,9 +26,9 @@ def lagrange_steps(lagrange: LagrangesEquations, q: Iterable[Any] = ()) -> list[
             Step(
                 f"Lagrange's equation for {symbol_text(name)}",
                 [
-                    _labelled(partial("L", name, velocity=True), e.dL_dqdot),
-                    _labelled(partial("L", name, velocity=True, time_derivative=True), e.ddt_dL_dqdot),
-                    _labelled(partial("L", name), e.dL_dq),
+                    labelled(partial("L", name, velocity=True), e.dL_dqdot),
+                    labelled(partial("L", name, velocity=True, time_derivative=True), e.ddt_dL_dqdot),
+                    labelled(partial("L", name), e.dL_dq),
                 ],
                 f"for the generalized coordinate {symbol_text(name)}",
                 "lagrange",

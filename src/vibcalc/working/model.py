@@ -130,7 +130,7 @@ def element_steps(mech: Mechanics) -> list[Step]:
     return steps
 
 
-def _energies_by_element(mech: Mechanics) -> list[Step]:
+def energies_by_element(mech: Mechanics) -> list[Step]:
     """Each element's T before the total T, each element's V before the total V."""
     totals = energy_steps(mech.energies, [q.func.__name__ for q in mech.q])
     parts = {step.title.split(" of ")[0]: step for step in element_steps(mech)}

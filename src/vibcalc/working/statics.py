@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 import sympy as sp
 
 from vibcalc.steps import Labelled, Step, partial, symbol_text
-from vibcalc.working.lagrange import _labelled
+from vibcalc.working.lagrange import labelled
 
 if TYPE_CHECKING:
     from vibcalc.analysis import (
@@ -39,7 +39,7 @@ def equilibrium_steps(forms: StaticForms, search: EquilibriumSearch, tidy_with: 
             for q, g in zip(forms.q, forms.gradient)
         ]
     else:
-        statics = [_labelled(partial(str(V), str(q)), tidy_with(g)) for q, g in zip(forms.q, forms.gradient)]
+        statics = [labelled(partial(str(V), str(q)), tidy_with(g)) for q, g in zip(forms.q, forms.gradient)]
     statics += [sp.Eq(g, 0) for g in forms.constraint_functions]
     steps = [
         Step(

@@ -17,12 +17,12 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.analysis import support as su
-from vibcalc.analysis.equilibria.problem import Equilibrium, _Context
+from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext
 from vibcalc.analysis.linear.condense import massless_limit, model_geometry
 from vibcalc.analysis.linear.linearize import PointMatrices
 
 
-def _eigenvalues(ctx: _Context, at: PointMatrices) -> Any:
+def tangent_eigenvalues(ctx: EquilibriumContext, at: PointMatrices) -> Any:
     """The real parts of the eigenvalues of M⁻¹K on the tangent space, in numbers (None with free symbols)."""
     values = ctx.forms.values
     K = at.project(at.stiffness)
@@ -45,19 +45,22 @@ def _eigenvalues(ctx: _Context, at: PointMatrices) -> Any:
         return np.linalg.eigvalsh((Kn + Kn.T) / 2)
 
 
-def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices, lam: Any, scale: float) -> Equilibrium:
+def classify_equilibrium(
+    ctx: EquilibriumContext, eq: Equilibrium, at: PointMatrices, lam: Any, scale: float
+) -> Equilibrium:
+    """``eq`` with its stability from M and K at ``at`` (``lam``: their eigenvalues, when known in numbers)."""
     values = ctx.forms.values
     K = at.project(at.stiffness)
     M = at.project(at.mass)
-    if _singular_mass(ctx, M):
+    if singular_mass(ctx, M):
         forms, mech = ctx.forms, ctx.mech
         point = {**eq.values, **eq.multipliers}
         word = massless_limit(
             forms, point, M, K, at.tangent_basis, values, lambda: model_geometry(mech, forms), ctx.deadline
         )
-        return replace(eq, stability=word or "singular", numeric=_numbers(eq, values))
+        return replace(eq, stability=word or "singular", numeric=numeric_values(eq, values))
     if lam is not None:
-        return replace(eq, stability=_from_eigenvalues(eq, lam, scale), numeric=_numbers(eq, values))
+        return replace(eq, stability=_from_eigenvalues(eq, lam, scale), numeric=numeric_values(eq, values))
     share = ctx.deadline.shares.simplify
     signs = []
     minors = []
@@ -89,7 +92,7 @@ def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices, lam: Any, scale
         stability = "neutral"
     elif M.is_diagonal() and all(m_.is_nonnegative for m_ in M.diagonal()) and None not in minors:
         # Sylvester: stable exactly when every leading minor of K is positive
-        condition = _positive(ctx, [mi for mi, sign in zip(minors, signs) if sign is not True])
+        condition = positive_conditions(ctx, [mi for mi, sign in zip(minors, signs) if sign is not True])
         stability = "conditional" if condition is not None else "unknown"
     else:
         stability = "unknown"
@@ -109,7 +112,7 @@ def _from_eigenvalues(eq: Equilibrium, lam: Any, scale: float) -> str:
     return "stable"
 
 
-def _positive(ctx: _Context, exprs: list) -> Any:
+def positive_conditions(ctx: EquilibriumContext, exprs: list) -> Any:
     """``e > 0`` for each expression, written as a textbook does (k > m Ω², not k − m Ω² > 0)."""
     relations = []
     for e in exprs:
@@ -131,11 +134,12 @@ def _positive(ctx: _Context, exprs: list) -> Any:
     return relations[0] if len(relations) == 1 else sp.And(*relations, evaluate=False)
 
 
-def _numbers(eq: Equilibrium, values: dict) -> dict:
+def numeric_values(eq: Equilibrium, values: dict) -> dict:
+    """The coordinates of ``eq`` that are numbers at ``values``, as floats by name."""
     return {str(q): float(v.xreplace(values)) for q, v in eq.values.items() if not v.xreplace(values).free_symbols}
 
 
-def _singular_mass(ctx: _Context, M: sp.Matrix) -> bool:
+def singular_mass(ctx: EquilibriumContext, M: sp.Matrix) -> bool:
     """Whether M is singular at the equilibrium (a coordinate singularity: r = 0 of polar coordinates)."""
     if M.shape[0] == 0:
         return False
@@ -161,7 +165,7 @@ def _singular_mass(ctx: _Context, M: sp.Matrix) -> bool:
 # ---- many equilibria in numbers -------------------------------------------------------------------
 
 
-class _PointNumbers:
+class PointNumbers:
     """M, K and the constraints' Jacobian in floats at any point of a problem whose parameters all have values.
 
     Every distinct nonzero entry is lambdified once (an N-link pendulum's mass matrix has N³/3 contributions
@@ -170,7 +174,7 @@ class _PointNumbers:
     that are not analysed; the analysed one is classified from its exact matrices.
     """
 
-    def __init__(self, ctx: _Context) -> None:
+    def __init__(self, ctx: EquilibriumContext) -> None:
         from vibcalc.analysis.equilibria.newton import internal_symbols
         from vibcalc.analysis.forms import user_mass_entries
         from vibcalc.analysis.linear.linearize import circulatory_at, potential_stiffness_at
@@ -301,8 +305,8 @@ class _PointNumbers:
             return False, np.linalg.eigvalsh((K + K.T) / 2)
 
 
-def _by_numbers(ctx: _Context, eq: Equilibrium, lam: Any, scale: float) -> Equilibrium:
-    """``eq`` classified from its spectrum in floats (see :class:`_PointNumbers`); M is not singular there
+def classify_by_numbers(ctx: EquilibriumContext, eq: Equilibrium, lam: Any, scale: float) -> Equilibrium:
+    """``eq`` classified from its spectrum in floats (see :class:`PointNumbers`); M is not singular there
     (where it is, the exact path decides)."""
     values = ctx.forms.values
-    return replace(eq, stability=_from_eigenvalues(eq, lam, scale), numeric=_numbers(eq, values))
+    return replace(eq, stability=_from_eigenvalues(eq, lam, scale), numeric=numeric_values(eq, values))

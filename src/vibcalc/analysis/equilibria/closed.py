@@ -2,14 +2,14 @@
 for equilibria found in numbers (factor by factor, within one short CPU budget).
 
 Every symbolic call goes through the run's deadline; the closed forms of
-numeric roots share :data:`SYMBOLIC_SHARE` CPU seconds all told (:class:`_Budget`).
+numeric roots share :data:`SYMBOLIC_SHARE` CPU seconds all told (:class:`ClosedFormBudget`).
 Within that budget each ``solve`` is asked once per problem (its outcome is kept), and
-equations it cannot answer in time are not handed to it (:func:`_beyond_solve`): a
+equations it cannot answer in time are not handed to it (:func:`beyond_solve`): a
 coordinate both inside and outside sin/cos (x + R·sin(x/R), no algorithm), sin and cos
 of one angle together (a·sinθ + b·cosθ, 0.5 s through tan(θ/2)), and a system with
 square roots of the coordinates (a spring's length: seconds, then nothing).
 ``solve`` reaches trigonometric equations through tan(θ/2) and misses θ = π:
-:func:`_half_turn_equilibria` adds the half-turn partners.
+:func:`half_turn_equilibria` adds the half-turn partners.
 """
 
 from __future__ import annotations
@@ -20,8 +20,8 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.analysis import support as su
-from vibcalc.analysis.equilibria.newton import _Numeric
-from vibcalc.analysis.equilibria.problem import Equilibrium, _Context, _multipliers_at, _residual_zero
+from vibcalc.analysis.equilibria.newton import NumericStatics
+from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext, multipliers_at, residual_zero
 from vibcalc.analysis.forms import StaticForms
 from vibcalc.errors import VibcalcError
 from vibcalc.runtime.deadline import TIMED_OUT, Deadline, Outcome, work_time
@@ -30,7 +30,7 @@ from vibcalc.runtime.deadline import TIMED_OUT, Deadline, Outcome, work_time
 SYMBOLIC_SHARE = 0.3
 
 
-class _Budget:
+class ClosedFormBudget:
     """What is left of the closed forms' CPU time; every attempt within it goes through the deadline."""
 
     def __init__(self, deadline: Deadline, seconds: float):
@@ -47,7 +47,7 @@ class _Budget:
     def solve(self, expr: sp.Expr, q: sp.Symbol) -> Outcome:
         """``sympy.solve(expr, q)`` within the budget, once per equation: every numeric root asks the same ones
         (a failure is not retried, since what is left of the budget only shrinks); not tried when
-        :func:`_beyond_solve` says it cannot finish."""
+        :func:`beyond_solve` says it cannot finish."""
         key = (expr, q)
         if key not in self.solved:
             self.solved[key] = self._unless_beyond([expr], [q], True) or self.attempt(sp.solve, expr, q)
@@ -61,7 +61,7 @@ class _Budget:
         """The failed outcome of a solve not tried (once the budget is spent: out of time, as any attempt)."""
         if self.left <= 0.01:
             return None
-        why = _beyond_solve(equations, unknowns, single)
+        why = beyond_solve(equations, unknowns, single)
         if not why:
             return None
         self.reason = self.reason or why
@@ -84,7 +84,7 @@ NOT_SOUGHT = "not sought"
 _TRIG = (sp.sin, sp.cos, sp.tan, sp.cot, sp.sec, sp.csc)
 
 
-def _beyond_solve(equations: list, unknowns: list, single: bool) -> str:
+def beyond_solve(equations: list, unknowns: list, single: bool) -> str:
     """Why ``sympy.solve`` finds no closed form of ``equations = 0`` within the closed forms' budget
     ("" when it may). Measured on sympy 1.14 (CPU s, no limit): x + R·sin(x/R) raises NotImplementedError
     after 1.9 s; F·cosθ − mg·sinθ is solved through tan(θ/2) in 0.5–0.6 s, twice the whole budget; the
@@ -107,7 +107,9 @@ def _beyond_solve(equations: list, unknowns: list, single: bool) -> str:
     return ""
 
 
-def _closed_by_factors(ctx: _Context, system: _Numeric, eq: Equilibrium, u: Any, budget: _Budget) -> Equilibrium | None:
+def closed_by_factors(
+    ctx: EquilibriumContext, system: NumericStatics, eq: Equilibrium, u: Any, budget: ClosedFormBudget
+) -> Equilibrium | None:
     """The numeric root in closed form, where each remaining coordinate is the root of a factor of a
     static equation in that coordinate alone (the hoop's cos θ = g/(RΩ²)); None if some is not."""
     forms = ctx.forms
@@ -131,7 +133,7 @@ def _closed_by_factors(ctx: _Context, system: _Numeric, eq: Equilibrium, u: Any,
                 solutions, ok = budget.solve(factor, q)
                 if not ok or not isinstance(solutions, list):
                     continue
-                value = _matching_value(forms, q, solutions, numbers[q])
+                value = matching_value(forms, q, solutions, numbers[q])
                 if value is not None:
                     known[q] = value
                     progress = True
@@ -169,7 +171,7 @@ def _branch_at_values(expr: Any, values: dict) -> Any:
     return expr.replace(lambda e: isinstance(e, sp.Piecewise), branch)
 
 
-def _matching_value(forms: StaticForms, q: sp.Symbol, solutions: list, x: float) -> sp.Expr | None:
+def matching_value(forms: StaticForms, q: sp.Symbol, solutions: list, x: float) -> sp.Expr | None:
     """The solution equal to the number x (an angle up to whole turns), wrapped and in its plainest form."""
     for solution in solutions:
         if not isinstance(solution, sp.Expr):
@@ -191,15 +193,16 @@ def _matching_value(forms: StaticForms, q: sp.Symbol, solutions: list, x: float)
     return None
 
 
-def _start_or_numeric_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
+def start_or_numeric_equilibrium(ctx: EquilibriumContext, start: dict) -> Equilibrium:
     # 3. the starting point itself (hanging pendulums, symmetric systems)
+    """The starting point when it is an equilibrium itself; otherwise a refusal saying what to give."""
     if not ctx.forms.lam:
-        if _residual_zero(ctx, start):
+        if residual_zero(ctx, start):
             return Equilibrium(dict(start), how="start")
     else:
         point = dict(start)
-        lam_solution = _multipliers_at(ctx, point)
-        if lam_solution is not None and _residual_zero(ctx, {**point, **lam_solution}):
+        lam_solution = multipliers_at(ctx, point)
+        if lam_solution is not None and residual_zero(ctx, {**point, **lam_solution}):
             return Equilibrium(point, lam_solution, how="start")
     raise VibcalcError(
         "could not find an equilibrium symbolically",
@@ -209,7 +212,7 @@ def _start_or_numeric_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
     )
 
 
-def _half_turn_equilibria(ctx: _Context, found: list[Equilibrium]) -> list[Equilibrium]:
+def half_turn_equilibria(ctx: EquilibriumContext, found: list[Equilibrium]) -> list[Equilibrium]:
     """Equilibria that differ from a found one by half a turn of an angle.
 
     sympy's solve reaches trigonometric equations through tan(θ/2), which
@@ -227,15 +230,16 @@ def _half_turn_equilibria(ctx: _Context, found: list[Equilibrium]) -> list[Equil
             key = tuple(sp.srepr(v) for v in point.values())
             if key in known:
                 continue
-            multipliers = _multipliers_at(ctx, point)
-            if multipliers is None or not _residual_zero(ctx, {**point, **multipliers}):
+            multipliers = multipliers_at(ctx, point)
+            if multipliers is None or not residual_zero(ctx, {**point, **multipliers}):
                 continue
             known.add(key)
             extra.append(Equilibrium(point, multipliers, how="symbolic"))
     return extra
 
 
-def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
+def linear_equilibrium(ctx: EquilibriumContext, start: dict) -> Equilibrium:
+    """The equilibrium of linear statics (K q = F) in closed form, also where K is singular."""
     forms = ctx.forms
     H = forms.hessian
     zero = {q: 0 for q in forms.q}
@@ -269,9 +273,9 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
             if not ok:
                 rank_at = su.numeric_rank(H, forms.values)
         if rank_at < rank:
-            return Equilibrium(_least_squares_statics(ctx, at_values, start, at_values=True), how="linear")
+            return Equilibrium(least_squares_statics(ctx, at_values, start, at_values=True), how="linear")
     if rank < n:
-        return Equilibrium(_least_squares_statics(ctx, H, start), how="linear")
+        return Equilibrium(least_squares_statics(ctx, H, start), how="linear")
     if n <= 12 or forms.symbolic:
         solution, ok = ctx.deadline.attempt(H.LUsolve, rhs, share=ctx.deadline.shares.solve)
         if ok:
@@ -294,7 +298,7 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
     return Equilibrium({q: sp.Float(s, 15) for q, s in zip(forms.q, numbers)}, how="linear")
 
 
-def _least_squares_statics(ctx: _Context, H: sp.Matrix, start: dict, at_values: bool = False) -> dict:
+def least_squares_statics(ctx: EquilibriumContext, H: sp.Matrix, start: dict, at_values: bool = False) -> dict:
     """Singular statics: keep free directions at their start, solve the rest (``at_values``: H is singular
     only at the parameters' values, so the equations are solved at those values)."""
     forms = ctx.forms
@@ -339,7 +343,8 @@ def _least_squares_statics(ctx: _Context, H: sp.Matrix, start: dict, at_values: 
     return values
 
 
-def _from_solutions(ctx: _Context, solutions: list, start: dict) -> list[Equilibrium]:
+def from_solutions(ctx: EquilibriumContext, solutions: list, start: dict) -> list[Equilibrium]:
+    """The equilibria of ``sympy.solve``'s solutions, each with its multipliers, without repeats."""
     forms = ctx.forms
     out = []
     seen = set()
@@ -350,7 +355,7 @@ def _from_solutions(ctx: _Context, solutions: list, start: dict) -> list[Equilib
             point = {q: v.xreplace({f: start[f] for f in free}) for q, v in point.items()}
         lam = {l_: solution[l_].xreplace(point) for l_ in forms.lam if l_ in solution}
         if len(lam) < len(forms.lam):
-            extra = _multipliers_at(ctx, point)
+            extra = multipliers_at(ctx, point)
             if extra is None:
                 continue
             lam.update(extra)

@@ -7,7 +7,7 @@ equilibria (an N-link pendulum has 2^N; the report says so). Newton is
 MINPACK's hybrid method, called as ``scipy.optimize.root`` would call it but
 without importing ``scipy.optimize`` (:func:`_minpack`). A root is snapped to exact values where a
 coordinate is 0, the start's value or a multiple of π/2. The sweep reuses
-:func:`_numeric_system`, :func:`_initial_multipliers` and :func:`_solve_from`
+:func:`numeric_system`, :func:`initial_multipliers` and :func:`solve_from`
 for warm-started solves point by point: keep their signatures.
 """
 
@@ -20,14 +20,14 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.analysis import support as su
-from vibcalc.analysis.equilibria.problem import Equilibrium, _Context, _multipliers_at
+from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext, multipliers_at
 
 
 @dataclass
-class _Numeric:
+class NumericStatics:
     """The static equations with the problem's values, as numpy functions of u = (q, λ)."""
 
-    ctx: _Context
+    ctx: EquilibriumContext
     f: Any
     jac: Any
     angles: list  # indices of the angle coordinates in u
@@ -54,7 +54,8 @@ class _Numeric:
         return u
 
 
-def _numeric_system(ctx: _Context) -> _Numeric:
+def numeric_system(ctx: EquilibriumContext) -> NumericStatics:
+    """The static equations with the problem's values and their sparse Jacobian, lambdified."""
     from vibcalc.analysis.forms import sparse_derivatives
 
     forms = ctx.forms
@@ -91,7 +92,7 @@ def _numeric_system(ctx: _Context) -> _Numeric:
         return out
 
     angles = [i for i, q in enumerate(forms.q) if q in forms.angle_coordinates]
-    return _Numeric(ctx, f, jac, angles, len(forms.q))
+    return NumericStatics(ctx, f, jac, angles, len(forms.q))
 
 
 def internal_symbols(count: int) -> list:
@@ -105,7 +106,7 @@ def internal_symbols(count: int) -> list:
     return [sp.Symbol(f"_newton_u{i}") for i in range(count)]
 
 
-def _starts(ctx: _Context, system: _Numeric, start: dict) -> list:
+def starting_points(ctx: EquilibriumContext, system: NumericStatics, start: dict) -> list:
     """The starting points: the reference one, half-turns of its angles, zero, and a spread scaled to the problem."""
     import itertools
 
@@ -126,7 +127,7 @@ def _starts(ctx: _Context, system: _Numeric, start: dict) -> list:
             p = base.copy()
             p[list(chosen)] += math.pi
             points.append(p)
-    magnitudes = {1.0} | {abs(float(v)) for v in forms.values.values() if _is_number(v) and float(v) != 0}
+    magnitudes = {1.0} | {abs(float(v)) for v in forms.values.values() if is_number(v) and float(v) != 0}
     magnitudes |= {abs(x) for x in first if x != 0}
     scales = sorted(magnitudes)
     rng = np.random.default_rng(20260)  # fixed: the same starts on every run
@@ -139,7 +140,8 @@ def _starts(ctx: _Context, system: _Numeric, start: dict) -> list:
     return points
 
 
-def _is_number(v: Any) -> bool:
+def is_number(v: Any) -> bool:
+    """Whether ``v`` is a finite real number."""
     try:
         float(v)
     except (TypeError, ValueError):
@@ -147,7 +149,7 @@ def _is_number(v: Any) -> bool:
     return math.isfinite(float(v))
 
 
-def _initial_multipliers(system: _Numeric, q0: Any, m: int) -> Any:
+def initial_multipliers(system: NumericStatics, q0: Any, m: int) -> Any:
     """λ minimising the static residual at q0 (the equations are linear in λ)."""
     import numpy as np
 
@@ -239,7 +241,7 @@ def _hybr(f: Any, u0: Any, tol: float, jac: Any = None) -> Any:
     return _minpack()._hybrj(f, jac, x0, (), 1, 0, tol, 100 * (n + 1), 100, None)[0]
 
 
-def _solve_from(system: _Numeric, u0: Any, found: list) -> Any | None:
+def solve_from(system: NumericStatics, u0: Any, found: list) -> Any | None:
     """Newton (MINPACK's hybrid method) from u0, deflated away from the roots already found."""
     import numpy as np
 
@@ -277,15 +279,15 @@ def _solve_from(system: _Numeric, u0: Any, found: list) -> Any | None:
 EQUILIBRIA_LIMIT = 32  # the numeric search stops at this many equilibria (an N-link pendulum has 2^N)
 
 
-def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
+def numeric_roots(ctx: EquilibriumContext, system: NumericStatics, start: dict) -> list:
     """Every equilibrium the starts reach, wrapped, without repeats (a continuum only where it meets the start),
     up to :data:`EQUILIBRIA_LIMIT` of them: the search stops there (the reference start comes first)."""
     import numpy as np
 
     m = len(ctx.forms.lam)
-    starts = _starts(ctx, system, start)
+    starts = starting_points(ctx, system, start)
     scale = max(
-        [1.0] + [r for p in starts[:2] if math.isfinite(r := system.residual(_initial_multipliers(system, p, m)))]
+        [1.0] + [r for p in starts[:2] if math.isfinite(r := system.residual(initial_multipliers(system, p, m)))]
     )
     tolerance = 1e-9 * scale
     roots: list = []
@@ -319,21 +321,22 @@ def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
     for i, p in enumerate(starts):
         if len(roots) >= EQUILIBRIA_LIMIT:
             return roots
-        u0 = _initial_multipliers(system, p, m)
-        add(u0 if system.residual(u0) <= tolerance else _solve_from(system, u0, []), i == 0)
+        u0 = initial_multipliers(system, p, m)
+        add(u0 if system.residual(u0) <= tolerance else solve_from(system, u0, []), i == 0)
     # deflation from the reference start: roots the plain starts did not reach
-    first = _initial_multipliers(system, starts[0], m)
+    first = initial_multipliers(system, starts[0], m)
     for _ in range(4):
         if len(roots) >= EQUILIBRIA_LIMIT:
             break
         before = len(roots)
-        add(_solve_from(system, first, [r for r in roots]), False)
+        add(solve_from(system, first, [r for r in roots]), False)
         if len(roots) == before:
             break
     return roots
 
 
-def _point_numbers(system: _Numeric, eq: Equilibrium) -> Any | None:
+def point_numbers(system: NumericStatics, eq: Equilibrium) -> Any | None:
+    """The coordinates of ``eq`` in floats, wrapped like the numeric roots (None if some is complex or symbolic)."""
     import numpy as np
 
     forms = system.ctx.forms
@@ -346,19 +349,20 @@ def _point_numbers(system: _Numeric, eq: Equilibrium) -> Any | None:
     return system.wrapped(np.array([x.real for x in u]))[: system.n]
 
 
-def _matching(system: _Numeric, symbolic: list[Equilibrium], u: Any) -> Equilibrium | None:
+def matching_equilibrium(system: NumericStatics, symbolic: list[Equilibrium], u: Any) -> Equilibrium | None:
+    """The symbolic equilibrium at the numeric root ``u`` (to 1e-7 relative), or None."""
     import numpy as np
 
     target = u[: system.n]
     size = 1.0 + float(np.max(np.abs(target))) if system.n else 1.0
     for eq in symbolic:
-        p = _point_numbers(system, eq)
+        p = point_numbers(system, eq)
         if p is not None and float(np.max(np.abs(p - target))) <= 1e-7 * size:
             return eq
     return None
 
 
-def _snapped(ctx: _Context, system: _Numeric, u: Any, start: dict) -> Equilibrium:
+def snap_root(ctx: EquilibriumContext, system: NumericStatics, u: Any, start: dict) -> Equilibrium:
     """The numeric root, with coordinates that are 0, the start's value or a multiple of π/2 made exact."""
     forms = ctx.forms
     values: dict = {}
@@ -381,7 +385,7 @@ def _snapped(ctx: _Context, system: _Numeric, u: Any, start: dict) -> Equilibriu
         lam = {l_: sp.Float(float(x), 15) for l_, x in zip(forms.lam, u[system.n :])}
         return Equilibrium(values, lam, how="numeric")
     if forms.lam:
-        multipliers = _multipliers_at(ctx, values)
+        multipliers = multipliers_at(ctx, values)
         if multipliers is None:
             lam = {l_: sp.Float(float(x), 15) for l_, x in zip(forms.lam, u[system.n :])}
             return Equilibrium(values, lam, how="numeric")

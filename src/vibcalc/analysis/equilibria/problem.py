@@ -58,7 +58,9 @@ class EquilibriumSearch:
 
 
 @dataclass(frozen=True)
-class _Context:
+class EquilibriumContext:
+    """What every equilibrium search reads: the static forms, the mechanics, the starting point, the deadline."""
+
     forms: StaticForms
     mech: Mechanics
     about: dict  # the file's 'about', updated with --about
@@ -98,21 +100,22 @@ def starting_point(forms: StaticForms, mech: Mechanics, about: dict) -> dict:
     return start
 
 
-def _has_time(expr: Any, t: sp.Symbol) -> bool:
+def has_time(expr: Any, t: sp.Symbol) -> bool:
+    """Whether ``expr`` holds the time symbol t (by name: the static forms may hold a copy of it)."""
     return hasattr(expr, "free_symbols") and any(str(s) == str(t) for s in expr.free_symbols)
 
 
-def _time_symbols(forms: StaticForms, t: sp.Symbol) -> set:
+def time_symbols(forms: StaticForms, t: sp.Symbol) -> set:
     """The symbols that are time in the static forms (t itself, or a copy with its name)."""
     parts = (*forms.gradient, *forms.constraint_functions)
     return {s_ for e in parts if hasattr(e, "free_symbols") for s_ in e.free_symbols if str(s_) == str(t)}
 
 
-def _rests_at_every_time(forms: StaticForms, eq: Equilibrium, t: sp.Symbol, deadline: Deadline) -> bool:
+def rests_at_every_time(forms: StaticForms, eq: Equilibrium, t: sp.Symbol, deadline: Deadline) -> bool:
     """Whether the static equations hold at ``eq`` for every t, not only at t = 0."""
     point = {**eq.values, **eq.multipliers}
     residuals = [g.xreplace(point).xreplace(forms.values) for g in (*forms.gradient, *forms.constraint_functions)]
-    times = _time_symbols(forms, t)
+    times = time_symbols(forms, t)
     for r in residuals:
         if not (r.free_symbols & times):
             continue
@@ -128,13 +131,13 @@ def _rests_at_every_time(forms: StaticForms, eq: Equilibrium, t: sp.Symbol, dead
     return True
 
 
-def _refuse_time_dependent(ctx: _Context) -> None:
+def refuse_time_dependent(ctx: EquilibriumContext) -> None:
     """An equilibrium that moves with time is no equilibrium: refuse, naming the line responsible."""
     t = ctx.forms.t
     if not any(g.has(t) for g in ctx.forms.gradient):
         return
     problem = ctx.problem
-    span = next((c.span for c in problem.constraints if _has_time(c.lhs, t) or _has_time(c.rhs, t)), None)
+    span = next((c.span for c in problem.constraints if has_time(c.lhs, t) or has_time(c.rhs, t)), None)
     raise VibcalcError(
         "the static equations depend on time: there is no equilibrium to vibrate about",
         span,
@@ -144,7 +147,8 @@ def _refuse_time_dependent(ctx: _Context) -> None:
     )
 
 
-def _residual_zero(ctx: _Context, point: dict) -> bool:
+def residual_zero(ctx: EquilibriumContext, point: dict) -> bool:
+    """Whether the static equations and the constraints hold exactly at ``point`` (simplified within the deadline)."""
     equations = [g.xreplace(point) for g in ctx.forms.gradient]
     equations += [c.xreplace(point) for c in ctx.forms.constraint_functions]
     for e in equations:
@@ -156,7 +160,8 @@ def _residual_zero(ctx: _Context, point: dict) -> bool:
     return True
 
 
-def _multipliers_at(ctx: _Context, point: dict) -> dict | None:
+def multipliers_at(ctx: EquilibriumContext, point: dict) -> dict | None:
+    """The constraint multipliers λ that make ``point`` an equilibrium ({} without constraints; None if none do)."""
     if not ctx.forms.lam:
         return {}
     equations = [g.xreplace(point) for g in ctx.forms.gradient]

@@ -46,49 +46,36 @@ import sympy as sp
 from vibcalc import model as m
 from vibcalc.analysis import support as su
 from vibcalc.analysis.equilibria.classify import (
-    _by_numbers,
-    _classify,
-    _eigenvalues,
-    _numbers,
-    _PointNumbers,
-    _positive,
-    _singular_mass,
+    PointNumbers,
+    classify_by_numbers,
+    classify_equilibrium,
+    tangent_eigenvalues,
 )
 from vibcalc.analysis.equilibria.closed import (
     SYMBOLIC_SHARE,
-    _Budget,
-    _closed_by_factors,
-    _from_solutions,
-    _half_turn_equilibria,
-    _least_squares_statics,
-    _linear_equilibrium,
-    _matching_value,
-    _start_or_numeric_equilibrium,
+    ClosedFormBudget,
+    closed_by_factors,
+    from_solutions,
+    half_turn_equilibria,
+    linear_equilibrium,
+    start_or_numeric_equilibrium,
 )
 from vibcalc.analysis.equilibria.newton import (
     EQUILIBRIA_LIMIT,
-    _initial_multipliers,
-    _is_number,
-    _matching,
-    _Numeric,
-    _numeric_roots,
-    _numeric_system,
-    _point_numbers,
-    _snapped,
-    _solve_from,
-    _starts,
+    matching_equilibrium,
+    numeric_roots,
+    numeric_system,
+    snap_root,
 )
 from vibcalc.analysis.equilibria.problem import (
     Equilibrium,
+    EquilibriumContext,
     EquilibriumSearch,
-    _Context,
-    _has_time,
-    _multipliers_at,
-    _refuse_time_dependent,
-    _residual_zero,
-    _rests_at_every_time,
-    _time_symbols,
+    has_time,
+    refuse_time_dependent,
+    rests_at_every_time,
     starting_point,
+    time_symbols,
 )
 from vibcalc.analysis.forms import StaticForms, to_static
 from vibcalc.analysis.linear.linearize import PointMatrices, matrices_at
@@ -105,35 +92,6 @@ __all__ = [
     "find_equilibria",
     "starting_point",
     "static_deflections",
-    "_Budget",
-    "_Context",
-    "_Numeric",
-    "_classify",
-    "_closed_by_factors",
-    "_eigenvalues",
-    "_from_solutions",
-    "_half_turn_equilibria",
-    "_has_time",
-    "_initial_multipliers",
-    "_is_number",
-    "_least_squares_statics",
-    "_linear_equilibrium",
-    "_matching",
-    "_matching_value",
-    "_multipliers_at",
-    "_numbers",
-    "_numeric_roots",
-    "_numeric_system",
-    "_point_numbers",
-    "_positive",
-    "_refuse_time_dependent",
-    "_residual_zero",
-    "_rests_at_every_time",
-    "_singular_mass",
-    "_snapped",
-    "_solve_from",
-    "_starts",
-    "_time_symbols",
 ]
 
 
@@ -149,25 +107,25 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
     merged = dict(mech.problem.about)
     merged.update(about or {})
     t = forms.t
-    timed = any(_has_time(g, t) for g in (*forms.gradient, *forms.constraint_functions))
+    timed = any(has_time(g, t) for g in (*forms.gradient, *forms.constraint_functions))
     if timed:  # search at t = 0, then keep the rest positions that stay put at every t (Mathieu, Kapitza)
-        at_zero = {s_: sp.Integer(0) for s_ in _time_symbols(forms, t)}
+        at_zero = {s_: sp.Integer(0) for s_ in time_symbols(forms, t)}
         search_forms = replace(
             forms,
             gradient=tuple(g.xreplace(at_zero) for g in forms.gradient),
             constraint_functions=tuple(c.xreplace(at_zero) for c in forms.constraint_functions),
             hessian=forms.hessian.xreplace(at_zero),
         )
-        ctx = _Context(search_forms, mech, merged, deadline)
+        ctx = EquilibriumContext(search_forms, mech, merged, deadline)
     else:
-        ctx = _Context(forms, mech, merged, deadline)
+        ctx = EquilibriumContext(forms, mech, merged, deadline)
     found, failure = _search(ctx)
     limited = EQUILIBRIA_LIMIT if mech.problem.fully_numeric and len(found) >= EQUILIBRIA_LIMIT else 0
     if timed:
-        found = [eq for eq in found if _rests_at_every_time(forms, eq, t, deadline)]
+        found = [eq for eq in found if rests_at_every_time(forms, eq, t, deadline)]
         if not found:
-            _refuse_time_dependent(_Context(forms, mech, merged, deadline))
-        ctx = _Context(forms, mech, merged, deadline)
+            refuse_time_dependent(EquilibriumContext(forms, mech, merged, deadline))
+        ctx = EquilibriumContext(forms, mech, merged, deadline)
     classified, chosen, none_stable, at_chosen = _classified(ctx, found, timed)
     # the analysed equilibrium first, the others in the order found
     order = [chosen] + [i for i in range(len(classified)) if i != chosen]
@@ -185,7 +143,7 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
 
 
 def _classified(
-    ctx: _Context, found: list[Equilibrium], timed: bool
+    ctx: EquilibriumContext, found: list[Equilibrium], timed: bool
 ) -> tuple[list[Equilibrium], int, bool, PointMatrices]:
     """Every equilibrium classified, the index of the one analysed, whether none is stable, and its matrices.
 
@@ -200,16 +158,16 @@ def _classified(
 
     def all_exactly() -> tuple[list[Equilibrium], int, bool, PointMatrices]:
         matrices = [exact(eq) for eq in found]
-        spectra = [_eigenvalues(ctx, at) for at in matrices]
+        spectra = [tangent_eigenvalues(ctx, at) for at in matrices]
         scale = _scale(spectra)
-        classified = [_classify(ctx, eq, at, lam, scale) for eq, at, lam in zip(found, matrices, spectra)]
+        classified = [classify_equilibrium(ctx, eq, at, lam, scale) for eq, at, lam in zip(found, matrices, spectra)]
         chosen, none_stable = _choose(ctx, classified)
         return classified, chosen, none_stable, matrices[chosen]
 
     if not (ctx.problem.fully_numeric and not timed and len(found) > 1):
         return all_exactly()
     try:
-        numbers = _PointNumbers(ctx)
+        numbers = PointNumbers(ctx)
         floats = [numbers.spectrum(eq) for eq in found]
     except (ArithmeticError, AttributeError, KeyError, NameError, TypeError, ValueError):
         return all_exactly()  # the floats are only a shortcut: whatever they cannot do, the exact path does
@@ -219,10 +177,10 @@ def _classified(
         return all_exactly()
     spectra = [f[1] for f in floats if f is not None]  # every one, none singular here
     scale = _scale(spectra)
-    classified = [_by_numbers(ctx, eq, lam, scale) for eq, lam in zip(found, spectra)]
+    classified = [classify_by_numbers(ctx, eq, lam, scale) for eq, lam in zip(found, spectra)]
     chosen, none_stable = _choose(ctx, classified)
     at = exact(found[chosen])
-    if _classify(ctx, found[chosen], at, _eigenvalues(ctx, at), scale) != classified[chosen]:
+    if classify_equilibrium(ctx, found[chosen], at, tangent_eigenvalues(ctx, at), scale) != classified[chosen]:
         return all_exactly()  # the floats did not decide as the exact matrices do
     return classified, chosen, none_stable, at
 
@@ -235,16 +193,16 @@ def _scale(spectra: list) -> float:
 # ---- the search --------------------------------------------------------------------------------
 
 
-def _search(ctx: _Context) -> tuple[list[Equilibrium], str]:
+def _search(ctx: EquilibriumContext) -> tuple[list[Equilibrium], str]:
     forms = ctx.forms
-    _refuse_time_dependent(ctx)
+    refuse_time_dependent(ctx)
     start = starting_point(forms, ctx.mech, ctx.about)
     unknowns = list(forms.q) + list(forms.lam)
     equations = list(forms.gradient) + list(forms.constraint_functions)
     # 1. linear statics (springs and loads): one equilibrium, solved exactly
     coordinates = set(forms.q)
     if not forms.lam and not any(h.free_symbols & coordinates for h in forms.hessian.values()):
-        return [_linear_equilibrium(ctx, start)], ""
+        return [linear_equilibrium(ctx, start)], ""
     # 2. numbers first when the parameters have values: every equilibrium, numerically;
     #    the symbolic solve only gives closed forms to some of them
     if ctx.problem.fully_numeric:
@@ -255,42 +213,42 @@ def _search(ctx: _Context) -> tuple[list[Equilibrium], str]:
         outcome = ctx.solve(equations, unknowns)
         solutions, ok = outcome
         if ok and solutions:
-            result = _from_solutions(ctx, solutions, start)
+            result = from_solutions(ctx, solutions, start)
             if result:
-                return result + _half_turn_equilibria(ctx, result), ""
+                return result + half_turn_equilibria(ctx, result), ""
         why = "" if ok else outcome.reason
-    return [_start_or_numeric_equilibrium(ctx, start)], why
+    return [start_or_numeric_equilibrium(ctx, start)], why
 
 
-def _numbers_first(ctx: _Context, start: dict) -> tuple[list[Equilibrium], str]:
+def _numbers_first(ctx: EquilibriumContext, start: dict) -> tuple[list[Equilibrium], str]:
     """Every equilibrium found numerically; closed forms attached where a short symbolic solve gives them."""
     import numpy as np
 
     forms = ctx.forms
-    system = _numeric_system(ctx)
-    roots = _numeric_roots(ctx, system, start)
+    system = numeric_system(ctx)
+    roots = numeric_roots(ctx, system, start)
     if not roots:
         raise VibcalcError(
             "no equilibrium was found",
             hint="give a better start with 'about' (or --about), or check the forces",
             source=ctx.problem.source,
         )
-    found = [_snapped(ctx, system, u, start) for u in roots]
-    budget = _Budget(ctx.deadline, min(SYMBOLIC_SHARE, ctx.deadline.shares.solve))
+    found = [snap_root(ctx, system, u, start) for u in roots]
+    budget = ClosedFormBudget(ctx.deadline, min(SYMBOLIC_SHARE, ctx.deadline.shares.solve))
     # closed forms, one coordinate at a time, from the factors of the static equations
     for i, eq in enumerate(found):
         if eq.how == "numeric":
-            found[i] = _closed_by_factors(ctx, system, eq, roots[i], budget) or eq
+            found[i] = closed_by_factors(ctx, system, eq, roots[i], budget) or eq
     inexact = [i for i, eq in enumerate(found) if eq.how == "numeric"]
     unknowns = list(forms.q) + list(forms.lam)
     if inexact and forms.symbolic and len(unknowns) <= 4:
         equations = list(forms.gradient) + list(forms.constraint_functions)
         outcome = budget.solve_system(equations, unknowns)
         if outcome.ok and outcome.value:
-            symbolic = _from_solutions(ctx, outcome.value, start)
-            symbolic += _half_turn_equilibria(ctx, symbolic)
+            symbolic = from_solutions(ctx, outcome.value, start)
+            symbolic += half_turn_equilibria(ctx, symbolic)
             for i in inexact:
-                match = _matching(system, symbolic, roots[i])
+                match = matching_equilibrium(system, symbolic, roots[i])
                 if match is not None:
                     found[i] = match
     why = budget.reason if any(eq.how == "numeric" for eq in found) else ""
@@ -301,7 +259,7 @@ def _numbers_first(ctx: _Context, start: dict) -> tuple[list[Equilibrium], str]:
 # ---- the choice ---------------------------------------------------------------------------------
 
 
-def _choose(ctx: _Context, found: list[Equilibrium]) -> tuple[int, bool]:
+def _choose(ctx: EquilibriumContext, found: list[Equilibrium]) -> tuple[int, bool]:
     """The index of the equilibrium to analyse, and whether none is stable."""
     values = ctx.forms.values
     if ctx.about and len(found) > 1:
@@ -317,7 +275,7 @@ def _choose(ctx: _Context, found: list[Equilibrium]) -> tuple[int, bool]:
     return 0, True
 
 
-def static_deflections(ctx: _Context, eq: Equilibrium) -> tuple[tuple[str, sp.Expr], ...]:
+def static_deflections(ctx: EquilibriumContext, eq: Equilibrium) -> tuple[tuple[str, sp.Expr], ...]:
     """(spring, stretch at the equilibrium) for every spring."""
     mech = ctx.mech
     out = []

@@ -38,6 +38,7 @@ class ModeNumbers:
 
 
 def unit_largest(vector: np.ndarray) -> np.ndarray:
+    """The vector scaled so its largest entry is 1 (a complex one first rotated to be real there)."""
     import numpy as np
 
     vector = np.asarray(vector)
@@ -70,6 +71,7 @@ def w2_scale(M, K) -> float:
 
 
 def mode_order(md: ModeNumbers) -> tuple:
+    """The sort key of a mode: the unstable ones first, fastest growth first, then by ω."""
     unstable = md.kind in ("unstable", "flutter")
     return (not unstable, -(md.growth_rate or 0.0) if unstable else (md.omega if md.omega is not None else 0.0))
 

@@ -23,7 +23,7 @@ import sympy as sp
 
 from vibcalc.analysis.forms import static_forms
 from vibcalc.analysis.moving_supports import support_points
-from vibcalc.analysis.periodic import _explicit, _varies, linear_time_varying
+from vibcalc.analysis.periodic import has_explicit_time, linear_time_varying, varies_with_time
 from vibcalc.analysis.support import test_values
 from vibcalc.errors import PhysicsError
 
@@ -163,7 +163,7 @@ def excitation(analysis: Analysis) -> Excitation:
         )
     support = None
     if len(moving) == 1:
-        comps = [_basic(c).xreplace(values).xreplace({symbol: W / scale}) for c in moving[0][1]]
+        comps = [as_sympy(c).xreplace(values).xreplace({symbol: W / scale}) for c in moving[0][1]]
         centred = sp.Matrix(comps) - (sp.Matrix(comps).xreplace({t: 0}) + sp.Matrix(comps).xreplace({t: sp.pi / W})) / 2
         hat, ok = _harmonic(centred, t, W, {})
         moving_parts = [h for h in hat if h != 0]
@@ -171,7 +171,7 @@ def excitation(analysis: Analysis) -> Excitation:
             support = moving_parts[0].xreplace({W: OMEGA})
     forced = any(isinstance(e, _force_types()) for e in problem.elements if e.text in lines)
     prescribed = moving or any(
-        any(_explicit(c, t) for c in getattr(p.position, "components", (p.position,))) for p in problem.points
+        any(has_explicit_time(c, t) for c in getattr(p.position, "components", (p.position,))) for p in problem.points
     )
     kind = "force and base" if forced and prescribed else ("base" if prescribed else "force")
     symbolic, _ = _harmonic(force.xreplace({symbol: W / scale}), t, W, values)
@@ -185,7 +185,7 @@ def _same_coefficients(matrices: tuple, mean: Analysis, t: sp.Symbol, source: An
     import numpy as np
 
     values = mean.values
-    if any(_varies(X, t, values) for X in matrices):
+    if any(varies_with_time(X, t, values) for X in matrices):
         raise PhysicsError(
             "the linearized M, C or K vary with time (parametric excitation): there is no frequency response",
             hint="'vibcalc freq' analyses periodic coefficients (Floquet multipliers) when the equilibrium is fixed",
@@ -208,7 +208,7 @@ def _same_coefficients(matrices: tuple, mean: Analysis, t: sp.Symbol, source: An
             )
 
 
-def _basic(value: Any) -> Any:
+def as_sympy(value: Any) -> Any:
     """A model's number or expression as a sympy object (a point's component may be a plain 0)."""
     if isinstance(value, sp.Basic):
         return value
@@ -220,7 +220,7 @@ def _timed(expr: Any, t: sp.Symbol) -> bool:
     if not hasattr(expr, "has") or not expr.has(t):
         return False
     rates = {d: sp.Dummy() for d in expr.atoms(sp.Derivative)}
-    return _explicit(expr.xreplace(rates), t)
+    return has_explicit_time(expr.xreplace(rates), t)
 
 
 def _force_types() -> tuple:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.analysis.response.excitation import OMEGA, _basic, excitation
+from vibcalc.analysis.response.excitation import OMEGA, as_sympy, excitation
 from vibcalc.analysis.support import to_numpy
 from vibcalc.errors import PhysicsError, VibcalcError
 
@@ -55,7 +55,7 @@ def linear_system(analysis: Analysis) -> LinearSystem:
     eq = []
     for q, value in analysis.search.chosen.values.items():
         try:
-            eq.append((str(q), float(_basic(value).xreplace(values))))
+            eq.append((str(q), float(as_sympy(value).xreplace(values))))
         except TypeError:
             raise PhysicsError(
                 f"cannot export the equilibrium: {q} = {sp.sstr(value)} is symbolic",

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.analysis.response.excitation import OMEGA, Excitation, _basic, excitation
+from vibcalc.analysis.response.excitation import OMEGA, Excitation, as_sympy, excitation
 from vibcalc.analysis.support import numpy_modules, to_numpy
 from vibcalc.errors import PhysicsError, UsageError, VibcalcError
 
@@ -277,7 +277,7 @@ def forced_response(
     system, found, analysis = forced_system(analysis)
     natural = _natural(analysis)
     own = analysis.values.get(found.symbol)
-    own_omega = float(own * found.scale) if own is not None and not _basic(own).free_symbols else None
+    own_omega = float(own * found.scale) if own is not None and not as_sympy(own).free_symbols else None
     around = [w for w in natural if w > 0] + ([own_omega] if own_omega else [])
     if (start is None or stop is None) and not around:
         raise UsageError("no natural frequency to centre the range on: give --from and --to (rad/s)")

@@ -34,17 +34,17 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from vibcalc.analysis.sweep.build import SweepSystem, build_system, is_rotation_rate, numeric
-from vibcalc.analysis.sweep.crossings import Crossing, _crossings
+from vibcalc.analysis.sweep.crossings import Crossing, refined_crossings
 from vibcalc.analysis.sweep.grid import MAX_POINTS, Axis, check_grid, grid_points, load_swept, parse_axis
 from vibcalc.analysis.sweep.numbers import (
     CHUNK,
     ZERO,
     Chunk,
     Mapper,
-    _stable,
     equilibria,
     evaluate_chunk,
     evaluate_grid,
+    stable_points,
 )
 from vibcalc.analysis.sweep.plot import sweep_figure
 from vibcalc.analysis.sweep.result import DEFAULT_ORDERS, SweepResult
@@ -110,8 +110,8 @@ def sweep(
         rate = campbell
     else:
         rate = next((a.name for a in axes if is_rotation_rate(base, system, a.name)), None)
-    stable = _stable(chunk)
-    crossings = _crossings(system, axes, ps, qs, moving, chunk, stable, rate, orders)
+    stable = stable_points(chunk)
+    crossings = refined_crossings(system, axes, ps, qs, moving, chunk, stable, rate, orders)
     if not system.undamped:
         notes.append("ω is |s|, the modulus of each eigenvalue pair s of the state-space form; ζ = −Re s/|s|")
     return SweepResult(

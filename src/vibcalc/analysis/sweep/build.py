@@ -169,7 +169,7 @@ def _symmetric(K: sp.Matrix) -> bool:
     return all(sp.expand(K[i, j] - K[j, i]) == 0 for i in range(n) for j in range(i + 1, n))
 
 
-class _Numeric:
+class Lambdified:
     """The lambdified system: stacked matrices at many (q, p) points at once."""
 
     def __init__(self, system: SweepSystem):
@@ -211,16 +211,16 @@ class _Numeric:
         return M, D, K
 
 
-_COMPILED: dict[str, _Numeric] = {}
+_COMPILED: dict[str, Lambdified] = {}
 
 
-def numeric(system: SweepSystem) -> _Numeric:
+def numeric(system: SweepSystem) -> Lambdified:
     """The lambdified system, compiled once per process (keyed by the expressions' digest)."""
     found = _COMPILED.get(system.key)
     if found is None:
         if len(_COMPILED) >= 8:
             _COMPILED.clear()
-        found = _COMPILED[system.key] = _Numeric(system)
+        found = _COMPILED[system.key] = Lambdified(system)
     return found
 
 

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 from vibcalc.analysis.sweep.build import SweepSystem, numeric
 from vibcalc.analysis.sweep.grid import Axis
-from vibcalc.analysis.sweep.numbers import ZERO, Chunk, _newton, evaluate_chunk
+from vibcalc.analysis.sweep.numbers import ZERO, Chunk, evaluate_chunk, newton_point
 
 if TYPE_CHECKING:  # pragma: no cover
     import numpy as np
@@ -53,7 +53,7 @@ class _Line:
         p[self.axis] = x
         q = q_near
         if self.moving:
-            found = _newton(self.num, q_near, p)
+            found = newton_point(self.num, q_near, p)
             q = found if found is not None else np.full_like(q_near, np.nan)
         return q.reshape(1, -1), p.reshape(1, -1)
 
@@ -94,7 +94,7 @@ def _bisect(unstable: Any, a: float, b: float) -> float:
     return (a + b) / 2
 
 
-def _lines(axes: list[Axis], ps: np.ndarray, axis: int) -> list[np.ndarray]:
+def grid_lines(axes: list[Axis], ps: np.ndarray, axis: int) -> list[np.ndarray]:
     """The row indices of each grid line along ``axis`` (in increasing parameter order)."""
     import numpy as np
 
@@ -109,7 +109,7 @@ def _lines(axes: list[Axis], ps: np.ndarray, axis: int) -> list[np.ndarray]:
     return out
 
 
-def _crossings(
+def refined_crossings(
     system: SweepSystem,
     axes: list[Axis],
     ps: np.ndarray,
@@ -120,12 +120,13 @@ def _crossings(
     rate: str | None,
     orders: tuple[int, ...],
 ) -> list[Crossing]:
+    """The stability changes between neighbouring grid points and (with ``rate``) the critical speeds, refined."""
     import numpy as np
 
     names = [a.name for a in axes]
     axis = names.index(rate) if rate else 0
     out: list[Crossing] = []
-    for rows in _lines(axes, ps, axis):
+    for rows in grid_lines(axes, ps, axis):
         fixed_p = ps[rows[0]].copy()
         line = _Line(system, axis, fixed_p, moving)
         fixed = tuple((names[k], float(fixed_p[k])) for k in range(len(names)) if k != axis)
@@ -158,7 +159,7 @@ def _crossings(
                         continue
                     out.append(
                         Crossing(
-                            "critical speed", names[axis], x, _order_label(n, names[axis]), fixed, mode + 1, n, n * x
+                            "critical speed", names[axis], x, order_label(n, names[axis]), fixed, mode + 1, n, n * x
                         )
                     )
     # per line of the other parameter: the stability changes, then the critical speeds, each in increasing order
@@ -206,5 +207,6 @@ def _refine_stability(line: _Line, a: float, b: float, q_near: np.ndarray) -> tu
     return _bisect(unstable, a, b), how
 
 
-def _order_label(n: int, rate: str) -> str:
+def order_label(n: int, rate: str) -> str:
+    """The label of the Campbell line ω = n·rate."""
     return f"ω = {rate}" if n == 1 else f"ω = {n}·{rate}"

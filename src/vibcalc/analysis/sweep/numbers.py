@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from vibcalc.analysis.sweep.build import SweepSystem, _Numeric, numeric
+from vibcalc.analysis.sweep.build import Lambdified, SweepSystem, numeric
 from vibcalc.errors import PhysicsError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -102,7 +102,8 @@ def evaluate_chunk(system: SweepSystem, qs: np.ndarray, ps: np.ndarray, raw: boo
     return _eigen(system, M, D, K, raw)
 
 
-def _newton(num: _Numeric, q0: np.ndarray, p: np.ndarray) -> np.ndarray | None:
+def newton_point(num: Lambdified, q0: np.ndarray, p: np.ndarray) -> np.ndarray | None:
+    """The equilibrium at the parameters ``p`` by Newton's method from ``q0`` (None if it does not converge)."""
     import numpy as np
 
     q = q0.astype(float).copy()
@@ -124,7 +125,7 @@ def _newton(num: _Numeric, q0: np.ndarray, p: np.ndarray) -> np.ndarray | None:
     return q if np.max(np.abs(dq)) <= 1e-9 * (1 + np.max(np.abs(q))) else None
 
 
-def _residual(num: _Numeric, qs: np.ndarray, ps: np.ndarray) -> tuple[float, float]:
+def _residual(num: Lambdified, qs: np.ndarray, ps: np.ndarray) -> tuple[float, float]:
     """max |∇V| at the points, and the size it is compared with (|H| (1 + |q|))."""
     import numpy as np
 
@@ -150,7 +151,7 @@ def equilibria(system: SweepSystem, ps: np.ndarray, names: tuple[str, ...]) -> t
         return qs, False
     q = q0
     for i in range(ps.shape[0]):
-        found = _newton(num, q, ps[i])
+        found = newton_point(num, q, ps[i])
         if found is None:
             at = ", ".join(f"{n} = {v:g}" for n, v in zip(names, ps[i]))
             raise PhysicsError(
@@ -178,7 +179,8 @@ def evaluate_grid(system: SweepSystem, qs: np.ndarray, ps: np.ndarray, mapper: M
     return Chunk(*(np.vstack([getattr(c, f) for c in chunks]) for f in ("omega", "zeta", "growth", "omega_squared")))
 
 
-def _stable(chunk: Chunk) -> np.ndarray:
+def stable_points(chunk: Chunk) -> np.ndarray:
+    """Whether each grid point is stable: no mode grows."""
     import numpy as np
 
     if chunk.growth.shape[1] == 0:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from vibcalc.analysis.sweep.crossings import Crossing, _lines, _order_label
+from vibcalc.analysis.sweep.crossings import Crossing, grid_lines, order_label
 from vibcalc.figure import Band, Figure, Marker, Panel, Series
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -19,7 +19,7 @@ def sweep_figure(result: SweepResult) -> Figure:
     mode at the first value of the other parameter."""
     names = result.parameters
     axis = names.index(result.campbell) if result.campbell else 0
-    rows = _lines(list(result.axes), result.grid, axis)[0]
+    rows = grid_lines(list(result.axes), result.grid, axis)[0]
     x = result.grid[rows, axis]
     fixed = ""
     if len(names) == 2:
@@ -31,7 +31,7 @@ def sweep_figure(result: SweepResult) -> Figure:
         series.append(Series(f"mode {mode + 1}", tuple(map(float, x)), tuple(map(float, y))))
     for n in result.orders:
         series.append(
-            Series(_order_label(n, names[axis]), tuple(map(float, x)), tuple(float(n * v) for v in x), "dashed")
+            Series(order_label(n, names[axis]), tuple(map(float, x)), tuple(float(n * v) for v in x), "dashed")
         )
     bands = []
     stable = result.stable[rows]

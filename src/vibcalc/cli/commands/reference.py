@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from vibcalc.cli.environment import environment
-from vibcalc.cli.running import _writing
+from vibcalc.cli.running import writing
 from vibcalc.errors import ExitCode
 
 EXAMPLES_EPILOG = "\b\nExamples:\n  vibcalc examples\n  vibcalc examples pulley > my.txt"
@@ -24,7 +24,7 @@ def examples(
     if name is None:
         rows = bundled()
         width = max((len(p.stem) for p, _ in rows), default=0)
-        _writing(env, lambda: env.write("".join(f"{path.stem:<{width}}  {title}\n" for path, title in rows)))
+        writing(env, lambda: env.write("".join(f"{path.stem:<{width}}  {title}\n" for path, title in rows)))
         return
     path = find(name)
     if path is None:
@@ -37,7 +37,7 @@ def examples(
             + (f"\n  hint: did you mean '{close[0]}'?" if close else "\n  hint: 'vibcalc examples' lists them")
         )
         raise typer.Exit(ExitCode.PROBLEM)
-    _writing(env, lambda: env.write(path.read_text(encoding="utf-8")))
+    writing(env, lambda: env.write(path.read_text(encoding="utf-8")))
 
 
 class Topic(str, Enum):
@@ -62,7 +62,7 @@ def docs(
             env.say(f"{path}: error: could not open a viewer\n  hint: 'vibcalc docs {topic.value}' prints it")
             raise typer.Exit(ExitCode.PROBLEM)
         return
-    _writing(env, lambda: env.write(path.read_text(encoding="utf-8")))
+    writing(env, lambda: env.write(path.read_text(encoding="utf-8")))
 
 
 def register(app: typer.Typer) -> None:
