@@ -1,19 +1,22 @@
 """Analysis: equilibrium, linearization (M, C, G, K) and modes.
 
 Reads :class:`~vibcalc.mechanics.Mechanics`; writes no working. Each stage
-is a module with one job and returns a plain frozen result:
+returns a plain frozen result; the package owns them by concept:
 
 * :mod:`~vibcalc.analysis.forms` — the energies in plain symbols and the
-  static equations (:class:`StaticForms`);
-* :mod:`~vibcalc.analysis.equilibria.search` — the search, the stability, the
+  static equations (:class:`StaticForms`); :mod:`~vibcalc.analysis.support`,
+  the helpers every stage shares; :mod:`~vibcalc.analysis.moving_supports`;
+* :mod:`~vibcalc.analysis.equilibria` — the search, the stability, the
   choice (:class:`EquilibriumSearch`);
-* :mod:`~vibcalc.analysis.linear.linearize` — M, C, G and K = K_V + K_Q
-  (:class:`Linearization`);
-* :mod:`~vibcalc.analysis.modal.closed_forms` — det(K − ω²M) = 0 and its roots
-  (:class:`ClosedForms`);
-* :mod:`~vibcalc.analysis.modal.modes` — the modes (:class:`Mode`): the undamped
-  path, with :mod:`~vibcalc.analysis.modal.state_space` for damped, gyroscopic and
-  circulatory systems (flutter).
+* :mod:`~vibcalc.analysis.linear` — M, C, G and K = K_V + K_Q
+  (:class:`Linearization`), and static condensation (:class:`Condensation`);
+* :mod:`~vibcalc.analysis.periodic` — coefficients that vary with t (Floquet);
+  :mod:`~vibcalc.analysis.steady` — steady motion (Routh);
+* :mod:`~vibcalc.analysis.modal` — det(K − ω²M) = 0 and its roots
+  (:class:`ClosedForms`), the modes (:class:`Mode`), undamped, damped,
+  gyroscopic and circulatory (flutter);
+* :mod:`~vibcalc.analysis.response` and :mod:`~vibcalc.analysis.sweep` — the
+  forced response and parameter sweeps, built on an :class:`Analysis`.
 
 :class:`Analysis` runs them in order, each once, on first use: it only
 remembers results (and a stage's refusal), so any order of reading gives the
