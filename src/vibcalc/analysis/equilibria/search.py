@@ -148,7 +148,7 @@ def _classified(
     """Every equilibrium classified, the index of the one analysed, whether none is stable, and its matrices.
 
     With every parameter valued and several equilibria, each is classified from M and K in floats
-    (:class:`~vibcalc.analysis.equilibria.classify._PointNumbers`) and only the analysed one from its exact matrices;
+    (:class:`~vibcalc.analysis.equilibria.classify.PointNumbers`) and only the analysed one from its exact matrices;
     should the two disagree there, every equilibrium is classified exactly.
     """
     forms, mech, deadline = ctx.forms, ctx.mech, ctx.deadline
