@@ -22,9 +22,9 @@ import pytest
 import sympy as sp
 from typer.testing import CliRunner
 
-from vibcalc.analysis.floquet import monodromy
+from vibcalc.analysis.periodic import monodromy
 from vibcalc.cli import app
-from vibcalc.deadline import Deadline, DeadlineExpired
+from vibcalc.runtime.deadline import Deadline, DeadlineExpired
 
 SHAFT = (Path(__file__).resolve().parent.parent / "problems" / "shaft-stationary-dampers.txt").read_text()
 

@@ -30,11 +30,11 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.analysis.equilibrium import EquilibriumSearch
+from vibcalc.analysis.equilibria.search import EquilibriumSearch
 from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.support import lambdify_numeric, numpy_modules, test_values
-from vibcalc.deadline import Deadline
 from vibcalc.errors import VibcalcError
+from vibcalc.runtime.deadline import Deadline
 
 SAMPLE_TIMES = (0.0, 0.3183099, 0.7071068, 1.4142136, 2.7182818, 4.1231056)
 MULTIPLIER_TOLERANCE = 1e-6  # |μ| above 1 + this: a growing solution
@@ -136,7 +136,7 @@ def _build_lagrange_rows(forms: StaticForms) -> tuple[list, tuple, dict]:
     return rows, derivatives, rest
 
 
-def _varies(matrix: sp.Matrix, t: sp.Symbol, values: dict) -> bool:
+def varies_with_time(matrix: sp.Matrix, t: sp.Symbol, values: dict) -> bool:
     """Whether ``matrix`` changes with t (numbers at sample times; symbols at a generic point)."""
     if not matrix.has(t):
         return False
@@ -165,7 +165,7 @@ def _nonzero(r: sp.Matrix, t: sp.Symbol, values: dict, scale: sp.Matrix) -> bool
     return any(abs(x) > 1e-9 * size for time in SAMPLE_TIMES for x in _numbers(r, t, values, time))
 
 
-def _explicit(expr: Any, t: sp.Symbol) -> bool:
+def has_explicit_time(expr: Any, t: sp.Symbol) -> bool:
     """Whether ``expr`` contains t other than through the coordinates q(t)."""
     if not hasattr(expr, "has") or not expr.has(t):
         return False
@@ -176,15 +176,15 @@ def _explicit(expr: Any, t: sp.Symbol) -> bool:
 def _time_line(problem: m.Problem, t: sp.Symbol) -> Any:
     """The span of the first point, element or constraint that brings t in explicitly (for refusals)."""
     for point in problem.points:
-        if any(_explicit(c, t) for c in point.position.components):
+        if any(has_explicit_time(c, t) for c in point.position.components):
             return point.span
     for element in problem.elements:
         for value in vars(element).values():
             items = value.components if isinstance(value, m.Vec) else (value,)
-            if any(_explicit(c, t) for c in items):
+            if any(has_explicit_time(c, t) for c in items):
                 return element.span
     for constraint in problem.constraints:
-        if _explicit(constraint.lhs - constraint.rhs, t):
+        if has_explicit_time(constraint.lhs - constraint.rhs, t):
             return constraint.span
     return None
 
@@ -244,7 +244,7 @@ def monodromy(
     """Φ(T) of x' = A(t) x, x = (q, q̇), A = [[0, I], [−M⁻¹K, −M⁻¹C]], integrated over one period.
 
     The run's ``deadline`` is checked at every evaluation of A (the integration stops with
-    :class:`~vibcalc.deadline.DeadlineExpired`, which the run reports as E301).
+    :class:`~vibcalc.runtime.deadline.DeadlineExpired`, which the run reports as E301).
     """
     import numpy as np
     from scipy.integrate import solve_ivp
@@ -320,7 +320,7 @@ def time_variation(
                 source=problem.source,
             )
         linear.append(linear_time_varying(forms, {**eq.values, **eq.multipliers}))
-    varying = [any(_varies(X, t, values) for X in (M, C, K)) for M, C, K, _ in linear]
+    varying = [any(varies_with_time(X, t, values) for X in (M, C, K)) for M, C, K, _ in linear]
     if not any(varying):
         forced = any(_nonzero(r, t, values, scale=K) for _, _, K, r in linear)
         constant = tuple(tuple(X.xreplace({t: 0}) for X in (M, C, K)) for M, C, K, _ in linear)

@@ -22,37 +22,36 @@ The per-chunk evaluation :func:`evaluate_chunk` is a pure function of
 processes or a cluster; the results are the same numbers.
 
 The core is split by job; this module is the driver (:func:`sweep`, :class:`SweepResult`) and keeps the one
-import path everyone uses: :mod:`~vibcalc.analysis.sweep_grid` (the ranges, their checks, the grid),
-:mod:`~vibcalc.analysis.sweep_build` (the system in symbols, lambdified), :mod:`~vibcalc.analysis.sweep_numbers`
-(the stacked evaluation, the equilibrium along the grid), :mod:`~vibcalc.analysis.sweep_crossings` (the
-refined stability changes and critical speeds) and :mod:`~vibcalc.analysis.sweep_plot` (the figure).
+import path everyone uses: :mod:`~vibcalc.analysis.sweep.grid` (the ranges, their checks, the grid),
+:mod:`~vibcalc.analysis.sweep.build` (the system in symbols, lambdified), :mod:`~vibcalc.analysis.sweep.numbers`
+(the stacked evaluation, the equilibrium along the grid), :mod:`~vibcalc.analysis.sweep.crossings` (the
+refined stability changes and critical speeds), :mod:`~vibcalc.analysis.sweep.result` (:class:`SweepResult`) and
+:mod:`~vibcalc.analysis.sweep.plot` (the figure).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from vibcalc.analysis.sweep_build import SweepSystem, build_system, is_rotation_rate, numeric
-from vibcalc.analysis.sweep_crossings import Crossing, _crossings
-from vibcalc.analysis.sweep_grid import MAX_POINTS, Axis, check_grid, grid_points, load_swept, parse_axis
-from vibcalc.analysis.sweep_numbers import (
+from vibcalc.analysis.sweep.build import SweepSystem, build_system, is_rotation_rate, numeric
+from vibcalc.analysis.sweep.crossings import Crossing, refined_crossings
+from vibcalc.analysis.sweep.grid import MAX_POINTS, Axis, check_grid, grid_points, load_swept, parse_axis
+from vibcalc.analysis.sweep.numbers import (
     CHUNK,
     ZERO,
     Chunk,
     Mapper,
-    _stable,
     equilibria,
     evaluate_chunk,
     evaluate_grid,
+    stable_points,
 )
-from vibcalc.analysis.sweep_plot import sweep_figure
-from vibcalc.deadline import Deadline
+from vibcalc.analysis.sweep.plot import sweep_figure
+from vibcalc.analysis.sweep.result import DEFAULT_ORDERS, SweepResult
 from vibcalc.errors import UsageError
+from vibcalc.runtime.deadline import Deadline
 
 if TYPE_CHECKING:  # pragma: no cover
-    import numpy as np
-
     from vibcalc import model as m
 
 __all__ = [
@@ -79,39 +78,6 @@ __all__ = [
     "sweep",
     "sweep_figure",
 ]
-
-
-#: ω = nΩ lines of a Campbell diagram, by default.
-DEFAULT_ORDERS = (1, 2)
-
-
-@dataclass(frozen=True)
-class SweepResult:
-    """A sweep's grid and numbers (rows: grid points, the first parameter varying fastest)."""
-
-    problem: str
-    coordinates: tuple[str, ...]
-    axes: tuple[Axis, ...]
-    grid: np.ndarray  # (points, parameters)
-    equilibrium: np.ndarray  # (points, coordinates)
-    omega: np.ndarray  # (points, modes)
-    zeta: np.ndarray
-    growth: np.ndarray
-    stable: np.ndarray  # (points,) bool
-    crossings: tuple[Crossing, ...]
-    undamped: bool
-    moving_equilibrium: bool
-    campbell: str | None = None  # the rotation rate of a Campbell diagram
-    orders: tuple[int, ...] = DEFAULT_ORDERS
-    notes: tuple[str, ...] = field(default_factory=tuple)
-
-    @property
-    def parameters(self) -> tuple[str, ...]:
-        return tuple(a.name for a in self.axes)
-
-    @property
-    def modes(self) -> int:
-        return int(self.omega.shape[1])
 
 
 def sweep(
@@ -144,8 +110,8 @@ def sweep(
         rate = campbell
     else:
         rate = next((a.name for a in axes if is_rotation_rate(base, system, a.name)), None)
-    stable = _stable(chunk)
-    crossings = _crossings(system, axes, ps, qs, moving, chunk, stable, rate, orders)
+    stable = stable_points(chunk)
+    crossings = refined_crossings(system, axes, ps, qs, moving, chunk, stable, rate, orders)
     if not system.undamped:
         notes.append("ω is |s|, the modulus of each eigenvalue pair s of the state-space form; ζ = −Re s/|s|")
     return SweepResult(

@@ -1,6 +1,6 @@
 """The frequency response: H(ω) = (K − ω²M + iω(C + G))⁻¹ F̂(ω) over a range, and its refined peaks.
 
-With the excitation F(t) = Re(F̂(Ω) e^{iΩt}) (:mod:`vibcalc.analysis.excitation`), the steady state is
+With the excitation F(t) = Re(F̂(Ω) e^{iΩt}) (:mod:`vibcalc.analysis.response.excitation`), the steady state is
 q(t) = Re(X̂ e^{iΩt}), X̂ = (K − Ω²M + iΩ(C + G))⁻¹ F̂. Each coordinate's amplitude is |X̂ᵢ| and its phase
 lag behind cos(Ωt) is φᵢ = −arg X̂ᵢ: qᵢ(t) = |X̂ᵢ| cos(Ωt − φᵢ). Resonances and anti-resonances are
 refined from the grid by bounded Brent; undamped resonances are the natural frequencies.
@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.analysis.excitation import OMEGA, Excitation, _basic, excitation
+from vibcalc.analysis.response.excitation import OMEGA, Excitation, as_sympy, excitation
 from vibcalc.analysis.support import lambdify_numeric, numpy_modules, to_numpy
 from vibcalc.errors import PhysicsError, UsageError, VibcalcError
 
@@ -277,7 +277,7 @@ def forced_response(
     system, found, analysis = forced_system(analysis)
     natural = _natural(analysis)
     own = analysis.values.get(found.symbol)
-    own_omega = float(own * found.scale) if own is not None and not _basic(own).free_symbols else None
+    own_omega = float(own * found.scale) if own is not None and not as_sympy(own).free_symbols else None
     around = [w for w in natural if w > 0] + ([own_omega] if own_omega else [])
     if (start is None or stop is None) and not around:
         raise UsageError("no natural frequency to centre the range on: give --from and --to (rad/s)")
