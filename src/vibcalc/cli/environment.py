@@ -200,12 +200,9 @@ class Environment:
         Python's final flush of what is still buffered cannot fail again."""
         if not self.system:
             return
-        try:
-            devnull = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(devnull, 1)
-            os.close(devnull)
-        except OSError:
-            pass
+        from vibcalc.runtime.streams import release_stdout
+
+        release_stdout()
 
 
 _ENVIRONMENT: Environment | None = None  # set by main(env=...) in tests

@@ -2,7 +2,8 @@
 
 * :mod:`~vibcalc.runtime.deadline` — one time budget per run (:class:`~vibcalc.runtime.deadline.Deadline`);
 * :mod:`~vibcalc.runtime.progress` — a spinner on stderr for long symbolic work (the shell's, never the core's);
-* :mod:`~vibcalc.runtime.parallel` — mapping a pure function over processes or a cluster (``--jobs``, ``--dask``).
+* :mod:`~vibcalc.runtime.parallel` — mapping a pure function over processes or a cluster (``--jobs``, ``--dask``);
+* :mod:`~vibcalc.runtime.streams` — the process's standard streams (letting go of stdout).
 
 Errors stay in :mod:`vibcalc.errors`.
 """

@@ -23,6 +23,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from vibcalc.errors import UsageError
+from vibcalc.runtime.streams import release_stdout
 
 Mapper = Callable[[Callable[..., Any], Sequence[tuple]], list]
 Progress = Callable[[float], None]
@@ -69,12 +70,7 @@ def start_worker(parent: int) -> None:
     Workers write nothing to stdout (their results go back through the pool's pipes), so holding it
     would only keep a reader such as ``| wc -c`` waiting after the parent has gone.
     """
-    try:
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, 1)
-        os.close(devnull)
-    except OSError:
-        pass
+    release_stdout()
     _ask_for_death_with_parent()
     if os.getppid() != parent:  # the parent died before the request took effect
         os._exit(1)
