@@ -97,7 +97,7 @@ def test_symbolic_budget_falls_back_to_numbers():
     """With values, the numbers come first: no symbolic budget changes the equilibria or the numbers."""
     from dataclasses import replace
 
-    from vibcalc.deadline import Deadline, Shares
+    from vibcalc.runtime.deadline import Deadline, Shares
 
     text = (
         "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
@@ -116,7 +116,7 @@ def test_numbers_first_when_solve_ran_out_of_time():
     """A spring pendulum in x, y whose solve cannot finish in a microsecond: both branches in numbers, a note."""
     from dataclasses import replace
 
-    from vibcalc.deadline import Deadline, Shares
+    from vibcalc.runtime.deadline import Deadline, Shares
 
     text = (
         "coordinates: x, y\nparameters: m = 1, k = 100, L = 1, g = 9.81\nmass m at (x, y)\n"
@@ -135,7 +135,7 @@ def test_numbers_first_when_solve_ran_out_of_time():
 def test_time_budget_interrupts():
     import time
 
-    from vibcalc.deadline import Deadline
+    from vibcalc.runtime.deadline import Deadline
 
     start = time.perf_counter()
     result, ok = Deadline(60).attempt(time.sleep, 5, share=0.05)
@@ -144,7 +144,7 @@ def test_time_budget_interrupts():
 
 
 def test_modal_analysis_against_closed_forms():
-    from vibcalc.analysis.modal import modal_analysis
+    from vibcalc.analysis.modal.modes import modal_analysis
 
     # two equal masses, three equal springs: sqrt(k/m), sqrt(3k/m); shapes (1, 1), (1, -1)
     M, K = np.eye(2), np.array([[2.0, -1.0], [-1.0, 2.0]]) * 100
@@ -162,7 +162,7 @@ def test_modal_analysis_against_closed_forms():
 
 
 def test_state_space_damped_single_dof():
-    from vibcalc.analysis.modal import modal_analysis
+    from vibcalc.analysis.modal.modes import modal_analysis
 
     (mode,) = modal_analysis(np.array([[2.0]]), np.array([[800.0]]), np.array([[8.0]]))
     wn, zeta = 20.0, 8.0 / (2 * math.sqrt(800 * 2))
@@ -315,16 +315,16 @@ def test_closed_forms_not_sought_where_solve_cannot_finish():
 def test_beyond_solve_reasons():
     import sympy as sp
 
-    from vibcalc.analysis.closed_equilibria import _beyond_solve
+    from vibcalc.analysis.equilibria.closed import beyond_solve
 
     x, y, th, R, k, g, m = sp.symbols("x y theta R k g m")
-    assert "inside and outside" in _beyond_solve([x + R * sp.sin(x / R)], [x], single=True)
-    assert "sin and cos" in _beyond_solve([g * sp.sin(th) - k * sp.cos(th)], [th], single=True)
-    assert "square roots" in _beyond_solve([k * x * (1 - 1 / sp.sqrt(x**2 + y**2)), y], [x, y], single=False)
+    assert "inside and outside" in beyond_solve([x + R * sp.sin(x / R)], [x], single=True)
+    assert "sin and cos" in beyond_solve([g * sp.sin(th) - k * sp.cos(th)], [th], single=True)
+    assert "square roots" in beyond_solve([k * x * (1 - 1 / sp.sqrt(x**2 + y**2)), y], [x, y], single=False)
     # what solve answers within the budget is still asked: a factor in cos θ alone, a polynomial system
-    assert _beyond_solve([g - R * k**2 * sp.cos(th)], [th], single=True) == ""
-    assert _beyond_solve([x**2 + y**2 - R**2, x * y], [x, y], single=False) == ""
-    assert _beyond_solve([g * m + k * y * (R - abs(y)) / abs(y)], [y], single=True) == ""
+    assert beyond_solve([g - R * k**2 * sp.cos(th)], [th], single=True) == ""
+    assert beyond_solve([x**2 + y**2 - R**2, x * y], [x, y], single=False) == ""
+    assert beyond_solve([g * m + k * y * (R - abs(y)) / abs(y)], [y], single=True) == ""
 
 
 def _ziegler_at_a_root():

@@ -139,16 +139,16 @@ def test_a_command_run_alone_answers_as_the_whole_command_line(runner):
 # a fresh process using the API (no console-script stand-ins): which modules each closed-form attempt imported
 IMPORTS_IN_ATTEMPTS = (
     "import json, sys\n"
-    "from vibcalc.analysis import closed_equilibria as ce\n"
+    "from vibcalc.analysis.equilibria import closed as ce\n"
     "from vibcalc import api\n"
-    "original = ce._Budget.attempt\n"
+    "original = ce.ClosedFormBudget.attempt\n"
     "imported = []\n"
     "def attempt(self, fn, *args, **kwargs):\n"
     "    before = set(sys.modules)\n"
     "    outcome = original(self, fn, *args, **kwargs)\n"
     "    imported.extend(sorted(set(sys.modules) - before))\n"
     "    return outcome\n"
-    "ce._Budget.attempt = attempt\n"
+    "ce.ClosedFormBudget.attempt = attempt\n"
     "api.load({path!r}).freq()\n"
     "print(json.dumps(imported))\n"
 )

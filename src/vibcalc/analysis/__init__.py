@@ -1,19 +1,22 @@
 """Analysis: equilibrium, linearization (M, C, G, K) and modes.
 
 Reads :class:`~vibcalc.mechanics.Mechanics`; writes no working. Each stage
-is a module with one job and returns a plain frozen result:
+returns a plain frozen result; the package owns them by concept:
 
 * :mod:`~vibcalc.analysis.forms` — the energies in plain symbols and the
-  static equations (:class:`StaticForms`);
-* :mod:`~vibcalc.analysis.equilibrium` — the search, the stability, the
+  static equations (:class:`StaticForms`); :mod:`~vibcalc.analysis.support`,
+  the helpers every stage shares; :mod:`~vibcalc.analysis.moving_supports`;
+* :mod:`~vibcalc.analysis.equilibria` — the search, the stability, the
   choice (:class:`EquilibriumSearch`);
-* :mod:`~vibcalc.analysis.linearize` — M, C, G and K = K_V + K_Q
-  (:class:`Linearization`);
-* :mod:`~vibcalc.analysis.closed_forms` — det(K − ω²M) = 0 and its roots
-  (:class:`ClosedForms`);
-* :mod:`~vibcalc.analysis.modal` — the modes (:class:`Mode`): the undamped
-  path, with :mod:`~vibcalc.analysis.state_space` for damped, gyroscopic and
-  circulatory systems (flutter).
+* :mod:`~vibcalc.analysis.linear` — M, C, G and K = K_V + K_Q
+  (:class:`Linearization`), and static condensation (:class:`Condensation`);
+* :mod:`~vibcalc.analysis.periodic` — coefficients that vary with t (Floquet);
+  :mod:`~vibcalc.analysis.steady` — steady motion (Routh);
+* :mod:`~vibcalc.analysis.modal` — det(K − ω²M) = 0 and its roots
+  (:class:`ClosedForms`), the modes (:class:`Mode`), undamped, damped,
+  gyroscopic and circulatory (flutter);
+* :mod:`~vibcalc.analysis.response` and :mod:`~vibcalc.analysis.sweep` — the
+  forced response and parameter sweeps, built on an :class:`Analysis`.
 
 :class:`Analysis` runs them in order, each once, on first use: it only
 remembers results (and a stage's refusal), so any order of reading gives the
@@ -28,18 +31,11 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.analysis.condense import Condensation, condense, massless_modes, model_geometry
-from vibcalc.analysis.equilibrium import Equilibrium, EquilibriumSearch, find_equilibria
-from vibcalc.analysis.floquet import (
-    Floquet,
-    TimeVariation,
-    check_time_free,
-    time_variation,
-    with_floquet_stability,
-)
+from vibcalc.analysis.equilibria.search import Equilibrium, EquilibriumSearch, find_equilibria
 from vibcalc.analysis.forms import StaticForms, static_forms
-from vibcalc.analysis.linearize import Linearization, linearize
-from vibcalc.analysis.modal import (
+from vibcalc.analysis.linear.condense import Condensation, condense, massless_modes, model_geometry
+from vibcalc.analysis.linear.linearize import Linearization, linearize
+from vibcalc.analysis.modal.modes import (
     SYMBOLIC_DOF_LIMIT,
     ClosedForms,
     Mode,
@@ -48,13 +44,18 @@ from vibcalc.analysis.modal import (
     modes,
     stability,
 )
-from vibcalc.analysis.routh import SteadyMotion, cyclic_mode_shape, steady_motion
+from vibcalc.analysis.periodic import (
+    Floquet,
+    TimeVariation,
+    check_time_free,
+    time_variation,
+    with_floquet_stability,
+)
+from vibcalc.analysis.steady import SteadyMotion, cyclic_mode_shape, steady_motion
 from vibcalc.analysis.support import symbolic_power_of_coordinate, to_numpy
-from vibcalc.deadline import Deadline, DeadlineExpired
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
-
-_to_numpy = to_numpy  # the name tests/test_properties.py imports
+from vibcalc.runtime.deadline import Deadline, DeadlineExpired
 
 __all__ = [
     "Analysis",
@@ -176,13 +177,13 @@ class Analysis:
         try:
             found = find_equilibria(self.forms, self.mech, self.about_override, self.deadline)
         except VibcalcError as refusal:  # a support moving harmonically: vibrate about its mean position
-            from vibcalc.analysis.response import mean_forms, support_points
+            from vibcalc.analysis.moving_supports import mean_forms, support_points
 
             mean = mean_forms(self.forms, self.problem) if "depend on time" in refusal.message else None
             if mean is None:
                 raise
             found = find_equilibria(mean, self.mech, self.about_override, self.deadline)
-            if time_variation(self.forms, found, self.problem).kind != "forced":
+            if time_variation(self.forms, found, self.problem, self.deadline).kind != "forced":
                 raise VibcalcError(  # the coefficients vary too: the mean position is no equilibrium
                     "the moving support changes the linearized coefficients and moves the rest position "
                     "with time: there is no fixed equilibrium to vibrate about",
@@ -191,7 +192,7 @@ class Analysis:
                     "(springs and dampers along its motion)",
                     source=self.problem.source,
                 ) from None
-        variation = time_variation(self.forms, found, self.problem)
+        variation = time_variation(self.forms, found, self.problem, self.deadline)
         self._results["time_variation"] = variation
         return with_floquet_stability(found, variation)
 
@@ -297,7 +298,7 @@ class Analysis:
         """Whether M is regular at a generic point (so its singularity at the equilibrium is the coordinates')."""
         import numpy as np
 
-        from vibcalc.analysis.linearize import mass_matrix_at
+        from vibcalc.analysis.linear.linearize import mass_matrix_at
 
         point = {q: sp.Float(0.6180339887 + 0.1 * i) for i, q in enumerate(self.forms.q)}
         try:

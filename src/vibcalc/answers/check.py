@@ -9,7 +9,7 @@ from vibcalc.answers.answer import Answer
 from vibcalc.answers.blocks import plural
 from vibcalc.answers.parts import ProblemSummary, Reduced
 from vibcalc.answers.running import one_run, run_deadline
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 
 @dataclass(frozen=True)

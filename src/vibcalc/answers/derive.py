@@ -9,8 +9,8 @@ from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather, quiet_expression, step_section
 from vibcalc.answers.running import analysis_of, one_run, run_deadline
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.errors import VibcalcError
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.working.answer_notes import Note, NoteKind
 
 

@@ -10,7 +10,7 @@ from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather, step_section
 from vibcalc.answers.running import analysis_of, one_run, run_deadline
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 if TYPE_CHECKING:
     from vibcalc.analysis import Analysis
@@ -98,7 +98,7 @@ def frequencies(
     """Equilibrium, M/C/K there and the natural frequencies — no equations of motion.
 
     The working is built only with ``show_steps``. ``timeout`` is the run's time budget in seconds
-    (or pass a ``deadline``). ``modes``: only the N lowest modes (:func:`vibcalc.analysis.modal.lowest`
+    (or pass a ``deadline``). ``modes``: only the N lowest modes (:func:`vibcalc.analysis.modal.modes.lowest`
     says which; ``vibcalc freq --modes N``). ``export``: with the numbers ``--export`` writes.
 
     >>> from vibcalc.lang.build import load

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.freq import Frequencies, analysed
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 if TYPE_CHECKING:
     from vibcalc.analysis import Analysis

@@ -12,8 +12,8 @@ from vibcalc.answers.answer import Answer
 from vibcalc.answers.blocks import finite
 from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather
 from vibcalc.answers.running import analysis_of, one_run, run_deadline
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.document import Column, Equations, Note, Table
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.steps import Labelled
 from vibcalc.working.answer_notes import NoteKind
 

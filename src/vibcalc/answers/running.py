@@ -1,4 +1,4 @@
-"""One run of a question: one :class:`~vibcalc.deadline.Deadline` (``timeout`` seconds overall, or
+"""One run of a question: one :class:`~vibcalc.runtime.deadline.Deadline` (``timeout`` seconds overall, or
 the ``deadline`` given) passed down to every stage, and its expiry outside a guarded step said as
 an error for people; the lazy analysis the questions read."""
 
@@ -9,8 +9,8 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from vibcalc import model as m
-from vibcalc.deadline import Deadline, DeadlineExpired
 from vibcalc.errors import OUT_OF_TIME, PhysicsError
+from vibcalc.runtime.deadline import Deadline, DeadlineExpired
 
 if TYPE_CHECKING:
     from vibcalc.analysis import Analysis

@@ -11,8 +11,8 @@ from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.freq import analysed
 from vibcalc.answers.parts import Findings
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.document import Column, Note, Table
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.steps import symbol_text
 from vibcalc.working.answer_notes import Note as AnswerNote
 from vibcalc.working.answer_notes import NoteKind

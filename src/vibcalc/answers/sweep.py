@@ -10,8 +10,8 @@ from vibcalc.answers.answer import Answer
 from vibcalc.answers.blocks import UNIT_COLUMNS, finite, in_unit, plural
 from vibcalc.answers.parts import ProblemSummary, Reduced
 from vibcalc.answers.running import one_run, run_deadline
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.document import Column, Note, Table
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.working.answer_notes import Note as AnswerNote
 from vibcalc.working.answer_notes import NoteKind
 

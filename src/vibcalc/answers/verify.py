@@ -9,7 +9,7 @@ from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.freq import Frequencies, analysed
-from vibcalc.deadline import DEFAULT_SECONDS, Deadline
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 QUANTITIES = {"omega_d": "ω_d", "omega_n": "ω_n"}
 

@@ -15,11 +15,12 @@ from vibcalc.errors import Source, UsageError, VibcalcError
 from vibcalc.lang import syntax as syn
 
 if TYPE_CHECKING:  # pragma: no cover
-    from vibcalc.lang.build import Builder
+    from vibcalc.lang.draft import Draft
 
 
 @contextmanager
-def _reporting_against(builder: Builder, source: Source):
+def reporting_against(builder: Draft, source: Source):
+    """Within the block, errors point into ``source`` (the text of ``--set`` or ``--about``), not the file."""
     saved, builder.source = builder.source, source
     try:
         yield
@@ -30,16 +31,16 @@ def _reporting_against(builder: Builder, source: Source):
         builder.source = saved
 
 
-def override_value(builder: Builder, name: str):
+def override_value(builder: Draft, name: str):
     """The value given on the command line (``--set name=text``)."""
     text = builder.overrides[name]
     source = Source(f"--set {name}={text}", text)
-    with _reporting_against(builder, source):
+    with reporting_against(builder, source):
         node = syn.parse_expression(text, source)
         return builder.parameter_value(node, name)
 
 
-def check_overrides(builder: Builder) -> None:
+def check_overrides(builder: Draft) -> None:
     """Every ``--set`` name must be a parameter of the file."""
     known = [p.name for p in builder.parameters]
     for name in builder.overrides:
@@ -52,7 +53,7 @@ def check_overrides(builder: Builder) -> None:
             )
 
 
-def apply_about_overrides(builder: Builder) -> None:
+def apply_about_overrides(builder: Draft) -> None:
     """``--about name=value``: starting values that replace the file's 'about'."""
     coordinates = [c.name for c in builder.coordinates]
     for name, text in builder.about_overrides.items():
@@ -65,6 +66,6 @@ def apply_about_overrides(builder: Builder) -> None:
                 code="E402",
             )
         source = Source(f"--about {name}={text}", text)
-        with _reporting_against(builder, source):
+        with reporting_against(builder, source):
             node = syn.parse_expression(text, source)
             builder.about[name] = builder.about_value(node, name)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from vibcalc.render import RenderOptions
+from vibcalc.render.options import RenderOptions
 
 
 def render_quiet(answer, options: RenderOptions) -> str:

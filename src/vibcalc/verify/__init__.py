@@ -30,14 +30,13 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.analysis.support import numpy_modules
-from vibcalc.deadline import Deadline, DeadlineExpired
+from vibcalc.analysis.support import lambdify_numeric, numpy_modules
 from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError, VibcalcError
 from vibcalc.integrate import BAUMGARTE, Simulation, build_simulation, require_values, within
 from vibcalc.integrate import crossings as _crossings
-from vibcalc.integrate import free_vibration_equations as _free_vibration_equations
 from vibcalc.integrate import peaks as _peaks
 from vibcalc.integrate import project_onto_constraints as _project_onto_constraints
+from vibcalc.runtime.deadline import Deadline, DeadlineExpired
 from vibcalc.verify.growth import ModeCheck, check_floquet, check_flutter, unsimulated
 from vibcalc.working.answer_notes import Note, NoteKind
 
@@ -275,7 +274,7 @@ def _check_steady(sim, analysis, modes, q_eq, amplitude, periods, tolerance) -> 
     values = analysis.problem.values
     n = sim.n
     c = forms.names.index(steady.cyclic)
-    rate = sp.lambdify([forms.q, forms.v], steady.rate_law.xreplace(values), modules=numpy_modules())
+    rate = lambdify_numeric([forms.q, forms.v], steady.rate_law.xreplace(values), modules=numpy_modules())
     checks = []
     for mode in modes:
         state = np.array(mode.initial_state, dtype=float)
@@ -418,8 +417,4 @@ __all__ = [
     "build_simulation",
     "check_options",
     "simulated_checks",
-    "_crossings",
-    "_free_vibration_equations",
-    "_peaks",
-    "_project_onto_constraints",
 ]

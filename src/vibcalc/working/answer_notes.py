@@ -58,8 +58,8 @@ def notes(analysis: Analysis) -> list[Note]:
 
 
 def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
-    from vibcalc.analysis.closed_equilibria import NOT_SOUGHT
-    from vibcalc.deadline import TIMED_OUT
+    from vibcalc.analysis.equilibria.closed import NOT_SOUGHT
+    from vibcalc.runtime.deadline import TIMED_OUT
 
     out: list[tuple[NoteKind, str]] = []
 

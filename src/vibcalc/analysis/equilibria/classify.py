@@ -1,0 +1,312 @@
+"""Stability of an equilibrium: stable, unstable, neutral, conditional (on the parameters) or singular.
+
+In numbers, from the real parts of the eigenvalues of M⁻¹K on the constraints'
+tangent space, zero judged against the stiffest equilibrium of the problem; in
+symbols, from the leading principal minors of K (Sylvester), with the condition
+for stability written as a textbook does. An equilibrium where M is singular
+because a part carries no inertia takes the word of the limit of a vanishing
+mass there (K alone decides: :func:`~vibcalc.analysis.linear.condense.massless_limit`);
+at a coordinate singularity (r = 0 of polar coordinates) it is "singular".
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any
+
+import sympy as sp
+
+from vibcalc.analysis import support as su
+from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext
+from vibcalc.analysis.linear.condense import massless_limit, model_geometry
+from vibcalc.analysis.linear.linearize import PointMatrices
+
+
+def tangent_eigenvalues(ctx: EquilibriumContext, at: PointMatrices) -> Any:
+    """The real parts of the eigenvalues of M⁻¹K on the tangent space, in numbers (None with free symbols)."""
+    values = ctx.forms.values
+    K = at.project(at.stiffness)
+    M = at.project(at.mass)
+    if K.xreplace(values).free_symbols | M.xreplace(values).free_symbols:
+        return None
+    import numpy as np
+
+    Kn = su.to_numpy(K, values)
+    Mn = su.to_numpy(M, values)
+    if not len(Kn):
+        return np.array([])
+    if not (np.all(np.isfinite(Kn)) and np.all(np.isfinite(Mn))):
+        return None
+    try:
+        if np.linalg.cond(Mn) > 1e12:  # a massless coordinate: V alone decides (analysis.condense)
+            raise np.linalg.LinAlgError
+        return np.linalg.eigvals(np.linalg.solve(Mn, Kn)).real
+    except np.linalg.LinAlgError:
+        return np.linalg.eigvalsh((Kn + Kn.T) / 2)
+
+
+def classify_equilibrium(
+    ctx: EquilibriumContext, eq: Equilibrium, at: PointMatrices, lam: Any, scale: float
+) -> Equilibrium:
+    """``eq`` with its stability from M and K at ``at`` (``lam``: their eigenvalues, when known in numbers)."""
+    values = ctx.forms.values
+    K = at.project(at.stiffness)
+    M = at.project(at.mass)
+    if singular_mass(ctx, M):
+        forms, mech = ctx.forms, ctx.mech
+        point = {**eq.values, **eq.multipliers}
+        word = massless_limit(
+            forms, point, M, K, at.tangent_basis, values, lambda: model_geometry(mech, forms), ctx.deadline
+        )
+        return replace(eq, stability=word or "singular", numeric=numeric_values(eq, values))
+    if lam is not None:
+        return replace(eq, stability=_from_eigenvalues(eq, lam, scale), numeric=numeric_values(eq, values))
+    share = ctx.deadline.shares.simplify
+    signs = []
+    minors = []
+    for k in range(1, K.shape[0] + 1):
+        minor, ok = ctx.deadline.attempt(K[:k, :k].det, share=share)
+        minors.append(minor if ok else None)
+        simplified, ok = ctx.simplify(minor) if ok else (None, False)
+        signs.append(simplified.is_positive if ok and simplified is not None else None)
+
+    def last_simplified() -> Any:
+        if not minors or minors[-1] is None:
+            return None
+        value, ok = ctx.simplify(minors[-1])
+        return value if ok else None
+
+    def negative_diagonal() -> bool:
+        for i in range(K.shape[0]):
+            value, ok = ctx.simplify(K[i, i])
+            if ok and value.is_negative:
+                return True
+        return False
+
+    condition = None
+    if all(s is True for s in signs):
+        stability = "stable"
+    elif minors and ((last := last_simplified()) is not None and last.is_negative or negative_diagonal()):
+        stability = "unstable"
+    elif minors and last is not None and last == 0:
+        stability = "neutral"
+    elif M.is_diagonal() and all(m_.is_nonnegative for m_ in M.diagonal()) and None not in minors:
+        # Sylvester: stable exactly when every leading minor of K is positive
+        condition = positive_conditions(ctx, [mi for mi, sign in zip(minors, signs) if sign is not True])
+        stability = "conditional" if condition is not None else "unknown"
+    else:
+        stability = "unknown"
+    return replace(eq, stability=stability, condition=condition)
+
+
+def _from_eigenvalues(eq: Equilibrium, lam: Any, scale: float) -> str:
+    """Stable, unstable or neutral from the real parts of the eigenvalues of M⁻¹K (zero relative to ``scale``)."""
+    import numpy as np
+
+    # a root found by numbers is accurate to ~√ε where it is degenerate: zero is wider there
+    zero = (1e-6 if eq.how == "numeric" else 1e-9) * scale
+    if np.any(lam < -zero):
+        return "unstable"
+    if np.any(np.abs(lam) <= zero):
+        return "neutral"
+    return "stable"
+
+
+def positive_conditions(ctx: EquilibriumContext, exprs: list) -> Any:
+    """``e > 0`` for each expression, written as a textbook does (k > m Ω², not k − m Ω² > 0)."""
+    relations = []
+    for e in exprs:
+        e, ok = ctx.simplify(sp.factor(e))
+        if not ok:
+            return None
+        # drop factors known positive (m, R², ...)
+        kept = [f for f in sp.Mul.make_args(e) if not f.is_positive]
+        e = sp.Mul(*kept)
+        if e.is_number:
+            return None
+        e = sp.expand(e)
+        terms = sp.Add.make_args(e)
+        positive = sp.Add(*[t for t in terms if not t.could_extract_minus_sign()])
+        negative = sp.Add(*[-t for t in terms if t.could_extract_minus_sign()])
+        relations.append(sp.StrictGreaterThan(positive, negative, evaluate=False))
+    if not relations:
+        return None
+    return relations[0] if len(relations) == 1 else sp.And(*relations, evaluate=False)
+
+
+def numeric_values(eq: Equilibrium, values: dict) -> dict:
+    """The coordinates of ``eq`` that are numbers at ``values``, as floats by name."""
+    return {str(q): float(v.xreplace(values)) for q, v in eq.values.items() if not v.xreplace(values).free_symbols}
+
+
+def singular_mass(ctx: EquilibriumContext, M: sp.Matrix) -> bool:
+    """Whether M is singular at the equilibrium (a coordinate singularity: r = 0 of polar coordinates)."""
+    if M.shape[0] == 0:
+        return False
+    values = ctx.forms.values
+    numeric = M.xreplace(values)
+    if not numeric.free_symbols:
+        import numpy as np
+
+        Mn = su.to_numpy(M, values)
+        if not np.all(np.isfinite(Mn)):
+            return False
+        scale = float(np.max(np.abs(Mn))) if Mn.size else 0.0
+        if scale == 0.0:
+            return True
+        return bool(np.linalg.matrix_rank(Mn / scale, tol=1e-12) < Mn.shape[0])
+    det, ok = ctx.deadline.attempt(M.det, share=ctx.deadline.shares.simplify)
+    if not ok:
+        return False
+    det, ok = ctx.simplify(det)
+    return bool(ok and det == 0)
+
+
+# ---- many equilibria in numbers -------------------------------------------------------------------
+
+
+class PointNumbers:
+    """M, K and the constraints' Jacobian in floats at any point of a problem whose parameters all have values.
+
+    Every distinct nonzero entry is lambdified once (an N-link pendulum's mass matrix has N³/3 contributions
+    but 2N distinct Jacobian entries); each equilibrium then costs a numpy evaluation, not the exact
+    rational matrices of :func:`~vibcalc.analysis.linear.linearize.matrices_at`. Used to classify the equilibria
+    that are not analysed; the analysed one is classified from its exact matrices.
+    """
+
+    def __init__(self, ctx: EquilibriumContext) -> None:
+        from vibcalc.analysis.equilibria.newton import internal_symbols
+        from vibcalc.analysis.forms import user_mass_entries
+        from vibcalc.analysis.linear.linearize import circulatory_at, potential_stiffness_at
+
+        forms = ctx.forms
+        values = forms.values
+        self.n = len(forms.q)
+        unknowns = list(forms.q) + list(forms.lam)
+        internal = internal_symbols(len(unknowns))
+        renamed = dict(zip(unknowns, internal))
+        self.usable = True
+        index: dict = {}
+        seen: dict = {}
+        exprs: list = []
+        known = set(internal)
+
+        def slot(expr: Any) -> int:
+            k = seen.get(expr)
+            if k is not None:
+                return k
+            e = expr.xreplace(values).xreplace(renamed) if values else expr.xreplace(renamed)
+            if e.free_symbols - known:
+                self.usable = False  # time or a symbol without a value: the exact path decides
+            k = index.get(e)
+            if k is None:
+                k = index[e] = len(exprs)
+                exprs.append(e)
+            seen[expr] = k
+            return k
+
+        # M = Σ w JᵀJ (+ ∂²T_user/∂q̇∂q̇): one row of J per component of each inertial part
+        self.rows: list[tuple[int, list[tuple[int, int]]]] = []
+        for (weight, _), jacobian in zip(forms.inertial, forms.jacobians):
+            for row in jacobian:
+                if row:
+                    self.rows.append((slot(weight), [(i, slot(r)) for i, r in row.items()]))
+        self.user = [(i, j, slot(entry)) for i, j, entry in user_mass_entries(forms)]
+        K = potential_stiffness_at(forms, {}) + circulatory_at(forms, {})
+        self.stiffness = [(i, j, slot(e)) for (i, j), e in K.todok().items() if e != 0]
+        self.constraints = [
+            (r, j, slot(g.diff(q)))
+            for r, g in enumerate(forms.constraint_functions)
+            for j, q in enumerate(forms.q)
+            if g.has(q)
+        ]
+        self.m = len(forms.constraint_functions)
+        self.evaluate = (
+            su.lambdify_numeric(
+                [internal], [su.numeric_ready(e) for e in exprs], modules=su.numeric_modules(), docstring_limit=0
+            )
+            if self.usable
+            else None
+        )
+        self.forms = forms
+        self.numbers: dict = {}
+
+    def _number(self, value: Any) -> float:
+        # the equilibria share their few exact values (0, π, ±π/2): each is evaluated once
+        number = self.numbers.get(value)
+        if number is None:
+            exact = value if isinstance(value, sp.Basic) else sp.Float(value)
+            number = self.numbers[value] = float(sp.N(exact.xreplace(self.forms.values)))
+        return number
+
+    def spectrum(self, eq: Equilibrium) -> tuple[bool, Any] | None:
+        """(M singular, the real parts of the eigenvalues of M⁻¹K on the tangent space) at ``eq``;
+        None where the numbers cannot decide (not finite, dependent constraints): the exact path does."""
+        import numpy as np
+
+        if self.evaluate is None:
+            return None
+        forms = self.forms
+        try:
+            u = [self._number(eq.values[q]) for q in forms.q]
+            u += [self._number(eq.multipliers[l_]) for l_ in forms.lam]
+        except (TypeError, ValueError, KeyError):
+            return None
+        with np.errstate(all="ignore"):
+            x = np.asarray(self.evaluate(u), dtype=float).ravel()
+        if not np.all(np.isfinite(x)):
+            return None
+        n = self.n
+        J = np.zeros((len(self.rows), n))
+        w = np.zeros(len(self.rows))
+        for k, (wk, entries) in enumerate(self.rows):
+            w[k] = x[wk]
+            for i, e in entries:
+                J[k, i] = x[e]
+        M = J.T @ (w[:, None] * J)
+        for i, j, e in self.user:
+            M[i, j] += x[e]
+        K = np.zeros((n, n))
+        for i, j, e in self.stiffness:
+            K[i, j] = x[e]
+        if self.m:
+            A = np.zeros((self.m, n))
+            for r, j, e in self.constraints:
+                A[r, j] = x[e]
+            _, s, vt = np.linalg.svd(A)
+            rank = int(np.sum(s > 1e-10 * max(1.0, float(s.max()) if s.size else 0.0)))
+            if rank < self.m:
+                return None  # the exact path says which constraints are dependent
+            N = vt[rank:].T
+            M, K = N.T @ M @ N, N.T @ K @ N
+        if not len(K):
+            return False, np.array([])
+        scale = float(np.max(np.abs(M)))
+        if scale == 0.0:
+            return True, None
+        if np.array_equal(M, M.T):  # the singular values of a symmetric M are |its eigenvalues|: one solve
+            sizes = np.abs(np.linalg.eigvalsh(M / scale))
+            if np.sum(sizes > 1e-12) < M.shape[0]:
+                return True, None
+            if np.array_equal(K, K.T) and float(sizes.max()) <= 1e12 * float(sizes.min()):
+                try:  # M = LLᵀ: M⁻¹K has the eigenvalues of the symmetric L⁻¹KL⁻ᵀ
+                    L = np.linalg.cholesky(M)
+                    A = np.linalg.solve(L, np.linalg.solve(L, K).T)
+                    return False, np.linalg.eigvalsh((A + A.T) / 2)
+                except np.linalg.LinAlgError:
+                    pass
+        elif np.linalg.matrix_rank(M / scale, tol=1e-12) < M.shape[0]:
+            return True, None
+        try:
+            if np.linalg.cond(M) > 1e12:  # a massless coordinate: V alone decides (analysis.condense)
+                raise np.linalg.LinAlgError
+            return False, np.linalg.eigvals(np.linalg.solve(M, K)).real
+        except np.linalg.LinAlgError:
+            return False, np.linalg.eigvalsh((K + K.T) / 2)
+
+
+def classify_by_numbers(ctx: EquilibriumContext, eq: Equilibrium, lam: Any, scale: float) -> Equilibrium:
+    """``eq`` classified from its spectrum in floats (see :class:`PointNumbers`); M is not singular there
+    (where it is, the exact path decides)."""
+    values = ctx.forms.values
+    return replace(eq, stability=_from_eigenvalues(eq, lam, scale), numeric=numeric_values(eq, values))
