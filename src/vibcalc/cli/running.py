@@ -22,13 +22,28 @@ from vibcalc.errors import ExitCode, VibcalcError
 
 def _assignments(texts: list[str] | None, option: str) -> dict[str, str]:
     out: dict[str, str] = {}
-    for text in texts or []:
+    for text in [part for given in texts or [] for part in _comma_form(given)]:
         name, sep, value = text.partition("=")
         name = name.strip()
         if not sep or not name or not value.strip():
             raise typer.BadParameter(f"expected NAME=VALUE, got '{text}'", param_hint=option)
         out[name] = value.strip()
     return out
+
+
+def _comma_form(text: str) -> list[str]:
+    """``q1=pi,q2=pi`` as ``q1=pi`` and ``q2=pi``, the comma form of a file's 'about' line; a comma inside
+    brackets, or one not followed by NAME=, stays in the value (``atan2(0, -1)``)."""
+    import re
+
+    parts, depth, start = [], 0, 0
+    for i, char in enumerate(text):
+        depth += char in "([{"
+        depth -= char in ")]}"
+        if char == "," and depth == 0 and re.match(r"\s*[A-Za-z_][A-Za-z0-9_]*\s*=", text[i + 1 :]):
+            parts.append(text[start:i])
+            start = i + 1
+    return [*parts, text[start:]]
 
 
 @dataclass
