@@ -161,7 +161,7 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
         ctx = _Context(search_forms, mech, merged, deadline)
     else:
         ctx = _Context(forms, mech, merged, deadline)
-    found, failure = _search(ctx)
+    found, failure, complete = _search(ctx)
     limited = EQUILIBRIA_LIMIT if mech.problem.fully_numeric and len(found) >= EQUILIBRIA_LIMIT else 0
     if timed:
         found = [eq for eq in found if _rests_at_every_time(forms, eq, t, deadline)]
@@ -181,6 +181,7 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
         none_stable,
         numbers_first=mech.problem.fully_numeric,
         search_limit=limited,
+        complete=complete and not limited,
     )
 
 
@@ -235,7 +236,10 @@ def _scale(spectra: list) -> float:
 # ---- the search --------------------------------------------------------------------------------
 
 
-def _search(ctx: _Context) -> tuple[list[Equilibrium], str]:
+def _search(ctx: _Context) -> tuple[list[Equilibrium], str, bool]:
+    """The equilibria, why the symbolic search failed ("" if it did not), and whether they are all there are:
+    only linear statics and a finished symbolic solve of polynomial equations can say so, never a numeric
+    search from starting points."""
     forms = ctx.forms
     _refuse_time_dependent(ctx)
     start = starting_point(forms, ctx.mech, ctx.about)
@@ -244,11 +248,11 @@ def _search(ctx: _Context) -> tuple[list[Equilibrium], str]:
     # 1. linear statics (springs and loads): one equilibrium, solved exactly
     coordinates = set(forms.q)
     if not forms.lam and not any(h.free_symbols & coordinates for h in forms.hessian.values()):
-        return [_linear_equilibrium(ctx, start)], ""
+        return [_linear_equilibrium(ctx, start)], "", True
     # 2. numbers first when the parameters have values: every equilibrium, numerically;
     #    the symbolic solve only gives closed forms to some of them
     if ctx.problem.fully_numeric:
-        return _numbers_first(ctx, start)
+        return (*_numbers_first(ctx, start), False)
     # 3. symbols only: all equilibria symbolically, within a time budget
     why = ""
     if len(unknowns) <= 4 and forms.symbolic:
@@ -257,9 +261,11 @@ def _search(ctx: _Context) -> tuple[list[Equilibrium], str]:
         if ok and solutions:
             result = _from_solutions(ctx, solutions, start)
             if result:
-                return result + _half_turn_equilibria(ctx, result), ""
+                # solve is complete on polynomial equations only: trigonometric ones it may leave roots of
+                polynomial = all(e.is_polynomial(*unknowns) for e in equations)
+                return result + _half_turn_equilibria(ctx, result), "", polynomial
         why = "" if ok else outcome.reason
-    return [_start_or_numeric_equilibrium(ctx, start)], why
+    return [_start_or_numeric_equilibrium(ctx, start)], why, False
 
 
 def _numbers_first(ctx: _Context, start: dict) -> tuple[list[Equilibrium], str]:

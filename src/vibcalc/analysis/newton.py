@@ -33,6 +33,7 @@ class _Numeric:
     angles: list  # indices of the angle coordinates in u
     n: int  # number of coordinates
     candidates: dict = field(default_factory=dict)  # start -> per coordinate, the exact values a root snaps to
+    free: list = field(default_factory=list)  # indices of the coordinates no static equation holds (cyclic)
 
     def residual(self, u: Any) -> float:
         import numpy as np
@@ -91,7 +92,9 @@ def _numeric_system(ctx: _Context) -> _Numeric:
         return out
 
     angles = [i for i, q in enumerate(forms.q) if q in forms.angle_coordinates]
-    return _Numeric(ctx, f, jac, angles, len(forms.q))
+    held = {j for _, j, _ in places}
+    free = [j for j in range(len(forms.q)) if j not in held]
+    return _Numeric(ctx, f, jac, angles, len(forms.q), free=free)
 
 
 def internal_symbols(count: int) -> list:
@@ -291,10 +294,15 @@ def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
     roots: list = []
     isolated: list[bool] = []
 
+    # a coordinate no static equation holds (a free cart) makes every equilibrium a line along it: each is
+    # kept where the line meets the reference start, and is isolated in the other unknowns
+    held = [j for j in range(len(starts[0]) + m) if j not in system.free]
+
     def add(u: Any, from_reference: bool) -> None:
         if u is None:
             return
         w = system.wrapped(u)
+        w[system.free] = starts[0][system.free]
         size = 1.0 + float(np.max(np.abs(w[: system.n]))) if system.n else 1.0
         residual = system.residual(u)
         if residual > tolerance:
@@ -308,8 +316,9 @@ def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
                 return
         with np.errstate(all="ignore"):
             J = np.asarray(system.jac(w), dtype=float)
+        J = J[:, held]
         single = bool(np.all(np.isfinite(J))) and np.linalg.matrix_rank(J, tol=1e-9 * max(1.0, np.abs(J).max())) == len(
-            w
+            held
         )
         if not single and not from_reference:
             return  # a point of a continuum of equilibria: only the one nearest the start is kept

@@ -50,6 +50,7 @@ class EquilibriumSearch:
     none_stable: bool = False  # no equilibrium is stable: the one analysed is not
     numbers_first: bool = False  # every equilibrium was found in numbers; symbols only gave closed forms
     search_limit: int = 0  # the numeric search stopped at this many equilibria: others may exist (0: it did not)
+    complete: bool = False  # the search proves these are all the equilibria (linear statics, a finished solve)
 
     @property
     def chosen(self) -> Equilibrium:

@@ -45,7 +45,19 @@ def notes(analysis: Analysis) -> list[str]:
         if search.search_limit:
             out.append(f"the numeric search for equilibria stops at {search.search_limit} of them: others may exist")
         if search.none_stable and analysis.equilibrium.stability != "stable":
-            out.append("no stable equilibrium was found; the one analysed is unstable")
+            if search.complete:
+                out.append("no stable equilibrium exists; the one analysed is unstable")
+            else:
+                found = len(search.equilibria)
+                out.append(
+                    (
+                        "the one equilibrium found is not stable"
+                        if found == 1
+                        else f"none of the {found} equilibria found is stable"
+                    )
+                    + "; the search, from a spread of starting points, cannot prove that no "
+                    "stable one exists (--about starts it elsewhere)"
+                )
         out.extend(time_notes(analysis))
     if analysis.problem.steady and analysis.has("steady") and (steady := analysis.steady) is not None:
         out.append(

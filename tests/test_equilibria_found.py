@@ -1,0 +1,91 @@
+"""The equilibria that are there, found and listed once, and not the ones that are not (issue 24, points 3
+and 8), against statics and matrices worked out here by hand."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from conftest import ROOT
+
+import vibcalc
+from vibcalc.cli import app
+
+G = 9.81
+
+# a double pendulum on a cart that rolls freely, the angles measured from upright: the cart's coordinate q0
+# is cyclic (nothing holds it), so every equilibrium is a line q0 = anything
+DOUBLE_PENDULUM_ON_CART = ROOT / "problems" / "double-pendulum-on-cart.txt"
+
+
+def _cart_matrices(q1: float, q2: float, m0=2.0, m1=1.0, m2=1.0, l0=1.0, l1=1.0):
+    """M and K of the cart and double pendulum about (q1, q2), from the positions written here:
+    P0 = (q0, 0), P1 = P0 + l0 (-sin q1, cos q1), P2 = P1 + l1 (-sin q2, cos q2)."""
+    # the Jacobians of the three points with respect to (q0, q1, q2)
+    j0 = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    j1 = j0 + np.array([[0.0, -l0 * math.cos(q1), 0.0], [0.0, -l0 * math.sin(q1), 0.0]])
+    j2 = j1 + np.array([[0.0, 0.0, -l1 * math.cos(q2)], [0.0, 0.0, -l1 * math.sin(q2)]])
+    M = m0 * j0.T @ j0 + m1 * j1.T @ j1 + m2 * j2.T @ j2
+    # V = g (m1 y1 + m2 y2), y1 = l0 cos q1, y2 = l0 cos q1 + l1 cos q2: its Hessian (diagonal)
+    K = np.diag([0.0, -G * (m1 + m2) * l0 * math.cos(q1), -G * m2 * l1 * math.cos(q2)])
+    return M, K
+
+
+def test_the_hanging_double_pendulum_beside_a_free_cart_is_found_and_analysed():
+    """q1 = q2 = π hangs: K is positive there (the two pendulum modes) and zero along the cart. The search
+    must find it although q0 is free, and analyse it, with numpy's eigenvalues of M⁻¹K."""
+    M, K = _cart_matrices(math.pi, math.pi)
+    lam = np.sort(np.linalg.eigvals(np.linalg.solve(M, K)).real)
+    assert lam[0] == pytest.approx(0.0, abs=1e-9) and lam[1] > 0 and lam[2] > 0  # the truth: stable
+    result = vibcalc.load(str(DOUBLE_PENDULUM_ON_CART)).freq()
+    chosen = result.to_dict()["equilibrium"]
+    assert chosen["stability"] == "neutral"  # stable, with the cart's rigid-body mode
+    assert chosen["values"]["q1"]["value"] == pytest.approx(math.pi)
+    assert chosen["values"]["q2"]["value"] == pytest.approx(math.pi)
+    omegas = sorted(w for w in result.frequencies if w is not None)
+    assert omegas == pytest.approx([0.0, *np.sqrt(lam[1:])], rel=1e-9, abs=1e-9)
+    assert not any("no stable equilibrium" in note for note in result.notes)
+
+
+def test_every_equilibrium_beside_a_free_cart_is_found():
+    """The four of the hand count (each angle up or down; q0 at the start, 0), each classified as its K says."""
+    doc = vibcalc.load(str(DOUBLE_PENDULUM_ON_CART)).freq().to_dict()
+    found = {
+        (round(e["values"]["q1"]["value"] % (2 * math.pi), 9), round(e["values"]["q2"]["value"] % (2 * math.pi), 9)):
+        (e["stability"], e["values"]["q0"]["value"])
+        for e in doc["equilibria"]
+    }  # fmt: skip
+    expected = {}
+    for q1 in (0.0, math.pi):
+        for q2 in (0.0, math.pi):
+            _, K = _cart_matrices(q1, q2)
+            stability = "neutral" if K[1, 1] > 0 and K[2, 2] > 0 else "unstable"  # neutral: the cart's zero
+            expected[(round(q1, 9), round(q2, 9))] = (stability, 0.0)
+    assert found == expected
+    assert len(doc["equilibria"]) == 4
+
+
+def test_none_stable_is_said_only_as_far_as_the_search_can_tell():
+    """V = -k x²/2 - k x⁴/4 (a nonlinear push away from 0): the only real equilibrium is x = 0, unstable.
+    In symbols sympy's solve gives every root (x = 0, x = ±i): no stable equilibrium exists. In numbers the
+    multi-start search cannot prove there is no other, and says only what it found."""
+    text = "coordinates: x\nparameters: m{}, k{}\nmass m at x\npotential -k*x^2/2 - k*x^4/4\n"
+    symbolic = vibcalc.parse(text.format("", ""), "push.txt").freq()
+    assert any(note.startswith("no stable equilibrium exists") for note in symbolic.notes), symbolic.notes
+    numeric = vibcalc.parse(text.format(" = 1", " = 1"), "push.txt").freq()
+    assert not any(note.startswith("no stable equilibrium") for note in numeric.notes), numeric.notes
+    assert any("cannot prove" in note for note in numeric.notes), numeric.notes
+
+
+def test_about_takes_the_comma_form(runner):
+    """--about q1=pi,q2=pi is --about q1=pi --about q2=pi (a comma inside brackets stays in the value)."""
+    both = runner.invoke(app, ["freq", str(DOUBLE_PENDULUM_ON_CART), "--json", "--about", "q1=pi,q2=pi"])
+    apart = runner.invoke(app, ["freq", str(DOUBLE_PENDULUM_ON_CART), "--json", "--about", "q1=pi", "-a", "q2=pi"])
+    assert both.exit_code == 0, both.output
+    assert both.stdout == apart.stdout
+    double = str(ROOT / "problems" / "double-pendulum.txt")
+    sets = runner.invoke(app, ["freq", double, "-q", "--set", "m=2, l=atan2(0, -3)"])
+    alone = runner.invoke(app, ["freq", double, "-q", "-s", "m=2", "-s", "l=pi"])
+    assert sets.exit_code == 0, sets.output
+    assert sets.stdout == alone.stdout
