@@ -163,6 +163,7 @@ def _fill_coordinates(report: Report, reduction: Reduction) -> None:
     report.generalized = [c.name for c in reduction.generalized]
     report.eliminated = [(str(k.func.__name__), v) for k, v in reduction.eliminated.items()]
     report.implicit = len(reduction.implicit)
+    report.warnings += [w for w in reduction.warnings if w not in report.warnings]
 
 
 def _analysis(problem: m.Problem, about: dict | None, deadline: Deadline, modes: int | None = None) -> Analysis:

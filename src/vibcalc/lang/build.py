@@ -80,6 +80,7 @@ class Builder(TypedEvaluator):
         overrides.check_overrides(self)
         overrides.apply_about_overrides(self)
         validate.check_coordinates_used(self)
+        validate.check_parameters_used(self)
         validate.check_gravity(self)
         validate.check_degrees(self)
         validate.check_inertias(self)
@@ -381,6 +382,7 @@ class Builder(TypedEvaluator):
                 hint="write the rate with a derivative, e.g. 'damper c rate x''",
                 code="E202",
             )
+        validate.check_rate_at_rest(self, st.rate, rate)
         self.elements.append(m.Damper(st.span, self.text(st), c, rate=rate))
 
     def stmt_cable(self, st: syn.Cable) -> None:

@@ -210,6 +210,10 @@ def _token_hint(token, expected: set[str], text: str) -> str | None:
             "units go on the values of parameters: 'parameters: m = 2 kg', then write the name here "
             "(a bare number in a statement is in SI units)"
         )
+    if keyword in ("parameters:", "parameters", "about") and token.type == "EQUAL" and _after_value(before):
+        # 'm = 1 k = 1': k was read as a unit of 1 until its '='
+        item = before[len(keyword) : -len(last_word)].rsplit(",", 1)[-1].lstrip(" :").strip()
+        return f"a ',' is missing: items of a list are separated by ',' ({item}, {last_word} = ...)"
     if keyword in ("parameters:", "parameters", "about") and before and token.type in ("NAME", "LPAR"):
         if token.type == "NAME" and last_word and before.endswith(last_word) and _after_value(before):
             return f"units are joined with '*' or '/': {last_word}*{token}; items of a list are separated by ','"

@@ -77,6 +77,7 @@ class Evaluator:
         self.dimension: int | None = None
         self.dimension_span: Span | None = None
         self.warnings: list[ProblemWarning] = []
+        self.used_parameters: set[str] = set()  # the parameters some expression has read
 
     # ---------------------------------------------------------------- errors
     def error(self, message: str, span: Span | None, **kw) -> ModelError:
@@ -186,6 +187,8 @@ class Evaluator:
                     code="E201",
                 )
             raise self.undefined(name, node.span)
+        if entry.kind == "parameter":
+            self.used_parameters.add(name)
         return entry.value
 
     def _expr_Vector(self, node: syn.Vector):

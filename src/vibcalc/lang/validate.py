@@ -5,9 +5,12 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import sympy as sp
+from sympy.core.function import AppliedUndef
 
 from vibcalc import model as m
 from vibcalc.errors import ProblemWarning
+from vibcalc.lang.evaluate import TIME
+from vibcalc.lang.nodes import BinOp, Neg, Node
 
 if TYPE_CHECKING:  # pragma: no cover
     from vibcalc.lang.build import Builder
@@ -40,6 +43,67 @@ def check_coordinates_used(builder: Builder) -> None:
                 hint="use it in a position, an element or a constraint, or remove it",
                 code="E207",
             )
+
+
+def _pushes_at_rest(rate: sp.Expr) -> sp.Expr:
+    """The terms of the rate that stay when every velocity is zero and do not depend on time: a position or a
+    constant. A term with t is a velocity (a moving support's, or a point's in a turning frame: P.x')."""
+    rest = sp.expand(rate.xreplace({d: sp.Integer(0) for d in rate.atoms(sp.Derivative)}))
+    return sp.Add(*(term for term in sp.Add.make_args(rest) if not _has_time(term)))
+
+
+def _has_time(expr: sp.Expr) -> bool:
+    """t written out, not only as the argument of the coordinates x(t)."""
+    return expr.xreplace({q: sp.Dummy() for q in expr.atoms(AppliedUndef)}).has(TIME)
+
+
+def check_rate_at_rest(builder: Builder, node: Node, rate: sp.Expr) -> None:
+    """A damper's rate is a velocity: a term free of velocities and of time (``x2' - x1``, a forgotten prime)
+    would push at rest, a spring's work written as a damper. It is refused at that term."""
+    term = _pushes_at_rest(rate)
+    if term == 0:
+        return
+    span = node.span
+    for item, sign in _terms(node):  # the first written term that pushes at rest
+        pushes = _pushes_at_rest(builder.scalar(item, "the rate of a damper", velocities=True))
+        if pushes != 0:
+            span, term = item.span, sign * pushes
+            break
+    raise builder.error(
+        f"the rate of a damper is a velocity, but the term {sp.sstr(term)} has none",
+        span,
+        hint="a damper's force is c times a rate such as x2' - x1'; did a prime go missing? "
+        "(a force at rest belongs to a spring or a 'force' line)",
+        code="E202",
+    )
+
+
+def _terms(node: Node, sign: int = 1):
+    """The terms of a sum as written, with their signs: ``a - b + c`` gives a, b, c."""
+    if isinstance(node, BinOp) and node.op in "+-":
+        yield from _terms(node.left, sign)
+        yield from _terms(node.right, sign if node.op == "+" else -sign)
+    elif isinstance(node, Neg):
+        yield from _terms(node.operand, -sign)
+    else:
+        yield node, sign
+
+
+def check_parameters_used(builder: Builder) -> None:
+    """A parameter given a value that nothing reads changes no number: the line that should read it (a
+    'gravity g', a damper for c) is likely missing, and the answer is not the one the reader expects."""
+    for parameter in builder.parameters:
+        if parameter.value is None or parameter.name in builder.used_parameters:
+            continue
+        gravity = parameter.name == "g" and not builder.elements_of_kind(m.Gravity)
+        builder.warn(
+            f"the parameter '{parameter.name}' has a value but nothing uses it",
+            parameter.span,
+            "did you mean to add 'gravity g'? Without it nothing falls"
+            if gravity
+            else f"use it in an element (a spring, a damper, a mass...) or remove '{parameter.name}' from the list",
+            code="W206",
+        )
 
 
 def check_gravity(builder: Builder) -> None:

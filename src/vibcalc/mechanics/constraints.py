@@ -15,7 +15,7 @@ from sympy.core.function import AppliedUndef
 
 from vibcalc import model as m
 from vibcalc.deadline import Deadline, unlimited
-from vibcalc.errors import VibcalcError
+from vibcalc.errors import ProblemWarning, VibcalcError
 
 
 def applied_functions(expr: Any) -> set:
@@ -32,6 +32,7 @@ class Reduction:
     eliminated: dict  # dependent q(t) -> expression of the kept q(t) and t
     eliminated_by: dict  # dependent q(t) -> the Constraint that removed it
     implicit: tuple[tuple[sp.Expr, m.Constraint], ...]  # g(q, t) = 0 kept with multipliers
+    warnings: tuple[ProblemWarning, ...] = ()  # what the eliminations silently took away (W207)
 
     @property
     def degrees_of_freedom(self) -> int:
@@ -145,4 +146,32 @@ def reduce_constraints(problem: m.Problem, deadline: Deadline | None = None) -> 
             problem.constraints[-1].span,
             source=problem.source,
         )
-    return Reduction(tuple(problem.coordinates), kept, eliminated, eliminated_by, tuple(implicit))
+    warnings = _fixed_angles(problem, eliminated, eliminated_by)
+    return Reduction(tuple(problem.coordinates), kept, eliminated, eliminated_by, tuple(implicit), warnings)
+
+
+def _fixed_angles(problem: m.Problem, eliminated: dict, eliminated_by: dict) -> tuple[ProblemWarning, ...]:
+    """A body or rotor whose angle a constraint fixes (``constraint theta = 0``): its moment of inertia then
+    adds nothing to the equations of motion, which the file does not say (W207)."""
+    out = []
+    for element in problem.elements:
+        if not isinstance(element, (m.Body, m.Rotor)):
+            continue
+        written = applied_functions(element.angle)
+        if not written or applied_functions(element.angle.xreplace(eliminated)):
+            continue
+        names = sorted(str(q.func.__name__) for q in written)
+        lines = sorted({eliminated_by[q].span.line for q in written if q in eliminated_by})
+        out.append(
+            ProblemWarning(
+                f"the angle of this {'body' if isinstance(element, m.Body) else 'rotor'} ({', '.join(names)}) "
+                f"is fixed once the constraint on line {', '.join(map(str, lines))} eliminates it: its moment of "
+                "inertia adds nothing to the equations of motion",
+                element.span,
+                hint="if the body turns, give it an angle that a coordinate keeps (e.g. 'constraint theta = x/r' "
+                "for rolling); if it does not, a 'mass' says so",
+                source=problem.source,
+                code="W207",
+            )
+        )
+    return tuple(out)
