@@ -89,3 +89,91 @@ def test_about_takes_the_comma_form(runner):
     alone = runner.invoke(app, ["freq", double, "-q", "-s", "m=2", "-s", "l=pi"])
     assert sets.exit_code == 0, sets.output
     assert sets.stdout == alone.stdout
+
+
+# ---- point 8: each physically distinct equilibrium once, all of them ---------------------------------
+
+STIFF_JOINT = """coordinates: a, b
+parameters: m = 1, l = 1, g = 9.81, k = {k}
+point P1 = (l*sin(a), -l*cos(a))
+point P2 = P1 + (l*sin(b), -l*cos(b))
+mass m at P1
+mass m at P2
+gravity g
+torsion k angle b - a
+"""
+
+
+def _configuration(a: float, twist: float) -> tuple:
+    """A configuration of the jointed pendulum: a modulo a turn (a turn of the whole pendulum, a and b
+    together, is the same configuration), the twist b - a of the spring as it is."""
+    return (round(math.cos(a), 6) + 0.0, round(math.sin(a), 6) + 0.0, round(twist, 6) + 0.0)
+
+
+def _joint_equilibria(k: float) -> set:
+    """Every equilibrium of the double pendulum with a torsion spring k at the joint, by hand:
+    V = -m g l (2 cos a + cos b) + k δ²/2 with δ = b - a, so sin a = k δ/(2 m g l) and
+    m g l sin(a + δ) + k δ = 0; |δ| ≤ 2 m g l/k. For each of the two branches of a(δ) (asin and π - asin)
+    the second equation is one function of δ on a bounded interval: every sign change on a fine grid,
+    refined by bisection (brentq), is a root."""
+    from scipy.optimize import brentq
+
+    mgl = G
+    bound = 2 * mgl / k
+    found: set = set()
+    for branch in (0, 1):
+
+        def a_of(d, branch=branch):
+            s = math.asin(max(-1.0, min(1.0, k * d / (2 * mgl))))
+            return s if branch == 0 else math.pi - s
+
+        def g(d, a_of=a_of):
+            return mgl * math.sin(a_of(d) + d) + k * d
+
+        grid = np.linspace(-bound, bound, 200001)
+        values = [g(d) for d in grid]
+        for i in range(len(grid) - 1):
+            if values[i] == 0 or values[i] * values[i + 1] < 0:
+                d = brentq(g, grid[i], grid[i + 1], xtol=1e-14)
+                found.add(_configuration(a_of(d), d))
+    return found
+
+
+@pytest.mark.parametrize("k", [50.0, 2.0])
+def test_a_turn_of_the_whole_pendulum_is_the_same_equilibrium(k):
+    """With the spring at the joint the angles are not wrapped one by one (a turn of a alone twists it),
+    but a and b turned together are the same configuration: each is listed once, and all are listed
+    (2 of them for k = 50, 8 for k = 2)."""
+    truth = _joint_equilibria(k)
+    assert len(truth) == {50.0: 2, 2.0: 8}[k]
+    doc = vibcalc.parse(STIFF_JOINT.format(k=k), "joint.txt").freq().to_dict()
+    listed = []
+    for e in doc["equilibria"]:
+        a, b = e["values"]["a"]["value"], e["values"]["b"]["value"]
+        listed.append(_configuration(a, b - a))
+    assert len(listed) == len(set(listed)), listed  # no configuration twice
+    assert set(listed) == truth
+
+
+CARTESIAN_DOUBLE = """coordinates: x1, y1, x2, y2
+parameters: m = 1, l = 1, g = 9.81
+mass m at (x1, y1)
+mass m at (x2, y2)
+constraint x1^2 + y1^2 = l^2
+constraint (x2 - x1)^2 + (y2 - y1)^2 = l^2
+gravity g
+"""
+
+
+def test_the_cartesian_double_pendulum_lists_all_four():
+    """By hand: each link hangs or stands, P1 = (0, ±l), P2 = P1 + (0, ±l), so (y1, y2) is (-1, -2),
+    (-1, 0), (1, 0) or (1, 2), with x1 = x2 = 0; only the first is stable."""
+    doc = vibcalc.parse(CARTESIAN_DOUBLE, "cartesian.txt").freq().to_dict()
+    listed = sorted(
+        (round(e["values"]["y1"]["value"], 9), round(e["values"]["y2"]["value"], 9), e["stability"])
+        for e in doc["equilibria"]
+    )
+    for e in doc["equilibria"]:
+        assert e["values"]["x1"]["value"] == pytest.approx(0, abs=1e-12)
+        assert e["values"]["x2"]["value"] == pytest.approx(0, abs=1e-12)
+    assert listed == [(-1, -2, "stable"), (-1, 0, "unstable"), (1, 0, "unstable"), (1, 2, "unstable")]

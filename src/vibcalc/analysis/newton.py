@@ -34,6 +34,8 @@ class _Numeric:
     n: int  # number of coordinates
     candidates: dict = field(default_factory=dict)  # start -> per coordinate, the exact values a root snaps to
     free: list = field(default_factory=list)  # indices of the coordinates no static equation holds (cyclic)
+    geometry: Any = None  # q -> every point, stretch and orientation in numbers (built when first needed)
+    turning: list = field(default_factory=list)  # indices of the coordinates inside sin/cos that are not angles
 
     def residual(self, u: Any) -> float:
         import numpy as np
@@ -94,7 +96,10 @@ def _numeric_system(ctx: _Context) -> _Numeric:
     angles = [i for i, q in enumerate(forms.q) if q in forms.angle_coordinates]
     held = {j for _, j, _ in places}
     free = [j for j in range(len(forms.q)) if j not in held]
-    return _Numeric(ctx, f, jac, angles, len(forms.q), free=free)
+    trig = set().union(*(e.atoms(sp.sin, sp.cos) for e in equations)) if equations else set()
+    inside = set().union(*(f.free_symbols for f in trig)) if trig else set()
+    turning = [i for i, u in enumerate(internal[: len(forms.q)]) if u in inside and i not in angles]
+    return _Numeric(ctx, f, jac, angles, len(forms.q), free=free, turning=turning)
 
 
 def internal_symbols(count: int) -> list:
@@ -139,6 +144,18 @@ def _starts(ctx: _Context, system: _Numeric, start: dict) -> list:
             for i in system.angles:
                 p[i] = rng.uniform(-math.pi, math.pi)
             points.append(first + p if scale == 1.0 else p)
+    # half-turns of the coordinates inside sin/cos that are not wrapped as angles (a spring at the joint of
+    # a double pendulum turns with a - b): after the others, so the roots those find keep their order
+    turning = system.turning
+    flips = (
+        [c for k in range(1, len(turning) + 1) for c in itertools.combinations(turning, k)]
+        if len(turning) <= 4
+        else [(a,) for a in turning] + [tuple(turning)]
+    )
+    for chosen in flips:
+        p = first.copy()
+        p[list(chosen)] += math.pi
+        points.append(p)
     return points
 
 
@@ -280,6 +297,64 @@ def _solve_from(system: _Numeric, u0: Any, found: list) -> Any | None:
 EQUILIBRIA_LIMIT = 32  # the numeric search stops at this many equilibria (an N-link pendulum has 2^N)
 
 
+def _configuration(system: _Numeric) -> Any:
+    """q -> the numbers that place the system: every point and mass position, every spring's stretch, every
+    body's and rotor's orientation (its sine and cosine). Two roots with the same numbers are one
+    configuration."""
+    from vibcalc import model as m
+    from vibcalc.analysis.forms import to_static
+
+    if system.geometry is None:
+        ctx = system.ctx
+        forms, mech = ctx.forms, ctx.mech
+        problem = mech.problem
+        exprs: list = [c for p in problem.points for c in p.position.components]
+        exprs += [mech.spring_stretch(e) for e in problem.elements_of(m.Spring)]
+        for element in problem.elements:
+            if isinstance(element, (m.Mass, m.Body)) and isinstance(element.position, m.Vec):
+                exprs += list(element.position.components)
+            elif isinstance(element, (m.Mass, m.Body)):
+                exprs.append(element.position)
+            if isinstance(element, (m.Body, m.Rotor)):
+                exprs += [sp.sin(element.angle), sp.cos(element.angle)]
+        static = [to_static(mech, mech.substitute(e), forms.symbolic) for e in exprs if hasattr(e, "has")]
+        internal = internal_symbols(system.n)
+        renamed = dict(zip(forms.q, internal))
+        ready = [su.numeric_ready(e.xreplace(forms.values).xreplace(renamed)) for e in static]
+        system.geometry = sp.lambdify([internal], ready, modules=su.numeric_modules(), docstring_limit=0)
+    return system.geometry
+
+
+def _same_configuration(system: _Numeric, r: Any, w: Any) -> bool:
+    """Whether the roots r and w are one equilibrium: w is r shifted by whole turns of some coordinates that
+    are not wrapped one by one (a and b turned together, where a spring at the joint twists with b - a), the
+    static equations are the same function after the shift, and every point, stretch and orientation is
+    where it was."""
+    import numpy as np
+
+    n = system.n
+    if system.ctx is None or not n:
+        return False
+    turns = (w[:n] - r[:n]) / (2 * math.pi)
+    whole = np.round(turns)
+    if not np.any(whole) or float(np.max(np.abs(turns - whole))) > 1e-7 * (1.0 + float(np.max(np.abs(w[:n])))):
+        return False
+    shift = np.concatenate([2 * math.pi * whole, np.zeros(len(w) - n)])
+    rng = np.random.default_rng(31)  # fixed: the same test on every run
+    with np.errstate(all="ignore"):
+        for p in [r, *rng.uniform(-2.0, 2.0, (3, len(w)))]:
+            a = np.asarray(system.f(p), dtype=float).ravel()
+            b = np.asarray(system.f(p + shift), dtype=float).ravel()
+            if not (np.all(np.isfinite(a)) and np.allclose(a, b, rtol=1e-9, atol=1e-9 * (1.0 + np.abs(a).max()))):
+                return False
+        try:
+            here = np.asarray(_configuration(system)(r[:n]), dtype=float).ravel()
+            there = np.asarray(_configuration(system)(w[:n]), dtype=float).ravel()
+        except (ArithmeticError, TypeError, ValueError, NameError):
+            return False
+    return bool(np.all(np.isfinite(here)) and np.allclose(here, there, rtol=1e-9, atol=1e-9))
+
+
 def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
     """Every equilibrium the starts reach, wrapped, without repeats (a continuum only where it meets the start),
     up to :data:`EQUILIBRIA_LIMIT` of them: the search stops there (the reference start comes first)."""
@@ -314,6 +389,8 @@ def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
         for r in roots:
             if float(np.max(np.abs(r[: system.n] - w[: system.n]))) <= 1e-7 * size:
                 return
+            if _same_configuration(system, r, w):
+                return  # the same configuration turned by whole turns: listed once
         with np.errstate(all="ignore"):
             J = np.asarray(system.jac(w), dtype=float)
         J = J[:, held]
@@ -330,6 +407,13 @@ def _numeric_roots(ctx: _Context, system: _Numeric, start: dict) -> list:
             return roots
         u0 = _initial_multipliers(system, p, m)
         add(u0 if system.residual(u0) <= tolerance else _solve_from(system, u0, []), i == 0)
+    # each root mirrored through the origin (a hanging link and the standing one, in Cartesian coordinates)
+    for r in list(roots):
+        if len(roots) >= EQUILIBRIA_LIMIT:
+            return roots
+        if np.any(r[: system.n]):
+            u0 = _initial_multipliers(system, -r[: system.n], m)
+            add(u0 if system.residual(u0) <= tolerance else _solve_from(system, u0, []), False)
     # deflation from the reference start: roots the plain starts did not reach
     first = _initial_multipliers(system, starts[0], m)
     for _ in range(4):
