@@ -99,3 +99,83 @@ def test_refusals(text, words, tmp_path):
     assert code == 1
     assert words in err
     assert "Traceback" not in err
+
+
+# ---- gyroscopic (velocity-linear) kinetic terms (issue 24, point 6) ----------------------------------
+
+TOP = (
+    "coordinates: theta, phi\nparameters: I1 = 1, I3 = 2, m = 1, g = 9.81, l = 0.5, w3 = {w3}\n"
+    "kinetic I1/2*(theta'^2 + sin(theta)^2*phi'^2)\nkinetic I3*w3*cos(theta)*phi'\n"
+    "potential m*g*l*cos(theta)\nabout theta = {theta}\nsteady phi\n"
+)
+
+
+def _top_by_hand(w3: float, theta0: float):
+    """The heavy symmetric top with its spin eliminated (p_ψ = I3 ω3 = a held): L = I1/2 (θ'² + sin²θ φ'²)
+    + a φ' cos θ − m g l cos θ. Steady precession: I1 cos θ0 Ω² − a Ω + m g l = 0 (two rates, the slow one
+    first). With p_φ = I1 sin²θ0 Ω + a cos θ0 held, the Routhian's effective potential is
+    V_R(θ) = m g l cos θ + (p_φ − a cos θ)²/(2 I1 sin²θ), and the nutation ω² = V_R''(θ0)/I1 (central
+    differences of the hand-written V_R)."""
+    I1, I3, mgl = 1.0, 2.0, 9.81 * 0.5
+    a = I3 * w3
+    disc = a * a - 4 * I1 * math.cos(theta0) * mgl
+    slow = (a - math.sqrt(disc)) / (2 * I1 * math.cos(theta0))
+    fast = (a + math.sqrt(disc)) / (2 * I1 * math.cos(theta0))
+    p = I1 * math.sin(theta0) ** 2 * slow + a * math.cos(theta0)
+
+    def V_R(th):
+        return mgl * math.cos(th) + (p - a * math.cos(th)) ** 2 / (2 * I1 * math.sin(th) ** 2)
+
+    h = 1e-4
+    second = (V_R(theta0 + h) - 2 * V_R(theta0) + V_R(theta0 - h)) / h**2
+    return slow, fast, math.sqrt(second / I1), p, a
+
+
+def _simulated_nutation(w3: float, theta0: float) -> float:
+    """The same top integrated from Lagrange's equations written here (solve_ivp): θ'' = sin θ cos θ φ'²
+    − (a/I1) φ' sin θ + (m g l/I1) sin θ with φ' = (p_φ − a cos θ)/(I1 sin²θ), from θ0 + 1e-4 at rest in
+    θ; the period of θ from its upward crossings of the mean."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    I1, mgl = 1.0, 9.81 * 0.5
+    _, _, omega, p, a = _top_by_hand(w3, theta0)
+
+    def rhs(t, y):
+        th, dth = y
+        dphi = (p - a * math.cos(th)) / (I1 * math.sin(th) ** 2)
+        return [dth, math.sin(th) * math.cos(th) * dphi**2 - a / I1 * dphi * math.sin(th) + mgl / I1 * math.sin(th)]
+
+    periods = 20
+    t_end = periods * 2 * math.pi / omega
+    sol = solve_ivp(rhs, (0, t_end), [theta0 + 1e-4, 0.0], rtol=1e-11, atol=1e-13, dense_output=True)
+    t = np.linspace(0, t_end, 200001)
+    th = sol.sol(t)[0] - np.mean(sol.sol(t)[0])
+    up = [t[i] - th[i] * (t[i + 1] - t[i]) / (th[i + 1] - th[i]) for i in range(len(t) - 1) if th[i] < 0 <= th[i + 1]]
+    return 2 * math.pi / ((up[-1] - up[0]) / (len(up) - 1))
+
+
+@pytest.mark.parametrize(("w3", "theta0"), [(10.0, 0.5), (6.0, 0.3)])
+def test_the_heavy_top_with_its_spin_eliminated_precesses_and_nutates(w3, theta0, tmp_path):
+    """'kinetic I3*w3*cos(theta)*phi'' is linear in the velocities (gyroscopic): Routh's procedure takes it
+    into p_φ and V_R. The slow precession is analysed, its rate and nutation as by hand and by simulation."""
+    slow, fast, omega, _, _ = _top_by_hand(w3, theta0)
+    assert _simulated_nutation(w3, theta0) == pytest.approx(omega, rel=1e-4)  # the two truths agree
+    code, doc, err = run("freq", TOP.format(w3=w3, theta=theta0), tmp_path)
+    assert code == 0, err
+    assert oscillating(doc) == pytest.approx([omega], rel=1e-6)
+    assert doc["steady"]["rate"]["value"] == pytest.approx(slow, rel=1e-9)
+    assert any(f"{fast:.6g}" in note for note in doc["notes"]), doc["notes"]  # the other steady motion, named
+
+
+def test_a_refusal_names_its_true_reason(tmp_path):
+    """Prescribed motion is named only where a position depends on t; a kinetic term linear in the
+    velocities is no longer refused at all."""
+    turning = SPHERICAL.format(l=1, theta=0.6).replace(
+        "point P = (l*sin(theta)*cos(phi), l*sin(theta)*sin(phi), -l*cos(theta))",
+        "point P = (l*sin(theta)*cos(phi) + 0.1*cos(2*t), l*sin(theta)*sin(phi), -l*cos(theta))",
+    )
+    code, _, err = run("freq", turning, tmp_path)
+    assert code == 1 and "depending on t" in err
+    code, _, err = run("freq", TOP.format(w3=10, theta=0.5), tmp_path)
+    assert code == 0 and "prescribed motion" not in err

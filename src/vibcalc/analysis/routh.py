@@ -49,6 +49,7 @@ class SteadyMotion:
     rate_law: sp.Expr  # φ̇(q, q̇) = (p_φ − Bᵀq̇)/C with p_φ at its steady value, for a simulation
     search: EquilibriumSearch  # the steady motion, as the one configuration analysed
     linearization: Linearization  # over ``kept``; tangent_basis maps to every coordinate (φ's row 0)
+    other_rates: tuple = ()  # φ̇ of the other steady motions through the same point (a top's fast precession)
 
 
 def _refuse(message: str, problem: Problem, hint: str = "") -> VibcalcError:
@@ -77,7 +78,8 @@ def steady_motion(
         raise _refuse("a steady motion needs another coordinate besides the cyclic one", problem)
     if forms.constraint_functions:
         raise _refuse("a steady motion with implicit constraints is not supported yet", problem)
-    if forms.T0 != 0 or any(b != 0 for b in forms.linear_b):
+    t = forms.t
+    if forms.T0.has(t) or any(b.has(t) for b in forms.linear_b) or any(w.has(t) for w, _ in forms.inertial):
         raise _refuse("a steady motion with prescribed motion (positions depending on t) is not supported", problem)
     M = mass_matrix_at(forms, {}, deadline)  # M(q) at every configuration
     M = M.applyfunc(lambda e: su.simplified(e, deadline, su.simplify_trig) if e.has(phi) else e)
@@ -85,6 +87,7 @@ def steady_motion(
         "the kinetic energy": M.has(phi),
         "the potential energy": forms.potential.has(phi),
         "a force": any(f.has(phi) for f in forms.forces) or forms.forces[c] != 0,
+        "a term of T linear in the velocities": any(b.has(phi) for b in forms.linear_b) or forms.T0.has(phi),
         "the dissipation function": forms.dissipation.has(phi, v_phi),
     }
     spoiled = [what for what, present in where.items() if present]
@@ -105,13 +108,16 @@ def steady_motion(
     point[phi] = sp.Integer(0)
     values = forms.values
 
-    C = M[c, c]
-    B = sp.Matrix([M[i, c] for i in kept])
-    A = M.extract(kept, kept)
-    q_r = sp.Matrix([forms.q[i] for i in kept])
-    v_r = sp.Matrix([forms.v[i] for i in kept])
     p = sp.Symbol(f"p_{cyclic}")
-    inverse = 1 / C
+    inverse = 1 / M[c, c]
+    # T's part linear in the velocities (gyroscopic: a spin eliminated beforehand): b_φ shifts the momentum,
+    # p_φ = Bᵀq' + C φ' + b_φ, and V_R = V − T₀ + (p_φ − b_φ)²/(2C) (the gradient holds V − T₀ already)
+    b_phi = forms.linear_b[c]
+    others: list = []  # the rates of the other steady motions through the same point
+    if b_phi != 0:
+        momentum_value, others = _gyroscopic_momentum(forms, problem, kept, point, p, b_phi, inverse, deadline)
+        squared = momentum_value**2
+        return _reduced(forms, problem, about, deadline, c, kept, M, point, p, momentum_value, squared, others)
     # the steady condition ∂V_R/∂q = 0 at the given point: gradient + P/2 ∂(1/C)/∂q
     conditions = [(forms.gradient[i].xreplace(point), inverse.diff(forms.q[i]).xreplace(point) / 2) for i in kept]
     solving = next(((g, d) for g, d in conditions if _nonzero(d, values)), None)
@@ -138,14 +144,77 @@ def steady_motion(
             hint="a spherical pendulum, for one, can only circle below its pivot",
         )
     momentum_value = sp.sqrt(squared)
+    return _reduced(forms, problem, about, deadline, c, kept, M, point, p, momentum_value, squared, others)
+
+
+def _gyroscopic_momentum(
+    forms: StaticForms, problem: Problem, kept: list, point: dict, p: sp.Symbol, b_phi: sp.Expr, inverse: sp.Expr,
+    deadline: Deadline,
+) -> tuple[sp.Expr, list]:  # fmt: skip
+    """p_φ of the steady motion through ``point`` where T has a part b_φ φ' (a spin eliminated beforehand):
+    ∂V_R/∂q = 0 with V_R = V − T₀ + (p − b_φ)²/(2C) is a quadratic in p, so two steady motions (a top's slow
+    and fast precession) may pass through one point: the slower is analysed, the other's rate returned."""
+    names = forms.names
+    shifted = (p - b_phi) ** 2 * inverse / 2
+    conditions = [sp.expand(forms.gradient[i].xreplace(point) + shifted.diff(forms.q[i]).xreplace(point)) for i in kept]
+    values = forms.values
+    solving = next((g for g in conditions if g.has(p)), None)
+    if solving is None:
+        raise _refuse(
+            f"the rate of '{problem.steady[0]}' does not change the statics at this configuration, so it fixes "
+            "no steady motion",
+            problem,
+        )
+    roots = []
+    for root in sp.solve(solving, p):
+        number = complex(sp.N(root.xreplace(su.test_values(root, values))))
+        if abs(number.imag) > 1e-9 * max(1.0, abs(number)):
+            continue
+        if all(not _nonzero(su.simplified(g.xreplace({p: root}), deadline), values) for g in conditions):
+            rate = ((root - b_phi) * inverse).xreplace(point)
+            roots.append((abs(complex(sp.N(rate.xreplace(su.test_values(rate, values))))), root, rate))
+    if not roots:
+        where_text = ", ".join(f"{names[i]} = {point[forms.q[i]]}" for i in kept)
+        raise _refuse(
+            f"no steady motion at {where_text}: no real rate of '{problem.steady[0]}' balances the other coordinates",
+            problem,
+            hint="a heavy top, for one, precesses steadily only when it spins fast enough",
+        )
+    roots.sort(key=lambda r: r[0])
+    return roots[0][1], [su.simplified(r[2], deadline, su.simplify_trig) for r in roots[1:]]
+
+
+def _reduced(
+    forms: StaticForms, problem: Problem, about: dict, deadline: Deadline, c: int, kept: list, M: sp.Matrix,
+    point: dict, p: sp.Symbol, momentum_value: sp.Expr, squared: sp.Expr, others: list,
+) -> SteadyMotion:  # fmt: skip
+    """Routh's reduced system about the steady motion with momentum ``momentum_value``."""
+    names = forms.names
+    cyclic = names[c]
+    v_phi = forms.v[c]
+    values = forms.values
+    C = M[c, c]
+    B = sp.Matrix([M[i, c] for i in kept])
+    A = M.extract(kept, kept)
+    q_r = sp.Matrix([forms.q[i] for i in kept])
+    v_r = sp.Matrix([forms.v[i] for i in kept])
+    inverse = 1 / C
+    b_phi = forms.linear_b[c]
+    b_q = sp.Matrix([forms.linear_b[i] for i in kept])
 
     inv_at = inverse.xreplace(point)
     mass = (A - B * B.T * inverse).xreplace(point)
     potential_part = forms.hessian.extract(kept, kept).xreplace(point)
     centrifugal = sp.Matrix(len(kept), len(kept), lambda a, b: inverse.diff(q_r[a], q_r[b]) / 2).xreplace(point)
-    K_V = potential_part + squared * centrifugal
+    if b_phi == 0:
+        K_V = potential_part + squared * centrifugal
+    else:  # ∂²/∂q∂q of (p − b_φ)²/(2C), p held
+        shifted = (momentum_value - b_phi) ** 2 * inverse / 2
+        K_V = potential_part + sp.Matrix(len(kept), len(kept), lambda a, b: shifted.diff(q_r[a], q_r[b])).xreplace(
+            point
+        )
     K_Q = circulatory_at(forms, point).extract(kept, kept)
-    b_vec = B * inverse * momentum_value
+    b_vec = b_q + B * inverse * (momentum_value - b_phi)
     Bq = sp.Matrix(len(kept), len(kept), lambda a, b: b_vec[a].diff(q_r[b])).xreplace(point)
     G = Bq - Bq.T
     damping = damping_matrix_at(forms, point, deadline).extract(kept, kept)
@@ -182,11 +251,12 @@ def steady_motion(
         matrices=PointMatrices(None, mass, K_V, K_Q, K_V + K_Q),
         deflections=(),
     )
-    v_phi_of_p = (p - (B.T * v_r)[0, 0]) * inverse
-    T_user = (v_r.T * A * v_r)[0, 0] / 2 + (v_r.T * B)[0, 0] * v_phi + C * v_phi**2 / 2
+    v_phi_of_p = (p - (B.T * v_r)[0, 0] - b_phi) * inverse
+    T_user = (v_r.T * A * v_r)[0, 0] / 2 + (v_r.T * B)[0, 0] * v_phi + C * v_phi**2 / 2 + (v_r.T * b_q)[0, 0]
+    T_user += v_phi * b_phi + forms.T0
     momentum = sp.expand(T_user.diff(v_phi))
     routhian = T_user.xreplace({v_phi: v_phi_of_p}) - p * v_phi_of_p - forms.potential
-    V_R = forms.potential + p**2 * inverse / 2
+    V_R = forms.effective_potential + (p - b_phi) ** 2 * inverse / 2
     return SteadyMotion(
         cyclic=cyclic,
         kept=tuple(names[i] for i in kept),
@@ -195,10 +265,15 @@ def steady_motion(
         routhian=su.simplified(sp.expand(routhian), deadline),
         effective_potential=V_R,
         momentum_squared=squared,
-        rate=su.simplified(momentum_value * inv_at, deadline, su.simplify_trig),
+        rate=su.simplified(
+            momentum_value * inv_at if b_phi == 0 else ((momentum_value - b_phi) * inverse).xreplace(point),
+            deadline,
+            su.simplify_trig,
+        ),
         rate_law=v_phi_of_p.xreplace({p: momentum_value}),
         search=search,
         linearization=linearization,
+        other_rates=tuple(others),
     )
 
 

@@ -66,6 +66,13 @@ def notes(analysis: Analysis) -> list[str]:
             f"{', '.join(steady.kept)} ({steady.cyclic} follows from p_{steady.cyclic}), and {steady.cyclic} "
             "itself is a rigid-body mode"
         )
+        for rate in steady.other_rates:
+            value = rate.xreplace(analysis.forms.values)
+            shown = f"{float(value):.6g}" if not value.free_symbols else sp.sstr(rate)
+            out.append(
+                f"another steady motion passes through the same values, turning at {steady.cyclic}' = {shown} "
+                "(a top's fast precession beside its slow one); the slower is the one analysed"
+            )
     if analysis.has("condensation") and (condensation := analysis.condensation) is not None:
         out.append(
             "the mass matrix is singular"
