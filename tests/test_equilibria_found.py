@@ -4,6 +4,7 @@ and 8), against statics and matrices worked out here by hand."""
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -177,3 +178,78 @@ def test_the_cartesian_double_pendulum_lists_all_four():
         assert e["values"]["x1"]["value"] == pytest.approx(0, abs=1e-12)
         assert e["values"]["x2"]["value"] == pytest.approx(0, abs=1e-12)
     assert listed == [(-1, -2, "stable"), (-1, 0, "unstable"), (1, 0, "unstable"), (1, 2, "unstable")]
+
+
+# ---- point 2: never an equilibrium that the equations of motion do not have ---------------------------
+
+WHEEL = """coordinates: theta
+parameters: m = 1, l = 1, g = 9.81, a = 0.1, W = 3
+point S = (a*cos(W*t), a*sin(W*t))
+point P = S + (l*sin(theta), -l*cos(theta))
+mass m at P
+gravity g
+"""
+
+
+def test_a_pivot_turning_on_a_circle_has_no_equilibrium(runner, tmp_path):
+    """By hand: P = S + l (sin θ, −cos θ) with S = a (cos Wt, sin Wt), so m l² θ'' + m g l sin θ
+    + m l (S_x'' cos θ + S_y'' sin θ) = 0, and at rest at θ = 0 the residual is m l S_x'' = −m l a W² cos Wt:
+    the pivot forces θ directly, so θ = 0 (or π) is no rest state. It must not be printed as one."""
+    residual = [-1 * 1 * 0.1 * 9 * math.cos(3 * t) for t in (0.0, 0.37, 1.13)]
+    assert max(abs(r) for r in residual) > 0.5  # the truth: θ = 0 does not rest
+    path = tmp_path / "wheel.txt"
+    path.write_text(WHEEL)
+    result = runner.invoke(app, ["freq", str(path)])
+    assert result.exit_code == 1
+    assert "equilibrium" not in result.stdout
+    assert "wheel.txt:3:" in result.stderr and "no equilibrium" in result.stderr, result.stderr
+    # the pivot shaken up and down (Kapitza) leaves θ = 0 and π at rest: S_y'' sin θ = 0 there
+    kapitza = WHEEL.replace("point S = (a*cos(W*t), a*sin(W*t))", "point S = (0, a*cos(W*t))")
+    doc = vibcalc.parse(kapitza, "kapitza.txt").freq().to_dict()
+    assert sorted(round(e["values"]["theta"]["value"], 9) for e in doc["equilibria"]) == [0.0, round(math.pi, 9)]
+
+
+MOVING = sorted(p for p in (ROOT / "problems").glob("*.txt") if re.search(r"\bt\)", p.read_text()))
+
+
+@pytest.mark.parametrize("path", MOVING, ids=[p.stem for p in MOVING])
+def test_every_claimed_equilibrium_rests_in_the_equations_of_motion(path):
+    """Every bundled problem with t: Lagrange's equations of motion (the mechanics' own, derived from L,
+    not the static forms the search solves), at the claimed equilibrium with q' = q'' = 0, less the forces
+    that depend on t (excitation, left out by design), vanish at every sample time; where the report says
+    the system is forced by a support with constant coefficients, the mean over a period vanishes (the
+    equilibrium is the mean position)."""
+    import sympy as sp
+
+    from vibcalc import report
+    from vibcalc.lang.build import load
+    from vibcalc.mechanics import Mechanics
+
+    problem = load(path.read_text(encoding="utf-8"), str(path))
+    result = report.frequencies(problem)
+    mech = Mechanics(problem)
+    t = problem.time
+    chosen = next(e for e in result.equilibria if e.chosen)
+    by_name = {str(k): v for k, v in chosen.values.items()}
+    rest = {}
+    for q in mech.q:
+        value = by_name.get(q.func.__name__)
+        if value is None:
+            continue
+        rest[q.diff(t, 2)] = 0
+        rest[q.diff(t)] = 0
+        rest[q] = value
+    values = problem.values
+    for eq, force in zip(mech.equations_of_motion, mech.generalized_forces):
+        # the explicit excitation: the terms of Q with t and without a coordinate
+        terms = sp.Add.make_args(sp.expand(force))
+        explicit = sp.Add(*(a for a in terms if a.has(t) and not a.atoms(sp.core.function.AppliedUndef)))
+        r = (eq.lhs - eq.rhs + explicit).subs(rest).xreplace(values)
+        samples = [complex(sp.N(r.xreplace({t: s}))) for s in (0.0, 0.37, 1.13, 2.71, 5.3)]
+        if result.time_variation == "forced":
+            grid = np.linspace(0.0, 200.0, 20001)
+            f = sp.lambdify(t, r, "numpy")
+            mean = float(np.mean(np.broadcast_to(f(grid), grid.shape)))
+            assert abs(mean) < 1e-2 * max(1.0, max(abs(s) for s in samples)), (path.name, mean)
+        else:
+            assert max(abs(s) for s in samples) < 1e-9, (path.name, samples)

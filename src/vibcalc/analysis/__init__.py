@@ -182,7 +182,11 @@ class Analysis:
             if mean is None:
                 raise
             found = find_equilibria(mean, self.mech, self.about_override, self.deadline)
-            if time_variation(self.forms, found, self.problem).kind != "forced":
+            try:
+                kind = time_variation(self.forms, found, self.problem).kind
+            except VibcalcError:  # the mean position does not rest either: the reason below is the first one
+                kind = "varying"
+            if kind != "forced":
                 raise VibcalcError(  # the coefficients vary too: the mean position is no equilibrium
                     "the moving support changes the linearized coefficients and moves the rest position "
                     "with time: there is no fixed equilibrium to vibrate about",

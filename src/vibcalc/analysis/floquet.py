@@ -156,6 +156,13 @@ def _numbers(matrix: sp.Matrix, t: sp.Symbol, values: dict, time: float) -> list
     return [complex(x) for x in numeric.xreplace({t: time}).evalf()]
 
 
+def _excitation_at(forms: StaticForms, point: dict) -> sp.Matrix:
+    """The forces' part that depends on t at rest at ``point`` (excitation, left out of the free vibration):
+    the residual less it is what the motion of the system itself leaves at rest."""
+    rest = {vi: sp.Integer(0) for vi in forms.v}
+    return sp.Matrix([(f.xreplace(rest) - load).xreplace(point) for f, load in zip(forms.forces, forms.static_loads)])
+
+
 def _nonzero(r: sp.Matrix, t: sp.Symbol, values: dict, scale: sp.Matrix) -> bool:
     """Whether the residual r(t) at the equilibrium is not zero at some sample time (relative to K)."""
     if all(e == 0 for e in r):
@@ -295,6 +302,18 @@ def time_variation(forms: StaticForms, search: EquilibriumSearch, problem: m.Pro
         constant = tuple(tuple(X.xreplace({t: 0}) for X in (M, C, K)) for M, C, K, _ in linear)
         return TimeVariation("forced" if forced else "steady", constant=constant)
     line = _time_line(problem, t)
+    for eq, (_, _, K, r) in zip(search.equilibria, linear):
+        if _nonzero(r + _excitation_at(forms, {**eq.values, **eq.multipliers}), t, values, scale=K):
+            where = ", ".join(f"{q} = {sp.sstr(v)}" for q, v in eq.values.items())
+            raise VibcalcError(
+                f"the prescribed motion forces the system directly: at {where} the equations of motion do not "
+                "hold at rest at every t, so there is no equilibrium",
+                line,
+                hint="a pivot moving on a circle drives the pendulum at every angle; vibcalc analyses vibration "
+                "about an equilibrium (a pivot shaken along the line of a rest position, as in Kapitza's "
+                "pendulum, keeps one)",
+                source=problem.source,
+            )
     if forms.lam:
         raise VibcalcError(
             "the linearization varies with time and the problem has an implicit constraint",
