@@ -321,7 +321,7 @@ def _configuration(system: _Numeric) -> Any:
         internal = internal_symbols(system.n)
         renamed = dict(zip(forms.q, internal))
         ready = [su.numeric_ready(e.xreplace(forms.values).xreplace(renamed)) for e in static]
-        system.geometry = sp.lambdify([internal], ready, modules=su.numeric_modules(), docstring_limit=0)
+        system.geometry = su.lambdify_numeric([internal], ready, modules=su.numeric_modules(), docstring_limit=0)
     return system.geometry
 
 
