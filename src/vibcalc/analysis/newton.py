@@ -1,14 +1,22 @@
 """Equilibria in numbers: multi-start Newton with deflation on the static equations with the problem's values.
 
 The starts are the ``about`` point, zero, half-turns of the angles and a fixed
-spread scaled to the parameters; deflation from the reference start finds the
-roots the plain starts miss. The search stops at :data:`EQUILIBRIA_LIMIT`
+spread scaled to the parameters, then half-turns of the other coordinates inside
+sin/cos and each root mirrored through the origin; deflation from the reference
+start finds the roots the plain starts miss. A coordinate no equation holds (a
+free cart) is set to the start's value on every root; roots that differ by whole
+turns and place every point alike are one equilibrium
+(:func:`_same_configuration`). The search stops at :data:`EQUILIBRIA_LIMIT`
 equilibria (an N-link pendulum has 2^N; the report says so). Newton is
 MINPACK's hybrid method, called as ``scipy.optimize.root`` would call it but
 without importing ``scipy.optimize`` (:func:`_minpack`). A root is snapped to exact values where a
 coordinate is 0, the start's value or a multiple of π/2. The sweep reuses
 :func:`_numeric_system`, :func:`_initial_multipliers` and :func:`_solve_from`
 for warm-started solves point by point: keep their signatures.
+
+Why it is over 400 lines: it is one search, from its starts to the list of distinct
+roots; MINPACK's loader (which spares the import of scipy.optimize) and the test of
+one configuration are the parts only this search uses.
 """
 
 from __future__ import annotations
