@@ -15,11 +15,11 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.analysis.support import trig_time
-from vibcalc.deadline import Deadline
 from vibcalc.errors import Source, VibcalcError
 from vibcalc.mechanics import Mechanics
 from vibcalc.mechanics.constraints import multiplier_names
 from vibcalc.mechanics.derivatives import sparse_derivatives
+from vibcalc.runtime.deadline import Deadline
 
 
 @dataclass(frozen=True)
@@ -96,7 +96,7 @@ def mass_matrix(forms: StaticForms, point: dict) -> Any:
             nz = [(i, r.xreplace(point)) for i, r in row.items()]
             rows.append((weight, [(i, r) for i, r in nz if r != 0]))
     if forms.kinetic_user == 0 and all(w.is_Rational and all(r.is_Rational for _, r in nz) for w, nz in rows):
-        return _exact_mass_matrix(n, rows)
+        return exact_mass_matrix(n, rows)
     entries: dict[tuple[int, int], list] = {}
     for weight, nz in rows:
         for i, ri in nz:
@@ -124,7 +124,7 @@ def user_mass_entries(forms) -> list[tuple[int, int, sp.Expr]]:
     return out
 
 
-def _exact_mass_matrix(n: int, rows: list) -> sp.Matrix:
+def exact_mass_matrix(n: int, rows: list) -> sp.Matrix:
     """Σ w JᵀJ in exact rational arithmetic (the same numbers as the sums of sympy Rationals), as
     sparse matrix products: an N-link pendulum's M has N³/3 contributions."""
     from math import lcm
@@ -194,7 +194,7 @@ def static_forms(mech: Mechanics, symbolic: bool, deadline: Deadline) -> StaticF
     """T, V, D, Q and the constraints in plain symbols; the static equations and their Hessian.
 
     >>> from vibcalc.lang.build import load
-    >>> from vibcalc.deadline import Deadline
+    >>> from vibcalc.runtime.deadline import Deadline
     >>> mech = Mechanics(load("coordinates: x\\nparameters: m, k, F\\nmass m at x\\nspring k stretch x\\nforce F on x"))
     >>> static_forms(mech, True, Deadline()).gradient
     (-F + k*x,)

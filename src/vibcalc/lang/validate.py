@@ -13,10 +13,10 @@ from vibcalc.lang.evaluate import TIME
 from vibcalc.lang.nodes import BinOp, Neg, Node
 
 if TYPE_CHECKING:  # pragma: no cover
-    from vibcalc.lang.build import Builder
+    from vibcalc.lang.draft import Draft
 
 
-def check_coordinates_used(builder: Builder) -> None:
+def check_coordinates_used(builder: Draft) -> None:
     """Every coordinate must appear in some element or constraint."""
     used = set()
 
@@ -57,7 +57,7 @@ def _has_time(expr: sp.Expr) -> bool:
     return expr.xreplace({q: sp.Dummy() for q in expr.atoms(AppliedUndef)}).has(TIME)
 
 
-def check_rate_at_rest(builder: Builder, node: Node, rate: sp.Expr) -> None:
+def check_rate_at_rest(builder: Draft, node: Node, rate: sp.Expr) -> None:
     """A damper's rate is a velocity: a term free of velocities and of time (``x2' - x1``, a forgotten prime)
     would push at rest, a spring's work written as a damper. It is refused at that term."""
     term = _pushes_at_rest(rate)
@@ -89,7 +89,7 @@ def _terms(node: Node, sign: int = 1):
         yield node, sign
 
 
-def check_parameters_used(builder: Builder) -> None:
+def check_parameters_used(builder: Draft) -> None:
     """A parameter given a value that nothing reads changes no number: the line that should read it (a
     'gravity g', a damper for c) is likely missing, and the answer is not the one the reader expects."""
     for parameter in builder.parameters:
@@ -106,7 +106,7 @@ def check_parameters_used(builder: Builder) -> None:
         )
 
 
-def check_gravity(builder: Builder) -> None:
+def check_gravity(builder: Draft) -> None:
     """Warn where gravity cannot act as written."""
     gravity = builder.elements_of_kind(m.Gravity)
     if not gravity:
@@ -149,7 +149,7 @@ def check_gravity(builder: Builder) -> None:
         )
 
 
-def _angle_coordinates(builder: Builder) -> set:
+def _angle_coordinates(builder: Draft) -> set:
     """Coordinates used as angles: inside sin/cos/tan, or as the angle of a body, rotor or torsion."""
     symbols = {c.symbol: c for c in builder.coordinates}
     angles = set()
@@ -174,7 +174,7 @@ def _angle_coordinates(builder: Builder) -> set:
     return {symbols[s].name for s in angles}
 
 
-def check_degrees(builder: Builder) -> None:
+def check_degrees(builder: Draft) -> None:
     """``about theta = 180``: a starting angle beyond a turn is most likely meant in degrees."""
     angles = _angle_coordinates(builder) if builder.about else set()
     for name, value in builder.about.items():
@@ -194,7 +194,7 @@ def check_degrees(builder: Builder) -> None:
         )
 
 
-def check_inertias(builder: Builder) -> None:
+def check_inertias(builder: Draft) -> None:
     """A mass or moment of inertia must be positive: one that is certainly negative or not real is
     refused with its line (M would not be positive definite, and every frequency wrong); one whose
     sign cannot be decided from the parameters (taken positive) is warned about."""
