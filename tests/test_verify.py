@@ -37,7 +37,7 @@ def test_a_wrong_prediction_fails(monkeypatch):
     from dataclasses import replace
 
     from vibcalc import verify
-    from vibcalc.analysis.modal.modes import modes as modal
+    from vibcalc.analysis.modal import modes as modal
 
     original = modal.numeric_modes
 
@@ -85,7 +85,7 @@ def _perturbed(monkeypatch, which: int, factor: float, field: str = "omega"):
     """Every later analysis predicts mode ``which`` (1-based) ``factor`` times too fast, the others as they are."""
     from dataclasses import replace
 
-    from vibcalc.analysis.modal.modes import modes as modal
+    from vibcalc.analysis.modal import modes as modal
 
     original = modal.numeric_modes
 
