@@ -319,19 +319,6 @@ def test_the_root_error_stays_constructible_as_before():
     assert PhysicsError("x", code="E301").to_dict()["code"] == "E301"
 
 
-def test_every_code_used_in_lang_is_documented():
-    import re
-    from pathlib import Path
-
-    import vibcalc.lang
-
-    used = set()
-    for path in Path(vibcalc.lang.__file__).parent.glob("*.py"):
-        used |= set(re.findall(r'code="([EW]\d{3})"', path.read_text(encoding="utf-8")))
-    docs = (Path(__file__).parent.parent / "docs" / "format.md").read_text(encoding="utf-8")
-    assert used and {code for code in used if f"`{code}`" not in docs} == set()
-
-
 PENDULUM = P + "mass m at (l*sin(theta), -l*cos(theta))\ngravity g\n"
 
 

@@ -17,7 +17,7 @@ import sympy as sp
 from vibcalc.analysis.support import numpy_modules
 from vibcalc.analysis.sweep_grid import Axis
 from vibcalc.deadline import Deadline
-from vibcalc.errors import PhysicsError, UsageError
+from vibcalc.errors import PhysicsError, UsageError, codes
 
 if TYPE_CHECKING:  # pragma: no cover
     import numpy as np
@@ -84,7 +84,7 @@ def build_system(base: m.Problem, axes: list[Axis], deadline: Deadline | None = 
             raise UsageError(
                 f"sweep {name}=...: '{name}' is not a parameter of {source.name}",
                 hint=f"did you mean '{close[0]}'?" if close else "its parameters are: " + (", ".join(known) or "none"),
-                code="E401",
+                code=codes.NOT_A_PARAMETER,
             )
     missing = [p.name for p in base.parameters if p.value is None]
     if missing:

@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from vibcalc.errors import PhysicsError, UsageError
+from vibcalc.errors import PhysicsError, UsageError, codes
 
 if TYPE_CHECKING:  # pragma: no cover
     import numpy as np
@@ -152,7 +152,7 @@ def load_swept(
             raise UsageError(
                 f"sweep {axis.name}=...: '{axis.name}' is not a parameter of {plain.source.name}",
                 hint=f"did you mean '{close[0]}'?" if close else "its parameters are: " + (", ".join(known) or "none"),
-                code="E401",
+                code=codes.NOT_A_PARAMETER,
             )
     first = load(text, name, {**overrides, **{a.name: repr(float(a.values[0])) for a in axes}}, about)
     last = load(text, name, {**overrides, **{a.name: repr(float(a.values[-1])) for a in axes}}, about)

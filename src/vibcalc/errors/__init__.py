@@ -8,22 +8,18 @@ way compilers do::
       3 | spring kk stretch x
         |        ^^
       hint: did you mean 'k'?
+
+Each error's ``code`` is one of the registry's (:mod:`vibcalc.errors.codes`), which also says
+what the code means, what to do about it and the exit status it gives.
 """
 
 from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
-from enum import IntEnum
 
-
-class ExitCode(IntEnum):
-    """Process exit codes (documented in the README and ``--help``)."""
-
-    OK = 0
-    PROBLEM = 1  # bad input or physics: parse error, no equilibrium, singular M
-    USAGE = 2  # wrong command-line usage
-    INTERRUPTED = 130
+from vibcalc.errors import codes
+from vibcalc.errors.codes import ExitCode, Kind
 
 
 @dataclass(frozen=True)
@@ -119,11 +115,14 @@ class VibcalcError(Exception):
 
     The root of vibcalc's errors; scripts and the API tell them apart by the
     subclass (:class:`ParseError`, :class:`ModelError`, :class:`PhysicsError`,
-    :class:`UsageError`) or by the stable ``code`` (``E101``...; see
-    docs/format.md). ``VibcalcError(...)`` itself stays constructible."""
+    :class:`UsageError`, :class:`WriteError`) or by the stable ``code`` (``E101``...;
+    see docs/format.md). ``VibcalcError(...)`` itself stays constructible, with any
+    registered code or none; a subclass takes the codes of its own kind only, and a
+    code that is not registered raises ValueError."""
 
     severity = "error"
     default_code: str | None = None
+    kind: Kind | None = None  # the kind of code the class takes (None: any)
 
     def __init__(
         self,
@@ -142,6 +141,15 @@ class VibcalcError(Exception):
         self.expected = expected
         self.source = source
         self.code = code or self.default_code
+        if self.code is not None:
+            kind = codes.entry(self.code).kind
+            if self.kind is not None and kind is not self.kind:
+                raise ValueError(f"{type(self).__name__} takes {self.kind.word} codes, not {self.code} ({kind.word})")
+
+    @property
+    def exit_code(self) -> ExitCode:
+        """The exit status of a run that ends with this error, by its code's class (codes.exit_status)."""
+        return codes.exit_status(self.code)
 
     def with_source(self, source: Source) -> VibcalcError:
         if self.source is None:
@@ -189,35 +197,68 @@ class VibcalcError(Exception):
 class ParseError(VibcalcError):
     """The text is not a statement of the language (E1xx)."""
 
-    default_code = "E100"
+    default_code = codes.SYNTAX
+    kind = Kind.PARSE
 
 
 class ModelError(VibcalcError):
     """Well-formed statements that do not make a model (E2xx): names, types, values."""
 
-    default_code = "E200"
+    default_code = codes.MODEL
+    kind = Kind.MODEL
 
 
 class PhysicsError(VibcalcError):
     """A model vibcalc cannot analyse correctly (E3xx): no equilibrium, singular M..."""
 
-    default_code = "E300"
+    default_code = codes.PHYSICS
+    kind = Kind.PHYSICS
 
 
-# E3xx codes with a meaning of their own (E300 is any other physics refusal)
-OUT_OF_TIME = "E301"  # the run's deadline (--timeout) passed
-NOT_SMOOTH = "E302"  # a kink (|x|, a cable through its end point) where the numbers must differentiate
-OUT_OF_MEMORY = "E303"  # the run passed its memory limit (--max-memory)
+# E3xx codes with a meaning of their own, here since before the registry (vibcalc.errors.codes)
+OUT_OF_TIME = codes.OUT_OF_TIME
+NOT_SMOOTH = codes.NOT_SMOOTH
+OUT_OF_MEMORY = codes.OUT_OF_MEMORY
 
 
 class UsageError(VibcalcError):
     """Wrong command-line use (E4xx): an unknown ``--set`` name, a bad option value."""
 
-    default_code = "E400"
+    default_code = codes.USAGE
+    kind = Kind.USAGE
+
+
+class WriteError(VibcalcError):
+    """The answer was worked out but could not be written (E5xx): ``--export``, ``--plot``, stdout."""
+
+    default_code = codes.WRITE
+    kind = Kind.IO
 
 
 class ProblemWarning(VibcalcError):
     """A remark about the input that does not stop the work."""
 
     severity = "warning"
-    default_code = "W200"
+    default_code = codes.WARNING
+    kind = Kind.WARNING
+
+
+__all__ = [
+    "EXCERPT_WIDTH",
+    "NOT_SMOOTH",
+    "OUT_OF_MEMORY",
+    "OUT_OF_TIME",
+    "ExitCode",
+    "ModelError",
+    "ParseError",
+    "PhysicsError",
+    "ProblemWarning",
+    "Source",
+    "Span",
+    "UsageError",
+    "VibcalcError",
+    "WriteError",
+    "codes",
+    "escape",
+    "split_lines",
+]

@@ -22,7 +22,7 @@ import math
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.errors import Source, Span
+from vibcalc.errors import Source, Span, codes
 from vibcalc.lang import dimensions, overrides, units, validate
 from vibcalc.lang import nodes as syn
 from vibcalc.lang.evaluate import AXES, TIME, parameter_symbol
@@ -75,7 +75,7 @@ class Builder(TypedEvaluator):
                 "the problem declares no coordinates",
                 None,
                 hint="start with a line such as 'coordinates: x, theta' (see 'vibcalc examples')",
-                code="E207",
+                code=codes.INCOMPLETE,
             )
         overrides.check_overrides(self)
         overrides.apply_about_overrides(self)
@@ -133,7 +133,7 @@ class Builder(TypedEvaluator):
                 f"{what} must be a whole number, not {value}",
                 node.span,
                 hint="indices and bounds are whole numbers, made of numbers, parameters with values and loop variables",
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         return int(value)
 
@@ -144,7 +144,7 @@ class Builder(TypedEvaluator):
                 f"families and loops expand to more than {MAX_EXPANDED} members and statements",
                 span,
                 hint="vibcalc bounds the expansion so that a file cannot hang it; write a smaller system",
-                code="E205",
+                code=codes.TOO_LARGE,
             )
 
     def coordinate_family(self, family: syn.Family) -> None:
@@ -155,7 +155,7 @@ class Builder(TypedEvaluator):
                 f"the family {family.id}[{first}..{last}] is empty",
                 family.span,
                 hint="write the smaller index first, e.g. x[1..N]",
-                code="E207",
+                code=codes.INCOMPLETE,
             )
         self.count_expanded(last - first + 1, family.span)
         self.declare_family(family.id, family.span, "coordinate")
@@ -170,7 +170,7 @@ class Builder(TypedEvaluator):
             self.declare(name, span, kind, None)  # the error: declared twice
         known = self.families.setdefault(name, kind)
         if known != kind:
-            raise self.error(f"'{name}' is already a family of {known}s", span, code="E201")
+            raise self.error(f"'{name}' is already a family of {known}s", span, code=codes.NAME)
 
     def member(self, name: str, index_node, span: Span) -> str:
         """The name of ``name[index]``, checked: x[3] is x3."""
@@ -180,7 +180,7 @@ class Builder(TypedEvaluator):
                 if name in self.names
                 else "declare a family first, e.g. 'coordinates: x[1..N]' or 'point P[0] = O'"
             )
-            raise self.error(f"'{name}' is not an indexed family", span, hint=hint, code="E201")
+            raise self.error(f"'{name}' is not an indexed family", span, hint=hint, code=codes.NAME)
         return f"{name}{self.whole_number(index_node, f'the index of {name}')}"
 
     def _expr_Index(self, node: syn.Index):
@@ -197,7 +197,7 @@ class Builder(TypedEvaluator):
                 f"{node.id}[{name[len(node.id) :]}] is not defined",
                 node.span,
                 hint=f"the family '{node.id}' has {have}",
-                code="E201",
+                code=codes.NAME,
             )
         return entry.value
 
@@ -250,7 +250,7 @@ class Builder(TypedEvaluator):
                 f"the value of '{name}' refers to '{missing[0]}', which has no value",
                 node.span,
                 hint=f"give '{missing[0]}' a value first, or leave '{name}' without one",
-                code="E204",
+                code=codes.NOT_REAL,
             )
         value = value.subs(values) if values else value
         self.real_number(value, node, f"the value of '{name}'")
@@ -266,21 +266,21 @@ class Builder(TypedEvaluator):
         real, imag = exact.as_real_imag()
         if imag != 0 or not real.is_finite:
             shown = sp.sstr(value) if len(sp.sstr(value)) < 60 else "a complex or infinite number"
-            raise self.error(f"{what} is not a real number ({shown})", node.span, code="E204")
+            raise self.error(f"{what} is not a real number ({shown})", node.span, code=codes.NOT_REAL)
         number = float(real) if abs(real) < 1e308 else None
         if number is None:
             raise self.error(
                 f"{what} is too large to compute with (above 1e308)",
                 node.span,
                 hint="values are in SI units; no physical value is this large",
-                code="E205",
+                code=codes.TOO_LARGE,
             )
         if abs(number) > limit:
             raise self.error(
                 f"{what} is too large (|value| > {limit:g})",
                 node.span,
                 hint="a starting value is a position or an angle in SI units (radians)",
-                code="E205",
+                code=codes.TOO_LARGE,
             )
         return number
 
@@ -333,7 +333,7 @@ class Builder(TypedEvaluator):
                 raise self.error(
                     "the two ends must both be points or both be positions along a line",
                     scalar_end.span,
-                    code="E202",
+                    code=codes.WRONG_KIND,
                 )
             # O between a scalar position: the origin of the line
             a = sp.Integer(0) if isinstance(a, m.Vec) else a
@@ -343,9 +343,9 @@ class Builder(TypedEvaluator):
         if along_node is not None:
             along = self.vector(along_node, "a direction", time=False)
             if not along.components or all(c == 0 for c in along.components):
-                raise self.error("the direction is the zero vector", along_node.span, code="E207")
+                raise self.error("the direction is the zero vector", along_node.span, code=codes.INCOMPLETE)
             if not isinstance(a, m.Vec):
-                raise self.error("'along' needs the ends to be points", along_node.span, code="E202")
+                raise self.error("'along' needs the ends to be points", along_node.span, code=codes.WRONG_KIND)
         return a, b, along
 
     def stmt_spring_between(self, st: syn.SpringBetween) -> None:
@@ -379,7 +379,7 @@ class Builder(TypedEvaluator):
                 "the rate of a damper is a velocity",
                 st.rate.span,
                 hint="write the rate with a derivative, e.g. 'damper c rate x''",
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         self.elements.append(m.Damper(st.span, self.text(st), c, rate=rate))
 
@@ -391,7 +391,7 @@ class Builder(TypedEvaluator):
                 "a cable joins two points",
                 st.a.span,
                 hint="write its ends as points, e.g. 'cable Tn between (0, 0) and P'",
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         self.elements.append(m.Cable(st.span, self.text(st), tension, a, b))
 
@@ -402,7 +402,7 @@ class Builder(TypedEvaluator):
                 "gravity is given twice",
                 st.span,
                 hint=f"the first is on line {first.span.line}",
-                code="E206",
+                code=codes.GIVEN_TWICE,
             )
         g = self.scalar(st.g, "gravity", coordinates=False, time=False)
         node = st.along
@@ -440,7 +440,7 @@ class Builder(TypedEvaluator):
         if isinstance(value, m.Vec):
             vec = self.vector(node, "the direction of gravity", time=False)
             if not vec.components or all(c == 0 for c in vec.components):
-                raise self.error("the direction of gravity is the zero vector", node.span, code="E207")
+                raise self.error("the direction of gravity is the zero vector", node.span, code=codes.INCOMPLETE)
             return vec, None
         coords = {c.symbol for c in self.coordinates}
         if value in coords or (value.could_extract_minus_sign() and -value in coords):
@@ -449,7 +449,7 @@ class Builder(TypedEvaluator):
             "gravity is along a direction vector, an axis, or a coordinate",
             node.span,
             hint="e.g. 'gravity g along (0, -1)', 'gravity g along -y' or 'gravity g along x'",
-            code="E207",
+            code=codes.INCOMPLETE,
         )
 
     def elements_of_kind(self, kind):
@@ -473,7 +473,7 @@ class Builder(TypedEvaluator):
                     f"'{name}' is not a coordinate",
                     span,
                     hint="a generalized force acts 'on' a coordinate",
-                    code="E202",
+                    code=codes.WRONG_KIND,
                 )
             raise self.undefined(name, span)
         self.elements.append(m.Force(st.span, self.text(st), amplitude, coordinate))
@@ -488,7 +488,7 @@ class Builder(TypedEvaluator):
                     raise self.error(
                         f"the force has {len(force.components)} components and the point {len(point.components)}",
                         st.force.span,
-                        code="E202",
+                        code=codes.WRONG_KIND,
                     )
             else:
                 force = self.scalar(st.force, "a force along a line")
@@ -496,16 +496,16 @@ class Builder(TypedEvaluator):
             return
         magnitude = self.scalar(st.force, "the magnitude of a force")
         if not isinstance(point, m.Vec):
-            raise self.error("'along' needs the force to act at a point", st.along.span, code="E202")
+            raise self.error("'along' needs the force to act at a point", st.along.span, code=codes.WRONG_KIND)
         direction = self.vector(st.along, "the direction of a force")
         if len(direction.components) != len(point.components):
             raise self.error(
                 f"the direction has {len(direction.components)} components and the point {len(point.components)}",
                 st.along.span,
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         if all(c == 0 for c in direction.components):
-            raise self.error("the direction is the zero vector", st.along.span, code="E207")
+            raise self.error("the direction is the zero vector", st.along.span, code=codes.INCOMPLETE)
         length = sp.sqrt(sum(c**2 for c in direction.components))
         force = m.Vec(tuple(magnitude * c / length for c in direction.components))
         follower = any(c.atoms(sp.core.function.AppliedUndef) for c in direction.components)
@@ -519,7 +519,7 @@ class Builder(TypedEvaluator):
                 "a moment turns an angle that involves a coordinate",
                 st.on.span,
                 hint="write the angle it turns, e.g. 'moment M0 on theta' or 'moment M0 on theta2 - theta1'",
-                code="E207",
+                code=codes.INCOMPLETE,
             )
         self.elements.append(m.Moment(st.span, self.text(st), moment, angle))
 
@@ -532,7 +532,7 @@ class Builder(TypedEvaluator):
                 "this constraint involves no coordinate",
                 st.span,
                 hint="a constraint relates coordinates, e.g. 'constraint theta = x/a'",
-                code="E207",
+                code=codes.INCOMPLETE,
             )
         self.constraints.append(m.Constraint(lhs, rhs, st.span, self.text(st)))
 
@@ -543,7 +543,7 @@ class Builder(TypedEvaluator):
                 st.span,
                 hint=f"list all coordinates in one line: about x = 0, theta = pi "
                 f"(first on line {self.about_span.line})",
-                code="E206",
+                code=codes.GIVEN_TWICE,
             )
         self.about_span = st.span
         for binding in st.bindings:
@@ -555,10 +555,10 @@ class Builder(TypedEvaluator):
                     f"'{binding.name}' is not a coordinate",
                     binding.span,
                     hint="'about' gives starting values of coordinates: about theta = pi",
-                    code="E202",
+                    code=codes.WRONG_KIND,
                 )
             if binding.name in self.about:
-                raise self.error(f"'{binding.name}' is given twice", binding.span, code="E206")
+                raise self.error(f"'{binding.name}' is given twice", binding.span, code=codes.GIVEN_TWICE)
             self.about[binding.name] = self.about_value(binding.value, binding.name)
 
     def stmt_steady(self, st: syn.Steady) -> None:
@@ -567,7 +567,7 @@ class Builder(TypedEvaluator):
                 "'steady' is given twice",
                 st.span,
                 hint=f"list every cyclic coordinate in one line (first on line {self.steady_span.line})",
-                code="E206",
+                code=codes.GIVEN_TWICE,
             )
         self.steady_span = st.span
         for ident in st.names:
@@ -579,10 +579,10 @@ class Builder(TypedEvaluator):
                     f"'{ident.id}' is not a coordinate",
                     ident.span,
                     hint="'steady' names the cyclic coordinates of a steady motion: steady phi",
-                    code="E202",
+                    code=codes.WRONG_KIND,
                 )
             if ident.id in self.steady:
-                raise self.error(f"'{ident.id}' is given twice", ident.span, code="E206")
+                raise self.error(f"'{ident.id}' is given twice", ident.span, code=codes.GIVEN_TWICE)
             self.steady.append(ident.id)
 
 

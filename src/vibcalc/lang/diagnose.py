@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import re
 
-from vibcalc.errors import ParseError, Span
+from vibcalc.errors import ParseError, Span, codes
 
 _TERMINAL_WORDS = {
     "NAME": "a name",
@@ -270,7 +270,7 @@ def syntax_error(exc, line: int, text: str, parser, start: str = "start") -> Par
             f"unexpected character '{char}'",
             Span(line, exc.column, exc.column + 1),
             hint=_character_hint(char),
-            code="E102",
+            code=codes.BAD_CHARACTER,
         )
     if isinstance(exc, UnexpectedToken):
         token = exc.token
@@ -291,7 +291,7 @@ def syntax_error(exc, line: int, text: str, parser, start: str = "start") -> Par
             span,
             expected=describe_expected(expected, parser),
             hint=_token_hint(token, expected, text),
-            code="E101",
+            code=codes.UNEXPECTED,
         )
     if isinstance(exc, UnexpectedEOF):
         col = len(text.rstrip()) + 1
@@ -300,6 +300,6 @@ def syntax_error(exc, line: int, text: str, parser, start: str = "start") -> Par
             Span(line, col, col + 1),
             expected=describe_expected(set(exc.expected), parser),
             hint=_form_hint(text),
-            code="E101",
+            code=codes.UNEXPECTED,
         )
     raise exc  # pragma: no cover - lark raises only the three above

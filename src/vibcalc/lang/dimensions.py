@@ -26,7 +26,7 @@ import sympy as sp
 from sympy.core.function import AppliedUndef
 
 from vibcalc import model as m
-from vibcalc.errors import ProblemWarning
+from vibcalc.errors import ProblemWarning, codes
 from vibcalc.model import ANGLE, DURATION, ENERGY, LENGTH, MASS, NONE, POWER, Dimension
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -237,7 +237,7 @@ def check(builder: Builder) -> None:
             try:
                 derived = dims.dim(builder.raw_values[p.name])
             except Mismatch as exc:
-                raise builder.error(f"the value of '{p.name}': {exc.message}", p.span, code="E208") from None
+                raise builder.error(f"the value of '{p.name}': {exc.message}", p.span, code=codes.DIMENSIONS) from None
             if derived not in (None, _NUMBER):
                 dims.of[p.symbol] = derived
     for c in builder.coordinates:
@@ -289,7 +289,7 @@ def check(builder: Builder) -> None:
                 None,
                 hint="give every value a unit (a ratio: 'zeta = 0.05 dimensionless') to check the whole model",
                 source=builder.source,
-                code="W205",
+                code=codes.PARTIAL_DIMENSIONS,
             )
         )
 
@@ -306,7 +306,7 @@ def _run(builder: Builder, element, fn, dims: Dimensions | None = None) -> None:
             )
         elif dims is not None:
             hint = _names_hint(dims, element)
-        raise builder.error(f"{element.text}: {exc.message}", element.span, hint=hint, code="E208") from None
+        raise builder.error(f"{element.text}: {exc.message}", element.span, hint=hint, code=codes.DIMENSIONS) from None
 
 
 def _names_hint(dims: Dimensions, element) -> str | None:

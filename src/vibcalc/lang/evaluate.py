@@ -22,7 +22,7 @@ from fractions import Fraction
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.errors import ModelError, ProblemWarning, Source, Span
+from vibcalc.errors import ModelError, ProblemWarning, Source, Span, codes
 from vibcalc.lang import nodes as syn
 from vibcalc.lang.bounds import MAX_EXPONENT, MAX_NUMBER_DIGITS, MAX_RESULT_DIGITS, too_large
 from vibcalc.lang.functions import (
@@ -89,14 +89,14 @@ class Evaluator:
                 f"'{name}' is predefined ({RESERVED[name]}) and cannot be redefined",
                 span,
                 hint="choose another name",
-                code="E201",
+                code=codes.NAME,
             )
         if name in ALL_FUNCTIONS:
             raise self.error(
                 f"'{name}' is the name of a function and cannot be redefined",
                 span,
                 hint="choose another name",
-                code="E201",
+                code=codes.NAME,
             )
         if name in self.names:
             first = self.names[name]
@@ -104,7 +104,7 @@ class Evaluator:
                 f"'{name}' is declared twice",
                 span,
                 hint=f"it is already a {first.kind} on line {first.span.line}",
-                code="E201",
+                code=codes.NAME,
             )
         self.names[name] = _Entry(kind, value, span)
 
@@ -115,7 +115,7 @@ class Evaluator:
                 f"'{name}' is used before it is defined",
                 span,
                 hint=f"it is defined on line {line}; move that line up",
-                code="E201",
+                code=codes.NAME,
             )
         dotted = re.fullmatch(r"(\w+?)_?(d?dot)", name)
         if dotted and dotted.group(1) in self.names and self.names[dotted.group(1)].kind == "coordinate":
@@ -125,7 +125,7 @@ class Evaluator:
                 span,
                 hint=f"time derivatives are written with a prime: {base}{primes}"
                 + (f" (and {base}'' for the acceleration)" if len(primes) == 1 else ""),
-                code="E201",
+                code=codes.NAME,
             )
         candidates = list(self.names) + list(RESERVED)
         close = difflib.get_close_matches(name, candidates, n=1, cutoff=0.5)
@@ -133,7 +133,7 @@ class Evaluator:
             hint = f"did you mean '{close[0]}'?"
         else:
             hint = "declare it in 'parameters:' or 'coordinates:', or define it with 'let' or 'point'"
-        return self.error(f"undefined name '{name}'", span, hint=hint, code="E201")
+        return self.error(f"undefined name '{name}'", span, hint=hint, code=codes.NAME)
 
     # ----------------------------------------------------------- expressions
     def number(self, node: syn.Number):
@@ -144,7 +144,7 @@ class Evaluator:
                 "number is too large or too precise",
                 node.span,
                 hint=f"at most {MAX_NUMBER_DIGITS} digits and exponents up to e300",
-                code="E205",
+                code=codes.TOO_LARGE,
             )
         value = Fraction(node.text)
         return sp.Rational(value.numerator, value.denominator)
@@ -163,7 +163,7 @@ class Evaluator:
         problem = too_large(parts)
         if problem is not None:
             message, hint = problem
-            raise self.error(message, node.span, hint=hint, code="E205")
+            raise self.error(message, node.span, hint=hint, code=codes.TOO_LARGE)
 
     def _expr_Number(self, node):
         return self.number(node)
@@ -183,7 +183,7 @@ class Evaluator:
                     f"'{name}' is a function and needs arguments",
                     node.span,
                     hint=f"write {name}(...)",
-                    code="E201",
+                    code=codes.NAME,
                 )
             raise self.undefined(name, node.span)
         return entry.value
@@ -197,11 +197,11 @@ class Evaluator:
                     "a component of a vector must be a number, not a point",
                     item.span,
                     hint="write points as (x, y) with scalar components",
-                    code="E202",
+                    code=codes.WRONG_KIND,
                 )
             items.append(value)
         if len(items) > 3:
-            raise self.error(f"a point has 2 or 3 components, not {len(items)}", node.span, code="E202")
+            raise self.error(f"a point has 2 or 3 components, not {len(items)}", node.span, code=codes.WRONG_KIND)
         return m.Vec(tuple(items))
 
     def _expr_Neg(self, node: syn.Neg):
@@ -220,7 +220,7 @@ class Evaluator:
                 f"cannot combine a {len(left.components)}-D and a {len(right.components)}-D vector",
                 node.span,
                 hint="all points of a problem are either 2-D or 3-D",
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         return m.Vec(tuple(a + sign * b for a, b in zip(left.components, right.components)))
 
@@ -237,12 +237,12 @@ class Evaluator:
                     f"cannot {'add' if op == '+' else 'subtract'} {_describe(left)} and {_describe(right)}",
                     node.span,
                     hint="use P.x, P.y or P.z for a point's components",
-                    code="E202",
+                    code=codes.WRONG_KIND,
                 )
             return left + right if op == "+" else left - right
         if op == "*":
             if lvec and rvec:
-                raise self.error("cannot multiply two vectors", node.span, hint="use dot(u, v)", code="E202")
+                raise self.error("cannot multiply two vectors", node.span, hint="use dot(u, v)", code=codes.WRONG_KIND)
             if lvec:
                 return m.Vec(tuple(c * right for c in left.components))
             if rvec:
@@ -250,9 +250,9 @@ class Evaluator:
             return left * right
         if op == "/":
             if rvec:
-                raise self.error("cannot divide by a vector", node.right.span, code="E202")
+                raise self.error("cannot divide by a vector", node.right.span, code=codes.WRONG_KIND)
             if right == 0:
-                raise self.error("division by zero", node.right.span, code="E204")
+                raise self.error("division by zero", node.right.span, code=codes.NOT_REAL)
             if lvec:
                 return m.Vec(tuple(c / right for c in left.components))
             return left / right
@@ -262,7 +262,7 @@ class Evaluator:
                 "cannot raise a vector to a power, or by one",
                 node.span,
                 hint="use norm(v)^2 or dot(v, v)",
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         return self.power(node, left, right)
 
@@ -274,7 +274,7 @@ class Evaluator:
                     f"exponent is too large (|exponent| ≤ {MAX_EXPONENT})",
                     node.right.span,
                     hint="vibcalc bounds powers so that an expression cannot hang it",
-                    code="E205",
+                    code=codes.TOO_LARGE,
                 )
             if base.is_number and base != 0:
                 size = abs(value.real) * abs(math.log10(abs(complex(base.evalf(20)))) or 1)
@@ -283,10 +283,10 @@ class Evaluator:
                         "this power is too large to compute",
                         node.span,
                         hint=f"results are bounded to about 10^{MAX_RESULT_DIGITS}",
-                        code="E205",
+                        code=codes.TOO_LARGE,
                     )
             if base == 0 and value.real < 0:
-                raise self.error("division by zero (0 to a negative power)", node.span, code="E204")
+                raise self.error("division by zero (0 to a negative power)", node.span, code=codes.NOT_REAL)
         return sp.Pow(base, exponent)
 
     def _expr_Call(self, node: syn.Call):
@@ -305,12 +305,12 @@ class Evaluator:
                 hint = f"did you mean '{close[0]}'?"
             else:
                 hint = "functions: " + ", ".join(sorted(ALL_FUNCTIONS))
-            raise self.error(f"unknown function '{name}'", node.func_span, hint=hint, code="E203")
+            raise self.error(f"unknown function '{name}'", node.func_span, hint=hint, code=codes.FUNCTION)
         if len(args) != wanted:
             raise self.error(
                 f"{name}() takes {_plural(wanted, 'argument')}, not {len(args)}",
                 node.span,
-                code="E203",
+                code=codes.FUNCTION,
             )
         if name in GEOMETRY_FUNCTIONS:
             return self.geometry(node, name, args)
@@ -320,13 +320,13 @@ class Evaluator:
                     f"{name}() takes numbers, not a point or vector",
                     arg_node.span,
                     hint="use norm(v) or dist(A, B) for lengths",
-                    code="E202",
+                    code=codes.WRONG_KIND,
                 )
         if name in SCALAR_FUNCTIONS:
             if name in ("sin", "cos", "tan"):
                 self.check_radians(node)
             if name == "log" and args[0] == 0:
-                raise self.error("log(0) is undefined", node.span, code="E204")
+                raise self.error("log(0) is undefined", node.span, code=codes.NOT_REAL)
             return SCALAR_FUNCTIONS[name](args[0])
         return TWO_ARGUMENT_FUNCTIONS[name](*args)
 
@@ -345,10 +345,10 @@ class Evaluator:
                     node.span,
                     f"for {sp.sstr(value)}° write {node.func}({sp.sstr(value * sp.pi / 180)}), or name the angle: "
                     f"'parameters: alpha = {sp.sstr(value)} deg'",
-                    code="W202",
+                    code=codes.DEGREES,
                 )
 
-    def warn(self, message: str, span: Span, hint: str, code: str = "W201") -> None:
+    def warn(self, message: str, span: Span, hint: str, code: str = codes.GRAVITY_UNUSED) -> None:
         warning = ProblemWarning(message, span, hint=hint, source=self.source, code=code)
         if not any(w.message == message and w.span == span for w in self.warnings):  # a value may be read twice
             self.warnings.append(warning)
@@ -360,7 +360,7 @@ class Evaluator:
                     f"{name}() takes points or vectors, not a number",
                     arg_node.span,
                     hint="a point is written (x, y) or named with 'point'",
-                    code="E202",
+                    code=codes.WRONG_KIND,
                 )
         if name == "norm":
             return sp.sqrt(sum(c**2 for c in args[0].components))
@@ -371,19 +371,21 @@ class Evaluator:
         if not a.components or not b.components:
             return sp.Integer(0)
         if len(a.components) != len(b.components):
-            raise self.error("dot() of vectors of different dimensions", node.span, code="E202")
+            raise self.error("dot() of vectors of different dimensions", node.span, code=codes.WRONG_KIND)
         return sum(x * y for x, y in zip(a.components, b.components))
 
     def _expr_Component(self, node: syn.Component):
         value = self.expr(node.operand)
         if not isinstance(value, m.Vec):
-            raise self.error(f"'.{node.axis}' takes a point or vector, not a number", node.operand.span, code="E202")
+            raise self.error(
+                f"'.{node.axis}' takes a point or vector, not a number", node.operand.span, code=codes.WRONG_KIND
+            )
         if node.axis not in AXES:
             raise self.error(
                 f"unknown component '.{node.axis}'",
                 node.axis_span,
                 hint="components are .x, .y and .z",
-                code="E203",
+                code=codes.FUNCTION,
             )
         index = AXES[node.axis]
         if not value.components:
@@ -392,7 +394,7 @@ class Evaluator:
             raise self.error(
                 f"a {len(value.components)}-D point has no '.{node.axis}' component",
                 node.axis_span,
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         return value.components[index]
 
@@ -407,9 +409,9 @@ class Evaluator:
                     f"derivative of a parameter ('{params[0]}' is constant in time)",
                     node.span,
                     hint="only coordinates and expressions of them change with time",
-                    code="E202",
+                    code=codes.WRONG_KIND,
                 )
-            raise self.error("derivative of a constant", node.span, code="E202")
+            raise self.error("derivative of a constant", node.span, code=codes.WRONG_KIND)
         if isinstance(value, m.Vec):
             return m.Vec(tuple(sp.diff(c, TIME, node.order) for c in value.components))
         return sp.diff(value, TIME, node.order)

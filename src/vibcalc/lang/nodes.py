@@ -17,7 +17,7 @@ import re
 from operator import attrgetter
 from typing import Any, ClassVar, TypeVar, dataclass_transform
 
-from vibcalc.errors import Source, Span
+from vibcalc.errors import Source, Span, codes
 
 
 # lark's ast_utils markers (that module imports the whole lark package): a statement class is an Ast,
@@ -324,7 +324,7 @@ class _Statement(Ast, WithMeta):
                 if child.key in given:
                     from vibcalc.errors import ParseError
 
-                    raise ParseError(f"'{child.key}' is given twice", child.value.span, code="E105")
+                    raise ParseError(f"'{child.key}' is given twice", child.value.span, code=codes.OPTION_TWICE)
                 given[child.key] = child.value
         return cls(span, *fixed, **given)  # type: ignore[call-arg]
 

@@ -11,7 +11,7 @@ import difflib
 from contextlib import contextmanager
 from typing import TYPE_CHECKING
 
-from vibcalc.errors import Source, UsageError, VibcalcError
+from vibcalc.errors import Source, UsageError, VibcalcError, codes
 from vibcalc.lang import syntax as syn
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -48,7 +48,7 @@ def check_overrides(builder: Builder) -> None:
             raise UsageError(
                 f"--set {name}=...: '{name}' is not a parameter of {builder.source.name}",
                 hint=f"did you mean '{close[0]}'?" if close else "its parameters are: " + (", ".join(known) or "none"),
-                code="E401",
+                code=codes.NOT_A_PARAMETER,
             )
 
 
@@ -62,7 +62,7 @@ def apply_about_overrides(builder: Builder) -> None:
             raise UsageError(
                 f"--about {name}=...: '{name}' is not a coordinate of {builder.source.name}",
                 hint=f"did you mean '{close[0]}'?" if close else "its coordinates are: " + ", ".join(coordinates),
-                code="E402",
+                code=codes.NOT_A_COORDINATE,
             )
         source = Source(f"--about {name}={text}", text)
         with _reporting_against(builder, source):

@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 from typing import BinaryIO, TextIO
 
-from vibcalc.errors import ParseError, Source, Span, escape
+from vibcalc.errors import ParseError, Source, Span, codes, escape
 
 MAX_FILE_BYTES = 10 * 1024 * 1024  # 10 MB
 MAX_LINES = 5000
@@ -43,15 +43,17 @@ def read_bounded(stream: BinaryIO | TextIO, name: str, limit: int = MAX_FILE_BYT
             f"is larger than {limit // (1024 * 1024)} MB; a problem file is a few kilobytes",
             source=where,
             hint="is this the right file?",
-            code="E108",
+            code=codes.NOT_A_PROBLEM_FILE,
         )
     if b"\x00" in data:
-        raise ParseError("is not a text file (it contains NUL bytes)", source=where, code="E108")
+        raise ParseError("is not a text file (it contains NUL bytes)", source=where, code=codes.NOT_A_PROBLEM_FILE)
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = data[: exc.start].count(b"\n") + 1
-        raise ParseError(f"is not UTF-8 text (byte {exc.start + 1}, line {line})", source=where, code="E108") from None
+        raise ParseError(
+            f"is not UTF-8 text (byte {exc.start + 1}, line {line})", source=where, code=codes.NOT_A_PROBLEM_FILE
+        ) from None
 
 
 def check_characters(source: Source) -> None:
@@ -66,7 +68,7 @@ def check_characters(source: Source) -> None:
             Span(MAX_LINES + 1, 1, 2),
             source=source,
             hint="a problem file is a few dozen lines; is this the right file?",
-            code="E103",
+            code=codes.LANGUAGE_LIMIT,
         )
     for number, line in enumerate(source.lines, start=1):
         if len(line) > MAX_LINE_LENGTH:
@@ -75,7 +77,7 @@ def check_characters(source: Source) -> None:
                 Span(number, MAX_LINE_LENGTH + 1, MAX_LINE_LENGTH + 2),
                 source=source,
                 hint="split the expression with 'let' definitions",
-                code="E103",
+                code=codes.LANGUAGE_LIMIT,
             )
         match = _FORBIDDEN.search(line)
         if match:
@@ -85,7 +87,7 @@ def check_characters(source: Source) -> None:
                 Span(number, col, col + 1),
                 source=source,
                 hint="only tabs and line breaks may appear besides printable text; remove it",
-                code="E104",
+                code=codes.CONTROL_CHARACTER,
             )
 
 
@@ -96,7 +98,7 @@ def check_line_size(text: str, line: int) -> None:
             f"line is too long ({len(text)} characters, at most {MAX_LINE_LENGTH})",
             Span(line, MAX_LINE_LENGTH + 1, MAX_LINE_LENGTH + 2),
             hint="split the expression with 'let' definitions",
-            code="E103",
+            code=codes.LANGUAGE_LIMIT,
         )
     depth = 0
     for index, char in enumerate(text):
@@ -107,7 +109,7 @@ def check_line_size(text: str, line: int) -> None:
                 f"brackets are nested too deeply (more than {MAX_NESTING} levels)",
                 Span(line, index + 1, index + 2),
                 hint="split the expression with 'let' definitions",
-                code="E103",
+                code=codes.LANGUAGE_LIMIT,
             )
     for operators, match in enumerate(_OPERATOR.finditer(text), start=1):
         if operators > MAX_OPERATORS:
@@ -116,5 +118,5 @@ def check_line_size(text: str, line: int) -> None:
                 f"too many operators in one line (more than {MAX_OPERATORS})",
                 Span(line, col, col + 1),
                 hint="split the expression with 'let' definitions",
-                code="E103",
+                code=codes.LANGUAGE_LIMIT,
             )

@@ -12,7 +12,7 @@ import difflib
 import re
 import unicodedata
 
-from vibcalc.errors import ParseError, Source, Span, VibcalcError
+from vibcalc.errors import ParseError, Source, Span, VibcalcError, codes
 from vibcalc.lang import nodes
 from vibcalc.lang._lark_standalone import Token, Transformer_NonRecursive, UnexpectedInput, VisitError, v_args
 from vibcalc.lang.diagnose import syntax_error
@@ -125,7 +125,7 @@ class ToSyntax(Transformer_NonRecursive):
                 f"the character '{exc.args[0]}' cannot be part of a name",
                 span,
                 hint="names use letters, digits and '_'; Greek letters may be typed or spelled (theta)",
-                code="E102",
+                code=codes.BAD_CHARACTER,
             ) from None
 
     @v_args(meta=True)
@@ -231,7 +231,7 @@ class ToSyntax(Transformer_NonRecursive):
                 f"a unit's power is a whole number from 1 to 99, not {token}",
                 self.span(token),
                 hint="write m^2, s^-2 or (m/s)^2; a root of a unit is not supported",
-                code="E110",
+                code=codes.BAD_UNIT,
             )
         return int(str(token))
 
@@ -298,7 +298,9 @@ def _unknown_statement(text: str, line: int) -> VibcalcError | None:
     else:
         hint = "a line starts with one of: " + ", ".join(STATEMENT_KEYWORDS)
     col = match.start(1) + 1
-    return ParseError(f"unknown statement '{word}'", Span(line, col, col + len(word)), hint=hint, code="E106")
+    return ParseError(
+        f"unknown statement '{word}'", Span(line, col, col + len(word)), hint=hint, code=codes.UNKNOWN_STATEMENT
+    )
 
 
 def _transform(tree, line: int, source: Source | None, with_transformer: ToSyntax | None = None):
@@ -355,7 +357,7 @@ def parse(source: Source) -> Program:
                     Span(number, 1, len(raw) + 1),
                     hint=f"the first title is on line {title_span.line}",
                     source=source,
-                    code="E107",
+                    code=codes.TITLE_TWICE,
                 )
             title = title_match.group("text").strip()
             title_span = Span(number, 1, len(raw) + 1)

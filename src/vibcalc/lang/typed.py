@@ -10,7 +10,7 @@ from __future__ import annotations
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.errors import Span
+from vibcalc.errors import Span, codes
 from vibcalc.lang.evaluate import TIME, Evaluator
 
 
@@ -24,7 +24,7 @@ class TypedEvaluator(Evaluator):
                 f"{what} must be a number, not a point or vector",
                 node.span,
                 hint="use P.x, norm(v) or dist(A, B) to get a number from points",
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         self.check_dependence(node, value, what, velocities, coordinates, time)
         return value
@@ -36,7 +36,7 @@ class TypedEvaluator(Evaluator):
                 f"{what} must be a point or vector, not a number",
                 node.span,
                 hint="a point is written (x, y) or (x, y, z), or named with 'point'",
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         for component in value.components:
             self.check_dependence(node, component, what, False, True, time)
@@ -56,7 +56,7 @@ class TypedEvaluator(Evaluator):
                 f"{what} cannot depend on velocities",
                 node.span,
                 hint="velocities (x') belong in 'kinetic', 'damper ... rate' and forces",
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         if not coordinates:
             moving = [f for f in value.atoms(sp.core.function.AppliedUndef)]
@@ -64,10 +64,10 @@ class TypedEvaluator(Evaluator):
                 raise self.error(
                     f"{what} cannot depend on the coordinate '{moving[0].func.__name__}'",
                     node.span,
-                    code="E202",
+                    code=codes.WRONG_KIND,
                 )
         if not time and value.has(TIME):
-            raise self.error(f"{what} cannot depend on time", node.span, code="E202")
+            raise self.error(f"{what} cannot depend on time", node.span, code=codes.WRONG_KIND)
 
     def note_dimension(self, vec: m.Vec, span: Span) -> None:
         dim = vec.dimension
@@ -78,7 +78,7 @@ class TypedEvaluator(Evaluator):
                 "a point has 2 or 3 components",
                 span,
                 hint="a position along one line is written as a number, e.g. 'mass m at x'",
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         if self.dimension is None:
             self.dimension, self.dimension_span = dim, span
@@ -89,14 +89,14 @@ class TypedEvaluator(Evaluator):
                 hint=f"the first {self.dimension}-D point is on line {self.dimension_span.line}"
                 if self.dimension_span
                 else None,
-                code="E202",
+                code=codes.WRONG_KIND,
             )
 
     def constant(self, node, what: str):
         """A parameter value or an 'about' value: no coordinates, no time."""
         value = self.expr(node)
         if isinstance(value, m.Vec):
-            raise self.error(f"{what} must be a number, not a point", node.span, code="E202")
+            raise self.error(f"{what} must be a number, not a point", node.span, code=codes.WRONG_KIND)
         moving = value.atoms(sp.core.function.AppliedUndef)
         if moving or value.has(sp.Derivative):
             name = next(iter(moving)).func.__name__ if moving else "a velocity"
@@ -104,8 +104,8 @@ class TypedEvaluator(Evaluator):
                 f"{what} refers to the coordinate '{name}'",
                 node.span,
                 hint="a value must be a constant expression of numbers and parameters",
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         if value.has(TIME):
-            raise self.error(f"{what} cannot depend on time", node.span, code="E202")
+            raise self.error(f"{what} cannot depend on time", node.span, code=codes.WRONG_KIND)
         return value

@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 
 import sympy as sp
 
-from vibcalc.errors import ParseError, ProblemWarning, Source
+from vibcalc.errors import ParseError, ProblemWarning, Source, codes
 from vibcalc.lang import nodes as syn
 from vibcalc.model import NONE, Dimension
 
@@ -81,7 +81,7 @@ def _unknown(node: syn.UnitName, source: Source | None, hint: str | None = None)
             node.span,
             hint=f"write multiplication with '*': 2*{node.id}, not 2{node.id} (a unit is written after a space: 2 kg)",
             source=source,
-            code="E101",
+            code=codes.UNEXPECTED,
         )
     if hint is None:
         names = list(COMMON_UNITS)
@@ -96,7 +96,7 @@ def _unknown(node: syn.UnitName, source: Source | None, hint: str | None = None)
                 "units are SI and common ones, e.g. kg, m, cm, s, N, kN/m, N*m/rad, kg*m^2, deg, rpm; "
                 "a name after a number is read as its unit: to multiply, write '*' (2*m*x)"
             )
-    return ParseError(f"unknown unit '{node.id}'", node.span, hint=hint, source=source, code="E110")
+    return ParseError(f"unknown unit '{node.id}'", node.span, hint=hint, source=source, code=codes.BAD_UNIT)
 
 
 def lookup(node: syn.UnitName, source: Source | None) -> tuple[sp.Expr, Dimension]:
@@ -106,7 +106,11 @@ def lookup(node: syn.UnitName, source: Source | None) -> tuple[sp.Expr, Dimensio
         return sp.Integer(1), NONE
     if name in _REFUSED:
         raise ParseError(
-            f"vibcalc does not read the unit '{name}'", node.span, hint=_REFUSED[name], source=source, code="E110"
+            f"vibcalc does not read the unit '{name}'",
+            node.span,
+            hint=_REFUSED[name],
+            source=source,
+            code=codes.BAD_UNIT,
         )
     if not _IDENTIFIER.fullmatch(name):
         raise _unknown(node, source)
@@ -119,7 +123,7 @@ def lookup(node: syn.UnitName, source: Source | None) -> tuple[sp.Expr, Dimensio
             hint=f"one-letter units are {', '.join(sorted(_ONE_LETTER))}; others ('c' is the speed of light "
             "to pint) are more likely a name with '*' forgotten",
             source=source,
-            code="E110",
+            code=codes.BAD_UNIT,
         )
     ureg = registry()
     from pint.util import UnitsContainer
@@ -130,7 +134,11 @@ def lookup(node: syn.UnitName, source: Source | None) -> tuple[sp.Expr, Dimensio
     prefix, unit, suffix = parses[0]
     if unit == "hertz":  # MHz, kilohertz...: cycles, as for Hz
         raise ParseError(
-            f"vibcalc does not read the unit '{name}'", node.span, hint=_REFUSED["Hz"], source=source, code="E110"
+            f"vibcalc does not read the unit '{name}'",
+            node.span,
+            hint=_REFUSED["Hz"],
+            source=source,
+            code=codes.BAD_UNIT,
         )
     if len(parses) > 1 and prefix:  # 'ft': foot before femto-tonne; a prefixed reading alone is ambiguous
         raise _unknown(node, source, f"'{name}' can be read {len(parses)} ways; write the unit's full name")
@@ -143,7 +151,7 @@ def lookup(node: syn.UnitName, source: Source | None) -> tuple[sp.Expr, Dimensio
                 node.span,
                 hint="units of mass, length, time and angle: kg, m, s, rad and their combinations",
                 source=source,
-                code="E110",
+                code=codes.BAD_UNIT,
             )
         dimension = dimension * Dimension(**{_ROOTS[root_name]: Fraction(1)}) ** int(exponent)
     factor = float(factor) / 1000.0 ** float(dimension.mass)  # grams → kilograms
@@ -215,7 +223,7 @@ def split(node, source: Source | None) -> tuple[object, Quantity | None]:
             hint=f"write '*' to multiply by '{first.id}'; a value with a unit is a number (of digits and pi) "
             "and its unit: k = 1.2 kN/m, w = 2*pi*50 rad/s",
             source=source,
-            code="E110",
+            code=codes.BAD_UNIT,
         )
     factor, dimension = evaluate(node.unit, source)
     return node.value, Quantity(dimension, text(node.unit), factor)
@@ -238,7 +246,7 @@ def inherit(builder: Builder, binding: syn.Binding) -> None:
                 binding.value.span,
                 hint=f'write the unit: --set "{binding.name}={text_set} {text(binding.value.unit)}"',
                 source=builder.source,
-                code="W204",
+                code=codes.SET_IN_SI,
             )
         )
 

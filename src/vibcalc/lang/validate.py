@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.errors import ProblemWarning
+from vibcalc.errors import ProblemWarning, codes
 
 if TYPE_CHECKING:  # pragma: no cover
     from vibcalc.lang.build import Builder
@@ -38,7 +38,7 @@ def check_coordinates_used(builder: Builder) -> None:
                 f"nothing depends on the coordinate '{coordinate.name}'",
                 coordinate.span,
                 hint="use it in a position, an element or a constraint, or remove it",
-                code="E207",
+                code=codes.INCOMPLETE,
             )
 
 
@@ -81,7 +81,7 @@ def check_gravity(builder: Builder) -> None:
             g.span,
             hint="give the masses positions gravity acts on (a 2-D point, or a line with 'gravity g along x'), "
             "or remove the line",
-            code="E207",
+            code=codes.INCOMPLETE,
         )
 
 
@@ -125,7 +125,7 @@ def check_degrees(builder: Builder) -> None:
                 span,
                 hint=f"for {shown}° write {sp.sstr(value * sp.pi / 180)}, or {shown} deg",
                 source=source,
-                code="W202",
+                code=codes.DEGREES,
             )
         )
 
@@ -147,7 +147,7 @@ def check_inertias(builder: Builder) -> None:
                     f"a {what} must be positive, and {sp.sstr(value)} {why}",
                     element.span,
                     hint="parameters without values are taken as positive; check the signs and square roots",
-                    code="E204",
+                    code=codes.NOT_REAL,
                 )
             if value.is_positive is None and not value.is_zero:
                 builder.warnings.append(
@@ -156,6 +156,6 @@ def check_inertias(builder: Builder) -> None:
                         element.span,
                         hint="give the parameters values to check it",
                         source=builder.source,
-                        code="W203",
+                        code=codes.SIGN_UNDECIDED,
                     )
                 )
