@@ -23,6 +23,7 @@ from vibcalc.errors import (
     codes,
 )
 from vibcalc.errors.codes import REGISTRY, Kind
+from vibcalc.lang.build import load
 
 ROOT = Path(__file__).resolve().parent.parent
 SRC = ROOT / "src" / "vibcalc"
@@ -122,6 +123,28 @@ def test_a_run_of_several_files_exits_with_the_failure_to_act_on_first():
     assert codes.combined([ok, problem]) == problem
     assert codes.combined([problem, io, ok]) == io
     assert codes.combined([io, usage, problem]) == usage
+
+
+HEAD = "coordinates: x\nparameters: m = 1, k = 4 N/m\nmass m at x\nspring k stretch x\n"
+
+
+@pytest.mark.parametrize(
+    "overrides, about, said",
+    [
+        ({"k": "2x"}, {}, "--set k=2x:1:2: error: unexpected 'x' after a number [E404]"),
+        ({"k": "2 kgs2"}, {}, "--set k=2 kgs2:1:3: error: unknown unit 'kgs2' [E404]"),
+        ({"k": "q"}, {}, "--set k=q:1:1: error: undefined name 'q' [E404]"),
+        ({"k": "1e999"}, {}, "--set k=1e999:1:1: error: number is too large or too precise [E404]"),
+        ({"k": "sqrt(-1)"}, {}, "--set k=sqrt(-1):1:1: error: the value of 'k' is not a real number (I) [E404]"),
+        ({}, {"x": "1+"}, "--about x=1+:1:3: error: unexpected end of line; expected an expression [E404]"),
+    ],
+)
+def test_a_set_or_about_value_that_does_not_read_is_wrong_usage(overrides, about, said):
+    """As a --set name that is not a parameter (E401): the option is wrong, so exit 2, pointing into it."""
+    with pytest.raises(UsageError) as info:
+        load(HEAD, "p.txt", overrides, about)
+    assert info.value.code == codes.BAD_SETTING and info.value.exit_code == ExitCode.USAGE
+    assert info.value.format().startswith(said) and "[E404]" in info.value.format().splitlines()[0]
 
 
 # Literal codes left in the files another engineer is rewriting (branch `answers`); each is listed with the

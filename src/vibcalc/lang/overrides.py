@@ -11,7 +11,7 @@ import difflib
 from contextlib import contextmanager
 from typing import TYPE_CHECKING
 
-from vibcalc.errors import Source, UsageError, VibcalcError, codes
+from vibcalc.errors import ModelError, ParseError, Source, UsageError, VibcalcError, codes
 from vibcalc.lang import syntax as syn
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -19,11 +19,18 @@ if TYPE_CHECKING:  # pragma: no cover
 
 
 @contextmanager
-def _reporting_against(builder: Builder, source: Source):
+def _reporting_against(builder: Builder, source: Source, *, as_usage: bool = False):
+    """Errors inside point into the option. With ``as_usage`` (``--set``, ``--about``) a value that does
+    not read (its syntax, unit, names) is wrong usage of the option (E404, exit 2), as a name that is not
+    a parameter or coordinate is."""
     saved, builder.source = builder.source, source
     try:
         yield
     except VibcalcError as exc:
+        if as_usage and isinstance(exc, (ParseError, ModelError)):
+            raise UsageError(
+                exc.message, exc.span, hint=exc.hint, expected=exc.expected, source=source, code=codes.BAD_SETTING
+            ) from exc
         exc.source = source
         raise
     finally:
@@ -34,7 +41,7 @@ def override_value(builder: Builder, name: str):
     """The value given on the command line (``--set name=text``)."""
     text = builder.overrides[name]
     source = Source(f"--set {name}={text}", text)
-    with _reporting_against(builder, source):
+    with _reporting_against(builder, source, as_usage=True):
         node = syn.parse_expression(text, source)
         return builder.parameter_value(node, name)
 
@@ -65,6 +72,6 @@ def apply_about_overrides(builder: Builder) -> None:
                 code=codes.NOT_A_COORDINATE,
             )
         source = Source(f"--about {name}={text}", text)
-        with _reporting_against(builder, source):
+        with _reporting_against(builder, source, as_usage=True):
             node = syn.parse_expression(text, source)
             builder.about[name] = builder.about_value(node, name)
