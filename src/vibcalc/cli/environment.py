@@ -78,7 +78,7 @@ ASCII_FORMS = {
 }
 
 
-def _takes_unicode(stream) -> bool:
+def takes_unicode(stream) -> bool:
     """Whether the stream's encoding can write the working's symbols (ω, θ̇, ²)."""
     try:
         "ω̇²√".encode(getattr(stream, "encoding", None) or "utf-8")
@@ -200,12 +200,9 @@ class Environment:
         Python's final flush of what is still buffered cannot fail again."""
         if not self.system:
             return
-        try:
-            devnull = os.open(os.devnull, os.O_WRONLY)
-            os.dup2(devnull, 1)
-            os.close(devnull)
-        except OSError:
-            pass
+        from vibcalc.runtime.streams import release_stdout
+
+        release_stdout()
 
 
 _ENVIRONMENT: Environment | None = None  # set by main(env=...) in tests

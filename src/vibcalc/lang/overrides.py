@@ -15,14 +15,15 @@ from vibcalc.errors import ModelError, ParseError, Source, UsageError, VibcalcEr
 from vibcalc.lang import syntax as syn
 
 if TYPE_CHECKING:  # pragma: no cover
-    from vibcalc.lang.build import Builder
+    from vibcalc.lang.draft import Draft
 
 
 @contextmanager
-def _reporting_against(builder: Builder, source: Source, *, as_usage: bool = False):
-    """Errors inside point into the option. With ``as_usage`` (``--set``, ``--about``) a value that does
-    not read (its syntax, unit, names) is wrong usage of the option (E404, exit 2), as a name that is not
-    a parameter or coordinate is."""
+def reporting_against(builder: Draft, source: Source, *, as_usage: bool = False):
+    """Within the block, errors point into ``source`` (the text of ``--set`` or ``--about``), not the file.
+
+    With ``as_usage`` (``--set``, ``--about``) a value that does not read (its syntax, unit, names) is wrong
+    usage of the option (E404, exit 2), as a name that is not a parameter or coordinate is."""
     saved, builder.source = builder.source, source
     try:
         yield
@@ -37,16 +38,16 @@ def _reporting_against(builder: Builder, source: Source, *, as_usage: bool = Fal
         builder.source = saved
 
 
-def override_value(builder: Builder, name: str):
+def override_value(builder: Draft, name: str):
     """The value given on the command line (``--set name=text``)."""
     text = builder.overrides[name]
     source = Source(f"--set {name}={text}", text)
-    with _reporting_against(builder, source, as_usage=True):
+    with reporting_against(builder, source, as_usage=True):
         node = syn.parse_expression(text, source)
         return builder.parameter_value(node, name)
 
 
-def check_overrides(builder: Builder) -> None:
+def check_overrides(builder: Draft) -> None:
     """Every ``--set`` name must be a parameter of the file."""
     known = [p.name for p in builder.parameters]
     for name in builder.overrides:
@@ -59,7 +60,7 @@ def check_overrides(builder: Builder) -> None:
             )
 
 
-def apply_about_overrides(builder: Builder) -> None:
+def apply_about_overrides(builder: Draft) -> None:
     """``--about name=value``: starting values that replace the file's 'about'."""
     coordinates = [c.name for c in builder.coordinates]
     for name, text in builder.about_overrides.items():
@@ -72,6 +73,6 @@ def apply_about_overrides(builder: Builder) -> None:
                 code=codes.NOT_A_COORDINATE,
             )
         source = Source(f"--about {name}={text}", text)
-        with _reporting_against(builder, source, as_usage=True):
+        with reporting_against(builder, source, as_usage=True):
             node = syn.parse_expression(text, source)
             builder.about[name] = builder.about_value(node, name)
