@@ -8,7 +8,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.errors import NOT_SMOOTH, PhysicsError, VibcalcError
+from vibcalc.errors import PhysicsError, VibcalcError, codes
 from vibcalc.runtime.deadline import Deadline
 
 
@@ -263,7 +263,7 @@ def to_numpy(matrix: sp.Matrix, values: dict | None) -> Any:
                 hint="move the equilibrium off the kink (a spring of |x| or a cable whose two ends meet there)"
                 if kink
                 else "check the expressions for a division by zero at the equilibrium",
-                code=NOT_SMOOTH if kink else None,
+                code=codes.NOT_SMOOTH if kink else None,
             ) from None
         raise VibcalcError(
             "numbers need values for: " + ", ".join(missing),

@@ -30,7 +30,7 @@ from vibcalc.analysis import support as su
 from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.linear.linearize import Linearization, mass_matrix_at
 from vibcalc.analysis.modal.modes import Mode
-from vibcalc.errors import NOT_SMOOTH, PhysicsError, Source, VibcalcError
+from vibcalc.errors import PhysicsError, Source, VibcalcError, codes
 from vibcalc.runtime.deadline import Deadline
 
 RANK_TOLERANCE = 1e-10  # relative to the largest eigenvalue of M
@@ -68,7 +68,7 @@ def _numbers(matrix: sp.Matrix, values: dict, source: Source | None = None):
             + ("a kink (|x|, a cable through its end point) sits there" if kink else "it is not a number there"),
             hint="move the equilibrium off the kink (a cable or a spring whose two ends meet there)",
             source=source,
-            code=NOT_SMOOTH if kink else None,
+            code=codes.NOT_SMOOTH if kink else None,
         ) from None
 
 
