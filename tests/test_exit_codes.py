@@ -104,7 +104,7 @@ def test_a_plot_that_cannot_be_written_exits_3_with_the_same_class_as_an_export(
 
 
 @pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full (a device that is always full)")
-@pytest.mark.xfail(strict=True, reason=NEEDS_CLI + " (cli/running.py _writing exits PROBLEM, with no code)")
+@pytest.mark.xfail(strict=True, reason=NEEDS_CLI + " (cli/running.py writing exits PROBLEM, with no code)")
 def test_standard_output_that_cannot_take_the_result_exits_3():
     with open("/dev/full", "w", encoding="utf-8") as full:
         done = vibcalc("freq", PULLEY, stdout=full)
@@ -112,7 +112,7 @@ def test_standard_output_that_cannot_take_the_result_exits_3():
 
 
 @pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full (a device that is always full)")
-@pytest.mark.xfail(strict=True, reason=NEEDS_CLI + " (cli/running.py _writing exits PROBLEM, with no code)")
+@pytest.mark.xfail(strict=True, reason=NEEDS_CLI + " (cli/running.py writing exits PROBLEM, with no code)")
 def test_an_io_error_decides_a_batch_that_also_has_a_problem():
     """(--export and a --plot file take one problem file, so standard output is the batch's I/O.)"""
     with open("/dev/full", "w", encoding="utf-8") as full:
