@@ -77,13 +77,18 @@ class ProblemInput:
 Compute = Callable[[Job, ProblemInput], Any]
 
 
-def _read(env: Environment, name: str) -> str:
+def _read(env: Environment, name: str, seconds: float) -> str:
     """The text of a problem file, or of standard input for '-'.
 
-    Both reads go through ``lang.reading.read_bounded``: at most 10 MB, UTF-8, no NUL bytes.
+    Both reads go through ``lang.reading.read_bounded``: at most 10 MB, UTF-8, no NUL bytes. What can wait
+    forever for a writer (a piped stdin, a FIFO, a device) has the run's ``seconds`` (``lang.reading.read_in_time``);
+    a terminal has a person at it, and a regular file never waits.
     """
+    import os
+    import stat
+
     from vibcalc.errors import ParseError, Source
-    from vibcalc.lang.reading import read_bounded
+    from vibcalc.lang.reading import read_bounded, read_in_time
 
     where = Source("<stdin>" if name == "-" else name, "")
     if name == "-":
@@ -97,12 +102,21 @@ def _read(env: Environment, name: str) -> str:
         try:
             # the bytes, decoded as UTF-8 like a file: not in the locale's or
             # PYTHONIOENCODING's encoding, which is for the terminal
-            return read_bounded(env.stdin, "-")
+            stdin = env.stdin
+            if env.stdin_isatty:
+                return read_bounded(stdin, "-")
+            return read_in_time(lambda: read_bounded(stdin, "-"), "-", seconds)
         except OSError as exc:
             raise ParseError(exc.strerror or "cannot be read", source=where, code="E109") from None
-    try:
+
+    def read_file() -> str:
         with open(name, "rb") as handle:
             return read_bounded(handle, name)
+
+    try:
+        if stat.S_ISREG(os.stat(name).st_mode):
+            return read_file()
+        return read_in_time(read_file, name, seconds)
     except FileNotFoundError:
         raise ParseError(
             "no such file", hint="'vibcalc examples' lists the bundled problems", source=where, code="E109"
@@ -182,7 +196,7 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         shown = "<stdin>" if name == "-" else name
         text = ""
         try:
-            text = _read(env, name)
+            text = _read(env, name, job.timeout)
             job.figure = None
             stream = env.stderr if env.spinner else None
             # a simulation or a sweep shows a progress bar instead of the spinner (one live display at a time)

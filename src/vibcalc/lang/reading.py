@@ -8,9 +8,11 @@ whatever is thrown at vibcalc (``/dev/zero``, a binary, a generated monster).
 from __future__ import annotations
 
 import re
+import threading
+from collections.abc import Callable
 from typing import BinaryIO, TextIO
 
-from vibcalc.errors import ParseError, Source, Span, escape
+from vibcalc.errors import OUT_OF_TIME, ParseError, PhysicsError, Source, Span, escape
 
 MAX_FILE_BYTES = 10 * 1024 * 1024  # 10 MB
 MAX_LINES = 5000
@@ -52,6 +54,39 @@ def read_bounded(stream: BinaryIO | TextIO, name: str, limit: int = MAX_FILE_BYT
     except UnicodeDecodeError as exc:
         line = data[: exc.start].count(b"\n") + 1
         raise ParseError(f"is not UTF-8 text (byte {exc.start + 1}, line {line})", source=where, code="E108") from None
+
+
+def read_in_time(read: Callable[[], str], name: str, seconds: float) -> str:
+    """``read()`` (the open and the read of a FIFO, a device or a piped stdin, which can wait forever for a
+    writer) given at most ``seconds``; past them the run stops with E301, as any step past ``--timeout``.
+
+    The reader is a daemon thread: a process that stops here leaves it waiting on nothing of ours.
+
+    >>> read_in_time(lambda: "coordinates: x", "-", 1.0)
+    'coordinates: x'
+    """
+    done: dict = {}
+
+    def target() -> None:
+        try:
+            done["text"] = read()
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller's thread below
+            done["error"] = exc
+
+    reader = threading.Thread(target=target, name="vibcalc-read", daemon=True)
+    reader.start()
+    reader.join(seconds)
+    if reader.is_alive():
+        shown = "standard input" if name == "-" else name
+        raise PhysicsError(
+            f"nothing came from {shown} within the run's time of {seconds:g} s (--timeout)",
+            source=Source("<stdin>" if name == "-" else name, ""),
+            hint="a FIFO or a pipe waits for a writer: start the program that writes it, or give a problem file",
+            code=OUT_OF_TIME,
+        )
+    if "error" in done:
+        raise done["error"]
+    return done["text"]
 
 
 def check_characters(source: Source) -> None:
