@@ -18,13 +18,16 @@ import types
 
 
 def _interrupted(signum, frame):  # pragma: no cover - exercised through a real process
+    cleanup = sys.modules.get("vibcalc.runtime.cleanup")  # a write in progress leaves no temporary file
+    if cleanup is not None:
+        cleanup.remove_pending()
     try:
         if sys.stderr is not None and sys.stderr.isatty():
             os.write(2, b"\x1b[?25h")  # a spinner may have hidden the cursor
-        os.write(2, b"\ninterrupted\n")
+        os.write(2, b"\ninterrupted\n" if signum == signal.SIGINT else b"\nterminated\n")
     except OSError:
         pass
-    os._exit(130)  # no traceback, wherever the signal lands (an import, a thread's join)
+    os._exit(128 + signum)  # no traceback, wherever the signal lands (an import, a thread's join)
 
 
 def _one_blas_thread() -> None:
@@ -132,6 +135,7 @@ def _end(code: int) -> None:
 
 def main() -> None:
     signal.signal(signal.SIGINT, _interrupted)
+    signal.signal(signal.SIGTERM, _interrupted)
     gc.disable()  # until the core is imported (_collect_from_now_on)
     _one_blas_thread()
     _NotLoadedFinder.names.update(name for name in _STANDING_IN if name not in sys.modules)

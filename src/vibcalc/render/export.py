@@ -11,18 +11,22 @@ writes them, chosen by the file's suffix:
 * ``.csv``: one readable file of sections, each a line ``[NAME]`` and then its rows
   (matrices: a header row of column names, then one row per row name; see docs/json.md).
 
-The file is written whole or not at all: into a temporary file beside it, renamed at the end.
+The file is written whole or not at all: into a temporary file beside it, renamed at the end (and
+removed on Ctrl-C or SIGTERM). It is never the problem file being read; a file already there keeps its
+permissions, and a read-only one is refused.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import stat
 import tempfile
 from pathlib import Path
 from typing import Any
 
 from vibcalc.errors import UsageError, VibcalcError
+from vibcalc.runtime.cleanup import removed_if_interrupted
 
 SUFFIXES = (".npz", ".mat", ".csv", ".json")
 
@@ -122,16 +126,58 @@ def _csv(data: dict[str, Any], title: str, file: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _existing_mode(target: Path, path: str, file: str) -> int | None:
+    """The permission bits of a file ``target`` that may be replaced (None: there is none); refuses the
+    problem file being read and a file that is not writable."""
+    if not target.exists():
+        return None
+    if file and os.path.exists(file) and os.path.samefile(file, target):
+        raise UsageError(
+            f"--export {path!r} is the problem file being read", hint="give the export another name, e.g. system.npz"
+        )
+    if not target.is_file():
+        raise UsageError(f"--export {path!r} is not a regular file")
+    if not (os.access(target, os.W_OK) and target.stat().st_mode & stat.S_IWUSR):  # root passes os.access
+        raise UsageError(
+            f"--export {path!r} is read-only: it is not replaced",
+            hint="give another name, or make it writable (chmod u+w) to replace it",
+        )
+    return target.stat().st_mode & 0o7777
+
+
 def write_export(system: Any, path: str, title: str = "", file: str = "") -> str:
-    """Write ``system`` to ``path`` (format from the suffix), whole or not at all; returns what was written."""
+    """Write ``system`` to ``path`` (format from the suffix), whole or not at all; returns what was written.
+
+    ``file`` is the problem file being read, which is never written over; a file that is there already
+    keeps its permissions, and a read-only one is refused. The temporary file is removed however the run
+    ends (:mod:`vibcalc.runtime.cleanup`).
+    """
     suffix = export_suffix(path)
-    data = arrays(system)
     target = Path(path)
+    if target.is_symlink():  # replace the file the link names, and keep the link
+        target = target.resolve()
+    mode = _existing_mode(target, path, file)
+    data = arrays(system)
     directory = target.parent if str(target.parent) else Path(".")
     try:
         handle, temporary = tempfile.mkstemp(prefix=".vibcalc-export-", suffix=suffix, dir=directory)
     except OSError as exc:
         raise VibcalcError(f"cannot write {path}: {exc.strerror or exc}") from None
+    with removed_if_interrupted(temporary):
+        return _write(data, handle, temporary, target, mode, suffix, path, title, file)
+
+
+def _write(
+    data: dict,
+    handle: int,
+    temporary: str,
+    target: Path,
+    mode: int | None,
+    suffix: str,
+    path: str,
+    title: str,
+    file: str,
+) -> str:
     try:
         with os.fdopen(handle, "wb") as stream:
             if suffix == ".npz":
@@ -142,9 +188,11 @@ def write_export(system: Any, path: str, title: str = "", file: str = "") -> str
                 stream.write(_json(data, title, file).encode("utf-8"))
             else:
                 stream.write(_csv(data, title, file).encode("utf-8"))
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(temporary, 0o666 & ~mask)  # as an ordinary new file (mkstemp makes it private)
+        if mode is None:  # as an ordinary new file (mkstemp makes it private)
+            mask = os.umask(0)
+            os.umask(mask)
+            mode = 0o666 & ~mask
+        os.chmod(temporary, mode)
         os.replace(temporary, target)
     except OSError as exc:
         Path(temporary).unlink(missing_ok=True)
