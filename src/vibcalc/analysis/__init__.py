@@ -50,6 +50,7 @@ from vibcalc.analysis.modal import (
 )
 from vibcalc.analysis.routh import SteadyMotion, cyclic_mode_shape, steady_motion
 from vibcalc.analysis.support import symbolic_power_of_coordinate, to_numpy
+from vibcalc.blas import one_thread as one_blas_thread
 from vibcalc.deadline import Deadline, DeadlineExpired
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
@@ -110,6 +111,7 @@ class Analysis:
         symbolic: bool | None = None,
         deadline: Deadline | None = None,
     ):
+        one_blas_thread()  # numbers come next: one BLAS thread, whatever the entry point
         self.mech = mechanics
         self.problem = mechanics.problem
         self.deadline: Deadline = deadline or mechanics.deadline
