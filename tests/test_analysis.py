@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
-from conftest import load
+from conftest import PROBLEMS_DIR, load
 
 from vibcalc import report
 from vibcalc.errors import VibcalcError
@@ -93,48 +93,51 @@ def test_time_dependent_linearization_is_refused():
         report.frequencies(load(text))
 
 
-def test_symbolic_budget_falls_back_to_numbers():
-    """With values, the numbers come first: no symbolic budget changes the equilibria or the numbers."""
-    from dataclasses import replace
-
-    from vibcalc.deadline import Deadline, Shares
+def test_symbolic_limits_fall_back_to_numbers():
+    """With values, the numbers come first: no symbolic limit changes the equilibria or the numbers."""
+    from vibcalc.deadline import Deadline, Limits
 
     text = (
         "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
         "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
     )
-    tiny = report.frequencies(load(text), deadline=Deadline(60, replace(Shares(), solve=1e-6, simplify=1e-6)))
+    tiny = report.frequencies(load(text), deadline=Deadline(60, Limits().none()))
     full = report.frequencies(load(text))
     assert tiny.modes[0].omega == pytest.approx(math.sqrt(9.81 / 2), rel=1e-12)  # sqrt(g/l), by hand
     assert [e.numeric for e in tiny.equilibria] == [e.numeric for e in full.equilibria]
     assert sorted(e.numeric["theta"] for e in full.equilibria) == pytest.approx([0.0, math.pi])
 
 
-def test_numbers_first_when_solve_ran_out_of_time():
-    """A spring pendulum in x, y whose solve cannot finish in a microsecond: both branches in numbers, a note."""
+def test_numbers_first_when_solve_is_beyond_the_limits():
+    """A spring pendulum in x, y whose statics are over the solve limit: both branches in numbers, a note."""
     from dataclasses import replace
 
-    from vibcalc.deadline import Deadline, Shares
+    from vibcalc.deadline import Deadline, Limits
 
     text = (
         "coordinates: x, y\nparameters: m = 1, k = 100, L = 1, g = 9.81\nmass m at (x, y)\n"
         "spring k between O and (x, y) length L\ngravity g\n"
     )
-    result = report.frequencies(load(text), deadline=Deadline(60, replace(Shares(), solve=1e-6)))
+    result = report.frequencies(load(text), deadline=Deadline(60, replace(Limits(), solve_ops=0)))
     # y = -(L + mg/k) hanging, y = L - mg/k upside down (x = 0 for both)
     assert sorted(e.numeric["y"] for e in result.equilibria) == pytest.approx([-1.0981, 0.9019], rel=1e-12)
-    assert any("closed forms" in n and "ran out of time" in n for n in result.notes), result.notes
+    assert any("closed forms" in n and "beyond the limits of symbolic work" in n for n in result.notes), result.notes
 
 
-def test_time_budget_interrupts():
+def test_the_same_closed_forms_whatever_the_cpu_clock_says(monkeypatch):
+    """The hoop's -acos(g/(Ω²R)) once depended on 0.3 s of CPU: with CPU clocks that race (each reading
+    a second after the last, so every step would seem to take seconds), the answers are the same."""
+    import itertools
     import time
 
-    from vibcalc.deadline import Deadline
-
-    start = time.perf_counter()
-    result, ok = Deadline(60).attempt(time.sleep, 5, share=0.05)
-    assert (result, ok) == (None, False)
-    assert time.perf_counter() - start < 1.0
+    calm = report.frequencies(load(PROBLEMS_DIR / "rotating-hoop.txt"))
+    ticks = itertools.count()
+    monkeypatch.setattr(time, "process_time", lambda: float(next(ticks)))
+    monkeypatch.setattr(time, "perf_counter", lambda: float(next(ticks)))
+    racing = report.frequencies(load(PROBLEMS_DIR / "rotating-hoop.txt"))
+    assert [str(e.values) for e in racing.equilibria] == [str(e.values) for e in calm.equilibria]
+    assert [str(md.closed_form) for md in racing.modes] == [str(md.closed_form) for md in calm.modes]
+    assert "acos(g/(Omega**2*R))" in [str(v) for e in calm.equilibria for v in e.values.values()]
 
 
 def test_modal_analysis_against_closed_forms():
@@ -282,18 +285,20 @@ def test_a_coordinate_inside_sin_and_outside_is_not_wrapped_as_an_angle():
         assert abs(-1000 + 2 * beta + 50 * math.sin(2 * beta)) < 1e-6 * 1000
 
 
-def test_closed_forms_not_sought_where_solve_cannot_finish():
+def test_closed_forms_not_sought_where_solve_cannot_finish(monkeypatch):
     """F·cosθ − mg·sinθ = 0 goes through tan(θ/2) in twice the closed forms' budget: not handed to solve; the
     numbers are the hand ones (tan θ0 = F/(m g), and the half-turn), and a note says why."""
-    import time
+    from vibcalc.analysis.closed_equilibria import _Budget
 
     text = (
         "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81, F = 5\n"
         "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\npotential -F*l*sin(theta)\n"
     )
-    start = time.process_time()
+    solves = []
+    real = _Budget._solve
+    monkeypatch.setattr(_Budget, "_solve", lambda self, *a, **k: solves.append(a) or real(self, *a, **k))
     result = report.frequencies(load(text))
-    assert time.process_time() - start < 2.0  # the search does not wait out the budget (0.3 s was spent before)
+    assert solves == []  # not handed to solve at all
     angles = sorted(e.numeric["theta"] for e in result.equilibria)
     assert angles == pytest.approx(sorted([math.atan2(5, 9.81), math.atan2(5, 9.81) - math.pi]), rel=1e-12)
     assert any("not sought" in n and "sin and cos of theta" in n for n in result.notes), result.notes

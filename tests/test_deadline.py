@@ -1,4 +1,6 @@
-"""The run's deadline: it holds in a thread, against `except Exception`, nested, and keeps a caller's timer."""
+"""The run's limits: a step is tried by its measure (Limits), never by time, and the run's end (the safety
+net) holds in a thread, against `except Exception`, nested, through finalizers, and keeps a caller's timer.
+No test here passes or fails by how long something took."""
 
 from __future__ import annotations
 
@@ -8,19 +10,22 @@ import time
 
 import pytest
 
-from vibcalc.deadline import Deadline, DeadlineExpired, Shares
+from vibcalc.deadline import BEYOND_LIMITS, Deadline, DeadlineExpired, Limits
 
 posix_timer = pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="needs setitimer")
 
 
-def slow(seconds: float = 3.0) -> str:
+def slow(seconds: float = 60.0, done: list | None = None) -> str:
+    """A step that would take a minute: only an interruption ends it sooner (``done`` records an end)."""
     end = time.monotonic() + seconds
     while time.monotonic() < end:
         time.sleep(0.001)
+    if done is not None:
+        done.append(True)
     return "finished"
 
 
-def stubborn(seconds: float = 3.0) -> str:
+def stubborn(seconds: float = 60.0) -> str:
     """Library code that swallows every Exception."""
     end = time.monotonic() + seconds
     while time.monotonic() < end:
@@ -33,38 +38,44 @@ def stubborn(seconds: float = 3.0) -> str:
 
 
 def test_a_fast_step_returns_its_result():
-    assert Deadline(5).attempt(sorted, [3, 1, 2], share=1.0) == ([1, 2, 3], True)
+    assert Deadline(5).attempt(sorted, [3, 1, 2]) == ([1, 2, 3], True)
 
 
-def test_a_slow_step_is_interrupted_in_the_main_thread():
-    start = time.monotonic()
-    outcome = Deadline(5).attempt(slow, share=0.05)
-    assert outcome == (None, False) and "time" in outcome.reason
-    assert time.monotonic() - start < 1.0
+def test_a_step_runs_to_its_end_however_long_it_takes_within_the_run():
+    # no share of time: a step the run has time for always finishes, on any machine
+    done: list = []
+    assert Deadline(60).attempt(slow, 0.2, done) == ("finished", True)
+    assert done == [True]
+
+
+def test_a_step_past_the_runs_end_ends_the_run_in_the_main_thread():
+    done: list = []
+    with pytest.raises(DeadlineExpired, match="time budget of 0.05 s"):
+        Deadline(0.05).attempt(slow, 60.0, done)
+    assert done == []
 
 
 def test_except_exception_does_not_swallow_the_expiry():
     assert issubclass(DeadlineExpired, BaseException) and not issubclass(DeadlineExpired, Exception)
-    start = time.monotonic()
-    assert Deadline(5).attempt(stubborn, share=0.05) == (None, False)
-    assert time.monotonic() - start < 1.0
+    with pytest.raises(DeadlineExpired):
+        Deadline(0.05).attempt(stubborn)
 
 
-def test_the_budget_holds_in_a_worker_thread():
+def test_the_run_ends_in_a_worker_thread_too():
     results = {}
 
     def work():
-        start = time.monotonic()
-        results["slow"] = Deadline(5).attempt(slow, share=0.1)
-        results["slow_seconds"] = time.monotonic() - start
-        results["fast"] = Deadline(5).attempt(sorted, [2, 1], share=5.0)
+        try:
+            Deadline(0.1).attempt(slow)
+            results["slow"] = "finished"
+        except DeadlineExpired:
+            results["slow"] = "expired"
+        results["fast"] = Deadline(5).attempt(sorted, [2, 1])
 
     thread = threading.Thread(target=work)
     thread.start()
-    thread.join(10)
-    assert results["slow"] == (None, False)
-    assert results["slow_seconds"] < 1.5
-    assert results["fast"] == ([1, 2], True)
+    thread.join(120)
+    assert results == {"slow": "expired", "fast": ([1, 2], True)}
 
 
 def test_sympy_results_come_back_from_a_worker_thread():
@@ -72,30 +83,32 @@ def test_sympy_results_come_back_from_a_worker_thread():
 
     x = sp.Symbol("x")
     out = {}
-    thread = threading.Thread(target=lambda: out.update(r=Deadline(5).attempt(sp.solve, x**2 - 4, x, share=5.0)))
+    thread = threading.Thread(target=lambda: out.update(r=Deadline(5).attempt(sp.solve, x**2 - 4, x)))
     thread.start()
     thread.join(20)
     assert out["r"] == ([-2, 2], True)
 
 
-def test_nested_attempts_each_keep_their_limit():
-    deadline = Deadline(10)
+@posix_timer
+def test_nested_attempts_end_together_and_leave_no_alarm_behind():
+    deadline = Deadline(0.1)
+    reached = []
 
     def outer():
-        inner = deadline.attempt(slow, share=0.05)  # the inner one expires first
-        assert inner == (None, False)
-        return slow(3.0)  # then the outer one must still expire
+        deadline.attempt(slow)  # the run ends in here
+        reached.append("after the inner step")  # never: the expiry goes through the outer step
+        return slow()
 
-    start = time.monotonic()
-    assert deadline.attempt(outer, share=0.3) == (None, False)
-    assert time.monotonic() - start < 1.5
+    handler = signal.getsignal(signal.SIGALRM)
+    with pytest.raises(DeadlineExpired):
+        deadline.attempt(outer)
+    assert reached == []
+    assert signal.getsignal(signal.SIGALRM) == handler
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
 
-    def outer_short():
-        return deadline.attempt(slow, share=5.0)  # inner asks more than the outer has
-
-    start = time.monotonic()
-    assert deadline.attempt(outer_short, share=0.1) == (None, False)
-    assert time.monotonic() - start < 1.0
+    # a shorter run inside a longer one (an API call inside a step): the inner run's end is its own
+    with pytest.raises(DeadlineExpired, match="0.05 s"):
+        Deadline(60).attempt(lambda: Deadline(0.05).attempt(slow))
 
 
 class CallersAlarm(Exception):
@@ -107,24 +120,24 @@ def test_a_callers_timer_is_restored_and_not_delayed():
     fired = []
 
     def handler(signum, frame):
-        fired.append(time.monotonic())
+        fired.append(True)
         raise CallersAlarm()
 
     previous = signal.signal(signal.SIGALRM, handler)
     try:
         # a quick step leaves the caller's timer running with what was left of it
-        signal.setitimer(signal.ITIMER_REAL, 0.5)
-        assert Deadline(5).attempt(sum, [1, 2], share=2.0) == (3, True)
+        signal.setitimer(signal.ITIMER_REAL, 30.0)
+        assert Deadline(5).attempt(sum, [1, 2]) == (3, True)
         left, _ = signal.getitimer(signal.ITIMER_REAL)
-        assert 0.3 < left <= 0.5
+        assert 0 < left <= 30.0
         assert signal.getsignal(signal.SIGALRM) is handler
         signal.setitimer(signal.ITIMER_REAL, 0)
-        # a caller's timer due during a long step fires at its own time
-        start = time.monotonic()
+        # a caller's timer due during a long step fires at its own time: during the step, not after it
+        done: list = []
         signal.setitimer(signal.ITIMER_REAL, 0.1)
         with pytest.raises(CallersAlarm):
-            Deadline(5).attempt(slow, share=2.0)
-        assert fired and fired[0] - start < 0.5
+            Deadline(120).attempt(slow, 60.0, done)
+        assert fired == [True] and done == []
         assert signal.getsignal(signal.SIGALRM) is handler
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
@@ -135,22 +148,37 @@ def test_an_exception_from_sympy_is_a_failed_attempt():
     def not_implemented():
         raise NotImplementedError("no algorithm for this")
 
-    outcome = Deadline(5).attempt(not_implemented, share=1.0)
+    outcome = Deadline(5).attempt(not_implemented)
     assert outcome == (None, False)
     assert "NotImplementedError" in outcome.reason
 
 
-def test_the_run_budget_caps_every_share():
+def test_a_run_whose_time_is_up_tries_no_step():
     now = [0.0]
     deadline = Deadline(10, clock=lambda: now[0])
+    assert deadline.attempt(sum, [1]) == (1, True)
     now[0] = 11.0
-    assert deadline.attempt(sum, [1], share=5.0) == (None, False)
+    called = []
+    with pytest.raises(DeadlineExpired):
+        deadline.attempt(called.append, 1)
+    assert called == []
     with pytest.raises(DeadlineExpired):
         deadline.check()
 
 
-def _unraisables(step, share: float = 0.05):
-    """Run ``step`` as an attempt; the outcome, its wall time, and what Python printed and dropped."""
+def test_a_step_over_its_limit_is_not_tried_and_one_at_it_is():
+    called = []
+    deadline = Deadline(5)
+    over = deadline.attempt_within(11, 10, called.append, "over")
+    assert over == (None, False) and over.reason == BEYOND_LIMITS
+    assert deadline.attempt_within(10, 10, called.append, "at") == (None, True)
+    assert called == ["at"]
+    assert all(value == 0 for value in vars(Limits().none()).values())
+
+
+def _unraisables(step):
+    """Run ``step`` as an attempt in a run of 0.05 s: whether the run's end stopped it, and what Python
+    printed and dropped."""
     import sys
 
     dropped = []
@@ -160,18 +188,20 @@ def _unraisables(step, share: float = 0.05):
 
     hook, sys.unraisablehook = sys.unraisablehook, ours
     try:
-        start = time.monotonic()
-        outcome = Deadline(5).attempt(step, share=share)
-        took = time.monotonic() - start
+        try:
+            Deadline(0.05).attempt(step)
+            expired = False
+        except DeadlineExpired:
+            expired = True
         assert sys.unraisablehook is ours, "the attempt did not give the hook back"
     finally:
         sys.unraisablehook = hook
-    return outcome, took, dropped
+    return expired, dropped
 
 
 @posix_timer
 def test_an_alarm_in_a_finalizer_waits_for_it_and_still_stops_the_step():
-    # the step's wall cap (3 x 0.05 s) passes while the finalizer sleeps: the alarm lands inside __del__,
+    # the run's end passes while the finalizer sleeps: the alarm lands inside __del__,
     # where Python would print the exception and drop it (PytestUnraisableExceptionWarning in the suite)
     finished = []
 
@@ -182,11 +212,10 @@ def test_an_alarm_in_a_finalizer_waits_for_it_and_still_stops_the_step():
 
     def step():
         Slow()  # finalised at once, while the alarm is due
-        return slow(3.0)
+        return slow()
 
-    outcome, took, dropped = _unraisables(step)
-    assert outcome == (None, False)
-    assert took < 1.0
+    expired, dropped = _unraisables(step)
+    assert expired
     assert dropped == [], "the alarm was raised inside the finalizer and dropped"
     assert finished == [True], "the finalizer was interrupted"
 
@@ -206,15 +235,14 @@ def test_an_alarm_in_a_gc_callback_waits_for_it_and_still_stops_the_step():
 
     def step():
         gc.collect()
-        return slow(3.0)
+        return slow()
 
     gc.callbacks.insert(0, callback)
     try:
-        outcome, took, dropped = _unraisables(step)
+        expired, dropped = _unraisables(step)
     finally:
         gc.callbacks.remove(callback)
-    assert outcome == (None, False)
-    assert took < 2.5  # the step alone would take 3 s; the callback's 0.4 s and a loaded machine fit below
+    assert expired
     assert dropped == []
     assert finished == [True]
 
@@ -231,67 +259,74 @@ def test_an_alarm_in_a_weakref_callback_is_not_dropped_and_still_stops_the_step(
         ref = weakref.ref(thing, lambda _: time.sleep(0.4))
         del thing  # the callback runs here; the alarm may land in it
         assert ref() is None
-        return slow(3.0)
+        return slow()
 
-    outcome, took, dropped = _unraisables(step)
-    assert outcome == (None, False)
-    assert took < 1.0
+    expired, dropped = _unraisables(step)
+    assert expired
     assert dropped == []
 
 
-def test_shares_scale_for_short_budgets():
-    assert Shares().scaled(0.001).solve == pytest.approx(0.004)
-
-
-def _a_collection_longer_than(share: float):
-    """A step that only has the cyclic garbage collector walk a large heap (as a test process or a notebook
-    holds one), and the heap that makes that walk take longer than ``share`` of CPU time."""
+def _large_heap():
+    """A heap that makes each full collection walk a million objects (as a test process or a notebook
+    holds one), and a step that is nothing but such a walk."""
     import gc
 
-    heap = [[i] for i in range(400_000)]
-    while True:
-        start = time.process_time()
-        gc.collect()
-        if time.process_time() - start > 3 * share:
-            return heap, gc.collect
-        heap += [[i] for i in range(len(heap))]
+    return [[i] for i in range(1_000_000)], gc.collect
 
 
-@posix_timer
-def test_a_pause_of_the_garbage_collector_does_not_use_up_a_share():
-    heap, collect = _a_collection_longer_than(0.02)
-    start = time.process_time()
-    outcome = Deadline(30).attempt(collect, share=0.02)
-    took = time.process_time() - start
-    assert took > 0.02  # the pause alone took longer than the share
+def test_a_pause_of_the_garbage_collector_does_not_change_a_step():
+    heap, collect = _large_heap()
+    outcome = Deadline(60).attempt(collect)
     assert outcome.ok, outcome.reason
     del heap
 
 
 def test_a_pause_of_the_garbage_collector_does_not_use_up_the_closed_forms_budget():
+    import gc
+
+    import sympy as sp
+
     from vibcalc.analysis.closed_equilibria import _Budget
 
-    heap, collect = _a_collection_longer_than(0.02)
-    budget = _Budget(Deadline(30), 0.02)
-    assert budget.attempt(collect).ok
-    assert budget.left > 0.015  # the walk of the heap is not the closed forms' work
+    heap, _ = _large_heap()
+    x = sp.Symbol("x")
+    budget = _Budget(Deadline(60))
+    gc.collect()
+    assert budget.solve(x**2 - 4, x) == ([-2, 2], True)
+    gc.collect()
+    assert budget.solve(x**2 - 4, x) == ([-2, 2], True)  # asked again: kept, not solved again
+    assert budget.left == Limits().solves - 1  # a count of solves, whatever the collector did
     del heap
 
 
 @posix_timer
-def test_the_run_still_ends_on_time_through_the_collectors_pauses():
+def test_the_run_still_ends_through_the_collectors_pauses():
     import gc
 
     def collecting():  # a third of its time or so in the collector's pauses
-        end = time.monotonic() + 3.0
+        end = time.monotonic() + 60.0
         while time.monotonic() < end:
             gc.collect()
             sum(range(200_000))
         return "finished"
 
     heap = [[i] for i in range(200_000)]
-    start = time.monotonic()
-    outcome = Deadline(0.3).attempt(collecting, share=5.0)
-    assert outcome == (None, False)
-    assert time.monotonic() - start < 1.5  # the run's end is wall time, pauses and all
+    with pytest.raises(DeadlineExpired):
+        Deadline(0.3).attempt(collecting)
     del heap
+
+
+@posix_timer
+def test_the_runs_end_is_on_the_deadlines_own_clock():
+    # a clock at half the speed of the wall's (a CPU clock shared with another process): the alarm that
+    # comes at the wall's time finds time left on the run's clock, and waits on rather than ending it
+    readings = []
+
+    def half() -> float:
+        readings.append(time.monotonic() / 2)
+        return readings[-1]
+
+    deadline = Deadline(0.1, clock=half)
+    with pytest.raises(DeadlineExpired):
+        deadline.attempt(slow)
+    assert deadline.remaining() <= 0

@@ -130,8 +130,8 @@ def test_the_runner_reports_an_internal_error_and_a_hang():
 # ---- the long run -----------------------------------------------------------------------------
 #
 # tests/fuzz/bulk.py: in-process, warm worker processes, each command with the run's Deadline on the process
-# clock (1 s of CPU, symbolic shares at a tenth: a short --timeout). Inputs are numbered and seeded, so a run
-# is deterministic and can be split into chunks: VIBCALC_FUZZ_START (default 0), VIBCALC_FUZZ_EXAMPLES
+# clock (1 s of CPU: a short --timeout; symbolic steps within the default Limits). Inputs are numbered and
+# seeded, so a run is deterministic and can be split into chunks: VIBCALC_FUZZ_START (default 0), VIBCALC_FUZZ_EXAMPLES
 # (default 100,000), VIBCALC_FUZZ_WORKERS (default 2).
 #
 # The split, by design (bulk.commands_for): every input goes through parse + build + check. One block of 200

@@ -1,50 +1,39 @@
-"""One time budget per run: :class:`Deadline`.
+"""The run's limits: :class:`Limits` on symbolic work (measures of the input, never time) and the
+:class:`Deadline`, a wall-clock safety net.
 
-A run (one command on one problem) creates a ``Deadline`` and passes it down
-to every stage. Each risky symbolic step (``solve``, ``simplify``, ``roots``,
-``rank``, ``nullspace``, ``det``, ``factor``, ``trigsimp``...) goes through
-:meth:`Deadline.attempt`, which gives it a share of the time (never more than
-is left of the run) and returns ``(result, ok)``; on ``ok`` false the caller
-falls back to numbers, or to the unsimplified expression, and says so in a
-note. Any exception sympy raises inside the step (``NotImplementedError``,
-``RecursionError``, a ``PolynomialError``...) counts as a failed attempt too,
-never as an internal error.
+Whether a closed form is found depends only on the problem and the options, never on the machine's
+speed, its load or what ran before in the process: each risky symbolic step (``solve``, ``simplify``,
+``roots``, ``rank``, ``nullspace``, ``det``, ``factor``, ``trigsimp``...) is tried or not by a
+deterministic measure of what it is given (``sympy.count_ops`` of the expressions, a matrix's size, a
+count of solves: :class:`Limits`, through :meth:`Deadline.attempt_within`), and a step that is tried runs
+to its end. :meth:`Deadline.attempt` returns ``(result, ok)``; on ``ok`` false (the step was over its
+limit, or sympy raised ``NotImplementedError``, ``RecursionError``, a ``PolynomialError``...) the caller
+falls back to numbers, or to the unsimplified expression, and says so in a note.
 
-How the limit is enforced:
+The run's time (``--timeout``, 60 s by default) is only a safety net: when it passes, during a step or
+between stages, :class:`DeadlineExpired` ends the run with the error E301, never with a different answer.
+How a step is stopped at the run's end:
 
-* A step's share is **CPU time** (``time.process_time``), so that the answers
-  do not depend on how busy the machine is; it is also stopped after
-  ``WALL_FACTOR`` times its share in wall time, and never runs past the end
-  of the run (wall time). Neither counts the pauses of Python's cyclic
-  garbage collector (:func:`work_time`): how long one takes depends on every
-  object the process holds, not on the step (a test process or a notebook
-  holding a large heap pauses up to 0.3 s, as long as a whole short share).
-* In the main thread on POSIX, with ``setitimer``/``SIGALRM``. The alarm
-  raises :class:`DeadlineExpired`, which derives from ``BaseException`` so no
-  ``except Exception`` inside sympy swallows it. A caller's own timer is
-  honoured: it fires at its own time (during the step if it is due first) and
-  is re-armed with what is left of it afterwards. Once the step's time is up
-  the alarm repeats every few milliseconds until the step has exited. An
-  alarm that lands in a finalizer (``__del__``, a ``gc.callbacks`` function,
-  ``weakref.finalize``), where Python would print the exception and drop it,
-  raises nothing there: the next alarm, a few milliseconds later, stops the
-  step outside it. Where the handler cannot tell (a plain weakref callback),
-  the dropped expiry is kept out of ``sys.unraisablehook`` and the repeat
-  stops the step all the same.
-* Elsewhere (a worker thread, or a system without ``SIGALRM`` but with
-  ``fork``), the step runs in a forked child process; the parent waits at
-  most the step's share, kills the child if it overruns, and unpickles the
-  result otherwise. A result that cannot be pickled counts as a failure.
-* Without either (Windows off the main thread) the step is not run: the
-  attempt fails at once and the caller goes straight to numbers.
+* In the main thread on POSIX, with ``setitimer``/``SIGALRM``. The alarm raises
+  :class:`DeadlineExpired`, which derives from ``BaseException`` so no ``except Exception`` inside sympy
+  swallows it. A caller's own timer is honoured: it fires at its own time (during the step if it is due
+  first) and is re-armed with what is left of it afterwards. Once the run's time is up the alarm repeats
+  every few milliseconds until the step has exited. An alarm that lands in a finalizer (``__del__``, a
+  ``gc.callbacks`` function, ``weakref.finalize``), where Python would print the exception and drop it,
+  raises nothing there: the next alarm, a few milliseconds later, stops the step outside it. Where the
+  handler cannot tell (a plain weakref callback), the dropped expiry is kept out of
+  ``sys.unraisablehook`` and the repeat stops the step all the same.
+* Elsewhere (a worker thread, or a system without ``SIGALRM`` but with ``fork``), the step runs in a
+  forked child process; the parent waits at most what is left of the run, kills the child if it
+  overruns, and unpickles the result otherwise. A result that cannot be pickled counts as a failure.
+* Without either (Windows off the main thread) the step runs unbounded, and the run's end is checked
+  after it: the answer is the same, only the safety net is coarser.
 
-Why it is over 400 lines: it is one mechanism, the limit on a step's time,
-whose parts only make sense together: the clocks that leave out the
-collector's pauses, the nested alarm that keeps a caller's timer and steps
-out of finalizers, and the forked child that stands in for it off the main
-thread.
+Why it is over 400 lines: it is one mechanism, the limit on the run's time, whose parts only make sense
+together: the nested alarm that keeps a caller's timer and steps out of finalizers, and the forked child
+that stands in for it off the main thread.
 
->>> Deadline(5.0).attempt(sum, [1, 2, 3], share=1.0)
+>>> Deadline(5.0).attempt(sum, [1, 2, 3])
 (6, True)
 """
 
@@ -66,29 +55,43 @@ DEFAULT_SECONDS = 60.0  # the whole run
 
 
 @dataclass(frozen=True)
-class Shares:
-    """Seconds one symbolic step of each kind may take (each capped by what is left of the run)."""
+class Limits:
+    """How much symbolic work a step of each kind is given, as measures of its input (never time).
 
-    solve: float = 4.0  # sympy.solve for the equilibria or the multipliers
-    roots: float = 4.0  # the characteristic polynomial and its roots
-    simplify: float = 2.0  # one simplify, rank, nullspace or det
-    tidy: float = 3.0  # tidying one expression of the working, all its coefficients together
+    A step over its limit is not tried: the caller goes on in numbers (or keeps the expression as it
+    is). The limits sit well above what every bundled problem needs (docs/format.md, "Limits", has the
+    measured largest) and low enough that a step under them ends in about a second; a step under its
+    limit that still runs past the run's time ends the run with E301 (the safety net).
 
-    def scaled(self, factor: float) -> Shares:
-        """Every share times ``factor`` (a short budget for tests).
+    >>> Limits().simplify_ops
+    150
+    """
 
-        >>> Shares().scaled(0.5).solve
-        2.0
+    simplify_ops: int = 150  # one simplify, trigsimp or factor: sympy.count_ops of the expression
+    matrix_ops: int = 400  # one rank, nullspace, det, rref or LU solve: count_ops of all the entries
+    matrix_size: int = 12  # ... and at most this many rows
+    solve_ops: int = 120  # one sympy.solve of static equations: count_ops of all the equations
+    solves: int = 8  # sympy.solve calls for the closed forms of the equilibria found in numbers, all told
+    roots_ops: int = 400  # the characteristic polynomial det(K − ω²M): count_ops of K and M
+    shapes: int = 12  # closed-form mode shapes, when the modes also have numbers
+    tidy_ops: int = 300  # one coefficient of the working tidied by trigsimp
+    tidy_total_ops: int = 3000  # all the coefficients of one expression of the working, together
+
+    def none(self) -> Limits:
+        """Every limit at zero: no symbolic step is tried (for tests of the fallbacks).
+
+        >>> Limits().none().solves
+        0
         """
-        return Shares(self.solve * factor, self.roots * factor, self.simplify * factor, self.tidy * factor)
+        return Limits(**{name: 0 for name in self.__dataclass_fields__})
 
 
 class DeadlineExpired(BaseException):
-    """The time of a step (or of the whole run) is up.
+    """The run's time is up.
 
     A ``BaseException``, like ``KeyboardInterrupt``, so that ``except
     Exception`` in library code does not swallow it. :meth:`Deadline.attempt`
-    catches its own; :meth:`Deadline.check` raises it when the run is over.
+    and :meth:`Deadline.check` raise it; the run ends with the error E301.
     """
 
 
@@ -119,59 +122,14 @@ class Outcome(tuple):
         return bool(self[1])
 
 
-TIMED_OUT = "ran out of time"
-REPEAT = 0.005  # seconds between repeated alarms once a step's time is up
-# A share is CPU time, so that a busy machine does not change the answers; a step that waits
-# (or shares the CPU with many others) is stopped after this many times its share in wall time.
-WALL_FACTOR = 3.0
-
-
-class _CollectorTime:
-    """CPU and wall seconds the cyclic garbage collector has paused this process for (a ``gc.callbacks``
-    entry, installed by the first :func:`work_time`)."""
-
-    def __init__(self) -> None:
-        self.cpu = 0.0
-        self.wall = 0.0
-        self._start = (0.0, 0.0)
-
-    def __call__(self, phase: str, info: dict) -> None:
-        if phase == "start":
-            self._start = (time.process_time(), time.monotonic())
-        else:
-            cpu, wall = self._start
-            self.cpu += time.process_time() - cpu
-            self.wall += time.monotonic() - wall
-
-
-_COLLECTOR = _CollectorTime()
-
-
-def _count_collections() -> None:
-    if _COLLECTOR not in gc.callbacks:
-        gc.callbacks.append(_COLLECTOR)
-
-
-def work_time() -> float:
-    """CPU seconds of this process, less the garbage collector's pauses: what a share measures.
-
-    >>> a = work_time(); _ = sum(range(10**5)); work_time() >= a
-    True
-    """
-    _count_collections()
-    return time.process_time() - _COLLECTOR.cpu
-
-
-def _wall_work_time() -> float:
-    """Wall seconds (monotonic), less the garbage collector's pauses."""
-    return time.monotonic() - _COLLECTOR.wall
+BEYOND_LIMITS = "beyond the limits of symbolic work"  # the reason of a step not tried (Limits)
+REPEAT = 0.005  # seconds between repeated alarms once the run's time is up
 
 
 class Deadline:
-    """The time budget of one run.
+    """The limits of one run: ``limits`` on each symbolic step, ``seconds`` of wall time in all.
 
-    ``seconds`` is the whole run's budget; ``shares`` the most one symbolic
-    step of each kind may take. ``clock`` is injectable for tests.
+    ``clock`` is injectable for tests.
 
     >>> d = Deadline(60.0)
     >>> d.remaining() > 59
@@ -181,11 +139,11 @@ class Deadline:
     def __init__(
         self,
         seconds: float = DEFAULT_SECONDS,
-        shares: Shares | None = None,
+        limits: Limits | None = None,
         clock: Callable[[], float] = time.monotonic,
     ):
         self.seconds = seconds
-        self.shares = shares or Shares()
+        self.limits = limits or Limits()
         self._clock = clock
         self._end = clock() + seconds
 
@@ -198,38 +156,60 @@ class Deadline:
         """Whether the run's time is up."""
         return self.remaining() <= 0
 
+    def _expired(self) -> DeadlineExpired:
+        return DeadlineExpired(f"the analysis took longer than its time budget of {self.seconds:g} s")
+
     def check(self) -> None:
         """Raise :class:`DeadlineExpired` if the run's time is up."""
         if self.expired:
-            raise DeadlineExpired(f"the analysis took longer than its time budget of {self.seconds:g} s")
+            raise self._expired()
 
-    def attempt(self, fn: Callable[..., Any], *args: Any, share: float, **kwargs: Any) -> Outcome:
-        """Run ``fn(*args, **kwargs)`` for at most ``share`` seconds of CPU time, ``WALL_FACTOR`` times
-        that in wall time (neither counting the garbage collector's pauses), and no longer than the run
-        has left.
+    def attempt(self, fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Outcome:
+        """Run ``fn(*args, **kwargs)`` to its end: ``(result, True)``, or ``(None, False)`` when sympy
+        raised (``.reason`` says what). Raises :class:`DeadlineExpired` if the run's time passes first.
 
-        Returns ``(result, True)``, or ``(None, False)`` when the step ran out
-        of time or sympy raised; ``.reason`` of the outcome says which.
-
-        >>> import time
-        >>> Deadline(5.0).attempt(time.sleep, 2, share=0.05)
-        (None, False)
+        >>> Deadline(5.0).attempt(int, "x").reason
+        "sympy raised ValueError: invalid literal for int() with base 10: 'x'"
         """
         left = self.remaining()
-        cpu = min(share, left)
-        wall = min(WALL_FACTOR * share, left)
-        if cpu <= 0 or wall <= 0:
-            return Outcome(None, False, TIMED_OUT)
+        if left <= 0:
+            raise self._expired()
         if hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread():
-            return _with_alarm(cpu, wall, left, fn, args, kwargs)
-        if hasattr(os, "fork"):
-            return _in_child(wall, fn, args, kwargs)
-        return Outcome(None, False, "no way to bound the time of a step here")
+            outcome = _with_alarm(self.remaining, fn, args, kwargs)
+        elif hasattr(os, "fork"):
+            outcome = _in_child(left, fn, args, kwargs)
+        else:
+            outcome = _unbounded(fn, args, kwargs)
+            self.check()
+        if outcome is _RUN_OVER:
+            raise self._expired()
+        return outcome
+
+    def attempt_within(self, size: int, limit: int, fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Outcome:
+        """:meth:`attempt`, when the step's measure ``size`` is at most ``limit`` (one of :class:`Limits`);
+        else ``(None, False)`` with the reason :data:`BEYOND_LIMITS`, without trying.
+
+        >>> Deadline(5.0).attempt_within(3, 2, sum, [1, 2]).reason
+        'beyond the limits of symbolic work'
+        """
+        if size > limit:
+            return Outcome(None, False, BEYOND_LIMITS)
+        return self.attempt(fn, *args, **kwargs)
 
 
 def unlimited() -> Deadline:
-    """A deadline for callers that set none: the default budget from now."""
+    """A deadline for callers that set none: the default limits and time from now."""
     return Deadline()
+
+
+_RUN_OVER = Outcome(None, False, "the run's time is up")
+
+
+def _unbounded(fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
+    try:
+        return Outcome(fn(*args, **kwargs), True)
+    except Exception as exc:  # sympy gave up on this step: the caller uses numbers
+        return _failure(exc)
 
 
 # ---- main thread: SIGALRM -----------------------------------------------------------------
@@ -265,13 +245,11 @@ def _in_finalizer(frame: Any, home: Any) -> bool:
 class _Alarm:
     """One armed step: our handler, the caller's handler and timer to restore."""
 
-    def __init__(self, cpu_limit: float, wall_limit: float, run_left: float, home: Any = None):
+    def __init__(self, remaining: Callable[[], float], home: Any = None):
         self.token = object()
         self.home = home  # the frame of the attempt: the step runs below it
-        self.run_left = run_left  # what is left of the run, in wall time with the pauses
+        self.remaining = remaining  # seconds left of the run, on the deadline's own clock
         self.unraisable_hook: Any = None
-        self.cpu_limit = cpu_limit
-        self.wall_limit = wall_limit
         self.done = False  # the step has returned or raised: the handler does nothing more
         self.restored = False
         self.caller_fired = False
@@ -279,16 +257,9 @@ class _Alarm:
         self.caller_end: float | None = None
         self.caller_interval = 0.0
         self.previous: Any = None
-        self.end = 0.0  # in _wall_work_time
-        self.run_end = 0.0  # in time.monotonic
-        self.cpu_end = 0.0  # in work_time
 
     def arm(self) -> None:
-        _count_collections()
         now = time.monotonic()
-        self.end = _wall_work_time() + self.wall_limit
-        self.run_end = now + self.run_left  # the run's own end is wall time, the collector's pauses included
-        self.cpu_end = work_time() + self.cpu_limit
         self.previous = signal.getsignal(signal.SIGALRM)
         delay, interval = signal.getitimer(signal.ITIMER_REAL)
         self.caller_end = now + delay if delay > 0 else None
@@ -305,10 +276,10 @@ class _Alarm:
         self.unraisable_hook(unraisable)
 
     def _next(self, now: float) -> None:
-        """Arm the real-time timer for the first of: the CPU share, the wall cap, the caller's timer.
+        """Arm the real-time timer for the first of: the run's end, the caller's timer.
 
         After that, it repeats every few ms until the step exits (an alarm may land in a finalizer)."""
-        wait = min(self.end - _wall_work_time(), self.run_end - now, max(self.cpu_end - work_time(), 0.0))
+        wait = self.remaining()  # a second of the deadline's clock is taken as one of wall time, at least
         if self.caller_end is not None and not self.caller_fired:
             wait = min(wait, self.caller_end - now)
         signal.setitimer(signal.ITIMER_REAL, max(wait, 1e-4), REPEAT)
@@ -339,11 +310,11 @@ class _Alarm:
                 self.caller_fired = False
             self._next(time.monotonic())
             return
-        if now >= self.run_end or _wall_work_time() >= self.end or work_time() >= self.cpu_end:
+        if self.remaining() <= 0:
             if _in_finalizer(frame, self.home):
                 return  # raised here it would be dropped: the repeat comes back after the finalizer
             raise _StepExpired(self.token)
-        self._next(now)  # the step waited rather than computed: its CPU share is not used up yet
+        self._next(now)  # early on the deadline's clock (a CPU clock on a busy machine): wait on
 
     def restore(self) -> None:
         self.done = True
@@ -364,10 +335,8 @@ class _Alarm:
                 signal.setitimer(signal.ITIMER_REAL, left, self.caller_interval)
 
 
-def _with_alarm(
-    cpu_limit: float, wall_limit: float, run_left: float, fn: Callable[..., Any], args: tuple, kwargs: dict
-) -> Outcome:
-    alarm = _Alarm(cpu_limit, wall_limit, run_left, sys._getframe())
+def _with_alarm(remaining: Callable[[], float], fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
+    alarm = _Alarm(remaining, sys._getframe())
     try:
         try:
             alarm.arm()
@@ -380,7 +349,7 @@ def _with_alarm(
         alarm.restore()  # again, in case the alarm interrupted the first
         if exc.token is not alarm.token:
             raise
-        return Outcome(None, False, TIMED_OUT)
+        return _RUN_OVER
     except Exception as exc:  # sympy gave up on this step (RecursionError included): the caller uses numbers
         alarm.restore()
         if exc is alarm.caller_exception:
@@ -421,7 +390,7 @@ def _in_child(limit: float, fn: Callable[..., Any], args: tuple, kwargs: dict) -
             while True:
                 left = end - time.monotonic()
                 if left <= 0:
-                    return Outcome(None, False, TIMED_OUT)
+                    return _RUN_OVER
                 ready, _, _ = select.select([pipe], [], [], left)
                 if not ready:
                     continue

@@ -160,16 +160,21 @@ def _agree_at_random(a, b, rng: random.Random, moving=(), constant_offset: bool 
     return True if defined >= SAMPLES // 2 else None
 
 
+def _simplify(deadline: Deadline, expr: Any) -> Any:
+    """``sympy.simplify(expr)`` as an outcome, when ``expr`` is within the simplify limit (else not tried)."""
+    return deadline.attempt_within(sp.count_ops(expr), deadline.limits.simplify_ops, sp.simplify, expr)
+
+
 def _proved_equal(a, b, deadline: Deadline) -> bool:
-    """sympy shows a − b = 0 within the share of one simplification."""
+    """sympy shows a − b = 0 by one simplification within its limit."""
     difference = a - b
     if difference == 0:
         return True
-    result, ok = deadline.attempt(lambda: sp.simplify(difference), share=deadline.shares.simplify)
+    result, ok = _simplify(deadline, difference)
     if ok and result == 0:
         return True
     # √ of a positive expression: compare the squares (both are ω ≥ 0)
-    result, ok = deadline.attempt(lambda: sp.simplify(a**2 - b**2), share=deadline.shares.simplify)
+    result, ok = _simplify(deadline, a**2 - b**2)
     return bool(ok and result == 0 and (a.is_nonnegative and b.is_nonnegative))
 
 
@@ -286,7 +291,7 @@ def _energy(analysis: Analysis, answer: Answer, deadline: Deadline, rng: random.
     agree = _agree_at_random(a, b, rng, moving, constant_offset=offset)
     if agree is False:
         return EnergyCheck(quantity, answer, vibcalc, WRONG, "differs from vibcalc's at random values")
-    difference, ok = deadline.attempt(lambda: sp.simplify(a - b), share=deadline.shares.simplify)
+    difference, ok = _simplify(deadline, a - b)
     if ok and difference == 0:
         return EnergyCheck(quantity, answer, vibcalc, RIGHT, "equal: the difference simplifies to 0")
     if ok and offset and not (difference.free_symbols & set(moving)):

@@ -5,9 +5,10 @@ cold cache per input; here each worker process is warmed once (imports,
 sympy's caches) and runs its inputs one after another, with
 
 * the run's :class:`~vibcalc.deadline.Deadline` for every command, on the
-  process clock: ``RUN_SECONDS`` of CPU, symbolic steps at ``SHARE_SCALE``
-  of their default shares (a short ``--timeout``), so an input ends with a
-  result or a clean E301 deadline error well inside the 2 s bound;
+  process clock: ``RUN_SECONDS`` of CPU (a short ``--timeout``; the symbolic
+  steps are bounded by the default :class:`~vibcalc.deadline.Limits`, which
+  measure the input, not time), so an input ends with a result or a clean
+  E301 deadline error well inside the 2 s bound;
 * a CPU watchdog (``SIGPROF`` after ``HANG_SECONDS`` of CPU) that stops a
   command the deadline did not stop, reported as a hang;
 * an address-space limit per worker, so a runaway is a ``MemoryError``
@@ -52,7 +53,6 @@ MODES_EVERY = 100
 DERIVE_EVERY = 100
 VERIFY_EVERY = 100
 RUN_SECONDS = 1.0  # the run's deadline, seconds of CPU
-SHARE_SCALE = 0.1  # symbolic shares: solve 0.4 s, simplify 0.2 s, roots 0.4 s, tidy 0.3 s
 CPU_LIMIT = 2.0  # the issue's bound, seconds of CPU per command
 HANG_SECONDS = 20.0  # a command still running after this much CPU is stopped: a hang
 MEMORY_LIMIT = 3 * 1024**3  # bytes of address space per worker
@@ -116,12 +116,12 @@ def _on_sigprof(signum, frame):
 def compute(command: str, text: str) -> str:
     """What ``vibcalc COMMAND FILE --json --timeout`` computes, in-process, with the short deadline."""
     from vibcalc import report as core
-    from vibcalc.deadline import Deadline, Shares
+    from vibcalc.deadline import Deadline
     from vibcalc.lang.build import load
     from vibcalc.render import RenderOptions, render
 
     problem = load(text, "fuzz.txt", {}, {})
-    deadline = Deadline(RUN_SECONDS, shares=Shares().scaled(SHARE_SCALE), clock=time.process_time)
+    deadline = Deadline(RUN_SECONDS, clock=time.process_time)
     if command == "check":
         rep = core.check(problem, deadline=deadline)
     elif command == "freq":

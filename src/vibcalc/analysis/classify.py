@@ -58,11 +58,10 @@ def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices, lam: Any, scale
         return replace(eq, stability=word or "singular", numeric=_numbers(eq, values))
     if lam is not None:
         return replace(eq, stability=_from_eigenvalues(eq, lam, scale), numeric=_numbers(eq, values))
-    share = ctx.deadline.shares.simplify
     signs = []
     minors = []
     for k in range(1, K.shape[0] + 1):
-        minor, ok = ctx.deadline.attempt(K[:k, :k].det, share=share)
+        minor, ok = su.attempt_on_matrix(ctx.deadline, K[:k, :k], K[:k, :k].det)
         minors.append(minor if ok else None)
         simplified, ok = ctx.simplify(minor) if ok else (None, False)
         signs.append(simplified.is_positive if ok and simplified is not None else None)
@@ -151,7 +150,7 @@ def _singular_mass(ctx: _Context, M: sp.Matrix) -> bool:
         if scale == 0.0:
             return True
         return bool(np.linalg.matrix_rank(Mn / scale, tol=1e-12) < Mn.shape[0])
-    det, ok = ctx.deadline.attempt(M.det, share=ctx.deadline.shares.simplify)
+    det, ok = su.attempt_on_matrix(ctx.deadline, M, M.det)
     if not ok:
         return False
     det, ok = ctx.simplify(det)

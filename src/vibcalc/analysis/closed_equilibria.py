@@ -1,10 +1,10 @@
 """Equilibria in closed form: exact linear statics, ``sympy.solve`` on the static equations, and closed forms
-for equilibria found in numbers (factor by factor, within one short CPU budget).
+for equilibria found in numbers (factor by factor, within a count of solves).
 
-Every symbolic call goes through the run's deadline; the closed forms of
-numeric roots share :data:`SYMBOLIC_SHARE` CPU seconds all told (:class:`_Budget`).
-Within that budget each ``solve`` is asked once per problem (its outcome is kept), and
-equations it cannot answer in time are not handed to it (:func:`_beyond_solve`): a
+Every symbolic call goes through the run's deadline; the closed forms of numeric roots make at most
+``Limits.solves`` calls of ``sympy.solve`` all told, each on equations within ``Limits.solve_ops``
+(:class:`_Budget`). Each ``solve`` is asked once per problem (its outcome is kept), and
+equations it cannot answer in a short time are not handed to it (:func:`_beyond_solve`): a
 coordinate both inside and outside sin/cos (x + R·sin(x/R), no algorithm), sin and cos
 of one angle together (a·sinθ + b·cosθ, 0.5 s through tan(θ/2)), and a system with
 square roots of the coordinates (a spring's length: seconds, then nothing).
@@ -23,43 +23,35 @@ from vibcalc.analysis import support as su
 from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.newton import _Numeric
 from vibcalc.analysis.static_problem import Equilibrium, _Context, _multipliers_at, _residual_zero
-from vibcalc.deadline import TIMED_OUT, Deadline, Outcome, work_time
+from vibcalc.deadline import BEYOND_LIMITS, Deadline, Outcome
 from vibcalc.errors import VibcalcError
-
-# CPU seconds (less the garbage collector's pauses), all told, for the closed forms of equilibria found in numbers
-SYMBOLIC_SHARE = 0.3
 
 
 class _Budget:
-    """What is left of the closed forms' CPU time; every attempt within it goes through the deadline."""
+    """What is left of the closed forms' solves (``Limits.solves``); every attempt goes through the deadline."""
 
-    def __init__(self, deadline: Deadline, seconds: float):
-        # sympy's simplify (inside solve) imports sympy.physics.units on its first call, ≈ 0.13 s of CPU
-        # in a process that has not (a third of the budget): imported here, outside it; the console
-        # script's stand-in for that module makes this free there
-        import sympy.physics.units  # noqa: F401
-
+    def __init__(self, deadline: Deadline):
         self.deadline = deadline
-        self.left = seconds
+        self.left = deadline.limits.solves
         self.reason = ""
         self.solved: dict[tuple, Outcome] = {}  # (equation, unknown) -> the outcome of its one solve
 
     def solve(self, expr: sp.Expr, q: sp.Symbol) -> Outcome:
         """``sympy.solve(expr, q)`` within the budget, once per equation: every numeric root asks the same ones
-        (a failure is not retried, since what is left of the budget only shrinks); not tried when
+        (a failure is not retried: the answer would be the same); not tried when
         :func:`_beyond_solve` says it cannot finish."""
         key = (expr, q)
         if key not in self.solved:
-            self.solved[key] = self._unless_beyond([expr], [q], True) or self.attempt(sp.solve, expr, q)
+            self.solved[key] = self._unless_beyond([expr], [q], True) or self._solve(expr, q)
         return self.solved[key]
 
     def solve_system(self, equations: list, unknowns: list) -> Outcome:
         """``sympy.solve(equations, unknowns, dict=True)`` within the budget, unless it cannot finish."""
-        return self._unless_beyond(equations, unknowns, False) or self.attempt(sp.solve, equations, unknowns, dict=True)
+        return self._unless_beyond(equations, unknowns, False) or self._solve(equations, unknowns, dict=True)
 
     def _unless_beyond(self, equations: list, unknowns: list, single: bool) -> Outcome | None:
-        """The failed outcome of a solve not tried (once the budget is spent: out of time, as any attempt)."""
-        if self.left <= 0.01:
+        """The failed outcome of a solve not tried (once the budget is spent: beyond the limits, as any)."""
+        if self.left <= 0:
             return None
         why = _beyond_solve(equations, unknowns, single)
         if not why:
@@ -67,27 +59,33 @@ class _Budget:
         self.reason = self.reason or why
         return Outcome(None, False, why)
 
-    def attempt(self, fn: Any, *args: Any, **kwargs: Any) -> Outcome:
-        if self.left <= 0.01:
-            self.reason = self.reason or TIMED_OUT
-            return Outcome(None, False, TIMED_OUT)
-        start = work_time()
-        outcome = self.deadline.attempt(fn, *args, share=self.left, **kwargs)
-        self.left -= work_time() - start
+    def _solve(self, equations: Any, unknowns: Any, **kwargs: Any) -> Outcome:
+        """One ``sympy.solve``: it uses up one of the budget's solves (none left, or equations over
+        ``Limits.solve_ops``: not tried, beyond the limits)."""
+        if self.left <= 0:
+            outcome = Outcome(None, False, BEYOND_LIMITS)
+        else:
+            self.left -= 1
+            limit = self.deadline.limits.solve_ops
+            outcome = self.deadline.attempt_within(su.ops(equations), limit, sp.solve, equations, unknowns, **kwargs)
         if not outcome.ok and not self.reason:
             self.reason = outcome.reason
         return outcome
 
+    def factor_terms(self, expr: sp.Expr) -> Outcome:
+        """``sympy.factor_terms(expr)`` (a pass over the terms, no search), within ``Limits.simplify_ops``."""
+        return su.attempt_simplify(self.deadline, expr, sp.factor_terms)
 
-# what sympy's solve cannot do within the budget, and why: the reason becomes the note under the answers
+
+# what sympy's solve cannot do in a short time, and why: the reason becomes the note under the answers
 NOT_SOUGHT = "not sought"
 _TRIG = (sp.sin, sp.cos, sp.tan, sp.cot, sp.sec, sp.csc)
 
 
 def _beyond_solve(equations: list, unknowns: list, single: bool) -> str:
-    """Why ``sympy.solve`` finds no closed form of ``equations = 0`` within the closed forms' budget
-    ("" when it may). Measured on sympy 1.14 (CPU s, no limit): x + R·sin(x/R) raises NotImplementedError
-    after 1.9 s; F·cosθ − mg·sinθ is solved through tan(θ/2) in 0.5–0.6 s, twice the whole budget; the
+    """Why ``sympy.solve`` finds no closed form of ``equations = 0`` in a short time ("" when it may).
+    Measured on sympy 1.14 (CPU s, no limit): x + R·sin(x/R) raises NotImplementedError
+    after 1.9 s; F·cosθ − mg·sinθ is solved through tan(θ/2) in 0.5–0.6 s, ten times a hoop's; the
     statics of two pendulums joined by a spring (square roots of the coordinates) return [] after 30 s, of a
     mass between two springs [] after 4.5 s, of a spring pendulum in x, y the answer after 0.8 s."""
     for q in unknowns:
@@ -116,11 +114,11 @@ def _closed_by_factors(ctx: _Context, system: _Numeric, eq: Equilibrium, u: Any,
     known = {q: v for q, v in eq.values.items() if not isinstance(v, sp.Float)}
     numbers = {q: float(u[i]) for i, q in enumerate(forms.q)}
     progress = True
-    while len(known) < len(forms.q) and progress and budget.left > 0.01:
+    while len(known) < len(forms.q) and progress and budget.left > 0:
         progress = False
         for g in forms.gradient:
             expr = g.xreplace(known)
-            factored, ok = budget.attempt(sp.factor_terms, expr)
+            factored, ok = budget.factor_terms(expr)
             if not ok:
                 continue
             for factor in sp.Mul.make_args(factored):
@@ -245,11 +243,11 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
     if n <= 12 and ctx.problem.fully_numeric:
         # the rank at the values is at most the generic rank: full there, it is full, without the symbolic rank
         at_values = H.xreplace(forms.values)
-        rank_at, ok = ctx.deadline.attempt(at_values.rank, share=ctx.deadline.shares.simplify)
+        rank_at, ok = su.attempt_on_matrix(ctx.deadline, at_values, at_values.rank)
         rank_at = rank_at if ok else None
         rank = n if rank_at == n else None
     if n <= 12 and rank is None:
-        rank, ok = ctx.deadline.attempt(H.rank, share=ctx.deadline.shares.simplify)
+        rank, ok = su.attempt_on_matrix(ctx.deadline, H, H.rank)
         if not ok:
             rank = None
     if rank is None:
@@ -265,7 +263,7 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
         # k = 0 beside a coordinate nothing holds): the values decide
         at_values = H.xreplace(forms.values)
         if rank_at is None:
-            rank_at, ok = ctx.deadline.attempt(at_values.rank, share=ctx.deadline.shares.simplify)
+            rank_at, ok = su.attempt_on_matrix(ctx.deadline, at_values, at_values.rank)
             if not ok:
                 rank_at = su.numeric_rank(H, forms.values)
         if rank_at < rank:
@@ -273,7 +271,7 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
     if rank < n:
         return Equilibrium(_least_squares_statics(ctx, H, start), how="linear")
     if n <= 12 or forms.symbolic:
-        solution, ok = ctx.deadline.attempt(H.LUsolve, rhs, share=ctx.deadline.shares.solve)
+        solution, ok = su.attempt_on_matrix(ctx.deadline, H, H.LUsolve, rhs)
         if ok:
             values = {
                 q: su.simplified(s, ctx.deadline, lambda e: sp.factor(sp.cancel(e))) if s.free_symbols else s
@@ -300,7 +298,7 @@ def _least_squares_statics(ctx: _Context, H: sp.Matrix, start: dict, at_values: 
     forms = ctx.forms
     n = len(forms.q)
     values = dict(start)
-    reduced, ok = ctx.deadline.attempt(H.rref, share=ctx.deadline.shares.simplify)
+    reduced, ok = su.attempt_on_matrix(ctx.deadline, H, H.rref)
     if not ok:
         raise VibcalcError(
             "the singular static equations took too long to reduce symbolically",

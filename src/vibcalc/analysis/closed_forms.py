@@ -62,15 +62,14 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
         product = sp.Mul(*[(K[i, i] - w2 * M[i, i]) for i in range(n)], evaluate=False)
         ordered, decided = order_roots(tuple(roots), deadline)
         return ClosedForms(ordered, sp.Eq(product.xreplace(shown), 0, evaluate=False), True, ordered=decided)
-    outcome = deadline.attempt(lambda: sp.factor((K - w2 * M).det()), share=deadline.shares.roots)
+    limits = deadline.limits
+    outcome = deadline.attempt_within(su.ops(K, M), limits.roots_ops, lambda: sp.factor((K - w2 * M).det()))
     char, ok = outcome
     if not ok:
         return ClosedForms(None, None, False, polynomial_failure=outcome.reason)
     characteristic = sp.Eq(char.xreplace(shown), 0, evaluate=False)  # ω > 0 must not decide it
     # factors and quadratics only: Cardano's formulas are no textbook closed form
-    roots, ok = deadline.attempt(
-        lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False), share=deadline.shares.roots
-    )
+    roots, ok = deadline.attempt(lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False))
     if not ok or roots is None or sum(roots.values()) != n:
         return ClosedForms(None, characteristic, False, no_closed_roots=True)
     out = []

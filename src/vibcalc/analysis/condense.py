@@ -203,7 +203,7 @@ def condense(
     names = list(lin.coordinates)
 
     symbolic = lin
-    Z_list, ok = deadline.attempt(lambda: M.nullspace(simplify=True), share=deadline.shares.simplify)
+    Z_list, ok = su.attempt_on_matrix(deadline, M, lambda: M.nullspace(simplify=True))
     if not ok or len(Z_list) != nullity:
         # singular only with the parameters' numbers (or too slow symbolically): work with numbers
         symbolic = replace(
@@ -294,7 +294,7 @@ def condense(
     kept = [i for i in range(n) if i not in elim]
     A_e = A.extract(list(range(nullity)), elim)
     A_k = A.extract(list(range(nullity)), kept)
-    solved, ok = deadline.attempt(lambda: -A_e.LUsolve(A_k), share=deadline.shares.simplify)
+    solved, ok = su.attempt_on_matrix(deadline, A_e.row_join(A_k), lambda: -A_e.LUsolve(A_k))
     if not ok:
         raise VibcalcError("the static condensation took too long symbolically", hint="give the parameters values")
     solved = solved.applyfunc(lambda e: su.simplified(e, deadline) if e.free_symbols else e)

@@ -55,7 +55,6 @@ from vibcalc.analysis.classify import (
     _singular_mass,
 )
 from vibcalc.analysis.closed_equilibria import (
-    SYMBOLIC_SHARE,
     _Budget,
     _closed_by_factors,
     _from_solutions,
@@ -99,7 +98,6 @@ from vibcalc.mechanics import Mechanics
 # the search's parts keep their names here: other modules (the sweep) and tests import them from this module
 __all__ = [
     "EQUILIBRIA_LIMIT",
-    "SYMBOLIC_SHARE",
     "Equilibrium",
     "EquilibriumSearch",
     "find_equilibria",
@@ -276,7 +274,7 @@ def _numbers_first(ctx: _Context, start: dict) -> tuple[list[Equilibrium], str]:
             source=ctx.problem.source,
         )
     found = [_snapped(ctx, system, u, start) for u in roots]
-    budget = _Budget(ctx.deadline, min(SYMBOLIC_SHARE, ctx.deadline.shares.solve))
+    budget = _Budget(ctx.deadline)
     # closed forms, one coordinate at a time, from the factors of the static equations
     for i, eq in enumerate(found):
         if eq.how == "numeric":

@@ -47,7 +47,7 @@ from vibcalc.analysis.mode_numbers import (
     _w2_scale,
 )
 from vibcalc.analysis.state_space import _circulatory, _state_space
-from vibcalc.deadline import Deadline, work_time
+from vibcalc.deadline import Deadline
 from vibcalc.errors import Source, UsageError, VibcalcError
 
 if TYPE_CHECKING:
@@ -199,36 +199,33 @@ def stability(found: tuple[Mode, ...] | list[Mode]) -> str:
     return "stable"
 
 
-# CPU seconds (less the garbage collector's pauses), all told, for the closed-form shapes of modes that have numbers
-SHAPES_SHARE = 1.0
-
-
 def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Deadline) -> list[Mode]:
     """Closed-form shapes: the null vector of K − ω²M for each closed-form ω²,
     mapped to the coordinates (through the tangent basis for implicit
     constraints), scaled so that the first nonzero entry is 1. When the modes
-    have numbers the shapes share :data:`SHAPES_SHARE` (Ziegler's pendulum, the
-    dearest bundled problem, takes 0.2 s), so that they never hold the numbers up."""
+    have numbers, only the lowest ``Limits.shapes`` get one, so that they never hold the numbers up;
+    each step is within the matrix and simplify limits (:class:`~vibcalc.deadline.Limits`)."""
     M, K = lin.mass_matrix, lin.stiffness_matrix
     N = lin.tangent_basis
     numbers = any(mode.omega is not None or mode.growth_rate is not None for mode in found)
-    left = SHAPES_SHARE if numbers else math.inf
+    left = deadline.limits.shapes if numbers else math.inf
     out = []
     for mode in found:
-        if mode.omega_squared is not None and left > 0.01:
-            start = work_time()
-            share = min(deadline.shares.simplify, left)
+        if mode.omega_squared is not None and left > 0:
+            left -= 1
             w2 = mode.omega_squared
-            basis, ok = deadline.attempt(lambda w2=w2: su.nullspace_simplified(K - w2 * M), share=share)
+            matrix = K - w2 * M
+            basis, ok = su.attempt_on_matrix(deadline, matrix, lambda m=matrix: su.nullspace_simplified(m))
             if ok and len(basis) == 1:  # repeated frequencies have no single shape
                 vector = N * basis[0] if N is not None else basis[0]
                 pivot = next((x for x in vector if x != 0), None)
                 if pivot is not None:
-                    share = min(deadline.shares.simplify, left - (work_time() - start))
-                    shape, ok = deadline.attempt(lambda p=pivot, v=vector: [sp.simplify(x / p) for x in v], share=share)
+                    ratios = [x / pivot for x in vector]
+                    simplify_all = lambda r=ratios: [sp.simplify(x) for x in r]  # noqa: E731
+                    largest = max(su.ops(x) for x in ratios)  # each is simplified on its own
+                    shape, ok = deadline.attempt_within(largest, deadline.limits.simplify_ops, simplify_all)
                     if ok:
                         mode = replace(mode, shape_closed_form=shape)
-            left -= work_time() - start
         out.append(mode)
     return out
 

@@ -13,7 +13,8 @@ def _sign(difference: Any, deadline: Deadline) -> int | None:
     """+1 / −1 when ``difference`` is provably positive / negative, 0 when it is 0, None when undecided."""
     for form in (difference, None):
         if form is None:
-            form, ok = deadline.attempt(sp.factor, difference, share=deadline.shares.simplify)
+            limit = deadline.limits.simplify_ops
+            form, ok = deadline.attempt_within(sp.count_ops(difference), limit, sp.factor, difference)
             if not ok:
                 return None
         if form == 0:

@@ -15,6 +15,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
+from vibcalc.analysis import support as su
 from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.linearize import PointMatrices
 from vibcalc.deadline import Deadline, Outcome
@@ -69,10 +70,10 @@ class _Context:
         return self.mech.problem
 
     def solve(self, *args: Any) -> Outcome:
-        return self.deadline.attempt(sp.solve, *args, dict=True, share=self.deadline.shares.solve)
+        return self.deadline.attempt_within(su.ops(*args), self.deadline.limits.solve_ops, sp.solve, *args, dict=True)
 
     def simplify(self, expr: sp.Expr) -> Outcome:
-        return self.deadline.attempt(sp.simplify, expr, share=self.deadline.shares.simplify)
+        return su.attempt_simplify(self.deadline, expr)
 
 
 def starting_point(forms: StaticForms, mech: Mechanics, about: dict) -> dict:
@@ -117,8 +118,8 @@ def _rests_at_every_time(forms: StaticForms, eq: Equilibrium, t: sp.Symbol, dead
         if not (r.free_symbols & times):
             continue
         if r.free_symbols - times:  # symbols without values: decide symbolically
-            zero, ok = deadline.attempt(lambda r=r: sp.simplify(r) == 0, share=deadline.shares.simplify)
-            if not (ok and zero):
+            zero, ok = su.attempt_simplify(deadline, r)
+            if not (ok and zero == 0):
                 return False
             continue
         for when in (0.37, 1.13, 2.71, 5.3):

@@ -59,7 +59,7 @@ def multiplier_functions(problem: m.Problem, t: sp.Symbol, count: int) -> list:
 
 
 def _simplified(expr: sp.Expr, deadline: Deadline) -> sp.Expr:
-    value, ok = deadline.attempt(sp.simplify, expr, share=deadline.shares.simplify)
+    value, ok = deadline.attempt_within(sp.count_ops(expr), deadline.limits.simplify_ops, sp.simplify, expr)
     return value if ok else expr
 
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import sympy as sp
 from sympy.core.function import AppliedUndef
 
-from vibcalc.deadline import TIMED_OUT, DeadlineExpired
+from vibcalc.deadline import DeadlineExpired
 from vibcalc.mechanics.derivatives import term_derivative
 from vibcalc.mechanics.energies import Energies, Mechanics
 from vibcalc.mechanics.tidy import tidy as _tidy
@@ -56,14 +56,15 @@ def lagranges_equations(mech: Mechanics, energies: Energies, tidied: bool = True
 
     def bounded(fn, done: int):
         """A derivative within what is left of the run (one of a 15-link chain takes seconds)."""
-        outcome = deadline.attempt(fn, share=max(deadline.remaining(), 0.0))
-        if outcome.ok:
-            return outcome.value
-        if outcome.reason == TIMED_OUT:
+        try:
+            outcome = deadline.attempt(fn)
+        except DeadlineExpired:
             raise DeadlineExpired(
                 f"the analysis took longer than its time budget of {deadline.seconds:g} s: Lagrange's "
                 f"equations did not finish in time ({done} of {len(mech.q)} coordinates done)"
-            )
+            ) from None
+        if outcome.ok:
+            return outcome.value
         return fn()  # sympy's own failure: let it show as it did before
 
     plain = _PlainLagrangian.of(L, mech.q, mech.qd, t)

@@ -191,11 +191,12 @@ def force_method(mech: Mechanics) -> ForceMethod:
     if sp.expand(difference) == 0:
         agrees, how = True, "their difference simplifies to 0"
     else:
-        result, ok = mech.deadline.attempt(lambda: sp.simplify(difference), share=mech.deadline.shares.simplify)
+        limit = mech.deadline.limits.simplify_ops
+        result, ok = mech.deadline.attempt_within(sp.count_ops(difference), limit, sp.simplify, difference)
         if ok and result == 0:
             agrees, how = True, "their difference simplifies to 0"
         elif ok:
             agrees, how = False, f"their difference simplifies to {sp.sstr(result)}, not 0"
         else:
-            agrees, how = None, "sympy could not decide within its share of the run's time whether they are equal"
+            agrees, how = None, "sympy could not decide whether their difference is 0 (too large, or no algorithm)"
     return ForceMethod(True, "", name, tuple(terms), equation, agrees, how)

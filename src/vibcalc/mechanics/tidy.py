@@ -9,13 +9,13 @@ import sympy as sp
 from vibcalc.deadline import Deadline, unlimited
 
 
-def tidy(expr: Any, deadline: Deadline | None = None, budget_ops: int = 300) -> Any:
+def tidy(expr: Any, deadline: Deadline | None = None) -> Any:
     """Group ``expr`` by its velocity and acceleration monomials (ẍ, ẋ², ẋθ̇, ...),
     each coefficient simplified on its own.
 
     Simplifying the small coefficients separately is what keeps a 10-link
-    pendulum's equations quick; past the deadline's ``tidy`` share (for the
-    whole expression) the remaining coefficients are left expanded.
+    pendulum's equations quick. A coefficient over ``Limits.tidy_ops`` operations, and every one
+    once those simplified reach ``Limits.tidy_total_ops`` for the whole expression, is left expanded.
 
     >>> t = sp.Symbol("t"); x = sp.Function("x")(t)
     >>> tidy(sp.sin(x)**2 * x.diff(t) + sp.cos(x)**2 * x.diff(t))
@@ -32,14 +32,15 @@ def tidy(expr: Any, deadline: Deadline | None = None, budget_ops: int = 300) -> 
             base = factor.base if factor.is_Pow else factor
             (motion if isinstance(base, sp.Derivative) else rest).append(factor)
         groups.setdefault(sp.Mul(*motion), []).append(sp.Mul(*rest))
-    end = deadline.remaining() - deadline.shares.tidy
+    left = deadline.limits.tidy_total_ops
     pieces = []
     for monomial in sorted(groups, key=_motion_order):
         coefficient = sp.Add(*groups[monomial])
-        left = deadline.remaining() - end
-        if left > 0 and coefficient.has(sp.sin, sp.cos) and coefficient.count_ops() <= budget_ops:
-            simplified, ok = deadline.attempt(lambda c=coefficient: _simplify_trig(c), share=left)
-            if ok and simplified.count_ops() <= coefficient.count_ops():
+        size = coefficient.count_ops()
+        if coefficient.has(sp.sin, sp.cos) and size <= min(deadline.limits.tidy_ops, left):
+            left -= size
+            simplified, ok = deadline.attempt(_simplify_trig, coefficient)
+            if ok and simplified.count_ops() <= size:
                 coefficient = simplified
         pieces.append(coefficient * monomial)
     return sp.Add(*pieces)

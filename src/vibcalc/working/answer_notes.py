@@ -15,7 +15,7 @@ if TYPE_CHECKING:
 def notes(analysis: Analysis) -> list[str]:
     """What the reader should know about how the answers were found, from the stages that have run, in order."""
     from vibcalc.analysis.closed_equilibria import NOT_SOUGHT
-    from vibcalc.deadline import TIMED_OUT
+    from vibcalc.deadline import BEYOND_LIMITS
 
     out = []
     if analysis.has("forms") and analysis.forms.excitation:
@@ -32,12 +32,13 @@ def notes(analysis: Analysis) -> list[str]:
                 f"{detail}; they are given in numbers"
             )
         elif search.symbolic_failure and search.numbers_first:
-            why = "ran out of time" if search.symbolic_failure == TIMED_OUT else f"failed ({search.symbolic_failure})"
+            failure = search.symbolic_failure
+            why = f"was {BEYOND_LIMITS}" if failure == BEYOND_LIMITS else f"failed ({failure})"
             out.append(f"the symbolic solve for the equilibria's closed forms {why}; they are given in numbers")
         elif search.symbolic_failure:
             how = "at the starting point" if search.equilibria[0].how == "start" else "numerically"
-            if search.symbolic_failure == TIMED_OUT:
-                out.append(f"the symbolic search for every equilibrium ran out of time; one was found {how}")
+            if search.symbolic_failure == BEYOND_LIMITS:
+                out.append(f"the symbolic search for every equilibrium was {BEYOND_LIMITS}; one was found {how}")
             else:
                 out.append(
                     f"the symbolic search for every equilibrium failed ({search.symbolic_failure}); one was found {how}"
@@ -64,8 +65,8 @@ def notes(analysis: Analysis) -> list[str]:
         )
     if analysis.has("closed_forms"):
         closed = analysis.closed_forms
-        if closed.polynomial_failure == TIMED_OUT:
-            out.append("the characteristic polynomial took too long; frequencies are numeric")
+        if closed.polynomial_failure == BEYOND_LIMITS:
+            out.append(f"the characteristic polynomial was {BEYOND_LIMITS}; frequencies are numeric")
         elif closed.polynomial_failure:
             out.append(
                 f"the characteristic polynomial could not be formed ({closed.polynomial_failure}); "
