@@ -257,12 +257,9 @@ def _chain(first: str, step: str, count: int) -> str:
     ],
 )
 def test_values_and_expressions_are_bounded(text, message):
-    import time
-
-    start = time.perf_counter()
+    # the cap's own message: refused by the bound before the value is built, not by sympy giving up
     with pytest.raises(VibcalcError, match=message):
         load(text, "p.txt")
-    assert time.perf_counter() - start < 5
 
 
 @pytest.mark.parametrize(
@@ -297,16 +294,24 @@ def test_about_in_the_file_is_checked_the_same_way():
 @pytest.mark.parametrize("device", ["/dev/zero", "/dev/urandom"])
 def test_endless_devices_end_quickly_and_cleanly(device):
     import os
-    import time
 
-    from vibcalc.lang.reading import read_bounded
+    from vibcalc.lang.reading import MAX_FILE_BYTES, read_bounded
 
     if not os.path.exists(device):
         pytest.skip(f"no {device} here")
-    start = time.perf_counter()
+    asked = []
+
+    class Counted:  # the device, counting what is read from it: one read, of the limit and a byte
+        def __init__(self, handle):
+            self.handle = handle
+
+        def read(self, size=-1):
+            asked.append(size)
+            return self.handle.read(size)
+
     with open(device, "rb") as handle, pytest.raises(VibcalcError) as info:
-        read_bounded(handle, device)
-    assert time.perf_counter() - start < 5
+        read_bounded(Counted(handle), device)
+    assert asked == [MAX_FILE_BYTES + 1]
     assert info.value.format().startswith(f"{device}: error: ")
 
 
