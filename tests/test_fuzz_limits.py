@@ -137,21 +137,44 @@ def _nested(depth: int) -> str:
     return f"coordinates: x\nparameters: m, k\nmass m at x\npotential k*{x}\n"
 
 
-def test_symbolic_work_too_big_for_the_deadline_says_which_step():
-    # potential sin(cos(...(x)...)) with symbolic m, k: no closed form within the deadline, no numbers to go on
+def test_symbolic_work_too_big_for_the_limits_goes_on_without_it():
+    # potential sin(cos(...(x)...)) with symbolic m, k: sympy's solve of its statics once ran until --timeout 3
+    # ended the run (E301); the equations are now over the solve limit (a measure, not a time), so the search
+    # starts at x = 0, where every derivative holds sin(0): an equilibrium, and its frequency in closed form
     done = subprocess.run(
-        [sys.executable, "-m", "vibcalc", "freq", "-", "--timeout", "3"],
+        [sys.executable, "-m", "vibcalc", "freq", "-", "--json"],
         input=_nested(12),
         capture_output=True,
         text=True,
         cwd=ROOT,
-        timeout=120,
+        timeout=300,
     )
-    assert done.returncode == 1, done.stdout
-    assert done.stdout == ""
-    assert "[E301]" in done.stderr and "did not finish in time" in done.stderr
-    assert "hint: give the parameters values" in done.stderr
-    assert "Traceback" not in done.stderr
+    assert done.returncode == 0, done.stderr
+    import json
+
+    result = json.loads(done.stdout)
+    assert result["equilibria"][0]["values"]["x"]["value"] == 0.0
+    assert any("beyond the limits of symbolic work" in note for note in result["notes"]), result["notes"]
+
+
+def test_a_run_whose_time_passes_says_which_step_and_what_to_do():
+    # the run's time as a safety net, on an injected clock that passes 1 s at each reading: the run ends
+    # with E301 in a stage it names, with the hint for symbols (no numbers to go on)
+    import itertools
+
+    from conftest import load
+
+    from vibcalc import report
+    from vibcalc.deadline import Deadline
+    from vibcalc.errors import PhysicsError
+
+    ticks = itertools.count()
+    with pytest.raises(PhysicsError) as info:
+        report.frequencies(load(_nested(2)), deadline=Deadline(3, clock=lambda: float(next(ticks))))
+    text = info.value.format()
+    assert "[E301]" in text and "did not finish in time" in text
+    assert "hint: give the parameters values" in text
+    assert "Traceback" not in text
 
 
 # numpy's RuntimeWarning from inside the analysis (as lambdified code raises it on a bad trial point)
