@@ -278,15 +278,15 @@ def run_rows(options: argparse.Namespace, on_row) -> list[Row]:
 
 
 def _equilibria(args: list[str], timeout: float) -> str:
-    """How many equilibria ``freq --json`` lists, and whether the symbolic solve still ran out of time."""
+    """How many equilibria ``freq --json`` lists, and whether the symbolic solve was beyond its limits."""
     command = [a for a in args if a != "-q"] + ["--json"]
     try:
         done = subprocess.run(command, capture_output=True, text=True, cwd=ROOT, timeout=timeout)
         report = json.loads(done.stdout)
     except (subprocess.TimeoutExpired, ValueError):
         return "no answer"
-    late = any("ran out of time" in note for note in report.get("notes", []))
-    return f"{len(report.get('equilibria', []))} equilibria" + (", closed forms timed out" if late else "")
+    late = any("beyond the limits of symbolic work" in note for note in report.get("notes", []))
+    return f"{len(report.get('equilibria', []))} equilibria" + (", closed forms beyond the limits" if late else "")
 
 
 def _seconds(value: float | None, timed_out: str = "timeout") -> str:
