@@ -137,30 +137,24 @@ def test_a_command_run_alone_answers_as_the_whole_command_line(runner):
 
 
 # a fresh process using the API (no console-script stand-ins): which modules each closed-form attempt imported
-IMPORTS_IN_ATTEMPTS = (
+HOOP_AFTER = (
     "import json, sys\n"
-    "from vibcalc.analysis import closed_equilibria as ce\n"
+    "{before}\n"
     "from vibcalc import api\n"
-    "original = ce._Budget.attempt\n"
-    "imported = []\n"
-    "def attempt(self, fn, *args, **kwargs):\n"
-    "    before = set(sys.modules)\n"
-    "    outcome = original(self, fn, *args, **kwargs)\n"
-    "    imported.extend(sorted(set(sys.modules) - before))\n"
-    "    return outcome\n"
-    "ce._Budget.attempt = attempt\n"
-    "api.load({path!r}).freq()\n"
-    "print(json.dumps(imported))\n"
+    "print(json.dumps(api.load({path!r}).freq().to_dict()['equilibria']))\n"
 )
 
 
-def test_the_closed_forms_budget_is_not_spent_importing_the_units_package():
+def test_the_closed_forms_do_not_depend_on_importing_the_units_package():
     """sympy's simplify imports sympy.physics.units (≈ 0.13 s of CPU) on its first call: within the 0.3 s
-    budget for the equilibria's closed forms, that import alone made a slower machine miss acos(g/(RΩ²))."""
+    budget the equilibria's closed forms once had, that import alone made a slower machine miss acos(g/(RΩ²)).
+    No step is timed now: the hoop's equilibria are the same whether the package was loaded before or not."""
     hoop = str(PROBLEMS_DIR / "rotating-hoop.txt")
-    done = subprocess.run(
-        [sys.executable, "-c", IMPORTS_IN_ATTEMPTS.format(path=hoop)], capture_output=True, text=True, timeout=300
-    )
-    assert done.returncode == 0, done.stderr
-    imported = json.loads(done.stdout)
-    assert not [name for name in imported if name.startswith("sympy.physics.units")], imported
+    outputs = []
+    for before in ("pass", "import sympy.physics.units"):
+        code = HOOP_AFTER.format(before=before, path=hoop)
+        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+        outputs.append(done.stdout)
+    assert outputs[0] == outputs[1]
+    assert "acos(g/(Omega**2*R))" in outputs[0]

@@ -22,8 +22,9 @@ def overrides(path):
 def test_every_problem_verifies(path):
     from vibcalc.verify import verification
 
-    # with values the equilibria come from numbers first: no problem waits out a symbolic budget
-    report = verification(load(path, overrides=overrides(path)))
+    # with values the equilibria come from numbers first. The run's time is a safety net, not what is
+    # tested (bench/ measures speed): an hour, so that a loaded machine cannot fail a right answer
+    report = verification(load(path, overrides=overrides(path)), timeout=3600)
     assert report.checks, "no mode was checked"
     measured = [c for c in report.checks if c.passed is not None]
     assert measured, "nothing could be measured"

@@ -69,7 +69,8 @@ class Limits:
 
     simplify_ops: int = 150  # one simplify, trigsimp or factor: sympy.count_ops of the expression
     matrix_ops: int = 400  # one rank, nullspace, det, rref or LU solve: count_ops of all the entries
-    matrix_size: int = 12  # ... and at most this many rows
+    matrix_size: int = 12  # ... and at most this many rows with symbols in them
+    numeric_matrix_size: int = 100  # ... or this many rows of numbers alone (exact rationals)
     solve_ops: int = 120  # one sympy.solve of static equations: count_ops of all the equations
     solves: int = 8  # sympy.solve calls for the closed forms of the equilibria found in numbers, all told
     roots_ops: int = 400  # the characteristic polynomial det(K − ω²M): count_ops of K and M

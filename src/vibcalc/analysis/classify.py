@@ -16,6 +16,7 @@ from typing import Any
 
 import sympy as sp
 
+from vibcalc.analysis import limits as lim
 from vibcalc.analysis import support as su
 from vibcalc.analysis.condense import massless_limit, model_geometry
 from vibcalc.analysis.linearize import PointMatrices
@@ -61,7 +62,7 @@ def _classify(ctx: _Context, eq: Equilibrium, at: PointMatrices, lam: Any, scale
     signs = []
     minors = []
     for k in range(1, K.shape[0] + 1):
-        minor, ok = su.attempt_on_matrix(ctx.deadline, K[:k, :k], K[:k, :k].det)
+        minor, ok = lim.attempt_on_matrix(ctx.deadline, K[:k, :k], K[:k, :k].det)
         minors.append(minor if ok else None)
         simplified, ok = ctx.simplify(minor) if ok else (None, False)
         signs.append(simplified.is_positive if ok and simplified is not None else None)
@@ -150,7 +151,7 @@ def _singular_mass(ctx: _Context, M: sp.Matrix) -> bool:
         if scale == 0.0:
             return True
         return bool(np.linalg.matrix_rank(Mn / scale, tol=1e-12) < Mn.shape[0])
-    det, ok = su.attempt_on_matrix(ctx.deadline, M, M.det)
+    det, ok = lim.attempt_on_matrix(ctx.deadline, M, M.det)
     if not ok:
         return False
     det, ok = ctx.simplify(det)

@@ -19,6 +19,7 @@ from typing import Any
 
 import sympy as sp
 
+from vibcalc.analysis import limits as lim
 from vibcalc.analysis import support as su
 from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.newton import _Numeric
@@ -67,14 +68,14 @@ class _Budget:
         else:
             self.left -= 1
             limit = self.deadline.limits.solve_ops
-            outcome = self.deadline.attempt_within(su.ops(equations), limit, sp.solve, equations, unknowns, **kwargs)
+            outcome = self.deadline.attempt_within(lim.ops(equations), limit, sp.solve, equations, unknowns, **kwargs)
         if not outcome.ok and not self.reason:
             self.reason = outcome.reason
         return outcome
 
     def factor_terms(self, expr: sp.Expr) -> Outcome:
         """``sympy.factor_terms(expr)`` (a pass over the terms, no search), within ``Limits.simplify_ops``."""
-        return su.attempt_simplify(self.deadline, expr, sp.factor_terms)
+        return lim.attempt_simplify(self.deadline, expr, sp.factor_terms)
 
 
 # what sympy's solve cannot do in a short time, and why: the reason becomes the note under the answers
@@ -243,17 +244,17 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
     if n <= 12 and ctx.problem.fully_numeric:
         # the rank at the values is at most the generic rank: full there, it is full, without the symbolic rank
         at_values = H.xreplace(forms.values)
-        rank_at, ok = su.attempt_on_matrix(ctx.deadline, at_values, at_values.rank)
+        rank_at, ok = lim.attempt_on_matrix(ctx.deadline, at_values, at_values.rank)
         rank_at = rank_at if ok else None
         rank = n if rank_at == n else None
     if n <= 12 and rank is None:
-        rank, ok = su.attempt_on_matrix(ctx.deadline, H, H.rank)
+        rank, ok = lim.attempt_on_matrix(ctx.deadline, H, H.rank)
         if not ok:
             rank = None
     if rank is None:
         if not ctx.problem.fully_numeric:
             raise VibcalcError(
-                "the rank of the linear static equations took too long to find symbolically",
+                "the rank of the linear static equations is too large to find symbolically",
                 hint="give the parameters values (in the file or with --set)",
                 source=ctx.problem.source,
             )
@@ -263,7 +264,7 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
         # k = 0 beside a coordinate nothing holds): the values decide
         at_values = H.xreplace(forms.values)
         if rank_at is None:
-            rank_at, ok = su.attempt_on_matrix(ctx.deadline, at_values, at_values.rank)
+            rank_at, ok = lim.attempt_on_matrix(ctx.deadline, at_values, at_values.rank)
             if not ok:
                 rank_at = su.numeric_rank(H, forms.values)
         if rank_at < rank:
@@ -271,7 +272,7 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
     if rank < n:
         return Equilibrium(_least_squares_statics(ctx, H, start), how="linear")
     if n <= 12 or forms.symbolic:
-        solution, ok = su.attempt_on_matrix(ctx.deadline, H, H.LUsolve, rhs)
+        solution, ok = lim.attempt_on_matrix(ctx.deadline, H, H.LUsolve, rhs)
         if ok:
             values = {
                 q: su.simplified(s, ctx.deadline, lambda e: sp.factor(sp.cancel(e))) if s.free_symbols else s
@@ -280,7 +281,7 @@ def _linear_equilibrium(ctx: _Context, start: dict) -> Equilibrium:
             return Equilibrium(values, how="linear")
         if not ctx.problem.fully_numeric:
             raise VibcalcError(
-                "the linear static equations took too long to solve symbolically",
+                "the linear static equations are too large to solve symbolically",
                 hint="give the parameters values (in the file or with --set)",
                 source=ctx.problem.source,
             )
@@ -298,10 +299,10 @@ def _least_squares_statics(ctx: _Context, H: sp.Matrix, start: dict, at_values: 
     forms = ctx.forms
     n = len(forms.q)
     values = dict(start)
-    reduced, ok = su.attempt_on_matrix(ctx.deadline, H, H.rref)
+    reduced, ok = lim.attempt_on_matrix(ctx.deadline, H, H.rref)
     if not ok:
         raise VibcalcError(
-            "the singular static equations took too long to reduce symbolically",
+            "the singular static equations are too large to reduce symbolically",
             hint="give the parameters values (in the file or with --set)",
             source=ctx.problem.source,
         )
@@ -312,7 +313,8 @@ def _least_squares_statics(ctx: _Context, H: sp.Matrix, start: dict, at_values: 
     equations = [g.xreplace(known) for g in forms.gradient]
     if at_values:
         equations = [e.xreplace(forms.values) for e in equations]
-    solution, ok = ctx.solve(equations, unknowns)
+    # linear equations: elimination, whose work grows with their number, not a search (no solve limit)
+    solution, ok = ctx.deadline.attempt(sp.solve, equations, unknowns, dict=True)
 
     def unbalanced(e: Any) -> bool:
         e = sp.cancel(e.xreplace(forms.values))  # linear statics: a rational function, exactly 0 if balanced

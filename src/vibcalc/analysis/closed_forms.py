@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from vibcalc.analysis import limits as lim
 from vibcalc.analysis import support as su
 from vibcalc.analysis.linearize import Linearization
 from vibcalc.analysis.ordering import order_roots
@@ -63,7 +64,7 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
         ordered, decided = order_roots(tuple(roots), deadline)
         return ClosedForms(ordered, sp.Eq(product.xreplace(shown), 0, evaluate=False), True, ordered=decided)
     limits = deadline.limits
-    outcome = deadline.attempt_within(su.ops(K, M), limits.roots_ops, lambda: sp.factor((K - w2 * M).det()))
+    outcome = deadline.attempt_within(lim.ops(K, M), limits.roots_ops, lambda: sp.factor((K - w2 * M).det()))
     char, ok = outcome
     if not ok:
         return ClosedForms(None, None, False, polynomial_failure=outcome.reason)

@@ -26,6 +26,7 @@ from typing import Any
 
 import sympy as sp
 
+from vibcalc.analysis import limits as lim
 from vibcalc.analysis import support as su
 from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.linearize import Linearization, mass_matrix_at
@@ -203,7 +204,7 @@ def condense(
     names = list(lin.coordinates)
 
     symbolic = lin
-    Z_list, ok = su.attempt_on_matrix(deadline, M, lambda: M.nullspace(simplify=True))
+    Z_list, ok = lim.attempt_on_matrix(deadline, M, lambda: M.nullspace(simplify=True))
     if not ok or len(Z_list) != nullity:
         # singular only with the parameters' numbers (or too slow symbolically): work with numbers
         symbolic = replace(
@@ -294,9 +295,9 @@ def condense(
     kept = [i for i in range(n) if i not in elim]
     A_e = A.extract(list(range(nullity)), elim)
     A_k = A.extract(list(range(nullity)), kept)
-    solved, ok = su.attempt_on_matrix(deadline, A_e.row_join(A_k), lambda: -A_e.LUsolve(A_k))
+    solved, ok = lim.attempt_on_matrix(deadline, A_e.row_join(A_k), lambda: -A_e.LUsolve(A_k))
     if not ok:
-        raise VibcalcError("the static condensation took too long symbolically", hint="give the parameters values")
+        raise VibcalcError("the static condensation is too large to do symbolically", hint="give the parameters values")
     solved = solved.applyfunc(lambda e: su.simplified(e, deadline) if e.free_symbols else e)
     T = sp.zeros(n, len(kept))
     for col, i in enumerate(kept):

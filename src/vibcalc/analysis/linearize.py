@@ -23,7 +23,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.analysis import support as su
+from vibcalc.analysis import limits as lim
 from vibcalc.analysis.forms import StaticForms, mass_matrix
 from vibcalc.analysis.support import trig_time
 from vibcalc.deadline import Deadline
@@ -75,8 +75,8 @@ def tangent_basis(
     if not forms.constraint_functions:
         return None
     A = sp.Matrix([[g.diff(q) for q in forms.q] for g in forms.constraint_functions]).xreplace(point)
-    A = A.applyfunc(lambda e: _or(su.attempt_simplify(deadline, e), e) if e.free_symbols else e)
-    rank, ok = su.attempt_on_matrix(deadline, A, lambda: A.rank(simplify=True))
+    A = A.applyfunc(lambda e: _or(lim.attempt_simplify(deadline, e), e) if e.free_symbols else e)
+    rank, ok = lim.attempt_on_matrix(deadline, A, lambda: A.rank(simplify=True))
     if not ok:
         raise VibcalcError(
             "the constraints' tangent space could not be found symbolically in time",
@@ -90,7 +90,7 @@ def tangent_basis(
             hint="one of them is redundant there (their gradients are parallel)",
             source=source,
         )
-    basis, ok = su.attempt_on_matrix(deadline, A, lambda: A.nullspace(simplify=True))
+    basis, ok = lim.attempt_on_matrix(deadline, A, lambda: A.nullspace(simplify=True))
     if not ok:
         raise VibcalcError(
             "the constraints' tangent space could not be found symbolically in time",

@@ -33,6 +33,7 @@ from typing import TYPE_CHECKING
 
 import sympy as sp
 
+from vibcalc.analysis import limits as lim
 from vibcalc.analysis import support as su
 from vibcalc.analysis.closed_forms import SYMBOLIC_DOF_LIMIT, ClosedForms, closed_forms
 from vibcalc.analysis.linearize import Linearization
@@ -215,14 +216,14 @@ def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Dea
             left -= 1
             w2 = mode.omega_squared
             matrix = K - w2 * M
-            basis, ok = su.attempt_on_matrix(deadline, matrix, lambda m=matrix: su.nullspace_simplified(m))
+            basis, ok = lim.attempt_on_matrix(deadline, matrix, lambda m=matrix: su.nullspace_simplified(m))
             if ok and len(basis) == 1:  # repeated frequencies have no single shape
                 vector = N * basis[0] if N is not None else basis[0]
                 pivot = next((x for x in vector if x != 0), None)
                 if pivot is not None:
                     ratios = [x / pivot for x in vector]
                     simplify_all = lambda r=ratios: [sp.simplify(x) for x in r]  # noqa: E731
-                    largest = max(su.ops(x) for x in ratios)  # each is simplified on its own
+                    largest = max(lim.ops(x) for x in ratios)  # each is simplified on its own
                     shape, ok = deadline.attempt_within(largest, deadline.limits.simplify_ops, simplify_all)
                     if ok:
                         mode = replace(mode, shape_closed_form=shape)

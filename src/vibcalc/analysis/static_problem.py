@@ -15,7 +15,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.analysis import support as su
+from vibcalc.analysis import limits as lim
 from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.linearize import PointMatrices
 from vibcalc.deadline import Deadline, Outcome
@@ -70,10 +70,10 @@ class _Context:
         return self.mech.problem
 
     def solve(self, *args: Any) -> Outcome:
-        return self.deadline.attempt_within(su.ops(*args), self.deadline.limits.solve_ops, sp.solve, *args, dict=True)
+        return self.deadline.attempt_within(lim.ops(*args), self.deadline.limits.solve_ops, sp.solve, *args, dict=True)
 
     def simplify(self, expr: sp.Expr) -> Outcome:
-        return su.attempt_simplify(self.deadline, expr)
+        return lim.attempt_simplify(self.deadline, expr)
 
 
 def starting_point(forms: StaticForms, mech: Mechanics, about: dict) -> dict:
@@ -118,7 +118,7 @@ def _rests_at_every_time(forms: StaticForms, eq: Equilibrium, t: sp.Symbol, dead
         if not (r.free_symbols & times):
             continue
         if r.free_symbols - times:  # symbols without values: decide symbolically
-            zero, ok = su.attempt_simplify(deadline, r)
+            zero, ok = lim.attempt_simplify(deadline, r)
             if not (ok and zero == 0):
                 return False
             continue
@@ -161,7 +161,8 @@ def _multipliers_at(ctx: _Context, point: dict) -> dict | None:
     if not ctx.forms.lam:
         return {}
     equations = [g.xreplace(point) for g in ctx.forms.gradient]
-    solution, ok = ctx.solve(equations, list(ctx.forms.lam))
+    # linear in the multipliers: elimination, not a search (no solve limit; the run's time is the net)
+    solution, ok = ctx.deadline.attempt(sp.solve, equations, list(ctx.forms.lam), dict=True)
     if ok and solution:
         return solution[0]
     return None

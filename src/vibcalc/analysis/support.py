@@ -8,7 +8,8 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.deadline import Deadline, Outcome
+from vibcalc.analysis import limits
+from vibcalc.deadline import Deadline
 from vibcalc.errors import NOT_SMOOTH, PhysicsError, VibcalcError
 
 
@@ -22,35 +23,6 @@ def simplify_trig(expr: sp.Expr) -> sp.Expr:
     return sp.simplify(expr)
 
 
-def ops(*items: Any) -> int:
-    """``sympy.count_ops`` of expressions, matrices and lists of them, all together: the measure of
-    most :class:`~vibcalc.deadline.Limits`.
-
-    >>> x = sp.Symbol("x"); ops(x + 1, sp.Matrix([x * 2, 3]))
-    2
-    """
-    total = 0
-    for item in items:
-        if isinstance(item, (list, tuple, sp.MatrixBase)):
-            total += ops(*item)
-        elif isinstance(item, sp.Basic):
-            total += int(sp.count_ops(item))
-    return total
-
-
-def attempt_on_matrix(deadline: Deadline, matrix: sp.MatrixBase, fn: Any, *args: Any, **kwargs: Any) -> Outcome:
-    """``deadline.attempt(fn, ...)`` of a rank, nullspace, det, rref or LU solve of ``matrix``, when it is
-    within ``Limits.matrix_size`` rows and ``Limits.matrix_ops`` operations (else not tried)."""
-    limits = deadline.limits
-    size = ops(matrix) if max(matrix.shape, default=0) <= limits.matrix_size else limits.matrix_ops + 1
-    return deadline.attempt_within(size, limits.matrix_ops, fn, *args, **kwargs)
-
-
-def attempt_simplify(deadline: Deadline, expr: Any, fn: Any = sp.simplify) -> Outcome:
-    """``deadline.attempt(fn, expr)`` when ``expr`` is within ``Limits.simplify_ops`` (else not tried)."""
-    return deadline.attempt_within(ops(expr), deadline.limits.simplify_ops, fn, expr)
-
-
 def simplified(expr: Any, deadline: Deadline, fn: Any = sp.simplify) -> Any:
     """``fn(expr)`` when ``expr`` is within the simplify limit (:func:`attempt_simplify`), else ``expr`` unchanged.
 
@@ -60,7 +32,7 @@ def simplified(expr: Any, deadline: Deadline, fn: Any = sp.simplify) -> Any:
     key = _simplified_key(fn, expr)
     if key is not None and key in _SIMPLIFIED:
         return _SIMPLIFIED[key]
-    value, ok = attempt_simplify(deadline, expr, fn)
+    value, ok = limits.attempt_simplify(deadline, expr, fn)
     if not ok:
         return expr
     if key is not None:
@@ -105,7 +77,7 @@ def prettier_angle(value: sp.Expr, values: dict | None, deadline: Deadline) -> s
     """An angle found as ``-2·atan(u)`` is often ``-acos(c)`` with a simple c."""
     if not value.free_symbols or not value.has(sp.atan, sp.asin):
         return value
-    cosine, ok = attempt_simplify(deadline, sp.expand_trig(sp.cos(value)))
+    cosine, ok = limits.attempt_simplify(deadline, sp.expand_trig(sp.cos(value)))
     if not ok or cosine.has(sp.sin, sp.cos, sp.tan, sp.atan):
         return value
     point = test_values(value, values)
