@@ -95,7 +95,7 @@ def test_time_dependent_linearization_is_refused():
 
 def test_symbolic_limits_fall_back_to_numbers():
     """With values, the numbers come first: no symbolic limit changes the equilibria or the numbers."""
-    from vibcalc.deadline import Deadline, Limits
+    from vibcalc.runtime.deadline import Deadline, Limits
 
     text = (
         "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81\n"
@@ -112,7 +112,7 @@ def test_numbers_first_when_solve_is_beyond_the_limits():
     """A spring pendulum in x, y whose statics are over the solve limit: both branches in numbers, a note."""
     from dataclasses import replace
 
-    from vibcalc.deadline import Deadline, Limits
+    from vibcalc.runtime.deadline import Deadline, Limits
 
     text = (
         "coordinates: x, y\nparameters: m = 1, k = 100, L = 1, g = 9.81\nmass m at (x, y)\n"
@@ -141,7 +141,7 @@ def test_the_same_closed_forms_whatever_the_cpu_clock_says(monkeypatch):
 
 
 def test_modal_analysis_against_closed_forms():
-    from vibcalc.analysis.modal import modal_analysis
+    from vibcalc.analysis.modal.modes import modal_analysis
 
     # two equal masses, three equal springs: sqrt(k/m), sqrt(3k/m); shapes (1, 1), (1, -1)
     M, K = np.eye(2), np.array([[2.0, -1.0], [-1.0, 2.0]]) * 100
@@ -159,7 +159,7 @@ def test_modal_analysis_against_closed_forms():
 
 
 def test_state_space_damped_single_dof():
-    from vibcalc.analysis.modal import modal_analysis
+    from vibcalc.analysis.modal.modes import modal_analysis
 
     (mode,) = modal_analysis(np.array([[2.0]]), np.array([[800.0]]), np.array([[8.0]]))
     wn, zeta = 20.0, 8.0 / (2 * math.sqrt(800 * 2))
@@ -288,15 +288,15 @@ def test_a_coordinate_inside_sin_and_outside_is_not_wrapped_as_an_angle():
 def test_closed_forms_not_sought_where_solve_cannot_finish(monkeypatch):
     """F·cosθ − mg·sinθ = 0 goes through tan(θ/2) in twice the closed forms' budget: not handed to solve; the
     numbers are the hand ones (tan θ0 = F/(m g), and the half-turn), and a note says why."""
-    from vibcalc.analysis.closed_equilibria import _Budget
+    from vibcalc.analysis.equilibria.closed import ClosedFormBudget
 
     text = (
         "coordinates: theta\nparameters: m = 1, l = 2, g = 9.81, F = 5\n"
         "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\npotential -F*l*sin(theta)\n"
     )
     solves = []
-    real = _Budget._solve
-    monkeypatch.setattr(_Budget, "_solve", lambda self, *a, **k: solves.append(a) or real(self, *a, **k))
+    real = ClosedFormBudget._solve
+    monkeypatch.setattr(ClosedFormBudget, "_solve", lambda self, *a, **k: solves.append(a) or real(self, *a, **k))
     result = report.frequencies(load(text))
     assert solves == []  # not handed to solve at all
     angles = sorted(e.numeric["theta"] for e in result.equilibria)
@@ -308,16 +308,16 @@ def test_closed_forms_not_sought_where_solve_cannot_finish(monkeypatch):
 def test_beyond_solve_reasons():
     import sympy as sp
 
-    from vibcalc.analysis.closed_equilibria import _beyond_solve
+    from vibcalc.analysis.equilibria.closed import beyond_solve
 
     x, y, th, R, k, g, m = sp.symbols("x y theta R k g m")
-    assert "inside and outside" in _beyond_solve([x + R * sp.sin(x / R)], [x], single=True)
-    assert "sin and cos" in _beyond_solve([g * sp.sin(th) - k * sp.cos(th)], [th], single=True)
-    assert "square roots" in _beyond_solve([k * x * (1 - 1 / sp.sqrt(x**2 + y**2)), y], [x, y], single=False)
+    assert "inside and outside" in beyond_solve([x + R * sp.sin(x / R)], [x], single=True)
+    assert "sin and cos" in beyond_solve([g * sp.sin(th) - k * sp.cos(th)], [th], single=True)
+    assert "square roots" in beyond_solve([k * x * (1 - 1 / sp.sqrt(x**2 + y**2)), y], [x, y], single=False)
     # what solve answers within the budget is still asked: a factor in cos θ alone, a polynomial system
-    assert _beyond_solve([g - R * k**2 * sp.cos(th)], [th], single=True) == ""
-    assert _beyond_solve([x**2 + y**2 - R**2, x * y], [x, y], single=False) == ""
-    assert _beyond_solve([g * m + k * y * (R - abs(y)) / abs(y)], [y], single=True) == ""
+    assert beyond_solve([g - R * k**2 * sp.cos(th)], [th], single=True) == ""
+    assert beyond_solve([x**2 + y**2 - R**2, x * y], [x, y], single=False) == ""
+    assert beyond_solve([g * m + k * y * (R - abs(y)) / abs(y)], [y], single=True) == ""
 
 
 def _ziegler_at_a_root():

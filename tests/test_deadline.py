@@ -10,7 +10,7 @@ import time
 
 import pytest
 
-from vibcalc.deadline import BEYOND_LIMITS, Deadline, DeadlineExpired, Limits
+from vibcalc.runtime.deadline import BEYOND_LIMITS, Deadline, DeadlineExpired, Limits
 
 posix_timer = pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="needs setitimer")
 
@@ -286,11 +286,11 @@ def test_a_pause_of_the_garbage_collector_does_not_use_up_the_closed_forms_budge
 
     import sympy as sp
 
-    from vibcalc.analysis.closed_equilibria import _Budget
+    from vibcalc.analysis.equilibria.closed import ClosedFormBudget
 
     heap, _ = _large_heap()
     x = sp.Symbol("x")
-    budget = _Budget(Deadline(60))
+    budget = ClosedFormBudget(Deadline(60))
     gc.collect()
     assert budget.solve(x**2 - 4, x) == ([-2, 2], True)
     gc.collect()

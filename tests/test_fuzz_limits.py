@@ -165,8 +165,8 @@ def test_a_run_whose_time_passes_says_which_step_and_what_to_do():
     from conftest import load
 
     from vibcalc import report
-    from vibcalc.deadline import Deadline
     from vibcalc.errors import PhysicsError
+    from vibcalc.runtime.deadline import Deadline
 
     ticks = itertools.count()
     with pytest.raises(PhysicsError) as info:

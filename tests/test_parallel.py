@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pytest
 
-from vibcalc.parallel import process_mapper
+from vibcalc.runtime.parallel import process_mapper
 
 GYRO = str(Path(__file__).resolve().parent.parent / "problems" / "gyroscopic-stabilised.txt")
 PATIENCE = 120.0  # seconds before a condition that should come is called a hang
@@ -92,7 +92,7 @@ def test_a_worker_lets_go_of_stdout_and_watches_its_parent():
             sys.executable,
             "-c",
             "import os, sys\n"
-            "from vibcalc.parallel import start_worker\n"
+            "from vibcalc.runtime.parallel import start_worker\n"
             "start_worker(os.getppid())\n"
             "sys.stderr.write(os.readlink('/proc/self/fd/1'))\n"
             "start_worker(os.getppid() + 1_000_000)\n"  # not its parent: as if it had died

@@ -1,4 +1,4 @@
-"""Symbolic steps within the run's :class:`~vibcalc.deadline.Limits`: the measure (``sympy.count_ops``)
+"""Symbolic steps within the run's :class:`~vibcalc.runtime.deadline.Limits`: the measure (``sympy.count_ops``)
 and the attempts that apply it to a simplification and to a matrix step. What a step is given decides
 whether it is tried, never how long it takes, so the answers are the same on any machine."""
 
@@ -8,12 +8,12 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.deadline import Deadline, Outcome
+from vibcalc.runtime.deadline import Deadline, Outcome
 
 
 def ops(*items: Any) -> int:
     """``sympy.count_ops`` of expressions, matrices and lists of them, all together: the measure of
-    most :class:`~vibcalc.deadline.Limits`.
+    most :class:`~vibcalc.runtime.deadline.Limits`.
 
     >>> x = sp.Symbol("x"); ops(x + 1, sp.Matrix([x * 2, 3]))
     2

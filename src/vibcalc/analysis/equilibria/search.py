@@ -1,0 +1,286 @@
+"""Equilibrium: the search for the static equilibria, their stability, and the one analysed.
+
+The static equations ∂V_eff/∂q = Q0 (+ Σ λ ∂g/∂q, g = 0) are solved, in this
+order of preference:
+
+1. linear statics (springs and loads): one equilibrium, exactly;
+2. parameters with values — numbers first: every equilibrium by multi-start
+   Newton (the ``about`` point, the reference configuration, half-turns of
+   its angles, a fixed spread scaled to the parameters, deflation; at most
+   ``EQUILIBRIA_LIMIT`` of them, with a note when the search stops there), values
+   that are 0, the start or a multiple of π/2 made exact; closed forms are
+   added within one short CPU budget (factor by factor, then ``sympy.solve``;
+   equations it cannot finish are not handed to it; the garbage collector's
+   pauses do not count) and never change the set of equilibria; the numbers
+   at a closed form are evaluated from it, so they may differ from the
+   numeric root's in the last digit;
+3. symbols only: every equilibrium with ``sympy.solve`` within the deadline's
+   ``solve`` share (plus the half-turn partners ``solve`` misses), else the
+   starting point if it satisfies them.
+
+Static equations that depend on time are refused. Each equilibrium is
+classified from the eigenvalues of M⁻¹K on the constraints' tangent space
+(numbers, zero judged against the stiffest equilibrium), or from the leading
+principal minors of K (symbols: stable, unstable, neutral, or stable under a
+condition on the parameters); one where M is singular takes the word of the
+limit of a vanishing mass on the part without inertia (K's eigenvalues decide,
+:func:`~vibcalc.analysis.linear.condense.massless_limit`), or is "singular" at a
+coordinate singularity (the pole of polar coordinates). The one analysed is
+the one nearest ``about`` when given (angles modulo a turn), else the first
+stable one, and is listed first.
+:func:`find_equilibria` returns an :class:`EquilibriumSearch`.
+
+This module is the entry point and the choice; the parts live beside it:
+:mod:`~vibcalc.analysis.equilibria.problem` (the results, the context, the start,
+time), :mod:`~vibcalc.analysis.equilibria.newton` (the search in numbers),
+:mod:`~vibcalc.analysis.equilibria.closed` (the search in symbols) and
+:mod:`~vibcalc.analysis.equilibria.classify` (the classification).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import sympy as sp
+
+from vibcalc import model as m
+from vibcalc.analysis import support as su
+from vibcalc.analysis.equilibria.classify import (
+    PointNumbers,
+    classify_by_numbers,
+    classify_equilibrium,
+    tangent_eigenvalues,
+)
+from vibcalc.analysis.equilibria.closed import (
+    ClosedFormBudget,
+    closed_by_factors,
+    from_solutions,
+    half_turn_equilibria,
+    linear_equilibrium,
+    start_or_numeric_equilibrium,
+)
+from vibcalc.analysis.equilibria.newton import (
+    EQUILIBRIA_LIMIT,
+    matching_equilibrium,
+    numeric_roots,
+    numeric_system,
+    snap_root,
+)
+from vibcalc.analysis.equilibria.problem import (
+    Equilibrium,
+    EquilibriumContext,
+    EquilibriumSearch,
+    has_time,
+    refuse_time_dependent,
+    rests_at_every_time,
+    starting_point,
+    time_symbols,
+)
+from vibcalc.analysis.forms import StaticForms, to_static
+from vibcalc.analysis.linear.linearize import PointMatrices, matrices_at
+from vibcalc.errors import VibcalcError
+from vibcalc.mechanics import Mechanics
+from vibcalc.runtime.deadline import Deadline
+
+# the search's parts keep their names here: other modules (the sweep) and tests import them from this module
+__all__ = [
+    "EQUILIBRIA_LIMIT",
+    "Equilibrium",
+    "EquilibriumSearch",
+    "find_equilibria",
+    "starting_point",
+    "static_deflections",
+]
+
+
+def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, deadline: Deadline) -> EquilibriumSearch:
+    """The equilibria of the system, classified, one of them chosen for the analysis.
+
+    >>> from vibcalc.lang.build import load
+    >>> from vibcalc.analysis.forms import static_forms
+    >>> mech = Mechanics(load("coordinates: x\\nparameters: m, k, F\\nmass m at x\\nspring k stretch x\\nforce F on x"))
+    >>> find_equilibria(static_forms(mech, True, Deadline()), mech, None, Deadline()).chosen.values
+    {x: F/k}
+    """
+    merged = dict(mech.problem.about)
+    merged.update(about or {})
+    t = forms.t
+    timed = any(has_time(g, t) for g in (*forms.gradient, *forms.constraint_functions))
+    if timed:  # search at t = 0, then keep the rest positions that stay put at every t (Mathieu, Kapitza)
+        at_zero = {s_: sp.Integer(0) for s_ in time_symbols(forms, t)}
+        search_forms = replace(
+            forms,
+            gradient=tuple(g.xreplace(at_zero) for g in forms.gradient),
+            constraint_functions=tuple(c.xreplace(at_zero) for c in forms.constraint_functions),
+            hessian=forms.hessian.xreplace(at_zero),
+        )
+        ctx = EquilibriumContext(search_forms, mech, merged, deadline)
+    else:
+        ctx = EquilibriumContext(forms, mech, merged, deadline)
+    found, failure = _search(ctx)
+    limited = EQUILIBRIA_LIMIT if mech.problem.fully_numeric and len(found) >= EQUILIBRIA_LIMIT else 0
+    if timed:
+        found = [eq for eq in found if rests_at_every_time(forms, eq, t, deadline)]
+        if not found:
+            refuse_time_dependent(EquilibriumContext(forms, mech, merged, deadline))
+        ctx = EquilibriumContext(forms, mech, merged, deadline)
+    classified, chosen, none_stable, at_chosen = _classified(ctx, found, timed)
+    # the analysed equilibrium first, the others in the order found
+    order = [chosen] + [i for i in range(len(classified)) if i != chosen]
+    equilibria = tuple(replace(classified[i], chosen=True) if i == chosen else classified[i] for i in order)
+    chosen = 0
+    return EquilibriumSearch(
+        equilibria,
+        at_chosen,
+        static_deflections(ctx, equilibria[chosen]),
+        failure,
+        none_stable,
+        numbers_first=mech.problem.fully_numeric,
+        search_limit=limited,
+    )
+
+
+def _classified(
+    ctx: EquilibriumContext, found: list[Equilibrium], timed: bool
+) -> tuple[list[Equilibrium], int, bool, PointMatrices]:
+    """Every equilibrium classified, the index of the one analysed, whether none is stable, and its matrices.
+
+    With every parameter valued and several equilibria, each is classified from M and K in floats
+    (:class:`~vibcalc.analysis.equilibria.classify.PointNumbers`) and only the analysed one from its exact matrices;
+    should the two disagree there, every equilibrium is classified exactly.
+    """
+    forms, mech, deadline = ctx.forms, ctx.mech, ctx.deadline
+
+    def exact(eq: Equilibrium) -> PointMatrices:
+        return matrices_at(forms, eq.values, eq.multipliers, mech.reduction, mech.problem.source, deadline)
+
+    def all_exactly() -> tuple[list[Equilibrium], int, bool, PointMatrices]:
+        matrices = [exact(eq) for eq in found]
+        spectra = [tangent_eigenvalues(ctx, at) for at in matrices]
+        scale = _scale(spectra)
+        classified = [classify_equilibrium(ctx, eq, at, lam, scale) for eq, at, lam in zip(found, matrices, spectra)]
+        chosen, none_stable = _choose(ctx, classified)
+        return classified, chosen, none_stable, matrices[chosen]
+
+    if not (ctx.problem.fully_numeric and not timed and len(found) > 1):
+        return all_exactly()
+    try:
+        numbers = PointNumbers(ctx)
+        floats = [numbers.spectrum(eq) for eq in found]
+    except (ArithmeticError, AttributeError, KeyError, NameError, TypeError, ValueError):
+        return all_exactly()  # the floats are only a shortcut: whatever they cannot do, the exact path does
+    # the numbers cannot decide somewhere, or M is singular there (a massless part or a coordinate
+    # singularity, which the exact matrices tell apart): the exact matrices decide
+    if any(f is None or f[0] for f in floats):
+        return all_exactly()
+    spectra = [f[1] for f in floats if f is not None]  # every one, none singular here
+    scale = _scale(spectra)
+    classified = [classify_by_numbers(ctx, eq, lam, scale) for eq, lam in zip(found, spectra)]
+    chosen, none_stable = _choose(ctx, classified)
+    at = exact(found[chosen])
+    if classify_equilibrium(ctx, found[chosen], at, tangent_eigenvalues(ctx, at), scale) != classified[chosen]:
+        return all_exactly()  # the floats did not decide as the exact matrices do
+    return classified, chosen, none_stable, at
+
+
+def _scale(spectra: list) -> float:
+    """Zero is judged against the stiffest equilibrium of the problem, not each one's own scale."""
+    return max([1.0] + [float(max(abs(x) for x in lam)) for lam in spectra if lam is not None and len(lam)])
+
+
+# ---- the search --------------------------------------------------------------------------------
+
+
+def _search(ctx: EquilibriumContext) -> tuple[list[Equilibrium], str]:
+    forms = ctx.forms
+    refuse_time_dependent(ctx)
+    start = starting_point(forms, ctx.mech, ctx.about)
+    unknowns = list(forms.q) + list(forms.lam)
+    equations = list(forms.gradient) + list(forms.constraint_functions)
+    # 1. linear statics (springs and loads): one equilibrium, solved exactly
+    coordinates = set(forms.q)
+    if not forms.lam and not any(h.free_symbols & coordinates for h in forms.hessian.values()):
+        return [linear_equilibrium(ctx, start)], ""
+    # 2. numbers first when the parameters have values: every equilibrium, numerically;
+    #    the symbolic solve only gives closed forms to some of them
+    if ctx.problem.fully_numeric:
+        return _numbers_first(ctx, start)
+    # 3. symbols only: all equilibria symbolically, within a time budget
+    why = ""
+    if len(unknowns) <= 4 and forms.symbolic:
+        outcome = ctx.solve(equations, unknowns)
+        solutions, ok = outcome
+        if ok and solutions:
+            result = from_solutions(ctx, solutions, start)
+            if result:
+                return result + half_turn_equilibria(ctx, result), ""
+        why = "" if ok else outcome.reason
+    return [start_or_numeric_equilibrium(ctx, start)], why
+
+
+def _numbers_first(ctx: EquilibriumContext, start: dict) -> tuple[list[Equilibrium], str]:
+    """Every equilibrium found numerically; closed forms attached where a short symbolic solve gives them."""
+    import numpy as np
+
+    forms = ctx.forms
+    system = numeric_system(ctx)
+    roots = numeric_roots(ctx, system, start)
+    if not roots:
+        raise VibcalcError(
+            "no equilibrium was found",
+            hint="give a better start with 'about' (or --about), or check the forces",
+            source=ctx.problem.source,
+        )
+    found = [snap_root(ctx, system, u, start) for u in roots]
+    budget = ClosedFormBudget(ctx.deadline)
+    # closed forms, one coordinate at a time, from the factors of the static equations
+    for i, eq in enumerate(found):
+        if eq.how == "numeric":
+            found[i] = closed_by_factors(ctx, system, eq, roots[i], budget) or eq
+    inexact = [i for i, eq in enumerate(found) if eq.how == "numeric"]
+    unknowns = list(forms.q) + list(forms.lam)
+    if inexact and forms.symbolic and len(unknowns) <= 4:
+        equations = list(forms.gradient) + list(forms.constraint_functions)
+        outcome = budget.solve_system(equations, unknowns)
+        if outcome.ok and outcome.value:
+            symbolic = from_solutions(ctx, outcome.value, start)
+            symbolic += half_turn_equilibria(ctx, symbolic)
+            for i in inexact:
+                match = matching_equilibrium(system, symbolic, roots[i])
+                if match is not None:
+                    found[i] = match
+    why = budget.reason if any(eq.how == "numeric" for eq in found) else ""
+    del np
+    return found, why
+
+
+# ---- the choice ---------------------------------------------------------------------------------
+
+
+def _choose(ctx: EquilibriumContext, found: list[Equilibrium]) -> tuple[int, bool]:
+    """The index of the equilibrium to analyse, and whether none is stable."""
+    values = ctx.forms.values
+    if ctx.about and len(found) > 1:
+        start = starting_point(ctx.forms, ctx.mech, ctx.about)
+        angles = set(ctx.forms.angle_coordinates)
+        return min(range(len(found)), key=lambda i: su.distance(found[i].values, start, values, angles)), False
+    # among equals, prefer the equilibrium whose coordinates are not negative
+    ordered = sorted(range(len(found)), key=lambda i: su.negativity(found[i].values, values))
+    for preference in ("stable", "conditional", "neutral", "unknown"):
+        for i in ordered:
+            if found[i].stability == preference:
+                return i, False
+    return 0, True
+
+
+def static_deflections(ctx: EquilibriumContext, eq: Equilibrium) -> tuple[tuple[str, sp.Expr], ...]:
+    """(spring, stretch at the equilibrium) for every spring."""
+    mech = ctx.mech
+    out = []
+    for element in mech.problem.elements_of(m.Spring):
+        stretch = to_static(mech, mech.substitute(mech.spring_stretch(element)), ctx.forms.symbolic)
+        value = stretch.xreplace(eq.values)
+        if value.has(mech.t):
+            continue
+        out.append((element.text, su.simplified(value, ctx.deadline)))
+    return tuple(out)
