@@ -55,6 +55,7 @@ from vibcalc.analysis.steady import SteadyMotion, cyclic_mode_shape, steady_moti
 from vibcalc.analysis.support import symbolic_power_of_coordinate, to_numpy
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
+from vibcalc.runtime.blas import one_thread as one_blas_thread
 from vibcalc.runtime.deadline import Deadline, DeadlineExpired
 
 __all__ = [
@@ -111,6 +112,7 @@ class Analysis:
         symbolic: bool | None = None,
         deadline: Deadline | None = None,
     ):
+        one_blas_thread()  # numbers come next: one BLAS thread, whatever the entry point
         self.mech = mechanics
         self.problem = mechanics.problem
         self.deadline: Deadline = deadline or mechanics.deadline

@@ -8,6 +8,7 @@ from typing import Any
 
 import sympy as sp
 
+from vibcalc.analysis import limits
 from vibcalc.errors import PhysicsError, VibcalcError, codes
 from vibcalc.runtime.deadline import Deadline
 
@@ -23,7 +24,7 @@ def simplify_trig(expr: sp.Expr) -> sp.Expr:
 
 
 def simplified(expr: Any, deadline: Deadline, fn: Any = sp.simplify) -> Any:
-    """``fn(expr)`` within the deadline's simplify share, else ``expr`` unchanged.
+    """``fn(expr)`` when ``expr`` is within the simplify limit (:func:`attempt_simplify`), else ``expr`` unchanged.
 
     A simplification that finished is kept (:data:`_SIMPLIFIED`): the stages ask for the same ones again
     (the trig of the time in the forms and in each linearization, a symmetric matrix's twin entries, the
@@ -31,7 +32,7 @@ def simplified(expr: Any, deadline: Deadline, fn: Any = sp.simplify) -> Any:
     key = _simplified_key(fn, expr)
     if key is not None and key in _SIMPLIFIED:
         return _SIMPLIFIED[key]
-    value, ok = deadline.attempt(fn, expr, share=deadline.shares.simplify)
+    value, ok = limits.attempt_simplify(deadline, expr, fn)
     if not ok:
         return expr
     if key is not None:
@@ -76,7 +77,7 @@ def prettier_angle(value: sp.Expr, values: dict | None, deadline: Deadline) -> s
     """An angle found as ``-2·atan(u)`` is often ``-acos(c)`` with a simple c."""
     if not value.free_symbols or not value.has(sp.atan, sp.asin):
         return value
-    cosine, ok = deadline.attempt(lambda: sp.simplify(sp.expand_trig(sp.cos(value))), share=deadline.shares.simplify)
+    cosine, ok = limits.attempt_simplify(deadline, sp.expand_trig(sp.cos(value)))
     if not ok or cosine.has(sp.sin, sp.cos, sp.tan, sp.atan):
         return value
     point = test_values(value, values)

@@ -16,6 +16,7 @@ from typing import Any
 
 import sympy as sp
 
+from vibcalc.analysis import limits as lim
 from vibcalc.analysis import support as su
 from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext
 from vibcalc.analysis.linear.condense import massless_limit, model_geometry
@@ -61,11 +62,10 @@ def classify_equilibrium(
         return replace(eq, stability=word or "singular", numeric=numeric_values(eq, values))
     if lam is not None:
         return replace(eq, stability=_from_eigenvalues(eq, lam, scale), numeric=numeric_values(eq, values))
-    share = ctx.deadline.shares.simplify
     signs = []
     minors = []
     for k in range(1, K.shape[0] + 1):
-        minor, ok = ctx.deadline.attempt(K[:k, :k].det, share=share)
+        minor, ok = lim.attempt_on_matrix(ctx.deadline, K[:k, :k], K[:k, :k].det)
         minors.append(minor if ok else None)
         simplified, ok = ctx.simplify(minor) if ok else (None, False)
         signs.append(simplified.is_positive if ok and simplified is not None else None)
@@ -155,7 +155,7 @@ def singular_mass(ctx: EquilibriumContext, M: sp.Matrix) -> bool:
         if scale == 0.0:
             return True
         return bool(np.linalg.matrix_rank(Mn / scale, tol=1e-12) < Mn.shape[0])
-    det, ok = ctx.deadline.attempt(M.det, share=ctx.deadline.shares.simplify)
+    det, ok = lim.attempt_on_matrix(ctx.deadline, M, M.det)
     if not ok:
         return False
     det, ok = ctx.simplify(det)
