@@ -18,7 +18,7 @@ from __future__ import annotations
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.errors import Source, Span
+from vibcalc.errors import Source, Span, codes
 from vibcalc.lang import dimensions, overrides, units, validate
 from vibcalc.lang import nodes as syn
 from vibcalc.lang.elements import ElementStatements
@@ -42,7 +42,7 @@ class Builder(ElementStatements):
                 "the problem declares no coordinates",
                 None,
                 hint="start with a line such as 'coordinates: x, theta' (see 'vibcalc examples')",
-                code="E207",
+                code=codes.INCOMPLETE,
             )
         overrides.check_overrides(self)
         overrides.apply_about_overrides(self)
@@ -99,7 +99,7 @@ class Builder(ElementStatements):
                 f"the family {family.id}[{first}..{last}] is empty",
                 family.span,
                 hint="write the smaller index first, e.g. x[1..N]",
-                code="E207",
+                code=codes.INCOMPLETE,
             )
         self.count_expanded(last - first + 1, family.span)
         self.declare_family(family.id, family.span, "coordinate")
@@ -114,7 +114,7 @@ class Builder(ElementStatements):
             self.declare(name, span, kind, None)  # the error: declared twice
         known = self.families.setdefault(name, kind)
         if known != kind:
-            raise self.error(f"'{name}' is already a family of {known}s", span, code="E201")
+            raise self.error(f"'{name}' is already a family of {known}s", span, code=codes.NAME)
 
     def member(self, name: str, index_node, span: Span) -> str:
         """The name of ``name[index]``, checked: x[3] is x3."""
@@ -124,7 +124,7 @@ class Builder(ElementStatements):
                 if name in self.names
                 else "declare a family first, e.g. 'coordinates: x[1..N]' or 'point P[0] = O'"
             )
-            raise self.error(f"'{name}' is not an indexed family", span, hint=hint, code="E201")
+            raise self.error(f"'{name}' is not an indexed family", span, hint=hint, code=codes.NAME)
         return f"{name}{self.whole_number(index_node, f'the index of {name}')}"
 
     def _expr_Index(self, node: syn.Index):
@@ -141,7 +141,7 @@ class Builder(ElementStatements):
                 f"{node.id}[{name[len(node.id) :]}] is not defined",
                 node.span,
                 hint=f"the family '{node.id}' has {have}",
-                code="E201",
+                code=codes.NAME,
             )
         return entry.value
 
@@ -193,7 +193,7 @@ class Builder(ElementStatements):
                 st.span,
                 hint=f"list all coordinates in one line: about x = 0, theta = pi "
                 f"(first on line {self.about_span.line})",
-                code="E206",
+                code=codes.GIVEN_TWICE,
             )
         self.about_span = st.span
         for binding in st.bindings:
@@ -205,10 +205,10 @@ class Builder(ElementStatements):
                     f"'{binding.name}' is not a coordinate",
                     binding.span,
                     hint="'about' gives starting values of coordinates: about theta = pi",
-                    code="E202",
+                    code=codes.WRONG_KIND,
                 )
             if binding.name in self.about:
-                raise self.error(f"'{binding.name}' is given twice", binding.span, code="E206")
+                raise self.error(f"'{binding.name}' is given twice", binding.span, code=codes.GIVEN_TWICE)
             self.about[binding.name] = self.about_value(binding.value, binding.name)
 
     def stmt_steady(self, st: syn.Steady) -> None:
@@ -217,7 +217,7 @@ class Builder(ElementStatements):
                 "'steady' is given twice",
                 st.span,
                 hint=f"list every cyclic coordinate in one line (first on line {self.steady_span.line})",
-                code="E206",
+                code=codes.GIVEN_TWICE,
             )
         self.steady_span = st.span
         for ident in st.names:
@@ -229,10 +229,10 @@ class Builder(ElementStatements):
                     f"'{ident.id}' is not a coordinate",
                     ident.span,
                     hint="'steady' names the cyclic coordinates of a steady motion: steady phi",
-                    code="E202",
+                    code=codes.WRONG_KIND,
                 )
             if ident.id in self.steady:
-                raise self.error(f"'{ident.id}' is given twice", ident.span, code="E206")
+                raise self.error(f"'{ident.id}' is given twice", ident.span, code=codes.GIVEN_TWICE)
             self.steady.append(ident.id)
 
 

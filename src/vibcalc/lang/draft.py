@@ -13,7 +13,7 @@ import math
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.errors import Source, Span
+from vibcalc.errors import Source, Span, codes
 from vibcalc.lang import nodes as syn
 from vibcalc.lang import units
 from vibcalc.lang.typed import TypedEvaluator
@@ -62,7 +62,7 @@ class Draft(TypedEvaluator):
                 f"{what} must be a whole number, not {value}",
                 node.span,
                 hint="indices and bounds are whole numbers, made of numbers, parameters with values and loop variables",
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         return int(value)
 
@@ -73,7 +73,7 @@ class Draft(TypedEvaluator):
                 f"families and loops expand to more than {MAX_EXPANDED} members and statements",
                 span,
                 hint="vibcalc bounds the expansion so that a file cannot hang it; write a smaller system",
-                code="E205",
+                code=codes.TOO_LARGE,
             )
 
     def parameter_value(self, node, name: str):
@@ -91,7 +91,7 @@ class Draft(TypedEvaluator):
                 f"the value of '{name}' refers to '{missing[0]}', which has no value",
                 node.span,
                 hint=f"give '{missing[0]}' a value first, or leave '{name}' without one",
-                code="E204",
+                code=codes.NOT_REAL,
             )
         value = value.subs(values) if values else value
         self.real_number(value, node, f"the value of '{name}'")
@@ -107,21 +107,21 @@ class Draft(TypedEvaluator):
         real, imag = exact.as_real_imag()
         if imag != 0 or not real.is_finite:
             shown = sp.sstr(value) if len(sp.sstr(value)) < 60 else "a complex or infinite number"
-            raise self.error(f"{what} is not a real number ({shown})", node.span, code="E204")
+            raise self.error(f"{what} is not a real number ({shown})", node.span, code=codes.NOT_REAL)
         number = float(real) if abs(real) < 1e308 else None
         if number is None:
             raise self.error(
                 f"{what} is too large to compute with (above 1e308)",
                 node.span,
                 hint="values are in SI units; no physical value is this large",
-                code="E205",
+                code=codes.TOO_LARGE,
             )
         if abs(number) > limit:
             raise self.error(
                 f"{what} is too large (|value| > {limit:g})",
                 node.span,
                 hint="a starting value is a position or an angle in SI units (radians)",
-                code="E205",
+                code=codes.TOO_LARGE,
             )
         return number
 

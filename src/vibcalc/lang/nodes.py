@@ -15,7 +15,7 @@ from __future__ import annotations
 import dataclasses
 from typing import ClassVar
 
-from vibcalc.errors import Source, Span
+from vibcalc.errors import Source, Span, codes
 from vibcalc.lang.frozen import AsList, Ast, WithMeta, camel_to_snake, node
 
 # --------------------------------------------------------------------------
@@ -177,7 +177,7 @@ class _Statement(Ast, WithMeta):
                 if child.key in given:
                     from vibcalc.errors import ParseError
 
-                    raise ParseError(f"'{child.key}' is given twice", child.value.span, code="E105")
+                    raise ParseError(f"'{child.key}' is given twice", child.value.span, code=codes.OPTION_TWICE)
                 given[child.key] = child.value
         return cls(span, *fixed, **given)  # type: ignore[call-arg]
 

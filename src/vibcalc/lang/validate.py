@@ -8,7 +8,7 @@ import sympy as sp
 from sympy.core.function import AppliedUndef
 
 from vibcalc import model as m
-from vibcalc.errors import ProblemWarning
+from vibcalc.errors import ProblemWarning, codes
 from vibcalc.lang.evaluate import TIME
 from vibcalc.lang.nodes import BinOp, Neg, Node
 
@@ -41,7 +41,7 @@ def check_coordinates_used(builder: Draft) -> None:
                 f"nothing depends on the coordinate '{coordinate.name}'",
                 coordinate.span,
                 hint="use it in a position, an element or a constraint, or remove it",
-                code="E207",
+                code=codes.INCOMPLETE,
             )
 
 
@@ -74,7 +74,7 @@ def check_rate_at_rest(builder: Draft, node: Node, rate: sp.Expr) -> None:
         span,
         hint="a damper's force is c times a rate such as x2' - x1'; did a prime go missing? "
         "(a force at rest belongs to a spring or a 'force' line)",
-        code="E202",
+        code=codes.WRONG_KIND,
     )
 
 
@@ -102,7 +102,7 @@ def check_parameters_used(builder: Draft) -> None:
             "did you mean to add 'gravity g'? Without it nothing falls"
             if gravity
             else f"use it in an element (a spring, a damper, a mass...) or remove '{parameter.name}' from the list",
-            code="W206",
+            code=codes.UNUSED_PARAMETER,
         )
 
 
@@ -145,7 +145,7 @@ def check_gravity(builder: Draft) -> None:
             g.span,
             hint="give the masses positions gravity acts on (a 2-D point, or a line with 'gravity g along x'), "
             "or remove the line",
-            code="E207",
+            code=codes.INCOMPLETE,
         )
 
 
@@ -189,7 +189,7 @@ def check_degrees(builder: Draft) -> None:
                 span,
                 hint=f"for {shown}° write {sp.sstr(value * sp.pi / 180)}, or {shown} deg",
                 source=source,
-                code="W202",
+                code=codes.DEGREES,
             )
         )
 
@@ -211,7 +211,7 @@ def check_inertias(builder: Draft) -> None:
                     f"a {what} must be positive, and {sp.sstr(value)} {why}",
                     element.span,
                     hint="parameters without values are taken as positive; check the signs and square roots",
-                    code="E204",
+                    code=codes.NOT_REAL,
                 )
             if value.is_positive is None and not value.is_zero:
                 builder.warnings.append(
@@ -220,6 +220,6 @@ def check_inertias(builder: Draft) -> None:
                         element.span,
                         hint="give the parameters values to check it",
                         source=builder.source,
-                        code="W203",
+                        code=codes.SIGN_UNDECIDED,
                     )
                 )

@@ -14,7 +14,7 @@ import sympy as sp
 from sympy.core.function import AppliedUndef
 
 from vibcalc import model as m
-from vibcalc.errors import ProblemWarning, VibcalcError
+from vibcalc.errors import ProblemWarning, VibcalcError, codes
 from vibcalc.runtime.deadline import Deadline, unlimited
 
 
@@ -60,7 +60,7 @@ def multiplier_functions(problem: m.Problem, t: sp.Symbol, count: int) -> list:
 
 
 def _simplified(expr: sp.Expr, deadline: Deadline) -> sp.Expr:
-    value, ok = deadline.attempt(sp.simplify, expr, share=deadline.shares.simplify)
+    value, ok = deadline.attempt_within(sp.count_ops(expr), deadline.limits.simplify_ops, sp.simplify, expr)
     return value if ok else expr
 
 
@@ -171,7 +171,7 @@ def _fixed_angles(problem: m.Problem, eliminated: dict, eliminated_by: dict) -> 
                 hint="if the body turns, give it an angle that a coordinate keeps (e.g. 'constraint theta = x/r' "
                 "for rolling); if it does not, a 'mass' says so",
                 source=problem.source,
-                code="W207",
+                code=codes.FIXED_ANGLE,
             )
         )
     return tuple(out)

@@ -11,7 +11,7 @@ from sympy.core.function import AppliedUndef
 from vibcalc.mechanics.constraints import Reduction
 from vibcalc.mechanics.derivatives import term_derivative
 from vibcalc.mechanics.tidy import tidy as _tidy
-from vibcalc.runtime.deadline import TIMED_OUT, Deadline, DeadlineExpired
+from vibcalc.runtime.deadline import Deadline, DeadlineExpired
 
 
 class GeneralizedSystem(Protocol):
@@ -86,14 +86,15 @@ def lagranges_equations(mech: GeneralizedSystem, energies: Totals, tidied: bool 
 
     def bounded(fn, done: int):
         """A derivative within what is left of the run (one of a 15-link chain takes seconds)."""
-        outcome = deadline.attempt(fn, share=max(deadline.remaining(), 0.0))
-        if outcome.ok:
-            return outcome.value
-        if outcome.reason == TIMED_OUT:
+        try:
+            outcome = deadline.attempt(fn)
+        except DeadlineExpired:
             raise DeadlineExpired(
                 f"the analysis took longer than its time budget of {deadline.seconds:g} s: Lagrange's "
                 f"equations did not finish in time ({done} of {len(mech.q)} coordinates done)"
-            )
+            ) from None
+        if outcome.ok:
+            return outcome.value
         return fn()  # sympy's own failure: let it show as it did before
 
     plain = _PlainLagrangian.of(L, mech.q, mech.qd, t)

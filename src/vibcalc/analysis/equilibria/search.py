@@ -52,7 +52,6 @@ from vibcalc.analysis.equilibria.classify import (
     tangent_eigenvalues,
 )
 from vibcalc.analysis.equilibria.closed import (
-    SYMBOLIC_SHARE,
     ClosedFormBudget,
     closed_by_factors,
     from_solutions,
@@ -86,7 +85,6 @@ from vibcalc.runtime.deadline import Deadline
 # the search's parts keep their names here: other modules (the sweep) and tests import them from this module
 __all__ = [
     "EQUILIBRIA_LIMIT",
-    "SYMBOLIC_SHARE",
     "Equilibrium",
     "EquilibriumSearch",
     "find_equilibria",
@@ -240,7 +238,7 @@ def _numbers_first(ctx: EquilibriumContext, start: dict) -> tuple[list[Equilibri
             source=ctx.problem.source,
         )
     found = [snap_root(ctx, system, u, start) for u in roots]
-    budget = ClosedFormBudget(ctx.deadline, min(SYMBOLIC_SHARE, ctx.deadline.shares.solve))
+    budget = ClosedFormBudget(ctx.deadline)
     # closed forms, one coordinate at a time, from the factors of the static equations
     for i, eq in enumerate(found):
         if eq.how == "numeric":
