@@ -22,8 +22,9 @@ def overrides(path):
 def test_every_problem_verifies(path):
     from vibcalc.answers import verification
 
-    # with values the equilibria come from numbers first: no problem waits out a symbolic budget
-    report = verification(load(path, overrides=overrides(path)))
+    # with values the equilibria come from numbers first. The run's time is a safety net, not what is
+    # tested (bench/ measures speed): an hour, so that a loaded machine cannot fail a right answer
+    report = verification(load(path, overrides=overrides(path)), timeout=3600)
     assert report.checks, "no mode was checked"
     measured = [c for c in report.checks if c.passed is not None]
     assert measured, "nothing could be measured"
@@ -37,7 +38,7 @@ def test_a_wrong_prediction_fails(monkeypatch):
     from dataclasses import replace
 
     from vibcalc import answers
-    from vibcalc.analysis.modal import modes as modal
+    from vibcalc.analysis.modal.modes import modes as modal
 
     original = modal.numeric_modes
 
@@ -85,7 +86,7 @@ def _perturbed(monkeypatch, which: int, factor: float, field: str = "omega"):
     """Every later analysis predicts mode ``which`` (1-based) ``factor`` times too fast, the others as they are."""
     from dataclasses import replace
 
-    from vibcalc.analysis.modal import modes as modal
+    from vibcalc.analysis.modal.modes import modes as modal
 
     original = modal.numeric_modes
 

@@ -43,8 +43,9 @@ class Answer:
 
     @property
     def warnings(self) -> tuple[Any, ...]:
-        """The problem's warnings (errors.ProblemWarning)."""
-        return self.problem.warnings
+        """The problem's warnings, then the reduction's new ones (errors.ProblemWarning)."""
+        given = self.problem.warnings
+        return given + tuple(w for w in self.reduced.warnings if w not in given)
 
     @property
     def passed(self) -> bool | None:
@@ -58,7 +59,7 @@ class Answer:
 
     def head(self) -> dict:
         """The JSON object's first keys: schema, command, the problem, notes and warnings."""
-        return self.problem.head(self.command, self.reduced.generalized, self.notes)
+        return self.problem.head(self.command, self.reduced.generalized, self.notes, self.warnings)
 
     def blocks(self, unit: str) -> list:
         """The document's blocks between the summary and the notes."""
@@ -76,11 +77,8 @@ class Answer:
             from vibcalc.errors import UsageError
 
             raise UsageError(f"unit: expected one of {', '.join(UNITS)}, got {unit!r}", code="E403")
-        return with_symbols(
-            lambda: json_object(
-                self.problem.head(self.command, self.reduced.generalized, self.notes), self.sections(unit)
-            )
-        )
+        # the head too is built inside: its parameters' expressions are keyed in the symbols table
+        return with_symbols(lambda: json_object(self.head(), self.sections(unit)))
 
     def document(self, unit: str = "rad/s") -> Document:
         """The blocks in reading order: the summary, this answer's blocks, the notes."""

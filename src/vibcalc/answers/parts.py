@@ -79,7 +79,7 @@ class ProblemSummary:
         """Parameter name → value (symbols are matched by name: their sign assumptions depend on their values)."""
         return {name: value for name, value in self.parameters if value is not None}
 
-    def head(self, command: str, generalized: tuple[str, ...], notes: tuple[Note, ...]) -> dict:
+    def head(self, command: str, generalized: tuple[str, ...], notes: tuple[Note, ...], warnings: tuple) -> dict:
         """The JSON object's first keys: schema, command, the problem, notes and warnings."""
         from vibcalc.render import json as js
         from vibcalc.render import text as tx
@@ -103,7 +103,7 @@ class ProblemSummary:
             },
             "elements": [{"kind": kind, "statement": text} for kind, text in self.elements],
             "notes": [note.text for note in notes],
-            "warnings": [w.to_dict() for w in self.warnings],
+            "warnings": [w.to_dict() for w in warnings],
         }
 
 
@@ -114,6 +114,7 @@ class Reduced:
     generalized: tuple[str, ...]
     eliminated: tuple[tuple[str, Any], ...]
     implicit: int
+    warnings: tuple[Any, ...] = ()  # what the reduction warns of (errors.ProblemWarning)
 
     @classmethod
     def of(cls, reduction: Reduction) -> Reduced:
@@ -122,6 +123,7 @@ class Reduced:
             tuple(c.name for c in reduction.generalized),
             tuple((str(k.func.__name__), v) for k, v in reduction.eliminated.items()),
             len(reduction.implicit),
+            tuple(reduction.warnings),
         )
 
 

@@ -25,8 +25,8 @@ TimeoutOpt = Annotated[
         metavar="SECONDS",
         parser=decimal_number,
         callback=_timeout,
-        help="The run's deadline: symbolic work that passes its share goes on numerically, and a "
-        "run that cannot finish in time stops with an error saying which step was too big.",
+        help="The run's deadline, a safety net: a run that cannot finish in time stops with an error "
+        "saying which step was too big, never with a different answer.",
     ),
 ]
 

@@ -22,13 +22,28 @@ from vibcalc.errors import ExitCode, VibcalcError
 
 def _assignments(texts: list[str] | None, option: str) -> dict[str, str]:
     out: dict[str, str] = {}
-    for text in texts or []:
+    for text in [part for given in texts or [] for part in _comma_form(given)]:
         name, sep, value = text.partition("=")
         name = name.strip()
         if not sep or not name or not value.strip():
             raise typer.BadParameter(f"expected NAME=VALUE, got '{text}'", param_hint=option)
         out[name] = value.strip()
     return out
+
+
+def _comma_form(text: str) -> list[str]:
+    """``q1=pi,q2=pi`` as ``q1=pi`` and ``q2=pi``, the comma form of a file's 'about' line; a comma inside
+    brackets, or one not followed by NAME=, stays in the value (``atan2(0, -1)``)."""
+    import re
+
+    parts, depth, start = [], 0, 0
+    for i, char in enumerate(text):
+        depth += char in "([{"
+        depth -= char in ")]}"
+        if char == "," and depth == 0 and re.match(r"\s*[A-Za-z_][A-Za-z0-9_]*\s*=", text[i + 1 :]):
+            parts.append(text[start:i])
+            start = i + 1
+    return [*parts, text[start:]]
 
 
 @dataclass
@@ -78,13 +93,18 @@ class ProblemInput:
 Compute = Callable[[Job, ProblemInput], Any]
 
 
-def _read(env: Environment, name: str) -> str:
+def _read(env: Environment, name: str, seconds: float) -> str:
     """The text of a problem file, or of standard input for '-'.
 
-    Both reads go through ``lang.reading.read_bounded``: at most 10 MB, UTF-8, no NUL bytes.
+    Both reads go through ``lang.reading.read_bounded``: at most 10 MB, UTF-8, no NUL bytes. What can wait
+    forever for a writer (a piped stdin, a FIFO, a device) has the run's ``seconds`` (``lang.reading.read_in_time``);
+    a terminal has a person at it, and a regular file never waits.
     """
+    import os
+    import stat
+
     from vibcalc.errors import ParseError, Source
-    from vibcalc.lang.reading import read_bounded
+    from vibcalc.lang.reading import read_bounded, read_in_time
 
     where = Source("<stdin>" if name == "-" else name, "")
     if name == "-":
@@ -98,12 +118,21 @@ def _read(env: Environment, name: str) -> str:
         try:
             # the bytes, decoded as UTF-8 like a file: not in the locale's or
             # PYTHONIOENCODING's encoding, which is for the terminal
-            return read_bounded(env.stdin, "-")
+            stdin = env.stdin
+            if env.stdin_isatty:
+                return read_bounded(stdin, "-")
+            return read_in_time(lambda: read_bounded(stdin, "-"), "-", seconds)
         except OSError as exc:
             raise ParseError(exc.strerror or "cannot be read", source=where, code="E109") from None
-    try:
+
+    def read_file() -> str:
         with open(name, "rb") as handle:
             return read_bounded(handle, name)
+
+    try:
+        if stat.S_ISREG(os.stat(name).st_mode):
+            return read_file()
+        return read_in_time(read_file, name, seconds)
     except FileNotFoundError:
         raise ParseError(
             "no such file", hint="'vibcalc examples' lists the bundled problems", source=where, code="E109"
@@ -180,7 +209,7 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         shown = "<stdin>" if name == "-" else name
         text = ""
         try:
-            text = _read(env, name)
+            text = _read(env, name, job.timeout)
             job.figure = None
             stream = env.stderr if env.spinner else None
             # a simulation or a sweep shows a progress bar instead of the spinner (one live display at a time)

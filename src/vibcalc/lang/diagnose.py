@@ -9,7 +9,7 @@ from __future__ import annotations
 import re
 import unicodedata
 
-from vibcalc.errors import ParseError, Span
+from vibcalc.errors import ParseError, Span, codes
 
 _TERMINAL_WORDS = {
     "NAME": "a name",
@@ -224,6 +224,10 @@ def _token_hint(token, expected: set[str], text: str) -> str | None:
             "units go on the values of parameters: 'parameters: m = 2 kg', then write the name here "
             "(a bare number in a statement is in SI units)"
         )
+    if keyword in ("parameters:", "parameters", "about") and token.type == "EQUAL" and _after_value(before):
+        # 'm = 1 k = 1': k was read as a unit of 1 until its '='
+        item = before[len(keyword) : -len(last_word)].rsplit(",", 1)[-1].lstrip(" :").strip()
+        return f"a ',' is missing: items of a list are separated by ',' ({item}, {last_word} = ...)"
     if keyword in ("parameters:", "parameters", "about") and before and token.type in ("NAME", "LPAR"):
         if token.type == "NAME" and last_word and before.endswith(last_word) and _after_value(before):
             return f"units are joined with '*' or '/': {last_word}*{token}; items of a list are separated by ','"
@@ -284,7 +288,7 @@ def syntax_error(exc, line: int, text: str, parser, start: str = "start") -> Par
             f"unexpected character {character_text(char)}",
             Span(line, exc.column, exc.column + 1),
             hint=_character_hint(char),
-            code="E102",
+            code=codes.BAD_CHARACTER,
         )
     if isinstance(exc, UnexpectedToken):
         token = exc.token
@@ -305,7 +309,7 @@ def syntax_error(exc, line: int, text: str, parser, start: str = "start") -> Par
             span,
             expected=describe_expected(expected, parser),
             hint=_token_hint(token, expected, text),
-            code="E101",
+            code=codes.UNEXPECTED,
         )
     if isinstance(exc, UnexpectedEOF):
         col = len(text.rstrip()) + 1
@@ -314,6 +318,6 @@ def syntax_error(exc, line: int, text: str, parser, start: str = "start") -> Par
             Span(line, col, col + 1),
             expected=describe_expected(set(exc.expected), parser),
             hint=_form_hint(text),
-            code="E101",
+            code=codes.UNEXPECTED,
         )
     raise exc  # pragma: no cover - lark raises only the three above

@@ -7,7 +7,9 @@ from __future__ import annotations
 import sympy as sp
 
 from vibcalc import model as m
+from vibcalc.errors import codes
 from vibcalc.lang import nodes as syn
+from vibcalc.lang import validate
 from vibcalc.lang.draft import Draft
 from vibcalc.lang.evaluate import AXES
 
@@ -47,7 +49,7 @@ class ElementStatements(Draft):
                 raise self.error(
                     "the two ends must both be points or both be positions along a line",
                     scalar_end.span,
-                    code="E202",
+                    code=codes.WRONG_KIND,
                 )
             # O between a scalar position: the origin of the line
             a = sp.Integer(0) if isinstance(a, m.Vec) else a
@@ -57,9 +59,9 @@ class ElementStatements(Draft):
         if along_node is not None:
             along = self.vector(along_node, "a direction", time=False)
             if not along.components or all(c == 0 for c in along.components):
-                raise self.error("the direction is the zero vector", along_node.span, code="E207")
+                raise self.error("the direction is the zero vector", along_node.span, code=codes.INCOMPLETE)
             if not isinstance(a, m.Vec):
-                raise self.error("'along' needs the ends to be points", along_node.span, code="E202")
+                raise self.error("'along' needs the ends to be points", along_node.span, code=codes.WRONG_KIND)
         return a, b, along
 
     def stmt_spring_between(self, st: syn.SpringBetween) -> None:
@@ -93,8 +95,9 @@ class ElementStatements(Draft):
                 "the rate of a damper is a velocity",
                 st.rate.span,
                 hint="write the rate with a derivative, e.g. 'damper c rate x''",
-                code="E202",
+                code=codes.WRONG_KIND,
             )
+        validate.check_rate_at_rest(self, st.rate, rate)
         self.elements.append(m.Damper(st.span, self.text(st), c, rate=rate))
 
     def stmt_cable(self, st: syn.Cable) -> None:
@@ -105,7 +108,7 @@ class ElementStatements(Draft):
                 "a cable joins two points",
                 st.a.span,
                 hint="write its ends as points, e.g. 'cable Tn between (0, 0) and P'",
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         self.elements.append(m.Cable(st.span, self.text(st), tension, a, b))
 
@@ -116,7 +119,7 @@ class ElementStatements(Draft):
                 "gravity is given twice",
                 st.span,
                 hint=f"the first is on line {first.span.line}",
-                code="E206",
+                code=codes.GIVEN_TWICE,
             )
         g = self.scalar(st.g, "gravity", coordinates=False, time=False)
         node = st.along
@@ -154,7 +157,7 @@ class ElementStatements(Draft):
         if isinstance(value, m.Vec):
             vec = self.vector(node, "the direction of gravity", time=False)
             if not vec.components or all(c == 0 for c in vec.components):
-                raise self.error("the direction of gravity is the zero vector", node.span, code="E207")
+                raise self.error("the direction of gravity is the zero vector", node.span, code=codes.INCOMPLETE)
             return vec, None
         coords = {c.symbol for c in self.coordinates}
         if value in coords or (value.could_extract_minus_sign() and -value in coords):
@@ -163,7 +166,7 @@ class ElementStatements(Draft):
             "gravity is along a direction vector, an axis, or a coordinate",
             node.span,
             hint="e.g. 'gravity g along (0, -1)', 'gravity g along -y' or 'gravity g along x'",
-            code="E207",
+            code=codes.INCOMPLETE,
         )
 
     def stmt_kinetic(self, st: syn.Kinetic) -> None:
@@ -184,7 +187,7 @@ class ElementStatements(Draft):
                     f"'{name}' is not a coordinate",
                     span,
                     hint="a generalized force acts 'on' a coordinate",
-                    code="E202",
+                    code=codes.WRONG_KIND,
                 )
             raise self.undefined(name, span)
         self.elements.append(m.Force(st.span, self.text(st), amplitude, coordinate))
@@ -199,7 +202,7 @@ class ElementStatements(Draft):
                     raise self.error(
                         f"the force has {len(force.components)} components and the point {len(point.components)}",
                         st.force.span,
-                        code="E202",
+                        code=codes.WRONG_KIND,
                     )
             else:
                 force = self.scalar(st.force, "a force along a line")
@@ -207,16 +210,16 @@ class ElementStatements(Draft):
             return
         magnitude = self.scalar(st.force, "the magnitude of a force")
         if not isinstance(point, m.Vec):
-            raise self.error("'along' needs the force to act at a point", st.along.span, code="E202")
+            raise self.error("'along' needs the force to act at a point", st.along.span, code=codes.WRONG_KIND)
         direction = self.vector(st.along, "the direction of a force")
         if len(direction.components) != len(point.components):
             raise self.error(
                 f"the direction has {len(direction.components)} components and the point {len(point.components)}",
                 st.along.span,
-                code="E202",
+                code=codes.WRONG_KIND,
             )
         if all(c == 0 for c in direction.components):
-            raise self.error("the direction is the zero vector", st.along.span, code="E207")
+            raise self.error("the direction is the zero vector", st.along.span, code=codes.INCOMPLETE)
         length = sp.sqrt(sum(c**2 for c in direction.components))
         force = m.Vec(tuple(magnitude * c / length for c in direction.components))
         follower = any(c.atoms(sp.core.function.AppliedUndef) for c in direction.components)
@@ -230,7 +233,7 @@ class ElementStatements(Draft):
                 "a moment turns an angle that involves a coordinate",
                 st.on.span,
                 hint="write the angle it turns, e.g. 'moment M0 on theta' or 'moment M0 on theta2 - theta1'",
-                code="E207",
+                code=codes.INCOMPLETE,
             )
         self.elements.append(m.Moment(st.span, self.text(st), moment, angle))
 
@@ -243,6 +246,6 @@ class ElementStatements(Draft):
                 "this constraint involves no coordinate",
                 st.span,
                 hint="a constraint relates coordinates, e.g. 'constraint theta = x/a'",
-                code="E207",
+                code=codes.INCOMPLETE,
             )
         self.constraints.append(m.Constraint(lhs, rhs, st.span, self.text(st)))

@@ -11,7 +11,7 @@ import difflib
 from contextlib import contextmanager
 from typing import TYPE_CHECKING
 
-from vibcalc.errors import Source, UsageError, VibcalcError
+from vibcalc.errors import ModelError, ParseError, Source, UsageError, VibcalcError, codes
 from vibcalc.lang import syntax as syn
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -19,12 +19,19 @@ if TYPE_CHECKING:  # pragma: no cover
 
 
 @contextmanager
-def reporting_against(builder: Draft, source: Source):
-    """Within the block, errors point into ``source`` (the text of ``--set`` or ``--about``), not the file."""
+def reporting_against(builder: Draft, source: Source, *, as_usage: bool = False):
+    """Within the block, errors point into ``source`` (the text of ``--set`` or ``--about``), not the file.
+
+    With ``as_usage`` (``--set``, ``--about``) a value that does not read (its syntax, unit, names) is wrong
+    usage of the option (E404, exit 2), as a name that is not a parameter or coordinate is."""
     saved, builder.source = builder.source, source
     try:
         yield
     except VibcalcError as exc:
+        if as_usage and isinstance(exc, (ParseError, ModelError)):
+            raise UsageError(
+                exc.message, exc.span, hint=exc.hint, expected=exc.expected, source=source, code=codes.BAD_SETTING
+            ) from exc
         exc.source = source
         raise
     finally:
@@ -35,7 +42,7 @@ def override_value(builder: Draft, name: str):
     """The value given on the command line (``--set name=text``)."""
     text = builder.overrides[name]
     source = Source(f"--set {name}={text}", text)
-    with reporting_against(builder, source):
+    with reporting_against(builder, source, as_usage=True):
         node = syn.parse_expression(text, source)
         return builder.parameter_value(node, name)
 
@@ -49,7 +56,7 @@ def check_overrides(builder: Draft) -> None:
             raise UsageError(
                 f"--set {name}=...: '{name}' is not a parameter of {builder.source.name}",
                 hint=f"did you mean '{close[0]}'?" if close else "its parameters are: " + (", ".join(known) or "none"),
-                code="E401",
+                code=codes.NOT_A_PARAMETER,
             )
 
 
@@ -63,9 +70,9 @@ def apply_about_overrides(builder: Draft) -> None:
             raise UsageError(
                 f"--about {name}=...: '{name}' is not a coordinate of {builder.source.name}",
                 hint=f"did you mean '{close[0]}'?" if close else "its coordinates are: " + ", ".join(coordinates),
-                code="E402",
+                code=codes.NOT_A_COORDINATE,
             )
         source = Source(f"--about {name}={text}", text)
-        with reporting_against(builder, source):
+        with reporting_against(builder, source, as_usage=True):
             node = syn.parse_expression(text, source)
             builder.about[name] = builder.about_value(node, name)

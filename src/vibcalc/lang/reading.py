@@ -8,9 +8,11 @@ whatever is thrown at vibcalc (``/dev/zero``, a binary, a generated monster).
 from __future__ import annotations
 
 import re
+import threading
+from collections.abc import Callable
 from typing import BinaryIO, TextIO
 
-from vibcalc.errors import ParseError, Source, Span, escape
+from vibcalc.errors import ParseError, PhysicsError, Source, Span, codes, escape
 
 MAX_FILE_BYTES = 10 * 1024 * 1024  # 10 MB
 MAX_LINES = 5000
@@ -43,15 +45,50 @@ def read_bounded(stream: BinaryIO | TextIO, name: str, limit: int = MAX_FILE_BYT
             f"is larger than {limit // (1024 * 1024)} MB; a problem file is a few kilobytes",
             source=where,
             hint="is this the right file?",
-            code="E108",
+            code=codes.NOT_A_PROBLEM_FILE,
         )
     if b"\x00" in data:
-        raise ParseError("is not a text file (it contains NUL bytes)", source=where, code="E108")
+        raise ParseError("is not a text file (it contains NUL bytes)", source=where, code=codes.NOT_A_PROBLEM_FILE)
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = data[: exc.start].count(b"\n") + 1
-        raise ParseError(f"is not UTF-8 text (byte {exc.start + 1}, line {line})", source=where, code="E108") from None
+        raise ParseError(
+            f"is not UTF-8 text (byte {exc.start + 1}, line {line})", source=where, code=codes.NOT_A_PROBLEM_FILE
+        ) from None
+
+
+def read_in_time(read: Callable[[], str], name: str, seconds: float) -> str:
+    """``read()`` (the open and the read of a FIFO, a device or a piped stdin, which can wait forever for a
+    writer) given at most ``seconds``; past them the run stops with E301, as any step past ``--timeout``.
+
+    The reader is a daemon thread: a process that stops here leaves it waiting on nothing of ours.
+
+    >>> read_in_time(lambda: "coordinates: x", "-", 1.0)
+    'coordinates: x'
+    """
+    done: dict = {}
+
+    def target() -> None:
+        try:
+            done["text"] = read()
+        except BaseException as exc:  # noqa: BLE001 - handed to the caller's thread below
+            done["error"] = exc
+
+    reader = threading.Thread(target=target, name="vibcalc-read", daemon=True)
+    reader.start()
+    reader.join(seconds)
+    if reader.is_alive():
+        shown = "standard input" if name == "-" else name
+        raise PhysicsError(
+            f"nothing came from {shown} within the run's time of {seconds:g} s (--timeout)",
+            source=Source("<stdin>" if name == "-" else name, ""),
+            hint="a FIFO or a pipe waits for a writer: start the program that writes it, or give a problem file",
+            code=codes.OUT_OF_TIME,
+        )
+    if "error" in done:
+        raise done["error"]
+    return done["text"]
 
 
 def check_characters(source: Source) -> None:
@@ -66,7 +103,7 @@ def check_characters(source: Source) -> None:
             Span(MAX_LINES + 1, 1, 2),
             source=source,
             hint="a problem file is a few dozen lines; is this the right file?",
-            code="E103",
+            code=codes.LANGUAGE_LIMIT,
         )
     for number, line in enumerate(source.lines, start=1):
         if len(line) > MAX_LINE_LENGTH:
@@ -75,7 +112,7 @@ def check_characters(source: Source) -> None:
                 Span(number, MAX_LINE_LENGTH + 1, MAX_LINE_LENGTH + 2),
                 source=source,
                 hint="split the expression with 'let' definitions",
-                code="E103",
+                code=codes.LANGUAGE_LIMIT,
             )
         match = _FORBIDDEN.search(line)
         if match:
@@ -85,7 +122,7 @@ def check_characters(source: Source) -> None:
                 Span(number, col, col + 1),
                 source=source,
                 hint="only tabs and line breaks may appear besides printable text; remove it",
-                code="E104",
+                code=codes.CONTROL_CHARACTER,
             )
 
 
@@ -96,7 +133,7 @@ def check_line_size(text: str, line: int) -> None:
             f"line is too long ({len(text)} characters, at most {MAX_LINE_LENGTH})",
             Span(line, MAX_LINE_LENGTH + 1, MAX_LINE_LENGTH + 2),
             hint="split the expression with 'let' definitions",
-            code="E103",
+            code=codes.LANGUAGE_LIMIT,
         )
     depth = 0
     for index, char in enumerate(text):
@@ -107,7 +144,7 @@ def check_line_size(text: str, line: int) -> None:
                 f"brackets are nested too deeply (more than {MAX_NESTING} levels)",
                 Span(line, index + 1, index + 2),
                 hint="split the expression with 'let' definitions",
-                code="E103",
+                code=codes.LANGUAGE_LIMIT,
             )
     for operators, match in enumerate(_OPERATOR.finditer(text), start=1):
         if operators > MAX_OPERATORS:
@@ -116,5 +153,5 @@ def check_line_size(text: str, line: int) -> None:
                 f"too many operators in one line (more than {MAX_OPERATORS})",
                 Span(line, col, col + 1),
                 hint="split the expression with 'let' definitions",
-                code="E103",
+                code=codes.LANGUAGE_LIMIT,
             )

@@ -59,7 +59,7 @@ def notes(analysis: Analysis) -> list[Note]:
 
 def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
     from vibcalc.analysis.equilibria.closed import NOT_SOUGHT
-    from vibcalc.runtime.deadline import TIMED_OUT
+    from vibcalc.runtime.deadline import BEYOND_LIMITS
 
     out: list[tuple[NoteKind, str]] = []
 
@@ -78,17 +78,18 @@ def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
                 f"{detail}; they are given in numbers",
             )
         elif search.symbolic_failure and search.numbers_first:
-            why = "ran out of time" if search.symbolic_failure == TIMED_OUT else f"failed ({search.symbolic_failure})"
+            failure = search.symbolic_failure
+            why = f"was {BEYOND_LIMITS}" if failure == BEYOND_LIMITS else f"failed ({failure})"
             add(
                 NoteKind.EQUILIBRIA,
                 f"the symbolic solve for the equilibria's closed forms {why}; they are given in numbers",
             )
         elif search.symbolic_failure:
             how = "at the starting point" if search.equilibria[0].how == "start" else "numerically"
-            if search.symbolic_failure == TIMED_OUT:
+            if search.symbolic_failure == BEYOND_LIMITS:
                 add(
                     NoteKind.EQUILIBRIA,
-                    f"the symbolic search for every equilibrium ran out of time; one was found {how}",
+                    f"the symbolic search for every equilibrium was {BEYOND_LIMITS}; one was found {how}",
                 )
             else:
                 add(
@@ -102,7 +103,20 @@ def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
                 f"the numeric search for equilibria stops at {search.search_limit} of them: others may exist",
             )
         if search.none_stable and analysis.equilibrium.stability != "stable":
-            add(NoteKind.EQUILIBRIA, "no stable equilibrium was found; the one analysed is unstable")
+            if search.complete:
+                add(NoteKind.EQUILIBRIA, "no stable equilibrium exists; the one analysed is unstable")
+            else:
+                found = len(search.equilibria)
+                add(
+                    NoteKind.EQUILIBRIA,
+                    (
+                        "the one equilibrium found is not stable"
+                        if found == 1
+                        else f"none of the {found} equilibria found is stable"
+                    )
+                    + "; the search, from a spread of starting points, cannot prove that no "
+                    "stable one exists (--about starts it elsewhere)",
+                )
         out.extend((NoteKind.TIME, text) for text in time_notes(analysis))
     if analysis.problem.steady and analysis.has("steady") and (steady := analysis.steady) is not None:
         add(
@@ -112,6 +126,14 @@ def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
             f"{', '.join(steady.kept)} ({steady.cyclic} follows from p_{steady.cyclic}), and {steady.cyclic} "
             "itself is a rigid-body mode",
         )
+        for rate in steady.other_rates:
+            value = rate.xreplace(analysis.forms.values)
+            shown = f"{float(value):.6g}" if not value.free_symbols else sp.sstr(rate)
+            add(
+                NoteKind.STEADY,
+                f"another steady motion passes through the same values, turning at {steady.cyclic}' = {shown} "
+                "(a top's fast precession beside its slow one); the slower is the one analysed",
+            )
     if analysis.has("condensation") and (condensation := analysis.condensation) is not None:
         add(
             NoteKind.CONDENSATION,
@@ -123,8 +145,8 @@ def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
         )
     if analysis.has("closed_forms"):
         closed = analysis.closed_forms
-        if closed.polynomial_failure == TIMED_OUT:
-            add(NoteKind.CLOSED_FORMS, "the characteristic polynomial took too long; frequencies are numeric")
+        if closed.polynomial_failure == BEYOND_LIMITS:
+            add(NoteKind.CLOSED_FORMS, f"the characteristic polynomial was {BEYOND_LIMITS}; frequencies are numeric")
         elif closed.polynomial_failure:
             add(
                 NoteKind.CLOSED_FORMS,

@@ -1,14 +1,22 @@
 """Equilibria in numbers: multi-start Newton with deflation on the static equations with the problem's values.
 
 The starts are the ``about`` point, zero, half-turns of the angles and a fixed
-spread scaled to the parameters; deflation from the reference start finds the
-roots the plain starts miss. The search stops at :data:`EQUILIBRIA_LIMIT`
+spread scaled to the parameters, then half-turns of the other coordinates inside
+sin/cos and each root mirrored through the origin; deflation from the reference
+start finds the roots the plain starts miss. A coordinate no equation holds (a
+free cart) is set to the start's value on every root; roots that differ by whole
+turns and place every point alike are one equilibrium
+(:func:`~vibcalc.analysis.equilibria.configuration.same_configuration`). The search stops at :data:`EQUILIBRIA_LIMIT`
 equilibria (an N-link pendulum has 2^N; the report says so). Newton is
 MINPACK's hybrid method, called as ``scipy.optimize.root`` would call it but
 without importing ``scipy.optimize`` (:func:`_minpack`). A root is snapped to exact values where a
 coordinate is 0, the start's value or a multiple of π/2. The sweep reuses
 :func:`numeric_system`, :func:`initial_multipliers` and :func:`solve_from`
 for warm-started solves point by point: keep their signatures.
+
+Why it is over 400 lines: it is one search, from its starts to the list of distinct
+roots, and MINPACK's loader (which spares the import of scipy.optimize) is the part
+only this search uses.
 """
 
 from __future__ import annotations
@@ -20,6 +28,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.analysis import support as su
+from vibcalc.analysis.equilibria.configuration import same_configuration
 from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext, multipliers_at
 
 
@@ -33,6 +42,9 @@ class NumericStatics:
     angles: list  # indices of the angle coordinates in u
     n: int  # number of coordinates
     candidates: dict = field(default_factory=dict)  # start -> per coordinate, the exact values a root snaps to
+    free: list = field(default_factory=list)  # indices of the coordinates no static equation holds (cyclic)
+    geometry: Any = None  # q -> every point, stretch and orientation in numbers (built when first needed)
+    turning: list = field(default_factory=list)  # indices of the coordinates inside sin/cos that are not angles
 
     def residual(self, u: Any) -> float:
         import numpy as np
@@ -92,7 +104,12 @@ def numeric_system(ctx: EquilibriumContext) -> NumericStatics:
         return out
 
     angles = [i for i, q in enumerate(forms.q) if q in forms.angle_coordinates]
-    return NumericStatics(ctx, f, jac, angles, len(forms.q))
+    held = {j for _, j, _ in places}
+    free = [j for j in range(len(forms.q)) if j not in held]
+    trig = set().union(*(e.atoms(sp.sin, sp.cos) for e in equations)) if equations else set()
+    inside = set().union(*(f.free_symbols for f in trig)) if trig else set()
+    turning = [i for i, u in enumerate(internal[: len(forms.q)]) if u in inside and i not in angles]
+    return NumericStatics(ctx, f, jac, angles, len(forms.q), free=free, turning=turning)
 
 
 def internal_symbols(count: int) -> list:
@@ -137,6 +154,18 @@ def starting_points(ctx: EquilibriumContext, system: NumericStatics, start: dict
             for i in system.angles:
                 p[i] = rng.uniform(-math.pi, math.pi)
             points.append(first + p if scale == 1.0 else p)
+    # half-turns of the coordinates inside sin/cos that are not wrapped as angles (a spring at the joint of
+    # a double pendulum turns with a - b): after the others, so the roots those find keep their order
+    turning = system.turning
+    flips = (
+        [c for k in range(1, len(turning) + 1) for c in itertools.combinations(turning, k)]
+        if len(turning) <= 4
+        else [(a,) for a in turning] + [tuple(turning)]
+    )
+    for chosen in flips:
+        p = first.copy()
+        p[list(chosen)] += math.pi
+        points.append(p)
     return points
 
 
@@ -293,10 +322,15 @@ def numeric_roots(ctx: EquilibriumContext, system: NumericStatics, start: dict) 
     roots: list = []
     isolated: list[bool] = []
 
+    # a coordinate no static equation holds (a free cart) makes every equilibrium a line along it: each is
+    # kept where the line meets the reference start, and is isolated in the other unknowns
+    held = [j for j in range(len(starts[0]) + m) if j not in system.free]
+
     def add(u: Any, from_reference: bool) -> None:
         if u is None:
             return
         w = system.wrapped(u)
+        w[system.free] = starts[0][system.free]
         size = 1.0 + float(np.max(np.abs(w[: system.n]))) if system.n else 1.0
         residual = system.residual(u)
         if residual > tolerance:
@@ -308,10 +342,13 @@ def numeric_roots(ctx: EquilibriumContext, system: NumericStatics, start: dict) 
         for r in roots:
             if float(np.max(np.abs(r[: system.n] - w[: system.n]))) <= 1e-7 * size:
                 return
+            if same_configuration(system, r, w):
+                return  # the same configuration turned by whole turns: listed once
         with np.errstate(all="ignore"):
             J = np.asarray(system.jac(w), dtype=float)
+        J = J[:, held]
         single = bool(np.all(np.isfinite(J))) and np.linalg.matrix_rank(J, tol=1e-9 * max(1.0, np.abs(J).max())) == len(
-            w
+            held
         )
         if not single and not from_reference:
             return  # a point of a continuum of equilibria: only the one nearest the start is kept
@@ -323,6 +360,13 @@ def numeric_roots(ctx: EquilibriumContext, system: NumericStatics, start: dict) 
             return roots
         u0 = initial_multipliers(system, p, m)
         add(u0 if system.residual(u0) <= tolerance else solve_from(system, u0, []), i == 0)
+    # each root mirrored through the origin (a hanging link and the standing one, in Cartesian coordinates)
+    for r in list(roots):
+        if len(roots) >= EQUILIBRIA_LIMIT:
+            return roots
+        if np.any(r[: system.n]):
+            u0 = initial_multipliers(system, -r[: system.n], m)
+            add(u0 if system.residual(u0) <= tolerance else solve_from(system, u0, []), False)
     # deflation from the reference start: roots the plain starts did not reach
     first = initial_multipliers(system, starts[0], m)
     for _ in range(4):

@@ -15,6 +15,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
+from vibcalc.analysis import limits as lim
 from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.linear.linearize import PointMatrices
 from vibcalc.errors import VibcalcError
@@ -50,6 +51,7 @@ class EquilibriumSearch:
     none_stable: bool = False  # no equilibrium is stable: the one analysed is not
     numbers_first: bool = False  # every equilibrium was found in numbers; symbols only gave closed forms
     search_limit: int = 0  # the numeric search stopped at this many equilibria: others may exist (0: it did not)
+    complete: bool = False  # the search proves these are all the equilibria (linear statics, a finished solve)
 
     @property
     def chosen(self) -> Equilibrium:
@@ -71,10 +73,10 @@ class EquilibriumContext:
         return self.mech.problem
 
     def solve(self, *args: Any) -> Outcome:
-        return self.deadline.attempt(sp.solve, *args, dict=True, share=self.deadline.shares.solve)
+        return self.deadline.attempt_within(lim.ops(*args), self.deadline.limits.solve_ops, sp.solve, *args, dict=True)
 
     def simplify(self, expr: sp.Expr) -> Outcome:
-        return self.deadline.attempt(sp.simplify, expr, share=self.deadline.shares.simplify)
+        return lim.attempt_simplify(self.deadline, expr)
 
 
 def starting_point(forms: StaticForms, mech: Mechanics, about: dict) -> dict:
@@ -120,8 +122,8 @@ def rests_at_every_time(forms: StaticForms, eq: Equilibrium, t: sp.Symbol, deadl
         if not (r.free_symbols & times):
             continue
         if r.free_symbols - times:  # symbols without values: decide symbolically
-            zero, ok = deadline.attempt(lambda r=r: sp.simplify(r) == 0, share=deadline.shares.simplify)
-            if not (ok and zero):
+            zero, ok = lim.attempt_simplify(deadline, r)
+            if not (ok and zero == 0):
                 return False
             continue
         for when in (0.37, 1.13, 2.71, 5.3):
@@ -165,7 +167,8 @@ def multipliers_at(ctx: EquilibriumContext, point: dict) -> dict | None:
     if not ctx.forms.lam:
         return {}
     equations = [g.xreplace(point) for g in ctx.forms.gradient]
-    solution, ok = ctx.solve(equations, list(ctx.forms.lam))
+    # linear in the multipliers: elimination, not a search (no solve limit; the run's time is the net)
+    solution, ok = ctx.deadline.attempt(sp.solve, equations, list(ctx.forms.lam), dict=True)
     if ok and solution:
         return solution[0]
     return None

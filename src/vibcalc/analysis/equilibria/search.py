@@ -52,7 +52,6 @@ from vibcalc.analysis.equilibria.classify import (
     tangent_eigenvalues,
 )
 from vibcalc.analysis.equilibria.closed import (
-    SYMBOLIC_SHARE,
     ClosedFormBudget,
     closed_by_factors,
     from_solutions,
@@ -86,7 +85,6 @@ from vibcalc.runtime.deadline import Deadline
 # the search's parts keep their names here: other modules (the sweep) and tests import them from this module
 __all__ = [
     "EQUILIBRIA_LIMIT",
-    "SYMBOLIC_SHARE",
     "Equilibrium",
     "EquilibriumSearch",
     "find_equilibria",
@@ -119,7 +117,7 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
         ctx = EquilibriumContext(search_forms, mech, merged, deadline)
     else:
         ctx = EquilibriumContext(forms, mech, merged, deadline)
-    found, failure = _search(ctx)
+    found, failure, complete = _search(ctx)
     limited = EQUILIBRIA_LIMIT if mech.problem.fully_numeric and len(found) >= EQUILIBRIA_LIMIT else 0
     if timed:
         found = [eq for eq in found if rests_at_every_time(forms, eq, t, deadline)]
@@ -139,6 +137,7 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
         none_stable,
         numbers_first=mech.problem.fully_numeric,
         search_limit=limited,
+        complete=complete and not limited,
     )
 
 
@@ -193,7 +192,10 @@ def _scale(spectra: list) -> float:
 # ---- the search --------------------------------------------------------------------------------
 
 
-def _search(ctx: EquilibriumContext) -> tuple[list[Equilibrium], str]:
+def _search(ctx: EquilibriumContext) -> tuple[list[Equilibrium], str, bool]:
+    """The equilibria, why the symbolic search failed ("" if it did not), and whether they are all there are:
+    only linear statics and a finished symbolic solve of polynomial equations can say so, never a numeric
+    search from starting points."""
     forms = ctx.forms
     refuse_time_dependent(ctx)
     start = starting_point(forms, ctx.mech, ctx.about)
@@ -202,11 +204,11 @@ def _search(ctx: EquilibriumContext) -> tuple[list[Equilibrium], str]:
     # 1. linear statics (springs and loads): one equilibrium, solved exactly
     coordinates = set(forms.q)
     if not forms.lam and not any(h.free_symbols & coordinates for h in forms.hessian.values()):
-        return [linear_equilibrium(ctx, start)], ""
+        return [linear_equilibrium(ctx, start)], "", True
     # 2. numbers first when the parameters have values: every equilibrium, numerically;
     #    the symbolic solve only gives closed forms to some of them
     if ctx.problem.fully_numeric:
-        return _numbers_first(ctx, start)
+        return (*_numbers_first(ctx, start), False)
     # 3. symbols only: all equilibria symbolically, within a time budget
     why = ""
     if len(unknowns) <= 4 and forms.symbolic:
@@ -215,9 +217,11 @@ def _search(ctx: EquilibriumContext) -> tuple[list[Equilibrium], str]:
         if ok and solutions:
             result = from_solutions(ctx, solutions, start)
             if result:
-                return result + half_turn_equilibria(ctx, result), ""
+                # solve is complete on polynomial equations only: trigonometric ones it may leave roots of
+                polynomial = all(e.is_polynomial(*unknowns) for e in equations)
+                return result + half_turn_equilibria(ctx, result), "", polynomial
         why = "" if ok else outcome.reason
-    return [start_or_numeric_equilibrium(ctx, start)], why
+    return [start_or_numeric_equilibrium(ctx, start)], why, False
 
 
 def _numbers_first(ctx: EquilibriumContext, start: dict) -> tuple[list[Equilibrium], str]:
@@ -234,7 +238,7 @@ def _numbers_first(ctx: EquilibriumContext, start: dict) -> tuple[list[Equilibri
             source=ctx.problem.source,
         )
     found = [snap_root(ctx, system, u, start) for u in roots]
-    budget = ClosedFormBudget(ctx.deadline, min(SYMBOLIC_SHARE, ctx.deadline.shares.solve))
+    budget = ClosedFormBudget(ctx.deadline)
     # closed forms, one coordinate at a time, from the factors of the static equations
     for i, eq in enumerate(found):
         if eq.how == "numeric":
