@@ -221,15 +221,15 @@ def test_every_claimed_equilibrium_rests_in_the_equations_of_motion(path):
     equilibrium is the mean position)."""
     import sympy as sp
 
-    from vibcalc import report
+    from vibcalc import answers
     from vibcalc.lang.build import load
     from vibcalc.mechanics import Mechanics
 
     problem = load(path.read_text(encoding="utf-8"), str(path))
-    result = report.frequencies(problem)
+    result = answers.frequencies(problem)
     mech = Mechanics(problem)
     t = problem.time
-    chosen = next(e for e in result.equilibria if e.chosen)
+    chosen = next(e for e in result.findings.statics.equilibria if e.chosen)
     by_name = {str(k): v for k, v in chosen.values.items()}
     rest = {}
     for q in mech.q:
@@ -246,7 +246,7 @@ def test_every_claimed_equilibrium_rests_in_the_equations_of_motion(path):
         explicit = sp.Add(*(a for a in terms if a.has(t) and not a.atoms(sp.core.function.AppliedUndef)))
         r = (eq.lhs - eq.rhs + explicit).subs(rest).xreplace(values)
         samples = [complex(sp.N(r.xreplace({t: s}))) for s in (0.0, 0.37, 1.13, 2.71, 5.3)]
-        if result.time_variation == "forced":
+        if result.findings.linear.time_variation == "forced":
             grid = np.linspace(0.0, 200.0, 20001)
             f = sp.lambdify(t, r, "numpy")
             mean = float(np.mean(np.broadcast_to(f(grid), grid.shape)))

@@ -164,13 +164,13 @@ def test_a_run_whose_time_passes_says_which_step_and_what_to_do():
 
     from conftest import load
 
-    from vibcalc import report
+    from vibcalc import answers
     from vibcalc.errors import PhysicsError
     from vibcalc.runtime.deadline import Deadline
 
     ticks = itertools.count()
     with pytest.raises(PhysicsError) as info:
-        report.frequencies(load(_nested(2)), deadline=Deadline(3, clock=lambda: float(next(ticks))))
+        answers.frequencies(load(_nested(2)), deadline=Deadline(3, clock=lambda: float(next(ticks))))
     text = info.value.format()
     assert "[E301]" in text and "did not finish in time" in text
     assert "hint: give the parameters values" in text

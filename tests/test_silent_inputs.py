@@ -80,18 +80,18 @@ def test_unused_parameter_warning_on_stderr_and_in_json(runner, tmp_path):
 def test_a_body_whose_angle_a_constraint_fixes_is_warned_about():
     """The constraint 'theta = 0' eliminates the body's angle: I_G then adds nothing to T (hand: T = m x'²/2,
     ω = √(k/m) whatever I_G), which the reader did not ask for without knowing it."""
-    from vibcalc import report
+    from vibcalc import answers
 
     text = ("coordinates: x, theta\nparameters: m = 1, I = 3, k = 4\nbody m, I at (x, 0) angle theta\n"
             "spring k stretch x\nconstraint theta = 0\n")  # fmt: skip
-    result = report.frequencies(load(text))
+    result = answers.frequencies(load(text))
     assert [w.code for w in result.warnings] == ["W207"]
     assert result.warnings[0].span.line == 3
     assert "theta" in result.warnings[0].message
     assert [md.omega for md in result.modes] == pytest.approx([2.0])
     # a constraint that leaves the angle moving (rolling: theta = x/r) is no reason to warn
     rolling = text.replace("constraint theta = 0", "constraint theta = x/2")
-    assert report.frequencies(load(rolling)).warnings == []
+    assert answers.frequencies(load(rolling)).warnings == ()
 
 
 def test_a_missing_comma_in_parameters_gets_the_comma_hint():

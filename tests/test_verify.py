@@ -38,7 +38,7 @@ def test_a_wrong_prediction_fails(monkeypatch):
     from dataclasses import replace
 
     from vibcalc import answers
-    from vibcalc.analysis.modal.modes import modes as modal
+    from vibcalc.analysis.modal import modes as modal
 
     original = modal.numeric_modes
 
@@ -86,7 +86,7 @@ def _perturbed(monkeypatch, which: int, factor: float, field: str = "omega"):
     """Every later analysis predicts mode ``which`` (1-based) ``factor`` times too fast, the others as they are."""
     from dataclasses import replace
 
-    from vibcalc.analysis.modal.modes import modes as modal
+    from vibcalc.analysis.modal import modes as modal
 
     original = modal.numeric_modes
 

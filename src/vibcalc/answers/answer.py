@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from vibcalc.answers.parts import ProblemSummary, Reduced, json_object
+from vibcalc.errors import codes
 from vibcalc.working.answer_notes import Note
 
 if TYPE_CHECKING:
@@ -76,7 +77,7 @@ class Answer:
         if unit not in UNITS:
             from vibcalc.errors import UsageError
 
-            raise UsageError(f"unit: expected one of {', '.join(UNITS)}, got {unit!r}", code="E403")
+            raise UsageError(f"unit: expected one of {', '.join(UNITS)}, got {unit!r}", code=codes.BAD_VALUE)
         # the head too is built inside: its parameters' expressions are keyed in the symbols table
         return with_symbols(lambda: json_object(self.head(), self.sections(unit)))
 

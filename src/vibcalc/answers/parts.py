@@ -189,6 +189,7 @@ class Linear:
     floquet: Any = None  # analysis.floquet.Floquet
     steady: Any = None  # analysis.SteadyMotion
     condensation: Any = None  # analysis.Condensation
+    time_variation: str = "none"  # the coefficients' time dependence: none, steady, forced, periodic
 
     def sections(self, values: dict) -> dict:
         """``matrices``, ``floquet``, ``steady``, ``condensed``."""
@@ -294,11 +295,11 @@ def gather(analysis: Analysis, found: dict) -> None:
     found["statics"] = Statics(equilibria, tuple(analysis.search.deflections))
     modes = tuple(analysis.modes)
     found["modal"] = Modal(modes, ())
-    analysis.time_variation  # noqa: B018  (the stage after the modes, in the order the stages run)
+    variation = analysis.time_variation.kind
     floquet = analysis.floquet
     if floquet is not None:  # periodic coefficients: no time-free M, C, G, K to show
         found["modal"] = Modal(modes, tuple(analysis.coordinate_names))
-        found["linear"] = Linear(floquet=floquet)
+        found["linear"] = Linear(floquet=floquet, time_variation=variation)
         return
     linearization = analysis.linearization
     matrices = Matrices(
@@ -308,11 +309,11 @@ def gather(analysis: Analysis, found: dict) -> None:
         linearization.damping_matrix,
         linearization.gyroscopic_matrix,
     )
-    found["linear"] = Linear(matrices)
+    found["linear"] = Linear(matrices, time_variation=variation)
     found["modal"] = Modal(modes, tuple(analysis.coordinate_names))
     condensation = analysis.condensation
-    found["linear"] = Linear(matrices, None, None, condensation)
-    found["linear"] = Linear(matrices, None, analysis.steady, condensation)
+    found["linear"] = Linear(matrices, None, None, condensation, variation)
+    found["linear"] = Linear(matrices, None, analysis.steady, condensation, variation)
     characteristic = None
     if not modes and analysis.has("closed_forms"):
         characteristic = analysis.closed_forms.characteristic

@@ -9,7 +9,7 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from vibcalc import model as m
-from vibcalc.errors import OUT_OF_TIME, PhysicsError
+from vibcalc.errors import OUT_OF_TIME, PhysicsError, codes
 from vibcalc.runtime.deadline import Deadline, DeadlineExpired
 
 if TYPE_CHECKING:
@@ -58,7 +58,7 @@ def check_mode_count(modes: Any) -> int | None:
         raise UsageError(
             f"--modes takes a whole number of modes, 1 or more (got {modes!r})",
             hint="--modes 5 lists the 5 lowest modes",
-            code="E403",
+            code=codes.BAD_VALUE,
         )
     return modes
 

@@ -31,7 +31,7 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis.support import lambdify_numeric, numpy_modules
-from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError, VibcalcError
+from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError, VibcalcError, codes
 from vibcalc.integrate import BAUMGARTE, Simulation, build_simulation, require_values, within
 from vibcalc.integrate import crossings as _crossings
 from vibcalc.integrate import peaks as _peaks
@@ -359,7 +359,7 @@ def check_options(problem: m.Problem, amplitude: float, periods: float, toleranc
     """What verify needs before any work: values for every parameter, positive options."""
     require_values(problem, "verify simulates")
     if amplitude <= 0 or periods <= 0 or tolerance <= 0:
-        raise UsageError("--amplitude, --periods and --tolerance must be positive", code="E403")
+        raise UsageError("--amplitude, --periods and --tolerance must be positive", code=codes.BAD_VALUE)
 
 
 def simulated_checks(
