@@ -187,7 +187,7 @@ def test_examples_list_and_print(runner):
     one = runner.invoke(app, ["examples", "pulley"])
     assert one.stdout == open(PULLEY, encoding="utf-8").read()
     missing = runner.invoke(app, ["examples", "pully"])
-    assert missing.exit_code == 1
+    assert missing.exit_code == 2
     assert "did you mean 'pulley'?" in missing.stderr
 
 
@@ -224,8 +224,9 @@ def test_version(runner):
 
 def test_main_help_lists_exit_codes(runner):
     result = runner.invoke(app, ["--help"])
-    assert "Exit codes: 0 success, 1 a problem in the input or the physics, 2 wrong usage." in " ".join(
-        result.stdout.split()
+    assert (
+        "Exit codes: 0 success, 1 a problem in the input or the physics, 2 wrong usage, "
+        "3 the answer could not be written." in " ".join(result.stdout.split())
     )
 
 

@@ -147,15 +147,8 @@ def test_a_set_or_about_value_that_does_not_read_is_wrong_usage(overrides, about
     assert info.value.format().startswith(said) and "[E404]" in info.value.format().splitlines()[0]
 
 
-# Literal codes left in the files another engineer is rewriting (branch `answers`); each is listed with the
-# constant to use in /work/wt/CODES-LEFT.md. This list may only shrink: a literal converted must leave it.
-LEFT = {
-    "api.py": {"E403": 9, "E300": 1, "E109": 3},
-    "cli/running.py": {"E109": 5, "E300": 1},
-    "expect.py": {"E400": 1},
-    "render/plot.py": {"E420": 1, "E421": 2},
-    "time_response.py": {"E403": 6, "E402": 1},
-}
+# Literal codes left outside the registry: none (a literal added anywhere in src fails the test below).
+LEFT: dict[str, dict[str, int]] = {}
 
 
 def _codes_in(text: str) -> Counter:

@@ -128,7 +128,7 @@ def test_examples_and_docs_write_through_the_environment():
     code, out, _ = invoke(["examples", "pulley"], fake())
     assert code == 0 and out == (PROBLEMS_DIR / "pulley.txt").read_text(encoding="utf-8")
     code, out, err = invoke(["examples", "pully"], fake())
-    assert code == 1 and out == "" and "did you mean 'pulley'?" in err
+    assert code == 2 and out == "" and "did you mean 'pulley'?" in err
     code, out, _ = invoke(["docs", "json"], fake(encoding="ascii"))
     assert code == 0 and out.startswith("# JSON output")
     out.encode("ascii")
@@ -201,15 +201,16 @@ def test_closed_stdout_is_an_error(command):
         command
     ]
     done = run_shell(f"{sys.executable} -m vibcalc {args} >&-")
-    assert done.returncode == 1
+    assert done.returncode == 3
     assert "error: cannot write the output: standard output is closed" in done.stderr
+    assert done.stderr.rstrip().endswith("[E503]")
     assert "Traceback" not in done.stderr
 
 
 def test_full_disk_is_an_error():
     done = run_shell(f"{sys.executable} -m vibcalc freq {PULLEY} > /dev/full")
-    assert done.returncode == 1
-    assert done.stderr.strip() == "error: cannot write the output: No space left on device"
+    assert done.returncode == 3
+    assert done.stderr.strip() == "error: cannot write the output: No space left on device [E503]"
 
 
 @pytest.mark.parametrize("args", ["freq problems/*.txt", "freq problems/*.txt --json", "examples", "docs format"])

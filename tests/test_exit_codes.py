@@ -2,8 +2,7 @@
 
 The class of an error's code decides the exit status (vibcalc.errors.codes): a problem in the input or the
 physics (E1xx-E3xx) 1, wrong usage (E4xx, and what the command line refuses itself) 2, an answer that cannot
-be written (E5xx) 3. The cases marked xfail need a change in cli/ and render/ (described in CODES-LEFT.md,
-made after the `answers` rewrite lands); strict, so they fail once it is made: then take the mark off.
+be written (E5xx) 3.
 """
 
 from __future__ import annotations
@@ -19,7 +18,6 @@ from vibcalc.errors import codes
 
 PULLEY = str(PROBLEMS_DIR / "pulley.txt")
 NO_DIRECTORY = "no-such-directory/out"
-NEEDS_CLI = "the exit status is decided in cli/ (and the code raised in render/): see CODES-LEFT.md"
 
 
 def vibcalc(*args, stdout=subprocess.PIPE):
@@ -77,7 +75,6 @@ def test_docs_of_an_unknown_topic_exits_2():
     assert done.returncode == 2 and done.stdout == ""
 
 
-@pytest.mark.xfail(strict=True, reason=NEEDS_CLI + " (cli/commands/reference.py: examples exits PROBLEM)")
 def test_examples_of_an_unknown_name_exits_2_as_docs_does():
     done = vibcalc("examples", "nosuch")
     assert done.returncode == 2 and done.stdout == "" and "no bundled problem 'nosuch'" in done.stderr
@@ -91,20 +88,17 @@ def test_a_usage_error_decides_a_batch_that_also_has_a_problem():
 # ---- I/O: exit 3 ---------------------------------------------------------------------------------------------
 
 
-@pytest.mark.xfail(strict=True, reason=NEEDS_CLI + " (render/export.py raises a plain E300 error)")
 def test_an_export_that_cannot_be_written_exits_3_with_an_io_code():
     done = vibcalc("freq", PULLEY, "--export", NO_DIRECTORY + ".npz")
     assert done.returncode == 3 and _said(done, codes.EXPORT_UNWRITABLE) and done.stdout == ""
 
 
-@pytest.mark.xfail(strict=True, reason=NEEDS_CLI + " (render/plot.py raises UsageError E421)")
 def test_a_plot_that_cannot_be_written_exits_3_with_the_same_class_as_an_export():
     done = vibcalc("modes", PULLEY, "--plot", NO_DIRECTORY + ".png")
     assert done.returncode == 3 and _said(done, codes.PLOT_UNWRITABLE) and done.stdout == ""
 
 
 @pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full (a device that is always full)")
-@pytest.mark.xfail(strict=True, reason=NEEDS_CLI + " (cli/running.py writing exits PROBLEM, with no code)")
 def test_standard_output_that_cannot_take_the_result_exits_3():
     with open("/dev/full", "w", encoding="utf-8") as full:
         done = vibcalc("freq", PULLEY, stdout=full)
@@ -112,7 +106,6 @@ def test_standard_output_that_cannot_take_the_result_exits_3():
 
 
 @pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full (a device that is always full)")
-@pytest.mark.xfail(strict=True, reason=NEEDS_CLI + " (cli/running.py writing exits PROBLEM, with no code)")
 def test_an_io_error_decides_a_batch_that_also_has_a_problem():
     """(--export and a --plot file take one problem file, so standard output is the batch's I/O.)"""
     with open("/dev/full", "w", encoding="utf-8") as full:

@@ -195,5 +195,6 @@ def test_cli_export_refusals(runner, tmp_path):
     )
     assert two.exit_code == 2
     missing = runner.invoke(app, ["freq", str(PROBLEMS / "pulley.txt"), "--export", str(tmp_path / "no" / "s.npz")])
-    assert missing.exit_code == 1 and missing.stdout == "" and "cannot write" in missing.stderr
+    assert missing.exit_code == 3 and missing.stdout == "" and "cannot write" in missing.stderr
+    assert "[E501]" in missing.stderr
     assert list(tmp_path.iterdir()) == []

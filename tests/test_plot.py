@@ -10,7 +10,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from vibcalc.errors import UsageError
+from vibcalc.errors import UsageError, WriteError
 from vibcalc.figure import Band, Figure, Marker, Panel, Series
 from vibcalc.render import plot
 from vibcalc.render.plot import draw, matplotlib_figure, plot_kind, spring_zigzag, terminal_text
@@ -144,10 +144,10 @@ def test_unknown_target_is_a_usage_error(target):
     assert caught.value.code == "E420"
 
 
-def test_unwritable_target_is_a_usage_error(tmp_path):
-    with pytest.raises(UsageError) as caught:
+def test_unwritable_target_is_a_write_error(tmp_path):
+    with pytest.raises(WriteError) as caught:
         draw(bode(), str(tmp_path / "no" / "such" / "dir.png"))
-    assert caught.value.code == "E421"
+    assert caught.value.code == "E502"
 
 
 def test_failure_leaves_neither_a_file_nor_a_temporary(tmp_path, monkeypatch):

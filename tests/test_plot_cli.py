@@ -107,9 +107,9 @@ def test_simulate_plot_png(runner, tmp_path):
 
 def test_unwritable_picture_fails_before_the_results(runner, tmp_path):
     result = runner.invoke(app, ["modes", DOUBLE, "--plot", str(tmp_path / "missing" / "modes.png")])
-    assert result.exit_code == 2
+    assert result.exit_code == 3
     assert result.stdout == ""
-    assert "E421" in result.stderr and "cannot write" in result.stderr
+    assert "E502" in result.stderr and "cannot write" in result.stderr
 
 
 def test_one_picture_file_for_one_problem(runner, tmp_path):

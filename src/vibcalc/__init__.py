@@ -26,16 +26,25 @@ __all__ = [
     "ModelError",
     "PhysicsError",
     "UsageError",
+    "WriteError",
     "ProblemWarning",
     "__version__",
 ]
 
 if TYPE_CHECKING:  # the names __getattr__ gives, for type checkers
     from vibcalc.api import Matrices, Mode, Problem, Result, load, parse
-    from vibcalc.errors import ModelError, ParseError, PhysicsError, ProblemWarning, UsageError, VibcalcError
+    from vibcalc.errors import (
+        ModelError,
+        ParseError,
+        PhysicsError,
+        ProblemWarning,
+        UsageError,
+        VibcalcError,
+        WriteError,
+    )
 
 _API = {"load", "parse", "Problem", "Result", "Mode", "Matrices"}
-_ERRORS = {"VibcalcError", "ParseError", "ModelError", "PhysicsError", "UsageError", "ProblemWarning"}
+_ERRORS = {"VibcalcError", "ParseError", "ModelError", "PhysicsError", "UsageError", "WriteError", "ProblemWarning"}
 
 
 def __getattr__(name: str) -> object:

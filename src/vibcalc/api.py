@@ -26,7 +26,7 @@ import os
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from vibcalc.errors import ParseError, Source, UsageError, VibcalcError
+from vibcalc.errors import ParseError, Source, UsageError, VibcalcError, codes
 from vibcalc.result import Matrices, Mode, Result
 from vibcalc.runtime.deadline import DEFAULT_SECONDS
 
@@ -41,7 +41,7 @@ def _value_text(option: str, name: str, value: object) -> str:
     if isinstance(value, bool) or not isinstance(value, str | numbers.Real):
         raise UsageError(
             f"{option}[{name!r}]: expected a number or a string of the problem language, got {type(value).__name__}",
-            code="E403",
+            code=codes.BAD_VALUE,
         )
     if isinstance(value, str):
         return value
@@ -49,7 +49,7 @@ def _value_text(option: str, name: str, value: object) -> str:
         return str(int(value))
     number = float(value)
     if not math.isfinite(number):
-        raise UsageError(f"{option}[{name!r}]: must be a finite number, got {number}", code="E403")
+        raise UsageError(f"{option}[{name!r}]: must be a finite number, got {number}", code=codes.BAD_VALUE)
     return repr(number)
 
 
@@ -97,7 +97,7 @@ class Problem:
             return work()
         except VibcalcError as exc:
             if exc.code is None:  # the core's plain errors are physics errors (E3xx) until they say which
-                exc.code = "E300"
+                exc.code = codes.PHYSICS
             raise exc.with_source(Source(self.name, self.text)) from None
 
     def _answer(self, command: str, values: Values | None, about: Values | None, run: Callable[[Any], Any]) -> Result:
@@ -193,9 +193,9 @@ class Problem:
             if value is not None:
                 _check_range(name, value, 0, math.inf)
         if start is not None and stop is not None and start >= stop:
-            raise UsageError(f"start {start:g} must be below stop {stop:g}", code="E403")
+            raise UsageError(f"start {start:g} must be below stop {stop:g}", code=codes.BAD_VALUE)
         if isinstance(points, bool) or not isinstance(points, numbers.Integral) or not 10 <= points <= 100_000:
-            raise UsageError(f"points: must be a whole number from 10 to 100000, got {points!r}", code="E403")
+            raise UsageError(f"points: must be a whole number from 10 to 100000, got {points!r}", code=codes.BAD_VALUE)
         return self._answer(
             "response",
             set,
@@ -224,11 +224,11 @@ class Problem:
         from vibcalc.analysis.sweep import check_grid, load_swept, parse_axis
 
         if not ranges or not all(isinstance(text, str) for text in ranges):
-            raise UsageError('sweep: give one or two ranges as text, like "k=100:1000:50"', code="E403")
+            raise UsageError('sweep: give one or two ranges as text, like "k=100:1000:50"', code=codes.BAD_VALUE)
         if not all(isinstance(n, numbers.Integral) and not isinstance(n, bool) and 1 <= n <= 100 for n in orders):
-            raise UsageError(f"orders: each a whole number from 1 to 100, got {orders!r}", code="E403")
+            raise UsageError(f"orders: each a whole number from 1 to 100, got {orders!r}", code=codes.BAD_VALUE)
         if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, numbers.Integral) or jobs < 1):
-            raise UsageError(f"jobs: must be a whole number from 1, got {jobs!r}", code="E403")
+            raise UsageError(f"jobs: must be a whole number from 1, got {jobs!r}", code=codes.BAD_VALUE)
         seconds = _seconds(timeout)
 
         def run() -> Any:
@@ -267,7 +267,7 @@ class Problem:
         if until is not None:
             _check_range("until", until, 0, math.inf)
             if until > 1e6:  # the CLI's bound on the simulated time
-                raise UsageError(f"until: must be at most 1e+06 s, got {until!r}", code="E403")
+                raise UsageError(f"until: must be at most 1e+06 s, got {until!r}", code=codes.BAD_VALUE)
         if every is not None:
             _check_range("every", every, 0, math.inf)
         _check_range("amplitude", amplitude, 0, math.inf)
@@ -290,7 +290,7 @@ def _check_range(name: str, value: float, low: float, high: float, closed: bool 
             if closed
             else f"above {low:g}" + ("" if high == math.inf else f" and below {high:g}")
         )
-        raise UsageError(f"{name}: must be {bounds}, got {value!r}", code="E403")
+        raise UsageError(f"{name}: must be {bounds}, got {value!r}", code=codes.BAD_VALUE)
 
 
 def _seconds(timeout: float) -> float:
@@ -316,9 +316,11 @@ def load(path: str | os.PathLike[str]) -> Problem:
     except VibcalcError as exc:
         raise exc.with_source(Source(name, "")) from None
     except FileNotFoundError:
-        raise ParseError("no such file", source=Source(name, ""), code="E109") from None
+        raise ParseError("no such file", source=Source(name, ""), code=codes.CANNOT_OPEN) from None
     except IsADirectoryError:
-        raise ParseError("is a directory, not a problem file", source=Source(name, ""), code="E109") from None
+        raise ParseError(
+            "is a directory, not a problem file", source=Source(name, ""), code=codes.CANNOT_OPEN
+        ) from None
     except OSError as exc:
-        raise ParseError(exc.strerror or "cannot be read", source=Source(name, ""), code="E109") from None
+        raise ParseError(exc.strerror or "cannot be read", source=Source(name, ""), code=codes.CANNOT_OPEN) from None
     return Problem(text, name)

@@ -30,7 +30,7 @@ from typing import TYPE_CHECKING, Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.errors import UsageError
+from vibcalc.errors import UsageError, codes
 from vibcalc.lang.answer import Answer, read_answer
 from vibcalc.runtime.deadline import Deadline
 
@@ -360,5 +360,5 @@ def read_answers(problem: m.Problem, expect=(), expect_t=None, expect_v=None) ->
     if expect_v is not None:
         answers.append(read_answer(problem, "--expect-V", expect_v))
     if not answers:
-        raise UsageError("nothing to check", hint="give --expect, --expect-T or --expect-V", code="E400")
+        raise UsageError("nothing to check", hint="give --expect, --expect-T or --expect-V", code=codes.USAGE)
     return answers

@@ -21,7 +21,7 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis.support import floats_for_numpy, lambdify_numeric, numeric_modules
-from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError
+from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError, codes
 from vibcalc.figure import Figure, Panel, Series
 from vibcalc.runtime.deadline import Deadline, DeadlineExpired
 
@@ -73,15 +73,15 @@ def nice_step(until: float, rows: int = DEFAULT_ROWS) -> float:
 def output_times(until: float, every: float) -> list[float]:
     """0, every, 2·every, …, and ``until`` itself (at most :data:`MAX_ROWS` rows)."""
     if not (math.isfinite(until) and until > 0):
-        raise UsageError(f"--until must be a positive number of seconds, got {until:g}", code="E403")
+        raise UsageError(f"--until must be a positive number of seconds, got {until:g}", code=codes.BAD_VALUE)
     if not (math.isfinite(every) and every > 0):
-        raise UsageError(f"--every must be a positive number of seconds, got {every:g}", code="E403")
+        raise UsageError(f"--every must be a positive number of seconds, got {every:g}", code=codes.BAD_VALUE)
     count = math.floor(until / every * (1 + 1e-12))
     if count + 1 > MAX_ROWS:
         raise UsageError(
             f"--every {every:g} up to --until {until:g} would print {count + 1} rows, more than {MAX_ROWS}",
             hint=f"give a larger --every (at least {until / (MAX_ROWS - 1):.3g})",
-            code="E403",
+            code=codes.BAD_VALUE,
         )
     times = [every * i for i in range(count + 1)]
     if until - times[-1] > 1e-9 * until:
@@ -102,19 +102,21 @@ def parse_initial(texts: list[str] | tuple[str, ...], names: list[str]) -> tuple
         if name.endswith("'"):
             name, target = name[:-1].strip(), velocities
         if not sep or not name:
-            raise UsageError(f"--initial {text}: expected name=value (or name'=value for a velocity)", code="E403")
+            raise UsageError(
+                f"--initial {text}: expected name=value (or name'=value for a velocity)", code=codes.BAD_VALUE
+            )
         if name not in names:
             raise UsageError(
                 f"--initial {text}: '{name}' is not a generalized coordinate",
                 hint="the coordinates are: " + ", ".join(names),
-                code="E402",
+                code=codes.NOT_A_COORDINATE,
             )
         try:
             number = float(value.strip().replace("−", "-"))
         except ValueError:
             number = math.nan
         if not math.isfinite(number) or not value.strip():
-            raise UsageError(f"--initial {text}: the value must be a finite number", code="E403")
+            raise UsageError(f"--initial {text}: the value must be a finite number", code=codes.BAD_VALUE)
         target[name] = number
     return positions, velocities
 
@@ -243,7 +245,7 @@ def check_options(problem: m.Problem, until: float | None, every: float | None, 
 
     require_values(problem, "simulate integrates")
     if not (math.isfinite(amplitude) and amplitude > 0):
-        raise UsageError(f"--amplitude must be a positive number, got {amplitude:g}", code="E403")
+        raise UsageError(f"--amplitude must be a positive number, got {amplitude:g}", code=codes.BAD_VALUE)
     if until is not None:
         output_times(until, every if every is not None else until)  # wrong usage fails before any work
 

@@ -43,7 +43,9 @@ from vibcalc.cli.options import Format, Unit
 from vibcalc.cli.running import Job, run, writing
 from vibcalc.errors import ExitCode
 
-EXIT_CODES_HELP = "Exit codes: 0 success, 1 a problem in the input or the physics, 2 wrong usage."
+EXIT_CODES_HELP = (
+    "Exit codes: 0 success, 1 a problem in the input or the physics, 2 wrong usage, 3 the answer could not be written."
+)
 
 
 def _app(modules) -> typer.Typer:

@@ -17,7 +17,7 @@ import typer
 from vibcalc.cli.environment import Environment, OutputError, environment, takes_unicode
 from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, limit_memory
 from vibcalc.cli.options import Format, Unit
-from vibcalc.errors import ExitCode, VibcalcError
+from vibcalc.errors import ExitCode, VibcalcError, WriteError, codes
 
 
 def _assignments(texts: list[str] | None, option: str) -> dict[str, str]:
@@ -109,7 +109,9 @@ def _read(env: Environment, name: str, seconds: float) -> str:
     where = Source("<stdin>" if name == "-" else name, "")
     if name == "-":
         if env.stdin is None:
-            raise ParseError("standard input is closed", hint="give a problem file", source=where, code="E109")
+            raise ParseError(
+                "standard input is closed", hint="give a problem file", source=where, code=codes.CANNOT_OPEN
+            )
         if env.stdin_isatty:
             env.say(
                 "vibcalc: reading a problem from standard input; end it with Ctrl-D "
@@ -123,7 +125,7 @@ def _read(env: Environment, name: str, seconds: float) -> str:
                 return read_bounded(stdin, "-")
             return read_in_time(lambda: read_bounded(stdin, "-"), "-", seconds)
         except OSError as exc:
-            raise ParseError(exc.strerror or "cannot be read", source=where, code="E109") from None
+            raise ParseError(exc.strerror or "cannot be read", source=where, code=codes.CANNOT_OPEN) from None
 
     def read_file() -> str:
         with open(name, "rb") as handle:
@@ -135,12 +137,12 @@ def _read(env: Environment, name: str, seconds: float) -> str:
         return read_in_time(read_file, name, seconds)
     except FileNotFoundError:
         raise ParseError(
-            "no such file", hint="'vibcalc examples' lists the bundled problems", source=where, code="E109"
+            "no such file", hint="'vibcalc examples' lists the bundled problems", source=where, code=codes.CANNOT_OPEN
         ) from None
     except IsADirectoryError:
-        raise ParseError("is a directory, not a problem file", source=where, code="E109") from None
+        raise ParseError("is a directory, not a problem file", source=where, code=codes.CANNOT_OPEN) from None
     except OSError as exc:
-        raise ParseError(exc.strerror or "cannot be read", source=where, code="E109") from None
+        raise ParseError(exc.strerror or "cannot be read", source=where, code=codes.CANNOT_OPEN) from None
 
 
 # Called once, when the core (sympy, the language, the answers) has been imported: the console script
@@ -200,11 +202,11 @@ def run(job: Job, env: Environment | None = None) -> int:
 
 def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about) -> int:
     from vibcalc.cli import plotting
-    from vibcalc.errors import OUT_OF_MEMORY, PhysicsError, Source, UsageError
+    from vibcalc.errors import PhysicsError, Source
     from vibcalc.render import render
     from vibcalc.runtime.progress import delayed_progress, delayed_spinner
 
-    failed = usage = False
+    statuses: list[ExitCode] = []  # the exit status of each file that failed (errors/codes.py decides)
     for index, name in enumerate(files):
         shown = "<stdin>" if name == "-" else name
         text = ""
@@ -230,10 +232,9 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
             plotting.draw_file(job.plot, job.figure)  # before the results: a failure leaves neither
         except VibcalcError as exc:
             if exc.code is None:  # the core's plain errors are physics errors (E3xx) until they say which
-                exc.code = "E300"
+                exc.code = codes.PHYSICS
             _say_error(env, exc.with_source(Source(shown, text)), fmt)  # every error names its file
-            failed = True
-            usage = usage or isinstance(exc, UsageError)
+            statuses.append(exc.exit_code)
             continue
         except KeyboardInterrupt:
             raise
@@ -243,10 +244,10 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
                 f"out of memory: the analysis needed more than the run's limit{limit}",
                 hint="give the parameters values (numbers need far less memory), analyse fewer degrees "
                 "of freedom, or raise --max-memory",
-                code=OUT_OF_MEMORY,
+                code=codes.OUT_OF_MEMORY,
             )
             _say_error(env, error.with_source(Source(shown, text)), fmt)
-            failed = True
+            statuses.append(error.exit_code)
             continue
         except Exception as exc:  # a bug in vibcalc, not in the input
             if job.debug:
@@ -254,7 +255,7 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
             env.say(
                 f"{shown}: internal error: {type(exc).__name__}: {exc}\n  hint: run again with --debug for a traceback"
             )
-            failed = True
+            statuses.append(ExitCode.PROBLEM)
             continue
         if fmt == Format.table and len(files) > 1 and index > 0:
             output = "\n" + output
@@ -270,10 +271,8 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
             for note in answer.notes:
                 env.say(f"{answer.file}: note: {note.text}")
         if answer.passed is False:
-            failed = True
-    if usage:  # a wrong --set/--about name is wrong usage, whatever else the batch did
-        return ExitCode.USAGE
-    return ExitCode.PROBLEM if failed else ExitCode.OK
+            statuses.append(ExitCode.PROBLEM)
+    return codes.combined(statuses)  # usage over I/O over a problem, whatever else the batch did
 
 
 def _say_error(env: Environment, error: VibcalcError, fmt) -> None:
@@ -288,7 +287,7 @@ def _say_error(env: Environment, error: VibcalcError, fmt) -> None:
 
 def writing(env: Environment, produce) -> None:
     """Run ``produce()`` (which writes to ``env``) and end the command by the
-    output's fate: a closed pipe ends quietly with 0, a failed write is an error (1)."""
+    output's fate: a closed pipe ends quietly with 0, a failed write is an I/O error (E503, exit 3)."""
     try:
         code = produce()
     except BrokenPipeError:
@@ -296,8 +295,9 @@ def writing(env: Environment, produce) -> None:
         raise typer.Exit(ExitCode.OK) from None
     except OutputError as exc:
         env.discard_stdout()
-        env.say(f"error: cannot write the output: {exc}")
-        raise typer.Exit(ExitCode.PROBLEM) from None
+        error = WriteError(f"cannot write the output: {exc}", code=codes.OUTPUT_UNWRITABLE)
+        env.say(error.format())
+        raise typer.Exit(error.exit_code) from None
     except KeyboardInterrupt:
         env.say("\ninterrupted")
         raise typer.Exit(ExitCode.INTERRUPTED) from None

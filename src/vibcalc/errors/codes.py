@@ -221,13 +221,6 @@ PLOT_TARGET = _code(
     "`--plot` names something that cannot be drawn to: not a `.png`, `.svg` or `.pdf` file name, nor `term`",
     "give a `.png`, `.svg` or `.pdf` file name, or `term`",
 )
-RETIRED_PLOT_UNWRITABLE = _code(
-    "E421",
-    U,
-    "the `--plot` file cannot be written (no such directory, no permission)",
-    "check that the directory exists and is writable",
-    replaced_by="E502",
-)
 
 # E5xx: the answer was worked out but could not be written (WriteError)
 WRITE = _code("E500", IO, "another I/O error", "check the disk and the permissions")

@@ -25,7 +25,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from vibcalc.errors import UsageError, VibcalcError
+from vibcalc.errors import UsageError, WriteError, codes
 from vibcalc.runtime.cleanup import removed_if_interrupted
 
 SUFFIXES = (".npz", ".mat", ".csv", ".json")
@@ -162,7 +162,7 @@ def write_export(system: Any, path: str, title: str = "", file: str = "") -> str
     try:
         handle, temporary = tempfile.mkstemp(prefix=".vibcalc-export-", suffix=suffix, dir=directory)
     except OSError as exc:
-        raise VibcalcError(f"cannot write {path}: {exc.strerror or exc}") from None
+        raise WriteError(f"cannot write {path}: {exc.strerror or exc}", code=codes.EXPORT_UNWRITABLE) from None
     with removed_if_interrupted(temporary):
         return _write(data, handle, temporary, target, mode, suffix, path, title, file)
 
@@ -196,7 +196,7 @@ def _write(
         os.replace(temporary, target)
     except OSError as exc:
         Path(temporary).unlink(missing_ok=True)
-        raise VibcalcError(f"cannot write {path}: {exc.strerror or exc}") from None
+        raise WriteError(f"cannot write {path}: {exc.strerror or exc}", code=codes.EXPORT_UNWRITABLE) from None
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
         raise

@@ -25,7 +25,7 @@ import tempfile
 from pathlib import Path
 from typing import IO, Any
 
-from vibcalc.errors import UsageError
+from vibcalc.errors import UsageError, WriteError, codes
 from vibcalc.figure import Figure, Panel, Series
 
 TERM = "term"
@@ -49,7 +49,7 @@ def plot_kind(target: str) -> str:
     raise UsageError(
         f"--plot: cannot draw to {target!r}",
         hint="give a file name ending in .png, .svg or .pdf, or 'term' for the terminal",
-        code="E420",
+        code=codes.PLOT_TARGET,
     )
 
 
@@ -223,10 +223,10 @@ def write_file(figure: Figure, path: Path, fmt: str) -> None:
     try:
         handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=directory)
     except OSError as exc:
-        raise UsageError(
+        raise WriteError(
             f"--plot: cannot write {str(path)!r}: {exc.strerror or exc}",
             hint="check that the directory exists and is writable",
-            code="E421",
+            code=codes.PLOT_UNWRITABLE,
         ) from None
     try:
         with os.fdopen(handle, "wb") as out, rc_context({"svg.hashsalt": "vibcalc"}):
@@ -240,7 +240,9 @@ def write_file(figure: Figure, path: Path, fmt: str) -> None:
         except OSError:
             pass
         if isinstance(exc, OSError):
-            raise UsageError(f"--plot: cannot write {str(path)!r}: {exc.strerror or exc}", code="E421") from None
+            raise WriteError(
+                f"--plot: cannot write {str(path)!r}: {exc.strerror or exc}", code=codes.PLOT_UNWRITABLE
+            ) from None
         raise
 
 

@@ -36,7 +36,7 @@ def examples(
             f"error: no bundled problem '{name}'"
             + (f"\n  hint: did you mean '{close[0]}'?" if close else "\n  hint: 'vibcalc examples' lists them")
         )
-        raise typer.Exit(ExitCode.PROBLEM)
+        raise typer.Exit(ExitCode.USAGE)
     writing(env, lambda: env.write(path.read_text(encoding="utf-8")))
 
 
