@@ -13,9 +13,9 @@ from fractions import Fraction
 from typing import Any
 
 from vibcalc import model as m
-from vibcalc.errors import Source
+from vibcalc.errors import ParseError, Source, Span, codes
 from vibcalc.lang import nodes as syn
-from vibcalc.lang import syntax
+from vibcalc.lang import syntax, units
 from vibcalc.lang.overrides import reporting_against
 
 FREQUENCY = "a natural frequency"
@@ -67,9 +67,37 @@ def read_answer(problem: m.Problem, option: str, text: str) -> Answer:
     for parameter in problem.parameters:
         builder.declare(parameter.name, parameter.span, "parameter", parameter.symbol)
     with reporting_against(builder, source):
-        node = syntax.parse_expression(text, source)
+        node, quantity = units.split(syntax.parse_expression(text, source), source)
+        if quantity is not None:
+            _check_unit(option, quantity, source)
         if option == "--expect":
             value = builder.constant(node, FREQUENCY)
         else:
             value = builder.scalar(node, ENERGY, velocities=option == "--expect-T")
-    return Answer(option, text, value, _half_unit(node))
+    half = _half_unit(node)
+    if quantity is not None:  # "10 rad/s", "600 rpm", "2 kJ": the number in SI
+        value = value * quantity.factor
+        half = None if half is None else half * float(quantity.factor)
+    return Answer(option, text, value, half)
+
+
+# what each option's unit must measure: an angular rate (rad/s, rpm) or an energy (J, kJ, N*m)
+_UNIT_OF = {
+    "--expect": (m.Dimension(time=Fraction(-1), angle=Fraction(1)), "an angular rate such as rad/s or rpm"),
+    "--expect-T": (m.Dimension(mass=Fraction(1), length=Fraction(2), time=Fraction(-2)), "an energy such as J"),
+    "--expect-V": (m.Dimension(mass=Fraction(1), length=Fraction(2), time=Fraction(-2)), "an energy such as J"),
+}
+
+
+def _check_unit(option: str, quantity: units.Quantity, source: Source) -> None:
+    """Refuse a unit that is not one of what ``option`` states (a frequency in J, an energy in rad/s)."""
+    dimension, words = _UNIT_OF[option]
+    angular = option != "--expect" or quantity.dimension.angle == dimension.angle
+    if not (quantity.dimension.same(dimension) and angular):
+        raise ParseError(
+            f"{option} takes {words}; '{quantity.written}' is not one",
+            Span(1, 1, len(source.text) + 1),
+            source=source,
+            hint="write the answer's number with a unit of what the option checks, or with no unit (SI)",
+            code=codes.BAD_UNIT,
+        )
