@@ -21,7 +21,7 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis.support import floats_for_numpy, lambdify_numeric, numeric_modules
-from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError, codes
+from vibcalc.errors import PhysicsError, UsageError, codes
 from vibcalc.figure import Figure, Panel, Series
 from vibcalc.runtime.deadline import Deadline, DeadlineExpired
 
@@ -321,7 +321,7 @@ def time_response(
             f"the simulation took longer than the run's time budget of {deadline.seconds:g} s",
             hint="simulate a shorter time (--until), give a larger --timeout, or a smaller system",
             source=problem.source,
-            code=OUT_OF_TIME,
+            code=codes.OUT_OF_TIME,
         ) from None
     if solution.status != 0 or solution.y.shape[1] != len(times) or not np.all(np.isfinite(solution.y)):
         raise PhysicsError(

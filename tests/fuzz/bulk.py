@@ -197,7 +197,7 @@ def run_one(index: int, generated, tally: Tally) -> None:
     import traceback
 
     from fuzz import oracle
-    from vibcalc.errors import OUT_OF_TIME, VibcalcError
+    from vibcalc.errors import VibcalcError, codes
 
     tally.inputs += 1
     tally.texts.add(hashlib.blake2b(generated.text.encode(), digest_size=8).hexdigest())
@@ -227,7 +227,7 @@ def run_one(index: int, generated, tally: Tally) -> None:
                 signal.setitimer(signal.ITIMER_PROF, 0)
             tally.ok[command] += 1
         except VibcalcError as exc:
-            deadline_error = exc.code == OUT_OF_TIME
+            deadline_error = exc.code == codes.OUT_OF_TIME
             tally.clean[f"{command} {exc.code}"] += 1
             if deadline_error:
                 tally.deadline[command] += 1

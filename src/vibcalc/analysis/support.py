@@ -153,7 +153,7 @@ def lambdify_numeric(args: Any, expr: Any, modules: Any = None, **options: Any) 
     """:func:`sympy.lambdify` for every numeric path: the exact numbers past 64 bits in ``expr`` (an
     expression, a Matrix, or a list or tuple of them) made floats first, since numpy has no log, atan or
     sqrt of a Python int that large (``W = log(1e26)`` reaches lambdify as ``log(10**26)``); ``modules``
-    defaults to :func:`numpy_modules`. The one place vibcalc calls lambdify (tests/test_layout.py checks).
+    defaults to :func:`numpy_modules`. The one place vibcalc calls lambdify (tests/test_numeric_paths.py checks).
 
     >>> import sympy as sp
     >>> x = sp.Symbol("x")

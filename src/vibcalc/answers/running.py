@@ -9,7 +9,7 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from vibcalc import model as m
-from vibcalc.errors import OUT_OF_TIME, PhysicsError, codes
+from vibcalc.errors import PhysicsError, codes
 from vibcalc.runtime.deadline import Deadline, DeadlineExpired
 
 if TYPE_CHECKING:
@@ -33,7 +33,7 @@ def one_run(fn: F) -> F:
                 hint="give a larger --timeout, or analyse fewer degrees of freedom"
                 if numeric
                 else "give the parameters values (in the file or with --set) so numbers can be used",
-                code=OUT_OF_TIME,
+                code=codes.OUT_OF_TIME,
             ) from None
 
     return run  # type: ignore[return-value]

@@ -215,12 +215,6 @@ class PhysicsError(VibcalcError):
     kind = Kind.PHYSICS
 
 
-# E3xx codes with a meaning of their own, here since before the registry (vibcalc.errors.codes)
-OUT_OF_TIME = codes.OUT_OF_TIME
-NOT_SMOOTH = codes.NOT_SMOOTH
-OUT_OF_MEMORY = codes.OUT_OF_MEMORY
-
-
 class UsageError(VibcalcError):
     """Wrong command-line use (E4xx): an unknown ``--set`` name, a bad option value."""
 
@@ -245,9 +239,6 @@ class ProblemWarning(VibcalcError):
 
 __all__ = [
     "EXCERPT_WIDTH",
-    "NOT_SMOOTH",
-    "OUT_OF_MEMORY",
-    "OUT_OF_TIME",
     "ExitCode",
     "ModelError",
     "ParseError",

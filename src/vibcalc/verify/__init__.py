@@ -31,7 +31,7 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis.support import lambdify_numeric, numpy_modules
-from vibcalc.errors import OUT_OF_TIME, PhysicsError, UsageError, VibcalcError, codes
+from vibcalc.errors import PhysicsError, UsageError, VibcalcError, codes
 from vibcalc.integrate import BAUMGARTE, Simulation, build_simulation, require_values, within
 from vibcalc.integrate import crossings as _crossings
 from vibcalc.integrate import peaks as _peaks
@@ -389,7 +389,7 @@ def simulated_checks(
             f"the simulation took longer than the run's time budget of {deadline.seconds:g} s",
             hint="simulate fewer periods (--periods), give a larger --timeout, or verify a smaller system",
             source=problem.source,
-            code=OUT_OF_TIME,
+            code=codes.OUT_OF_TIME,
         ) from None
     return checks, () if note is None else (note,)
 
