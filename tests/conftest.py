@@ -43,6 +43,8 @@ class Expected:
     kind: str | None = None
     growth: float | None = None
     floquet: str | None = None  # periodic coefficients: "stable" or "unstable" from the Floquet multipliers
+    backbone_correction: object = None  # c in omega = omega0*(1 + c*A^2) (sympy)
+    backbone_omegas: list = field(default_factory=list)  # (amplitude, exact omega [rad/s])
 
 
 def _split_top(text: str) -> list[str]:
@@ -104,6 +106,10 @@ def expected_answers(path: Path) -> Expected:
             out.growth = float(value)
         elif key == "floquet":
             out.floquet = value
+        elif key == "backbone correction":
+            out.backbone_correction = header_expression(value, names)
+        elif key.startswith("backbone omega [rad/s] at "):
+            out.backbone_omegas.append((float(key.rsplit(" ", 1)[1]), float(value)))
         else:
             raise ValueError(f"{path.name}: unknown expectation '{key}'")
     return out

@@ -29,6 +29,7 @@ def test_every_question_is_registered_with_its_answer_class():
         "sweep",
         "simulate",
         "expect",
+        "backbone",
     }
     for name, question in answers.QUESTIONS.items():
         assert question.name == name

@@ -27,6 +27,8 @@ OPTIONS = {
     "sweep": ["file", "ranges", "--set", "--about", "--log", "--campbell", "--no-campbell", "--orders"]
     + ["--jobs", "--dask", "--plot", "--unit", *OUTPUT],
     "simulate": ["files", "--until", "--every", "--initial", "--amplitude", "--set", "--about", "--plot", *OUTPUT],
+    "backbone": ["files", "--amplitude", "--up-to", "--points", "--show-steps", "--set", "--about", "--unit"]
+    + ["--quiet", "--plot", *OUTPUT],
     "examples": ["name"],
     "docs": ["topic", "--open"],
 }

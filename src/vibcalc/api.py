@@ -280,6 +280,33 @@ class Problem:
             lambda p: simulation(p, until=until, every=every, initial=starts, amplitude=amplitude, timeout=seconds),
         )
 
+    def backbone(
+        self,
+        amplitude: float | Mapping[str, float] | None = None,
+        up_to: float | None = None,
+        points: int = 10,
+        steps: bool = False,
+        set: Values | None = None,
+        about: Values | None = None,
+        timeout: float = DEFAULT_SECONDS,
+    ) -> Result:
+        """The free frequency against the amplitude, one degree of freedom (``vibcalc backbone``):
+        ``amplitude`` one deviation at release (``0.5`` or ``{"theta": 0.5}``), else a table of ``points``
+        amplitudes up to ``up_to``; ``steps`` the Lindstedt–Poincaré working. ``.backbone`` holds the
+        first correction and the exact curve (analysis.backbone.Backbone)."""
+        from vibcalc import answers as core
+
+        given = dict(amplitude) if isinstance(amplitude, Mapping) else amplitude
+        seconds = _seconds(timeout)
+        return self._answer(
+            "backbone",
+            set,
+            about,
+            lambda p: core.backbone_curve(
+                p, amplitude=given, up_to=up_to, points=points, show_steps=steps, timeout=seconds
+            ),
+        )
+
 
 def _check_range(name: str, value: float, low: float, high: float, closed: bool = False) -> None:
     ok = isinstance(value, numbers.Real) and math.isfinite(value)

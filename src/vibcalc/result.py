@@ -137,6 +137,11 @@ class Result:
         return getattr(self.answer, "sweep", None)
 
     @property
+    def backbone(self) -> Any:
+        """backbone: analysis.backbone.Backbone (the expansion, the first correction, the exact points)."""
+        return getattr(self.answer, "backbone", None)
+
+    @property
     def time_response(self) -> Any:
         """simulate: time_response.TimeResponse (times, positions, velocities, energy...)."""
         return getattr(self.answer, "time_response", None)

@@ -19,6 +19,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from vibcalc.answers.answer import Answer
+from vibcalc.answers.backbone import BackboneCurve, backbone_curve
 from vibcalc.answers.check import ProblemCheck, check
 from vibcalc.answers.derive import Derivation, derivation
 from vibcalc.answers.expect import CheckedAnswers, expected
@@ -52,6 +53,7 @@ QUESTIONS: dict[str, Question] = {
         Question("sweep", parameter_sweep, ParameterSweep),
         Question("simulate", simulation, SimulatedMotion),
         Question("expect", expected, CheckedAnswers),
+        Question("backbone", backbone_curve, BackboneCurve),
     )
 }
 """Every question by name: ``QUESTIONS["freq"].compute(problem)`` is a :class:`Frequencies`."""
@@ -69,6 +71,7 @@ def question(name: str) -> Question:
 __all__ = [
     "QUESTIONS",
     "Answer",
+    "BackboneCurve",
     "CheckedAnswers",
     "Derivation",
     "ForcedResponse",
@@ -80,6 +83,7 @@ __all__ = [
     "SimulatedMotion",
     "Verification",
     "analysed",
+    "backbone_curve",
     "check",
     "check_mode_count",
     "derivation",

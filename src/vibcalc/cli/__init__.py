@@ -18,6 +18,7 @@ from typing import Annotated
 import typer
 
 from vibcalc import __version__
+from vibcalc.cli.commands import backbone as _backbone_commands
 from vibcalc.cli.commands import check as _check_commands
 from vibcalc.cli.commands import derive as _derive_commands
 from vibcalc.cli.commands import modal as _modal_commands
@@ -92,6 +93,7 @@ COMMANDS = (
     _response_commands,
     _sweep_commands,
     _simulate_commands,
+    _backbone_commands,
     _reference_commands,
 )
 

@@ -383,6 +383,8 @@ def simulated_checks(
         elif analysis.steady is not None:
             checks = _check_steady(sim, analysis, modes, q_eq, amplitude, periods, tolerance)
         else:
+            modes, said = _on_the_backbone(analysis, modes, amplitude)
+            note = note or said
             checks = _check_modes(sim, modes, q_eq, amplitude, periods, tolerance, growing, fastest)
     except DeadlineExpired:
         raise PhysicsError(
@@ -392,6 +394,32 @@ def simulated_checks(
             code=codes.OUT_OF_TIME,
         ) from None
     return checks, () if note is None else (note,)
+
+
+def _on_the_backbone(analysis: Any, modes: tuple, amplitude: float) -> tuple[tuple, Note | None]:
+    """One conservative degree of freedom: the prediction at the amplitude is the backbone's ω
+    (:mod:`vibcalc.analysis.backbone`, the period integral), not the linear ω, which holds only as the
+    amplitude goes to zero. Elsewhere (or past a separatrix, said in the note) the modes as they are."""
+    from dataclasses import replace
+
+    from vibcalc.analysis.backbone import backbone_frequency
+
+    if len(modes) != 1 or modes[0].kind != "oscillatory" or modes[0].initial_state is None:
+        return modes, None
+    mode = modes[0]
+    displacement = amplitude * float(mode.initial_state[0])
+    try:
+        omega = backbone_frequency(analysis, displacement)
+    except PhysicsError as refusal:
+        return modes, Note(NoteKind.SIMULATION, f"the linear ω is the prediction: {refusal.message}")
+    if omega is None:
+        return modes, None
+    note = Note(
+        NoteKind.SIMULATION,
+        f"the predicted ω is the backbone's at the amplitude {displacement:g} (the period integral, "
+        f"vibcalc backbone); the linear ω is {mode.omega:.10g}",
+    )
+    return (replace(mode, omega=omega),), note
 
 
 def _check_modes(sim, modes, q_eq, amplitude, periods, tolerance, growing, fastest) -> list[ModeCheck]:

@@ -1,0 +1,374 @@
+"""The exact backbone in numbers: the turning points from the energy and the period integral.
+
+The energy ½M(q)q̇² + W(q) = E with E = W(q₀ + A) (released from rest at the deviation A); both
+turning points found from the energy, and T = 2∫ √(M(q)/(2(E − W(q)))) dq between them, with
+q = c + h sin φ: the integrand is then smooth and periodic in φ and the midpoint rule converges
+exponentially (doubled until two agree). Energy differences are integrals of W' where they are
+small, so that a small amplitude keeps its digits.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import sympy as sp
+
+from vibcalc.analysis.backbone.system import Conservative
+from vibcalc.analysis.support import lambdify_numeric
+from vibcalc.errors import PhysicsError, UsageError, codes
+
+RTOL = 1e-13  # the period quadrature's relative agreement between two point counts
+NOISE = 1e-10  # the agreement accepted when doubling the points stops improving it (round-off)
+MAX_NODES = 1 << 18  # beyond this the amplitude is too near the separatrix for the quadrature
+
+# ---- the exact curve ------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class BackbonePoint:
+    """The free oscillation released from rest at q₀ + A: its turning points, energy, period and
+    frequency (exact, to the quadrature), and the first correction's frequency."""
+
+    amplitude: float
+    lower: float  # the turning points q₋ < q₊ (absolute coordinates)
+    upper: float
+    energy: float  # E − W(q₀)
+    period: float
+    omega: float
+    omega_first: float | None  # ω₀(1 + cA²); None without a closed form in numbers
+    nodes: int  # quadrature points used
+
+
+@dataclass(frozen=True)
+class Numbers:
+    """W(q), W'(q) and M(q) as numpy functions, about the equilibrium q₀ (a float)."""
+
+    W: Any
+    dW: Any
+    M: Any
+    q0: float
+    W0: float
+    name: str
+
+    def at(self, q: Any) -> Any:
+        import numpy as np
+
+        return np.asarray(self.W(q), dtype=float) - self.W0
+
+
+def numbers(system: Conservative) -> Numbers:
+    """The system's functions in numbers (every parameter must have a value)."""
+    import numpy as np
+
+    q = system.q
+    values = system.values
+    W = sp.sympify(system.potential).xreplace(values)
+    M = sp.sympify(system.mass).xreplace(values)
+    q0 = sp.sympify(system.equilibrium).xreplace(values)
+    if W.free_symbols - {q} or M.free_symbols - {q} or q0.free_symbols:
+        raise UsageError(
+            "backbone: the exact curve needs a value for every parameter",
+            hint="give them in the file or with --set",
+            code=codes.BAD_VALUE,
+        )
+
+    def vectorised(expr: Any) -> Any:
+        f = lambdify_numeric([q], expr)
+        return lambda x: np.broadcast_to(np.asarray(f(x), dtype=float), np.shape(x)).copy()
+
+    q0f = float(sp.N(q0))
+    W_fn = vectorised(W)
+    return Numbers(W_fn, vectorised(sp.diff(W, q)), vectorised(M), q0f, float(W_fn(q0f)), str(q))
+
+
+def _coordinate_text(numbers_: Numbers, q: float) -> str:
+    from vibcalc.steps import symbol_text
+
+    return f"{symbol_text(numbers_.name)} = {_nice(q)}"
+
+
+def _nice(value: float) -> str:
+    """A coordinate's value, as π multiples when it is one (the separatrix of a pendulum at θ = π)."""
+    ratio = value / math.pi
+    if value and abs(ratio - round(ratio)) < 1e-9:
+        n = round(ratio)
+        return "π" if n == 1 else ("−π" if n == -1 else f"{n}π")
+    return f"{value:.6g}"
+
+
+def _samples(reach: float, far: bool) -> Any:
+    """Distances from q₀ to look at: fine near, coarser far (``far``: out to 10⁶ times ``reach``)."""
+    import numpy as np
+
+    near = np.linspace(0.0, reach, 513)
+    if not far:
+        return near
+    return np.concatenate([near, reach * np.linspace(1, 16, 481)[1:], reach * np.geomspace(16, 1e6, 400)[1:]])
+
+
+def _side(numbers_: Numbers, direction: float, distances: Any) -> tuple[Any, Any]:
+    """W − W₀ along one side: the points q₀ + direction·u, and the values (errors → inf)."""
+    import numpy as np
+
+    points = numbers_.q0 + direction * distances
+    with np.errstate(all="ignore"):
+        values = numbers_.at(points)
+        near = int(np.count_nonzero(distances <= 16 * distances[min(512, len(distances) - 1)]))
+        # near q₀ the sum of W' integrated between neighbouring samples: the digits kept at a small amplitude
+        x, w = _gauss()
+        a, b = points[: near - 1], points[1:near]
+        s = ((a + b) / 2)[:, None] + ((b - a) / 2)[:, None] * x[None, :]
+        steps = (b - a) / 2 * (numbers_.dW(s) @ w)
+        values[:near] = np.concatenate([[0.0], np.cumsum(steps)])
+    return points, np.where(np.isfinite(values), values, np.nan)
+
+
+def _refined_maximum(numbers_: Numbers, a: float, b: float) -> tuple[float, float]:
+    """The maximum of W between a and b (around a local maximum of the samples): (q, W − W₀), where W'
+    changes sign (by Brent's method), else by a bounded search."""
+    from scipy.optimize import brentq, minimize_scalar
+
+    lo, hi = min(a, b), max(a, b)
+    slope_lo, slope_hi = float(numbers_.dW(lo)), float(numbers_.dW(hi))
+    if slope_lo > 0 > slope_hi:
+        top = float(brentq(lambda x: float(numbers_.dW(x)), lo, hi, xtol=1e-300, rtol=1e-15, maxiter=200))
+    else:
+        found = minimize_scalar(lambda x: -float(numbers_.at(x)), bounds=(lo, hi), method="bounded")
+        top = float(found.x)
+    return top, float(numbers_.at(top))
+
+
+def _root(numbers_: Numbers, energy: float, a: float, b: float, release: float | None = None) -> float:
+    """Where W − W₀ = ``energy`` between a and b; with ``release`` (where W − W₀ is the energy) the gap is
+    the integral of W' from there (:func:`drop`), which keeps its digits at a small amplitude."""
+    from scipy.optimize import brentq
+
+    if release is None:
+        f = lambda x: float(numbers_.at(x)) - energy  # noqa: E731
+    else:
+        reach = max(abs(a - release), abs(b - release))
+        panels = min(256, max(4, math.ceil(8 * reach / max(abs(release - numbers_.q0), 1e-300))))
+        f = lambda x: -float(drop(numbers_, x, release, panels)[0])  # noqa: E731
+    fa, fb = f(a), f(b)
+    noise = 1e-12 * abs(energy)
+    if fb <= 0 and fb >= -noise:  # the sample is the turning point to round-off (a symmetric potential)
+        return b
+    if fa >= 0 and fa <= noise:
+        return a
+    return float(brentq(f, a, b, xtol=1e-300, rtol=1e-15, maxiter=200))
+
+
+def _barriers(numbers_: Numbers, points: Any, values: Any, first: bool = False) -> list[tuple[float, float]]:
+    """The local maxima of W along the samples, refined: (q, W − W₀), nearest first (``first``: that one only)."""
+    import numpy as np
+
+    inner = values[1:-1]
+    tops = np.nonzero((inner > values[:-2]) & (inner >= values[2:]))[0] + 1
+    out = []
+    for i in tops[:1] if first else tops:
+        out.append(_refined_maximum(numbers_, float(points[i - 1]), float(points[i + 1])))
+    return out
+
+
+def _other_turning_point(
+    numbers_: Numbers, energy: float, direction: float, reach: float, release: float, source: Any
+) -> float:
+    """The turning point on the side ``direction`` of q₀ where W − W₀ first reaches ``energy``."""
+    import numpy as np
+
+    points, values = _side(numbers_, direction, _samples(reach, far=True))
+    highest: tuple[float, float] | None = None
+    for i in range(1, len(values)):
+        if np.isnan(values[i]):
+            raise PhysicsError(
+                f"backbone: on the other side the motion reaches {_coordinate_text(numbers_, float(points[i]))}, "
+                "where the potential energy has no value",
+                hint="give a smaller amplitude",
+                source=source,
+                code=codes.PHYSICS,
+            )
+        if values[i] >= energy:
+            return _root(numbers_, energy, float(points[i - 1]), float(points[i]), release)
+        if i >= 2 and values[i - 1] > values[i - 2] and values[i - 1] >= values[i]:
+            top, height = _refined_maximum(numbers_, float(points[i - 2]), float(points[i]))
+            if height >= energy:
+                return _root(numbers_, energy, float(points[i - 2]), top, release)
+            if highest is None:
+                highest = (top, height)
+    if highest is not None:
+        barrier = _coordinate_text(numbers_, highest[0])
+        raise PhysicsError(
+            f"backbone: not periodic at this amplitude: its energy is above the barrier at {barrier} on the "
+            "other side, and the motion goes over it and does not return",
+            hint=f"give a smaller amplitude (the barrier's energy is {highest[1]:.6g} above the equilibrium's)",
+            source=source,
+            code=codes.PHYSICS,
+        )
+    raise PhysicsError(
+        "backbone: not periodic at this amplitude: on the other side the potential energy never rises to the "
+        "release energy, so the motion does not return",
+        hint="give a smaller amplitude",
+        source=source,
+        code=codes.PHYSICS,
+    )
+
+
+def turning_points(numbers_: Numbers, amplitude: float, source: Any = None) -> tuple[float, float, float]:
+    """(q₋, q₊, E − W₀) of the oscillation released from rest at q₀ + amplitude, or a refusal: past a
+    separatrix (W rises to the release energy on the way), or not periodic (the other side's barrier)."""
+    import numpy as np
+
+    if not math.isfinite(amplitude) or amplitude == 0:
+        raise UsageError("backbone: the amplitude must be a finite number other than 0", code=codes.BAD_VALUE)
+    direction = 1.0 if amplitude > 0 else -1.0
+    reach = abs(amplitude)
+    release = numbers_.q0 + amplitude
+    energy = float(-drop(numbers_, release, numbers_.q0, 64)[0])  # W(q₀ + A) − W₀, its digits kept
+    points, values = _side(numbers_, direction, _samples(reach, far=False))
+    if np.isnan(values).any():
+        bad = float(points[int(np.argmax(np.isnan(values)))])
+        raise PhysicsError(
+            f"backbone: the potential energy has no value at {_coordinate_text(numbers_, bad)}",
+            hint="give a smaller amplitude",
+            source=source,
+            code=codes.PHYSICS,
+        )
+    tops = [(q, h) for q, h in _barriers(numbers_, points, values) if h >= energy * (1 - 1e-12)]
+    slope = float(numbers_.dW(release)) * direction
+    scale = abs(float(numbers_.dW(numbers_.q0 + amplitude / 2))) + 1e-300
+    if tops or slope <= 1e-9 * scale:
+        where = tops[0][0] if tops else release
+        on = "on" if not tops or abs(where - release) < 1e-9 * max(1.0, reach) else "past"
+        raise PhysicsError(
+            f"backbone: does not oscillate: {on} the separatrix at {_coordinate_text(numbers_, where)}",
+            hint="the potential energy has a maximum there: released beyond it the motion is about another "
+            "equilibrium, and released on it it takes forever to leave; give a smaller amplitude",
+            source=source,
+            code=codes.PHYSICS,
+        )
+    if energy <= 0:
+        raise PhysicsError(
+            "backbone: the potential energy at the release point is not above the equilibrium's",
+            hint="the equilibrium must be a minimum of the potential energy",
+            source=source,
+            code=codes.PHYSICS,
+        )
+    other = _other_turning_point(numbers_, energy, -direction, reach, release, source)
+    return (min(release, other), max(release, other), energy)
+
+
+@functools.cache
+def _gauss() -> tuple[Any, Any]:
+    """The 20-point Gauss–Legendre nodes and weights on [−1, 1]."""
+    import numpy as np
+
+    return np.polynomial.legendre.leggauss(20)
+
+
+def drop(numbers_: Numbers, a: Any, b: float, panels: int = 4) -> Any:
+    """W(b) − W(a) as the integral of W' (Gauss–Legendre, 20 points on each of ``panels`` panels): no
+    digits lost to the difference of two nearly equal energies, as at a small amplitude. ``a`` an array."""
+    import numpy as np
+
+    x, w = _gauss()
+    a = np.atleast_1d(np.asarray(a, dtype=float))
+    width = (b - a) / panels
+    total = np.zeros_like(a)
+    for k in range(panels):
+        start = a + k * width
+        s = (start + width / 2)[:, None] + (width / 2)[:, None] * x[None, :]
+        total += width / 2 * (numbers_.dW(s) @ w)
+    return total
+
+
+def _gap(numbers_: Numbers, q: Any, lower: float, upper: float) -> Any:
+    """E − W(q) between the turning points: the integral of W' from the nearer turning point."""
+    import numpy as np
+
+    gap = np.empty_like(q)
+    high = q >= (upper + lower) / 2
+    gap[high] = drop(numbers_, q[high], upper)
+    gap[~high] = drop(numbers_, q[~high], lower)
+    return gap
+
+
+def period(numbers_: Numbers, lower: float, upper: float, energy: float, source: Any = None) -> tuple[float, int]:
+    """T = 2∫ √(M/(2(E − W))) dq from ``lower`` to ``upper`` and the points used: q = c + h sin φ
+    makes the integrand smooth and periodic in φ, the midpoint rule converges exponentially."""
+    import numpy as np
+
+    c, h = (upper + lower) / 2, (upper - lower) / 2
+    previous = None
+    last_change = math.inf
+    n = 32
+    while n <= MAX_NODES:
+        phi = -math.pi / 2 + (np.arange(n) + 0.5) * math.pi / n
+        q = c + h * np.sin(phi)
+        gap = _gap(numbers_, q, lower, upper)
+        with np.errstate(all="ignore"):
+            f = h * np.cos(phi) * np.sqrt(numbers_.M(q) / (2 * gap))
+        if not np.all(np.isfinite(f)):
+            raise PhysicsError(
+                "backbone: the energy integral has no value: the mass or the energy gap is not positive "
+                "between the turning points",
+                hint="check the kinetic energy is positive for every position of the motion",
+                source=source,
+                code=codes.PHYSICS,
+            )
+        value = 2 * math.pi / n * float(np.sum(f))
+        if previous is not None:
+            change = abs(value - previous)
+            if change <= RTOL * value:
+                return value, n
+            # more points no longer help: the turning points' last digits (a float's spacing at q₀ + A)
+            # limit the nodes nearest them; below NOISE that floor is the answer's accuracy
+            if change >= last_change and change <= NOISE * value:
+                return previous, n // 2
+            last_change = change
+        previous = value
+        n *= 2
+    raise PhysicsError(
+        "backbone: too near the separatrix for the period integral to converge",
+        hint="give a smaller amplitude",
+        source=source,
+        code=codes.PHYSICS,
+    )
+
+
+def exact_point(numbers_: Numbers, amplitude: float, source: Any = None) -> BackbonePoint:
+    """The exact free oscillation released from rest at q₀ + ``amplitude`` (see :func:`turning_points`)."""
+    lower, upper, energy = turning_points(numbers_, amplitude, source)
+    T, nodes = period(numbers_, lower, upper, energy, source)
+    return BackbonePoint(amplitude, lower, upper, energy, T, 2 * math.pi / T, None, nodes)
+
+
+def separatrix_amplitude(numbers_: Numbers) -> float | None:
+    """The positive release amplitude at which the energy reaches the lowest of the first barriers on
+    either side (None without one within 10⁶ of the equilibrium)."""
+    import numpy as np
+
+    first: dict = {}
+    for direction in (1.0, -1.0):
+        points, values = _side(numbers_, direction, _samples(1.0, far=True))
+        finite = ~np.isnan(values)
+        if not finite.all():
+            cut = int(np.argmin(finite))
+            points, values = points[:cut], values[:cut]
+        found = _barriers(numbers_, points, values, first=True)
+        first[direction] = found[0] if found else None
+    heights = [b[1] for b in first.values() if b is not None]
+    if not heights or min(heights) <= 0:
+        return None
+    lowest = min(heights)
+    plus = first[1.0]
+    if plus is not None and plus[1] <= lowest:
+        return plus[0] - numbers_.q0
+    points, values = _side(numbers_, 1.0, _samples(1.0, far=True))
+    above = np.nonzero(values >= lowest)[0]
+    if not len(above):
+        return None
+    i = int(above[0])
+    return _root(numbers_, lowest, float(points[i - 1]), float(points[i])) - numbers_.q0

@@ -1,0 +1,249 @@
+"""``vibcalc backbone``: the free frequency of a one-degree-of-freedom system as a function of its amplitude."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from vibcalc import model as m
+from vibcalc.answers import blocks as b
+from vibcalc.answers.answer import Answer
+from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather, step_section
+from vibcalc.answers.running import analysis_of, one_run, run_deadline
+from vibcalc.document import Column, Equations, Note, Table
+from vibcalc.errors import UsageError, codes
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
+from vibcalc.steps import Labelled, symbol_text
+
+MIN_POINTS, MAX_POINTS = 2, 1000
+
+
+@dataclass(frozen=True)
+class BackboneCurve(Answer):
+    """The linear findings (the equilibrium, ω₀) and the backbone
+    (:class:`vibcalc.analysis.backbone.Backbone`): the first correction by Lindstedt–Poincaré and the
+    exact frequency at each amplitude from the period integral; with the working when asked."""
+
+    COMMAND = "backbone"
+
+    findings: Findings
+    backbone: Any  # analysis.backbone.Backbone
+    steps: tuple | None = None
+
+    @property
+    def modes(self) -> tuple[Any, ...]:
+        """The linear mode (analysis.Mode)."""
+        return self.findings.modes
+
+    def sections(self, unit: str) -> dict:
+        return {
+            **self.findings.sections(self.problem.values, unit),
+            "backbone": backbone_object(self.backbone, unit),
+            **step_section(self.steps),
+        }
+
+    def blocks(self, unit: str) -> list:
+        out: list = [*b.equilibria(self.findings.statics), b.modes_table(self.findings.modes, unit)]
+        if self.steps is not None:
+            out += b.step_blocks(self.steps)
+        return out + backbone_blocks(self.backbone, unit)
+
+    def quiet(self, unit: str) -> list[str]:
+        from vibcalc.answers.parts import quiet_expression
+        from vibcalc.render import text as tx
+
+        found = self.backbone
+        if not found.points:
+            return [quiet_expression(found.first.omega0 * (1 + found.correction))]
+        return [repr(float(f"{tx.in_unit(p.omega, unit):.12g}")) for p in found.points]
+
+
+def _amplitude_of(coordinate: str, amplitude: Any) -> float | None:
+    """``--amplitude``: a number, or ``{coordinate: number}`` / ``"theta=1.2"``; the coordinate must be the one."""
+    if amplitude is None:
+        return None
+    name, value = None, amplitude
+    if isinstance(amplitude, dict):
+        if len(amplitude) != 1:
+            raise UsageError("amplitude: give one coordinate's amplitude", code=codes.BAD_VALUE)
+        ((name, value),) = amplitude.items()
+    elif isinstance(amplitude, str):
+        name, _, value = amplitude.rpartition("=")
+        name = name.strip() or None
+        try:
+            value = float(value)
+        except ValueError:
+            raise UsageError(
+                f"--amplitude: expected COORD=NUMBER, like {coordinate}=0.5, got {amplitude!r}",
+                code=codes.BAD_VALUE,
+            ) from None
+    if name is not None and name != coordinate:
+        raise UsageError(
+            f"--amplitude: {name!r} is not the coordinate of this problem",
+            hint=f"the coordinate is {coordinate}: --amplitude {coordinate}=0.5",
+            code=codes.NOT_A_COORDINATE,
+        )
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value) or value == 0:
+        raise UsageError(
+            f"--amplitude: must be a finite number other than 0 (the deviation at release), got {value!r}",
+            code=codes.BAD_VALUE,
+        )
+    return float(value)
+
+
+@one_run
+def backbone_curve(
+    problem: m.Problem,
+    about: dict | None = None,
+    amplitude: Any = None,
+    up_to: float | None = None,
+    points: int | None = None,
+    show_steps: bool = False,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> BackboneCurve:
+    """The backbone (``vibcalc backbone``): ``amplitude`` one deviation at release (a number, or
+    ``{"theta": 1.0}``), else ``points`` amplitudes up to ``up_to``.
+
+    >>> from vibcalc.lang.build import load
+    >>> text = "coordinates: x\\nparameters: m = 1, k = 1, k3 = 1\\nmass m at x\\npotential k*x^2/2 + k3*x^4/4"
+    >>> str(backbone_curve(load(text), amplitude=0.1).backbone.correction)
+    '3*A**2/8'
+    """
+    from vibcalc.analysis.backbone import DEFAULT_POINTS, backbone
+    from vibcalc.working import notes
+    from vibcalc.working.backbone import backbone_steps
+
+    if up_to is not None and not (isinstance(up_to, int | float) and math.isfinite(up_to) and up_to > 0):
+        raise UsageError(f"--up-to: must be a finite amplitude above 0, got {up_to!r}", code=codes.BAD_VALUE)
+    count = DEFAULT_POINTS if points is None else points
+    if isinstance(count, bool) or not isinstance(count, int) or not MIN_POINTS <= count <= MAX_POINTS:
+        raise UsageError(
+            f"--points: a whole number from {MIN_POINTS} to {MAX_POINTS}, got {count!r}", code=codes.BAD_VALUE
+        )
+    summary = ProblemSummary.of(problem)
+    analysis = analysis_of(problem, about, run_deadline(timeout, deadline))
+    found: dict = {}
+    gather(analysis, found)
+    names = analysis.coordinate_names
+    single = _amplitude_of(names[0] if len(names) == 1 else "", amplitude) if names else None
+    result = backbone(analysis, single, up_to, count)
+    steps = tuple(backbone_steps(result)) if show_steps else None
+    said = (*summary.unit_notes, *notes(analysis))
+    return BackboneCurve(summary, Reduced.of(analysis.mech.reduction), said, findings(found), result, steps)
+
+
+def backbone_object(found, unit: str) -> dict:
+    """The ``backbone`` object: the expansion, the first correction, the exact curve."""
+    from vibcalc.render import json as js
+    from vibcalc.render import text as tx
+
+    first = found.first
+    return {
+        "coordinate": found.coordinate,
+        "method": "Lindstedt-Poincare",
+        "equilibrium": js.finite(found.equilibrium),
+        "omega0_rad_s": js.finite(found.omega0),
+        "omega0": js.expression(first.omega0),
+        "mass_expansion": [js.expression(c) for c in found.expansion.mass],
+        "stiffness_expansion": [js.expression(c) for c in found.expansion.stiffness],
+        "correction": js.expression(found.correction.xreplace({first.amplitude: 1})),
+        "first_correction": js.expression(first.omega0 * (1 + found.correction)),
+        "separatrix_amplitude": js.finite(found.limit),
+        "points": [
+            {
+                "amplitude": p.amplitude,
+                "turning_points": [p.lower, p.upper],
+                "energy": js.finite(p.energy),
+                "period_s": js.finite(p.period),
+                "period_ratio": js.finite(p.period * found.omega0 / (2 * math.pi)),
+                "omega_rad_s": js.finite(p.omega),
+                "omega": js.finite(tx.in_unit(p.omega, unit)),
+                "omega_first_rad_s": js.finite(p.omega_first),
+                "quadrature_points": p.nodes,
+            }
+            for p in found.points
+        ],
+    }
+
+
+def backbone_blocks(found, unit: str) -> list:
+    """The first correction as an equation, the table of the exact curve, the notes on the method."""
+    import sympy as sp
+
+    from vibcalc.render import text as tx
+
+    first = found.first
+    omega = sp.Symbol("omega")
+    blocks: list = [
+        Equations(
+            "First correction (Lindstedt–Poincaré)",
+            (
+                sp.Eq(omega, sp.Symbol("omega_0") * (1 + found.correction), evaluate=False),
+                Labelled("ω₀", first.omega0, r"\omega_0"),
+            ),
+            f"A: the deviation of {symbol_text(found.coordinate)} from the equilibrium at release; "
+            "to second order in A",
+            numbered=False,
+        )
+    ]
+    if not found.points:
+        blocks.append(Note("the exact curve needs a value for every parameter (in the file or with --set)"))
+        return blocks
+    key, label, unit_text = b.UNIT_COLUMNS[unit]
+    name = symbol_text(found.coordinate)
+    columns = (
+        Column("amplitude", "A", kind="number", digits=6),
+        Column("lower", f"{name}₋", kind="number", digits=8),
+        Column("upper", f"{name}₊", kind="number", digits=8),
+        Column(key, label, unit_text, kind="number", digits=9),
+        Column("ratio", f"{label}/{label}₀", kind="number", digits=9),
+        Column("period_ratio", "T/T₀", kind="number", digits=9),
+        Column(f"first_{key}", f"{label} first correction", unit_text, kind="number", digits=9),
+        Column("first_error", "its rel. error", kind="number", digits=3),
+    )
+    rows = []
+    for p in found.points:
+        ratio = p.omega / found.omega0
+        error = abs(p.omega_first - p.omega) / p.omega if p.omega_first is not None else None
+        first_value = tx.in_unit(p.omega_first, unit)
+        rows.append((p.amplitude, p.lower, p.upper, tx.in_unit(p.omega, unit), ratio, 1 / ratio, first_value, error))
+    title = "backbone at one amplitude" if found.single else "backbone: the free frequency against the amplitude"
+    blocks.append(Table("backbone", title, columns, tuple(rows)))
+    blocks.append(
+        Note(
+            f"exact: released from rest at {name} = {name}₀ + A, turning at {name}₋ and {name}₊ where W = E; "
+            "T = 2∫√(M/(2(E − W))) d" + name + " between them, by the midpoint rule in φ after "
+            f"{name} = c + h sin φ (converged to 1e-13)",
+            "note",
+        )
+    )
+    if found.limit is not None:
+        blocks.append(Note(f"the motion stops being periodic at A = {found.limit:.9g} (a separatrix)", "note"))
+    return blocks
+
+
+def check_points(points: int | None) -> None:
+    """``--points``: MIN_POINTS to MAX_POINTS."""
+    if points is not None and not MIN_POINTS <= points <= MAX_POINTS:
+        raise UsageError(f"--points: from {MIN_POINTS} to {MAX_POINTS}, got {points}", code=codes.BAD_VALUE)
+
+
+def backbone_figure(answer: BackboneCurve) -> Any:
+    """ω/ω₀ against A: the exact curve and the first correction."""
+    from vibcalc.figure import Figure, Panel, Series
+
+    found = answer.backbone
+    if not found.points:
+        return None
+    x = tuple(p.amplitude for p in found.points)
+    exact = tuple(p.omega / found.omega0 for p in found.points)
+    first = tuple((p.omega_first or math.nan) / found.omega0 for p in found.points)
+    panel = Panel(
+        "backbone",
+        f"A ({symbol_text(found.coordinate)} − {symbol_text(found.coordinate)}₀)",
+        "ω/ω₀",
+        (Series("exact (period integral)", x, exact), Series("first correction", x, first, style="dashed")),
+    )
+    return Figure(f"backbone: {answer.title}", (panel,))

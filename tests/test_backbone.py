@@ -1,0 +1,236 @@
+"""vibcalc backbone (issue 23, point 1) and verify --amplitude on the backbone (point 5), against
+independent truths: the pendulum's elliptic integral, periods measured on solve_ivp simulations of the
+equation of motion written here by hand, Nayfeh & Mook's first correction."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.special import ellipk
+
+import vibcalc
+from vibcalc.answers import backbone_curve
+from vibcalc.cli import main
+from vibcalc.errors import PhysicsError, UsageError
+from vibcalc.lang.build import load
+
+PROBLEMS = Path(__file__).resolve().parent.parent / "problems"
+PENDULUM = (PROBLEMS / "simple-pendulum.txt").read_text(encoding="utf-8")
+QUADRATIC = "coordinates: x\nparameters: m = 1, k = 1, a2 = 0.3\nmass m at x\npotential k*x^2/2 + a2*x^3/3\n"
+VARIABLE_MASS = "coordinates: x\nparameters: m = 1, k = 1, b = 0.5\nkinetic m*(1 + b*x^2)*x'^2/2\npotential k*x^2/2\n"
+
+
+def _answer(text: str, **options):
+    return backbone_curve(load(text, "test"), **options).backbone
+
+
+def _pendulum_ratio(theta0: float) -> float:
+    """T/T₀ = 2K(m)/π, m = sin²(θ₀/2) (scipy's ellipk takes the parameter m)."""
+    return 2 * ellipk(math.sin(theta0 / 2) ** 2) / math.pi
+
+
+def _simulated_period(mass, dmass, force, amplitude: float, guess: float) -> float:
+    """The period of M(x)x'' + ½M'(x)x'² = F(x) released from rest at ``amplitude``, measured on solve_ivp:
+    the time of the second return to a velocity of zero from the same side (events)."""
+
+    def rhs(t, y):
+        x, v = y
+        return [v, (force(x) - 0.5 * dmass(x) * v * v) / mass(x)]
+
+    def turning(t, y):
+        return y[1]
+
+    turning.direction = -1.0 if amplitude > 0 else 1.0  # the velocity crosses 0 at the release side's turning
+    solution = solve_ivp(rhs, (0, 3.5 * guess), [amplitude, 0.0], rtol=1e-12, atol=1e-14, events=turning)
+    times = [t for t in solution.t_events[0] if t > 0.1 * guess]
+    return float(times[1] - times[0])
+
+
+def test_pendulum_at_half_pi_gives_the_elliptic_integral():
+    found = _answer(PENDULUM.replace("g = 9.81", "g = 1"), amplitude=math.pi / 2)
+    point = found.points[0]
+    assert point.period * found.omega0 / (2 * math.pi) == pytest.approx(1.18034060, abs=5e-9)
+    assert point.period * found.omega0 / (2 * math.pi) == pytest.approx(_pendulum_ratio(math.pi / 2), rel=1e-11)
+    assert point.omega == pytest.approx(0.847213085, abs=5e-10)
+    assert (point.lower, point.upper) == pytest.approx((-math.pi / 2, math.pi / 2), abs=1e-12)
+
+
+def test_pendulum_table_follows_the_elliptic_integral_and_the_first_correction():
+    found = _answer(PENDULUM)
+    omega0 = math.sqrt(9.81)
+    assert found.omega0 == pytest.approx(omega0, rel=1e-12)
+    assert str(found.correction) == "-A**2/16"  # ω ≈ ω₀(1 − θ₀²/16)
+    assert len(found.points) == 10 and found.points[-1].amplitude < math.pi
+    for p in found.points:
+        assert 2 * math.pi / (p.omega * _pendulum_ratio(p.amplitude)) == pytest.approx(2 * math.pi / omega0, rel=1e-11)
+        assert p.omega_first == pytest.approx(omega0 * (1 - p.amplitude**2 / 16), rel=1e-12)
+    assert found.limit == pytest.approx(math.pi, rel=1e-12)
+
+
+def test_small_amplitude_slope_is_the_lindstedt_correction():
+    # (ω/ω₀ − 1)/A² → c as A → 0, on the exact curve: pendulum (c = −1/16), quadratic (asymmetric)
+    for text, c in ((PENDULUM, -1 / 16), (QUADRATIC, -5 * 0.3**2 / 12)):
+        for a in (1e-2, -1e-2):
+            found = _answer(text, amplitude=a)
+            slope = (found.points[0].omega / found.omega0 - 1) / a**2
+            assert slope == pytest.approx(c, rel=2e-2, abs=1e-6)
+
+
+def test_quadratic_nonlinearity_first_correction_is_nayfeh_and_mook():
+    # x'' + ω₀²x + a₂x² + a₃x³ = 0: ω ≈ ω₀[1 + (9a₃ω₀² − 10a₂²)/(24ω₀⁴) A²] (Nayfeh & Mook, ch. 2)
+    import sympy as sp
+
+    text = "coordinates: x\nparameters: m, k, a2, a3\nmass m at x\npotential k*x^2/2 + a2*x^3/3 + a3*x^4/4\n"
+    found = _answer(text)
+    m, k, a2, a3, A = sp.symbols("m k a2 a3 A", positive=True)
+    w0sq = k / m
+    expected = (9 * (a3 / m) * w0sq - 10 * (a2 / m) ** 2) / (24 * w0sq**2) * A**2
+    got = found.correction.subs({sp.Symbol(n): s for n, s in zip(("m", "k", "a2", "a3", "A"), (m, k, a2, a3, A))})
+    assert sp.simplify(got - expected) == 0
+    assert found.points == ()  # no values: the closed form only
+
+
+@pytest.mark.parametrize("amplitude", [0.5, -0.5, 1.5, -2.0])
+def test_quadratic_nonlinearity_against_a_simulation(amplitude):
+    found = _answer(QUADRATIC, amplitude=amplitude)
+    simulated = _simulated_period(lambda x: 1.0, lambda x: 0.0, lambda x: -(x + 0.3 * x * x), amplitude, 2 * math.pi)
+    assert found.points[0].period == pytest.approx(simulated, rel=1e-9)
+    if amplitude > 0:
+        assert found.points[0].lower < -amplitude  # stiffer on the release side: farther on the other
+
+
+@pytest.mark.parametrize(("name", "k3"), [("duffing-hardening", 1.0), ("duffing-softening", -0.1)])
+def test_bundled_duffing_against_a_simulation_and_the_header(name, k3):
+    from conftest import agree, expected_answers
+
+    path = PROBLEMS / f"{name}.txt"
+    expected = expected_answers(path)
+    found = _answer(path.read_text(encoding="utf-8"), amplitude=1.0)
+    problem = load(path.read_text(encoding="utf-8"), path.name)
+    assert agree(found.correction.subs("A", 1), expected.backbone_correction, problem.values)
+    ((amplitude, omega),) = expected.backbone_omegas
+    assert amplitude == 1.0 and found.points[0].omega == pytest.approx(omega, abs=5e-9)
+    for a in (0.3, 1.0, 2.0):
+        period = _answer(path.read_text(encoding="utf-8"), amplitude=a).points[0].period
+        simulated = _simulated_period(lambda x: 1.0, lambda x: 0.0, lambda x: -(x + k3 * x**3), a, 2 * math.pi)
+        assert period == pytest.approx(simulated, rel=1e-9)
+        assert (2 * math.pi / period > 1) == (k3 > 0)  # hardening rises, softening falls
+
+
+def test_position_dependent_mass_against_a_simulation_and_its_slope():
+    found = _answer(VARIABLE_MASS, amplitude=0.8)
+    simulated = _simulated_period(lambda x: 1 + 0.5 * x * x, lambda x: x, lambda x: -x, 0.8, 2 * math.pi)
+    assert found.points[0].period == pytest.approx(simulated, rel=1e-9)
+    assert str(found.correction) == "-A**2*b/4"  # by hand: the secular terms of (1 + bx²)x'' + bxx'² + x = 0
+    c = float(found.correction.subs({s: {"A": 1, "b": 0.5}[s.name] for s in found.correction.free_symbols}))
+    small = _answer(VARIABLE_MASS, amplitude=1e-2).points[0]
+    assert (small.omega - 1) / 1e-4 == pytest.approx(c, rel=1e-3)
+
+
+def test_pendulum_past_and_on_the_separatrix_is_refused():
+    with pytest.raises(PhysicsError, match=r"does not oscillate: past the separatrix at θ = π"):
+        _answer(PENDULUM, amplitude=3.5)
+    with pytest.raises(PhysicsError, match=r"on the separatrix at θ = π"):
+        _answer(PENDULUM, amplitude=math.pi)
+    with pytest.raises(PhysicsError, match=r"past the separatrix at θ = −π"):
+        _answer(PENDULUM, amplitude=-3.5)
+
+
+def test_energy_above_the_barrier_on_the_other_side_is_not_periodic():
+    # W = x²/2 + 0.1x³: the barrier at x = −1/0.3 holds 1/(6·0.09) = 1.852; released at x = 2, E = 2.8
+    with pytest.raises(PhysicsError, match=r"not periodic at this amplitude.*barrier at x = -3\.33333"):
+        _answer(QUADRATIC, amplitude=2.0)
+    with pytest.raises(PhysicsError, match=r"past the separatrix at x = -3\.33333"):
+        _answer(QUADRATIC, amplitude=-3.5)
+
+
+def test_no_restoring_force_damping_and_several_dof_are_refused():
+    with pytest.raises(PhysicsError, match="no restoring force"):
+        _answer("coordinates: x\nparameters: m = 1\nmass m at x\n", amplitude=1.0)
+    with pytest.raises(PhysicsError, match="no restoring force"):  # a pure cubic spring: ω₀ = 0
+        _answer("coordinates: x\nparameters: m = 1\nmass m at x\npotential x^4/4\n", amplitude=1.0)
+    with pytest.raises(PhysicsError, match="damped"):
+        _answer((PROBLEMS / "damped-oscillator.txt").read_text(encoding="utf-8"))
+    with pytest.raises(PhysicsError, match="only one degree of freedom is supported yet"):
+        _answer((PROBLEMS / "double-pendulum.txt").read_text(encoding="utf-8"))
+
+
+def test_amplitude_option_names_the_coordinate():
+    assert _answer(PENDULUM, amplitude="theta=1").points[0].amplitude == 1.0
+    assert _answer(PENDULUM, amplitude={"theta": -1.0}).points[0].amplitude == -1.0
+    with pytest.raises(UsageError, match="not the coordinate"):
+        _answer(PENDULUM, amplitude="x=1")
+    with pytest.raises(UsageError, match="other than 0"):
+        _answer(PENDULUM, amplitude=0.0)
+
+
+def test_working_shows_the_lindstedt_steps():
+    answer = backbone_curve(load(PENDULUM, "p"), amplitude=1.0, show_steps=True)
+    titles = [step.title for step in answer.steps]
+    assert "Lindstedt–Poincaré expansion" in titles and "Secular term removed (order ε³)" in titles
+    assert answer.to_dict()["steps"][0]["stage"] == "backbone"
+
+
+@pytest.mark.parametrize("fmt", ["table", "plain", "tsv", "markdown", "latex", "json"])
+def test_every_format(fmt, capsys):
+    code = main(["backbone", str(PROBLEMS / "duffing-hardening.txt"), "--format", fmt, "--show-steps"])
+    out = capsys.readouterr().out
+    assert code == 0 and out
+    if fmt == "json":
+        data = json.loads(out)
+        assert data["command"] == "backbone" and len(data["backbone"]["points"]) == 10
+
+
+def test_json_validates_and_quiet_gives_the_frequencies(capsys):
+    from importlib import resources
+
+    import jsonschema
+
+    schema = json.loads(resources.files("vibcalc").joinpath("schema.json").read_text(encoding="utf-8"))
+    assert main(["backbone", str(PROBLEMS / "simple-pendulum.txt"), "--json", "--points", "4"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    jsonschema.Draft202012Validator(schema).validate(data)
+    assert main(["backbone", str(PROBLEMS / "simple-pendulum.txt"), "--amplitude", "theta=1", "-q"]) == 0
+    ratio = _pendulum_ratio(1.0)
+    assert float(capsys.readouterr().out) == pytest.approx(math.sqrt(9.81) / ratio, rel=1e-11)
+
+
+def test_cli_refusal_is_an_error_for_people(capsys):
+    assert main(["backbone", str(PROBLEMS / "simple-pendulum.txt"), "--amplitude", "theta=4"]) == 1
+    err = capsys.readouterr().err
+    assert "past the separatrix at θ = π" in err and "Traceback" not in err
+
+
+def test_plot_file(tmp_path, capsys):
+    target = tmp_path / "backbone.png"
+    assert main(["backbone", str(PROBLEMS / "duffing-softening.txt"), "--plot", str(target)]) == 0
+    assert target.stat().st_size > 1000
+
+
+def test_api():
+    result = vibcalc.load(PROBLEMS / "simple-pendulum.txt").backbone(amplitude={"theta": math.pi / 2}, set={"g": 1})
+    assert result.command == "backbone"
+    assert result.backbone.points[0].omega == pytest.approx(0.847213085, abs=5e-10)
+    assert result.to_dict()["backbone"]["points"][0]["period_ratio"] == pytest.approx(1.18034060, abs=5e-9)
+
+
+def test_verify_large_amplitude_pendulum_passes_on_the_backbone():
+    result = vibcalc.load(PROBLEMS / "simple-pendulum.txt").verify(amplitude=1.0)
+    assert result.passed
+    check = result.answer.checks[0]
+    assert check.predicted == pytest.approx(math.sqrt(9.81) / _pendulum_ratio(1.0), rel=1e-11)
+    assert any("backbone" in note for note in result.notes)
+
+
+def test_verify_can_still_fail(monkeypatch):
+    import vibcalc.analysis.backbone as backbone
+
+    right = backbone.backbone_frequency
+    monkeypatch.setattr(backbone, "backbone_frequency", lambda analysis, a: 1.01 * right(analysis, a))
+    result = vibcalc.load(PROBLEMS / "simple-pendulum.txt").verify(amplitude=1.0)
+    assert result.passed is False
+    assert result.answer.checks[0].error == pytest.approx(0.01 / 1.01, rel=1e-6)
