@@ -73,12 +73,14 @@ class ElementStatements(Draft):
         self.elements.append(m.Spring(st.span, self.text(st), k, a=a, b=b, natural_length=length, along=along))
 
     def stmt_spring_stretch(self, st: syn.SpringStretch) -> None:
-        k = self.scalar(st.stiffness, "a stiffness", coordinates=False, time=False)
+        # a stiffness may vary with time (parametric excitation, k(1 + ε cos Ωt)): V = k(t)/2 stretch²,
+        # which the analysis takes to the Floquet multipliers when it is periodic
+        k = self.scalar(st.stiffness, "a stiffness", coordinates=False, time=True)
         stretch = self.scalar(st.stretch, "the stretch of a spring")
         self.elements.append(m.Spring(st.span, self.text(st), k, stretch=stretch))
 
     def stmt_torsion(self, st: syn.Torsion) -> None:
-        k = self.scalar(st.stiffness, "a torsional stiffness", coordinates=False, time=False)
+        k = self.scalar(st.stiffness, "a torsional stiffness", coordinates=False, time=True)  # as a spring's
         angle = self.scalar(st.angle, "the twist of a torsion spring")
         self.elements.append(m.Torsion(st.span, self.text(st), k, angle))
 

@@ -67,7 +67,13 @@ class TypedEvaluator(Evaluator):
                     code=codes.WRONG_KIND,
                 )
         if not time and value.has(TIME):
-            raise self.error(f"{what} cannot depend on time", node.span, code=codes.WRONG_KIND)
+            hint = None
+            if what == "a stiffness":  # parametric excitation has a way in
+                hint = (
+                    "a stiffness varying with time is accepted on 'spring K stretch X' and 'torsion K angle X' "
+                    "(periodic: Floquet), or write the energy as 'potential'"
+                )
+            raise self.error(f"{what} cannot depend on time", node.span, hint=hint, code=codes.WRONG_KIND)
 
     def note_dimension(self, vec: m.Vec, span: Span) -> None:
         dim = vec.dimension
