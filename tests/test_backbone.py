@@ -156,7 +156,7 @@ def test_no_restoring_force_damping_and_several_dof_are_refused():
     with pytest.raises(PhysicsError, match="damped"):
         _answer((PROBLEMS / "damped-oscillator.txt").read_text(encoding="utf-8"))
     with pytest.raises(PhysicsError, match="only one degree of freedom is supported yet"):
-        _answer((PROBLEMS / "double-pendulum.txt").read_text(encoding="utf-8"))
+        _answer((PROBLEMS / "double-pendulum.txt").read_text(encoding="utf-8"), amplitude="theta1=1")
 
 
 def test_amplitude_option_names_the_coordinate():

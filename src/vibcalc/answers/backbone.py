@@ -127,8 +127,10 @@ def backbone_curve(
     found: dict = {}
     gather(analysis, found)
     names = analysis.coordinate_names
-    single = _amplitude_of(names[0] if len(names) == 1 else "", amplitude) if names else None
-    result = backbone(analysis, single, up_to, count)
+    if len(names) != 1:  # the refusal says why (the amplitude names no single coordinate)
+        result = backbone(analysis, None, up_to, count)
+    else:
+        result = backbone(analysis, _amplitude_of(names[0], amplitude), up_to, count)
     steps = tuple(backbone_steps(result)) if show_steps else None
     said = (*summary.unit_notes, *notes(analysis))
     return BackboneCurve(summary, Reduced.of(analysis.mech.reduction), said, findings(found), result, steps)
@@ -222,12 +224,6 @@ def backbone_blocks(found, unit: str) -> list:
     if found.limit is not None:
         blocks.append(Note(f"the motion stops being periodic at A = {found.limit:.9g} (a separatrix)", "note"))
     return blocks
-
-
-def check_points(points: int | None) -> None:
-    """``--points``: MIN_POINTS to MAX_POINTS."""
-    if points is not None and not MIN_POINTS <= points <= MAX_POINTS:
-        raise UsageError(f"--points: from {MIN_POINTS} to {MAX_POINTS}, got {points}", code=codes.BAD_VALUE)
 
 
 def backbone_figure(answer: BackboneCurve) -> Any:

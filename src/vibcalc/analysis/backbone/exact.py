@@ -244,8 +244,9 @@ def turning_points(numbers_: Numbers, amplitude: float, source: Any = None) -> t
         on = "on" if not tops or abs(where - release) < 1e-9 * max(1.0, reach) else "past"
         raise PhysicsError(
             f"backbone: does not oscillate: {on} the separatrix at {_coordinate_text(numbers_, where)}",
-            hint="the potential energy has a maximum there: released beyond it the motion is about another "
-            "equilibrium, and released on it it takes forever to leave; give a smaller amplitude",
+            hint="the potential energy has a maximum there: released beyond it the motion never comes back "
+            "through this equilibrium (it escapes, or swings about another one), and released on it it takes "
+            "forever to leave; give a smaller amplitude",
             source=source,
             code=codes.PHYSICS,
         )
