@@ -1,7 +1,8 @@
 """The 1-DOF backbone's run time beyond start-up (issue 23, point 6: under 1 s).
 
 Times ``backbone_curve`` on the bundled pendulum and Duffing problems in this process, after one warm-up
-run that pays the imports: the default table (10 amplitudes) and one amplitude. Run: ``uv run python
+run that pays the imports: the default table (10 amplitudes) and one amplitude; wall and CPU seconds (on a
+loaded machine the CPU seconds are the figure). Run: ``uv run python
 bench/backbone.py``.
 """
 
@@ -27,11 +28,11 @@ def main() -> None:
     backbone_curve(load(text, "warm-up"), amplitude=0.1)  # imports, lambdify's first use
     for name, amplitude in CASES:
         text = (ROOT / "problems" / name).read_text(encoding="utf-8")
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         answer = backbone_curve(load(text, name), amplitude=amplitude)
-        seconds = time.perf_counter() - start
+        seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
         rows = len(answer.backbone.points)
-        print(f"{name:24} {amplitude or 'table':>10}  {rows:3d} amplitudes  {seconds:6.3f} s")
+        print(f"{name:24} {amplitude or 'table':>10}  {rows:3d} amplitudes  {seconds:6.3f} s ({cpu:.3f} CPU s)")
 
 
 if __name__ == "__main__":
