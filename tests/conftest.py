@@ -19,6 +19,9 @@ if os.environ.get("CI", "").lower() == "true":
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEMS_DIR = ROOT / "problems"
 PROBLEMS = sorted(PROBLEMS_DIR.glob("*.txt"))
+# continuous members (a beam, a string): only check, freq and derive answer them; the headers say 'dof: infinite'
+CONTINUOUS = [p for p in PROBLEMS if re.search(r"^#\s*expect dof:\s*infinite", p.read_text(encoding="utf-8"), re.M)]
+LUMPED = [p for p in PROBLEMS if p not in CONTINUOUS]
 
 
 def load(path_or_text, name=None, **kw):
@@ -34,6 +37,7 @@ class Expected:
     """What a problem's header says the answer is."""
 
     dof: int | None = None
+    continuous: bool = False  # 'dof: infinite': a continuous member (dof None), the lowest modes listed
     omegas: list = field(default_factory=list)  # closed forms (sympy)
     omega_numbers: list = field(default_factory=list)
     equilibrium: dict = field(default_factory=dict)
@@ -81,7 +85,9 @@ def expected_answers(path: Path) -> Expected:
     for key, value in re.findall(r"^#\s*expect\s+([^:]+):\s*(.+)$", text, re.MULTILINE):
         key = key.strip()
         value = value.strip()
-        if key == "dof":
+        if key == "dof" and value == "infinite":
+            out.continuous = True
+        elif key == "dof":
             out.dof = int(value)
         elif key == "omega":
             out.omegas.append(header_expression(value, names))

@@ -26,7 +26,7 @@ def test_header_names_source_and_answer(path):
     text = path.read_text(encoding="utf-8")
     assert text.startswith("# Source:"), "each problem names its source first"
     expected = expected_answers(path)
-    assert expected.dof is not None
+    assert expected.dof is not None or expected.continuous
     assert expected.omegas or expected.omega_numbers or expected.kind or expected.floquet
 
 
@@ -52,7 +52,11 @@ def test_freq_matches_header(path):
         if expected.growth is not None:
             assert result.findings.linear.floquet.growth_rate == pytest.approx(expected.growth, rel=1e-6)
         return
-    assert len(result.modes) == expected.dof
+    if expected.continuous:  # infinitely many modes: the lowest are listed, the header's must come first
+        got = [md.omega for md in result.modes][: len(expected.omega_numbers)]
+        assert got == pytest.approx(expected.omega_numbers, rel=2e-8, abs=1e-9)
+    else:
+        assert len(result.modes) == expected.dof
 
     vibrating = [md for md in result.modes if md.kind != "massless"]  # condensed statically: no ω of its own
     if expected.omegas:
@@ -64,7 +68,7 @@ def test_freq_matches_header(path):
             assert match is not None, f"no mode has ω = {omega}; got {closed}"
             remaining.remove(match)
 
-    if expected.omega_numbers:
+    if expected.omega_numbers and not expected.continuous:
         got = sorted(md.omega for md in vibrating)
         assert got == pytest.approx(sorted(expected.omega_numbers), rel=2e-5, abs=1e-9)
 

@@ -7,7 +7,7 @@ import math
 import re
 
 import pytest
-from conftest import PROBLEMS, PROBLEMS_DIR, load
+from conftest import LUMPED, PROBLEMS_DIR, load
 
 
 def overrides(path):
@@ -18,7 +18,8 @@ def overrides(path):
     return {name.strip(): value.strip() for name, value in pairs}
 
 
-@pytest.mark.parametrize("path", PROBLEMS, ids=[p.stem for p in PROBLEMS])
+# a continuous member is not simulated yet: verify refuses it (tests/test_continuum.py)
+@pytest.mark.parametrize("path", LUMPED, ids=[p.stem for p in LUMPED])
 def test_every_problem_verifies(path):
     from vibcalc.answers import verification
 

@@ -22,7 +22,7 @@ class Summary:
 
     title: str
     file: str
-    dof: int
+    dof: int | None  # None: a continuous member
     coordinates: tuple[str, ...]
     generalized: tuple[str, ...]
     sentence: str

@@ -301,6 +301,47 @@ class Constraint:
     text: str
 
 
+MEMBER_PROPERTIES = {"string": ("T", "rho"), "rod": ("EA", "rhoA"), "shaft": ("GJ", "rhoJ"), "beam": ("EI", "rhoA")}
+"""Each continuous member's two properties: its stiffness (tension, EA, GJ, EI), then its mass per length."""
+END_CONDITIONS = ("clamped", "fixed", "pinned", "sliding", "free")
+"""The boundary conditions a member's end may have, by name (fixed is clamped)."""
+ATTACHMENTS = {
+    "string": ("mass", "spring"),
+    "rod": ("mass", "spring"),
+    "shaft": ("disc", "spring"),
+    "beam": ("mass", "spring"),
+}
+"""What each member may carry at a point (``with mass M at L``)."""
+
+
+@dataclass(frozen=True)
+class Attachment:
+    """What a continuous member carries at a point of its span: a ``mass`` (a ``disc``'s inertia on a shaft)
+    or a ``spring`` to the ground, acting on the member's displacement (a shaft's twist) there."""
+
+    kind: str  # mass, disc, spring
+    value: Expr
+    position: Expr  # distance from the first end
+    span: Span
+
+
+@dataclass(frozen=True)
+class Member:
+    """A uniform continuous member (string, rod, shaft, beam): its length, its two properties by name
+    (``T``/``rho``, ``EA``/``rhoA``, ``GJ``/``rhoJ``, ``EI``/``rhoA``), the boundary condition at each
+    end by name, and what it carries. :mod:`vibcalc.analysis.continuum` analyses it."""
+
+    span: Span
+    text: str
+    kind: str  # string, rod, shaft, beam
+    name: str
+    length: Expr
+    properties: tuple[tuple[str, Expr], ...]  # (name, value) in the kind's order: stiffness, then mass
+    ends: tuple[str, str]  # the boundary conditions' names, as written
+    attachments: tuple[Attachment, ...] = ()
+    spans: tuple[tuple[str, Span], ...] = ()  # where each property and end was written: (what, span)
+
+
 @dataclass
 class Problem:
     """Everything a problem file says, validated."""
@@ -319,6 +360,7 @@ class Problem:
     warnings: list[ProblemWarning] = field(default_factory=list)
     steady: tuple[str, ...] = ()  # cyclic coordinates of a steady motion ('steady phi')
     steady_span: Span | None = None
+    members: tuple[Member, ...] = ()  # continuous members (a file with one has no lumped elements)
 
     @property
     def name(self) -> str:

@@ -86,7 +86,8 @@ class Result:
         return self.answer.reduced.generalized
 
     @property
-    def dof(self) -> int:
+    def dof(self) -> int | None:
+        """The degrees of freedom (None for a continuous member: infinitely many)."""
         return self.answer.problem.dof
 
     @property

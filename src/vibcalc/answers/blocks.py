@@ -47,6 +47,11 @@ def names(texts) -> str:
 def summary(problem, reduced) -> Summary:
     """The head: title, file, the DOF count in words (and the coordinates kept)."""
     generalized, implicit = reduced.generalized, reduced.implicit
+    if problem.dof is None:  # a continuous member
+        kind = problem.elements[-1][0]
+        return Summary(
+            problem.title, problem.file, None, (), (), f"a continuous {kind}: infinitely many degrees of freedom"
+        )
     sentence = (
         f"{plural(len(problem.coordinates), 'coordinate')} ({names(problem.coordinates)}), "
         f"{plural(len(problem.constraints), 'constraint')}: {plural(problem.dof, 'degree')} of freedom"

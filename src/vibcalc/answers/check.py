@@ -19,8 +19,8 @@ class ProblemCheck(Answer):
     COMMAND = "check"
 
     @property
-    def dof(self) -> int:
-        """The degrees of freedom."""
+    def dof(self) -> int | None:
+        """The degrees of freedom (None: a continuous member, infinitely many)."""
         return self.problem.dof
 
     def blocks(self, unit: str) -> list:
@@ -59,12 +59,17 @@ class ProblemCheck(Answer):
                     tuple((c,) for c in problem.constraints),
                 )
             )
+        if problem.dof is None:
+            out.append(
+                Note("a continuous member: infinitely many degrees of freedom ('vibcalc freq' lists the lowest modes)")
+            )
+            return out
         n, mm = len(problem.coordinates), len(problem.constraints)
         out.append(Note(f"n − m = {n} − {mm} = {plural(problem.dof, 'degree')} of freedom"))
         return out
 
     def quiet(self, unit: str) -> list[str]:
-        return [str(self.problem.dof)]
+        return ["inf" if self.problem.dof is None else str(self.problem.dof)]
 
 
 def _parameter_value(value):

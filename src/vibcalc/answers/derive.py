@@ -70,6 +70,10 @@ def derivation(
     """
     from vibcalc.working import notes, working
 
+    if problem.members:  # a continuous member: its equation of motion, and its own working
+        from vibcalc.answers.member import member_derivation
+
+        return member_derivation(problem, show_steps, timeout, deadline)
     summary = ProblemSummary.of(problem)
     analysis = analysis_of(problem, about, run_deadline(timeout, deadline))
     mech = analysis.mech

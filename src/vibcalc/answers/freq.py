@@ -104,5 +104,19 @@ def frequencies(
     >>> from vibcalc.lang.build import load
     >>> frequencies(load("coordinates: x\\nparameters: m = 1, k = 4\\nmass m at x\\nspring k stretch x")).modes[0].omega
     2.0
+
+    A continuous member (a beam, a string...) has its own answer, :class:`~vibcalc.answers.member.MemberFrequencies`.
     """
+    if problem.members:
+        from vibcalc.answers.member import member_frequencies
+
+        if export:
+            from vibcalc.errors import UsageError, codes
+
+            raise UsageError(
+                "--export: a continuous member has no lumped M, K to export yet",
+                source=problem.source,
+                code=codes.BAD_VALUE,
+            )
+        return member_frequencies(problem, show_steps, timeout, deadline, modes)
     return analysed(problem, about, show_steps, timeout, deadline, modes, export=export)[0]

@@ -53,7 +53,7 @@ class ProblemSummary:
     constraints: tuple[str, ...]
     parameters: tuple[tuple[str, Any], ...]  # (name, sympy value or None)
     elements: tuple[tuple[str, str], ...]  # (kind, source text)
-    dof: int
+    dof: int | None  # None: a continuous member (infinitely many)
     units: Mapping[str, str]  # parameter -> SI unit, for values written with a unit
     warnings: tuple[Any, ...]  # errors.ProblemWarning
     unit_notes: tuple[Note, ...]
@@ -67,8 +67,9 @@ class ProblemSummary:
             coordinates=tuple(c.name for c in problem.coordinates),
             constraints=tuple(c.text.removeprefix("constraint").strip() for c in problem.constraints),
             parameters=tuple((p.name, p.value) for p in problem.parameters),
-            elements=tuple((element_kind(e), e.text) for e in problem.elements),
-            dof=problem.degrees_of_freedom,
+            elements=tuple((element_kind(e), e.text) for e in problem.elements)
+            + tuple((member.kind, member.text) for member in problem.members),
+            dof=None if problem.members else problem.degrees_of_freedom,
             units=dict(problem.units),
             warnings=tuple(problem.warnings),
             unit_notes=tuple(Note(NoteKind.UNITS, text) for text in problem.unit_notes()),
@@ -333,8 +334,8 @@ def findings(found: dict) -> Findings:
 ORDER = (
     "schema command file title coordinates generalized_coordinates constraints dof parameters elements notes "
     "warnings equilibrium equilibria static_deflections matrices floquet response steady condensed "
-    "mode_coordinates modes mode_selection verification sweep simulation characteristic expectation equations "
-    "steps"
+    "mode_coordinates modes mode_selection continuum verification sweep simulation characteristic expectation "
+    "equations steps"
 ).split()
 """The keys of the JSON object, in the one order every command writes them."""
 

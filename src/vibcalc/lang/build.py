@@ -23,10 +23,11 @@ from vibcalc.lang import dimensions, overrides, units, validate
 from vibcalc.lang import nodes as syn
 from vibcalc.lang.elements import ElementStatements
 from vibcalc.lang.evaluate import TIME, parameter_symbol
+from vibcalc.lang.members import MemberStatements
 from vibcalc.lang.syntax import parse
 
 
-class Builder(ElementStatements):
+class Builder(ElementStatements, MemberStatements):
     """Turns a :class:`~vibcalc.lang.nodes.Program` into a :class:`~vibcalc.model.Problem`."""
 
     # ------------------------------------------------------------ statements
@@ -37,6 +38,8 @@ class Builder(ElementStatements):
         for statement in self.program.statements:
             handler = getattr(self, "stmt_" + statement.kind)
             handler(statement)
+        if self.members:
+            return self.member_problem()
         if not self.coordinates:
             raise self.error(
                 "the problem declares no coordinates",
@@ -67,6 +70,37 @@ class Builder(ElementStatements):
             warnings=self.warnings,
             steady=tuple(self.steady),
             steady_span=self.steady_span,
+        )
+
+    def member_problem(self) -> m.Problem:
+        """A file of one continuous member: nothing lumped beside it (their coupling is not built yet)."""
+        member = self.members[0]
+        lumped = self.coordinates or self.elements or self.constraints
+        if lumped:
+            first = (self.coordinates or self.elements or self.constraints)[0]
+            raise self.error(
+                f"a {member.kind} together with lumped elements (coordinates, masses, springs, ...) is not "
+                "supported yet: the member's modes are not coupled to the lumped system's",
+                first.span,
+                hint=f"put what the {member.kind} carries on its line, e.g. "
+                f"'{member.kind} {member.name} ... with {m.ATTACHMENTS[member.kind][0]} M at L' "
+                f"(line {member.span.line}), or analyse the lumped system alone",
+                code=codes.INCOMPLETE,
+            )
+        overrides.check_overrides(self)
+        validate.check_parameters_used(self)
+        return m.Problem(
+            source=self.source,
+            title=self.program.title,
+            time=TIME,
+            coordinates=[],
+            parameters=self.parameters,
+            points=[],
+            elements=[],
+            constraints=[],
+            about={},
+            warnings=self.warnings,
+            members=tuple(self.members),
         )
 
     @staticmethod

@@ -38,6 +38,7 @@ class Draft(TypedEvaluator):
         self.parameters: list[m.Parameter] = []
         self.points: list[m.Point] = []
         self.elements: list[m.Element] = []
+        self.members: list[m.Member] = []  # continuous members (lang.members)
         self.constraints: list[m.Constraint] = []
         self.about: dict[str, sp.Expr] = {}
         self.about_span: Span | None = None

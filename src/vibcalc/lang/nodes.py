@@ -367,6 +367,37 @@ class ForLoop(_Statement):
     body: _Statement
 
 
+@node
+class Attachment:
+    """``mass M at L`` after a member's ``with``: what the member carries, and where along it."""
+
+    kind: Ident
+    value: Node
+    at: Node
+
+
+@node
+class Member(_Statement):
+    """``beam b length L EI=EI rhoA=rhoA ends clamped free``: a uniform continuous member, its
+    properties by name, the boundary condition at each end by name, and what it carries (``with``)."""
+
+    span: Span
+    member: Ident  # string, rod, shaft, beam
+    name: Ident
+    length: Node
+    properties: tuple[Binding, ...]
+    ends: tuple[Ident, Ident]
+    carries: tuple[Attachment, ...] = ()
+
+    @classmethod
+    def from_children(cls, span, children):
+        kind, name, length, *rest = children
+        carried = rest.pop() if rest and isinstance(rest[-1], list) else []
+        carried = [] if carried is None else carried
+        first, second = rest[-2], rest[-1]
+        return cls(span, kind, name, length, tuple(rest[:-2]), (first, second), tuple(carried))
+
+
 Statement = _Statement
 
 
@@ -400,4 +431,8 @@ STATEMENT_KEYWORDS = (
     "about",
     "steady",
     "for",
+    "string",
+    "rod",
+    "shaft",
+    "beam",
 )

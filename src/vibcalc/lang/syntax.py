@@ -18,6 +18,7 @@ from vibcalc.lang._lark_standalone import Token, Transformer_NonRecursive, Unexp
 from vibcalc.lang.diagnose import syntax_error
 from vibcalc.lang.nodes import (
     STATEMENT_KEYWORDS,
+    Attachment,
     Binding,
     BinOp,
     Call,
@@ -237,6 +238,21 @@ class ToSyntax(Transformer_NonRecursive):
 
     def unit_negative_exponent(self, children):
         return -self.unit_exponent(children)
+
+    def member_kind(self, children):
+        token = children[0]
+        return Ident(str(token), self.span(token))
+
+    def member_property(self, children):
+        ident, value = children
+        return Binding(ident.id, ident.span, value)
+
+    def carried(self, children):
+        return list(children)
+
+    def attachment(self, children):
+        kind, value, at = children
+        return Attachment(kind, value, at)
 
     def start(self, children):
         return children[0]

@@ -49,7 +49,7 @@ def render_plain(doc: d.Document, options: RenderOptions, tsv: bool = False) -> 
         if isinstance(block, d.Summary):
             comment(block.title if block.title == block.file else f"{block.title} ({block.file})")
             comment(
-                f"dof {block.dof} coordinates {','.join(block.coordinates)}"
+                f"dof {'inf' if block.dof is None else block.dof} coordinates {','.join(block.coordinates)}"
                 + (f" generalized {','.join(block.generalized)}" if block.generalized else "")
             )
         elif isinstance(block, d.Statement):

@@ -32,6 +32,7 @@ class NoteKind(enum.Enum):
     STOPPED = "stopped"  # derive --show-steps: the small-oscillation analysis refused
     SIMULATION = "simulation"  # how verify simulates (a small mass for a massless direction)
     SWEEP = "sweep"  # how a sweep computed its grid
+    RIGID = "rigid"  # a continuous member that nothing holds: its rigid-body modes
 
 
 @dataclass(frozen=True)

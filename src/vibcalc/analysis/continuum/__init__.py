@@ -1,0 +1,175 @@
+"""Continuous members — strings, rods, shafts and beams: their natural frequencies, exact where a
+frequency equation exists (:mod:`~vibcalc.analysis.continuum.exact`: a uniform member with classical
+ends), by finite elements otherwise (:mod:`~vibcalc.analysis.continuum.fe`: a member carrying point
+masses, discs or springs), each number labelled with the method that gave it.
+
+:func:`analyse` reads a :class:`~vibcalc.model.Member` with the parameters' values and returns a
+frozen :class:`MemberAnalysis`: the modes (:class:`~vibcalc.analysis.modal.modes.Mode`, rigid-body
+ones first at ω = 0), the frequency equation and its bracketed roots, and the finite elements'
+convergence table (elements against ω, with the change per refinement).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import sympy as sp
+
+from vibcalc import model as m
+from vibcalc.analysis.continuum import exact, fe
+from vibcalc.analysis.modal.modes import Mode
+from vibcalc.errors import PhysicsError, Source, codes
+
+DEFAULT_MODES = 6  # modes listed when --modes is not given (rigid-body ones included)
+EXACT = "frequency equation"
+ELEMENTS = "finite elements"
+RIGID = "rigid body"
+# the meshes of the convergence table: Hermite cubics converge as h⁴ (ω), linear elements as h²; the
+# finest stops before round-off (≈ ε·N⁴ for a beam) outgrows the discretisation error
+BEAM_MESHES = (4, 8, 16, 32, 64, 128)
+WAVE_MESHES = (16, 32, 64, 128, 256, 512, 1024, 2048, 4096)
+
+
+@dataclass(frozen=True)
+class Convergence:
+    """ω of each listed mode on each mesh (rigid-body modes left out), finest last; ``order`` p: the
+    error falls as hᵖ, so the finest ω is within about |last change|/(2ᵖ − 1) of the limit."""
+
+    elements: tuple[int, ...]
+    omegas: tuple[tuple[float, ...], ...]  # [mesh][mode]
+    order: int
+    element: str  # "Hermite cubic" or "linear"
+
+    @property
+    def changes(self) -> tuple[tuple[float | None, ...], ...]:
+        """ω's change from the coarser mesh ([mesh][mode]; None on the first)."""
+        out: list[tuple[float | None, ...]] = [tuple(None for _ in self.omegas[0])]
+        for before, now in zip(self.omegas, self.omegas[1:], strict=False):
+            out.append(tuple(b - a for a, b in zip(before, now, strict=True)))
+        return tuple(out)
+
+    @property
+    def error_estimates(self) -> tuple[float, ...]:
+        """|last change|/(2ᵖ − 1) per mode (Richardson's estimate of the finest mesh's error)."""
+        last = self.changes[-1]
+        return tuple(abs(c or 0.0) / (2**self.order - 1) for c in last)
+
+
+@dataclass(frozen=True)
+class MemberAnalysis:
+    """What :func:`analyse` found for one member."""
+
+    member: m.Member
+    values: tuple[tuple[str, float], ...]  # length and the two properties, in numbers
+    modes: tuple[Mode, ...]
+    methods: tuple[str, ...]  # per mode: EXACT, ELEMENTS or RIGID
+    rigid: int
+    equation: exact.Equation | None
+    roots: tuple[tuple[int, float, tuple[float, float]], ...]  # (n, x_n, bracket)
+    convergence: Convergence | None
+    sturm: tuple[float, int] | None = None  # (σ, eigenvalues below it) of the finest mesh
+    carried: tuple[tuple[str, float, float], ...] = ()  # (kind, value, position) in numbers
+
+    @property
+    def method(self) -> str:
+        """The method of the flexible modes' numbers."""
+        return EXACT if self.equation is not None else ELEMENTS
+
+
+def _number(expr, values: dict, what: str, member: m.Member, source: Source | None) -> float:
+    value = expr.xreplace(values) if values else expr  # a sympy expression the language built
+    if value.free_symbols:
+        names = ", ".join(sorted(str(s) for s in value.free_symbols))
+        raise PhysicsError(
+            f"{what} of the {member.kind} '{member.name}' needs a value for {names}",
+            member.span,
+            hint="give the parameters values (in the file or with --set): the frequencies are numbers",
+            source=source,
+            code=codes.PHYSICS,
+        )
+    return float(value)
+
+
+def analyse(
+    member: m.Member,
+    values: dict,
+    count: int | None = None,
+    source: Source | None = None,
+    convergence: bool = False,
+) -> MemberAnalysis:
+    """The ``count`` lowest modes (default :data:`DEFAULT_MODES`) of ``member`` with the parameters'
+    ``values`` (symbol → number). Exact where a frequency equation exists, else finite elements;
+    ``convergence``: the finite elements' table also where the exact roots gave the numbers."""
+    count = DEFAULT_MODES if count is None else count
+    length = _number(member.length, values, "the length", member, source)
+    (stiff_name, stiff_expr), (mass_name, mass_expr) = member.properties
+    stiffness = _number(stiff_expr, values, stiff_name, member, source)
+    mass = _number(mass_expr, values, mass_name, member, source)
+    carried = tuple(
+        (
+            a.kind,
+            _number(a.value, values, f"the {a.kind}", member, source),
+            _number(a.position, values, "a position", member, source),
+        )
+        for a in member.attachments
+    )
+    springs = tuple(p for kind, _, p in carried if kind == "spring")
+    rigid = fe.rigid_modes(member.kind, member.ends, length, springs)
+    flexible = max(count - rigid, 0)
+    shown_rigid = min(rigid, count)
+    equation = None if carried else exact.equation(member.kind, member.ends)
+    numbers = (("L", length), (stiff_name, stiffness), (mass_name, mass))
+    modes: list[Mode] = [Mode(i + 1, "rigid-body", 0.0, sp.Integer(0), sp.Integer(0)) for i in range(shown_rigid)]
+    methods = [RIGID] * shown_rigid
+    roots: list = []
+    table = None
+    sturm = None
+    if equation is not None:
+        assert equation.rigid == rigid, (equation.text, rigid)  # two counts of the same null space
+        for n in range(1, flexible + 1):
+            x = equation.root(n)
+            roots.append((n, x, equation.bracket(n)))
+            omega, closed = _frequency(
+                member, x, equation.closed_root(n) if equation.closed else None, length, stiffness, mass
+            )
+            modes.append(
+                Mode(len(modes) + 1, "oscillatory", omega, None if closed is None else sp.expand(closed**2), closed)
+            )
+            methods.append(EXACT)
+    if equation is None or convergence:
+        table, finest, sturm = _converge(member.kind, length, stiffness, mass, member.ends, carried, rigid, flexible)
+        if equation is None:
+            for omega in finest:
+                modes.append(Mode(len(modes) + 1, "oscillatory", omega))
+                methods.append(ELEMENTS)
+    return MemberAnalysis(
+        member, numbers, tuple(modes), tuple(methods), rigid, equation, tuple(roots), table, sturm, carried
+    )
+
+
+def _frequency(member: m.Member, x: float, closed_x, length: float, stiffness: float, mass: float):
+    """ω from the root x (ω = xc/L, or x²√(EI/ρA)/L² for a beam), and its closed form when x has one."""
+    (_, k_expr), (_, m_expr) = member.properties
+    if member.kind in exact.WAVE:
+        omega = x / length * math.sqrt(stiffness / mass)
+        closed = None if closed_x is None else closed_x / member.length * sp.sqrt(k_expr / m_expr)
+    else:
+        omega = x * x / length**2 * math.sqrt(stiffness / mass)
+        closed = None if closed_x is None else closed_x**2 / member.length**2 * sp.sqrt(k_expr / m_expr)
+    return omega, closed
+
+
+def _converge(kind, length, stiffness, mass, ends, carried, rigid, flexible):
+    """The convergence table over the meshes, the finest mesh's ω and its Sturm count."""
+    meshes = WAVE_MESHES if kind in exact.WAVE else BEAM_MESHES
+    rows = []
+    eigen = None
+    for n in meshes:
+        model = fe.assemble(kind, length, stiffness, mass, ends, carried, n)
+        eigen = fe.lowest(model, rigid + flexible, rigid)
+        rows.append(tuple(eigen.omegas[rigid:]))
+    assert eigen is not None
+    element = "linear" if kind in exact.WAVE else "Hermite cubic"
+    table = Convergence(tuple(meshes), tuple(rows), 2 if kind in exact.WAVE else 4, element)
+    return table, rows[-1], (eigen.sigma, eigen.below)

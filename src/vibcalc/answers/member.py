@@ -1,0 +1,191 @@
+"""``vibcalc freq`` of a continuous member (string, rod, shaft, beam): its modes, which method gave
+each number, the frequency equation or the finite elements' convergence table, and the working."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from vibcalc import model as m
+from vibcalc.answers import blocks as b
+from vibcalc.answers.derive import Derivation
+from vibcalc.answers.freq import Frequencies
+from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced, step_section
+from vibcalc.answers.running import check_mode_count, one_run
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
+from vibcalc.working.answer_notes import Note, NoteKind
+
+
+@dataclass(frozen=True)
+class MemberFrequencies(Frequencies):
+    """:class:`~vibcalc.answers.freq.Frequencies` of a continuous member; ``member`` is the
+    :class:`~vibcalc.analysis.continuum.MemberAnalysis` behind the modes."""
+
+    member: Any = None
+
+    def sections(self, unit: str) -> dict:
+        return {
+            **self.findings.sections({}, unit),
+            "continuum": continuum_section(self.member),
+            **step_section(self.steps),
+        }
+
+    def blocks(self, unit: str) -> list:
+        out = [*b.modal_blocks(self.findings, unit), *method_notes(self.member)]
+        if self.member.convergence is not None:
+            out.append(convergence_table(self.member))
+        return out
+
+    def more_blocks(self) -> list:
+        return []
+
+
+def method_notes(result) -> list:
+    """Which method gave which numbers, in words."""
+    from vibcalc.analysis import continuum as ct
+    from vibcalc.document import Note as Sentence
+
+    indices = {
+        method: [md.index for md, used in zip(result.modes, result.methods, strict=True) if used == method]
+        for method in (ct.EXACT, ct.ELEMENTS)
+    }
+    out = []
+    if indices[ct.EXACT]:
+        closed = " (closed form)" if result.equation.closed else ""
+        out.append(
+            Sentence(
+                f"modes {_span(indices[ct.EXACT])}: roots of the frequency equation {result.equation.text}{closed}"
+            )
+        )
+    if indices[ct.ELEMENTS]:
+        table = result.convergence
+        worst = max(table.error_estimates) if table.error_estimates else 0.0
+        out.append(
+            Sentence(
+                f"modes {_span(indices[ct.ELEMENTS])}: finite elements ({table.elements[-1]} {table.element} elements; "
+                f"no frequency equation for a member that carries masses or springs), within about {worst:.2g} rad/s "
+                "of the limit by the convergence table"
+            )
+        )
+    return out
+
+
+def _span(indices: list[int]) -> str:
+    return str(indices[0]) if len(indices) == 1 else f"{indices[0]}–{indices[-1]}"
+
+
+def convergence_table(result):
+    """Elements against ω of each flexible mode, with the change per refinement."""
+    from vibcalc.document import Column, Table
+
+    table = result.convergence
+    first = result.rigid + 1
+    columns = [Column("elements", "elements", kind="text")]
+    for i in range(len(table.omegas[0])):
+        columns += [
+            Column(f"omega{first + i}", f"ω{first + i}", "rad/s", kind="number", digits=10),
+            Column(f"change{first + i}", "change", "rad/s", kind="number", digits=3, sparse=True),
+        ]
+    rows = []
+    for n, omegas, changes in zip(table.elements, table.omegas, table.changes, strict=True):
+        row: list = [str(n)]
+        for w, dw in zip(omegas, changes, strict=True):
+            row += [w, dw]
+        rows.append(tuple(row))
+    title = f"convergence: {table.element} finite elements (ω error falls as h^{table.order})"
+    return Table("convergence", title, tuple(columns), tuple(rows))
+
+
+def continuum_section(result) -> dict:
+    """The JSON ``continuum`` object: the member, the method of each mode, the equation and its roots, the table."""
+    member = result.member
+    table = result.convergence
+    return {
+        "member": member.kind,
+        "name": member.name,
+        "values": {name: value for name, value in result.values},
+        "ends": list(member.ends),
+        "carries": [{"kind": kind, "value": value, "position": at} for kind, value, at in result.carried],
+        "method": result.method,
+        "mode_methods": list(result.methods),
+        "rigid_body_modes": result.rigid,
+        "frequency_equation": None if result.equation is None else result.equation.text,
+        "roots": [{"n": n, "x": x, "bracket": [lo, hi]} for n, x, (lo, hi) in result.roots],
+        "convergence": None
+        if table is None
+        else {
+            "element": table.element,
+            "order": table.order,
+            "elements": list(table.elements),
+            "omega_rad_s": [list(row) for row in table.omegas],
+            "error_estimate_rad_s": list(table.error_estimates),
+        },
+    }
+
+
+@one_run
+def member_frequencies(
+    problem: m.Problem,
+    show_steps: bool = False,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+    modes: int | None = None,
+) -> MemberFrequencies:
+    """The lowest modes of the problem's member (``modes``: how many, rigid-body ones included).
+
+    >>> from vibcalc.lang.build import load
+    >>> round(member_frequencies(load("beam b length 1 EI=1 rhoA=1 ends pinned pinned")).modes[0].omega, 6)
+    9.869604
+    """
+    from vibcalc.analysis.continuum import analyse
+    from vibcalc.working.continuum import member_steps
+
+    result = analyse(problem.members[0], problem.values, check_mode_count(modes), problem.source, show_steps)
+    summary = ProblemSummary.of(problem)
+    return MemberFrequencies(
+        problem=summary,
+        reduced=Reduced((), (), 0),
+        notes=_notes(summary, result),
+        findings=Findings(None, modal=Modal(tuple(result.modes), ())),
+        steps=tuple(member_steps(result)) if show_steps else None,
+        member=result,
+    )
+
+
+def _notes(summary: ProblemSummary, result) -> tuple[Note, ...]:
+    member = result.member
+    notes = list(summary.unit_notes)
+    if result.rigid:
+        notes.append(
+            Note(
+                NoteKind.RIGID,
+                f"rigid-body modes: nothing holds the {member.kind} '{member.name}' against "
+                + ("moving as a whole" if result.rigid == 1 else "translating and rotating")
+                + f" ({result.rigid} of them, at ω = 0)",
+            )
+        )
+    return tuple(notes)
+
+
+@one_run
+def member_derivation(
+    problem: m.Problem, show_steps: bool = False, timeout: float = DEFAULT_SECONDS, deadline: Deadline | None = None
+) -> Derivation:
+    """``derive`` of a continuous member: its equation of motion (a partial differential equation);
+    with ``show_steps`` the working to the frequencies (the frequency equation, its roots, the elements)."""
+    from vibcalc.analysis.continuum import analyse
+    from vibcalc.working.continuum import member_steps
+
+    result = analyse(problem.members[0], problem.values, None, problem.source, convergence=show_steps)
+    steps = member_steps(result)
+    summary = ProblemSummary.of(problem)
+    if not show_steps:
+        return Derivation(summary, Reduced((), (), 0), tuple(summary.unit_notes), (steps[0].formula,))
+    return Derivation(
+        summary,
+        Reduced((), (), 0),
+        _notes(summary, result),
+        (steps[0].formula,),
+        Findings(None, modal=Modal(tuple(result.modes), ())),
+        tuple(steps),
+    )

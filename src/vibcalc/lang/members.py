@@ -1,0 +1,125 @@
+"""The statement of a continuous member (``beam b length L EI=EI rhoA=rhoA ends clamped free``): its
+properties, its ends and what it carries, checked where they are written (:class:`MemberStatements`)."""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from vibcalc import model as m
+from vibcalc.errors import codes
+from vibcalc.lang import nodes as syn
+from vibcalc.lang.draft import Draft
+
+_MEANING = {
+    "T": "the tension of a string",
+    "rho": "the mass per length of a string",
+    "EA": "the axial stiffness EA of a rod",
+    "rhoA": "the mass per length ρA",
+    "GJ": "the torsional stiffness GJ of a shaft",
+    "rhoJ": "the polar inertia per length ρJ of a shaft",
+    "EI": "the bending stiffness EI of a beam",
+}
+
+
+class MemberStatements(Draft):
+    """The handler of the member statement; a member's values are checked as they are read."""
+
+    def stmt_member(self, st: syn.Member) -> None:
+        kind, name = st.member.id, st.name.id
+        if self.members:
+            first = self.members[0]
+            raise self.error(
+                f"a second continuous member ('{name}') is not supported yet",
+                st.name.span,
+                hint=f"vibcalc analyses one member a file (the first, '{first.name}', is on line {first.span.line})",
+                code=codes.INCOMPLETE,
+            )
+        self.declare(name, st.name.span, "member", None)
+        length = self._positive(st.length, "the length of a member")
+        wanted = m.MEMBER_PROPERTIES[kind]
+        given: dict[str, sp.Expr] = {}
+        spans = []
+        for binding in st.properties:
+            assert binding.value is not None  # the grammar's 'NAME = expr'
+            if binding.name not in wanted:
+                raise self.error(
+                    f"a {kind} has no property '{binding.name}'",
+                    binding.span,
+                    hint=f"a {kind}'s properties are {wanted[0]} and {wanted[1]}, e.g. "
+                    f"'{kind} {name} length 1 {wanted[0]}=1 {wanted[1]}=1 ends ...'",
+                    code=codes.NAME,
+                )
+            if binding.name in given:
+                raise self.error(f"'{binding.name}' is given twice", binding.span, code=codes.GIVEN_TWICE)
+            given[binding.name] = self._positive(binding.value, _MEANING.get(binding.name, binding.name))
+            spans.append((binding.name, binding.value.span))
+        missing = [p for p in wanted if p not in given]
+        if missing:
+            raise self.error(
+                f"the {kind} '{name}' has no {missing[0]} ({_MEANING[missing[0]]})",
+                st.span,
+                hint=f"write it on the line: {missing[0]}=...",
+                code=codes.INCOMPLETE,
+            )
+        ends = []
+        for ident in st.ends:
+            if ident.id not in m.END_CONDITIONS:
+                raise self.error(
+                    f"unknown boundary condition '{ident.id}'",
+                    ident.span,
+                    hint="an end is one of: " + ", ".join(m.END_CONDITIONS),
+                    code=codes.NAME,
+                )
+            ends.append(ident.id)
+            spans.append(("end", ident.span))
+        attachments = tuple(self._attachment(kind, a, length) for a in st.carries)
+        self.members.append(
+            m.Member(
+                st.span,
+                self.text(st),
+                kind,
+                name,
+                length,
+                tuple((p, given[p]) for p in wanted),
+                (ends[0], ends[1]),
+                attachments,
+                tuple(spans),
+            )
+        )
+
+    def _positive(self, node, what: str) -> sp.Expr:
+        """A member's value: a constant, and positive where it is a number (a negative EI or a zero
+        mass per length has no vibration to find)."""
+        value = self.scalar(node, what, coordinates=False, time=False)
+        number = self.real_number(value, node, what)
+        if number is not None and number <= 0:
+            raise self.error(
+                f"{what} must be positive, not {number:g}",
+                node.span,
+                hint="a member's length, stiffness and mass per length are positive numbers",
+                code=codes.NOT_REAL,
+            )
+        return value
+
+    def _attachment(self, kind: str, node: syn.Attachment, length: sp.Expr) -> m.Attachment:
+        allowed = m.ATTACHMENTS[kind]
+        what = node.kind.id
+        if what not in allowed:
+            raise self.error(
+                f"a {kind} cannot carry a '{what}'",
+                node.kind.span,
+                hint=f"a {kind} carries: " + ", ".join(allowed) + f" (e.g. 'with {allowed[0]} M at L')",
+                code=codes.NAME,
+            )
+        value = self._positive(node.value, f"the {what}'s value")
+        position = self.scalar(node.at, f"the position of the {what}", coordinates=False, time=False)
+        at = self.real_number(position, node.at, f"the position of the {what}")
+        span_length = self.real_number(length, node.at, "the member's length")
+        if at is not None and span_length is not None and not (0 <= at <= span_length):
+            raise self.error(
+                f"the {what} is at {at:g}, off the member (0 to {span_length:g})",
+                node.at.span,
+                hint="a position is the distance from the member's first end",
+                code=codes.NOT_REAL,
+            )
+        return m.Attachment(what, value, position, node.kind.span)

@@ -1,0 +1,106 @@
+"""The working of a continuous member: its equation of motion, the ends, the frequency equation and
+its bracketed roots, then the frequencies, or the finite elements that gave them."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import sympy as sp
+
+from vibcalc.steps import Labelled, Step
+
+if TYPE_CHECKING:
+    from vibcalc.analysis.continuum import MemberAnalysis
+    from vibcalc.analysis.continuum.exact import Equation
+
+STAGE = "continuum"
+_WAVE_WORDS = {"string": "transverse deflection", "rod": "axial displacement", "shaft": "twist"}
+_BEAM_ENDS = {  # the derivatives of w that vanish at the end
+    "clamped": ("w", "w'"),
+    "fixed": ("w", "w'"),
+    "pinned": ("w", "w''"),
+    "sliding": ("w'", "w'''"),
+    "free": ("w''", "w'''"),
+}
+
+
+def _ends(result: MemberAnalysis) -> list:
+    """w(0) = 0, w'(0) = 0, ...: the conditions at x = 0 and x = L."""
+    member = result.member
+    out = []
+    for end, at in zip(member.ends, (sp.Integer(0), sp.Symbol("L")), strict=True):
+        names: tuple[str, ...] = (
+            _BEAM_ENDS[end] if member.kind == "beam" else ("u'",) if end in ("free", "sliding") else ("u",)
+        )
+        # primes are x-derivatives here: labels, so that no printer turns w' into a time derivative ẇ
+        out += [Labelled(f"{name}({at})", sp.Integer(0), f"{name}({sp.latex(at)})") for name in names]
+    return out
+
+
+def _formula(equation: Equation):
+    x = sp.Symbol("x")
+    if equation.form == "sin":
+        return sp.Eq(sp.sin(x), 0)
+    if equation.form == "cos":
+        return sp.Eq(sp.cos(x), 0)
+    if equation.form == "coscosh":
+        return sp.Eq(sp.cos(x) * sp.cosh(x), equation.sign)
+    return sp.Eq(sp.tan(x), equation.sign * sp.tanh(x))
+
+
+def member_steps(result: MemberAnalysis) -> list[Step]:
+    """The member's working, in the order a textbook gives it."""
+    member = result.member
+    x, t = sp.Symbol("x"), sp.Symbol("t")
+    (k_name, _), (m_name, _) = member.properties
+    k, rho = sp.Symbol(k_name), sp.Symbol(m_name)
+    if member.kind == "beam":
+        w = sp.Function("w")(x, t)
+        motion = sp.Eq(k * sp.Derivative(w, x, 4) + rho * sp.Derivative(w, t, 2), 0)
+        what = "Euler–Bernoulli beam, deflection w(x, t)"
+    else:
+        u = sp.Function("u")(x, t)
+        motion = sp.Eq(rho * sp.Derivative(u, t, 2), k * sp.Derivative(u, x, 2))
+        what = f"{member.kind}, {_WAVE_WORDS[member.kind]} u(x, t), c = √({k_name}/{m_name})"
+    values = ", ".join(f"{name} = {value:.12g}" for name, value in result.values)
+    steps = [Step("Equation of motion", motion, f"{what}, uniform: {values}", STAGE)]
+    ends = f"{member.ends[0]} at x = 0, {member.ends[1]} at x = L"
+    carried = "; it carries " + ", ".join(f"a {a.kind} {a.value} at x = {a.position}" for a in member.attachments)
+    steps.append(Step("Boundary conditions", _ends(result), ends + (carried if member.attachments else ""), STAGE))
+    equation = result.equation
+    if equation is not None:
+        parameter = "x = βL, β⁴ = ρAω²/EI" if member.kind == "beam" else "x = ωL/c"
+        rigid = f"{result.rigid} rigid-body mode(s)" + (f" ({equation.rigid_words})" if result.rigid else "")
+        steps.append(Step("Frequency equation", _formula(equation), f"{equation.text}; {parameter}; {rigid}", STAGE))
+        brackets = [
+            Labelled(f"x_{n} in ({lo:.6g}, {hi:.6g})", sp.Float(root, 15)) for n, root, (lo, hi) in result.roots
+        ]
+        if brackets:
+            steps.append(Step("Roots, each bracketed", brackets, equation.proof, STAGE))
+        omega = "ω_n = x_n·c/L" if member.kind != "beam" else "ω_n = x_n²·√(EI/ρA)/L²"
+        lines = [
+            Labelled(f"ω_{md.index}", md.closed_form if md.closed_form is not None else sp.Float(md.omega, 15))
+            for md in result.modes
+            if md.kind == "oscillatory"
+        ]
+        if lines:
+            steps.append(
+                Step("Natural frequencies", lines, omega + (" (closed form)" if equation.closed else ""), STAGE)
+            )
+    table = result.convergence
+    if table is not None:
+        sigma, below = result.sturm or (0.0, 0)
+        finest = [
+            Labelled(f"ω_{i + 1 + result.rigid} ({table.elements[-1]} elements)", sp.Float(w, 12))
+            for i, w in enumerate(table.omegas[-1])
+        ]
+        steps.append(
+            Step(
+                "Finite elements",
+                finest,
+                f"{table.element} elements, consistent mass; {below} eigenvalues below σ = {sigma:.6g} "
+                f"(the negative pivots of K − σM: none skipped); the error falls as h^{table.order}",
+                STAGE,
+            )
+        )
+    return steps
