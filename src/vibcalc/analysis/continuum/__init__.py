@@ -120,7 +120,8 @@ def analyse(
     shown_rigid = min(rigid, count)
     equation = None if carried else exact.equation(member.kind, member.ends)
     numbers = (("L", length), (stiff_name, stiffness), (mass_name, mass))
-    modes: list[Mode] = [Mode(i + 1, "rigid-body", 0.0, sp.Integer(0), sp.Integer(0)) for i in range(shown_rigid)]
+    zero = sp.Integer(0) if equation is not None and equation.closed else None  # beside closed forms only
+    modes: list[Mode] = [Mode(i + 1, "rigid-body", 0.0, zero, zero) for i in range(shown_rigid)]
     methods = [RIGID] * shown_rigid
     roots: list = []
     table = None
