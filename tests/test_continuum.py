@@ -302,3 +302,19 @@ def test_api_carries_the_modes_and_the_method():
     assert list(result.frequencies) == pytest.approx([x * x for x in tip_mass_roots(1.0, 3)], rel=1e-7)
     assert result.to_dict()["continuum"]["method"] == "finite elements"
     assert problem.freq(set={"M": 0.2}).frequencies[0] == pytest.approx(tip_mass_roots(0.2, 1)[0] ** 2, rel=1e-7)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [["modes"], ["verify"], ["response"], ["simulate"], ["sweep", "EI=1:2:0.5"], ["freq", "--expect", "3.5"]],
+    ids=lambda a: a[0] + ("-expect" if "--expect" in a else ""),
+)
+def test_commands_without_member_support_refuse_at_the_line(runner, args):
+    path = str(PROBLEMS_DIR / "cantilever-beam.txt")
+    result = runner.invoke(app, [args[0], path, *args[1:]])
+    assert result.exit_code == 1 and "continuous member (beam 'b')" in result.stderr and ":9:1:" in result.stderr
+
+
+def test_export_is_refused(runner, tmp_path):
+    result = runner.invoke(app, ["freq", "--export", str(tmp_path / "m.npz"), str(PROBLEMS_DIR / "taut-string.txt")])
+    assert result.exit_code != 0 and "no lumped M, K to export" in result.stderr

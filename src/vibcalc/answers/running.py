@@ -68,16 +68,23 @@ def analysis_of(problem: m.Problem, about: dict | None, deadline: Deadline, mode
     from vibcalc.analysis import Analysis
     from vibcalc.mechanics import Mechanics
 
-    if problem.members:
-        member = problem.members[0]
-        raise PhysicsError(
-            f"only 'vibcalc freq', 'derive' and 'check' analyse a continuous member "
-            f"({member.kind} '{member.name}') yet",
-            member.span,
-            hint="its mode shapes, forced response and simulation are not built yet",
-            source=problem.source,
-            code=codes.PHYSICS,
-        )
+    refuse_member(problem)
     analysis = Analysis(Mechanics(problem, deadline), about)
     analysis.mode_count = check_mode_count(modes)
     return analysis
+
+
+def refuse_member(problem: m.Problem) -> None:
+    """A question that needs the lumped mechanics (shapes, response, simulation, sweeps, --expect) refuses a
+    continuous member with its line: only freq, derive and check answer one yet."""
+    if not problem.members:
+        return
+    member = problem.members[0]
+    raise PhysicsError(
+        f"only 'vibcalc freq', 'derive' and 'check' analyse a continuous member "
+        f"({member.kind} '{member.name}') yet",
+        member.span,
+        hint="its mode shapes, forced response, simulation, sweeps and --expect checks are not built yet",
+        source=problem.source,
+        code=codes.PHYSICS,
+    )

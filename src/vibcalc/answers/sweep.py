@@ -9,7 +9,7 @@ from vibcalc import model as m
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.blocks import UNIT_COLUMNS, finite, in_unit, plural
 from vibcalc.answers.parts import ProblemSummary, Reduced
-from vibcalc.answers.running import one_run, run_deadline
+from vibcalc.answers.running import one_run, refuse_member, run_deadline
 from vibcalc.document import Column, Note, Table
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.working.answer_notes import Note as AnswerNote
@@ -54,6 +54,7 @@ def parameter_sweep(
     from vibcalc.analysis.sweep import sweep
     from vibcalc.mechanics import reduce_constraints
 
+    refuse_member(problem)
     deadline = run_deadline(timeout, deadline)
     summary = ProblemSummary.of(problem)
     reduced = Reduced.of(reduce_constraints(problem, deadline))
