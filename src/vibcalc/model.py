@@ -339,7 +339,6 @@ class Member:
     properties: tuple[tuple[str, Expr], ...]  # (name, value) in the kind's order: stiffness, then mass
     ends: tuple[str, str]  # the boundary conditions' names, as written
     attachments: tuple[Attachment, ...] = ()
-    spans: tuple[tuple[str, Span], ...] = ()  # where each property and end was written: (what, span)
 
 
 @dataclass

@@ -38,7 +38,6 @@ class MemberStatements(Draft):
         length = self._positive(st.length, "the length of a member")
         wanted = m.MEMBER_PROPERTIES[kind]
         given: dict[str, sp.Expr] = {}
-        spans = []
         for binding in st.properties:
             assert binding.value is not None  # the grammar's 'NAME = expr'
             if binding.name not in wanted:
@@ -52,7 +51,6 @@ class MemberStatements(Draft):
             if binding.name in given:
                 raise self.error(f"'{binding.name}' is given twice", binding.span, code=codes.GIVEN_TWICE)
             given[binding.name] = self._positive(binding.value, _MEANING.get(binding.name, binding.name))
-            spans.append((binding.name, binding.value.span))
         missing = [p for p in wanted if p not in given]
         if missing:
             raise self.error(
@@ -71,7 +69,6 @@ class MemberStatements(Draft):
                     code=codes.NAME,
                 )
             ends.append(ident.id)
-            spans.append(("end", ident.span))
         attachments = tuple(self._attachment(kind, a, length) for a in st.carries)
         self.members.append(
             m.Member(
@@ -83,7 +80,6 @@ class MemberStatements(Draft):
                 tuple((p, given[p]) for p in wanted),
                 (ends[0], ends[1]),
                 attachments,
-                tuple(spans),
             )
         )
 

@@ -166,9 +166,9 @@ def _converge(kind, length, stiffness, mass, ends, carried, rigid, flexible):
     meshes = WAVE_MESHES if kind in exact.WAVE else BEAM_MESHES
     rows = []
     eigen = None
-    for n in meshes:
+    for n in meshes:  # the finest mesh's count is proved (the numbers reported are its)
         model = fe.assemble(kind, length, stiffness, mass, ends, carried, n)
-        eigen = fe.lowest(model, rigid + flexible, rigid)
+        eigen = fe.lowest(model, rigid + flexible, rigid, prove=n == meshes[-1])
         rows.append(tuple(eigen.omegas[rigid:]))
     assert eigen is not None
     element = "linear" if kind in exact.WAVE else "Hermite cubic"

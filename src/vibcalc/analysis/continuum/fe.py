@@ -80,41 +80,23 @@ def assemble(
     per = 1 if kind in WAVE else 2
     size = per * (ne + 1)
     rows, cols, kv, mv = [], [], [], []
-    for e, he in enumerate(h):
-        if per == 1:
-            ke = stiffness / he * np.array([[1.0, -1.0], [-1.0, 1.0]])
-            me = mass * he / 6 * np.array([[2.0, 1.0], [1.0, 2.0]])
-        else:
-            ke = (
-                stiffness
-                / he**3
-                * np.array(
-                    [
-                        [12, 6 * he, -12, 6 * he],
-                        [6 * he, 4 * he**2, -6 * he, 2 * he**2],
-                        [-12, -6 * he, 12, -6 * he],
-                        [6 * he, 2 * he**2, -6 * he, 4 * he**2],
-                    ]
-                )
-            )
-            me = (
-                mass
-                * he
-                / 420
-                * np.array(
-                    [
-                        [156, 22 * he, 54, -13 * he],
-                        [22 * he, 4 * he**2, 13 * he, -3 * he**2],
-                        [54, 13 * he, 156, -22 * he],
-                        [-13 * he, -3 * he**2, -22 * he, 4 * he**2],
-                    ]
-                )
-            )
-        dofs = np.arange(per * e, per * e + 2 * per)
-        rows.append(np.repeat(dofs, 2 * per))
-        cols.append(np.tile(dofs, 2 * per))
-        kv.append(ke.ravel())
-        mv.append(me.ravel())
+    H = h[:, None, None]  # every element's matrices at once: (elements, 2·per, 2·per)
+    if per == 1:
+        ke = stiffness / H * np.array([[1.0, -1.0], [-1.0, 1.0]])
+        me = mass * H / 6 * np.array([[2.0, 1.0], [1.0, 2.0]])
+    else:
+        # Hermite cubics: the entries are c·h^p, with the powers p of h in the matrix below
+        powers = np.array([[0, 1, 0, 1], [1, 2, 1, 2], [0, 1, 0, 1], [1, 2, 1, 2]])
+        k0 = np.array([[12, 6, -12, 6], [6, 4, -6, 2], [-12, -6, 12, -6], [6, 2, -6, 4]], dtype=float)
+        m0 = np.array([[156, 22, 54, -13], [22, 4, 13, -3], [54, 13, 156, -22], [-13, -3, -22, 4]], dtype=float)
+        ke = stiffness * k0 * H ** (powers - 3)
+        me = mass / 420 * m0 * H ** (powers + 1)
+    width = 2 * per
+    dofs = per * np.arange(ne)[:, None] + np.arange(width)[None, :]  # (elements, width)
+    rows.append(np.repeat(dofs, width, axis=1).ravel())
+    cols.append(np.tile(dofs, (1, width)).ravel())
+    kv.append(ke.reshape(ne, -1).ravel())
+    mv.append(me.reshape(ne, -1).ravel())
     for what, value, position in attachments:
         node = int(np.argmin(np.abs(x - position)))
         rows.append(np.array([per * node]))
@@ -125,7 +107,7 @@ def assemble(
     K = sparse.coo_matrix((np.concatenate(kv), (r, c)), shape=(size, size)).tocsc()
     M = sparse.coo_matrix((np.concatenate(mv), (r, c)), shape=(size, size)).tocsc()
     held = _held(kind, ends, per, ne)
-    keep = np.array([i for i in range(size) if i not in held])
+    keep = np.setdiff1d(np.arange(size), np.array(sorted(held), dtype=int))
     K, M = K[keep][:, keep], M[keep][:, keep]
     scale = stiffness / (mass * length**2) if per == 1 else stiffness / (mass * length**4)
     return Model(K.tocsc(), M.tocsc(), 2 * per - 1, ne, scale)
@@ -150,30 +132,25 @@ def _held(kind: str, ends: tuple[str, str], per: int, ne: int) -> set[int]:
 def negative_pivots(model: Model, sigma: float) -> int:
     """How many eigenvalues of K φ = λ M φ lie below σ: the negative pivots of the banded LDLᵀ of
     K − σM (Sylvester's law of inertia; σ is moved off an eigenvalue by the caller)."""
-    import numpy as np
-
-    A = (model.stiffness - sigma * model.mass).tocsr()
+    A = (model.stiffness - sigma * model.mass).tocoo()
     n, p = A.shape[0], model.band
-    # lower band of A: band[i, j] = A[j + i, j]
-    band = np.zeros((p + 1, n))
-    coo = A.tocoo()
-    low = coo.row >= coo.col
-    band[coo.row[low] - coo.col[low], coo.col[low]] = coo.data[low]
-    d = np.zeros(n)
-    L = np.zeros((p + 1, n))  # L[i, j] = l_{j+i, j}
+    # the lower band of A, row by row: band[j][i] = A[j + i, j] (plain floats: the loop is O(n·p²) scalar work)
+    band = [[0.0] * (p + 1) for _ in range(n)]
+    for r, c, v in zip(A.row.tolist(), A.col.tolist(), A.data.tolist(), strict=True):
+        if r >= c:
+            band[c][r - c] += v
+    d = [0.0] * n
+    L = [[0.0] * (p + 1) for _ in range(n)]  # L[j][i] = l_{j+i, j}
     negative = 0
     for j in range(n):
-        k0 = max(0, j - p)
-        ks = np.arange(k0, j)
-        dj = band[0, j] - np.sum(L[j - ks, ks] ** 2 * d[ks])
+        ks = range(max(0, j - p), j)
+        dj = band[j][0] - sum(L[k][j - k] ** 2 * d[k] for k in ks)
         d[j] = dj
-        if dj < 0:
-            negative += 1
+        negative += dj < 0
         for i in range(1, min(p, n - 1 - j) + 1):
             r = j + i
-            kk = ks[ks >= r - p]
-            s = np.sum(L[r - kk, kk] * L[j - kk, kk] * d[kk])
-            L[i, j] = (band[i, j] - s) / dj
+            s = sum(L[k][r - k] * L[k][j - k] * d[k] for k in ks if r - k <= p)
+            L[j][i] = (band[j][i] - s) / dj
     return negative
 
 
@@ -200,10 +177,11 @@ def rigid_modes(kind: str, ends: tuple[str, str], length: float, springs: tuple[
     return 2 - (int(np.linalg.matrix_rank(np.array(rows))) if rows else 0)
 
 
-def lowest(model: Model, count: int, rigid: int = 0) -> Eigen:
+def lowest(model: Model, count: int, rigid: int = 0, prove: bool = True) -> Eigen:
     """The ``count`` lowest modes, proved to be the lowest by the count of eigenvalues below a shift
     midway to the next one (an ArithmeticError, never a skipped mode, when the counts disagree).
-    The first ``rigid`` (:func:`rigid_modes`) are the rigid-body ones: λ = 0, checked to be round-off."""
+    The first ``rigid`` (:func:`rigid_modes`) are the rigid-body ones: λ = 0, checked to be round-off.
+    ``prove=False`` skips the count (a coarse mesh of a convergence table: ``below`` is then -1)."""
     import numpy as np
     from scipy.sparse.linalg import eigsh
 
@@ -215,8 +193,8 @@ def lowest(model: Model, count: int, rigid: int = 0) -> Eigen:
     got = values[: min(count, len(values))]
     upper = values[len(got)] if len(values) > len(got) else got[-1] * 2 + model.scale
     sigma = 0.5 * (got[-1] + upper)
-    below = negative_pivots(model, sigma)
-    if below != len(got):
+    below = negative_pivots(model, sigma) if prove else -1
+    if prove and below != len(got):
         raise ArithmeticError(f"the Sturm count below {sigma:g} is {below}, not {len(got)}: a mode was missed")
     if rigid and len(values) > rigid and not all(abs(v) < RIGID_BELOW * values[rigid] for v in values[:rigid]):
         raise ArithmeticError(f"the {rigid} rigid-body modes are not at ω = 0: {values[:rigid]}")
