@@ -71,9 +71,7 @@ def derivation(
     from vibcalc.working import notes, working
 
     if problem.members:  # a continuous member: its equation of motion, and its own working
-        from vibcalc.answers.member import member_derivation
-
-        return member_derivation(problem, show_steps, timeout, deadline)
+        return _member_derivation(problem, show_steps)
     summary = ProblemSummary.of(problem)
     analysis = analysis_of(problem, about, run_deadline(timeout, deadline))
     mech = analysis.mech
@@ -90,3 +88,23 @@ def derivation(
             said.append(Note(NoteKind.STOPPED, f"the small-oscillation analysis stopped: {exc.message}"))
         steps = tuple(working(mech, analysis))
     return Derivation(summary, reduced, tuple(said), equations, findings(found), steps)
+
+
+def _member_derivation(problem: m.Problem, show_steps: bool) -> Derivation:
+    """``derive`` of a continuous member: its equation of motion (a partial differential equation);
+    with ``show_steps`` the working to the frequencies (the frequency equation, its roots, the elements)."""
+    from vibcalc.analysis.continuum import analyse
+    from vibcalc.answers.member import member_notes
+    from vibcalc.answers.parts import Modal
+    from vibcalc.working.continuum import member_steps
+
+    result = analyse(problem.members[0], problem.values, None, problem.source, convergence=show_steps)
+    steps = member_steps(result)
+    summary = ProblemSummary.of(problem)
+    reduced = Reduced((), (), 0)
+    if not show_steps:
+        return Derivation(summary, reduced, tuple(summary.unit_notes), (steps[0].formula,))
+    modal = Modal(tuple(result.modes), ())
+    return Derivation(
+        summary, reduced, member_notes(summary, result), (steps[0].formula,), Findings(None, modal=modal), tuple(steps)
+    )

@@ -14,6 +14,7 @@ from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 if TYPE_CHECKING:
     from vibcalc.analysis import Analysis
+    from vibcalc.answers.member import MemberFrequencies
 
 ANALYSIS_STAGES = ("constraints", "equilibrium", "linearization", "modes")
 
@@ -94,7 +95,7 @@ def frequencies(
     deadline: Deadline | None = None,
     modes: int | None = None,
     export: bool = False,
-) -> Frequencies:
+) -> Frequencies | MemberFrequencies:
     """Equilibrium, M/C/K there and the natural frequencies — no equations of motion.
 
     The working is built only with ``show_steps``. ``timeout`` is the run's time budget in seconds

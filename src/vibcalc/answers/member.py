@@ -8,8 +8,7 @@ from typing import Any
 
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
-from vibcalc.answers.derive import Derivation
-from vibcalc.answers.freq import Frequencies
+from vibcalc.answers.answer import Answer
 from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced, step_section
 from vibcalc.answers.running import check_mode_count, one_run
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
@@ -17,11 +16,25 @@ from vibcalc.working.answer_notes import Note, NoteKind
 
 
 @dataclass(frozen=True)
-class MemberFrequencies(Frequencies):
-    """:class:`~vibcalc.answers.freq.Frequencies` of a continuous member; ``member`` is the
-    :class:`~vibcalc.analysis.continuum.MemberAnalysis` behind the modes."""
+class MemberFrequencies(Answer):
+    """``freq`` of a continuous member: its modes (``findings``, as
+    :class:`~vibcalc.answers.freq.Frequencies` has them), the working when asked (``steps``) and
+    ``member``, the :class:`~vibcalc.analysis.continuum.MemberAnalysis` behind the modes."""
 
+    COMMAND = "freq"
+
+    findings: Findings
+    steps: tuple | None = None
     member: Any = None
+    linear_system: Any = None  # always None: nothing lumped to --export (refused before)
+
+    @property
+    def modes(self) -> tuple[Any, ...]:
+        """The modes (analysis.Mode), rigid-body ones first, then the lowest frequencies."""
+        return self.findings.modes
+
+    def quiet(self, unit: str) -> list[str]:
+        return self.findings.modal.quiet(unit)
 
     def sections(self, unit: str) -> dict:
         return {
@@ -35,9 +48,6 @@ class MemberFrequencies(Frequencies):
         if self.member.convergence is not None:
             out.append(convergence_table(self.member))
         return out
-
-    def more_blocks(self) -> list:
-        return []
 
 
 def method_notes(result) -> list:
@@ -145,14 +155,15 @@ def member_frequencies(
     return MemberFrequencies(
         problem=summary,
         reduced=Reduced((), (), 0),
-        notes=_notes(summary, result),
+        notes=member_notes(summary, result),
         findings=Findings(None, modal=Modal(tuple(result.modes), ())),
         steps=tuple(member_steps(result)) if show_steps else None,
         member=result,
     )
 
 
-def _notes(summary: ProblemSummary, result) -> tuple[Note, ...]:
+def member_notes(summary: ProblemSummary, result) -> tuple[Note, ...]:
+    """The notes of a member's answer: the units, and its rigid-body modes when nothing holds it."""
     member = result.member
     notes = list(summary.unit_notes)
     if result.rigid:
@@ -165,27 +176,3 @@ def _notes(summary: ProblemSummary, result) -> tuple[Note, ...]:
             )
         )
     return tuple(notes)
-
-
-@one_run
-def member_derivation(
-    problem: m.Problem, show_steps: bool = False, timeout: float = DEFAULT_SECONDS, deadline: Deadline | None = None
-) -> Derivation:
-    """``derive`` of a continuous member: its equation of motion (a partial differential equation);
-    with ``show_steps`` the working to the frequencies (the frequency equation, its roots, the elements)."""
-    from vibcalc.analysis.continuum import analyse
-    from vibcalc.working.continuum import member_steps
-
-    result = analyse(problem.members[0], problem.values, None, problem.source, convergence=show_steps)
-    steps = member_steps(result)
-    summary = ProblemSummary.of(problem)
-    if not show_steps:
-        return Derivation(summary, Reduced((), (), 0), tuple(summary.unit_notes), (steps[0].formula,))
-    return Derivation(
-        summary,
-        Reduced((), (), 0),
-        _notes(summary, result),
-        (steps[0].formula,),
-        Findings(None, modal=Modal(tuple(result.modes), ())),
-        tuple(steps),
-    )

@@ -81,8 +81,7 @@ def refuse_member(problem: m.Problem) -> None:
         return
     member = problem.members[0]
     raise PhysicsError(
-        f"only 'vibcalc freq', 'derive' and 'check' analyse a continuous member "
-        f"({member.kind} '{member.name}') yet",
+        f"only 'vibcalc freq', 'derive' and 'check' analyse a continuous member ({member.kind} '{member.name}') yet",
         member.span,
         hint="its mode shapes, forced response, simulation, sweeps and --expect checks are not built yet",
         source=problem.source,
