@@ -3,7 +3,7 @@
     uv run python bench/issue_table.py                 # every row (several minutes; derive/verify are slow)
     uv run python bench/issue_table.py --only freq     # the freq rows
     uv run python bench/issue_table.py --timeout 60 --no-peer
-    uv run python bench/issue_table.py --markdown      # the README's benchmark table, to paste
+    uv run python bench/issue_table.py --markdown      # the benchmark table of docs/performance.md, to paste
     uv run python bench/issue_table.py --json          # one JSON object: the run and every row
 
 Each figure is a fresh process's user + system CPU time (``os.wait4``), the median of ``--repeat`` runs,
@@ -344,7 +344,9 @@ def main() -> None:
     parser.add_argument("--timeout", type=float, default=300.0)
     parser.add_argument("--no-peer", action="store_true")
     shape = parser.add_mutually_exclusive_group()
-    shape.add_argument("--markdown", action="store_true", help="print a Markdown table at the end (for the README)")
+    shape.add_argument(
+        "--markdown", action="store_true", help="print a Markdown table at the end (docs/performance.md)"
+    )
     shape.add_argument("--json", action="store_true", help="print one JSON object at the end, nothing before it")
     options = parser.parse_args()
     load = os.getloadavg()[0]

@@ -3,7 +3,7 @@
 Ctrl-C must end quietly with exit 130 at any moment, even while the first
 imports run, so the handler is installed here before anything else is imported.
 
-Two shortcuts of the process's own (bench/startup.py measures them; the README has the numbers):
+Two shortcuts of the process's own (bench/startup.py measures them; docs/performance.md has the numbers):
 the cyclic garbage collector is off while the imports run and the import-time objects are then
 frozen out of it (:func:`_collect_from_now_on`), and the process ends with ``os._exit`` once the
 output is flushed and the ``atexit`` handlers have run (:func:`_end`), instead of tearing down
