@@ -89,6 +89,55 @@ def test_quiet_prints_only_numbers_in_the_unit(runner):
     assert [float(x) for x in result.stdout.split()] == pytest.approx([14.142135623730951 / (2 * 3.141592653589793)])
 
 
+def test_quiet_with_several_files_names_each_files_numbers(runner, tmp_path):
+    bad = tmp_path / "bad.txt"
+    bad.write_text(BAD, encoding="utf-8")
+    double = str(PROBLEMS_DIR / "double-pendulum.txt")
+    result = runner.invoke(app, ["freq", "-q", PULLEY, str(bad), double])
+    assert result.exit_code == 1
+    numbers: dict[str, list[float]] = {}
+    for line in result.stdout.splitlines():  # the documented form: '# FILE', then that file's numbers
+        if line.startswith("# "):
+            numbers[line[2:]] = []
+        else:
+            numbers[list(numbers)[-1]].append(float(line))
+    assert list(numbers) == [PULLEY, double]  # the bad file: no marker, its error on stderr
+    assert numbers[PULLEY] == pytest.approx([(800 / (2 + 0.02 / 0.1**2)) ** 0.5])  # √(k/(m + I_c/a²))
+    assert len(numbers[double]) == 2
+    alone = runner.invoke(app, ["freq", "-q", PULLEY])
+    assert alone.stdout == "14.1421356237\n"  # one file: the numbers alone, as before
+
+
+@pytest.mark.parametrize(
+    ("command", "given", "hint"),
+    [
+        ("freq", "--quite", "Did you mean --quiet?"),
+        ("freq", "--formt", "Did you mean --format?"),
+        ("freq", "--set-k", "Did you mean --set?"),
+        ("modes", "--plt", "Did you mean --plot?"),
+        ("examples", "--hlep", "Did you mean --help?"),
+    ],
+)
+def test_an_unknown_option_gets_the_nearest_real_one(runner, command, given, hint):
+    result = runner.invoke(app, [command, given, PULLEY])
+    assert result.exit_code == 2
+    assert f"No such option: {given}. {hint}" in result.stderr
+    assert "Possible options" not in result.stderr
+
+
+def test_an_unknown_option_far_from_every_real_one_gets_no_hint(runner):
+    result = runner.invoke(app, ["freq", "--plt", PULLEY])  # freq has no --plot; --expect, --set are not near
+    assert result.exit_code == 2
+    assert "No such option: --plt" in result.stderr
+    assert "Did you mean" not in result.stderr and "Possible options" not in result.stderr
+
+
+def test_the_group_suggests_its_own_options(runner):
+    result = runner.invoke(app, ["--verison"])
+    assert result.exit_code == 2
+    assert "Did you mean --version?" in result.stderr
+
+
 def test_set_overrides_a_value(runner):
     result = runner.invoke(app, ["freq", PULLEY, "-q", "--set", "k=1800"])
     assert float(result.stdout) == pytest.approx((1800 / 4) ** 0.5)
@@ -279,7 +328,8 @@ def test_batch_exit_code_through_a_process(tmp_path):
     bad.write_text(BAD, encoding="utf-8")
     done = vibcalc("freq", str(bad), PULLEY, "-q")
     assert done.returncode == 1
-    assert float(done.stdout) == pytest.approx(14.142135623730951)
+    assert done.stdout.splitlines()[0] == f"# {PULLEY}"  # several files: each one's numbers under its name
+    assert float(done.stdout.splitlines()[1]) == pytest.approx(14.142135623730951)
     assert "error: undefined name 'kk'" in done.stderr
 
 

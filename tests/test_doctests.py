@@ -35,6 +35,8 @@ MODULES = [
     "vibcalc.analysis.modal.ordering",
     "vibcalc.mechanics.newton",
     "vibcalc.lang.answer",
+    "vibcalc.cli.nearest",
+    "vibcalc.cli.running",
 ]
 
 

@@ -45,7 +45,7 @@ def test_the_quick_exit_keeps_the_exit_code_and_every_output(tmp_path):
         timeout=300,
     )
     assert done.returncode == 1
-    assert done.stdout.split() == ["14.1421356237", "14.1421356237"]
+    assert done.stdout.splitlines() == [f"# {PULLEY}", "14.1421356237", f"# {PULLEY}", "14.1421356237"]
     assert "bad.txt:2:" in done.stderr
 
 

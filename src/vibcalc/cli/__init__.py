@@ -16,8 +16,10 @@ from __future__ import annotations
 from typing import Annotated
 
 import typer
+import typer.core
 
 from vibcalc import __version__
+from vibcalc.cli import nearest
 from vibcalc.cli.commands import check as _check_commands
 from vibcalc.cli.commands import derive as _derive_commands
 from vibcalc.cli.commands import modal as _modal_commands
@@ -62,10 +64,14 @@ def _app(modules) -> typer.Typer:
         pretty_exceptions_enable=False,
         rich_markup_mode=None,
         context_settings={"help_option_names": ["-h", "--help"]},
+        cls=nearest.Group,
     )
     built.callback()(main_callback)
     for module in modules:
         module.register(built)
+    for info in built.registered_commands:  # an unknown option gets the nearest real one (cli/nearest.py)
+        if info.cls in (None, typer.core.TyperCommand):
+            info.cls = nearest.Command
     return built
 
 

@@ -81,7 +81,8 @@ QuietOpt = Annotated[
         "--quiet",
         "-q",
         help="Only the numbers: one frequency a line. An unstable mode (ω² = −s²) prints −s, its growth "
-        "rate negated, so every line is a number; a mode without a number prints nan.",
+        "rate negated, so every line is a number; a mode without a number prints nan. With several files, "
+        "each file's numbers follow a line '# FILE'.",
     ),
 ]
 NoColorOpt = Annotated[bool, typer.Option("--no-color", help="No colour (NO_COLOR and TERM=dumb do the same).")]

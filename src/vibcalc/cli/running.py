@@ -257,7 +257,9 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
             )
             statuses.append(ExitCode.PROBLEM)
             continue
-        if fmt == Format.table and len(files) > 1 and index > 0:
+        if job.quiet and len(files) > 1:  # a batch's numbers, each file's under a line naming it
+            output = quiet_marker(shown) + output
+        elif fmt == Format.table and len(files) > 1 and index > 0:
             output = "\n" + output
         env.write(output, json=fmt == Format.json)
         if job.export is not None:
@@ -273,6 +275,16 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         if answer.passed is False:
             statuses.append(ExitCode.PROBLEM)
     return codes.combined(statuses)  # usage over I/O over a problem, whatever else the batch did
+
+
+def quiet_marker(name: str) -> str:
+    """The line before a file's numbers when ``-q`` is given several files: ``# FILE`` (as plain output's comment
+    lines, so ``grep -v '^#'`` gives the numbers alone); a line break in the name is written ``\\n``.
+
+    >>> quiet_marker("problems/pulley.txt")
+    '# problems/pulley.txt\\n'
+    """
+    return "# " + name.replace("\\", "\\\\").replace("\n", "\\n").replace("\r", "\\r") + "\n"
 
 
 def _say_error(env: Environment, error: VibcalcError, fmt) -> None:
