@@ -37,6 +37,7 @@ MODULES = [
     "vibcalc.lang.answer",
     "vibcalc.cli.nearest",
     "vibcalc.cli.running",
+    "vibcalc.render.html",
 ]
 
 

@@ -20,7 +20,7 @@ from vibcalc import answers as rp
 from vibcalc.errors import VibcalcError
 from vibcalc.render import RenderOptions, render
 
-FORMATS = ("table", "plain", "tsv", "markdown", "latex")
+FORMATS = ("table", "plain", "tsv", "markdown", "latex", "html")
 COMMANDS = ("check", "freq", "modes", "verify", "derive", "simulate")
 DEFAULT = {
     "pulley",

@@ -25,7 +25,7 @@ import sympy as sp
 from vibcalc import model as m
 from vibcalc.analysis.support import floats_for_numpy, lambdify_numeric, numeric_modules
 from vibcalc.errors import VibcalcError
-from vibcalc.figure import Figure, Panel, Series
+from vibcalc.figure import Animation, Figure, MovingPanel, Panel, Series
 
 SHARE = 1 / 6  # the largest displacement drawn, as a share of the drawing's size
 RIGID = 1e-9  # relative change of a distance below which two places are rigidly linked
@@ -222,7 +222,9 @@ def modes_figure(analysis: Any, title: str) -> Figure:
     return figure
 
 
-def _modes_figure(analysis: Any, title: str) -> Figure:
+def _prepared(analysis: Any):
+    """The mechanism at the equilibrium: (geometry, its moving places, q₀, each place at q₀, the drawing's
+    size), or None for a system without geometry (scalar coordinates) or without modes."""
     import numpy as np
 
     missing = [p.name for p in analysis.problem.parameters if p.value is None]
@@ -236,7 +238,7 @@ def _modes_figure(analysis: Any, title: str) -> Figure:
     _collect(geometry)
     moving = [key for key, place in geometry.places.items() if not place.fixed]
     if not moving or not analysis.modes:
-        return _scalar_figure(analysis, title)
+        return None
     eq = analysis.search.chosen
     q_eq = np.array([float(sp.N(eq.values[q].xreplace(geometry.problem.values))) for q in geometry.q])
     at_rest = {key: geometry.at(key, q_eq) for key in geometry.places}
@@ -247,8 +249,17 @@ def _modes_figure(analysis: Any, title: str) -> Figure:
         geometry.links.append(("body", centre, geometry.pointer(body, sp.Float(size / 5, 6))))
     _rods(geometry, q_eq)
     at_rest = {key: geometry.at(key, q_eq) for key in geometry.places}
+    return geometry, moving, q_eq, at_rest, size
+
+
+def _drawn_modes(analysis: Any, prepared) -> list[tuple[Any, Any, float]]:
+    """Each mode that moves a place: (mode, its displacement state turned so its largest entry is real
+    (complex for a damped or gyroscopic mode), the scale a of the drawing q = q₀ + a·φ)."""
+    import numpy as np
+
+    geometry, moving, q_eq, _, size = prepared
     n = len(geometry.q)
-    panels = []
+    out = []
     for md in analysis.modes:
         if md.initial_state is None:
             continue
@@ -262,11 +273,29 @@ def _modes_figure(analysis: Any, title: str) -> Figure:
         fastest = max(rates, default=0.0)
         if fastest == 0.0:
             continue  # no place moves (a turning disc about its centre): nothing to draw for this mode
-        a = SHARE * size / fastest
+        turned = np.asarray(md.initial_state, dtype=complex)[:n]
+        big = int(np.argmax(np.abs(turned)))
+        turned = turned * (abs(turned[big]) / turned[big])
+        out.append((md, turned, SHARE * size / fastest))
+    return out
+
+
+def _panel_title(md: Any, a: float) -> str:
+    return f"{_mode_title(md)}, drawn at q = q₀ + {a:.3g}·φ"
+
+
+def _modes_figure(analysis: Any, title: str) -> Figure:
+    prepared = _prepared(analysis)
+    if prepared is None:
+        return _scalar_figure(analysis, title)
+    geometry, _, q_eq, at_rest, _ = prepared
+    panels = []
+    for md, turned, a in _drawn_modes(analysis, prepared):
+        shape = turned.real
         displaced = {key: geometry.at(key, q_eq + a * shape) for key in geometry.places}
         panels.append(
             Panel(
-                f"{_mode_title(md)}, drawn at q = q₀ + {a:.3g}·φ",
+                _panel_title(md, a),
                 "x",
                 "y" if geometry.axes == (0, 1) else "z",
                 _mechanism_series(geometry, at_rest, displaced),
@@ -276,6 +305,49 @@ def _modes_figure(analysis: Any, title: str) -> Figure:
     if not panels:
         return _scalar_figure(analysis, title)
     return Figure(title, tuple(panels))
+
+
+FRAMES = 24  # pictures of one cycle of an animated mode
+
+
+def modes_animation(analysis: Any, title: str, frames: int = FRAMES) -> Animation:
+    """Each mode of the analysis moving: the mechanism at q = q₀ + a·Re(φ·e^(iθ)) for ``frames`` phases θ of
+    one cycle (a damped or gyroscopic mode's complex φ moves its places out of phase), over the equilibrium
+    drawn grey; a bar per coordinate without geometry. Frame 0 is :func:`modes_figure`'s drawing."""
+    figure = modes_figure(analysis, title)  # the same refusals, and the still pictures' titles
+    phases = [2 * math.pi * k / frames for k in range(frames)]
+    prepared = _prepared(analysis)
+    drawn = _drawn_modes(analysis, prepared) if prepared is not None else []
+    if prepared is None or not drawn:
+        return Animation(figure.title, tuple(_moving_bars(panel, phases) for panel in figure.panels))
+    geometry, _, q_eq, at_rest, _ = prepared
+    panels = []
+    for md, turned, a in drawn:
+        moving_frames = []
+        for theta in phases:
+            shape = (turned * complex(math.cos(theta), math.sin(theta))).real
+            displaced = {key: geometry.at(key, q_eq + a * shape) for key in geometry.places}
+            moving_frames.append(_mechanism_series(geometry, at_rest, displaced))
+        still = tuple(s for s in moving_frames[0] if s.color == EQUILIBRIUM_COLOR)
+        panels.append(
+            MovingPanel(
+                _panel_title(md, a),
+                "x",
+                "y" if geometry.axes == (0, 1) else "z",
+                still,
+                tuple(tuple(s for s in frame if s.color != EQUILIBRIUM_COLOR) for frame in moving_frames),
+            )
+        )
+    return Animation(figure.title, tuple(panels))
+
+
+def _moving_bars(panel: Panel, phases: list[float]) -> MovingPanel:
+    """A bar chart of a mode's shape, the bars growing and shrinking as cos θ (a real shape's motion)."""
+    frames = tuple(
+        tuple(Series(s.label, s.x, tuple(y * math.cos(theta) for y in s.y), s.style, s.color) for s in panel.series)
+        for theta in phases
+    )
+    return MovingPanel(panel.title, panel.xlabel, panel.ylabel, (), frames, equal_aspect=False, xticks=panel.xticks)
 
 
 LINK_STYLES = {"spring": "spring", "damper": "dashed", "cable": "line", "rod": "line", "body": "line"}

@@ -99,3 +99,35 @@ class Figure:
                 for p in self.panels
             ],
         }
+
+
+@dataclass(frozen=True)
+class MovingPanel:
+    """One set of axes whose series move: ``frames[k]`` is the picture at phase 2πk/len(frames) of one
+    cycle, each frame the same series in the same order with the same number of points (only the numbers
+    change); ``still`` is drawn under them unmoved (the equilibrium)."""
+
+    title: str
+    xlabel: str
+    ylabel: str
+    still: tuple[Series, ...]
+    frames: tuple[tuple[Series, ...], ...]
+    equal_aspect: bool = True
+    xticks: tuple[tuple[float, str], ...] = ()
+
+
+@dataclass(frozen=True)
+class Animation:
+    """A titled picture of moving panels, each repeating its cycle every ``seconds`` (a pace to watch, not
+    the motion's own period)."""
+
+    title: str
+    panels: tuple[MovingPanel, ...] = field(default_factory=tuple)
+    seconds: float = 2.0
+
+
+@dataclass(frozen=True)
+class Absent:
+    """No picture, and why (a page that would show one says so instead)."""
+
+    reason: str

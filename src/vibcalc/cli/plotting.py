@@ -45,6 +45,46 @@ PlotOpt = Annotated[
 ]
 
 
+def animation_target(value: str | None) -> str | None:
+    """``modes --animate``: an .svg file (checked before any work; .gif is refused with the reason)."""
+    if value is None:
+        return None
+    from pathlib import Path
+
+    suffix = Path(value).suffix.lower()
+    if suffix == ".gif":
+        from vibcalc.render.svg import GIF_REFUSED
+
+        raise typer.BadParameter(f"cannot draw to {value!r}: {GIF_REFUSED}")
+    if suffix != ".svg" or not Path(value).name[: -len(suffix)]:
+        raise typer.BadParameter(f"cannot draw to {value!r}: give a file name ending in .svg")
+    return value
+
+
+AnimateOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--animate",
+        metavar="FILE.svg",
+        callback=animation_target,
+        help="Write the mode shapes moving, as the mechanism drawing of --plot: an SVG that animates itself "
+        "in any browser (no script). One problem file.",
+        show_default=False,
+    ),
+]
+
+
+def write_animation(target: str | None, animation) -> None:
+    """Write the moving picture's file (before the results, as :func:`draw_file`)."""
+    if target is None or animation is None:
+        return
+    from pathlib import Path
+
+    from vibcalc.render.svg import write_animation as write
+
+    write(animation, Path(target))
+
+
 def check_batch(target: str | None, files: list[str]) -> None:
     """A picture file holds one problem's picture: with several files, only ``term``."""
     if target is not None and target != "term" and len(files) > 1:

@@ -68,9 +68,34 @@ class Job:
     plot: str | None = None  # --plot TARGET (cli/plotting.py)
     export: str | None = None  # freq/modes --export PATH: the linear system written there
     compute: Compute | None = None  # the command's work on one file
-    figure: Any = None  # the picture of the file being run, when --plot asks for one
+    figure: Any = None  # the picture of the file being run, when --plot or the HTML page asks for one
+    animate: str | None = None  # modes --animate FILE.svg: the moving modes written there
+    animation: Any = None  # the moving picture of the file being run (--animate, the HTML page)
     progress: Any = None  # simulate, sweep: update(fraction) of the progress bar
     bar: str | None = None  # the progress bar's words ("simulating"), for a command that shows one
+
+    def pictured(self) -> bool:
+        """Whether the command builds its picture (``figure``): --plot asks for one, and so does the HTML page."""
+        return self.plot is not None or self.page()
+
+    def page(self) -> bool:
+        """Whether the output is the HTML page (which shows the pictures, ``animation`` before ``figure``)."""
+        return self.fmt == Format.html and not self.as_json and not self.quiet
+
+
+def picture(job: Job, build: Callable[[], Any], asked: bool) -> Any:
+    """The picture ``build()`` makes, when ``asked`` (a file or the terminal: its error is the run's) or for the
+    HTML page (which shows why instead: a :class:`~vibcalc.figure.Absent`); None when nothing wants one."""
+    if asked:
+        return build()
+    if not job.page():
+        return None
+    try:
+        return build()
+    except VibcalcError as exc:
+        from vibcalc.figure import Absent
+
+        return Absent(exc.message)
 
 
 @dataclass(frozen=True)
@@ -193,6 +218,10 @@ def run(job: Job, env: Environment | None = None) -> int:
         fragment=job.fragment,
     )
     files = job.files or ["-"]
+    if fmt == Format.html and not job.quiet and len(files) > 1:
+        raise typer.BadParameter(
+            f"one page for {len(files)} problem files: give one file (a page each)", param_hint="--format html"
+        )
     restore = limit_memory(job.max_memory)
     try:
         return _run_files(job, env, files, fmt, options, overrides, about)
@@ -212,7 +241,7 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         text = ""
         try:
             text = _read(env, name, job.timeout)
-            job.figure = None
+            job.figure = job.animation = None
             stream = env.stderr if env.spinner else None
             # a simulation or a sweep shows a progress bar instead of the spinner (one live display at a time)
             barred = job.bar is not None
@@ -224,12 +253,14 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
                 warnings.simplefilter("ignore", RuntimeWarning)
                 job.progress = update
                 answer = _compute(job, text, shown, overrides, about)
-            output = render(answer, fmt.value, options)
+            pictures = tuple(p for p in (job.animation or job.figure,) if p is not None) if job.page() else ()
+            output = render(answer, fmt.value, options, pictures)
             if job.export is not None:  # the file first: a failed export leaves stdout untouched
                 from vibcalc.render.export import write_export
 
                 written = write_export(answer.linear_system, job.export, answer.title, answer.file)
             plotting.draw_file(job.plot, job.figure)  # before the results: a failure leaves neither
+            plotting.write_animation(job.animate, job.animation)
         except VibcalcError as exc:
             if exc.code is None:  # the core's plain errors are physics errors (E3xx) until they say which
                 exc.code = codes.PHYSICS
@@ -266,6 +297,8 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
             env.say(f"{answer.file}: note: wrote {written} to {job.export}")
         if job.plot not in (None, "term") and job.figure is not None:
             env.say(f"{answer.file}: note: drew {job.figure.title} to {job.plot}")
+        if job.animate is not None and job.animation is not None:
+            env.say(f"{answer.file}: note: drew the moving {job.animation.title} to {job.animate}")
         plotting.show_in_terminal(env, job.plot, job.figure, fmt)
         for warning in answer.warnings:
             env.say(warning.with_source(Source(shown, text)).format())

@@ -1,5 +1,6 @@
 """Renderers: draw an answer (:mod:`vibcalc.answers`) as text. No physics here, and no command:
-the JSON is the answer's ``to_dict()``, ``-q`` its ``quiet()`` lines, every other format its document's blocks."""
+the JSON is the answer's ``to_dict()``, ``-q`` its ``quiet()`` lines, every other format its document's blocks
+(HTML also draws the pictures it is given: figures and animations, data from :mod:`vibcalc.figure`)."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from vibcalc.render.options import FORMATS, UNITS, RenderOptions
 __all__ = ["FORMATS", "UNITS", "RenderOptions", "draw", "render"]
 
 
-def render(answer, fmt: str, options: RenderOptions) -> str:
+def render(answer, fmt: str, options: RenderOptions, pictures: tuple = ()) -> str:
     """The whole output of one answer as a string (written only on success)."""
     if options.quiet:
         from vibcalc.render.quiet import render_quiet
@@ -18,11 +19,12 @@ def render(answer, fmt: str, options: RenderOptions) -> str:
         from vibcalc.render.json import render_json
 
         return render_json(answer, options)
-    return draw(answer.document(options.unit), fmt, options)
+    return draw(answer.document(options.unit), fmt, options, pictures)
 
 
-def draw(doc, fmt: str, options: RenderOptions) -> str:
-    """A :class:`~vibcalc.document.Document` in a human or tabular format."""
+def draw(doc, fmt: str, options: RenderOptions, pictures: tuple = ()) -> str:
+    """A :class:`~vibcalc.document.Document` in a human or tabular format; ``pictures`` (Figures and
+    Animations) are drawn by the HTML page only."""
     if fmt == "table":
         from vibcalc.render.table import render_table
 
@@ -39,4 +41,8 @@ def draw(doc, fmt: str, options: RenderOptions) -> str:
         from vibcalc.render.latex import render_latex
 
         return render_latex(doc, options)
+    if fmt == "html":
+        from vibcalc.render.html import render_html
+
+        return render_html(doc, options, pictures)
     raise ValueError(fmt)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-FORMATS = ("table", "plain", "tsv", "json", "markdown", "latex")
+FORMATS = ("table", "plain", "tsv", "json", "markdown", "latex", "html")
 UNITS = ("rad/s", "hz", "rpm")
 
 

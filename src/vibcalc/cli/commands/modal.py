@@ -10,8 +10,8 @@ import typer
 
 from vibcalc.cli.command import OUTPUT, problem_command
 from vibcalc.cli.options import ModesOpt
-from vibcalc.cli.plotting import check_batch
-from vibcalc.cli.running import Compute, Job, ProblemInput
+from vibcalc.cli.plotting import AnimateOpt, check_batch
+from vibcalc.cli.running import Compute, Job, ProblemInput, picture
 
 EXPORT_SUFFIXES = (".npz", ".mat", ".csv", ".json")  # render/export.py's (not imported: --help stays light)
 
@@ -103,9 +103,19 @@ def freq(
     return partial(_frequencies, modes=modes, answers=answers)
 
 
-def modes(job: Job, modes: ModesOpt = None, export: ExportOpt = None) -> Compute:
+def modes(job: Job, modes: ModesOpt = None, export: ExportOpt = None, animate: AnimateOpt = None) -> Compute:
     """Mode shapes (largest component 1, and mass-normalised) with the frequencies."""
     _checked(job, modes, export, checking=False)
+    if animate is not None and len(job.files) > 1:
+        raise typer.BadParameter(
+            f"one animation file for {len(job.files)} problem files: give one file", param_hint="--animate"
+        )
+    if export is not None and animate is not None:
+        raise typer.BadParameter(
+            "--export writes the matrices and --animate draws the modes: run them one at a time",
+            param_hint="--export",
+        )
+    job.animate = animate
     return partial(_mode_shapes, modes=modes)
 
 
@@ -129,6 +139,10 @@ def _mode_shapes(job: Job, given: ProblemInput, modes: int | None):
         from vibcalc.drawing import modes_figure
 
         job.figure = modes_figure(analysis, answer.title)
+    if job.animate is not None or job.page():
+        from vibcalc.drawing import modes_animation
+
+        job.animation = picture(job, lambda: modes_animation(analysis, answer.title), asked=job.animate is not None)
     return answer
 
 
@@ -161,7 +175,7 @@ def register(app: typer.Typer) -> None:
     problem_command(
         app,
         modes,
-        (*first, "plot"),
+        (*first, "plot", "animate"),
         epilog=_examples(
             "vibcalc modes problems/double-pendulum.txt", "vibcalc modes problems/three-mass-chain.txt --format tsv"
         ),

@@ -11,7 +11,7 @@ import typer
 from vibcalc.cli.command import OUTPUT, problem_command
 from vibcalc.cli.options import whole_number
 from vibcalc.cli.plotting import plot_target
-from vibcalc.cli.running import Compute, Job, ProblemInput
+from vibcalc.cli.running import Compute, Job, ProblemInput, picture
 
 # the same bounds as analysis.response (not imported: it would import sympy for --help)
 MIN_POINTS, MAX_POINTS = 10, 100_000
@@ -90,10 +90,10 @@ def _forced_response(job: Job, given: ProblemInput, **sweep):
     from vibcalc.answers import forced_response
 
     answer = forced_response(given.load(), timeout=job.timeout, **sweep)
-    if job.plot is not None:
+    if job.pictured():
         from vibcalc.analysis.response import response_figure
 
-        job.figure = response_figure(answer.response)
+        job.figure = picture(job, lambda: response_figure(answer.response), asked=job.plot is not None)
     return answer
 
 

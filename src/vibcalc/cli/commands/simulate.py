@@ -10,7 +10,7 @@ import typer
 
 from vibcalc.cli.command import OUTPUT, problem_command
 from vibcalc.cli.plotting import check_batch
-from vibcalc.cli.running import Compute, Job, ProblemInput
+from vibcalc.cli.running import Compute, Job, ProblemInput, picture
 
 MAX_UNTIL = 1e6  # seconds of simulated time at most (the rows are bounded too: --every)
 
@@ -93,8 +93,9 @@ def _time_response(job: Job, given: ProblemInput, **options):
     from vibcalc.time_response import time_response_figure
 
     answer = simulation(problem, timeout=job.timeout, progress=job.progress, **options)
-    if job.plot is not None:
-        job.figure = time_response_figure(answer.time_response, f"time response: {answer.title}")
+    if job.pictured():
+        title = f"time response: {answer.title}"
+        job.figure = picture(job, lambda: time_response_figure(answer.time_response, title), asked=job.plot is not None)
     return answer
 
 

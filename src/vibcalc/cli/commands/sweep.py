@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from vibcalc.cli.command import OUTPUT, problem_command
-from vibcalc.cli.running import Compute, Job, ProblemInput
+from vibcalc.cli.running import Compute, Job, ProblemInput, picture
 
 MAX_JOBS = 256
 
@@ -123,10 +123,10 @@ def _parameter_sweep(job: Job, given: ProblemInput, *, ranges, log, campbell, or
         mapper = serial_mapper(progress=job.progress)
     problem = load_swept(given.text, given.name, given.overrides, given.about, axes)
     answer = parameter_sweep(problem, axes, campbell=campbell, orders=orders, mapper=mapper, timeout=job.timeout)
-    if job.plot is not None:
+    if job.pictured():
         from vibcalc.analysis.sweep import sweep_figure
 
-        job.figure = sweep_figure(answer.sweep)
+        job.figure = picture(job, lambda: sweep_figure(answer.sweep), asked=job.plot is not None)
     return answer
 
 

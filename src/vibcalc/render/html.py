@@ -1,0 +1,241 @@
+"""HTML: one self-contained page (``--format html``) — the working, the tables and the pictures, offline.
+
+Formulas are MathML (sympy's presentation printer, with dots for time derivatives and the names as the
+other formats write them), which every current browser draws without a script or a font download;
+pictures are inline SVG: still figures as matplotlib draws them, moving ones (the mode shapes) as SMIL
+animations (:mod:`vibcalc.render.svg`). Nothing on the page is fetched. Every text that comes from the
+problem file (its title, the names in captions, notes and code cells) is escaped.
+"""
+
+from __future__ import annotations
+
+import html
+import re
+
+import sympy as sp
+from sympy.core.function import AppliedUndef
+from sympy.printing.mathml import MathMLPresentationPrinter
+
+from vibcalc import document as d
+from vibcalc.figure import Absent, Animation, Figure
+from vibcalc.render import text as tx
+from vibcalc.render.options import RenderOptions
+from vibcalc.steps import Labelled
+
+STYLE = """
+body { font-family: sans-serif; max-width: 60rem; margin: 1.5rem auto; padding: 0 1rem; line-height: 1.45; }
+h1 { font-size: 1.5rem; } h2 { font-size: 1.15rem; margin-top: 1.6rem; }
+.file { color: #555; font-family: monospace; }
+table { border-collapse: collapse; margin: 0.6rem 0 1rem; }
+caption { font-weight: bold; text-align: left; padding-bottom: 0.3rem; }
+th, td { border-bottom: 1px solid #ccc; padding: 0.25rem 0.6rem; text-align: left; vertical-align: middle; }
+td.number { text-align: right; font-variant-numeric: tabular-nums; }
+ul.equations { list-style: none; padding-left: 1rem; }
+ul.equations li { margin: 0.35rem 0; }
+.explanation { font-style: italic; }
+.note { color: #444; font-style: italic; }
+.verdict.pass { color: #1a7f37; font-weight: bold; } .verdict.fail { color: #b42318; font-weight: bold; }
+figure { margin: 1rem 0; } svg { max-width: 100%; height: auto; }
+math[display="block"] { margin: 0.4rem 0; }
+"""
+
+
+def _text(value: str) -> str:
+    """User or program text for the page: escaped, quotes included."""
+    return html.escape(value, quote=True)
+
+
+_ENTITY = re.compile(r"&([A-Za-z][A-Za-z0-9]*);|&#(x?[0-9A-Fa-f]+);")
+
+
+def _characters(markup: str) -> str:
+    """sympy writes some characters as entities (&InvisibleTimes;, &dd;, &#x2202;): as the characters,
+    except the three that must stay escaped."""
+
+    def one(match: re.Match) -> str:
+        if match.group(1) in ("lt", "gt", "amp", "quot"):
+            return match.group(0)
+        char = html.unescape(match.group(0))
+        return match.group(0) if char == match.group(0) else _text(char)
+
+    return _ENTITY.sub(one, markup)
+
+
+class _Printer(MathMLPresentationPrinter):
+    """sympy's presentation MathML, with vibcalc's forms: θ(t) as θ, θ' as θ̇ (a dot over it), a name
+    holding ``__`` or starting with ``_`` as written, and an ordered sum (steps.ordered_sum) in its order."""
+
+    def _mi(self, text: str):
+        mi = self.dom.createElement("mi")
+        mi.appendChild(self.dom.createTextNode(text))
+        return mi
+
+    def _print_Symbol(self, sym, style="plain"):
+        if "__" in sym.name or sym.name.startswith("_"):
+            return self._mi(sym.name)
+        return super()._print_Symbol(sym, style)
+
+    def _print_Function(self, e):
+        if isinstance(e, AppliedUndef) and len(e.args) == 1 and e.args[0] == sp.Symbol("t"):
+            return self._print(sp.Symbol(e.func.__name__))
+        return super()._print_Function(e)
+
+    def _print_Derivative(self, e):
+        counts = list(e.variable_count)
+        if isinstance(e.expr, AppliedUndef) and len(counts) == 1 and counts[0][0] == sp.Symbol("t"):
+            order = int(counts[0][1])
+            if order in (1, 2):
+                over = self.dom.createElement("mover")
+                over.setAttribute("accent", "true")
+                over.appendChild(self._print(e.expr))
+                mark = self.dom.createElement("mo")
+                mark.appendChild(self.dom.createTextNode("\u02d9" if order == 1 else "\u00a8"))
+                over.appendChild(mark)
+                return over
+        return super()._print_Derivative(e)
+
+    def _print_OrderedSum(self, expr):
+        mrow = self.dom.createElement("mrow")
+        for i, term in enumerate(expr.args):
+            coeff, _ = term.as_coeff_Mul()
+            negative = bool(coeff.is_negative)
+            if i or negative:
+                mo = self.dom.createElement("mo")
+                mo.appendChild(self.dom.createTextNode("-" if negative else "+"))
+                mrow.appendChild(mo)
+            shown = -term if negative else term
+            if isinstance(shown, sp.Add):
+                mrow.appendChild(self._parenthesized(shown))
+            else:
+                mrow.appendChild(self._print(shown))
+        return mrow
+
+    def _parenthesized(self, expr):
+        mrow = self.dom.createElement("mrow")
+        for part in ("(", None, ")"):
+            if part is None:
+                mrow.appendChild(self._print(expr))
+            else:
+                mo = self.dom.createElement("mo")
+                mo.appendChild(self.dom.createTextNode(part))
+                mrow.appendChild(mo)
+        return mrow
+
+
+def mathml(expr, display: bool = False) -> str:
+    """A sympy expression (or equation) as a ``<math>`` element.
+
+    >>> mathml(sp.Symbol("omega"))
+    '<math><mi>ω</mi></math>'
+    """
+    if isinstance(expr, float):
+        expr = sp.Float(expr, 12)
+    elif isinstance(expr, int):
+        expr = sp.Integer(expr)
+    body = _characters(_Printer({"mul_symbol": None}).doprint(expr))
+    return f'<math display="block">{body}</math>' if display else f"<math>{body}</math>"
+
+
+def _formula(formula) -> str:
+    if isinstance(formula, Labelled):
+        return f'<span class="label">{_text(formula.label)}</span> = {mathml(formula.expr)}'
+    if isinstance(formula, list):
+        return ", ".join(_formula(f) for f in formula)
+    return mathml(formula)
+
+
+def _cell(column: d.Column, value) -> str:
+    if value is None:
+        return "–"
+    if column.kind == "expr" or (column.kind == "number" and isinstance(value, sp.Basic) and not value.is_number):
+        if isinstance(value, float):
+            return _text(tx.number(value, 12))
+        return mathml(value)
+    text = _text(tx.cell_text(column, value))
+    return f"<code>{text}</code>" if column.kind == "code" else text
+
+
+def _table(block: d.Table) -> list[str]:
+    shown = block.shown_columns()
+    columns = [block.columns[i] for i in shown]
+    lines = [
+        f'<table class="{_text(block.key)}">',
+        f"<caption>{_text(block.title[0].upper() + block.title[1:])}</caption>",
+        "<thead><tr>" + "".join(f"<th>{_text(c.heading)}</th>" for c in columns) + "</tr></thead>",
+        "<tbody>",
+    ]
+    for row in block.rows:
+        cells = []
+        for i, c in zip(shown, columns):
+            kind = ' class="number"' if c.kind == "number" else ""
+            cells.append(f"<td{kind}>{_cell(c, row[i])}</td>")
+        lines.append("<tr>" + "".join(cells) + "</tr>")
+    return lines + ["</tbody>", "</table>"]
+
+
+def _picture(picture) -> list[str]:
+    from vibcalc.render.svg import animation_svg, figure_svg
+
+    if isinstance(picture, Absent):
+        return [f'<p class="note">No picture: {_text(picture.reason)}.</p>']
+    if isinstance(picture, Animation):
+        return ['<figure class="animation">', animation_svg(picture, standalone=False), "</figure>"]
+    assert isinstance(picture, Figure), picture
+    return ['<figure class="plot">', figure_svg(picture), "</figure>"]
+
+
+def render_html(doc: d.Document, options: RenderOptions, pictures: tuple = ()) -> str:
+    """One complete HTML page: the document's blocks in order, then ``pictures`` (Figures drawn still,
+    Animations moving)."""
+    del options  # the page has one form: Unicode, MathML, no terminal width
+    body: list[str] = []
+    number = 0
+    for block in doc.blocks:
+        if isinstance(block, d.Summary):
+            body += [
+                f"<h1>{_text(block.title)}</h1>",
+                f'<p><span class="file">{_text(block.file)}</span> — {_text(block.sentence)}.</p>',
+            ]
+        elif isinstance(block, d.Statement):
+            values = ", ".join(mathml(f) for f in block.formulas)
+            label = _text(block.label[0].upper() + block.label[1:])
+            words = f" ({_text(block.words)})" if block.words else ""
+            body.append(f'<p class="statement">{label}: {values}{words}.</p>')
+        elif isinstance(block, d.Table):
+            body += _table(block)
+        elif isinstance(block, d.Heading):
+            body.append(f"<h2>{_text(block.text)}</h2>")
+        elif isinstance(block, d.Equations):
+            number += 1
+            body.append(f"<h2>{number}. {_text(block.title)}</h2>")
+            if block.explanation:
+                body.append(f'<p class="explanation">{_text(block.explanation)}</p>')
+            if block.formulas:
+                body += ['<ul class="equations">', *(f"<li>{_formula(f)}</li>" for f in block.formulas), "</ul>"]
+        elif isinstance(block, d.Matrix):
+            body.append(mathml(sp.Eq(sp.Symbol(block.symbol), block.matrix, evaluate=False), display=True))
+        elif isinstance(block, d.Note):
+            text = block.text[0].upper() + block.text[1:]
+            body.append(
+                f'<p class="note">Note: {_text(text)}</p>' if block.kind == "note" else f"<p>{_text(text)}.</p>"
+            )
+        elif isinstance(block, d.Verdict):
+            kind = "pass" if block.passed else "fail"
+            body.append(
+                f'<p class="verdict {kind}">Verdict: {"pass" if block.passed else "FAIL"} — {_text(block.text)}.</p>'
+            )
+    for picture in pictures:
+        body += _picture(picture)
+    head = [
+        "<!DOCTYPE html>",
+        '<html lang="en">',
+        "<head>",
+        '<meta charset="utf-8">',
+        '<meta name="viewport" content="width=device-width, initial-scale=1">',
+        f'<meta name="generator" content="vibcalc {_text(doc.command)}">',
+        f"<title>{_text(doc.title)}</title>",
+        f"<style>{STYLE}</style>",
+        "</head>",
+        "<body>",
+    ]
+    return "\n".join([*head, *body, "</body>", "</html>"]) + "\n"

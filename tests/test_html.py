@@ -1,0 +1,220 @@
+"""``--format html`` and ``modes --animate``: one self-contained page, checked as text and in a real browser.
+
+The browser is the system's Chromium (Debian: ``apt-get install -y chromium chromium-driver``; ``.ci/run``
+installs it when /usr/bin/chromium is missing). Without it these tests fail, saying how to install it: they
+are part of the default suite, never skipped. Each page is loaded headless with a probe script appended
+(the page itself has none); 700 ms of virtual time after the load, the probe writes what it measured into
+the DOM, which ``--dump-dom`` prints: every formula a MathML element with a size, no TeX left in the text,
+the SMIL animation's clock advanced, and a moving place where its frames put it at two times of that clock.
+The browser's console (``--enable-logging=stderr``) must show nothing but the probe's own line.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import xml.etree.ElementTree as ET
+
+import pytest
+from conftest import PROBLEMS_DIR
+
+from vibcalc.cli import app
+from vibcalc.drawing import FRAMES
+
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+INSTALL = (
+    "the HTML tests drive the system's Chromium, which is missing: install it with "
+    "'apt-get install -y chromium chromium-driver' (Debian/Ubuntu; .ci/run does this), then run the tests again"
+)
+
+PROBE = """<script>
+const errors = [];
+window.addEventListener("error", (e) => errors.push(String(e.message)));
+window.addEventListener("load", () => setTimeout(() => {
+  const out = document.body;
+  const maths = [...document.querySelectorAll("math")];
+  out.setAttribute("data-math", String(maths.length));
+  out.setAttribute("data-mathml", String(maths.filter((m) => m instanceof MathMLElement).length));
+  out.setAttribute("data-drawn", String(maths.filter((m) => m.getBoundingClientRect().width > 0).length));
+  const text = out.innerText;
+  out.setAttribute("data-tex", String(/\\\\[A-Za-z]+|\\$/.test(text)));
+  const moving = document.querySelector("svg.animation animate[attributeName=cx]");
+  if (moving) {
+    const circle = moving.parentElement, svg = circle.ownerSVGElement;
+    out.setAttribute("data-clock", String(svg.getCurrentTime()));
+    out.setAttribute("data-cx-start", circle.getAttribute("cx"));
+    svg.pauseAnimations();
+    svg.setCurrentTime(0);
+    out.setAttribute("data-cx-zero", String(circle.cx.animVal.value));
+    svg.setCurrentTime(0.25 * parseFloat(moving.getAttribute("dur")));
+    out.setAttribute("data-cx-quarter", String(circle.cx.animVal.value));
+  }
+  out.setAttribute("data-errors", String(errors.length));
+  console.log("vibcalc probe done");
+}, 700));
+</script>"""
+
+
+def _page(runner, *args) -> str:
+    result = runner.invoke(app, [*args, "--format", "html"])
+    assert result.exit_code == 0, result.stderr
+    return result.stdout
+
+
+@pytest.fixture(scope="module")
+def pages():
+    from typer.testing import CliRunner
+
+    runner = CliRunner()
+    return {
+        "derive": _page(runner, "derive", "--show-steps", str(PROBLEMS_DIR / "spring-pendulum.txt")),
+        "modes": _page(runner, "modes", str(PROBLEMS_DIR / "coupled-pendulums.txt")),
+        "response": _page(runner, "response", str(PROBLEMS_DIR / "vibration-absorber.txt"), "--points", "60"),
+    }
+
+
+@pytest.fixture(scope="module")
+def browsed(pages, tmp_path_factory):
+    """Each page as the browser found it, loaded once for the tests below."""
+    return {name: _browse(page, tmp_path_factory.mktemp(name)) for name, page in pages.items()}
+
+
+def _browse(page: str, tmp_path) -> tuple[dict[str, str], list[str]]:
+    """Load ``page`` with the probe in headless Chromium: the probe's attributes and the console's lines."""
+    if not os.path.exists(CHROMIUM):
+        pytest.fail(INSTALL)
+    path = tmp_path / "page.html"
+    path.write_text(page.replace("</body>", PROBE + "</body>"), encoding="utf-8")
+    done = subprocess.run(
+        [
+            CHROMIUM,
+            "--headless",
+            "--disable-gpu",
+            "--no-sandbox",
+            "--no-first-run",
+            f"--user-data-dir={tmp_path / 'profile'}",
+            "--enable-logging=stderr",
+            "--v=0",
+            "--virtual-time-budget=5000",
+            "--dump-dom",
+            path.as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=180,
+    )
+    body = re.search(r"<body([^>]*)>", done.stdout)
+    assert body is not None, (done.stdout[-2000:], done.stderr[-2000:])
+    found = dict(re.findall(r'data-([a-z-]+)="([^"]*)"', body.group(1)))
+    console = [line for line in done.stderr.splitlines() if ":CONSOLE" in line]
+    return found, console
+
+
+@pytest.mark.parametrize("name", ["derive", "modes", "response"])
+def test_the_page_loads_in_a_browser_with_every_formula_in_mathml(pages, browsed, name):
+    found, console = browsed[name]
+    assert [line for line in console if "vibcalc probe done" not in line] == []  # no console error or warning
+    assert len(console) == 1, "the probe did not run"
+    assert found["errors"] == "0"
+    count = pages[name].count("<math")
+    assert count > 0
+    assert found["math"] == found["mathml"] == found["drawn"] == str(count)  # each one MathML, drawn with a width
+    assert found["tex"] == "false"  # no \frac or $ left in what a reader sees
+
+
+def test_the_modes_animate_in_the_browser(browsed):
+    found, _ = browsed["modes"]
+    assert float(found["clock"]) > 0.35  # the SMIL clock ran over the 700 ms of virtual time after the load
+    # on the animation's clock, the place is at frame 0 at t = 0 and has moved a quarter cycle on (a real
+    # mode's places then pass through the equilibrium)
+    assert float(found["cx-zero"]) == pytest.approx(float(found["cx-start"]), abs=0.01)
+    assert abs(float(found["cx-quarter"]) - float(found["cx-start"])) > 5  # pixels
+
+
+def test_the_page_is_self_contained(pages):
+    for page in pages.values():
+        assert page.startswith("<!DOCTYPE html>")
+        assert "<script" not in page and "<link" not in page and "<img" not in page and "@import" not in page
+        addresses = set(re.findall(r"https?://[^\s\"'<>]+", page))
+        assert addresses <= {"http://www.w3.org/2000/svg", "http://www.w3.org/1999/xlink"}, addresses
+    assert pages["response"].count("<svg") == 1  # the Bode plot, inline
+    assert pages["modes"].count('<svg xmlns="http://www.w3.org/2000/svg" class="animation"') == 1
+
+
+def test_user_text_is_escaped(runner, tmp_path):
+    problem = tmp_path / "p.txt"
+    problem.write_text(
+        'title: <script>alert("x")</script> & <b>bold</b>\ncoordinates: x\nparameters: m = 1, k = 4\n'
+        "mass m at x\nspring k stretch x\n",
+        encoding="utf-8",
+    )
+    for command in ("freq", "modes", "derive"):
+        result = runner.invoke(app, [command, str(problem), "--format", "html"])
+        assert result.exit_code == 0, result.stderr
+        assert "<script" not in result.stdout and "<b>" not in result.stdout
+        assert "&lt;script&gt;alert(&quot;x&quot;)&lt;/script&gt; &amp; &lt;b&gt;bold&lt;/b&gt;" in result.stdout
+
+
+def test_a_scalar_system_gets_moving_bars(runner):
+    page = _page(runner, "modes", str(PROBLEMS_DIR / "three-mass-chain.txt"))
+    assert page.count('<animate attributeName="height"') > 0
+
+
+def test_a_page_without_a_picture_says_why(runner, tmp_path):
+    problem = tmp_path / "p.txt"
+    problem.write_text(
+        "coordinates: theta\nparameters: m, l, g\npoint P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n",
+        encoding="utf-8",
+    )
+    page = _page(runner, "modes", str(problem))
+    assert "No picture: a picture of the modes needs a value for every parameter" in page
+    assert "<math" in page  # the symbolic working is all there
+
+
+def test_animate_writes_a_valid_moving_svg(runner, tmp_path):
+    target = tmp_path / "modes.svg"
+    result = runner.invoke(app, ["modes", str(PROBLEMS_DIR / "coupled-pendulums.txt"), "--animate", str(target)])
+    assert result.exit_code == 0, result.stderr
+    assert f"to {target}" in result.stderr
+    root = ET.parse(target).getroot()  # well-formed XML
+    assert root.tag == "{http://www.w3.org/2000/svg}svg"
+    animations = root.findall(".//{http://www.w3.org/2000/svg}animate")
+    assert animations
+    for animate in animations:  # one value a frame, and the first again to close the cycle
+        values = animate.get("values", "").split(";")
+        assert len(values) == FRAMES + 1 and values[0] == values[-1]
+        assert animate.get("repeatCount") == "indefinite"
+
+
+def test_animate_refuses_a_gif_and_other_names(runner, tmp_path):
+    pendulums = str(PROBLEMS_DIR / "coupled-pendulums.txt")
+    gif = runner.invoke(app, ["modes", pendulums, "--animate", str(tmp_path / "m.gif")])
+    assert gif.exit_code == 2
+    assert "a .gif needs a GIF encoder" in gif.stderr and "write an .svg" in gif.stderr
+    assert not (tmp_path / "m.gif").exists()
+    other = runner.invoke(app, ["modes", pendulums, "--animate", str(tmp_path / "m.png")])
+    assert other.exit_code == 2 and "ending in .svg" in other.stderr
+
+
+def test_one_page_is_one_problem(runner):
+    pulley = str(PROBLEMS_DIR / "pulley.txt")
+    result = runner.invoke(app, ["freq", pulley, pulley, "--format", "html"])
+    assert result.exit_code == 2
+    assert "one page for 2 problem files" in result.stderr
+    assert result.stdout == ""
+
+
+def test_the_mathml_of_derivatives_has_dots_not_fractions():
+    import sympy as sp
+
+    from vibcalc.render.html import mathml
+
+    t = sp.Symbol("t")
+    theta = sp.Function("theta")(t)
+    text = mathml(theta.diff(t) + theta.diff(t, 2) + sp.Symbol("k__2") + sp.Symbol("l0"))
+    assert text.count("<mover") == 2 and "\u02d9" in text and "\u00a8" in text
+    assert "<mi>k__2</mi>" in text  # a name with __ as written, not k²
+    assert "<msub><mi>l</mi><mi>0</mi></msub>" in text
+    assert "(t)" not in text and "&" not in text
