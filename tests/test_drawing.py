@@ -132,3 +132,37 @@ def test_periodic_coefficients_have_no_shapes_to_draw():
     answer, analysis = shapes_analysed(load(next(p for p in PROBLEMS if p.stem == "kapitza-stable")))
     with pytest.raises(VibcalcError, match="no mode shapes to draw: its coefficients vary periodically"):
         modes_figure(analysis, answer.title)
+
+
+def test_the_animation_moves_each_place_through_one_cycle_of_its_mode():
+    """Frame k of the double pendulum's animation puts P1, P2 at q = a·φ·cos(2πk/N), φ from numpy's eigh of the
+    hand-built M, K (a real mode: every place in phase), with rods of length l in every frame."""
+    from vibcalc.drawing import FRAMES, modes_animation
+
+    l, g = 1.5, 9.81
+    M = np.array([[2.0, 1.0], [1.0, 1.0]]) * l * l
+    K = np.array([[2.0, 0.0], [0.0, 1.0]]) * g * l
+    _, shapes = eigh(K, M)
+    answer, analysis = shapes_analysed(load(DOUBLE))
+    animation = modes_animation(analysis, answer.title)
+    assert len(animation.panels) == 2
+    for panel, phi in zip(animation.panels, shapes.T):
+        phi = phi / phi[np.argmax(np.abs(phi))]
+        a = _scale(panel)
+        assert len(panel.frames) == FRAMES
+        assert all(s.color == "0.7" for s in panel.still)  # the equilibrium, unmoved
+        sign = None
+        for k, frame in enumerate(panel.frames):
+            places = next(s for s in frame if s.label == "places")
+            drawn = sorted(zip(places.x, places.y), key=lambda p: p[1], reverse=True)
+            for trial in (1, -1) if sign is None else (sign,):  # the mode's sign is a convention
+                t1, t2 = trial * a * phi * math.cos(2 * math.pi * k / FRAMES)
+                p1 = (l * math.sin(t1), -l * math.cos(t1))
+                p2 = (p1[0] + l * math.sin(t2), p1[1] - l * math.cos(t2))
+                if drawn[0] == pytest.approx(p1, rel=2e-3, abs=1e-3):
+                    sign = trial
+                    break
+            assert drawn[0] == pytest.approx(p1, rel=2e-3, abs=1e-3), k
+            assert drawn[1] == pytest.approx(p2, rel=2e-3, abs=1e-3), k
+            for rod in (s for s in frame if s.style == "line"):
+                assert math.hypot(rod.x[1] - rod.x[0], rod.y[1] - rod.y[0]) == pytest.approx(l, rel=1e-9)

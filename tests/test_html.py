@@ -188,14 +188,25 @@ def test_animate_writes_a_valid_moving_svg(runner, tmp_path):
         assert animate.get("repeatCount") == "indefinite"
 
 
-def test_animate_refuses_a_gif_and_other_names(runner, tmp_path):
+def test_animate_writes_a_looping_gif(runner, tmp_path):
+    from PIL import Image  # matplotlib's own dependency, which its PillowWriter uses
+
+    target = tmp_path / "modes.gif"
+    result = runner.invoke(app, ["modes", str(PROBLEMS_DIR / "simple-pendulum.txt"), "--animate", str(target)])
+    assert result.exit_code == 0, result.stderr
+    with Image.open(target) as gif:
+        assert gif.format == "GIF" and gif.n_frames == FRAMES and gif.info.get("loop") == 0
+        first = gif.convert("RGB").tobytes()
+        gif.seek(FRAMES // 2)  # half a cycle on, the pendulum is on the other side
+        assert gif.convert("RGB").tobytes() != first
+    assert [p.name for p in tmp_path.iterdir()] == ["modes.gif"]  # no temporary file left
+
+
+def test_animate_refuses_other_names(runner, tmp_path):
     pendulums = str(PROBLEMS_DIR / "coupled-pendulums.txt")
-    gif = runner.invoke(app, ["modes", pendulums, "--animate", str(tmp_path / "m.gif")])
-    assert gif.exit_code == 2
-    assert "a .gif needs a GIF encoder" in gif.stderr and "write an .svg" in gif.stderr
-    assert not (tmp_path / "m.gif").exists()
     other = runner.invoke(app, ["modes", pendulums, "--animate", str(tmp_path / "m.png")])
-    assert other.exit_code == 2 and "ending in .svg" in other.stderr
+    assert other.exit_code == 2 and "ending in .svg or .gif" in other.stderr
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_one_page_is_one_problem(runner):

@@ -46,18 +46,14 @@ PlotOpt = Annotated[
 
 
 def animation_target(value: str | None) -> str | None:
-    """``modes --animate``: an .svg file (checked before any work; .gif is refused with the reason)."""
+    """``modes --animate``: an .svg or .gif file name (checked before any work)."""
     if value is None:
         return None
     from pathlib import Path
 
     suffix = Path(value).suffix.lower()
-    if suffix == ".gif":
-        from vibcalc.render.svg import GIF_REFUSED
-
-        raise typer.BadParameter(f"cannot draw to {value!r}: {GIF_REFUSED}")
-    if suffix != ".svg" or not Path(value).name[: -len(suffix)]:
-        raise typer.BadParameter(f"cannot draw to {value!r}: give a file name ending in .svg")
+    if suffix not in (".svg", ".gif") or not Path(value).name[: -len(suffix)]:
+        raise typer.BadParameter(f"cannot draw to {value!r}: give a file name ending in .svg or .gif")
     return value
 
 
@@ -65,10 +61,10 @@ AnimateOpt = Annotated[
     str | None,
     typer.Option(
         "--animate",
-        metavar="FILE.svg",
+        metavar="FILE",
         callback=animation_target,
-        help="Write the mode shapes moving, as the mechanism drawing of --plot: an SVG that animates itself "
-        "in any browser (no script). One problem file.",
+        help="Write the mode shapes moving, as the mechanism drawing of --plot: FILE.svg animates itself "
+        "in any browser (no script), FILE.gif loops in any image viewer. One problem file.",
         show_default=False,
     ),
 ]
@@ -80,9 +76,14 @@ def write_animation(target: str | None, animation) -> None:
         return
     from pathlib import Path
 
-    from vibcalc.render.svg import write_animation as write
+    if Path(target).suffix.lower() == ".gif":
+        from vibcalc.render.plot import write_gif
 
-    write(animation, Path(target))
+        write_gif(animation, Path(target))
+    else:
+        from vibcalc.render.svg import write_animation as write
+
+        write(animation, Path(target))
 
 
 def check_batch(target: str | None, files: list[str]) -> None:

@@ -223,12 +223,6 @@ def figure_svg(figure: Figure) -> str:
     return text[text.index("<svg") :]
 
 
-GIF_REFUSED = (
-    "a .gif needs a GIF encoder, which none of vibcalc's libraries is kept for; write an .svg "
-    "(it moves by itself in any browser), or convert one"
-)
-
-
 def write_animation(animation: Animation, path: Path) -> None:
     """Write the animated SVG to ``path`` whole or not at all (a temporary file beside it, renamed)."""
     directory = path.parent if str(path.parent) else Path(".")
