@@ -75,24 +75,14 @@ class _Printer(MathMLPresentationPrinter):
             return self._mi(sym.name)
         return super()._print_Symbol(sym, style)
 
-    def _print_Function(self, e):
-        if isinstance(e, AppliedUndef) and len(e.args) == 1 and e.args[0] == sp.Symbol("t"):
-            return self._print(sp.Symbol(e.func.__name__))
-        return super()._print_Function(e)
-
-    def _print_Derivative(self, e):
-        counts = list(e.variable_count)
-        if isinstance(e.expr, AppliedUndef) and len(counts) == 1 and counts[0][0] == sp.Symbol("t"):
-            order = int(counts[0][1])
-            if order in (1, 2):
-                over = self.dom.createElement("mover")
-                over.setAttribute("accent", "true")
-                over.appendChild(self._print(e.expr))
-                mark = self.dom.createElement("mo")
-                mark.appendChild(self.dom.createTextNode("\u02d9" if order == 1 else "\u00a8"))
-                over.appendChild(mark)
-                return over
-        return super()._print_Derivative(e)
+    def _print_Dotted(self, e):
+        over = self.dom.createElement("mover")
+        over.setAttribute("accent", "true")
+        over.appendChild(self._print(sp.Symbol(e.base)))
+        mark = self.dom.createElement("mo")
+        mark.appendChild(self.dom.createTextNode("\u02d9" if e.order == 1 else "\u00a8"))
+        over.appendChild(mark)
+        return over
 
     def _print_OrderedSum(self, expr):
         mrow = self.dom.createElement("mrow")
@@ -122,6 +112,50 @@ class _Printer(MathMLPresentationPrinter):
         return mrow
 
 
+_DOTTED: list = []
+
+
+def _dotted_class() -> type:
+    """An atom standing for a coordinate's velocity or acceleration (θ̇, θ̈): printed as the name with a dot
+    over it, and never put in brackets as sympy's printers put a Derivative ((θ̇)², m·(ṙ))."""
+
+    class Dotted(sp.Symbol):
+        order = 1
+
+        def __new__(cls, name: str, order: int):
+            made = super().__new__(cls, f"{name}{chr(0x2032) * order}")  # θ′, θ″: sorted just after θ
+            made.base, made.order = name, order
+            return made
+
+        @classmethod
+        def class_key(cls):
+            return sp.Symbol.class_key()  # ordered among the other names, as the plain format orders them
+
+    return Dotted
+
+
+def _readable(expr):
+    """θ(t) as the symbol θ and its time derivatives as dotted atoms, for the printer."""
+    if not isinstance(expr, sp.Basic):
+        return expr
+    if not _DOTTED:
+        _DOTTED.append(_dotted_class())
+    t = sp.Symbol("t")
+    swap: dict = {}
+    for derivative in expr.atoms(sp.Derivative):
+        counts = list(derivative.variable_count)
+        if isinstance(derivative.expr, AppliedUndef) and len(counts) == 1 and counts[0][0] == t:
+            if int(counts[0][1]) in (1, 2):
+                swap[derivative] = _DOTTED[0](derivative.expr.func.__name__, int(counts[0][1]))
+    for call in expr.atoms(AppliedUndef):
+        if call.args == (t,):
+            swap[call] = sp.Symbol(call.func.__name__)
+    if not swap:
+        return expr
+    with sp.evaluate(False):  # the form shown stays as it is
+        return expr.xreplace(swap)
+
+
 def mathml(expr, display: bool = False) -> str:
     """A sympy expression (or equation) as a ``<math>`` element.
 
@@ -132,7 +166,8 @@ def mathml(expr, display: bool = False) -> str:
         expr = sp.Float(expr, 12)
     elif isinstance(expr, int):
         expr = sp.Integer(expr)
-    body = _characters(_Printer({"mul_symbol": None}).doprint(expr))
+    body = _characters(_Printer({"mul_symbol": None}).doprint(_readable(expr)))
+    body = body.replace("<mo>-</mo>", "<mo>\u2212</mo>")  # a minus sign, not a hyphen
     return f'<math display="block">{body}</math>' if display else f"<math>{body}</math>"
 
 
