@@ -87,13 +87,28 @@ def _browse(page: str, tmp_path) -> tuple[dict[str, str], list[str]]:
         pytest.fail(INSTALL)
     path = tmp_path / "page.html"
     path.write_text(page.replace("</body>", PROBE + "</body>"), encoding="utf-8")
-    done = subprocess.run(
+    try:
+        done = _chromium(path, tmp_path)
+    except subprocess.TimeoutExpired as exc:
+        pytest.fail(f"Chromium did not finish loading the page in {exc.timeout} s: {exc.stderr!r:.2000}")
+    body = re.search(r"<body([^>]*)>", done.stdout)
+    assert body is not None, (done.returncode, done.stdout[-2000:], done.stderr[-3000:])
+    found = dict(re.findall(r'data-([a-z-]+)="([^"]*)"', body.group(1)))
+    console = [line for line in done.stderr.splitlines() if ":CONSOLE" in line]
+    return found, console
+
+
+def _chromium(path, tmp_path) -> subprocess.CompletedProcess:
+    """One headless load of the page, the DOM on stdout once the virtual time is spent (a hang guard of
+    10 minutes, not a measurement: the machine may be loaded)."""
+    return subprocess.run(
         [
             CHROMIUM,
             "--headless",
             "--disable-gpu",
             "--no-sandbox",
             "--no-first-run",
+            "--disable-dev-shm-usage",
             f"--user-data-dir={tmp_path / 'profile'}",
             "--enable-logging=stderr",
             "--v=0",
@@ -103,13 +118,8 @@ def _browse(page: str, tmp_path) -> tuple[dict[str, str], list[str]]:
         ],
         capture_output=True,
         text=True,
-        timeout=180,
+        timeout=600,
     )
-    body = re.search(r"<body([^>]*)>", done.stdout)
-    assert body is not None, (done.stdout[-2000:], done.stderr[-2000:])
-    found = dict(re.findall(r'data-([a-z-]+)="([^"]*)"', body.group(1)))
-    console = [line for line in done.stderr.splitlines() if ":CONSOLE" in line]
-    return found, console
 
 
 @pytest.mark.parametrize("name", ["derive", "modes", "response"])
