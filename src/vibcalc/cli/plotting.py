@@ -77,7 +77,7 @@ def write_animation(target: str | None, animation) -> None:
     from pathlib import Path
 
     if Path(target).suffix.lower() == ".gif":
-        from vibcalc.render.plot import write_gif
+        from vibcalc.render.gif import write_gif
 
         write_gif(animation, Path(target))
     else:
