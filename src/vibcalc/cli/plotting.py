@@ -45,6 +45,47 @@ PlotOpt = Annotated[
 ]
 
 
+def animation_target(value: str | None) -> str | None:
+    """``modes --animate``: an .svg or .gif file name (checked before any work)."""
+    if value is None:
+        return None
+    from pathlib import Path
+
+    suffix = Path(value).suffix.lower()
+    if suffix not in (".svg", ".gif") or not Path(value).name[: -len(suffix)]:
+        raise typer.BadParameter(f"cannot draw to {value!r}: give a file name ending in .svg or .gif")
+    return value
+
+
+AnimateOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--animate",
+        metavar="FILE",
+        callback=animation_target,
+        help="Write the mode shapes moving, as the mechanism drawing of --plot: FILE.svg animates itself "
+        "in any browser (no script), FILE.gif loops in any image viewer. One problem file.",
+        show_default=False,
+    ),
+]
+
+
+def write_animation(target: str | None, animation) -> None:
+    """Write the moving picture's file (before the results, as :func:`draw_file`)."""
+    if target is None or animation is None:
+        return
+    from pathlib import Path
+
+    if Path(target).suffix.lower() == ".gif":
+        from vibcalc.render.gif import write_gif
+
+        write_gif(animation, Path(target))
+    else:
+        from vibcalc.render.svg import write_animation as write
+
+        write(animation, Path(target))
+
+
 def check_batch(target: str | None, files: list[str]) -> None:
     """A picture file holds one problem's picture: with several files, only ``term``."""
     if target is not None and target != "term" and len(files) > 1:
