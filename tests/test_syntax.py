@@ -195,7 +195,9 @@ def test_every_statement_rule_has_its_typed_class():
 
     grammar = Path(nodes.__file__).with_name("grammar.lark").read_text(encoding="utf-8")
     statement_rules = set(re.findall(r"-> (\w+)", grammar.split("name_list:")[0]))
-    assert len(statement_rules) == 24  # 19 + steady, force_at, moment, point_item, for_loop
+    assert (
+        len(statement_rules) == 27
+    )  # 19 + steady, force_at, moment, point_item, for_loop; frame, rigid_body, steady_rate
     for rule in statement_rules:
         cls = getattr(nodes, "".join(word.capitalize() for word in rule.split("_")))
         assert (

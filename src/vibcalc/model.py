@@ -193,6 +193,40 @@ class Body(Element):
 
 
 @dataclass
+class Frame:
+    """A frame of axes turned from its parent (the ground when None) by body-fixed rotations, in order:
+    ``(("x", alpha), ("y", beta))`` turns about x by α, then about the new y by β."""
+
+    name: str
+    rotations: tuple  # ((axis, angle), ...), axis one of x, y, z
+    parent: Frame | None
+    span: Span
+    spans: tuple = ()  # where each rotation is written
+
+    @property
+    def angles(self) -> tuple:
+        """The angles of the chain's rotations, the ground's child first."""
+        return (self.parent.angles if self.parent else ()) + tuple(angle for _, angle in self.rotations)
+
+
+@dataclass
+class RigidBody(Element):
+    """A 3-D rigid body: mass at its centre G, axes ``frame``, inertia about G in those axes.
+
+    ``inertia`` is the 3×3 tensor about G as rows; ``written`` the tensor as the file gives it, about the
+    point ``about`` (the parallel-axis shift I_G = I_P − m(|d|²E − d dᵀ), d = G − P in the body's
+    axes, is ``offset``)."""
+
+    mass: Expr
+    position: Vec  # G, ground components
+    frame: Frame
+    inertia: tuple  # rows of I_G (body axes)
+    written: tuple | None = None  # rows of the tensor as written, about ``about``
+    about: str | None = None  # the point it is written about (None: about G)
+    offset: tuple | None = None  # d = G − P in the body's axes
+
+
+@dataclass
 class Rotor(Element):
     """A rotating inertia I about an angle."""
 
@@ -319,6 +353,8 @@ class Problem:
     warnings: list[ProblemWarning] = field(default_factory=list)
     steady: tuple[str, ...] = ()  # cyclic coordinates of a steady motion ('steady phi')
     steady_span: Span | None = None
+    steady_rate: Expr | None = None  # the cyclic rate given (steady phi' = w): a spin the statics leave free
+    frames: list[Frame] = field(default_factory=list)
 
     @property
     def name(self) -> str:

@@ -118,6 +118,9 @@ def steady_motion(
         momentum_value, others = _gyroscopic_momentum(forms, problem, kept, point, p, b_phi, inverse, deadline)
         squared = momentum_value**2
         return _reduced(forms, problem, about, deadline, c, kept, M, point, p, momentum_value, squared, others)
+    if problem.steady_rate is not None:
+        momentum_value = _given_rate_momentum(forms, problem, kept, point, p, inverse, deadline)
+        return _reduced(forms, problem, about, deadline, c, kept, M, point, p, momentum_value, momentum_value**2, [])
     # the steady condition ∂V_R/∂q = 0 at the given point: gradient + P/2 ∂(1/C)/∂q
     conditions = [(forms.gradient[i].xreplace(point), inverse.diff(forms.q[i]).xreplace(point) / 2) for i in kept]
     solving = next(((g, d) for g, d in conditions if _nonzero(d, values)), None)
@@ -125,6 +128,7 @@ def steady_motion(
         raise _refuse(
             f"the rate of '{cyclic}' does not change the statics at this configuration, so it fixes no steady motion",
             problem,
+            hint=f"a spin the statics leave free (a sleeping top) is given with its rate: steady {cyclic}' = w",
         )
     squared = su.simplified(-solving[0] / solving[1], deadline, su.simplify_trig)
     for g, d in conditions:
@@ -145,6 +149,30 @@ def steady_motion(
         )
     momentum_value = sp.sqrt(squared)
     return _reduced(forms, problem, about, deadline, c, kept, M, point, p, momentum_value, squared, others)
+
+
+def _given_rate_momentum(
+    forms: StaticForms, problem: Problem, kept: list, point: dict, p: sp.Symbol, inverse: sp.Expr, deadline: Deadline
+) -> sp.Expr:
+    """p_φ = C φ' + b_φ at ``point`` for the rate the file gives (``steady phi' = w``), with the other
+    coordinates at rest; refused unless ∂V_R/∂q = 0 there with that momentum (a steady motion)."""
+    c = forms.names.index(problem.steady[0])
+    b_phi = forms.linear_b[c]
+    momentum_value = sp.expand((problem.steady_rate / inverse + b_phi).xreplace(point))
+    shifted = (p - b_phi) ** 2 * inverse / 2
+    values = forms.values
+    for i in kept:
+        condition = (forms.gradient[i] + shifted.diff(forms.q[i])).xreplace(point).xreplace({p: momentum_value})
+        if _nonzero(su.simplified(condition, deadline), values):
+            where_text = ", ".join(f"{forms.names[j]} = {point[forms.q[j]]}" for j in kept)
+            raise _refuse(
+                f"no steady motion at {where_text} with {problem.steady[0]}' = {sp.sstr(problem.steady_rate)}: "
+                f"the equation of {forms.names[i]} is not balanced there",
+                problem,
+                hint="give the 'about' values of a steady motion at that rate (a sleeping top: upright), "
+                f"or leave the rate out ('steady {problem.steady[0]}') to have it found",
+            )
+    return momentum_value
 
 
 def _gyroscopic_momentum(

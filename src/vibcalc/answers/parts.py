@@ -21,6 +21,7 @@ if TYPE_CHECKING:
 ELEMENT_KINDS = {
     m.Mass: "mass",
     m.Body: "body",
+    m.RigidBody: "body",
     m.Rotor: "rotor",
     m.Spring: "spring",
     m.Torsion: "torsion",

@@ -164,6 +164,31 @@ DIMENSIONS = _code(
     "correct the unit or the expression the message names",
 )
 
+# 3-D rigid bodies (E22x, docs/format.md "Rigid bodies in 3-D")
+BODY_INERTIA = _code(
+    "E220",
+    M,
+    "a 3-D body's inertia: missing, not three moments or a 3×3 tensor, not symmetric, not positive definite, "
+    "or principal moments that break the triangle inequality (A + B ≥ C)",
+    "give the principal moments `inertia (I1, I2, I3)` or the symmetric tensor of a real body (the message says "
+    "which moments fail)",
+)
+UNKNOWN_AXIS = _code(
+    "E221", M, "an unknown axis of a rotation or of a frame (the axes are x, y, z)", "write `x`, `y` or `z`"
+)
+SINGULAR_ROTATIONS = _code(
+    "E222",
+    M,
+    "a frame's rotation sequence singular at the configuration studied (gimbal lock: Euler's z-x-z at θ = 0)",
+    "choose a sequence regular there, e.g. Tait–Bryan `rotations x a, y b, z c` about an upright position",
+)
+NOT_IN_BODY = _code(
+    "E223",
+    M,
+    "the point a body's inertia is given about is not fixed in the body",
+    "give the inertia about the centre or about a point of the body (a fixed tip)",
+)
+
 # E3xx: a model vibcalc cannot analyse correctly (PhysicsError)
 PHYSICS = _code(
     "E300", X, "a physics error (codes `E3xx` are given by the analysis)", "the message says why; the hint what to try"

@@ -21,16 +21,19 @@ from vibcalc import model as m
 from vibcalc.errors import Source, Span, codes
 from vibcalc.lang import dimensions, overrides, units, validate
 from vibcalc.lang import nodes as syn
+from vibcalc.lang.bodies import BodyStatements
 from vibcalc.lang.elements import ElementStatements
 from vibcalc.lang.evaluate import TIME, parameter_symbol
 from vibcalc.lang.syntax import parse
 
 
-class Builder(ElementStatements):
+class Builder(BodyStatements, ElementStatements):
     """Turns a :class:`~vibcalc.lang.nodes.Program` into a :class:`~vibcalc.model.Problem`."""
 
     # ------------------------------------------------------------ statements
     def build(self) -> m.Problem:
+        self.frames = []
+        self.steady_rate = None
         for statement in self.program.statements:
             for name, span in self.defined_names(statement):
                 self.declared_later.setdefault(name, span)
@@ -51,6 +54,7 @@ class Builder(ElementStatements):
         validate.check_gravity(self)
         validate.check_degrees(self)
         validate.check_inertias(self)
+        self.check_rotations()
         dimensions.check(self)
         return m.Problem(
             source=self.source,
@@ -67,6 +71,8 @@ class Builder(ElementStatements):
             warnings=self.warnings,
             steady=tuple(self.steady),
             steady_span=self.steady_span,
+            steady_rate=self.steady_rate,
+            frames=self.frames,
         )
 
     @staticmethod

@@ -213,6 +213,8 @@ def _positions(element) -> list:
 def _angles(element) -> list:
     if isinstance(element, (m.Body, m.Rotor, m.Torsion, m.Moment)):
         return [element.angle]
+    if isinstance(element, m.RigidBody):
+        return list(element.frame.angles)
     return []
 
 
@@ -347,7 +349,10 @@ def _check_element(builder: Draft, dims: Dimensions, element, solve: bool) -> No
         coefficient = _coefficient(element)
         c = None if coefficient is None else dims.dim(coefficient)
         has = "" if c in (None, _NUMBER) else f", {_show(coefficient)} is in {c.si()}"
-        if isinstance(element, (m.Mass, m.Body)):
+        if isinstance(element, m.RigidBody):
+            for entry in dict.fromkeys(x for row in (element.written or element.inertia) for x in row if x != 0):
+                _require(dims, entry, MASS * LENGTH**2, f"the moment of inertia {_show(entry)}", solve, ", not kg*m^2")
+        if isinstance(element, (m.Mass, m.Body, m.RigidBody)):
             _require(dims, element.mass, MASS, f"the mass {_show(element.mass)}", solve, ", not a mass")
         if isinstance(element, (m.Body, m.Rotor)):
             inertia = element.inertia

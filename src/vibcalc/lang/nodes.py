@@ -367,6 +367,54 @@ class ForLoop(_Statement):
     body: _Statement
 
 
+@node
+class Rotation(Node):
+    """``z psi`` in a ``frame`` line: a body-fixed rotation about an axis of the frame turned so far."""
+
+    axis: Ident
+    angle: Node
+
+
+@node
+class Frame(_Statement):
+    """``frame F [in A] rotations z psi, x theta, z phi``: axes turned from the ground (or from A)."""
+
+    span: Span
+    name: Ident
+    parent: Ident | None
+    rotations: tuple
+
+    @classmethod
+    def from_children(cls, span, children):
+        return cls(span, children[0], children[1], tuple(children[2:]))
+
+
+@node
+class RigidBody(_Statement):
+    """``body m at G frame F inertia (I1, I2, I3) [about P]``: a 3-D rigid body."""
+
+    span: Span
+    mass: Node
+    at: Node
+    frame: Ident
+    inertia: Node | None
+    about: Node | None
+
+
+@node
+class SteadyRate(_Statement):
+    """``steady phi' = w``: φ is cyclic and spins at the rate w (a sleeping top: the statics leave it free)."""
+
+    span: Span
+    name: Ident
+    primes: str
+    rate: Node
+
+    @classmethod
+    def from_children(cls, span, children):
+        return cls(span, children[0], str(children[1]), children[2])
+
+
 Statement = _Statement
 
 
@@ -400,4 +448,5 @@ STATEMENT_KEYWORDS = (
     "about",
     "steady",
     "for",
+    "frame",
 )

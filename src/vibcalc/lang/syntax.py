@@ -182,6 +182,11 @@ class ToSyntax(Transformer_NonRecursive):
         ident, first, last = children
         return Family(ident.id, self.span(meta), first, last)
 
+    @v_args(meta=True)
+    def rotation(self, meta, children):
+        axis, angle = children
+        return nodes.Rotation(self.span(meta), axis, angle)
+
     def name_list(self, children):
         return list(children)
 

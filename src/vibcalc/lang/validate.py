@@ -24,6 +24,9 @@ def check_coordinates_used(builder: Draft) -> None:
         if isinstance(value, m.Vec):
             for c in value.components:
                 collect(c)
+        elif isinstance(value, m.Frame):
+            for c in value.angles:
+                collect(c)
         elif value is not None and hasattr(value, "atoms"):
             used.update(value.atoms(sp.core.function.AppliedUndef))
 
@@ -114,7 +117,7 @@ def check_gravity(builder: Draft) -> None:
     g = gravity[0]
     acts = False
     for element in builder.elements:
-        if not isinstance(element, (m.Mass, m.Body)):
+        if not isinstance(element, (m.Mass, m.Body, m.RigidBody)):
             continue
         scalar = not isinstance(element.position, m.Vec)
         if scalar and g.line_axis is None:
@@ -158,6 +161,9 @@ def _angle_coordinates(builder: Draft) -> set:
         if isinstance(value, m.Vec):
             for c in value.components:
                 collect(c)
+        elif isinstance(value, m.Frame):
+            for c in value.angles:
+                angles.update(s for s in c.atoms(sp.core.function.AppliedUndef) if s in symbols)
         elif value is not None and hasattr(value, "atoms"):
             for call in value.atoms(sp.sin, sp.cos, sp.tan):
                 angles.update(s for s in call.atoms(sp.core.function.AppliedUndef) if s in symbols)
@@ -201,7 +207,9 @@ def check_inertias(builder: Draft) -> None:
     values = {p.symbol: p.value for p in builder.parameters if p.value is not None}
     for element in builder.elements:
         for attr, what in (("mass", "mass"), ("inertia", "moment of inertia")):
-            value = getattr(element, attr, None) if isinstance(element, (m.Mass, m.Body, m.Rotor)) else None
+            value = (
+                getattr(element, attr, None) if isinstance(element, (m.Mass, m.Body, m.Rotor, m.RigidBody)) else None
+            )
             if not isinstance(value, sp.Basic) or value.atoms(sp.core.function.AppliedUndef):
                 continue
             value = value.xreplace(values)

@@ -19,6 +19,7 @@ import sympy as sp
 from vibcalc import model as m
 from vibcalc.mechanics.constraints import Reduction, reduce_constraints
 from vibcalc.mechanics.lagrange import LagrangesEquations, lagranges_equations
+from vibcalc.mechanics.rigid import BodyRotation, body_rotation
 from vibcalc.mechanics.tidy import tidy
 from vibcalc.runtime.deadline import Deadline, unlimited
 
@@ -133,7 +134,7 @@ class Mechanics:
         """w/2 |ṙ|² terms of T: each mass with its position, each rotation with its angle."""
         parts = []
         for element in self.problem.elements:
-            if isinstance(element, (m.Mass, m.Body)):
+            if isinstance(element, (m.Mass, m.Body, m.RigidBody)):
                 comps = self.substitute_all(vector_components(element.position))
                 if comps:
                     parts.append(InertialPart(element.mass, comps, element))
@@ -142,9 +143,16 @@ class Mechanics:
         return parts
 
     @cached_property
+    def body_rotations(self) -> list[BodyRotation]:
+        """R, ω and ½ ω·I_G·ω of each 3-D rigid body (in the file's coordinates)."""
+        return [body_rotation(e, self.t, self.deadline) for e in self.problem.elements_of(m.RigidBody)]
+
+    @cached_property
     def kinetic_terms(self) -> list[ScalarTerm]:
-        """The written-out kinetic-energy terms."""
-        return [
+        """The kinetic-energy terms that are not ½ w |ṙ|²: each 3-D body's ½ ω·I_G·ω, and the terms written
+        out."""
+        rotational = [ScalarTerm(self.substitute(r.energy), r.element) for r in self.body_rotations]
+        return rotational + [
             ScalarTerm(self.substitute(e.expr), e)
             for e in self.problem.elements_of(m.EnergyTerm)
             if e.kind == "kinetic"
@@ -180,7 +188,7 @@ class Mechanics:
         terms = []
         g = self.gravity
         for element in self.problem.elements:
-            if isinstance(element, (m.Mass, m.Body)) and g is not None:
+            if isinstance(element, (m.Mass, m.Body, m.RigidBody)) and g is not None:
                 height = self._gravity_height(element.position)
                 if height is not None:
                     terms.append(ScalarTerm(self.substitute(-element.mass * g.g * height), g))

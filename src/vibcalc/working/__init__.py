@@ -26,6 +26,7 @@ if TYPE_CHECKING:
     from vibcalc.analysis import Analysis
 
 from vibcalc.working.answer_notes import Note, NoteKind, notes, time_notes
+from vibcalc.working.bodies import rigid_body_steps
 from vibcalc.working.force import force_method_steps
 from vibcalc.working.lagrange import lagrange_steps, textbook_order
 from vibcalc.working.linearization import (
@@ -60,6 +61,7 @@ def _statics(analysis: Analysis) -> list[Step]:
 
 ORDER: tuple[tuple[str, Builder], ...] = (
     ("constraints", lambda mech, a: constraint_steps(mech.problem, mech.reduction)),
+    ("energies", lambda mech, a: rigid_body_steps(mech)),
     ("energies", lambda mech, a: energies_by_element(mech)),
     ("lagrange", lambda mech, a: lagrange_steps(mech.lagrange, mech.q)),
     ("lagrange", lambda mech, a: force_method_steps(mech)),  # the force method beside it (1 DOF)
@@ -108,6 +110,7 @@ __all__ = [
     "STAGES",
     "Builder",
     "characteristic_steps",
+    "rigid_body_steps",
     "condensation_steps",
     "constraint_steps",
     "deviation_steps",

@@ -116,11 +116,19 @@ def parametrization_steps(problem: m.Problem, reduction: Reduction) -> list[Step
 def element_steps(mech: Mechanics) -> list[Step]:
     """T and V element by element, as the note writes them before summing: ½ m (ẋ² + ẏ²), ½ k (r − l₀)²."""
     t = mech.t
+    from vibcalc import model as m
+
+    def label(element, rigid: str) -> str:
+        return element.text + (f" ({rigid})" if isinstance(element, m.RigidBody) else "")
+
     kinetic = [
-        Labelled(part.element.text, tidy(part.weight * sum(c.diff(t) ** 2 for c in part.components) / 2, mech.deadline))
+        Labelled(
+            label(part.element, "½ m v_G·v_G"),
+            tidy(part.weight * sum(c.diff(t) ** 2 for c in part.components) / 2, mech.deadline),
+        )
         for part in mech.inertial_parts
     ]
-    kinetic += [Labelled(term.element.text, term.expr) for term in mech.kinetic_terms]
+    kinetic += [Labelled(label(term.element, "½ ω·I_G·ω"), term.expr) for term in mech.kinetic_terms]
     potential = [Labelled(term.element.text, term.expr) for term in mech.potential_terms]
     steps = []
     if len(kinetic) > 1:
