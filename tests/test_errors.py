@@ -255,7 +255,10 @@ CASES = [
     ),
     pytest.param(
         H + "point G = (x, 0)\nbody m at G",
-        "p.txt:4:8: error: unexpected 'at'; expected ',' [E101]\n  4 | body m at G\n    |        ^^\n  hint: a body needs its mass, its moment of inertia about its centre, its centre and its angle: 'body m, J at G angle phi'",
+        "p.txt:4:12: error: unexpected end of line; expected 'frame' [E101]\n  4 | body m at G\n    |            ^\n"
+        "  hint: a body needs its mass, its moment of inertia about its centre, its centre and its angle: "
+        "'body m, J at G angle phi' (in the plane), or its mass, centre, frame and inertia: "
+        "'body m at G frame F inertia (I1, I2, I3)' (in 3-D)",
         id="body-without-inertia",
     ),
 ]

@@ -306,3 +306,45 @@ def test_rotor_campbell_sweep(rotor_problem):
     # ω_backward = nΩ: Id n²Ω² + Ip n Ω² = kt
     assert critical[1] == pytest.approx(math.sqrt(kt / (Id + Ip)), rel=1e-8)
     assert critical[2] == pytest.approx(math.sqrt(kt / (4 * Id + 2 * Ip)), rel=1e-8)
+
+
+def test_units_and_dimensions_of_a_body():
+    """With units the top gives the same numbers; an inertia in kg·m is refused at its body (E208)."""
+    text = (PROBLEMS_DIR / "heavy-top.txt").read_text()
+    line = next(x for x in text.splitlines() if x.startswith("parameters:"))
+    with_units = "parameters: m = 1 kg, g = 9.81 m/s^2, l = 10 cm, I1 = 0.02 kg*m^2, I3 = 0.008 kg*m^2, w3 = 50 rad/s"
+    got = sorted(float(f) for f in vibcalc.parse(text.replace(line, with_units)).freq().frequencies)
+    assert got == pytest.approx([0.0, 2.86207313, 17.13792687], rel=1e-8)
+    wrong = with_units.replace("I1 = 0.02 kg*m^2", "I1 = 0.02 kg*m")
+    with pytest.raises(vibcalc.VibcalcError) as info:
+        vibcalc.parse(text.replace(line, wrong))
+    assert info.value.code == "E208" and "kg*m^2" in info.value.message
+
+
+# ---- the working, in every format ------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("fmt", ["table", "plain", "markdown", "latex", "json"])
+def test_working_shows_rotations_omega_inertia_and_T_per_body(fmt):
+    import json
+    from importlib import resources
+
+    import jsonschema
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    path = str(PROBLEMS_DIR / "heavy-top.txt")
+    result = CliRunner().invoke(app, ["derive", path, "--show-steps", "--format", fmt])
+    assert result.exit_code == 0, result.stderr
+    out = result.stdout.replace("$F$", "F")  # LaTeX sets the frame's name in math
+    assert "?" not in out.replace("?'", "")  # no character the format cannot write
+    for title in ("Rotation matrix of frame F", "Angular velocity of the body", "Inertia of the body"):
+        assert title in out
+    assert "Kinetic energy of the body in frame F" in out
+    if fmt == "json":
+        doc = json.loads(out)
+        schema = json.loads(resources.files("vibcalc").joinpath("schema.json").read_text(encoding="utf-8"))
+        jsonschema.Draft202012Validator(schema).validate(doc)
+        texts = " ".join(json.dumps(step) for step in doc["steps"])
+        assert "I_G = I_O" in texts  # the parallel-axis shift is shown

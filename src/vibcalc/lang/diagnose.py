@@ -100,7 +100,10 @@ DIRECTION_WORDS = frozenset(
 STATEMENT_FORMS = {
     "mass": "a mass is written 'mass m at P' (P a point, or a scalar position such as x)",
     "body": "a body needs its mass, its moment of inertia about its centre, its centre and its angle: "
-    "'body m, J at G angle phi'",
+    "'body m, J at G angle phi' (in the plane), or its mass, centre, frame and inertia: "
+    "'body m at G frame F inertia (I1, I2, I3)' (in 3-D)",
+    "frame": "a frame is written 'frame F rotations x alpha, y beta, z gamma' (body-fixed rotations about x, y, "
+    "z), or 'frame B in F rotations z phi' to turn from the frame F",
     "rotor": "a rotor is written 'rotor J angle phi'",
     "spring": "a spring is written 'spring k between A and B' (optionally 'length l0', 'along (1, 0)') "
     "or 'spring k stretch x - l0'",
@@ -113,7 +116,8 @@ STATEMENT_FORMS = {
     "moment": "a moment is written 'moment M0 on phi' (phi the angle it turns)",
     "constraint": "a constraint is written 'constraint lhs = rhs'",
     "about": "starting values are written 'about x = 0, theta = pi'",
-    "steady": "a steady motion names its cyclic coordinates: 'steady phi' (with 'about theta = 0.6')",
+    "steady": "a steady motion names its cyclic coordinates: 'steady phi' (with 'about theta = 0.6'), or a "
+    "cyclic coordinate and its rate: 'steady gamma' = w3'",
     "point": "a point is written 'point P = (x, y)'",
     "let": "a definition is written 'let name = expression'",
     "coordinates": "coordinates are listed as 'coordinates: x, theta'",

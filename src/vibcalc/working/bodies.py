@@ -8,10 +8,13 @@ import sympy as sp
 from vibcalc import model as m
 from vibcalc import rotations
 from vibcalc.mechanics import Mechanics, tidy
-from vibcalc.steps import Labelled, Step
+from vibcalc.steps import Labelled, Step, symbol_text
 
 
 def _angle_text(angle) -> str:
+    """An angle as written: a coordinate by its letter (α), an expression in plain text (Omega*t)."""
+    if isinstance(angle, sp.core.function.AppliedUndef):
+        return symbol_text(angle.func.__name__)
     return sp.sstr(angle).replace("(t)", "")
 
 
@@ -37,7 +40,7 @@ def frame_steps(problem: m.Problem) -> list[Step]:
             Step(
                 f"Rotation matrix of frame {frame.name}",
                 lines,
-                "body-fixed rotations, each about an axis of the frame as turned so far: R = R₁R₂…Rₙ"
+                "body-fixed rotations, each about an axis of the frame as turned so far: R = R₁ R₂ ... Rₙ"
                 + (f" after {frame.parent.name}'s" if frame.parent else "")
                 + "; its columns are the frame's axes x, y, z in ground components",
                 "energies",
@@ -60,7 +63,7 @@ def body_steps(mech: Mechanics) -> list[Step]:
             Step(
                 f"Angular velocity of the body in frame {name}",
                 Labelled(f"ω = {rates} (body axes)", rotation.angular_velocity),
-                "the successive axis rates, each axis aⱼ expressed in the body's axes: ω = Rₙᵀ…R₂ᵀ e₁ θ̇₁ + … + eₙ θ̇ₙ",
+                "the successive axis rates, each axis aⱼ expressed in the body's axes: ω = Rₙᵀ ... R₂ᵀ e₁ θ̇₁ + ... + eₙ θ̇ₙ",
                 "energies",
             )
         )
