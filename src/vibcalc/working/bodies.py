@@ -63,7 +63,8 @@ def body_steps(mech: Mechanics) -> list[Step]:
             Step(
                 f"Angular velocity of the body in frame {name}",
                 Labelled(f"ω = {rates} (body axes)", rotation.angular_velocity),
-                "the successive axis rates, each axis aⱼ expressed in the body's axes: ω = Rₙᵀ ... R₂ᵀ e₁ θ̇₁ + ... + eₙ θ̇ₙ",
+                "the successive axis rates, each axis aⱼ expressed in the body's axes: "
+                "ω = Rₙᵀ ... R₂ᵀ e₁ θ̇₁ + ... + eₙ θ̇ₙ",
                 "energies",
             )
         )
