@@ -7,6 +7,10 @@ energies, constraints and equations are the job of :mod:`vibcalc.mechanics`.
 Generalized coordinates are sympy functions of time ``t`` (as
 ``sympy.physics.mechanics.dynamicsymbols`` makes them), parameters are
 positive symbols.
+
+Why it is over 400 lines: it is the one catalogue of what a problem file can hold (each element kind,
+3-D frames and bodies, continuous members), each a short dataclass with no logic; split, every reader
+of the model would import several modules to see one problem.
 """
 
 from __future__ import annotations
