@@ -40,6 +40,8 @@ class Expected:
     zetas: list = field(default_factory=list)
     zeta_numbers: list = field(default_factory=list)
     omega_d_numbers: list = field(default_factory=list)
+    eigenvalue_numbers: list = field(default_factory=list)  # every eigenvalue s of the state matrix
+    omega_n_numbers: list = field(default_factory=list)  # the undamped system's ω beside damped modes
     kind: str | None = None
     growth: float | None = None
     floquet: str | None = None  # periodic coefficients: "stable" or "unstable" from the Floquet multipliers
@@ -89,6 +91,10 @@ def expected_answers(path: Path) -> Expected:
             out.omega_numbers = [float(v) for v in value.split(",")]
         elif key == "omega_d [rad/s]":
             out.omega_d_numbers = [float(v) for v in value.split(",")]
+        elif key == "omega_n [rad/s]":
+            out.omega_n_numbers = [float(v) for v in value.split(",")]
+        elif key == "s":
+            out.eigenvalue_numbers = [complex(v.strip().replace("i", "j")) for v in value.split(",")]
         elif key == "zeta":
             try:
                 out.zeta_numbers = [float(v) for v in value.split(",")]

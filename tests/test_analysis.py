@@ -34,12 +34,15 @@ def test_negative_parameter_values_keep_symbolic_work_true():
 
 
 def test_overdamped_mode():
+    # ζ = 2.5 > 1: two real roots s = (−c ± √(c² − 4mk))/2m, each a mode of its own (not one merged
+    # "mode" with ω = √(s₁s₂) and ζ)
     text = "coordinates: x\nparameters: m = 1, k = 100, c = 50\nmass m at x\nspring k stretch x\ndamper c rate x'\n"
-    (mode,) = answers.frequencies(load(text)).modes
-    assert mode.kind == "overdamped"
-    assert mode.omega == pytest.approx(10.0)
-    assert mode.zeta == pytest.approx(2.5)
-    assert mode.zeta_closed_form is not None
+    modes = answers.frequencies(load(text)).modes
+    roots = sorted([(-50 + math.sqrt(2100)) / 2, (-50 - math.sqrt(2100)) / 2], key=abs)
+    assert [md.kind for md in modes] == ["overdamped", "overdamped"]
+    assert [md.eigenvalues[0].real for md in modes] == pytest.approx(roots, rel=1e-12)
+    assert [md.time_constant for md in modes] == pytest.approx([-1 / s for s in roots], rel=1e-12)
+    assert all(md.omega is None and md.zeta is None and md.closed_form is None for md in modes)
 
 
 def test_singular_mass_matrix_is_a_clear_error():

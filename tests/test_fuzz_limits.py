@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import subprocess
 import sys
@@ -90,7 +91,13 @@ def test_critical_damping_is_its_own_word(c, kind):
         cwd=ROOT,
     )
     assert done.returncode == 0, done.stderr
-    [row] = [line.split() for line in done.stdout.splitlines() if not line.startswith("#")]
+    rows = [line.split() for line in done.stdout.splitlines() if not line.startswith("#")]
+    if kind == "overdamped":  # two real roots s = (−c ± √(c² − 16))/2, each its own row with its s
+        roots = sorted([(-c + math.sqrt(c * c - 16)) / 2, (-c - math.sqrt(c * c - 16)) / 2], key=abs)
+        assert [row[1] for row in rows] == [kind, kind]
+        assert [float(row[8]) for row in rows] == pytest.approx(roots, rel=1e-9)
+        return
+    [row] = rows
     assert row[1] == kind
     assert float(row[5]) == pytest.approx(c / 4, abs=1e-9)
     if kind == "critically-damped":

@@ -27,7 +27,7 @@ def test_header_names_source_and_answer(path):
     assert text.startswith("# Source:"), "each problem names its source first"
     expected = expected_answers(path)
     assert expected.dof is not None
-    assert expected.omegas or expected.omega_numbers or expected.kind or expected.floquet
+    assert expected.omegas or expected.omega_numbers or expected.kind or expected.floquet or expected.eigenvalue_numbers
 
 
 @pytest.mark.parametrize("path", PROBLEMS, ids=IDS)
@@ -52,7 +52,10 @@ def test_freq_matches_header(path):
         if expected.growth is not None:
             assert result.findings.linear.floquet.growth_rate == pytest.approx(expected.growth, rel=1e-6)
         return
-    assert len(result.modes) == expected.dof
+    if any(len(md.eigenvalues) == 1 for md in result.modes):  # a real root s is a mode of its own
+        assert sum(len(md.eigenvalues) for md in result.modes) == 2 * expected.dof
+    else:
+        assert len(result.modes) == expected.dof
 
     vibrating = [md for md in result.modes if md.kind != "massless"]  # condensed statically: no ω of its own
     if expected.omegas:
@@ -65,7 +68,7 @@ def test_freq_matches_header(path):
             remaining.remove(match)
 
     if expected.omega_numbers:
-        got = sorted(md.omega for md in vibrating)
+        got = sorted(md.omega for md in vibrating if md.omega is not None)
         assert got == pytest.approx(sorted(expected.omega_numbers), rel=2e-5, abs=1e-9)
 
     if expected.zetas:
@@ -74,6 +77,18 @@ def test_freq_matches_header(path):
         assert [md.zeta for md in result.modes] == pytest.approx(expected.zeta_numbers, rel=1e-6)
     if expected.omega_d_numbers:
         assert [md.omega_d for md in result.modes] == pytest.approx(expected.omega_d_numbers, rel=1e-5)
+
+    if expected.omega_n_numbers:
+        got = sorted(md.omega_n for md in result.modes if md.omega_n is not None)
+        assert got == pytest.approx(sorted(expected.omega_n_numbers), rel=2e-5)
+
+    if expected.eigenvalue_numbers:  # each once, to 1e-10
+        got = [s for md in result.modes for s in md.eigenvalues]
+        assert len(got) == len(expected.eigenvalue_numbers)
+        for s in expected.eigenvalue_numbers:
+            nearest = min(got, key=lambda g: abs(g - s))
+            assert abs(nearest - s) <= 1e-10 * abs(s) + 1e-12, f"no eigenvalue {s}; got {got}"
+            got.remove(nearest)
 
     if expected.kind:
         assert [md.kind for md in result.modes] == [expected.kind]

@@ -18,10 +18,11 @@ from vibcalc.errors import VibcalcError
 
 @dataclass(frozen=True, eq=False)
 class Mode:
-    """One mode of vibration: ω in rad/s, f in Hz, ζ, and the shape (largest component 1) as a numpy array."""
+    """One mode of vibration: ω in rad/s (|s| of a damped pair), f in Hz, ζ, its eigenvalues s of the state
+    matrix as a complex numpy array, and the shape (largest component 1) as a numpy array."""
 
     index: int
-    kind: str  # oscillatory, rigid-body, unstable, overdamped
+    kind: str  # oscillatory, rigid-body, unstable, flutter, overdamped, critically-damped, massless
     omega_rad_s: float | None
     f_hz: float | None
     period_s: float | None
@@ -32,6 +33,9 @@ class Mode:
     shape_mass_normalised: Any  # numpy array, or None
     closed_form: Any = None  # sympy expression of ω, or None
     omega_squared: Any = None  # sympy expression of ω², or None
+    eigenvalues: Any = None  # numpy complex array of this mode's s [1/s] (empty for a massless direction)
+    time_constant_s: float | None = None  # τ = −1/s of a real decaying root
+    omega_n_rad_s: float | None = None  # the undamped system's ω (C = 0) paired with a damped mode, or None
 
 
 @dataclass(frozen=True)
@@ -162,6 +166,15 @@ class Result:
         return _array([mode.omega_rad_s for mode in self.modes])
 
     @property
+    def eigenvalues(self) -> Any:
+        """Every eigenvalue s [1/s] of the linearized state matrix, mode by mode, as a complex numpy array
+        (each mode's ``eigenvalues`` in turn; with ``modes=N`` only those of the N listed)."""
+        import numpy as np
+
+        arrays = [mode.eigenvalues for mode in self.modes if mode.eigenvalues is not None]
+        return np.concatenate(arrays) if arrays else np.zeros(0, dtype=complex)
+
+    @property
     def frequencies_hz(self) -> Any:
         """f = ω/2π of each mode in Hz, a numpy array (nan where a mode has no frequency)."""
         return _array([mode.f_hz for mode in self.modes])
@@ -213,6 +226,9 @@ def _mode(mode) -> Mode:
         else np.array([float(x) for x in mode.shape_mass_normalised]),
         closed_form=mode.closed_form,
         omega_squared=mode.omega_squared,
+        eigenvalues=np.array(mode.eigenvalues, dtype=complex),
+        time_constant_s=_finite(mode.time_constant),
+        omega_n_rad_s=_finite(mode.omega_n),
     )
 
 

@@ -331,7 +331,13 @@ class Analysis:
         reduced = self.reduced
         condensation = self.condensation
         massless = len(condensation.massless_directions) if condensation is not None else 0
-        return reduced.mass_matrix.shape[0] + massless + (1 if self.steady is not None else 0)
+        rows = reduced.mass_matrix.shape[0]
+        if self.mode_count is not None and reduced.damped:  # a real root is a mode of its own: count them
+            whole = modes(
+                reduced, self.closed_forms, self.values, self.problem.fully_numeric, self.problem.source, self.deadline
+            )
+            rows = len(whole)
+        return rows + massless + (1 if self.steady is not None else 0)
 
     # ---- what the report reads -----------------------------------------------------------------
     @property
@@ -356,7 +362,7 @@ class Analysis:
         # a condensed direction without inertia has no number of its own, and condensation holds it at a
         # minimum of V (it refuses a maximum): the others decide
         vibrating = [md for md in found if md.kind != "massless"]
-        if not vibrating or any(md.omega is None and md.growth_rate is None for md in vibrating):
+        if not vibrating or any(md.omega is None and md.growth_rate is None and not md.eigenvalues for md in vibrating):
             return None
         return stability(found)
 

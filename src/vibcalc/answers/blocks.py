@@ -19,8 +19,10 @@ UNIT_COLUMNS = {  # unit → (plain key, label, unit)
 
 MODE_WORDS = {
     "rigid-body": "a rigid-body mode (ω = 0): nothing restores the motion, the system moves along it freely",
-    "unstable": "unstable (ω² < 0): a small disturbance grows instead of oscillating",
-    "overdamped": "overdamped (ζ > 1): it returns to the equilibrium without oscillating",
+    "unstable": "unstable (a real eigenvalue s > 0, ω² < 0 undamped): a small disturbance grows as e^(s·t) "
+    "instead of oscillating",
+    "overdamped": "a real eigenvalue s < 0 (overdamped): it decays as e^(s·t) without oscillating, "
+    "with the time constant τ = −1/s",
     "massless": "a direction without inertia, condensed statically: it has no vibration of its own",
     "critically-damped": "critically damped (ζ = 1): it returns to the equilibrium fastest without oscillating",
     "flutter": "flutter (complex s with Re s > 0): a small disturbance oscillates with a growing amplitude",
@@ -98,8 +100,20 @@ def kind_text(mode) -> str:
     return mode.kind
 
 
+def shown_eigenvalues(mode) -> tuple | None:
+    """The real eigenvalues s a mode's row shows (a real root, a divergence s = ±σ); None where the row's
+    other columns say it already: a pair s = −ζω ± iω_d (ω = |s|, ζ, ω_d), ±iω undamped, s = 0 of a free
+    direction."""
+    values = tuple(mode.eigenvalues)
+    if not values or all(s == 0 for s in values) or any(s.imag != 0 for s in values):
+        return None
+    return values
+
+
 def modes_table(modes, unit: str) -> Table:
-    """One row a mode: closed form, the frequency in the chosen unit, f, period, damping, growth, kind."""
+    """One row a mode: the kind, its frequency (|s| of a damped pair) in the chosen unit, f, period,
+    ζ and ω_d of the same eigenvalue, the growth rate, a real eigenvalue s and its time constant, the
+    closed forms. The undamped system's frequencies are not here (:func:`undamped_table`)."""
     key, label, unit_text = UNIT_COLUMNS[unit]
     columns = [
         Column("mode", "mode", kind="text"),
@@ -113,11 +127,10 @@ def modes_table(modes, unit: str) -> Table:
         Column("zeta", "ζ", kind="number", sparse=True),
         Column("omega_d_rad_s", "ω_d", "rad/s", kind="number", sparse=True),
         Column("growth_per_s", "growth rate σ", "1/s", kind="number", sparse=True),
+        Column("eigenvalues_per_s", "s", "1/s", kind="number", sparse=True),
+        Column("time_constant_s", "τ", "s", kind="number", sparse=True),
         Column("closed_form", "ω closed form", kind="expr", sparse=True),
         Column("zeta_closed_form", "ζ closed form", kind="expr", sparse=True),
-        # damped modes: the undamped natural frequency of det(K − ω²M) = 0 and the eigenvalue's modulus |s|
-        Column("omega_n_rad_s", "ω_n undamped", "rad/s", kind="number", sparse=True),
-        Column("eigenvalue_modulus_rad_s", "|s|", "rad/s", kind="number", sparse=True),
     ]
     rows = []
     for mode in modes:
@@ -125,10 +138,25 @@ def modes_table(modes, unit: str) -> Table:
         if unit == "rad/s":
             row.append(mode.frequency_hz)
         zeta_closed = mode.zeta_closed_form if mode.zeta is None else None
-        row += [mode.period, mode.zeta, mode.omega_d, mode.growth_rate, unstable_closed_form(mode), zeta_closed]
-        row += [mode.omega_n, mode.modulus]
+        row += [mode.period, mode.zeta, mode.omega_d, mode.growth_rate, shown_eigenvalues(mode), mode.time_constant]
+        row += [unstable_closed_form(mode), zeta_closed]
         rows.append(tuple(row))
     return Table("modes", "natural frequencies", tuple(columns), tuple(rows))
+
+
+def undamped_table(modes, unit: str) -> list[Table]:
+    """The undamped system's natural frequencies (C = 0: det(K − ω²M) = 0) beside the damped modes whose
+    |s| they differ from — another problem's numbers, so apart from the modes table and labelled so."""
+    paired = [md for md in modes if md.omega_n is not None and md.modulus is not None]
+    if not any(abs(md.omega_n - md.modulus) > 1e-9 * md.modulus for md in paired):
+        return []
+    key, label, unit_text = UNIT_COLUMNS[unit]
+    columns = (
+        Column("mode", "mode", kind="text"),
+        Column(f"undamped_{key}", f"undamped {label}", unit_text, kind="number"),
+    )
+    rows = tuple((str(md.index), in_unit(md.omega_n, unit)) for md in paired)
+    return [Table("undamped", "undamped natural frequencies (C = 0, det(K − ω²M) = 0)", columns, rows)]
 
 
 def shape_tables(modal) -> list[Table]:
@@ -221,7 +249,7 @@ def modal_blocks(findings, unit: str) -> list:
     """freq's body: the modes table, which modes it holds, the characteristic equation when there
     are no modes, and what the special modes mean."""
     modal = findings.modal
-    out: list = [modes_table(modal.modes, unit), *selection_notes(modal)]
+    out: list = [modes_table(modal.modes, unit), *undamped_table(modal.modes, unit), *selection_notes(modal)]
     if not modal.modes and modal.characteristic is not None:
         out += characteristic_blocks(findings.linear.matrices, modal.characteristic)
     return out + mode_notes(modal.modes)

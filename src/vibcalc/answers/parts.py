@@ -238,7 +238,8 @@ class Modal:
         return out
 
     def quiet(self, unit: str) -> list[str]:
-        """``-q``: one frequency a line in the unit (an unstable mode's growth rate negated; nan without a value)."""
+        """``-q``: one frequency a line in the unit (|s| of a damped pair); a mode that does not oscillate — an
+        unstable one, a real root s — prints its rate negated, −|s|; nan without a value."""
         from vibcalc.render import text as tx
 
         lines = []
@@ -246,6 +247,8 @@ class Modal:
             value = tx.in_unit(mode.omega, unit)
             if value is None and mode.kind == "unstable" and mode.growth_rate is not None:
                 lines.append(repr(-float(f"{tx.in_unit(mode.growth_rate, unit) or 0.0:.12g}")))
+            elif value is None and len(mode.eigenvalues) == 1:  # a real root s < 0 (overdamped): s itself
+                lines.append(repr(-float(f"{tx.in_unit(abs(mode.eigenvalues[0].real), unit) or 0.0:.12g}")))
             elif value is None and mode.closed_form is not None:
                 lines.append(quiet_expression(-mode.closed_form if mode.kind == "unstable" else mode.closed_form))
             elif value is None:

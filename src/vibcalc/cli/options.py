@@ -80,8 +80,9 @@ QuietOpt = Annotated[
     typer.Option(
         "--quiet",
         "-q",
-        help="Only the numbers: one frequency a line. An unstable mode (ω² = −s²) prints −s, its growth "
-        "rate negated, so every line is a number; a mode without a number prints nan.",
+        help="Only the numbers: one frequency a line (|s| of a damped pair). A mode that does not oscillate "
+        "prints its rate negated: an unstable one (ω² = −s²) −s, a real decaying root s itself; so every line "
+        "is a number; a mode without a number prints nan.",
     ),
 ]
 NoColorOpt = Annotated[bool, typer.Option("--no-color", help="No colour (NO_COLOR and TERM=dumb do the same).")]

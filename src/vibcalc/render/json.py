@@ -87,7 +87,8 @@ def equilibrium(eq, values) -> dict:
 
 
 def mode(mode, unit: str) -> dict:
-    """One mode: ω in every unit (``frequency`` in ``unit``), ζ, growth, closed forms and shapes."""
+    """One mode: ω in every unit (``frequency`` in ``unit``), ζ, growth, its eigenvalues s, closed forms
+    and shapes."""
     return {
         "index": mode.index,
         "kind": mode.kind,
@@ -101,6 +102,8 @@ def mode(mode, unit: str) -> dict:
         "growth_rate_per_s": finite(mode.growth_rate),
         "omega_n_rad_s": finite(mode.omega_n),
         "eigenvalue_modulus_rad_s": finite(mode.modulus),
+        "eigenvalues_per_s": [complex_number(s) for s in mode.eigenvalues],
+        "time_constant_s": finite(mode.time_constant),
         "closed_form": expression(mode.closed_form),
         "omega_squared": expression(mode.omega_squared),
         "zeta_closed_form": expression(mode.zeta_closed_form),

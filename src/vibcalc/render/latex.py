@@ -34,6 +34,8 @@ _UNICODE = {
     "ω": r"$\omega$",
     "λ": r"$\lambda$",
     "ζ": r"$\zeta$",
+    "τ": r"$\tau$",
+    "σ": r"$\sigma$",
     "±": r"$\pm$",
     "Σ": r"$\Sigma$",
     "∂": r"$\partial$",

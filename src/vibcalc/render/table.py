@@ -10,7 +10,7 @@ import io
 from typing import cast
 
 from rich import box
-from rich.console import Console, Group, JustifyMethod
+from rich.console import Console, Group, JustifyMethod, OverflowMethod
 from rich.panel import Panel
 from rich.table import Table
 from rich.text import Text
@@ -48,7 +48,9 @@ def _table(block: d.Table, first: bool) -> Table:
     for i in shown:
         column = block.columns[i]
         justify = "right" if column.kind == "number" or column.key.startswith("mode") else "left"
-        table.add_column(Text(column.heading), justify=cast(JustifyMethod, justify))
+        # a number that does not fit wraps, never cut to an ellipsis: no digit of an answer is hidden
+        overflow: OverflowMethod = "fold" if column.kind == "number" else "ellipsis"
+        table.add_column(Text(column.heading), justify=cast(JustifyMethod, justify), overflow=overflow)
     for row in block.rows:
         table.add_row(*[Text(tx.cell_text(block.columns[i], row[i])) for i in shown])
     return table

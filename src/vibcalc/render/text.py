@@ -226,10 +226,27 @@ def damped_mode_text(mode) -> str:
     return ", ".join(parts)
 
 
+def eigenvalues_text(values: tuple, digits: int = 6) -> str:
+    """A mode's eigenvalues as one field without spaces: '-0.775342±4.46487i' (a pair s, s̄), '-14.0784'
+    (a real root), '±3.13164' (s = ±σ), '-2,-3' (two real roots)."""
+    if len(values) == 1:
+        return number(values[0].real, digits)
+    first, second = values[0], values[1]
+    if first.imag == 0 and second.imag == 0:
+        if first.real == -second.real:
+            return f"±{number(abs(first.real), digits)}"
+        return ",".join(number(s.real, digits) for s in values)
+    imaginary = f"{number(abs(first.imag), digits)}i"
+    return imaginary if first.real == 0 else f"{number(first.real, digits)}±{imaginary}"
+
+
 def cell_text(column, value, expr_fmt=compact, digits: int | None = None) -> str:
-    """One table cell as text: numbers to ``column.digits`` (or ``digits``), expressions by ``expr_fmt``."""
+    """One table cell as text: numbers to ``column.digits`` (or ``digits``), a tuple of eigenvalues by
+    :func:`eigenvalues_text`, expressions by ``expr_fmt``."""
     if value is None:
         return "-"
+    if isinstance(value, tuple):
+        return eigenvalues_text(value, digits or column.digits)
     if column.kind == "number":
         if isinstance(value, sp.Basic) and not value.is_number:
             return expr_fmt(value)

@@ -48,5 +48,26 @@ def frequency_steps(modes: Iterable[Mode]) -> list[Step]:
             formulas,
             "; ".join(words) or "ω = √(ω²) for each root of the characteristic equation",
             "modes",
+        ),
+        *eigenvalue_steps(modes),
+    ]
+
+
+def eigenvalue_steps(modes: list[Mode]) -> list[Step]:
+    """The eigenvalues s₁, s₂, … of the state matrix, each once, mode by mode in the table's order, when the
+    modes come from it (damped, gyroscopic or circulatory systems)."""
+    if not any(md.modulus is not None or len(md.eigenvalues) == 1 for md in modes):
+        return []
+    formulas: list[sp.Eq] = []
+    for s in (s for mode in modes for s in mode.eigenvalues):
+        value = sp.Float(s.real, 10) + sp.I * sp.Float(s.imag, 10) if s.imag else sp.Float(s.real, 10)
+        formulas.append(sp.Eq(sp.Symbol(f"s_{len(formulas) + 1}"), value, evaluate=False))
+    return [
+        Step(
+            "Eigenvalues of the state matrix",
+            formulas,
+            "det(s²M + s(C + G) + K) = 0: a pair s = −ζω ± iω_d with ω = |s|; a real s is a mode of its own, "
+            "decaying with the time constant τ = −1/s (s < 0) or growing as e^(s·t) (s > 0)",
+            "modes",
         )
     ]

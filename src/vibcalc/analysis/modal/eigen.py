@@ -83,6 +83,20 @@ def banded_eigh(K, M, count: int | None = None, top: bool = False):
     return w2, scale[:, None] * psi
 
 
+def real_w2_mode(w2: float, tol: float) -> ModeNumbers:
+    """The mode of a real root ω² of det(K − ω²M) = 0 with its eigenvalues s = ±√(−ω²): a rigid-body mode
+    (|ω²| ≤ ``tol``: s = 0 twice), a divergence (ω² < 0: s = ±σ) or an oscillation (s = ±iω)."""
+    import math
+
+    if abs(w2) <= tol:
+        return ModeNumbers("rigid-body", 0.0, eigenvalues=(0j, 0j))
+    if w2 < 0:
+        sigma = math.sqrt(-w2)
+        return ModeNumbers("unstable", None, growth_rate=sigma, eigenvalues=(complex(sigma), complex(-sigma)))
+    omega = math.sqrt(w2)
+    return ModeNumbers("oscillatory", omega, omega_n=omega, eigenvalues=(complex(0, omega), complex(0, -omega)))
+
+
 def undamped_modes(M, K, count: int | None = None) -> list[ModeNumbers]:
     """The modes of the symmetric (or, in M⁻¹K, non-symmetric) undamped problem, ascending in ω²; with
     ``count``, the lowest ``count`` (solved for alone from :data:`BANDED_FROM` coordinates on)."""
@@ -113,13 +127,7 @@ def undamped_modes(M, K, count: int | None = None) -> list[ModeNumbers]:
     for j, value in enumerate(w2):
         vector = vectors[:, j]
         mass_norm = vector / np.sqrt(abs(masses[j]))
-        if abs(value) <= ZERO_TOLERANCE * scale:
-            mode = ModeNumbers("rigid-body", 0.0)
-        elif value < 0:
-            mode = ModeNumbers("unstable", None, growth_rate=float(np.sqrt(-value)))
-        else:
-            mode = ModeNumbers("oscillatory", float(np.sqrt(value)), zeta=None)
-        mode.omega_n = mode.omega if mode.kind == "oscillatory" else None
+        mode = real_w2_mode(float(value), ZERO_TOLERANCE * scale)
         mode.shape = unit_largest(vector)
         mode.shape_mass_normalised = mass_norm * (1 if mass_norm @ mode.shape >= 0 else -1)
         mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
@@ -127,4 +135,11 @@ def undamped_modes(M, K, count: int | None = None) -> list[ModeNumbers]:
     return out
 
 
-__all__ = ["BANDED_FROM", "banded_eigh", "largest_eigenvalue", "symmetric_generalized_eigh", "undamped_modes"]
+__all__ = [
+    "BANDED_FROM",
+    "banded_eigh",
+    "largest_eigenvalue",
+    "real_w2_mode",
+    "symmetric_generalized_eigh",
+    "undamped_modes",
+]

@@ -11,7 +11,9 @@
   import scipy (0.2 s); the shapes come out mass-normalised. A non-symmetric
   K (circulatory forces) goes to the general eigenproblem of M⁻¹K.
 * **Damped or gyroscopic, numbers** (the state space): the first-order form
-  is solved; each mode gets ω_n = |s|, ζ = −Re(s)/|s| and ω_d = |Im(s)|.
+  is solved; a complex pair s, s̄ is a mode with ω = |s|, ζ = −Re(s)/|s| and ω_d = |Im(s)|, a real s a mode
+  of its own (a time constant −1/s, or a growth rate s); every eigenvalue of the state matrix is in
+  exactly one mode's ``eigenvalues``. The undamped system's ω (det(K − ω²M) = 0) is ``omega_n``, apart.
 
 :func:`modes` joins them into plain :class:`Mode` results. The closed forms live in
 :mod:`~vibcalc.analysis.modal.closed_forms`, the circulatory and state-space solvers in
@@ -58,7 +60,7 @@ class Mode:
 
     index: int
     kind: str  # oscillatory, rigid-body, unstable (divergence), flutter, overdamped, critically-damped
-    omega: float | None = None  # the mode's frequency [rad/s]: ω undamped, |s| damped
+    omega: float | None = None  # the mode's frequency [rad/s]: ω undamped, |s| of a damped pair
     omega_squared: sp.Expr | None = None  # closed form of ω² (undamped)
     closed_form: sp.Expr | None = None  # closed form of ω
     zeta: float | None = None
@@ -71,6 +73,16 @@ class Mode:
     shape_closed_form: list | None = None  # null vector of K − ω²M, first nonzero entry 1
     omega_n: float | None = None  # undamped natural frequency from det(K − ω²M) = 0 [rad/s]
     modulus: float | None = None  # |s| of a damped (or circulatory) eigenvalue [rad/s]
+    # the eigenvalues s [1/s] of the state matrix that belong to this mode: ±iω undamped, s and s̄ of a
+    # damped pair, one real s (a real root is a mode of its own), s = 0 of a free direction
+    eigenvalues: tuple[complex, ...] = ()
+
+    @property
+    def time_constant(self) -> float | None:
+        """τ = −1/s [s] of a mode of one real decaying eigenvalue s < 0 (None for any other mode)."""
+        if len(self.eigenvalues) != 1 or self.eigenvalues[0].imag != 0 or self.eigenvalues[0].real >= 0:
+            return None
+        return -1.0 / self.eigenvalues[0].real
 
     @property
     def frequency_hz(self) -> float | None:
@@ -110,6 +122,8 @@ def modes(
         found = numeric_modes(lin, values, source, count)
         if any(md.kind == "flutter" for md in found):
             roots = None  # det(K − ω²M) has complex roots: no real ω² to attach
+        if any(len(md.eigenvalues) == 1 for md in found):
+            roots = None  # a real root s is a mode of its own: the roots ω² name no mode of the list
         if roots is not None:
             found = _attach_closed_forms(found, roots, values)
     elif roots is not None:
@@ -313,6 +327,7 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
                 initial_state=None if state is None else _state_floats(state, shape, shape_list),
                 omega_n=r.omega_n,
                 modulus=r.modulus,
+                eigenvalues=tuple(complex(s) for s in r.eigenvalues),
             )
         )
     return out
@@ -413,18 +428,21 @@ def modal_analysis(M, K, C=None, count: int | None = None) -> list[ModeNumbers]:
 
 
 def _attach_undamped(damped: list[ModeNumbers], undamped: list[ModeNumbers]) -> None:
-    """ω_n of the undamped system (det(K − ω²M) = 0) for each damped mode, in the order of the
-    frequencies; it becomes the mode's ω, as textbooks name the natural frequencies (|s| stays in
-    ``modulus``)."""
-    if len(damped) != len(undamped) or any(md.kind == "unstable" for md in undamped + damped):
+    """ω_n of the undamped system (det(K − ω²M) = 0) beside each damped pair, in the order of the
+    frequencies, when there are as many pairs as undamped oscillations (otherwise the orders do not
+    correspond and no mode gets one). It is the other problem's number, kept apart in ``omega_n``: the
+    mode's own ω, ζ and ω_d are those of its eigenvalue (ω = |s|)."""
+    if any(md.kind in ("unstable", "flutter") for md in undamped + damped):
         return
-    order = sorted(range(len(damped)), key=lambda i: damped[i].omega or 0.0)
-    for i, u in zip(order, sorted(undamped, key=lambda md: md.omega or 0.0)):
-        if (u.kind == "rigid-body") != (damped[i].kind == "rigid-body"):
-            return  # the orders do not correspond
-    for i, u in zip(order, sorted(undamped, key=lambda md: md.omega or 0.0)):
-        if u.kind == "oscillatory":
-            damped[i].omega_n = damped[i].omega = u.omega
+    pairs = sorted(
+        (i for i, md in enumerate(damped) if len(md.eigenvalues) == 2 and md.kind != "rigid-body"),
+        key=lambda i: damped[i].modulus or 0.0,
+    )
+    oscillations = sorted(u.omega or 0.0 for u in undamped if u.kind == "oscillatory")
+    if len(pairs) != len(oscillations):
+        return
+    for i, omega in zip(pairs, oscillations):
+        damped[i].omega_n = omega
 
 
 __all__ = [

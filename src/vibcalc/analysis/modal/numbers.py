@@ -35,6 +35,9 @@ class ModeNumbers:
     initial_state: np.ndarray | None = None
     omega_n: float | None = None  # undamped natural frequency, det(K − ω²M) = 0
     modulus: float | None = None  # |s| of the damped eigenvalue
+    # the eigenvalues s of the state matrix [[0, I], [−M⁻¹K, −M⁻¹C]] that belong to this mode: ±iω of an
+    # undamped one, the pair s, s̄ of a damped one, one real s of a real root, (0, 0) of a free direction
+    eigenvalues: tuple[complex, ...] = ()
 
 
 def unit_largest(vector: np.ndarray) -> np.ndarray:
@@ -71,9 +74,12 @@ def w2_scale(M, K) -> float:
 
 
 def mode_order(md: ModeNumbers) -> tuple:
-    """The sort key of a mode: the unstable ones first, fastest growth first, then by ω."""
+    """The sort key of a mode: the unstable ones first, fastest growth first, then by |s| (ω undamped)."""
     unstable = md.kind in ("unstable", "flutter")
-    return (not unstable, -(md.growth_rate or 0.0) if unstable else (md.omega if md.omega is not None else 0.0))
+    if unstable:
+        return (False, -(md.growth_rate or 0.0))
+    frequency = md.modulus if md.modulus is not None else md.omega
+    return (True, frequency if frequency is not None else 0.0)
 
 
 def real_state(vector: np.ndarray, n: int) -> np.ndarray:

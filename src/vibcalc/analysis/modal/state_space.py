@@ -1,9 +1,16 @@
 """Modes beyond the symmetric undamped eigenproblem, in numbers: circulatory forces (K ≠ Kᵀ: divergence and
-flutter from the eigenvalues of M⁻¹K) and damped or gyroscopic systems (the first-order state-space form; each
-mode gets ω_n = |s|, ζ = −Re(s)/|s| and ω_d = |Im(s)|)."""
+flutter from the eigenvalues of M⁻¹K) and damped or gyroscopic systems (the first-order state-space form).
+
+Every eigenvalue s of the state matrix belongs to exactly one mode (``ModeNumbers.eigenvalues``): a complex
+pair s, s̄ is one mode with ω = |s|, ζ = −Re(s)/|s| and ω_d = |Im(s)| (so ω_d = ω√(1 − ζ²)); a real s is a
+mode of its own (``overdamped`` for s < 0, time constant −1/s; ``unstable`` for s > 0, growth rate s);
+s = 0 is a rigid-body mode, one for each free direction (K v = 0) with the zeros that belong to it."""
 
 from __future__ import annotations
 
+from typing import Any
+
+from vibcalc.analysis.modal.eigen import real_w2_mode
 from vibcalc.analysis.modal.numbers import (
     CRITICAL,
     ROUND_OFF_ZETA,
@@ -20,7 +27,7 @@ def circulatory_modes(M, K) -> list[ModeNumbers]:
     """M q̈ + K q = 0 with K ≠ Kᵀ: the eigenvalues λ = ω² of M⁻¹K.
 
     A real λ > 0 is an oscillation, λ < 0 a divergence; a complex pair λ, λ̄
-    gives s = ±a ± ib: one growing oscillation (flutter) and one decaying.
+    gives s = ±a ± ib: one growing oscillation (flutter, s = a ± ib) and one decaying (s = −a ± ib).
     """
     import numpy as np
 
@@ -52,30 +59,31 @@ def circulatory_modes(M, K) -> list[ModeNumbers]:
                     omega_d=float(b),
                     growth_rate=float(a) if growing else None,
                     modulus=modulus,
+                    eigenvalues=_pair(complex(root)),
                 )
                 mode.shape = unit_largest(vector)
                 state = np.concatenate([vector, root * vector])
                 mode.initial_state = real_state(state, len(vector))
                 out.append(mode)
             continue
-        w2 = float(value.real)
-        vector = vectors[:, j].real
-        if abs(w2) <= tol:
-            mode = ModeNumbers("rigid-body", 0.0)
-        elif w2 < 0:
-            mode = ModeNumbers("unstable", None, growth_rate=float(np.sqrt(-w2)))
-        else:
-            mode = ModeNumbers("oscillatory", float(np.sqrt(w2)))
-            mode.omega_n = mode.omega
-        mode.shape = unit_largest(vector)
+        mode = real_w2_mode(float(value.real), tol)
+        mode.shape = unit_largest(vectors[:, j].real)
         mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
         out.append(mode)
     out.sort(key=mode_order)
     return out
 
 
+def _pair(s: complex) -> tuple[complex, complex]:
+    """s and s̄, the one with Im s > 0 first."""
+    upper = complex(s.real, abs(s.imag))
+    return (upper, upper.conjugate())
+
+
 def state_space_modes(M, K, C) -> list[ModeNumbers]:
-    """The first-order form, time scaled by the fastest rate so that the tolerances are relative."""
+    """The modes of the first-order form x' = A x, A = [[0, I], [−M⁻¹K, −M⁻¹C]]: one a complex pair, one a
+    real eigenvalue, one a free direction (see the module's docstring); every eigenvalue of A in one of them.
+    The tolerances are relative to the fastest rate max |s|."""
     import numpy as np
 
     n = M.shape[0]
@@ -98,42 +106,93 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
             zeta = 0.0  # round-off: the mode neither grows nor decays
         kind = "flutter" if zeta < 0 else "oscillatory"
         if kind == "oscillatory" and abs(zeta - 1) <= CRITICAL:  # a double real root split by rounding
-            mode = ModeNumbers("critically-damped", wn, zeta=1.0, modulus=wn)
-            mode.shape = unit_largest(vectors[:n, j].real)
-            mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
-            out.append(mode)
+            out.append(_critical(wn, vectors[:n, j].real))
             continue
         mode = ModeNumbers(kind, wn, zeta=zeta, omega_d=float(abs(s[j].imag)), modulus=wn)
+        mode.eigenvalues = _pair(complex(-zeta * wn, abs(s[j].imag)) if zeta == 0.0 else complex(s[j]))
         if kind == "flutter":
             mode.growth_rate = float(s[j].real)
         mode.shape = unit_largest(vectors[:n, j])
         mode.initial_state = real_state(vectors[:, j], n)
         out.append(mode)
-    rest = [j for j in range(len(s)) if not used[j]]
-    rest.sort(key=lambda j: abs(s[j].real))
-    # real roots pair into overdamped (or rigid-body, or divergent) modes
-    while rest:
-        j = rest.pop(0)
-        other = rest.pop(0) if rest else None
-        s1 = s[j].real
-        s2 = s[other].real if other is not None else 0.0
-        # for s = 0 the shape is the null vector of K (the rigid-body motion itself)
-        shape = unit_largest(vectors[:n, j].real)
-        if abs(s1) <= tol:
-            mode = ModeNumbers("rigid-body", 0.0)
-        elif s1 > tol or s2 > tol:
-            mode = ModeNumbers("unstable", None, growth_rate=float(max(s1, s2)))
-            if s2 > s1 and other is not None:
-                shape = unit_largest(vectors[:n, other].real)
-        else:
+    real = sorted((j for j in range(len(s)) if not used[j]), key=lambda j: s[j].real)
+    zeros = _zeros(A, [complex(s[j]) for j in real], tol, scale)
+    out += _free_directions(A, n, len(zeros))
+    rest = [j for i, j in enumerate(real) if i not in zeros]
+    # each real root is a mode of its own, but for a double root −ω split by rounding (critical damping)
+    i = 0
+    while i < len(rest):
+        j = rest[i]
+        s1 = float(s[j].real)
+        if i + 1 < len(rest) and s1 < 0 and s[rest[i + 1]].real < 0:
+            s2 = float(s[rest[i + 1]].real)
             wn = float(np.sqrt(s1 * s2))
-            zeta = float(-(s1 + s2) / (2 * wn))
-            if abs(zeta - 1) <= CRITICAL:
-                mode = ModeNumbers("critically-damped", wn, zeta=1.0, modulus=wn)
-            else:
-                mode = ModeNumbers("overdamped", wn, zeta=zeta, modulus=wn)
+            if abs(-(s1 + s2) / (2 * wn) - 1) <= CRITICAL:
+                out.append(_critical(wn, vectors[:n, j].real))
+                i += 2
+                continue
+        shape = unit_largest(vectors[:n, j].real)
+        if s1 > 0:
+            mode = ModeNumbers("unstable", None, growth_rate=s1, modulus=s1)
+        else:
+            mode = ModeNumbers("overdamped", None, modulus=-s1)
+        mode.eigenvalues = (complex(s1),)
         mode.shape = shape
-        mode.initial_state = np.concatenate([shape, np.zeros_like(shape)])
+        mode.initial_state = np.concatenate([shape, s1 * shape])  # (q, s q): this root alone
         out.append(mode)
+        i += 1
     out.sort(key=mode_order)
-    return out[:n]
+    return out
+
+
+def _critical(wn: float, vector) -> ModeNumbers:
+    """The critically damped mode (ζ = 1): the double root s = −ω_n."""
+    import numpy as np
+
+    mode = ModeNumbers("critically-damped", wn, zeta=1.0, modulus=wn, eigenvalues=(complex(-wn), complex(-wn)))
+    mode.shape = unit_largest(vector)
+    mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
+    return mode
+
+
+def _nullity(A) -> tuple[int, Any]:
+    """dim null(A) (singular values below 1e-9 of the largest) and A's right singular vectors."""
+    import numpy as np
+
+    _, sigma, vh = np.linalg.svd(A)
+    top = float(sigma[0]) if len(sigma) else 0.0
+    return int(np.sum(sigma <= 1e-9 * top)) if top > 0 else len(sigma), vh
+
+
+def _zeros(A, roots: list[complex], tol: float, scale: float) -> list[int]:
+    """Which of the real ``roots`` are s = 0: those within ``tol``, and — as many as the free directions
+    can hold, two each — those a rounding has moved off zero (a double zero splits by √ε)."""
+    near = sorted((i for i, r in enumerate(roots) if abs(r) <= 1e-7 * scale), key=lambda i: abs(roots[i]))
+    if not near:
+        return []
+    free, _ = _nullity(A)
+    exact = [i for i in near if abs(roots[i]) <= tol]
+    return near[: max(len(exact), min(len(near), 2 * free))]
+
+
+def _free_directions(A, n: int, zeros: int) -> list[ModeNumbers]:
+    """The rigid-body modes of the ``zeros`` eigenvalues s = 0 of A: one for each free direction — the
+    null vectors (q, 0) of A, q with K q = 0 — each with its zeros (two for an undamped direction, one
+    for a damped one, whose other root is real and negative)."""
+    import numpy as np
+
+    if not zeros:
+        return []
+    nullity, vh = _nullity(A)
+    free = min(zeros, max(1, nullity))
+    null = vh[vh.shape[0] - free :].conj().T[:n]  # the displacement parts of A's null vectors
+    counts = [1] * free
+    for extra in range(zeros - free):
+        counts[extra % free] += 1
+    out = []
+    for m in range(free):
+        mode = ModeNumbers("rigid-body", 0.0, eigenvalues=(0j,) * counts[m])
+        mode.shape = unit_largest(null[:, m].real)
+        mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
+        out.append(mode)
+    return out
