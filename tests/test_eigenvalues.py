@@ -180,3 +180,16 @@ def test_the_working_lists_every_eigenvalue():
     document = json.loads(run("derive", "--json", "--show-steps", str(WHIPPLE), "--set", "v=6"))
     step = next(st for st in document["steps"] if st["title"] == "Eigenvalues of the state matrix")
     assert len(step["formula"]) == 4
+
+
+def test_verify_simulates_each_real_root():
+    """Each real root, started on its eigenvector, decays as e^(s·t) in a simulation of the full equations
+    (s from the quadratic formula: −5 and −20)."""
+    result = vibcalc.parse(
+        "coordinates: x\nparameters: m = 1, k = 100, c = 25\nmass m at x\nspring k stretch x\ndamper c rate x'"
+    ).verify()
+    checks = result.to_dict()["verification"]["modes"]
+    assert [c["quantity"] for c in checks] == ["decay rate", "decay rate"]
+    assert [c["predicted"] for c in checks] == pytest.approx([-5.0, -20.0], rel=1e-12)
+    assert [c["simulated"] for c in checks] == pytest.approx([-5.0, -20.0], rel=1e-6)
+    assert result.passed

@@ -227,7 +227,7 @@ def default_until(modes) -> float:
 
 def _check_cycles(modes, until: float, source) -> None:
     """An explicit integrator follows the fastest mode: refuse at once what would take it too many cycles."""
-    rates = [md.omega_d or md.omega or md.growth_rate or 0.0 for md in modes]
+    rates = [md.omega_d or md.omega or md.growth_rate or md.modulus or 0.0 for md in modes]  # |s| of a real root
     fastest = max([w for w in rates if math.isfinite(w)], default=0.0)
     cycles = until * fastest / (2 * math.pi)
     if cycles > MAX_CYCLES:

@@ -96,6 +96,8 @@ def _plan(sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0, 
     y0 = np.concatenate([q0, v0])
     k = int(np.argmax(np.abs(state[:n])))
 
+    if mode.kind == "overdamped" and len(mode.eigenvalues) == 1:
+        return _check_decay(sim, mode, q_eq, amplitude, state, k, tolerance)
     if mode.kind in ("overdamped", "critically-damped"):
         return ModeCheck(
             mode.index, mode.kind, "omega_n", mode.omega, None, None, detail=f"{mode.kind}: no oscillation to time"
@@ -328,7 +330,7 @@ def _massless_inertia(analysis: Any, modes: tuple) -> tuple[Any, Note | None]:
             hint="the frequencies from 'vibcalc freq' stand; only the simulation is missing",
             source=analysis.problem.source,
         )
-    fastest = max((md.omega or md.growth_rate or 0.0) for md in modes if md.kind != "massless") or 1.0
+    fastest = max((md.omega or md.growth_rate or md.modulus or 0.0) for md in modes if md.kind != "massless") or 1.0
     extra = np.zeros_like(K)
     for direction in condensation.massless_directions:
         z = np.array([float(sp.N(x.xreplace(values))) for x in direction])
@@ -377,7 +379,7 @@ def simulated_checks(
         eq = analysis.search.chosen
         q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
         growing = max([md.growth_rate for md in modes if md.growth_rate is not None], default=0.0)
-        fastest = max([md.omega_d or md.omega or md.growth_rate or 0.0 for md in modes], default=0.0)
+        fastest = max([md.omega_d or md.omega or md.growth_rate or md.modulus or 0.0 for md in modes], default=0.0)
         if analysis.floquet is not None:  # periodic coefficients: no modes, one check of the growth
             checks = [check_floquet(sim, analysis.floquet, q_eq, amplitude, periods, tolerance)]
         elif analysis.steady is not None:
@@ -392,6 +394,35 @@ def simulated_checks(
             code=codes.OUT_OF_TIME,
         ) from None
     return checks, () if note is None else (note,)
+
+
+def _check_decay(sim, mode, q_eq, amplitude: float, state, k: int, tolerance: float) -> ModeCheck:
+    """A real root s < 0: started on its eigenvector (q, s q), the motion decays as e^(s·t) alone; the slope
+    of ln|q_k − q_eq| while it decays a thousandfold is the simulated s."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    s = mode.eigenvalues[0].real
+    n = sim.n
+    t_end = math.log(1e3) / -s
+    y0 = np.concatenate([q_eq + amplitude * state[:n], amplitude * state[n:]])
+    solution = solve_ivp(sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-11, atol=1e-16, dense_output=True)
+    if not solution.success:
+        return ModeCheck(mode.index, mode.kind, "decay rate", s, None, None, passed=False, detail=solution.message)
+    times = np.linspace(0.0, t_end, 50)
+    displacement = np.abs(solution.sol(times)[k] - q_eq[k])
+    slope = float(np.polyfit(times, np.log(displacement), 1)[0])
+    error = abs(slope - s) / abs(s)
+    return ModeCheck(
+        mode.index,
+        mode.kind,
+        "decay rate",
+        s,
+        slope,
+        error,
+        passed=error <= tolerance,
+        detail="started on its eigenvector: the slope of ln|q| is the eigenvalue s",
+    )
 
 
 def _check_modes(sim, modes, q_eq, amplitude, periods, tolerance, growing, fastest) -> list[ModeCheck]:

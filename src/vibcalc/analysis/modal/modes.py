@@ -432,7 +432,7 @@ def _attach_undamped(damped: list[ModeNumbers], undamped: list[ModeNumbers]) -> 
     frequencies, when there are as many pairs as undamped oscillations (otherwise the orders do not
     correspond and no mode gets one). It is the other problem's number, kept apart in ``omega_n``: the
     mode's own ω, ζ and ω_d are those of its eigenvalue (ω = |s|)."""
-    if any(md.kind in ("unstable", "flutter") for md in undamped + damped):
+    if any(md.kind == "unstable" for md in undamped + damped):
         return
     pairs = sorted(
         (i for i, md in enumerate(damped) if len(md.eigenvalues) == 2 and md.kind != "rigid-body"),
