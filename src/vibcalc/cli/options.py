@@ -81,9 +81,10 @@ QuietOpt = Annotated[
     typer.Option(
         "--quiet",
         "-q",
-        help="Only the numbers: one frequency a line. An unstable mode (ω² = −s²) prints −s, its growth "
-        "rate negated, so every line is a number; a mode without a number prints nan. With several files, "
-        "each file's numbers follow a line '# FILE'.",
+        help="Only the numbers: one frequency a line (|s| of a damped pair). A mode that does not oscillate "
+        "prints its rate negated: an unstable one (ω² = −s²) −s, a real decaying root s itself; so every line "
+        "is a number; a mode without a number prints nan. With several files, each file's numbers follow a "
+        "line '# FILE'.",
     ),
 ]
 NoColorOpt = Annotated[bool, typer.Option("--no-color", help="No colour (NO_COLOR and TERM=dumb do the same).")]
