@@ -59,6 +59,37 @@ def free_vibration_equations(mech: Mechanics) -> list:
     return eqs
 
 
+def free_linearization(mech: Mechanics, point: Any, multipliers: Any, times: Any) -> list:
+    """The free vibration's equations (:func:`free_vibration_equations`) at rest at ``point`` (the
+    coordinates' numbers; ``multipliers`` the λ's there) at each of ``times``: (r, M, C, K) as numpy
+    arrays, r the residual and M, C, K the derivatives by the accelerations, velocities and coordinates.
+    What the simulation starts from: r = 0 means the point rests in the simulated system."""
+    import numpy as np
+
+    t = mech.t
+    n = len(mech.q)
+    q = sp.symbols(f"q0:{n}", real=True)
+    v = sp.symbols(f"v0:{n}", real=True)
+    a = sp.symbols(f"a0:{n}", real=True)
+    replace = {}
+    for qt, vs, as_ in zip(mech.q, v, a):
+        replace[qt.diff(t, 2)] = as_
+        replace[qt.diff(t)] = vs
+    positions = dict(zip(mech.q, q))
+    lam = dict(zip(mech.multipliers, [sp.Float(float(x)) for x in multipliers]))
+    rows = []
+    for e in free_vibration_equations(mech):
+        e = e.xreplace(replace).xreplace(positions).xreplace(lam).xreplace(mech.problem.values)
+        rows.append(e.doit() if e.has(sp.Derivative) else e)
+    rest = {**dict(zip(q, [sp.Float(float(x)) for x in point])), **{s: 0 for s in (*v, *a)}}
+    parts = [
+        sp.Matrix(rows).xreplace(rest),
+        *(sp.Matrix(n, n, lambda i, j, x=x: rows[i].diff(x[j])).xreplace(rest) for x in (a, v, q)),
+    ]
+    functions = [lambdify_numeric([t], part, modules=numeric_modules()) for part in parts]
+    return [tuple(np.array(f(float(time)), dtype=complex).real for f in functions) for time in times]
+
+
 def build_simulation(mech: Mechanics, extra_inertia: Any = None, forced: bool = False) -> Simulation:
     """Lagrange's equations of ``mech`` as y' = f(t, y), y = (q, q'), solved for the accelerations
     (and the multipliers, with the constraints' second derivative stabilised à la Baumgarte).

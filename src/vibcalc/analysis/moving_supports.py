@@ -2,6 +2,8 @@
 
 The equilibrium search (:class:`~vibcalc.analysis.Analysis`) vibrates about the mean position of a support
 moving harmonically; the excitation (:mod:`~vibcalc.analysis.response.excitation`) is its motion about it.
+``verify`` simulates the free vibration with the supports held there (:func:`support_arguments`,
+:func:`held_still`).
 """
 
 from __future__ import annotations
@@ -66,3 +68,66 @@ def mean_forms(forms: StaticForms, problem: Any) -> StaticForms | None:
         return None
     names = {f.name for f in fields(forms)}
     return replace(forms, **{name: still(getattr(forms, name)) for name in changed if name in names})
+
+
+def support_arguments(problem: Any) -> frozenset:
+    """The arguments (``w*t``) of the sin and cos that move the supports: those in a term free of the
+    coordinates of a position (a point, an element's end, a spring's stretch, a damper's rate), and
+    those in an energy term written out with t. A turning frame's sin and cos multiply coordinates
+    (``x*cos(Omega*t)``) and are not among them; a force's are not either (the free vibration leaves
+    the forces that depend on t out anyway).
+
+    >>> from vibcalc.lang.build import load
+    >>> sorted(map(str, support_arguments(load(
+    ...     "coordinates: x\\nparameters: m, k, Y, w\\npoint S = (Y*cos(w*t), 0)\\nmass m at (x, 0)\\n"
+    ...     "spring k between S and (x, 0) along (1, 0)"))))
+    ['t*w']
+    """
+    from vibcalc import model as m
+
+    t = problem.time
+    coordinates = {c.symbol for c in problem.coordinates}
+    found: set = set()
+
+    def harmonic(expr: Any) -> None:
+        for f in expr.atoms(sp.sin, sp.cos):
+            if f.has(t) and not f.has(*coordinates):
+                found.add(f.args[0])
+
+    def position(value: Any) -> None:
+        for c in value.components if isinstance(value, m.Vec) else (value,):
+            if hasattr(c, "has") and c.has(t):
+                for term in sp.Add.make_args(sp.expand(c)):
+                    if not term.has(*coordinates):
+                        harmonic(term)
+
+    for point in problem.points:
+        position(point.position)
+    for element in problem.elements:
+        if isinstance(element, m.EnergyTerm):
+            if element.expr.has(t):
+                harmonic(element.expr)
+            continue
+        if isinstance(element, (m.Force, m.Moment)):
+            continue
+        for name, value in vars(element).items():
+            if name in ("force", "span", "text"):
+                continue
+            if isinstance(value, m.Vec) or isinstance(value, sp.Expr):
+                position(value)
+    return frozenset(found)
+
+
+def held_still(expr: Any, arguments: frozenset) -> Any:
+    """``expr`` with every sin and cos of these arguments at its mean, 0: a support moving as
+    ``Y*cos(w*t)`` held at its mean position, at rest (its velocity and acceleration are sin and cos of
+    the same argument), where :func:`mean_forms` holds it for the equilibrium.
+
+    >>> w, t, Y = sp.symbols("w t Y")
+    >>> held_still(1 + Y*sp.cos(w*t) - Y*w*sp.sin(w*t), frozenset({w*t}))
+    1
+    """
+    if not arguments or not hasattr(expr, "atoms"):
+        return expr
+    mapping = {f: sp.Integer(0) for f in expr.atoms(sp.sin, sp.cos) if f.args[0] in arguments}
+    return expr.xreplace(mapping) if mapping else expr

@@ -245,6 +245,20 @@ class Mechanics:
                         out.append((f, x, element))
         return out
 
+    def held(self, still: Any) -> Mechanics:
+        """The same system with ``still`` (an expression -> expression) applied to every term of T, V, D
+        and Q, after the natural lengths are fixed by the file's reference configuration: e.g. a moving
+        support held at its mean position. The constraints' reduction is this one's."""
+        held = Mechanics(self.problem, self.deadline)
+        held.__dict__["reduction"] = self.reduction
+        held.__dict__["inertial_parts"] = [
+            InertialPart(still(p.weight), tuple(still(c) for c in p.components), p.element) for p in self.inertial_parts
+        ]
+        for name in ("kinetic_terms", "potential_terms", "dissipation_terms"):
+            held.__dict__[name] = [ScalarTerm(still(term.expr), term.element) for term in getattr(self, name)]
+        held.__dict__["virtual_work"] = [(still(f), still(x), element) for f, x, element in self.virtual_work]
+        return held
+
     # ---- totals ------------------------------------------------------------
     @cached_property
     def potential_energy(self) -> sp.Expr:

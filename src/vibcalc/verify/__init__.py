@@ -372,10 +372,11 @@ def simulated_checks(
     problem = analysis.problem
     try:
         extra, note = (None, None) if analysis.floquet is not None else _massless_inertia(analysis, modes)
-        # the same mechanics: reduction and energies are not redone
-        sim = within(build_simulation(analysis.mech, extra), deadline)
         eq = analysis.search.chosen
         q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
+        mech, held = free_system(analysis, q_eq)
+        # the same mechanics (or its copy with the supports held): reduction and energies are not redone
+        sim = within(build_simulation(mech, extra), deadline)
         growing = max([md.growth_rate for md in modes if md.growth_rate is not None], default=0.0)
         fastest = max([md.omega_d or md.omega or md.growth_rate or 0.0 for md in modes], default=0.0)
         if analysis.floquet is not None:  # periodic coefficients: no modes, one check of the growth
@@ -391,7 +392,69 @@ def simulated_checks(
             source=problem.source,
             code=codes.OUT_OF_TIME,
         ) from None
-    return checks, () if note is None else (note,)
+    return checks, tuple(n for n in (held, note) if n is not None)
+
+
+SAMPLE_TIMES = (0.0, 0.377, 1.0, 2.718, 7.389)  # where the free system's equations at rest are compared
+
+
+def free_system(analysis: Any, q_eq: Any) -> tuple[Any, Note | None]:
+    """The mechanics whose free vibration the predicted modes are of, and the note that says how it was
+    made. When the prescribed motion only forces the system (time variation "forced"), each moving
+    support is held still at its mean position, as the equilibrium analysis holds it
+    (:func:`~vibcalc.analysis.moving_supports.held_still`); a turning frame (steady) and the shaking of
+    a Floquet problem (periodic) are the system itself and stay. Refuses when the system so simulated
+    is not the one the prediction is of: the equilibrium does not rest in it at every t, or holding the
+    supports changes the linearized M, C, K."""
+    from vibcalc.analysis.moving_supports import held_still, support_arguments, support_points
+    from vibcalc.integrate import free_linearization
+
+    problem = analysis.problem
+    kind = analysis.time_variation.kind
+    mech, note = analysis.mech, None
+    if kind not in ("forced", "periodic", "steady"):
+        return mech, None
+    arguments = support_arguments(problem) if kind == "forced" else frozenset()
+    if arguments:
+        mech = mech.held(lambda expr: held_still(expr, arguments))
+        names = ", ".join(point.name for point, _ in support_points(problem, problem.time))
+        what = f"the moving support {names}" if names else "the prescribed motion"
+        note = Note(
+            NoteKind.SIMULATION,
+            f"the simulation holds {what} still at its mean position, where the equilibrium is found: "
+            "the free vibration the frequencies are of, without the excitation",
+        )
+    multipliers = list(analysis.search.chosen.multipliers.values())
+    held = free_linearization(mech, q_eq, multipliers, SAMPLE_TIMES)
+    moving = free_linearization(analysis.mech, q_eq, multipliers, SAMPLE_TIMES) if arguments else held
+    reason = _not_the_same(held, moving, q_eq)
+    if reason:
+        points = support_points(problem, problem.time)
+        raise PhysicsError(
+            f"verify cannot simulate the free vibration the answer is of: {reason}",
+            points[0][0].span if points else None,
+            hint="the answer of 'vibcalc freq' stands unchecked by a simulation; a support that moves on its "
+            "own (not with a turning frame, not as excitation through a force) can be held still",
+            source=problem.source,
+        )
+    return mech, note
+
+
+def _not_the_same(held: list, moving: list, q_eq: Any) -> str:
+    """Why the simulated free system (``held``: (r, M, C, K) at each sample time) is not the free part of
+    the file's (``moving``), or "" when it is: the equilibrium rests in it, and M, C, K agree."""
+    import numpy as np
+
+    for (r, *held_matrices), (_, *matrices) in zip(held, moving):
+        stiffness = float(np.max(np.abs(matrices[2]), initial=0.0))
+        size = max(stiffness * max(1.0, float(np.max(np.abs(q_eq), initial=0.0))), 1e-300)
+        if float(np.max(np.abs(r), initial=0.0)) > 1e-8 * size:
+            return "the equilibrium does not rest in the simulated system (t still drives it there)"
+        for name, ours, theirs in zip("MCK", held_matrices, matrices):
+            scale = max(float(np.max(np.abs(theirs), initial=0.0)), float(np.max(np.abs(ours), initial=0.0)))
+            if float(np.max(np.abs(ours - theirs), initial=0.0)) > 1e-8 * max(scale, 1e-300):
+                return f"holding the moving support still changes the linearized {name}"
+    return ""
 
 
 def _check_modes(sim, modes, q_eq, amplitude, periods, tolerance, growing, fastest) -> list[ModeCheck]:
@@ -416,5 +479,6 @@ __all__ = [
     "Simulation",
     "build_simulation",
     "check_options",
+    "free_system",
     "simulated_checks",
 ]
