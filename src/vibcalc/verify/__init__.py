@@ -424,7 +424,7 @@ def free_system(analysis: Any, q_eq: Any) -> tuple[Any, Note | None]:
             f"the simulation holds {what} still at its mean position, where the equilibrium is found: "
             "the free vibration the frequencies are of, without the excitation",
         )
-    multipliers = list(analysis.search.chosen.multipliers.values())
+    multipliers = [float(sp.N(x.xreplace(problem.values))) for x in analysis.search.chosen.multipliers.values()]
     held = free_linearization(mech, q_eq, multipliers, SAMPLE_TIMES)
     moving = free_linearization(analysis.mech, q_eq, multipliers, SAMPLE_TIMES) if arguments else held
     reason = _not_the_same(held, moving, q_eq)
@@ -447,7 +447,8 @@ def _not_the_same(held: list, moving: list, q_eq: Any) -> str:
 
     for (r, *held_matrices), (_, *matrices) in zip(held, moving):
         stiffness = float(np.max(np.abs(matrices[2]), initial=0.0))
-        size = max(stiffness * max(1.0, float(np.max(np.abs(q_eq), initial=0.0))), 1e-300)
+        inertia = max(float(np.max(np.abs(x), initial=0.0)) for x in matrices[:2])  # when K is 0
+        size = max(stiffness * max(1.0, float(np.max(np.abs(q_eq), initial=0.0))), inertia, 1e-300)
         if float(np.max(np.abs(r), initial=0.0)) > 1e-8 * size:
             return "the equilibrium does not rest in the simulated system (t still drives it there)"
         for name, ours, theirs in zip("MCK", held_matrices, matrices):
