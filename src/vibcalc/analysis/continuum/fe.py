@@ -1,0 +1,202 @@
+"""Finite elements of a uniform member: linear elements for a string, rod or shaft (one displacement a
+node), Hermite cubic elements for a beam (deflection and slope a node), with the point masses, discs
+and springs it carries at nodes. The matrices are sparse (scipy.sparse, banded: never a dense n × n);
+the lowest modes come from shift-invert Lanczos (scipy.sparse.linalg.eigsh) and their count is proved
+by Sylvester's law of inertia: the negative pivots of LDLᵀ = K − σM count the eigenvalues below σ
+(the Sturm-sequence check), so no mode is skipped.
+
+>>> model = assemble("beam", 1.0, 1.0, 1.0, ("clamped", "free"), (), 64)
+>>> [round(w, 5) for w in lowest(model, 2).omegas]
+[3.51602, 22.03449]
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from vibcalc.analysis.continuum.exact import WAVE, beam_end, wave_end
+
+# a rigid-body mode's computed λ is round-off: below this fraction of the first flexible mode's λ
+RIGID_BELOW = 1e-6
+
+
+@dataclass(frozen=True)
+class Model:
+    """The assembled member: K and M (scipy.sparse CSC, the held degrees of freedom removed), the band
+    half-width, the number of elements and λ's scale (EI/(ρA L⁴) or c²/L²)."""
+
+    stiffness: Any
+    mass: Any
+    band: int
+    elements: int
+    scale: float
+
+
+@dataclass(frozen=True)
+class Eigen:
+    """The lowest eigenvalues λ = ω² (rigid-body ones set to 0) and the proved count below ``sigma``."""
+
+    eigenvalues: tuple[float, ...]
+    rigid: int
+    sigma: float
+    below: int
+
+    @property
+    def omegas(self) -> list[float]:
+        """ω = √λ [rad/s]."""
+        return [math.sqrt(max(lam, 0.0)) for lam in self.eigenvalues]
+
+
+def _nodes(length: float, breaks: list[float], elements: int) -> list[float]:
+    """Node positions: ``elements`` in all, spread over the spans between the attachments' positions."""
+    cuts = sorted({0.0, length, *(b for b in breaks if 0 < b < length)})
+    out = [0.0]
+    for a, b in zip(cuts, cuts[1:], strict=False):
+        n = max(1, round(elements * (b - a) / length))
+        out += [a + (b - a) * (i + 1) / n for i in range(n)]
+    return out
+
+
+def assemble(
+    kind: str,
+    length: float,
+    stiffness: float,
+    mass: float,
+    ends: tuple[str, str],
+    attachments: tuple[tuple[str, float, float], ...],
+    elements: int,
+) -> Model:
+    """K and M of ``elements`` elements (more where attachments' positions split the span).
+
+    ``attachments``: (kind, value, position) — a mass or disc adds to M, a spring to K, at the node there."""
+    import numpy as np
+    from scipy import sparse
+
+    x = np.array(_nodes(length, [p for _, _, p in attachments], elements))
+    h = np.diff(x)
+    ne = len(h)
+    per = 1 if kind in WAVE else 2
+    size = per * (ne + 1)
+    rows, cols, kv, mv = [], [], [], []
+    H = h[:, None, None]  # every element's matrices at once: (elements, 2·per, 2·per)
+    if per == 1:
+        ke = stiffness / H * np.array([[1.0, -1.0], [-1.0, 1.0]])
+        me = mass * H / 6 * np.array([[2.0, 1.0], [1.0, 2.0]])
+    else:
+        # Hermite cubics: the entries are c·h^p, with the powers p of h in the matrix below
+        powers = np.array([[0, 1, 0, 1], [1, 2, 1, 2], [0, 1, 0, 1], [1, 2, 1, 2]])
+        k0 = np.array([[12, 6, -12, 6], [6, 4, -6, 2], [-12, -6, 12, -6], [6, 2, -6, 4]], dtype=float)
+        m0 = np.array([[156, 22, 54, -13], [22, 4, 13, -3], [54, 13, 156, -22], [-13, -3, -22, 4]], dtype=float)
+        ke = stiffness * k0 * H ** (powers - 3)
+        me = mass / 420 * m0 * H ** (powers + 1)
+    width = 2 * per
+    dofs = per * np.arange(ne)[:, None] + np.arange(width)[None, :]  # (elements, width)
+    rows.append(np.repeat(dofs, width, axis=1).ravel())
+    cols.append(np.tile(dofs, (1, width)).ravel())
+    kv.append(ke.reshape(ne, -1).ravel())
+    mv.append(me.reshape(ne, -1).ravel())
+    for what, value, position in attachments:
+        node = int(np.argmin(np.abs(x - position)))
+        rows.append(np.array([per * node]))
+        cols.append(np.array([per * node]))
+        kv.append(np.array([value if what == "spring" else 0.0]))
+        mv.append(np.array([0.0 if what == "spring" else value]))
+    r, c = np.concatenate(rows), np.concatenate(cols)
+    K = sparse.coo_matrix((np.concatenate(kv), (r, c)), shape=(size, size)).tocsc()
+    M = sparse.coo_matrix((np.concatenate(mv), (r, c)), shape=(size, size)).tocsc()
+    held = _held(kind, ends, per, ne)
+    keep = np.setdiff1d(np.arange(size), np.array(sorted(held), dtype=int))
+    K, M = K[keep][:, keep], M[keep][:, keep]
+    scale = stiffness / (mass * length**2) if per == 1 else stiffness / (mass * length**4)
+    return Model(K.tocsc(), M.tocsc(), 2 * per - 1, ne, scale)
+
+
+def _held(kind: str, ends: tuple[str, str], per: int, ne: int) -> set[int]:
+    """The degrees of freedom the ends hold (removed)."""
+    held: set[int] = set()
+    for end, node in zip(ends, (0, ne), strict=True):
+        if per == 1:
+            if wave_end(end) == "held":
+                held.add(node)
+            continue
+        condition = beam_end(end)
+        if condition in ("clamped", "pinned"):
+            held.add(2 * node)
+        if condition in ("clamped", "sliding"):
+            held.add(2 * node + 1)
+    return held
+
+
+def negative_pivots(model: Model, sigma: float) -> int:
+    """How many eigenvalues of K φ = λ M φ lie below σ: the negative pivots of the banded LDLᵀ of
+    K − σM (Sylvester's law of inertia; σ is moved off an eigenvalue by the caller)."""
+    A = (model.stiffness - sigma * model.mass).tocoo()
+    n, p = A.shape[0], model.band
+    # the lower band of A, row by row: band[j][i] = A[j + i, j] (plain floats: the loop is O(n·p²) scalar work)
+    band = [[0.0] * (p + 1) for _ in range(n)]
+    for r, c, v in zip(A.row.tolist(), A.col.tolist(), A.data.tolist(), strict=True):
+        if r >= c:
+            band[c][r - c] += v
+    d = [0.0] * n
+    L = [[0.0] * (p + 1) for _ in range(n)]  # L[j][i] = l_{j+i, j}
+    negative = 0
+    for j in range(n):
+        ks = range(max(0, j - p), j)
+        dj = band[j][0] - sum(L[k][j - k] ** 2 * d[k] for k in ks)
+        d[j] = dj
+        negative += dj < 0
+        for i in range(1, min(p, n - 1 - j) + 1):
+            r = j + i
+            s = sum(L[k][r - k] * L[k][j - k] * d[k] for k in ks if r - k <= p)
+            L[j][i] = (band[j][i] - s) / dj
+    return negative
+
+
+def rigid_modes(kind: str, ends: tuple[str, str], length: float, springs: tuple[float, ...]) -> int:
+    """How many rigid-body modes the member has: the motions without strain (u = c for a string, rod or
+    shaft; w = c₀ + c₁x for a beam) that the ends and the springs (at ``springs``) leave free.
+
+    >>> rigid_modes("beam", ("free", "free"), 1.0, ())
+    2
+    """
+    import numpy as np
+
+    if kind in WAVE:
+        held = any(wave_end(e) == "held" for e in ends) or bool(springs)
+        return 0 if held else 1
+    rows = []
+    for end, at in zip(ends, (0.0, length), strict=True):
+        condition = beam_end(end)
+        if condition in ("clamped", "pinned"):
+            rows.append([1.0, at])
+        if condition in ("clamped", "sliding"):
+            rows.append([0.0, 1.0])
+    rows += [[1.0, p] for p in springs]
+    return 2 - (int(np.linalg.matrix_rank(np.array(rows))) if rows else 0)
+
+
+def lowest(model: Model, count: int, rigid: int = 0, prove: bool = True) -> Eigen:
+    """The ``count`` lowest modes, proved to be the lowest by the count of eigenvalues below a shift
+    midway to the next one (an ArithmeticError, never a skipped mode, when the counts disagree).
+    The first ``rigid`` (:func:`rigid_modes`) are the rigid-body ones: λ = 0, checked to be round-off.
+    ``prove=False`` skips the count (a coarse mesh of a convergence table: ``below`` is then -1)."""
+    import numpy as np
+    from scipy.sparse.linalg import eigsh
+
+    n = model.stiffness.shape[0]
+    want = min(count + 1, n - 1)
+    # shift-invert about a negative σ: K − σM is positive definite even with rigid-body modes
+    values = eigsh(model.stiffness, k=want, M=model.mass, sigma=-model.scale, which="LM", return_eigenvectors=False)
+    values = np.sort(values)
+    got = values[: min(count, len(values))]
+    upper = values[len(got)] if len(values) > len(got) else got[-1] * 2 + model.scale
+    sigma = 0.5 * (got[-1] + upper)
+    below = negative_pivots(model, sigma) if prove else -1
+    if prove and below != len(got):
+        raise ArithmeticError(f"the Sturm count below {sigma:g} is {below}, not {len(got)}: a mode was missed")
+    if rigid and len(values) > rigid and not all(abs(v) < RIGID_BELOW * values[rigid] for v in values[:rigid]):
+        raise ArithmeticError(f"the {rigid} rigid-body modes are not at ω = 0: {values[:rigid]}")
+    cleaned = tuple(0.0 if i < rigid else float(v) for i, v in enumerate(got))
+    return Eigen(cleaned, rigid, float(sigma), below)
