@@ -35,6 +35,9 @@ MODULES = [
     "vibcalc.analysis.modal.ordering",
     "vibcalc.mechanics.newton",
     "vibcalc.lang.answer",
+    "vibcalc.cli.nearest",
+    "vibcalc.cli.running",
+    "vibcalc.render.html",
 ]
 
 

@@ -26,8 +26,8 @@ def test_header_names_source_and_answer(path):
     text = path.read_text(encoding="utf-8")
     assert text.startswith("# Source:"), "each problem names its source first"
     expected = expected_answers(path)
-    assert expected.dof is not None
-    assert expected.omegas or expected.omega_numbers or expected.kind or expected.floquet
+    assert expected.dof is not None or expected.continuous
+    assert expected.omegas or expected.omega_numbers or expected.kind or expected.floquet or expected.eigenvalue_numbers
 
 
 @pytest.mark.parametrize("path", PROBLEMS, ids=IDS)
@@ -52,7 +52,13 @@ def test_freq_matches_header(path):
         if expected.growth is not None:
             assert result.findings.linear.floquet.growth_rate == pytest.approx(expected.growth, rel=1e-6)
         return
-    assert len(result.modes) == expected.dof
+    if expected.continuous:  # infinitely many modes: the lowest are listed, the header's must come first
+        got = [md.omega for md in result.modes][: len(expected.omega_numbers)]
+        assert got == pytest.approx(expected.omega_numbers, rel=2e-8, abs=1e-9)
+    elif any(len(md.eigenvalues) == 1 for md in result.modes):  # a real root s is a mode of its own
+        assert sum(len(md.eigenvalues) for md in result.modes) == 2 * expected.dof
+    else:
+        assert len(result.modes) == expected.dof
 
     vibrating = [md for md in result.modes if md.kind != "massless"]  # condensed statically: no ω of its own
     if expected.omegas:
@@ -64,8 +70,8 @@ def test_freq_matches_header(path):
             assert match is not None, f"no mode has ω = {omega}; got {closed}"
             remaining.remove(match)
 
-    if expected.omega_numbers:
-        got = sorted(md.omega for md in vibrating)
+    if expected.omega_numbers and not expected.continuous:
+        got = sorted(md.omega for md in vibrating if md.omega is not None)
         assert got == pytest.approx(sorted(expected.omega_numbers), rel=2e-5, abs=1e-9)
 
     if expected.zetas:
@@ -74,6 +80,18 @@ def test_freq_matches_header(path):
         assert [md.zeta for md in result.modes] == pytest.approx(expected.zeta_numbers, rel=1e-6)
     if expected.omega_d_numbers:
         assert [md.omega_d for md in result.modes] == pytest.approx(expected.omega_d_numbers, rel=1e-5)
+
+    if expected.omega_n_numbers:
+        got = sorted(md.omega_n for md in result.modes if md.omega_n is not None)
+        assert got == pytest.approx(sorted(expected.omega_n_numbers), rel=2e-5)
+
+    if expected.eigenvalue_numbers:  # each once, to 1e-10
+        got = [s for md in result.modes for s in md.eigenvalues]
+        assert len(got) == len(expected.eigenvalue_numbers)
+        for s in expected.eigenvalue_numbers:
+            nearest = min(got, key=lambda g: abs(g - s))
+            assert abs(nearest - s) <= 1e-10 * abs(s) + 1e-12, f"no eigenvalue {s}; got {got}"
+            got.remove(nearest)
 
     if expected.kind:
         assert [md.kind for md in result.modes] == [expected.kind]

@@ -7,6 +7,10 @@ energies, constraints and equations are the job of :mod:`vibcalc.mechanics`.
 Generalized coordinates are sympy functions of time ``t`` (as
 ``sympy.physics.mechanics.dynamicsymbols`` makes them), parameters are
 positive symbols.
+
+Why it is over 400 lines: it is the one catalogue of what a problem file can hold (each element kind,
+3-D frames and bodies, continuous members), each a short dataclass with no logic; split, every reader
+of the model would import several modules to see one problem.
 """
 
 from __future__ import annotations
@@ -193,6 +197,40 @@ class Body(Element):
 
 
 @dataclass
+class Frame:
+    """A frame of axes turned from its parent (the ground when None) by body-fixed rotations, in order:
+    ``(("x", alpha), ("y", beta))`` turns about x by α, then about the new y by β."""
+
+    name: str
+    rotations: tuple  # ((axis, angle), ...), axis one of x, y, z
+    parent: Frame | None
+    span: Span
+    spans: tuple = ()  # where each rotation is written
+
+    @property
+    def angles(self) -> tuple:
+        """The angles of the chain's rotations, the ground's child first."""
+        return (self.parent.angles if self.parent else ()) + tuple(angle for _, angle in self.rotations)
+
+
+@dataclass
+class RigidBody(Element):
+    """A 3-D rigid body: mass at its centre G, axes ``frame``, inertia about G in those axes.
+
+    ``inertia`` is the 3×3 tensor about G as rows; ``written`` the tensor as the file gives it, about the
+    point ``about`` (the parallel-axis shift I_G = I_P − m(|d|²E − d dᵀ), d = G − P in the body's
+    axes, is ``offset``)."""
+
+    mass: Expr
+    position: Vec  # G, ground components
+    frame: Frame
+    inertia: tuple  # rows of I_G (body axes)
+    written: tuple | None = None  # rows of the tensor as written, about ``about``
+    about: str | None = None  # the point it is written about (None: about G)
+    offset: tuple | None = None  # d = G − P in the body's axes
+
+
+@dataclass
 class Rotor(Element):
     """A rotating inertia I about an angle."""
 
@@ -301,6 +339,46 @@ class Constraint:
     text: str
 
 
+MEMBER_PROPERTIES = {"string": ("T", "rho"), "rod": ("EA", "rhoA"), "shaft": ("GJ", "rhoJ"), "beam": ("EI", "rhoA")}
+"""Each continuous member's two properties: its stiffness (tension, EA, GJ, EI), then its mass per length."""
+END_CONDITIONS = ("clamped", "fixed", "pinned", "sliding", "free")
+"""The boundary conditions a member's end may have, by name (fixed is clamped)."""
+ATTACHMENTS = {
+    "string": ("mass", "spring"),
+    "rod": ("mass", "spring"),
+    "shaft": ("disc", "spring"),
+    "beam": ("mass", "spring"),
+}
+"""What each member may carry at a point (``with mass M at L``)."""
+
+
+@dataclass(frozen=True)
+class Attachment:
+    """What a continuous member carries at a point of its span: a ``mass`` (a ``disc``'s inertia on a shaft)
+    or a ``spring`` to the ground, acting on the member's displacement (a shaft's twist) there."""
+
+    kind: str  # mass, disc, spring
+    value: Expr
+    position: Expr  # distance from the first end
+    span: Span
+
+
+@dataclass(frozen=True)
+class Member:
+    """A uniform continuous member (string, rod, shaft, beam): its length, its two properties by name
+    (``T``/``rho``, ``EA``/``rhoA``, ``GJ``/``rhoJ``, ``EI``/``rhoA``), the boundary condition at each
+    end by name, and what it carries. :mod:`vibcalc.analysis.continuum` analyses it."""
+
+    span: Span
+    text: str
+    kind: str  # string, rod, shaft, beam
+    name: str
+    length: Expr
+    properties: tuple[tuple[str, Expr], ...]  # (name, value) in the kind's order: stiffness, then mass
+    ends: tuple[str, str]  # the boundary conditions' names, as written
+    attachments: tuple[Attachment, ...] = ()
+
+
 @dataclass
 class Problem:
     """Everything a problem file says, validated."""
@@ -319,6 +397,9 @@ class Problem:
     warnings: list[ProblemWarning] = field(default_factory=list)
     steady: tuple[str, ...] = ()  # cyclic coordinates of a steady motion ('steady phi')
     steady_span: Span | None = None
+    members: tuple[Member, ...] = ()  # continuous members (a file with one has no lumped elements)
+    steady_rate: Expr | None = None  # the cyclic rate given (steady phi' = w): a spin the statics leave free
+    frames: list[Frame] = field(default_factory=list)
 
     @property
     def name(self) -> str:

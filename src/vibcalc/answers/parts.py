@@ -21,6 +21,7 @@ if TYPE_CHECKING:
 ELEMENT_KINDS = {
     m.Mass: "mass",
     m.Body: "body",
+    m.RigidBody: "body",
     m.Rotor: "rotor",
     m.Spring: "spring",
     m.Torsion: "torsion",
@@ -53,7 +54,7 @@ class ProblemSummary:
     constraints: tuple[str, ...]
     parameters: tuple[tuple[str, Any], ...]  # (name, sympy value or None)
     elements: tuple[tuple[str, str], ...]  # (kind, source text)
-    dof: int
+    dof: int | None  # None: a continuous member (infinitely many)
     units: Mapping[str, str]  # parameter -> SI unit, for values written with a unit
     warnings: tuple[Any, ...]  # errors.ProblemWarning
     unit_notes: tuple[Note, ...]
@@ -67,8 +68,9 @@ class ProblemSummary:
             coordinates=tuple(c.name for c in problem.coordinates),
             constraints=tuple(c.text.removeprefix("constraint").strip() for c in problem.constraints),
             parameters=tuple((p.name, p.value) for p in problem.parameters),
-            elements=tuple((element_kind(e), e.text) for e in problem.elements),
-            dof=problem.degrees_of_freedom,
+            elements=tuple((element_kind(e), e.text) for e in problem.elements)
+            + tuple((member.kind, member.text) for member in problem.members),
+            dof=None if problem.members else problem.degrees_of_freedom,
             units=dict(problem.units),
             warnings=tuple(problem.warnings),
             unit_notes=tuple(Note(NoteKind.UNITS, text) for text in problem.unit_notes()),
@@ -238,7 +240,8 @@ class Modal:
         return out
 
     def quiet(self, unit: str) -> list[str]:
-        """``-q``: one frequency a line in the unit (an unstable mode's growth rate negated; nan without a value)."""
+        """``-q``: one frequency a line in the unit (|s| of a damped pair); a mode that does not oscillate — an
+        unstable one, a real root s — prints its rate negated, −|s|; nan without a value."""
         from vibcalc.render import text as tx
 
         lines = []
@@ -246,6 +249,8 @@ class Modal:
             value = tx.in_unit(mode.omega, unit)
             if value is None and mode.kind == "unstable" and mode.growth_rate is not None:
                 lines.append(repr(-float(f"{tx.in_unit(mode.growth_rate, unit) or 0.0:.12g}")))
+            elif value is None and len(mode.eigenvalues) == 1:  # a real root s < 0 (overdamped): s itself
+                lines.append(repr(-float(f"{tx.in_unit(abs(mode.eigenvalues[0].real), unit) or 0.0:.12g}")))
             elif value is None and mode.closed_form is not None:
                 lines.append(quiet_expression(-mode.closed_form if mode.kind == "unstable" else mode.closed_form))
             elif value is None:
@@ -333,8 +338,8 @@ def findings(found: dict) -> Findings:
 ORDER = (
     "schema command file title coordinates generalized_coordinates constraints dof parameters elements notes "
     "warnings equilibrium equilibria static_deflections matrices floquet response steady condensed "
-    "mode_coordinates modes mode_selection verification sweep simulation backbone characteristic expectation equations "
-    "steps"
+    "mode_coordinates modes mode_selection continuum verification sweep simulation backbone characteristic "
+    "expectation equations steps"
 ).split()
 """The keys of the JSON object, in the one order every command writes them."""
 

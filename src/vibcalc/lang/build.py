@@ -21,22 +21,28 @@ from vibcalc import model as m
 from vibcalc.errors import Source, Span, codes
 from vibcalc.lang import dimensions, overrides, units, validate
 from vibcalc.lang import nodes as syn
+from vibcalc.lang.bodies import BodyStatements
 from vibcalc.lang.elements import ElementStatements
 from vibcalc.lang.evaluate import TIME, parameter_symbol
+from vibcalc.lang.members import MemberStatements
 from vibcalc.lang.syntax import parse
 
 
-class Builder(ElementStatements):
+class Builder(BodyStatements, ElementStatements, MemberStatements):
     """Turns a :class:`~vibcalc.lang.nodes.Program` into a :class:`~vibcalc.model.Problem`."""
 
     # ------------------------------------------------------------ statements
     def build(self) -> m.Problem:
+        self.frames = []
+        self.steady_rate = None
         for statement in self.program.statements:
             for name, span in self.defined_names(statement):
                 self.declared_later.setdefault(name, span)
         for statement in self.program.statements:
             handler = getattr(self, "stmt_" + statement.kind)
             handler(statement)
+        if self.members:
+            return self.member_problem()
         if not self.coordinates:
             raise self.error(
                 "the problem declares no coordinates",
@@ -51,6 +57,7 @@ class Builder(ElementStatements):
         validate.check_gravity(self)
         validate.check_degrees(self)
         validate.check_inertias(self)
+        self.check_rotations()
         dimensions.check(self)
         return m.Problem(
             source=self.source,
@@ -67,6 +74,39 @@ class Builder(ElementStatements):
             warnings=self.warnings,
             steady=tuple(self.steady),
             steady_span=self.steady_span,
+            steady_rate=self.steady_rate,
+            frames=self.frames,
+        )
+
+    def member_problem(self) -> m.Problem:
+        """A file of one continuous member: nothing lumped beside it (their coupling is not built yet)."""
+        member = self.members[0]
+        lumped = self.coordinates or self.elements or self.constraints
+        if lumped:
+            first = (self.coordinates or self.elements or self.constraints)[0]
+            raise self.error(
+                f"a {member.kind} together with lumped elements (coordinates, masses, springs, ...) is not "
+                "supported yet: the member's modes are not coupled to the lumped system's",
+                first.span,
+                hint=f"put what the {member.kind} carries on its line, e.g. "
+                f"'{member.kind} {member.name} ... with {m.ATTACHMENTS[member.kind][0]} M at L' "
+                f"(line {member.span.line}), or analyse the lumped system alone",
+                code=codes.INCOMPLETE,
+            )
+        overrides.check_overrides(self)
+        validate.check_parameters_used(self)
+        return m.Problem(
+            source=self.source,
+            title=self.program.title,
+            time=TIME,
+            coordinates=[],
+            parameters=self.parameters,
+            points=[],
+            elements=[],
+            constraints=[],
+            about={},
+            warnings=self.warnings,
+            members=tuple(self.members),
         )
 
     @staticmethod

@@ -367,6 +367,85 @@ class ForLoop(_Statement):
     body: _Statement
 
 
+@node
+class Attachment:
+    """``mass M at L`` after a member's ``with``: what the member carries, and where along it."""
+
+    kind: Ident
+    value: Node
+    at: Node
+
+
+@node
+class Member(_Statement):
+    """``beam b length L EI=EI rhoA=rhoA ends clamped free``: a uniform continuous member, its
+    properties by name, the boundary condition at each end by name, and what it carries (``with``)."""
+
+    span: Span
+    member: Ident  # string, rod, shaft, beam
+    name: Ident
+    length: Node
+    properties: tuple[Binding, ...]
+    ends: tuple[Ident, Ident]
+    carries: tuple[Attachment, ...] = ()
+
+    @classmethod
+    def from_children(cls, span, children):
+        kind, name, length, *rest = children
+        carried = rest.pop() if rest and isinstance(rest[-1], list) else []
+        carried = [] if carried is None else carried
+        first, second = rest[-2], rest[-1]
+        return cls(span, kind, name, length, tuple(rest[:-2]), (first, second), tuple(carried))
+
+
+@node
+class Rotation(Node):
+    """``z psi`` in a ``frame`` line: a body-fixed rotation about an axis of the frame turned so far."""
+
+    axis: Ident
+    angle: Node
+
+
+@node
+class Frame(_Statement):
+    """``frame F [in A] rotations z psi, x theta, z phi``: axes turned from the ground (or from A)."""
+
+    span: Span
+    name: Ident
+    parent: Ident | None
+    rotations: tuple
+
+    @classmethod
+    def from_children(cls, span, children):
+        return cls(span, children[0], children[1], tuple(children[2:]))
+
+
+@node
+class RigidBody(_Statement):
+    """``body m at G frame F inertia (I1, I2, I3) [about P]``: a 3-D rigid body."""
+
+    span: Span
+    mass: Node
+    at: Node
+    frame: Ident
+    inertia: Node | None
+    about: Node | None
+
+
+@node
+class SteadyRate(_Statement):
+    """``steady phi' = w``: φ is cyclic and spins at the rate w (a sleeping top: the statics leave it free)."""
+
+    span: Span
+    name: Ident
+    primes: str
+    rate: Node
+
+    @classmethod
+    def from_children(cls, span, children):
+        return cls(span, children[0], str(children[1]), children[2])
+
+
 Statement = _Statement
 
 
@@ -400,4 +479,9 @@ STATEMENT_KEYWORDS = (
     "about",
     "steady",
     "for",
+    "string",
+    "rod",
+    "shaft",
+    "beam",
+    "frame",
 )
