@@ -328,15 +328,11 @@ class Analysis:
     @property
     def mode_total(self) -> int:
         """How many modes the whole list has (with --modes, more than are computed)."""
-        reduced = self.reduced
-        condensation = self.condensation
+        reduced, condensation = self.reduced, self.condensation
         massless = len(condensation.massless_directions) if condensation is not None else 0
-        rows = reduced.mass_matrix.shape[0]
-        if self.mode_count is not None and reduced.damped:  # a real root is a mode of its own: count them
-            whole = modes(
-                reduced, self.closed_forms, self.values, self.problem.fully_numeric, self.problem.source, self.deadline
-            )
-            rows = len(whole)
+        # damped, a real root is a mode of its own: count them (the whole list, not the --modes cut)
+        whole = self.mode_count is not None and reduced.damped
+        rows = len(_whole_modes(self)) if whole else reduced.mass_matrix.shape[0]
         return rows + massless + (1 if self.steady is not None else 0)
 
     # ---- what the report reads -----------------------------------------------------------------
@@ -400,3 +396,18 @@ class Analysis:
     def gyroscopic_matrix(self) -> sp.Matrix:
         """G at the equilibrium."""
         return self.linearization.gyroscopic_matrix
+
+
+def _whole_modes(analysis: Analysis) -> tuple:
+    """Every mode of the analysed state, uncut by --modes."""
+    problem = analysis.problem
+    return tuple(
+        modes(
+            analysis.reduced,
+            analysis.closed_forms,
+            analysis.values,
+            problem.fully_numeric,
+            problem.source,
+            analysis.deadline,
+        )
+    )
