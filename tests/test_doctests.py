@@ -10,6 +10,7 @@ import pytest
 MODULES = [
     "vibcalc.runtime.deadline",
     "vibcalc.steps",
+    "vibcalc.analysis.backbone.exprs",
     "vibcalc.working",
     "vibcalc.answers",
     "vibcalc.answers.check",

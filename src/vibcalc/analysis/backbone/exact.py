@@ -16,6 +16,7 @@ from typing import Any
 
 import sympy as sp
 
+from vibcalc.analysis.backbone.exprs import as_expr
 from vibcalc.analysis.backbone.system import Conservative
 from vibcalc.analysis.support import lambdify_numeric
 from vibcalc.errors import PhysicsError, UsageError, codes
@@ -65,9 +66,9 @@ def numbers(system: Conservative) -> Numbers:
 
     q = system.q
     values = system.values
-    W = sp.sympify(system.potential).xreplace(values)
-    M = sp.sympify(system.mass).xreplace(values)
-    q0 = sp.sympify(system.equilibrium).xreplace(values)
+    W = as_expr(system.potential).xreplace(values)
+    M = as_expr(system.mass).xreplace(values)
+    q0 = as_expr(system.equilibrium).xreplace(values)
     if W.free_symbols - {q} or M.free_symbols - {q} or q0.free_symbols:
         raise UsageError(
             "backbone: the exact curve needs a value for every parameter",

@@ -13,6 +13,8 @@ from typing import Any
 
 import sympy as sp
 
+from vibcalc.analysis.backbone.exprs import as_expr
+
 # ---- the series in τ: Σ c_n cos nτ + Σ s_n sin nτ, coefficients exact --------------------------
 
 
@@ -30,7 +32,7 @@ class Harmonics:
     @staticmethod
     def cosine(n: int, coefficient: Any = 1) -> Harmonics:
         """``coefficient·cos nτ``."""
-        return Harmonics({n: sp.sympify(coefficient)}, {})
+        return Harmonics({n: as_expr(coefficient)}, {})
 
     def __add__(self, other: Harmonics) -> Harmonics:
         return Harmonics(_added(self.cos, other.cos), _added(self.sin, other.sin))
@@ -150,8 +152,8 @@ def lindstedt(expansion: Expansion) -> Lindstedt:
     >>> lindstedt(e).correction
     3*A**2*k3/8
     """
-    m0, m1, m2 = (sp.sympify(v) for v in expansion.mass)
-    k1, k2, k3 = (sp.sympify(v) for v in expansion.stiffness)
+    m0, m1, m2 = (as_expr(v) for v in expansion.mass)
+    k1, k2, k3 = (as_expr(v) for v in expansion.stiffness)
     A = sp.Symbol("A")
     w1, w2 = sp.Symbol("omega_1"), sp.Symbol("omega_2")
     w0sq = k1 / m0

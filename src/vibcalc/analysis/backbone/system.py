@@ -8,6 +8,7 @@ from typing import Any
 
 import sympy as sp
 
+from vibcalc.analysis.backbone.exprs import as_expr
 from vibcalc.analysis.backbone.lindstedt import Expansion
 from vibcalc.errors import PhysicsError, codes
 
@@ -69,9 +70,9 @@ def conservative_system(analysis: Any) -> Conservative:
             "the backbone is of the undamped system: leave out the dampers",
         )
     for expr in (forms.potential, forms.T0, forms.kinetic_user, *forms.forces, *forms.linear_b):
-        if sp.sympify(expr).has(t):
+        if as_expr(expr).has(t):
             raise refuse("the system depends on time explicitly", "the backbone needs a time-free system")
-    force = sp.sympify(forms.forces[0])
+    force = as_expr(forms.forces[0])
     if force.has(v):
         raise refuse(
             "a force depends on the velocity: the motion does not conserve an energy",
@@ -81,7 +82,7 @@ def conservative_system(analysis: Any) -> Conservative:
         kinetic = sp.expand(forms.kinetic_user)
         if sp.Poly(kinetic, v).degree() > 2:
             raise refuse("the kinetic energy is not quadratic in the velocity", "write T = ½ M(q) q'² (+ terms in q)")
-    mass = sp.sympify(mass_matrix(forms, {})[0, 0])
+    mass = as_expr(mass_matrix(forms, {})[0, 0])
     work = sp.integrate(force, q) if force != 0 else sp.Integer(0)
     if work.has(sp.Integral):
         raise refuse("the work of a force could not be integrated in closed form", "write it as a potential")
