@@ -9,13 +9,13 @@ the machine is shared. Medians of N runs, and the smallest.
    `freq -q problems/pulley.txt`, median of N runs (bytecode cache warm), beside the floor
    (`python -c "import sympy"`) and the same run with `PYTHONDONTWRITEBYTECODE=1` and no cached
    bytecode of vibcalc's own modules (an editable install: uv compiles only the dependencies).
-2. Two fresh project environments (UV_PROJECT_ENVIRONMENT in a temporary
-   directory), synced with uv's compile-bytecode off (`--no-config`) and on
-   (`[tool.uv] compile-bytecode = true` in pyproject.toml): the
-   `uv sync` time, then `freq problems/pulley.txt` through `uv run` and called
-   directly, with `PYTHONDONTWRITEBYTECODE=1` (containers, CI: nothing cached is
-   ever written, so what was not compiled at install is compiled on every run)
-   and with a writable cache (first run, later runs).
+2. Three fresh project environments (UV_PROJECT_ENVIRONMENT in a temporary
+   directory): nothing compiled; uv's compile-bytecode setting on (it recompiles the
+   whole environment at every `uv run`); and the README's set-up, `uv sync
+   --compile-bytecode` once and then plain `uv run`. For each: the `uv sync` time, then
+   `freq problems/pulley.txt` through `uv run` and called directly, with
+   `PYTHONDONTWRITEBYTECODE=1` (containers, CI: nothing cached is ever written, so what
+   was not compiled at install is compiled on every run) and with a writable cache.
 
 Target: `--help` under 100 ms, importing neither sympy nor numpy (a test checks that).
 The dependencies come from uv's cache; run `uv sync` first.
@@ -96,28 +96,34 @@ def project_env(runs: int) -> None:
 
 
 def project_envs(runs: int) -> None:
-    for compiled in (False, True):
+    """The three ways to set up the project's environment, each in a fresh one.
+
+    uv's compile-bytecode setting (``[tool.uv] compile-bytecode = true`` or ``UV_COMPILE_BYTECODE=1``)
+    compiles the whole site-packages at every ``uv run``, not once (astral-sh/uv#12202): the set-up the
+    README gives is ``uv sync --compile-bytecode`` once, then plain ``uv run``.
+    """
+    setups = (
+        ("nothing compiled (uv sync, then uv run):", [], {}),
+        (
+            "compiled at every uv run (UV_COMPILE_BYTECODE=1, the old [tool.uv] setting):",
+            [],
+            {"UV_COMPILE_BYTECODE": "1"},
+        ),
+        ("the README's set-up (uv sync --compile-bytecode once, then uv run):", ["--compile-bytecode"], {}),
+    )
+    for title, sync_flags, extra in setups:
         with tempfile.TemporaryDirectory(prefix="vibcalc-bench-") as scratch:
-            env = {**_env(False), "UV_PROJECT_ENVIRONMENT": str(Path(scratch) / "venv")}
-            # off: --no-config ignores [tool.uv] (UV_COMPILE_BYTECODE=0 does not override it)
-            config = [] if compiled else ["--no-config"]
-            print(
-                "fresh project environment, "
-                + ("compile-bytecode = true (pyproject.toml):" if compiled else "--no-config (uv compiles nothing):")
-            )
-            _row("uv sync (dependencies from uv's cache)", _time([*_uv(), "sync", "--quiet", *config], env))
+            env = {**_env(False), "UV_PROJECT_ENVIRONMENT": str(Path(scratch) / "venv"), **extra}
+            print("fresh project environment, " + title)
+            _row("uv sync (dependencies from uv's cache)", _time([*_uv(), "sync", "--quiet", *sync_flags], env))
             direct = [str(Path(scratch) / "venv" / "bin" / "vibcalc"), "freq", PULLEY]
-            through_uv = [*_uv(), "run", "--quiet", *config, "vibcalc", "freq", PULLEY]
+            through_uv = [*_uv(), "run", "--quiet", "vibcalc", "freq", PULLEY]
             dont_write = {**env, "PYTHONDONTWRITEBYTECODE": "1"}
             _row("uv run vibcalc freq pulley, PYTHONDONTWRITEBYTECODE=1", _median(through_uv, dont_write, runs))
             _row("     vibcalc freq pulley, PYTHONDONTWRITEBYTECODE=1", _median(direct, dont_write, runs))
-            _row("     vibcalc freq pulley, cache writable: first run", _time(direct, env))
-            _row("     vibcalc freq pulley, cache writable: later runs", _median(direct, env, runs))
             _row("uv run vibcalc freq pulley, cache writable: later runs", _median(through_uv, env, runs))
-            _row(
-                "uv run vibcalc --version, cache writable",
-                _median([*_uv(), "run", "--quiet", *config, "vibcalc", "--version"], env, runs),
-            )
+            _row("     vibcalc freq pulley, cache writable: later runs", _median(direct, env, runs))
+            _row("uv run vibcalc --version", _median([*_uv(), "run", "--quiet", "vibcalc", "--version"], env, runs))
 
 
 def main() -> None:
