@@ -136,7 +136,10 @@ def test_the_page_loads_in_a_browser_with_every_formula_in_mathml(pages, browsed
 
 def test_the_modes_animate_in_the_browser(browsed):
     found, _ = browsed["modes"]
-    assert float(found["clock"]) > 0.35  # the SMIL clock ran over the 700 ms of virtual time after the load
+    # the SMIL clock is running 700 ms of virtual time after the load (how far it got follows Chromium's real
+    # clock, so the machine's load: only that it moved is asserted; where the place is, is asserted below on
+    # the animation's own clock)
+    assert float(found["clock"]) > 0
     # on the animation's clock, the place is at frame 0 at t = 0 and has moved a quarter cycle on (a real
     # mode's places then pass through the equilibrium)
     assert float(found["cx-zero"]) == pytest.approx(float(found["cx-start"]), abs=0.01)
