@@ -90,10 +90,32 @@ def test_about_on_an_eliminated_coordinate_says_so():
         answers.frequencies(load(text))
 
 
-def test_time_dependent_linearization_is_refused():
+def test_time_dependent_stiffness_is_analysed_by_floquet_not_given_a_frequency():
+    """A stiffness periodic in t (issue 23, point 4) has no natural frequency: the answer is the Floquet
+    multipliers, which equal the eigenvalues of the monodromy of x'' + (2 + cos t) x = 0 integrated here."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
     text = "coordinates: x\nparameters: m = 1, k = 1, w = 1\nmass m at x\nspring k*(2 + cos(w*t)) stretch x\n"
-    with pytest.raises(VibcalcError):
-        answers.frequencies(load(text))
+    import json
+
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    run = CliRunner().invoke(app, ["freq", "-", "--json"], input=text)
+    assert run.exit_code == 0, run.stderr
+    answer = json.loads(run.stdout)
+    assert "modes" not in answer  # no natural frequency is claimed
+    floquet = answer["floquet"]
+
+    def rhs(t, y):
+        return [y[1], -(2 + np.cos(t)) * y[0]]
+
+    columns = [solve_ivp(rhs, (0, 2 * np.pi), e, rtol=1e-12, atol=1e-14).y[:, -1] for e in ([1, 0], [0, 1])]
+    expected = np.sort_complex(np.linalg.eigvals(np.column_stack(columns)))
+    got = np.sort_complex(np.array([complex(mu["re"], mu["im"]) for mu in floquet["multipliers"]]))
+    assert np.allclose(got, expected, atol=1e-8)
 
 
 def test_symbolic_limits_fall_back_to_numbers():

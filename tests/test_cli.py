@@ -392,7 +392,8 @@ def test_rigid_body_and_unstable_modes_are_said_in_words(runner):
     rigid = runner.invoke(app, ["freq", str(PROBLEMS_DIR / "cylinder-on-wedge.txt")])
     assert "# mode 1 is a rigid-body mode (ω = 0): nothing restores the motion" in rigid.stdout
     unstable = runner.invoke(app, ["freq", str(PROBLEMS_DIR / "inverted-pendulum.txt"), "--format", "table"])
-    assert "mode 1 is unstable (ω² < 0): a small disturbance grows" in unstable.stdout
+    said = " ".join(unstable.stdout.split())  # the table format wraps the sentence
+    assert "mode 1 is unstable (a real eigenvalue s > 0, ω² < 0 undamped): a small disturbance grows" in said
 
 
 # ---- options are checked before any work ---------------------------------------------------
