@@ -391,14 +391,14 @@ def test_timeout_reaches_a_core_that_takes_it(runner, monkeypatch):
     seen = {}
     original = core.frequencies
 
-    def frequencies(problem, timeout=None):
-        seen["timeout"] = timeout
-        return original(problem)
+    def frequencies(problem, deadline=None):  # the file's one deadline, from its parse on
+        seen["seconds"] = deadline.seconds
+        return original(problem, deadline=deadline)
 
     monkeypatch.setattr(core, "frequencies", frequencies)
     result = runner.invoke(app, ["freq", PULLEY, "-q", "--timeout", "7.5"])
     assert result.exit_code == 0
-    assert seen == {"timeout": 7.5}
+    assert seen == {"seconds": 7.5}
     assert float(result.stdout) == pytest.approx(14.142135623730951)
 
 

@@ -330,3 +330,104 @@ def test_the_runs_end_is_on_the_deadlines_own_clock():
     with pytest.raises(DeadlineExpired):
         deadline.attempt(slow)
     assert deadline.remaining() <= 0
+
+
+# ---- a whole run under its deadline (Deadline.run; issue 27, point 1) ------------------------------
+
+
+@posix_timer
+def test_a_whole_run_stops_outside_any_attempt_and_leaves_no_alarm_behind():
+    # slow() is no attempt: before Deadline.run only the attempts were under the alarm, and plain code ran on
+    done: list = []
+    handler = signal.getsignal(signal.SIGALRM)
+    with pytest.raises(DeadlineExpired, match="time budget of 0.05 s"):
+        Deadline(0.05).run(slow, 60.0, done)
+    assert done == []
+    assert signal.getsignal(signal.SIGALRM) == handler
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+
+
+def test_a_whole_run_passes_its_result_and_its_errors_through():
+    deadline = Deadline(5)
+    assert deadline.run(sorted, [2, 1]) == [1, 2]
+    with pytest.raises(ValueError):
+        deadline.run(int, "x")  # not a failed step: the run's own error, untouched
+
+
+@posix_timer
+def test_an_attempt_inside_a_run_is_stopped_by_the_runs_alarm_and_a_nested_run_is_the_outer_one():
+    deadline = Deadline(0.1)
+    reached = []
+
+    def work():
+        assert deadline.run(sum, [1, 2]) == 3  # the same deadline: no second alarm
+        assert deadline.attempt(int, "x").ok is False  # a failed step is still a failure
+        deadline.attempt(slow)  # the run ends in here
+        reached.append("after the step")
+
+    with pytest.raises(DeadlineExpired):
+        deadline.run(work)
+    assert reached == []
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+
+
+@posix_timer
+def test_the_error_that_says_an_expiry_is_not_replaced_by_the_repeated_alarm():
+    # a stage turns the expiry into its own words (as the analysis names the stage, or a simulation
+    # its hint) and takes its time doing so: the repeating alarm does not replace them with a bare expiry
+    class Said(Exception):
+        pass
+
+    def stage():
+        try:
+            slow()
+        except DeadlineExpired:
+            slow(0.1)  # longer than the repeat: alarms land here, inside the handling of the expiry
+            raise Said("the search did not finish in time") from None
+
+    with pytest.raises(Said, match="the search"):
+        Deadline(0.05).run(stage)
+
+
+def test_a_run_in_a_worker_thread_is_bounded_by_its_attempts_and_checked_after():
+    out: dict = {}
+
+    def work():
+        deadline = Deadline(0.1)
+        try:
+            deadline.run(lambda: (deadline.attempt(slow), "on"))
+            out["r"] = "finished"
+        except DeadlineExpired:
+            out["r"] = "expired"
+
+    thread = threading.Thread(target=work)
+    thread.start()
+    thread.join(120)
+    assert out == {"r": "expired"}
+
+
+@posix_timer
+def test_sympys_expand_of_a_big_kinetic_energy_stops_at_the_runs_end():
+    """The remnant of issue 27's point 1: ``tidy`` (mechanics/tidy.py) expands T outside every attempt (a
+    100-link pendulum's ran 130 s past --timeout 5). T of a 40-link pendulum, by hand: its expand alone
+    takes seconds; under the run's deadline the expiry comes from inside tidy, at the run's end."""
+    import sympy as sp
+
+    from vibcalc.mechanics.tidy import tidy
+
+    t = sp.Symbol("t")
+    x = y = T = sp.Integer(0)
+    for i in range(40):
+        theta = sp.Function(f"theta{i}")(t)
+        x, y = x + sp.sin(theta), y - sp.cos(theta)
+        T += (x.diff(t) ** 2 + y.diff(t) ** 2) / 2
+    deadline = Deadline(0.3)
+    with pytest.raises(DeadlineExpired) as caught:
+        deadline.run(tidy, T, deadline)
+    where = caught.value.__context__  # the alarm's own expiry, raised where the run was
+    frames = []
+    tb = where.__traceback__ if where is not None else None
+    while tb is not None:
+        frames.append(tb.tb_frame.f_code.co_filename)
+        tb = tb.tb_next
+    assert any(f.endswith("tidy.py") for f in frames), frames

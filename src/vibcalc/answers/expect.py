@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any
 from vibcalc import model as m
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.freq import Frequencies, analysed
+from vibcalc.answers.running import one_run
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 if TYPE_CHECKING:
@@ -128,6 +129,7 @@ class CheckedAnswers(Answer):
         return self.frequencies.quiet(unit)
 
 
+@one_run
 def expected(
     problem: m.Problem,
     expect=(),

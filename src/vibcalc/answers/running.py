@@ -5,6 +5,7 @@ an error for people; the lazy analysis the questions read."""
 from __future__ import annotations
 
 import functools
+import inspect
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -19,24 +20,45 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 
 def one_run(fn: F) -> F:
-    """The run's deadline expired outside a guarded step: say so, as an error for people."""
+    """A question's whole run under its one deadline (``deadline``, else ``timeout`` seconds from now, both
+    parameters of ``fn``): every stage, guarded step or not, stops when it passes, and the expiry is said
+    as an error for people (E301). Inside a run already under that deadline (the CLI's, which also
+    times the parse and the rendering), only the deadline is filled in."""
+    signature = inspect.signature(fn)
+    assert "deadline" in signature.parameters and "timeout" in signature.parameters, fn
 
     @functools.wraps(fn)
     def run(*args: Any, **kwargs: Any) -> Any:
-        try:
-            return fn(*args, **kwargs)
-        except DeadlineExpired as exc:
-            problem = next((a for a in args if isinstance(a, m.Problem)), None)
-            numeric = problem is not None and problem.fully_numeric
-            raise PhysicsError(
-                str(exc) or "the analysis ran out of time",
-                hint="give a larger --timeout, or analyse fewer degrees of freedom"
-                if numeric
-                else "give the parameters values (in the file or with --set) so numbers can be used",
-                code=codes.OUT_OF_TIME,
-            ) from None
+        bound = signature.bind(*args, **kwargs)
+        bound.apply_defaults()
+        deadline = run_deadline(bound.arguments["timeout"], bound.arguments["deadline"])
+        bound.arguments["deadline"] = deadline
+        problem = next((a for a in bound.arguments.values() if isinstance(a, m.Problem)), None)
+        return in_time(deadline, fn, *bound.args, problem=problem, **bound.kwargs)
 
     return run  # type: ignore[return-value]
+
+
+def in_time(
+    deadline: Deadline, fn: Callable[..., Any], *args: Any, problem: m.Problem | None = None, **kwargs: Any
+) -> Any:
+    """``fn(*args, **kwargs)`` under ``deadline`` (:meth:`~vibcalc.runtime.deadline.Deadline.run`); its
+    expiry as the error E301, whose hint fits ``problem`` (numbers or symbols) when it is known.
+
+    >>> in_time(Deadline(5.0), sum, [1, 2])
+    3
+    """
+    try:
+        return deadline.run(fn, *args, **kwargs)
+    except DeadlineExpired as exc:
+        numeric = problem is None or problem.fully_numeric
+        raise PhysicsError(
+            str(exc) or "the analysis ran out of time",
+            hint="give a larger --timeout, or analyse fewer degrees of freedom"
+            if numeric
+            else "give the parameters values (in the file or with --set) so numbers can be used",
+            code=codes.OUT_OF_TIME,
+        ) from None
 
 
 def run_deadline(timeout: float, deadline: Deadline | None) -> Deadline:

@@ -11,6 +11,7 @@ from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.freq import analysed
 from vibcalc.answers.parts import Findings
+from vibcalc.answers.running import one_run
 from vibcalc.document import Column, Note, Table
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.steps import symbol_text
@@ -55,6 +56,7 @@ class SimulatedMotion(Answer):
         return self.findings.modal.quiet(unit)
 
 
+@one_run
 def simulation(
     problem: m.Problem,
     until: float | None = None,

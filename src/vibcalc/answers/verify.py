@@ -9,6 +9,7 @@ from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.freq import Frequencies, analysed
+from vibcalc.answers.running import one_run
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 QUANTITIES = {"omega_d": "ω_d", "omega_n": "ω_n"}
@@ -101,6 +102,7 @@ class Verification(Answer):
         return self.frequencies.quiet(unit)
 
 
+@one_run
 def verification(
     problem: m.Problem,
     amplitude: float = 1e-3,

@@ -7,8 +7,8 @@ warnings, notes and the progress spinner go to stderr.
 from __future__ import annotations
 
 import warnings
-from collections.abc import Callable
-from contextlib import nullcontext
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -71,6 +71,7 @@ class Job:
     figure: Any = None  # the picture of the file being run, when --plot asks for one
     progress: Any = None  # simulate, sweep: update(fraction) of the progress bar
     bar: str | None = None  # the progress bar's words ("simulating"), for a command that shows one
+    deadline: Any = None  # the Deadline of the file being worked on: its parse, answer and rendering
 
 
 @dataclass(frozen=True)
@@ -157,15 +158,35 @@ def _core_imported() -> None:
         hook()
 
 
-def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
-    """The answer of one file: the job's own compute, once the core is imported."""
-    # the core, imported before the hook below (the job's compute imports what else it needs)
+def _import_core() -> None:
+    """The core (sympy, the language, the answers), imported before the hook below (the job's compute
+    imports what else it needs): before a file's deadline starts, which times the work on the file, not
+    the process's imports."""
     from vibcalc import answers  # noqa: F401
     from vibcalc.lang import build  # noqa: F401
 
     _core_imported()
+
+
+def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
+    """The answer of one file: the job's own compute, once the core is imported."""
+    _import_core()
     assert job.compute is not None, job.command
     return job.compute(job, ProblemInput(text, name, overrides, about))
+
+
+def _answered(job: Job, text: str, name: str, overrides: dict, about: dict, fmt, options) -> tuple[Any, str]:
+    """The answer of one file and its rendering, all of it under the file's deadline (``job.deadline``):
+    parsing, every stage of the answer and the writing out of big expressions stop with E301 when it
+    passes, as any step does."""
+    from vibcalc.answers.running import in_time
+    from vibcalc.render import render
+
+    def answer_and_output() -> tuple[Any, str]:
+        answer = _compute(job, text, name, overrides, about)
+        return answer, render(answer, fmt.value, options)
+
+    return in_time(job.deadline, answer_and_output)
 
 
 def run(job: Job, env: Environment | None = None) -> int:
@@ -203,7 +224,7 @@ def run(job: Job, env: Environment | None = None) -> int:
 def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about) -> int:
     from vibcalc.cli import plotting
     from vibcalc.errors import PhysicsError, Source
-    from vibcalc.render import render
+    from vibcalc.runtime.deadline import Deadline
     from vibcalc.runtime.progress import delayed_progress, delayed_spinner
 
     statuses: list[ExitCode] = []  # the exit status of each file that failed (errors/codes.py decides)
@@ -211,20 +232,26 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         shown = "<stdin>" if name == "-" else name
         text = ""
         try:
-            text = _read(env, name, job.timeout)
+            text = _read(env, name, job.timeout)  # within the run's seconds too (a FIFO waits for its writer)
+            _import_core()
+            job.deadline = Deadline(job.timeout)  # the file's run: its parse, its answer and their rendering
             job.figure = None
             stream = env.stderr if env.spinner else None
             # a simulation or a sweep shows a progress bar instead of the spinner (one live display at a time)
             barred = job.bar is not None
             bar = delayed_progress(stream, f"{job.bar} {shown}") if barred else nullcontext()
             spinner = delayed_spinner(None if barred else stream, f"working on {shown}")
-            with spinner, bar as update, warnings.catch_warnings():
+            with (
+                spinner,
+                bar as update,
+                warnings.catch_warnings(),
+                _hard_stop(env, job, Source(shown, text), fmt, statuses),
+            ):
                 # numpy's RuntimeWarnings (overflow, invalid value) from lambdified code are not for people:
                 # a bad number ends as a clean error or a note, never as a source line on stderr
                 warnings.simplefilter("ignore", RuntimeWarning)
                 job.progress = update
-                answer = _compute(job, text, shown, overrides, about)
-            output = render(answer, fmt.value, options)
+                answer, output = _answered(job, text, shown, overrides, about, fmt, options)
             if job.export is not None:  # the file first: a failed export leaves stdout untouched
                 from vibcalc.render.export import write_export
 
@@ -273,6 +300,53 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         if answer.passed is False:
             statuses.append(ExitCode.PROBLEM)
     return codes.combined(statuses)  # usage over I/O over a problem, whatever else the batch did
+
+
+HARD_STOP_GRACE = 0.75  # seconds past the deadline before a step stuck in compiled code ends the process
+
+
+@contextmanager
+def _hard_stop(env: Environment, job: Job, source, fmt, statuses: list) -> Iterator[None]:
+    """The backstop of the file's deadline in the console script: the alarm stops Python code (sympy
+    included) at the deadline, but not one call of compiled code (a LAPACK SVD of a 3000-mass chain's
+    K runs for seconds). If the block is still running ``HARD_STOP_GRACE`` past the deadline, a watcher
+    thread says E301 as the alarm would and ends the process (the files not yet run are not run).
+
+    Only for the process's own streams (``env.system``): a caller's process is never ended."""
+    if not env.system:
+        yield
+        return
+    import os
+    import threading
+
+    done = threading.Event()
+    ending = threading.Lock()  # held by the one who ends the block: the run, or the watcher
+
+    def watch() -> None:
+        if done.wait(max(job.deadline.remaining(), 0.0) + HARD_STOP_GRACE):
+            return
+        ending.acquire()  # the run cannot go on to write its answer now: the process ends here
+        if done.is_set():
+            ending.release()
+            return
+        from vibcalc.errors import PhysicsError
+        from vibcalc.runtime import cleanup
+
+        cleanup.remove_pending()
+        error = PhysicsError(
+            job.deadline.expiry_message,
+            hint="give a larger --timeout, or analyse fewer degrees of freedom",
+            code=codes.OUT_OF_TIME,
+        )
+        _say_error(env, error.with_source(source), fmt)
+        os._exit(codes.combined([*statuses, error.exit_code]))
+
+    threading.Thread(target=watch, name="vibcalc-deadline-watch", daemon=True).start()
+    try:
+        yield
+    finally:
+        with ending:
+            done.set()
 
 
 def _say_error(env: Environment, error: VibcalcError, fmt) -> None:

@@ -12,6 +12,9 @@ falls back to numbers, or to the unsimplified expression, and says so in a note.
 
 The run's time (``--timeout``, 60 s by default) is only a safety net: when it passes, during a step or
 between stages, :class:`DeadlineExpired` ends the run with the error E301, never with a different answer.
+:meth:`Deadline.run` puts a whole run under its time (the CLI's parse, answer and rendering; every question
+of :mod:`vibcalc.answers`), so no step escapes it, a guarded one or not (an ``expand`` of a 100-link
+pendulum's T once ran 130 s past ``--timeout 5``); an attempt inside it is stopped by the run's own alarm.
 How a step is stopped at the run's end:
 
 * In the main thread on POSIX, with ``setitimer``/``SIGALRM``. The alarm raises
@@ -22,7 +25,10 @@ How a step is stopped at the run's end:
   ``gc.callbacks`` function, ``weakref.finalize``), where Python would print the exception and drop it,
   raises nothing there: the next alarm, a few milliseconds later, stops the step outside it. Where the
   handler cannot tell (a plain weakref callback), the dropped expiry is kept out of
-  ``sys.unraisablehook`` and the repeat stops the step all the same.
+  ``sys.unraisablehook`` and the repeat stops the step all the same. Nor does it raise while an expiry is
+  being handled (an ``except`` or ``finally`` on the way out): what says the expiry for people is not
+  replaced by a bare one. A whole run's alarm repeats after a raise only every :data:`RUN_REPEAT`, in case
+  something swallowed the expiry: once it is on its way out, the error that names the step reaches the top.
 * Elsewhere (a worker thread, or a system without ``SIGALRM`` but with ``fork``), the step runs in a
   forked child process; the parent waits at most what is left of the run, kills the child if it
   overruns, and unpickles the result otherwise. A result that cannot be pickled counts as a failure.
@@ -97,8 +103,8 @@ class DeadlineExpired(BaseException):
 
 
 class _StepExpired(DeadlineExpired):
-    def __init__(self, token: object):
-        super().__init__("the symbolic step ran out of time")
+    def __init__(self, token: object, message: str = "the symbolic step ran out of time"):
+        super().__init__(message)
         self.token = token
 
 
@@ -125,6 +131,7 @@ class Outcome(tuple):
 
 BEYOND_LIMITS = "beyond the limits of symbolic work"  # the reason of a step not tried (Limits)
 REPEAT = 0.005  # seconds between repeated alarms once the run's time is up
+RUN_REPEAT = 0.25  # a whole run's alarm, after it raised: again only if the expiry was swallowed
 
 
 class Deadline:
@@ -147,6 +154,8 @@ class Deadline:
         self.limits = limits or Limits()
         self._clock = clock
         self._end = clock() + seconds
+        self._running_in: int | None = None  # the thread whose whole run is under this deadline's alarm
+        self._alarm: _Alarm | None = None  # that alarm
 
     def remaining(self) -> float:
         """Seconds left of the run (negative once it is over)."""
@@ -158,7 +167,18 @@ class Deadline:
         return self.remaining() <= 0
 
     def _expired(self) -> DeadlineExpired:
-        return DeadlineExpired(f"the analysis took longer than its time budget of {self.seconds:g} s")
+        if self._alarm is not None and self._running_in == threading.get_ident():
+            self._alarm.hold()  # the expiry is on its way out: the run's alarm does not replace it
+        return DeadlineExpired(self.expiry_message)
+
+    @property
+    def expiry_message(self) -> str:
+        """What an expiry of this deadline says.
+
+        >>> Deadline(5.0).expiry_message
+        'the analysis took longer than its time budget of 5 s'
+        """
+        return f"the analysis took longer than its time budget of {self.seconds:g} s"
 
     def check(self) -> None:
         """Raise :class:`DeadlineExpired` if the run's time is up."""
@@ -175,7 +195,9 @@ class Deadline:
         left = self.remaining()
         if left <= 0:
             raise self._expired()
-        if hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread():
+        if self._running_in == threading.get_ident():  # inside run(): its alarm stops the step
+            outcome = _unbounded(fn, args, kwargs)
+        elif _can_alarm():
             outcome = _with_alarm(self.remaining, fn, args, kwargs)
         elif hasattr(os, "fork"):
             outcome = _in_child(left, fn, args, kwargs)
@@ -185,6 +207,45 @@ class Deadline:
         if outcome is _RUN_OVER:
             raise self._expired()
         return outcome
+
+    def run(self, fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
+        """``fn(*args, **kwargs)`` with all of it under the run's time: past it, wherever ``fn`` is (in an
+        attempt or not, in sympy or in vibcalc), :class:`DeadlineExpired` ends it. Everything else ``fn``
+        raises passes through untouched. A run inside a run of the same deadline is the outer one.
+
+        In the main thread on POSIX the alarm stops it; elsewhere the attempts are bounded as they are on
+        their own and the run's end is checked after ``fn``.
+
+        >>> Deadline(5.0).run(sum, [1, 2, 3])
+        6
+        """
+        if self._running_in == threading.get_ident():
+            return fn(*args, **kwargs)
+        self.check()
+        if not _can_alarm():
+            value = fn(*args, **kwargs)
+            self.check()
+            return value
+        message = self.expiry_message
+        alarm = _Alarm(self.remaining, sys._getframe(), grace=RUN_REPEAT, message=message)
+        self._running_in, self._alarm = threading.get_ident(), alarm
+        try:
+            try:
+                alarm.arm()
+                return fn(*args, **kwargs)
+            finally:
+                alarm.done = True
+                alarm.restore()
+        except _StepExpired as exc:
+            alarm.restore()  # again, in case the alarm interrupted the first
+            if exc.token is not alarm.token:
+                raise
+            raise DeadlineExpired(message) from None
+        except BaseException:
+            alarm.restore()
+            raise
+        finally:
+            self._running_in, self._alarm = None, None
 
     def attempt_within(self, size: int, limit: int, fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Outcome:
         """:meth:`attempt`, when the step's measure ``size`` is at most ``limit`` (one of :class:`Limits`);
@@ -204,6 +265,10 @@ def unlimited() -> Deadline:
 
 
 _RUN_OVER = Outcome(None, False, "the run's time is up")
+
+
+def _can_alarm() -> bool:
+    return hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
 
 
 def _unbounded(fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
@@ -243,13 +308,34 @@ def _in_finalizer(frame: Any, home: Any) -> bool:
     return False
 
 
+def _handling_expiry() -> bool:
+    """Whether an expiry is being handled where the alarm lands (an ``except`` or ``finally`` it is leaving
+    through, and what they call): there it is being said for people, and another would replace that."""
+    handled = sys.exc_info()[1]
+    for _ in range(8):
+        if handled is None:
+            return False
+        if isinstance(handled, DeadlineExpired):
+            return True
+        handled = handled.__context__
+    return False
+
+
 class _Alarm:
     """One armed step: our handler, the caller's handler and timer to restore."""
 
-    def __init__(self, remaining: Callable[[], float], home: Any = None):
+    def __init__(
+        self,
+        remaining: Callable[[], float],
+        home: Any = None,
+        grace: float = REPEAT,
+        message: str = "the symbolic step ran out of time",
+    ):
         self.token = object()
         self.home = home  # the frame of the attempt: the step runs below it
         self.remaining = remaining  # seconds left of the run, on the deadline's own clock
+        self.grace = grace  # seconds from a raised expiry to the next, should it have been swallowed
+        self.message = message
         self.unraisable_hook: Any = None
         self.done = False  # the step has returned or raised: the handler does nothing more
         self.restored = False
@@ -312,10 +398,16 @@ class _Alarm:
             self._next(time.monotonic())
             return
         if self.remaining() <= 0:
-            if _in_finalizer(frame, self.home):
-                return  # raised here it would be dropped: the repeat comes back after the finalizer
-            raise _StepExpired(self.token)
+            if _in_finalizer(frame, self.home) or _handling_expiry():
+                return  # raised here it would be dropped, or replace the error being said: the repeat comes back
+            self.hold()
+            raise _StepExpired(self.token, self.message)
         self._next(now)  # early on the deadline's clock (a CPU clock on a busy machine): wait on
+
+    def hold(self) -> None:
+        """An expiry has just been raised: the next alarm only after ``grace``, should it be swallowed."""
+        if self.grace > REPEAT and not self.done:
+            signal.setitimer(signal.ITIMER_REAL, self.grace, REPEAT)
 
     def restore(self) -> None:
         self.done = True

@@ -21,7 +21,7 @@ def check(job: Job) -> Compute:
 def _summary(job: Job, given: ProblemInput):
     from vibcalc.answers import check
 
-    return check(given.load(), timeout=job.timeout)
+    return check(given.load(), deadline=job.deadline)
 
 
 def register(app: typer.Typer) -> None:

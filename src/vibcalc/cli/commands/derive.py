@@ -31,7 +31,7 @@ def derive(
 def _derivation(job: Job, given: ProblemInput, show_steps: bool):
     from vibcalc.answers import derivation
 
-    return derivation(given.load(), show_steps=show_steps, timeout=job.timeout)
+    return derivation(given.load(), show_steps=show_steps, deadline=job.deadline)
 
 
 def register(app: typer.Typer) -> None:

@@ -114,17 +114,17 @@ def _frequencies(job: Job, given: ProblemInput, modes: int | None, answers: dict
     if answers is not None:
         from vibcalc.answers import expected
 
-        return expected(problem, timeout=job.timeout, **answers)
+        return expected(problem, deadline=job.deadline, **answers)
     from vibcalc.answers import frequencies
 
-    return frequencies(problem, timeout=job.timeout, **_export(job), **_count(modes))
+    return frequencies(problem, deadline=job.deadline, **_export(job), **_count(modes))
 
 
 def _mode_shapes(job: Job, given: ProblemInput, modes: int | None):
     from vibcalc.answers import shapes_analysed
 
     problem = given.load()
-    answer, analysis = shapes_analysed(problem, timeout=job.timeout, export=job.export is not None, **_count(modes))
+    answer, analysis = shapes_analysed(problem, deadline=job.deadline, export=job.export is not None, **_count(modes))
     if job.plot is not None:
         from vibcalc.drawing import modes_figure
 

@@ -89,7 +89,7 @@ def response(
 def _forced_response(job: Job, given: ProblemInput, **sweep):
     from vibcalc.answers import forced_response
 
-    answer = forced_response(given.load(), timeout=job.timeout, **sweep)
+    answer = forced_response(given.load(), deadline=job.deadline, **sweep)
     if job.plot is not None:
         from vibcalc.analysis.response import response_figure
 

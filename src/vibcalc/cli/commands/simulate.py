@@ -92,7 +92,7 @@ def _time_response(job: Job, given: ProblemInput, **options):
     from vibcalc.answers import simulation
     from vibcalc.time_response import time_response_figure
 
-    answer = simulation(problem, timeout=job.timeout, progress=job.progress, **options)
+    answer = simulation(problem, deadline=job.deadline, progress=job.progress, **options)
     if job.plot is not None:
         job.figure = time_response_figure(answer.time_response, f"time response: {answer.title}")
     return answer

@@ -122,7 +122,7 @@ def _parameter_sweep(job: Job, given: ProblemInput, *, ranges, log, campbell, or
     else:
         mapper = serial_mapper(progress=job.progress)
     problem = load_swept(given.text, given.name, given.overrides, given.about, axes)
-    answer = parameter_sweep(problem, axes, campbell=campbell, orders=orders, mapper=mapper, timeout=job.timeout)
+    answer = parameter_sweep(problem, axes, campbell=campbell, orders=orders, mapper=mapper, deadline=job.deadline)
     if job.plot is not None:
         from vibcalc.analysis.sweep import sweep_figure
 

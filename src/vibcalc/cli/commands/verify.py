@@ -78,7 +78,7 @@ def _verification(job: Job, given: ProblemInput, **options):
     problem = given.load()
     from vibcalc.answers import verification
 
-    return verification(problem, timeout=job.timeout, **options)
+    return verification(problem, deadline=job.deadline, **options)
 
 
 def register(app: typer.Typer) -> None:
