@@ -305,3 +305,52 @@ LOAD_ON_A_ZERO_SPRING = (
 def test_statics_whose_rank_drops_further_at_the_values_are_solved_there(command):
     [outcome] = runner.run(LOAD_ON_A_ZERO_SPRING, (command,))
     assert outcome.kind == "clean" and "no static equilibrium" in outcome.message, outcome
+
+
+# ---- the hostile families of the long run (issue 27, point 7; tests/fuzz/hostile.py) -------------------
+
+# Family "signals", input 849: a SIGTERM 1 ms into an --export of a 60-mass chain to a new .csv left its
+# .vibcalc-export-*.csv behind. The temporary file was registered for removal only after mkstemp had made
+# it; a signal landing between the two ended the process (the console script's handler, os._exit) with the
+# file on disk. Here the signal is sent at that very moment, each time: from inside mkstemp, once it has
+# made the file.
+SIGNAL_AFTER_MKSTEMP = """
+import os, signal, sys, tempfile
+from vibcalc.__main__ import _interrupted
+from vibcalc.answers import frequencies
+from vibcalc.lang.build import load
+from vibcalc.render.export import write_export
+
+system = frequencies(load("coordinates: x\\nmass 1 at x\\nspring 4 stretch x\\n"), export=True).linear_system
+signal.signal(signal.SIGTERM, _interrupted)
+signal.signal(signal.SIGINT, _interrupted)
+opened = os.open
+
+def made(path, *args, **kwargs):
+    handle = opened(path, *args, **kwargs)
+    if ".vibcalc-export-" in os.fspath(path):
+        os.kill(os.getpid(), getattr(signal, sys.argv[2]))  # the handler runs at the next bytecode
+    return handle
+
+os.open = made
+
+write_export(system, sys.argv[1], "one mass", "")
+"""
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".npz"])
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGINT"])
+def test_a_signal_just_after_the_temporary_file_is_made_leaves_nothing_behind(tmp_path, suffix, signame):
+    import subprocess
+    import sys
+
+    target = tmp_path / f"system{suffix}"
+    done = subprocess.run(
+        [sys.executable, "-c", SIGNAL_AFTER_MKSTEMP, str(target), signame],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 128 + getattr(__import__("signal"), signame), done.stderr
+    assert "Traceback" not in done.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == []  # neither the temporary file nor a half export

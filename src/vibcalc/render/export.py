@@ -21,12 +21,11 @@ from __future__ import annotations
 import json
 import os
 import stat
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from vibcalc.errors import UsageError, WriteError, codes
-from vibcalc.runtime.cleanup import removed_if_interrupted
+from vibcalc.runtime.cleanup import temporary_file
 
 SUFFIXES = (".npz", ".mat", ".csv", ".json")
 
@@ -160,11 +159,10 @@ def write_export(system: Any, path: str, title: str = "", file: str = "") -> str
     data = arrays(system)
     directory = target.parent if str(target.parent) else Path(".")
     try:
-        handle, temporary = tempfile.mkstemp(prefix=".vibcalc-export-", suffix=suffix, dir=directory)
-    except OSError as exc:
+        with temporary_file(".vibcalc-export-", suffix, directory) as (handle, temporary):
+            return _write(data, handle, temporary, target, mode, suffix, path, title, file)
+    except OSError as exc:  # the temporary file could not be made (_write says its own failures)
         raise WriteError(f"cannot write {path}: {exc.strerror or exc}", code=codes.EXPORT_UNWRITABLE) from None
-    with removed_if_interrupted(temporary):
-        return _write(data, handle, temporary, target, mode, suffix, path, title, file)
 
 
 def _write(

@@ -21,12 +21,13 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
+from contextlib import ExitStack
 from pathlib import Path
 from typing import IO, Any
 
 from vibcalc.errors import UsageError, WriteError, codes
 from vibcalc.figure import Figure, Panel, Series
+from vibcalc.runtime.cleanup import temporary_file
 
 TERM = "term"
 FILE_FORMATS = {".png": "png", ".svg": "svg", ".pdf": "pdf"}
@@ -220,30 +221,31 @@ def write_file(figure: Figure, path: Path, fmt: str) -> None:
 
     mpl = matplotlib_figure(figure)
     directory = path.parent if str(path.parent) else Path(".")
-    try:
-        handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=directory)
-    except OSError as exc:
-        raise WriteError(
-            f"--plot: cannot write {str(path)!r}: {exc.strerror or exc}",
-            hint="check that the directory exists and is writable",
-            code=codes.PLOT_UNWRITABLE,
-        ) from None
-    try:
-        with os.fdopen(handle, "wb") as out, rc_context({"svg.hashsalt": "vibcalc"}):
-            extra = {"pil_kwargs": {"optimize": True}} if fmt == "png" else {}
-            mpl.savefig(out, format=fmt, metadata=_metadata(fmt), **extra)
-        os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it private; a picture is an ordinary file
-        os.replace(temporary, path)
-    except BaseException as exc:
+    with ExitStack() as stack:  # the temporary file is removed however the process ends (runtime.cleanup)
         try:
-            os.unlink(temporary)
-        except OSError:
-            pass
-        if isinstance(exc, OSError):
+            handle, temporary = stack.enter_context(temporary_file(f".{path.name}.", ".part", directory))
+        except OSError as exc:
             raise WriteError(
-                f"--plot: cannot write {str(path)!r}: {exc.strerror or exc}", code=codes.PLOT_UNWRITABLE
+                f"--plot: cannot write {str(path)!r}: {exc.strerror or exc}",
+                hint="check that the directory exists and is writable",
+                code=codes.PLOT_UNWRITABLE,
             ) from None
-        raise
+        try:
+            with os.fdopen(handle, "wb") as out, rc_context({"svg.hashsalt": "vibcalc"}):
+                extra = {"pil_kwargs": {"optimize": True}} if fmt == "png" else {}
+                mpl.savefig(out, format=fmt, metadata=_metadata(fmt), **extra)
+            os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it private; a picture is an ordinary file
+            os.replace(temporary, path)
+        except BaseException as exc:
+            try:
+                os.unlink(temporary)
+            except OSError:
+                pass
+            if isinstance(exc, OSError):
+                raise WriteError(
+                    f"--plot: cannot write {str(path)!r}: {exc.strerror or exc}", code=codes.PLOT_UNWRITABLE
+                ) from None
+            raise
 
 
 def _umask() -> int:
