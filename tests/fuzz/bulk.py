@@ -63,6 +63,12 @@ def commands_for(index: int) -> tuple[str, ...]:
     """The commands input ``index`` goes through (check always)."""
     if is_oracle_block(index // BLOCK):
         return ("check", "freq")
+    from fuzz import hostile
+
+    if hostile.family_of(index) is not None:  # one hostile input of each family in 5 goes through freq too
+        turn = index // (hostile.HOSTILE_EVERY * len(hostile.FAMILIES))
+        extra = {0: ("freq",), 1: ("derive",) if turn % 10 == 1 else (), 2: ("verify",) if turn % 10 == 2 else ()}
+        return ("check", *extra.get(turn % 5, ()))
     out = ["check"]
     for command, every in (("freq", FREQ_EVERY), ("derive", DERIVE_EVERY)):
         if index % every == 0:
@@ -113,30 +119,41 @@ def _on_sigprof(signum, frame):
     raise Hang
 
 
-def compute(command: str, text: str) -> str:
-    """What ``vibcalc COMMAND FILE --json --timeout`` computes, in-process, with the short deadline."""
+def compute(command: str, text: str | bytes) -> str:
+    """What ``vibcalc COMMAND FILE --json --timeout`` computes, in-process, with the short deadline: the
+    bytes read as a file is (``lang.reading.read_bounded``), then parse, answer and rendering, all of them
+    under the one deadline, as the CLI runs a file."""
+    import io
+
     from vibcalc import answers as core
+    from vibcalc.answers.running import in_time
     from vibcalc.lang.build import load
+    from vibcalc.lang.reading import read_bounded
     from vibcalc.render import RenderOptions, render
     from vibcalc.runtime.deadline import Deadline
 
-    problem = load(text, "fuzz.txt", {}, {})
+    data = text if isinstance(text, bytes) else text.encode("utf-8", "surrogatepass")
     deadline = Deadline(RUN_SECONDS, clock=time.process_time)
-    if command == "check":
-        rep = core.check(problem, deadline=deadline)
-    elif command == "freq":
-        rep = core.frequencies(problem, deadline=deadline)
-    elif command == "modes":
-        rep = core.mode_shapes(problem, deadline=deadline)
-    elif command == "derive":
-        rep = core.derivation(problem, deadline=deadline)
-    elif command == "verify":
-        from vibcalc.answers import verification
 
-        rep = verification(problem, deadline=deadline)
-    else:
-        raise AssertionError(command)
-    return render(rep, "json", RenderOptions(unit="rad/s", quiet=False, color=False, width=100))
+    def work() -> str:
+        problem = load(read_bounded(io.BytesIO(data), "fuzz.txt"), "fuzz.txt", {}, {})
+        if command == "check":
+            rep = core.check(problem, deadline=deadline)
+        elif command == "freq":
+            rep = core.frequencies(problem, deadline=deadline)
+        elif command == "modes":
+            rep = core.mode_shapes(problem, deadline=deadline)
+        elif command == "derive":
+            rep = core.derivation(problem, deadline=deadline)
+        elif command == "verify":
+            from vibcalc.answers import verification
+
+            rep = verification(problem, deadline=deadline)
+        else:
+            raise AssertionError(command)
+        return render(rep, "json", RenderOptions(unit="rad/s", quiet=False, color=False, width=100))
+
+    return in_time(deadline, work)
 
 
 @dataclass
@@ -152,6 +169,10 @@ class Tally:
     cpu: Counter = field(default_factory=Counter)  # command -> seconds of CPU
     slowest: dict = field(default_factory=dict)  # command -> seconds of CPU of its slowest run
     compared: int = 0  # freq answers checked by the oracle
+    families: Counter = field(default_factory=Counter)  # hostile family -> inputs
+    renamed_compared: int = 0  # freq answers of a renamed input compared with the original's
+    refused: int = 0  # inputs with a look-alike digit, refused as they must be
+    writes: Counter = field(default_factory=Counter)  # signals: "target outcome" -> interrupted writes
     failures: list = field(default_factory=list)  # {"index", "command", "kind", "type", "message", "text"}
 
     def add(self, other: Tally) -> None:
@@ -168,6 +189,10 @@ class Tally:
         for command, seconds in other.slowest.items():
             self.slowest[command] = max(seconds, self.slowest.get(command, 0.0))
         self.compared += other.compared
+        self.families.update(other.families)
+        self.renamed_compared += other.renamed_compared
+        self.refused += other.refused
+        self.writes.update(other.writes)
         self.failures += other.failures
 
     def internal(self) -> int:
@@ -182,9 +207,16 @@ class Tally:
             "results": dict(self.ok),
             "internal_errors": kinds.get("internal", 0),
             "hangs": kinds.get("hang", 0),
-            "over_2s": kinds.get("slow", 0),
+            "overruns": kinds.get("slow", 0),  # over CPU_LIMIT of CPU, a clean E301 or not
             "oracle_disagreements": kinds.get("oracle", 0),
             "oracle_compared": self.compared,
+            "hostile_inputs": dict(self.families),
+            "renamed_disagreements": kinds.get("renamed", 0),
+            "renamed_compared": self.renamed_compared,
+            "lookalike_digits_accepted": kinds.get("accepted", 0),
+            "lookalike_digits_refused": self.refused,
+            "interrupted_writes": dict(sorted(self.writes.items())),
+            "broken_writes": kinds.get("write", 0),
             "deadline_errors": dict(self.deadline),
             "clean_errors_by_code": dict(sorted(self.clean.items())),
             "cpu_seconds": {k: round(v, 1) for k, v in self.cpu.items()},
@@ -193,16 +225,23 @@ class Tally:
 
 
 def run_one(index: int, generated, tally: Tally) -> None:
-    """Every command of ``commands_for(index)`` on one input, into ``tally``."""
+    """Every command of ``commands_for(index)`` on one input, into ``tally`` (its hostile form, if it has one)."""
     import traceback
 
-    from fuzz import oracle
+    from fuzz import hostile, oracle
     from vibcalc.errors import VibcalcError, codes
 
     tally.inputs += 1
-    tally.texts.add(hashlib.blake2b(generated.text.encode(), digest_size=8).hexdigest())
+    family = hostile.family_of(index)
+    bad = hostile.hostile(index, generated.text) if family else None
+    data: str | bytes = bad.data if bad is not None else generated.text
+    raw = data if isinstance(data, bytes) else data.encode()
+    tally.texts.add(hashlib.blake2b(raw, digest_size=8).hexdigest())
+    if bad is not None:
+        tally.families[family] += 1
 
     def fail(command, kind, type_, message):
+        shown = raw[:4000].decode("utf-8", "backslashreplace")
         tally.failures.append(
             {
                 "index": index,
@@ -210,10 +249,23 @@ def run_one(index: int, generated, tally: Tally) -> None:
                 "kind": kind,
                 "type": type_,
                 "message": message,
-                "text": generated.text,
+                "family": family,
+                "what": bad.what if bad is not None else None,
+                "text": shown,
             }
         )
 
+    if bad is not None and bad.export is not None:
+        tally.runs["export"] += 1
+        start = time.process_time()
+        outcome, problem = interrupted_write(bad.export, index)
+        tally.writes[f"{bad.export['target']} {outcome}"] += 1
+        tally.cpu["export"] += time.process_time() - start
+        if problem is not None:
+            fail("export", "write", "file", problem)
+        return
+
+    results: dict = {}
     for command in commands_for(index):
         tally.runs[command] += 1
         start = time.process_time()
@@ -222,7 +274,7 @@ def run_one(index: int, generated, tally: Tally) -> None:
         deadline_error = False
         try:
             try:
-                rendered = compute(command, generated.text)
+                rendered = compute(command, data)
             finally:
                 signal.setitimer(signal.ITIMER_PROF, 0)
             tally.ok[command] += 1
@@ -242,13 +294,162 @@ def run_one(index: int, generated, tally: Tally) -> None:
         cpu = time.process_time() - start
         tally.cpu[command] += cpu
         tally.slowest[command] = max(cpu, tally.slowest.get(command, 0.0))
-        if cpu > CPU_LIMIT and not deadline_error:
-            fail(command, "slow", "CPU", f"{cpu:.2f} s of CPU")
-        if command == "freq" and rendered is not None and generated.oracle:
+        if cpu > CPU_LIMIT:  # the run's limit plus a second: a clean E301 after it is an overrun too
+            fail(command, "slow", "CPU", f"{cpu:.2f} s of CPU" + (" (E301)" if deadline_error else ""))
+        results[command] = rendered
+        if command == "freq" and rendered is not None and generated.oracle and bad is None:
             tally.compared += 1
             problem = oracle.compare(generated, json.loads(rendered))
             if problem is not None:
                 fail(command, "oracle", "disagreement", problem)
+    if bad is not None and bad.expect_refusal:
+        if results.get("check") is not None:
+            fail("check", "accepted", "digit", f"{bad.what}: read as a number")
+        else:
+            tally.refused += 1
+    if bad is not None and bad.renamed is not None and results.get("freq") is not None:
+        try:
+            original = compute("freq", bad.renamed)
+        except BaseException:  # noqa: BLE001 - the original's own failures are the plain inputs' business
+            original = None
+        if original is not None:
+            tally.renamed_compared += 1
+            problem = same_frequencies(json.loads(original), json.loads(results["freq"]))
+            if problem is not None:
+                fail("freq", "renamed", "disagreement", f"{bad.what}: {problem}")
+
+
+def same_frequencies(before: dict, after: dict) -> str | None:
+    """None when two freq answers have the same modes (kind and ω, to 1e-9 relative), else what differs."""
+
+    def modes(answer: dict) -> list:
+        return [(m.get("kind"), m.get("omega_rad_s")) for m in answer.get("modes") or []]
+
+    a, b = modes(before), modes(after)
+    if len(a) != len(b):
+        return f"{len(a)} modes before the renaming, {len(b)} after"
+    for (kind_a, w_a), (kind_b, w_b) in zip(a, b):
+        if kind_a != kind_b:
+            return f"a {kind_a} mode became {kind_b}"
+        if (w_a is None) != (w_b is None) or (w_a is not None and abs(w_a - w_b) > 1e-9 * max(1.0, abs(w_a))):
+            return f"omega {w_a} became {w_b}"
+    return None
+
+
+# ---- signals during writes (hostile family "signals") ------------------------------------------------
+
+_SYSTEMS: dict = {}
+
+
+def _system(masses: int):
+    """The linear system of a chain of ``masses`` masses, once per process."""
+    if masses not in _SYSTEMS:
+        from vibcalc.answers import frequencies
+        from vibcalc.lang.build import load
+
+        text = (
+            f"title: chain\nparameters: N = {masses}, m = 1, k = 100\ncoordinates: x[1..N]\n"
+            "for i in 1..N: mass m at x[i]\nspring k stretch x[1]\nfor i in 1..N-1: spring k stretch x[i+1] - x[i]\n"
+        )
+        _SYSTEMS[masses] = frequencies(load(text, "chain.txt"), export=True).linear_system
+    return _SYSTEMS[masses]
+
+
+def _same_export(path: str, reference: str, suffix: str) -> bool:
+    with open(path, "rb") as a, open(reference, "rb") as b:
+        if a.read() == b.read():
+            return True
+    if suffix != ".mat":  # a .mat file's header holds the time it was written
+        return False
+    import numpy as np
+    from scipy.io import loadmat
+
+    try:
+        got, want = loadmat(path), loadmat(reference)
+    except Exception:  # noqa: BLE001 - a torn file does not load
+        return False
+    return all(np.array_equal(got[k], want[k]) for k in ("M", "K"))
+
+
+def interrupted_write(spec: dict, index: int) -> tuple[str, str | None]:
+    """An ``--export`` write of ``spec`` interrupted by its signal after its delay, in a forked child with
+    the console script's handler: (what became of the target, the problem or None)."""
+    import shutil
+    import stat
+    import tempfile
+
+    from vibcalc.render.export import write_export
+
+    system = _system(spec["masses"])
+    suffix = spec["suffix"]
+    work = tempfile.mkdtemp(prefix="vibcalc-fuzz-export-")
+    try:
+        reference = os.path.join(work, "reference" + suffix)
+        write_export(system, reference, "chain", "")
+        os.mkdir(os.path.join(work, "out"))
+        target = os.path.join(work, "out", "system" + suffix)
+        real = target
+        kind = spec["target"]
+        old = b"the old contents\n"
+        if kind == "symlink":
+            real = os.path.join(work, "out", "real" + suffix)
+            os.symlink(real, target)
+        mode = {"new": None, "old 0644": 0o644, "old 0600": 0o600, "read-only": 0o444, "symlink": 0o644}[kind]
+        if mode is not None:
+            with open(real, "wb") as handle:
+                handle.write(old)
+            os.chmod(real, mode)
+        sig = getattr(signal, spec["signal"])
+        ready_read, ready_write = os.pipe()
+        pid = os.fork()
+        if pid == 0:  # the child: the console script's handlers, then the write
+            code = 0
+            try:
+                from vibcalc.__main__ import _interrupted
+
+                devnull = os.open(os.devnull, os.O_WRONLY)
+                os.dup2(devnull, 2)
+                signal.signal(signal.SIGINT, _interrupted)
+                signal.signal(signal.SIGTERM, _interrupted)
+                os.write(ready_write, b"r")  # the delay counts from here: the handlers are in place
+                try:
+                    write_export(system, target, "chain", "")
+                except Exception:  # noqa: BLE001 - a refusal (read-only): the parent checks the file
+                    code = 3
+            finally:
+                os._exit(code)
+        os.close(ready_write)
+        os.read(ready_read, 1)
+        os.close(ready_read)
+        time.sleep(spec["delay"])
+        try:
+            os.kill(pid, sig)
+        except ProcessLookupError:
+            pass
+        _, status = os.waitpid(pid, 0)
+        ended = "interrupted" if os.WIFSIGNALED(status) or os.WEXITSTATUS(status) >= 128 else "finished"
+        if os.WIFEXITED(status) and os.WEXITSTATUS(status) == 3:
+            ended = "refused"
+        left = [n for n in os.listdir(os.path.join(work, "out")) if n.startswith(".vibcalc-export-")]
+        if left:
+            return ended, f"temporary file left behind: {left}"
+        if kind == "symlink" and not os.path.islink(target):
+            return ended, "the symbolic link was replaced by a file"
+        if not os.path.exists(real):
+            return ended, None if mode is None else "the old target is gone"
+        with open(real, "rb") as handle:
+            now = handle.read()
+        whole = now == old or _same_export(real, reference, suffix)
+        if not whole:
+            return ended, f"the target is neither its old self nor the whole export ({len(now)} bytes)"
+        if kind == "read-only" and now != old:
+            return ended, "a read-only target was replaced"
+        have = stat.S_IMODE(os.stat(real).st_mode)
+        if mode is not None and have != mode:
+            return ended, f"the target's mode {have:o} is not its old {mode:o}"
+        return ended + (" old" if now == old else " new"), None
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
 
 
 def run_block(block: int, start: int, stop: int) -> Tally:
