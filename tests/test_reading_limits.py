@@ -16,9 +16,9 @@ PULLEY = Path(__file__).resolve().parent.parent / "problems" / "pulley.txt"
 PATIENCE = 120  # a hang guard, not a measurement: the runs end after their --timeout of 2 s
 
 
-def _vibcalc(*args: str, **kwargs) -> subprocess.CompletedProcess:
+def _vibcalc(*args: str, timeout: str = "2", **kwargs) -> subprocess.CompletedProcess:
     return subprocess.run(
-        [sys.executable, "-m", "vibcalc", "freq", *args, "--timeout", "2", "-q"],
+        [sys.executable, "-m", "vibcalc", "freq", *args, "--timeout", timeout, "-q"],
         capture_output=True,
         text=True,
         timeout=PATIENCE,
@@ -48,7 +48,8 @@ def test_a_fifo_whose_writer_comes_is_read(tmp_path):
             handle.write(PULLEY.read_text(encoding="utf-8"))
 
     threading.Thread(target=writer, daemon=True).start()
-    done = _vibcalc(str(fifo), stdin=subprocess.DEVNULL)
+    # the file's deadline covers its analysis too: 2 s of wall clock is too tight for that on a loaded machine
+    done = _vibcalc(str(fifo), timeout="30", stdin=subprocess.DEVNULL)
     assert done.returncode == 0, done.stderr
     assert float(done.stdout.split()[0]) == pytest.approx(14.1421356, rel=1e-8)
 
@@ -63,6 +64,6 @@ def test_a_silent_stdin_ends_at_the_timeout():
 
 
 def test_a_piped_stdin_is_read():
-    done = _vibcalc("-", input=PULLEY.read_text(encoding="utf-8"))
+    done = _vibcalc("-", timeout="30", input=PULLEY.read_text(encoding="utf-8"))
     assert done.returncode == 0, done.stderr
     assert float(done.stdout.split()[0]) == pytest.approx(14.1421356, rel=1e-8)

@@ -100,6 +100,6 @@ def test_a_step_the_alarm_cannot_interrupt_is_ended_by_the_backstop():
 
 def test_a_run_within_its_time_is_not_touched_by_the_backstop():
     # the watcher ends with the answer: the answer is written whole, exit 0 (ω = √(k/m) = 2 by hand)
-    done = _vibcalc("freq", "-", "-q", "--timeout", "2", input="coordinates: x\nmass 1 at x\nspring 4 stretch x\n")
+    done = _vibcalc("freq", "-", "-q", "--timeout", "30", input="coordinates: x\nmass 1 at x\nspring 4 stretch x\n")
     assert done.returncode == 0, done.stderr
     assert float(done.stdout) == pytest.approx(2.0)

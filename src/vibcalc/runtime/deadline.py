@@ -209,12 +209,10 @@ class Deadline:
         return outcome
 
     def run(self, fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
-        """``fn(*args, **kwargs)`` with all of it under the run's time: past it, wherever ``fn`` is (in an
-        attempt or not, in sympy or in vibcalc), :class:`DeadlineExpired` ends it. Everything else ``fn``
-        raises passes through untouched. A run inside a run of the same deadline is the outer one.
-
-        In the main thread on POSIX the alarm stops it; elsewhere the attempts are bounded as they are on
-        their own and the run's end is checked after ``fn``.
+        """``fn(*args, **kwargs)`` all under the run's time: past it, wherever ``fn`` is (an attempt or not),
+        :class:`DeadlineExpired` ends it; all else ``fn`` raises passes through. A run inside a run of the
+        same deadline is the outer one. Off the main thread the attempts are bounded on their own and the
+        run's end is checked after ``fn``.
 
         >>> Deadline(5.0).run(sum, [1, 2, 3])
         6
@@ -265,10 +263,7 @@ def unlimited() -> Deadline:
 
 
 _RUN_OVER = Outcome(None, False, "the run's time is up")
-
-
-def _can_alarm() -> bool:
-    return hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
+_can_alarm = lambda: hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()  # noqa: E731
 
 
 def _unbounded(fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
@@ -309,8 +304,7 @@ def _in_finalizer(frame: Any, home: Any) -> bool:
 
 
 def _handling_expiry() -> bool:
-    """Whether an expiry is being handled where the alarm lands (an ``except`` or ``finally`` it is leaving
-    through, and what they call): there it is being said for people, and another would replace that."""
+    """Whether an expiry is being handled (an ``except``/``finally`` on its way out): it is being said there."""
     handled = sys.exc_info()[1]
     for _ in range(8):
         if handled is None:
@@ -404,8 +398,7 @@ class _Alarm:
             raise _StepExpired(self.token, self.message)
         self._next(now)  # early on the deadline's clock (a CPU clock on a busy machine): wait on
 
-    def hold(self) -> None:
-        """An expiry has just been raised: the next alarm only after ``grace``, should it be swallowed."""
+    def hold(self) -> None:  # an expiry is on its way out: the next alarm after ``grace`` (if it is swallowed)
         if self.grace > REPEAT and not self.done:
             signal.setitimer(signal.ITIMER_REAL, self.grace, REPEAT)
 
