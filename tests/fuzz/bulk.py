@@ -290,7 +290,7 @@ def run_one(index: int, generated, tally: Tally) -> None:
         except BaseException as exc:  # noqa: BLE001 - the point is to catch everything else
             frames = [f for f in traceback.extract_tb(exc.__traceback__) if "vibcalc" in f.filename]
             where = f" at {os.path.basename(frames[-1].filename)}:{frames[-1].name}" if frames else ""
-            fail(command, "internal", type(exc).__name__, f"{str(exc)[:300]}{where}")
+            fail(command, "internal", type(exc).__name__, f"{_said(exc)[:300]}{where}")
         cpu = time.process_time() - start
         tally.cpu[command] += cpu
         tally.slowest[command] = max(cpu, tally.slowest.get(command, 0.0))
@@ -317,6 +317,14 @@ def run_one(index: int, generated, tally: Tally) -> None:
             problem = same_frequencies(json.loads(original), json.loads(results["freq"]))
             if problem is not None:
                 fail("freq", "renamed", "disagreement", f"{bad.what}: {problem}")
+
+
+def _said(exc: BaseException) -> str:
+    """``str(exc)``, which can itself fail (sympy's message of an undecidable Relational prints a Float)."""
+    try:
+        return str(exc)
+    except Exception as inner:  # noqa: BLE001 - the message of a message's failure
+        return f"<its message failed: {type(inner).__name__}>"
 
 
 def same_frequencies(before: dict, after: dict) -> str | None:
@@ -461,7 +469,15 @@ def run_block(block: int, start: int, stop: int) -> Tally:
     for offset, generated in enumerate(generate(block)):
         index = block * BLOCK + offset
         if start <= index < stop:
-            run_one(index, generated, tally)
+            try:
+                run_one(index, generated, tally)
+            except (KeyboardInterrupt, SystemExit):
+                raise
+            except BaseException as exc:  # noqa: BLE001 - the harness's own failure is a failure, not the run's end
+                tally.failures.append(
+                    {"index": index, "command": "harness", "kind": "internal", "type": type(exc).__name__,
+                     "message": _said(exc)[:300], "family": None, "what": None, "text": generated.text}
+                )  # fmt: skip
     return tally
 
 
