@@ -354,3 +354,25 @@ def test_a_signal_just_after_the_temporary_file_is_made_leaves_nothing_behind(tm
     assert done.returncode == 128 + getattr(__import__("signal"), signame), done.stderr
     assert "Traceback" not in done.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == []  # neither the temporary file nor a half export
+
+
+# Family "names", input 534: a coordinate named Float (the generator's theta renamed) made derive an internal
+# error: sympy's printers choose how to print by the class's name, and a coordinate x(t) is a function whose
+# class is named as the coordinate, so Float(t) was printed as a sympy Float (its sign asked of a function:
+# TypeError), Integer(t) as an Integer ('no attribute p'). Such a name is refused where it is declared,
+# with the place; the parameters (symbols, printed as symbols) may keep any name that is not a function's.
+@pytest.mark.parametrize("name", ["Float", "Integer", "Rational", "PolyElement", "Mul", "int", "tuple"])
+@pytest.mark.parametrize("command", ["check", "derive", "freq"])
+def test_a_coordinate_named_as_a_kind_of_sympy_expression_is_refused_at_its_name(name, command):
+    text = f"coordinates: psi, {name}\nmass 2 at psi\nmass 1 at {name}\nspring 1 stretch psi\nspring 1 stretch {name}\n"
+    [outcome] = runner.run(text, (command,))
+    assert outcome.kind == "clean", outcome
+    assert f"'{name}'" in outcome.message and "sympy" in outcome.message, outcome.message
+
+
+def test_a_parameter_may_be_named_as_a_kind_of_sympy_expression():
+    # ω = √(k/m) = 2 by hand, whatever the names of k and m
+    text = "coordinates: x\nparameters: Float = 4, Integer = 1\nmass Integer at x\nspring Float stretch x\n"
+    [outcome] = runner.run(text, ("freq",))
+    assert outcome.kind == "ok", outcome
+    assert abs(outcome.json["modes"][0]["omega_rad_s"] - 2.0) < 1e-12

@@ -15,6 +15,8 @@ families and loops, parameters, names, the starting point, steady motion) and th
 
 from __future__ import annotations
 
+import functools
+
 import sympy as sp
 
 from vibcalc import model as m
@@ -24,6 +26,25 @@ from vibcalc.lang import nodes as syn
 from vibcalc.lang.elements import ElementStatements
 from vibcalc.lang.evaluate import TIME, parameter_symbol
 from vibcalc.lang.syntax import parse
+
+
+@functools.cache
+def printed_as_sympys_own() -> frozenset[str]:
+    """The names sympy's text printing takes for its own kinds of expression (``Float``, ``Integer``, ``Mul``,
+    ``tuple``...): it chooses how to print by the name of an expression's class, and a coordinate x(t) is a
+    function whose class is named x, so ``Float(t)`` was printed as a number (an internal error). A coordinate
+    may not have such a name; a parameter, a symbol, may.
+
+    >>> "Float" in printed_as_sympys_own() and "theta" not in printed_as_sympys_own()
+    True
+    """
+    from sympy.physics.vector.printing import VectorStrPrinter
+    from sympy.printing.precedence import PRECEDENCE_FUNCTIONS
+    from sympy.printing.str import StrPrinter
+
+    printers = (StrPrinter, VectorStrPrinter)
+    own = {name[len("_print_") :] for printer in printers for name in dir(printer) if name.startswith("_print_")}
+    return frozenset(own - {"Function"} | set(PRECEDENCE_FUNCTIONS))
 
 
 class Builder(ElementStatements):
@@ -86,6 +107,14 @@ class Builder(ElementStatements):
             if isinstance(item, syn.Family):
                 self.coordinate_family(item)
                 continue
+            if item.id in printed_as_sympys_own():
+                raise self.error(
+                    f"'{item.id}' names a kind of expression of sympy, the algebra vibcalc computes with: a "
+                    "coordinate of that name would be printed as one",
+                    item.span,
+                    hint=f"choose another name, e.g. '{item.id.lower()}1'",
+                    code=codes.NAME,
+                )
             symbol = sp.Function(item.id)(TIME)
             self.declare(item.id, item.span, "coordinate", symbol)
             self.coordinates.append(m.Coordinate(item.id, symbol, item.span))
