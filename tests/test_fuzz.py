@@ -15,8 +15,10 @@ The default run is a small derandomized sample (the forked runner) and a
 bounded sample of the long run. `uv run pytest -m slow` is the long run
 (tests/fuzz/bulk.py, in-process, warm worker processes): ≥ 100,000 seeded
 inputs through check, a deterministic share of them through freq (with the
-oracle on 2 % of the inputs), modes, derive and verify; the split is stated
-above test_slow_long_run and the counts of the last full run are in
+oracle on 2 % of the inputs), modes, derive and verify; one input in five is
+written hostile by tests/fuzz/hostile.py (encodings and odd Unicode, clashing
+names, hostile numbers, size-limit edges, signals during an --export). The
+split is stated above test_slow_long_run and the counts of the last run are in
 tests/fuzz/README.md. Parts of the space that crashed are listed in
 tests/fuzz/FINDINGS.md and pinned by tests/test_fuzz_regressions.py.
 """
