@@ -156,7 +156,8 @@ def _line_labels(markers) -> list[tuple[float, str]]:
     return out
 
 
-def _draw_panel(ax: Any, panel: Panel) -> None:
+def draw_panel(ax: Any, panel: Panel) -> None:
+    """One panel on matplotlib axes, as every file picture draws it (its series, bands, markers, labels)."""
     for index, series in enumerate(panel.series):
         _draw_series(ax, series, index)
     seen: set[str] = set()
@@ -209,7 +210,7 @@ def matplotlib_figure(figure: Figure) -> Any:
     FigureCanvasAgg(mpl)
     axes = mpl.subplots(count, 1, squeeze=False)[:, 0]
     for ax, panel in zip(axes, figure.panels):
-        _draw_panel(ax, panel)
+        draw_panel(ax, panel)
     if figure.title:
         mpl.suptitle(figure.title, fontsize=11)
     return mpl
