@@ -7,13 +7,14 @@ warnings, notes and the progress spinner go to stderr.
 from __future__ import annotations
 
 import warnings
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager, nullcontext
+from collections.abc import Callable
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 from typing import Any
 
 import typer
 
+from vibcalc.cli.backstop import hard_stop
 from vibcalc.cli.environment import Environment, OutputError, environment, takes_unicode
 from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, limit_memory
 from vibcalc.cli.options import Format, Unit
@@ -275,7 +276,7 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
                 spinner,
                 bar as update,
                 warnings.catch_warnings(),
-                _hard_stop(env, job, Source(shown, text), fmt, statuses),
+                hard_stop(env, job.deadline, Source(shown, text), lambda error: _say_error(env, error, fmt), statuses),
             ):
                 # numpy's RuntimeWarnings (overflow, invalid value) from lambdified code are not for people:
                 # a bad number ends as a clean error or a note, never as a source line on stderr
@@ -335,53 +336,6 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         if answer.passed is False:
             statuses.append(ExitCode.PROBLEM)
     return codes.combined(statuses)  # usage over I/O over a problem, whatever else the batch did
-
-
-HARD_STOP_GRACE = 0.75  # seconds past the deadline before a step stuck in compiled code ends the process
-
-
-@contextmanager
-def _hard_stop(env: Environment, job: Job, source, fmt, statuses: list) -> Iterator[None]:
-    """The backstop of the file's deadline in the console script: the alarm stops Python code (sympy
-    included) at the deadline, but not one call of compiled code (a LAPACK SVD of a 3000-mass chain's
-    K runs for seconds). If the block is still running ``HARD_STOP_GRACE`` past the deadline, a watcher
-    thread says E301 as the alarm would and ends the process (the files not yet run are not run).
-
-    Only for the process's own streams (``env.system``): a caller's process is never ended."""
-    if not env.system:
-        yield
-        return
-    import os
-    import threading
-
-    done = threading.Event()
-    ending = threading.Lock()  # held by the one who ends the block: the run, or the watcher
-
-    def watch() -> None:
-        if done.wait(max(job.deadline.remaining(), 0.0) + HARD_STOP_GRACE):
-            return
-        ending.acquire()  # the run cannot go on to write its answer now: the process ends here
-        if done.is_set():
-            ending.release()
-            return
-        from vibcalc.errors import PhysicsError
-        from vibcalc.runtime import cleanup
-
-        cleanup.remove_pending()
-        error = PhysicsError(
-            job.deadline.expiry_message,
-            hint="give a larger --timeout, or analyse fewer degrees of freedom",
-            code=codes.OUT_OF_TIME,
-        )
-        _say_error(env, error.with_source(source), fmt)
-        os._exit(codes.combined([*statuses, error.exit_code]))
-
-    threading.Thread(target=watch, name="vibcalc-deadline-watch", daemon=True).start()
-    try:
-        yield
-    finally:
-        with ending:
-            done.set()
 
 
 def quiet_marker(name: str) -> str:
