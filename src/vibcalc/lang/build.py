@@ -39,12 +39,10 @@ def printed_as_sympys_own() -> frozenset[str]:
     >>> "Float" in printed_as_sympys_own() and "theta" not in printed_as_sympys_own()
     True
     """
-    from sympy.physics.vector.printing import VectorStrPrinter
     from sympy.printing.precedence import PRECEDENCE_FUNCTIONS
-    from sympy.printing.str import StrPrinter
+    from sympy.printing.str import StrPrinter  # the vector printer vibcalc uses adds no kind (and loads slowly)
 
-    printers = (StrPrinter, VectorStrPrinter)
-    own = {name[len("_print_") :] for printer in printers for name in dir(printer) if name.startswith("_print_")}
+    own = {name[len("_print_") :] for name in dir(StrPrinter) if name.startswith("_print_")}
     return frozenset(own - {"Function"} | set(PRECEDENCE_FUNCTIONS))
 
 
