@@ -50,8 +50,7 @@ def _ended_in_time(done: subprocess.CompletedProcess, shown: str) -> None:
     "command, problem, n",
     [
         ("derive", N_LINK, 100),  # in sympy's expand of T (mechanics/tidy.py)
-        ("derive", N_LINK, 60),
-        ("freq", N_LINK, 60),
+        ("derive", N_LINK, 60),  # (freq of 60 links answers in about 2 s: no case for a 2 s limit)
         ("freq", CHAIN, 3000),  # in the derivatives of V, then numpy's SVD of K
     ],
 )
