@@ -20,6 +20,7 @@ import typer.core
 
 from vibcalc import __version__
 from vibcalc.cli import nearest
+from vibcalc.cli.commands import backbone as _backbone_commands
 from vibcalc.cli.commands import check as _check_commands
 from vibcalc.cli.commands import derive as _derive_commands
 from vibcalc.cli.commands import modal as _modal_commands
@@ -98,6 +99,7 @@ COMMANDS = (
     _response_commands,
     _sweep_commands,
     _simulate_commands,
+    _backbone_commands,
     _reference_commands,
 )
 
