@@ -14,6 +14,7 @@ from typing import Any
 
 import typer
 
+from vibcalc.cli.backstop import hard_stop
 from vibcalc.cli.environment import Environment, OutputError, environment, takes_unicode
 from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, limit_memory
 from vibcalc.cli.options import Format, Unit
@@ -73,6 +74,7 @@ class Job:
     animation: Any = None  # the moving picture of the file being run (--animate, the HTML page)
     progress: Any = None  # simulate, sweep: update(fraction) of the progress bar
     bar: str | None = None  # the progress bar's words ("simulating"), for a command that shows one
+    deadline: Any = None  # the Deadline of the file being worked on: its parse, answer and rendering
 
     def pictured(self) -> bool:
         """Whether the command builds its picture (``figure``): --plot asks for one, and so does the HTML page."""
@@ -182,15 +184,36 @@ def _core_imported() -> None:
         hook()
 
 
-def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
-    """The answer of one file: the job's own compute, once the core is imported."""
-    # the core, imported before the hook below (the job's compute imports what else it needs)
+def _import_core() -> None:
+    """The core (sympy, the language, the answers), imported before the hook below (the job's compute
+    imports what else it needs): before a file's deadline starts, which times the work on the file, not
+    the process's imports."""
     from vibcalc import answers  # noqa: F401
     from vibcalc.lang import build  # noqa: F401
 
     _core_imported()
+
+
+def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
+    """The answer of one file: the job's own compute, once the core is imported."""
+    _import_core()
     assert job.compute is not None, job.command
     return job.compute(job, ProblemInput(text, name, overrides, about))
+
+
+def _answered(job: Job, text: str, name: str, overrides: dict, about: dict, fmt, options) -> tuple[Any, str]:
+    """The answer of one file and its rendering, all of it under the file's deadline (``job.deadline``):
+    parsing, every stage of the answer and the writing out of big expressions stop with E301 when it
+    passes, as any step does."""
+    from vibcalc.answers.running import in_time
+    from vibcalc.render import render
+
+    def answer_and_output() -> tuple[Any, str]:
+        answer = _compute(job, text, name, overrides, about)
+        pictures = tuple(p for p in (job.animation or job.figure,) if p is not None) if job.page() else ()
+        return answer, render(answer, fmt.value, options, pictures)
+
+    return in_time(job.deadline, answer_and_output)
 
 
 def run(job: Job, env: Environment | None = None) -> int:
@@ -232,7 +255,7 @@ def run(job: Job, env: Environment | None = None) -> int:
 def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about) -> int:
     from vibcalc.cli import plotting
     from vibcalc.errors import PhysicsError, Source
-    from vibcalc.render import render
+    from vibcalc.runtime.deadline import Deadline
     from vibcalc.runtime.progress import delayed_progress, delayed_spinner
 
     statuses: list[ExitCode] = []  # the exit status of each file that failed (errors/codes.py decides)
@@ -240,21 +263,26 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         shown = "<stdin>" if name == "-" else name
         text = ""
         try:
-            text = _read(env, name, job.timeout)
+            text = _read(env, name, job.timeout)  # within the run's seconds too (a FIFO waits for its writer)
+            _import_core()
+            job.deadline = Deadline(job.timeout)  # the file's run: its parse, its answer and their rendering
             job.figure = job.animation = None
             stream = env.stderr if env.spinner else None
             # a simulation or a sweep shows a progress bar instead of the spinner (one live display at a time)
             barred = job.bar is not None
             bar = delayed_progress(stream, f"{job.bar} {shown}") if barred else nullcontext()
             spinner = delayed_spinner(None if barred else stream, f"working on {shown}")
-            with spinner, bar as update, warnings.catch_warnings():
+            with (
+                spinner,
+                bar as update,
+                warnings.catch_warnings(),
+                hard_stop(env, job.deadline, Source(shown, text), lambda error: _say_error(env, error, fmt), statuses),
+            ):
                 # numpy's RuntimeWarnings (overflow, invalid value) from lambdified code are not for people:
                 # a bad number ends as a clean error or a note, never as a source line on stderr
                 warnings.simplefilter("ignore", RuntimeWarning)
                 job.progress = update
-                answer = _compute(job, text, shown, overrides, about)
-            pictures = tuple(p for p in (job.animation or job.figure,) if p is not None) if job.page() else ()
-            output = render(answer, fmt.value, options, pictures)
+                answer, output = _answered(job, text, shown, overrides, about, fmt, options)
             if job.export is not None:  # the file first: a failed export leaves stdout untouched
                 from vibcalc.render.export import write_export
 
