@@ -93,6 +93,8 @@ def sweep(
 
     ``campbell``: the rotation rate's name, False for none, None to decide (:func:`is_rotation_rate`).
     """
+    import numpy as np
+
     check_grid(axes)
     system = build_system(base, axes, deadline)
     ps = grid_points(axes)
@@ -114,6 +116,11 @@ def sweep(
     crossings = refined_crossings(system, axes, ps, qs, moving, chunk, stable, rate, orders)
     if not system.undamped:
         notes.append("ω is |s|, the modulus of each eigenvalue pair s of the state-space form; ζ = −Re s/|s|")
+        if len(system.coordinates) > 1 and bool(np.any(np.isnan(chunk.omega) & (chunk.growth <= 0))):
+            notes.append(
+                "where a column has no ω, its eigenvalues are real (no oscillation): the growth column shows the "
+                "larger when it is positive; 'vibcalc freq --set …' at that point lists each real eigenvalue"
+            )
     return SweepResult(
         problem=base.name,
         coordinates=system.coordinates,

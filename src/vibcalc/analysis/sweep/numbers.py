@@ -32,7 +32,7 @@ ZERO = 1e-9
 class Chunk:
     """The numbers of a chunk of grid points (rows) for each mode (columns)."""
 
-    omega: np.ndarray  # ω [rad/s]: √λ undamped, |s| damped; NaN for a divergence (no oscillation)
+    omega: np.ndarray  # ω [rad/s]: √λ undamped, |s| damped; NaN where no pair oscillates (real roots)
     zeta: np.ndarray  # ζ = −Re s/|s|
     growth: np.ndarray  # the largest real part of the mode's eigenvalues [1/s] (> 0: unstable)
     omega_squared: np.ndarray  # λ of K φ = λ M φ (undamped systems; NaN otherwise)
@@ -80,11 +80,13 @@ def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw
     if not raw:
         growth = np.where(np.abs(growth) <= ZERO * scale, 0.0, growth)
     zeta = np.where(np.abs(zeta) <= ZERO, 0.0, zeta)
-    divergent = (
-        (np.minimum(a.real, b.real) < -ZERO * scale)
-        & (growth > 0)
-        & ~np.take_along_axis(is_complex, order, axis=1)[:, 0::2]
-    )
+    real_pair = ~np.take_along_axis(is_complex, order, axis=1)[:, 0::2]
+    divergent = (np.minimum(a.real, b.real) < -ZERO * scale) & (growth > 0) & real_pair
+    if n > 1:
+        # two real roots of a system with several degrees of freedom need not be one mode's: √(s₁s₂) and
+        # −(s₁+s₂)/(2√(s₁s₂)) of two modes' roots are no mode's ω and ζ. Such a column has no frequency
+        # (no oscillation); its growth is still the larger root's (the stability is decided by it)
+        divergent = divergent | real_pair
     omega = np.where(divergent, np.nan, omega)
     zeta = np.where(divergent, np.nan, zeta)
     rank = np.argsort(np.where(np.isnan(omega), -1.0, omega), axis=1, kind="stable")

@@ -1,0 +1,64 @@
+"""A sweep never pairs two real eigenvalues of different modes into an ω and a ζ (issue 24, point 4).
+
+The truth is numpy's eigenvalues of the state matrix built in the test from the benchmark bicycle's
+M, C1, K0, K2 (Meijaard et al. 2007, problems/whipple-linear.txt): every ω a sweep prints at a point is
+the modulus of a complex eigenvalue there, and ζ with it; where two real roots are left, no ω.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from conftest import PROBLEMS_DIR
+from typer.testing import CliRunner
+
+from vibcalc.cli import app
+
+M = np.array([[80.81722, 2.31941332208709], [2.31941332208709, 0.29784188199686]])
+C1 = np.array([[0, 33.86641391492494], [-0.85035641456978, 1.68540397397560]])
+K0 = np.array([[-80.95, -2.59951685249872], [-2.59951685249872, -0.80329488458618]])
+K2 = np.array([[0, 76.59734589573222], [0, 2.65431523794604]])
+
+
+def _eigenvalues(v: float) -> np.ndarray:
+    A = np.zeros((4, 4))
+    A[:2, 2:] = np.eye(2)
+    A[2:, :2] = -np.linalg.solve(M, 9.81 * K0 + v**2 * K2)
+    A[2:, 2:] = -np.linalg.solve(M, v * C1)
+    return np.linalg.eigvals(A)
+
+
+@pytest.fixture(scope="module")
+def swept():
+    result = CliRunner().invoke(app, ["sweep", str(PROBLEMS_DIR / "whipple-linear.txt"), "v=0:10:0.5", "--json"])
+    assert result.exit_code == 0, result.stderr
+    return json.loads(result.stdout)
+
+
+def test_every_printed_frequency_is_a_complex_eigenvalue_of_that_speed(swept):
+    sweep = swept["sweep"]["points"]
+    speeds = sweep["parameters"]["v"]
+    checked = 0
+    for k, v in enumerate(speeds):
+        s = _eigenvalues(v)
+        pairs = s[np.abs(s.imag) > 1e-9 * np.max(np.abs(s))]
+        for mode, omega in enumerate(sweep["omega_rad_s"][k]):
+            if omega is None:
+                continue
+            checked += 1
+            assert np.min(np.abs(np.abs(pairs) - omega)) <= 1e-8 * omega, (v, omega, s)
+            zeta = sweep["zeta"][k][mode]
+            assert zeta == pytest.approx(-pairs[np.argmin(np.abs(np.abs(pairs) - omega))].real / omega, abs=1e-8)
+    assert checked >= len(speeds) // 2  # the weave is a complex pair at most speeds
+
+
+def test_two_real_roots_of_a_two_dof_system_leave_a_mode_without_frequency(swept):
+    sweep = swept["sweep"]["points"]
+    at_six = sweep["parameters"]["v"].index(6.0)
+    s = _eigenvalues(6.0)
+    assert np.sum(np.abs(s.imag) < 1e-9) == 2  # capsize and castering: real
+    assert sum(w is None for w in sweep["omega_rad_s"][at_six]) == 1
+    # and the stability is still the largest real part's: stable at 6 m/s (capsize -0.00407)
+    assert max(s.real) < 0
