@@ -257,7 +257,8 @@ SINGULAR_ONLY_AT_THE_VALUES = (
 def test_statics_singular_only_at_the_values_are_solved_at_the_values():
     import numpy as np
 
-    [freq] = runner.run(SINGULAR_ONLY_AT_THE_VALUES, ("freq",))
+    # the answer is checked, not the time it takes (≈ 1 s of CPU alone, over the fuzz's 1.5 s under load)
+    [freq] = runner.run(SINGULAR_ONLY_AT_THE_VALUES, ("freq",), seconds=20)
     assert freq.kind == "ok", freq
     # by hand, with u = x2 − φ: V = 5(u/2 − 2)² + 1.5u², V'(u) = 5.5u − 10 = 0 at u = 20/11, V'' = 5.5;
     # K = 5.5·[[1, −1], [−1, 1]], M = diag(m5, m1): one rigid-body mode along x2 = φ, one oscillation

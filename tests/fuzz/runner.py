@@ -31,15 +31,15 @@ MEMORY_LIMIT = 2 * 1024**3  # bytes of address space for the child
 RUN_SECONDS = 1.5
 
 
-def _compute(command: str, text: str):
-    """What ``vibcalc COMMAND FILE --json`` computes, in-process."""
+def _compute(command: str, text: str, seconds: float = RUN_SECONDS):
+    """What ``vibcalc COMMAND FILE --json`` computes, in-process, under ``seconds`` of CPU."""
     from vibcalc import answers as core
     from vibcalc.lang.build import load
     from vibcalc.render import RenderOptions, render
     from vibcalc.runtime.deadline import Deadline
 
     problem = load(text, "fuzz.txt", {}, {})
-    deadline = Deadline(RUN_SECONDS, clock=time.process_time)
+    deadline = Deadline(seconds, clock=time.process_time)
     if command == "check":
         rep = core.check(problem, deadline=deadline)
     elif command == "freq":
@@ -78,7 +78,7 @@ class Outcome:
         return f"{self.kind}: {self.type} @ {self.where}"
 
 
-def _child(text: str, commands, fd: int, cpu_hang: float) -> None:
+def _child(text: str, commands, fd: int, cpu_hang: float, seconds: float = RUN_SECONDS) -> None:
     import resource
     import sys
     import traceback
@@ -112,7 +112,7 @@ def _child(text: str, commands, fd: int, cpu_hang: float) -> None:
             pass
         out = {"command": command}
         try:
-            rendered = _compute(command, text)
+            rendered = _compute(command, text, seconds)
             out["kind"] = "ok"
             if command == "freq":
                 out["json"] = json.loads(rendered)
@@ -151,10 +151,18 @@ def warm_up() -> None:
         _warm = True
 
 
-def run(text: str, commands=COMMANDS, wall_limit: float = WALL_LIMIT, cpu_hang: float | None = None) -> list[Outcome]:
-    """Every command's outcome on ``text``; a command that passes ``cpu_hang``
-    seconds of CPU (default CPU_HANG) or ``wall_limit`` seconds is stopped and
-    reported as a hang."""
+def run(
+    text: str,
+    commands=COMMANDS,
+    wall_limit: float = WALL_LIMIT,
+    cpu_hang: float | None = None,
+    seconds: float = RUN_SECONDS,
+) -> list[Outcome]:
+    """Every command's outcome on ``text``, each under a deadline of ``seconds`` of CPU (the fuzz
+    property's RUN_SECONDS; a regression test of an answer may give it more, so that a loaded machine's
+    slower CPU seconds do not turn the answer it checks into a deadline error); a command that passes
+    ``cpu_hang`` seconds of CPU (default CPU_HANG) or ``wall_limit`` seconds is stopped and reported as
+    a hang."""
     cpu_hang = CPU_HANG if cpu_hang is None else cpu_hang
     warm_up()
     read_fd, write_fd = os.pipe()
@@ -162,7 +170,7 @@ def run(text: str, commands=COMMANDS, wall_limit: float = WALL_LIMIT, cpu_hang: 
     if pid == 0:  # the child
         os.close(read_fd)
         try:
-            _child(text, commands, write_fd, cpu_hang)
+            _child(text, commands, write_fd, cpu_hang, seconds)
         finally:
             os._exit(0)
     os.close(write_fd)
