@@ -164,9 +164,16 @@ def _assert_no_failures(tally, count):
 
 def test_a_bounded_sample_of_the_long_run():
     """The default suite's share of the long run: 100 ordinary inputs and 20 of an oracle block."""
+    import resource
+    import signal
+
     from fuzz import bulk
 
+    before = resource.getrlimit(resource.RLIMIT_AS), signal.getsignal(signal.SIGPROF)
     ordinary = _tally(0, 100, 1)
+    # the run in this process leaves it as it found it: its 3 GiB address-space limit once outlived it and
+    # made every Chromium the later tests started crash at start (tests/test_html.py)
+    assert (resource.getrlimit(resource.RLIMIT_AS), signal.getsignal(signal.SIGPROF)) == before
     oracle_block = bulk.ORACLE_EVERY - 1
     checked = _tally(oracle_block * bulk.BLOCK, 20, 1)
     _assert_no_failures(ordinary, 100)

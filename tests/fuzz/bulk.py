@@ -518,12 +518,25 @@ def run(start: int, count: int, workers: int = 2, progress=None) -> Tally:
     total = Tally()
     warm_up()
     if workers <= 1:
-        _worker_init()
-        results = map(_task, tasks)
-        for tally in results:
-            total.add(tally)
-            if progress:
-                progress(total)
+        # in this process (a test's): the worker's limits for the run, then this process's own back, so
+        # that nothing started later inherits them (Chromium cannot start under a 3 GiB address space)
+        import resource
+        import warnings
+
+        limit = resource.getrlimit(resource.RLIMIT_AS)
+        handler = signal.getsignal(signal.SIGPROF)
+        recursion = sys.getrecursionlimit()
+        try:
+            with warnings.catch_warnings():
+                _worker_init()
+                for tally in map(_task, tasks):
+                    total.add(tally)
+                    if progress:
+                        progress(total)
+        finally:
+            resource.setrlimit(resource.RLIMIT_AS, limit)
+            signal.signal(signal.SIGPROF, handler)
+            sys.setrecursionlimit(recursion)
         return total
     import multiprocessing
 
