@@ -11,6 +11,7 @@ MODULES = [
     "vibcalc.runtime.deadline",
     "vibcalc.steps",
     "vibcalc.analysis.backbone.exprs",
+    "vibcalc.render.files",
     "vibcalc.working",
     "vibcalc.answers",
     "vibcalc.answers.check",

@@ -357,6 +357,52 @@ def test_a_signal_just_after_the_temporary_file_is_made_leaves_nothing_behind(tm
     assert sorted(p.name for p in tmp_path.iterdir()) == []  # neither the temporary file nor a half export
 
 
+SIGNAL_AFTER_ANIMATION_FILE = """
+import os, signal, sys
+from pathlib import Path
+from vibcalc.__main__ import _interrupted
+from vibcalc.figure import Animation, MovingPanel, Series
+from vibcalc.render.gif import write_gif
+from vibcalc.render.svg import write_animation
+
+line = Series("mass", (0.0, 1.0), (0.0, 0.0))
+animation = Animation("a mode", (MovingPanel("mode 1", "x", "y", (), ((line,), (line,))),), 1.0)
+signal.signal(signal.SIGTERM, _interrupted)
+signal.signal(signal.SIGINT, _interrupted)
+opened = os.open
+
+def made(path, *args, **kwargs):
+    handle = opened(path, *args, **kwargs)
+    if ".part" in os.fspath(path):
+        os.kill(os.getpid(), getattr(signal, sys.argv[2]))  # the handler runs at the next bytecode
+    return handle
+
+os.open = made
+target = Path(sys.argv[1])
+(write_gif if target.suffix == ".gif" else write_animation)(animation, target)
+"""
+
+
+# The --animate writers (issue 25's page) made their temporary file with mkstemp, not registered for removal:
+# a signal while a GIF was drawn (a minute for a big one) left `.modes.gif.*.part.gif` behind. They now write
+# through render/files.write_atomically, as --plot and --export do.
+@pytest.mark.parametrize("suffix", [".svg", ".gif"])
+def test_a_signal_while_an_animation_is_written_leaves_nothing_behind(tmp_path, suffix):
+    import subprocess
+    import sys
+
+    target = tmp_path / f"modes{suffix}"
+    done = subprocess.run(
+        [sys.executable, "-c", SIGNAL_AFTER_ANIMATION_FILE, str(target), "SIGTERM"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 128 + 15, done.stderr
+    assert "Traceback" not in done.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
 # Family "names", input 534: a coordinate named Float (the generator's theta renamed) made derive an internal
 # error: sympy's printers choose how to print by the class's name, and a coordinate x(t) is a function whose
 # class is named as the coordinate, so Float(t) was printed as a sympy Float (its sign asked of a function:

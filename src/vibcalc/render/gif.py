@@ -5,12 +5,11 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
-from vibcalc.errors import WriteError, codes
 from vibcalc.figure import Panel, Series
+from vibcalc.render.files import write_atomically
 from vibcalc.render.plot import DPI, PANEL_SIZE, draw_panel
 
 
@@ -43,17 +42,9 @@ def write_gif(animation: Any, path: Path) -> None:
         _limits([*p.still, *(s for f in p.frames for s in f)], any(s.style == "bar" for s in p.frames[0]))
         for p in animation.panels
     ]
-    directory = path.parent if str(path.parent) else Path(".")
-    try:
-        handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part.gif", dir=directory)
-        os.close(handle)
-    except OSError as exc:
-        raise WriteError(
-            f"--animate: cannot write {str(path)!r}: {exc.strerror or exc}",
-            hint="check that the directory exists and is writable",
-            code=codes.PLOT_UNWRITABLE,
-        ) from None
-    try:
+
+    def write(handle: int, temporary: str) -> None:
+        os.close(handle)  # PillowWriter writes by name
         writer = PillowWriter(fps=frames / animation.seconds if frames else 1)
         with writer.saving(mpl, temporary, DPI):
             for k in range(frames):
@@ -74,17 +65,5 @@ def write_gif(animation: Any, path: Path) -> None:
                 if animation.title:
                     mpl.suptitle(animation.title, fontsize=11)
                 writer.grab_frame()
-        mask = os.umask(0o022)
-        os.umask(mask)
-        os.chmod(temporary, 0o666 & ~mask)
-        os.replace(temporary, path)
-    except BaseException as exc:
-        try:
-            os.unlink(temporary)
-        except OSError:
-            pass
-        if isinstance(exc, OSError):
-            raise WriteError(
-                f"--animate: cannot write {str(path)!r}: {exc.strerror or exc}", code=codes.PLOT_UNWRITABLE
-            ) from None
-        raise
+
+    write_atomically(path, "--animate", write, suffix=".part.gif")

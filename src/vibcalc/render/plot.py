@@ -21,13 +21,12 @@ from __future__ import annotations
 
 import math
 import os
-from contextlib import ExitStack
 from pathlib import Path
 from typing import IO, Any
 
-from vibcalc.errors import UsageError, WriteError, codes
+from vibcalc.errors import UsageError, codes
 from vibcalc.figure import Figure, Panel, Series
-from vibcalc.runtime.cleanup import temporary_file
+from vibcalc.render.files import write_atomically
 
 TERM = "term"
 FILE_FORMATS = {".png": "png", ".svg": "svg", ".pdf": "pdf"}
@@ -221,38 +220,13 @@ def write_file(figure: Figure, path: Path, fmt: str) -> None:
     from matplotlib import rc_context
 
     mpl = matplotlib_figure(figure)
-    directory = path.parent if str(path.parent) else Path(".")
-    with ExitStack() as stack:  # the temporary file is removed however the process ends (runtime.cleanup)
-        try:
-            handle, temporary = stack.enter_context(temporary_file(f".{path.name}.", ".part", directory))
-        except OSError as exc:
-            raise WriteError(
-                f"--plot: cannot write {str(path)!r}: {exc.strerror or exc}",
-                hint="check that the directory exists and is writable",
-                code=codes.PLOT_UNWRITABLE,
-            ) from None
-        try:
-            with os.fdopen(handle, "wb") as out, rc_context({"svg.hashsalt": "vibcalc"}):
-                extra = {"pil_kwargs": {"optimize": True}} if fmt == "png" else {}
-                mpl.savefig(out, format=fmt, metadata=_metadata(fmt), **extra)
-            os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes it private; a picture is an ordinary file
-            os.replace(temporary, path)
-        except BaseException as exc:
-            try:
-                os.unlink(temporary)
-            except OSError:
-                pass
-            if isinstance(exc, OSError):
-                raise WriteError(
-                    f"--plot: cannot write {str(path)!r}: {exc.strerror or exc}", code=codes.PLOT_UNWRITABLE
-                ) from None
-            raise
 
+    def write(handle: int, _: str) -> None:
+        with os.fdopen(handle, "wb") as out, rc_context({"svg.hashsalt": "vibcalc"}):
+            extra = {"pil_kwargs": {"optimize": True}} if fmt == "png" else {}
+            mpl.savefig(out, format=fmt, metadata=_metadata(fmt), **extra)
 
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
+    write_atomically(path, "--plot", write)
 
 
 def _metadata(fmt: str) -> dict:

@@ -13,12 +13,11 @@ import io
 import math
 import os
 import re
-import tempfile
 from html import escape
 from pathlib import Path
 
-from vibcalc.errors import WriteError, codes
 from vibcalc.figure import Animation, Figure, MovingPanel, Series
+from vibcalc.render.files import write_atomically
 
 WIDTH = 640  # pixels of a panel
 HEIGHT = 300  # at most, for a panel of equal aspect (a bar chart's height)
@@ -225,29 +224,9 @@ def figure_svg(figure: Figure) -> str:
 
 def write_animation(animation: Animation, path: Path) -> None:
     """Write the animated SVG to ``path`` whole or not at all (a temporary file beside it, renamed)."""
-    directory = path.parent if str(path.parent) else Path(".")
-    try:
-        handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=directory)
-    except OSError as exc:
-        raise WriteError(
-            f"--animate: cannot write {str(path)!r}: {exc.strerror or exc}",
-            hint="check that the directory exists and is writable",
-            code=codes.PLOT_UNWRITABLE,
-        ) from None
-    try:
+
+    def write(handle: int, _: str) -> None:
         with os.fdopen(handle, "w", encoding="utf-8") as out:
             out.write(animation_svg(animation))
-        mask = os.umask(0o022)
-        os.umask(mask)
-        os.chmod(temporary, 0o666 & ~mask)
-        os.replace(temporary, path)
-    except BaseException as exc:
-        try:
-            os.unlink(temporary)
-        except OSError:
-            pass
-        if isinstance(exc, OSError):
-            raise WriteError(
-                f"--animate: cannot write {str(path)!r}: {exc.strerror or exc}", code=codes.PLOT_UNWRITABLE
-            ) from None
-        raise
+
+    write_atomically(path, "--animate", write)
