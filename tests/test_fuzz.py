@@ -108,11 +108,11 @@ def test_the_runner_reports_an_internal_error_and_a_hang():
     r.warm_up()
     original = r._compute
     try:
-        r._compute = lambda command, text: (_ for _ in ()).throw(KeyError("boom"))
+        r._compute = lambda command, text, *deadline: (_ for _ in ()).throw(KeyError("boom"))
         [o] = r.run("coordinates: x\n", ("check",))
         assert (o.kind, o.type) == ("internal", "KeyError")
 
-        def forever(command, text):
+        def forever(command, text, *deadline):
             while True:
                 pass
 

@@ -113,11 +113,14 @@ def test_names_sympy_reads_wrong_round_trip(name, printed):
     assert functions == {"x", f"{name}c"}
 
 
-def test_a_coordinate_named_like_a_sympy_class_reads_back(printed):
-    data = vibcalc.parse("coordinates: Add\nparameters: m, k\nmass m at Add\nspring k stretch Add\n").derive().to_dict()
-    _round_trips(data, printed)
-    assert data["symbols"]["Add_"] == {"name": "Add", "kind": "function", "assumptions": {}}
-    assert "Add_(t)" in data["equations"][0]["expr"]
+def test_a_coordinate_named_like_a_sympy_class_is_refused_at_its_name():
+    # it read back in JSON, but sympy's printers print a function by its class's name: the working printed
+    # k·(Add) for k·Add(t) (and Float(t), Integer(t) were internal errors: tests/test_fuzz_regressions.py)
+    from vibcalc.errors import ModelError
+
+    with pytest.raises(ModelError) as refused:
+        vibcalc.parse("coordinates: Add\nparameters: m, k\nmass m at Add\nspring k stretch Add\n")
+    assert refused.value.code == "E201" and refused.value.span.line == 1 and refused.value.span.col == 14
 
 
 def test_floats_keep_every_bit():
