@@ -44,6 +44,8 @@ def _report(name: str, command: str):
     try:
         if command == "check":
             return rp.check(problem)
+        if command == "modes" and problem.members:
+            return rp.mode_shapes(problem)  # a continuous member's modes question is refused, with its reason
         if command in ("freq", "modes"):
             base = _report(name, "analysis")
             if isinstance(base, VibcalcError) or command == "freq":
