@@ -234,3 +234,16 @@ def test_verify_can_still_fail(monkeypatch):
     result = vibcalc.load(PROBLEMS / "simple-pendulum.txt").verify(amplitude=1.0)
     assert result.passed is False
     assert result.answer.checks[0].error == pytest.approx(0.01 / 1.01, rel=1e-6)
+
+
+@pytest.mark.parametrize("amplitude", [1e-3, -1e-3, 1e-5, 2.5e-7])
+def test_far_equilibrium_small_amplitude_turning_point_at_round_off(amplitude):
+    """Fuzz input 6602 (issue 27's long run): a linear spring whose equilibrium is at β = 9.81, at a
+    small amplitude. The sampled mirror point 9.809000000000001 is the turning point to the round-off
+    of positions near 9.81 (W' there times an ulp of β, far above 1e-12 of the energy), and the root
+    bracket then had one sign: an internal error. T = ½·10·(β'² + β'²), V = ½·4·(β − 9.81)²: a linear
+    oscillator, ω = √(4/20) at every amplitude, turning points 9.81 ∓ A."""
+    text = "coordinates: beta\nparameters: m1 = 10\nmass m1 at (beta, beta)\nspring 4 stretch beta - (9.81)\n"
+    point = _answer(text, amplitude=amplitude).points[0]
+    assert point.omega == pytest.approx(math.sqrt(4 / 20), rel=1e-9)
+    assert (point.lower, point.upper) == pytest.approx((9.81 - abs(amplitude), 9.81 + abs(amplitude)), abs=1e-12)

@@ -423,3 +423,11 @@ def test_a_parameter_may_be_named_as_a_kind_of_sympy_expression():
     [outcome] = runner.run(text, ("freq",))
     assert outcome.kind == "ok", outcome
     assert abs(outcome.json["modes"][0]["omega_rad_s"] - 2.0) < 1e-12
+
+
+def test_verify_of_a_linear_spring_far_from_zero_is_clean():
+    """F22, long-run input 6602: verify took the backbone's period at its small amplitude about β = 9.81,
+    where the turning point's root bracket had one sign (ValueError in brentq)."""
+    text = "coordinates: beta\nparameters: m1 = 10\nmass m1 at (beta, beta)\nspring 4 stretch beta - (9.81)\n"
+    [outcome] = runner.run(text, ("verify",))
+    assert outcome.kind == "ok", f"{outcome.kind}: {outcome.type}: {outcome.message} at {outcome.where}"

@@ -154,7 +154,10 @@ def _root(numbers_: Numbers, energy: float, a: float, b: float, release: float |
         panels = min(256, max(4, math.ceil(8 * reach / max(abs(release - numbers_.q0), 1e-300))))
         f = lambda x: -float(drop(numbers_, x, release, panels)[0])  # noqa: E731
     fa, fb = f(a), f(b)
-    noise = 1e-12 * abs(energy)
+    # round-off of the energy gap: its own digits, and the slope times the round-off of a position (an
+    # equilibrium far from 0 at a small amplitude: an ulp of q moves W by W'·ulp, far above 1e-12 of E)
+    slope = max(abs(float(numbers_.dW(a))), abs(float(numbers_.dW(b))))
+    noise = 1e-12 * abs(energy) + 64 * math.ulp(max(abs(a), abs(b))) * slope
     if fb <= 0 and fb >= -noise:  # the sample is the turning point to round-off (a symmetric potential)
         return b
     if fa >= 0 and fa <= noise:
@@ -275,25 +278,39 @@ def drop(numbers_: Numbers, a: Any, b: float, panels: int = 4) -> Any:
     digits lost to the difference of two nearly equal energies, as at a small amplitude. ``a`` an array."""
     import numpy as np
 
+    return _rise(numbers_, b, b - np.atleast_1d(np.asarray(a, dtype=float)), panels)
+
+
+def _rise(numbers_: Numbers, end: float, span: Any, panels: int = 4) -> Any:
+    """W(end) − W(end − span) as the integral of W' over the ``span`` itself (an array, signed): the
+    width is exact, not the difference of two rounded positions (which, beside a turning point far
+    from q = 0, is a few ulps of q and makes a gap of 0)."""
+    import numpy as np
+
     x, w = _gauss()
-    a = np.atleast_1d(np.asarray(a, dtype=float))
-    width = (b - a) / panels
-    total = np.zeros_like(a)
+    span = np.atleast_1d(np.asarray(span, dtype=float))
+    width = span / panels
+    total = np.zeros_like(span)
     for k in range(panels):
-        start = a + k * width
-        s = (start + width / 2)[:, None] + (width / 2)[:, None] * x[None, :]
+        middle = end - span + (k + 0.5) * width
+        s = middle[:, None] + (width / 2)[:, None] * x[None, :]
         total += width / 2 * (numbers_.dW(s) @ w)
     return total
 
 
-def _gap(numbers_: Numbers, q: Any, lower: float, upper: float) -> Any:
-    """E − W(q) between the turning points: the integral of W' from the nearer turning point."""
+def _gap(numbers_: Numbers, n: int, lower: float, upper: float) -> Any:
+    """E − W(q) at the n nodes q = c + h sin φ of :func:`period`, from the nearer turning point: the
+    distance to it, h(1 ∓ sin φ) = 2h sin²(·), is taken from the node's index, never from q."""
     import numpy as np
 
-    gap = np.empty_like(q)
-    high = q >= (upper + lower) / 2
-    gap[high] = drop(numbers_, q[high], upper)
-    gap[~high] = drop(numbers_, q[~high], lower)
+    h = (upper - lower) / 2
+    i = np.arange(n)
+    to_lower = 2 * h * np.sin((i + 0.5) * math.pi / (2 * n)) ** 2  # q − lower
+    to_upper = 2 * h * np.sin((n - i - 0.5) * math.pi / (2 * n)) ** 2  # upper − q
+    gap = np.empty(n)
+    high = i >= n // 2
+    gap[high] = _rise(numbers_, upper, to_upper[high])
+    gap[~high] = _rise(numbers_, lower, -to_lower[~high])
     return gap
 
 
@@ -309,7 +326,7 @@ def period(numbers_: Numbers, lower: float, upper: float, energy: float, source:
     while n <= MAX_NODES:
         phi = -math.pi / 2 + (np.arange(n) + 0.5) * math.pi / n
         q = c + h * np.sin(phi)
-        gap = _gap(numbers_, q, lower, upper)
+        gap = _gap(numbers_, n, lower, upper)
         with np.errstate(all="ignore"):
             f = h * np.cos(phi) * np.sqrt(numbers_.M(q) / (2 * gap))
         if not np.all(np.isfinite(f)):
