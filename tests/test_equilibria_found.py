@@ -253,3 +253,19 @@ def test_every_claimed_equilibrium_rests_in_the_equations_of_motion(path):
             assert abs(mean) < 1e-2 * max(1.0, max(abs(s) for s in samples)), (path.name, mean)
         else:
             assert max(abs(s) for s in samples) < 1e-9, (path.name, samples)
+
+
+@pytest.mark.parametrize("about", ["", "about theta = 0.3\n"])
+def test_a_lone_coordinate_nothing_holds_is_a_rigid_body_mode(about):
+    """Fuzz long-run input 12501 (F23): one coordinate, and nothing in V depends on it (the spring joins two
+    points of the same rod, |l9 − 4| apart whatever θ is). The search's rank test of the held columns met
+    none: an internal error. By hand: T = ½·3·2²·θ'², V constant: every θ rests, one rigid-body mode, and
+    the equilibrium analysed is the start."""
+    text = (
+        "coordinates: theta\nparameters: l9 = 9.81, L10 = 2, k8 = 1.5\nmass 3 at (2*sin(theta), -2*cos(theta))\n"
+        "spring k8 between (l9*sin(theta), -l9*cos(theta)) and (4*sin(theta), -4*cos(theta)) length L10\n" + about
+    )
+    result = vibcalc.parse(text).freq()
+    assert result.frequencies == pytest.approx([0.0], abs=1e-12)
+    start = 0.3 if about else 0.0
+    assert result.to_dict()["equilibrium"]["values"]["theta"]["value"] == pytest.approx(start, abs=1e-12)

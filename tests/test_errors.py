@@ -261,6 +261,22 @@ CASES = [
         "'body m at G frame F inertia (I1, I2, I3)' (in 3-D)",
         id="body-without-inertia",
     ),
+    pytest.param(  # fuzz long-run input 13064 (F24): a power of a velocity that is not whole
+        H + "kinetic m*x'^(atan(10))/2\nspring k stretch x",
+        "p.txt:3:9: error: a kinetic energy must be a polynomial in the velocities [E202]\n"
+        "  3 | kinetic m*x'^(atan(10))/2\n    |         ^^^^^^^^^^^^^^^^^\n"
+        "  hint: T = ½ q̇ᵀ M(q) q̇ (+ terms linear in q̇ for a moving frame): write velocities with whole, "
+        "non-negative powers (x'^2), never inside a function, a root or a denominator",
+        id="kinetic-not-polynomial-in-velocities",
+    ),
+    pytest.param(
+        H + "kinetic m*sqrt(1 + x'^2)\nspring k stretch x",
+        "p.txt:3:9: error: a kinetic energy must be a polynomial in the velocities [E202]\n"
+        "  3 | kinetic m*sqrt(1 + x'^2)\n    |         ^^^^^^^^^^^^^^^^\n"
+        "  hint: T = ½ q̇ᵀ M(q) q̇ (+ terms linear in q̇ for a moving frame): write velocities with whole, "
+        "non-negative powers (x'^2), never inside a function, a root or a denominator",
+        id="kinetic-velocity-in-a-root",
+    ),
 ]
 
 

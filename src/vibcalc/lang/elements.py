@@ -173,6 +173,16 @@ class ElementStatements(Draft):
 
     def stmt_kinetic(self, st: syn.Kinetic) -> None:
         expr = self.scalar(st.expr, "a kinetic energy", velocities=True)
+        rates = sorted(expr.atoms(sp.Derivative), key=str)
+        stand_ins = [sp.Dummy() for _ in rates]
+        if rates and not expr.xreplace(dict(zip(rates, stand_ins, strict=True))).is_polynomial(*stand_ins):
+            raise self.error(
+                "a kinetic energy must be a polynomial in the velocities",
+                st.expr.span,
+                hint="T = ½ q̇ᵀ M(q) q̇ (+ terms linear in q̇ for a moving frame): write velocities with whole, "
+                "non-negative powers (x'^2), never inside a function, a root or a denominator",
+                code=codes.WRONG_KIND,
+            )
         self.elements.append(m.EnergyTerm(st.span, self.text(st), "kinetic", expr))
 
     def stmt_potential(self, st: syn.Potential) -> None:

@@ -347,8 +347,9 @@ def numeric_roots(ctx: EquilibriumContext, system: NumericStatics, start: dict) 
         with np.errstate(all="ignore"):
             J = np.asarray(system.jac(w), dtype=float)
         J = J[:, held]
-        single = bool(np.all(np.isfinite(J))) and np.linalg.matrix_rank(J, tol=1e-9 * max(1.0, np.abs(J).max())) == len(
-            held
+        # nothing held (one coordinate V does not depend on): the point is isolated in no unknown at all
+        single = not held or (
+            bool(np.all(np.isfinite(J))) and np.linalg.matrix_rank(J, tol=1e-9 * max(1.0, np.abs(J).max())) == len(held)
         )
         if not single and not from_reference:
             return  # a point of a continuum of equilibria: only the one nearest the start is kept
