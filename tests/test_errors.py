@@ -277,6 +277,14 @@ CASES = [
         "non-negative powers (x'^2), never inside a function, a root or a denominator",
         id="kinetic-velocity-in-a-root",
     ),
+    pytest.param(  # fuzz long-run input 17139 (F25): a number written in place that is complex
+        H + "mass m at x\nspring ((-8)^(1/3)) stretch x",
+        "p.txt:4:9: error: a stiffness has a part that is not a real number (2*(-1)**(1/3)) [E204]\n"
+        "  4 | spring ((-8)^(1/3)) stretch x\n    |         ^^^^^^^^^^\n"
+        "  hint: sqrt or log of a negative number is complex, and so is a fractional power of one: "
+        "(-8)^(1/3) is the principal, complex cube root; the real one is -8^(1/3)",
+        id="complex-number-in-place",
+    ),
 ]
 
 

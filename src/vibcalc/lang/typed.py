@@ -27,7 +27,27 @@ class TypedEvaluator(Evaluator):
                 code=codes.WRONG_KIND,
             )
         self.check_dependence(node, value, what, velocities, coordinates, time)
+        self.check_real(node, value, what)
         return value
+
+    def check_real(self, node, value, what: str) -> None:
+        """Refuses a constant part of ``value`` that is not real (``(-8)^(1/3)`` is the principal, complex
+        cube root): a parameter's value is checked where it is given, a number written in place here."""
+        stack = [value]
+        while stack:
+            part = stack.pop()
+            if part.is_number:
+                if part.is_extended_real is False:
+                    shown = sp.sstr(part) if len(sp.sstr(part)) < 60 else "a complex number"
+                    raise self.error(
+                        f"{what} has a part that is not a real number ({shown})",
+                        node.span,
+                        hint="sqrt or log of a negative number is complex, and so is a fractional power of one: "
+                        "(-8)^(1/3) is the principal, complex cube root; the real one is -8^(1/3)",
+                        code=codes.NOT_REAL,
+                    )
+                continue
+            stack.extend(part.args)
 
     def vector(self, node, what: str, *, time=True):
         value = self.expr(node)
@@ -40,6 +60,7 @@ class TypedEvaluator(Evaluator):
             )
         for component in value.components:
             self.check_dependence(node, component, what, False, True, time)
+            self.check_real(node, component, what)
         self.note_dimension(value, node.span)
         return value
 
@@ -48,6 +69,7 @@ class TypedEvaluator(Evaluator):
         if isinstance(value, m.Vec):
             return self.vector(node, what)
         self.check_dependence(node, value, what, False, True, True)
+        self.check_real(node, value, what)
         return value
 
     def check_dependence(self, node, value, what, velocities, coordinates, time):
