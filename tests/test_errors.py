@@ -285,6 +285,13 @@ CASES = [
         "(-8)^(1/3) is the principal, complex cube root; the real one is -8^(1/3)",
         id="complex-number-in-place",
     ),
+    pytest.param(  # fuzz long-run input 28889 (F26): a number written in place beyond a float's range
+        H + "kinetic m*x'^2/((1e-300)^2)\nspring k stretch x",
+        "p.txt:3:9: error: a kinetic energy has a part too large to compute with (above 1e308) [E205]\n"
+        "  3 | kinetic m*x'^2/((1e-300)^2)\n    |         ^^^^^^^^^^^^^^^^^^^\n"
+        "  hint: values are in SI units; no physical value is this large",
+        id="huge-number-in-place",
+    ),
 ]
 
 

@@ -505,10 +505,15 @@ def warm_up() -> None:
     """Import and exercise every stage once, so that forked workers start warm."""
     import warnings
 
+    from vibcalc.errors import VibcalcError
+
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         for command in COMMANDS:
-            compute(command, WARM_UP)
+            try:
+                compute(command, WARM_UP)
+            except VibcalcError:  # the cold first run may pass the 1 s budget: warm all the same
+                pass
 
 
 def run(start: int, count: int, workers: int = 2, progress=None) -> Tally:

@@ -46,6 +46,16 @@ class TypedEvaluator(Evaluator):
                         "(-8)^(1/3) is the principal, complex cube root; the real one is -8^(1/3)",
                         code=codes.NOT_REAL,
                     )
+                if part.is_Atom and not part.is_Float and not part.is_Rational:
+                    continue  # pi, E: a name of a number
+                size = abs(part) if part.is_Atom else sp.Abs(part).evalf(15)
+                if size.is_comparable and size > 1e308:
+                    raise self.error(
+                        f"{what} has a part too large to compute with (above 1e308)",
+                        node.span,
+                        hint="values are in SI units; no physical value is this large",
+                        code=codes.TOO_LARGE,
+                    )
                 continue
             stack.extend(part.args)
 
