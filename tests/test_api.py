@@ -168,7 +168,7 @@ def test_notebook_display_is_html_and_latex_without_ansi():
     text = PULLEY.read_text(encoding="utf-8").replace("title: Pulley", "title: <script>alert(1)</script> Pulley")
     result = vibcalc.parse(text, name="pulley.txt").freq()
     page = result._repr_html_()
-    assert "<table>" in page and "<script>" not in page and "&lt;script&gt;" in page
+    assert "<table " in page and "<script>" not in page and "&lt;script&gt;" in page
     assert "14.1421" in page
     working = vibcalc.parse(text, name="pulley.txt").derive(steps=True)._repr_latex_()
     assert working is not None and working.startswith("$$") and working.endswith("$$")
@@ -223,7 +223,7 @@ def test_the_notebook_runs(tmp_path, monkeypatch):
     assert not [out for out in outputs if out.output_type == "stream" and out.name == "stderr"]
     html = [out.data["text/html"] for out in outputs if "text/html" in out.get("data", {})]
     latex = [out.data["text/latex"] for out in outputs if "text/latex" in out.get("data", {})]
-    assert any("<table>" in page and "14.1421" in page for page in html)
+    assert any("<table " in page and "14.1421" in page for page in html)
     assert any("\\ddot{x}" in text for text in latex)
     assert "\x1b" not in json.dumps([out for out in outputs])
 

@@ -22,6 +22,7 @@ MODULES = [
     "vibcalc.answers.running",
     "vibcalc.working.answer_notes",
     "vibcalc.result",
+    "vibcalc.tables",
     "vibcalc.notebook",
     "vibcalc.mechanics.constraints",
     "vibcalc.mechanics.energies",

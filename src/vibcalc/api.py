@@ -73,6 +73,14 @@ class Problem:
     def __repr__(self) -> str:
         return f"Problem({self.title!r}, name={self.name!r})"
 
+    def _repr_html_(self) -> str:
+        """In a notebook: the problem as ``vibcalc check --format html`` shows it (its summary, parameters
+        and elements), through the same renderer."""
+        from vibcalc import answers as core
+        from vibcalc.notebook import html_view
+
+        return html_view(self._run(lambda: core.check(self._problem)))
+
     @property
     def title(self) -> str:
         """The problem's title (its first comment line, else the file's name)."""
@@ -139,16 +147,20 @@ class Problem:
 
     def derive(
         self,
-        steps: bool = False,
+        show_steps: bool = False,
         set: Values | None = None,
         about: Values | None = None,
         timeout: float = DEFAULT_SECONDS,
+        *,
+        steps: bool | None = None,
     ) -> Result:
-        """Lagrange's equations; with ``steps`` the whole working (``vibcalc derive --show-steps``)."""
+        """Lagrange's equations; with ``show_steps`` the whole working (``vibcalc derive --show-steps``;
+        ``steps=`` is the same option's earlier name)."""
         from vibcalc import answers as core
 
+        shown = _same_option("show_steps", show_steps, False, "steps", steps)
         return self._answer(
-            "derive", set, about, lambda p: core.derivation(p, show_steps=steps, timeout=_seconds(timeout))
+            "derive", set, about, lambda p: core.derivation(p, show_steps=shown, timeout=_seconds(timeout))
         )
 
     def verify(
@@ -183,12 +195,18 @@ class Problem:
         set: Values | None = None,
         about: Values | None = None,
         timeout: float = DEFAULT_SECONDS,
+        *,
+        from_: float | None = None,
+        to: float | None = None,
     ) -> Result:
         """The steady state under the file's harmonic excitation, swept over its frequency (``vibcalc
-        response``): ``start``/``stop`` are ``--from``/``--to`` in rad/s (default: a decade around the natural
-        frequencies), ``points`` log-spaced frequencies (10 to 100000); ``.response`` holds the curves."""
+        response``; also called :meth:`forced_response`): ``from_``/``to`` (or ``start``/``stop``) are
+        ``--from``/``--to`` in rad/s (default: a decade around the natural frequencies), ``points``
+        log-spaced frequencies (10 to 100000); ``.response`` holds the curves."""
         from vibcalc import answers as core
 
+        start = _same_option("from_", from_, None, "start", start)
+        stop = _same_option("to", to, None, "stop", stop)
         for name, value in (("start", start), ("stop", stop)):
             if value is not None:
                 _check_range(name, value, 0, math.inf)
@@ -202,6 +220,8 @@ class Problem:
             about,
             lambda p: core.forced_response(p, start=start, stop=stop, points=int(points), timeout=_seconds(timeout)),
         )
+
+    forced_response = response  # the name of the steady harmonic response in the vibration books and the core
 
     def sweep(
         self,
@@ -285,17 +305,20 @@ class Problem:
         amplitude: float | Mapping[str, float] | None = None,
         up_to: float | None = None,
         points: int = 10,
-        steps: bool = False,
+        show_steps: bool = False,
         set: Values | None = None,
         about: Values | None = None,
         timeout: float = DEFAULT_SECONDS,
+        *,
+        steps: bool | None = None,
     ) -> Result:
         """The free frequency against the amplitude, one degree of freedom (``vibcalc backbone``):
         ``amplitude`` one deviation at release (``0.5`` or ``{"theta": 0.5}``), else a table of ``points``
-        amplitudes up to ``up_to``; ``steps`` the Lindstedt–Poincaré working. ``.backbone`` holds the
-        first correction and the exact curve (analysis.backbone.Backbone)."""
+        amplitudes up to ``up_to``; ``show_steps`` (or ``steps``) the Lindstedt–Poincaré working.
+        ``.backbone`` holds the first correction and the exact curve (analysis.backbone.Backbone)."""
         from vibcalc import answers as core
 
+        shown = _same_option("show_steps", show_steps, False, "steps", steps)
         given = dict(amplitude) if isinstance(amplitude, Mapping) else amplitude
         seconds = _seconds(timeout)
         return self._answer(
@@ -303,9 +326,18 @@ class Problem:
             set,
             about,
             lambda p: core.backbone_curve(
-                p, amplitude=given, up_to=up_to, points=points, show_steps=steps, timeout=seconds
+                p, amplitude=given, up_to=up_to, points=points, show_steps=shown, timeout=seconds
             ),
         )
+
+
+def _same_option(name: str, value: Any, default: Any, other: str, given: Any) -> Any:
+    """One option under two names (the CLI's and the API's earlier one): whichever is given; both, if they agree."""
+    if given is None or (value is not default and value == given):
+        return value
+    if value is not default:
+        raise UsageError(f"{name}= and {other}= are one option: give one of them", code=codes.BAD_VALUE)
+    return given
 
 
 def _check_range(name: str, value: float, low: float, high: float, closed: bool = False) -> None:

@@ -1,4 +1,5 @@
-"""The notebook view of a result: its JSON object (``to_dict()``) as an HTML summary and as display math.
+"""The notebook view of a result: its page as ``--format html`` draws it (:func:`html_view`), a short HTML
+summary of its JSON object (``to_dict()``), and display math.
 
 >>> html_summary({"title": "t", "file": "f", "command": "freq", "dof": 1, "generalized_coordinates": ["x"],
 ...               "warnings": []})
@@ -12,6 +13,15 @@ import html
 
 def _number(value: float | None) -> str:
     return "–" if value is None else f"{value:.6g}"
+
+
+def html_view(answer) -> str:
+    """An answer's page as ``--format html`` draws it (render/html.py: MathML, no script), as one
+    ``<div class="vibcalc">`` for a notebook's output cell."""
+    from vibcalc.render.html import render_html
+    from vibcalc.render.options import RenderOptions
+
+    return render_html(answer.document(), RenderOptions(), fragment=True)
 
 
 def html_summary(data: dict) -> str:

@@ -1,5 +1,8 @@
 """The Python API's results: a :class:`Result` is a frozen view of a command's answer
-(:mod:`vibcalc.answers`), with numpy arrays where the answer holds sequences of numbers.
+(:mod:`vibcalc.answers`), with numpy arrays (read-only) where the answer holds sequences of numbers:
+everything the JSON object holds, by the same names. Tables come out as pandas DataFrames
+(:meth:`Result.to_pandas`, the ``pandas`` extra) and the linear system as a
+``scipy.signal.StateSpace`` with named inputs, outputs and states (:meth:`Result.to_statespace`).
 
 >>> import vibcalc
 >>> vibcalc.parse("coordinates: x\\nparameters: m = 1, k = 4\\nmass m at x\\nspring k stretch x").freq().modes[0].f_hz
@@ -14,12 +17,15 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from vibcalc.errors import VibcalcError
+from vibcalc.tables import Damp, FrequencyResponse, TimeHistory, finite, frozen, modes_frame, statespace, sweep_frame
 
 
 @dataclass(frozen=True, eq=False)
 class Mode:
     """One mode of vibration: ω in rad/s (|s| of a damped pair), f in Hz, ζ, its eigenvalues s of the state
-    matrix as a complex numpy array, and the shape (largest component 1) as a numpy array."""
+    matrix as a complex numpy array, and the shape (largest component 1) as a numpy array: the JSON
+    ``modes`` entry's fields by the same names (docs/json.md), numbers as floats (None for the JSON's
+    null), closed forms as sympy expressions, sequences as read-only numpy arrays."""
 
     index: int
     kind: str  # oscillatory, rigid-body, unstable, flutter, overdamped, critically-damped, massless
@@ -36,6 +42,10 @@ class Mode:
     eigenvalues: Any = None  # numpy complex array of this mode's s [1/s] (empty for a massless direction)
     time_constant_s: float | None = None  # τ = −1/s of a real decaying root
     omega_n_rad_s: float | None = None  # the undamped system's ω (C = 0) paired with a damped mode, or None
+    rpm: float | None = None  # ω in revolutions per minute
+    eigenvalue_modulus_rad_s: float | None = None  # |s| of a damped (or circulatory) pair, or None
+    zeta_closed_form: Any = None  # sympy expression of ζ, or None
+    shape_closed_form: Any = None  # sympy column Matrix: the null vector of K − ω²M (first nonzero entry 1), or None
 
 
 @dataclass(frozen=True)
@@ -132,14 +142,22 @@ class Result:
         return self.answer.passed
 
     @property
-    def response(self) -> Any:
-        """response: analysis.response.Response (omega, amplitude, phase, peaks, forcing...)."""
-        return getattr(self.answer, "response", None)
+    def response(self) -> FrequencyResponse | None:
+        """response: the curves and peaks (:class:`FrequencyResponse`, numpy arrays), None for the other commands."""
+        found = getattr(self.answer, "response", None)
+        return None if found is None else FrequencyResponse.of(found)
 
     @property
     def sweep(self) -> Any:
-        """sweep: analysis.sweep.SweepResult (grid, omega, zeta, growth, stable, crossings...)."""
-        return getattr(self.answer, "sweep", None)
+        """sweep: analysis.sweep.SweepResult (grid, omega, zeta, growth, stable as read-only numpy arrays,
+        crossings...), None for the other commands."""
+        import dataclasses
+
+        found = getattr(self.answer, "sweep", None)
+        if found is None:
+            return None
+        arrays = ("grid", "equilibrium", "omega", "zeta", "growth", "stable")
+        return dataclasses.replace(found, **{name: frozen(getattr(found, name).copy()) for name in arrays})
 
     @property
     def backbone(self) -> Any:
@@ -147,9 +165,10 @@ class Result:
         return getattr(self.answer, "backbone", None)
 
     @property
-    def time_response(self) -> Any:
-        """simulate: time_response.TimeResponse (times, positions, velocities, energy...)."""
-        return getattr(self.answer, "time_response", None)
+    def time_response(self) -> TimeHistory | None:
+        """simulate: q(t) and q̇(t) (:class:`TimeHistory`, numpy arrays), None for the other commands."""
+        found = getattr(self.answer, "time_response", None)
+        return None if found is None else TimeHistory.of(found)
 
     @property
     def notes(self) -> tuple[str, ...]:
@@ -185,6 +204,87 @@ class Result:
         """f = ω/2π of each mode in Hz, a numpy array (nan where a mode has no frequency)."""
         return _array([mode.f_hz for mode in self.modes])
 
+    @property
+    def frequencies_rpm(self) -> Any:
+        """ω of each mode in revolutions per minute, a numpy array (the JSON's ``rpm``)."""
+        return _array([mode.rpm for mode in self.modes])
+
+    @property
+    def omega_n(self) -> Any:
+        """The undamped natural frequency (C = 0) of each mode in rad/s, a numpy array (the JSON's
+        ``omega_n_rad_s``; nan where the analysis pairs none with a mode)."""
+        return _array([mode.omega_n_rad_s for mode in self.modes])
+
+    @property
+    def zeta(self) -> Any:
+        """The damping ratio ζ of each mode, a numpy array (nan where a mode has none)."""
+        return _array([mode.zeta for mode in self.modes])
+
+    @property
+    def mode_coordinates(self) -> tuple[str, ...]:
+        """The coordinates the shapes' entries belong to (the JSON's ``mode_coordinates``)."""
+        found = _findings(self.answer)
+        return () if found is None else tuple(found.modal.coordinates)
+
+    def damp(self) -> Damp:
+        """Each eigenvalue s of the linearized state matrix with its natural frequency ωn = |s| and
+        damping ratio ζ = −Re(s)/|s|, like MATLAB's and python-control's ``damp`` (:class:`Damp`;
+        ``wn, zeta, poles = r.damp()`` unpacks as python-control's does)."""
+        import numpy as np
+
+        index = [mode.index for mode in self.modes for _ in mode.eigenvalues]
+        poles = np.array(self.eigenvalues, dtype=complex)
+        wn = np.abs(poles)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            zeta = np.where(wn > 0, -poles.real / np.where(wn > 0, wn, 1.0), math.nan)
+        return Damp(frozen(np.array(index, dtype=int)), frozen(poles), frozen(wn), frozen(zeta))
+
+    def to_pandas(self) -> Any:
+        """The result's table as a pandas DataFrame (needs the ``pandas`` extra: ``vibcalc[pandas]``).
+
+        freq and modes: one row per mode, the columns of :data:`MODE_COLUMNS` then ``shape[q]`` for each
+        of ``mode_coordinates``; response: :meth:`FrequencyResponse.to_pandas`; sweep: one row per grid
+        point (:func:`sweep_frame`); simulate: :meth:`TimeHistory.to_pandas`."""
+        if self.command in ("freq", "modes") and self.dof is not None:
+            return modes_frame(self.modes, self.mode_coordinates)
+        if self.response is not None:
+            return self.response.to_pandas()
+        if self.time_response is not None:
+            return self.time_response.to_pandas()
+        if self.sweep is not None:
+            return sweep_frame(self.sweep)
+        from vibcalc.errors import UsageError, codes
+
+        raise UsageError(
+            f"to_pandas: a {self.command} result has no table (freq, modes, response, sweep and simulate have)",
+            code=codes.USAGE,
+        )
+
+    def to_statespace(self) -> Any:
+        """The linearized system as a ``scipy.signal.StateSpace`` (:func:`statespace`): states and
+        outputs (q, q̇), inputs the generalized forces Q on each coordinate; the names in its
+        ``state_names``, ``input_names`` and ``output_names``. Needs numbers for M, C, G, K and M
+        regular (a PhysicsError says which is missing)."""
+        from vibcalc.errors import PhysicsError, codes
+
+        matrices = self.matrices
+        if matrices is None:
+            raise PhysicsError(
+                f"to_statespace: a {self.command} result has no linearized M, C, G, K (freq and modes have)",
+                code=codes.PHYSICS,
+            )
+        arrays = matrices.arrays()
+        missing = [name for name, value in arrays.items() if value is None]
+        if missing:
+            raise PhysicsError(
+                "to_statespace: " + ", ".join(missing) + " need a value for every parameter they hold",
+                hint="give the parameters values (in the file or with set=)",
+                code=codes.PHYSICS,
+            )
+        return statespace(
+            matrices.coordinates, arrays["mass"], arrays["damping"], arrays["gyroscopic"], arrays["stiffness"]
+        )
+
     def to_dict(self, unit: str = "rad/s") -> dict:
         """The JSON object of this result (schema in docs/json.md); ``unit`` is ``--unit``'s."""
         return self.answer.to_dict(unit)
@@ -192,9 +292,9 @@ class Result:
     # ---- notebook display --------------------------------------------------------------
 
     def _repr_html_(self) -> str:
-        from vibcalc.notebook import html_summary
+        from vibcalc.notebook import html_view
 
-        return html_summary(self.to_dict())
+        return html_view(self.answer)
 
     def _repr_latex_(self) -> str | None:
         from vibcalc.notebook import latex_summary
@@ -211,35 +311,37 @@ def _findings(answer: Any) -> Any:
 def _array(values: list) -> Any:
     import numpy as np
 
-    return np.array([math.nan if v is None else v for v in values], dtype=float)
+    return frozen(np.array([math.nan if v is None else v for v in values], dtype=float))
 
 
 def _mode(mode) -> Mode:
     import numpy as np
+    import sympy as sp
+
+    from vibcalc.render.text import in_unit
 
     return Mode(
         index=mode.index,
         kind=mode.kind,
-        omega_rad_s=_finite(mode.omega),
-        f_hz=_finite(mode.frequency_hz),
-        period_s=_finite(mode.period),
-        zeta=_finite(mode.zeta),
-        omega_d_rad_s=_finite(mode.omega_d),
-        growth_rate_per_s=_finite(mode.growth_rate),
-        shape=None if mode.shape is None else np.array([float(x) for x in mode.shape]),
+        omega_rad_s=finite(mode.omega),
+        f_hz=finite(mode.frequency_hz),
+        period_s=finite(mode.period),
+        zeta=finite(mode.zeta),
+        omega_d_rad_s=finite(mode.omega_d),
+        growth_rate_per_s=finite(mode.growth_rate),
+        shape=None if mode.shape is None else frozen(np.array([float(x) for x in mode.shape])),
         shape_mass_normalised=None
         if mode.shape_mass_normalised is None
-        else np.array([float(x) for x in mode.shape_mass_normalised]),
+        else frozen(np.array([float(x) for x in mode.shape_mass_normalised])),
         closed_form=mode.closed_form,
         omega_squared=mode.omega_squared,
-        eigenvalues=np.array(mode.eigenvalues, dtype=complex),
-        time_constant_s=_finite(mode.time_constant),
-        omega_n_rad_s=_finite(mode.omega_n),
+        eigenvalues=frozen(np.array(mode.eigenvalues, dtype=complex)),
+        time_constant_s=finite(mode.time_constant),
+        omega_n_rad_s=finite(mode.omega_n),
+        rpm=finite(in_unit(mode.omega, "rpm")),
+        eigenvalue_modulus_rad_s=finite(mode.modulus),
+        zeta_closed_form=mode.zeta_closed_form,
+        shape_closed_form=None
+        if mode.shape_closed_form is None
+        else sp.ImmutableMatrix(len(mode.shape_closed_form), 1, list(mode.shape_closed_form)),
     )
-
-
-def _finite(value) -> float | None:
-    if value is None:
-        return None
-    number = float(value)
-    return number if math.isfinite(number) else None

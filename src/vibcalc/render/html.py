@@ -219,9 +219,25 @@ def _picture(picture) -> list[str]:
     return ['<figure class="plot">', figure_svg(picture), "</figure>"]
 
 
-def render_html(doc: d.Document, options: RenderOptions, pictures: tuple = ()) -> str:
+def _scoped(style: str) -> str:
+    """The page's style for a fragment: every rule's selectors under ``.vibcalc`` (``body``: the fragment's
+    own box), so that the page around it (a notebook's) keeps its own look.
+
+    >>> _scoped("body { margin: 0; } h1, td.number { color: red; }")
+    '.vibcalc { margin: 0; } .vibcalc h1, .vibcalc td.number { color: red; }'
+    """
+
+    rules = []
+    for selectors, declarations in re.findall(r"([^{}]+)\{([^{}]*)\}", style):
+        scoped = [".vibcalc" if part.strip() == "body" else f".vibcalc {part.strip()}" for part in selectors.split(",")]
+        rules.append(", ".join(scoped) + " {" + declarations + "}")
+    return " ".join(rules)
+
+
+def render_html(doc: d.Document, options: RenderOptions, pictures: tuple = (), fragment: bool = False) -> str:
     """One complete HTML page: the document's blocks in order, then ``pictures`` (Figures drawn still,
-    Animations moving)."""
+    Animations moving). ``fragment``: the same content as one ``<div class="vibcalc">`` with its style
+    scoped to it, for embedding in another page (the API's ``_repr_html_`` in a notebook)."""
     del options  # the page has one form: Unicode, MathML, no terminal width
     body: list[str] = []
     number = 0
@@ -261,6 +277,8 @@ def render_html(doc: d.Document, options: RenderOptions, pictures: tuple = ()) -
             )
     for picture in pictures:
         body += _picture(picture)
+    if fragment:
+        return "\n".join(['<div class="vibcalc">', f"<style>{_scoped(STYLE)}</style>", *body, "</div>"]) + "\n"
     head = [
         "<!DOCTYPE html>",
         '<html lang="en">',
