@@ -23,6 +23,7 @@ MODULES = [
     "vibcalc.working.answer_notes",
     "vibcalc.result",
     "vibcalc.tables",
+    "vibcalc.tracks",
     "vibcalc.notebook",
     "vibcalc.mechanics.constraints",
     "vibcalc.mechanics.energies",

@@ -5,6 +5,7 @@ M and K written by hand, the positions from the pendulum's geometry."""
 
 import math
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -166,3 +167,70 @@ def test_the_animation_moves_each_place_through_one_cycle_of_its_mode():
             assert drawn[1] == pytest.approx(p2, rel=2e-3, abs=1e-3), k
             for rod in (s for s in frame if s.style == "line"):
                 assert math.hypot(rod.x[1] - rod.x[0], rod.y[1] - rod.y[0]) == pytest.approx(l, rel=1e-9)
+
+
+# ---- a body rolling without slipping: the disc on its track (issue 25, point 6) -----------------------------
+ROOT = Path(__file__).resolve().parents[1] / "problems"
+
+
+def _rolling_figure(name):
+    answer, analysis = shapes_analysed(load(ROOT / f"{name}.txt"))
+    return answer, analysis, modes_figure(analysis, answer.title)
+
+
+def _radii(series, centre):
+    return [math.hypot(x - centre[0], y - centre[1]) for x, y in zip(series.x, series.y)]
+
+
+def test_a_disc_in_a_circular_track_is_drawn_as_the_disc_in_its_track_not_a_pendulum():
+    """disc-in-circular-track.txt (R = 0.5, r = 0.1): the track is the circle of radius R about the origin, the
+    disc a circle of radius r about the displaced centre C = (R − r)(sin θ, −cos θ), touching the track from
+    inside; no rod from the track's centre to C. The geometry is the problem's, by hand."""
+    R, r = 0.5, 0.1
+    _, _, figure = _rolling_figure("disc-in-circular-track")
+    (panel,) = figure.panels
+    track = next(s for s in panel.series if s.label == "track")
+    assert _radii(track, (0.0, 0.0)) == pytest.approx([R] * len(track.x), abs=1e-12)
+    disc = next(s for s in panel.series if s.label == "disc")
+    cx, cy = (sum(disc.x[:-1]) / (len(disc.x) - 1), sum(disc.y[:-1]) / (len(disc.y) - 1))
+    assert math.hypot(cx, cy) == pytest.approx(R - r, rel=1e-9)  # the centre on its circle of radius R − r
+    assert _radii(disc, (cx, cy)) == pytest.approx([r] * len(disc.x), rel=1e-9)
+    theta = math.atan2(cx, -cy)
+    a = _scale(panel)
+    assert abs(theta) == pytest.approx(a, rel=3e-3)  # q = q₀ + a·φ, φ = 1 (θ its only coordinate; a to 3 digits)
+    assert max(_radii(disc, (0.0, 0.0))) == pytest.approx(R, rel=1e-3)  # it touches the track
+    assert not [s for s in panel.series if s.label == "rod"]  # no pendulum
+    # the radius drawn on the disc turns by φ = −(R − r)θ/r (rolling), from its start along +x
+    body = next(s for s in panel.series if s.label == "body")
+    turn = math.atan2(body.y[1] - body.y[0], body.x[1] - body.x[0])
+    assert math.hypot(body.x[1] - body.x[0], body.y[1] - body.y[0]) == pytest.approx(r, rel=1e-9)
+    assert turn == pytest.approx(-(R - r) * theta / r, rel=1e-6)
+
+
+def test_the_disc_rolls_along_its_track_in_every_frame_of_the_animation():
+    from vibcalc.drawing import modes_animation
+
+    R, r = 0.5, 0.1
+    answer, analysis, _ = _rolling_figure("disc-in-circular-track")
+    (panel,) = modes_animation(analysis, answer.title).panels
+    assert [s.label for s in panel.still if s.label == "track"] == ["track"]  # drawn once, not per frame
+    for frame in panel.frames:
+        disc = next(s for s in frame if s.label == "disc")
+        cx, cy = (sum(disc.x[:-1]) / (len(disc.x) - 1), sum(disc.y[:-1]) / (len(disc.y) - 1))
+        assert math.hypot(cx, cy) == pytest.approx(R - r, rel=1e-9)
+        assert max(_radii(disc, (0.0, 0.0))) == pytest.approx(R, rel=1e-3)
+        assert not [s for s in frame if s.label in ("rod", "track")]
+
+
+def test_a_cylinder_rolling_on_the_floor_gets_the_floor_and_a_pendulum_keeps_its_rod():
+    R = 0.2  # rolling-cylinder-spring.txt: radius R, centre at (x, R) rolling on y = 0
+    _, _, figure = _rolling_figure("rolling-cylinder-spring")
+    (panel,) = figure.panels
+    floor = next(s for s in panel.series if s.label == "track")
+    assert floor.y == pytest.approx((0.0, 0.0), abs=1e-9) and floor.x[0] < -R < R < floor.x[1]
+    disc = next(s for s in panel.series if s.label == "disc")
+    assert min(disc.y) == pytest.approx(0.0, abs=1e-9) and max(disc.y) == pytest.approx(2 * R, rel=1e-9)
+    # a rod turning about its pivot is no rolling disc: its rod stays, no track, no disc
+    _, _, figure = _rolling_figure("compound-pendulum")
+    labels = {s.label for s in figure.panels[0].series}
+    assert "rod" in labels and "track" not in labels and "disc" not in labels

@@ -10,6 +10,9 @@ its pivot, two points of one body); a place's pivot is the part of its
 position that no coordinate moves. ``a`` is chosen so that the largest
 displacement is a sixth of the drawing's size, and each panel says it.
 
+A body that rolls without slipping (:mod:`vibcalc.tracks`) is a disc of its
+radius on its track, a circle about its centre's pivot (not a pendulum's rod) or a line.
+
 A system whose coordinates are scalars (``mass m at x``) has no geometry to
 draw: each mode is a bar chart, one bar per coordinate.
 """
@@ -26,6 +29,7 @@ from vibcalc import model as m
 from vibcalc.analysis.support import floats_for_numpy, lambdify_numeric, numeric_modules
 from vibcalc.errors import VibcalcError
 from vibcalc.figure import Animation, Figure, MovingPanel, Panel, Series
+from vibcalc.tracks import Rolling, discs_at_rest, discs_moved, rolling_track
 
 SHARE = 1 / 6  # the largest displacement drawn, as a share of the drawing's size
 RIGID = 1e-9  # relative change of a distance below which two places are rigidly linked
@@ -68,6 +72,7 @@ class _Geometry:
         self.links: list[tuple[str, tuple, tuple]] = []  # (style, key a, key b)
         self.anchors: list[tuple[tuple, tuple]] = []  # (pivot key, moving place key)
         self.bodies: list[tuple[m.Body, tuple]] = []  # (body, the place of its centre)
+        self.rolling: list[Rolling] = []  # the bodies that roll on a track
 
     def pointer(self, body: m.Body, length: float) -> tuple:
         """A place on the body at ``length`` from its centre along its angle: it shows the body turn."""
@@ -177,6 +182,21 @@ def _rods(geometry: _Geometry, q_eq: Any) -> None:
                 linked.add(frozenset((a, b)))
 
 
+def _rolling(geometry: _Geometry, body: m.Body, centre: tuple, q_eq: Any) -> Rolling | None:
+    """The body's rolling (:func:`vibcalc.tracks.rolling_track`) at q₀ and about it; None: it does not roll."""
+    import numpy as np
+
+    angle = lambdify_numeric([geometry.q], geometry.numeric(body.angle), modules=numeric_modules())
+    rng = np.random.default_rng(1)
+    trials = [q_eq] + [q_eq + 0.2 * rng.standard_normal(len(q_eq)) for _ in range(3)]
+    pivots = [pivot for pivot, moving in geometry.anchors if moving == centre]
+    around = [lambda q, key=key: geometry.at(key, q) for key in pivots]
+    track = rolling_track(lambda q: geometry.at(centre, q), lambda q: float(angle(q)), trials, around)
+    if track is None:
+        return None
+    return Rolling(centre, None if track.pivot is None else pivots[track.pivot], track)
+
+
 def _scalar_figure(analysis: Any, title: str) -> Figure:
     names = list(analysis.coordinate_names)
     panels = []
@@ -245,9 +265,16 @@ def _prepared(analysis: Any):
     xs = [p[0] for p in at_rest.values()]
     ys = [p[1] for p in at_rest.values()]
     size = max(max(xs) - min(xs), max(ys) - min(ys)) or 1.0
-    for body, centre in geometry.bodies:  # a radius drawn on each body, so that its turning shows
-        geometry.links.append(("body", centre, geometry.pointer(body, sp.Float(size / 5, 6))))
+    for body, centre in geometry.bodies:
+        rolling = _rolling(geometry, body, centre, q_eq)
+        geometry.rolling += [] if rolling is None else [rolling]
+        # a radius drawn on each body, so that its turning shows (a rolling disc's: to its rim)
+        length = size / 5 if rolling is None else rolling.track.disc_radius
+        geometry.links.append(("body", centre, geometry.pointer(body, sp.Float(length, 12))))
     _rods(geometry, q_eq)
+    tracks = {frozenset((r.pivot, r.place)) for r in geometry.rolling if r.pivot is not None}
+    # a disc in a circular track turns about the track's centre: no rod to it
+    geometry.links = [link for link in geometry.links if not (link[0] == "rod" and frozenset(link[1:]) in tracks)]
     at_rest = {key: geometry.at(key, q_eq) for key in geometry.places}
     return geometry, moving, q_eq, at_rest, size
 
@@ -288,7 +315,7 @@ def _modes_figure(analysis: Any, title: str) -> Figure:
     prepared = _prepared(analysis)
     if prepared is None:
         return _scalar_figure(analysis, title)
-    geometry, _, q_eq, at_rest, _ = prepared
+    geometry, _, q_eq, at_rest, size = prepared
     panels = []
     for md, turned, a in _drawn_modes(analysis, prepared):
         shape = turned.real
@@ -298,7 +325,7 @@ def _modes_figure(analysis: Any, title: str) -> Figure:
                 _panel_title(md, a),
                 "x",
                 "y" if geometry.axes == (0, 1) else "z",
-                _mechanism_series(geometry, at_rest, displaced),
+                _mechanism_series(geometry, at_rest, displaced, size),
                 equal_aspect=True,
             )
         )
@@ -320,22 +347,22 @@ def modes_animation(analysis: Any, title: str, frames: int = FRAMES) -> Animatio
     drawn = _drawn_modes(analysis, prepared) if prepared is not None else []
     if prepared is None or not drawn:
         return Animation(figure.title, tuple(_moving_bars(panel, phases) for panel in figure.panels))
-    geometry, _, q_eq, at_rest, _ = prepared
+    geometry, _, q_eq, at_rest, size = prepared
     panels = []
     for md, turned, a in drawn:
         moving_frames = []
         for theta in phases:
             shape = (turned * complex(math.cos(theta), math.sin(theta))).real
             displaced = {key: geometry.at(key, q_eq + a * shape) for key in geometry.places}
-            moving_frames.append(_mechanism_series(geometry, at_rest, displaced))
-        still = tuple(s for s in moving_frames[0] if s.color == EQUILIBRIUM_COLOR)
+            moving_frames.append(_mechanism_series(geometry, at_rest, displaced, size))
+        still = tuple(s for s in moving_frames[0] if s.color in STILL_COLORS)
         panels.append(
             MovingPanel(
                 _panel_title(md, a),
                 "x",
                 "y" if geometry.axes == (0, 1) else "z",
                 still,
-                tuple(tuple(s for s in frame if s.color != EQUILIBRIUM_COLOR) for frame in moving_frames),
+                tuple(tuple(s for s in frame if s.color not in STILL_COLORS) for frame in moving_frames),
             )
         )
     return Animation(figure.title, tuple(panels))
@@ -353,10 +380,13 @@ def _moving_bars(panel: Panel, phases: list[float]) -> MovingPanel:
 LINK_STYLES = {"spring": "spring", "damper": "dashed", "cable": "line", "rod": "line", "body": "line"}
 LINK_COLORS = {"spring": "tab:blue", "damper": "tab:orange", "cable": "tab:green", "rod": "black", "body": "tab:purple"}
 EQUILIBRIUM_COLOR = "0.7"
+TRACK_COLOR = "0.25"  # a rolling body's track: fixed, drawn dark
+DISC_COLOR = LINK_COLORS["body"]
+STILL_COLORS = (EQUILIBRIUM_COLOR, TRACK_COLOR)  # what an animation draws once, not in every frame
 
 
-def _mechanism_series(geometry: _Geometry, at_rest: dict, displaced: dict) -> tuple[Series, ...]:
-    out: list[Series] = []
+def _mechanism_series(geometry: _Geometry, at_rest: dict, displaced: dict, size: float) -> tuple[Series, ...]:
+    out = discs_at_rest(geometry.rolling, at_rest, size, TRACK_COLOR, EQUILIBRIUM_COLOR)
     for i, (_kind, a, b) in enumerate(geometry.links):
         (xa, ya), (xb, yb) = at_rest[a], at_rest[b]
         out.append(Series("equilibrium" if i == 0 else "", (xa, xb), (ya, yb), "dashed", EQUILIBRIUM_COLOR))
@@ -366,6 +396,7 @@ def _mechanism_series(geometry: _Geometry, at_rest: dict, displaced: dict) -> tu
         label = "" if kind in labelled else kind
         out.append(Series(label, (xa, xb), (ya, yb), LINK_STYLES[kind], LINK_COLORS[kind]))
         labelled.add(kind)
+    out += discs_moved(geometry.rolling, displaced, DISC_COLOR)
     named = [key for key, place in geometry.places.items() if place.label != "pivot" or not place.fixed]
     out.append(
         Series(
