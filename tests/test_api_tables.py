@@ -90,7 +90,8 @@ def test_the_closed_forms_of_zeta_and_the_shapes_are_the_textbooks():
 
 def test_the_arrays_are_read_only_and_the_result_stays_as_built():
     result = _load("damped-two-dof").modes()
-    for array in (result.frequencies, result.modes[0].shape, result.modes[0].eigenvalues, result.damp().wn):
+    stiffness = result.matrices.arrays()["stiffness"]
+    for array in (result.frequencies, result.modes[0].shape, result.modes[0].eigenvalues, result.damp().wn, stiffness):
         with pytest.raises(ValueError):
             array[0] = 0
     response = _load("vibration-absorber").response(points=20).response

@@ -66,7 +66,7 @@ class Matrices:
         import numpy as np
 
         return {
-            name: None if entry is None or entry["value"] is None else np.array(entry["value"], dtype=float)
+            name: None if entry is None or entry["value"] is None else frozen(np.array(entry["value"], dtype=float))
             for name, entry in self._values.items()
         }
 
