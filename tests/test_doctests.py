@@ -22,6 +22,8 @@ MODULES = [
     "vibcalc.answers.running",
     "vibcalc.working.answer_notes",
     "vibcalc.result",
+    "vibcalc.tables",
+    "vibcalc.tracks",
     "vibcalc.notebook",
     "vibcalc.mechanics.constraints",
     "vibcalc.mechanics.energies",
