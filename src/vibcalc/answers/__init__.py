@@ -25,6 +25,7 @@ from vibcalc.answers.derive import Derivation, derivation
 from vibcalc.answers.expect import CheckedAnswers, expected
 from vibcalc.answers.freq import Frequencies, analysed, frequencies
 from vibcalc.answers.modes import ModeShapes, mode_shapes, shapes_analysed
+from vibcalc.answers.nonlinear_response import NonlinearForcedResponse, nonlinear_forced_response
 from vibcalc.answers.response import ForcedResponse, forced_response
 from vibcalc.answers.running import check_mode_count
 from vibcalc.answers.simulate import SimulatedMotion, simulation
@@ -77,6 +78,7 @@ __all__ = [
     "ForcedResponse",
     "Frequencies",
     "ModeShapes",
+    "NonlinearForcedResponse",
     "ParameterSweep",
     "ProblemCheck",
     "Question",
@@ -91,6 +93,7 @@ __all__ = [
     "forced_response",
     "frequencies",
     "mode_shapes",
+    "nonlinear_forced_response",
     "parameter_sweep",
     "question",
     "shapes_analysed",

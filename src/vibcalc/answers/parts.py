@@ -337,7 +337,7 @@ def findings(found: dict) -> Findings:
 
 ORDER = (
     "schema command file title coordinates generalized_coordinates constraints dof parameters elements notes "
-    "warnings equilibrium equilibria static_deflections matrices floquet response steady condensed "
+    "warnings equilibrium equilibria static_deflections matrices floquet response nonlinear_response steady condensed "
     "mode_coordinates modes mode_selection continuum verification sweep simulation backbone characteristic "
     "expectation equations steps"
 ).split()

@@ -9,12 +9,13 @@ from typing import Annotated
 import typer
 
 from vibcalc.cli.command import OUTPUT, problem_command
-from vibcalc.cli.options import whole_number
+from vibcalc.cli.options import decimal_number, whole_number
 from vibcalc.cli.plotting import plot_target
 from vibcalc.cli.running import Compute, Job, ProblemInput, picture
 
-# the same bounds as analysis.response (not imported: it would import sympy for --help)
+# the same bounds as analysis.response and analysis.harmonic (not imported: it would import sympy for --help)
 MIN_POINTS, MAX_POINTS = 10, 100_000
+MIN_HARMONICS, MAX_HARMONICS = 1, 40
 
 
 def _frequency(value: float | None) -> float | None:
@@ -27,7 +28,10 @@ EPILOG = (
     "\b\nExamples:\n  vibcalc response problems/vibration-absorber.txt\n"
     "  vibcalc response problems/base-excited-oscillator.txt --from 1 --to 100 --points 200 --format tsv\n"
     "  vibcalc response problems/forced-oscillator.txt --json | jq .response.at_forcing\n"
-    "  vibcalc response problems/vibration-absorber.txt --plot absorber.svg"
+    "  vibcalc response problems/vibration-absorber.txt --plot absorber.svg\n"
+    "  vibcalc response problems/duffing-forced-hardening.txt --nonlinear --plot duffing.png\n"
+    "  vibcalc response problems/duffing-chain.txt --nonlinear --harmonics 7 --residual 1e-4\n"
+    "  vibcalc response problems/duffing-forced-softening.txt --nonlinear --show-steps"
 )
 
 
@@ -52,14 +56,54 @@ def response(
         ),
     ] = None,
     points: Annotated[
-        int,
+        int | None,
         typer.Option(
             "--points",
             parser=whole_number(MIN_POINTS, MAX_POINTS),
             metavar="N",
-            help=f"Log-spaced frequencies, {MIN_POINTS} to {MAX_POINTS}.",
+            help=f"Log-spaced frequencies, {MIN_POINTS} to {MAX_POINTS} (default 400); with --nonlinear the "
+            "continuation's nominal number of points along the curve (default 200, up to 20000).",
+            show_default=False,
         ),
-    ] = 400,
+    ] = None,
+    nonlinear: Annotated[
+        bool,
+        typer.Option(
+            "--nonlinear",
+            help="The steady response of the full nonlinear equations by harmonic balance with arc-length "
+            "continuation in the forcing frequency: the whole curve with its overhang, the folds where it "
+            "jumps on sweeping up and down, the stability of each point (Floquet multipliers).",
+        ),
+    ] = False,
+    harmonics: Annotated[
+        int | None,
+        typer.Option(
+            "--harmonics",
+            parser=whole_number(MIN_HARMONICS, MAX_HARMONICS),
+            metavar="H",
+            help=f"With --nonlinear: the harmonics of the balance, {MIN_HARMONICS} to {MAX_HARMONICS} (default 5).",
+            show_default=False,
+        ),
+    ] = None,
+    residual: Annotated[
+        float | None,
+        typer.Option(
+            "--residual",
+            parser=decimal_number,
+            metavar="TOL",
+            help="With --nonlinear: refuse when the truncation leaves a larger residual (the largest |R(t)| "
+            "over a period, of the largest forcing amplitude) anywhere on the curve.",
+            show_default=False,
+        ),
+    ] = None,
+    show_steps: Annotated[
+        bool,
+        typer.Option(
+            "--show-steps",
+            help="With --nonlinear: the working, the harmonic-balance ansatz and the algebraic equations "
+            "(for a Duffing oscillator its frequency-amplitude relation), before the numbers.",
+        ),
+    ] = False,
     plot: Annotated[
         str | None,
         typer.Option(
@@ -68,7 +112,7 @@ def response(
             metavar="TARGET",
             help="Also draw the Bode plot (amplitude log-log, phase; transmissibility under base excitation): "
             "a file .png, .svg or .pdf, or 'term' for the terminal (after the results on stdout when that is a "
-            "terminal, else on stderr).",
+            "terminal, else on stderr). With --nonlinear: the amplitude against ω, the unstable branch dashed.",
             show_default=False,
         ),
     ] = None,
@@ -83,7 +127,24 @@ def response(
     if start is not None and stop is not None and start >= stop:
         raise typer.BadParameter(f"--from {start:g} must be below --to {stop:g}", param_hint="--from/--to")
     job.plot = plot
-    return partial(_forced_response, start=start, stop=stop, points=points)
+    if not nonlinear:
+        for name, given in (("--harmonics", harmonics), ("--residual", residual), ("--show-steps", show_steps)):
+            if given is not None and given is not False:
+                raise typer.BadParameter("only with --nonlinear", param_hint=name)
+        return partial(_forced_response, start=start, stop=stop, points=points or 400)
+    if residual is not None and not (math.isfinite(residual) and 0 < residual < 1):
+        raise typer.BadParameter(f"must be a number between 0 and 1, got {residual:g}", param_hint="--residual")
+    if points is not None and points > 20_000:
+        raise typer.BadParameter(f"{points} is out of range with --nonlinear: 10 to 20000", param_hint="--points")
+    return partial(
+        _nonlinear_response,
+        start=start,
+        stop=stop,
+        points=points,
+        harmonics=harmonics,
+        residual=residual,
+        show_steps=show_steps,
+    )
 
 
 def _forced_response(job: Job, given: ProblemInput, **sweep):
@@ -97,6 +158,19 @@ def _forced_response(job: Job, given: ProblemInput, **sweep):
     return answer
 
 
+def _nonlinear_response(job: Job, given: ProblemInput, **options):
+    from vibcalc.answers import nonlinear_forced_response
+    from vibcalc.answers.nonlinear_response import nonlinear_figure
+
+    answer = nonlinear_forced_response(given.load(), deadline=job.deadline, **options)
+    if job.pictured():
+        job.figure = picture(job, lambda: nonlinear_figure(answer), asked=job.plot is not None)
+    return answer
+
+
 def register(app: typer.Typer) -> None:
-    layout = ("files", "start", "stop", "points", "plot", "sets", "about", *OUTPUT)
+    layout = (
+        "files", "start", "stop", "points", "nonlinear", "harmonics", "residual", "show_steps", "plot", "sets",
+        "about", *OUTPUT,
+    )  # fmt: skip
     problem_command(app, response, layout, epilog=EPILOG)

@@ -1,0 +1,363 @@
+"""The steady forced response of a nonlinear system (``vibcalc response --nonlinear``): harmonic balance
+with pseudo-arc-length continuation in the forcing frequency, the folds where the response jumps, and the
+stability of every point by its Floquet multipliers.
+
+- :mod:`~vibcalc.analysis.harmonic.equations`: Lagrange's equations with the forcing in numbers (``motion``);
+- :mod:`~vibcalc.analysis.harmonic.balance`: the harmonic balance, alternating frequency–time (``balance``);
+- :mod:`~vibcalc.analysis.harmonic.continuation`: the arc-length continuation and the folds;
+- :mod:`~vibcalc.analysis.harmonic.floquet`: the Floquet multipliers of each periodic motion.
+
+The motion q(t) = c₀ + Σₕ₌₁..H (cₕ cos hΩt + sₕ sin hΩt) is solved at every point; the residual reported is
+the largest |R(t)| of the equations over a period (on four times the balance's samples) over the largest
+forcing amplitude: what the truncation to H harmonics leaves. Refused, with the reason: no harmonic forcing,
+no damping (the branches then run to infinite amplitude along the backbone), no restoring force about the
+equilibrium, implicit constraints, a steady motion, periodic coefficients, an unstable equilibrium, and a
+residual above the one asked for.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+from vibcalc.analysis.harmonic.balance import Balance, balance, samples_for
+from vibcalc.analysis.harmonic.continuation import Branch, fold, solve_at, trace
+from vibcalc.analysis.harmonic.equations import Motion, motion
+from vibcalc.analysis.harmonic.floquet import STEPS, multipliers
+from vibcalc.errors import PhysicsError, UsageError, codes
+
+if TYPE_CHECKING:
+    from vibcalc.analysis import Analysis
+
+DEFAULT_HARMONICS = 5
+MIN_HARMONICS, MAX_HARMONICS = 1, 40
+DEFAULT_POINTS = 200
+MIN_POINTS, MAX_POINTS = 10, 20_000
+WIDEN = 2.0  # the default range: half the lowest natural frequency to twice the highest
+
+__all__ = [
+    "DEFAULT_HARMONICS",
+    "DEFAULT_POINTS",
+    "MAX_HARMONICS",
+    "MAX_POINTS",
+    "MIN_HARMONICS",
+    "MIN_POINTS",
+    "Balance",
+    "Branch",
+    "Fold",
+    "Motion",
+    "NonlinearResponse",
+    "balance",
+    "motion",
+    "nonlinear_figure",
+    "nonlinear_response",
+    "samples_for",
+]
+
+
+@dataclass(frozen=True)
+class Fold:
+    """A turning point of the curve: the response jumps here when the frequency is swept ``sweep``
+    (``up``: Ω is largest here on its branch; ``down``: smallest), to the amplitudes ``lands`` of the other
+    stable branch at that frequency (None where the curve has none in the range)."""
+
+    omega: float  # rad/s
+    amplitude: tuple[float, ...]  # first-harmonic amplitude per coordinate at the fold
+    sweep: str  # up, down
+    lands: tuple[float, ...] | None
+
+
+@dataclass(frozen=True)
+class NonlinearResponse:
+    """The steady periodic response over the forcing frequency, point by point along the curve (in the
+    continuation's order, so Ω goes back over an overhang)."""
+
+    coordinates: tuple[str, ...]
+    frequency: str  # the file's frequency symbol
+    lines: tuple[str, ...]  # the file's lines that bring the excitation in
+    harmonics: int
+    samples: int  # the balance's time samples a period
+    natural: tuple[float, ...]  # the linear natural frequencies, rad/s
+    equilibrium: tuple[float, ...]
+    omega: tuple[float, ...]  # rad/s, along the curve
+    amplitude: tuple[tuple[float, ...], ...]  # [coordinate][point]: √(c₁² + s₁²)
+    phase: tuple[tuple[float, ...], ...]  # [coordinate][point]: the first harmonic's lag behind cos Ωt, deg
+    peak: tuple[tuple[float, ...], ...]  # [coordinate][point]: max |q(t) − q₀| over a period
+    stable: tuple[bool, ...]
+    multiplier: tuple[float, ...]  # the largest |μ| of the Floquet multipliers
+    residual: tuple[float, ...]  # max |R(t)| / max |F| per point
+    coefficients: tuple[tuple[tuple[float, ...], ...], ...]  # [point][coordinate]: c₀, c₁, s₁, …
+    piece: tuple[int, ...]  # which traced piece of the curve each point is on (0; 1 when traced from the end)
+    folds: tuple[Fold, ...]
+    residual_asked: float | None = None
+    system: Any = field(default=None, compare=False, repr=False)
+
+    @property
+    def largest_residual(self) -> float:
+        """The largest residual over the curve."""
+        return max(self.residual, default=0.0)
+
+
+def _damped(C: Any) -> bool:
+    import numpy as np
+
+    return bool(np.any(np.abs(C + C.T) > 0))
+
+
+def _check(analysis: Analysis, system: Any, source: Any) -> None:
+    import numpy as np
+
+    K, M = system.stiffness, system.mass
+    if system.basis.shape[0] != system.basis.shape[1]:
+        raise PhysicsError(
+            "the nonlinear response of a system with an implicit constraint is not built",
+            hint="write the system in independent coordinates",
+            source=source,
+            code=codes.PHYSICS,
+        )
+    scale = max(float(np.max(np.abs(K), initial=0.0)), 1e-300)
+    if not np.any(K) or float(np.min(np.abs(np.linalg.eigvals(K)))) <= 1e-12 * scale:
+        raise PhysicsError(
+            "no restoring force about the equilibrium (K is singular: a coordinate moves freely): "
+            "there is no resonance to trace",
+            hint="the nonlinear response needs a spring or gravity holding every coordinate "
+            "(a stiffness k·x beside the nonlinear terms)",
+            source=source,
+            code=codes.PHYSICS,
+        )
+    if np.linalg.cond(M) > 1e12:
+        raise PhysicsError(
+            "a direction without inertia (M is singular): the harmonic balance needs a mass on every coordinate",
+            source=source,
+            code=codes.PHYSICS,
+        )
+    if not _damped(system.damping):
+        raise PhysicsError(
+            "the system is undamped: its nonlinear forced response has no peak (the branches run to infinite "
+            "amplitude along the backbone) and no steady state to trace through it",
+            hint="add a damper ('damper c rate x''); 'vibcalc backbone' gives the free frequency against the amplitude",
+            source=source,
+            code=codes.PHYSICS,
+        )
+
+
+def _range(natural: tuple, own: float | None, start: float | None, stop: float | None) -> tuple[float, float]:
+    around = [w for w in natural if w > 0] + ([own] if own else [])
+    lo = start if start is not None else min(around) / WIDEN
+    hi = stop if stop is not None else max(around) * WIDEN
+    if start is not None and stop is None and hi <= lo:
+        hi = lo * WIDEN**2
+    if stop is not None and start is None and lo >= hi:
+        lo = hi / WIDEN**2
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
+        raise UsageError(f"the range must satisfy 0 < --from < --to (got {lo:g} to {hi:g} rad/s)")
+    return lo, hi
+
+
+def _first_harmonic(z: Any, n: int) -> tuple[Any, Any]:
+    import numpy as np
+
+    Z = np.reshape(z, (n, -1))
+    c, s = Z[:, 1], Z[:, 2]
+    lag = np.degrees(np.arctan2(s, c))  # q ≈ A cos(Ωt − φ): c = A cos φ, s = A sin φ
+    return np.hypot(c, s), lag
+
+
+def _lands(fold_omega: float, k: int, omega: Any, zs: Any, stable: Any, piece: tuple) -> Any | None:
+    """A guess of the coefficients of the stable part of the curve at ``fold_omega``, away from point k: the
+    interpolation between two stable points on either side of it, the farthest from the fold's."""
+    best = None
+    for j in range(len(omega) - 1):
+        if abs(j - k) <= 1 or piece[j] != piece[j + 1] or not (stable[j] and stable[j + 1]):
+            continue
+        w0, w1 = omega[j], omega[j + 1]
+        if min(w0, w1) <= fold_omega <= max(w0, w1) and w0 != w1:
+            s = (fold_omega - w0) / (w1 - w0)
+            there = zs[j] + s * (zs[j + 1] - zs[j])
+            gap = float(((there - zs[k]) ** 2).sum())
+            if best is None or gap > best[0]:
+                best = (gap, there)
+    return None if best is None else best[1]
+
+
+def nonlinear_response(
+    analysis: Analysis,
+    start: float | None = None,
+    stop: float | None = None,
+    points: int = DEFAULT_POINTS,
+    harmonics: int = DEFAULT_HARMONICS,
+    residual: float | None = None,
+) -> NonlinearResponse:
+    """The nonlinear steady response over [start, stop] rad/s (default: half the lowest natural frequency to
+    twice the highest), ``points`` the continuation's nominal number of points, ``harmonics`` H; with
+    ``residual``, a refusal when the truncation leaves more."""
+    import numpy as np
+
+    from vibcalc.analysis.response import forced_system
+    from vibcalc.analysis.response.excitation import as_sympy
+    from vibcalc.analysis.response.frequency import _natural
+
+    if isinstance(harmonics, bool) or not isinstance(harmonics, int) or not MIN_HARMONICS <= harmonics <= MAX_HARMONICS:
+        raise UsageError(
+            f"--harmonics must be a whole number from {MIN_HARMONICS} to {MAX_HARMONICS} (got {harmonics!r})",
+            code=codes.BAD_VALUE,
+        )
+    if isinstance(points, bool) or not isinstance(points, int) or not MIN_POINTS <= points <= MAX_POINTS:
+        raise UsageError(
+            f"--points must be a whole number from {MIN_POINTS} to {MAX_POINTS} (got {points!r})",
+            code=codes.BAD_VALUE,
+        )
+    if residual is not None and not (math.isfinite(residual) and 0 < residual < 1):
+        raise UsageError(f"--residual must be a number between 0 and 1 (got {residual!r})", code=codes.BAD_VALUE)
+    source = analysis.problem.source
+    system, found, analysis = forced_system(analysis)
+    _check(analysis, system, source)
+    natural = _natural(analysis)
+    own = analysis.values.get(found.symbol)
+    own_omega = float(own * found.scale) if own is not None and not as_sympy(own).free_symbols else None
+    lo, hi = _range(natural, own_omega, start, stop)
+    equations = motion(analysis.mech, found.symbol, found.scale)
+    hb = balance(equations, harmonics)
+    n = equations.n
+    point = analysis.search.chosen.values
+    q0 = np.array([float(point[q]) for q in analysis.forms.q])
+
+    # the scales and the nominal step from the linear response over the range
+    grid = np.linspace(lo, hi, 400)
+    X = system.amplitudes(grid)  # (400, n) complex
+    force = float(np.max(np.abs(system.forcing(grid))))
+    amplitude_scale = float(np.max(np.abs(X)))
+    if not (force > 0 and math.isfinite(amplitude_scale) and amplitude_scale > 0):
+        raise PhysicsError("the forcing is zero over the range", source=source, code=codes.PHYSICS)
+    path = np.hstack([np.abs(X) / amplitude_scale, (grid / hi)[:, None]])
+    length = float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+    scales = (amplitude_scale, hi, force)
+
+    def linear_guess(w: float) -> Any:
+        Xw = system.amplitudes([w])[0]
+        z = np.zeros((n, 2 * harmonics + 1))
+        z[:, 0] = q0
+        z[:, 1], z[:, 2] = Xw.real, -Xw.imag
+        return z.ravel()
+
+    step = length / points
+    pieces = [trace(hb, linear_guess(lo), lo, (lo, hi), step, scales, 40 * points, source)]
+    if pieces[0].omega[-1] < hi:  # the curve left the range at its start again: trace the rest from the end
+        pieces.append(trace(hb, linear_guess(hi), hi, (lo, hi), step, scales, 40 * points, source))
+
+    omega = np.concatenate([p.omega for p in pieces])
+    zs = np.concatenate([np.array(p.z) for p in pieces])
+    piece = tuple(i for i, p in enumerate(pieces) for _ in p.omega)
+    first = [_first_harmonic(z, n) for z in zs]
+    amp = np.array([f[0] for f in first]).T  # (n, P)
+    lag = np.array([f[1] for f in first]).T
+    fine = 4 * hb.samples
+    fine_basis = _basis(harmonics, fine)
+    peaks, errors = [], []
+    for z, w in zip(zs, omega):
+        R, _ = hb.time_residual(z, w, fine)
+        F = np.abs(system.forcing(np.array([w]))[0])
+        errors.append(float(np.max(np.abs(R)) / max(float(np.max(F)), 1e-300)))
+        _, q, _, _ = hb.motion_at(z, w, fine_basis)
+        peaks.append(np.max(np.abs(q - q0[:, None]), axis=1))
+    lin = [hb.linearized(z, w, 2 * STEPS) for z, w in zip(zs, omega)]
+    mass, damping, stiffness = (np.array([x[i] for x in lin]) for i in range(3))
+    mu = multipliers(mass, damping, stiffness, omega)
+    largest = np.abs(mu[:, 0])
+    stable = largest < 1.0
+    folds = []
+    offset = 0
+    for p in pieces:
+        for k in range(len(p.omega) - 1):
+            a, b = p.slope[k], p.slope[k + 1]
+            if a * b < 0:
+                w, z = fold(hb, p, k, scales)
+                here, _ = _first_harmonic(z, n)
+                sweep = "up" if a > 0 else "down"
+                guess = _lands(w, offset + k, omega, zs, stable, piece)
+                other = solve_at(hb, guess, w, scales) if guess is not None else None
+                lands = tuple(float(x) for x in _first_harmonic(other, n)[0]) if other is not None else None
+                folds.append(Fold(w, tuple(float(x) for x in here), sweep, lands))
+        offset += len(p.omega)
+    worst = max(errors, default=0.0)
+    if residual is not None and worst > residual:
+        where = float(omega[int(np.argmax(errors))])
+        raise PhysicsError(
+            f"{harmonics} harmonic{'s' if harmonics > 1 else ''} leave a residual of {worst:.3g} "
+            f"(at {where:.6g} rad/s), above the {residual:g} asked for: the harmonic count is too small",
+            hint=f"give more harmonics, like --harmonics {min(MAX_HARMONICS, 2 * harmonics + 1)}, "
+            "or a larger --residual",
+            source=source,
+            code=codes.PHYSICS,
+        )
+    return NonlinearResponse(
+        coordinates=system.coordinates,
+        frequency=str(found.symbol),
+        lines=found.lines,
+        harmonics=harmonics,
+        samples=hb.samples,
+        natural=natural,
+        equilibrium=tuple(float(x) for x in q0),
+        omega=tuple(float(w) for w in omega),
+        amplitude=tuple(tuple(float(x) for x in row) for row in amp),
+        phase=tuple(tuple(float(x) for x in row) for row in lag),
+        peak=tuple(tuple(float(p[j]) for p in peaks) for j in range(n)),
+        stable=tuple(bool(s) for s in stable),
+        multiplier=tuple(float(x) for x in largest),
+        residual=tuple(errors),
+        coefficients=tuple(tuple(tuple(float(c) for c in row) for row in np.reshape(z, (n, -1))) for z in zs),
+        piece=piece,
+        folds=tuple(folds),
+        residual_asked=residual,
+        system=hb,
+    )
+
+
+def _basis(harmonics: int, samples: int) -> Any:
+    from vibcalc.analysis.harmonic.balance import basis
+
+    return basis(harmonics, samples)
+
+
+def nonlinear_figure(result: NonlinearResponse) -> Any:
+    """The amplitude of the first harmonic against Ω, one curve per coordinate: the stable parts solid, the
+    unstable dashed, the folds marked."""
+    from vibcalc.figure import Figure, Marker, Panel, Series
+
+    series = []
+    for j, (name, amp) in enumerate(zip(result.coordinates, result.amplitude)):
+        if max(amp) <= 0:
+            continue
+        for stable, runs in ((True, "stable"), (False, "unstable")):
+            labelled = False
+            for number in sorted(set(result.piece)):
+                on = [k for k, p in enumerate(result.piece) if p == number]
+                x, y, flags = ([seq[k] for k in on] for seq in (result.omega, amp, result.stable))
+                for xs, ys in _runs(tuple(x), tuple(y), tuple(flags), stable):
+                    label = "" if labelled else f"{name} {runs}"
+                    series.append(Series(label, xs, ys, style="line" if stable else "dashed", color=f"C{j % 10}"))
+                    labelled = True
+    markers = tuple(Marker(f.omega, f"fold {f.sweep}") for f in result.folds)
+    panel = Panel("amplitude", "ω [rad/s]", "first-harmonic amplitude", tuple(series), markers=markers)
+    return Figure(f"nonlinear frequency response ({result.frequency} swept, {result.harmonics} harmonics)", (panel,))
+
+
+def _runs(x: tuple, y: tuple, flags: tuple, wanted: bool) -> list[tuple[tuple, tuple]]:
+    """The runs of consecutive points with ``flags`` == ``wanted`` (each joined to its neighbours, so that
+    the stable and unstable parts meet)."""
+    out = []
+    k = 0
+    P = len(x)
+    while k < P:
+        if flags[k] != wanted:
+            k += 1
+            continue
+        j = k
+        while j + 1 < P and flags[j + 1] == wanted:
+            j += 1
+        a, b = max(k - 1, 0) if not wanted else k, min(j + 1, P - 1) if not wanted else j
+        if b > a:
+            out.append((tuple(x[a : b + 1]), tuple(y[a : b + 1])))
+        k = j + 1
+    return out

@@ -1,0 +1,238 @@
+"""``vibcalc response --nonlinear``: the steady forced response of the nonlinear system by harmonic balance
+and arc-length continuation, with its folds (jumps) and the stability of every point."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from vibcalc import model as m
+from vibcalc.answers import blocks as b
+from vibcalc.answers.answer import Answer
+from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather, step_section
+from vibcalc.answers.running import analysis_of, one_run, run_deadline
+from vibcalc.document import Column, Note, Table
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
+from vibcalc.working.answer_notes import NoteKind
+
+RESIDUAL_WARNING = 1e-2  # above this largest residual the answer says to raise the harmonic count
+
+
+@dataclass(frozen=True)
+class NonlinearForcedResponse(Answer):
+    """The linear findings (equilibrium, modes) and the nonlinear forced response
+    (:class:`vibcalc.analysis.harmonic.NonlinearResponse`); with the working when asked."""
+
+    COMMAND = "response"
+
+    findings: Findings
+    nonlinear: Any  # analysis.harmonic.NonlinearResponse
+    steps: tuple | None = None
+
+    @property
+    def modes(self) -> tuple[Any, ...]:
+        """The linear modes (analysis.Mode)."""
+        return self.findings.modes
+
+    def sections(self, unit: str) -> dict:
+        return {
+            **self.findings.sections(self.problem.values, unit),
+            "nonlinear_response": nonlinear_object(self.nonlinear),
+            **step_section(self.steps),
+        }
+
+    def blocks(self, unit: str) -> list:
+        out: list = [*b.equilibria(self.findings.statics), b.modes_table(self.findings.modes, unit)]
+        if self.steps is not None:
+            out += b.step_blocks(self.steps)
+        return out + nonlinear_blocks(self.nonlinear)
+
+    def quiet(self, unit: str) -> list[str]:
+        """The fold frequencies (rad/s), one a line."""
+        return [repr(float(f"{fold.omega:.12g}")) for fold in self.nonlinear.folds]
+
+
+@one_run
+def nonlinear_forced_response(
+    problem: m.Problem,
+    about: dict | None = None,
+    start: float | None = None,
+    stop: float | None = None,
+    points: int | None = None,
+    harmonics: int | None = None,
+    residual: float | None = None,
+    show_steps: bool = False,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> NonlinearForcedResponse:
+    """The nonlinear steady response to the file's harmonic forcing (``vibcalc response --nonlinear``):
+    ``harmonics`` H (default 5), ``points`` the continuation's nominal points (default 200), ``residual``
+    the largest residual accepted (a refusal above it).
+
+    >>> from vibcalc.lang.build import load
+    >>> text = ("coordinates: x\\nparameters: m = 1, k = 1, k3 = 1, c = 0.1, F0 = 0.5, w = 1\\nmass m at x\\n"
+    ...         "potential k*x^2/2 + k3*x^4/4\\ndamper c rate x'\\nforce F0*cos(w*t) on x")
+    >>> [round(f.omega, 4) for f in nonlinear_forced_response(load(text), points=60).nonlinear.folds]
+    [2.2119, 1.4387]
+    """
+    from vibcalc.analysis.harmonic import DEFAULT_HARMONICS, DEFAULT_POINTS, nonlinear_response
+    from vibcalc.working import notes
+
+    summary = ProblemSummary.of(problem)
+    analysis = analysis_of(problem, about, run_deadline(timeout, deadline))
+    found: dict = {}
+    gather(analysis, found)
+    said = (*summary.unit_notes, *notes(analysis))
+    result = nonlinear_response(
+        analysis,
+        start,
+        stop,
+        DEFAULT_POINTS if points is None else points,
+        DEFAULT_HARMONICS if harmonics is None else harmonics,
+        residual,
+    )
+    steps = None
+    if show_steps:
+        from vibcalc.analysis.response import excitation
+        from vibcalc.working.harmonic import harmonic_steps
+
+        forcing = excitation(analysis)
+        steps = tuple(harmonic_steps(result, forcing.symbol, forcing.scale))
+    kept = tuple(note for note in said if note.kind is not NoteKind.EXCITATION)
+    return NonlinearForcedResponse(summary, Reduced.of(analysis.mech.reduction), kept, findings(found), result, steps)
+
+
+def nonlinear_object(result) -> dict:
+    """The ``nonlinear_response`` object: the method, the folds, the curve point by point."""
+    from vibcalc.render import json as js
+
+    two_pi = 2 * math.pi
+    names = result.coordinates
+    return {
+        "method": "harmonic balance",
+        "frequency_symbol": result.frequency,
+        "excitation": list(result.lines),
+        "coordinates": list(names),
+        "harmonics": result.harmonics,
+        "samples": result.samples,
+        "stability_method": "Floquet multipliers",
+        "natural_frequencies_rad_s": list(result.natural),
+        "equilibrium": list(result.equilibrium),
+        "largest_residual": js.finite(result.largest_residual),
+        "residual_asked": result.residual_asked,
+        "folds": [
+            {
+                "omega_rad_s": f.omega,
+                "f_hz": f.omega / two_pi,
+                "sweep": f.sweep,
+                "amplitude": dict(zip(names, f.amplitude)),
+                "lands": dict(zip(names, f.lands)) if f.lands is not None else None,
+            }
+            for f in result.folds
+        ],
+        "points": [
+            {
+                "omega_rad_s": w,
+                "f_hz": w / two_pi,
+                "piece": result.piece[k],
+                "stable": result.stable[k],
+                "largest_multiplier": js.finite(result.multiplier[k]),
+                "residual": js.finite(result.residual[k]),
+                "amplitude": {name: result.amplitude[j][k] for j, name in enumerate(names)},
+                "phase_deg": {name: result.phase[j][k] for j, name in enumerate(names)},
+                "peak": {name: result.peak[j][k] for j, name in enumerate(names)},
+                "harmonics": {name: list(result.coefficients[k][j]) for j, name in enumerate(names)},
+            }
+            for k, w in enumerate(result.omega)
+        ],
+    }
+
+
+def nonlinear_blocks(result) -> list:
+    """The method, the folds, the curve (one row a point, stable or unstable), the residual."""
+    names = result.coordinates
+    two_pi = 2 * math.pi
+    blocks: list = [
+        Note(f"excitation ({result.frequency} swept): " + "; ".join(result.lines)),
+        Note(
+            f"harmonic balance with {result.harmonics} harmonic{'s' if result.harmonics > 1 else ''} "
+            f"({result.samples} samples a period), pseudo-arc-length continuation in ω; amplitude: the first "
+            "harmonic's, √(c₁² + s₁²), qᵢ ≈ Aᵢ cos(ωt − φᵢ); stability by the Floquet multipliers "
+            "(stable when every |μ| < 1)"
+        ),
+    ]
+    fold_columns = [
+        Column("omega_rad_s", "ω", "rad/s", kind="number", digits=9),
+        Column("f_hz", "f", "Hz", kind="number", digits=9),
+        Column("sweep", "jump when swept"),
+    ]
+    for name in names:
+        fold_columns += [
+            Column(f"amplitude_{name}", f"|{name}| at the fold", kind="number"),
+            Column(f"lands_{name}", f"|{name}| after the jump", kind="number"),
+        ]
+    fold_rows = []
+    for f in result.folds:
+        row: list = [f.omega, f.omega / two_pi, f.sweep]
+        for j in range(len(names)):
+            row += [f.amplitude[j], f.lands[j] if f.lands is not None else None]
+        fold_rows.append(tuple(row))
+    blocks.append(
+        Table("folds", "folds (turning points): where the response jumps", tuple(fold_columns), tuple(fold_rows))
+    )
+    if not result.folds:
+        blocks.append(Note("the curve has no fold in the range: no jump (one steady state at every frequency)"))
+    columns = [Column("omega_rad_s", "ω", "rad/s", kind="number"), Column("f_hz", "f", "Hz", kind="number")]
+    several = len(set(result.piece)) > 1
+    if several:
+        columns.append(Column("piece", "piece"))
+    for name in names:
+        columns += [
+            Column(f"amplitude_{name}", f"|{name}|", kind="number"),
+            Column(f"phase_{name}_deg", f"φ {name}", "deg", kind="number"),
+        ]
+    columns += [
+        Column("stability", "stability"),
+        Column("largest_multiplier", "max |μ|", kind="number", digits=4),
+        Column("residual", "residual", kind="number", digits=2),
+    ]
+    rows = []
+    for k, w in enumerate(result.omega):
+        row = [w, w / two_pi] + ([str(result.piece[k] + 1)] if several else [])
+        for j in range(len(names)):
+            row += [result.amplitude[j][k], result.phase[j][k]]
+        row += ["stable" if result.stable[k] else "unstable", result.multiplier[k], result.residual[k]]
+        rows.append(tuple(row))
+    blocks.append(
+        Table("nonlinear_response", "nonlinear frequency response, along the curve", tuple(columns), tuple(rows))
+    )
+    if several:
+        blocks.append(
+            Note(
+                "the curve leaves the range at its low end again (a branch climbing towards a separatrix or the "
+                "backbone): the rest is traced from the high end as piece 2",
+                "note",
+            )
+        )
+    worst = result.largest_residual
+    if worst > RESIDUAL_WARNING:
+        where = result.omega[max(range(len(result.residual)), key=result.residual.__getitem__)]
+        blocks.append(
+            Note(
+                f"the truncation to {result.harmonics} harmonics leaves a residual up to {worst:.2g} "
+                f"of the forcing amplitude (at ω = {where:.6g} rad/s): the higher harmonics are approximate there; "
+                "more --harmonics lower it",
+                "note",
+            )
+        )
+    else:
+        blocks.append(Note(f"largest residual over the curve: {worst:.2g} (of the largest forcing amplitude)", "note"))
+    return blocks
+
+
+def nonlinear_figure(answer: NonlinearForcedResponse) -> Any:
+    """The amplitude against ω, both branches, the unstable one dashed."""
+    from vibcalc.analysis.harmonic import nonlinear_figure as figure
+
+    return figure(answer.nonlinear)
