@@ -179,14 +179,21 @@ class Problem:
         self,
         start: float | None = None,
         stop: float | None = None,
-        points: int = 400,
+        points: int | None = None,
         set: Values | None = None,
         about: Values | None = None,
         timeout: float = DEFAULT_SECONDS,
+        nonlinear: bool = False,
+        harmonics: int | None = None,
+        residual: float | None = None,
+        steps: bool = False,
     ) -> Result:
         """The steady state under the file's harmonic excitation, swept over its frequency (``vibcalc
         response``): ``start``/``stop`` are ``--from``/``--to`` in rad/s (default: a decade around the natural
-        frequencies), ``points`` log-spaced frequencies (10 to 100000); ``.response`` holds the curves."""
+        frequencies), ``points`` log-spaced frequencies (10 to 100000, default 400); ``.response`` holds the
+        curves. ``nonlinear=True`` is ``--nonlinear``: harmonic balance with ``harmonics`` harmonics (default
+        5) and arc-length continuation over ``points`` (default 200), ``residual`` the largest accepted,
+        ``steps`` the working; ``.nonlinear_response`` holds the curve, its folds and stability."""
         from vibcalc import answers as core
 
         for name, value in (("start", start), ("stop", stop)):
@@ -194,13 +201,33 @@ class Problem:
                 _check_range(name, value, 0, math.inf)
         if start is not None and stop is not None and start >= stop:
             raise UsageError(f"start {start:g} must be below stop {stop:g}", code=codes.BAD_VALUE)
-        if isinstance(points, bool) or not isinstance(points, numbers.Integral) or not 10 <= points <= 100_000:
-            raise UsageError(f"points: must be a whole number from 10 to 100000, got {points!r}", code=codes.BAD_VALUE)
+        count = points if points is not None else (200 if nonlinear else 400)
+        if isinstance(count, bool) or not isinstance(count, numbers.Integral) or not 10 <= count <= 100_000:
+            raise UsageError(f"points: must be a whole number from 10 to 100000, got {count!r}", code=codes.BAD_VALUE)
+        seconds = _seconds(timeout)
+        if nonlinear:
+            return self._answer(
+                "response",
+                set,
+                about,
+                lambda p: core.nonlinear_forced_response(
+                    p,
+                    start=start,
+                    stop=stop,
+                    points=int(count),
+                    harmonics=harmonics,
+                    residual=residual,
+                    show_steps=steps,
+                    timeout=seconds,
+                ),  # fmt: skip
+            )
+        if harmonics is not None or residual is not None or steps:
+            raise UsageError("harmonics, residual and steps: only with nonlinear=True", code=codes.BAD_VALUE)
         return self._answer(
             "response",
             set,
             about,
-            lambda p: core.forced_response(p, start=start, stop=stop, points=int(points), timeout=_seconds(timeout)),
+            lambda p: core.forced_response(p, start=start, stop=stop, points=int(count), timeout=seconds),
         )
 
     def sweep(

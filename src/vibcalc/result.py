@@ -137,6 +137,11 @@ class Result:
         return getattr(self.answer, "response", None)
 
     @property
+    def nonlinear_response(self) -> Any:
+        """response --nonlinear: analysis.harmonic.NonlinearResponse (omega, amplitude, stable, folds...)."""
+        return getattr(self.answer, "nonlinear", None)
+
+    @property
     def sweep(self) -> Any:
         """sweep: analysis.sweep.SweepResult (grid, omega, zeta, growth, stable, crossings...)."""
         return getattr(self.answer, "sweep", None)

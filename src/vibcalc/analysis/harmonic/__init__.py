@@ -246,9 +246,25 @@ def nonlinear_response(
     if pieces[0].omega[-1] < hi:  # the curve left the range at its start again: trace the rest from the end
         pieces.append(trace(hb, linear_guess(hi), hi, (lo, hi), step, scales, 40 * points, source))
 
-    omega = np.concatenate([p.omega for p in pieces])
-    zs = np.concatenate([np.array(p.z) for p in pieces])
-    piece = tuple(i for i, p in enumerate(pieces) for _ in p.omega)
+    # the points in the curve's order, each fold refined and put in between the two points around it
+    omegas: list = []
+    zlist: list = []
+    pieced: list = []
+    turning: list = []  # (index, sweep)
+    for i, p in enumerate(pieces):
+        for k in range(len(p.omega)):
+            omegas.append(p.omega[k])
+            zlist.append(p.z[k])
+            pieced.append(i)
+            if k + 1 < len(p.omega) and p.slope[k] * p.slope[k + 1] < 0:
+                w, z = fold(hb, p, k, scales)
+                turning.append((len(omegas), "up" if p.slope[k] > 0 else "down"))
+                omegas.append(w)
+                zlist.append(z)
+                pieced.append(i)
+    omega = np.array(omegas)
+    zs = np.array(zlist)
+    piece = tuple(pieced)
     first = [_first_harmonic(z, n) for z in zs]
     amp = np.array([f[0] for f in first]).T  # (n, P)
     lag = np.array([f[1] for f in first]).T
@@ -267,19 +283,12 @@ def nonlinear_response(
     largest = np.abs(mu[:, 0])
     stable = largest < 1.0
     folds = []
-    offset = 0
-    for p in pieces:
-        for k in range(len(p.omega) - 1):
-            a, b = p.slope[k], p.slope[k + 1]
-            if a * b < 0:
-                w, z = fold(hb, p, k, scales)
-                here, _ = _first_harmonic(z, n)
-                sweep = "up" if a > 0 else "down"
-                guess = _lands(w, offset + k, omega, zs, stable, piece)
-                other = solve_at(hb, guess, w, scales) if guess is not None else None
-                lands = tuple(float(x) for x in _first_harmonic(other, n)[0]) if other is not None else None
-                folds.append(Fold(w, tuple(float(x) for x in here), sweep, lands))
-        offset += len(p.omega)
+    for index, sweep in turning:
+        w = float(omega[index])
+        guess = _lands(w, index, omega, zs, stable, piece)
+        other = solve_at(hb, guess, w, scales) if guess is not None else None
+        lands = tuple(float(x) for x in _first_harmonic(other, n)[0]) if other is not None else None
+        folds.append(Fold(w, tuple(float(x) for x in amp[:, index]), sweep, lands))
     worst = max(errors, default=0.0)
     if residual is not None and worst > residual:
         where = float(omega[int(np.argmax(errors))])

@@ -3,13 +3,15 @@
 The unknowns y = (z/X, Ω/W) are scaled (X an amplitude, W a frequency) so that the arc length weighs both
 alike. From a solved point the predictor steps ds along the tangent (the null vector of [∂r/∂z, ∂r/∂Ω],
 oriented as the last one); Newton then solves r = 0 with tᵀ(y − y_predicted) = 0. A step that does not
-converge is halved; one that converges fast grows back to the nominal step. A fold (turning point) is
-where the tangent's Ω component changes sign; it is refined by fixing the coefficient that moves most
-there and taking the extreme Ω over it (bounded Brent), each value a Newton solve.
+converge is halved, and so is one whose tangent turns more than 10° (the tip of an overhang); the step
+then grows back towards the nominal one. A fold (turning point) is where the tangent's Ω component
+changes sign; it is refined by fixing the coefficient that moves most there and taking the extreme Ω
+over it (bounded Brent), each value a Newton solve.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -19,6 +21,7 @@ from vibcalc.errors import PhysicsError
 
 TOLERANCE = 1e-10  # Newton's, on the scaled residual and step
 MAX_ITERATIONS = 12
+TURN = math.cos(math.radians(10))  # a step whose tangent turns more is taken again, halved
 
 
 @dataclass(frozen=True)
@@ -168,7 +171,11 @@ def trace(
                 hint="a stronger damper or a weaker force keeps it bounded",
                 source=source,
             )
-        t = scaled.tangent(found, t)
+        turned = scaled.tangent(found, t)
+        if float(turned @ t) < TURN and ds > step / 64:  # a sharp bend (a fold's tip): a shorter step
+            ds /= 2
+            continue
+        t = turned
         y = found
         ys.append(y)
         slopes.append(float(t[-1]))
