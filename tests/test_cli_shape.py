@@ -23,7 +23,8 @@ OPTIONS = {
     "modes": ["files", "--set", "--about", "--unit", "--quiet", "--modes", *OUTPUT, "--export", "--plot", "--animate"],
     "derive": ["files", "--show-steps", "--set", "--about", "--unit", *OUTPUT],
     "verify": ["files", "--set", "--about", "--amplitude", "--periods", "--tolerance", *OUTPUT],
-    "response": ["files", "--from", "--to", "--points", "--plot", "--set", "--about", *OUTPUT],
+    "response": ["files", "--from", "--to", "--points", "--nonlinear", "--harmonics", "--residual", "--show-steps"]
+    + ["--plot", "--set", "--about", *OUTPUT],
     "sweep": ["file", "ranges", "--set", "--about", "--log", "--campbell", "--no-campbell", "--orders"]
     + ["--jobs", "--dask", "--plot", "--unit", *OUTPUT],
     "simulate": ["files", "--until", "--every", "--initial", "--amplitude", "--set", "--about", "--plot", *OUTPUT],

@@ -196,7 +196,7 @@ def nonlinear_response(
 
     from vibcalc.analysis.response import forced_system
     from vibcalc.analysis.response.excitation import as_sympy
-    from vibcalc.analysis.response.frequency import _natural
+    from vibcalc.analysis.response.frequency import natural_frequencies
 
     if isinstance(harmonics, bool) or not isinstance(harmonics, int) or not MIN_HARMONICS <= harmonics <= MAX_HARMONICS:
         raise UsageError(
@@ -213,7 +213,7 @@ def nonlinear_response(
     source = analysis.problem.source
     system, found, analysis = forced_system(analysis)
     _check(analysis, system, source)
-    natural = _natural(analysis)
+    natural = natural_frequencies(analysis)
     own = analysis.values.get(found.symbol)
     own_omega = float(own * found.scale) if own is not None and not as_sympy(own).free_symbols else None
     lo, hi = _range(natural, own_omega, start, stop)

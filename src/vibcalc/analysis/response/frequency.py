@@ -249,7 +249,7 @@ def _closed_form(analysis: Analysis, found: Excitation) -> tuple[sp.Expr, sp.Exp
     return magnitude, phase
 
 
-def _natural(analysis: Analysis) -> tuple[float, ...]:
+def natural_frequencies(analysis: Analysis) -> tuple[float, ...]:
     """The natural frequencies of the vibrating modes (undamped ω_n where known), rad/s."""
     out = []
     for md in analysis.modes:
@@ -275,7 +275,7 @@ def forced_response(
     if not MIN_POINTS <= points <= MAX_POINTS:
         raise UsageError(f"--points must be between {MIN_POINTS} and {MAX_POINTS} (got {points})")
     system, found, analysis = forced_system(analysis)
-    natural = _natural(analysis)
+    natural = natural_frequencies(analysis)
     own = analysis.values.get(found.symbol)
     own_omega = float(own * found.scale) if own is not None and not as_sympy(own).free_symbols else None
     around = [w for w in natural if w > 0] + ([own_omega] if own_omega else [])
