@@ -364,3 +364,16 @@ def test_repr_html_is_the_html_pages_content_and_parses():
     assert {"table", "math"} <= tags and "14.1421" in freq
     for result in (_load("damped-two-dof").modes(), _load("vibration-absorber").response(points=12)):
         assert "math" in _parsed(result._repr_html_())
+
+
+def test_nonlinear_response_arrays_are_the_json_numbers_and_read_only():
+    result = vibcalc.load(PROBLEMS / "duffing-forced-hardening.txt").response(nonlinear=True, points=40)
+    curve, points = result.nonlinear_response, result.to_dict()["nonlinear_response"]["points"]
+    assert isinstance(curve.omega, np.ndarray) and curve.amplitude.shape == (1, len(points))
+    assert curve.omega == pytest.approx([p["omega_rad_s"] for p in points], rel=1e-15)
+    assert curve.amplitude[0] == pytest.approx([p["amplitude"]["x"] for p in points], rel=1e-15)
+    assert curve.multiplier == pytest.approx([p["largest_multiplier"] for p in points], rel=1e-15)
+    assert list(curve.stable) == [p["stable"] for p in points]
+    assert np.array_equal(curve.coefficients[:, 0, :], np.array([p["harmonics"]["x"] for p in points]))
+    with pytest.raises(ValueError):
+        curve.omega[0] = 1.0

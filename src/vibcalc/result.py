@@ -148,6 +148,23 @@ class Result:
         return None if found is None else FrequencyResponse.of(found)
 
     @property
+    def nonlinear_response(self) -> Any:
+        """response --nonlinear: analysis.harmonic.NonlinearResponse (omega, amplitude, phase, peak, stable,
+        multiplier, residual, coefficients, piece as read-only numpy arrays; folds...)."""
+        import dataclasses
+
+        import numpy as np
+
+        found = getattr(self.answer, "nonlinear", None)
+        if found is None:
+            return None
+        arrays = ("omega", "amplitude", "phase", "peak", "multiplier", "residual", "coefficients", "natural")
+        numbers_ = {name: frozen(np.array(getattr(found, name), dtype=float)) for name in arrays}
+        numbers_["stable"] = frozen(np.array(found.stable, dtype=bool))
+        numbers_["piece"] = frozen(np.array(found.piece, dtype=int))
+        return dataclasses.replace(found, **numbers_)
+
+    @property
     def sweep(self) -> Any:
         """sweep: analysis.sweep.SweepResult (grid, omega, zeta, growth, stable as read-only numpy arrays,
         crossings...), None for the other commands."""
