@@ -339,6 +339,19 @@ class Constraint:
     text: str
 
 
+@dataclass
+class VelocityConstraint:
+    """A velocity (nonholonomic) constraint: each row, linear in the velocities q'(t) and free of
+    accelerations, vanishes along every motion. ``kind`` is ``rolling`` (a disc on the ground: the contact
+    point's two horizontal velocities), ``knife`` (no velocity across the blade) or ``velocity`` (written)."""
+
+    kind: str
+    rows: tuple  # expressions in q(t), q'(t), each = 0
+    labels: tuple  # what each row says ("v_P · x", ...)
+    span: Span
+    text: str
+
+
 MEMBER_PROPERTIES = {"string": ("T", "rho"), "rod": ("EA", "rhoA"), "shaft": ("GJ", "rhoJ"), "beam": ("EI", "rhoA")}
 """Each continuous member's two properties: its stiffness (tension, EA, GJ, EI), then its mass per length."""
 END_CONDITIONS = ("clamped", "fixed", "pinned", "sliding", "free")
@@ -400,6 +413,7 @@ class Problem:
     members: tuple[Member, ...] = ()  # continuous members (a file with one has no lumped elements)
     steady_rate: Expr | None = None  # the cyclic rate given (steady phi' = w): a spin the statics leave free
     frames: list[Frame] = field(default_factory=list)
+    velocity_constraints: list[VelocityConstraint] = field(default_factory=list)
 
     @property
     def name(self) -> str:
@@ -441,5 +455,10 @@ class Problem:
 
     @property
     def degrees_of_freedom(self) -> int:
-        """s = n − m: coordinates less constraints."""
+        """s = n − m: coordinates less constraints (the configuration's degrees of freedom)."""
         return len(self.coordinates) - len(self.constraints)
+
+    @property
+    def motion_degrees_of_freedom(self) -> int:
+        """s − r: the configuration's DOF less the velocity constraints' rows (the independent speeds)."""
+        return self.degrees_of_freedom - sum(len(c.rows) for c in self.velocity_constraints)

@@ -11,7 +11,8 @@ returns a plain frozen result; the package owns them by concept:
 * :mod:`~vibcalc.analysis.linear` — M, C, G and K = K_V + K_Q
   (:class:`Linearization`), and static condensation (:class:`Condensation`);
 * :mod:`~vibcalc.analysis.periodic` — coefficients that vary with t (Floquet);
-  :mod:`~vibcalc.analysis.steady` — steady motion (Routh);
+  :mod:`~vibcalc.analysis.steady` — steady motion (Routh); :mod:`~vibcalc.analysis.nonholonomic` — steady
+  motion under velocity constraints (the dependent speeds eliminated);
 * :mod:`~vibcalc.analysis.modal` — det(K − ω²M) = 0 and its roots
   (:class:`ClosedForms`), the modes (:class:`Mode`), undamped, damped,
   gyroscopic and circulatory (flutter);
@@ -44,6 +45,7 @@ from vibcalc.analysis.modal.modes import (
     modes,
     stability,
 )
+from vibcalc.analysis.nonholonomic import ConstrainedMotion, constrained_motion
 from vibcalc.analysis.periodic import (
     Floquet,
     TimeVariation,
@@ -158,9 +160,18 @@ class Analysis:
         return self._once("forms", lambda: static_forms(self.mech, self.symbolic, self.deadline))
 
     @property
+    def constrained(self) -> ConstrainedMotion | None:
+        """The steady motion under velocity constraints, the dependent speeds eliminated (None without them)."""
+        if not self.problem.velocity_constraints:
+            return None
+        about = {**self.problem.about, **(self.about_override or {})}
+        return self._once("constrained", lambda: constrained_motion(self.mech, about, self.deadline))
+
+    @property
     def steady(self) -> SteadyMotion | None:
-        """The steady motion about the cyclic coordinates of 'steady' (Routh), or None without them."""
-        if not self.problem.steady:
+        """The steady motion about the cyclic coordinates of 'steady' (Routh), or None without them (and
+        under velocity constraints: :attr:`constrained` is that steady motion)."""
+        if not self.problem.steady or self.problem.velocity_constraints:
             return None
         about = {**self.problem.about, **(self.about_override or {})}
         return self._once(
@@ -173,6 +184,8 @@ class Analysis:
         (with 'steady': the steady motion)."""
         if (steady := self.steady) is not None:
             return steady.search
+        if (constrained := self.constrained) is not None:
+            return constrained.search
         return self._once("search", self._search)
 
     def _search(self) -> EquilibriumSearch:
@@ -205,7 +218,7 @@ class Analysis:
     @property
     def time_variation(self) -> TimeVariation:
         """How the linearization depends on t: none, steady, forced, or periodic (with Floquet results)."""
-        if self.steady is not None:  # steady motion refuses time-dependent systems
+        if self.steady is not None or self.constrained is not None:  # steady motion refuses time-dependent systems
             return TimeVariation("none")
         _ = self.search  # the search works it out
         return self._results["time_variation"]
@@ -223,6 +236,8 @@ class Analysis:
         """M, C, G and K at the chosen equilibrium (with 'steady': Routh's reduced system)."""
         if (steady := self.steady) is not None:
             return steady.linearization
+        if (constrained := self.constrained) is not None:
+            return constrained.linearization
         return self._once("linearization", self._linearize)
 
     def _linearize(self) -> Linearization:

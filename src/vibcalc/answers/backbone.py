@@ -10,7 +10,7 @@ from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather, step_section
-from vibcalc.answers.running import analysis_of, one_run, run_deadline
+from vibcalc.answers.running import analysis_of, one_run, refuse_velocity_constraints, run_deadline
 from vibcalc.document import Column, Equations, Note, Table
 from vibcalc.errors import UsageError, codes
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
@@ -111,6 +111,7 @@ def backbone_curve(
     >>> str(backbone_curve(load(text), amplitude=0.1).backbone.correction)
     '3*A**2/8'
     """
+    refuse_velocity_constraints(problem, "backbone")
     from vibcalc.analysis.backbone import DEFAULT_POINTS, backbone
     from vibcalc.working import notes
     from vibcalc.working.backbone import backbone_steps

@@ -8,7 +8,7 @@ from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather, quiet_expression, step_section
-from vibcalc.answers.running import analysis_of, one_run, run_deadline
+from vibcalc.answers.running import analysis_of, one_run, refuse_velocity_constraints, run_deadline
 from vibcalc.errors import VibcalcError
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.working.answer_notes import Note, NoteKind
@@ -68,6 +68,7 @@ def derivation(
     >>> derivation(load("coordinates: x\\nparameters: m, k\\nmass m at x\\nspring k stretch x")).equations
     (Eq(k*x(t) + m*Derivative(x(t), (t, 2)), 0),)
     """
+    refuse_velocity_constraints(problem, "derive")
     from vibcalc.working import notes, working
 
     if problem.members:  # a continuous member: its equation of motion, and its own working

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.freq import Frequencies, analysed
+from vibcalc.answers.running import refuse_velocity_constraints
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 if TYPE_CHECKING:
@@ -34,6 +35,7 @@ def mode_shapes(
     export: bool = False,
 ) -> ModeShapes:
     """Like :func:`~vibcalc.answers.freq.frequencies`, with the mode shapes shown."""
+    refuse_velocity_constraints(problem, "modes")
     return shapes_analysed(problem, about, timeout, deadline, modes, export)[0]
 
 

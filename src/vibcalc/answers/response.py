@@ -11,7 +11,7 @@ from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.blocks import finite
 from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather
-from vibcalc.answers.running import analysis_of, one_run, run_deadline
+from vibcalc.answers.running import analysis_of, one_run, refuse_velocity_constraints, run_deadline
 from vibcalc.document import Column, Equations, Note, Table
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.steps import Labelled
@@ -65,6 +65,7 @@ def forced_response(
     >>> round(forced_response(load(text + "force F0*cos(w*t) on x")).response.forcing.amplitude[0], 12)
     0.666666666667
     """
+    refuse_velocity_constraints(problem, "response")
     from vibcalc.analysis.response import DEFAULT_POINTS
     from vibcalc.analysis.response import forced_response as respond
     from vibcalc.working import notes

@@ -109,3 +109,18 @@ def refuse_member(problem: m.Problem) -> None:
         source=problem.source,
         code=codes.PHYSICS,
     )
+
+
+def refuse_velocity_constraints(problem: m.Problem, command: str) -> None:
+    """A question that does not handle velocity (nonholonomic) constraints yet refuses them, at their line:
+    its answer would leave the constraint forces out (a wrong number)."""
+    if problem.velocity_constraints:
+        first = problem.velocity_constraints[0]
+        raise PhysicsError(
+            f"'{command}' does not handle velocity constraints (rolling, knife edges, constraints on velocities) "
+            "yet: its answer would leave their forces out",
+            first.span,
+            hint="'vibcalc freq' and 'vibcalc sweep' linearize about the steady motion with the dependent speeds "
+            "eliminated; 'vibcalc check' reads the file",
+            source=problem.source,
+        )

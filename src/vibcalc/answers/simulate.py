@@ -11,7 +11,7 @@ from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.freq import analysed
 from vibcalc.answers.parts import Findings
-from vibcalc.answers.running import one_run
+from vibcalc.answers.running import one_run, refuse_velocity_constraints
 from vibcalc.document import Column, Note, Table
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.steps import symbol_text
@@ -71,6 +71,7 @@ def simulation(
 
     ``until`` None: :func:`vibcalc.time_response.default_until`. ``progress``, when given, is called
     with the fraction of ``until`` done (the CLI draws a bar from it; the core prints nothing)."""
+    refuse_velocity_constraints(problem, "simulate")
     from vibcalc.time_response import check_options, time_response
 
     check_options(problem, until, every, amplitude)

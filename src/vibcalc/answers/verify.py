@@ -9,7 +9,7 @@ from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.freq import Frequencies, analysed
-from vibcalc.answers.running import one_run
+from vibcalc.answers.running import one_run, refuse_velocity_constraints
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 QUANTITIES = {"omega_d": "ω_d", "omega_n": "ω_n"}
@@ -114,6 +114,7 @@ def verification(
     """Predicted modes and a simulation of each; ``.passed`` says if all agree.
 
     ``timeout`` (or a ``deadline``) bounds the symbolic analysis; the simulation is numbers only."""
+    refuse_velocity_constraints(problem, "verify")
     from vibcalc.verify import check_options, simulated_checks
 
     check_options(problem, amplitude, periods, tolerance)

@@ -188,6 +188,15 @@ NOT_IN_BODY = _code(
     "the point a body's inertia is given about is not fixed in the body",
     "give the inertia about the centre or about a point of the body (a fixed tip)",
 )
+# velocity (nonholonomic) constraints (E224, docs/format.md "Velocity constraints")
+VELOCITY_CONSTRAINT = _code(
+    "E224",
+    M,
+    "a velocity constraint that is not one: not linear in the velocities, with an acceleration or a term free "
+    "of velocities, a rolling disc without its body, axis or ground, a knife edge off the plane",
+    "write it as the message's hint shows (`constraint x' = r*phi'`, `rolling D axis y radius r on ground`, "
+    "`knife at P along F.x`)",
+)
 
 # E3xx: a model vibcalc cannot analyse correctly (PhysicsError)
 PHYSICS = _code(

@@ -28,6 +28,7 @@ from vibcalc.lang.elements import ElementStatements
 from vibcalc.lang.evaluate import TIME, parameter_symbol
 from vibcalc.lang.members import MemberStatements
 from vibcalc.lang.syntax import parse
+from vibcalc.lang.velocity import VelocityStatements
 
 
 @functools.cache
@@ -47,13 +48,19 @@ def printed_as_sympys_own() -> frozenset[str]:
     return frozenset(own - {"Function"} | set(PRECEDENCE_FUNCTIONS))
 
 
-class Builder(BodyStatements, ElementStatements, MemberStatements):
+class Builder(VelocityStatements, BodyStatements, ElementStatements, MemberStatements):
     """Turns a :class:`~vibcalc.lang.nodes.Program` into a :class:`~vibcalc.model.Problem`."""
+
+    def stmt_constraint(self, st: syn.Constraint) -> None:
+        """A constraint on positions, or (with primes) on velocities."""
+        if not self.written_velocity_constraint(st):
+            super().stmt_constraint(st)
 
     # ------------------------------------------------------------ statements
     def build(self) -> m.Problem:
         self.frames = []
         self.steady_rate = None
+        self.velocity_constraints = []
         for statement in self.program.statements:
             for name, span in self.defined_names(statement):
                 self.declared_later.setdefault(name, span)
@@ -95,6 +102,7 @@ class Builder(BodyStatements, ElementStatements, MemberStatements):
             steady_span=self.steady_span,
             steady_rate=self.steady_rate,
             frames=self.frames,
+            velocity_constraints=self.velocity_constraints,
         )
 
     def member_problem(self) -> m.Problem:

@@ -114,7 +114,11 @@ STATEMENT_FORMS = {
     "force": "a force is written 'force F on x' (x a coordinate), 'force (Fx, Fy) at P' "
     "or 'force F0 at P along (A - P)'",
     "moment": "a moment is written 'moment M0 on phi' (phi the angle it turns)",
-    "constraint": "a constraint is written 'constraint lhs = rhs'",
+    "constraint": "a constraint is written 'constraint lhs = rhs' (on positions; with primes, on velocities: "
+    "'constraint x' = r*phi'')",
+    "rolling": "a rolling disc is written 'rolling D axis y radius r on ground' (D the frame of its body, y its "
+    "axis of symmetry, r its radius; the ground is the plane z = 0)",
+    "knife": "a knife edge is written 'knife at P along F.x' (P a point of the body, F.x the blade's direction)",
     "about": "starting values are written 'about x = 0, theta = pi'",
     "steady": "a steady motion names its cyclic coordinates: 'steady phi' (with 'about theta = 0.6'), or a "
     "cyclic coordinate and its rate: 'steady gamma' = w3'",

@@ -93,6 +93,8 @@ def build_system(base: m.Problem, axes: list[Axis], deadline: Deadline | None = 
             hint=f"give it one in the file or with --set {missing[0]}=...",
             source=source,
         )
+    if base.velocity_constraints:
+        return _constrained_system(base, names, deadline)
     if base.steady:
         raise PhysicsError("a sweep about a steady motion ('steady') is not supported yet", source=source)
 
@@ -161,6 +163,45 @@ def build_system(base: m.Problem, axes: list[Axis], deadline: Deadline | None = 
         equilibrium=eq,
         undamped=undamped,
         key=_digest(M, C, G, K, sp.Matrix(gradient), sp.Tuple(*p)),
+    )
+
+
+def _constrained_system(base: m.Problem, names: list[str], deadline: Deadline) -> SweepSystem:
+    """The sweep's system of a steady motion under velocity constraints: M, D, K at the steady motion in the
+    swept parameters (the steady motion does not move with them: no static equations to follow)."""
+    from vibcalc.analysis.nonholonomic import constrained_motion
+    from vibcalc.mechanics import Mechanics
+
+    free = _without_values(base, names)
+    motion = constrained_motion(Mechanics(free, deadline), free.about, deadline)
+    lin = motion.linearization
+    p = tuple(next(par.symbol for par in free.parameters if par.name == name) for name in names)
+    values = {par.symbol: par.value for par in free.parameters if par.value is not None}
+    M, C, G, K = (X.xreplace(values) for X in (lin.mass_matrix, lin.damping_matrix, lin.gyroscopic_matrix,
+                                                lin.stiffness_matrix))  # fmt: skip
+    extra = set().union(*(X.free_symbols for X in (M, C, G, K))) - set(p)
+    if extra:
+        raise PhysicsError(
+            f"the linearized system still holds {', '.join(sorted(map(str, extra)))} after the values are put in",
+            source=base.source,
+        )
+    k = len(lin.coordinates)
+    q = tuple(sp.Symbol(name, real=True) for name in lin.coordinates)
+    zero = tuple(sp.Integer(0) for _ in range(k))
+    return SweepSystem(
+        coordinates=lin.coordinates,
+        parameters=tuple(names),
+        q=q,
+        p=p,
+        mass=M,
+        damping=C,
+        gyroscopic=G,
+        stiffness=K,
+        gradient=zero,
+        hessian=sp.zeros(k, k),
+        equilibrium=tuple(0.0 for _ in range(k)),
+        undamped=False,
+        key=_digest(M, C, G, K, sp.Tuple(*p)),
     )
 
 

@@ -1,0 +1,244 @@
+"""Steady motion under velocity (nonholonomic) constraints, linearized with the dependent speeds eliminated.
+
+The r rows of the velocity constraints are A(q) q̇ = 0. Of the n coordinates' rates, r are dependent
+(q̇_D, chosen so that A_D is regular at the motion studied) and k = n − r independent (u = q̇_I):
+q̇ = B(q) u with B = [I; −A_D⁻¹A_I]. Lagrange's equations with multipliers, E(q, q̇, q̈) = Aᵀλ
+(E = d/dt ∂L/∂q̇ − ∂L/∂q + ∂D/∂q̇ − Q), multiplied by Bᵀ lose the multipliers (BᵀAᵀ = 0):
+
+    F(q, u, u̇) = Bᵀ E(q, B u, B u̇ + Ḃ u) = 0,
+
+k equations in the independent speeds: Maggi's form of Lagrange's equations, the same equations as
+Kane's with the dependent speeds eliminated. About a steady motion (the coordinates kept at their
+``about`` values, one coordinate turning at its given rate, the dependent ones following) the deviations
+obey M δü + D δu̇ + K δq_I = 0 with M = ∂F/∂u̇, D = ∂F/∂u, K = ∂F/∂q_I, the independent coordinates'
+deviations the unknowns. The dependent coordinates must not appear in F (like a disc's contact point
+(x, y)), and M, D, K must be the same all along the steady motion; else the case is refused.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import sympy as sp
+
+from vibcalc.analysis import support as su
+from vibcalc.analysis.equilibria.search import Equilibrium, EquilibriumSearch
+from vibcalc.analysis.linear.linearize import Linearization, PointMatrices
+from vibcalc.errors import PhysicsError
+from vibcalc.mechanics import Mechanics
+from vibcalc.runtime.deadline import Deadline
+
+_SHIFTS = (0.0, 0.7310, -1.3172, 2.5429)  # positions along the steady motion where M, D, K are compared
+
+
+@dataclass(frozen=True)
+class ConstrainedMotion:
+    """A steady motion under velocity constraints: the speeds chosen, B, the steady rates, M, D, K."""
+
+    independent: tuple[str, ...]  # the coordinates whose rates are the independent speeds u
+    dependent: tuple[str, ...]  # the coordinates whose rates follow from the constraints
+    constraint_matrix: sp.Matrix  # A(q): A q̇ = 0 (plain symbols)
+    speeds: sp.Matrix  # B(q): q̇ = B u (rows: every coordinate)
+    rates: tuple[tuple[str, sp.Expr], ...]  # every coordinate's rate along the steady motion
+    velocity_matrix: sp.Matrix  # D = ∂F/∂u at the steady motion (gyroscopic and nonholonomic terms)
+    search: EquilibriumSearch  # the steady motion, as the one configuration analysed
+    linearization: Linearization  # over ``independent``; tangent_basis maps to every coordinate
+
+
+def _refuse(message: str, mech: Mechanics, hint: str = "") -> PhysicsError:
+    first = mech.problem.velocity_constraints[0]
+    return PhysicsError(message, first.span, hint=hint, source=mech.problem.source)
+
+
+def _numbers(exprs, values: dict, extra: dict | None = None) -> dict:
+    """The parameters' values, and fixed generic numbers for any other symbol."""
+    point = dict(values)
+    symbols: set = set()
+    for e in exprs:
+        symbols |= sp.sympify(e).free_symbols
+    for j, s in enumerate(sorted(symbols - set(point) - set(extra or {}), key=str)):
+        point[s] = 0.8731 + 0.1379 * j
+    return {**point, **(extra or {})}
+
+
+def _value(expr, point: dict) -> complex:
+    return complex(sp.N(sp.sympify(expr).xreplace(point)))
+
+
+def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> ConstrainedMotion:
+    """The steady motion of ``mech`` under its velocity constraints, linearized (the module's docstring)."""
+    problem = mech.problem
+    if mech.reduction.implicit:
+        raise _refuse(
+            "velocity constraints together with implicit position constraints (with multipliers) are not supported yet",
+            mech,
+            hint="write the position constraints solved for one coordinate, or place the points from the "
+            "coordinates (a disc's centre from its contact point)",
+        )
+    if not problem.steady or problem.steady_rate is None:
+        raise _refuse(
+            "with velocity constraints vibcalc linearizes about a steady motion, given by a rate",
+            mech,
+            hint="name the coordinate that turns and its rate, e.g. steady phi' = Omega (and 'about' for the rest); "
+            "an equilibrium at rest is a steady motion at rate 0",
+        )
+    names = [str(q.func.__name__) for q in mech.q]
+    n = len(names)
+    t = mech.t
+    qs = [sp.Symbol(name, real=True) for name in names]
+    vs = [sp.Symbol(f"_v_{name}", real=True) for name in names]
+    accs = [sp.Symbol(f"_a_{name}", real=True) for name in names]
+    plain = {}
+    for q, v, a in zip(mech.q, vs, accs):
+        plain[q.diff(t, 2)] = a
+        plain[q.diff(t)] = v
+    plain.update(dict(zip(mech.q, qs)))
+
+    def to_plain(expr):
+        return sp.sympify(expr).xreplace(plain)
+
+    rows = [to_plain(mech.substitute(row)) for c in problem.velocity_constraints for row in c.rows]
+    r = len(rows)
+    A = sp.Matrix([[sp.expand(row).coeff(v) for v in vs] for row in rows])
+    cyclic = problem.steady[0]
+    if cyclic not in names:
+        raise _refuse(f"'{cyclic}' is eliminated by a constraint, so it cannot turn steadily", mech)
+    c = names.index(cyclic)
+    rate = problem.steady_rate
+    values = problem.values
+    point = {qs[i]: about.get(names[i], sp.Integer(0)) for i in range(n)}
+    # the dependent speeds: r columns of A regular at the motion, constant columns first, the last coordinates first
+    numbers = _numbers([*A, rate], values, {k: float(sp.N(v.xreplace(values))) for k, v in point.items()})
+    choice = None
+    for constant_only in (True, False):
+        for cols in itertools.combinations(reversed(range(n)), r):
+            if c in cols:
+                continue
+            A_D = A.extract(list(range(r)), list(cols))
+            if constant_only and any(A_D.has(x) for x in qs):
+                continue
+            size = abs(_value(A_D.det(), numbers)) if r else 1.0
+            if size > 1e-9:
+                choice = sorted(cols)
+                break
+        if choice is not None:
+            break
+    if choice is None:
+        raise _refuse(
+            "the velocity constraints are not independent at the motion studied (no set of dependent speeds)",
+            mech,
+            hint="remove a constraint that the others imply",
+        )
+    independent = [i for i in range(n) if i not in choice]
+    k = len(independent)
+    A_D = A.extract(list(range(r)), choice)
+    A_I = A.extract(list(range(r)), independent)
+    B_D = -A_D.LUsolve(A_I) if r else sp.zeros(0, k)
+    B = sp.zeros(n, k)
+    for col, i in enumerate(independent):
+        B[i, col] = 1
+    for row, i in enumerate(choice):
+        for col in range(k):
+            B[i, col] = sp.cancel(B_D[row, col])
+    u = sp.Matrix([vs[i] for i in independent])
+    ud = sp.Matrix([accs[i] for i in independent])
+    velocities = B * u
+    rate_of_B = sp.zeros(n, k)
+    for j in range(n):
+        if B.has(qs[j]):
+            rate_of_B += B.diff(qs[j]) * velocities[j]
+    accelerations = B * ud + rate_of_B * u
+    E = sp.Matrix([to_plain(eq.lhs - eq.rhs) for eq in mech.equations_for_numbers])
+    if E.has(sp.Derivative) or any(e.has(t) for e in E):
+        raise _refuse("the equations depend on time or hold derivatives vibcalc cannot linearize here", mech)
+    speed_values = {vs[i]: velocities[i] for i in range(n)}
+    speed_values.update({accs[i]: accelerations[i] for i in range(n)})
+    F = B.T * E.xreplace(speed_values)
+
+    steady_u = {vs[i]: (rate if i == c else sp.Integer(0)) for i in independent}
+    at_rest = {a: sp.Integer(0) for a in ud}
+    M_full = F.jacobian(list(ud))
+    D_full = F.jacobian(list(u))
+    K_full = F.jacobian([qs[i] for i in independent])
+    Kd_full = F.jacobian([qs[i] for i in choice]) if choice else sp.zeros(k, 0)
+    rates = [velocities[i].xreplace(steady_u).xreplace(point) for i in range(n)]
+    rate_numbers = _numbers([*rates], values, {})
+    moving = [i for i in range(n) if abs(_value(rates[i], rate_numbers)) > 1e-12]
+
+    def at(matrix: sp.Matrix, shift: float) -> sp.Matrix:
+        where = {qs[i]: point[qs[i]] + shift * (1 + 0.37 * j) for j, i in enumerate(moving)} if shift else {}
+        return matrix.xreplace(at_rest).xreplace(steady_u).xreplace({**point, **where})
+
+    generic = _numbers([*M_full, *D_full, *K_full, *Kd_full, *F, rate], values, {})
+    base = [at(X, 0.0) for X in (F, M_full, D_full, K_full, Kd_full)]
+    scale = max([1.0] + [abs(_value(e, generic)) for X in base[1:4] for e in X])
+    for shift in _SHIFTS:
+        now = [at(X, shift) for X in (F, M_full, D_full, K_full, Kd_full)]
+        residual = max([0.0] + [abs(_value(e, generic)) for e in now[0]])
+        if residual > 1e-8 * scale:
+            where_text = ", ".join(f"{names[i]} = {sp.sstr(point[qs[i]])}" for i in range(n) if names[i] in about)
+            raise _refuse(
+                f"no steady motion at {where_text or 'the configuration studied'} with {cyclic}' = {sp.sstr(rate)}: "
+                "the equations of motion are not balanced there",
+                mech,
+                hint="give the 'about' values of a steady motion at that rate (a disc rolling upright: lean 0)",
+            )
+        if any(abs(_value(e, generic)) > 1e-8 * scale for e in now[4]):
+            raise _refuse(
+                "a coordinate whose rate the velocity constraints fix appears in the equations of motion, so the "
+                "linearized system in the independent coordinates is not closed",
+                mech,
+                hint="describe the motion with coordinates the equations do not depend on (a disc's contact point)",
+            )
+        for X, Y in zip(base[1:4], now[1:4]):
+            if any(abs(_value(a - b, generic)) > 1e-8 * scale for a, b in zip(X, Y)):
+                raise _refuse(
+                    "the linearized coefficients change along the steady motion (a turning coordinate appears in "
+                    "the equations), so there are no constant M, D, K to find eigenvalues of",
+                    mech,
+                )
+
+    def tidy(matrix: sp.Matrix) -> sp.Matrix:
+        return matrix.applyfunc(lambda e: su.simplified(sp.expand(e), deadline, su.simplify_trig))
+
+    M, D, K = (tidy(X) for X in base[1:4])
+    symmetric_D = tidy((D + D.T) / 2)
+    G = tidy((D - D.T) / 2)
+    K_V = tidy((K + K.T) / 2)
+    K_Q = tidy(K - K_V)
+    basis = sp.zeros(n, k)
+    for col, i in enumerate(independent):
+        basis[i, col] = 1
+    linearization = Linearization(
+        coordinates=tuple(names[i] for i in independent),
+        mass_matrix=M,
+        damping_matrix=symmetric_D,
+        gyroscopic_matrix=G,
+        stiffness_matrix=K,
+        potential_stiffness=K_V,
+        circulatory=K_Q,
+        tangent_basis=basis,
+        with_multipliers=False,
+    )
+    shown = {qs[i]: point[qs[i]] for i in independent if i not in moving}
+    steady = Equilibrium(
+        values=shown,
+        stability="unknown",
+        numeric={
+            str(q): float(sp.N(v.xreplace(values))) for q, v in shown.items() if not v.xreplace(values).free_symbols
+        },
+        chosen=True,
+        how="steady",
+    )
+    search = EquilibriumSearch(equilibria=(steady,), matrices=PointMatrices(None, M, K_V, K_Q, K), deflections=())
+    return ConstrainedMotion(
+        independent=tuple(names[i] for i in independent),
+        dependent=tuple(names[i] for i in choice),
+        constraint_matrix=A,
+        speeds=B,
+        rates=tuple((names[i], su.simplified(sp.expand(rates[i]), deadline)) for i in range(n)),
+        velocity_matrix=D,
+        search=search,
+        linearization=linearization,
+    )

@@ -1,0 +1,200 @@
+"""The statements of velocity (nonholonomic) constraints: ``rolling`` (a disc rolling without slip on the
+ground), ``knife`` (no velocity across a blade) and ``constraint`` with primes (a constraint written on the
+velocities). Each becomes rows linear in the velocities q'(t) that vanish along every motion.
+
+A disc of frame D with symmetry axis a (a column of R_D) and radius r touches the plane z = 0 at
+P = G − r ĉ, ĉ = (e_z − a_z a)/s the unit vector in the disc's plane pointing up, s = |e_z − a_z a| =
+√(1 − a_z²). No slip: v_P = v_G + ω × (P − G) = 0. Its horizontal rows, times s (so that no row divides
+by s), are s v_G − r ω × (e_z − a_z a); its vertical row must vanish by itself (the centre's height
+r·s follows from the coordinates), or the file is refused. A knife edge at P along b: v_P · (e_z × b) = 0.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from vibcalc import model as m
+from vibcalc import rotations
+from vibcalc.errors import codes
+from vibcalc.lang import nodes as syn
+from vibcalc.lang.draft import Draft
+from vibcalc.lang.evaluate import TIME
+
+_TOLERANCE = 1e-9
+# fixed small offsets (never random) from the configuration studied, and generic rates, for the checks
+_OFFSETS = (0.0731, -0.1317, 0.0543, 0.1902, -0.0887, 0.1154, -0.0624, 0.1449)
+_RATES = (0.713, -1.291, 0.557, 1.873, -0.941, 1.207, 0.389, -1.512)
+
+
+class VelocityStatements(Draft):
+    """The handlers of ``rolling``, ``knife`` and ``constraint`` on velocities."""
+
+    velocity_constraints: list[m.VelocityConstraint]
+
+    def _velocity_list(self) -> list[m.VelocityConstraint]:
+        if not hasattr(self, "velocity_constraints"):
+            self.velocity_constraints = []
+        return self.velocity_constraints
+
+    def _check_point(self, exprs: list, shift: int) -> dict:
+        """Numbers near the configuration studied: every coordinate at its 'about' value (else 0) plus a small
+        fixed offset, every velocity generic, parameters at their values (else generic)."""
+        values = {p.symbol: p.value for p in self.parameters if p.value is not None}
+        point: dict = {}
+        for i, c in enumerate(self.coordinates):
+            base = self.about.get(c.name, sp.Integer(0))
+            point[sp.Derivative(c.symbol, TIME)] = _RATES[(i + shift) % len(_RATES)]
+            point[c.symbol] = base + _OFFSETS[(i + shift) % len(_OFFSETS)]
+        symbols: set = set()
+        for e in exprs:
+            symbols |= e.free_symbols
+        for j, s in enumerate(sorted(symbols - set(values) - {TIME}, key=str)):
+            values[s] = 0.7 + 0.137 * j
+        values[TIME] = 0.31
+        return {**point, **values}
+
+    @staticmethod
+    def _value(expr, point: dict) -> float:
+        derivatives = {k: v for k, v in point.items() if isinstance(k, sp.Derivative)}
+        rest = {k: v for k, v in point.items() if not isinstance(k, sp.Derivative)}
+        return float(sp.N(sp.Add(expr).xreplace(derivatives).xreplace(rest)))
+
+    def _linear_in_velocities(self, row, span) -> None:
+        """A row must be linear in the velocities, free of accelerations and of terms without velocities."""
+        derivatives = row.atoms(sp.Derivative)
+        if any(d.derivative_count > 1 for d in derivatives):
+            raise self.error(
+                "a velocity constraint cannot hold an acceleration",
+                span,
+                hint="write it on the velocities: constraint x' = r*phi'",
+                code=codes.VELOCITY_CONSTRAINT,
+            )
+        velocities = sorted(derivatives, key=str)
+        free = row.xreplace({v: sp.Integer(0) for v in velocities})
+        if sp.simplify(free) != 0:
+            raise self.error(
+                f"a velocity constraint must be linear in the velocities; this one has a term without any: "
+                f"{sp.sstr(free)}",
+                span,
+                hint="a term free of velocities prescribes a motion; a constraint on positions is written without "
+                "primes (constraint x = r*phi)",
+                code=codes.VELOCITY_CONSTRAINT,
+            )
+        for a in velocities:
+            for b in velocities:
+                if sp.expand(row.diff(a).diff(b)) != 0:
+                    raise self.error(
+                        "a velocity constraint must be linear in the velocities (no squares or products of them)",
+                        span,
+                        hint="the constraints vibcalc handles are A(q) q' = 0: rolling, knife edges, "
+                        "constraint x' = r*phi'",
+                        code=codes.VELOCITY_CONSTRAINT,
+                    )
+
+    # ---------------------------------------------------------------- constraint x' = r phi'
+    def written_velocity_constraint(self, st: syn.Constraint) -> bool:
+        """``constraint lhs = rhs`` with primes: one row lhs − rhs = 0 (False, nothing added: no primes)."""
+        lhs = self.scalar(st.lhs, "a velocity constraint", velocities=True)
+        rhs = self.scalar(st.rhs, "a velocity constraint", velocities=True)
+        if not (lhs.has(sp.Derivative) or rhs.has(sp.Derivative)):
+            return False
+        row = sp.expand(lhs - rhs)
+        self._linear_in_velocities(row, st.span)
+        if not row.atoms(sp.Derivative):
+            raise self.error("this velocity constraint cancels out", st.span, code=codes.VELOCITY_CONSTRAINT)
+        self._velocity_list().append(m.VelocityConstraint("velocity", (row,), ("lhs − rhs",), st.span, self.text(st)))
+        return True
+
+    # ---------------------------------------------------------------- knife at P along b
+    def stmt_knife(self, st: syn.Knife) -> None:
+        point = self.vector(st.at, "the point of a knife edge")
+        blade = self.vector(st.along, "the direction of a knife edge's blade")
+        p, b = list(point.components), list(blade.components)
+        if len(p) != len(b) or len(p) not in (2, 3):
+            raise self.error(
+                "a knife edge's point and blade direction are both 2-D or both 3-D",
+                st.span,
+                hint="write knife at P along F.x (P a point of the body, F.x an axis of its frame)",
+                code=codes.VELOCITY_CONSTRAINT,
+            )
+        if len(b) == 3 and sp.simplify(b[2]) != 0:
+            raise self.error(
+                "the blade of a knife edge on the ground lies in the plane z = 0: its direction has a vertical part",
+                st.along.span,
+                hint="give a horizontal axis of the body (a sleigh turned by 'rotations z theta': F.x)",
+                code=codes.VELOCITY_CONSTRAINT,
+            )
+        velocity = [sp.diff(c, TIME) for c in p]
+        row = sp.expand(-velocity[0] * b[1] + velocity[1] * b[0])  # v_P · (e_z × b)
+        if not row.atoms(sp.Derivative):
+            raise self.error(
+                "this knife edge constrains nothing: its point does not move across the blade",
+                st.span,
+                code=codes.VELOCITY_CONSTRAINT,
+            )
+        self._linear_in_velocities(row, st.span)
+        self._velocity_list().append(
+            m.VelocityConstraint("knife", (row,), ("v_P · (e_z × b)",), st.span, self.text(st))
+        )
+
+    # ---------------------------------------------------------------- rolling D axis y radius r on ground
+    def stmt_rolling(self, st: syn.Rolling) -> None:
+        entry = self.names.get(st.frame.id)
+        if entry is None:
+            raise self.undefined(st.frame.id, st.frame.span)
+        if entry.kind != "frame":
+            raise self.error(
+                f"'{st.frame.id}' is not a frame",
+                st.frame.span,
+                hint="'rolling' names the frame of the disc's body: body m at G frame D ..., then rolling D ...",
+                code=codes.WRONG_KIND,
+            )
+        frame = entry.value
+        body = next((e for e in self.elements if isinstance(e, m.RigidBody) and e.frame is frame), None)
+        if body is None:
+            raise self.error(
+                f"no body has the frame '{st.frame.id}' (above this line)",
+                st.frame.span,
+                hint=f"write the disc's body first: body m at G frame {st.frame.id} inertia (I1, I2, I3)",
+                code=codes.VELOCITY_CONSTRAINT,
+            )
+        axis = st.axis.id
+        if axis not in rotations.AXIS_INDEX:
+            raise self.error(
+                f"unknown axis '{axis}'",
+                st.axis.span,
+                hint="the disc's axis of symmetry is one of its frame's axes x, y or z",
+                code=codes.UNKNOWN_AXIS,
+            )
+        if st.on is not None and st.on.id != "ground":
+            raise self.error(
+                f"rolling on '{st.on.id}' is not supported yet: a disc rolls on the ground (the plane z = 0)",
+                st.on.span,
+                hint="write 'on ground', or leave it out",
+                code=codes.VELOCITY_CONSTRAINT,
+            )
+        radius = self.scalar(st.radius, "the radius of a disc", coordinates=False, time=False)
+        R = rotations.orientation(frame)
+        a = R[:, rotations.AXIS_INDEX[axis]]
+        omega = R * rotations.angular_velocity(frame, TIME)
+        up = sp.Matrix([0, 0, 1]) - a[2] * a  # e_z − a_z a = s ĉ
+        s = sp.sqrt(sp.trigsimp(1 - a[2] ** 2))
+        centre = sp.Matrix(body.position.components)
+        v_G = centre.diff(TIME)
+        rows = (s * v_G - radius * omega.cross(up)).applyfunc(sp.expand)
+        for shift in (0, 3):
+            point = self._check_point([*rows, radius], shift)
+            vertical = self._value(rows[2], point)
+            scale = max(1.0, *(abs(self._value(rows[i], point)) for i in (0, 1)))
+            if abs(vertical) > 1e-7 * scale:
+                raise self.error(
+                    "the disc's centre is not at the height its radius and tilt put it above the plane z = 0, so "
+                    "its lowest point leaves the ground",
+                    st.span,
+                    hint="place the centre from the contact point: point G = (x, y, 0) + r*L.z, with L the disc's "
+                    "frame before its spin (its height r·cos of the lean)",
+                    code=codes.VELOCITY_CONSTRAINT,
+                )
+        self._velocity_list().append(
+            m.VelocityConstraint("rolling", (rows[0], rows[1]), ("s v_P · x", "s v_P · y"), st.span, self.text(st))
+        )
