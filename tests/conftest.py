@@ -37,6 +37,7 @@ class Expected:
     """What a problem's header says the answer is."""
 
     dof: int | None = None
+    motion_dof: int | None = None
     continuous: bool = False  # 'dof: infinite': a continuous member (dof None), the lowest modes listed
     omegas: list = field(default_factory=list)  # closed forms (sympy)
     omega_numbers: list = field(default_factory=list)
@@ -93,6 +94,8 @@ def expected_answers(path: Path) -> Expected:
             out.continuous = True
         elif key == "dof":
             out.dof = int(value)
+        elif key == "motion dof":  # velocity constraints: the independent speeds, one mode each
+            out.motion_dof = int(value)
         elif key == "omega":
             out.omegas.append(header_expression(value, names))
         elif key == "omega [rad/s]":

@@ -57,8 +57,8 @@ def test_freq_matches_header(path):
         assert got == pytest.approx(expected.omega_numbers, rel=2e-8, abs=1e-9)
     elif any(len(md.eigenvalues) == 1 for md in result.modes):  # a real root s is a mode of its own
         assert sum(len(md.eigenvalues) for md in result.modes) == 2 * expected.dof
-    else:
-        assert len(result.modes) == expected.dof
+    else:  # under velocity constraints, a mode per independent speed
+        assert len(result.modes) == (expected.motion_dof or expected.dof)
 
     vibrating = [md for md in result.modes if md.kind != "massless"]  # condensed statically: no ω of its own
     if expected.omegas:

@@ -98,7 +98,7 @@ def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> Cons
     def to_plain(expr):
         return sp.sympify(expr).xreplace(plain)
 
-    rows = [to_plain(mech.substitute(row)) for c in problem.velocity_constraints for row in c.rows]
+    rows = [to_plain(row) for row in mech.velocity_rows.rows]
     r = len(rows)
     A = sp.Matrix([[sp.expand(row).coeff(v) for v in vs] for row in rows])
     cyclic = problem.steady[0]

@@ -58,6 +58,12 @@ def summary(problem, reduced) -> Summary:
         f"{plural(len(problem.coordinates), 'coordinate')} ({names(problem.coordinates)}), "
         f"{plural(len(problem.constraints), 'constraint')}: {plural(problem.dof, 'degree')} of freedom"
     )
+    if problem.motion_dof is not None:  # velocity constraints: fewer independent speeds than coordinates
+        rows = problem.dof - problem.motion_dof
+        sentence += (
+            f"; {plural(len(problem.velocity_constraints), 'velocity constraint')} ({plural(rows, 'row')}): "
+            f"{plural(problem.motion_dof, 'motion degree')} of freedom"
+        )
     if generalized and implicit:  # x, y on a circle: kept, with the constraint and a multiplier
         sentence += (
             f"; coordinates kept: {names(generalized)}, tied by {plural(implicit, 'constraint')} "

@@ -59,6 +59,15 @@ class ProblemCheck(Answer):
                     tuple((c,) for c in problem.constraints),
                 )
             )
+        if problem.velocity_constraints:
+            out.append(
+                Table(
+                    "velocity_constraints",
+                    "velocity constraints",
+                    (Column("statement", "statement", kind="code"),),
+                    tuple((c,) for c in problem.velocity_constraints),
+                )
+            )
         if problem.dof is None:
             out.append(
                 Note("a continuous member: infinitely many degrees of freedom ('vibcalc freq' lists the lowest modes)")
@@ -66,6 +75,15 @@ class ProblemCheck(Answer):
             return out
         n, mm = len(problem.coordinates), len(problem.constraints)
         out.append(Note(f"n − m = {n} − {mm} = {plural(problem.dof, 'degree')} of freedom"))
+        if problem.motion_dof is not None:  # velocity constraints: the configuration's DOF and the motion's
+            rows = problem.dof - problem.motion_dof
+            out.append(
+                Note(
+                    f"velocity constraints: s − r = {problem.dof} − {rows} = "
+                    f"{plural(problem.motion_dof, 'motion degree')} of freedom (independent speeds); the "
+                    f"configuration keeps {plural(problem.dof, 'degree')} of freedom"
+                )
+            )
         return out
 
     def quiet(self, unit: str) -> list[str]:

@@ -8,7 +8,7 @@ from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather, quiet_expression, step_section
-from vibcalc.answers.running import analysis_of, one_run, refuse_velocity_constraints, run_deadline
+from vibcalc.answers.running import analysis_of, one_run, run_deadline
 from vibcalc.errors import VibcalcError
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.working.answer_notes import Note, NoteKind
@@ -62,13 +62,13 @@ def derivation(
     timeout: float = DEFAULT_SECONDS,
     deadline: Deadline | None = None,
 ) -> Derivation:
-    """Lagrange's equations; with ``show_steps`` the whole working to the frequencies.
+    """Lagrange's equations (with velocity constraints: with their multipliers, and the constraints); with
+    ``show_steps`` the whole working to the frequencies.
 
     >>> from vibcalc.lang.build import load
     >>> derivation(load("coordinates: x\\nparameters: m, k\\nmass m at x\\nspring k stretch x")).equations
     (Eq(k*x(t) + m*Derivative(x(t), (t, 2)), 0),)
     """
-    refuse_velocity_constraints(problem, "derive")
     from vibcalc.working import notes, working
 
     if problem.members:  # a continuous member: its equation of motion, and its own working
@@ -76,7 +76,8 @@ def derivation(
     summary = ProblemSummary.of(problem)
     analysis = analysis_of(problem, about, run_deadline(timeout, deadline))
     mech = analysis.mech
-    equations = tuple(mech.equations_of_motion)
+    # under velocity constraints: with their multipliers, and the constraints themselves
+    equations = tuple(mech.velocity_rows.equations if problem.velocity_constraints else mech.equations_of_motion)
     reduced = Reduced.of(mech.reduction)
     found: dict = {}
     said: list[Note] = list(summary.unit_notes)

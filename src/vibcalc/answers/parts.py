@@ -58,6 +58,8 @@ class ProblemSummary:
     units: Mapping[str, str]  # parameter -> SI unit, for values written with a unit
     warnings: tuple[Any, ...]  # errors.ProblemWarning
     unit_notes: tuple[Note, ...]
+    motion_dof: int | None = None  # with velocity constraints: the independent speeds (dof less their rows)
+    velocity_constraints: tuple[str, ...] = ()  # their statements
 
     @classmethod
     def of(cls, problem: m.Problem) -> ProblemSummary:
@@ -74,6 +76,8 @@ class ProblemSummary:
             units=dict(problem.units),
             warnings=tuple(problem.warnings),
             unit_notes=tuple(Note(NoteKind.UNITS, text) for text in problem.unit_notes()),
+            motion_dof=problem.motion_degrees_of_freedom if problem.velocity_constraints else None,
+            velocity_constraints=tuple(c.text for c in problem.velocity_constraints),
         )
 
     @property
@@ -95,6 +99,11 @@ class ProblemSummary:
             "generalized_coordinates": list(generalized),
             "constraints": list(self.constraints),
             "dof": self.dof,
+            **(
+                {"motion_dof": self.motion_dof, "velocity_constraints": list(self.velocity_constraints)}
+                if self.motion_dof is not None
+                else {}
+            ),
             "parameters": {
                 name: {
                     "value": js.number(value, {}) if value is not None else None,
@@ -336,7 +345,8 @@ def findings(found: dict) -> Findings:
 # ---- the JSON object --------------------------------------------------------------------------
 
 ORDER = (
-    "schema command file title coordinates generalized_coordinates constraints dof parameters elements notes "
+    "schema command file title coordinates generalized_coordinates constraints dof motion_dof velocity_constraints "
+    "parameters elements notes "
     "warnings equilibrium equilibria static_deflections matrices floquet response steady condensed "
     "mode_coordinates modes mode_selection continuum verification sweep simulation backbone characteristic "
     "expectation equations steps"

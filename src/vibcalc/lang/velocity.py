@@ -5,8 +5,9 @@ velocities). Each becomes rows linear in the velocities q'(t) that vanish along 
 A disc of frame D with symmetry axis a (a column of R_D) and radius r touches the plane z = 0 at
 P = G − r ĉ, ĉ = (e_z − a_z a)/s the unit vector in the disc's plane pointing up, s = |e_z − a_z a| =
 √(1 − a_z²). No slip: v_P = v_G + ω × (P − G) = 0. Its horizontal rows, times s (so that no row divides
-by s), are s v_G − r ω × (e_z − a_z a); its vertical row must vanish by itself (the centre's height
-r·s follows from the coordinates), or the file is refused. A knife edge at P along b: v_P · (e_z × b) = 0.
+by s), are s v_G − r ω × (e_z − a_z a). The centre's height is r·s when the disc stands on the plane, so
+s is taken as G_z/r (no square root); the file is refused unless G_z/r > 0, (G_z/r)² = 1 − a_z² and the
+vertical row vanishes at the points checked. A knife edge at P along b: v_P · (e_z × b) = 0.
 """
 
 from __future__ import annotations
@@ -24,6 +25,14 @@ _TOLERANCE = 1e-9
 # fixed small offsets (never random) from the configuration studied, and generic rates, for the checks
 _OFFSETS = (0.0731, -0.1317, 0.0543, 0.1902, -0.0887, 0.1154, -0.0624, 0.1449)
 _RATES = (0.713, -1.291, 0.557, 1.873, -0.941, 1.207, 0.389, -1.512)
+
+
+def _collected(row):
+    """Σ cᵢ q̇ᵢ with each coefficient cᵢ trig-simplified (sin²φ + cos²φ of a spin cancels)."""
+    row = sp.expand(row)
+    velocities = sorted(row.atoms(sp.Derivative), key=str)
+    rest = row - sum((row.coeff(v) * v for v in velocities), sp.Integer(0))
+    return sum((sp.trigsimp(sp.factor_terms(row.coeff(v))) * v for v in velocities), sp.expand(rest))
 
 
 class VelocityStatements(Draft):
@@ -177,22 +186,23 @@ class VelocityStatements(Draft):
         R = rotations.orientation(frame)
         a = R[:, rotations.AXIS_INDEX[axis]]
         omega = R * rotations.angular_velocity(frame, TIME)
-        up = sp.Matrix([0, 0, 1]) - a[2] * a  # e_z − a_z a = s ĉ
-        s = sp.sqrt(sp.trigsimp(1 - a[2] ** 2))
+        up = sp.Matrix([0, 0, 1]) - a[2] * a  # e_z − a_z a = s ĉ, s = √(1 − a_z²)
         centre = sp.Matrix(body.position.components)
+        s = centre[2] / radius  # the centre's height is r·s: s without a square root (checked below)
         v_G = centre.diff(TIME)
-        rows = (s * v_G - radius * omega.cross(up)).applyfunc(sp.expand)
+        rows = (s * v_G - radius * omega.cross(up)).applyfunc(_collected)
         for shift in (0, 3):
-            point = self._check_point([*rows, radius], shift)
+            point = self._check_point([*rows, radius, s], shift)
+            height, tilt = self._value(s, point), self._value(1 - a[2] ** 2, point)
             vertical = self._value(rows[2], point)
             scale = max(1.0, *(abs(self._value(rows[i], point)) for i in (0, 1)))
-            if abs(vertical) > 1e-7 * scale:
+            if height <= 0 or abs(height**2 - tilt) > 1e-9 or abs(vertical) > 1e-7 * scale:
                 raise self.error(
-                    "the disc's centre is not at the height its radius and tilt put it above the plane z = 0, so "
-                    "its lowest point leaves the ground",
+                    "the disc's centre is not at the height its radius and tilt put it above the plane z = 0 "
+                    "(r times the cosine of its lean), so its lowest point is not on the ground",
                     st.span,
                     hint="place the centre from the contact point: point G = (x, y, 0) + r*L.z, with L the disc's "
-                    "frame before its spin (its height r·cos of the lean)",
+                    "frame before its spin",
                     code=codes.VELOCITY_CONSTRAINT,
                 )
         self._velocity_list().append(

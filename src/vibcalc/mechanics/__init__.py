@@ -10,6 +10,8 @@ writes no working. Stages, each a module with one job:
   (:class:`Energies`);
 * :mod:`~vibcalc.mechanics.lagrange` — Lagrange's equations
   (:class:`LagrangesEquations`);
+* :mod:`~vibcalc.mechanics.nonholonomic` — velocity constraints A(q) q̇ = 0 and the equations with their
+  multipliers (:class:`VelocityRows`);
 * :mod:`~vibcalc.mechanics.tidy` — expressions written as a person writes them.
 """
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
@@ -22,6 +22,9 @@ from vibcalc.mechanics.lagrange import LagrangesEquations, lagranges_equations
 from vibcalc.mechanics.rigid import BodyRotation, body_rotation
 from vibcalc.mechanics.tidy import tidy
 from vibcalc.runtime.deadline import Deadline, unlimited
+
+if TYPE_CHECKING:
+    from vibcalc.mechanics.nonholonomic import VelocityRows
 
 # ------------------------------------------------------------------- elements
 
@@ -305,6 +308,13 @@ class Mechanics:
     def lagrange(self) -> LagrangesEquations:
         """Lagrange's equations and the derivatives they are made of."""
         return lagranges_equations(self, self.energies)
+
+    @cached_property
+    def velocity_rows(self) -> VelocityRows:
+        """The velocity constraints' rows A(q) q̇ = 0 and Lagrange's equations with their multipliers."""
+        from vibcalc.mechanics.nonholonomic import velocity_rows
+
+        return velocity_rows(self)
 
     @property
     def equations_of_motion(self) -> list:

@@ -38,6 +38,12 @@ from vibcalc.working.linearization import (
 )
 from vibcalc.working.model import constraint_steps, element_steps, energies_by_element, energy_steps
 from vibcalc.working.modes import characteristic_steps, frequency_steps
+from vibcalc.working.nonholonomic import (
+    constrained_linear_steps,
+    constrained_steady_steps,
+    constraint_rows_steps,
+    multiplier_steps,
+)
 from vibcalc.working.statics import equilibrium_steps, floquet_steps, steady_steps
 
 # ---- the order --------------------------------------------------------------------------------
@@ -52,27 +58,61 @@ def _analysis(analysis: Analysis | None) -> Analysis:
 
 
 def _statics(analysis: Analysis) -> list[Step]:
-    """The equilibrium's steps, or with 'steady' those of the steady motion (Routh)."""
+    """The equilibrium's steps, or with 'steady' those of the steady motion (Routh, or under velocity
+    constraints the dependent speeds eliminated)."""
+    if (constrained := analysis.constrained) is not None:
+        return constrained_steady_steps(constrained)
     steady = analysis.steady
     if steady is not None:
         return steady_steps(steady, lambda g: tidy(g, analysis.deadline))
     return equilibrium_steps(analysis.forms, analysis.search, lambda g: tidy(g, analysis.deadline))
 
 
+def _lagrange(mech: Mechanics) -> list[Step]:
+    """Lagrange's equation per coordinate; under velocity constraints without the last step (the equations
+    without their constraint forces): :func:`multiplier_steps` writes them with the multipliers."""
+    steps = lagrange_steps(mech.lagrange, mech.q)
+    return steps[:-1] if mech.problem.velocity_constraints else steps
+
+
+def _linearization(analysis: Analysis) -> list[Step]:
+    """M, C, G, K from the quadratic forms (under velocity constraints: :func:`constrained_linear_steps`)."""
+    if analysis.constrained is not None:
+        return []
+    return linearization_steps(analysis.linearization)
+
+
+def _tangent(analysis: Analysis) -> list[Step]:
+    """The tangent-space coordinates of implicit constraints (none under velocity constraints: the
+    independent coordinates are the file's own)."""
+    if analysis.constrained is not None:
+        return []
+    return tangent_steps(analysis.linearization, analysis.forms.names)
+
+
+def _constrained_linear(analysis: Analysis) -> list[Step]:
+    """M, D, K of F under velocity constraints (nothing without them)."""
+    constrained = analysis.constrained
+    return constrained_linear_steps(constrained) if constrained is not None else []
+
+
 ORDER: tuple[tuple[str, Builder], ...] = (
     ("constraints", lambda mech, a: constraint_steps(mech.problem, mech.reduction)),
+    ("constraints", lambda mech, a: constraint_rows_steps(mech)),
     ("energies", lambda mech, a: rigid_body_steps(mech)),
     ("energies", lambda mech, a: energies_by_element(mech)),
-    ("lagrange", lambda mech, a: lagrange_steps(mech.lagrange, mech.q)),
+    ("lagrange", lambda mech, a: _lagrange(mech)),
     ("lagrange", lambda mech, a: force_method_steps(mech)),  # the force method beside it (1 DOF)
+    ("lagrange", lambda mech, a: multiplier_steps(mech, a.constrained if a is not None else None)),
     (
         "equilibrium",
         lambda mech, a: _statics(_analysis(a)),
     ),
     ("equilibrium", lambda mech, a: floquet_steps(_analysis(a))),
     ("linearization", lambda mech, a: deviation_steps(_analysis(a).linearization, _analysis(a).equilibrium)),
-    ("linearization", lambda mech, a: tangent_steps(_analysis(a).linearization, _analysis(a).forms.names)),
-    ("linearization", lambda mech, a: linearization_steps(_analysis(a).linearization)),
+    ("linearization", lambda mech, a: _constrained_linear(_analysis(a))),
+    ("linearization", lambda mech, a: _tangent(_analysis(a))),
+    ("linearization", lambda mech, a: _linearization(_analysis(a))),
     ("linearization", lambda mech, a: condensation_steps(_analysis(a).condensation)),
     ("linearization", lambda mech, a: linear_equation_steps(_analysis(a).linearization, _analysis(a).equilibrium)),
     ("modes", lambda mech, a: characteristic_steps(_analysis(a).closed_forms)),
