@@ -56,7 +56,7 @@ def test_freq_matches_header(path):
         got = [md.omega for md in result.modes][: len(expected.omega_numbers)]
         assert got == pytest.approx(expected.omega_numbers, rel=2e-8, abs=1e-9)
     elif any(len(md.eigenvalues) == 1 for md in result.modes):  # a real root s is a mode of its own
-        assert sum(len(md.eigenvalues) for md in result.modes) == 2 * expected.dof
+        assert sum(len(md.eigenvalues) for md in result.modes) == 2 * (expected.motion_dof or expected.dof)
     else:  # under velocity constraints, a mode per independent speed
         assert len(result.modes) == (expected.motion_dof or expected.dof)
 

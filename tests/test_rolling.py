@@ -1,0 +1,231 @@
+"""Velocity (nonholonomic) constraints: the rolling disc, a knife edge, a constraint written on velocities.
+
+Truths independent of vibcalc: the upright disc's linearized lean equation (closed form, derived below),
+sympy.physics.mechanics' KanesMethod + linearize of the disc written from its contact point up (as in
+sympy's test_linearize_rolling_disc_kane), the Chaplygin sleigh's reduced equations by hand, and a rolling
+cylinder on a spring by hand.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from conftest import PROBLEMS_DIR
+
+import vibcalc
+
+DISC = PROBLEMS_DIR / "rolling-disc.txt"
+
+
+def disc_closed_form(Omega: float, m: float = 1.0, r: float = 1.0, g: float = 1.0) -> np.ndarray:
+    """The upright disc's six roots: four zeros (heading, spin angle, spin rate) and s² from
+    A ψ̈ + C Ω θ̇ = 0 and (A + m r²) θ̈ − (C + m r²) Ω ψ̇ − m g r θ = 0 (A = m r²/4 about a diameter,
+    C = m r²/2 about the axis; Euler's equations about the contact point with v = Ω r):
+    (A + m r²) s² = m g r − Ω² C (C + m r²)/A."""
+    A, C = m * r**2 / 4, m * r**2 / 2
+    s2 = (m * g * r - Omega**2 * C * (C + m * r**2) / A) / (A + m * r**2)
+    root = np.sqrt(complex(s2))
+    return np.array([0, 0, 0, 0, root, -root], dtype=complex)
+
+
+def same_roots(a, b, tol=1e-9) -> bool:
+    a = sorted(np.asarray(a, dtype=complex), key=lambda z: (round(z.real, 7), round(z.imag, 7)))
+    b = sorted(np.asarray(b, dtype=complex), key=lambda z: (round(z.real, 7), round(z.imag, 7)))
+    return len(a) == len(b) and all(abs(x - y) <= tol * max(1.0, abs(y)) for x, y in zip(a, b))
+
+
+@pytest.fixture(scope="module")
+def disc():
+    return vibcalc.load(DISC)
+
+
+@pytest.fixture(scope="module")
+def kane_disc():
+    """The disc in sympy.physics.mechanics, independently of vibcalc: yaw q1, lean q2, spin q3, the centre
+    placed from the contact point C (velocity zero: rolling), u the disc's angular velocity in the lean
+    frame; linearized about q = 0, u = (0, Ω, 0). Returns A(Ω, m, r, g) as a function."""
+    import sympy as sp
+    from sympy.physics.mechanics import KanesMethod, Point, ReferenceFrame, RigidBody, dot, dynamicsymbols, inertia
+
+    q1, q2, q3, u1, u2, u3 = dynamicsymbols("q1 q2 q3 u1 u2 u3")
+    r, m, g, Om = sp.symbols("r m g Omega", positive=True)
+    N = ReferenceFrame("N")
+    Y = N.orientnew("Y", "Axis", [q1, N.z])
+    L = Y.orientnew("L", "Axis", [q2, Y.x])
+    R = L.orientnew("R", "Axis", [q3, L.y])
+    w_qd = R.ang_vel_in(N)
+    R.set_ang_vel(N, u1 * L.x + u2 * L.y + u3 * L.z)
+    C = Point("C")
+    C.set_vel(N, 0)
+    G = C.locatenew("G", r * L.z)
+    G.v2pt_theory(C, N, R)
+    body = RigidBody("disc", G, R, m, (inertia(L, m * r**2 / 4, m * r**2 / 2, m * r**2 / 4), G))
+    kane = KanesMethod(N, q_ind=[q1, q2, q3], u_ind=[u1, u2, u3], kd_eqs=[dot(R.ang_vel_in(N) - w_qd, e) for e in L])
+    kane.kanes_equations([body], [(G, -m * g * Y.z)])
+    point = {q1: 0, q2: 0, q3: 0, u1: 0, u2: Om, u3: 0}
+    A = sp.Matrix(kane.linearize(op_point=point, A_and_B=True)[0]).subs(point)
+    return sp.lambdify((Om, m, r, g), A, "numpy")
+
+
+@pytest.mark.parametrize("Omega", [0.0, 0.3, 0.5, 0.6, 1.0, 3.0])
+def test_disc_closed_form(disc, Omega):
+    got = disc.freq(set={"Omega": Omega}).eigenvalues
+    assert same_roots(got, disc_closed_form(Omega))
+
+
+@pytest.mark.parametrize("Omega", [4.0, 10.0])
+def test_disc_closed_form_other_parameters(disc, Omega):
+    values = {"m": 2.0, "r": 0.3, "g": 9.81, "Omega": Omega}
+    got = disc.freq(set=values).eigenvalues
+    assert same_roots(got, disc_closed_form(Omega, 2.0, 0.3, 9.81))
+
+
+@pytest.mark.parametrize("Omega, m, r, g", [(0.4, 1.0, 1.0, 1.0), (1.0, 1.0, 1.0, 1.0), (6.0, 2.0, 0.3, 9.81)])
+def test_disc_against_kanes_method(disc, kane_disc, Omega, m, r, g):
+    A = np.array(kane_disc(Omega, m, r, g), dtype=float)
+    got = disc.freq(set={"Omega": Omega, "m": m, "r": r, "g": g}).eigenvalues
+    assert same_roots(got, np.linalg.eigvals(A), tol=1e-8)
+
+
+def test_disc_stable_above_one_over_root_three(disc):
+    slow = disc.freq(set={"Omega": 0.5}).eigenvalues
+    fast = disc.freq(set={"Omega": 0.6}).eigenvalues
+    assert max(s.real for s in slow) > 0.1  # the lean falls over
+    assert max(abs(s.real) for s in fast) < 1e-9  # the lean oscillates
+
+
+def test_disc_sweep_finds_the_boundary(disc):
+    sweep = disc.sweep("Omega=0:2:0.05").sweep
+    boundary = [c.value for c in sweep.crossings if c.kind == "stable"]
+    assert boundary == pytest.approx([1 / math.sqrt(3)], rel=1e-6)
+
+
+def test_disc_dof_configuration_and_motion(disc):
+    out = disc.check().to_dict()
+    assert out["dof"] == 5 and out["motion_dof"] == 3
+    assert out["velocity_constraints"] == ["rolling D axis y radius r on ground"]
+
+
+def test_derive_has_the_multipliers_and_the_constraints(disc):
+    equations = disc.derive().equations
+    assert len(equations) == 5 + 2
+    text = " ".join(str(eq) for eq in equations)
+    assert "lambda1(t)" in text and "lambda2(t)" in text
+
+
+def test_working_says_how_the_equations_are_formed(disc):
+    steps = disc.derive(steps=True).to_dict()["steps"]
+    titles = [step["title"] for step in steps]
+    for wanted in (
+        "Velocity constraints",
+        "Lagrange's equations with the constraint forces",
+        "Independent and dependent speeds",
+        "Steady motion",
+        "Linearized equations in the independent coordinates",
+    ):
+        assert wanted in titles
+    eliminated = next(step for step in steps if step["title"].startswith("Multipliers eliminated"))
+    assert "Maggi" in eliminated["explanation"] and "Kane" in eliminated["explanation"]
+    assert "Lagrange's equations" not in titles  # the equations without their constraint forces are not shown
+
+
+@pytest.mark.parametrize("command", ["modes", "verify", "simulate"])
+def test_commands_without_velocity_constraints_refuse_at_the_line(disc, command):
+    with pytest.raises(vibcalc.VibcalcError) as info:
+        getattr(disc, command)()
+    assert info.value.span.line == DISC.read_text().splitlines().index("rolling D axis y radius r on ground") + 1
+    assert "velocity constraints" in info.value.message
+
+
+def test_no_rate_is_refused(disc):
+    text = DISC.read_text().replace("steady phi' = Omega", "")
+    with pytest.raises(vibcalc.VibcalcError) as info:
+        vibcalc.parse(text).freq()
+    assert "steady phi' = Omega" in info.value.hint
+
+
+def test_leaning_disc_at_rest_is_no_steady_motion():
+    text = DISC.read_text().replace("about theta = 0", "about theta = 0.3")
+    with pytest.raises(vibcalc.VibcalcError) as info:
+        vibcalc.parse(text).freq()
+    assert "no steady motion" in info.value.message
+
+
+# ---- a knife edge: the Chaplygin sleigh ------------------------------------------------------------------
+
+SLEIGH = """coordinates: x, y, theta
+parameters: m = 2, a = 0.4, J = 0.05, v = 1.5
+frame F rotations z theta
+point P = (x, y, 0)
+body m at P + a*F.x frame F inertia (J, J, J)
+knife at P along F.x
+about theta = 0
+steady x' = v
+"""
+
+
+@pytest.mark.parametrize("v", [1.5, -1.5])
+def test_chaplygin_sleigh_by_hand(v):
+    """The sleigh's blade at P, its centre a ahead: with u the speed along the blade and ω = θ', by hand
+    (momentum along the blade and angular momentum about P), u' = a ω², (J + m a²) ω' = −m a u ω. About
+    u = v, ω = 0: δω' = −m a v/(J + m a²) δω, and δu' = 0: roots 0, 0, 0, −m a v/(J + m a²) (stable going
+    forward, centre ahead of the blade; unstable backward)."""
+    m, a, J = 2.0, 0.4, 0.05
+    got = vibcalc.parse(SLEIGH.replace("v = 1.5", f"v = {v}")).freq().eigenvalues
+    assert same_roots(got, [0, 0, 0, -m * a * v / (J + m * a**2)])
+
+
+def test_user_velocity_constraint_rolling_cylinder_by_hand():
+    """x' = r φ' (a cylinder rolling on a spring, written on velocities): ω² = k/(m + J/r²)."""
+    text = (
+        "coordinates: x, phi\nparameters: m = 2, J = 0.3, r = 0.5, k = 40\nmass m at x\nrotor J angle phi\n"
+        "spring k stretch x\nconstraint x' = r*phi'\nsteady x' = 0\n"
+    )
+    got = vibcalc.parse(text).freq().frequencies
+    assert list(got) == pytest.approx([math.sqrt(40 / (2 + 0.3 / 0.25))], rel=1e-12)
+
+
+# ---- located errors ------------------------------------------------------------------------------------
+
+HEAD = (
+    "coordinates: psi, theta, phi, x, y\nparameters: m = 1, r = 1, g = 1\nframe L rotations z psi, x theta\n"
+    "frame D in L rotations y phi\n"
+)
+BODY = "point G = (x, y, 0) + r*L.z\nbody m at G frame D inertia (m/4, m/2, m/4)\n"
+
+
+@pytest.mark.parametrize(
+    "lines, line, col, words",
+    [
+        (BODY + "rolling E axis y radius r\n", 7, 9, "'E'"),
+        (BODY + "rolling L axis y radius r\n", 7, 9, "no body has the frame 'L'"),
+        (BODY + "rolling D axis w radius r\n", 7, 16, "unknown axis 'w'"),
+        (BODY + "rolling D axis y radius r on table\n", 7, 30, "not supported yet"),
+        (BODY.replace("(x, y, 0) + r*L.z", "(x, y, r)") + "rolling D axis y radius r\n", 7, 1, "height"),
+        (BODY + "knife at G along L.z\n", 7, 18, "vertical part"),
+        (BODY + "constraint x'^2 = r*phi'\n", 7, 1, "linear in the velocities"),
+        (BODY + "constraint x'' = r*phi'\n", 7, 1, "acceleration"),
+        (BODY + "constraint x' = r*phi' + 1\n", 7, 1, "without any"),
+    ],
+)
+def test_velocity_constraint_errors(lines, line, col, words):
+    with pytest.raises(vibcalc.VibcalcError) as info:
+        vibcalc.parse(HEAD + lines, name="p.txt")
+    error = info.value
+    assert (error.span.line, error.span.col) == (line, col)
+    assert words in error.message
+    assert error.hint
+
+
+def test_error_in_the_cli_has_caret_and_hint(tmp_path):
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    path = tmp_path / "disc.txt"
+    path.write_text(HEAD + BODY + "rolling D axis y radius r on table\n")
+    result = CliRunner().invoke(app, ["check", str(path)])
+    assert result.exit_code == 1
+    assert f"{path}:7:30: error" in result.stderr and "^^^^^" in result.stderr and "hint:" in result.stderr
