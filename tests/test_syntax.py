@@ -191,14 +191,15 @@ def test_every_statement_rule_has_its_typed_class():
     import re
     from pathlib import Path
 
-    from vibcalc.lang import nodes
+    from vibcalc.lang import nodes, velocity_nodes
 
     grammar = Path(nodes.__file__).with_name("grammar.lark").read_text(encoding="utf-8")
     statement_rules = set(re.findall(r"-> (\w+)", grammar.split("name_list:")[0]))
-    # 19 + steady, force_at, moment, point_item, for_loop, member; frame, rigid_body, steady_rate
-    assert len(statement_rules) == 28
+    # 19 + steady, force_at, moment, point_item, for_loop, member; frame, rigid_body, steady_rate; rolling, knife
+    assert len(statement_rules) == 30
     for rule in statement_rules:
-        cls = getattr(nodes, "".join(word.capitalize() for word in rule.split("_")))
+        name = "".join(word.capitalize() for word in rule.split("_"))
+        cls = getattr(nodes, name, None) or getattr(velocity_nodes, name)
         assert (
             issubclass(cls, nodes._Statement)
             and cls("span", *[None] * (len(cls.__dataclass_fields__) - 1)).kind == rule

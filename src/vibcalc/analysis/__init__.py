@@ -1,5 +1,8 @@
 """Analysis: equilibrium, linearization (M, C, G, K) and modes.
 
+Why it is over 400 lines: :class:`Analysis` is the one place that runs the stages in order and remembers
+them (equilibria, steady motion by Routh or under velocity constraints, Floquet, condensation, modes).
+
 Reads :class:`~vibcalc.mechanics.Mechanics`; writes no working. Each stage
 returns a plain frozen result; the package owns them by concept:
 
@@ -11,8 +14,7 @@ returns a plain frozen result; the package owns them by concept:
 * :mod:`~vibcalc.analysis.linear` — M, C, G and K = K_V + K_Q
   (:class:`Linearization`), and static condensation (:class:`Condensation`);
 * :mod:`~vibcalc.analysis.periodic` — coefficients that vary with t (Floquet);
-  :mod:`~vibcalc.analysis.steady` — steady motion (Routh); :mod:`~vibcalc.analysis.nonholonomic` — steady
-  motion under velocity constraints (the dependent speeds eliminated);
+  :mod:`~vibcalc.analysis.steady` — steady motion (Routh; under velocity constraints ``nonholonomic``);
 * :mod:`~vibcalc.analysis.modal` — det(K − ω²M) = 0 and its roots
   (:class:`ClosedForms`), the modes (:class:`Mode`), undamped, damped,
   gyroscopic and circulatory (flutter);
@@ -169,8 +171,8 @@ class Analysis:
 
     @property
     def steady(self) -> SteadyMotion | None:
-        """The steady motion about the cyclic coordinates of 'steady' (Routh), or None without them (and
-        under velocity constraints: :attr:`constrained` is that steady motion)."""
+        """The steady motion about the cyclic coordinates of 'steady' (Routh), or None (without them, or
+        under velocity constraints: see :attr:`constrained`)."""
         if not self.problem.steady or self.problem.velocity_constraints:
             return None
         about = {**self.problem.about, **(self.about_override or {})}
@@ -182,10 +184,8 @@ class Analysis:
     def search(self) -> EquilibriumSearch:
         """Every equilibrium, classified (by Floquet when the coefficients are periodic), one chosen
         (with 'steady': the steady motion)."""
-        if (steady := self.steady) is not None:
+        if (steady := self.steady or self.constrained) is not None:
             return steady.search
-        if (constrained := self.constrained) is not None:
-            return constrained.search
         return self._once("search", self._search)
 
     def _search(self) -> EquilibriumSearch:
@@ -218,7 +218,7 @@ class Analysis:
     @property
     def time_variation(self) -> TimeVariation:
         """How the linearization depends on t: none, steady, forced, or periodic (with Floquet results)."""
-        if self.steady is not None or self.constrained is not None:  # steady motion refuses time-dependent systems
+        if (self.steady or self.constrained) is not None:  # steady motion refuses time-dependent systems
             return TimeVariation("none")
         _ = self.search  # the search works it out
         return self._results["time_variation"]
@@ -234,10 +234,8 @@ class Analysis:
     @property
     def linearization(self) -> Linearization:
         """M, C, G and K at the chosen equilibrium (with 'steady': Routh's reduced system)."""
-        if (steady := self.steady) is not None:
+        if (steady := self.steady or self.constrained) is not None:
             return steady.linearization
-        if (constrained := self.constrained) is not None:
-            return constrained.linearization
         return self._once("linearization", self._linearize)
 
     def _linearize(self) -> Linearization:
@@ -304,7 +302,7 @@ class Analysis:
                 self.mode_count,
             )
         except VibcalcError as exc:
-            if exc.message.startswith("the mass matrix is singular") and self._inertia_elsewhere():
+            if exc.message.startswith("the mass matrix is singular") and _inertia_elsewhere(self):
                 point = ", ".join(f"{q} = {sp.sstr(v)}" for q, v in self.search.chosen.values.items())
                 raise VibcalcError(
                     f"a coordinate singularity at the equilibrium ({point}): the mass matrix is singular "
@@ -314,19 +312,6 @@ class Analysis:
                     source=self.problem.source,
                 ) from None
             raise
-
-    def _inertia_elsewhere(self) -> bool:
-        """Whether M is regular at a generic point (so its singularity at the equilibrium is the coordinates')."""
-        import numpy as np
-
-        from vibcalc.analysis.linear.linearize import mass_matrix_at
-
-        point = {q: sp.Float(0.6180339887 + 0.1 * i) for i, q in enumerate(self.forms.q)}
-        try:
-            M = to_numpy(mass_matrix_at(self.forms, point, self.deadline), self.values)
-            return bool(M.size) and float(np.min(np.linalg.eigvalsh((M + M.T) / 2))) > 1e-9 * max(1.0, np.abs(M).max())
-        except (TypeError, ValueError, np.linalg.LinAlgError):
-            return False
 
     def _with_massless(self, found: tuple[Mode, ...]) -> tuple[Mode, ...]:
         condensation = self.condensation
@@ -411,6 +396,20 @@ class Analysis:
     def gyroscopic_matrix(self) -> sp.Matrix:
         """G at the equilibrium."""
         return self.linearization.gyroscopic_matrix
+
+
+def _inertia_elsewhere(analysis: Analysis) -> bool:
+    """Whether M is regular at a generic point (so its singularity at the equilibrium is the coordinates')."""
+    import numpy as np
+
+    from vibcalc.analysis.linear.linearize import mass_matrix_at
+
+    point = {q: sp.Float(0.6180339887 + 0.1 * i) for i, q in enumerate(analysis.forms.q)}
+    try:
+        M = to_numpy(mass_matrix_at(analysis.forms, point, analysis.deadline), analysis.values)
+        return bool(M.size) and float(np.min(np.linalg.eigvalsh((M + M.T) / 2))) > 1e-9 * max(1.0, np.abs(M).max())
+    except (TypeError, ValueError, np.linalg.LinAlgError):
+        return False
 
 
 def _whole_modes(analysis: Analysis) -> tuple:

@@ -51,19 +51,24 @@ def _refuse(message: str, mech: Mechanics, hint: str = "") -> PhysicsError:
     return PhysicsError(message, first.span, hint=hint, source=mech.problem.source)
 
 
+def _expr(e) -> sp.Basic:
+    """A sympy object for a number the matrices hold (they are sympy already; a plain 0 is not)."""
+    return e if isinstance(e, sp.Basic) else sp.Integer(e)
+
+
 def _numbers(exprs, values: dict, extra: dict | None = None) -> dict:
     """The parameters' values, and fixed generic numbers for any other symbol."""
     point = dict(values)
     symbols: set = set()
     for e in exprs:
-        symbols |= sp.sympify(e).free_symbols
+        symbols |= _expr(e).free_symbols
     for j, s in enumerate(sorted(symbols - set(point) - set(extra or {}), key=str)):
         point[s] = 0.8731 + 0.1379 * j
     return {**point, **(extra or {})}
 
 
 def _value(expr, point: dict) -> complex:
-    return complex(sp.N(sp.sympify(expr).xreplace(point)))
+    return complex(sp.N(_expr(expr).xreplace(point)))
 
 
 def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> ConstrainedMotion:
@@ -96,7 +101,7 @@ def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> Cons
     plain.update(dict(zip(mech.q, qs)))
 
     def to_plain(expr):
-        return sp.sympify(expr).xreplace(plain)
+        return _expr(expr).xreplace(plain)
 
     rows = [to_plain(row) for row in mech.velocity_rows.rows]
     r = len(rows)

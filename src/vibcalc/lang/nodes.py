@@ -6,7 +6,7 @@ rule ``spring_between``), and :func:`vibcalc.lang.syntax.transformer` builds
 them with no per-rule code. Nothing here knows sympy or physics.
 
 Why it is over 400 lines: one class per expression form and per rule of the grammar
-(45 of them), read together; the decorator that makes them frozen dataclasses without
+(43 of them, and lang/velocity_nodes.py's), read together; the decorator that makes them frozen dataclasses without
 ``dataclass``'s start-up cost is :func:`vibcalc.lang.frozen.node`.
 """
 
@@ -444,26 +444,6 @@ class SteadyRate(_Statement):
     @classmethod
     def from_children(cls, span, children):
         return cls(span, children[0], str(children[1]), children[2])
-
-
-@node
-class Rolling(_Statement):
-    """``rolling D axis y radius r [on ground]``: the disc of frame D rolls without slip on the plane z = 0."""
-
-    span: Span
-    frame: Ident
-    axis: Ident
-    radius: Node
-    on: Ident | None
-
-
-@node
-class Knife(_Statement):
-    """``knife at P along F.x``: the point P of a body has no velocity across the blade's direction."""
-
-    span: Span
-    at: Node
-    along: Node
 
 
 Statement = _Statement

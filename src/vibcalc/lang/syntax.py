@@ -13,7 +13,7 @@ import re
 import unicodedata
 
 from vibcalc.errors import ParseError, Source, Span, VibcalcError, codes
-from vibcalc.lang import frozen, nodes
+from vibcalc.lang import frozen, nodes, velocity_nodes
 from vibcalc.lang._lark_standalone import Token, Transformer_NonRecursive, UnexpectedInput, VisitError, v_args
 from vibcalc.lang.diagnose import syntax_error
 from vibcalc.lang.nodes import (
@@ -282,7 +282,7 @@ def transformer(line: int = 1) -> ToSyntax:
     """A transformer for one parse (it keeps the current line number)."""
     worker = ToSyntax(line)
     # lark's ast_utils.create_transformer (which needs the lark package itself): a method per statement class
-    for name, obj in vars(nodes).items():
+    for name, obj in [*vars(nodes).items(), *vars(velocity_nodes).items()]:
         if not name.startswith("_") and isinstance(obj, type) and issubclass(obj, frozen.Ast):
             wrapper = _statement_factory(
                 inline=not issubclass(obj, frozen.AsList), meta=issubclass(obj, frozen.WithMeta)

@@ -18,6 +18,7 @@ from vibcalc import model as m
 from vibcalc import rotations
 from vibcalc.errors import codes
 from vibcalc.lang import nodes as syn
+from vibcalc.lang import velocity_nodes as vsyn
 from vibcalc.lang.draft import Draft
 from vibcalc.lang.evaluate import TIME
 
@@ -115,7 +116,7 @@ class VelocityStatements(Draft):
         return True
 
     # ---------------------------------------------------------------- knife at P along b
-    def stmt_knife(self, st: syn.Knife) -> None:
+    def stmt_knife(self, st: vsyn.Knife) -> None:
         point = self.vector(st.at, "the point of a knife edge")
         blade = self.vector(st.along, "the direction of a knife edge's blade")
         p, b = list(point.components), list(blade.components)
@@ -147,7 +148,7 @@ class VelocityStatements(Draft):
         )
 
     # ---------------------------------------------------------------- rolling D axis y radius r on ground
-    def stmt_rolling(self, st: syn.Rolling) -> None:
+    def stmt_rolling(self, st: vsyn.Rolling) -> None:
         entry = self.names.get(st.frame.id)
         if entry is None:
             raise self.undefined(st.frame.id, st.frame.span)

@@ -10,15 +10,35 @@ eliminates the multipliers (:mod:`vibcalc.analysis.nonholonomic`).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import Any, Protocol
 
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.mechanics.constraints import multiplier_functions
+from vibcalc.mechanics.constraints import Reduction, multiplier_functions
 
-if TYPE_CHECKING:
-    from vibcalc.mechanics.energies import Mechanics
+
+class ConstrainedSystem(Protocol):
+    """What the rows and the equations are built from (a :class:`~vibcalc.mechanics.Mechanics`)."""
+
+    problem: m.Problem
+
+    @property
+    def t(self) -> Any: ...
+
+    @property
+    def q(self) -> list: ...
+
+    @property
+    def qd(self) -> list: ...
+
+    @property
+    def reduction(self) -> Reduction: ...
+
+    @property
+    def equations_of_motion(self) -> list: ...
+
+    def substitute(self, expr: Any) -> Any: ...
 
 
 @dataclass(frozen=True)
@@ -33,7 +53,7 @@ class VelocityRows:
     equations: tuple  # Lagrange's equations with Σ λᵣ Aᵣᵢ on the right, then the rows = 0
 
 
-def velocity_rows(mech: Mechanics) -> VelocityRows:
+def velocity_rows(mech: ConstrainedSystem) -> VelocityRows:
     """The rows of ``mech``'s velocity constraints (eliminated coordinates substituted), A and the equations.
 
     >>> from vibcalc.lang.build import load
