@@ -229,3 +229,24 @@ def test_error_in_the_cli_has_caret_and_hint(tmp_path):
     result = CliRunner().invoke(app, ["check", str(path)])
     assert result.exit_code == 1
     assert f"{path}:7:30: error" in result.stderr and "^^^^^" in result.stderr and "hint:" in result.stderr
+
+
+@pytest.mark.parametrize("command", ["check", "freq", "derive"])
+def test_json_validates_against_the_schema(command):
+    import json
+    from importlib import resources
+
+    import jsonschema
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    schema = json.loads(resources.files("vibcalc").joinpath("schema.json").read_text(encoding="utf-8"))
+    args = [command, str(PROBLEMS_DIR / "chaplygin-sleigh.txt"), "--json"] + (
+        ["--show-steps"] if command == "derive" else []
+    )
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 0, result.stderr
+    data = json.loads(result.stdout)
+    jsonschema.Draft202012Validator(schema).validate(data)
+    assert data["dof"] == 3 and data["motion_dof"] == 2

@@ -132,8 +132,9 @@ def constrained_linear_steps(motion: ConstrainedMotion) -> list[Step]:
                 Labelled("G = (D − Dᵀ)/2", lin.gyroscopic_matrix),
             ],
             "M δq̈ + D δq̇ + K δq = 0 in " + ", ".join(symbol_text(n) for n in lin.coordinates) + "; D = C + G "
-            "with G = (D − Dᵀ)/2 gyroscopic and C = (D + Dᵀ)/2 the symmetric part of the nonholonomic velocity "
-            "terms (no dissipation: the constraint forces do no work); K = K_V + K_Q likewise",
+            "with G = (D − Dᵀ)/2 gyroscopic and C = (D + Dᵀ)/2 symmetric: the dampers', if any, and the "
+            "nonholonomic velocity terms' (which dissipate nothing: the constraint forces do no work); "
+            "K = K_V + K_Q likewise",
             "linearization",
         )
     ]
