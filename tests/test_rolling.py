@@ -250,3 +250,17 @@ def test_json_validates_against_the_schema(command):
     data = json.loads(result.stdout)
     jsonschema.Draft202012Validator(schema).validate(data)
     assert data["dof"] == 3 and data["motion_dof"] == 2
+
+
+@pytest.mark.parametrize("fmt", ["table", "plain", "markdown", "latex", "html"])
+def test_working_in_every_format(fmt):
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    path = str(PROBLEMS_DIR / "chaplygin-sleigh.txt")
+    result = CliRunner().invoke(app, ["derive", path, "--show-steps", "--format", fmt])
+    assert result.exit_code == 0, result.stderr
+    assert "Velocity constraints" in result.stdout and "Multipliers eliminated" in result.stdout
+    if fmt == "latex":
+        assert "?" not in result.stdout  # every character of the steps has its LaTeX
