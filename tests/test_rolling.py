@@ -264,3 +264,19 @@ def test_working_in_every_format(fmt):
     assert "Velocity constraints" in result.stdout and "Multipliers eliminated" in result.stdout
     if fmt == "latex":
         assert "?" not in result.stdout  # every character of the steps has its LaTeX
+
+
+@pytest.mark.parametrize("command", ["modes", "verify", "simulate", "response", "backbone"])
+def test_cli_commands_refuse_velocity_constraints(tmp_path, command):
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    path = tmp_path / "cylinder.txt"
+    path.write_text(
+        "coordinates: x, phi\nparameters: m = 2, J = 0.3, r = 0.5, k = 40\nmass m at x\nrotor J angle phi\n"
+        "spring k stretch x\nconstraint x' = r*phi'\nsteady x' = 0\n"
+    )
+    result = CliRunner().invoke(app, [command, str(path)])
+    assert result.exit_code == 1, result.stdout
+    assert f"{path}:6:1: error" in result.stderr and "velocity constraints" in result.stderr

@@ -17,6 +17,7 @@ deviations the unknowns. The dependent coordinates must not appear in F (like a 
 
 from __future__ import annotations
 
+import cmath
 import itertools
 from dataclasses import dataclass
 
@@ -68,7 +69,13 @@ def _numbers(exprs, values: dict, extra: dict | None = None) -> dict:
 
 
 def _value(expr, point: dict) -> complex:
-    return complex(sp.N(_expr(expr).xreplace(point)))
+    """The number at ``point``; infinite where it has none (a pole, 0/0), so that a check fails rather than
+    passes on a NaN."""
+    try:
+        number = complex(sp.N(_expr(expr).xreplace(point)))
+    except (TypeError, ValueError, ZeroDivisionError):
+        return complex("inf")
+    return number if cmath.isfinite(number) else complex("inf")
 
 
 def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> ConstrainedMotion:
@@ -124,7 +131,7 @@ def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> Cons
             if constant_only and any(A_D.has(x) for x in qs):
                 continue
             size = abs(_value(A_D.det(), numbers)) if r else 1.0
-            if size > 1e-9:
+            if 1e-9 < size < float("inf"):
                 choice = sorted(cols)
                 break
         if choice is not None:

@@ -48,6 +48,7 @@ def shapes_analysed(
     export: bool = False,
 ) -> tuple[ModeShapes, Analysis]:
     """:func:`mode_shapes`' answer and the analysis behind it (for a picture of the modes)."""
+    refuse_velocity_constraints(problem, "modes")
     answer, analysis = analysed(
         problem, about, timeout=timeout, deadline=deadline, modes=modes, kind=ModeShapes, export=export
     )
