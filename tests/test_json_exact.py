@@ -19,6 +19,7 @@ from vibcalc.render import exact
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEMS = sorted((ROOT / "problems").glob("*.txt"))
 CONTINUOUS = [p for p in PROBLEMS if "expect dof: infinite" in p.read_text(encoding="utf-8")]
+VELOCITY = {p for p in PROBLEMS if "# expect motion dof:" in p.read_text(encoding="utf-8")}  # modes refuses them
 SCHEMA = json.loads((resources.files("vibcalc") / "schema.json").read_text(encoding="utf-8"))
 
 
@@ -80,7 +81,7 @@ def test_every_bundled_problem_round_trips(path, printed):
     jsonschema.validate(data, SCHEMA)
     count = _round_trips(data, printed)
     printed.clear()
-    data = (problem.freq() if path in CONTINUOUS else problem.modes()).to_dict()  # a member has no shapes yet
+    data = (problem.freq() if path in CONTINUOUS or path in VELOCITY else problem.modes()).to_dict()  # no shapes yet
     jsonschema.validate(data, SCHEMA)
     assert count + _round_trips(data, printed) > 3
 

@@ -12,6 +12,8 @@ vertical row vanishes at the points checked. A knife edge at P along b: v_P · (
 
 from __future__ import annotations
 
+import math
+
 import sympy as sp
 
 from vibcalc import model as m
@@ -65,9 +67,15 @@ class VelocityStatements(Draft):
 
     @staticmethod
     def _value(expr, point: dict) -> float:
+        """The real number at ``point``; infinite where there is none (a pole, a complex value), so that a
+        check fails rather than passes on a NaN."""
         derivatives = {k: v for k, v in point.items() if isinstance(k, sp.Derivative)}
         rest = {k: v for k, v in point.items() if not isinstance(k, sp.Derivative)}
-        return float(sp.N(sp.Add(expr).xreplace(derivatives).xreplace(rest)))
+        try:
+            number = float(sp.N(sp.Add(expr).xreplace(derivatives).xreplace(rest)))
+        except (TypeError, ValueError, ZeroDivisionError):
+            return float("inf")
+        return number if math.isfinite(number) else float("inf")
 
     def _linear_in_velocities(self, row, span) -> None:
         """A row must be linear in the velocities, free of accelerations and of terms without velocities."""
