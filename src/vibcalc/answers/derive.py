@@ -62,7 +62,8 @@ def derivation(
     timeout: float = DEFAULT_SECONDS,
     deadline: Deadline | None = None,
 ) -> Derivation:
-    """Lagrange's equations; with ``show_steps`` the whole working to the frequencies.
+    """Lagrange's equations (with velocity constraints: with their multipliers, and the constraints); with
+    ``show_steps`` the whole working to the frequencies.
 
     >>> from vibcalc.lang.build import load
     >>> derivation(load("coordinates: x\\nparameters: m, k\\nmass m at x\\nspring k stretch x")).equations
@@ -75,7 +76,8 @@ def derivation(
     summary = ProblemSummary.of(problem)
     analysis = analysis_of(problem, about, run_deadline(timeout, deadline))
     mech = analysis.mech
-    equations = tuple(mech.equations_of_motion)
+    # under velocity constraints: with their multipliers, and the constraints themselves
+    equations = tuple(mech.velocity_rows.equations if problem.velocity_constraints else mech.equations_of_motion)
     reduced = Reduced.of(mech.reduction)
     found: dict = {}
     said: list[Note] = list(summary.unit_notes)

@@ -6,7 +6,7 @@ rule ``spring_between``), and :func:`vibcalc.lang.syntax.transformer` builds
 them with no per-rule code. Nothing here knows sympy or physics.
 
 Why it is over 400 lines: one class per expression form and per rule of the grammar
-(43 of them), read together; the decorator that makes them frozen dataclasses without
+(43 of them, and lang/velocity_nodes.py's), read together; the decorator that makes them frozen dataclasses without
 ``dataclass``'s start-up cost is :func:`vibcalc.lang.frozen.node`.
 """
 
@@ -484,4 +484,6 @@ STATEMENT_KEYWORDS = (
     "shaft",
     "beam",
     "frame",
+    "rolling",
+    "knife",
 )
