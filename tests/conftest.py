@@ -51,6 +51,8 @@ class Expected:
     floquet: str | None = None  # periodic coefficients: "stable" or "unstable" from the Floquet multipliers
     backbone_correction: object = None  # c in omega = omega0*(1 + c*A^2) (sympy)
     backbone_omegas: list = field(default_factory=list)  # (amplitude, exact omega [rad/s])
+    cycle_period: float | None = None  # vibcalc cycle: the limit cycle's period [s]
+    cycle_amplitude: float | None = None  # its largest deviation from the equilibrium
 
 
 def _split_top(text: str) -> list[str]:
@@ -122,6 +124,10 @@ def expected_answers(path: Path) -> Expected:
             out.backbone_correction = header_expression(value, names)
         elif key.startswith("backbone omega [rad/s] at "):
             out.backbone_omegas.append((float(key.rsplit(" ", 1)[1]), float(value)))
+        elif key == "cycle period [s]":
+            out.cycle_period = float(value)
+        elif key == "cycle amplitude":
+            out.cycle_amplitude = float(value)
         else:
             raise ValueError(f"{path.name}: unknown expectation '{key}'")
     return out

@@ -30,6 +30,7 @@ def test_every_question_is_registered_with_its_answer_class():
         "simulate",
         "expect",
         "backbone",
+        "cycle",
     }
     for name, question in answers.QUESTIONS.items():
         assert question.name == name

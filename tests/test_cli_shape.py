@@ -29,6 +29,7 @@ OPTIONS = {
     "simulate": ["files", "--until", "--every", "--initial", "--amplitude", "--set", "--about", "--plot", *OUTPUT],
     "backbone": ["files", "--amplitude", "--up-to", "--points", "--show-steps", "--set", "--about", "--unit"]
     + ["--quiet", "--plot", *OUTPUT],
+    "cycle": ["files", "--show-steps", "--set", "--about", "--unit", "--quiet", "--plot", *OUTPUT],
     "examples": ["name"],
     "docs": ["topic", "--open"],
 }

@@ -11,6 +11,8 @@ MODULES = [
     "vibcalc.runtime.deadline",
     "vibcalc.steps",
     "vibcalc.analysis.backbone.exprs",
+    "vibcalc.analysis.cycle.averaging",
+    "vibcalc.answers.cycle",
     "vibcalc.render.files",
     "vibcalc.working",
     "vibcalc.answers",

@@ -307,6 +307,23 @@ class Problem:
             ),
         )
 
+    def cycle(
+        self,
+        steps: bool = False,
+        set: Values | None = None,
+        about: Values | None = None,
+        timeout: float = DEFAULT_SECONDS,
+    ) -> Result:
+        """The limit cycle of a self-excited system with one degree of freedom (``vibcalc cycle``): ``.cycle``
+        holds the amplitude, period, Floquet multipliers and stability found by shooting, and the averaging's
+        first approximation (analysis.cycle.LimitCycle); ``steps`` the working."""
+        from vibcalc import answers as core
+
+        seconds = _seconds(timeout)
+        return self._answer(
+            "cycle", set, about, lambda p: core.self_excited_oscillation(p, show_steps=steps, timeout=seconds)
+        )
+
 
 def _check_range(name: str, value: float, low: float, high: float, closed: bool = False) -> None:
     ok = isinstance(value, numbers.Real) and math.isfinite(value)

@@ -147,6 +147,11 @@ class Result:
         return getattr(self.answer, "backbone", None)
 
     @property
+    def cycle(self) -> Any:
+        """cycle: analysis.cycle.LimitCycle (amplitude, period, multipliers, stability, the averaging)."""
+        return getattr(self.answer, "cycle", None)
+
+    @property
     def time_response(self) -> Any:
         """simulate: time_response.TimeResponse (times, positions, velocities, energy...)."""
         return getattr(self.answer, "time_response", None)

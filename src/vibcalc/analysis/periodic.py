@@ -102,6 +102,14 @@ def linear_time_varying(forms: StaticForms, point: dict) -> tuple[sp.Matrix, sp.
 _ROWS: list = []  # [(forms, rows)]: the last few systems' Lagrange rows (every equilibrium asks for the same)
 
 
+def lagrange_rows(forms: StaticForms) -> tuple[list, tuple]:
+    """Lagrange's equations of the whole nonlinear system in the plain symbols of ``forms``:
+    f_i = d/dt ∂L/∂q̇_i − ∂L/∂q_i + ∂D/∂q̇_i − Q_i (− Σ λ ∂g/∂q_i) = 0 with the accelerations a (one symbol
+    each, returned beside the rows), built once per system."""
+    rows, _, rest = _lagrange_rows(forms)
+    return rows, tuple(s for s in rest if s not in set(forms.v))
+
+
 def _lagrange_rows(forms: StaticForms) -> tuple[list, tuple, dict]:
     """f_i = d/dt ∂L/∂q̇_i − ∂L/∂q_i + ∂D/∂q̇_i − Q_i (− Σ λ ∂g/∂q_i) with q̈ = a, the accelerations, their
     derivatives by a, q̇ and q, and the substitution of rest (q̇ = q̈ = 0); built once per system, whatever

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.backbone import BackboneCurve, backbone_curve
 from vibcalc.answers.check import ProblemCheck, check
+from vibcalc.answers.cycle import SelfExcitedOscillation, self_excited_oscillation
 from vibcalc.answers.derive import Derivation, derivation
 from vibcalc.answers.expect import CheckedAnswers, expected
 from vibcalc.answers.freq import Frequencies, analysed, frequencies
@@ -54,6 +55,7 @@ QUESTIONS: dict[str, Question] = {
         Question("simulate", simulation, SimulatedMotion),
         Question("expect", expected, CheckedAnswers),
         Question("backbone", backbone_curve, BackboneCurve),
+        Question("cycle", self_excited_oscillation, SelfExcitedOscillation),
     )
 }
 """Every question by name: ``QUESTIONS["freq"].compute(problem)`` is a :class:`Frequencies`."""
@@ -80,6 +82,7 @@ __all__ = [
     "ParameterSweep",
     "ProblemCheck",
     "Question",
+    "SelfExcitedOscillation",
     "SimulatedMotion",
     "Verification",
     "analysed",
@@ -87,6 +90,7 @@ __all__ = [
     "check",
     "check_mode_count",
     "derivation",
+    "self_excited_oscillation",
     "expected",
     "forced_response",
     "frequencies",

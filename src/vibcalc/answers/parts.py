@@ -338,7 +338,7 @@ def findings(found: dict) -> Findings:
 ORDER = (
     "schema command file title coordinates generalized_coordinates constraints dof parameters elements notes "
     "warnings equilibrium equilibria static_deflections matrices floquet response steady condensed "
-    "mode_coordinates modes mode_selection continuum verification sweep simulation backbone characteristic "
+    "mode_coordinates modes mode_selection continuum verification sweep simulation backbone cycle characteristic "
     "expectation equations steps"
 ).split()
 """The keys of the JSON object, in the one order every command writes them."""

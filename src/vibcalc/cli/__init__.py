@@ -22,6 +22,7 @@ from vibcalc import __version__
 from vibcalc.cli import nearest
 from vibcalc.cli.commands import backbone as _backbone_commands
 from vibcalc.cli.commands import check as _check_commands
+from vibcalc.cli.commands import cycle as _cycle_commands
 from vibcalc.cli.commands import derive as _derive_commands
 from vibcalc.cli.commands import modal as _modal_commands
 from vibcalc.cli.commands import reference as _reference_commands
@@ -100,6 +101,7 @@ COMMANDS = (
     _sweep_commands,
     _simulate_commands,
     _backbone_commands,
+    _cycle_commands,
     _reference_commands,
 )
 

@@ -65,6 +65,15 @@ _UNICODE = {
     "×": r"$\times$",
     "≈": r"$\approx$",
     "′": "'",
+    "″": "''",
+    "ρ": r"$\rho$",
+    "₋": r"$_-$",
+    "₊": r"$_+$",
+    "ᵐ": r"$^m$",
+    "ⁿ": r"$^n$",
+    "∮": r"$\oint$",
+    "⟨": r"$\langle$",
+    "⟩": r"$\rangle$",
 }
 
 
@@ -122,6 +131,10 @@ def math_text(text: str) -> str:
             base = _UNICODE.get(char, char).strip("$")
             accent = "dot" if nxt == "\u0307" else "ddot"
             out.append(f"$\\{accent}{{{base}}}$")
+            i += 2
+            continue
+        if nxt == "\u0301" and char.isascii() and char.isalpha():  # Poincaré: an acute accent
+            out.append(f"\\'{{{char}}}")
             i += 2
             continue
         if char in _SUBSCRIPTS:

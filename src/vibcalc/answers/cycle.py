@@ -1,0 +1,216 @@
+"""``vibcalc cycle``: the limit cycle of a self-excited system with one degree of freedom."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from vibcalc import model as m
+from vibcalc.answers import blocks as b
+from vibcalc.answers.answer import Answer
+from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather, step_section
+from vibcalc.answers.running import analysis_of, one_run, run_deadline
+from vibcalc.document import Column, Equations, Note, Table
+from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
+from vibcalc.steps import symbol_text
+
+
+@dataclass(frozen=True)
+class SelfExcitedOscillation(Answer):
+    """The linear findings (the unstable equilibrium, its mode) and the limit cycle
+    (:class:`vibcalc.analysis.cycle.LimitCycle`): amplitude, period, Floquet multipliers by shooting, and
+    the averaging's first approximation; with the working when asked."""
+
+    COMMAND = "cycle"
+
+    findings: Findings
+    cycle: Any  # analysis.cycle.LimitCycle
+    steps: tuple | None = None
+
+    @property
+    def modes(self) -> tuple[Any, ...]:
+        """The linear mode (analysis.Mode)."""
+        return self.findings.modes
+
+    def sections(self, unit: str) -> dict:
+        return {
+            **self.findings.sections(self.problem.values, unit),
+            "cycle": cycle_object(self.cycle, unit),
+            **step_section(self.steps),
+        }
+
+    def blocks(self, unit: str) -> list:
+        out: list = [*b.equilibria(self.findings.statics), b.modes_table(self.findings.modes, unit)]
+        if self.steps is not None:
+            out += b.step_blocks(self.steps)
+        return out + cycle_blocks(self.cycle, unit)
+
+    def quiet(self, unit: str) -> list[str]:
+        from vibcalc.render import text as tx
+
+        found = self.cycle
+        return [repr(float(f"{x:.12g}")) for x in (found.amplitude, found.period, tx.in_unit(found.omega, unit))]
+
+
+@one_run
+def self_excited_oscillation(
+    problem: m.Problem,
+    about: dict | None = None,
+    show_steps: bool = False,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+) -> SelfExcitedOscillation:
+    """The limit cycle (``vibcalc cycle``) grown from the unstable equilibrium of a one-DOF problem.
+
+    >>> from vibcalc.lang.build import load
+    >>> text = "coordinates: x\\nparameters: mu = 1\\nmass 1 at x\\nspring 1 stretch x\\nforce mu*(1 - x^2)*x' on x"
+    >>> round(self_excited_oscillation(load(text)).cycle.period, 6)
+    6.663287
+    """
+    from vibcalc.analysis.cycle import limit_cycle
+    from vibcalc.working import notes
+    from vibcalc.working.cycle import cycle_steps
+
+    summary = ProblemSummary.of(problem)
+    run = run_deadline(timeout, deadline)
+    analysis = analysis_of(problem, about, run)
+    found: dict = {}
+    gather(analysis, found)
+    result = limit_cycle(analysis, run)
+    steps = tuple(cycle_steps(result)) if show_steps else None
+    said = (*summary.unit_notes, *notes(analysis))
+    return SelfExcitedOscillation(summary, Reduced.of(analysis.mech.reduction), said, findings(found), result, steps)
+
+
+def _complex(z: complex) -> dict:
+    return {"re": z.real, "im": z.imag, "modulus": abs(z)}
+
+
+def cycle_object(found, unit: str) -> dict:
+    """The ``cycle`` object: the cycle by shooting, its multipliers, the averaging's first approximation."""
+    from vibcalc.render import json as js
+    from vibcalc.render import text as tx
+
+    shot, first = found.shot, found.first
+    return {
+        "coordinate": found.coordinate,
+        "method": "shooting on the Poincare section u' = 0 (maxima), Brent's method on P(A) = A",
+        "equilibrium": js.finite(found.equilibrium),
+        "omega0_rad_s": js.finite(found.omega0),
+        "linear_eigenvalues": [_complex(z) for z in found.eigenvalues],
+        "amplitude": js.finite(found.amplitude),
+        "lower": js.finite(found.lower),
+        "turning_points": [js.finite(found.equilibrium + found.lower), js.finite(found.equilibrium + found.amplitude)],
+        "period_s": js.finite(found.period),
+        "omega_rad_s": js.finite(found.omega),
+        "omega": js.finite(tx.in_unit(found.omega, unit)),
+        "multipliers": [_complex(z) for z in found.multipliers],
+        "liouville_multiplier": js.finite(shot.divergence_multiplier),
+        "exponent_per_s": js.finite(found.exponent),
+        "stability": found.stability,
+        "bracket": list(shot.bracket),
+        "turns_integrated": shot.evaluations,
+        "orbit": {"times_s": list(shot.times), "positions": list(shot.positions), "velocities": list(shot.velocities)},
+        "averaging": None
+        if first is None
+        else {
+            "omega0": js.expression(first.omega0),
+            "remainder": js.expression(first.remainder),
+            "amplitude_rate": js.expression(first.rate),
+            "phase_rate": js.expression(first.phase_rate),
+            "cycles": [
+                {
+                    "amplitude": js.expression(r.amplitude),
+                    "amplitude_value": js.finite(r.amplitude_value),
+                    "omega": js.expression(r.omega),
+                    "omega_rad_s": js.finite(r.omega_value),
+                    "stability": "stable" if r.stable else "unstable",
+                }
+                for r in first.roots
+            ],
+        },
+    }
+
+
+def cycle_blocks(found, unit: str) -> list:
+    """The averaging's result as equations, the cycle's table, the multipliers, the notes on the method."""
+    import sympy as sp
+
+    from vibcalc.render import text as tx
+
+    blocks: list = []
+    name = symbol_text(found.coordinate)
+    first = found.first
+    if first is not None and first.roots:
+        a, omega = sp.Symbol("a"), sp.Symbol("omega")
+        formulas: list = [sp.Eq(sp.Symbol("a'"), first.rate)]
+        for r in first.roots:
+            formulas += [sp.Eq(a, r.amplitude), sp.Eq(omega, r.omega)]
+        blocks.append(
+            Equations(
+                "First approximation (averaging, Krylov–Bogoliubov)",
+                tuple(formulas),
+                f"{name} − {name}₀ ≈ a cos(ωt + θ); good while the damping and nonlinear terms are small",
+                numbered=False,
+            )
+        )
+    key, label, unit_text = b.UNIT_COLUMNS[unit]
+    columns = (
+        Column("amplitude", "A", kind="number", digits=9),
+        Column("lower", f"{name}₋", kind="number", digits=9),
+        Column("upper", f"{name}₊", kind="number", digits=9),
+        Column("period_s", "T", "s", kind="number", digits=10),
+        Column(key, label, unit_text, kind="number", digits=10),
+        Column("multiplier", "Floquet ρ", kind="number", digits=6),
+        Column("exponent", "ln|ρ|/T", "1/s", kind="number", digits=6),
+        Column("stability", "stability"),
+    )
+    q0 = found.equilibrium
+    row = (
+        found.amplitude,
+        q0 + found.lower,
+        q0 + found.amplitude,
+        found.period,
+        tx.in_unit(found.omega, unit),
+        found.multiplier,
+        found.exponent,
+        found.stability,
+    )
+    blocks.append(Table("cycle", "limit cycle (shooting)", columns, (row,)))
+    words = {
+        "stable": "nearby motions are drawn onto it (|ρ| < 1): the self-excited vibration settles on this cycle",
+        "unstable": "nearby motions leave it (|ρ| > 1)",
+        "neutral": "|ρ| = 1 within round-off: the multiplier does not decide",
+    }
+    trivial = found.multipliers[0]
+    blocks.append(
+        Note(
+            f"the limit cycle: A = {found.amplitude:.9g} (the largest deviation from {name}₀), "
+            f"T = {found.period:.10g} s; "
+            f"{found.stability}: {words[found.stability]}",
+        )
+    )
+    blocks.append(
+        Note(
+            f"shooting: released from rest at {name}₀ + A (on the Poincaré section {name}′ = 0, the maxima), one turn "
+            "gives the next maximum P(A); A doubled from 0.001 until P(A) < A, then P(A) = A by Brent's method "
+            f"(integration DOP853, rtol 1e-12). Floquet multipliers of the monodromy matrix: {trivial.real:.9f} "
+            f"(along the cycle, 1 in exact arithmetic) and {found.multiplier:.6g} "
+            f"(Liouville's exp∮div f dt: {found.shot.divergence_multiplier:.6g})",
+            "note",
+        )
+    )
+    return blocks
+
+
+def cycle_figure(answer: SelfExcitedOscillation) -> Any:
+    """The cycle in the phase plane and against time over one period."""
+    from vibcalc.figure import Figure, Panel, Series
+
+    shot = answer.cycle.shot
+    name = symbol_text(answer.cycle.coordinate)
+    q0 = answer.cycle.equilibrium
+    x = tuple(q0 + p for p in shot.positions)
+    phase = Panel("phase plane", name, f"{name}′", (Series("limit cycle", x, shot.velocities),))
+    history = Panel("one period", "t (s)", name, (Series(name, shot.times, x),))
+    return Figure(f"limit cycle: {answer.title}", (phase, history))

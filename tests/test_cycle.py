@@ -1,0 +1,198 @@
+"""vibcalc cycle (issue 23, point 3): limit cycles of self-excited systems against independent truths —
+the published period and amplitude of van der Pol's cycle at mu = 1, solve_ivp simulations of the equations
+written here by hand (the settled motion's period, extremes and its Floquet multiplier exp∮div f dt),
+the averaging's amplitude 2 and the small-mu expansion omega = 1 - mu^2/16 + 17 mu^4/3072."""
+
+from __future__ import annotations
+
+import json
+import math
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import vibcalc
+from vibcalc.answers import self_excited_oscillation
+from vibcalc.cli import main
+from vibcalc.errors import PhysicsError
+from vibcalc.lang.build import load
+
+PROBLEMS = Path(__file__).resolve().parent.parent / "problems"
+VAN_DER_POL = (PROBLEMS / "van-der-pol.txt").read_text(encoding="utf-8")
+RAYLEIGH = "coordinates: x\nparameters: mu = 1\nmass 1 at x\nspring 1 stretch x\nforce mu*(x' - x'^3/3) on x\n"
+
+
+def _cycle(text: str, **options):
+    return self_excited_oscillation(load(text, "test"), **options).cycle
+
+
+def _vdp(mu: float) -> str:
+    return VAN_DER_POL.replace("mu = 1", f"mu = {mu!r}")
+
+
+def _settled(rhs, y0, until: float, divergence=None):
+    """The motion of y' = rhs(y) run for ``until`` from ``y0`` (long enough to settle on the cycle): the last
+    full period between two maxima of x, the largest and smallest x over it, and ∫div f dt over it."""
+
+    def turning(t, y):
+        return y[1]
+
+    turning.direction = -1.0
+    out = solve_ivp(lambda t, y: rhs(y), (0, until), y0, method="DOP853", rtol=1e-12, atol=1e-13, events=turning,
+                    dense_output=True)  # fmt: skip
+    t1, t2 = out.t_events[0][-2], out.t_events[0][-1]
+    times = np.linspace(t1, t2, 20001)
+    x = out.sol(times)[0]
+    integral = None
+    if divergence is not None:
+        values = np.array([divergence(out.sol(t)) for t in times])
+        integral = float(np.sum((values[1:] + values[:-1]) / 2 * np.diff(times)))
+    return t2 - t1, float(out.sol(t2)[0]), float(np.min(x)), integral
+
+
+def _vdp_rhs(mu: float):
+    return lambda y: [y[1], mu * (1 - y[0] ** 2) * y[1] - y[0]]
+
+
+def test_van_der_pol_mu_1_gives_the_published_period_and_amplitude():
+    found = _cycle(VAN_DER_POL)
+    assert found.period == pytest.approx(6.663286859, abs=5e-9)
+    assert found.amplitude == pytest.approx(2.00862, abs=5e-6)
+    assert found.lower == pytest.approx(-found.amplitude, abs=1e-9)  # the cycle is symmetric
+    assert found.stability == "stable"
+
+
+def test_van_der_pol_against_a_simulation_and_liouville():
+    found = _cycle(VAN_DER_POL)
+    period, top, bottom, integral = _settled(
+        _vdp_rhs(1.0), [0.1, 0.0], 120.0, divergence=lambda y: 1.0 * (1 - y[0] ** 2)
+    )
+    assert found.period == pytest.approx(period, rel=1e-9)
+    assert found.amplitude == pytest.approx(top, rel=1e-8)
+    assert found.lower == pytest.approx(bottom, rel=1e-6)
+    assert found.multipliers[0] == pytest.approx(1.0, abs=1e-8)
+    assert found.multiplier == pytest.approx(math.exp(integral), rel=1e-5)  # det Φ(T) = exp∮ tr J dt
+
+
+@pytest.mark.parametrize("mu", [0.05, 0.2])
+def test_small_mu_tends_to_the_averaging_amplitude_and_the_expansion(mu):
+    found = _cycle(_vdp(mu))
+    # Nayfeh & Mook / Andersen & Geer: omega = 1 - mu^2/16 + 17 mu^4/3072 + O(mu^6), amplitude 2 + O(mu^2)
+    assert found.omega == pytest.approx(1 - mu**2 / 16 + 17 * mu**4 / 3072, abs=2 * mu**6)
+    assert abs(found.amplitude - 2) < mu**2
+    ((root,),) = (found.first.roots,)
+    assert root.amplitude == 2 and root.omega_value == 1.0 and root.stable
+
+
+def test_unstable_node_mu_3_against_a_simulation():
+    found = _cycle(_vdp(3.0))
+    assert found.eigenvalues[0].imag == 0 and min(z.real for z in found.eigenvalues) > 0  # an unstable node
+    period, top, _, _ = _settled(_vdp_rhs(3.0), [0.01, 0.0], 200.0)
+    assert found.period == pytest.approx(period, rel=1e-9)
+    assert found.amplitude == pytest.approx(top, rel=1e-8)
+
+
+def test_rayleigh_has_van_der_pols_period():
+    # y = x' of Rayleigh's x'' - mu(x' - x'^3/3) + x = 0 solves van der Pol's equation: the same period
+    found = _cycle(RAYLEIGH)
+    assert found.period == pytest.approx(6.663286859, abs=5e-9)
+    period, top, bottom, _ = _settled(lambda y: [y[1], (y[1] - y[1] ** 3 / 3) - y[0]], [0.1, 0.0], 120.0)
+    assert found.amplitude == pytest.approx(top, rel=1e-8) and found.lower == pytest.approx(bottom, rel=1e-6)
+    # the averaging: a' = (mu a/2)(1 - (3/4)(a^2/3)) = 0 at a = 2
+    assert [r.amplitude for r in found.first.roots] == [2]
+
+
+def test_an_equilibrium_away_from_zero():
+    text = "coordinates: x\nparameters: mu = 1\nmass 1 at x\nspring 1 stretch x - 1\nforce mu*(1 - (x - 1)^2)*x' on x\n"
+    answer = self_excited_oscillation(load(text, "shifted"))
+    found = answer.cycle
+    assert found.equilibrium == pytest.approx(1.0)
+    assert found.period == pytest.approx(6.663286859, abs=5e-9)
+    assert found.amplitude == pytest.approx(2.00862, abs=5e-6)
+    turning = answer.to_dict()["cycle"]["turning_points"]
+    assert turning == pytest.approx([1 - 2.0086198609, 1 + 2.0086198609], abs=1e-8)
+
+
+def test_the_header_of_the_bundled_problem():
+    from conftest import expected_answers
+
+    expected = expected_answers(PROBLEMS / "van-der-pol.txt")
+    found = _cycle(VAN_DER_POL)
+    assert found.period == pytest.approx(expected.cycle_period, abs=5e-9)
+    assert found.amplitude == pytest.approx(expected.cycle_amplitude, abs=5e-6)
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        (VAN_DER_POL.replace("mu = 1", "mu = -1"), "stable focus"),
+        ("coordinates: x\nparameters: c = 3\nmass 1 at x\nspring 1 stretch x\ndamper c rate x'\n", "stable node"),
+        ("coordinates: x\nmass 1 at x\npotential x^2/2 + x^4/4\n", "centre"),
+        ((PROBLEMS / "negative-damper.txt").read_text(encoding="utf-8"), "grows without bound"),
+        ((PROBLEMS / "mathieu.txt").read_text(encoding="utf-8"), "not autonomous"),
+        ((PROBLEMS / "inverted-pendulum.txt").read_text(encoding="utf-8"), "no restoring force"),
+        ((PROBLEMS / "damped-two-dof.txt").read_text(encoding="utf-8"), "only one degree of freedom"),
+        (VAN_DER_POL.replace("mu = 1", "mu"), "every parameter needs a value"),
+    ],
+    ids=["stable-focus", "stable-node", "centre", "unbounded", "time", "saddle", "two-dof", "symbolic"],
+)
+def test_refusals_say_why(text, words):
+    with pytest.raises(PhysicsError) as caught:
+        _cycle(text)
+    message = caught.value.args[0]
+    assert words in message and message.startswith("cycle: ")
+
+
+def test_cli_refusal_is_an_error_for_people(capsys):
+    assert main(["cycle", str(PROBLEMS / "damped-oscillator.txt")]) == 1
+    err = capsys.readouterr().err
+    assert "stable focus" in err and "hint" in err and "Traceback" not in err
+
+
+def test_working_shows_the_averaging():
+    answer = self_excited_oscillation(load(VAN_DER_POL, "vdp"), show_steps=True)
+    titles = [step.title for step in answer.steps]
+    assert "Averaging (Krylov–Bogoliubov)" in titles and "Limit cycle, first approximation" in titles
+    rate = answer.cycle.first.rate
+    a, mu, m = (next(s for s in rate.free_symbols if s.name == n) for n in ("a", "mu", "m"))
+    assert (rate - mu * a / (2 * m) * (1 - a**2 / 4)).expand() == 0  # by hand: a' = (mu a/2)(1 - a^2/4)
+    assert answer.to_dict()["steps"][0]["stage"] == "cycle"
+
+
+@pytest.mark.parametrize("fmt", ["table", "plain", "tsv", "markdown", "latex", "html", "json"])
+def test_every_format(fmt, capsys):
+    code = main(["cycle", str(PROBLEMS / "van-der-pol.txt"), "--format", fmt, "--show-steps"])
+    out = capsys.readouterr().out
+    assert code == 0 and "6.663286859" in out
+    if fmt == "json":
+        data = json.loads(out)
+        assert data["command"] == "cycle" and data["cycle"]["stability"] == "stable"
+
+
+def test_json_validates_and_quiet_gives_amplitude_period_omega(capsys):
+    import jsonschema
+
+    schema = json.loads(resources.files("vibcalc").joinpath("schema.json").read_text(encoding="utf-8"))
+    assert main(["cycle", str(PROBLEMS / "van-der-pol.txt"), "--json", "--show-steps"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    jsonschema.Draft202012Validator(schema).validate(data)
+    assert data["cycle"]["averaging"]["cycles"][0]["amplitude"]["expr"] == "2"
+    assert main(["cycle", str(PROBLEMS / "van-der-pol.txt"), "-q"]) == 0
+    amplitude, period, omega = (float(x) for x in capsys.readouterr().out.split())
+    assert period == pytest.approx(6.663286859, abs=5e-9) and omega == pytest.approx(2 * math.pi / period)
+
+
+def test_plot_file(tmp_path, capsys):
+    target = tmp_path / "cycle.png"
+    assert main(["cycle", str(PROBLEMS / "van-der-pol.txt"), "--plot", str(target)]) == 0
+    assert target.stat().st_size > 1000
+
+
+def test_api():
+    result = vibcalc.load(PROBLEMS / "van-der-pol.txt").cycle(set={"mu": 1})
+    assert result.command == "cycle"
+    assert result.cycle.period == pytest.approx(6.663286859, abs=5e-9)
+    assert result.to_dict()["cycle"]["amplitude"] == pytest.approx(2.00862, abs=5e-6)
