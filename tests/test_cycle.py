@@ -196,3 +196,47 @@ def test_api():
     assert result.command == "cycle"
     assert result.cycle.period == pytest.approx(6.663286859, abs=5e-9)
     assert result.to_dict()["cycle"]["amplitude"] == pytest.approx(2.00862, abs=5e-6)
+
+
+# ---- sweep: the Hopf onset (issue 23, point 3) ------------------------------------------------------
+
+
+def test_sweep_names_van_der_pols_onset_a_hopf_onset_at_mu_0_omega_1(capsys):
+    result = vibcalc.load(PROBLEMS / "van-der-pol.txt").sweep("mu=-1:1:0.3")
+    (change,) = result.sweep.crossings
+    # s^2 - mu s + 1 = 0: the pair s = mu/2 ± i√(1 − mu²/4) crosses Re s = 0 at mu = 0 with ω = 1
+    assert change.kind == "unstable" and change.how == "flutter" and change.hopf
+    assert abs(change.value) < 1e-9 and change.omega == pytest.approx(1.0, rel=1e-9)
+    assert main(["sweep", str(PROBLEMS / "van-der-pol.txt"), "mu=-1:1:0.3"]) == 0
+    out = capsys.readouterr().out
+    assert "Hopf" in out and "a Hopf onset at mu = 0" in out
+
+
+def test_sweep_hopf_onset_of_a_two_mass_chain_against_hand_built_matrices():
+    from scipy.optimize import brentq
+
+    text = (
+        "coordinates: x1, x2\nparameters: c1 = 0.5, c2 = 0\n"
+        "mass 1 at x1\nmass 1 at x2\nspring 1 stretch x1\nspring 1 stretch x2 - x1\n"
+        "damper c1 rate x1'\ndamper c2 rate x2'\n"
+    )
+    result = vibcalc.parse(text).sweep("c2=-2:0.5:0.25")
+    (change,) = result.sweep.crossings
+
+    def pair(c2: float) -> complex:
+        M, C, K = np.eye(2), np.diag([0.5, c2]), np.array([[2.0, -1.0], [-1.0, 1.0]])
+        A = np.block([[np.zeros((2, 2)), np.eye(2)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+        s = np.linalg.eigvals(A)
+        return complex(s[np.argmax(s.real)])
+
+    onset = brentq(lambda c: pair(c).real, -2.0, 0.0, xtol=1e-14)
+    assert change.kind == "stable" and change.hopf
+    assert change.value == pytest.approx(onset, abs=1e-9)
+    assert change.omega == pytest.approx(abs(pair(onset).imag), rel=1e-7)
+
+
+def test_sweep_undamped_flutter_is_not_a_hopf_onset():
+    # Ziegler's follower-force pendulum: two frequencies meet on the imaginary axis (no damping)
+    result = vibcalc.load(PROBLEMS / "ziegler-follower.txt").sweep("P0=0:40:1")
+    (change,) = result.sweep.crossings
+    assert change.how == "flutter" and not change.hopf and change.omega is None

@@ -96,6 +96,7 @@ def sweep_object(result) -> dict:
                 "mode": c.mode,
                 "order": c.order,
                 "omega_rad_s": js.finite(c.omega),
+                "hopf": c.hopf,
             }
             for c in result.crossings
         ],
@@ -137,6 +138,7 @@ def sweep_tables(result, unit: str = "rad/s") -> list:
         Column("parameter", "parameter"),
         Column("value", "value", kind="number", digits=12),
         Column("how", "how"),
+        Column("onset", "onset", sparse=True),
         Column("at", "at", sparse=True),
         Column("mode", "mode", sparse=True),
         Column("omega", label, unit_text, kind="number", digits=10, sparse=True),
@@ -147,6 +149,7 @@ def sweep_tables(result, unit: str = "rad/s") -> list:
             c.parameter,
             c.value,
             c.how,
+            "Hopf" if c.hopf else None,
             ", ".join(f"{n} = {v:g}" for n, v in c.fixed) or None,
             str(c.mode) if c.mode is not None else None,
             in_unit(c.omega, unit),
@@ -159,6 +162,18 @@ def sweep_tables(result, unit: str = "rad/s") -> list:
         blocks.append(
             Note("no change of stability" + (" and no critical speed" if result.campbell else "") + " in the range")
         )
+    for c in result.crossings:
+        if c.hopf and c.omega is not None:
+            at = "".join(f", {n} = {v:g}" for n, v in c.fixed)
+            blocks.append(
+                Note(
+                    f"a Hopf onset at {c.parameter} = {c.value:.9g}{at}: a complex pair s = ±iω crosses the "
+                    f"imaginary axis at ω = {in_unit(c.omega, unit):.9g} {unit_text}; "
+                    + ("above" if c.kind == "unstable" else "below")
+                    + " it the equilibrium is an unstable focus, and a limit cycle may grow there "
+                    "('vibcalc cycle' for one degree of freedom)"
+                )
+            )
     if result.campbell:
         orders = ", ".join(str(n) for n in result.orders)
         blocks.append(

@@ -33,7 +33,8 @@ class Crossing:
     fixed: tuple[tuple[str, float], ...] = ()  # the other swept parameter's value on a 2-D grid
     mode: int | None = None  # the mode (1-based, by ω) of a critical speed
     order: int | None = None  # n of ω = nΩ
-    omega: float | None = None  # ω there [rad/s]
+    omega: float | None = None  # ω there [rad/s] (a critical speed's, or the pair's at a Hopf onset)
+    hopf: bool = False  # a complex pair crossing Re s = 0 transversally (damped): a Hopf onset
 
 
 class _Line:
@@ -137,8 +138,9 @@ def refined_crossings(
                 continue
             a, b = float(xs[i]), float(xs[i + 1])
             q_near = qs[r0]
-            value, how = _refine_stability(line, a, b, q_near)
-            out.append(Crossing("stable" if stable[r1] else "unstable", names[axis], value, how, fixed))
+            value, how, omega = _refine_stability(line, a, b, q_near)
+            kind = "stable" if stable[r1] else "unstable"
+            out.append(Crossing(kind, names[axis], value, how, fixed, omega=omega, hopf=omega is not None))
         if rate is None:
             continue
         for mode in range(chunk.omega.shape[1]):
@@ -167,8 +169,20 @@ def refined_crossings(
     return out
 
 
-def _refine_stability(line: _Line, a: float, b: float, q_near: np.ndarray) -> tuple[float, str]:
-    """Where the stability changes between a and b, and how (divergence or flutter)."""
+def _hopf_frequency(line: _Line, x: float, q_near: np.ndarray) -> float | None:
+    """ω = |Im s| of the pair on the imaginary axis at x (None: the crossing eigenvalue is real there)."""
+    import numpy as np
+
+    c = line.chunk(x, q_near, raw=True)
+    mode = int(np.argmax(c.growth[0]))
+    omega = float(c.omega[0, mode])
+    return omega if math.isfinite(omega) and omega > 0 else None
+
+
+def _refine_stability(line: _Line, a: float, b: float, q_near: np.ndarray) -> tuple[float, str, float | None]:
+    """Where the stability changes between a and b, how (divergence or flutter), and the pair's ω there when
+    it is a Hopf onset: a complex pair of a damped system crossing Re s = 0 (an undamped system's flutter,
+    two frequencies meeting on the imaginary axis, is not one)."""
     import numpy as np
 
     ca, cb = line.chunk(a, q_near), line.chunk(b, q_near)
@@ -179,7 +193,7 @@ def _refine_stability(line: _Line, a: float, b: float, q_near: np.ndarray) -> tu
     if how == "divergence" and math.isfinite(da) and math.isfinite(db) and da * db < 0:
         x = _root(lambda x: line.det_k(x, q_near), a, b, da, db)
         if x is not None:
-            return x, how
+            return x, how, None
 
     def largest(x: float) -> float:
         return float(np.max(line.chunk(x, q_near, raw=True).growth))
@@ -188,7 +202,11 @@ def _refine_stability(line: _Line, a: float, b: float, q_near: np.ndarray) -> tu
     # the scale and the real part crosses zero linearly: 1e-13 places the crossing to ~1e-13. Without
     # damping the real part grows from zero as a square root where two frequencies meet (a nearly
     # defective eigenvalue, whose round-off is larger, ~1e-13): 1e-10 costs nothing there.
-    threshold = 1e-13 if any(e != 0 for e in line.system.damping.values()) else 1e-10
+    damped = any(e != 0 for e in line.system.damping.values())
+    threshold = 1e-13 if damped else 1e-10
+
+    def found(x: float) -> tuple[float, str, float | None]:
+        return x, how, _hopf_frequency(line, x, q_near) if how == "flutter" and damped else None
 
     def unstable(x: float) -> bool:
         c = line.chunk(x, q_near, raw=True)
@@ -203,8 +221,8 @@ def _refine_stability(line: _Line, a: float, b: float, q_near: np.ndarray) -> tu
     if decays and (ga < 0 < gb or gb < 0 < ga):
         x = _root(largest, a, b, ga, gb)
         if x is not None:
-            return x, how
-    return _bisect(unstable, a, b), how
+            return found(x)
+    return found(_bisect(unstable, a, b))
 
 
 def order_label(n: int, rate: str) -> str:

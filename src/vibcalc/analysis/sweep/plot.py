@@ -52,7 +52,7 @@ def sweep_figure(result: SweepResult) -> Figure:
         if c.kind == "critical speed":
             markers.append(Marker(c.value, f"critical speed {c.value:.6g} (mode {c.mode}, n = {c.order})", c.omega))
         else:
-            markers.append(Marker(c.value, f"{c.kind} ({c.how})"))
+            markers.append(Marker(c.value, f"{c.kind} ({c.how}{', Hopf onset' if c.hopf else ''})"))
     title = f"{result.problem}: {'Campbell diagram' if result.campbell else 'ω against ' + names[axis]}{fixed}"
     panel = Panel(
         title=title,
