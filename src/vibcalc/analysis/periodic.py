@@ -80,6 +80,8 @@ def depends_on_time(forms: StaticForms) -> bool:
     t = forms.t
     if any(c.has(t) for _, comps in forms.inertial for c in comps):
         return True
+    if any(hasattr(weight, "has") and weight.has(t) for weight, _ in forms.inertial):  # a mass m(t)
+        return True
     parts = (forms.kinetic_user, forms.potential, forms.dissipation, *forms.forces)
     return any(hasattr(e, "has") and e.has(t) for e in parts)
 

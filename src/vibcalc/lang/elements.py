@@ -24,7 +24,9 @@ class ElementStatements(Draft):
         self.points.append(m.Point(name, value, span))
 
     def stmt_mass(self, st: syn.Mass) -> None:
-        mass = self.scalar(st.mass, "a mass", coordinates=False, time=False)
+        # a mass may vary with time (parametric excitation): T = m(t)/2 |ẋ|², so Lagrange's equation holds
+        # d/dt(m(t)ẋ) = m ẍ + ṁ ẋ; the analysis takes a periodic m(t) to the Floquet multipliers
+        mass = self.scalar(st.mass, "a mass", coordinates=False, time=True)
         position = self.position(st.at, "the position of a mass")
         self.elements.append(m.Mass(st.span, self.text(st), mass, position))
 
@@ -85,12 +87,12 @@ class ElementStatements(Draft):
         self.elements.append(m.Torsion(st.span, self.text(st), k, angle))
 
     def stmt_damper_between(self, st: syn.DamperBetween) -> None:
-        c = self.scalar(st.coefficient, "a damping coefficient", coordinates=False, time=False)
+        c = self.scalar(st.coefficient, "a damping coefficient", coordinates=False, time=True)  # c(t): Floquet
         a, b, along = self._between(st)
         self.elements.append(m.Damper(st.span, self.text(st), c, a=a, b=b, along=along))
 
     def stmt_damper_rate(self, st: syn.DamperRate) -> None:
-        c = self.scalar(st.coefficient, "a damping coefficient", coordinates=False, time=False)
+        c = self.scalar(st.coefficient, "a damping coefficient", coordinates=False, time=True)  # c(t): Floquet
         rate = self.scalar(st.rate, "the rate of a damper", velocities=True)
         if not rate.has(sp.Derivative):
             raise self.error(

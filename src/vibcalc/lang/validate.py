@@ -200,6 +200,21 @@ def check_degrees(builder: Draft) -> None:
         )
 
 
+def _check_positive_in_time(builder: Draft, element, value: sp.Expr, what: str) -> None:
+    """Refuse a time-dependent mass in numbers at the first of 400 sample times (0 to 40 s) where it is not
+    positive: its motion would need an infinite or negative inertia there."""
+    for k in range(400):
+        time = sp.Rational(k, 10)
+        number = value.xreplace({TIME: time}).evalf(15)
+        if number.is_extended_real and not number.is_positive:
+            raise builder.error(
+                f"a {what} must be positive at every t, and {sp.sstr(value)} is {float(number):.6g} at t = {time}",
+                element.span,
+                hint="a mass varying with time, m0*(1 + eps*cos(W*t)), needs |eps| < 1",
+                code=codes.NOT_REAL,
+            )
+
+
 def check_inertias(builder: Draft) -> None:
     """A mass or moment of inertia must be positive: one that is certainly negative or not real is
     refused with its line (M would not be positive definite, and every frequency wrong); one whose
@@ -213,6 +228,12 @@ def check_inertias(builder: Draft) -> None:
             if not isinstance(value, sp.Basic) or value.atoms(sp.core.function.AppliedUndef):
                 continue
             value = value.xreplace(values)
+            if value.has(TIME):  # a mass m(t): positive at every t, or refused at a time where it is not
+                bounds = value.subs(TIME, sp.AccumBounds(-sp.oo, sp.oo))  # interval arithmetic on sin, cos
+                if isinstance(bounds, sp.AccumBounds) and bounds.min.is_positive:
+                    continue
+                if value.free_symbols == {TIME}:
+                    _check_positive_in_time(builder, element, value, what)
             if value.is_extended_real is False or value.is_negative:
                 why = "is not a real number" if value.is_extended_real is False else "is negative"
                 raise builder.error(
