@@ -78,9 +78,7 @@ class TimeVariation:
 def depends_on_time(forms: StaticForms) -> bool:
     """Whether anything in the system contains t explicitly."""
     t = forms.t
-    if any(c.has(t) for _, comps in forms.inertial for c in comps):
-        return True
-    if any(hasattr(weight, "has") and weight.has(t) for weight, _ in forms.inertial):  # a mass m(t)
+    if any(hasattr(e, "has") and e.has(t) for w, comps in forms.inertial for e in (w, *comps)):  # m(t) too
         return True
     parts = (forms.kinetic_user, forms.potential, forms.dissipation, *forms.forces)
     return any(hasattr(e, "has") and e.has(t) for e in parts)
@@ -105,9 +103,8 @@ _ROWS: list = []  # [(forms, rows)]: the last few systems' Lagrange rows (every 
 
 
 def lagrange_rows(forms: StaticForms) -> tuple[list, tuple]:
-    """Lagrange's equations of the whole nonlinear system in the plain symbols of ``forms``:
-    f_i = d/dt ∂L/∂q̇_i − ∂L/∂q_i + ∂D/∂q̇_i − Q_i (− Σ λ ∂g/∂q_i) = 0 with the accelerations a (one symbol
-    each, returned beside the rows), built once per system."""
+    """The nonlinear Lagrange rows f_i = 0 of ``forms`` (as :func:`_lagrange_rows`) and the accelerations'
+    symbols a_i they hold, built once per system."""
     rows, _, rest = _lagrange_rows(forms)
     return rows, tuple(s for s in rest if s not in set(forms.v))
 
