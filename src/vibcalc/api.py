@@ -13,6 +13,10 @@ command's answer (:mod:`vibcalc.answers`, its ``answer``): sequences of numbers
 are numpy arrays, and ``to_dict()`` is exactly the CLI's JSON object
 (docs/json.md). In a notebook results show as HTML tables, and the working as LaTeX.
 
+Why it is over 400 lines: it is the CLI's command list once more, one method per command (ten of them),
+each checking its options as the command line does and naming them as it does; splitting it would put
+the methods of one class in several files.
+
 Errors are :class:`~vibcalc.errors.VibcalcError` (or its subclasses
 ``ParseError``, ``ModelError``, ``PhysicsError``, ``UsageError``), each naming
 the problem's file and carrying a stable ``code``.
@@ -357,6 +361,26 @@ class Problem:
             lambda p: core.backbone_curve(
                 p, amplitude=given, up_to=up_to, points=points, show_steps=shown, timeout=seconds
             ),
+        )
+
+    def cycle(
+        self,
+        show_steps: bool = False,
+        set: Values | None = None,
+        about: Values | None = None,
+        timeout: float = DEFAULT_SECONDS,
+        *,
+        steps: bool | None = None,
+    ) -> Result:
+        """The limit cycle of a self-excited system with one degree of freedom (``vibcalc cycle``): ``.cycle``
+        holds the amplitude, period, Floquet multipliers and stability found by shooting, and the averaging's
+        first approximation (analysis.cycle.LimitCycle); ``show_steps`` (or ``steps``) the working."""
+        from vibcalc import answers as core
+
+        shown = _same_option("show_steps", show_steps, False, "steps", steps)
+        seconds = _seconds(timeout)
+        return self._answer(
+            "cycle", set, about, lambda p: core.self_excited_oscillation(p, show_steps=shown, timeout=seconds)
         )
 
 

@@ -182,6 +182,11 @@ class Result:
         return getattr(self.answer, "backbone", None)
 
     @property
+    def cycle(self) -> Any:
+        """cycle: analysis.cycle.LimitCycle (amplitude, period, multipliers, stability, the averaging)."""
+        return getattr(self.answer, "cycle", None)
+
+    @property
     def time_response(self) -> TimeHistory | None:
         """simulate: q(t) and q̇(t) (:class:`TimeHistory`, numpy arrays), None for the other commands."""
         found = getattr(self.answer, "time_response", None)

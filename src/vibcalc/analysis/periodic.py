@@ -78,7 +78,7 @@ class TimeVariation:
 def depends_on_time(forms: StaticForms) -> bool:
     """Whether anything in the system contains t explicitly."""
     t = forms.t
-    if any(c.has(t) for _, comps in forms.inertial for c in comps):
+    if any(hasattr(e, "has") and e.has(t) for w, comps in forms.inertial for e in (w, *comps)):  # m(t) too
         return True
     parts = (forms.kinetic_user, forms.potential, forms.dissipation, *forms.forces)
     return any(hasattr(e, "has") and e.has(t) for e in parts)
@@ -100,6 +100,13 @@ def linear_time_varying(forms: StaticForms, point: dict) -> tuple[sp.Matrix, sp.
 
 
 _ROWS: list = []  # [(forms, rows)]: the last few systems' Lagrange rows (every equilibrium asks for the same)
+
+
+def lagrange_rows(forms: StaticForms) -> tuple[list, tuple]:
+    """The nonlinear Lagrange rows f_i = 0 of ``forms`` (as :func:`_lagrange_rows`) and the accelerations'
+    symbols a_i they hold, built once per system."""
+    rows, _, rest = _lagrange_rows(forms)
+    return rows, tuple(s for s in rest if s not in set(forms.v))
 
 
 def _lagrange_rows(forms: StaticForms) -> tuple[list, tuple, dict]:
