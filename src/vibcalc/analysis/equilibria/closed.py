@@ -276,7 +276,7 @@ def linear_equilibrium(ctx: EquilibriumContext, start: dict) -> Equilibrium:
     if rank < n:
         return Equilibrium(least_squares_statics(ctx, H, start), how="linear")
     if n <= 12 or forms.symbolic:
-        solution, ok = lim.attempt_on_matrix(ctx.deadline, H, H.LUsolve, rhs)
+        solution, ok = lim.attempt_on_matrix(ctx.deadline, H, su.lu_solve, H, rhs)
         if ok:
             values = {
                 q: su.simplified(s, ctx.deadline, lambda e: sp.factor(sp.cancel(e))) if s.free_symbols else s

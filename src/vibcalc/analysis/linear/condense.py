@@ -295,7 +295,7 @@ def condense(
     kept = [i for i in range(n) if i not in elim]
     A_e = A.extract(list(range(nullity)), elim)
     A_k = A.extract(list(range(nullity)), kept)
-    solved, ok = lim.attempt_on_matrix(deadline, A_e.row_join(A_k), lambda: -A_e.LUsolve(A_k))
+    solved, ok = lim.attempt_on_matrix(deadline, A_e.row_join(A_k), lambda: -su.lu_solve(A_e, A_k))
     if not ok:
         raise VibcalcError("the static condensation is too large to do symbolically", hint="give the parameters values")
     solved = solved.applyfunc(lambda e: su.simplified(e, deadline) if e.free_symbols else e)
