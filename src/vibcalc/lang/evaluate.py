@@ -24,7 +24,7 @@ import sympy as sp
 from vibcalc import model as m
 from vibcalc.errors import ModelError, ProblemWarning, Source, Span, codes
 from vibcalc.lang import nodes as syn
-from vibcalc.lang.bounds import MAX_EXPONENT, MAX_NUMBER_DIGITS, MAX_RESULT_DIGITS, too_large
+from vibcalc.lang.bounds import MAX_EXPONENT, MAX_NUMBER_DIGITS, MAX_RESULT_DIGITS, nodes_allowed, too_large
 from vibcalc.lang.functions import (
     ALL_FUNCTIONS,
     AXES,
@@ -78,6 +78,7 @@ class NameTable:
         self.dimension_span: Span | None = None
         self.warnings: list[ProblemWarning] = []
         self.used_parameters: set[str] = set()  # the parameters some expression has read
+        self._within_bounds: dict = {}  # subexpressions found within the bounds: (nodes, height), bounds.too_large
 
     # ---------------------------------------------------------------- errors
     def error(self, message: str, span: Span | None, **kw) -> ModelError:
@@ -165,7 +166,7 @@ class Evaluator(NameTable):
     def bound(self, value, node) -> None:
         """Refuse values too large to work with (see :func:`vibcalc.lang.bounds.too_large`)."""
         parts = value.components if isinstance(value, m.Vec) else (value,)
-        problem = too_large(parts)
+        problem = too_large(parts, nodes_allowed(len(self.coordinates)), self._within_bounds)
         if problem is not None:
             message, hint = problem
             raise self.error(message, node.span, hint=hint, code=codes.TOO_LARGE)
