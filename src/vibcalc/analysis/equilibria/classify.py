@@ -21,6 +21,7 @@ from vibcalc.analysis import support as su
 from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext
 from vibcalc.analysis.linear.condense import massless_limit, model_geometry
 from vibcalc.analysis.linear.linearize import PointMatrices
+from vibcalc.analysis.modal.eigen import BANDED_FROM, banded_eigh
 
 
 def tangent_eigenvalues(ctx: EquilibriumContext, at: PointMatrices) -> Any:
@@ -38,12 +39,43 @@ def tangent_eigenvalues(ctx: EquilibriumContext, at: PointMatrices) -> Any:
         return np.array([])
     if not (np.all(np.isfinite(Kn)) and np.all(np.isfinite(Mn))):
         return None
+    banded = _banded_spectrum(Kn, Mn)
+    if banded is not None:
+        return banded
     try:
         if np.linalg.cond(Mn) > 1e12:  # a massless coordinate: V alone decides (analysis.condense)
             raise np.linalg.LinAlgError
         return np.linalg.eigvals(np.linalg.solve(Mn, Kn)).real
     except np.linalg.LinAlgError:
         return np.linalg.eigvalsh((Kn + Kn.T) / 2)
+
+
+def _diagonal(Mn: Any) -> Any:
+    """The diagonal of a big diagonal M (:data:`~vibcalc.analysis.modal.eigen.BANDED_FROM` coordinates or
+    more, a chain of point masses), else None."""
+    import numpy as np
+
+    if Mn.shape[0] < BANDED_FROM or np.count_nonzero(Mn - np.diag(np.diag(Mn))):
+        return None
+    return np.diag(Mn)
+
+
+def _banded_spectrum(Kn: Any, Mn: Any) -> Any:
+    """The eigenvalues of M⁻¹K for a big diagonal M > 0 and a symmetric banded K (a chain), from LAPACK's
+    banded solver; None where :func:`tangent_eigenvalues`' dense solve is needed.
+
+    M⁻¹K is similar to D^(-1/2) K D^(-1/2), symmetric with K's band: its eigenvalues are M⁻¹K's (real),
+    without the dense O(n³) nonsymmetric solve (1.9 s of a 1000-mass chain's run). Only where the dense
+    path would solve too: cond(M) = max d / min d ≤ 1e12 (the singular values of a diagonal matrix are
+    |d|), else V alone decides there.
+    """
+    import numpy as np
+
+    d = _diagonal(Mn)
+    if d is None or np.min(d) <= 0 or float(np.max(d)) > 1e12 * float(np.min(d)) or not np.array_equal(Kn, Kn.T):
+        return None
+    banded = banded_eigh(Kn, Mn, values_only=True)
+    return None if banded is None else banded[0]
 
 
 def classify_equilibrium(
@@ -154,6 +186,9 @@ def singular_mass(ctx: EquilibriumContext, M: sp.Matrix) -> bool:
         scale = float(np.max(np.abs(Mn))) if Mn.size else 0.0
         if scale == 0.0:
             return True
+        d = _diagonal(Mn)
+        if d is not None:  # the singular values of a diagonal matrix are |d|: its rank without an SVD
+            return bool(np.count_nonzero(np.abs(d / scale) > 1e-12) < Mn.shape[0])
         return bool(np.linalg.matrix_rank(Mn / scale, tol=1e-12) < Mn.shape[0])
     det, ok = lim.attempt_on_matrix(ctx.deadline, M, M.det)
     if not ok:

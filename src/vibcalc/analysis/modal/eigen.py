@@ -45,12 +45,13 @@ def largest_eigenvalue(K, M) -> float:
 BANDED_FROM = 64  # below this many coordinates the dense solver is as quick and needs no scipy
 
 
-def banded_eigh(K, M, count: int | None = None, top: bool = False):
+def banded_eigh(K, M, count: int | None = None, top: bool = False, values_only: bool = False):
     """K φ = λ M φ for a diagonal M and a banded K (a chain), with LAPACK's banded solver; None otherwise.
 
     D^(-1/2) K D^(-1/2) keeps K's band; the eigenvectors come back M-orthonormal like
     :func:`symmetric_generalized_eigh`'s. A tridiagonal K goes to ``eigh_tridiagonal``. ``count``: the
-    ``count`` lowest only (``select='i'``); ``top``: the largest eigenvalue alone, no vectors.
+    ``count`` lowest only (``select='i'``); ``top``: the largest eigenvalue alone, no vectors;
+    ``values_only``: every eigenvalue, no vectors (``(values, None)``).
     """
     import numpy as np
 
@@ -70,14 +71,14 @@ def banded_eigh(K, M, count: int | None = None, top: bool = False):
         select = {"select": "i", "select_range": (n - 1, n - 1)}
     if band <= 1:
         diagonal, off = np.diag(A).copy(), np.diag(A, -1).copy()
-        if top:
+        if top or values_only:
             return eigvalsh_tridiagonal(diagonal, off, **select), None
         w2, psi = eigh_tridiagonal(diagonal, off, **select)
     else:
         lower = np.zeros((band + 1, n))
         for d in range(band + 1):
             lower[d, : n - d] = np.diag(A, -d)
-        if top:
+        if top or values_only:
             return eig_banded(lower, lower=True, eigvals_only=True, **select), None
         w2, psi = eig_banded(lower, lower=True, **select)
     return w2, scale[:, None] * psi
