@@ -1,4 +1,4 @@
-"""analysis.support.lu_solve: sympy's LUsolve step for step, without importing sympy.combinatorics."""
+"""analysis.linear.lu.lu_solve: sympy's LUsolve step for step, without importing sympy.combinatorics."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from vibcalc.analysis import support as su
+from vibcalc.analysis.linear.lu import lu_solve
 
 
 def _pivoting(n: int, seed: int) -> sp.Matrix:
@@ -27,7 +27,7 @@ def test_same_as_sympys_lu_solve_and_as_numpys_solve(n):
     for seed in range(4):
         A = _pivoting(n, seed) if n > 1 else sp.Matrix([[3]])
         b = sp.Matrix(n, 2, lambda i, j: sp.Rational(i + 1, j + 2))
-        ours = su.lu_solve(A, b)
+        ours = lu_solve(A, b)
         assert ours == A.LUsolve(b)  # the same expressions, entry for entry
         # the independent truth: numpy's LAPACK solve of the same numbers
         numbers = np.linalg.solve(np.array(A.tolist(), dtype=float), np.array(b.tolist(), dtype=float))
@@ -38,8 +38,8 @@ def test_symbolic_entries_are_the_same_expressions():
     k, c, m = sp.symbols("k c m", positive=True)
     A = sp.Matrix([[0, k, 1], [k, 2 * k, -k], [c, 0, m]])
     b = sp.Matrix([1, m * 9.81, -c])
-    assert su.lu_solve(A, b) == A.LUsolve(b)
-    assert sp.simplify(A * su.lu_solve(A, b) - b) == sp.zeros(3, 1)
+    assert lu_solve(A, b) == A.LUsolve(b)
+    assert sp.simplify(A * lu_solve(A, b) - b) == sp.zeros(3, 1)
 
 
 def test_a_singular_matrix_is_refused_as_by_sympy():
@@ -48,14 +48,14 @@ def test_a_singular_matrix_is_refused_as_by_sympy():
     with pytest.raises(sp.matrices.exceptions.NonInvertibleMatrixError):
         A.LUsolve(b)
     with pytest.raises(sp.matrices.exceptions.NonInvertibleMatrixError):
-        su.lu_solve(A, b)
+        lu_solve(A, b)
 
 
 def test_it_does_not_import_sympy_combinatorics():
     code = (
         "import sys, sympy as sp\n"
-        "from vibcalc.analysis import support as su\n"
-        "su.lu_solve(sp.Matrix([[0, 2], [3, 0]]), sp.Matrix([4, 6]))\n"
+        "from vibcalc.analysis.linear.lu import lu_solve\n"
+        "lu_solve(sp.Matrix([[0, 2], [3, 0]]), sp.Matrix([4, 6]))\n"
         "print('sympy.combinatorics' in sys.modules)\n"
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)

@@ -24,6 +24,7 @@ from vibcalc.analysis import support as su
 from vibcalc.analysis.equilibria.newton import NumericStatics
 from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext, multipliers_at, residual_zero
 from vibcalc.analysis.forms import StaticForms
+from vibcalc.analysis.linear.lu import lu_solve
 from vibcalc.errors import VibcalcError
 from vibcalc.runtime.deadline import BEYOND_LIMITS, Deadline, Outcome
 
@@ -276,7 +277,7 @@ def linear_equilibrium(ctx: EquilibriumContext, start: dict) -> Equilibrium:
     if rank < n:
         return Equilibrium(least_squares_statics(ctx, H, start), how="linear")
     if n <= 12 or forms.symbolic:
-        solution, ok = lim.attempt_on_matrix(ctx.deadline, H, su.lu_solve, H, rhs)
+        solution, ok = lim.attempt_on_matrix(ctx.deadline, H, lu_solve, H, rhs)
         if ok:
             values = {
                 q: su.simplified(s, ctx.deadline, lambda e: sp.factor(sp.cancel(e))) if s.free_symbols else s

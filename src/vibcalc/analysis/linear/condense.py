@@ -30,6 +30,7 @@ from vibcalc.analysis import limits as lim
 from vibcalc.analysis import support as su
 from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.linear.linearize import Linearization, mass_matrix_at
+from vibcalc.analysis.linear.lu import lu_solve
 from vibcalc.analysis.modal.modes import Mode
 from vibcalc.errors import PhysicsError, Source, VibcalcError, codes
 from vibcalc.runtime.deadline import Deadline
@@ -295,7 +296,7 @@ def condense(
     kept = [i for i in range(n) if i not in elim]
     A_e = A.extract(list(range(nullity)), elim)
     A_k = A.extract(list(range(nullity)), kept)
-    solved, ok = lim.attempt_on_matrix(deadline, A_e.row_join(A_k), lambda: -su.lu_solve(A_e, A_k))
+    solved, ok = lim.attempt_on_matrix(deadline, A_e.row_join(A_k), lambda: -lu_solve(A_e, A_k))
     if not ok:
         raise VibcalcError("the static condensation is too large to do symbolically", hint="give the parameters values")
     solved = solved.applyfunc(lambda e: su.simplified(e, deadline) if e.free_symbols else e)
