@@ -10,7 +10,8 @@ measures), the median of ``--repeat`` runs. The floors: ``python -c "import symp
 same chain (numpy/scipy on the hand-built matrices, imports included) for the chains; the peer:
 sympy.physics.mechanics on the same system (bench/freq_vs_peer.py's script). The big systems are the
 bundled files as a user writes them (``problems/n-link-pendulum.txt --set N=...``,
-``problems/spring-chain-loop.txt --set N=...``); a row that is refused or fails prints "refused".
+``problems/spring-chain-loop.txt --set N=...``); a row whose run is refused, fails or passes its timeout
+prints "no answer".
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from problems import chain, pendulum  # noqa: E402
 
 PY = sys.executable
 VIBCALC = [PY, "-m", "vibcalc"]
-LONG = ["--timeout", "600"]  # the deadline must not cut a run the load slowed down
+LONG = ["--timeout", "3600"]  # the deadline (wall time) must not cut a run the load slowed down
 
 # the eigen-solve of an n-mass chain alone, with its imports: the numeric floor of `freq` on it
 CHAIN_FLOOR = """
@@ -49,7 +50,7 @@ print(np.sqrt(w2[:10]))
 
 def _row(case: str, ours: tuple[float | None, float], target: str, against: str = "", other=None, ratio="") -> None:
     cpu, mb = ours
-    shown = "refused" if cpu is None else f"{cpu:.3f}"
+    shown = "no answer" if cpu is None else f"{cpu:.3f}"
     other_shown = "" if other is None else ("–" if other[0] is None else f"{other[0]:.3f}")
     print(f"  {case:<46} {shown:>8} {mb:>6.0f}  {against:<28} {other_shown:>8} {ratio:>9}  {target}", flush=True)
 
@@ -79,7 +80,7 @@ def big_rows(repeat: int, folder: Path, peer: bool) -> None:
     links = "problems/n-link-pendulum.txt"
     timed = {}
     for n in (40, 160, 320):
-        timed[n] = median_cpu(VIBCALC + ["freq", "-q", *LONG, links, "--set", f"N={n}"], repeat, 900)
+        timed[n] = median_cpu(VIBCALC + ["freq", "-q", *LONG, links, "--set", f"N={n}"], repeat, 3600)
         target = {40: "", 160: "≤ 2 s", 320: "≤ 6 s"}[n]
         _row(f"{n}-link pendulum freq (families)", timed[n], target)
     if timed[40][0] and timed[320][0]:
