@@ -318,3 +318,16 @@ def test_commands_without_member_support_refuse_at_the_line(runner, args):
 def test_export_is_refused(runner, tmp_path):
     result = runner.invoke(app, ["freq", "--export", str(tmp_path / "m.npz"), str(PROBLEMS_DIR / "taut-string.txt")])
     assert result.exit_code != 0 and "no lumped M, K to export" in result.stderr
+
+
+def test_the_lowest_modes_are_the_same_numbers_every_time():
+    """The output is a function of the input only: ARPACK's start vector was random (a new one each call),
+    and the tip-mass beam's frequencies and error estimates changed in their last digits run to run."""
+    from vibcalc.analysis.continuum import fe
+
+    model = fe.assemble("beam", 1.0, 1.0, 1.0, ("clamped", "free"), (), 200)
+    first, second = fe.lowest(model, 6), fe.lowest(model, 6)
+    assert first.eigenvalues == second.eigenvalues  # bit for bit
+    assert vibcalc.load(PROBLEMS_DIR / "cantilever-tip-mass.txt").freq().to_dict() == (
+        vibcalc.load(PROBLEMS_DIR / "cantilever-tip-mass.txt").freq().to_dict()
+    )

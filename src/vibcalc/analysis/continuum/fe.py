@@ -188,7 +188,12 @@ def lowest(model: Model, count: int, rigid: int = 0, prove: bool = True) -> Eige
     n = model.stiffness.shape[0]
     want = min(count + 1, n - 1)
     # shift-invert about a negative σ: K − σM is positive definite even with rigid-body modes
-    values = eigsh(model.stiffness, k=want, M=model.mass, sigma=-model.scale, which="LM", return_eigenvectors=False)
+    # ARPACK's own start vector is random, new on every call: the last digits would change from run to
+    # run. A fixed generic one (seeded, never ones: that is orthogonal to every antisymmetric mode)
+    start = np.random.default_rng(20261223).standard_normal(n)
+    values = eigsh(
+        model.stiffness, k=want, M=model.mass, sigma=-model.scale, which="LM", v0=start, return_eigenvectors=False
+    )
     values = np.sort(values)
     got = values[: min(count, len(values))]
     upper = values[len(got)] if len(values) > len(got) else got[-1] * 2 + model.scale
