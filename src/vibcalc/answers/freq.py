@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, ClassVar
 
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
@@ -17,6 +17,7 @@ if TYPE_CHECKING:
     from vibcalc.answers.member import MemberFrequencies
 
 ANALYSIS_STAGES = ("constraints", "equilibrium", "linearization", "modes")
+SHAPE_STAGES = (*ANALYSIS_STAGES, "shapes")  # the working of ``modes --show-steps``
 
 
 @dataclass(frozen=True)
@@ -26,6 +27,7 @@ class Frequencies(Answer):
     ``linear_system`` holds the numbers ``--export`` writes, when they were asked for."""
 
     COMMAND = "freq"
+    STAGES: ClassVar[tuple[str, ...]] = ANALYSIS_STAGES  # the stages of its working (show_steps)
 
     findings: Findings
     steps: tuple | None = None  # the working up to the modes (show_steps), else None
@@ -40,7 +42,13 @@ class Frequencies(Answer):
         return {**self.findings.sections(self.problem.values, unit), **step_section(self.steps)}
 
     def blocks(self, unit: str) -> list:
-        return [*b.equilibria(self.findings.statics), *b.modal_blocks(self.findings, unit), *self.more_blocks()]
+        working = b.step_blocks(self.steps) if self.steps is not None else []
+        return [
+            *working,
+            *b.equilibria(self.findings.statics),
+            *b.modal_blocks(self.findings, unit),
+            *self.more_blocks(),
+        ]
 
     def more_blocks(self) -> list:
         """What follows the modes: the static stretch of each element."""
@@ -81,7 +89,7 @@ def analysed(
         reduced=Reduced.of(analysis.mech.reduction),
         notes=(*summary.unit_notes, *notes(analysis)),
         findings=findings(found),
-        steps=tuple(working(analysis.mech, analysis, ANALYSIS_STAGES)) if show_steps else None,
+        steps=tuple(working(analysis.mech, analysis, kind.STAGES)) if show_steps else None,
         linear_system=system,
     )
     return answer, analysis

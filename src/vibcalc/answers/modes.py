@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
-from vibcalc.answers.freq import Frequencies, analysed
+from vibcalc.answers.freq import SHAPE_STAGES, Frequencies, analysed
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 if TYPE_CHECKING:
@@ -20,6 +20,7 @@ class ModeShapes(Frequencies):
     largest component 1, mass-normalised); the JSON holds the shapes in either."""
 
     COMMAND = "modes"
+    STAGES = SHAPE_STAGES
 
     def more_blocks(self) -> list:
         return [*b.shape_tables(self.findings.modal), *b.deflections(self.findings.statics)]
@@ -32,9 +33,11 @@ def mode_shapes(
     deadline: Deadline | None = None,
     modes: int | None = None,
     export: bool = False,
+    show_steps: bool = False,
 ) -> ModeShapes:
-    """Like :func:`~vibcalc.answers.freq.frequencies`, with the mode shapes shown."""
-    return shapes_analysed(problem, about, timeout, deadline, modes, export)[0]
+    """Like :func:`~vibcalc.answers.freq.frequencies`, with the mode shapes shown (and with ``show_steps``
+    the working to them)."""
+    return shapes_analysed(problem, about, timeout, deadline, modes, export, show_steps)[0]
 
 
 def shapes_analysed(
@@ -44,10 +47,18 @@ def shapes_analysed(
     deadline: Deadline | None = None,
     modes: int | None = None,
     export: bool = False,
+    show_steps: bool = False,
 ) -> tuple[ModeShapes, Analysis]:
     """:func:`mode_shapes`' answer and the analysis behind it (for a picture of the modes)."""
     answer, analysis = analysed(
-        problem, about, timeout=timeout, deadline=deadline, modes=modes, kind=ModeShapes, export=export
+        problem,
+        about,
+        show_steps,
+        timeout=timeout,
+        deadline=deadline,
+        modes=modes,
+        kind=ModeShapes,
+        export=export,
     )
     assert isinstance(answer, ModeShapes)
     return answer, analysis

@@ -9,8 +9,8 @@ working there: the steps before it stay.
 
 The package, by stage of the working: ``model`` (constraints, elements, energies), ``lagrange``, ``force``
 (Newton's equation beside Lagrange's), ``statics`` (equilibria, steady motion, Floquet), ``linearization``,
-``modes``, and ``answer_notes`` (the notes under the answers); this module holds the one :data:`ORDER` and
-:func:`working`.
+``modes``, ``shapes`` (the mode shapes), ``damping`` (the damped characteristic equation), and ``answer_notes``
+(the notes under the answers); this module holds the one :data:`ORDER` and :func:`working`.
 """
 
 from __future__ import annotations
@@ -38,6 +38,7 @@ from vibcalc.working.linearization import (
 )
 from vibcalc.working.model import constraint_steps, element_steps, energies_by_element, energy_steps
 from vibcalc.working.modes import characteristic_steps, frequency_steps
+from vibcalc.working.shapes import shape_steps
 from vibcalc.working.statics import equilibrium_steps, floquet_steps, steady_steps
 
 # ---- the order --------------------------------------------------------------------------------
@@ -77,6 +78,7 @@ ORDER: tuple[tuple[str, Builder], ...] = (
     ("linearization", lambda mech, a: linear_equation_steps(_analysis(a).linearization, _analysis(a).equilibrium)),
     ("modes", lambda mech, a: characteristic_steps(_analysis(a).closed_forms)),
     ("modes", lambda mech, a: frequency_steps(_analysis(a).modes)),
+    ("shapes", lambda mech, a: shape_steps(_analysis(a).reduced, _analysis(a).modes, mech.problem.values)),
 )
 """The textbook order of the working: (stage, builder) pairs."""
 
@@ -111,6 +113,7 @@ __all__ = [
     "Builder",
     "characteristic_steps",
     "rigid_body_steps",
+    "shape_steps",
     "condensation_steps",
     "constraint_steps",
     "deviation_steps",

@@ -103,7 +103,16 @@ def freq(
     return partial(_frequencies, modes=modes, answers=answers)
 
 
-def modes(job: Job, modes: ModesOpt = None, export: ExportOpt = None, animate: AnimateOpt = None) -> Compute:
+def modes(
+    job: Job,
+    modes: ModesOpt = None,
+    export: ExportOpt = None,
+    animate: AnimateOpt = None,
+    show_steps: Annotated[
+        bool,
+        typer.Option("--show-steps", help="The working to the shapes: (K − ω²M)φ = 0, normalisation, orthogonality."),
+    ] = False,
+) -> Compute:
     """Mode shapes (largest component 1, and mass-normalised) with the frequencies."""
     _checked(job, modes, export, checking=False)
     if animate is not None and len(job.files) > 1:
@@ -116,7 +125,7 @@ def modes(job: Job, modes: ModesOpt = None, export: ExportOpt = None, animate: A
             param_hint="--export",
         )
     job.animate = animate
-    return partial(_mode_shapes, modes=modes)
+    return partial(_mode_shapes, modes=modes, show_steps=show_steps)
 
 
 def _frequencies(job: Job, given: ProblemInput, modes: int | None, answers: dict | None):
@@ -130,11 +139,13 @@ def _frequencies(job: Job, given: ProblemInput, modes: int | None, answers: dict
     return frequencies(problem, deadline=job.deadline, **_export(job), **_count(modes))
 
 
-def _mode_shapes(job: Job, given: ProblemInput, modes: int | None):
+def _mode_shapes(job: Job, given: ProblemInput, modes: int | None, show_steps: bool = False):
     from vibcalc.answers import shapes_analysed
 
     problem = given.load()
-    answer, analysis = shapes_analysed(problem, deadline=job.deadline, export=job.export is not None, **_count(modes))
+    answer, analysis = shapes_analysed(
+        problem, deadline=job.deadline, export=job.export is not None, show_steps=show_steps, **_count(modes)
+    )
     if job.plot is not None:
         from vibcalc.drawing import modes_figure
 
@@ -175,9 +186,11 @@ def register(app: typer.Typer) -> None:
     problem_command(
         app,
         modes,
-        (*first, "plot", "animate"),
+        (*first, "show_steps", "plot", "animate"),
         epilog=_examples(
-            "vibcalc modes problems/double-pendulum.txt", "vibcalc modes problems/three-mass-chain.txt --format tsv"
+            "vibcalc modes problems/double-pendulum.txt",
+            "vibcalc modes problems/coupled-pendulums.txt --show-steps",
+            "vibcalc modes problems/three-mass-chain.txt --format tsv",
         ),
     )
 
