@@ -63,7 +63,7 @@ def test_any_order_of_reading_gives_the_same_working(name):
     expected_notes = notes(reference)
     assert [s[0] for s in expected] == sorted(
         (s[0] for s in expected),
-        key=["constraints", "energies", "lagrange", "equilibrium", "linearization", "modes"].index,
+        key=["constraints", "energies", "lagrange", "equilibrium", "linearization", "modes", "shapes"].index,
     )
     for seed in range(3):
         order = list(READS)
