@@ -27,6 +27,7 @@ if TYPE_CHECKING:
 
 from vibcalc.working.answer_notes import Note, NoteKind, notes, time_notes
 from vibcalc.working.bodies import rigid_body_steps
+from vibcalc.working.damping import damped_characteristic_steps, damping_ratio_steps
 from vibcalc.working.force import force_method_steps
 from vibcalc.working.lagrange import lagrange_steps, textbook_order
 from vibcalc.working.linearization import (
@@ -77,7 +78,9 @@ ORDER: tuple[tuple[str, Builder], ...] = (
     ("linearization", lambda mech, a: condensation_steps(_analysis(a).condensation)),
     ("linearization", lambda mech, a: linear_equation_steps(_analysis(a).linearization, _analysis(a).equilibrium)),
     ("modes", lambda mech, a: characteristic_steps(_analysis(a).closed_forms)),
+    ("modes", lambda mech, a: damped_characteristic_steps(_analysis(a).reduced, mech.problem.values, mech.deadline)),
     ("modes", lambda mech, a: frequency_steps(_analysis(a).modes)),
+    ("modes", lambda mech, a: damping_ratio_steps(_analysis(a).reduced, _analysis(a).modes)),
     ("shapes", lambda mech, a: shape_steps(_analysis(a).reduced, _analysis(a).modes, mech.problem.values)),
 )
 """The textbook order of the working: (stage, builder) pairs."""
@@ -116,6 +119,8 @@ __all__ = [
     "shape_steps",
     "condensation_steps",
     "constraint_steps",
+    "damped_characteristic_steps",
+    "damping_ratio_steps",
     "deviation_steps",
     "element_steps",
     "energy_steps",

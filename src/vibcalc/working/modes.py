@@ -46,7 +46,12 @@ def frequency_steps(modes: Iterable[Mode]) -> list[Step]:
         Step(
             "Natural frequencies",
             formulas,
-            "; ".join(words) or "ω = √(ω²) for each root of the characteristic equation",
+            "; ".join(words)
+            or (
+                "ω = |s| of each pair of roots s of det(s²M + s(C + G) + K) = 0 (below)"
+                if any(md.modulus is not None for md in modes)
+                else "ω = √(ω²) for each root of the characteristic equation"
+            ),
             "modes",
         ),
         *eigenvalue_steps(modes),
@@ -60,7 +65,12 @@ def eigenvalue_steps(modes: list[Mode]) -> list[Step]:
         return []
     formulas: list[sp.Eq] = []
     for s in (s for mode in modes for s in mode.eigenvalues):
-        value = sp.Float(s.real, 10) + sp.I * sp.Float(s.imag, 10) if s.imag else sp.Float(s.real, 10)
+        if s.imag and s.real:
+            value = sp.Float(s.real, 10) + sp.I * sp.Float(s.imag, 10)
+        elif s.imag:  # ±iω: a sign in front, not i·-ω
+            value = sp.Mul(sp.Float(s.imag, 10), sp.I, evaluate=False)
+        else:
+            value = sp.Float(s.real, 10)
         formulas.append(sp.Eq(sp.Symbol(f"s_{len(formulas) + 1}"), value, evaluate=False))
     return [
         Step(
