@@ -96,7 +96,8 @@ def test_a_refusing_stage_ends_the_working_there():
     result = answers.derivation(load(text), show_steps=True)
     stages = [s.stage for s in result.steps]
     assert {"constraints", "energies", "lagrange", "equilibrium", "linearization"} <= set(stages)
-    # det(s²M + sC + K) = 0 and the undamped det(K − ω²M) = 0 need no numbers and stay; the modes refuse, and the working ends there
+    # det(s²M + sC + K) = 0 and the undamped det(K − ω²M) = 0 need no numbers and stay;
+    # the modes refuse, and the working ends there
     titles = [s.title for s in result.steps]
     assert titles[-2:] == ["Characteristic equation (damped)", "Undamped natural frequencies"]
     assert "Natural frequencies" not in titles

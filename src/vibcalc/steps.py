@@ -81,6 +81,73 @@ def _ordered_class() -> type:
     return OrderedSum
 
 
+_SHOWN: list = []
+
+
+def shown_number(x: Any) -> Any:
+    """A number as the working writes it: an integer as it is, else a float printed with the digits it needs
+    (at most 10 significant: 981/100 → 9.81, 1/3 → 0.3333333333) that keeps a double's full precision, so
+    that arithmetic on it (a reader's, a test's) is not done with the rounded digits.
+
+    >>> print(shown_number(__import__("sympy").Rational(981, 100)))
+    9.81
+    """
+    import sympy as sp
+
+    if isinstance(x, sp.Basic) and x.is_Integer:
+        return x
+    value = float(x)
+    if value == int(value) and abs(value) < 1e15:
+        return sp.Integer(int(value))
+    if not _SHOWN:
+        _SHOWN.append(_shown_class())
+    return _SHOWN[0](value, 15)
+
+
+def _shown_class() -> type:
+    import sympy as sp
+    from sympy.printing.pretty.stringpict import prettyForm
+
+    class ShownFloat(sp.Float):
+        """A Float of full precision printed with at most 10 significant digits."""
+
+        def _text(self) -> str:
+            return f"{float(self):.10g}"
+
+        def _sympystr(self, printer):
+            return self._text()
+
+        def _latex(self, printer):
+            mantissa, _, exponent = self._text().partition("e")
+            return mantissa + (rf" \cdot 10^{{{int(exponent)}}}" if exponent else "")
+
+        def _pretty(self, printer):
+            return prettyForm(self._text())
+
+    return ShownFloat
+
+
+def with_values(expr: Any, values: dict, keep: Any = ()) -> Any:
+    """``expr`` (an expression or a matrix) with the file's values put in, exactly (rationals stay rationals);
+    None when a symbol other than ``keep`` (the unknown, s or ω) has no value, or when there is nothing to put in.
+    Round the numbers for the eye (:func:`shown_number`) only after the last operation on them."""
+    if not (getattr(expr, "free_symbols", set()) - set(keep)) or not values:
+        return None
+    done = expr.xreplace(values)
+    return None if done.free_symbols - set(keep) else done
+
+
+def shown_numbers(expr: Any, values: dict) -> Any:
+    """:func:`with_values`, its numbers then written as :func:`shown_number` writes them (for display only:
+    a number rounded so is not computed with again)."""
+    import sympy as sp
+
+    done = with_values(expr, values)
+    if done is None:
+        return None
+    return done.xreplace({n: shown_number(n) for n in done.atoms(sp.Number) if not n.is_Integer})
+
+
 def symbol_text(name: str) -> str:
     """A coordinate or parameter name as a person writes it: ``theta`` → θ, ``l0`` → l₀, ``omega_1`` → ω₁.
 

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.steps import Labelled, Step, ordered_sum
+from vibcalc.steps import Labelled, Step, ordered_sum, with_values
 from vibcalc.working.shapes import number
 
 if TYPE_CHECKING:
@@ -49,10 +49,9 @@ def damped_characteristic_steps(lin: Linearization, values: dict, deadline: Dead
     if not ok:
         return []
     formulas: list[Any] = [sp.Eq(in_powers(polynomial, s), 0, evaluate=False)]
-    if polynomial.free_symbols - {s}:
-        numeric = sp.expand(polynomial.xreplace(values))
-        if numeric.free_symbols <= {s}:
-            formulas.append(sp.Eq(in_powers(numeric, s), 0, evaluate=False))
+    numeric = with_values(polynomial, values, [s])
+    if numeric is not None:
+        formulas.append(sp.Eq(in_powers(sp.expand(numeric), s), 0, evaluate=False))
     term = f"s({velocity})" if "+" in velocity else f"s{velocity}"
     explanation = (
         f"det(s²M + {term} + K) = 0 for q = φ e^(st): a polynomial of degree {2 * n} in s whose roots are "
@@ -61,9 +60,14 @@ def damped_characteristic_steps(lin: Linearization, values: dict, deadline: Dead
     title = "Characteristic equation in s" if _gyroscopic(lin) else "Characteristic equation (damped)"
     steps = [Step(title, formulas, explanation, "modes")]
     if n == 1:
-        roots = sp.roots(sp.Poly(polynomial, s))
-        if sum(roots.values()) == 2:
-            shown = [sp.Eq(sp.Symbol(f"s_{j + 1}"), sp.factor(r), evaluate=False) for j, r in enumerate(roots)]
+        a, b, c = sp.Poly(polynomial, s).all_coeffs()
+        if a != 0:
+            # −b/(2a) ∓ √(b² − 4ac)/(2a), the discriminant as the textbook writes it
+            centre, root = -b / (2 * a), sp.sqrt(b**2 - 4 * a * c) / (2 * a)
+            shown = [
+                sp.Eq(sp.Symbol(f"s_{j + 1}"), ordered_sum([centre, sign * root]), evaluate=False)
+                for j, sign in enumerate((-1, 1))
+            ]
             steps.append(
                 Step(
                     "Roots in closed form",
@@ -87,14 +91,11 @@ def _even_roots(polynomial: Any, s: Any) -> list[Step]:
     s2 = sp.Symbol("s", positive=True) ** 2  # shown as s²
     u = sp.Dummy("u")
     quadratic = sp.Poly(polynomial.xreplace({s: sp.sqrt(u)}).expand(), u)
-    a, b, c = quadratic.all_coeffs()
-    half, constant = sp.factor(sp.cancel(b / (2 * a))), sp.factor(sp.cancel(c / a))
-    # −B/2 ± √((B/2)² − C): the discriminant as a square less a product, not multiplied out
-    root = sp.sqrt(sp.Add(sp.Pow(half, 2, evaluate=False), -constant, evaluate=False), evaluate=False)
-    shown = [
-        sp.Eq(s2, ordered_sum([-half, -root]), evaluate=False),
-        sp.Eq(s2, ordered_sum([-half, root]), evaluate=False),
-    ]
+    # sympy's own roots: a form rearranged by hand does not read back from the JSON as itself
+    roots = sp.roots(quadratic, cubics=False, quartics=False)
+    if sum(roots.values()) != 2:
+        return []
+    shown = [sp.Eq(s2, sp.expand(r), evaluate=False) for r in sorted(roots, key=sp.default_sort_key)]
     return [
         Step(
             "Roots in closed form",
@@ -114,7 +115,16 @@ def in_powers(polynomial: Any, s: Any) -> Any:
     m*s**2 + c*s + 1
     """
     poly = sp.Poly(polynomial, s)
-    terms = [sp.factor(coefficient) * s**degree for (degree,), coefficient in poly.terms() if coefficient != 0]
+    from vibcalc.steps import shown_number
+
+    def shown(coefficient: Any) -> Any:
+        if coefficient.is_Rational or (not coefficient.is_Number and not coefficient.free_symbols):
+            return shown_number(coefficient)  # exact (981/100, cos(3/5)): rounded once, here, for the eye
+        return coefficient if coefficient.is_Number else sp.factor(coefficient)
+
+    terms = [shown(coefficient) * s**degree for (degree,), coefficient in poly.terms() if coefficient != 0]
+    if all(t.free_symbols <= {s} for t in terms):  # numbers: sympy prints them in falling powers itself, and
+        return sp.Add(*terms)  # a plain sum reads back from the JSON as itself (an equation it decides too)
     return ordered_sum(terms) if terms else sp.Integer(0)
 
 
@@ -128,7 +138,7 @@ def _undamped_steps(lin: Linearization, deadline: Deadline) -> list[Step]:
         return []
     formulas: list[Any] = [closed.characteristic]
     for j, root in enumerate(closed.roots or ()):
-        formulas.append(sp.Eq(sp.Symbol(f"omega_n{j + 1}") ** 2, root, evaluate=False))
+        formulas.append(sp.Eq(sp.Symbol(f"omega_n{j + 1}") ** 2, sp.cancel(root), evaluate=False))
     return [
         Step(
             "Undamped natural frequencies",

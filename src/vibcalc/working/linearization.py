@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.steps import Step, ordered_sum, symbol_text
+from vibcalc.steps import Step, ordered_sum, shown_numbers, symbol_text
 
 if TYPE_CHECKING:
     from vibcalc.analysis import (
@@ -79,30 +79,41 @@ def linear_equation_steps(lin: Linearization, equilibrium: Any) -> list[Step]:
             common = _common_factor([c for c, _ in row])
             terms = [(c if common == 1 else _divided(c, common)) * x for c, x in row]
             formulas.append(sp.Eq(ordered_sum(terms), 0, evaluate=False))
-    gyro = " + G" if any(e != 0 for e in lin.gyroscopic_matrix) else ""
+    velocity_names = [
+        name for name, X in (("C", lin.damping_matrix), ("G", lin.gyroscopic_matrix)) if any(e != 0 for e in X.values())
+    ]
+    velocity_term = {0: "", 1: f" + {''.join(velocity_names)} q̇"}.get(len(velocity_names), " + (C + G) q̇")
     return [
         Step(
             "Linearized equations of motion",
             formulas,
-            f"M q̈ + (C{gyro}) q̇ + K q = 0: Lagrange's equations to first order in the deviations",
+            f"M q̈{velocity_term} + K q = 0: Lagrange's equations to first order in the deviations",
             "linearization",
         )
     ]
 
 
-def linearization_steps(lin: Linearization) -> list[Step]:
-    """M and K, and C and G where they are not zero."""
+def _with_numbers(name: str, matrix: sp.Matrix, values: dict) -> Any:
+    """``M = [...]``, and beside it ``M = [numbers]`` when the file gives every symbol a value."""
+    shown = sp.Eq(sp.Symbol(name), matrix, evaluate=False)
+    numbers = shown_numbers(matrix, values)
+    return shown if numbers is None else [shown, sp.Eq(sp.Symbol(name), numbers, evaluate=False)]
+
+
+def linearization_steps(lin: Linearization, values: dict | None = None) -> list[Step]:
+    """M and K, and C and G where they are not zero; each also in numbers when ``values`` give them."""
+    values = values or {}
     steps = [
         Step(
             "Mass matrix",
-            sp.Eq(sp.Symbol("M"), lin.mass_matrix, evaluate=False),
+            _with_numbers("M", lin.mass_matrix, values),
             "M = Σ m JᵀJ + Σ I ∇φ∇φᵀ at the equilibrium (J: Jacobian of each position)"
             + (", on the constraint's tangent space" if lin.with_multipliers else ""),
             "linearization",
         ),
         Step(
             "Stiffness matrix",
-            sp.Eq(sp.Symbol("K"), lin.stiffness_matrix, evaluate=False),
+            _with_numbers("K", lin.stiffness_matrix, values),
             "K = ∂²V_eff/∂q∂q at the equilibrium" + (" (+ λ ∂²g/∂q∂q)" if lin.with_multipliers else ""),
             "linearization",
         ),
@@ -111,7 +122,7 @@ def linearization_steps(lin: Linearization) -> list[Step]:
         steps.append(
             Step(
                 "Damping matrix",
-                sp.Eq(sp.Symbol("C"), lin.damping_matrix, evaluate=False),
+                _with_numbers("C", lin.damping_matrix, values),
                 "C = ∂²D/∂q̇∂q̇ at the equilibrium",
                 "linearization",
             )
@@ -120,7 +131,7 @@ def linearization_steps(lin: Linearization) -> list[Step]:
         steps.append(
             Step(
                 "Gyroscopic matrix",
-                sp.Eq(sp.Symbol("G"), lin.gyroscopic_matrix, evaluate=False),
+                _with_numbers("G", lin.gyroscopic_matrix, values),
                 "from the terms of T linear in the velocities",
                 "linearization",
             )

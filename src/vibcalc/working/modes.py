@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 from collections.abc import Iterable
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.steps import Step
+from vibcalc.steps import Step, with_values
 
 if TYPE_CHECKING:
     from vibcalc.analysis import (
@@ -16,14 +16,21 @@ if TYPE_CHECKING:
     )
 
 
-def characteristic_steps(closed: ClosedForms) -> list[Step]:
-    """det(K − ω²M) = 0, when it was formed."""
+def characteristic_steps(closed: ClosedForms, values: dict | None = None) -> list[Step]:
+    """det(K − ω²M) = 0, when it was formed, and in numbers (falling powers of ω) when ``values`` give them."""
     if closed.characteristic is None:
         return []
     explanation = "det(K − ω²M) = 0"
     if closed.diagonal:
         explanation += "; M and K are diagonal, so the coordinates are already modal"
-    return [Step("Characteristic equation", closed.characteristic, explanation, "modes")]
+    formula: Any = closed.characteristic
+    omega = [x for x in closed.characteristic.free_symbols if x.name == "omega"]
+    numbers = with_values(closed.characteristic.lhs, values or {}, omega)
+    if numbers is not None and omega and numbers.free_symbols == set(omega):
+        from vibcalc.working.damping import in_powers
+
+        formula = [closed.characteristic, sp.Eq(in_powers(sp.expand(numbers), omega[0]), 0, evaluate=False)]
+    return [Step("Characteristic equation", formula, explanation, "modes")]
 
 
 def frequency_steps(modes: Iterable[Mode]) -> list[Step]:

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.steps import Labelled, Step, symbol_text
+from vibcalc.steps import Labelled, Step, shown_number, symbol_text
 
 if TYPE_CHECKING:
     from vibcalc.analysis import Linearization, Mode
@@ -19,17 +19,14 @@ if TYPE_CHECKING:
 SYMBOLIC_SHAPE_DOF_LIMIT = 3
 """Above this many degrees of freedom the matrices K − ωᵢ²M are not written out (the shapes still are)."""
 
-DIGITS = 10
-"""Significant digits of the numbers in the working."""
-
 
 def number(x: float) -> Any:
-    """A float as the working shows it (10 significant digits), a sympy number.
+    """A float as the working shows it (at most 10 significant digits), a sympy number of full precision.
 
-    >>> number(0.1234567890123)
-    0.1234567890
+    >>> print(number(0.1234567890123))
+    0.123456789
     """
-    return sp.Float(float(x), DIGITS)
+    return shown_number(x)
 
 
 def numeric_matrix(matrix: sp.Matrix, values: dict) -> sp.Matrix | None:
@@ -73,7 +70,7 @@ def _exact_orthogonality(lin: Linearization, shaped: list[Mode]) -> list[Step]:
             u, v = sp.Matrix(md.shape_closed_form), sp.Matrix(other.shape_closed_form)
             i, j = _sub(md.index), _sub(other.index)
             for name, X in (("M", lin.mass_matrix), ("K", lin.stiffness_matrix)):
-                product = sp.factor(sp.cancel((u.T * X * v)[0, 0]))
+                product = sp.cancel((u.T * X * v)[0, 0])
                 latex = rf"\phi_{{{md.index}}}^T {name} \phi_{{{other.index}}}"
                 formulas.append(Labelled(f"φ{i}ᵀ{name}φ{j}", product, latex))
     return [
@@ -93,7 +90,7 @@ def _one_shape(lin: Linearization, md: Mode, values: dict, names: list[str]) -> 
     exact = md.shape_closed_form is not None and md.omega_squared is not None
     if M.shape[0] <= SYMBOLIC_SHAPE_DOF_LIMIT:
         if exact:
-            dynamic = (K - md.omega_squared * M).applyfunc(lambda e: sp.factor(sp.cancel(e)))
+            dynamic = (K - md.omega_squared * M).applyfunc(sp.cancel)  # reads back from the JSON as itself
             formulas.append(Labelled(f"K − ω{_sub(i)}²M", dynamic, rf"K - \omega_{{{i}}}^{{2}} M"))
         elif md.omega is not None:
             Mn, Kn = M.xreplace(values), K.xreplace(values)
