@@ -65,7 +65,7 @@ def test_two_dof_damped_keeps_the_undamped_quadratic_in_omega_squared():
 
 def test_one_dof_roots_and_zeta_in_closed_form():
     steps = _steps("damped-oscillator")
-    roots = [f.rhs for f in steps["Roots in closed form"].formula]
+    roots = [f.rhs.doit() for f in steps["Roots in closed form"].formula]
     names = {x.name: x for r in roots for x in r.free_symbols}
     values = {names["m"]: 1, names["k"]: 100, names["c"]: 2}
     got = sorted((complex(r.xreplace(values)) for r in roots), key=lambda z: z.imag)
