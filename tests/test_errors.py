@@ -261,6 +261,37 @@ CASES = [
         "'body m at G frame F inertia (I1, I2, I3)' (in 3-D)",
         id="body-without-inertia",
     ),
+    pytest.param(  # fuzz long-run input 13064 (F24): a power of a velocity that is not whole
+        H + "kinetic m*x'^(atan(10))/2\nspring k stretch x",
+        "p.txt:3:9: error: a kinetic energy must be a polynomial in the velocities [E202]\n"
+        "  3 | kinetic m*x'^(atan(10))/2\n    |         ^^^^^^^^^^^^^^^^^\n"
+        "  hint: T = ½ q̇ᵀ M(q) q̇ (+ terms linear in q̇ for a moving frame): write velocities with whole, "
+        "non-negative powers (x'^2), never inside a function, a root or a denominator",
+        id="kinetic-not-polynomial-in-velocities",
+    ),
+    pytest.param(
+        H + "kinetic m*sqrt(1 + x'^2)\nspring k stretch x",
+        "p.txt:3:9: error: a kinetic energy must be a polynomial in the velocities [E202]\n"
+        "  3 | kinetic m*sqrt(1 + x'^2)\n    |         ^^^^^^^^^^^^^^^^\n"
+        "  hint: T = ½ q̇ᵀ M(q) q̇ (+ terms linear in q̇ for a moving frame): write velocities with whole, "
+        "non-negative powers (x'^2), never inside a function, a root or a denominator",
+        id="kinetic-velocity-in-a-root",
+    ),
+    pytest.param(  # fuzz long-run input 17139 (F25): a number written in place that is complex
+        H + "mass m at x\nspring ((-8)^(1/3)) stretch x",
+        "p.txt:4:9: error: a stiffness has a part that is not a real number (2*(-1)**(1/3)) [E204]\n"
+        "  4 | spring ((-8)^(1/3)) stretch x\n    |         ^^^^^^^^^^\n"
+        "  hint: sqrt or log of a negative number is complex, and so is a fractional power of one: "
+        "(-8)^(1/3) is the principal, complex cube root; the real one is -8^(1/3)",
+        id="complex-number-in-place",
+    ),
+    pytest.param(  # fuzz long-run input 28889 (F26): a number written in place beyond a float's range
+        H + "kinetic m*x'^2/((1e-300)^2)\nspring k stretch x",
+        "p.txt:3:9: error: a kinetic energy has a part too large to compute with (above 1e308) [E205]\n"
+        "  3 | kinetic m*x'^2/((1e-300)^2)\n    |         ^^^^^^^^^^^^^^^^^^^\n"
+        "  hint: values are in SI units; no physical value is this large",
+        id="huge-number-in-place",
+    ),
 ]
 
 

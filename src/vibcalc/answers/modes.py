@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.freq import SHAPE_STAGES, Frequencies, analysed
+from vibcalc.answers.running import refuse_velocity_constraints
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 if TYPE_CHECKING:
@@ -37,6 +38,7 @@ def mode_shapes(
 ) -> ModeShapes:
     """Like :func:`~vibcalc.answers.freq.frequencies`, with the mode shapes shown (and with ``show_steps``
     the working to them)."""
+    refuse_velocity_constraints(problem, "modes")
     return shapes_analysed(problem, about, timeout, deadline, modes, export, show_steps)[0]
 
 
@@ -50,6 +52,7 @@ def shapes_analysed(
     show_steps: bool = False,
 ) -> tuple[ModeShapes, Analysis]:
     """:func:`mode_shapes`' answer and the analysis behind it (for a picture of the modes)."""
+    refuse_velocity_constraints(problem, "modes")
     answer, analysis = analysed(
         problem,
         about,
