@@ -20,7 +20,8 @@ OPTIONS = {
     "check": ["files", "--set", "--format", "--json", "--quiet", *OUTPUT[2:]],
     "freq": ["files", "--set", "--about", "--unit", "--quiet", "--modes", *OUTPUT]
     + ["--export", "--expect", "--expect-T", "--expect-V"],
-    "modes": ["files", "--set", "--about", "--unit", "--quiet", "--modes", *OUTPUT, "--export", "--show-steps", "--plot", "--animate"],
+    "modes": ["files", "--set", "--about", "--unit", "--quiet", "--modes", *OUTPUT]
+    + ["--export", "--show-steps", "--plot", "--animate"],
     "derive": ["files", "--show-steps", "--set", "--about", "--unit", *OUTPUT],
     "verify": ["files", "--set", "--about", "--amplitude", "--periods", "--tolerance", *OUTPUT],
     "response": ["files", "--from", "--to", "--points", "--nonlinear", "--harmonics", "--residual", "--show-steps"]
