@@ -9,8 +9,8 @@ working there: the steps before it stay.
 
 The package, by stage of the working: ``model`` (constraints, elements, energies), ``lagrange``, ``force``
 (Newton's equation beside Lagrange's), ``statics`` (equilibria, steady motion, Floquet), ``linearization``,
-``modes``, and ``answer_notes`` (the notes under the answers); this module holds the one :data:`ORDER` and
-:func:`working`.
+``modes``, ``shapes`` (the mode shapes), ``damping`` (the damped characteristic equation), and ``answer_notes``
+(the notes under the answers); this module holds the one :data:`ORDER` and :func:`working`.
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ if TYPE_CHECKING:
 
 from vibcalc.working.answer_notes import Note, NoteKind, notes, time_notes
 from vibcalc.working.bodies import rigid_body_steps
+from vibcalc.working.damping import damped_characteristic_steps, damping_ratio_steps
 from vibcalc.working.force import force_method_steps
 from vibcalc.working.lagrange import lagrange_steps, textbook_order
 from vibcalc.working.linearization import (
@@ -44,6 +45,7 @@ from vibcalc.working.nonholonomic import (
     constraint_rows_steps,
     multiplier_steps,
 )
+from vibcalc.working.shapes import shape_steps
 from vibcalc.working.statics import equilibrium_steps, floquet_steps, steady_steps
 
 # ---- the order --------------------------------------------------------------------------------
@@ -79,7 +81,7 @@ def _linearization(analysis: Analysis) -> list[Step]:
     """M, C, G, K from the quadratic forms (under velocity constraints: :func:`constrained_linear_steps`)."""
     if analysis.constrained is not None:
         return []
-    return linearization_steps(analysis.linearization)
+    return linearization_steps(analysis.linearization, analysis.problem.values)
 
 
 def _tangent(analysis: Analysis) -> list[Step]:
@@ -115,8 +117,11 @@ ORDER: tuple[tuple[str, Builder], ...] = (
     ("linearization", lambda mech, a: _linearization(_analysis(a))),
     ("linearization", lambda mech, a: condensation_steps(_analysis(a).condensation)),
     ("linearization", lambda mech, a: linear_equation_steps(_analysis(a).linearization, _analysis(a).equilibrium)),
-    ("modes", lambda mech, a: characteristic_steps(_analysis(a).closed_forms)),
+    ("modes", lambda mech, a: characteristic_steps(_analysis(a).closed_forms, mech.problem.values)),
+    ("modes", lambda mech, a: damped_characteristic_steps(_analysis(a).reduced, mech.problem.values, mech.deadline)),
     ("modes", lambda mech, a: frequency_steps(_analysis(a).modes)),
+    ("modes", lambda mech, a: damping_ratio_steps(_analysis(a).reduced, _analysis(a).modes)),
+    ("shapes", lambda mech, a: shape_steps(_analysis(a).reduced, _analysis(a).modes, mech.problem.values)),
 )
 """The textbook order of the working: (stage, builder) pairs."""
 
@@ -151,8 +156,11 @@ __all__ = [
     "Builder",
     "characteristic_steps",
     "rigid_body_steps",
+    "shape_steps",
     "condensation_steps",
     "constraint_steps",
+    "damped_characteristic_steps",
+    "damping_ratio_steps",
     "deviation_steps",
     "element_steps",
     "energy_steps",
