@@ -41,7 +41,7 @@ _UNICODE = {
     "∂": r"$\partial$",
     "∇": r"$\nabla$",
     "√": r"$\sqrt{}$",
-    "²": r"$^2$",
+    "²": r"$^{2}$",
     "ᵀ": r"$^{T}$",
     "⁻": r"$^{-}$",
     "¹": r"$^{1}$",
@@ -71,8 +71,8 @@ _UNICODE = {
     "ρ": r"$\rho$",
     "₋": r"$_-$",
     "₊": r"$_+$",
-    "ᵐ": r"$^m$",
-    "ⁿ": r"$^n$",
+    "ᵐ": r"$^{m}$",
+    "ⁿ": r"$^{n}$",
     "∮": r"$\oint$",
     "⟨": r"$\langle$",
     "⟩": r"$\rangle$",
@@ -94,7 +94,13 @@ def escape(text: str) -> str:
         else:
             out.append("?")
         previous = char
-    return "".join(out)
+    return _merged_superscripts("".join(out))
+
+
+def _merged_superscripts(text: str) -> str:
+    """Neighbouring superscripts as one: M⁻¹ is M^{-1}, never ^{-}^{1} (TeX's "Double superscript")."""
+    merged = re.sub(r"\^\{([^{}]*)\}(\$\$|\s*)\^\{([^{}]*)\}", r"^{\1\3}", text)
+    return merged if merged == text else _merged_superscripts(merged)
 
 
 _SUBSCRIPTS = dict(zip("₀₁₂₃₄₅₆₇₈₉ₐₑₒₓₕₖₗₘₙₚₛₜᵢⱼᵣᵤᵥ", "0123456789aeoxhklmnpstijruv"))
@@ -156,7 +162,7 @@ def math_text(text: str) -> str:
         else:
             out.append(escape(char))
         i += 1
-    joined = re.sub(r"\$\s*\$", " ", "".join(out))  # neighbouring symbols share one $…$
+    joined = _merged_superscripts(re.sub(r"\$\s*\$", " ", "".join(out)))  # neighbouring symbols share one $…$
     return re.sub(r"\$(\s*[=+/-]\s*)\$", r"\1", joined)  # and so do the operators between them
 
 
