@@ -431,3 +431,75 @@ def test_verify_of_a_linear_spring_far_from_zero_is_clean():
     text = "coordinates: beta\nparameters: m1 = 10\nmass m1 at (beta, beta)\nspring 4 stretch beta - (9.81)\n"
     [outcome] = runner.run(text, ("verify",))
     assert outcome.kind == "ok", f"{outcome.kind}: {outcome.type}: {outcome.message} at {outcome.where}"
+
+
+# Long run on e9858fc (tests/fuzz/FINDINGS.md F27-F29): a parameter of 1e308 made the equilibrium search's
+# random spread ±1e308 (numpy's OverflowError); verify's backbone across a cable's kink, where W and the
+# integral of W' disagree (brentq's bracket of one sign); a kink's δ(0) in the time-variation check of a
+# forced system (float() of DiracDelta). Each now ends with a result or a located refusal.
+LONG_RUN_ON_E9858FC = [
+    pytest.param(
+        (
+            "title: generated (between, cable, chain, collinear point, edge numbers, scalar between, "
+            "scalar mass, vertical point)\n"
+            "coordinates: y, alpha1\n"
+            "parameters: m1 = 0.5, l2 = 1000, I3 = 1.5, Tn4 = 0.5, m5 = 1.5, k6 = 3, k7 = (10^308)\n"
+            "mass m1 at 1000*y\n"
+            "spring 0 between 4*alpha1 and alpha1 + 1e-9 length 4\n"
+            "point P1 = (0, alpha1)\n"
+            "point P2 = P1 + (l2*sin(alpha1), -l2*cos(alpha1))\n"
+            "cable 1000 between P1 and P2\n"
+            "cable 9.81 between P1 and (alpha1, alpha1)\n"
+            "rotor I3 angle alpha1\n"
+            "cable Tn4 between P2 and P2\n"
+            "mass m5 at P1\n"
+            "point P3 = (y, 9.81)\n"
+            "spring k6 between P3 and (y, y) length 1e9\n"
+            "spring k7 stretch alpha1\n"
+        ),
+        "freq",
+        id="input-46639",
+    ),
+    pytest.param(
+        (
+            "title: generated (between, cable, edge numbers, point at O, point of two coordinates)\n"
+            "coordinates: s\n"
+            "parameters: m1 = 1e-3, I2 = 1e-3, k3 = 1, l4 = 4, k5 = 1e3\n"
+            "point P1 = (s, s)\n"
+            "mass m1 at P1\n"
+            "spring 100 stretch s\n"
+            "rotor I2 angle s/2\n"
+            "spring 0.5 stretch s - (10)\n"
+            "point P2 = O\n"
+            "cable 1 between P1 and P2\n"
+            "spring k3 between P2 and (l4*sin(s), -l4*cos(s))\n"
+            "spring k5 stretch 3*s\n"
+            "about s = pi\n"
+        ),
+        "verify",
+        id="input-59402",
+    ),
+    pytest.param(
+        (
+            "title: généré ∂ (cable, force, kinetic, point at O, symbolic)\n"
+            "coordinates: theta, phi, z1\n"
+            "parameters: Tn1\n"
+            "point P1 = (theta, 0)\n"
+            "mass 9.81 at P1\n"
+            "spring 4 stretch phi - (z1)\n"
+            "kinetic 1.5*z1'^2/2\n"
+            "force 2*cos(100*t) on z1\n"
+            "cable 1 between (theta, 0) and O\n"
+            "cable 1 between O and (z1, 0)\n"
+            "cable Tn1 between P1 and O\n"
+            "torsion 1 angle theta\n"
+        ),
+        "freq",
+        id="input-72504",
+    ),
+]
+
+
+@pytest.mark.parametrize("text, command", LONG_RUN_ON_E9858FC)
+def test_long_run_inputs_end_cleanly(text, command):
+    _assert_clean(text, command)

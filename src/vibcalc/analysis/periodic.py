@@ -32,7 +32,7 @@ import sympy as sp
 from vibcalc import model as m
 from vibcalc.analysis.equilibria.search import EquilibriumSearch
 from vibcalc.analysis.forms import StaticForms
-from vibcalc.analysis.support import lambdify_numeric, numpy_modules, test_values
+from vibcalc.analysis.support import complex_entries, lambdify_numeric, numpy_modules, test_values
 from vibcalc.errors import VibcalcError
 from vibcalc.runtime.deadline import Deadline
 
@@ -149,10 +149,10 @@ def varies_with_time(matrix: sp.Matrix, t: sp.Symbol, values: dict) -> bool:
         return False
     numeric = matrix.xreplace(values)
     numeric = numeric.xreplace(test_values(numeric.xreplace({t: 1}), {}))
-    samples = [complex(x) for x in numeric.xreplace({t: SAMPLE_TIMES[0]}).evalf()]
+    samples = complex_entries(numeric.xreplace({t: SAMPLE_TIMES[0]}))
     scale = max([abs(x) for x in samples] + [1e-300])
     for time in SAMPLE_TIMES[1:]:
-        other = [complex(x) for x in numeric.xreplace({t: time}).evalf()]
+        other = complex_entries(numeric.xreplace({t: time}))
         if any(abs(x - y) > 1e-9 * scale for x, y in zip(samples, other)):
             return True
     return False
@@ -161,7 +161,7 @@ def varies_with_time(matrix: sp.Matrix, t: sp.Symbol, values: dict) -> bool:
 def _numbers(matrix: sp.Matrix, t: sp.Symbol, values: dict, time: float) -> list[complex]:
     numeric = matrix.xreplace(values)
     numeric = numeric.xreplace(test_values(numeric.xreplace({t: 1}), {}))
-    return [complex(x) for x in numeric.xreplace({t: time}).evalf()]
+    return complex_entries(numeric.xreplace({t: time}))
 
 
 def _excitation_at(forms: StaticForms, point: dict) -> sp.Matrix:

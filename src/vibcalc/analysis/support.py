@@ -14,8 +14,7 @@ from vibcalc.runtime.deadline import Deadline
 
 
 def simplify_trig(expr: sp.Expr) -> sp.Expr:
-    """simplify, after expanding trig functions of sums and multiples
-    (cos(2·atan(u)) becomes rational in u)."""
+    """simplify, after expanding trig functions of sums and multiples (cos(2·atan(u)) becomes rational in u)."""
     if expr.has(sp.sin, sp.cos, sp.tan):
         candidate = sp.simplify(sp.expand_trig(expr))
         plain_simplified = sp.simplify(expr)
@@ -62,8 +61,7 @@ _TEST_POINT = (2.7182818, 3.1415927, 1.4142136, 1.7320508, 2.2360680, 2.6457513)
 
 
 def test_values(expr: sp.Expr, values: dict | None) -> dict:
-    """Numbers for the symbols of ``expr``: the problem's values, else a fixed
-    generic positive point (for checking that two forms agree)."""
+    """Numbers for the symbols of ``expr``: the problem's values, else a fixed generic positive point."""
     point = dict(values or {})
     for i, symbol in enumerate(sorted(expr.free_symbols - set(point), key=str)):
         point[symbol] = _TEST_POINT[i % len(_TEST_POINT)] * (1 + i // len(_TEST_POINT))
@@ -89,8 +87,7 @@ def prettier_angle(value: sp.Expr, values: dict | None, deadline: Deadline) -> s
 
 
 def trig_time(expr: Any, t: sp.Symbol, deadline: Deadline) -> Any:
-    """Combine trig functions of the time (sin²Ωt + cos²Ωt = 1) so that steady
-    rotation leaves no t behind; unchanged if that takes too long."""
+    """Trig functions of the time combined (sin²Ωt + cos²Ωt = 1): steady rotation leaves no t; or unchanged."""
     if hasattr(expr, "has") and expr.has(t):
         return simplified(expr, deadline, lambda e: sp.trigsimp(sp.expand(e)))
     return expr
@@ -257,19 +254,30 @@ def to_numpy(matrix: sp.Matrix, values: dict | None) -> Any:
     except TypeError:
         missing = sorted(str(s) for s in numeric.free_symbols)
         if not missing:  # every value is given, yet an entry is no number: δ(0) at a kink of |x|, or worse
-            kink = numeric.has(sp.DiracDelta)
-            raise PhysicsError(
-                "the linearized equations are not defined at the equilibrium: "
-                + ("a kink (|x|, a cable through its end point) sits there" if kink else "an entry is not a number"),
-                hint="move the equilibrium off the kink (a spring of |x| or a cable whose two ends meet there)"
-                if kink
-                else "check the expressions for a division by zero at the equilibrium",
-                code=codes.NOT_SMOOTH if kink else None,
-            ) from None
+            raise not_a_number(numeric) from None
         raise VibcalcError(
             "numbers need values for: " + ", ".join(missing),
             hint="give them values in 'parameters:' or with --set",
         ) from None
+
+
+_KINK = ("a kink (|x|, a cable through its end point) sits there", "move the equilibrium off the kink (a spring of "
+         "|x| or a cable whose two ends meet there)", codes.NOT_SMOOTH)  # fmt: skip
+_NAN = ("an entry is not a number", "check the expressions for a division by zero at the equilibrium", None)
+
+
+def not_a_number(numeric: sp.Matrix) -> PhysicsError:
+    """The refusal of a matrix at the equilibrium, every value given, whose entry is no number (δ(0) at a kink)."""
+    what, hint, code = _KINK if numeric.has(sp.DiracDelta) else _NAN
+    return PhysicsError(f"the linearized equations are not defined at the equilibrium: {what}", hint=hint, code=code)
+
+
+def complex_entries(numeric: sp.Matrix) -> list[complex]:
+    """The entries of a matrix of numbers as complex numbers (:func:`not_a_number` where one is none)."""
+    try:
+        return [complex(x) for x in numeric.evalf()]
+    except TypeError:
+        raise not_a_number(numeric) from None
 
 
 def numeric_rank(H: sp.Matrix, values: dict | None) -> int:

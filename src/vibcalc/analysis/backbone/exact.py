@@ -162,6 +162,15 @@ def _root(numbers_: Numbers, energy: float, a: float, b: float, release: float |
         return b
     if fa >= 0 and fa <= noise:
         return a
+    if (fa > 0) == (fb > 0):
+        # W sampled says the release energy is crossed between a and b, the integral of W' says it is not:
+        # the two disagree beyond round-off only where W is not smooth (a kink: |x|, a cable's end point)
+        raise PhysicsError(
+            "backbone: the potential energy is not smooth along the motion (a kink: |x|, or a cable through "
+            "its end point), so the period integral cannot be trusted there",
+            hint="give an amplitude that keeps the motion off the kink",
+            code=codes.PHYSICS,
+        )
     return float(brentq(f, a, b, xtol=1e-300, rtol=1e-15, maxiter=200))
 
 

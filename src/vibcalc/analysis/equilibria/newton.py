@@ -146,7 +146,7 @@ def starting_points(ctx: EquilibriumContext, system: NumericStatics, start: dict
             points.append(p)
     magnitudes = {1.0} | {abs(float(v)) for v in forms.values.values() if is_number(v) and float(v) != 0}
     magnitudes |= {abs(x) for x in first if x != 0}
-    scales = sorted(magnitudes)
+    scales = sorted(m for m in magnitudes if m <= 1e300)  # a spread of ±1e308 overflows (and means nothing)
     rng = np.random.default_rng(20260)  # fixed: the same starts on every run
     for scale in scales[:8]:
         for _ in range(6):
