@@ -46,7 +46,7 @@ _UNICODE = {
     "⁻": r"$^{-}$",
     "¹": r"$^{1}$",
     "½": r"$\tfrac{1}{2}$",
-    "₀": r"$_0$",
+    "₀": r"$_{0}$",
     "−": "-",
     "→": r"$\to$",
     "·": r"$\cdot$",
@@ -69,8 +69,8 @@ _UNICODE = {
     "′": "'",
     "″": "''",
     "ρ": r"$\rho$",
-    "₋": r"$_-$",
-    "₊": r"$_+$",
+    "₋": r"$_{-}$",
+    "₊": r"$_{+}$",
     "ᵐ": r"$^{m}$",
     "ⁿ": r"$^{n}$",
     "∮": r"$\oint$",
@@ -98,8 +98,9 @@ def escape(text: str) -> str:
 
 
 def _merged_superscripts(text: str) -> str:
-    """Neighbouring superscripts as one: M⁻¹ is M^{-1}, never ^{-}^{1} (TeX's "Double superscript")."""
-    merged = re.sub(r"\^\{([^{}]*)\}(\$\$|\s*)\^\{([^{}]*)\}", r"^{\1\3}", text)
+    """Neighbouring superscripts (subscripts) as one: M⁻¹ is M^{-1}, never ^{-}^{1}, and Aᵣᵢ is A_{ri}
+    (TeX's "Double superscript", "Double subscript")."""
+    merged = re.sub(r"([\^_])\{([^{}]*)\}(\$\$|\s*)\1\{([^{}]*)\}", r"\1{\2\4}", text)
     return merged if merged == text else _merged_superscripts(merged)
 
 
@@ -146,7 +147,7 @@ def math_text(text: str) -> str:
             i += 2
             continue
         if char in _SUBSCRIPTS:
-            out.append(f"$_{_SUBSCRIPTS[char]}$")
+            out.append(f"$_{{{_SUBSCRIPTS[char]}}}$")
         elif char == "√" and nxt == "(":
             depth, j = 0, i + 1
             while j < len(text):
