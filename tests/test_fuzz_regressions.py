@@ -1,7 +1,8 @@
 """Minimal reproducers of the crash classes the generative fuzzer found
 (tests/fuzz/FINDINGS.md). Each runs in the fuzzer's forked, time-limited
-child and asserts the fuzz property: a result or a clean VibcalcError (the
-runner's short deadline makes a slow case a clean E301). How long a case took
+child and asserts the fuzz property: a result or a clean VibcalcError (under
+the runner's short deadline a slow case is a clean E301). A test that checks
+an answer gives it ANSWER_SECONDS instead. How long a case took
 decides nothing here: the runner's CPU watchdog only stops a case that never
 ends. Those that fail today are strict xfails: a fix flips them to XPASS,
 which fails the run until the marker is removed.
@@ -11,6 +12,12 @@ from __future__ import annotations
 
 import pytest
 from fuzz import runner
+
+# A test that checks an answer (a number, or the reason named in a refusal) gives the command this many
+# seconds of CPU, not the fuzz property's 1.5 s: on a slower or loaded machine the short budget turns the
+# answer into a deadline error, and what the test sees would depend on the machine's speed (CI's run of
+# c75926e failed so). The runner's CPU watchdog (CPU_HANG, 20 s) still stops a case that never ends.
+ANSWER_SECONDS = 15.0
 
 
 def _assert_clean(text: str, command: str) -> None:
@@ -116,7 +123,7 @@ def test_fuzz_reproducer(text, command):
 
 def test_abs_stretch_frequency_is_the_smooth_one():
     # |x|^2 = x^2: V = 2 x^2 / 2 with m = 1, so omega^2 = 2 by hand (and verify's simulation agrees)
-    [freq, verify] = runner.run(ABS_STRETCH, ("freq", "verify"))
+    [freq, verify] = runner.run(ABS_STRETCH, ("freq", "verify"), seconds=ANSWER_SECONDS)
     assert freq.kind == "ok" and abs(freq.json["modes"][0]["omega_rad_s"] - 2**0.5) < 1e-9
     assert verify.kind == "ok"
 
@@ -128,7 +135,7 @@ def test_a_coordinate_without_inertia_is_named_not_given_a_nan_frequency(text, c
     # wall time, capped by what is left of the run, so on a loaded machine (load 13 on 2 cores) the
     # runner's 1.5 s ended it after ~0.3 s of CPU ("could not find an equilibrium symbolically").
     monkeypatch.setattr(runner, "RUN_SECONDS", 30.0)
-    [outcome] = runner.run(text, ("freq",))
+    [outcome] = runner.run(text, ("freq",), seconds=ANSWER_SECONDS)
     assert outcome.kind == "clean", outcome
     # named as a missing inertia (condensed or refused), never a frequency of nan
     assert "inertia" in outcome.message and "nan" not in outcome.message
@@ -151,7 +158,7 @@ def test_a_unit_damper_has_the_textbook_damped_frequency():
 
     # m x'' + c x' + k x = 0 with m = c = k = 1: the roots of s² + s + 1 (numpy), ζ = c / (2 √(k m)) = 1/2
     roots = np.roots([1.0, 1.0, 1.0])
-    [freq] = runner.run(UNIT_DAMPER, ("freq",))
+    [freq] = runner.run(UNIT_DAMPER, ("freq",), seconds=ANSWER_SECONDS)
     assert freq.kind == "ok", freq
     [mode] = freq.json["modes"]
     assert abs(mode["omega_d_rad_s"] - abs(roots[0].imag)) < 1e-9
@@ -174,7 +181,7 @@ def test_a_stiffness_at_a_kink_is_a_clean_refusal(command):
 
     from vibcalc.errors import VibcalcError
 
-    [outcome] = runner.run(CABLES_AT_THEIR_KINK, (command,))
+    [outcome] = runner.run(CABLES_AT_THEIR_KINK, (command,), seconds=ANSWER_SECONDS)
     assert outcome.kind == "clean", outcome
     if command != "verify":  # verify first asks for m1's value
         assert "kink" in outcome.message, outcome.message
@@ -194,7 +201,7 @@ def test_an_exact_number_past_64_bits_reaches_numpy_as_a_float():
     # by hand: L(β) = |(β − 1000, β − 1e-9)|, rest length L(0), m = k = 1, so ω² = L'(0)² at β = 0
     a, b = 1e3, 1e-9
     omega2 = ((a + b) / np.hypot(a, b)) ** 2
-    [freq] = runner.run(HUGE_EXACT_NUMBER, ("freq",))
+    [freq] = runner.run(HUGE_EXACT_NUMBER, ("freq",), seconds=ANSWER_SECONDS)
     assert freq.kind == "ok", freq
     assert freq.json["equilibrium"]["values"]["beta"]["value"] == 0.0
     [mode] = freq.json["modes"]
@@ -220,13 +227,13 @@ def test_a_root_at_complex_infinity_is_no_equilibrium(command):
 
     with pytest.raises(VibcalcError, match="inertia"):
         bulk.compute(command, ROOT_AT_ZOO)
-    [outcome] = runner.run(ROOT_AT_ZOO, (command,))
+    [outcome] = runner.run(ROOT_AT_ZOO, (command,), seconds=ANSWER_SECONDS)
     assert outcome.kind == "clean" and "inertia" in outcome.message, outcome
 
 
 def test_verify_simulates_with_an_exact_number_past_64_bits():
     # input 42502 of the long run: the same sqrt(10^24 + 1) reached the simulation's right-hand side
-    [outcome] = runner.run(HUGE_EXACT_NUMBER, ("verify",))
+    [outcome] = runner.run(HUGE_EXACT_NUMBER, ("verify",), seconds=ANSWER_SECONDS)
     assert outcome.kind == "ok", outcome
 
 
@@ -241,7 +248,7 @@ UNRESISTED_LOAD = "coordinates: x, beta\nparameters: g = 0.5\nmass 3 at x\nsprin
 @pytest.mark.parametrize("command", ["freq", "modes"])
 def test_a_load_nothing_resists_has_no_equilibrium(parameters, command):
     text = UNRESISTED_LOAD.replace("parameters: g = 0.5\n", parameters)
-    [outcome] = runner.run(text, (command,))
+    [outcome] = runner.run(text, (command,), seconds=ANSWER_SECONDS)
     assert outcome.kind == "clean" and "no static equilibrium" in outcome.message, outcome
 
 
@@ -258,7 +265,7 @@ def test_statics_singular_only_at_the_values_are_solved_at_the_values():
     import numpy as np
 
     # the answer is checked, not the time it takes (≈ 1 s of CPU alone, over the fuzz's 1.5 s under load)
-    [freq] = runner.run(SINGULAR_ONLY_AT_THE_VALUES, ("freq",), seconds=20)
+    [freq] = runner.run(SINGULAR_ONLY_AT_THE_VALUES, ("freq",), seconds=ANSWER_SECONDS)
     assert freq.kind == "ok", freq
     # by hand, with u = x2 − φ: V = 5(u/2 − 2)² + 1.5u², V'(u) = 5.5u − 10 = 0 at u = 20/11, V'' = 5.5;
     # K = 5.5·[[1, −1], [−1, 1]], M = diag(m5, m1): one rigid-body mode along x2 = φ, one oscillation
@@ -288,7 +295,7 @@ KINK_GRAVITY = (
 @pytest.mark.parametrize("text", [KINK_PIECEWISE, KINK_GRAVITY])
 @pytest.mark.parametrize("command", ["freq", "modes"])
 def test_an_equilibrium_on_a_kink_is_refused_by_name(text, command):
-    [outcome] = runner.run(text, (command,))
+    [outcome] = runner.run(text, (command,), seconds=ANSWER_SECONDS)
     assert outcome.kind == "clean" and "kink" in outcome.message, outcome
 
 
@@ -304,7 +311,7 @@ LOAD_ON_A_ZERO_SPRING = (
 
 @pytest.mark.parametrize("command", ["freq", "modes"])
 def test_statics_whose_rank_drops_further_at_the_values_are_solved_there(command):
-    [outcome] = runner.run(LOAD_ON_A_ZERO_SPRING, (command,))
+    [outcome] = runner.run(LOAD_ON_A_ZERO_SPRING, (command,), seconds=ANSWER_SECONDS)
     assert outcome.kind == "clean" and "no static equilibrium" in outcome.message, outcome
 
 
@@ -412,7 +419,7 @@ def test_a_signal_while_an_animation_is_written_leaves_nothing_behind(tmp_path, 
 @pytest.mark.parametrize("command", ["check", "derive", "freq"])
 def test_a_coordinate_named_as_a_kind_of_sympy_expression_is_refused_at_its_name(name, command):
     text = f"coordinates: psi, {name}\nmass 2 at psi\nmass 1 at {name}\nspring 1 stretch psi\nspring 1 stretch {name}\n"
-    [outcome] = runner.run(text, (command,))
+    [outcome] = runner.run(text, (command,), seconds=ANSWER_SECONDS)
     assert outcome.kind == "clean", outcome
     assert f"'{name}'" in outcome.message and "sympy" in outcome.message, outcome.message
 
@@ -420,7 +427,7 @@ def test_a_coordinate_named_as_a_kind_of_sympy_expression_is_refused_at_its_name
 def test_a_parameter_may_be_named_as_a_kind_of_sympy_expression():
     # ω = √(k/m) = 2 by hand, whatever the names of k and m
     text = "coordinates: x\nparameters: Float = 4, Integer = 1\nmass Integer at x\nspring Float stretch x\n"
-    [outcome] = runner.run(text, ("freq",))
+    [outcome] = runner.run(text, ("freq",), seconds=ANSWER_SECONDS)
     assert outcome.kind == "ok", outcome
     assert abs(outcome.json["modes"][0]["omega_rad_s"] - 2.0) < 1e-12
 
@@ -429,7 +436,7 @@ def test_verify_of_a_linear_spring_far_from_zero_is_clean():
     """F22, long-run input 6602: verify took the backbone's period at its small amplitude about β = 9.81,
     where the turning point's root bracket had one sign (ValueError in brentq)."""
     text = "coordinates: beta\nparameters: m1 = 10\nmass m1 at (beta, beta)\nspring 4 stretch beta - (9.81)\n"
-    [outcome] = runner.run(text, ("verify",))
+    [outcome] = runner.run(text, ("verify",), seconds=ANSWER_SECONDS)
     assert outcome.kind == "ok", f"{outcome.kind}: {outcome.type}: {outcome.message} at {outcome.where}"
 
 
