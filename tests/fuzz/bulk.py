@@ -125,11 +125,10 @@ def compute(command: str, text: str | bytes) -> str:
     under the one deadline, as the CLI runs a file."""
     import io
 
-    from vibcalc import answers as core
+    from fuzz.runner import answer_json
     from vibcalc.answers.running import in_time
     from vibcalc.lang.build import load
     from vibcalc.lang.reading import read_bounded
-    from vibcalc.render import RenderOptions, render
     from vibcalc.runtime.deadline import Deadline
 
     data = text if isinstance(text, bytes) else text.encode("utf-8", "surrogatepass")
@@ -137,21 +136,7 @@ def compute(command: str, text: str | bytes) -> str:
 
     def work() -> str:
         problem = load(read_bounded(io.BytesIO(data), "fuzz.txt"), "fuzz.txt", {}, {})
-        if command == "check":
-            rep = core.check(problem, deadline=deadline)
-        elif command == "freq":
-            rep = core.frequencies(problem, deadline=deadline)
-        elif command == "modes":
-            rep = core.mode_shapes(problem, deadline=deadline)
-        elif command == "derive":
-            rep = core.derivation(problem, deadline=deadline)
-        elif command == "verify":
-            from vibcalc.answers import verification
-
-            rep = verification(problem, deadline=deadline)
-        else:
-            raise AssertionError(command)
-        return render(rep, "json", RenderOptions(unit="rad/s", quiet=False, color=False, width=100))
+        return answer_json(command, problem, deadline)
 
     return in_time(deadline, work)
 

@@ -31,15 +31,12 @@ MEMORY_LIMIT = 2 * 1024**3  # bytes of address space for the child
 RUN_SECONDS = 1.5
 
 
-def _compute(command: str, text: str, seconds: float = RUN_SECONDS):
-    """What ``vibcalc COMMAND FILE --json`` computes, in-process, under ``seconds`` of CPU."""
+def answer_json(command: str, problem, deadline) -> str:
+    """The JSON ``vibcalc COMMAND FILE --json`` prints for a loaded problem, under ``deadline`` (one of
+    COMMANDS); the runner's child and the long run (:func:`fuzz.bulk.compute`) share it."""
     from vibcalc import answers as core
-    from vibcalc.lang.build import load
     from vibcalc.render import RenderOptions, render
-    from vibcalc.runtime.deadline import Deadline
 
-    problem = load(text, "fuzz.txt", {}, {})
-    deadline = Deadline(seconds, clock=time.process_time)
     if command == "check":
         rep = core.check(problem, deadline=deadline)
     elif command == "freq":
@@ -49,12 +46,19 @@ def _compute(command: str, text: str, seconds: float = RUN_SECONDS):
     elif command == "derive":
         rep = core.derivation(problem, deadline=deadline)
     elif command == "verify":
-        from vibcalc.answers import verification
-
-        rep = verification(problem, deadline=deadline)
+        rep = core.verification(problem, deadline=deadline)
     else:
         raise AssertionError(command)
     return render(rep, "json", RenderOptions(unit="rad/s", quiet=False, color=False, width=100))
+
+
+def _compute(command: str, text: str, seconds: float = RUN_SECONDS):
+    """What ``vibcalc COMMAND FILE --json`` computes, in-process, under ``seconds`` of CPU."""
+    from vibcalc.lang.build import load
+    from vibcalc.runtime.deadline import Deadline
+
+    problem = load(text, "fuzz.txt", {}, {})
+    return answer_json(command, problem, Deadline(seconds, clock=time.process_time))
 
 
 @dataclass
