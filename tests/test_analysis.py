@@ -35,14 +35,16 @@ def test_negative_parameter_values_keep_symbolic_work_true():
 
 def test_overdamped_mode():
     # ζ = 2.5 > 1: two real roots s = (−c ± √(c² − 4mk))/2m, each a mode of its own (not one merged
-    # "mode" with ω = √(s₁s₂) and ζ)
+    # "mode" with ω = √(s₁s₂)), both with the one degree of freedom's ζ = c/(2√(km)) and ω_n = √(k/m)
     text = "coordinates: x\nparameters: m = 1, k = 100, c = 50\nmass m at x\nspring k stretch x\ndamper c rate x'\n"
     modes = answers.frequencies(load(text)).modes
     roots = sorted([(-50 + math.sqrt(2100)) / 2, (-50 - math.sqrt(2100)) / 2], key=abs)
     assert [md.kind for md in modes] == ["overdamped", "overdamped"]
     assert [md.eigenvalues[0].real for md in modes] == pytest.approx(roots, rel=1e-12)
     assert [md.time_constant for md in modes] == pytest.approx([-1 / s for s in roots], rel=1e-12)
-    assert all(md.omega is None and md.zeta is None and md.closed_form is None for md in modes)
+    assert all(md.omega is None and md.closed_form is None for md in modes)
+    assert [md.zeta for md in modes] == pytest.approx([50 / (2 * math.sqrt(100 * 1))] * 2, rel=1e-12)
+    assert [md.omega_n for md in modes] == pytest.approx([math.sqrt(100 / 1)] * 2, rel=1e-12)
 
 
 def test_singular_mass_matrix_is_a_clear_error():

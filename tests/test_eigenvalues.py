@@ -104,7 +104,10 @@ def test_overdamped_oscillator_shows_both_real_roots():
     assert [md.kind for md in result.modes] == ["overdamped", "overdamped"]
     assert [md.eigenvalues[0].real for md in result.modes] == pytest.approx(roots, rel=1e-12)
     assert [md.time_constant_s for md in result.modes] == pytest.approx([-1 / s for s in roots], rel=1e-12)
-    assert all(md.omega_rad_s is None and md.zeta is None for md in result.modes)  # no merged ω = √(s₁s₂)
+    assert all(md.omega_rad_s is None for md in result.modes)  # no merged ω = √(s₁s₂): two modes
+    # each root carries the one degree of freedom's ζ = c/(2√(km)) and ω_n = √(k/m)
+    assert [md.zeta for md in result.modes] == pytest.approx([c / (2 * np.sqrt(k * m))] * 2, rel=1e-12)
+    assert [md.omega_n_rad_s for md in result.modes] == pytest.approx([np.sqrt(k / m)] * 2, rel=1e-12)
     assert result.to_dict()["equilibrium"]["stability"] == "stable"
 
 

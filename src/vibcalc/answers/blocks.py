@@ -158,7 +158,8 @@ def modes_table(modes, unit: str) -> Table:
 def undamped_table(modes, unit: str) -> list[Table]:
     """The undamped system's natural frequencies (C = 0: det(K − ω²M) = 0) beside the damped modes whose
     |s| they differ from — another problem's numbers, so apart from the modes table and labelled so."""
-    paired = [md for md in modes if md.omega_n is not None and md.modulus is not None]
+    # (the two real roots of an overdamped mode carry its ω_n too: the notes name it once, for the pair)
+    paired = [md for md in modes if md.omega_n is not None and md.modulus is not None and md.kind != "overdamped"]
     if not any(abs(md.omega_n - md.modulus) > 1e-9 * md.modulus for md in paired):
         return []
     key, label, unit_text = UNIT_COLUMNS[unit]
@@ -206,8 +207,24 @@ def selection_notes(modal) -> list[Note]:
 
 
 def mode_notes(modes) -> list[Note]:
-    """What a rigid-body, unstable, overdamped... mode means, in words."""
-    return [Note(f"mode {md.index} is {MODE_WORDS[md.kind]}") for md in modes if md.kind in MODE_WORDS]
+    """What a rigid-body, unstable, overdamped... mode means, in words; the two real roots of one overdamped
+    mode with its ω_n and ζ."""
+    notes = [Note(f"mode {md.index} is {MODE_WORDS[md.kind]}") for md in modes if md.kind in MODE_WORDS]
+    pairs: dict[tuple[float, float], list[int]] = {}
+    for md in modes:
+        if md.kind == "overdamped" and md.zeta is not None and md.omega_n is not None:
+            pairs.setdefault((md.omega_n, md.zeta), []).append(md.index)
+    for (omega_n, zeta), found in pairs.items():
+        if len(found) != 2:
+            continue
+        i, j = found
+        notes.append(
+            Note(
+                f"modes {i} and {j} are the two real roots s = −ζω_n ± ω_n√(ζ² − 1) of one mode: "
+                f"ω_n = {omega_n:.10g} rad/s, ζ = {zeta:.10g} > 1 (overdamped)"
+            )
+        )
+    return notes
 
 
 def step_blocks(steps) -> list[Equations]:

@@ -165,16 +165,17 @@ def damping_ratio_steps(lin: Linearization, modes: list[Mode]) -> list[Step]:
         formulas.append(Labelled(f"ω{i} = |s| = √(Re² + Im²)", number(modulus), rf"\omega_{{{md.index}}} = |s|"))
         formulas.append(Labelled(f"ζ{i} = −Re s/|s|", number(-s.real / modulus), rf"\zeta_{{{md.index}}} = -\Re s/|s|"))
         formulas.append(Labelled(f"ω_d{i} = Im s", number(s.imag), rf"\omega_{{d{md.index}}} = \Im s"))
-    if not formulas:
-        return []
-    steps = [
-        Step(
-            "Damping ratio and damped frequency",
-            formulas,
-            "from each complex pair s = −ζω ± iω√(1 − ζ²): ω = |s|, ζ = −Re s/|s|, ω_d = Im s = ω√(1 − ζ²)",
-            "modes",
+    steps = []
+    if formulas:
+        steps.append(
+            Step(
+                "Damping ratio and damped frequency",
+                formulas,
+                "from each complex pair s = −ζω ± iω√(1 − ζ²): ω = |s|, ζ = −Re s/|s|, ω_d = Im s = ω√(1 − ζ²)",
+                "modes",
+            )
         )
-    ]
+    steps += _real_root_steps(modes)
     if lin.mass_matrix.shape[0] == 1 and modes and modes[0].zeta_closed_form is not None:
         omega_n = (
             modes[0].closed_form
@@ -182,20 +183,58 @@ def damping_ratio_steps(lin: Linearization, modes: list[Mode]) -> list[Step]:
             else sp.sqrt(lin.stiffness_matrix[0, 0] / lin.mass_matrix[0, 0])
         )
         zeta_symbol, omega_symbol = sp.Symbol("zeta"), sp.Symbol("omega_n")
+        formulas = [
+            sp.Eq(omega_symbol, omega_n, evaluate=False),
+            sp.Eq(zeta_symbol, modes[0].zeta_closed_form, evaluate=False),
+        ]
+        if modes[0].kind == "overdamped":  # ζ > 1: two real roots, no damped frequency
+            root = omega_symbol * sp.sqrt(zeta_symbol**2 - 1)
+            formulas += [
+                # in the modes' order: the slower root (mode 1) first
+                sp.Eq(sp.Symbol("s_1"), -zeta_symbol * omega_symbol + root, evaluate=False),
+                sp.Eq(sp.Symbol("s_2"), -zeta_symbol * omega_symbol - root, evaluate=False),
+            ]
+            last = "ζ > 1: the roots s = −ζω_n ± ω_n√(ζ² − 1) are real"
+        else:
+            formulas.append(sp.Eq(sp.Symbol("omega_d"), omega_symbol * sp.sqrt(1 - zeta_symbol**2), evaluate=False))
+            last = "ω_d = ω_n√(1 − ζ²)"
         steps.append(
             Step(
                 "Damping ratio in closed form",
-                [
-                    sp.Eq(omega_symbol, omega_n, evaluate=False),
-                    sp.Eq(zeta_symbol, modes[0].zeta_closed_form, evaluate=False),
-                    sp.Eq(sp.Symbol("omega_d"), omega_symbol * sp.sqrt(1 - zeta_symbol**2), evaluate=False),
-                ],
-                "ω_n = √(k/m), ζ = c/(2√(km)) = c/c_cr with c_cr = 2√(km), ω_d = ω_n√(1 − ζ²)",
+                formulas,
+                f"ω_n = √(k/m), ζ = c/(2√(km)) = c/c_cr with c_cr = 2√(km), {last}",
                 "modes",
             )
         )
     steps += proportional_steps(lin, modes)
     return steps
+
+
+def _real_root_steps(modes: list[Mode]) -> list[Step]:
+    """ω_n = √(s₁s₂) and ζ = −(s₁ + s₂)/(2√(s₁s₂)) > 1 of the two real roots of one overdamped mode (the
+    analysis names the pair only when it is one undamped mode's: one degree of freedom, classical damping)."""
+    pairs: dict[tuple[float, float], list[Mode]] = {}
+    for md in modes:
+        if md.kind == "overdamped" and md.zeta is not None and md.omega_n is not None:
+            pairs.setdefault((md.omega_n, md.zeta), []).append(md)
+    formulas: list[Any] = []
+    for (omega_n, zeta), pair in pairs.items():
+        if len(pair) != 2:
+            continue
+        i, j = _sub(pair[0].index), _sub(pair[1].index)
+        formulas.append(Labelled(f"ω_n = √(s{i}·s{j})", number(omega_n), r"\omega_n = \sqrt{s_1 s_2}"))
+        formulas.append(Labelled(f"ζ = −(s{i} + s{j})/(2ω_n)", number(zeta), r"\zeta = -(s_1 + s_2)/(2\omega_n)"))
+    if not formulas:
+        return []
+    return [
+        Step(
+            "Damping ratio of the real roots",
+            formulas,
+            "two real roots s = −ζω_n ± ω_n√(ζ² − 1) of one mode: ω_n² = s₁s₂ and 2ζω_n = −(s₁ + s₂); ζ > 1, "
+            "overdamped: the mode decays without oscillating",
+            "modes",
+        )
+    ]
 
 
 def proportional(lin: Linearization) -> tuple[Any, Any] | None:

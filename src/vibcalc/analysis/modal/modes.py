@@ -46,7 +46,7 @@ from vibcalc.analysis.modal.numbers import (
     ZERO_TOLERANCE,
     ModeNumbers,
 )
-from vibcalc.analysis.modal.state_space import circulatory_modes, state_space_modes
+from vibcalc.analysis.modal.state_space import attach_undamped, circulatory_modes, state_space_modes
 from vibcalc.errors import Source, UsageError, VibcalcError
 from vibcalc.runtime.deadline import Deadline
 
@@ -146,9 +146,12 @@ def modes(
     found = list(lowest(found, count))
     if roots is not None:
         found = _attach_symbolic_shapes(found, lin, deadline)
-    if n == 1 and lin.damped and roots is not None and lin.gyroscopic_matrix[0, 0] == 0:
+    overdamped = bool(found) and all(md.kind == "overdamped" and md.zeta is not None for md in found)
+    if n == 1 and lin.damped and (roots is not None or overdamped) and lin.gyroscopic_matrix[0, 0] == 0:
         C = lin.damping_matrix[0, 0]
         zeta = su.simplified(C / (2 * sp.sqrt(K[0, 0] * M[0, 0])), deadline)
+        # ζ = c/(2√(km)) of the one degree of freedom: of its pair, or of both real roots when ζ > 1
+        found = [replace(md, zeta_closed_form=zeta) for md in found] if overdamped else found
         found[0] = replace(found[0], zeta_closed_form=zeta)
     return tuple(found)
 
@@ -419,30 +422,12 @@ def modal_analysis(M, K, C=None, count: int | None = None) -> list[ModeNumbers]:
     else:
         out = state_space_modes(M, K, Cn)
         if _symmetric(K) and not np.any(Cn - Cn.T):  # no gyroscopic coupling: ω_n from det(K − ω²M)
-            _attach_undamped(out, undamped_modes(M, K))
+            attach_undamped(out, undamped_modes(M, K), M, K, Cn)
     out = out[:count] if count is not None else out
     for md in out:
         if md.shape_mass_normalised is not None:
             md.shape_mass_normalised = md.shape_mass_normalised / np.sqrt(mass_scale)
     return out
-
-
-def _attach_undamped(damped: list[ModeNumbers], undamped: list[ModeNumbers]) -> None:
-    """ω_n of the undamped system (det(K − ω²M) = 0) beside each damped pair, in the order of the
-    frequencies, when there are as many pairs as undamped oscillations (otherwise the orders do not
-    correspond and no mode gets one). It is the other problem's number, kept apart in ``omega_n``: the
-    mode's own ω, ζ and ω_d are those of its eigenvalue (ω = |s|)."""
-    if any(md.kind == "unstable" for md in undamped + damped):
-        return
-    pairs = sorted(
-        (i for i, md in enumerate(damped) if len(md.eigenvalues) == 2 and md.kind != "rigid-body"),
-        key=lambda i: damped[i].modulus or 0.0,
-    )
-    oscillations = sorted(u.omega or 0.0 for u in undamped if u.kind == "oscillatory")
-    if len(pairs) != len(oscillations):
-        return
-    for i, omega in zip(pairs, oscillations):
-        damped[i].omega_n = omega
 
 
 __all__ = [

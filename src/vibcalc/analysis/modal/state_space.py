@@ -196,3 +196,68 @@ def _free_directions(A, n: int, zeros: int) -> list[ModeNumbers]:
         mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
         out.append(mode)
     return out
+
+
+def attach_undamped(damped: list[ModeNumbers], undamped: list[ModeNumbers], M, K, C) -> None:
+    """The undamped system's numbers on the damped modes of M q̈ + C q̇ + K q = 0 (K and C symmetric): ω_n
+    beside each damped pair, and ω_n and ζ on the two real roots of one overdamped mode."""
+    _pair_undamped(damped, undamped)
+    _overdamped_pairs(damped, undamped, M, K, C)
+
+
+def _pair_undamped(damped: list[ModeNumbers], undamped: list[ModeNumbers]) -> None:
+    """ω_n of the undamped system (det(K − ω²M) = 0) beside each damped pair, in the order of the
+    frequencies, when there are as many pairs as undamped oscillations (otherwise the orders do not
+    correspond and no mode gets one). It is the other problem's number, kept apart in ``omega_n``: the
+    mode's own ω, ζ and ω_d are those of its eigenvalue (ω = |s|)."""
+    if any(md.kind == "unstable" for md in undamped + damped):
+        return
+    pairs = sorted(
+        (i for i, md in enumerate(damped) if len(md.eigenvalues) == 2 and md.kind != "rigid-body"),
+        key=lambda i: damped[i].modulus or 0.0,
+    )
+    oscillations = sorted(u.omega or 0.0 for u in undamped if u.kind == "oscillatory")
+    if len(pairs) != len(oscillations):
+        return
+    for i, omega in zip(pairs, oscillations):
+        damped[i].omega_n = omega
+
+
+def _overdamped_pairs(damped: list[ModeNumbers], undamped: list[ModeNumbers], M, K, C) -> None:
+    """ω_n and ζ > 1 on the two real roots s = −ζω_n ± ω_n√(ζ² − 1) of one undamped mode, when the damping is
+    classical (C M⁻¹K = K M⁻¹C: the undamped shapes uncouple C, and ζᵢ = φᵢᵀCφᵢ/(2ωᵢ) with φᵢ
+    mass-normalised) and both roots are found among the real ones; otherwise a real root belongs to no one
+    undamped mode and keeps no ζ. A repeated ωᵢ (its shapes are not unique) is left alone."""
+    import numpy as np
+
+    real = [i for i, md in enumerate(damped) if md.kind == "overdamped" and len(md.eigenvalues) == 1]
+    if not real:
+        return
+    MK, MC = np.linalg.solve(M, K), np.linalg.solve(M, C)
+    size = float(np.max(np.abs(C))) * float(np.max(np.abs(MK))) or 1.0
+    if np.max(np.abs(C @ MK - K @ MC)) > 1e-9 * size:
+        return
+    scale = max(float(np.max(np.abs(md.eigenvalues))) for md in damped if md.eigenvalues)
+    omegas = [u.omega or 0.0 for u in undamped]
+    left = set(real)
+    for j, u in enumerate(undamped):
+        if u.kind != "oscillatory" or u.shape_mass_normalised is None or not u.omega:
+            continue
+        if any(k != j and abs(w - u.omega) <= 1e-9 * u.omega for k, w in enumerate(omegas)):
+            continue
+        phi, omega = u.shape_mass_normalised, u.omega
+        zeta = float(phi @ C @ phi) / (2 * omega)
+        if zeta <= 1 + CRITICAL:
+            continue
+        roots = (omega * (-zeta + np.sqrt(zeta**2 - 1)), omega * (-zeta - np.sqrt(zeta**2 - 1)))
+        found = []
+        for root in roots:
+            near = [i for i in left if abs(damped[i].eigenvalues[0].real - root) <= 1e-7 * scale]
+            if len(near) != 1:
+                break
+            found.append(near[0])
+        if len(found) != 2 or found[0] == found[1]:
+            continue
+        for i in found:
+            damped[i].omega_n, damped[i].zeta = float(omega), float(zeta)
+            left.discard(i)

@@ -1,0 +1,120 @@
+"""An overdamped mode keeps its ω_n and ζ > 1: for one degree of freedom, and for classical damping (C M⁻¹K =
+K M⁻¹C) in several, the two real roots s = −ζω_n ± ω_n√(ζ² − 1) of one undamped mode are reported with the
+ω_n and ζ they come from. Checked against the textbook's ω_n = √(k/m), ζ = c/(2√(km)), and against ζᵢ =
+φᵢᵀCφᵢ/(2ωᵢ) from scipy's eigh on hand-built matrices; non-classical damping gets no ζ (the real roots belong to
+no one undamped mode)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+from conftest import load
+from scipy.linalg import eigh
+
+ONE_DOF = "coordinates: x\nparameters: m = 1, k = 4, c = 10\nmass m at (x, 0)\nspring k stretch x\ndamper c rate x'\n"
+
+
+def test_one_dof_overdamped_has_the_textbook_omega_n_and_zeta():
+    from vibcalc.answers import frequencies
+
+    result = frequencies(load(ONE_DOF))
+    roots = sorted(np.roots([1.0, 10.0, 4.0]).real)  # m s² + c s + k = 0
+    modes = result.modes
+    assert [md.kind for md in modes] == ["overdamped", "overdamped"]
+    assert sorted(md.eigenvalues[0].real for md in modes) == pytest.approx(roots, rel=1e-12)
+    for md in modes:
+        assert md.omega_n == pytest.approx(math.sqrt(4 / 1), rel=1e-12)
+        assert md.zeta == pytest.approx(10 / (2 * math.sqrt(4 * 1)), rel=1e-12)  # 2.5
+        c, k, m = sp.symbols("c k m", positive=True)
+        named = {x: {"c": 10, "k": 4, "m": 1}[x.name] for x in md.zeta_closed_form.free_symbols}
+        assert float(md.zeta_closed_form.xreplace(named)) == pytest.approx(2.5, rel=1e-12)
+        assert md.omega is None  # no oscillation: no frequency of its own
+
+
+def test_one_dof_overdamped_working_shows_zeta_and_omega_n():
+    from vibcalc.answers import derivation
+
+    steps = {step.title: step for step in derivation(load(ONE_DOF), show_steps=True).steps}
+    closed = steps["Damping ratio in closed form"]
+    values = {"c": 10, "k": 4, "m": 1}
+    shown = {f.lhs.name: f.rhs for f in closed.formula}
+    assert float(shown["omega_n"].xreplace({x: values[x.name] for x in shown["omega_n"].free_symbols})) == 2.0
+    assert float(shown["zeta"].xreplace({x: values[x.name] for x in shown["zeta"].free_symbols})) == 2.5
+    ratio = steps["Damping ratio of the real roots"]
+    numbers = [float(f.expr) for f in ratio.formula]
+    assert numbers == pytest.approx([2.0, 2.5], rel=1e-9)
+
+
+def test_one_dof_overdamped_json_and_notes():
+    import json
+
+    from vibcalc.answers import frequencies
+    from vibcalc.render import RenderOptions, render
+
+    result = frequencies(load(ONE_DOF))
+    data = json.loads(render(result, "json", RenderOptions(unit="rad/s", quiet=False, color=False, width=100)))
+    for mode in data["modes"]:
+        assert mode["zeta"] == pytest.approx(2.5, rel=1e-12)
+        assert mode["omega_n_rad_s"] == pytest.approx(2.0, rel=1e-12)
+    text = render(result, "plain", RenderOptions(unit="rad/s", quiet=False, color=False, width=100))
+    assert "ζ = 2.5" in text and "ω_n = 2 rad/s" in text
+
+
+def _chain(c_matrix):
+    """m = 1, 2 on springs wall–k–m1–k–m2 with k = 100, 50 and the damping matrix given, as a file."""
+    (c11, c12), (_, c22) = c_matrix
+    lines = [
+        "coordinates: x1, x2",
+        "mass 1 at (x1, 0)",
+        "mass 2 at (x2, 0)",
+        "spring 100 stretch x1",
+        "spring 50 stretch x2 - x1",
+    ]
+    # D = ½ q̇ᵀ C q̇ as dampers: c on x1, c on x2, c on x2 − x1 (C = [[a + b, −b], [−b, d + b]])
+    b = -c12
+    a, d = c11 - b, c22 - b
+    for coefficient, rate in ((a, "x1'"), (d, "x2'"), (b, "x2' - x1'")):
+        if coefficient:
+            lines.append(f"damper {coefficient!r} rate {rate}")
+    return "\n".join(lines) + "\n"
+
+
+def _classical_zetas(M, K, C):
+    w2, phi = eigh(K, M)  # mass-normalised φ
+    return np.sqrt(w2), np.array([phi[:, i] @ C @ phi[:, i] / (2 * math.sqrt(w2[i])) for i in range(len(w2))])
+
+
+def test_proportional_damping_with_an_overdamped_mode_gets_each_modes_zeta():
+    from vibcalc.answers import frequencies
+
+    M = np.diag([1.0, 2.0])
+    K = np.array([[150.0, -50.0], [-50.0, 50.0]])
+    C = 0.2 * K  # β = 0.2: ζᵢ = βωᵢ/2 = 0.396, 1.262: the upper mode overdamped, the lower one not
+    omega, zeta = _classical_zetas(M, K, C)
+    assert zeta[0] < 1 < zeta[1]
+    result = frequencies(load(_chain(C.tolist())))
+    over = [md for md in result.modes if md.kind == "overdamped"]
+    assert len(over) == 2
+    expected = sorted(omega[1] * (-zeta[1] + s * math.sqrt(zeta[1] ** 2 - 1)) for s in (1, -1))
+    assert sorted(md.eigenvalues[0].real for md in over) == pytest.approx(expected, rel=1e-9)
+    for md in over:
+        assert md.omega_n == pytest.approx(omega[1], rel=1e-9)
+        assert md.zeta == pytest.approx(zeta[1], rel=1e-9)
+    [pair] = [md for md in result.modes if md.kind == "oscillatory"]
+    assert pair.zeta == pytest.approx(zeta[0], rel=1e-9)
+
+
+def test_non_classical_damping_names_no_zeta_for_real_roots():
+    from vibcalc.answers import frequencies
+
+    M = np.diag([1.0, 2.0])
+    K = np.array([[150.0, -50.0], [-50.0, 50.0]])
+    C = np.array([[300.0, 0.0], [0.0, 0.0]])  # one heavy damper on mass 1: C M⁻¹K ≠ K M⁻¹C
+    assert not np.allclose(C @ np.linalg.solve(M, K), K @ np.linalg.solve(M, C))
+    result = frequencies(load(_chain(C.tolist())))
+    over = [md for md in result.modes if md.kind == "overdamped"]
+    assert over, [md.kind for md in result.modes]
+    assert all(md.zeta is None and md.omega_n is None for md in over)
