@@ -64,6 +64,12 @@ CASES = [
         id="value-not-real",
     ),
     pytest.param(
+        H + "mass m at x\ndamper 1 rate x",
+        "p.txt:4:15: error: the rate of a damper is a velocity [E202]\n  4 | damper 1 rate x\n    |               ^\n"
+        "  hint: write the rate as a velocity, with a prime: damper c rate x' (x' is dx/dt)",
+        id="damper-rate-not-a-velocity",
+    ),
+    pytest.param(
         "coordinates: x\nparameters: m\npoint P = (x, 0)\npoint Q = (x, 0, 1)",
         "p.txt:4:11: error: this point is 3-D but the problem is 2-D [E202]\n  4 | point Q = (x, 0, 1)\n    |           ^^^^^^^^^\n  hint: the first 2-D point is on line 3",
         id="wrong-dimension",

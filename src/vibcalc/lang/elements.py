@@ -98,7 +98,7 @@ class ElementStatements(Draft):
             raise self.error(
                 "the rate of a damper is a velocity",
                 st.rate.span,
-                hint="write the rate with a derivative, e.g. 'damper c rate x''",
+                hint="write the rate as a velocity, with a prime: damper c rate x' (x' is dx/dt)",
                 code=codes.WRONG_KIND,
             )
         validate.check_rate_at_rest(self, st.rate, rate)
