@@ -300,9 +300,10 @@ def _drawn_modes(analysis: Any, prepared) -> list[tuple[Any, Any, float]]:
         fastest = max(rates, default=0.0)
         if fastest == 0.0:
             continue  # no place moves (a turning disc about its centre): nothing to draw for this mode
-        turned = np.asarray(md.initial_state, dtype=complex)[:n]
-        big = int(np.argmax(np.abs(turned)))
-        turned = turned * (abs(turned[big]) / turned[big])
+        if md.shape_phase_deg is not None:  # not in phase (a whirl): φ = shape·e^(i·phase), moving as Re(φ·e^(iθ))
+            turned = np.asarray(md.shape, dtype=float) * np.exp(1j * np.radians(md.shape_phase_deg))
+        else:
+            turned = shape.astype(complex)
         out.append((md, turned, SHARE * size / fastest))
     return out
 

@@ -46,6 +46,17 @@ class Mode:
     eigenvalue_modulus_rad_s: float | None = None  # |s| of a damped (or circulatory) pair, or None
     zeta_closed_form: Any = None  # sympy expression of ζ, or None
     shape_closed_form: Any = None  # sympy column Matrix: the null vector of K − ω²M (first nonzero entry 1), or None
+    shape_phase_deg: Any = None  # numpy array: the phases [deg] of a shape not in phase (φ = shape·e^(i·phase))
+
+    @property
+    def shape_complex(self) -> Any:
+        """φ as a complex numpy array (largest entry 1): ``shape·e^(i·phase)``; real when in phase."""
+        import numpy as np
+
+        if self.shape is None:
+            return None
+        phase = 0.0 if self.shape_phase_deg is None else np.radians(self.shape_phase_deg)
+        return frozen(np.asarray(self.shape, dtype=float) * np.exp(1j * phase))
 
 
 @dataclass(frozen=True)
@@ -366,4 +377,5 @@ def _mode(mode) -> Mode:
         shape_closed_form=None
         if mode.shape_closed_form is None
         else sp.ImmutableMatrix(len(mode.shape_closed_form), 1, list(mode.shape_closed_form)),
+        shape_phase_deg=None if mode.shape_phase_deg is None else frozen(np.array(mode.shape_phase_deg, dtype=float)),
     )

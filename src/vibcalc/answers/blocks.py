@@ -179,6 +179,12 @@ def shape_tables(modal) -> list[Table]:
     for attribute, key, title, kind in (
         ("shape_closed_form", "closed-form-shapes", "closed-form shapes", "expr"),
         ("shape", "shapes", "mode shapes (largest component 1)", "number"),
+        (
+            "shape_phase_deg",
+            "shape-phases",
+            "phases of the shapes, in degrees (entries not in phase: φₖ = shapeₖ·e^(i·phaseₖ))",
+            "number",
+        ),
         ("shape_mass_normalised", "mass-normalised-shapes", "mass-normalised shapes (φᵀMφ = 1)", "number"),
     ):
         shaped = [md for md in modal.modes if getattr(md, attribute) is not None]

@@ -108,6 +108,7 @@ def mode(mode, unit: str) -> dict:
         "omega_squared": expression(mode.omega_squared),
         "zeta_closed_form": expression(mode.zeta_closed_form),
         "shape": None if mode.shape is None else [finite(x) for x in mode.shape],
+        "shape_phase_deg": None if mode.shape_phase_deg is None else [finite(x) for x in mode.shape_phase_deg],
         "shape_closed_form": None
         if mode.shape_closed_form is None
         else [expression(x) for x in mode.shape_closed_form],

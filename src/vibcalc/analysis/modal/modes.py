@@ -45,6 +45,8 @@ from vibcalc.analysis.modal.numbers import (
     ROUND_OFF_ZETA,
     ZERO_TOLERANCE,
     ModeNumbers,
+    complex_shape,
+    signed_magnitudes,
 )
 from vibcalc.analysis.modal.state_space import attach_undamped, circulatory_modes, state_space_modes
 from vibcalc.errors import Source, UsageError, VibcalcError
@@ -71,6 +73,9 @@ class Mode:
     shape_mass_normalised: list | None = None
     initial_state: list | None = None  # (q, q') in the generalized coordinates
     shape_closed_form: list | None = None  # null vector of K − ω²M, first nonzero entry 1
+    # when the entries are not in phase (a whirl, non-proportional damping): φₖ = shapeₖ·e^(i·phaseₖ), shape then
+    # the signed magnitudes and this the phases in degrees, in (−90°, 90°]; None for a real shape
+    shape_phase_deg: list | None = None
     omega_n: float | None = None  # undamped natural frequency from det(K − ω²M) = 0 [rad/s]
     modulus: float | None = None  # |s| of a damped (or circulatory) eigenvalue [rad/s]
     # the eigenvalues s [1/s] of the state matrix that belong to this mode: ±iω undamped, s and s̄ of a
@@ -314,7 +319,14 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
             shape = shape / scale
             half = len(state) // 2
             state = np.concatenate([Nn @ state[:half], Nn @ state[half:]]) / scale
-        shape_list = None if shape is None else _floats(shape)
+        real_list = shape_list = None if shape is None else _floats(shape)
+        phases = None
+        turned = r.shape_complex
+        if turned is not None and Nn is not None:
+            turned = complex_shape(Nn @ turned)
+        if turned is not None:
+            magnitudes, degrees = signed_magnitudes(turned)
+            shape_list, phases = _floats(magnitudes), _floats(degrees)
         out.append(
             Mode(
                 i + 1,
@@ -327,7 +339,8 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
                 shape_mass_normalised=None
                 if r.shape_mass_normalised is None or N is not None
                 else _floats(r.shape_mass_normalised),
-                initial_state=None if state is None else _state_floats(state, shape, shape_list),
+                initial_state=None if state is None else _state_floats(state, shape, real_list),
+                shape_phase_deg=phases,
                 omega_n=r.omega_n,
                 modulus=r.modulus,
                 eigenvalues=tuple(complex(s) for s in r.eigenvalues),

@@ -38,6 +38,45 @@ class ModeNumbers:
     # the eigenvalues s of the state matrix [[0, I], [−M⁻¹K, −M⁻¹C]] that belong to this mode: ±iω of an
     # undamped one, the pair s, s̄ of a damped one, one real s of a real root, (0, 0) of a free direction
     eigenvalues: tuple[complex, ...] = ()
+    # the displacement eigenvector, largest entry 1, when its entries are not in phase (a whirl, a
+    # non-proportionally damped mode): complex; None when it is real to round-off (``shape`` is then all)
+    shape_complex: np.ndarray | None = None
+
+
+def complex_shape(vector: np.ndarray) -> np.ndarray | None:
+    """``vector`` scaled so that its largest entry is 1, when its entries are not in phase; None when
+    it is real to round-off (then :func:`unit_largest` says all).
+
+    >>> complex_shape([1j, 1.0]) is not None, complex_shape([2j, -1j])
+    (True, None)
+    """
+    import numpy as np
+
+    vector = np.asarray(vector, dtype=complex)
+    k = int(np.argmax(np.abs(vector)))
+    if vector[k] == 0:
+        return None
+    scaled = vector / vector[k]
+    return scaled if float(np.max(np.abs(scaled.imag))) > 1e-9 else None
+
+
+def signed_magnitudes(shape: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A complex shape as signed magnitudes and phases in degrees in (−90°, 90°], so that φₖ = shapeₖ·e^(i·phaseₖ):
+    an entry nearly in phase with the largest keeps its sign, one in antiphase its minus sign.
+
+    >>> [list(map(float, a)) for a in signed_magnitudes([1, -0.5 + 0.01j, 1j])]
+    [[1.0, -0.5000999900019995, 1.0], [0.0, -1.1457628381751022, 90.0]]
+    """
+    import numpy as np
+
+    shape = np.asarray(shape, dtype=complex)
+    phase = np.angle(shape, deg=True)  # (−180°, 180°]
+    flip = (phase > 90) | (phase <= -90)
+    magnitude = np.where(flip, -1.0, 1.0) * np.abs(shape)
+    phase = np.where(phase > 90, phase - 180, np.where(phase <= -90, phase + 180, phase))
+    small = np.abs(shape) < 1e-12
+    magnitude[small], phase[small] = 0.0, 0.0
+    return magnitude, phase + 0.0  # + 0.0: no −0.0 for the largest entry's phase
 
 
 def unit_largest(vector: np.ndarray) -> np.ndarray:

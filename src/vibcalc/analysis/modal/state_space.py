@@ -16,6 +16,7 @@ from vibcalc.analysis.modal.numbers import (
     ROUND_OFF_ZETA,
     ZERO_TOLERANCE,
     ModeNumbers,
+    complex_shape,
     mode_order,
     real_state,
     unit_largest,
@@ -62,6 +63,7 @@ def circulatory_modes(M, K) -> list[ModeNumbers]:
                     eigenvalues=_pair(complex(root)),
                 )
                 mode.shape = unit_largest(vector)
+                mode.shape_complex = complex_shape(vector)
                 state = np.concatenate([vector, root * vector])
                 mode.initial_state = real_state(state, len(vector))
                 out.append(mode)
@@ -113,6 +115,7 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
         if kind == "flutter":
             mode.growth_rate = float(s[j].real)
         mode.shape = unit_largest(vectors[:n, j])
+        mode.shape_complex = complex_shape(vectors[:n, j])
         mode.initial_state = real_state(vectors[:, j], n)
         out.append(mode)
     real = sorted((j for j in range(len(s)) if not used[j]), key=lambda j: s[j].real)
