@@ -244,12 +244,15 @@ def test_to_pandas_modes_has_the_documented_columns_and_the_jsons_numbers():
         "time_constant_s",
         "shape[x1]",
         "shape[x2]",
+        "phase_deg[x1]",  # the damper makes C non-proportional: the shapes' entries are not in phase
+        "phase_deg[x2]",
     ]
     assert list(frame.columns) == documented
     data = result.to_dict()["modes"]
     for column in documented[2:12]:
         _equal(frame[column].to_numpy(), [entry[column] for entry in data])
     _equal(frame["shape[x2]"].to_numpy(), [entry["shape"][1] for entry in data])
+    _equal(frame["phase_deg[x2]"].to_numpy(), [entry["shape_phase_deg"][1] for entry in data])
     assert list(frame["kind"]) == [entry["kind"] for entry in data]
     damp = result.damp().to_pandas()
     assert list(damp.columns) == ["mode", "s", "wn_rad_s", "zeta"] and len(damp) == 4

@@ -82,3 +82,17 @@ def test_the_api_gives_the_complex_shape():
     for mode in result.modes:
         phi = mode.shape_complex
         assert np.iscomplexobj(phi) and np.abs(phi) == pytest.approx([1.0, 1.0], rel=1e-9)
+
+
+def test_to_pandas_gives_the_phases_beside_the_shapes():
+    import vibcalc
+
+    frame = vibcalc.parse(GYRO).modes().to_pandas()
+    assert list(frame.columns[-4:]) == ["shape[x]", "shape[y]", "phase_deg[x]", "phase_deg[y]"]
+    for _, row in frame.iterrows():
+        phi = np.array([row["shape[x]"], row["shape[y]"]]) * np.exp(
+            1j * np.radians([row["phase_deg[x]"], row["phase_deg[y]"]])
+        )
+        s = 1j * row["omega_rad_s"]
+        M, G, K = np.eye(2), np.array([[0.0, -2 * W], [2 * W, 0.0]]), k * np.eye(2)
+        assert np.max(np.abs((s**2 * M + s * G + K) @ phi)) < 1e-8 * k

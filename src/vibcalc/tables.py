@@ -312,15 +312,22 @@ def floats(values: Any) -> Any:
 
 def modes_frame(modes: Any, names: tuple[str, ...]) -> Any:
     """A freq or modes result's DataFrame: one row per mode (result.Mode), the columns of
-    :data:`MODE_COLUMNS`, then ``shape[q]`` for each mode coordinate q (nan without a shape)."""
+    :data:`MODE_COLUMNS`, then ``shape[q]`` for each mode coordinate q (nan without a shape), and
+    ``phase_deg[q]`` when some shape's entries are not in phase (0 for an in-phase shape)."""
     pd = pandas_module()
+    phased = any(mode.shape_phase_deg is not None for mode in modes)
     rows = []
     for mode in modes:
         shape = mode.shape if mode.shape is not None else [math.nan] * len(names)
         row = {column: getattr(mode, column) for column in MODE_COLUMNS}
         row.update({f"shape[{name}]": float(x) for name, x in zip(names, shape)})
+        if phased:
+            phase = mode.shape_phase_deg if mode.shape_phase_deg is not None else [0.0] * len(names)
+            phase = phase if mode.shape is not None else [math.nan] * len(names)
+            row.update({f"phase_deg[{name}]": float(x) for name, x in zip(names, phase)})
         rows.append(row)
     columns = [*MODE_COLUMNS, *(f"shape[{name}]" for name in names)]
+    columns += [f"phase_deg[{name}]" for name in names] if phased else []
     return pd.DataFrame(rows, columns=columns).astype({c: float for c in columns[2:]})
 
 
