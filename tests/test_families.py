@@ -76,7 +76,7 @@ for i in 1..2: for j in 1..i: spring k stretch x[i]
         ("spring k stretch k[1]", "'k' is not an indexed family"),
         ("for i in 1..N/2: spring k stretch x[i]", "the loop's last value must be a whole number"),
         ("for k in 1..N: spring 1 stretch x[k]", "'k' is declared twice"),
-        ("coordinates: z[1..20000]", "expand to more than 10000"),
+        ("coordinates: z[1..60000]", "expand to more than 50000"),
         ("coordinates: z[3..1]", "the family z[3..1] is empty"),
         ("spring k stretch x[i]", "undefined name 'i'"),
         ("for i in 1..N: spring k stretch x[i]*theta", "undefined name 'theta'"),

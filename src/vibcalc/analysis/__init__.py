@@ -34,14 +34,16 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.analysis.equilibria.search import Equilibrium, EquilibriumSearch, find_equilibria
+from vibcalc.analysis.equilibria.search import Equilibrium, EquilibriumSearch, assembled_search, find_equilibria
 from vibcalc.analysis.forms import StaticForms, static_forms
+from vibcalc.analysis.linear.assembled import AssembledSystem, assembled_system
 from vibcalc.analysis.linear.condense import Condensation, condense, massless_modes, model_geometry
 from vibcalc.analysis.linear.linearize import Linearization, linearize
 from vibcalc.analysis.modal.modes import (
     SYMBOLIC_DOF_LIMIT,
     ClosedForms,
     Mode,
+    assembled_modes,
     closed_forms,
     lowest,
     modes,
@@ -57,7 +59,7 @@ from vibcalc.analysis.periodic import (
 )
 from vibcalc.analysis.steady import SteadyMotion, cyclic_mode_shape, steady_motion
 from vibcalc.analysis.support import symbolic_power_of_coordinate, to_numpy
-from vibcalc.errors import VibcalcError
+from vibcalc.errors import VibcalcError, codes
 from vibcalc.mechanics import Mechanics
 from vibcalc.runtime.blas import one_thread as one_blas_thread
 from vibcalc.runtime.deadline import Deadline, DeadlineExpired
@@ -80,6 +82,10 @@ __all__ = [
     "to_numpy",
 ]
 
+
+# the most coordinates the general path takes (the most the families could expand to before the assembled path):
+# its stages hold n × n sympy matrices
+GENERAL_DOF_LIMIT = 10_000
 
 # what each stage does, for the error that says which step was too big for the deadline
 STAGE_WORDS = {
@@ -125,12 +131,13 @@ class Analysis:
         if symbolic is None:
             symbolic = dof <= SYMBOLIC_DOF_LIMIT or not self.problem.fully_numeric
             # q^n with n a parameter: ∂(q^n)/∂q = n q^n/q is 0/0 at q = 0 until n has its value
-            if self.problem.fully_numeric and symbolic_power_of_coordinate(mechanics):
+            if symbolic and self.problem.fully_numeric and symbolic_power_of_coordinate(mechanics):
                 symbolic = False
         self.symbolic = symbolic
+        self.assembled = _assembled(mechanics, symbolic)  # a big linear system of masses and springs, or None
         self.values = self.problem.values
         self.mode_count: int | None = None  # --modes N: only the N lowest modes
-        self._results: dict[str, Any] = {}
+        self._results: dict[str, Any] = _assembled_stages(self.assembled, mechanics, self.deadline)
         self._last_stage: str | None = None
 
     def _once(self, name: str, compute: Callable[[], Any]) -> Any:
@@ -291,6 +298,8 @@ class Analysis:
         return list(self._once("modes", lambda: self._with_massless(self._modes())))
 
     def _modes(self) -> tuple[Mode, ...]:
+        if self.assembled is not None:
+            return lowest(assembled_modes(self.assembled, self.mode_count), self.mode_count)
         try:
             return modes(
                 self.reduced,
@@ -396,6 +405,38 @@ class Analysis:
     def gyroscopic_matrix(self) -> sp.Matrix:
         """G at the equilibrium."""
         return self.linearization.gyroscopic_matrix
+
+
+def _assembled(mechanics: Mechanics, symbolic: bool) -> AssembledSystem | None:
+    """The system's M and K assembled numerically (:mod:`~vibcalc.analysis.linear.assembled`: a rule of the
+    system alone), or None for the general path, which refuses more than :data:`GENERAL_DOF_LIMIT` coordinates."""
+    system = None if symbolic else assembled_system(mechanics)
+    dof = mechanics.reduction.degrees_of_freedom
+    if system is None and dof > GENERAL_DOF_LIMIT:
+        raise VibcalcError(
+            f"this system has {dof} coordinates: the general analysis takes at most {GENERAL_DOF_LIMIT}",
+            hint="only a linear system of point masses and springs (M and K assembled numerically) may be larger",
+            source=mechanics.problem.source,
+            code=codes.TOO_LARGE,
+        )
+    return system
+
+
+def _assembled_stages(system: AssembledSystem | None, mechanics: Mechanics, deadline: Deadline) -> dict[str, Any]:
+    """The stages an assembled system's analysis knows at once, under the names :class:`Analysis` keeps them:
+    the search (q = 0), no time variation, M and K (C = G = 0), no condensation (every coordinate has its mass)."""
+    if system is None:
+        return {}
+    search = assembled_search(system, mechanics, deadline)
+    at = search.matrices
+    zero = at.circulatory
+    linearization = Linearization(system.names, at.mass, zero, zero, at.stiffness, at.stiffness, zero, None, False)
+    return {
+        "search": search,
+        "time_variation": TimeVariation("none"),
+        "linearization": linearization,
+        "condensation": None,
+    }
 
 
 def _inertia_elsewhere(analysis: Analysis) -> bool:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import weakref
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import sympy as sp
@@ -62,17 +63,23 @@ class _Static:
     """Rewrites expressions of q(t) in plain symbols."""
 
     def __init__(self, mech: Mechanics, q: tuple, v: tuple, symbolic: bool):
-        self.velocity = dict(zip(mech.qd, v))  # q̇(t), built once per problem
+        self._mech, self._v = mech, v
         self.position = dict(zip(mech.q, q))
         self.values = mech.problem.values if not symbolic else None
         self.source: Source | None = mech.problem.source
+
+    @cached_property
+    def velocity(self) -> dict:
+        """q̇(t) → its plain symbol, built once per problem, when first needed."""
+        return dict(zip(self._mech.qd, self._v))
 
     def __call__(self, expr: Any) -> Any:
         if not hasattr(expr, "xreplace"):
             if isinstance(expr, int):
                 return sp.Integer(expr)
             return sp.Float(expr) if isinstance(expr, float) else expr
-        out = expr.xreplace(self.velocity).xreplace(self.position)
+        # an expression without q̇(t) needs no velocity map (building it differentiates every coordinate)
+        out = (expr.xreplace(self.velocity) if expr.has(sp.Derivative) else expr).xreplace(self.position)
         if self.values:
             out = out.xreplace(self.values)
         if out.has(sp.Derivative):

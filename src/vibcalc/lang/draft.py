@@ -19,9 +19,11 @@ from vibcalc.lang import units
 from vibcalc.lang.typed import TypedEvaluator
 
 MAX_ABOUT = 1e9  # |starting value|: beyond it float positions and angles are noise
-# Statements that families and loops may expand to: each builds sympy expressions (≈ 1 ms) and adds terms the
-# analysis differentiates; 10,000 is a 5,000-mass chain, past which the run is minutes, not a problem file.
-MAX_EXPANDED = 10_000
+# Members and statements that families and loops may expand to, counted before any is built: each builds sympy
+# expressions (≈ 0.5 ms). 50,000 lets a 10,000-mass chain (30,000: the family and two loops) through, whose M and K
+# the analysis assembles numerically (analysis/linear/assembled.py); reading that many costs ≈ 25 s, within
+# --timeout. The general (symbolic) path takes at most analysis.GENERAL_DOF_LIMIT coordinates.
+MAX_EXPANDED = 50_000
 
 
 class Draft(TypedEvaluator):

@@ -77,6 +77,7 @@ from vibcalc.analysis.equilibria.problem import (
     time_symbols,
 )
 from vibcalc.analysis.forms import StaticForms, to_static
+from vibcalc.analysis.linear.assembled import AssembledSystem
 from vibcalc.analysis.linear.linearize import PointMatrices, matrices_at
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
@@ -281,12 +282,41 @@ def _choose(ctx: EquilibriumContext, found: list[Equilibrium]) -> tuple[int, boo
 
 def static_deflections(ctx: EquilibriumContext, eq: Equilibrium) -> tuple[tuple[str, sp.Expr], ...]:
     """(spring, stretch at the equilibrium) for every spring."""
-    mech = ctx.mech
+    return spring_deflections(ctx.mech, ctx.forms.symbolic, eq, ctx.deadline)
+
+
+def spring_deflections(
+    mech: Mechanics, symbolic: bool, eq: Equilibrium, deadline: Deadline
+) -> tuple[tuple[str, sp.Expr], ...]:
+    """(spring, stretch at ``eq``) for every spring whose stretch there does not depend on time, the
+    stretch in the plain symbols of the forms (``symbolic``: those of the symbolic forms)."""
     out = []
     for element in mech.problem.elements_of(m.Spring):
-        stretch = to_static(mech, mech.substitute(mech.spring_stretch(element)), ctx.forms.symbolic)
+        stretch = to_static(mech, mech.substitute(mech.spring_stretch(element)), symbolic)
         value = stretch.xreplace(eq.values)
         if value.has(mech.t):
             continue
-        out.append((element.text, su.simplified(value, ctx.deadline)))
+        out.append((element.text, su.simplified(value, deadline)))
     return tuple(out)
+
+
+def assembled_search(system: AssembledSystem, mech: Mechanics, deadline: Deadline) -> EquilibriumSearch:
+    """The search's result for a system assembled numerically (:mod:`~vibcalc.analysis.linear.assembled`),
+    what the general search finds for it: the one equilibrium q = 0 (linear statics; stable, K being
+    positive definite), M and K there as sparse sympy matrices of Floats, the springs' stretch there."""
+    from vibcalc.analysis.forms import static_symbols
+    from vibcalc.analysis.linear.assembled import sympy_matrix
+
+    q, _ = static_symbols(mech)
+    zero = sp.Float(0.0)
+    equilibrium = Equilibrium(
+        {s_: zero for s_ in q}, stability="stable", numeric={str(s_): 0.0 for s_ in q}, chosen=True, how="linear"
+    )
+    M, K, Z = sympy_matrix(system, "mass"), sympy_matrix(system, "stiffness"), sympy_matrix(system, "zero")
+    return EquilibriumSearch(
+        (equilibrium,),
+        PointMatrices(None, M, K, Z, K),
+        spring_deflections(mech, False, equilibrium, deadline),
+        numbers_first=True,
+        complete=True,
+    )

@@ -62,26 +62,93 @@ def banded_eigh(K, M, count: int | None = None, top: bool = False, values_only: 
     band = int(np.max(np.abs(rows - cols))) if len(rows) else 0
     if band > n // 8:
         return None
-    from scipy.linalg import eig_banded, eigh_tridiagonal, eigvalsh_tridiagonal
-
     scale = 1.0 / np.sqrt(np.diag(M))
     A = (K + K.T) / 2 * scale[:, None] * scale[None, :]
+    bands = [np.diag(A, -d).copy() for d in range(max(band, 1) + 1)]
+    return _solve_bands(bands, scale, count, top, values_only)
+
+
+def _solve_bands(bands: list, scale, count: int | None, top: bool, values_only: bool):
+    """:func:`banded_eigh`'s solve of D^(-1/2) K D^(-1/2), given as its diagonals (``bands[d]``: the
+    entries (i + d, i)), with ``scale`` = D^(-1/2)."""
+    import numpy as np
+    from scipy.linalg import eig_banded, eigh_tridiagonal, eigvalsh_tridiagonal
+
+    n, band = len(bands[0]), len(bands) - 1
     select = {} if count is None else {"select": "i", "select_range": (0, count - 1)}
     if top:
         select = {"select": "i", "select_range": (n - 1, n - 1)}
     if band <= 1:
-        diagonal, off = np.diag(A).copy(), np.diag(A, -1).copy()
+        diagonal, off = bands[0], bands[1]
         if top or values_only:
             return eigvalsh_tridiagonal(diagonal, off, **select), None
         w2, psi = eigh_tridiagonal(diagonal, off, **select)
     else:
         lower = np.zeros((band + 1, n))
         for d in range(band + 1):
-            lower[d, : n - d] = np.diag(A, -d)
+            lower[d, : n - d] = bands[d]
         if top or values_only:
             return eig_banded(lower, lower=True, eigvals_only=True, **select), None
         w2, psi = eig_banded(lower, lower=True, **select)
     return w2, scale[:, None] * psi
+
+
+def sparse_banded_eigh(mass_diagonal, K, band: int, count: int | None = None, top: bool = False):
+    """:func:`banded_eigh` of a diagonal M (its diagonal) and a sparse symmetric K (scipy.sparse) of
+    bandwidth ``band``: the same diagonals, computed entry by entry as the dense one computes them, to
+    the same solver, so the same numbers, without an n × n array."""
+    import numpy as np
+
+    n = len(mass_diagonal)
+    scale = 1.0 / np.sqrt(mass_diagonal)
+    bands = []
+    for d in range(max(band, 1) + 1):
+        below, above = K.diagonal(-d), K.diagonal(d)  # (i + d, i) and (i, i + d)
+        bands.append((below + above) / 2 * scale[d:] * scale[: n - d])
+    return _solve_bands(bands, scale, count, top, top)
+
+
+def banded_lowest(mass_diagonal, K, band: int) -> float:
+    """The lowest λ of K φ = λ M φ alone (diagonal M, sparse banded K)."""
+    return float(sparse_banded_eigh(mass_diagonal, K, band, count=1, top=False)[0][0])
+
+
+def sparse_undamped_modes(mass_diagonal, K, band: int, count: int | None = None) -> list[ModeNumbers]:
+    """:func:`modal_analysis` of M q̈ + K q = 0 with a diagonal M and a sparse banded K, as the dense path
+    computes it for a chain (the scaling of M to unit size, the cut solve, the zero tolerance's scale,
+    the mass normalisation), in O(n · count) memory."""
+    import numpy as np
+
+    n = len(mass_diagonal)
+    if n == 0:
+        return []
+    mass_scale = float(np.max(np.abs(np.sort(mass_diagonal))))
+    diagonal, K = mass_diagonal / mass_scale, K / mass_scale
+    cut = count if count is not None and count < n and n >= BANDED_FROM else None
+    w2, vectors = sparse_banded_eigh(diagonal, K, band, cut)
+    if count is not None and cut is None:
+        w2, vectors = w2[:count], vectors[:, :count]
+    if cut is None:
+        largest = float(np.max(np.abs(w2)))
+    else:
+        top = float(sparse_banded_eigh(diagonal, K, band, top=True)[0][-1])
+        largest = max(float(np.max(np.abs(w2))), abs(top))
+    coo = K.tocoo()
+    ratios = float(np.max(np.abs(coo.data / diagonal[coo.row]))) if coo.nnz else 0.0
+    scale = max(ratios, largest)
+    # in the layout M @ vectors has (C order): einsum's order of summation, so its last bit, follows the layout
+    masses = np.einsum("ij,ij->j", vectors, np.ascontiguousarray(diagonal[:, None] * vectors))
+    out = []
+    for j, value in enumerate(w2):
+        vector = vectors[:, j]
+        mass_norm = vector / np.sqrt(abs(masses[j]))
+        mode = real_w2_mode(float(value), ZERO_TOLERANCE * scale)
+        mode.shape = unit_largest(vector)
+        mode.shape_mass_normalised = mass_norm * (1 if mass_norm @ mode.shape >= 0 else -1)
+        mode.shape_mass_normalised = mode.shape_mass_normalised / np.sqrt(mass_scale)
+        mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
+        out.append(mode)
+    return out[:count] if count is not None else out
 
 
 def real_w2_mode(w2: float, tol: float) -> ModeNumbers:
@@ -139,8 +206,11 @@ def undamped_modes(M, K, count: int | None = None) -> list[ModeNumbers]:
 __all__ = [
     "BANDED_FROM",
     "banded_eigh",
+    "banded_lowest",
     "largest_eigenvalue",
     "real_w2_mode",
+    "sparse_banded_eigh",
+    "sparse_undamped_modes",
     "symmetric_generalized_eigh",
     "undamped_modes",
 ]

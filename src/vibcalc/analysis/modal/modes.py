@@ -53,6 +53,8 @@ from vibcalc.runtime.deadline import Deadline
 if TYPE_CHECKING:
     import numpy as np
 
+    from vibcalc.analysis.linear.assembled import AssembledSystem
+
 
 @dataclass(frozen=True)
 class Mode:
@@ -280,7 +282,6 @@ def _attach_closed_forms(found: list[Mode], roots: list, values: dict) -> list[M
 def numeric_modes(lin: Linearization, values: dict, source: Source | None, count: int | None = None) -> list[Mode]:
     """The modes in numbers (shapes mapped back to the coordinates through the tangent basis);
     with ``count``, the lowest ``count`` of them at least (exactly those for a big undamped system)."""
-    import numpy as np
 
     M = su.to_numpy(lin.mass_matrix, values)
     K = su.to_numpy(lin.stiffness_matrix, values)
@@ -298,7 +299,22 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
             source=source,
         ) from None
     N = lin.tangent_basis
-    Nn = su.to_numpy(N, values) if N is not None else None
+    return modes_of_numbers(results, su.to_numpy(N, values) if N is not None else None)
+
+
+def assembled_modes(system: AssembledSystem, count: int | None = None) -> list[Mode]:
+    """The modes of a system assembled numerically (:mod:`~vibcalc.analysis.linear.assembled`): the
+    undamped banded solve of :func:`numeric_modes`, from the sparse K, for the ``count`` lowest."""
+    from vibcalc.analysis.modal.eigen import sparse_undamped_modes
+
+    return modes_of_numbers(sparse_undamped_modes(system.mass_diagonal, system.stiffness, system.band, count), None)
+
+
+def modes_of_numbers(results: list, Nn) -> list[Mode]:
+    """:class:`Mode` results of the numeric solvers' :class:`ModeNumbers` (``Nn``: the tangent basis in
+    numbers, or None), lowest first."""
+    import numpy as np
+
     out = []
     for i in range(len(results)):
         r = results[i]
@@ -322,7 +338,7 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
                 growth_rate=r.growth_rate,
                 shape=shape_list,
                 shape_mass_normalised=None
-                if r.shape_mass_normalised is None or N is not None
+                if r.shape_mass_normalised is None or Nn is not None
                 else _floats(r.shape_mass_normalised),
                 initial_state=None if state is None else _state_floats(state, shape, shape_list),
                 omega_n=r.omega_n,
@@ -453,10 +469,12 @@ __all__ = [
     "ClosedForms",
     "Mode",
     "ModeNumbers",
+    "assembled_modes",
     "closed_forms",
     "lowest",
     "modal_analysis",
     "modes",
+    "modes_of_numbers",
     "numeric_modes",
     "stability",
 ]
