@@ -2,6 +2,7 @@
 
     uv run python bench/issue26.py                    # every row (many minutes on a loaded machine)
     uv run python bench/issue26.py --only start       # the start-up rows
+    uv run python bench/issue26.py --only chains      # the chains (M and K assembled numerically)
     uv run python bench/issue26.py --no-peer --repeat 1
 
 Each figure is a fresh process's user + system CPU time and peak RSS (``os.wait4``, as bench/issue_table.py
@@ -86,12 +87,27 @@ def big_rows(repeat: int, folder: Path, peer: bool) -> None:
     if timed[40][0] and timed[320][0]:
         growth = math.log(timed[320][0] / timed[40][0]) / math.log(8)
         print(f"  {'  cost growth from 40 to 320 links: n^':<46} {growth:>8.2f}  (target ≤ 1.5)", flush=True)
+    chain_rows(repeat)
+
+
+def chain_rows(repeat: int) -> None:
+    """The chains written with a family and loops (M and K assembled numerically), with their peak RSS; the
+    memory of --modes 10 at 3000 and 10,000 masses shows its growth with n."""
     loop = "problems/spring-chain-loop.txt"
-    for n, modes, target in ((1000, [], "≤ 2 s, ≤ 200 MB"), (10000, ["--modes", "10"], "≤ 20 s, < 1 GB")):
+    rows = (
+        (1000, [], "≤ 2 s, ≤ 200 MB"),
+        (3000, ["--modes", "10"], "(memory growth)"),
+        (10000, ["--modes", "10"], "≤ 20 s, < 1 GB"),
+    )
+    peaks = {}
+    for n, modes, target in rows:
         ours = median_cpu(VIBCALC + ["freq", "-q", *LONG, loop, "--set", f"N={n}", *modes], repeat, 900)
         floor = median_cpu([PY, "-c", CHAIN_FLOOR, str(n)], repeat, 900)
         ratio = f"{ours[0] / floor[0]:.0f}×" if ours[0] and floor[0] else "–"
         _row(f"{n}-mass chain freq {' '.join(modes)}".strip(), ours, target, "floor: the eigen-solve", floor, ratio)
+        peaks[n] = ours[1]
+    growth = (peaks[10000] - peaks[3000]) / 7
+    print(f"  {'  peak RSS growth, --modes 10, 3000 → 10,000:':<46} {growth:>8.1f} MB per 1000 masses", flush=True)
 
 
 def other_rows(repeat: int, folder: Path) -> None:
@@ -110,7 +126,7 @@ def other_rows(repeat: int, folder: Path) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--only", choices=("start", "big", "other"), default=None)
+    parser.add_argument("--only", choices=("start", "big", "chains", "other"), default=None)
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--no-peer", action="store_true")
     options = parser.parse_args()
@@ -123,6 +139,8 @@ def main() -> None:
         start_rows(options.repeat)
     if options.only in (None, "big"):
         big_rows(options.repeat, folder, not options.no_peer)
+    if options.only == "chains":
+        chain_rows(options.repeat)
     if options.only in (None, "other"):
         other_rows(options.repeat, folder)
     print(f"# load at the end {os.getloadavg()[0]:.1f}")

@@ -17,7 +17,9 @@ the machine is shared. Medians of N runs, and the smallest.
    `PYTHONDONTWRITEBYTECODE=1` (containers, CI: nothing cached is ever written, so what
    was not compiled at install is compiled on every run) and with a writable cache.
 
-Target: `--help` under 100 ms, importing neither sympy nor numpy (a test checks that).
+Target: `--help` under 60 ms, importing neither typer nor sympy nor numpy (tests/test_help_text.py checks that
+and that its text is the typer app's): the console script prints the app's stored text (vibcalc/help_text.py)
+on a terminal of 80 columns or more; the row at 79 columns is the typer app answering.
 The dependencies come from uv's cache; run `uv sync` first.
 """
 
@@ -83,6 +85,9 @@ def project_env(runs: int) -> None:
             "vibcalc " + " ".join(a if a != PULLEY else "problems/pulley.txt" for a in args),
             _median(command, _env(False), runs),
         )
+    help_by_typer = [sys.executable, "-m", "vibcalc", "--help"]
+    _row("vibcalc --help at 79 columns (typer answers)", _median(help_by_typer, _env(False, COLUMNS="79"), runs))
+    _row("python -c 'import typer'", _median([sys.executable, "-c", "import typer"], _env(False), runs))
     _row("the floor: python -c 'import sympy'", _median([sys.executable, "-c", "import sympy"], _env(False), runs))
     _row("bare python -c pass (for scale)", _median([sys.executable, "-c", "pass"], _env(False), runs))
     with tempfile.TemporaryDirectory(prefix="vibcalc-source-") as scratch:

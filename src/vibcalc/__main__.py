@@ -3,11 +3,13 @@
 Ctrl-C must end quietly with exit 130 at any moment, even while the first
 imports run, so the handler is installed here before anything else is imported.
 
-Two shortcuts of the process's own (bench/startup.py measures them; docs/performance.md has the numbers):
+Three shortcuts of the process's own (bench/startup.py measures them; docs/performance.md has the numbers):
 the cyclic garbage collector is off while the imports run and the import-time objects are then
 frozen out of it (:func:`_collect_from_now_on`), and the process ends with ``os._exit`` once the
 output is flushed and the ``atexit`` handlers have run (:func:`_end`), instead of tearing down
-the interpreter object by object. Both cost a 1-DOF run about a quarter of its CPU time.
+the interpreter object by object. Both cost a 1-DOF run about a quarter of its CPU time. And
+``vibcalc``, ``--help``, ``-h``, ``--version`` and ``-V`` print the typer app's text stored in
+:mod:`vibcalc.help_text` without importing the command line (typer's import alone is ≈ 0.1 s).
 """
 
 import gc
@@ -137,6 +139,12 @@ def main() -> None:
     signal.signal(signal.SIGINT, _interrupted)
     signal.signal(signal.SIGTERM, _interrupted)
     gc.disable()  # until the core is imported (_collect_from_now_on)
+    if len(sys.argv) <= 2:  # vibcalc, --help, -h, --version, -V: the app's text without importing typer
+        from vibcalc import help_text
+
+        code = help_text.answer(sys.argv[1:])
+        if code is not None:
+            _end(code)
     _one_blas_thread()
     _NotLoadedFinder.names.update(name for name in _STANDING_IN if name not in sys.modules)
     if _NotLoadedFinder.names:
