@@ -97,3 +97,8 @@ def test_the_fast_path_steps_aside_where_it_would_differ(monkeypatch):
     assert help_text.answer(["freq"]) is None
     assert help_text.answer(["--help", "freq"]) is None
     assert help_text.answer(["--version", "--help"]) is None
+
+
+def test_a_shells_completion_is_the_apps():
+    done = _console([], _VIBCALC_COMPLETE="complete_bash", COMP_WORDS="vibcalc fr", COMP_CWORD="1")
+    assert b"freq" in done.stdout.split()

@@ -5,12 +5,14 @@ alone costs more than the whole answer should: bench/startup.py).
 :data:`TEXT` is written by ``docs/make_help.py`` from the real typer app, and tests/test_help_text.py fails
 when it and the app's output differ (same width, no colour, not a terminal), so it cannot go stale silently.
 The fast path answers only where the app's output is that text: a terminal of 80 columns or more (click
-wraps at min(columns, 80) − 2; ``COLUMNS`` counts as it does for click) and a UTF-8 stdout; anywhere else
-the typer app answers. The app prints no colour here (no rich markup), so ``NO_COLOR`` changes nothing.
+wraps at min(columns, 80) − 2; ``COLUMNS`` counts as it does for click) and a UTF-8 stdout; anywhere else,
+and for a shell's completion (``_VIBCALC_COMPLETE``), the typer app answers. The app prints no colour here
+(no rich markup), so ``NO_COLOR`` changes nothing.
 """
 
 from __future__ import annotations
 
+import os
 import shutil
 import sys
 
@@ -65,6 +67,8 @@ def answer(args: list[str]) -> int | None:
     code; None when the typer app must answer (other arguments, a narrow terminal, another encoding)."""
     from vibcalc import __version__
 
+    if "_VIBCALC_COMPLETE" in os.environ:  # a shell's completion asks the app
+        return None
     if args and args[0] in VERSION_OPTIONS and len(args) == 1:
         text, stream, code = f"vibcalc {__version__}\n", sys.stdout, 0
     elif not args or (len(args) == 1 and args[0] in HELP_OPTIONS):

@@ -14,8 +14,8 @@ input is a function of its number alone.
               ``sqrt(1e-320)``, 60-digit integers...) in values, coefficients, stretches, ``along`` and
               ``about``.
 ``limits``    the edges of the size limits (lib/reading.py, lang/bounds.py: line length, nesting, operators,
-              digits, exponents, lines, bytes, loop families up to 10,000 and one past): each side of each edge,
-              and indexed families big enough that only the deadline stops them.
+              digits, exponents, lines, bytes, loop families up to draft.MAX_EXPANDED and one past): each side
+              of each edge, and indexed families big enough that only the deadline stops them.
 ``signals``   a SIGINT or SIGTERM at a seeded moment of an ``--export`` write (in a forked child with the
               console script's handler): the target is its old self or the whole new file, its permissions
               kept, and no temporary file is left.

@@ -53,7 +53,11 @@ def _linear_coefficients(expr: Any, index: dict, values: dict, constant: bool = 
     """{coordinate index: coefficient} of an expression linear and homogeneous in the coordinates, with
     numeric coefficients; None for anything else (a product, a function, a symbol, a constant part unless
     ``constant`` allows one)."""
-    expr = sp.sympify(expr).xreplace(values) if values else sp.sympify(expr)
+    if isinstance(expr, int | float):  # a number the model kept as Python's (the model's values are sympy's)
+        expr = sp.Integer(expr) if isinstance(expr, int) else sp.Float(expr)
+    if not isinstance(expr, sp.Expr):
+        return None
+    expr = expr.xreplace(values) if values else expr
     out: dict[int, float] = {}
     for term, coefficient in expr.as_coefficients_dict().items():
         if constant and term is sp.S.One and coefficient.is_Number:
