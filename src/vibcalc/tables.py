@@ -250,12 +250,16 @@ class TimeHistory:
 def sweep_frame(sweep: Any) -> Any:
     """A sweep's grid as a DataFrame, one row per grid point: each swept parameter, ``equilibrium[q]`` per
     coordinate, then ``omega_rad_s[i]``, ``zeta[i]``, ``growth_rate_per_s[i]`` per mode i (from 1), and
-    ``stable``."""
+    ``stable``; periodic coefficients (a Floquet sweep): ``growth_rate_per_s[1]`` = ln(max |μ|)/T, then
+    ``period_s`` and ``largest_multiplier``."""
     pd = pandas_module()
     data: dict[str, Any] = {name: sweep.grid[:, i] for i, name in enumerate(sweep.parameters)}
     data.update({f"equilibrium[{name}]": sweep.equilibrium[:, i] for i, name in enumerate(sweep.coordinates)})
     for label, values in (("omega_rad_s", sweep.omega), ("zeta", sweep.zeta), ("growth_rate_per_s", sweep.growth)):
         data.update({f"{label}[{i + 1}]": values[:, i] for i in range(values.shape[1])})
+    if sweep.floquet is not None:  # periodic coefficients: the growth rate is ln(max |μ|)/T
+        data["period_s"] = sweep.floquet.period
+        data["largest_multiplier"] = sweep.floquet.largest
     data["stable"] = sweep.stable
     return pd.DataFrame(data)
 

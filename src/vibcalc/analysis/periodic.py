@@ -164,7 +164,7 @@ def _numbers(matrix: sp.Matrix, t: sp.Symbol, values: dict, time: float) -> list
     return complex_entries(numeric.xreplace({t: time}))
 
 
-def _excitation_at(forms: StaticForms, point: dict) -> sp.Matrix:
+def excitation_at(forms: StaticForms, point: dict) -> sp.Matrix:
     """The forces' part that depends on t at rest at ``point`` (excitation, left out of the free vibration):
     the residual less it is what the motion of the system itself leaves at rest."""
     rest = {vi: sp.Integer(0) for vi in forms.v}
@@ -187,7 +187,7 @@ def has_explicit_time(expr: Any, t: sp.Symbol) -> bool:
     return expr.subs(moving).has(t) if moving else True
 
 
-def _time_line(problem: m.Problem, t: sp.Symbol) -> Any:
+def time_line(problem: m.Problem, t: sp.Symbol) -> Any:
     """The span of the first point, element or constraint that brings t in explicitly (for refusals)."""
     for point in problem.points:
         if any(has_explicit_time(c, t) for c in point.position.components):
@@ -223,7 +223,7 @@ def _frequencies(matrices: list[sp.Matrix], t: sp.Symbol) -> list[float] | None:
     return found
 
 
-def _period(frequencies: list[float]) -> float | None:
+def common_period(frequencies: list[float]) -> float | None:
     """The common period of sinusoids at these angular frequencies (None if incommensurate)."""
     base = min(frequencies)
     ratios = []
@@ -328,7 +328,7 @@ def time_variation(
         if any(hasattr(v, "has") and v.has(t) for v in eq.values.values()):
             raise VibcalcError(
                 "the system has no equilibrium: the rest position found moves with time",
-                _time_line(problem, t),
+                time_line(problem, t),
                 hint="prescribed motion or a moving constraint forces the system; "
                 "vibcalc analyses free vibration about a fixed equilibrium",
                 source=problem.source,
@@ -339,9 +339,9 @@ def time_variation(
         forced = any(_nonzero(r, t, values, scale=K) for _, _, K, r in linear)
         constant = tuple(tuple(X.xreplace({t: 0}) for X in (M, C, K)) for M, C, K, _ in linear)
         return TimeVariation("forced" if forced else "steady", constant=constant)
-    line = _time_line(problem, t)
+    line = time_line(problem, t)
     for eq, (_, _, K, r) in zip(search.equilibria, linear):
-        if _nonzero(r + _excitation_at(forms, {**eq.values, **eq.multipliers}), t, values, scale=K):
+        if _nonzero(r + excitation_at(forms, {**eq.values, **eq.multipliers}), t, values, scale=K):
             where = ", ".join(f"{q} = {sp.sstr(v)}" for q, v in eq.values.items())
             raise VibcalcError(
                 f"the prescribed motion forces the system directly: at {where} the equations of motion do not "
@@ -370,7 +370,7 @@ def time_variation(
             source=problem.source,
         )
     frequencies = _frequencies([X for mats in numeric for X in mats], t)
-    period = _period(frequencies) if frequencies else None
+    period = common_period(frequencies) if frequencies else None
     if frequencies is None or period is None:
         raise VibcalcError(
             "the linearized equations depend on time but not periodically",
@@ -412,7 +412,7 @@ def check_time_free(lin: Any, variation: TimeVariation, index: int, values: dict
         if gap > 1e-8 * max(scale, 1e-300):
             raise VibcalcError(
                 "the prescribed motion adds terms to the linearized equations that this analysis leaves out",
-                _time_line(problem, problem.time),
+                time_line(problem, problem.time),
                 hint="this combination of prescribed motion and forces is not supported yet; "
                 "the time-free matrices would give a wrong answer",
                 source=problem.source,

@@ -67,7 +67,7 @@ def sweep_object(result) -> dict:
     """The grid column by column (rows of the per-mode arrays: grid points), and the refined points."""
     from vibcalc.render import json as js
 
-    return {
+    out = {
         "axes": [
             {"name": a.name, "start": a.values[0], "stop": a.values[-1], "points": len(a.values), "log": a.log}
             for a in result.axes
@@ -101,11 +101,22 @@ def sweep_object(result) -> dict:
             for c in result.crossings
         ],
     }
+    if result.floquet is not None:  # periodic coefficients (a Strutt diagram): only then, other sweeps unchanged
+        out["floquet"] = {
+            "period_s": js.column(result.floquet.period),
+            "largest_multiplier": js.column(result.floquet.largest),
+            "multipliers": [
+                [{"re": float(z.real), "im": float(z.imag)} for z in row] for row in result.floquet.multipliers
+            ],
+        }
+    return out
 
 
 def sweep_tables(result, unit: str = "rad/s") -> list:
     """A sweep's blocks: one row a grid point (parameters, then ω, ζ, σ of each mode, stable or not),
     and the refined points where the stability changes or a mode meets nΩ."""
+    if result.floquet is not None:
+        return _floquet_tables(result)
     _, label, unit_text = UNIT_COLUMNS[unit]
     columns = [Column(name, name, kind="number", digits=8) for name in result.parameters]
     for i in range(result.modes):
@@ -182,4 +193,65 @@ def sweep_tables(result, unit: str = "rad/s") -> list:
                 f"critical speeds where ω = n·{result.campbell}, n = {orders}"
             )
         )
+    return blocks
+
+
+def _swept(result) -> Note:
+    axes = "; ".join(
+        f"{a.name} from {a.values[0]:g} to {a.values[-1]:g}, {len(a.values)} points{' (log)' if a.log else ''}"
+        for a in result.axes
+    )
+    return Note(f"swept: {axes}; {plural(result.grid.shape[0], 'grid point')}")
+
+
+def _floquet_tables(result) -> list:
+    """A Floquet sweep's blocks: one row a grid point (parameters, the period, max |μ|, the growth rate, stable
+    or not), and the tongues' boundaries refined between grid points."""
+    columns = [Column(name, name, kind="number", digits=8) for name in result.parameters]
+    columns += [
+        Column("period", "T", "s", kind="number", digits=8),
+        Column("multiplier", "max |μ|", kind="number", digits=10),
+        Column("growth", "σ", "1/s", kind="number", sparse=True),
+        Column("stable", "stable"),
+    ]
+    rows = []
+    largest = result.floquet.largest
+    for k in range(result.grid.shape[0]):
+        growth = float(result.growth[k, 0])
+        rows.append(
+            (
+                *(float(v) for v in result.grid[k]),
+                float(result.floquet.period[k]),
+                float(largest[k]),
+                growth if not result.stable[k] else None,
+                "yes" if result.stable[k] else "no",
+            )
+        )
+    blocks: list = [
+        _swept(result),
+        Table("sweep", "Floquet stability over the grid", tuple(columns), tuple(rows)),
+    ]
+    cross_columns = (
+        Column("kind", "kind"),
+        Column("parameter", "parameter"),
+        Column("value", "value", kind="number", digits=12),
+        Column("how", "how"),
+        Column("at", "at", sparse=True),
+    )
+    cross_rows = tuple(
+        (c.kind, c.parameter, c.value, c.how, ", ".join(f"{n} = {v:g}" for n, v in c.fixed) or None)
+        for c in result.crossings
+    )
+    if cross_rows:
+        blocks.append(Table("crossings", "tongue boundaries (refined between grid points)", cross_columns, cross_rows))
+    else:
+        blocks.append(Note("no change of stability in the range"))
+    blocks.append(
+        Note(
+            "Floquet: the multipliers μ are the eigenvalues of the monodromy matrix Φ(T) over one period T of the "
+            "coefficients; unstable where some |μ| > 1 (beyond 1e-6), σ = ln(max |μ|)/T. A boundary is where a "
+            "multiplier passes through +1 or −1 (det(Φ ∓ I) = 0, found by regula falsi) or where two meet off the "
+            "real axis (bisection on the stability)"
+        )
+    )
     return blocks

@@ -25,8 +25,11 @@ The core is split by job; this module is the driver (:func:`sweep`, :class:`Swee
 import path everyone uses: :mod:`~vibcalc.analysis.sweep.grid` (the ranges, their checks, the grid),
 :mod:`~vibcalc.analysis.sweep.build` (the system in symbols, lambdified), :mod:`~vibcalc.analysis.sweep.numbers`
 (the stacked evaluation, the equilibrium along the grid), :mod:`~vibcalc.analysis.sweep.crossings` (the
-refined stability changes and critical speeds), :mod:`~vibcalc.analysis.sweep.result` (:class:`SweepResult`) and
-:mod:`~vibcalc.analysis.sweep.plot` (the figure).
+refined stability changes and critical speeds), :mod:`~vibcalc.analysis.sweep.floquet` (coefficients
+periodic in t: Floquet over the grid, a Strutt diagram; with :mod:`~vibcalc.analysis.sweep.coefficients`,
+:mod:`~vibcalc.analysis.sweep.monodromy` and :mod:`~vibcalc.analysis.sweep.tongues`),
+:mod:`~vibcalc.analysis.sweep.result`
+(:class:`SweepResult`) and :mod:`~vibcalc.analysis.sweep.plot` (the figure).
 """
 
 from __future__ import annotations
@@ -34,8 +37,11 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from vibcalc.analysis.sweep.build import SweepSystem, build_system, is_rotation_rate, numeric
+from vibcalc.analysis.sweep.coefficients import PeriodicSystem
 from vibcalc.analysis.sweep.crossings import Crossing, refined_crossings
+from vibcalc.analysis.sweep.floquet import floquet_sweep
 from vibcalc.analysis.sweep.grid import MAX_POINTS, Axis, check_grid, grid_points, load_swept, parse_axis
+from vibcalc.analysis.sweep.monodromy import floquet_grid
 from vibcalc.analysis.sweep.numbers import (
     CHUNK,
     ZERO,
@@ -47,7 +53,7 @@ from vibcalc.analysis.sweep.numbers import (
     stable_points,
 )
 from vibcalc.analysis.sweep.plot import sweep_figure
-from vibcalc.analysis.sweep.result import DEFAULT_ORDERS, SweepResult
+from vibcalc.analysis.sweep.result import DEFAULT_ORDERS, FloquetGrid, SweepResult
 from vibcalc.errors import UsageError
 from vibcalc.runtime.deadline import Deadline
 
@@ -60,8 +66,10 @@ __all__ = [
     "Chunk",
     "Crossing",
     "DEFAULT_ORDERS",
+    "FloquetGrid",
     "MAX_POINTS",
     "Mapper",
+    "PeriodicSystem",
     "SweepResult",
     "SweepSystem",
     "ZERO",
@@ -70,6 +78,7 @@ __all__ = [
     "equilibria",
     "evaluate_chunk",
     "evaluate_grid",
+    "floquet_grid",
     "grid_points",
     "is_rotation_rate",
     "load_swept",
@@ -97,6 +106,8 @@ def sweep(
 
     check_grid(axes)
     system = build_system(base, axes, deadline)
+    if isinstance(system, PeriodicSystem):
+        return floquet_sweep(base, axes, system, campbell, mapper, deadline)
     ps = grid_points(axes)
     qs, moving = equilibria(system, ps, system.parameters)
     chunk = evaluate_grid(system, qs, ps, mapper)

@@ -23,6 +23,7 @@ if TYPE_CHECKING:  # pragma: no cover
     import numpy as np
 
     from vibcalc import model as m
+    from vibcalc.analysis.sweep.coefficients import PeriodicSystem
 
 
 @dataclass(frozen=True)
@@ -57,9 +58,10 @@ def _without_values(problem: m.Problem, names: list[str]) -> m.Problem:
     return out
 
 
-def build_system(base: m.Problem, axes: list[Axis], deadline: Deadline | None = None) -> SweepSystem:
+def build_system(base: m.Problem, axes: list[Axis], deadline: Deadline | None = None) -> SweepSystem | PeriodicSystem:
     """The symbolic system of a sweep from ``base``: the problem with every parameter at a value,
-    the swept ones at their first grid value (that is where the equilibrium is chosen)."""
+    the swept ones at their first grid value (that is where the equilibrium is chosen). Coefficients periodic
+    in t give a :class:`~vibcalc.analysis.sweep.floquet.PeriodicSystem` (a Floquet sweep)."""
     from vibcalc.analysis import Analysis
     from vibcalc.analysis.forms import static_forms
     from vibcalc.analysis.linear.linearize import (
@@ -69,6 +71,7 @@ def build_system(base: m.Problem, axes: list[Axis], deadline: Deadline | None = 
         mass_matrix_at,
         potential_stiffness_at,
     )
+    from vibcalc.analysis.periodic import depends_on_time
     from vibcalc.analysis.support import trig_time
     from vibcalc.mechanics import Mechanics
 
@@ -100,6 +103,15 @@ def build_system(base: m.Problem, axes: list[Axis], deadline: Deadline | None = 
 
     mech = Mechanics(base, deadline)
     analysis = Analysis(mech, deadline=deadline)
+    free = _without_values(base, names)
+    smech = Mechanics(free, deadline)
+    forms = static_forms(smech, False, deadline)
+    if depends_on_time(forms):  # coefficients periodic in t somewhere on the grid: Floquet (a Strutt diagram)
+        from vibcalc.analysis.sweep.coefficients import periodic_system
+
+        periodic = periodic_system(base, free, names, forms, analysis.search.chosen, deadline)
+        if periodic is not None:
+            return periodic
     _ = analysis.linearization  # the refusals of the analysis itself (periodic coefficients, driven dampers...)
     if analysis.forms.lam:
         raise PhysicsError(
@@ -115,9 +127,6 @@ def build_system(base: m.Problem, axes: list[Axis], deadline: Deadline | None = 
     chosen = analysis.search.chosen
     q_base = {str(k): float(sp.N(v.xreplace(base.values))) for k, v in chosen.values.items()}
 
-    free = _without_values(base, names)
-    smech = Mechanics(free, deadline)
-    forms = static_forms(smech, False, deadline)
     p = tuple(next(par.symbol for par in free.parameters if par.name == name) for name in names)
     # plain real symbols for p, like the coordinates (the model's parameter symbols are already plain)
     t = forms.t

@@ -17,6 +17,8 @@ def sweep_figure(result: SweepResult) -> Figure:
     """ω against the (first, or rotation-rate) parameter for every mode; unstable ranges as bands,
     the Campbell lines ω = nΩ dashed, the refined points as markers. On a 2-D grid, one curve per
     mode at the first value of the other parameter."""
+    if result.periodic:
+        return _stability_chart(result)
     names = result.parameters
     axis = names.index(result.campbell) if result.campbell else 0
     rows = grid_lines(list(result.axes), result.grid, axis)[0]
@@ -71,3 +73,61 @@ def _on(c: Crossing, result: SweepResult, rows: np.ndarray, axis: int) -> bool:
         return True
     other = 1 - axis
     return all(float(result.grid[rows[0], other]) == v for _, v in c.fixed)
+
+
+def _stability_chart(result: SweepResult) -> Figure:
+    """A Floquet sweep: on two axes the stability chart (a Strutt diagram), the unstable grid points shaded and
+    the refined tongue boundaries as points; on one axis ln max |μ| against the parameter."""
+    names = result.parameters
+    if len(names) == 1:
+        x = tuple(float(v) for v in result.grid[:, 0])
+        y = tuple(float(v) for v in result.growth[:, 0])
+        bands = []
+        stable = result.stable
+        edges = sorted(c.value for c in result.crossings)
+        start = x[0] if not stable[0] else None
+        for edge in edges:
+            if start is None:
+                start = edge
+            else:
+                bands.append(Band(start, edge, "unstable"))
+                start = None
+        if start is not None:
+            bands.append(Band(start, x[-1], "unstable"))
+        panel = Panel(
+            title=f"{result.problem}: Floquet stability against {names[0]}",
+            xlabel=names[0],
+            ylabel="growth rate ln(max |μ|)/T [1/s]",
+            series=(Series("growth rate", x, y),),
+            logx=result.axes[0].log,
+            bands=tuple(bands),
+        )
+        return Figure(result.problem, (panel,))
+    grows = ~result.stable
+    series = [
+        Series(
+            "unstable (grid)",
+            tuple(float(v) for v in result.grid[grows, 0]),
+            tuple(float(v) for v in result.grid[grows, 1]),
+            "points",
+            "0.7",
+        )
+    ]
+    if result.crossings:
+        series.append(
+            Series(
+                "tongue boundary",
+                tuple(c.value for c in result.crossings),
+                tuple(float(c.fixed[0][1]) for c in result.crossings),
+                "points",
+            )
+        )
+    panel = Panel(
+        title=f"{result.problem}: stability chart (Strutt diagram); the tongues are unstable",
+        xlabel=names[0],
+        ylabel=names[1],
+        series=tuple(series),
+        logx=result.axes[0].log,
+        logy=result.axes[1].log,
+    )
+    return Figure(result.problem, (panel,))

@@ -16,6 +16,21 @@ DEFAULT_ORDERS = (1, 2)
 
 
 @dataclass(frozen=True)
+class FloquetGrid:
+    """The Floquet numbers of a sweep whose coefficients are periodic in t (rows: grid points)."""
+
+    period: np.ndarray  # (points,) T [s]
+    multipliers: np.ndarray  # (points, 2n) complex, the largest |μ| first
+
+    @property
+    def largest(self) -> np.ndarray:
+        """max |μ| per grid point."""
+        import numpy as np
+
+        return np.max(np.abs(self.multipliers), axis=1)
+
+
+@dataclass(frozen=True)
 class SweepResult:
     """A sweep's grid and numbers (rows: grid points, the first parameter varying fastest)."""
 
@@ -34,6 +49,12 @@ class SweepResult:
     campbell: str | None = None  # the rotation rate of a Campbell diagram
     orders: tuple[int, ...] = DEFAULT_ORDERS
     notes: tuple[str, ...] = field(default_factory=tuple)
+    floquet: FloquetGrid | None = None  # periodic coefficients: omega and zeta have no columns, growth one
+
+    @property
+    def periodic(self) -> bool:
+        """Whether the coefficients are periodic in t (a Floquet sweep, a Strutt diagram on two axes)."""
+        return self.floquet is not None
 
     @property
     def parameters(self) -> tuple[str, ...]:
