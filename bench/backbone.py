@@ -1,4 +1,4 @@
-"""The 1-DOF backbone's run time beyond start-up (issue 23, point 6: under 1 s).
+"""The 1-DOF backbone's run time beyond start-up (issue 23, point 6: under 1 s); and the 2-DOF nonlinear normal modes'.
 
 Times ``backbone_curve`` on the bundled pendulum and Duffing problems in this process, after one warm-up
 run that pays the imports: the default table (10 amplitudes) and one amplitude; wall and CPU seconds (on a
@@ -20,6 +20,8 @@ CASES = (
     ("simple-pendulum.txt", "theta=1.5"),
     ("duffing-hardening.txt", None),
     ("duffing-softening.txt", None),
+    ("nnm-two-dof.txt", None),  # two DOF: the nonlinear normal modes by shooting (no goal in the issue)
+    ("nnm-two-dof.txt", "x1=1"),
 )
 
 
@@ -31,7 +33,8 @@ def main() -> None:
         start, cpu = time.perf_counter(), time.process_time()
         answer = backbone_curve(load(text, name), amplitude=amplitude)
         seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
-        rows = len(answer.backbone.points)
+        found = answer.backbone
+        rows = sum(len(md.points) for md in found.modes) if hasattr(found, "modes") else len(found.points)
         print(f"{name:24} {amplitude or 'table':>10}  {rows:3d} amplitudes  {seconds:6.3f} s ({cpu:.3f} CPU s)")
 
 

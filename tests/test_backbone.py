@@ -148,15 +148,18 @@ def test_energy_above_the_barrier_on_the_other_side_is_not_periodic():
         _answer(QUADRATIC, amplitude=-3.5)
 
 
-def test_no_restoring_force_damping_and_several_dof_are_refused():
+def test_no_restoring_force_and_damping_are_refused():
     with pytest.raises(PhysicsError, match="no restoring force"):
         _answer("coordinates: x\nparameters: m = 1\nmass m at x\n", amplitude=1.0)
     with pytest.raises(PhysicsError, match="no restoring force"):  # a pure cubic spring: ω₀ = 0
         _answer("coordinates: x\nparameters: m = 1\nmass m at x\npotential x^4/4\n", amplitude=1.0)
     with pytest.raises(PhysicsError, match="damped"):
         _answer((PROBLEMS / "damped-oscillator.txt").read_text(encoding="utf-8"))
-    with pytest.raises(PhysicsError, match="only one degree of freedom is supported yet"):
-        _answer((PROBLEMS / "double-pendulum.txt").read_text(encoding="utf-8"), amplitude="theta1=1")
+    # several degrees of freedom are no longer refused: the nonlinear normal modes (tests/test_nnm.py); at a
+    # small amplitude the double pendulum's tend to the linear ω² = (2 ∓ √2) g/l
+    found = _answer((PROBLEMS / "double-pendulum.txt").read_text(encoding="utf-8"), amplitude="theta1=0.0001")
+    linear = [math.sqrt((2 - math.sqrt(2)) * 9.81), math.sqrt((2 + math.sqrt(2)) * 9.81)]
+    assert [md.points[0].omega for md in found.modes] == pytest.approx(linear, rel=1e-7)  # the correction ~ A²
 
 
 def test_amplitude_option_names_the_coordinate():

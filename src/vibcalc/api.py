@@ -345,10 +345,12 @@ class Problem:
         *,
         steps: bool | None = None,
     ) -> Result:
-        """The free frequency against the amplitude, one degree of freedom (``vibcalc backbone``):
+        """The free frequency against the amplitude (``vibcalc backbone``):
         ``amplitude`` one deviation at release (``0.5`` or ``{"theta": 0.5}``), else a table of ``points``
         amplitudes up to ``up_to``; ``show_steps`` (or ``steps``) the Lindstedt–Poincaré working.
-        ``.backbone`` holds the first correction and the exact curve (analysis.backbone.Backbone)."""
+        ``.backbone`` holds the first correction and the exact curve (analysis.backbone.Backbone); with
+        several degrees of freedom the nonlinear normal modes (analysis.backbone.NormalModes, the amplitude
+        ``{"x1": 0.5}``)."""
         from vibcalc import answers as core
 
         shown = _same_option("show_steps", show_steps, False, "steps", steps)

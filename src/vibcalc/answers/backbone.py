@@ -1,4 +1,5 @@
-"""``vibcalc backbone``: the free frequency of a one-degree-of-freedom system as a function of its amplitude."""
+"""``vibcalc backbone``: the free frequency of a conservative system as a function of its amplitude (one degree of
+freedom: Lindstedt–Poincaré and the period integral; several: the nonlinear normal modes by shooting)."""
 
 from __future__ import annotations
 
@@ -36,10 +37,17 @@ class BackboneCurve(Answer):
         """The linear mode (analysis.Mode)."""
         return self.findings.modes
 
+    @property
+    def several(self) -> bool:
+        """Several degrees of freedom: ``backbone`` is :class:`vibcalc.analysis.backbone.NormalModes`."""
+        return hasattr(self.backbone, "modes")
+
     def sections(self, unit: str) -> dict:
         return {
             **self.findings.sections(self.problem.values, unit),
-            "backbone": backbone_object(self.backbone, unit),
+            "backbone": normal_modes_object(self.backbone, unit)
+            if self.several
+            else backbone_object(self.backbone, unit),
             **step_section(self.steps),
         }
 
@@ -47,6 +55,8 @@ class BackboneCurve(Answer):
         out: list = [*b.equilibria(self.findings.statics), b.modes_table(self.findings.modes, unit)]
         if self.steps is not None:
             out += b.step_blocks(self.steps)
+        if self.several:
+            return out + normal_modes_blocks(self.backbone, unit)
         return out + backbone_blocks(self.backbone, unit)
 
     def quiet(self, unit: str) -> list[str]:
@@ -54,6 +64,8 @@ class BackboneCurve(Answer):
         from vibcalc.render import text as tx
 
         found = self.backbone
+        if self.several:
+            return [repr(float(f"{tx.in_unit(p.omega, unit):.12g}")) for md in found.modes for p in md.points]
         if not found.points:
             return [quiet_expression(found.first.omega0 * (1 + found.correction))]
         return [repr(float(f"{tx.in_unit(p.omega, unit):.12g}")) for p in found.points]
@@ -92,6 +104,40 @@ def _amplitude_of(coordinate: str, amplitude: Any) -> float | None:
     return float(value)
 
 
+def _coordinate_amplitude(names: list[str], amplitude: Any) -> tuple[str, float] | None:
+    """``--amplitude`` of several degrees of freedom: ``COORD=NUMBER`` or ``{coordinate: number}``."""
+    if amplitude is None:
+        return None
+    name, value = None, amplitude
+    if isinstance(amplitude, dict) and len(amplitude) == 1:
+        ((name, value),) = amplitude.items()
+    elif isinstance(amplitude, str):
+        name, _, text = amplitude.rpartition("=")
+        name = name.strip() or None
+        try:
+            value = float(text)
+        except ValueError:
+            name = None
+    if name is None:
+        raise UsageError(
+            f"--amplitude: with {len(names)} coordinates, say whose deviation it is: COORD=NUMBER, like "
+            f"{names[0]}=0.5; got {amplitude!r}",
+            code=codes.BAD_VALUE,
+        )
+    if name not in names:
+        raise UsageError(
+            f"--amplitude: {name!r} is not a coordinate of this problem",
+            hint="the coordinates are " + ", ".join(names),
+            code=codes.NOT_A_COORDINATE,
+        )
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value) or value == 0:
+        raise UsageError(
+            f"--amplitude: must be a finite number other than 0 (the deviation at release), got {value!r}",
+            code=codes.BAD_VALUE,
+        )
+    return name, float(value)
+
+
 @one_run
 def backbone_curve(
     problem: m.Problem,
@@ -128,11 +174,23 @@ def backbone_curve(
     found: dict = {}
     gather(analysis, found)
     names = analysis.coordinate_names
-    if len(names) != 1:  # the refusal says why (the amplitude names no single coordinate)
-        result = backbone(analysis, None, up_to, count)
+    result: Any
+    if len(names) != 1:  # the nonlinear normal modes
+        from vibcalc.analysis.backbone import normal_modes
+
+        if show_steps:
+            raise UsageError(
+                "--show-steps: the working is written for one degree of freedom; "
+                f"this problem has {len(names)} (the nonlinear normal modes are found in numbers, by shooting)",
+                code=codes.BAD_VALUE,
+            )
+        from vibcalc.integrate import build_simulation
+
+        result = normal_modes(analysis, build_simulation, _coordinate_amplitude(names, amplitude), up_to, count)
+        steps = None
     else:
         result = backbone(analysis, _amplitude_of(names[0], amplitude), up_to, count)
-    steps = tuple(backbone_steps(result)) if show_steps else None
+        steps = tuple(backbone_steps(result)) if show_steps else None
     said = (*summary.unit_notes, *notes(analysis))
     return BackboneCurve(summary, Reduced.of(analysis.mech.reduction), said, findings(found), result, steps)
 
@@ -227,11 +285,89 @@ def backbone_blocks(found, unit: str) -> list:
     return blocks
 
 
+def normal_modes_object(found, unit: str) -> dict:
+    """The ``backbone`` object of several degrees of freedom: per mode its nonlinear normal mode's points."""
+    from vibcalc.render import text as tx
+
+    return {
+        "method": "nonlinear normal modes (shooting)",
+        "coordinates": list(found.coordinates),
+        "equilibrium": dict(zip(found.coordinates, found.equilibrium)),
+        "modes": [
+            {
+                "mode": md.index,
+                "omega0_rad_s": md.omega0,
+                "shape": list(md.shape),
+                "reference": md.reference,
+                "points": [
+                    {
+                        "amplitude": p.amplitude,
+                        "omega_rad_s": p.omega,
+                        "omega": tx.in_unit(p.omega, unit),
+                        "period_s": p.period,
+                        "release": dict(zip(found.coordinates, p.release)),
+                        "returned": p.returned,
+                    }
+                    for p in md.points
+                ],
+            }
+            for md in found.modes
+        ],
+    }
+
+
+def normal_modes_blocks(found, unit: str) -> list:
+    """One table of every mode's points (ω, T/T₀, the release), and the note on the method."""
+    from vibcalc.render import text as tx
+
+    key, label, unit_text = b.UNIT_COLUMNS[unit]
+    columns = (
+        Column("mode", "mode"),
+        Column("amplitude", "A", kind="number", digits=6),
+        Column(key, label, unit_text, kind="number", digits=10),
+        Column("ratio", f"{label}/{label}₀", kind="number", digits=10),
+        *(
+            Column(f"release_{q}", f"{symbol_text(q)}(0) − {symbol_text(q)}₀", kind="number", digits=9)
+            for q in found.coordinates
+        ),  # fmt: skip
+    )
+    rows = tuple(
+        (str(md.index), p.amplitude, tx.in_unit(p.omega, unit), p.omega / md.omega0, *p.release)
+        for md in found.modes
+        for p in md.points
+    )
+    references = ", ".join(f"mode {md.index}: {symbol_text(md.reference)}" for md in found.modes)
+    title = (
+        "nonlinear normal modes at one amplitude" if found.single else "nonlinear normal modes: ω against the amplitude"
+    )
+    return [
+        Table("backbone", title, columns, rows),
+        Note(
+            f"A: the deviation at release of each mode's reference coordinate ({references}), every velocity "
+            "zero; the motion is found by shooting (q̇(T/2) = 0 by Newton's method on the integrated motion, "
+            "DOP853 rtol 1e-12, continued in A from the linear mode) and checked to return to its start after "
+            "one period",
+            "note",
+        ),
+    ]
+
+
 def backbone_figure(answer: BackboneCurve) -> Any:
-    """ω/ω₀ against A: the exact curve and the first correction."""
+    """ω/ω₀ against A: the exact curve and the first correction (several DOF: one curve per mode)."""
     from vibcalc.figure import Figure, Panel, Series
 
     found = answer.backbone
+    if answer.several:
+        series = tuple(
+            Series(
+                f"mode {md.index} ({symbol_text(md.reference)})",
+                tuple(p.amplitude for p in md.points),
+                tuple(p.omega / md.omega0 for p in md.points),
+            )  # fmt: skip
+            for md in found.modes
+        )
+        panel = Panel("nonlinear normal modes", "A (the reference coordinate's deviation)", "ω/ω₀", series)
+        return Figure(f"backbone: {answer.title}", (panel,))
     if not found.points:
         return None
     x = tuple(p.amplitude for p in found.points)

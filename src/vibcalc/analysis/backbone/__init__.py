@@ -1,6 +1,8 @@
-"""The backbone of a one-degree-of-freedom system: its free frequency as a function of the amplitude.
+"""The backbone of a conservative system: its free frequency as a function of the amplitude.
 
-Two answers, independent of each other:
+Several degrees of freedom: per linear mode its nonlinear normal mode by shooting with continuation
+(:mod:`~vibcalc.analysis.backbone.nnm`, :class:`NormalModes`). One degree of freedom, two answers, independent
+of each other:
 
 * the **first correction** by the Lindstedt–Poincaré method (:class:`Lindstedt`): the equation of motion
   ``M(x) x'' + ½ M'(x) x'² + W'(x) = 0`` expanded about the equilibrium to third order in the deviation x
@@ -15,9 +17,10 @@ Two answers, independent of each other:
   smooth and periodic in φ and the midpoint rule converges exponentially (doubled until two agree).
 
 W is the potential whose slope is the static equation: V − T₀ minus the work of the position-dependent
-loads. Refused, with the reason: more than one degree of freedom, damping, velocity- or time-dependent
-forces, implicit constraints, no restoring force, an amplitude past a separatrix, or an energy above a
-barrier on the other side (the motion then escapes and does not return).
+loads. Refused, with the reason: damping, velocity- or time-dependent forces, implicit constraints, no
+restoring force, an amplitude past a separatrix, or an energy above a barrier on the other side (the motion
+then escapes and does not return); with several degrees of freedom also gyroscopic terms and a mode whose
+continuation is lost.
 """
 
 from __future__ import annotations
@@ -31,7 +34,8 @@ import sympy as sp
 
 from vibcalc.analysis.backbone.exact import BackbonePoint, exact_point, numbers, separatrix_amplitude
 from vibcalc.analysis.backbone.lindstedt import Expansion, Harmonics, Lindstedt, lindstedt
-from vibcalc.analysis.backbone.system import Conservative, conservative_system
+from vibcalc.analysis.backbone.nnm import NormalMode, NormalModePoint, normal_mode
+from vibcalc.analysis.backbone.system import Conservative, check_conservative, conservative_system
 from vibcalc.errors import PhysicsError, UsageError, codes
 
 DEFAULT_POINTS = 10  # the table's rows by default
@@ -44,12 +48,17 @@ __all__ = [
     "Expansion",
     "Harmonics",
     "Lindstedt",
+    "NormalMode",
+    "NormalModePoint",
+    "NormalModes",
     "backbone",
     "backbone_frequency",
     "conservative_system",
     "default_range",
     "exact_point",
     "lindstedt",
+    "normal_mode",
+    "normal_modes",
     "numbers",
 ]
 
@@ -96,6 +105,82 @@ def default_range(limit: float | None, correction: float | None) -> float:
     return 1.0
 
 
+@dataclass(frozen=True)
+class NormalModes:
+    """The backbones of a system of several degrees of freedom: one nonlinear normal mode per linear mode."""
+
+    coordinates: tuple[str, ...]
+    equilibrium: tuple[float, ...]
+    modes: tuple[NormalMode, ...]
+    single: bool  # one amplitude asked for (else a table over a range)
+
+
+def normal_modes(
+    analysis: Any,
+    equations: Any,
+    amplitude: tuple[str, float] | None = None,
+    up_to: float | None = None,
+    points: int = DEFAULT_POINTS,
+) -> NormalModes:
+    """The nonlinear normal mode of each oscillatory linear mode: at ``amplitude`` (a coordinate and its
+    deviation at release, the velocities zero), else at ``points`` deviations up to ``up_to`` (default 1) of
+    each mode's largest coordinate. ``equations``: a function of ``analysis.mech`` giving the free equations
+    of motion with ``rhs(t, y)``, y = (q, q̇) (``vibcalc.integrate.build_simulation``), called once the
+    system is known to be conservative."""
+    import numpy as np
+
+    check_conservative(analysis)
+    problem = analysis.problem
+    source = problem.source
+    missing = [p.name for p in problem.parameters if p.value is None]
+    if missing:
+        raise PhysicsError(
+            f"backbone: the nonlinear normal modes integrate the motion: '{missing[0]}' needs a value",
+            hint=f"give it one in the file or with --set {missing[0]}=...",
+            source=source,
+            code=codes.PHYSICS,
+        )
+    names = tuple(analysis.coordinate_names)
+    chosen = analysis.search.chosen
+    q0 = tuple(float(sp.N(chosen.values[q].xreplace(problem.values))) for q in analysis.forms.q)
+    modes = analysis.modes
+    if not modes or any(md.kind != "oscillatory" or not md.omega or md.shape is None for md in modes):
+        raise PhysicsError(
+            "backbone: every linear mode must be an oscillation about a stable equilibrium "
+            f"(found: {', '.join(md.kind for md in modes) or 'none'})",
+            hint="the nonlinear normal modes continue the linear modes of a stable equilibrium",
+            source=source,
+            code=codes.PHYSICS,
+        )
+    sim = equations(analysis.mech)
+    out = []
+    for md in modes:
+        shape = np.array([float(x) for x in md.shape])
+        if amplitude is not None:
+            name, value = amplitude
+            k = names.index(name)
+            if abs(shape[k]) <= 1e-9 * float(np.max(np.abs(shape))):
+                raise PhysicsError(
+                    f"backbone: {name} does not move in mode {md.index} (its linear shape is zero there), "
+                    f"so {name} = {value:g} names no motion of that mode",
+                    hint="give the amplitude of a coordinate that moves in every mode, or a table (no --amplitude)",
+                    source=source,
+                    code=codes.PHYSICS,
+                )
+            amplitudes: tuple[float, ...] = (float(value),)
+            reference: int | None = k
+        else:
+            top = up_to if up_to is not None else 1.0
+            amplitudes = tuple(top * (j + 1) / points for j in range(points))
+            reference = None
+        out.append(
+            normal_mode(
+                sim, q0, names, md.index, float(md.omega), shape, amplitudes, reference, source, analysis.deadline
+            )  # fmt: skip
+        )
+    return NormalModes(names, q0, tuple(out), amplitude is not None)
+
+
 def backbone(
     analysis: Any,
     amplitude: float | None = None,
@@ -103,7 +188,8 @@ def backbone(
     points: int = DEFAULT_POINTS,
 ) -> Backbone:
     """The backbone of the analysed problem: one ``amplitude`` (a deviation from the equilibrium, signed),
-    or a table of ``points`` amplitudes up to ``up_to`` (default: :func:`default_range`)."""
+    or a table of ``points`` amplitudes up to ``up_to`` (default: :func:`default_range`). One degree of
+    freedom; :func:`normal_modes` for several."""
     system = conservative_system(analysis)
     source = system.source
     modes = analysis.modes

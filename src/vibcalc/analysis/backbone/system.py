@@ -49,35 +49,13 @@ def conservative_system(analysis: Any) -> Conservative:
     forms = analysis.forms
     if len(forms.q) != 1:
         raise refuse(
-            f"only one degree of freedom is supported yet; this problem has {len(forms.q)} coordinates "
+            f"this is the one-degree-of-freedom backbone; this problem has {len(forms.q)} coordinates "
             "after the reduction",
-            "the nonlinear normal modes of several degrees of freedom are not built yet: "
-            "'vibcalc simulate' shows the motion at large amplitude",
+            "several degrees of freedom have nonlinear normal modes: vibcalc.analysis.backbone.backbone",
         )
-    if forms.constraint_functions:
-        raise refuse("an implicit constraint is not supported yet", "eliminate the constraint: one coordinate")
-    if analysis.steady is not None:
-        raise refuse("a steady motion (Routh) is not supported yet", "'vibcalc simulate' shows the motion")
-    if analysis.floquet is not None or analysis.time_variation.kind != "none" or forms.excitation:
-        raise refuse(
-            "the system depends on time: the free frequency at an amplitude needs a time-free system",
-            "leave out the time-dependent forces and supports",
-        )
-    q, v, t = forms.q[0], forms.v[0], forms.t
-    if forms.dissipation != 0:
-        raise refuse(
-            "the system is damped: its free motion decays and has no backbone of its own",
-            "the backbone is of the undamped system: leave out the dampers",
-        )
-    for expr in (forms.potential, forms.T0, forms.kinetic_user, *forms.forces, *forms.linear_b):
-        if as_expr(expr).has(t):
-            raise refuse("the system depends on time explicitly", "the backbone needs a time-free system")
+    check_conservative(analysis)
+    q, v = forms.q[0], forms.v[0]
     force = as_expr(forms.forces[0])
-    if force.has(v):
-        raise refuse(
-            "a force depends on the velocity: the motion does not conserve an energy",
-            "the backbone is of a conservative system",
-        )
     if forms.kinetic_user != 0:
         kinetic = sp.expand(forms.kinetic_user)
         if sp.Poly(kinetic, v).degree() > 2:
@@ -90,3 +68,45 @@ def conservative_system(analysis: Any) -> Conservative:
     chosen = analysis.search.chosen
     q0 = chosen.values[q] if q in chosen.values else next(iter(chosen.values.values()))
     return Conservative(q, mass, potential, q0, problem.values, source)
+
+
+def check_conservative(analysis: Any) -> None:
+    """Refuse (``PhysicsError``, the reason) a system whose free motion conserves no energy or is not
+    time-free: implicit constraints, a steady motion, time, damping, forces depending on the velocity, a
+    kinetic energy with terms linear in the velocities (gyroscopic: the motion is not reversible)."""
+    problem = analysis.problem
+    source = problem.source
+
+    def refuse(why: str, hint: str) -> PhysicsError:
+        return PhysicsError(f"backbone: {why}", hint=hint, source=source, code=codes.PHYSICS)
+
+    forms = analysis.forms
+    if forms.constraint_functions:
+        raise refuse("an implicit constraint is not supported yet", "eliminate the constraint: one coordinate")
+    if analysis.steady is not None:
+        raise refuse("a steady motion (Routh) is not supported yet", "'vibcalc simulate' shows the motion")
+    if analysis.floquet is not None or analysis.time_variation.kind != "none" or forms.excitation:
+        raise refuse(
+            "the system depends on time: the free frequency at an amplitude needs a time-free system",
+            "leave out the time-dependent forces and supports",
+        )
+    t = forms.t
+    if forms.dissipation != 0:
+        raise refuse(
+            "the system is damped: its free motion decays and has no backbone of its own",
+            "the backbone is of the undamped system: leave out the dampers",
+        )
+    for expr in (forms.potential, forms.T0, forms.kinetic_user, *forms.forces, *forms.linear_b):
+        if as_expr(expr).has(t):
+            raise refuse("the system depends on time explicitly", "the backbone needs a time-free system")
+    if any(as_expr(f).has(v) for f in forms.forces for v in forms.v):
+        raise refuse(
+            "a force depends on the velocity: the motion does not conserve an energy",
+            "the backbone is of a conservative system",
+        )
+    if len(forms.q) > 1 and any(as_expr(b) != 0 for b in forms.linear_b):
+        raise refuse(
+            "the kinetic energy has terms linear in the velocities (gyroscopic): the free motion is not "
+            "reversible, and its nonlinear normal modes are not found by this shooting",
+            "'vibcalc simulate' shows the motion at large amplitude",
+        )

@@ -1,4 +1,4 @@
-"""``vibcalc backbone``: the free frequency against the amplitude (one degree of freedom)."""
+"""``vibcalc backbone``: the free frequency against the amplitude (several DOF: the nonlinear normal modes)."""
 
 from __future__ import annotations
 
@@ -27,7 +27,8 @@ EPILOG = (
     "  vibcalc backbone problems/simple-pendulum.txt\n"
     "  vibcalc backbone problems/simple-pendulum.txt --amplitude theta=1.5707963 --set g=1 --set l=1\n"
     "  vibcalc backbone problems/duffing-hardening.txt --up-to 2 --points 20 --plot backbone.png\n"
-    "  vibcalc backbone problems/duffing-softening.txt --show-steps"
+    "  vibcalc backbone problems/duffing-softening.txt --show-steps\n"
+    "  vibcalc backbone problems/nnm-two-dof.txt --up-to 2        # two DOF: the nonlinear normal modes"
 )
 
 
@@ -66,13 +67,14 @@ def backbone(
         bool, typer.Option("--show-steps", help="The Lindstedt–Poincaré working, step by step.")
     ] = False,
 ) -> Compute:
-    """Free frequency against amplitude (backbone curve), one degree of freedom.
+    """Free frequency against amplitude (backbone curve); several DOF: the nonlinear normal modes.
 
     The first correction ω ≈ ω₀(1 + cA²) by the Lindstedt–Poincaré method (the working with
     --show-steps), and the exact frequency at each amplitude from the period integral
-    T = 2∫√(M/(2(E − V))) between the turning points. Refused, with the reason, past a separatrix
-    (the pendulum beyond θ = π), where the motion is not periodic, with damping or forcing, and for
-    more than one degree of freedom.
+    T = 2∫√(M/(2(E − V))) between the turning points. Several degrees of freedom: per linear mode the
+    periodic motion released from rest, by shooting with continuation in the amplitude. Refused, with
+    the reason, past a separatrix (the pendulum beyond θ = π), where the motion is not periodic, and
+    with damping or forcing.
     """
     if amplitude is not None and up_to is not None:
         raise typer.BadParameter("--amplitude gives one amplitude, --up-to a table: give one", param_hint="--up-to")
