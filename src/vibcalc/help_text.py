@@ -47,7 +47,7 @@ TEXT = (
     "  response  Forced response: amplitude and phase of every coordinate...\n"
     "  sweep     ω, ζ and the growth rate of every mode over a grid of one or...\n"
     "  simulate  Integrate the full nonlinear equations of motion from a...\n"
-    "  backbone  Free frequency against amplitude (backbone curve), one degree...\n"
+    "  backbone  Free frequency against amplitude (backbone curve); several...\n"
     "  cycle     Limit cycle of a self-excited system: amplitude, period,...\n"
     "  examples  List the bundled example problems, or print one to start from.\n"
     "  docs      Print a bundled reference: the problem-file language or the...\n"
