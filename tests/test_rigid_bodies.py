@@ -348,3 +348,42 @@ def test_working_shows_rotations_omega_inertia_and_T_per_body(fmt):
         jsonschema.Draft202012Validator(schema).validate(doc)
         texts = " ".join(json.dumps(step) for step in doc["steps"])
         assert "I_G = I_O" in texts  # the parallel-axis shift is shown
+
+
+ROTOR_IN_CASE = """\
+coordinates: alpha, beta, gamma, s
+parameters: m = 1, g = 9.81, l = 0.1, I1 = 0.015, I3 = 0.002, J1 = 0.008, J3 = 0.006, w = 100
+frame F rotations x alpha, y beta, z gamma
+frame D in F rotations z s
+point G = l*F.z
+body m/2 at G frame F inertia (I1, I1, I3) about O
+body m/2 at G frame D inertia (J1, J1, J3) about O
+gravity g along (0, 0, -1)
+about alpha = 0, beta = 0, gamma = 0
+steady s' = w
+"""
+
+
+def test_rotor_spinning_in_a_tilting_case_closed_form():
+    """A wheel on a frame turned by three angles has four moving angles in its chain (a bicycle's wheel on its
+    leaning, pitching frame), which is not gimbal lock: the chain spans the three axes. The case (I1, I3 about
+    the tip) with a rotor (J1, J3) spinning in it at w, sleeping: the tilts obey the top's equations with the
+    transverse moment I1 + J1 and the axial momentum J3 w (the case does not spin), so
+    ω = (J3 w ∓ √(J3² w² − 4 (I1 + J1) m g l)) / (2 (I1 + J1))."""
+    I1, J1, J3, w, mgl = 0.015, 0.008, 0.006, 100.0, 9.81 * 0.1
+    root = math.sqrt(J3**2 * w**2 - 4 * (I1 + J1) * mgl)
+    expected = sorted([(J3 * w - root) / (2 * (I1 + J1)), (J3 * w + root) / (2 * (I1 + J1))])
+    got = sorted(f for f in vibcalc.parse(ROTOR_IN_CASE).freq().frequencies if f > 1e-9)
+    assert got == pytest.approx(expected, rel=1e-9)
+
+
+def test_four_angle_chain_with_its_own_rotations_in_line_is_singular():
+    """A frame's own rotations about the same axis at the configuration (z a, x b, z c at b = 0 in a chain
+    that starts with another frame's angle) are still gimbal lock, with four angles in the chain."""
+    text = (
+        "coordinates: p, a, b, c\nparameters: m = 1, l = 1\nframe P rotations y p\n"
+        "frame F in P rotations z a, x b, z c\nbody m at l*F.z frame F inertia (1, 1, 1)\n"
+    )
+    error = check_error(text)
+    assert error.code == "E222"
+    assert (error.span.line, error.span.col) == (4, 24)
