@@ -42,6 +42,26 @@ def _number(expr, point: dict) -> float:
     return float(sp.N(sp.Add(expr).xreplace(point)))
 
 
+def _own_moving(frame: m.Frame, coordinate_symbols: set) -> list:
+    """The frame's own rotations whose angles hold a coordinate."""
+    return [angle for _, angle in frame.rotations if angle.atoms(sp.core.function.AppliedUndef) & coordinate_symbols]
+
+
+def _independent_rates(columns: sp.Matrix, inherited: int) -> bool:
+    """Whether the axis rates of a frame's chain (columns, the parent's first) can follow every small
+    rotation: independent when there are at most three; with more (a wheel on a leaning, pitching frame),
+    spanning all three axes, with the frame's own rotations independent of each other."""
+
+    def regular(block: sp.Matrix) -> bool:
+        gram = block.T * block if block.cols <= 3 else block * block.T
+        return float(abs(gram.evalf(30).det())) > 1e-10
+
+    if columns.cols <= 3:
+        return regular(columns)
+    own = columns[:, inherited:]
+    return regular(columns) and (own.cols < 2 or regular(own))
+
+
 class BodyStatements(Draft):
     """The handlers of ``frame``, the 3-D ``body`` and ``steady φ' = w``."""
 
@@ -299,28 +319,6 @@ class BodyStatements(Draft):
         self.steady_rate = self.scalar(st.rate, "the rate of a steady motion", coordinates=False, time=False)
 
     # ---------------------------------------------------------------- checks of the whole model
-    @staticmethod
-    def _own_moving(frame: m.Frame, coordinate_symbols: set) -> list:
-        """The frame's own rotations whose angles hold a coordinate."""
-        return [
-            angle for _, angle in frame.rotations if angle.atoms(sp.core.function.AppliedUndef) & coordinate_symbols
-        ]
-
-    @staticmethod
-    def _independent_rates(columns: sp.Matrix, inherited: int) -> bool:
-        """Whether the axis rates of a frame's chain (columns, the parent's first) can follow every small
-        rotation: independent when there are at most three; with more (a wheel on a leaning, pitching frame),
-        spanning all three axes, with the frame's own rotations independent of each other."""
-
-        def regular(block: sp.Matrix) -> bool:
-            gram = block.T * block if block.cols <= 3 else block * block.T
-            return float(abs(gram.evalf(30).det())) > 1e-10
-
-        if columns.cols <= 3:
-            return regular(columns)
-        own = columns[:, inherited:]
-        return regular(columns) and (own.cols < 2 or regular(own))
-
     def check_rotations(self) -> None:
         """Each frame's rotations, at the configuration studied (the ``about`` values, else every coordinate
         0), must give independent axis rates: Euler's z-x-z at θ = 0 turns about one axis twice."""
@@ -340,7 +338,7 @@ class BodyStatements(Draft):
             if columns.free_symbols:
                 point = _generic_point(list(columns), {})
                 columns = columns.xreplace(point)
-            if self._independent_rates(columns, len(terms) - len(self._own_moving(frame, coordinate_symbols))):
+            if _independent_rates(columns, len(terms) - len(_own_moving(frame, coordinate_symbols))):
                 continue
             where = ", ".join(f"{c.name} = {sp.sstr(self.about.get(c.name, 0))}" for c in self.coordinates)
             first = frame.spans[0] if frame.spans else frame.span
