@@ -131,7 +131,7 @@ def test_working_says_how_the_equations_are_formed(disc):
     assert "Lagrange's equations" not in titles  # the equations without their constraint forces are not shown
 
 
-@pytest.mark.parametrize("command", ["modes", "verify", "simulate"])
+@pytest.mark.parametrize("command", ["modes", "verify"])
 def test_commands_without_velocity_constraints_refuse_at_the_line(disc, command):
     with pytest.raises(vibcalc.VibcalcError) as info:
         getattr(disc, command)()
@@ -231,7 +231,7 @@ def test_error_in_the_cli_has_caret_and_hint(tmp_path):
     assert f"{path}:7:30: error" in result.stderr and "^^^^^" in result.stderr and "hint:" in result.stderr
 
 
-@pytest.mark.parametrize("command", ["check", "freq", "derive"])
+@pytest.mark.parametrize("command", ["check", "freq", "derive", "simulate"])
 def test_json_validates_against_the_schema(command):
     import json
     from importlib import resources
@@ -243,13 +243,15 @@ def test_json_validates_against_the_schema(command):
 
     schema = json.loads(resources.files("vibcalc").joinpath("schema.json").read_text(encoding="utf-8"))
     args = [command, str(PROBLEMS_DIR / "chaplygin-sleigh.txt"), "--json"] + (
-        ["--show-steps"] if command == "derive" else []
+        ["--show-steps"] if command == "derive" else ["--until", "1"] if command == "simulate" else []
     )
     result = CliRunner().invoke(app, args)
     assert result.exit_code == 0, result.stderr
     data = json.loads(result.stdout)
     jsonschema.Draft202012Validator(schema).validate(data)
     assert data["dof"] == 3 and data["motion_dof"] == 2
+    if command == "simulate":
+        assert data["simulation"]["constraint_drift"] < 1e-12
 
 
 @pytest.mark.parametrize("fmt", ["table", "plain", "markdown", "latex", "html"])
@@ -266,7 +268,7 @@ def test_working_in_every_format(fmt):
         assert "?" not in result.stdout  # every character of the steps has its LaTeX
 
 
-@pytest.mark.parametrize("command", ["modes", "verify", "simulate", "response", "backbone"])
+@pytest.mark.parametrize("command", ["modes", "verify", "response", "backbone"])
 def test_cli_commands_refuse_velocity_constraints(tmp_path, command):
     from typer.testing import CliRunner
 

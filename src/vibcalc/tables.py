@@ -178,7 +178,8 @@ class TimeHistory:
     """A simulate result's numbers (the JSON ``simulation`` object) as numpy arrays: ``times_s`` (rows,),
     ``positions`` and ``velocities`` (rows, coordinates), ``energy`` (rows,) or None when it is not
     conserved; the start (``initial_positions``, ``initial_velocities``, ``equilibrium``, per coordinate),
-    ``until_s``, ``every_s``, the integrator's ``method``, ``rtol``, ``atol`` and ``evaluations``."""
+    ``until_s``, ``every_s``, the integrator's ``method``, ``rtol``, ``atol`` and ``evaluations``; with
+    velocity constraints ``constraint_drift`` (the largest |A(q) q̇| along the run; else None)."""
 
     coordinates: tuple[str, ...]
     start: str
@@ -199,6 +200,7 @@ class TimeHistory:
     rtol: float
     atol: float
     evaluations: int
+    constraint_drift: float | None = None  # max |A(q) q̇| with velocity constraints, else None
 
     @classmethod
     def of(cls, motion: Any) -> TimeHistory:
@@ -228,6 +230,7 @@ class TimeHistory:
             rtol=motion.rtol,
             atol=motion.atol,
             evaluations=motion.steps,
+            constraint_drift=finite(motion.constraint_drift),
         )
 
     @property

@@ -58,6 +58,7 @@ class TimeResponse:
     rtol: float = RTOL
     atol: float = ATOL
     steps: int = 0  # right-hand side evaluations
+    constraint_drift: float | None = None  # max |A(q) q̇| over the run, with velocity constraints (else None)
 
 
 def nice_step(until: float, rows: int = DEFAULT_ROWS) -> float:
@@ -138,7 +139,7 @@ def _numeric(mech: Any) -> tuple[list, list, Callable]:
     return q, v, numeric
 
 
-def _jacobi_integral(mech: Any) -> tuple[Callable | None, bool]:
+def jacobi_integral(mech: Any) -> tuple[Callable | None, bool]:
     """h(q, v) as a numeric function, and whether it is conserved (no damper, force or explicit time)."""
     energies = mech.energies
     t = mech.t
@@ -157,7 +158,8 @@ def _jacobi_integral(mech: Any) -> tuple[Callable | None, bool]:
     return lambdify_numeric([q, v], h, modules=numeric_modules()), True
 
 
-def _has_time_forcing(mech: Any) -> bool:
+def has_time_forcing(mech: Any) -> bool:
+    """Whether a generalized force of ``mech`` depends on t (with the parameters' values)."""
     t = mech.t
     _, _, numeric = _numeric(mech)
     return any(numeric(Q).has(t) for Q in mech.generalized_forces)
@@ -225,7 +227,7 @@ def default_until(modes) -> float:
     return _nice_above(PERIODS * 2 * math.pi / min(rates))
 
 
-def _check_cycles(modes, until: float, source) -> None:
+def check_cycles(modes, until: float, source) -> None:
     """An explicit integrator follows the fastest mode: refuse at once what would take it too many cycles."""
     rates = [md.omega_d or md.omega or md.growth_rate or md.modulus or 0.0 for md in modes]  # |s| of a real root
     fastest = max([w for w in rates if math.isfinite(w)], default=0.0)
@@ -276,7 +278,7 @@ def time_response(
     until = until if until is not None else default_until(modes)
     every = every if every is not None else nice_step(until)
     times = output_times(until, every)
-    _check_cycles(modes, until, problem.source)
+    check_cycles(modes, until, problem.source)
     if analysis.floquet is None and analysis.condensation is not None:
         raise PhysicsError(
             "simulate cannot integrate a system with directions without inertia: "
@@ -293,7 +295,7 @@ def time_response(
         eq = analysis.search.chosen
         q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
         q0, v0, words = _start(modes, analysis, sim, q_eq, given, amplitude)
-        energy, conservative = _jacobi_integral(mech)
+        energy, conservative = jacobi_integral(mech)
         rhs = sim.rhs
         calls = [0]
         last = [0.0]
@@ -351,7 +353,7 @@ def time_response(
         equilibrium=tuple(float(x) for x in q_eq),
         until=float(until),
         every=float(every),
-        forced=_has_time_forcing(mech),
+        forced=has_time_forcing(mech),
         conservative=conservative,
         energy=h,
         energy_drift=h_drift,

@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import cmath
 import itertools
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import sympy as sp
 
@@ -45,6 +47,7 @@ class ConstrainedMotion:
     velocity_matrix: sp.Matrix  # D = ∂F/∂u at the steady motion (gyroscopic and nonholonomic terms)
     search: EquilibriumSearch  # the steady motion, as the one configuration analysed
     linearization: Linearization  # over ``independent``; tangent_basis maps to every coordinate
+    maggi: MaggiEquations | None = None  # the nonlinear equations linearized (what a simulation integrates)
 
 
 def _refuse(message: str, mech: Mechanics, hint: str = "") -> PhysicsError:
@@ -78,8 +81,27 @@ def _value(expr, point: dict) -> complex:
     return number if cmath.isfinite(number) else complex("inf")
 
 
-def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> ConstrainedMotion:
-    """The steady motion of ``mech`` under its velocity constraints, linearized (the module's docstring)."""
+@dataclass(frozen=True)
+class MaggiEquations:
+    """Maggi's equations F(q, u, u̇) = Bᵀ E(q, B u, B u̇ + Ḃ u) = 0 in plain symbols (the module's docstring):
+    what the linearization and the simulation of a velocity-constrained system both start from."""
+
+    names: tuple[str, ...]  # every coordinate, in the file's order
+    coordinates: tuple[sp.Symbol, ...]  # q, plain symbols, one per name
+    independent: tuple[int, ...]  # indices of the coordinates whose rates are the independent speeds u
+    dependent: tuple[int, ...]  # indices of the coordinates whose rates follow from the constraints
+    speeds: tuple[sp.Symbol, ...]  # u (the independent coordinates' rates)
+    accelerations: tuple[sp.Symbol, ...]  # u̇
+    constraint_matrix: sp.Matrix  # A(q), r × n
+    speed_matrix: sp.Matrix  # B(q), n × k: q̇ = B u
+    equations: sp.Matrix  # F, k rows, linear in u̇
+    cyclic: int  # the index of the coordinate that turns at the steady rate
+    rate: sp.Expr  # its rate
+
+
+def maggi_equations(mech: Mechanics, about: dict) -> MaggiEquations:
+    """Maggi's equations of ``mech`` with the dependent speeds chosen regular at the motion studied (``about``
+    and the steady rate); refused at the first velocity constraint's line where they cannot be formed."""
     problem = mech.problem
     if mech.reduction.implicit:
         raise _refuse(
@@ -167,8 +189,113 @@ def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> Cons
     speed_values = {vs[i]: velocities[i] for i in range(n)}
     speed_values.update({accs[i]: accelerations[i] for i in range(n)})
     F = B.T * E.xreplace(speed_values)
+    return MaggiEquations(
+        names=tuple(names),
+        coordinates=tuple(qs),
+        independent=tuple(independent),
+        dependent=tuple(choice),
+        speeds=tuple(u),
+        accelerations=tuple(ud),
+        constraint_matrix=A,
+        speed_matrix=B,
+        equations=F,
+        cyclic=c,
+        rate=rate,
+    )
 
-    steady_u = {vs[i]: (rate if i == c else sp.Integer(0)) for i in independent}
+
+@dataclass(frozen=True)
+class MaggiRates:
+    """Maggi's equations as numbers, for an integration of the state y = (q, u): q̇ = B(q) u and
+    u̇ = −M_F(q)⁻¹ f(q, u), M_F = ∂F/∂u̇ and f = F at u̇ = 0 (F is linear in u̇)."""
+
+    maggi: MaggiEquations
+    rates: Callable[[float, Any], Any]  # (t, y) → ẏ; raises PhysicsError where A_D or M_F is singular
+    velocities: Callable[[Any, Any], Any]  # (q, u) → q̇ of every coordinate
+    residual: Callable[[Any, Any], Any]  # (q, q̇) → A(q) q̇, the velocity constraints' rows (0 on a motion)
+
+
+def maggi_rates(maggi: MaggiEquations, mech: Mechanics) -> MaggiRates:
+    """:class:`MaggiRates` of ``maggi`` with the parameters' values of ``mech``'s problem put in.
+
+    The dependent speeds were chosen regular at the motion studied; along the integration the block A_D of
+    the constraint matrix, or the mass matrix M_F, may turn singular (a sleigh's y' = tan θ x' at θ = π/2):
+    then the rates refuse, at the first velocity constraint's line, rather than integrate through a pole."""
+    import numpy as np
+
+    values = mech.problem.values
+    qs, u = list(maggi.coordinates), list(maggi.speeds)
+    F = maggi.equations.xreplace(values)
+    at_rest = {a: sp.Integer(0) for a in maggi.accelerations}
+    mass = F.jacobian(list(maggi.accelerations)).xreplace(at_rest)
+    force = F.xreplace(at_rest)
+    A = maggi.constraint_matrix.xreplace(values)
+    A_D = A.extract(list(range(A.rows)), list(maggi.dependent))
+    B = maggi.speed_matrix.xreplace(values)
+    modules = su.numeric_modules()
+    mass_f = su.lambdify_numeric([qs], mass, modules=modules)
+    force_f = su.lambdify_numeric([qs, u], force, modules=modules)
+    B_f = su.lambdify_numeric([qs], B, modules=modules)
+    A_f = su.lambdify_numeric([qs], A, modules=modules)
+    pivot_f = su.lambdify_numeric([qs], A_D, modules=modules)
+    n, k = len(qs), len(u)
+    dependent = ", ".join(f"{maggi.names[i]}'" for i in maggi.dependent)
+
+    def singular(what: str, q) -> PhysicsError:
+        where = ", ".join(f"{name} = {x:.6g}" for name, x in zip(maggi.names, q))
+        return _refuse(
+            f"the motion reaches {where}, where {what}, so the equations in these speeds end there",
+            mech,
+            hint="simulate a shorter time (--until), or start nearer the steady motion (--amplitude)",
+        )
+
+    def velocities(q, speeds):
+        return np.asarray(B_f(q), dtype=float).reshape(n, k) @ np.asarray(speeds, dtype=float)
+
+    def rates(time, y):
+        q, speeds = y[:n], y[n:]
+        if dependent:
+            block = np.asarray(pivot_f(q), dtype=float).reshape(len(maggi.dependent), -1)
+            if not np.all(np.isfinite(block)) or abs(np.linalg.det(block)) < 1e-9 * max(
+                1.0, float(np.max(np.abs(block)))
+            ) ** len(maggi.dependent):
+                raise singular(f"the dependent speeds {dependent} cannot be solved for (A_D is singular)", q)
+        M = np.asarray(mass_f(q), dtype=float).reshape(k, k)
+        f = np.asarray(force_f(q, speeds), dtype=float).reshape(k)
+        try:
+            accelerations = np.linalg.solve(M, -f)
+        except np.linalg.LinAlgError:
+            raise singular("the mass matrix of the independent speeds is singular", q) from None
+        return np.concatenate([velocities(q, speeds), accelerations])
+
+    def residual(q, qdot):
+        return np.asarray(A_f(q), dtype=float).reshape(A.rows, n) @ np.asarray(qdot, dtype=float)
+
+    return MaggiRates(maggi, rates, velocities, residual)
+
+
+def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> ConstrainedMotion:
+    """The steady motion of ``mech`` under its velocity constraints, linearized (the module's docstring)."""
+    problem = mech.problem
+    maggi = maggi_equations(mech, about)
+    names = list(maggi.names)
+    n = len(names)
+    qs = list(maggi.coordinates)
+    independent = list(maggi.independent)
+    choice = list(maggi.dependent)
+    k = len(independent)
+    u = sp.Matrix(maggi.speeds)
+    ud = sp.Matrix(maggi.accelerations)
+    A, B, F = maggi.constraint_matrix, maggi.speed_matrix, maggi.equations
+    velocities = B * u
+    c = maggi.cyclic
+    cyclic = names[c]
+    rate = maggi.rate
+    values = problem.values
+    point = {qs[i]: about.get(names[i], sp.Integer(0)) for i in range(n)}
+    speed_of = dict(zip(independent, maggi.speeds))
+
+    steady_u = {speed_of[i]: (rate if i == c else sp.Integer(0)) for i in independent}
     at_rest = {a: sp.Integer(0) for a in ud}
     M_full = F.jacobian(list(ud))
     D_full = F.jacobian(list(u))
@@ -253,4 +380,5 @@ def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> Cons
         velocity_matrix=D,
         search=search,
         linearization=linearization,
+        maggi=maggi,
     )

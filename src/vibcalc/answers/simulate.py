@@ -11,7 +11,7 @@ from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.freq import analysed
 from vibcalc.answers.parts import Findings
-from vibcalc.answers.running import one_run, refuse_velocity_constraints
+from vibcalc.answers.running import one_run
 from vibcalc.document import Column, Note, Table
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.steps import symbol_text
@@ -71,13 +71,14 @@ def simulation(
 
     ``until`` None: :func:`vibcalc.time_response.default_until`. ``progress``, when given, is called
     with the fraction of ``until`` done (the CLI draws a bar from it; the core prints nothing)."""
-    refuse_velocity_constraints(problem, "simulate")
+    from vibcalc.constrained_response import constrained_time_response
     from vibcalc.time_response import check_options, time_response
 
     check_options(problem, until, every, amplitude)
     deadline = deadline if deadline is not None else Deadline(timeout)
     frequencies, analysis = analysed(problem, deadline=deadline)
-    motion = time_response(analysis, frequencies.modes, deadline, until, every, initial, amplitude, progress)
+    integrate = constrained_time_response if problem.velocity_constraints else time_response
+    motion = integrate(analysis, frequencies.modes, deadline, until, every, initial, amplitude, progress)
     # the analysis's note says the forcing is left out of the free vibration; here it acts
     notes = tuple(
         AnswerNote(NoteKind.FORCES_ACT, FORCES_ACT) if note.kind is NoteKind.EXCITATION else note
@@ -87,9 +88,11 @@ def simulation(
 
 
 def simulation_object(r) -> dict:
-    """The ``simulation`` object: the start, the table of q(t) and q̇(t), the energy and its drift."""
+    """The ``simulation`` object: the start, the table of q(t) and q̇(t), the energy and its drift (and with
+    velocity constraints the largest |A(q) q̇| along the run)."""
     from vibcalc.render import json as js
 
+    drift = {} if r.constraint_drift is None else {"constraint_drift": js.finite(r.constraint_drift)}
     return {
         "coordinates": list(r.coordinates),
         "start": r.start,
@@ -110,6 +113,7 @@ def simulation_object(r) -> dict:
         "energy": None if r.energy is None else [js.finite(h) for h in r.energy],
         "energy_drift": js.finite(r.energy_drift),
         "energy_relative_drift": js.finite(r.energy_relative_drift),
+        **drift,
     }
 
 
@@ -150,6 +154,14 @@ def simulation_blocks(r) -> list:
     else:
         why = "a time-dependent force acts" if r.forced else "a damper, a force or an explicit time acts"
         blocks.append(Note(f"energy drift not reported: the energy is not conserved ({why})"))
+    if r.constraint_drift is not None:
+        blocks.append(
+            Note(
+                f"constraint drift: |A(q) q̇| ≤ {r.constraint_drift:.3g} over the run (the velocity constraints; "
+                "Maggi's equations in the independent speeds, the dependent ones solved from the constraints "
+                "at every step)"
+            )
+        )
     blocks.append(
         Note(
             f"integrated with {r.method} (scipy's solve_ivp), rtol {r.rtol:g}, atol {r.atol:g}, "

@@ -1,0 +1,173 @@
+"""The time response of a system with velocity (nonholonomic) constraints: Maggi's equations integrated
+(``vibcalc simulate``), as :mod:`vibcalc.time_response` integrates Lagrange's for the others.
+
+The state is every coordinate and the independent speeds; q̇ = B(q) u and u̇ from F = M_F u̇ + f = 0
+(:func:`vibcalc.analysis.nonholonomic.maggi_rates`). The start is the steady motion that ``freq``
+linearizes about, displaced along its first mode that is not a rigid-body one (or ``--initial``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import sympy as sp
+
+from vibcalc import model as m
+from vibcalc.errors import PhysicsError, UsageError, codes
+from vibcalc.runtime.deadline import Deadline, DeadlineExpired
+from vibcalc.time_response import (
+    ATOL,
+    DEFAULT_AMPLITUDE,
+    RTOL,
+    TimeResponse,
+    check_cycles,
+    default_until,
+    has_time_forcing,
+    jacobi_integral,
+    nice_step,
+    output_times,
+    parse_initial,
+)
+
+
+def _constrained_start(modes: tuple, motion: Any, problem: m.Problem, given: tuple[dict, dict], amplitude: float):
+    """The steady motion (the ``about`` values, the steady rate) displaced along its first oscillating or
+    growing mode, or as ``--initial`` says: q0 of every coordinate and u0 of the independent speeds."""
+    import numpy as np
+
+    maggi = motion.maggi
+    names = list(maggi.names)
+    independent = list(maggi.independent)
+    values = problem.values
+    about = {**problem.about}
+    q0 = np.array([float(sp.N(sp.sympify(about.get(name, 0)).xreplace(values))) for name in names])
+    u0 = np.array([float(sp.N(maggi.rate.xreplace(values))) if i == maggi.cyclic else 0.0 for i in independent])
+    base = q0.copy()
+    positions, velocities = given
+    words = f"the steady motion ({names[maggi.cyclic]}' = {float(sp.N(maggi.rate.xreplace(values))):g})"
+    if positions or velocities:
+        for name, value in velocities.items():
+            if names.index(name) not in independent:
+                raise UsageError(
+                    f"--initial {name}'={value:g}: {name}' follows from the velocity constraints",
+                    hint="give the rates of the independent speeds: " + ", ".join(f"{names[i]}'" for i in independent),
+                    code=codes.BAD_VALUE,
+                )
+            u0[independent.index(names.index(name))] = value
+        for name, value in positions.items():
+            q0[names.index(name)] = value
+        words += " with " + ", ".join(
+            [f"{k} = {x:g}" for k, x in positions.items()] + [f"{k}' = {x:g}" for k, x in velocities.items()]
+        )
+        return q0, u0, base, words
+    candidates = [md for md in modes if md.initial_state is not None and md.kind not in ("massless", "rigid-body")]
+    first = next(iter(candidates), None)
+    if first is not None:
+        state = np.real(np.asarray(first.initial_state, dtype=complex))  # (δq, δq̇) of every coordinate
+        n = len(names)
+        q0 += amplitude * state[:n]
+        u0 += amplitude * state[n:][independent]
+        words += f" displaced by {amplitude:g} × mode {first.index} (largest component {amplitude:g})"
+    return q0, u0, base, words
+
+
+def constrained_time_response(
+    analysis: Any,
+    modes: tuple,
+    deadline: Deadline,
+    until: float | None = None,
+    every: float | None = None,
+    initial: tuple[str, ...] | list[str] = (),
+    amplitude: float = DEFAULT_AMPLITUDE,
+    progress: Callable[[float], None] | None = None,
+) -> TimeResponse:
+    """Integrate Maggi's equations of a system with velocity constraints from its steady motion, displaced
+    (:func:`vibcalc.analysis.nonholonomic.maggi_rates`): the state is every coordinate and the independent
+    speeds, the dependent speeds follow from the constraints at every step, so A(q) q̇ = 0 holds to rounding
+    (reported as the constraint drift). ``analysis.constrained`` must be the linearized steady motion."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    from vibcalc.analysis.nonholonomic import maggi_rates
+
+    problem = analysis.problem
+    motion = analysis.constrained
+    mech = analysis.mech
+    names = list(motion.maggi.names)
+    given = parse_initial(list(initial), names)
+    until = until if until is not None else default_until(modes)
+    every = every if every is not None else nice_step(until)
+    times = output_times(until, every)
+    check_cycles(modes, until, problem.source)
+    numbers = maggi_rates(motion.maggi, mech)
+    q0, u0, base, words = _constrained_start(modes, motion, problem, given, amplitude)
+    n = len(names)
+    energy, conservative = jacobi_integral(mech)
+    calls = [0]
+    last = [0.0]
+
+    def bounded(time, y):
+        deadline.check()
+        calls[0] += 1
+        if progress is not None and time > last[0]:
+            last[0] = time
+            progress(min(1.0, time / until))
+        return numbers.rates(time, y)
+
+    y0 = np.concatenate([q0, u0])
+    try:
+        solution = solve_ivp(
+            bounded,
+            (0.0, until),
+            y0,
+            method="DOP853",
+            t_eval=times,
+            rtol=RTOL,
+            atol=ATOL * max(1.0, float(np.max(np.abs(y0)))),
+        )
+    except DeadlineExpired:
+        raise PhysicsError(
+            f"the simulation took longer than the run's time budget of {deadline.seconds:g} s",
+            hint="simulate a shorter time (--until), give a larger --timeout, or a smaller system",
+            source=problem.source,
+            code=codes.OUT_OF_TIME,
+        ) from None
+    if solution.status != 0 or solution.y.shape[1] != len(times) or not np.all(np.isfinite(solution.y)):
+        raise PhysicsError(
+            f"the integration stopped at t = {solution.t[-1] if solution.t.size else 0.0:.6g} s: {solution.message}",
+            hint="the motion may leave every bound (an unstable system), or the equations be too stiff",
+            source=problem.source,
+        )
+    if progress is not None:
+        progress(1.0)
+    ys = solution.y
+    qs = [ys[:n, i] for i in range(ys.shape[1])]
+    qdots = [numbers.velocities(ys[:n, i], ys[n:, i]) for i in range(ys.shape[1])]
+    drift = max(float(np.max(np.abs(numbers.residual(q, v)), initial=0.0)) for q, v in zip(qs, qdots))
+    h = h_drift = h_relative = None
+    if energy is not None:
+        h_values = np.array([float(energy(q, v)) for q, v in zip(qs, qdots)])
+        h = tuple(float(x) for x in h_values)
+        h_drift = float(np.max(np.abs(h_values - h_values[0])))
+        motion_energy = abs(h_values[0] - float(energy(base, np.zeros(n))))
+        h_relative = h_drift / motion_energy if motion_energy > 0 else None
+    return TimeResponse(
+        coordinates=tuple(names),
+        times=tuple(float(t) for t in solution.t),
+        positions=tuple(tuple(float(x) for x in q) for q in qs),
+        velocities=tuple(tuple(float(x) for x in v) for v in qdots),
+        start=words,
+        initial_positions=tuple(float(x) for x in q0),
+        initial_velocities=tuple(float(x) for x in numbers.velocities(q0, u0)),
+        equilibrium=tuple(float(x) for x in base),
+        until=float(until),
+        every=float(every),
+        forced=has_time_forcing(mech),
+        conservative=conservative,
+        energy=h,
+        energy_drift=h_drift,
+        energy_relative_drift=h_relative,
+        steps=calls[0],
+        constraint_drift=drift,
+    )
