@@ -131,7 +131,7 @@ def test_working_says_how_the_equations_are_formed(disc):
     assert "Lagrange's equations" not in titles  # the equations without their constraint forces are not shown
 
 
-@pytest.mark.parametrize("command", ["modes", "verify"])
+@pytest.mark.parametrize("command", ["modes"])
 def test_commands_without_velocity_constraints_refuse_at_the_line(disc, command):
     with pytest.raises(vibcalc.VibcalcError) as info:
         getattr(disc, command)()
@@ -268,7 +268,7 @@ def test_working_in_every_format(fmt):
         assert "?" not in result.stdout  # every character of the steps has its LaTeX
 
 
-@pytest.mark.parametrize("command", ["modes", "verify", "response", "backbone"])
+@pytest.mark.parametrize("command", ["modes", "response", "backbone"])
 def test_cli_commands_refuse_velocity_constraints(tmp_path, command):
     from typer.testing import CliRunner
 

@@ -159,3 +159,44 @@ def test_sleigh_turned_across_its_speeds_is_refused_at_the_line():
         vibcalc.parse(text).simulate(until=1.0, initial={"theta": math.pi / 2})
     assert info.value.span.line == text.splitlines().index("knife at P along F.x") + 1
     assert "A_D is singular" in info.value.message
+
+
+@pytest.mark.parametrize("path", [DISC, SLEIGH], ids=["disc", "sleigh"])
+def test_verify_checks_every_mode_of_the_steady_motion(path):
+    report = vibcalc.load(path).verify()
+    assert report.passed is True
+    checks = report.answer.checks
+    measured = [c for c in checks if c.quantity != "rest"]
+    assert measured and all(c.passed for c in measured)
+    truth = {DISC: math.sqrt(8 / 5), SLEIGH: -3.24324324324324}[path]  # the files' closed forms
+    assert measured[0].simulated == pytest.approx(truth, rel=1e-3)
+
+
+def test_verify_measures_the_unstable_disc_growth():
+    """Below Ω = 1/√3 the upright disc falls: s² = 4/5 − (12/5) Ω², at Ω = 0.3 s = √0.584."""
+    report = vibcalc.load(DISC).verify(set={"Omega": 0.3})
+    (check,) = [c for c in report.answer.checks if c.quantity == "growth rate"]
+    assert check.simulated == pytest.approx(math.sqrt(0.8 - 2.4 * 0.09), rel=1e-3)
+    assert check.passed
+
+
+def test_verify_of_a_wrong_prediction_fails():
+    """The simulation of Maggi's equations is independent of the linearization: a prediction 1 % off fails."""
+    from dataclasses import replace
+
+    from vibcalc.answers.freq import analysed
+    from vibcalc.lang.build import load
+    from vibcalc.runtime.deadline import Deadline
+    from vibcalc.verify.constrained import constrained_checks
+
+    frequencies, analysis = analysed(load(DISC.read_text(), name=str(DISC)))
+    modes = tuple(
+        replace(md, omega=md.omega * 1.01, omega_d=None if md.omega_d is None else md.omega_d * 1.01)
+        if md.kind == "oscillatory"
+        else md
+        for md in frequencies.modes
+    )
+    checks, _ = constrained_checks(analysis, modes, 1e-3, 20.0, 1e-3, Deadline(600))
+    (check,) = [c for c in checks if c.quantity != "rest"]
+    assert check.passed is False
+    assert check.error == pytest.approx(0.01 / 1.01, rel=1e-3)

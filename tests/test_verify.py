@@ -18,21 +18,9 @@ def overrides(path):
     return {name.strip(): value.strip() for name, value in pairs}
 
 
-# velocity constraints (a rolling disc, a knife edge: their header gives the motion's DOF) are not simulated
-# yet: verify refuses them at the constraint's line (below, and tests/test_rolling.py)
-VELOCITY_CONSTRAINED = [p for p in LUMPED if re.search(r"^#\s*expect motion dof:", p.read_text(encoding="utf-8"), re.M)]
-SIMULATED = [p for p in LUMPED if p not in VELOCITY_CONSTRAINED]
-
-
-@pytest.mark.parametrize("path", VELOCITY_CONSTRAINED, ids=[p.stem for p in VELOCITY_CONSTRAINED])
-def test_a_problem_with_velocity_constraints_is_refused_at_its_line(path):
-    from vibcalc.answers import verification
-    from vibcalc.errors import VibcalcError
-
-    with pytest.raises(VibcalcError) as info:
-        verification(load(path, overrides=overrides(path)), timeout=3600)
-    line = path.read_text(encoding="utf-8").splitlines()[info.value.span.line - 1]
-    assert "velocity constraints" in info.value.message and line.split()[0] in ("rolling", "knife", "constraint")
+# velocity constraints (a rolling disc, a knife edge) are simulated with Maggi's equations about their steady
+# motion (vibcalc.verify.constrained; tests/test_rolling_simulate.py)
+SIMULATED = LUMPED
 
 
 # a continuous member is not simulated yet: verify refuses it (tests/test_continuum.py)

@@ -94,6 +94,7 @@ class MaggiEquations:
     accelerations: tuple[sp.Symbol, ...]  # u̇
     constraint_matrix: sp.Matrix  # A(q), r × n
     speed_matrix: sp.Matrix  # B(q), n × k: q̇ = B u
+    acceleration_map: sp.Matrix  # q̈ = B u̇ + Ḃ u (every coordinate)
     equations: sp.Matrix  # F, k rows, linear in u̇
     cyclic: int  # the index of the coordinate that turns at the steady rate
     rate: sp.Expr  # its rate
@@ -198,6 +199,7 @@ def maggi_equations(mech: Mechanics, about: dict) -> MaggiEquations:
         accelerations=tuple(ud),
         constraint_matrix=A,
         speed_matrix=B,
+        acceleration_map=accelerations,
         equations=F,
         cyclic=c,
         rate=rate,
@@ -212,6 +214,7 @@ class MaggiRates:
     maggi: MaggiEquations
     rates: Callable[[float, Any], Any]  # (t, y) → ẏ; raises PhysicsError where A_D or M_F is singular
     velocities: Callable[[Any, Any], Any]  # (q, u) → q̇ of every coordinate
+    second_order: Callable[[float, Any], Any]  # (t, (q, q̇)) → (q̇, q̈): the state of every coordinate (verify's)
     residual: Callable[[Any, Any], Any]  # (q, q̇) → A(q) q̇, the velocity constraints' rows (0 on a motion)
 
 
@@ -238,6 +241,9 @@ def maggi_rates(maggi: MaggiEquations, mech: Mechanics) -> MaggiRates:
     B_f = su.lambdify_numeric([qs], B, modules=modules)
     A_f = su.lambdify_numeric([qs], A, modules=modules)
     pivot_f = su.lambdify_numeric([qs], A_D, modules=modules)
+    qdd_f = su.lambdify_numeric(
+        [qs, u, list(maggi.accelerations)], maggi.acceleration_map.xreplace(values), modules=modules
+    )
     n, k = len(qs), len(u)
     dependent = ", ".join(f"{maggi.names[i]}'" for i in maggi.dependent)
 
@@ -271,7 +277,16 @@ def maggi_rates(maggi: MaggiEquations, mech: Mechanics) -> MaggiRates:
     def residual(q, qdot):
         return np.asarray(A_f(q), dtype=float).reshape(A.rows, n) @ np.asarray(qdot, dtype=float)
 
-    return MaggiRates(maggi, rates, velocities, residual)
+    chosen = list(maggi.independent)
+
+    def second_order(time, y):
+        """q̇ = B(q) u with u the independent entries of y's rates, q̈ = B u̇ + Ḃ u."""
+        q, speeds = y[:n], y[n:][chosen]
+        rate = rates(time, np.concatenate([q, speeds]))
+        qdd = np.asarray(qdd_f(q, speeds, rate[n:]), dtype=float).reshape(n)
+        return np.concatenate([rate[:n], qdd])
+
+    return MaggiRates(maggi, rates=rates, velocities=velocities, second_order=second_order, residual=residual)
 
 
 def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> ConstrainedMotion:

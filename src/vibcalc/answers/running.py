@@ -121,6 +121,6 @@ def refuse_velocity_constraints(problem: m.Problem, command: str) -> None:
             "yet: its answer would leave their forces out",
             first.span,
             hint="'vibcalc freq' and 'vibcalc sweep' linearize about the steady motion with the dependent speeds "
-            "eliminated; 'vibcalc check' reads the file",
+            "eliminated, 'vibcalc simulate' and 'vibcalc verify' integrate it; 'vibcalc check' reads the file",
             source=problem.source,
         )

@@ -9,7 +9,7 @@ from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.freq import Frequencies, analysed
-from vibcalc.answers.running import one_run, refuse_velocity_constraints
+from vibcalc.answers.running import one_run
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 QUANTITIES = {"omega_d": "ω_d", "omega_n": "ω_n"}
@@ -114,8 +114,8 @@ def verification(
     """Predicted modes and a simulation of each; ``.passed`` says if all agree.
 
     ``timeout`` (or a ``deadline``) bounds the symbolic analysis; the simulation is numbers only."""
-    refuse_velocity_constraints(problem, "verify")
     from vibcalc.verify import check_options, simulated_checks
+    from vibcalc.verify.constrained import constrained_checks
 
     check_options(problem, amplitude, periods, tolerance)
     deadline = deadline if deadline is not None else Deadline(timeout)
@@ -123,7 +123,8 @@ def verification(
     checks: list = []
     said: tuple = ()
     if frequencies.modes or analysis.floquet is not None:  # else no degree of freedom left: nothing to simulate
-        checks, said = simulated_checks(analysis, frequencies.modes, amplitude, periods, tolerance, deadline)
+        simulated = constrained_checks if problem.velocity_constraints else simulated_checks
+        checks, said = simulated(analysis, frequencies.modes, amplitude, periods, tolerance, deadline)
     return Verification(
         frequencies.problem,
         frequencies.reduced,

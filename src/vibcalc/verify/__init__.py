@@ -56,10 +56,9 @@ class _Plan:
     atol: float
 
 
-def _check_mode(
-    sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0, fastest: float = 0.0
-) -> ModeCheck:
-    """One mode, integrated on its own."""
+def check_mode(sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0, fastest: float = 0.0) -> ModeCheck:
+    """One mode (not rigid-body, not massless), integrated on its own from ``q_eq`` displaced along it: the
+    oscillation timed by its crossings, a decay or growth by its slope; ``sim`` any :class:`Simulation`."""
     plan = _plan(sim, mode, q_eq, amplitude, periods, tolerance, growing, fastest)
     if isinstance(plan, ModeCheck):
         return plan
@@ -304,7 +303,7 @@ def _check_steady(sim, analysis, modes, q_eq, amplitude, periods, tolerance) -> 
             )
             continue
         state[n:] = v0 / amplitude
-        checks.append(_check_mode(sim, replace(mode, initial_state=list(state)), q_eq, amplitude, periods, tolerance))
+        checks.append(check_mode(sim, replace(mode, initial_state=list(state)), q_eq, amplitude, periods, tolerance))
     return checks
 
 
@@ -528,7 +527,7 @@ def _check_modes(sim, modes, q_eq, amplitude, periods, tolerance, growing, faste
     plans = [c for c in checks if isinstance(c, _Plan)]
     together = _check_together(sim, plans, periods, tolerance) if plans else []
     if together is None:  # each on its own, so that the failing one says so
-        together = [_check_mode(sim, p.mode, q_eq, amplitude, periods, tolerance, growing, fastest) for p in plans]
+        together = [check_mode(sim, p.mode, q_eq, amplitude, periods, tolerance, growing, fastest) for p in plans]
     done = iter(together)
     return [next(done) if isinstance(c, _Plan) else c for c in checks]
 
