@@ -45,8 +45,10 @@ from vibcalc.analysis.modal.numbers import (
     ROUND_OFF_ZETA,
     ZERO_TOLERANCE,
     ModeNumbers,
+    complex_shape,
+    signed_magnitudes,
 )
-from vibcalc.analysis.modal.state_space import circulatory_modes, state_space_modes
+from vibcalc.analysis.modal.state_space import attach_undamped, circulatory_modes, state_space_modes
 from vibcalc.errors import Source, UsageError, VibcalcError
 from vibcalc.runtime.deadline import Deadline
 
@@ -71,6 +73,9 @@ class Mode:
     shape_mass_normalised: list | None = None
     initial_state: list | None = None  # (q, q') in the generalized coordinates
     shape_closed_form: list | None = None  # null vector of K − ω²M, first nonzero entry 1
+    # when the entries are not in phase (a whirl, non-proportional damping): φₖ = shapeₖ·e^(i·phaseₖ), shape then
+    # the signed magnitudes and this the phases in degrees, in (−90°, 90°]; None for a real shape
+    shape_phase_deg: list | None = None
     omega_n: float | None = None  # undamped natural frequency from det(K − ω²M) = 0 [rad/s]
     modulus: float | None = None  # |s| of a damped (or circulatory) eigenvalue [rad/s]
     # the eigenvalues s [1/s] of the state matrix that belong to this mode: ±iω undamped, s and s̄ of a
@@ -146,9 +151,12 @@ def modes(
     found = list(lowest(found, count))
     if roots is not None:
         found = _attach_symbolic_shapes(found, lin, deadline)
-    if n == 1 and lin.damped and roots is not None and lin.gyroscopic_matrix[0, 0] == 0:
+    overdamped = bool(found) and all(md.kind == "overdamped" and md.zeta is not None for md in found)
+    if n == 1 and lin.damped and (roots is not None or overdamped) and lin.gyroscopic_matrix[0, 0] == 0:
         C = lin.damping_matrix[0, 0]
         zeta = su.simplified(C / (2 * sp.sqrt(K[0, 0] * M[0, 0])), deadline)
+        # ζ = c/(2√(km)) of the one degree of freedom: of its pair, or of both real roots when ζ > 1
+        found = [replace(md, zeta_closed_form=zeta) for md in found] if overdamped else found
         found[0] = replace(found[0], zeta_closed_form=zeta)
     return tuple(found)
 
@@ -311,7 +319,14 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
             shape = shape / scale
             half = len(state) // 2
             state = np.concatenate([Nn @ state[:half], Nn @ state[half:]]) / scale
-        shape_list = None if shape is None else _floats(shape)
+        real_list = shape_list = None if shape is None else _floats(shape)
+        phases = None
+        turned = r.shape_complex
+        if turned is not None and Nn is not None:
+            turned = complex_shape(Nn @ turned)
+        if turned is not None:
+            magnitudes, degrees = signed_magnitudes(turned)
+            shape_list, phases = _floats(magnitudes), _floats(degrees)
         out.append(
             Mode(
                 i + 1,
@@ -324,7 +339,8 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
                 shape_mass_normalised=None
                 if r.shape_mass_normalised is None or N is not None
                 else _floats(r.shape_mass_normalised),
-                initial_state=None if state is None else _state_floats(state, shape, shape_list),
+                initial_state=None if state is None else _state_floats(state, shape, real_list),
+                shape_phase_deg=phases,
                 omega_n=r.omega_n,
                 modulus=r.modulus,
                 eigenvalues=tuple(complex(s) for s in r.eigenvalues),
@@ -419,30 +435,12 @@ def modal_analysis(M, K, C=None, count: int | None = None) -> list[ModeNumbers]:
     else:
         out = state_space_modes(M, K, Cn)
         if _symmetric(K) and not np.any(Cn - Cn.T):  # no gyroscopic coupling: ω_n from det(K − ω²M)
-            _attach_undamped(out, undamped_modes(M, K))
+            attach_undamped(out, undamped_modes(M, K), M, K, Cn)
     out = out[:count] if count is not None else out
     for md in out:
         if md.shape_mass_normalised is not None:
             md.shape_mass_normalised = md.shape_mass_normalised / np.sqrt(mass_scale)
     return out
-
-
-def _attach_undamped(damped: list[ModeNumbers], undamped: list[ModeNumbers]) -> None:
-    """ω_n of the undamped system (det(K − ω²M) = 0) beside each damped pair, in the order of the
-    frequencies, when there are as many pairs as undamped oscillations (otherwise the orders do not
-    correspond and no mode gets one). It is the other problem's number, kept apart in ``omega_n``: the
-    mode's own ω, ζ and ω_d are those of its eigenvalue (ω = |s|)."""
-    if any(md.kind == "unstable" for md in undamped + damped):
-        return
-    pairs = sorted(
-        (i for i, md in enumerate(damped) if len(md.eigenvalues) == 2 and md.kind != "rigid-body"),
-        key=lambda i: damped[i].modulus or 0.0,
-    )
-    oscillations = sorted(u.omega or 0.0 for u in undamped if u.kind == "oscillatory")
-    if len(pairs) != len(oscillations):
-        return
-    for i, omega in zip(pairs, oscillations):
-        damped[i].omega_n = omega
 
 
 __all__ = [
