@@ -41,7 +41,7 @@ def _constrained_start(modes: tuple, motion: Any, problem: m.Problem, given: tup
     independent = list(maggi.independent)
     values = problem.values
     about = {**problem.about}
-    q0 = np.array([float(sp.N(sp.sympify(about.get(name, 0)).xreplace(values))) for name in names])
+    q0 = np.array([float(sp.N(sp.Add(about.get(name, sp.Integer(0))).xreplace(values))) for name in names])
     u0 = np.array([float(sp.N(maggi.rate.xreplace(values))) if i == maggi.cyclic else 0.0 for i in independent])
     base = q0.copy()
     positions, velocities = given

@@ -42,8 +42,8 @@ def constrained_checks(
     names = list(maggi.names)
     n = len(names)
     about = dict(problem.about)
-    q_eq = np.array([float(sp.N(sp.sympify(about.get(name, 0)).xreplace(values))) for name in names])
-    steady = np.array([float(sp.N(sp.sympify(rate).xreplace(values))) for _, rate in motion.rates])
+    q_eq = np.array([float(sp.N(sp.Add(about.get(name, sp.Integer(0))).xreplace(values))) for name in names])
+    steady = np.array([float(sp.N(sp.Add(rate).xreplace(values))) for _, rate in motion.rates])
 
     def rhs(time, y):
         full = numbers.second_order(time, np.concatenate([y[:n] + steady * time, y[n:] + steady]))
