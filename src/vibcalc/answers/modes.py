@@ -37,9 +37,34 @@ def mode_shapes(
     show_steps: bool = False,
 ) -> ModeShapes:
     """Like :func:`~vibcalc.answers.freq.frequencies`, with the mode shapes shown (and with ``show_steps``
-    the working to them)."""
+    the working to them). A continuous member has its own answer,
+    :class:`~vibcalc.answers.member.MemberModeShapes` (φ as a function of position)."""
+    if problem.members:
+        return member_shapes_answer(problem, timeout, deadline, modes, export, show_steps)  # type: ignore[return-value]
     refuse_velocity_constraints(problem, "modes")
     return shapes_analysed(problem, about, timeout, deadline, modes, export, show_steps)[0]
+
+
+def member_shapes_answer(
+    problem: m.Problem,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+    modes: int | None = None,
+    export: bool = False,
+    show_steps: bool = False,
+):
+    """``modes`` of a continuous member (:class:`~vibcalc.answers.member.MemberModeShapes`)."""
+    from vibcalc.answers.member import member_mode_shapes
+
+    if export:
+        from vibcalc.errors import UsageError, codes
+
+        raise UsageError(
+            "--export: a continuous member has no lumped M, K to export yet",
+            source=problem.source,
+            code=codes.BAD_VALUE,
+        )
+    return member_mode_shapes(problem, show_steps, timeout, deadline, modes)
 
 
 def shapes_analysed(

@@ -98,14 +98,15 @@ def analysis_of(problem: m.Problem, about: dict | None, deadline: Deadline, mode
 
 def refuse_member(problem: m.Problem) -> None:
     """A question that needs the lumped mechanics (shapes, response, simulation, sweeps, --expect) refuses a
-    continuous member with its line: only freq, derive and check answer one yet."""
+    continuous member with its line: only freq, modes, derive and check answer one yet."""
     if not problem.members:
         return
     member = problem.members[0]
     raise PhysicsError(
-        f"only 'vibcalc freq', 'derive' and 'check' analyse a continuous member ({member.kind} '{member.name}') yet",
+        f"only 'vibcalc freq', 'modes', 'derive' and 'check' analyse a continuous member "
+        f"({member.kind} '{member.name}') yet",
         member.span,
-        hint="its mode shapes, forced response, simulation, sweeps and --expect checks are not built yet",
+        hint="its forced response, simulation, sweeps and --expect checks are not built yet",
         source=problem.source,
         code=codes.PHYSICS,
     )

@@ -104,3 +104,53 @@ def member_steps(result: MemberAnalysis) -> list[Step]:
             )
         )
     return steps
+
+
+def shape_steps(shapes) -> list[Step]:
+    """The working of ``modes`` of a member (:class:`~vibcalc.analysis.continuum.shapes.MemberShapes`): each
+    analytic shape with its constants, or how the finite elements' shapes were found; the normalisations."""
+    x = sp.Symbol("x")
+    result = shapes.analysis
+    beam = result.member.kind == "beam"
+    lines = []
+    for shape, (_, root, _) in zip(
+        [s for s in shapes.shapes if s.coefficients is not None], result.roots, strict=False
+    ):
+        k = sp.Float(root / shapes.stations[-1], 12)  # β_n, or ω_n/c
+        basis = (
+            (sp.cosh(k * x), sp.cos(k * x), sp.sinh(k * x), sp.sin(k * x)) if beam else (sp.cos(k * x), sp.sin(k * x))
+        )
+        terms = [
+            (sp.Integer(int(c)) if c in (1.0, -1.0) else sp.Float(c, 10)) * f
+            for c, f in zip(shape.coefficients, basis, strict=True)
+            if c != 0
+        ]
+        lines.append(Labelled(f"φ_{shape.index}(x)", sp.Add(*terms)))
+    rigid = [Labelled(f"φ_{s.index}", sp.Float(s.scale, 12)) for s in shapes.shapes if s.kind == "rigid-body"]
+    how = (
+        f"{shapes.formula}; the constants are the null vector of the end conditions at the root (one shape: the "
+        "next singular value is not small), the first one 1"
+        if shapes.basis
+        else shapes.formula
+    )
+    steps = []
+    if lines:
+        steps.append(Step("Mode shapes", lines, how, STAGE))
+    elif not shapes.basis:
+        steps.append(Step("Mode shapes", [], how, STAGE))
+    factors = [Labelled(f"mode {s.index}", sp.Float(s.scale, 12)) for s in shapes.shapes]
+    steps.append(
+        Step(
+            "Normalisation",
+            factors,
+            "largest |φ| over the span = 1 (that value positive; of equal ones, the nearest x = 0); mass-normalised "
+            "φ̂ = factor·φ with ∫ρA φ̂² dx + Σ Mᵢ φ̂(xᵢ)² = 1"
+            + (
+                f"; rigid-body modes ({', '.join(s.words for s in shapes.shapes if s.words)}) orthogonal in the mass"
+                if rigid
+                else ""
+            ),
+            STAGE,
+        )
+    )
+    return steps

@@ -25,13 +25,17 @@ RIGID_BELOW = 1e-6
 @dataclass(frozen=True)
 class Model:
     """The assembled member: K and M (scipy.sparse CSC, the held degrees of freedom removed), the band
-    half-width, the number of elements and λ's scale (EI/(ρA L⁴) or c²/L²)."""
+    half-width, the number of elements, λ's scale (EI/(ρA L⁴) or c²/L²), the node positions and the
+    indices of the degrees of freedom kept (of ``per`` a node: the displacement, and a beam's slope)."""
 
     stiffness: Any
     mass: Any
     band: int
     elements: int
     scale: float
+    nodes: tuple[float, ...] = ()
+    free: tuple[int, ...] = ()
+    per: int = 1
 
 
 @dataclass(frozen=True)
@@ -110,7 +114,9 @@ def assemble(
     keep = np.setdiff1d(np.arange(size), np.array(sorted(held), dtype=int))
     K, M = K[keep][:, keep], M[keep][:, keep]
     scale = stiffness / (mass * length**2) if per == 1 else stiffness / (mass * length**4)
-    return Model(K.tocsc(), M.tocsc(), 2 * per - 1, ne, scale)
+    return Model(
+        K.tocsc(), M.tocsc(), 2 * per - 1, ne, scale, tuple(float(v) for v in x), tuple(int(i) for i in keep), per
+    )
 
 
 def _held(kind: str, ends: tuple[str, str], per: int, ne: int) -> set[int]:
@@ -205,3 +211,27 @@ def lowest(model: Model, count: int, rigid: int = 0, prove: bool = True) -> Eige
         raise ArithmeticError(f"the {rigid} rigid-body modes are not at ω = 0: {values[:rigid]}")
     cleaned = tuple(0.0 if i < rigid else float(v) for i, v in enumerate(got))
     return Eigen(cleaned, rigid, float(sigma), below)
+
+
+def vectors(model: Model, count: int) -> tuple[Any, Any]:
+    """The ``count`` lowest eigenvalues λ and their eigenvectors (columns, one a mode, every degree of
+    freedom of the nodes: the held ones 0), by the same shift-invert Lanczos as :func:`lowest`."""
+    import numpy as np
+    from scipy.sparse.linalg import eigsh
+
+    n = model.stiffness.shape[0]
+    want = min(count + 1, n - 1)
+    start = np.random.default_rng(20261223).standard_normal(n)
+    values, vecs = eigsh(model.stiffness, k=want, M=model.mass, sigma=-model.scale, which="LM", v0=start)
+    order = np.argsort(values)[:count]
+    values, vecs = values[order], vecs[:, order]
+    from scipy.sparse.linalg import splu
+
+    for j, lam in enumerate(values):  # one step of inverse iteration just below λ: the vector to round-off
+        if lam > RIGID_BELOW * model.scale:
+            shifted = splu((model.stiffness - lam * (1 - 1e-7) * model.mass).tocsc())
+            v = shifted.solve(model.mass @ vecs[:, j])
+            vecs[:, j] = v / math.sqrt(float(v @ (model.mass @ v)))
+    full = np.zeros((model.per * len(model.nodes), len(values)))
+    full[np.array(model.free, dtype=int), :] = vecs
+    return values, full

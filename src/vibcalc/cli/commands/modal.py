@@ -143,6 +143,8 @@ def _mode_shapes(job: Job, given: ProblemInput, modes: int | None, show_steps: b
     from vibcalc.answers import shapes_analysed
 
     problem = given.load()
+    if problem.members:
+        return _member_shapes(job, problem, modes, show_steps)
     answer, analysis = shapes_analysed(
         problem, deadline=job.deadline, export=job.export is not None, show_steps=show_steps, **_count(modes)
     )
@@ -154,6 +156,29 @@ def _mode_shapes(job: Job, given: ProblemInput, modes: int | None, show_steps: b
         from vibcalc.drawing import modes_animation
 
         job.animation = picture(job, lambda: modes_animation(analysis, answer.title), asked=job.animate is not None)
+    return answer
+
+
+def _member_shapes(job: Job, problem, modes: int | None, show_steps: bool):
+    """``modes`` of a continuous member: φ(x) along the span; --plot draws it, --animate is refused."""
+    from vibcalc.answers.modes import member_shapes_answer
+
+    if job.animate is not None:
+        from vibcalc.errors import UsageError, codes
+
+        raise UsageError(
+            "--animate: a continuous member's modes are not animated yet",
+            hint="--plot draws φ(x) along the member",
+            source=problem.source,
+            code=codes.BAD_VALUE,
+        )
+    answer = member_shapes_answer(
+        problem, deadline=job.deadline, export=job.export is not None, show_steps=show_steps, **_count(modes)
+    )
+    if job.plot is not None:
+        from vibcalc.answers.member import member_modes_figure
+
+        job.figure = member_modes_figure(answer.shapes, answer.title)
     return answer
 
 
@@ -191,6 +216,7 @@ def register(app: typer.Typer) -> None:
             "vibcalc modes problems/double-pendulum.txt",
             "vibcalc modes problems/coupled-pendulums.txt --show-steps",
             "vibcalc modes problems/three-mass-chain.txt --format tsv",
+            "vibcalc modes problems/cantilever-beam.txt --plot beam-modes.png",
         ),
     )
 

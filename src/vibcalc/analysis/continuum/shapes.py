@@ -1,0 +1,392 @@
+"""The mode shapes of a continuous member as functions of position: for a uniform member with classical
+ends the analytic shape (a beam's φ(x) = C₁ cosh βx + C₂ cos βx + C₃ sinh βx + C₄ sin βx, a string's,
+rod's or shaft's C₁ cos(ωx/c) + C₂ sin(ωx/c), the constants the null vector of the end conditions at
+the root), for a member that carries masses or springs the finite elements' shape (the eigenvector,
+interpolated by the elements' own shape functions). Each shape is given two ways: largest |φ| = 1
+(the largest value positive) and mass-normalised (∫ρA φ² dx + Σ Mᵢ φ(xᵢ)² = 1), at stations along
+the span, with its nodes (the interior zeros).
+
+>>> from vibcalc.lang.build import load
+>>> from vibcalc.analysis.continuum import analyse
+>>> beam = load("beam b length 1 EI=1 rhoA=1 ends clamped free")
+>>> shapes = member_shapes(analyse(beam.members[0], beam.values, 2))
+>>> round(shapes.shapes[0].coefficients[2], 9), [round(x, 4) for x in shapes.shapes[1].nodes]
+(-0.734095514, [0.7834])
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from vibcalc.analysis.continuum import MemberAnalysis, fe
+from vibcalc.analysis.continuum.exact import WAVE, beam_end, wave_end
+
+STATIONS = 21  # the table's stations: x = 0, L/20, ..., L
+CURVE = 201  # the points of a plotted shape
+GRID = 4000  # the search grid of the largest |φ| and of the nodes (then refined to round-off)
+SINGULAR = 1e-9  # the end conditions' smallest singular value at a root, relative to the largest: at most
+SIMPLE = 1e-6  # ... and the next one at least this: one shape, not a family
+EQUAL = 1e-6  # peaks of |φ| this close (relative) are equally large: the one nearest x = 0 is +1
+TINY = 1e-12  # a constant below this fraction of the largest is round-off of an exact zero
+
+BEAM_BASIS = ("cosh βx", "cos βx", "sinh βx", "sin βx")
+WAVE_BASIS = ("cos(ωx/c)", "sin(ωx/c)")
+
+
+@dataclass(frozen=True)
+class Shape:
+    """One mode's shape: ``values`` at the ``stations`` with the largest |φ| over the span 1 (and
+    positive), ``mass_normalised`` = ``scale``·values, the interior ``nodes`` (zeros, in x), the
+    analytic constants (``coefficients`` of :data:`BEAM_BASIS` or :data:`WAVE_BASIS`, the first
+    nonzero one 1; None for finite elements and rigid-body modes) and the plotted ``curve``."""
+
+    index: int
+    kind: str  # "rigid-body" or "oscillatory"
+    omega: float
+    method: str  # EXACT, ELEMENTS or RIGID
+    values: tuple[float, ...]
+    mass_normalised: tuple[float, ...]
+    scale: float
+    nodes: tuple[float, ...]
+    coefficients: tuple[float, ...] | None
+    curve: tuple[float, ...]
+    words: str = ""  # a rigid-body mode: what it is (translation, rotation about a point)
+
+
+@dataclass(frozen=True)
+class MemberShapes:
+    """The shapes of the modes of :class:`~vibcalc.analysis.continuum.MemberAnalysis` ``analysis``, at
+    ``stations`` (x along the member) and along ``curve_x`` (for a plot)."""
+
+    analysis: MemberAnalysis
+    stations: tuple[float, ...]
+    curve_x: tuple[float, ...]
+    shapes: tuple[Shape, ...]
+    formula: str  # the analytic form, or how the finite elements' shapes are drawn
+    basis: tuple[str, ...]  # the names of the coefficients (empty for finite elements)
+
+
+def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
+    """The mode shapes of every mode of ``analysis``: analytic where the frequency equation gave the
+    frequency, the finest mesh's eigenvector otherwise; an ArithmeticError, never a wrong shape, where
+    a shape is not one (a repeated root, or end conditions that are not singular at the root)."""
+    import numpy as np
+
+    member = analysis.member
+    values = dict(analysis.values)
+    length = values["L"]
+    stiffness, mass = (values[name] for name, _ in member.properties)
+    stations = np.array([length * i / (STATIONS - 1) for i in range(STATIONS)])  # 0.15, not 0.15000000000000002
+    curve_x = np.array([length * i / (CURVE - 1) for i in range(CURVE)])
+    beam = member.kind not in WAVE
+    rows: list[tuple[Any, Callable, tuple[float, ...] | None, float, str]] = []  # (mode, φ, constants, ∫ρAφ², words)
+    basis: tuple[str, ...] = ()
+    rigid_modes = [md for md in analysis.modes if md.kind == "rigid-body"]
+    if analysis.equation is not None:
+        inner = _integral(mass, length)
+        for md, (f, words) in zip(rigid_modes, _rigid_exact(analysis, mass, length), strict=False):
+            rows.append((md, f, None, inner(f, f), words))
+        flexible = analysis.modes[len(rigid_modes) :]
+        for md, (_, root, _) in zip(flexible, analysis.roots, strict=True):
+            f, coefficients = _exact(member.kind, member.ends, root, length)
+            rows.append((md, f, coefficients, inner(f, f), ""))
+        formula = (
+            "φ(x) = C₁ cosh βx + C₂ cos βx + C₃ sinh βx + C₄ sin βx, β = x_n/L"
+            if beam
+            else "φ(x) = C₁ cos(ωx/c) + C₂ sin(ωx/c)"
+        )
+        basis = BEAM_BASIS if beam else WAVE_BASIS
+    else:
+        table = analysis.convergence
+        assert table is not None
+        model = fe.assemble(member.kind, length, stiffness, mass, member.ends, analysis.carried, table.elements[-1])
+        lams, vecs = fe.vectors(model, len(analysis.modes) + 1)  # one more: a repeated last one is seen
+        full_mass = _full_mass(model)
+        rigid = _rigid_vectors(model, analysis)
+        for i, md in enumerate(analysis.modes):
+            if md.kind == "rigid-body":
+                vector, words = rigid[i]
+            else:
+                assert md.omega is not None
+                lam = md.omega**2
+                if abs(lams[i] - lam) > 1e-8 * lam:
+                    raise ArithmeticError(f"mode {md.index}: the eigenvector's λ {lams[i]} is not ω² = {lam}")
+                if any(abs(lams[j] - lam) < 1e-8 * lam for j in (i - 1, i + 1) if 0 <= j < len(lams)):
+                    raise ArithmeticError(f"mode {md.index}: a repeated frequency, its shape is not unique")
+                vector, words = vecs[:, i], ""
+            rows.append((md, _interpolant(model, vector), None, float(vector @ (full_mass @ vector)), words))
+        formula = (
+            f"the finite elements' eigenvector ({table.elements[-1]} {table.element} elements), "
+            "interpolated by the elements' shape functions"
+        )
+    shapes = tuple(
+        _shape(md, analysis.methods[md.index - 1], f, c, norm, words, stations, curve_x, length)
+        for md, f, c, norm, words in rows
+    )
+    return MemberShapes(
+        analysis, tuple(float(s) for s in stations), tuple(float(s) for s in curve_x), shapes, formula, basis
+    )
+
+
+def _shape(md, method, f, coefficients, norm, words, stations, curve_x, length) -> Shape:
+    """Normalise f both ways and find its nodes."""
+    import numpy as np
+
+    at, peak = _largest(f, length)
+    unit = 1.0 / peak  # f·unit has its largest |φ| = 1, positive
+    scale = abs(peak) / math.sqrt(norm)  # mass-normalised = scale · (f·unit)
+    nodes = _nodes(f, length)
+    values = np.asarray(f(stations)) * unit
+    values[np.abs(values) < TINY] = 0.0  # round-off of an exact zero (a held end, a node at a station)
+    return Shape(
+        md.index,
+        md.kind,
+        md.omega,
+        method,
+        tuple(float(v) + 0.0 for v in values),  # + 0.0: no −0 in a table
+        tuple(float(v) * scale + 0.0 for v in values),
+        scale,
+        nodes,
+        None if coefficients is None else tuple(float(c) for c in coefficients),
+        tuple(float(v) + 0.0 for v in np.asarray(f(curve_x)) * unit),
+        words,
+    )
+
+
+def _largest(f: Callable, length: float) -> tuple[float, float]:
+    """Where |f| is largest over [0, L] and f's value there (signed): each local maximum of |f| on a
+    grid, refined by a bounded search; of those equally large (to 1e-6: a finite-element shape is good to
+    about 1e-7), the one nearest x = 0."""
+    import numpy as np
+    from scipy.optimize import minimize_scalar
+
+    grid = np.linspace(0.0, length, GRID + 1)
+    v = np.abs(np.asarray(f(grid)))
+    peaks = [i for i in range(GRID + 1) if (i == 0 or v[i] >= v[i - 1]) and (i == GRID or v[i] >= v[i + 1])]
+    found: list[tuple[float, float]] = []
+    for i in peaks:
+        at, value = float(grid[i]), float(f(np.array([grid[i]]))[0])
+        lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, GRID)]
+        best = minimize_scalar(
+            lambda s: -abs(float(f(np.array([s]))[0])),
+            bounds=(lo, hi),
+            method="bounded",
+            options={"xatol": 1e-13 * length},
+        )
+        refined = float(f(np.array([best.x]))[0])
+        found.append((float(best.x), refined) if abs(refined) > abs(value) else (at, value))
+    top = max(abs(value) for _, value in found)
+    at, value = next((at, value) for at, value in found if abs(value) >= top * (1 - EQUAL))
+    return at, math.copysign(top, value)  # the largest |φ|, with the sign of the peak nearest x = 0
+
+
+def _nodes(f: Callable, length: float) -> tuple[float, ...]:
+    """The interior zeros of f (where it changes sign; a sign change at a grid point is one there)."""
+    import numpy as np
+    from scipy.optimize import brentq
+
+    grid = np.linspace(0.0, length, GRID + 1)
+    v = np.asarray(f(grid))
+    floor = TINY * float(np.max(np.abs(v)))
+    out: list[float] = []
+    i = 1
+    while i < GRID:  # interior points only: an end held at zero is not a node
+        if abs(v[i]) <= floor:
+            if v[i - 1] * v[i + 1] < 0:
+                out.append(float(grid[i]))
+            i += 1
+            continue
+        if i + 1 < GRID and abs(v[i + 1]) > floor and v[i] * v[i + 1] < 0:
+            out.append(float(brentq(lambda s: float(f(np.array([s]))[0]), grid[i], grid[i + 1], xtol=1e-15)))
+        i += 1
+    return tuple(out)
+
+
+def _exact(kind: str, ends: tuple[str, str], root: float, length: float):
+    """The analytic shape at the root x = βL (or ωL/c): (f, the coefficients of the basis, first nonzero 1).
+
+    The constants solve the end conditions in a basis bounded on the span (cos z, sin z, e^(−z),
+    e^(z − x), z = x·s/L: no cancellation of large cosh and sinh), then are turned to cosh, cos, sinh, sin."""
+    import numpy as np
+
+    x = root
+    if kind in WAVE:
+        rows = []
+        for end, z in zip(ends, (0.0, x), strict=True):
+            rows.append([math.cos(z), math.sin(z)] if wave_end(end) == "held" else [-math.sin(z), math.cos(z)])
+        a, b = _null(np.array(rows), ends, x)
+
+        def wave(s):
+            z = x * np.asarray(s, dtype=float) / length
+            return a * np.cos(z) + b * np.sin(z)
+
+        return wave, _leading([a, b])
+
+    # derivatives 0..3 (in z) of cos z, sin z, e^(−z), e^(z − x)
+    def derivatives(z: float) -> list[list[float]]:
+        c, s, e, g = math.cos(z), math.sin(z), math.exp(-z), math.exp(z - x)
+        return [[c, s, e, g], [-s, c, -e, g], [-c, -s, e, g], [s, -c, -e, g]]
+
+    orders = {"clamped": (0, 1), "pinned": (0, 2), "sliding": (1, 3), "free": (2, 3)}
+    rows = []
+    for end, z in zip(ends, (0.0, x), strict=True):
+        table = derivatives(z)
+        rows += [table[k] for k in orders[beam_end(end)]]
+    a, b, c, d = _null(np.array(rows), ends, x)
+
+    def bending(s):
+        z = x * np.asarray(s, dtype=float) / length
+        return a * np.cos(z) + b * np.sin(z) + c * np.exp(-z) + d * np.exp(z - x)
+
+    ex = math.exp(-x)
+    return bending, _leading([c + d * ex, a, d * ex - c, b])
+
+
+def _null(rows, ends, x: float) -> tuple[float, ...]:
+    """The null vector of the end conditions at the root, proved one-dimensional by the singular values."""
+    import numpy as np
+
+    _, singular, vh = np.linalg.svd(rows)
+    if (
+        singular[0] == 0
+        or singular[-1] > SINGULAR * singular[0]
+        or (len(singular) > 1 and singular[-2] < SIMPLE * singular[0])
+    ):
+        raise ArithmeticError(f"the end conditions {ends} at x = {x}: singular values {singular}, not one shape")
+    return tuple(float(v) for v in vh[-1])
+
+
+def _leading(coefficients: list[float]) -> tuple[float, ...]:
+    """The constants scaled so that the first one not round-off is 1 (round-off ones set to 0)."""
+    big = max(abs(c) for c in coefficients)
+    cleaned = [0.0 if abs(c) < TINY * big else c for c in coefficients]
+    first = next(c for c in cleaned if c != 0.0)
+    return tuple(c / first + 0.0 for c in cleaned)
+
+
+def _integral(mass: float, length: float) -> Callable:
+    """∫₀ᴸ ρA f g dx by Gauss–Legendre (64 panels of 12 points: exact to round-off for these shapes)."""
+    import numpy as np
+
+    t, w = np.polynomial.legendre.leggauss(12)
+    edges = np.linspace(0.0, length, 65)
+    h = np.diff(edges)
+    points = (edges[:-1, None] + (t[None, :] + 1) * h[:, None] / 2).ravel()
+    weights = (w[None, :] * h[:, None] / 2).ravel()
+
+    def inner(f: Callable, g: Callable) -> float:
+        return float(mass * np.sum(weights * np.asarray(f(points)) * np.asarray(g(points))))
+
+    return inner
+
+
+def _rigid_exact(analysis: MemberAnalysis, mass: float, length: float) -> list[tuple[Callable, str]]:
+    """A uniform member's rigid-body modes as functions of x."""
+    inner = _integral(mass, length)
+    return [(_poly(p), words) for p, words in _rigid(analysis, length, lambda p, q: inner(_poly(p), _poly(q)))]
+
+
+def _poly(p: tuple[float, float]) -> Callable:
+    import numpy as np
+
+    return lambda s: p[0] + p[1] * np.asarray(s, dtype=float)
+
+
+def _rigid(analysis: MemberAnalysis, length: float, inner: Callable) -> list[tuple[tuple[float, float], str]]:
+    """The rigid-body motions w = c₀ + c₁x the ends and springs leave free, as (c₀, c₁), made orthogonal
+    in the mass ``inner`` product by Gram–Schmidt (a translation first, then a rotation about the
+    centre of mass, or the rotation about the one point held), with what each is in words."""
+    import numpy as np
+
+    member = analysis.member
+    if not analysis.rigid:
+        return []
+    if member.kind in WAVE:
+        return [((1.0, 0.0), "the member moving as a whole")]
+    rows = []
+    for end, at in zip(member.ends, (0.0, length), strict=True):
+        condition = beam_end(end)
+        if condition in ("clamped", "pinned"):
+            rows.append([1.0, at])
+        if condition in ("clamped", "sliding"):
+            rows.append([0.0, 1.0])
+    rows += [[1.0, p] for kind, _, p in analysis.carried if kind == "spring"]
+    candidates: list[tuple[float, float]] = [(1.0, 0.0), (0.0, 1.0)]
+    if rows:
+        _, singular, vh = np.linalg.svd(np.array(rows))
+        rank = int(np.sum(singular > 1e-12 * singular[0]))
+        candidates = [(float(vh[i][0]), float(vh[i][1])) for i in range(rank, 2)]
+    if len(candidates) != analysis.rigid:
+        raise ArithmeticError(f"{len(candidates)} rigid motions, not {analysis.rigid}")
+    basis: list[tuple[float, float]] = []
+    for p in candidates:
+        for q in basis:
+            r = inner(p, q) / inner(q, q)
+            p = (p[0] - r * q[0], p[1] - r * q[1])
+        basis.append(p)
+    out = []
+    for p in basis:
+        if abs(p[1]) * length < TINY * abs(p[0]):
+            out.append(((p[0], 0.0), "translation"))
+        else:
+            out.append((p, f"rotation about x = {-p[0] / p[1]:.6g}"))
+    return out
+
+
+def _full_mass(model: fe.Model):
+    """M on every degree of freedom of the nodes (the held ones' rows and columns zero)."""
+    import numpy as np
+    from scipy import sparse
+
+    size = model.per * len(model.nodes)
+    free = np.array(model.free, dtype=int)
+    expand = sparse.csc_matrix((np.ones(len(free)), (free, np.arange(len(free)))), shape=(size, len(free)))
+    return expand @ model.mass @ expand.T
+
+
+def _rigid_vectors(model: fe.Model, analysis: MemberAnalysis) -> list[tuple[Any, str]]:
+    """The finite elements' rigid-body modes as nodal vectors (w = c₀ + c₁x and a beam's slope c₁),
+    orthogonal in the finite elements' mass (which holds the carried masses)."""
+    import numpy as np
+
+    x = np.array(model.nodes)
+    mass = _full_mass(model)
+
+    def vector(p):
+        if model.per == 1:
+            return p[0] + p[1] * x
+        out = np.zeros(2 * len(x))
+        out[0::2], out[1::2] = p[0] + p[1] * x, p[1]
+        return out
+
+    def inner(p, q) -> float:
+        return float(vector(p) @ (mass @ vector(q)))
+
+    return [(vector(p), words) for p, words in _rigid(analysis, float(x[-1]), inner)]
+
+
+def _interpolant(model: fe.Model, vector) -> Callable:
+    """The finite-element field of the nodal ``vector``: linear, or Hermite cubic (deflection and slope)."""
+    import numpy as np
+
+    x = np.array(model.nodes)
+
+    def field(s):
+        s = np.asarray(s, dtype=float)
+        e = np.clip(np.searchsorted(x, s, side="right") - 1, 0, len(x) - 2)
+        h = x[e + 1] - x[e]
+        t = (s - x[e]) / h
+        if model.per == 1:
+            return vector[e] * (1 - t) + vector[e + 1] * t
+        w0, r0, w1, r1 = vector[2 * e], vector[2 * e + 1], vector[2 * e + 2], vector[2 * e + 3]
+        return (
+            w0 * (1 - 3 * t**2 + 2 * t**3)
+            + r0 * h * (t - 2 * t**2 + t**3)
+            + w1 * (3 * t**2 - 2 * t**3)
+            + r1 * h * (t**3 - t**2)
+        )
+
+    return field
