@@ -180,18 +180,27 @@ def _proved_equal(a, b, deadline: Deadline) -> bool:
 # ---- frequencies -------------------------------------------------------------------------------
 
 
-def _against_mode(answer: Answer, mode, values: dict, deadline: Deadline, rng: random.Random) -> tuple[str, str]:
-    """(verdict, how) of one answer against one mode."""
+def _against_mode(
+    answer: Answer, mode, values: dict, deadline: Deadline, rng: random.Random, error: float = 0.0
+) -> tuple[str, str]:
+    """(verdict, how) of one answer against one mode; ``error``: how far vibcalc's ω may be from the
+    true one (a finite-element mode's estimate; 0 for an exact one)."""
     expr = answer.expr
     value = _number(expr, values) if not (expr.free_symbols - set(values)) else None
     omega = mode.omega
     if answer.half_unit is not None:  # a number as written: vibcalc's ω rounded to its digits
         if omega is None:
             return UNDECIDED, "vibcalc has no number for this mode (give the parameters values)"
-        student = float(expr)
-        if abs(student - omega) <= answer.half_unit * (1 + 1e-9):
-            return RIGHT, f"ω = {omega:.10g} rounds to {answer.text}"
+        off, half = abs(float(expr) - omega), answer.half_unit * (1 + 1e-9)
+        if error and half - error < off <= half + error:  # the true ω may round either way
+            return UNDECIDED, f"ω = {omega:.10g} ± {error:.2g} (finite elements) may or may not round to {answer.text}"
+        if off <= half:
+            return RIGHT, f"ω = {omega:.10g} rounds to {answer.text}" + (f" (± {error:.2g})" if error else "")
         return WRONG, f"ω = {omega:.10g}, which does not round to {answer.text}"
+    if error and value is not None and omega is not None:  # a finite-element ω has no closed form
+        if abs(value.imag) <= NUMERIC_AGREEMENT * abs(value) and abs(value.real - omega) <= error + 1e-7 * omega:
+            return RIGHT, f"equal at the file's values within the finite elements' error ({omega:.10g} ± {error:.2g})"
+        return WRONG, f"at the file's values it is {_shown(value)}, vibcalc's ω = {omega:.10g} ± {error:.2g}"
     if value is not None and omega is not None and mode.kind != "unstable":
         if abs(value.imag) > NUMERIC_AGREEMENT * abs(value) or not _close(value.real, omega, NUMERIC_AGREEMENT):
             return WRONG, f"at the file's values it is {_shown(value)}, vibcalc's ω = {omega:.10g}"
@@ -223,9 +232,8 @@ def _shown(value: complex) -> str:
     return f"{value.real:.10g}" if value.imag == 0 else f"{value.real:.6g}{value.imag:+.6g}i"
 
 
-def _frequencies(analysis: Analysis, answers: list[Answer], deadline: Deadline, rng: random.Random):
-    modes = analysis.modes
-    values = analysis.problem.values
+def _frequencies(modes, values: dict, answers: list[Answer], deadline: Deadline, rng: random.Random, errors=None):
+    errors = errors or {}
     taken: set[int] = set()
     checks = []
     for position, answer in enumerate(answers):
@@ -234,7 +242,7 @@ def _frequencies(analysis: Analysis, answers: list[Answer], deadline: Deadline, 
         for mode in modes:
             if mode.index in taken:
                 continue
-            verdict, how = _against_mode(answer, mode, values, deadline, rng)
+            verdict, how = _against_mode(answer, mode, values, deadline, rng, errors.get(mode.index, 0.0))
             tried.append((mode, verdict, how))
             if verdict == RIGHT:
                 found = (mode, verdict, how)
@@ -321,8 +329,22 @@ def check_answers(analysis: Analysis, answers: list[Answer], deadline: Deadline)
     energies = tuple(_energy(analysis, a, deadline, rng) for a in energy_answers)
     frequency_answers = [a for a in answers if a.option == "--expect"]
     frequencies, unanswered = (
-        _frequencies(analysis, frequency_answers, deadline, rng) if frequency_answers else ([], ())
+        _frequencies(analysis.modes, analysis.problem.values, frequency_answers, deadline, rng)
+        if frequency_answers
+        else ([], ())
     )
+    return _expectation(energies, frequencies, unanswered)
+
+
+def check_member_answers(modes, values: dict, answers: list[Answer], errors: dict, deadline: Deadline) -> Expectation:
+    """``--expect`` frequencies against a continuous member's ``modes``; ``errors``: mode index → the
+    finite elements' error estimate (a number within it either way is not decided)."""
+    rng = random.Random(SEED)
+    frequencies, unanswered = _frequencies(modes, values, answers, deadline, rng, errors)
+    return _expectation((), frequencies, unanswered)
+
+
+def _expectation(energies, frequencies, unanswered) -> Expectation:
     first = ""
     for e in energies:
         if e.verdict != RIGHT:

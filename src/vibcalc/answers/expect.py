@@ -12,6 +12,7 @@ from vibcalc.answers.running import one_run
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 if TYPE_CHECKING:
+    from vibcalc.answers.member import MemberFrequencies
     from vibcalc.expect import Expectation
 
 
@@ -22,7 +23,7 @@ class CheckedAnswers(Answer):
 
     COMMAND = "freq"
 
-    frequencies: Frequencies
+    frequencies: Frequencies | MemberFrequencies  # a continuous member's, for a member
     expectation: Expectation
 
     @property
@@ -139,11 +140,68 @@ def expected(
     timeout: float = DEFAULT_SECONDS,
     deadline: Deadline | None = None,
 ) -> CheckedAnswers:
-    """``freq`` with the student's answers checked: ``.expectation``, and ``.passed`` for the exit code."""
+    """``freq`` with the student's answers checked: ``.expectation``, and ``.passed`` for the exit code.
+
+    A continuous member's answers are checked against its modes (:func:`member_expected`)."""
     from vibcalc.expect import check_answers, read_answers
 
     deadline = deadline if deadline is not None else Deadline(timeout)
+    if problem.members:
+        return member_expected(problem, expect, expect_t, expect_v, deadline)
     answers = read_answers(problem, expect, expect_t, expect_v)
     frequencies, analysis = analysed(problem, about, deadline=deadline)
     expectation = check_answers(analysis, answers, deadline)
+    return CheckedAnswers(frequencies.problem, frequencies.reduced, frequencies.notes, frequencies, expectation)
+
+
+MOST_MODES = 64  # a member's answers are looked for among at most this many lowest modes
+
+
+def member_expected(problem: m.Problem, expect, expect_t, expect_v, deadline: Deadline) -> CheckedAnswers:
+    """``freq --expect`` of a continuous member: each answer against its lowest modes, as many as the
+    largest numerical answer needs (at least six, at most :data:`MOST_MODES`); a finite-element mode's ω
+    carries twice the convergence table's error estimate, and a number within it of rounding either way
+    is not decided."""
+    from vibcalc.analysis.continuum import DEFAULT_MODES, analyse
+    from vibcalc.answers.member import member_answer
+    from vibcalc.errors import PhysicsError, UsageError, codes
+    from vibcalc.expect import check_member_answers, read_answers
+
+    member = problem.members[0]
+    if expect_t is not None or expect_v is not None:
+        raise PhysicsError(
+            f"--expect-T and --expect-V are not built for a continuous member ({member.kind} '{member.name}') yet",
+            member.span,
+            hint="its T and V are integrals along the span; --expect checks its natural frequencies",
+            source=problem.source,
+            code=codes.PHYSICS,
+        )
+    answers = read_answers(problem, expect)
+    numbers = [
+        float(a.expr.xreplace(problem.values)) for a in answers if not (a.expr.free_symbols - set(problem.values))
+    ]
+    count = max(DEFAULT_MODES, len(answers))
+    while True:
+        result = analyse(member, problem.values, count, problem.source)
+        highest = max(md.omega or 0.0 for md in result.modes)
+        if not numbers or max(numbers) < 1.01 * highest:
+            break
+        if count >= MOST_MODES:
+            raise UsageError(
+                f"--expect: an answer of {max(numbers):.6g} rad/s is above the {count} lowest modes of the "
+                f"{member.kind} '{member.name}' (the highest, ω = {highest:.6g} rad/s)",
+                hint=f"vibcalc checks a member's answers among its {MOST_MODES} lowest modes",
+                source=problem.source,
+                code=codes.BAD_VALUE,
+            )
+        count = min(2 * count, MOST_MODES)
+    errors: dict[int, float] = {}
+    if result.convergence is not None and result.equation is None:  # finite elements gave the flexible modes
+        for i, estimate in enumerate(result.convergence.error_estimates):
+            omega = result.modes[result.rigid + i].omega or 0.0
+            # twice Richardson's estimate: it is an estimate, not a bound (the tip-mass cantilever's ω₃ is
+            # 3.6e-7 from the frequency equation's root where the table says 3.3e-7)
+            errors[result.rigid + i + 1] = max(2 * estimate, 1e-12 * omega)
+    expectation = check_member_answers(result.modes, problem.values, answers, errors, deadline)
+    frequencies = member_answer(problem, result)
     return CheckedAnswers(frequencies.problem, frequencies.reduced, frequencies.notes, frequencies, expectation)

@@ -151,13 +151,18 @@ def member_frequencies(
     from vibcalc.working.continuum import member_steps
 
     result = analyse(problem.members[0], problem.values, check_mode_count(modes), problem.source, show_steps)
+    return member_answer(problem, result, tuple(member_steps(result)) if show_steps else None)
+
+
+def member_answer(problem: m.Problem, result, steps: tuple | None = None) -> MemberFrequencies:
+    """The :class:`MemberFrequencies` of an analysed member (``result``, a ``MemberAnalysis``)."""
     summary = ProblemSummary.of(problem)
     return MemberFrequencies(
         problem=summary,
         reduced=Reduced((), (), 0),
         notes=member_notes(summary, result),
         findings=Findings(None, modal=Modal(tuple(result.modes), ())),
-        steps=tuple(member_steps(result)) if show_steps else None,
+        steps=steps,
         member=result,
     )
 

@@ -1,0 +1,110 @@
+"""``vibcalc freq --expect`` of a continuous member (issue 22): a teacher's check against the modes.
+
+The truths are independent of vibcalc's code: Blevins' (βₙL)² for the cantilever, the asymptotic
+root (2n − 1)π/2 of cos βL cosh βL = −1 (exact to e^(−βL)), the closed forms (nπ)²√(EI/ρA)/L² and
+nπ√(T/ρ)/L, and the tip-mass cantilever's frequency equation solved here by scanning and brentq.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from conftest import PROBLEMS_DIR, load
+from scipy.optimize import brentq
+
+from vibcalc.cli import app
+from vibcalc.errors import PhysicsError, UsageError
+
+CANTILEVER = str(PROBLEMS_DIR / "cantilever-beam.txt")
+TIP_MASS = str(PROBLEMS_DIR / "cantilever-tip-mass.txt")
+
+
+def checked(path: str, *answers: str, **kw):
+    from vibcalc import answers as core
+
+    return core.expected(load(open(path, encoding="utf-8").read(), path), list(answers), **kw)
+
+
+def verdicts(result) -> list[tuple[str, int | None, str]]:
+    return [(c.answer.text, c.mode, c.verdict) for c in result.expectation.frequencies]
+
+
+def test_blevins_cantilever_numbers_pass_in_any_order(runner):
+    result = runner.invoke(app, ["freq", CANTILEVER, "--expect", "61.6972144", "--expect", "3.51601527",
+                                 "--expect", "22.0344916", "--json"])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["expectation"]["passed"] is True
+    assert [f["mode"] for f in data["expectation"]["frequencies"]] == [3, 1, 2]
+    assert data["continuum"]["method"] == "frequency equation"
+
+
+def test_a_wrong_number_fails_with_exit_1(runner):
+    result = runner.invoke(app, ["freq", CANTILEVER, "--expect", "3.6"])
+    assert result.exit_code == 1
+    assert verdicts(checked(CANTILEVER, "3.6")) == [("3.6", 1, "wrong")]
+    # 3.516 is ω₁ = 3.51601527 to the digits written; 3.517 is not
+    assert verdicts(checked(CANTILEVER, "3.516", "3.517"))[0][2] == "right"
+    assert verdicts(checked(CANTILEVER, "3.516", "3.517"))[1][2] == "wrong"
+
+
+def test_a_high_mode_is_looked_for_beyond_the_six_listed():
+    beta = (2 * 10 - 1) * math.pi / 2  # β₁₀L, to e^(−30)
+    result = checked(CANTILEVER, f"{beta**2:.9f}")
+    assert verdicts(result) == [(f"{beta**2:.9f}", 10, "right")]
+    assert result.passed
+
+
+def test_an_answer_above_the_lowest_64_modes_is_refused():
+    with pytest.raises(UsageError, match="above the 64 lowest modes"):
+        checked(CANTILEVER, "1e7")
+
+
+def test_closed_forms_are_proved_equal_or_shown_different():
+    pinned = str(PROBLEMS_DIR / "pinned-beam.txt")
+    result = checked(pinned, "4*pi^2*sqrt(EI/rhoA)/L^2", "pi^2*sqrt(EI/rhoA)/L^2")
+    assert verdicts(result) == [("4*pi^2*sqrt(EI/rhoA)/L^2", 2, "right"), ("pi^2*sqrt(EI/rhoA)/L^2", 1, "right")]
+    assert "simplifies to 0" in result.expectation.frequencies[0].how
+    wrong = checked(pinned, "pi^2*sqrt(EI/rhoA)/L")  # L, not L²: equal at L = 1, different elsewhere
+    assert [c.verdict for c in wrong.expectation.frequencies] == ["wrong"]
+    string = checked(str(PROBLEMS_DIR / "taut-string.txt"), "2*pi*sqrt(T/rho)/L")
+    assert verdicts(string)[0][1:] == (2, "right")
+
+
+def tip_mass_omegas(count: int) -> list[float]:
+    """ω = (βL)² of the cantilever with a tip mass M = ρAL (EI = ρA = L = 1):
+    1 + cos x cosh x + x(cos x sinh x − sin x cosh x) = 0, scanned and refined by brentq."""
+
+    def f(x):
+        return 1 + math.cos(x) * math.cosh(x) + x * (math.cos(x) * math.sinh(x) - math.sin(x) * math.cosh(x))
+
+    grid = np.linspace(1e-3, 12, 100_000)
+    values = [f(x) for x in grid]
+    roots = [brentq(f, a, b, xtol=1e-15) for a, b, fa, fb in zip(grid, grid[1:], values, values[1:]) if fa * fb < 0]
+    return [x * x for x in roots[:count]]
+
+
+def test_finite_element_modes_carry_their_error():
+    omegas = tip_mass_omegas(3)
+    # to 6 significant digits each is right: the finite elements' error is far below the rounding
+    six = [f"{w:.6g}" for w in omegas]
+    result = checked(TIP_MASS, *six)
+    assert [c.verdict for c in result.expectation.frequencies] == ["right"] * 3
+    assert all("±" in c.how for c in result.expectation.frequencies)
+    # ω₃ to 9 digits is finer than the 128 elements decide (their ω₃ is 3.6e-7 off): not decided, not wrong
+    nine = f"{omegas[2]:.9g}"
+    result = checked(TIP_MASS, nine)
+    assert [c.verdict for c in result.expectation.frequencies] == ["not decided"]
+    assert not result.passed
+    # a number off by far more than the error is wrong
+    assert [c.verdict for c in checked(TIP_MASS, f"{omegas[2] * 1.001:.6g}").expectation.frequencies] == ["wrong"]
+
+
+def test_expect_t_is_refused_at_the_member_line(runner):
+    with pytest.raises(PhysicsError, match="not built for a continuous member"):
+        checked(CANTILEVER, "3.516", expect_t="rhoA")
+    result = runner.invoke(app, ["freq", CANTILEVER, "--expect-V", "EI"])
+    assert result.exit_code == 1 and ":9:1:" in result.stderr
