@@ -265,7 +265,7 @@ def test_show_steps_carries_the_member_working(runner):
 
 
 def test_a_shape_that_is_not_one_is_refused():
-    from vibcalc.analysis.continuum.shapes import _null
+    from vibcalc.analysis.continuum.fields import end_null_vector as _null
 
     with pytest.raises(ArithmeticError):
         _null(np.eye(2), ("fixed", "fixed"), 1.0)  # not singular: no shape

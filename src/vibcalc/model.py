@@ -378,9 +378,10 @@ class Attachment:
 
 @dataclass(frozen=True)
 class Member:
-    """A uniform continuous member (string, rod, shaft, beam): its length, its two properties by name
-    (``T``/``rho``, ``EA``/``rhoA``, ``GJ``/``rhoJ``, ``EI``/``rhoA``), the boundary condition at each
-    end by name, and what it carries. :mod:`vibcalc.analysis.continuum` analyses it."""
+    """A continuous member (string, rod, shaft, beam): its length, its two properties by name
+    (``T``/``rho``, ``EA``/``rhoA``, ``GJ``/``rhoJ``, ``EI``/``rhoA``; for a ``tapered`` one functions
+    of the position, :data:`vibcalc.lang.members.POSITION`), the boundary condition at each end by
+    name, and what it carries. :mod:`vibcalc.analysis.continuum` analyses it."""
 
     span: Span
     text: str
@@ -390,6 +391,8 @@ class Member:
     properties: tuple[tuple[str, Expr], ...]  # (name, value) in the kind's order: stiffness, then mass
     ends: tuple[str, str]  # the boundary conditions' names, as written
     attachments: tuple[Attachment, ...] = ()
+    property_spans: tuple[Span, ...] = ()  # where each property's value is written (its errors point there)
+    tapered: bool = False  # a property varies along the member (an expression of the position x)
 
 
 @dataclass

@@ -70,11 +70,24 @@ def method_notes(result) -> list:
     if indices[ct.ELEMENTS]:
         table = result.convergence
         worst = max(table.error_estimates) if table.error_estimates else 0.0
+        why = (
+            "a tapered member, its element matrices by Gauss quadrature"
+            if result.profile is not None
+            else "a member that carries masses or springs"
+        )
         out.append(
             Sentence(
                 f"modes {_span(indices[ct.ELEMENTS])}: finite elements ({table.elements[-1]} {table.element} elements; "
-                f"no frequency equation for a member that carries masses or springs), within about {worst:.2g} rad/s "
-                "of the limit by the convergence table"
+                f"no frequency equation for {why}), within about {worst:.2g} rad/s of the limit by the "
+                "convergence table"
+            )
+        )
+    if result.rayleigh is not None:
+        bound = result.rayleigh
+        out.append(
+            Sentence(
+                f"Rayleigh quotient of {bound.trial}: R = {bound.quotient:.10g}, so ω₁ ≤ √R = {bound.omega:.10g} rad/s "
+                "(an upper bound, whatever the trial that meets the ends)"
             )
         )
     return out
@@ -106,6 +119,13 @@ def convergence_table(result):
     return Table("convergence", title, tuple(columns), tuple(rows))
 
 
+def sp_text(expr) -> str:
+    """A property as text (sympy's plain printing)."""
+    import sympy as sp
+
+    return sp.sstr(expr)
+
+
 def continuum_section(result) -> dict:
     """The JSON ``continuum`` object: the member, the method of each mode, the equation and its roots, the table."""
     member = result.member
@@ -121,6 +141,14 @@ def continuum_section(result) -> dict:
         "rigid_body_modes": result.rigid,
         "frequency_equation": None if result.equation is None else result.equation.text,
         "roots": [{"n": n, "x": x, "bracket": [lo, hi]} for n, x, (lo, hi) in result.roots],
+        "tapered": None if result.profile is None else {name: sp_text(expr) for name, expr in member.properties},
+        "rayleigh": None
+        if result.rayleigh is None
+        else {
+            "trial": result.rayleigh.trial,
+            "quotient": result.rayleigh.quotient,
+            "omega_upper_bound_rad_s": result.rayleigh.omega,
+        },
         "convergence": None
         if table is None
         else {

@@ -6,9 +6,12 @@ from __future__ import annotations
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.errors import codes
+from vibcalc.errors import Span, codes
 from vibcalc.lang import nodes as syn
 from vibcalc.lang.draft import Draft
+
+POSITION = sp.Symbol("x", real=True)
+"""The position along a member, from its first end, in a tapered member's properties (``EI=EI0*(1-x/L)``)."""
 
 _MEANING = {
     "T": "the tension of a string",
@@ -38,19 +41,16 @@ class MemberStatements(Draft):
         length = self._positive(st.length, "the length of a member")
         wanted = m.MEMBER_PROPERTIES[kind]
         given: dict[str, sp.Expr] = {}
-        for binding in st.properties:
-            assert binding.value is not None  # the grammar's 'NAME = expr'
-            if binding.name not in wanted:
-                raise self.error(
-                    f"a {kind} has no property '{binding.name}'",
-                    binding.span,
-                    hint=f"a {kind}'s properties are {wanted[0]} and {wanted[1]}, e.g. "
-                    f"'{kind} {name} length 1 {wanted[0]}=1 {wanted[1]}=1 ends ...'",
-                    code=codes.NAME,
-                )
-            if binding.name in given:
-                raise self.error(f"'{binding.name}' is given twice", binding.span, code=codes.GIVEN_TWICE)
-            given[binding.name] = self._positive(binding.value, _MEANING.get(binding.name, binding.name))
+        spans: dict[str, Span] = {}
+        # x is the position along the member in its properties (unless the file names something x)
+        position = "x" not in self.names
+        if position:
+            self.declare("x", st.span, "position", POSITION)
+        try:
+            self._properties(st, kind, name, wanted, given, spans)
+        finally:
+            if position:
+                del self.names["x"]
         missing = [p for p in wanted if p not in given]
         if missing:
             raise self.error(
@@ -70,6 +70,7 @@ class MemberStatements(Draft):
                 )
             ends.append(ident.id)
         attachments = tuple(self._attachment(kind, a, length) for a in st.carries)
+        values = tuple((p, given[p]) for p in wanted)
         self.members.append(
             m.Member(
                 st.span,
@@ -77,11 +78,30 @@ class MemberStatements(Draft):
                 kind,
                 name,
                 length,
-                tuple((p, given[p]) for p in wanted),
+                values,
                 (ends[0], ends[1]),
                 attachments,
+                tuple(spans[p] for p in wanted),
+                any(POSITION in value.free_symbols for _, value in values),
             )
         )
+
+    def _properties(self, st: syn.Member, kind: str, name: str, wanted, given: dict, spans: dict) -> None:
+        """The ``name=value`` properties of the line, each checked where it is written."""
+        for binding in st.properties:
+            assert binding.value is not None  # the grammar's 'NAME = expr'
+            if binding.name not in wanted:
+                raise self.error(
+                    f"a {kind} has no property '{binding.name}'",
+                    binding.span,
+                    hint=f"a {kind}'s properties are {wanted[0]} and {wanted[1]}, e.g. "
+                    f"'{kind} {name} length 1 {wanted[0]}=1 {wanted[1]}=1 ends ...'",
+                    code=codes.NAME,
+                )
+            if binding.name in given:
+                raise self.error(f"'{binding.name}' is given twice", binding.span, code=codes.GIVEN_TWICE)
+            given[binding.name] = self._positive(binding.value, _MEANING.get(binding.name, binding.name))
+            spans[binding.name] = binding.value.span
 
     def _positive(self, node, what: str) -> sp.Expr:
         """A member's value: a constant, and positive where it is a number (a negative EI or a zero

@@ -63,7 +63,22 @@ def member_steps(result: MemberAnalysis) -> list[Step]:
         motion = sp.Eq(rho * sp.Derivative(u, t, 2), k * sp.Derivative(u, x, 2))
         what = f"{member.kind}, {_WAVE_WORDS[member.kind]} u(x, t), c = √({k_name}/{m_name})"
     values = ", ".join(f"{name} = {value:.12g}" for name, value in result.values)
-    steps = [Step("Equation of motion", motion, f"{what}, uniform: {values}", STAGE)]
+    if result.profile is not None:  # tapered: (EI(x) w'')'' + ρA(x) ẅ = 0, (k(x) u')' = m(x) ü
+        if member.kind == "beam":
+            motion = sp.Eq(
+                sp.Derivative(sp.Function(k_name)(x) * sp.Derivative(w, x, 2), x, 2)
+                + sp.Function(m_name)(x) * sp.Derivative(w, t, 2),
+                0,
+            )
+        else:
+            motion = sp.Eq(
+                sp.Function(m_name)(x) * sp.Derivative(u, t, 2),
+                sp.Derivative(sp.Function(k_name)(x) * sp.Derivative(u, x), x),
+            )
+        laws = ", ".join(f"{name}(x) = {sp.sstr(expr)}" for name, expr in member.properties)
+        steps = [Step("Equation of motion", motion, f"{what}, tapered: {laws}; {values}", STAGE)]
+    else:
+        steps = [Step("Equation of motion", motion, f"{what}, uniform: {values}", STAGE)]
     ends = f"{member.ends[0]} at x = 0, {member.ends[1]} at x = L"
     carried = "; it carries " + ", ".join(f"a {a.kind} {a.value} at x = {a.position}" for a in member.attachments)
     steps.append(Step("Boundary conditions", _ends(result), ends + (carried if member.attachments else ""), STAGE))
@@ -99,7 +114,24 @@ def member_steps(result: MemberAnalysis) -> list[Step]:
                 "Finite elements",
                 finest,
                 f"{table.element} elements, consistent mass; {below} eigenvalues below σ = {sigma:.6g} "
-                f"(the negative pivots of K − σM: none skipped); the error falls as h^{table.order}",
+                f"(the negative pivots of K − σM: none skipped); the error falls as h^{table.order}"
+                + (
+                    "; each element's K and M by 6-point Gauss–Legendre quadrature of the properties"
+                    if result.profile
+                    else ""
+                ),
+                STAGE,
+            )
+        )
+    if result.rayleigh is not None:
+        bound = result.rayleigh
+        order = "φ''" if member.kind == "beam" else "φ'"
+        steps.append(
+            Step(
+                "Rayleigh quotient",
+                [Labelled("R", sp.Float(bound.quotient, 12)), Labelled("√R", sp.Float(bound.omega, 12))],
+                f"R = ∫{k_name}(x) {order}² dx / ∫{m_name}(x) φ² dx (+ the carried springs and masses) with φ = "
+                f"{bound.trial}: it meets every end condition, so ω₁² ≤ R",
                 STAGE,
             )
         )

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import sympy as sp
 
@@ -70,6 +71,8 @@ class MemberAnalysis:
     convergence: Convergence | None
     sturm: tuple[float, int] | None = None  # (σ, eigenvalues below it) of the finest mesh
     carried: tuple[tuple[str, float, float], ...] = ()  # (kind, value, position) in numbers
+    profile: tuple[Any, Any] | None = None  # a tapered member's stiffness and mass per length, functions of x
+    rayleigh: Any = None  # a tapered member's Rayleigh quotient (tapered.Rayleigh), None with rigid-body modes
 
     @property
     def method(self) -> str:
@@ -104,8 +107,16 @@ def analyse(
     count = DEFAULT_MODES if count is None else count
     length = _number(member.length, values, "the length", member, source)
     (stiff_name, stiff_expr), (mass_name, mass_expr) = member.properties
-    stiffness = _number(stiff_expr, values, stiff_name, member, source)
-    mass = _number(mass_expr, values, mass_name, member, source)
+    profile = None
+    if member.tapered:  # properties along x: finite elements with Gauss quadrature, no frequency equation
+        from vibcalc.analysis.continuum import tapered
+
+        profile = tapered.profiles(member, values, source)
+        stiffness: Any = profile[0]
+        mass: Any = profile[1]
+    else:
+        stiffness = _number(stiff_expr, values, stiff_name, member, source)
+        mass = _number(mass_expr, values, mass_name, member, source)
     carried = tuple(
         (
             a.kind,
@@ -118,8 +129,16 @@ def analyse(
     rigid = fe.rigid_modes(member.kind, member.ends, length, springs)
     flexible = max(count - rigid, 0)
     shown_rigid = min(rigid, count)
-    equation = None if carried else exact.equation(member.kind, member.ends)
-    numbers = (("L", length), (stiff_name, stiffness), (mass_name, mass))
+    equation = None if carried or profile else exact.equation(member.kind, member.ends)
+    if profile:
+        ends = {"(0)": 0.0, "(L)": length}
+        numbers = (("L", length),) + tuple(
+            (f"{name}{at}", float(f(where)))
+            for name, f in zip((stiff_name, mass_name), profile, strict=True)
+            for at, where in ends.items()
+        )
+    else:
+        numbers = (("L", length), (stiff_name, stiffness), (mass_name, mass))
     zero = sp.Integer(0) if equation is not None and equation.closed else None  # beside closed forms only
     modes: list[Mode] = [Mode(i + 1, "rigid-body", 0.0, zero, zero) for i in range(shown_rigid)]
     methods = [RIGID] * shown_rigid
@@ -144,8 +163,24 @@ def analyse(
             for omega in finest:
                 modes.append(Mode(len(modes) + 1, "oscillatory", omega))
                 methods.append(ELEMENTS)
+    bound = None
+    if profile and not rigid:
+        from vibcalc.analysis.continuum import tapered
+
+        bound = tapered.rayleigh(member, length, profile[0], profile[1], carried)
     return MemberAnalysis(
-        member, numbers, tuple(modes), tuple(methods), rigid, equation, tuple(roots), table, sturm, carried
+        member,
+        numbers,
+        tuple(modes),
+        tuple(methods),
+        rigid,
+        equation,
+        tuple(roots),
+        table,
+        sturm,
+        carried,
+        profile,
+        bound,
     )
 
 

@@ -13,6 +13,7 @@ by Sylvester's law of inertia: the negative pivots of LDLᵀ = K − σM count t
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -63,18 +64,24 @@ def _nodes(length: float, breaks: list[float], elements: int) -> list[float]:
     return out
 
 
+GAUSS_POINTS = 6  # Gauss–Legendre points an element for a tapered member: exact for a cubic's products
+# with a property of degree 5 (stiffness) and 5 (mass: N Nᵀ is degree 6)
+
+
 def assemble(
     kind: str,
     length: float,
-    stiffness: float,
-    mass: float,
+    stiffness: float | Callable,
+    mass: float | Callable,
     ends: tuple[str, str],
     attachments: tuple[tuple[str, float, float], ...],
     elements: int,
 ) -> Model:
     """K and M of ``elements`` elements (more where attachments' positions split the span).
 
-    ``attachments``: (kind, value, position) — a mass or disc adds to M, a spring to K, at the node there."""
+    ``attachments``: (kind, value, position) — a mass or disc adds to M, a spring to K, at the node there.
+    ``stiffness`` and ``mass`` are numbers (a uniform member) or vectorised functions of x (a tapered
+    one: each element's matrices by :data:`GAUSS_POINTS`-point Gauss–Legendre quadrature)."""
     import numpy as np
     from scipy import sparse
 
@@ -85,7 +92,9 @@ def assemble(
     size = per * (ne + 1)
     rows, cols, kv, mv = [], [], [], []
     H = h[:, None, None]  # every element's matrices at once: (elements, 2·per, 2·per)
-    if per == 1:
+    if callable(stiffness) or callable(mass):
+        ke, me = _tapered(per, x, h, stiffness, mass)
+    elif per == 1:
         ke = stiffness / H * np.array([[1.0, -1.0], [-1.0, 1.0]])
         me = mass * H / 6 * np.array([[2.0, 1.0], [1.0, 2.0]])
     else:
@@ -113,10 +122,51 @@ def assemble(
     held = _held(kind, ends, per, ne)
     keep = np.setdiff1d(np.arange(size), np.array(sorted(held), dtype=int))
     K, M = K[keep][:, keep], M[keep][:, keep]
-    scale = stiffness / (mass * length**2) if per == 1 else stiffness / (mass * length**4)
+    k_mean, m_mean = (_mean(p, length) for p in (stiffness, mass))
+    scale = k_mean / (m_mean * length**2) if per == 1 else k_mean / (m_mean * length**4)
     return Model(
         K.tocsc(), M.tocsc(), 2 * per - 1, ne, scale, tuple(float(v) for v in x), tuple(int(i) for i in keep), per
     )
+
+
+def _mean(value: float | Callable, length: float) -> float:
+    """A property's mean over the span (a number for a uniform one): λ's scale."""
+    import numpy as np
+
+    if not callable(value):
+        return value
+    x = np.linspace(0.0, length, 201)
+    return float(np.mean(np.broadcast_to(value(x), x.shape)))
+
+
+def _tapered(per: int, x, h, stiffness, mass):
+    """Every element's K and M by Gauss–Legendre quadrature of the properties along it."""
+    import numpy as np
+
+    t, w = np.polynomial.legendre.leggauss(GAUSS_POINTS)
+    s = (t + 1) / 2  # on [0, 1]
+    points = x[:-1, None] + h[:, None] * s[None, :]  # (elements, points)
+
+    def along(value):
+        return np.broadcast_to(value(points) if callable(value) else value, points.shape).astype(float)
+
+    k, m = along(stiffness), along(mass)
+    H = h[:, None]
+    if per == 1:
+        N = np.stack([1 - s, s])  # (2, points)
+        dN = np.array([[-1.0], [1.0]]) * np.ones_like(s)  # times 1/h
+        ke = np.einsum("ep,ip,jp,p->eij", k / H, dN, dN, w / 2)
+        me = np.einsum("ep,ip,jp,p->eij", m * H, N, N, w / 2)
+        return ke, me
+    # Hermite cubics in ξ = s: the deflection functions and their second ξ-derivatives, slopes times h
+    N = np.stack([1 - 3 * s**2 + 2 * s**3, s - 2 * s**2 + s**3, 3 * s**2 - 2 * s**3, s**3 - s**2])
+    B = np.stack([-6 + 12 * s, -4 + 6 * s, 6 - 12 * s, 6 * s - 2])
+    scale_n = np.stack([np.ones_like(H), H, np.ones_like(H), H], axis=1)  # (elements, 4, 1)
+    Ne = N[None, :, :] * scale_n  # (elements, 4, points)
+    Be = B[None, :, :] * scale_n / H[:, :, None] ** 2
+    ke = np.einsum("ep,eip,ejp,p->eij", k * H, Be, Be, w / 2)
+    me = np.einsum("ep,eip,ejp,p->eij", m * H, Ne, Ne, w / 2)
+    return ke, me
 
 
 def _held(kind: str, ends: tuple[str, str], per: int, ne: int) -> set[int]:

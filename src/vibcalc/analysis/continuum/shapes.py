@@ -22,15 +22,13 @@ from dataclasses import dataclass
 from typing import Any
 
 from vibcalc.analysis.continuum import MemberAnalysis, fe
-from vibcalc.analysis.continuum.exact import WAVE, beam_end, wave_end
+from vibcalc.analysis.continuum.exact import WAVE, beam_end
+from vibcalc.analysis.continuum.fields import TINY, analytic_shape
 
 STATIONS = 21  # the table's stations: x = 0, L/20, ..., L
 CURVE = 201  # the points of a plotted shape
 GRID = 4000  # the search grid of the largest |φ| and of the nodes (then refined to round-off)
-SINGULAR = 1e-9  # the end conditions' smallest singular value at a root, relative to the largest: at most
-SIMPLE = 1e-6  # ... and the next one at least this: one shape, not a family
 EQUAL = 1e-6  # peaks of |φ| this close (relative) are equally large: the one nearest x = 0 is +1
-TINY = 1e-12  # a constant below this fraction of the largest is round-off of an exact zero
 
 BEAM_BASIS = ("cosh βx", "cos βx", "sinh βx", "sin βx")
 WAVE_BASIS = ("cos(ωx/c)", "sin(ωx/c)")
@@ -78,7 +76,10 @@ def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
     member = analysis.member
     values = dict(analysis.values)
     length = values["L"]
-    stiffness, mass = (values[name] for name, _ in member.properties)
+    if analysis.profile is not None:  # tapered: the properties along x
+        stiffness, mass = analysis.profile
+    else:
+        stiffness, mass = (values[name] for name, _ in member.properties)
     stations = np.array([length * i / (STATIONS - 1) for i in range(STATIONS)])  # 0.15, not 0.15000000000000002
     curve_x = np.array([length * i / (CURVE - 1) for i in range(CURVE)])
     beam = member.kind not in WAVE
@@ -91,7 +92,7 @@ def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
             rows.append((md, f, None, inner(f, f), words))
         flexible = analysis.modes[len(rigid_modes) :]
         for md, (_, root, _) in zip(flexible, analysis.roots, strict=True):
-            f, coefficients = _exact(member.kind, member.ends, root, length)
+            f, coefficients = analytic_shape(member.kind, member.ends, root, length)
             rows.append((md, f, coefficients, inner(f, f), ""))
         formula = (
             "φ(x) = C₁ cosh βx + C₂ cos βx + C₃ sinh βx + C₄ sin βx, β = x_n/L"
@@ -203,68 +204,6 @@ def _nodes(f: Callable, length: float) -> tuple[float, ...]:
             out.append(float(brentq(lambda s: float(f(np.array([s]))[0]), grid[i], grid[i + 1], xtol=1e-15)))
         i += 1
     return tuple(out)
-
-
-def _exact(kind: str, ends: tuple[str, str], root: float, length: float):
-    """The analytic shape at the root x = βL (or ωL/c): (f, the coefficients of the basis, first nonzero 1).
-
-    The constants solve the end conditions in a basis bounded on the span (cos z, sin z, e^(−z),
-    e^(z − x), z = x·s/L: no cancellation of large cosh and sinh), then are turned to cosh, cos, sinh, sin."""
-    import numpy as np
-
-    x = root
-    if kind in WAVE:
-        rows = []
-        for end, z in zip(ends, (0.0, x), strict=True):
-            rows.append([math.cos(z), math.sin(z)] if wave_end(end) == "held" else [-math.sin(z), math.cos(z)])
-        a, b = _null(np.array(rows), ends, x)
-
-        def wave(s):
-            z = x * np.asarray(s, dtype=float) / length
-            return a * np.cos(z) + b * np.sin(z)
-
-        return wave, _leading([a, b])
-
-    # derivatives 0..3 (in z) of cos z, sin z, e^(−z), e^(z − x)
-    def derivatives(z: float) -> list[list[float]]:
-        c, s, e, g = math.cos(z), math.sin(z), math.exp(-z), math.exp(z - x)
-        return [[c, s, e, g], [-s, c, -e, g], [-c, -s, e, g], [s, -c, -e, g]]
-
-    orders = {"clamped": (0, 1), "pinned": (0, 2), "sliding": (1, 3), "free": (2, 3)}
-    rows = []
-    for end, z in zip(ends, (0.0, x), strict=True):
-        table = derivatives(z)
-        rows += [table[k] for k in orders[beam_end(end)]]
-    a, b, c, d = _null(np.array(rows), ends, x)
-
-    def bending(s):
-        z = x * np.asarray(s, dtype=float) / length
-        return a * np.cos(z) + b * np.sin(z) + c * np.exp(-z) + d * np.exp(z - x)
-
-    ex = math.exp(-x)
-    return bending, _leading([c + d * ex, a, d * ex - c, b])
-
-
-def _null(rows, ends, x: float) -> tuple[float, ...]:
-    """The null vector of the end conditions at the root, proved one-dimensional by the singular values."""
-    import numpy as np
-
-    _, singular, vh = np.linalg.svd(rows)
-    if (
-        singular[0] == 0
-        or singular[-1] > SINGULAR * singular[0]
-        or (len(singular) > 1 and singular[-2] < SIMPLE * singular[0])
-    ):
-        raise ArithmeticError(f"the end conditions {ends} at x = {x}: singular values {singular}, not one shape")
-    return tuple(float(v) for v in vh[-1])
-
-
-def _leading(coefficients: list[float]) -> tuple[float, ...]:
-    """The constants scaled so that the first one not round-off is 1 (round-off ones set to 0)."""
-    big = max(abs(c) for c in coefficients)
-    cleaned = [0.0 if abs(c) < TINY * big else c for c in coefficients]
-    first = next(c for c in cleaned if c != 0.0)
-    return tuple(c / first + 0.0 for c in cleaned)
 
 
 def _integral(mass: float, length: float) -> Callable:
