@@ -45,6 +45,8 @@ from vibcalc.analysis.modal.numbers import (
     ROUND_OFF_ZETA,
     ZERO_TOLERANCE,
     ModeNumbers,
+    complex_shape,
+    signed_magnitudes,
 )
 from vibcalc.analysis.modal.state_space import attach_undamped, circulatory_modes, state_space_modes
 from vibcalc.errors import Source, UsageError, VibcalcError
@@ -52,6 +54,8 @@ from vibcalc.runtime.deadline import Deadline
 
 if TYPE_CHECKING:
     import numpy as np
+
+    from vibcalc.analysis.linear.assembled import AssembledSystem
 
 
 @dataclass(frozen=True)
@@ -71,6 +75,9 @@ class Mode:
     shape_mass_normalised: list | None = None
     initial_state: list | None = None  # (q, q') in the generalized coordinates
     shape_closed_form: list | None = None  # null vector of K − ω²M, first nonzero entry 1
+    # when the entries are not in phase (a whirl, non-proportional damping): φₖ = shapeₖ·e^(i·phaseₖ), shape then
+    # the signed magnitudes and this the phases in degrees, in (−90°, 90°]; None for a real shape
+    shape_phase_deg: list | None = None
     omega_n: float | None = None  # undamped natural frequency from det(K − ω²M) = 0 [rad/s]
     modulus: float | None = None  # |s| of a damped (or circulatory) eigenvalue [rad/s]
     # the eigenvalues s [1/s] of the state matrix that belong to this mode: ±iω undamped, s and s̄ of a
@@ -283,7 +290,6 @@ def _attach_closed_forms(found: list[Mode], roots: list, values: dict) -> list[M
 def numeric_modes(lin: Linearization, values: dict, source: Source | None, count: int | None = None) -> list[Mode]:
     """The modes in numbers (shapes mapped back to the coordinates through the tangent basis);
     with ``count``, the lowest ``count`` of them at least (exactly those for a big undamped system)."""
-    import numpy as np
 
     M = su.to_numpy(lin.mass_matrix, values)
     K = su.to_numpy(lin.stiffness_matrix, values)
@@ -301,7 +307,22 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
             source=source,
         ) from None
     N = lin.tangent_basis
-    Nn = su.to_numpy(N, values) if N is not None else None
+    return modes_of_numbers(results, su.to_numpy(N, values) if N is not None else None)
+
+
+def assembled_modes(system: AssembledSystem, count: int | None = None) -> list[Mode]:
+    """The modes of a system assembled numerically (:mod:`~vibcalc.analysis.linear.assembled`): the
+    undamped banded solve of :func:`numeric_modes`, from the sparse K, for the ``count`` lowest."""
+    from vibcalc.analysis.modal.eigen import sparse_undamped_modes
+
+    return modes_of_numbers(sparse_undamped_modes(system.mass_diagonal, system.stiffness, system.band, count), None)
+
+
+def modes_of_numbers(results: list, Nn) -> list[Mode]:
+    """:class:`Mode` results of the numeric solvers' :class:`ModeNumbers` (``Nn``: the tangent basis in
+    numbers, or None), lowest first."""
+    import numpy as np
+
     out = []
     for i in range(len(results)):
         r = results[i]
@@ -314,7 +335,14 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
             shape = shape / scale
             half = len(state) // 2
             state = np.concatenate([Nn @ state[:half], Nn @ state[half:]]) / scale
-        shape_list = None if shape is None else _floats(shape)
+        real_list = shape_list = None if shape is None else _floats(shape)
+        phases = None
+        turned = r.shape_complex
+        if turned is not None and Nn is not None:
+            turned = complex_shape(Nn @ turned)
+        if turned is not None:
+            magnitudes, degrees = signed_magnitudes(turned)
+            shape_list, phases = _floats(magnitudes), _floats(degrees)
         out.append(
             Mode(
                 i + 1,
@@ -325,9 +353,10 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
                 growth_rate=r.growth_rate,
                 shape=shape_list,
                 shape_mass_normalised=None
-                if r.shape_mass_normalised is None or N is not None
+                if r.shape_mass_normalised is None or Nn is not None
                 else _floats(r.shape_mass_normalised),
-                initial_state=None if state is None else _state_floats(state, shape, shape_list),
+                initial_state=None if state is None else _state_floats(state, shape, real_list),
+                shape_phase_deg=phases,
                 omega_n=r.omega_n,
                 modulus=r.modulus,
                 eigenvalues=tuple(complex(s) for s in r.eigenvalues),
@@ -438,10 +467,12 @@ __all__ = [
     "ClosedForms",
     "Mode",
     "ModeNumbers",
+    "assembled_modes",
     "closed_forms",
     "lowest",
     "modal_analysis",
     "modes",
+    "modes_of_numbers",
     "numeric_modes",
     "stability",
 ]
