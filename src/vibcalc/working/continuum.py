@@ -63,7 +63,22 @@ def member_steps(result: MemberAnalysis) -> list[Step]:
         motion = sp.Eq(rho * sp.Derivative(u, t, 2), k * sp.Derivative(u, x, 2))
         what = f"{member.kind}, {_WAVE_WORDS[member.kind]} u(x, t), c = √({k_name}/{m_name})"
     values = ", ".join(f"{name} = {value:.12g}" for name, value in result.values)
-    steps = [Step("Equation of motion", motion, f"{what}, uniform: {values}", STAGE)]
+    if result.profile is not None:  # tapered: (EI(x) w'')'' + ρA(x) ẅ = 0, (k(x) u')' = m(x) ü
+        if member.kind == "beam":
+            motion = sp.Eq(
+                sp.Derivative(sp.Function(k_name)(x) * sp.Derivative(w, x, 2), x, 2)
+                + sp.Function(m_name)(x) * sp.Derivative(w, t, 2),
+                0,
+            )
+        else:
+            motion = sp.Eq(
+                sp.Function(m_name)(x) * sp.Derivative(u, t, 2),
+                sp.Derivative(sp.Function(k_name)(x) * sp.Derivative(u, x), x),
+            )
+        laws = ", ".join(f"{name}(x) = {sp.sstr(expr)}" for name, expr in member.properties)
+        steps = [Step("Equation of motion", motion, f"{what}, tapered: {laws}; {values}", STAGE)]
+    else:
+        steps = [Step("Equation of motion", motion, f"{what}, uniform: {values}", STAGE)]
     ends = f"{member.ends[0]} at x = 0, {member.ends[1]} at x = L"
     carried = "; it carries " + ", ".join(f"a {a.kind} {a.value} at x = {a.position}" for a in member.attachments)
     steps.append(Step("Boundary conditions", _ends(result), ends + (carried if member.attachments else ""), STAGE))
@@ -99,8 +114,75 @@ def member_steps(result: MemberAnalysis) -> list[Step]:
                 "Finite elements",
                 finest,
                 f"{table.element} elements, consistent mass; {below} eigenvalues below σ = {sigma:.6g} "
-                f"(the negative pivots of K − σM: none skipped); the error falls as h^{table.order}",
+                f"(the negative pivots of K − σM: none skipped); the error falls as h^{table.order}"
+                + (
+                    "; each element's K and M by 6-point Gauss–Legendre quadrature of the properties"
+                    if result.profile
+                    else ""
+                ),
                 STAGE,
             )
         )
+    if result.rayleigh is not None:
+        bound = result.rayleigh
+        order = "φ''" if member.kind == "beam" else "φ'"
+        steps.append(
+            Step(
+                "Rayleigh quotient",
+                [Labelled("R", sp.Float(bound.quotient, 12)), Labelled("√R", sp.Float(bound.omega, 12))],
+                f"R = ∫{k_name}(x) {order}² dx / ∫{m_name}(x) φ² dx (+ the carried springs and masses) with φ = "
+                f"{bound.trial}: it meets every end condition, so ω₁² ≤ R",
+                STAGE,
+            )
+        )
+    return steps
+
+
+def shape_steps(shapes) -> list[Step]:
+    """The working of ``modes`` of a member (:class:`~vibcalc.analysis.continuum.shapes.MemberShapes`): each
+    analytic shape with its constants, or how the finite elements' shapes were found; the normalisations."""
+    x = sp.Symbol("x")
+    result = shapes.analysis
+    beam = result.member.kind == "beam"
+    lines = []
+    for shape, (_, root, _) in zip(
+        [s for s in shapes.shapes if s.coefficients is not None], result.roots, strict=False
+    ):
+        k = sp.Float(root / shapes.stations[-1], 12)  # β_n, or ω_n/c
+        basis = (
+            (sp.cosh(k * x), sp.cos(k * x), sp.sinh(k * x), sp.sin(k * x)) if beam else (sp.cos(k * x), sp.sin(k * x))
+        )
+        terms = [
+            (sp.Integer(int(c)) if c in (1.0, -1.0) else sp.Float(c, 10)) * f
+            for c, f in zip(shape.coefficients, basis, strict=True)
+            if c != 0
+        ]
+        lines.append(Labelled(f"φ_{shape.index}(x)", sp.Add(*terms)))
+    rigid = [Labelled(f"φ_{s.index}", sp.Float(s.scale, 12)) for s in shapes.shapes if s.kind == "rigid-body"]
+    how = (
+        f"{shapes.formula}; the constants are the null vector of the end conditions at the root (one shape: the "
+        "next singular value is not small), the first one 1"
+        if shapes.basis
+        else shapes.formula
+    )
+    steps = []
+    if lines:
+        steps.append(Step("Mode shapes", lines, how, STAGE))
+    elif not shapes.basis:
+        steps.append(Step("Mode shapes", [], how, STAGE))
+    factors = [Labelled(f"mode {s.index}", sp.Float(s.scale, 12)) for s in shapes.shapes]
+    steps.append(
+        Step(
+            "Normalisation",
+            factors,
+            "largest |φ| over the span = 1 (that value positive; of equal ones, the nearest x = 0); mass-normalised "
+            "φ̂ = factor·φ with ∫ρA φ̂² dx + Σ Mᵢ φ̂(xᵢ)² = 1"
+            + (
+                f"; rigid-body modes ({', '.join(s.words for s in shapes.shapes if s.words)}) orthogonal in the mass"
+                if rigid
+                else ""
+            ),
+            STAGE,
+        )
+    )
     return steps
