@@ -5,7 +5,8 @@ installs it when /usr/bin/chromium is missing). Without it these tests fail, say
 are part of the default suite, never skipped. Each page is loaded headless with a probe script appended
 (the page itself has none); 700 ms of virtual time after the load, the probe writes what it measured into
 the DOM, which ``--dump-dom`` prints: every formula a MathML element with a size, no TeX left in the text,
-the SMIL animation's clock advanced, and a moving place where its frames put it at two times of that clock.
+the SMIL animations playing, and, paused with their clock set to times of the cycle (never waited for), a
+moving place where its frames put it at each of those times.
 The browser's console (``--enable-logging=stderr``) must show nothing but the probe's own line.
 """
 
@@ -30,6 +31,7 @@ INSTALL = (
 )
 
 PROBE = """<script>
+const FRAMES = __FRAMES__;
 const errors = [];
 window.addEventListener("error", (e) => errors.push(String(e.message)));
 window.addEventListener("load", () => setTimeout(() => {
@@ -42,19 +44,23 @@ window.addEventListener("load", () => setTimeout(() => {
   out.setAttribute("data-tex", String(/\\\\[A-Za-z]+|\\$/.test(text)));
   const moving = document.querySelector("svg.animation animate[attributeName=cx]");
   if (moving) {
+    // the animation's own clock, set rather than waited for: what the page shows at a time of its cycle
+    // does not depend on how fast the machine got there
     const circle = moving.parentElement, svg = circle.ownerSVGElement;
-    out.setAttribute("data-clock", String(svg.getCurrentTime()));
-    out.setAttribute("data-cx-start", circle.getAttribute("cx"));
+    out.setAttribute("data-running", String(!svg.animationsPaused()));
     svg.pauseAnimations();
-    svg.setCurrentTime(0);
-    out.setAttribute("data-cx-zero", String(circle.cx.animVal.value));
-    svg.setCurrentTime(0.25 * parseFloat(moving.getAttribute("dur")));
-    out.setAttribute("data-cx-quarter", String(circle.cx.animVal.value));
+    const dur = parseFloat(moving.getAttribute("dur"));
+    const places = [0, 1, 2, 3, 4, 6, 12].map((k) => {
+      svg.setCurrentTime((k / FRAMES) * dur);
+      return `${k}:${circle.cx.animVal.value}`;
+    });
+    out.setAttribute("data-cx", places.join(" "));
+    out.setAttribute("data-cx-values", moving.getAttribute("values"));
   }
   out.setAttribute("data-errors", String(errors.length));
   console.log("vibcalc probe done");
 }, 700));
-</script>"""
+</script>""".replace("__FRAMES__", str(FRAMES))
 
 
 def _page(runner, *args) -> str:
@@ -136,14 +142,16 @@ def test_the_page_loads_in_a_browser_with_every_formula_in_mathml(pages, browsed
 
 def test_the_modes_animate_in_the_browser(browsed):
     found, _ = browsed["modes"]
-    # the SMIL clock is running 700 ms of virtual time after the load (how far it got follows Chromium's real
-    # clock, so the machine's load: only that it moved is asserted; where the place is, is asserted below on
-    # the animation's own clock)
-    assert float(found["clock"]) > 0
-    # on the animation's clock, the place is at frame 0 at t = 0 and has moved a quarter cycle on (a real
-    # mode's places then pass through the equilibrium)
-    assert float(found["cx-zero"]) == pytest.approx(float(found["cx-start"]), abs=0.01)
-    assert abs(float(found["cx-quarter"]) - float(found["cx-start"])) > 5  # pixels
+    assert found["running"] == "true"  # the page's animations are not paused: they play on their own
+    # with the animations paused and their clock set to k/FRAMES of a cycle, the place is the k-th frame's
+    # (the times are set, not waited for: nothing here follows the machine's speed or load)
+    frames = [float(x) for x in found["cx-values"].split(";")]
+    assert len(frames) == FRAMES + 1
+    shown = {int(k): float(x) for k, x in (pair.split(":") for pair in found["cx"].split())}
+    for k, x in shown.items():
+        assert x == pytest.approx(frames[k], abs=0.01), k
+    # and it moves: a real mode's places pass through the equilibrium a quarter cycle on
+    assert abs(shown[FRAMES // 4] - shown[0]) > 5  # pixels
 
 
 def test_the_page_is_self_contained(pages):
