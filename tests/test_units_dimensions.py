@@ -115,3 +115,10 @@ def test_about_with_a_unit_says_what_a_coordinate_is():
 def test_bundled_problems_without_units_get_no_dimension_warning(path):
     problem = load(path.read_text(encoding="utf-8"), path.name)
     assert not any(w.code in ("W205", "E208") for w in problem.warnings)
+
+
+def test_a_mismatch_names_a_velocity_as_the_file_writes_it():
+    """The E208 message prints x', as the line does, never sympy's Derivative(x, t)."""
+    text = error(SLIDER + "kinetic m*x'^2/2 + x'\n")
+    assert "m*x'^2/2 is an energy (J) and x' is a speed (m/s)" in text
+    assert "Derivative" not in text and "**" not in text

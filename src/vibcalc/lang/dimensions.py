@@ -193,7 +193,17 @@ def _quiet(dims: Dimensions, e):
 
 
 def _show(e) -> str:
-    text = sp.sstr(e).replace("(t)", "")
+    """``e`` as the file writes it: x2' for a velocity (never ``Derivative(x2(t), t)``), x2 for x2(t), ^ for a power."""
+    if isinstance(e, sp.Basic) and e.has(sp.Derivative):
+        primes = {
+            d: sp.Symbol(
+                getattr(d.expr, "name", getattr(d.expr.func, "__name__", str(d.expr))) + "'" * d.derivative_count
+            )
+            for d in e.atoms(sp.Derivative)
+            if len(d.variables) == d.derivative_count and set(d.variables) <= {sp.Symbol("t")}
+        }
+        e = e.xreplace(primes)
+    text = sp.sstr(e).replace("(t)", "").replace("**", "^")
     return text if len(text) <= 40 else text[:39] + "…"
 
 
