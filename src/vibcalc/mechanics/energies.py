@@ -40,10 +40,12 @@ class InertialPart:
 
 @dataclass(frozen=True)
 class ScalarTerm:
-    """c/2 * rate^2 of D, or a potential term, tagged with its element."""
+    """c/2 * rate^2 of D, or a potential term, tagged with its element (and, for gravity, the mass or
+    body it acts on: one gravity line has a term for each)."""
 
     expr: sp.Expr
     element: m.Element
+    acts_on: m.Element | None = None
 
 
 def vector_components(position: Any) -> tuple:
@@ -194,7 +196,7 @@ class Mechanics:
             if isinstance(element, (m.Mass, m.Body, m.RigidBody)) and g is not None:
                 height = self._gravity_height(element.position)
                 if height is not None:
-                    terms.append(ScalarTerm(self.substitute(-element.mass * g.g * height), g))
+                    terms.append(ScalarTerm(self.substitute(-element.mass * g.g * height), g, element))
             if isinstance(element, m.Spring):
                 stretch = self.substitute(self.spring_stretch(element))
                 terms.append(ScalarTerm(element.stiffness * stretch**2 / 2, element))

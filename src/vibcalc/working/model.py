@@ -45,14 +45,14 @@ def constraint_steps(problem: m.Problem, reduction: Reduction) -> list[Step]:
                 "constraints",
             )
         )
-    kept = ", ".join(symbol_text(c.name) for c in reduction.generalized)
+    # the step's title and its list name the coordinates; the explanation says what they are, once
     if reduction.implicit:
         count = len(reduction.implicit)
-        explanation = f"coordinates kept: {kept}, tied by {count} {_plural(count, 'constraint')} kept with " + (
+        explanation = f"the coordinates kept, tied by {count} {_plural(count, 'constraint')} with " + (
             "a Lagrange multiplier λ" if count == 1 else "Lagrange multipliers"
         )
     else:
-        explanation = "generalized coordinates: " + kept
+        explanation = "independent: the constraints leave one degree of freedom to each"
     steps.append(
         Step("Generalized coordinates", [sp.Symbol(c.name) for c in reduction.generalized], explanation, "constraints")
     )
@@ -129,13 +129,21 @@ def element_steps(mech: Mechanics) -> list[Step]:
         for part in mech.inertial_parts
     ]
     kinetic += [Labelled(label(term.element, "½ ω·I_G·ω"), term.expr) for term in mech.kinetic_terms]
-    potential = [Labelled(term.element.text, term.expr) for term in mech.potential_terms]
+    potential = [Labelled(_potential_label(term), term.expr) for term in mech.potential_terms]
     steps = []
     if len(kinetic) > 1:
         steps.append(Step("Kinetic energy of each element", kinetic, "then summed: T = Σ T_i", "energies"))
     if len(potential) > 1:
         steps.append(Step("Potential energy of each element", potential, "then summed: V = Σ V_i", "energies"))
     return steps
+
+
+def _potential_label(term) -> str:
+    """The statement a term of V comes from; gravity's terms (one for each mass) also name their mass:
+    "gravity g (on mass m at P)"."""
+    if term.acts_on is None:
+        return term.element.text
+    return f"{term.element.text} (on {term.acts_on.text})"
 
 
 def energies_by_element(mech: Mechanics) -> list[Step]:
