@@ -197,13 +197,15 @@ def response_blocks(result) -> list:
         ]
         steady: list[list] = [[name, at.omega, finite(a), ph] for name, a, ph in zip(names, at.amplitude, at.phase)]
         if at.transmissibility is not None:
-            columns.append(Column("transmissibility", "transmissibility X/Y", kind="number"))
+            columns.append(Column("transmissibility", _ratio_heading(names, result.angles), kind="number"))
             for line, tr in zip(steady, at.transmissibility):
                 line.append(finite(tr))
         title = f"steady state at the file's frequency {result.frequency} = {at.omega:g} rad/s"
         blocks.append(Table("steady_state", title, tuple(columns), tuple(tuple(r) for r in steady)))
     if result.support_amplitude is not None:
-        blocks.append(Note(f"support amplitude Y = {result.support_amplitude:.6g}; transmissibility = X/Y"))
+        blocks.append(
+            Note(f"support amplitude Y = {result.support_amplitude:.6g}; {_ratio_words(names, result.angles)}")
+        )
     columns = [Column("omega_rad_s", "ω", "rad/s", kind="number"), Column("f_hz", "f", "Hz", kind="number")]
     for name in names:
         columns += [
@@ -211,7 +213,10 @@ def response_blocks(result) -> list:
             Column(f"phase_{name}_deg", f"φ {name}", "deg", kind="number"),
         ]
         if result.transmissibility is not None:
-            columns.append(Column(f"transmissibility_{name}", f"T {name}", kind="number"))
+            label = f"|{name}|/Y" if name in result.angles else f"T {name}"
+            columns.append(
+                Column(f"transmissibility_{name}", label, "rad/m" if name in result.angles else "", "number")
+            )
     rows: list[tuple] = []
     for k, w in enumerate(result.omega):
         row: list = [w, w / two_pi]
@@ -222,3 +227,25 @@ def response_blocks(result) -> list:
         rows.append(tuple(row))
     blocks.append(Table("response", "frequency response", tuple(columns), tuple(rows)))
     return blocks
+
+
+def _ratio_heading(names, angles) -> str:
+    """The steady state's |X|/Y column: a transmissibility when every coordinate is a length like Y."""
+    if not angles:
+        return "transmissibility X/Y"
+    return "|X|/Y" if len(angles) < len(names) else "|X|/Y [rad/m]"
+
+
+def _ratio_words(names, angles) -> str:
+    """What |X|/Y is: a transmissibility (like over like, a length over Y) or, for an angle, a frequency
+    response magnitude in rad/m (θ over a length is no transmissibility)."""
+    lengths = [n for n in names if n not in angles]
+    words = []
+    if lengths:
+        words.append(f"transmissibility = |X|/Y for {', '.join(lengths)}")
+    if angles:
+        words.append(
+            f"|X|/Y for {', '.join(angles)} is in rad/m: a frequency response magnitude (an angle over the "
+            "support's length), not a transmissibility"
+        )
+    return "; ".join(words)

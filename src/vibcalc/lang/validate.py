@@ -152,8 +152,9 @@ def check_gravity(builder: Draft) -> None:
         )
 
 
-def _angle_coordinates(builder: Draft) -> set:
-    """Coordinates used as angles: inside sin/cos/tan, or as the angle of a body, rotor or torsion."""
+def angle_coordinates(builder: Draft | m.Problem) -> set:
+    """The names of the coordinates used as angles: inside sin/cos/tan, or as the angle of a body, rotor or
+    torsion (of a file being read, or of a problem read)."""
     symbols = {c.symbol: c for c in builder.coordinates}
     angles = set()
 
@@ -182,7 +183,7 @@ def _angle_coordinates(builder: Draft) -> set:
 
 def check_degrees(builder: Draft) -> None:
     """``about theta = 180``: a starting angle beyond a turn is most likely meant in degrees."""
-    angles = _angle_coordinates(builder) if builder.about else set()
+    angles = angle_coordinates(builder) if builder.about else set()
     for name, value in builder.about.items():
         if name not in angles or value.free_symbols or abs(value) <= 2 * sp.pi or "about " + name in builder.quantities:
             continue

@@ -19,5 +19,7 @@ def response_figure(result: Response) -> Figure:
     ]
     if result.transmissibility is not None:
         series = tuple(Series(name, result.omega, tr) for name, tr in zip(result.coordinates, result.transmissibility))
-        panels.append(Panel("transmissibility", "ω [rad/s]", "|X|/Y", series, logx=True, logy=True))
+        # an angle over the support's length is a frequency response in rad/m, not a transmissibility
+        title = "transmissibility" if not result.angles else "|X|/Y (an angle's in rad/m)"
+        panels.append(Panel(title, "ω [rad/s]", "|X|/Y", series, logx=True, logy=True))
     return Figure(f"frequency response ({result.frequency} swept)", tuple(panels))

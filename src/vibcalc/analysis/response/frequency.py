@@ -111,8 +111,18 @@ class Response:
     forcing: SteadyState | None  # at the file's own frequency, when it has a value
     support_amplitude: float | None = None  # Y, under base excitation by one support
     transmissibility: tuple[tuple[float, ...], ...] | None = None  # |X̂ᵢ|/Y [coordinate][point]
+    # the coordinates that are angles: their |X̂ᵢ|/Y (rad/m) is a frequency response, not a transmissibility
+    angles: tuple[str, ...] = ()
     closed_form: tuple[sp.Expr, sp.Expr | None] | None = None  # 1 DOF: |X̂|(ω) and φ(ω)
     system: ForcedSystem | None = field(default=None, compare=False, repr=False)
+
+
+def _angles(analysis: Analysis, coordinates: tuple[str, ...]) -> tuple[str, ...]:
+    """The coordinates used as angles (θ over a support's Y in metres is no like-over-like ratio)."""
+    from vibcalc.lang.validate import angle_coordinates
+
+    angles = angle_coordinates(analysis.mech.problem)
+    return tuple(name for name in coordinates if name in angles)
 
 
 def _phase(x: complex) -> float:
@@ -318,6 +328,7 @@ def forced_response(
         forcing=forcing,
         support_amplitude=support,
         transmissibility=trans,
+        angles=_angles(analysis, system.coordinates) if trans is not None else (),
         closed_form=_closed_form(analysis, found),
         system=system,
     )
