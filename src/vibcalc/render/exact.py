@@ -95,10 +95,24 @@ class _ExactPrinter(StrPrinter):
         if isinstance(expr, sp.MatrixBase):
             rows = ", ".join("[" + ", ".join(self._print(x) for x in expr.row(i)) + "]" for i in range(expr.rows))
             return f"ImmutableMatrix([{rows}])" if expr.rows else f"zeros({expr.rows}, {expr.cols})"
+        if isinstance(expr, sp.Mul) and _coefficient_into_a_sum(expr):
+            # 2*g/(3*(R - r)) would read back as 2*g/(3*R - 3*r), another expression: the coefficient apart
+            coefficient, rest = expr.as_coeff_Mul()
+            return f"({coefficient.p}/{coefficient.q})*{self.parenthesize(rest, 50)}"
         if isinstance(expr, sp.Equality) and sp.Eq(*expr.args) != expr:
             # an equation sympy would decide (M = [[m]] is False): read back as it stands
             return f"Eq({self._print(expr.lhs)}, {self._print(expr.rhs)}, evaluate=False)"
         return super()._print(expr, **kwargs)
+
+
+def _coefficient_into_a_sum(expr) -> bool:
+    """A product whose fraction coefficient str() would write into a denominator sum's brackets."""
+    coefficient, rest = expr.as_coeff_Mul()
+    if not (coefficient.is_Rational and coefficient.q != 1):
+        return False
+    return any(
+        isinstance(f, sp.Pow) and f.exp.is_negative and isinstance(f.base, sp.Add) for f in sp.Mul.make_args(rest)
+    )
 
 
 def exact_string(expr, keys: dict | None = None) -> str:

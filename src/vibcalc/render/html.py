@@ -100,6 +100,25 @@ class _Printer(MathMLPresentationPrinter):
                 mrow.appendChild(self._print(shown))
         return mrow
 
+    def _print_Mul(self, expr):
+        # 2g/(3(R − r)) as the other formats print it: sympy's fraction() would multiply the 3 back in (3R − 3r)
+        numer, denom = sp.fraction(expr)
+        if isinstance(denom, sp.Add):
+            content, primitive = denom.as_content_primitive()
+            if content != 1:
+                if expr.could_extract_minus_sign():
+                    mrow = self.dom.createElement("mrow")
+                    mo = self.dom.createElement("mo")
+                    mo.appendChild(self.dom.createTextNode("-"))
+                    mrow.appendChild(mo)
+                    mrow.appendChild(self._print(-expr))
+                    return mrow
+                frac = self.dom.createElement("mfrac")
+                frac.appendChild(self._print(numer))
+                frac.appendChild(self._print(sp.Mul(content, primitive, evaluate=False)))
+                return frac
+        return super()._print_Mul(expr)
+
     def _parenthesized(self, expr):
         mrow = self.dom.createElement("mrow")
         for part in ("(", None, ")"):

@@ -59,7 +59,7 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
             ratio = su.tidy_ratio(K[i, i], M[i, i])
             if ratio.has(sp.sin, sp.cos, sp.atan, sp.acos, sp.asin):
                 ratio = su.simplified(ratio, deadline, su.simplify_trig)
-            roots.append(ratio)
+            roots.append(su.tidy_signs(ratio))
         product = sp.Mul(*[(K[i, i] - w2 * M[i, i]) for i in range(n)], evaluate=False)
         ordered, decided = order_roots(tuple(roots), deadline)
         return ClosedForms(ordered, sp.Eq(product.xreplace(shown), 0, evaluate=False), True, ordered=decided)
@@ -74,7 +74,46 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
     if not ok or roots is None or sum(roots.values()) != n:
         return ClosedForms(None, characteristic, False, no_closed_roots=True)
     out = []
-    for root, multiplicity in roots.items():
-        out.extend([su.simplified(root, deadline, su.simplify_trig)] * multiplicity)
+    # two degrees of freedom: a quadratic in ω², its discriminant kept as written (with three, the roots of
+    # such a form make the later steps, ordering and shapes, far slower than sympy's simplified ones)
+    quadratic = _quadratic_roots(char, w2) if n == 2 else None
+    if quadratic is not None:
+        out = list(quadratic)  # the discriminant as the textbook writes it
+    else:
+        for root, multiplicity in roots.items():
+            out.extend([su.tidy_signs(su.simplified(root, deadline, su.simplify_trig))] * multiplicity)
     ordered, decided = order_roots(tuple(out), deadline)
     return ClosedForms(ordered, characteristic, False, ordered=decided)
+
+
+def _collected(expr: sp.Expr) -> sp.Expr:
+    """A sum with a common symbol taken out where that is shorter: M·g + g·m + k·l is (M + m)·g + k·l."""
+    expr = sp.expand(expr)
+    if not isinstance(expr, sp.Add):
+        return sp.factor(expr)
+    candidates = [expr, sp.factor(expr)] + [sp.collect(expr, x) for x in sorted(expr.free_symbols, key=str)]
+    return min(candidates, key=lambda e: (sp.count_ops(e), sp.default_sort_key(e)))
+
+
+def _quadratic_roots(char: sp.Expr, w2: sp.Symbol) -> list | None:
+    """The roots of det(K − ω²M) when it is one irreducible quadratic aω⁴ + bω² + c times factors of
+    degree 1 (a rigid-body ω² = 0) or free of ω²: the quadratic's by the formula (−b ± √(b² − 4ac))/(2a),
+    with b collected and the discriminant kept as b² − 4ac (a textbook's ((M + m)g + kl)² − 4Mgkl, never
+    its expansion), the others as they are. None otherwise (sympy's roots are used then)."""
+    _, factors = sp.factor_list(char, w2)
+    degrees = [(f, sp.Poly(f, w2).degree(), k) for f, k in factors if f.has(w2)]
+    quadratics = [(f, k) for f, d, k in degrees if d == 2]
+    if len(quadratics) != 1 or quadratics[0][1] != 1 or any(d > 2 for _, d, _ in degrees):
+        return None
+    out = []
+    for f, degree, multiplicity in degrees:
+        if degree == 1:
+            b, c = sp.Poly(f, w2).all_coeffs()
+            out += [sp.cancel(-c / b)] * multiplicity
+    a, b, c = sp.Poly(quadratics[0][0], w2).all_coeffs()
+    minus_b = _collected(-b)
+    discriminant = minus_b**2 - 4 * sp.factor(a * c)
+    if sp.expand(discriminant - (b**2 - 4 * a * c)) != 0:
+        return None
+    two_a = 2 * sp.factor(a)
+    return out + [(minus_b - sp.sqrt(discriminant)) / two_a, (minus_b + sp.sqrt(discriminant)) / two_a]
