@@ -209,7 +209,7 @@ def test_the_parity_check_can_fail():
 # ---- the LaTeX of every problem compiles, with no undefined control sequence --------------------
 
 
-def _compile(text: str, tmp_path, stem: str) -> None:
+def _compile(text: str, tmp_path, stem: str) -> str:
     import shutil
     import subprocess
 
@@ -231,6 +231,15 @@ def _compile(text: str, tmp_path, stem: str) -> None:
     assert done.returncode == 0, done.stdout[-2000:]
     assert "Undefined control sequence" not in log, log[-2000:]
     assert "Missing $ inserted" not in log, log[-2000:]
+    return log
+
+
+OVERFULL = re.compile(r"Overfull \\hbox \((\d+(?:\.\d+)?)pt too wide\)[^\n]*")
+
+
+def overfull_boxes(log: str, tolerance: float = 10.0) -> list[str]:
+    """The log's lines that report a box wider than the page by more than ``tolerance`` points."""
+    return [m.group(0) for m in OVERFULL.finditer(log) if float(m.group(1)) > tolerance]
 
 
 def _latex_cases(names):
@@ -252,6 +261,35 @@ def test_latex_of_every_problem_compiles(name, command, tmp_path):
     if isinstance(report, VibcalcError):
         return _refuses_for_people(report)
     _compile(render(report, "latex", RenderOptions()), tmp_path, f"{name}-{command}")
+
+
+@functools.cache
+def _working(name: str, command: str):
+    problem = load(next(p for p in PROBLEMS if p.stem == name))
+    try:
+        if command == "derive":
+            return rp.derivation(problem, show_steps=True)
+        return rp.mode_shapes(problem, show_steps=True)
+    except VibcalcError as refusal:
+        return refusal
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name, command", [(n, c) for n in ALL for c in ("derive", "modes")])
+def test_latex_of_every_problem_fits_the_page(name, command, tmp_path):
+    """Issue 25, point 5: `derive --show-steps` and `modes --show-steps` of every bundled problem compile
+    with no box wider than the page by more than 10 pt (pdflatex's "Overfull \\hbox (X pt too wide)")."""
+    report = _working(name, command)
+    if isinstance(report, VibcalcError):
+        return _refuses_for_people(report)
+    log = _compile(render(report, "latex", RenderOptions()), tmp_path, f"{name}-{command}")
+    assert overfull_boxes(log) == []
+
+
+def test_the_overfull_check_can_fail():
+    """The log's report of a box 241 pt too wide is caught; one of 4 pt is within the tolerance."""
+    log = "Overfull \\hbox (241.2pt too wide) in alignment at lines 5--9\nOverfull \\hbox (4.1pt too wide) in paragraph"
+    assert overfull_boxes(log) == ["Overfull \\hbox (241.2pt too wide) in alignment at lines 5--9"]
 
 
 # ---- vibcalc response: every number of the JSON's response in every format ------------------------

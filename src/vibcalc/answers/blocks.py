@@ -210,12 +210,27 @@ def mode_notes(modes) -> list[Note]:
     return [Note(f"mode {md.index} is {MODE_WORDS[md.kind]}") for md in modes if md.kind in MODE_WORDS]
 
 
+# the steps whose equations a reader cites, numbered in LaTeX: the equations of motion, the characteristic
+# equation and the frequencies (a list of coordinates or the energies of the elements is not numbered)
+CITED_STEPS = (
+    "Lagrange's equations",
+    "Linearized equations",
+    "Equation of motion",
+    "Equations of motion",
+    "Characteristic equation",
+    "Frequency equation",
+    "Natural frequencies",
+    "Undamped natural frequencies",
+)
+
+
 def step_blocks(steps) -> list[Equations]:
-    """The working, one block a step."""
+    """The working, one block a step; only the cited steps (:data:`CITED_STEPS`) numbered."""
     out = []
     for step in steps:
         formulas = step.formula if isinstance(step.formula, list) else [step.formula]
-        out.append(Equations(step.title, tuple(formulas), step.explanation))
+        cited = step.title.startswith(CITED_STEPS)
+        out.append(Equations(step.title, tuple(formulas), step.explanation, numbered=cited))
     return out
 
 

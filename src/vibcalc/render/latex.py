@@ -12,6 +12,7 @@ import unicodedata
 import sympy as sp
 
 from vibcalc import document as d
+from vibcalc.render import latex_lines as ll
 from vibcalc.render import text as tx
 from vibcalc.render.options import RenderOptions
 from vibcalc.steps import Labelled
@@ -108,6 +109,18 @@ _SUBSCRIPTS = dict(zip("₀₁₂₃₄₅₆₇₈₉ₐₑₒₓₕₖₗₘ�
 _IDENT = re.compile(r"([A-Za-zα-ωΑ-Ω])_([A-Za-z0-9]+)\b")
 
 
+def _bracket(text: str, start: int) -> tuple[str, int]:
+    """What the bracket opening at ``start`` holds, and the index just past its closing bracket."""
+    depth, j = 0, start
+    while j < len(text):
+        depth += text[j] == "("
+        depth -= text[j] == ")"
+        if depth == 0:
+            break
+        j += 1
+    return text[start + 1 : j], j + 1
+
+
 def math_text(text: str) -> str:
     """Escape a caption, typesetting its symbols as math: θ̇ → $\\dot{\\theta}$, V_eff → $V_{\\mathrm{eff}}$."""
     text = unicodedata.normalize("NFD", text)
@@ -118,8 +131,13 @@ def math_text(text: str) -> str:
             out.append(r"$\frac{d}{dt}$")
             i += 4
             continue
-        ident = _IDENT.match(text, i)
         before = text[i - 1] if i else " "
+        if text.startswith("det(", i) and not (before.isascii() and before.isalnum()):
+            inner, end = _bracket(text, i + 3)
+            out.append(f"$\\det({math_text(inner).replace('$', '')})$")  # det(K − ω²M) as math, not words
+            i = end
+            continue
+        ident = _IDENT.match(text, i)
         if ident and not (before.isascii() and before.isalnum()):
             sub = ident.group(2)
             sub = rf"\mathrm{{{sub}}}" if len(sub) > 1 and not sub.isdigit() else sub
@@ -149,16 +167,8 @@ def math_text(text: str) -> str:
         if char in _SUBSCRIPTS:
             out.append(f"$_{{{_SUBSCRIPTS[char]}}}$")
         elif char == "√" and nxt == "(":
-            depth, j = 0, i + 1
-            while j < len(text):
-                depth += text[j] == "("
-                depth -= text[j] == ")"
-                if depth == 0:
-                    break
-                j += 1
-            inner = math_text(text[i + 2 : j]).replace("$", "")
-            out.append(f"$\\sqrt{{{inner}}}$")
-            i = j + 1
+            inner, i = _bracket(text, i + 1)
+            out.append(f"$\\sqrt{{{math_text(inner).replace('$', '')}}}$")
             continue
         else:
             out.append(escape(char))
@@ -167,23 +177,111 @@ def math_text(text: str) -> str:
     return re.sub(r"\$(\s*[=+/-]\s*)\$", r"\1", joined)  # and so do the operators between them
 
 
-def _line(formula) -> str:
+def _parts(formula) -> tuple[str | None, object]:
+    """(the left-hand side as LaTeX or None, the right-hand side as sympy) of one line of the working."""
     if isinstance(formula, Labelled):
-        label = formula.latex or rf"\text{{{math_text(formula.label)}}}"
-        return rf"{label} &= {tx.latex(formula.expr)}"
+        return formula.latex or rf"\text{{{math_text(formula.label)}}}", formula.expr
     if isinstance(formula, sp.Equality):
-        return f"{tx.latex(formula.lhs)} &= {tx.latex(formula.rhs)}"
+        return tx.latex(formula.lhs), formula.rhs
+    return None, formula
+
+
+def _entries(symbol: str, matrix) -> list:
+    """A matrix too wide for the page, entry by entry: M₁₁ = …, M₁₂ = …"""
+    base = f"{{{symbol}}}" if "_" in symbol or "^" in symbol else symbol  # φ₁'s entries: {\phi_{1}}_{2}
+    if any(c in symbol for c in " +-"):
+        base = rf"\left({symbol}\right)"  # (K − ω₁²M)₁₂
+    rows, columns = matrix.shape
+    sep = "," if max(rows, columns) > 9 else ""
+
+    def index(i: int, j: int) -> str:
+        return f"{i + 1}" if columns == 1 else f"{j + 1}" if rows == 1 else f"{i + 1}{sep}{j + 1}"
+
+    return [(f"{base}_{{{index(i, j)}}}", matrix[i, j]) for i in range(rows) for j in range(columns)]
+
+
+def _rows(formula, left_room: float | None) -> list[list[str]]:
+    """One formula as rows of an align (each ``lhs & rhs``), broken to fit the line: a list of formulas on
+    one line (``a = 1, b = 2``) when they fit, else one a row; a matrix too wide entry by entry; a long
+    right-hand side at its signs. ``left_room``: the width of the block's left column (None: the left-hand
+    side goes into the right column, for a block whose left-hand sides are long)."""
     if isinstance(formula, list):
-        return r",\quad ".join(_line(f).replace("&", "") for f in formula)
-    return f"& {tx.latex(formula)}"
+        joined = r",\quad ".join(_joined(f) for f in formula)
+        if ll.width(joined) <= ll.LINE:
+            return [[f"& {joined}"]]
+        return [row for f in formula for row in _rows(f, None)]
+    lhs, rhs = _parts(formula)
+    if isinstance(rhs, sp.MatrixBase) and lhs is not None and rhs.shape[0] * rhs.shape[1] > 1:
+        if ll.width(lhs + tx.latex(rhs)) + 14 > ll.LINE:
+            return [row for name, entry in _entries(lhs, rhs) for row in _entry_rows(name, entry)]
+    if lhs is None:
+        fragments = ll.broken(rhs, ll.LINE - 20, tx.latex)
+        return [[f"& {fragments[0]}"] + [rf"&\quad {f}" for f in fragments[1:]]]
+    if rhs == 0 and isinstance(formula, sp.Equality) and not isinstance(formula.lhs, sp.Symbol):
+        # an equation of motion, "… = 0": its left-hand side broken, "= 0" at its end
+        whole = f"{lhs} = 0"
+        if ll.width(whole) <= ll.LINE:
+            return [[f"{lhs} &= 0"]] if left_room is not None else [[f"& {whole}"]]
+        fragments = ll.broken(formula.lhs, ll.LINE - 40, tx.latex)
+        fragments[-1] += " = 0"
+        return [[f"& {fragments[0]}"] + [rf"&\quad {f}" for f in fragments[1:]]]
+    if isinstance(formula, sp.Equality) and ll.width(lhs) > ll.LINE - 60:
+        # a long left-hand side (an equation with the constraint forces on the right): both sides broken
+        left = ll.broken(formula.lhs, ll.LINE - 30, tx.latex)
+        right = ll.broken(rhs, ll.LINE - 30, tx.latex)
+        left[-1] += " ="
+        return [[f"& {left[0]}"] + [rf"&\quad {f}" for f in left[1:] + right]]
+    return _entry_rows(lhs, rhs, left_room)
+
+
+def _entry_rows(lhs: str, rhs, left_room: float | None = None) -> list[list[str]]:
+    """``lhs = rhs`` as rows: on one when it fits, else the right-hand side broken at its signs."""
+    right = tx.latex(rhs)
+    own = ll.width(lhs)
+    if left_room is not None:
+        room = ll.LINE - left_room - 14
+        if ll.width(right) <= room:
+            return [[f"{lhs} &= {right}"]]
+        fragments = ll.broken(rhs, room, tx.latex)
+        return [[f"{lhs} &= {fragments[0]}"] + [rf"&\quad {f}" for f in fragments[1:]]]
+    if own + 14 + ll.width(right) <= ll.LINE:
+        return [[f"& {lhs} = {right}"]]
+    room = ll.LINE - own - 14
+    if room < 140:  # a long label: the formula on the lines below it
+        fragments = ll.broken(rhs, ll.LINE - 30, tx.latex)
+        return [[f"& {lhs} ="] + [rf"&\quad {f}" for f in fragments]]
+    fragments = ll.broken(rhs, room, tx.latex)
+    return [[f"& {lhs} = {fragments[0]}"] + [rf"&\quad {f}" for f in fragments[1:]]]
+
+
+def _joined(formula) -> str:
+    lhs, rhs = _parts(formula)
+    return tx.latex(rhs) if lhs is None else f"{lhs} = {tx.latex(rhs)}"
+
+
+def _aligned(formulas, left_room: float | None) -> list[str]:
+    rows: list[str] = []
+    for formula in formulas:
+        for group in _rows(formula, left_room):
+            rows += [row + r" \notag" for row in group[:-1]] + [group[-1]]
+    return rows
 
 
 def align(formulas, numbered: bool = True) -> list[str]:
+    """Formulas as one ``align`` (``align*`` when not ``numbered``): each formula one number, at its last
+    line, when numbered; every formula broken into lines that fit the page (:mod:`~vibcalc.render.latex_lines`)."""
     formulas = formulas if isinstance(formulas, (list, tuple)) else [formulas]
     if not formulas:
         return []
     env = "align" if numbered else "align*"
-    body = " \\\\\n".join(_line(f) for f in formulas)
+    lefts = [_parts(f)[0] for f in formulas if not isinstance(f, list)]
+    widest = max((ll.width(left) for left in lefts if left is not None), default=0.0)
+    # the left column is as wide as its widest entry: a long label would push every right-hand side off
+    left_room = widest if widest <= 110 else None
+    rows = _aligned(formulas, left_room)
+    if left_room is not None and any(row.startswith("& ") for row in rows):
+        rows = _aligned(formulas, None)  # a row set in the right column alone: all of them there, as a list
+    body = " \\\\\n".join(rows)
     return [rf"\begin{{{env}}}", body, rf"\end{{{env}}}"]
 
 
@@ -203,20 +301,57 @@ def _heading(column: d.Column) -> str:
     return shown + (f" [{escape(column.unit)}]" if column.unit else "")
 
 
+def _text_width(cell: str) -> float:
+    """A table cell's width in points: its math as math, its words at about 5 pt a character."""
+    return ll.width(r"\text{" + cell + "}")
+
+
+def _column_width(heading: str, cells: list[str]) -> float:
+    return max([_text_width(heading), *(_text_width(c) for c in cells)]) + 12.0  # \tabcolsep on each side
+
+
 def _table(block: d.Table) -> list[str]:
+    """A table that fits the page: a long closed form is set below it, in a list of displayed formulas
+    (the table says "below"); columns that still do not fit go on into a second table, the first
+    column (the mode) repeated."""
     shown = block.shown_columns()
     columns = [block.columns[i] for i in shown]
-    spec = "".join("r" if c.kind == "number" else "l" for c in columns)
-    lines = [
-        r"\begin{center}",
-        rf"\textbf{{{math_text(block.title[0].upper() + block.title[1:])}}}\\[2pt]",
-        rf"\begin{{tabular}}{{{spec}}}",
-        " & ".join(_heading(c) for c in columns) + r" \\",
-        r"\hline",
-    ]
-    for row in block.rows:
-        lines.append(" & ".join(_cell(c, row[i]) for i, c in zip(shown, columns)) + r" \\")
-    return lines + [r"\end{tabular}", r"\end{center}"]
+    cells = [[_cell(c, row[i]) for i, c in zip(shown, columns)] for row in block.rows]
+    headings = [_heading(c) for c in columns]
+    widths = [_column_width(h, [r[j] for r in cells]) for j, h in enumerate(headings)]
+    below: list[tuple[str, object]] = []
+    if sum(widths) > ll.TEXT_WIDTH:
+        for j, column in enumerate(columns):
+            if column.kind != "expr" or widths[j] <= 90:
+                continue
+            for row, values in zip(cells, block.rows):
+                value = values[shown[j]]
+                if value is not None and not isinstance(value, float):
+                    name = math_text(f"{column.label}, {block.columns[0].label} {values[0]}")
+                    below.append((rf"\text{{{name}}}", value))
+                    row[j] = "below"
+            widths[j] = _column_width(headings[j], [r[j] for r in cells])
+    groups: list[list[int]] = [[]]
+    used = 0.0
+    for j, w in enumerate(widths):
+        if groups[-1] and used + w > ll.TEXT_WIDTH:
+            groups.append([0] if j else [])
+            used = widths[0]
+        groups[-1].append(j)
+        used += w
+    title = rf"\textbf{{{math_text(block.title[0].upper() + block.title[1:])}}}\\[2pt]"
+    out = [r"\begin{center}", title]
+    for k, group in enumerate(groups):
+        spec = "".join("r" if columns[j].kind == "number" else "l" for j in group)
+        if k:
+            out.append(r"\\[6pt]")
+        out += [rf"\begin{{tabular}}{{{spec}}}", " & ".join(headings[j] for j in group) + r" \\", r"\hline"]
+        out += [" & ".join(row[j] for j in group) + r" \\" for row in cells]
+        out.append(r"\end{tabular}")
+    out.append(r"\end{center}")
+    if below:
+        out += align([Labelled("", value, latex=name) for name, value in below], numbered=False)
+    return out
 
 
 PREAMBLE = (

@@ -1,0 +1,66 @@
+"""Issue 25, point 5: LaTeX a teacher can hand out. The slow every-problem pdflatex check (no box over
+10 pt too wide) is tests/test_parity.py::test_latex_of_every_problem_fits_the_page; these are its parts."""
+
+from __future__ import annotations
+
+import re
+
+import sympy as sp
+from conftest import PROBLEMS_DIR, load
+
+from vibcalc import answers as rp
+from vibcalc.render import RenderOptions, render
+from vibcalc.render import latex_lines as ll
+from vibcalc.render import text as tx
+
+
+def _latex(report) -> str:
+    return render(report, "latex", RenderOptions())
+
+
+def _environments(tex: str) -> dict[str, str]:
+    """Each step's title → the environment its equations are set in."""
+    found = re.findall(r"\\subsection\*\{([^}]*)\}\n(?:\\emph\{.*\}\n)?\\begin\{(align\*?)\}", tex)
+    return dict(found)
+
+
+def test_only_the_equations_worth_citing_are_numbered():
+    tex = _latex(rp.derivation(load(PROBLEMS_DIR / "pulley.txt"), show_steps=True))
+    env = _environments(tex)
+    for cited in ("Lagrange's equations", "Linearized equations of motion", "Characteristic equation"):
+        assert env[cited] == "align", cited
+    assert env["Natural frequencies"] == "align"
+    for listed in ("Generalized coordinates", "Kinetic energy of each element", "Eliminated by substitution"):
+        assert env[listed] == "align*", listed
+
+
+def test_det_is_set_in_math():
+    tex = _latex(rp.derivation(load(PROBLEMS_DIR / "pulley.txt"), show_steps=True))
+    assert r"$\det(K - \omega ^{2} M)$ = 0" in tex
+    assert "det($" not in tex
+
+
+def test_a_long_sum_is_broken_at_its_signs_into_lines_that_fit():
+    x = sp.symbols("a0:40")
+    expr = sp.Add(*[s * sp.cos(s) for s in x])
+    fragments = ll.broken(expr, 250, tx.latex)
+    assert len(fragments) > 3
+    assert all(ll.width(f) <= 250 for f in fragments)
+    assert " ".join(fragments) == tx.latex(expr)  # the same formula, cut at its plus signs
+
+
+def test_a_long_closed_form_is_set_below_the_table():
+    """The final table of a cart pendulum on a spring keeps its numbers; its long closed forms go below it."""
+    text = (
+        "coordinates: x, theta\nparameters: M = 2, m = 1, l = 1, g = 9.81, k = 50\npoint C = (x, 0)\n"
+        "point P = C + (l*sin(theta), -l*cos(theta))\nmass M at C\nmass m at P\nspring k stretch x\ngravity g\n"
+    )
+    report = rp.frequencies(load(text, "cart.txt"))
+    tex = _latex(report)
+    table = tex[tex.index(r"\begin{tabular}") : tex.rindex(r"\end{tabular}")]
+    assert "below" in table and r"\sqrt" not in table
+    after = tex[tex.rindex(r"\end{tabular}") :]
+    assert "closed form, mode 1" in after and "closed form, mode 2" in after and r"\begin{align*}" in after
+    for row in table.splitlines():
+        if "&" in row:
+            assert ll.width(r"\text{" + row.replace("&", " ") + "}") < ll.TEXT_WIDTH
