@@ -178,7 +178,8 @@ class TimeHistory:
     """A simulate result's numbers (the JSON ``simulation`` object) as numpy arrays: ``times_s`` (rows,),
     ``positions`` and ``velocities`` (rows, coordinates), ``energy`` (rows,) or None when it is not
     conserved; the start (``initial_positions``, ``initial_velocities``, ``equilibrium``, per coordinate),
-    ``until_s``, ``every_s``, the integrator's ``method``, ``rtol``, ``atol`` and ``evaluations``."""
+    ``until_s``, ``every_s``, the integrator's ``method``, ``rtol``, ``atol`` and ``evaluations``; with
+    velocity constraints ``constraint_drift`` (the largest |A(q) q̇| along the run; else None)."""
 
     coordinates: tuple[str, ...]
     start: str
@@ -199,6 +200,7 @@ class TimeHistory:
     rtol: float
     atol: float
     evaluations: int
+    constraint_drift: float | None = None  # max |A(q) q̇| with velocity constraints, else None
 
     @classmethod
     def of(cls, motion: Any) -> TimeHistory:
@@ -228,6 +230,7 @@ class TimeHistory:
             rtol=motion.rtol,
             atol=motion.atol,
             evaluations=motion.steps,
+            constraint_drift=finite(motion.constraint_drift),
         )
 
     @property
@@ -250,12 +253,16 @@ class TimeHistory:
 def sweep_frame(sweep: Any) -> Any:
     """A sweep's grid as a DataFrame, one row per grid point: each swept parameter, ``equilibrium[q]`` per
     coordinate, then ``omega_rad_s[i]``, ``zeta[i]``, ``growth_rate_per_s[i]`` per mode i (from 1), and
-    ``stable``."""
+    ``stable``; periodic coefficients (a Floquet sweep): ``growth_rate_per_s[1]`` = ln(max |μ|)/T, then
+    ``period_s`` and ``largest_multiplier``."""
     pd = pandas_module()
     data: dict[str, Any] = {name: sweep.grid[:, i] for i, name in enumerate(sweep.parameters)}
     data.update({f"equilibrium[{name}]": sweep.equilibrium[:, i] for i, name in enumerate(sweep.coordinates)})
     for label, values in (("omega_rad_s", sweep.omega), ("zeta", sweep.zeta), ("growth_rate_per_s", sweep.growth)):
         data.update({f"{label}[{i + 1}]": values[:, i] for i in range(values.shape[1])})
+    if sweep.floquet is not None:  # periodic coefficients: the growth rate is ln(max |μ|)/T
+        data["period_s"] = sweep.floquet.period
+        data["largest_multiplier"] = sweep.floquet.largest
     data["stable"] = sweep.stable
     return pd.DataFrame(data)
 
@@ -312,15 +319,22 @@ def floats(values: Any) -> Any:
 
 def modes_frame(modes: Any, names: tuple[str, ...]) -> Any:
     """A freq or modes result's DataFrame: one row per mode (result.Mode), the columns of
-    :data:`MODE_COLUMNS`, then ``shape[q]`` for each mode coordinate q (nan without a shape)."""
+    :data:`MODE_COLUMNS`, then ``shape[q]`` for each mode coordinate q (nan without a shape), and
+    ``phase_deg[q]`` when some shape's entries are not in phase (0 for an in-phase shape)."""
     pd = pandas_module()
+    phased = any(mode.shape_phase_deg is not None for mode in modes)
     rows = []
     for mode in modes:
         shape = mode.shape if mode.shape is not None else [math.nan] * len(names)
         row = {column: getattr(mode, column) for column in MODE_COLUMNS}
         row.update({f"shape[{name}]": float(x) for name, x in zip(names, shape)})
+        if phased:
+            phase = mode.shape_phase_deg if mode.shape_phase_deg is not None else [0.0] * len(names)
+            phase = phase if mode.shape is not None else [math.nan] * len(names)
+            row.update({f"phase_deg[{name}]": float(x) for name, x in zip(names, phase)})
         rows.append(row)
     columns = [*MODE_COLUMNS, *(f"shape[{name}]" for name in names)]
+    columns += [f"phase_deg[{name}]" for name in names] if phased else []
     return pd.DataFrame(rows, columns=columns).astype({c: float for c in columns[2:]})
 
 

@@ -45,13 +45,17 @@ from vibcalc.analysis.modal.numbers import (
     ROUND_OFF_ZETA,
     ZERO_TOLERANCE,
     ModeNumbers,
+    complex_shape,
+    signed_magnitudes,
 )
-from vibcalc.analysis.modal.state_space import circulatory_modes, state_space_modes
+from vibcalc.analysis.modal.state_space import attach_undamped, circulatory_modes, state_space_modes
 from vibcalc.errors import Source, UsageError, VibcalcError
 from vibcalc.runtime.deadline import Deadline
 
 if TYPE_CHECKING:
     import numpy as np
+
+    from vibcalc.analysis.linear.assembled import AssembledSystem
 
 
 @dataclass(frozen=True)
@@ -71,6 +75,9 @@ class Mode:
     shape_mass_normalised: list | None = None
     initial_state: list | None = None  # (q, q') in the generalized coordinates
     shape_closed_form: list | None = None  # null vector of K − ω²M, first nonzero entry 1
+    # when the entries are not in phase (a whirl, non-proportional damping): φₖ = shapeₖ·e^(i·phaseₖ), shape then
+    # the signed magnitudes and this the phases in degrees, in (−90°, 90°]; None for a real shape
+    shape_phase_deg: list | None = None
     omega_n: float | None = None  # undamped natural frequency from det(K − ω²M) = 0 [rad/s]
     modulus: float | None = None  # |s| of a damped (or circulatory) eigenvalue [rad/s]
     # the eigenvalues s [1/s] of the state matrix that belong to this mode: ±iω undamped, s and s̄ of a
@@ -146,9 +153,12 @@ def modes(
     found = list(lowest(found, count))
     if roots is not None:
         found = _attach_symbolic_shapes(found, lin, deadline)
-    if n == 1 and lin.damped and roots is not None and lin.gyroscopic_matrix[0, 0] == 0:
+    overdamped = bool(found) and all(md.kind == "overdamped" and md.zeta is not None for md in found)
+    if n == 1 and lin.damped and (roots is not None or overdamped) and lin.gyroscopic_matrix[0, 0] == 0:
         C = lin.damping_matrix[0, 0]
         zeta = su.simplified(C / (2 * sp.sqrt(K[0, 0] * M[0, 0])), deadline)
+        # ζ = c/(2√(km)) of the one degree of freedom: of its pair, or of both real roots when ζ > 1
+        found = [replace(md, zeta_closed_form=zeta) for md in found] if overdamped else found
         found[0] = replace(found[0], zeta_closed_form=zeta)
     return tuple(found)
 
@@ -280,7 +290,6 @@ def _attach_closed_forms(found: list[Mode], roots: list, values: dict) -> list[M
 def numeric_modes(lin: Linearization, values: dict, source: Source | None, count: int | None = None) -> list[Mode]:
     """The modes in numbers (shapes mapped back to the coordinates through the tangent basis);
     with ``count``, the lowest ``count`` of them at least (exactly those for a big undamped system)."""
-    import numpy as np
 
     M = su.to_numpy(lin.mass_matrix, values)
     K = su.to_numpy(lin.stiffness_matrix, values)
@@ -298,7 +307,22 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
             source=source,
         ) from None
     N = lin.tangent_basis
-    Nn = su.to_numpy(N, values) if N is not None else None
+    return modes_of_numbers(results, su.to_numpy(N, values) if N is not None else None)
+
+
+def assembled_modes(system: AssembledSystem, count: int | None = None) -> list[Mode]:
+    """The modes of a system assembled numerically (:mod:`~vibcalc.analysis.linear.assembled`): the
+    undamped banded solve of :func:`numeric_modes`, from the sparse K, for the ``count`` lowest."""
+    from vibcalc.analysis.modal.eigen import sparse_undamped_modes
+
+    return modes_of_numbers(sparse_undamped_modes(system.mass_diagonal, system.stiffness, system.band, count), None)
+
+
+def modes_of_numbers(results: list, Nn) -> list[Mode]:
+    """:class:`Mode` results of the numeric solvers' :class:`ModeNumbers` (``Nn``: the tangent basis in
+    numbers, or None), lowest first."""
+    import numpy as np
+
     out = []
     for i in range(len(results)):
         r = results[i]
@@ -311,7 +335,14 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
             shape = shape / scale
             half = len(state) // 2
             state = np.concatenate([Nn @ state[:half], Nn @ state[half:]]) / scale
-        shape_list = None if shape is None else _floats(shape)
+        real_list = shape_list = None if shape is None else _floats(shape)
+        phases = None
+        turned = r.shape_complex
+        if turned is not None and Nn is not None:
+            turned = complex_shape(Nn @ turned)
+        if turned is not None:
+            magnitudes, degrees = signed_magnitudes(turned)
+            shape_list, phases = _floats(magnitudes), _floats(degrees)
         out.append(
             Mode(
                 i + 1,
@@ -322,9 +353,10 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
                 growth_rate=r.growth_rate,
                 shape=shape_list,
                 shape_mass_normalised=None
-                if r.shape_mass_normalised is None or N is not None
+                if r.shape_mass_normalised is None or Nn is not None
                 else _floats(r.shape_mass_normalised),
-                initial_state=None if state is None else _state_floats(state, shape, shape_list),
+                initial_state=None if state is None else _state_floats(state, shape, real_list),
+                shape_phase_deg=phases,
                 omega_n=r.omega_n,
                 modulus=r.modulus,
                 eigenvalues=tuple(complex(s) for s in r.eigenvalues),
@@ -419,30 +451,12 @@ def modal_analysis(M, K, C=None, count: int | None = None) -> list[ModeNumbers]:
     else:
         out = state_space_modes(M, K, Cn)
         if _symmetric(K) and not np.any(Cn - Cn.T):  # no gyroscopic coupling: ω_n from det(K − ω²M)
-            _attach_undamped(out, undamped_modes(M, K))
+            attach_undamped(out, undamped_modes(M, K), M, K, Cn)
     out = out[:count] if count is not None else out
     for md in out:
         if md.shape_mass_normalised is not None:
             md.shape_mass_normalised = md.shape_mass_normalised / np.sqrt(mass_scale)
     return out
-
-
-def _attach_undamped(damped: list[ModeNumbers], undamped: list[ModeNumbers]) -> None:
-    """ω_n of the undamped system (det(K − ω²M) = 0) beside each damped pair, in the order of the
-    frequencies, when there are as many pairs as undamped oscillations (otherwise the orders do not
-    correspond and no mode gets one). It is the other problem's number, kept apart in ``omega_n``: the
-    mode's own ω, ζ and ω_d are those of its eigenvalue (ω = |s|)."""
-    if any(md.kind == "unstable" for md in undamped + damped):
-        return
-    pairs = sorted(
-        (i for i, md in enumerate(damped) if len(md.eigenvalues) == 2 and md.kind != "rigid-body"),
-        key=lambda i: damped[i].modulus or 0.0,
-    )
-    oscillations = sorted(u.omega or 0.0 for u in undamped if u.kind == "oscillatory")
-    if len(pairs) != len(oscillations):
-        return
-    for i, omega in zip(pairs, oscillations):
-        damped[i].omega_n = omega
 
 
 __all__ = [
@@ -453,10 +467,12 @@ __all__ = [
     "ClosedForms",
     "Mode",
     "ModeNumbers",
+    "assembled_modes",
     "closed_forms",
     "lowest",
     "modal_analysis",
     "modes",
+    "modes_of_numbers",
     "numeric_modes",
     "stability",
 ]
