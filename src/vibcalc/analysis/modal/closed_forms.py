@@ -76,12 +76,11 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
     out = []
     # two degrees of freedom: a quadratic in ω², its discriminant kept as written (with three, the roots of
     # such a form make the later steps, ordering and shapes, far slower than sympy's simplified ones)
+    for root, multiplicity in roots.items():
+        out.extend([su.tidy_signs(su.simplified(root, deadline, su.simplify_trig))] * multiplicity)
     quadratic = _quadratic_roots(char, w2) if n == 2 else None
-    if quadratic is not None:
-        out = list(quadratic)  # the discriminant as the textbook writes it
-    else:
-        for root, multiplicity in roots.items():
-            out.extend([su.tidy_signs(su.simplified(root, deadline, su.simplify_trig))] * multiplicity)
+    if quadratic is not None and sum(map(sp.count_ops, quadratic)) < sum(map(sp.count_ops, out)):
+        out = list(quadratic)  # the discriminant as the textbook writes it, where that is the shorter form
     ordered, decided = order_roots(tuple(out), deadline)
     return ClosedForms(ordered, characteristic, False, ordered=decided)
 
