@@ -53,7 +53,8 @@ class _Reader:
         if self.peek() != "{":
             return 5.0
         self.take()
-        depth, out, math = 1, 0.0, []
+        depth, out = 1, 0.0
+        math: list[str] = []
         while (token := self.take()) is not None:
             if token == "{":
                 depth += 1
