@@ -13,6 +13,7 @@ from vibcalc.analysis import limits as lim
 from vibcalc.analysis import support as su
 from vibcalc.analysis.linear.linearize import Linearization
 from vibcalc.analysis.modal.ordering import order_roots
+from vibcalc.analysis.tidy import tidy_signs
 from vibcalc.runtime.deadline import Deadline
 
 SYMBOLIC_DOF_LIMIT = 3  # closed forms are sought up to this many DOF when the parameters have values
@@ -59,7 +60,7 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
             ratio = su.tidy_ratio(K[i, i], M[i, i])
             if ratio.has(sp.sin, sp.cos, sp.atan, sp.acos, sp.asin):
                 ratio = su.simplified(ratio, deadline, su.simplify_trig)
-            roots.append(su.tidy_signs(ratio))
+            roots.append(tidy_signs(ratio))
         product = sp.Mul(*[(K[i, i] - w2 * M[i, i]) for i in range(n)], evaluate=False)
         ordered, decided = order_roots(tuple(roots), deadline)
         return ClosedForms(ordered, sp.Eq(product.xreplace(shown), 0, evaluate=False), True, ordered=decided)
@@ -77,7 +78,7 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
     # two degrees of freedom: a quadratic in ω², its discriminant kept as written (with three, the roots of
     # such a form make the later steps, ordering and shapes, far slower than sympy's simplified ones)
     for root, multiplicity in roots.items():
-        out.extend([su.tidy_signs(su.simplified(root, deadline, su.simplify_trig))] * multiplicity)
+        out.extend([tidy_signs(su.simplified(root, deadline, su.simplify_trig))] * multiplicity)
     quadratic = _quadratic_roots(char, w2) if n == 2 else None
     if quadratic is not None and sum(map(sp.count_ops, quadratic)) < sum(map(sp.count_ops, out)):
         out = list(quadratic)  # the discriminant as the textbook writes it, where that is the shorter form
