@@ -248,5 +248,5 @@ def test_energies_element_by_element_then_summed(runner):
     kinetic, potential = terms("Kinetic energy of each element"), terms("Potential energy of each element")
     assert sp.simplify(kinetic["mass m at x"] - m * x.diff(t) ** 2 / 2) == 0  # ½ m ẋ²
     assert sp.simplify(kinetic["rotor I_c angle theta"] - I_c * (x.diff(t) / a) ** 2 / 2) == 0  # ½ I_c (ẋ/a)²
-    assert sp.simplify(potential["gravity g along x"] + m * g * x) == 0  # V₁ = −m g x
+    assert sp.simplify(potential["gravity g along x (on mass m at x)"] + m * g * x) == 0  # V₁ = −m g x
     assert sp.simplify(potential["spring k stretch y"] - k * x**2 / 2) == 0  # V₂ = ½ k y², y = x
