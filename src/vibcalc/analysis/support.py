@@ -9,6 +9,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.analysis import limits
+from vibcalc.analysis.tidy import tidy_signs
 from vibcalc.errors import PhysicsError, VibcalcError, codes
 from vibcalc.runtime.deadline import Deadline
 
@@ -106,7 +107,7 @@ def tidy_ratio(k: sp.Expr, mass: sp.Expr) -> sp.Expr:
 def negated(w2: sp.Expr) -> sp.Expr:
     """−ω² (the squared growth rate of an unstable mode) in its simplest form."""
     candidates = [-w2, sp.expand(-w2), sp.cancel(-w2)]
-    return min(candidates, key=sp.count_ops)
+    return tidy_signs(min(candidates, key=sp.count_ops))
 
 
 def _delta(x: Any, *order: Any) -> Any:
