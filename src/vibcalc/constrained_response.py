@@ -14,16 +14,15 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.errors import PhysicsError, UsageError, codes
-from vibcalc.runtime.deadline import Deadline, DeadlineExpired
+from vibcalc.errors import UsageError, codes
+from vibcalc.runtime.deadline import Deadline
 from vibcalc.time_response import (
-    ATOL,
     DEFAULT_AMPLITUDE,
-    RTOL,
     TimeResponse,
     check_cycles,
     default_until,
     has_time_forcing,
+    integrate,
     jacobi_integral,
     nice_step,
     output_times,
@@ -87,7 +86,6 @@ def constrained_time_response(
     speeds, the dependent speeds follow from the constraints at every step, so A(q) q̇ = 0 holds to rounding
     (reported as the constraint drift). ``analysis.constrained`` must be the linearized steady motion."""
     import numpy as np
-    from scipy.integrate import solve_ivp
 
     from vibcalc.analysis.nonholonomic import maggi_rates
 
@@ -104,43 +102,8 @@ def constrained_time_response(
     q0, u0, base, words = _constrained_start(modes, motion, problem, given, amplitude)
     n = len(names)
     energy, conservative = jacobi_integral(mech)
-    calls = [0]
-    last = [0.0]
-
-    def bounded(time, y):
-        deadline.check()
-        calls[0] += 1
-        if progress is not None and time > last[0]:
-            last[0] = time
-            progress(min(1.0, time / until))
-        return numbers.rates(time, y)
-
     y0 = np.concatenate([q0, u0])
-    try:
-        solution = solve_ivp(
-            bounded,
-            (0.0, until),
-            y0,
-            method="DOP853",
-            t_eval=times,
-            rtol=RTOL,
-            atol=ATOL * max(1.0, float(np.max(np.abs(y0)))),
-        )
-    except DeadlineExpired:
-        raise PhysicsError(
-            f"the simulation took longer than the run's time budget of {deadline.seconds:g} s",
-            hint="simulate a shorter time (--until), give a larger --timeout, or a smaller system",
-            source=problem.source,
-            code=codes.OUT_OF_TIME,
-        ) from None
-    if solution.status != 0 or solution.y.shape[1] != len(times) or not np.all(np.isfinite(solution.y)):
-        raise PhysicsError(
-            f"the integration stopped at t = {solution.t[-1] if solution.t.size else 0.0:.6g} s: {solution.message}",
-            hint="the motion may leave every bound (an unstable system), or the equations be too stiff",
-            source=problem.source,
-        )
-    if progress is not None:
-        progress(1.0)
+    solution, calls = integrate(numbers.rates, y0, until, times, deadline, progress, problem.source)
     ys = solution.y
     qs = [ys[:n, i] for i in range(ys.shape[1])]
     qdots = [numbers.velocities(ys[:n, i], ys[n:, i]) for i in range(ys.shape[1])]
@@ -168,6 +131,6 @@ def constrained_time_response(
         energy=h,
         energy_drift=h_drift,
         energy_relative_drift=h_relative,
-        steps=calls[0],
+        steps=calls,
         constraint_drift=drift,
     )

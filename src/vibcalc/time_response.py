@@ -268,7 +268,6 @@ def time_response(
     ``until`` None: :func:`default_until`. ``progress``, when given, is called with the
     fraction of ``until`` done (the CLI draws a bar from it; the core prints nothing)."""
     import numpy as np
-    from scipy.integrate import solve_ivp
 
     from vibcalc.integrate import build_simulation
 
@@ -296,43 +295,9 @@ def time_response(
         q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
         q0, v0, words = _start(modes, analysis, sim, q_eq, given, amplitude)
         energy, conservative = jacobi_integral(mech)
-        rhs = sim.rhs
-        calls = [0]
-        last = [0.0]
-
-        def bounded(time, y):
-            deadline.check()
-            calls[0] += 1
-            if progress is not None and time > last[0]:
-                last[0] = time
-                progress(min(1.0, time / until))
-            return rhs(time, y)
-
-        y0 = np.concatenate([q0, v0])
-        solution = solve_ivp(
-            bounded,
-            (0.0, until),
-            y0,
-            method="DOP853",
-            t_eval=times,
-            rtol=RTOL,
-            atol=ATOL * max(1.0, float(np.max(np.abs(y0)))),
-        )
     except DeadlineExpired:
-        raise PhysicsError(
-            f"the simulation took longer than the run's time budget of {deadline.seconds:g} s",
-            hint="simulate a shorter time (--until), give a larger --timeout, or a smaller system",
-            source=problem.source,
-            code=codes.OUT_OF_TIME,
-        ) from None
-    if solution.status != 0 or solution.y.shape[1] != len(times) or not np.all(np.isfinite(solution.y)):
-        raise PhysicsError(
-            f"the integration stopped at t = {solution.t[-1] if solution.t.size else 0.0:.6g} s: {solution.message}",
-            hint="the motion may leave every bound (an unstable system), or the equations be too stiff",
-            source=problem.source,
-        )
-    if progress is not None:
-        progress(1.0)
+        raise out_of_time(deadline, problem.source) from None
+    solution, calls = integrate(sim.rhs, np.concatenate([q0, v0]), until, times, deadline, progress, problem.source)
     n = len(names)
     ys = solution.y
     h = h_drift = h_relative = None
@@ -358,8 +323,61 @@ def time_response(
         energy=h,
         energy_drift=h_drift,
         energy_relative_drift=h_relative,
-        steps=calls[0],
+        steps=calls,
     )
+
+
+def out_of_time(deadline: Deadline, source: Any) -> PhysicsError:
+    """The refusal of a simulation past the run's time budget (E301)."""
+    return PhysicsError(
+        f"the simulation took longer than the run's time budget of {deadline.seconds:g} s",
+        hint="simulate a shorter time (--until), give a larger --timeout, or a smaller system",
+        source=source,
+        code=codes.OUT_OF_TIME,
+    )
+
+
+def integrate(
+    rhs: Callable, y0: Any, until: float, times: Any, deadline: Deadline, progress: Callable | None, source: Any
+) -> tuple[Any, int]:
+    """solve_ivp's solution of y' = rhs(t, y) from y0 over [0, until] at ``times`` (DOP853 at RTOL, ATOL
+    scaled by |y0|), every call under ``deadline`` and reported to ``progress``, and the number of calls; a run
+    past the deadline or an integration that stops early is a located PhysicsError."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    calls = [0]
+    last = [0.0]
+
+    def bounded(time, y):
+        deadline.check()
+        calls[0] += 1
+        if progress is not None and time > last[0]:
+            last[0] = time
+            progress(min(1.0, time / until))
+        return rhs(time, y)
+
+    try:
+        solution = solve_ivp(
+            bounded,
+            (0.0, until),
+            y0,
+            method="DOP853",
+            t_eval=times,
+            rtol=RTOL,
+            atol=ATOL * max(1.0, float(np.max(np.abs(y0)))),
+        )
+    except DeadlineExpired:
+        raise out_of_time(deadline, source) from None
+    if solution.status != 0 or solution.y.shape[1] != len(times) or not np.all(np.isfinite(solution.y)):
+        raise PhysicsError(
+            f"the integration stopped at t = {solution.t[-1] if solution.t.size else 0.0:.6g} s: {solution.message}",
+            hint="the motion may leave every bound (an unstable system), or the equations be too stiff",
+            source=source,
+        )
+    if progress is not None:
+        progress(1.0)
+    return solution, calls[0]
 
 
 def time_response_figure(result: TimeResponse, title: str = "") -> Figure:
