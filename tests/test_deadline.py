@@ -431,3 +431,45 @@ def test_sympys_expand_of_a_big_kinetic_energy_stops_at_the_runs_end():
         frames.append(tb.tb_frame.f_code.co_filename)
         tb = tb.tb_next
     assert any(f.endswith("tidy.py") for f in frames), frames
+
+
+def _frame_of(function, *args):
+    """The frame of ``function`` while it runs on ``args`` (caught by a profile hook at its call)."""
+    import sys
+
+    captured = {}
+
+    def profile(frame, event, arg):
+        if event == "call" and frame.f_code is function.__code__:
+            captured["frame"] = frame
+
+    sys.setprofile(profile)
+    try:
+        function(*args)
+    finally:
+        sys.setprofile(None)
+    return captured["frame"]
+
+
+def test_an_expiry_is_not_raised_inside_mpmaths_catch_all():
+    # the sixth session's fuzz run, input 87119: an alarm that lands inside mpmath's from_float is caught by
+    # its bare `except:` around math.frexp, which returns nan; a later comparison of that nan was an
+    # internal error ("Invalid NaN comparison") instead of the deadline's E301
+    import math
+    import sys
+    from unittest import mock
+
+    from mpmath.libmp import libmpf
+
+    from vibcalc.runtime import deadline as dl
+    from vibcalc.runtime.landing import in_catch_all
+
+    with mock.patch.object(libmpf.math, "frexp", side_effect=dl.DeadlineExpired("the alarm")):
+        assert libmpf.from_float(0.5) == libmpf.fnan  # what mpmath does with an exception there
+    assert math.frexp(0.5) == (0.5, 0)
+    inside = _frame_of(libmpf.from_float, 0.5)
+    assert in_catch_all(inside) and not in_catch_all(sys._getframe())
+    alarm = dl._Alarm(lambda: -1.0)  # the run's time is up
+    assert alarm.handler(signal.SIGALRM, inside) is None  # not raised there: the repeat comes back
+    with pytest.raises(dl.DeadlineExpired):  # anywhere else it is raised
+        alarm.handler(signal.SIGALRM, sys._getframe())

@@ -45,7 +45,6 @@ that stands in for it off the main thread.
 
 from __future__ import annotations
 
-import gc
 import os
 import pickle
 import signal
@@ -55,7 +54,8 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
-from weakref import finalize as weakref_finalize
+
+from vibcalc.runtime.landing import in_catch_all, in_finalizer
 
 DEFAULT_SECONDS = 60.0  # the whole run
 
@@ -282,27 +282,6 @@ def _failure(exc: BaseException) -> Outcome:
     return Outcome(None, False, f"sympy raised {name}" + (f": {text}" if text else ""))
 
 
-def _code_of(fn: Any) -> Any:
-    """The code a callback runs: a function's, a method's, or a callable object's ``__call__``."""
-    for candidate in (fn, getattr(fn, "__func__", None), vars(type(fn)).get("__call__")):
-        code = getattr(candidate, "__code__", None)
-        if code is not None:
-            return code
-    return None
-
-
-def _in_finalizer(frame: Any, home: Any) -> bool:
-    """Whether ``frame`` runs inside a finalizer called from the step (between ``frame`` and ``home``,
-    the attempt's own frame): an exception raised there would be printed and dropped, not stop the step."""
-    finalizers = {_code_of(cb) for cb in gc.callbacks} | {_code_of(weakref_finalize.__call__)}
-    while frame is not None and frame is not home:
-        code = frame.f_code
-        if code.co_name == "__del__" or code in finalizers:
-            return True
-        frame = frame.f_back
-    return False
-
-
 def _handling_expiry() -> bool:
     """Whether an expiry is being handled (an ``except``/``finally`` on its way out): it is being said there."""
     handled = sys.exc_info()[1]
@@ -392,8 +371,8 @@ class _Alarm:
             self._next(time.monotonic())
             return
         if self.remaining() <= 0:
-            if _in_finalizer(frame, self.home) or _handling_expiry():
-                return  # raised here it would be dropped, or replace the error being said: the repeat comes back
+            if in_finalizer(frame, self.home) or _handling_expiry() or in_catch_all(frame):
+                return  # raised here it would be dropped, swallowed or replace the error said: the repeat comes back
             self.hold()
             raise _StepExpired(self.token, self.message)
         self._next(now)  # early on the deadline's clock (a CPU clock on a busy machine): wait on
