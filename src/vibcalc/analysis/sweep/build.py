@@ -219,6 +219,27 @@ def _symmetric(K: sp.Matrix) -> bool:
     return all(sp.expand(K[i, j] - K[j, i]) == 0 for i in range(n) for j in range(i + 1, n))
 
 
+def compile_matrix(args: tuple, X: sp.Matrix) -> tuple:
+    """A matrix of expressions in ``args`` compiled once: (shape, the places of its nonzero entries, one
+    numpy function of them all), for :func:`stack_matrix`."""
+    entries = [(i, j, X[i, j]) for i in range(X.shape[0]) for j in range(X.shape[1]) if X[i, j] != 0]
+    fn = lambdify_numeric(args, [e for _, _, e in entries], modules=numpy_modules(), cse=True) if entries else None
+    return X.shape, [(i, j) for i, j, _ in entries], fn
+
+
+def stack_matrix(compiled: tuple, cols: list, count: int) -> np.ndarray:
+    """The ``count`` matrices of a :func:`compile_matrix` result at the argument columns ``cols``."""
+    import numpy as np
+
+    shape, where, fn = compiled
+    out = np.zeros((count, *shape))
+    if fn is not None:
+        with np.errstate(all="ignore"):
+            for (i, j), value in zip(where, fn(*cols)):
+                out[:, i, j] = value
+    return out
+
+
 class Lambdified:
     """The lambdified system: stacked matrices at many (q, p) points at once."""
 
@@ -227,29 +248,13 @@ class Lambdified:
         self.n = len(system.q)
         self.system = system
         self.matrices = [
-            self._compile(args, X) for X in (system.mass, system.damping + system.gyroscopic, system.stiffness)
+            compile_matrix(args, X) for X in (system.mass, system.damping + system.gyroscopic, system.stiffness)
         ]
-        self.hess = self._compile(args, system.hessian)
+        self.hess = compile_matrix(args, system.hessian)
         grad = sp.Matrix(system.gradient)
-        self.grad = self._compile(args, grad)
+        self.grad = compile_matrix(args, grad)
 
-    @staticmethod
-    def _compile(args: tuple, X: sp.Matrix) -> tuple:
-        entries = [(i, j, X[i, j]) for i in range(X.shape[0]) for j in range(X.shape[1]) if X[i, j] != 0]
-        fn = lambdify_numeric(args, [e for _, _, e in entries], modules=numpy_modules(), cse=True) if entries else None
-        return X.shape, [(i, j) for i, j, _ in entries], fn
-
-    @staticmethod
-    def stack(compiled: tuple, cols: list, count: int) -> np.ndarray:
-        import numpy as np
-
-        shape, where, fn = compiled
-        out = np.zeros((count, *shape))
-        if fn is not None:
-            with np.errstate(all="ignore"):
-                for (i, j), value in zip(where, fn(*cols)):
-                    out[:, i, j] = value
-        return out
+    stack = staticmethod(stack_matrix)
 
     def columns(self, qs: np.ndarray, ps: np.ndarray) -> list:
         return [qs[:, i] for i in range(qs.shape[1])] + [ps[:, i] for i in range(ps.shape[1])]

@@ -15,9 +15,8 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-import sympy as sp
-
 from vibcalc.analysis.support import lambdify_numeric, numpy_modules
+from vibcalc.analysis.sweep.build import compile_matrix, stack_matrix
 from vibcalc.errors import PhysicsError
 from vibcalc.runtime.deadline import Deadline
 
@@ -44,28 +43,10 @@ class _Numeric:
     def __init__(self, system: PeriodicSystem):
         args = (system.t, *system.p)
         self.n = system.size
-        self.parts = [self._compile(args, X) for X in (system.mass, system.damping, system.stiffness)]
+        self.parts = [compile_matrix(args, X) for X in (system.mass, system.damping, system.stiffness)]
         self.varies = [X.has(system.t) for X in (system.mass, system.damping, system.stiffness)]
-        self.residual = self._compile(args, system.residual)
+        self.residual = compile_matrix(args, system.residual)
         self.rates = lambdify_numeric(system.p, list(system.rates), modules=numpy_modules()) if system.rates else None
-
-    @staticmethod
-    def _compile(args: tuple, X: sp.Matrix) -> tuple:
-        entries = [(i, j, X[i, j]) for i in range(X.shape[0]) for j in range(X.shape[1]) if X[i, j] != 0]
-        fn = lambdify_numeric(args, [e for _, _, e in entries], modules=numpy_modules(), cse=True) if entries else None
-        return X.shape, [(i, j) for i, j, _ in entries], fn
-
-    @staticmethod
-    def _stack(compiled: tuple, cols: list, count: int) -> np.ndarray:
-        import numpy as np
-
-        shape, where, fn = compiled
-        out = np.zeros((count, *shape))
-        if fn is not None:
-            with np.errstate(all="ignore"):
-                for (i, j), value in zip(where, fn(*cols)):
-                    out[:, i, j] = value
-        return out
 
     def state_matrix(self, t: np.ndarray, ps: np.ndarray) -> np.ndarray:
         """A(t) = [[0, I], [−M⁻¹K, −M⁻¹C]] at the times t (one per point) and the points ps."""
@@ -78,7 +59,7 @@ class _Numeric:
 
         count, n = ps.shape[0], self.n
         pcols = [ps[:, i] for i in range(ps.shape[1])]
-        fixed = [None if varies else self._stack(c, [np.zeros(count), *pcols], count) for c, varies in
+        fixed = [None if varies else stack_matrix(c, [np.zeros(count), *pcols], count) for c, varies in
                  zip(self.parts, self.varies)]  # fmt: skip
         solve: Any = np.linalg.solve
         if fixed[0] is not None:  # M constant: M⁻¹ once
@@ -89,14 +70,14 @@ class _Numeric:
 
         def at(t: np.ndarray) -> np.ndarray:
             cols = [t, *pcols]
-            M, C, K = (f if f is not None else self._stack(c, cols, count) for f, c in zip(fixed, self.parts))
+            M, C, K = (f if f is not None else stack_matrix(c, cols, count) for f, c in zip(fixed, self.parts))
             return np.concatenate([top, -solve(M, np.concatenate([K, C], axis=2))], axis=1)
 
         return at
 
     def residual_at(self, t: np.ndarray, ps: np.ndarray) -> np.ndarray:
         cols = [t] + [ps[:, i] for i in range(ps.shape[1])]
-        return self._stack(self.residual, cols, ps.shape[0])[:, :, 0]
+        return stack_matrix(self.residual, cols, ps.shape[0])[:, :, 0]
 
     def rate_values(self, ps: np.ndarray) -> np.ndarray:
         import numpy as np
