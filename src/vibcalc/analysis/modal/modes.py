@@ -158,8 +158,8 @@ def modes(
         C = lin.damping_matrix[0, 0]
         zeta = su.simplified(C / (2 * sp.sqrt(K[0, 0] * M[0, 0])), deadline)
         # ζ = c/(2√(km)) of the one degree of freedom: of its pair, or of both real roots when ζ > 1
-        found = [replace(md, zeta_closed_form=zeta) for md in found] if overdamped else found
-        found[0] = replace(found[0], zeta_closed_form=zeta)
+        marked = len(found) if overdamped else 1
+        found = [replace(md, zeta_closed_form=zeta) if i < marked else md for i, md in enumerate(found)]
     return tuple(found)
 
 
