@@ -4,7 +4,8 @@ build of the same bicycle timed in the same run.
 
 vibcalc: ``problems/whipple-bicycle.txt`` loaded (the bodies, frames, points and the rolling rows built),
 then ``freq`` at v = 5 (the numeric linearization and the eigenvalues), after one warm-up run on a small
-problem that pays the imports; then ``sweep v=0:10:100n`` (which loads the file again). The peer: sympy's
+problem that pays the imports; then ``sweep v=0:10:100n`` (which loads the file again), and ``verify`` at
+v = 5 (the linearization again, then each mode released and Kane's equations integrated in numbers). The peer: sympy's
 own test of the Meijaard et al. bicycle (sympy/physics/mechanics/tests/test_kane3.py, Kane's equations
 and ``KanesMethod.linearize``), run to its linearized A matrix, then numpy's eigenvalues at v = 5. Wall and
 CPU seconds (on a loaded machine the CPU seconds are the figure). Prints figures; not a test.
@@ -49,6 +50,9 @@ def _vibcalc() -> None:
         (c["kind"], c["value"]) for c in sweep.to_dict()["sweep"]["crossings"] if c["kind"] in ("stable", "unstable")
     ]
     print(f"vibcalc  sweep v=0:10:100n (load again) {t_sweep:5.2f} s ({c_sweep:.2f} CPU s): {found}")
+    report, t_verify, c_verify = _timed(lambda: problem.verify(set={"v": 5}))
+    errors = ", ".join(f"mode {c.index} {c.error:.1e}" for c in report.answer.checks if c.error is not None)
+    print(f"vibcalc  verify v=5 (freq + each mode simulated) {t_verify:5.2f} s ({c_verify:.2f} CPU s): {errors}")
 
 
 def _peer() -> None:

@@ -19,21 +19,9 @@ def overrides(path):
 
 
 # velocity constraints (a rolling disc, a knife edge) are simulated with Maggi's equations about their steady
-# motion (vibcalc.verify.constrained; tests/test_rolling_simulate.py)
-# the bicycle's steady motion is linearized in numbers beside its front contact: no nonlinear equations to
-# simulate yet, so verify refuses it at that line (test_the_bicycle_refuses_at_its_front_contact)
-SIMULATED = [p for p in LUMPED if p.stem != "whipple-bicycle"]
-
-
-@pytest.mark.slow
-def test_the_bicycle_refuses_at_its_front_contact():
-    import vibcalc
-
-    path = PROBLEMS_DIR / "whipple-bicycle.txt"
-    with pytest.raises(vibcalc.VibcalcError) as info:
-        vibcalc.load(path).verify()
-    line = next(i for i, text in enumerate(path.read_text().splitlines(), 1) if text.startswith("constraint GF.z"))
-    assert info.value.span.line == line and "solving theta at every step" in info.value.message
+# motion (vibcalc.verify.constrained; tests/test_rolling_simulate.py); the bicycle, linearized in numbers beside
+# its front contact, with Maggi's equations evaluated in numbers (tests/test_bicycle_simulate.py)
+SIMULATED = list(LUMPED)
 
 
 # a continuous member is not simulated yet: verify refuses it (tests/test_continuum.py)

@@ -30,17 +30,19 @@ from vibcalc.time_response import (
 )
 
 
-def _constrained_start(modes: tuple, motion: Any, problem: m.Problem, given: tuple[dict, dict], amplitude: float):
+def _constrained_start(modes: tuple, maggi: Any, problem: m.Problem, given: tuple[dict, dict], amplitude: float):
     """The steady motion (the ``about`` values, the steady rate) displaced along its first oscillating or
-    growing mode, or as ``--initial`` says: q0 of every coordinate and u0 of the independent speeds."""
+    growing mode, or as ``--initial`` says: q0 of every coordinate and u0 of the independent speeds (the
+    implicit position constraints solved by ``maggi.placed``, the displacement given to the others)."""
     import numpy as np
 
-    maggi = motion.maggi
     names = list(maggi.names)
     independent = list(maggi.independent)
     values = problem.values
     about = {**problem.about}
-    q0 = np.array([float(sp.N(sp.Add(about.get(name, sp.Integer(0))).xreplace(values))) for name in names])
+    q0 = maggi.placed(
+        np.array([float(sp.N(sp.Add(about.get(name, sp.Integer(0))).xreplace(values))) for name in names])
+    )
     u0 = np.array([float(sp.N(maggi.rate.xreplace(values))) if i == maggi.cyclic else 0.0 for i in independent])
     base = q0.copy()
     positions, velocities = given
@@ -55,11 +57,18 @@ def _constrained_start(modes: tuple, motion: Any, problem: m.Problem, given: tup
                 )
             u0[independent.index(names.index(name))] = value
         for name, value in positions.items():
+            if names.index(name) in maggi.fixed:
+                raise UsageError(
+                    f"--initial {name}={value:g}: {name} follows from the position constraint",
+                    hint="give the other coordinates: "
+                    + ", ".join(x for i, x in enumerate(names) if i not in maggi.fixed),
+                    code=codes.BAD_VALUE,
+                )
             q0[names.index(name)] = value
         words += " with " + ", ".join(
             [f"{k} = {x:g}" for k, x in positions.items()] + [f"{k}' = {x:g}" for k, x in velocities.items()]
         )
-        return q0, u0, base, words
+        return maggi.placed(q0), u0, base, words
     candidates = [md for md in modes if md.initial_state is not None and md.kind not in ("massless", "rigid-body")]
     first = next(iter(candidates), None)
     if first is not None:
@@ -68,7 +77,7 @@ def _constrained_start(modes: tuple, motion: Any, problem: m.Problem, given: tup
         q0 += amplitude * state[:n]
         u0 += amplitude * state[n:][independent]
         words += f" displaced by {amplitude:g} × mode {first.index} (largest component {amplitude:g})"
-    return q0, u0, base, words
+    return maggi.placed(q0), u0, base, words
 
 
 def constrained_time_response(
@@ -87,25 +96,24 @@ def constrained_time_response(
     (reported as the constraint drift). ``analysis.constrained`` must be the linearized steady motion."""
     import numpy as np
 
-    from vibcalc.analysis.nonholonomic import maggi_rates, simulated
+    from vibcalc.analysis.numeric_motion import motion_rates
 
     problem = analysis.problem
-    motion = analysis.constrained
     mech = analysis.mech
-    names = list(simulated(motion, mech).names)
+    numbers = motion_rates(analysis.constrained, mech)
+    names = list(numbers.names)
     given = parse_initial(list(initial), names)
     until = until if until is not None else default_until(modes)
     every = every if every is not None else nice_step(until)
     times = output_times(until, every)
     check_cycles(modes, until, problem.source)
-    numbers = maggi_rates(motion.maggi, mech)
-    q0, u0, base, words = _constrained_start(modes, motion, problem, given, amplitude)
+    q0, u0, base, words = _constrained_start(modes, numbers, problem, given, amplitude)
     n = len(names)
-    energy, conservative = jacobi_integral(mech)
+    energy, conservative = (numbers.energy, True) if numbers.energy is not None else jacobi_integral(mech)
     y0 = np.concatenate([q0, u0])
     solution, calls = integrate(numbers.rates, y0, until, times, deadline, progress, problem.source)
     ys = solution.y
-    qs = [ys[:n, i] for i in range(ys.shape[1])]
+    qs = [numbers.placed(ys[:n, i]) for i in range(ys.shape[1])]
     qdots = [numbers.velocities(ys[:n, i], ys[n:, i]) for i in range(ys.shape[1])]
     drift = max(float(np.max(np.abs(numbers.residual(q, v)), initial=0.0)) for q, v in zip(qs, qdots))
     h = h_drift = h_relative = None

@@ -11,6 +11,10 @@ The recipe (sympy for the derivatives of the positions and rotation matrices onl
    add −μ ∂²Φ/∂q² − ∂(Aᵀλ)/∂q to K;
 3. the contact Φ(q) = 0 makes the pitch dependent (δq = T δz), the four rolling rows A δq̇ + ∂(A q̇*)/∂q δq = 0
    make the speeds δż = B̃ δu + W̃ δz, u = (φ', δ', θ_R'); multiplying by (T B̃)ᵀ removes the multipliers.
+
+Beside it, for ``simulate`` of the bicycle: the paper's own linear model M q̈ + v C1 q̇ + (g K0 + v² K2) q = 0 in
+(lean, steer) with its published matrices, integrated with scipy (:func:`paper_lean_and_steer`), and T + V of
+the same four bodies (:func:`benchmark_bicycle_energy`).
 """
 
 from __future__ import annotations
@@ -35,11 +39,11 @@ def _rotation(axis: int, a):
     return sp.Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]])
 
 
-def benchmark_bicycle_eigenvalues(v: float = 5.0) -> np.ndarray:
-    """The six roots of the straight run at speed v: weave, capsize, castering and two zeros (Table 2)."""
+def _bodies():
+    """q, Table 1's numbers, the four bodies (mass, centre, rotation matrix, inertia about the centre in the
+    body's axes) and the front wheel's centre and rotation, built from the paper's geometry (z up)."""
     q = sp.symbols(NAMES, real=True)
     x, y, psi, phi, theta, delta, thR, thF = q
-    n = len(q)
     P = {k: sp.Float(val, 30) for k, val in TABLE_1.items()}
     lam = sp.pi.evalf(30) / 10
     L = _rotation(2, psi) * _rotation(0, phi)
@@ -59,6 +63,78 @@ def benchmark_bicycle_eigenvalues(v: float = 5.0) -> np.ndarray:
         (P["mH"], GH, H, IH),
         (P["mF"], GF, F, sp.diag(P["IFxx"], P["IFyy"], P["IFxx"])),
     ]
+    return q, P, bodies, GF, F
+
+
+def _body_rates(q, Rm):
+    """Columns: the body-axes angular velocity per unit rate of each coordinate (ω = Rᵀ Ṙ)."""
+    columns = []
+    for qi in q:
+        Wm = Rm.T * Rm.diff(qi)
+        columns.append(sp.Matrix([Wm[2, 1], Wm[0, 2], Wm[1, 0]]))
+    return sp.Matrix.hstack(*columns)
+
+
+def benchmark_bicycle_energy():
+    """T + V of the four bodies as a function of (q, q̇) (numpy arrays in NAMES' order): ½ m v_G·v_G +
+    ½ ωᵀIω per body, V = Σ m g z_G."""
+    q, P, bodies, _, _ = _bodies()
+    qv, qd = sp.Matrix(q), sp.Matrix(sp.symbols([f"{name}_d" for name in NAMES], real=True))
+    total = sp.Integer(0)
+    for mass, G, Rm, inertia in bodies:
+        v, w = G.jacobian(qv) * qd, _body_rates(q, Rm) * qd
+        total += mass * (v.dot(v)) / 2 + (w.T * inertia * w)[0] / 2 + mass * P["g"] * G[2]
+    f = sp.lambdify([list(q), list(qd)], total, "numpy")
+    return lambda position, rate: float(f(list(position), list(rate)))
+
+
+def benchmark_bicycle_contact():
+    """The front wheel's contact Φ(q) = z of its lowest point (0 on the ground) as a function of q."""
+    q, P, _, GF, F = _bodies()
+    f = sp.lambdify([list(q)], GF[2] - P["rF"] * sp.sqrt(1 - F[2, 1] ** 2), "numpy")
+    return lambda position: float(f(list(position)))
+
+
+# The paper's linearized equations with its benchmark's numbers (M, C1, K0, K2 to 14 digits):
+# M q̈ + v C1 q̇ + (g K0 + v² K2) q = 0, q = (φ, δ) with its z down: positive lean and steer to the right.
+# Here z is up and the steer turns about an upward axis, so vibcalc's δ is the paper's −δ (its φ the same):
+# PAPER_SIGNS maps one to the other.
+PAPER_M = np.array([[80.81722, 2.31941332208709], [2.31941332208709, 0.29784188199686]])
+PAPER_C1 = np.array([[0.0, 33.86641391492494], [-0.85035641456978, 1.68540397397560]])
+PAPER_K0 = np.array([[-80.95, -2.59951685249872], [-2.59951685249872, -0.80329488458618]])
+PAPER_K2 = np.array([[0.0, 76.59734589573222], [0.0, 2.65431523794604]])
+PAPER_SIGNS = np.diag([1.0, -1.0])
+
+
+def paper_state_matrix(v: float, g: float = 9.81) -> np.ndarray:
+    """ẋ = A x for x = (φ, δ, φ', δ') of the paper's linear model (its signs)."""
+    M = PAPER_M
+    return np.block(
+        [
+            [np.zeros((2, 2)), np.eye(2)],
+            [-np.linalg.solve(M, g * PAPER_K0 + v**2 * PAPER_K2), -np.linalg.solve(M, v * PAPER_C1)],
+        ]
+    )
+
+
+def paper_lean_and_steer(v: float, start, times) -> np.ndarray:
+    """(φ, δ) at ``times`` of the paper's linear model from ``start`` = (φ, δ, φ', δ'), both in vibcalc's signs
+    (z up); integrated with scipy (rtol 1e-12)."""
+    from scipy.integrate import solve_ivp
+
+    S = np.kron(np.eye(2), PAPER_SIGNS)
+    A = paper_state_matrix(v)
+    times = np.asarray(times, dtype=float)
+    solution = solve_ivp(lambda t, x: A @ x, (0, times[-1]), S @ np.asarray(start, dtype=float), t_eval=times,
+                         rtol=1e-12, atol=1e-15)  # fmt: skip
+    return (S @ solution.y)[:2].T
+
+
+def benchmark_bicycle_eigenvalues(v: float = 5.0) -> np.ndarray:
+    """The six roots of the straight run at speed v: weave, capsize, castering and two zeros (Table 2)."""
+    q, P, bodies, GF, F = _bodies()
+    _, GR, R, _ = bodies[0]
+    n = len(q)
     qv = sp.Matrix(q)
     rates = np.array([v, 0, 0, 0, 0, 0, v / TABLE_1["rR"], v / TABLE_1["rF"]])
     upright = dict.fromkeys(q, 0)
@@ -66,12 +142,8 @@ def benchmark_bicycle_eigenvalues(v: float = 5.0) -> np.ndarray:
     def at(e) -> float:
         return float(e.xreplace(upright)) if isinstance(e, sp.Basic) else float(e)
 
-    def body_rates(Rm):  # columns: the body-axes angular velocity per unit rate of each coordinate
-        columns = []
-        for qi in q:
-            Wm = Rm.T * Rm.diff(qi)
-            columns.append(sp.Matrix([Wm[2, 1], Wm[0, 2], Wm[1, 0]]))
-        return sp.Matrix.hstack(*columns)
+    def body_rates(Rm):
+        return _body_rates(q, Rm)
 
     Hvv, Hqv, Hqq, Lq = (np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n)), np.zeros(n))
     for mass, G, Rm, inertia in bodies:

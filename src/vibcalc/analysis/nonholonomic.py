@@ -210,23 +210,21 @@ def maggi_equations(mech: Mechanics, about: dict) -> MaggiEquations:
 @dataclass(frozen=True)
 class MaggiRates:
     """Maggi's equations as numbers, for an integration of the state y = (q, u): q̇ = B(q) u and
-    u̇ = −M_F(q)⁻¹ f(q, u), M_F = ∂F/∂u̇ and f = F at u̇ = 0 (F is linear in u̇)."""
+    u̇ = −M_F(q)⁻¹ f(q, u), M_F = ∂F/∂u̇ and f = F at u̇ = 0 (F is linear in u̇); in symbols
+    (:func:`maggi_rates`) or in numbers (:func:`vibcalc.analysis.numeric_rates.numeric_rates`)."""
 
-    maggi: MaggiEquations
+    names: tuple[str, ...]  # every coordinate, in the file's order
+    independent: tuple[int, ...]  # indices of the coordinates whose rates are the independent speeds u
+    cyclic: int  # the index of the coordinate that turns at the steady rate
+    rate: sp.Expr  # its rate
     rates: Callable[[float, Any], Any]  # (t, y) → ẏ; raises PhysicsError where A_D or M_F is singular
     velocities: Callable[[Any, Any], Any]  # (q, u) → q̇ of every coordinate
     second_order: Callable[[float, Any], Any]  # (t, (q, q̇)) → (q̇, q̈): the state of every coordinate (verify's)
     residual: Callable[[Any, Any], Any]  # (q, q̇) → A(q) q̇, the velocity constraints' rows (0 on a motion)
-
-
-def simulated(motion: ConstrainedMotion, mech: Mechanics) -> MaggiEquations:
-    """The nonlinear equations a simulation of ``motion`` integrates; refused where the steady motion was
-    linearized in numbers (beside implicit position constraints there are none yet)."""
-    if motion.maggi is None:
-        from vibcalc.analysis.numeric_steady import unsimulated
-
-        raise unsimulated(motion.numeric, mech)
-    return motion.maggi
+    placed: Callable[[Any], Any] = lambda q: q  # q on the position constraints (implicit ones solved by Newton)
+    fixed: tuple[int, ...] = ()  # indices of the coordinates ``placed`` solves for
+    energy: Callable[[Any, Any], float] | None = None  # T + V in numbers (else the caller's jacobi_integral)
+    how: str = "Maggi's equations (the dependent speeds solved from the velocity constraints at every step)"
 
 
 def maggi_rates(maggi: MaggiEquations, mech: Mechanics) -> MaggiRates:
@@ -297,7 +295,9 @@ def maggi_rates(maggi: MaggiEquations, mech: Mechanics) -> MaggiRates:
         qdd = np.asarray(qdd_f(q, speeds, rate[n:]), dtype=float).reshape(n)
         return np.concatenate([rate[:n], qdd])
 
-    return MaggiRates(maggi, rates=rates, velocities=velocities, second_order=second_order, residual=residual)
+    return MaggiRates(
+        maggi.names, maggi.independent, maggi.cyclic, maggi.rate, rates, velocities, second_order, residual
+    )
 
 
 def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> ConstrainedMotion:

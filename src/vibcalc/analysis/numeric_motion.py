@@ -1,12 +1,13 @@
 """A steady motion linearized in numbers (:func:`vibcalc.analysis.numeric_steady.numeric_steady`) as the
 :class:`~vibcalc.analysis.nonholonomic.ConstrainedMotion` the answers read: M, D, K as sympy numbers
-quadratic in the steady rate (its own symbols kept in a sweep), B, A, the rates and the reference."""
+quadratic in the steady rate (its own symbols kept in a sweep), B, A, the rates and the reference; and the
+nonlinear equations either route simulates (:func:`motion_rates`)."""
 
 from __future__ import annotations
 
 import sympy as sp
 
-from vibcalc.analysis.nonholonomic import ConstrainedMotion, constrained_motion
+from vibcalc.analysis.nonholonomic import ConstrainedMotion, MaggiRates, constrained_motion, maggi_rates
 from vibcalc.analysis.numeric_steady import numeric_route, numeric_steady
 from vibcalc.mechanics import Mechanics
 from vibcalc.runtime.deadline import Deadline
@@ -22,6 +23,17 @@ def steady_constrained_motion(
     if numeric_route(mech):
         return numeric_constrained_motion(mech, about, swept)
     return constrained_motion(mech, about, deadline)
+
+
+def motion_rates(motion: ConstrainedMotion, mech: Mechanics) -> MaggiRates:
+    """The nonlinear equations a simulation of ``motion`` integrates, as numbers: Maggi's in symbols
+    (:func:`~vibcalc.analysis.nonholonomic.maggi_rates`), or, where the steady motion was linearized in numbers,
+    Kane's evaluated in numbers (:func:`~vibcalc.analysis.numeric_rates.numeric_rates`)."""
+    if motion.maggi is not None:
+        return maggi_rates(motion.maggi, mech)
+    from vibcalc.analysis.numeric_rates import numeric_rates
+
+    return numeric_rates(mech, motion.numeric)
 
 
 def _entries(arrays: tuple, rate: sp.Expr, scale: float) -> sp.Matrix:

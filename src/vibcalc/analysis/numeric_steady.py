@@ -79,8 +79,10 @@ def _refuse(mech: Mechanics, message: str, span: Any = None, hint: str = "") -> 
     return PhysicsError(message, span, hint=hint, source=mech.problem.source)
 
 
-class _System:
-    """The expressions evaluated at each point: each part of T, V, the rows, Φ."""
+class NumericSystem:
+    """The expressions evaluated at each point: each part of T (``translations``: weight and velocity,
+    ``rotations``: I_G and ω in the body's axes), V, the rows and their lines, Φ and its lines; refused with
+    the line of an element the numeric route does not take."""
 
     def __init__(self, mech: Mechanics, values: dict):
         problem = mech.problem
@@ -135,7 +137,7 @@ class _System:
         return total - point.jet(self.potential)
 
 
-def _jets(system: _System, point, what: str, spans: list, exprs: list) -> list:
+def _jets(system: NumericSystem, point, what: str, spans: list, exprs: list) -> list:
     from vibcalc.analysis.jets import NotNumeric
 
     out = []
@@ -170,7 +172,7 @@ def numeric_steady(mech: Mechanics, about: dict, swept: bool = False) -> Numeric
     problem = mech.problem
     values = problem.values
     try:
-        system = _System(mech, values)
+        system = NumericSystem(mech, values)
     except RecursionError:  # pragma: no cover - a tree deeper than Python's stack
         raise _refuse(mech, "the expressions are too deep to evaluate in numbers") from None
     names, n = system.names, len(system.names)
@@ -310,7 +312,7 @@ def numeric_steady(mech: Mechanics, about: dict, swept: bool = False) -> Numeric
     )
 
 
-def _lagrangian(system: _System, point):
+def _lagrangian(system: NumericSystem, point):
     from vibcalc.analysis.jets import NotNumeric
 
     try:
@@ -400,19 +402,3 @@ def _linear_at(context: tuple, q0, rho: float, shift: float, mech: Mechanics, st
             steady_span,
         )
     return Ml, Dl, Kz[:, free], forces, residual, (M, G, K)
-
-
-def unsimulated(found: NumericSteady, mech: Mechanics) -> PhysicsError:
-    """Why a steady motion linearized in numbers is not simulated, at its implicit position constraint's line
-    (what sends it down the numeric route): its nonlinear equations are not built."""
-    fixed = ", ".join(found.by_position)
-    return PhysicsError(
-        "this steady motion was linearized in numbers (velocity constraints beside this implicit position "
-        "constraint), so the nonlinear equations a simulation integrates are not built: Maggi's equations "
-        "need T in symbols (not formed here), and the integration would have to keep this constraint, "
-        f"solving {fixed} at every step, beside the velocity constraints; neither exists yet",
-        mech.reduction.implicit[0][1].span,
-        hint="freq, sweep and modes answer the linearized motion (derive --show-steps shows its working); "
-        "simulate and verify do not yet",
-        source=mech.problem.source,
-    )

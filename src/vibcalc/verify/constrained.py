@@ -16,7 +16,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.analysis.nonholonomic import maggi_rates, simulated
+from vibcalc.analysis.numeric_motion import motion_rates
 from vibcalc.integrate import Simulation, within
 from vibcalc.runtime.deadline import Deadline
 from vibcalc.verify import check_mode
@@ -36,13 +36,14 @@ def constrained_checks(
 
     problem = analysis.problem
     motion = analysis.constrained
-    maggi = simulated(motion, analysis.mech)
     values = problem.values
-    numbers = maggi_rates(maggi, analysis.mech)
-    names = list(maggi.names)
+    numbers = motion_rates(motion, analysis.mech)
+    names = list(numbers.names)
     n = len(names)
     about = dict(problem.about)
-    q_eq = np.array([float(sp.N(sp.Add(about.get(name, sp.Integer(0))).xreplace(values))) for name in names])
+    q_eq = numbers.placed(
+        np.array([float(sp.N(sp.Add(about.get(name, sp.Integer(0))).xreplace(values))) for name in names])
+    )
     steady = np.array([float(sp.N(sp.Add(rate).xreplace(values))) for _, rate in motion.rates])
 
     def rhs(time, y):
@@ -52,7 +53,7 @@ def constrained_checks(
     sim = within(Simulation(n, rhs, None, None), deadline)
     growing = max([md.growth_rate for md in modes if md.growth_rate is not None], default=0.0)
     fastest = max([md.omega_d or md.omega or md.growth_rate or md.modulus or 0.0 for md in modes], default=0.0)
-    independent = list(maggi.independent)
+    independent = list(numbers.independent)
     checks: list[ModeCheck] = []
     for mode in modes:
         if mode.initial_state is None or mode.kind == "massless":
@@ -75,7 +76,6 @@ def constrained_checks(
     rates = ", ".join(f"{name}' = {rate:g}" for name, rate in zip(names, steady) if rate)
     note = Note(
         NoteKind.SIMULATION,
-        "simulated with Maggi's equations (the dependent speeds solved from the velocity constraints at every "
-        f"step) in the deviation from the steady motion ({rates or 'at rest'})",
+        f"simulated with {numbers.how} in the deviation from the steady motion ({rates or 'at rest'})",
     )
     return checks, (note,)
