@@ -153,7 +153,7 @@ def test_what_cannot_be_simulated_is_refused_at_its_line(runner, tmp_path):
     path = tmp_path / "disc.txt"
     path.write_text(DISC, encoding="utf-8")
     fixed = runner.invoke(app, ["simulate", str(path), "--timeout", "3600", "--until", "1", "--initial", "z=0.3"])
-    assert fixed.exit_code == 1 and "z follows from the position constraint" in fixed.stderr
+    assert fixed.exit_code == 2 and "z follows from the position constraint" in fixed.stderr  # a usage error
     flat = runner.invoke(
         app, ["simulate", str(path), "--timeout", "3600", "--until", "1", "--initial", "theta=1.5707963267948966"]
     )
