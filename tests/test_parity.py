@@ -88,8 +88,9 @@ def _appears(value: float, found: list[float]) -> bool:
 def expected(data: dict, tables_only: bool = False) -> tuple[list[float], list[str]]:
     """The JSON's numbers and words a reader must find in every format
     (``tables_only``: in TSV, which carries the tables and nothing else)."""
-    numbers: list[float] = [] if tables_only else [data["dof"]]
-    words: list[str] = []
+    finite = data["dof"] is not None  # a member's DOF is infinite: null in JSON, "inf" in the formats
+    numbers: list[float] = [data["dof"]] if finite and not tables_only else []
+    words: list[str] = [] if finite or tables_only else ["inf"]
     if data["command"] == "check":
         numbers += [p["value"] for p in data["parameters"].values() if p["value"] is not None]
     for mode in data.get("modes", []):
