@@ -394,6 +394,27 @@ def test_sleeping_top_sweep_finds_its_stability_boundary():
     assert boundary[0].value == pytest.approx(math.sqrt(4 * I1 * m * g * l) / I3, rel=1e-10)
 
 
+def test_the_sleeping_top_has_no_critical_speed_where_it_topples():
+    """Below the sleeping-top boundary the quartic I1²s⁴ + (I3²w3² − 2 I1 m g l)s² + (m g l)² = 0 has
+    complex s², so its four roots ±a ± ib all have |s| = √(m g l/I1) (their product is (m g l/I1)²): |s|
+    meets n·w3 at w3 = √(m g l/I1)/n, inside the unstable range, where no pair oscillates at |s| (each grows
+    or decays as it turns at |Im s| < |s|). Those are not critical speeds: the sweep says so in a note and
+    lists none."""
+    import vibcalc
+
+    m, g, l, I1, I3 = 1.0, 9.81, 0.1, 0.02, 0.008
+    result = vibcalc.load(PROBLEMS_DIR / "heavy-top.txt").sweep("w3=0:100:50n")
+    sweep = result.sweep
+    assert sweep.campbell == "w3"
+    boundary = math.sqrt(4 * I1 * m * g * l) / I3
+    for w3 in (math.sqrt(m * g * l / I1) / n for n in (1, 2)):
+        roots = np.roots([I1**2, 0, I3**2 * w3**2 - 2 * I1 * m * g * l, 0, (m * g * l) ** 2])
+        assert max(roots.real) > 1e-3 and w3 < boundary  # unstable where |s| = n·w3
+        assert f"{w3:.6g}" in " ".join(sweep.notes)
+    assert not [c for c in sweep.crossings if c.kind == "critical speed"]
+    assert "grows or flutters: not critical speeds" in " ".join(sweep.notes)
+
+
 def test_conical_pendulum_sweeps_what_leaves_its_rate_alone_and_refuses_the_rest():
     """The steady conical motion of a spherical pendulum at θ0 turns at Ω² = g/(l cos θ0) and oscillates
     about it at ω² = Ω²(1 + 3cos²θ0) (by hand, from the Routhian), whatever the mass. Sweeping g moves

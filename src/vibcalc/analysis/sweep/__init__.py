@@ -124,7 +124,13 @@ def sweep(
     else:
         rate = next((a.name for a in axes if is_rotation_rate(base, system, a.name)), None)
     stable = stable_points(chunk)
-    crossings = refined_crossings(system, axes, ps, qs, moving, chunk, stable, rate, orders)
+    crossings, growing = refined_crossings(system, axes, ps, qs, moving, chunk, stable, rate, orders)
+    if growing:
+        where = ", ".join(dict.fromkeys(f"{x:.6g}" for x in growing))
+        notes.append(
+            f"|s| = n·{rate} also at {rate} = {where}, for a pair that grows or flutters: not critical speeds, "
+            "since |s| is not a frequency of oscillation there"
+        )
     if not system.undamped:
         notes.append("ω is |s|, the modulus of each eigenvalue pair s of the state-space form; ζ = −Re s/|s|")
         if len(system.coordinates) > 1 and bool(np.any(np.isnan(chunk.omega) & (chunk.growth <= 0))):

@@ -120,13 +120,17 @@ def refined_crossings(
     stable: np.ndarray,
     rate: str | None,
     orders: tuple[int, ...],
-) -> list[Crossing]:
-    """The stability changes between neighbouring grid points and (with ``rate``) the critical speeds, refined."""
+) -> tuple[list[Crossing], list[float]]:
+    """The stability changes between neighbouring grid points and (with ``rate``) the critical speeds, refined;
+    and the rates where ω = |s| meets nΩ for a pair that grows, or (no damping) a flutter pair off the
+    imaginary axis: not critical speeds, since |s| is no frequency of oscillation there."""
     import numpy as np
 
     names = [a.name for a in axes]
     axis = names.index(rate) if rate else 0
     out: list[Crossing] = []
+    growing: list[float] = []
+    undamped = bool(system.damping.is_zero_matrix)  # then a pair off the imaginary axis is a flutter pair
     for rows in grid_lines(axes, ps, axis):
         fixed_p = ps[rows[0]].copy()
         line = _Line(system, axis, fixed_p, moving)
@@ -159,6 +163,10 @@ def refined_crossings(
                     x = _root(f, a, b, float(g[i]), float(g[i + 1]))
                     if x is None or x == 0:
                         continue
+                    sigma = float(line.chunk(x, q_near).growth[0, mode])
+                    if sigma > 0 or (sigma != 0 and undamped):
+                        growing.append(x)  # a growing pair, or a flutter pair without damping: |s| is no frequency
+                        continue
                     out.append(
                         Crossing(
                             "critical speed", names[axis], x, order_label(n, names[axis]), fixed, mode + 1, n, n * x
@@ -166,7 +174,7 @@ def refined_crossings(
                     )
     # per line of the other parameter: the stability changes, then the critical speeds, each in increasing order
     out.sort(key=lambda c: (c.fixed, c.kind == "critical speed", c.value))
-    return out
+    return out, sorted(set(growing))
 
 
 _LOWEST: dict[str, Any] = {}
