@@ -43,10 +43,7 @@ def test_a_wrong_prediction_fails(monkeypatch):
         return dataclasses.replace(result, modes=tuple(modes))
 
     monkeypatch.setattr(continuum, "analyse", wrong)
-    from vibcalc.answers.verify import member_verification
-    from vibcalc.runtime.deadline import Deadline
-
-    answer = member_verification(load(PINNED), 1e-3, 10, 1e-3, Deadline(120))  # in this process: the patch holds
+    answer = verify(PINNED, periods=10)  # the public answer: the prediction is read where it is made
     assert not answer.passed
     assert [c.passed for c in answer.checks] == [True, False, True, True, True, True]
     assert answer.checks[1].error == pytest.approx(0.005 / 1.005, rel=1e-3)
