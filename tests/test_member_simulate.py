@@ -14,6 +14,7 @@ import jsonschema
 import numpy as np
 import pytest
 from conftest import load
+from reference.beams import hermite_beam
 
 from vibcalc.errors import VibcalcError
 
@@ -102,21 +103,6 @@ def test_a_pinned_beam_forced_at_its_first_resonance_grows_as_t_sin():
     assert answer.motion.forcing == pytest.approx(Omega)
 
 
-def _hermite(elements: int, EI: float, rhoA: float):
-    """Dense K, M of a uniform beam on [0, 1] in Hermite cubics (dofs w₀, θ₀, w₁, θ₁, …)."""
-    h = 1.0 / elements
-    k = EI / h**3 * np.array([[12, 6 * h, -12, 6 * h], [6 * h, 4 * h * h, -6 * h, 2 * h * h],
-                              [-12, -6 * h, 12, -6 * h], [6 * h, 2 * h * h, -6 * h, 4 * h * h]])  # fmt: skip
-    m = rhoA * h / 420 * np.array([[156, 22 * h, 54, -13 * h], [22 * h, 4 * h * h, 13 * h, -3 * h * h],
-                                   [54, 13 * h, 156, -22 * h], [-13 * h, -3 * h * h, -22 * h, 4 * h * h]])  # fmt: skip
-    n = 2 * (elements + 1)
-    K, M = np.zeros((n, n)), np.zeros((n, n))
-    for e in range(elements):
-        K[2 * e : 2 * e + 4, 2 * e : 2 * e + 4] += k
-        M[2 * e : 2 * e + 4, 2 * e : 2 * e + 4] += m
-    return K, M
-
-
 def test_a_damped_forced_cantilever_against_a_dense_model(monkeypatch):
     """A cantilever (EI = ρA = L = 1) carrying 0.5 at 5L/8, C = 0.3M + 1e-4K, F0 = 0.1 cos(5t) at L/2, released
     from the static shape of a tip load with w(L) = 0.01 (w = 0.01 x²(3 − x)/2): the same Hermite elements in
@@ -137,7 +123,7 @@ def test_a_damped_forced_cantilever_against_a_dense_model(monkeypatch):
     t, w, _ = table(answer)
     assert answer.time_response.coordinates == ("w(L/4)", "w(L/2)", "w(3L/4)", "w(L)")
     assert answer.motion.elements == N
-    K, M = _hermite(N, 1.0, 1.0)
+    K, M = hermite_beam(N)
     M[2 * 10, 2 * 10] += 0.5  # x = 10/16 = 5/8
     K, M = K[2:, 2:], M[2:, 2:]  # clamped at x = 0: w₀ = θ₀ = 0
     C = 0.3 * M + 1e-4 * K
