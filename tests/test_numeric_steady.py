@@ -90,15 +90,15 @@ def test_an_element_the_numeric_path_does_not_take_is_refused_at_its_line():
     assert info.value.span.line == text.splitlines().index("damper 1 rate theta'") + 1
 
 
-@pytest.mark.parametrize("command", ["verify", "simulate"])
-def test_verify_refuses_rather_than_simulating_nothing(command):
-    with pytest.raises(vibcalc.VibcalcError) as info:
-        getattr(vibcalc.parse(DISC), command)()
-    assert "linearized in numbers" in info.value.message
-    # what is missing, at the implicit position constraint's line: the nonlinear equations (T in symbols)
-    # and an integration that keeps the constraint, solving its coordinate (here z) at every step
-    assert info.value.span.line == DISC.splitlines().index("constraint G.z = r*sqrt(1 - dot(D.y, (0, 0, 1))^2)") + 1
-    assert "T in symbols" in info.value.message and "solving z at every step" in info.value.message
+def test_simulate_keeps_the_implicit_contact():
+    """simulate of the same disc (Maggi's equations in numbers, tests/test_bicycle_simulate.py): z is solved by
+    Newton at every evaluation, so z + z³ = r cos θ holds to rounding all along."""
+    motion = vibcalc.parse(DISC).simulate(until=2.0, timeout=3600).time_response
+    names = list(motion.coordinates)
+    z, theta = (np.asarray(motion.positions)[:, names.index(name)] for name in ("z", "theta"))
+    assert float(np.max(np.abs(theta))) > 1e-3  # it leans: the contact moves
+    assert float(np.max(np.abs(z + z**3 - np.cos(theta)))) <= 1e-12
+    assert motion.constraint_drift <= 1e-10
 
 
 @pytest.mark.slow

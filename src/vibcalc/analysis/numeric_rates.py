@@ -58,7 +58,7 @@ def _compiled(mech: Mechanics, system: NumericSystem) -> tuple:
     places = dict(zip(system.q, qs))
 
     def plain(expr: Any, span: Any, what: str) -> Any:
-        out = sp.sympify(expr).xreplace(rates).xreplace(places).xreplace(values)
+        out = sp.Add(expr).xreplace(rates).xreplace(places).xreplace(values)
         stray = out.free_symbols - set(qs) - set(vs)
         if stray:
             raise _refuse(mech, f"the {what} holds {', '.join(sorted(map(str, stray)))} without a value", span)
