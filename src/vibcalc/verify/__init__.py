@@ -358,7 +358,7 @@ def simulated_checks(
         q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
         mech, held = free_system(analysis, q_eq)
         # the same mechanics (or its copy with the supports held): reduction and energies are not redone
-        sim = within(build_simulation(mech, extra), deadline)
+        sim = within(_simulation(analysis, mech, extra), deadline)
         growing = max([md.growth_rate for md in modes if md.growth_rate is not None], default=0.0)
         fastest = max([md.omega_d or md.omega or md.growth_rate or md.modulus or 0.0 for md in modes], default=0.0)
         if analysis.floquet is not None:  # periodic coefficients: no modes, one check of the growth
@@ -377,6 +377,23 @@ def simulated_checks(
             code=codes.OUT_OF_TIME,
         ) from None
     return checks, tuple(n for n in (held, note) if n is not None)
+
+
+def _simulation(analysis: Any, mech: Any, extra: Any) -> Simulation:
+    """The free system's equations as a :class:`Simulation`: M(q) and f(q, q̇) in numbers at each state for
+    masses and rotors (:func:`~vibcalc.analysis.point_masses.point_masses`, a rule on the system alone),
+    else Lagrange's equations derived symbolically (:func:`build_simulation`)."""
+    from vibcalc.analysis.point_masses import numeric_rates, point_masses
+
+    masses = point_masses(analysis.forms) if mech is analysis.mech else None
+    if masses is None:
+        return build_simulation(mech, extra)
+    rates = numeric_rates(masses, extra)
+
+    def rhs(time, y):
+        return rates(time, y[None, :])[0]
+
+    return Simulation(masses.n, rhs, None, None, rates)
 
 
 SAMPLE_TIMES = (0.0, 0.377, 1.0, 2.718, 7.389)  # where the free system's equations at rest are compared
