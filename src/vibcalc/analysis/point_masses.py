@@ -83,12 +83,14 @@ def point_masses(forms: StaticForms) -> PointMasses | None:
     if depends_on_time(forms) or forms.kinetic_user != 0 or forms.constraint_functions or not forms.jacobians:
         return None
     entries = [entry for rows in forms.jacobians for row in rows for entry in row.values()]
-    if len(entries) < MIN_JACOBIAN_ENTRIES or not any(sp.sympify(e).free_symbols & set(forms.q) for e in entries):
+    if len(entries) < MIN_JACOBIAN_ENTRIES or not any(
+        getattr(e, "free_symbols", set()) & set(forms.q) for e in entries
+    ):
         return None
     values = forms.values
 
     def numbers(expr: Any) -> Any:
-        return floats_for_numpy(sp.sympify(expr).xreplace(values))
+        return floats_for_numpy(sp.Add(expr).xreplace(values))  # sp.Add makes a Python number a sympy one
 
     q, v = forms.q, forms.v
     index = {qi: i for i, qi in enumerate(q)}

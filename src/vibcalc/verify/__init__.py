@@ -9,7 +9,8 @@ dense solution with a root finder; the damping ratio from the logarithmic
 decrement of successive peaks; an unstable mode's growth rate from the slope
 of log|x(t)|. The integrator (the right-hand side of the full equations, implicit
 constraints enforced with their second derivative and Baumgarte stabilisation,
-the crossings and peaks) is :mod:`vibcalc.integrate`; the checks of flutter and of a Floquet
+the crossings and peaks) is :mod:`vibcalc.integrate` (for masses and rotors, by a rule on the system,
+M(q) and f in numbers at each state: :mod:`vibcalc.analysis.point_masses`); the checks of flutter and of a Floquet
 system's growth, and :class:`ModeCheck`, are :mod:`vibcalc.verify.growth`. The oscillating modes are
 integrated in one call, each as an independent block of a stacked system on its
 own time scale (:func:`_check_together`): one right-hand side evaluation serves
