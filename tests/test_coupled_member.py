@@ -166,8 +166,8 @@ def test_every_layer_carries_the_coupling(runner):
     assert wrong.exit_code == 1
     assert runner.invoke(app, ["check", path]).exit_code == 0
     assert vibcalc.load(ABSORBER).freq().to_dict()["continuum"]["coupled"] == coupled  # the API
-    refused = runner.invoke(app, ["modes", path])
-    assert refused.exit_code == 1 and "not built yet" in refused.stderr and "^" in refused.stderr
+    shapes = runner.invoke(app, ["modes", path])  # the coupled shapes: tests/test_coupled_modes.py
+    assert shapes.exit_code == 0 and "# member-shapes-lumped coordinate" in shapes.stdout
 
 
 @pytest.mark.parametrize(

@@ -38,13 +38,24 @@ NORMALISATION = "largest |φ| over the span = 1, that value positive"
 MASS_NORMALISATION = "∫ρA φ² dx + Σ Mᵢ φ(xᵢ)² = 1 (the whole mass: a string's ρ, a shaft's ρJ and discs)"
 
 
+COUPLED_NORMALISATION = (
+    "largest |φ| over the span = 1, that value positive; the lumped coordinates' amplitudes in the same scale "
+    "(in a mode the member takes no part in: the largest lumped amplitude = 1)"
+)
+COUPLED_MASS_NORMALISATION = (
+    "∫ρA φ² dx + Σ Mᵢ φ(xᵢ)² + qᵀ M q = 1 (the member's mass, what it carries, and the lumped coordinates' mass)"
+)
+
+
 def shapes_section(shapes) -> dict:
-    """The JSON ``continuum.shapes`` object: the stations, and per mode φ both ways, its nodes and constants."""
-    return {
+    """The JSON ``continuum.shapes`` object: the stations, and per mode φ both ways, its nodes and constants
+    (beside lumped elements: their coordinates and each mode's amplitudes of them, both ways)."""
+    coupled = bool(shapes.coordinates)
+    out = {
         "formula": shapes.formula,
         "basis": list(shapes.basis),
-        "normalisation": NORMALISATION,
-        "mass_normalisation": MASS_NORMALISATION,
+        "normalisation": COUPLED_NORMALISATION if coupled else NORMALISATION,
+        "mass_normalisation": COUPLED_MASS_NORMALISATION if coupled else MASS_NORMALISATION,
         "stations": list(shapes.stations),
         "modes": [
             {
@@ -56,10 +67,23 @@ def shapes_section(shapes) -> dict:
                 "mass_normalisation_factor": s.scale,
                 "nodes": list(s.nodes),
                 "coefficients": None if s.coefficients is None else list(s.coefficients),
+                **(
+                    {
+                        "coordinates": dict(zip(shapes.coordinates, s.lumped, strict=True)),
+                        "coordinates_mass_normalised": dict(
+                            zip(shapes.coordinates, s.lumped_mass_normalised, strict=True)
+                        ),
+                    }
+                    if coupled
+                    else {}
+                ),
             }
             for s in shapes.shapes
         ],
     }
+    if coupled:
+        out["coordinates"] = list(shapes.coordinates)
+    return out
 
 
 def shape_blocks(shapes) -> list:
@@ -73,7 +97,7 @@ def shape_blocks(shapes) -> list:
         ("member-shapes", "mode shapes along the member (largest |φ| = 1)", "values"),
         (
             "member-shapes-mass-normalised",
-            "mass-normalised mode shapes (∫ρA φ² dx + Σ Mᵢφ(xᵢ)² = 1)",
+            "mass-normalised mode shapes (∫ρA φ² dx + Σ Mᵢφ(xᵢ)²" + (" + qᵀMq" if shapes.coordinates else "") + " = 1)",
             "mass_normalised",
         ),
     ):
@@ -86,6 +110,8 @@ def shape_blocks(shapes) -> list:
             (x, x / length, *(getattr(s, attribute)[i] for s in shapes.shapes)) for i, x in enumerate(shapes.stations)
         )
         out.append(Table(key, title, columns, rows))
+    if shapes.coordinates:
+        out.append(_lumped_table(shapes))
     constants: list[Column] = [
         Column("mode", "mode", kind="text"),
         Column("nodes", "nodes (x/L)", kind="text"),
@@ -113,6 +139,24 @@ def shape_blocks(shapes) -> list:
     return out
 
 
+def _lumped_table(shapes):
+    """The lumped coordinates' amplitudes in each mode, in both of the member's normalisations."""
+    from vibcalc.answers.blocks import names
+    from vibcalc.document import Column, Table
+
+    columns = (
+        Column("coordinate", "coordinate", kind="text"),
+        Column("scale", "scale", kind="text"),
+        *(Column(f"mode{s.index}", f"mode {s.index}", kind="number", digits=6) for s in shapes.shapes),
+    )
+    rows = tuple(
+        (names([name]), scale, *(getattr(s, attribute)[i] for s in shapes.shapes))
+        for i, name in enumerate(shapes.coordinates)
+        for scale, attribute in (("largest |φ| = 1", "lumped"), ("mass-normalised", "lumped_mass_normalised"))
+    )
+    return Table("member-shapes-lumped", "the lumped coordinates in each mode", columns, rows)
+
+
 @one_run
 def member_mode_shapes(
     problem: m.Problem,
@@ -128,19 +172,10 @@ def member_mode_shapes(
     >>> round(answer.shapes.shapes[0].values[10], 12)
     1.0
     """
-    from vibcalc.analysis.continuum import analyse
+    from vibcalc.analysis.continuum.coupled import analyse_problem
     from vibcalc.errors import PhysicsError, codes
     from vibcalc.working.continuum import member_steps, shape_steps
 
-    if problem.coordinates:  # the coupled modes' shapes (the member's and the lumped coordinates') are not built
-        member = problem.members[0]
-        raise PhysicsError(
-            f"the mode shapes of the {member.kind} '{member.name}' coupled to lumped elements are not built yet",
-            problem.coordinates[0].span,
-            hint="'vibcalc freq' gives its frequencies, with the convergence table",
-            source=problem.source,
-            code=codes.PHYSICS,
-        )
     if problem.members[0].shear:  # the shapes are Euler–Bernoulli's (one field); a Timoshenko beam has w and ψ
         member = problem.members[0]
         raise PhysicsError(
@@ -151,7 +186,7 @@ def member_mode_shapes(
             source=problem.source,
             code=codes.PHYSICS,
         )
-    result = analyse(problem.members[0], problem.values, check_mode_count(modes), problem.source, show_steps)
+    result = analyse_problem(problem, check_mode_count(modes), show_steps)
     shapes = _shapes(result, problem)
     summary = ProblemSummary.of(problem)
     return MemberModeShapes(
@@ -201,5 +236,6 @@ def member_modes_figure(shapes: Any, title: str):
         if s.nodes:
             series.append(Series("nodes", s.nodes, tuple(0.0 for _ in s.nodes), "points"))
         method = "" if s.kind == "rigid-body" else f" ({s.method})"
-        panels.append(Panel(f"mode {s.index}: {frequency}{method}", "x", "φ (largest |φ| = 1)", tuple(series)))
+        lumped = "".join(f", {name} = {v:.4g}" for name, v in zip(shapes.coordinates, s.lumped, strict=True))
+        panels.append(Panel(f"mode {s.index}: {frequency}{method}{lumped}", "x", "φ (largest |φ| = 1)", tuple(series)))
     return Figure(f"mode shapes of the {member.kind} '{member.name}': {title}", tuple(panels))

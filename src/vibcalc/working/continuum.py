@@ -246,7 +246,13 @@ def shape_steps(shapes) -> list[Step]:
             "Normalisation",
             factors,
             "largest |φ| over the span = 1 (that value positive; of equal ones, the nearest x = 0); mass-normalised "
-            "φ̂ = factor·φ with ∫ρA φ̂² dx + Σ Mᵢ φ̂(xᵢ)² = 1"
+            "φ̂ = factor·φ with ∫ρA φ̂² dx + Σ Mᵢ φ̂(xᵢ)²"
+            + (
+                f" + q̂ᵀ M q̂ = 1 (q: the lumped coordinates {', '.join(shapes.coordinates)} in the same mode, "
+                "scaled with φ)"
+                if shapes.coordinates
+                else " = 1"
+            )
             + (
                 f"; rigid-body modes ({', '.join(s.words for s in shapes.shapes if s.words)}) orthogonal in the mass"
                 if rigid

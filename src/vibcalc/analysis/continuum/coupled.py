@@ -165,16 +165,21 @@ def lumped_matrices(problem: m.Problem) -> Coupling:
 
 
 @dataclass(frozen=True)
-class _System:
+class System:
+    """The coupled system's K and M (sparse: the member's kept dofs, then the lumped coordinates), the band of
+    the member's block, the Lanczos shift's scale, and the member's own :class:`~vibcalc.analysis.continuum.fe.Model`
+    (its nodes and kept dofs)."""
+
     stiffness: Any  # sparse, element dofs then lumped coordinates
     mass: Any
     elements: int  # element dofs (the rest are the lumped coordinates)
     band: int
     scale: float
+    model: Any = None
 
 
-def _system(kind, length, stiffness, mass, ends, carried, coupling: Coupling, elements: int) -> _System:
-    """The member's elements (a node at each point) with the lumped M, K added on the shared dofs."""
+def system(kind, length, stiffness, mass, ends, carried, coupling: Coupling, elements: int) -> System:
+    """The member's ``elements`` elements (a node at each point) with the lumped M, K added on the shared dofs."""
     import numpy as np
     from scipy import sparse
 
@@ -205,10 +210,10 @@ def _system(kind, length, stiffness, mass, ends, carried, coupling: Coupling, el
     lumped_scale = float(np.max(np.abs(k_l))) / float(np.max(np.abs(m_l))) if nq and np.any(k_l) else 0.0
     # the shift of the Lanczos iteration: near the lowest λ (the softer of the member and the lumped system)
     scale = min(model.scale, lumped_scale) if lumped_scale > 0 else model.scale
-    return _System(K.tocsc(), M.tocsc(), ne, band, scale)
+    return System(K.tocsc(), M.tocsc(), ne, band, scale, model)
 
 
-def _below(system: _System, sigma: float) -> int:
+def _below(system: System, sigma: float) -> int:
     """Eigenvalues of K φ = λ M φ below σ: the negative pivots of the banded element block of K − σM plus
     the negative eigenvalues of its Schur complement on the lumped coordinates (Haynsworth's inertia
     additivity; Sylvester's law of inertia)."""
@@ -229,10 +234,17 @@ def _below(system: _System, sigma: float) -> int:
 
 
 def _rigid(kind: str, ends: tuple[str, str], carried, coupling: Coupling) -> int:
+    """The number of :func:`rigid_motions`."""
+    return rigid_motions(kind, ends, carried, coupling)[1].shape[1]
+
+
+def rigid_motions(kind: str, ends: tuple[str, str], carried, coupling: Coupling) -> tuple[Any, Any]:
     """The motions without strain energy: a rigid motion of the member that its ends and carried springs
     allow (u = c; a beam's w = c₀ + c₁x), with lumped coordinates q, such that the lumped V is 0 too:
     the null space of Bᵀ K_l B, B taking (q, c) to (q, p), p the motion at the points. (K is positive
-    semi-definite, so vᵀKv = 0 exactly on its null space; the member's part of v has no strain.)"""
+    semi-definite, so vᵀKv = 0 exactly on its null space; the member's part of v has no strain.)
+    Returns the member's rigid motions (columns (c₀, c₁), or a wave member's (c,); c₁ multiplies x/L) and
+    the null space (columns (q, the motions' amplitudes))."""
     import numpy as np
 
     if kind in WAVE:
@@ -265,9 +277,10 @@ def _rigid(kind: str, ends: tuple[str, str], carried, coupling: Coupling) -> int
     K = np.array(coupling.stiffness)
     G = B.T @ K @ B
     if G.size == 0:
-        return 0
+        return motions, np.zeros((0, 0))
     scale = max(float(np.max(np.abs(K))), 1e-300)
-    return int(np.sum(np.abs(np.linalg.eigvalsh((G + G.T) / 2)) < 1e-10 * scale))
+    values, vectors = np.linalg.eigh((G + G.T) / 2)
+    return motions, vectors[:, np.abs(values) < 1e-10 * scale]
 
 
 def _unit(position: float, coupling: Coupling) -> float:
@@ -275,7 +288,7 @@ def _unit(position: float, coupling: Coupling) -> float:
     return position / coupling.length
 
 
-def _lowest(system: _System, count: int, rigid: int, prove: bool) -> tuple[list[float], float, int]:
+def _lowest(system: System, count: int, rigid: int, prove: bool) -> tuple[list[float], float, int]:
     """The ``count`` lowest λ (rigid ones 0), proved by the count below a shift midway to the next."""
     import numpy as np
     from scipy.sparse.linalg import eigsh
@@ -336,8 +349,8 @@ def analyse_coupled(problem: m.Problem, count: int | None = None) -> MemberAnaly
     rows = []
     sigma, below = 0.0, -1
     for n in meshes:
-        system = _system(member.kind, length, stiffness, mass, member.ends, carried, coupling, n)
-        lams, sigma, below = _lowest(system, rigid + flexible, rigid, prove=n == meshes[-1])
+        built = system(member.kind, length, stiffness, mass, member.ends, carried, coupling, n)
+        lams, sigma, below = _lowest(built, rigid + flexible, rigid, prove=n == meshes[-1])
         rows.append(tuple(math.sqrt(max(v, 0.0)) for v in lams[rigid:]))
     element = "linear" if member.kind in WAVE else "Hermite cubic"
     table = Convergence(tuple(meshes), tuple(rows), 2 if member.kind in WAVE else 4, element)

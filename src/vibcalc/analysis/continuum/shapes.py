@@ -28,6 +28,7 @@ from vibcalc.analysis.continuum.fields import TINY, analytic_shape, elastic_shap
 STATIONS = 21  # the table's stations: x = 0, L/20, ..., L
 CURVE = 201  # the points of a plotted shape
 GRID = 4000  # the search grid of the largest |φ| and of the nodes (then refined to round-off)
+STILL = 1e-18  # the member's share of a mode's vᵀMv below this: it is still in that mode (φ = 0)
 EQUAL = 1e-6  # peaks of |φ| this close (relative) are equally large: the one nearest x = 0 is +1
 
 BEAM_BASIS = ("cosh βx", "cos βx", "sinh βx", "sin βx")
@@ -52,6 +53,8 @@ class Shape:
     coefficients: tuple[float, ...] | None
     curve: tuple[float, ...]
     words: str = ""  # a rigid-body mode: what it is (translation, rotation about a point)
+    lumped: tuple[float, ...] = ()  # beside lumped elements: their coordinates' amplitudes, in the scale of values
+    lumped_mass_normalised: tuple[float, ...] = ()  # and in the scale of mass_normalised
 
 
 @dataclass(frozen=True)
@@ -65,6 +68,7 @@ class MemberShapes:
     shapes: tuple[Shape, ...]
     formula: str  # the analytic form, or how the finite elements' shapes are drawn
     basis: tuple[str, ...]  # the names of the coefficients (empty for finite elements)
+    coordinates: tuple[str, ...] = ()  # the lumped coordinates beside the member (each Shape's ``lumped``)
 
 
 def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
@@ -84,6 +88,7 @@ def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
     curve_x = np.array([length * i / (CURVE - 1) for i in range(CURVE)])
     beam = member.kind not in WAVE
     rows: list[tuple[Any, Callable, tuple[float, ...] | None, float, str]] = []  # (mode, φ, constants, ∫ρAφ², words)
+    lumped: list[tuple[Any, float]] = []  # beside lumped elements: (their amplitudes, the member's share of vᵀMv)
     basis: tuple[str, ...] = ()
     rigid_modes = [md for md in analysis.modes if md.kind == "rigid-body"]
     if analysis.equation is not None:
@@ -108,6 +113,20 @@ def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
             else "φ(x) = C₁ cos(ωx/c) + C₂ sin(ωx/c)"
         )
         basis = BEAM_BASIS if beam else WAVE_BASIS
+    elif analysis.coupling is not None:  # the coupled system's eigenvectors: the member's part and the lumped
+        from vibcalc.analysis.continuum.coupled_shapes import coupled_vectors
+
+        found = coupled_vectors(analysis, stiffness, mass)
+        for i, md in enumerate(analysis.modes):
+            f = _interpolant(found.model, found.member[:, i])
+            rows.append((md, f, None, found.norms[i], found.words[i]))
+            lumped.append((found.lumped[:, i], found.shares[i]))
+        assert analysis.convergence is not None
+        formula = (
+            f"the coupled finite-element model's eigenvector ({analysis.convergence.elements[-1]} "
+            f"{analysis.convergence.element} elements and the lumped coordinates), the member's part interpolated "
+            "by the elements' shape functions"
+        )
     else:
         table = analysis.convergence  # None when only rigid-body modes were asked for: the finest mesh then
         finest = table.elements[-1] if table is not None else (WAVE_MESHES if member.kind in WAVE else BEAM_MESHES)[-1]
@@ -133,24 +152,38 @@ def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
             "interpolated by the elements' shape functions"
         )
     shapes = tuple(
-        _shape(md, analysis.methods[md.index - 1], f, c, norm, words, stations, curve_x, length)
-        for md, f, c, norm, words in rows
+        _shape(md, analysis.methods[md.index - 1], f, c, norm, words, stations, curve_x, length, *extra)
+        for (md, f, c, norm, words), extra in zip(rows, lumped or [(None, 1.0)] * len(rows), strict=True)
     )
+    coordinates = analysis.coupling.coordinates if analysis.coupling is not None else ()
     return MemberShapes(
-        analysis, tuple(float(s) for s in stations), tuple(float(s) for s in curve_x), shapes, formula, basis
+        analysis,
+        tuple(float(s) for s in stations),
+        tuple(float(s) for s in curve_x),
+        shapes,
+        formula,
+        basis,
+        coordinates,
     )
 
 
-def _shape(md, method, f, coefficients, norm, words, stations, curve_x, length) -> Shape:
-    """Normalise f both ways and find its nodes."""
+def _shape(md, method, f, coefficients, norm, words, stations, curve_x, length, lumped=None, share=1.0) -> Shape:
+    """Normalise f (and the lumped amplitudes beside it, in the same scale) both ways and find its nodes;
+    where the member is still in the mode (its share of vᵀMv round-off), the largest lumped amplitude is 1."""
     import numpy as np
 
-    at, peak = _largest(f, length)
+    nodes: tuple[float, ...] = ()
+    if lumped is not None and share < STILL:
+        peak = float(lumped[int(np.argmax(np.abs(lumped)))])
+        f = _still
+    else:
+        _, peak = _largest(f, length)
+        nodes = _nodes(f, length)
     unit = 1.0 / peak  # f·unit has its largest |φ| = 1, positive
     scale = abs(peak) / math.sqrt(norm)  # mass-normalised = scale · (f·unit)
-    nodes = _nodes(f, length)
     values = np.asarray(f(stations)) * unit
     values[np.abs(values) < TINY] = 0.0  # round-off of an exact zero (a held end, a node at a station)
+    amplitudes = () if lumped is None else tuple(_clean(float(v) * unit) for v in lumped)
     return Shape(
         md.index,
         md.kind,
@@ -163,7 +196,21 @@ def _shape(md, method, f, coefficients, norm, words, stations, curve_x, length) 
         None if coefficients is None else tuple(float(c) for c in coefficients),
         tuple(float(v) + 0.0 for v in np.asarray(f(curve_x)) * unit),
         words,
+        amplitudes,
+        tuple(v * scale + 0.0 for v in amplitudes),
     )
+
+
+def _clean(value: float) -> float:
+    """A lumped amplitude without the round-off of an exact zero, and without −0."""
+    return 0.0 if abs(value) < TINY else value + 0.0
+
+
+def _still(s):
+    """The member's φ in a mode it takes no part in."""
+    import numpy as np
+
+    return np.zeros_like(np.asarray(s, dtype=float))
 
 
 def _largest(f: Callable, length: float) -> tuple[float, float]:
