@@ -198,3 +198,15 @@ def test_every_layer_shows_the_coupled_shapes(runner, tmp_path):
     assert drawn.exit_code == 0 and "z = 1.252" in picture.read_text(encoding="utf-8")
     api = vibcalc.load(path).modes(modes=3).to_dict()["continuum"]["shapes"]  # the API: the same numbers
     assert api == data["continuum"]["shapes"]
+
+
+def test_the_head_names_the_members_field_and_the_lumped_coordinates(runner, tmp_path):
+    # before, a member problem's plain head was "dof inf coordinates " with nothing after it
+    path = tmp_path / "absorber.txt"
+    path.write_text(BEAM.format(m=1, k=10, ends="clamped free", at="L"), encoding="utf-8")
+    plain = runner.invoke(app, ["freq", str(path)]).stdout.splitlines()
+    assert plain[1] == "# dof inf coordinates b(x),z"
+    table = runner.invoke(app, ["freq", "--format", "markdown", str(path)]).stdout
+    assert "a continuous beam, its deflection b(x), beside 1 lumped coordinate (z): infinitely many" in table
+    path.write_text("string s length 1 T=1 rho=1 ends fixed fixed\n", encoding="utf-8")
+    assert runner.invoke(app, ["freq", str(path)]).stdout.splitlines()[1] == "# dof inf coordinates s(x)"

@@ -46,13 +46,26 @@ def names(texts) -> str:
     return ", ".join(symbol_text(n) for n in texts)
 
 
+_FIELD_WORDS = {"string": "displacement", "rod": "axial displacement", "shaft": "angle of twist", "beam": "deflection"}
+
+
 def summary(problem, reduced) -> Summary:
     """The head: title, file, the DOF count in words (and the coordinates kept)."""
     generalized, implicit = reduced.generalized, reduced.implicit
-    if problem.dof is None:  # a continuous member
+    if problem.dof is None:  # a continuous member: its field b(x), and the lumped coordinates beside it
         kind = problem.elements[-1][0]
+        sentence = f"a continuous {kind}, its {_FIELD_WORDS.get(kind, 'displacement')} {names(problem.fields)}"
+        if problem.coordinates:
+            sentence += (
+                f", beside {plural(len(problem.coordinates), 'lumped coordinate')} ({names(problem.coordinates)})"
+            )
         return Summary(
-            problem.title, problem.file, None, (), (), f"a continuous {kind}: infinitely many degrees of freedom"
+            problem.title,
+            problem.file,
+            None,
+            (*problem.fields, *problem.coordinates),
+            (),
+            sentence + ": infinitely many degrees of freedom",
         )
     sentence = (
         f"{plural(len(problem.coordinates), 'coordinate')} ({names(problem.coordinates)}), "

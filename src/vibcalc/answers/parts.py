@@ -60,6 +60,7 @@ class ProblemSummary:
     unit_notes: tuple[Note, ...]
     motion_dof: int | None = None  # with velocity constraints: the independent speeds (dof less their rows)
     velocity_constraints: tuple[str, ...] = ()  # their statements
+    fields: tuple[str, ...] = ()  # a continuous member's displacement field, as its points are written: b(x)
 
     @classmethod
     def of(cls, problem: m.Problem) -> ProblemSummary:
@@ -78,6 +79,7 @@ class ProblemSummary:
             unit_notes=tuple(Note(NoteKind.UNITS, text) for text in problem.unit_notes()),
             motion_dof=problem.motion_degrees_of_freedom if problem.velocity_constraints else None,
             velocity_constraints=tuple(c.text for c in problem.velocity_constraints),
+            fields=tuple(f"{member.name}(x)" for member in problem.members),
         )
 
     @property
