@@ -220,7 +220,7 @@ def test_a_member_without_a_force_is_refused_at_its_line(runner):
 
 def test_a_member_beside_lumped_elements_is_refused_not_answered_without_them():
     """A forced member carrying a spring-mass: the member alone would be a different system, so the
-    response is refused at the lumped coordinates' line, not answered for the bare beam."""
+    response is refused at the force (before, at the lumped coordinates' line), not answered for the bare beam."""
     text = (
         "coordinates: z\nparameters: EI = 1, rhoA = 1, L = 1, m = 1, k = 10, w = 1\n"
         "beam b length L EI=EI rhoA=rhoA ends clamped free with force cos(w*t) at L\n"
@@ -228,7 +228,7 @@ def test_a_member_beside_lumped_elements_is_refused_not_answered_without_them():
     )
     with pytest.raises(VibcalcError, match="coupled to lumped elements is not built yet") as caught:
         respond(text)
-    assert caught.value.span.line == 1
+    assert (caught.value.span.line, caught.value.span.col) == (3, 56)  # "force cos(w*t) at L"
 
 
 @pytest.mark.parametrize(

@@ -91,4 +91,5 @@ def test_a_coupled_member_is_refused():
     )
     with pytest.raises(VibcalcError) as caught:
         verify(text)
-    assert "coupled to lumped elements" in caught.value.message
+    assert "'vibcalc verify' of the beam 'b' coupled to lumped elements is not built yet" in caught.value.message
+    assert (caught.value.span.line, caught.value.span.col) == (5, 22)  # at the coupling, b(1)

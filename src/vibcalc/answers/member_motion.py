@@ -13,7 +13,7 @@ from typing import Any
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
-from vibcalc.answers.member import continuum_section, member_notes, method_notes
+from vibcalc.answers.member import continuum_section, member_notes, method_notes, refuse_beside_lumped
 from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced
 from vibcalc.errors import PhysicsError, codes
 from vibcalc.working.answer_notes import Note, NoteKind
@@ -106,7 +106,8 @@ def method_words(motion) -> str:
 
 def refuse_coupled(problem: m.Problem, command: str) -> None:
     """``simulate`` and ``verify`` of a member beside lumped elements, or of a Timoshenko beam, are not built:
-    refused at the coordinates, or at the beam (the time-domain model is Euler–Bernoulli's Hermite elements)."""
+    refused at the coupling (:func:`~vibcalc.answers.member.refuse_beside_lumped`), or at the beam (the
+    time-domain model is Euler–Bernoulli's Hermite elements)."""
     member = problem.members[0]
     if member.shear:
         raise PhysicsError(
@@ -116,15 +117,7 @@ def refuse_coupled(problem: m.Problem, command: str) -> None:
             source=problem.source,
             code=codes.PHYSICS,
         )
-    if problem.coordinates:
-        member = problem.members[0]
-        raise PhysicsError(
-            f"'vibcalc {command}' of the {member.kind} '{member.name}' coupled to lumped elements is not built yet",
-            problem.coordinates[0].span,
-            hint="'vibcalc freq' gives the coupled frequencies, with the convergence table",
-            source=problem.source,
-            code=codes.PHYSICS,
-        )
+    refuse_beside_lumped(problem, command)
 
 
 def member_simulation(

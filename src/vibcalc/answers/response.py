@@ -11,7 +11,7 @@ from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.blocks import finite
-from vibcalc.answers.member import continuum_section, member_notes, method_notes
+from vibcalc.answers.member import continuum_section, member_notes, method_notes, refuse_beside_lumped
 from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced, findings, gather
 from vibcalc.answers.running import analysis_of, one_run, refuse_velocity_constraints, run_deadline
 from vibcalc.document import Column, Equations, Note, Table
@@ -345,16 +345,7 @@ def member_forced_response(
     from vibcalc.analysis.continuum.forced import member_response
 
     member = problem.members[0]
-    if problem.coordinates:  # the forced system would be the member and the lumped coordinates together
-        from vibcalc.errors import PhysicsError, codes
-
-        raise PhysicsError(
-            f"the response of the {member.kind} '{member.name}' coupled to lumped elements is not built yet",
-            problem.coordinates[0].span,
-            hint="'vibcalc freq' gives the coupled frequencies, with the convergence table",
-            source=problem.source,
-            code=codes.PHYSICS,
-        )
+    refuse_beside_lumped(problem, "response")  # the forced system is the member and the lumped ones together
     if member.shear:  # the forced model is Euler–Bernoulli's Hermite elements
         from vibcalc.errors import PhysicsError, codes
 
