@@ -218,17 +218,17 @@ def test_a_member_without_a_force_is_refused_at_its_line(runner):
     assert result.exit_code == 1 and ":9:1:" in result.stderr and "no harmonic force" in result.stderr
 
 
-def test_a_member_beside_lumped_elements_is_refused_not_answered_without_them():
+def test_a_member_beside_lumped_elements_is_answered_with_them():
     """A forced member carrying a spring-mass: the member alone would be a different system, so the
-    response is refused at the force (before, at the lumped coordinates' line), not answered for the bare beam."""
+    response is the coupled one (tests/test_coupled_response.py checks its numbers), never the bare beam's."""
     text = (
         "coordinates: z\nparameters: EI = 1, rhoA = 1, L = 1, m = 1, k = 10, w = 1\n"
         "beam b length L EI=EI rhoA=rhoA ends clamped free with force cos(w*t) at L\n"
         "mass m at z\nspring k stretch z - b(L)\n"
     )
-    with pytest.raises(VibcalcError, match="coupled to lumped elements is not built yet") as caught:
-        respond(text)
-    assert (caught.value.span.line, caught.value.span.col) == (3, 56)  # "force cos(w*t) at L"
+    answer = respond(text)
+    assert answer.forced.response.coordinates[-1] == "z"
+    assert answer.forced.response.natural[0] == pytest.approx(1.41938337, rel=1e-8)  # the coupled ω₁
 
 
 @pytest.mark.parametrize(

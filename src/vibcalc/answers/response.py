@@ -11,7 +11,7 @@ from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.blocks import finite
-from vibcalc.answers.member import continuum_section, member_notes, method_notes, refuse_beside_lumped
+from vibcalc.answers.member import continuum_section, member_notes, method_notes
 from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced, findings, gather
 from vibcalc.answers.running import analysis_of, one_run, refuse_velocity_constraints, run_deadline
 from vibcalc.document import Column, Equations, Note, Table
@@ -315,13 +315,19 @@ def _method(forced) -> list:
     from vibcalc.document import Note as Sentence
 
     model = f"the {forced.elements}-element ({forced.element}) model, a node at each station and force"
+    if forced.lumped:
+        model += f", with the lumped coordinates beside it ({', '.join(forced.lumped)})"
     if forced.modal:
         words = f"response: modal superposition over all {forced.modes} modes of {model} (no modal truncation)"
     else:
         words = f"response: direct solution of {model}, (K − Ω²M + iΩC) X = F by sparse LU at each frequency"
     if forced.damping:
         words += "; damping " + ", ".join(f"{name} = {value:g}" for name, value in forced.damping)
-        words += " (cₙ = 2ζωₙ + α + βωₙ² of each mode)"
+        words += (
+            " (C = αM + βK of the member's elements; the lumped elements undamped)"
+            if forced.lumped
+            else " (cₙ = 2ζωₙ + α + βωₙ² of each mode)"
+        )
         words += (
             f"; against {forced.elements // 2} elements the amplitudes change by at most "
             f"{forced.change:.2g} of each station's largest"
@@ -341,11 +347,10 @@ def member_forced_response(
     >>> round(member_forced_response(load(text)).response.forcing.amplitude[1], 6)
     0.273151
     """
-    from vibcalc.analysis.continuum import analyse
+    from vibcalc.analysis.continuum.coupled import analyse_problem
     from vibcalc.analysis.continuum.forced import member_response
 
     member = problem.members[0]
-    refuse_beside_lumped(problem, "response")  # the forced system is the member and the lumped ones together
     if member.shear:  # the forced model is Euler–Bernoulli's Hermite elements
         from vibcalc.errors import PhysicsError, codes
 
@@ -356,7 +361,7 @@ def member_forced_response(
             source=problem.source,
             code=codes.PHYSICS,
         )
-    result = analyse(member, problem.values, None, problem.source)
+    result = analyse_problem(problem)  # alone, or with the lumped coordinates beside it
     forced = member_response(result, problem.values, start, stop, points or 400, problem.source)
     summary = ProblemSummary.of(problem)
     return MemberForcedResponse(

@@ -113,6 +113,7 @@ class MemberResponse:
     stations: tuple[float, ...]  # x of each coordinate
     element: str  # "Hermite cubic" or "linear"
     modal: bool  # modal superposition over all the modes (zeta=), else the direct solution
+    lumped: tuple[str, ...] = ()  # the lumped coordinates beside the member (in the response after the stations)
 
 
 def _number(expr, values: dict, what: str, member: m.Member, source: Source | None) -> float:
@@ -151,6 +152,8 @@ def _system(result: MemberAnalysis, stiffness, mass, length, points, elements, l
 
     member = result.member
     split = tuple(("mass", 0.0, x) for x in sorted({*points, *(a for a, _ in loads)}))  # nodes there
+    if result.coupling is not None:
+        return _coupled(result, stiffness, mass, length, points, elements, loads, names, given, split)
     model = fe.assemble(member.kind, length, stiffness, mass, member.ends, result.carried + split, elements)
     nodes = np.array(model.nodes)
     position = {int(d): i for i, d in enumerate(model.free)}
@@ -173,6 +176,40 @@ def _system(result: MemberAnalysis, stiffness, mass, length, points, elements, l
     participation = sum((f * vecs[dof(a), :] for a, f in loads), np.zeros(len(lam), dtype=complex))
     c = 2 * given["zeta"] * omegas + alpha + beta * omegas**2
     return ModalSystem(names, omegas, c, shapes, participation), omegas
+
+
+def _coupled(result: MemberAnalysis, stiffness, mass, length, points, elements, loads, names, given, split):
+    """The direct system of the member and the lumped coordinates beside it (their M, K added at the
+    member's points, :func:`~vibcalc.analysis.continuum.coupled.system`): the stations, then each lumped
+    coordinate; Rayleigh's damping is the member's own, C = αM + βK of its elements (the lumped elements
+    have none: a damper beside a member is refused)."""
+    import numpy as np
+    from scipy import sparse
+    from scipy.linalg import eigh
+
+    from vibcalc.analysis.continuum.coupled import system
+
+    member = result.member
+    built = system(member.kind, length, stiffness, mass, member.ends, result.carried + split, result.coupling, elements)
+    model, ne = built.model, built.elements
+    nodes = np.array(model.nodes)
+    position = {int(d): i for i, d in enumerate(model.free)}
+
+    def dof(x: float) -> int:  # the system's index of the member's displacement at x (held: -1)
+        return position.get(model.per * int(np.argmin(np.abs(nodes - x))), -1)
+
+    lam = eigh(built.stiffness.toarray(), built.mass.toarray(), eigvals_only=True)
+    omegas = np.sqrt(np.clip(lam, 0.0, None))
+    omegas[: result.rigid] = 0.0  # the rigid-body modes' λ is round-off
+    size = built.stiffness.shape[0]
+    force = np.zeros(size, dtype=complex)
+    for a, f in loads:
+        force[dof(a)] += f
+    own = model.mass * given.get("alpha", 0.0) + model.stiffness * given.get("beta", 0.0)
+    C = sparse.block_diag([own, sparse.csr_matrix((size - ne, size - ne))]).tocsc()
+    stations = np.array([dof(x) for x in points] + list(range(ne, size)))
+    coordinates = (*names, *result.coupling.coordinates)
+    return DirectSystem(coordinates, built.stiffness, built.mass, C, force, stations), omegas
 
 
 def member_response(
@@ -236,6 +273,15 @@ def member_response(
                 )
     damping = tuple((name, _number(v, values, name, member, source)) for name, v in member.damping)
     given = dict(damping)
+    if result.coupling is not None and "zeta" in given:  # whose modes would ζ be: the member's or the system's?
+        raise PhysicsError(
+            f"a modal damping ratio zeta on the {member.kind} '{member.name}' beside lumped elements is not "
+            "supported yet: its modes are not the coupled system's",
+            member.span,
+            hint="give Rayleigh's damping of the member instead (alpha=, beta=: C = αM + βK of its elements)",
+            source=source,
+            code=codes.PHYSICS,
+        )
     stations = response_stations(member.kind, member.ends, length, [a for a, _ in loads])
     xs = [x for x, _ in stations]
     letter = SYMBOL[member.kind]
@@ -243,6 +289,7 @@ def member_response(
     fine = WAVE_ELEMENTS if member.kind in WAVE else BEAM_ELEMENTS
     system, natural_fe = _system(result, stiffness, mass, length, xs, fine, loads, names, given)
     coarse, _ = _system(result, stiffness, mass, length, xs, fine // 2, loads, names, given)
+    names = system.coordinates  # beside lumped elements: the stations, then the lumped coordinates
     natural = tuple(md.omega for md in result.modes if md.omega and md.omega > 0)
     own = values.get(symbol)
     own_omega = float(own) if own is not None and not getattr(own, "free_symbols", None) else None
@@ -297,4 +344,5 @@ def member_response(
     )
     element = "linear" if member.kind in WAVE else "Hermite cubic"
     modal = "zeta" in given
-    return MemberResponse(response, fine, len(natural_fe), change, damping, tuple(xs), element, modal)
+    lumped = result.coupling.coordinates if result.coupling is not None else ()
+    return MemberResponse(response, fine, len(natural_fe), change, damping, tuple(xs), element, modal, lumped)
