@@ -180,13 +180,11 @@ def test_every_layer(runner, tmp_path):
     assert stiffer[:2] == pytest.approx((math.pi**2, 4 * math.pi**2), rel=1e-8)
 
 
-def test_shapes_response_and_lumped_neighbours_are_refused_at_the_line(runner, tmp_path):
+def test_response_and_lumped_neighbours_are_refused_at_the_line(runner, tmp_path):
     path = tmp_path / "t.txt"
     path.write_text(
         "parameters: w\n" + line("clamped free", extra=" with force cos(w*t) at 1.5") + "\n", encoding="utf-8"
     )
-    shapes = runner.invoke(app, ["modes", str(path)])
-    assert shapes.exit_code == 1 and "mode shapes of the Timoshenko beam 'b' are not built yet" in shapes.output
     response = runner.invoke(app, ["response", str(path)])
     assert response.exit_code == 1 and "response of the Timoshenko beam 'b' is not built yet" in response.output
     coupled = "coordinates: z\n" + line("clamped free") + "\nmass 1 at z\nspring 10 stretch z - b(1.5)\n"

@@ -36,30 +36,48 @@ class MemberModeShapes(MemberFrequencies):
 
 NORMALISATION = "largest |φ| over the span = 1, that value positive"
 MASS_NORMALISATION = "∫ρA φ² dx + Σ Mᵢ φ(xᵢ)² = 1 (the whole mass: a string's ρ, a shaft's ρJ and discs)"
+TIMOSHENKO_NORMALISATION = (
+    "largest |w| over the span = 1, that value positive, ψ scaled with it (where w = 0 everywhere: largest |ψ| = 1)"
+)
+TIMOSHENKO_MASS_NORMALISATION = "∫(ρA w² + ρI ψ²) dx + Σ Mᵢ w(xᵢ)² = 1 (the whole mass, rotary inertia included)"
+
+
+def _timoshenko(shapes) -> bool:
+    return bool(shapes.shapes) and shapes.shapes[0].rotation is not None
 
 
 def shapes_section(shapes) -> dict:
     """The JSON ``continuum.shapes`` object: the stations, and per mode φ both ways, its nodes and constants."""
+    timoshenko = _timoshenko(shapes)
     return {
         "formula": shapes.formula,
         "basis": list(shapes.basis),
-        "normalisation": NORMALISATION,
-        "mass_normalisation": MASS_NORMALISATION,
+        "normalisation": TIMOSHENKO_NORMALISATION if timoshenko else NORMALISATION,
+        "mass_normalisation": TIMOSHENKO_MASS_NORMALISATION if timoshenko else MASS_NORMALISATION,
         "stations": list(shapes.stations),
-        "modes": [
-            {
-                "index": s.index,
-                "method": s.method,
-                "rigid_body": s.words or None,
-                "phi": list(s.values),
-                "phi_mass_normalised": list(s.mass_normalised),
-                "mass_normalisation_factor": s.scale,
-                "nodes": list(s.nodes),
-                "coefficients": None if s.coefficients is None else list(s.coefficients),
-            }
-            for s in shapes.shapes
-        ],
+        "modes": [_mode_entry(s, timoshenko) for s in shapes.shapes],
     }
+
+
+def _mode_entry(s, timoshenko: bool) -> dict:
+    """One mode's JSON entry; a Timoshenko beam's adds ψ both ways and the branch (``phi`` is then w)."""
+    out = {
+        "index": s.index,
+        "method": s.method,
+        "rigid_body": s.words or None,
+        "phi": list(s.values),
+        "phi_mass_normalised": list(s.mass_normalised),
+        "mass_normalisation_factor": s.scale,
+        "nodes": list(s.nodes),
+        "coefficients": None if s.coefficients is None else list(s.coefficients),
+    }
+    if timoshenko:
+        out |= {
+            "psi": list(s.rotation),
+            "psi_mass_normalised": list(s.rotation_mass_normalised),
+            "branch": s.label or None,
+        }
+    return out
 
 
 def shape_blocks(shapes) -> list:
@@ -69,14 +87,27 @@ def shape_blocks(shapes) -> list:
 
     length = shapes.stations[-1]
     out: list = []
-    for key, title, attribute in (
+    timoshenko = _timoshenko(shapes)
+    tables = [
         ("member-shapes", "mode shapes along the member (largest |φ| = 1)", "values"),
         (
             "member-shapes-mass-normalised",
             "mass-normalised mode shapes (∫ρA φ² dx + Σ Mᵢφ(xᵢ)² = 1)",
             "mass_normalised",
         ),
-    ):
+    ]
+    if timoshenko:
+        tables = [
+            ("member-shapes", "deflection w along the beam (largest |w| = 1)", "values"),
+            ("member-rotations", "section rotation ψ along the beam (with w: largest |w| = 1)", "rotation"),
+            (
+                "member-shapes-mass-normalised",
+                "mass-normalised deflection w (∫(ρA w² + ρI ψ²) dx + Σ Mᵢw(xᵢ)² = 1)",
+                "mass_normalised",
+            ),
+            ("member-rotations-mass-normalised", "mass-normalised section rotation ψ", "rotation_mass_normalised"),
+        ]
+    for key, title, attribute in tables:
         columns = (
             Column("x", "x", kind="number", digits=6),
             Column("x_over_L", "x/L", kind="number", digits=4),
@@ -92,6 +123,8 @@ def shape_blocks(shapes) -> list:
         Column("factor", "mass-normalised / unit", kind="number", digits=8),
         Column("what", "rigid-body motion", kind="text", sparse=True),
     ]
+    if timoshenko:
+        constants.append(Column("branch", "branch", kind="text", sparse=True))
     constants += [
         Column(f"c{i + 1}", f"C{i + 1} ({name})", kind="number", digits=10, sparse=True)
         for i, name in enumerate(shapes.basis)
@@ -100,13 +133,18 @@ def shape_blocks(shapes) -> list:
     for s in shapes.shapes:
         nodes = ", ".join(f"{x / length:.6g}" for x in s.nodes) or "none"
         values = list(s.coefficients) if s.coefficients is not None else [None] * len(shapes.basis)
-        lines.append((str(s.index), nodes, s.scale, s.words or None, *values))
+        branch = (s.label or None,) if timoshenko else ()
+        lines.append((str(s.index), nodes, s.scale, s.words or None, *branch, *values))
     out.append(
         Table("member-shape-constants", f"nodes and constants: {shapes.formula}", tuple(constants), tuple(lines))
     )
     out.append(
         Sentence(
-            f"φ at {len(shapes.stations)} stations; largest |φ| = 1 means: that value positive, of equal ones the "
+            f"w and ψ at {len(shapes.stations)} stations; largest |w| = 1 means: that value positive, of equal ones "
+            "the nearest x = 0 (ψ with the same factor; where w = 0 everywhere, largest |ψ| = 1); the nodes are the "
+            "interior zeros of w"
+            if timoshenko
+            else f"φ at {len(shapes.stations)} stations; largest |φ| = 1 means: that value positive, of equal ones the "
             "nearest x = 0; the nodes are the interior zeros of φ"
         )
     )
@@ -141,16 +179,6 @@ def member_mode_shapes(
             source=problem.source,
             code=codes.PHYSICS,
         )
-    if problem.members[0].shear:  # the shapes are Euler–Bernoulli's (one field); a Timoshenko beam has w and ψ
-        member = problem.members[0]
-        raise PhysicsError(
-            f"the mode shapes of the Timoshenko beam '{member.name}' are not built yet",
-            member.span,
-            hint="vibcalc's member shapes are one field (w); a Timoshenko beam's are two (w and the rotation ψ). "
-            "'vibcalc freq' gives its frequencies",
-            source=problem.source,
-            code=codes.PHYSICS,
-        )
     result = analyse(problem.members[0], problem.values, check_mode_count(modes), problem.source, show_steps)
     shapes = _shapes(result, problem)
     summary = ProblemSummary.of(problem)
@@ -168,10 +196,11 @@ def member_mode_shapes(
 def _shapes(result, problem: m.Problem):
     """The shapes, or a refusal at the member's line where one is not a single shape."""
     from vibcalc.analysis.continuum.shapes import member_shapes
+    from vibcalc.analysis.continuum.timoshenko_shapes import timoshenko_shapes
     from vibcalc.errors import PhysicsError, codes
 
     try:
-        return member_shapes(result)
+        return timoshenko_shapes(result) if result.member.shear else member_shapes(result)
     except ArithmeticError as why:
         member = problem.members[0]
         raise PhysicsError(
@@ -196,10 +225,14 @@ def member_modes_figure(shapes: Any, title: str):
         frequency = f"rigid body ({s.words}), ω = 0" if s.kind == "rigid-body" else f"ω = {s.omega:.6g} rad/s"
         series = [
             Series("at rest", (0.0, length), (0.0, 0.0), "dashed", "0.7"),
-            Series(f"φ{s.index}(x)", shapes.curve_x, s.curve),
+            Series(f"{'w' if s.rotation is not None else 'φ'}{s.index}(x)", shapes.curve_x, s.curve),
         ]
+        if s.rotation_curve is not None:  # a Timoshenko beam: the section rotation beside the deflection
+            series.append(Series(f"ψ{s.index}(x)", shapes.curve_x, s.rotation_curve))
         if s.nodes:
             series.append(Series("nodes", s.nodes, tuple(0.0 for _ in s.nodes), "points"))
-        method = "" if s.kind == "rigid-body" else f" ({s.method})"
-        panels.append(Panel(f"mode {s.index}: {frequency}{method}", "x", "φ (largest |φ| = 1)", tuple(series)))
+        method = "" if s.kind == "rigid-body" else f" ({s.method}{', ' + s.label if s.label else ''})"
+        flat = s.rotation is not None and not any(s.curve)  # w = 0 everywhere: ψ's largest is 1
+        axis = "φ (largest |φ| = 1)" if s.rotation is None else f"w, ψ (largest |{'ψ' if flat else 'w'}| = 1)"
+        panels.append(Panel(f"mode {s.index}: {frequency}{method}", "x", axis, tuple(series)))
     return Figure(f"mode shapes of the {member.kind} '{member.name}': {title}", tuple(panels))

@@ -228,6 +228,9 @@ def shape_steps(shapes) -> list[Step]:
             if c != 0
         ]
         lines.append(Labelled(f"φ_{shape.index}(x)", sp.Add(*terms)))
+    timoshenko = bool(shapes.shapes) and shapes.shapes[0].rotation is not None
+    if timoshenko:
+        lines = _timoshenko_lines(shapes, x)
     rigid = [Labelled(f"φ_{s.index}", sp.Float(s.scale, 12)) for s in shapes.shapes if s.kind == "rigid-body"]
     how = (
         f"{shapes.formula}; the constants are the null vector of the end conditions at the root (one shape: the "
@@ -245,8 +248,14 @@ def shape_steps(shapes) -> list[Step]:
         Step(
             "Normalisation",
             factors,
-            "largest |φ| over the span = 1 (that value positive; of equal ones, the nearest x = 0); mass-normalised "
-            "φ̂ = factor·φ with ∫ρA φ̂² dx + Σ Mᵢ φ̂(xᵢ)² = 1"
+            (
+                "largest |w| over the span = 1 (that value positive; of equal ones, the nearest x = 0), ψ with the "
+                "same factor (where w = 0 everywhere, largest |ψ| = 1); mass-normalised ŵ, ψ̂ = factor·(w, ψ) with "
+                "∫(ρA ŵ² + ρI ψ̂²) dx + Σ Mᵢ ŵ(xᵢ)² = 1"
+                if timoshenko
+                else "largest |φ| over the span = 1 (that value positive; of equal ones, the nearest x = 0); "
+                "mass-normalised φ̂ = factor·φ with ∫ρA φ̂² dx + Σ Mᵢ φ̂(xᵢ)² = 1"
+            )
             + (
                 f"; rigid-body modes ({', '.join(s.words for s in shapes.shapes if s.words)}) orthogonal in the mass"
                 if rigid
@@ -256,3 +265,24 @@ def shape_steps(shapes) -> list[Step]:
         )
     )
     return steps
+
+
+def _timoshenko_lines(shapes, x) -> list:
+    """A pinned–pinned Timoshenko beam's w and ψ of each mode in closed form (largest |w| = 1)."""
+    equation = shapes.analysis.equation
+    if equation is None or not equation.pinned:
+        return []
+    length = shapes.stations[-1]
+    flexible = [s for s in shapes.shapes if s.kind != "rigid-body"]
+    lines = []
+    for shape, (n, branch) in zip(flexible, equation.pinned, strict=False):
+        if branch == "cutoff":
+            lines += [Labelled(f"w_{shape.index}(x)", sp.Integer(0)), Labelled(f"ψ_{shape.index}(x)", sp.Integer(1))]
+            continue
+        k = n * sp.pi / sp.Float(length, 12) if length != 1 else n * sp.pi
+        ratio = sp.Float(shape.rotation[0], 10)  # ψ(0): the amplitude C of ψ = C cos kx
+        lines += [
+            Labelled(f"w_{shape.index}(x)", sp.sin(k * x)),
+            Labelled(f"ψ_{shape.index}(x)", ratio * sp.cos(k * x)),
+        ]
+    return lines

@@ -309,6 +309,7 @@ def _timoshenko(member: m.Member, values: dict, count: int, source: Source | Non
             brackets = [(w, w) for w in found]
             shown = (member.length, ei_expr, rhoa_expr, kga_expr, rhoi_expr)
             closed = [pinned_closed(n, branch, *shown) for _, _, n, branch in spectrum[:flexible]]
+            pinned = tuple((n, branch) for _, _, n, branch in spectrum[:flexible])
         else:
             try:
                 pairs = roots(member.ends, flexible, upper, length, EI, rhoA, kGA, rhoI, list(finest))
@@ -321,6 +322,7 @@ def _timoshenko(member: m.Member, values: dict, count: int, source: Source | Non
             labels = tuple("above ω_c" if w > cutoff else "below ω_c" for w in found)
             why = why or matched(found, list(finest), errors)
             closed = [None] * len(found)
+            pinned = ()
         if why is not None:
             raise PhysicsError(
                 f"the Timoshenko frequency equation of the beam '{member.name}' is not solved reliably: {why}",
@@ -329,7 +331,7 @@ def _timoshenko(member: m.Member, values: dict, count: int, source: Source | Non
                 source=source,
                 code=codes.PHYSICS,
             )
-        equation = describe(member.ends, rigid, words if rigid else "", cutoff, labels)
+        equation = describe(member.ends, rigid, words if rigid else "", cutoff, labels, pinned)
         zero = sp.Integer(0) if closed_pair else None
         kinds = [EXACT] * len(found)
         for n, (w, (lo, hi)) in enumerate(zip(found, brackets, strict=True), start=1):

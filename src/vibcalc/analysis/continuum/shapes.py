@@ -52,6 +52,11 @@ class Shape:
     coefficients: tuple[float, ...] | None
     curve: tuple[float, ...]
     words: str = ""  # a rigid-body mode: what it is (translation, rotation about a point)
+    # a Timoshenko beam's section rotation ψ, scaled with the deflection (values and curve are w); None otherwise
+    rotation: tuple[float, ...] | None = None
+    rotation_mass_normalised: tuple[float, ...] | None = None
+    rotation_curve: tuple[float, ...] | None = None
+    label: str = ""  # a Timoshenko beam's branch (as freq labels the roots), or ""
 
 
 @dataclass(frozen=True)
@@ -87,7 +92,7 @@ def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
     basis: tuple[str, ...] = ()
     rigid_modes = [md for md in analysis.modes if md.kind == "rigid-body"]
     if analysis.equation is not None:
-        inner = _integral(mass, length)
+        inner = integral(mass, length)
         elastic = analysis.equation.form == "elastic"  # elastic ends: the carried masses join the integral
         if elastic and rigid_modes:
             raise ArithmeticError("the rigid-body shapes of a member with an end mass are not built yet")
@@ -113,21 +118,9 @@ def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
         finest = table.elements[-1] if table is not None else (WAVE_MESHES if member.kind in WAVE else BEAM_MESHES)[-1]
         element = table.element if table is not None else ("linear" if member.kind in WAVE else "Hermite cubic")
         model = fe.assemble(member.kind, length, stiffness, mass, member.ends, analysis.carried, finest)
-        lams, vecs = fe.vectors(model, len(analysis.modes) + 1)  # one more: a repeated last one is seen
-        full_mass = _full_mass(model)
-        rigid = _rigid_vectors(model, analysis)
-        for i, md in enumerate(analysis.modes):
-            if md.kind == "rigid-body":
-                vector, words = rigid[i]
-            else:
-                assert md.omega is not None
-                lam = md.omega**2
-                if abs(lams[i] - lam) > 1e-8 * lam:
-                    raise ArithmeticError(f"mode {md.index}: the eigenvector's λ {lams[i]} is not ω² = {lam}")
-                if any(abs(lams[j] - lam) < 1e-8 * lam for j in (i - 1, i + 1) if 0 <= j < len(lams)):
-                    raise ArithmeticError(f"mode {md.index}: a repeated frequency, its shape is not unique")
-                vector, words = vecs[:, i], ""
-            rows.append((md, _interpolant(model, vector), None, float(vector @ (full_mass @ vector)), words))
+        whole = full_mass(model)
+        for md, (vector, words) in zip(analysis.modes, element_vectors(model, analysis), strict=True):
+            rows.append((md, _interpolant(model, vector), None, float(vector @ (whole @ vector)), words))
         formula = (
             f"the finite elements' eigenvector ({finest} {element} elements), "
             "interpolated by the elements' shape functions"
@@ -145,10 +138,10 @@ def _shape(md, method, f, coefficients, norm, words, stations, curve_x, length) 
     """Normalise f both ways and find its nodes."""
     import numpy as np
 
-    at, peak = _largest(f, length)
+    at, peak = largest(f, length)
     unit = 1.0 / peak  # f·unit has its largest |φ| = 1, positive
     scale = abs(peak) / math.sqrt(norm)  # mass-normalised = scale · (f·unit)
-    nodes = _nodes(f, length)
+    nodes = nodes_of(f, length)
     values = np.asarray(f(stations)) * unit
     values[np.abs(values) < TINY] = 0.0  # round-off of an exact zero (a held end, a node at a station)
     return Shape(
@@ -166,7 +159,7 @@ def _shape(md, method, f, coefficients, norm, words, stations, curve_x, length) 
     )
 
 
-def _largest(f: Callable, length: float) -> tuple[float, float]:
+def largest(f: Callable, length: float) -> tuple[float, float]:
     """Where |f| is largest over [0, L] and f's value there (signed): each local maximum of |f| on a
     grid, refined by a bounded search; of those equally large (to 1e-6: a finite-element shape is good to
     about 1e-7), the one nearest x = 0."""
@@ -193,7 +186,7 @@ def _largest(f: Callable, length: float) -> tuple[float, float]:
     return at, math.copysign(top, value)  # the largest |φ|, with the sign of the peak nearest x = 0
 
 
-def _nodes(f: Callable, length: float) -> tuple[float, ...]:
+def nodes_of(f: Callable, length: float) -> tuple[float, ...]:
     """The interior zeros of f (where it changes sign; a sign change at a grid point is one there)."""
     import numpy as np
     from scipy.optimize import brentq
@@ -215,7 +208,7 @@ def _nodes(f: Callable, length: float) -> tuple[float, ...]:
     return tuple(out)
 
 
-def _integral(mass: float, length: float) -> Callable:
+def integral(mass: float, length: float) -> Callable:
     """∫₀ᴸ ρA f g dx by Gauss–Legendre (64 panels of 12 points: exact to round-off for these shapes)."""
     import numpy as np
 
@@ -233,8 +226,8 @@ def _integral(mass: float, length: float) -> Callable:
 
 def _rigid_exact(analysis: MemberAnalysis, mass: float, length: float) -> list[tuple[Callable, str]]:
     """A uniform member's rigid-body modes as functions of x."""
-    inner = _integral(mass, length)
-    return [(_poly(p), words) for p, words in _rigid(analysis, length, lambda p, q: inner(_poly(p), _poly(q)))]
+    inner = integral(mass, length)
+    return [(_poly(p), words) for p, words in rigid_motions(analysis, length, lambda p, q: inner(_poly(p), _poly(q)))]
 
 
 def _poly(p: tuple[float, float]) -> Callable:
@@ -243,7 +236,7 @@ def _poly(p: tuple[float, float]) -> Callable:
     return lambda s: p[0] + p[1] * np.asarray(s, dtype=float)
 
 
-def _rigid(analysis: MemberAnalysis, length: float, inner: Callable) -> list[tuple[tuple[float, float], str]]:
+def rigid_motions(analysis: MemberAnalysis, length: float, inner: Callable) -> list[tuple[tuple[float, float], str]]:
     """The rigid-body motions w = c₀ + c₁x the ends and springs leave free, as (c₀, c₁), made orthogonal
     in the mass ``inner`` product by Gram–Schmidt (a translation first, then a rotation about the
     centre of mass, or the rotation about the one point held), with what each is in words."""
@@ -284,7 +277,28 @@ def _rigid(analysis: MemberAnalysis, length: float, inner: Callable) -> list[tup
     return out
 
 
-def _full_mass(model: fe.Model):
+def element_vectors(model: fe.Model, analysis: MemberAnalysis) -> list[tuple[Any, str]]:
+    """Each mode's nodal vector (every degree of freedom, the held ones 0) on ``model`` with what a rigid-body
+    one is: the eigenvectors, checked to belong to the modes' ω² and to be simple (an ArithmeticError, never
+    a wrong shape), and the rigid-body motions orthogonal in the mass."""
+    lams, vecs = fe.vectors(model, len(analysis.modes) + 1)  # one more: a repeated last one is seen
+    rigid = rigid_vectors(model, analysis)
+    out = []
+    for i, md in enumerate(analysis.modes):
+        if md.kind == "rigid-body":
+            out.append(rigid[i])
+            continue
+        assert md.omega is not None
+        lam = md.omega**2
+        if abs(lams[i] - lam) > 1e-8 * lam:
+            raise ArithmeticError(f"mode {md.index}: the eigenvector's λ {lams[i]} is not ω² = {lam}")
+        if any(abs(lams[j] - lam) < 1e-8 * lam for j in (i - 1, i + 1) if 0 <= j < len(lams)):
+            raise ArithmeticError(f"mode {md.index}: a repeated frequency, its shape is not unique")
+        out.append((vecs[:, i], ""))
+    return out
+
+
+def full_mass(model: fe.Model):
     """M on every degree of freedom of the nodes (the held ones' rows and columns zero)."""
     import numpy as np
     from scipy import sparse
@@ -295,13 +309,13 @@ def _full_mass(model: fe.Model):
     return expand @ model.mass @ expand.T
 
 
-def _rigid_vectors(model: fe.Model, analysis: MemberAnalysis) -> list[tuple[Any, str]]:
+def rigid_vectors(model: fe.Model, analysis: MemberAnalysis) -> list[tuple[Any, str]]:
     """The finite elements' rigid-body modes as nodal vectors (w = c₀ + c₁x and a beam's slope c₁),
     orthogonal in the finite elements' mass (which holds the carried masses)."""
     import numpy as np
 
     x = np.array(model.nodes)
-    mass = _full_mass(model)
+    mass = full_mass(model)
 
     def vector(p):
         if model.per == 1:
@@ -313,7 +327,7 @@ def _rigid_vectors(model: fe.Model, analysis: MemberAnalysis) -> list[tuple[Any,
     def inner(p, q) -> float:
         return float(vector(p) @ (mass @ vector(q)))
 
-    return [(vector(p), words) for p, words in _rigid(analysis, float(x[-1]), inner)]
+    return [(vector(p), words) for p, words in rigid_motions(analysis, float(x[-1]), inner)]
 
 
 def _interpolant(model: fe.Model, vector) -> Callable:

@@ -39,23 +39,11 @@ MAX_GRID = 400_000  # points of the determinant's scan; more (nearly equal frequ
 WINDOW = 1e-9  # the scan stays this fraction off the cut-off frequency, where the basis changes
 
 
-def elements(h, EI: float, rhoA: float, kGA: float, rhoI: float):
-    """Every element's K and M (elements, 4, 4) for lengths ``h``; the degrees of freedom w₁, ψ₁, w₂, ψ₂.
-
-    >>> import numpy as np
-    >>> k, _ = elements(np.array([1.0]), 1.0, 1.0, 1e12, 1e-12)
-    >>> [round(float(v), 6) for v in k[0, 0]]
-    [12.0, 6.0, -12.0, 6.0]
-    """
-    import numpy as np
-
-    t, wt = np.polynomial.legendre.leggauss(4)
-    s = (t + 1) / 2
-    H = np.asarray(h, dtype=float)[:, None]  # (elements, 1)
-    phi = 12 * EI / (kGA * H**2)
+def interpolation(s, H, phi):
+    """The interdependent element's w (N), w' (dN), ψ (G) and ψ' (dG) functions of the degrees of freedom
+    w₁, ψ₁, w₂, ψ₂ at s ∈ [0, 1] along elements of lengths H (Φ = 12EI/(κGA H²)): four arrays each,
+    broadcast over s and H; derivatives per x."""
     d = 1 + phi
-    one = np.ones_like(s)
-    # w = N·q, ψ = G·q on ξ = s ∈ [0, 1]; derivatives per x (1/h per s)
     N = [
         (2 * s**3 - 3 * s**2 - phi * s + 1 + phi) / d,
         H * (s**3 - (2 + phi / 2) * s**2 + (1 + phi / 2) * s) / d,
@@ -80,6 +68,24 @@ def elements(h, EI: float, rhoA: float, kGA: float, rhoI: float):
         -6 * (2 * s - 1) / (d * H**2),
         (6 * s - (2 - phi)) / d / H,
     ]
+    return N, dN, G, dG
+
+
+def elements(h, EI: float, rhoA: float, kGA: float, rhoI: float):
+    """Every element's K and M (elements, 4, 4) for lengths ``h``; the degrees of freedom w₁, ψ₁, w₂, ψ₂.
+
+    >>> import numpy as np
+    >>> k, _ = elements(np.array([1.0]), 1.0, 1.0, 1e12, 1e-12)
+    >>> [round(float(v), 6) for v in k[0, 0]]
+    [12.0, 6.0, -12.0, 6.0]
+    """
+    import numpy as np
+
+    t, wt = np.polynomial.legendre.leggauss(4)
+    s = (t + 1) / 2
+    H = np.asarray(h, dtype=float)[:, None]  # (elements, 1)
+    N, dN, G, dG = interpolation(s, H, 12 * EI / (kGA * H**2))
+    one = np.ones_like(s)
     Nn, dNn, Gn, dGn = (
         np.stack([np.broadcast_to(f * one, (len(H), len(s))) for f in fs], axis=1) for fs in (N, dN, G, dG)
     )
@@ -103,6 +109,7 @@ class TimoshenkoEquation:
     cutoff: float  # ω_c = √(κGA/ρI) [rad/s]
     labels: tuple[str, ...] = ()  # per root: its branch (pinned–pinned) or whether it is above ω_c
     form: str = "timoshenko"
+    pinned: tuple[tuple[int, str], ...] = ()  # pinned–pinned: per root its n and branch (bending, shear, cutoff)
     sign: int = 0
 
     def formula(self):
@@ -259,8 +266,8 @@ def omega_x(omega: float, length: float, EI: float, rhoA: float) -> float:
     return length * (rhoA * omega * omega / EI) ** 0.25
 
 
-def describe(ends, rigid: int, rigid_words: str, cutoff: float, labels: tuple[str, ...]) -> Any:
-    """The equation's text and proof for the working."""
+def describe(ends, rigid: int, rigid_words: str, cutoff: float, labels: tuple[str, ...], pinned: tuple = ()) -> Any:
+    """The equation's text and proof for the working; ``pinned``: a pinned–pinned beam's (n, branch) per root."""
     closed = frozenset(beam_end(e) for e in ends) == {"pinned"}
     counted = (
         "each root matched one to one to the finest mesh's frequencies (upper bounds, within the convergence "
@@ -280,4 +287,31 @@ def describe(ends, rigid: int, rigid_words: str, cutoff: float, labels: tuple[st
             f"{cutoff:.10g}, C₃ cos α'x + C₄ sin α'x above it (ω_c itself left out of the scan); sign changes of Δ "
             "on a grid finer than the gaps, refined by bisection; " + counted
         )
-    return TimoshenkoEquation(text, rigid, rigid_words, proof, closed, cutoff, labels)
+    return TimoshenkoEquation(text, rigid, rigid_words, proof, closed, cutoff, labels, pinned=pinned)
+
+
+def end_conditions(omega: float, ends, length: float, EI: float, rhoA: float, kGA: float, rhoI: float):
+    """The 4 × 4 end conditions at one ω (rows as in :func:`determinant`, columns not scaled): their null
+    vector is a mode's constants in the basis of :func:`fields`."""
+    import numpy as np
+
+    rows = []
+    for end, at in zip(ends, (0.0, length), strict=True):
+        values = _columns(np.array([float(omega)]), length, EI, rhoA, kGA, rhoI, at)[0]
+        rows += [values[i, :] for i in _ROWS[beam_end(end)]]
+    return np.array(rows)
+
+
+def fields(omega: float, constants, length: float, EI: float, rhoA: float, kGA: float, rhoI: float):
+    """The deflection w(x) and rotation ψ(x) of the ``constants`` (of the basis cos βx, sin βx and
+    e^(−αx), e^(α(x − L)) below ω_c, cos α'x, sin α'x above) at ω: two vectorised functions of x."""
+    import numpy as np
+
+    c = np.asarray(constants, dtype=float)
+
+    def at(x, row: int):
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        values = _columns(np.array([float(omega)]), length, EI, rhoA, kGA, rhoI, x)  # (x, rows, columns)
+        return values[:, row, :] @ c
+
+    return (lambda x: length * at(x, 0)), (lambda x: at(x, 1))
