@@ -180,32 +180,13 @@ def test_every_layer(runner, tmp_path):
     assert stiffer[:2] == pytest.approx((math.pi**2, 4 * math.pi**2), rel=1e-8)
 
 
-def test_response_and_lumped_neighbours_are_refused_at_the_line(runner, tmp_path):
+def test_lumped_neighbours_are_refused_at_the_line(runner, tmp_path):
     path = tmp_path / "t.txt"
     path.write_text(
         "parameters: w\n" + line("clamped free", extra=" with force cos(w*t) at 1.5") + "\n", encoding="utf-8"
     )
-    response = runner.invoke(app, ["response", str(path)])
-    assert response.exit_code == 1 and "response of the Timoshenko beam 'b' is not built yet" in response.output
     coupled = "coordinates: z\n" + line("clamped free") + "\nmass 1 at z\nspring 10 stretch z - b(1.5)\n"
     path.write_text(coupled, encoding="utf-8")
     beside = runner.invoke(app, ["freq", str(path)])
     assert beside.exit_code == 1 and "beside the Timoshenko beam 'b' is not supported yet" in beside.output
     assert ":3:1:" in beside.output  # at the mass, the first lumped element
-
-
-@pytest.mark.parametrize("command", ["simulate", "verify"])
-def test_simulate_and_verify_of_a_timoshenko_beam_are_refused_at_the_member(runner, command):
-    """The time-domain model is Euler–Bernoulli's Hermite elements: the merge of the simulate/verify branch
-    made `verify problems/timoshenko-beam.txt` integrate it and report π² = 9.8696 against 8.3874 (FAIL),
-    and `simulate` print an Euler–Bernoulli motion for a Timoshenko beam. Refused until it is built."""
-    result = runner.invoke(app, [command, str(PROBLEMS_DIR / "timoshenko-beam.txt")])
-    assert result.exit_code == 1, result.output
-    assert f"'vibcalc {command}' of the Timoshenko beam 'b' is not built yet" in result.output
-    member_line = next(
-        i
-        for i, text in enumerate((PROBLEMS_DIR / "timoshenko-beam.txt").read_text().splitlines(), 1)
-        if text.startswith("beam ")
-    )
-    assert f":{member_line}:1:" in result.output
-    assert result.stdout == ""

@@ -105,17 +105,7 @@ def method_words(motion) -> str:
 
 
 def refuse_coupled(problem: m.Problem, command: str) -> None:
-    """``simulate`` and ``verify`` of a member beside lumped elements, or of a Timoshenko beam, are not built:
-    refused at the coordinates, or at the beam (the time-domain model is Euler–Bernoulli's Hermite elements)."""
-    member = problem.members[0]
-    if member.shear:
-        raise PhysicsError(
-            f"'vibcalc {command}' of the Timoshenko beam '{member.name}' is not built yet",
-            member.span,
-            hint="'vibcalc freq' gives its frequencies; without kGA and rhoI the beam is Euler–Bernoulli",
-            source=problem.source,
-            code=codes.PHYSICS,
-        )
+    """``simulate`` and ``verify`` of a member beside lumped elements are not built: refused at the coordinates."""
     if problem.coordinates:
         member = problem.members[0]
         raise PhysicsError(

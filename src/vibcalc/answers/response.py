@@ -355,16 +355,6 @@ def member_forced_response(
             source=problem.source,
             code=codes.PHYSICS,
         )
-    if member.shear:  # the forced model is Euler–Bernoulli's Hermite elements
-        from vibcalc.errors import PhysicsError, codes
-
-        raise PhysicsError(
-            f"the response of the Timoshenko beam '{member.name}' is not built yet",
-            member.span,
-            hint="'vibcalc freq' gives its frequencies; without kGA and rhoI the beam is Euler–Bernoulli",
-            source=problem.source,
-            code=codes.PHYSICS,
-        )
     result = analyse(member, problem.values, None, problem.source)
     forced = member_response(result, problem.values, start, stop, points or 400, problem.source)
     summary = ProblemSummary.of(problem)

@@ -54,18 +54,23 @@ def member_checks(result, amplitude: float, periods: float, tolerance: float, de
     on how it was simulated."""
     import numpy as np
 
-    from vibcalc.analysis.continuum.exact import WAVE
+    from vibcalc.analysis.continuum import element_name, member_mesh
     from vibcalc.analysis.continuum.transient import BEAM_ELEMENTS, WAVE_ELEMENTS, discretised
 
     member = result.member
-    elements = WAVE_ELEMENTS if member.kind in WAVE else BEAM_ELEMENTS
+    elements = member_mesh(result, BEAM_ELEMENTS, WAVE_ELEMENTS)
     model = discretised(result, [], elements)
     shown = model.displacements()
+    weight = np.ones(len(shown))
+    if member.shear:  # a Timoshenko mode may move ψ alone (the cut-off mode, w = 0): watch ψ·L too
+        shown = np.arange(model.model.stiffness.shape[0])
+        length = dict(result.values)["L"]
+        weight = np.where(np.isin(shown, model.displacements()), 1.0, length)
     checks: list[ModeCheck] = []
     for mode in result.modes:
         phi = model.vectors[:, mode.index - 1]
-        u0 = amplitude * phi / float(np.max(np.abs(phi[shown])))
-        k = int(shown[int(np.argmax(np.abs(u0[shown])))])
+        u0 = amplitude * phi / float(np.max(np.abs(phi[shown] * weight)))
+        k = int(shown[int(np.argmax(np.abs(u0[shown] * weight)))])
         if mode.kind == "rigid-body":
             dt = 2 * math.pi / max((md.omega for md in result.modes if md.omega), default=1.0) / 20
             _, drift = _integrate(model.model, u0, dt, 200, k, deadline, drifts=True)
@@ -95,7 +100,7 @@ def member_checks(result, amplitude: float, periods: float, tolerance: float, de
                 mode.index, mode.kind, "omega_n", omega, float(simulated), float(error), passed=bool(error <= tolerance)
             )
         )
-    element = "linear" if member.kind in WAVE else "Hermite cubic"
+    element = element_name(member.kind, bool(member.shear))
     note = Note(
         NoteKind.SIMULATION,
         f"simulated: the {elements}-element ({element}) model of the {member.kind} '{member.name}' released from "

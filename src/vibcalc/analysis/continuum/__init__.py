@@ -123,6 +123,9 @@ def analyse(
     """The ``count`` lowest modes (default :data:`DEFAULT_MODES`) of ``member`` with the parameters'
     ``values`` (symbol → number). Exact where a frequency equation exists, else finite elements;
     ``convergence``: the finite elements' table also where the exact roots gave the numbers."""
+    from vibcalc.runtime.blas import one_thread
+
+    one_thread()  # as Analysis does: the API's and the tests' numpy would otherwise spin BLAS threads
     count = DEFAULT_MODES if count is None else count
     if member.shear:  # a Timoshenko beam: its own equation and elements
         return _timoshenko(member, values, count, source)
@@ -225,13 +228,49 @@ def _frequency(member: m.Member, x: float, closed_x, length: float, stiffness: f
     return omega, closed
 
 
+def timoshenko_meshes(length: float, EI: float, kGA: float) -> tuple[int, ...]:
+    """A Timoshenko beam's meshes: K's condition grows as min(N⁴, sN²), s = κGA L²/EI, so the finest stays
+    within the Hermite meshes' round-off budget."""
+    s = kGA * length**2 / EI
+    return tuple(n for n in TIMOSHENKO_MESHES if min(n**4, s * n * n) <= BEAM_MESHES[-1] ** 4)
+
+
+def element_name(kind: str, shear: bool) -> str:
+    """The finite element of a member of this kind: linear, Hermite cubic, or Timoshenko's."""
+    return "linear" if kind in exact.WAVE else "Timoshenko (interdependent)" if shear else "Hermite cubic"
+
+
+def member_mesh(result: MemberAnalysis, beam: int, wave: int) -> int:
+    """The elements of the forced and time-domain models of the analysed member: ``wave`` for a string, rod
+    or shaft, ``beam`` for an Euler–Bernoulli beam, a Timoshenko beam's finest mesh (its error falls as h²)."""
+    member = result.member
+    if member.kind in exact.WAVE:
+        return wave
+    if not member.shear:
+        return beam
+    values = dict(result.values)
+    return timoshenko_meshes(values["L"], values["EI"], values["kGA"])[-1]
+
+
+def member_model(result: MemberAnalysis, points, elements: int) -> fe.Model:
+    """The ``elements``-element model of the analysed member with what it carries and a node at each of
+    ``points``: its own elements (a Timoshenko beam's interdependent ones with κGA and ρI, a tapered member's
+    integrated properties), the one place the forced, transient and verify models are built."""
+    member = result.member
+    values = dict(result.values)
+    length = values["L"]
+    stiffness, mass = result.profile if result.profile is not None else (result.values[1][1], result.values[2][1])
+    shear = (values["kGA"], values["rhoI"]) if member.shear else None
+    split = tuple(("mass", 0.0, x) for x in sorted(set(points)))  # a node there
+    return fe.assemble(member.kind, length, stiffness, mass, member.ends, result.carried + split, elements, shear)
+
+
 def converge(kind, length, stiffness, mass, ends, carried, rigid, flexible, shear=None):
     """The convergence table over the meshes, the finest mesh's ω and its Sturm count (σ = λ, the count
     below it); ``shear`` (κGA, ρI): Timoshenko elements."""
     meshes = WAVE_MESHES if kind in exact.WAVE else BEAM_MESHES
-    if shear is not None:  # K's condition grows as min(N⁴, sN²), s = κGA L²/EI: the finest within Hermite's budget
-        s = shear[0] * length**2 / stiffness
-        meshes = tuple(n for n in TIMOSHENKO_MESHES if min(n**4, s * n * n) <= BEAM_MESHES[-1] ** 4)
+    if shear is not None:
+        meshes = timoshenko_meshes(length, stiffness, shear[0])
     rows, used = [], []
     eigen = None
     for n in meshes:  # the finest mesh's count is proved (the numbers reported are its)
@@ -242,7 +281,7 @@ def converge(kind, length, stiffness, mass, ends, carried, rigid, flexible, shea
         rows.append(tuple(eigen.omegas[rigid:]))
         used.append(n)
     assert eigen is not None
-    element = "linear" if kind in exact.WAVE else "Hermite cubic" if shear is None else "Timoshenko (interdependent)"
+    element = element_name(kind, shear is not None)
     table = Convergence(tuple(used), tuple(rows), 2 if kind in exact.WAVE or shear is not None else 4, element)
     return table, rows[-1], (eigen.sigma, eigen.below)
 

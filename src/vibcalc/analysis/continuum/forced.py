@@ -28,8 +28,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from vibcalc import model as m
-from vibcalc.analysis.continuum import MemberAnalysis, fe
-from vibcalc.analysis.continuum.exact import WAVE, holds_displacement
+from vibcalc.analysis.continuum import MemberAnalysis, element_name, member_mesh, member_model
+from vibcalc.analysis.continuum.exact import holds_displacement
 from vibcalc.errors import PhysicsError, Source, UsageError, codes
 
 BEAM_ELEMENTS = 128  # the response's mesh (the convergence table's finest), and half of it to compare
@@ -144,14 +144,12 @@ def response_stations(kind: str, ends: tuple[str, str], length: float, forces: l
     return sorted(out)
 
 
-def _system(result: MemberAnalysis, stiffness, mass, length, points, elements, loads, names, given):
+def _system(result: MemberAnalysis, points, elements, loads, names, given):
     """The ``elements``-element model's response system (direct without ``zeta``, else modal) and its ωₙ."""
     import numpy as np
     from scipy.linalg import eigh
 
-    member = result.member
-    split = tuple(("mass", 0.0, x) for x in sorted({*points, *(a for a, _ in loads)}))  # nodes there
-    model = fe.assemble(member.kind, length, stiffness, mass, member.ends, result.carried + split, elements)
+    model = member_model(result, [*points, *(a for a, _ in loads)], elements)
     nodes = np.array(model.nodes)
     position = {int(d): i for i, d in enumerate(model.free)}
 
@@ -212,10 +210,6 @@ def member_response(
                 code=codes.PHYSICS,
             )
     length = result.values[0][1]
-    if result.profile is not None:
-        stiffness, mass = result.profile
-    else:
-        stiffness, mass = result.values[1][1], result.values[2][1]
     loads = [
         (
             _number(f.position, values, "a force's position", member, source),
@@ -240,9 +234,9 @@ def member_response(
     xs = [x for x, _ in stations]
     letter = SYMBOL[member.kind]
     names = tuple(f"{letter}({name})" for _, name in stations)
-    fine = WAVE_ELEMENTS if member.kind in WAVE else BEAM_ELEMENTS
-    system, natural_fe = _system(result, stiffness, mass, length, xs, fine, loads, names, given)
-    coarse, _ = _system(result, stiffness, mass, length, xs, fine // 2, loads, names, given)
+    fine = member_mesh(result, BEAM_ELEMENTS, WAVE_ELEMENTS)
+    system, natural_fe = _system(result, xs, fine, loads, names, given)
+    coarse, _ = _system(result, xs, fine // 2, loads, names, given)
     natural = tuple(md.omega for md in result.modes if md.omega and md.omega > 0)
     own = values.get(symbol)
     own_omega = float(own) if own is not None and not getattr(own, "free_symbols", None) else None
@@ -295,6 +289,6 @@ def member_response(
         peaks=tuple(peaks),
         forcing=forcing,
     )
-    element = "linear" if member.kind in WAVE else "Hermite cubic"
+    element = element_name(member.kind, bool(member.shear))
     modal = "zeta" in given
     return MemberResponse(response, fine, len(natural_fe), change, damping, tuple(xs), element, modal)

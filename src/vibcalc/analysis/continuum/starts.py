@@ -121,6 +121,9 @@ def _mode_shape(model: Any, index: int, member: m.Member) -> Any:
     phi = model.vectors[:, index - 1]
     shown = phi[model.displacements()]
     size = np.abs(shown)
+    if member.shear and size.max() <= 1e-8 * float(np.max(np.abs(phi))) * float(model.model.nodes[-1]):
+        shown = np.delete(phi, model.displacements())  # a Timoshenko mode of ψ alone (w = 0): largest |ψ| = 1
+        size = np.abs(shown)
     return phi / shown[int(np.argmax(size >= size.max() * (1 - 1e-6)))]
 
 

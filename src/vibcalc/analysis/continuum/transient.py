@@ -31,8 +31,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from vibcalc import model as m
-from vibcalc.analysis.continuum import MemberAnalysis, fe, member_number
-from vibcalc.analysis.continuum.exact import WAVE, holds_displacement
+from vibcalc.analysis.continuum import MemberAnalysis, element_name, member_mesh, member_model, member_number
+from vibcalc.analysis.continuum.exact import holds_displacement
 from vibcalc.errors import PhysicsError, Source, codes
 
 BEAM_ELEMENTS = 128  # as response: the convergence table's finest mesh, and half of it to compare
@@ -84,11 +84,7 @@ def discretised(result: MemberAnalysis, points: list[float], elements: int) -> D
     import numpy as np
     from scipy.linalg import eigh
 
-    member = result.member
-    length = result.values[0][1]
-    stiffness, mass = result.profile if result.profile is not None else (result.values[1][1], result.values[2][1])
-    split = tuple(("mass", 0.0, x) for x in sorted(set(points)))  # a node there
-    model = fe.assemble(member.kind, length, stiffness, mass, member.ends, result.carried + split, elements)
+    model = member_model(result, points, elements)  # a Timoshenko beam's own elements, never Hermite's
     lam, vecs = eigh(model.stiffness.toarray(), model.mass.toarray())
     omegas = np.sqrt(np.clip(lam, 0.0, None))
     omegas[: result.rigid] = 0.0  # the rigid-body modes' λ is round-off
@@ -191,7 +187,7 @@ def member_motion(
     names = tuple(f"{SYMBOL[member.kind]}({name})" for _, name in stations)
     damping = tuple((name, member_number(v, values, name, member, source)) for name, v in member.damping)
     given = dict(damping)
-    fine = WAVE_ELEMENTS if member.kind in WAVE else BEAM_ELEMENTS
+    fine = member_mesh(result, BEAM_ELEMENTS, WAVE_ELEMENTS)
     runs = []
     for elements in (fine, fine // 2):
         model = discretised(result, xs + points, elements)
@@ -229,7 +225,7 @@ def member_motion(
         atol=math.nan,
         steps=0,
     )
-    element = "linear" if member.kind in WAVE else "Hermite cubic"
+    element = element_name(member.kind, bool(member.shear))
     return MemberMotion(response, fine, element, len(model.omegas), tuple(xs), change, damping, Omega)
 
 
