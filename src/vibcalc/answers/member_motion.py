@@ -15,7 +15,6 @@ from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.member import continuum_section, member_notes, method_notes, refuse_beside_lumped
 from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced
-from vibcalc.errors import PhysicsError, codes
 from vibcalc.working.answer_notes import Note, NoteKind
 
 
@@ -105,18 +104,8 @@ def method_words(motion) -> str:
 
 
 def refuse_coupled(problem: m.Problem, command: str) -> None:
-    """``simulate`` and ``verify`` of a member beside lumped elements, or of a Timoshenko beam, are not built:
-    refused at the coupling (:func:`~vibcalc.answers.member.refuse_beside_lumped`), or at the beam (the
-    time-domain model is Euler–Bernoulli's Hermite elements)."""
-    member = problem.members[0]
-    if member.shear:
-        raise PhysicsError(
-            f"'vibcalc {command}' of the Timoshenko beam '{member.name}' is not built yet",
-            member.span,
-            hint="'vibcalc freq' gives its frequencies; without kGA and rhoI the beam is Euler–Bernoulli",
-            source=problem.source,
-            code=codes.PHYSICS,
-        )
+    """``simulate`` and ``verify`` of a member beside lumped elements are not built: refused at the coupling
+    (:func:`~vibcalc.answers.member.refuse_beside_lumped`)."""
     refuse_beside_lumped(problem, command)
 
 

@@ -350,17 +350,6 @@ def member_forced_response(
     from vibcalc.analysis.continuum.coupled import analyse_problem
     from vibcalc.analysis.continuum.forced import member_response
 
-    member = problem.members[0]
-    if member.shear:  # the forced model is Euler–Bernoulli's Hermite elements
-        from vibcalc.errors import PhysicsError, codes
-
-        raise PhysicsError(
-            f"the response of the Timoshenko beam '{member.name}' is not built yet",
-            member.span,
-            hint="'vibcalc freq' gives its frequencies; without kGA and rhoI the beam is Euler–Bernoulli",
-            source=problem.source,
-            code=codes.PHYSICS,
-        )
     result = analyse_problem(problem)  # alone, or with the lumped coordinates beside it
     forced = member_response(result, problem.values, start, stop, points or 400, problem.source)
     summary = ProblemSummary.of(problem)

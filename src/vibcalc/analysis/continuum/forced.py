@@ -28,8 +28,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from vibcalc import model as m
-from vibcalc.analysis.continuum import MemberAnalysis, fe
-from vibcalc.analysis.continuum.exact import WAVE, holds_displacement
+from vibcalc.analysis.continuum import MemberAnalysis, element_name, member_mesh, member_model, member_properties
+from vibcalc.analysis.continuum.exact import holds_displacement
 from vibcalc.errors import PhysicsError, Source, UsageError, codes
 
 BEAM_ELEMENTS = 128  # the response's mesh (the convergence table's finest), and half of it to compare
@@ -145,16 +145,14 @@ def response_stations(kind: str, ends: tuple[str, str], length: float, forces: l
     return sorted(out)
 
 
-def _system(result: MemberAnalysis, stiffness, mass, length, points, elements, loads, names, given):
+def _system(result: MemberAnalysis, points, elements, loads, names, given):
     """The ``elements``-element model's response system (direct without ``zeta``, else modal) and its ωₙ."""
     import numpy as np
     from scipy.linalg import eigh
 
-    member = result.member
-    split = tuple(("mass", 0.0, x) for x in sorted({*points, *(a for a, _ in loads)}))  # nodes there
     if result.coupling is not None:
-        return _coupled(result, stiffness, mass, length, points, elements, loads, names, given, split)
-    model = fe.assemble(member.kind, length, stiffness, mass, member.ends, result.carried + split, elements)
+        return _coupled(result, points, elements, loads, names, given)
+    model = member_model(result, [*points, *(a for a, _ in loads)], elements)
     nodes = np.array(model.nodes)
     position = {int(d): i for i, d in enumerate(model.free)}
 
@@ -178,7 +176,7 @@ def _system(result: MemberAnalysis, stiffness, mass, length, points, elements, l
     return ModalSystem(names, omegas, c, shapes, participation), omegas
 
 
-def _coupled(result: MemberAnalysis, stiffness, mass, length, points, elements, loads, names, given, split):
+def _coupled(result: MemberAnalysis, points, elements, loads, names, given):
     """The direct system of the member and the lumped coordinates beside it (their M, K added at the
     member's points, :func:`~vibcalc.analysis.continuum.coupled.system`): the stations, then each lumped
     coordinate; Rayleigh's damping is the member's own, C = αM + βK of its elements (the lumped elements
@@ -190,6 +188,8 @@ def _coupled(result: MemberAnalysis, stiffness, mass, length, points, elements, 
     from vibcalc.analysis.continuum.coupled import system
 
     member = result.member
+    length, stiffness, mass = member_properties(result)
+    split = tuple(("mass", 0.0, x) for x in sorted({*points, *(a for a, _ in loads)}))  # nodes there
     built = system(member.kind, length, stiffness, mass, member.ends, result.carried + split, result.coupling, elements)
     model, ne = built.model, built.elements
     nodes = np.array(model.nodes)
@@ -249,10 +249,6 @@ def member_response(
                 code=codes.PHYSICS,
             )
     length = result.values[0][1]
-    if result.profile is not None:
-        stiffness, mass = result.profile
-    else:
-        stiffness, mass = result.values[1][1], result.values[2][1]
     loads = [
         (
             _number(f.position, values, "a force's position", member, source),
@@ -286,9 +282,9 @@ def member_response(
     xs = [x for x, _ in stations]
     letter = SYMBOL[member.kind]
     names = tuple(f"{letter}({name})" for _, name in stations)
-    fine = WAVE_ELEMENTS if member.kind in WAVE else BEAM_ELEMENTS
-    system, natural_fe = _system(result, stiffness, mass, length, xs, fine, loads, names, given)
-    coarse, _ = _system(result, stiffness, mass, length, xs, fine // 2, loads, names, given)
+    fine = member_mesh(result, BEAM_ELEMENTS, WAVE_ELEMENTS)
+    system, natural_fe = _system(result, xs, fine, loads, names, given)
+    coarse, _ = _system(result, xs, fine // 2, loads, names, given)
     names = system.coordinates  # beside lumped elements: the stations, then the lumped coordinates
     natural = tuple(md.omega for md in result.modes if md.omega and md.omega > 0)
     own = values.get(symbol)
@@ -342,7 +338,7 @@ def member_response(
         peaks=tuple(peaks),
         forcing=forcing,
     )
-    element = "linear" if member.kind in WAVE else "Hermite cubic"
+    element = element_name(member.kind, bool(member.shear))
     modal = "zeta" in given
     lumped = result.coupling.coordinates if result.coupling is not None else ()
     return MemberResponse(response, fine, len(natural_fe), change, damping, tuple(xs), element, modal, lumped)
