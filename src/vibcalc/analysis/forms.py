@@ -229,9 +229,15 @@ def periodic_coordinates(q: Any, gradient: Any) -> tuple:
     trig = set().union(*(g.atoms(sp.sin, sp.cos) for g in gradient)) if gradient else set()
     stand_ins = {f: sp.Dummy() for f in trig}
     rest = set().union(*(g.xreplace(stand_ins).free_symbols for g in gradient)) if gradient else set()
+    # each sin or cos by the coordinates it holds, found once (asking every one of them for every coordinate
+    # grew as N² for an N-link pendulum's 2N of them)
+    holding: dict = {}
+    for f in trig:
+        for s_ in f.atoms(sp.Symbol):  # what f.has(q) finds, bound symbols too
+            holding.setdefault(s_, []).append(f)
     out = []
     for qi in q:
-        inside = [f for f in trig if f.has(qi)]
+        inside = holding.get(qi, [])
         if not inside or qi in rest:
             continue
         slopes = [f.args[0].diff(qi) for f in inside]

@@ -22,29 +22,32 @@ def sparse_derivatives(expr: Any, index: dict, known: dict | None = None) -> dic
     >>> sparse_derivatives(x**2 + x*y + 3, {x: 0, y: 1})
     {0: 2*x + y, 1: x}
 
-    ``known`` (kept by the caller across calls) remembers each term's derivative by each symbol: the
-    components of an N-link pendulum's points share their terms, l sin θⱼ in every point below link j.
+    ``known`` (kept by the caller across calls with the same ``index``) remembers each term's derivatives by
+    its coordinates: the components of an N-link pendulum's points share their terms, l sin θⱼ in every
+    point below link j.
     """
     if not hasattr(expr, "free_symbols"):
         return {}
     parts: dict[int, list] = {}
     holders: dict = {}  # shared by the terms' derivatives: each sum's terms by the symbols they hold
     for term in sp.Add.make_args(expr):
-        free = term.free_symbols
-        finite = None
-        for symbol in free:
-            i = index.get(symbol)
-            if i is None:
-                continue
-            done = known.get((term, symbol)) if known is not None else None
-            if done is None:
+        found = known.get(term) if known is not None else None
+        if found is None:
+            found = []
+            finite = None
+            for symbol in term.free_symbols:
+                i = index.get(symbol)
+                if i is None:
+                    continue
                 if finite is None:
                     finite = is_finite_term(term)
-                done = derivative(term, symbol, {}, finite, holders)
-                if known is not None:
-                    known[term, symbol] = done
+                found.append((i, derivative(term, symbol, {}, finite, holders)))
+            if known is not None:
+                known[term] = found
+        for i, done in found:
             parts.setdefault(i, []).append(done)
-    out = {i: sp.Add(*terms) for i, terms in sorted(parts.items())}
+    # a sum of one term is that term (sympy's Add returns its one argument): no constructor call
+    out = {i: terms[0] if len(terms) == 1 else sp.Add(*terms) for i, terms in sorted(parts.items())}
     return {i: d for i, d in out.items() if d != 0}
 
 

@@ -22,6 +22,7 @@ from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext
 from vibcalc.analysis.linear.condense import massless_limit, model_geometry
 from vibcalc.analysis.linear.linearize import PointMatrices
 from vibcalc.analysis.modal.eigen import BANDED_FROM, banded_eigh
+from vibcalc.analysis.rational import is_rational
 
 
 def tangent_eigenvalues(ctx: EquilibriumContext, at: PointMatrices) -> Any:
@@ -29,7 +30,7 @@ def tangent_eigenvalues(ctx: EquilibriumContext, at: PointMatrices) -> Any:
     values = ctx.forms.values
     K = at.project(at.stiffness)
     M = at.project(at.mass)
-    if K.xreplace(values).free_symbols | M.xreplace(values).free_symbols:
+    if any(not is_rational(X) and X.xreplace(values).free_symbols for X in (K, M)):
         return None
     import numpy as np
 
@@ -177,7 +178,9 @@ def singular_mass(ctx: EquilibriumContext, M: sp.Matrix) -> bool:
         return False
     values = ctx.forms.values
     # whether every entry is a number with the values (asked of the nonzero entries, not of a rebuilt n × n matrix)
-    if not any(getattr(e.xreplace(values), "free_symbols", ()) for e in M.todok().values() if not e.is_Number):
+    if is_rational(M) or not any(
+        getattr(e.xreplace(values), "free_symbols", ()) for e in M.todok().values() if not e.is_Number
+    ):
         import numpy as np
 
         Mn = su.to_numpy(M, values)

@@ -25,6 +25,7 @@ import sympy as sp
 
 from vibcalc.analysis import limits as lim
 from vibcalc.analysis.forms import StaticForms, mass_matrix
+from vibcalc.analysis.rational import is_rational
 from vibcalc.analysis.support import trig_time
 from vibcalc.errors import Source, VibcalcError
 from vibcalc.mechanics import Reduction
@@ -111,6 +112,8 @@ def _or(outcome: tuple, fallback: sp.Expr) -> sp.Expr:
 def _trig_time(matrix: sp.Matrix, forms: StaticForms, deadline: Deadline) -> sp.Matrix:
     """``trig_time`` of every entry (each entry that holds t: the others, a 320-link pendulum's 102,400
     integers, are left as they are without a call each)."""
+    if is_rational(matrix):  # numbers alone (a pendulum's exact M): nothing holds t
+        return matrix.copy()
     moving = {ij: e for ij, e in matrix.todok().items() if not e.is_Number and e.has(forms.t)}
     if not moving:
         return matrix.copy()

@@ -1,0 +1,58 @@
+"""Matrices of rational numbers read without a sympy number per entry.
+
+sympy holds a matrix whose entries are all integers or rationals over the domain ZZ or QQ, and every
+``todok``, ``has``, ``xreplace`` or ``applyfunc`` of it converts each entry to a sympy number anew: a
+320-link pendulum's exact M has 102,400 of them, and the stages that only ask whether it holds a symbol,
+or want it in floats, walked it a dozen times. :func:`rational_rows` reads such a matrix's entries as
+Python numbers once; anything else gets None and takes the general way.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+
+def rational_rows(matrix: Any) -> dict | None:
+    """{i: {j: entry}} of the nonzero entries as Python integers or rationals, when sympy holds the matrix
+    as one of rational numbers (its domain ZZ or QQ); else None.
+
+    >>> import sympy as sp
+    >>> rows = rational_rows(sp.Matrix([[2, 0], [0, sp.Rational(1, 3)]]))
+    >>> {i: {j: str(x) for j, x in row.items()} for i, row in rows.items()}
+    {0: {0: '2'}, 1: {1: '1/3'}}
+    >>> rational_rows(sp.Matrix([[sp.Symbol("k")]])) is None
+    True
+    """
+    rep = getattr(matrix, "_rep", None)  # sympy's DomainMatrix behind a Matrix (to_DM() would convert it)
+    domain = getattr(rep, "domain", None)
+    if domain is None or not (domain.is_ZZ or domain.is_QQ):
+        return None
+    return dict(rep.to_sdm())
+
+
+def is_rational(matrix: Any) -> bool:
+    """Whether every entry of ``matrix`` is a rational number, known without reading the entries (see
+    :func:`rational_rows`); False means only that the general way must look."""
+    domain = getattr(getattr(matrix, "_rep", None), "domain", None)
+    return domain is not None and bool(domain.is_ZZ or domain.is_QQ)
+
+
+def as_float(x: Any) -> float:
+    """A Python integer or rational (ZZ's or QQ's element) rounded once to a float, as ``float`` of the
+    sympy number rounds it (the correctly rounded quotient).
+
+    >>> as_float(2), as_float(__import__("fractions").Fraction(1, 3))
+    (2.0, 0.3333333333333333)
+    """
+    return float(x) if isinstance(x, int) else int(x.numerator) / int(x.denominator)
+
+
+def rational_array(rows: dict, shape: tuple) -> Any:
+    """The numpy array of the rows :func:`rational_rows` read, each entry rounded once."""
+    import numpy as np
+
+    out = np.zeros(shape)
+    for i, row in rows.items():
+        for j, x in row.items():
+            out[i, j] = as_float(x)
+    return out
