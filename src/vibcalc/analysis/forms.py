@@ -15,7 +15,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.analysis.rewrite import holds, shared_xreplace
+from vibcalc.analysis.rewrite import holds, holds_kind, shared_xreplace
 from vibcalc.analysis.support import trig_time
 from vibcalc.errors import Source, VibcalcError
 from vibcalc.mechanics import Mechanics
@@ -70,6 +70,7 @@ class _Static:
         self.source: Source | None = mech.problem.source
         # per map (velocities, positions, values): every subexpression replaced so far, for the next expressions
         self._replaced: tuple[dict, dict, dict] = ({}, {}, {})
+        self._without_derivative: set = set()  # the subexpressions found without a q̇(t) or q̈(t)
 
     @cached_property
     def velocity(self) -> dict:
@@ -83,11 +84,12 @@ class _Static:
             return sp.Float(expr) if isinstance(expr, float) else expr
         # an expression without q̇(t) needs no velocity map (building it differentiates every coordinate)
         by_velocity, by_position, by_value = self._replaced
-        out = shared_xreplace(expr, self.velocity, by_velocity) if expr.has(sp.Derivative) else expr
+        plain = self._without_derivative  # the points share their terms: each walked once, not once a point
+        out = shared_xreplace(expr, self.velocity, by_velocity) if holds_kind(expr, sp.Derivative, plain) else expr
         out = shared_xreplace(out, self.position, by_position)
         if self.values:
             out = shared_xreplace(out, self.values, by_value)
-        if out.has(sp.Derivative):
+        if holds_kind(out, sp.Derivative, plain):
             raise VibcalcError(
                 "accelerations or higher derivatives appear in an energy or force",
                 hint="energies may contain coordinates and their first derivatives only",

@@ -15,7 +15,7 @@ import sympy as sp
 
 from vibcalc.lang.sums import SHORTEST, SumMap
 
-__all__ = ["holds", "shared_xreplace"]
+__all__ = ["holds", "holds_kind", "shared_xreplace"]
 
 
 def shared_xreplace(expr: Any, rule: dict, replaced: dict) -> Any:
@@ -111,6 +111,27 @@ def holds(expr: Any, symbol: Any, without: set) -> bool:
         if node in without:
             continue
         if node == symbol:
+            return True
+        walked.append(node)
+        stack.extend(a for a in node.args if isinstance(a, sp.Basic))
+    without.update(walked)
+    return False
+
+
+def holds_kind(expr: Any, kind: type, without: set) -> bool:
+    """Whether ``expr`` holds a subexpression of type ``kind`` (``expr.has(kind)``); ``without`` remembers
+    the subexpressions found without one (each walked once over many expressions that share them).
+
+    >>> x = sp.Symbol("x")
+    >>> holds_kind(sp.sin(x) + 1, sp.sin, set()), holds_kind(x + 1, sp.sin, set())
+    (True, False)
+    """
+    stack, walked = [expr], []
+    while stack:
+        node = stack.pop()
+        if node in without:
+            continue
+        if isinstance(node, kind):
             return True
         walked.append(node)
         stack.extend(a for a in node.args if isinstance(a, sp.Basic))
