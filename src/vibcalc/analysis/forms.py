@@ -188,17 +188,21 @@ def _integer_gram(WJ: dict, J: dict, shape: tuple[int, int]) -> Any:
         return DomainMatrix(WJ, shape, ZZ).transpose() * DomainMatrix(J, shape, ZZ)
     import numpy as np
 
-    left, right = np.zeros(shape), np.zeros(shape)
-    for k, row in WJ.items():
-        for i, v in row.items():
-            left[k, i] = float(v)
-    for k, row in J.items():
-        for i, v in row.items():
-            right[k, i] = float(v)
-    product = left.T @ right
+    def dense(rows_: dict) -> Any:  # every entry below 2⁵³: float() of each is exact
+        out = np.zeros(shape)
+        places = [(k, i, float(v)) for k, row in rows_.items() for i, v in row.items()]
+        if places:
+            ks, cs, vs = zip(*places)
+            out[list(ks), list(cs)] = vs
+        return out
+
+    product = dense(WJ).T @ dense(J)
+    # the integers read back whole (exact below 2⁵³), row by row in order: the nonzero entries as before
     dok: dict = {}
-    for i, j in zip(*np.nonzero(product)):
-        dok.setdefault(int(i), {})[int(j)] = ZZ(int(product[i, j]))
+    for i, row in enumerate(product.astype(np.int64).tolist()):
+        entries = {j: ZZ(v) for j, v in enumerate(row) if v}
+        if entries:
+            dok[i] = entries
     return DomainMatrix(dok, (n, n), ZZ)
 
 

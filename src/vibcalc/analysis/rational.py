@@ -52,7 +52,8 @@ def rational_array(rows: dict, shape: tuple) -> Any:
     import numpy as np
 
     out = np.zeros(shape)
-    for i, row in rows.items():
-        for j, x in row.items():
-            out[i, j] = as_float(x)
+    places = [(i, j, as_float(x)) for i, row in rows.items() for j, x in row.items()]
+    if places:
+        ii, jj, xs = zip(*places)
+        out[list(ii), list(jj)] = xs
     return out

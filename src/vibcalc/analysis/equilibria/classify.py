@@ -169,7 +169,11 @@ def positive_conditions(ctx: EquilibriumContext, exprs: list) -> Any:
 
 def numeric_values(eq: Equilibrium, values: dict) -> dict:
     """The coordinates of ``eq`` that are numbers at ``values``, as floats by name."""
-    return {str(q): float(v.xreplace(values)) for q, v in eq.values.items() if not v.xreplace(values).free_symbols}
+    valued: dict = {}  # each distinct value once (a pendulum's 320 coordinates hold 0 and π)
+    for v in eq.values.values():
+        if v not in valued:
+            valued[v] = v.xreplace(values)
+    return {str(q): float(valued[v]) for q, v in eq.values.items() if not valued[v].free_symbols}
 
 
 def singular_mass(ctx: EquilibriumContext, M: sp.Matrix) -> bool:

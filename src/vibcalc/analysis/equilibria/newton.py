@@ -348,9 +348,7 @@ def numeric_roots(ctx: EquilibriumContext, system: NumericStatics, start: dict) 
             J = np.asarray(system.jac(w), dtype=float)
         J = J[:, held]
         # nothing held (one coordinate V does not depend on): the point is isolated in no unknown at all
-        single = not held or (
-            bool(np.all(np.isfinite(J))) and np.linalg.matrix_rank(J, tol=1e-9 * max(1.0, np.abs(J).max())) == len(held)
-        )
+        single = not held or (bool(np.all(np.isfinite(J))) and _rank(J, 1e-9 * max(1.0, np.abs(J).max())) == len(held))
         if not single and not from_reference:
             return  # a point of a continuum of equilibria: only the one nearest the start is kept
         roots.append(w)
@@ -378,6 +376,16 @@ def numeric_roots(ctx: EquilibriumContext, system: NumericStatics, start: dict) 
         if len(roots) == before:
             break
     return roots
+
+
+def _rank(J: Any, tol: float) -> int:
+    """``numpy.linalg.matrix_rank(J, tol)``; of a square diagonal J (an N-link pendulum's Hessian) from
+    its diagonal, whose magnitudes are its singular values, without the SVD (50 ms at 320 links, once a root)."""
+    import numpy as np
+
+    if J.shape[0] == J.shape[1] and not np.count_nonzero(J - np.diag(np.diag(J))):
+        return int(np.count_nonzero(np.abs(np.diag(J)) > tol))
+    return int(np.linalg.matrix_rank(J, tol=tol))
 
 
 def point_numbers(system: NumericStatics, eq: Equilibrium) -> Any | None:
@@ -416,7 +424,12 @@ def snap_root(ctx: EquilibriumContext, system: NumericStatics, u: Any, start: di
     key = tuple(start.items())
     candidates = system.candidates.get(key)
     if candidates is None:
-        candidates = system.candidates[key] = [_snap_candidates(forms, q, start[q]) for q in forms.q]
+        made: dict = {}  # the coordinates that share a start and a kind share their candidates
+        candidates = system.candidates[key] = [
+            made.get(kind) or made.setdefault(kind, _snap_candidates(forms, q, start[q]))
+            for q in forms.q
+            for kind in [(q in forms.angle_coordinates, start[q])]
+        ]
     for i, q in enumerate(forms.q):
         x = float(u[i])
         for c, cx in candidates[i]:
