@@ -81,6 +81,8 @@ class NameTable:
         self.used_parameters: set[str] = set()  # the parameters some expression has read
         self._within_bounds: dict = {}  # subexpressions found within the bounds: (nodes, height), bounds.too_large
         self._found_real: set = set()  # subexpressions whose constant parts were all found real (typed.check_real)
+        # subexpressions found without a velocity, without t (typed.check_dependence)
+        self._without: dict = {"velocity": set(), "time": set()}
 
     # ---------------------------------------------------------------- errors
     def error(self, message: str, span: Span | None, **kw) -> ModelError:

@@ -94,8 +94,25 @@ class TypedEvaluator(Evaluator):
         self.check_real(node, value, what)
         return value
 
+    def _holds(self, value, kind: str) -> bool:
+        """``value.has(sp.Derivative)`` (``kind`` "velocity") or ``value.has(TIME)`` ("time"), each
+        subexpression found without it remembered: P[i] = P[i-1] + ... holds the whole of P[i-1], and asking
+        every point's components anew walked a 320-link pendulum's 51,000 terms per point (n²)."""
+        without = self._without[kind]
+        stack, walked = [value], []
+        while stack:
+            part = stack.pop()
+            if part in without:
+                continue
+            if isinstance(part, sp.Derivative) if kind == "velocity" else part == TIME:
+                return True
+            walked.append(part)
+            stack.extend(a for a in part.args if isinstance(a, sp.Basic))
+        without.update(walked)
+        return False
+
     def check_dependence(self, node, value, what, velocities, coordinates, time, coordinate_hint=None):
-        if not velocities and value.has(sp.Derivative):
+        if not velocities and self._holds(value, "velocity"):
             raise self.error(
                 f"{what} cannot depend on velocities",
                 node.span,
@@ -111,7 +128,7 @@ class TypedEvaluator(Evaluator):
                     hint=coordinate_hint,
                     code=codes.WRONG_KIND,
                 )
-        if not time and value.has(TIME):
+        if not time and self._holds(value, "time"):
             hint = None
             if what == "a stiffness":  # parametric excitation has a way in
                 hint = (
