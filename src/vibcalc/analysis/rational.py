@@ -47,13 +47,28 @@ def as_float(x: Any) -> float:
     return float(x) if isinstance(x, int) else int(x.numerator) / int(x.denominator)
 
 
-def rational_array(rows: dict, shape: tuple) -> Any:
-    """The numpy array of the rows :func:`rational_rows` read, each entry rounded once."""
+def rational_array(matrix: Any) -> Any:
+    """``matrix`` in floats, each entry rounded once, when sympy holds it as one of rational numbers (see
+    :func:`rational_rows`); else None.
+
+    >>> import sympy as sp
+    >>> rational_array(sp.Matrix([[2, 0], [0, sp.Rational(1, 3)]])).tolist()
+    [[2.0, 0.0], [0.0, 0.3333333333333333]]
+    """
+    rows = rational_rows(matrix)
+    if rows is None:
+        return None
     import numpy as np
 
-    out = np.zeros(shape)
-    places = [(i, j, as_float(x)) for i, row in rows.items() for j, x in row.items()]
-    if places:
-        ii, jj, xs = zip(*places)
-        out[list(ii), list(jj)] = xs
+    integers = matrix._rep.domain.is_ZZ
+    out = np.zeros(matrix.shape)
+    for i, row in rows.items():
+        entries = list(row.values())
+        if integers and -_EXACT < min(entries) and max(entries) < _EXACT:
+            out[i, list(row)] = entries  # integers below 2⁵³ become their floats exactly, in one numpy call
+        else:
+            out[i, list(row)] = [as_float(x) for x in entries]
     return out
+
+
+_EXACT = 2**53  # every integer of smaller magnitude is a float exactly

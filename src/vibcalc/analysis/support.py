@@ -9,7 +9,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc.analysis import limits
-from vibcalc.analysis.rational import rational_array, rational_rows
+from vibcalc.analysis.rational import rational_array
 from vibcalc.analysis.tidy import tidy_signs
 from vibcalc.errors import PhysicsError, VibcalcError, codes
 from vibcalc.runtime.deadline import Deadline
@@ -244,8 +244,8 @@ def to_numpy(matrix: sp.Matrix, values: dict | None) -> Any:
 
     if matrix.shape[0] == 0:
         return np.zeros((0, 0))
-    if (rows := rational_rows(matrix)) is not None:  # numbers already: each rounded once, as below
-        return rational_array(rows, matrix.shape)
+    if (numbers := rational_array(matrix)) is not None:  # numbers already: each rounded once, as below
+        return numbers
     entries = {ij: e if e.is_Number or not values else sp.Add(e.xreplace(values)) for ij, e in matrix.todok().items()}
     if all(e.is_Number for e in entries.values()):
         out = np.zeros(matrix.shape)

@@ -32,7 +32,7 @@ from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.linear.linearize import Linearization, mass_matrix_at
 from vibcalc.analysis.linear.lu import lu_solve
 from vibcalc.analysis.modal.modes import Mode
-from vibcalc.analysis.rational import rational_array, rational_rows
+from vibcalc.analysis.rational import rational_array
 from vibcalc.errors import PhysicsError, Source, VibcalcError, codes
 from vibcalc.runtime.deadline import Deadline
 
@@ -56,8 +56,8 @@ def _numbers(matrix: sp.Matrix, values: dict, source: Source | None = None):
 
     if matrix.shape[0] == 0:
         return np.zeros((0, 0))
-    if (rows := rational_rows(matrix)) is not None:  # numbers alone: float() of each, as below
-        return rational_array(rows, matrix.shape)
+    if (numbers := rational_array(matrix)) is not None:  # numbers alone: float() of each, as below
+        return numbers
     entries = matrix.todok()  # the nonzero entries only: a big system's matrices are mostly zeros
     point = su.test_values(sp.Tuple(*entries.values()), values)
     out = np.zeros(matrix.shape)
