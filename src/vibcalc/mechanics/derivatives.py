@@ -41,14 +41,22 @@ def sparse_derivatives(expr: Any, index: dict, known: dict | None = None) -> dic
                     continue
                 if finite is None:
                     finite = is_finite_term(term)
-                found.append((i, derivative(term, symbol, {}, finite, holders)))
+                done = derivative(term, symbol, {}, finite, holders)
+                found.append((i, done, done != 0))
             if known is not None:
                 known[term] = found
-        for i, done in found:
-            parts.setdefault(i, []).append(done)
-    # a sum of one term is that term (sympy's Add returns its one argument): no constructor call
-    out = {i: terms[0] if len(terms) == 1 else sp.Add(*terms) for i, terms in sorted(parts.items())}
-    return {i: d for i, d in out.items() if d != 0}
+        for i, done, nonzero in found:
+            parts.setdefault(i, []).append((done, nonzero))
+    out = {}
+    for i, terms in sorted(parts.items()):
+        if len(terms) == 1:  # a sum of one term is that term (sympy's Add returns its one argument)
+            ((d, nonzero),) = terms
+        else:
+            d = sp.Add(*[done for done, _ in terms])
+            nonzero = d != 0
+        if nonzero:
+            out[i] = d
+    return out
 
 
 def is_finite_term(term: Any) -> bool:

@@ -173,7 +173,12 @@ def numeric_values(eq: Equilibrium, values: dict) -> dict:
     for v in eq.values.values():
         if v not in valued:
             valued[v] = v.xreplace(values)
-    return {str(q): float(valued[v]) for q, v in eq.values.items() if not valued[v].free_symbols}
+    # a plain Symbol prints as its name: str() of each (the printer) costs more than the rest
+    return {
+        q.name if type(q) is sp.Symbol else str(q): float(valued[v])
+        for q, v in eq.values.items()
+        if not valued[v].free_symbols
+    }
 
 
 def singular_mass(ctx: EquilibriumContext, M: sp.Matrix) -> bool:

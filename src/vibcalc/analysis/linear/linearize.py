@@ -109,6 +109,11 @@ def _or(outcome: tuple, fallback: sp.Expr) -> sp.Expr:
     return value if ok else fallback
 
 
+def _has_time(matrix: sp.Matrix, t: sp.Symbol) -> bool:
+    """``matrix.has(t)``, answered at once for a matrix of numbers (a pendulum's exact M: no entry walked)."""
+    return not is_rational(matrix) and matrix.has(t)
+
+
 def _trig_time(matrix: sp.Matrix, forms: StaticForms, deadline: Deadline) -> sp.Matrix:
     """``trig_time`` of every entry (each entry that holds t: the others, a 320-link pendulum's 102,400
     integers, are left as they are without a call each)."""
@@ -290,7 +295,7 @@ def linearize(
         cleaned = {
             name: without_vanishing_time_terms(getattr(linearization, name), forms.t, parameters)
             for name in names
-            if getattr(linearization, name).has(forms.t)
+            if _has_time(getattr(linearization, name), forms.t)
         }
         linearization = replace(linearization, **cleaned) if cleaned else linearization
     if any(f != 0 for f in damping_at_rest(forms, values, deadline)):
@@ -305,7 +310,7 @@ def linearize(
         ("damping", linearization.damping_matrix),
         ("gyroscopic", linearization.gyroscopic_matrix),
     ):
-        if matrix.has(forms.t):
+        if _has_time(matrix, forms.t):
             raise VibcalcError(
                 f"the linearized {name} matrix depends on time",
                 hint="prescribed motion must be steady (e.g. constant rotation) for natural frequencies to exist",
