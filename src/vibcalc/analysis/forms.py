@@ -105,12 +105,24 @@ def mass_matrix(forms: StaticForms, point: dict) -> Any:
     """
     n = len(forms.q)
     rows = []
-    at: dict = {}  # each distinct Jacobian entry at the point once (a pendulum's l cos θⱼ is in N − j + 1 rows)
+    # each distinct Jacobian entry at the point once, with whether it is 0 and whether rational (a pendulum's
+    # l cos θⱼ is in N − j + 1 rows)
+    at: dict = {}
+    rational = forms.kinetic_user == 0
     for (weight, _), jacobian in zip(forms.inertial, forms.jacobians):
         for row in jacobian:
-            nz = [(i, at[r] if r in at else at.setdefault(r, r.xreplace(point))) for i, r in row.items()]
-            rows.append((weight, [(i, r) for i, r in nz if r != 0]))
-    if forms.kinetic_user == 0 and all(w.is_Rational and all(r.is_Rational for _, r in nz) for w, nz in rows):
+            kept = []
+            for i, r in row.items():
+                found = at.get(r)
+                if found is None:
+                    value = r.xreplace(point)
+                    found = at[r] = (value, value != 0, bool(value.is_Rational))
+                if found[1]:
+                    kept.append((i, found[0]))
+                    rational = rational and found[2]
+            rows.append((weight, kept))
+            rational = rational and bool(weight.is_Rational)
+    if rational:
         return exact_mass_matrix(n, rows)
     entries: dict[tuple[int, int], list] = {}
     for weight, nz in rows:
@@ -188,19 +200,19 @@ def _integer_gram(WJ: dict, J: dict, shape: tuple[int, int]) -> Any:
         return DomainMatrix(WJ, shape, ZZ).transpose() * DomainMatrix(J, shape, ZZ)
     import numpy as np
 
-    def dense(rows_: dict) -> Any:  # every entry below 2⁵³: float() of each is exact
+    def dense(rows_: dict) -> Any:  # every entry below 2⁵³: each integer becomes its float exactly
         out = np.zeros(shape)
-        places = [(k, i, float(v)) for k, row in rows_.items() for i, v in row.items()]
-        if places:
-            ks, cs, vs = zip(*places)
-            out[list(ks), list(cs)] = vs
+        for k, row in rows_.items():
+            if row:
+                out[k, list(row)] = list(row.values())  # a row in one numpy call, no Python object an entry
         return out
 
     product = dense(WJ).T @ dense(J)
     # the integers read back whole (exact below 2⁵³), row by row in order: the nonzero entries as before
+    whole = ZZ.dtype is int  # ZZ's elements are Python's integers (no gmpy): the integers as they come
     dok: dict = {}
     for i, row in enumerate(product.astype(np.int64).tolist()):
-        entries = {j: ZZ(v) for j, v in enumerate(row) if v}
+        entries = {j: v for j, v in enumerate(row) if v} if whole else {j: ZZ(v) for j, v in enumerate(row) if v}
         if entries:
             dok[i] = entries
     return DomainMatrix(dok, (n, n), ZZ)
