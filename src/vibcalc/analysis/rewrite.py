@@ -46,6 +46,14 @@ def _replaced(node: Any, rule: dict, replaced: dict) -> tuple[Any, bool]:
         return done
     if node in rule:
         out = (rule[node], True)
+    elif node.is_Add and len(node.args) > SHORTEST:
+        # P[i] = P[i-1] + tᵢ: from P[i-1]'s image, one insertion (sums.SumMap), not i terms walked and sorted
+        # anew; only the new term is rewritten. An image equal to the sum is the sum itself, unchanged
+        maps = _sum_maps(replaced)
+        if None not in maps:
+            maps[None] = SumMap(lambda a: _replaced(a, rule, replaced)[0])
+        image = maps[None](node)
+        out = (node, False) if image == node else (image, True)
     else:
         args = []
         changed = False
@@ -58,12 +66,6 @@ def _replaced(node: Any, rule: dict, replaced: dict) -> tuple[Any, bool]:
                 args.append(a)
         if not changed:
             out = (node, False)
-        elif node.is_Add and len(args) > SHORTEST:
-            # P[i] = P[i-1] + tᵢ: from P[i-1]'s image, one insertion (sums.SumMap), not i terms sorted anew
-            maps = _sum_maps(replaced)
-            if None not in maps:
-                maps[None] = SumMap(lambda a: _replaced(a, rule, replaced)[0])
-            out = (maps[None](node), True)
         else:
             scaled = _scaled_sum(args, replaced) if node.is_Mul else None
             out = (node.func(*args) if scaled is None else scaled, True)

@@ -68,7 +68,23 @@ def _ordinary(term: Any) -> bool:
         return False
     if term.is_Pow and term.base.is_Number:
         return False
-    return True
+    return not _postprocessed(type(term))
+
+
+_PLAIN_TYPES: dict = {}  # type -> whether sympy runs a constructor postprocessor for sums holding one
+
+
+def _postprocessed(kind: type) -> bool:
+    """Whether a sum holding a term of type ``kind`` goes through a constructor postprocessor (sympy's
+    ``Basic._constructor_postprocessor_mapping``: matrix expressions, vectors, quantum states). A sum of
+    terms none of which does is the sum ``Add._from_args`` makes, with nothing to run after it: asking each
+    of a long sum's terms again (one cached call each) was the larger part of putting one term in."""
+    mapping = Basic._constructor_postprocessor_mapping
+    key = (kind, len(mapping))  # a module imported later may register more types
+    known = _PLAIN_TYPES.get(key)
+    if known is None:
+        known = _PLAIN_TYPES[key] = any(cls in mapping for cls in kind.mro())
+    return known
 
 
 def with_term(total: Any, term: Any) -> Any:
@@ -95,8 +111,8 @@ def with_term(total: Any, term: Any) -> Any:
             hi = mid
         else:
             lo = mid + 1
+    # every term ordinary (no postprocessor for any of them): the sum needs no postprocessing
     out = sp.Add._from_args((*args[:lo], term, *args[lo:]), True)
-    out = sp.Add._exec_constructor_postprocessors(out)
     _PARTS[out] = parts | {part}
     if len(_PARTS) > _PARTS_KEPT:
         _PARTS.popitem(last=False)
