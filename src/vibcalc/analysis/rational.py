@@ -23,11 +23,9 @@ def rational_rows(matrix: Any) -> dict | None:
     >>> rational_rows(sp.Matrix([[sp.Symbol("k")]])) is None
     True
     """
-    rep = getattr(matrix, "_rep", None)  # sympy's DomainMatrix behind a Matrix (to_DM() would convert it)
-    domain = getattr(rep, "domain", None)
-    if domain is None or not (domain.is_ZZ or domain.is_QQ):
+    if not is_rational(matrix):
         return None
-    return dict(rep.to_sdm())
+    return dict(matrix._rep.to_sdm())  # sympy's DomainMatrix behind a Matrix (to_DM() would convert it)
 
 
 def is_rational(matrix: Any) -> bool:
