@@ -98,6 +98,13 @@ class _Static:
         return out
 
 
+def inertia_holds(forms: StaticForms, symbol: Any) -> bool:
+    """Whether a weight or a component of an inertial part holds ``symbol`` (m(t), a point moving with t),
+    each subexpression the points share walked once (:func:`~vibcalc.analysis.rewrite.holds`)."""
+    without: set = set()
+    return any(hasattr(e, "has") and holds(e, symbol, without) for w, comps in forms.inertial for e in (w, *comps))
+
+
 def mass_matrix(forms: StaticForms, point: dict) -> Any:
     """M = Σ w JᵀJ + ∂²T_user/∂q̇∂q̇ at ``point``, assembled from the sparse Jacobians.
 

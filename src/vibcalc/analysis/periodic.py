@@ -31,8 +31,7 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis.equilibria.search import EquilibriumSearch
-from vibcalc.analysis.forms import StaticForms
-from vibcalc.analysis.rewrite import holds
+from vibcalc.analysis.forms import StaticForms, inertia_holds
 from vibcalc.analysis.support import complex_entries, lambdify_numeric, numpy_modules, test_values
 from vibcalc.errors import VibcalcError
 from vibcalc.runtime.deadline import Deadline
@@ -79,9 +78,7 @@ class TimeVariation:
 def depends_on_time(forms: StaticForms) -> bool:
     """Whether anything in the system contains t explicitly."""
     t = forms.t
-    # m(t) too; each subexpression the points share walked once (holds), not once per point that holds it
-    without: set = set()
-    if any(hasattr(e, "has") and holds(e, t, without) for w, comps in forms.inertial for e in (w, *comps)):
+    if inertia_holds(forms, t):  # m(t) too
         return True
     parts = (forms.kinetic_user, forms.potential, forms.dissipation, *forms.forces)
     return any(hasattr(e, "has") and e.has(t) for e in parts)

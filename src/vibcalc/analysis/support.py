@@ -8,8 +8,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.analysis import limits
-from vibcalc.analysis.rational import rational_array
+from vibcalc.analysis import limits, rational
 from vibcalc.analysis.tidy import tidy_signs
 from vibcalc.errors import PhysicsError, VibcalcError, codes
 from vibcalc.runtime.deadline import Deadline
@@ -117,8 +116,7 @@ def _delta(x: Any, *order: Any) -> Any:
     return np.zeros_like(np.asarray(x, dtype=float))
 
 
-# lambdify's modules for the numeric paths: the derivatives of |x| and sign(x) (kinks, cables
-# through an end point) have no numpy printer; away from the kink DiracDelta is 0
+# lambdify's modules: the derivatives of |x| and sign(x) (kinks) have no numpy printer; off the kink DiracDelta is 0
 def numpy_modules() -> list:
     """lambdify's modules for numpy: the numpy module itself and the names sympy's "numpy" adds.
 
@@ -236,15 +234,14 @@ def distance(point: dict, start: dict, values: dict | None, angles: set | frozen
 def to_numpy(matrix: sp.Matrix, values: dict | None) -> Any:
     """A numeric matrix with the values (sp.Add makes a Python number a sympy one); refuses if a symbol has none.
 
-    >>> to_numpy(sp.Matrix([[sp.Symbol("k"), 0], [0, 1]]), {sp.Symbol("k"): 2})
-    array([[2., 0.],
-           [0., 1.]])
+    >>> to_numpy(sp.Matrix([[sp.Symbol("k"), 0], [0, 1]]), {sp.Symbol("k"): 2}).tolist()
+    [[2.0, 0.0], [0.0, 1.0]]
     """
     import numpy as np
 
     if matrix.shape[0] == 0:
         return np.zeros((0, 0))
-    if (numbers := rational_array(matrix)) is not None:  # numbers already: each rounded once, as below
+    if (numbers := rational.rational_array(matrix)) is not None:  # numbers already: each rounded once, as below
         return numbers
     entries = {ij: e if e.is_Number or not values else sp.Add(e.xreplace(values)) for ij, e in matrix.todok().items()}
     if all(e.is_Number for e in entries.values()):
