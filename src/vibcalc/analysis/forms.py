@@ -15,7 +15,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.analysis.rewrite import holds, shared_xreplace
+from vibcalc.analysis.rewrite import holds, holds_kind, shared_xreplace
 from vibcalc.analysis.support import trig_time
 from vibcalc.errors import Source, VibcalcError
 from vibcalc.mechanics import Mechanics
@@ -70,6 +70,7 @@ class _Static:
         self.source: Source | None = mech.problem.source
         # per map (velocities, positions, values): every subexpression replaced so far, for the next expressions
         self._replaced: tuple[dict, dict, dict] = ({}, {}, {})
+        self._without_derivative: set = set()  # the subexpressions found without a q̇(t) or q̈(t)
 
     @cached_property
     def velocity(self) -> dict:
@@ -83,17 +84,25 @@ class _Static:
             return sp.Float(expr) if isinstance(expr, float) else expr
         # an expression without q̇(t) needs no velocity map (building it differentiates every coordinate)
         by_velocity, by_position, by_value = self._replaced
-        out = shared_xreplace(expr, self.velocity, by_velocity) if expr.has(sp.Derivative) else expr
+        plain = self._without_derivative  # the points share their terms: each walked once, not once a point
+        out = shared_xreplace(expr, self.velocity, by_velocity) if holds_kind(expr, sp.Derivative, plain) else expr
         out = shared_xreplace(out, self.position, by_position)
         if self.values:
             out = shared_xreplace(out, self.values, by_value)
-        if out.has(sp.Derivative):
+        if holds_kind(out, sp.Derivative, plain):
             raise VibcalcError(
                 "accelerations or higher derivatives appear in an energy or force",
                 hint="energies may contain coordinates and their first derivatives only",
                 source=self.source,
             )
         return out
+
+
+def inertia_holds(forms: StaticForms, symbol: Any) -> bool:
+    """Whether a weight or a component of an inertial part holds ``symbol`` (m(t), a point moving with t),
+    each subexpression the points share walked once (:func:`~vibcalc.analysis.rewrite.holds`)."""
+    without: set = set()
+    return any(hasattr(e, "has") and holds(e, symbol, without) for w, comps in forms.inertial for e in (w, *comps))
 
 
 def mass_matrix(forms: StaticForms, point: dict) -> Any:
@@ -103,12 +112,24 @@ def mass_matrix(forms: StaticForms, point: dict) -> Any:
     """
     n = len(forms.q)
     rows = []
-    at: dict = {}  # each distinct Jacobian entry at the point once (a pendulum's l cos θⱼ is in N − j + 1 rows)
+    # each distinct Jacobian entry at the point once, with whether it is 0 and whether rational (a pendulum's
+    # l cos θⱼ is in N − j + 1 rows)
+    at: dict = {}
+    rational = forms.kinetic_user == 0
     for (weight, _), jacobian in zip(forms.inertial, forms.jacobians):
         for row in jacobian:
-            nz = [(i, at[r] if r in at else at.setdefault(r, r.xreplace(point))) for i, r in row.items()]
-            rows.append((weight, [(i, r) for i, r in nz if r != 0]))
-    if forms.kinetic_user == 0 and all(w.is_Rational and all(r.is_Rational for _, r in nz) for w, nz in rows):
+            kept = []
+            for i, r in row.items():
+                found = at.get(r)
+                if found is None:
+                    value = r.xreplace(point)
+                    found = at[r] = (value, value != 0, bool(value.is_Rational))
+                if found[1]:
+                    kept.append((i, found[0]))
+                    rational = rational and found[2]
+            rows.append((weight, kept))
+            rational = rational and bool(weight.is_Rational)
+    if rational:
         return exact_mass_matrix(n, rows)
     entries: dict[tuple[int, int], list] = {}
     for weight, nz in rows:
@@ -186,17 +207,21 @@ def _integer_gram(WJ: dict, J: dict, shape: tuple[int, int]) -> Any:
         return DomainMatrix(WJ, shape, ZZ).transpose() * DomainMatrix(J, shape, ZZ)
     import numpy as np
 
-    left, right = np.zeros(shape), np.zeros(shape)
-    for k, row in WJ.items():
-        for i, v in row.items():
-            left[k, i] = float(v)
-    for k, row in J.items():
-        for i, v in row.items():
-            right[k, i] = float(v)
-    product = left.T @ right
+    def dense(rows_: dict) -> Any:  # every entry below 2⁵³: each integer becomes its float exactly
+        out = np.zeros(shape)
+        for k, row in rows_.items():
+            if row:
+                out[k, list(row)] = list(row.values())  # a row in one numpy call, no Python object an entry
+        return out
+
+    product = dense(WJ).T @ dense(J)
+    # the integers read back whole (exact below 2⁵³), row by row in order: the nonzero entries as before
+    whole = ZZ.dtype is int  # ZZ's elements are Python's integers (no gmpy): the integers as they come
     dok: dict = {}
-    for i, j in zip(*np.nonzero(product)):
-        dok.setdefault(int(i), {})[int(j)] = ZZ(int(product[i, j]))
+    for i, row in enumerate(product.astype(np.int64).tolist()):
+        entries = {j: v for j, v in enumerate(row) if v} if whole else {j: ZZ(v) for j, v in enumerate(row) if v}
+        if entries:
+            dok[i] = entries
     return DomainMatrix(dok, (n, n), ZZ)
 
 
@@ -229,9 +254,15 @@ def periodic_coordinates(q: Any, gradient: Any) -> tuple:
     trig = set().union(*(g.atoms(sp.sin, sp.cos) for g in gradient)) if gradient else set()
     stand_ins = {f: sp.Dummy() for f in trig}
     rest = set().union(*(g.xreplace(stand_ins).free_symbols for g in gradient)) if gradient else set()
+    # each sin or cos by the coordinates it holds, found once (asking every one of them for every coordinate
+    # grew as N² for an N-link pendulum's 2N of them)
+    holding: dict = {}
+    for f in trig:
+        for s_ in f.atoms(sp.Symbol):  # what f.has(q) finds, bound symbols too
+            holding.setdefault(s_, []).append(f)
     out = []
     for qi in q:
-        inside = [f for f in trig if f.has(qi)]
+        inside = holding.get(qi, [])
         if not inside or qi in rest:
             continue
         slopes = [f.args[0].diff(qi) for f in inside]

@@ -15,7 +15,7 @@ import sympy as sp
 
 from vibcalc.lang.sums import SHORTEST, SumMap
 
-__all__ = ["holds", "shared_xreplace"]
+__all__ = ["holds", "holds_kind", "shared_xreplace"]
 
 
 def shared_xreplace(expr: Any, rule: dict, replaced: dict) -> Any:
@@ -46,6 +46,14 @@ def _replaced(node: Any, rule: dict, replaced: dict) -> tuple[Any, bool]:
         return done
     if node in rule:
         out = (rule[node], True)
+    elif node.is_Add and len(node.args) > SHORTEST:
+        # P[i] = P[i-1] + tᵢ: from P[i-1]'s image, one insertion (sums.SumMap), not i terms walked and sorted
+        # anew; only the new term is rewritten. An image equal to the sum is the sum itself, unchanged
+        maps = _sum_maps(replaced)
+        if None not in maps:
+            maps[None] = SumMap(lambda a: _replaced(a, rule, replaced)[0])
+        image = maps[None](node)
+        out = (node, False) if image == node else (image, True)
     else:
         args = []
         changed = False
@@ -58,12 +66,6 @@ def _replaced(node: Any, rule: dict, replaced: dict) -> tuple[Any, bool]:
                 args.append(a)
         if not changed:
             out = (node, False)
-        elif node.is_Add and len(args) > SHORTEST:
-            # P[i] = P[i-1] + tᵢ: from P[i-1]'s image, one insertion (sums.SumMap), not i terms sorted anew
-            maps = _sum_maps(replaced)
-            if None not in maps:
-                maps[None] = SumMap(lambda a: _replaced(a, rule, replaced)[0])
-            out = (maps[None](node), True)
         else:
             scaled = _scaled_sum(args, replaced) if node.is_Mul else None
             out = (node.func(*args) if scaled is None else scaled, True)
@@ -111,6 +113,27 @@ def holds(expr: Any, symbol: Any, without: set) -> bool:
         if node in without:
             continue
         if node == symbol:
+            return True
+        walked.append(node)
+        stack.extend(a for a in node.args if isinstance(a, sp.Basic))
+    without.update(walked)
+    return False
+
+
+def holds_kind(expr: Any, kind: type, without: set) -> bool:
+    """Whether ``expr`` holds a subexpression of type ``kind`` (``expr.has(kind)``); ``without`` remembers
+    the subexpressions found without one (each walked once over many expressions that share them).
+
+    >>> x = sp.Symbol("x")
+    >>> holds_kind(sp.sin(x) + 1, sp.sin, set()), holds_kind(x + 1, sp.sin, set())
+    (True, False)
+    """
+    stack, walked = [expr], []
+    while stack:
+        node = stack.pop()
+        if node in without:
+            continue
+        if isinstance(node, kind):
             return True
         walked.append(node)
         stack.extend(a for a in node.args if isinstance(a, sp.Basic))

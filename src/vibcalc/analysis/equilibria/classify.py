@@ -22,6 +22,7 @@ from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext
 from vibcalc.analysis.linear.condense import massless_limit, model_geometry
 from vibcalc.analysis.linear.linearize import PointMatrices
 from vibcalc.analysis.modal.eigen import BANDED_FROM, banded_eigh
+from vibcalc.analysis.rational import is_rational
 
 
 def tangent_eigenvalues(ctx: EquilibriumContext, at: PointMatrices) -> Any:
@@ -29,7 +30,7 @@ def tangent_eigenvalues(ctx: EquilibriumContext, at: PointMatrices) -> Any:
     values = ctx.forms.values
     K = at.project(at.stiffness)
     M = at.project(at.mass)
-    if K.xreplace(values).free_symbols | M.xreplace(values).free_symbols:
+    if any(not is_rational(X) and X.xreplace(values).free_symbols for X in (K, M)):
         return None
     import numpy as np
 
@@ -168,7 +169,16 @@ def positive_conditions(ctx: EquilibriumContext, exprs: list) -> Any:
 
 def numeric_values(eq: Equilibrium, values: dict) -> dict:
     """The coordinates of ``eq`` that are numbers at ``values``, as floats by name."""
-    return {str(q): float(v.xreplace(values)) for q, v in eq.values.items() if not v.xreplace(values).free_symbols}
+    valued: dict = {}  # each distinct value once (a pendulum's 320 coordinates hold 0 and π)
+    for v in eq.values.values():
+        if v not in valued:
+            valued[v] = v.xreplace(values)
+    # a plain Symbol prints as its name: str() of each (the printer) costs more than the rest
+    return {
+        q.name if type(q) is sp.Symbol else str(q): float(valued[v])
+        for q, v in eq.values.items()
+        if not valued[v].free_symbols
+    }
 
 
 def singular_mass(ctx: EquilibriumContext, M: sp.Matrix) -> bool:
@@ -177,7 +187,9 @@ def singular_mass(ctx: EquilibriumContext, M: sp.Matrix) -> bool:
         return False
     values = ctx.forms.values
     # whether every entry is a number with the values (asked of the nonzero entries, not of a rebuilt n × n matrix)
-    if not any(getattr(e.xreplace(values), "free_symbols", ()) for e in M.todok().values() if not e.is_Number):
+    if is_rational(M) or not any(
+        getattr(e.xreplace(values), "free_symbols", ()) for e in M.todok().values() if not e.is_Number
+    ):
         import numpy as np
 
         Mn = su.to_numpy(M, values)

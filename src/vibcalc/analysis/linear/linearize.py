@@ -25,6 +25,7 @@ import sympy as sp
 
 from vibcalc.analysis import limits as lim
 from vibcalc.analysis.forms import StaticForms, mass_matrix
+from vibcalc.analysis.rational import is_rational
 from vibcalc.analysis.support import trig_time
 from vibcalc.errors import Source, VibcalcError
 from vibcalc.mechanics import Reduction
@@ -108,9 +109,16 @@ def _or(outcome: tuple, fallback: sp.Expr) -> sp.Expr:
     return value if ok else fallback
 
 
+def _has_time(matrix: sp.Matrix, t: sp.Symbol) -> bool:
+    """``matrix.has(t)``, answered at once for a matrix of numbers (a pendulum's exact M: no entry walked)."""
+    return not is_rational(matrix) and matrix.has(t)
+
+
 def _trig_time(matrix: sp.Matrix, forms: StaticForms, deadline: Deadline) -> sp.Matrix:
     """``trig_time`` of every entry (each entry that holds t: the others, a 320-link pendulum's 102,400
     integers, are left as they are without a call each)."""
+    if is_rational(matrix):  # numbers alone (a pendulum's exact M): nothing holds t
+        return matrix.copy()
     moving = {ij: e for ij, e in matrix.todok().items() if not e.is_Number and e.has(forms.t)}
     if not moving:
         return matrix.copy()
@@ -287,7 +295,7 @@ def linearize(
         cleaned = {
             name: without_vanishing_time_terms(getattr(linearization, name), forms.t, parameters)
             for name in names
-            if getattr(linearization, name).has(forms.t)
+            if _has_time(getattr(linearization, name), forms.t)
         }
         linearization = replace(linearization, **cleaned) if cleaned else linearization
     if any(f != 0 for f in damping_at_rest(forms, values, deadline)):
@@ -302,7 +310,7 @@ def linearize(
         ("damping", linearization.damping_matrix),
         ("gyroscopic", linearization.gyroscopic_matrix),
     ):
-        if matrix.has(forms.t):
+        if _has_time(matrix, forms.t):
             raise VibcalcError(
                 f"the linearized {name} matrix depends on time",
                 hint="prescribed motion must be steady (e.g. constant rotation) for natural frequencies to exist",
