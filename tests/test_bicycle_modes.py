@@ -50,21 +50,23 @@ def _complex_shape(shape, phases) -> np.ndarray:
 
 def _check_against_the_paper(coordinates, modes, v: float) -> None:
     """Every moving mode's (φ, δ) is the paper's eigenvector of its first eigenvalue; the rear wheel's
-    angle thR is still in it, and the rigid-body mode is thR alone."""
-    assert list(coordinates) == ["phi", "delta", "thR"]
+    angle thR is still in it, and the rigid-body mode is thR alone (the dependent coordinates' entries:
+    tests/test_dependent_amplitudes.py)."""
+    assert list(coordinates) == ["x", "y", "psi", "phi", "theta", "delta", "thR", "thF"]
+    at = [list(coordinates).index(name) for name in ("phi", "delta", "thR")]
     paper = _paper_modes(v)
     moving = [md for md in modes if md["kind"] != "rigid-body"]
     assert len(moving) == 3  # weave, capsize, castering
     for md in moving:
-        shape = _complex_shape(md["shape"], md["shape_phase_deg"])
+        shape = _complex_shape(md["shape"], md["shape_phase_deg"])[at]
         s = md["eigenvalues"][0]
         truth_s, truth = min(paper, key=lambda p: abs(p[0] - s))
         assert abs(truth_s - s) < 1e-10 * abs(s)
         assert abs(shape[2]) < 1e-12  # thR does not take part
-        assert max(abs(shape)) == pytest.approx(1.0, abs=1e-14)  # largest component 1
+        assert max(abs(shape)) == pytest.approx(1.0, abs=1e-14)  # largest independent component 1
         assert _same_up_to_scale(shape[:2], truth) < 1e-8
     (rigid,) = (md for md in modes if md["kind"] == "rigid-body")
-    assert np.allclose(rigid["shape"], [0, 0, 1], atol=1e-12)
+    assert np.allclose([rigid["shape"][i] for i in at], [0, 0, 1], atol=1e-12)
 
 
 def _plain_modes(result) -> list[dict]:
@@ -93,9 +95,9 @@ def test_bicycle_shapes_in_json_and_every_format():
         {**md, "eigenvalues": [complex(e["re"], e["im"]) for e in md["eigenvalues_per_s"]]} for md in data["modes"]
     ]
     _check_against_the_paper(data["mode_coordinates"], modes, 5.0)
-    assert any("x, y, psi, theta, thF are left out" in note for note in data["notes"])
+    assert any("dependent coordinates x, y, psi, theta, thF follow" in note for note in data["notes"])
     weave = next(md for md in data["modes"] if md["kind"] == "oscillatory")
-    lean = f"{weave['shape'][0]:.6g}"  # -0.770503: the lean's signed magnitude, δ's 1
+    lean = f"{weave['shape'][3]:.6g}"  # -0.770503: the lean's signed magnitude, δ's 1
     assert lean == "-0.770503"
     for fmt in ("table", "plain", "tsv", "markdown", "latex", "html"):
         out = runner.invoke(app, ["modes", "--format", fmt, str(BICYCLE), "--set", "v=5"])
@@ -103,11 +105,10 @@ def test_bicycle_shapes_in_json_and_every_format():
         assert "0.77050" in out.stdout and "10.003" in out.stdout, fmt  # the weave's lean and its phase [deg]
 
 
-def test_modes_of_a_symbolic_nonholonomic_steady_motion_still_refuse_at_the_constraint():
-    out = CliRunner().invoke(app, ["modes", str(PROBLEMS_DIR / "rolling-disc.txt")])
-    assert out.exit_code == 1
-    assert "'modes' does not handle velocity constraints" in out.stderr
-    assert "rolling-disc.txt:28:1" in out.stderr
+def test_modes_of_a_symbolic_nonholonomic_steady_motion_have_every_coordinate():
+    out = CliRunner().invoke(app, ["modes", "--json", str(PROBLEMS_DIR / "rolling-disc.txt")])
+    assert out.exit_code == 0, out.output
+    assert json.loads(out.stdout)["mode_coordinates"] == ["psi", "theta", "phi", "x", "y"]
 
 
 @pytest.mark.slow

@@ -160,12 +160,9 @@ def test_working_says_how_the_equations_are_formed(disc):
     assert "Lagrange's equations" not in titles  # the equations without their constraint forces are not shown
 
 
-@pytest.mark.parametrize("command", ["modes"])
-def test_commands_without_velocity_constraints_refuse_at_the_line(disc, command):
-    with pytest.raises(vibcalc.VibcalcError) as info:
-        getattr(disc, command)()
-    assert info.value.span.line == DISC.read_text().splitlines().index("rolling D axis y radius r on ground") + 1
-    assert "velocity constraints" in info.value.message
+def test_modes_of_the_disc_answer_every_coordinate(disc):
+    result = disc.modes()
+    assert list(result.mode_coordinates) == ["psi", "theta", "phi", "x", "y"]
 
 
 def test_no_rate_is_refused(disc):
@@ -297,7 +294,7 @@ def test_working_in_every_format(fmt):
         assert "?" not in result.stdout  # every character of the steps has its LaTeX
 
 
-@pytest.mark.parametrize("command", ["modes", "response", "backbone"])
+@pytest.mark.parametrize("command", ["response", "backbone"])
 def test_cli_commands_refuse_velocity_constraints(tmp_path, command):
     from typer.testing import CliRunner
 
@@ -313,10 +310,10 @@ def test_cli_commands_refuse_velocity_constraints(tmp_path, command):
     assert f"{path}:6:1: error" in result.stderr and "velocity constraints" in result.stderr
 
 
-def test_the_dependent_coordinates_have_no_shape_entry(disc):
-    """The contact point's x and y follow the rolling constraint's rates: the linearization over (ψ, θ, φ)
-    does not give their amplitudes, and the 0 its tangent basis maps them to is not their motion (with
-    heading ψ, y' = r Ω ψ: y moves in the lean mode). JSON writes null there, never 0."""
+def test_the_dependent_coordinates_have_their_amplitudes(disc):
+    """The contact point's x and y follow the rolling constraint's rates: with heading ψ, y' = r Ω ψ, so
+    y = r Ω ψ / s in the lean mode (tests/test_dependent_amplitudes.py checks it against KanesMethod);
+    in the modes with s = 0 they are not fixed: JSON writes null there, never 0."""
     import json as json_module
     from importlib import resources
 
@@ -328,5 +325,8 @@ def test_the_dependent_coordinates_have_no_shape_entry(disc):
     names = doc["coordinates"]
     lean = next(m for m in doc["modes"] if m["kind"] == "oscillatory")
     by_name = dict(zip(names, lean["shape"]))
-    assert by_name["x"] is None and by_name["y"] is None
+    assert by_name["x"] == 0.0 and abs(by_name["y"]) == pytest.approx(1 / math.sqrt(1.6), rel=1e-12)
     assert by_name["psi"] == 1.0 and isinstance(by_name["theta"], float) and by_name["theta"] != 0
+    for mode in doc["modes"]:
+        if mode["kind"] == "rigid-body":
+            assert dict(zip(names, mode["shape"]))["x"] is None

@@ -26,6 +26,9 @@ class Summary:
     coordinates: tuple[str, ...]
     generalized: tuple[str, ...]
     sentence: str
+    # under velocity constraints: the coordinates whose speeds are the motion's DOF, and the others
+    independent: tuple[str, ...] = ()
+    dependent: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)

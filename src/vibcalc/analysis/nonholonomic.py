@@ -393,6 +393,7 @@ def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> Cons
         tangent_basis=basis,
         with_multipliers=False,
         undetermined=tuple(i for i in range(n) if i not in independent),
+        kinematics=linearized_rows(A, rates, qs, point),
     )
     shown = {qs[i]: point[qs[i]] for i in independent if i not in moving}
     steady = Equilibrium(
@@ -416,3 +417,11 @@ def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> Cons
         linearization=linearization,
         maggi=maggi,
     )
+
+
+def linearized_rows(A: sp.Matrix, rates: list, qs: list, point: dict) -> tuple[sp.Matrix, sp.Matrix]:
+    """The velocity constraints A(q) q̇ = 0 linearized about the steady rates q̇* at ``point``: (P, R) with
+    P δq + R δq̇ = 0, P = ∂(A q̇*)/∂q and R = A there (the rates held, the coordinates varied)."""
+    steady = sp.Matrix(rates)
+    P = (A * steady).jacobian(qs).xreplace(point) if A.rows else sp.zeros(0, len(qs))
+    return P.applyfunc(sp.expand), A.xreplace(point)

@@ -66,6 +66,7 @@ def numeric_constrained_motion(mech: Mechanics, about: dict, swept: bool = False
         tangent_basis=basis,
         with_multipliers=False,
         undetermined=tuple(i for i, name in enumerate(names) if name not in found.independent),
+        kinematics=_kinematics(found),
     )
     moving = {n for n, e in zip(names, found.unit_rates) if abs(e) > 0}
     shown = {
@@ -100,3 +101,21 @@ def numeric_constrained_motion(mech: Mechanics, about: dict, swept: bool = False
         maggi=None,
         numeric=found,
     )
+
+
+def _kinematics(found) -> tuple[sp.Matrix, sp.Matrix]:
+    """(P, R), P δq + R δq̇ = 0: the position constraints' Φ_q (R = 0) above the rolling rows linearized,
+    ρ ∂(A q̇*)/∂q and A (the rates ρ times the unit rates; ρ stays a symbol in a sweep)."""
+    import numpy as np
+
+    Phi_q, A, H = found.position_rows, found.rows, found.rate_rows
+    scale = max(1.0, float(np.max(np.abs(np.vstack([Phi_q, A, H])))))
+
+    def entries(X, factor=sp.Integer(1)) -> sp.Matrix:
+        return sp.Matrix(
+            X.shape[0], X.shape[1], lambda i, j: sp.Float(X[i, j], 15) * factor if abs(X[i, j]) > 1e-14 * scale else 0
+        )
+
+    P = sp.Matrix.vstack(entries(Phi_q), entries(H, found.rate))
+    R = sp.Matrix.vstack(sp.zeros(*Phi_q.shape), entries(A))
+    return P, R

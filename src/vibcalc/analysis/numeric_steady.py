@@ -72,6 +72,7 @@ class NumericSteady:
     rows: Any  # A at q₀
     speeds: Any  # B = T B̃ at q₀: q̇ = B u (every coordinate's rate per independent speed)
     coefficients: tuple[Any, ...]  # M, D₀, D₁, D₂, K₀, K₁, K₂ (numpy; D₂ is 0)
+    rate_rows: Any = None  # ∂(A q̇*)/∂q at q₀ per unit of the steady rate (A q̇ is linear in q̇)
 
 
 def _refuse(mech: Mechanics, message: str, span: Any = None, hint: str = "") -> PhysicsError:
@@ -307,6 +308,12 @@ def numeric_steady(mech: Mechanics, about: dict, swept: bool = False) -> Numeric
         rows=A,
         speeds=T @ Bt,
         coefficients=(M, *coefficients[1], *coefficients[2]),
+        rate_rows=np.array(
+            [
+                j.gradient[:n]
+                for j in _jets(system, system.point(q0, unit), "velocity constraint", system.row_spans, system.rows)
+            ]
+        ).reshape(len(rows), n),
     )
 
 

@@ -69,9 +69,28 @@ def summary(problem, reduced) -> Summary:
             f"; coordinates kept: {names(generalized)}, tied by {plural(implicit, 'constraint')} "
             f"kept with {'a multiplier' if implicit == 1 else 'multipliers'}"
         )
-    elif generalized:
+    elif generalized and not reduced.independent:
         sentence += f"; generalized coordinates: {names(generalized)}"
-    return Summary(problem.title, problem.file, problem.dof, problem.coordinates, generalized, sentence)
+    if reduced.independent:  # velocity constraints: which speeds are the motion's, which follow
+        by_rates = [c for c in reduced.dependent if c not in reduced.by_position]
+        parts = [f"{names(by_rates)} (their rates fixed by the velocity constraints)"] if by_rates else []
+        if reduced.by_position:
+            fixing = "constraint" if len(reduced.by_position) == implicit == 1 else "constraints"
+            parts.insert(0, f"{names(reduced.by_position)} (fixed by the position {fixing})")
+        sentence += (
+            f"; independent coordinates (their speeds the motion's degrees of freedom): {names(reduced.independent)}"
+            f"; dependent: {', '.join(parts)}"
+        )
+    return Summary(
+        problem.title,
+        problem.file,
+        problem.dof,
+        problem.coordinates,
+        generalized,
+        sentence,
+        independent=reduced.independent,
+        dependent=reduced.dependent,
+    )
 
 
 def equilibria(statics) -> list[Statement]:
@@ -194,10 +213,17 @@ def shape_tables(modal) -> list[Table]:
             Column(f"mode{md.index}", f"mode {md.index}", kind=kind, digits=6) for md in shaped
         )
         rows = tuple(
-            (sp.Symbol(name), *[getattr(md, attribute)[i] for md in shaped]) for i, name in enumerate(modal.coordinates)
+            (sp.Symbol(name), *[_known(getattr(md, attribute)[i]) for md in shaped])
+            for i, name in enumerate(modal.coordinates)
         )
         out.append(Table(key, title, columns, rows))
     return out
+
+
+def _known(value):
+    """A shape's entry, or None (drawn '-') for NaN: an amplitude the linearization does not fix (a
+    velocity-constrained system's dependent coordinate in a mode with s = 0)."""
+    return None if isinstance(value, float) and value != value else value
 
 
 def selection_notes(modal) -> list[Note]:

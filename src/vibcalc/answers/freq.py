@@ -92,7 +92,9 @@ def analysed(
     summary = ProblemSummary.of(problem)
     answer = kind(
         problem=summary,
-        reduced=Reduced.of(analysis.mech.reduction),
+        reduced=Reduced.of(analysis.mech.reduction).split(
+            analysis.constrained if problem.velocity_constraints else None
+        ),
         notes=(*summary.unit_notes, *notes(analysis)),
         findings=findings(found),
         steps=tuple(working(analysis.mech, analysis, kind.STAGES)) if show_steps else None,

@@ -8,7 +8,6 @@ from typing import TYPE_CHECKING
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.freq import SHAPE_STAGES, Frequencies, analysed
-from vibcalc.answers.running import refuse_velocity_constraints
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 if TYPE_CHECKING:
@@ -76,7 +75,8 @@ def shapes_analysed(
     show_steps: bool = False,
 ) -> tuple[ModeShapes, Analysis]:
     """:func:`mode_shapes`' answer and the analysis behind it (for a picture of the modes). Under velocity
-    constraints only a steady motion linearized in numbers has shapes (over its independent coordinates)."""
+    constraints the shapes hold every coordinate: the dependent ones' entries follow from the linearized
+    constraints (null where a mode with s = 0 leaves them free: :mod:`vibcalc.analysis.modal.dependent`)."""
     answer, analysis = analysed(
         problem,
         about,
@@ -86,11 +86,8 @@ def shapes_analysed(
         modes=modes,
         kind=ModeShapes,
         export=export,
-        check=_answerable,
     )
     assert isinstance(answer, ModeShapes)
-    if problem.velocity_constraints:
-        answer = _independent_shapes(answer, analysis)
     return answer, analysis
 
 
@@ -107,42 +104,3 @@ def refuse_drawing(problem: m.Problem) -> None:
             hint="the shapes are in the table and the JSON ('mode_coordinates')",
             source=problem.source,
         )
-
-
-def _answerable(analysis: Analysis) -> None:
-    """Velocity constraints: only the numeric linearization's shapes are answered (its M, D, K are in the
-    independent coordinates alone); Maggi's symbolic route refuses at the constraint's line."""
-    from vibcalc.analysis.numeric_steady import numeric_route
-
-    if analysis.problem.velocity_constraints and not numeric_route(analysis.mech):
-        refuse_velocity_constraints(analysis.problem, "modes")
-
-
-def _independent_shapes(answer: ModeShapes, analysis: Analysis) -> ModeShapes:
-    """The shapes over the independent coordinates only: a dependent coordinate's entry (the rows' speeds,
-    the pitch) is not its amplitude (its rate follows from the constraints), so it is left out, not shown 0."""
-    from dataclasses import replace
-
-    from vibcalc.working.answer_notes import Note, NoteKind
-
-    constrained = analysis.constrained
-    assert constrained is not None and constrained.numeric is not None
-    names = list(analysis.coordinate_names)
-    kept = list(constrained.independent)
-    at = [names.index(name) for name in kept]
-
-    def part(values):
-        return None if values is None else [float(values[i]) for i in at]
-
-    modes = tuple(
-        replace(md, shape=part(md.shape), shape_phase_deg=part(md.shape_phase_deg), initial_state=None)
-        for md in answer.findings.modal.modes
-    )
-    modal = replace(answer.findings.modal, modes=modes, coordinates=tuple(kept))
-    left = [name for name in names if name not in kept]
-    note = Note(
-        NoteKind.STEADY,
-        f"the shapes are over the independent coordinates {', '.join(kept)}; {', '.join(left)} are left out: "
-        "their motion follows from the constraints (their rates from the independent speeds)",
-    )
-    return replace(answer, findings=replace(answer.findings, modal=modal), notes=(*answer.notes, note))

@@ -8,7 +8,7 @@ sections in the schema's one order, so that every command writes its keys in the
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 from vibcalc import model as m
@@ -126,6 +126,11 @@ class Reduced:
     eliminated: tuple[tuple[str, Any], ...]
     implicit: int
     warnings: tuple[Any, ...] = ()  # what the reduction warns of (errors.ProblemWarning)
+    # under velocity constraints, as the analysis chose them: the coordinates whose speeds are the motion's
+    # degrees of freedom, and the others, those a position constraint fixes first (a bicycle's pitch)
+    independent: tuple[str, ...] = ()
+    dependent: tuple[str, ...] = ()
+    by_position: tuple[str, ...] = ()
 
     @classmethod
     def of(cls, reduction: Reduction) -> Reduced:
@@ -135,6 +140,20 @@ class Reduced:
             tuple((str(k.func.__name__), v) for k, v in reduction.eliminated.items()),
             len(reduction.implicit),
             tuple(reduction.warnings),
+        )
+
+    def split(self, motion: Any) -> Reduced:
+        """This reduction with the independent and dependent coordinates of a
+        :class:`~vibcalc.analysis.nonholonomic.ConstrainedMotion` (itself without one)."""
+        if motion is None:
+            return self
+        numeric = motion.numeric
+        by_position = tuple(numeric.by_position) if numeric is not None else ()
+        return replace(
+            self,
+            independent=tuple(motion.independent),
+            dependent=tuple(c for c in self.generalized if c not in motion.independent),
+            by_position=by_position,
         )
 
 

@@ -50,7 +50,13 @@ def render_plain(doc: d.Document, options: RenderOptions, tsv: bool = False) -> 
             comment(block.title if block.title == block.file else f"{block.title} ({block.file})")
             comment(
                 f"dof {'inf' if block.dof is None else block.dof} coordinates {','.join(block.coordinates)}"
-                + (f" generalized {','.join(block.generalized)}" if block.generalized else "")
+                + (
+                    f" independent {','.join(block.independent)} dependent {','.join(block.dependent)}"
+                    if block.independent
+                    else f" generalized {','.join(block.generalized)}"
+                    if block.generalized
+                    else ""
+                )
             )
         elif isinstance(block, d.Statement):
             values = " ".join(f"{_expr(f.lhs)}={field(f.rhs)}" for f in block.formulas)  # names stay keys

@@ -127,6 +127,8 @@ def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
         out.extend((NoteKind.TIME, text) for text in time_notes(analysis))
     if analysis.has("constrained") and (motion := analysis.constrained) is not None and motion.numeric is not None:
         add(NoteKind.STEADY, NUMERIC_TEXT)
+    if analysis.has("constrained") and analysis.constrained is not None and analysis.has("modes"):
+        add(NoteKind.STEADY, dependent_text(analysis))
     if analysis.problem.steady and analysis.has("steady") and (steady := analysis.steady) is not None:
         add(
             NoteKind.STEADY,
@@ -172,6 +174,30 @@ def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
                 "value of the parameters; the modes are listed as found",
             )
     return out
+
+
+def dependent_text(analysis: Analysis) -> str:
+    """What a velocity-constrained system's shapes say of its dependent coordinates, and where they say
+    nothing (a mode with s = 0)."""
+    names = list(analysis.coordinate_names)
+    motion = analysis.constrained
+    assert motion is not None
+    dependent = [i for i, name in enumerate(names) if name not in motion.independent]
+    text = (
+        f"the shapes' entries of the dependent coordinates {', '.join(names[i] for i in dependent)} follow from "
+        "the linearized constraints: in a mode δq = φ e^(s·t) they solve P φ + s R φ = 0 (the position "
+        "constraints' rows Φ_q, and A(q) q̇ = 0 linearized about the steady rates: P = ∂(A q̇*)/∂q, R = A)"
+    )
+    unknown = [
+        md.index for md in analysis.modes if md.shape is not None and any(md.shape[i] != md.shape[i] for i in dependent)
+    ]
+    if unknown:
+        which = "mode" if len(unknown) == 1 else "modes"
+        text += (
+            f"; in {which} {', '.join(map(str, unknown))} (s = 0) the velocity constraints fix their rates, not "
+            "their positions (the steady motion shifted along them is one too): no entry there (null)"
+        )
+    return text
 
 
 def time_notes(analysis: Analysis) -> list[str]:

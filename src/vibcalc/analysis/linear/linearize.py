@@ -63,6 +63,9 @@ class Linearization:
     # the coordinates (indices) whose small motion the linearization does not give: those velocity
     # constraints make dependent (their rates follow, their amplitudes are not computed): no shape entry
     undetermined: tuple[int, ...] = ()
+    # velocity constraints: their linearization over every coordinate, (P, R) with P δq + R δq̇ = 0 (the
+    # position constraints' Φ_q rows with R = 0 beside them), from which a mode's dependent entries follow
+    kinematics: tuple[sp.Matrix, sp.Matrix] | None = None
 
     @property
     def damped(self) -> bool:

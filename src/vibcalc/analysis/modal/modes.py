@@ -229,7 +229,11 @@ def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Dea
     mapped to the coordinates (through the tangent basis for implicit
     constraints), scaled so that the first nonzero entry is 1. When the modes
     have numbers, only the lowest ``Limits.shapes`` get one, so that they never hold the numbers up;
-    each step is within the matrix and simplify limits (:class:`~vibcalc.runtime.deadline.Limits`)."""
+    each step is within the matrix and simplify limits (:class:`~vibcalc.runtime.deadline.Limits`). None under
+    velocity constraints: the null vector gives the independent coordinates only, and the dependent ones'
+    entries (in numbers, :mod:`~vibcalc.analysis.modal.dependent`) are complex where s = iω is."""
+    if lin.undetermined:
+        return found
     M, K = lin.mass_matrix, lin.stiffness_matrix
     N = lin.tangent_basis
     numbers = any(mode.omega is not None or mode.growth_rate is not None for mode in found)
@@ -312,7 +316,12 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
     N = lin.tangent_basis
     found = modes_of_numbers(results, su.to_numpy(N, values) if N is not None else None)
     rows = lin.undetermined  # a rolling disc's contact point: the 0 N maps it to is not its motion
-    return [replace(md, shape=blank(md.shape, rows), shape_phase_deg=blank(md.shape_phase_deg, rows)) for md in found]
+    found = [replace(md, shape=blank(md.shape, rows), shape_phase_deg=blank(md.shape_phase_deg, rows)) for md in found]
+    if rows and lin.kinematics is not None:  # their amplitudes from the linearized constraints, where λ fixes them
+        from vibcalc.analysis.modal.dependent import kinematic_modes
+
+        found = kinematic_modes(found, lin.kinematics, rows, values)
+    return found
 
 
 def assembled_modes(system: AssembledSystem, count: int | None = None) -> list[Mode]:
