@@ -172,3 +172,34 @@ def test_velocity_constraint_shapes_have_no_false_closed_form():
     (md,) = problem.modes().modes
     assert md.shape == pytest.approx([1.0, 2.0], rel=1e-12)
     assert md.shape_closed_form is None
+
+
+def _step_texts(path, fmt: str) -> str:
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    out = CliRunner().invoke(app, ["modes", "--show-steps", "--format", fmt, str(path)])
+    assert out.exit_code == 0, out.output
+    return out.stdout
+
+
+def test_disc_show_steps_has_the_shape_steps_in_every_format():
+    import json
+
+    steps = json.loads(_step_texts(DISC, "json"))["steps"]
+    titles = [step["title"] for step in steps]
+    assert titles[-4:] == ["Linearized constraints", "Mode shape 1", "Mode shape 2", "Mode shape 3"]
+    lean = steps[-1]
+    assert "0.790569415" in lean["formula"][-1]["latex"]  # y = r Ω ψ / s
+    assert "not fixed" in steps[-2]["explanation"]  # s = 0: x, y free
+    for fmt in ("table", "plain", "markdown", "latex", "html"):
+        text = _step_texts(DISC, fmt)
+        assert "Mode shape 3" in text and "0.790569415" in text, fmt
+
+
+@pytest.mark.slow
+def test_bicycle_show_steps_has_the_yaw_of_the_weave():
+    text = _step_texts(BICYCLE, "plain")
+    assert "# Linearized constraints" in text and "# Mode shape 3" in text
+    assert "-0.1014221958 - 1.013595551·I" in text  # ψ of the weave, per unit δ (the paper's formula above)

@@ -46,7 +46,7 @@ from vibcalc.working.nonholonomic import (
     multiplier_steps,
 )
 from vibcalc.working.numeric_steady import numeric_steady_steps
-from vibcalc.working.shapes import shape_steps
+from vibcalc.working.shapes import constrained_shape_steps, shape_steps
 from vibcalc.working.statics import equilibrium_steps, floquet_steps, steady_steps
 
 # ---- the order --------------------------------------------------------------------------------
@@ -119,6 +119,14 @@ def _constrained_linear(analysis: Analysis) -> list[Step]:
     return constrained_linear_steps(constrained) if constrained is not None else []
 
 
+def _shapes(analysis: Analysis, values: dict) -> list[Step]:
+    """The mode shapes' working; under velocity constraints the dependent entries from the constraints."""
+    lin = analysis.reduced
+    if lin.kinematics is not None and lin.undetermined:
+        return constrained_shape_steps(lin, analysis.modes, values, list(analysis.coordinate_names))
+    return shape_steps(lin, analysis.modes, values)
+
+
 ORDER: tuple[tuple[str, Builder], ...] = (
     ("constraints", lambda mech, a: constraint_steps(mech.problem, mech.reduction)),
     ("constraints", _symbolic(lambda mech, a: constraint_rows_steps(mech))),
@@ -143,7 +151,7 @@ ORDER: tuple[tuple[str, Builder], ...] = (
     ("modes", lambda mech, a: damped_characteristic_steps(_analysis(a).reduced, mech.problem.values, mech.deadline)),
     ("modes", lambda mech, a: frequency_steps(_analysis(a).modes)),
     ("modes", lambda mech, a: damping_ratio_steps(_analysis(a).reduced, _analysis(a).modes)),
-    ("shapes", lambda mech, a: shape_steps(_analysis(a).reduced, _analysis(a).modes, mech.problem.values)),
+    ("shapes", lambda mech, a: _shapes(_analysis(a), mech.problem.values)),
 )
 """The textbook order of the working: (stage, builder) pairs."""
 

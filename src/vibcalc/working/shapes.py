@@ -186,3 +186,91 @@ def _normalisation_steps(lin: Linearization, shaped: list[Mode], values: dict) -
             "shapes",
         ),
     ]
+
+
+def _complex_number(z: complex) -> Any:
+    """z as the working shows it: real and imaginary parts to 10 significant digits (a complex sum of
+    full-precision floats would print the part it negates with all 15), rounding noise (1e-12) as 0."""
+    scale = max(1.0, abs(z)) * 1e-12
+    re, im = (0.0 if abs(x) <= scale else x for x in (z.real, z.imag))
+    if not im:
+        return number(re)
+
+    def short(x: float) -> Any:
+        return sp.Integer(int(x)) if x == int(x) else sp.Float(f"{x:.10g}")
+
+    return short(re) + short(im) * sp.I if re else short(im) * sp.I
+
+
+def constrained_shape_steps(lin: Linearization, modes: list[Mode], values: dict, every: list[str]) -> list[Step]:
+    """Under velocity constraints: the linearized constraints P δq + R δq̇ = 0 over every coordinate, then
+    per mode its eigenvalue s, the independent entries (the reduced M, D, K's eigenvector) and the dependent
+    ones solving (P_D + s R_D)φ_D = −(P_I + s R_I)φ_I (:mod:`vibcalc.analysis.modal.dependent`); ``every``:
+    every coordinate's name, in the file's order."""
+    import cmath
+    import math
+
+    import numpy as np
+
+    from vibcalc.analysis.modal.dependent import kinematic_numbers
+
+    assert lin.kinematics is not None
+    P, R = kinematic_numbers(lin.kinematics, values)
+    scale = max(1.0, float(np.max(np.abs(np.vstack([P, R]))))) if P.size else 1.0
+    dependent = [every[i] for i in lin.undetermined]
+    independent = [name for i, name in enumerate(every) if i not in lin.undetermined]
+    steps = [
+        Step(
+            "Linearized constraints",
+            [
+                Labelled("P", _chopped(P, scale)),
+                Labelled("R", _chopped(R, scale)),
+            ],
+            "P δq + R δq̇ = 0 over every coordinate ("
+            + ", ".join(symbol_text(name) for name in every)
+            + "): the position constraints' rows Φ_q (R = 0 there), and A(q) q̇ = 0 about the steady rates "
+            "q̇*: R = A, P = ∂(A q̇*)/∂q; in a mode δq = φ e^(s·t) they fix the dependent entries "
+            + ", ".join(symbol_text(name) for name in dependent),
+            "shapes",
+        )
+    ]
+    for md in modes:
+        if md.shape is None or not md.eigenvalues:
+            continue
+        i = md.index
+        phases = [0.0] * len(md.shape) if md.shape_phase_deg is None else list(md.shape_phase_deg)
+        phi = [
+            complex("nan") if math.isnan(a) else a * cmath.exp(1j * math.radians(b if not math.isnan(b) else 0.0))
+            for a, b in zip(md.shape, phases)
+        ]
+        s = 0j if md.kind == "rigid-body" else complex(md.eigenvalues[0])
+        known = [z for k, z in enumerate(phi) if k not in lin.undetermined]
+        fixed = [(every[k], phi[k]) for k in lin.undetermined if not cmath.isnan(phi[k])]
+        loose = [every[k] for k in lin.undetermined if cmath.isnan(phi[k])]
+        formulas: list[Any] = [
+            Labelled(f"s{_sub(i)}", _complex_number(s), rf"s_{{{i}}}"),
+            sp.Eq(
+                sp.Matrix([sp.Symbol(name) for name in independent]),
+                sp.Matrix([_complex_number(z) for z in known]),
+                evaluate=False,
+            ),
+        ]
+        if fixed:
+            formulas.append(
+                sp.Eq(
+                    sp.Matrix([sp.Symbol(name) for name, _ in fixed]),
+                    sp.Matrix([_complex_number(z) for _, z in fixed]),
+                    evaluate=False,
+                )
+            )
+        explanation = (
+            f"the independent entries: the eigenvector of s{_sub(i)}²M + s{_sub(i)}D + K (largest 1); the dependent "
+            f"ones from (P_D + s{_sub(i)}R_D)φ_D = −(P_I + s{_sub(i)}R_I)φ_I"
+        )
+        if loose:
+            explanation += (
+                f"; {', '.join(symbol_text(name) for name in loose)} not fixed: at s = 0 the velocity constraints "
+                "fix their rates, not their positions"
+            )
+        steps.append(Step(f"Mode shape {i}", formulas, explanation, "shapes"))
+    return steps

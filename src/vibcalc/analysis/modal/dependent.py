@@ -32,9 +32,13 @@ def kinematic_modes(modes: list, rows: tuple[sp.Matrix, sp.Matrix], dependent: t
     constraints ``rows`` = (P, R) (the module's docstring) where the mode's eigenvalue fixes them."""
     import numpy as np
 
-    P = _numbers(rows[0], values)
-    R = _numbers(rows[1], values)
+    P, R = kinematic_numbers(rows, values)
     return [_with_dependent(md, P, R, list(dependent), np) for md in modes]
+
+
+def kinematic_numbers(rows: tuple[sp.Matrix, sp.Matrix], values: dict) -> tuple[Any, Any]:
+    """(P, R) of the linearized constraints in numbers (numpy), the parameters' ``values`` put in."""
+    return _numbers(rows[0], values), _numbers(rows[1], values)
 
 
 def _numbers(matrix: sp.Matrix, values: dict) -> Any:
