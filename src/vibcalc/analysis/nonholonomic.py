@@ -28,6 +28,7 @@ import sympy as sp
 from vibcalc.analysis import support as su
 from vibcalc.analysis.equilibria.search import Equilibrium, EquilibriumSearch
 from vibcalc.analysis.linear.linearize import Linearization, PointMatrices
+from vibcalc.analysis.modal.dependent import linearized_rows
 from vibcalc.errors import PhysicsError
 from vibcalc.mechanics import Mechanics
 from vibcalc.runtime.deadline import Deadline
@@ -417,11 +418,3 @@ def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> Cons
         linearization=linearization,
         maggi=maggi,
     )
-
-
-def linearized_rows(A: sp.Matrix, rates: list, qs: list, point: dict) -> tuple[sp.Matrix, sp.Matrix]:
-    """The velocity constraints A(q) q̇ = 0 linearized about the steady rates q̇* at ``point``: (P, R) with
-    P δq + R δq̇ = 0, P = ∂(A q̇*)/∂q and R = A there (the rates held, the coordinates varied)."""
-    steady = sp.Matrix(rates)
-    P = (A * steady).jacobian(qs).xreplace(point) if A.rows else sp.zeros(0, len(qs))
-    return P.applyfunc(sp.expand), A.xreplace(point)

@@ -24,6 +24,10 @@ constraints that stay implicit. No symbolic T is formed. The recipe, all in numb
 The result is quadratic in the steady rate ρ (L is quadratic in the rates): M constant, D = D₀ + ρ D₁,
 K = K₀ + ρ K₁ + ρ² K₂, fitted from ρ = 0, ±ρ₀ and checked at ρ₀ with the moving coordinates shifted (the
 coefficients must be the same all along the motion), so that ``sweep`` can vary the rate.
+
+Why it is over 400 lines: it is one recipe, the five steps above, with the helpers only it uses (the
+tangent T, the speeds B̃, the matrices at one rate); parted, the jets' evaluation would leave the checks
+that guard it (a steady motion's residual, the constraints' rank, the coefficients along the motion).
 """
 
 from __future__ import annotations
@@ -289,6 +293,7 @@ def numeric_steady(mech: Mechanics, about: dict, swept: bool = False) -> Numeric
         raise _refuse(
             mech, "the mass matrix of the independent speeds is singular (a coordinate without inertia)", steady_span
         )
+    moving_rows = _jets(system, system.point(q0, unit), "velocity constraint", system.row_spans, system.rows)
     return NumericSteady(
         names=tuple(names),
         reference=tuple(float(x) for x in q0),
@@ -308,12 +313,7 @@ def numeric_steady(mech: Mechanics, about: dict, swept: bool = False) -> Numeric
         rows=A,
         speeds=T @ Bt,
         coefficients=(M, *coefficients[1], *coefficients[2]),
-        rate_rows=np.array(
-            [
-                j.gradient[:n]
-                for j in _jets(system, system.point(q0, unit), "velocity constraint", system.row_spans, system.rows)
-            ]
-        ).reshape(len(rows), n),
+        rate_rows=np.array([j.gradient[:n] for j in moving_rows]),
     )
 
 

@@ -96,3 +96,11 @@ def _determined(S, rhs, np) -> tuple[Any, list[bool]] | None:
     null = Vh[rank:].conj().T  # columns: the directions S leaves free
     fixed = [bool(null.shape[1] == 0 or float(np.max(np.abs(null[k]))) <= _TOLERANCE) for k in range(S.shape[1])]
     return x, fixed
+
+
+def linearized_rows(A: sp.Matrix, rates: list, qs: list, point: dict) -> tuple[sp.Matrix, sp.Matrix]:
+    """The velocity constraints A(q) q̇ = 0 linearized about the steady rates q̇* at ``point``: (P, R) with
+    P δq + R δq̇ = 0, P = ∂(A q̇*)/∂q and R = A there (the rates held, the coordinates varied)."""
+    steady = sp.Matrix(rates)
+    P = (A * steady).jacobian(qs).xreplace(point) if A.rows else sp.zeros(0, len(qs))
+    return P.applyfunc(sp.expand), A.xreplace(point)

@@ -101,8 +101,9 @@ class Floats(Sequence[float]):
 
 
 def blank(values: Any, rows: tuple[int, ...]) -> Any:
-    """``values`` with NaN (null in JSON, NaN in the API's tables) at ``rows``: the coordinates whose amplitude the
-    linearization does not give (those velocity constraints make dependent).
+    """``values`` with NaN (null in JSON, NaN in the API's tables, '-' in a human table) at ``rows``: the coordinates
+    whose amplitude the linearization does not give (those velocity constraints make dependent, until
+    :mod:`~vibcalc.analysis.modal.dependent` computes them where the mode's eigenvalue fixes them).
 
     >>> blank([1.0, 0.0, 0.5], (1,))
     [1.0, nan, 0.5]
