@@ -28,6 +28,7 @@ import sympy as sp
 from vibcalc.analysis import support as su
 from vibcalc.analysis.equilibria.search import Equilibrium, EquilibriumSearch
 from vibcalc.analysis.linear.linearize import Linearization, PointMatrices
+from vibcalc.analysis.modal.dependent import linearized_rows
 from vibcalc.errors import PhysicsError
 from vibcalc.mechanics import Mechanics
 from vibcalc.runtime.deadline import Deadline
@@ -393,6 +394,7 @@ def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> Cons
         tangent_basis=basis,
         with_multipliers=False,
         undetermined=tuple(i for i in range(n) if i not in independent),
+        kinematics=linearized_rows(A, rates, qs, point),
     )
     shown = {qs[i]: point[qs[i]] for i in independent if i not in moving}
     steady = Equilibrium(

@@ -8,7 +8,6 @@ from typing import TYPE_CHECKING
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.freq import SHAPE_STAGES, Frequencies, analysed
-from vibcalc.answers.running import refuse_velocity_constraints
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 if TYPE_CHECKING:
@@ -76,7 +75,8 @@ def shapes_analysed(
     show_steps: bool = False,
 ) -> tuple[ModeShapes, Analysis]:
     """:func:`mode_shapes`' answer and the analysis behind it (for a picture of the modes). Under velocity
-    constraints only a steady motion linearized in numbers has shapes (over its independent coordinates)."""
+    constraints the shapes hold every coordinate: the dependent ones' entries follow from the linearized
+    constraints (null where a mode with s = 0 leaves them free: :mod:`vibcalc.analysis.modal.dependent`)."""
     answer, analysis = analysed(
         problem,
         about,
@@ -86,63 +86,26 @@ def shapes_analysed(
         modes=modes,
         kind=ModeShapes,
         export=export,
-        check=_answerable,
     )
     assert isinstance(answer, ModeShapes)
-    if problem.velocity_constraints:
-        answer = _independent_shapes(answer, analysis)
     return answer, analysis
 
 
 def refuse_drawing(problem: m.Problem) -> None:
     """A picture of the modes (--plot, --animate, the HTML page's) is refused under velocity constraints, at
-    the first one's line: the shapes hold the independent coordinates only, the drawing needs every one."""
+    the first one's line, saying what is missing: the shapes now hold every coordinate (the dependent ones
+    from the constraints), but the drawing (:mod:`vibcalc.drawing`) is planar and has no 3-D bodies."""
     if problem.velocity_constraints:
         from vibcalc.errors import PhysicsError
 
         raise PhysicsError(
-            "the modes of a system with velocity constraints are not drawn yet: the shapes hold the independent "
-            "coordinates only, and the dependent ones (whose rates the constraints give) would be drawn at rest",
+            "the modes of a system with velocity constraints are not drawn yet: the mechanism drawing is planar "
+            "(a 3-D problem is drawn in its side view x, z, as points and rods) and has no 3-D bodies: no "
+            "projection, no body frame's orientation (a lean, a steer), and the rolling constraint keeps no "
+            "wheel's plane and radius for a circle; a mode with s = 0 would also move coordinates whose "
+            "amplitude is not fixed (null in its shape)",
             problem.velocity_constraints[0].span,
-            hint="the shapes are in the table and the JSON ('mode_coordinates')",
+            hint="every coordinate's amplitude is in the shapes' table and the JSON ('mode_coordinates', 'shape', "
+            "'shape_phase_deg'); vibcalc modes --show-steps shows how the dependent ones follow",
             source=problem.source,
         )
-
-
-def _answerable(analysis: Analysis) -> None:
-    """Velocity constraints: only the numeric linearization's shapes are answered (its M, D, K are in the
-    independent coordinates alone); Maggi's symbolic route refuses at the constraint's line."""
-    from vibcalc.analysis.numeric_steady import numeric_route
-
-    if analysis.problem.velocity_constraints and not numeric_route(analysis.mech):
-        refuse_velocity_constraints(analysis.problem, "modes")
-
-
-def _independent_shapes(answer: ModeShapes, analysis: Analysis) -> ModeShapes:
-    """The shapes over the independent coordinates only: a dependent coordinate's entry (the rows' speeds,
-    the pitch) is not its amplitude (its rate follows from the constraints), so it is left out, not shown 0."""
-    from dataclasses import replace
-
-    from vibcalc.working.answer_notes import Note, NoteKind
-
-    constrained = analysis.constrained
-    assert constrained is not None and constrained.numeric is not None
-    names = list(analysis.coordinate_names)
-    kept = list(constrained.independent)
-    at = [names.index(name) for name in kept]
-
-    def part(values):
-        return None if values is None else [float(values[i]) for i in at]
-
-    modes = tuple(
-        replace(md, shape=part(md.shape), shape_phase_deg=part(md.shape_phase_deg), initial_state=None)
-        for md in answer.findings.modal.modes
-    )
-    modal = replace(answer.findings.modal, modes=modes, coordinates=tuple(kept))
-    left = [name for name in names if name not in kept]
-    note = Note(
-        NoteKind.STEADY,
-        f"the shapes are over the independent coordinates {', '.join(kept)}; {', '.join(left)} are left out: "
-        "their motion follows from the constraints (their rates from the independent speeds)",
-    )
-    return replace(answer, findings=replace(answer.findings, modal=modal), notes=(*answer.notes, note))
