@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any
 
 import sympy as sp
@@ -36,18 +37,24 @@ def tidy(expr: Any, deadline: Deadline | None = None) -> Any:
     pieces = []
     for monomial in sorted(groups, key=_motion_order):
         coefficient = sp.Add(*groups[monomial])
-        size = coefficient.count_ops()
-        if coefficient.has(sp.sin, sp.cos) and size <= min(deadline.limits.tidy_ops, left):
-            left -= size
-            simplified, ok = deadline.attempt(_simplify_trig, coefficient)
-            if ok and simplified.count_ops() <= size:
-                coefficient = simplified
+        if coefficient.has(sp.sin, sp.cos):
+            size = coefficient.count_ops()  # counted only where it decides something: a coefficient with trig
+            if size <= min(deadline.limits.tidy_ops, left):
+                left -= size
+                simplified, ok = deadline.attempt(_simplify_trig, coefficient)
+                if ok and simplified is not coefficient and simplified.count_ops() <= size:
+                    coefficient = simplified
         pieces.append(coefficient * monomial)
     return sp.Add(*pieces)
 
 
+@lru_cache(maxsize=4096)
 def _simplify_trig(coefficient: sp.Expr) -> sp.Expr:
     """``coefficient`` with its trigonometric products combined, expanded.
+
+    Remembered (a pure function of the coefficient): the same coefficients come back in one problem's
+    equations, their derivatives, the velocity constraints' equations and the working (a rolling disc:
+    83 coefficients, 22 of them different; trigsimp of each costs 10-100 ms).
 
     ``trigsimp`` is what costs the time of a large derivation (a 10-link pendulum's
     equations: 550 calls, 85 % of the run), mostly on coefficients it cannot improve.
