@@ -180,6 +180,34 @@ def test_every_layer(runner, tmp_path):
     assert stiffer[:2] == pytest.approx((math.pi**2, 4 * math.pi**2), rel=1e-8)
 
 
+def test_derive_gives_timoshenkos_two_equations_in_every_format(runner):
+    """EI ψ'' + κGA(w' − ψ) − ρI ψ̈ = 0 and κGA(w'' − ψ') − ρA ẅ = 0 (Timoshenko 1921), written here by hand:
+    derive --json stopped with "internal error: KeyError: EI" (the pair was one list-valued equation)."""
+    from importlib import resources
+
+    import jsonschema
+    import sympy as sp
+
+    x, t = sp.Symbol("x"), sp.Symbol("t")
+    EI, kGA, rhoI, rhoA = sp.symbols("EI kGA rhoI rhoA")
+    w, psi = sp.Function("w")(x, t), sp.Function("psi")(x, t)
+    rotation = EI * psi.diff(x, 2) + kGA * (w.diff(x) - psi) - rhoI * psi.diff(t, 2)
+    translation = kGA * (w.diff(x, 2) - psi.diff(x)) - rhoA * w.diff(t, 2)
+    answer = vibcalc.load(str(BUNDLED)).derive()
+    equations = answer.equations
+    assert len(equations) == 2
+    assert [sp.expand(eq.lhs - eq.rhs) for eq in equations] == [sp.expand(rotation), sp.expand(translation)]
+    run = runner.invoke(app, ["derive", "--json", str(BUNDLED)])
+    assert run.exit_code == 0, run.output
+    data = json.loads(run.stdout)
+    schema = json.loads(resources.files("vibcalc").joinpath("schema.json").read_text(encoding="utf-8"))
+    jsonschema.validate(data, schema)
+    assert len(data["equations"]) == 2 and "rhoI" in data["equations"][0]["expr"]
+    for fmt in ("plain", "markdown", "latex", "html", "table"):
+        shown = runner.invoke(app, ["derive", "--format", fmt, str(BUNDLED)])
+        assert shown.exit_code == 0, (fmt, shown.output)
+
+
 def test_lumped_neighbours_are_refused_at_the_line(runner, tmp_path):
     path = tmp_path / "t.txt"
     path.write_text(

@@ -107,11 +107,13 @@ def _member_derivation(problem: m.Problem, show_steps: bool) -> Derivation:
 
     result = analyse_problem(problem, None, convergence=show_steps)
     steps = member_steps(result)
+    motion = steps[0].formula  # one equation, or a Timoshenko beam's two (w and ψ)
+    equations = tuple(motion) if isinstance(motion, list) else (motion,)
     summary = ProblemSummary.of(problem)
     reduced = Reduced((), (), 0)
     if not show_steps:
-        return Derivation(summary, reduced, tuple(summary.unit_notes), (steps[0].formula,))
+        return Derivation(summary, reduced, tuple(summary.unit_notes), equations)
     modal = Modal(tuple(result.modes), ())
     return Derivation(
-        summary, reduced, member_notes(summary, result), (steps[0].formula,), Findings(None, modal=modal), tuple(steps)
+        summary, reduced, member_notes(summary, result), equations, Findings(None, modal=modal), tuple(steps)
     )
