@@ -112,8 +112,9 @@ def test_modes_of_a_symbolic_nonholonomic_steady_motion_have_every_coordinate():
 
 
 @pytest.mark.slow
-def test_bicycle_modes_plot_is_refused_at_the_rolling_line(tmp_path):
-    out = CliRunner().invoke(app, ["modes", str(BICYCLE), "--plot", str(tmp_path / "m.png")])
+def test_bicycle_modes_animate_is_refused_at_the_rolling_line(tmp_path):
+    """--plot draws the bicycle's bodies (tests/test_drawing3d.py); the moving drawing stays refused."""
+    out = CliRunner().invoke(app, ["modes", str(BICYCLE), "--animate", str(tmp_path / "m.gif")])
     assert out.exit_code == 1
-    assert "whipple-bicycle.txt:46:1" in out.stderr and "not drawn yet" in out.stderr
-    assert not (tmp_path / "m.png").exists()
+    assert "whipple-bicycle.txt:50:1" in out.stderr and "not animated yet" in out.stderr
+    assert not (tmp_path / "m.gif").exists()

@@ -1,17 +1,16 @@
 """Mode shapes drawn as the mechanism itself (``vibcalc modes --plot``).
 
-The places of the file — its points, the positions of its masses and bodies,
-the ends of its springs, dampers and cables — are evaluated at the analysed
-equilibrium and at the equilibrium displaced along each mode, q = q₀ + a·φ
-(the full positions, not their linearization, so a rod keeps its length).
-Links: springs as zigzags, dampers dashed, cables and rods as lines, where a
-rod joins two places whose distance no coordinate changes (a pendulum's bob and
-its pivot, two points of one body); a place's pivot is the part of its
-position that no coordinate moves. ``a`` is chosen so that the largest
-displacement is a sixth of the drawing's size, and each panel says it.
+The places of the file — its points, the positions of its masses and bodies, the ends of its springs,
+dampers and cables — are evaluated at the analysed equilibrium and at the equilibrium displaced along each
+mode, q = q₀ + a·φ (the full positions, not their linearization, so a rod keeps its length). Links: springs
+as zigzags, dampers dashed, cables and rods as lines, where a rod joins two places whose distance no
+coordinate changes (a pendulum's bob and its pivot, two points of one body); a place's pivot is the part of
+its position that no coordinate moves. ``a`` is chosen so that the largest displacement is a sixth of the
+drawing's size, and each panel says it.
 
-A body that rolls without slipping (:mod:`vibcalc.tracks`) is a disc of its
-radius on its track, a circle about its centre's pivot (not a pendulum's rod) or a line.
+A body that rolls without slipping (:mod:`vibcalc.tracks`) is a disc of its radius on its track, a circle
+about its centre's pivot (not a pendulum's rod) or a line. 3-D bodies under velocity constraints (a bicycle):
+:mod:`vibcalc.drawing3d`.
 
 A system whose coordinates are scalars (``mass m at x``) has no geometry to
 draw: each mode is a bar chart, one bar per coordinate.
@@ -206,7 +205,7 @@ def _scalar_figure(analysis: Any, title: str) -> Figure:
         values = _real_shape(md.shape, len(names))
         panels.append(
             Panel(
-                _mode_title(md),
+                mode_title(md),
                 "coordinate",
                 "shape (largest component 1)",
                 (
@@ -220,7 +219,8 @@ def _scalar_figure(analysis: Any, title: str) -> Figure:
     return Figure(title, tuple(panels))
 
 
-def _mode_title(md: Any) -> str:
+def mode_title(md: Any) -> str:
+    """A panel's title for a mode: its index and kind, its frequency or growth rate where it has one."""
     if md.omega is not None and md.kind == "oscillatory":
         return f"mode {md.index}: ω = {md.omega:.6g} rad/s"
     if md.growth_rate is not None and md.kind in ("unstable", "flutter"):
@@ -309,7 +309,7 @@ def _drawn_modes(analysis: Any, prepared) -> list[tuple[Any, Any, float]]:
 
 
 def _panel_title(md: Any, a: float) -> str:
-    return f"{_mode_title(md)}, drawn at q = q₀ + {a:.3g}·φ"
+    return f"{mode_title(md)}, drawn at q = q₀ + {a:.3g}·φ"
 
 
 def _modes_figure(analysis: Any, title: str) -> Figure:

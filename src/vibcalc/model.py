@@ -350,6 +350,7 @@ class VelocityConstraint:
     labels: tuple  # what each row says ("v_P · x", ...)
     span: Span
     text: str
+    wheel: tuple | None = None  # a rolling disc's (frame, axis, radius, centre components): for its drawing
 
 
 MEMBER_PROPERTIES = {"string": ("T", "rho"), "rod": ("EA", "rhoA"), "shaft": ("GJ", "rhoJ"), "beam": ("EI", "rhoA")}

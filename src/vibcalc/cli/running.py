@@ -326,7 +326,7 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         if job.export is not None:
             env.say(f"{answer.file}: note: wrote {written} to {job.export}")
         if job.plot not in (None, "term") and job.figure is not None:
-            env.say(f"{answer.file}: note: drew {job.figure.title} to {job.plot}")
+            env.say(f"{answer.file}: note: drew {job.figure.title.replace(chr(10), '; ')} to {job.plot}")
         if job.animate is not None and job.animation is not None:
             env.say(f"{answer.file}: note: drew the moving {job.animation.title} to {job.animate}")
         plotting.show_in_terminal(env, job.plot, job.figure, fmt)

@@ -284,5 +284,12 @@ class VelocityStatements(Draft):
             if abs(vertical) > 1e-7 * scale:
                 raise self._off_the_ground(st, "")
         self._velocity_list().append(
-            m.VelocityConstraint("rolling", (rows[0], rows[1]), ("s v_P · x", "s v_P · y"), st.span, self.text(st))
+            m.VelocityConstraint(
+                "rolling",
+                (rows[0], rows[1]),
+                ("s v_P · x", "s v_P · y"),
+                st.span,
+                self.text(st),
+                wheel=(frame, axis, radius, tuple(body.position.components)),
+            )
         )

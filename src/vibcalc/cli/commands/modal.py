@@ -142,6 +142,7 @@ def _frequencies(job: Job, given: ProblemInput, modes: int | None, answers: dict
 def _mode_shapes(job: Job, given: ProblemInput, modes: int | None, show_steps: bool = False):
     from vibcalc.answers import shapes_analysed
     from vibcalc.answers.modes import refuse_drawing
+    from vibcalc.drawing3d import drawn_in_3d, modes_figure_3d
 
     problem = given.load()
     if problem.members:
@@ -150,11 +151,15 @@ def _mode_shapes(job: Job, given: ProblemInput, modes: int | None, show_steps: b
         problem, deadline=job.deadline, export=job.export is not None, show_steps=show_steps, **_count(modes)
     )
     if job.plot is not None:
-        from vibcalc.drawing import modes_figure
+        if drawn_in_3d(problem):
+            job.figure = modes_figure_3d(analysis, answer.title)
+        else:
+            from vibcalc.drawing import modes_figure
 
-        refuse_drawing(problem)
-        job.figure = modes_figure(analysis, answer.title)
-    if job.animate is not None or job.page():
+            job.figure = modes_figure(analysis, answer.title)
+    if job.animate is None and job.page() and drawn_in_3d(problem):  # the page shows the still 3-D drawing
+        job.animation = picture(job, lambda: modes_figure_3d(analysis, answer.title), asked=False)
+    elif job.animate is not None or job.page():
         from vibcalc.drawing import modes_animation
 
         def animation():
