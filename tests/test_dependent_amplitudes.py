@@ -205,13 +205,14 @@ def test_bicycle_show_steps_has_the_yaw_of_the_weave():
     assert "-0.1014221958 - 1.013595551·I" in text  # ψ of the weave, per unit δ (the paper's formula above)
 
 
-def test_disc_plot_is_refused_saying_what_is_missing(tmp_path):
+def test_disc_animation_is_refused_saying_what_is_missing(tmp_path):
+    """--plot draws the disc (tests/test_drawing3d.py); its moving drawing is refused, never drawn planar."""
     from typer.testing import CliRunner
 
     from vibcalc.cli import app
 
-    out = CliRunner().invoke(app, ["modes", str(DISC), "--plot", str(tmp_path / "m.svg")])
+    out = CliRunner().invoke(app, ["modes", str(DISC), "--animate", str(tmp_path / "m.svg")])
     assert out.exit_code == 1
     assert "rolling-disc.txt:28:1" in out.stderr and "no 3-D bodies" in out.stderr
-    assert "wheel's plane and radius" in out.stderr
+    assert "not animated yet" in out.stderr
     assert not (tmp_path / "m.svg").exists()
