@@ -58,7 +58,8 @@ class _Bodies:
 
     def __init__(self, analysis: Any):
         problem = analysis.problem
-        self.q = list(analysis.forms.q)
+        # plain stand-ins for q(t) (not analysis.forms: it would build the symbolic T a numeric steady motion skips)
+        self.q = [sp.Dummy(str(name)) for name in analysis.coordinate_names]
         self.replace = dict(zip(analysis.mech.q, self.q))
         self.values = dict(problem.values)
         self.places: list[tuple[str, Any]] = []  # (label, q ↦ (x, y, z))
