@@ -16,6 +16,7 @@ import pytest
 from conftest import load
 from reference.beams import hermite_beam
 
+from vibcalc.answers.member_motion import method_words
 from vibcalc.errors import VibcalcError
 
 PINNED = "parameters: EI = 1, rhoA = 1, L = 1\nbeam b length L EI=EI rhoA=rhoA ends pinned pinned\n"
@@ -230,3 +231,64 @@ def test_the_api_simulates_a_member(tmp_path):
     result = vibcalc.load(path).simulate(until=0.2, every=0.1, initial={"mode1": 0.01})
     w = result.answer.time_response.positions
     assert w[1][1] == pytest.approx(0.01 * math.cos(math.pi**2 * 0.1), abs=1e-9)
+
+
+# ---- a member nothing holds: its rigid-body modes (newcomer's finding 1) ------------------------------
+
+FREE = "beam b length 2 EI=1 rhoA=3 ends free free"
+
+
+def test_a_free_beam_started_along_its_rigid_modes_translates_and_turns_about_its_centre():
+    """The rigid-body modes of a uniform free beam, by hand: w = 1 and w = x − L/2, orthogonal in the mass
+    (∫ρA (x − L/2) dx = 0); started along them at rest the beam stays there, whatever the mesh."""
+    for text, truth in (("mode1=0.01", lambda x: 0.01 + 0 * x), ("mode2=0.01", lambda x: 0.01 * (1 - x))):
+        answer = simulate(FREE, until=1.0, every=0.5, initial=(text,))
+        x = np.array(answer.motion.stations)
+        assert x.tolist() == [0.0, 0.5, 1.0, 1.5, 2.0]
+        _, w, v = table(answer)
+        assert np.max(np.abs(w - truth(x)[None, :])) < 1e-12, text
+        assert np.max(np.abs(v)) < 1e-10  # round-off of the highest modes (ω up to 10⁵) times their ~1e-17
+        assert answer.motion.change < 1e-12  # both meshes hold the rigid shapes exactly
+        assert "do not change (to round-off)" in method_words(answer.motion)
+    translation, rotation = np.ones_like(x), x - 1.0
+    assert float(np.trapezoid(3 * translation * rotation, x)) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_a_velocity_along_the_rotation_turns_the_beam_at_a_constant_rate():
+    answer = simulate(FREE, until=1.0, every=0.5, initial=("mode2'=0.2",))
+    t, w, _ = table(answer)
+    x = np.array(answer.motion.stations)
+    assert np.max(np.abs(w - 0.2 * t[:, None] * (1 - x)[None, :])) < 1e-12
+    assert answer.motion.change < 1e-12
+
+
+def test_a_point_start_of_a_free_beam_is_refused_with_the_first_mode_that_vibrates():
+    with pytest.raises(VibcalcError) as caught:
+        simulate(FREE, until=0.1, initial=("b(L/2)=0.01",))
+    assert "mode3=0.01" in (caught.value.hint or "")
+    with pytest.raises(VibcalcError) as caught:  # a string nothing holds: one rigid mode, then mode 2
+        simulate("string s length 1 T=1 rho=1 ends free free", until=0.1, initial=("s(L/2)=0.01",))
+    assert "mode2=0.01" in (caught.value.hint or "")
+
+
+def test_the_mesh_change_of_a_pluck_is_not_a_bound_and_says_so():
+    """Plucked at x = 0.3 (newcomer's finding 4): d'Alembert's error over the run exceeds the change
+    against half the elements, so the output calls it a change, not a bound, and warns of the kink."""
+    h, a = 0.01, 0.3
+    answer = simulate(STRING, until=2.0, every=0.1, initial=("s(0.3)=0.01",))  # the newcomer's run
+    t, w, _ = table(answer)
+    x = np.array(answer.motion.stations)
+
+    def f(z):  # the triangle through (a, h), extended odd and 2-periodic
+        z = np.mod(z + 1, 2) - 1
+        s = np.abs(z)
+        return np.sign(z) * np.where(s <= a, h * s / a, h * (1 - s) / (1 - a))
+
+    exact = 0.5 * (f(x[None, :] - t[:, None]) + f(x[None, :] + t[:, None]))
+    error = float(np.max(np.abs(w - exact))) / h
+    assert error > 1.5 * answer.motion.change, (error, answer.motion.change)  # 0.0119 against 0.0074
+    words = method_words(answer.motion)
+    assert "not a bound on the error" in words and "the error can exceed this change" in words
+    smooth = simulate(STRING, until=0.5, initial=("mode1=0.01",))
+    assert "not a bound on the error" in method_words(smooth.motion)
+    assert "kink" not in method_words(smooth.motion)  # said only of a start at a point

@@ -98,10 +98,22 @@ def method_words(motion) -> str:
         words += " (cₙ = 2ζωₙ + α + βωₙ² of each mode)"
     if motion.forcing is not None:
         words += f"; the forces at Ω = {motion.forcing:.6g} rad/s act"
-    return words + (
-        f"; against {motion.elements // 2} elements the displacements change by at most {motion.change:.2g} "
-        "of the largest"
+    half = motion.elements // 2
+    if motion.change < ROUND_OFF:
+        return words + f"; against {half} elements the displacements do not change (to round-off)"
+    words += (
+        f"; against {half} elements the displacements change by at most {motion.change:.2g} of the largest "
+        "(a change between the two meshes, not a bound on the error)"
     )
+    if motion.point_start:
+        words += (
+            "; a start at a point has a kink there (a plucked string's corner, a beam's jump in shear) that the "
+            "finest modes carry and the mesh gets least right: the error can exceed this change"
+        )
+    return words
+
+
+ROUND_OFF = 1e-12  # a change between the meshes below this (of the largest displacement) is round-off
 
 
 def refuse_coupled(problem: m.Problem, command: str) -> None:

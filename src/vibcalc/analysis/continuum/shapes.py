@@ -316,6 +316,20 @@ def _rigid_vectors(model: fe.Model, analysis: MemberAnalysis) -> list[tuple[Any,
     return [(vector(p), words) for p, words in _rigid(analysis, float(x[-1]), inner)]
 
 
+def rigid_body_vectors(model: fe.Model, analysis: MemberAnalysis) -> Any:
+    """The finite-element ``model``'s rigid-body modes on its free degrees of freedom (columns), mass-normalised
+    and orthogonal in its mass: a translation, then the rotation about the centre of mass (or about the one
+    point held). ``simulate`` starts along these: an eigensolver's null vectors are any mix of them."""
+    import numpy as np
+
+    free = np.array(model.free, dtype=int)
+    columns = [vector[free] for vector, _ in _rigid_vectors(model, analysis)]
+    out = np.zeros((len(free), len(columns)))
+    for j, v in enumerate(columns):
+        out[:, j] = v / np.sqrt(float(v @ (model.mass @ v)))
+    return out
+
+
 def _interpolant(model: fe.Model, vector) -> Callable:
     """The finite-element field of the nodal ``vector``: linear, or Hermite cubic (deflection and slope)."""
     import numpy as np

@@ -133,7 +133,7 @@ def _point_shape(model: Any, x: float, member: m.Member, label: str) -> Any:
         raise UsageError(
             f"--initial {label}: a displacement at a point needs the {member.kind} '{member.name}' held, and "
             "nothing holds it (rigid-body modes): it has no static shape under a point force",
-            hint="start it along a mode instead: mode2=0.01",
+            hint=f"start it along a mode instead: mode{model.rigid + 1}=0.01 (the first that vibrates)",
         )
     i = model.dof(x)
     if i < 0:

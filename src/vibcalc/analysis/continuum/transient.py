@@ -13,7 +13,8 @@ obeys q̈ₙ + cₙq̇ₙ + ωₙ²qₙ = φₙᵀF̂ e^{iΩt} (its real part) a
 (cosh and sinh past critical damping, t at it), Pₙ = φₙᵀF̂/(ωₙ² − Ω² + iΩcₙ) the steady state (t e^{iΩt}
 at an undamped resonance), aₙ, bₙ the start's modal displacement and velocity less the steady state's.
 The convergence is the largest change of the stations' displacements over the run against the model
-with half the elements, relative to the largest displacement.
+with half the elements, relative to the largest displacement: a change between two meshes, not a bound
+on the error (a plucked string's kink converges slowly: its error at 512 elements is larger than that change).
 
 >>> from vibcalc.lang.build import load
 >>> from vibcalc.analysis.continuum import analyse
@@ -53,6 +54,7 @@ class MemberMotion:
     change: float  # largest |w_N − w_{N/2}| over the run and stations, relative to the largest |w_N|
     damping: tuple[tuple[str, float], ...]
     forcing: float | None  # Ω of the member's forces (rad/s), None without forces
+    point_start: bool = False  # started at a point (a pluck): a kink, slow to converge
 
 
 @dataclass(frozen=True)
@@ -92,6 +94,13 @@ def discretised(result: MemberAnalysis, points: list[float], elements: int) -> D
     lam, vecs = eigh(model.stiffness.toarray(), model.mass.toarray())
     omegas = np.sqrt(np.clip(lam, 0.0, None))
     omegas[: result.rigid] = 0.0  # the rigid-body modes' λ is round-off
+    if result.rigid:  # eigh's null vectors are an arbitrary mix: the translation and rotation about the centre
+        from vibcalc.analysis.continuum.shapes import rigid_body_vectors
+
+        rigid = rigid_body_vectors(model, result)
+        flexible = vecs[:, result.rigid :]  # their round-off along the rigid shapes removed: ΦᵀMΦ = I holds
+        vecs[:, result.rigid :] = flexible - rigid @ (rigid.T @ (model.mass @ flexible))
+        vecs[:, : result.rigid] = rigid
     return Discretised(model, omegas, vecs, result.rigid)
 
 
@@ -230,7 +239,8 @@ def member_motion(
         steps=0,
     )
     element = "linear" if member.kind in WAVE else "Hermite cubic"
-    return MemberMotion(response, fine, element, len(model.omegas), tuple(xs), change, damping, Omega)
+    pluck = any(e.kind == "point" for e in entries)
+    return MemberMotion(response, fine, element, len(model.omegas), tuple(xs), change, damping, Omega, pluck)
 
 
 def _forces(member: m.Member, values: dict, length: float, source: Source | None) -> tuple[list, float | None]:
