@@ -7,9 +7,11 @@ brackets like ``[rad/s]`` and the user's own text are shown as written.
 from __future__ import annotations
 
 import io
+import re
 from typing import cast
 
 from rich import box
+from rich.cells import cell_len
 from rich.console import Console, Group, JustifyMethod, OverflowMethod
 from rich.panel import Panel
 from rich.table import Table
@@ -42,9 +44,52 @@ def _summary(block: d.Summary) -> Text:
     return out
 
 
-def _table(block: d.Table, first: bool) -> Table:
-    table = Table(box=box.ROUNDED, header_style="bold", title=Text(block.title))
+def _parts(block: d.Table, width: int) -> list[list[int]]:
+    """The shown columns in parts that each fit ``width`` at their natural width, the first column (the row's
+    name: elements, mode, t) repeated in every part; one part when the whole table fits. A table squeezed
+    into narrow columns folds its numbers digit by digit, unreadable (the Timoshenko beam's convergence table)."""
     shown = block.shown_columns()
+
+    def natural(i: int) -> int:  # the text, a space either side and one rule
+        cells = [cell_len(tx.cell_text(block.columns[i], row[i])) for row in block.rows]
+        return max([cell_len(block.columns[i].heading), *cells]) + 3
+
+    if len(shown) < 2 or 1 + sum(natural(i) for i in shown) <= width:
+        return [shown]
+    key = shown[0]
+    units: list[list[int]] = []  # columns of one mode stay together (omega3 and its change3)
+    for i in shown[1:]:
+        mode = _SUFFIX.findall(block.columns[i].key)
+        if units and mode and _SUFFIX.findall(block.columns[units[-1][-1]].key) == mode:
+            units[-1].append(i)
+        else:
+            units.append([i])
+    parts: list[list[int]] = [[key]]
+    used = 1 + natural(key)
+    for unit in units:
+        size = sum(natural(i) for i in unit)
+        if len(parts[-1]) > 1 and used + size > width:
+            parts.append([key])
+            used = 1 + natural(key)
+        parts[-1].extend(unit)
+        used += size
+    return parts
+
+
+_SUFFIX = re.compile(r"\d+$")
+
+
+def _tables(block: d.Table, width: int) -> list[Table]:
+    """The block as one rich table, or as several side by side in reading order when it is too wide."""
+    parts = _parts(block, width)
+    if len(parts) == 1:
+        return [_table(block, parts[0], block.title)]
+    count = len(parts)
+    return [_table(block, part, f"{block.title} ({n} of {count})") for n, part in enumerate(parts, start=1)]
+
+
+def _table(block: d.Table, shown: list[int], title: str) -> Table:
+    table = Table(box=box.ROUNDED, header_style="bold", title=Text(title))
     for i in shown:
         column = block.columns[i]
         justify = "right" if column.kind == "number" or column.key.startswith("mode") else "left"
@@ -74,7 +119,6 @@ def _equations(block: d.Equations) -> Panel:
 def render_table(doc: d.Document, options: RenderOptions) -> str:
     """Rich tables and panels, one per block."""
     console = _console(options)
-    first_table = True
     for block in doc.blocks:
         if isinstance(block, d.Summary):
             console.print(_summary(block))
@@ -86,8 +130,8 @@ def render_table(doc: d.Document, options: RenderOptions) -> str:
                 line.append(f" ({block.words})", style=style)
             console.print(line)
         elif isinstance(block, d.Table):
-            console.print(_table(block, first_table))
-            first_table = False
+            for table in _tables(block, console.width):
+                console.print(table)
         elif isinstance(block, d.Heading):
             console.print(Text(block.text, style="bold"))
         elif isinstance(block, d.Equations):
