@@ -292,3 +292,17 @@ def test_the_mesh_change_of_a_pluck_is_not_a_bound_and_says_so():
     smooth = simulate(STRING, until=0.5, initial=("mode1=0.01",))
     assert "not a bound on the error" in method_words(smooth.motion)
     assert "kink" not in method_words(smooth.motion)  # said only of a start at a point
+
+
+def test_the_help_says_how_a_member_is_simulated():
+    """`vibcalc simulate --help` (a newcomer's finding 6): a member is no nonlinear integration."""
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    run = CliRunner().invoke(app, ["simulate", "--help"], env={"COLUMNS": "200", "NO_COLOR": "1"})
+    assert run.exit_code == 0
+    words = " ".join(run.stdout.split())
+    assert "full nonlinear equations of motion integrated in time" in words  # lumped elements
+    assert "modal superposition over all its modes (no time step)" in words  # a member
+    assert "Integrate the full nonlinear" not in words

@@ -319,7 +319,8 @@ class Problem:
         about: Values | None = None,
         timeout: float = DEFAULT_SECONDS,
     ) -> Result:
-        """The full nonlinear equations integrated from a start, with the file's forces (``vibcalc simulate``).
+        """The motion from a start, with the file's forces (``vibcalc simulate``: the full nonlinear equations
+        integrated, or a member's modal solution).
 
         ``until`` and ``every`` in s (defaults: 20 periods of the slowest mode, about 200 rows);
         ``initial`` like ``--initial``: ``{"theta1": 0.2, "theta1'": 0}`` (a coordinate, or with ' its

@@ -46,7 +46,7 @@ TEXT = (
     "  verify    Check each predicted mode by integrating the full nonlinear...\n"
     "  response  Forced response: amplitude and phase of every coordinate...\n"
     "  sweep     ω, ζ and the growth rate of every mode over a grid of one or...\n"
-    "  simulate  Integrate the full nonlinear equations of motion from a...\n"
+    "  simulate  Simulate the motion from a start, with the file's forces.\n"
     "  backbone  Free frequency against amplitude (backbone curve); several...\n"
     "  cycle     Limit cycle of a self-excited system: amplitude, period,...\n"
     "  examples  List the bundled example problems, or print one to start from.\n"

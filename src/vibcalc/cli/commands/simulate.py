@@ -1,4 +1,4 @@
-"""``vibcalc simulate``: the time response of the full nonlinear equations from a start."""
+"""``vibcalc simulate``: the time response from a start (the full nonlinear equations; a member's modal solution)."""
 
 from __future__ import annotations
 
@@ -70,7 +70,8 @@ def simulate(
             metavar="COORD=VALUE",
             help="Start value of a coordinate (theta=0.1) or of its velocity (theta'=0.5), a number; "
             "the others start at the equilibrium at rest (repeatable). Default: the equilibrium "
-            "displaced along the first mode by --amplitude.",
+            "displaced along the first mode by --amplitude. A member: mode2=0.01 (a mode's shape) or "
+            "w(L/2)=0.01 (a displacement at a point).",
         ),
     ] = None,
     amplitude: Annotated[
@@ -78,10 +79,13 @@ def simulate(
         typer.Option(callback=_amplitude, help="Without --initial: the displacement along the first mode."),
     ] = 0.01,
 ) -> Compute:
-    """Integrate the full nonlinear equations of motion from a start, with the file's forces.
+    """Simulate the motion from a start, with the file's forces.
 
-    Prints t and every coordinate; where nothing dissipates or drives the system, the drift of its
-    energy measures the integration's error. A progress bar shows on a terminal's stderr.
+    Lumped elements: the full nonlinear equations of motion integrated in time. A continuous member:
+    the exact motion of its finite-element model by modal superposition over all its modes (no time
+    step), at stations along it, with its change against half the elements. Prints t and every
+    coordinate (station); where nothing dissipates or drives the system, the drift of its energy
+    measures the error. A progress bar shows on a terminal's stderr.
     """
     check_batch(job.plot, job.files)
     return partial(_time_response, until=until, every=every, initial=tuple(initial or ()), amplitude=amplitude)
