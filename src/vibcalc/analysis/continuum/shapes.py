@@ -28,6 +28,7 @@ from vibcalc.analysis.continuum.fields import TINY, analytic_shape, elastic_shap
 STATIONS = 21  # the table's stations: x = 0, L/20, ..., L
 CURVE = 201  # the points of a plotted shape
 GRID = 4000  # the search grid of the largest |φ| and of the nodes (then refined to round-off)
+STILL = 1e-18  # the member's share of a mode's vᵀMv below this: it is still in that mode (φ = 0)
 EQUAL = 1e-6  # peaks of |φ| this close (relative) are equally large: the one nearest x = 0 is +1
 
 BEAM_BASIS = ("cosh βx", "cos βx", "sinh βx", "sin βx")
@@ -52,6 +53,13 @@ class Shape:
     coefficients: tuple[float, ...] | None
     curve: tuple[float, ...]
     words: str = ""  # a rigid-body mode: what it is (translation, rotation about a point)
+    lumped: tuple[float, ...] = ()  # beside lumped elements: their coordinates' amplitudes, in the scale of values
+    lumped_mass_normalised: tuple[float, ...] = ()  # and in the scale of mass_normalised
+    # a Timoshenko beam's section rotation ψ, scaled with the deflection (values and curve are w); None otherwise
+    rotation: tuple[float, ...] | None = None
+    rotation_mass_normalised: tuple[float, ...] | None = None
+    rotation_curve: tuple[float, ...] | None = None
+    label: str = ""  # a Timoshenko beam's branch (as freq labels the roots), or ""
 
 
 @dataclass(frozen=True)
@@ -65,6 +73,7 @@ class MemberShapes:
     shapes: tuple[Shape, ...]
     formula: str  # the analytic form, or how the finite elements' shapes are drawn
     basis: tuple[str, ...]  # the names of the coefficients (empty for finite elements)
+    coordinates: tuple[str, ...] = ()  # the lumped coordinates beside the member (each Shape's ``lumped``)
 
 
 def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
@@ -84,10 +93,11 @@ def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
     curve_x = np.array([length * i / (CURVE - 1) for i in range(CURVE)])
     beam = member.kind not in WAVE
     rows: list[tuple[Any, Callable, tuple[float, ...] | None, float, str]] = []  # (mode, φ, constants, ∫ρAφ², words)
+    lumped: list[tuple[Any, float]] = []  # beside lumped elements: (their amplitudes, the member's share of vᵀMv)
     basis: tuple[str, ...] = ()
     rigid_modes = [md for md in analysis.modes if md.kind == "rigid-body"]
     if analysis.equation is not None:
-        inner = _integral(mass, length)
+        inner = integral(mass, length)
         elastic = analysis.equation.form == "elastic"  # elastic ends: the carried masses join the integral
         if elastic and rigid_modes:
             raise ArithmeticError("the rigid-body shapes of a member with an end mass are not built yet")
@@ -108,49 +118,65 @@ def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
             else "φ(x) = C₁ cos(ωx/c) + C₂ sin(ωx/c)"
         )
         basis = BEAM_BASIS if beam else WAVE_BASIS
+    elif analysis.coupling is not None:  # the coupled system's eigenvectors: the member's part and the lumped
+        from vibcalc.analysis.continuum.coupled_shapes import coupled_vectors
+
+        found = coupled_vectors(analysis, stiffness, mass)
+        for i, md in enumerate(analysis.modes):
+            f = _interpolant(found.model, found.member[:, i])
+            rows.append((md, f, None, found.norms[i], found.words[i]))
+            lumped.append((found.lumped[:, i], found.shares[i]))
+        assert analysis.convergence is not None
+        formula = (
+            f"the coupled finite-element model's eigenvector ({analysis.convergence.elements[-1]} "
+            f"{analysis.convergence.element} elements and the lumped coordinates), the member's part interpolated "
+            "by the elements' shape functions"
+        )
     else:
         table = analysis.convergence  # None when only rigid-body modes were asked for: the finest mesh then
         finest = table.elements[-1] if table is not None else (WAVE_MESHES if member.kind in WAVE else BEAM_MESHES)[-1]
         element = table.element if table is not None else ("linear" if member.kind in WAVE else "Hermite cubic")
         model = fe.assemble(member.kind, length, stiffness, mass, member.ends, analysis.carried, finest)
-        lams, vecs = fe.vectors(model, len(analysis.modes) + 1)  # one more: a repeated last one is seen
-        full_mass = _full_mass(model)
-        rigid = _rigid_vectors(model, analysis)
-        for i, md in enumerate(analysis.modes):
-            if md.kind == "rigid-body":
-                vector, words = rigid[i]
-            else:
-                assert md.omega is not None
-                lam = md.omega**2
-                if abs(lams[i] - lam) > 1e-8 * lam:
-                    raise ArithmeticError(f"mode {md.index}: the eigenvector's λ {lams[i]} is not ω² = {lam}")
-                if any(abs(lams[j] - lam) < 1e-8 * lam for j in (i - 1, i + 1) if 0 <= j < len(lams)):
-                    raise ArithmeticError(f"mode {md.index}: a repeated frequency, its shape is not unique")
-                vector, words = vecs[:, i], ""
-            rows.append((md, _interpolant(model, vector), None, float(vector @ (full_mass @ vector)), words))
+        whole = full_mass(model)
+        for md, (vector, words) in zip(analysis.modes, element_vectors(model, analysis), strict=True):
+            rows.append((md, _interpolant(model, vector), None, float(vector @ (whole @ vector)), words))
         formula = (
             f"the finite elements' eigenvector ({finest} {element} elements), "
             "interpolated by the elements' shape functions"
         )
     shapes = tuple(
-        _shape(md, analysis.methods[md.index - 1], f, c, norm, words, stations, curve_x, length)
-        for md, f, c, norm, words in rows
+        _shape(md, analysis.methods[md.index - 1], f, c, norm, words, stations, curve_x, length, *extra)
+        for (md, f, c, norm, words), extra in zip(rows, lumped or [(None, 1.0)] * len(rows), strict=True)
     )
+    coordinates = analysis.coupling.coordinates if analysis.coupling is not None else ()
     return MemberShapes(
-        analysis, tuple(float(s) for s in stations), tuple(float(s) for s in curve_x), shapes, formula, basis
+        analysis,
+        tuple(float(s) for s in stations),
+        tuple(float(s) for s in curve_x),
+        shapes,
+        formula,
+        basis,
+        coordinates,
     )
 
 
-def _shape(md, method, f, coefficients, norm, words, stations, curve_x, length) -> Shape:
-    """Normalise f both ways and find its nodes."""
+def _shape(md, method, f, coefficients, norm, words, stations, curve_x, length, lumped=None, share=1.0) -> Shape:
+    """Normalise f (and the lumped amplitudes beside it, in the same scale) both ways and find its nodes;
+    where the member is still in the mode (its share of vᵀMv round-off), the largest lumped amplitude is 1."""
     import numpy as np
 
-    at, peak = _largest(f, length)
+    nodes: tuple[float, ...] = ()
+    if lumped is not None and share < STILL:
+        peak = float(lumped[int(np.argmax(np.abs(lumped)))])
+        f = _still
+    else:
+        _, peak = largest(f, length)
+        nodes = nodes_of(f, length)
     unit = 1.0 / peak  # f·unit has its largest |φ| = 1, positive
     scale = abs(peak) / math.sqrt(norm)  # mass-normalised = scale · (f·unit)
-    nodes = _nodes(f, length)
     values = np.asarray(f(stations)) * unit
     values[np.abs(values) < TINY] = 0.0  # round-off of an exact zero (a held end, a node at a station)
+    amplitudes = () if lumped is None else tuple(_clean(float(v) * unit) for v in lumped)
     return Shape(
         md.index,
         md.kind,
@@ -163,10 +189,24 @@ def _shape(md, method, f, coefficients, norm, words, stations, curve_x, length) 
         None if coefficients is None else tuple(float(c) for c in coefficients),
         tuple(float(v) + 0.0 for v in np.asarray(f(curve_x)) * unit),
         words,
+        amplitudes,
+        tuple(v * scale + 0.0 for v in amplitudes),
     )
 
 
-def _largest(f: Callable, length: float) -> tuple[float, float]:
+def _clean(value: float) -> float:
+    """A lumped amplitude without the round-off of an exact zero, and without −0."""
+    return 0.0 if abs(value) < TINY else value + 0.0
+
+
+def _still(s):
+    """The member's φ in a mode it takes no part in."""
+    import numpy as np
+
+    return np.zeros_like(np.asarray(s, dtype=float))
+
+
+def largest(f: Callable, length: float) -> tuple[float, float]:
     """Where |f| is largest over [0, L] and f's value there (signed): each local maximum of |f| on a
     grid, refined by a bounded search; of those equally large (to 1e-6: a finite-element shape is good to
     about 1e-7), the one nearest x = 0."""
@@ -193,7 +233,7 @@ def _largest(f: Callable, length: float) -> tuple[float, float]:
     return at, math.copysign(top, value)  # the largest |φ|, with the sign of the peak nearest x = 0
 
 
-def _nodes(f: Callable, length: float) -> tuple[float, ...]:
+def nodes_of(f: Callable, length: float) -> tuple[float, ...]:
     """The interior zeros of f (where it changes sign; a sign change at a grid point is one there)."""
     import numpy as np
     from scipy.optimize import brentq
@@ -215,7 +255,7 @@ def _nodes(f: Callable, length: float) -> tuple[float, ...]:
     return tuple(out)
 
 
-def _integral(mass: float, length: float) -> Callable:
+def integral(mass: float, length: float) -> Callable:
     """∫₀ᴸ ρA f g dx by Gauss–Legendre (64 panels of 12 points: exact to round-off for these shapes)."""
     import numpy as np
 
@@ -233,8 +273,8 @@ def _integral(mass: float, length: float) -> Callable:
 
 def _rigid_exact(analysis: MemberAnalysis, mass: float, length: float) -> list[tuple[Callable, str]]:
     """A uniform member's rigid-body modes as functions of x."""
-    inner = _integral(mass, length)
-    return [(_poly(p), words) for p, words in _rigid(analysis, length, lambda p, q: inner(_poly(p), _poly(q)))]
+    inner = integral(mass, length)
+    return [(_poly(p), words) for p, words in rigid_motions(analysis, length, lambda p, q: inner(_poly(p), _poly(q)))]
 
 
 def _poly(p: tuple[float, float]) -> Callable:
@@ -243,7 +283,7 @@ def _poly(p: tuple[float, float]) -> Callable:
     return lambda s: p[0] + p[1] * np.asarray(s, dtype=float)
 
 
-def _rigid(analysis: MemberAnalysis, length: float, inner: Callable) -> list[tuple[tuple[float, float], str]]:
+def rigid_motions(analysis: MemberAnalysis, length: float, inner: Callable) -> list[tuple[tuple[float, float], str]]:
     """The rigid-body motions w = c₀ + c₁x the ends and springs leave free, as (c₀, c₁), made orthogonal
     in the mass ``inner`` product by Gram–Schmidt (a translation first, then a rotation about the
     centre of mass, or the rotation about the one point held), with what each is in words."""
@@ -284,7 +324,28 @@ def _rigid(analysis: MemberAnalysis, length: float, inner: Callable) -> list[tup
     return out
 
 
-def _full_mass(model: fe.Model):
+def element_vectors(model: fe.Model, analysis: MemberAnalysis) -> list[tuple[Any, str]]:
+    """Each mode's nodal vector (every degree of freedom, the held ones 0) on ``model`` with what a rigid-body
+    one is: the eigenvectors, checked to belong to the modes' ω² and to be simple (an ArithmeticError, never
+    a wrong shape), and the rigid-body motions orthogonal in the mass."""
+    lams, vecs = fe.vectors(model, len(analysis.modes) + 1)  # one more: a repeated last one is seen
+    rigid = rigid_vectors(model, analysis)
+    out = []
+    for i, md in enumerate(analysis.modes):
+        if md.kind == "rigid-body":
+            out.append(rigid[i])
+            continue
+        assert md.omega is not None
+        lam = md.omega**2
+        if abs(lams[i] - lam) > 1e-8 * lam:
+            raise ArithmeticError(f"mode {md.index}: the eigenvector's λ {lams[i]} is not ω² = {lam}")
+        if any(abs(lams[j] - lam) < 1e-8 * lam for j in (i - 1, i + 1) if 0 <= j < len(lams)):
+            raise ArithmeticError(f"mode {md.index}: a repeated frequency, its shape is not unique")
+        out.append((vecs[:, i], ""))
+    return out
+
+
+def full_mass(model: fe.Model):
     """M on every degree of freedom of the nodes (the held ones' rows and columns zero)."""
     import numpy as np
     from scipy import sparse
@@ -295,13 +356,13 @@ def _full_mass(model: fe.Model):
     return expand @ model.mass @ expand.T
 
 
-def _rigid_vectors(model: fe.Model, analysis: MemberAnalysis) -> list[tuple[Any, str]]:
+def rigid_vectors(model: fe.Model, analysis: MemberAnalysis) -> list[tuple[Any, str]]:
     """The finite elements' rigid-body modes as nodal vectors (w = c₀ + c₁x and a beam's slope c₁),
     orthogonal in the finite elements' mass (which holds the carried masses)."""
     import numpy as np
 
     x = np.array(model.nodes)
-    mass = _full_mass(model)
+    mass = full_mass(model)
 
     def vector(p):
         if model.per == 1:
@@ -313,7 +374,7 @@ def _rigid_vectors(model: fe.Model, analysis: MemberAnalysis) -> list[tuple[Any,
     def inner(p, q) -> float:
         return float(vector(p) @ (mass @ vector(q)))
 
-    return [(vector(p), words) for p, words in _rigid(analysis, float(x[-1]), inner)]
+    return [(vector(p), words) for p, words in rigid_motions(analysis, float(x[-1]), inner)]
 
 
 def rigid_body_vectors(model: fe.Model, analysis: MemberAnalysis) -> Any:
@@ -323,7 +384,7 @@ def rigid_body_vectors(model: fe.Model, analysis: MemberAnalysis) -> Any:
     import numpy as np
 
     free = np.array(model.free, dtype=int)
-    columns = [vector[free] for vector, _ in _rigid_vectors(model, analysis)]
+    columns = [vector[free] for vector, _ in rigid_vectors(model, analysis)]
     out = np.zeros((len(free), len(columns)))
     for j, v in enumerate(columns):
         out[:, j] = v / np.sqrt(float(v @ (model.mass @ v)))
