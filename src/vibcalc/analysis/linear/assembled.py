@@ -11,6 +11,10 @@ numeric coefficients (a stretch without a constant part: no preload moves the eq
 positive masses, no constraint, damper, force, gravity or time, :data:`ASSEMBLED_FROM` coordinates or
 more, K banded within the banded solver's limit and positive definite (q = 0 is then the one
 equilibrium, and stable). Anything else returns None and takes the general path.
+
+The springs are kept too (each one's k and its stretch's coefficients, K = Sᵀ diag(k) S): the energy of a
+shape summed spring by spring, k (x_{i+1} − x_i)², keeps its relative accuracy where K φ, a difference of
+numbers of ‖K‖'s size, does not (:func:`~vibcalc.analysis.modal.eigen.rayleigh_refined` uses it).
 """
 
 from __future__ import annotations
@@ -42,6 +46,9 @@ class AssembledSystem:
     mass_diagonal: Any  # numpy array, n
     stiffness: Any  # scipy.sparse CSR matrix, n × n
     band: int  # the largest |i − j| of K's nonzero entries
+    # one row a spring: its stretch's coefficients (scipy.sparse CSR, springs × n), and its k (numpy array)
+    springs: Any = None
+    spring_stiffness: Any = None
 
     @property
     def size(self) -> int:
@@ -75,9 +82,11 @@ def _number(expr: Any, values: dict) -> float | None:
 
 
 def _contributions(mech: Mechanics, index: dict, values: dict):
-    """(mass triplets, stiffness triplets), or None when an element is not a linear mass or spring."""
+    """(mass triplets, stiffness triplets, springs: (k, {coordinate index: coefficient}) each), or None
+    when an element is not a linear mass or spring."""
     mass: dict[int, float] = {}
     stiffness: list[tuple[int, int, float]] = []
+    springs: list[tuple[float, dict[int, float]]] = []
     for element in mech.problem.elements:
         if isinstance(element, m.Mass) and not isinstance(element.position, m.Vec):
             weight = _number(element.mass, values)
@@ -92,6 +101,7 @@ def _contributions(mech: Mechanics, index: dict, values: dict):
             a = _linear_coefficients(mech.substitute(element.stretch), index, values)
             if k is None or a is None:
                 return None
+            springs.append((k, a))
             items = sorted(a.items())
             for p, (i, ai) in enumerate(items):
                 stiffness.append((i, i, k * ai * ai))
@@ -101,7 +111,7 @@ def _contributions(mech: Mechanics, index: dict, values: dict):
                     stiffness.append((j, i, kij))
         else:
             return None
-    return mass, stiffness
+    return mass, stiffness, springs
 
 
 def assembled_system(mech: Mechanics, smallest: int = ASSEMBLED_FROM) -> AssembledSystem | None:
@@ -128,7 +138,7 @@ def assembled_system(mech: Mechanics, smallest: int = ASSEMBLED_FROM) -> Assembl
     found = _contributions(mech, index, problem.values)
     if found is None:
         return None
-    mass, triplets = found
+    mass, triplets, springs = found
     if len(mass) != n:
         return None  # a coordinate without inertia: the general path condenses it or refuses
     import numpy as np
@@ -149,7 +159,12 @@ def assembled_system(mech: Mechanics, smallest: int = ASSEMBLED_FROM) -> Assembl
     band = int(np.max(np.abs(coo.row - coo.col))) if coo.nnz else 0
     if band > max(1, n // 8) or not np.all(np.isfinite(coo.data)):
         return None  # the dense path's banded solver would not take it either (a chain is tridiagonal at any n)
-    system = AssembledSystem(tuple(c.name for c in generalized), diagonal, K, band)
+    stretches = [(row, j, coefficient) for row, (_, a) in enumerate(springs) for j, coefficient in a.items()]
+    coefficients = np.array([c for _, _, c in stretches], dtype=float)
+    at = (np.array([r for r, _, _ in stretches], dtype=int), np.array([j for _, j, _ in stretches], dtype=int))
+    S = sparse.csr_array((coefficients, at), shape=(len(springs), n))
+    k = np.array([k for k, _ in springs], dtype=float)
+    system = AssembledSystem(tuple(c.name for c in generalized), diagonal, K, band, S, k)
     if not _definite(system):
         return None
     return system

@@ -3,6 +3,12 @@
 The Cholesky reduction M = L Lᵀ to (L⁻¹ K L⁻ᵀ) ψ = ω² ψ, φ = L⁻ᵀ ψ (what LAPACK's sygvd does, in numpy so
 that ``freq`` need not import scipy); a diagonal M with a banded K (a chain of :data:`BANDED_FROM`
 coordinates or more) goes to LAPACK's banded solver, and a cut solve finds the lowest ``count`` alone.
+
+An eigenvalue from a symmetric solver is good to about eps·‖K‖ absolute: the lowest ω² of a long chain
+(ω²_max/ω²_min ≈ 4·10⁶ at 1000 masses) kept only ~11 digits. A system given as springs, K = Sᵀ diag(k) S,
+has its ω² refined by the Rayleigh quotient Σ k (Sφ)² / Σ m φ² (:func:`rayleigh_refined`): a sum of
+positive terms, each stretch a difference of nearby numbers (exact), so good to a few eps relative; and
+its error from the vector's is the square of the solver's relative error (1e-11 → 1e-22).
 """
 
 from __future__ import annotations
@@ -113,10 +119,32 @@ def banded_lowest(mass_diagonal, K, band: int) -> float:
     return float(sparse_banded_eigh(mass_diagonal, K, band, count=1, top=False)[0][0])
 
 
-def sparse_undamped_modes(mass_diagonal, K, band: int, count: int | None = None) -> list[ModeNumbers]:
+def rayleigh_refined(w2, vectors, mass_diagonal, springs, stiffness):
+    """ω² of each column φ of ``vectors`` as its Rayleigh quotient Σ k (Sφ)² / Σ m φ² (``springs``: S, one
+    row a spring's stretch coefficients; ``stiffness``: the springs' k), where that is positive; ``w2``'s
+    value elsewhere.
+
+    >>> import numpy as np; from scipy import sparse
+    >>> float(rayleigh_refined(np.array([2.9]), np.array([[1.0], [1.0]]), np.ones(2),
+    ...     sparse.csr_array(np.array([[1.0, 0.0], [-1.0, 1.0], [0.0, 1.0]])), np.array([3.0, 5.0, 3.0]))[0])
+    3.0
+    """
+    import numpy as np
+
+    stretches = springs @ vectors
+    energy = np.einsum("ij,ij->j", stretches, stiffness[:, None] * stretches)
+    kinetic = np.einsum("ij,ij->j", vectors, mass_diagonal[:, None] * vectors)
+    quotient = energy / kinetic
+    return np.where((w2 > 0) & (quotient > 0) & np.isfinite(quotient), quotient, w2)
+
+
+def sparse_undamped_modes(
+    mass_diagonal, K, band: int, count: int | None = None, springs=None, stiffness=None
+) -> list[ModeNumbers]:
     """:func:`modal_analysis` of M q̈ + K q = 0 with a diagonal M and a sparse banded K, as the dense path
     computes it for a chain (the scaling of M to unit size, the cut solve, the zero tolerance's scale,
-    the mass normalisation), in O(n · count) memory."""
+    the mass normalisation), in O(n · count) memory. With ``springs`` and ``stiffness`` (K = Sᵀ diag(k) S),
+    ω² is refined by :func:`rayleigh_refined`."""
     import numpy as np
 
     n = len(mass_diagonal)
@@ -136,6 +164,8 @@ def sparse_undamped_modes(mass_diagonal, K, band: int, count: int | None = None)
     coo = K.tocoo()
     ratios = float(np.max(np.abs(coo.data / diagonal[coo.row]))) if coo.nnz else 0.0
     scale = max(ratios, largest)
+    if springs is not None and stiffness is not None:
+        w2 = rayleigh_refined(w2, vectors, diagonal, springs, stiffness / mass_scale)
     # in the layout M @ vectors has (C order): einsum's order of summation, so its last bit, follows the layout
     masses = np.einsum("ij,ij->j", vectors, np.ascontiguousarray(diagonal[:, None] * vectors))
     out = []
@@ -208,6 +238,7 @@ __all__ = [
     "banded_eigh",
     "banded_lowest",
     "largest_eigenvalue",
+    "rayleigh_refined",
     "real_w2_mode",
     "sparse_banded_eigh",
     "sparse_undamped_modes",

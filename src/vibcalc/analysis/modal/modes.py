@@ -317,10 +317,13 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
 
 def assembled_modes(system: AssembledSystem, count: int | None = None) -> list[Mode]:
     """The modes of a system assembled numerically (:mod:`~vibcalc.analysis.linear.assembled`): the
-    undamped banded solve of :func:`numeric_modes`, from the sparse K, for the ``count`` lowest."""
+    undamped banded solve of :func:`numeric_modes`, from the sparse K, for the ``count`` lowest, each ω²
+    refined from the springs (:func:`~vibcalc.analysis.modal.eigen.rayleigh_refined`)."""
     from vibcalc.analysis.modal.eigen import sparse_undamped_modes
 
-    found = sparse_undamped_modes(system.mass_diagonal, system.stiffness, system.band, count)
+    found = sparse_undamped_modes(
+        system.mass_diagonal, system.stiffness, system.band, count, system.springs, system.spring_stiffness
+    )
     return modes_of_numbers(found, None, compact=True)
 
 
