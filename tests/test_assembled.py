@@ -92,6 +92,17 @@ def test_a_1000_mass_chain_matches_a_hand_built_matrix_and_the_closed_form():
     assert np.max(np.abs(omega**2 - reference**2)) < 1e-11 * 400
     assert np.max(np.abs(omega**2 - _closed_form(n, np.arange(1, n + 1)) ** 2)) < 1e-11 * 400
     assert omega[-1] == pytest.approx(_closed_form(n, np.array([n]))[0], rel=1e-12)
+    # each ω² refined from the springs: every ω to 1e-13 relative, the lowest too (the solver's alone: 1.3e-11)
+    _assert_every_digit(omega, answer.quiet("rad/s"), _closed_form(n, np.arange(1, n + 1)))
+
+
+def _assert_every_digit(omega, printed: list[str], exact) -> None:
+    """ω within 1e-13 relative of the closed form, and each -q line (12 significant digits) the closed form
+    rounded: within half a unit of its last digit (and a hair, 1e-14, for a value on the boundary)."""
+    assert np.max(np.abs(omega - exact) / exact) <= 1e-13
+    units = 10.0 ** (np.floor(np.log10(exact)) - 11)
+    assert len(printed) == len(exact)
+    assert np.all(np.abs(np.array([float(p) for p in printed]) - exact) <= units / 2 + 1e-14 * exact)
 
 
 def test_the_lowest_10_modes_of_a_10000_mass_chain():
@@ -106,7 +117,8 @@ def test_the_lowest_10_modes_of_a_10000_mass_chain():
     assert np.max(np.abs(omega**2 - w2)) < 1e-11 * 400
     closed = _closed_form(n, np.arange(1, 11))
     assert np.max(np.abs(omega**2 - closed**2)) < 1e-11 * 400
-    assert omega == pytest.approx(closed, rel=1e-6)  # the lowest: ω² ≈ 1e-5, accurate to ≈ 1e-13
+    assert omega == pytest.approx(closed, rel=1e-6)
+    _assert_every_digit(omega, answer.quiet("rad/s"), closed)  # the solver's ω₁ alone was 8e-10 off
 
 
 @pytest.mark.parametrize(

@@ -7,8 +7,8 @@ coordinates or more) goes to LAPACK's banded solver, and a cut solve finds the l
 An eigenvalue from a symmetric solver is good to about eps·‖K‖ absolute: the lowest ω² of a long chain
 (ω²_max/ω²_min ≈ 4·10⁶ at 1000 masses) kept only ~11 digits. A system given as springs, K = Sᵀ diag(k) S,
 has its ω² refined by the Rayleigh quotient Σ k (Sφ)² / Σ m φ² (:func:`rayleigh_refined`): a sum of
-positive terms, each stretch a difference of nearby numbers (exact), so good to a few eps relative; and
-its error from the vector's is the square of the solver's relative error (1e-11 → 1e-22).
+positive terms, each stretch x_{i+1} − x_i a difference of nearby numbers (exact), so good to a few eps
+relative; and its error from the vector's is the square of the solver's relative error (1e-11 → 1e-22).
 """
 
 from __future__ import annotations
