@@ -230,8 +230,7 @@ def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Dea
     constraints), scaled so that the first nonzero entry is 1. When the modes
     have numbers, only the lowest ``Limits.shapes`` get one, so that they never hold the numbers up;
     each step is within the matrix and simplify limits (:class:`~vibcalc.runtime.deadline.Limits`). None under
-    velocity constraints: the null vector gives the independent coordinates only, and the dependent ones'
-    entries (in numbers, :mod:`~vibcalc.analysis.modal.dependent`) are complex where s = iω is."""
+    velocity constraints (the dependent entries are numbers: :mod:`~vibcalc.analysis.modal.dependent`)."""
     if lin.undetermined:
         return found
     M, K = lin.mass_matrix, lin.stiffness_matrix
@@ -325,9 +324,8 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
 
 
 def assembled_modes(system: AssembledSystem, count: int | None = None) -> list[Mode]:
-    """The modes of a system assembled numerically (:mod:`~vibcalc.analysis.linear.assembled`): the
-    undamped banded solve of :func:`numeric_modes`, from the sparse K, for the ``count`` lowest, each ω²
-    refined from the springs (:func:`~vibcalc.analysis.modal.eigen.rayleigh_refined`)."""
+    """The ``count`` lowest modes of a system assembled numerically (:mod:`~vibcalc.analysis.linear.assembled`),
+    by the banded solve, each ω² refined from the springs (:func:`~vibcalc.analysis.modal.eigen.rayleigh_refined`)."""
     from vibcalc.analysis.modal.eigen import sparse_undamped_modes
 
     found = sparse_undamped_modes(
