@@ -101,13 +101,18 @@ def _measured(report):
 def test_verify_at_3_m_s_where_the_weave_grows():
     """The weave grows (e^(1.71 t)) while the capsize mode is timed: its cubic coupling into the weave, amplified
     85-fold over the capsize's window, reaches 1.8e-3 of the decay rate at verify's default amplitude 1e-3, a
-    tenth of that at 3e-4 (it goes as the amplitude squared)."""
-    report = vibcalc.load(BICYCLE).verify(set={"v": 3}, amplitude=3e-4, timeout=3600)
+    quarter of that at 5e-4 (it goes as the amplitude squared): verify judges the capsize on the decay rate
+    extrapolated to zero amplitude (vibcalc.verify.extrapolate), and the other modes as measured."""
+    report = vibcalc.load(BICYCLE).verify(set={"v": 3}, timeout=3600)
     roots = [complex(s) for s in report.eigenvalues]
     assert any(s.real > 0 and s.imag > 0 for s in roots)  # the weave grows below 4.29 m/s
     measured = _measured(report.answer)
     assert len(measured) >= 3 and all(c.passed for c in measured.values())
     assert report.passed
+    capsize = [c for c in measured.values() if "extrapolated to zero amplitude" in c.detail]
+    assert [c.quantity for c in capsize] == ["decay rate"]
+    assert capsize[0].error < 1e-4  # 1.8e-3 at the amplitude: the extrapolation removes the a² part
+    assert [n.text for n in report.answer.notes if n.text.startswith(f"mode {capsize[0].index} missed")]
 
 
 @pytest.mark.slow

@@ -38,6 +38,7 @@ from vibcalc.integrate import crossings as _crossings
 from vibcalc.integrate import peaks as _peaks
 from vibcalc.integrate import project_onto_constraints as _project_onto_constraints
 from vibcalc.runtime.deadline import Deadline, DeadlineExpired
+from vibcalc.verify.extrapolate import at_zero_amplitude
 from vibcalc.verify.growth import ModeCheck, check_floquet, check_flutter, stays_put, unsimulated
 from vibcalc.working.answer_notes import Note, NoteKind
 
@@ -362,14 +363,30 @@ def simulated_checks(
         sim = within(_simulation(analysis, mech, extra), deadline)
         growing = max([md.growth_rate for md in modes if md.growth_rate is not None], default=0.0)
         fastest = max([md.omega_d or md.omega or md.growth_rate or md.modulus or 0.0 for md in modes], default=0.0)
+        linear = True  # the prediction is the zero-amplitude limit (not the backbone's at the amplitude)
         if analysis.floquet is not None:  # periodic coefficients: no modes, one check of the growth
             checks = [check_floquet(sim, analysis.floquet, q_eq, amplitude, periods, tolerance)]
+
+            def again(i: int, a: float) -> ModeCheck:
+                return check_floquet(sim, analysis.floquet, q_eq, a, periods, tolerance)
+
         elif analysis.steady is not None:
             checks = _check_steady(sim, analysis, modes, q_eq, amplitude, periods, tolerance)
+
+            def again(i: int, a: float) -> ModeCheck:
+                return _check_steady(sim, analysis, (modes[i],), q_eq, a, periods, tolerance)[0]
+
         else:
-            modes, said = _on_the_backbone(analysis, modes, amplitude)
-            note = note or said
+            backbone, said = _on_the_backbone(analysis, modes, amplitude)
+            note, linear, modes = note or said, backbone is modes, backbone
             checks = _check_modes(sim, modes, q_eq, amplitude, periods, tolerance, growing, fastest)
+
+            def again(i: int, a: float) -> ModeCheck:
+                return check_mode(sim, modes[i], q_eq, a, periods, tolerance, growing, fastest)
+
+        extrapolated = None
+        if linear:
+            checks, extrapolated = at_zero_amplitude(checks, again, amplitude, tolerance)
     except DeadlineExpired:
         raise PhysicsError(
             f"the simulation took longer than the run's time budget of {deadline.seconds:g} s",
@@ -377,7 +394,7 @@ def simulated_checks(
             source=problem.source,
             code=codes.OUT_OF_TIME,
         ) from None
-    return checks, tuple(n for n in (held, note) if n is not None)
+    return checks, tuple(n for n in (held, note, extrapolated) if n is not None)
 
 
 def _simulation(analysis: Any, mech: Any, extra: Any) -> Simulation:

@@ -20,6 +20,7 @@ from vibcalc.analysis.numeric_motion import motion_rates
 from vibcalc.integrate import Simulation, within
 from vibcalc.runtime.deadline import Deadline
 from vibcalc.verify import check_mode
+from vibcalc.verify.extrapolate import at_zero_amplitude
 from vibcalc.verify.growth import ModeCheck, stays_put, unsimulated
 from vibcalc.working.answer_notes import Note, NoteKind
 
@@ -73,9 +74,14 @@ def constrained_checks(
         drift = float(np.max(np.abs(solution.y[independent] - linear[independent]))) / amplitude
         detail = "shifted along the mode, the steady motion follows it (the independent coordinates)"
         checks.append(stays_put(mode, drift, tolerance, detail))
+
+    def again(i: int, a: float) -> ModeCheck:
+        return check_mode(sim, modes[i], q_eq, a, periods, tolerance, growing, fastest)
+
+    checks, extrapolated = at_zero_amplitude(checks, again, amplitude, tolerance)
     rates = ", ".join(f"{name}' = {rate:g}" for name, rate in zip(names, steady) if rate)
     note = Note(
         NoteKind.SIMULATION,
         f"simulated with {numbers.how} in the deviation from the steady motion ({rates or 'at rest'})",
     )
-    return checks, (note,)
+    return checks, tuple(n for n in (note, extrapolated) if n is not None)
