@@ -16,7 +16,7 @@ import math
 import numpy as np
 import pytest
 from conftest import PROBLEMS_DIR, load
-from reference.beams import hermite_beam, timoshenko_beam
+from reference.beams import hermite_beam, lowest, timoshenko_beam
 from scipy.linalg import eigh
 from scipy.optimize import brentq
 
@@ -88,14 +88,6 @@ def test_without_inertia_blevins_and_huge_inertia_clamped_sliding():
     found = omegas(cantilever(M=0, J=1e4), 4)
     assert found[0] == pytest.approx(math.sqrt(1 / 1e4), rel=0.02)
     assert found[1:] == pytest.approx([b * b for b in BLEVINS_CLAMPED_SLIDING], rel=1e-3)
-
-
-def lowest(K, M, count: int):
-    """The ``count`` lowest ω of K φ = ω² M φ from the flexibility form (M φ = μ (K + M) φ, ω² = 1/μ − 1).
-    ``eigh(K, M)`` keeps λ only to about ε·λ_max: at 200–300 Hermite elements its ω₁ moves by 1e-6 with the
-    BLAS thread count; the largest μ is kept to ε of itself (the shift by M keeps free ends definite)."""
-    mu = eigh(M, K + M, eigvals_only=True)[::-1][:count]
-    return np.sqrt(np.clip(1.0 / mu - 1.0, 0, None))
 
 
 def dense_euler(n: int, ends: tuple[str, str], carried: list[tuple[str, float, float]], count: int):

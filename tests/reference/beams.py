@@ -89,11 +89,19 @@ def held(ends: tuple[str, str], size: int) -> list[int]:
     return out
 
 
+def lowest(K: np.ndarray, M: np.ndarray, count: int) -> np.ndarray:
+    """The ``count`` lowest ω of K φ = ω² M φ from the flexibility form (M φ = μ (K + M) φ, ω² = 1/μ − 1).
+    ``eigh(K, M)`` keeps λ only to about ε·λ_max: at 200–300 Hermite elements its ω₁ moves by 1e-6 with the
+    BLAS thread count; the largest μ is kept to ε of itself (the shift by M keeps free ends definite)."""
+    mu = eigh(M, K + M, eigvals_only=True)[::-1][:count]
+    return np.sqrt(np.clip(1.0 / mu - 1.0, 0, None))
+
+
 def frequencies(K: np.ndarray, M: np.ndarray, ends: tuple[str, str], count: int) -> np.ndarray:
-    """The ``count`` lowest ω of K, M with the ends' degrees of freedom held (rigid-body ones at 0)."""
+    """The ``count`` lowest ω of K, M with the ends' degrees of freedom held (rigid-body ones at 0), by
+    :func:`lowest`."""
     keep = [i for i in range(K.shape[0]) if i not in held(ends, K.shape[0])]
-    lam = eigh(K[np.ix_(keep, keep)], M[np.ix_(keep, keep)], eigvals_only=True)
-    return np.sqrt(np.clip(lam[:count], 0, None))
+    return lowest(K[np.ix_(keep, keep)], M[np.ix_(keep, keep)], count)
 
 
 def free_free_on_springs(k: float):
