@@ -1,5 +1,6 @@
 """Verification: predicted modes against a simulation of the full nonlinear
-equations of motion (scipy's solve_ivp).
+equations of motion (DOP853: :mod:`vibcalc.dop853` for the modes integrated
+together, scipy's solve_ivp elsewhere).
 
 For each mode the system starts at the equilibrium displaced a little along
 that mode (with the matching velocities for complex, damped or gyroscopic
@@ -86,7 +87,6 @@ def _plan(sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0, 
     """The start and window of an oscillating mode (a :class:`_Plan`), or the check itself when the
     mode is not timed by its crossings (overdamped, rigid-body, unstable, flutter, skipped)."""
     import numpy as np
-    from scipy.integrate import solve_ivp
 
     n = sim.n
     state = np.asarray(mode.initial_state, dtype=float)
@@ -114,11 +114,15 @@ def _plan(sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0, 
             mode.index, mode.kind, "omega_n", mode.omega, None, None, detail=f"{mode.kind}: no oscillation to time"
         )
     if mode.kind == "rigid-body":
+        from scipy.integrate import solve_ivp
+
         t_end = 1.0
         solution = solve_ivp(sim.rhs, (0, t_end), y0, method="DOP853", rtol=1e-10, atol=1e-13)
         drift = float(np.max(np.abs(solution.y[:n] - q0[:, None]))) / amplitude
         return stays_put(mode, drift, tolerance, "released at rest along the mode, it should stay put")
     if mode.kind == "unstable":
+        from scipy.integrate import solve_ivp
+
         sigma = mode.growth_rate
         t_end = math.log(1e3) / sigma  # grow by a thousand, still small
         small = amplitude * 1e-3
@@ -214,10 +218,12 @@ def _check_together(sim, plans: list[_Plan], periods: float, tolerance: float) -
     follows each mode's own period), its crossings and peaks found as events. The blocks do not
     interact; the tolerances are divided by √(blocks), so that one block's error cannot hide in the
     stack's root-mean-square error norm (the step control sees each block at least as strictly as
-    alone, up to DOP853's mix of its two error estimates). None when the integration fails
-    (then each mode is integrated alone and its own failure is reported)."""
+    alone, up to DOP853's mix of its two error estimates). The integrator is :mod:`vibcalc.dop853`
+    (scipy's DOP853 and event location without importing ``scipy.integrate``). None when the
+    integration fails (then each mode is integrated alone and its own failure is reported)."""
     import numpy as np
-    from scipy.integrate import solve_ivp
+
+    from vibcalc.dop853 import Crossing, integrate
 
     rates = sim.rates
     width = 2 * sim.n
@@ -227,28 +233,15 @@ def _check_together(sim, plans: list[_Plan], periods: float, tolerance: float) -
     def stacked(tau, y):
         return (rates(tau * scale, y.reshape(count, width)) * scale[:, None]).ravel()
 
-    events: list[Any] = []
+    events: list[Crossing] = []
     for b, plan in enumerate(plans):
-        position, velocity = b * width + plan.k, b * width + sim.n + plan.k
-
-        def crossing(tau, y, i=position, offset=plan.offset):
-            return y[i] - offset
-
-        crossing.direction = 1.0  # type: ignore[attr-defined]
-        events.append(crossing)
+        events.append(Crossing(b * width + plan.k, plan.offset, 1.0))  # upward through the equilibrium
         if plan.mode.zeta:
-
-            def peak(tau, y, i=velocity):
-                return y[i]
-
-            peak.direction = -1.0  # type: ignore[attr-defined]
-            events.append(peak)
+            events.append(Crossing(b * width + sim.n + plan.k, 0.0, -1.0))  # a peak: the velocity falls through 0
     shrink = math.sqrt(count)
     atol = np.repeat([plan.atol / shrink for plan in plans], width)
     y0 = np.concatenate([plan.y0 for plan in plans])
-    solution = solve_ivp(
-        stacked, (0.0, 1.0), y0, method="DOP853", rtol=RTOL / shrink, atol=atol, events=events, t_eval=[1.0]
-    )
+    solution = integrate(stacked, 1.0, y0, RTOL / shrink, atol, events)
     if solution.status != 0:
         return None
     checks = []
