@@ -35,7 +35,7 @@ REAL = _real_dataclass_module()
 CLASSES = [
     name
     for name, obj in vars(nodes).items()
-    if isinstance(obj, type) and obj.__module__ == nodes.__name__ and "_node_names" in obj.__dict__
+    if isinstance(obj, type) and obj.__module__ == nodes.__name__ and "_record_names" in obj.__dict__
 ]
 
 

@@ -8,15 +8,15 @@ decide only *how* each kind of block is drawn, and know no command.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
+from vibcalc.records import frozen_record
 from vibcalc.steps import Labelled
 
 # ---- the blocks -------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Summary:
     """The document's head: title, file, the DOF count in words and in fields."""
 
@@ -31,12 +31,12 @@ class Summary:
     dependent: tuple[str, ...] = ()
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Heading:
     text: str
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Statement:
     """``label: a = 1, b = 2 (words)`` on one line; ``key`` names it in plain output."""
 
@@ -48,7 +48,7 @@ class Statement:
     subject: str = ""  # what the values are of, for plain output, which shows no label
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Equations:
     """A titled group of equations (one step of the working): sympy objects,
     :class:`~vibcalc.steps.Labelled` or a list of them shown on one line."""
@@ -59,14 +59,14 @@ class Equations:
     numbered: bool = True
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Matrix:
     symbol: str
     matrix: Any
     coordinates: tuple[str, ...] = ()
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Column:
     """A table column: ``key`` for plain/TSV headers, ``label`` and ``unit`` for people.
 
@@ -86,7 +86,7 @@ class Column:
         return f"{self.label} [{self.unit}]" if self.unit else self.label
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Table:
     key: str
     title: str
@@ -102,7 +102,7 @@ class Table:
         ]
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Note:
     """A sentence under the results; ``kind`` is "sentence" (part of the answer) or "note"."""
 
@@ -110,7 +110,7 @@ class Note:
     kind: str = "sentence"
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Verdict:
     passed: bool | None
     text: str
@@ -119,7 +119,7 @@ class Verdict:
 Block = Summary | Heading | Statement | Equations | Matrix | Table | Note | Verdict
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Document:
     """An answer's blocks in reading order; ``command`` only labels it (a LaTeX comment)."""
 

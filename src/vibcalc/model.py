@@ -15,16 +15,17 @@ of the model would import several modules to see one problem.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from fractions import Fraction
 from typing import Any
 
 from vibcalc.errors import ProblemWarning, Source, Span
+from vibcalc.records import frozen_record, record
 
 Expr = Any  # a sympy expression; kept loose so this module imports no sympy
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Dimension:
     """Exponents of mass, length and time (and of the angle, dimensionless in SI but kept for messages)."""
 
@@ -125,7 +126,7 @@ def _number(value) -> str:
     return str(value)
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Vec:
     """A position or direction. Empty components mean the origin ``O``."""
 
@@ -140,7 +141,7 @@ class Vec:
 Position = Vec | Expr  # a point, or a scalar position along one line
 
 
-@dataclass
+@record
 class Coordinate:
     """A coordinate q(t) of the problem."""
 
@@ -149,7 +150,7 @@ class Coordinate:
     span: Span
 
 
-@dataclass
+@record
 class Parameter:
     """A named constant, with its value when given."""
 
@@ -161,7 +162,7 @@ class Parameter:
     written: str | None = None  # that unit as written (kN/m); the value is in SI units
 
 
-@dataclass
+@record
 class Point:
     """A named position."""
 
@@ -170,7 +171,7 @@ class Point:
     span: Span
 
 
-@dataclass
+@record
 class Element:
     """Base of every element; ``text`` is the source line, for the working."""
 
@@ -178,7 +179,7 @@ class Element:
     text: str
 
 
-@dataclass
+@record
 class Mass(Element):
     """A point mass m at a position."""
 
@@ -186,7 +187,7 @@ class Mass(Element):
     position: Position
 
 
-@dataclass
+@record
 class Body(Element):
     """A rigid body: mass at a position, inertia about an angle."""
 
@@ -196,7 +197,7 @@ class Body(Element):
     angle: Expr
 
 
-@dataclass
+@record
 class Frame:
     """A frame of axes turned from its parent (the ground when None) by body-fixed rotations, in order:
     ``(("x", alpha), ("y", beta))`` turns about x by α, then about the new y by β."""
@@ -213,7 +214,7 @@ class Frame:
         return (self.parent.angles if self.parent else ()) + tuple(angle for _, angle in self.rotations)
 
 
-@dataclass
+@record
 class RigidBody(Element):
     """A 3-D rigid body: mass at its centre G, axes ``frame``, inertia about G in those axes.
 
@@ -230,7 +231,7 @@ class RigidBody(Element):
     offset: tuple | None = None  # d = G − P in the body's axes
 
 
-@dataclass
+@record
 class Rotor(Element):
     """A rotating inertia I about an angle."""
 
@@ -238,7 +239,7 @@ class Rotor(Element):
     angle: Expr
 
 
-@dataclass
+@record
 class Spring(Element):
     """Either between two points (with optional natural length and fixed
     direction) or with its stretch given directly."""
@@ -251,7 +252,7 @@ class Spring(Element):
     stretch: Expr | None = None
 
 
-@dataclass
+@record
 class Torsion(Element):
     """A torsion spring k_t on an angle."""
 
@@ -259,7 +260,7 @@ class Torsion(Element):
     angle: Expr
 
 
-@dataclass
+@record
 class Damper(Element):
     """A viscous damper c."""
 
@@ -270,7 +271,7 @@ class Damper(Element):
     rate: Expr | None = None
 
 
-@dataclass
+@record
 class Cable(Element):
     """An inextensible cable under constant tension."""
 
@@ -279,7 +280,7 @@ class Cable(Element):
     b: Position
 
 
-@dataclass
+@record
 class Gravity(Element):
     """``direction`` acts on points; ``line_axis`` (a coordinate) says that
     scalar positions are measured downward along lines parallel to it."""
@@ -293,7 +294,7 @@ class Gravity(Element):
         return self.direction is None or not any(c != 0 for c in self.direction.components[dimension:])
 
 
-@dataclass
+@record
 class EnergyTerm(Element):
     """A term of T or V written out in the file."""
 
@@ -301,7 +302,7 @@ class EnergyTerm(Element):
     expr: Expr
 
 
-@dataclass
+@record
 class Force(Element):
     """A generalized force on a coordinate."""
 
@@ -309,7 +310,7 @@ class Force(Element):
     coordinate: Coordinate
 
 
-@dataclass
+@record
 class PointForce(Element):
     """A force vector acting at a point (virtual work F · ∂P/∂q).
 
@@ -321,7 +322,7 @@ class PointForce(Element):
     follower: bool = False
 
 
-@dataclass
+@record
 class Moment(Element):
     """A moment M turning an angle (virtual work M δφ)."""
 
@@ -329,7 +330,7 @@ class Moment(Element):
     angle: Expr
 
 
-@dataclass
+@record
 class Constraint:
     """A holonomic constraint lhs = rhs."""
 
@@ -339,7 +340,7 @@ class Constraint:
     text: str
 
 
-@dataclass
+@record
 class VelocityConstraint:
     """A velocity (nonholonomic) constraint: each row, linear in the velocities q'(t) and free of
     accelerations, vanishes along every motion. ``kind`` is ``rolling`` (a disc on the ground: the contact
@@ -376,7 +377,7 @@ MEMBER_DAMPING = ("zeta", "alpha", "beta")
 C = αM + βK (ζₙ = ζ + α/(2ωₙ) + βωₙ/2)."""
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Attachment:
     """What a continuous member carries at a point of its span: a ``mass`` (a ``disc``'s inertia on a shaft)
     or a ``spring`` to the ground, acting on the member's displacement (a shaft's twist) there; a beam's
@@ -390,7 +391,7 @@ class Attachment:
     sine: bool = False
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Member:
     """A continuous member (string, rod, shaft, beam): its length, its two properties by name
     (``T``/``rho``, ``EA``/``rhoA``, ``GJ``/``rhoJ``, ``EI``/``rhoA``; for a ``tapered`` one functions
@@ -421,7 +422,7 @@ class Member:
         return tuple(a for a in self.attachments if a.kind not in EXCITING)
 
 
-@dataclass(frozen=True)
+@frozen_record
 class MemberPoint:
     """A point of a continuous member named in a lumped element, ``b(a)``: the member's displacement (a
     shaft's twist) at x = ``position``, a function of time like a coordinate (``symbol``)."""
@@ -432,7 +433,7 @@ class MemberPoint:
     span: Span
 
 
-@dataclass
+@record
 class Problem:
     """Everything a problem file says, validated."""
 

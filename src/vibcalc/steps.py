@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
+from vibcalc.records import frozen_record
 
-@dataclass(frozen=True)
+
+@frozen_record
 class Step:
     """One line of the blackboard: a title, a formula (sympy object, or a list
     of them shown one per line) and a one-line explanation."""
@@ -17,7 +18,7 @@ class Step:
     stage: str = ""  # e.g. "constraints", "energies", "lagrange", "equilibrium"
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Labelled:
     """``label = expr`` where the label is not an expression: words, or a
     partial derivative written as a person writes it. ``latex`` is the

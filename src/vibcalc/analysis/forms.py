@@ -9,7 +9,6 @@ forms. :func:`static_forms` returns them as one plain :class:`StaticForms`.
 from __future__ import annotations
 
 import weakref
-from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
 
@@ -21,10 +20,11 @@ from vibcalc.errors import Source, VibcalcError
 from vibcalc.mechanics import Mechanics
 from vibcalc.mechanics.constraints import multiplier_names
 from vibcalc.mechanics.derivatives import sparse_derivatives
+from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline
 
 
-@dataclass(frozen=True)
+@frozen_record
 class StaticForms:
     """The system written in plain symbols, ready for statics and linearization."""
 

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import cmath
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from fractions import Fraction
 from typing import Any
 
@@ -34,6 +34,7 @@ from vibcalc.analysis.equilibria.search import EquilibriumSearch
 from vibcalc.analysis.forms import StaticForms, inertia_holds
 from vibcalc.analysis.support import complex_entries, lambdify_numeric, numpy_modules, test_values
 from vibcalc.errors import VibcalcError
+from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline
 
 SAMPLE_TIMES = (0.0, 0.3183099, 0.7071068, 1.4142136, 2.7182818, 4.1231056)
@@ -41,7 +42,7 @@ MULTIPLIER_TOLERANCE = 1e-6  # |μ| above 1 + this: a growing solution
 MAX_PERIOD_RATIO = 200  # a common period longer than this many of the shortest: quasi-periodic
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Floquet:
     """Floquet analysis of the periodic linearization about one equilibrium."""
 
@@ -61,7 +62,7 @@ class Floquet:
         return max(abs(mu) for mu in self.multipliers)
 
 
-@dataclass(frozen=True)
+@frozen_record
 class TimeVariation:
     """How the linearization depends on t: "none", "steady", "forced" or "periodic"."""
 

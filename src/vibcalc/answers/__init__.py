@@ -22,12 +22,12 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.check import ProblemCheck, check
 from vibcalc.answers.running import check_mode_count
+from vibcalc.records import frozen_record
 
 if TYPE_CHECKING:
     from vibcalc.answers.backbone import BackboneCurve, backbone_curve
@@ -82,7 +82,7 @@ def __getattr__(name: str) -> Any:
     return found
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Question:
     """A question vibcalc answers: its name (the command), the function computing its answer, the answer's class."""
 

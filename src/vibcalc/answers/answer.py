@@ -3,11 +3,11 @@ document and its ``-q`` lines, from the parts each answer class adds."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from vibcalc.answers.parts import ProblemSummary, Reduced, json_object
 from vibcalc.errors import codes
+from vibcalc.records import frozen_record
 from vibcalc.working.answer_notes import Note
 
 if TYPE_CHECKING:
@@ -16,7 +16,7 @@ if TYPE_CHECKING:
 UNITS = ("rad/s", "hz", "rpm")
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Answer:
     """One question's answer, frozen: a subclass per question adds its results, its JSON
     :meth:`sections`, its document :meth:`blocks` and its :meth:`quiet` lines."""

@@ -2,17 +2,16 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from vibcalc import model as m
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.blocks import plural
 from vibcalc.answers.parts import ProblemSummary, Reduced
 from vibcalc.answers.running import one_run, run_deadline
+from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 
-@dataclass(frozen=True)
+@frozen_record
 class ProblemCheck(Answer):
     """The problem as read: parameters, elements, constraints and the degrees of freedom."""
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from vibcalc import model as m
@@ -10,6 +9,7 @@ from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather, step_section
 from vibcalc.answers.running import analysis_of, one_run, run_deadline
+from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 if TYPE_CHECKING:
@@ -20,7 +20,7 @@ ANALYSIS_STAGES = ("constraints", "equilibrium", "linearization", "modes")
 SHAPE_STAGES = (*ANALYSIS_STAGES, "shapes")  # the working of ``modes --show-steps``
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Frequencies(Answer):
     """The natural frequencies about the equilibrium, with the matrices and, when asked, the working.
 

@@ -8,10 +8,11 @@ sections in the schema's one order, so that every command writes its keys in the
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 from vibcalc import model as m
+from vibcalc.records import frozen_record
 from vibcalc.working.answer_notes import Note, NoteKind
 
 if TYPE_CHECKING:
@@ -44,7 +45,7 @@ def element_kind(element: m.Element) -> str:
 # ---- the problem ------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
+@frozen_record
 class ProblemSummary:
     """What the problem file says: title, coordinates, constraints, parameters, elements, DOF."""
 
@@ -120,7 +121,7 @@ class ProblemSummary:
         }
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Reduced:
     """The constraints' reduction: the generalized coordinates, the eliminated ones, the implicit constraints."""
 
@@ -162,7 +163,7 @@ class Reduced:
 # ---- the analysis's findings ------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Statics:
     """The equilibria found (the chosen one marked) and the static stretch of each element."""
 
@@ -189,7 +190,7 @@ class Statics:
         }
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Matrices:
     """M, C, G, K of the linearized equations (sympy matrices) over ``coordinates``."""
 
@@ -212,7 +213,7 @@ class Matrices:
         }
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Linear:
     """The linearized system: its matrices, or the Floquet analysis of periodic coefficients; the
     coordinates condensed out and the steady motion (Routh) when there are any."""
@@ -239,7 +240,7 @@ class Linear:
         return out
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Modal:
     """The modes (``--modes N``: the N lowest, ``selection`` = (N, all)), the coordinates of their
     shapes, and the characteristic equation when its roots have no closed form."""
@@ -297,7 +298,7 @@ def quiet_expression(expr: Any) -> str:
     return tx.plain(expr).replace(" ", "")
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Findings:
     """What the small-oscillation analysis found, as far as it got (``derive --show-steps`` keeps
     the parts found before a stage refused): equilibria, the linear system, the modes."""

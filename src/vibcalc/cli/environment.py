@@ -6,8 +6,9 @@ from __future__ import annotations
 import os
 import re
 import sys
-from dataclasses import dataclass
 from typing import TextIO
+
+from vibcalc.records import record
 
 
 class OutputError(Exception):
@@ -154,7 +155,7 @@ def fit(text: str, stream, json: bool = False) -> str:
     return "".join(out)
 
 
-@dataclass
+@record
 class Environment:
     """Where vibcalc reads and writes, and what it may assume about the terminal.
 

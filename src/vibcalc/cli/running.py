@@ -9,7 +9,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Callable
 from contextlib import nullcontext
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 import typer
@@ -19,6 +19,7 @@ from vibcalc.cli.environment import Environment, OutputError, ascii_text, enviro
 from vibcalc.cli.limits import DEFAULT_MAX_MEMORY, limit_memory
 from vibcalc.cli.options import Format, Unit
 from vibcalc.errors import ExitCode, VibcalcError, WriteError, codes
+from vibcalc.records import frozen_record, record
 
 
 def _assignments(texts: list[str] | None, option: str) -> dict[str, str]:
@@ -47,7 +48,7 @@ def _comma_form(text: str) -> list[str]:
     return [*parts, text[start:]]
 
 
-@dataclass
+@record
 class Job:
     """One run of a command: the shared options (cli/command.py), what computes a file's answer, and the
     state of the file being worked on."""
@@ -100,7 +101,7 @@ def picture(job: Job, build: Callable[[], Any], asked: bool) -> Any:
         return Absent(exc.message)
 
 
-@dataclass(frozen=True)
+@frozen_record
 class ProblemInput:
     """A problem file's text as read, with the run's --set and --about."""
 

@@ -19,9 +19,10 @@ written from here (:func:`markdown_table`, docs/make_codes.py).
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
 from enum import Enum, IntEnum
 from types import MappingProxyType
+
+from vibcalc.records import frozen_record
 
 
 class ExitCode(IntEnum):
@@ -50,7 +51,7 @@ class Kind(Enum):
         self.exit_code = exit_code
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Code:
     """One registered code."""
 

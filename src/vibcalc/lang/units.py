@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import difflib
 import re
-from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
 from typing import Protocol
@@ -24,6 +23,7 @@ import sympy as sp
 from vibcalc.errors import ParseError, ProblemWarning, Source, codes
 from vibcalc.lang import nodes as syn
 from vibcalc.model import NONE, Dimension
+from vibcalc.records import frozen_record
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 # pint's root units and the SI base dimensions of mechanics (the gram becomes the kilogram below)
@@ -183,7 +183,7 @@ def text(node) -> str:
     return f"{text(node.left)}{node.op}{right}"
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Quantity:
     """What a value's unit said: its dimension, the unit as written, and the factor applied."""
 

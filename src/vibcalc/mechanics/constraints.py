@@ -7,7 +7,6 @@ g(q, t) = 0 kept with Lagrange multipliers.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import sympy as sp
@@ -15,6 +14,7 @@ from sympy.core.function import AppliedUndef
 
 from vibcalc import model as m
 from vibcalc.errors import ProblemWarning, VibcalcError, codes
+from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline, unlimited
 
 
@@ -23,7 +23,7 @@ def applied_functions(expr: Any) -> set:
     return expr.atoms(AppliedUndef) if hasattr(expr, "atoms") else set()
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Reduction:
     """How the problem's coordinates reduce to generalized coordinates."""
 

@@ -10,7 +10,6 @@ T, V, D, Q and L = T − V as a plain :class:`Energies`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from fractions import Fraction
 from functools import cached_property
 from typing import TYPE_CHECKING, Any
@@ -24,6 +23,7 @@ from vibcalc.mechanics.lagrange import LagrangesEquations, lagranges_equations
 from vibcalc.mechanics.polynomials import Atoms, NotPolynomial, add, multiply, scale
 from vibcalc.mechanics.rigid import BodyRotation, body_rotation
 from vibcalc.mechanics.tidy import tidy, tidy_polynomial
+from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline, unlimited
 
 if TYPE_CHECKING:
@@ -32,7 +32,7 @@ if TYPE_CHECKING:
 # ------------------------------------------------------------------- elements
 
 
-@dataclass(frozen=True)
+@frozen_record
 class InertialPart:
     """A term w/2 |d/dt r|^2 of T: a mass with its position, or a rotation."""
 
@@ -41,7 +41,7 @@ class InertialPart:
     element: m.Element
 
 
-@dataclass(frozen=True)
+@frozen_record
 class ScalarTerm:
     """c/2 * rate^2 of D, or a potential term, tagged with its element (and, for gravity, the mass or
     body it acts on: one gravity line has a term for each)."""
@@ -336,7 +336,7 @@ class Mechanics:
         return lagranges_equations(self, self.energies, tidied=False).equations
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Energies:
     """The totals of a system in its generalized coordinates q(t)."""
 

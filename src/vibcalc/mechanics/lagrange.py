@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any, Protocol
 
 import sympy as sp
@@ -13,6 +12,7 @@ from vibcalc.mechanics.derivatives import term_derivative
 from vibcalc.mechanics.polynomials import Atoms, NotPolynomial
 from vibcalc.mechanics.tidy import tidy as _tidy
 from vibcalc.mechanics.tidy import tidy_polynomial
+from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline, DeadlineExpired
 
 
@@ -45,7 +45,7 @@ class Totals(Protocol):
     def generalized_forces(self) -> tuple: ...
 
 
-@dataclass(frozen=True)
+@frozen_record
 class LagrangeEquation:
     """The equation of one generalized coordinate and the derivatives it is made of."""
 
@@ -56,7 +56,7 @@ class LagrangeEquation:
     equation: sp.Eq
 
 
-@dataclass(frozen=True)
+@frozen_record
 class LagrangesEquations:
     """Lagrange's equations of a system, one per generalized coordinate."""
 

@@ -7,17 +7,16 @@ and the working shows it). The translational part ½ m v_G·v_G is the mass's, a
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import sympy as sp
 
 from vibcalc import model as m
 from vibcalc import rotations
 from vibcalc.mechanics.tidy import tidy
+from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline
 
 
-@dataclass(frozen=True)
+@frozen_record
 class BodyRotation:
     """One body's orientation, angular velocity and rotational kinetic energy, in the file's coordinates."""
 

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from vibcalc.records import record
 
 FORMATS = ("table", "plain", "tsv", "json", "markdown", "latex", "html")
 UNITS = ("rad/s", "hz", "rpm")
 
 
-@dataclass
+@record
 class RenderOptions:
     unit: str = "rad/s"
     quiet: bool = False

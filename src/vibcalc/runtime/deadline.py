@@ -52,15 +52,15 @@ import sys
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
+from vibcalc.records import frozen_record
 from vibcalc.runtime.landing import in_catch_all, in_finalizer
 
 DEFAULT_SECONDS = 60.0  # the whole run
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Limits:
     """How much symbolic work a step of each kind is given, as measures of its input (never time).
 

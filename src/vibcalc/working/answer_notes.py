@@ -7,10 +7,11 @@ what it says about the analysis, never by its wording.
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import sympy as sp
+
+from vibcalc.records import frozen_record
 
 if TYPE_CHECKING:
     from vibcalc.analysis import (
@@ -36,7 +37,7 @@ class NoteKind(enum.Enum):
     WHIRL = "whirl"  # which gyroscopic modes whirl forward (with the spin), which backward
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Note:
     """One note under the answers: its kind and its sentence.
 

@@ -22,7 +22,7 @@ only this search uses.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 import sympy as sp
@@ -30,9 +30,10 @@ import sympy as sp
 from vibcalc.analysis import support as su
 from vibcalc.analysis.equilibria.configuration import same_configuration
 from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext, multipliers_at
+from vibcalc.records import record
 
 
-@dataclass
+@record
 class NumericStatics:
     """The static equations with the problem's values, as numpy functions of u = (q, λ)."""
 

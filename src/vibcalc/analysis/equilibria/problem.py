@@ -9,7 +9,7 @@ depend on time, the multipliers at a point and the exact check of a point.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 import sympy as sp
@@ -20,10 +20,11 @@ from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.linear.linearize import PointMatrices
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
+from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline, Outcome
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Equilibrium:
     """One static equilibrium: coordinate values, multipliers and stability."""
 
@@ -40,7 +41,7 @@ class Equilibrium:
         return {str(k): v for k, v in self.values.items()}
 
 
-@dataclass(frozen=True)
+@frozen_record
 class EquilibriumSearch:
     """Every equilibrium found, classified, with the chosen one's matrices and spring deflections."""
 
@@ -59,7 +60,7 @@ class EquilibriumSearch:
         return next(e for e in self.equilibria if e.chosen)
 
 
-@dataclass(frozen=True)
+@frozen_record
 class EquilibriumContext:
     """What every equilibrium search reads: the static forms, the mechanics, the starting point, the deadline."""
 

@@ -19,13 +19,13 @@ numbers of ‖K‖'s size, does not (:func:`~vibcalc.analysis.modal.eigen.raylei
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis.modal.eigen import BANDED_FROM
+from vibcalc.records import frozen_record
 
 if TYPE_CHECKING:
     from vibcalc.mechanics import Mechanics
@@ -37,7 +37,7 @@ ASSEMBLED_FROM = BANDED_FROM  # below, the general path is as quick and gives th
 DEFINITE_MARGIN = 1e-9
 
 
-@dataclass(frozen=True)
+@frozen_record
 class AssembledSystem:
     """M (its diagonal) and K (sparse, symmetric, banded) of a linear system of masses and springs, in
     floats, over the generalized coordinates in their order."""

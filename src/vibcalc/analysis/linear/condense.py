@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import Any
 
 import sympy as sp
@@ -34,12 +34,13 @@ from vibcalc.analysis.linear.lu import lu_solve
 from vibcalc.analysis.modal.modes import Mode
 from vibcalc.analysis.rational import rational_array
 from vibcalc.errors import PhysicsError, Source, VibcalcError, codes
+from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline
 
 RANK_TOLERANCE = 1e-10  # relative to the largest eigenvalue of M
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Condensation:
     """The coordinates condensed out of a singular mass matrix, and the system that remains."""
 

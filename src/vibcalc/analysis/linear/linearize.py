@@ -18,7 +18,7 @@ tangent space, X → NᵀXN with N a basis of the null space of ∂g/∂q.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import Any
 
 import sympy as sp
@@ -29,10 +29,11 @@ from vibcalc.analysis.rational import is_rational
 from vibcalc.analysis.support import trig_time
 from vibcalc.errors import Source, VibcalcError
 from vibcalc.mechanics import Reduction
+from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline
 
 
-@dataclass(frozen=True)
+@frozen_record
 class PointMatrices:
     """M and K at one equilibrium in all generalized coordinates, and the tangent basis there."""
 
@@ -48,7 +49,7 @@ class PointMatrices:
         return N.T * matrix * N if N is not None else matrix
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Linearization:
     """The small-oscillation matrices at the chosen equilibrium (rows: ``coordinates``)."""
 

@@ -5,8 +5,6 @@ proves the order."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import sympy as sp
 
 from vibcalc.analysis import limits as lim
@@ -14,6 +12,7 @@ from vibcalc.analysis import support as su
 from vibcalc.analysis.linear.linearize import Linearization
 from vibcalc.analysis.modal.ordering import order_roots
 from vibcalc.analysis.tidy import tidy_signs
+from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline
 
 SYMBOLIC_DOF_LIMIT = 3  # closed forms are sought up to this many DOF when the parameters have values
@@ -25,7 +24,7 @@ CHARACTERISTIC_DOF_LIMIT = 6
 RATIO_SIMPLIFY_OPS = 100
 
 
-@dataclass(frozen=True)
+@frozen_record
 class ClosedForms:
     """ω² of each mode in closed form (``roots`` None when there is none) and det(K − ω²M) = 0."""
 

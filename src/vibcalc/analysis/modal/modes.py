@@ -5,10 +5,9 @@
   form), up to three degrees of freedom, when there is no gyroscopic
   coupling (and damping only with one degree of freedom).
 * **Undamped, numbers** (:func:`modal_analysis` without C): the generalized
-  symmetric eigenproblem K φ = ω² M φ, reduced with the Cholesky factor
-  M = L Lᵀ to (L⁻¹ K L⁻ᵀ) ψ = ω² ψ, φ = L⁻ᵀ ψ — what LAPACK's sygvd (behind
-  ``scipy.linalg.eigh(K, M)``) does, here in numpy so that ``freq`` need not
-  import scipy (0.2 s); the shapes come out mass-normalised. A non-symmetric
+  symmetric eigenproblem K φ = ω² M φ, reduced with the Cholesky factor M = L Lᵀ to (L⁻¹ K L⁻ᵀ) ψ = ω² ψ,
+  φ = L⁻ᵀ ψ — what LAPACK's sygvd (behind ``scipy.linalg.eigh(K, M)``) does, here in numpy so that
+  ``freq`` need not import scipy (0.2 s); the shapes come out mass-normalised. A non-symmetric
   K (circulatory forces) goes to the general eigenproblem of M⁻¹K.
 * **Damped or gyroscopic, numbers** (the state space): the first-order form
   is solved; a complex pair s, s̄ is a mode with ω = |s|, ζ = −Re(s)/|s| and ω_d = |Im(s)|, a real s a mode
@@ -31,7 +30,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 import sympy as sp
@@ -53,6 +52,7 @@ from vibcalc.analysis.modal.numbers import (
 )
 from vibcalc.analysis.modal.state_space import attach_undamped, circulatory_modes, state_space_modes
 from vibcalc.errors import Source, UsageError, VibcalcError
+from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline
 
 if TYPE_CHECKING:
@@ -61,7 +61,7 @@ if TYPE_CHECKING:
     from vibcalc.analysis.linear.assembled import AssembledSystem
 
 
-@dataclass(frozen=True)
+@frozen_record
 class Mode:
     """One mode of vibration: its kind, frequency, damping and shape."""
 

@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, overload
+
+from vibcalc.records import record
 
 if TYPE_CHECKING:
     import numpy as np
@@ -22,7 +23,7 @@ ZERO_TOLERANCE = 1e-11
 ROUND_OFF_ZETA = 1e-9  # |ζ| below this is round-off and is reported as 0
 
 
-@dataclass
+@record
 class ModeNumbers:
     """The numbers of one mode from the numeric eigenproblem."""
 
