@@ -208,3 +208,20 @@ def test_a_real_dataclass_may_extend_a_record():
     sub = dataclasses.dataclass(frozen=True)(type("Sub", (base,), {"__annotations__": {"b": "int"}, "b": 2}))
     assert [f.name for f in dataclasses.fields(sub)] == ["a", "b"]
     assert sub(1) == sub(1, 2) and repr(sub(1)) == "Sub(a=1, b=2)"
+
+
+def test_the_fast_path_runs_on_the_suites_python_and_elsewhere_the_real_dataclass(monkeypatch):
+    import vibcalc.records as records
+
+    assert records.FAST == (sys.version_info[:2] == (3, 11))
+    monkeypatch.setattr(records, "FAST", False)  # another Python: the standard library makes the class
+
+    @records.frozen_record
+    class Pair:
+        a: int
+        b: int = 2
+
+    assert Pair.__init__ is not records._init and Pair.__eq__ is not records._eq
+    assert Pair(1) == Pair(1, 2) and hash(Pair(1)) == hash(Pair(1, 2)) and repr(Pair(1)).endswith("Pair(a=1, b=2)")
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        Pair(1).a = 3  # type: ignore[misc]

@@ -23,24 +23,30 @@ with these with the real ``dataclass`` made from the same module text.
 from __future__ import annotations
 
 import dataclasses
+import sys
 from operator import attrgetter
 from reprlib import recursive_repr
-from typing import Any, TypeVar, dataclass_transform
+from typing import Any, TypeVar, cast, dataclass_transform
 
 _C = TypeVar("_C", bound=type)
 _MISSING: Any = dataclasses.MISSING
+
+# The shared methods read what ``dataclass`` does on the Python the suite runs on (3.11: class
+# ``__annotations__`` in the namespace, ``_DataclassParams``' fields, ``Field._field_type``); on any other
+# Python the real ``dataclass`` makes the classes, so a change there costs start-up time, never behaviour.
+FAST = sys.version_info[:2] == (3, 11)
 
 
 @dataclass_transform(field_specifiers=(dataclasses.field,))
 def record(cls: _C) -> _C:
     """``@dataclass`` (mutable: ``==`` over the fields, unhashable) without its per-class compile."""
-    return _make(cls, frozen=False)
+    return _make(cls, frozen=False) if FAST else cast(_C, dataclasses.dataclass(cls))
 
 
 @dataclass_transform(frozen_default=True, field_specifiers=(dataclasses.field,))
 def frozen_record(cls: _C) -> _C:
     """``@dataclass(frozen=True)`` (``==`` and ``hash`` over the fields) without its per-class compile."""
-    return _make(cls, frozen=True)
+    return _make(cls, frozen=True) if FAST else cast(_C, dataclasses.dataclass(frozen=True)(cls))
 
 
 def _params(frozen: bool) -> Any:
@@ -52,7 +58,7 @@ def _params(frozen: bool) -> Any:
         return dataclasses.dataclass(frozen=frozen)(type("_Params", (), {})).__dataclass_params__  # type: ignore[attr-defined]
 
 
-_PARAMS = {frozen: _params(frozen) for frozen in (False, True)}
+_PARAMS = {frozen: _params(frozen) for frozen in (False, True)} if FAST else {}
 
 
 def _make(cls: Any, frozen: bool) -> Any:
