@@ -57,6 +57,12 @@ def summary(problem, reduced) -> Summary:
     if problem.dof is None:  # a continuous member: its field b(x), and the lumped coordinates beside it
         kind = problem.elements[-1][0]
         sentence = f"a continuous {kind}, its {_FIELD_WORDS.get(kind, 'displacement')} {names(problem.fields)}"
+        if len(problem.fields) > 1:  # several members: each one's field
+            kinds = [k for k, _ in problem.elements[-len(problem.fields) :]]
+            sentence = f"{len(problem.fields)} continuous members: " + ", ".join(
+                f"a {k}'s {_FIELD_WORDS.get(k, 'displacement')} {field}"
+                for k, field in zip(kinds, problem.fields, strict=True)
+            )
         if problem.coordinates:
             sentence += (
                 f", beside {plural(len(problem.coordinates), 'lumped coordinate')} ({names(problem.coordinates)})"

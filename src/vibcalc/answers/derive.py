@@ -73,6 +73,8 @@ def derivation(
     from vibcalc.working import notes, working
     from vibcalc.working.answer_notes import NUMERIC_TEXT
 
+    if len(problem.members) > 1:  # several members: each one's equation of motion, and their working
+        return _structure_derivation(problem, show_steps)
     if problem.members:  # a continuous member: its equation of motion, and its own working
         return _member_derivation(problem, show_steps)
     summary = ProblemSummary.of(problem)
@@ -117,3 +119,22 @@ def _member_derivation(problem: m.Problem, show_steps: bool) -> Derivation:
     return Derivation(
         summary, reduced, member_notes(summary, result), equations, Findings(None, modal=modal), tuple(steps)
     )
+
+
+def _structure_derivation(problem: m.Problem, show_steps: bool) -> Derivation:
+    """``derive`` of several members: each member's equation of motion in its own field (a(x, t), b(x, t));
+    with ``show_steps`` the working to the frequencies (the members, the coupling, the finite elements)."""
+    from vibcalc.working.structure import member_equation, structure_steps
+
+    summary = ProblemSummary.of(problem)
+    equations = tuple(member_equation(member) for member in problem.members)
+    reduced = Reduced((), (), 0)
+    if not show_steps:
+        return Derivation(summary, reduced, tuple(summary.unit_notes), equations)
+    from vibcalc.analysis.continuum.structure import analyse_structure
+    from vibcalc.answers.parts import Modal
+
+    result = analyse_structure(problem)
+    modal = Modal(tuple(result.modes), ())
+    steps = tuple(structure_steps(result))
+    return Derivation(summary, reduced, tuple(summary.unit_notes), equations, Findings(None, modal=modal), steps)

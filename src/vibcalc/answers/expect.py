@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 from vibcalc import model as m
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.freq import Frequencies, analysed
-from vibcalc.answers.running import one_run
+from vibcalc.answers.running import one_run, refuse_several_members
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 if TYPE_CHECKING:
@@ -147,6 +147,7 @@ def expected(
 
     deadline = deadline if deadline is not None else Deadline(timeout)
     if problem.members:
+        refuse_several_members(problem, "freq --expect")
         return member_expected(problem, expect, expect_t, expect_v, deadline)
     answers = read_answers(problem, expect, expect_t, expect_v)
     frequencies, analysis = analysed(problem, about, deadline=deadline)

@@ -15,6 +15,7 @@ from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 if TYPE_CHECKING:
     from vibcalc.analysis import Analysis
     from vibcalc.answers.member import MemberFrequencies
+    from vibcalc.answers.structure import StructureFrequencies
 
 ANALYSIS_STAGES = ("constraints", "equilibrium", "linearization", "modes")
 SHAPE_STAGES = (*ANALYSIS_STAGES, "shapes")  # the working of ``modes --show-steps``
@@ -105,7 +106,7 @@ def frequencies(
     deadline: Deadline | None = None,
     modes: int | None = None,
     export: bool = False,
-) -> Frequencies | MemberFrequencies:
+) -> Frequencies | MemberFrequencies | StructureFrequencies:
     """Equilibrium, M/C/K there and the natural frequencies — no equations of motion.
 
     The working is built only with ``show_steps``. ``timeout`` is the run's time budget in seconds
@@ -116,7 +117,8 @@ def frequencies(
     >>> frequencies(load("coordinates: x\\nparameters: m = 1, k = 4\\nmass m at x\\nspring k stretch x")).modes[0].omega
     2.0
 
-    A continuous member (a beam, a string...) has its own answer, :class:`~vibcalc.answers.member.MemberFrequencies`.
+    A continuous member (a beam, a string...) has its own answer, :class:`~vibcalc.answers.member.MemberFrequencies`;
+    several members theirs, :class:`~vibcalc.answers.structure.StructureFrequencies`.
     """
     if problem.members:
         from vibcalc.answers.member import member_frequencies
@@ -129,5 +131,9 @@ def frequencies(
                 source=problem.source,
                 code=codes.BAD_VALUE,
             )
+        if len(problem.members) > 1:
+            from vibcalc.answers.structure import structure_frequencies
+
+            return structure_frequencies(problem, show_steps, timeout, deadline, modes)
         return member_frequencies(problem, show_steps, timeout, deadline, modes)
     return analysed(problem, about, show_steps, timeout, deadline, modes, export=export)[0]

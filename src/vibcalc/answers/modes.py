@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.freq import SHAPE_STAGES, Frequencies, analysed
+from vibcalc.answers.running import refuse_several_members
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 if TYPE_CHECKING:
@@ -54,6 +55,7 @@ def member_shapes_answer(
     """``modes`` of a continuous member (:class:`~vibcalc.answers.member_shapes.MemberModeShapes`)."""
     from vibcalc.answers.member_shapes import member_mode_shapes
 
+    refuse_several_members(problem, "modes")
     if export:
         from vibcalc.errors import UsageError, codes
 

@@ -369,8 +369,8 @@ ORDER = (
     "schema command file title coordinates generalized_coordinates constraints dof motion_dof velocity_constraints "
     "parameters elements notes "
     "warnings equilibrium equilibria static_deflections matrices floquet response nonlinear_response steady condensed "
-    "mode_coordinates modes mode_selection continuum verification sweep simulation backbone cycle characteristic "
-    "expectation equations steps"
+    "mode_coordinates modes mode_selection continuum structure verification sweep simulation backbone cycle "
+    "characteristic expectation equations steps"
 ).split()
 """The keys of the JSON object, in the one order every command writes them."""
 

@@ -13,7 +13,13 @@ from vibcalc.answers.answer import Answer
 from vibcalc.answers.blocks import finite
 from vibcalc.answers.member import continuum_section, member_notes, method_notes
 from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced, findings, gather
-from vibcalc.answers.running import analysis_of, one_run, refuse_velocity_constraints, run_deadline
+from vibcalc.answers.running import (
+    analysis_of,
+    one_run,
+    refuse_several_members,
+    refuse_velocity_constraints,
+    run_deadline,
+)
 from vibcalc.document import Column, Equations, Note, Table
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.steps import Labelled
@@ -69,6 +75,7 @@ def forced_response(
     """
     refuse_velocity_constraints(problem, "response")
     if problem.members:
+        refuse_several_members(problem, "response")
         return member_forced_response(problem, start, stop, points)  # type: ignore[return-value]
     from vibcalc.analysis.response import DEFAULT_POINTS
     from vibcalc.analysis.response import forced_response as respond

@@ -113,6 +113,23 @@ def refuse_member(problem: m.Problem) -> None:
     )
 
 
+def refuse_several_members(problem: m.Problem, command: str) -> None:
+    """A question not built for several members refuses the second one at its line (its answer would leave
+    the other members out: a wrong number)."""
+    if len(problem.members) < 2:
+        return
+    second = problem.members[1]
+    raise PhysicsError(
+        f"'vibcalc {command}' analyses one continuous member a file yet; the {second.kind} '{second.name}' is a "
+        "second one",
+        second.span,
+        hint="'vibcalc freq' and 'vibcalc derive' take several members coupled by lumped elements; for this "
+        "question analyse one member a file",
+        source=problem.source,
+        code=codes.PHYSICS,
+    )
+
+
 def refuse_velocity_constraints(problem: m.Problem, command: str) -> None:
     """A question that does not handle velocity (nonholonomic) constraints yet refuses them, at their line:
     its answer would leave the constraint forces out (a wrong number)."""

@@ -12,7 +12,7 @@ from vibcalc.answers.answer import Answer
 from vibcalc.answers.freq import analysed
 from vibcalc.answers.motion import motion_tables, simulation_object
 from vibcalc.answers.parts import Findings
-from vibcalc.answers.running import one_run
+from vibcalc.answers.running import one_run, refuse_several_members
 from vibcalc.document import Note
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.working.answer_notes import Note as AnswerNote
@@ -77,6 +77,7 @@ def simulation(
     check_options(problem, until, every, amplitude)
     deadline = deadline if deadline is not None else Deadline(timeout)
     if problem.members:  # a continuous member: its finite-element model's motion
+        refuse_several_members(problem, "simulate")
         from vibcalc.answers.member_motion import member_simulation
 
         return member_simulation(problem, until, every, initial, amplitude, deadline, progress)  # type: ignore[return-value]

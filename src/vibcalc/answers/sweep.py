@@ -9,7 +9,7 @@ from vibcalc import model as m
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.blocks import UNIT_COLUMNS, finite, in_unit, plural
 from vibcalc.answers.parts import ProblemSummary, Reduced
-from vibcalc.answers.running import one_run, run_deadline
+from vibcalc.answers.running import one_run, refuse_several_members, run_deadline
 from vibcalc.document import Column, Note, Table
 from vibcalc.errors import PhysicsError, UsageError, codes
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
@@ -56,6 +56,7 @@ def parameter_sweep(
     from vibcalc.mechanics import reduce_constraints
 
     deadline = run_deadline(timeout, deadline)
+    refuse_several_members(problem, "sweep")
     if problem.members and not problem.coordinates and isinstance(campbell, str):
         raise UsageError(
             f"--campbell {campbell}: a continuous member's sweep has no rotation rate (no Campbell diagram)"

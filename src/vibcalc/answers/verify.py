@@ -9,7 +9,7 @@ from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.freq import Frequencies, analysed
-from vibcalc.answers.running import one_run
+from vibcalc.answers.running import one_run, refuse_several_members
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 QUANTITIES = {"omega_d": "ω_d", "omega_n": "ω_n"}
@@ -136,6 +136,7 @@ def verification(
     check_options(problem, amplitude, periods, tolerance)
     deadline = deadline if deadline is not None else Deadline(timeout)
     if problem.members:  # a continuous member: its finite-element model integrated directly
+        refuse_several_members(problem, "verify")
         return member_verification(problem, amplitude, periods, tolerance, deadline)
     frequencies, analysis = analysed(problem, deadline=deadline)
     checks: list = []

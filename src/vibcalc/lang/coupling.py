@@ -66,6 +66,7 @@ def check_coupling(draft: Draft) -> None:
             )
         if used and not isinstance(element, JOINING):
             name = sorted(str(p.func) for p in used)[0]
+            member = _member_of(draft, name)
             raise draft.error(
                 f"the point {name} of the {member.kind} '{member.name}' is used in a "
                 f"{type(element).__name__.lower()}: only a spring may join the member yet",
@@ -79,13 +80,14 @@ def check_coupling(draft: Draft) -> None:
         used = points_in(constraint, points)
         if used:
             name = sorted(str(p.func) for p in used)[0]
+            member = _member_of(draft, name)
             raise draft.error(
                 f"a constraint on the point {name} of the {member.kind} '{member.name}' is not supported yet",
                 constraint.span,
                 hint="join a coordinate to the member with a stiff spring instead ('spring k stretch z - ...')",
                 code=codes.INCOMPLETE,
             )
-    if not draft.coordinates:
+    if not draft.coordinates and len(draft.members) == 1:  # several members may be joined by springs alone
         first = (draft.elements or draft.constraints)[0]
         raise draft.error(
             f"lumped elements beside the {member.kind} '{member.name}' need coordinates of their own",
@@ -94,3 +96,9 @@ def check_coupling(draft: Draft) -> None:
             f"('{member.kind} {member.name} ... with {m.ATTACHMENTS[member.kind][0]} M at L')",
             code=codes.INCOMPLETE,
         )
+
+
+def _member_of(draft: Draft, point: str) -> m.Member:
+    """The member whose point ``point`` (``b(a)``) is."""
+    owner = next(p.member for p in draft.member_points if str(p.symbol.func) == point)
+    return next(mb for mb in draft.members if mb.name == owner)

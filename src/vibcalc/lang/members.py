@@ -35,14 +35,6 @@ class MemberStatements(Draft):
 
     def stmt_member(self, st: syn.Member) -> None:
         kind, name = st.member.id, st.name.id
-        if self.members:
-            first = self.members[0]
-            raise self.error(
-                f"a second continuous member ('{name}') is not supported yet",
-                st.name.span,
-                hint=f"vibcalc analyses one member a file (the first, '{first.name}', is on line {first.span.line})",
-                code=codes.INCOMPLETE,
-            )
         self.declare(name, st.name.span, "member", None)
         length = self._positive(st.length, "the length of a member")
         wanted = m.MEMBER_PROPERTIES[kind]

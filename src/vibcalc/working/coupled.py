@@ -22,8 +22,8 @@ def coupling_steps(result: MemberAnalysis) -> list[Step]:
     energies = [Labelled("T", coupling.kinetic), Labelled("V", coupling.potential)]
     points = ", ".join(f"{name} = the member's displacement at x = {at:.12g}" for name, at in coupling.points)
     matrices = [
-        Labelled(f"M ({', '.join(coupling.coordinates)})", _matrix(coupling.mass)),
-        Labelled(f"K ({', '.join(names)})", _matrix(coupling.stiffness)),
+        Labelled(f"M ({', '.join(coupling.coordinates)})", matrix_of(coupling.mass)),
+        Labelled(f"K ({', '.join(names)})", matrix_of(coupling.stiffness)),
     ]
     return [
         Step(
@@ -44,6 +44,6 @@ def coupling_steps(result: MemberAnalysis) -> list[Step]:
     ]
 
 
-def _matrix(rows) -> sp.Matrix:
+def matrix_of(rows) -> sp.Matrix:
     """Numbers as they read: whole ones as integers, the rest to 12 digits."""
     return sp.Matrix([[sp.Integer(int(v)) if float(v).is_integer() else sp.Float(v, 12) for v in row] for row in rows])

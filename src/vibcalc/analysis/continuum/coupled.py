@@ -40,7 +40,7 @@ from vibcalc.analysis.continuum import (
     fe,
     member_number,
 )
-from vibcalc.analysis.continuum.exact import WAVE, beam_end, wave_end
+from vibcalc.analysis.continuum.exact import WAVE, member_motions
 from vibcalc.analysis.continuum.lumped import harmonic_forces
 from vibcalc.analysis.modal.modes import Mode
 from vibcalc.errors import PhysicsError, codes
@@ -70,19 +70,35 @@ class Coupling:
 def analyse_problem(problem: m.Problem, count: int | None = None, convergence: bool = False) -> MemberAnalysis:
     """The problem's member alone (:func:`~vibcalc.analysis.continuum.analyse`), or coupled to the lumped
     elements beside it (:func:`analyse_coupled`)."""
+    one_member(problem)
     if problem.coordinates:
         return analyse_coupled(problem, count)
     return analyse(problem.members[0], problem.values, count, problem.source, convergence)
+
+
+def one_member(problem: m.Problem) -> None:
+    """Refuse a second member at its line: this analysis is one member's (the answer would leave the
+    others out); several are :mod:`~vibcalc.analysis.continuum.structure`'s."""
+    if len(problem.members) > 1:
+        second = problem.members[1]
+        raise _refuse(
+            problem,
+            f"this question analyses one continuous member a file yet; the {second.kind} '{second.name}' is a "
+            "second one",
+            second.span,
+            "'vibcalc freq' and 'vibcalc derive' take several members coupled by lumped elements",
+        )
 
 
 def _refuse(problem: m.Problem, message: str, span, hint: str) -> PhysicsError:
     return PhysicsError(message, span, hint=hint, source=problem.source, code=codes.PHYSICS)
 
 
-def lumped_matrices(problem: m.Problem) -> Coupling:
+def lumped_matrices(problem: m.Problem, several: bool = False) -> Coupling:
     """T and V of the lumped elements in the coordinates and the member's points, and their constant M, K;
     an element whose energy is not quadratic with constant coefficients is refused at its line (the
-    small-oscillation expansion about an equilibrium beside a member is not built yet)."""
+    small-oscillation expansion about an equilibrium beside a member is not built yet). ``several``: the
+    points are on several members (:mod:`~vibcalc.analysis.continuum.structure`), and a spring may join two."""
     import dataclasses
 
     import numpy as np
@@ -134,7 +150,7 @@ def lumped_matrices(problem: m.Problem) -> Coupling:
             quadratic(c, positions, part.element, f"the position of '{part.element.text}'")
     for term in mech.potential_terms:
         quadratic(term.expr, positions, term.element, f"the potential energy of '{term.element.text}'")
-        if len(term.expr.atoms(sp.core.function.AppliedUndef) & point_set) > 1:  # it would widen the band
+        if not several and len(term.expr.atoms(sp.core.function.AppliedUndef) & point_set) > 1:  # a wider band
             raise _refuse(
                 problem,
                 f"a spring between two points of the {member.kind} '{member.name}' is not supported yet",
@@ -276,27 +292,8 @@ def rigid_motions(kind: str, ends: tuple[str, str], carried, coupling: Coupling)
     the null space (columns (q, the motions' amplitudes))."""
     import numpy as np
 
-    if kind in WAVE:
-        free = not any(wave_end(e) == "held" for e in ends) and not any(k == "spring" for k, _, _ in carried)
-        motions = np.eye(1) if free else np.zeros((1, 0))
-        at = [[1.0] for _ in coupling.points]
-    else:
-        rows = []
-        for end, where in zip(ends, ("start", "end"), strict=True):
-            condition = beam_end(end)
-            x = 0.0 if where == "start" else 1.0
-            if condition in ("clamped", "pinned"):
-                rows.append([1.0, x])
-            if condition in ("clamped", "sliding"):
-                rows.append([0.0, 1.0])
-        rows += [[1.0, _unit(p, coupling)] for k, _, p in carried if k == "spring"]
-        if rows:
-            _, sv, vt = np.linalg.svd(np.array(rows))
-            rank = int(np.sum(sv > 1e-12 * sv[0]))
-            motions = vt[rank:].T  # (2, free motions): c₀, c₁ per column
-        else:
-            motions = np.eye(2)
-        at = [[1.0, _unit(a, coupling)] for _, a in coupling.points]
+    motions = member_motions(kind, ends, carried, coupling.length)
+    at = [[1.0] if kind in WAVE else [1.0, _unit(a, coupling)] for _, a in coupling.points]
     nq, npoints = len(coupling.coordinates), len(coupling.points)
     free_count = motions.shape[1]
     B = np.zeros((nq + npoints, nq + free_count))
@@ -339,14 +336,12 @@ def _lowest(system: System, count: int, rigid: int, prove: bool) -> tuple[list[f
     return [0.0 if i < rigid else float(v) for i, v in enumerate(got)], float(sigma), below
 
 
-def analyse_coupled(problem: m.Problem, count: int | None = None) -> MemberAnalysis:
-    """The ``count`` lowest modes of the member and the lumped elements beside it, by finite elements
-    with the convergence table (the finest mesh's count proved); ``coupling`` says what was joined."""
-    count = DEFAULT_MODES if count is None else count
-    member = problem.members[0]
-    values = problem.values
-    source = problem.source
-    coupling = lumped_matrices(problem)
+def in_numbers(member: m.Member, values: dict, source) -> tuple[float, Any, Any, tuple, Any, tuple]:
+    """The member in numbers: its length, stiffness and mass per length (numbers, or a tapered member's
+    functions of x), its values as listed (L and the two properties; a tapered one's at x = 0 and L), the
+    tapered profile (or None) and what it carries (kind, value, position)."""
+    stiffness: Any
+    mass: Any
     length = member_number(member.length, values, "the length", member, source)
     (stiff_name, stiff_expr), (mass_name, mass_expr) = member.properties
     profile = None
@@ -354,8 +349,7 @@ def analyse_coupled(problem: m.Problem, count: int | None = None) -> MemberAnaly
         from vibcalc.analysis.continuum import tapered
 
         profile = tapered.profiles(member, values, source)
-        stiffness: Any = profile[0]
-        mass: Any = profile[1]
+        stiffness, mass = profile
         numbers = (("L", length),) + tuple(
             (f"{name}{at}", float(f(where)))
             for name, f in zip((stiff_name, mass_name), profile, strict=True)
@@ -373,6 +367,19 @@ def analyse_coupled(problem: m.Problem, count: int | None = None) -> MemberAnaly
         )
         for a in member.carried
     )
+    return length, stiffness, mass, numbers, profile, carried
+
+
+def analyse_coupled(problem: m.Problem, count: int | None = None) -> MemberAnalysis:
+    """The ``count`` lowest modes of the member and the lumped elements beside it, by finite elements
+    with the convergence table (the finest mesh's count proved); ``coupling`` says what was joined."""
+    count = DEFAULT_MODES if count is None else count
+    one_member(problem)
+    member = problem.members[0]
+    values = problem.values
+    source = problem.source
+    coupling = lumped_matrices(problem)
+    length, stiffness, mass, numbers, profile, carried = in_numbers(member, values, source)
     meshes = WAVE_MESHES if member.kind in WAVE else BEAM_MESHES
     rigid = _rigid(member.kind, member.ends, carried, coupling)
     flexible = max(count - rigid, 0)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 WAVE = ("string", "rod", "shaft")
 HELD, LOOSE = "held", "loose"  # a wave member's end: u = 0, or u' = 0 (free, sliding)
@@ -25,6 +26,30 @@ def wave_end(name: str) -> str:
 def beam_end(name: str) -> str:
     """A beam's end: clamped (fixed is clamped), pinned, sliding or free."""
     return "clamped" if name == "fixed" else name
+
+
+def member_motions(kind: str, ends: tuple[str, str], carried, length: float) -> Any:  # numpy array
+    """The member's rigid motions that its ends and carried springs allow: columns (c₀, c₁) of
+    w = c₀ + c₁ x/L for a beam, (c,) of u = c for a string, rod or shaft (no column: none)."""
+    import numpy as np
+
+    if kind in WAVE:
+        free = not any(wave_end(e) == "held" for e in ends) and not any(k == "spring" for k, _, _ in carried)
+        return np.eye(1) if free else np.zeros((1, 0))
+    rows = []
+    for end, where in zip(ends, ("start", "end"), strict=True):
+        condition = beam_end(end)
+        x = 0.0 if where == "start" else 1.0
+        if condition in ("clamped", "pinned"):
+            rows.append([1.0, x])
+        if condition in ("clamped", "sliding"):
+            rows.append([0.0, 1.0])
+    rows += [[1.0, p / length] for k, _, p in carried if k == "spring"]
+    if not rows:
+        return np.eye(2)
+    _, sv, vt = np.linalg.svd(np.array(rows))
+    rank = int(np.sum(sv > 1e-12 * sv[0]))
+    return vt[rank:].T  # (2, free motions): c₀, c₁ per column
 
 
 def holds_displacement(kind: str, end: str) -> bool:
