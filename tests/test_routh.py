@@ -179,3 +179,39 @@ def test_a_refusal_names_its_true_reason(tmp_path):
     assert code == 1 and "depending on t" in err
     code, _, err = run("freq", TOP.format(w3=10, theta=0.5), tmp_path)
     assert code == 0 and "prescribed motion" not in err
+
+
+@pytest.mark.parametrize("name", ["heavy-top", "spherical-pendulum-steady"])
+def test_routhian_is_the_textbook_one(name):
+    """R = L − p φ̇ derived by hand (Goldstein 5.7 for the top: ω₃ = γ̇ + α̇ sin β for the x, y, z tilts, so
+    R = ½I₁(α̇² cos²β + β̇²) + p α̇ sin β − p²/(2I₃) − m g l cos α cos β; the conical pendulum:
+    R = ½ m l² θ̇² − p²/(2 m l² sin²θ) + m g l cos θ), equal at random points and as short (each monomial's
+    coefficient simplified: no sin² + cos² left)."""
+    import random
+
+    import sympy as sp
+    from conftest import load
+
+    from vibcalc.analysis import Analysis
+    from vibcalc.mechanics import Mechanics
+
+    routhian = Analysis(Mechanics(load(PROBLEMS_DIR / f"{name}.txt"))).steady.routhian
+    s = {x.name: x for x in routhian.free_symbols}
+    if name == "heavy-top":
+        I1, I3, m, g, l, p = (s[n] for n in ("I1", "I3", "m", "g", "l", "p_gamma"))
+        alpha, beta, da, db = s["alpha"], s["beta"], s["_v_alpha"], s["_v_beta"]
+        textbook = (
+            I1 * (da**2 * sp.cos(beta) ** 2 + db**2) / 2
+            + p * da * sp.sin(beta)
+            - p**2 / (2 * I3)
+            - m * g * l * sp.cos(alpha) * sp.cos(beta)
+        )
+    else:
+        m, g, l, p, theta, dt = (s[n] for n in ("m", "g", "l", "p_phi", "theta", "_v_theta"))
+        textbook = m * l**2 * dt**2 / 2 - p**2 / (2 * m * l**2 * sp.sin(theta) ** 2) + m * g * l * sp.cos(theta)
+    assert textbook.free_symbols == routhian.free_symbols
+    rng = random.Random(7)
+    for _ in range(5):
+        point = {x: rng.uniform(0.2, 1.4) for x in routhian.free_symbols}
+        assert float(routhian.xreplace(point)) == pytest.approx(float(textbook.xreplace(point)), rel=1e-12)
+    assert sp.count_ops(routhian) <= sp.count_ops(sp.expand(textbook))

@@ -17,8 +17,8 @@ from vibcalc.runtime.deadline import Deadline
 def simplify_trig(expr: sp.Expr) -> sp.Expr:
     """simplify, after expanding trig functions of sums and multiples (cos(2·atan(u)) becomes rational in u)."""
     if expr.has(sp.sin, sp.cos, sp.tan):
-        candidate = sp.simplify(sp.expand_trig(expr))
-        plain_simplified = sp.simplify(expr)
+        candidate = sp.simplify(expanded := sp.expand_trig(expr))
+        plain_simplified = candidate if expanded == expr else sp.simplify(expr)  # nothing expanded: one simplify
         return min((candidate, plain_simplified), key=sp.count_ops)
     return sp.simplify(expr)
 

@@ -32,15 +32,27 @@ def tidy(expr: Any, deadline: Deadline | None = None) -> Any:
         polynomial = None
     if polynomial is not None:
         return tidy_polynomial(polynomial, atoms, deadline)
+    groups = motion_groups(sp.expand(expr), lambda base: isinstance(base, sp.Derivative))
+    return _tidy_groups(groups, deadline or unlimited())
+
+
+def motion_groups(expanded: sp.Expr, moving: Any) -> dict:
+    """The terms of an expanded sum by their monomial in the factors whose base is ``moving`` (a
+    predicate): {monomial: [the rest of each term]}.
+
+    >>> v, p, a = sp.symbols("v p a")
+    >>> motion_groups(sp.expand(a * v**2 + 3 * v**2 + p * a), lambda base: base in (v, p))
+    {v**2: [3, a], p: [a]}
+    """
     groups: dict = {}
-    for term in sp.Add.make_args(sp.expand(expr)):
+    for term in sp.Add.make_args(expanded):
         motion: list = []
         rest: list = []
         for factor in sp.Mul.make_args(term):
             base = factor.base if factor.is_Pow else factor
-            (motion if isinstance(base, sp.Derivative) else rest).append(factor)
+            (motion if moving(base) else rest).append(factor)
         groups.setdefault(sp.Mul(*motion), []).append(sp.Mul(*rest))
-    return _tidy_groups(groups, deadline or unlimited())
+    return groups
 
 
 def tidy_polynomial(polynomial: dict, atoms: Atoms, deadline: Deadline | None = None) -> Any:
