@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 from vibcalc.lang.build import load
 from vibcalc.mechanics import Mechanics
 from vibcalc.mechanics import polynomials as poly
+from vibcalc.mechanics.lagrange import undecided
 
 t = me.dynamicsymbols._t
 
@@ -197,3 +198,67 @@ def test_derivatives_are_sympys(expr):
 def test_what_is_not_a_polynomial_is_refused(expr):
     with pytest.raises(poly.NotPolynomial):
         poly.Atoms().polynomial(expr)
+
+
+# ---- the equations' Eq without sympy's check of the sides, against sympy's evaluating Eq ----------------
+
+
+_q1, _q2 = sp.Function("q1")(t), sp.Function("q2")(t)
+_ACCELERATIONS = [_q1.diff(t, 2), _q2.diff(t, 2)]
+_m, _k = sp.symbols("m k", positive=True)
+_PIECES = [_m, _k, x, _q1, _q2, _q1.diff(t), sp.sin(_q1), sp.cos(_q1 - _q2), sp.Rational(3, 2), sp.Integer(-2), x**2]
+
+
+@st.composite
+def _sides(draw):
+    """Sides as a derivation makes them: sums of products of parameters, coordinates, rates, sines and
+    cosines and (sometimes, sometimes squared or inside a sine) a second derivative."""
+    terms = []
+    for _ in range(draw(st.integers(1, 5))):
+        term = sp.Integer(1)
+        for _ in range(draw(st.integers(0, 3))):
+            term *= draw(st.sampled_from(_PIECES))
+        kind = draw(st.sampled_from(["none", "linear", "linear", "square", "inside"]))
+        acceleration = draw(st.sampled_from(_ACCELERATIONS))
+        if kind == "linear":
+            term *= acceleration
+        elif kind == "square":
+            term *= acceleration**2
+        elif kind == "inside":
+            term *= sp.sin(acceleration)
+        terms.append(term)
+    rhs = draw(st.sampled_from([sp.Integer(0), _k * _q1, sp.Integer(3), _m * _ACCELERATIONS[1], sp.sin(_q2)]))
+    return sp.Add(*terms), rhs
+
+
+@given(_sides())
+def test_an_undecided_equation_is_sympys_evaluated_eq(sides):
+    lhs, rhs = sides
+    if undecided(lhs, rhs, _ACCELERATIONS):
+        evaluated = sp.Eq(lhs, rhs)
+        assert isinstance(evaluated, sp.Eq)
+        assert sp.srepr(evaluated) == sp.srepr(sp.Eq(lhs, rhs, evaluate=False))
+
+
+def test_what_sympys_eq_decides_is_not_undecided():
+    a1, a2 = _ACCELERATIONS
+    # each of these an evaluating Eq turns into True or False: undecided must not say otherwise
+    decided = [
+        (_m * a1 + _k, _m * a1 + _k),  # the same sides
+        (_m * a1 + _k, _m * a1 + _k + 1),  # sides that differ by a number
+        (_m * a1 - _m * a1 + _k, sp.Integer(0)),  # q̈ cancels: k ≠ 0
+        (_m * a1 + _k, _m * a1),  # q̈ on both sides
+    ]
+    for lhs, rhs in decided:
+        assert not isinstance(sp.Eq(lhs, rhs), sp.Eq)
+        assert not undecided(lhs, rhs, _ACCELERATIONS)
+    # q̈ with a coefficient that is not a polynomial in free symbols (a sine, zero by assumption): asked
+    z = sp.Symbol("z", zero=True)
+    assert not undecided(sp.sin(_q1) * a1 + _k, sp.Integer(0), _ACCELERATIONS)
+    assert not undecided(z * a1 + _k * a2, sp.Integer(0), [a1])
+    # a derivation's equations: undecided, as sympy's Eq finds them
+    mech = Mechanics(load(_pendulum_text(3)))
+    accelerations = [q.diff(mech.t, 2) for q in mech.q]
+    for equation in mech.equations_of_motion:
+        assert undecided(equation.lhs, equation.rhs, accelerations)
+        assert sp.srepr(sp.Eq(equation.lhs, equation.rhs)) == sp.srepr(equation)

@@ -92,3 +92,27 @@ def test_tidy_is_sympys_simplification_and_keeps_the_value(expr, rng: random.Ran
             assert got.get(monomial, 0) == 0, monomial
         elif not coefficient.has(sp.sin, sp.cos):
             assert sp.expand(got.get(monomial, 0)) == coefficient, (monomial, got.get(monomial), coefficient)
+
+
+_ARGUMENTS = (a, b, c, a - b, a + b, 2 * a, b - c + a, t)
+_PLAIN = (sp.Integer(1), sp.Integer(11), sp.Rational(3, 2), sp.Integer(-4), m, m * k**2, a, a.diff(t))
+
+
+@given(st.sampled_from(_PLAIN), st.sampled_from(_PLAIN), st.sampled_from(_ARGUMENTS), st.sampled_from(_ARGUMENTS))
+def test_cosine_of_a_difference_is_tr10is(c1, c2, first, second):
+    """c·sin x·sin y + c·cos x·cos y is taken to c·cos(x − y) without TR10i: what TR10i gives, expanded,
+    to the letter; anything else (other coefficients, one angle, other products) is left to TR10i."""
+    from sympy.simplify.fu import TR10i
+
+    coefficient = c1 * sp.sin(first) * sp.sin(second) + c2 * sp.cos(first) * sp.cos(second)
+    fast = tidy_module._cosine_of_difference(coefficient)
+    if fast is not None:
+        assert sp.srepr(fast) == sp.srepr(sp.expand(TR10i(coefficient)))
+    else:
+        assert c1 != c2 or sp.expand(first) == sp.expand(second) or len(sp.Add.make_args(coefficient)) != 2
+
+
+def test_cosine_of_a_difference_is_found_in_a_chain():
+    coefficient = 11 * m * sp.sin(a) * sp.sin(b) + 11 * m * sp.cos(a) * sp.cos(b)
+    assert tidy_module._cosine_of_difference(coefficient) == 11 * m * sp.cos(a - b)
+    assert tidy_module._cosine_of_difference(m * sp.sin(a) * sp.cos(b) - m * sp.cos(a) * sp.sin(b)) is None

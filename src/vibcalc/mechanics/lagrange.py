@@ -99,6 +99,7 @@ def lagranges_equations(mech: GeneralizedSystem, energies: Totals, tidied: bool 
             return outcome.value
         return fn()  # sympy's own failure: let it show as it did before
 
+    accelerations = [q.diff(t, 2) for q in mech.q]
     ring = _PolynomialLagrangian.of(L, mech.q, t) if tidied else None
     plain = _PlainLagrangian.of(L, mech.q, mech.qd, t) if ring is None else None
     for i, (q, qd) in enumerate(zip(mech.q, mech.qd)):
@@ -136,13 +137,84 @@ def lagranges_equations(mech: GeneralizedSystem, energies: Totals, tidied: bool 
                 rhs_terms.append(lam * coefficient)
         rhs = energies.generalized_forces[i] + sp.Add(*rhs_terms)
         # untidied, the equation is for numbers: Eq's own check whether the sides are equal is not needed
-        equation = sp.Eq(tidy(lhs, mech.deadline), tidy(rhs, mech.deadline), evaluate=tidied)
+        lhs, rhs = tidy(lhs, mech.deadline), tidy(rhs, mech.deadline)
+        equation = sp.Eq(lhs, rhs, evaluate=tidied and not undecided(lhs, rhs, accelerations))
         per_coordinate.append(LagrangeEquation(q.func.__name__, dL_dqd, ddt, dL_dq, equation))
     return LagrangesEquations(tuple(per_coordinate), tuple(mech.multipliers))
 
 
 def _as_it_is(expr, deadline=None):
     return expr
+
+
+def undecided(lhs: Any, rhs: Any, accelerations: list) -> bool:
+    """Whether ``lhs = rhs`` is neither always true nor never, seen without sympy's check (which asks the
+    assumptions of every part of lhs − rhs: a 20-link pendulum's equations, a fifth of its ``derive``).
+
+    It is when lhs holds a second derivative q̈ as c·q̈ beside terms free of it, rhs is free of it, and c is
+    a nonzero polynomial in symbols and coordinates: q̈ is a derivative of an undefined function, a value
+    free of every other (no assumptions), so the sides are equal for one value of it and differ for
+    another, and sympy's evaluating ``Eq`` (sound) keeps the equation as it is: then ``Eq(lhs, rhs,
+    evaluate=False)`` is the same object. Anything else (False) goes through sympy's check.
+
+    >>> t = sp.Symbol("t"); m, k = sp.symbols("m k", positive=True); x = sp.Function("x")(t)
+    >>> undecided(m * x.diff(t, 2) + k * x, sp.Integer(0), [x.diff(t, 2)])
+    True
+    >>> undecided(sp.sin(x) * x.diff(t, 2) + k * x, sp.Integer(0), [x.diff(t, 2)])
+    False
+    """
+    if not (isinstance(lhs, sp.Add) and _without_own_equality(rhs)):
+        return False
+    for acceleration in accelerations:
+        coefficients = []
+        for term in lhs.args:
+            factors = sp.Mul.make_args(term)
+            if acceleration in factors:
+                others = [f for f in factors if f != acceleration]
+                if len(others) != len(factors) - 1 or any(f.has(acceleration) for f in others):
+                    break  # q̈ to a power, or inside another factor
+                coefficients.append(sp.Mul(*others))
+            elif term.has(acceleration):
+                break
+        else:
+            if coefficients and _nonzero_polynomial(sp.Add(*coefficients)) and not rhs.has(acceleration):
+                return True
+    return False
+
+
+def _without_own_equality(expr: Any) -> bool:
+    """Whether sympy's ``Eq`` decides ``expr`` against an Add by the assumptions of their difference alone
+    (no ``_eval_Eq``, no dispatched ``_eval_is_eq``: numbers, symbols, sums, products, powers, functions)."""
+    if not isinstance(expr, sp.Expr) or expr is sp.nan or expr.is_Matrix:
+        return False
+    return expr.is_Rational or expr.is_Symbol or expr.is_Add or expr.is_Mul or expr.is_Pow or expr.is_Function
+
+
+def _nonzero_polynomial(c: Any) -> bool:
+    """Whether ``c`` is, as sympy has combined it, a nonzero polynomial in symbols and coordinates q(t)
+    (each free to take many values): a nonzero rational, or a sum of distinct products of them and powers
+    of them to positive integers (not zero at some values of them)."""
+    return all(_monomial(term) for term in sp.Add.make_args(c)) and c != 0
+
+
+def _monomial(term: Any) -> bool:
+    for factor in sp.Mul.make_args(term):
+        if factor.is_Rational:
+            if factor == 0:
+                return False
+            continue
+        base, exponent = factor.as_base_exp()
+        if not (exponent.is_Integer and exponent > 0 and _free_variable(base)):
+            return False
+    return True
+
+
+def _free_variable(atom: Any) -> bool:
+    """A commutative symbol or a coordinate q(t) (an undefined function of symbols) that is not zero by
+    its assumptions: free to take more than one value."""
+    if not (atom.is_Symbol or isinstance(atom, AppliedUndef) and all(a.is_Symbol for a in atom.args)):
+        return False
+    return bool(atom.is_commutative) and atom.is_zero is not True
 
 
 class _PolynomialLagrangian:

@@ -106,7 +106,9 @@ def _simplify_trig(coefficient: sp.Expr) -> sp.Expr:
         return coefficient
     from sympy.simplify.fu import TR5, TR10i
 
-    combined = sp.expand(TR10i(coefficient))
+    combined = _cosine_of_difference(coefficient)
+    if combined is None:
+        combined = sp.expand(TR10i(coefficient))
     if _trig_linear(combined):
         return combined
     # k sin²a + k cos²a (a link's own |v|²): sin² = 1 − cos² leaves no square
@@ -114,6 +116,36 @@ def _simplify_trig(coefficient: sp.Expr) -> sp.Expr:
     if _trig_linear(pythagorean):
         return pythagorean
     return sp.expand(sp.trigsimp(coefficient))
+
+
+def _cosine_of_difference(coefficient: sp.Expr) -> sp.Expr | None:
+    """c·sin a·sin b + c·cos a·cos b (c free of sines and cosines, a ≠ b) as c·cos(a − b), expanded: what
+    ``fu.TR10i`` makes of it, expanded, without its search over pairs of terms (a chain of links' |v|²
+    has one such coefficient for each pair of links: 159 of a 20-link pendulum's T, 3 ms each); None for
+    any other coefficient.
+
+    >>> a, b, c = sp.symbols("a b c")
+    >>> _cosine_of_difference(3*c*sp.sin(a)*sp.sin(b) + 3*c*sp.cos(a)*sp.cos(b))
+    3*c*cos(a - b)
+    """
+    terms = sp.Add.make_args(coefficient)
+    if len(terms) != 2:
+        return None
+    split = []
+    for term in terms:
+        factors = sp.Mul.make_args(term)
+        trig = [f for f in factors if isinstance(f, (sp.sin, sp.cos))]
+        if len(trig) != 2 or trig[0].func is not trig[1].func:
+            return None
+        rest = sp.Mul(*[f for f in factors if not isinstance(f, (sp.sin, sp.cos))])
+        if rest.has(sp.sin, sp.cos):
+            return None
+        split.append((trig[0].func, {trig[0].args[0], trig[1].args[0]}, rest))
+    (f1, arguments, c), (f2, others, c2) = split
+    if f1 is f2 or c != c2 or arguments != others or len(arguments) != 2:
+        return None
+    a, b = sorted(arguments, key=sp.default_sort_key)
+    return sp.expand(c * sp.cos(a - b))
 
 
 def _trig_linear(expr: sp.Expr) -> bool:
