@@ -16,6 +16,7 @@ import jsonschema
 import numpy as np
 import pytest
 from conftest import PROBLEMS_DIR, load
+from reference.beams import cantilever_spring_mass
 from scipy.linalg import eigh
 from scipy.optimize import brentq
 
@@ -48,14 +49,8 @@ def scan_roots(f, top: float, count: int) -> list[float]:
 
 
 def absorber_roots(m: float, k: float, count: int) -> list[float]:
-    """ω of a cantilever (EI = ρA = L = 1) with a spring-mass at its tip: the tip-mass frequency equation
-    with the mass m k/(k − m ω²), multiplied through by (k − m ω²) and divided by cosh x (no poles, no overflow)."""
-
-    def f(x):
-        w2 = x**4
-        return (k - m * w2) * (1 / math.cosh(x) + math.cos(x)) + m * k * x * (math.cos(x) * math.tanh(x) - math.sin(x))
-
-    return [x * x for x in scan_roots(f, 12.0, count)]
+    """ω of a cantilever (EI = ρA = L = 1) with a spring-mass at its tip (reference.beams.cantilever_spring_mass)."""
+    return [x * x for x in scan_roots(cantilever_spring_mass(m, k), 12.0, count)]
 
 
 def dense_beam_with_spring_mass(n: int, m: float, k: float, at_node: int) -> np.ndarray:

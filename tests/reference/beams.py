@@ -96,6 +96,18 @@ def frequencies(K: np.ndarray, M: np.ndarray, ends: tuple[str, str], count: int)
     return np.sqrt(np.clip(lam[:count], 0, None))
 
 
+def cantilever_spring_mass(m: float, k: float):
+    """The frequency equation of a cantilever (EI = ρA = L = 1) with a spring-mass at its tip in x = βL (ω = x²):
+    the tip-mass equation with the mass m k/(k − m ω²) (Gürgöze 1996), multiplied through by (k − m ω²) and
+    divided by cosh x (no poles, no overflow)."""
+
+    def f(x):
+        w2 = x**4
+        return (k - m * w2) * (1 / math.cosh(x) + math.cos(x)) + m * k * x * (math.cos(x) * math.tanh(x) - math.sin(x))
+
+    return f
+
+
 def free_free_on_springs(k: float):
     """det of w''(0) = 0, EI w'''(0) = −k w(0), w''(L) = 0, EI w'''(L) = k w(L) (EI = L = 1), / cosh² x."""
 

@@ -11,7 +11,7 @@ from vibcalc.answers.blocks import UNIT_COLUMNS, finite, in_unit, plural
 from vibcalc.answers.parts import ProblemSummary, Reduced
 from vibcalc.answers.running import one_run, run_deadline
 from vibcalc.document import Column, Note, Table
-from vibcalc.errors import PhysicsError, UsageError, codes
+from vibcalc.errors import UsageError
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.working.answer_notes import Note as AnswerNote
 from vibcalc.working.answer_notes import NoteKind
@@ -56,27 +56,17 @@ def parameter_sweep(
     from vibcalc.mechanics import reduce_constraints
 
     deadline = run_deadline(timeout, deadline)
-    if problem.members and not problem.coordinates and isinstance(campbell, str):
+    if problem.members and isinstance(campbell, str):
         raise UsageError(
             f"--campbell {campbell}: a continuous member's sweep has no rotation rate (no Campbell diagram)"
         )
-    if problem.members and not problem.coordinates:  # a member alone: freq's route at every grid point
+    if problem.members:  # a member, alone or beside lumped elements: freq's route at every grid point
         from vibcalc.analysis.continuum.sweep import member_sweep
 
         summary = ProblemSummary.of(problem)
         result = member_sweep(problem, list(axes), deadline)
         notes = (*summary.unit_notes, *(AnswerNote(NoteKind.SWEEP, text) for text in result.notes))
         return ParameterSweep(summary, Reduced((), (), 0), notes, result)
-    if problem.members:
-        member = problem.members[0]
-        raise PhysicsError(
-            f"'vibcalc sweep' of a continuous member beside lumped elements ({member.kind} '{member.name}') is not "
-            "built yet",
-            member.span,
-            hint="a member alone sweeps ('freq''s route at each point); here run 'vibcalc freq --set' at each value",
-            source=problem.source,
-            code=codes.PHYSICS,
-        )
     summary = ProblemSummary.of(problem)
     reduced = Reduced.of(reduce_constraints(problem, deadline))
     if problem.velocity_constraints:  # the header names the independent and dependent coordinates, as freq's
@@ -107,6 +97,7 @@ def sweep_object(result) -> dict:
             "parameters": {name: js.column(result.grid[:, i]) for i, name in enumerate(result.parameters)},
             "equilibrium": {name: js.column(result.equilibrium[:, i]) for i, name in enumerate(result.coordinates)},
             "omega_rad_s": [js.column(row) for row in result.omega],
+            **({} if result.errors is None else {"omega_error_rad_s": [js.column(row) for row in result.errors]}),
             "zeta": [js.column(row) for row in result.zeta],
             "growth_rate_per_s": [js.column(row) for row in result.growth],
             "stable": [bool(x) for x in result.stable],
@@ -154,7 +145,7 @@ def sweep_tables(result, unit: str = "rad/s") -> list:
     for k in range(result.grid.shape[0]):
         row: list[Any] = [float(v) for v in result.grid[k]]
         for i in range(result.modes):
-            row.append(in_unit(finite(result.omega[k, i]), unit))
+            row.append(in_unit(_supported(result, k, i), unit))
             if not result.undamped:
                 row.append(finite(result.zeta[k, i]))
             growth = float(result.growth[k, i])
@@ -221,6 +212,17 @@ def sweep_tables(result, unit: str = "rad/s") -> list:
             )
         )
     return blocks
+
+
+def _supported(result, k: int, i: int) -> float | None:
+    """ω of mode i at grid point k, a member's finite-element number rounded to the digits its convergence
+    bound supports (as ``freq``'s modes table shows it)."""
+    omega = finite(result.omega[k, i])
+    if result.errors is None or omega is None or not result.errors[k, i]:
+        return omega
+    from vibcalc.answers.member import shown_digits
+
+    return float(f"{omega:.{shown_digits(omega, float(result.errors[k, i]))}g}")
 
 
 def _swept(result) -> Note:

@@ -50,6 +50,7 @@ class SweepResult:
     orders: tuple[int, ...] = DEFAULT_ORDERS
     notes: tuple[str, ...] = field(default_factory=tuple)
     floquet: FloquetGrid | None = None  # periodic coefficients: omega and zeta have no columns, growth one
+    errors: np.ndarray | None = None  # (points, modes) a member's finite-element ω bounds (0: exact), else None
 
     @property
     def periodic(self) -> bool:

@@ -20,6 +20,7 @@ EPILOG = (
     "  vibcalc sweep problems/two-mass-three-springs.txt k=10:100:10 m=1:2:0.25 --jobs 2\n"
     "  vibcalc sweep problems/turntable-oscillator.txt Omega=0:30:0.1 --plot campbell.png\n"
     "  vibcalc sweep problems/cantilever-tip-mass.txt M=0.5:2:16n    # a member: freq's route at each point\n"
+    "  vibcalc sweep problems/cantilever-spring-mass.txt k=2:200:100n   # a member beside a spring-mass\n"
     "\b\nA range is name=start:stop:step (stop included when the step lands on it), name=start:stop:Nn "
     "(N points) or name=start:stop (101 points); at most 1000000 points in all."
 )
