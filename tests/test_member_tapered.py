@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 from conftest import load
-from scipy.linalg import eigh
+from reference.beams import tapered_hermite_cantilever
 from scipy.optimize import brentq
 from scipy.special import j0, j1, y0, y1
 
@@ -73,31 +73,9 @@ def test_rayleigh_quotient_is_an_upper_bound_of_the_exact_omega_1():
     assert "uniform fixed–free rod" in bound.trial
 
 
-def dense_tapered_cantilever(n: int, EI, rhoA, L=1.0) -> np.ndarray:
-    """ω of a clamped-free beam with EI(x), ρA(x) by n Hermite elements, each integrated with 8-point
-    Gauss quadrature of the textbook shape functions (dense)."""
-    t, w = np.polynomial.legendre.leggauss(8)
-    h = L / n
-    size = 2 * (n + 1)
-    K, M = np.zeros((size, size)), np.zeros((size, size))
-    for e in range(n):
-        ke, me = np.zeros((4, 4)), np.zeros((4, 4))
-        for ti, wi in zip(t, w, strict=True):
-            s = (ti + 1) / 2
-            x = e * h + s * h
-            N = np.array([1 - 3 * s**2 + 2 * s**3, h * (s - 2 * s**2 + s**3), 3 * s**2 - 2 * s**3, h * (s**3 - s**2)])
-            B = np.array([-6 + 12 * s, h * (-4 + 6 * s), 6 - 12 * s, h * (6 * s - 2)]) / h**2
-            ke += EI(x) * np.outer(B, B) * wi * h / 2
-            me += rhoA(x) * np.outer(N, N) * wi * h / 2
-        K[2 * e : 2 * e + 4, 2 * e : 2 * e + 4] += ke
-        M[2 * e : 2 * e + 4, 2 * e : 2 * e + 4] += me
-    keep = list(range(2, size))
-    return np.sqrt(eigh(K[np.ix_(keep, keep)], M[np.ix_(keep, keep)], eigvals_only=True))
-
-
 def test_tapered_cantilever_against_a_dense_numpy_model():
     result = analysed(BEAM)
-    dense = dense_tapered_cantilever(60, lambda x: 2 * (1 - x / 2) ** 3, lambda x: 1 - x / 2)
+    dense = tapered_hermite_cantilever(60, lambda x: 2 * (1 - x / 2) ** 3, lambda x: 1 - x / 2)
     # 60 dense elements are within 2e-7 of the limit for mode 3 (and round-off near 1e-8 for mode 1)
     assert [md.omega for md in result.modes] == pytest.approx(dense[:3], rel=5e-7)
     assert result.rayleigh.omega >= result.modes[0].omega

@@ -32,6 +32,18 @@ def test_header_names_source_and_answer(path):
     assert expected.omegas or expected.omega_numbers or expected.kind or expected.floquet or expected.eigenvalue_numbers
 
 
+def member_bounds(result) -> dict[int, float]:
+    """Mode index → the error bound of a member's finite-element ω (its convergence table's estimate)."""
+    if result.convergence is None:
+        return {}
+    first = result.rigid + 1
+    return {
+        first + i: bound
+        for i, bound in enumerate(result.convergence.error_estimates)
+        if result.methods[first + i - 1] == "finite elements"
+    }
+
+
 @pytest.mark.parametrize("path", ANALYSED, ids=IDS)
 def test_check(path):
     from vibcalc import answers
@@ -56,7 +68,11 @@ def test_freq_matches_header(path):
         return
     if expected.continuous:  # infinitely many modes: the lowest are listed, the header's must come first
         got = [md.omega for md in result.modes][: len(expected.omega_numbers)]
-        assert got == pytest.approx(expected.omega_numbers, rel=2e-8, abs=1e-9)
+        # to 2e-8, or a finite-element ω within the bound its convergence table states (and freq's digits show)
+        bounds = member_bounds(result.member)
+        assert len(got) == len(expected.omega_numbers)
+        for index, (omega, want) in enumerate(zip(got, expected.omega_numbers, strict=True), start=1):
+            assert abs(omega - want) <= max(2e-8 * want, 1e-9, bounds.get(index, 0.0)), (index, omega, want)
     elif any(len(md.eigenvalues) == 1 for md in result.modes):  # a real root s is a mode of its own
         assert sum(len(md.eigenvalues) for md in result.modes) == 2 * (expected.motion_dof or expected.dof)
     else:  # under velocity constraints, a mode per independent speed

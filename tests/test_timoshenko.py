@@ -143,7 +143,6 @@ def test_a_carried_mass_inside_the_span_by_timoshenko_elements():
         ("beam b length 1 EI=1 rhoA=1 kGA=0 rhoI=0.1 ends clamped free", "must be positive, not 0", 33),
         ("beam b length 1 EI=1 rhoA=1 kGA=-5 rhoI=0.1 ends clamped free", "must be positive, not -5", 33),
         ("beam b length 1 EI=1 rhoA=1 kGA=5 rhoI=-1 ends clamped free", "must be positive, not -1", 40),
-        ("beam b length 1 EI=1-x/2 rhoA=1 kGA=5 rhoI=1 ends clamped free", "tapered Timoshenko", 37),
         ("rod r length 1 EA=1 rhoA=1 kGA=5 rhoI=1 ends fixed free", "a rod has no property 'kGA'", 28),
     ],
 )

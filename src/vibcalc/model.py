@@ -409,6 +409,7 @@ class Member:
     tapered: bool = False  # a property varies along the member (an expression of the position x)
     damping: tuple[tuple[str, Expr], ...] = ()  # (name, value) of the MEMBER_DAMPING properties given
     shear: tuple[tuple[str, Expr], ...] = ()  # a Timoshenko beam's (kGA, rhoI) by name; () Euler–Bernoulli
+    shear_spans: tuple[Span, ...] = ()  # where kGA and rhoI are written
 
     @property
     def forces(self) -> tuple[Attachment, ...]:

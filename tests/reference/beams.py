@@ -7,7 +7,9 @@
   quadratic w and ψ, the shear energy by 2-point Gauss quadrature (reduced: no shear locking), the
   bending energy and the mass by 3-point (exact); degrees of freedom w, ψ at nodes 0, ½, 1, 3/2, …, n.
   A formulation other than vibcalc's (cubic w and quadratic ψ of the interdependent-interpolation
-  element): they agree only where both are right.
+  element): they agree only where both are right. Its properties may be functions of x (a tapered beam).
+- :func:`tapered_hermite_cantilever`: a tapered Euler–Bernoulli cantilever's ω by Hermite elements with
+  8-point Gauss quadrature.
 """
 
 from __future__ import annotations
@@ -37,12 +39,15 @@ def hermite_beam(n: int, length: float = 1.0, EI: float = 1.0, rhoA: float = 1.0
     return K, M
 
 
-def timoshenko_beam(
-    n: int, length: float, EI: float, rhoA: float, kGA: float, rhoI: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """Dense K and M (2(2n + 1) square, nothing held) of a uniform Timoshenko beam of n quadratic
-    elements; degree of freedom 2j is w and 2j + 1 is ψ at node j (x = j·L/(2n))."""
+def timoshenko_beam(n: int, length: float, EI, rhoA, kGA, rhoI) -> tuple[np.ndarray, np.ndarray]:
+    """Dense K and M (2(2n + 1) square, nothing held) of a Timoshenko beam of n quadratic elements; degree of
+    freedom 2j is w and 2j + 1 is ψ at node j (x = j·L/(2n)). A property may be a function of x (a tapered
+    beam): the bending energy and the mass then by 5-point Gauss quadrature, the shear still by 2 (reduced)."""
     h = length / n
+    tapered = any(callable(p) for p in (EI, rhoA, kGA, rhoI))
+
+    def at(p, x):
+        return p(x) if callable(p) else p
 
     def shape(s):  # quadratic Lagrange on s ∈ [0, 1] (nodes 0, ½, 1) and d/dx
         N = np.array([2 * (s - 0.5) * (s - 1), -4 * s * (s - 1), 2 * s * (s - 0.5)])
@@ -53,28 +58,51 @@ def timoshenko_beam(
         t, w = np.polynomial.legendre.leggauss(points)
         return (t + 1) / 2, w / 2 * h
 
-    ke, me = np.zeros((6, 6)), np.zeros((6, 6))
     w_dofs, psi_dofs = [0, 2, 4], [1, 3, 5]
-    for s, wt in zip(*rule(3), strict=True):
-        N, dN = shape(s)
-        bend = np.zeros(6)
-        bend[psi_dofs] = dN
-        ke += EI * wt * np.outer(bend, bend)
-        w_row, psi_row = np.zeros(6), np.zeros(6)
-        w_row[w_dofs], psi_row[psi_dofs] = N, N
-        me += wt * (rhoA * np.outer(w_row, w_row) + rhoI * np.outer(psi_row, psi_row))
-    for s, wt in zip(*rule(2), strict=True):
-        N, dN = shape(s)
-        gamma = np.zeros(6)  # w' − ψ
-        gamma[w_dofs] = dN
-        gamma[psi_dofs] = -N
-        ke += kGA * wt * np.outer(gamma, gamma)
     size = 2 * (2 * n + 1)
     K, M = np.zeros((size, size)), np.zeros((size, size))
     for e in range(n):
+        ke, me = np.zeros((6, 6)), np.zeros((6, 6))
+        for s, wt in zip(*rule(5 if tapered else 3), strict=True):
+            x = (e + s) * h
+            N, dN = shape(s)
+            bend = np.zeros(6)
+            bend[psi_dofs] = dN
+            ke += at(EI, x) * wt * np.outer(bend, bend)
+            w_row, psi_row = np.zeros(6), np.zeros(6)
+            w_row[w_dofs], psi_row[psi_dofs] = N, N
+            me += wt * (at(rhoA, x) * np.outer(w_row, w_row) + at(rhoI, x) * np.outer(psi_row, psi_row))
+        for s, wt in zip(*rule(2), strict=True):
+            N, dN = shape(s)
+            gamma = np.zeros(6)  # w' − ψ
+            gamma[w_dofs] = dN
+            gamma[psi_dofs] = -N
+            ke += at(kGA, (e + s) * h) * wt * np.outer(gamma, gamma)
         K[4 * e : 4 * e + 6, 4 * e : 4 * e + 6] += ke
         M[4 * e : 4 * e + 6, 4 * e : 4 * e + 6] += me
     return K, M
+
+
+def tapered_hermite_cantilever(n: int, EI, rhoA, L=1.0) -> np.ndarray:
+    """ω of a clamped-free Euler–Bernoulli beam with EI(x), ρA(x) by n Hermite elements, each integrated with
+    8-point Gauss quadrature of the textbook shape functions (dense)."""
+    t, w = np.polynomial.legendre.leggauss(8)
+    h = L / n
+    size = 2 * (n + 1)
+    K, M = np.zeros((size, size)), np.zeros((size, size))
+    for e in range(n):
+        ke, me = np.zeros((4, 4)), np.zeros((4, 4))
+        for ti, wi in zip(t, w, strict=True):
+            s = (ti + 1) / 2
+            x = e * h + s * h
+            N = np.array([1 - 3 * s**2 + 2 * s**3, h * (s - 2 * s**2 + s**3), 3 * s**2 - 2 * s**3, h * (s**3 - s**2)])
+            B = np.array([-6 + 12 * s, h * (-4 + 6 * s), 6 - 12 * s, h * (6 * s - 2)]) / h**2
+            ke += EI(x) * np.outer(B, B) * wi * h / 2
+            me += rhoA(x) * np.outer(N, N) * wi * h / 2
+        K[2 * e : 2 * e + 4, 2 * e : 2 * e + 4] += ke
+        M[2 * e : 2 * e + 4, 2 * e : 2 * e + 4] += me
+    keep = list(range(2, size))
+    return np.sqrt(eigh(K[np.ix_(keep, keep)], M[np.ix_(keep, keep)], eigvals_only=True))
 
 
 def held(ends: tuple[str, str], size: int) -> list[int]:

@@ -174,6 +174,8 @@ def sp_text(expr) -> str:
 
 def continuum_section(result) -> dict:
     """The JSON ``continuum`` object: the member, the method of each mode, the equation and its roots, the table."""
+    from vibcalc.analysis import continuum as ct
+
     member = result.member
     table = result.convergence
     return {
@@ -187,11 +189,13 @@ def continuum_section(result) -> dict:
         "rigid_body_modes": result.rigid,
         "frequency_equation": None if result.equation is None else result.equation.text,
         "roots": [{"n": n, "x": x, "bracket": [lo, hi]} for n, x, (lo, hi) in result.roots],
-        "tapered": None if result.profile is None else {name: sp_text(expr) for name, expr in member.properties},
+        "tapered": None
+        if result.profile is None
+        else {name: sp_text(expr) for name, expr in (*member.properties, *member.shear)},
         "timoshenko": None
         if not member.shear
         else {
-            "cutoff_rad_s": dict(result.values)["kGA"] ** 0.5 / dict(result.values)["rhoI"] ** 0.5,
+            "cutoff_rad_s": ct.cutoff(result),
             "roots": list(getattr(result.equation, "labels", ())),
         },
         "rayleigh": None

@@ -90,14 +90,16 @@ class MemberStatements(Draft):
                 (ends[0], ends[1]),
                 attachments,
                 tuple(spans[p] for p in wanted),
-                any(POSITION in value.free_symbols for _, value in values),
+                any(POSITION in value.free_symbols for _, value in (*values, *shear)),
                 damping,
                 shear,
+                tuple(spans[p] for p, _ in shear),
             )
         )
 
     def _shear(self, kind: str, name: str, st: syn.Member, given: dict, spans: dict) -> tuple:
-        """A Timoshenko beam's kGA and rhoI (both, uniform), or () for an Euler–Bernoulli one."""
+        """A Timoshenko beam's kGA and rhoI (both; constants or, for a tapered beam, expressions of x), or ()
+        for an Euler–Bernoulli one."""
         have = [p for p in m.TIMOSHENKO if p in given]
         if not have:
             return ()
@@ -110,16 +112,6 @@ class MemberStatements(Draft):
                 "inertia per length); leave both out for an Euler–Bernoulli beam",
                 code=codes.INCOMPLETE,
             )
-        for p in m.TIMOSHENKO:
-            if POSITION in given[p].free_symbols or any(
-                POSITION in given[q].free_symbols for q in m.MEMBER_PROPERTIES[kind]
-            ):
-                raise self.error(
-                    f"a tapered Timoshenko beam is not supported yet ('{name}')",
-                    spans[p],
-                    hint="a Timoshenko beam's EI, rhoA, kGA and rhoI are constants; a tapered beam is Euler–Bernoulli",
-                    code=codes.INCOMPLETE,
-                )
         return tuple((p, given[p]) for p in m.TIMOSHENKO)
 
     def _properties(self, st: syn.Member, kind: str, name: str, wanted, given: dict, spans: dict) -> None:

@@ -129,7 +129,19 @@ def member_steps(result: MemberAnalysis) -> list[Step]:
         what = f"{member.kind}, {_WAVE_WORDS[member.kind]} u(x, t), c = √({k_name}/{m_name})"
     values = ", ".join(f"{name} = {value:.12g}" for name, value in result.values)
     if result.profile is not None:  # tapered: (EI(x) w'')'' + ρA(x) ẅ = 0, (k(x) u')' = m(x) ü
-        if member.kind == "beam":
+        if member.shear:  # (EI(x) ψ')' + κGA(x)(w' − ψ) = ρI(x) ψ̈, (κGA(x)(w' − ψ))' = ρA(x) ẅ
+            kga_x, rhoi_x = (sp.Function(name)(x) for name, _ in member.shear)
+            strain = sp.Derivative(w, x) - psi
+            motion = [
+                sp.Eq(
+                    sp.Derivative(sp.Function(k_name)(x) * sp.Derivative(psi, x), x)
+                    + kga_x * strain
+                    - rhoi_x * sp.Derivative(psi, t, 2),
+                    0,
+                ),
+                sp.Eq(sp.Derivative(kga_x * strain, x) - sp.Function(m_name)(x) * sp.Derivative(w, t, 2), 0),
+            ]
+        elif member.kind == "beam":
             motion = sp.Eq(
                 sp.Derivative(sp.Function(k_name)(x) * sp.Derivative(w, x, 2), x, 2)
                 + sp.Function(m_name)(x) * sp.Derivative(w, t, 2),
@@ -140,7 +152,7 @@ def member_steps(result: MemberAnalysis) -> list[Step]:
                 sp.Function(m_name)(x) * sp.Derivative(u, t, 2),
                 sp.Derivative(sp.Function(k_name)(x) * sp.Derivative(u, x), x),
             )
-        laws = ", ".join(f"{name}(x) = {sp.sstr(expr)}" for name, expr in member.properties)
+        laws = ", ".join(f"{name}(x) = {sp.sstr(expr)}" for name, expr in (*member.properties, *member.shear))
         steps = [Step("Equation of motion", motion, f"{what}, tapered: {laws}; {values}", STAGE)]
     else:
         steps = [Step("Equation of motion", motion, f"{what}, uniform: {values}", STAGE)]
@@ -210,12 +222,14 @@ def member_steps(result: MemberAnalysis) -> list[Step]:
     if result.rayleigh is not None:
         bound = result.rayleigh
         order = "φ''" if member.kind == "beam" else "φ'"
+        rotary = f" + ∫{member.shear[1][0]}(x) φ'² dx" if member.shear else ""
+        trial = f"the pair {bound.trial}" if member.shear else f"φ = {bound.trial}"
         steps.append(
             Step(
                 "Rayleigh quotient",
                 [Labelled("R", sp.Float(bound.quotient, 12)), Labelled("√R", sp.Float(bound.omega, 12))],
-                f"R = ∫{k_name}(x) {order}² dx / ∫{m_name}(x) φ² dx (+ the carried springs and masses) with φ = "
-                f"{bound.trial}: it meets every end condition, so ω₁² ≤ R",
+                f"R = ∫{k_name}(x) {order}² dx / (∫{m_name}(x) φ² dx{rotary}) (+ the carried springs and masses) with "
+                f"{trial}: it meets every end condition, so ω₁² ≤ R",
                 STAGE,
             )
         )

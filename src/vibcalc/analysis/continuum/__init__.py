@@ -82,6 +82,7 @@ class MemberAnalysis:
     profile: tuple[Any, Any] | None = None  # a tapered member's stiffness and mass per length, functions of x
     rayleigh: Any = None  # a tapered member's Rayleigh quotient (tapered.Rayleigh), None with rigid-body modes
     coupling: Any = None  # the lumped elements beside the member (coupled.Coupling), None when alone
+    shear_profile: tuple[Any, Any] | None = None  # a tapered Timoshenko beam's κGA and ρI, functions of x
 
     @property
     def method(self) -> str:
@@ -238,11 +239,46 @@ def _frequency(member: m.Member, x: float, closed_x, length: float, stiffness: f
     return omega, closed
 
 
-def timoshenko_meshes(length: float, EI: float, kGA: float) -> tuple[int, ...]:
-    """A Timoshenko beam's meshes: K's condition grows as min(N⁴, sN²), s = κGA L²/EI, so the finest stays
-    within the Hermite meshes' round-off budget."""
-    s = kGA * length**2 / EI
+def timoshenko_meshes(length: float, EI: Any, kGA: Any) -> tuple[int, ...]:
+    """A Timoshenko beam's meshes: K's condition grows as min(N⁴, sN²), s = κGA L²/EI (a tapered beam's
+    largest along the span), so the finest stays within the Hermite meshes' round-off budget."""
+    s = _largest_ratio(kGA, EI, length) * length**2
     return tuple(n for n in TIMOSHENKO_MESHES if min(n**4, s * n * n) <= BEAM_MESHES[-1] ** 4)
+
+
+def _largest_ratio(top: Any, bottom: Any, length: float) -> float:
+    """max top/bottom along the span (numbers, or functions of x sampled at the tapered checks' points)."""
+    if not callable(top) and not callable(bottom):
+        return float(top) / float(bottom)
+    import numpy as np
+
+    from vibcalc.analysis.continuum.tapered import CHECKS
+
+    x = np.linspace(0.0, length, CHECKS)
+    return float(np.max(_along(top, x) / _along(bottom, x)))
+
+
+def _along(value: Any, x) -> Any:
+    import numpy as np
+
+    return np.broadcast_to(value(x) if callable(value) else float(value), x.shape)
+
+
+def cutoff(result: MemberAnalysis) -> float:
+    """An analysed Timoshenko beam's cut-off frequency √(κGA/ρI) [rad/s]; a tapered beam's lowest along the span."""
+    length, _, _, kGA, rhoI = timoshenko_properties(result)
+    if result.shear_profile is None:
+        return kGA**0.5 / rhoI**0.5
+    return 1 / math.sqrt(_largest_ratio(rhoI, kGA, length))
+
+
+def timoshenko_properties(result: MemberAnalysis) -> tuple[float, Any, Any, Any, Any]:
+    """An analysed Timoshenko beam's length, EI, ρA, κGA and ρI: numbers, or a tapered beam's functions of x."""
+    values = dict(result.values)
+    if result.shear_profile is not None:
+        assert result.profile is not None
+        return (values["L"], *result.profile, *result.shear_profile)
+    return values["L"], values["EI"], values["rhoA"], values["kGA"], values["rhoI"]
 
 
 def element_name(kind: str, shear: bool) -> str:
@@ -258,8 +294,8 @@ def member_mesh(result: MemberAnalysis, beam: int, wave: int) -> int:
         return wave
     if not member.shear:
         return beam
-    values = dict(result.values)
-    return timoshenko_meshes(values["L"], values["EI"], values["kGA"])[-1]
+    length, EI, _, kGA, _ = timoshenko_properties(result)
+    return timoshenko_meshes(length, EI, kGA)[-1]
 
 
 def member_properties(result: MemberAnalysis) -> tuple[float, Any, Any]:
@@ -275,9 +311,8 @@ def member_model(result: MemberAnalysis, points, elements: int) -> fe.Model:
     ``points``: its own elements (a Timoshenko beam's interdependent ones with κGA and ρI, a tapered member's
     integrated properties), the one place the forced, transient and verify models are built."""
     member = result.member
-    values = dict(result.values)
     length, stiffness, mass = member_properties(result)
-    shear = (values["kGA"], values["rhoI"]) if member.shear else None
+    shear = timoshenko_properties(result)[3:] if member.shear else None
     split = tuple(("mass", 0.0, x) for x in sorted(set(points)))  # a node there
     return fe.assemble(member.kind, length, stiffness, mass, member.ends, result.carried + split, elements, shear)
 
@@ -321,6 +356,8 @@ def _timoshenko(member: m.Member, values: dict, count: int, source: Source | Non
         return member_number(expr, values, what, member, source)
 
     length = number(member.length, "the length")
+    if member.tapered:
+        return _tapered_timoshenko(member, values, count, source)
     (_, ei_expr), (_, rhoa_expr) = member.properties
     (_, kga_expr), (_, rhoi_expr) = member.shear
     EI, rhoA, kGA, rhoI = (
@@ -401,4 +438,59 @@ def _timoshenko(member: m.Member, values: dict, count: int, source: Source | Non
         methods.append(kind)
     return MemberAnalysis(
         member, numbers, tuple(modes), tuple(methods), rigid, equation, tuple(roots_out), table, sturm, carried
+    )
+
+
+def _tapered_timoshenko(member: m.Member, values: dict, count: int, source: Source | None) -> MemberAnalysis:
+    """A tapered Timoshenko beam's ``count`` lowest modes: no frequency equation, so its own elements with
+    the four properties integrated over each (Gauss), the convergence table, the finest mesh's count
+    proved; the Rayleigh bound of the uniform beam's mode with ψ = w' (no shear strain) where nothing is
+    free to move rigidly."""
+    from vibcalc.analysis.continuum import tapered
+
+    length = member_number(member.length, values, "the length", member, source)
+    EI, rhoA = tapered.profiles(member, values, source)
+    kGA, rhoI = tapered.profiles(member, values, source, shear=True)
+    carried = tuple(
+        (
+            a.kind,
+            member_number(a.value, values, f"the {a.kind}", member, source),
+            member_number(a.position, values, "a position", member, source),
+        )
+        for a in member.carried
+    )
+    rigid = fe.rigid_modes("beam", member.ends, length, tuple(p for kind, _, p in carried if kind == "spring"))
+    flexible = max(count - rigid, 0)
+    shown_rigid = min(rigid, count)
+    names = (*(n for n, _ in member.properties), *(n for n, _ in member.shear))
+    numbers = (("L", length),) + tuple(
+        (f"{name}{at}", float(f(where)))
+        for name, f in zip(names, (EI, rhoA, kGA, rhoI), strict=True)
+        for at, where in (("(0)", 0.0), ("(L)", length))
+    )
+    table, finest, sturm = (
+        converge("beam", length, EI, rhoA, member.ends, carried, rigid, flexible, shear=(kGA, rhoI))
+        if flexible
+        else (None, [], None)
+    )
+    modes = [Mode(i + 1, "rigid-body", 0.0) for i in range(shown_rigid)]
+    methods = [RIGID] * shown_rigid
+    for omega in finest:
+        modes.append(Mode(len(modes) + 1, "oscillatory", omega))
+        methods.append(ELEMENTS)
+    bound = None if rigid else tapered.rayleigh(member, length, EI, rhoA, carried, rotary=rhoI)
+    return MemberAnalysis(
+        member,
+        numbers,
+        tuple(modes),
+        tuple(methods),
+        rigid,
+        None,
+        (),
+        table,
+        sturm,
+        carried,
+        (EI, rhoA),
+        bound,
+        shear_profile=(kGA, rhoI),
     )

@@ -85,7 +85,7 @@ def assemble(
     ends: tuple[str, str],
     attachments: tuple[tuple[str, float, float], ...],
     elements: int,
-    shear: tuple[float, float] | None = None,
+    shear: tuple[float | Callable, float | Callable] | None = None,
 ) -> Model:
     """K and M of ``elements`` elements (more where attachments' positions split the span).
 
@@ -108,7 +108,9 @@ def assemble(
     if shear is not None:
         from vibcalc.analysis.continuum.timoshenko import elements as timoshenko_elements
 
-        ke, me = timoshenko_elements(h, float(stiffness), float(mass), *shear)  # type: ignore[arg-type]
+        tapered = any(callable(v) for v in (stiffness, mass, *shear))
+        ei, rhoa, kga, rhoi = _all_callable(tapered, stiffness, mass, *shear)
+        ke, me = timoshenko_elements(h, ei, rhoa, kga, rhoi, x[:-1] if tapered else None)
     elif callable(stiffness) or callable(mass):
         ke, me = _tapered(per, x, h, stiffness, mass)
     elif per == 1:
@@ -197,6 +199,16 @@ def _mean(value: float | Callable, length: float) -> float:
         return value
     x = np.linspace(0.0, length, 201)
     return float(np.mean(np.broadcast_to(value(x), x.shape)))
+
+
+def _all_callable(tapered: bool, *properties) -> tuple:
+    """The properties as they are (a uniform member's numbers), or each a vectorised function of x when any
+    one varies (a constant as one that returns it everywhere)."""
+    import numpy as np
+
+    if not tapered:
+        return tuple(float(p) for p in properties)
+    return tuple(p if callable(p) else (lambda s, v=float(p): np.full(np.shape(s), v)) for p in properties)
 
 
 def _tapered(per: int, x, h, stiffness, mass):

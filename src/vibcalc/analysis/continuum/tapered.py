@@ -32,9 +32,12 @@ class Rayleigh:
     omega: float
 
 
-def profiles(member: m.Member, values: dict, source: Source | None = None) -> tuple[Callable, Callable]:
-    """The member's stiffness and mass per length as vectorised functions of x, each checked finite and
-    positive at :data:`CHECKS` points along the span (a PhysicsError at the property otherwise)."""
+def profiles(
+    member: m.Member, values: dict, source: Source | None = None, shear: bool = False
+) -> tuple[Callable, Callable]:
+    """The member's stiffness and mass per length as vectorised functions of x (``shear``: a Timoshenko
+    beam's κGA and ρI), each checked finite and positive at :data:`CHECKS` points along the span (a
+    PhysicsError at the property otherwise)."""
     import numpy as np
 
     from vibcalc.analysis.support import lambdify_numeric
@@ -43,8 +46,9 @@ def profiles(member: m.Member, values: dict, source: Source | None = None) -> tu
     length = float(member.length.xreplace(values))
     grid = np.linspace(0.0, length, CHECKS)
     out = []
-    for i, (name, expr) in enumerate(member.properties):
-        span = member.property_spans[i] if member.property_spans else member.span
+    spans = member.shear_spans if shear else member.property_spans
+    for i, (name, expr) in enumerate(member.shear if shear else member.properties):
+        span = spans[i] if spans else member.span
         value = expr.xreplace(values) if values else expr
         missing = value.free_symbols - {POSITION}
         if missing:
@@ -81,10 +85,14 @@ def profiles(member: m.Member, values: dict, source: Source | None = None) -> tu
     return out[0], out[1]
 
 
-def rayleigh(member: m.Member, length: float, stiffness: Callable, mass: Callable, carried: tuple) -> Rayleigh | None:
+def rayleigh(
+    member: m.Member, length: float, stiffness: Callable, mass: Callable, carried: tuple, rotary: Callable | None = None
+) -> Rayleigh | None:
     """The Rayleigh quotient of the uniform member's first mode with the same ends (it meets every end
     condition), by 64 panels of 12-point Gauss–Legendre; None where the member has rigid-body modes
-    (the trial is then not orthogonal to them and bounds nothing)."""
+    (the trial is then not orthogonal to them and bounds nothing). ``rotary``: a Timoshenko beam's ρI(x),
+    the trial pair w = φ, ψ = φ' (no shear strain, and ψ meets the ends that hold it), so the quotient is
+    ∫EI φ''² / (∫ρA φ² + ∫ρI φ'²), again an upper bound of ω₁."""
     import numpy as np
 
     from vibcalc.analysis.continuum.exact import WAVE
@@ -99,6 +107,8 @@ def rayleigh(member: m.Member, length: float, stiffness: Callable, mass: Callabl
     order = 1 if member.kind in WAVE else 2
     top = float(np.sum(weights * stiffness(points) * trial(points, order) ** 2))
     bottom = float(np.sum(weights * mass(points) * trial(points) ** 2))
+    if rotary is not None:
+        bottom += float(np.sum(weights * rotary(points) * trial(points, 1) ** 2))
     for kind, value, at in carried:  # a beam's disc: J φ'² (a rotary inertia on the slope)
         phi = float(trial(np.array([at]), 1 if kind == "disc" and order == 2 else 0)[0])
         if kind == "spring":
@@ -108,4 +118,6 @@ def rayleigh(member: m.Member, length: float, stiffness: Callable, mass: Callabl
     quotient = top / bottom
     ends = f"{member.ends[0]}–{member.ends[1]}"
     words = f"the first mode of the uniform {ends} {member.kind}" + (" (φ'' in the numerator)" if order == 2 else "")
+    if rotary is not None:
+        words = f"w = φ, ψ = φ' (no shear strain), φ the first mode of the uniform {ends} Euler–Bernoulli beam"
     return Rayleigh(words, quotient, math.sqrt(quotient))

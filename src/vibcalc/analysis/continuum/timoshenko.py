@@ -71,8 +71,10 @@ def interpolation(s, H, phi):
     return N, dN, G, dG
 
 
-def elements(h, EI: float, rhoA: float, kGA: float, rhoI: float):
+def elements(h, EI, rhoA, kGA, rhoI, starts=None):
     """Every element's K and M (elements, 4, 4) for lengths ``h``; the degrees of freedom w₁, ψ₁, w₂, ψ₂.
+    A tapered beam (``starts``: the elements' first nodes; the properties vectorised functions of x): each
+    energy's property at 6 Gauss points an element, Φ from the element's mean EI and κGA (:func:`phis`).
 
     >>> import numpy as np
     >>> k, _ = elements(np.array([1.0]), 1.0, 1.0, 1e12, 1e-12)
@@ -81,19 +83,55 @@ def elements(h, EI: float, rhoA: float, kGA: float, rhoI: float):
     """
     import numpy as np
 
-    t, wt = np.polynomial.legendre.leggauss(4)
-    s = (t + 1) / 2
     H = np.asarray(h, dtype=float)[:, None]  # (elements, 1)
-    N, dN, G, dG = interpolation(s, H, 12 * EI / (kGA * H**2))
+    t, wt = np.polynomial.legendre.leggauss(4 if starts is None else TAPERED_POINTS)
+    s = (t + 1) / 2
+    if starts is None:
+        phi = 12 * EI / (kGA * H**2)
+    else:
+        points = np.asarray(starts, dtype=float)[:, None] + H * s[None, :]
+        ei, rhoa, kga, rhoi = (np.broadcast_to(f(points), points.shape) for f in (EI, rhoA, kGA, rhoI))
+        phi = phis(np.asarray(h, dtype=float), np.asarray(starts, dtype=float), EI, kGA)[:, None]
+    N, dN, G, dG = interpolation(s, H, phi)
     one = np.ones_like(s)
     Nn, dNn, Gn, dGn = (
         np.stack([np.broadcast_to(f * one, (len(H), len(s))) for f in fs], axis=1) for fs in (N, dN, G, dG)
     )
     shear = dNn - Gn  # w' − ψ
     w = wt / 2 * H  # (elements, points): dx = h ds
-    ke = EI * np.einsum("eip,ejp,ep->eij", dGn, dGn, w) + kGA * np.einsum("eip,ejp,ep->eij", shear, shear, w)
-    me = rhoA * np.einsum("eip,ejp,ep->eij", Nn, Nn, w) + rhoI * np.einsum("eip,ejp,ep->eij", Gn, Gn, w)
+    if starts is None:  # constants outside the sums
+        ke = EI * np.einsum("eip,ejp,ep->eij", dGn, dGn, w) + kGA * np.einsum("eip,ejp,ep->eij", shear, shear, w)
+        me = rhoA * np.einsum("eip,ejp,ep->eij", Nn, Nn, w) + rhoI * np.einsum("eip,ejp,ep->eij", Gn, Gn, w)
+        return ke, me
+    ke = np.einsum("eip,ejp,ep->eij", dGn, dGn, ei * w) + np.einsum("eip,ejp,ep->eij", shear, shear, kga * w)
+    me = np.einsum("eip,ejp,ep->eij", Nn, Nn, rhoa * w) + np.einsum("eip,ejp,ep->eij", Gn, Gn, rhoi * w)
     return ke, me
+
+
+TAPERED_POINTS = 6  # Gauss points an element of a tapered beam: exact for integrands of degree 11 (the mass's
+# degree-6 products with a property of degree 5), as fe.GAUSS_POINTS for Euler–Bernoulli
+
+
+def phis(h, starts, EI, kGA):
+    """The interdependent element's Φ = 12 EĪ/(κḠA h²) of each element, EĪ and κḠA the means of the
+    properties over it (a uniform beam's Φ, exactly, where they are constants); numbers or functions of x.
+
+    >>> import numpy as np
+    >>> [round(float(v), 6) for v in phis(np.array([0.5]), np.array([0.0]), lambda x: 1 + x, lambda x: 0 * x + 4)]
+    [15.0]
+    """
+    import numpy as np
+
+    if not callable(EI) and not callable(kGA):
+        h = np.asarray(h, dtype=float)
+        return 12 * EI / (kGA * h * h)
+    t, wt = np.polynomial.legendre.leggauss(TAPERED_POINTS)
+    points = np.asarray(starts, dtype=float)[:, None] + np.asarray(h, dtype=float)[:, None] * ((t + 1) / 2)[None, :]
+
+    def mean(f):
+        return np.broadcast_to(f(points) if callable(f) else float(f), points.shape) @ (wt / 2)
+
+    return 12 * mean(EI) / (mean(kGA) * np.asarray(h, dtype=float) ** 2)
 
 
 @dataclass(frozen=True)

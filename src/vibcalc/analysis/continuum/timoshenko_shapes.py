@@ -23,7 +23,7 @@ import math
 from collections.abc import Callable
 from typing import Any
 
-from vibcalc.analysis.continuum import BEAM_MESHES, MemberAnalysis, fe
+from vibcalc.analysis.continuum import BEAM_MESHES, MemberAnalysis, fe, timoshenko_properties
 from vibcalc.analysis.continuum.fields import TINY, end_null_vector
 from vibcalc.analysis.continuum.shapes import (
     CURVE,
@@ -37,7 +37,7 @@ from vibcalc.analysis.continuum.shapes import (
     nodes_of,
     rigid_motions,
 )
-from vibcalc.analysis.continuum.timoshenko import end_conditions, fields, interpolation
+from vibcalc.analysis.continuum.timoshenko import end_conditions, fields, interpolation, phis
 
 EXACT_FORMULA = (
     "w(x), ψ(x): the null vector of the four end conditions at the root in cos βx, sin βx and e^(−αx), "
@@ -51,8 +51,7 @@ def timoshenko_shapes(analysis: MemberAnalysis) -> MemberShapes:
     where a mode is not one shape (a repeated root)."""
     import numpy as np
 
-    values = dict(analysis.values)
-    length, EI, rhoA, kGA, rhoI = (values[k] for k in ("L", "EI", "rhoA", "kGA", "rhoI"))
+    length, EI, rhoA, kGA, rhoI = timoshenko_properties(analysis)  # numbers, or a tapered beam's functions
     stations = np.array([length * i / (STATIONS - 1) for i in range(STATIONS)])
     curve_x = np.array([length * i / (CURVE - 1) for i in range(CURVE)])
     rows: list[tuple[Any, Callable, Callable, float, str, str]] = []  # (mode, w, ψ, the mass norm, words, label)
@@ -122,7 +121,7 @@ def _pinned(n: int, branch: str, omega: float, length: float, rhoA: float, kGA: 
     )
 
 
-def _interpolants(model: fe.Model, vector, EI: float, kGA: float) -> tuple[Callable, Callable]:
+def _interpolants(model: fe.Model, vector, EI, kGA) -> tuple[Callable, Callable]:
     """The finite-element w and ψ of the nodal ``vector`` (w, ψ at each node), by the element's functions."""
     import numpy as np
 
@@ -132,7 +131,7 @@ def _interpolants(model: fe.Model, vector, EI: float, kGA: float) -> tuple[Calla
         s = np.asarray(s, dtype=float)
         e = np.clip(np.searchsorted(x, s, side="right") - 1, 0, len(x) - 2)
         h = x[e + 1] - x[e]
-        N, _, G, _ = interpolation((s - x[e]) / h, h, 12 * EI / (kGA * h * h))
+        N, _, G, _ = interpolation((s - x[e]) / h, h, phis(h, x[e], EI, kGA))
         functions = N if field == 0 else G
         q = [vector[2 * e], vector[2 * e + 1], vector[2 * e + 2], vector[2 * e + 3]]
         return sum(f * v for f, v in zip(functions, q, strict=True))
