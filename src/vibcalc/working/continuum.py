@@ -47,10 +47,15 @@ def _ends(result: MemberAnalysis) -> list:
         )
         # primes are x-derivatives here: labels, so that no printer turns w' into a time derivative ẇ
         elastic = _elastic_end(result, at)
-        out += [
-            elastic.get(name) or Labelled(f"{name}({at})", sp.Integer(0), f"{name}({sp.latex(at)})") for name in names
-        ]
+        out += [elastic.get(name) or _held_label(name, at) for name in names]
     return out
+
+
+def _held_label(name: str, at) -> Labelled:
+    """``name(at) = 0``; a difference in parentheses, (w' − ψ)(L), and in LaTeX with a TeX minus and ψ's command."""
+    if " − " in name:
+        return Labelled(f"({name})({at})", sp.Integer(0), f"(w' - \\psi)({sp.latex(at)})")
+    return Labelled(f"{name}({at})", sp.Integer(0), f"{name}({sp.latex(at)})")
 
 
 def _elastic_end(result: MemberAnalysis, at) -> dict:
@@ -131,15 +136,16 @@ def member_steps(result: MemberAnalysis) -> list[Step]:
     if result.profile is not None:  # tapered: (EI(x) w'')'' + ρA(x) ẅ = 0, (k(x) u')' = m(x) ü
         if member.shear:  # (EI(x) ψ')' + κGA(x)(w' − ψ) = ρI(x) ψ̈, (κGA(x)(w' − ψ))' = ρA(x) ẅ
             kga_x, rhoi_x = (sp.Function(name)(x) for name, _ in member.shear)
-            strain = sp.Derivative(w, x) - psi
+            shear = sp.Function("Q")(x, t)  # the shear force, so that its x-derivative stays one term
             motion = [
                 sp.Eq(
                     sp.Derivative(sp.Function(k_name)(x) * sp.Derivative(psi, x), x)
-                    + kga_x * strain
+                    + shear
                     - rhoi_x * sp.Derivative(psi, t, 2),
                     0,
                 ),
-                sp.Eq(sp.Derivative(kga_x * strain, x) - sp.Function(m_name)(x) * sp.Derivative(w, t, 2), 0),
+                sp.Eq(sp.Derivative(shear, x) - sp.Function(m_name)(x) * sp.Derivative(w, t, 2), 0),
+                sp.Eq(shear, kga_x * (sp.Derivative(w, x) - psi)),
             ]
         elif member.kind == "beam":
             motion = sp.Eq(

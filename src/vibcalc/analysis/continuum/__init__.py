@@ -478,19 +478,18 @@ def _tapered_timoshenko(member: m.Member, values: dict, count: int, source: Sour
     for omega in finest:
         modes.append(Mode(len(modes) + 1, "oscillatory", omega))
         methods.append(ELEMENTS)
-    bound = None if rigid else tapered.rayleigh(member, length, EI, rhoA, carried, rotary=rhoI)
     return MemberAnalysis(
-        member,
-        numbers,
-        tuple(modes),
-        tuple(methods),
-        rigid,
-        None,
-        (),
-        table,
-        sturm,
-        carried,
-        (EI, rhoA),
-        bound,
+        member=member,
+        values=numbers,
+        modes=tuple(modes),
+        methods=tuple(methods),
+        rigid=rigid,
+        equation=None,
+        roots=(),
+        convergence=table,
+        sturm=sturm,
+        carried=carried,
+        profile=(EI, rhoA),
+        rayleigh=None if rigid else tapered.rayleigh(member, length, EI, rhoA, carried, rotary=rhoI),
         shear_profile=(kGA, rhoI),
     )
