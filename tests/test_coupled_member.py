@@ -173,10 +173,10 @@ def test_every_layer_carries_the_coupling(runner):
 @pytest.mark.parametrize(
     ("lines", "where", "words"),
     [
-        ("mass m at b(L)\nspring k stretch z - b(L)", "4:1", "only a spring may join the member"),
+        ("mass m at b(L)\nspring k stretch z - b(L)", "4:1", "only a spring or a damper may join the member"),
         ("mass m at z\nspring k stretch z - b(2*L)", "5:24", "b(2) is off the beam"),
         ("mass m at z\nspring k stretch sin(z - b(L))", "5:1", "must be linear"),
-        ("mass m at z\nspring k stretch z - b(L)\ndamper k rate z' - b(L)'", "6:1", "used in a damper"),
+        ("mass m at z\nspring k stretch z - b(L)\ndamper k rate b(L/2)' - b(L)'", "6:1", "damper between two points"),
         ("mass m at z\nspring k stretch z - b(L, 1)", "5:22", "one position"),
         ("mass m at z\nconstraint z = b(L)", "5:1", "a constraint on the point b(L)"),
         ("mass m at z\nspring k stretch z - b(L)\nspring k stretch b(L/2) - b(L)", "6:1", "between two points"),

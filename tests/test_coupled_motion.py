@@ -157,15 +157,6 @@ def test_zeta_with_rayleigh_damping_beside_lumped_elements_is_refused_at_the_mem
     assert "zeta with alpha" in caught.value.message and caught.value.span.line == 3
 
 
-def test_rayleigh_damping_beside_lumped_elements_is_refused_in_simulate_not_in_response():
-    text = TEXT.format(m=1, k=10, extra=" beta=0.001", ends="clamped free with force cos(w*t) at L")
-    with pytest.raises(VibcalcError) as caught:
-        simulate(text, until=0.1)
-    assert "does not keep the coupled model's modes apart" in caught.value.message
-    assert caught.value.span.line == 3 and "zeta=" in caught.value.hint
-    assert vibcalc.parse(text).response().to_dict()["response"]["coordinates"][-1] == "z"
-
-
 def test_a_free_beam_on_a_spring_mass_translates_with_it():
     """Free–free beam, its tip on a spring to a free mass: two rigid motions of the beam, both carrying z
     along (the spring unstretched). A velocity along the translation moves everything at that rate."""
@@ -256,7 +247,7 @@ def test_a_damper_and_a_force_on_the_carried_mass_give_the_dense_models_frf():
     assert data["excitation"] == ["force P*sin(w*t) on z"]
 
 
-def test_a_force_on_the_carried_mass_acts_in_simulate_and_a_damper_there_is_refused(eight_elements):
+def test_a_force_on_the_carried_mass_acts_in_simulate_and_a_damper_with_zeta_is_refused(eight_elements):
     n = eight_elements
     answer = simulate(LUMPED.format(extra=" zeta=0.01", damper=""), until=2.0, every=0.05, initial=("z=0.01",))
     K, M = dense(n, 0.5, 20.0)
@@ -284,8 +275,8 @@ def test_a_force_on_the_carried_mass_acts_in_simulate_and_a_damper_there_is_refu
     got = np.array(answer.time_response.positions)
     assert np.max(np.abs(got - truth)) < 1e-8 * np.max(np.abs(truth))
     assert answer.time_response.forced and answer.motion.forcing == pytest.approx(3.0)
-    with pytest.raises(VibcalcError) as caught:
-        simulate(LUMPED.format(extra="", damper="damper c rate z'\n"), until=0.1)
+    with pytest.raises(VibcalcError) as caught:  # a damper has its own C, zeta each coupled mode's
+        simulate(LUMPED.format(extra=" zeta=0.01", damper="damper c rate z'\n"), until=0.1)
     assert "lumped damper" in caught.value.message and caught.value.span.line == 6
 
 

@@ -172,6 +172,16 @@ def sp_text(expr) -> str:
     return sp.sstr(expr)
 
 
+def member_damping(given, dampers: tuple[str, ...]) -> dict:
+    """JSON ``member.damping``: the member's ``zeta``, ``alpha``, ``beta`` in numbers and, beside lumped
+    elements, the lumped dampers that act (``lumped_dampers``, as written; the key only when there are).
+
+    >>> member_damping((("beta", 0.001),), ("damper c rate z' - b(L)'",))
+    {'beta': 0.001, 'lumped_dampers': ["damper c rate z' - b(L)'"]}
+    """
+    return {**dict(given), **({"lumped_dampers": list(dampers)} if dampers else {})}
+
+
 def continuum_section(result) -> dict:
     """The JSON ``continuum`` object: the member, the method of each mode, the equation and its roots, the table."""
     member = result.member

@@ -13,7 +13,7 @@ from typing import Any
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
-from vibcalc.answers.member import continuum_section, member_notes, method_notes
+from vibcalc.answers.member import continuum_section, member_damping, member_notes, method_notes
 from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced
 from vibcalc.working.answer_notes import Note, NoteKind
 
@@ -50,12 +50,12 @@ class MemberSimulatedMotion(Answer):
         simulation.update(rtol=None, atol=None, evaluations=None)
         simulation["member"] = {
             "stations": list(motion.stations),
-            "method": MODAL,
+            "method": EXPONENTIAL if motion.exponential else MODAL,
             "elements": motion.elements,
             "element": motion.element,
             "modes_superposed": motion.modes,
             "change_from_half_the_elements": motion.change,
-            "damping": dict(motion.damping),
+            "damping": member_damping(motion.damping, motion.dampers),
             "forcing_rad_s": motion.forcing,
             "lumped": list(motion.lumped),
         }
@@ -84,18 +84,30 @@ class MemberSimulatedMotion(Answer):
 
 FORCES_ACT = "the forces on the member act in the simulation; the modes shown are the free vibration's"
 MODAL = "modal superposition over all modes of the finite-element model (closed form in t, no time step)"
+EXPONENTIAL = "the exact exponential of the finite-element model's state (non-proportional damping: no time-step error)"
 
 
 def method_words(motion) -> str:
     """Which model gave the numbers, in words."""
     beside = f" coupled to the lumped coordinates {', '.join(motion.lumped)}" if motion.lumped else ""
-    words = (
-        f"simulated: the {motion.elements}-element ({motion.element}) model{beside}, a node at each station, force "
-        f"and given point; its motion in closed form by modal superposition over all {motion.modes} modes (no modal "
-        "truncation, no time step: exact for the model up to round-off)"
-    )
-    if motion.damping:
-        words += "; damping " + ", ".join(f"{name} = {value:g}" for name, value in motion.damping)
+    words = f"simulated: the {motion.elements}-element ({motion.element}) model{beside}, a node at each station, force "
+    if motion.exponential:
+        words += (
+            "and given point; its damping does not keep the modes apart, so its motion is the exact exponential of "
+            f"the state of all {motion.modes} modal coordinates, e^(At) from output time to output time (no time "
+            "step: exact for the model up to round-off)"
+        )
+    else:
+        words += (
+            f"and given point; its motion in closed form by modal superposition over all {motion.modes} modes (no "
+            "modal truncation, no time step: exact for the model up to round-off)"
+        )
+    given = [f"{name} = {value:g}" for name, value in motion.damping]
+    if motion.exponential:
+        parts = [", ".join(given) + " on the member's elements (C = αM + βK of them alone)"] if given else []
+        words += "; damping " + ", ".join(parts + [f"'{line}'" for line in motion.dampers])
+    elif motion.damping:
+        words += "; damping " + ", ".join(given)
         words += " (cₙ = 2ζωₙ + α + βωₙ² of each mode" + (": each mode of the coupled model)" if motion.lumped else ")")
     if motion.forcing is not None:
         words += f"; the forces at Ω = {motion.forcing:.6g} rad/s act"

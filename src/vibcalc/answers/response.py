@@ -11,7 +11,7 @@ from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.blocks import finite
-from vibcalc.answers.member import continuum_section, member_notes, method_notes
+from vibcalc.answers.member import continuum_section, member_damping, member_notes, method_notes
 from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced, findings, gather
 from vibcalc.answers.running import analysis_of, one_run, refuse_velocity_constraints, run_deadline
 from vibcalc.document import Column, Equations, Note, Table
@@ -297,7 +297,7 @@ class MemberForcedResponse(Answer):
                     "elements": forced.elements,
                     "modes_summed": forced.modes,
                     "change_from_half_the_elements": forced.change if forced.response.damped else None,
-                    "damping": dict(forced.damping),
+                    "damping": member_damping(forced.damping, forced.dampers),
                 },
             },
         }
@@ -321,7 +321,7 @@ def _method(forced) -> list:
         words = f"response: modal superposition over all {forced.modes} modes of {model} (no modal truncation)"
     else:
         words = f"response: direct solution of {model}, (K − Ω²M + iΩC) X = F by sparse LU at each frequency"
-    if forced.damping or forced.lumped_damping:
+    if forced.damping or forced.dampers:
         given = ", ".join(f"{name} = {value:g}" for name, value in forced.damping)
         words += "; damping " + (given or "by the lumped dampers")
         if not forced.lumped:
@@ -329,9 +329,7 @@ def _method(forced) -> list:
         elif forced.modal:
             words += " (ζ of each mode of the coupled model: C = MΦ diag(2ζωₙ) ΦᵀM, Φ mass-normalised)"
         else:
-            lumped = (
-                "the lumped dampers' C on the coordinates" if forced.lumped_damping else "the lumped elements undamped"
-            )
+            lumped = "the lumped dampers' C on the coordinates" if forced.dampers else "the lumped elements undamped"
             words += f" (C = αM + βK of the member's elements; {lumped})" if forced.damping else f" ({lumped})"
         words += (
             f"; against {forced.elements // 2} elements the amplitudes change by at most "

@@ -1,6 +1,7 @@
 """What may stand beside a continuous member in one file: lumped coordinates with masses, rotors,
 springs and torsion springs (and gravity), dampers and forces on the coordinates, joined to the member
-only through springs at its points ``b(a)``. Everything else is refused at its line (:func:`check_coupling`)."""
+only through springs and dampers at its points ``b(a)``. Everything else is refused at its line
+(:func:`check_coupling`)."""
 
 from __future__ import annotations
 
@@ -16,8 +17,8 @@ from vibcalc.lang.draft import Draft
 BESIDE = (m.Mass, m.Rotor, m.Spring, m.Torsion, m.Gravity, m.Damper, m.Force)
 """The lumped elements a member may have beside it (their T and V join the member's; a damper's D and a
 harmonic force on a lumped coordinate act in ``response`` and ``simulate``)."""
-JOINING = (m.Spring, m.Torsion)
-"""The elements that may name a point of the member, ``b(a)``."""
+JOINING = (m.Spring, m.Torsion, m.Damper)
+"""The elements that may name a point of the member, ``b(a)`` (a damper its rate ``b(a)'``)."""
 
 
 def _functions(value: Any) -> set:
@@ -68,7 +69,7 @@ def check_coupling(draft: Draft) -> None:
             name = sorted(str(p.func) for p in used)[0]
             raise draft.error(
                 f"the point {name} of the {member.kind} '{member.name}' is used in a "
-                f"{type(element).__name__.lower()}: only a spring may join the member yet",
+                f"{type(element).__name__.lower()}: only a spring or a damper may join the member yet",
                 element.span,
                 hint=f"a mass on the member goes on its line: '{member.kind} {member.name} ... with "
                 f"{m.ATTACHMENTS[member.kind][0]} M at a'; a spring joins it to a coordinate: "

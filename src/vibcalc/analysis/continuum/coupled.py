@@ -50,7 +50,7 @@ from vibcalc.errors import PhysicsError, codes
 class Coupling:
     """The lumped system beside the member: its coordinates and the member's points (names, positions in
     numbers), T and V as written (in q, q̇ and the points), and its constant M (coordinates only: a point
-    of the member has no lumped mass) and K over the coordinates then the points."""
+    of the member has no lumped mass), K and the dampers' C over the coordinates then the points."""
 
     coordinates: tuple[str, ...]
     points: tuple[tuple[str, float], ...]  # (b(a), a)
@@ -59,12 +59,15 @@ class Coupling:
     mass: tuple[tuple[float, ...], ...]
     stiffness: tuple[tuple[float, ...], ...]
     length: float  # the member's, in numbers
-    damping: tuple[tuple[float, ...], ...] = ()  # the lumped dampers' C over the coordinates (empty: none)
+    damping: tuple[tuple[float, ...], ...] = ()  # the lumped dampers' C over coordinates, points (empty: none)
     forces: tuple[complex, ...] = ()  # F̂ on each coordinate of its harmonic forces F̂ e^{iΩt} (empty: none)
     frequency: Any = None  # their frequency symbol w
     force_span: Any = None  # the first lumped force's line
     force_lines: tuple[str, ...] = ()  # the lumped forces as written
     damper_span: Any = None  # the first lumped damper's line
+    damper_lines: tuple[str, ...] = ()  # the lumped dampers as written
+    dissipation: Any = 0  # sympy D (Rayleigh's dissipation function) of the lumped dampers, in q̇ and ṗ
+    generalized: tuple[Any, ...] = ()  # sympy Q of the lumped forces on each coordinate (empty: no force)
 
 
 def analyse_problem(problem: m.Problem, count: int | None = None, convergence: bool = False) -> MemberAnalysis:
@@ -132,24 +135,33 @@ def lumped_matrices(problem: m.Problem) -> Coupling:
     for part in mech.inertial_parts:
         for c in part.components:
             quadratic(c, positions, part.element, f"the position of '{part.element.text}'")
-    for term in mech.potential_terms:
-        quadratic(term.expr, positions, term.element, f"the potential energy of '{term.element.text}'")
-        if len(term.expr.atoms(sp.core.function.AppliedUndef) & point_set) > 1:  # it would widen the band
-            raise _refuse(
-                problem,
-                f"a spring between two points of the {member.kind} '{member.name}' is not supported yet",
-                term.element.span,
-                "join each point to a coordinate, or put a spring to the ground on the member's line",
-            )
-    for term in mech.dissipation_terms:
-        quadratic(term.expr, speeds, term.element, f"the dissipation of '{term.element.text}'")
+    joins = (
+        (
+            mech.potential_terms,
+            positions,
+            "potential energy",
+            "spring",
+            "put a spring to the ground on the member's line",
+        ),
+        (mech.dissipation_terms, speeds, "dissipation", "damper", "damp the member itself (alpha=, beta= on its line)"),
+    )
+    for terms, variables, what, kind, instead in joins:
+        for term in terms:
+            quadratic(term.expr, variables, term.element, f"the {what} of '{term.element.text}'")
+            if len(term.expr.atoms(sp.core.function.AppliedUndef) & point_set) > 1:  # it would widen the band
+                raise _refuse(
+                    problem,
+                    f"a {kind} between two points of the {member.kind} '{member.name}' is not supported yet",
+                    term.element.span,
+                    f"join each point to a coordinate, or {instead}",
+                )
     totals = energies(mech)
     T, V = totals.kinetic_energy, totals.potential_energy
     Tn, Vn, Dn = plain(T), plain(V), plain(mech.dissipation)
     n = len(q) + len(p)
     M = np.array([[float(sp.diff(Tn, speeds[i], speeds[j])) for j in range(n)] for i in range(n)])
     K = np.array([[float(sp.diff(Vn, positions[i], positions[j])) for j in range(n)] for i in range(n)])
-    C = np.array([[float(sp.diff(Dn, speeds[i], speeds[j])) for j in range(len(q))] for i in range(len(q))])
+    C = np.array([[float(sp.diff(Dn, speeds[i], speeds[j])) for j in range(n)] for i in range(n)])
     forces, frequency, force_span = harmonic_forces(problem, mech, q, swap, place)
     if np.any(M[len(q) :, :] != 0):
         raise _refuse(problem, "a point of the member carries lumped mass", member.span, "put it on the member's line")
@@ -178,6 +190,9 @@ def lumped_matrices(problem: m.Problem) -> Coupling:
         force_span,
         tuple(e.text for e in problem.elements if isinstance(e, m.Force)),
         next((e.span for e in problem.elements if isinstance(e, m.Damper)), None),
+        tuple(e.text for e in problem.elements if isinstance(e, m.Damper)),
+        mech.dissipation,
+        tuple(mech.generalized_forces[: len(q)]) if forces else (),
     )
 
 
@@ -196,6 +211,7 @@ class System:
     model: Any = None
     strain: Any = None
     weights: Any = None
+    damping: Any = None  # the lumped dampers' C on the system's dofs (sparse; None: no damper)
 
 
 def system(kind, length, stiffness, mass, ends, carried, coupling: Coupling, elements: int) -> System:
@@ -239,7 +255,8 @@ def system(kind, length, stiffness, mass, ends, carried, coupling: Coupling, ele
         ]
     )
     weights = np.concatenate([model.weights, mu[kept]])
-    return System(K.tocsc(), M.tocsc(), ne, band, scale, model, R.tocsr(), weights)
+    C = (E.T @ sparse.csr_matrix(np.array(coupling.damping)) @ E).tocsc() if coupling.damping else None
+    return System(K.tocsc(), M.tocsc(), ne, band, scale, model, R.tocsr(), weights, C)
 
 
 def _below(system: System, sigma: float) -> int:

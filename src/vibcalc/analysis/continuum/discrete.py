@@ -35,6 +35,16 @@ class Discretised:
     rigid: int
     lumped: int = 0  # the lumped coordinates after the member's dofs
     own: Any = None  # beside lumped elements: the member's own model (its elements' K, M alone)
+    dampers: Any = None  # beside lumped elements: the lumped dampers' C on the system's dofs (None: none)
+
+    def damping(self, alpha: float = 0.0, beta: float = 0.0) -> Any:
+        """The viscous C (sparse) of Rayleigh's ``alpha``, ``beta`` on the member's own elements (αM + βK of
+        its elements alone: the lumped mass and springs are not the member's) plus the lumped dampers'."""
+        from scipy import sparse
+
+        own = alpha * self.elements.mass + beta * self.elements.stiffness
+        C = sparse.block_diag([own, sparse.csr_matrix((self.lumped, self.lumped))]) if self.lumped else own
+        return (C + self.dampers if self.dampers is not None else C).tocsc()
 
     @property
     def elements(self) -> Any:
@@ -104,7 +114,8 @@ def discretised(result: MemberAnalysis, points, elements: int) -> Discretised:
         flexible = vecs[:, result.rigid :]  # their round-off along the rigid shapes removed: ΦᵀMΦ = I holds
         vecs[:, result.rigid :] = flexible - rigid @ (rigid.T @ (model.mass @ flexible))
         vecs[:, : result.rigid] = rigid
-    return Discretised(model, omegas, vecs, result.rigid, lumped, built.model if built is not None else None)
+    own, dampers = (built.model, built.damping) if built is not None else (None, None)
+    return Discretised(model, omegas, vecs, result.rigid, lumped, own, dampers)
 
 
 def _rigid_vectors(result: MemberAnalysis, model, built) -> Any:

@@ -115,7 +115,7 @@ class MemberResponse:
     element: str  # "Hermite cubic" or "linear"
     modal: bool  # modal superposition over all the modes (zeta=), else the direct solution
     lumped: tuple[str, ...] = ()  # the lumped coordinates beside the member (in the response after the stations)
-    lumped_damping: bool = False  # the lumped dampers beside the member act
+    dampers: tuple[str, ...] = ()  # the lumped dampers beside the member (they act), as written
 
 
 def _number(expr, values: dict, what: str, member: m.Member, source: Source | None) -> float:
@@ -151,10 +151,9 @@ def _system(result: MemberAnalysis, points, elements, loads, names, given):
     """The ``elements``-element model's response system (direct without ``zeta``, else modal over all the
     model's modes) and its ωₙ. Beside lumped elements the model is the coupled one
     (:func:`~vibcalc.analysis.continuum.discrete.discretised`): the stations, then each lumped coordinate;
-    Rayleigh's damping is the member's own, C = αM + βK of its elements (the lumped elements have none),
+    Rayleigh's damping is the member's own, C = αM + βK of its elements, plus the lumped dampers' C,
     and ``zeta`` gives each mode of the coupled model the ratio ζ (C = MΦ diag(2ζωₙ) ΦᵀM)."""
     import numpy as np
-    from scipy import sparse
 
     model = discretised(result, [*points, *(a for a, _ in loads)], elements)
     coordinates = (*names, *(result.coupling.coordinates if result.coupling is not None else ()))
@@ -168,12 +167,7 @@ def _system(result: MemberAnalysis, points, elements, loads, names, given):
     if coupling is not None and coupling.forces:  # the lumped coordinates' own forces
         force[model.size - model.lumped :] += np.array(coupling.forces)
     if "zeta" not in given:
-        own = alpha * model.elements.mass + beta * model.elements.stiffness  # the member's elements' alone
-        lumped = sparse.csr_matrix(  # the lumped dampers' C on the lumped coordinates
-            np.array(coupling.damping) if coupling is not None and coupling.damping else (model.lumped, model.lumped)
-        )
-        C = sparse.block_diag([own, lumped]).tocsc() if model.lumped else own
-        return DirectSystem(coordinates, K, M, C, force, stations), model.omegas
+        return DirectSystem(coordinates, K, M, model.damping(alpha, beta), force, stations), model.omegas
     vecs, omegas = model.vectors, model.omegas
     shapes = vecs[stations, :]
     participation = vecs.T @ force
@@ -181,42 +175,30 @@ def _system(result: MemberAnalysis, points, elements, loads, names, given):
     return ModalSystem(coordinates, omegas, c, shapes, participation), omegas
 
 
-def coupled_damping(member: m.Member, given: dict, source: Source | None, command: str, coupling) -> None:
+def coupled_damping(member: m.Member, given: dict, source: Source | None, coupling) -> None:
     """The damping a member beside lumped elements can take: ``zeta`` alone (each mode of the coupled
-    model), or Rayleigh's ``alpha``, ``beta`` of the member's elements and the lumped dampers in
-    ``response`` (solved directly); the rest refused at the member (a lumped damper at its line)."""
-    if coupling.damping and ("zeta" in given or command != "response"):
+    model), or Rayleigh's ``alpha``, ``beta`` of the member's elements with the lumped dampers; a lumped
+    damper with ``zeta`` is refused at the damper, ``zeta`` with ``alpha``/``beta`` at the member."""
+    if coupling.damping and "zeta" in given:
         raise PhysicsError(  # at the damper
-            f"a lumped damper beside the {member.kind} '{member.name}' "
-            + (
-                "with a modal zeta is not supported: zeta gives each coupled mode its ratio, the damper its own"
-                if "zeta" in given
-                else f"is not built yet in 'vibcalc {command}': it does not keep the coupled model's modes apart, "
-                "and the simulation is their superposition"
-            ),
+            f"a lumped damper beside the {member.kind} '{member.name}' with a modal zeta is not supported: zeta "
+            "gives each coupled mode its ratio, the damper its own",
             coupling.damper_span or member.span,
-            hint="'vibcalc response' solves a lumped damper directly (without zeta=)",
+            hint="damp the member with alpha=, beta= (C = αM + βK of its elements) beside the damper, or drop zeta=",
             source=source,
             code=codes.PHYSICS,
         )
     rayleigh = [name for name in ("alpha", "beta") if name in given]
-    if not rayleigh or ("zeta" not in given and command == "response"):
-        return
-    names = " and ".join(rayleigh)
-    if "zeta" in given:
-        message = (
+    if rayleigh and "zeta" in given:
+        names = " and ".join(rayleigh)
+        raise PhysicsError(
             f"zeta with {names} on the {member.kind} '{member.name}' beside lumped elements is not supported: "
-            f"zeta gives each mode of the coupled model its ratio, {names} the member's own elements theirs"
+            f"zeta gives each mode of the coupled model its ratio, {names} the member's own elements theirs",
+            member.span,
+            hint="give one of them: zeta= (every coupled mode's ratio) or alpha=, beta= (C = αM + βK of the member)",
+            source=source,
+            code=codes.PHYSICS,
         )
-        hint = "give one of them: zeta= (every coupled mode's ratio) or alpha=, beta= (C = αM + βK of the member)"
-    else:
-        message = (
-            f"'vibcalc {command}' of the {member.kind} '{member.name}' with {names} beside lumped elements is "
-            "not built yet: Rayleigh's damping of the member's own elements does not keep the coupled model's "
-            "modes apart, and the simulation is their superposition"
-        )
-        hint = "give zeta= (each mode of the coupled model gets it), or ask 'vibcalc response' (solved directly)"
-    raise PhysicsError(message, member.span, hint=hint, source=source, code=codes.PHYSICS)
 
 
 def member_response(
@@ -288,7 +270,7 @@ def member_response(
     damping = tuple((name, _number(v, values, name, member, source)) for name, v in member.damping)
     given = dict(damping)
     if coupling is not None:
-        coupled_damping(member, given, source, "response", coupling)
+        coupled_damping(member, given, source, coupling)
     stations = response_stations(member.kind, member.ends, length, [a for a, _ in loads])
     xs = [x for x, _ in stations]
     letter = SYMBOL[member.kind]
@@ -354,7 +336,5 @@ def member_response(
     element = element_name(member.kind, bool(member.shear))
     modal = "zeta" in given
     lumped = result.coupling.coordinates if result.coupling is not None else ()
-    lumped_damping = coupling is not None and bool(coupling.damping)
-    return MemberResponse(
-        response, fine, len(natural_fe), change, damping, tuple(xs), element, modal, lumped, lumped_damping
-    )
+    dampers = coupling.damper_lines if coupling is not None and coupling.damping else ()
+    return MemberResponse(response, fine, len(natural_fe), change, damping, tuple(xs), element, modal, lumped, dampers)

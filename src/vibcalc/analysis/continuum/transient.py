@@ -58,6 +58,8 @@ class MemberMotion:
     forcing: float | None  # Ω of the member's forces (rad/s), None without forces
     point_start: bool = False  # started at a point (a pluck): a kink, slow to converge
     lumped: tuple[str, ...] = ()  # the lumped coordinates beside the member (after the stations)
+    exponential: bool = False  # non-proportional damping: the state's exact exponential, not modal superposition
+    dampers: tuple[str, ...] = ()  # the lumped dampers beside the member (they act), as written
 
 
 def _free(a, b, omega, h, t):
@@ -125,6 +127,54 @@ def _motion(model: Discretised, start: Any, damping: dict, force: Any, Omega: fl
     return np.vstack(out_w), np.vstack(out_v), np.concatenate(energy)
 
 
+def _damped_motion(model: Discretised, start: Any, C: Any, force: Any, Omega: float | None, rows, times, deadline):
+    """The dofs ``rows``' displacement and velocity (rows: times) under a viscous C that does not keep the
+    undamped modes apart (None: the forcing drives an undamped mode at its frequency, which C does not
+    reach). In the modal coordinates η (u = Φη) and the energy state z = [dη; η̇] (d = ωₙ, 1 for a rigid-body
+    mode) the motion is ż = Az + [0; ΦᵀF̂ e^{iΩt}], A = [[0, diag d], [−diag(ωₙ²/d), −ΦᵀCΦ]]: the steady
+    state Re(P e^{iΩt}), (diag ωₙ² − Ω² + iΩΦᵀCΦ) P = ΦᵀF̂, plus the exact exponential z(t) = e^{At} z(0) of
+    the rest, stepped from output time to output time by e^{AΔt} (scaling and squaring: no time-step error).
+    A is bounded by ωₙ and near-skew, so its exponential is well conditioned, defective (critical damping,
+    a rigid-body mode) or not."""
+    import numpy as np
+    from scipy.linalg import expm
+
+    Phi, omega = model.vectors, model.omegas
+    M = model.model.mass
+    n = len(omega)
+    modal = Phi.T @ (C @ Phi)
+    modal = (modal + modal.T) / 2
+    d = np.where(omega > 0, omega, 1.0)
+    A = np.block([[np.zeros((n, n)), np.diag(d)], [-np.diag(omega**2 / d), -modal]])
+    eta, rate = Phi.T @ (M @ start.displacement), Phi.T @ (M @ start.velocity)
+    P = np.zeros(n, dtype=complex)
+    if Omega is not None:
+        dynamic = np.diag(omega**2 - Omega**2).astype(complex) + 1j * Omega * modal
+        if np.linalg.cond(dynamic) > 1e12:
+            return None
+        P = np.linalg.solve(dynamic, Phi.T @ force)
+    z = np.concatenate([d * (eta - P.real), rate - (1j * (Omega or 0.0) * P).real])
+    shapes = Phi[np.asarray(rows, dtype=int), :]
+    out_w, out_v = [], []
+    step, propagator, now = None, None, 0.0
+    for k, t in enumerate(times):
+        if k % 500 == 0:
+            deadline.check()
+        gap = float(t) - now
+        if gap != 0.0:
+            if step is None or abs(gap - step) > 1e-12 * abs(step):
+                step, propagator = gap, expm(A * gap)
+            z = propagator @ z
+            now = float(t)
+        q, v = z[:n] / d, z[n:]
+        if Omega is not None:
+            phase = P * np.exp(1j * Omega * now)
+            q, v = q + phase.real, v + (1j * Omega * phase).real
+        out_w.append(shapes @ q)
+        out_v.append(shapes @ v)
+    return np.array(out_w), np.array(out_v), np.zeros(len(times))
+
+
 def member_motion(
     result: MemberAnalysis,
     values: dict,
@@ -158,8 +208,13 @@ def member_motion(
     rotations = [(x, name) for x, name in stations] if member.shear else []  # ψ too, where an end leaves it free
     damping = tuple((name, member_number(v, values, name, member, source)) for name, v in member.damping)
     given = dict(damping)
+    dampers = bool(lumped) and bool(result.coupling.damping)  # type: ignore[union-attr]
+    lines = result.coupling.damper_lines if dampers else ()  # type: ignore[union-attr]
     if lumped:
-        coupled_damping(member, given, source, "simulate", result.coupling)
+        coupled_damping(member, given, source, result.coupling)
+    # beside lumped elements Rayleigh's damping of the member's elements and the lumped dampers do not keep
+    # the coupled modes apart: the exact exponential of the state (a member alone, or zeta=: modal)
+    state = bool(lumped) and (dampers or any(given.get(name, 0.0) != 0.0 for name in ("alpha", "beta")))
     fine = member_mesh(result, BEAM_ELEMENTS, WAVE_ELEMENTS)
     runs = []
     for elements in (fine, fine // 2):
@@ -174,7 +229,23 @@ def member_motion(
         if pushed:  # the lumped coordinates' own forces
             force[model.size - model.lumped :] += np.array(pushed)
         acting = force if Omega is not None else None
-        runs.append((model, start, rows, turning, _motion(model, start, given, acting, Omega, rows, times, deadline)))
+        if state:
+            C = model.damping(given.get("alpha", 0.0), given.get("beta", 0.0))
+            motion = _damped_motion(model, start, C, acting, Omega, rows, times, deadline)
+            if motion is None:
+                raise PhysicsError(
+                    f"the forces at Ω = {Omega:g} rad/s drive a mode of the {member.kind} '{member.name}' and the "
+                    "lumped elements at its natural frequency, and the damping does not reach that mode: the "
+                    "motion grows without bound (the steady state does not exist)",
+                    member.forces[0].span if member.forces else result.coupling.force_span,  # type: ignore[union-attr]
+                    hint="move the forcing frequency off the natural one ('vibcalc freq'), or damp the member "
+                    "itself (alpha=, beta=)",
+                    source=source,
+                    code=codes.PHYSICS,
+                )
+        else:
+            motion = _motion(model, start, given, acting, Omega, rows, times, deadline)
+        runs.append((model, start, rows, turning, motion))
         if progress is not None:
             progress(0.5 * len(runs))
     (model, start, rows, turning, (w, v, energy)), (*_, (w_half, _, _)) = runs
@@ -184,7 +255,7 @@ def member_motion(
     deflections, half = w[:, shown], w_half[:, shown]
     scale = float(np.max(np.abs(deflections))) if deflections.size else 0.0
     change = float(np.max(np.abs(deflections - half))) / scale if scale > 0 else 0.0
-    conservative = Omega is None and not any(value > 0 for value in given.values())
+    conservative = Omega is None and not dampers and not any(value > 0 for value in given.values())
     drift = float(np.max(np.abs(energy - energy[0]))) if conservative else None
     response = dict(  # the fields of vibcalc.time_response.TimeResponse, less until and every
         coordinates=names,
@@ -202,14 +273,16 @@ def member_motion(
         energy_relative_drift=drift / float(energy[0])
         if conservative and drift is not None and energy[0] > 0
         else None,
-        method="modal superposition",
+        method="state-space exponential" if state else "modal superposition",
         rtol=math.nan,
         atol=math.nan,
         steps=0,
     )
     element = element_name(member.kind, bool(member.shear))
     pluck = any(e.kind == "point" for e in entries)
-    return MemberMotion(response, fine, element, len(model.omegas), tuple(xs), change, damping, Omega, pluck, lumped)
+    return MemberMotion(
+        response, fine, element, len(model.omegas), tuple(xs), change, damping, Omega, pluck, lumped, state, lines
+    )
 
 
 def _forces(
