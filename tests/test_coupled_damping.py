@@ -311,6 +311,6 @@ def test_derive_shows_the_lumped_dissipation_its_c_and_the_generalized_force(tmp
     path = tmp_path / "forced.txt"
     path.write_text(TEXT.format(c=0.4, extra="", force="", damper="damper c rate z'\nforce F0*sin(w*t) on z\n"))
     steps = runner.invoke(app, ["derive", "--show-steps", str(path)]).stdout
-    assert "Q_z = F0·sin(t·w)" in steps and "C (z, b(L)) = [[0.400000000000, 0], [0, 0]]" in steps
+    assert "Q_z = F₀·sin(t·w)" in steps and "C (z, b(L)) = [[0.400000000000, 0], [0, 0]]" in steps
     plain = runner.invoke(app, ["derive", "--show-steps", "problems/cantilever-spring-mass.txt"]).stdout
     assert "D =" not in plain and "Q_z" not in plain  # undamped and unforced: as before
