@@ -17,8 +17,8 @@ import numpy as np
 import pytest
 from conftest import load
 from reference.beams import hermite_beam
-from scipy.integrate import solve_ivp
 from scipy.linalg import eigh
+from test_coupled_motion import integrate, simulate
 
 import vibcalc
 from vibcalc.errors import VibcalcError
@@ -46,31 +46,6 @@ def dense(n: int, m: float, k: float, c: float, alpha: float, beta: float, groun
     else:
         C[np.ix_([tip, z], [tip, z])] += c * joint
     return K[2:, 2:], M[2:, 2:], C[2:, 2:]
-
-
-def integrate(K, M, C, F, Omega, u0, v0, times) -> np.ndarray:
-    """M ü + C u̇ + K u = F cos Ωt from (u0, v0), by solve_ivp (DOP853): u at the times (rows)."""
-    n = len(K)
-    Minv = np.linalg.inv(M)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
-    g = np.concatenate([np.zeros(n), Minv @ F])
-    sol = solve_ivp(
-        lambda t, y: A @ y + g * np.cos(Omega * t),
-        (0.0, times[-1]),
-        np.concatenate([u0, v0]),
-        method="DOP853",
-        t_eval=times,
-        rtol=1e-11,
-        atol=1e-14,
-    )
-    assert sol.success
-    return sol.y[:n].T
-
-
-def simulate(text: str, **kw):
-    from vibcalc import answers
-
-    return answers.simulation(load(text), **kw)
 
 
 @pytest.fixture
