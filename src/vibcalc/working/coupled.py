@@ -30,7 +30,7 @@ def coupling_steps(result: MemberAnalysis) -> list[Step]:
         Labelled(f"K ({', '.join(names)})", matrix_of(coupling.stiffness)),
     ]
     if coupling.damping:
-        matrices.append(Labelled(f"C ({', '.join(names)})", _matrix(coupling.damping)))
+        matrices.append(Labelled(f"C ({', '.join(names)})", matrix_of(coupling.damping)))
     return [
         Step(
             "Lumped elements beside the member",
