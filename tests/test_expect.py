@@ -186,3 +186,26 @@ def test_modes_has_no_expect():
 
     result = CliRunner().invoke(app, ["modes", "x.txt", "--expect", "1"])
     assert result.exit_code == 2
+
+
+def test_an_answer_repeating_a_matched_mode_says_so():
+    """Two answers both equal to the spring pendulum's √(k/m): the second is not "none of the modes", it
+    matches the mode the first already matched (one answer a mode), in the verdict's words and the JSON."""
+    import json
+
+    result = answers.expected(_problem("spring-pendulum"), ["sqrt(k/m)", "sqrt(k/m)"])
+    first, second = result.expectation.frequencies
+    assert first.verdict == ex.RIGHT and first.matched_by is None
+    assert second.verdict == ex.WRONG
+    assert second.mode == first.mode and second.matched_by == 1
+    assert f"matches mode {first.mode}" in second.how and "which answer 1 already matched" in second.how
+    assert "equals none of the modes" not in second.how
+    data = json.loads(json.dumps(result.to_dict()))
+    assert [f["already_matched_by_answer"] for f in data["expectation"]["frequencies"]] == [None, 1]
+
+
+def test_a_wrong_answer_that_matches_no_mode_keeps_its_words():
+    result = answers.expected(_problem("spring-pendulum"), ["sqrt(k/m)", "sqrt(2*k/m)"])
+    second = result.expectation.frequencies[1]
+    assert second.verdict == ex.WRONG and second.matched_by is None
+    assert "already matched" not in second.how and second.mode != result.expectation.frequencies[0].mode

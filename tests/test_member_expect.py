@@ -117,3 +117,34 @@ def test_expect_t_is_refused_at_the_member_line(runner):
         checked(CANTILEVER, "3.516", expect_t="rhoA")
     result = runner.invoke(app, ["freq", CANTILEVER, "--expect-V", "EI"])
     assert result.exit_code == 1 and ":9:1:" in result.stderr
+
+
+SHAFT_DISC = """title: fixed-fixed shaft with disc at 0.3
+parameters: GJ = 2, rhoJ = 0.5, L = 1, J = 0.4
+shaft q length L GJ=GJ rhoJ=rhoJ ends fixed fixed with disc J at 0.3
+"""
+
+
+def test_two_answers_for_one_mode_say_the_second_matches_it(tmp_path, runner):
+    """4.0278 and 4.02784 both round ω₁ (the disc's equation GJ k (cot ka + cot k(L − a)) = J ω², k = ω/c,
+    solved here by brentq): the second answer is told it matches mode 1, which answer 1 matched, never
+    that it equals none of the modes; in the text table and the JSON."""
+    c, a = math.sqrt(2 / 0.5), 0.3
+    w1 = brentq(lambda w: 2 * (w / c) * (1 / math.tan(w / c * a) + 1 / math.tan(w / c * (1 - a))) - 0.4 * w * w, 3, 5)
+    assert f"{w1:.6g}" == "4.02784" and f"{w1:.5g}" == "4.0278"
+    path = tmp_path / "shaft-disc.txt"
+    path.write_text(SHAFT_DISC, encoding="utf-8")
+    for form in ("plain", "markdown", "latex", "html", "tsv"):
+        out = runner.invoke(app, ["freq", str(path), "--expect", "4.0278", "--expect", "4.02784", "-f", form])
+        assert out.exit_code == 1, out.output
+        text = out.stdout.replace("_", " ")
+        assert "equals none of the modes" not in text and "which answer 1 already matched" in text, form
+    data = json.loads(
+        runner.invoke(app, ["freq", str(path), "--expect", "4.0278", "--expect", "4.02784", "--json"]).stdout
+    )
+    rows = data["expectation"]["frequencies"]
+    assert [(r["mode"], r["verdict"], r["already_matched_by_answer"]) for r in rows] == [
+        (1, "right", None),
+        (1, "wrong", 1),
+    ]
+    assert rows[1]["how"].startswith("it matches mode 1")

@@ -56,6 +56,7 @@ class FrequencyCheck:
     value: float | None  # the answer at the file's values [rad/s]
     verdict: str  # right, wrong, not decided
     how: str  # how it was decided, in words
+    matched_by: int | None = None  # it equals ``mode``, which this earlier answer (1-based) already matched
 
 
 @dataclass(frozen=True)
@@ -235,9 +236,20 @@ def _shown(value: complex) -> str:
     return f"{value.real:.10g}" if value.imag == 0 else f"{value.real:.6g}{value.imag:+.6g}i"
 
 
+def _taken_match(answer: Answer, modes, taken: dict, values: dict, deadline: Deadline, rng: random.Random, errors):
+    """(mode, how) of the first mode an earlier answer already matched that this one is right against too,
+    else None."""
+    for mode in modes:
+        if mode.index in taken:
+            verdict, how = _against_mode(answer, mode, values, deadline, rng, errors.get(mode.index, 0.0))
+            if verdict == RIGHT:
+                return mode, how
+    return None
+
+
 def _frequencies(modes, values: dict, answers: list[Answer], deadline: Deadline, rng: random.Random, errors=None):
     errors = errors or {}
-    taken: set[int] = set()
+    taken: dict[int, int] = {}  # mode index → the answer (1-based) that matched it
     checks = []
     for position, answer in enumerate(answers):
         found: tuple[Any, str, str] | None = None
@@ -250,17 +262,31 @@ def _frequencies(modes, values: dict, answers: list[Answer], deadline: Deadline,
             if verdict == RIGHT:
                 found = (mode, verdict, how)
                 break
+        matched_by = None
         if found is None:
             undecided = [t for t in tried if t[1] == UNDECIDED]
             same_place = [t for t in tried if t[0].index == position + 1]
             found = undecided[0] if undecided else (same_place or tried or [(None, WRONG, "")])[0]
+            rest = "the other modes" if taken else "the modes"
             if found[0] is not None and found[1] == WRONG and len(tried) > 1:
-                found = (found[0], WRONG, f"equals none of the modes; against mode {found[0].index}: {found[2]}")
+                found = (found[0], WRONG, f"equals none of {rest}; against mode {found[0].index}: {found[2]}")
+            if found[1] == WRONG:  # the truth about an answer that repeats a mode already matched
+                again = _taken_match(answer, modes, taken, values, deadline, rng, errors)
+                if again is not None:
+                    mode_taken, how_taken = again
+                    matched_by = taken[mode_taken.index]
+                    others = f"; {found[2]}" if found[0] is not None else ""
+                    found = (
+                        mode_taken,
+                        WRONG,
+                        f"it matches mode {mode_taken.index} ({how_taken}), which answer {matched_by} already "
+                        f"matched: one answer a mode{others}",
+                    )
         mode, verdict, how = found
         if mode is None:
             how = "the problem has no mode left to compare with"
         elif verdict == RIGHT:
-            taken.add(mode.index)
+            taken[mode.index] = position + 1
         value = None
         if not (answer.expr.free_symbols - set(values)):
             number = _number(answer.expr, values)
@@ -274,6 +300,7 @@ def _frequencies(modes, values: dict, answers: list[Answer], deadline: Deadline,
                 value,
                 verdict,
                 how,
+                matched_by,
             )
         )
     shown = {c.mode for c in checks}

@@ -63,6 +63,7 @@ class CheckedAnswers(Answer):
                     "value_rad_s": js.finite(c.value),
                     "verdict": c.verdict,
                     "how": c.how,
+                    "already_matched_by_answer": c.matched_by,
                 }
                 for c in expectation.frequencies
             ],
