@@ -54,15 +54,35 @@ class MemberFrequencies(Answer):
 
 def shown_digits(omega: float, error: float) -> int:
     """The significant digits of ω that its error bound supports: the last one's unit at least ten
-    times the error (at most 10, the tables' digits).
+    times the error (at most 10, the tables' digits), and fewer while ω ± error round apart there (a
+    value near a rounding boundary: the limit could round either way).
 
     >>> shown_digits(7.4469784952, 2.0e-9)
     8
+    >>> shown_digits(269.3500884, 0.004)  # 269.4, but the limit may be 269.348: only 269 is sure
+    3
     """
     if error <= 0 or omega <= 0:
         return 10
     unit = 10 ** math.ceil(math.log10(10 * error))
-    return max(1, min(10, math.floor(math.log10(omega)) - round(math.log10(unit)) + 1))
+    digits = max(1, min(10, math.floor(math.log10(omega)) - round(math.log10(unit)) + 1))
+    while digits > 1 and f"{omega - error:.{digits}g}" != f"{omega + error:.{digits}g}":
+        digits -= 1
+    return digits
+
+
+def rounded(value, error: float):
+    """``value`` rounded to the digits its error bound supports (:func:`shown_digits`), None (unknown: "-")
+    where not even its first digit is; anything but a nonzero finite float as it is.
+
+    >>> rounded(1.23456789, 1e-6), rounded(180.0, 50.0)
+    (1.23457, None)
+    """
+    if not isinstance(value, float) or not math.isfinite(value) or value == 0.0:
+        return value
+    if not math.isfinite(error) or 10 * error > 10 ** math.floor(math.log10(abs(value))):
+        return None
+    return float(f"{value:.{shown_digits(abs(value), error)}g}")
 
 
 def supported(block, result):
@@ -86,6 +106,54 @@ def supported(block, result):
             )
         rows.append(row)
     return replace(block, rows=tuple(rows))
+
+
+def supported_response(block, bounds):
+    """A member's peaks, steady-state and response tables with each number rounded to the digits its error
+    bound supports (:class:`~vibcalc.analysis.continuum.forced.ResponseBounds`, freq's rule); other blocks
+    as they are."""
+    from dataclasses import replace
+
+    key = getattr(block, "key", None)
+    if bounds is None or key not in ("peaks", "steady_state", "response"):
+        return block
+    rows = []
+    for k, row in enumerate(block.rows):
+        cells = list(row)
+        if key == "peaks":  # coordinate, kind, ω, f, amplitude, phase, note
+            omega, amplitude, phase = bounds.peaks[k]
+            cells[2], cells[3] = rounded(cells[2], omega), rounded(cells[3], omega / (2 * math.pi))
+            cells[4], cells[5] = rounded(cells[4], amplitude), rounded(cells[5], phase)
+        elif key == "steady_state":  # coordinate, ω (the file's), amplitude, phase
+            amplitude, phase = bounds.steady_state[k]
+            cells[2], cells[3] = rounded(cells[2], amplitude), rounded(cells[3], phase)
+        else:  # ω, f, then |X| and φ of each coordinate
+            for j in range(len(bounds.amplitude)):
+                at = 2 + 2 * j
+                cells[at] = rounded(cells[at], bounds.amplitude[j][k])
+                cells[at + 1] = rounded(cells[at + 1], bounds.phase[j][k])
+        rows.append(tuple(cells))
+    return replace(block, rows=tuple(rows))
+
+
+def bounds_object(bounds) -> dict | None:
+    """The JSON ``error_bounds`` of a member's response: each number's bound, shaped as the numbers (null
+    where nothing bounds it: an undamped resonance's amplitude, a peak the half mesh lacks)."""
+    from vibcalc.render import json as js
+
+    if bounds is None:
+        return None
+    return {
+        "amplitude": [[js.finite(e) for e in row] for row in bounds.amplitude],
+        "phase_deg": [[js.finite(e) for e in row] for row in bounds.phase],
+        "peaks": [
+            {"omega_rad_s": js.finite(w), "amplitude": js.finite(a), "phase_deg": js.finite(p)}
+            for w, a, p in bounds.peaks
+        ],
+        "steady_state": None
+        if bounds.steady_state is None
+        else [{"amplitude": js.finite(a), "phase_deg": js.finite(p)} for a, p in bounds.steady_state],
+    }
 
 
 def method_notes(result) -> list:

@@ -11,7 +11,7 @@ from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.blocks import finite
-from vibcalc.answers.member import continuum_section, member_notes, method_notes
+from vibcalc.answers.member import bounds_object, continuum_section, member_notes, method_notes, supported_response
 from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced, findings, gather
 from vibcalc.answers.running import analysis_of, one_run, refuse_velocity_constraints, run_deadline
 from vibcalc.document import Column, Equations, Note, Table
@@ -298,6 +298,7 @@ class MemberForcedResponse(Answer):
                     "modes_summed": forced.modes,
                     "change_from_half_the_elements": forced.change if forced.response.damped else None,
                     "damping": dict(forced.damping),
+                    "error_bounds": bounds_object(forced.bounds),
                 },
             },
         }
@@ -307,7 +308,7 @@ class MemberForcedResponse(Answer):
             b.modes_table(self.findings.modes, unit),
             *method_notes(self.member),
             *_method(self.forced),
-            *response_blocks(self.forced.response),
+            *(supported_response(block, self.forced.bounds) for block in response_blocks(self.forced.response)),
         ]
 
 
@@ -339,6 +340,12 @@ def _method(forced) -> list:
         )
     else:
         words += "; undamped (give zeta= or alpha=, beta= on the member's line): the resonances are unbounded"
+    words += (
+        f"; each number is printed to the digits its error bound supports (its change against {forced.elements // 2} "
+        "elements by freq's rule"
+        + (", at least the modal sum's round-off ε·ωₘₐₓ²/ω₁² of the station's largest" if forced.modal else "")
+        + "; the JSON keeps every digit and the bounds)"
+    )
     return [Sentence(words)]
 
 

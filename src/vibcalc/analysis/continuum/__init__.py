@@ -58,11 +58,26 @@ class Convergence:
         with the rate allowed to be half hᵖ's, as it is before the asymptotic range), at least the
         round-off of the quotient (10 ε N² ω, N the finest mesh's elements)."""
         last = self.changes[-1]
-        floor = 10 * 2.2e-16 * self.elements[-1] ** 2
         return tuple(
-            max(abs(c or 0.0) / (2 ** (self.order - 1) - 1), floor * w)
-            for c, w in zip(last, self.omegas[-1], strict=True)
+            error_bound(c or 0.0, self.order, self.elements[-1], w) for c, w in zip(last, self.omegas[-1], strict=True)
         )
+
+
+def error_bound(change: float, order: int, elements: int, scale: float) -> float:
+    """The error bound of a finite-element number from its change against half the elements: |change|/(2ᵖ⁻¹ − 1)
+    for an error that falls as hᵖ (Richardson's |change|/(2ᵖ − 1) with the rate allowed to be half hᵖ's), at
+    least the round-off 10 ε N² of ``scale`` (N the finer mesh's elements). ``freq``'s ω and ``response``'s
+    amplitudes and phases alike.
+
+    >>> error_bound(7e-9, 4, 128, 1.0)
+    1e-09
+    """
+    return max(abs(change) / (2 ** (order - 1) - 1), 10 * 2.2e-16 * elements**2 * abs(scale))
+
+
+def element_order(kind: str, shear: bool) -> int:
+    """p of the element's error, falling as hᵖ: 4 for Hermite cubics, 2 for linear and Timoshenko elements."""
+    return 2 if kind in exact.WAVE or shear else 4
 
 
 @dataclass(frozen=True)
@@ -299,7 +314,7 @@ def converge(kind, length, stiffness, mass, ends, carried, rigid, flexible, shea
         used.append(n)
     assert eigen is not None
     element = element_name(kind, shear is not None)
-    table = Convergence(tuple(used), tuple(rows), 2 if kind in exact.WAVE or shear is not None else 4, element)
+    table = Convergence(tuple(used), tuple(rows), element_order(kind, shear is not None), element)
     return table, rows[-1], (eigen.sigma, eigen.below)
 
 

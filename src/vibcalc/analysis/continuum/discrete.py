@@ -97,6 +97,12 @@ def discretised(result: MemberAnalysis, points, elements: int) -> Discretised:
         model = dataclasses.replace(built.model, stiffness=built.stiffness, mass=built.mass)
         lumped = len(result.coupling.coordinates)
     lam, vecs = eigh(model.stiffness.toarray(), model.mass.toarray())
+    strain, weights = (built.strain, built.weights) if built is not None else (model.strain, model.weights)
+    if strain is not None:  # eigh keeps λ only to about ε·λ_max (ω₁ of 128 beam elements 2e-8 off): the
+        # vectors' Rayleigh quotients with K factored as strains, as freq's (fe.rayleigh: exact to ε·N²)
+        from vibcalc.analysis.continuum.fe import rayleigh
+
+        lam[result.rigid :] = rayleigh(strain, weights, model.mass, vecs[:, result.rigid :])
     omegas = np.sqrt(np.clip(lam, 0.0, None))
     omegas[: result.rigid] = 0.0  # the rigid-body modes' λ is round-off
     if result.rigid:  # eigh's null vectors are an arbitrary mix: the translation and rotation about the centre

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from vibcalc import model as m
-from vibcalc.analysis.continuum import MemberAnalysis, element_name, member_mesh
+from vibcalc.analysis.continuum import MemberAnalysis, element_name, element_order, member_mesh
 from vibcalc.analysis.continuum.discrete import discretised
 from vibcalc.analysis.continuum.exact import holds_displacement
 from vibcalc.errors import PhysicsError, Source, UsageError, codes
@@ -116,6 +116,7 @@ class MemberResponse:
     modal: bool  # modal superposition over all the modes (zeta=), else the direct solution
     lumped: tuple[str, ...] = ()  # the lumped coordinates beside the member (in the response after the stations)
     lumped_damping: bool = False  # the lumped dampers beside the member act
+    bounds: Any = None  # each number's error bound (a continuum.bounds.ResponseBounds)
 
 
 def _number(expr, values: dict, what: str, member: m.Member, source: Source | None) -> float:
@@ -295,7 +296,7 @@ def member_response(
     names = tuple(f"{letter}({name})" for _, name in stations)
     fine = member_mesh(result, BEAM_ELEMENTS, WAVE_ELEMENTS)
     system, natural_fe = _system(result, xs, fine, loads, names, given)
-    coarse, _ = _system(result, xs, fine // 2, loads, names, given)
+    coarse, natural_coarse = _system(result, xs, fine // 2, loads, names, given)
     names = system.coordinates  # beside lumped elements: the stations, then the lumped coordinates
     natural = tuple(md.omega for md in result.modes if md.omega and md.omega > 0)
     own = values.get(symbol)
@@ -352,9 +353,18 @@ def member_response(
         forcing=forcing,
     )
     element = element_name(member.kind, bool(member.shear))
-    modal = "zeta" in given
     lumped = result.coupling.coordinates if result.coupling is not None else ()
     lumped_damping = coupling is not None and bool(coupling.damping)
+    from vibcalc.analysis.continuum.bounds import Half, response_bounds
+
+    half = Half(coarse, coarse.amplitudes(omega), natural_coarse)
+    modal = "zeta" in given
+    rate = element_order(member.kind, bool(member.shear))
+    flexible = natural_fe[natural_fe > 0]
+    # the modal sum: eigh's vectors carry round-off up to about ε λ_max/λ₁ (2e-6 at 128 beam elements;
+    # measured 6e-9 on the pinned beam), which no change between the meshes shows
+    rounding = 2.2e-16 * float(flexible[-1] / flexible[0]) ** 2 if modal and len(flexible) else 0.0
+    bounds = response_bounds(result, rate, fine, X, omega, peaks, forcing, half, damped, rounding)
     return MemberResponse(
-        response, fine, len(natural_fe), change, damping, tuple(xs), element, modal, lumped, lumped_damping
+        response, fine, len(natural_fe), change, damping, tuple(xs), element, modal, lumped, lumped_damping, bounds
     )

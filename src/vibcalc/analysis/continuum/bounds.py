@@ -1,0 +1,117 @@
+"""The error bound of each number of a continuous member's ``response`` (:class:`ResponseBounds`): its
+change against the model with half the elements by ``freq``'s rule
+(:func:`~vibcalc.analysis.continuum.error_bound`), at least the round-off, so that each is printed to the
+digits it supports (:func:`~vibcalc.answers.member.rounded`)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from vibcalc.analysis.continuum import EXACT, MemberAnalysis
+
+
+@dataclass(frozen=True)
+class ResponseBounds:
+    """The error bound of each number of a member's response: its change against the model with half the
+    elements by ``freq``'s rule (:func:`~vibcalc.analysis.continuum.error_bound`, |change|/(2ᵖ⁻¹ − 1)), so that
+    each is printed to the digits it supports. ``inf`` where the half mesh has no peak to compare with."""
+
+    amplitude: tuple[tuple[float, ...], ...]  # [coordinate][point], as Response.amplitude
+    phase: tuple[tuple[float, ...], ...]  # degrees
+    peaks: tuple[tuple[float, float, float], ...]  # (ω, amplitude, phase) of each peak, as Response.peaks
+    steady_state: tuple[tuple[float, float], ...] | None  # (amplitude, phase) per coordinate at the file's w
+
+
+@dataclass(frozen=True)
+class Half:
+    """The model with half the elements: its system, its amplitudes on the grid, its ωₙ."""
+
+    system: Any
+    amplitudes: Any
+    omegas: Any
+
+
+def _turn(degrees: Any) -> Any:
+    """A difference of phase lags wrapped to (−180°, 180°]."""
+    return (degrees + 180.0) % 360.0 - 180.0
+
+
+def response_bounds(
+    result: MemberAnalysis, order: int, elements: int, X, omega, peaks, forcing, half: Half, damped: bool, rounding
+) -> ResponseBounds:
+    """Each number's error bound by freq's rule from its change against ``half`` (the same numbers computed on
+    the model with half the elements: the grid, the peaks found there alike, the steady state), at least
+    ``rounding`` of its station's largest amplitude (the modal sum's: its eigenvectors' round-off)."""
+    import numpy as np
+
+    from vibcalc.analysis.continuum import error_bound
+    from vibcalc.analysis.response.frequency import damped_peaks
+
+    def bound(change: float, scale: float) -> float:
+        if not math.isfinite(change):
+            return math.inf
+        return max(error_bound(change, order, elements, scale), rounding * abs(scale))
+
+    amplitude, coarse = np.abs(X), np.abs(half.amplitudes)
+    largest = np.max(np.where(np.isfinite(amplitude), amplitude, 0.0), axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        phase_change = np.abs(_turn(np.degrees(np.angle(half.amplitudes) - np.angle(X))))
+        floor = np.degrees(max(10 * 2.2e-16 * elements**2, rounding) * largest / amplitude)  # a small X's angle
+
+    def angle(j: int, size: float) -> float:  # the round-off of the phase of an amplitude ``size``
+        return math.degrees(max(10 * 2.2e-16 * elements**2, rounding) * float(largest[j]) / size) if size else math.inf
+
+    grid_a = tuple(
+        tuple(bound(d, s) for d in np.abs(amplitude[:, j] - coarse[:, j]).tolist())
+        for j, s in enumerate(largest.tolist())
+    )
+    grid_p = tuple(
+        tuple(max(bound(d, 0.0), f) if math.isfinite(f) else math.inf for d, f in zip(phase_change[:, j], floor[:, j]))
+        for j in range(amplitude.shape[1])
+    )
+    theirs = damped_peaks(half.system, omega, coarse, damped)
+    names = list(half.system.coordinates)
+    listed = {md.omega: (md.index, how) for md, how in zip(result.modes, result.methods, strict=True)}
+    table = result.convergence
+    estimates = dict(enumerate(table.error_estimates, start=result.rigid + 1)) if table is not None else {}
+    out = []
+    for p in peaks:
+        j = names.index(p.coordinate)
+        if not math.isfinite(p.amplitude):  # an undamped resonance at a natural frequency
+            index, how = listed.get(p.omega, (None, None))
+            if how == EXACT:  # the frequency equation's root, as freq prints it
+                out.append((0.0, math.inf, math.inf))
+            elif index in estimates:
+                out.append((estimates[index], math.inf, math.inf))
+            else:
+                nearest = min(half.omegas, key=lambda w: abs(w - p.omega))
+                out.append((bound(abs(nearest - p.omega), p.omega), math.inf, math.inf))
+            continue
+        same = [q for q in theirs if q.coordinate == p.coordinate and q.kind == p.kind]
+        match = min(same, key=lambda q: abs(q.omega - p.omega), default=None)
+        if match is None or abs(match.omega - p.omega) > 0.01 * p.omega:
+            out.append((math.inf, math.inf, math.inf))  # the half mesh has no such peak: nothing is supported
+            continue
+        at = np.abs(half.system.amplitudes([p.omega])[0][j])  # the amplitude there: the peak's round-off
+        out.append(
+            (
+                bound(match.omega - p.omega, p.omega),
+                bound(match.amplitude - p.amplitude, max(p.amplitude, float(at))),
+                max(bound(float(_turn((match.phase or 0.0) - (p.phase or 0.0))), 0.0), angle(j, p.amplitude)),
+            )
+        )
+    steady = None
+    if forcing is not None:
+        theirs_now = half.system.steady_state(forcing.omega)
+        steady = tuple(
+            (
+                bound(a - b, float(largest[j])),
+                math.inf if ph is None or qh is None else max(bound(float(_turn(qh - ph)), 0.0), angle(j, a)),
+            )
+            for j, (a, b, ph, qh) in enumerate(
+                zip(forcing.amplitude, theirs_now.amplitude, forcing.phase, theirs_now.phase, strict=True)
+            )
+        )
+    return ResponseBounds(grid_a, grid_p, tuple(out), steady)
