@@ -117,21 +117,25 @@ def supported_response(block, bounds):
     key = getattr(block, "key", None)
     if bounds is None or key not in ("peaks", "steady_state", "response"):
         return block
+
+    def angle(value, error: float):  # a phase lag known no better than 1° is "-" (never 176° shown as 200°)
+        return None if isinstance(value, float) and not error <= 1.0 else rounded(value, error)
+
     rows = []
     for k, row in enumerate(block.rows):
         cells = list(row)
         if key == "peaks":  # coordinate, kind, ω, f, amplitude, phase, note
             omega, amplitude, phase = bounds.peaks[k]
             cells[2], cells[3] = rounded(cells[2], omega), rounded(cells[3], omega / (2 * math.pi))
-            cells[4], cells[5] = rounded(cells[4], amplitude), rounded(cells[5], phase)
+            cells[4], cells[5] = rounded(cells[4], amplitude), angle(cells[5], phase)
         elif key == "steady_state":  # coordinate, ω (the file's), amplitude, phase
             amplitude, phase = bounds.steady_state[k]
-            cells[2], cells[3] = rounded(cells[2], amplitude), rounded(cells[3], phase)
+            cells[2], cells[3] = rounded(cells[2], amplitude), angle(cells[3], phase)
         else:  # ω, f, then |X| and φ of each coordinate
             for j in range(len(bounds.amplitude)):
                 at = 2 + 2 * j
                 cells[at] = rounded(cells[at], bounds.amplitude[j][k])
-                cells[at + 1] = rounded(cells[at + 1], bounds.phase[j][k])
+                cells[at + 1] = angle(cells[at + 1], bounds.phase[j][k])
         rows.append(tuple(cells))
     return replace(block, rows=tuple(rows))
 
