@@ -249,21 +249,24 @@ def test_missing_length_is_a_syntax_error_at_the_line():
 
 
 def test_what_cannot_stand_beside_a_member_is_refused():
-    # masses, springs, and dampers and forces on the coordinates beside a member are coupled
-    # (tests/test_coupled_member.py, tests/test_coupled_motion.py); a damper on a point of the member is not yet
+    # masses, springs, and dampers and forces on the coordinates beside a member are coupled, and so is a
+    # damper across a coordinate and a member point (tests/test_coupled_member.py, tests/test_coupled_damping.py);
+    # a damper between two points of the member is not yet
     base = "coordinates: x\nparameters: m = 1\nbeam b length 1 EI=1 rhoA=1 ends clamped free\nmass m at x\n"
-    assert load(base + "spring m stretch x - b(1)\ndamper m rate x'").members
-    with pytest.raises(ModelError) as caught:
-        load(base + "spring m stretch x - b(1)\ndamper m rate x' - b(1)'")
-    assert "the point b(1) of the beam 'b' is used in a damper" in caught.value.message
+    assert load(base + "spring m stretch x - b(1)\ndamper m rate x' - b(1)'").members
+    with pytest.raises(PhysicsError) as caught:
+        freq(base + "spring m stretch x - b(1)\ndamper m rate b(0.5)' - b(1)'")
+    assert "a damper between two points of the beam 'b' is not supported yet" in caught.value.message
+    assert caught.value.span.line == 6
 
 
-def test_other_commands_refuse_a_member():
+def test_sweep_refuses_a_second_member():
     from vibcalc import answers
     from vibcalc.analysis.sweep import parse_axis
 
-    problem = load(PROBLEMS_DIR / "cantilever-spring-mass.txt")  # a member alone sweeps: tests/test_member_sweep.py
-    with pytest.raises(PhysicsError, match="beside lumped elements"):
+    # a member alone and beside lumped elements sweep: tests/test_member_sweep.py
+    problem = load(PROBLEMS_DIR / "two-cantilevers-spring.txt")
+    with pytest.raises(PhysicsError, match="the beam 'b' is a second one"):
         answers.parameter_sweep(problem, [parse_axis("k=10:20:2n")])
 
 
@@ -298,8 +301,9 @@ def test_cli_formats_carry_the_modes(runner):
 
 
 def test_cli_refuses_sweep_with_the_line(runner):
-    result = runner.invoke(app, ["sweep", str(PROBLEMS_DIR / "cantilever-spring-mass.txt"), "k=10:20"])
-    assert result.exit_code == 1 and "continuous member beside lumped" in result.stderr and ":16:1:" in result.stderr
+    result = runner.invoke(app, ["sweep", str(PROBLEMS_DIR / "two-cantilevers-spring.txt"), "k=10:20"])
+    assert result.exit_code == 1 and "second one" in result.stderr and ":14:1:" in result.stderr
+    assert result.stdout == ""
 
 
 def test_api_carries_the_modes_and_the_method():
