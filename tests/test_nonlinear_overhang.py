@@ -5,11 +5,9 @@ frequency, while three coexist on (1.44, 2)). The truths: the first-harmonic rel
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
+from reference import duffing
 
 from vibcalc.answers import nonlinear_forced_response
 from vibcalc.cli import main
@@ -24,38 +22,15 @@ M, K, K3, C, F = 1.0, 1.0, 1.0, 0.1, 0.5
 
 
 def _amplitudes(w: float) -> list[float]:
-    """The first-harmonic amplitudes A at ω: the positive real roots u = A² of the cubic
-    (9/16)k₃²u³ + (3/2)k₃(k − mω²)u² + ((k − mω²)² + (cω)²)u − F² = 0."""
-    d = K - M * w * w
-    roots = np.roots([9 / 16 * K3 * K3, 1.5 * K3 * d, d * d + (C * w) ** 2, -F * F])
-    return sorted(math.sqrt(r.real) for r in roots if abs(r.imag) < 1e-9 * abs(r) and r.real > 0)
+    return duffing.amplitudes(w, M, K, K3, C, F)
 
 
 def _folds() -> list[float]:
-    """Where the number of first-harmonic amplitudes changes (1 ↔ 3), by bisection on a grid's brackets."""
-    grid = np.linspace(0.5, 3.0, 501)
-    counts = [len(_amplitudes(w)) for w in grid]
-    out = []
-    for j in range(len(grid) - 1):
-        if counts[j] != counts[j + 1]:
-            a, b = grid[j], grid[j + 1]
-            for _ in range(60):
-                mid = (a + b) / 2
-                a, b = (mid, b) if len(_amplitudes(mid)) == counts[j] else (a, mid)
-            out.append((a + b) / 2)
-    return out
+    return duffing.folds(lambda w: len(_amplitudes(w)), np.linspace(0.5, 3.0, 501))
 
 
-def _settled_amplitude(w: float, y0: list[float], periods: int = 250) -> float:
-    def rhs(t, y):
-        return [y[1], (F * math.cos(w * t) - C * y[1] - K * y[0] - K3 * y[0] ** 3) / M]
-
-    T = 2 * math.pi / w
-    end = periods * T
-    solution = solve_ivp(rhs, (0, end), y0, method="DOP853", rtol=1e-9, atol=1e-11, dense_output=True)
-    t = np.linspace(end - 10 * T, end, 2000, endpoint=False)
-    x = solution.sol(t)[0]
-    return float(np.hypot(2 * np.mean(x * np.cos(w * t)), 2 * np.mean(x * np.sin(w * t))))
+def _settled_amplitude(w: float, y0: list[float]) -> float:
+    return duffing.settled_amplitude(w, y0, M, K, K3, C, F, periods=250)
 
 
 def _at(w: float, curve, k: int) -> float:

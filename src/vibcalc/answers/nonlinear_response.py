@@ -119,6 +119,8 @@ def nonlinear_object(result) -> dict:
         "range_rad_s": [min(result.omega), max(result.omega)] if result.resonance == "primary" else None,
         "turns_back_past_range_rad_s": js.finite(result.beyond),
         "climbing_past_range": result.beyond is not None and not math.isfinite(result.beyond),
+        "turns_back_below_range_rad_s": js.finite(result.below),
+        "climbing_below_range": result.below is not None and not math.isfinite(result.below),
         "folds": [
             {
                 "omega_rad_s": f.omega,
@@ -206,10 +208,9 @@ def nonlinear_blocks(result) -> list:
     blocks.append(
         Table("folds", "folds (turning points): where the response jumps", tuple(fold_columns), tuple(fold_rows))
     )
-    past = _past_the_range(result)
-    if past is not None:
-        blocks.append(Note(past))
-    elif not result.folds:
+    past = [sentence for sentence in (_past_the_end(result, -1), _past_the_end(result, 1)) if sentence]
+    blocks += [Note(sentence) for sentence in past]
+    if not past and not result.folds:
         blocks.append(
             Note(
                 "the traced curve has no fold in the range: no jump along it (a continuation sees only the curve "
@@ -248,8 +249,7 @@ def nonlinear_blocks(result) -> list:
     if several:
         blocks.append(
             Note(
-                "the curve leaves the range at its low end again (a branch climbing towards a separatrix or the "
-                "backbone): the rest is traced from the high end as piece 2",
+                "the curve leaves the range at its low end again: the rest is traced from the high end as piece 2",
                 "note",
             )
         )
@@ -269,22 +269,28 @@ def nonlinear_blocks(result) -> list:
     return blocks
 
 
-def _past_the_range(result) -> str | None:
-    """What the curve does past the range's high end when it leaves it on an overhang; None when it leaves
-    on the falling tail."""
-    if result.beyond is None:
+def _past_the_end(result, side: int) -> str | None:
+    """What the curve does past the range's high end (``side`` +1) or low end (−1) when it leaves it there
+    on an overhang (a hardening spring's at the high end, a softening one's at the low); None when it does
+    not, or falls off on the tail."""
+    past = result.beyond if side > 0 else result.below
+    if past is None:
         return None
-    end = max(result.omega)
-    if math.isfinite(result.beyond):
+    if side > 0:
+        end, edge, near, option = max(result.omega), "high", "its end", "--to above"
+        reach = "within 8 times that"
+    else:
+        end, edge, near, option = min(result.omega), "low", "its start", "--from below"
+        reach = "down to an eighth of that (a branch climbing towards a separatrix or the backbone)"
+    if math.isfinite(past):
         return (
-            f"the curve leaves the range at its high end ({end:.6g} rad/s) on a branch that turns back past it, "
-            f"at a fold at ω ≈ {result.beyond:.6g} rad/s: the range cuts an overhang, so near its end more than "
-            f"one steady state coexists and the ones past the cut are not listed; --to above {result.beyond:.4g} "
-            "traces them"
+            f"the curve leaves the range at its {edge} end ({end:.6g} rad/s) on a branch that turns back past it, "
+            f"at a fold at ω ≈ {past:.6g} rad/s: the range cuts an overhang, so near {near} more than one "
+            f"steady state coexists and the ones past the cut are not listed; {option} {past:.4g} traces them"
         )
     return (
-        f"the curve leaves the range at its high end ({end:.6g} rad/s) still climbing, and was not seen to turn "
-        "back or fall off within 8 times that: more steady states than the traced ones may coexist near the end"
+        f"the curve leaves the range at its {edge} end ({end:.6g} rad/s) still climbing, and was not seen to turn "
+        f"back or fall off {reach}: more steady states than the traced ones may coexist near {near}"
     )
 
 

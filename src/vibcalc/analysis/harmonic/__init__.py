@@ -124,6 +124,8 @@ class NonlinearResponse:
     # where the curve, leaving the range at its high end, turns back past it (rad/s; inf: it was still
     # climbing as far as it was followed); None when it leaves on the falling tail or not at the high end
     beyond: float | None = None
+    # the same past the low end, when the curve leaves the range there again (a softening overhang)
+    below: float | None = None
 
     @property
     def existence(self) -> tuple[float, float]:
@@ -237,12 +239,15 @@ def nonlinear_response(
     point = analysis.search.chosen.values
     q0 = np.array([float(point[q]) for q in analysis.forms.q])
 
-    beyond = None
     for widening in range(WIDENINGS + 1):
-        pieces, scales, beyond = traced(hb, system, analysis, q0, (lo, hi), points, resonance, order)
-        if beyond is None or stop is not None or widening == WIDENINGS or not math.isfinite(beyond):
+        pieces, scales, (below, beyond) = traced(hb, system, analysis, q0, (lo, hi), points, resonance, order)
+        wider = (
+            below / MARGIN if below is not None and start is None and math.isfinite(below) else lo,
+            beyond * MARGIN if beyond is not None and stop is None and math.isfinite(beyond) else hi,
+        )
+        if wider == (lo, hi) or widening == WIDENINGS:
             break
-        hi = beyond * MARGIN  # the default range: widened to hold the whole overhang
+        lo, hi = wider  # the default range: widened to hold the whole overhang
 
     # the points in the curve's order, each fold refined and put in between the two points around it
     omegas: list = []
@@ -325,6 +330,7 @@ def nonlinear_response(
         order=order if order > 1 else resonant,
         resonant=tuple(tuple(float(x) for x in row) for row in resonant_amp),
         beyond=beyond,
+        below=below,
     )
 
 

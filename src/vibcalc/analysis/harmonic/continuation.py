@@ -122,9 +122,9 @@ def trace(
     ``ends``) into the range, by arc length, until it leaves the range at either end (``step`` the nominal
     ds in the scaled unknowns; ``scales`` X, W, F). From inside the range, ``direction`` (+1: Ω rising
     first, −1: falling); with ``loop``, a curve that comes back to its start ends there, closed; with
-    ``settle`` (a frequency), the curve ends at its first point at or past ``settle`` where Ω rises and the
-    amplitude falls, the tangent nearer the Ω axis than 45° in the scaled unknowns (the tail past a
-    resonance and its overhang, :mod:`~vibcalc.analysis.harmonic.overhang`)."""
+    ``settle`` (a frequency), the curve ends at its first point at or past ``settle`` (in the ``direction``)
+    where Ω moves on in that direction and the amplitude falls, the tangent nearer the Ω axis than 45° in
+    the scaled unknowns (a tail past a resonance and its overhang, :mod:`~vibcalc.analysis.harmonic.overhang`)."""
     import numpy as np
 
     scaled = _Scaled(hb, *scales)
@@ -143,8 +143,12 @@ def trace(
     closed = False
     leaves = 0
 
+    sense = heading[-1]  # with ``settle``: +1 a high-frequency tail (Ω rising), −1 a low one (Ω falling)
+
     def settled(y: Any, t: Any) -> bool:
-        return settle is not None and y[-1] * scaled.W >= settle and t[-1] > TAIL and float(t[:-1] @ y[:-1]) < 0
+        if settle is None or sense * (y[-1] * scaled.W - settle) < 0:
+            return False
+        return bool(sense * t[-1] > TAIL and float(t[:-1] @ y[:-1]) < 0)
 
     if settled(y, t):
         return Branch((scaled.unpack(y)[0],), (begin,), (float(t[-1]),))

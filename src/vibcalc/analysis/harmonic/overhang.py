@@ -1,12 +1,13 @@
 """The curve over the range (:func:`traced`: the scales, the step, the pieces) and, where it leaves the
-range at its high end, whether it turns back past it. A resonance's overhang (a hardening spring bends it
-towards higher Ω) reaches past the range when the upper fold lies beyond the range's end, and between the
-folds there are three steady states. The curve is continued past the end (up to ``REACH`` times it)
-until it comes back below the end (it turned: its farthest fold is the overhang's end) or comes out on
-the tail, where Ω rises and the amplitude falls, the curve moving more in Ω than in amplitude (between an
+range on an overhang, whether it turns back past the end. A resonance's overhang (a hardening spring bends
+it towards higher Ω, a softening one towards lower Ω) reaches past the range when a fold lies beyond the
+range's end, and between the folds there are three steady states. The curve is continued past the end
+(up to ``REACH`` times the high end, down to a ``REACH``-th of the low one) until it comes back into the
+range (it turned: its farthest fold is the overhang's end) or comes out on the tail, where Ω moves on
+away from the range and the amplitude falls, the curve moving more in Ω than in amplitude (between an
 overhang's peak and its fold the amplitude falls too, but steeply). The default range is widened to hold
-the whole overhang (``MARGIN`` past that fold); a range the user gave is kept, and the answer says that
-the curve turns back beyond it. A continuation sees only the curve connected to its start: a detached
+the whole overhang (``MARGIN`` past that fold, or below it); a range the user gave is kept, and the
+answer says that the curve turns back beyond it. A continuation sees only the curve connected to its start: a detached
 branch (an isola) it cannot see. Only the primary resonance is followed past the range (a
 superharmonic's range ends short of the primary resonance on purpose).
 """
@@ -26,28 +27,36 @@ if TYPE_CHECKING:
     from vibcalc.analysis import Analysis
 
 REACH = 8.0  # how far past the range's end the curve is followed, a factor of that end
-MARGIN = 1.1  # the default range ends this factor past the overhang's farthest fold
+MARGIN = 1.1  # the default range ends this factor past (or below) the overhang's farthest fold
 WIDENINGS = 3  # the default range is widened at most this many times (one overhang each)
 
 
 def turns_back_at(
-    hb: Balance, branch: Branch, end: float, step: float, scales: tuple[float, float, float], max_points: int
+    hb: Balance,
+    branch: Branch,
+    end: float,
+    step: float,
+    scales: tuple[float, float, float],
+    max_points: int,
+    side: int = 1,
 ) -> float | None:
-    """The farthest fold past ``end`` of the curve ``branch`` leaves the range through (at Ω = ``end``),
-    rad/s; None when the curve falls off on its tail there without turning back. ``inf`` when it was not
-    seen to settle within ``REACH`` times the end (or the continuation failed): it may turn back farther."""
+    """The farthest fold past ``end`` of the curve ``branch`` leaves the range through (at Ω = ``end``; ``side``
+    +1 the high end, −1 the low one), rad/s; None when the curve falls off on its tail there without turning
+    back. ``inf`` when it was not seen to settle within ``REACH`` times the end (a ``REACH``-th of it below
+    the low end), or the continuation failed: it may turn back farther."""
+    reach = (end, end * REACH) if side > 0 else (end / REACH, end)
     try:
-        past = trace(hb, branch.z[-1], end, (end, end * REACH), step, scales, max_points, direction=1.0, settle=end)
+        past = trace(hb, branch.z[-1], end, reach, step, scales, max_points, direction=float(side), settle=end)
     except PhysicsError:
         return float("inf")
-    if past.leaves > 0:
+    if past.leaves == side:
         return float("inf")
-    folds = [
+    folds = [  # the overhang's tip: Ω largest there past the high end, smallest past the low one
         fold(hb, past, k, scales)[0]
         for k in range(len(past.omega) - 1)
-        if past.slope[k] > 0 > past.slope[k + 1]  # Ω largest here: the overhang's tip
+        if side * past.slope[k] > 0 > side * past.slope[k + 1]
     ]
-    return max(folds, default=None)
+    return (max if side > 0 else min)(folds, default=None)
 
 
 def traced(
@@ -59,9 +68,10 @@ def traced(
     points: int,
     resonance: str,
     order: int,
-) -> tuple[list[Branch], tuple[float, float, float], float | None]:
+) -> tuple[list[Branch], tuple[float, float, float], tuple[float | None, float | None]]:
     """The traced pieces of the curve over ``ends``, the scales, and where the curve turns back past the
-    high end (:func:`~vibcalc.analysis.harmonic.overhang.turns_back_at`; None when it does not)."""
+    low end and past the high end (:func:`~vibcalc.analysis.harmonic.overhang.turns_back_at`; None when it
+    does not leave the range there on an overhang)."""
     import numpy as np
 
     lo, hi = ends
@@ -86,9 +96,12 @@ def traced(
 
     # a superharmonic's peak is not in the linear path: about one amplitude scale up and down more
     step = (length + (2.0 if resonance == "superharmonic" else 0.0)) / points
+    below = None
     if order == 1:
         pieces = [trace(hb, linear_guess(lo), lo, (lo, hi), step, scales, 40 * points, source)]
         if pieces[0].leaves < 0:  # the curve left the range at its start again: trace the rest from the end
+            if resonance == "primary":  # a softening overhang past the low end, or a climb to a separatrix
+                below = turns_back_at(hb, pieces[0], lo, step, scales, 40 * points, side=-1)
             pieces.append(trace(hb, linear_guess(hi), hi, (lo, hi), step, scales, 40 * points, source))
     else:
         z_start, w_start = find_subharmonic(hb, system, q0, (lo, hi), scales, source)
@@ -99,4 +112,4 @@ def traced(
     beyond = None
     if resonance == "primary" and pieces[0].leaves > 0:  # a superharmonic's range ends short of ωₙ on purpose
         beyond = turns_back_at(hb, pieces[0], hi, step, scales, 40 * points)
-    return pieces, scales, beyond
+    return pieces, scales, (below, beyond)
