@@ -121,3 +121,23 @@ def test_timoshenko_pinned_elements_against_the_closed_form():
         assert all(c <= 0 for c in changes), (j, changes)
         for before, now in zip(changes[2:], changes[3:], strict=False):  # h²: ~4× a halving
             assert abs(now) <= abs(before) / 3, (j, changes)
+
+
+def test_derive_steps_table_prints_only_right_digits():
+    # `derive --show-steps` printed the finite elements' ω to 10 digits (22.99911438 for 22.99911435…): its
+    # modes table now keeps to the digits the convergence table supports, as freq's does
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    out = CliRunner().invoke(
+        app, ["derive", "--show-steps", "--format", "tsv", str(PROBLEMS / "cantilever-spring-mass.txt")]
+    )
+    assert out.exit_code == 0, out.output
+    lines = out.stdout.splitlines()
+    header = next(i for i, line in enumerate(lines) if line.startswith("mode\t"))
+    column = lines[header].split("\t").index("omega_rad_s")
+    printed = [lines[header + 1 + j].split("\t")[column] for j in range(6)]
+    for text, truth in zip(printed, _spring_mass_exact(6), strict=True):
+        digits = len(text.replace(".", "").lstrip("0"))
+        assert _printed_right(float(text), truth, digits), (text, truth)

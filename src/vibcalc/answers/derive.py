@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
@@ -24,6 +25,7 @@ class Derivation(Answer):
     equations: tuple  # sympy Eq in q(t)
     findings: Findings = Findings()
     steps: tuple | None = None  # the working (show_steps), else None
+    member: Any = None  # a member's or a structure's analysis: its finite-element ω shown to supported digits
 
     @property
     def modes(self) -> tuple:
@@ -45,7 +47,12 @@ class Derivation(Answer):
             return [Equations("Equations of motion", tuple(self.equations))]
         out: list = b.step_blocks(self.steps)
         if self.modes:
-            out += [b.modes_table(self.modes, unit), *b.mode_notes(self.modes)]
+            table = b.modes_table(self.modes, unit)
+            if self.member is not None:  # a finite-element ω to the digits its convergence table supports
+                from vibcalc.answers.member import supported
+
+                table = supported(table, self.member)
+            out += [table, *b.mode_notes(self.modes)]
         return out
 
     def quiet(self, unit: str) -> list[str]:
@@ -117,7 +124,7 @@ def _member_derivation(problem: m.Problem, show_steps: bool) -> Derivation:
         return Derivation(summary, reduced, tuple(summary.unit_notes), equations)
     modal = Modal(tuple(result.modes), ())
     return Derivation(
-        summary, reduced, member_notes(summary, result), equations, Findings(None, modal=modal), tuple(steps)
+        summary, reduced, member_notes(summary, result), equations, Findings(None, modal=modal), tuple(steps), result
     )
 
 
@@ -137,4 +144,5 @@ def _structure_derivation(problem: m.Problem, show_steps: bool) -> Derivation:
     result = analyse_structure(problem)
     modal = Modal(tuple(result.modes), ())
     steps = tuple(structure_steps(result))
-    return Derivation(summary, reduced, tuple(summary.unit_notes), equations, Findings(None, modal=modal), steps)
+    notes = tuple(summary.unit_notes)
+    return Derivation(summary, reduced, notes, equations, Findings(None, modal=modal), steps, result)

@@ -62,10 +62,12 @@ def structure_steps(result: StructureAnalysis) -> list[Step]:
         )
     )
     sigma, below = result.sturm
+    mesh = "/".join(str(n) for n in result.elements)  # each member's, in the file's order
     steps.append(
         Step(
             "Finite elements",
-            [Labelled(f"ω_{md.index}", sp.Float(md.omega, 12)) for md in result.modes],
+            [Labelled(f"ω_{md.index} ({mesh} elements)", sp.Float(md.omega, 12)) for md in result.modes],
+            "the finest mesh's values (the answer shows the digits its convergence table supports); "
             f"{below} eigenvalues below σ = {sigma:.6g} (with the points and coordinates last: the negative "
             "pivots of each member's banded block of K − σM plus the negative eigenvalues of the Schur "
             f"complement on the points and coordinates: none skipped); the error falls as h^{table.order}",
