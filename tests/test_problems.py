@@ -69,7 +69,9 @@ def test_freq_matches_header(path):
     if expected.continuous:  # infinitely many modes: the lowest are listed, the header's must come first
         got = [md.omega for md in result.modes][: len(expected.omega_numbers)]
         # to 2e-8, or a finite-element ω within the bound its convergence table states (and freq's digits show)
-        bounds = member_bounds(result.member)
+        bounds = member_bounds(
+            result.structure if hasattr(result, "structure") else result.member
+        )  # several: a structure
         assert len(got) == len(expected.omega_numbers)
         for index, (omega, want) in enumerate(zip(got, expected.omega_numbers, strict=True), start=1):
             assert abs(omega - want) <= max(2e-8 * want, 1e-9, bounds.get(index, 0.0)), (index, omega, want)
