@@ -23,6 +23,17 @@ def test_library_is_large_and_indexed():
         assert f"{path.name}" in index, f"{path.name} is missing from problems/README.md"
 
 
+def test_readme_counts_the_problems():
+    """The README's link to the library says how many problems it holds: the number of bundled files."""
+    import re
+
+    from conftest import PROBLEMS_DIR
+
+    readme = (PROBLEMS_DIR.parent / "README.md").read_text(encoding="utf-8")
+    counts = re.findall(r"\[problems/README\.md\]\(problems/README\.md\)\s*—\s*(\d+)\s+problems", readme)
+    assert counts == [str(len(PROBLEMS))]
+
+
 @pytest.mark.parametrize("path", PROBLEMS, ids=IDS)
 def test_header_names_source_and_answer(path):
     text = path.read_text(encoding="utf-8")
