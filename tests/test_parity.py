@@ -235,11 +235,12 @@ def _compile(text: str, tmp_path, stem: str) -> str:
     return log
 
 
-OVERFULL = re.compile(r"Overfull \\hbox \((\d+(?:\.\d+)?)pt too wide\)[^\n]*")
+OVERFULL = re.compile(r"Overfull \\[hv]box \((\d+(?:\.\d+)?)pt too (?:wide|high)\)[^\n]*")
 
 
 def overfull_boxes(log: str, tolerance: float = 10.0) -> list[str]:
-    """The log's lines that report a box wider than the page by more than ``tolerance`` points."""
+    """The log's lines that report a box wider than the page (``\\hbox``) or taller (``\\vbox``: a
+    display that cannot break runs off the bottom) by more than ``tolerance`` points."""
     return [m.group(0) for m in OVERFULL.finditer(log) if float(m.group(1)) > tolerance]
 
 
@@ -279,7 +280,8 @@ def _working(name: str, command: str):
 @pytest.mark.parametrize("name, command", [(n, c) for n in ALL for c in ("derive", "modes")])
 def test_latex_of_every_problem_fits_the_page(name, command, tmp_path):
     """Issue 25, point 5: `derive --show-steps` and `modes --show-steps` of every bundled problem compile
-    with no box wider than the page by more than 10 pt (pdflatex's "Overfull \\hbox (X pt too wide)")."""
+    with no box wider or taller than the page by more than 10 pt (pdflatex's "Overfull \\hbox (X pt too wide)",
+    "Overfull \\vbox (X pt too high)")."""
     report = _working(name, command)
     if isinstance(report, VibcalcError):
         return _refuses_for_people(report)
@@ -291,6 +293,20 @@ def test_the_overfull_check_can_fail():
     """The log's report of a box 241 pt too wide is caught; one of 4 pt is within the tolerance."""
     log = "Overfull \\hbox (241.2pt too wide) in alignment at lines 5--9\nOverfull \\hbox (4.1pt too wide) in paragraph"
     assert overfull_boxes(log) == ["Overfull \\hbox (241.2pt too wide) in alignment at lines 5--9"]
+    high = "Overfull \\vbox (213.90659pt too high) has occurred while \\output is active []"
+    assert overfull_boxes(high) == [high]
+
+
+def test_a_display_longer_than_the_page_breaks_across_pages(tmp_path):
+    """A pinned Timoshenko beam's derive ends with one display of six closed forms, each over five lines,
+    taller than a page: it went 214 pt below the page's bottom (Overfull \\vbox) until displays may break."""
+    text = (
+        "title: Timoshenko pp\nparameters: EI = 2, rhoA = 1.5, L = 1.3, rhoI = 0.02, kGA = 60\n"
+        "beam b length L EI=EI rhoA=rhoA kGA=kGA rhoI=rhoI ends pinned pinned\n"
+    )
+    report = rp.derivation(load(text, "timo-pp.txt"), show_steps=True)
+    log = _compile(render(report, "latex", RenderOptions()), tmp_path, "timo-pp")
+    assert overfull_boxes(log) == []
 
 
 # ---- vibcalc response: every number of the JSON's response in every format ------------------------

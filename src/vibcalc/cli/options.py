@@ -91,7 +91,11 @@ NoColorOpt = Annotated[bool, typer.Option("--no-color", help="No colour (NO_COLO
 DebugOpt = Annotated[bool, typer.Option("--debug", help="Show a traceback for internal errors.")]
 AsciiOpt = Annotated[bool, typer.Option("--ascii", help="Plain output in pure ASCII (x'**2, theta), not Unicode.")]
 FragmentOpt = Annotated[
-    bool, typer.Option("--fragment", help="LaTeX: the body only (needs amsmath), not a complete document.")
+    bool,
+    typer.Option(
+        "--fragment",
+        help="LaTeX: the body only (needs amsmath, and \\allowdisplaybreaks for a display longer than a page).",
+    ),
 ]
 ModesOpt = Annotated[
     int | None,

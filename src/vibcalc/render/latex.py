@@ -362,15 +362,17 @@ PREAMBLE = (
     r"\usepackage[utf8]{inputenc}",
     r"\usepackage{amsmath}",
     r"\usepackage{amssymb}",
+    r"\allowdisplaybreaks",  # a display longer than the page (six broken closed forms) goes on over the next
     r"\begin{document}",
 )
 
 
+FRAGMENT_NEEDS = " -- needs \\usepackage{amsmath} and, for displays longer than a page, \\allowdisplaybreaks"
+
+
 def render_latex(doc: d.Document, options: RenderOptions) -> str:
     """A complete LaTeX document (``options.fragment``: the body only)."""
-    lines = [
-        f"% vibcalc {doc.command}: {escape(doc.file)}" + (" -- needs \\usepackage{amsmath}" if options.fragment else "")
-    ]
+    lines = [f"% vibcalc {doc.command}: {escape(doc.file)}" + (FRAGMENT_NEEDS if options.fragment else "")]
     if not options.fragment:
         lines += PREAMBLE
     for block in doc.blocks:
