@@ -269,3 +269,57 @@ def test_ascii_is_pure_ascii_headings_and_notes_too(runner, args):
     assert result.exit_code == 0, result.output
     result.stdout.encode("ascii")  # raises on any character past ASCII
     assert result.stdout.strip()
+
+
+# ---- a member's equation of motion as a person writes it, in every format ---------------------------
+
+
+def _member_derivations():
+    from conftest import CONTINUOUS
+
+    return [p for p in CONTINUOUS if re.search(r"^(beam|string|rod|shaft|cable) ", p.read_text("utf-8"), re.M)]
+
+
+@pytest.mark.parametrize("path", _member_derivations(), ids=lambda p: p.stem)
+def test_a_members_derivatives_are_written_as_a_person_writes_them(path):
+    """No sympy notation (``Derivative(w(x, t), (x, 4))``) in any format of a bundled member's derive; the
+    dots of ẅ over w alone in LaTeX (not over ``w(x, t)``)."""
+    from conftest import load
+
+    from vibcalc import answers as rp
+    from vibcalc.render import RenderOptions, render
+
+    report = rp.derivation(load(path), show_steps=True)
+    for fmt in ("plain", "table", "markdown", "latex"):
+        text = render(report, fmt, RenderOptions())
+        assert "Derivative(" not in text, fmt
+        assert not re.search(r"\\d+dot\{\w+\{\\left", text), fmt  # \ddot{w{\left(x,t \right)}}
+    ascii_text = render(report, "plain", RenderOptions(ascii=True))
+    assert "Derivative(" not in ascii_text and "∂" not in ascii_text
+
+
+def test_the_tip_inertia_beam_reads_as_written(runner):
+    """The cantilever with a tip mass and disc: EI·∂⁴w/∂x⁴ + rhoA·ẅ = 0, as a textbook writes it."""
+    path = str(PROBLEMS_DIR / "cantilever-tip-inertia.txt")
+    out = {
+        fmt: runner.invoke(app, ["derive", path, "--show-steps", "--format", fmt]).stdout
+        for fmt in ("plain", "markdown", "latex")
+    }
+    assert "EI·∂⁴w/∂x⁴ + rhoA·ẅ = 0" in out["plain"]
+    ascii_out = runner.invoke(app, ["derive", path, "--show-steps", "--format", "plain", "--ascii"]).stdout
+    assert "EI*d^4w/dx^4 + rhoA*w'' = 0" in ascii_out
+    for fmt in ("markdown", "latex"):
+        assert r"\mathit{rhoA} \cdot \ddot{w}{\left(x,t \right)}" in out[fmt], fmt
+        assert r"\mathit{EI} \cdot \frac{\partial^{4}}{\partial x^{4}}" in out[fmt], fmt
+
+
+def test_a_lumped_problems_multi_letter_name_is_one_word_too():
+    """nnm-two-dof's cubic spring knl: \\mathit{knl} · x₁⁴, not k·n·l·x₁⁴, as ``knl x_{1}^{4}`` reads."""
+    from conftest import load
+
+    from vibcalc import answers as rp
+    from vibcalc.render import RenderOptions, render
+
+    tex = render(rp.derivation(load(PROBLEMS_DIR / "nnm-two-dof.txt"), show_steps=True), "latex", RenderOptions())
+    assert r"\frac{\mathit{knl} \cdot x_{1}^{4}}{4}" in tex
+    assert "knl x_" not in tex

@@ -86,12 +86,50 @@ def _vector_printing() -> Any:
 
 def plain(expr) -> str:
     """One-line form with x' for time derivatives: ``T = m*x'**2/2``."""
+    return _one_line(expr, ascii=True)
+
+
+def _one_line(expr, ascii: bool) -> str:
     if isinstance(expr, sp.Equality):
-        return f"{plain(expr.lhs)} = {plain(expr.rhs)}"
+        return f"{_one_line(expr.lhs, ascii)} = {_one_line(expr.rhs, ascii)}"
     if isinstance(expr, sp.MatrixBase):
-        rows = [", ".join(plain(expr[i, j]) for j in range(expr.shape[1])) for i in range(expr.shape[0])]
+        rows = [", ".join(_one_line(expr[i, j], ascii) for j in range(expr.shape[1])) for i in range(expr.shape[0])]
         return "[" + ", ".join(f"[{row}]" for row in rows) + "]"
-    return _vector_printing().VectorStrPrinter().doprint(expr)
+    return _str_printer(ascii).doprint(expr)
+
+
+_STR_PRINTERS: dict[bool, Any] = {}
+
+
+def _str_printer(ascii: bool) -> Any:
+    """sympy's vector string printer (x' for d/dt) that writes a field's derivative in space as a person
+    does: ``∂⁴w/∂x⁴``, ``∂²w/∂x∂t``, ``∂(EA(x)·∂u/∂x)/∂x`` (``ascii``: ``d^4w/dx^4``), not
+    ``Derivative(w(x, t), (x, 4))``."""
+    if ascii in _STR_PRINTERS:
+        return _STR_PRINTERS[ascii]
+    base = _vector_printing().VectorStrPrinter
+    time = sp.Symbol("t")
+
+    class Printer(base):  # type: ignore[misc, valid-type]
+        def _print_Derivative(self, e):
+            field = e.expr
+            if all(v == time for v in e.variables):
+                return super()._print_Derivative(e)
+            d = "d" if ascii else "∂"
+            if isinstance(field, sp.core.function.AppliedUndef):
+                name = field.func.__name__
+            else:  # ∂(EA(x)·∂u/∂x)/∂x of a tapered rod
+                name = f"({self._print(field)})"
+
+            def power(n: int) -> str:
+                return "" if n == 1 else (f"^{n}" if ascii else str(n).translate(SUPERSCRIPTS))
+
+            order = sum(int(n) for _, n in e.variable_count)
+            below = "".join(f"{d}{self._print(v)}{power(int(n))}" for v, n in e.variable_count)
+            return f"{d}{power(order)}{name}/{below}"
+
+    _STR_PRINTERS[ascii] = Printer()
+    return _STR_PRINTERS[ascii]
 
 
 def sympy_string(expr) -> str:
@@ -137,10 +175,68 @@ def _underscored(expr):
         return expr.xreplace(swap)
 
 
+_LATEX_PRINTER: list = []
+
+
+def _latex_printer() -> Any:
+    r"""sympy's vector LaTeX printer, with two changes: a name of several letters that sympy does not read
+    (``kGA``, ``rhoA``, ``knl``; not ``theta``, ``x_1``, ``xdot``) is one italic word, ``\mathit{kGA}``,
+    not the product of juxtaposed letters, and a product holding one is written with ``\cdot``; and the
+    dots of a time derivative of a field ``w(x, t)`` go over its name, ``\ddot{w}{\left(x,t \right)}``
+    (sympy puts them over the whole ``w(x, t)``)."""
+    if _LATEX_PRINTER:
+        return _LATEX_PRINTER[0]
+    from sympy.printing.latex import translate
+
+    base = _vector_printing().VectorLatexPrinter
+    time = sp.Symbol("t")
+
+    class Printer(base):  # type: ignore[misc, valid-type]
+        def _print_Symbol(self, expr, style="plain"):
+            name = expr.name
+            several = len(name) > 1 and name.isalpha() and name.isascii() and not name.startswith("ZQX")
+            if several and translate(name) == name:
+                return rf"\mathit{{{name}}}"
+            return super()._print_Symbol(expr, style)
+
+        def _print_Mul(self, expr):
+            words = [a.base if isinstance(a, sp.Pow) else a for a in expr.args]
+            if not any(isinstance(w, sp.Symbol) and self._print_Symbol(w).startswith(r"\mathit") for w in words):
+                return super()._print_Mul(expr)
+            separator = self._settings["mul_symbol_latex"]
+            self._settings["mul_symbol_latex"] = r" \cdot "  # EI·kGA, as the prose writes it, not EIkGA
+            try:
+                return super()._print_Mul(expr)
+            finally:
+                self._settings["mul_symbol_latex"] = separator
+
+        def _print_Derivative(self, der_expr):
+            field = der_expr.expr
+            dots = {1: "dot", 2: "ddot", 3: "dddot", 4: "ddddot"}.get(len(der_expr.variables))
+            if (
+                isinstance(field, sp.core.function.AppliedUndef)
+                and len(field.args) > 1
+                and dots is not None
+                and all(v == time for v in der_expr.variables)
+            ):
+                name = self._deal_with_super_sub(field.func.__name__)
+                args = ",".join(self._print(a) for a in field.args)
+                return rf"\{dots}{{{name}}}{{\left({args} \right)}}"
+            return super()._print_Derivative(der_expr)
+
+    _LATEX_PRINTER.append(Printer({"mul_symbol": None}))
+    return _LATEX_PRINTER[0]
+
+
 def latex(expr) -> str:
-    """LaTeX with dots for time derivatives; a name with ``__`` is written as it is
-    (sympy would make ``k__2`` a superscript: k²)."""
-    text = _vector_printing().VectorLatexPrinter({"mul_symbol": None}).doprint(_underscored(expr))
+    r"""LaTeX with dots for time derivatives; a name with ``__`` is written as it is
+    (sympy would make ``k__2`` a superscript: k²); a name of several letters as one word.
+
+    >>> import sympy as sp
+    >>> print(latex(sp.Symbol("kGA") * sp.Symbol("x")))
+    \mathit{kGA} \cdot x
+    """
+    text = _latex_printer().doprint(_underscored(expr))
     for stand_in, literal in _LITERALS.items():
         text = text.replace(stand_in, literal)
     return text.replace(_MARK, r"\_")
@@ -202,7 +298,7 @@ def compact(expr) -> str:
     if isinstance(expr, sp.Mul) and sp.I in expr.args:
         rest = sp.Mul(*[a for a in expr.args if a != sp.I])
         return "i·" + compact(rest)
-    text = plain(expr)
+    text = _one_line(expr, ascii=False)
     text = re.sub(r"\*\*(-?\d+)\b", lambda mm: mm.group(1).translate(SUPERSCRIPTS), text)
     text = text.replace("**", "^").replace("*", "·")
     text = text.replace("sqrt(", "√(")
