@@ -408,3 +408,28 @@ def test_the_parser_knows_every_function_name():
     from vibcalc.lang.functions import ALL_FUNCTIONS
 
     assert set(FUNCTION_NAMES) == ALL_FUNCTIONS
+
+
+MEMBER = "parameters: EI = 1, rhoA = 1, L = 1, F0 = 1, w = 2\n"
+AFTER_ENDS = "a member's properties (EI=, rhoA=, zeta=, alpha=, beta=, ...) come before 'ends'"
+
+
+@pytest.mark.parametrize(
+    "line, column",
+    [
+        ("beam b length L EI=EI rhoA=rhoA ends pinned pinned zeta=0.02 with force F0*cos(w*t) at 0.3", 52),
+        ("beam b length L EI=EI rhoA=rhoA ends pinned pinned with force F0*cos(w*t) at 0.3 zeta=0.02", 82),
+        ("beam b length L EI=EI rhoA=rhoA ends pinned zeta=0.02 pinned", 49),
+        ("rod r length L EA=EI rhoA=rhoA ends fixed free alpha=0.1", 48),
+    ],
+)
+def test_a_member_property_after_ends_says_where_it_goes(line, column):
+    """A damping property written after a member's ends (docs/format.md: it is one of the line's properties)
+    is told where it goes, not 'one statement per line'."""
+    from vibcalc.errors import VibcalcError
+
+    with pytest.raises(VibcalcError) as caught:
+        load(MEMBER + line, "p.txt")
+    text = caught.value.format()
+    assert f"p.txt:2:{column}: error:" in text
+    assert AFTER_ENDS in text and "one statement per line" not in text

@@ -232,6 +232,23 @@ def _ends_hint(before: str) -> str | None:
     )
 
 
+def _property_after_ends(token, text: str) -> str | None:
+    """``beam b ... ends pinned pinned zeta=0.02``: a member's property (``name=value``) after its ends."""
+    words = text[: (token.column or 1) - 1].split("#")[0].split()
+    if not words or words[0] not in ("string", "rod", "shaft", "beam") or "ends" not in words:
+        return None
+    after = text[(token.column or 1) - 1 :]
+    name = re.match(r"([A-Za-z_]\w*)\s*=", after) if token.type == "NAME" else None
+    if token.type == "EQUAL" and re.search(r"[A-Za-z_]\w*\s*$", text[: (token.column or 1) - 1]):
+        name = re.search(r"([A-Za-z_]\w*)\s*$", text[: (token.column or 1) - 1])
+    if name is None:
+        return None
+    return (
+        "a member's properties (EI=, rhoA=, zeta=, alpha=, beta=, ...) come before "
+        f"'ends': {words[0]} {words[1] if len(words) > 1 else 'b'} length ... {name.group(1)}=... ends ... with ..."
+    )
+
+
 def _form_hint(text: str) -> str | None:
     """At the end of a line: an unclosed bracket, else how the statement is written."""
     return _unclosed_bracket(text) or _ends_hint(text) or STATEMENT_FORMS.get(text.split()[0] if text.split() else "")
@@ -263,6 +280,8 @@ def _token_hint(token, expected: set[str], text: str) -> str | None:
         return f"a function's argument goes in brackets: {last_word}({token})"
     if keyword == "gravity" and token.type == "NAME" and str(token).lower() in DIRECTION_WORDS:
         return "gravity acts along -y unless told otherwise: write 'gravity 9.81', or 'gravity 9.81 along (0, -1)'"
+    if token.type in ("NAME", "EQUAL") and _property_after_ends(token, text):
+        return _property_after_ends(token, text)
     if token.type == "NAME" and "COMMA" in expected:
         return "separate the items of a list with ','"
     if token.type == "LPAR" and previous and previous[-1].isdigit():
