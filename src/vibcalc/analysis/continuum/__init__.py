@@ -7,6 +7,11 @@ masses, discs or springs), each number labelled with the method that gave it.
 frozen :class:`MemberAnalysis`: the modes (:class:`~vibcalc.analysis.modal.modes.Mode`, rigid-body
 ones first at ω = 0), the frequency equation and its bracketed roots, and the finite elements'
 convergence table (elements against ω, with the change per refinement).
+
+Why it is over 400 lines: it is the one route from a member to its analysis, and each kind's branch
+(the frequency equation, the finite elements, a Timoshenko beam uniform or tapered) reads the shared
+:class:`MemberAnalysis`, :class:`Convergence` and mesh rules defined here; the parts that stand alone
+(the equation, the elements, the tapered quadrature, the Timoshenko determinant) are modules of their own.
 """
 
 from __future__ import annotations
@@ -19,6 +24,7 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis.continuum import exact, fe
+from vibcalc.analysis.continuum.fe import element_name, element_order
 from vibcalc.analysis.modal.modes import Mode
 from vibcalc.errors import PhysicsError, Source, codes
 
@@ -73,11 +79,6 @@ def error_bound(change: float, order: int, elements: int, scale: float) -> float
     1e-09
     """
     return max(abs(change) / (2 ** (order - 1) - 1), 10 * 2.2e-16 * elements**2 * abs(scale))
-
-
-def element_order(kind: str, shear: bool) -> int:
-    """p of the element's error, falling as hᵖ: 4 for Hermite cubics, 2 for linear and Timoshenko elements."""
-    return 2 if kind in exact.WAVE or shear else 4
 
 
 @dataclass(frozen=True)
@@ -257,26 +258,10 @@ def _frequency(member: m.Member, x: float, closed_x, length: float, stiffness: f
 def timoshenko_meshes(length: float, EI: Any, kGA: Any) -> tuple[int, ...]:
     """A Timoshenko beam's meshes: K's condition grows as min(N⁴, sN²), s = κGA L²/EI (a tapered beam's
     largest along the span), so the finest stays within the Hermite meshes' round-off budget."""
-    s = _largest_ratio(kGA, EI, length) * length**2
+    from vibcalc.analysis.continuum.tapered import largest_ratio
+
+    s = largest_ratio(kGA, EI, length) * length**2
     return tuple(n for n in TIMOSHENKO_MESHES if min(n**4, s * n * n) <= BEAM_MESHES[-1] ** 4)
-
-
-def _largest_ratio(top: Any, bottom: Any, length: float) -> float:
-    """max top/bottom along the span (numbers, or functions of x sampled at the tapered checks' points)."""
-    if not callable(top) and not callable(bottom):
-        return float(top) / float(bottom)
-    import numpy as np
-
-    from vibcalc.analysis.continuum.tapered import CHECKS
-
-    x = np.linspace(0.0, length, CHECKS)
-    return float(np.max(_along(top, x) / _along(bottom, x)))
-
-
-def _along(value: Any, x) -> Any:
-    import numpy as np
-
-    return np.broadcast_to(value(x) if callable(value) else float(value), x.shape)
 
 
 def cutoff(result: MemberAnalysis) -> float:
@@ -284,7 +269,9 @@ def cutoff(result: MemberAnalysis) -> float:
     length, _, _, kGA, rhoI = timoshenko_properties(result)
     if result.shear_profile is None:
         return kGA**0.5 / rhoI**0.5
-    return 1 / math.sqrt(_largest_ratio(rhoI, kGA, length))
+    from vibcalc.analysis.continuum.tapered import largest_ratio
+
+    return 1 / math.sqrt(largest_ratio(rhoI, kGA, length))
 
 
 def timoshenko_properties(result: MemberAnalysis) -> tuple[float, Any, Any, Any, Any]:
@@ -294,11 +281,6 @@ def timoshenko_properties(result: MemberAnalysis) -> tuple[float, Any, Any, Any,
         assert result.profile is not None
         return (values["L"], *result.profile, *result.shear_profile)
     return values["L"], values["EI"], values["rhoA"], values["kGA"], values["rhoI"]
-
-
-def element_name(kind: str, shear: bool) -> str:
-    """The finite element of a member of this kind: linear, Hermite cubic, or Timoshenko's."""
-    return "linear" if kind in exact.WAVE else "Timoshenko (interdependent)" if shear else "Hermite cubic"
 
 
 def member_mesh(result: MemberAnalysis, beam: int, wave: int) -> int:

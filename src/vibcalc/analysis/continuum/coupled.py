@@ -12,6 +12,10 @@ shift-invert Lanczos; their count is proved by Sylvester's law of inertia applie
 (Haynsworth): the negative eigenvalues of K − σM are those of its banded element block A (its
 LDLᵀ's negative pivots) plus those of the Schur complement S = A_qq − A_qe A⁻¹ A_eq (a few lumped rows).
 
+Why it is over 400 lines: the lumped side's matrices, the checks that refuse what they cannot hold (each
+at its line) and the block-wise count are one model that ``freq``, ``modes``, ``response``, ``simulate``
+and several members (:mod:`~vibcalc.analysis.continuum.structure`) share.
+
 >>> from vibcalc.lang.build import load
 >>> p = load("coordinates: z\\nparameters: m = 1, k = 10\\nbeam b length 1 EI=1 rhoA=1 ends clamped free\\n"
 ...          "mass m at z\\nspring k stretch z - b(1)")

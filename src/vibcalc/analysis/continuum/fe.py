@@ -366,3 +366,13 @@ def vectors(model: Model, count: int) -> tuple[Any, Any]:
     full = np.zeros((model.per * len(model.nodes), len(values)))
     full[np.array(model.free, dtype=int), :] = vecs
     return values, full
+
+
+def element_order(kind: str, shear: bool) -> int:
+    """p of the element's error, falling as hᵖ: 4 for Hermite cubics, 2 for linear and Timoshenko elements."""
+    return 2 if kind in WAVE or shear else 4
+
+
+def element_name(kind: str, shear: bool) -> str:
+    """The finite element of a member of this kind: linear, Hermite cubic, or Timoshenko's."""
+    return "linear" if kind in WAVE else "Timoshenko (interdependent)" if shear else "Hermite cubic"

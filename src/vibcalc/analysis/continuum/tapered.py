@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from vibcalc import model as m
 from vibcalc.errors import PhysicsError, Source, codes
@@ -121,3 +122,20 @@ def rayleigh(
     if rotary is not None:
         words = f"w = φ, ψ = φ' (no shear strain), φ the first mode of the uniform {ends} Euler–Bernoulli beam"
     return Rayleigh(words, quotient, math.sqrt(quotient))
+
+
+def largest_ratio(top: Any, bottom: Any, length: float) -> float:
+    """max top/bottom along the span (numbers, or functions of x sampled at the tapered checks' points)."""
+    if not callable(top) and not callable(bottom):
+        return float(top) / float(bottom)
+    import numpy as np
+
+    x = np.linspace(0.0, length, CHECKS)
+    return float(np.max(along(top, x) / along(bottom, x)))
+
+
+def along(value: Any, x) -> Any:
+    """A property at the points x: a function of x evaluated there, or a number broadcast."""
+    import numpy as np
+
+    return np.broadcast_to(value(x) if callable(value) else float(value), x.shape)
