@@ -295,7 +295,8 @@ def test_a_members_derivatives_are_written_as_a_person_writes_them(path):
         assert "Derivative(" not in text, fmt
         assert not re.search(r"\\d+dot\{\w+\{\\left", text), fmt  # \ddot{w{\left(x,t \right)}}
     ascii_text = render(report, "plain", RenderOptions(ascii=True))
-    assert "Derivative(" not in ascii_text and "∂" not in ascii_text
+    formulas = [line for line in ascii_text.splitlines() if not line.startswith("#")]  # not the steps' prose
+    assert not [line for line in formulas if "Derivative(" in line or "∂" in line]
 
 
 def test_the_tip_inertia_beam_reads_as_written(runner):
