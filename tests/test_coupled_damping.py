@@ -234,8 +234,9 @@ def test_the_bundled_tuned_mass_damper_is_the_dense_models_motion_and_its_header
     picked = [2 * 32 - 2, 2 * 64 - 2, 2 * 96 - 2, 2 * 128 - 2, size - 1]
     truth = ((Phi[picked, :] / w) @ ((V[:size, :] * weights) @ np.exp(np.outer(s, t)))).real.T
     # vibcalc's ωₙ are Rayleigh quotients (right to 3e-12 here), but its mode vectors are still eigh(K, M)'s
-    # (continuum/discrete.py): measured 1.8e-7 of the motion, the printed table's last digits (left open)
-    assert _compare(answer, truth) < 5e-7
+    # (continuum/discrete.py): measured 1.8e-7 of the motion with two BLAS threads and 2.9e-7 with one, the
+    # printed table's last digits (left open); a wrong damper or frequency is 1e-4 to 1e-3 off (above)
+    assert _compare(answer, truth) < 1e-6
     z, tip = truth[:, -1], truth[:, -2]
     assert np.max(np.abs(tip[-10:])) < 0.5 * np.max(np.abs(tip[:10]))  # the absorber takes the energy out
     data = answer.to_dict()["simulation"]["member"]
