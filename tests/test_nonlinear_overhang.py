@@ -1,7 +1,8 @@
 """The default range of ``vibcalc response --nonlinear`` holds the whole resonance overhang, and a --to that
 cuts one is said (issue: a hardening Duffing forced at w = 1 reported "no fold", one steady state at every
 frequency, while three coexist on (1.44, 2)). The truths: the first-harmonic relation solved here with numpy
-(the roots of the cubic in A²) and solve_ivp simulations written here by hand."""
+(the roots of the cubic in A²), solve_ivp simulations written here by hand, and the periodic response's exact
+folds by shooting (tests/reference/duffing.py)."""
 
 from __future__ import annotations
 
@@ -27,6 +28,11 @@ def _amplitudes(w: float) -> list[float]:
 
 def _folds() -> list[float]:
     return duffing.folds(lambda w: len(_amplitudes(w)), np.linspace(0.5, 3.0, 501))
+
+
+def _periodic_folds() -> list[float]:
+    """The exact folds of the periodic response (shooting, no harmonic truncation), highest first."""
+    return sorted(duffing.periodic_folds(M, K, K3, C, F), reverse=True)
 
 
 def _settled_amplitude(w: float, y0: list[float]) -> float:
@@ -69,7 +75,8 @@ def test_the_default_range_holds_the_whole_overhang():
 
 def test_with_five_harmonics_the_simulations_land_on_the_outer_branches():
     curve = _curve(points=60)
-    assert [round(f.omega, 4) for f in curve.folds] == [2.2119, 1.4387]
+    # five harmonics against the untruncated periodic folds: 7e-8 off at the upper one (measured), 3e-11 below
+    assert [f.omega for f in curve.folds] == pytest.approx(_periodic_folds(), abs=2e-7)
     w = np.array(curve.omega)
     stable_at = sorted(
         _at(1.8, curve, k)
@@ -84,7 +91,7 @@ def test_with_five_harmonics_the_simulations_land_on_the_outer_branches():
 def test_a_to_that_cuts_the_overhang_is_said():
     curve = _curve(points=60, stop=2.0)
     assert [round(f.omega, 4) for f in curve.folds] == []
-    assert curve.beyond == pytest.approx(2.2119, abs=1e-3)
+    assert curve.beyond == pytest.approx(_periodic_folds()[0], abs=1e-3)
 
 
 def test_the_text_never_claims_one_steady_state(tmp_path, capsys):

@@ -13,6 +13,7 @@ from pathlib import Path
 import jsonschema
 import numpy as np
 import pytest
+from reference import duffing
 from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
@@ -89,7 +90,10 @@ def test_the_hardening_folds_are_the_headers_and_the_middle_branch_is_unstable()
     curve = _curve(HARDENING)
     up, down = sorted(curve.folds, key=lambda f: -f.omega)
     assert (up.sweep, down.sweep) == ("up", "down")
-    assert up.omega == pytest.approx(2.2119354, abs=2e-7) and down.omega == pytest.approx(1.4386701, abs=2e-7)
+    # against the periodic response's exact folds (shooting, tests/reference/duffing.py): five harmonics are
+    # 7e-8 off at the upper fold (measured) and 3e-11 at the lower
+    exact_down, exact_up = duffing.periodic_folds(*HARD)
+    assert up.omega == pytest.approx(exact_up, abs=2e-7) and down.omega == pytest.approx(exact_down, abs=2e-7)
     assert up.lands[0] < up.amplitude[0] and down.lands[0] > down.amplitude[0]  # a drop, a jump up
     # stable, then unstable between the folds (the overhang's middle), then stable: exactly two changes
     changes = [k for k in range(len(curve.stable) - 1) if curve.stable[k] != curve.stable[k + 1]]

@@ -1,6 +1,7 @@
 """The forced Duffing oscillator m x'' + c x' + k x + k₃x³ = F cos ωt without vibcalc: the first-harmonic
 amplitudes (Nayfeh & Mook, Nonlinear Oscillations (1979), §4.1: the roots u = A² of a cubic, numpy), the
-folds where their number changes, and a solve_ivp run's settled first-harmonic amplitude."""
+folds where their number changes, a solve_ivp run's settled first-harmonic amplitude, and the exact folds of
+the periodic response (no harmonic truncation): shooting on the period map with its monodromy matrix."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ from collections.abc import Callable
 
 import numpy as np
 from scipy.integrate import solve_ivp
+from scipy.optimize import fsolve
 
 
 def amplitudes(w: float, m: float, k: float, k3: float, c: float, F: float) -> list[float]:
@@ -47,3 +49,49 @@ def settled_amplitude(
     t = np.linspace(end - 10 * T, end, 2000, endpoint=False)
     x = solution.sol(t)[0]
     return float(np.hypot(2 * np.mean(x * np.cos(w * t)), 2 * np.mean(x * np.sin(w * t))))
+
+
+def _period_map(x0: float, v0: float, w: float, m: float, k: float, k3: float, c: float, F: float):
+    """The state after one forcing period from (x, x') = (x0, v0) at t = 0, and the monodromy matrix
+    (the variational equations integrated beside the motion)."""
+
+    def rhs(t, y):
+        x, v = y[0], y[1]
+        jacobian = np.array([[0.0, 1.0], [-(k + 3 * k3 * x * x) / m, -c / m]])
+        P = y[2:].reshape(2, 2)
+        return np.concatenate(([v, (F * math.cos(w * t) - c * v - k * x - k3 * x**3) / m], (jacobian @ P).ravel()))
+
+    solution = solve_ivp(rhs, (0, 2 * math.pi / w), [x0, v0, 1, 0, 0, 1], method="DOP853", rtol=1e-12, atol=1e-14)
+    end = solution.y[:, -1]
+    return end[:2], end[2:].reshape(2, 2)
+
+
+def periodic_fold(w_guess: float, A_guess: float, m: float, k: float, k3: float, c: float, F: float) -> float:
+    """The frequency of the periodic response's fold nearest (ω, A) = (w_guess, A_guess): the T-periodic orbit
+    x(T) = x(0), x'(T) = x'(0) whose monodromy matrix Φ has det(Φ − I) = 0 (a multiplier +1, the turning
+    point), solved by fsolve from the first-harmonic state at the guess."""
+    d = k - m * w_guess**2 + 0.75 * k3 * A_guess**2
+    a, b = np.linalg.solve([[d, c * w_guess], [-c * w_guess, d]], [F, 0.0])  # x ≈ a cos ωt + b sin ωt
+
+    def residual(u):
+        x0, v0, w = u
+        end, P = _period_map(x0, v0, w, m, k, k3, c, F)
+        return [end[0] - x0, end[1] - v0, np.linalg.det(P - np.eye(2))]
+
+    u, _, found, message = fsolve(residual, [a, b * w_guess, w_guess], full_output=True, xtol=1e-13)
+    if found != 1 or max(abs(r) for r in residual(u)) > 1e-10:
+        raise AssertionError(f"no periodic fold near {w_guess}: {message}")
+    return float(u[2])
+
+
+def periodic_folds(m: float, k: float, k3: float, c: float, F: float, top: float = 3.0) -> list[float]:
+    """Every fold of the periodic response below ``top``, each started from a first-harmonic fold (its merging
+    pair of amplitudes), sorted."""
+    out = []
+    for w in folds(lambda w: len(amplitudes(w, m, k, k3, c, F)), np.linspace(0.3, top, 541)):
+        inside = amplitudes(w + 1e-4, m, k, k3, c, F) if len(amplitudes(w + 1e-4, m, k, k3, c, F)) == 3 else None
+        A = amplitudes(w - 1e-4, m, k, k3, c, F) if inside is None else inside
+        # the two amplitudes that merge at the fold: the pair nearest each other on the three-state side
+        pair = min(zip(A, A[1:]), key=lambda p: p[1] - p[0])
+        out.append(periodic_fold(w, sum(pair) / 2, m, k, k3, c, F))
+    return sorted(out)
