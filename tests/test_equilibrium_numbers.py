@@ -222,3 +222,42 @@ def test_a_closed_form_that_sympy_gives_as_a_piecewise_is_the_branch_that_holds_
     symbols = {name: sp.Symbol(name, positive=True) for name in ("g", "m", "k")}
     closed = sp.parse_expr(eq["values"]["y"]["expr"], local_dict=symbols)  # our own JSON, not user text
     assert sp.simplify(closed - (symbols["k"] - symbols["g"] * symbols["m"]) / symbols["k"]) == 0
+
+
+def _unequal_pendulum(n: int) -> tuple[str, list[float], list[float]]:
+    """An n-link pendulum with masses 1 + i/10 and links 1 + i/7 (as decimals in the file), and those numbers."""
+    masses = [round(1 + i / 10, 6) for i in range(1, n + 1)]
+    links = [round(1 + i / 7, 6) for i in range(1, n + 1)]
+    names = [f"theta{i}" for i in range(1, n + 1)]
+    lines = [f"title: {n}-link pendulum, unequal", f"coordinates: {', '.join(names)}", "parameters: g = 9.81"]
+    previous = "O"
+    for i, (name, m, l_) in enumerate(zip(names, masses, links), start=1):
+        lines += [f"point P{i} = {previous} + ({l_}*sin({name}), -{l_}*cos({name}))", f"mass {m} at P{i}"]
+        previous = f"P{i}"
+    return "\n".join([*lines, "gravity g"]) + "\n", masses, links
+
+
+@pytest.mark.parametrize("links", [2, 30])
+def test_the_static_equations_in_numbers_are_the_hand_built_gradient(links):
+    """Newton's system of an n-link pendulum against ∂V/∂θⱼ = g lⱼ sin θⱼ Σ_{i≥j} mᵢ and its diagonal
+    Jacobian g lⱼ cos θⱼ Σ_{i≥j} mᵢ, worked out by hand; 30 links take the stacked program (it pays), 2 links
+    lambdify's code, and the two give the same bits."""
+    from vibcalc.analysis import support as su
+
+    text, masses, lengths = _unequal_pendulum(links)
+    mech = Mechanics(load(text))
+    ctx = EquilibriumContext(static_forms(mech, False, Deadline()), mech, {}, Deadline())
+    system = newton.numeric_system(ctx)
+    assert (system.f.__name__ == "evaluate") == (links == 30)  # the program's closure, or lambdify's code
+    below = np.cumsum(masses[::-1])[::-1]  # Σ_{i≥j} mᵢ
+    weight = 9.81 * np.array(lengths) * below
+    internal = newton.internal_symbols(links)
+    renamed = dict(zip(ctx.forms.q, internal))
+    equations = [su.numeric_ready(e.xreplace(renamed)) for e in ctx.forms.gradient]
+    lambdified = su.lambdify_numeric([internal], equations, modules=su.numeric_modules())
+    rng = np.random.default_rng(7)
+    for u in [rng.uniform(-7, 7, links) for _ in range(20)] + [np.zeros(links), np.full(links, math.pi)]:
+        f = np.asarray(system.f(u), dtype=float)
+        np.testing.assert_allclose(f, weight * np.sin(u), rtol=1e-13, atol=1e-13 * weight.max())
+        np.testing.assert_allclose(system.jac(u), np.diag(weight * np.cos(u)), rtol=1e-13, atol=1e-13 * weight.max())
+        assert f.tobytes() == np.asarray(lambdified(u), dtype=float).tobytes()

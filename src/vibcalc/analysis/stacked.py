@@ -241,3 +241,28 @@ def _step(kind: str, rows: list[int], nodes: list[tuple]) -> Callable[[Any], Non
         table[out] = function(table[a])
 
     return one
+
+
+def point_function(symbols: Sequence[sp.Symbol], expressions: Sequence[Any], where_it_pays: bool = False) -> Any:
+    """u -> the values of ``expressions`` at the point u (a sequence of numbers, one a symbol): a
+    :class:`StackedProgram` (built in a fraction of lambdify's printing: a 320-link pendulum's 640 static
+    equations and Jacobian entries take 0.4 s to lambdify, 15 ms as a program), or lambdify's code where the
+    program cannot write a node or, with ``where_it_pays``, where it does not pay (:attr:`StackedProgram.pays`,
+    a rule on the expressions alone: the small systems keep lambdify's code and so its roundings).
+
+    >>> x = sp.Symbol("x")
+    >>> point_function([x], [2 * sp.sin(x), x**2])([3.0]).tolist()
+    [0.2822400161197344, 9.0]
+    """
+    import numpy as np
+
+    from vibcalc.analysis import support as su
+
+    program = stacked_program(symbols, expressions)
+    if program is None or (where_it_pays and not program.pays):
+        return su.lambdify_numeric([list(symbols)], list(expressions), modules=su.numeric_modules(), docstring_limit=0)
+
+    def evaluate(u: Any) -> Any:
+        return program(np.asarray(u, dtype=float)[:, None], 1)[:, 0]
+
+    return evaluate

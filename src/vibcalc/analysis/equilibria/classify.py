@@ -23,7 +23,7 @@ from vibcalc.analysis.linear.condense import massless_limit, model_geometry
 from vibcalc.analysis.linear.linearize import PointMatrices
 from vibcalc.analysis.modal.eigen import BANDED_FROM, banded_eigh
 from vibcalc.analysis.rational import is_rational
-from vibcalc.analysis.stacked import stacked_program
+from vibcalc.analysis.stacked import point_function
 
 
 def tangent_eigenvalues(ctx: EquilibriumContext, at: PointMatrices) -> Any:
@@ -269,7 +269,8 @@ class PointNumbers:
             if g.has(q)
         ]
         self.m = len(forms.constraint_functions)
-        self.evaluate = _evaluator(internal, [su.numeric_ready(e) for e in exprs]) if self.usable else None
+        # the stacked program wherever it can write the entries: they only classify (see point_function)
+        self.evaluate = point_function(internal, [su.numeric_ready(e) for e in exprs]) if self.usable else None
         self.forms = forms
         self.numbers: dict = {}
 
@@ -356,23 +357,6 @@ class PointNumbers:
             return False, np.linalg.eigvals(np.linalg.solve(M, K)).real
         except np.linalg.LinAlgError:
             return False, np.linalg.eigvalsh((K + K.T) / 2)
-
-
-def _evaluator(symbols: list, exprs: list) -> Any:
-    """u -> the values of ``exprs`` at u: a stacked program (:func:`~vibcalc.analysis.stacked.stacked_program`,
-    built in a fraction of lambdify's printing: a 320-link pendulum's 1,000 entries cost 0.17 s to lambdify),
-    or lambdify's code where the program cannot write a node. The two agree to round-off, and these numbers
-    only classify the equilibria not analysed (the analysed one is classified from its exact matrices too)."""
-    import numpy as np
-
-    program = stacked_program(symbols, exprs)
-    if program is None:
-        return su.lambdify_numeric([symbols], exprs, modules=su.numeric_modules(), docstring_limit=0)
-
-    def evaluate(u: Any) -> Any:
-        return program(np.asarray(u, dtype=float)[:, None], 1)[:, 0]
-
-    return evaluate
 
 
 def classify_by_numbers(ctx: EquilibriumContext, eq: Equilibrium, lam: Any, scale: float) -> Equilibrium:

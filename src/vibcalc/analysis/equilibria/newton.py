@@ -68,8 +68,10 @@ class NumericStatics:
 
 
 def numeric_system(ctx: EquilibriumContext) -> NumericStatics:
-    """The static equations with the problem's values and their sparse Jacobian, lambdified."""
+    """The static equations with the problem's values and their sparse Jacobian as numpy functions (a stacked
+    program where it pays, else lambdified: :func:`~vibcalc.analysis.stacked.point_function`)."""
     from vibcalc.analysis.forms import sparse_derivatives
+    from vibcalc.analysis.stacked import point_function
 
     forms = ctx.forms
     unknowns = list(forms.q) + list(forms.lam)
@@ -79,9 +81,10 @@ def numeric_system(ctx: EquilibriumContext) -> NumericStatics:
     equations = [
         e.xreplace(forms.values).xreplace(renamed) for e in list(forms.gradient) + list(forms.constraint_functions)
     ]
-    f = su.lambdify_numeric(
-        [internal], [su.numeric_ready(e) for e in equations], modules=su.numeric_modules(), docstring_limit=0
-    )
+    # a stacked program where it pays (a rule on the equations alone): lambdify's printing was most of
+    # this function for a big pendulum; the program does the same IEEE operations, and the small systems,
+    # where it does not pay, keep lambdify's code
+    f = point_function(internal, [su.numeric_ready(e) for e in equations], where_it_pays=True)
     # the Jacobian from its nonzero entries (each equation differentiated only by the unknowns it holds: the
     # same entries as the dense jacobian), each distinct entry generated once
     index = {u: j for j, u in enumerate(internal)}
@@ -90,9 +93,7 @@ def numeric_system(ctx: EquilibriumContext) -> NumericStatics:
     for i, e in enumerate(equations):
         for j, d in sparse_derivatives(e, index).items():
             places.append((i, j, distinct.setdefault(d, len(distinct))))
-    entries = su.lambdify_numeric(
-        [internal], [su.numeric_ready(d) for d in distinct], modules=su.numeric_modules(), docstring_limit=0
-    )
+    entries = point_function(internal, [su.numeric_ready(d) for d in distinct], where_it_pays=True)
     shape = (len(equations), len(internal))
 
     def jac(u: Any) -> Any:
@@ -104,12 +105,15 @@ def numeric_system(ctx: EquilibriumContext) -> NumericStatics:
             out[i, j] = values[k]
         return out
 
-    angles = [i for i, q in enumerate(forms.q) if q in forms.angle_coordinates]
+    # membership in a set: the tuple's scan compared symbols N²/2 times (a 320-link pendulum: 51,000)
+    angle_set = set(forms.angle_coordinates)
+    angles = [i for i, q in enumerate(forms.q) if q in angle_set]
     held = {j for _, j, _ in places}
     free = [j for j in range(len(forms.q)) if j not in held]
     trig = set().union(*(e.atoms(sp.sin, sp.cos) for e in equations)) if equations else set()
     inside = set().union(*(f.free_symbols for f in trig)) if trig else set()
-    turning = [i for i, u in enumerate(internal[: len(forms.q)]) if u in inside and i not in angles]
+    wrapped = set(angles)
+    turning = [i for i, u in enumerate(internal[: len(forms.q)]) if u in inside and i not in wrapped]
     return NumericStatics(ctx, f, jac, angles, len(forms.q), free=free, turning=turning)
 
 
@@ -426,10 +430,11 @@ def snap_root(ctx: EquilibriumContext, system: NumericStatics, u: Any, start: di
     candidates = system.candidates.get(key)
     if candidates is None:
         made: dict = {}  # the coordinates that share a start and a kind share their candidates
+        angle_set = set(forms.angle_coordinates)
         candidates = system.candidates[key] = [
             made.get(kind) or made.setdefault(kind, _snap_candidates(forms, q, start[q]))
             for q in forms.q
-            for kind in [(q in forms.angle_coordinates, start[q])]
+            for kind in [(q in angle_set, start[q])]
         ]
     for i, q in enumerate(forms.q):
         x = float(u[i])
