@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 import pytest
+import sympy as sp
 from conftest import PROBLEMS_DIR
 
 import vibcalc.analysis as analysis_module
@@ -80,6 +81,34 @@ def test_a_big_chain_takes_the_assembled_path_with_the_general_paths_answer(monk
     assert a.linearization.stiffness_matrix == general.linearization.stiffness_matrix
     assert a.linearization.mass_matrix == general.linearization.mass_matrix
     assert a.mode_total == general.mode_total
+
+
+MIXED = """title: a chain whose stretches hold parameters, and some that do not
+parameters: N = 70, m = 1, k = 100, a = 1/2
+coordinates: x[1..N]
+for i in 1..N: mass m at x[i]
+spring k stretch 2*x[1]
+for i in 1..N-1: spring k stretch x[i+1] - x[i] - a*x[i+1] + a*x[i]
+for i in 1..N-2: spring k stretch x[i+2] - x[i]
+spring k stretch x[N] - a*x[N]
+spring k stretch -x[N]
+"""
+
+
+def test_the_assembled_stretches_at_rest_are_the_general_paths_expressions(monkeypatch):
+    # each stretch is 0 at q = 0 (linear, no constant part); as an expression it is what the general path
+    # gives, Float 0.0 or Integer 0 alike: x − a·x at a = 1/2 is x/2 before it is 0 (Integer), where putting
+    # q = 0.0 in at once would give 0.0 − 0 (Float); the JSON shows which (srepr)
+    problem = load(MIXED, "mixed.txt")
+    a = Analysis(Mechanics(problem))
+    assert a.assembled is not None and a.assembled.band == 2
+    general, _ = _general(problem, monkeypatch)
+    assert general.assembled is None
+    ours, theirs = a.search.deflections, general.search.deflections
+    assert len(ours) == 1 + 69 + 68 + 2
+    assert [(text, sp.srepr(v)) for text, v in ours] == [(text, sp.srepr(v)) for text, v in theirs]
+    assert all(float(v) == 0.0 for _, v in ours)
+    assert {type(v).__name__ for _, v in ours} == {"Float", "Zero"}  # both kinds occur here
 
 
 def test_a_1000_mass_chain_matches_a_hand_built_matrix_and_the_closed_form():

@@ -290,14 +290,37 @@ def spring_deflections(
 ) -> tuple[tuple[str, sp.Expr], ...]:
     """(spring, stretch at ``eq``) for every spring whose stretch there does not depend on time, the
     stretch in the plain symbols of the forms (``symbolic``: those of the symbolic forms)."""
+    return _deflections(mech, lambda stretch: to_static(mech, stretch, symbolic).xreplace(eq.values), deadline)
+
+
+def _deflections(mech: Mechanics, at_equilibrium, deadline: Deadline) -> tuple[tuple[str, sp.Expr], ...]:
     out = []
     for element in mech.problem.elements_of(m.Spring):
-        stretch = to_static(mech, mech.substitute(mech.spring_stretch(element)), symbolic)
-        value = stretch.xreplace(eq.values)
+        value = at_equilibrium(mech.substitute(mech.spring_stretch(element)))
         if value.has(mech.t):
             continue
         out.append((element.text, su.simplified(value, deadline)))
     return tuple(out)
+
+
+def _assembled_deflections(mech: Mechanics, eq: Equilibrium, deadline: Deadline) -> tuple[tuple[str, sp.Expr], ...]:
+    """:func:`spring_deflections` (the numeric forms' symbols) of an assembled system, the same expressions,
+    without rewriting each stretch in the plain symbols first where that changes nothing: a stretch that
+    holds no parameter has its q(t) replaced by their values at ``eq`` directly (renaming q(t) to q is
+    one-to-one, so it combines no terms: the same tree, the same sum of the same zeros). A stretch that holds
+    a parameter is rewritten first, as the general path does: putting in the values can combine terms
+    (x − a·x at a = 1/2 is x/2). The rewrite cost 0.2 ms a spring, 2 s of a 10,000-mass chain."""
+    from vibcalc.analysis.forms import static_symbols
+
+    q, _ = static_symbols(mech)
+    direct = {qt: eq.values[s_] for qt, s_ in zip(mech.q, q)}
+
+    def at_equilibrium(stretch):
+        if isinstance(stretch, sp.Expr) and stretch.free_symbols <= {mech.t} and not stretch.has(sp.Derivative):
+            return stretch.xreplace(direct)
+        return to_static(mech, stretch, False).xreplace(eq.values)
+
+    return _deflections(mech, at_equilibrium, deadline)
 
 
 def assembled_search(system: AssembledSystem, mech: Mechanics, deadline: Deadline) -> EquilibriumSearch:
@@ -316,7 +339,7 @@ def assembled_search(system: AssembledSystem, mech: Mechanics, deadline: Deadlin
     return EquilibriumSearch(
         (equilibrium,),
         PointMatrices(None, M, K, Z, K),
-        spring_deflections(mech, False, equilibrium, deadline),
+        _assembled_deflections(mech, equilibrium, deadline),
         numbers_first=True,
         complete=True,
     )
