@@ -481,3 +481,34 @@ def test_a_command_does_not_import_pydantic():
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert done.stderr.strip().endswith("(0, False)"), done.stderr
+
+
+def test_the_command_table_names_what_each_module_registers():
+    """MODULE_OF (a run imports the one module its command needs) is what the modules register, in --help's
+    order, and the whole command line has every command of the table."""
+    from typer.main import get_command_name
+
+    from vibcalc import cli
+
+    registered = {name: module for module in cli.COMMAND_MODULES for name in cli.commands_of(module)}
+    assert cli.MODULE_OF == registered
+    assert list(cli.MODULE_OF) == [
+        info.name or get_command_name(info.callback.__name__) for info in app.registered_commands if info.callback
+    ]
+    assert sorted(cli.COMMAND_MODULES) == sorted(
+        path.stem for path in (ROOT / "src" / "vibcalc" / "cli" / "commands").glob("*.py") if path.stem != "__init__"
+    )
+
+
+def test_a_command_imports_its_own_command_module_alone():
+    code = (
+        "import sys\n"
+        f"sys.argv = ['vibcalc', 'freq', {PULLEY!r}, '-q']\n"
+        "from vibcalc.cli import main\n"
+        "code = main()\n"
+        "sys.stderr.write(repr((int(code), sorted(m for m in sys.modules if m.startswith('vibcalc.cli.commands.')))))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert done.stderr.strip().endswith("(0, ['vibcalc.cli.commands.modal'])"), done.stderr
+    omega = (800 / (2 + 0.02 / 0.1**2)) ** 0.5  # the pulley's sqrt(k/(m + I_c/a^2)), its file's values
+    assert abs(float(done.stdout) - omega) < 1e-9 * omega

@@ -8,7 +8,8 @@ inside the commands, so ``vibcalc --help`` starts fast.
 The package, by job: ``environment`` (streams, terminal, encodings), ``options`` and ``limits`` (the shared
 options), ``command`` (a problem command's options, its Job, its run), ``running`` (a job: read, compute,
 render, write), and ``commands/``, one module a command (or group of commands), each with a
-``register(app)``. Adding a command is a new module in ``commands/`` and its name in ``COMMANDS`` below.
+``register(app)``. Adding a command is a new module in ``commands/``, its name in ``COMMAND_MODULES`` and its
+commands in ``MODULE_OF`` below (a run of one command imports its module alone).
 """
 
 from __future__ import annotations
@@ -20,20 +21,6 @@ import typer.core
 
 from vibcalc import __version__
 from vibcalc.cli import nearest
-from vibcalc.cli.commands import backbone as _backbone_commands
-from vibcalc.cli.commands import check as _check_commands
-from vibcalc.cli.commands import cycle as _cycle_commands
-from vibcalc.cli.commands import derive as _derive_commands
-from vibcalc.cli.commands import modal as _modal_commands
-from vibcalc.cli.commands import reference as _reference_commands
-from vibcalc.cli.commands import response as _response_commands
-from vibcalc.cli.commands import simulate as _simulate_commands
-from vibcalc.cli.commands import sweep as _sweep_commands
-from vibcalc.cli.commands import verify as _verify_commands
-from vibcalc.cli.commands.check import check
-from vibcalc.cli.commands.derive import derive
-from vibcalc.cli.commands.reference import Topic, docs, examples
-from vibcalc.cli.commands.verify import MAX_PERIODS, MIN_PERIODS, verify
 from vibcalc.cli.environment import (
     ASCII_FORMS,
     Environment,
@@ -91,39 +78,96 @@ def main_callback(
     pass
 
 
-# The commands, in the order --help lists them: each module's register(app) adds its commands.
-COMMANDS = (
-    _check_commands,
-    _modal_commands,
-    _derive_commands,
-    _verify_commands,
-    _response_commands,
-    _sweep_commands,
-    _simulate_commands,
-    _backbone_commands,
-    _cycle_commands,
-    _reference_commands,
+# The command modules of vibcalc.cli.commands, in the order --help lists their commands; each module's
+# register(app) adds its commands.
+COMMAND_MODULES = (
+    "check",
+    "modal",
+    "derive",
+    "verify",
+    "response",
+    "sweep",
+    "simulate",
+    "backbone",
+    "cycle",
+    "reference",
 )
 
-app = _app(COMMANDS)
+# Command name -> the module that registers it. A run of one command imports that module alone and builds a
+# command line with that command alone (its --help and errors are the same): importing the other nine
+# modules and turning a Typer app into click commands (~1.5 ms a command) cost every run time it does not
+# need. tests/test_cli.py checks this table against what each module registers.
+MODULE_OF = {
+    "check": "check",
+    "freq": "modal",
+    "modes": "modal",
+    "derive": "derive",
+    "verify": "verify",
+    "response": "response",
+    "sweep": "sweep",
+    "simulate": "simulate",
+    "backbone": "backbone",
+    "cycle": "cycle",
+    "examples": "reference",
+    "docs": "reference",
+}
 
 
-def _names(module) -> list[str]:
-    """The command names ``module`` registers."""
+def command_module(name: str):
+    """The module ``vibcalc.cli.commands.<name>`` (imported on first use).
+
+    >>> command_module("modal").__name__
+    'vibcalc.cli.commands.modal'
+    """
+    import importlib
+
+    return importlib.import_module(f"vibcalc.cli.commands.{name}")
+
+
+def commands_of(name: str) -> list[str]:
+    """The command names the module ``name`` of vibcalc.cli.commands registers.
+
+    >>> commands_of("modal")
+    ['freq', 'modes']
+    """
     from typer.main import get_command_name
 
-    registered = _app([module]).registered_commands
+    registered = _app([command_module(name)]).registered_commands
     return [info.name or get_command_name(info.callback.__name__) for info in registered if info.callback]
 
 
-# Command name -> its module. Turning a Typer app into click commands costs ~1.5 ms a command, so a run of
-# one command builds a command line with that command alone (its --help and errors are the same).
-_MODULE_OF = {name: module for module in COMMANDS for name in _names(module)}
+def _whole_app() -> typer.Typer:
+    """The command line with every command (``app``: built on first use)."""
+    built = globals().get("app")
+    if built is None:
+        built = globals()["app"] = _app([command_module(name) for name in COMMAND_MODULES])
+    return built
+
+
+# names of the command modules kept at this package's top (imported on first use)
+_FROM_COMMANDS = {
+    "check": "check",
+    "derive": "derive",
+    "verify": "verify",
+    "MAX_PERIODS": "verify",
+    "MIN_PERIODS": "verify",
+    "Topic": "reference",
+    "docs": "reference",
+    "examples": "reference",
+}
+
+
+def __getattr__(name: str):
+    if name == "app":
+        return _whole_app()
+    if name in _FROM_COMMANDS:
+        return getattr(command_module(_FROM_COMMANDS[name]), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _app_for(args: list[str]) -> typer.Typer:
-    module = _MODULE_OF.get(args[0]) if args else None
-    return app if module is None else _app([module])
+    module = MODULE_OF.get(args[0]) if args else None
+    return _whole_app() if module is None else _app([command_module(module)])
 
 
 def main(argv: list[str] | None = None, env: Environment | None = None) -> int:
