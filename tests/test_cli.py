@@ -470,16 +470,22 @@ def test_every_error_in_a_batch_names_its_file(runner, monkeypatch, tmp_path):
     assert errors == [f"{PULLEY}: {expected}", f"{second}: {expected}"]
 
 
-def test_a_command_does_not_import_pydantic():
-    # typer 0.29 coerces every option through pydantic (+0.3 s a run); pyproject.toml bounds it
+def _quiet_pulley_then(probe: str):
+    """``freq -q`` of the pulley through ``cli.main`` in a fresh process, which then writes
+    ``repr((exit code, <probe>))`` to stderr."""
     code = (
         "import sys\n"
         f"sys.argv = ['vibcalc', 'freq', {PULLEY!r}, '-q']\n"
         "from vibcalc.cli import main\n"
         "code = main()\n"
-        "sys.stderr.write(repr((int(code), 'pydantic' in sys.modules)))\n"
+        f"sys.stderr.write(repr((int(code), {probe})))\n"
     )
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+
+
+def test_a_command_does_not_import_pydantic():
+    # typer 0.29 coerces every option through pydantic (+0.3 s a run); pyproject.toml bounds it
+    done = _quiet_pulley_then("'pydantic' in sys.modules")
     assert done.stderr.strip().endswith("(0, False)"), done.stderr
 
 
@@ -501,14 +507,7 @@ def test_the_command_table_names_what_each_module_registers():
 
 
 def test_a_command_imports_its_own_command_module_alone():
-    code = (
-        "import sys\n"
-        f"sys.argv = ['vibcalc', 'freq', {PULLEY!r}, '-q']\n"
-        "from vibcalc.cli import main\n"
-        "code = main()\n"
-        "sys.stderr.write(repr((int(code), sorted(m for m in sys.modules if m.startswith('vibcalc.cli.commands.')))))\n"
-    )
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    done = _quiet_pulley_then("sorted(m for m in sys.modules if m.startswith('vibcalc.cli.commands.'))")
     assert done.stderr.strip().endswith("(0, ['vibcalc.cli.commands.modal'])"), done.stderr
     omega = (800 / (2 + 0.02 / 0.1**2)) ** 0.5  # the pulley's sqrt(k/(m + I_c/a^2)), its file's values
     assert abs(float(done.stdout) - omega) < 1e-9 * omega
