@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 from conftest import PROBLEMS_DIR, load
 
-from vibcalc.dop853 import Crossing, brent, integrate
+from vibcalc.brent import brent
+from vibcalc.dop853 import Crossing, integrate
 
 
 def _scipy(fun, t_end, y0, rtol, atol, crossings):

@@ -161,3 +161,19 @@ def test_the_closed_forms_do_not_depend_on_importing_the_units_package():
         outputs.append(done.stdout)
     assert outputs[0] == outputs[1]
     assert "acos(g/(Omega**2*R))" in outputs[0]
+
+
+def test_the_members_frequency_equations_load_no_scipy_optimize():
+    """A cantilever with a tip mass (an elastic-end equation), a shaft (a classical one) and a Timoshenko
+    beam (its determinant's scan): their roots come from vibcalc.brent, scipy.optimize is not imported."""
+    files = [str(PROBLEMS_DIR / name) for name in ("cantilever-tip-mass.txt", "free-shaft.txt", "timoshenko-beam.txt")]
+    code = (
+        "import atexit, sys\n"
+        f"sys.argv = ['vibcalc', 'freq', '-q', *{files!r}]\n"
+        "from vibcalc.__main__ import main\n"
+        "atexit.register(lambda: sys.stderr.write(repr('scipy.optimize' in sys.modules)))\n"
+        "main()\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.count("# ") == 3 and done.stderr.strip().endswith("False"), done.stderr

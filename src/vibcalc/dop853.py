@@ -27,6 +27,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from vibcalc.brent import brent
+
 SAFETY = 0.9  # scipy's (rk.py): the asymptotic step times this
 MIN_FACTOR = 0.2  # the most a step may shrink at once
 MAX_FACTOR = 10.0  # and grow
@@ -260,49 +262,3 @@ def _crossing_time(F, y_old, t_old: float, h: float, k: int, level: float) -> fl
     component = _component(F, y_old, t_old, h, k)
     eps = 2.220446049250313e-16
     return brent(lambda s: component(s) - level, t_old, t_old + h, 4 * eps, 4 * eps)
-
-
-def brent(f: Callable[[float], float], a: float, b: float, xtol: float, rtol: float, maxiter: int = 100) -> float:
-    """A root of f between a and b (where f changes sign, or is 0 at one end) by Brent's method, as
-    scipy's ``brentq`` (C) steps: inverse quadratic interpolation, the secant, or bisection.
-
-    >>> round(brent(lambda x: x * x - 2, 0.0, 2.0, 1e-15, 1e-15), 12)
-    1.414213562373
-    """
-    xpre, xcur = a, b
-    xblk = fblk = spre = scur = 0.0
-    fpre, fcur = f(xpre), f(xcur)
-    if fpre == 0:
-        return xpre
-    if fcur == 0:
-        return xcur
-    if math.copysign(1.0, fpre) == math.copysign(1.0, fcur):  # round-off at an end: the nearer one
-        return xpre if abs(fpre) < abs(fcur) else xcur
-    for _ in range(maxiter):
-        if fpre != 0 and fcur != 0 and math.copysign(1.0, fpre) != math.copysign(1.0, fcur):
-            xblk, fblk = xpre, fpre
-            spre = scur = xcur - xpre
-        if abs(fblk) < abs(fcur):
-            xpre, xcur, xblk = xcur, xblk, xcur
-            fpre, fcur, fblk = fcur, fblk, fcur
-        delta = (xtol + rtol * abs(xcur)) / 2
-        sbis = (xblk - xcur) / 2
-        if fcur == 0 or abs(sbis) < delta:
-            return xcur
-        if abs(spre) > delta and abs(fcur) < abs(fpre):
-            if xpre == xblk:
-                stry = -fcur * (xcur - xpre) / (fcur - fpre)
-            else:
-                dpre = (fpre - fcur) / (xpre - xcur)
-                dblk = (fblk - fcur) / (xblk - xcur)
-                stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
-            if 2 * abs(stry) < min(abs(spre), 3 * abs(sbis) - delta):
-                spre, scur = scur, stry
-            else:
-                spre = scur = sbis
-        else:
-            spre = scur = sbis
-        xpre, fpre = xcur, fcur
-        xcur += scur if abs(scur) > delta else (delta if sbis > 0 else -delta)
-        fcur = f(xcur)
-    return xcur

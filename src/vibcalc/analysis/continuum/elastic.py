@@ -174,7 +174,7 @@ class ElasticEquation:
 
     def roots(self, count: int) -> list[float]:
         """The ``count`` lowest roots, lowest first (rigid-body modes not included)."""
-        from scipy.optimize import brentq
+        from vibcalc.brent import brentq  # scipy's steps without importing scipy.optimize
 
         return [
             float(brentq(self.residual, lo, hi, xtol=1e-15, rtol=1e-15, maxiter=200))

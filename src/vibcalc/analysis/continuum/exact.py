@@ -116,7 +116,7 @@ class Equation:
         """The n-th root (n ≥ 1), to the last digit a double holds."""
         if self.closed:
             return float(self.closed_root(n))
-        from scipy.optimize import brentq
+        from vibcalc.brent import brentq  # scipy's steps without importing scipy.optimize
 
         lo, hi = self.bracket(n)
         if self.form == "tantanh":

@@ -256,7 +256,8 @@ def roots(ends, count: int, upper: float, length: float, EI: float, rhoA: float,
     """The roots of :func:`determinant` below ``upper``, lowest first, with their brackets: a grid of step a
     64th of the smallest gap of the ``guide`` frequencies (the finest mesh's), on each side of the cut-off."""
     import numpy as np
-    from scipy.optimize import brentq
+
+    from vibcalc.brent import brentq  # scipy's steps without importing scipy.optimize
 
     cutoff = math.sqrt(kGA / rhoI)
     marks = [0.0, *guide, upper]
