@@ -121,7 +121,7 @@ def test_a_command_run_alone_answers_as_the_whole_command_line(runner):
     """main() builds a command line with the one command it runs: its help and its errors are the same."""
     from vibcalc import cli
 
-    assert set(cli._MODULE_OF) == {c.name for c in cli.app.registered_commands if c.name} | {
+    assert set(cli.MODULE_OF) == {c.name for c in cli.app.registered_commands if c.name} | {
         "check",
         "derive",
         "verify",
@@ -131,7 +131,7 @@ def test_a_command_run_alone_answers_as_the_whole_command_line(runner):
         "examples",
         "docs",
     }
-    for name in cli._MODULE_OF:
+    for name in cli.MODULE_OF:
         for args in ([name, "--help"], [name, "--no-such-option"]):
             alone = runner.invoke(cli._app_for(args), args)
             whole = runner.invoke(cli.app, args)
