@@ -9,6 +9,10 @@ import re
 import pytest
 from conftest import LUMPED, PROBLEMS_DIR, load
 
+# every run's time budget: a safety net, not what is tested (bench/ measures speed). The default 60 s of wall
+# time failed right answers on a loaded machine, so each run gets an hour: the outcome is the input's alone
+HOUR = 3600
+
 
 def overrides(path):
     match = re.search(r"^# verify with: (.+)$", path.read_text(encoding="utf-8"), re.MULTILINE)
@@ -29,9 +33,8 @@ SIMULATED = list(LUMPED)
 def test_every_problem_verifies(path):
     from vibcalc.answers import verification
 
-    # with values the equilibria come from numbers first. The run's time is a safety net, not what is
-    # tested (bench/ measures speed): an hour, so that a loaded machine cannot fail a right answer
-    report = verification(load(path, overrides=overrides(path)), timeout=3600)
+    # with values the equilibria come from numbers first
+    report = verification(load(path, overrides=overrides(path)), timeout=HOUR)
     assert report.checks, "no mode was checked"
     measured = [c for c in report.checks if c.passed is not None]
     assert measured, "nothing could be measured"
@@ -53,7 +56,7 @@ def test_a_wrong_prediction_fails(monkeypatch):
         return [replace(mode, omega=mode.omega * 1.01) for mode in original(*args)]
 
     monkeypatch.setattr(modal, "numeric_modes", off_by_one_percent)
-    report = answers.verification(load(PROBLEMS_DIR / "two-mass-three-springs.txt"))
+    report = answers.verification(load(PROBLEMS_DIR / "two-mass-three-springs.txt"), timeout=HOUR)
     assert report.passed is False
     assert all(c.passed is False for c in report.checks)
     assert all(c.error == pytest.approx(0.01 / 1.01, rel=1e-3) for c in report.checks)
@@ -62,7 +65,7 @@ def test_a_wrong_prediction_fails(monkeypatch):
 def test_damping_ratio_is_measured():
     from vibcalc.answers import verification
 
-    report = verification(load(PROBLEMS_DIR / "damped-oscillator.txt"))
+    report = verification(load(PROBLEMS_DIR / "damped-oscillator.txt"), timeout=HOUR)
     (check,) = report.checks
     assert check.zeta_simulated == pytest.approx(0.1, rel=1e-5)
 
@@ -78,7 +81,7 @@ def test_verify_needs_values():
 def test_verify_cli_exit_codes(runner, monkeypatch):
     from vibcalc.cli import app
 
-    good = runner.invoke(app, ["verify", str(PROBLEMS_DIR / "pulley.txt"), "--json"])
+    good = runner.invoke(app, ["verify", str(PROBLEMS_DIR / "pulley.txt"), "--json", "--timeout", str(HOUR)])
     assert good.exit_code == 0
     import json
 
@@ -112,7 +115,7 @@ def test_one_wrong_mode_among_several_is_the_one_that_fails(monkeypatch):
     from vibcalc.answers import verification
 
     _perturbed(monkeypatch, 2, 1.01)
-    report = verification(load(PROBLEMS_DIR / "three-mass-chain.txt"))
+    report = verification(load(PROBLEMS_DIR / "three-mass-chain.txt"), timeout=HOUR)
     assert report.passed is False
     assert [c.passed for c in report.checks] == [True, False, True]
     assert report.checks[1].error == pytest.approx(0.01 / 1.01, rel=1e-3)
@@ -125,7 +128,7 @@ def test_a_wrong_damped_frequency_fails(monkeypatch):
     from vibcalc.answers import verification
 
     _perturbed(monkeypatch, 1, 1.003, field="omega_d")
-    report = verification(load(PROBLEMS_DIR / "damped-two-dof.txt"))
+    report = verification(load(PROBLEMS_DIR / "damped-two-dof.txt"), timeout=HOUR)
     assert [c.passed for c in report.checks] == [False, True]
     assert report.checks[0].error == pytest.approx(0.003 / 1.003, rel=1e-3)
 
@@ -145,10 +148,10 @@ def test_modes_simulated_together_measure_what_each_alone_measures(monkeypatch, 
         return stacked[-1]
 
     monkeypatch.setattr(verify, "_check_together", spy)
-    together = answers.verification(load(path, overrides=overrides(path)))
+    together = answers.verification(load(path, overrides=overrides(path)), timeout=HOUR)
     assert stacked and stacked[0] is not None, "the modes were not integrated together"
     monkeypatch.setattr(verify, "_check_together", lambda *args: None)
-    alone = answers.verification(load(path, overrides=overrides(path)))
+    alone = answers.verification(load(path, overrides=overrides(path)), timeout=HOUR)
     assert len(together.checks) == len(alone.checks) > 0
     for a, b in zip(together.checks, alone.checks):
         assert a.simulated == pytest.approx(b.simulated, rel=1e-8)

@@ -27,7 +27,8 @@ OMEGAS = [math.sqrt(9.81 / 2), math.sqrt(9.81 / 1)]  # the modes in order: the l
 
 
 def _verify(amplitude, tolerance=1e-3):
-    return vibcalc.parse(TWO).verify(amplitude=amplitude, periods=20, tolerance=tolerance).answer
+    # an hour's budget: a safety net, not a speed test (the default 60 s of wall time failed under load)
+    return vibcalc.parse(TWO).verify(amplitude=amplitude, periods=20, tolerance=tolerance, timeout=3600).answer
 
 
 def test_the_textbook_shift_misses_the_tolerance_at_a_large_amplitude():
