@@ -179,3 +179,19 @@ def test_stacked_rates_are_the_double_pendulums_textbook_equations():
         b = np.array([-math.sin(d) * w2**2 - 2 * g * math.sin(t1), math.sin(d) * w1**2 - g * math.sin(t2)])
         assert row == pytest.approx([w1, w2, *np.linalg.solve(M, b)], rel=1e-12, abs=1e-12)
     assert sim.rhs(0.0, states[3]) == pytest.approx(stacked[3], rel=1e-14, abs=1e-14)
+
+
+def test_verify_of_several_coordinates_loads_neither_the_backbone_nor_maggis_equations():
+    """The backbone (one degree of freedom) and Maggi's equations (velocity constraints) are imported only by
+    the problems that need them: start-up a run of the double pendulum does not pay for."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, vibcalc\n"
+        f"report = vibcalc.load({str(PROBLEMS_DIR / 'double-pendulum.txt')!r}).verify(timeout={HOUR})\n"
+        "print(report.answer.passed, [m for m in ('vibcalc.analysis.backbone', 'vibcalc.verify.constrained',\n"
+        "    'vibcalc.analysis.numeric_motion', 'vibcalc.analysis.nonholonomic') if m in sys.modules])\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=HOUR)
+    assert done.stdout.strip() == "True []", done.stderr

@@ -131,7 +131,6 @@ def verification(
 
     ``timeout`` (or a ``deadline``) bounds the symbolic analysis; the simulation is numbers only."""
     from vibcalc.verify import check_options, simulated_checks
-    from vibcalc.verify.constrained import constrained_checks
 
     check_options(problem, amplitude, periods, tolerance)
     deadline = deadline if deadline is not None else Deadline(timeout)
@@ -142,7 +141,9 @@ def verification(
     checks: list = []
     said: tuple = ()
     if frequencies.modes or analysis.floquet is not None:  # else no degree of freedom left: nothing to simulate
-        simulated = constrained_checks if problem.velocity_constraints else simulated_checks
+        simulated = simulated_checks
+        if problem.velocity_constraints:  # Maggi's equations: their modules only where they are needed
+            from vibcalc.verify.constrained import constrained_checks as simulated
         checks, said = simulated(analysis, frequencies.modes, amplitude, periods, tolerance, deadline)
     return Verification(
         frequencies.problem,

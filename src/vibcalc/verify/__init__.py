@@ -515,10 +515,10 @@ def _on_the_backbone(analysis: Any, modes: tuple, amplitude: float) -> tuple[tup
     amplitude goes to zero. Elsewhere (or past a separatrix, said in the note) the modes as they are."""
     from dataclasses import replace
 
-    from vibcalc.analysis.backbone import backbone_frequency
-
     if len(modes) != 1 or modes[0].kind != "oscillatory" or modes[0].initial_state is None:
         return modes, None
+    from vibcalc.analysis.backbone import backbone_frequency  # one degree of freedom only: not imported beyond
+
     mode = modes[0]
     displacement = amplitude * float(mode.initial_state[0])
     try:
