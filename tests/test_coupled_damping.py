@@ -233,10 +233,12 @@ def test_the_bundled_tuned_mass_damper_is_the_dense_models_motion_and_its_header
     t = np.array(answer.time_response.times)
     picked = [2 * 32 - 2, 2 * 64 - 2, 2 * 96 - 2, 2 * 128 - 2, size - 1]
     truth = ((Phi[picked, :] / w) @ ((V[:size, :] * weights) @ np.exp(np.outer(s, t)))).real.T
-    # vibcalc's ωₙ are Rayleigh quotients (right to 3e-12 here), but its mode vectors are still eigh(K, M)'s
-    # (continuum/discrete.py): measured 1.8e-7 of the motion with two BLAS threads and 2.9e-7 with one, the
-    # printed table's last digits (left open); a wrong damper or frequency is 1e-4 to 1e-3 off (above)
-    assert _compare(answer, truth) < 1e-6
+    # vibcalc's ωₙ are Rayleigh quotients (right to 3e-12 here) and its low mode vectors the flexibility
+    # form's refined with K as strains (continuum/discrete.py): measured 2.5e-9 of the motion with one and
+    # with two BLAS threads (eigh(K, M)'s vectors gave 1.8e-7 and 2.9e-7). What is left is this truth's own:
+    # its assembled K holds the spring k = 0.14 beside entries of 2.5e7 (k rounded 4e-8 relatively), and its
+    # flexibility form is 8e-10 off that matrix's mode 1 (inverse iteration in mpmath at 40 digits, measured)
+    assert _compare(answer, truth) < 1e-8
     z, tip = truth[:, -1], truth[:, -2]
     assert np.max(np.abs(tip[-10:])) < 0.5 * np.max(np.abs(tip[:10]))  # the absorber takes the energy out
     data = answer.to_dict()["simulation"]["member"]

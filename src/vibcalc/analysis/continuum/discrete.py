@@ -1,9 +1,9 @@
 """The discretised model a member's ``response``, ``simulate`` and ``verify`` share: K and M of its finite
 elements with a node at each station (beside lumped elements the coupled model of
 :func:`~vibcalc.analysis.continuum.coupled.system`, the member's kept dofs then the lumped coordinates, the
-model ``freq`` uses), *all* its modes (dense, λ ascending, Φ mass-normalised: ΦᵀMΦ = I; the rigid-body
-ones made definite: a translation, then a rotation about the centre of mass) and the one read-out of where
-each station's displacement is.
+model ``freq`` uses), *all* its modes (λ ascending, Φ mass-normalised: ΦᵀMΦ = I; the low ones from the
+flexibility form, refined, the rest dense: :func:`_modes`; the rigid-body ones made definite: a translation,
+then a rotation about the centre of mass) and the one read-out of where each station's displacement is.
 
 >>> from vibcalc.lang.build import load
 >>> from vibcalc.analysis.continuum.coupled import analyse_problem
@@ -91,7 +91,6 @@ def discretised(result: MemberAnalysis, points, elements: int) -> Discretised:
     """The ``elements``-element model of the analysed member (beside lumped elements: coupled to them), a
     node at each of ``points``, and all its modes."""
     import numpy as np
-    from scipy.linalg import eigh
 
     lumped, built = 0, None
     if result.coupling is None:
@@ -106,8 +105,10 @@ def discretised(result: MemberAnalysis, points, elements: int) -> Discretised:
         built = system(member.kind, length, stiffness, mass, member.ends, carried, result.coupling, elements)
         model = dataclasses.replace(built.model, stiffness=built.stiffness, mass=built.mass)
         lumped = len(result.coupling.coordinates)
-    lam, vecs = eigh(model.stiffness.toarray(), model.mass.toarray())
+    lam, vecs, low = _modes(model.stiffness.toarray(), model.mass.toarray(), result.rigid)
     strain, weights = (built.strain, built.weights) if built is not None else (model.strain, model.weights)
+    if strain is not None:  # the low modes' vectors refined with K as strains (5e-9 → 4e-14 of a beam's)
+        vecs[:, result.rigid : low] = _refined(model, strain, weights, vecs[:, result.rigid : low])
     if strain is not None:  # eigh keeps λ only to about ε·λ_max (ω₁ of 128 beam elements 2e-8 off): the
         # vectors' Rayleigh quotients with K factored as strains, as freq's (fe.rayleigh: exact to ε·N²)
         from vibcalc.analysis.continuum.fe import rayleigh
@@ -138,4 +139,64 @@ def _rigid_vectors(result: MemberAnalysis, model, built) -> Any:
     out = np.zeros((model.stiffness.shape[0], len(columns)))
     for j, v in enumerate(columns):
         out[:, j] = v / np.sqrt(float(v @ (model.mass @ v)))
+    return out
+
+
+def _modes(K, M, rigid: int) -> tuple[Any, Any, int]:
+    """All the modes of K φ = λ M φ (λ ascending, ΦᵀMΦ = I), each vector from the better-conditioned form.
+
+    ``eigh(K, M)`` keeps a vector only to about ε·λ_max/|λₙ − λₘ| (a beam's ω² spans 10¹⁰: its lowest modes
+    5e-9 off, and off by a different amount with each BLAS thread count); the flexibility form
+    M φ = μ (K + σM) φ, μ = 1/(λ + σ) (σ = 0, or the first flexible λ where rigid-body modes make K singular),
+    keeps the low modes (3e-11 there) and loses the high ones. The modes below √(λ_first λ_max) (split at
+    the widest gap near it) come from the flexibility form, the rest from ``eigh(K, M)``, made M-orthogonal
+    to the low ones; each vector's first entry above 10⁻³ of its largest positive (eigh's signs, too, change
+    with the threads).
+    """
+    import numpy as np
+    from scipy.linalg import eigh
+
+    lam, vecs = eigh(K, M)
+    size = len(lam)
+    first, top = float(lam[min(rigid, size - 1)]), float(lam[-1])
+    if size - rigid < 2 or not first > 0.0 or top <= 0.0:
+        return lam, vecs, rigid
+    crossover = int(np.searchsorted(lam, np.sqrt(first * top)))
+    window = range(max(rigid + 1, crossover - 4), min(size, crossover + 5))
+    split = max(window, key=lambda j: lam[j] / lam[j - 1]) if len(window) else crossover
+    sigma = first if rigid else 0.0
+    mu, low = eigh(M, K + sigma * M, subset_by_index=[size - split, size - 1])
+    low = low[:, ::-1] / np.sqrt(np.einsum("ij,ij->j", low, M @ low))[::-1]
+    high = vecs[:, split:]
+    high = high - low @ (low.T @ (M @ high))
+    high = high / np.sqrt(np.einsum("ij,ij->j", high, M @ high))
+    out = np.concatenate([low, high], axis=1)
+    first_clear = np.argmax(np.abs(out) > 1e-3 * np.max(np.abs(out), axis=0), axis=0)  # never a tie of ends
+    out *= np.where(out[first_clear, np.arange(size)] < 0, -1.0, 1.0)
+    lam[:split] = 1.0 / mu[::-1] - sigma
+    return lam, out, split
+
+
+def _refined(model, strain, weights, vectors) -> Any:
+    """The low modes' vectors refined by Newton's step on (K − λM)φ = 0, φᵀMφ = 1 with the residual from K
+    factored as strains (K = Rᵀ diag(d) R: Rφ loses ε·N² where Kφ assembled loses ε·λ_max/λₙ), twice."""
+    import numpy as np
+    from scipy import sparse
+    from scipy.sparse.linalg import splu
+
+    from vibcalc.analysis.continuum.fe import rayleigh
+
+    K, M = model.stiffness.tocsc(), model.mass.tocsc()
+    out = np.array(vectors, dtype=float)
+    for j in range(out.shape[1]):
+        v = out[:, j]
+        for _ in range(2):
+            lam = float(rayleigh(strain, weights, M, v[:, None])[0])
+            residual = strain.T @ (weights * (strain @ v)) - lam * (M @ v)
+            Mv = (M @ v)[:, None]
+            bordered = sparse.bmat([[K - lam * M, Mv], [Mv.T, None]], format="csc")
+            step = splu(bordered).solve(np.append(-residual, 0.0))[:-1]
+            v = v + step
+            v = v / np.sqrt(float(v @ (M @ v)))
+        out[:, j] = v
     return out
