@@ -116,3 +116,64 @@ def test_cosine_of_a_difference_is_found_in_a_chain():
     coefficient = 11 * m * sp.sin(a) * sp.sin(b) + 11 * m * sp.cos(a) * sp.cos(b)
     assert tidy_module._cosine_of_difference(coefficient) == 11 * m * sp.cos(a - b)
     assert tidy_module._cosine_of_difference(m * sp.sin(a) * sp.cos(b) - m * sp.cos(a) * sp.sin(b)) is None
+
+
+def _tr10i_route(coefficient):
+    """What _simplify_trig made of a coefficient before its shortcuts: TR10i, then TR5, then trigsimp."""
+    from sympy.simplify.fu import TR5, TR10i
+
+    if tidy_module._trig_linear(coefficient):
+        return coefficient
+    combined = sp.expand(TR10i(coefficient))
+    if tidy_module._trig_linear(combined):
+        return combined
+    pythagorean = sp.expand(TR5(combined))
+    if tidy_module._trig_linear(pythagorean):
+        return pythagorean
+    return sp.expand(sp.trigsimp(coefficient))
+
+
+_FUNCTIONS = (sp.sin, sp.cos)
+
+
+@settings(deadline=None)  # the TR10i route's trigsimp of what the shortcut leaves can take a second
+@given(
+    st.sampled_from(_PLAIN),
+    st.sampled_from(_PLAIN),
+    st.sampled_from(_FUNCTIONS),
+    st.sampled_from(_FUNCTIONS),
+    st.sampled_from(_ARGUMENTS),
+    st.sampled_from(_ARGUMENTS),
+    st.sampled_from(_ARGUMENTS),
+    st.sampled_from(_ARGUMENTS),
+    st.booleans(),
+    st.sampled_from((None, 1, -1)),
+)
+def test_sine_of_a_sum_and_squares_are_tr10is(c1, c2, f1, f2, x1, y1, x2, y2, squares, pattern):
+    """c·sin x·cos y ± c·cos x·sin y is taken to c·sin(x ± y), c·sin²x + c·cos²x to c, without TR10i's
+    search: what TR10i (and TR5) give, expanded, to the letter; the value kept; anything else left to TR10i."""
+    if pattern is not None:  # the chain's shape (mostly): the same coefficient up to sign, the angles swapped
+        c2, x2, y2 = pattern * c1, y1 if not squares else x1, x1
+    if squares:
+        coefficient = c1 * f1(x1) ** 2 + c2 * f2(x2) ** 2
+    else:
+        coefficient = c1 * f1(x1) * f2(y1) + c2 * f2(x2) * f1(y2)
+    fast = tidy_module._sine_or_square(coefficient)
+    if fast is None:
+        return
+    assert sp.srepr(fast) == sp.srepr(_tr10i_route(coefficient))
+    assert sp.srepr(tidy_module._simplify_trig.__wrapped__(coefficient)) == sp.srepr(_tr10i_route(coefficient))
+    point = {s: 0.3 + 0.17 * i for i, s in enumerate(sorted(_plain(coefficient).free_symbols, key=str))}
+    assert abs(_value(_plain(fast - coefficient), point)) < 1e-9
+
+
+def test_sine_of_a_difference_and_squares_are_found_in_a_chain():
+    difference = 7 * m * sp.sin(a) * sp.cos(b) - 7 * m * sp.cos(a) * sp.sin(b)
+    assert tidy_module._sine_or_square(difference) == 7 * m * sp.sin(a - b)
+    assert tidy_module._sine_or_square(-difference) == -7 * m * sp.sin(a - b)
+    assert tidy_module._sine_or_square(3 * m * sp.sin(a) ** 2 + 3 * m * sp.cos(a) ** 2) == 3 * m
+    # not the pattern: unequal coefficients, one angle, a square beside a product
+    assert tidy_module._sine_or_square(3 * m * sp.sin(a) ** 2 + 2 * m * sp.cos(a) ** 2) is None
+    assert tidy_module._sine_or_square(m * sp.sin(a) ** 2 + m * sp.cos(b) ** 2) is None
+    assert tidy_module._sine_or_square(m * sp.sin(a) * sp.cos(b) + 2 * m * sp.cos(a) * sp.sin(b)) is None
+    assert tidy_module._sine_or_square(m * sp.sin(a) ** 2 + m * sp.cos(a) * sp.sin(b)) is None

@@ -138,7 +138,10 @@ def lagranges_equations(mech: GeneralizedSystem, energies: Totals, tidied: bool 
         rhs = energies.generalized_forces[i] + sp.Add(*rhs_terms)
         # untidied, the equation is for numbers: Eq's own check whether the sides are equal is not needed
         lhs, rhs = tidy(lhs, mech.deadline), tidy(rhs, mech.deadline)
-        equation = sp.Eq(lhs, rhs, evaluate=tidied and not undecided(lhs, rhs, accelerations))
+        # the coordinate's own q̈ first: the one whose coefficient is a polynomial in a chain (the order
+        # does not change the answer, only how many coefficients are looked at)
+        own_first = [accelerations[i], *accelerations[:i], *accelerations[i + 1 :]]
+        equation = sp.Eq(lhs, rhs, evaluate=tidied and not undecided(lhs, rhs, own_first))
         per_coordinate.append(LagrangeEquation(q.func.__name__, dL_dqd, ddt, dL_dq, equation))
     return LagrangesEquations(tuple(per_coordinate), tuple(mech.multipliers))
 

@@ -93,6 +93,7 @@ class Atoms:
         self.t = t
         self._partials: dict = {}
         self._rates: dict = {}
+        self._arguments: dict = {}
 
     def atom(self, expr: Any) -> int:
         """The number of an atom (numbered when first met)."""
@@ -148,9 +149,7 @@ class Atoms:
         atom = self.atoms[number]
         if isinstance(atom, (sp.sin, sp.cos)):
             argument = atom.args[0]
-            if argument.has(sp.Derivative):
-                raise NotPolynomial(atom)
-            inner = self.polynomial(argument)
+            inner = self._argument(number)
             inner = self.rate(inner) if by is None else self.partial(inner, by)
             if not inner:
                 return {}
@@ -169,6 +168,16 @@ class Atoms:
                 return self.polynomial(atom.diff(self.t))
             return ONE if atom == by else {}
         raise NotPolynomial(atom)
+
+    def _argument(self, number: int) -> Polynomial:
+        """The argument of a sine or cosine atom as a polynomial, found once (an N-link chain asks for it
+        by each of its 2N coordinates and rates)."""
+        if number not in self._arguments:
+            argument = self.atoms[number].args[0]
+            if argument.has(sp.Derivative):
+                raise NotPolynomial(self.atoms[number])
+            self._arguments[number] = self.polynomial(argument)
+        return self._arguments[number]
 
     def _derivative_of(self, number: int, by: Any) -> Polynomial:
         cache = self._rates if by is None else self._partials.setdefault(by, {})

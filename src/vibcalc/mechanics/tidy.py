@@ -120,6 +120,8 @@ def _simplify_trig(coefficient: sp.Expr) -> sp.Expr:
 
     combined = _cosine_of_difference(coefficient)
     if combined is None:
+        combined = _sine_or_square(coefficient)
+    if combined is None:
         combined = sp.expand(TR10i(coefficient))
     if _trig_linear(combined):
         return combined
@@ -140,12 +142,11 @@ def _cosine_of_difference(coefficient: sp.Expr) -> sp.Expr | None:
     >>> _cosine_of_difference(3*c*sp.sin(a)*sp.sin(b) + 3*c*sp.cos(a)*sp.cos(b))
     3*c*cos(a - b)
     """
-    terms = sp.Add.make_args(coefficient)
-    if len(terms) != 2:
+    pair = _two_terms(coefficient)
+    if pair is None:
         return None
     split = []
-    for term in terms:
-        factors = sp.Mul.make_args(term)
+    for factors in pair:
         trig = [f for f in factors if isinstance(f, (sp.sin, sp.cos))]
         if len(trig) != 2 or trig[0].func is not trig[1].func:
             return None
@@ -158,6 +159,52 @@ def _cosine_of_difference(coefficient: sp.Expr) -> sp.Expr | None:
         return None
     a, b = sorted(arguments, key=sp.default_sort_key)
     return sp.expand(c * sp.cos(a - b))
+
+
+def _two_terms(coefficient: sp.Expr) -> list | None:
+    """The factors of each of a coefficient's two terms; None when it has another number of terms."""
+    terms = sp.Add.make_args(coefficient)
+    return [sp.Mul.make_args(term) for term in terms] if len(terms) == 2 else None
+
+
+def _sine_or_square(coefficient: sp.Expr) -> sp.Expr | None:
+    """c·sin a·cos b ∓ c·cos a·sin b as c·sin(a ∓ b), and c·sin²a + c·cos²a as c (c free of sines and
+    cosines, a ≠ b), expanded: what ``fu.TR10i`` (then ``fu.TR5`` for the squares) makes of them, without
+    TR10i's search over pairs of terms (a chain of links' Lagrange equations: one of each for each pair of
+    links and each link); None for any other coefficient.
+
+    >>> a, b, c = sp.symbols("a b c")
+    >>> _sine_or_square(3*c*sp.sin(a)*sp.cos(b) - 3*c*sp.cos(a)*sp.sin(b))
+    3*c*sin(a - b)
+    >>> _sine_or_square(c*sp.sin(a)**2 + c*sp.cos(a)**2)
+    c
+    """
+    pair = _two_terms(coefficient)
+    if pair is None:
+        return None
+    split = []
+    for factors in pair:
+        trig = [f for f in factors if f.has(sp.sin, sp.cos)]
+        rest = sp.Mul(*[f for f in factors if not f.has(sp.sin, sp.cos)])
+        if len(trig) == 1 and trig[0].is_Pow and trig[0].exp == 2 and isinstance(trig[0].base, (sp.sin, sp.cos)):
+            split.append(("square", trig[0].base.func, trig[0].base.args[0], rest))
+        elif len(trig) == 2 and all(isinstance(f, (sp.sin, sp.cos)) for f in trig) and trig[0].func is not trig[1].func:
+            sine, cosine = trig if isinstance(trig[0], sp.sin) else trig[::-1]
+            split.append(("product", sine.args[0], cosine.args[0], rest))
+        else:
+            return None
+    (kind, x1, y1, c1), (kind2, x2, y2, c2) = split
+    if kind != kind2 or y1.has(sp.sin, sp.cos) or y2.has(sp.sin, sp.cos):
+        return None
+    if kind == "square":
+        return sp.expand(c1) if x1 is not x2 and y1 == y2 and c1 == c2 else None
+    if x1 == y1 or x1 != y2 or y1 != x2 or x1.has(sp.sin, sp.cos):
+        return None
+    if c1 == c2:
+        return sp.expand(c1 * sp.sin(x1 + y1))
+    if c1 == -c2:
+        return sp.expand(c1 * sp.sin(x1 - y1))
+    return None
 
 
 def _trig_linear(expr: sp.Expr) -> bool:
