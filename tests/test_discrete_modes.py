@@ -114,3 +114,31 @@ def test_the_mode_vectors_do_not_depend_on_the_blas_thread_count(problem, tmp_pa
     change = np.max(np.abs(one - two), axis=0) / np.max(np.abs(one), axis=0)  # each mode's
     assert np.max(change[:5]) < 1e-12  # the low modes, which carry the motion
     assert np.max(change) < 1e-9
+
+
+TWIN = """coordinates: z1, z2
+parameters: EI = 1, rhoA = 1, L = 1, m = 0.01, k = 0.01
+beam b length L EI=EI rhoA=rhoA ends pinned pinned
+mass m at z1
+mass m at z2
+spring k stretch z1 - b(L/4)
+spring k stretch z2 - b(3*L/4)
+"""
+
+
+def test_two_mirrored_absorbers_modes_are_symmetric_and_antisymmetric():
+    """Two equal absorbers at L/4 and 3L/4 of a pinned beam, tuned far below its first mode: their two modes lie
+    close together (the beam adds a little flexibility to each), and by the mirror symmetry each is in phase
+    (z₁ = z₂) or in antiphase (z₁ = −z₂), the in-phase one lower (it bends the beam's softer first mode).
+    eigh(K, M)'s vectors mixed the pair: `simulate`'s mode-1 start had z₂ = 0.717 z₁."""
+    from vibcalc.analysis.continuum.coupled import analyse_problem
+    from vibcalc.lang.build import load as load_problem
+
+    d = discretised(analyse_problem(load_problem(TWIN)), [0.25, 0.75], 128)
+    n = d.size
+    z1, z2 = d.vectors[n - 2], d.vectors[n - 1]  # the lumped coordinates come last
+    low = [j for j in range(n) if abs(z1[j]) + abs(z2[j]) > 0.5 * np.max(np.abs(d.vectors[:, j]))]
+    assert len(low) == 2  # the absorbers' two modes, the beam's barely moving
+    (a, b) = low
+    assert z2[a] == pytest.approx(z1[a], rel=1e-9) and z2[b] == pytest.approx(-z1[b], rel=1e-9)
+    assert d.omegas[a] < d.omegas[b] < 1.0  # both below the uncoupled sqrt(k/m) = 1
