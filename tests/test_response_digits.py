@@ -35,6 +35,15 @@ def right(printed: float, truth: float) -> bool:
     return float(f"{truth:.{digits}g}") == printed or abs(printed - truth) <= 0.5 * unit * (1 + 1e-9)
 
 
+def right_angle(printed: float, truth: float) -> bool:
+    """A phase printed to d decimals (d ≥ 0: whole degrees at least) is the truth rounded to d decimals,
+    modulo 360° (180 and −180 are one lag)."""
+    text = repr(float(printed))
+    decimals = 0 if text.endswith(".0") else len(text.split(".")[1])
+    off = (printed - round(truth, decimals) + 180.0) % 360.0 - 180.0
+    return abs(off) < 1e-9
+
+
 def lag(z) -> float:
     return -math.degrees(np.angle(z))
 
@@ -55,7 +64,7 @@ def test_the_steady_state_prints_only_right_digits(printed):
     for x, (name, omega, amplitude, phase) in zip(xs, rows, strict=True):
         truth = exact(x, omega)[0]
         assert right(amplitude, abs(truth)), (name, amplitude, abs(truth))
-        assert right(phase, lag(truth)), (name, phase, lag(truth))
+        assert right_angle(phase, lag(truth)), (name, phase, lag(truth))
     # the file's issue: 0.01712124791 was printed where the series gives 0.017121249072
     assert f"{rows[0][2]:.10g}" != "0.01712124791"
 
@@ -66,16 +75,19 @@ def test_the_peaks_print_only_right_digits(printed):
     for name, kind, omega, f, amplitude, phase, _ in tables["peaks"].rows:
         x = answer.forced.stations[names.index(name)]
         sign = -1.0 if kind == "resonance" else 1.0
+        # about the printed ω, wider than its last digit (±0.5 % of a printed 250 missed the peak at 247.0)
+        unit = 10.0 ** (math.floor(math.log10(omega)) - len(repr(omega).replace(".", "").strip("0")) + 1)
+        reach = max(5e-3 * omega, unit)
         found = minimize_scalar(
             lambda w, x=x, sign=sign: sign * abs(exact(x, w)[0]),
-            bounds=(omega * 0.995, omega * 1.005),
+            bounds=(omega - reach, omega + reach),
             method="bounded",
             options={"xatol": 1e-13 * omega},
         )
         assert right(omega, found.x), (name, kind, omega, found.x)
         assert right(f, found.x / (2 * math.pi)), (name, kind, f)
         assert right(amplitude, abs(exact(x, found.x)[0])), (name, kind, amplitude)
-        assert phase is None or right(phase, lag(exact(x, found.x)[0])), (name, kind, phase)
+        assert phase is None or right_angle(phase, lag(exact(x, found.x)[0])), (name, kind, phase)
 
 
 def test_the_curves_print_only_right_digits(printed):
@@ -87,7 +99,7 @@ def test_the_curves_print_only_right_digits(printed):
         for row, z in zip(rows, truth, strict=True):
             amplitude, phase = row[2 + 2 * j], row[3 + 2 * j]  # None: not even a digit supported ("-")
             assert amplitude is None or right(amplitude, abs(z)), (x, row[0], amplitude, abs(z))
-            assert phase is None or right(phase, lag(z)), (x, row[0], phase, lag(z))
+            assert phase is None or right_angle(phase, lag(z)), (x, row[0], phase, lag(z))
         # "-" only where the modal round-off floor (of the station's largest) exceeds a high-frequency amplitude
         assert sum(row[2 + 2 * j] is None for row in rows) < len(rows) / 4
 

@@ -85,6 +85,26 @@ def rounded(value, error: float):
     return float(f"{value:.{shown_digits(abs(value), error)}g}")
 
 
+def rounded_angle(value, error: float):
+    """A phase ``value`` (degrees) rounded to the decimal place its error bound supports: an angle is an
+    absolute quantity, so it keeps its whole degrees and is never rounded to significant figures (never
+    174.45 ± 0.04 shown as 200); None ("-") where value ± error do not round alike even to whole degrees.
+    Anything but a finite float as it is.
+
+    >>> rounded_angle(174.4502, 0.004), rounded_angle(174.4502, 0.04), rounded_angle(174.4502, 0.83)
+    (174.45, 174.0, None)
+    """
+    if not isinstance(value, float) or not math.isfinite(value):
+        return value
+    if not math.isfinite(error) or abs(value) + error > 180.0:  # unknown, or it may wrap to the other side
+        return None
+    places = 10 - len(str(int(abs(value))))  # at most 10 digits, as rounded()
+    decimals = min(places, max(0, math.floor(-math.log10(2 * error)))) if error > 0 else places
+    while decimals >= 0 and round(value - error, decimals) != round(value + error, decimals):
+        decimals -= 1
+    return None if decimals < 0 else round(value, decimals) + 0.0
+
+
 def supported(block, result):
     """The modes table with each finite-element mode's ω, f and period rounded to the digits its
     convergence bound supports (:func:`shown_digits`); other blocks as they are."""
@@ -118,9 +138,7 @@ def supported_response(block, bounds):
     if bounds is None or key not in ("peaks", "steady_state", "response"):
         return block
 
-    def angle(value, error: float):  # a phase lag known no better than 1° is "-" (never 176° shown as 200°)
-        return None if isinstance(value, float) and not error <= 1.0 else rounded(value, error)
-
+    angle = rounded_angle
     rows = []
     for k, row in enumerate(block.rows):
         cells = list(row)

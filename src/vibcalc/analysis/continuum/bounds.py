@@ -39,11 +39,25 @@ def _turn(degrees: Any) -> Any:
 
 
 def response_bounds(
-    result: MemberAnalysis, order: int, elements: int, X, omega, peaks, forcing, half: Half, damped: bool, rounding
+    result: MemberAnalysis,
+    order: int,
+    elements: int,
+    X,
+    omega,
+    peaks,
+    forcing,
+    half: Half,
+    damped: bool,
+    rounding,
+    roundoff=None,
+    system=None,
 ) -> ResponseBounds:
     """Each number's error bound by freq's rule from its change against ``half`` (the same numbers computed on
     the model with half the elements: the grid, the peaks found there alike, the steady state), at least
-    ``rounding`` of its station's largest amplitude (the modal sum's: its eigenvectors' round-off)."""
+    ``rounding`` of its station's largest amplitude (the modal sum's: its eigenvectors' round-off), plus the
+    direct solution's own round-off bound: ``roundoff`` on the grid (as X), ``system.solved`` elsewhere (the
+    model of X). A peak's ω adds how far its amplitude's error can move a maximum as flat as it is there:
+    √(2δ/κ), δ the relative error, κ = −|X|''/|X| (the search for it is no sharper: ≈ √ε)."""
     import numpy as np
 
     from vibcalc.analysis.continuum import error_bound
@@ -63,12 +77,40 @@ def response_bounds(
     def angle(j: int, size: float) -> float:  # the round-off of the phase of an amplitude ``size``
         return math.degrees(max(10 * 2.2e-16 * elements**2, rounding) * float(largest[j]) / size) if size else math.inf
 
+    own = np.zeros(amplitude.shape) if roundoff is None else np.asarray(roundoff)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        own_angle = np.where(own < amplitude, np.degrees(own / amplitude), np.inf)  # the lag's share of it
+
+    def at(w: float) -> tuple[float, ...]:  # the direct solution's round-off bound at one frequency
+        if system is None or not hasattr(system, "solved"):
+            return (0.0,) * len(largest)
+        return tuple(float(e) for e in system.solved([w])[1][0])
+
+    def flat(p, error: float) -> tuple[float, float, float, float]:  # how far an amplitude ``error`` can
+        # move the extremum ``p``, the lag's slope there (degrees per rad/s), |dX̂/dω| and κ|X̂|
+        if system is None:
+            return 0.0, 0.0, 0.0, 0.0
+        j, step = names.index(p.coordinate), 1e-4 * p.omega
+        x0, lo, hi = system.amplitudes([p.omega, p.omega - step, p.omega + step])[:, j]
+        a0 = max(abs(x0), 1e-300)
+        curvature = abs(2 * a0 - abs(lo) - abs(hi)) / (a0 * step**2)  # κ, relative
+        delta = (error + 1e-13 * float(largest[j])) / a0  # the search's own noise too
+        slope = abs(float(_turn(np.degrees(np.angle(hi) - np.angle(lo))))) / (2 * step)
+        moved = math.sqrt(2 * delta / curvature) if curvature > 0 else math.inf
+        return moved, slope, float(abs(hi - lo)) / (2 * step), curvature * a0
+
+    def turn_of(error: float, size: float) -> float:
+        return math.degrees(error / size) if error < size else math.inf
+
     grid_a = tuple(
-        tuple(bound(d, s) for d in np.abs(amplitude[:, j] - coarse[:, j]).tolist())
+        tuple(bound(d, s) + e for d, e in zip(np.abs(amplitude[:, j] - coarse[:, j]).tolist(), own[:, j].tolist()))
         for j, s in enumerate(largest.tolist())
     )
     grid_p = tuple(
-        tuple(max(bound(d, 0.0), f) if math.isfinite(f) else math.inf for d, f in zip(phase_change[:, j], floor[:, j]))
+        tuple(
+            max(bound(d, 0.0), f) + float(e) if math.isfinite(f) else math.inf
+            for d, f, e in zip(phase_change[:, j], floor[:, j], own_angle[:, j])
+        )
         for j in range(amplitude.shape[1])
     )
     theirs = damped_peaks(half.system, omega, coarse, damped)
@@ -94,21 +136,31 @@ def response_bounds(
         if match is None or abs(match.omega - p.omega) > 0.01 * p.omega:
             out.append((math.inf, math.inf, math.inf))  # the half mesh has no such peak: nothing is supported
             continue
-        at = np.abs(half.system.amplitudes([p.omega])[0][j])  # the amplitude there: the peak's round-off
+        there = np.abs(half.system.amplitudes([p.omega])[0][j])  # the amplitude there: the peak's round-off
+        e = at(p.omega)[j]
+        moved, slope, speed, bend = flat(p, e)  # the modal sum's floor (its eigh vectors) is not carried here
+        where = bound(match.omega - p.omega, p.omega) + moved
+        # the amplitude at the true extremum's ω: a maximum is flat there, a near-zero minimum is a V
+        shift = speed * where if p.kind == "anti-resonance" else 0.5 * bend * where**2
         out.append(
             (
-                bound(match.omega - p.omega, p.omega),
-                bound(match.amplitude - p.amplitude, max(p.amplitude, float(at))),
-                max(bound(float(_turn((match.phase or 0.0) - (p.phase or 0.0))), 0.0), angle(j, p.amplitude)),
+                where,
+                bound(match.amplitude - p.amplitude, max(p.amplitude, float(there))) + e + shift,
+                max(bound(float(_turn((match.phase or 0.0) - (p.phase or 0.0))), 0.0), angle(j, p.amplitude))
+                + turn_of(e, p.amplitude)
+                + slope * where,  # the lag at the true peak's ω
             )
         )
     steady = None
     if forcing is not None:
         theirs_now = half.system.steady_state(forcing.omega)
+        now = at(forcing.omega)
         steady = tuple(
             (
-                bound(a - b, float(largest[j])),
-                math.inf if ph is None or qh is None else max(bound(float(_turn(qh - ph)), 0.0), angle(j, a)),
+                bound(a - b, float(largest[j])) + now[j],
+                math.inf
+                if ph is None or qh is None
+                else max(bound(float(_turn(qh - ph)), 0.0), angle(j, a)) + turn_of(now[j], a),
             )
             for j, (a, b, ph, qh) in enumerate(
                 zip(forcing.amplitude, theirs_now.amplitude, forcing.phase, theirs_now.phase, strict=True)
