@@ -149,3 +149,16 @@ def test_a_phase_is_rounded_to_a_decimal_place():
             assert shown is None or right_angle(shown, float(truth)), (value, error, shown)
     assert rounded_angle(174.4502, 0.83) is None  # was printed as 200
     assert rounded_angle(-86.0635, 0.001) == -86.06 and rounded_angle(-86.0635, 0.004) == -86.1
+
+
+def test_a_maximum_far_from_every_mode_is_a_peak(printed):
+    """Resonances sit near the coupled natural frequencies (Gürgöze's roots, in the file's header); a
+    station's maximum between two modes is a peak (w(3L/4) at 30.198 rad/s, between 22.05 and 61.70)."""
+    answer, tables = printed
+    roots = (3.06684875, 3.83410730, 22.0475074, 61.7017670)
+    rows = tables["peaks"].rows
+    for name, kind, omega, *_ in rows:
+        if kind == "resonance" and omega is not None and omega < 70:
+            assert min(abs(omega - w) / w for w in roots) < 0.1, (name, omega)
+    far = [r for r in rows if r[0] == "w(3L/4)" and r[2] is not None and 29 < r[2] < 31]
+    assert [r[1] for r in far] == ["peak"]

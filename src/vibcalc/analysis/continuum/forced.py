@@ -68,6 +68,23 @@ class ModalSystem:
         return steady_state_of(self.amplitudes([omega])[0], omega)
 
 
+NEAR = 0.1  # a maximum within 10 % of a natural frequency is its resonance; farther, a peak
+
+
+def labelled(peaks: list, natural: Any) -> list:
+    """The damped maxima more than :data:`NEAR` from every natural frequency called ``peak``, not
+    ``resonance`` (a station's local maximum between two modes, as w(3L/4) at 30.2 rad/s of the forced
+    tuned-mass damper, between 22.05 and 61.70)."""
+    from vibcalc.analysis.response.frequency import Peak
+
+    out = []
+    for p in peaks:
+        far = all(abs(p.omega - w) > NEAR * w for w in natural if w > 0)
+        resonance = p.kind == "resonance" and math.isfinite(p.amplitude)
+        out.append(Peak(p.coordinate, "peak", p.omega, p.amplitude, p.phase) if resonance and far else p)
+    return out
+
+
 def signed(matrix: Any, signs: Any) -> Any:
     """``matrix`` (sparse) with each entry's magnitude and a sign drawn from ``signs``: the pattern of an
     entry-wise round-off."""
@@ -367,7 +384,7 @@ def member_response(
         phase=tuple(tuple(float(x) for x in phase[:, j]) for j in range(len(names))),
         natural=natural,
         damped=damped,
-        peaks=tuple(peaks),
+        peaks=tuple(labelled(peaks, natural_fe)),
         forcing=forcing,
     )
     element = element_name(member.kind, bool(member.shear))
