@@ -117,8 +117,9 @@ class DirectSystem:
         The LU's own round-off (ε·cond, ≈ εN⁴ relative: 1e-8 on the tuned-mass damper at 128 elements) is
         taken back by iterative refinement on a residual in extended precision; what is left is the round-off
         of the assembled K, M, C themselves, bounded by 10 ε per entry carried through the same LU:
-        10 |(K − Ω²M + iΩC)⁻¹ (S∘K − Ω² S∘M + iΩ S∘C) X̂| with S a fixed pattern of signs (measured: the
-        error of the 64- and 128-element models against the exact solution at most 0.13 of it)."""
+        10 |(K − Ω²M + iΩC)⁻¹ (S∘K − Ω² S∘M + iΩ S∘C) X̂| with S a fixed pattern of signs (measured on the
+        tuned-mass damper at Ω ≤ 1, where the elements' own error is below it: the 64-, 128- and
+        256-element models' error against the exact solution at most 0.017 of it)."""
         import numpy as np
         from scipy.sparse.linalg import splu
 
