@@ -38,6 +38,39 @@ def in_unit(omega: float | None, unit: str) -> float | None:
     return {"rad/s": omega, "hz": omega / (2 * math.pi), "rpm": omega * 60 / (2 * math.pi)}[unit]
 
 
+def shown_digits(omega: float, error: float) -> int:
+    """The significant digits of ω that its error bound supports: the last one's unit at least ten
+    times the error (at most 10, the tables' digits), and fewer while ω ± error round apart there (a
+    value near a rounding boundary: the limit could round either way).
+
+    >>> shown_digits(7.4469784952, 2.0e-9)
+    8
+    >>> shown_digits(269.3500884, 0.004)  # 269.4, but the limit may be 269.348: only 269 is sure
+    3
+    """
+    if error <= 0 or omega <= 0:
+        return 10
+    unit = 10 ** math.ceil(math.log10(10 * error))
+    digits = max(1, min(10, math.floor(math.log10(omega)) - round(math.log10(unit)) + 1))
+    while digits > 1 and f"{omega - error:.{digits}g}" != f"{omega + error:.{digits}g}":
+        digits -= 1
+    return digits
+
+
+def rounded(value, error: float):
+    """``value`` rounded to the digits its error bound supports (:func:`shown_digits`), None (unknown: "-")
+    where not even its first digit is; anything but a nonzero finite float as it is.
+
+    >>> rounded(1.23456789, 1e-6), rounded(180.0, 50.0)
+    (1.23457, None)
+    """
+    if not isinstance(value, float) or not math.isfinite(value) or value == 0.0:
+        return value
+    if not math.isfinite(error) or 10 * error > 10 ** math.floor(math.log10(abs(value))):
+        return None
+    return float(f"{value:.{shown_digits(abs(value), error)}g}")
+
+
 def plural(n: int, word: str) -> str:
     """'1 mode', '2 modes'."""
     return f"{n} {word}" + ("" if n == 1 else "s")
@@ -185,11 +218,15 @@ def modes_table(modes, unit: str) -> Table:
     ]
     rows = []
     for mode in modes:
-        row: list[Any] = [str(mode.index), mode.kind, in_unit(mode.omega, unit)]
+        error = getattr(mode, "omega_error", None)  # a numeric ω's bound: only the digits ω ± it share
+        bound = (lambda v, e: rounded(v, e)) if error is not None and mode.omega else (lambda v, e: v)
+        row: list[Any] = [str(mode.index), mode.kind, bound(in_unit(mode.omega, unit), in_unit(error, unit))]
         if unit == "rad/s":
-            row.append(mode.frequency_hz)
+            row.append(bound(mode.frequency_hz, in_unit(error, "hz")))
+        period = None if error is None or not mode.omega else 2 * math.pi * error / (mode.omega * (mode.omega - error))
         zeta_closed = mode.zeta_closed_form if mode.zeta is None else None
-        row += [mode.period, mode.zeta, mode.omega_d, mode.growth_rate, shown_eigenvalues(mode), mode.time_constant]
+        row += [bound(mode.period, period), mode.zeta, mode.omega_d, mode.growth_rate, shown_eigenvalues(mode)]
+        row.append(mode.time_constant)
         row += [unstable_closed_form(mode), zeta_closed]
         rows.append(tuple(row))
     return Table("modes", "natural frequencies", tuple(columns), tuple(rows))

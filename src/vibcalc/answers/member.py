@@ -10,6 +10,7 @@ from typing import Any
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
+from vibcalc.answers.blocks import rounded, shown_digits
 from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced, step_section
 from vibcalc.answers.running import check_mode_count, one_run
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
@@ -50,39 +51,6 @@ class MemberFrequencies(Answer):
         if self.member.convergence is not None:
             out.append(convergence_table(self.member))
         return out
-
-
-def shown_digits(omega: float, error: float) -> int:
-    """The significant digits of ω that its error bound supports: the last one's unit at least ten
-    times the error (at most 10, the tables' digits), and fewer while ω ± error round apart there (a
-    value near a rounding boundary: the limit could round either way).
-
-    >>> shown_digits(7.4469784952, 2.0e-9)
-    8
-    >>> shown_digits(269.3500884, 0.004)  # 269.4, but the limit may be 269.348: only 269 is sure
-    3
-    """
-    if error <= 0 or omega <= 0:
-        return 10
-    unit = 10 ** math.ceil(math.log10(10 * error))
-    digits = max(1, min(10, math.floor(math.log10(omega)) - round(math.log10(unit)) + 1))
-    while digits > 1 and f"{omega - error:.{digits}g}" != f"{omega + error:.{digits}g}":
-        digits -= 1
-    return digits
-
-
-def rounded(value, error: float):
-    """``value`` rounded to the digits its error bound supports (:func:`shown_digits`), None (unknown: "-")
-    where not even its first digit is; anything but a nonzero finite float as it is.
-
-    >>> rounded(1.23456789, 1e-6), rounded(180.0, 50.0)
-    (1.23457, None)
-    """
-    if not isinstance(value, float) or not math.isfinite(value) or value == 0.0:
-        return value
-    if not math.isfinite(error) or 10 * error > 10 ** math.floor(math.log10(abs(value))):
-        return None
-    return float(f"{value:.{shown_digits(abs(value), error)}g}")
 
 
 def supported(block, result):

@@ -1,7 +1,7 @@
 """The error bound of each number of a continuous member's ``response`` (:class:`ResponseBounds`): its
 change against the model with half the elements by ``freq``'s rule
 (:func:`~vibcalc.analysis.continuum.error_bound`), at least the round-off, so that each is printed to the
-digits it supports (:func:`~vibcalc.answers.member.rounded`)."""
+digits it supports (:func:`~vibcalc.answers.blocks.rounded`)."""
 
 from __future__ import annotations
 

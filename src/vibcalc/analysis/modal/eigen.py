@@ -168,17 +168,92 @@ def sparse_undamped_modes(
         w2 = rayleigh_refined(w2, vectors, diagonal, springs, stiffness / mass_scale)
     # in the layout M @ vectors has (C order): einsum's order of summation, so its last bit, follows the layout
     masses = np.einsum("ij,ij->j", vectors, np.ascontiguousarray(diagonal[:, None] * vectors))
+    from scipy import sparse
+
+    refined = springs is not None and stiffness is not None
+    bounds = eigenvalue_bounds(sparse.diags_array(diagonal), sparse.csr_array(K), w2, vectors, rayleigh=refined)
     out = []
     for j, value in enumerate(w2):
         vector = vectors[:, j]
         mass_norm = vector / np.sqrt(abs(masses[j]))
         mode = real_w2_mode(float(value), ZERO_TOLERANCE * scale)
+        if mode.omega:
+            mode.omega_error = omega_bound(float(value), float(bounds[j]))
         mode.shape = unit_largest(vector)
         mode.shape_mass_normalised = mass_norm * (1 if mass_norm @ mode.shape >= 0 else -1)
         mode.shape_mass_normalised = mode.shape_mass_normalised / np.sqrt(mass_scale)
         mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
         out.append(mode)
     return out[:count] if count is not None else out
+
+
+def eigenvalue_bounds(M, K, w2, vectors, rayleigh: bool = False):
+    """A bound on |λ − λ̂| for each computed pair (λ̂ = ``w2[j]``, φ = ``vectors[:, j]``) of K φ = λ M φ
+    (M, K numpy arrays or scipy.sparse; symmetric, M positive definite).
+
+    The symmetric-definite pencil's residual bound: some λ lies within ‖r‖_M⁻¹ / ‖φ‖_M of λ̂, r = Kφ − λ̂Mφ
+    (‖x‖²_M⁻¹ ≤ ‖x‖² / μ_min(M)), r computed in long double with its round-off γ(|K||φ| + |λ̂||M||φ|),
+    γ = (n + 1)·the long double's eps, added (in double, r's round-off alone would be ~n·eps·‖K‖‖φ‖, far
+    above the pair's own error); and the round-off of M and K's entries themselves (relative eps each, to
+    first order): eps·(|φ|ᵀ|K||φ| + |λ̂||φ|ᵀ|M||φ|) / φᵀMφ. ``rayleigh``: λ̂ is φ's Rayleigh quotient
+    (:func:`rayleigh_refined`), so Kato–Temple's ‖r‖²/gap (the gap to the neighbouring λ̂, less their
+    bounds) plus (n + 2)·eps·λ̂ for its sums, where that is smaller.
+
+    >>> import numpy as np
+    >>> float(eigenvalue_bounds(np.eye(1), np.array([[4.0]]), np.array([4.0]), np.ones((1, 1)))[0]) < 1e-14
+    True
+    """
+    import numpy as np
+
+    eps = float(np.finfo(float).eps)
+    V = np.asarray(vectors, dtype=float)
+    n = V.shape[0]
+    absolute = np.abs(V)
+    wide = np.longdouble
+    VL = V.astype(wide)
+    residual = (K.astype(wide) @ VL - (M.astype(wide) @ VL) * w2.astype(wide)[None, :]).astype(float)
+    MV = M @ V
+    absM, absK = abs(M), abs(K)
+    spread = absK @ absolute + (absM @ absolute) * np.abs(w2)[None, :]  # |K||φ| + |λ̂||M||φ|
+    data = eps * np.einsum("ij,ij->j", absolute, spread)
+    size = np.sqrt(np.abs(np.einsum("ij,ij->j", V, MV)))  # ‖φ‖_M
+    lowest = _lowest_mass(M)
+    wide_eps = float(np.finfo(wide).eps)
+    r = (np.linalg.norm(residual, axis=0) + (n + 1) * wide_eps * np.linalg.norm(spread, axis=0)) / np.sqrt(lowest)
+    bound = r / size + data / size**2
+    if not rayleigh or len(w2) < 2:
+        return bound
+    others = np.full(len(w2), np.inf)
+    lower, upper = w2[:-1] + bound[:-1], w2[1:] - bound[1:]
+    others[1:] = np.minimum(others[1:], w2[1:] - lower)
+    others[:-1] = np.minimum(others[:-1], upper - w2[:-1])
+    others[-1] = 0.0  # the next λ above the last one found is not known: no gap
+    temple = np.where(others > bound, (r / size) ** 2 / np.maximum(others - bound, 1e-300), np.inf)
+    return np.minimum(bound, temple + (n + 2) * eps * np.abs(w2) + data / size**2)
+
+
+def _lowest_mass(M) -> float:
+    """The smallest eigenvalue of M (a diagonal one's smallest entry)."""
+    import numpy as np
+
+    if hasattr(M, "tocoo") or not np.count_nonzero(M - np.diag(np.diag(M))):
+        return float(np.min(M.diagonal()))
+    return float(np.linalg.eigvalsh((M + M.T) / 2)[0])
+
+
+def omega_bound(w2: float, bound: float) -> float:
+    """The bound on ω = √λ̂ from one on λ̂ (:func:`eigenvalue_bounds`), with the square root's round-off;
+    inf where λ̂ − bound is not positive.
+
+    >>> omega_bound(4.0, 4e-10) < 1.01e-10
+    True
+    """
+    import math
+
+    if not w2 - bound > 0:
+        return math.inf
+    omega = math.sqrt(w2)
+    return omega - math.sqrt(w2 - bound) + 2 * 2.220446049250313e-16 * omega
 
 
 def real_w2_mode(w2: float, tol: float) -> ModeNumbers:
@@ -221,11 +296,14 @@ def undamped_modes(M, K, count: int | None = None) -> list[ModeNumbers]:
     )
     scale = max(w2_scale(M, K), largest)
     masses = np.einsum("ij,ij->j", vectors, M @ vectors)  # φᵀMφ of every mode at once
+    bounds = eigenvalue_bounds(M, K, w2, vectors) if symmetric else None
     out = []
     for j, value in enumerate(w2):
         vector = vectors[:, j]
         mass_norm = vector / np.sqrt(abs(masses[j]))
         mode = real_w2_mode(float(value), ZERO_TOLERANCE * scale)
+        if bounds is not None and mode.omega:
+            mode.omega_error = omega_bound(float(value), float(bounds[j]))
         mode.shape = unit_largest(vector)
         mode.shape_mass_normalised = mass_norm * (1 if mass_norm @ mode.shape >= 0 else -1)
         mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
@@ -237,7 +315,9 @@ __all__ = [
     "BANDED_FROM",
     "banded_eigh",
     "banded_lowest",
+    "eigenvalue_bounds",
     "largest_eigenvalue",
+    "omega_bound",
     "rayleigh_refined",
     "real_w2_mode",
     "sparse_banded_eigh",

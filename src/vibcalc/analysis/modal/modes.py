@@ -82,6 +82,7 @@ class Mode:
     # the signed magnitudes and this the phases in degrees, in (−90°, 90°]; None for a real shape
     shape_phase_deg: list | Floats | None = None
     omega_n: float | None = None  # undamped natural frequency from det(K − ω²M) = 0 [rad/s]
+    omega_error: float | None = None  # a bound on |ω − exact ω| [rad/s] of a numeric ω, where one is known
     modulus: float | None = None  # |s| of a damped (or circulatory) eigenvalue [rad/s]
     # the eigenvalues s [1/s] of the state matrix that belong to this mode: ±iω undamped, s and s̄ of a
     # damped pair, one real s (a real root is a mode of its own), s = 0 of a free direction
@@ -361,6 +362,8 @@ def modes_of_numbers(results: list, Nn, compact: bool = False) -> list[Mode]:
         if turned is not None:
             magnitudes, degrees = signed_magnitudes(turned)
             shape_list, phases = floats(magnitudes), floats(degrees)
+        normalised = None if r.shape_mass_normalised is None or Nn is not None else floats(r.shape_mass_normalised)
+        initial = None if state is None else Floats(state) if compact else _state_floats(state, shape, real_list)
         out.append(
             Mode(
                 i + 1,
@@ -370,16 +373,11 @@ def modes_of_numbers(results: list, Nn, compact: bool = False) -> list[Mode]:
                 omega_d=r.omega_d,
                 growth_rate=r.growth_rate,
                 shape=shape_list,
-                shape_mass_normalised=None
-                if r.shape_mass_normalised is None or Nn is not None
-                else floats(r.shape_mass_normalised),
-                initial_state=None
-                if state is None
-                else Floats(state)
-                if compact
-                else _state_floats(state, shape, real_list),
+                shape_mass_normalised=normalised,
+                initial_state=initial,
                 shape_phase_deg=phases,
                 omega_n=r.omega_n,
+                omega_error=r.omega_error,
                 modulus=r.modulus,
                 eigenvalues=tuple(complex(s) for s in r.eigenvalues),
             )

@@ -37,6 +37,7 @@ class ModeNumbers:
     # a real initial state (q, q') that excites this mode alone
     initial_state: np.ndarray | None = None
     omega_n: float | None = None  # undamped natural frequency, det(K − ω²M) = 0
+    omega_error: float | None = None  # a bound on |ω − the exact ω| (eigen.omega_bound), where one is known
     modulus: float | None = None  # |s| of the damped eigenvalue
     # the eigenvalues s of the state matrix [[0, I], [−M⁻¹K, −M⁻¹C]] that belong to this mode: ±iω of an
     # undamped one, the pair s, s̄ of a damped one, one real s of a real root, (0, 0) of a free direction
