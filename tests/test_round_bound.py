@@ -4,9 +4,10 @@ the table prints only the digits ω − bound and ω + bound share (the members'
 
 The truth is independent of vibcalc: the N-link pendulum of equal masses and links has M_ij = N − max(i,j) + 1
 (times m l²), K = diag(g (N − i + 1)) (times m g l), so ω² = λ g/l with λ the zeros of the Laguerre
-polynomial L_N, refined here by Newton's method in mpmath at 50 digits. At N = 97 the old table printed
-mode 89 as 50.66979232; the exact 50.66979232500… rounds to …33 (the N = 320 of the report: mode 291,
-91.39771415 for 91.397714144995…).
+polynomial L_N, refined here by Newton's method in mpmath at 50 digits. At N = 149 the old table printed
+mode 84 as 34.95342979; the exact 34.95342979500… rounds to …80 (the N = 320 of the report: mode 291,
+91.39771415 for 91.397714144995…). N = 40 and 100 the old code printed right; they check that the bound
+holds and keeps the digits.
 """
 
 from __future__ import annotations
@@ -69,7 +70,7 @@ def _check(n: int) -> None:
     assert sum(d >= 9 for d in digits) >= 0.9 * n
 
 
-@pytest.mark.parametrize("n", [40, 97, 100])
+@pytest.mark.parametrize("n", [40, 100, 149])
 def test_printed_pendulum_frequencies_are_the_exact_ones_rounded(n: int) -> None:
     _check(n)
 
