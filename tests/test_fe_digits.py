@@ -141,3 +141,39 @@ def test_derive_steps_table_prints_only_right_digits():
     for text, truth in zip(printed, _spring_mass_exact(6), strict=True):
         digits = len(text.replace(".", "").lstrip("0"))
         assert _printed_right(float(text), truth, digits), (text, truth)
+
+
+FORCED = (PROBLEMS / "cantilever-spring-mass.txt").read_text().replace("parameters:", "parameters: F0 = 1, w = 5,", 1)
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["simulate", "--until", "0.5", "--every", "0.5"],
+        ["response", "--points", "20"],
+        ["verify"],
+    ],
+    ids=["simulate", "response", "verify"],
+)
+def test_motion_commands_modes_tables_print_only_right_digits(command, tmp_path):
+    # simulate, response and verify of a member beside lumped elements printed the same finite-element modes
+    # table unrounded (62.02677824 for 62.02677762…, a new user found): now freq's digits
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    text = (PROBLEMS / "cantilever-spring-mass.txt").read_text()
+    if command[0] == "response":  # a tip force to respond to
+        text = FORCED.replace("ends clamped free", "ends clamped free with force F0*cos(w*t) at L", 1)
+        assert "with force" in text
+    path = tmp_path / "csm.txt"
+    path.write_text(text, encoding="utf-8")
+    out = CliRunner().invoke(app, [command[0], "--format", "tsv", str(path), *command[1:], "--timeout", "3600"])
+    assert out.exit_code == 0, out.output
+    lines = out.stdout.splitlines()
+    header = next(i for i, line in enumerate(lines) if line.startswith("mode\t"))
+    column = lines[header].split("\t").index("omega_rad_s")
+    printed = [lines[header + 1 + j].split("\t")[column] for j in range(6)]
+    for text_, truth in zip(printed, _spring_mass_exact(6), strict=True):
+        digits = len(text_.replace(".", "").lstrip("0"))
+        assert _printed_right(float(text_), truth, digits), (command[0], text_, truth)

@@ -80,7 +80,7 @@ def supported(block, result):
 
     from vibcalc.analysis import continuum as ct
 
-    if getattr(block, "key", None) != "modes" or result.convergence is None:
+    if getattr(block, "key", None) != "modes" or result is None or result.convergence is None:
         return block
     errors = dict(zip(range(result.rigid + 1, len(result.modes) + 1), result.convergence.error_estimates, strict=False))
     keys = [c.key for c in block.columns]

@@ -13,7 +13,7 @@ from typing import Any
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
-from vibcalc.answers.member import continuum_section, member_damping, member_notes, method_notes
+from vibcalc.answers.member import continuum_section, member_damping, member_notes, method_notes, supported
 from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced
 from vibcalc.working.answer_notes import Note, NoteKind
 
@@ -70,7 +70,8 @@ class MemberSimulatedMotion(Answer):
         from vibcalc.document import Note as Sentence
 
         r = self.motion.response
-        out = [b.modes_table(self.findings.modes, unit), *method_notes(self.member), *motion_tables(r)]
+        modes = supported(b.modes_table(self.findings.modes, unit), self.member)  # the digits the mesh supports
+        out = [modes, *method_notes(self.member), *motion_tables(r)]
         out.append(Sentence(method_words(self.motion)))
         if r.conservative and r.energy_drift is not None:
             relative = f", {r.energy_relative_drift:.3g} of the motion's energy" if r.energy_relative_drift else ""

@@ -17,6 +17,7 @@ from vibcalc.answers.member import (
     member_damping,
     member_notes,
     method_notes,
+    supported,
     supported_response,
 )
 from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced, findings, gather
@@ -319,7 +320,7 @@ class MemberForcedResponse(Answer):
 
     def blocks(self, unit: str) -> list:
         return [
-            b.modes_table(self.findings.modes, unit),
+            supported(b.modes_table(self.findings.modes, unit), self.member),  # the digits the mesh supports
             *method_notes(self.member),
             *_method(self.forced),
             *(supported_response(block, self.forced.bounds) for block in response_blocks(self.forced.response)),

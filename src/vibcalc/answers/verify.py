@@ -69,13 +69,15 @@ class Verification(Answer):
         }
 
     def blocks(self, unit: str) -> list:
+        from vibcalc.answers.member import supported
         from vibcalc.document import Verdict
 
         findings = self.frequencies.findings
         text = "all modes agree with the simulation" if self.all_agree else "some modes disagree with the simulation"
         return [
             *b.equilibria(findings.statics),
-            *b.modal_blocks(findings, unit),
+            # a member's finite-element ω to the digits its convergence supports, as freq prints them
+            *(supported(block, getattr(self.frequencies, "member", None)) for block in b.modal_blocks(findings, unit)),
             self._table(),
             Verdict(self.all_agree, text),
         ]
