@@ -123,16 +123,14 @@ def test_timoshenko_pinned_elements_against_the_closed_form():
             assert abs(now) <= abs(before) / 3, (j, changes)
 
 
-def test_derive_steps_table_prints_only_right_digits():
-    # `derive --show-steps` printed the finite elements' ω to 10 digits (22.99911438 for 22.99911435…): its
-    # modes table now keeps to the digits the convergence table supports, as freq's does
+def _assert_modes_table_right(args: list[str]) -> None:
+    """Run the command line on ``args`` (TSV) and check every ω its modes table prints against the
+    spring-mass frequency equation (mpmath): the exact root rounded to the digits printed."""
     from typer.testing import CliRunner
 
     from vibcalc.cli import app
 
-    out = CliRunner().invoke(
-        app, ["derive", "--show-steps", "--format", "tsv", str(PROBLEMS / "cantilever-spring-mass.txt")]
-    )
+    out = CliRunner().invoke(app, args)
     assert out.exit_code == 0, out.output
     lines = out.stdout.splitlines()
     header = next(i for i, line in enumerate(lines) if line.startswith("mode\t"))
@@ -140,10 +138,15 @@ def test_derive_steps_table_prints_only_right_digits():
     printed = [lines[header + 1 + j].split("\t")[column] for j in range(6)]
     for text, truth in zip(printed, _spring_mass_exact(6), strict=True):
         digits = len(text.replace(".", "").lstrip("0"))
-        assert _printed_right(float(text), truth, digits), (text, truth)
+        assert _printed_right(float(text), truth, digits), (args[0], text, truth)
 
 
-FORCED = (PROBLEMS / "cantilever-spring-mass.txt").read_text().replace("parameters:", "parameters: F0 = 1, w = 5,", 1)
+def test_derive_steps_table_prints_only_right_digits():
+    # `derive --show-steps` printed the finite elements' ω to 10 digits (22.99911438 for 22.99911435…): its
+    # modes table now keeps to the digits the convergence table supports, as freq's does
+    _assert_modes_table_right(
+        ["derive", "--show-steps", "--format", "tsv", str(PROBLEMS / "cantilever-spring-mass.txt")]
+    )
 
 
 @pytest.mark.parametrize(
@@ -158,22 +161,11 @@ FORCED = (PROBLEMS / "cantilever-spring-mass.txt").read_text().replace("paramete
 def test_motion_commands_modes_tables_print_only_right_digits(command, tmp_path):
     # simulate, response and verify of a member beside lumped elements printed the same finite-element modes
     # table unrounded (62.02677824 for 62.02677762…, a new user found): now freq's digits
-    from typer.testing import CliRunner
-
-    from vibcalc.cli import app
-
     text = (PROBLEMS / "cantilever-spring-mass.txt").read_text()
     if command[0] == "response":  # a tip force to respond to
-        text = FORCED.replace("ends clamped free", "ends clamped free with force F0*cos(w*t) at L", 1)
-        assert "with force" in text
+        text = text.replace("parameters:", "parameters: F0 = 1, w = 5,", 1)
+        text = text.replace("ends clamped free", "ends clamped free with force F0*cos(w*t) at L", 1)
+        assert "with force" in text and "F0 = 1" in text
     path = tmp_path / "csm.txt"
     path.write_text(text, encoding="utf-8")
-    out = CliRunner().invoke(app, [command[0], "--format", "tsv", str(path), *command[1:], "--timeout", "3600"])
-    assert out.exit_code == 0, out.output
-    lines = out.stdout.splitlines()
-    header = next(i for i, line in enumerate(lines) if line.startswith("mode\t"))
-    column = lines[header].split("\t").index("omega_rad_s")
-    printed = [lines[header + 1 + j].split("\t")[column] for j in range(6)]
-    for text_, truth in zip(printed, _spring_mass_exact(6), strict=True):
-        digits = len(text_.replace(".", "").lstrip("0"))
-        assert _printed_right(float(text_), truth, digits), (command[0], text_, truth)
+    _assert_modes_table_right([command[0], "--format", "tsv", str(path), *command[1:], "--timeout", "3600"])
