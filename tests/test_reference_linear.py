@@ -432,6 +432,18 @@ def test_item9a_stiff_link():
     doc = freq("stiff-link")
     assert [md["kind"] for md in doc["modes"]] == ["oscillatory", "oscillatory"]
     assert omegas(doc) == pytest.approx(sorted(want), rel=1e-6)
+    # the JSON's bound holds against the closed form ω² = K + k/2 ∓ √(K² + k²/4) (m = 1): ω₁ is eigh's √50,
+    # 8.8e-10 from the exact 7.0710678110, which only the bound says
+    import mpmath
+
+    with mpmath.workdps(40):
+        K, k = mpmath.mpf(10) ** 11, mpmath.mpf(100)
+        exact = [
+            mpmath.sqrt(K + k / 2 - mpmath.sqrt(K**2 + k**2 / 4)),
+            mpmath.sqrt(K + k / 2 + mpmath.sqrt(K**2 + k**2 / 4)),
+        ]
+        for md, w in zip(doc["modes"], exact, strict=True):
+            assert abs(mpmath.mpf(md["omega_rad_s"]) - w) <= md["omega_error_rad_s"] < 1e-6
 
 
 def test_item9a_mems_resonator():

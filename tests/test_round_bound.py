@@ -17,8 +17,10 @@ import numpy as np
 import pytest
 from conftest import PROBLEMS_DIR
 
+from vibcalc.answers.blocks import shown_digits
 from vibcalc.answers.freq import frequencies
 from vibcalc.lang.build import load
+from vibcalc.render.text import number
 
 PENDULUM = (PROBLEMS_DIR / "n-link-pendulum.txt").read_text(encoding="utf-8")  # m = 1, l = 1, g = 9.81
 
@@ -42,7 +44,7 @@ def _laguerre_omegas(n: int) -> list[mpmath.mpf]:
 
 
 def _printed(value: float) -> str:
-    return f"{value:.10g}"  # the text table's digits
+    return number(value, 10)  # the plain table's text, trailing zeros and all
 
 
 def _correctly_rounded(printed: str, exact: mpmath.mpf) -> bool:
@@ -68,6 +70,9 @@ def _check(n: int) -> None:
         assert mode.omega_error < 1e-9 * mode.omega
     digits = [len(_printed(row[2]).replace(".", "").lstrip("0")) for row in table.rows]
     assert sum(d >= 9 for d in digits) >= 0.9 * n
+    # every bounded digit is printed, trailing zeros too: the text's digits are the bound's (N = 40's mode 20,
+    # 15.68317000, was printed 15.68317, as if it had seven)
+    assert digits == [shown_digits(mode.omega, mode.omega_error) for mode in answer.modes]
 
 
 @pytest.mark.parametrize("n", [40, 100, 149])
@@ -78,3 +83,29 @@ def test_printed_pendulum_frequencies_are_the_exact_ones_rounded(n: int) -> None
 @pytest.mark.slow
 def test_the_320_link_pendulum_prints_only_right_digits() -> None:
     _check(320)
+
+
+def test_exact_entries_carry_no_rounding_term() -> None:
+    """stiff-link's M and K (1, 100, 1e11) are floats exactly, so no rounding of the entries is bounded: the old
+    bound counted one (eps·K ≈ 2e-5 on ω²) and printed ω₁ as 7.0711. The truth is the closed form
+    ω² = K + k/2 ∓ √(K² + k²/4) (m = 1) in mpmath."""
+    text = (PROBLEMS_DIR / "stiff-link.txt").read_text(encoding="utf-8")
+    answer = frequencies(load(text, "stiff-link.txt"), timeout=900)
+    table = next(block for block in answer.blocks("rad/s") if getattr(block, "key", None) == "modes")
+    with mpmath.workdps(40):
+        K, k = mpmath.mpf(10) ** 11, mpmath.mpf(100)
+        root = mpmath.sqrt(K**2 + k**2 / 4)
+        exact = [mpmath.sqrt(K + k / 2 - root), mpmath.sqrt(K + k / 2 + root)]
+    for row, mode, w in zip(table.rows, answer.modes, exact, strict=True):
+        assert abs(mpmath.mpf(mode.omega) - w) <= mode.omega_error
+        assert _correctly_rounded(_printed(row[2]), w)
+    assert len(_printed(table.rows[0][2]).replace(".", "")) >= 6
+
+
+def test_a_decimal_entry_keeps_its_rounding_term() -> None:
+    """k = 0.1 is no float: its rounding is bounded (the bound is larger than with k = 1/8, a float exactly)."""
+    base = "coordinates: x\nparameters: m = 1, k = {}\nmass m at x\nspring k stretch x\n"
+    decimal = frequencies(load(base.format("0.1"), "a.txt"), timeout=60).modes[0]
+    dyadic = frequencies(load(base.format("0.125"), "b.txt"), timeout=60).modes[0]
+    assert decimal.omega_error / decimal.omega > 1e-17
+    assert dyadic.omega_error / dyadic.omega < decimal.omega_error / decimal.omega

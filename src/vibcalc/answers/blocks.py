@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from vibcalc.document import Column, Equations, Matrix, Note, Statement, Summary, Table
+from vibcalc.document import Column, Equations, Matrix, Note, Shown, Statement, Summary, Table
 from vibcalc.steps import symbol_text
 
 UNIT_COLUMNS = {  # unit → (plain key, label, unit)
@@ -61,14 +61,17 @@ def rounded(value, error: float):
     """``value`` rounded to the digits its error bound supports (:func:`shown_digits`), None (unknown: "-")
     where not even its first digit is; anything but a nonzero finite float as it is.
 
-    >>> rounded(1.23456789, 1e-6), rounded(180.0, 50.0)
-    (1.23457, None)
+    The number is :class:`~vibcalc.document.Shown`: it carries its digits, and the tables print all of them.
+
+    >>> rounded(1.23456789, 1e-6), rounded(180.0, 50.0), rounded(15.683170001, 1e-9).digits
+    (1.23457, None, 10)
     """
     if not isinstance(value, float) or not math.isfinite(value) or value == 0.0:
         return value
     if not math.isfinite(error) or 10 * error > 10 ** math.floor(math.log10(abs(value))):
         return None
-    return float(f"{value:.{shown_digits(abs(value), error)}g}")
+    digits = shown_digits(abs(value), error)
+    return Shown(float(f"{value:.{digits}g}"), digits)
 
 
 def plural(n: int, word: str) -> str:

@@ -13,6 +13,7 @@ from vibcalc.answers.answer import Answer
 from vibcalc.answers.blocks import rounded, shown_digits
 from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced, step_section
 from vibcalc.answers.running import check_mode_count, one_run
+from vibcalc.document import Shown
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.working.answer_notes import Note, NoteKind
 
@@ -70,7 +71,11 @@ def rounded_angle(value, error: float):
     decimals = min(places, max(0, math.floor(-math.log10(2 * error)))) if error > 0 else places
     while decimals >= 0 and round(value - error, decimals) != round(value + error, decimals):
         decimals -= 1
-    return None if decimals < 0 else round(value, decimals) + 0.0
+    if decimals < 0:
+        return None
+    near = round(value, decimals) + 0.0
+    digits = decimals + math.floor(math.log10(abs(near))) + 1 if near else 0
+    return Shown(near, digits) if digits >= 1 else near  # its digits: 174.40 keeps its 0
 
 
 def supported(block, result):
@@ -90,7 +95,8 @@ def supported(block, result):
         if method == ct.ELEMENTS and mode.omega and mode.index in errors:
             digits = shown_digits(mode.omega, errors[mode.index])
             row = tuple(
-                float(f"{v:.{digits}g}") if i in numbers and isinstance(v, float) else v for i, v in enumerate(row)
+                Shown(float(f"{v:.{digits}g}"), digits) if i in numbers and isinstance(v, float) else v
+                for i, v in enumerate(row)
             )
         rows.append(row)
     return replace(block, rows=tuple(rows))

@@ -271,8 +271,10 @@ class Modal:
         return out
 
     def quiet(self, unit: str) -> list[str]:
-        """``-q``: one frequency a line in the unit (|s| of a damped pair); a mode that does not oscillate — an
+        """``-q``: one frequency a line in the unit (|s| of a damped pair), to the digits its bound supports
+        where it has one (as the modes table); a mode that does not oscillate — an
         unstable one, a real root s — prints its rate negated, −|s|; nan without a value."""
+        from vibcalc.answers.blocks import rounded
         from vibcalc.render import text as tx
 
         lines = []
@@ -286,6 +288,9 @@ class Modal:
                 lines.append(quiet_expression(-mode.closed_form if mode.kind == "unstable" else mode.closed_form))
             elif value is None:
                 lines.append("nan")
+            elif mode.omega and getattr(mode, "omega_error", None) is not None:  # the digits its bound supports
+                shown = rounded(value, tx.in_unit(mode.omega_error, unit) or 0.0)
+                lines.append("nan" if shown is None else repr(float(f"{shown:.12g}")))
             else:
                 lines.append(repr(float(f"{value:.12g}")))
         return lines

@@ -222,8 +222,10 @@ def _supported(result, k: int, i: int) -> float | None:
     if result.errors is None or omega is None or not result.errors[k, i]:
         return omega
     from vibcalc.answers.member import shown_digits
+    from vibcalc.document import Shown
 
-    return float(f"{omega:.{shown_digits(omega, float(result.errors[k, i]))}g}")
+    digits = shown_digits(omega, float(result.errors[k, i]))
+    return Shown(float(f"{omega:.{digits}g}"), digits)
 
 
 def _swept(result) -> Note:

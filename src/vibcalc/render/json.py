@@ -99,6 +99,7 @@ def mode(mode, unit: str) -> dict:
         "index": mode.index,
         "kind": mode.kind,
         "omega_rad_s": finite(mode.omega),
+        "omega_error_rad_s": finite(getattr(mode, "omega_error", None)),
         "f_hz": finite(mode.frequency_hz),
         "rpm": finite(tx.in_unit(mode.omega, "rpm")),
         "frequency": {"value": finite(tx.in_unit(mode.omega, unit)), "unit": unit},

@@ -10,6 +10,8 @@ from typing import Any
 
 import sympy as sp
 
+from vibcalc.document import Shown
+
 GREEK = dict(
     zip(
         "alpha beta gamma delta epsilon zeta eta theta iota kappa lambda mu nu xi omicron pi rho sigma "
@@ -49,10 +51,20 @@ def value_text(value, fmt=None) -> str:
 
 
 def number(value: float | None, digits: int = 6) -> str:
+    """A number to ``digits`` significant digits; a :class:`~vibcalc.document.Shown` one to the digits its
+    bound supports (no more than ``digits``), trailing zeros kept, so the digits shown are the digits known.
+
+    >>> from vibcalc.document import Shown
+    >>> number(15.68317, 10), number(Shown(15.68317, 10), 10), number(Shown(250.0, 2), 10), number(Shown(250.0, 3), 10)
+    ('15.68317', '15.68317000', '2.5e+02', '250')
+    """
     if value is None:
         return "-"
     if value == 0:
         return "0"
+    if isinstance(value, Shown):
+        text = f"{value:#.{min(digits, value.digits)}g}"
+        return text[:-1] if text.endswith(".") else text.replace(".e", "e")
     return f"{value:.{digits}g}"
 
 
@@ -363,7 +375,7 @@ def cell_text(column, value, expr_fmt=compact, digits: int | None = None) -> str
     if column.kind == "number":
         if isinstance(value, sp.Basic) and not value.is_number:
             return expr_fmt(value)
-        return number(float(value), digits or column.digits)
+        return number(value if isinstance(value, Shown) else float(value), digits or column.digits)
     if column.kind == "expr":
         if isinstance(value, float):
             return number(value, 12)

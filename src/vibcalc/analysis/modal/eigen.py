@@ -187,7 +187,7 @@ def sparse_undamped_modes(
     return out[:count] if count is not None else out
 
 
-def eigenvalue_bounds(M, K, w2, vectors, rayleigh: bool = False):
+def eigenvalue_bounds(M, K, w2, vectors, rayleigh: bool = False, exact: bool = False):
     """A bound on |λ − λ̂| for each computed pair (λ̂ = ``w2[j]``, φ = ``vectors[:, j]``) of K φ = λ M φ
     (M, K numpy arrays or scipy.sparse; symmetric, M positive definite).
 
@@ -215,8 +215,8 @@ def eigenvalue_bounds(M, K, w2, vectors, rayleigh: bool = False):
     MV = M @ V
     absM, absK = abs(M), abs(K)
     spread = absK @ absolute + (absM @ absolute) * np.abs(w2)[None, :]  # |K||φ| + |λ̂||M||φ|
-    data = eps * np.einsum("ij,ij->j", absolute, spread)
     size = np.sqrt(np.abs(np.einsum("ij,ij->j", V, MV)))  # ‖φ‖_M
+    data = np.zeros_like(size) if exact else eps * np.einsum("ij,ij->j", absolute, spread)
     lowest = _lowest_mass(M)
     wide_eps = float(np.finfo(wide).eps)
     r = (np.linalg.norm(residual, axis=0) + (n + 1) * wide_eps * np.linalg.norm(spread, axis=0)) / np.sqrt(lowest)
@@ -270,9 +270,10 @@ def real_w2_mode(w2: float, tol: float) -> ModeNumbers:
     return ModeNumbers("oscillatory", omega, omega_n=omega, eigenvalues=(complex(0, omega), complex(0, -omega)))
 
 
-def undamped_modes(M, K, count: int | None = None) -> list[ModeNumbers]:
+def undamped_modes(M, K, count: int | None = None, exact: bool = False) -> list[ModeNumbers]:
     """The modes of the symmetric (or, in M⁻¹K, non-symmetric) undamped problem, ascending in ω²; with
-    ``count``, the lowest ``count`` (solved for alone from :data:`BANDED_FROM` coordinates on)."""
+    ``count``, the lowest ``count`` (solved for alone from :data:`BANDED_FROM` coordinates on). ``exact``:
+    M and K hold the problem's entries without rounding (:func:`eigenvalue_bounds`)."""
     import numpy as np
 
     n = M.shape[0]
@@ -296,7 +297,7 @@ def undamped_modes(M, K, count: int | None = None) -> list[ModeNumbers]:
     )
     scale = max(w2_scale(M, K), largest)
     masses = np.einsum("ij,ij->j", vectors, M @ vectors)  # φᵀMφ of every mode at once
-    bounds = eigenvalue_bounds(M, K, w2, vectors) if symmetric else None
+    bounds = eigenvalue_bounds(M, K, w2, vectors, exact=exact) if symmetric else None
     out = []
     for j, value in enumerate(w2):
         vector = vectors[:, j]

@@ -303,7 +303,12 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
     C = su.to_numpy(lin.damping_matrix, values)
     G = su.to_numpy(lin.gyroscopic_matrix, values)
     try:
-        results: list = modal_analysis(M, K, C + G if lin.damped else None, count=count)
+        exact = (
+            not lin.damped
+            and su.floats_exact(lin.mass_matrix, values)
+            and su.floats_exact(lin.stiffness_matrix, values)
+        )
+        results: list = modal_analysis(M, K, C + G if lin.damped else None, count=count, exact=exact)
     except ValueError as exc:
         negative = "negative" in str(exc)
         raise VibcalcError(
@@ -440,7 +445,7 @@ def _symmetric(K) -> bool:
     return bool(np.all(np.abs(K - K.T) <= 1e-12 * top))
 
 
-def modal_analysis(M, K, C=None, count: int | None = None) -> list[ModeNumbers]:
+def modal_analysis(M, K, C=None, count: int | None = None, exact: bool = False) -> list[ModeNumbers]:
     """Modes of M q̈ + C q̇ + K q = 0 sorted by natural frequency (unstable ones first, by growth).
 
     ``C`` holds damping and gyroscopic terms; ``K`` may be non-symmetric
@@ -450,6 +455,9 @@ def modal_analysis(M, K, C=None, count: int | None = None) -> list[ModeNumbers]:
     ``count``: the first ``count`` modes of that order only. A symmetric undamped system of
     :data:`BANDED_FROM` coordinates or more solves for those alone (the lowest ω², which is the same
     order); every other system is solved whole and cut.
+
+    ``exact``: M and K's floats are the problem's entries exactly (:func:`~vibcalc.analysis.support.floats_exact`),
+    so the frequencies' bounds carry no rounding of them (kept where the scaling below is not a power of two).
 
     >>> [round(md.omega, 6) for md in modal_analysis([[1.0]], [[4.0]])]
     [2.0]
@@ -464,10 +472,11 @@ def modal_analysis(M, K, C=None, count: int | None = None) -> list[ModeNumbers]:
     _check_mass(M)
     # scale to M of unit size: the answers do not change, the tolerances become relative
     mass_scale = float(np.max(np.abs(_mass_eigenvalues(M))))
+    exact = exact and math.frexp(mass_scale)[0] == 0.5  # dividing by a power of two rounds nothing
     M, K = M / mass_scale, K / mass_scale
     Cn = None if C is None else np.atleast_2d(np.asarray(C, dtype=float)) / mass_scale
     if Cn is None or not np.any(Cn):
-        out = undamped_modes(M, K, count) if _symmetric(K) else circulatory_modes(M, K)
+        out = undamped_modes(M, K, count, exact) if _symmetric(K) else circulatory_modes(M, K)
     else:
         out = state_space_modes(M, K, Cn)
         if _symmetric(K) and not np.any(Cn - Cn.T):  # no gyroscopic coupling: ω_n from det(K − ω²M)
