@@ -209,3 +209,73 @@ def test_a_wrong_answer_that_matches_no_mode_keeps_its_words():
     second = result.expectation.frequencies[1]
     assert second.verdict == ex.WRONG and second.matched_by is None
     assert "already matched" not in second.how and second.mode != result.expectation.frequencies[0].mode
+
+
+# ---- modes without a closed form: vibcalc's numbers at other values of the parameters ----------------------
+
+_TOP = "(I3*w3 {} sqrt(I3^2*w3^2 - 4*I1*m*g*l))/(2*I1)"  # the sleeping top's nutation and precession (Goldstein)
+
+
+@pytest.mark.parametrize("sign", ["-", "+"])
+def test_a_sleeping_tops_frequencies_are_right_without_a_closed_form(sign):
+    """heavy-top.txt has no closed form for its modes; the textbook's ω = (I₃ω₃ ± √(I₃²ω₃² − 4I₁mgl))/(2I₁) is
+    right, and said so only after vibcalc's numbers agree at random values of the parameters too."""
+    [check] = _check("heavy-top", [_TOP.format(sign)]).frequencies
+    assert check.closed_form is None
+    assert check.verdict == ex.RIGHT, check.how
+    assert "random values" in check.how
+
+
+@pytest.mark.parametrize("sign", ["-", "+"])
+def test_a_formula_right_only_at_the_files_values_is_wrong(sign):
+    """The new user's case: the top's formula times m is equal wherever m = 1, the file's value, and nowhere else.
+    With no closed form to compare with, it was called right at the file's values alone."""
+    [check] = _check("heavy-top", [_TOP.format(sign) + "*m"]).frequencies
+    assert check.verdict == ex.WRONG, check.how
+    assert "equal at the file's values, but at" in check.how
+
+
+_DISC = """title: thick disc rolling upright
+coordinates: psi, theta, phi, x, y
+parameters: m = 2, r = 0.3, g = 9.81, A = 0.06, C = 0.1, Omega = 5
+frame L rotations z psi, x theta
+frame D in L rotations y phi
+point G = (x, y, 0) + r*L.z
+body m at G frame D inertia (A, C, A)
+gravity g along (0, 0, -1)
+rolling D axis y radius r on ground
+about theta = 0
+steady phi' = Omega
+"""
+
+
+def test_a_rolling_discs_wobble_is_checked_at_other_values():
+    """The upright rolling disc's wobble, ω² = (Ω²C(C + mr²)/A − mgr)/(A + mr²) (Neĭmark and Fufaev; the
+    disc's polar moment C, diametral A): right; the same times m/2 (m = 2 in the file) wrong."""
+    from vibcalc.lang.build import load as load_text
+
+    problem = load_text(_DISC, "disc.txt")
+    wobble = "sqrt((Omega^2*C*(C + m*r^2)/A - m*g*r)/(A + m*r^2))"
+    [right] = answers.expected(problem, [wobble], None, None).expectation.frequencies
+    [wrong] = answers.expected(problem, [wobble + "*m/2"], None, None).expectation.frequencies
+    assert right.verdict == ex.RIGHT, right.how
+    assert wrong.verdict == ex.WRONG, wrong.how
+
+
+def test_an_equilibrium_found_in_numbers_leaves_a_formula_undecided():
+    """A spring pendulum whose rest angle solves a transcendental equation (found by Newton, at the file's values
+    only): a formula that equals ω there cannot be checked elsewhere, so it is not called right."""
+    from vibcalc.lang.build import load as load_text
+
+    text = (
+        "coordinates: theta\nparameters: m = 1, l = 1, g = 9.81, k = 7\n"
+        "point P = (l*sin(theta), -l*cos(theta))\nmass m at P\ngravity g\n"
+        "spring k stretch theta - 1\n"
+    )
+    problem = load_text(text, "p.txt")
+    analysis_answer = answers.expected(problem, ["1"], None, None).expectation.frequencies[0]
+    omega = analysis_answer.omega
+    # ω² = (m g l cos θ₀ + k)/(m l²) at the rest angle; written with the file's numbers as a formula in k
+    [check] = answers.expected(problem, [f"sqrt(k + {omega**2 - 7!r})"], None, None).expectation.frequencies
+    assert check.verdict == ex.UNDECIDED, check.how
+    assert "file's values only" in check.how

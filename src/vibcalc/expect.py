@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 import random
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -182,10 +183,17 @@ def _proved_equal(a, b, deadline: Deadline) -> bool:
 
 
 def _against_mode(
-    answer: Answer, mode, values: dict, deadline: Deadline, rng: random.Random, error: float = 0.0
+    answer: Answer,
+    mode,
+    values: dict,
+    deadline: Deadline,
+    rng: random.Random,
+    error: float = 0.0,
+    numbers_at: Callable[[dict], list[float] | None] | None = None,
 ) -> tuple[str, str]:
     """(verdict, how) of one answer against one mode; ``error``: how far vibcalc's ω may be from the
-    true one (a finite-element mode's estimate; 0 for an exact one)."""
+    true one (a finite-element mode's estimate; 0 for an exact one); ``numbers_at``: vibcalc's ω of every
+    mode at other values of the parameters (:func:`numbers_at`), for a mode without a closed form."""
     expr = answer.expr
     value = _number(expr, values) if not (expr.free_symbols - set(values)) else None
     omega = mode.omega
@@ -217,8 +225,8 @@ def _against_mode(
             return (RIGHT, "equal to vibcalc's closed form") if agree else (WRONG, "differs from vibcalc's closed form")
         return UNDECIDED, "a number cannot be compared with a closed form whose parameters have no values"
     if closed is None:
-        if value is not None and omega is not None:
-            return RIGHT, "equal at the file's values (vibcalc has no closed form to compare with)"
+        if value is not None and omega is not None:  # one point proves nothing: vibcalc's numbers at others
+            return _against_numbers(expr, numbers_at, values, rng)
         return UNDECIDED, "vibcalc has no closed form for this mode and there are no values to compare at"
     if mode.kind == "unstable":
         closed = sp.I * closed if not closed.has(sp.I) else closed
@@ -232,22 +240,103 @@ def _against_mode(
     return UNDECIDED, "neither the simplification nor the random points decided it"
 
 
+def _near(symbol: sp.Symbol, values: dict, rng: random.Random) -> sp.Rational:
+    """A random exact value within a factor 1.25 of the file's (where it has a nonzero one: a formula that holds
+    only on part of the parameters' range, such as a sleeping top's, is defined there), else :func:`_sample`."""
+    value = values.get(symbol)
+    if value is None or not getattr(value, "is_Rational", False) or value == 0:
+        return _sample(symbol, rng)
+    factor = sp.Rational(round(math.exp(rng.uniform(math.log(0.8), math.log(1.25))) * 10**6), 10**6)
+    return value * factor
+
+
+def _against_numbers(expr, numbers_at, values: dict, rng: random.Random) -> tuple[str, str]:
+    """(verdict, how) of an answer that equals a mode's ω at the file's values, where vibcalc has no closed
+    form: at random values of the parameters near the file's it must equal one of vibcalc's numeric ω there
+    too (a formula off by m/2 agrees wherever m = 2, and nowhere else); two analytic functions that agree on
+    an open set agree on the whole of its connected domain."""
+    if numbers_at is None:
+        return UNDECIDED, (
+            "equal at the file's values only: vibcalc has no closed form, and its numbers are for these values "
+            "alone (an equilibrium found in numbers, or no parameters), so a formula cannot be checked elsewhere"
+        )
+    symbols = sorted(expr.free_symbols | numbers_at.symbols, key=str)  # type: ignore[attr-defined]
+    defined = 0
+    for _ in range(SAMPLES):
+        point = {s: _near(s, values, rng) for s in symbols}
+        value, omegas = _number(expr, point), numbers_at(point)
+        if value is None or omegas is None or abs(value.imag) > NUMERIC_AGREEMENT * abs(value):
+            continue  # undefined there, or not an oscillation there
+        defined += 1
+        if not any(_close(value.real, w, NUMERIC_AGREEMENT) for w in omegas):
+            at = ", ".join(f"{s} = {float(v):.6g}" for s, v in point.items())
+            shown = ", ".join(f"{w:.10g}" for w in omegas) or "none"
+            return WRONG, f"equal at the file's values, but at {at} it is {_shown(value)}; vibcalc's ω there: {shown}"
+    if defined >= SAMPLES // 2:
+        return RIGHT, (
+            f"equal to vibcalc's numbers at the file's values and at {defined} random values of the parameters "
+            "(not proved: vibcalc has no closed form)"
+        )
+    return UNDECIDED, "equal at the file's values, but undefined at most random values of the parameters"
+
+
+def numbers_at(analysis: Analysis) -> Callable[[dict], list[float] | None] | None:
+    """vibcalc's numeric ω of every mode at other values of the parameters — the linearization in symbols
+    with those values, solved again — or None where the linearization holds the file's numbers (an
+    equilibrium found numerically or from a start, any number in the matrices) or no parameter at all. The
+    callable's ``symbols`` are the parameters it needs."""
+    from vibcalc.analysis import support as su
+    from vibcalc.errors import VibcalcError
+
+    try:
+        if analysis.search.chosen.how not in ("symbolic", "steady"):  # found at the file's values: valid there only
+            return None
+        lin = analysis.reduced
+    except VibcalcError:
+        return None
+    matrices = (lin.mass_matrix, lin.stiffness_matrix, lin.damping_matrix, lin.gyroscopic_matrix)
+    symbols = set().union(*(X.free_symbols for X in matrices))
+    if not symbols or not symbols <= set(analysis.problem.values) or any(X.has(sp.Float) for X in matrices):
+        return None
+
+    def at(point: dict) -> list[float] | None:
+        import numpy as np
+
+        from vibcalc.analysis.modal.modes import modal_analysis
+
+        try:
+            M, K, C, G = (su.to_numpy(X, point) for X in matrices)
+            if not all(np.all(np.isfinite(X)) for X in (M, K, C, G)):
+                return None
+            found = modal_analysis(M, K, C + G if lin.damped else None)
+        except (VibcalcError, ValueError, TypeError, ZeroDivisionError, np.linalg.LinAlgError):
+            return None
+        return [md.omega for md in found if md.omega]
+
+    at.symbols = symbols  # type: ignore[attr-defined]
+    return at
+
+
 def _shown(value: complex) -> str:
     return f"{value.real:.10g}" if value.imag == 0 else f"{value.real:.6g}{value.imag:+.6g}i"
 
 
-def _taken_match(answer: Answer, modes, taken: dict, values: dict, deadline: Deadline, rng: random.Random, errors):
+def _taken_match(
+    answer: Answer, modes, taken: dict, values: dict, deadline: Deadline, rng: random.Random, errors, numbers=None
+):
     """(mode, how) of the first mode an earlier answer already matched that this one is right against too,
     else None."""
     for mode in modes:
         if mode.index in taken:
-            verdict, how = _against_mode(answer, mode, values, deadline, rng, errors.get(mode.index, 0.0))
+            verdict, how = _against_mode(answer, mode, values, deadline, rng, errors.get(mode.index, 0.0), numbers)
             if verdict == RIGHT:
                 return mode, how
     return None
 
 
-def _frequencies(modes, values: dict, answers: list[Answer], deadline: Deadline, rng: random.Random, errors=None):
+def _frequencies(
+    modes, values: dict, answers: list[Answer], deadline: Deadline, rng: random.Random, errors=None, numbers=None
+):
     errors = errors or {}
     taken: dict[int, int] = {}  # mode index → the answer (1-based) that matched it
     checks = []
@@ -257,7 +346,7 @@ def _frequencies(modes, values: dict, answers: list[Answer], deadline: Deadline,
         for mode in modes:
             if mode.index in taken:
                 continue
-            verdict, how = _against_mode(answer, mode, values, deadline, rng, errors.get(mode.index, 0.0))
+            verdict, how = _against_mode(answer, mode, values, deadline, rng, errors.get(mode.index, 0.0), numbers)
             tried.append((mode, verdict, how))
             if verdict == RIGHT:
                 found = (mode, verdict, how)
@@ -266,12 +355,14 @@ def _frequencies(modes, values: dict, answers: list[Answer], deadline: Deadline,
         if found is None:
             undecided = [t for t in tried if t[1] == UNDECIDED]
             same_place = [t for t in tried if t[0].index == position + 1]
-            found = undecided[0] if undecided else (same_place or tried or [(None, WRONG, "")])[0]
+            # a mode it equals at the file's values but not elsewhere says the most
+            here = [t for t in tried if t[1] == WRONG and t[2].startswith("equal at the file's values, but")]
+            found = undecided[0] if undecided else (here or same_place or tried or [(None, WRONG, "")])[0]
             rest = "the other modes" if taken else "the modes"
             if found[0] is not None and found[1] == WRONG and len(tried) > 1:
                 found = (found[0], WRONG, f"equals none of {rest}; against mode {found[0].index}: {found[2]}")
             if found[1] == WRONG:  # the truth about an answer that repeats a mode already matched
-                again = _taken_match(answer, modes, taken, values, deadline, rng, errors)
+                again = _taken_match(answer, modes, taken, values, deadline, rng, errors, numbers)
                 if again is not None:
                     mode_taken, how_taken = again
                     matched_by = taken[mode_taken.index]
@@ -359,7 +450,9 @@ def check_answers(analysis: Analysis, answers: list[Answer], deadline: Deadline)
     energies = tuple(_energy(analysis, a, deadline, rng) for a in energy_answers)
     frequency_answers = [a for a in answers if a.option == "--expect"]
     frequencies, unanswered = (
-        _frequencies(analysis.modes, analysis.problem.values, frequency_answers, deadline, rng)
+        _frequencies(
+            analysis.modes, analysis.problem.values, frequency_answers, deadline, rng, numbers=numbers_at(analysis)
+        )
         if frequency_answers
         else ([], ())
     )
