@@ -16,42 +16,13 @@ the jets of L and of the rows, exact to rounding.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import sympy as sp
 
-
-@dataclass(frozen=True)
-class Jet:
-    """f, ∇f and ∇²f at a point (the variables x = (q, q̇))."""
-
-    value: float
-    gradient: np.ndarray
-    hessian: np.ndarray
-
-    def __add__(self, other: Jet) -> Jet:
-        return Jet(self.value + other.value, self.gradient + other.gradient, self.hessian + other.hessian)
-
-    def __sub__(self, other: Jet) -> Jet:
-        return Jet(self.value - other.value, self.gradient - other.gradient, self.hessian - other.hessian)
-
-    def scaled(self, c: float) -> Jet:
-        """c f."""
-        return Jet(c * self.value, c * self.gradient, c * self.hessian)
-
-    def times(self, other: Jet) -> Jet:
-        """f g."""
-        a, b = self, other
-        outer = np.outer(a.gradient, b.gradient)
-        return Jet(
-            a.value * b.value,
-            a.value * b.gradient + b.value * a.gradient,
-            a.value * b.hessian + b.value * a.hessian + outer + outer.T,
-        )
+from vibcalc.numeric.jet import DERIVATIVES, Jet, applied
 
 
 class NotNumeric(ValueError):
@@ -59,17 +30,8 @@ class NotNumeric(ValueError):
     function vibcalc does not differentiate numerically)."""
 
 
-def _apply(a: Jet, f0: float, f1: float, f2: float) -> Jet:
-    """φ(f) from φ, φ′, φ″ at f's value."""
-    return Jet(f0, f1 * a.gradient, f1 * a.hessian + f2 * np.outer(a.gradient, a.gradient))
-
-
 _FUNCTIONS: dict[Any, Callable[[float], tuple[float, float, float]]] = {
-    sp.sin: lambda x: (math.sin(x), math.cos(x), -math.sin(x)),
-    sp.cos: lambda x: (math.cos(x), -math.sin(x), -math.cos(x)),
-    sp.tan: lambda x: (math.tan(x), 1 / math.cos(x) ** 2, 2 * math.tan(x) / math.cos(x) ** 2),
-    sp.exp: lambda x: (math.exp(x), math.exp(x), math.exp(x)),
-    sp.log: lambda x: (math.log(x), 1 / x, -1 / x**2),
+    getattr(sp, name): derivatives for name, derivatives in DERIVATIVES.items()
 }
 
 
@@ -148,18 +110,18 @@ class JetPoint:
                 return self.jet(sp.exp(expr.args[1] * sp.log(expr.args[0])))
             a = base.value
             if exponent == 2:
-                return _apply(base, a * a, 2 * a, 2.0)
+                return applied(base, a * a, 2 * a, 2.0)
             if a == 0 and exponent < 2 and exponent != 1:
                 raise NotNumeric(f"{sp.sstr(expr)} has no derivative where its base is 0")
             if a < 0 and exponent != int(exponent):
                 raise NotNumeric(f"{sp.sstr(expr)} is not real there")
             p = exponent
-            return _apply(base, a**p, p * a ** (p - 1), p * (p - 1) * a ** (p - 2))
+            return applied(base, a**p, p * a ** (p - 1), p * (p - 1) * a ** (p - 2))
         for function, derivatives in _FUNCTIONS.items():
             if isinstance(expr, function):
                 inner = self.jet(expr.args[0])
                 try:
-                    return _apply(inner, *derivatives(inner.value))
+                    return applied(inner, *derivatives(inner.value))
                 except (ValueError, ZeroDivisionError):
                     raise NotNumeric(f"{sp.sstr(expr)} has no value there") from None
         if isinstance(expr, sp.Derivative):
