@@ -35,7 +35,7 @@ def _omega_squared(M, K):
     return np.linalg.eigvalsh(L_inv @ K @ L_inv.T)
 
 
-@pytest.mark.parametrize("n", [1, 2, 5, 10, 40])
+@pytest.mark.parametrize("n", [1, 2, 5, 10, 40, 320])
 def test_pendulum_matrices_are_the_hand_built_ones(n):
     m, l, g = 1.0, 1.0, 9.81
     problem = _read(PENDULUM, {"N": str(n)})
