@@ -213,3 +213,40 @@ def test_random_chains_agree_with_the_general_route(stiffnesses, data):
     M_general, K_general = _general_route_matrices(text, q0)
     np.testing.assert_allclose(M, M_general, rtol=1e-13)
     np.testing.assert_allclose(K, K_general, rtol=1e-12, atol=1e-12 * float(np.abs(K_general).max()))
+
+
+def _bundled_in_the_subset() -> list[Path]:
+    found = []
+    for path in sorted((ROOT / "problems").glob("*.txt")):
+        try:
+            _read(path.read_text())
+        except OutsideSubset:
+            continue
+        found.append(path)
+    return found
+
+
+BUNDLED_IN_THE_SUBSET = _bundled_in_the_subset()
+
+
+def test_the_subset_holds_the_bundled_pendulums_and_chains():
+    names = {path.name for path in BUNDLED_IN_THE_SUBSET}
+    assert {"n-link-pendulum.txt", "spring-chain-loop.txt", "double-pendulum.txt", "triple-pendulum.txt"} <= names
+
+
+@pytest.mark.parametrize("path", BUNDLED_IN_THE_SUBSET, ids=lambda p: p.name)
+def test_every_bundled_problem_it_reads_agrees_with_the_general_route(path):
+    text = path.read_text()
+    problem = _read(text)
+    n = len(problem.coordinates)
+    for q0 in ([0.0] * n, [0.3 - 0.17 * i for i in range(n)]):
+        try:
+            M, _, K = at(problem, q0)
+        except OutsideSubset:
+            # no derivative there (a spring of zero length at the reference configuration): nor has sympy's
+            with pytest.raises(TypeError):  # sympy's second derivative there is zoo (complex infinity)
+                _general_route_matrices(text, q0)
+            continue
+        M_general, K_general = _general_route_matrices(text, q0)
+        np.testing.assert_allclose(M, M_general, rtol=1e-12, atol=1e-13 * max(1e-300, float(np.abs(M_general).max())))
+        np.testing.assert_allclose(K, K_general, rtol=1e-11, atol=1e-12 * max(1e-300, float(np.abs(K_general).max())))
