@@ -250,3 +250,30 @@ def test_every_bundled_problem_it_reads_agrees_with_the_general_route(path):
         M_general, K_general = _general_route_matrices(text, q0)
         np.testing.assert_allclose(M, M_general, rtol=1e-12, atol=1e-13 * max(1e-300, float(np.abs(M_general).max())))
         np.testing.assert_allclose(K, K_general, rtol=1e-11, atol=1e-12 * max(1e-300, float(np.abs(K_general).max())))
+
+
+def _expressions(depth: int) -> st.SearchStrategy[str]:
+    """Expression text over the coordinates x, y and a parameter c, whose functions stay real and finite."""
+    leaves = st.sampled_from(["x", "y", "c", "2", "0.5", "3/4"])
+    if depth == 0:
+        return leaves
+    inner = _expressions(depth - 1)
+    return st.one_of(
+        leaves,
+        st.tuples(inner, st.sampled_from(["+", "-", "*"]), inner).map(lambda t: f"({t[0]} {t[1]} {t[2]})"),
+        st.tuples(inner, inner).map(lambda t: f"({t[0]})/(({t[1]})^2 + 1)"),
+        st.tuples(inner, st.sampled_from(["2", "3"])).map(lambda t: f"({t[0]})^{t[1]}"),
+        st.tuples(st.sampled_from(["sin", "cos", "exp"]), inner).map(lambda t: f"{t[0]}({t[1]}/4)"),
+        inner.map(lambda e: f"-sqrt(({e})^2 + 1)"),
+        inner.map(lambda e: f"log(({e})^2 + 2)"),
+    )
+
+
+@settings(max_examples=25, deadline=None)
+@given(stretch=_expressions(3), q0=st.tuples(st.floats(-1, 1), st.floats(-1, 1)))
+def test_random_stretches_read_as_the_general_route_reads_them(stretch, q0):
+    text = f"parameters: c = 1.5\ncoordinates: x, y\nmass 1 at x\nmass 2 at y\nspring 3 stretch {stretch}\n"
+    _, K = _general_route_matrices(text, list(q0))
+    M, _, K_numeric = at(_read(text), list(q0))
+    np.testing.assert_allclose(M, np.diag([1.0, 2.0]), rtol=0)
+    np.testing.assert_allclose(K_numeric, K, rtol=1e-9, atol=1e-9 * max(1.0, float(np.abs(K).max())))
