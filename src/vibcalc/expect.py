@@ -18,6 +18,10 @@ an additive constant, which leaves the equations of motion unchanged), and
 the result names the first step — T, V, then the frequencies — where the
 student's working and vibcalc's part. The answers are read by the problem
 language (:mod:`vibcalc.lang.answer`), never by ``sympify``.
+
+Why it is over 400 lines: it is one job, the verdicts of every kind of answer (a number, a formula
+against a closed form, a formula against vibcalc's numbers at other values, T and V) and the random
+points they share; the answers' reading is in :mod:`vibcalc.lang.answer`.
 """
 
 from __future__ import annotations

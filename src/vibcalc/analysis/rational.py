@@ -70,3 +70,37 @@ def rational_array(matrix: Any) -> Any:
 
 
 _EXACT = 2**53  # every integer of smaller magnitude is a float exactly
+
+
+def floats_exact(values: dict | None, *matrices: Any) -> bool:
+    """Whether every entry of the sympy ``matrices`` with the values is a rational number that a float holds
+    exactly (an integer below 2⁵³, a dyadic fraction): then their float arrays are the matrices themselves,
+    with no rounding of the entries to bound. False wherever that is not sure (a symbol, a float, 1/10).
+
+    >>> import sympy as sp
+    >>> k = sp.Symbol("k")
+    >>> floats_exact({k: 10**11}, sp.Matrix([[k, 0], [0, sp.Rational(1, 4)]]))
+    True
+    >>> floats_exact({k: sp.Rational(1, 10)}, sp.Matrix([[k]]))
+    False
+    """
+    from fractions import Fraction
+
+    import sympy as sp
+
+    def exact(x: Fraction) -> bool:
+        den = x.denominator
+        return den & (den - 1) == 0 and abs(x.numerator) < _EXACT * den and Fraction(float(x)) == x
+
+    for matrix in matrices:
+        if (rows := rational_rows(matrix)) is not None:
+            if not all(
+                exact(Fraction(int(x.numerator), int(x.denominator))) for row in rows.values() for x in row.values()
+            ):
+                return False
+            continue
+        for e in matrix.todok().values():
+            number = e if e.is_Number or not values else sp.Add(e.xreplace(values))
+            if not number.is_Rational or not exact(Fraction(int(number.p), int(number.q))):
+                return False
+    return True

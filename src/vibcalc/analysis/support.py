@@ -262,32 +262,6 @@ def to_numpy(matrix: sp.Matrix, values: dict | None) -> Any:
         ) from None
 
 
-def floats_exact(matrix: sp.Matrix, values: dict | None) -> bool:
-    """Whether every entry of ``matrix`` with the values is a rational number that a float holds exactly
-    (an integer below 2⁵³, a dyadic fraction): then :func:`to_numpy`'s array is the matrix itself, with no
-    rounding of its entries to bound. False wherever that is not sure (a symbol, a float, 1/10).
-
-    >>> k = sp.Symbol("k")
-    >>> floats_exact(sp.Matrix([[k, 0], [0, sp.Rational(1, 4)]]), {k: 10**11})
-    True
-    >>> floats_exact(sp.Matrix([[k]]), {k: sp.Rational(1, 10)})
-    False
-    """
-    from fractions import Fraction
-
-    def exact(x: Fraction) -> bool:
-        den = x.denominator
-        return den & (den - 1) == 0 and abs(x.numerator) < 2**53 * den and Fraction(float(x)) == x
-
-    if (rows := rational.rational_rows(matrix)) is not None:
-        return all(exact(Fraction(int(x.numerator), int(x.denominator))) for row in rows.values() for x in row.values())
-    for e in matrix.todok().values():
-        number = e if e.is_Number or not values else sp.Add(e.xreplace(values))
-        if not number.is_Rational or not exact(Fraction(int(number.p), int(number.q))):
-            return False
-    return True
-
-
 _KINK = ("a kink (|x|, a cable through its end point) sits there", "move the equilibrium off the kink (a spring of "
          "|x| or a cable whose two ends meet there)", codes.NOT_SMOOTH)  # fmt: skip
 _NAN = ("an entry is not a number", "check the expressions for a division by zero at the equilibrium", None)

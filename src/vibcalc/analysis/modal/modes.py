@@ -51,6 +51,7 @@ from vibcalc.analysis.modal.numbers import (
     signed_magnitudes,
 )
 from vibcalc.analysis.modal.state_space import attach_undamped, circulatory_modes, state_space_modes
+from vibcalc.analysis.rational import floats_exact
 from vibcalc.errors import Source, UsageError, VibcalcError
 from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline
@@ -303,11 +304,7 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
     C = su.to_numpy(lin.damping_matrix, values)
     G = su.to_numpy(lin.gyroscopic_matrix, values)
     try:
-        exact = (
-            not lin.damped
-            and su.floats_exact(lin.mass_matrix, values)
-            and su.floats_exact(lin.stiffness_matrix, values)
-        )
+        exact = not lin.damped and floats_exact(values, lin.mass_matrix, lin.stiffness_matrix)
         results: list = modal_analysis(M, K, C + G if lin.damped else None, count=count, exact=exact)
     except ValueError as exc:
         negative = "negative" in str(exc)
@@ -454,10 +451,7 @@ def modal_analysis(M, K, C=None, count: int | None = None, exact: bool = False) 
 
     ``count``: the first ``count`` modes of that order only. A symmetric undamped system of
     :data:`BANDED_FROM` coordinates or more solves for those alone (the lowest ω², which is the same
-    order); every other system is solved whole and cut.
-
-    ``exact``: M and K's floats are the problem's entries exactly (:func:`~vibcalc.analysis.support.floats_exact`),
-    so the frequencies' bounds carry no rounding of them (kept where the scaling below is not a power of two).
+    order); every other system is solved whole and cut. ``exact``: M, K hold the entries unrounded (floats_exact).
 
     >>> [round(md.omega, 6) for md in modal_analysis([[1.0]], [[4.0]])]
     [2.0]
@@ -472,8 +466,7 @@ def modal_analysis(M, K, C=None, count: int | None = None, exact: bool = False) 
     _check_mass(M)
     # scale to M of unit size: the answers do not change, the tolerances become relative
     mass_scale = float(np.max(np.abs(_mass_eigenvalues(M))))
-    exact = exact and math.frexp(mass_scale)[0] == 0.5  # dividing by a power of two rounds nothing
-    M, K = M / mass_scale, K / mass_scale
+    M, K, exact = M / mass_scale, K / mass_scale, exact and math.frexp(mass_scale)[0] == 0.5  # 2ⁿ: exact
     Cn = None if C is None else np.atleast_2d(np.asarray(C, dtype=float)) / mass_scale
     if Cn is None or not np.any(Cn):
         out = undamped_modes(M, K, count, exact) if _symmetric(K) else circulatory_modes(M, K)
