@@ -1,6 +1,7 @@
 """The run's limits: a step is tried by its measure (Limits), never by time, and the run's end (the safety
 net) holds in a thread, against `except Exception`, nested, through finalizers, and keeps a caller's timer.
-No test here passes or fails by how long something took."""
+The run's time is CPU time (its threads and its child processes), with a wall-time backstop; a slow step is
+a busy loop of CPU, never a sleep. No test here passes or fails by how long something took."""
 
 from __future__ import annotations
 
@@ -10,31 +11,41 @@ import time
 
 import pytest
 
-from vibcalc.runtime.deadline import BEYOND_LIMITS, Deadline, DeadlineExpired, Limits
+from vibcalc.runtime.deadline import BACKSTOP, BEYOND_LIMITS, Deadline, DeadlineExpired, Limits
 
 posix_timer = pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="needs setitimer")
 
 
-def slow(seconds: float = 60.0, done: list | None = None) -> str:
-    """A step that would take a minute: only an interruption ends it sooner (``done`` records an end)."""
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        time.sleep(0.001)
+def busy(seconds: float) -> None:
+    """``seconds`` of this thread's CPU, in pure Python (the alarm can land anywhere in it)."""
+    end = time.thread_time() + seconds
+    while time.thread_time() < end:
+        sum(range(100))
+
+
+def slow(seconds: float = 10.0, done: list | None = None) -> str:
+    """A step that would take 10 s of CPU: only an interruption ends it sooner (``done`` records an end)."""
+    busy(seconds)
     if done is not None:
         done.append(True)
     return "finished"
 
 
-def stubborn(seconds: float = 60.0) -> str:
+def stubborn(seconds: float = 10.0) -> str:
     """Library code that swallows every Exception."""
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
+    end = time.thread_time() + seconds
+    while time.thread_time() < end:
         try:
-            time.sleep(0.001)
             sum(range(1000))
         except Exception:  # noqa: BLE001 - the point of the test
             pass
     return "finished"
+
+
+def on_cpu(seconds: float) -> Deadline:
+    """A deadline of ``seconds`` of CPU whose wall-time backstop never passes: only the CPU budget ends it,
+    however loaded the machine is."""
+    return Deadline(seconds, wall=lambda: 0.0)
 
 
 def test_a_fast_step_returns_its_result():
@@ -44,14 +55,14 @@ def test_a_fast_step_returns_its_result():
 def test_a_step_runs_to_its_end_however_long_it_takes_within_the_run():
     # no share of time: a step the run has time for always finishes, on any machine
     done: list = []
-    assert Deadline(60).attempt(slow, 0.2, done) == ("finished", True)
+    assert Deadline(60).attempt(slow, 0.1, done) == ("finished", True)
     assert done == [True]
 
 
 def test_a_step_past_the_runs_end_ends_the_run_in_the_main_thread():
     done: list = []
-    with pytest.raises(DeadlineExpired, match="time budget of 0.05 s"):
-        Deadline(0.05).attempt(slow, 60.0, done)
+    with pytest.raises(DeadlineExpired, match=r"time budget of 0.05 s of CPU \(--timeout\), after 0.0\d+ s of CPU"):
+        on_cpu(0.05).attempt(slow, 10.0, done)
     assert done == []
 
 
@@ -62,20 +73,22 @@ def test_except_exception_does_not_swallow_the_expiry():
 
 
 def test_the_run_ends_in_a_worker_thread_too():
+    # off the main thread the step runs in a forked child: its CPU ends the run (the backstop never passes)
     results = {}
 
     def work():
         try:
-            Deadline(0.1).attempt(slow)
+            on_cpu(0.1).attempt(slow)
             results["slow"] = "finished"
-        except DeadlineExpired:
-            results["slow"] = "expired"
+        except DeadlineExpired as exc:
+            results["slow"] = str(exc)
         results["fast"] = Deadline(5).attempt(sorted, [2, 1])
 
     thread = threading.Thread(target=work)
     thread.start()
     thread.join(120)
-    assert results == {"slow": "expired", "fast": ([1, 2], True)}
+    assert results["fast"] == ([1, 2], True)
+    assert results["slow"].startswith("the analysis ran out of its time budget of 0.1 s of CPU"), results
 
 
 def test_sympy_results_come_back_from_a_worker_thread():
@@ -136,7 +149,7 @@ def test_a_callers_timer_is_restored_and_not_delayed():
         done: list = []
         signal.setitimer(signal.ITIMER_REAL, 0.1)
         with pytest.raises(CallersAlarm):
-            Deadline(120).attempt(slow, 60.0, done)
+            Deadline(120).attempt(slow, 10.0, done)
         assert fired == [True] and done == []
         assert signal.getsignal(signal.SIGALRM) is handler
     finally:
@@ -201,13 +214,13 @@ def _unraisables(step):
 
 @posix_timer
 def test_an_alarm_in_a_finalizer_waits_for_it_and_still_stops_the_step():
-    # the run's end passes while the finalizer sleeps: the alarm lands inside __del__,
+    # the run's end passes while the finalizer works: the alarm lands inside __del__,
     # where Python would print the exception and drop it (PytestUnraisableExceptionWarning in the suite)
     finished = []
 
     class Slow:
         def __del__(self):
-            time.sleep(0.4)
+            busy(0.2)
             finished.append(True)
 
     def step():
@@ -230,7 +243,7 @@ def test_an_alarm_in_a_gc_callback_waits_for_it_and_still_stops_the_step():
     def callback(phase, info):  # as hypothesis's gc timer is
         if phase == "start" and armed:
             armed.clear()
-            time.sleep(0.4)
+            busy(0.2)
             finished.append(True)
 
     def step():
@@ -256,7 +269,7 @@ def test_an_alarm_in_a_weakref_callback_is_not_dropped_and_still_stops_the_step(
 
     def step():
         thing = Thing()
-        ref = weakref.ref(thing, lambda _: time.sleep(0.4))
+        ref = weakref.ref(thing, lambda _: busy(0.2))
         del thing  # the callback runs here; the alarm may land in it
         assert ref() is None
         return slow()
@@ -304,8 +317,8 @@ def test_the_run_still_ends_through_the_collectors_pauses():
     import gc
 
     def collecting():  # a third of its time or so in the collector's pauses
-        end = time.monotonic() + 60.0
-        while time.monotonic() < end:
+        end = time.thread_time() + 10.0
+        while time.thread_time() < end:
             gc.collect()
             sum(range(200_000))
         return "finished"
@@ -327,9 +340,64 @@ def test_the_runs_end_is_on_the_deadlines_own_clock():
         return readings[-1]
 
     deadline = Deadline(0.1, clock=half)
-    with pytest.raises(DeadlineExpired):
+    with pytest.raises(DeadlineExpired, match="time budget of 0.1 s of CPU"):
         deadline.attempt(slow)
     assert deadline.remaining() <= 0
+
+
+# ---- the budget is CPU time, with a wall-time backstop ---------------------------------------------
+
+
+@posix_timer
+def test_a_step_that_waits_does_not_spend_the_cpu_budget():
+    # 0.3 s of waiting (a process stopped, or starved of CPU by a busy machine) under 0.1 s of CPU: with a
+    # budget of wall time this step ran out; of CPU it finishes, and used next to nothing of it
+    deadline = Deadline(0.1)
+    assert deadline.attempt(time.sleep, 0.3) == (None, True)
+    assert deadline.run(time.sleep, 0.3) is None
+    assert deadline.used() < 0.05 and not deadline.expired
+
+
+@posix_timer
+def test_the_wall_time_backstop_ends_a_run_that_only_waits():
+    # nothing spends the 0.05 s of CPU: the backstop, BACKSTOP times as many seconds of wall time, ends it
+    deadline = Deadline(0.05)
+    started = time.monotonic()
+    with pytest.raises(DeadlineExpired, match=f"wall-time backstop of {BACKSTOP * 0.05:g} s") as caught:
+        deadline.run(time.sleep, 60)
+    assert time.monotonic() - started >= BACKSTOP * 0.05
+    assert "the process was stopped, swapped out or starved of CPU" in str(caught.value)
+
+
+def test_the_backstop_is_the_budget_times_backstop_on_the_wall_clock():
+    wall, cpu = [0.0], [0.0]
+    deadline = Deadline(2, clock=lambda: cpu[0], wall=lambda: wall[0])
+    wall[0], cpu[0] = BACKSTOP * 2 - 0.01, 0.5
+    assert not deadline.expired and deadline.remaining() == pytest.approx(1.5)
+    wall[0] = BACKSTOP * 2
+    assert deadline.expired
+    assert deadline.expiry_text() == (
+        f"the analysis passed its wall-time backstop of {BACKSTOP * 2:g} s ({BACKSTOP:g} × --timeout) with only "
+        "0.5 s of its 2 s of CPU used: the process was stopped, swapped out or starved of CPU"
+    )
+
+
+def test_an_expiry_names_the_innermost_step_and_the_cpu_seconds_used():
+    cpu = [100.0]
+    deadline = Deadline(3, clock=lambda: cpu[0], wall=lambda: 0.0)
+    with deadline.step("the modes"), deadline.step("the closed forms of ω²"):
+        cpu[0] = 103.25
+        with pytest.raises(DeadlineExpired) as caught:
+            deadline.check()
+    assert str(caught.value) == (
+        "the analysis ran out of its time budget of 3 s of CPU (--timeout) in the closed forms of ω², "
+        "after 3.25 s of CPU"
+    )
+    assert (
+        deadline.expiry_text()
+        == "the analysis ran out of its time budget of 3 s of CPU (--timeout), after 3.25 s of CPU"
+    )
+    assert deadline.more_time() == "give a larger --timeout (--timeout 30)"
 
 
 # ---- a whole run under its deadline (Deadline.run; issue 27, point 1) ------------------------------
@@ -340,8 +408,8 @@ def test_a_whole_run_stops_outside_any_attempt_and_leaves_no_alarm_behind():
     # slow() is no attempt: before Deadline.run only the attempts were under the alarm, and plain code ran on
     done: list = []
     handler = signal.getsignal(signal.SIGALRM)
-    with pytest.raises(DeadlineExpired, match="time budget of 0.05 s"):
-        Deadline(0.05).run(slow, 60.0, done)
+    with pytest.raises(DeadlineExpired, match="time budget of 0.05 s of CPU"):
+        on_cpu(0.05).run(slow, 10.0, done)
     assert done == []
     assert signal.getsignal(signal.SIGALRM) == handler
     assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)

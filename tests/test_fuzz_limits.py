@@ -179,7 +179,7 @@ def test_a_run_whose_time_passes_says_which_step_and_what_to_do():
     with pytest.raises(PhysicsError) as info:
         answers.frequencies(load(_nested(2)), deadline=Deadline(3, clock=lambda: float(next(ticks))))
     text = info.value.format()
-    assert "[E301]" in text and "did not finish in time" in text
+    assert "[E301]" in text and "ran out of its time budget of 3 s of CPU (--timeout) in the " in text
     assert "hint: give the parameters values" in text
     assert "Traceback" not in text
 

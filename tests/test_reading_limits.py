@@ -1,6 +1,7 @@
 """Reading input is under --timeout too (issue 27, point 1): a FIFO with no writer and a silent stdin
-used to block forever, whatever --timeout said. They end with E301 and no traceback; a regular file, a
-FIFO whose writer comes and a pipe that is written are read as before."""
+used to block forever, whatever --timeout said. Waiting uses no CPU, so they wait the run's wall-time
+backstop (BACKSTOP × --timeout) and end with E301 and no traceback; a regular file, a FIFO whose writer
+comes and a pipe that is written are read as before."""
 
 from __future__ import annotations
 
@@ -12,11 +13,14 @@ from pathlib import Path
 
 import pytest
 
+from vibcalc.runtime.deadline import BACKSTOP
+
 PULLEY = Path(__file__).resolve().parent.parent / "problems" / "pulley.txt"
-PATIENCE = 120  # a hang guard, not a measurement: the runs end after their --timeout of 2 s
+PATIENCE = 120  # a hang guard, not a measurement: the runs end after the backstop of --timeout 0.2
+WAIT = f"{BACKSTOP * 0.2:g}"  # seconds of wall time a read waits under --timeout 0.2
 
 
-def _vibcalc(*args: str, timeout: str = "2", **kwargs) -> subprocess.CompletedProcess:
+def _vibcalc(*args: str, timeout: str = "0.2", **kwargs) -> subprocess.CompletedProcess:
     return subprocess.run(
         [sys.executable, "-m", "vibcalc", "freq", *args, "--timeout", timeout, "-q"],
         capture_output=True,
@@ -28,7 +32,10 @@ def _vibcalc(*args: str, timeout: str = "2", **kwargs) -> subprocess.CompletedPr
 
 def _refused_in_time(done: subprocess.CompletedProcess, shown: str) -> None:
     assert done.returncode == 1, done.stderr
-    assert f"nothing came from {shown} within the run's time of 2 s (--timeout) [E301]" in done.stderr
+    assert (
+        f"nothing came from {shown} within {WAIT} s, the run's wall-time backstop ({BACKSTOP:g} × --timeout) [E301]"
+        in done.stderr
+    )
     assert "Traceback" not in done.stderr
     assert done.stdout == ""
 

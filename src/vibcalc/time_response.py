@@ -289,14 +289,15 @@ def time_response(
     if not names:
         raise PhysicsError("nothing to simulate: no degree of freedom is left", source=problem.source)
     try:
-        mech = analysis.mech
-        sim = build_simulation(mech, forced=True)
-        eq = analysis.search.chosen
-        q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
-        q0, v0, words = _start(modes, analysis, sim, q_eq, given, amplitude)
-        energy, conservative = jacobi_integral(mech)
-    except DeadlineExpired:
-        raise out_of_time(deadline, problem.source) from None
+        with deadline.step("the simulation's set-up (its equations of motion and its start)"):
+            mech = analysis.mech
+            sim = build_simulation(mech, forced=True)
+            eq = analysis.search.chosen
+            q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
+            q0, v0, words = _start(modes, analysis, sim, q_eq, given, amplitude)
+            energy, conservative = jacobi_integral(mech)
+    except DeadlineExpired as exc:
+        raise out_of_time(deadline, problem.source, exc) from None
     solution, calls = integrate(sim.rhs, np.concatenate([q0, v0]), until, times, deadline, progress, problem.source)
     n = len(names)
     ys = solution.y
@@ -327,11 +328,12 @@ def time_response(
     )
 
 
-def out_of_time(deadline: Deadline, source: Any) -> PhysicsError:
-    """The refusal of a simulation past the run's time budget (E301)."""
+def out_of_time(deadline: Deadline, source: Any, expiry: DeadlineExpired) -> PhysicsError:
+    """The refusal of a simulation past the run's time budget (E301), in the words of its ``expiry`` (the
+    step it names, the CPU seconds used)."""
     return PhysicsError(
-        f"the simulation took longer than the run's time budget of {deadline.seconds:g} s",
-        hint="simulate a shorter time (--until), give a larger --timeout, or a smaller system",
+        str(expiry),
+        hint=f"simulate a shorter time (--until), {deadline.more_time()}, or a smaller system",
         source=source,
         code=codes.OUT_OF_TIME,
     )
@@ -358,17 +360,18 @@ def integrate(
         return rhs(time, y)
 
     try:
-        solution = solve_ivp(
-            bounded,
-            (0.0, until),
-            y0,
-            method="DOP853",
-            t_eval=times,
-            rtol=RTOL,
-            atol=ATOL * max(1.0, float(np.max(np.abs(y0)))),
-        )
-    except DeadlineExpired:
-        raise out_of_time(deadline, source) from None
+        with deadline.step(f"the simulation (solve_ivp from t = 0 to {until:g} s)"):
+            solution = solve_ivp(
+                bounded,
+                (0.0, until),
+                y0,
+                method="DOP853",
+                t_eval=times,
+                rtol=RTOL,
+                atol=ATOL * max(1.0, float(np.max(np.abs(y0)))),
+            )
+    except DeadlineExpired as exc:
+        raise out_of_time(deadline, source, exc) from None
     if solution.status != 0 or solution.y.shape[1] != len(times) or not np.all(np.isfinite(solution.y)):
         raise PhysicsError(
             f"the integration stopped at t = {solution.t[-1] if solution.t.size else 0.0:.6g} s: {solution.message}",

@@ -4,8 +4,8 @@ The forked child per input of :mod:`fuzz.runner` costs a fork, a pipe and a
 cold cache per input; here each worker process is warmed once (imports,
 sympy's caches) and runs its inputs one after another, with
 
-* the run's :class:`~vibcalc.runtime.deadline.Deadline` for every command, on the
-  process clock: ``RUN_SECONDS`` of CPU (a short ``--timeout``; the symbolic
+* the run's :class:`~vibcalc.runtime.deadline.Deadline` for every command, as the
+  CLI's: ``RUN_SECONDS`` of CPU (a short ``--timeout``; the symbolic
   steps are bounded by the default :class:`~vibcalc.runtime.deadline.Limits`,
   which measure the input, not time), so an input ends with a result or a
   clean E301 deadline error well inside the 2 s bound;
@@ -132,7 +132,7 @@ def compute(command: str, text: str | bytes) -> str:
     from vibcalc.runtime.deadline import Deadline
 
     data = text if isinstance(text, bytes) else text.encode("utf-8", "surrogatepass")
-    deadline = Deadline(RUN_SECONDS, clock=time.process_time)
+    deadline = Deadline(RUN_SECONDS)  # seconds of CPU, as --timeout
 
     def work() -> str:
         problem = load(read_bounded(io.BytesIO(data), "fuzz.txt"), "fuzz.txt", {}, {})

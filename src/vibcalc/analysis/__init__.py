@@ -60,7 +60,7 @@ from vibcalc.analysis.support import symbolic_power_of_coordinate, to_numpy
 from vibcalc.errors import VibcalcError, codes
 from vibcalc.mechanics import Mechanics
 from vibcalc.runtime.blas import one_thread as one_blas_thread
-from vibcalc.runtime.deadline import Deadline, DeadlineExpired
+from vibcalc.runtime.deadline import Deadline
 
 if TYPE_CHECKING:  # imported where a problem needs them (velocity constraints, 'steady'): not on every run's start
     from vibcalc.analysis.nonholonomic import ConstrainedMotion
@@ -127,15 +127,6 @@ STAGE_WORDS = {
 }
 
 
-def _in_step(exc: DeadlineExpired, name: str) -> DeadlineExpired:
-    """The same expiry, saying which stage it happened in (once: the innermost stage names it)."""
-    if getattr(exc, "step", None):
-        return exc
-    named = DeadlineExpired(f"{exc}: {STAGE_WORDS.get(name, name)} did not finish in time")
-    named.step = name  # type: ignore[attr-defined]
-    return named
-
-
 class Analysis:
     """The analysis stages of one problem, each run once when first needed.
 
@@ -172,16 +163,14 @@ class Analysis:
 
     def _once(self, name: str, compute: Callable[[], Any]) -> Any:
         if name not in self._results:
+            if self.deadline.expired:  # the stage before this one used the time up
+                last = self._last_stage or name
+                raise self.deadline.expiry(STAGE_WORDS.get(last, last))
             try:
-                self.deadline.check()
-            except DeadlineExpired as exc:  # the stages before this one used the time up
-                raise _in_step(exc, self._last_stage or name) from None
-            try:
-                self._results[name] = compute()
+                with self.deadline.step(STAGE_WORDS.get(name, name)):  # an expiry inside names it
+                    self._results[name] = compute()
             except VibcalcError as exc:
                 self._results[name] = exc
-            except DeadlineExpired as exc:
-                raise _in_step(exc, name) from None
             self._last_stage = name
         result = self._results[name]
         if isinstance(result, VibcalcError):

@@ -18,6 +18,10 @@ if TYPE_CHECKING:
 
 F = TypeVar("F", bound=Callable[..., Any])
 
+# a question's words for an expiry in it that no stage names (the stages name themselves), where its name
+# is not already them ("the derivation", "the simulation", "the parameter sweep"...)
+QUESTION_WORDS = {"analysed": "the analysis", "expected": "the comparison with the expected values"}
+
 
 def one_run(fn: F) -> F:
     """A question's whole run under its one deadline (``deadline``, else ``timeout`` seconds from now, both
@@ -34,7 +38,8 @@ def one_run(fn: F) -> F:
         deadline = run_deadline(bound.arguments["timeout"], bound.arguments["deadline"])
         bound.arguments["deadline"] = deadline
         problem = next((a for a in bound.arguments.values() if isinstance(a, m.Problem)), None)
-        return in_time(deadline, fn, *bound.args, problem=problem, **bound.kwargs)
+        with deadline.step(QUESTION_WORDS.get(fn.__name__, f"the {fn.__name__.replace('_', ' ')}")):
+            return in_time(deadline, fn, *bound.args, problem=problem, **bound.kwargs)
 
     return run  # type: ignore[return-value]
 
@@ -43,7 +48,8 @@ def in_time(
     deadline: Deadline, fn: Callable[..., Any], *args: Any, problem: m.Problem | None = None, **kwargs: Any
 ) -> Any:
     """``fn(*args, **kwargs)`` under ``deadline`` (:meth:`~vibcalc.runtime.deadline.Deadline.run`); its
-    expiry as the error E301, whose hint fits ``problem`` (numbers or symbols) when it is known.
+    expiry as the error E301 (the step it names, the CPU seconds used), whose hint fits ``problem``
+    (numbers or symbols) when it is known.
 
     >>> in_time(Deadline(5.0), sum, [1, 2])
     3
@@ -53,10 +59,11 @@ def in_time(
     except DeadlineExpired as exc:
         numeric = problem is None or problem.fully_numeric
         raise PhysicsError(
-            str(exc) or "the analysis ran out of time",
-            hint="give a larger --timeout, or analyse fewer degrees of freedom"
+            str(exc) or deadline.expiry_text(),
+            hint=f"{deadline.more_time()}, or analyse fewer degrees of freedom"
             if numeric
-            else "give the parameters values (in the file or with --set) so numbers can be used",
+            else "give the parameters values (in the file or with --set) so numbers can be used, or "
+            + deadline.more_time(),
             code=codes.OUT_OF_TIME,
         ) from None
 

@@ -9,7 +9,8 @@ from vibcalc.cli.environment import Environment
 from vibcalc.errors import Source, VibcalcError, codes
 from vibcalc.runtime.deadline import Deadline
 
-HARD_STOP_GRACE = 0.75  # seconds past the deadline before a step stuck in compiled code ends the process
+WATCH_SECONDS = 0.01  # the watcher's shortest wait between two looks at the deadline
+HARD_STOP_GRACE = 0.75  # wall seconds past the deadline before a step stuck in compiled code ends the process
 
 
 @contextmanager
@@ -18,8 +19,10 @@ def hard_stop(
 ) -> Iterator[None]:
     """The backstop of the file's deadline in the console script: the alarm stops Python code (sympy
     included) at the deadline, but not one call of compiled code (a LAPACK SVD of a 3000-mass chain's
-    K runs for seconds). If the block is still running ``HARD_STOP_GRACE`` past the deadline, a watcher
-    thread says E301 as the alarm would and ends the process (the files not yet run are not run).
+    K runs for seconds). If the block is still running ``HARD_STOP_GRACE`` seconds after the deadline passed
+    (its CPU budget or its wall-time backstop), a watcher thread says E301 as the alarm would and ends the
+    process (the files not yet run are not run). It looks at the deadline's CPU clock no oftener than the
+    clock can pass its end (:meth:`~vibcalc.runtime.deadline.Deadline.wake_in`).
 
     Only for the process's own streams (``env.system``): a caller's process is never ended."""
     if not env.system:
@@ -32,7 +35,10 @@ def hard_stop(
     ending = threading.Lock()  # held by the one who ends the block: the run, or the watcher
 
     def watch() -> None:
-        if done.wait(max(deadline.remaining(), 0.0) + HARD_STOP_GRACE):
+        while not deadline.expired:
+            if done.wait(max(deadline.wake_in(), WATCH_SECONDS)):
+                return
+        if done.wait(HARD_STOP_GRACE):
             return
         ending.acquire()  # the run cannot go on to write its answer now: the process ends here
         if done.is_set():
@@ -43,8 +49,8 @@ def hard_stop(
 
         cleanup.remove_pending()
         error = PhysicsError(
-            deadline.expiry_message,
-            hint="give a larger --timeout, or analyse fewer degrees of freedom",
+            deadline.expiry_text(),
+            hint=f"{deadline.more_time()}, or analyse fewer degrees of freedom",
             code=codes.OUT_OF_TIME,
         )
         say(error.with_source(source))

@@ -8,8 +8,9 @@ from typing import Annotated
 import typer
 
 from vibcalc.cli.options import decimal_number, whole_number
+from vibcalc.runtime.deadline import BACKSTOP, MAX_SECONDS
 
-MAX_TIMEOUT = 86400.0
+MAX_TIMEOUT = MAX_SECONDS
 
 
 def _timeout(value: float) -> float:
@@ -25,8 +26,10 @@ TimeoutOpt = Annotated[
         metavar="SECONDS",
         parser=decimal_number,
         callback=_timeout,
-        help="The run's deadline, a safety net: a run that cannot finish in time stops with an error "
-        "saying which step was too big, never with a different answer.",
+        help="The run's time budget in seconds of CPU, a safety net: a run that cannot finish in it stops "
+        "with an error [E301] saying which step was too big, never with a different answer. CPU time, so a "
+        f"busy machine does not reach it sooner; a backstop of {BACKSTOP:g}× as many seconds of wall time ends a "
+        "stopped or starved run.",
     ),
 ]
 

@@ -121,12 +121,12 @@ class ProblemInput:
 Compute = Callable[[Job, ProblemInput], Any]
 
 
-def _read(env: Environment, name: str, seconds: float) -> str:
+def _read(env: Environment, name: str, timeout: float) -> str:
     """The text of a problem file, or of standard input for '-'.
 
     Both reads go through ``lang.reading.read_bounded``: at most 10 MB, UTF-8, no NUL bytes. What can wait
-    forever for a writer (a piped stdin, a FIFO, a device) has the run's ``seconds`` (``lang.reading.read_in_time``);
-    a terminal has a person at it, and a regular file never waits.
+    forever for a writer (a piped stdin, a FIFO, a device) waits at most the wall-time backstop of the run's
+    ``--timeout`` (``lang.reading.read_in_time``); a terminal has a person at it, and a regular file never waits.
     """
     import os
     import stat
@@ -151,7 +151,7 @@ def _read(env: Environment, name: str, seconds: float) -> str:
             stdin = env.stdin
             if env.stdin_isatty:
                 return read_bounded(stdin, "-")
-            return read_in_time(lambda: read_bounded(stdin, "-"), "-", seconds)
+            return read_in_time(lambda: read_bounded(stdin, "-"), "-", timeout)
         except OSError as exc:
             raise ParseError(exc.strerror or "cannot be read", source=where, code=codes.CANNOT_OPEN) from None
 
@@ -162,7 +162,7 @@ def _read(env: Environment, name: str, seconds: float) -> str:
     try:
         if stat.S_ISREG(os.stat(name).st_mode):
             return read_file()
-        return read_in_time(read_file, name, seconds)
+        return read_in_time(read_file, name, timeout)
     except FileNotFoundError:
         raise ParseError(
             "no such file", hint="'vibcalc examples' lists the bundled problems", source=where, code=codes.CANNOT_OPEN
@@ -213,9 +213,11 @@ def _answered(job: Job, text: str, name: str, overrides: dict, about: dict, fmt,
     from vibcalc.render import render
 
     def answer_and_output() -> tuple[Any, str]:
-        answer = _compute(job, text, name, overrides, about)
+        with job.deadline.step(f"the parse and set-up of vibcalc {job.command}"):  # the question names itself
+            answer = _compute(job, text, name, overrides, about)
         pictures = tuple(p for p in (job.animation or job.figure,) if p is not None) if job.page() else ()
-        return answer, render(answer, fmt.value, options, pictures)
+        with job.deadline.step("the writing out of the answer"):
+            return answer, render(answer, fmt.value, options, pictures)
 
     return in_time(job.deadline, answer_and_output)
 
@@ -267,7 +269,7 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         shown = "<stdin>" if name == "-" else name
         text = ""
         try:
-            text = _read(env, name, job.timeout)  # within the run's seconds too (a FIFO waits for its writer)
+            text = _read(env, name, job.timeout)  # a FIFO waits for its writer: within the run's wall-time backstop
             _import_core(job.command)
             job.deadline = Deadline(job.timeout)  # the file's run: its parse, its answer and their rendering
             job.figure = job.animation = None

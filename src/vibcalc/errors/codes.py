@@ -13,7 +13,7 @@ not here cannot be given to an error (:func:`entry` raises). docs/format.md's ta
 written from here (:func:`markdown_table`, docs/make_codes.py).
 
 >>> entry(OUT_OF_TIME).title
-"the run's deadline (`--timeout`) passed"
+"the run's deadline passed: its CPU budget (`--timeout`) or its wall-time backstop (10 × `--timeout`)"
 """
 
 from __future__ import annotations
@@ -206,7 +206,7 @@ PHYSICS = _code(
 OUT_OF_TIME = _code(
     "E301",
     X,
-    "the run's deadline (`--timeout`) passed",
+    "the run's deadline passed: its CPU budget (`--timeout`) or its wall-time backstop (10 × `--timeout`)",
     "give the parameters values, analyse fewer degrees of freedom, or raise `--timeout`",
 )
 NOT_SMOOTH = _code(

@@ -13,6 +13,7 @@ from collections.abc import Callable
 from typing import BinaryIO, TextIO
 
 from vibcalc.errors import ParseError, PhysicsError, Source, Span, codes, escape
+from vibcalc.runtime.deadline import BACKSTOP
 
 MAX_FILE_BYTES = 10 * 1024 * 1024  # 10 MB
 MAX_LINES = 5000
@@ -58,9 +59,10 @@ def read_bounded(stream: BinaryIO | TextIO, name: str, limit: int = MAX_FILE_BYT
         ) from None
 
 
-def read_in_time(read: Callable[[], str], name: str, seconds: float) -> str:
+def read_in_time(read: Callable[[], str], name: str, timeout: float) -> str:
     """``read()`` (the open and the read of a FIFO, a device or a piped stdin, which can wait forever for a
-    writer) given at most ``seconds``; past them the run stops with E301, as any step past ``--timeout``.
+    writer) given at most the wall-time backstop of the run's ``timeout`` (``BACKSTOP × timeout`` seconds:
+    waiting uses no CPU, so the CPU budget itself would never pass); past it the run stops with E301.
 
     The reader is a daemon thread: a process that stops here leaves it waiting on nothing of ours.
 
@@ -77,11 +79,12 @@ def read_in_time(read: Callable[[], str], name: str, seconds: float) -> str:
 
     reader = threading.Thread(target=target, name="vibcalc-read", daemon=True)
     reader.start()
+    seconds = BACKSTOP * timeout
     reader.join(seconds)
     if reader.is_alive():
         shown = "standard input" if name == "-" else name
         raise PhysicsError(
-            f"nothing came from {shown} within the run's time of {seconds:g} s (--timeout)",
+            f"nothing came from {shown} within {seconds:g} s, the run's wall-time backstop ({BACKSTOP:g} × --timeout)",
             source=Source("<stdin>" if name == "-" else name, ""),
             hint="a FIFO or a pipe waits for a writer: start the program that writes it, or give a problem file",
             code=codes.OUT_OF_TIME,

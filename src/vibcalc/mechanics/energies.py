@@ -355,18 +355,19 @@ def energies(mech: Mechanics) -> Energies:
     >>> energies(Mechanics(load("coordinates: x\\nparameters: m, k\\nmass m at x\\nspring k stretch x"))).lagrangian
     -k*x(t)**2/2 + m*Derivative(x(t), t)**2/2
     """
-    T = _polynomial_kinetic_energy(mech)
-    if T is None:
-        total = sp.Integer(0)
-        for part in mech.inertial_parts:
-            speed2 = sum(c.diff(mech.t) ** 2 for c in part.components)
-            total += part.weight * speed2 / 2
-        for term in mech.kinetic_terms:
-            total += term.expr
-        T = tidy(total, mech.deadline)
-    V = mech.potential_energy
-    D = mech.dissipation
-    return Energies(T, V, D, tidy(D, mech.deadline), tuple(mech.generalized_forces), T - V)
+    with mech.deadline.step("the energies (T, V and D)"):  # for an expiry in them to name
+        T = _polynomial_kinetic_energy(mech)
+        if T is None:
+            total = sp.Integer(0)
+            for part in mech.inertial_parts:
+                speed2 = sum(c.diff(mech.t) ** 2 for c in part.components)
+                total += part.weight * speed2 / 2
+            for term in mech.kinetic_terms:
+                total += term.expr
+            T = tidy(total, mech.deadline)
+        V = mech.potential_energy
+        D = mech.dissipation
+        return Energies(T, V, D, tidy(D, mech.deadline), tuple(mech.generalized_forces), T - V)
 
 
 def _polynomial_kinetic_energy(mech: Mechanics) -> Any:

@@ -13,7 +13,7 @@ from vibcalc.mechanics.polynomials import Atoms, NotPolynomial
 from vibcalc.mechanics.tidy import tidy as _tidy
 from vibcalc.mechanics.tidy import tidy_polynomial
 from vibcalc.records import frozen_record
-from vibcalc.runtime.deadline import Deadline, DeadlineExpired
+from vibcalc.runtime.deadline import Deadline
 
 
 class GeneralizedSystem(Protocol):
@@ -88,13 +88,7 @@ def lagranges_equations(mech: GeneralizedSystem, energies: Totals, tidied: bool 
 
     def bounded(fn, done: int):
         """A derivative within what is left of the run (one of a 15-link chain takes seconds)."""
-        try:
-            outcome = deadline.attempt(fn)
-        except DeadlineExpired:
-            raise DeadlineExpired(
-                f"the analysis took longer than its time budget of {deadline.seconds:g} s: Lagrange's "
-                f"equations did not finish in time ({done} of {len(mech.q)} coordinates done)"
-            ) from None
+        outcome = deadline.attempt(fn)
         if outcome.ok:
             return outcome.value
         return fn()  # sympy's own failure: let it show as it did before
@@ -103,46 +97,47 @@ def lagranges_equations(mech: GeneralizedSystem, energies: Totals, tidied: bool 
     ring = _PolynomialLagrangian.of(L, mech.q, t) if tidied else None
     plain = _PlainLagrangian.of(L, mech.q, mech.qd, t) if ring is None else None
     for i, (q, qd) in enumerate(zip(mech.q, mech.qd)):
-        done = None
-        if ring is not None:
-            try:
-                done = ring.derivatives(q, qd, lambda fn, i=i: bounded(fn, i), deadline)
-            except NotPolynomial:
-                ring = None
-                plain = _PlainLagrangian.of(L, mech.q, mech.qd, t)
-        if plain is not None and done is None:
-            # d/dt of the tidied ∂L/∂q̇, as before: the same expression the working shows is differentiated
-            try:
-                dL_dqd = tidy(plain.back(bounded(lambda i=i, p=plain: p.by_velocity(i), i)), deadline)
-                rate = bounded(lambda d=dL_dqd, p=plain: p.rate(p.forward(d)), i)
-                by_coordinate = bounded(lambda i=i, p=plain: p.by_coordinate(i), i)
-                done = dL_dqd, tidy(plain.back(rate), deadline), tidy(plain.back(by_coordinate), deadline)
-            except _NotPlain:
-                plain = None
-        if done is not None:
-            dL_dqd, ddt, dL_dq = done
-        else:
-            dL_dqd = tidy(bounded(lambda qd=qd: L.diff(qd), i), deadline)
-            ddt = tidy(bounded(lambda d=dL_dqd: d.diff(t), i), deadline)
-            dL_dq = tidy(bounded(lambda q=q: L.diff(q), i), deadline)
-        lhs = ddt - dL_dq
-        if D != 0:
-            dD = tidy(D.diff(qd), mech.deadline)
-            if dD != 0:
-                lhs += dD
-        rhs_terms = []
-        for lam, (g, _) in zip(mech.multipliers, mech.reduction.implicit):
-            coefficient = tidy(g.diff(q), mech.deadline)
-            if coefficient != 0:
-                rhs_terms.append(lam * coefficient)
-        rhs = energies.generalized_forces[i] + sp.Add(*rhs_terms)
-        # untidied, the equation is for numbers: Eq's own check whether the sides are equal is not needed
-        lhs, rhs = tidy(lhs, mech.deadline), tidy(rhs, mech.deadline)
-        # the coordinate's own q̈ first: the one whose coefficient is a polynomial in a chain (the order
-        # does not change the answer, only how many coefficients are looked at)
-        own_first = [accelerations[i], *accelerations[:i], *accelerations[i + 1 :]]
-        equation = sp.Eq(lhs, rhs, evaluate=tidied and not undecided(lhs, rhs, own_first))
-        per_coordinate.append(LagrangeEquation(q.func.__name__, dL_dqd, ddt, dL_dq, equation))
+        with deadline.step(f"Lagrange's equations ({i} of {len(mech.q)} coordinates done)"):  # an expiry names it
+            done = None
+            if ring is not None:
+                try:
+                    done = ring.derivatives(q, qd, lambda fn, i=i: bounded(fn, i), deadline)
+                except NotPolynomial:
+                    ring = None
+                    plain = _PlainLagrangian.of(L, mech.q, mech.qd, t)
+            if plain is not None and done is None:
+                # d/dt of the tidied ∂L/∂q̇, as before: the same expression the working shows is differentiated
+                try:
+                    dL_dqd = tidy(plain.back(bounded(lambda i=i, p=plain: p.by_velocity(i), i)), deadline)
+                    rate = bounded(lambda d=dL_dqd, p=plain: p.rate(p.forward(d)), i)
+                    by_coordinate = bounded(lambda i=i, p=plain: p.by_coordinate(i), i)
+                    done = dL_dqd, tidy(plain.back(rate), deadline), tidy(plain.back(by_coordinate), deadline)
+                except _NotPlain:
+                    plain = None
+            if done is not None:
+                dL_dqd, ddt, dL_dq = done
+            else:
+                dL_dqd = tidy(bounded(lambda qd=qd: L.diff(qd), i), deadline)
+                ddt = tidy(bounded(lambda d=dL_dqd: d.diff(t), i), deadline)
+                dL_dq = tidy(bounded(lambda q=q: L.diff(q), i), deadline)
+            lhs = ddt - dL_dq
+            if D != 0:
+                dD = tidy(D.diff(qd), mech.deadline)
+                if dD != 0:
+                    lhs += dD
+            rhs_terms = []
+            for lam, (g, _) in zip(mech.multipliers, mech.reduction.implicit):
+                coefficient = tidy(g.diff(q), mech.deadline)
+                if coefficient != 0:
+                    rhs_terms.append(lam * coefficient)
+            rhs = energies.generalized_forces[i] + sp.Add(*rhs_terms)
+            # untidied, the equation is for numbers: Eq's own check whether the sides are equal is not needed
+            lhs, rhs = tidy(lhs, mech.deadline), tidy(rhs, mech.deadline)
+            # the coordinate's own q̈ first: the one whose coefficient is a polynomial in a chain (the order
+            # does not change the answer, only how many coefficients are looked at)
+            own_first = [accelerations[i], *accelerations[:i], *accelerations[i + 1 :]]
+            equation = sp.Eq(lhs, rhs, evaluate=tidied and not undecided(lhs, rhs, own_first))
+            per_coordinate.append(LagrangeEquation(q.func.__name__, dL_dqd, ddt, dL_dq, equation))
     return LagrangesEquations(tuple(per_coordinate), tuple(mech.multipliers))
 
 

@@ -1,5 +1,5 @@
 """The run's limits: :class:`Limits` on symbolic work (measures of the input, never time) and the
-:class:`Deadline`, a wall-clock safety net.
+:class:`Deadline`, a safety net on the run's CPU time.
 
 Whether a closed form is found depends only on the problem and the options, never on the machine's
 speed, its load or what ran before in the process: each risky symbolic step (``solve``, ``simplify``,
@@ -10,14 +10,21 @@ to its end. :meth:`Deadline.attempt` returns ``(result, ok)``; on ``ok`` false (
 limit, or sympy raised ``NotImplementedError``, ``RecursionError``, a ``PolynomialError``...) the caller
 falls back to numbers, or to the unsimplified expression, and says so in a note.
 
-The run's time (``--timeout``, 60 s by default) is only a safety net: when it passes, during a step or
-between stages, :class:`DeadlineExpired` ends the run with the error E301, never with a different answer.
-:meth:`Deadline.run` puts a whole run under its time (the CLI's parse, answer and rendering; every question
-of :mod:`vibcalc.answers`), so no step escapes it, a guarded one or not (an ``expand`` of a 100-link
-pendulum's T once ran 130 s past ``--timeout 5``); an attempt inside it is stopped by the run's own alarm.
-How a step is stopped at the run's end:
+The run's time (``--timeout``, 60 s by default) is only a safety net, and it is CPU time
+(:func:`cpu_seconds`: all the process's threads, and the child processes it starts), so a busy machine
+does not reach it sooner: the same problem passes it or not at load 0 and at load 15. A wall-time
+backstop of :data:`BACKSTOP` times the budget ends a run that is stopped, swapped out or starved of CPU.
+When either passes, during a step or between stages, :class:`DeadlineExpired` ends the run with the error
+E301, never with a different answer; its message names the step that ran (:meth:`Deadline.step`) and the
+CPU seconds used. :meth:`Deadline.run` puts a whole run under its time (the CLI's parse, answer and
+rendering; every question of :mod:`vibcalc.answers`), so no step escapes it, a guarded one or not (an
+``expand`` of a 100-link pendulum's T once ran 130 s past ``--timeout 5``); an attempt inside it is
+stopped by the run's own alarm. How a step is stopped at the run's end:
 
-* In the main thread on POSIX, with ``setitimer``/``SIGALRM``. The alarm raises
+* In the main thread on POSIX, with ``setitimer``/``SIGALRM``: ``ITIMER_REAL`` paced by the CPU clock,
+  armed for the CPU seconds left over the CPUs the process may use, and waiting on when an alarm finds
+  time left (``ITIMER_PROF`` counts neither the workers nor a stopped process, leaves the backstop without
+  a timer, and is the timer profilers and watchdogs take). The alarm raises
   :class:`DeadlineExpired`, which derives from ``BaseException`` so no ``except Exception`` inside sympy
   swallows it. A caller's own timer is honoured: it fires at its own time (during the step if it is due
   first) and is re-armed with what is left of it afterwards. Once the run's time is up the alarm repeats
@@ -30,14 +37,15 @@ How a step is stopped at the run's end:
   replaced by a bare one. A whole run's alarm repeats after a raise only every :data:`RUN_REPEAT`, in case
   something swallowed the expiry: once it is on its way out, the error that names the step reaches the top.
 * Elsewhere (a worker thread, or a system without ``SIGALRM`` but with ``fork``), the step runs in a
-  forked child process; the parent waits at most what is left of the run, kills the child if it
-  overruns, and unpickles the result otherwise. A result that cannot be pickled counts as a failure.
+  forked child process whose CPU counts (:mod:`vibcalc.runtime.forked_step`).
 * Without either (Windows off the main thread) the step runs unbounded, and the run's end is checked
   after it: the answer is the same, only the safety net is coarser.
 
-Why it is over 400 lines: it is one mechanism, the limit on the run's time, whose parts only make sense
-together: the nested alarm that keeps a caller's timer and steps out of finalizers, and the forked child
-that stands in for it off the main thread.
+The CPU clock is the process's (:mod:`vibcalc.runtime.cpu_clock`): a program that runs several analyses
+at once in its threads gives each the CPU of all of them (the CLI runs one).
+
+Why it is over 400 lines: one mechanism, the limit on the run's time, whose parts only make sense together:
+the budget and its backstop, the steps an expiry names, the nested alarm that keeps a caller's timer.
 
 >>> Deadline(5.0).attempt(sum, [1, 2, 3])
 (6, True)
@@ -46,18 +54,22 @@ that stands in for it off the main thread.
 from __future__ import annotations
 
 import os
-import pickle
 import signal
 import sys
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import Any
 
 from vibcalc.records import frozen_record
+from vibcalc.runtime.cpu_clock import cpu_seconds, cpus
+from vibcalc.runtime.forked_step import in_child
 from vibcalc.runtime.landing import in_catch_all, in_finalizer
 
-DEFAULT_SECONDS = 60.0  # the whole run
+DEFAULT_SECONDS = 60.0  # the whole run, seconds of CPU
+MAX_SECONDS = 86400.0  # the largest --timeout
+BACKSTOP = 10.0  # the wall-time backstop: this many times the CPU budget
 
 
 @frozen_record
@@ -132,12 +144,14 @@ class Outcome(tuple):
 BEYOND_LIMITS = "beyond the limits of symbolic work"  # the reason of a step not tried (Limits)
 REPEAT = 0.005  # seconds between repeated alarms once the run's time is up
 RUN_REPEAT = 0.25  # a whole run's alarm, after it raised: again only if the expiry was swallowed
+MIN_WAIT = 1e-3  # the shortest wait for the run's end: the CPU clock passes it by at most this times the CPUs
 
 
 class Deadline:
-    """The limits of one run: ``limits`` on each symbolic step, ``seconds`` of wall time in all.
+    """The limits of one run: ``limits`` on each symbolic step, ``seconds`` of CPU time in all
+    (:func:`cpu_seconds` from now), and :data:`BACKSTOP` times as many seconds of wall time.
 
-    ``clock`` is injectable for tests.
+    ``clock`` (the CPU clock) and ``wall`` are injectable for tests.
 
     >>> d = Deadline(60.0)
     >>> d.remaining() > 59
@@ -148,42 +162,88 @@ class Deadline:
         self,
         seconds: float = DEFAULT_SECONDS,
         limits: Limits | None = None,
-        clock: Callable[[], float] = time.monotonic,
+        clock: Callable[[], float] = cpu_seconds,
+        wall: Callable[[], float] = time.monotonic,
     ):
         self.seconds = seconds
         self.limits = limits or Limits()
-        self._clock = clock
-        self._end = clock() + seconds
+        self._clock, self._wall, self._start = clock, wall, clock()
+        self._end = self._start + seconds
+        self._wall_end = wall() + BACKSTOP * seconds
+        self._steps: list[str] = []  # what runs now, outermost first (:meth:`step`)
         self._running_in: int | None = None  # the thread whose whole run is under this deadline's alarm
         self._alarm: _Alarm | None = None  # that alarm
 
+    def used(self) -> float:
+        """CPU seconds used since the run began."""
+        return self._clock() - self._start
+
     def remaining(self) -> float:
-        """Seconds left of the run (negative once it is over)."""
-        return self._end - self._clock()
+        """CPU seconds left of the run (0 or less once it is over, its wall-time backstop included)."""
+        left = self._end - self._clock()
+        return left if self._wall() < self._wall_end else min(left, 0.0)
+
+    def wake_in(self) -> float:
+        """Wall seconds within which the run cannot end: its CPU seconds left over the CPUs the process may
+        use, or the backstop's wall seconds left, whichever is first."""
+        return min(max(self._end - self._clock(), 0.0) / cpus(), self._wall_end - self._wall())
 
     @property
     def expired(self) -> bool:
         """Whether the run's time is up."""
         return self.remaining() <= 0
 
-    def _expired(self) -> DeadlineExpired:
+    @contextmanager
+    def step(self, words: str) -> Iterator[None]:
+        """The block is ``words`` (the field's words for a step: "the search for the equilibria"), for an
+        expiry inside it to name; steps nest, and the innermost is named."""
+        self._steps.append(words)
+        try:
+            yield
+        finally:
+            self._steps.pop()
+
+    def expiry(self, step: str | None = None) -> DeadlineExpired:
+        """The expiry to raise now, naming ``step`` (else the step that runs): see :meth:`expiry_text`."""
         if self._alarm is not None and self._running_in == threading.get_ident():
             self._alarm.hold()  # the expiry is on its way out: the run's alarm does not replace it
-        return DeadlineExpired(self.expiry_message)
+        return DeadlineExpired(self.expiry_text(step))
 
-    @property
-    def expiry_message(self) -> str:
-        """What an expiry of this deadline says.
+    def expiry_text(self, step: str | None = None) -> str:
+        """What an expiry says: the budget, the step (``step``, else the innermost of :meth:`step`), the CPU
+        seconds used; or that the wall-time backstop passed first.
 
-        >>> Deadline(5.0).expiry_message
-        'the analysis took longer than its time budget of 5 s'
+        >>> Deadline(5.0, clock=lambda: 0.0).expiry_text("the modes")
+        'the analysis ran out of its time budget of 5 s of CPU (--timeout) in the modes, after 0 s of CPU'
         """
-        return f"the analysis took longer than its time budget of {self.seconds:g} s"
+        steps = list(self._steps)  # a copy: the backstop's watcher thread reads it while the run goes on
+        where = step or (steps[-1] if steps else "")
+        inside = f" in {where}" if where else ""
+        used = max(self.used(), 0.0)
+        if used < self.seconds and self._wall() >= self._wall_end:
+            return (
+                f"the analysis passed its wall-time backstop of {BACKSTOP * self.seconds:g} s "
+                f"({BACKSTOP:g} × --timeout){inside} with only {used:.3g} s of its {self.seconds:g} s of CPU used: "
+                "the process was stopped, swapped out or starved of CPU"
+            )
+        return (
+            f"the analysis ran out of its time budget of {self.seconds:g} s of CPU (--timeout){inside}, "
+            f"after {used:.3g} s of CPU"
+        )
+
+    def more_time(self) -> str:
+        """What to give for more time, for an expiry's hint: ten times the budget, at most the largest.
+
+        >>> Deadline(5.0).more_time()
+        'give a larger --timeout (--timeout 50)'
+        """
+        more = min(10 * self.seconds, MAX_SECONDS)
+        return f"give a larger --timeout (--timeout {more:g})" if more > self.seconds else "give less to analyse"
 
     def check(self) -> None:
         """Raise :class:`DeadlineExpired` if the run's time is up."""
         if self.expired:
-            raise self._expired()
+            raise self.expiry()
 
     def attempt(self, fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Outcome:
         """Run ``fn(*args, **kwargs)`` to its end: ``(result, True)``, or ``(None, False)`` when sympy
@@ -194,18 +254,18 @@ class Deadline:
         """
         left = self.remaining()
         if left <= 0:
-            raise self._expired()
+            raise self.expiry()
         if self._running_in == threading.get_ident():  # inside run(): its alarm stops the step
             outcome = _unbounded(fn, args, kwargs)
         elif _can_alarm():
-            outcome = _with_alarm(self.remaining, fn, args, kwargs)
+            outcome = _with_alarm(self, fn, args, kwargs)
         elif hasattr(os, "fork"):
-            outcome = _in_child(left, fn, args, kwargs)
+            outcome = _in_child(self, fn, args, kwargs)
         else:
             outcome = _unbounded(fn, args, kwargs)
             self.check()
         if outcome is _RUN_OVER:
-            raise self._expired()
+            raise self.expiry()
         return outcome
 
     def run(self, fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
@@ -224,8 +284,7 @@ class Deadline:
             value = fn(*args, **kwargs)
             self.check()
             return value
-        message = self.expiry_message
-        alarm = _Alarm(self.remaining, sys._getframe(), grace=RUN_REPEAT, message=message)
+        alarm = _Alarm(self.remaining, sys._getframe(), grace=RUN_REPEAT, describe=self.expiry_text, wake=self.wake_in)
         self._running_in, self._alarm = threading.get_ident(), alarm
         try:
             try:
@@ -238,7 +297,7 @@ class Deadline:
             alarm.restore()  # again, in case the alarm interrupted the first
             if exc.token is not alarm.token:
                 raise
-            raise DeadlineExpired(message) from None
+            raise DeadlineExpired(str(exc)) from None
         except BaseException:
             alarm.restore()
             raise
@@ -302,13 +361,15 @@ class _Alarm:
         remaining: Callable[[], float],
         home: Any = None,
         grace: float = REPEAT,
-        message: str = "the symbolic step ran out of time",
+        describe: Callable[[], str] = lambda: "the symbolic step ran out of time",
+        wake: Callable[[], float] | None = None,
     ):
         self.token = object()
         self.home = home  # the frame of the attempt: the step runs below it
         self.remaining = remaining  # seconds left of the run, on the deadline's own clock
+        self.wake = wake or remaining  # wall seconds within which the run cannot end
         self.grace = grace  # seconds from a raised expiry to the next, should it have been swallowed
-        self.message = message
+        self.describe = describe  # what the expiry says, when it is raised (the step that runs then)
         self.unraisable_hook: Any = None
         self.done = False  # the step has returned or raised: the handler does nothing more
         self.restored = False
@@ -336,13 +397,13 @@ class _Alarm:
         self.unraisable_hook(unraisable)
 
     def _next(self, now: float) -> None:
-        """Arm the real-time timer for the first of: the run's end, the caller's timer.
+        """Arm the real-time timer for the first of: the earliest the run can end, the caller's timer.
 
         After that, it repeats every few ms until the step exits (an alarm may land in a finalizer)."""
-        wait = self.remaining()  # a second of the deadline's clock is taken as one of wall time, at least
+        wait = self.wake()  # the CPU seconds left over the CPUs: the CPU clock cannot pass them sooner
         if self.caller_end is not None and not self.caller_fired:
             wait = min(wait, self.caller_end - now)
-        signal.setitimer(signal.ITIMER_REAL, max(wait, 1e-4), REPEAT)
+        signal.setitimer(signal.ITIMER_REAL, max(wait, MIN_WAIT), REPEAT)
 
     def handler(self, signum: int, frame: Any) -> None:
         if self.done:
@@ -374,8 +435,8 @@ class _Alarm:
             if in_finalizer(frame, self.home) or _handling_expiry() or in_catch_all(frame):
                 return  # raised here it would be dropped, swallowed or replace the error said: the repeat comes back
             self.hold()
-            raise _StepExpired(self.token, self.message)
-        self._next(now)  # early on the deadline's clock (a CPU clock on a busy machine): wait on
+            raise _StepExpired(self.token, self.describe())
+        self._next(now)  # early on the deadline's clock (the CPU clock of a busy machine): wait on
 
     def hold(self) -> None:  # an expiry is on its way out: the next alarm after ``grace`` (if it is swallowed)
         if self.grace > REPEAT and not self.done:
@@ -400,8 +461,8 @@ class _Alarm:
                 signal.setitimer(signal.ITIMER_REAL, left, self.caller_interval)
 
 
-def _with_alarm(remaining: Callable[[], float], fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
-    alarm = _Alarm(remaining, sys._getframe())
+def _with_alarm(deadline: Deadline, fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
+    alarm = _Alarm(deadline.remaining, sys._getframe(), wake=deadline.wake_in)
     try:
         try:
             alarm.arm()
@@ -428,51 +489,12 @@ def _with_alarm(remaining: Callable[[], float], fn: Callable[..., Any], args: tu
 # ---- a worker thread: a forked child ---------------------------------------------------------
 
 
-def _in_child(limit: float, fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
-    import select
-    import warnings
-
-    read_end, write_end = os.pipe()
-    with warnings.catch_warnings():  # fork from a threaded process: the child only computes and exits
-        warnings.simplefilter("ignore", DeprecationWarning)
-        pid = os.fork()
-    if pid == 0:  # the child
-        os.close(read_end)
-        try:
-            try:
-                payload = pickle.dumps(("ok", fn(*args, **kwargs)))
-            except BaseException as exc:  # noqa: BLE001 - reported to the parent as a failure
-                payload = pickle.dumps(("error", type(exc).__name__, str(exc)[:200]))
-            with os.fdopen(write_end, "wb") as pipe:
-                pipe.write(payload)
-        finally:
-            os._exit(0)
-    os.close(write_end)
-    chunks = []
-    end = time.monotonic() + limit
-    try:
-        with os.fdopen(read_end, "rb") as pipe:
-            while True:
-                left = end - time.monotonic()
-                if left <= 0:
-                    return _RUN_OVER
-                ready, _, _ = select.select([pipe], [], [], left)
-                if not ready:
-                    continue
-                chunk = os.read(pipe.fileno(), 1 << 16)
-                if not chunk:
-                    break
-                chunks.append(chunk)
-    finally:
-        try:
-            os.kill(pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        os.waitpid(pid, 0)
-    try:
-        message = pickle.loads(b"".join(chunks))
-    except Exception:  # the child died, or its result does not pickle
+def _in_child(deadline: Deadline, fn: Callable[..., Any], args: tuple, kwargs: dict) -> Outcome:
+    kind, *said = in_child(lambda: deadline.expired, lambda: max(deadline.wake_in(), MIN_WAIT), fn, args, kwargs)
+    if kind == "ok":
+        return Outcome(said[0], True)
+    if kind == "over":
+        return _RUN_OVER
+    if kind == "lost":
         return Outcome(None, False, "the step's result could not be brought back from its worker process")
-    if message[0] == "ok":
-        return Outcome(message[1], True)
-    return Outcome(None, False, f"sympy raised {message[1]}" + (f": {message[2]}" if message[2] else ""))
+    return Outcome(None, False, f"sympy raised {said[0]}" + (f": {said[1]}" if said[1] else ""))

@@ -358,42 +358,43 @@ def simulated_checks(
 
     problem = analysis.problem
     try:
-        extra, note = (None, None) if analysis.floquet is not None else _massless_inertia(analysis, modes)
-        eq = analysis.search.chosen
-        q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
-        mech, held = free_system(analysis, q_eq)
-        # the same mechanics (or its copy with the supports held): reduction and energies are not redone
-        sim = within(_simulation(analysis, mech, extra), deadline)
-        growing = max([md.growth_rate for md in modes if md.growth_rate is not None], default=0.0)
-        fastest = max([md.omega_d or md.omega or md.growth_rate or md.modulus or 0.0 for md in modes], default=0.0)
-        linear = True  # the prediction is the zero-amplitude limit (not the backbone's at the amplitude)
-        if analysis.floquet is not None:  # periodic coefficients: no modes, one check of the growth
-            checks = [check_floquet(sim, analysis.floquet, q_eq, amplitude, periods, tolerance)]
+        with deadline.step("the simulations that check the modes"):
+            extra, note = (None, None) if analysis.floquet is not None else _massless_inertia(analysis, modes)
+            eq = analysis.search.chosen
+            q_eq = np.array([float(sp.N(eq.values[q].xreplace(problem.values))) for q in analysis.forms.q])
+            mech, held = free_system(analysis, q_eq)
+            # the same mechanics (or its copy with the supports held): reduction and energies are not redone
+            sim = within(_simulation(analysis, mech, extra), deadline)
+            growing = max([md.growth_rate for md in modes if md.growth_rate is not None], default=0.0)
+            fastest = max([md.omega_d or md.omega or md.growth_rate or md.modulus or 0.0 for md in modes], default=0.0)
+            linear = True  # the prediction is the zero-amplitude limit (not the backbone's at the amplitude)
+            if analysis.floquet is not None:  # periodic coefficients: no modes, one check of the growth
+                checks = [check_floquet(sim, analysis.floquet, q_eq, amplitude, periods, tolerance)]
 
-            def again(i: int, a: float) -> ModeCheck:
-                return check_floquet(sim, analysis.floquet, q_eq, a, periods, tolerance)
+                def again(i: int, a: float) -> ModeCheck:
+                    return check_floquet(sim, analysis.floquet, q_eq, a, periods, tolerance)
 
-        elif analysis.steady is not None:
-            checks = _check_steady(sim, analysis, modes, q_eq, amplitude, periods, tolerance)
+            elif analysis.steady is not None:
+                checks = _check_steady(sim, analysis, modes, q_eq, amplitude, periods, tolerance)
 
-            def again(i: int, a: float) -> ModeCheck:
-                return _check_steady(sim, analysis, (modes[i],), q_eq, a, periods, tolerance)[0]
+                def again(i: int, a: float) -> ModeCheck:
+                    return _check_steady(sim, analysis, (modes[i],), q_eq, a, periods, tolerance)[0]
 
-        else:
-            backbone, said = _on_the_backbone(analysis, modes, amplitude)
-            note, linear, modes = note or said, backbone is modes, backbone
-            checks = _check_modes(sim, modes, q_eq, amplitude, periods, tolerance, growing, fastest)
+            else:
+                backbone, said = _on_the_backbone(analysis, modes, amplitude)
+                note, linear, modes = note or said, backbone is modes, backbone
+                checks = _check_modes(sim, modes, q_eq, amplitude, periods, tolerance, growing, fastest)
 
-            def again(i: int, a: float) -> ModeCheck:
-                return check_mode(sim, modes[i], q_eq, a, periods, tolerance, growing, fastest)
+                def again(i: int, a: float) -> ModeCheck:
+                    return check_mode(sim, modes[i], q_eq, a, periods, tolerance, growing, fastest)
 
-        extrapolated = None
-        if linear:
-            checks, extrapolated = at_zero_amplitude(checks, again, amplitude, tolerance)
-    except DeadlineExpired:
+            extrapolated = None
+            if linear:
+                checks, extrapolated = at_zero_amplitude(checks, again, amplitude, tolerance)
+    except DeadlineExpired as exc:
         raise PhysicsError(
-            f"the simulation took longer than the run's time budget of {deadline.seconds:g} s",
-            hint="simulate fewer periods (--periods), give a larger --timeout, or verify a smaller system",
+            str(exc),
+            hint=f"simulate fewer periods (--periods), {deadline.more_time()}, or verify a smaller system",
             source=problem.source,
             code=codes.OUT_OF_TIME,
         ) from None
