@@ -93,6 +93,7 @@ def _mode_entry(s, timoshenko: bool, coordinates: tuple[str, ...]) -> dict:
         "nodes": list(s.nodes),
         "coefficients": None if s.coefficients is None else list(s.coefficients),
     }
+    out["error_bounds"] = None if s.bounds is None else _bounds_entry(s.bounds, coordinates)
     if timoshenko:
         out |= {
             "psi": list(s.rotation),
@@ -103,6 +104,25 @@ def _mode_entry(s, timoshenko: bool, coordinates: tuple[str, ...]) -> dict:
         out |= {
             "coordinates": dict(zip(coordinates, s.lumped, strict=True)),
             "coordinates_mass_normalised": dict(zip(coordinates, s.lumped_mass_normalised, strict=True)),
+        }
+    return out
+
+
+def _bounds_entry(bounds, coordinates: tuple[str, ...]) -> dict:
+    """A finite-element mode's JSON ``error_bounds``: each number's bound, shaped as the numbers (null: none)."""
+    finite = b.finite
+    out: dict = {
+        "phi": [finite(e) for e in bounds.values],
+        "phi_mass_normalised": [finite(e) for e in bounds.mass_normalised],
+        "mass_normalisation_factor": finite(bounds.scale),
+        "nodes": [finite(e) for e in bounds.nodes],
+    }
+    if coordinates:
+        out |= {
+            "coordinates": {name: finite(e) for name, e in zip(coordinates, bounds.lumped, strict=True)},
+            "coordinates_mass_normalised": {
+                name: finite(e) for name, e in zip(coordinates, bounds.lumped_mass_normalised, strict=True)
+            },
         }
     return out
 
@@ -141,7 +161,8 @@ def shape_blocks(shapes) -> list:
             *(Column(f"mode{s.index}", f"mode {s.index}", kind="number", digits=6) for s in shapes.shapes),
         )
         rows = tuple(
-            (x, x / length, *(getattr(s, attribute)[i] for s in shapes.shapes)) for i, x in enumerate(shapes.stations)
+            (x, x / length, *(_supported(s, attribute, i) for s in shapes.shapes))
+            for i, x in enumerate(shapes.stations)
         )
         out.append(Table(key, title, columns, rows))
     if shapes.coordinates:
@@ -160,10 +181,11 @@ def shape_blocks(shapes) -> list:
     ]
     lines = []
     for s in shapes.shapes:
-        nodes = ", ".join(f"{x / length:.6g}" for x in s.nodes) or "none"
+        nodes = ", ".join(_node_text(s, j, length) for j in range(len(s.nodes))) or "none"
         values = list(s.coefficients) if s.coefficients is not None else [None] * len(shapes.basis)
         branch = (s.label or None,) if timoshenko else ()
-        lines.append((str(s.index), nodes, s.scale, s.words or None, *branch, *values))
+        factor = s.scale if s.bounds is None else b.rounded(s.scale, s.bounds.scale)
+        lines.append((str(s.index), nodes, factor, s.words or None, *branch, *values))
     out.append(
         Table("member-shape-constants", f"nodes and constants: {shapes.formula}", tuple(constants), tuple(lines))
     )
@@ -180,6 +202,24 @@ def shape_blocks(shapes) -> list:
     return out
 
 
+def _supported(shape, attribute: str, i: int):
+    """The shape's ``attribute`` at ``i`` (a station, or a lumped coordinate) to the digits its error bound
+    supports (:func:`~vibcalc.answers.blocks.rounded`, freq's rule); as it is where it has none (a frequency
+    equation's shape: to round-off)."""
+    value = getattr(shape, attribute)[i]
+    bounds = getattr(shape.bounds, attribute, None)
+    return value if bounds is None else b.rounded(value, bounds[i])
+
+
+def _node_text(shape, j: int, length: float) -> str:
+    """A node's x/L to six digits, or fewer where its error bound supports fewer ("?" where none is)."""
+    at = shape.nodes[j] / length
+    if shape.bounds is None:
+        return f"{at:.6g}"
+    shown = b.rounded(at, shape.bounds.nodes[j] / length)
+    return "?" if shown is None else f"{shown:.6g}"
+
+
 def _lumped_table(shapes):
     """The lumped coordinates' amplitudes in each mode, in both of the member's normalisations."""
     from vibcalc.answers.blocks import names
@@ -191,7 +231,7 @@ def _lumped_table(shapes):
         *(Column(f"mode{s.index}", f"mode {s.index}", kind="number", digits=6) for s in shapes.shapes),
     )
     rows = tuple(
-        (names([name]), scale, *(getattr(s, attribute)[i] for s in shapes.shapes))
+        (names([name]), scale, *(_supported(s, attribute, i) for s in shapes.shapes))
         for i, name in enumerate(shapes.coordinates)
         for scale, attribute in (("largest |φ| = 1", "lumped"), ("mass-normalised", "lumped_mass_normalised"))
     )

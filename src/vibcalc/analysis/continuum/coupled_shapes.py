@@ -68,7 +68,10 @@ def coupled_vectors(analysis: MemberAnalysis, stiffness: Any, mass: Any) -> Coup
             raise ArithmeticError(f"mode {md.index}: a repeated frequency, its shape is not unique")
         shifted = splu((K - lam * (1 - 1e-7) * M).tocsc())  # one step of inverse iteration: round-off
         v = shifted.solve(M @ vecs[:, i])
-        columns.append(v / math.sqrt(float(v @ (M @ v))))
+        # then Newton's steps with K as strains: the assembled K alone keeps a vector to ε·λ_max/gap
+        # (mode 1's z/b(L) of the spring-mass cantilever 4.5e-9 off k/(k − mω²) at 128 elements)
+        v = fe.refined_vectors(K, M, built.strain, built.weights, (v / math.sqrt(float(v @ (M @ v))))[:, None])[:, 0]
+        columns.append(v)
         words.append("")
     V = np.array(columns).T.reshape(n, len(columns))
     model = built.model

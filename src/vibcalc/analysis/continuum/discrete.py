@@ -108,7 +108,11 @@ def discretised(result: MemberAnalysis, points, elements: int) -> Discretised:
     lam, vecs, low = _modes(model.stiffness.toarray(), model.mass.toarray(), result.rigid)
     strain, weights = (built.strain, built.weights) if built is not None else (model.strain, model.weights)
     if strain is not None:  # the low modes' vectors refined with K as strains (5e-9 → 4e-14 of a beam's)
-        vecs[:, result.rigid : low] = _refined(model, strain, weights, vecs[:, result.rigid : low])
+        from vibcalc.analysis.continuum.fe import refined_vectors
+
+        vecs[:, result.rigid : low] = refined_vectors(
+            model.stiffness, model.mass, strain, weights, vecs[:, result.rigid : low]
+        )
     if strain is not None:  # eigh keeps λ only to about ε·λ_max (ω₁ of 128 beam elements 2e-8 off): the
         # vectors' Rayleigh quotients with K factored as strains, as freq's (fe.rayleigh: exact to ε·N²)
         from vibcalc.analysis.continuum.fe import rayleigh
@@ -175,28 +179,3 @@ def _modes(K, M, rigid: int) -> tuple[Any, Any, int]:
     out *= np.where(out[first_clear, np.arange(size)] < 0, -1.0, 1.0)
     lam[:split] = 1.0 / mu[::-1] - sigma
     return lam, out, split
-
-
-def _refined(model, strain, weights, vectors) -> Any:
-    """The low modes' vectors refined by Newton's step on (K − λM)φ = 0, φᵀMφ = 1 with the residual from K
-    factored as strains (K = Rᵀ diag(d) R: Rφ loses ε·N² where Kφ assembled loses ε·λ_max/λₙ), twice."""
-    import numpy as np
-    from scipy import sparse
-    from scipy.sparse.linalg import splu
-
-    from vibcalc.analysis.continuum.fe import rayleigh
-
-    K, M = model.stiffness.tocsc(), model.mass.tocsc()
-    out = np.array(vectors, dtype=float)
-    for j in range(out.shape[1]):
-        v = out[:, j]
-        for _ in range(2):
-            lam = float(rayleigh(strain, weights, M, v[:, None])[0])
-            residual = strain.T @ (weights * (strain @ v)) - lam * (M @ v)
-            Mv = (M @ v)[:, None]
-            bordered = sparse.bmat([[K - lam * M, Mv], [Mv.T, None]], format="csc")
-            step = splu(bordered).solve(np.append(-residual, 0.0))[:-1]
-            v = v + step
-            v = v / np.sqrt(float(v @ (M @ v)))
-        out[:, j] = v
-    return out

@@ -376,3 +376,26 @@ def element_order(kind: str, shear: bool) -> int:
 def element_name(kind: str, shear: bool) -> str:
     """The finite element of a member of this kind: linear, Hermite cubic, or Timoshenko's."""
     return "linear" if kind in WAVE else "Timoshenko (interdependent)" if shear else "Hermite cubic"
+
+
+def refined_vectors(stiffness, mass, strain, weights, vectors) -> Any:
+    """Mode vectors (columns) refined by Newton's step on (K − λM)φ = 0, φᵀMφ = 1 with the residual from K
+    factored as strains (K = Rᵀ diag(d) R: Rφ loses ε·N² where Kφ assembled loses ε·λ_max/λₙ), twice."""
+    import numpy as np
+    from scipy import sparse
+    from scipy.sparse.linalg import splu
+
+    K, M = stiffness.tocsc(), mass.tocsc()
+    out = np.array(vectors, dtype=float)
+    for j in range(out.shape[1]):
+        v = out[:, j]
+        for _ in range(2):
+            lam = float(rayleigh(strain, weights, M, v[:, None])[0])
+            residual = strain.T @ (weights * (strain @ v)) - lam * (M @ v)
+            Mv = (M @ v)[:, None]
+            bordered = sparse.bmat([[K - lam * M, Mv], [Mv.T, None]], format="csc")
+            step = splu(bordered).solve(np.append(-residual, 0.0))[:-1]
+            v = v + step
+            v = v / np.sqrt(float(v @ (M @ v)))
+        out[:, j] = v
+    return out

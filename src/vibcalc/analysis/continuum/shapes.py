@@ -60,6 +60,22 @@ class Shape:
     rotation_mass_normalised: tuple[float, ...] | None = None
     rotation_curve: tuple[float, ...] | None = None
     label: str = ""  # a Timoshenko beam's branch (as freq labels the roots), or ""
+    bounds: ShapeBounds | None = None  # a finite-element shape's error bound per number; None: to round-off
+
+
+@dataclass(frozen=True)
+class ShapeBounds:
+    """The error bound of each number of a finite-element :class:`Shape`, shaped as those numbers: its change
+    against the same shape on the mesh with half the elements by ``freq``'s rule
+    (:func:`~vibcalc.analysis.continuum.error_bound`), at least the round-off; ``inf`` where the two meshes'
+    shapes do not pair (another count of nodes)."""
+
+    values: tuple[float, ...]
+    mass_normalised: tuple[float, ...]
+    scale: float
+    nodes: tuple[float, ...]
+    lumped: tuple[float, ...] = ()
+    lumped_mass_normalised: tuple[float, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -78,8 +94,66 @@ class MemberShapes:
 
 def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
     """The mode shapes of every mode of ``analysis``: analytic where the frequency equation gave the
-    frequency, the finest mesh's eigenvector otherwise; an ArithmeticError, never a wrong shape, where
-    a shape is not one (a repeated root, or end conditions that are not singular at the root)."""
+    frequency, the finest mesh's eigenvector otherwise, each of its numbers with its error bound
+    (:class:`ShapeBounds`, from the same shapes on half the elements); an ArithmeticError, never a wrong
+    shape, where a shape is not one (a repeated root, or end conditions that are not singular at the root)."""
+    from dataclasses import replace
+
+    found = _shapes_of(analysis)
+    table = analysis.convergence
+    if analysis.equation is not None or table is None or len(table.elements) < 2:
+        return found
+    half = _shapes_of(half_mesh(analysis))
+    bounded = tuple(
+        replace(s, bounds=shape_bounds(s, h, table.order, table.elements[-1], found.stations[-1]))
+        for s, h in zip(found.shapes, half.shapes, strict=True)
+    )
+    return replace(found, shapes=bounded)
+
+
+def half_mesh(analysis: MemberAnalysis) -> MemberAnalysis:
+    """``analysis`` as its convergence table's mesh with half the finest's elements gave it: that mesh last,
+    each flexible mode's ω that mesh's."""
+    from dataclasses import replace
+
+    table = analysis.convergence
+    assert table is not None and len(table.elements) >= 2
+    coarse = iter(table.omegas[-2])
+    modes = tuple(md if md.kind == "rigid-body" else replace(md, omega=next(coarse)) for md in analysis.modes)
+    return replace(
+        analysis, modes=modes, convergence=replace(table, elements=table.elements[:-1], omegas=table.omegas[:-1])
+    )
+
+
+def shape_bounds(fine: Shape, coarse: Shape, order: int, elements: int, length: float) -> ShapeBounds:
+    """Each number's bound from its change between ``coarse`` (half the elements) and ``fine``, by freq's rule:
+    |change|/(2ᵖ⁻¹ − 1), at least the round-off 10 ε N² of the mode's largest value in that normalisation
+    (of the ``length`` for the nodes); φ's from its largest change along the plotted curve, one bound for
+    every station."""
+    from vibcalc.analysis.continuum import error_bound
+
+    def each(a: tuple[float, ...], b: tuple[float, ...], scale: float) -> tuple[float, ...]:
+        if len(a) != len(b):
+            return tuple(math.inf for _ in a)
+        return tuple(error_bound(x - y, order, elements, scale) for x, y in zip(a, b, strict=True))
+
+    # φ's bound is its largest change along the whole curve: a station's own change can be too small for its
+    # error (mode 6 of the spring-mass cantilever at x = 0.95: 1.06e-7 off, changed 5.5e-7, not the 7× or more
+    # the rule assumes; the largest change along it, 4.5e-6, covers it)
+    change = max((abs(x - y) for x, y in zip(fine.curve, coarse.curve, strict=True)), default=0.0)
+    along = error_bound(change, order, elements, 1.0)
+    return ShapeBounds(
+        tuple(along for _ in fine.values),
+        tuple(along * fine.scale for _ in fine.values),
+        error_bound(fine.scale - coarse.scale, order, elements, fine.scale),
+        each(fine.nodes, coarse.nodes, length),
+        each(fine.lumped, coarse.lumped, 1.0),
+        each(fine.lumped_mass_normalised, coarse.lumped_mass_normalised, fine.scale),
+    )
+
+
+def _shapes_of(analysis: MemberAnalysis) -> MemberShapes:
+    """:func:`member_shapes` without the bounds."""
     import numpy as np
 
     member = analysis.member
@@ -220,6 +294,15 @@ def largest(f: Callable, length: float) -> tuple[float, float]:
     grid = np.linspace(0.0, length, GRID + 1)
     v = np.abs(np.asarray(f(grid)))
     peaks = [i for i in range(GRID + 1) if (i == 0 or v[i] >= v[i - 1]) and (i == GRID or v[i] >= v[i + 1])]
+    # a plateau (a rigid-body translation: every grid point a peak) is one peak, its largest point: 4000
+    # bounded searches of a flat line took seconds
+    runs: list[list[int]] = []
+    for i in peaks:
+        if runs and runs[-1][-1] == i - 1:
+            runs[-1].append(i)
+        else:
+            runs.append([i])
+    peaks = [max(run, key=lambda j: v[j]) for run in runs]
     found: list[tuple[float, float]] = []
     for i in peaks:
         at, value = float(grid[i]), float(f(np.array([grid[i]]))[0])
@@ -345,7 +428,16 @@ def element_vectors(model: fe.Model, analysis: MemberAnalysis) -> list[tuple[Any
             raise ArithmeticError(f"mode {md.index}: the eigenvector's λ {lams[i]} is not ω² = {lam}")
         if any(abs(lams[j] - lam) < 1e-8 * lam for j in (i - 1, i + 1) if 0 <= j < len(lams)):
             raise ArithmeticError(f"mode {md.index}: a repeated frequency, its shape is not unique")
-        out.append((vecs[:, i], ""))
+        vector = vecs[:, i]
+        if model.strain is not None:  # Newton's steps with K as strains (inverse iteration keeps ε·λ_max/gap)
+            import numpy as np
+
+            free = np.array(model.free, dtype=int)
+            vector = vector.copy()
+            vector[free] = fe.refined_vectors(
+                model.stiffness, model.mass, model.strain, model.weights, vector[free, None]
+            )[:, 0]
+        out.append((vector, ""))
     return out
 
 
