@@ -58,6 +58,12 @@ class MemberSimulatedMotion(Answer):
             "damping": member_damping(motion.damping, motion.dampers),
             "forcing_rad_s": motion.forcing,
             "lumped": list(motion.lumped),
+            "error_bounds": {
+                "positions": [[b.finite(e) for e in row] for row in motion.bounds],
+                "initial_positions": {
+                    name: b.finite(e) for name, e in zip(motion.response.coordinates, motion.start_bounds, strict=True)
+                },
+            },
         }
         return {
             **self.findings.sections({}, unit),
@@ -71,7 +77,8 @@ class MemberSimulatedMotion(Answer):
 
         r = self.motion.response
         modes = supported(b.modes_table(self.findings.modes, unit), self.member)  # the digits the mesh supports
-        out = [modes, *method_notes(self.member), *motion_tables(r)]
+        tables = [supported_motion(block, self.motion) for block in motion_tables(r)]
+        out = [modes, *method_notes(self.member), *tables]
         out.append(Sentence(method_words(self.motion)))
         if r.conservative and r.energy_drift is not None:
             relative = f", {r.energy_relative_drift:.3g} of the motion's energy" if r.energy_relative_drift else ""
@@ -81,6 +88,28 @@ class MemberSimulatedMotion(Answer):
                 )
             )
         return out
+
+
+def supported_motion(block, motion):
+    """The start's q(0) and the time response with each displacement rounded to the digits its error bound
+    supports (:class:`~vibcalc.analysis.continuum.transient.MemberMotion`'s bounds, freq's rule: the output is
+    the input's, never the BLAS thread count's); other blocks as they are."""
+    from dataclasses import replace
+
+    key = getattr(block, "key", None)
+    if key == "time-response" and motion.bounds:
+        rows = tuple(
+            (t, *(b.rounded(v, e) for v, e in zip(row, errors, strict=True)))
+            for (t, *row), errors in zip(block.rows, motion.bounds, strict=True)
+        )
+        return replace(block, rows=rows)
+    if key == "start" and motion.start_bounds:
+        rows = tuple(
+            (name, b.rounded(q0, e), *rest)
+            for (name, q0, *rest), e in zip(block.rows, motion.start_bounds, strict=True)
+        )
+        return replace(block, rows=rows)
+    return block
 
 
 FORCES_ACT = "the forces on the member act in the simulation; the modes shown are the free vibration's"

@@ -33,9 +33,10 @@ from dataclasses import dataclass
 from typing import Any
 
 from vibcalc import model as m
-from vibcalc.analysis.continuum import MemberAnalysis, element_name, member_mesh, member_number
+from vibcalc.analysis.continuum import MemberAnalysis, element_name, error_bound, member_mesh, member_number
 from vibcalc.analysis.continuum.discrete import Discretised, discretised
 from vibcalc.analysis.continuum.exact import holds_displacement
+from vibcalc.analysis.continuum.fe import element_order
 from vibcalc.errors import PhysicsError, Source, codes
 
 BEAM_ELEMENTS = 128  # as response: the convergence table's finest mesh, and half of it to compare
@@ -60,6 +61,9 @@ class MemberMotion:
     lumped: tuple[str, ...] = ()  # the lumped coordinates beside the member (after the stations)
     exponential: bool = False  # non-proportional damping: the state's exact exponential, not modal superposition
     dampers: tuple[str, ...] = ()  # the lumped dampers beside the member (they act), as written
+    # each printed number's error bound: [time][coordinate] as response["positions"], and the start's q(0)
+    bounds: tuple[tuple[float, ...], ...] = ()
+    start_bounds: tuple[float, ...] = ()
 
 
 def _free(a, b, omega, h, t):
@@ -248,7 +252,7 @@ def member_motion(
         runs.append((model, start, rows, turning, motion))
         if progress is not None:
             progress(0.5 * len(runs))
-    (model, start, rows, turning, (w, v, energy)), (*_, (w_half, _, _)) = runs
+    (model, start, rows, turning, (w, v, energy)), (_, start_half, rows_half, _, (w_half, _, _)) = runs
     names += (*(f"ψ({name})" for _, name in turning), *lumped)
     # the change against half the elements: of the displacements (the stations' w and the lumped coordinates)
     shown = [i for i in range(len(rows)) if not len(xs) <= i < len(xs) + len(turning)]
@@ -280,9 +284,47 @@ def member_motion(
     )
     element = element_name(member.kind, bool(member.shear))
     pluck = any(e.kind == "point" for e in entries)
+    order = element_order(member.kind, bool(member.shear))
+    periods = [2 * math.pi / float(x) for x in model.omegas if x > 0][:1] + ([2 * math.pi / Omega] if Omega else [])
+    bounds = motion_bounds(np.asarray(times, dtype=float), w, w_half, order, fine, max(periods, default=0.0))
+    first = np.asarray(start.displacement)[np.asarray(rows, dtype=int)]  # q(0) as the start table reads it
+    again = np.asarray(start_half.displacement)[np.asarray(rows_half, dtype=int)]
+    largest = float(np.max(np.abs(first))) if first.size else 0.0
+    start_bounds = tuple(error_bound(float(d), order, fine, largest) for d in np.abs(first - again))
     return MemberMotion(
-        response, fine, element, len(model.omegas), tuple(xs), change, damping, Omega, pluck, lumped, state, lines
+        response,
+        fine,
+        element,
+        len(model.omegas),
+        tuple(xs),
+        change,
+        damping,
+        Omega,
+        pluck,
+        lumped,
+        state,
+        lines,
+        bounds,
+        start_bounds,
     )
+
+
+def motion_bounds(times, w, w_half, order: int, elements: int, period: float) -> tuple[tuple[float, ...], ...]:
+    """Each displacement's error bound ([time][coordinate]) by freq's rule on its change against half the
+    elements (:func:`~vibcalc.analysis.continuum.error_bound`): the largest change of that coordinate up to one
+    ``period`` (the longest: the lowest mode's, the forcing's) past that time, since the change passes through
+    zero where the error need not; at least the round-off 10 ε N² of the largest displacement. There is no
+    time step: the motion is the model's in closed form (or its exact exponential)."""
+    import numpy as np
+
+    if not w.size:
+        return ()
+    change = np.abs(w - w_half)
+    largest = float(np.max(np.abs(w)))
+    ahead = np.searchsorted(times, times + period, side="right")  # the first time past t + period
+    running = np.maximum.accumulate(change, axis=0)  # the largest change up to each time
+    reach = running[np.clip(ahead - 1, 0, len(times) - 1)]
+    return tuple(tuple(error_bound(float(d), order, elements, largest) for d in row) for row in reach)
 
 
 def _forces(
