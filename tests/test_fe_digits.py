@@ -123,9 +123,10 @@ def test_timoshenko_pinned_elements_against_the_closed_form():
             assert abs(now) <= abs(before) / 3, (j, changes)
 
 
-def _assert_modes_table_right(args: list[str]) -> None:
-    """Run the command line on ``args`` (TSV) and check every ω its modes table prints against the
-    spring-mass frequency equation (mpmath): the exact root rounded to the digits printed."""
+def _assert_modes_table_right(args: list[str], head: str = "mode\tkind\t", key: str = "omega_rad_s") -> None:
+    """Run the command line on ``args`` (TSV) and check every ω its modes table (the table whose header
+    starts ``head``, its column ``key``) prints against the spring-mass frequency equation (mpmath): the
+    exact root rounded to the digits printed."""
     from typer.testing import CliRunner
 
     from vibcalc.cli import app
@@ -133,8 +134,8 @@ def _assert_modes_table_right(args: list[str]) -> None:
     out = CliRunner().invoke(app, args)
     assert out.exit_code == 0, out.output
     lines = out.stdout.splitlines()
-    header = next(i for i, line in enumerate(lines) if line.startswith("mode\t"))
-    column = lines[header].split("\t").index("omega_rad_s")
+    header = next(i for i, line in enumerate(lines) if line.startswith(head))
+    column = lines[header].split("\t").index(key)
     printed = [lines[header + 1 + j].split("\t")[column] for j in range(6)]
     for text, truth in zip(printed, _spring_mass_exact(6), strict=True):
         digits = len(text.replace(".", "").lstrip("0"))
@@ -169,3 +170,46 @@ def test_motion_commands_modes_tables_print_only_right_digits(command, tmp_path)
     path = tmp_path / "csm.txt"
     path.write_text(text, encoding="utf-8")
     _assert_modes_table_right([command[0], "--format", "tsv", str(path), *command[1:], "--timeout", "3600"])
+
+
+def test_verify_predicted_column_prints_only_right_digits():
+    # verify's own table printed the predicted ω to 10 digits (62.02677824 for 62.02677762…): freq's digits now
+    args = ["verify", "--format", "tsv", str(PROBLEMS / "cantilever-spring-mass.txt"), "--timeout", "3600"]
+    _assert_modes_table_right(args, head="mode\tquantity\t", key="predicted")
+
+
+def test_verify_says_the_prediction_is_another_model_and_how_far(tmp_path):
+    # a rod with a spring-mass at its free end (EA = ρA = L = 1, m = 0.5, k = 3): freq's ω are its 4096 linear
+    # elements' and verify simulates 512; the note says so, and how far the 512 elements' own ω lie from them.
+    # The truth: the exact frequency equation β cos β = k m β²/(k − m β²) sin β (ω = β; mpmath) and the
+    # 512 linear elements' ω from matrices built here (numpy)
+    import numpy as np
+    from scipy.linalg import eigh
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    m, k, n = 0.5, 3.0, 512
+    path = tmp_path / "rod.txt"
+    path.write_text(
+        f"coordinates: z\nparameters: EA = 1, rhoA = 1, L = 1, m = {m}, k = {k}\n"
+        "rod r length L EA=EA rhoA=rhoA ends fixed free\nmass m at z\nspring k stretch z - r(L)\n",
+        encoding="utf-8",
+    )
+    exact = [float(b) for b in _roots(lambda b: b * mp.cos(b) * (k - m * b * b) - k * m * b * b * mp.sin(b), 6)]
+    h = 1.0 / n
+    size = n + 2  # nodes 0..n, then z; node 0 held
+    K, M = np.zeros((size, size)), np.zeros((size, size))
+    for e in range(n):
+        K[e : e + 2, e : e + 2] += np.array([[1.0, -1.0], [-1.0, 1.0]]) / h
+        M[e : e + 2, e : e + 2] += np.array([[2.0, 1.0], [1.0, 2.0]]) * h / 6
+    K[np.ix_([n, n + 1], [n, n + 1])] += k * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    M[n + 1, n + 1] += m
+    model = np.sqrt(eigh(K[1:, 1:], M[1:, 1:], eigvals_only=True)[:6])
+    apart = max(abs(a - b) / b for a, b in zip(model, exact, strict=True))
+    out = CliRunner().invoke(app, ["verify", str(path), "--timeout", "3600"])
+    assert out.exit_code == 0, out.output
+    said = "the predicted frequencies are the 4096-element model's, the finest of freq's convergence table"
+    assert said in out.stderr
+    stated = float(out.stderr.split("own lie up to ")[1].split(" ")[0])
+    assert abs(stated - apart) <= 0.05 * apart, (stated, apart)  # 3.2e-05

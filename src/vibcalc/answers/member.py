@@ -78,22 +78,37 @@ def supported(block, result):
     convergence bound supports (:func:`shown_digits`); other blocks as they are."""
     from dataclasses import replace
 
-    from vibcalc.analysis import continuum as ct
-
     if getattr(block, "key", None) != "modes" or result is None or result.convergence is None:
         return block
-    errors = dict(zip(range(result.rigid + 1, len(result.modes) + 1), result.convergence.error_estimates, strict=False))
+    errors = element_bounds(result)
     keys = [c.key for c in block.columns]
     numbers = [i for i, k in enumerate(keys) if k in ("omega_rad_s", "f_hz", "n_rpm", "period_s")]
     rows = []
-    for row, mode, method in zip(block.rows, result.modes, result.methods, strict=True):
-        if method == ct.ELEMENTS and mode.omega and mode.index in errors:
+    for row, mode in zip(block.rows, result.modes, strict=True):
+        if mode.omega and mode.index in errors:
             digits = shown_digits(mode.omega, errors[mode.index])
             row = tuple(
                 float(f"{v:.{digits}g}") if i in numbers and isinstance(v, float) else v for i, v in enumerate(row)
             )
         rows.append(row)
     return replace(block, rows=tuple(rows))
+
+
+def element_bounds(result) -> dict[int, float]:
+    """Each finite-element mode's ω bound by its convergence table (mode index → rad/s); a root of the
+    frequency equation and a rigid-body mode have none (their ω is printed to 10 digits)."""
+    from vibcalc.analysis import continuum as ct
+
+    if result is None or result.convergence is None:
+        return {}
+    estimates = dict(
+        zip(range(result.rigid + 1, len(result.modes) + 1), result.convergence.error_estimates, strict=False)
+    )
+    return {
+        mode.index: estimates[mode.index]
+        for mode, method in zip(result.modes, result.methods, strict=True)
+        if method == ct.ELEMENTS and mode.index in estimates
+    }
 
 
 def supported_response(block, bounds):

@@ -96,12 +96,18 @@ class Verification(Answer):
             Column("verdict", "verdict"),
             Column("measured", "measured at amplitude a (a: value)", sparse=True),
         )
+        from vibcalc.answers.member import element_bounds
+
+        # a member's finite-element ω to the digits its convergence supports, as in the modes table above
+        bounds = element_bounds(getattr(self.frequencies, "member", None))
         rows = []
         for c in self.checks:
             verdict = "not measured" if c.passed is None else ("pass" if c.passed else "FAIL")
             if c.detail and not c.passed:
                 verdict += f": {c.detail}"
-            row = (str(c.index), QUANTITIES.get(c.quantity, c.quantity), c.predicted, c.simulated, c.error)
+            shown = c.index in bounds and c.quantity == "omega_n"
+            predicted = b.rounded(c.predicted, bounds[c.index]) if shown else c.predicted
+            row = (str(c.index), QUANTITIES.get(c.quantity, c.quantity), predicted, c.simulated, c.error)
             rows.append((*row, c.zeta_predicted, c.zeta_simulated, verdict, _measured(c.measured)))
         title = f"predicted vs simulated (tolerance {self.tolerance:g})"
         return Table("verification", title, columns, tuple(rows))

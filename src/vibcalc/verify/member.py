@@ -110,6 +110,28 @@ def member_checks(result, amplitude: float, periods: float, tolerance: float, de
         f"from rest along each mode's shape, integrated directly by the trapezoidal rule with {STEPS} and {2 * STEPS} "
         "steps a predicted period, its frequency timed between zero crossings and extrapolated (Richardson: "
         f"what is left of the step's error is about {(2 * math.pi / STEPS) ** 4 / 80 / 4:.1g}); undamped and "
-        "unforced (the free vibration the frequencies are of)",
+        "unforced (the free vibration the frequencies are of)" + _other_model(result, model.omegas, elements),
     )
     return checks, (note,)
+
+
+def _other_model(result, omegas, elements: int) -> str:
+    """Where the predictions are not the simulated model's own (the frequency equation's roots, or a finer
+    mesh's ω: a string's, rod's or shaft's 4096 elements against 512 simulated), what gave them and how far the
+    simulated model's own ω lie from them, measured: that much of each rel. error is the model's, not the
+    integration's."""
+    table = result.convergence
+    if result.equation is None and (table is None or table.elements[-1] == elements):
+        return ""
+    apart = max(
+        (abs(float(omegas[md.index - 1]) - md.omega) / md.omega for md in result.modes if md.omega), default=0.0
+    )
+    source = (
+        "the roots of the frequency equation"
+        if result.equation is not None
+        else f"the {table.elements[-1]}-element model's, the finest of freq's convergence table"
+    )
+    return (
+        f"; the predicted frequencies are {source}: the simulated model's own lie up to {apart:.2g} (relative) from "
+        "them, and that much of each rel. error is the model's, not the integration's"
+    )
