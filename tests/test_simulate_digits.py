@@ -131,3 +131,28 @@ def test_simulate_json_keeps_every_digit_within_its_bound():
             for j, (value, e) in enumerate(zip(row, errors, strict=True)):
                 truth = scale * at[j] * mp.cos(omega * mp.mpf(t))
                 assert abs(value - truth) <= e, (t, j, value, mp.nstr(truth, 15), e)
+
+
+def test_a_plucked_string_is_within_its_bounds_of_dalembert(tmp_path):
+    # a start at a point has a kink, slower to converge than h²: plucked at 0.3 the h² rule's bound was
+    # exceeded once (1.10 × at one station and time); the bound of a point start takes the rate h^½
+    import numpy as np
+
+    path = tmp_path / "string.txt"
+    path.write_text("string s length 1 T=1 rho=1 ends fixed fixed\n", encoding="utf-8")
+    args = ["simulate", "--json", str(path), "--until", "2", "--every", "0.02", "--initial", "s(0.3)=0.01"]
+    out = CliRunner().invoke(app, [*args, "--timeout", "3600"])
+    assert out.exit_code == 0, out.output
+    simulation = json.loads(out.stdout)["simulation"]
+    x = np.array(simulation["member"]["stations"])
+    t = np.array(simulation["times_s"])
+    h, a = 0.01, 0.3
+
+    def f(z):  # the triangle through (a, h), extended odd and 2-periodic: u = ½[f(x − t) + f(x + t)]
+        z = np.mod(z + 1, 2) - 1
+        s = np.abs(z)
+        return np.sign(z) * np.where(s <= a, h * s / a, h * (1 - s) / (1 - a))
+
+    exact = 0.5 * (f(x[None, :] - t[:, None]) + f(x[None, :] + t[:, None]))
+    error = np.abs(np.array(simulation["positions"]) - exact)
+    assert np.all(error <= np.array(simulation["member"]["error_bounds"]["positions"]))

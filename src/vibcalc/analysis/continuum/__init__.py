@@ -69,7 +69,7 @@ class Convergence:
         )
 
 
-def error_bound(change: float, order: int, elements: int, scale: float) -> float:
+def error_bound(change: float, order: float, elements: int, scale: float) -> float:
     """The error bound of a finite-element number from its change against half the elements: |change|/(2ᵖ⁻¹ − 1)
     for an error that falls as hᵖ (Richardson's |change|/(2ᵖ − 1) with the rate allowed to be half hᵖ's), at
     least the round-off 10 ε N² of ``scale`` (N the finer mesh's elements). ``freq``'s ω and ``response``'s

@@ -284,7 +284,9 @@ def member_motion(
     )
     element = element_name(member.kind, bool(member.shear))
     pluck = any(e.kind == "point" for e in entries)
-    order = element_order(member.kind, bool(member.shear))
+    # a start at a point has a kink that converges slower than hᵖ: its bound takes the rate h^½ (a string
+    # plucked at 0.3 was 1.10 × its hᵖ bound off d'Alembert's solution once, 0.46 × this one)
+    order = 1.5 if pluck else element_order(member.kind, bool(member.shear))
     periods = [2 * math.pi / float(x) for x in model.omegas if x > 0][:1] + ([2 * math.pi / Omega] if Omega else [])
     bounds = motion_bounds(np.asarray(times, dtype=float), w, w_half, order, fine, max(periods, default=0.0))
     first = np.asarray(start.displacement)[np.asarray(rows, dtype=int)]  # q(0) as the start table reads it
@@ -309,7 +311,7 @@ def member_motion(
     )
 
 
-def motion_bounds(times, w, w_half, order: int, elements: int, period: float) -> tuple[tuple[float, ...], ...]:
+def motion_bounds(times, w, w_half, order: float, elements: int, period: float) -> tuple[tuple[float, ...], ...]:
     """Each displacement's error bound ([time][coordinate]) by freq's rule on its change against half the
     elements (:func:`~vibcalc.analysis.continuum.error_bound`): the largest change of that coordinate up to one
     ``period`` (the longest: the lowest mode's, the forcing's) past that time, since the change passes through
