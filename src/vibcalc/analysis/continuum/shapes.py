@@ -4,7 +4,12 @@ rod's or shaft's C₁ cos(ωx/c) + C₂ sin(ωx/c), the constants the null vecto
 the root), for a member that carries masses or springs the finite elements' shape (the eigenvector,
 interpolated by the elements' own shape functions). Each shape is given two ways: largest |φ| = 1
 (the largest value positive) and mass-normalised (∫ρA φ² dx + Σ Mᵢ φ(xᵢ)² + Σ Jᵢ φ'(xᵢ)² = 1), at stations along
-the span, with its nodes (the interior zeros).
+the span, with its nodes (the interior zeros), and a finite-element shape's error bounds
+(:mod:`~vibcalc.analysis.continuum.shape_bounds`).
+
+Why it is over 400 lines: both routes to a shape (the frequency equation's null vector, the finite
+elements' eigenvector with its rigid-body motions) share the normalisation, the peak and node searches
+and the mass integral here, so that ``modes`` states one normalisation whichever method gave the mode.
 
 >>> from vibcalc.lang.build import load
 >>> from vibcalc.analysis.continuum import analyse
@@ -24,6 +29,7 @@ from typing import Any
 from vibcalc.analysis.continuum import BEAM_MESHES, WAVE_MESHES, MemberAnalysis, fe
 from vibcalc.analysis.continuum.exact import WAVE, beam_end
 from vibcalc.analysis.continuum.fields import TINY, analytic_shape, elastic_shape
+from vibcalc.analysis.continuum.shape_bounds import ShapeBounds, half_mesh, shape_bounds
 
 STATIONS = 21  # the table's stations: x = 0, L/20, ..., L
 CURVE = 201  # the points of a plotted shape
@@ -64,21 +70,6 @@ class Shape:
 
 
 @dataclass(frozen=True)
-class ShapeBounds:
-    """The error bound of each number of a finite-element :class:`Shape`, shaped as those numbers: its change
-    against the same shape on the mesh with half the elements by ``freq``'s rule
-    (:func:`~vibcalc.analysis.continuum.error_bound`), at least the round-off; ``inf`` where the two meshes'
-    shapes do not pair (another count of nodes)."""
-
-    values: tuple[float, ...]
-    mass_normalised: tuple[float, ...]
-    scale: float
-    nodes: tuple[float, ...]
-    lumped: tuple[float, ...] = ()
-    lumped_mass_normalised: tuple[float, ...] = ()
-
-
-@dataclass(frozen=True)
 class MemberShapes:
     """The shapes of the modes of :class:`~vibcalc.analysis.continuum.MemberAnalysis` ``analysis``, at
     ``stations`` (x along the member) and along ``curve_x`` (for a plot)."""
@@ -95,8 +86,9 @@ class MemberShapes:
 def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
     """The mode shapes of every mode of ``analysis``: analytic where the frequency equation gave the
     frequency, the finest mesh's eigenvector otherwise, each of its numbers with its error bound
-    (:class:`ShapeBounds`, from the same shapes on half the elements); an ArithmeticError, never a wrong
-    shape, where a shape is not one (a repeated root, or end conditions that are not singular at the root)."""
+    (:class:`~vibcalc.analysis.continuum.shape_bounds.ShapeBounds`, from the same shapes on half the
+    elements); an ArithmeticError, never a wrong shape, where a shape is not one (a repeated root, or end
+    conditions that are not singular at the root)."""
     from dataclasses import replace
 
     found = _shapes_of(analysis)
@@ -109,47 +101,6 @@ def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
         for s, h in zip(found.shapes, half.shapes, strict=True)
     )
     return replace(found, shapes=bounded)
-
-
-def half_mesh(analysis: MemberAnalysis) -> MemberAnalysis:
-    """``analysis`` as its convergence table's mesh with half the finest's elements gave it: that mesh last,
-    each flexible mode's ω that mesh's."""
-    from dataclasses import replace
-
-    table = analysis.convergence
-    assert table is not None and len(table.elements) >= 2
-    coarse = iter(table.omegas[-2])
-    modes = tuple(md if md.kind == "rigid-body" else replace(md, omega=next(coarse)) for md in analysis.modes)
-    return replace(
-        analysis, modes=modes, convergence=replace(table, elements=table.elements[:-1], omegas=table.omegas[:-1])
-    )
-
-
-def shape_bounds(fine: Shape, coarse: Shape, order: int, elements: int, length: float) -> ShapeBounds:
-    """Each number's bound from its change between ``coarse`` (half the elements) and ``fine``, by freq's rule:
-    |change|/(2ᵖ⁻¹ − 1), at least the round-off 10 ε N² of the mode's largest value in that normalisation
-    (of the ``length`` for the nodes); φ's from its largest change along the plotted curve, one bound for
-    every station."""
-    from vibcalc.analysis.continuum import error_bound
-
-    def each(a: tuple[float, ...], b: tuple[float, ...], scale: float) -> tuple[float, ...]:
-        if len(a) != len(b):
-            return tuple(math.inf for _ in a)
-        return tuple(error_bound(x - y, order, elements, scale) for x, y in zip(a, b, strict=True))
-
-    # φ's bound is its largest change along the whole curve: a station's own change can be too small for its
-    # error (mode 6 of the spring-mass cantilever at x = 0.95: 1.06e-7 off, changed 5.5e-7, not the 7× or more
-    # the rule assumes; the largest change along it, 4.5e-6, covers it)
-    change = max((abs(x - y) for x, y in zip(fine.curve, coarse.curve, strict=True)), default=0.0)
-    along = error_bound(change, order, elements, 1.0)
-    return ShapeBounds(
-        tuple(along for _ in fine.values),
-        tuple(along * fine.scale for _ in fine.values),
-        error_bound(fine.scale - coarse.scale, order, elements, fine.scale),
-        each(fine.nodes, coarse.nodes, length),
-        each(fine.lumped, coarse.lumped, 1.0),
-        each(fine.lumped_mass_normalised, coarse.lumped_mass_normalised, fine.scale),
-    )
 
 
 def _shapes_of(analysis: MemberAnalysis) -> MemberShapes:
