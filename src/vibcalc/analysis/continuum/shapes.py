@@ -4,7 +4,12 @@ rod's or shaft's C₁ cos(ωx/c) + C₂ sin(ωx/c), the constants the null vecto
 the root), for a member that carries masses or springs the finite elements' shape (the eigenvector,
 interpolated by the elements' own shape functions). Each shape is given two ways: largest |φ| = 1
 (the largest value positive) and mass-normalised (∫ρA φ² dx + Σ Mᵢ φ(xᵢ)² + Σ Jᵢ φ'(xᵢ)² = 1), at stations along
-the span, with its nodes (the interior zeros).
+the span, with its nodes (the interior zeros), and a finite-element shape's error bounds
+(:mod:`~vibcalc.analysis.continuum.shape_bounds`).
+
+Why it is over 400 lines: both routes to a shape (the frequency equation's null vector, the finite
+elements' eigenvector with its rigid-body motions) share the normalisation, the peak and node searches
+and the mass integral here, so that ``modes`` states one normalisation whichever method gave the mode.
 
 >>> from vibcalc.lang.build import load
 >>> from vibcalc.analysis.continuum import analyse
@@ -24,6 +29,7 @@ from typing import Any
 from vibcalc.analysis.continuum import BEAM_MESHES, WAVE_MESHES, MemberAnalysis, fe
 from vibcalc.analysis.continuum.exact import WAVE, beam_end
 from vibcalc.analysis.continuum.fields import TINY, analytic_shape, elastic_shape
+from vibcalc.analysis.continuum.shape_bounds import ShapeBounds, half_mesh, shape_bounds
 
 STATIONS = 21  # the table's stations: x = 0, L/20, ..., L
 CURVE = 201  # the points of a plotted shape
@@ -60,6 +66,7 @@ class Shape:
     rotation_mass_normalised: tuple[float, ...] | None = None
     rotation_curve: tuple[float, ...] | None = None
     label: str = ""  # a Timoshenko beam's branch (as freq labels the roots), or ""
+    bounds: ShapeBounds | None = None  # a finite-element shape's error bound per number; None: to round-off
 
 
 @dataclass(frozen=True)
@@ -78,8 +85,26 @@ class MemberShapes:
 
 def member_shapes(analysis: MemberAnalysis) -> MemberShapes:
     """The mode shapes of every mode of ``analysis``: analytic where the frequency equation gave the
-    frequency, the finest mesh's eigenvector otherwise; an ArithmeticError, never a wrong shape, where
-    a shape is not one (a repeated root, or end conditions that are not singular at the root)."""
+    frequency, the finest mesh's eigenvector otherwise, each of its numbers with its error bound
+    (:class:`~vibcalc.analysis.continuum.shape_bounds.ShapeBounds`, from the same shapes on half the
+    elements); an ArithmeticError, never a wrong shape, where a shape is not one (a repeated root, or end
+    conditions that are not singular at the root)."""
+    from dataclasses import replace
+
+    found = _shapes_of(analysis)
+    table = analysis.convergence
+    if analysis.equation is not None or table is None or len(table.elements) < 2:
+        return found
+    half = _shapes_of(half_mesh(analysis))
+    bounded = tuple(
+        replace(s, bounds=shape_bounds(s, h, table.order, table.elements[-1], found.stations[-1]))
+        for s, h in zip(found.shapes, half.shapes, strict=True)
+    )
+    return replace(found, shapes=bounded)
+
+
+def _shapes_of(analysis: MemberAnalysis) -> MemberShapes:
+    """:func:`member_shapes` without the bounds."""
     import numpy as np
 
     member = analysis.member
@@ -220,6 +245,15 @@ def largest(f: Callable, length: float) -> tuple[float, float]:
     grid = np.linspace(0.0, length, GRID + 1)
     v = np.abs(np.asarray(f(grid)))
     peaks = [i for i in range(GRID + 1) if (i == 0 or v[i] >= v[i - 1]) and (i == GRID or v[i] >= v[i + 1])]
+    # a plateau (a rigid-body translation: every grid point a peak) is one peak, its largest point: 4000
+    # bounded searches of a flat line took seconds
+    runs: list[list[int]] = []
+    for i in peaks:
+        if runs and runs[-1][-1] == i - 1:
+            runs[-1].append(i)
+        else:
+            runs.append([i])
+    peaks = [max(run, key=lambda j: v[j]) for run in runs]
     found: list[tuple[float, float]] = []
     for i in peaks:
         at, value = float(grid[i]), float(f(np.array([grid[i]]))[0])
@@ -345,7 +379,16 @@ def element_vectors(model: fe.Model, analysis: MemberAnalysis) -> list[tuple[Any
             raise ArithmeticError(f"mode {md.index}: the eigenvector's λ {lams[i]} is not ω² = {lam}")
         if any(abs(lams[j] - lam) < 1e-8 * lam for j in (i - 1, i + 1) if 0 <= j < len(lams)):
             raise ArithmeticError(f"mode {md.index}: a repeated frequency, its shape is not unique")
-        out.append((vecs[:, i], ""))
+        vector = vecs[:, i]
+        if model.strain is not None:  # Newton's steps with K as strains (inverse iteration keeps ε·λ_max/gap)
+            import numpy as np
+
+            free = np.array(model.free, dtype=int)
+            vector = vector.copy()
+            vector[free] = fe.refined_vectors(
+                model.stiffness, model.mass, model.strain, model.weights, vector[free, None]
+            )[:, 0]
+        out.append((vector, ""))
     return out
 
 
