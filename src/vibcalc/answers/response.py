@@ -356,7 +356,7 @@ def _method(forced) -> list:
     words += (
         f"; each number is printed to the digits its error bound supports (its change against {forced.elements // 2} "
         "elements by freq's rule"
-        + (", at least the modal sum's round-off ε·ωₘₐₓ²/ω₁² of the station's largest" if forced.modal else "")
+        + (", plus the modal sum's round-off (refined on an extended-precision residual)" if forced.modal else "")
         + "; the JSON keeps every digit and the bounds)"
     )
     return [Sentence(words)]

@@ -12,6 +12,16 @@ from typing import Any
 from vibcalc.analysis.continuum import EXACT, MemberAnalysis
 
 
+def signed(matrix: Any, signs: Any) -> Any:
+    """``matrix`` (sparse) with each entry's magnitude and a sign drawn from ``signs``: the pattern of an
+    entry-wise round-off."""
+    import numpy as np
+
+    out = matrix.copy()
+    out.data = np.abs(out.data) * signs.choice([-1.0, 1.0], out.data.size)
+    return out
+
+
 @dataclass(frozen=True)
 class ResponseBounds:
     """The error bound of each number of a member's response: its change against the model with half the
@@ -54,14 +64,14 @@ def response_bounds(
 ) -> ResponseBounds:
     """Each number's error bound by freq's rule from its change against ``half`` (the same numbers computed on
     the model with half the elements: the grid, the peaks found there alike, the steady state), at least
-    ``rounding`` of its station's largest amplitude (the modal sum's: its eigenvectors' round-off), plus the
-    direct solution's own round-off bound: ``roundoff`` on the grid (as X), ``system.solved`` elsewhere (the
-    model of X). A peak's ω adds how far its amplitude's error can move a maximum as flat as it is there:
-    √(2δ/κ), δ the relative error, κ = −|X|''/|X| (the search for it is no sharper: ≈ √ε)."""
+    ``rounding`` of its station's largest amplitude, plus the model's own round-off bound: ``roundoff`` on
+    the grid (as X), ``system.solved`` elsewhere (the model of X: the direct solution or the modal sum). A
+    peak's ω adds how far its amplitude's error can move a maximum as flat as it is there: √(2δ/κ), δ the
+    relative error, κ = −|X|''/|X| (the search for it is no sharper: ≈ √ε)."""
     import numpy as np
 
     from vibcalc.analysis.continuum import error_bound
-    from vibcalc.analysis.response.frequency import damped_peaks
+    from vibcalc.analysis.response.frequency import Peak, damped_peaks, extremum_near
 
     def bound(change: float, scale: float) -> float:
         if not math.isfinite(change):
@@ -81,10 +91,11 @@ def response_bounds(
     with np.errstate(invalid="ignore", divide="ignore"):
         own_angle = np.where(own < amplitude, np.degrees(own / amplitude), np.inf)  # the lag's share of it
 
-    def at(w: float) -> tuple[float, ...]:  # the direct solution's round-off bound at one frequency
-        if system is None or not hasattr(system, "solved"):
-            return (0.0,) * len(largest)
-        return tuple(float(e) for e in system.solved([w])[1][0])
+    wanted = [p.omega for p in peaks if math.isfinite(p.amplitude)] + ([forcing.omega] if forcing is not None else [])
+    solved = {} if system is None or not wanted else dict(zip(wanted, system.solved(wanted)[1].tolist()))
+
+    def at(w: float) -> tuple[float, ...]:  # the model's own round-off bound at one frequency (all at once)
+        return tuple(solved.get(w, (0.0,) * len(largest)))
 
     def flat(p, error: float) -> tuple[float, float, float, float]:  # how far an amplitude ``error`` can
         # move the extremum ``p``, the lag's slope there (degrees per rad/s), |dX̂/dω| and κ|X̂|
@@ -133,12 +144,17 @@ def response_bounds(
             continue
         same = [q for q in theirs if q.coordinate == p.coordinate and q.kind == p.kind]
         match = min(same, key=lambda q: abs(q.omega - p.omega), default=None)
-        if match is None or abs(match.omega - p.omega) > 0.01 * p.omega:
-            out.append((math.inf, math.inf, math.inf))  # the half mesh has no such peak: nothing is supported
-            continue
+        if match is None or abs(match.omega - p.omega) > 0.01 * p.omega:  # not on the half mesh's grid (a
+            # shallow minimum its grid's test passes by): the half mesh's own extremum within 1 %
+            found = extremum_near(half.system, j, p.omega, 1.0 if p.kind == "anti-resonance" else -1.0)
+            if found is None:
+                out.append((math.inf, math.inf, math.inf))  # the half mesh has no such peak: nothing is supported
+                continue
+            s = half.system.steady_state(found)
+            match = Peak(p.coordinate, p.kind, found, s.amplitude[j], s.phase[j])
         there = np.abs(half.system.amplitudes([p.omega])[0][j])  # the amplitude there: the peak's round-off
         e = at(p.omega)[j]
-        moved, slope, speed, bend = flat(p, e)  # the modal sum's floor (its eigh vectors) is not carried here
+        moved, slope, speed, bend = flat(p, e)
         where = bound(match.omega - p.omega, p.omega) + moved
         # the amplitude at the true extremum's ω: a maximum is flat there, a near-zero minimum is a V
         shift = speed * where if p.kind == "anti-resonance" else 0.5 * bend * where**2

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 from vibcalc import model as m
@@ -51,6 +52,11 @@ class ModalSystem:
     damping: Any  # cₙ = 2ζₙωₙ per mode
     shapes: Any  # φₙ at the stations (stations, modes), mass-normalised
     loads: Any  # Σ_f F̂_f φₙ(a_f) per mode (complex)
+    vectors: Any = None  # Φ on every degree of freedom (for the round-off bound; None: no bound)
+    stiffness: Any = None
+    mass: Any = None
+    force: Any = None  # F̂ on the model's degrees of freedom
+    stations: Any = None  # the degree of freedom of each coordinate
 
     def amplitudes(self, omega: Any) -> Any:
         """X̂ at each station for each frequency of ``omega`` (rad/s): complex (len ω, stations)."""
@@ -61,38 +67,46 @@ class ModalSystem:
             q = self.loads[None, :] / (self.omegas[None, :] ** 2 - w**2 + 1j * w * self.damping[None, :])
         return q @ self.shapes.T
 
+    @cached_property
+    def _parts(self) -> tuple[Any, ...]:
+        """Φ, K, M; the three in extended precision; K and M with a fixed pattern of signs (:func:`signed`)."""
+        import numpy as np
+
+        from vibcalc.analysis.continuum.bounds import signed
+
+        K, M = self.stiffness.tocsr(), self.mass.tocsr()
+        wide = np.clongdouble
+        signs = np.random.default_rng(0)  # fixed: the output is a function of the input alone
+        parts = (self.vectors.astype(wide), K.astype(wide), M.astype(wide), signed(K, signs), signed(M, signs))
+        return (self.vectors, K, M, *parts)
+
+    def solved(self, omega: Any) -> tuple[Any, Any]:
+        """X̂ at each station for each ω and its round-off bound, as :meth:`DirectSystem.solved`: the modal sum
+        X̃ = ΦD⁻¹ΦᵀF̂ corrected by ΦD⁻¹Φᵀr, r = F̂ − (K − Ω²M + iΩC)X̃ in extended precision (C = MΦ diag(cₙ)ΦᵀM);
+        the bound that correction's size plus 10ε|ΦD⁻¹Φᵀ(S∘K − Ω² S∘M)X̂| (S a fixed pattern of signs)."""
+        import numpy as np
+
+        w = np.atleast_1d(np.asarray(omega, dtype=float))
+        wide = np.clongdouble
+        Phi, K, M, wPhi, wK, wM, sK, sM = self._parts
+        with np.errstate(divide="ignore", invalid="ignore"):
+            D = self.omegas[None, :] ** 2 - w[:, None] ** 2 + 1j * w[:, None] * self.damping[None, :]
+        X = (self.loads[None, :] / D) @ Phi.T  # (len ω, dofs)
+        Xw, ww = X.astype(wide), w.astype(wide)[:, None]
+        MX = (wM @ Xw.T).T
+        damped = ((MX @ wPhi) * self.damping[None, :]) @ wPhi.T  # ΦᵀMX̃ in modal coordinates, times cₙ
+        r = self.force[None, :].astype(wide) - (wK @ Xw.T).T + ww * ww * MX - 1j * ww * (wM @ damped.T).T
+        step = ((np.asarray(r, dtype=complex) @ Phi) / D) @ Phi.T
+        X = X + step
+        spread = (((sK @ X.T).T - w[:, None] ** 2 * (sM @ X.T).T) @ Phi / D) @ Phi.T
+        error = 10 * 2.2e-16 * np.abs(spread[:, self.stations]) + np.abs(step[:, self.stations])
+        return X[:, self.stations], error
+
     def steady_state(self, omega: float, support: float | None = None):
         """|X̂| and the phase lag at one frequency (as ForcedSystem.steady_state)."""
         from vibcalc.analysis.response.frequency import steady_state_of
 
         return steady_state_of(self.amplitudes([omega])[0], omega)
-
-
-NEAR = 0.1  # a maximum within 10 % of a natural frequency is its resonance; farther, a peak
-
-
-def labelled(peaks: list, natural: Any) -> list:
-    """The damped maxima more than :data:`NEAR` from every natural frequency called ``peak``, not
-    ``resonance`` (a station's local maximum between two modes, as w(3L/4) at 30.2 rad/s of the forced
-    tuned-mass damper, between 22.05 and 61.70)."""
-    from vibcalc.analysis.response.frequency import Peak
-
-    out = []
-    for p in peaks:
-        far = all(abs(p.omega - w) > NEAR * w for w in natural if w > 0)
-        resonance = p.kind == "resonance" and math.isfinite(p.amplitude)
-        out.append(Peak(p.coordinate, "peak", p.omega, p.amplitude, p.phase) if resonance and far else p)
-    return out
-
-
-def signed(matrix: Any, signs: Any) -> Any:
-    """``matrix`` (sparse) with each entry's magnitude and a sign drawn from ``signs``: the pattern of an
-    entry-wise round-off."""
-    import numpy as np
-
-    out = matrix.copy()
-    out.data = np.abs(out.data) * signs.choice([-1.0, 1.0], out.data.size)
-    return out
 
 
 @dataclass(frozen=True)
@@ -122,6 +136,8 @@ class DirectSystem:
         256-element models' error against the exact solution at most 0.017 of it)."""
         import numpy as np
         from scipy.sparse.linalg import splu
+
+        from vibcalc.analysis.continuum.bounds import signed
 
         wide = np.clongdouble  # the residual's precision (x87 extended on x86: 64-bit mantissa)
         K, M, C = (part.tocsr() for part in (self.stiffness, self.mass, self.damping))
@@ -226,7 +242,7 @@ def _system(result: MemberAnalysis, points, elements, loads, names, given):
     shapes = vecs[stations, :]
     participation = vecs.T @ force
     c = 2 * given["zeta"] * omegas + alpha + beta * omegas**2
-    return ModalSystem(coordinates, omegas, c, shapes, participation), omegas
+    return ModalSystem(coordinates, omegas, c, shapes, participation, vecs, K, M, force, stations), omegas
 
 
 def coupled_damping(member: m.Member, given: dict, source: Source | None, coupling) -> None:
@@ -268,7 +284,7 @@ def member_response(
     highest listed), log-spaced."""
     import numpy as np
 
-    from vibcalc.analysis.response.frequency import Response, damped_peaks, steady_state_of
+    from vibcalc.analysis.response.frequency import Response, damped_peaks, labelled, steady_state_of
 
     member = result.member
     forces = member.forces
@@ -346,8 +362,7 @@ def member_response(
     if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
         raise UsageError(f"the range must satisfy 0 < --from < --to (got {lo:g} to {hi:g} rad/s)")
     omega = np.geomspace(lo, hi, points)
-    direct = isinstance(system, DirectSystem)
-    X, roundoff = system.solved(omega) if direct else (system.amplitudes(omega), None)
+    X, roundoff = system.solved(omega)
     amplitude = np.abs(X)
     damped = any(v > 0 for v in given.values()) or (coupling is not None and bool(coupling.damping))
     change = 0.0
@@ -385,7 +400,7 @@ def member_response(
         phase=tuple(tuple(float(x) for x in phase[:, j]) for j in range(len(names))),
         natural=natural,
         damped=damped,
-        peaks=tuple(labelled(peaks, natural_fe)),
+        peaks=tuple(labelled(peaks, natural_fe, system)),
         forcing=forcing,
     )
     element = element_name(member.kind, bool(member.shear))
@@ -396,13 +411,10 @@ def member_response(
     half = Half(coarse, coarse.amplitudes(omega), natural_coarse)
     modal = "zeta" in given
     rate = element_order(member.kind, bool(member.shear))
-    flexible = natural_fe[natural_fe > 0]
-    # the model's round-off, which no change between the meshes shows (it grows with the elements): the
-    # modal sum's eigh vectors carry up to about ε λ_max/λ₁ (2e-6 at 128 beam elements; measured 6e-9 on
-    # the pinned beam); the direct solution bounds its own at each frequency (DirectSystem.solved: 2e-10
-    # relative on the tuned-mass damper at 128 elements, 5e-9 at 256)
-    rounding = 2.2e-16 * float(flexible[-1] / flexible[0]) ** 2 if modal and len(flexible) else 0.0
-    bounds = response_bounds(result, rate, fine, X, omega, peaks, forcing, half, damped, rounding, roundoff, system)
+    # the model's round-off, which no change between the meshes shows (it grows with the elements): each
+    # system bounds its own at each frequency (solved: the direct solution's 2e-10 relative on the tuned-mass
+    # damper at 128 elements, 5e-9 at 256; the modal sum's refined on its residual)
+    bounds = response_bounds(result, rate, fine, X, omega, peaks, forcing, half, damped, 0.0, roundoff, system)
     return MemberResponse(
         response, fine, len(natural_fe), change, damping, tuple(xs), element, modal, lumped, dampers, bounds
     )

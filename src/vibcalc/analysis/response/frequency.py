@@ -212,6 +212,14 @@ def _refine(system: ForcedSystem, j: int, lo: float, hi: float, sign: float) -> 
     return float(found.x)
 
 
+def extremum_near(system: Any, j: int, omega: float, sign: float, reach: float = 0.01) -> float | None:
+    """The frequency within ``reach`` (relative) of ``omega`` where |X̂ⱼ| is largest (sign −1) or smallest
+    (sign +1), None where that is the bracket's edge (no extremum inside): a peak looked for in another model."""
+    lo, hi = omega * (1 - reach), omega * (1 + reach)
+    w = _refine(system, j, lo, hi, sign)
+    return None if min(w - lo, hi - w) < 1e-3 * reach * omega else w
+
+
 def _peaks(system: ForcedSystem, omega: Any, amplitude: Any, natural: tuple, damped: bool) -> list[Peak]:
     import numpy as np
 
@@ -344,3 +352,29 @@ def forced_response(
         closed_form=_closed_form(analysis, found),
         system=system,
     )
+
+
+NEAR = 0.1  # a maximum within 10 % of a natural frequency is its resonance; farther, a peak
+
+
+def labelled(peaks: list, natural: Any, system: Any) -> list:
+    """A damped maximum is a ``resonance`` of a mode within :data:`NEAR` of it whose station's amplitude
+    has no dip between the two (the curve climbs from the natural frequency to it); otherwise a ``peak``: a
+    station's local maximum between two modes (w(3L/4) at 30.2 rad/s of the forced tuned-mass damper,
+    between 22.05 and 61.70), or the hump past an anti-resonance beside a mode (the spring-mass cantilever's
+    w(L/2) at 67.6 rad/s, past its minimum at 63.8, beyond ω₄ = 62.03)."""
+    import numpy as np
+
+    names = list(system.coordinates)
+
+    def climbs(p, w: float) -> bool:  # no interior dip of |X̂| between ω = w and the maximum p
+        j = names.index(p.coordinate)
+        between = np.abs(system.amplitudes(np.geomspace(min(w, p.omega), max(w, p.omega), 66)[1:-1])[:, j])
+        return bool(np.min(between, initial=math.inf) >= min(p.amplitude, float(np.abs(system.amplitudes([w])[0][j]))))
+
+    out = []
+    for p in peaks:
+        resonance = p.kind == "resonance" and math.isfinite(p.amplitude)
+        own = resonance and any(abs(p.omega - w) <= NEAR * w and climbs(p, w) for w in natural if w > 0)
+        out.append(Peak(p.coordinate, "peak", p.omega, p.amplitude, p.phase) if resonance and not own else p)
+    return out
