@@ -218,3 +218,27 @@ def test_a_big_chains_shapes_are_kept_as_arrays_read_as_the_same_lists():
         assert json.dumps(as_list) == json.dumps([float(x) for x in np.asarray(values)])
     assert mode.initial_state == [*mode.shape, *([0.0] * 100)]
     assert json.loads(json.dumps(mode_json(mode, "rad/s")))["shape"] == list(mode.shape)
+
+
+def test_the_sympy_matrices_of_an_uneven_chain_are_the_hand_built_numbers():
+    """M and K as the report reads them (sympy Floats, each distinct number made once and shared) are the
+    entries of the chain's matrices written out by hand: kᵢ + kᵢ₊₁ on the diagonal, −kᵢ₊₁ beside it."""
+    n = 80
+    text = (
+        f"parameters: N = {n}, m = 2, k = 100\ncoordinates: x[1..N]\nfor i in 1..N: mass m*(1 + i/8) at x[i]\n"
+        "spring k stretch x[1]\nfor i in 1..N-1: spring k*(1 + i/5) stretch x[i+1] - x[i]\nspring k/2 stretch -x[N]\n"
+    )
+    system = asm.assembled_system(Mechanics(load(text, "uneven.txt")))
+    assert system is not None
+    k = [100.0] + [20.0 * (5 + i) for i in range(1, n)] + [50.0]  # k (1 + i/5) exactly; spring i joins x[i], x[i+1]
+    K = np.zeros((n, n))
+    for j in range(n):
+        K[j, j] = k[j] + k[j + 1]
+        if j + 1 < n:
+            K[j, j + 1] = K[j + 1, j] = -k[j + 1]
+    masses = [2.0 * (1 + i / 8) for i in range(1, n + 1)]
+    stiffness, mass = asm.sympy_matrix(system, "stiffness"), asm.sympy_matrix(system, "mass")
+    assert stiffness.todok() == {(i, j): sp.Float(K[i, j]) for i, j in zip(*np.nonzero(K))}
+    assert all(sp.srepr(v) == sp.srepr(sp.Float(K[i, j])) for (i, j), v in stiffness.todok().items())
+    assert mass.todok() == {(j, j): sp.Float(masses[j]) for j in range(n)}
+    assert asm.sympy_matrix(system, "zero").todok() == {}

@@ -46,6 +46,51 @@ def test_with_term_leaves_the_unusual_to_sympy():
     assert with_term(sp.Integer(0), x[0]) == x[0]
 
 
+def _single(rng: random.Random):
+    """A single term of the kinds a file's a ± b holds: coordinates (functions of time), parameters, numbers,
+    products, powers and functions of them, now and then one that merges with the other or is left to sympy."""
+    u = [sp.Function(f"u{i}")(t) for i in range(1, 5)]
+    base = rng.choice([*u, *x[:4], sp.sin(u[0]), sp.cos(x[1]), u[1] ** 2, sp.Symbol("k") * u[2], u[0] * x[0]])
+    coefficient = rng.choice([1, -1, 3, sp.Rational(-2, 5), sp.Float(0.25), sp.pi, sp.sqrt(2)])
+    term = coefficient * base
+    if rng.random() < 0.15:  # a number, a sum, a power of a number, an infinity, a non-commutative product
+        term = rng.choice([sp.Integer(4), sp.Float(-1.5), u[0] + x[0], 2 ** x[1], sp.oo, sp.zoo, sp.nan, A * B])
+    return term
+
+
+A, B = sp.symbols("A B", commutative=False)
+
+
+def _tree(e):
+    """An expression's tree with its arguments in their stored order (srepr prints a sum's terms sorted)."""
+    return (type(e), tuple(_tree(a) for a in e.args)) if e.args else sp.srepr(e)
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_two_single_terms_make_sympys_sum(seed):
+    """a + b and a - b of two single terms (not sums): with_term's pair is sympy's Add(a, b), Add(a, -b)."""
+    rng = random.Random(seed)
+    for _ in range(40):
+        a, b = _single(rng), _single(rng)
+        assert _tree(with_term(a, b)) == _tree(a + b)
+        assert _tree(with_term(a, -b)) == _tree(a - b)
+
+
+def test_a_chains_stretches_are_sympys():
+    """x[i+1] - x[i] of a chain's coordinates, and the same read from a file: sympy's own differences."""
+    from vibcalc.lang.build import load
+
+    text = "coordinates: x[1..7]\nparameters: m = 1, k = 4\nfor i in 1..7: mass m at x[i]\n"
+    text += "spring k stretch x[1]\nfor i in 1..6: spring k stretch x[i+1] - x[i]\nspring k stretch x[5] + 2*x[3]\n"
+    problem = load(text)
+    coordinate = {c.name: c.symbol for c in problem.coordinates}
+    springs = [e.stretch for e in problem.elements if getattr(e, "stretch", None) is not None]
+    expected = [coordinate["x1"]]
+    expected += [coordinate[f"x{i + 1}"] - coordinate[f"x{i}"] for i in range(1, 7)]
+    expected.append(coordinate["x5"] + 2 * coordinate["x3"])
+    assert [_tree(s) for s in springs] == [_tree(e) for e in expected]
+
+
 def test_a_sum_map_maps_term_by_term_as_sympy_does():
     theta = [sp.Function(f"theta{i}")(t) for i in range(1, 30)]
     l, g = sp.symbols("l g")

@@ -28,6 +28,7 @@ SHORTEST = 8
 # the sums whose terms' parts (without their number factor) are remembered, most recent last
 _PARTS: OrderedDict = OrderedDict()
 _PARTS_KEPT = 4096
+_PRIORITY = sp.Expr._op_priority
 
 
 def _parts(total: sp.Add) -> frozenset | None:
@@ -89,14 +90,17 @@ def _postprocessed(kind: type) -> bool:
 
 def with_term(total: Any, term: Any) -> Any:
     """``total + term``: the same expression sympy builds, the term put in its place by bisection when
-    ``total`` is a long sum and ``term`` merges with none of its terms.
+    ``total`` is a long sum and ``term`` merges with none of its terms (or the two in their order when
+    ``total`` is a single term, :func:`_pair`).
 
     >>> x = sp.symbols("x1:20")
     >>> total = sp.Add(*(sp.sin(xi) for xi in x[:-1]))
     >>> with_term(total, 2 * sp.cos(x[-1])) == total + 2 * sp.cos(x[-1])
     True
     """
-    if not isinstance(total, sp.Add) or len(total.args) < SHORTEST or not _ordinary(term):
+    if not isinstance(total, sp.Add):
+        return _pair(total, term)
+    if len(total.args) < SHORTEST or not _ordinary(term):
         return total + term
     parts = _parts(total)
     part = term.as_coeff_Mul()[1]
@@ -117,6 +121,26 @@ def with_term(total: Any, term: Any) -> Any:
     if len(_PARTS) > _PARTS_KEPT:
         _PARTS.popitem(last=False)
     return out
+
+
+def _pair(first: Any, second: Any) -> Any:
+    """``first + second`` of two single terms: the two in sympy's order when neither merges with the other
+    (a chain's stretch x[i+1] − x[i]); sympy's flattening of a two-term sum takes ≈ 4× as long, most of it
+    hashing each coordinate's class again (its rebuild of −xᵢ, its cache). Anything else is sympy's.
+
+    >>> x1, x2 = sp.Function("x1")(sp.Symbol("t")), sp.Function("x2")(sp.Symbol("t"))
+    >>> sp.srepr(_pair(x2, -x1)) == sp.srepr(x2 - x1)
+    True
+    """
+    if (
+        not (_ordinary(first) and _ordinary(second))
+        or first._op_priority != _PRIORITY  # an operand whose own __radd__ answers (sympy's priority rule)
+        or second._op_priority != _PRIORITY
+        or first.as_coeff_Mul()[1] == second.as_coeff_Mul()[1]
+    ):
+        return first + second
+    pair = (first, second) if Basic.compare(first, second) < 0 else (second, first)
+    return sp.Add._from_args(pair, True)  # both ordinary: no postprocessor, as in with_term
 
 
 class SumMap:

@@ -187,11 +187,21 @@ def _definite(system: AssembledSystem) -> bool:
 def sympy_matrix(system: AssembledSystem, which: str) -> sp.SparseMatrix:
     """M or K (``which``: mass, stiffness, zero) as the sparse sympy matrix of Floats the report reads."""
     n = system.size
+    made: dict[float, sp.Float] = {}  # a chain's few distinct numbers, each made once (11 µs a Float)
+
+    def number(value: float) -> sp.Float:
+        if value == 0.0:  # 0.0 and -0.0 are one key: made as given
+            return sp.Float(value)
+        known = made.get(value)
+        if known is None:
+            known = made[value] = sp.Float(value)
+        return known
+
     if which == "mass":
-        entries = {(j, j): sp.Float(float(value)) for j, value in enumerate(system.mass_diagonal)}
+        entries = {(j, j): number(float(value)) for j, value in enumerate(system.mass_diagonal)}
     elif which == "stiffness":
         coo = system.stiffness.tocoo()
-        entries = {(int(i), int(j)): sp.Float(float(v)) for i, j, v in zip(coo.row, coo.col, coo.data)}
+        entries = {(int(i), int(j)): number(float(v)) for i, j, v in zip(coo.row, coo.col, coo.data)}
     else:
         entries = {}
     return sp.SparseMatrix(n, n, entries)  # the immutable class sympifies every entry again: 20× slower
