@@ -11,8 +11,6 @@ tests/test_assembled.py, which runs them already.)
 
 from __future__ import annotations
 
-import math
-
 import mpmath
 import pytest
 from conftest import PROBLEMS_DIR
@@ -44,11 +42,17 @@ def _exact(kind: str, n: int, j: int, k: str, m: str) -> mpmath.mpf:
 
 
 def _printed_right(printed: str, exact: mpmath.mpf) -> bool:
-    """Whether a -q line (12 significant digits) is the exact value rounded: within half a unit of its last
-    digit (and a hair, 1e-14 relative, for a truth that sits on the boundary)."""
+    """Whether a -q line (the digits its bound supports, trailing zeros kept) is the exact value rounded: within
+    half a unit of its last digit (and a hair, 1e-14 relative, for a truth that sits on the boundary)."""
+    exponent = int(printed.split("e")[1]) if "e" in printed else 0
+    decimals = (len(printed.split("e")[0].split(".")[1]) if "." in printed else 0) - exponent
     with mpmath.workdps(40):
-        unit = mpmath.mpf(10) ** (math.floor(mpmath.log10(abs(exact))) - 11)
+        unit = mpmath.mpf(10) ** -decimals
         return abs(mpmath.mpf(printed) - exact) <= unit / 2 + abs(exact) * mpmath.mpf("1e-14")
+
+
+def _digits(printed: str) -> int:
+    return len(printed.split("e")[0].replace("-", "").replace(".", "").lstrip("0"))
 
 
 @pytest.mark.parametrize(
@@ -69,6 +73,7 @@ def test_a_long_chains_frequencies_match_the_closed_form_to_every_printed_digit(
     assert max(errors) <= 1e-13
     wrong = [(j, p) for j, p in enumerate(printed, 1) if not _printed_right(p, _exact(kind, n, j, k, m))]
     assert not wrong
+    assert sum(_digits(p) >= 9 for p in printed) >= 0.9 * len(printed)  # the bound keeps most of the digits
 
 
 MASSES, SPRINGS = ("0.4", "1", "2.5"), ("1.1", "0.5", "3", "0.7")  # in turn along the chain
