@@ -8,6 +8,7 @@ import json
 import math
 from pathlib import Path
 
+import mpmath
 import pytest
 from scipy.integrate import solve_ivp
 from scipy.special import ellipk
@@ -284,3 +285,46 @@ def test_far_equilibrium_small_amplitude_turning_point_at_round_off(amplitude):
     point = _answer(text, amplitude=amplitude).points[0]
     assert point.omega == pytest.approx(math.sqrt(4 / 20), rel=1e-9)
     assert (point.lower, point.upper) == pytest.approx((9.81 - abs(amplitude), 9.81 + abs(amplitude)), abs=1e-12)
+
+
+def _elliptic_omega(amplitude: str) -> mpmath.mpf:
+    """ω = ω₀π/(2K(sin²(A/2))) of the pendulum (g = 9.81, l = 1), at the decimal amplitude, in mpmath."""
+    with mpmath.workdps(40):
+        a = mpmath.mpf(amplitude)
+        return mpmath.sqrt(mpmath.mpf("9.81")) * mpmath.pi / (2 * mpmath.ellipk(mpmath.sin(a / 2) ** 2))
+
+
+def _digits_right(printed: str, truth: mpmath.mpf) -> int:
+    """The printed number's significant digits, each checked: |printed − truth| within half its last unit."""
+    mantissa = printed.lower().split("e")[0].lstrip("-").replace(".", "").lstrip("0")
+    value = mpmath.mpf(printed)
+    unit = mpmath.mpf(10) ** (mpmath.floor(mpmath.log10(abs(value))) - len(mantissa) + 1)
+    assert abs(value - truth) <= unit / 2, f"{printed} against {mpmath.nstr(truth, 15)}"
+    return len(mantissa)
+
+
+@pytest.mark.parametrize(("amplitude", "least"), [("3.141", 9), ("3.14159", 7), ("3.141592", 6), ("3.1415926", 5)])
+def test_near_the_separatrix_every_printed_digit_is_the_elliptic_integrals(amplitude, least, capsys):
+    # the energy gap near the top is a difference of nearly equal energies: at 3.14159 the lower turning
+    # point was off by 6e-11 and ω by 7e-7 relative; shown now to the digits its error bound supports
+    code = main(["backbone", str(PROBLEMS / "simple-pendulum.txt"), "--amplitude", f"theta={amplitude}", "-q"])
+    out, err = capsys.readouterr()
+    if code == 1:  # a refusal must say why truthfully: the quadrature, not an energy above the barrier
+        assert float(amplitude) > 3.1415 and "too near the separatrix" in err and not out
+        return
+    assert code == 0
+    assert _digits_right(out.strip(), _elliptic_omega(amplitude)) >= least
+
+
+def test_near_the_separatrix_the_turning_points_are_symmetric_and_no_barrier_is_claimed():
+    found = _answer(PENDULUM, amplitude=3.14159).points[0]
+    assert found.lower == -3.14159 and found.upper == 3.14159  # W(−A) = W(A): the same float
+    assert found.error > 0 and abs(found.omega - float(_elliptic_omega("3.14159"))) <= found.error
+    with pytest.raises(PhysicsError) as refused:  # E below the barrier at −π by 6e-17 of 19.62: no false claim
+        _answer(PENDULUM, amplitude=3.14159265)
+    assert "above the barrier" not in str(refused.value)
+
+
+def test_default_table_reaches_a_round_number_below_nine_tenths_of_the_separatrix():
+    found = _answer(PENDULUM)
+    assert found.points[-1].amplitude == 2.5 <= 0.9 * math.pi < 3

@@ -58,7 +58,16 @@ class BackboneCurve(BesideTheLinear, Answer):
             return [repr(float(f"{tx.in_unit(p.omega, unit):.12g}")) for md in found.modes for p in md.points]
         if not found.points:
             return [quiet_expression(found.first.omega0 * (1 + found.correction))]
-        return [repr(float(f"{tx.in_unit(p.omega, unit):.12g}")) for p in found.points]
+        return [_quiet_value(tx.in_unit(p.omega, unit), tx.in_unit(p.error, unit) or 0.0) for p in found.points]
+
+
+def _quiet_value(value: Any, error: float) -> str:
+    """ω for ``-q``: 12 significant digits where its error bound supports them, else the digits it does
+    (:func:`~vibcalc.answers.blocks.rounded`), "-" where not even the first."""
+    if isinstance(value, float) and value and 10 * error <= 10 ** (math.floor(math.log10(abs(value))) - 11):
+        return repr(float(f"{value:.12g}"))
+    shown = b.rounded(value, error)
+    return "-" if shown is None else repr(float(f"{shown:.12g}"))
 
 
 def _amplitude_of(coordinate: str, amplitude: Any) -> float | None:
@@ -207,6 +216,7 @@ def backbone_object(found, unit: str) -> dict:
                 "period_s": js.finite(p.period),
                 "period_ratio": js.finite(p.period * found.omega0 / (2 * math.pi)),
                 "omega_rad_s": js.finite(p.omega),
+                "omega_error_rad_s": js.finite(p.error),
                 "omega": js.finite(tx.in_unit(p.omega, unit)),
                 "omega_first_rad_s": js.finite(p.omega_first),
                 "quadrature_points": p.nodes,
@@ -256,7 +266,10 @@ def backbone_blocks(found, unit: str) -> list:
         ratio = p.omega / found.omega0
         error = abs(p.omega_first - p.omega) / p.omega if p.omega_first is not None else None
         first_value = tx.in_unit(p.omega_first, unit)
-        rows.append((p.amplitude, p.lower, p.upper, tx.in_unit(p.omega, unit), ratio, 1 / ratio, first_value, error))
+        relative = p.error / p.omega  # the digits ω's error bound supports, in ω, ω/ω₀ and T/T₀ alike
+        omega = b.rounded(tx.in_unit(p.omega, unit), tx.in_unit(p.error, unit) or 0.0)
+        shown = (b.rounded(ratio, relative * ratio), b.rounded(1 / ratio, relative / ratio))
+        rows.append((p.amplitude, p.lower, p.upper, omega, *shown, first_value, error))
     title = "backbone at one amplitude" if found.single else "backbone: the free frequency against the amplitude"
     blocks.append(Table("backbone", title, columns, tuple(rows)))
     blocks.append(

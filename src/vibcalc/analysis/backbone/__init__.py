@@ -98,7 +98,11 @@ def _nice_below(value: float) -> float:
 
 def default_range(limit: float | None, correction: float | None) -> float:
     """The table's largest amplitude: nine tenths of the separatrix's, else where the first correction
-    reaches 30 %, else 1 (rounded down to a round number)."""
+    reaches 30 %, else 1, rounded down to 1, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 × 10ⁿ (the pendulum: 0.9π → 2.5).
+
+    >>> default_range(math.pi, None)
+    2.5
+    """
     if limit is not None and limit > 0:
         return _nice_below(0.9 * limit)
     if correction:

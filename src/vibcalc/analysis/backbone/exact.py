@@ -4,7 +4,11 @@ The energy ½M(q)q̇² + W(q) = E with E = W(q₀ + A) (released from rest at th
 turning points found from the energy, and T = 2∫ √(M(q)/(2(E − W(q)))) dq between them, with
 q = c + h sin φ: the integrand is then smooth and periodic in φ and the midpoint rule converges
 exponentially (doubled until two agree). Energy differences are integrals of W' where they are
-small, so that a small amplitude keeps its digits.
+small, so that a small amplitude keeps its digits. The turning points are polished in mpmath at 50
+digits (near a barrier E − W(q) is a difference of two nearly equal energies, whose double-precision round-off
+moves the turning point by ε|W|/|W'|: 2e-9 rad for a pendulum 5e-8 below the top, a 1e-3 error in ω), and
+every ω carries an error bound: the quadrature's last change plus the change of ω when the amplitude moves by
+8 ulps (the rounding of every position, the amplitude's own included), doubled.
 """
 
 from __future__ import annotations
@@ -41,6 +45,7 @@ class BackbonePoint:
     omega: float
     omega_first: float | None  # ω₀(1 + cA²); None without a closed form in numbers
     nodes: int  # quadrature points used
+    error: float = 0.0  # a bound on |ω − ω(A)| [rad/s]: quadrature and round-off (the digits it supports are shown)
 
 
 @dataclass(frozen=True)
@@ -53,6 +58,7 @@ class Numbers:
     q0: float
     W0: float
     name: str
+    W_mp: Any = None  # W(q) in mpmath (None: not available): the turning points' last digits
 
     def at(self, q: Any) -> Any:
         import numpy as np
@@ -82,7 +88,60 @@ def numbers(system: Conservative) -> Numbers:
 
     q0f = float(sp.N(q0))
     W_fn = vectorised(W)
-    return Numbers(W_fn, vectorised(sp.diff(W, q)), vectorised(M), q0f, float(W_fn(q0f)), str(q))
+    try:
+        W_mp = lambdify_numeric([q], W, modules="mpmath")
+    except Exception:  # noqa: BLE001 - a function mpmath has not: the double-precision turning points stand
+        W_mp = None
+    return Numbers(W_fn, vectorised(sp.diff(W, q)), vectorised(M), q0f, float(W_fn(q0f)), str(q), W_mp)
+
+
+MP_DIGITS = 50  # the turning points' working precision
+
+
+def _mp_gap(numbers_: Numbers, x: float, release: float) -> Any:
+    """W(x) − W(release) in mpmath at MP_DIGITS (None where mpmath cannot evaluate W)."""
+    import mpmath
+
+    if numbers_.W_mp is None:
+        return None
+    try:
+        with mpmath.workdps(MP_DIGITS):
+            value = numbers_.W_mp(mpmath.mpf(x)) - numbers_.W_mp(mpmath.mpf(release))
+            return value if isinstance(value, mpmath.mpf) else None
+    except Exception:  # noqa: BLE001 - outside mpmath's reach: the double-precision value stands
+        return None
+
+
+def _polish_bracket(numbers_: Numbers, release: float, a: float, b: float) -> float | None:
+    """The turning point (W(x) = W(release), x between a and b) to the last bit, by bisection in mpmath;
+    None where mpmath cannot evaluate W or does not see one crossing there (the double-precision search
+    then decides)."""
+    import mpmath
+
+    fa, fb = _mp_gap(numbers_, a, release), _mp_gap(numbers_, b, release)
+    if fa is None or fb is None:
+        return None
+    if fa == 0:
+        return a
+    if fb == 0:
+        return b
+    if (fa > 0) == (fb > 0):
+        return None
+    with mpmath.workdps(MP_DIGITS):
+        level = numbers_.W_mp(mpmath.mpf(release))
+        lo, hi, flo = mpmath.mpf(a), mpmath.mpf(b), fa
+        for _ in range(400):
+            mid = (lo + hi) / 2
+            if float(lo) == float(hi) or mid in (lo, hi):
+                break
+            fm = numbers_.W_mp(mid) - level
+            if fm == 0:
+                return float(mid)
+            if (fm > 0) == (flo > 0):
+                lo, flo = mid, fm
+            else:
+                hi = mid
+        return float((lo + hi) / 2)
 
 
 def _coordinate_text(numbers_: Numbers, q: float) -> str:
@@ -158,6 +217,10 @@ def _root(numbers_: Numbers, energy: float, a: float, b: float, release: float |
     # equilibrium far from 0 at a small amplitude: an ulp of q moves W by W'·ulp, far above 1e-12 of E)
     slope = max(abs(float(numbers_.dW(a))), abs(float(numbers_.dW(b))))
     noise = 1e-12 * abs(energy) + 64 * math.ulp(max(abs(a), abs(b))) * slope
+    if release is not None:
+        polished = _polish_bracket(numbers_, release, a, b)
+        if polished is not None:
+            return polished
     if fb <= 0 and fb >= -noise:  # the sample is the turning point to round-off (a symmetric potential)
         return b
     if fa >= 0 and fa <= noise:
@@ -172,6 +235,15 @@ def _root(numbers_: Numbers, energy: float, a: float, b: float, release: float |
             code=codes.PHYSICS,
         )
     return float(brentq(f, a, b, xtol=1e-300, rtol=1e-15, maxiter=200))
+
+
+def _barrier_holds(numbers_: Numbers, top: float, height: float, energy: float, release: float) -> bool:
+    """Whether the barrier at ``top`` (W − W₀ = ``height`` there) is at least the release energy; within
+    round-off of it (a release a few 1e-9 below a pendulum's top) decided in mpmath."""
+    if abs(height - energy) > 1e-12 * abs(energy):
+        return height >= energy
+    gap = _mp_gap(numbers_, top, release)
+    return height >= energy if gap is None else gap > 0
 
 
 def _barriers(numbers_: Numbers, points: Any, values: Any, first: bool = False) -> list[tuple[float, float]]:
@@ -207,7 +279,7 @@ def _other_turning_point(
             return _root(numbers_, energy, float(points[i - 1]), float(points[i]), release)
         if i >= 2 and values[i - 1] > values[i - 2] and values[i - 1] >= values[i]:
             top, height = _refined_maximum(numbers_, float(points[i - 2]), float(points[i]))
-            if height >= energy:
+            if _barrier_holds(numbers_, top, height, energy, release):
                 return _root(numbers_, energy, float(points[i - 2]), top, release)
             if highest is None:
                 highest = (top, height)
@@ -323,9 +395,12 @@ def _gap(numbers_: Numbers, n: int, lower: float, upper: float) -> Any:
     return gap
 
 
-def period(numbers_: Numbers, lower: float, upper: float, energy: float, source: Any = None) -> tuple[float, int]:
-    """T = 2∫ √(M/(2(E − W))) dq from ``lower`` to ``upper`` and the points used: q = c + h sin φ
-    makes the integrand smooth and periodic in φ, the midpoint rule converges exponentially."""
+def period(
+    numbers_: Numbers, lower: float, upper: float, energy: float, source: Any = None
+) -> tuple[float, int, float]:
+    """T = 2∫ √(M/(2(E − W))) dq from ``lower`` to ``upper``, the points used and the last change on
+    doubling them (the quadrature's error): q = c + h sin φ makes the integrand smooth and periodic in φ,
+    the midpoint rule converges exponentially."""
     import numpy as np
 
     c, h = (upper + lower) / 2, (upper - lower) / 2
@@ -350,11 +425,11 @@ def period(numbers_: Numbers, lower: float, upper: float, energy: float, source:
         if previous is not None:
             change = abs(value - previous)
             if change <= RTOL * value:
-                return value, n
+                return value, n, change
             # more points no longer help: the turning points' last digits (a float's spacing at q₀ + A)
             # limit the nodes nearest them; below NOISE that floor is the answer's accuracy
             if change >= last_change and change <= NOISE * value:
-                return previous, n // 2
+                return previous, n // 2, change
             last_change = change
         previous = value
         n *= 2
@@ -369,8 +444,18 @@ def period(numbers_: Numbers, lower: float, upper: float, energy: float, source:
 def exact_point(numbers_: Numbers, amplitude: float, source: Any = None) -> BackbonePoint:
     """The exact free oscillation released from rest at q₀ + ``amplitude`` (see :func:`turning_points`)."""
     lower, upper, energy = turning_points(numbers_, amplitude, source)
-    T, nodes = period(numbers_, lower, upper, energy, source)
-    return BackbonePoint(amplitude, lower, upper, energy, T, 2 * math.pi / T, None, nodes)
+    T, nodes, change = period(numbers_, lower, upper, energy, source)
+    omega = 2 * math.pi / T
+    # round-off: ω again with the amplitude 8 ulps further out (every position's rounding, the amplitude's
+    # own, moves ω by about this much; near a separatrix it is what limits the digits)
+    nudged = amplitude + math.copysign(8 * math.ulp(amplitude), amplitude)
+    try:
+        low2, up2, energy2 = turning_points(numbers_, nudged, source)
+        T2 = period(numbers_, low2, up2, energy2, source)[0]
+    except PhysicsError:
+        T2 = math.inf  # a refusal 8 ulps further out: no digit is supported
+    error = 2 * (abs(2 * math.pi / T2 - omega) + omega * change / T) + 4 * math.ulp(omega)
+    return BackbonePoint(amplitude, lower, upper, energy, T, omega, None, nodes, error)
 
 
 def separatrix_amplitude(numbers_: Numbers) -> float | None:

@@ -50,7 +50,7 @@ def backbone(
             callback=_up_to,
             metavar="A",
             help="The table's largest amplitude (default: 0.9 of the separatrix's, else where the first "
-            "correction reaches 30 %, rounded).",
+            "correction reaches 30 %, rounded down to 1, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 × 10ⁿ: 2.5 for the pendulum).",
             show_default=False,
         ),
     ] = None,
