@@ -104,3 +104,15 @@ def test_the_text_never_claims_one_steady_state(tmp_path, capsys):
     assert main(["response", str(path), "--nonlinear", "--points", "40"]) == 0
     out = capsys.readouterr().out
     assert "one steady state at every frequency" not in out and "turns back" not in out
+
+
+def test_fold_amplitudes_are_the_periodic_orbits_to_round_off():
+    # a fold maximises Ω(c) along the branch, flat there (Ω − Ω* ∝ (c − c*)²): maximising Ω put the down fold's
+    # amplitude 1.8e-8 off at 13 harmonics; the truth is the shooting fold's first harmonic, and at 13
+    # harmonics the truncation is far below 1e-11 (residual 1e-7 of the forcing)
+    curve = nonlinear_forced_response(load(DUFFING, "test"), harmonics=13).nonlinear
+    for f in curve.folds:
+        guess = min(_folds(), key=lambda w: abs(w - f.omega))
+        w, amplitude = duffing.periodic_fold_amplitude(guess, f.amplitude[0], M, K, K3, C, F)
+        assert f.omega == pytest.approx(w, rel=1e-12)
+        assert f.amplitude[0] == pytest.approx(amplitude, rel=1e-11)

@@ -70,6 +70,28 @@ def periodic_fold(w_guess: float, A_guess: float, m: float, k: float, k3: float,
     """The frequency of the periodic response's fold nearest (ω, A) = (w_guess, A_guess): the T-periodic orbit
     x(T) = x(0), x'(T) = x'(0) whose monodromy matrix Φ has det(Φ − I) = 0 (a multiplier +1, the turning
     point), solved by fsolve from the first-harmonic state at the guess."""
+    return float(_periodic_fold_state(w_guess, A_guess, m, k, k3, c, F)[2])
+
+
+def periodic_fold_amplitude(
+    w_guess: float, A_guess: float, m: float, k: float, k3: float, c: float, F: float
+) -> tuple[float, float]:
+    """(ω, √(a₁² + b₁²)) at the periodic fold of :func:`periodic_fold`: the first harmonic of that orbit, the
+    Fourier integrals over one period by the trapezoid rule on 4096 samples (spectrally exact for a periodic
+    x(t)), the orbit from solve_ivp (DOP853, rtol 1e-13)."""
+    x0, v0, w = _periodic_fold_state(w_guess, A_guess, m, k, k3, c, F)
+    T = 2 * math.pi / w
+    t = np.arange(4096) * T / 4096
+
+    def rhs(s, y):
+        return [y[1], (F * math.cos(w * s) - c * y[1] - k * y[0] - k3 * y[0] ** 3) / m]
+
+    x = solve_ivp(rhs, (0, T), [x0, v0], method="DOP853", rtol=1e-13, atol=1e-14, t_eval=t).y[0]
+    return float(w), float(math.hypot(2 * np.mean(x * np.cos(w * t)), 2 * np.mean(x * np.sin(w * t))))
+
+
+def _periodic_fold_state(w_guess: float, A_guess: float, m: float, k: float, k3: float, c: float, F: float):
+    """(x(0), x'(0), ω) of the periodic fold nearest the guess (see :func:`periodic_fold`)."""
     d = k - m * w_guess**2 + 0.75 * k3 * A_guess**2
     a, b = np.linalg.solve([[d, c * w_guess], [-c * w_guess, d]], [F, 0.0])  # x ≈ a cos ωt + b sin ωt
 
@@ -81,7 +103,7 @@ def periodic_fold(w_guess: float, A_guess: float, m: float, k: float, k3: float,
     u, _, found, message = fsolve(residual, [a, b * w_guess, w_guess], full_output=True, xtol=1e-13)
     if found != 1 or max(abs(r) for r in residual(u)) > 1e-10:
         raise AssertionError(f"no periodic fold near {w_guess}: {message}")
-    return float(u[2])
+    return u
 
 
 def periodic_folds(m: float, k: float, k3: float, c: float, F: float, top: float = 3.0) -> list[float]:

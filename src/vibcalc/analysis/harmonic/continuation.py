@@ -235,7 +235,7 @@ def _land(scaled: _Scaled, guess: Any, edge: float) -> Any | None:
 def fold(hb: Balance, branch: Branch, k: int, scales: tuple[float, float, float]) -> tuple[float, Any]:
     """The fold between points k and k + 1 of ``branch`` (where dΩ/ds changes sign): (Ω, z) there."""
     import numpy as np
-    from scipy.optimize import minimize_scalar
+    from scipy.optimize import brentq, minimize_scalar
 
     scaled = _Scaled(hb, *scales)
     y0, y1 = scaled.pack(branch.z[k], branch.omega[k]), scaled.pack(branch.z[k + 1], branch.omega[k + 1])
@@ -260,11 +260,35 @@ def fold(hb: Balance, branch: Branch, k: int, scales: tuple[float, float, float]
             return np.inf
         return -found[-1] if highest else found[-1]
 
+    def slope(c: float) -> float:
+        """dΩ/dc along the branch at the pinned solution (the tangent's Ω over its j-th entry)."""
+        found = solved.get(c)
+        found = at(c) if found is None else found
+        if found is None:
+            raise ArithmeticError
+        t = scaled.tangent(found, y1 - y0)
+        return float(t[-1] / t[j])
+
     lo, hi = sorted((float(y0[j]), float(y1[j])))
-    best = minimize_scalar(objective, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12 * max(1, abs(hi))})
-    y = solved.get(best.x)
+    # the fold is where dΩ/dc = 0: a simple root, found to round-off by Brent's method; the maximum of Ω(c)
+    # is flat there (Ω − Ω* ∝ (c − c*)²), so maximising Ω found c, and the fold's amplitude, only to ~1e-8
+    y = None
+    try:
+        s_lo, s_hi = slope(lo), slope(hi)
+        if s_lo == 0.0:
+            y = solved[lo]
+        elif s_hi == 0.0:
+            y = solved[hi]
+        elif (s_lo > 0) != (s_hi > 0):
+            c = float(brentq(slope, lo, hi, xtol=1e-14 * max(1.0, abs(hi)), rtol=1e-15, maxiter=100))
+            y = solved.get(c)
+    except (ArithmeticError, ValueError, np.linalg.LinAlgError):
+        y = None
     if y is None:
-        y = at(float(best.x))
+        best = minimize_scalar(objective, bounds=(lo, hi), method="bounded", options={"xatol": 1e-12 * max(1, abs(hi))})
+        y = solved.get(best.x)
+        if y is None:
+            y = at(float(best.x))
     if y is None:  # keep the better of the two points
         y = y0 if (y0[-1] > y1[-1]) == highest else y1
     z, omega = scaled.unpack(y)
