@@ -38,9 +38,9 @@ def in_unit(omega: float | None, unit: str) -> float | None:
     return {"rad/s": omega, "hz": omega / (2 * math.pi), "rpm": omega * 60 / (2 * math.pi)}[unit]
 
 
-def shown_digits(omega: float, error: float) -> int:
+def shown_digits(omega: float, error: float, most: int = 10) -> int:
     """The significant digits of ω that its error bound supports: the last one's unit at least ten
-    times the error (at most 10, the tables' digits), and fewer while ω ± error round apart there (a
+    times the error (at most ``most``: 10, the tables' digits; -q's 12), and fewer while ω ± error round apart there (a
     value near a rounding boundary: the limit could round either way).
 
     >>> shown_digits(7.4469784952, 2.0e-9)
@@ -49,15 +49,15 @@ def shown_digits(omega: float, error: float) -> int:
     3
     """
     if error <= 0 or omega <= 0:
-        return 10
+        return most
     unit = 10 ** math.ceil(math.log10(10 * error))
-    digits = max(1, min(10, math.floor(math.log10(omega)) - round(math.log10(unit)) + 1))
+    digits = max(1, min(most, math.floor(math.log10(omega)) - round(math.log10(unit)) + 1))
     while digits > 1 and f"{omega - error:.{digits}g}" != f"{omega + error:.{digits}g}":
         digits -= 1
     return digits
 
 
-def rounded(value, error: float):
+def rounded(value, error: float, most: int = 10):
     """``value`` rounded to the digits its error bound supports (:func:`shown_digits`), None (unknown: "-")
     where not even its first digit is; anything but a nonzero finite float as it is.
 
@@ -70,7 +70,7 @@ def rounded(value, error: float):
         return value
     if not math.isfinite(error) or 10 * error > 10 ** math.floor(math.log10(abs(value))):
         return None
-    digits = shown_digits(abs(value), error)
+    digits = shown_digits(abs(value), error, most)
     return Shown(float(f"{value:.{digits}g}"), digits)
 
 

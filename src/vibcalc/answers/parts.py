@@ -289,7 +289,7 @@ class Modal:
             elif value is None:
                 lines.append("nan")
             elif mode.omega and getattr(mode, "omega_error", None) is not None:  # the digits its bound supports
-                shown = rounded(value, tx.in_unit(mode.omega_error, unit) or 0.0)
+                shown = rounded(value, tx.in_unit(mode.omega_error, unit) or 0.0, most=12)
                 lines.append("nan" if shown is None else tx.number(shown, 12))  # its digits, trailing zeros too
             else:
                 lines.append(repr(float(f"{value:.12g}")))

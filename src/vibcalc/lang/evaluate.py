@@ -252,8 +252,7 @@ class Evaluator(NameTable):
                     hint="use P.x, P.y or P.z for a point's components",
                     code=codes.WRONG_KIND,
                 )
-            if isinstance(left, sp.Expr) and isinstance(right, sp.Expr):
-                # a - b is sympy's Add(a, -b): with_term builds that very sum (x[i+1] - x[i]: without its flattening)
+            if isinstance(left, sp.Expr) and isinstance(right, sp.Expr):  # a − b is sympy's Add(a, −b), unflattened
                 return with_term(left, right if op == "+" else -right)
             return left + right if op == "+" else left - right
         if op == "*":

@@ -9,6 +9,10 @@ digits (near a barrier E − W(q) is a difference of two nearly equal energies, 
 moves the turning point by ε|W|/|W'|: 2e-9 rad for a pendulum 5e-8 below the top, a 1e-3 error in ω), and
 every ω carries an error bound: the quadrature's last change plus the change of ω when the amplitude moves by
 8 ulps (the rounding of every position, the amplitude's own included), doubled.
+
+Why it is over 400 lines: it is one job, the period integral of one conservative coordinate, and its parts
+(the turning points in doubles and in mpmath, the barrier test, the quadrature, the error bound) share the
+energy and its derivatives; the system's reading is in :mod:`vibcalc.analysis.backbone.system`.
 """
 
 from __future__ import annotations
