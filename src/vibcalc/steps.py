@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any
 
 from vibcalc.records import frozen_record
@@ -149,8 +150,12 @@ def shown_numbers(expr: Any, values: dict) -> Any:
     return done.xreplace({n: shown_number(n) for n in done.atoms(sp.Number) if not n.is_Integer})
 
 
+@lru_cache(maxsize=4096)
 def symbol_text(name: str) -> str:
     """A coordinate or parameter name as a person writes it: ``theta`` → θ, ``l0`` → l₀, ``omega_1`` → ω₁.
+
+    Remembered (a pure function of the name): the renderers ask it of every name of every expression they
+    write (a 20-link pendulum's equations: 4,720 names, 40 different, each a call of sympy's pretty printer).
 
     >>> symbol_text("l0") == "l\u2080"
     True
