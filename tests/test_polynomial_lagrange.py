@@ -5,13 +5,15 @@ route they replace (sympy's expand and derivatives in plain symbols: the same ex
 from __future__ import annotations
 
 import random
+import sys
 
 import pytest
 import sympy as sp
 import sympy.physics.mechanics as me
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import vibcalc.mechanics.tidy  # noqa: F401  (the module; the package exports its function under the same name)
 from vibcalc.lang.build import load
 from vibcalc.mechanics import Mechanics
 from vibcalc.mechanics import polynomials as poly
@@ -262,3 +264,59 @@ def test_what_sympys_eq_decides_is_not_undecided():
     for equation in mech.equations_of_motion:
         assert undecided(equation.lhs, equation.rhs, accelerations)
         assert sp.srepr(sp.Eq(equation.lhs, equation.rhs)) == sp.srepr(equation)
+
+
+# ---- the terms built from the dictionaries, against the formula they replace ------------------------
+
+
+def _term_as_before(atoms, monomial, coefficient):
+    """Atoms.term before the first power was taken as the atom itself: every factor atom ** p."""
+    return sp.Mul(poly._rational(coefficient), *[atoms.atoms[a] ** p for a, p in monomial])
+
+
+@given(_polynomial_expressions())
+def test_terms_are_the_products_they_replace(expr):
+    atoms = poly.Atoms((f,), t)
+    for monomial, c in atoms.polynomial(expr).items():
+        assert sp.srepr(atoms.term(monomial, c)) == sp.srepr(_term_as_before(atoms, monomial, c))
+
+
+@st.composite
+def _random_systems(draw):
+    """A pendulum of 1-3 links (masses and lengths symbols or integers) or a chain of 1-3 masses on springs."""
+    n = draw(st.integers(1, 3))
+    value = st.one_of(st.none(), st.integers(1, 9))
+    if draw(st.booleans()):
+        names = ", ".join(f"theta{i}" for i in range(1, n + 1))
+        lines = [f"coordinates: {names}"]
+        params = []
+        for i in range(1, n + 1):
+            for p in (f"m{i}", f"l{i}"):
+                v = draw(value)
+                params.append(p if v is None else f"{p} = {v}")
+            above = "O" if i == 1 else f"P{i - 1}"
+            lines += [f"point P{i} = {above} + (l{i}*sin(theta{i}), -l{i}*cos(theta{i}))", f"mass m{i} at P{i}"]
+        lines.insert(1, "parameters: " + ", ".join([*params, "g"]))
+        return "\n".join([*lines, "gravity g"]) + "\n"
+    names = [f"x{i}" for i in range(1, n + 1)]
+    lines = [f"coordinates: {', '.join(names)}", "parameters: " + ", ".join(f"m{i}, k{i}" for i in range(n + 1))]
+    lines += [f"mass m{i} at x{i}" for i in range(1, n + 1)]
+    lines += ["spring k0 stretch x1", *[f"spring k{i} stretch x{i + 1} - x{i}" for i in range(1, n)]]
+    return "\n".join([*lines, f"spring k{n} stretch -x{n}"]) + "\n"
+
+
+@settings(max_examples=15, deadline=None)
+@given(_random_systems())
+def test_equations_are_those_of_the_term_and_order_they_replace(text):
+    tidy_module = sys.modules["vibcalc.mechanics.tidy"]
+    new = Mechanics(load(text))
+    new_T, new_equations = new.energies.kinetic_energy, new.equations_of_motion
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(poly.Atoms, "term", _term_as_before)
+        patch.setattr(tidy_module, "_motion_order", tidy_module._motion_order.__wrapped__)
+        patch.setattr(tidy_module, "_simplify_trig", tidy_module._simplify_trig.__wrapped__)
+        patch.setattr(tidy_module, "_operations", tidy_module._operations.__wrapped__)
+        old = Mechanics(load(text))
+        old_T, old_equations = old.energies.kinetic_energy, old.equations_of_motion
+    assert sp.srepr(old_T) == sp.srepr(new_T)
+    assert [sp.srepr(e) for e in old_equations] == [sp.srepr(e) for e in new_equations]

@@ -139,8 +139,10 @@ class Atoms:
         return sp.Add(*[self.term(m, c) for m, c in p.items()])
 
     def term(self, monomial: Monomial, coefficient: Any) -> sp.Expr:
-        """One term c·Π atomᵖ as a sympy expression."""
-        return sp.Mul(_rational(coefficient), *[self.atoms[a] ** p for a, p in monomial])
+        """One term c·Π atomᵖ as a sympy expression (an atom to the first power is the atom itself, as
+        ``atom ** 1`` gives it, without the call: a 20-link pendulum's equations build 6,300 terms)."""
+        atoms = self.atoms
+        return sp.Mul(_rational(coefficient), *[atoms[a] if p == 1 else atoms[a] ** p for a, p in monomial])
 
     # derivatives
 

@@ -235,7 +235,11 @@ def _signed_alike(parts: set, others: set) -> bool:
     }
 
 
+@lru_cache(maxsize=4096)
 def _motion_order(monomial: sp.Expr) -> tuple:
-    """Accelerations first, then velocities, then the rest (as a person writes)."""
+    """Accelerations first, then velocities, then the rest (as a person writes).
+
+    Remembered (a pure function of the monomial): the same few monomials (q̈ᵢ, q̇ᵢq̇ⱼ) are sorted in every
+    tidied expression (a 20-link pendulum: 2,970 keys of 232 monomials)."""
     orders = [d.derivative_count for d in monomial.atoms(sp.Derivative)]
     return (-max(orders, default=0), sp.default_sort_key(monomial))
