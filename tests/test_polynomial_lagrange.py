@@ -313,6 +313,8 @@ def test_equations_are_those_of_the_term_and_order_they_replace(text):
     new_T, new_equations = new.energies.kinetic_energy, new.equations_of_motion
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(poly.Atoms, "term", _term_as_before)
+        patch.setattr(poly, "trig_of", _trig_as_before)
+        patch.setattr(tidy_module, "trig_of", _trig_as_before)
         patch.setattr(tidy_module, "_motion_order", tidy_module._motion_order.__wrapped__)
         patch.setattr(tidy_module, "_simplify_trig", tidy_module._simplify_trig.__wrapped__)
         patch.setattr(tidy_module, "_operations", tidy_module._operations.__wrapped__)
@@ -320,3 +322,27 @@ def test_equations_are_those_of_the_term_and_order_they_replace(text):
         old_T, old_equations = old.energies.kinetic_energy, old.equations_of_motion
     assert sp.srepr(old_T) == sp.srepr(new_T)
     assert [sp.srepr(e) for e in old_equations] == [sp.srepr(e) for e in new_equations]
+    if "theta2" in text:  # the shortcuts ran (a failure inside one would leave both routes unsimplified)
+        assert "cos(theta1(t) - theta2(t))" in str(new_T)
+        assert "sin(theta1(t) - theta2(t))" in str(new_equations[0])
+
+
+def _trig_as_before(function, argument):
+    return function(argument)
+
+
+_FUNCTIONS = [sp.Function(name)(t) for name in ("a", "b", "theta1", "theta12", "x")]
+_FUNCTIONS += [sp.Function("r", positive=True)(t), sp.Function("h")(t, x), sp.Function("k")(x)]
+_TERMS = [*_FUNCTIONS, x, t, sp.pi, sp.Integer(2), sp.Rational(1, 3), sp.I * x]
+
+
+@given(
+    st.sampled_from([sp.sin, sp.cos]),
+    st.sampled_from(_TERMS),
+    st.sampled_from(_TERMS),
+    st.sampled_from([1, -1, 2, -2]),
+    st.sampled_from([1, -1, sp.Rational(1, 2)]),
+)
+def test_trig_is_sympys_evaluated_call(function, first, second, p, q):
+    argument = p * first + q * second
+    assert sp.srepr(poly.trig_of(function, argument)) == sp.srepr(function(argument))

@@ -155,7 +155,7 @@ class Atoms:
             inner = self.rate(inner) if by is None else self.partial(inner, by)
             if not inner:
                 return {}
-            outer = sp.cos(argument) if isinstance(atom, sp.sin) else -sp.sin(argument)
+            outer = trig_of(sp.cos, argument) if isinstance(atom, sp.sin) else -trig_of(sp.sin, argument)
             return multiply(self.polynomial(outer), inner)
         if atom.is_Symbol or atom is sp.pi:
             return ONE if by is None and atom == self.t else {}
@@ -213,6 +213,41 @@ class Atoms:
                     else:
                         parts.pop(product, None)
         return parts
+
+
+def trig_of(function: Any, argument: Any) -> sp.Expr:
+    """``function(argument)`` (sin or cos) as sympy gives it, without its evaluation where it is known to
+    leave the call alone: the argument a difference q₁(t) − q₂(t) of two coordinates (undefined functions of
+    symbols, no assumptions) from which no minus sign comes out. sin/cos then find no number, no π, no i,
+    no infinity and no inverse function in it, so ``function(argument)`` is the unevaluated call; its
+    evaluation asked the assumptions of the argument's parts (a 20-link pendulum's T and equations: 190
+    cos(θᵢ − θⱼ) and 190 sin(θᵢ − θⱼ), 2.5 ms each).
+
+    >>> t = sp.Symbol("t"); a, b = sp.Function("a")(t), sp.Function("b")(t)
+    >>> trig_of(sp.cos, a - b), trig_of(sp.sin, b - a)
+    (cos(a(t) - b(t)), -sin(a(t) - b(t)))
+    """
+    if _difference_of_coordinates(argument) and not argument.could_extract_minus_sign():
+        return function(argument, evaluate=False)
+    return function(argument)
+
+
+def _difference_of_coordinates(argument: Any) -> bool:
+    """Whether ``argument`` is f(s…) − g(s…): two undefined functions of symbols, no assumptions."""
+    if not (isinstance(argument, sp.Add) and len(argument.args) == 2):
+        return False
+    first, second = argument.args
+    negative = [term for term in (first, second) if term.is_Mul]
+    if len(negative) != 1 or negative[0].args[0] is not sp.S.NegativeOne or len(negative[0].args) != 2:
+        return False
+    return all(_coordinate(g) for g in (first, second, negative[0].args[1]) if not g.is_Mul)
+
+
+def _coordinate(g: Any) -> bool:
+    """An undefined function of symbols with no assumptions (a coordinate q(t))."""
+    return (
+        isinstance(g, AppliedUndef) and not type(g)._explicit_class_assumptions and all(arg.is_Symbol for arg in g.args)
+    )
 
 
 def _rational(c: Any) -> sp.Rational:

@@ -7,7 +7,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.mechanics.polynomials import Atoms, NotPolynomial
+from vibcalc.mechanics.polynomials import Atoms, NotPolynomial, trig_of
 from vibcalc.runtime.deadline import Deadline, unlimited
 
 
@@ -158,7 +158,7 @@ def _cosine_of_difference(coefficient: sp.Expr) -> sp.Expr | None:
     if f1 is f2 or c != c2 or arguments != others or len(arguments) != 2:
         return None
     a, b = sorted(arguments, key=sp.default_sort_key)
-    return sp.expand(c * sp.cos(a - b))
+    return sp.expand(c * trig_of(sp.cos, a - b))
 
 
 def _two_terms(coefficient: sp.Expr) -> list | None:
@@ -203,7 +203,7 @@ def _sine_or_square(coefficient: sp.Expr) -> sp.Expr | None:
     if c1 == c2:
         return sp.expand(c1 * sp.sin(x1 + y1))
     if c1 == -c2:
-        return sp.expand(c1 * sp.sin(x1 - y1))
+        return sp.expand(c1 * trig_of(sp.sin, x1 - y1))
     return None
 
 
