@@ -91,3 +91,71 @@ def test_the_monodromy_stops_at_the_runs_deadline():
         monodromy(M, C, K, t, 2 * math.pi, deadline)
     # the same integration with time to spare finishes: what stopped it was the deadline
     assert monodromy(M, C, K, t, 2 * math.pi, Deadline(60.0)).shape == (2, 2)
+
+
+def _via_solve_ivp(fun, t_end, y0, rtol, atol, crossings=()):
+    """What the monodromy's non-stiff branch called before vibcalc.dop853 (scipy's solve_ivp, DOP853)."""
+    from scipy.integrate import solve_ivp
+
+    from vibcalc.dop853 import Run
+
+    assert not crossings
+    solution = solve_ivp(fun, (0.0, t_end), y0, method="DOP853", rtol=rtol, atol=atol)
+    return Run(solution.status, solution.message, [], [], solution.y[:, -1], solution.nfev)
+
+
+def _periodic_systems():
+    t = sp.Symbol("t")
+    a, q = sp.Rational(3, 2), sp.Rational(1, 4)
+    yield "mathieu", (sp.Matrix([[1]]), sp.Matrix([[0]]), sp.Matrix([[a - 2 * q * sp.cos(2 * t)]])), math.pi
+    yield (
+        "damped mathieu",
+        (sp.Matrix([[1]]), sp.Matrix([[sp.Rational(1, 10)]]), sp.Matrix([[1 + sp.cos(t) / 2]])),
+        2 * math.pi,
+    )
+    # two masses, a pumped coupling spring, a damper on the second, and a mass that varies (a kapitza-like M(t))
+    M = sp.Matrix([[2 + sp.sin(3 * t) / 4, 0], [0, 1]])
+    C = sp.Matrix([[0, 0], [0, sp.Rational(1, 20)]])
+    K = sp.Matrix([[3 + sp.cos(3 * t), -1 - sp.cos(3 * t)], [-1 - sp.cos(3 * t), 2 + sp.cos(3 * t)]])
+    yield "two masses", (M, C, K), 2 * math.pi / 3
+
+
+@pytest.mark.parametrize("name, matrices, period", list(_periodic_systems()), ids=lambda v: str(v)[:14])
+def test_the_monodromy_is_solve_ivp_s_dop853_to_the_last_bit(monkeypatch, name, matrices, period):
+    """The non-stiff monodromy is integrated by vibcalc.dop853 (no scipy.integrate import); it must be the
+    very Φ(T) scipy's solve_ivp(method="DOP853") gave on the same flow, bit for bit."""
+    import vibcalc.dop853
+
+    t = sp.Symbol("t")
+    ours = monodromy(*matrices, t, period)
+    monkeypatch.setattr(vibcalc.dop853, "integrate", _via_solve_ivp)
+    theirs = monodromy(*matrices, t, period)
+    assert ours.shape == theirs.shape
+    assert np.array_equal(ours, theirs), np.max(np.abs(ours - theirs))
+
+
+def test_the_monodromy_of_constant_coefficients_is_the_rotation():
+    """x'' + ω²x = 0: Φ(T) = [[cos ωT, sin ωT/ω], [−ω sin ωT, cos ωT]] (the closed form)."""
+    t = sp.Symbol("t")
+    w, T = 1.7, 2.3
+    found = monodromy(sp.Matrix([[1]]), sp.Matrix([[0]]), sp.Matrix([[sp.Float(w) ** 2]]), t, T)
+    exact = np.array([[math.cos(w * T), math.sin(w * T) / w], [-w * math.sin(w * T), math.cos(w * T)]])
+    np.testing.assert_allclose(found, exact, rtol=0, atol=1e-10)
+
+
+def test_freq_of_a_floquet_problem_imports_no_scipy_integrate():
+    """The monodromy of the bundled Mathieu equation is vibcalc.dop853's: scipy.integrate (with scipy.optimize
+    and scipy.special, ≈ 0.3 s of imports) is not loaded."""
+    import subprocess
+    import sys
+
+    mathieu = Path(__file__).resolve().parent.parent / "problems" / "mathieu.txt"
+    code = (
+        "import sys\n"
+        "from vibcalc import api\n"
+        f"answer = api.load({str(mathieu)!r}).freq()\n"
+        "print(answer.to_dict()['floquet']['stability'], 'scipy.integrate' in sys.modules)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["unstable", "False"]  # the file sits in the principal tongue

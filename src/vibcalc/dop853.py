@@ -5,7 +5,8 @@ method="DOP853", events=...)``, written without ``scipy.integrate``.
 
 Why it exists: importing ``scipy.integrate`` loads scipy.special, scipy.optimize and scipy.sparse.linalg
 with it (≈ 0.4 s of CPU, a fifth of a 10-link pendulum's verify); verify's stacked integration of the
-modes needs nothing of it but DOP853 and crossings of one coordinate. The arithmetic is scipy's, operation
+modes needs nothing of it but DOP853 and crossings of one coordinate, and the Floquet monodromy
+(``analysis.periodic.monodromy``) DOP853 alone. The arithmetic is scipy's, operation
 for operation (the same numpy calls on the same shapes, Brent's method as scipy's ``brentq``), so a run
 takes the same steps and gives the same numbers; ``tests/test_dop853.py`` checks it against ``solve_ivp``
 and against closed-form motions. The method's coefficients are read from scipy's own table

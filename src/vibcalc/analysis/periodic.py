@@ -262,7 +262,6 @@ def monodromy(
     :class:`~vibcalc.runtime.deadline.DeadlineExpired`, which the run reports as E301).
     """
     import numpy as np
-    from scipy.integrate import solve_ivp
 
     n = M.shape[0]
     fM, fC, fK = (lambdify_numeric(t, X, numpy_modules()) for X in (M, C, K))
@@ -282,16 +281,22 @@ def monodromy(
     fastest = max(float(np.max(np.abs(np.linalg.eigvals(A(s))))) for s in samples)
     start = np.eye(2 * n).ravel()
     if fastest * period > STIFF:
+        from scipy.integrate import solve_ivp
 
         def jacobian(time, y):
             return np.kron(A(time), np.eye(2 * n))  # y is Φ row by row: d(AΦ)/dΦ
 
         solution = solve_ivp(flow, (0.0, period), start, method="Radau", jac=jacobian, rtol=1e-10, atol=1e-12)
-    else:
-        solution = solve_ivp(flow, (0.0, period), start, method="DOP853", rtol=1e-11, atol=1e-13)
-    if not solution.success:
-        raise VibcalcError(f"the Floquet monodromy could not be integrated ({solution.message})")
-    return solution.y[:, -1].reshape(2 * n, 2 * n)
+        if not solution.success:
+            raise VibcalcError(f"the Floquet monodromy could not be integrated ({solution.message})")
+        return solution.y[:, -1].reshape(2 * n, 2 * n)
+    # solve_ivp's DOP853 step for step, without importing scipy.integrate (≈ 0.3 s with scipy.optimize)
+    from vibcalc.dop853 import integrate
+
+    run = integrate(flow, period, start, 1e-11, 1e-13)
+    if run.status != 0:
+        raise VibcalcError(f"the Floquet monodromy could not be integrated ({run.message})")
+    return run.y.reshape(2 * n, 2 * n)
 
 
 def floquet(
