@@ -13,10 +13,14 @@ That includes the term ∂p/∂t, which the time-free matrices leave out. Then
 * M, C, K constant (a steady rotation, or excitation that only forces the
   system): the time-free analysis stands — ``kind`` "steady" or "forced";
 * periodic in t (every t inside sin/cos of commensurate frequencies): the
-  monodromy matrix Φ(T) of x' = A(t) x over one period T is integrated with
-  scipy, its eigenvalues are the Floquet multipliers μ, the characteristic
-  exponents are ln(μ)/T, and the equilibrium is stable when every |μ| ≤ 1;
+  monodromy matrix Φ(T) of x' = A(t) x over one period T is integrated
+  (vibcalc.dop853; scipy's Radau where stiff), its eigenvalues are the Floquet
+  multipliers μ, the characteristic exponents are ln(μ)/T, and the equilibrium
+  is stable when every |μ| ≤ 1;
 * otherwise a refusal that names the line bringing in t.
+
+Why it is over 400 lines: it is one job, the linearization in t and its verdict (steady, forced, periodic or
+refused), with the period's detection and the monodromy they need.
 """
 
 from __future__ import annotations
