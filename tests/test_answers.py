@@ -77,7 +77,7 @@ def test_notes_are_chosen_by_kind_not_by_their_words():
 
 def test_quiet_lines_come_from_the_answer():
     assert answers.check(load(SPRING)).quiet("rad/s") == ["1"]
-    assert answers.frequencies(load(SPRING)).quiet("rad/s") == ["2.0"]
+    assert answers.frequencies(load(SPRING)).quiet("rad/s") == ["2.00000000000"]  # the 12 digits its bound supports
     assert answers.frequencies(load(SPRING)).quiet("hz") == [repr(float(f"{2 / (2 * math.pi):.12g}"))]
     symbolic = SPRING.replace(" = 1", "").replace(" = 4", "")
     assert answers.derivation(load(symbolic)).quiet("rad/s") == ["k*x+m*x''=0"]  # k x + m ẍ = 0

@@ -126,10 +126,15 @@ def test_a_1000_mass_chain_matches_a_hand_built_matrix_and_the_closed_form():
 
 
 def _assert_every_digit(omega, printed: list[str], exact) -> None:
-    """ω within 1e-13 relative of the closed form, and each -q line (12 significant digits) the closed form
-    rounded: within half a unit of its last digit (and a hair, 1e-14, for a value on the boundary)."""
+    """ω within 1e-13 relative of the closed form, and each -q line (the digits its bound supports, up to 12) the
+    closed form rounded: within half a unit of its last digit (and a hair, 1e-14, for a value on the boundary)."""
     assert np.max(np.abs(omega - exact) / exact) <= 1e-13
-    units = 10.0 ** (np.floor(np.log10(exact)) - 11)
+    decimals = [
+        (len(p.split("e")[0].split(".")[1]) if "." in p else 0) - int(p.split("e")[1] if "e" in p else 0)
+        for p in printed
+    ]
+    units = 10.0 ** -np.array(decimals, dtype=float)
+    assert all(len(p.split("e")[0].replace(".", "").lstrip("0")) >= 6 for p in printed)  # the 10,000-chain: 6 to 8
     assert len(printed) == len(exact)
     assert np.all(np.abs(np.array([float(p) for p in printed]) - exact) <= units / 2 + 1e-14 * exact)
 
