@@ -136,8 +136,17 @@ class Note:
 
 @frozen_record
 class Verdict:
-    passed: bool | None
+    passed: bool | None  # None: not decided (nothing could be checked)
     text: str
+
+
+def verdict_word(passed: bool | None, right: str = "pass", wrong: str = "FAIL") -> str:
+    """A verdict's first word: ``right``, ``wrong`` or 'not decided' (None).
+
+    >>> verdict_word(True), verdict_word(None), verdict_word(False, "passed", "FAILED")
+    ('pass', 'not decided', 'FAILED')
+    """
+    return "not decided" if passed is None else right if passed else wrong
 
 
 Block = Summary | Heading | Statement | Equations | Matrix | Table | Note | Verdict

@@ -197,6 +197,30 @@ def shown_eigenvalues(mode) -> tuple | None:
     return values
 
 
+def _rates(mode) -> list:
+    """ζ, ω_d, the growth rate, the real eigenvalues and τ of a mode's row, each rounded to the digits its
+    eigenvalue's bound e supports where one is known: |δω_d|, |δσ|, |δs| ≤ e, |δζ| ≤ 2e/|s|, |δτ| ≤ e/(s² − e·|s|)."""
+    values = [mode.zeta, mode.omega_d, mode.growth_rate, shown_eigenvalues(mode), mode.time_constant]
+    error = getattr(mode, "eigenvalue_error", None)
+    if error is None:
+        return values
+    zeta, omega_d, growth, eigenvalues, tau = values
+    size = mode.modulus or (abs(mode.eigenvalues[0]) if mode.eigenvalues else 0.0)
+    zeta = rounded(zeta, 2 * error / size) if zeta and size else zeta
+    eigenvalues = None if eigenvalues is None else tuple(_rounded_real(s, error) for s in eigenvalues)
+    if tau is not None:
+        s = abs(mode.eigenvalues[0].real)
+        tau = rounded(tau, error / (s * (s - error))) if s > error else None
+    return [zeta, rounded(omega_d, error), rounded(growth, error), eigenvalues, tau]
+
+
+def _rounded_real(s: complex, error: float):
+    """A real eigenvalue s rounded to its bound (:class:`~vibcalc.document.Shown`); a complex one, or one
+    whose first digit is not known, as it is."""
+    value = rounded(s.real, error) if s.imag == 0 else None
+    return s if value is None else value
+
+
 def modes_table(modes, unit: str) -> Table:
     """One row a mode: the kind, its frequency (|s| of a damped pair) in the chosen unit, f, period,
     ζ and ω_d of the same eigenvalue, the growth rate, a real eigenvalue s and its time constant, the
@@ -228,8 +252,7 @@ def modes_table(modes, unit: str) -> Table:
             row.append(bound(mode.frequency_hz, in_unit(error, "hz")))
         period = None if error is None or not mode.omega else 2 * math.pi * error / (mode.omega * (mode.omega - error))
         zeta_closed = mode.zeta_closed_form if mode.zeta is None else None
-        row += [bound(mode.period, period), mode.zeta, mode.omega_d, mode.growth_rate, shown_eigenvalues(mode)]
-        row.append(mode.time_constant)
+        row += [bound(mode.period, period), *_rates(mode)]
         row += [unstable_closed_form(mode), zeta_closed]
         rows.append(tuple(row))
     return Table("modes", "natural frequencies", tuple(columns), tuple(rows))

@@ -43,7 +43,7 @@ class Verification(Answer):
             **self.frequencies.sections(unit),
             "verification": {
                 "tolerance": self.tolerance,
-                "passed": self.all_agree,
+                "passed": self.decided,
                 "modes": [
                     {
                         "index": c.index,
@@ -73,14 +73,33 @@ class Verification(Answer):
         from vibcalc.document import Verdict
 
         findings = self.frequencies.findings
-        text = "all modes agree with the simulation" if self.all_agree else "some modes disagree with the simulation"
         return [
             *b.equilibria(findings.statics),
             # a member's finite-element ω to the digits its convergence supports, as freq prints them
             *(supported(block, getattr(self.frequencies, "member", None)) for block in b.modal_blocks(findings, unit)),
             self._table(),
-            Verdict(self.all_agree, text),
+            Verdict(self.decided, self._verdict()),
         ]
+
+    @property
+    def decided(self) -> bool | None:
+        """Whether the prediction was checked and held: False when a mode disagrees, None when no mode could
+        be measured (nothing was checked), True when every measured one agrees."""
+        if not self.all_agree:
+            return False
+        return True if any(c.passed for c in self.checks) else None
+
+    def _verdict(self) -> str:
+        """The verdict's sentence, naming the modes that were not measured."""
+        if not self.all_agree:
+            return "some modes disagree with the simulation"
+        unmeasured = [c for c in self.checks if c.passed is None]
+        said = "; ".join(f"mode {c.index}" + (f" ({c.detail})" if c.detail else "") for c in unmeasured)
+        if self.decided is None:
+            return f"nothing was measured, so the prediction is not checked: {said}" if said else "no mode to check"
+        if unmeasured:
+            return f"the measured modes agree with the simulation; not measured: {said}"
+        return "all modes agree with the simulation"
 
     def _table(self):
         from vibcalc.document import Column, Table

@@ -290,10 +290,8 @@ def render_html(doc: d.Document, options: RenderOptions, pictures: tuple = (), f
                 f'<p class="note">Note: {_text(text)}</p>' if block.kind == "note" else f"<p>{_text(text)}.</p>"
             )
         elif isinstance(block, d.Verdict):
-            kind = "pass" if block.passed else "fail"
-            body.append(
-                f'<p class="verdict {kind}">Verdict: {"pass" if block.passed else "FAIL"} — {_text(block.text)}.</p>'
-            )
+            kind = {True: "pass", False: "fail", None: "undecided"}[block.passed]
+            body.append(f'<p class="verdict {kind}">Verdict: {d.verdict_word(block.passed)} — {_text(block.text)}.</p>')
     for picture in pictures:
         body += _picture(picture)
     if fragment:

@@ -399,7 +399,7 @@ def render_latex(doc: d.Document, options: RenderOptions) -> str:
             lines.append(rf"\par\emph{{Note: {text}}}" if block.kind == "note" else rf"\par {text}.")
         elif isinstance(block, d.Verdict):
             lines += [
-                rf"\par\noindent\textbf{{Verdict: {'pass' if block.passed else 'FAIL'}}} -- {math_text(block.text)}.",
+                rf"\par\noindent\textbf{{Verdict: {d.verdict_word(block.passed)}}} -- {math_text(block.text)}.",
                 "",
             ]
     if not options.fragment:

@@ -73,5 +73,5 @@ def render_markdown(doc: d.Document, options: RenderOptions) -> str:
                 "",
             ]
         elif isinstance(block, d.Verdict):
-            lines += [f"**Verdict: {'pass' if block.passed else 'FAIL'}** — {block.text}.", ""]
+            lines += [f"**Verdict: {d.verdict_word(block.passed)}** — {block.text}.", ""]
     return "\n".join(lines).rstrip("\n") + "\n"

@@ -91,5 +91,5 @@ def render_plain(doc: d.Document, options: RenderOptions, tsv: bool = False) -> 
             if block.kind == "sentence":
                 comment(block.text)
         elif isinstance(block, d.Verdict):
-            comment(("passed" if block.passed else "FAILED") + (f": {block.text}" if block.text else ""))
+            comment(d.verdict_word(block.passed, "passed", "FAILED") + (f": {block.text}" if block.text else ""))
     return "\n".join(lines) + "\n"

@@ -353,16 +353,22 @@ def damped_mode_text(mode) -> str:
 
 def eigenvalues_text(values: tuple, digits: int = 6) -> str:
     """A mode's eigenvalues as one field without spaces: '-0.775342±4.46487i' (a pair s, s̄), '-14.0784'
-    (a real root), '±3.13164' (s = ±σ), '-2,-3' (two real roots)."""
+    (a real root), '±3.13164' (s = ±σ), '-2,-3' (two real roots); a real one rounded to its bound
+    (:class:`~vibcalc.document.Shown`) to its digits."""
     if len(values) == 1:
-        return number(values[0].real, digits)
+        return number(_real(values[0]), digits)
     first, second = values[0], values[1]
     if first.imag == 0 and second.imag == 0:
         if first.real == -second.real:
             return f"±{number(abs(first.real), digits)}"
-        return ",".join(number(s.real, digits) for s in values)
+        return ",".join(number(_real(s), digits) for s in values)
     imaginary = f"{number(abs(first.imag), digits)}i"
     return imaginary if first.real == 0 else f"{number(first.real, digits)}±{imaginary}"
+
+
+def _real(value):
+    """The real part of an eigenvalue, a rounded one (:class:`~vibcalc.document.Shown`) as it is."""
+    return value if isinstance(value, Shown) else value.real
 
 
 def cell_text(column, value, expr_fmt=compact, digits: int | None = None) -> str:

@@ -41,7 +41,6 @@ from vibcalc.analysis.linear.linearize import Linearization
 from vibcalc.analysis.modal.closed_forms import SYMBOLIC_DOF_LIMIT, ClosedForms, closed_forms
 from vibcalc.analysis.modal.eigen import undamped_modes
 from vibcalc.analysis.modal.numbers import (
-    CRITICAL,
     ROUND_OFF_ZETA,
     ZERO_TOLERANCE,
     Floats,
@@ -84,6 +83,7 @@ class Mode:
     shape_phase_deg: list | Floats | None = None
     omega_n: float | None = None  # undamped natural frequency from det(K − ω²M) = 0 [rad/s]
     omega_error: float | None = None  # a bound on |ω − exact ω| [rad/s] of a numeric ω, where one is known
+    eigenvalue_error: float | None = None  # a bound on |s − exact s| [1/s] of a damped mode's eigenvalues
     modulus: float | None = None  # |s| of a damped (or circulatory) eigenvalue [rad/s]
     # the eigenvalues s [1/s] of the state matrix that belong to this mode: ±iω undamped, s and s̄ of a
     # damped pair, one real s (a real root is a mode of its own), s = 0 of a free direction
@@ -380,6 +380,7 @@ def modes_of_numbers(results: list, Nn, compact: bool = False) -> list[Mode]:
                 shape_phase_deg=phases,
                 omega_n=r.omega_n,
                 omega_error=r.omega_error,
+                eigenvalue_error=r.eigenvalue_error,
                 modulus=r.modulus,
                 eigenvalues=tuple(complex(s) for s in r.eigenvalues),
             )
@@ -482,7 +483,6 @@ def modal_analysis(M, K, C=None, count: int | None = None, exact: bool = False) 
 
 
 __all__ = [
-    "CRITICAL",
     "ROUND_OFF_ZETA",
     "SYMBOLIC_DOF_LIMIT",
     "ZERO_TOLERANCE",

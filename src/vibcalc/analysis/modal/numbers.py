@@ -38,6 +38,8 @@ class ModeNumbers:
     initial_state: np.ndarray | None = None
     omega_n: float | None = None  # undamped natural frequency, det(K − ω²M) = 0
     omega_error: float | None = None  # a bound on |ω − the exact ω| (eigen.omega_bound), where one is known
+    # a bound on |s − the exact s| of the mode's eigenvalue(s) (state_space.eigenvalue_bounds), where known
+    eigenvalue_error: float | None = None
     modulus: float | None = None  # |s| of the damped eigenvalue
     # the eigenvalues s of the state matrix [[0, I], [−M⁻¹K, −M⁻¹C]] that belong to this mode: ±iω of an
     # undamped one, the pair s, s̄ of a damped one, one real s of a real root, (0, 0) of a free direction
@@ -166,10 +168,6 @@ def unit_largest(vector: np.ndarray) -> np.ndarray:
     out = vector / vector[k]
     out[np.abs(out) < 1e-12] = 0.0
     return out
-
-
-# |ζ − 1| within this is ζ = 1: the double root −ω of critical damping splits by ~1e-8 in floating point
-CRITICAL = 1e-6
 
 
 def w2_scale(M, K) -> float:

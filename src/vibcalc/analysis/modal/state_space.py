@@ -14,7 +14,6 @@ from typing import Any
 
 from vibcalc.analysis.modal.eigen import real_w2_mode
 from vibcalc.analysis.modal.numbers import (
-    CRITICAL,
     ROUND_OFF_ZETA,
     ZERO_TOLERANCE,
     ModeNumbers,
@@ -97,6 +96,9 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
     Minv = np.linalg.inv(M)
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
     s, vectors = np.linalg.eig(A)
+    perturbation = _perturbation(M, K, C, A)
+    bounds = eigenvalue_bounds(A, vectors, perturbation)
+    reach = 4 * float(np.sqrt(perturbation * np.linalg.norm(A)))  # how far a rounding moves a double root
     undamped = not np.any(C + C.T)  # C is gyroscopic alone (skew): nothing dissipates
     scale = float(np.max(np.abs(s)))
     tol = ZERO_TOLERANCE * scale
@@ -115,12 +117,14 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
         kind = "flutter" if zeta < 0 else "oscillatory"
         if undamped and zeta != 0.0:  # gyroscopic without damping: s and −s̄ come in pairs, one grows
             kind = "flutter" if zeta < 0 else FLUTTER_DECAYING
-        if kind == "oscillatory" and abs(zeta - 1) <= CRITICAL:  # a double real root split by rounding
-            out.append(_critical(wn, vectors[:n, j].real))
+        bound = float(bounds[j])
+        if kind == "oscillatory" and not _resolved(2 * abs(s[j].imag), bound):  # a double real root split
+            out.append(_critical(wn, vectors[:n, j].real, 2 * abs(s[j].imag) + reach))
             continue
         mode = ModeNumbers(
             kind, wn, zeta=None if undamped and zeta != 0.0 else zeta, omega_d=float(abs(s[j].imag)), modulus=wn
         )
+        mode.omega_error = mode.eigenvalue_error = bound
         mode.eigenvalues = _pair(complex(-zeta * wn, abs(s[j].imag)) if zeta == 0.0 else complex(s[j]))
         if kind == "flutter":
             mode.growth_rate = float(s[j].real)
@@ -140,8 +144,8 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
         if i + 1 < len(rest) and s1 < 0 and s[rest[i + 1]].real < 0:
             s2 = float(s[rest[i + 1]].real)
             wn = float(np.sqrt(s1 * s2))
-            if abs(-(s1 + s2) / (2 * wn) - 1) <= CRITICAL:
-                out.append(_critical(wn, vectors[:n, j].real))
+            if not _resolved(abs(s1 - s2), max(float(bounds[j]), float(bounds[rest[i + 1]]))):
+                out.append(_critical(wn, vectors[:n, j].real, abs(s1 - s2) + reach))
                 i += 2
                 continue
         shape = unit_largest(vectors[:n, j].real)
@@ -150,6 +154,7 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
         else:
             mode = ModeNumbers("overdamped", None, modulus=-s1)
         mode.eigenvalues = (complex(s1),)
+        mode.eigenvalue_error = float(bounds[j])
         mode.shape = shape
         mode.initial_state = np.concatenate([shape, s1 * shape])  # (q, s q): this root alone
         out.append(mode)
@@ -158,11 +163,58 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
     return out
 
 
-def _critical(wn: float, vector) -> ModeNumbers:
-    """The critically damped mode (ζ = 1): the double root s = −ω_n."""
+_EPS = 2.220446049250313e-16
+
+
+def _perturbation(M, K, C, A) -> float:
+    """A bound on the change of A = [[0, I], [−M⁻¹K, −M⁻¹C]] that stands for every rounding behind its
+    eigenvalues: LAPACK's backward error (ε‖A‖_F: the LAPACK Users' Guide's approximate error bound for the
+    nonsymmetric eigenproblem), the rounding of A's entries (ε‖A‖_F again) and M⁻¹'s (n·ε·κ(M) relative)."""
+    import numpy as np
+
+    n = M.shape[0]
+    condition = float(np.linalg.cond(M))
+    lower = float(np.linalg.norm(A[n:]))
+    return _EPS * (2 * float(np.linalg.norm(A)) + n * (condition if np.isfinite(condition) else 1e300) * lower)
+
+
+def eigenvalue_bounds(A, vectors, perturbation: float):
+    """A bound on |s − the exact s| of each eigenvalue of A (columns ``vectors`` its right eigenvectors):
+    twice the first-order one, κ(s)·‖E‖ with κ(s) = ‖y‖‖x‖/|yᴴx| (the rows of V⁻¹ are the left
+    eigenvectors y, so yᴴx = 1) and ‖E‖ ≤ ``perturbation``; inf where V is singular (a defective root).
+    It holds while the bound stays well below the distance to the next eigenvalue (:func:`_resolved`).
+
+    >>> import numpy as np
+    >>> A = np.array([[0.0, 1.0], [-100.0, -2.0]]); s, V = np.linalg.eig(A)
+    >>> bool(np.all(eigenvalue_bounds(A, V, 1e-13) < 1e-12))
+    True
+    """
+    import numpy as np
+
+    try:
+        left = np.linalg.inv(vectors)
+    except np.linalg.LinAlgError:
+        return np.full(vectors.shape[1], np.inf)
+    with np.errstate(over="ignore", invalid="ignore"):  # a defective root's row of V⁻¹ overflows: κ = inf
+        condition = np.linalg.norm(left, axis=1) * np.linalg.norm(vectors, axis=0)
+        out = 2 * condition * perturbation
+    return np.where(np.isfinite(out), out, np.inf)
+
+
+def _resolved(split: float, bound: float) -> bool:
+    """Two roots ``split`` apart are two (not one double root split by rounding) when each one's bound is
+    below a quarter of their distance: a perturbation within the bounds cannot make them meet. A double root
+    −ω (critical damping) is defective, its eigenvectors parallel, and its bound is never that small."""
+    return 4 * bound < split
+
+
+def _critical(wn: float, vector, error: float) -> ModeNumbers:
+    """The critically damped mode (ζ = 1 within rounding): the double root s = −ω_n, known to ``error``
+    (the split the rounding left, and how far a rounding of A moves a double root: √(‖E‖‖A‖)-ish)."""
     import numpy as np
 
     mode = ModeNumbers("critically-damped", wn, zeta=1.0, modulus=wn, eigenvalues=(complex(-wn), complex(-wn)))
+    mode.omega_error = mode.eigenvalue_error = error
     mode.shape = unit_largest(vector)
     mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
     return mode
@@ -260,7 +312,7 @@ def _overdamped_pairs(damped: list[ModeNumbers], undamped: list[ModeNumbers], M,
             continue
         phi, omega = u.shape_mass_normalised, u.omega
         zeta = float(phi @ C @ phi) / (2 * omega)
-        if zeta <= 1 + CRITICAL:
+        if zeta <= 1:
             continue
         roots = (omega * (-zeta + np.sqrt(zeta**2 - 1)), omega * (-zeta - np.sqrt(zeta**2 - 1)))
         found = []
