@@ -148,3 +148,45 @@ def test_two_answers_for_one_mode_say_the_second_matches_it(tmp_path, runner):
         (1, "wrong", 1),
     ]
     assert rows[1]["how"].startswith("it matches mode 1")
+
+
+# Blevins table 8-1: the clamped-free beam's first root β₁L = 1.875104068711961 (of cos x cosh x = −1,
+# checked here by brentq), ω₁ = (β₁L)² √(EI/(ρA L⁴)) for every EI, ρA, L
+BETA1 = 1.875104068711961
+
+
+def test_cantilever_formula_is_checked_away_from_the_file_values():
+    root = brentq(lambda x: math.cos(x) * math.cosh(x) + 1, 1.5, 2.5, xtol=1e-15)
+    assert abs(root - BETA1) < 1e-12
+    right = f"{BETA1}^2*sqrt(EI/(rhoA*L^4))"
+    # L⁴ replaced by L³·L_file (L = 1 in the file): equal there, wrong at any other L
+    wrong = f"{BETA1}^2*sqrt(EI/(rhoA*L^3*1))"
+    result = checked(CANTILEVER, right)
+    assert verdicts(result) == [(right, 1, "right")]
+    assert "random values of the parameters" in result.expectation.frequencies[0].how
+    result = checked(CANTILEVER, wrong)
+    assert verdicts(result) == [(wrong, 1, "wrong")]
+    assert "equal at the file's values, but at" in result.expectation.frequencies[0].how
+
+
+TAPERED_ROD = str(PROBLEMS_DIR / "tapered-rod.txt")
+
+
+def test_finite_element_formula_is_checked_away_from_the_file_values():
+    """The tapered rod (finite elements): its frequency equation J0(2kL) Y1(kL) − Y0(2kL) J1(kL) = 0
+    (Bessel's equation, problems/tapered-rod.txt), solved here by brentq, gives ω₁ = (kL)₁ √(EA0/(ρA0 L²))
+    for every EA0, ρA0, L; a formula with L·L_file for L² agrees at the file's L = 1 only."""
+    from scipy.special import j0, j1, y0, y1
+
+    kl = brentq(lambda x: j0(2 * x) * y1(x) - y0(2 * x) * j1(x), 1.5, 2.0, xtol=1e-14)
+    right = f"{kl:.9f}*sqrt(EA0/(rhoA0*L^2))"
+    wrong = f"{kl:.9f}*sqrt(EA0/(rhoA0*L*1))"
+    result = checked(TAPERED_ROD, right)
+    assert verdicts(result) == [(right, 1, "right")]
+    assert "random values of the parameters" in result.expectation.frequencies[0].how
+    result = checked(TAPERED_ROD, wrong)
+    assert verdicts(result) == [(wrong, 1, "wrong")]
+    assert "equal at the file's values, but at" in result.expectation.frequencies[0].how
+    # one parameter missing (ρA0): equal at the file's values (ρA0 = 1), wrong elsewhere
+    missing = f"{kl:.9f}*sqrt(EA0)/L"
+    assert [c.verdict for c in checked(TAPERED_ROD, missing).expectation.frequencies] == ["wrong"]

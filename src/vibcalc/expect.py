@@ -193,7 +193,7 @@ def _against_mode(
     deadline: Deadline,
     rng: random.Random,
     error: float = 0.0,
-    numbers_at: Callable[[dict], list[float] | None] | None = None,
+    numbers_at: NumbersAt | None = None,
 ) -> tuple[str, str]:
     """(verdict, how) of one answer against one mode; ``error``: how far vibcalc's ω may be from the
     true one (a finite-element mode's estimate; 0 for an exact one); ``numbers_at``: vibcalc's ω of every
@@ -214,9 +214,11 @@ def _against_mode(
             return RIGHT, f"ω = {omega:.10g} rounds to {answer.text}" + (f" (± {error:.2g})" if error else "")
         return WRONG, f"ω = {omega:.10g}, which does not round to {answer.text}"
     if error and value is not None and omega is not None:  # a finite-element ω has no closed form
-        if abs(value.imag) <= NUMERIC_AGREEMENT * abs(value) and abs(value.real - omega) <= error + 1e-7 * omega:
+        if abs(value.imag) > NUMERIC_AGREEMENT * abs(value) or abs(value.real - omega) > error + 1e-7 * omega:
+            return WRONG, f"at the file's values it is {_shown(value)}, vibcalc's ω = {omega:.10g} ± {error:.2g}"
+        if not expr.free_symbols:  # a number: the file's values are all there is to compare at
             return RIGHT, f"equal at the file's values within the finite elements' error ({omega:.10g} ± {error:.2g})"
-        return WRONG, f"at the file's values it is {_shown(value)}, vibcalc's ω = {omega:.10g} ± {error:.2g}"
+        return _against_numbers(expr, numbers_at, values, rng)  # one point proves nothing: at others too
     if value is not None and omega is not None and mode.kind != "unstable":
         if abs(value.imag) > NUMERIC_AGREEMENT * abs(value) or not _close(value.real, omega, NUMERIC_AGREEMENT):
             return WRONG, f"at the file's values it is {_shown(value)}, vibcalc's ω = {omega:.10g}"
@@ -264,19 +266,19 @@ def _against_numbers(expr, numbers_at, values: dict, rng: random.Random) -> tupl
             "equal at the file's values only: vibcalc has no closed form, and its numbers are for these values "
             "alone (an equilibrium found in numbers, or no parameters), so a formula cannot be checked elsewhere"
         )
-    symbols = sorted(expr.free_symbols | numbers_at.symbols, key=str)  # type: ignore[attr-defined]
+    symbols = sorted(expr.free_symbols | numbers_at.symbols, key=str)
     defined = 0
-    for _ in range(SAMPLES):
+    for _ in range(numbers_at.samples):
         point = {s: _near(s, values, rng) for s in symbols}
-        value, omegas = _number(expr, point), numbers_at(point)
+        value, omegas = _number(expr, point), numbers_at.at(point)
         if value is None or omegas is None or abs(value.imag) > NUMERIC_AGREEMENT * abs(value):
             continue  # undefined there, or not an oscillation there
         defined += 1
-        if not any(_close(value.real, w, NUMERIC_AGREEMENT) for w in omegas):
+        if not any(abs(value.real - w) <= e + NUMERIC_AGREEMENT * max(abs(value.real), w) for w, e in omegas):
             at = ", ".join(f"{s} = {float(v):.6g}" for s, v in point.items())
-            shown = ", ".join(f"{w:.10g}" for w in omegas) or "none"
+            shown = ", ".join(f"{w:.10g}" + (f" ± {e:.2g}" if e else "") for w, e in omegas) or "none"
             return WRONG, f"equal at the file's values, but at {at} it is {_shown(value)}; vibcalc's ω there: {shown}"
-    if defined >= SAMPLES // 2:
+    if defined >= (numbers_at.samples + 1) // 2:
         return RIGHT, (
             f"equal to vibcalc's numbers at the file's values and at {defined} random values of the parameters "
             "(not proved: vibcalc has no closed form)"
@@ -284,11 +286,21 @@ def _against_numbers(expr, numbers_at, values: dict, rng: random.Random) -> tupl
     return UNDECIDED, "equal at the file's values, but undefined at most random values of the parameters"
 
 
-def numbers_at(analysis: Analysis) -> Callable[[dict], list[float] | None] | None:
+@dataclass(frozen=True)
+class NumbersAt:
+    """vibcalc's ω of every mode at other values of the parameters: ``at(point)`` gives each mode's
+    (ω, how far it may be from the true ω), None where vibcalc has no answer there; ``symbols``: the
+    parameters it needs; ``samples``: at how many random points an answer is compared (each costs a solve)."""
+
+    symbols: frozenset
+    at: Callable[[dict], list[tuple[float, float]] | None]
+    samples: int = SAMPLES
+
+
+def numbers_at(analysis: Analysis) -> NumbersAt | None:
     """vibcalc's numeric ω of every mode at other values of the parameters — the linearization in symbols
     with those values, solved again — or None where the linearization holds the file's numbers (an
-    equilibrium found numerically or from a start, any number in the matrices) or no parameter at all. The
-    callable's ``symbols`` are the parameters it needs."""
+    equilibrium found numerically or from a start, any number in the matrices) or no parameter at all."""
     from vibcalc.analysis import support as su
     from vibcalc.errors import VibcalcError
 
@@ -303,7 +315,7 @@ def numbers_at(analysis: Analysis) -> Callable[[dict], list[float] | None] | Non
     if not symbols or not symbols <= set(analysis.problem.values) or any(X.has(sp.Float) for X in matrices):
         return None
 
-    def at(point: dict) -> list[float] | None:
+    def at(point: dict) -> list[tuple[float, float]] | None:
         import numpy as np
 
         from vibcalc.analysis.modal.modes import modal_analysis
@@ -315,10 +327,9 @@ def numbers_at(analysis: Analysis) -> Callable[[dict], list[float] | None] | Non
             found = modal_analysis(M, K, C + G if lin.damped else None)
         except (VibcalcError, ValueError, TypeError, ZeroDivisionError, np.linalg.LinAlgError):
             return None
-        return [md.omega for md in found if md.omega]
+        return [(md.omega, 0.0) for md in found if md.omega]
 
-    at.symbols = symbols  # type: ignore[attr-defined]
-    return at
+    return NumbersAt(frozenset(symbols), at)
 
 
 def _shown(value: complex) -> str:
@@ -463,11 +474,14 @@ def check_answers(analysis: Analysis, answers: list[Answer], deadline: Deadline)
     return _expectation(energies, frequencies, unanswered)
 
 
-def check_member_answers(modes, values: dict, answers: list[Answer], errors: dict, deadline: Deadline) -> Expectation:
+def check_member_answers(
+    modes, values: dict, answers: list[Answer], errors: dict, deadline: Deadline, numbers: NumbersAt | None = None
+) -> Expectation:
     """``--expect`` frequencies against a continuous member's ``modes``; ``errors``: mode index → the
-    finite elements' error estimate (a number within it either way is not decided)."""
+    finite elements' error estimate (a number within it either way is not decided); ``numbers``: the
+    member's ω at other values of the parameters, where a formula must agree too."""
     rng = random.Random(SEED)
-    frequencies, unanswered = _frequencies(modes, values, answers, deadline, rng, errors)
+    frequencies, unanswered = _frequencies(modes, values, answers, deadline, rng, errors, numbers)
     return _expectation((), frequencies, unanswered)
 
 

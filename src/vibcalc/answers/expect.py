@@ -198,6 +198,16 @@ def member_expected(problem: m.Problem, expect, expect_t, expect_v, deadline: De
                 code=codes.BAD_VALUE,
             )
         count = min(2 * count, MOST_MODES)
+    errors = _member_errors(result)
+    numbers = _member_numbers(problem, count)
+    expectation = check_member_answers(result.modes, problem.values, answers, errors, deadline, numbers)
+    frequencies = member_answer(problem, result)
+    return CheckedAnswers(frequencies.problem, frequencies.reduced, frequencies.notes, frequencies, expectation)
+
+
+def _member_errors(result) -> dict[int, float]:
+    """Mode index → how far a finite-element ω may be from the true one (none for a root of the frequency
+    equation)."""
     errors: dict[int, float] = {}
     if result.convergence is not None and result.equation is None:  # finite elements gave the flexible modes
         for i, estimate in enumerate(result.convergence.error_estimates):
@@ -205,6 +215,38 @@ def member_expected(problem: m.Problem, expect, expect_t, expect_v, deadline: De
             # twice Richardson's estimate: it is an estimate, not a bound (the tip-mass cantilever's ω₃ is
             # 3.6e-7 from the frequency equation's root where the table says 3.3e-7)
             errors[result.rigid + i + 1] = max(2 * estimate, 1e-12 * omega)
-    expectation = check_member_answers(result.modes, problem.values, answers, errors, deadline)
-    frequencies = member_answer(problem, result)
-    return CheckedAnswers(frequencies.problem, frequencies.reduced, frequencies.notes, frequencies, expectation)
+    return errors
+
+
+MEMBER_SAMPLES = 3  # random points a member's formula is checked at beyond the file's values (each is a solve)
+
+
+def _member_numbers(problem: m.Problem, count: int):
+    """The member's ω of its ``count`` lowest modes at other values of the parameters, by the route ``freq``
+    takes there (a formula that equals ω at the file's values only is wrong elsewhere); None without
+    parameters to vary."""
+    import dataclasses
+
+    import sympy as sp
+
+    from vibcalc.analysis.continuum.coupled import analyse_problem
+    from vibcalc.errors import VibcalcError
+    from vibcalc.expect import NumbersAt
+
+    symbols = frozenset(problem.values)
+    if not symbols or not problem.fully_numeric:
+        return None
+
+    def at(point: dict) -> list[tuple[float, float]] | None:
+        parameters = [
+            dataclasses.replace(p, value=sp.Float(float(point[p.symbol]), 30)) if p.symbol in point else p
+            for p in problem.parameters
+        ]
+        try:
+            result = analyse_problem(dataclasses.replace(problem, parameters=parameters), count)
+        except (VibcalcError, ValueError, ZeroDivisionError):
+            return None  # no answer there (a value outside the route's range)
+        errors = _member_errors(result)
+        return [(md.omega, errors.get(md.index, 0.0)) for md in result.modes if md.omega]
+
+    return NumbersAt(symbols, at, MEMBER_SAMPLES)
