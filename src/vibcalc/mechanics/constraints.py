@@ -14,6 +14,7 @@ from sympy.core.function import AppliedUndef
 
 from vibcalc import model as m
 from vibcalc.errors import ProblemWarning, VibcalcError, codes
+from vibcalc.mechanics.feasibility import refuse_unsatisfiable
 from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline, unlimited
 
@@ -146,6 +147,7 @@ def reduce_constraints(problem: m.Problem, deadline: Deadline | None = None) -> 
             problem.constraints[-1].span,
             source=problem.source,
         )
+    refuse_unsatisfiable(problem, implicit, deadline)
     warnings = _fixed_angles(problem, eliminated, eliminated_by)
     return Reduction(tuple(problem.coordinates), kept, eliminated, eliminated_by, tuple(implicit), warnings)
 

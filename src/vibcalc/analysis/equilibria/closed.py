@@ -26,6 +26,7 @@ from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext,
 from vibcalc.analysis.forms import StaticForms
 from vibcalc.analysis.linear.lu import lu_solve
 from vibcalc.errors import VibcalcError
+from vibcalc.mechanics.feasibility import undecided
 from vibcalc.runtime.deadline import BEYOND_LIMITS, Deadline, Outcome
 
 
@@ -207,7 +208,7 @@ def start_or_numeric_equilibrium(ctx: EquilibriumContext, start: dict) -> Equili
     raise VibcalcError(
         "could not find an equilibrium symbolically",
         hint="give the parameters values (in the file or with --set) so it can be found "
-        "numerically, or say where to start with 'about'",
+        "numerically, or say where to start with 'about'" + undecided(ctx.mech.reduction.implicit),
         source=ctx.problem.source,
     )
 

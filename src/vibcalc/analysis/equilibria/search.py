@@ -81,6 +81,7 @@ from vibcalc.analysis.linear.assembled import AssembledSystem
 from vibcalc.analysis.linear.linearize import PointMatrices, matrices_at
 from vibcalc.errors import VibcalcError
 from vibcalc.mechanics import Mechanics
+from vibcalc.mechanics.feasibility import undecided
 from vibcalc.runtime.deadline import Deadline
 
 # the search's parts keep their names here: other modules (the sweep) and tests import them from this module
@@ -235,7 +236,8 @@ def _numbers_first(ctx: EquilibriumContext, start: dict) -> tuple[list[Equilibri
     if not roots:
         raise VibcalcError(
             "no equilibrium was found",
-            hint="give a better start with 'about' (or --about), or check the forces",
+            hint="give a better start with 'about' (or --about), or check the forces"
+            + undecided(ctx.mech.reduction.implicit),
             source=ctx.problem.source,
         )
     found = [snap_root(ctx, system, u, start) for u in roots]
