@@ -12,7 +12,7 @@ from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.beside import BesideTheLinear, linear_part
 from vibcalc.answers.parts import Findings, Reduced, findings
-from vibcalc.answers.running import one_run, refuse_velocity_constraints, run_deadline
+from vibcalc.answers.running import one_run, refuse_no_freedom, refuse_velocity_constraints, run_deadline
 from vibcalc.document import Column, Equations, Note, Table
 from vibcalc.errors import UsageError, codes
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
@@ -157,6 +157,7 @@ def backbone_curve(
     '3*A**2*k3/(8*k)'
     """
     refuse_velocity_constraints(problem, "backbone")
+    refuse_no_freedom(problem, "backbone")
     from vibcalc.analysis.backbone import DEFAULT_POINTS, backbone
     from vibcalc.working import notes
     from vibcalc.working.backbone import backbone_steps

@@ -10,7 +10,7 @@ from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.beside import BesideTheLinear, linear_part
 from vibcalc.answers.parts import Findings, Reduced, findings
-from vibcalc.answers.running import one_run, run_deadline
+from vibcalc.answers.running import one_run, refuse_no_freedom, run_deadline
 from vibcalc.document import Column, Equations, Note, Table
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.steps import symbol_text
@@ -61,6 +61,7 @@ def self_excited_oscillation(
     from vibcalc.working import notes
     from vibcalc.working.cycle import cycle_steps
 
+    refuse_no_freedom(problem, "cycle")
     run = run_deadline(timeout, deadline)
     summary, analysis, found = linear_part(problem, about, run)
     result = limit_cycle(analysis, run)

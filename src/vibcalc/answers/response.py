@@ -24,6 +24,7 @@ from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced, find
 from vibcalc.answers.running import (
     analysis_of,
     one_run,
+    refuse_no_freedom,
     refuse_several_members,
     refuse_velocity_constraints,
     run_deadline,
@@ -82,6 +83,7 @@ def forced_response(
     0.666666666667
     """
     refuse_velocity_constraints(problem, "response")
+    refuse_no_freedom(problem, "response")
     if problem.members:
         refuse_several_members(problem, "response")
         return member_forced_response(problem, start, stop, points)  # type: ignore[return-value]

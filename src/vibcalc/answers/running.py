@@ -150,3 +150,21 @@ def refuse_velocity_constraints(problem: m.Problem, command: str) -> None:
             "eliminated, 'vibcalc simulate' and 'vibcalc verify' integrate it; 'vibcalc check' reads the file",
             source=problem.source,
         )
+
+
+def refuse_no_freedom(problem: m.Problem, command: str) -> None:
+    """A question about motion refuses a lumped system its constraints fix (0 degrees of freedom), at the last
+    constraint: there is nothing to verify, force, sweep, simulate or follow (docs/format.md)."""
+    if problem.members or not problem.coordinates or not problem.constraints:
+        return
+    if problem.motion_degrees_of_freedom > 0:
+        return
+    from vibcalc.mechanics.feasibility import lines_of
+
+    raise PhysicsError(
+        f"nothing to {command}: the constraints on {lines_of(problem.constraints)} leave no degree of freedom",
+        problem.constraints[-1].span,
+        hint="remove a constraint to let the system move; 'vibcalc check' and 'vibcalc derive' describe it",
+        source=problem.source,
+        code=codes.PHYSICS,
+    )

@@ -12,7 +12,7 @@ from vibcalc.answers.answer import Answer
 from vibcalc.answers.freq import analysed
 from vibcalc.answers.motion import motion_tables, simulation_object
 from vibcalc.answers.parts import Findings
-from vibcalc.answers.running import one_run, refuse_several_members
+from vibcalc.answers.running import one_run, refuse_no_freedom, refuse_several_members
 from vibcalc.document import Note
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.working.answer_notes import Note as AnswerNote
@@ -75,6 +75,7 @@ def simulation(
     from vibcalc.time_response import check_options, time_response
 
     check_options(problem, until, every, amplitude)
+    refuse_no_freedom(problem, "simulate")
     deadline = deadline if deadline is not None else Deadline(timeout)
     if problem.members:  # a continuous member: its finite-element model's motion
         refuse_several_members(problem, "simulate")

@@ -9,7 +9,7 @@ from vibcalc import model as m
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.blocks import UNIT_COLUMNS, finite, in_unit, plural
 from vibcalc.answers.parts import ProblemSummary, Reduced
-from vibcalc.answers.running import one_run, refuse_several_members, run_deadline
+from vibcalc.answers.running import one_run, refuse_no_freedom, refuse_several_members, run_deadline
 from vibcalc.document import Column, Note, Table
 from vibcalc.errors import UsageError
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
@@ -57,6 +57,7 @@ def parameter_sweep(
 
     deadline = run_deadline(timeout, deadline)
     refuse_several_members(problem, "sweep")
+    refuse_no_freedom(problem, "sweep")
     if problem.members and isinstance(campbell, str):
         raise UsageError(
             f"--campbell {campbell}: a continuous member's sweep has no rotation rate (no Campbell diagram)"

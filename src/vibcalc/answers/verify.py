@@ -9,7 +9,7 @@ from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.freq import Frequencies, analysed
-from vibcalc.answers.running import one_run, refuse_several_members
+from vibcalc.answers.running import one_run, refuse_no_freedom, refuse_several_members
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
 QUANTITIES = {"omega_d": "ω_d", "omega_n": "ω_n"}
@@ -141,6 +141,7 @@ def verification(
     from vibcalc.verify import check_options, simulated_checks
 
     check_options(problem, amplitude, periods, tolerance)
+    refuse_no_freedom(problem, "verify")
     deadline = deadline if deadline is not None else Deadline(timeout)
     if problem.members:  # a continuous member: its finite-element model integrated directly
         refuse_several_members(problem, "verify")

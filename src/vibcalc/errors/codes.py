@@ -321,6 +321,13 @@ FIXED_ANGLE = _code(
     "a `body` or `rotor` whose angle a constraint fixes (`constraint theta = 0`): its moment of inertia adds nothing",
     "give the body an angle a coordinate keeps, or write it as a `mass`",
 )
+NO_FREEDOM = _code(
+    "W208",
+    W,
+    "constraints that leave no degree of freedom: nothing can move, so there is no mode (freq and modes list "
+    "none; verify, response, sweep, simulate, backbone and cycle refuse)",
+    "remove a constraint, or check that each removes a freedom the system has",
+)
 
 del P, M, X, U, IO, W
 

@@ -14,7 +14,7 @@ from sympy.core.function import AppliedUndef
 
 from vibcalc import model as m
 from vibcalc.errors import ProblemWarning, VibcalcError, codes
-from vibcalc.mechanics.feasibility import refuse_unsatisfiable
+from vibcalc.mechanics.feasibility import lines_of, refuse_unsatisfiable
 from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline, unlimited
 
@@ -149,7 +149,25 @@ def reduce_constraints(problem: m.Problem, deadline: Deadline | None = None) -> 
         )
     refuse_unsatisfiable(problem, implicit, deadline)
     warnings = _fixed_angles(problem, eliminated, eliminated_by)
+    if problem.coordinates and len(kept) == len(implicit):
+        warnings += (_no_freedom(problem),)
     return Reduction(tuple(problem.coordinates), kept, eliminated, eliminated_by, tuple(implicit), warnings)
+
+
+def _no_freedom(problem: m.Problem) -> ProblemWarning:
+    """The constraints fix every coordinate (W208): the answers that describe the system say so, and those
+    that need motion refuse (:func:`vibcalc.answers.running.refuse_no_freedom`)."""
+    n, c = len(problem.coordinates), len(problem.constraints)
+    return ProblemWarning(
+        f"the constraints on {lines_of(problem.constraints)} leave no degree of freedom ({n} coordinate"
+        f"{'' if n == 1 else 's'}, {c} constraint{'' if c == 1 else 's'}): nothing can move, so there is no "
+        "natural frequency or mode",
+        problem.constraints[-1].span,
+        hint="remove a constraint to let the system move; verify, response, sweep, simulate, backbone and cycle "
+        "refuse a system that cannot move",
+        source=problem.source,
+        code=codes.NO_FREEDOM,
+    )
 
 
 def _fixed_angles(problem: m.Problem, eliminated: dict, eliminated_by: dict) -> tuple[ProblemWarning, ...]:

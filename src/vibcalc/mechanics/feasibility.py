@@ -109,17 +109,16 @@ def undecided(implicit) -> str:
     if not implicit:
         return ""
     constraints = [c for _, c in implicit]
-    which = (
-        f"the constraint on line {_lines(constraints)}"
-        if len(constraints) == 1
-        else (f"the constraints on lines {_lines(constraints)}")
-    )
+    which = f"the constraint{'' if len(constraints) == 1 else 's'} on {lines_of(constraints)}"
     return f"; or check {which}: vibcalc could not decide whether they have a real solution"
 
 
-def _lines(constraints: list[m.Constraint]) -> str:
+def lines_of(constraints) -> str:
+    """Where the constraints stand: "line 7", "lines 7 and 8"."""
     numbers = [str(c.span.line) for c in constraints]
-    return numbers[0] if len(numbers) == 1 else ", ".join(numbers[:-1]) + " and " + numbers[-1]
+    if len(numbers) == 1:
+        return f"line {numbers[0]}"
+    return "lines " + ", ".join(numbers[:-1]) + " and " + numbers[-1]
 
 
 def refuse_unsatisfiable(problem: m.Problem, implicit: list, deadline: Deadline) -> None:
@@ -156,7 +155,7 @@ def refuse_unsatisfiable(problem: m.Problem, implicit: list, deadline: Deadline)
         if not p.free_symbols & set(coordinates) and _sign(p) in (1, -1):
             constraints = [c for _, c in plain]
             raise VibcalcError(
-                f"the constraints on lines {_lines(constraints)} have no real solution together",
+                f"the constraints on {lines_of(constraints)} have no real solution together",
                 constraints[-1].span,
                 hint=f"together they imply {_written(p)} = 0, which cannot hold"
                 + (" for positive parameters" if p.free_symbols else "")

@@ -1,0 +1,61 @@
+"""Constraints that leave no degree of freedom (issue: the new users' empty table, exit 0, no note).
+
+The truth is the count, by hand: 2 coordinates, 2 independent constraints, s = n − m = 0: nothing can move,
+so there is no natural frequency, no mode and no motion. freq, modes, check and derive answer with dof 0 and
+a W208 note on stderr; verify, response, sweep, simulate, backbone and cycle refuse at the last constraint."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from vibcalc.cli import app
+
+FIXED = """title: fixed point
+coordinates: x, y
+parameters: m = 1, k = 2, F0 = 1, w = 1
+mass m at (x, y)
+spring k between O and (x, y)
+force F0*cos(w*t) on x
+constraint x = 1
+constraint x^2 + y^2 = 5
+"""
+
+
+@pytest.fixture
+def fixed(tmp_path):
+    path = tmp_path / "fixed.txt"
+    path.write_text(FIXED, encoding="utf-8")
+    return str(path)
+
+
+@pytest.mark.parametrize("command", ["freq", "modes", "check", "derive"])
+def test_describing_commands_answer_dof_0_with_a_note(command, fixed, runner):
+    result = runner.invoke(app, [command, fixed])
+    assert result.exit_code == 0, result.output
+    assert "# dof 0" in result.stdout
+    assert "W208" in result.stderr and "no degree of freedom" in result.stderr
+    assert f"{fixed}:8:1:" in result.stderr
+
+
+def test_freq_json_says_dof_0_and_no_modes(fixed, runner):
+    result = runner.invoke(app, ["freq", fixed, "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["dof"] == 0 and data.get("modes", []) == []  # no mode: the key is left out, as for any answer without
+    assert any(w["code"] == "W208" for w in data["warnings"])
+
+
+@pytest.mark.parametrize(
+    "args",
+    [["verify"], ["response"], ["sweep", "k=1:2:3n"], ["simulate"], ["backbone"], ["cycle"]],
+    ids=lambda a: a[0],
+)
+def test_motion_commands_refuse_at_the_last_constraint(args, fixed, runner):
+    result = runner.invoke(app, [args[0], fixed, *args[1:]])
+    assert result.exit_code == 1, result.output
+    assert result.stdout == ""
+    assert f"{fixed}:8:1: error: nothing to {args[0]}" in result.stderr
+    assert "lines 7 and 8 leave no degree of freedom" in result.stderr
+    assert "Traceback" not in result.stderr
