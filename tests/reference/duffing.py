@@ -117,3 +117,43 @@ def periodic_folds(m: float, k: float, k3: float, c: float, F: float, top: float
         pair = min(zip(A, A[1:]), key=lambda p: p[1] - p[0])
         out.append(periodic_fold(w, sum(pair) / 2, m, k, k3, c, F))
     return sorted(out)
+
+
+def periodic_orbit(
+    w: float, coefficients, m: float, k: float, k3: float, c: float, F: float, harmonics: int = 10
+) -> tuple[float, float, list[float]]:
+    """The exact T-periodic response at ω (no harmonic truncation): shooting, x(T) = x(0) and x'(T) = x'(0) by
+    damped Newton on the period map and its monodromy matrix (solve_ivp DOP853, rtol 1e-12) from the state of
+    the truncated motion
+    ``coefficients`` (c₀, c₁, s₁, …, the motion c₀ + Σ cₕ cos hωt + sₕ sin hωt). Returns the first harmonic's
+    amplitude √(c₁² + s₁²), its lag φ = atan2(s₁, c₁) in degrees, and the orbit's c₀, c₁, s₁, … up to
+    ``harmonics``, the Fourier integrals by the trapezoid rule on 4096 samples (spectrally exact)."""
+    u = np.array(
+        [coefficients[0] + sum(coefficients[1::2]), w * sum(h * s for h, s in enumerate(coefficients[2::2], 1))]
+    )
+    end, P = _period_map(u[0], u[1], w, m, k, k3, c, F)
+    gap = end - u
+    for _ in range(60):  # damped Newton on x(T) − x(0) = 0 with the monodromy matrix: unstable orbits too
+        if max(abs(gap)) < 1e-12:
+            break
+        step = np.linalg.solve(P - np.eye(2), gap)
+        for halving in range(40):  # the step halved until the gap shrinks (a strongly unstable orbit)
+            trial = u - step / 2**halving
+            with np.errstate(all="ignore"):
+                end, P = _period_map(trial[0], trial[1], w, m, k, k3, c, F)
+            if np.all(np.isfinite(end)) and np.linalg.norm(end - trial) < np.linalg.norm(gap):
+                break
+        u, gap = trial, end - trial
+    else:
+        raise AssertionError(f"no periodic orbit at {w} near {coefficients[:3]}: off by {max(abs(gap)):.2e}")
+    T = 2 * math.pi / w
+    t = np.arange(4096) * T / 4096
+
+    def rhs(s, y):
+        return [y[1], (F * math.cos(w * s) - c * y[1] - k * y[0] - k3 * y[0] ** 3) / m]
+
+    x = solve_ivp(rhs, (0, T), list(u), method="DOP853", rtol=1e-13, atol=1e-15, t_eval=t).y[0]
+    out = [float(np.mean(x))]
+    for h in range(1, harmonics + 1):
+        out += [float(2 * np.mean(x * np.cos(h * w * t))), float(2 * np.mean(x * np.sin(h * w * t)))]
+    return math.hypot(out[1], out[2]), math.degrees(math.atan2(out[2], out[1])), out

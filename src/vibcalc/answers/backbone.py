@@ -58,16 +58,7 @@ class BackboneCurve(BesideTheLinear, Answer):
             return [repr(float(f"{tx.in_unit(p.omega, unit):.12g}")) for md in found.modes for p in md.points]
         if not found.points:
             return [quiet_expression(found.first.omega0 * (1 + found.correction))]
-        return [_quiet_value(tx.in_unit(p.omega, unit), tx.in_unit(p.error, unit) or 0.0) for p in found.points]
-
-
-def _quiet_value(value: Any, error: float) -> str:
-    """ω for ``-q``: 12 significant digits where its error bound supports them, else the digits it does
-    (:func:`~vibcalc.answers.blocks.rounded`), "-" where not even the first."""
-    if isinstance(value, float) and value and 10 * error <= 10 ** (math.floor(math.log10(abs(value))) - 11):
-        return repr(float(f"{value:.12g}"))
-    shown = b.rounded(value, error)
-    return "-" if shown is None else repr(float(f"{shown:.12g}"))
+        return [b.quiet_value(tx.in_unit(p.omega, unit), tx.in_unit(p.error, unit) or 0.0) for p in found.points]
 
 
 def _amplitude_of(coordinate: str, amplitude: Any) -> float | None:

@@ -74,6 +74,21 @@ def rounded(value, error: float, most: int = 10):
     return Shown(float(f"{value:.{digits}g}"), digits)
 
 
+def quiet_value(value: float | None, error: float) -> str:
+    """A number for ``-q``: the digits its error bound supports, up to 12, trailing zeros too (as the tables
+    and ``freq -q``), "-" where not even the first digit is.
+
+    >>> quiet_value(2.2119353170123, 1.4e-10), quiet_value(2.0, 0.0), quiet_value(3.0, 5.0)
+    ('2.21193532', '2.00000000000', '-')
+    """
+    from vibcalc.render.text import number
+
+    if value is None:
+        return "-"
+    shown = rounded(float(value), error, most=12)
+    return "-" if shown is None else number(shown if isinstance(shown, Shown) else Shown(shown, 12), 12)
+
+
 def plural(n: int, word: str) -> str:
     """'1 mode', '2 modes'."""
     return f"{n} {word}" + ("" if n == 1 else "s")

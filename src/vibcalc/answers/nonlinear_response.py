@@ -10,7 +10,7 @@ from typing import Any
 from vibcalc import model as m
 from vibcalc.answers.answer import Answer
 from vibcalc.answers.beside import BesideTheLinear, linear_part
-from vibcalc.answers.blocks import plural
+from vibcalc.answers.blocks import plural, quiet_value, rounded
 from vibcalc.answers.parts import Findings, Reduced, findings
 from vibcalc.answers.running import one_run, run_deadline
 from vibcalc.document import Column, Note, Table
@@ -39,8 +39,8 @@ class NonlinearForcedResponse(BesideTheLinear, Answer):
         return nonlinear_blocks(self.nonlinear)
 
     def quiet(self, unit: str) -> list[str]:
-        """The fold frequencies (rad/s), one a line."""
-        return [repr(float(f"{fold.omega:.12g}")) for fold in self.nonlinear.folds]
+        """The fold frequencies (rad/s), one a line, to the digits their bounds support."""
+        return [quiet_value(fold.omega, fold.omega_error) for fold in self.nonlinear.folds]
 
 
 @one_run
@@ -102,6 +102,7 @@ def nonlinear_object(result) -> dict:
 
     two_pi = 2 * math.pi
     names = result.coordinates
+    bounds = result.bounds
     resonance = {} if result.resonance == "primary" else {"resonance": resonance_object(result)}
     return {
         **resonance,
@@ -124,10 +125,15 @@ def nonlinear_object(result) -> dict:
         "folds": [
             {
                 "omega_rad_s": f.omega,
+                "omega_error_rad_s": js.finite(f.omega_error),
                 "f_hz": f.omega / two_pi,
                 "sweep": f.sweep,
                 "amplitude": dict(zip(names, f.amplitude)),
+                "amplitude_error": {q: js.finite(e) for q, e in zip(names, f.amplitude_error)},
                 "lands": dict(zip(names, f.lands)) if f.lands is not None else None,
+                "lands_error": (
+                    {q: js.finite(e) for q, e in zip(names, f.lands_error)} if f.lands_error is not None else None
+                ),
             }
             for f in result.folds
         ],
@@ -138,15 +144,27 @@ def nonlinear_object(result) -> dict:
                 "piece": result.piece[k],
                 "stable": result.stable[k],
                 "largest_multiplier": js.finite(result.multiplier[k]),
+                "largest_multiplier_error": js.finite(bounds.multiplier[k]),
                 "residual": js.finite(result.residual[k]),
                 "amplitude": {name: result.amplitude[j][k] for j, name in enumerate(names)},
+                "amplitude_error": {name: js.finite(bounds.amplitude[j][k]) for j, name in enumerate(names)},
                 "phase_deg": {name: result.phase[j][k] for j, name in enumerate(names)},
+                "phase_error_deg": {name: js.finite(bounds.phase[j][k]) for j, name in enumerate(names)},
                 "peak": {name: result.peak[j][k] for j, name in enumerate(names)},
+                "peak_error": {name: js.finite(bounds.peak[j][k]) for j, name in enumerate(names)},
                 "harmonics": {name: list(result.coefficients[k][j]) for j, name in enumerate(names)},
+                "harmonics_error": {
+                    name: [js.finite(e) for e in bounds.coefficients[k][j]] for j, name in enumerate(names)
+                },
                 **(
                     {}
                     if result.resonance == "primary"
-                    else {"resonant_amplitude": {name: result.resonant[j][k] for j, name in enumerate(names)}}
+                    else {
+                        "resonant_amplitude": {name: result.resonant[j][k] for j, name in enumerate(names)},
+                        "resonant_amplitude_error": {
+                            name: js.finite(bounds.resonant[j][k]) for j, name in enumerate(names)
+                        },
+                    }
                 ),
             }
             for k, w in enumerate(result.omega)
@@ -184,7 +202,8 @@ def nonlinear_blocks(result) -> list:
             f"harmonic balance with {plural(result.harmonics, 'harmonic')} "
             f"({result.samples} samples a period), pseudo-arc-length continuation in ω; amplitude: the first "
             "harmonic's, √(c₁² + s₁²), qᵢ ≈ Aᵢ cos(ωt − φᵢ); stability by the Floquet multipliers "
-            "(stable when every |μ| < 1)"
+            "(stable when every |μ| < 1); each number to the digits its bound supports: twice its change with "
+            f"{2 * result.harmonics} harmonics (more --harmonics give more digits; ω of a point is where it was solved)"
         ),
     ]
     if result.resonance != "primary":
@@ -200,10 +219,11 @@ def nonlinear_blocks(result) -> list:
             Column(f"lands_{name}", f"|{name}| after the jump", kind="number"),
         ]
     fold_rows = []
-    for f in result.folds:
-        row: list = [f.omega, f.omega / two_pi, f.sweep]
+    for f in result.folds:  # each number to the digits its bound supports
+        row: list = [rounded(f.omega, f.omega_error), rounded(f.omega / two_pi, f.omega_error / two_pi), f.sweep]
         for j in range(len(names)):
-            row += [f.amplitude[j], f.lands[j] if f.lands is not None else None]
+            lands = None if f.lands is None or f.lands_error is None else rounded(f.lands[j], f.lands_error[j])
+            row += [rounded(f.amplitude[j], f.amplitude_error[j]), lands]
         fold_rows.append(tuple(row))
     blocks.append(
         Table("folds", "folds (turning points): where the response jumps", tuple(fold_columns), tuple(fold_rows))
@@ -235,13 +255,18 @@ def nonlinear_blocks(result) -> list:
         Column("residual", "residual", kind="number", digits=2),
     ]
     rows = []
-    for k, w in enumerate(result.omega):
+    bounds = result.bounds
+    for k, w in enumerate(result.omega):  # ω is where the point was solved; the rest to their bounds' digits
         row = [w, w / two_pi] + ([str(result.piece[k] + 1)] if several else [])
         for j in range(len(names)):
-            row += [result.amplitude[j][k], result.phase[j][k]]
+            row += [
+                rounded(result.amplitude[j][k], bounds.amplitude[j][k]),
+                rounded(result.phase[j][k], bounds.phase[j][k]),
+            ]
             if result.resonance == "superharmonic":
-                row.append(result.resonant[j][k])
-        row += ["stable" if result.stable[k] else "unstable", result.multiplier[k], result.residual[k]]
+                row.append(rounded(result.resonant[j][k], bounds.resonant[j][k]))
+        stability = "stable" if result.stable[k] else "unstable"
+        row += [stability, rounded(result.multiplier[k], bounds.multiplier[k]), result.residual[k]]
         rows.append(tuple(row))
     blocks.append(
         Table("nonlinear_response", "nonlinear frequency response, along the curve", tuple(columns), tuple(rows))

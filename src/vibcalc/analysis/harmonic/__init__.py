@@ -6,6 +6,7 @@ stability of every point by its Floquet multipliers.
 - :mod:`~vibcalc.analysis.harmonic.balance`: the harmonic balance, alternating frequency–time (``balance``);
 - :mod:`~vibcalc.analysis.harmonic.continuation`: the arc-length continuation and the folds;
 - :mod:`~vibcalc.analysis.harmonic.floquet`: the Floquet multipliers of each periodic motion;
+- :mod:`~vibcalc.analysis.harmonic.bounds`: every number's error bound, from the balance with 2H harmonics;
 - :mod:`~vibcalc.analysis.harmonic.orders`: the primary, sub- and superharmonic resonances of order ν;
 - :mod:`~vibcalc.analysis.harmonic.subharmonic`: the search for the subharmonic branch and its tracing;
 - :mod:`~vibcalc.analysis.harmonic.figure`: the plot, the unstable parts dashed.
@@ -28,6 +29,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from vibcalc.analysis.harmonic.balance import Balance, balance, samples_for
+from vibcalc.analysis.harmonic.bounds import FLOOR, PointBounds, doubled, fold_again, point_bounds, solved_again
 from vibcalc.analysis.harmonic.continuation import Branch, fold, solve_at
 from vibcalc.analysis.harmonic.equations import Motion, motion
 from vibcalc.analysis.harmonic.figure import nonlinear_figure
@@ -92,6 +94,10 @@ class Fold:
     amplitude: tuple[float, ...]  # the resonating harmonic's amplitude per coordinate at the fold (Ω, Ω/ν, νΩ)
     sweep: str  # up, down
     lands: tuple[float, ...] | None
+    # the bounds (:mod:`~vibcalc.analysis.harmonic.bounds`): of Ω, of the amplitudes, of the landing ones
+    omega_error: float = math.inf
+    amplitude_error: tuple[float, ...] = ()
+    lands_error: tuple[float, ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -126,6 +132,7 @@ class NonlinearResponse:
     beyond: float | None = None
     # the same past the low end, when the curve leaves the range there again (a softening overhang)
     below: float | None = None
+    bounds: PointBounds | None = None  # every point's numbers' error bounds (None: not computed)
 
     @property
     def existence(self) -> tuple[float, float]:
@@ -286,6 +293,17 @@ def nonlinear_response(
     mu = multipliers(mass, damping, stiffness, omega / order)
     largest = np.abs(mu[:, 0])
     stable = largest < 1.0
+    # the bounds: every point solved again with 2H harmonics, every fold refined again
+    hb2 = doubled(hb)
+    again2 = {
+        index: fold_again(hb2, zs[index - 1], zs[index + 1], (omega[index - 1], omega[index + 1]), up == "up", scales)
+        for index, up in turning
+    }
+    again = [
+        again2[k][1] if k in again2 else solved_again(hb2, z, float(w), scales)
+        for k, (z, w) in enumerate(zip(zs, omega))
+    ]
+    bounds = point_bounds(hb, hb2, zs, again, omega, q0, largest, resonant)
     folds = []
     for index, sweep in turning:
         w = float(omega[index])
@@ -294,7 +312,29 @@ def nonlinear_response(
         if other is None and order > 1:  # off the subharmonic: the response without it, if that is stable
             other = _stable_without(hb, zs[index], w, scales)
         lands = tuple(float(x) for x in _harmonic(other, n, resonant)[0]) if other is not None else None
-        folds.append(Fold(w, tuple(float(x) for x in resonant_amp[:, index]), sweep, lands))
+        w2 = float(again2[index][0])
+        lands_error = None
+        if other is not None:
+            there = solved_again(hb2, other, w2, scales)
+            lands_error = (
+                tuple(
+                    float(2 * abs(a - b) + FLOOR * float(np.max(np.abs(other))))
+                    for a, b in zip(lands or (), _harmonic(there, n, resonant)[0])
+                )
+                if there is not None
+                else (math.inf,) * n
+            )
+        folds.append(
+            Fold(
+                w,
+                tuple(float(x) for x in resonant_amp[:, index]),
+                sweep,
+                lands,
+                2 * abs(w - w2) + FLOOR * w,
+                tuple(bounds.resonant[j][index] for j in range(n)),
+                lands_error,
+            )
+        )
     worst = max(errors, default=0.0)
     if residual is not None and worst > residual:
         where = float(omega[int(np.argmax(errors))])
@@ -331,6 +371,7 @@ def nonlinear_response(
         resonant=tuple(tuple(float(x) for x in row) for row in resonant_amp),
         beyond=beyond,
         below=below,
+        bounds=bounds,
     )
 
 

@@ -85,7 +85,8 @@ def response(
             parser=whole_number(MIN_HARMONICS, MAX_HARMONICS),
             metavar="H",
             help=f"With --nonlinear: the harmonics of the balance, {MIN_HARMONICS} to {MAX_HARMONICS} (default 5; "
-            "with --subharmonic NU, harmonics of ω/NU, default 5·NU).",
+            "with --subharmonic NU, harmonics of ω/NU, default 5·NU). Every number is printed to the digits its "
+            "bound supports (its change with twice the harmonics): more harmonics, more digits.",
             show_default=False,
         ),
     ] = None,
