@@ -328,3 +328,28 @@ def test_near_the_separatrix_the_turning_points_are_symmetric_and_no_barrier_is_
 def test_default_table_reaches_a_round_number_below_nine_tenths_of_the_separatrix():
     found = _answer(PENDULUM)
     assert found.points[-1].amplitude == 2.5 <= 0.9 * math.pi < 3
+
+
+def _softening_omega(amplitude: str, split: float) -> mpmath.mpf:
+    """ω of x'' + x − 0.1x³ = 0 released at rest at A, by the period integral T = 4∫₀^A dx/√(2(V(A) − V(x)))
+    with x = A sin θ (V(A) − V(x) = (A² − x²)(1/2 − k₃(A² + x²)/4)), mpmath's tanh-sinh at 40 digits, the
+    interval split at ``split``·π/2 (the integrand peaks at θ = π/2 near the separatrix √10)."""
+    with mpmath.workdps(40):
+        A, k3 = mpmath.mpf(amplitude), mpmath.mpf("0.1")
+
+        def integrand(theta):
+            return 1 / mpmath.sqrt(1 - k3 * (A**2 + (A * mpmath.sin(theta)) ** 2) / 2)
+
+        half = mpmath.pi / 2
+        T = 4 * mpmath.quad(integrand, [0, split * half, (1 + split) / 2 * half, half])
+        return 2 * mpmath.pi / T
+
+
+def test_softening_spring_near_its_separatrix_every_printed_digit_is_the_period_integrals(capsys):
+    # duffing-softening at A = 3.162277, 6.6e-7 below the separatrix √10: printed 0.132478176, never checked
+    truth = _softening_omega("3.162277", 0.9)
+    assert abs(truth - _softening_omega("3.162277", 0.99)) < mpmath.mpf(10) ** -25  # the quadrature agrees
+    code = main(["backbone", str(PROBLEMS / "duffing-softening.txt"), "--amplitude", "x=3.162277", "-q"])
+    out, _ = capsys.readouterr()
+    assert code == 0
+    assert _digits_right(out.strip(), truth) >= 8
