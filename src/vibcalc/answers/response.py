@@ -10,13 +10,14 @@ from typing import Any
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
-from vibcalc.answers.blocks import finite
+from vibcalc.answers.blocks import finite, rounded
 from vibcalc.answers.member import (
     bounds_object,
     continuum_section,
     member_damping,
     member_notes,
     method_notes,
+    rounded_angle,
     supported,
     supported_response,
 )
@@ -143,6 +144,9 @@ def response_object(result) -> dict:
                 "amplitude": js.finite(p.amplitude),
                 "phase_deg": js.finite(p.phase),
                 "unbounded": p.amplitude == math.inf,
+                "omega_error_rad_s": js.finite(p.omega_error),
+                "amplitude_error": js.finite(p.amplitude_error),
+                "phase_error_deg": js.finite(p.phase_error),
             }
             for p in result.peaks
         ],
@@ -158,6 +162,20 @@ def response_object(result) -> dict:
         "support_amplitude": result.support_amplitude,
         "closed_form": closed,
     }
+
+
+def _peak_numbers(peak) -> tuple:
+    """A peak's ω, f, amplitude and lag, each to the digits its bound supports where it has one (a lumped
+    system's located peaks; 9 digits of ω and f at most, as the columns), else as they are."""
+    omega, f = peak.omega, peak.omega / (2 * math.pi)
+    if peak.omega_error is None:
+        return omega, f, finite(peak.amplitude), peak.phase
+    return (
+        rounded(omega, peak.omega_error, 9),
+        rounded(f, peak.omega_error / (2 * math.pi), 9),
+        rounded(peak.amplitude, peak.amplitude_error),
+        rounded_angle(peak.phase, peak.phase_error) if peak.phase is not None else None,
+    )
 
 
 def _unbounded(amplitude: float) -> str | None:
@@ -186,10 +204,7 @@ def response_blocks(result) -> list:
         if phase is not None:
             formulas.append(Labelled("φ", phase, r"\varphi"))
         blocks.append(Equations(f"Closed form (ω = {result.frequency})", tuple(formulas), numbered=False))
-    peak_rows = tuple(
-        (p.coordinate, p.kind, p.omega, p.omega / two_pi, finite(p.amplitude), p.phase, _unbounded(p.amplitude))
-        for p in result.peaks
-    )
+    peak_rows = tuple((p.coordinate, p.kind, *_peak_numbers(p), _unbounded(p.amplitude)) for p in result.peaks)
     blocks.append(
         Table(
             "peaks",

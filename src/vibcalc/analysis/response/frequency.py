@@ -37,7 +37,11 @@ class Peak:
     kind: str  # resonance, anti-resonance
     omega: float  # rad/s
     amplitude: float  # inf: an undamped resonance
-    phase: float | None  # degrees (None where the amplitude is unbounded)
+    phase: float | None  # degrees (None where the amplitude is unbounded, or 0)
+    # bounds on each number's error, where known (a lumped system's damped peaks and anti-resonances)
+    omega_error: float | None = None
+    amplitude_error: float | None = None
+    phase_error: float | None = None
 
 
 @dataclass(frozen=True)
@@ -60,6 +64,7 @@ class ForcedSystem:
     stiffness: Any
     basis: Any  # N: q = N u (identity without implicit constraints)
     forcing: Any = field(compare=False)  # Ω (array) -> F̂ (len Ω, n) complex, in the generalized coordinates
+    forcing_slope: Any = field(default=None, compare=False)  # Ω (array) -> dF̂/dΩ, as ``forcing``
 
     def amplitudes(self, omega: Any) -> Any:
         """X̂ for each frequency of ``omega`` (rad/s): complex array (len ω, n); inf where singular."""
@@ -181,14 +186,18 @@ def forced_system(analysis: Analysis) -> tuple[ForcedSystem, Excitation, Analysi
             hint="study a stable equilibrium with 'about'",
             source=source,
         )
-    F = lambdify_numeric(OMEGA, list(found.amplitude.xreplace(values)), numpy_modules())
+    amplitude = found.amplitude.xreplace(values)
+    F = lambdify_numeric(OMEGA, list(amplitude), numpy_modules())
+    dF = lambdify_numeric(OMEGA, list(amplitude.diff(OMEGA)), numpy_modules())
 
-    def forcing(w: Any) -> Any:
-        columns = [np.broadcast_to(np.asarray(c, dtype=complex), w.shape) for c in F(w)]
-        return np.stack(columns, axis=1)
+    def columns(of: Any) -> Any:
+        def at(w: Any) -> Any:
+            return np.stack([np.broadcast_to(np.asarray(c, dtype=complex), w.shape) for c in of(w)], axis=1)
+
+        return at
 
     names = tuple(str(q) for q in analysis.forms.q)
-    return ForcedSystem(names, M, C, K, N, forcing), found, analysis
+    return ForcedSystem(names, M, C, K, N, columns(F), columns(dF)), found, analysis
 
 
 def _grid(start: float, stop: float, points: int) -> Any:
@@ -220,11 +229,40 @@ def extremum_near(system: Any, j: int, omega: float, sign: float, reach: float =
     return None if min(w - lo, hi - w) < 1e-3 * reach * omega else w
 
 
+def _located(system: ForcedSystem, omega: Any, amplitude: Any, natural: tuple, damped: bool) -> list[Peak]:
+    """Each coordinate's extrema where the slope of |Xⱼ|² changes sign on the grid or beside a natural
+    frequency, located to full precision with their bounds (:mod:`vibcalc.analysis.response.peaks`): the
+    maxima when damped, the minima below half the grid's amplitude either side (an anti-resonance)."""
+    import numpy as np
+
+    from vibcalc.analysis.response.peaks import brackets, locate
+
+    out = []
+    for j, found in enumerate(brackets(system, omega, natural if damped else ())):
+        a = amplitude[:, j]
+        if float(np.max(a[np.isfinite(a)], initial=0.0)) == 0.0:
+            continue
+        for lo, hi, maximum in found:
+            if maximum and not damped:
+                continue  # undamped, the slope changes sign across ω_n's pole: the natural frequency is the caller's
+            at = locate(system, j, lo, hi, maximum)
+            if not maximum:
+                k = int(np.searchsorted(omega, at.omega))  # the grid's points either side of the minimum
+                beside = [float(a[i]) for i in (k - 1, k) if 0 <= i < len(omega)]
+                if not at.amplitude < 0.5 * max(beside, default=0.0):
+                    continue
+            kind = "resonance" if maximum else "anti-resonance"
+            bounds = (at.omega_error, at.amplitude_error, at.phase_error)
+            out.append(Peak(system.coordinates[j], kind, at.omega, at.amplitude, at.phase, *bounds))
+    return out
+
+
 def _peaks(system: ForcedSystem, omega: Any, amplitude: Any, natural: tuple, damped: bool) -> list[Peak]:
     import numpy as np
 
-    peaks: list[Peak] = []
-    for j, name in enumerate(system.coordinates):
+    lumped = getattr(system, "forcing_slope", None) is not None  # a lumped system: the analytic slope
+    peaks: list[Peak] = _located(system, omega, amplitude, natural, damped) if lumped else []
+    for j, name in enumerate(() if lumped else system.coordinates):
         a = amplitude[:, j]
         scale = float(np.max(a[np.isfinite(a)], initial=0.0))
         if scale == 0.0:

@@ -1,0 +1,134 @@
+"""A lumped system's refined peaks (``vibcalc response``) print only the digits their error bounds support,
+and the same digits whatever ``--points`` (once the grid finds the peak): every printed digit against an
+independent truth — the one-DOF closed forms (peak ω_n√(1 − 2ζ²), its amplitude and lag; the base-excited
+transmissibility's maximum), and for two DOF an mpmath solve of (K − ω²M + iωC)X = F at 40 digits with
+findroot on d|Xⱼ|²/dω (mpmath's own numerical derivative)."""
+
+import math
+from pathlib import Path
+
+import mpmath as mp
+import pytest
+from test_response import DAMPED
+from test_response_digits import right, right_angle
+
+from vibcalc.answers.response import forced_response
+from vibcalc.lang.build import load
+
+PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
+TMD = """title: Tuned mass damper, Den Hartog optimum (mu = 0.05)
+coordinates: x, xa
+parameters: m = 1, k = 100, ma = 0.05, ka = 4.5351473922902494, ca = 0.1212069124319385, F0 = 1, w = 10
+mass m at x
+mass ma at xa
+spring k stretch x
+spring ka stretch xa - x
+damper ca rate xa' - x'
+force F0*cos(w*t) on x
+"""
+
+
+def answer(text: str, points: int | None = None):
+    return forced_response(load(text), points=points)
+
+
+def peak_rows(text: str, points: int | None = None) -> tuple:
+    tables = {getattr(block, "key", None): block for block in answer(text, points).blocks("rad/s")}
+    return tables["peaks"].rows
+
+
+def check_row(row, omega: float, amplitude: float, phase: float) -> None:
+    """Every printed digit of one peak row right, and not a vacuous few of them: ω to 9 digits at least."""
+    name, _, w, f, a, p, _ = row
+    assert right(w, omega), (name, w, omega)
+    assert right(f, omega / (2 * math.pi)), (name, f, omega / (2 * math.pi))
+    assert right(a, amplitude), (name, a, amplitude)
+    assert right_angle(p, phase), (name, p, phase)
+    assert w.digits >= 9 and a.digits >= 9 and p.digits >= 9, row
+
+
+def exact_peak(M, C, K, F, j: int, start: float) -> tuple[float, float, float]:
+    """ω where d|Xⱼ|²/dω = 0 near ``start``, |Xⱼ| and its lag −arg Xⱼ (degrees) there, at 40 digits."""
+    with mp.workdps(40):
+        M, C, K, F = (mp.matrix(A) for A in (M, C, K, F))
+
+        def X(w):
+            return mp.lu_solve(K - w**2 * M + 1j * w * C, F)[j]
+
+        w = mp.findroot(lambda w: mp.diff(lambda v: abs(X(v)) ** 2, w), mp.mpf(start))
+        x = X(w)
+        return float(w), float(abs(x)), float(-mp.degrees(mp.arg(x)))
+
+
+def tmd_matrices():
+    ma, ka, ca = mp.mpf("0.05"), mp.mpf("4.5351473922902494"), mp.mpf("0.1212069124319385")
+    return [[1, 0], [0, ma]], [[ca, -ca], [-ca, ca]], [[100 + ka, -ka], [-ka, ka]], [1, 0]
+
+
+def absorber_matrices():
+    m, k, c, ma, ka = 2, 800, 4, mp.mpf("0.2"), 80
+    return [[m, 0], [0, ma]], [[c, 0], [0, 0]], [[k + ka, -ka], [-ka, ka]], [10, 0]
+
+
+def test_one_dof_peak_against_the_closed_forms():
+    m, k, c, F0 = 2.0, 800.0, 8.0, 10.0  # the teacher's oscillator (F0 = 5 there)
+    wn, zeta = math.sqrt(k / m), c / (2 * math.sqrt(k * m))
+    omega = wn * math.sqrt(1 - 2 * zeta**2)
+    amplitude = F0 / k / (2 * zeta * math.sqrt(1 - zeta**2))
+    phase = math.degrees(math.atan2(c * omega, k - m * omega**2))
+    (row,) = peak_rows(DAMPED)
+    check_row(row, omega, amplitude, phase)
+    # the teacher's file: 19.79898989 and 84.23181916 were printed for 19.7989898732 and 84.2318188138
+    assert f"{row[2]:.10g}" != "19.79898989" and f"{row[5]:.10g}" != "84.23181916"
+
+
+def test_tuned_mass_damper_peaks_against_an_mpmath_solve():
+    rows = peak_rows(TMD)
+    assert [(r[0], r[1]) for r in rows] == [("x", "resonance"), ("x", "resonance"), ("xa", "resonance")]
+    for row in rows:
+        j = ("x", "xa").index(row[0])
+        check_row(row, *exact_peak(*tmd_matrices(), j, float(row[2])))
+
+
+def test_absorber_peaks_and_its_exact_anti_resonance():
+    text = (PROBLEMS / "vibration-absorber.txt").read_text()
+    rows = peak_rows(text)
+    kinds = [(r[0], r[1]) for r in rows]
+    assert ("x", "anti-resonance") in kinds and kinds.count(("xa", "resonance")) == 2, kinds
+    for row in rows:
+        if row[1] == "anti-resonance":  # X₁ = F₀(ka − ma ω²)/det = 0 at ω = √(ka/ma) = 20: no phase there
+            name, _, w, f, a, p, _ = row
+            assert right(w, 20.0) and w.digits >= 9 and right(f, 20.0 / (2 * math.pi)), row
+            assert a == 0.0 and p is None, row
+        else:
+            j = ("x", "xa").index(row[0])
+            check_row(row, *exact_peak(*absorber_matrices(), j, float(row[2])))
+
+
+def test_base_excited_peak_against_the_transmissibility_closed_form():
+    text = (PROBLEMS / "base-excited-oscillator.txt").read_text()
+    m, k, c, Y = 1.0, 100.0, 2.0, 0.01
+    wn, zeta = math.sqrt(k / m), c / (2 * math.sqrt(k * m))
+    # d/dω of T² = (k² + (cω)²)/((k − mω²)² + (cω)²) vanishes at ω_n √(√(1 + 8ζ²) − 1)/(2ζ) (Rao, sec. 3.6)
+    omega = wn * math.sqrt(math.sqrt(1 + 8 * zeta**2) - 1) / (2 * zeta)
+    T = math.sqrt((k**2 + (c * omega) ** 2) / ((k - m * omega**2) ** 2 + (c * omega) ** 2))
+    # X = Y (k + icω)/(k − mω² + icω): its lag behind the support's cos(ωt)
+    phase = math.degrees(math.atan2(c * omega, k - m * omega**2) - math.atan2(c * omega, k))
+    (row,) = peak_rows(text)
+    check_row(row, omega, Y * T, phase)
+
+
+@pytest.mark.parametrize("text", [TMD, (PROBLEMS / "vibration-absorber.txt").read_text()], ids=["tmd", "absorber"])
+def test_the_printed_peaks_do_not_depend_on_the_points(text):
+    rows = peak_rows(text)
+    for points in (10, 30, 50, 60, 100, 200, 1000):  # 50 lost one of the two x resonances of the tuned mass damper
+        assert peak_rows(text, points) == rows, points
+
+
+def test_the_json_keeps_every_digit_and_bounds_that_hold_the_truth():
+    peaks = answer(TMD).sections("rad/s")["response"]["peaks"]
+    for p in peaks:
+        omega, amplitude, phase = exact_peak(*tmd_matrices(), ("x", "xa").index(p["coordinate"]), p["omega_rad_s"])
+        assert 0 < p["omega_error_rad_s"] < 1e-9 * omega and abs(p["omega_rad_s"] - omega) <= p["omega_error_rad_s"]
+        assert 0 < p["amplitude_error"] < 1e-9 * amplitude and abs(p["amplitude"] - amplitude) <= p["amplitude_error"]
+        assert 0 < p["phase_error_deg"] < 1e-7 and abs(p["phase_deg"] - phase) <= p["phase_error_deg"]
