@@ -103,6 +103,12 @@ def test_absorber_peaks_and_its_exact_anti_resonance():
         else:
             j = ("x", "xa").index(row[0])
             check_row(row, *exact_peak(*absorber_matrices(), j, float(row[2])))
+    # as printed: ω = 20 to the ten digits its bound supports, f = 20/2π, the amplitude 0, no lag
+    from vibcalc.render import RenderOptions, render
+
+    lines = render(answer(text), "plain", RenderOptions()).splitlines()
+    f = f"{20 / (2 * math.pi):.10g}"
+    assert f"x anti-resonance 20.00000000 {f} 0 - -" in lines
 
 
 def test_base_excited_peak_against_the_transmissibility_closed_form():

@@ -166,13 +166,13 @@ def response_object(result) -> dict:
 
 def _peak_numbers(peak) -> tuple:
     """A peak's ω, f, amplitude and lag, each to the digits its bound supports where it has one (a lumped
-    system's located peaks; 9 digits of ω and f at most, as the columns), else as they are."""
+    system's located peaks), else as they are."""
     omega, f = peak.omega, peak.omega / (2 * math.pi)
     if peak.omega_error is None:
         return omega, f, finite(peak.amplitude), peak.phase
     return (
-        rounded(omega, peak.omega_error, 9),
-        rounded(f, peak.omega_error / (2 * math.pi), 9),
+        rounded(omega, peak.omega_error),
+        rounded(f, peak.omega_error / (2 * math.pi)),
         rounded(peak.amplitude, peak.amplitude_error),
         rounded_angle(peak.phase, peak.phase_error) if peak.phase is not None else None,
     )
@@ -212,8 +212,8 @@ def response_blocks(result) -> list:
             (
                 Column("coordinate", "coordinate"),
                 Column("kind", "kind"),
-                Column("omega_rad_s", "ω", "rad/s", kind="number", digits=9),
-                Column("f_hz", "f", "Hz", kind="number", digits=9),
+                Column("omega_rad_s", "ω", "rad/s", kind="number", digits=10),
+                Column("f_hz", "f", "Hz", kind="number", digits=10),
                 Column("amplitude", "amplitude", kind="number"),
                 Column("phase_deg", "phase lag", "deg", kind="number"),
                 Column("note", "note", sparse=True),
