@@ -72,7 +72,9 @@ def _vector_printing() -> Any:
     """sympy's printers with x' and dots for time derivatives (``sympy.physics.vector.printing``),
     without importing ``sympy.physics``: that package's ``__init__`` loads ``sympy.physics.units``,
     whose unit systems cost as much start-up time as sympy itself (0.3–0.5 s) and are never used.
-    The module imports only from sympy's core and printing, so its file is loaded on its own."""
+    The module imports only from sympy's core and printing, so its file is loaded on its own; its printing
+    methods' one import of ``sympy.physics`` (``dynamicsymbols``, for its ``_t`` and ``_str``) gets
+    :data:`_DYNAMICSYMBOLS`' two constants (see :func:`_printing_import`)."""
     import sys
 
     name = "sympy.physics.vector.printing"
@@ -80,6 +82,7 @@ def _vector_printing() -> Any:
         return sys.modules[name]
     own = "vibcalc.render._vector_printing"
     if own not in sys.modules:
+        import builtins
         import importlib.util
 
         import sympy
@@ -91,9 +94,31 @@ def _vector_printing() -> Any:
 
             return module
         module = importlib.util.module_from_spec(spec)
+        module.__dict__["__builtins__"] = {**vars(builtins), "__import__": _printing_import}
         spec.loader.exec_module(module)
         sys.modules[own] = module
     return sys.modules[own]
+
+
+_DYNAMICSYMBOLS = "sympy.physics.vector.functions"
+
+
+def _printing_import(name, globals=None, locals=None, fromlist=(), level=0):  # noqa: A002 (import's own names)
+    """``__import__`` for the vector printers' own copy: ``from sympy.physics.vector.functions import
+    dynamicsymbols`` (each printing method's first line, for ``dynamicsymbols._t`` and ``._str``) gets their
+    values, ``Symbol("t")`` and ``'``, without loading sympy.physics (0.45 s CPU the first time an equation is
+    printed); anything else it reads from ``dynamicsymbols`` fails loudly. Every other import is Python's.
+
+    >>> _printing_import(_DYNAMICSYMBOLS, fromlist=("dynamicsymbols",)).dynamicsymbols._t
+    t
+    """
+    import builtins
+
+    if name == _DYNAMICSYMBOLS and level == 0 and tuple(fromlist or ()) == ("dynamicsymbols",):
+        from types import SimpleNamespace
+
+        return SimpleNamespace(dynamicsymbols=SimpleNamespace(_t=sp.Symbol("t"), _str="'"))
+    return builtins.__import__(name, globals, locals, fromlist, level)
 
 
 def plain(expr) -> str:
