@@ -7,6 +7,7 @@ from __future__ import annotations
 import random
 import sys
 
+import pytest
 import sympy as sp
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -177,3 +178,65 @@ def test_sine_of_a_difference_and_squares_are_found_in_a_chain():
     assert tidy_module._sine_or_square(m * sp.sin(a) ** 2 + m * sp.cos(b) ** 2) is None
     assert tidy_module._sine_or_square(m * sp.sin(a) * sp.cos(b) + 2 * m * sp.cos(a) * sp.sin(b)) is None
     assert tidy_module._sine_or_square(m * sp.sin(a) ** 2 + m * sp.cos(a) * sp.sin(b)) is None
+
+
+_ANGLES = (a, b, c, sp.Symbol("x"), sp.Symbol("y"), sp.Symbol("z", positive=True))
+_NOT_ANGLES = (a - b, 2 * a, a + t, t**2)
+_RESTS = _PLAIN + (m * a.diff(t) ** 2, sp.sqrt(k) / m, -m / k, sp.Integer(0))
+
+
+@settings(max_examples=120, deadline=None)  # sympy's trigsimp of the example: 15-100 ms
+@given(
+    st.sampled_from(_RESTS),
+    st.lists(st.tuples(st.sampled_from(_FUNCTIONS), st.sampled_from(_ANGLES)), min_size=2, max_size=4),
+    st.sampled_from((None,) + _NOT_ANGLES),
+    st.sampled_from((1, 2)),
+)
+def test_a_product_of_distinct_angles_is_what_trigsimp_leaves(rest, factors, odd_angle, power):
+    """c·f₁(a₁)·f₂(a₂)··· of different coordinates is taken as trigsimp leaves it, expanded (the route before,
+    sympy's own trigsimp, to the letter); the same angle twice, an angle that is a sum or a multiple, a square
+    or a sum of such products go on to the TR10i route (and trigsimp)."""
+    if odd_angle is not None:
+        factors = [*factors[:-1], (factors[-1][0], odd_angle)]
+    coefficient = rest * sp.Mul(*[f(x) for f, x in factors]) ** power
+    shortcut = tidy_module._product_of_distinct_angles(coefficient)
+    angles = [x for _, x in factors]
+    if shortcut:
+        assert sp.srepr(tidy_module._simplify_trig.__wrapped__(coefficient)) == sp.srepr(
+            sp.expand(sp.trigsimp(coefficient))
+        )
+    taken = rest != 0 and power == 1 and odd_angle is None and len(set(angles)) == len(angles)
+    assert shortcut == taken, coefficient
+    if rest != 0:  # a sum of such products is no longer one
+        assert not tidy_module._product_of_distinct_angles(coefficient + m * sp.sin(a) * sp.cos(c))
+
+
+def test_a_product_with_another_function_is_left_to_trigsimp():
+    for other in (sp.tan(a), sp.exp(b), sp.sinh(a), sp.Abs(b), sp.sqrt(sp.sin(c))):
+        assert not tidy_module._product_of_distinct_angles(other * sp.sin(a) * sp.cos(b))
+
+
+@pytest.mark.parametrize("name", ["rolling-disc", "chaplygin-sleigh", "heavy-top", "disc-in-circular-track"])
+def test_the_rigid_problems_products_are_what_trigsimp_leaves(name, monkeypatch):
+    """Every coefficient the working of a rolling or spinning body's file simplifies (T, Lagrange's and
+    Maggi's equations, the rolling rows) that the shortcut takes is sympy's trigsimp of it, expanded, to the
+    letter; the rolling disc has such coefficients (its rolling rows' m·r·sin ψ·cos θ)."""
+    from conftest import PROBLEMS_DIR, load
+
+    from vibcalc import answers
+
+    seen = []
+    remembered = tidy_module._simplify_trig
+
+    def recording(coefficient):
+        seen.append(coefficient)
+        return remembered(coefficient)
+
+    monkeypatch.setattr(tidy_module, "_simplify_trig", recording)
+    answers.derivation(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True)
+    answers.frequencies(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True)
+    taken = [e for e in dict.fromkeys(seen) if tidy_module._product_of_distinct_angles(e)]
+    for coefficient in taken:
+        assert sp.srepr(remembered.__wrapped__(coefficient)) == sp.srepr(sp.expand(sp.trigsimp(coefficient)))
+    if name == "rolling-disc":
+        assert taken, f"{name}: no coefficient the shortcut takes"

@@ -116,6 +116,8 @@ def _simplify_trig(coefficient: sp.Expr) -> sp.Expr:
     """
     if _trig_linear(coefficient):
         return coefficient
+    if _product_of_distinct_angles(coefficient):
+        return sp.expand(coefficient)  # what trigsimp leaves it as, expanded
     from sympy.simplify.fu import TR5, TR10i
 
     combined = _cosine_of_difference(coefficient)
@@ -205,6 +207,29 @@ def _sine_or_square(coefficient: sp.Expr) -> sp.Expr | None:
     if c1 == -c2:
         return sp.expand(c1 * trig_of(sp.sin, x1 - y1))
     return None
+
+
+def _product_of_distinct_angles(coefficient: sp.Expr) -> bool:
+    """Whether ``coefficient`` is one term c·f₁(a₁)·f₂(a₂)··· (each fᵢ a sine or cosine to the first power, the
+    aᵢ different coordinates or symbols, c of symbols, numbers and coordinates' rates only): no sum or
+    product formula applies and ``trigsimp`` returns it as it is, at 15-35 ms a call (a rolling disc's
+    m·r·sin ψ·cos θ, the coefficients of its rolling rows' equations).
+
+    >>> x, y, m = sp.symbols("x y m")
+    >>> _product_of_distinct_angles(m * sp.sin(x) * sp.cos(y)), _product_of_distinct_angles(sp.sin(x) * sp.cos(x))
+    (True, False)
+    """
+    from sympy.core.function import AppliedUndef
+
+    if coefficient.is_Add:
+        return False
+    angles = []
+    for factor in sp.Mul.make_args(coefficient):
+        if isinstance(factor, (sp.sin, sp.cos)):
+            angles.append(factor.args[0])
+        elif factor.atoms(sp.Function) - factor.atoms(AppliedUndef):
+            return False  # another function (sympy's own tan, exp, ...) is trigsimp's to judge
+    return all(isinstance(angle, (sp.Symbol, AppliedUndef)) for angle in angles) and len(set(angles)) == len(angles) > 1
 
 
 def _trig_linear(expr: sp.Expr) -> bool:
