@@ -206,7 +206,7 @@ def test_a_big_chains_shapes_are_kept_as_arrays_read_as_the_same_lists():
     import json
     import pickle
 
-    from vibcalc.analysis.modal.numbers import Floats
+    from vibcalc.numeric.mode_numbers import Floats
     from vibcalc.render.json import mode as mode_json
 
     system = asm.assembled_system(Mechanics(_chain(100)))

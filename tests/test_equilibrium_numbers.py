@@ -22,6 +22,7 @@ from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext
 from vibcalc.analysis.forms import static_forms
 from vibcalc.cli import app
 from vibcalc.mechanics import Mechanics
+from vibcalc.numeric import multistart
 from vibcalc.runtime.deadline import Deadline
 
 
@@ -65,8 +66,8 @@ def test_the_newton_is_scipys_hybr_to_the_last_bit():
 
     for start in ([0.5, 0.5, 0.5], [1.0, -2.0, 0.3], [-0.7, 0.1, 2.0]):
         x0 = np.array(start)
-        assert np.array_equal(newton._hybr(f, x0, 1e-13, jac), root(f, x0, jac=jac, method="hybr", tol=1e-13).x)
-        assert np.array_equal(newton._hybr(f, x0, 1e-13), root(f, x0, method="hybr", tol=1e-13).x)
+        assert np.array_equal(multistart._hybr(f, x0, 1e-13, jac), root(f, x0, jac=jac, method="hybr", tol=1e-13).x)
+        assert np.array_equal(multistart._hybr(f, x0, 1e-13), root(f, x0, method="hybr", tol=1e-13).x)
 
 
 def test_without_scipys_private_minpack_the_public_root_gives_the_same_roots(monkeypatch):
@@ -82,10 +83,10 @@ def test_without_scipys_private_minpack_the_public_root_gives_the_same_roots(mon
     def jac(u):
         return np.array([[math.cos(u[0]), 0.3], [u[1], u[0]]])
 
-    monkeypatch.setattr(newton, "_MINPACK", [newton._PublicRoot()])
+    monkeypatch.setattr(multistart, "_MINPACK", [multistart._PublicRoot()])
     x0 = np.array([0.5, 0.5])
-    assert np.array_equal(newton._hybr(f, x0, 1e-13, jac), root(f, x0, jac=jac, method="hybr", tol=1e-13).x)
-    assert np.array_equal(newton._hybr(f, x0, 1e-13), root(f, x0, method="hybr", tol=1e-13).x)
+    assert np.array_equal(multistart._hybr(f, x0, 1e-13, jac), root(f, x0, jac=jac, method="hybr", tol=1e-13).x)
+    assert np.array_equal(multistart._hybr(f, x0, 1e-13), root(f, x0, method="hybr", tol=1e-13).x)
     result = api.parse(
         "coordinates: theta\nparameters: m = 1, l = 1, g = 9.81, F = 5\npoint P = (l*sin(theta), -l*cos(theta))\n"
         "mass m at P\ngravity g\nforce F*l*cos(theta) on theta\n"
@@ -99,18 +100,18 @@ def test_without_scipys_private_minpack_the_public_root_gives_the_same_roots(mon
 def test_a_scipy_without_the_private_routines_gets_the_public_root(monkeypatch):
     import importlib.machinery
 
-    monkeypatch.setattr(newton, "_MINPACK", [])
+    monkeypatch.setattr(multistart, "_MINPACK", [])
     monkeypatch.setattr(importlib.machinery, "EXTENSION_SUFFIXES", [])  # the extension's file is not found
     monkeypatch.setitem(sys.modules, "scipy.optimize._minpack", None)  # nor is the module: ImportError
     if "scipy.optimize" in sys.modules:  # loaded by an earlier test: its attribute would answer the import
         monkeypatch.delattr(sys.modules["scipy.optimize"], "_minpack", raising=False)
-    assert isinstance(newton._minpack(), newton._PublicRoot)
+    assert isinstance(multistart._minpack(), multistart._PublicRoot)
 
 
 def test_the_search_does_not_import_scipy_optimize():
     """scipy.optimize costs about 0.26 s of CPU on every run with values; MINPACK is loaded alone."""
     code = (
-        "import sys\nfrom vibcalc.analysis.equilibria.newton import _minpack\nm = _minpack()\n"
+        "import sys\nfrom vibcalc.numeric.multistart import _minpack\nm = _minpack()\n"
         "print(hasattr(m, '_hybrj'), 'scipy.optimize' in sys.modules)"
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
@@ -169,7 +170,7 @@ def test_the_search_stops_at_its_bound_and_says_so(monkeypatch):
     full = answers.frequencies(load(text))
     assert len(full.findings.statics.equilibria) == 8
     assert not any("search for equilibria stops" in note for note in [note.text for note in full.notes])
-    monkeypatch.setattr(newton, "EQUILIBRIA_LIMIT", 5)
+    monkeypatch.setattr(multistart, "EQUILIBRIA_LIMIT", 5)
     monkeypatch.setattr(eqm, "EQUILIBRIA_LIMIT", 5)
     cut = answers.frequencies(load(text))
     assert len(cut.findings.statics.equilibria) == 5

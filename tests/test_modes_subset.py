@@ -17,9 +17,9 @@ from scipy.linalg import eigh
 
 from vibcalc import answers as rp
 from vibcalc import api
-from vibcalc.analysis.modal.eigen import BANDED_FROM
 from vibcalc.errors import UsageError
 from vibcalc.lang.build import load
+from vibcalc.numeric.eigen import BANDED_FROM
 
 
 def _chain_text(n: int, fixed: bool = True, second_neighbours: bool = False) -> str:

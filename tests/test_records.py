@@ -46,7 +46,7 @@ MODULES = [
     "vibcalc.analysis.linear.condense",
     "vibcalc.analysis.linear.assembled",
     "vibcalc.analysis.modal.modes",
-    "vibcalc.analysis.modal.numbers",
+    "vibcalc.numeric.mode_numbers",
     "vibcalc.analysis.modal.closed_forms",
 ]
 

@@ -1,5 +1,5 @@
 """Every digit ``freq`` prints of a lumped system's numeric ω is the exact value's, correctly rounded: each ω
-carries a bound (:func:`vibcalc.analysis.modal.eigen.eigenvalue_bounds`, the pencil's residual bound) and
+carries a bound (:func:`vibcalc.numeric.eigen.eigenvalue_bounds`, the pencil's residual bound) and
 the table prints only the digits ω − bound and ω + bound share (the members' rule, answers.blocks.rounded).
 
 The truth is independent of vibcalc: the N-link pendulum of equal masses and links has M_ij = N − max(i,j) + 1
@@ -17,9 +17,9 @@ import numpy as np
 import pytest
 from conftest import PROBLEMS_DIR
 
-from vibcalc.answers.blocks import shown_digits
 from vibcalc.answers.freq import frequencies
 from vibcalc.lang.build import load
+from vibcalc.numeric.digits import shown_digits
 from vibcalc.render.text import number
 
 PENDULUM = (PROBLEMS_DIR / "n-link-pendulum.txt").read_text(encoding="utf-8")  # m = 1, l = 1, g = 9.81

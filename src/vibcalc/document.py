@@ -10,31 +10,11 @@ from __future__ import annotations
 
 from typing import Any
 
+from vibcalc.numeric.digits import Shown as Shown  # where the blocks' users import it
 from vibcalc.records import frozen_record
 from vibcalc.steps import Labelled
 
 # ---- a number with its digits -----------------------------------------------------------------
-
-
-class Shown(float):
-    """A table's number rounded to the significant digits its error bound supports, so every renderer
-    prints all of them, trailing zeros too: 15.68317000 says ten digits are right, 15.68317 only seven.
-    A float otherwise (JSON writes the value).
-
-    >>> x = Shown(15.68317, 10)
-    >>> (x + 0, x.digits)
-    (15.68317, 10)
-    """
-
-    digits: int
-
-    def __new__(cls, value: float, digits: int) -> Shown:
-        self = super().__new__(cls, value)
-        self.digits = digits
-        return self
-
-    def __reduce__(self) -> tuple[Any, ...]:  # pickled across processes (runtime.parallel) with its digits
-        return (Shown, (float(self), self.digits))
 
 
 # ---- the blocks -------------------------------------------------------------------------------

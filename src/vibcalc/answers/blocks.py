@@ -8,7 +8,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from vibcalc.document import Column, Equations, Matrix, Note, Shown, Statement, Summary, Table
+from vibcalc.document import Column, Equations, Matrix, Note, Statement, Summary, Table
+from vibcalc.numeric.digits import rounded
 from vibcalc.steps import symbol_text
 
 UNIT_COLUMNS = {  # unit → (plain key, label, unit)
@@ -36,42 +37,6 @@ def in_unit(omega: float | None, unit: str) -> float | None:
     if omega is None:
         return None
     return {"rad/s": omega, "hz": omega / (2 * math.pi), "rpm": omega * 60 / (2 * math.pi)}[unit]
-
-
-def shown_digits(omega: float, error: float, most: int = 10) -> int:
-    """The significant digits of ω that its error bound supports: the last one's unit at least ten
-    times the error (at most ``most``: 10, the tables' digits; -q's 12), and fewer while ω ± error round apart there (a
-    value near a rounding boundary: the limit could round either way).
-
-    >>> shown_digits(7.4469784952, 2.0e-9)
-    8
-    >>> shown_digits(269.3500884, 0.004)  # 269.4, but the limit may be 269.348: only 269 is sure
-    3
-    """
-    if error <= 0 or omega <= 0:
-        return most
-    unit = 10 ** math.ceil(math.log10(10 * error))
-    digits = max(1, min(most, math.floor(math.log10(omega)) - round(math.log10(unit)) + 1))
-    while digits > 1 and f"{omega - error:.{digits}g}" != f"{omega + error:.{digits}g}":
-        digits -= 1
-    return digits
-
-
-def rounded(value, error: float, most: int = 10):
-    """``value`` rounded to the digits its error bound supports (:func:`shown_digits`), None (unknown: "-")
-    where not even its first digit is; anything but a nonzero finite float as it is.
-
-    The number is :class:`~vibcalc.document.Shown`: it carries its digits, and the tables print all of them.
-
-    >>> rounded(1.23456789, 1e-6), rounded(180.0, 50.0), rounded(15.683170001, 1e-9).digits
-    (1.23457, None, 10)
-    """
-    if not isinstance(value, float) or not math.isfinite(value) or value == 0.0:
-        return value
-    if not math.isfinite(error) or 10 * error > 10 ** math.floor(math.log10(abs(value))):
-        return None
-    digits = shown_digits(abs(value), error, most)
-    return Shown(float(f"{value:.{digits}g}"), digits)
 
 
 def plural(n: int, word: str) -> str:

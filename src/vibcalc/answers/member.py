@@ -10,10 +10,10 @@ from typing import Any
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
-from vibcalc.answers.blocks import rounded, shown_digits
 from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced, step_section
 from vibcalc.answers.running import check_mode_count, one_run
 from vibcalc.document import Shown
+from vibcalc.numeric.digits import rounded, shown_digits
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 from vibcalc.working.answer_notes import Note, NoteKind
 

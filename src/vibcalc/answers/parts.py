@@ -274,25 +274,14 @@ class Modal:
         """``-q``: one frequency a line in the unit (|s| of a damped pair), to the digits its bound supports
         where it has one (as the modes table); a mode that does not oscillate — an
         unstable one, a real root s — prints its rate negated, −|s|; nan without a value."""
-        from vibcalc.answers.blocks import rounded
-        from vibcalc.render import text as tx
+        from vibcalc.numeric.digits import quiet_number
 
         lines = []
         for mode in self.modes:
-            value = tx.in_unit(mode.omega, unit)
-            if value is None and mode.kind == "unstable" and mode.growth_rate is not None:
-                lines.append(repr(-float(f"{tx.in_unit(mode.growth_rate, unit) or 0.0:.12g}")))
-            elif value is None and len(mode.eigenvalues) == 1:  # a real root s < 0 (overdamped): s itself
-                lines.append(repr(-float(f"{tx.in_unit(abs(mode.eigenvalues[0].real), unit) or 0.0:.12g}")))
-            elif value is None and mode.closed_form is not None:
-                lines.append(quiet_expression(-mode.closed_form if mode.kind == "unstable" else mode.closed_form))
-            elif value is None:
-                lines.append("nan")
-            elif mode.omega and getattr(mode, "omega_error", None) is not None:  # the digits its bound supports
-                shown = rounded(value, tx.in_unit(mode.omega_error, unit) or 0.0, most=12)
-                lines.append("nan" if shown is None else tx.number(shown, 12))  # its digits, trailing zeros too
-            else:
-                lines.append(repr(float(f"{value:.12g}")))
+            line = quiet_number(mode, unit)
+            if line is None:  # known only in closed form
+                line = quiet_expression(-mode.closed_form if mode.kind == "unstable" else mode.closed_form)
+            lines.append(line)
         return lines
 
 

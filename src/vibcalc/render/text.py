@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import re
 import unicodedata
 from pathlib import Path
@@ -10,7 +9,8 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.document import Shown
+from vibcalc.numeric.digits import Shown, number
+from vibcalc.numeric.digits import in_unit as in_unit  # tx.in_unit, as the renderers and answers call it
 
 GREEK = dict(
     zip(
@@ -25,17 +25,6 @@ UNIT_LABELS = {"rad/s": "ω [rad/s]", "hz": "f [Hz]", "rpm": "n [rpm]"}
 UNIT_SHORT = {"rad/s": "rad/s", "hz": "Hz", "rpm": "rpm"}
 
 
-def in_unit(omega: float | None, unit: str) -> float | None:
-    """Convert a circular frequency ω [rad/s] to the chosen unit."""
-    if omega is None:
-        return None
-    if unit == "hz":
-        return omega / (2 * math.pi)
-    if unit == "rpm":
-        return omega * 60 / (2 * math.pi)
-    return omega
-
-
 def plural(n: int, word: str) -> str:
     return f"{n} {word}" + ("" if n == 1 else "s")
 
@@ -48,24 +37,6 @@ def value_text(value, fmt=None) -> str:
     if value.is_Rational and not value.is_Integer:
         return number(float(value), 12)
     return fmt(value)
-
-
-def number(value: float | None, digits: int = 6) -> str:
-    """A number to ``digits`` significant digits; a :class:`~vibcalc.document.Shown` one to the digits its
-    bound supports (no more than ``digits``), trailing zeros kept, so the digits shown are the digits known.
-
-    >>> from vibcalc.document import Shown
-    >>> number(15.68317, 10), number(Shown(15.68317, 10), 10), number(Shown(250.0, 2), 10), number(Shown(250.0, 3), 10)
-    ('15.68317', '15.68317000', '2.5e+02', '250')
-    """
-    if value is None:
-        return "-"
-    if value == 0:
-        return "0"
-    if isinstance(value, Shown):
-        text = f"{value:#.{min(digits, value.digits)}g}"
-        return text[:-1] if text.endswith(".") else text.replace(".e", "e")
-    return f"{value:.{digits}g}"
 
 
 def _vector_printing() -> Any:

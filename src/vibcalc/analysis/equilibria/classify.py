@@ -21,9 +21,9 @@ from vibcalc.analysis import support as su
 from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext
 from vibcalc.analysis.linear.condense import massless_limit, model_geometry
 from vibcalc.analysis.linear.linearize import PointMatrices
-from vibcalc.analysis.modal.eigen import BANDED_FROM, banded_eigh
 from vibcalc.analysis.rational import is_rational
 from vibcalc.analysis.stacked import point_function
+from vibcalc.numeric.eigen import BANDED_FROM, banded_eigh
 
 
 def tangent_eigenvalues(ctx: EquilibriumContext, at: PointMatrices) -> Any:
@@ -53,7 +53,7 @@ def tangent_eigenvalues(ctx: EquilibriumContext, at: PointMatrices) -> Any:
 
 
 def _diagonal(Mn: Any) -> Any:
-    """The diagonal of a big diagonal M (:data:`~vibcalc.analysis.modal.eigen.BANDED_FROM` coordinates or
+    """The diagonal of a big diagonal M (:data:`~vibcalc.numeric.eigen.BANDED_FROM` coordinates or
     more, a chain of point masses), else None."""
     import numpy as np
 

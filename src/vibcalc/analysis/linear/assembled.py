@@ -14,7 +14,7 @@ equilibrium, and stable). Anything else returns None and takes the general path.
 
 The springs are kept too (each one's k and its stretch's coefficients, K = Sᵀ diag(k) S): the energy of a
 shape summed spring by spring, k (x_{i+1} − x_i)², keeps its relative accuracy where K φ, a difference of
-numbers of ‖K‖'s size, does not (:func:`~vibcalc.analysis.modal.eigen.rayleigh_refined` uses it).
+numbers of ‖K‖'s size, does not (:func:`~vibcalc.numeric.eigen.rayleigh_refined` uses it).
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any
 import sympy as sp
 
 from vibcalc import model as m
-from vibcalc.analysis.modal.eigen import BANDED_FROM
+from vibcalc.numeric.eigen import BANDED_FROM
 from vibcalc.records import frozen_record
 
 if TYPE_CHECKING:
@@ -174,7 +174,7 @@ def _definite(system: AssembledSystem) -> bool:
     """Whether K is positive definite with a clear margin (q = 0 the one equilibrium, stable)."""
     import numpy as np
 
-    from vibcalc.analysis.modal.eigen import banded_lowest
+    from vibcalc.numeric.eigen import banded_lowest
 
     coo = system.stiffness.tocoo()
     if not coo.nnz:

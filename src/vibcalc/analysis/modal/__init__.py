@@ -4,7 +4,7 @@
   the stability they give;
 * :mod:`~vibcalc.analysis.modal.closed_forms` — det(K − ω²M) = 0 and its roots in closed form;
 * :mod:`~vibcalc.analysis.modal.ordering` — the order of symbolic roots ω²;
-* :mod:`~vibcalc.analysis.modal.eigen` — the numeric symmetric eigenproblems (dense and banded);
-* :mod:`~vibcalc.analysis.modal.numbers` — one mode's numbers from a numeric eigenproblem;
+* :mod:`~vibcalc.numeric.eigen` — the numeric symmetric eigenproblems (dense and banded);
+* :mod:`~vibcalc.numeric.mode_numbers` — one mode's numbers from a numeric eigenproblem;
 * :mod:`~vibcalc.analysis.modal.state_space` — damped, gyroscopic and circulatory systems (flutter, divergence).
 """

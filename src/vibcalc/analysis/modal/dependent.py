@@ -21,7 +21,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.analysis.modal.numbers import signed_magnitudes
+from vibcalc.numeric.mode_numbers import signed_magnitudes
 
 _TOLERANCE = 1e-9  # relative: a singular value, a residual, a null-space component below it is zero
 _ROUND_OFF = 1e-12  # a dependent entry below this (relative to the largest) is a zero one rounded

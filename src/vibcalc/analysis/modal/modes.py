@@ -16,7 +16,7 @@
 
 :func:`modes` joins them into plain :class:`Mode` results. The closed forms live in
 :mod:`~vibcalc.analysis.modal.closed_forms`, the circulatory and state-space solvers in
-:mod:`~vibcalc.analysis.modal.state_space` (with :mod:`~vibcalc.analysis.modal.numbers`, what they share);
+:mod:`~vibcalc.analysis.modal.state_space` (with :mod:`~vibcalc.numeric.mode_numbers`, what they share);
 this module is the entry point, with the undamped path.
 
 Why it is over 400 lines: what is left is one job, the undamped eigenproblem
@@ -39,8 +39,11 @@ from vibcalc.analysis import limits as lim
 from vibcalc.analysis import support as su
 from vibcalc.analysis.linear.linearize import Linearization
 from vibcalc.analysis.modal.closed_forms import SYMBOLIC_DOF_LIMIT, ClosedForms, closed_forms
-from vibcalc.analysis.modal.eigen import undamped_modes
-from vibcalc.analysis.modal.numbers import (
+from vibcalc.analysis.modal.state_space import attach_undamped, circulatory_modes, state_space_modes
+from vibcalc.analysis.rational import floats_exact
+from vibcalc.errors import Source, UsageError, VibcalcError
+from vibcalc.numeric.eigen import symmetric, undamped_modes, unit_mass
+from vibcalc.numeric.mode_numbers import (
     CRITICAL,
     ROUND_OFF_ZETA,
     ZERO_TOLERANCE,
@@ -50,15 +53,10 @@ from vibcalc.analysis.modal.numbers import (
     complex_shape,
     signed_magnitudes,
 )
-from vibcalc.analysis.modal.state_space import attach_undamped, circulatory_modes, state_space_modes
-from vibcalc.analysis.rational import floats_exact
-from vibcalc.errors import Source, UsageError, VibcalcError
 from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline
 
 if TYPE_CHECKING:
-    import numpy as np
-
     from vibcalc.analysis.linear.assembled import AssembledSystem
 
 
@@ -328,8 +326,8 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
 
 def assembled_modes(system: AssembledSystem, count: int | None = None) -> list[Mode]:
     """The ``count`` lowest modes of a system assembled numerically (:mod:`~vibcalc.analysis.linear.assembled`),
-    by the banded solve, each ω² refined from the springs (:func:`~vibcalc.analysis.modal.eigen.rayleigh_refined`)."""
-    from vibcalc.analysis.modal.eigen import sparse_undamped_modes
+    by the banded solve, each ω² refined from the springs (:func:`~vibcalc.numeric.eigen.rayleigh_refined`)."""
+    from vibcalc.numeric.eigen import sparse_undamped_modes
 
     found = sparse_undamped_modes(
         system.mass_diagonal, system.stiffness, system.band, count, system.springs, system.spring_stiffness
@@ -411,37 +409,6 @@ def _state_floats(state, shape, shape_list: Any) -> list:
 # ---- numbers: numpy, the undamped path ----------------------------------------------------------
 
 
-def _mass_eigenvalues(M: np.ndarray) -> np.ndarray:
-    """The eigenvalues of the symmetric part of M, ascending; a diagonal M's are its diagonal (the
-    same numbers LAPACK returns, without an n³ solve for a long chain)."""
-    import numpy as np
-
-    diagonal = np.diag(M)
-    if not np.count_nonzero(M - np.diag(diagonal)):
-        return np.sort(diagonal)
-    return np.linalg.eigvalsh((M + M.T) / 2)
-
-
-def _check_mass(M: np.ndarray) -> None:
-    import numpy as np
-
-    if M.size == 0:
-        return
-    eig = _mass_eigenvalues(M)
-    top = float(np.max(np.abs(eig)))
-    if top > 0 and np.min(eig) < -1e-12 * top:
-        raise ValueError("the kinetic energy is negative for some motion: the mass matrix is not positive definite")
-    if top == 0 or np.min(eig) <= 1e-12 * top:
-        raise ValueError("the mass matrix is singular: some coordinate has no inertia")
-
-
-def _symmetric(K) -> bool:
-    import numpy as np
-
-    top = float(np.max(np.abs(K))) if K.size else 0.0
-    return bool(np.all(np.abs(K - K.T) <= 1e-12 * top))
-
-
 def modal_analysis(M, K, C=None, count: int | None = None, exact: bool = False) -> list[ModeNumbers]:
     """Modes of M q̈ + C q̇ + K q = 0 sorted by natural frequency (unstable ones first, by growth).
 
@@ -463,16 +430,13 @@ def modal_analysis(M, K, C=None, count: int | None = None, exact: bool = False) 
     n = M.shape[0]
     if n == 0:
         return []
-    _check_mass(M)
-    # scale to M of unit size: the answers do not change, the tolerances become relative
-    mass_scale = float(np.max(np.abs(_mass_eigenvalues(M))))
-    M, K, exact = M / mass_scale, K / mass_scale, exact and math.frexp(mass_scale)[0] == 0.5  # 2ⁿ: exact
+    M, K, exact, mass_scale = unit_mass(M, K, exact)
     Cn = None if C is None else np.atleast_2d(np.asarray(C, dtype=float)) / mass_scale
     if Cn is None or not np.any(Cn):
-        out = undamped_modes(M, K, count, exact) if _symmetric(K) else circulatory_modes(M, K)
+        out = undamped_modes(M, K, count, exact) if symmetric(K) else circulatory_modes(M, K)
     else:
         out = state_space_modes(M, K, Cn)
-        if _symmetric(K) and not np.any(Cn - Cn.T):  # no gyroscopic coupling: ω_n from det(K − ω²M)
+        if symmetric(K) and not np.any(Cn - Cn.T):  # no gyroscopic coupling: ω_n from det(K − ω²M)
             attach_undamped(out, undamped_modes(M, K), M, K, Cn)
     out = out[:count] if count is not None else out
     for md in out:

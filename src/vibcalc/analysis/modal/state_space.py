@@ -12,8 +12,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from vibcalc.analysis.modal.eigen import real_w2_mode
-from vibcalc.analysis.modal.numbers import (
+from vibcalc.numeric.eigen import real_w2_mode
+from vibcalc.numeric.mode_numbers import (
     CRITICAL,
     ROUND_OFF_ZETA,
     ZERO_TOLERANCE,

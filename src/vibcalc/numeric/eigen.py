@@ -13,7 +13,12 @@ relative; and its error from the vector's is the square of the solver's relative
 
 from __future__ import annotations
 
-from vibcalc.analysis.modal.numbers import ZERO_TOLERANCE, ModeNumbers, unit_largest, w2_scale
+from typing import TYPE_CHECKING
+
+from vibcalc.numeric.mode_numbers import ZERO_TOLERANCE, ModeNumbers, unit_largest, w2_scale
+
+if TYPE_CHECKING:
+    import numpy as np
 
 
 def symmetric_generalized_eigh(K, M, count: int | None = None):
@@ -312,6 +317,51 @@ def undamped_modes(M, K, count: int | None = None, exact: bool = False) -> list[
     return out
 
 
+def _mass_eigenvalues(M: np.ndarray) -> np.ndarray:
+    """The eigenvalues of the symmetric part of M, ascending; a diagonal M's are its diagonal (the
+    same numbers LAPACK returns, without an n³ solve for a long chain)."""
+    import numpy as np
+
+    diagonal = np.diag(M)
+    if not np.count_nonzero(M - np.diag(diagonal)):
+        return np.sort(diagonal)
+    return np.linalg.eigvalsh((M + M.T) / 2)
+
+
+def _check_mass(M: np.ndarray) -> None:
+    import numpy as np
+
+    if M.size == 0:
+        return
+    eig = _mass_eigenvalues(M)
+    top = float(np.max(np.abs(eig)))
+    if top > 0 and np.min(eig) < -1e-12 * top:
+        raise ValueError("the kinetic energy is negative for some motion: the mass matrix is not positive definite")
+    if top == 0 or np.min(eig) <= 1e-12 * top:
+        raise ValueError("the mass matrix is singular: some coordinate has no inertia")
+
+
+def symmetric(K) -> bool:
+    """Whether K is symmetric to 1e-12 of its largest entry."""
+    import numpy as np
+
+    top = float(np.max(np.abs(K))) if K.size else 0.0
+    return bool(np.all(np.abs(K - K.T) <= 1e-12 * top))
+
+
+def unit_mass(M, K, exact: bool = False):
+    """M and K scaled to M of unit size (the answers do not change, the tolerances become relative), once M
+    is checked positive definite (ValueError otherwise); ``exact`` stays true only for a scale of 2ⁿ. Returns
+    (M, K, exact, the scale)."""
+    import math
+
+    import numpy as np
+
+    _check_mass(M)
+    mass_scale = float(np.max(np.abs(_mass_eigenvalues(M))))
+    return M / mass_scale, K / mass_scale, exact and math.frexp(mass_scale)[0] == 0.5, mass_scale  # 2ⁿ: exact
+
+
 __all__ = [
     "BANDED_FROM",
     "banded_eigh",
@@ -323,6 +373,8 @@ __all__ = [
     "real_w2_mode",
     "sparse_banded_eigh",
     "sparse_undamped_modes",
+    "symmetric",
     "symmetric_generalized_eigh",
     "undamped_modes",
+    "unit_mass",
 ]
