@@ -70,6 +70,8 @@ class Job:
     plot: str | None = None  # --plot TARGET (cli/plotting.py)
     export: str | None = None  # freq/modes --export PATH: the linear system written there
     compute: Compute | None = None  # the command's work on one file
+    # the numeric route (freq -q, vibcalc.numeric.freq): the file's answer without sympy, or None (compute answers)
+    numeric: Compute | None = None
     figure: Any = None  # the picture of the file being run, when --plot or the HTML page asks for one
     animate: str | None = None  # modes --animate FILE.svg: the moving modes written there
     animation: Any = None  # the moving picture of the file being run (--animate, the HTML page)
@@ -199,18 +201,22 @@ def _import_core(command: str) -> None:
 
 
 def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
-    """The answer of one file: the job's own compute, once the core is imported."""
+    """The answer of one file: the numeric route's where it gives one, else the job's own compute, once the
+    core is imported."""
+    given = ProblemInput(text, name, overrides, about)
+    if job.numeric is not None and (answer := job.numeric(job, given)) is not None:
+        return answer
     _import_core(job.command)
     assert job.compute is not None, job.command
-    return job.compute(job, ProblemInput(text, name, overrides, about))
+    return job.compute(job, given)
 
 
 def _answered(job: Job, text: str, name: str, overrides: dict, about: dict, fmt, options) -> tuple[Any, str]:
     """The answer of one file and its rendering, all of it under the file's deadline (``job.deadline``):
     parsing, every stage of the answer and the writing out of big expressions stop with E301 when it
     passes, as any step does."""
-    from vibcalc.answers.running import in_time
     from vibcalc.render import render
+    from vibcalc.runtime.expiry import in_time
 
     def answer_and_output() -> tuple[Any, str]:
         with job.deadline.step(f"the parse and set-up of vibcalc {job.command}"):  # the question names itself
@@ -270,7 +276,8 @@ def _run_files(job: Job, env: Environment, files, fmt, options, overrides, about
         text = ""
         try:
             text = _read(env, name, job.timeout)  # a FIFO waits for its writer: within the run's wall-time backstop
-            _import_core(job.command)
+            if job.numeric is None:  # the numeric route imports the core only where it falls back
+                _import_core(job.command)
             job.deadline = Deadline(job.timeout)  # the file's run: its parse, its answer and their rendering
             job.figure = job.animation = None
             stream = env.stderr if env.spinner else None

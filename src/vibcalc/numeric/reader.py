@@ -43,6 +43,9 @@ _STATEMENTS = {
 }  # fmt: skip
 
 
+EXPANSION_BOUND = 10_000  # family members and loop passes read at most: beyond, the general route (which bounds them)
+
+
 class OutsideSubset(Exception):
     """What the numeric reader does not read, and where: the general route answers this problem."""
 
@@ -62,6 +65,12 @@ class NumericProblem:
     masses: tuple[tuple[float, Vector | Expr, bool], ...]  # (mass, position, whether a vector)
     springs: tuple[tuple[float, Expr], ...]  # (stiffness, stretch); torsion springs too
     gravity: float | None
+    # what the numeric route's rule reads (vibcalc.numeric.freq): each parameter's value as given (exact where the
+    # text is), the parameters no statement reads, each mass and g as given
+    parameters: tuple[tuple[str, Fraction | float], ...] = ()
+    unused: tuple[str, ...] = ()
+    exact_masses: tuple[Fraction | float, ...] = ()
+    exact_gravity: Fraction | float | None = None
 
 
 def constant(x: Fraction | float) -> Expr:
@@ -142,6 +151,11 @@ class _Reader:
         self.masses: list = []
         self.springs: list = []
         self.gravity: float | None = None
+        self.parameters: list[tuple[str, Fraction | float]] = []
+        self.read_names: set[str] = set()
+        self.exact_masses: list[Fraction | float] = []
+        self.exact_gravity: Fraction | float | None = None
+        self.expanded = 0  # family members and loop passes so far (at most EXPANSION_BOUND)
 
     # ---- statements ------------------------------------------------------------------------------
 
@@ -153,8 +167,17 @@ class _Reader:
             raise OutsideSubset(f"--set {name}: not a parameter read here")
         if not self.coordinates:
             raise OutsideSubset("no coordinates")
+        unused = tuple(name for name, _ in self.parameters if name not in self.read_names)
         return NumericProblem(
-            self.program.title, tuple(self.coordinates), tuple(self.masses), tuple(self.springs), self.gravity
+            self.program.title,
+            tuple(self.coordinates),
+            tuple(self.masses),
+            tuple(self.springs),
+            self.gravity,
+            tuple(self.parameters),
+            unused,
+            tuple(self.exact_masses),
+            self.exact_gravity,
         )
 
     def statement(self, st: syn.Statement) -> None:
@@ -181,11 +204,13 @@ class _Reader:
             if not is_constant(value):
                 raise OutsideSubset(f"the parameter {binding.name} is not a number", binding.span)
             self.declare(binding.name, value, binding.span)
+            self.parameters.append((binding.name, value[1]))
 
     def _coordinates(self, st: syn.Coordinates) -> None:
         for item in st.names:
             if isinstance(item, syn.Family):
                 first, last = self.whole(item.first), self.whole(item.last)
+                self.expand(last - first + 1, st.span)
                 for k in range(first, last + 1):
                     coordinate = self.coordinate(f"{item.id}{k}", item.span)
                     self.families[(item.id, k)] = coordinate
@@ -212,8 +237,10 @@ class _Reader:
         self.families[key] = self.vector(st.expr)
 
     def _mass(self, st: syn.Mass) -> None:
-        mass = value_of(self.value(st.mass))
+        given = self.value(st.mass)
+        mass = value_of(given)
         at = self.value(st.at)
+        self.exact_masses.append(given[1])
         self.masses.append((mass, at, _is_vector(at)))
 
     def _spring_between(self, st: syn.SpringBetween) -> None:
@@ -248,10 +275,13 @@ class _Reader:
     def _gravity(self, st: syn.Gravity) -> None:
         if self.gravity is not None:
             raise OutsideSubset("gravity given twice", st.span)
-        self.gravity = value_of(self.value(st.g))
+        given = self.value(st.g)
+        self.gravity = value_of(given)
+        self.exact_gravity = given[1]
 
     def _for_loop(self, st: syn.ForLoop) -> None:
         first, last = self.whole(st.first), self.whole(st.last)
+        self.expand(last - first + 1, st.span)
         if st.var.id in self.names:
             raise OutsideSubset("a loop variable that hides a name", st.span)
         for k in range(first, last + 1):
@@ -260,6 +290,13 @@ class _Reader:
                 self.statement(st.body)
             finally:
                 del self.names[st.var.id]
+
+    def expand(self, count: int, span: Span) -> None:
+        """Count ``count`` more members or passes; OutsideSubset past :data:`EXPANSION_BOUND`, before any is
+        read, so that a hostile size costs nothing here (the general route gives its error)."""
+        self.expanded += max(count, 0)
+        if self.expanded > EXPANSION_BOUND:
+            raise OutsideSubset(f"families and loops expand to more than {EXPANSION_BOUND} members", span)
 
     # ---- names and expressions -------------------------------------------------------------------
 
@@ -303,6 +340,7 @@ class _Reader:
                 return ()
             if node.id not in self.names:
                 raise OutsideSubset(f"the name {node.id} is not known here", node.span)
+            self.read_names.add(node.id)
             return self.names[node.id]
         if isinstance(node, syn.Index):
             key = (node.id, self.whole(node.index))

@@ -12,10 +12,10 @@ from vibcalc.analysis import support as su
 from vibcalc.analysis.linear.linearize import Linearization
 from vibcalc.analysis.modal.ordering import order_roots
 from vibcalc.analysis.tidy import tidy_signs
+from vibcalc.numeric.freq import SYMBOLIC_DOF_LIMIT as SYMBOLIC_DOF_LIMIT  # read by the numeric route too
 from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import Deadline
 
-SYMBOLIC_DOF_LIMIT = 3  # closed forms are sought up to this many DOF when the parameters have values
 # without values there are no numbers to fall back on: det(K − ω²M) is formed (and factored) up to this many
 CHARACTERISTIC_DOF_LIMIT = 6
 # a diagonal system's k/m of more operations is kept as written (a rule on the expression alone): at this size

@@ -100,7 +100,25 @@ def freq(
     answers = None
     if checking:
         answers = {"expect": list(expect or []), "expect_t": expect_t, "expect_v": expect_v}
+    # -q's numbers alone, nothing else asked: the numeric route may answer without sympy (a rule on the options)
+    if job.quiet and not checking and modes is None and export is None and not job.about and job.plot is None:
+        job.numeric = _numeric_frequencies
     return partial(_frequencies, modes=modes, answers=answers)
+
+
+def _numeric_frequencies(job: Job, given: ProblemInput):
+    """``freq -q`` by the numeric route (:mod:`vibcalc.numeric.freq`), or None: the general route answers."""
+    from vibcalc.errors import Source, VibcalcError
+    from vibcalc.lang.syntax import parse
+    from vibcalc.numeric.freq import frequencies
+
+    if given.about:
+        return None
+    try:
+        program = parse(Source(given.name, given.text))
+    except VibcalcError:
+        return None  # the general route reports it
+    return frequencies(program, given.overrides, given.name)
 
 
 def modes(
