@@ -180,6 +180,40 @@ def test_a_file_without_units_imports_no_pint():
     assert done.stderr.strip().endswith("False")
 
 
+# every common unit's factor and dimension, as lang/units.lookup reads them from pint, printed by a fresh process
+_LOOKUPS = (
+    "import sys\n"
+    "{first}"
+    "from vibcalc.lang import nodes, units\n"
+    "from vibcalc.lang.build import load\n"
+    "load('coordinates: x\\nparameters: m = 2 kg, k = 3 N/m\\nmass m at x\\nspring k stretch x\\n')\n"
+    "import pint.compat\n"
+    "sys.stdout.write(repr(('dask' in sys.modules, pint.compat.HAS_DASK)) + '\\n')\n"
+    "read = [units.lookup(nodes.UnitName(id=u, span=None), None) for u in units.COMMON_UNITS]\n"
+    "sys.stdout.write(repr(read) + '\\n')\n"
+    "import dask\n"
+    "sys.stdout.write(repr(dask.__name__))\n"
+)
+
+
+def test_pint_is_imported_without_dask_and_reads_every_unit_as_with_it():
+    """pint imports dask.base when Dask is installed (for Dask arrays, which vibcalc never gives it); reading a
+    unit keeps it out, and every common unit's factor and dimension is what pint imported the usual way (Dask
+    imported first) gives; Dask itself still imports afterwards (sweep --dask)."""
+    pytest.importorskip("dask")
+
+    def run(first: str) -> list[str]:
+        code = _LOOKUPS.format(first=first)
+        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+        return done.stdout.splitlines()
+
+    ours, usual = run(""), run("import dask.base\n")
+    assert ours[0] == "(False, False)" and usual[0] == "(True, True)"
+    assert ours[1] == usual[1] and "1000" in ours[1]  # kN, kPa... : the table was read, not empty
+    assert ours[2] == usual[2] == "'dask'"
+
+
 def test_a_units_problem_frequency_is_the_si_hand_formula():
     """k = 1.2 kN/m, m = 500 g: ω = sqrt(k/m) = sqrt(1200/0.5) rad/s."""
     from vibcalc.answers import frequencies

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import difflib
 import re
+import sys
 from fractions import Fraction
 from functools import lru_cache
 from typing import Protocol
@@ -49,9 +50,29 @@ COMMON_UNITS = (
 @lru_cache(maxsize=1)
 def registry():
     """pint's registry of unit names (loaded on the first unit, ~0.3 s)."""
+    _import_pint_without_dask()
     import pint
 
     return pint.UnitRegistry()
+
+
+def _import_pint_without_dask() -> None:
+    """Import pint without the Dask it would import for nothing.
+
+    pint (0.24, 0.25) imports ``dask.base`` when ``find_spec("dask")`` finds Dask installed (``pip install
+    'vibcalc[dask]'`` installs it), only so that its quantities can wrap Dask arrays; that import (yaml,
+    jinja2, importlib_metadata, ...) is more than half of pint's. Here pint is a table of unit names and never
+    sees an array, so while pint is imported Dask is marked as absent (``sys.modules["dask"] = None``, which
+    ``find_spec`` reports as "not installed"); the mark is removed at once, so ``sweep --dask`` imports it as
+    usual. With Dask already imported, or pint already imported, nothing changes."""
+    if "pint" in sys.modules or "dask" in sys.modules:
+        return
+    sys.modules["dask"] = None  # type: ignore[assignment]  # the import system's own "not installed" mark
+    try:
+        import pint  # noqa: F401
+    finally:
+        if sys.modules.get("dask", 0) is None:
+            del sys.modules["dask"]
 
 
 def _exact(factor: float, angle: Fraction) -> sp.Expr:
