@@ -138,3 +138,52 @@ def test_floquet_in_every_format():
         result = CliRunner().invoke(app, ["freq", str(PROBLEMS_DIR / "kapitza-unstable.txt"), "-f", fmt])
         assert result.exit_code == 0, result.stderr
         assert "floquet" in (result.stdout + result.stderr).lower(), fmt
+
+
+ASYMMETRIC_ROTOR = """title: Asymmetric rotor seen from the inertial frame
+coordinates: x, y
+parameters: m = 1, kx = 4, ky = 1, Omega = 0.7
+point P = (x, y)
+mass m at P
+spring kx stretch x*cos(Omega*t) + y*sin(Omega*t)
+spring ky stretch -x*sin(Omega*t) + y*cos(Omega*t)
+"""
+
+
+def _rotor_monodromy(m: float, kx: float, ky: float, W: float, period: float):
+    """Φ(T) of the inertial-frame rotor, K(t) = R(Ωt) diag(kx, ky) R(Ωt)ᵀ built here, by solve_ivp."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    def flow(t, z):
+        c, s = math.cos(W * t), math.sin(W * t)
+        R = np.array([[c, -s], [s, c]])
+        K = R @ np.diag([kx, ky]) @ R.T
+        Z = z.reshape(4, 4)
+        return np.vstack([Z[2:], -K @ Z[:2] / m]).ravel()
+
+    run = solve_ivp(flow, (0.0, period), np.eye(4).ravel(), method="DOP853", rtol=1e-12, atol=1e-14)
+    return run.y[:, -1].reshape(4, 4)
+
+
+def test_an_asymmetric_rotor_has_the_shortest_period_and_its_multipliers():
+    """K(t) of an asymmetric rotor turns at 2Ω (cos², sin·cos of Ωt): the coefficients' shortest period is π/Ω,
+    not 2π/Ω. The multipliers over π/Ω are checked against a solve_ivp monodromy written here and against the
+    rotating frame, where the rotor is time-invariant: q = R(Ωt)ξ with R(π) = −I gives μ = −exp(λπ/Ω), λ the
+    eigenvalues of m ξ'' + 2mΩJ ξ' + (diag(kx, ky) − mΩ²) ξ = 0."""
+    import numpy as np
+
+    m, kx, ky, W = 1.0, 4.0, 1.0, 0.7
+    a = analysis(ASYMMETRIC_ROTOR)
+    assert a.floquet.period == pytest.approx(math.pi / W, rel=1e-12)
+    want = np.linalg.eigvals(_rotor_monodromy(m, kx, ky, W, math.pi / W))
+    got = np.array(a.floquet.multipliers)
+    assert sorted(got, key=lambda z: (round(z.real, 6), z.imag)) == pytest.approx(
+        sorted(want, key=lambda z: (round(z.real, 6), z.imag)), abs=1e-8
+    )
+    J = np.array([[0.0, -1.0], [1.0, 0.0]])
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-(np.diag([kx, ky]) - m * W**2 * np.eye(2)) / m, -2 * W * J]])
+    rotating = -np.exp(np.linalg.eigvals(A) * math.pi / W)
+    assert sorted(got, key=lambda z: (round(z.real, 6), z.imag)) == pytest.approx(
+        sorted(rotating, key=lambda z: (round(z.real, 6), z.imag)), abs=1e-8
+    )

@@ -209,12 +209,23 @@ def time_line(problem: m.Problem, t: sp.Symbol) -> Any:
 
 
 def _frequencies(matrices: list[sp.Matrix], t: sp.Symbol) -> list[float] | None:
-    """The angular frequencies of every sin/cos of t in the matrices, or None if t appears otherwise."""
+    """The angular frequencies of every sin/cos of t in the matrices, or None if t appears otherwise.
+
+    Products and powers are first written as sums of single sinusoids (cos²(Ωt) = (1 + cos 2Ωt)/2): an
+    asymmetric rotor's stiffness seen from the inertial frame turns at 2Ω, and its period is π/Ω, not 2π/Ω.
+
+    >>> t = sp.Symbol("t")
+    >>> _frequencies([sp.Matrix([[sp.cos(3 * t) ** 2, sp.sin(3 * t) * sp.cos(3 * t)]])], t)
+    [6.0, 6.0]
+    """
+    from sympy.simplify.fu import TR8
+
     found: list[float] = []
     for matrix in matrices:
         for entry in matrix:
             if not entry.has(t):
                 continue
+            entry = sp.expand(TR8(entry))  # products of sinusoids as sums: the harmonics A(t) holds
             trig = [f for f in entry.atoms(sp.sin, sp.cos, sp.tan) if f.has(t)]
             for f in trig:
                 arg = sp.expand(f.args[0])
