@@ -217,22 +217,21 @@ _TOP = "(I3*w3 {} sqrt(I3^2*w3^2 - 4*I1*m*g*l))/(2*I1)"  # the sleeping top's nu
 
 
 @pytest.mark.parametrize("sign", ["-", "+"])
-def test_a_sleeping_tops_frequencies_are_right_without_a_closed_form(sign):
-    """heavy-top.txt has no closed form for its modes; the textbook's ω = (I₃ω₃ ± √(I₃²ω₃² − 4I₁mgl))/(2I₁) is
-    right, and said so only after vibcalc's numbers agree at random values of the parameters too."""
+def test_a_sleeping_tops_frequencies_are_proved_against_its_closed_form(sign):
+    """heavy-top.txt's modes have a closed form now (det(s²M + sG + K) is a quadratic in s²); the textbook's
+    ω = (I₃ω₃ ± √(I₃²ω₃² − 4I₁mgl))/(2I₁) is right, proved equal to it."""
     [check] = _check("heavy-top", [_TOP.format(sign)]).frequencies
-    assert check.closed_form is None
+    assert check.closed_form is not None
     assert check.verdict == ex.RIGHT, check.how
-    assert "random values" in check.how
+    assert "simplifies to 0" in check.how
 
 
 @pytest.mark.parametrize("sign", ["-", "+"])
 def test_a_formula_right_only_at_the_files_values_is_wrong(sign):
-    """The new user's case: the top's formula times m is equal wherever m = 1, the file's value, and nowhere else.
-    With no closed form to compare with, it was called right at the file's values alone."""
+    """The new user's case: the top's formula times m is equal wherever m = 1, the file's value, and nowhere else
+    (once called right at the file's values alone): the closed form differs at random values."""
     [check] = _check("heavy-top", [_TOP.format(sign) + "*m"]).frequencies
     assert check.verdict == ex.WRONG, check.how
-    assert "equal at the file's values, but at" in check.how
 
 
 _DISC = """title: thick disc rolling upright

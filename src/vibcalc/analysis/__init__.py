@@ -369,7 +369,37 @@ class Analysis:
     def equilibria(self) -> list[Equilibrium]:
         """Every equilibrium found (the analysed one's stability from its full eigenvalues, when known)."""
         word = self.dynamic_stability
+        if word is None and (gyroscopic := self._gyroscopic_stability()) is not None:
+            word, condition = gyroscopic
+            return [
+                replace(eq, stability=word, condition=condition) if eq.chosen else eq for eq in self.search.equilibria
+            ]
         return [replace(eq, stability=word) if eq.chosen and word else eq for eq in self.search.equilibria]
+
+    def _gyroscopic_stability(self) -> tuple[str, Any] | None:
+        """(word, condition) of a gyroscopic equilibrium whose modes are closed forms: K alone does not decide
+        it (a sleeping top's K is negative definite), the roots ω² of det(s²M + s(C + G) + K) = 0 do —
+        stable (neutral with a free drift) where all are real, nonnegative and simple (the condition)."""
+        try:
+            found = self.modes
+        except VibcalcError:
+            return None
+        if not found or self.assembled is not None:  # no modes (periodic coefficients), or numbers alone
+            return None
+        closed = self.closed_forms
+        if not closed.gyroscopic or closed.roots is None:
+            return None
+        condition = closed.condition
+        if condition is None:
+            chosen = self.search.chosen
+            keep = chosen.stability == "stable" and not any(e != 0 for e in self.reduced.damping_matrix.values())
+            return (chosen.stability, chosen.condition) if keep else ("unknown", None)  # Kelvin–Tait: K > 0 holds
+        if condition is False:
+            return "unstable", None
+        free = any(md.kind == "rigid-body" for md in found)
+        if condition is True:
+            return ("neutral" if free else "stable"), None
+        return "conditional", condition
 
     @property
     def equilibrium(self) -> Equilibrium:

@@ -418,3 +418,51 @@ def _clearly_nonzero(x: sp.Expr) -> bool:
     except (TypeError, ValueError, ZeroDivisionError):
         return False
     return value == value and abs(value) > 1e-12
+
+
+def positive_relation(expr: Any, simplify: Any, factored: bool = False) -> Any:
+    """``expr > 0`` as a textbook writes it (k > m·Ω², not k − m·Ω² > 0): the factors known positive dropped;
+    True or False where that decides it, None where ``simplify`` (an expression to an outcome) gave up.
+    ``factored``: a product of several factors kept as one ((kx − mΩ²)(ky − mΩ²) > 0), a square as ≠ 0.
+
+    >>> k, m, W = sp.symbols("k m Omega", positive=True)
+    >>> positive_relation(m * (k - m * W**2), lambda e: (e, True))
+    k > Omega**2*m
+    """
+    expr, ok = simplify(sp.factor(expr))
+    if not ok:
+        return None
+    kept = [f for f in sp.Mul.make_args(expr) if not f.is_positive]
+    expr = sp.Mul(*kept)
+    if expr.is_positive:
+        return True
+    if expr.is_nonpositive:
+        return False
+    if expr.is_number:
+        return None
+    return _factored_relation(kept) if factored else _split(expr, sp.StrictGreaterThan)
+
+
+def _factored_relation(factors: list) -> Any:
+    """∏ fᵢ > 0 with each even power fⁿ as f ≠ 0 and one remaining factor written as p > n."""
+    relations: list = []
+    odd = []
+    for f in factors:
+        base, exponent = f.as_base_exp()
+        if exponent.is_Integer and exponent % 2 == 0:
+            relations.append(_split(base, sp.Unequality))
+        else:
+            odd.append(f)
+    if len(odd) == 1:
+        relations.append(_split(odd[0], sp.StrictGreaterThan))
+    elif odd:
+        relations.append(sp.StrictGreaterThan(sp.Mul(*odd), 0, evaluate=False))
+    return relations[0] if len(relations) == 1 else sp.And(*relations, evaluate=False)
+
+
+def _split(expr: Any, relation: Any) -> Any:
+    """``expr`` (> or ≠) 0 as its positive terms against its negative ones: k > m·Ω², k ≠ m·Ω²."""
+    terms = sp.Add.make_args(sp.expand(expr))
+    positive = sp.Add(*[t for t in terms if not t.could_extract_minus_sign()])
+    negative = sp.Add(*[-t for t in terms if t.could_extract_minus_sign()])
+    return relation(positive, negative, evaluate=False)

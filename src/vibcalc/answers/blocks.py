@@ -163,7 +163,12 @@ def equilibria(statics) -> list[Statement]:
         # 10-link pendulum's 32 equilibria) could only ever turn one into True or False
         formulas = tuple(sp.Eq(sp.Symbol(name), value, evaluate=False) for name, value in eq.named().items())
         if eq.chosen:
-            out.append(Statement("equilibrium", "equilibrium", formulas, eq.stability))
+            words = eq.stability
+            if eq.stability == "conditional" and eq.condition is not None:  # the condition, where it is known
+                from vibcalc.working.statics import condition_words
+
+                words = f"conditional: stable if {condition_words(eq.condition)}"
+            out.append(Statement("equilibrium", "equilibrium", formulas, words))
         else:
             out.append(Statement("other-equilibrium", "other equilibrium", formulas, eq.stability, muted=True))
     return out

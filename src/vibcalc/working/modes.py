@@ -21,6 +21,19 @@ def characteristic_steps(closed: ClosedForms, values: dict | None = None) -> lis
     if closed.characteristic is None:
         return []
     explanation = "det(K − ω²M) = 0"
+    if closed.gyroscopic:
+        from vibcalc.working.statics import condition_words
+
+        explanation = (
+            "det(s²M + s(C + G) + K) = 0 with s = iω: only even powers of s, so a polynomial in ω²; its roots are "
+            "frequencies where they are real, positive and distinct"
+        )
+        if closed.condition is True:
+            explanation += " (they are, for every value of the parameters)"
+        elif closed.condition is False:
+            explanation += " (they are not: the equilibrium is unstable)"
+        elif closed.condition is not None:
+            explanation += f": stable if {condition_words(closed.condition)}, unstable otherwise"
     if closed.diagonal:
         explanation += "; M and K are diagonal, so the coordinates are already modal"
     formula: Any = closed.characteristic
@@ -30,7 +43,8 @@ def characteristic_steps(closed: ClosedForms, values: dict | None = None) -> lis
         from vibcalc.working.damping import in_powers
 
         formula = [closed.characteristic, sp.Eq(in_powers(sp.expand(numbers), omega[0]), 0, evaluate=False)]
-    return [Step("Characteristic equation", formula, explanation, "modes")]
+    title = "Characteristic equation in ω²" if closed.gyroscopic else "Characteristic equation"
+    return [Step(title, formula, explanation, "modes")]
 
 
 def frequency_steps(modes: Iterable[Mode]) -> list[Step]:

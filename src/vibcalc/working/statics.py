@@ -63,7 +63,7 @@ def equilibrium_steps(
 
     def stability(eq: Any) -> str:
         if eq.stability == "conditional" and eq.condition is not None:
-            return f"stable if {_words(eq.condition)}"
+            return f"stable if {condition_words(eq.condition)}"
         if eq.stability == "singular":
             return "at a coordinate singularity (the mass matrix is singular there)"
         return eq.stability
@@ -84,7 +84,7 @@ def equilibrium_steps(
     return steps
 
 
-def _words(expr: Any) -> str:
+def condition_words(expr: Any) -> str:
     """A short condition as a sentence writes it (g·m > k·l₀), on one line."""
     text = sp.pretty(expr, use_unicode=True)
     return text.replace("⋅", "·") if "\n" not in text else sp.sstr(expr)

@@ -150,19 +150,10 @@ def positive_conditions(ctx: EquilibriumContext, exprs: list) -> Any:
     """``e > 0`` for each expression, written as a textbook does (k > m Ω², not k − m Ω² > 0)."""
     relations = []
     for e in exprs:
-        e, ok = ctx.simplify(sp.factor(e))
-        if not ok:
+        relation = su.positive_relation(e, ctx.simplify)
+        if relation is None or isinstance(relation, bool):
             return None
-        # drop factors known positive (m, R², ...)
-        kept = [f for f in sp.Mul.make_args(e) if not f.is_positive]
-        e = sp.Mul(*kept)
-        if e.is_number:
-            return None
-        e = sp.expand(e)
-        terms = sp.Add.make_args(e)
-        positive = sp.Add(*[t for t in terms if not t.could_extract_minus_sign()])
-        negative = sp.Add(*[-t for t in terms if t.could_extract_minus_sign()])
-        relations.append(sp.StrictGreaterThan(positive, negative, evaluate=False))
+        relations.append(relation)
     if not relations:
         return None
     return relations[0] if len(relations) == 1 else sp.And(*relations, evaluate=False)

@@ -1,9 +1,16 @@
 """Closed forms of the modes: the roots ω² of det(K − ω²M) = 0, by factors and quadratics only (Cardano's
 formulas are no textbook closed form), up to three degrees of freedom (six without parameter values), when
 there is no gyroscopic coupling (and damping only with one degree of freedom); sorted by value where sympy
-proves the order."""
+proves the order.
+
+A gyroscopic system (a sleeping top, a rolling disc, an oscillator in a turning frame) has them too when
+det(s²M + s(C + G) + K) holds only even powers of s: with s = iω it is a polynomial in ω², solved the same
+way, and its roots are frequencies only where they are real, positive and distinct — the condition
+(:attr:`ClosedForms.condition`) is stated, since M, G, K no longer make the roots real by themselves."""
 
 from __future__ import annotations
+
+from typing import Any
 
 import sympy as sp
 
@@ -22,6 +29,7 @@ CHARACTERISTIC_DOF_LIMIT = 6
 # the trig simplification took seconds to find nothing shorter (a heavy top's V_R''/I1 at θ = 1/2, its sin(1/2)
 # and a square root, already simplified as Routh's K: 6 s); every bundled problem's (at c35f9f2) is at most 90
 RATIO_SIMPLIFY_OPS = 100
+GYROSCOPIC_DOF_LIMIT = 3  # det(s²M + s(C + G) + K) is formed up to this many DOF (as derive's working does)
 
 
 @frozen_record
@@ -34,6 +42,11 @@ class ClosedForms:
     polynomial_failure: str = ""  # why det(K − ω²M) could not be formed ("" if it was, or was not tried)
     no_closed_roots: bool = False  # det(K − ω²M) = 0 was formed but has no roots in closed form
     ordered: bool = True  # the roots are sorted by value (False: sympy could not prove their order)
+    # from det(s²M + s(C + G) + K) = 0 with s = iω (gyroscopic): the roots are frequencies only under ``condition``
+    gyroscopic: bool = False
+    # when every root ω² is real, nonnegative and (but for ω² = 0) simple: an And of relations, True when
+    # sympy proves it, False when it proves it fails, None when it is not known (or not gyroscopic)
+    condition: Any = None
 
 
 def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> ClosedForms:
@@ -51,10 +64,8 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
         return none
     # det(K − ω²M) gives the natural frequencies exactly only without
     # gyroscopic coupling, and with damping only for one degree of freedom
-    if any(e != 0 for e in lin.gyroscopic_matrix):
-        return none
-    if n > 1 and any(e != 0 for e in lin.damping_matrix):
-        return none
+    if any(e != 0 for e in lin.gyroscopic_matrix) or (n > 1 and any(e != 0 for e in lin.damping_matrix)):
+        return even_closed_forms(lin, deadline) if n <= GYROSCOPIC_DOF_LIMIT else none
     w2 = sp.Dummy("omega2")  # ω², the unknown of det(K − ω²M) = 0
     shown = {w2: sp.Symbol("omega", positive=True) ** 2}
     if M.is_diagonal() and K.is_diagonal():
@@ -120,3 +131,124 @@ def _quadratic_roots(char: sp.Expr, w2: sp.Symbol) -> list | None:
         return None
     two_a = 2 * sp.factor(a)
     return out + [(minus_b - sp.sqrt(discriminant)) / two_a, (minus_b + sp.sqrt(discriminant)) / two_a]
+
+
+def even_closed_forms(lin: Linearization, deadline: Deadline) -> ClosedForms:
+    """ω² of each mode of M q̈ + (C + G) q̇ + K q = 0 when det(s²M + s(C + G) + K) has only even powers of s
+    (a gyroscopic system, or velocity constraints' C that acts like G): with s = iω it is a polynomial in ω²,
+    whose roots are found by factors and quadratics only, with the condition for them to be frequencies.
+
+    >>> I1, I3, w, m, g, l = sp.symbols("I1 I3 w3 m g l", positive=True)
+    >>> M, G, K = sp.diag(I1, I1), sp.Matrix([[0, I3 * w], [-I3 * w, 0]]), sp.diag(-m * g * l, -m * g * l)
+    >>> z = sp.zeros(2)
+    >>> even_closed_forms(Linearization(("a", "b"), M, z, G, K, K, z, None, False), Deadline()).condition
+    I3**2*w3**2 > 4*I1*g*l*m
+    """
+    M, C, G, K = lin.mass_matrix, lin.damping_matrix, lin.gyroscopic_matrix, lin.stiffness_matrix
+    none = ClosedForms(None, None, False, gyroscopic=True)
+    s, w2 = sp.Dummy("s"), sp.Dummy("omega2")
+    matrix = s**2 * M + s * (C + G) + K
+    outcome = deadline.attempt_within(lim.ops(M, C, G, K), deadline.limits.roots_ops, lambda: sp.expand(matrix.det()))
+    determinant, ok = outcome
+    if not ok:
+        return ClosedForms(None, None, False, polynomial_failure=outcome.reason, gyroscopic=True)
+    terms = sp.Poly(determinant, s).terms()
+    if any(degree % 2 for (degree,), _ in terms):  # odd powers of s: damping, no real frequencies
+        return none
+    # s² = −ω²: sᵈ = (−ω²)^(d/2)
+    char = sp.factor(sp.Add(*[coefficient * (-w2) ** (degree // 2) for (degree,), coefficient in terms]))
+    shown = {w2: sp.Symbol("omega", positive=True) ** 2}
+    characteristic = sp.Eq(char.xreplace(shown), 0, evaluate=False)
+    n = M.shape[0]
+    roots, ok = deadline.attempt(lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False))
+    if not ok or roots is None or sum(roots.values()) != n:
+        return ClosedForms(None, characteristic, False, no_closed_roots=True, gyroscopic=True)
+    out = []
+    for root, multiplicity in roots.items():
+        out.extend([tidy_signs(su.simplified(root, deadline, su.simplify_trig))] * multiplicity)
+    quadratic = _quadratic_roots(char, w2)
+    if quadratic is not None and sum(map(sp.count_ops, quadratic)) < sum(map(sp.count_ops, out)):
+        out = list(quadratic)
+    ordered, decided = order_roots(tuple(out), deadline)
+    condition = frequency_condition(char, w2, deadline)
+    return ClosedForms(ordered, characteristic, False, ordered=decided, gyroscopic=True, condition=condition)
+
+
+def frequency_condition(char: sp.Expr, w2: sp.Symbol, deadline: Deadline) -> Any:
+    """When every root ω² of ``char`` (a polynomial in ω²) is real, nonnegative and, but for ω² = 0, simple —
+    every motion a bounded oscillation or a free drift: each factor bω² + c has −c/b ≥ 0, each aω⁴ + bω² + c
+    has b² − 4ac > 0, −b/a > 0 and c/a > 0 (two distinct positive roots). An And of relations; True / False
+    where sympy decides it; None where it cannot (a factor of higher degree, a repeated nonzero root).
+
+    >>> k, m, W = sp.symbols("k m Omega", positive=True)
+    >>> w2 = sp.Symbol("w2")
+    >>> frequency_condition((m * w2 - k + m * W**2) * w2, w2, Deadline())
+    k > Omega**2*m
+    """
+    _, factors = sp.factor_list(char, w2)
+    positive = []  # expressions that must be > 0
+    for factor, multiplicity in factors:
+        if not factor.has(w2):
+            continue
+        coefficients = sp.Poly(factor, w2).all_coeffs()
+        if len(coefficients) == 2 and coefficients[1] == 0:
+            continue  # ω² = 0: a free drift (rigid-body), of any multiplicity
+        if multiplicity > 1 or len(coefficients) > 3:
+            return None  # a repeated frequency of a gyroscopic system may grow (a Jordan block): not decided here
+        if len(coefficients) == 2:
+            b, c = coefficients
+            positive.append(-b * c)
+        else:
+            a, b, c = coefficients
+            positive += [b**2 - 4 * a * c, -a * b, a * c]
+    relations: list = []
+    for expr in positive:
+        relation = su.positive_relation(expr, lambda e: lim.attempt_simplify(deadline, e), factored=True)
+        if relation is None:
+            return None
+        if relation is False:
+            return False
+        if relation is not True:
+            relations += [r for r in sp.And.make_args(relation) if r not in relations]
+    relations = [r for r in relations if not any(_implies(other, r) for other in relations if other is not r)]
+    if not relations:
+        return True
+    return relations[0] if len(relations) == 1 else sp.And(*relations, evaluate=False)
+
+
+def gyroscopic_omega(w2: Any) -> Any:
+    """ω = √(ω²) of a gyroscopic root, denested where ω² = A + B√D with A² − B²D a perfect square r²:
+    √(A ± √C) = √((A + r)/2) ± √((A − r)/2). That holds wherever both roots A ± √C are real and positive (then
+    A > √C ≥ 0, so A > r ≥ 0), the condition under which they are frequencies at all; elsewhere the
+    frequencies are not real and ω means nothing. The sleeping top's ω = (I₃ω₃ ∓ √(I₃²ω₃² − 4I₁mgl))/(2I₁).
+
+    >>> k, m = sp.symbols("k m", positive=True)
+    >>> gyroscopic_omega(k**2 * (3 - 2 * sp.sqrt(2)) / m**2)
+    -k/m + sqrt(2)*k/m
+    """
+    plain = sp.sqrt(w2, evaluate=False)
+    expanded = sp.expand(w2)
+    radicals = [p for p in expanded.atoms(sp.Pow) if p.exp == sp.S.Half]
+    for radical in sorted(radicals, key=sp.default_sort_key):
+        B = expanded.coeff(radical)
+        A = sp.expand(expanded - B * radical)
+        if A.has(radical) or B.has(radical) or B == 0:
+            continue
+        sign = 1 if B.is_positive else -1 if B.is_negative else 0
+        r = sp.sqrt(sp.factor(A**2 - B**2 * radical.base))
+        if sign == 0 or r.has(sp.Abs) or any(p.exp.is_Rational and not p.exp.is_Integer for p in r.atoms(sp.Pow)):
+            continue
+        first, second = sp.sqrt(sp.factor((A + r) / 2)), sp.sqrt(sp.factor((A - r) / 2))
+        omega = first + sign * second
+        if sp.count_ops(omega) < sp.count_ops(plain):
+            return omega
+    return plain
+
+
+def _implies(stronger: Any, weaker: Any) -> bool:
+    """p > a implies p > b when a ≥ b is provable (the sleeping top's I₃²ω₃² > 4I₁mgl gives > 2I₁mgl)."""
+    if not (isinstance(stronger, sp.StrictGreaterThan) and isinstance(weaker, sp.StrictGreaterThan)):
+        return False
+    if stronger.lhs != weaker.lhs or stronger.rhs == weaker.rhs:
+        return False
+    return bool(sp.factor(stronger.rhs - weaker.rhs).is_nonnegative)

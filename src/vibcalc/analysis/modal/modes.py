@@ -3,7 +3,8 @@
 * **Closed forms** (:func:`~vibcalc.analysis.closed_forms.closed_forms`): the roots ω² of det(K − ω²M) = 0,
   by factors and quadratics only (Cardano's formulas are no textbook closed
   form), up to three degrees of freedom, when there is no gyroscopic
-  coupling (and damping only with one degree of freedom).
+  coupling (and damping only with one degree of freedom); a gyroscopic system's from
+  det(s²M + s(C + G) + K) = 0 when it holds only even powers of s (no closed-form shapes then).
 * **Undamped, numbers** (:func:`modal_analysis` without C): the generalized
   symmetric eigenproblem K φ = ω² M φ, reduced with the Cholesky factor M = L Lᵀ to (L⁻¹ K L⁻ᵀ) ψ = ω² ψ,
   φ = L⁻ᵀ ψ — what LAPACK's sygvd (behind ``scipy.linalg.eigh(K, M)``) does, here in numpy so that
@@ -38,7 +39,7 @@ import sympy as sp
 from vibcalc.analysis import limits as lim
 from vibcalc.analysis import support as su
 from vibcalc.analysis.linear.linearize import Linearization
-from vibcalc.analysis.modal.closed_forms import SYMBOLIC_DOF_LIMIT, ClosedForms, closed_forms
+from vibcalc.analysis.modal.closed_forms import SYMBOLIC_DOF_LIMIT, ClosedForms, closed_forms, gyroscopic_omega
 from vibcalc.analysis.modal.eigen import undamped_modes
 from vibcalc.analysis.modal.numbers import (
     CRITICAL,
@@ -156,6 +157,8 @@ def modes(
             source=source,
         )
     found = list(lowest(found, count))
+    if roots is not None and closed.gyroscopic:  # ω denested where it can be: (I₃ω₃ ∓ √(I₃²ω₃² − 4I₁mgl))/(2I₁)
+        found = [_denested(md) for md in found]
     if roots is not None:
         found = _attach_symbolic_shapes(found, lin, deadline)
     overdamped = bool(found) and all(md.kind == "overdamped" and md.zeta is not None for md in found)
@@ -233,7 +236,7 @@ def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Dea
     have numbers, only the lowest ``Limits.shapes`` get one, so that they never hold the numbers up;
     each step is within the matrix and simplify limits (:class:`~vibcalc.runtime.deadline.Limits`). None under
     velocity constraints (the dependent entries are numbers: :mod:`~vibcalc.analysis.modal.dependent`)."""
-    if lin.undetermined:
+    if lin.undetermined or lin.damped:  # a gyroscopic mode's shape is the complex null vector of s²M + sG + K
         return found
     M, K = lin.mass_matrix, lin.stiffness_matrix
     N = lin.tangent_basis
@@ -266,6 +269,13 @@ def _symbolic_mode(index: int, w2: sp.Expr) -> Mode:
     kind = "unstable" if w2.is_negative else "oscillatory"
     omega = sp.sqrt(w2, evaluate=False) if not w2.is_negative else sp.sqrt(su.negated(w2), evaluate=False)
     return Mode(index + 1, kind, omega_squared=w2, closed_form=omega)
+
+
+def _denested(mode: Mode) -> Mode:
+    """A gyroscopic oscillatory mode with its ω = √(ω²) denested (:func:`gyroscopic_omega`)."""
+    if mode.kind != "oscillatory" or mode.omega_squared is None or mode.omega_squared == 0:
+        return mode
+    return replace(mode, closed_form=gyroscopic_omega(mode.omega_squared))
 
 
 def _signed_w2(mode: Mode) -> float:
