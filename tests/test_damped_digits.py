@@ -151,3 +151,13 @@ def test_non_proportional_chain_is_right_to_every_printed_digit():
     for row, s in zip(rows, pairs):
         _check_pair(row, s)
         assert len(row[2].replace(".", "")) == 10  # a well-separated mode keeps the table's ten digits
+
+
+def test_a_damped_single_degree_of_freedom_keeps_its_closed_form_shape():
+    """One coordinate: the shape is 1 whatever the damping (it was dropped with the gyroscopic systems' shapes,
+    which are complex null vectors of s²M + sG + K, not of K − ω²M)."""
+    import json
+
+    result = CliRunner().invoke(app, ["freq", "-", "--json"], input=SDOF.format(c="2"))
+    (mode,) = json.loads(result.stdout)["modes"]
+    assert [entry["expr"] for entry in mode["shape_closed_form"]] == ["1"]
