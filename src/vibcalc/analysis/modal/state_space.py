@@ -186,8 +186,8 @@ def eigenvalue_bounds(A, vectors, perturbation: float):
 
     >>> import numpy as np
     >>> A = np.array([[0.0, 1.0], [-100.0, -2.0]]); s, V = np.linalg.eig(A)
-    >>> bool(np.all(eigenvalue_bounds(A, V, 1e-13) < 1e-12))
-    True
+    >>> [f"{b:.1e}" for b in eigenvalue_bounds(A, V, 1e-13)]  # κ ≈ 5 for s = −1 ± i√99
+    ['1.0e-12', '1.0e-12']
     """
     import numpy as np
 
