@@ -79,7 +79,7 @@ SPRING_PENDULUM = str(PROBLEMS_DIR / "spring-pendulum.txt")
 def test_damped_freq_shows_zeta_and_omega_d(runner, fmt):
     # damped-oscillator: m = 1, k = 100, c = 2 → ζ = c/(2√(km)) = 0.1, ω_d = 10·√(1 − 0.01)
     out = runner.invoke(app, ["freq", DAMPED, "--format", fmt]).stdout
-    assert "0.1 " in out or "| 0.1 |" in out
+    assert re.search(r"(^|[ |&])0\.10*( |$)", out, re.M)  # ζ = 0.1 to the digits its bound supports
     assert f"{10 * math.sqrt(0.99):.6g}" in out
     assert "zeta" in out or "ζ" in out
 

@@ -36,6 +36,7 @@ import sympy as sp
 
 from vibcalc.analysis.equilibria.search import Equilibrium, EquilibriumSearch, assembled_search, find_equilibria
 from vibcalc.analysis.forms import StaticForms, static_forms
+from vibcalc.analysis.gyroscopic_stability import gyroscopic_stability
 from vibcalc.analysis.linear.assembled import AssembledSystem, assembled_system
 from vibcalc.analysis.linear.condense import Condensation, condense, massless_modes, model_geometry
 from vibcalc.analysis.linear.linearize import Linearization, linearize
@@ -315,7 +316,7 @@ class Analysis:
         """The modes of vibration about the chosen equilibrium (none when its coefficients are periodic)."""
         if self.floquet is not None:
             return []
-        return list(self._once("modes", lambda: self._with_massless(self._modes())))
+        return list(self._once("modes", lambda: _with_massless(self, self._modes())))
 
     def _modes(self) -> tuple[Mode, ...]:
         if self.assembled is not None:
@@ -342,18 +343,6 @@ class Analysis:
                 ) from None
             raise
 
-    def _with_massless(self, found: tuple[Mode, ...]) -> tuple[Mode, ...]:
-        condensation = self.condensation
-        found = massless_modes(found, condensation, self.values) if condensation is not None else found
-        if (steady := self.steady) is not None:  # the cyclic coordinate moves freely: φ → φ + c
-            shape = _cyclic_mode_shape(steady, self.coordinate_names)
-            zero = sp.Integer(0)
-            cyclic = Mode(
-                len(found) + 1, "rigid-body", 0.0, zero, zero, shape=shape, initial_state=shape + [0.0] * len(shape)
-            )
-            found = (*found, cyclic)
-        return lowest(found, self.mode_count)
-
     @property
     def mode_total(self) -> int:
         """How many modes the whole list has (with --modes, more than are computed)."""
@@ -369,37 +358,12 @@ class Analysis:
     def equilibria(self) -> list[Equilibrium]:
         """Every equilibrium found (the analysed one's stability from its full eigenvalues, when known)."""
         word = self.dynamic_stability
-        if word is None and (gyroscopic := self._gyroscopic_stability()) is not None:
+        if word is None and (gyroscopic := gyroscopic_stability(self)) is not None:
             word, condition = gyroscopic
             return [
                 replace(eq, stability=word, condition=condition) if eq.chosen else eq for eq in self.search.equilibria
             ]
         return [replace(eq, stability=word) if eq.chosen and word else eq for eq in self.search.equilibria]
-
-    def _gyroscopic_stability(self) -> tuple[str, Any] | None:
-        """(word, condition) of a gyroscopic equilibrium whose modes are closed forms: K alone does not decide
-        it (a sleeping top's K is negative definite), the roots ω² of det(s²M + s(C + G) + K) = 0 do —
-        stable (neutral with a free drift) where all are real, nonnegative and simple (the condition)."""
-        try:
-            found = self.modes
-        except VibcalcError:
-            return None
-        if not found or self.assembled is not None:  # no modes (periodic coefficients), or numbers alone
-            return None
-        closed = self.closed_forms
-        if not closed.gyroscopic or closed.roots is None:
-            return None
-        condition = closed.condition
-        if condition is None:
-            chosen = self.search.chosen
-            keep = chosen.stability == "stable" and not any(e != 0 for e in self.reduced.damping_matrix.values())
-            return (chosen.stability, chosen.condition) if keep else ("unknown", None)  # Kelvin–Tait: K > 0 holds
-        if condition is False:
-            return "unstable", None
-        free = any(md.kind == "rigid-body" for md in found)
-        if condition is True:
-            return ("neutral" if free else "stable"), None
-        return "conditional", condition
 
     @property
     def equilibrium(self) -> Equilibrium:
@@ -455,6 +419,20 @@ class Analysis:
     def gyroscopic_matrix(self) -> sp.Matrix:
         """G at the equilibrium."""
         return self.linearization.gyroscopic_matrix
+
+
+def _with_massless(analysis: Analysis, found: tuple[Mode, ...]) -> tuple[Mode, ...]:
+    """The modes with the condensed massless directions and a steady motion's cyclic mode added."""
+    condensation = analysis.condensation
+    found = massless_modes(found, condensation, analysis.values) if condensation is not None else found
+    if (steady := analysis.steady) is not None:  # the cyclic coordinate moves freely: φ → φ + c
+        shape = _cyclic_mode_shape(steady, analysis.coordinate_names)
+        zero = sp.Integer(0)
+        cyclic = Mode(
+            len(found) + 1, "rigid-body", 0.0, zero, zero, shape=shape, initial_state=shape + [0.0] * len(shape)
+        )
+        found = (*found, cyclic)
+    return lowest(found, analysis.mode_count)
 
 
 def _assembled(mechanics: Mechanics, symbolic: bool) -> AssembledSystem | None:

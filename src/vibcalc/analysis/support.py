@@ -1,4 +1,8 @@
-"""Small algebra and number helpers shared by the analysis stages."""
+"""Small algebra and number helpers shared by the analysis stages.
+
+Why it is over 400 lines: it is the one home of the simplifications and sign tests that several stages use
+alike (the remembered simplify, the conditions under which a root is real and positive); each helper is
+short, and moving some elsewhere would give the stages two places to look for the same kind of step."""
 
 from __future__ import annotations
 

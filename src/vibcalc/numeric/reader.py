@@ -10,6 +10,9 @@ It reads a declared subset of the language, chosen by a rule on the parsed state
 reader never guesses what a statement it does not know means, and it validates nothing the general route
 reports (units, dimensions, names), so an error is always the general route's to give.
 
+Why it is over 400 lines: it is one job, reading the subset statement by statement (with the bound on how
+far families and loops may expand beside the loops it bounds); its parts are used nowhere else.
+
 Expressions become a small graph of tuples, shared where the text shares them (``P[i-1]``): ``("c", x)`` a
 number, ``("q", j)`` coordinate j, ``("+", a, b)``, ``("*", a, b)``, ``("^", a, p)`` with a number p, and
 ``("f", name, a)``. Numbers are folded exactly (fractions) where the text is exact, as the general route's
