@@ -195,3 +195,34 @@ def test_verify_of_several_coordinates_loads_neither_the_backbone_nor_maggis_equ
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=HOUR)
     assert done.stdout.strip() == "True []", done.stderr
+
+
+@pytest.mark.parametrize("c", ["18", "19"])
+def test_a_heavily_damped_oscillation_is_not_measured_rather_than_failed(c):
+    """m = 1, k = 100, ζ = c/20 = 0.9 or 0.95: ω_d = 10√(1 − ζ²) is right (the closed form), but the motion
+    decays e^(−13) and more a period, below the integrator's tolerance before three crossings: verify timed
+    4.56 for 4.36 and said FAIL. It must say it could not measure, and not decide."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    text = f"coordinates: x\nparameters: m = 1, k = 100, c = {c}\nmass m at x\nspring k stretch x\ndamper c rate x'\n"
+    result = CliRunner().invoke(app, ["verify", "-", "--json"], input=text)
+    assert result.exit_code == 0, result.output
+    verification = json.loads(result.stdout)["verification"]
+    (check,) = verification["modes"]
+    assert check["passed"] is None and "decays it" in check["detail"]
+    assert check["predicted"] == pytest.approx(10 * math.sqrt(1 - (float(c) / 20) ** 2), rel=1e-12)
+    assert verification["passed"] is None
+
+
+def test_a_moderately_damped_oscillation_is_still_measured():
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    text = "coordinates: x\nparameters: m = 1, k = 100, c = 10\nmass m at x\nspring k stretch x\ndamper c rate x'\n"
+    result = CliRunner().invoke(app, ["verify", "-"], input=text)
+    assert result.exit_code == 0 and "# passed: all modes agree with the simulation" in result.stdout

@@ -151,6 +151,8 @@ def _plan(sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0, 
 
     omega_d = mode.omega_d if mode.omega_d is not None else mode.omega
     period = 2 * math.pi / omega_d
+    if (fading := _too_damped_to_time(mode.zeta, amplitude)) is not None:
+        return unsimulated(mode, "omega_d", omega_d, zeta_predicted=mode.zeta, detail=fading)
     t_end = _window(mode.zeta, periods) * period
     if growing > 0 and mode.zeta and mode.zeta > 0:
         # beside a growing mode, whatever the nonlinear terms put into it (~1e-6) outgrows this decaying one
@@ -331,6 +333,22 @@ def _massless_inertia(analysis: Any, modes: tuple) -> tuple[Any, Note | None]:
 
 
 DECAY = 1e-6  # a damped mode is measured until it has decayed this far (then round-off would dominate)
+
+
+def _too_damped_to_time(zeta: float | None, amplitude: float) -> str | None:
+    """Why a damped oscillation cannot be timed, or None: its three crossings span about three periods, by
+    which it has decayed by e^(−3δ) (δ = 2πζ/√(1 − ζ²) a period); below 100 times the integration's absolute
+    tolerance (1e-14·max(1, a)) against the amplitude a, the crossings are the integrator's error, not the
+    mode's (m = 1, k = 100, c = 18, ζ = 0.9: e^(−39), 4.56 was timed for ω_d = 4.36)."""
+    if not zeta or not 0 < zeta < 1:
+        return None
+    decrement = 2 * math.pi * zeta / math.sqrt(1 - zeta * zeta)
+    if 3 * decrement <= math.log(amplitude / (100 * 1e-14 * max(1.0, amplitude))):
+        return None
+    return (
+        f"ζ = {zeta:.3g} decays it e^(−{decrement:.3g}) a period, below the integration's "
+        "tolerance before three crossings can be timed"
+    )
 
 
 def _window(zeta: float | None, periods: float) -> float:
