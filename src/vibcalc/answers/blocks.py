@@ -9,7 +9,7 @@ import math
 from typing import Any
 
 from vibcalc.document import Column, Equations, Matrix, Note, Statement, Summary, Table
-from vibcalc.numeric.digits import Shown, rounded
+from vibcalc.numeric.digits import number, rounded
 from vibcalc.steps import symbol_text
 
 UNIT_COLUMNS = {  # unit → (plain key, label, unit)
@@ -46,12 +46,10 @@ def quiet_value(value: float | None, error: float) -> str:
     >>> quiet_value(2.2119353170123, 1.4e-10), quiet_value(2.0, 0.0), quiet_value(3.0, 5.0)
     ('2.21193532', '2.00000000000', '-')
     """
-    from vibcalc.render.text import number
-
     if value is None:
         return "-"
     shown = rounded(float(value), error, most=12)
-    return "-" if shown is None else number(shown if isinstance(shown, Shown) else Shown(shown, 12), 12)
+    return "-" if shown is None else number(shown, 12)
 
 
 def plural(n: int, word: str) -> str:
@@ -186,7 +184,7 @@ def _rates(mode) -> list:
     """ζ, ω_d, the growth rate, the real eigenvalues and τ of a mode's row, each rounded to the digits its
     eigenvalue's bound e supports where one is known: |δω_d|, |δσ|, |δs| ≤ e, |δζ| ≤ 2e/|s|, |δτ| ≤ e/(s² − e·|s|)."""
     values = [mode.zeta, mode.omega_d, mode.growth_rate, shown_eigenvalues(mode), mode.time_constant]
-    error = getattr(mode, "eigenvalue_error", None)
+    error = getattr(mode, "eigenvalue_error", None)  # member modes have none
     if error is None:
         return values
     zeta, omega_d, growth, eigenvalues, tau = values

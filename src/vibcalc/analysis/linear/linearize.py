@@ -73,7 +73,12 @@ class Linearization:
     def damped(self) -> bool:
         """Damping or gyroscopic coupling present."""
         # .values(): the nonzero entries only (a big system's matrices are mostly zeros)
-        return any(e != 0 for e in self.damping_matrix.values()) or any(e != 0 for e in self.gyroscopic_matrix.values())
+        return any(e != 0 for e in self.damping_matrix.values()) or self.gyroscopic
+
+    @property
+    def gyroscopic(self) -> bool:
+        """Gyroscopic coupling present (G ≠ 0)."""
+        return any(e != 0 for e in self.gyroscopic_matrix.values())
 
 
 def tangent_basis(

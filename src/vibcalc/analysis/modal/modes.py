@@ -234,8 +234,7 @@ def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Dea
     have numbers, only the lowest ``Limits.shapes`` get one, so that they never hold the numbers up;
     each step is within the matrix and simplify limits (:class:`~vibcalc.runtime.deadline.Limits`). None under
     velocity constraints (the dependent entries are numbers: :mod:`~vibcalc.analysis.modal.dependent`)."""
-    gyroscopic = any(e != 0 for e in lin.gyroscopic_matrix.values())
-    if lin.undetermined or gyroscopic:  # a gyroscopic mode's shape is the complex null vector of s²M + sG + K
+    if lin.undetermined or lin.gyroscopic:  # a gyroscopic mode's shape is the complex null vector of s²M + sG + K
         return found
     M, K = lin.mass_matrix, lin.stiffness_matrix
     N = lin.tangent_basis

@@ -96,7 +96,7 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
     Minv = np.linalg.inv(M)
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
     s, vectors = np.linalg.eig(A)
-    perturbation = _perturbation(M, K, C, A)
+    perturbation = _perturbation(M, A)
     bounds = eigenvalue_bounds(A, vectors, perturbation)
     reach = 4 * float(np.sqrt(perturbation * np.linalg.norm(A)))  # how far a rounding moves a double root
     undamped = not np.any(C + C.T)  # C is gyroscopic alone (skew): nothing dissipates
@@ -166,7 +166,7 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
 _EPS = 2.220446049250313e-16
 
 
-def _perturbation(M, K, C, A) -> float:
+def _perturbation(M, A) -> float:
     """A bound on the change of A = [[0, I], [−M⁻¹K, −M⁻¹C]] that stands for every rounding behind its
     eigenvalues: LAPACK's backward error (ε‖A‖_F: the LAPACK Users' Guide's approximate error bound for the
     nonsymmetric eigenproblem), the rounding of A's entries (ε‖A‖_F again) and M⁻¹'s (n·ε·κ(M) relative)."""
