@@ -292,7 +292,19 @@ def spring_deflections(
 ) -> tuple[tuple[str, sp.Expr], ...]:
     """(spring, stretch at ``eq``) for every spring whose stretch there does not depend on time, the
     stretch in the plain symbols of the forms (``symbolic``: those of the symbolic forms)."""
-    return _deflections(mech, lambda stretch: to_static(mech, stretch, symbolic).xreplace(eq.values), deadline)
+    numbers = _values_beside_numbers(mech, eq)
+    return _deflections(
+        mech, lambda stretch: to_static(mech, stretch, symbolic).xreplace(eq.values).xreplace(numbers), deadline
+    )
+
+
+def _values_beside_numbers(mech: Mechanics, eq: Equilibrium) -> dict:
+    """The parameters' values where ``eq`` was found in numbers (a Float in it), else nothing: a stretch that
+    mixes the numeric search's floats with the parameters' symbols (1.152989581 − l₀) is no closed form, and
+    its number is what the spring does."""
+    if not any(isinstance(v, sp.Expr) and v.has(sp.Float) for v in eq.values.values()):
+        return {}
+    return dict(mech.problem.values)
 
 
 def _deflections(mech: Mechanics, at_equilibrium, deadline: Deadline) -> tuple[tuple[str, sp.Expr], ...]:
