@@ -46,6 +46,7 @@ from vibcalc.analysis.modal.modes import (
     Mode,
     assembled_modes,
     closed_forms,
+    in_numbers,
     lowest,
     modes,
     stability,
@@ -159,6 +160,7 @@ class Analysis:
         self.assembled = _assembled(mechanics, symbolic)  # a big linear system of masses and springs, or None
         self.values = self.problem.values
         self.mode_count: int | None = None  # --modes N: only the N lowest modes
+        self.numbers_only = False  # freq -q: the modes' numbers alone (no closed-form roots where they are numbers)
         self._results: dict[str, Any] = _assembled_stages(self.assembled, mechanics, self.deadline)
         self._last_stage: str | None = None
 
@@ -306,10 +308,11 @@ class Analysis:
 
     @property
     def closed_forms(self) -> ClosedForms:
-        """ω² in closed form, where det(K − ω²M) = 0 allows."""
+        """ω² in closed form, where det(K − ω²M) = 0 allows (:attr:`numbers_only`: only whether it does)."""
         # an equilibrium known only in numbers has no closed form to build on
         symbolic = self.symbolic and self.search.chosen.how != "numeric"
-        return self._once("closed_forms", lambda: closed_forms(self.reduced, symbolic, self.deadline))
+        roots = lambda: not (self.numbers_only and in_numbers(self.reduced, self.problem.fully_numeric))  # noqa: E731 (-q)
+        return self._once("closed_forms", lambda: closed_forms(self.reduced, symbolic, self.deadline, roots()))
 
     @property
     def modes(self) -> list[Mode]:

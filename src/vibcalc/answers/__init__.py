@@ -34,7 +34,7 @@ if TYPE_CHECKING:
     from vibcalc.answers.cycle import SelfExcitedOscillation, self_excited_oscillation
     from vibcalc.answers.derive import Derivation, derivation
     from vibcalc.answers.expect import CheckedAnswers, expected
-    from vibcalc.answers.freq import Frequencies, analysed, frequencies
+    from vibcalc.answers.freq import Frequencies, FrequencyNumbers, analysed, frequencies, frequency_numbers
     from vibcalc.answers.modes import ModeShapes, mode_shapes, shapes_analysed
     from vibcalc.answers.nonlinear_response import NonlinearForcedResponse, nonlinear_forced_response
     from vibcalc.answers.response import ForcedResponse, forced_response
@@ -54,6 +54,8 @@ _WHERE = {  # a name -> the module of the question it belongs to, imported on fi
     "Frequencies": "freq",
     "analysed": "freq",
     "frequencies": "freq",
+    "FrequencyNumbers": "freq",
+    "frequency_numbers": "freq",
     "ModeShapes": "modes",
     "mode_shapes": "modes",
     "shapes_analysed": "modes",
@@ -147,6 +149,7 @@ __all__ = [
     "Derivation",
     "ForcedResponse",
     "Frequencies",
+    "FrequencyNumbers",
     "ModeShapes",
     "NonlinearForcedResponse",
     "ParameterSweep",
@@ -164,6 +167,7 @@ __all__ = [
     "expected",
     "forced_response",
     "frequencies",
+    "frequency_numbers",
     "import_question",
     "mode_shapes",
     "nonlinear_forced_response",

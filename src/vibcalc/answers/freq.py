@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
-from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather, step_section
+from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather, modal, step_section
 from vibcalc.answers.running import analysis_of, one_run, run_deadline
 from vibcalc.records import frozen_record
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
@@ -57,6 +57,62 @@ class Frequencies(Answer):
 
     def quiet(self, unit: str) -> list[str]:
         return self.findings.modal.quiet(unit)
+
+
+@frozen_record
+class FrequencyNumbers(Frequencies):
+    """The modes' numbers and bounds alone (``freq -q``): no equilibria, matrices or deflections, and where
+    the modes are numbers no closed forms of ω or shapes (:attr:`~vibcalc.analysis.Analysis.numbers_only`);
+    where they are not, the closed forms are the numbers. Its document is the modes table."""
+
+    def blocks(self, unit: str) -> list:
+        return b.modal_blocks(self.findings, unit)
+
+
+@one_run
+def numbers_analysed(
+    problem: m.Problem,
+    about: dict | None = None,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+    modes: int | None = None,
+) -> FrequencyNumbers:
+    """:func:`frequency_numbers`' answer of a lumped system: the analysis asked for its modes only."""
+    from vibcalc.working import notes
+
+    analysis = analysis_of(problem, about, run_deadline(timeout, deadline), modes)
+    analysis.numbers_only = True
+    found = modal(analysis)
+    summary = ProblemSummary.of(problem)
+    return FrequencyNumbers(
+        problem=summary,
+        reduced=Reduced.of(analysis.mech.reduction).split(
+            analysis.constrained if problem.velocity_constraints else None
+        ),
+        notes=(*summary.unit_notes, *notes(analysis)),
+        findings=Findings(modal=found),
+    )
+
+
+def frequency_numbers(
+    problem: m.Problem,
+    about: dict | None = None,
+    timeout: float = DEFAULT_SECONDS,
+    deadline: Deadline | None = None,
+    modes: int | None = None,
+) -> Frequencies | MemberFrequencies | StructureFrequencies:
+    """What ``freq -q`` prints and nothing more: the modes' numbers, the digits their bounds support, the notes
+    and warnings; its :meth:`~Frequencies.quiet` lines are :func:`frequencies`' to the byte. A continuous
+    member takes :func:`frequencies`' path.
+
+    >>> from vibcalc.lang.build import load
+    >>> problem = load("coordinates: x\\nparameters: m = 1, k = 4\\nmass m at x\\nspring k stretch x")
+    >>> frequency_numbers(problem).quiet("rad/s")
+    ['2.00000000000']
+    """
+    if problem.members:
+        return frequencies(problem, about, timeout=timeout, deadline=deadline, modes=modes)
+    return numbers_analysed(problem, about, timeout, deadline, modes)
 
 
 @one_run

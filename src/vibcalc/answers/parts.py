@@ -344,13 +344,22 @@ def gather(analysis: Analysis, found: dict) -> None:
     condensation = analysis.condensation
     found["linear"] = Linear(matrices, None, None, condensation, variation)
     found["linear"] = Linear(matrices, None, analysis.steady, condensation, variation)
+    found["modal"] = modal(analysis)
+
+
+def modal(analysis: Analysis) -> Modal:
+    """The :class:`Modal` part of an analysis: its modes over the coordinates, which of them ``--modes``
+    kept, and det(K − ω²M) = 0 when there are no modes to list."""
+    modes = tuple(analysis.modes)
+    if analysis.floquet is not None:
+        return Modal(modes, tuple(analysis.coordinate_names))
     characteristic = None
     if not modes and analysis.has("closed_forms"):
         characteristic = analysis.closed_forms.characteristic
     selection = None
     if analysis.mode_count is not None and modes:
         selection = (analysis.mode_count, analysis.mode_total)
-    found["modal"] = Modal(modes, tuple(analysis.coordinate_names), selection, characteristic)
+    return Modal(modes, tuple(analysis.coordinate_names), selection, characteristic)
 
 
 def findings(found: dict) -> Findings:

@@ -21,7 +21,11 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 # a question's words for an expiry in it that no stage names (the stages name themselves), where its name
 # is not already them ("the derivation", "the simulation", "the parameter sweep"...)
-QUESTION_WORDS = {"analysed": "the analysis", "expected": "the comparison with the expected values"}
+QUESTION_WORDS = {
+    "analysed": "the analysis",
+    "numbers_analysed": "the analysis",  # freq -q's: the same words as the whole answer's
+    "expected": "the comparison with the expected values",
+}
 
 
 def one_run(fn: F) -> F:

@@ -49,8 +49,12 @@ class ClosedForms:
     condition: Any = None
 
 
-def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> ClosedForms:
+def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline, roots: bool = True) -> ClosedForms:
     """ω² for each mode, symbolically, when the characteristic equation allows.
+
+    ``roots`` False: det(K − ω²M) = 0 and whether it has closed-form roots (``no_closed_roots``,
+    ``polynomial_failure``), but not the roots themselves (``roots`` None): what the modes' numbers and
+    their notes need (``freq -q`` of a problem in numbers), without the roots' simplification and order.
 
     >>> M, K = sp.Matrix([[sp.Symbol("m")]]), sp.Matrix([[sp.Symbol("k")]])
     >>> z = sp.zeros(1, 1)
@@ -65,19 +69,22 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
     # det(K − ω²M) gives the natural frequencies exactly only without
     # gyroscopic coupling, and with damping only for one degree of freedom
     if any(e != 0 for e in lin.gyroscopic_matrix) or (n > 1 and any(e != 0 for e in lin.damping_matrix)):
-        return even_closed_forms(lin, deadline) if n <= GYROSCOPIC_DOF_LIMIT else none
+        return even_closed_forms(lin, deadline, roots) if n <= GYROSCOPIC_DOF_LIMIT else none
     w2 = sp.Dummy("omega2")  # ω², the unknown of det(K − ω²M) = 0
     shown = {w2: sp.Symbol("omega", positive=True) ** 2}
     if M.is_diagonal() and K.is_diagonal():
-        roots = []
+        product = sp.Mul(*[(K[i, i] - w2 * M[i, i]) for i in range(n)], evaluate=False)
+        diagonal = sp.Eq(product.xreplace(shown), 0, evaluate=False)
+        if not roots:
+            return ClosedForms(None, diagonal, True)
+        found = []
         for i in range(n):
             ratio = su.tidy_ratio(K[i, i], M[i, i])
             if ratio.has(sp.sin, sp.cos, sp.atan, sp.acos, sp.asin) and sp.count_ops(ratio) <= RATIO_SIMPLIFY_OPS:
                 ratio = su.simplified(ratio, deadline, su.simplify_trig)
-            roots.append(tidy_signs(ratio))
-        product = sp.Mul(*[(K[i, i] - w2 * M[i, i]) for i in range(n)], evaluate=False)
-        ordered, decided = order_roots(tuple(roots), deadline)
-        return ClosedForms(ordered, sp.Eq(product.xreplace(shown), 0, evaluate=False), True, ordered=decided)
+            found.append(tidy_signs(ratio))
+        ordered, decided = order_roots(tuple(found), deadline)
+        return ClosedForms(ordered, diagonal, True, ordered=decided)
     limits = deadline.limits
     outcome = deadline.attempt_within(lim.ops(K, M), limits.roots_ops, lambda: sp.factor((K - w2 * M).det()))
     char, ok = outcome
@@ -85,13 +92,15 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline) -> Clos
         return ClosedForms(None, None, False, polynomial_failure=outcome.reason)
     characteristic = sp.Eq(char.xreplace(shown), 0, evaluate=False)  # ω > 0 must not decide it
     # factors and quadratics only: Cardano's formulas are no textbook closed form
-    roots, ok = deadline.attempt(lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False))
-    if not ok or roots is None or sum(roots.values()) != n:
+    solved, ok = deadline.attempt(lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False))
+    if not ok or solved is None or sum(solved.values()) != n:
         return ClosedForms(None, characteristic, False, no_closed_roots=True)
+    if not roots:
+        return ClosedForms(None, characteristic, False)
     out = []
     # two degrees of freedom: a quadratic in ω², its discriminant kept as written (with three, the roots of
     # such a form make the later steps, ordering and shapes, far slower than sympy's simplified ones)
-    for root, multiplicity in roots.items():
+    for root, multiplicity in solved.items():
         out.extend([tidy_signs(su.simplified(root, deadline, su.simplify_trig))] * multiplicity)
     quadratic = _quadratic_roots(char, w2) if n == 2 else None
     if quadratic is not None and sum(map(sp.count_ops, quadratic)) < sum(map(sp.count_ops, out)):
@@ -133,10 +142,11 @@ def _quadratic_roots(char: sp.Expr, w2: sp.Symbol) -> list | None:
     return out + [(minus_b - sp.sqrt(discriminant)) / two_a, (minus_b + sp.sqrt(discriminant)) / two_a]
 
 
-def even_closed_forms(lin: Linearization, deadline: Deadline) -> ClosedForms:
+def even_closed_forms(lin: Linearization, deadline: Deadline, roots: bool = True) -> ClosedForms:
     """ω² of each mode of M q̈ + (C + G) q̇ + K q = 0 when det(s²M + s(C + G) + K) has only even powers of s
     (a gyroscopic system, or velocity constraints' C that acts like G): with s = iω it is a polynomial in ω²,
-    whose roots are found by factors and quadratics only, with the condition for them to be frequencies.
+    whose roots are found by factors and quadratics only, with the condition for them to be frequencies
+    (``roots`` False: as :func:`closed_forms`, the equation and whether they exist, not them).
 
     >>> I1, I3, w, m, g, l = sp.symbols("I1 I3 w3 m g l", positive=True)
     >>> M, G, K = sp.diag(I1, I1), sp.Matrix([[0, I3 * w], [-I3 * w, 0]]), sp.diag(-m * g * l, -m * g * l)
@@ -160,11 +170,13 @@ def even_closed_forms(lin: Linearization, deadline: Deadline) -> ClosedForms:
     shown = {w2: sp.Symbol("omega", positive=True) ** 2}
     characteristic = sp.Eq(char.xreplace(shown), 0, evaluate=False)
     n = M.shape[0]
-    roots, ok = deadline.attempt(lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False))
-    if not ok or roots is None or sum(roots.values()) != n:
+    solved, ok = deadline.attempt(lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False))
+    if not ok or solved is None or sum(solved.values()) != n:
         return ClosedForms(None, characteristic, False, no_closed_roots=True, gyroscopic=True)
+    if not roots:
+        return ClosedForms(None, characteristic, False, gyroscopic=True)
     out = []
-    for root, multiplicity in roots.items():
+    for root, multiplicity in solved.items():
         out.extend([tidy_signs(su.simplified(root, deadline, su.simplify_trig))] * multiplicity)
     quadratic = _quadratic_roots(char, w2)
     if quadratic is not None and sum(map(sp.count_ops, quadratic)) < sum(map(sp.count_ops, out)):

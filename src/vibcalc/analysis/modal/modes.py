@@ -124,9 +124,7 @@ def modes(
     M, K = lin.mass_matrix, lin.stiffness_matrix
     n = M.shape[0]
     roots = list(closed.roots) if closed.roots is not None else None
-    numeric = fully_numeric or not (
-        M.free_symbols | K.free_symbols | lin.damping_matrix.free_symbols | lin.gyroscopic_matrix.free_symbols
-    )
+    numeric = in_numbers(lin, fully_numeric)
     if not numeric:
         _check_symbolic_mass(lin, roots, source)
     if numeric:
@@ -167,6 +165,13 @@ def modes(
         marked = len(found) if overdamped else 1
         found = [replace(md, zeta_closed_form=zeta) if i < marked else md for i, md in enumerate(found)]
     return tuple(found)
+
+
+def in_numbers(lin: Linearization, fully_numeric: bool) -> bool:
+    """Whether :func:`modes` finds the modes in numbers (the closed forms only attached to them): every
+    parameter has a value, or M, C, G and K hold none without one."""
+    matrices = (lin.mass_matrix, lin.stiffness_matrix, lin.damping_matrix, lin.gyroscopic_matrix)
+    return fully_numeric or not set().union(*(matrix.free_symbols for matrix in matrices))
 
 
 def _rank(mode: Mode) -> tuple:
@@ -465,6 +470,7 @@ __all__ = [
     "ModeNumbers",
     "assembled_modes",
     "closed_forms",
+    "in_numbers",
     "lowest",
     "modal_analysis",
     "modes",

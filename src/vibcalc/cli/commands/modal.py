@@ -152,6 +152,10 @@ def _frequencies(job: Job, given: ProblemInput, modes: int | None, answers: dict
         from vibcalc.answers import expected
 
         return expected(problem, deadline=job.deadline, **answers)
+    if job.quiet and job.export is None:  # -q prints the modes' numbers alone: the question that computes only them
+        from vibcalc.answers import frequency_numbers
+
+        return frequency_numbers(problem, deadline=job.deadline, **_count(modes))
     from vibcalc.answers import frequencies
 
     return frequencies(problem, deadline=job.deadline, **_export(job), **_count(modes))
