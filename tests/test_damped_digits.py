@@ -91,7 +91,7 @@ def _check_pair(row: list[str], s) -> None:
         omega = abs(s)
         truths = [omega, omega / (2 * mpmath.pi), 2 * mpmath.pi / omega, -s.real / omega, abs(s.imag)]
     for printed, truth in zip(row[2:7], truths):
-        assert _right(printed, truth), (row, printed, truth)
+        assert printed == "-" and truth < 1e-4 or _right(printed, truth), (row, printed, truth)  # "-": unknown
 
 
 @pytest.mark.parametrize("c", ["20.00001", "20.0001", "20.001"])
@@ -161,3 +161,150 @@ def test_a_damped_single_degree_of_freedom_keeps_its_closed_form_shape():
     result = CliRunner().invoke(app, ["freq", "-", "--json"], input=SDOF.format(c="2"))
     (mode,) = json.loads(result.stdout)["modes"]
     assert [entry["expr"] for entry in mode["shape_closed_form"]] == ["1"]
+
+
+ZIEGLER = """coordinates: theta1, theta2
+parameters: m = 1, l = 1, k = 10, P = {P}
+point A = (l*sin(theta1), l*cos(theta1))
+point B = A + (l*sin(theta2), l*cos(theta2))
+mass 2*m at A
+mass m at B
+torsion k angle theta1
+torsion k angle theta2 - theta1
+force P*l*sin(theta1 - theta2) on theta1
+"""
+
+
+def _ziegler_lambdas(P: str) -> list:
+    """λ = ω² of Ziegler's follower-force pendulum, linearised by hand: M = ml²[[3, 1], [1, 1]] (2m at the
+    middle joint, m at the tip, absolute angles), the springs k[[2, −1], [−1, 1]] less the follower force's
+    P·l·(θ₁ − θ₂) on θ₁: K = [[2k − Pl, Pl − k], [−k, k]] (not symmetric); the eigenvalues of M⁻¹K at 40 digits."""
+    with mpmath.workdps(40):
+        p = mpmath.mpf(P)
+        M = mpmath.matrix([[3, 1], [1, 1]])
+        K = mpmath.matrix([[20 - p, p - 10], [-10, 10]])
+        values, _ = mpmath.eig(M**-1 * K)
+        return [mpmath.mpc(v) for v in values]
+
+
+# the flutter load P_c = (7/2 − √2)k/l = 20.857864376269049…: two frequencies meet, the digits drop near it
+@pytest.mark.parametrize(
+    "P", ["10", "25", "20", "20.8578", "20.857864376", "20.8578643762", "20.857864376269", "20.85786437627", "20.8579"]
+)
+def test_circulatory_frequencies_are_right_to_every_printed_digit(P):
+    rows = _rows(ZIEGLER.format(P=P))
+    lambdas = _ziegler_lambdas(P)
+    with mpmath.workdps(40):
+        flutter = abs(lambdas[0].imag) > 0
+        assert [row[1] for row in rows] == (["flutter", "flutter-decaying"] if flutter else ["oscillatory"] * 2)
+        for row, lam in zip(rows, sorted(lambdas, key=lambda v: v.real)):
+            s = mpmath.sqrt(-lam)
+            omega = abs(s)
+            truths = [omega, omega / (2 * mpmath.pi), 2 * mpmath.pi / omega, None, abs(s.imag)]
+            truths.append(abs(s.real) if row[1] == "flutter" else None)
+            for printed, truth in zip(row[2:8], truths):
+                if printed != "-":
+                    assert truth is not None and _right(printed, truth), (P, row, printed, truth)
+    if P in ("20.857864376269", "20.85786437627"):  # within 1e-12 of P_c: only about the √ε digits are known
+        assert all(len(row[2].replace(".", "")) <= 7 for row in rows), rows
+    if P == "10":
+        assert all(len(row[2].replace(".", "")) == 10 for row in rows), rows  # well apart: all ten digits
+
+
+def _check_real_roots(row: list[str], roots: list) -> None:
+    """A critically damped row against the exact roots (two real, a double one or a close complex pair): ω,
+    f and the period of each root's |s|, and each printed part of the double root s = −ω near a root."""
+    with mpmath.workdps(40):
+        for s in roots:
+            omega = abs(s)
+            for printed, truth in zip(row[2:5], [omega, omega / (2 * mpmath.pi), 2 * mpmath.pi / omega]):
+                assert _right(printed, truth), (row, printed, truth)
+        parts = row[8].split(",")
+        assert len(parts) == 2
+        for part, s in zip(parts, roots):
+            assert _right(part, s), (row, part, s)
+
+
+@pytest.mark.parametrize("delta", ["0", "1e-13", "-1e-13", "1e-14", "-1e-14", "1e-15", "-1e-15"])
+@pytest.mark.parametrize(("m", "k"), [("1", "100"), ("2", "50"), ("0.001", "4e6")])
+def test_near_critical_damping_is_right_to_every_printed_digit(m, k, delta):
+    """c = 2√(km)(1 + δ): the roots s = ω(−ζ ± √(ζ² − 1)), ζ = 1 + δ, in closed form; a root pair the
+    rounding cannot tell from a double one is printed as one critically damped mode, its digits from the
+    double root's own bound (√ of the perturbation times the Jordan-chain constant)."""
+    with mpmath.workdps(40):
+        omega = mpmath.sqrt(mpmath.mpf(k) / mpmath.mpf(m))
+        zeta = 1 + mpmath.mpf(delta)
+        c = mpmath.nstr(2 * mpmath.sqrt(mpmath.mpf(k) * mpmath.mpf(m)) * zeta, 30)
+        root = mpmath.sqrt(mpmath.mpc(zeta**2 - 1))
+        roots = [omega * (-zeta + root), omega * (-zeta - root)]
+    text = SDOF.replace("m = 1, k = 100", f"m = {m}, k = {k}").format(c=c)
+    rows = _rows(text)
+    zeta_exact = mpmath.mpf(c) / (2 * mpmath.sqrt(mpmath.mpf(k) * mpmath.mpf(m)))
+    if rows[0][1] == "critically-damped":
+        (row,) = rows
+        _check_real_roots(row, sorted(roots, key=lambda s: -s.real))
+        assert _right(row[5], zeta_exact), row
+        assert len(row[2].replace(".", "")) >= 4, row  # a double root is known to about √ε: not to nothing
+    else:
+        assert delta != "0"
+        for row in rows:
+            if row[1] == "overdamped":
+                assert any(_right(row[8], s) for s in roots), (row, roots)
+                assert _right(row[5], zeta_exact), row
+            else:
+                _check_pair(row, max(roots, key=lambda s: s.imag))
+
+
+CLASSICAL = """coordinates: x1, x2
+parameters: alpha = {alpha}
+mass 1 at x1
+mass 1 at x2
+spring 100 stretch x1
+spring 100 stretch x2 - x1
+damper 100*alpha rate x1'
+damper 100*alpha rate x2' - x1'
+"""
+
+
+@pytest.mark.parametrize("alpha", ["0.5", "0.3236068", "0.32360679774997896964", "0.3"])
+def test_classically_damped_chain_is_right_to_every_printed_digit(alpha):
+    """C = αK on M = I, K = [[200, −100], [−100, 100]]: ωᵢ² = 50(3 ∓ √5), ζᵢ = αωᵢ/2 in closed form (α = 2/ω₁
+    makes the first mode critically damped); every row, overdamped, critical or a pair, against the state
+    matrix's eigenvalues at 40 digits and the closed-form ζ."""
+    with mpmath.workdps(40):
+        a = mpmath.mpf(alpha)
+        omegas = [mpmath.sqrt(50 * (3 - mpmath.sqrt(5))), mpmath.sqrt(50 * (3 + mpmath.sqrt(5)))]
+        zetas = [a * w / 2 for w in omegas]
+    c = [mpmath.nstr(200 * a, 30), mpmath.nstr(-100 * a, 30), mpmath.nstr(100 * a, 30)]
+    values = _eigenvalues([["1", "0"], ["0", "1"]], [[c[0], c[1]], [c[1], c[2]]], [["200", "-100"], ["-100", "100"]])
+    rows = _rows(CLASSICAL.format(alpha=alpha))
+    for row in rows:
+        if row[1] == "overdamped":
+            s = min(values, key=lambda v: abs(v - mpmath.mpf(row[8])))
+            assert _right(row[8], s) and _right(row[9], -1 / s), (row, s)
+            # the mode whose s² + 2ζωs + ω² = 0 the root solves
+            (mode,) = [
+                i
+                for i in range(2)
+                if abs(s * s + 2 * zetas[i] * omegas[i] * s + omegas[i] ** 2) < 1e-6 * omegas[i] ** 2
+            ]
+            assert _right(row[5], zetas[mode]), (row, zetas)
+        elif row[1] == "critically-damped":
+            near = sorted(values, key=lambda v: abs(v + mpmath.mpf(row[2])))[:2]
+            _check_real_roots(row, sorted(near, key=lambda s: -s.real))
+            assert _right(row[5], zetas[0]), (row, zetas)
+        else:
+            pairs = [v for v in values if v.imag > 0]
+            _check_pair(row, min(pairs, key=lambda v: abs(abs(v) - mpmath.mpf(row[2]))))
+
+
+def test_an_overdamped_zeta_has_its_own_bound_not_its_roots():
+    """Just overdamped, c = 20.0000001: the roots are known to about 7e-9 (κ ≈ 5e4), but ζ = cosh(½ ln(s₁/s₂))
+    hardly moves with them near ζ = 1: all ten of its digits are right (1.000000005), where the roots' bound
+    gave eight."""
+    rows = _rows(SDOF.format(c="20.0000001"))
+    assert [row[1] for row in rows] == ["overdamped", "overdamped"]
+    for row in rows:
+        assert _right(row[5], mpmath.mpf("20.0000001") / 20), row
+        assert len(row[5].replace(".", "")) == 10, row
+        assert len(row[8].lstrip("-").replace(".", "")) < 10, row  # the roots themselves are known to fewer

@@ -182,14 +182,17 @@ def shown_eigenvalues(mode) -> tuple | None:
 
 def _rates(mode) -> list:
     """ζ, ω_d, the growth rate, the real eigenvalues and τ of a mode's row, each rounded to the digits its
-    eigenvalue's bound e supports where one is known: |δω_d|, |δσ|, |δs| ≤ e, |δζ| ≤ 2e/|s|, |δτ| ≤ e/(s² − e·|s|)."""
+    eigenvalue's bound e supports where one is known: |δω_d|, |δσ|, |δs| ≤ e, |δζ| ≤ 2e/|s| (an overdamped
+    mode's ζ its own bound, from both roots), |δτ| ≤ e/(s² − e·|s|)."""
     values = [mode.zeta, mode.omega_d, mode.growth_rate, shown_eigenvalues(mode), mode.time_constant]
     error = getattr(mode, "eigenvalue_error", None)  # member modes have none
     if error is None:
         return values
     zeta, omega_d, growth, eigenvalues, tau = values
     size = mode.modulus or (abs(mode.eigenvalues[0]) if mode.eigenvalues else 0.0)
-    zeta = rounded(zeta, 2 * error / size) if zeta and size else zeta
+    zeta_error = getattr(mode, "zeta_error", None)  # an overdamped mode's own, from both its roots
+    zeta_error = 2 * error / size if zeta_error is None and size else zeta_error
+    zeta = rounded(zeta, zeta_error) if zeta and zeta_error is not None else zeta
     eigenvalues = None if eigenvalues is None else tuple(_rounded_real(s, error) for s in eigenvalues)
     if tau is not None:
         s = abs(mode.eigenvalues[0].real)

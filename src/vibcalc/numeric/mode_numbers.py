@@ -38,8 +38,9 @@ class ModeNumbers:
     initial_state: np.ndarray | None = None
     omega_n: float | None = None  # undamped natural frequency, det(K − ω²M) = 0
     omega_error: float | None = None  # a bound on |ω − the exact ω| (eigen.omega_bound), where one is known
-    # a bound on |s − the exact s| of the mode's eigenvalue(s) (state_space.eigenvalue_bounds), where known
+    # a bound on |s − the exact s| of the mode's eigenvalue(s) (root_bounds.eigenvalue_bounds), where known
     eigenvalue_error: float | None = None
+    zeta_error: float | None = None  # a bound on |ζ − the exact ζ| where ζ has its own (an overdamped mode's)
     modulus: float | None = None  # |s| of the damped eigenvalue
     # the eigenvalues s of the state matrix [[0, I], [−M⁻¹K, −M⁻¹C]] that belong to this mode: ±iω of an
     # undamped one, the pair s, s̄ of a damped one, one real s of a real root, (0, 0) of a free direction

@@ -83,6 +83,7 @@ class Mode:
     omega_n: float | None = None  # undamped natural frequency from det(K − ω²M) = 0 [rad/s]
     omega_error: float | None = None  # a bound on |ω − exact ω| [rad/s] of a numeric ω, where one is known
     eigenvalue_error: float | None = None  # a bound on |s − exact s| [1/s] of a damped mode's eigenvalues
+    zeta_error: float | None = None  # a bound on |ζ − exact ζ| of its own (an overdamped mode's, from both roots)
     modulus: float | None = None  # |s| of a damped (or circulatory) eigenvalue [rad/s]
     # the eigenvalues s [1/s] of the state matrix that belong to this mode: ±iω undamped, s and s̄ of a
     # damped pair, one real s (a real root is a mode of its own), s = 0 of a free direction
@@ -389,6 +390,7 @@ def modes_of_numbers(results: list, Nn, compact: bool = False) -> list[Mode]:
                 omega_n=r.omega_n,
                 omega_error=r.omega_error,
                 eigenvalue_error=r.eigenvalue_error,
+                zeta_error=r.zeta_error,
                 modulus=r.modulus,
                 eigenvalues=tuple(complex(s) for s in r.eigenvalues),
             )

@@ -12,7 +12,15 @@ from __future__ import annotations
 
 from typing import Any
 
-from vibcalc.numeric.eigen import real_w2_mode
+from vibcalc.analysis.modal.root_bounds import (
+    circulatory_bounds,
+    double_root_bound,
+    eigenvalue_bounds,
+    overdamped_zeta_bound,
+    resolved,
+    state_perturbation,
+)
+from vibcalc.numeric.eigen import omega_bound, real_w2_mode
 from vibcalc.numeric.mode_numbers import (
     ROUND_OFF_ZETA,
     ZERO_TOLERANCE,
@@ -36,7 +44,9 @@ def circulatory_modes(M, K) -> list[ModeNumbers]:
     """
     import numpy as np
 
-    lam, vectors = np.linalg.eig(np.linalg.solve(M, K))
+    B = np.linalg.solve(M, K)
+    lam, vectors = np.linalg.eig(B)
+    errors = circulatory_bounds(M, B, lam, vectors)
     scale = max(w2_scale(M, K), float(np.max(np.abs(lam))))
     tol = ZERO_TOLERANCE * scale
     complex_tol = 1e-9 * scale  # Im λ below this: a real λ (a double root splits by √ε)
@@ -53,6 +63,7 @@ def circulatory_modes(M, K) -> list[ModeNumbers]:
             s = np.sqrt(-complex(value))  # one root of s² = −λ
             a, b = abs(s.real), abs(s.imag)
             modulus = float(abs(s))
+            error = omega_bound(modulus**2, float(errors[j]))  # |δs| = |δλ|/|√λ' + √λ| (s = √−λ)
             vector = vectors[:, j]
             grow = s if s.real > 0 else -s  # ±s belong to this eigenvector (±s̄ to its conjugate)
             for growing in (True, False):  # no damping: the pair's ζ = ∓a/|s| would read as damping
@@ -66,6 +77,7 @@ def circulatory_modes(M, K) -> list[ModeNumbers]:
                     modulus=modulus,
                     eigenvalues=_pair(complex(root)),
                 )
+                mode.omega_error = mode.eigenvalue_error = error
                 mode.shape = unit_largest(vector)
                 mode.shape_complex = complex_shape(vector)
                 state = np.concatenate([vector, root * vector])
@@ -73,6 +85,10 @@ def circulatory_modes(M, K) -> list[ModeNumbers]:
                 out.append(mode)
             continue
         mode = real_w2_mode(float(value.real), tol)
+        if mode.kind != "rigid-body":  # ω = √λ, or σ = √−λ of a divergence
+            mode.omega_error = mode.eigenvalue_error = omega_bound(abs(float(value.real)), float(errors[j]))
+            if mode.omega is None:
+                mode.omega_error = None
         mode.shape = unit_largest(vectors[:, j].real)
         mode.initial_state = np.concatenate([mode.shape, np.zeros_like(mode.shape)])
         out.append(mode)
@@ -96,9 +112,8 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
     Minv = np.linalg.inv(M)
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
     s, vectors = np.linalg.eig(A)
-    perturbation = _perturbation(M, A)
+    perturbation = state_perturbation(M, A)
     bounds = eigenvalue_bounds(A, vectors, perturbation)
-    reach = 4 * float(np.sqrt(perturbation * np.linalg.norm(A)))  # how far a rounding moves a double root
     undamped = not np.any(C + C.T)  # C is gyroscopic alone (skew): nothing dissipates
     scale = float(np.max(np.abs(s)))
     tol = ZERO_TOLERANCE * scale
@@ -118,7 +133,8 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
         if undamped and zeta != 0.0:  # gyroscopic without damping: s and −s̄ come in pairs, one grows
             kind = "flutter" if zeta < 0 else FLUTTER_DECAYING
         bound = float(bounds[j])
-        if kind == "oscillatory" and not _resolved(2 * abs(s[j].imag), bound):  # a double real root split
+        if kind == "oscillatory" and not resolved(2 * abs(s[j].imag), bound):  # a double real root split
+            reach = double_root_bound(A, s, (int(j), k), perturbation)
             out.append(_critical(wn, vectors[:n, j].real, 2 * abs(s[j].imag) + reach))
             continue
         mode = ModeNumbers(
@@ -144,7 +160,8 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
         if i + 1 < len(rest) and s1 < 0 and s[rest[i + 1]].real < 0:
             s2 = float(s[rest[i + 1]].real)
             wn = float(np.sqrt(s1 * s2))
-            if not _resolved(abs(s1 - s2), max(float(bounds[j]), float(bounds[rest[i + 1]]))):
+            if not resolved(abs(s1 - s2), max(float(bounds[j]), float(bounds[rest[i + 1]]))):
+                reach = double_root_bound(A, s, (j, rest[i + 1]), perturbation)
                 out.append(_critical(wn, vectors[:n, j].real, abs(s1 - s2) + reach))
                 i += 2
                 continue
@@ -163,54 +180,9 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
     return out
 
 
-_EPS = 2.220446049250313e-16
-
-
-def _perturbation(M, A) -> float:
-    """A bound on the change of A = [[0, I], [−M⁻¹K, −M⁻¹C]] that stands for every rounding behind its
-    eigenvalues: LAPACK's backward error (ε‖A‖_F: the LAPACK Users' Guide's approximate error bound for the
-    nonsymmetric eigenproblem), the rounding of A's entries (ε‖A‖_F again) and M⁻¹'s (n·ε·κ(M) relative)."""
-    import numpy as np
-
-    n = M.shape[0]
-    condition = float(np.linalg.cond(M))
-    lower = float(np.linalg.norm(A[n:]))
-    return _EPS * (2 * float(np.linalg.norm(A)) + n * (condition if np.isfinite(condition) else 1e300) * lower)
-
-
-def eigenvalue_bounds(A, vectors, perturbation: float):
-    """A bound on |s − the exact s| of each eigenvalue of A (columns ``vectors`` its right eigenvectors):
-    twice the first-order one, κ(s)·‖E‖ with κ(s) = ‖y‖‖x‖/|yᴴx| (the rows of V⁻¹ are the left
-    eigenvectors y, so yᴴx = 1) and ‖E‖ ≤ ``perturbation``; inf where V is singular (a defective root).
-    It holds while the bound stays well below the distance to the next eigenvalue (:func:`_resolved`).
-
-    >>> import numpy as np
-    >>> A = np.array([[0.0, 1.0], [-100.0, -2.0]]); s, V = np.linalg.eig(A)
-    >>> [f"{b:.1e}" for b in eigenvalue_bounds(A, V, 1e-13)]  # κ ≈ 5 for s = −1 ± i√99
-    ['1.0e-12', '1.0e-12']
-    """
-    import numpy as np
-
-    try:
-        left = np.linalg.inv(vectors)
-    except np.linalg.LinAlgError:
-        return np.full(vectors.shape[1], np.inf)
-    with np.errstate(over="ignore", invalid="ignore"):  # a defective root's row of V⁻¹ overflows: κ = inf
-        condition = np.linalg.norm(left, axis=1) * np.linalg.norm(vectors, axis=0)
-        out = 2 * condition * perturbation
-    return np.where(np.isfinite(out), out, np.inf)
-
-
-def _resolved(split: float, bound: float) -> bool:
-    """Two roots ``split`` apart are two (not one double root split by rounding) when each one's bound is
-    below a quarter of their distance: a perturbation within the bounds cannot make them meet. A double root
-    −ω (critical damping) is defective, its eigenvectors parallel, and its bound is never that small."""
-    return 4 * bound < split
-
-
 def _critical(wn: float, vector, error: float) -> ModeNumbers:
     """The critically damped mode (ζ = 1 within rounding): the double root s = −ω_n, known to ``error``
-    (the split the rounding left, and how far a rounding of A moves a double root: √(‖E‖‖A‖)-ish)."""
+    (the split the rounding left, which −ω_n lies within, and :func:`double_root_bound`)."""
     import numpy as np
 
     mode = ModeNumbers("critically-damped", wn, zeta=1.0, modulus=wn, eigenvalues=(complex(-wn), complex(-wn)))
@@ -323,6 +295,9 @@ def _overdamped_pairs(damped: list[ModeNumbers], undamped: list[ModeNumbers], M,
             found.append(near[0])
         if len(found) != 2 or found[0] == found[1]:
             continue
+        error = overdamped_zeta_bound(
+            float(zeta), [damped[i].eigenvalues[0].real for i in found], [damped[i].eigenvalue_error for i in found]
+        )
         for i in found:
-            damped[i].omega_n, damped[i].zeta = float(omega), float(zeta)
+            damped[i].omega_n, damped[i].zeta, damped[i].zeta_error = float(omega), float(zeta), error
             left.discard(i)
