@@ -11,6 +11,8 @@ rounded to the digits shown, trailing zeros counted.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import mpmath
 import pytest
 from typer.testing import CliRunner
@@ -163,16 +165,11 @@ def test_a_damped_single_degree_of_freedom_keeps_its_closed_form_shape():
     assert [entry["expr"] for entry in mode["shape_closed_form"]] == ["1"]
 
 
-ZIEGLER = """coordinates: theta1, theta2
-parameters: m = 1, l = 1, k = 10, P = {P}
-point A = (l*sin(theta1), l*cos(theta1))
-point B = A + (l*sin(theta2), l*cos(theta2))
-mass 2*m at A
-mass m at B
-torsion k angle theta1
-torsion k angle theta2 - theta1
-force P*l*sin(theta1 - theta2) on theta1
-"""
+def _ziegler(P: str) -> str:
+    """The bundled problems/ziegler-P10.txt (Ziegler's follower-force pendulum) with the load P."""
+    text = (Path(__file__).parents[1] / "problems" / "ziegler-P10.txt").read_text()
+    assert "P = 10\n" in text
+    return text.replace("P = 10\n", f"P = {P}\n")
 
 
 def _ziegler_lambdas(P: str) -> list:
@@ -192,7 +189,7 @@ def _ziegler_lambdas(P: str) -> list:
     "P", ["10", "25", "20", "20.8578", "20.857864376", "20.8578643762", "20.857864376269", "20.85786437627", "20.8579"]
 )
 def test_circulatory_frequencies_are_right_to_every_printed_digit(P):
-    rows = _rows(ZIEGLER.format(P=P))
+    rows = _rows(_ziegler(P))
     lambdas = _ziegler_lambdas(P)
     with mpmath.workdps(40):
         flutter = abs(lambdas[0].imag) > 0
