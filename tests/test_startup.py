@@ -177,3 +177,34 @@ def test_the_members_frequency_equations_load_no_scipy_optimize():
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr
     assert done.stdout.count("# ") == 3 and done.stderr.strip().endswith("False"), done.stderr
+
+
+# the faults of 500 calls 300 deep, in the console script's run and in a plain frame of the same process
+FRAME_STACK = (
+    "import json, resource, sys\n"
+    "import vibcalc.cli\n"
+    "from vibcalc.__main__ import main\n"
+    "def down(n):\n"
+    "    return 0 if n == 0 else down(n - 1) + 1\n"
+    "def faults():\n"
+    "    before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt\n"
+    "    for _ in range(500):\n"
+    "        down(300)\n"
+    "    return resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before\n"
+    "def run():\n"
+    "    sys.stdout.write(json.dumps([faults(), plain]))\n"
+    "    return 0\n"
+    "plain = faults()\n"
+    "vibcalc.cli.main = run\n"
+    "sys.argv = ['vibcalc', 'freq', '-q', 'x.txt']\n"
+    "main()\n"
+)
+
+
+def test_the_runs_calls_do_not_map_a_frame_chunk_each():
+    """300 frames fill more than CPython's 16 KiB chunk of the frame stack: in a plain frame each of the 500
+    descents maps a fresh chunk (a page fault at least, ru_minflt), in the console script's run none does."""
+    done = subprocess.run([sys.executable, "-c", FRAME_STACK], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    in_run, plain = json.loads(done.stdout)
+    assert plain >= 500 and in_run < 50, (in_run, plain)

@@ -3,11 +3,13 @@
 Ctrl-C must end quietly with exit 130 at any moment, even while the first
 imports run, so the handler is installed here before anything else is imported.
 
-Three shortcuts of the process's own (bench/startup.py measures them; docs/performance.md has the numbers):
+Four shortcuts of the process's own (bench/startup.py measures them; docs/performance.md has the numbers):
 the cyclic garbage collector is off while the imports run and the import-time objects are then
 frozen out of it (:func:`_collect_from_now_on`), and the process ends with ``os._exit`` once the
 output is flushed and the ``atexit`` handlers have run (:func:`_end`), instead of tearing down
-the interpreter object by object. Both cost a 1-DOF run about a quarter of its CPU time. And
+the interpreter object by object. Both cost a 1-DOF run about a quarter of its CPU time. The run goes
+on in a frame that reserves a roomy stretch of CPython's frame stack (:func:`_on_roomy_stack`), so that
+no call at the edge of a 16 KiB chunk maps and unmaps one at every call. And
 ``vibcalc``, ``--help``, ``-h``, ``--version`` and ``-V`` print the typer app's text stored in
 :mod:`vibcalc.help_text` without importing the command line (typer's import alone is ≈ 0.1 s).
 """
@@ -17,6 +19,7 @@ import os
 import signal
 import sys
 import types
+from collections.abc import Callable
 
 
 def _interrupted(signum, frame):  # pragma: no cover - exercised through a real process
@@ -135,6 +138,26 @@ def _end(code: int) -> None:
     os._exit(code)
 
 
+def _on_roomy_stack(run: Callable[[], int]) -> int:
+    """``run()`` in a frame that opens a 1 MiB chunk of the frame stack, half of it left for the calls
+    below (a few thousand frames deep).
+
+    CPython (3.11 and later) keeps the frames of Python calls in 16 KiB chunks, maps a new one when a call
+    does not fit in the last and unmaps it as soon as that call returns: a loop whose calls cross the
+    edge of a chunk maps and unmaps 16 KiB at every call. Where the edge falls depends on how deep the
+    run is, so a frame more or fewer anywhere moved a 1-DOF run's edge onto sympy's busiest calls (14 600
+    maps, +0.1 s of CPU, most of it the kernel's). This frame's declared value stack (``co_stacksize``,
+    set below) is what needs the big chunk; its slots are never touched, so the memory is never used.
+    """
+    return run()
+
+
+if sys.implementation.name == "cpython":  # elsewhere frames live elsewhere: an ordinary call
+    _on_roomy_stack.__code__ = _on_roomy_stack.__code__.replace(
+        co_stacksize=_on_roomy_stack.__code__.co_stacksize + 65_536  # 512 KiB of slots: a 1 MiB chunk
+    )
+
+
 def main() -> None:
     signal.signal(signal.SIGINT, _interrupted)
     signal.signal(signal.SIGTERM, _interrupted)
@@ -153,7 +176,7 @@ def main() -> None:
     from vibcalc.cli import running
 
     running.ON_CORE_IMPORTED = _collect_from_now_on
-    _end(run())
+    _end(_on_roomy_stack(run))
 
 
 if __name__ == "__main__":
