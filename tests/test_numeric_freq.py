@@ -172,3 +172,36 @@ def test_a_hostile_family_size_gets_the_general_routes_bound_at_once(tmp_path, m
     )
     code, _, err, answered = _run(["freq", "-q", str(path)], True, monkeypatch)
     assert code == 1 and "bounds the expansion" in err and not answered
+
+
+def test_the_file_is_parsed_once_for_both_routes(tmp_path, monkeypatch):
+    """The numeric route reads the parse tree the general route then builds: one parse a file, whichever
+    answers (the 10-link pendulum: the numeric route; the pulley: the general route)."""
+    from vibcalc.lang import build, syntax
+
+    parses = []
+    real = syntax.parse
+
+    def counted(source, *args, **kwargs):
+        parses.append(source.name)
+        return real(source, *args, **kwargs)
+
+    monkeypatch.setattr(syntax, "parse", counted)
+    monkeypatch.setattr(build, "parse", counted)
+    path = tmp_path / "p10.txt"
+    path.write_text(_pendulum(10))
+    pulley = ROOT / "problems" / "pulley.txt"
+    assert _run(["freq", "-q", str(path)], True, monkeypatch)[3]
+    assert not _run(["freq", "-q", str(pulley)], True, monkeypatch)[3]
+    assert parses == [str(path), str(pulley)]
+
+
+def test_a_byte_order_mark_and_a_text_that_does_not_parse_print_as_the_general_route(tmp_path, monkeypatch):
+    marked = tmp_path / "marked.txt"
+    marked.write_text("\ufeff" + _pendulum(5), encoding="utf-8")
+    assert _same(["freq", "-q", str(marked)], monkeypatch)  # the loader's text: the route takes it
+    broken = tmp_path / "broken.txt"
+    broken.write_text(_pendulum(5) + "mass m at (1, \n", encoding="utf-8")
+    code, out, err, answered = _run(["freq", "-q", str(broken)], True, monkeypatch)
+    assert (code, out, err) == _run(["freq", "-q", str(broken)], False, monkeypatch)[:3]
+    assert code == 1 and not out and not answered and f"{broken}:" in err

@@ -111,12 +111,30 @@ class ProblemInput:
     name: str
     overrides: dict
     about: dict
+    program: Any = None  # the text's parse tree, where the numeric route parsed it already (:meth:`parsed`)
+
+    def parsed(self) -> ProblemInput:
+        """This input with its parse tree (``lang.syntax.parse``, as ``lang.build.load`` parses), or as it
+        is where the text does not parse: :meth:`load` then reports the error, as ever."""
+        from dataclasses import replace
+
+        from vibcalc.errors import Source
+        from vibcalc.lang.syntax import parse
+
+        try:
+            return replace(self, program=parse(Source(self.name, self.text.removeprefix("\ufeff"))))
+        except VibcalcError:
+            return self
 
     def load(self):
-        """The problem (``lang.build.load``)."""
-        from vibcalc.lang.build import load
+        """The problem (``lang.build.load``; ``lang.build.build`` of the parse tree where it is known)."""
+        if self.program is None:
+            from vibcalc.lang.build import load
 
-        return load(self.text, self.name, self.overrides, self.about)
+            return load(self.text, self.name, self.overrides, self.about)
+        from vibcalc.lang.build import build
+
+        return build(self.program, self.overrides, self.about)
 
 
 # A command's work on one file: its answer (it sets ``job.figure`` when ``job.plot`` asks for a picture).
@@ -204,8 +222,10 @@ def _compute(job: Job, text: str, name: str, overrides: dict, about: dict):
     """The answer of one file: the numeric route's where it gives one, else the job's own compute, once the
     core is imported."""
     given = ProblemInput(text, name, overrides, about)
-    if job.numeric is not None and (answer := job.numeric(job, given)) is not None:
-        return answer
+    if job.numeric is not None:
+        given = given.parsed()  # once: the numeric route reads the tree, the general route builds the same
+        if (answer := job.numeric(job, given)) is not None:
+            return answer
     _import_core(job.command)
     assert job.compute is not None, job.command
     return job.compute(job, given)

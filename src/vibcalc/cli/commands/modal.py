@@ -107,18 +107,13 @@ def freq(
 
 
 def _numeric_frequencies(job: Job, given: ProblemInput):
-    """``freq -q`` by the numeric route (:mod:`vibcalc.numeric.freq`), or None: the general route answers."""
-    from vibcalc.errors import Source, VibcalcError
-    from vibcalc.lang.syntax import parse
+    """``freq -q`` by the numeric route (:mod:`vibcalc.numeric.freq`) of the parsed file, or None: the
+    general route answers (it reports a text that does not parse)."""
     from vibcalc.numeric.freq import frequencies
 
-    if given.about:
+    if given.about or given.program is None:
         return None
-    try:
-        program = parse(Source(given.name, given.text))
-    except VibcalcError:
-        return None  # the general route reports it
-    return frequencies(program, given.overrides, given.name)
+    return frequencies(given.program, given.overrides, given.name)
 
 
 def modes(
