@@ -40,7 +40,7 @@ def test_the_constraint_function_is_not_named_like_gravity():
         ("Parametrization", f"λ ∂{letter}/∂q"),
         ("Lagrange's equations", f"λ ∂{letter}/∂q"),
         ("Tangent-space coordinates", f"∂{letter}/∂q"),
-        ("Stiffness matrix", f"λ ∂²{letter}/∂q∂q"),
+        ("Stiffness matrix", f"∂²(V_eff − λ·{letter})/∂q∂q"),
     ]:
         assert needle in steps[title].explanation, title
         assert "∂g/" not in steps[title].explanation and "∂²g/" not in steps[title].explanation

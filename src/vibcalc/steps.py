@@ -170,19 +170,57 @@ def symbol_text(name: str) -> str:
         pretty_use_unicode(previous)
 
 
-def dotted(name: str, order: int = 1) -> str:
-    """``x`` → ``ẋ``, ``theta`` → ``θ̇`` (combining dots), for labels.
+def _base(name: str) -> str:
+    """The letters of a name before its subscript: ``x1`` → x, ``I_c`` → I, ``zs`` → zs."""
+    shown = symbol_text(name)
+    return shown[: shown.index("_")] if "_" in shown else shown.rstrip("₀₁₂₃₄₅₆₇₈₉ₐₑₒₓₕₖₗₘₙₚₛₜᵢⱼᵣᵤᵥ")
 
-    >>> dotted("x") == "\u1e8b" and dotted("x1") == "\u1e8b\u2081"
+
+def several_letters(name: str) -> bool:
+    """Whether a name is written with more (or fewer) than one letter before its subscript (``zs``, ``xa``,
+    ``arctan``; not ``x1``, ``theta``, ``I_c``): a dot over its last letter would read as that letter's rate
+    (``zṡ``), so its rate is written with primes, ``zs'``, as the problem file writes it (docs/steps.md).
+
+    >>> several_letters("zs"), several_letters("x1"), several_letters("theta")
+    (True, False, False)
+    """
+    return len(_base(name)) != 1
+
+
+def dotted(name: str, order: int = 1) -> str:
+    """``x`` → ``ẋ``, ``theta`` → ``θ̇`` (combining dots), for labels; a name of several letters with primes,
+    ``zs`` → ``zs'`` (:func:`several_letters`).
+
+    >>> dotted("x") == "\u1e8b" and dotted("x1") == "\u1e8b\u2081" and dotted("zs") == "zs'"
     True
     """
     import unicodedata
 
     shown = symbol_text(name)
+    if several_letters(name):
+        return shown + "'" * order
     # the dot sits on the base letter, before a subscript: ẋ₁, I_c → İ_c
-    split = shown.index("_") if "_" in shown else len(shown.rstrip("₀₁₂₃₄₅₆₇₈₉ₐₑₒₓₕₖₗₘₙₚₛₜᵢⱼᵣᵤᵥ"))
+    split = len(_base(name))
     dot = "\u0307" if order == 1 else "\u0308"
     return unicodedata.normalize("NFC", shown[:split] + dot + shown[split:])
+
+
+def latex_word(name: str) -> str:
+    r"""A name's LaTeX as the renderers write it in formulas: a word of several letters that LaTeX does not
+    know (``zs``, ``kGA``) as one italic word, ``\mathit{zs}``, not the product z·s; a name starting with
+    ``_`` escaped.
+
+    >>> print(latex_word("zs"), latex_word("theta"), latex_word("x1"))
+    \mathit{zs} \theta x_{1}
+    """
+    import sympy as sp
+    from sympy.printing.latex import translate
+
+    if name.startswith("_"):  # it would start a subscript in LaTeX
+        return r"\_" + sp.latex(sp.Symbol(name[1:]))
+    if len(name) > 1 and name.isalpha() and name.isascii() and translate(name) == name:
+        return rf"\mathit{{{name}}}"
+    return sp.latex(sp.Symbol(name))
 
 
 def partial(of: str, wrt: str, velocity: bool = False, time_derivative: bool = False) -> tuple[str, str]:
@@ -191,11 +229,8 @@ def partial(of: str, wrt: str, velocity: bool = False, time_derivative: bool = F
     >>> print(partial("L", "x")[1])
     \\frac{\\partial L}{\\partial x}
     """
-    import sympy as sp
-
     wrt_text = dotted(wrt) if velocity else symbol_text(wrt)
-    # a name that starts with "_" would start a subscript in LaTeX
-    wrt_latex = r"\_" + sp.latex(sp.Symbol(wrt[1:])) if wrt.startswith("_") else sp.latex(sp.Symbol(wrt))
+    wrt_latex = latex_word(wrt)
     if velocity:
         wrt_latex = rf"\dot{{{wrt_latex}}}"
     text = f"∂{of}/∂{wrt_text}"

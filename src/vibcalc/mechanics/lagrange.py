@@ -54,6 +54,7 @@ class LagrangeEquation:
     ddt_dL_dqdot: sp.Expr  # d/dt(∂L/∂q̇)
     dL_dq: sp.Expr  # ∂L/∂q
     equation: sp.Eq
+    dD_dqdot: sp.Expr | None = None  # ∂D/∂q̇ (0 when D does not hold q̇); None without dissipation (D = 0)
 
 
 @frozen_record
@@ -121,6 +122,7 @@ def lagranges_equations(mech: GeneralizedSystem, energies: Totals, tidied: bool 
                 ddt = tidy(bounded(lambda d=dL_dqd: d.diff(t), i), deadline)
                 dL_dq = tidy(bounded(lambda q=q: L.diff(q), i), deadline)
             lhs = ddt - dL_dq
+            dD = None
             if D != 0:
                 dD = tidy(D.diff(qd), mech.deadline)
                 if dD != 0:
@@ -137,7 +139,7 @@ def lagranges_equations(mech: GeneralizedSystem, energies: Totals, tidied: bool 
             # does not change the answer, only how many coefficients are looked at)
             own_first = [accelerations[i], *accelerations[:i], *accelerations[i + 1 :]]
             equation = sp.Eq(lhs, rhs, evaluate=tidied and not undecided(lhs, rhs, own_first))
-            per_coordinate.append(LagrangeEquation(q.func.__name__, dL_dqd, ddt, dL_dq, equation))
+            per_coordinate.append(LagrangeEquation(q.func.__name__, dL_dqd, ddt, dL_dq, equation, dD))
     return LagrangesEquations(tuple(per_coordinate), tuple(mech.multipliers))
 
 

@@ -20,7 +20,7 @@ from vibcalc import document as d
 from vibcalc.figure import Absent, Animation, Figure
 from vibcalc.render import text as tx
 from vibcalc.render.options import RenderOptions
-from vibcalc.steps import Labelled
+from vibcalc.steps import Labelled, several_letters
 
 STYLE = """
 body { font-family: sans-serif; max-width: 60rem; margin: 1.5rem auto; padding: 0 1rem; line-height: 1.45; }
@@ -76,6 +76,13 @@ class _Printer(MathMLPresentationPrinter):
         return super()._print_Symbol(sym, style)
 
     def _print_Dotted(self, e):
+        if several_letters(e.base):  # zs′, as the labels write it: a dot would sit over one of its letters
+            row = self.dom.createElement("mrow")
+            row.appendChild(self._print(sp.Symbol(e.base)))
+            prime = self.dom.createElement("mo")
+            prime.appendChild(self.dom.createTextNode("\u2032" * e.order))
+            row.appendChild(prime)
+            return row
         over = self.dom.createElement("mover")
         over.setAttribute("accent", "true")
         over.appendChild(self._print(sp.Symbol(e.base)))

@@ -194,7 +194,7 @@ def _latex_printer() -> Any:
     (sympy puts them over the whole ``w(x, t)``)."""
     if _LATEX_PRINTER:
         return _LATEX_PRINTER[0]
-    from sympy.printing.latex import translate
+    from vibcalc.steps import latex_word
 
     base = _vector_printing().VectorLatexPrinter
     time = sp.Symbol("t")
@@ -202,9 +202,8 @@ def _latex_printer() -> Any:
     class Printer(base):  # type: ignore[misc, valid-type]
         def _print_Symbol(self, expr, style="plain"):
             name = expr.name
-            several = len(name) > 1 and name.isalpha() and name.isascii() and not name.startswith("ZQX")
-            if several and translate(name) == name:
-                return rf"\mathit{{{name}}}"
+            if not name.startswith(("ZQX", "_")) and (word := latex_word(name)).startswith(r"\mathit"):
+                return word
             return super()._print_Symbol(expr, style)
 
         def _print_Mul(self, expr):
@@ -267,17 +266,47 @@ def matrix_latex(grid: list[list]) -> str:
     return r"\left[\begin{array}{" + "c" * columns + "}" + body + r"\end{array}\right]"
 
 
+_PRETTY_PRINTER: list = []
+
+
+def _pretty_printer() -> type:
+    """sympy's vector pretty printer, with the rate of a name of several letters in primes, ``zs'``, as
+    :func:`~vibcalc.steps.dotted` writes it (sympy puts the dot over its last letter: ``zṡ``)."""
+    if _PRETTY_PRINTER:
+        return _PRETTY_PRINTER[0]
+    from sympy.printing.pretty.stringpict import prettyForm
+
+    from vibcalc.steps import dotted, several_letters
+
+    time = sp.Symbol("t")
+
+    class Printer(_vector_printing().VectorPrettyPrinter):  # type: ignore[misc, name-defined]
+        def _print_Derivative(self, deriv):
+            rate = deriv.expr
+            if (
+                isinstance(rate, sp.core.function.AppliedUndef)
+                and rate.args == (time,)
+                and all(v == time for v in deriv.variables)
+                and several_letters(rate.func.__name__)
+            ):
+                return prettyForm(dotted(rate.func.__name__, len(deriv.variables)))
+            return super()._print_Derivative(deriv)
+
+    _PRETTY_PRINTER.append(Printer)
+    return Printer
+
+
 def pretty(expr) -> str:
     """sympy's 2-D Unicode form, with dots for time derivatives."""
     from sympy.printing.pretty.pretty_symbology import pretty_use_unicode
 
-    VectorPrettyPrinter = _vector_printing().VectorPrettyPrinter
+    Printer = _pretty_printer()
 
     # the symbol names (θ, ω₁) follow sympy's global flag, which sympy set from
     # sys.stdout at import time; say Unicode explicitly, whatever stdout was then
     previous = pretty_use_unicode(True)
     try:
-        return VectorPrettyPrinter({"use_unicode": True, "wrap_line": False}).doprint(expr)
+        return Printer({"use_unicode": True, "wrap_line": False}).doprint(expr)
     finally:
         pretty_use_unicode(previous)
 

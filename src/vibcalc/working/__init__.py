@@ -104,7 +104,13 @@ def _linearization(analysis: Analysis) -> list[Step]:
     """M, C, G, K from the quadratic forms (under velocity constraints: :func:`constrained_linear_steps`)."""
     if analysis.constrained is not None:
         return []
-    return linearization_steps(analysis.linearization, analysis.problem.values, constraint_name(analysis.problem))
+    equilibrium = analysis.equilibrium
+    return linearization_steps(
+        analysis.linearization,
+        analysis.problem.values,
+        constraint_name(analysis.problem),
+        equilibrium.multipliers if equilibrium is not None else None,
+    )
 
 
 def _tangent(analysis: Analysis) -> list[Step]:

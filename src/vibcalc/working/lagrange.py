@@ -30,8 +30,10 @@ def lagrange_steps(lagrange: LagrangesEquations, q: Iterable[Any] = (), constrai
                     labelled(partial("L", name, velocity=True), e.dL_dqdot),
                     labelled(partial("L", name, velocity=True, time_derivative=True), e.ddt_dL_dqdot),
                     labelled(partial("L", name), e.dL_dq),
+                    *([] if e.dD_dqdot is None else [labelled(partial("D", name, velocity=True), e.dD_dqdot)]),
                 ],
-                f"for the generalized coordinate {symbol_text(name)}",
+                f"for the generalized coordinate {symbol_text(name)}"
+                + ("" if e.dD_dqdot is None else ", with ∂D/∂q̇ of the Rayleigh dissipation function D"),
                 "lagrange",
             )
         )
@@ -40,12 +42,22 @@ def lagrange_steps(lagrange: LagrangesEquations, q: Iterable[Any] = (), constrai
             "Lagrange's equations",
             [textbook_order(eq, q) for eq in lagrange.equations],
             "d/dt(∂L/∂q̇) − ∂L/∂q + ∂D/∂q̇ = Q"
-            + (f" + λ ∂{symbol_text(constraint)}/∂q" if lagrange.multipliers else "")
+            + (
+                f" + {_multiplier_text(lagrange.multipliers)} ∂{symbol_text(constraint)}/∂q"
+                if lagrange.multipliers
+                else ""
+            )
             + ", in full nonlinear form",
             "lagrange",
         )
     )
     return steps
+
+
+def _multiplier_text(multipliers: Iterable[Any]) -> str:
+    """The multiplier by its name (μ when a coordinate is called lambda); several as Σλ."""
+    names = [symbol_text(lam.func.__name__) for lam in multipliers]
+    return names[0] if len(names) == 1 else "Σλ"
 
 
 def textbook_order(expr: Any, q: Iterable[Any]) -> Any:

@@ -100,10 +100,44 @@ def _with_numbers(name: str, matrix: sp.Matrix, values: dict) -> Any:
     return shown if numbers is None else [shown, sp.Eq(sp.Symbol(name), numbers, evaluate=False)]
 
 
-def linearization_steps(lin: Linearization, values: dict | None = None, constraint: str = "g") -> list[Step]:
+def _multiplier_values(multipliers: dict, values: dict) -> list:
+    """``λ = −g·m/(2·R)`` for each multiplier at the equilibrium, and beside it ``λ = −1.22625`` in numbers
+    when the file gives every symbol a value (a value found in numbers is written once)."""
+    formulas: list = []
+    for lam, value in multipliers.items():
+        formulas.append(sp.Eq(lam, value, evaluate=False))
+        numbers = shown_numbers(value, values)
+        if numbers is not None and numbers != value:
+            formulas.append(sp.Eq(lam, numbers, evaluate=False))
+    return formulas
+
+
+def _stiffness_label(lin: Linearization, multipliers: dict, constraint: str) -> str:
+    """What K is, exactly as :func:`~vibcalc.analysis.linear.linearize.potential_stiffness_at` computes it:
+    the Hessian of V_eff − λ·f (the static equations' ∂(V_eff − λ·f)/∂q = 0), at the equilibrium's λ."""
+    if not lin.with_multipliers:
+        return "K = ∂²V_eff/∂q∂q at the equilibrium"
+    letter = symbol_text(constraint)
+    names = [symbol_text(str(name)) for name in multipliers] or ["λ"]
+    # as the static equations write it: one multiplier by its name, several as a sum
+    lam = f"{names[0]}·{letter}" if len(names) == 1 else f"Σλ·{letter}"
+    return f"K = ∂²(V_eff − {lam})/∂q∂q at the equilibrium and its multiplier (from the static equations)"
+
+
+def linearization_steps(
+    lin: Linearization, values: dict | None = None, constraint: str = "g", multipliers: dict | None = None
+) -> list[Step]:
     """M and K, and C and G where they are not zero; each also in numbers when ``values`` give them
-    (``constraint``: the constraint function's letter, :func:`~vibcalc.working.model.constraint_name`)."""
+    (``constraint``: the constraint function's letter, :func:`~vibcalc.working.model.constraint_name`;
+    ``multipliers``: the multipliers' values at the equilibrium, written before K, which holds them)."""
     values = values or {}
+    multipliers = multipliers or {}
+    stiffness = _with_numbers("K", lin.stiffness_matrix, values)
+    if lin.with_multipliers and multipliers:
+        stiffness = [
+            *_multiplier_values(multipliers, values),
+            *(stiffness if isinstance(stiffness, list) else [stiffness]),
+        ]
     steps = [
         Step(
             "Mass matrix",
@@ -114,9 +148,8 @@ def linearization_steps(lin: Linearization, values: dict | None = None, constrai
         ),
         Step(
             "Stiffness matrix",
-            _with_numbers("K", lin.stiffness_matrix, values),
-            "K = ∂²V_eff/∂q∂q at the equilibrium"
-            + (f" (+ λ ∂²{symbol_text(constraint)}/∂q∂q)" if lin.with_multipliers else ""),
+            stiffness,
+            _stiffness_label(lin, multipliers, constraint),
             "linearization",
         ),
     ]

@@ -32,9 +32,11 @@ def equilibrium_steps(
     V = sp.Symbol("V_eff") if forms.T0 != 0 else sp.Symbol("V")
     if forms.lam:  # the gradient holds the constraint's force: ∂(V − λ·g)/∂q, not ∂V/∂q
         letter, letter_latex = symbol_text(constraint), sp.latex(sp.Symbol(constraint))
-        of = f"({V} − λ·{letter})" if len(forms.lam) == 1 else f"({V} − Σλ·{letter})"
+        # the multiplier by its name (μ when a coordinate is called lambda), several as a sum
+        lam = forms.lam[0]
+        of = f"({V} − {symbol_text(str(lam))}·{letter})" if len(forms.lam) == 1 else f"({V} − Σλ·{letter})"
         of_latex = (
-            rf"({sp.latex(V)} - \lambda {letter_latex})"
+            rf"({sp.latex(V)} - {sp.latex(lam)} {letter_latex})"
             if len(forms.lam) == 1
             else rf"({sp.latex(V)} - \sum \lambda {letter_latex})"
         )

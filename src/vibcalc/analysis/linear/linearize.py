@@ -7,7 +7,7 @@ oscillations and cheap:
 * M = Σ w JᵀJ (J the Jacobian of each position) + ∂²T_user/∂q̇∂q̇;
 * C = ∂²D/∂q̇∂q̇ − ∂Q/∂q̇;
 * G = B − Bᵀ from the part of T linear in the velocities, B = ∂b/∂q;
-* K = K_V + K_Q: the potential part K_V = ∂²V_eff/∂q∂q (+ λ ∂²g/∂q∂q),
+* K = K_V + K_Q: the potential part K_V = ∂²(V_eff − λ·g)/∂q∂q,
   symmetric, and the circulatory part K_Q = −∂Q/∂q of position-dependent
   forces, which need not be. Both are kept apart in :class:`Linearization`
   so that a later stage can treat a non-symmetric K on its own.
@@ -58,7 +58,7 @@ class Linearization:
     damping_matrix: sp.Matrix
     gyroscopic_matrix: sp.Matrix
     stiffness_matrix: sp.Matrix  # K = K_V + K_Q
-    potential_stiffness: sp.Matrix  # K_V = ∂²V_eff/∂q∂q (+ λ ∂²g/∂q∂q), symmetric
+    potential_stiffness: sp.Matrix  # K_V = ∂²(V_eff − λ·g)/∂q∂q, symmetric
     circulatory: sp.Matrix  # K_Q = −∂Q/∂q
     tangent_basis: sp.Matrix | None
     with_multipliers: bool
@@ -144,7 +144,7 @@ def mass_matrix_at(forms: StaticForms, point: dict, deadline: Deadline) -> sp.Ma
 
 
 def potential_stiffness_at(forms: StaticForms, point: dict) -> sp.Matrix:
-    """K_V = ∂²V_eff/∂q∂q (+ λ ∂²g/∂q∂q) at ``point`` (values and multipliers).
+    """K_V = ∂²(V_eff − λ·g)/∂q∂q at ``point`` (values and multipliers).
 
     The static equations' Hessian also holds −∂Q0/∂q (Q0 the forces at
     rest); that part is added back here, since the circulatory part K_Q
