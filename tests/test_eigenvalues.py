@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import sympy as sp
 
 import vibcalc
 
@@ -182,7 +183,9 @@ def test_whipple_quiet_lists_every_mode():
 def test_the_working_lists_every_eigenvalue():
     document = json.loads(run("derive", "--json", "--show-steps", str(WHIPPLE), "--set", "v=6"))
     step = next(st for st in document["steps"] if st["title"] == "Eigenvalues of the state matrix")
-    assert len(step["formula"]) == 4
+    # the weave's pair s, s̄ on one line (s₃,₄ = a ± bi, read back as the set of both), each real root on its own
+    counted = [len(sp.sympify(f["expr"])) if f.get("label", "").count(",") else 1 for f in step["formula"]]
+    assert sum(counted) == 4 and len(step["formula"]) == 3
 
 
 def test_verify_simulates_each_real_root():

@@ -46,6 +46,8 @@ def evaluated(expr):
         return sp.Eq(*args, evaluate=False)
     if type(expr).__name__ == "OrderedSum":  # a sum kept in textbook order for display: a sum
         return sp.Add(*args)
+    if type(expr).__name__ == "ConjugatePair":  # the working's s₁,₂ = a ± bi: the set of both roots
+        return expr.doit()
     return expr.func(*args)
 
 

@@ -50,9 +50,8 @@ def test_point_on_circle_multiplier_and_the_stiffness_it_makes():
     stiffness = _steps("point-on-circle.txt")["Stiffness matrix"]
     assert "∂²(V_eff − λ·f)/∂q∂q" in stiffness["explanation"]
     shown_lam, shown_K = stiffness["formula"]
-    lhs, value = _read(shown_lam["expr"], m, g, R).args
-    assert str(lhs).rstrip("_") == "lambda"
-    assert sp.simplify(value - lam) == 0
+    assert shown_lam["label"] == "λ" and shown_lam["label_latex"] == r"\lambda"
+    assert sp.simplify(_read(shown_lam["expr"], m, g, R) - lam) == 0
     assert shown_K["expr"].startswith("Eq(K, ")
     (row,) = json.loads(_run("point-on-circle.txt", "--json"))["matrices"]["stiffness"]["expr"]
     by_hand = (V - lam * f).diff(x, 2)  # on the tangent N = (1, 0)
@@ -65,7 +64,7 @@ def test_bead_on_ellipse_multiplier_in_numbers():
     lam = _multiplier_by_hand(x**2 / a**2 + y**2 / b**2 - 1, m * g * y, [x, y], {x: 0, y: -b})
     assert "constraint x^2/a^2 + y^2/b^2 = 1" in (PROBLEMS_DIR / "bead-on-ellipse.txt").read_text()
     formulas = _steps("bead-on-ellipse.txt")["Stiffness matrix"]["formula"]
-    shown = [_read(f["expr"], m, g, a, b).args[1] for f in formulas if f["expr"].startswith("Eq(lambda")]
+    shown = [_read(f["expr"], m, g, a, b) for f in formulas if f.get("label") == "λ"]
     assert len(shown) == 2  # exact, then in numbers
     assert sp.simplify(shown[0] - lam) == 0
     values = json.loads(_run("bead-on-ellipse.txt", "--json"))["parameters"]
@@ -115,3 +114,31 @@ def test_rate_of_a_name_of_several_letters(fmt):
     if fmt == "json":
         assert r"\\partial \\dot{\\mathit{zs}}" in out
         assert "∂L/∂zs'" in out
+
+
+def test_complex_eigenvalues_one_line_a_pair_to_the_digits_known():
+    """damped-two-dof (m = 1, k = 100, c = 1: a spring k to the ground and one between the masses, the
+    damper on the first): the state matrix [[0, I], [−K, −C]] built by hand, its eigenvalues by numpy. Each
+    pair is one line s = a ± bi, and every digit printed is right: a, b within half a unit of the last."""
+    import re
+
+    import numpy as np
+
+    m, k, c = 1.0, 100.0, 1.0
+    M, K, C = np.diag([m, m]), np.array([[2 * k, -k], [-k, k]]), np.diag([c, 0.0])
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+    upper = sorted((s for s in np.linalg.eigvals(A) if s.imag > 0), key=lambda s: s.imag)
+    out = _run("damped-two-dof.txt", "--format", "plain")
+    pairs = re.findall(r"^s(\S+) = (-?[0-9.]+) ± ([0-9.]+)i$", out, flags=re.M)
+    assert [p[0] for p in pairs] == ["₁,₂", "₃,₄"]
+    for (_, a, b), s in zip(pairs, upper):
+        for text, exact in ((a, s.real), (b, s.imag)):
+            last = 10.0 ** -len(text.split(".")[1])
+            assert abs(float(text) - exact) <= last / 2 + 1e-15, (text, exact)
+    assert "·I" not in out
+    assert r"s_{1,2} &= " in _run("damped-two-dof.txt", "--format", "latex")
+    assert "<mo>±</mo>" in _run("damped-two-dof.txt", "--format", "html")
+    step = _steps("damped-two-dof.txt")["Eigenvalues of the state matrix"]["formula"][0]
+    roots = sp.sympify(step["expr"])
+    assert isinstance(roots, sp.FiniteSet) and len(roots) == 2
+    assert min(abs(complex(r) - upper[0]) for r in roots) < 1e-9

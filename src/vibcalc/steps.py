@@ -129,6 +129,75 @@ def _shown_class() -> type:
     return ShownFloat
 
 
+_PAIR: list = []
+
+
+def eigenvalue_text(value: float, error: float | None) -> str:
+    """One part of an eigenvalue as the modes table writes it: to the digits its bound supports, trailing zeros
+    kept (:func:`~vibcalc.numeric.digits.rounded`); with its bound where not even the first digit is known.
+
+    >>> eigenvalue_text(-0.1382861513, 1e-6), eigenvalue_text(6.181560618, None), eigenvalue_text(2e-12, 1e-9)
+    ('-0.13829', '6.181560618', '2e-12 (± 1e-09)')
+    """
+    from vibcalc.numeric.digits import number, rounded
+
+    if error is None:
+        return number(value, 10)
+    shown = rounded(value, error)
+    return f"{value:.1g} (± {error:.1g})" if shown is None else number(shown, 10)
+
+
+def conjugate_pair(s: complex, error: float | None) -> Any:
+    """An eigenvalue s and its conjugate as one value, ``-0.1382862 ± 6.181561i`` (the modes table's
+    sign and imaginary unit), each part to the digits the eigenvalue's bound ``error`` supports. Read back
+    (the JSON's ``expr``) it is the set of both, ``FiniteSet(a + b*I, a - b*I)``."""
+    import sympy as sp
+
+    if not _PAIR:
+        _PAIR.append(_pair_class())
+    bound = sp.Float(-1.0 if error is None else error, 15)  # −1: no bound known
+    return _PAIR[0](sp.Float(s.real, 15), sp.Float(abs(s.imag), 15), bound)
+
+
+def _pair_class() -> type:
+    import sympy as sp
+    from sympy.printing.pretty.stringpict import prettyForm
+
+    class ConjugatePair(sp.Expr):
+        """a ± bi: the two roots s, s̄ of a damped mode (args: a, b ≥ 0 and the bound, −1 when none)."""
+
+        @property
+        def texts(self) -> tuple[str, str]:
+            a, b, bound = (float(x) for x in self.args)
+            error = None if bound < 0 else bound
+            return (eigenvalue_text(a, error) if a else ""), eigenvalue_text(b, error) + "i"
+
+        def doit(self, **hints):
+            return self.roots
+
+        @property
+        def roots(self) -> Any:
+            a, b = self.args[0], self.args[1]
+            return sp.FiniteSet(a + b * sp.I, a - b * sp.I)
+
+        def _text(self, plus_minus: str) -> str:
+            real, imaginary = self.texts
+            return f"{real} {plus_minus} {imaginary}" if real else f"{plus_minus}{imaginary}"
+
+        def _sympystr(self, printer):
+            return self._text("±")
+
+        def _latex(self, printer):
+            real, imaginary = self.texts
+            mantissa = imaginary[:-1].replace("(± ", r"(\pm ")
+            return (f"{real} " if real else "") + rf"\pm {mantissa} i"
+
+        def _pretty(self, printer):
+            return prettyForm(self._text("±"))
+
+    return ConjugatePair
+
+
 def with_values(expr: Any, values: dict, keep: Any = ()) -> Any:
     """``expr`` (an expression or a matrix) with the file's values put in, exactly (rationals stay rationals);
     None when a symbol other than ``keep`` (the unknown, s or ω) has no value, or when there is nothing to put in.

@@ -93,6 +93,8 @@ class _ExactPrinter(StrPrinter):
             return self.keys[expr]
         if isinstance(expr, sp.Float):  # a subclass (the working's short-printed ShownFloat) reads back as Float
             return sp.srepr(expr if type(expr) is sp.Float else sp.Float._new(expr._mpf_, expr._prec, zero=False))
+        if type(expr).__name__ == "ConjugatePair":  # the working's s₁,₂ = a ± bi (steps.conjugate_pair)
+            return f"FiniteSet({', '.join(self._print(root) for root in expr.roots.args)})"
         if isinstance(expr, sp.MatrixBase):
             rows = ", ".join("[" + ", ".join(self._print(x) for x in expr.row(i)) + "]" for i in range(expr.rows))
             return f"ImmutableMatrix([{rows}])" if expr.rows else f"zeros({expr.rows}, {expr.cols})"

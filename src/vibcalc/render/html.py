@@ -75,6 +75,18 @@ class _Printer(MathMLPresentationPrinter):
             return self._mi(sym.name)
         return super()._print_Symbol(sym, style)
 
+    def _print_ConjugatePair(self, e):  # s₁,₂ = a ± bi (steps.conjugate_pair), as the text writes it
+        real, imaginary = e.texts
+        row = self.dom.createElement("mrow")
+        for tag, text in ((("mn", real), ("mo", "±")) if real else (("mo", "±"),)) + (
+            ("mn", imaginary[:-1]),
+            ("mi", "i"),
+        ):
+            node = self.dom.createElement(tag)
+            node.appendChild(self.dom.createTextNode(text))
+            row.appendChild(node)
+        return row
+
     def _print_Dotted(self, e):
         if several_letters(e.base):  # zs′, as the labels write it: a dot would sit over one of its letters
             row = self.dom.createElement("mrow")

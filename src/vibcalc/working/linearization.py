@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.steps import Step, ordered_sum, shown_numbers, symbol_text
+from vibcalc.steps import Labelled, Step, ordered_sum, shown_numbers, symbol_text
 
 if TYPE_CHECKING:
     from vibcalc.analysis import (
@@ -105,10 +105,12 @@ def _multiplier_values(multipliers: dict, values: dict) -> list:
     when the file gives every symbol a value (a value found in numbers is written once)."""
     formulas: list = []
     for lam, value in multipliers.items():
-        formulas.append(sp.Eq(lam, value, evaluate=False))
+        # labelled, not an equation: an equation holding a rounded-for-the-eye number would not read back
+        label, latex = symbol_text(str(lam)), sp.latex(lam)
+        formulas.append(Labelled(label, value, latex))
         numbers = shown_numbers(value, values)
         if numbers is not None and numbers != value:
-            formulas.append(sp.Eq(lam, numbers, evaluate=False))
+            formulas.append(Labelled(label, numbers, latex))
     return formulas
 
 
