@@ -129,6 +129,75 @@ def _shown_class() -> type:
     return ShownFloat
 
 
+_PAIR: list = []
+
+
+def eigenvalue_text(value: float, error: float | None) -> str:
+    """One part of an eigenvalue as the modes table writes it: to the digits its bound supports, trailing zeros
+    kept (:func:`~vibcalc.numeric.digits.rounded`); with its bound where not even the first digit is known.
+
+    >>> eigenvalue_text(-0.1382861513, 1e-6), eigenvalue_text(6.181560618, None), eigenvalue_text(2e-12, 1e-9)
+    ('-0.13829', '6.181560618', '2e-12 (± 1e-09)')
+    """
+    from vibcalc.numeric.digits import number, rounded
+
+    if error is None:
+        return number(value, 10)
+    shown = rounded(value, error)
+    return f"{value:.1g} (± {error:.1g})" if shown is None else number(shown, 10)
+
+
+def conjugate_pair(s: complex, error: float | None) -> Any:
+    """An eigenvalue s and its conjugate as one value, ``-0.1382862 ± 6.181561i`` (the modes table's
+    sign and imaginary unit), each part to the digits the eigenvalue's bound ``error`` supports. Read back
+    (the JSON's ``expr``) it is the set of both, ``FiniteSet(a + b*I, a - b*I)``."""
+    import sympy as sp
+
+    if not _PAIR:
+        _PAIR.append(_pair_class())
+    bound = sp.Float(-1.0 if error is None else error, 15)  # −1: no bound known
+    return _PAIR[0](sp.Float(s.real, 15), sp.Float(abs(s.imag), 15), bound)
+
+
+def _pair_class() -> type:
+    import sympy as sp
+    from sympy.printing.pretty.stringpict import prettyForm
+
+    class ConjugatePair(sp.Expr):
+        """a ± bi: the two roots s, s̄ of a damped mode (args: a, b ≥ 0 and the bound, −1 when none)."""
+
+        @property
+        def texts(self) -> tuple[str, str]:
+            a, b, bound = (float(x) for x in self.args)
+            error = None if bound < 0 else bound
+            return (eigenvalue_text(a, error) if a else ""), eigenvalue_text(b, error) + "i"
+
+        def doit(self, **hints):
+            return self.roots
+
+        @property
+        def roots(self) -> Any:
+            a, b = self.args[0], self.args[1]
+            return sp.FiniteSet(a + b * sp.I, a - b * sp.I)
+
+        def _text(self, plus_minus: str) -> str:
+            real, imaginary = self.texts
+            return f"{real} {plus_minus} {imaginary}" if real else f"{plus_minus}{imaginary}"
+
+        def _sympystr(self, printer):
+            return self._text("±")
+
+        def _latex(self, printer):
+            real, imaginary = self.texts
+            mantissa = imaginary[:-1].replace("(± ", r"(\pm ")
+            return (f"{real} " if real else "") + rf"\pm {mantissa} i"
+
+        def _pretty(self, printer):
+            return prettyForm(self._text("±"))
+
+    return ConjugatePair
+
+
 def with_values(expr: Any, values: dict, keep: Any = ()) -> Any:
     """``expr`` (an expression or a matrix) with the file's values put in, exactly (rationals stay rationals);
     None when a symbol other than ``keep`` (the unknown, s or ω) has no value, or when there is nothing to put in.
@@ -170,19 +239,57 @@ def symbol_text(name: str) -> str:
         pretty_use_unicode(previous)
 
 
-def dotted(name: str, order: int = 1) -> str:
-    """``x`` → ``ẋ``, ``theta`` → ``θ̇`` (combining dots), for labels.
+def _base(name: str) -> str:
+    """The letters of a name before its subscript: ``x1`` → x, ``I_c`` → I, ``zs`` → zs."""
+    shown = symbol_text(name)
+    return shown[: shown.index("_")] if "_" in shown else shown.rstrip("₀₁₂₃₄₅₆₇₈₉ₐₑₒₓₕₖₗₘₙₚₛₜᵢⱼᵣᵤᵥ")
 
-    >>> dotted("x") == "\u1e8b" and dotted("x1") == "\u1e8b\u2081"
+
+def several_letters(name: str) -> bool:
+    """Whether a name is written with more (or fewer) than one letter before its subscript (``zs``, ``xa``,
+    ``arctan``; not ``x1``, ``theta``, ``I_c``): a dot over its last letter would read as that letter's rate
+    (``zṡ``), so its rate is written with primes, ``zs'``, as the problem file writes it (docs/steps.md).
+
+    >>> several_letters("zs"), several_letters("x1"), several_letters("theta")
+    (True, False, False)
+    """
+    return len(_base(name)) != 1
+
+
+def dotted(name: str, order: int = 1) -> str:
+    """``x`` → ``ẋ``, ``theta`` → ``θ̇`` (combining dots), for labels; a name of several letters with primes,
+    ``zs`` → ``zs'`` (:func:`several_letters`).
+
+    >>> dotted("x") == "\u1e8b" and dotted("x1") == "\u1e8b\u2081" and dotted("zs") == "zs'"
     True
     """
     import unicodedata
 
     shown = symbol_text(name)
+    if several_letters(name):
+        return shown + "'" * order
     # the dot sits on the base letter, before a subscript: ẋ₁, I_c → İ_c
-    split = shown.index("_") if "_" in shown else len(shown.rstrip("₀₁₂₃₄₅₆₇₈₉ₐₑₒₓₕₖₗₘₙₚₛₜᵢⱼᵣᵤᵥ"))
+    split = len(_base(name))
     dot = "\u0307" if order == 1 else "\u0308"
     return unicodedata.normalize("NFC", shown[:split] + dot + shown[split:])
+
+
+def latex_word(name: str) -> str:
+    r"""A name's LaTeX as the renderers write it in formulas: a word of several letters that LaTeX does not
+    know (``zs``, ``kGA``) as one italic word, ``\mathit{zs}``, not the product z·s; a name starting with
+    ``_`` escaped.
+
+    >>> print(latex_word("zs"), latex_word("theta"), latex_word("x1"))
+    \mathit{zs} \theta x_{1}
+    """
+    import sympy as sp
+    from sympy.printing.latex import translate
+
+    if name.startswith("_"):  # it would start a subscript in LaTeX
+        return r"\_" + sp.latex(sp.Symbol(name[1:]))
+    if len(name) > 1 and name.isalpha() and name.isascii() and translate(name) == name:
+        return rf"\mathit{{{name}}}"
+    return sp.latex(sp.Symbol(name))
 
 
 def partial(of: str, wrt: str, velocity: bool = False, time_derivative: bool = False) -> tuple[str, str]:
@@ -191,11 +298,8 @@ def partial(of: str, wrt: str, velocity: bool = False, time_derivative: bool = F
     >>> print(partial("L", "x")[1])
     \\frac{\\partial L}{\\partial x}
     """
-    import sympy as sp
-
     wrt_text = dotted(wrt) if velocity else symbol_text(wrt)
-    # a name that starts with "_" would start a subscript in LaTeX
-    wrt_latex = r"\_" + sp.latex(sp.Symbol(wrt[1:])) if wrt.startswith("_") else sp.latex(sp.Symbol(wrt))
+    wrt_latex = latex_word(wrt)
     if velocity:
         wrt_latex = rf"\dot{{{wrt_latex}}}"
     text = f"∂{of}/∂{wrt_text}"
