@@ -38,5 +38,49 @@ def attempt_on_matrix(deadline: Deadline, matrix: sp.MatrixBase, fn: Any, *args:
 
 
 def attempt_simplify(deadline: Deadline, expr: Any, fn: Any = sp.simplify) -> Outcome:
-    """``deadline.attempt(fn, expr)`` when ``expr`` is within ``Limits.simplify_ops`` (else not tried)."""
-    return deadline.attempt_within(ops(expr), deadline.limits.simplify_ops, fn, expr)
+    """``deadline.attempt(fn, expr)`` when ``expr`` is within ``Limits.simplify_ops`` (else not tried).
+
+    A simplification that finished is kept (:func:`remembered`, :func:`remember`) and given again for the same
+    simplifier and expression within the limit: a simplifier is a function of its expression alone, and the
+    stages ask for the same ones again (a Mathieu file's stiffness k(1 + ε cos Ωt) in each equilibrium test).
+
+    >>> x = sp.Symbol("x"); attempt_simplify(Deadline(), sp.sin(x)**2 + sp.cos(x)**2)
+    (1, True)
+    """
+    size = ops(expr)
+    if size > deadline.limits.simplify_ops:
+        return deadline.attempt_within(size, deadline.limits.simplify_ops, fn, expr)  # not tried: its reason
+    key = simplified_key(fn, expr)
+    if key is not None and key in SIMPLIFIED:
+        return Outcome(SIMPLIFIED[key], True)
+    outcome = deadline.attempt(fn, expr)
+    if outcome.ok and key is not None:
+        remember(key, outcome.value)
+    return outcome
+
+
+SIMPLIFIED: dict = {}  # (simplifier, expression) -> its result, for every simplification that finished
+SIMPLIFIED_SIZE = 2048
+
+
+def remember(key: tuple, value: Any) -> None:
+    """Keep a finished simplification under ``key`` (:func:`simplified_key`), the oldest dropped past the size."""
+    if len(SIMPLIFIED) >= SIMPLIFIED_SIZE:
+        del SIMPLIFIED[next(iter(SIMPLIFIED))]
+    SIMPLIFIED[key] = value
+
+
+def simplified_key(fn: Any, expr: Any) -> tuple | None:
+    """The memo's key: a named function itself; a lambda by its code, when it holds no values (no
+    closure, no defaults); None (not kept) otherwise.
+
+    >>> simplified_key(sp.simplify, sp.Symbol("x"))[1], simplified_key(sp.simplify, 3)
+    (x, None)
+    """
+    if not isinstance(expr, sp.Basic):
+        return None
+    if getattr(fn, "__name__", "") != "<lambda>":
+        return (fn, expr)
+    if getattr(fn, "__closure__", None) is None and not getattr(fn, "__defaults__", None):
+        return (fn.__code__, expr)
+    return None

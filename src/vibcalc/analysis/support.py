@@ -30,36 +30,15 @@ def simplify_trig(expr: sp.Expr) -> sp.Expr:
 def simplified(expr: Any, deadline: Deadline, fn: Any = sp.simplify) -> Any:
     """``fn(expr)`` when ``expr`` is within the simplify limit (:func:`attempt_simplify`), else ``expr`` unchanged.
 
-    A simplification that finished is kept (:data:`_SIMPLIFIED`): the stages ask for the same ones again
-    (the trig of the time in the forms and in each linearization, a symmetric matrix's twin entries, the
-    files of a batch), and a simplifier is a function of its expression alone."""
-    key = _simplified_key(fn, expr)
-    if key is not None and key in _SIMPLIFIED:
-        return _SIMPLIFIED[key]
+    A simplification that finished is kept (:data:`~vibcalc.analysis.limits.SIMPLIFIED`, shared with every
+    :func:`~vibcalc.analysis.limits.attempt_simplify`): the stages ask for the same ones again (the trig of
+    the time in the forms and in each linearization, a symmetric matrix's twin entries, the files of a
+    batch), and a simplifier is a function of its expression alone."""
+    key = limits.simplified_key(fn, expr)
+    if key is not None and key in limits.SIMPLIFIED:
+        return limits.SIMPLIFIED[key]
     value, ok = limits.attempt_simplify(deadline, expr, fn)
-    if not ok:
-        return expr
-    if key is not None:
-        if len(_SIMPLIFIED) >= _SIMPLIFIED_SIZE:
-            del _SIMPLIFIED[next(iter(_SIMPLIFIED))]  # the oldest
-        _SIMPLIFIED[key] = value
-    return value
-
-
-_SIMPLIFIED: dict = {}  # (simplifier, expression) -> its result, for every simplification that finished
-_SIMPLIFIED_SIZE = 2048
-
-
-def _simplified_key(fn: Any, expr: Any) -> tuple | None:
-    """The memo's key: a named function itself; a lambda by its code, when it holds no values (no
-    closure, no defaults); None (not kept) otherwise."""
-    if not isinstance(expr, sp.Basic):
-        return None
-    if getattr(fn, "__name__", "") != "<lambda>":
-        return (fn, expr)
-    if getattr(fn, "__closure__", None) is None and not getattr(fn, "__defaults__", None):
-        return (fn.__code__, expr)
-    return None
+    return value if ok else expr
 
 
 _TEST_POINT = (2.7182818, 3.1415927, 1.4142136, 1.7320508, 2.2360680, 2.6457513)
