@@ -29,8 +29,8 @@ def _ascii_form(char: str) -> str:
     if char in ASCII_FORMS:
         return ASCII_FORMS[char]
     name = unicodedata.name(char, "")
-    if name.startswith("GREEK "):  # ω -> omega, Ω -> Omega
-        word = name.split()[-1].lower()
+    if name.startswith("GREEK "):  # ω -> omega, Ω -> Omega, λ -> lambda (Unicode spells it LAMDA)
+        word = name.split()[-1].lower().replace("lamda", "lambda")
         return word.capitalize() if "CAPITAL" in name else word
     if name.startswith("BOX DRAWINGS"):
         return (
@@ -96,6 +96,8 @@ def ascii_text(text: str) -> str:
 
     >>> ascii_text("# ω₁ = √(k/m), T = Σ ½ m v², M⁻¹K")
     '# omega1 = sqrt(k/m), T = Sigma 1/2 m v^2, M^-1K'
+    >>> ascii_text("a multiplier λ, Λ")  # the word the formulas use, not Unicode's LAMDA
+    'a multiplier lambda, Lambda'
     """
     return fit(text, _ASCII_STREAM)
 
