@@ -35,12 +35,14 @@ class Simulation:
     rates: Callable[..., Any] | None = None
 
 
-def require_values(problem, doing: str) -> None:
-    """Refuse a simulation of ``problem`` while a parameter has no value (``doing``: "verify simulates")."""
-    missing = [p.name for p in problem.parameters if p.value is None]
+def require_values(problem, doing: str, needed: frozenset | None = None) -> None:
+    """Refuse a simulation of ``problem`` while a parameter has no value (``doing``: "verify simulates");
+    ``needed``: only those parameter symbols (:func:`free_parameters`: a forcing's w and F0 may have none)."""
+    missing = [p.name for p in problem.parameters if p.value is None and (needed is None or p.symbol in needed)]
     if missing:
         raise PhysicsError(
-            f"{doing} the motion, so every parameter needs a value; missing: " + ", ".join(missing),
+            f"{doing} the motion, so every parameter {'' if needed is None else 'of its equations '}needs a value; "
+            "missing: " + ", ".join(missing),
             hint="give them values in 'parameters:' or with --set " + " ".join(f"{n}=..." for n in missing),
             source=problem.source,
         )
@@ -58,6 +60,13 @@ def free_vibration_equations(mech: Mechanics) -> list:
             if frozen.has(t):
                 eqs[i] += term  # remove the excitation from Q
     return eqs
+
+
+def free_parameters(mech: Mechanics) -> frozenset:
+    """The symbols the free vibration's equations (:func:`free_vibration_equations`) and the implicit
+    constraints hold: what a simulation of the free vibration needs the values of."""
+    expressions = [*free_vibration_equations(mech), *(g for g, _ in mech.reduction.implicit)]
+    return frozenset().union(*(e.free_symbols for e in expressions))
 
 
 def free_linearization(mech: Mechanics, point: Any, multipliers: Any, times: Any) -> list:

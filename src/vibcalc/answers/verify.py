@@ -157,6 +157,7 @@ def verification(
     """Predicted modes and a simulation of each; ``.passed`` says if all agree.
 
     ``timeout`` (or a ``deadline``) bounds the symbolic analysis; the simulation is numbers only."""
+    from vibcalc.integrate import free_parameters, require_values
     from vibcalc.verify import check_options, simulated_checks
 
     check_options(problem, amplitude, periods, tolerance)
@@ -166,6 +167,9 @@ def verification(
         refuse_several_members(problem, "verify")
         return member_verification(problem, amplitude, periods, tolerance, deadline)
     frequencies, analysis = analysed(problem, deadline=deadline)
+    # the free vibration is simulated: a forcing's w and F0 need no value (Maggi's equations: every one)
+    needed = None if problem.velocity_constraints else free_parameters(analysis.mech)
+    require_values(problem, "verify simulates", needed)
     checks: list = []
     said: tuple = ()
     if frequencies.modes or analysis.floquet is not None:  # else no degree of freedom left: nothing to simulate

@@ -361,8 +361,10 @@ def _window(zeta: float | None, periods: float) -> float:
 
 
 def check_options(problem: m.Problem, amplitude: float, periods: float, tolerance: float) -> None:
-    """What verify needs before any work: values for every parameter, positive options."""
-    require_values(problem, "verify simulates")
+    """What verify needs before any work: positive options, and values for every parameter of a continuous
+    member (a lumped problem's once its mechanics are known: its excitation may have none)."""
+    if problem.members:
+        require_values(problem, "verify simulates")
     if amplitude <= 0 or periods <= 0 or tolerance <= 0:
         raise UsageError("--amplitude, --periods and --tolerance must be positive", code=codes.BAD_VALUE)
 

@@ -124,9 +124,10 @@ def modes(
     M, K = lin.mass_matrix, lin.stiffness_matrix
     n = M.shape[0]
     roots = list(closed.roots) if closed.roots is not None else None
-    numeric = fully_numeric or not (
+    # numbers whenever every symbol of M, C, G, K has a value: a forcing's w, F0 without one leave them alone
+    numeric = fully_numeric or (
         M.free_symbols | K.free_symbols | lin.damping_matrix.free_symbols | lin.gyroscopic_matrix.free_symbols
-    )
+    ) <= set(values)
     if not numeric:
         _check_symbolic_mass(lin, roots, source)
     if numeric:

@@ -75,7 +75,7 @@ def _harmonic(column: sp.Matrix, t: sp.Symbol, W: sp.Symbol, values: dict) -> tu
     size = 1.0
     for omega in (0.7390851, 2.3, 17.0):
         for time in (0.1, 0.45, 1.3, 2.9):
-            point = test_values(rest.xreplace({W: omega, t: time}), values)
+            point = test_values(column.xreplace({W: omega, t: time}), values)  # rest's symbols are column's
             size = max(size, *(abs(complex(e.xreplace(point).evalf())) for e in column.xreplace({W: omega, t: time})))
             if any(abs(complex(e.xreplace(point).evalf())) > 1e-9 * size for e in rest.xreplace({W: omega, t: time})):
                 return A - sp.I * B, False
@@ -157,8 +157,8 @@ def excitation(analysis: Analysis) -> Excitation:
     missing = sorted(str(s) for s in amplitude.free_symbols - {W})
     if missing:
         raise PhysicsError(
-            "numbers need values for: " + ", ".join(missing),
-            hint="give them values in 'parameters:' or with --set",
+            "the response's amplitudes need values for: " + ", ".join(missing),
+            hint="give them values in 'parameters:' or with --set " + " ".join(f"{n}=..." for n in missing),
             source=source,
         )
     support = None
