@@ -272,15 +272,15 @@ class Modal:
 
     def quiet(self, unit: str) -> list[str]:
         """``-q``: one frequency a line in the unit (|s| of a damped pair), to the digits its bound supports
-        where it has one (as the modes table); a mode that does not oscillate — an
-        unstable one, a real root s — prints its rate negated, −|s|; nan without a value."""
+        where it has one (as the modes table); a mode that does not oscillate prints its real eigenvalue s
+        signed (:func:`~vibcalc.numeric.digits.quiet_number`: ``+σ`` grows, ``-|s|`` decays); nan without a value."""
         from vibcalc.numeric.digits import quiet_number
 
         lines = []
         for mode in self.modes:
             line = quiet_number(mode, unit)
             if line is None:  # known only in closed form
-                line = quiet_expression(-mode.closed_form if mode.kind == "unstable" else mode.closed_form)
+                line = ("+" if mode.kind == "unstable" else "") + quiet_expression(mode.closed_form)
             lines.append(line)
         return lines
 

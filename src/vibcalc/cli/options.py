@@ -81,9 +81,9 @@ QuietOpt = Annotated[
     typer.Option(
         "--quiet",
         "-q",
-        help="Only the numbers: one frequency a line (|s| of a damped pair). A mode that does not oscillate "
-        "prints its rate negated: an unstable one (ω² = −s²) −s, a real decaying root s itself; so every line "
-        "is a number; a mode without a number prints nan. With several files, each file's numbers follow a "
+        help="Only the numbers: one frequency a line, unsigned (|s| of a damped pair). A mode that does not "
+        "oscillate prints its real eigenvalue s with its sign always written: +σ grows (unstable), -|s| decays "
+        "(overdamped); a mode without a number prints nan. With several files, each file's numbers follow a "
         "line '# FILE'.",
     ),
 ]

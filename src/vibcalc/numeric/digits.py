@@ -103,13 +103,18 @@ def number(value: float | None, digits: int = 6) -> str:
 
 def quiet_number(mode: Any, unit: str) -> str | None:
     """``-q``'s line of one mode: its frequency in the unit (|s| of a damped pair) to the digits its bound
-    supports where it has one; a mode that does not oscillate — an unstable one, a real root s — its rate
-    negated, −|s|; nan without a value. None for a mode known only in closed form (the caller writes it)."""
+    supports where it has one, unsigned; a mode that does not oscillate its real eigenvalue s, always signed:
+    ``+σ`` an unstable one (divergence, e^(σt) grows), ``-|s|`` a real decaying root; nan without a value.
+    None for a mode known only in closed form (the caller writes it).
+
+    >>> quiet_number(_Mode("unstable", None, None, growth_rate=2.0), "rad/s")
+    '+2.0'
+    """
     value = in_unit(mode.omega, unit)
     if value is None and mode.kind == "unstable" and mode.growth_rate is not None:
-        return repr(-float(f"{in_unit(mode.growth_rate, unit) or 0.0:.12g}"))
+        return signed(float(f"{in_unit(mode.growth_rate, unit) or 0.0:.12g}"))
     if value is None and len(mode.eigenvalues) == 1:  # a real root s < 0 (overdamped): s itself
-        return repr(-float(f"{in_unit(abs(mode.eigenvalues[0].real), unit) or 0.0:.12g}"))
+        return signed(-float(f"{in_unit(abs(mode.eigenvalues[0].real), unit) or 0.0:.12g}"))
     if value is None and getattr(mode, "closed_form", None) is not None:
         return None
     if value is None:
@@ -120,6 +125,22 @@ def quiet_number(mode: Any, unit: str) -> str | None:
     return repr(float(f"{value:.12g}"))
 
 
+def signed(rate: float) -> str:
+    """A real eigenvalue s as ``-q`` writes it: with its sign always, so that no line of a mode that does not
+    oscillate reads as a frequency.
+
+    >>> signed(1.5), signed(-0.25)
+    ('+1.5', '-0.25')
+    """
+    return ("+" if rate >= 0 else "") + repr(rate)
+
+
 class _Mode:  # the doctest's mode
-    def __init__(self, kind: str, omega: float, omega_error: float):
-        self.kind, self.omega, self.omega_error, self.growth_rate, self.eigenvalues = kind, omega, omega_error, None, ()
+    def __init__(self, kind: str, omega: float | None, omega_error: float | None, growth_rate: float | None = None):
+        self.kind, self.omega, self.omega_error, self.growth_rate, self.eigenvalues = (
+            kind,
+            omega,
+            omega_error,
+            growth_rate,
+            (),
+        )
