@@ -62,3 +62,36 @@ def test_two_real_roots_of_a_two_dof_system_leave_a_mode_without_frequency(swept
     assert sum(w is None for w in sweep["omega_rad_s"][at_six]) == 1
     # and the stability is still the largest real part's: stable at 6 m/s (capsize -0.00407)
     assert max(s.real) < 0
+
+
+OVERDAMPED = "coordinates: x\nparameters: m = 1, c = 3, k = 4\nmass m at x\nspring k stretch x\ndamper c rate x'\n"
+
+
+def test_an_overdamped_oscillator_is_swept_as_its_two_real_roots():
+    """One degree of freedom, m = 1, k = 4 (ω = 2), c from 3 to 6: below c = 4 an oscillation with ω and
+    ζ = c/(2√(km)); above, no ω and no ζ but s = −ζω ± ω√(ζ² − 1), as freq lists them."""
+    result = CliRunner().invoke(app, ["sweep", "-", "c=3:6:0.5", "--json"], input=OVERDAMPED)
+    assert result.exit_code == 0, result.stderr
+    points = json.loads(result.stdout)["sweep"]["points"]
+    omega_n = 2.0
+    for c, (w,), (z,), (roots,) in zip(
+        points["parameters"]["c"], points["omega_rad_s"], points["zeta"], points["real_roots_per_s"]
+    ):
+        zeta = c / (2 * np.sqrt(4.0))
+        if zeta < 1:
+            assert w == pytest.approx(omega_n, rel=1e-12) and z == pytest.approx(zeta, rel=1e-12)
+            assert roots is None
+        elif zeta > 1:
+            assert w is None and z is None
+            root = omega_n * np.sqrt(zeta**2 - 1)
+            assert roots == pytest.approx([-zeta * omega_n + root, -zeta * omega_n - root], rel=1e-12)
+
+
+def test_the_table_shows_the_real_roots_not_an_omega():
+    result = CliRunner().invoke(app, ["sweep", "-", "c=4.5:5:0.5", "--format", "plain"], input=OVERDAMPED)
+    header = next(line for line in result.stdout.splitlines() if line.startswith("# c "))
+    row = next(line for line in result.stdout.splitlines() if line.startswith("5 "))
+    fields = dict(zip(header[2:].split(), row.split()))
+    assert fields["omega1"] == "-" and fields["zeta1"] == "-"  # ζ = 1.25: no oscillation
+    assert float(fields["s_a1"]) == pytest.approx(-1.0, rel=1e-12)  # −ζω ± ω√(ζ² − 1) = −2.5 ± 1.5
+    assert float(fields["s_b1"]) == pytest.approx(-4.0, rel=1e-12)

@@ -102,6 +102,7 @@ def sweep_object(result) -> dict:
             **({} if result.errors is None else {"omega_error_rad_s": [js.column(row) for row in result.errors]}),
             "zeta": [js.column(row) for row in result.zeta],
             "growth_rate_per_s": [js.column(row) for row in result.growth],
+            **({} if result.roots is None else {"real_roots_per_s": [[_pair(s) for s in row] for row in result.roots]}),
             "stable": [bool(x) for x in result.stable],
         },
         "crossings": [
@@ -130,6 +131,13 @@ def sweep_object(result) -> dict:
     return out
 
 
+def _pair(roots) -> list | None:
+    """A column's two real roots [s_a, s_b] for the JSON, or None for a complex pair."""
+    from vibcalc.render import json as js
+
+    return None if any(x != x for x in roots) else [js.finite(float(x)) for x in roots]
+
+
 def sweep_tables(result, unit: str = "rad/s") -> list:
     """A sweep's blocks: one row a grid point (parameters, then ω, ζ, σ of each mode, stable or not),
     and the refined points where the stability changes or a mode meets nΩ."""
@@ -142,6 +150,9 @@ def sweep_tables(result, unit: str = "rad/s") -> list:
         if not result.undamped:
             columns.append(Column(f"zeta{i + 1}", f"ζ{i + 1}", kind="number", sparse=True))
         columns.append(Column(f"growth{i + 1}", f"σ{i + 1}", "1/s", kind="number", sparse=True))
+        if result.roots is not None and not result.undamped:  # a column of two real roots: both, as freq lists
+            columns.append(Column(f"s_a{i + 1}", f"s_a{i + 1}", "1/s", kind="number", sparse=True))
+            columns.append(Column(f"s_b{i + 1}", f"s_b{i + 1}", "1/s", kind="number", sparse=True))
     columns.append(Column("stable", "stable"))
     rows = []
     for k in range(result.grid.shape[0]):
@@ -152,6 +163,8 @@ def sweep_tables(result, unit: str = "rad/s") -> list:
                 row.append(finite(result.zeta[k, i]))
             growth = float(result.growth[k, i])
             row.append(growth if growth > 0 else None)
+            if result.roots is not None and not result.undamped:
+                row.extend(finite(x) for x in result.roots[k, i])
         row.append("yes" if result.stable[k] else "no")
         rows.append(tuple(row))
     axes = "; ".join(

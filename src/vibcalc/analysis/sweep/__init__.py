@@ -133,10 +133,11 @@ def sweep(
         )
     if not system.undamped:
         notes.append("ω is |s|, the modulus of each eigenvalue pair s of the state-space form; ζ = −Re s/|s|")
-        if len(system.coordinates) > 1 and bool(np.any(np.isnan(chunk.omega) & (chunk.growth <= 0))):
+        if bool(np.any(np.isnan(chunk.omega) & (chunk.growth <= 0))):
             notes.append(
-                "where a column has no ω, its eigenvalues are real (no oscillation): the growth column shows the "
-                "larger when it is positive; 'vibcalc freq --set …' at that point lists each real eigenvalue"
+                "where a column has no ω, its eigenvalues are two real roots s (no oscillation: overdamped, or "
+                "with several degrees of freedom roots of different modes): s_a the larger, s_b the other, each "
+                "a motion e^(s·t) (τ = −1/s where s < 0); the growth column shows the larger when it is positive"
             )
     return SweepResult(
         problem=base.name,
@@ -147,6 +148,7 @@ def sweep(
         omega=chunk.omega,
         zeta=chunk.zeta,
         growth=chunk.growth,
+        roots=chunk.roots,
         stable=stable,
         crossings=tuple(crossings),
         undamped=system.undamped,

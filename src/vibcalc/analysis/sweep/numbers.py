@@ -36,6 +36,7 @@ class Chunk:
     zeta: np.ndarray  # ζ = −Re s/|s|
     growth: np.ndarray  # the largest real part of the mode's eigenvalues [1/s] (> 0: unstable)
     omega_squared: np.ndarray  # λ of K φ = λ M φ (undamped systems; NaN otherwise)
+    roots: np.ndarray  # (points, modes, 2): a column's two real eigenvalues s, the larger first; NaN for a pair
 
 
 def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw: bool = False) -> Chunk:
@@ -45,7 +46,7 @@ def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw
     count, n = M.shape[0], M.shape[1]
     if n == 0:
         empty = np.zeros((count, 0))
-        return Chunk(empty, empty, empty, empty)
+        return Chunk(empty, empty, empty, empty, np.zeros((count, 0, 2)))
     try:
         L = np.linalg.cholesky((M + np.swapaxes(M, 1, 2)) / 2)
     except np.linalg.LinAlgError:
@@ -61,7 +62,8 @@ def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw
         with np.errstate(invalid="ignore"):
             omega = np.where(lam >= 0, np.sqrt(np.abs(lam)), np.nan)
         growth = np.where(lam < 0, np.sqrt(np.abs(lam)), 0.0)
-        return Chunk(omega, np.where(np.isnan(omega), np.nan, 0.0), growth, lam)
+        roots = np.where((lam < 0)[..., None], np.stack([growth, -growth], axis=-1), np.nan)  # s = ±σ
+        return Chunk(omega, np.where(np.isnan(omega), np.nan, 0.0), growth, lam, roots)
     Minv = np.linalg.inv(M)
     A = np.zeros((count, 2 * n, 2 * n))
     A[:, :n, n:] = np.eye(n)
@@ -81,17 +83,18 @@ def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw
         growth = np.where(np.abs(growth) <= ZERO * scale, 0.0, growth)
     zeta = np.where(np.abs(zeta) <= ZERO, 0.0, zeta)
     real_pair = ~np.take_along_axis(is_complex, order, axis=1)[:, 0::2]
-    divergent = (np.minimum(a.real, b.real) < -ZERO * scale) & (growth > 0) & real_pair
-    if n > 1:
-        # two real roots of a system with several degrees of freedom need not be one mode's: √(s₁s₂) and
-        # −(s₁+s₂)/(2√(s₁s₂)) of two modes' roots are no mode's ω and ζ. Such a column has no frequency
-        # (no oscillation); its growth is still the larger root's (the stability is decided by it)
-        divergent = divergent | real_pair
-    omega = np.where(divergent, np.nan, omega)
-    zeta = np.where(divergent, np.nan, zeta)
+    # a column of two real roots does not oscillate: √(s₁s₂) and −(s₁+s₂)/(2√(s₁s₂)) are no frequency and no
+    # damping ratio of a motion (overdamped, ζ > 1, or a divergence; with several degrees of freedom the roots
+    # need not even be one mode's). It has the two roots instead, as freq lists them; its growth is the larger
+    # root (the stability is decided by it). A double root s = −ω (critical damping) is a real pair too
+    omega = np.where(real_pair, np.nan, omega)
+    zeta = np.where(real_pair, np.nan, zeta)
+    both = np.stack([np.maximum(a.real, b.real), np.minimum(a.real, b.real)], axis=-1)
+    roots = np.where(real_pair[..., None], both, np.nan)
     rank = np.argsort(np.where(np.isnan(omega), -1.0, omega), axis=1, kind="stable")
     pick = lambda x: np.take_along_axis(x, rank, axis=1)  # noqa: E731
-    return Chunk(pick(omega), pick(zeta), pick(growth), np.full((count, n), np.nan))
+    roots = np.take_along_axis(roots, rank[..., None], axis=1)
+    return Chunk(pick(omega), pick(zeta), pick(growth), np.full((count, n), np.nan), roots)
 
 
 def evaluate_chunk(system: SweepSystem, qs: np.ndarray, ps: np.ndarray, raw: bool = False) -> Chunk:
@@ -178,7 +181,8 @@ def evaluate_grid(system: SweepSystem, qs: np.ndarray, ps: np.ndarray, mapper: M
 
     tasks = [(system, qs[i : i + CHUNK], ps[i : i + CHUNK]) for i in range(0, ps.shape[0], CHUNK)]
     chunks = (mapper or _serial)(evaluate_chunk, tasks)
-    return Chunk(*(np.vstack([getattr(c, f) for c in chunks]) for f in ("omega", "zeta", "growth", "omega_squared")))
+    fields = ("omega", "zeta", "growth", "omega_squared", "roots")
+    return Chunk(*(np.concatenate([getattr(c, f) for c in chunks]) for f in fields))
 
 
 def stable_points(chunk: Chunk) -> np.ndarray:

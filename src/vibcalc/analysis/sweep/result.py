@@ -51,6 +51,7 @@ class SweepResult:
     notes: tuple[str, ...] = field(default_factory=tuple)
     floquet: FloquetGrid | None = None  # periodic coefficients: omega and zeta have no columns, growth one
     errors: np.ndarray | None = None  # (points, modes) a member's finite-element ω bounds (0: exact), else None
+    roots: np.ndarray | None = None  # (points, modes, 2) a column's two real eigenvalues s (larger first), NaN else
 
     @property
     def periodic(self) -> bool:
