@@ -417,3 +417,30 @@ def test_cli_response_plot_draws_the_printed_numbers(runner, tmp_path):
     assert term.exit_code == 0 and "amplitude" in term.stderr and "┌" not in term.stdout
     bad = runner.invoke(app, ["response", path, "--plot", str(tmp_path / "x.gif")])
     assert bad.exit_code == 2 and bad.stdout == ""
+
+
+SYMMETRIC = """
+coordinates: x1, x2
+parameters: m = 1.3, k = 7.1, c = 0.37, F0 = 1.1, w = {w}
+mass m at x1
+mass m at x2
+spring k stretch x1
+spring k stretch x2
+damper c rate x2' - x1'
+force F0*cos(w*t) on x1
+force F0*cos(w*t) on x2
+"""
+
+
+@pytest.mark.parametrize("w, lag", [(1.7, 0.0), (3.1, 180.0)])
+def test_a_phase_within_its_round_off_of_0_or_180_is_that(w, lag):
+    """Both masses forced alike move alike, so the damper between them never works: X₁ = X₂ = F₀/(k − mΩ²),
+    real, in phase below √(k/m) = 2.337 and in antiphase above. The solve leaves ~1e-15° of round-off."""
+    r = forced_response(analysis(SYMMETRIC.format(w=w)))
+    expected = 1.1 / abs(7.1 - 1.3 * w**2)
+    assert r.forcing.amplitude == pytest.approx((expected, expected), rel=1e-12)
+    assert r.forcing.phase == (lag, lag)  # exactly: 1.208e-15 was printed
+    below = np.array(r.omega) < math.sqrt(7.1 / 1.3) * (1 - 1e-6)
+    above = np.array(r.omega) > math.sqrt(7.1 / 1.3) * (1 + 1e-6)
+    for phase in r.phase:
+        assert set(np.array(phase)[below]) == {0.0} and set(np.array(phase)[above]) == {180.0}

@@ -86,22 +86,53 @@ class ForcedSystem:
                     u[k] = np.inf
         return u @ N.T
 
+    def amplitude_bounds(self, omega: Any, X: Any) -> Any:
+        """A bound on the round-off of each X̂ (``X`` from :meth:`amplitudes` at ``omega``): the solve's
+        backward error 8·n·ε‖Z‖ (the matrices' own rounding included) through κ(Z), times ‖X̂‖; (len ω,)."""
+        import numpy as np
+
+        w = np.atleast_1d(np.asarray(omega, dtype=float))
+        Z = self.stiffness[None] - w[:, None, None] ** 2 * self.mass[None] + 1j * w[:, None, None] * self.damping[None]
+        n = max(Z.shape[-1], 1)
+        with np.errstate(all="ignore"):
+            kappa = np.linalg.cond(Z) if Z.shape[-1] else np.ones(len(w))
+        size = np.max(np.abs(np.atleast_2d(X)), axis=1, initial=0.0)
+        return 8 * n * np.finfo(float).eps * np.where(np.isfinite(kappa), kappa, np.inf) * size
+
     def steady_state(self, omega: float, support: float | None = None) -> SteadyState:
         """|X̂ᵢ| and φᵢ at one frequency (and the transmissibility, given the support's amplitude)."""
-        return steady_state_of(self.amplitudes([omega])[0], omega, support)
+        X = self.amplitudes([omega])[0]
+        return steady_state_of(X, omega, support, float(self.amplitude_bounds([omega], X[None])[0]))
 
 
-def steady_state_of(X: Any, omega: float, support: float | None = None) -> SteadyState:
+def steady_state_of(X: Any, omega: float, support: float | None = None, bound: float | None = None) -> SteadyState:
     """The :class:`SteadyState` of the complex amplitudes ``X`` (one a coordinate) at ``omega``: |X̂ᵢ|, the
-    phase lags (None for a coordinate at rest: only round-off), and |X̂ᵢ|/Y given the support's Y."""
+    phase lags (None for a coordinate at rest: only round-off), and |X̂ᵢ|/Y given the support's Y.
+    ``bound``: the round-off of each X̂ (:meth:`ForcedSystem.amplitude_bounds`), below which |X̂ᵢ| is rest
+    and within which of 0 or 180° a phase is that (:func:`supported_phase`); else 1e-12 of the largest."""
     import numpy as np
 
     amplitude = tuple(float(a) for a in np.abs(X))
     largest = max(amplitude, default=0.0)
+    at_rest = max(1e-12 * largest, bound or 0.0)
     # a coordinate standing still (an absorber's main mass) has no phase, only round-off
-    phase = tuple(_phase(x) if abs(x) > 1e-12 * largest else None for x in X)
+    phase = tuple(supported_phase(x, bound or 0.0) if abs(x) > at_rest else None for x in X)
     trans = tuple(a / support for a in amplitude) if support else None
     return SteadyState(float(omega), amplitude, phase, trans)
+
+
+def supported_phase(x: complex, bound: float) -> float:
+    """The lag of ``x`` (:func:`_phase`) where ``bound`` (its round-off, < |x|) moves it; within that of 0°
+    or 180° it is that: a phase of 1.2e-15° is round-off of 0.
+
+    >>> supported_phase(1 + 1e-17j, 1e-15), supported_phase(-1 + 1e-17j, 1e-15), round(supported_phase(1j, 1e-15), 9)
+    (0.0, 180.0, -90.0)
+    """
+    lag = _phase(x)
+    spread = math.degrees(math.asin(min(1.0, bound / abs(x)))) if abs(x) > 0 else 180.0
+    if abs(lag) <= spread:
+        return 0.0
+    return 180.0 if 180.0 - abs(lag) <= spread else lag
 
 
 @dataclass(frozen=True)
@@ -360,7 +391,8 @@ def forced_response(
     omega = _grid(lo, hi, points)
     X = system.amplitudes(omega)
     amplitude = np.abs(X)
-    phase = np.vectorize(_phase, otypes=[float])(X)
+    bounds = system.amplitude_bounds(omega, X)  # a phase within its round-off of 0° or 180° is that
+    phase = np.vectorize(supported_phase, otypes=[float])(X, np.minimum(bounds[:, None], 0.5 * np.abs(X)))
     damped = bool(np.any(system.damping + system.damping.T != 0))  # dissipation, not G alone
     peaks = _peaks(system, omega, amplitude, natural, damped)
     support = None
