@@ -114,3 +114,25 @@ def test_plain_static_stretch_lines_name_their_spring(name, k):
         f"# static-stretch delta_st=0 of spring {k} stretch x",
         f"# static-stretch delta_st=0 of spring {second} stretch y",
     ]
+
+
+@pytest.mark.parametrize(
+    "option, value, listed",
+    [
+        ("--set", "g=2*I_cc", "(m, k, a, I_c); did you mean 'I_c'?"),  # the parameters before g
+        ("--set", "m=kk", "(none)"),  # m is the first: nothing before it
+        ("--about", "x=qq", "(m, k, a, I_c, g)"),
+    ],
+)
+def test_an_undefined_name_in_a_command_line_value_says_what_such_a_value_holds(runner, option, value, listed):
+    """Not the file's 'declare it in parameters:': a value on the command line cannot declare anything."""
+    from vibcalc.cli import app
+
+    result = runner.invoke(app, ["freq", str(PROBLEMS / "pulley.txt"), option, value])
+    assert result.exit_code == 2 and result.stdout == ""
+    name = value.split("=")[1].split("*")[-1]
+    column = value.split("=")[1].index(name) + 1
+    assert f"{option} {value}:1:{column}: error: undefined name '{name}'" in result.stderr
+    assert "^" in result.stderr and "Traceback" not in result.stderr  # the line with a caret, no traceback
+    assert f"hint: a {option} value is a constant expression of numbers, pi and" in result.stderr
+    assert listed in result.stderr and "declare it" not in result.stderr

@@ -42,9 +42,29 @@ def override_value(builder: Draft, name: str):
     """The value given on the command line (``--set name=text``)."""
     text = builder.overrides[name]
     source = Source(f"--set {name}={text}", text)
-    with reporting_against(builder, source, as_usage=True):
-        node = syn.parse_expression(text, source)
-        return builder.parameter_value(node, name)
+    try:
+        with reporting_against(builder, source, as_usage=True):
+            node = syn.parse_expression(text, source)
+            return builder.parameter_value(node, name)
+    except VibcalcError as exc:
+        raise value_hint(exc, builder, "--set", f"the parameters listed before {name}") from None
+
+
+def value_hint(exc: VibcalcError, builder: Draft, option: str, which: str = "the file's parameters") -> VibcalcError:
+    """``exc`` with the hint a command-line value needs for an undefined name: what such a value may hold
+    (numbers and ``which`` parameters: those read so far), not the file's 'declare it in parameters:'."""
+    if not exc.message.startswith("undefined name '"):
+        return exc
+    name = exc.message.split("'")[1]
+    known = [p.name for p in builder.parameters]
+    close = difflib.get_close_matches(name, known, n=1, cutoff=0.5)
+    exc.hint = (
+        f"a {option} value is a constant expression of numbers, pi and {which} ("
+        + (", ".join(known) or "none")
+        + ")"
+        + (f"; did you mean '{close[0]}'?" if close else "")
+    )
+    return exc
 
 
 def check_overrides(builder: Draft) -> None:
@@ -73,6 +93,9 @@ def apply_about_overrides(builder: Draft) -> None:
                 code=codes.NOT_A_COORDINATE,
             )
         source = Source(f"--about {name}={text}", text)
-        with reporting_against(builder, source, as_usage=True):
-            node = syn.parse_expression(text, source)
-            builder.about[name] = builder.about_value(node, name)
+        try:
+            with reporting_against(builder, source, as_usage=True):
+                node = syn.parse_expression(text, source)
+                builder.about[name] = builder.about_value(node, name)
+        except VibcalcError as exc:
+            raise value_hint(exc, builder, "--about") from None
