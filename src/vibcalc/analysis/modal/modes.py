@@ -125,7 +125,8 @@ def modes(
     M, K = lin.mass_matrix, lin.stiffness_matrix
     n = M.shape[0]
     roots = list(closed.roots) if closed.roots is not None else None
-    numeric = in_numbers(lin, fully_numeric)
+    # numbers whenever every symbol of M, C, G, K has a value: a forcing's w, F0 without one leave them alone
+    numeric = in_numbers(lin, fully_numeric, values)
     if not numeric:
         _check_symbolic_mass(lin, roots, source)
     if numeric:
@@ -168,11 +169,12 @@ def modes(
     return tuple(found)
 
 
-def in_numbers(lin: Linearization, fully_numeric: bool) -> bool:
+def in_numbers(lin: Linearization, fully_numeric: bool, values: dict) -> bool:
     """Whether :func:`modes` finds the modes in numbers (the closed forms only attached to them): every
-    parameter has a value, or M, C, G and K hold none without one."""
+    parameter has a value, or every symbol of M, C, G and K has one (a forcing's w without one leaves them
+    alone)."""
     matrices = (lin.mass_matrix, lin.stiffness_matrix, lin.damping_matrix, lin.gyroscopic_matrix)
-    return fully_numeric or not set().union(*(matrix.free_symbols for matrix in matrices))
+    return fully_numeric or set().union(*(matrix.free_symbols for matrix in matrices)) <= set(values)
 
 
 def _rank(mode: Mode) -> tuple:
