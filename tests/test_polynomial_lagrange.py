@@ -318,6 +318,11 @@ def test_equations_are_those_of_the_term_and_order_they_replace(text):
         patch.setattr(tidy_module, "_motion_order", tidy_module._motion_order.__wrapped__)
         patch.setattr(tidy_module, "_simplify_trig", tidy_module._simplify_trig.__wrapped__)
         patch.setattr(tidy_module, "_operations", tidy_module._operations.__wrapped__)
+        # the sums and products in sympy's order without its flattening, as sympy builds them
+        patch.setattr(tidy_module, "total", lambda terms: sp.Add(*terms))
+        patch.setattr(tidy_module, "times_motion", lambda coefficient, motion: coefficient * motion)
+        patch.setattr(tidy_module, "_expanded_product", lambda c, trig: sp.expand(c * trig))
+        patch.setattr(poly, "_same", lambda first, second: first == second)
         old = Mechanics(load(text))
         old_T, old_equations = old.energies.kinetic_energy, old.equations_of_motion
     assert sp.srepr(old_T) == sp.srepr(new_T)

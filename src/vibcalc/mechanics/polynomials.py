@@ -90,6 +90,7 @@ class Atoms:
         self.atoms: list = []
         self.number: dict = {}
         self.coordinates = tuple(coordinates)
+        self._coordinates = frozenset(self.coordinates)  # ``in`` by hash: a tuple's compares each one's class
         self.t = t
         self._partials: dict = {}
         self._rates: dict = {}
@@ -142,7 +143,7 @@ class Atoms:
         """One term c·Π atomᵖ as a sympy expression (an atom to the first power is the atom itself, as
         ``atom ** 1`` gives it, without the call: a 20-link pendulum's equations build 6,300 terms)."""
         atoms = self.atoms
-        return sp.Mul(_rational(coefficient), *[atoms[a] if p == 1 else atoms[a] ** p for a, p in monomial])
+        return product(_rational(coefficient), [atoms[a] if p == 1 else atoms[a] ** p for a, p in monomial])
 
     # derivatives
 
@@ -160,15 +161,15 @@ class Atoms:
         if atom.is_Symbol or atom is sp.pi:
             return ONE if by is None and atom == self.t else {}
         if isinstance(atom, sp.Derivative):
-            if atom.expr not in self.coordinates or atom.derivative_count > 1 + (by is not None):
+            if atom.expr not in self._coordinates or atom.derivative_count > 1 + (by is not None):
                 raise NotPolynomial(atom)
             if by is None:
                 return self.polynomial(atom.expr.diff(self.t, atom.derivative_count + 1))
-            return ONE if atom == by else {}
-        if atom in self.coordinates:
+            return ONE if _same(atom, by) else {}
+        if atom in self._coordinates:
             if by is None:
                 return self.polynomial(atom.diff(self.t))
-            return ONE if atom == by else {}
+            return ONE if _same(atom, by) else {}
         raise NotPolynomial(atom)
 
     def _argument(self, number: int) -> Polynomial:
@@ -215,6 +216,105 @@ class Atoms:
         return parts
 
 
+def product(coefficient: sp.Rational, factors: list) -> sp.Expr:
+    """``sp.Mul(coefficient, *factors)`` of a nonzero rational and powers of different atoms (each an atom
+    or an atom to a positive integer power): the same expression, without Mul's flattening. Of such factors
+    nothing combines, nothing is a number, a sum or noncommutative, and no constructor postprocessor applies
+    (sympy's registered ones are for matrix, vector and quantum expressions), so sympy's product is the
+    rational (left out when it is 1) followed by the factors in sympy's canonical order (``Basic.compare``),
+    or the one factor alone (a 20-link pendulum's equations build 6,300 such terms).
+
+    >>> x, y = sp.symbols("x y")
+    >>> product(sp.Integer(-3), [y, x**2]) == sp.Mul(-3, y, x**2), product(sp.Integer(1), [y])
+    (True, y)
+    """
+    args = sorted(factors, key=_CANONICAL) if len(factors) > 1 else list(factors)
+    if coefficient is not sp.S.One:
+        args.insert(0, coefficient)
+    if len(args) == 1:
+        return args[0]
+    return sp.Mul._from_args(args, True)
+
+
+def times_motion(coefficient: sp.Expr, motion: sp.Expr) -> sp.Expr:
+    """``coefficient * motion`` of a coefficient none of whose factors has the base of one of the powers of
+    derivatives q̇, q̈ ``motion`` is made of (or 1): the same expression, without Mul's flattening. Nothing
+    combines, so sympy's product is the coefficient's number (if any) followed by both's factors in
+    canonical order. A number, an infinite coefficient or a factor on a motion's base is sympy's product.
+
+    >>> t = sp.Symbol("t"); x = sp.Function("x")(t); c = sp.Symbol("c")
+    >>> times_motion(3 * c * sp.cos(x), x.diff(t) ** 2) == 3 * c * sp.cos(x) * x.diff(t) ** 2
+    True
+    """
+    if motion is sp.S.One:
+        return coefficient
+    split = _motion_factors(motion)
+    if split is None or coefficient.is_Number:
+        return coefficient * motion
+    moving, bases = split
+    factors = list(coefficient.args) if coefficient.is_Mul else [coefficient]
+    number = [factors.pop(0)] if factors[0].is_Number else []
+    if number and not number[0].is_finite:
+        return coefficient * motion
+    if any(f is sp.S.ComplexInfinity or f.as_base_exp()[0] in bases for f in factors):
+        return coefficient * motion
+    return sp.Mul._from_args(number + sorted(factors + moving, key=_CANONICAL), True)
+
+
+@lru_cache(maxsize=4096)
+def _motion_factors(motion: sp.Expr) -> tuple[list, frozenset] | None:
+    """A product of derivatives q̇, q̈ of undefined functions to positive integer powers as (its factors, their
+    bases); None for anything else."""
+    moving = list(motion.args) if motion.is_Mul else [motion]
+    bases = []
+    for factor in moving:
+        base, exponent = factor.as_base_exp()
+        if not (isinstance(base, sp.Derivative) and exponent.is_Integer and exponent > 0):
+            return None
+        bases.append(base)
+    return moving, frozenset(bases)
+
+
+def total(terms: list) -> sp.Expr:
+    """``sp.Add(*terms)`` of :func:`product`'s terms of different monomials (at most one of them a number): the
+    same expression without Add's flattening. No two such terms share the part beside their rational, so
+    nothing combines, and sympy's sum is the number (if any) followed by the other terms in canonical order.
+
+    >>> x, y = sp.symbols("x y")
+    >>> total([3 * y, sp.Integer(2), x**2]) == x**2 + 3 * y + 2
+    True
+    """
+    numbers = [term for term in terms if term.is_Number]
+    others = sorted((term for term in terms if not term.is_Number), key=_CANONICAL)
+    args = numbers + others
+    if len(args) <= 1:
+        return args[0] if args else sp.S.Zero
+    return sp.Add._from_args(args, True)
+
+
+def _canonical_key() -> Any:
+    from functools import cmp_to_key
+
+    from sympy.core.basic import Basic
+
+    return cmp_to_key(Basic.compare)
+
+
+_CANONICAL = _canonical_key()
+
+
+def _same(a: Any, b: Any) -> bool:
+    """``a == b`` of two expressions, their hashes first (sympy's are remembered, and equal expressions have
+    equal ones): sympy's ``==`` of two coordinates q₁(t), q₂(t) compares their classes by their sort keys,
+    17,000 times in a 20-link pendulum's derivatives.
+
+    >>> t = sp.Symbol("t")
+    >>> _same(sp.Function("a")(t), sp.Function("a")(t)), _same(sp.Function("a")(t), sp.Function("b")(t))
+    (True, False)
+    """
+    return hash(a) == hash(b) and a == b
+
+
 def trig_of(function: Any, argument: Any) -> sp.Expr:
     """``function(argument)`` (sin or cos) as sympy gives it, without its evaluation where it is known to
     leave the call alone: the argument a difference q₁(t) − q₂(t) of two coordinates (undefined functions of
@@ -227,12 +327,20 @@ def trig_of(function: Any, argument: Any) -> sp.Expr:
     >>> trig_of(sp.cos, a - b), trig_of(sp.sin, b - a)
     (cos(a(t) - b(t)), -sin(a(t) - b(t)))
     """
-    if _difference_of_coordinates(argument) and not argument.could_extract_minus_sign():
+    if difference_of_coordinates(argument) and not _minus_comes_out(argument):
         return function(argument, evaluate=False)
     return function(argument)
 
 
-def _difference_of_coordinates(argument: Any) -> bool:
+@lru_cache(maxsize=4096)
+def _minus_comes_out(difference: Any) -> bool:
+    """``difference.could_extract_minus_sign()`` of a difference of two coordinates, remembered (a pure
+    function of it; sympy compares the sort keys of ±difference, and a chain of links asks it of each pair's
+    difference four times: in T, the derivatives of its sines and cosines and the equations' sines)."""
+    return bool(difference.could_extract_minus_sign())
+
+
+def difference_of_coordinates(argument: Any) -> bool:
     """Whether ``argument`` is f(s…) − g(s…): two undefined functions of symbols, no assumptions."""
     if not (isinstance(argument, sp.Add) and len(argument.args) == 2):
         return False

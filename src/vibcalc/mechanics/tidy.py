@@ -7,7 +7,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.mechanics.polynomials import Atoms, NotPolynomial, trig_of
+from vibcalc.mechanics.polynomials import Atoms, NotPolynomial, difference_of_coordinates, times_motion, total, trig_of
 from vibcalc.runtime.deadline import Deadline, unlimited
 
 
@@ -71,11 +71,15 @@ def tidy_polynomial(polynomial: dict, atoms: Atoms, deadline: Deadline | None = 
         moving = tuple((a, p) for a, p in monomial if motion[a])
         rest = tuple((a, p) for a, p in monomial if not motion[a])
         groups.setdefault(moving, []).append(atoms.term(rest, c))
-    return _tidy_groups({atoms.term(m, 1): rest for m, rest in groups.items()}, deadline or unlimited())
+    # each group's terms are of different monomials: their sum without Add's flattening (polynomials.total)
+    groups = {atoms.term(m, 1): [total(rest)] for m, rest in groups.items()}
+    return _tidy_groups(groups, deadline or unlimited(), canonical=True)
 
 
-def _tidy_groups(groups: dict, deadline: Deadline) -> Any:
-    """Each monomial's coefficient simplified within the limits, the pieces added up."""
+def _tidy_groups(groups: dict, deadline: Deadline, canonical: bool = False) -> Any:
+    """Each monomial's coefficient simplified within the limits, the pieces added up (``canonical``: the
+    monomials products of q̇ and q̈, the coefficients free of them, of a polynomial: each piece and their sum
+    built in sympy's order without its flattening, :func:`times_motion` and :func:`total`)."""
     left = deadline.limits.tidy_total_ops
     pieces = []
     for monomial in sorted(groups, key=_motion_order):
@@ -87,7 +91,9 @@ def _tidy_groups(groups: dict, deadline: Deadline) -> Any:
                 simplified, ok = deadline.attempt(_simplify_trig, coefficient)
                 if ok and simplified is not coefficient and _operations(simplified) <= size:
                     coefficient = simplified
-        pieces.append(coefficient * monomial)
+        pieces.append(times_motion(coefficient, monomial) if canonical else coefficient * monomial)
+    if canonical and not any(piece.is_Add or piece is sp.S.Zero for piece in pieces):
+        return total(pieces)  # different monomials: no two pieces share the part beside their number
     return sp.Add(*pieces)
 
 
@@ -233,7 +239,26 @@ def _cosine_of_difference(coefficient: sp.Expr) -> sp.Expr | None:
     if f1 is f2 or c != c2 or arguments != others or len(arguments) != 2:
         return None
     a, b = sorted(arguments, key=sp.default_sort_key)
-    return sp.expand(c * trig_of(sp.cos, a - b))
+    return _expanded_product(c, trig_of(sp.cos, a - b))
+
+
+def _expanded_product(c: sp.Expr, trig: sp.Expr) -> sp.Expr:
+    """``sp.expand(c * trig)``: ``c * trig`` itself when ``c`` is a product of a rational and powers of symbols
+    and ``trig`` ±sin or ±cos of a difference of two coordinates, where expand finds nothing to do (a chain of
+    links: one for each pair of links in T and in the equations); expand's otherwise.
+
+    >>> t, k = sp.Symbol("t"), sp.Symbol("k"); a, b = sp.Function("a")(t), sp.Function("b")(t)
+    >>> _expanded_product(3 * k**2, sp.cos(a - b)) == sp.expand(3 * k**2 * sp.cos(a - b))
+    True
+    """
+    function = -trig if trig.could_extract_minus_sign() else trig
+    plain = all(
+        f.is_Rational or f.is_Symbol or (f.is_Pow and f.base.is_Symbol and f.exp.is_Integer and f.exp > 0)
+        for f in sp.Mul.make_args(c)
+    )
+    if plain and isinstance(function, (sp.sin, sp.cos)) and difference_of_coordinates(function.args[0]):
+        return c * trig
+    return sp.expand(c * trig)
 
 
 def _two_terms(coefficient: sp.Expr) -> list | None:
@@ -278,7 +303,7 @@ def _sine_or_square(coefficient: sp.Expr) -> sp.Expr | None:
     if c1 == c2:
         return sp.expand(c1 * sp.sin(x1 + y1))
     if c1 == -c2:
-        return sp.expand(c1 * trig_of(sp.sin, x1 - y1))
+        return _expanded_product(c1, trig_of(sp.sin, x1 - y1))
     return None
 
 
