@@ -26,6 +26,8 @@ from sympy.core.function import AppliedUndef
 from sympy.printing.precedence import precedence
 from sympy.printing.str import StrPrinter
 
+from vibcalc.render.term_order import ordered_terms
+
 _PENDING: ContextVar[list | None] = ContextVar("vibcalc_pending_expressions", default=None)
 _TOKEN = "\x00vibcalc-expr-{}\x00"  # a placeholder no printed expression contains
 
@@ -83,6 +85,9 @@ class _ExactPrinter(StrPrinter):
     def __init__(self, keys: dict) -> None:
         super().__init__({"order": None})
         self.keys = keys
+
+    def _as_ordered_terms(self, expr, order=None):
+        return ordered_terms(expr) if (order or self.order) is None else super()._as_ordered_terms(expr, order)
 
     def _print(self, expr, **kwargs) -> str:
         # before the printer's dispatch on the class's name: a coordinate's class is

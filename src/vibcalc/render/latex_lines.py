@@ -15,6 +15,8 @@ from collections.abc import Callable
 
 import sympy as sp
 
+from vibcalc.render.term_order import ordered_terms
+
 TEXT_WIDTH = 345.0  # pt: LaTeX's article class at 10 pt
 LINE = 290.0  # pt: what one line of a displayed formula may take (the equation's number and margins beside it)
 
@@ -188,7 +190,7 @@ def _terms(expr) -> list:
     """A sum's terms in the order sympy's LaTeX printer writes them (an ordered sum's in its own order)."""
     if type(expr).__name__ == "OrderedSum":
         return list(expr.args)
-    return list(expr.as_ordered_terms())
+    return ordered_terms(expr)
 
 
 def _signed(term) -> tuple[str, object]:

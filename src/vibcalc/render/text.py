@@ -11,6 +11,7 @@ import sympy as sp
 
 from vibcalc.numeric.digits import Shown, number
 from vibcalc.numeric.digits import in_unit as in_unit  # tx.in_unit, as the renderers and answers call it
+from vibcalc.render.term_order import ordered_terms
 
 GREEK = dict(
     zip(
@@ -119,6 +120,9 @@ def _str_printer(ascii: bool) -> Any:
     time = sp.Symbol("t")
 
     class Printer(base):  # type: ignore[misc, valid-type]
+        def _as_ordered_terms(self, expr, order=None):
+            return ordered_terms(expr) if (order or self.order) is None else super()._as_ordered_terms(expr, order)
+
         def _print_Derivative(self, e):
             field = e.expr
             if all(v == time for v in e.variables):
@@ -200,6 +204,9 @@ def _latex_printer() -> Any:
     time = sp.Symbol("t")
 
     class Printer(base):  # type: ignore[misc, valid-type]
+        def _as_ordered_terms(self, expr, order=None):
+            return ordered_terms(expr) if (order or self.order) is None else super()._as_ordered_terms(expr, order)
+
         def _print_Symbol(self, expr, style="plain"):
             name = expr.name
             several = len(name) > 1 and name.isalpha() and name.isascii() and not name.startswith("ZQX")
