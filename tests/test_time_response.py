@@ -202,3 +202,93 @@ def test_the_forcing_note_says_that_the_force_acts():
     assert any("forces act in the simulation" in note.text for note in report.notes)
     assert not any(note.kind is NoteKind.EXCITATION for note in report.notes)
     assert [note.kind for note in report.notes].count(NoteKind.FORCES_ACT) == 1
+
+
+CIRCLE = """coordinates: x, y
+parameters: m = 0.2, R = 0.8, g = 9.81
+mass m at (x, y)
+gravity g
+constraint x^2 + y^2 = R^2
+"""
+
+CRANK = """coordinates: theta, x
+parameters: m = 1, r = 0.3, Ls = 0.5, M = 2, k = 200, x0 = 0.4, g = 9.81
+point A = (r*sin(theta), -r*cos(theta))
+body m, rod_end(m, r) - m*r^2/4 at A/2 angle theta
+mass M at (x, 0)
+spring k stretch x - x0
+gravity g
+constraint (x - A.x)^2 + A.y^2 = Ls^2
+about theta = 0, x = 0.4
+"""
+
+
+def test_a_given_coordinate_is_held_and_the_other_solved_from_the_constraint():
+    # the bead on x² + y² = R² is a pendulum of length R: φ'' = −(g/R) sin φ, x = R sin φ, y = −R cos φ
+    R, g = 0.8, 9.81
+    result = time_response(load(CIRCLE), until=1.0, every=0.05, initial=("x=0.1",)).time_response
+    assert result.initial_positions == (0.1, pytest.approx(-math.sqrt(R**2 - 0.1**2), rel=1e-14, abs=0))
+    assert "moved" not in result.start and "y" in result.start
+    phi0 = math.asin(0.1 / R)
+    truth = solve_ivp(
+        lambda t, y: [y[1], -(g / R) * math.sin(y[0])],
+        (0, 1.0),
+        [phi0, 0.0],
+        t_eval=result.times,
+        rtol=1e-11,
+        atol=1e-13,
+    )
+    np.testing.assert_allclose(_column(result, "x"), R * np.sin(truth.y[0]), atol=1e-7)
+    np.testing.assert_allclose(_column(result, "y"), -R * np.cos(truth.y[0]), atol=1e-7)
+
+
+def test_a_given_velocity_is_held_and_the_others_solved_from_the_constraint():
+    R, g = 0.8, 9.81
+    result = time_response(load(CIRCLE), until=0.5, every=0.05, initial=("x=0.1", "x'=0.3")).time_response
+    y0 = -math.sqrt(R**2 - 0.1**2)
+    assert result.initial_velocities == (0.3, pytest.approx(-0.1 * 0.3 / y0, rel=1e-13))  # x x' + y y' = 0
+    phi0 = math.asin(0.1 / R)
+    truth = solve_ivp(
+        lambda t, y: [y[1], -(g / R) * math.sin(y[0])],
+        (0, 0.5),
+        [phi0, 0.3 / (R * math.cos(phi0))],
+        t_eval=result.times,
+        rtol=1e-11,
+        atol=1e-13,
+    )
+    np.testing.assert_allclose(_column(result, "x"), R * np.sin(truth.y[0]), atol=1e-7)
+
+
+def test_the_crank_slider_starts_at_the_given_angle():
+    # one degree of freedom θ, x(θ) = r sin θ + √(Ls² − r² cos² θ) (the branch of the equilibrium, x = 0.4):
+    # T = ½ (m r²/3 + M x_θ²) θ'², V = ½ k (x − x0)² − m g (r/2) cos θ
+    import sympy as sp
+
+    m, r, Ls, M, k, x0, g = 1.0, 0.3, 0.5, 2.0, 200.0, 0.4, 9.81
+    th = sp.Symbol("th")
+    xs = r * sp.sin(th) + sp.sqrt(Ls**2 - r**2 * sp.cos(th) ** 2)
+    x_of, x1, x2 = (sp.lambdify(th, e) for e in (xs, xs.diff(th), xs.diff(th, 2)))
+
+    def rhs(t, y):
+        a, w = y
+        inertia = m * r**2 / 3 + M * x1(a) ** 2
+        force = M * x1(a) * x2(a) * w**2 + k * (x_of(a) - x0) * x1(a) + m * g * r / 2 * math.sin(a)
+        return [w, -force / inertia]
+
+    result = time_response(load(CRANK), until=1.0, every=0.05, initial=("theta=0.5",)).time_response
+    assert result.initial_positions[0] == 0.5
+    assert result.initial_positions[1] == pytest.approx(0.5688998863, abs=1e-10)
+    assert result.initial_positions[1] == pytest.approx(x_of(0.5), rel=1e-14)
+    truth = solve_ivp(rhs, (0, 1.0), [0.5, 0.0], t_eval=result.times, rtol=1e-11, atol=1e-13)
+    np.testing.assert_allclose(_column(result, "theta"), truth.y[0], atol=1e-6)
+    np.testing.assert_allclose(_column(result, "x"), [x_of(a) for a in truth.y[0]], atol=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("initial", "words"),
+    [(("x=0.9",), "x=0.9"), (("x=0.1", "y=0.1"), "x=0.1, y=0.1"), (("x=0.1", "x'=1", "y'=1"), "x'=1, y'=1")],
+)
+def test_a_start_off_the_constraints_is_refused_and_nothing_given_is_moved(initial, words):
+    with pytest.raises(PhysicsError, match="--initial") as caught:
+        time_response(load(CIRCLE), until=1.0, initial=initial)
+    assert words in str(caught.value) and "constraint" in str(caught.value)

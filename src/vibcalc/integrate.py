@@ -237,19 +237,45 @@ def _stacked_rates(t, q, v, A: sp.Matrix, b: sp.Matrix, n: int) -> Callable[...,
     return rates
 
 
-def project_onto_constraints(sim: Simulation, q0):
+def project_onto_constraints(sim: Simulation, q0, held: tuple[int, ...] = ()):
+    """``q0`` moved onto the implicit constraints g(q) = 0 by Newton's method (the least change each step),
+    the coordinates ``held`` (indices) kept as they are; None when that finds no point on the constraints
+    (the held values leave none, or none near ``q0``)."""
     import numpy as np
 
     constraints, jacobian = sim.constraints, sim.constraint_jacobian
     assert constraints is not None and jacobian is not None
     q = np.array(q0, dtype=np.float64)
+    free = [i for i in range(len(q)) if i not in held]
     for _ in range(50):
         g = np.atleast_1d(np.asarray(constraints(q), dtype=np.float64))
         if np.max(np.abs(g)) < 1e-14:
+            return q
+        if not free:
             break
-        J = np.atleast_2d(np.asarray(jacobian(q), dtype=np.float64))
-        q = q - J.T @ np.linalg.solve(J @ J.T, g)
-    return q
+        J = np.atleast_2d(np.asarray(jacobian(q), dtype=np.float64))[:, free]
+        if len(free) == len(q):
+            q = q - J.T @ np.linalg.solve(J @ J.T, g)
+        else:  # the least change of the free coordinates (least squares when they cannot meet every constraint)
+            q[free] = q[free] - np.linalg.lstsq(J, g, rcond=None)[0]
+    g = np.atleast_1d(np.asarray(constraints(q), dtype=np.float64))
+    scale = 1.0 + float(np.max(np.abs(q))) ** 2
+    return q if np.all(np.isfinite(q)) and np.max(np.abs(g)) <= 1e-12 * scale else None
+
+
+def velocities_along_constraints(sim: Simulation, q, v0, held: tuple[int, ...] = ()):
+    """``v0`` made tangent to the constraints at ``q`` (J v = 0) by the least change of the velocities not
+    ``held``; None when no such change exists (the held velocities leave the constraints)."""
+    import numpy as np
+
+    assert sim.constraint_jacobian is not None
+    J = np.atleast_2d(np.asarray(sim.constraint_jacobian(q), dtype=np.float64))
+    v = np.array(v0, dtype=np.float64)
+    free = [i for i in range(len(v)) if i not in held]
+    if free:
+        v[free] = v[free] - np.linalg.lstsq(J[:, free], J @ v, rcond=None)[0]
+    scale = float(np.max(np.abs(J), initial=0.0)) * (1.0 + float(np.max(np.abs(v), initial=0.0)))
+    return v if np.max(np.abs(J @ v), initial=0.0) <= 1e-12 * max(scale, 1e-300) else None
 
 
 def crossings(solution, k, offset, t_end, samples):

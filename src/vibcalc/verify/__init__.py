@@ -93,7 +93,10 @@ def _plan(sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0, 
     q0 = q_eq + amplitude * state[:n]
     v0 = amplitude * state[n:]
     if sim.constraints is not None:
-        q0 = _project_onto_constraints(sim, q0)
+        placed = _project_onto_constraints(sim, q0)
+        if placed is None:
+            return unsimulated(mode, "omega_d", mode.omega_d, passed=False, detail="no start on the constraints")
+        q0 = placed
     y0 = np.concatenate([q0, v0])
     k = int(np.argmax(np.abs(state[:n])))
 

@@ -69,7 +69,8 @@ def simulate(
             "-i",
             metavar="COORD=VALUE",
             help="Start value of a coordinate (theta=0.1) or of its velocity (theta'=0.5), a number; "
-            "the others start at the equilibrium at rest (repeatable). Default: the equilibrium "
+            "the others start at the equilibrium at rest, or are solved from an implicit constraint with the given "
+            "ones held (repeatable). Default: the equilibrium "
             "displaced along the first mode by --amplitude. A member: mode2=0.01 (a mode's shape) or "
             "w(L/2)=0.01 (a displacement at a point).",
         ),
