@@ -37,14 +37,15 @@ def peak_rows(text: str, points: int | None = None) -> tuple:
     return tables["peaks"].rows
 
 
-def check_row(row, omega: float, amplitude: float, phase: float) -> None:
-    """Every printed digit of one peak row right, and not a vacuous few of them: ω to 9 digits at least."""
+def check_row(row, omega: float, amplitude: float, phase: float | None, least: int = 9) -> None:
+    """Every printed digit of one peak row right, and not a vacuous few of them: ω to ``least`` digits at
+    least (a phase None: not checked)."""
     name, _, w, f, a, p, _ = row
     assert right(w, omega), (name, w, omega)
     assert right(f, omega / (2 * math.pi)), (name, f, omega / (2 * math.pi))
     assert right(a, amplitude), (name, a, amplitude)
-    assert right_angle(p, phase), (name, p, phase)
-    assert w.digits >= 9 and a.digits >= 9 and p.digits >= 9, row
+    assert phase is None or right_angle(p, phase), (name, p, phase)
+    assert w.digits >= least and a.digits >= least and (phase is None or p.digits >= least), row
 
 
 def exact_peak(M, C, K, F, j: int, start: float) -> tuple[float, float, float]:
@@ -84,7 +85,8 @@ def test_one_dof_peak_against_the_closed_forms():
 
 def test_tuned_mass_damper_peaks_against_an_mpmath_solve():
     rows = peak_rows(TMD)
-    assert [(r[0], r[1]) for r in rows] == [("x", "resonance"), ("x", "resonance"), ("xa", "resonance")]
+    kinds = [(r[0], r[1]) for r in rows]  # x's dip between its two equal peaks is a minimum, checked too
+    assert kinds == [("x", "resonance"), ("x", "minimum"), ("x", "resonance"), ("xa", "resonance")], kinds
     for row in rows:
         j = ("x", "xa").index(row[0])
         check_row(row, *exact_peak(*tmd_matrices(), j, float(row[2])))
@@ -138,3 +140,59 @@ def test_the_json_keeps_every_digit_and_bounds_that_hold_the_truth():
         assert 0 < p["omega_error_rad_s"] < 1e-9 * omega and abs(p["omega_rad_s"] - omega) <= p["omega_error_rad_s"]
         assert 0 < p["amplitude_error"] < 1e-9 * amplitude and abs(p["amplitude"] - amplitude) <= p["amplitude_error"]
         assert 0 < p["phase_error_deg"] < 1e-7 and abs(p["phase_deg"] - phase) <= p["phase_error_deg"]
+
+
+NEWFOUND = """coordinates: x1, x2
+parameters: m1 = 10, m2 = 1, k1 = 4000, k2 = 350, c2 = 3, F0 = 50, w = 19
+mass m1 at x1
+mass m2 at x2
+spring k1 stretch x1
+spring k2 stretch x2 - x1
+damper c2 rate x2' - x1'
+force F0*cos(w*t) on x1
+"""
+
+
+def newfound_matrices(c2):
+    c2 = mp.mpf(c2)
+    return [[10, 0], [0, 1]], [[c2, -c2], [-c2, c2]], [[4350, -350], [-350, 350]], [50, 0]
+
+
+@pytest.mark.parametrize("c2", ["3", "0.3"])
+def test_a_damped_minimum_is_listed_beside_the_maxima(c2):
+    # a new user's absorber: x1's dip near √(k2/m2) and x2's between the modes were left out once damped
+    rows = peak_rows(NEWFOUND.replace("c2 = 3", f"c2 = {c2}"))
+    kinds = [(r[0], r[1]) for r in rows]
+    assert kinds == [
+        ("x1", "resonance"),
+        ("x1", "minimum"),
+        ("x1", "resonance"),
+        ("x2", "resonance"),
+        ("x2", "minimum"),
+        ("x2", "resonance"),
+    ], kinds
+    for row in rows:  # c2 = 0.3: x1's first resonance lag to 8 digits
+        check_row(row, *exact_peak(*newfound_matrices(c2), ("x1", "x2").index(row[0]), float(row[2])), least=8)
+
+
+def test_undamped_the_zero_is_an_anti_resonance_and_the_dip_between_poles_a_minimum():
+    rows = peak_rows(NEWFOUND.replace("c2 = 3", "c2 = 0"))
+    found = [(r[0], r[1]) for r in rows if r[1] != "resonance"]
+    assert found == [("x1", "anti-resonance"), ("x2", "minimum")], found
+    for row in rows:
+        name, kind, w, f, a, p, _ = row
+        if kind == "anti-resonance":  # X1 ∝ k2 − m2 ω² = 0 at √350
+            assert right(w, math.sqrt(350.0)) and w.digits >= 9 and a == 0.0 and p is None, row
+        elif kind == "minimum":  # X2 real there: a lag of 180° exactly, which the tables leave out ("-")
+            omega, amplitude, _ = exact_peak(*newfound_matrices(0), 1, float(w))
+            check_row(row, omega, amplitude, None)
+
+
+def test_the_json_lists_the_minima_with_bounds_that_hold_the_truth():
+    peaks = answer(NEWFOUND).sections("rad/s")["response"]["peaks"]
+    minima = [p for p in peaks if p["kind"] == "minimum"]
+    assert [p["coordinate"] for p in minima] == ["x1", "x2"]
+    for p in minima:
+        omega, amplitude, _ = exact_peak(*newfound_matrices(3), ("x1", "x2").index(p["coordinate"]), p["omega_rad_s"])
+        assert 0 < p["omega_error_rad_s"] < 1e-9 * omega and abs(p["omega_rad_s"] - omega) <= p["omega_error_rad_s"]
+        assert 0 < p["amplitude_error"] < 1e-9 * amplitude and abs(p["amplitude"] - amplitude) <= p["amplitude_error"]

@@ -210,7 +210,7 @@ def response_blocks(result) -> list:
     blocks.append(
         Table(
             "peaks",
-            "resonances and anti-resonances (refined)",
+            "resonances, anti-resonances and minima (refined)",
             (
                 Column("coordinate", "coordinate"),
                 Column("kind", "kind"),

@@ -34,7 +34,7 @@ class Peak:
     """A resonance (local maximum of one coordinate's amplitude) or anti-resonance (minimum), refined."""
 
     coordinate: str
-    kind: str  # resonance, anti-resonance
+    kind: str  # resonance, anti-resonance (a minimum of amplitude 0), minimum, peak
     omega: float  # rad/s
     amplitude: float  # inf: an undamped resonance
     phase: float | None  # degrees (None where the amplitude is unbounded, or 0)
@@ -232,7 +232,7 @@ def extremum_near(system: Any, j: int, omega: float, sign: float, reach: float =
 def _located(system: ForcedSystem, omega: Any, amplitude: Any, natural: tuple, damped: bool) -> list[Peak]:
     """Each coordinate's extrema where the slope of |Xⱼ|² changes sign on the grid or beside a natural
     frequency, located to full precision with their bounds (:mod:`vibcalc.analysis.response.peaks`): the
-    maxima when damped, the minima below half the grid's amplitude either side (an anti-resonance)."""
+    maxima when damped, and every minimum (an anti-resonance where the amplitude is 0 within its bound)."""
     import numpy as np
 
     from vibcalc.analysis.response.peaks import brackets, locate
@@ -246,12 +246,9 @@ def _located(system: ForcedSystem, omega: Any, amplitude: Any, natural: tuple, d
             if maximum and not damped:
                 continue  # undamped, the slope changes sign across ω_n's pole: the natural frequency is the caller's
             at = locate(system, j, lo, hi, maximum)
-            if not maximum:
-                k = int(np.searchsorted(omega, at.omega))  # the grid's points either side of the minimum
-                beside = [float(a[i]) for i in (k - 1, k) if 0 <= i < len(omega)]
-                if not at.amplitude < 0.5 * max(beside, default=0.0):
-                    continue
-            kind = "resonance" if maximum else "anti-resonance"
+            # a minimum of amplitude 0 within its bound is an anti-resonance (the coordinate stands still),
+            # any other a minimum (damped, or between two poles undamped)
+            kind = "resonance" if maximum else "anti-resonance" if at.amplitude == 0.0 else "minimum"
             bounds = (at.omega_error, at.amplitude_error, at.phase_error)
             out.append(Peak(system.coordinates[j], kind, at.omega, at.amplitude, at.phase, *bounds))
     return out

@@ -150,9 +150,9 @@ def response(
 
     The excitation is the file's: 'force F0*cos(w*t) on x', 'force (F0*cos(w*t), 0) at P', or a support
     moving as 'point S = (Y*cos(w*t), 0)' (base excitation, with the transmissibility). w, the parameter
-    multiplying t, is swept; each resonance and anti-resonance is located to full precision (whatever
-    --points, which only decides which are found) and printed to the digits its error bound supports, and
-    the steady state at the file's own w is given when w has a value.
+    multiplying t, is swept; each resonance, anti-resonance (amplitude 0) and other minimum is located to
+    full precision (whatever --points, which only decides which are found) and printed to the digits its
+    error bound supports, and the steady state at the file's own w is given when w has a value.
     """
     if start is not None and stop is not None and start >= stop:
         raise typer.BadParameter(f"--from {start:g} must be below --to {stop:g}", param_hint="--from/--to")
