@@ -262,3 +262,37 @@ def test_the_static_equations_in_numbers_are_the_hand_built_gradient(links):
         np.testing.assert_allclose(f, weight * np.sin(u), rtol=1e-13, atol=1e-13 * weight.max())
         np.testing.assert_allclose(system.jac(u), np.diag(weight * np.cos(u)), rtol=1e-13, atol=1e-13 * weight.max())
         assert f.tobytes() == np.asarray(lambdified(u), dtype=float).tobytes()
+
+
+BEAD = """coordinates: x, y
+parameters: m = 1, R = 1, g = 9.81, k = 20, l0 = 0.5
+mass m at (x, y)
+spring k between (2, 0) and (x, y) length l0
+gravity g
+constraint x^2 + y^2 = R^2
+"""
+
+
+def test_an_equilibriums_printed_digits_are_the_truths_never_rounded_twice():
+    # x = cos φ, y = sin φ: dV/dφ = 0 for V = ½ k (√((x − 2)² + y²) − l0)² + m g y, by mpmath at 30 digits
+    import re
+
+    import mpmath as mp
+
+    from vibcalc.render import RenderOptions, render
+
+    text = render(answers.frequencies(load(BEAD)), "plain", RenderOptions())
+    printed = re.findall(r"^# (?:other-)?equilibrium x=(\S+) y=(\S+)", text, re.M)
+    assert len(printed) == 2, text
+    with mp.workdps(30):
+
+        def V(phi):
+            x, y = mp.cos(phi), mp.sin(phi)
+            return 10 * (mp.sqrt((x - 2) ** 2 + y**2) - mp.mpf("0.5")) ** 2 + mp.mpf("9.81") * y
+
+        for xs, ys in printed:
+            phi = mp.findroot(lambda p: mp.diff(V, p), mp.atan2(mp.mpf(ys), mp.mpf(xs)))
+            for shown, truth in ((xs, mp.cos(phi)), (ys, mp.sin(phi))):
+                digits = len(shown.lstrip("-0.").replace(".", ""))
+                assert digits >= 13, shown
+                assert mp.mpf(shown) == mp.mpf(mp.nstr(truth, digits, strip_zeros=False)), (shown, truth)

@@ -139,7 +139,10 @@ def equilibria(statics) -> list[Statement]:
     for eq in ordered:
         # a statement, not a question: Eq's check whether a name equals its value (≈ 0.2 ms each, 320 of them for a
         # 10-link pendulum's 32 equilibria) could only ever turn one into True or False
-        formulas = tuple(sp.Eq(sp.Symbol(name), value, evaluate=False) for name, value in eq.named().items())
+        formulas = tuple(
+            sp.Eq(sp.Symbol(str(q)), _supported(value, eq.errors.get(q)), evaluate=False)
+            for q, value in eq.values.items()
+        )
         if eq.chosen:
             words = eq.stability
             if eq.stability == "conditional" and eq.condition is not None:  # the condition, where it is known
@@ -150,6 +153,23 @@ def equilibria(statics) -> list[Statement]:
         else:
             out.append(Statement("other-equilibrium", "other equilibrium", formulas, eq.stability, muted=True))
     return out
+
+
+def _supported(value, error: float | None):
+    """A numeric root's ``value`` (a float) printed to the digits its ``error`` bound supports (at most 15),
+    never the double rounded again to sympy's 15: the root 0.9176537565060614947… (the double
+    0.91765375650606151) is 0.91765375650606, not 0.917653756506062. Anything else as it is."""
+    import sympy as sp
+
+    from vibcalc.numeric.digits import shown_digits
+
+    if error is None or not isinstance(value, sp.Float) or value == 0:
+        return value
+    x = float(value)
+    if not math.isfinite(error) or error >= abs(x):
+        return value  # no digit is sure: the number as found (the search's own tolerance)
+    digits = shown_digits(abs(x), error, most=15)
+    return sp.Float(f"{x:.{digits}g}", digits)
 
 
 def unstable_closed_form(mode) -> Any:

@@ -21,6 +21,7 @@ only this search uses.
 
 from __future__ import annotations
 
+import math
 from dataclasses import field
 from typing import Any
 
@@ -171,6 +172,22 @@ def matching_equilibrium(system: NumericStatics, symbolic: list[Equilibrium], u:
     return None
 
 
+def root_errors(system: NumericStatics, u: Any) -> list[float]:
+    """A bound on each entry of the float root ``u``: twice Newton's next correction J⁻¹f(u) (the root of
+    the equations in floats is that far), plus four units in the last place of the entry (its own
+    rounding and the equations'); inf where J is singular there."""
+    import numpy as np
+
+    x = np.asarray(u, dtype=float)
+    with np.errstate(all="ignore"):
+        f = np.asarray(system.f(x), dtype=float).ravel()
+        J = np.atleast_2d(np.asarray(system.jac(x), dtype=float))
+    if not (np.all(np.isfinite(f)) and np.all(np.isfinite(J))) or np.linalg.matrix_rank(J) < len(x):
+        return [math.inf] * len(x)
+    step = np.linalg.lstsq(J, f, rcond=None)[0]
+    return [2 * abs(float(d)) + 4 * math.ulp(float(v)) for d, v in zip(step, x)]
+
+
 def snap_root(ctx: EquilibriumContext, system: NumericStatics, u: Any, start: dict) -> Equilibrium:
     """The numeric root, with coordinates that are 0, the start's value or a multiple of π/2 made exact."""
     forms = ctx.forms
@@ -198,7 +215,9 @@ def snap_root(ctx: EquilibriumContext, system: NumericStatics, u: Any, start: di
             exact = False
     if not exact:
         lam = {l_: sp.Float(float(x), 15) for l_, x in zip(forms.lam, u[system.n :])}
-        return Equilibrium(values, lam, how="numeric")
+        errors = root_errors(system, u)
+        bounds = {q: errors[i] for i, q in enumerate(forms.q) if isinstance(values[q], sp.Float)}
+        return Equilibrium(values, lam, how="numeric", errors=bounds)
     if forms.lam:
         multipliers = multipliers_at(ctx, values)
         if multipliers is None:

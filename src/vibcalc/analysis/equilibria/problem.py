@@ -35,6 +35,7 @@ class Equilibrium:
     chosen: bool = False
     how: str = ""  # symbolic, numeric, linear, start
     condition: Any = None  # when "conditional": the parameters' condition for stability (a sympy relation)
+    errors: dict = field(default_factory=dict)  # coordinate symbol -> a bound on a numeric root's value
 
     def named(self) -> dict:
         """The coordinate values by name."""
