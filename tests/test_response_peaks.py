@@ -183,9 +183,8 @@ def test_undamped_the_zero_is_an_anti_resonance_and_the_dip_between_poles_a_mini
         name, kind, w, f, a, p, _ = row
         if kind == "anti-resonance":  # X1 ∝ k2 − m2 ω² = 0 at √350
             assert right(w, math.sqrt(350.0)) and w.digits >= 9 and a == 0.0 and p is None, row
-        elif kind == "minimum":  # X2 real there: a lag of 180° exactly, which the tables leave out ("-")
-            omega, amplitude, _ = exact_peak(*newfound_matrices(0), 1, float(w))
-            check_row(row, omega, amplitude, None)
+        elif kind == "minimum":  # X2 real there: a lag of ±180° exactly (one lag), printed 180
+            check_row(row, *exact_peak(*newfound_matrices(0), 1, float(w)))
 
 
 def test_the_json_lists_the_minima_with_bounds_that_hold_the_truth():

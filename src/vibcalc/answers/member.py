@@ -62,11 +62,17 @@ def rounded_angle(value, error: float):
 
     >>> rounded_angle(174.4502, 0.004), rounded_angle(174.4502, 0.04), rounded_angle(174.4502, 0.83)
     (174.45, 174.0, None)
+    >>> rounded_angle(-179.99999999, 2e-8), rounded_angle(179.6, 0.5)  # ±180 is one lag
+    (180.0, None)
     """
     if not isinstance(value, float) or not math.isfinite(value):
         return value
-    if not math.isfinite(error) or abs(value) + error > 180.0:  # unknown, or it may wrap to the other side
+    if not math.isfinite(error):
         return None
+    if abs(value) + error > 180.0:  # it may wrap to the other side: ±180 is one lag, 180 where both round there
+        if 180.0 - abs(value) > error:
+            return None
+        value = abs(value)
     places = 10 - len(str(int(abs(value))))  # at most 10 digits, as rounded()
     decimals = min(places, max(0, math.floor(-math.log10(2 * error)))) if error > 0 else places
     while decimals >= 0 and round(value - error, decimals) != round(value + error, decimals):
