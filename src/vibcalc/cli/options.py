@@ -83,7 +83,8 @@ QuietOpt = Annotated[
         "-q",
         help="Only the numbers: one frequency a line, unsigned (|s| of a damped pair). A mode that does not "
         "oscillate prints its real eigenvalue s with its sign always written: +σ grows (unstable), -|s| decays "
-        "(overdamped); a mode without a number prints nan. With several files, each file's numbers follow a "
+        "(overdamped); a mode known only in closed form (no values) prints its formula, sqrt(k/m); a mode without "
+        "a number or a formula prints nan. With several files, each file's numbers follow a "
         "line '# FILE'.",
     ),
 ]
