@@ -167,8 +167,12 @@ def verification(
         refuse_several_members(problem, "verify")
         return member_verification(problem, amplitude, periods, tolerance, deadline)
     frequencies, analysis = analysed(problem, deadline=deadline)
-    # the free vibration is simulated: a forcing's w and F0 need no value (Maggi's equations: every one)
-    needed = None if problem.velocity_constraints else free_parameters(analysis.mech)
+    # the free vibration is simulated: a forcing's w and F0 need no value (Maggi's equations: every one); with
+    # every value given nothing can be missing, so the symbolic equations are not formed just to say so
+    if problem.fully_numeric or problem.velocity_constraints:
+        needed = None
+    else:
+        needed = free_parameters(analysis.mech)
     require_values(problem, "verify simulates", needed)
     checks: list = []
     said: tuple = ()
