@@ -436,21 +436,25 @@ def test_timeout_is_documented_with_its_default(runner, command):
     assert runner.invoke(app, [command, PULLEY, "--timeout", "0"]).exit_code == 2
 
 
-def test_timeout_reaches_a_core_that_takes_it(runner, monkeypatch):
+@pytest.mark.parametrize(
+    ("question", "options"), [("frequencies", ["--format", "plain"]), ("frequency_numbers", ["-q"])]
+)
+def test_timeout_reaches_a_core_that_takes_it(runner, monkeypatch, question, options):
+    """The file's one deadline reaches the core, whichever question the command asks (-q: its own)."""
     from vibcalc import answers as core
 
     seen = {}
-    original = core.frequencies
+    original = getattr(core, question)
 
-    def frequencies(problem, deadline=None):  # the file's one deadline, from its parse on
+    def asked(problem, deadline=None):  # the file's one deadline, from its parse on
         seen["seconds"] = deadline.seconds
         return original(problem, deadline=deadline)
 
-    monkeypatch.setattr(core, "frequencies", frequencies)
-    result = runner.invoke(app, ["freq", PULLEY, "-q", "--timeout", "7.5"])
+    monkeypatch.setattr(core, question, asked)
+    result = runner.invoke(app, ["freq", PULLEY, *options, "--timeout", "7.5"])
     assert result.exit_code == 0
     assert seen == {"seconds": 7.5}
-    assert float(result.stdout) == pytest.approx(14.142135623730951)
+    assert "14.14213562" in result.stdout
 
 
 def test_every_error_in_a_batch_names_its_file(runner, monkeypatch, tmp_path):
@@ -463,6 +467,7 @@ def test_every_error_in_a_batch_names_its_file(runner, monkeypatch, tmp_path):
     second = tmp_path / "second.txt"
     second.write_text(open(PULLEY, encoding="utf-8").read(), encoding="utf-8")
     monkeypatch.setattr(core, "frequencies", frequencies)
+    monkeypatch.setattr(core, "frequency_numbers", frequencies)  # -q's own question
     result = runner.invoke(app, ["freq", PULLEY, str(second), "-q"])
     assert result.exit_code == 1
     errors = [line for line in result.stderr.splitlines() if "error:" in line]
