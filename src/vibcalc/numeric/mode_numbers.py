@@ -132,6 +132,7 @@ def complex_shape(vector: np.ndarray) -> np.ndarray | None:
     if vector[k] == 0:
         return None
     scaled = vector / vector[k]
+    scaled[k] = 1.0  # the reference entry exactly: a complex quotient z/z can round to 1 ± 1e-16i
     return scaled if float(np.max(np.abs(scaled.imag))) > 1e-9 else None
 
 
