@@ -10,9 +10,11 @@ import math
 import subprocess
 import sys
 
+import mpmath as mp
 import numpy as np
 import pytest
 from conftest import load
+from typer.testing import CliRunner
 
 from vibcalc import answers
 from vibcalc.analysis.equilibria import newton
@@ -296,3 +298,38 @@ def test_an_equilibriums_printed_digits_are_the_truths_never_rounded_twice():
                 digits = len(shown.lstrip("-0.").replace(".", ""))
                 assert digits >= 13, shown
                 assert mp.mpf(shown) == mp.mpf(mp.nstr(truth, digits, strip_zeros=False)), (shown, truth)
+
+
+# the static stretch at an equilibrium found in numbers: a number, not the search's float beside the
+# parameters' symbols (1.15298958103521 - l₀), against the equilibrium solved in mpmath
+def _stretch_truth() -> mp.mpf:
+    """The bead at (cos φ, sin φ): V = m g sin φ + k (d − l₀)²/2, d the distance to (2, 0); the stable root of
+    dV/dφ near φ = −0.41 (x ≈ 0.918, y ≈ −0.397), its stretch d − l₀."""
+    mp.mp.dps = 40
+    m, g, k, l0 = mp.mpf(1), mp.mpf("9.81"), mp.mpf(20), mp.mpf("0.5")
+
+    def distance(phi):
+        return mp.sqrt((mp.cos(phi) - 2) ** 2 + mp.sin(phi) ** 2)
+
+    def potential(phi):
+        return m * g * mp.sin(phi) + k * (distance(phi) - l0) ** 2 / 2
+
+    phi = mp.findroot(lambda p: mp.diff(potential, p), mp.mpf("-0.41"))
+    assert mp.diff(potential, phi, 2) > 0  # the stable one
+    return distance(phi) - l0
+
+
+def test_stretch_at_a_numeric_equilibrium_is_a_number(tmp_path):
+    path = tmp_path / "bead.txt"
+    path.write_text(BEAD, encoding="utf-8")
+    truth = _stretch_truth()
+    plain = CliRunner().invoke(app, ["freq", "--format", "plain", str(path)])
+    assert plain.exit_code == 0, plain.output
+    line = next(ln for ln in plain.stdout.splitlines() if ln.startswith("# static-stretch"))
+    shown = line.split()[2].removeprefix("delta_st=")
+    assert "l" not in shown, line  # no symbol left beside the number
+    assert abs(mp.mpf(shown) - truth) < mp.mpf(10) ** (-(len(shown.split(".")[1]) - 1)), (shown, truth)
+    data = json.loads(CliRunner().invoke(app, ["freq", "--json", str(path)]).stdout)
+    (deflection,) = data["static_deflections"]
+    assert abs(deflection["value"] - float(truth)) < 1e-12
+    assert "l0" not in deflection["expr"]
