@@ -66,9 +66,10 @@ def test_the_memory_limit_leaves_room_for_an_ordinary_run():
 @pytest.mark.parametrize(
     "text, expected",
     [
-        # V = -2 x^2, m = 1: x'' = 4 x, so x grows as e^(2t); -q prints -2 (omega^2 = -s^2, s = 2)
-        ("coordinates: x\nmass 1 at x\npotential -2*x^2\n", "-2.0"),
-        ("coordinates: x\nparameters: m, a\nmass m at x\npotential -a*x^2\n", "-sqrt(2*a/m)"),
+        # V = -2 x^2, m = 1: x'' = 4 x, so x grows as e^(2t); -q prints the real eigenvalue s = +2 with its sign
+        # written (omega^2 = -s^2), so that it reads neither as a frequency nor as a decay
+        ("coordinates: x\nmass 1 at x\npotential -2*x^2\n", "+2.0"),
+        ("coordinates: x\nparameters: m, a\nmass m at x\npotential -a*x^2\n", "+sqrt(2*a/m)"),
     ],
 )
 def test_quiet_prints_a_signed_number_for_an_unstable_mode(text, expected):
