@@ -168,7 +168,7 @@ def has_time_forcing(mech: Any) -> bool:
 def _start(modes: tuple, analysis: Any, sim: Any, q_eq, given: tuple[dict, dict], amplitude: float):
     import numpy as np
 
-    from vibcalc.integrate import project_onto_constraints, velocities_along_constraints
+    from vibcalc.integrate import held_on_constraints, project_onto_constraints, velocities_along_constraints
 
     names = list(analysis.forms.names)
     n = len(names)
@@ -205,7 +205,7 @@ def _start(modes: tuple, analysis: Any, sim: Any, q_eq, given: tuple[dict, dict]
             v0[c] = float(rate(q0, v0))
             words += f"; {analysis.steady.cyclic}' = {v0[c]:.6g} from the steady motion's momentum"
     if sim.constraints is not None and (positions or velocities):
-        q0, v0 = _held_on_constraints(analysis, sim, q0, v0, given)
+        q0, v0 = held_on_constraints(analysis, sim, q0, v0, given)
         rest = [name for name in names if name not in positions]
         if rest:
             solved = ", ".join(f"{name} = {q0[names.index(name)]:.10g}" for name in rest)
@@ -222,47 +222,6 @@ def _start(modes: tuple, analysis: Any, sim: Any, q_eq, given: tuple[dict, dict]
         v0 = velocities_along_constraints(sim, q0, v0)
         words += " (moved onto the constraints)"
     return q0, v0, words
-
-
-def _held_on_constraints(analysis: Any, sim: Any, q0, v0, given: tuple[dict, dict]):
-    """The start of ``--initial`` on the implicit constraints: the given coordinates and velocities held,
-    the others solved (Newton from the equilibrium's values; the least change of the velocities not
-    given), or a refusal that names what was given and the constraint it leaves."""
-    import numpy as np
-
-    from vibcalc.integrate import project_onto_constraints, velocities_along_constraints
-
-    names = list(analysis.forms.names)
-    positions, velocities = given
-    held = tuple(names.index(name) for name in positions)
-    implicit = [c for _, c in analysis.mech.reduction.implicit]
-    placed = project_onto_constraints(sim, q0, held)
-    if placed is None:
-        texts = ", ".join(f"{k}={x:g}" for k, x in positions.items())
-        free = [name for name in names if name not in positions]
-        how = f"Newton on {', '.join(free)} from the equilibrium's values finds none" if free else "all are given"
-        g = np.atleast_1d(np.asarray(sim.constraints(q0), dtype=float))
-        worst = implicit[int(np.argmax(np.abs(g)))]
-        raise PhysicsError(
-            f"--initial {texts}: no configuration on the constraints has these values ({how})",
-            worst.span,
-            hint="give values the constraints allow, or fewer coordinates (the others are solved from the constraints)",
-            source=analysis.problem.source,
-        )
-    moving = tuple(names.index(name) for name in velocities)
-    along = velocities_along_constraints(sim, placed, v0, moving)
-    if along is None:
-        texts = ", ".join(f"{k}'={x:g}" for k, x in velocities.items())
-        J = np.atleast_2d(np.asarray(sim.constraint_jacobian(placed), dtype=float))
-        worst = implicit[int(np.argmax(np.abs(J @ v0)))]
-        raise PhysicsError(
-            f"--initial {texts}: these velocities leave the constraints (their rate d/dt g(q) = 0 cannot hold "
-            "with them given)",
-            worst.span,
-            hint="give fewer velocities: the others are solved from the constraints",
-            source=analysis.problem.source,
-        )
-    return placed, along
 
 
 def _nice_above(x: float) -> float:

@@ -311,11 +311,8 @@ class Analysis:
         """ω² in closed form, where det(K − ω²M) = 0 allows (:attr:`numbers_only`: only whether it does)."""
         # an equilibrium known only in numbers has no closed form to build on
         symbolic = self.symbolic and self.search.chosen.how != "numeric"
-        problem = self.problem
-
-        def roots() -> bool:  # -q asks only whether closed-form roots exist where the modes are numbers
-            return not (self.numbers_only and in_numbers(self.reduced, problem.fully_numeric, problem.values))
-
+        fully, values = self.problem.fully_numeric, self.problem.values  # -q: only whether roots exist, in numbers
+        roots = lambda: not (self.numbers_only and in_numbers(self.reduced, fully, values))  # noqa: E731
         return self._once("closed_forms", lambda: closed_forms(self.reduced, symbolic, self.deadline, roots()))
 
     @property

@@ -1,6 +1,10 @@
 """The document blocks answers share: the summary, the equilibria, the modes table, the mode
 shapes, the notes on the modes, the working. Each answer (:mod:`vibcalc.answers`) puts the
 blocks it shows in reading order; the renderers draw them.
+
+Why it is over 400 lines: every block that two or more answers draw lives here, so that no answer imports
+another answer; each block is a short function, and the digits rule they share (a number to its bound) is
+applied in one place.
 """
 
 from __future__ import annotations

@@ -1,4 +1,9 @@
-"""Formatting of expressions, numbers and units shared by the renderers."""
+"""Formatting of expressions, numbers and units shared by the renderers.
+
+Why it is over 400 lines: the str, LaTeX and pretty printers' subclasses (the term order, derivatives, the
+symbols' names) and the number and unit formatting they share are kept together, so that every renderer
+prints an expression the same way.
+"""
 
 from __future__ import annotations
 

@@ -7,6 +7,10 @@ refined from the grid by bounded Brent; undamped resonances are the natural freq
 
 Refused, with the reason (beside the excitation's own refusals): a steady motion, coefficients that vary
 with t (Floquet), an unstable equilibrium (no steady state), and matrices with parameters without values.
+
+Why it is over 400 lines: the grid, the refined extrema (maxima and minima) and the bounds of their ω,
+amplitude and lag are one computation on one :class:`ForcedSystem`, whose private evaluation of X̂ and d|X|²/dω
+they share; split, the pieces would reach into each other's internals.
 """
 
 from __future__ import annotations
