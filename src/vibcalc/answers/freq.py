@@ -78,20 +78,23 @@ def numbers_analysed(
     modes: int | None = None,
 ) -> FrequencyNumbers:
     """:func:`frequency_numbers`' answer of a lumped system: the analysis asked for its modes only."""
-    from vibcalc.working import notes
-
     analysis = analysis_of(problem, about, run_deadline(timeout, deadline), modes)
     analysis.numbers_only = True
     found = modal(analysis)
+    return FrequencyNumbers(**_heading(problem, analysis), findings=Findings(modal=found))
+
+
+def _heading(problem: m.Problem, analysis: Analysis) -> dict:
+    """The fields every frequency answer opens with: the problem's summary, its reduction, the notes."""
+    from vibcalc.working import notes
+
     summary = ProblemSummary.of(problem)
-    return FrequencyNumbers(
-        problem=summary,
-        reduced=Reduced.of(analysis.mech.reduction).split(
-            analysis.constrained if problem.velocity_constraints else None
-        ),
-        notes=(*summary.unit_notes, *notes(analysis)),
-        findings=Findings(modal=found),
-    )
+    constrained = analysis.constrained if problem.velocity_constraints else None
+    return {
+        "problem": summary,
+        "reduced": Reduced.of(analysis.mech.reduction).split(constrained),
+        "notes": (*summary.unit_notes, *notes(analysis)),
+    }
 
 
 def frequency_numbers(
@@ -130,7 +133,7 @@ def analysed(
     simulate, --expect, a picture of the modes) that go on with the same mechanics. ``kind``: the
     answer's class (:class:`~vibcalc.answers.modes.ModeShapes` for ``modes``); ``export``: with
     the numbers of the linear system (refused when there are none)."""
-    from vibcalc.working import notes, working
+    from vibcalc.working import working
 
     analysis = analysis_of(problem, about, run_deadline(timeout, deadline), modes)
     found: dict = {}
@@ -140,13 +143,8 @@ def analysed(
         from vibcalc.analysis.response import linear_system
 
         system = linear_system(analysis)
-    summary = ProblemSummary.of(problem)
     answer = kind(
-        problem=summary,
-        reduced=Reduced.of(analysis.mech.reduction).split(
-            analysis.constrained if problem.velocity_constraints else None
-        ),
-        notes=(*summary.unit_notes, *notes(analysis)),
+        **_heading(problem, analysis),
         findings=findings(found),
         steps=tuple(working(analysis.mech, analysis, kind.STAGES)) if show_steps else None,
         linear_system=system,
