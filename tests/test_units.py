@@ -8,6 +8,7 @@ import sys
 
 import pytest
 import sympy as sp
+from hypothesis import given, settings
 
 from vibcalc.errors import ParseError, VibcalcError
 from vibcalc.lang.build import load
@@ -180,16 +181,81 @@ def test_a_file_without_units_imports_no_pint():
     assert done.stderr.strip().endswith("False")
 
 
-# every common unit's factor and dimension, as lang/units.lookup reads them from pint, printed by a fresh process
+def test_every_common_unit_is_what_pint_reads():
+    """The table of common units (read without pint) holds pint's own float factor and dimension of each name,
+    float for float, and so gives lookup the same exact factor; it covers the common units and nothing else."""
+    from vibcalc.lang import nodes, units
+
+    assert set(units._COMMON) == set(units.COMMON_UNITS) - {units.DIMENSIONLESS}
+    for name, (factor, *exponents) in units._COMMON.items():
+        node = nodes.UnitName(id=name, span=None)
+        pint_factor, pint_dimension = units._from_pint(node, None)
+        assert factor == pint_factor, name
+        assert units.Dimension(*exponents) == pint_dimension, name
+        exact, dimension = units.lookup(node, None)
+        assert sp.srepr(exact) == sp.srepr(units._exact(pint_factor, pint_dimension.angle)), name
+        assert dimension == pint_dimension, name
+
+
+def _unit_nodes():
+    from hypothesis import strategies as st
+
+    from vibcalc.lang import nodes, units
+
+    names = st.sampled_from(units.COMMON_UNITS).map(lambda n: nodes.UnitName(id=n, span=None))
+    return st.recursive(
+        names,
+        lambda inner: st.one_of(
+            st.builds(lambda b, e: nodes.UnitPower(base=b, exponent=e, span=None), inner, st.integers(-3, 3)),
+            st.builds(
+                lambda o, a, b: nodes.UnitProduct(op=o, left=a, right=b, span=None), st.sampled_from("*/"), inner, inner
+            ),
+        ),
+        max_leaves=6,
+    )
+
+
+@settings(max_examples=200, deadline=None)
+@given(unit=_unit_nodes())
+def test_a_unit_of_common_names_is_what_pint_reads(unit):
+    """Any product, quotient and power of common units: the same exact factor (srepr) and dimension with the
+    table as with every name read from pint."""
+    from vibcalc.lang import units
+
+    ours = units.evaluate(unit, None)
+    original = units._COMMON
+    try:
+        units._COMMON = {}
+        theirs = units.evaluate(unit, None)
+    finally:
+        units._COMMON = original
+    assert sp.srepr(ours[0]) == sp.srepr(theirs[0]) and ours[1] == theirs[1]
+
+
+def test_a_file_in_common_units_imports_no_pint_and_another_unit_does():
+    code = (
+        "import sys\n"
+        "from vibcalc.lang.build import load\n"
+        "load('coordinates: x\\nparameters: m = 500 g, k = 2.4 kN/m, c = 3 N*s/m\\nmass m at x\\n"
+        "spring k stretch x\\nabout x = 5 mm\\n')\n"
+        "sys.stderr.write(repr('pint' in sys.modules))\n"
+        "load('coordinates: x\\nparameters: m = 2 slug, k = 3 N/m\\nmass m at x\\nspring k stretch x\\n')\n"
+        "sys.stderr.write(repr('pint' in sys.modules))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.stderr.strip().endswith("FalseTrue"), done.stderr
+
+
+# every common unit's factor and dimension as pint reads them (newton is not in the table: pint is imported)
 _LOOKUPS = (
     "import sys\n"
     "{first}"
     "from vibcalc.lang import nodes, units\n"
     "from vibcalc.lang.build import load\n"
-    "load('coordinates: x\\nparameters: m = 2 kg, k = 3 N/m\\nmass m at x\\nspring k stretch x\\n')\n"
+    "load('coordinates: x\\nparameters: m = 2 kg, k = 3 newton/m\\nmass m at x\\nspring k stretch x\\n')\n"
     "import pint.compat\n"
     "sys.stdout.write(repr(('dask' in sys.modules, pint.compat.HAS_DASK)) + '\\n')\n"
-    "read = [units.lookup(nodes.UnitName(id=u, span=None), None) for u in units.COMMON_UNITS]\n"
+    "read = [units._from_pint(nodes.UnitName(id=u, span=None), None) for u in units._COMMON]\n"
     "sys.stdout.write(repr(read) + '\\n')\n"
     "import dask\n"
     "sys.stdout.write(repr(dask.__name__))\n"

@@ -7,7 +7,8 @@ brackets) into :class:`~vibcalc.lang.nodes.UnitName`,
 names: each name, already a validated identifier, is looked up with
 ``parse_unit_name`` and its root units read from a ``UnitsContainer`` built
 here. No file text ever reaches pint's string or expression parser, and pint
-is imported only when a file writes a unit.
+is imported only when a file writes a unit other than the common ones (:data:`_COMMON`, pint's
+own factors, checked against it by the tests).
 """
 
 from __future__ import annotations
@@ -46,10 +47,50 @@ COMMON_UNITS = (
     "lb lbf inch ft dimensionless"
 ).split()
 
+# The common units as pint reads them (lookup's own path through pint: the float factor to SI, grams made
+# kilograms, the exponents of mass, length, time and angle), so that a file written in them imports no pint and
+# builds no registry (≈ 0.4 s for the first file with units). tests/test_units.py checks every entry against
+# pint's registry, float for float; a name not here is read from pint.
+_COMMON: dict[str, tuple[float, int, int, int, int]] = {
+    "kg": (1.0, 1, 0, 0, 0),
+    "g": (0.001, 1, 0, 0, 0),
+    "mg": (1e-06, 1, 0, 0, 0),
+    "t": (1000.0, 1, 0, 0, 0),
+    "m": (1.0, 0, 1, 0, 0),
+    "cm": (0.01, 0, 1, 0, 0),
+    "mm": (0.001, 0, 1, 0, 0),
+    "um": (1e-06, 0, 1, 0, 0),
+    "km": (1000.0, 0, 1, 0, 0),
+    "s": (1.0, 0, 0, 1, 0),
+    "ms": (0.001, 0, 0, 1, 0),
+    "min": (60.0, 0, 0, 1, 0),
+    "h": (3600.0, 0, 0, 1, 0),
+    "N": (1.0, 1, 1, -2, 0),
+    "kN": (1000.0, 1, 1, -2, 0),
+    "MN": (1000000.0, 1, 1, -2, 0),
+    "mN": (0.001, 1, 1, -2, 0),
+    "Pa": (1.0, 1, -1, -2, 0),
+    "kPa": (1000.0, 1, -1, -2, 0),
+    "MPa": (1000000.0, 1, -1, -2, 0),
+    "GPa": (1000000000.0, 1, -1, -2, 0),
+    "J": (1.0, 1, 2, -2, 0),
+    "kJ": (1000.0, 1, 2, -2, 0),
+    "W": (1.0, 1, 2, -3, 0),
+    "kW": (1000.0, 1, 2, -3, 0),
+    "rad": (1.0, 0, 0, 0, 1),
+    "deg": (0.017453292519943295, 0, 0, 0, 1),
+    "rpm": (0.10471975511965977, 0, 0, -1, 1),
+    "turn": (6.283185307179586, 0, 0, 0, 1),
+    "lb": (0.4535923700000001, 1, 0, 0, 0),
+    "lbf": (4.4482216152605005, 1, 1, -2, 0),
+    "inch": (0.0254, 0, 1, 0, 0),
+    "ft": (0.30479999999999996, 0, 1, 0, 0),
+}
+
 
 @lru_cache(maxsize=1)
 def registry():
-    """pint's registry of unit names (loaded on the first unit, ~0.3 s)."""
+    """pint's registry of unit names (loaded on the first unit outside :data:`_COMMON`, ~0.3 s)."""
     _import_pint_without_dask()
     import pint
 
@@ -143,6 +184,17 @@ def lookup(node: syn.UnitName, source: Source | None) -> tuple[sp.Expr, Dimensio
             source=source,
             code=codes.BAD_UNIT,
         )
+    known = _COMMON.get(name)
+    if known is None:
+        factor, dimension = _from_pint(node, source)
+    else:
+        factor, dimension = known[0], Dimension(*(Fraction(e) for e in known[1:]))
+    return _exact(factor, dimension.angle), dimension
+
+
+def _from_pint(node: syn.UnitName, source: Source | None) -> tuple[float, Dimension]:
+    """A unit name outside :data:`_COMMON` read from pint's registry: its float factor to SI and its dimension."""
+    name = node.id
     ureg = registry()
     from pint.util import UnitsContainer
 
@@ -172,8 +224,7 @@ def lookup(node: syn.UnitName, source: Source | None) -> tuple[sp.Expr, Dimensio
                 code=codes.BAD_UNIT,
             )
         dimension = dimension * Dimension(**{_ROOTS[root_name]: Fraction(1)}) ** int(exponent)
-    factor = float(factor) / 1000.0 ** float(dimension.mass)  # grams → kilograms
-    return _exact(factor, dimension.angle), dimension
+    return float(factor) / 1000.0 ** float(dimension.mass), dimension  # grams → kilograms
 
 
 def evaluate(node, source: Source | None) -> tuple[sp.Expr, Dimension]:
