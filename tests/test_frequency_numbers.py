@@ -111,6 +111,31 @@ def test_the_light_question_skips_the_closed_forms_only_where_the_modes_are_numb
     assert frequency_numbers(symbolic).quiet("rad/s") == ["sqrt(k/m)"]
 
 
+SPRING_PENDULUM = (
+    "coordinates: r, theta\nparameters: {}\npoint P = (r*sin(theta), -r*cos(theta))\nmass m at P\n"
+    "spring k stretch r - l0\ngravity g"
+)
+
+
+@pytest.mark.parametrize("values", ["m, k, l0, g", "m = 1, k = 100, l0 = 0.5, g = 9.81"], ids=["symbols", "numbers"])
+def test_the_light_question_leaves_out_the_springs_stretch_the_whole_answer_shows(values):
+    from vibcalc.analysis import Analysis
+    from vibcalc.mechanics import Mechanics
+
+    problem = load(SPRING_PENDULUM.format(values))
+    whole, light = Analysis(Mechanics(problem)), Analysis(Mechanics(problem))
+    light.numbers_only = True  # what freq -q's question asks
+    assert light.search.deflections == ()
+    assert light.search.equilibria == whole.search.equilibria  # the same search, the same equilibria
+    assert frequency_numbers(problem).findings.statics is None
+    # hanging at rest the spring carries the weight: k·δ = m·g (the whole answer shows δ)
+    ((_, stretch),) = frequencies(problem).findings.statics.deflections
+    assert [value for _, value in whole.search.deflections] == [stretch]
+    given = {"m": 1, "k": 100, "l0": 0.5, "g": 9.81} if problem.values else {"m": 3, "k": 70, "l0": 0.2, "g": 9.5}
+    at = float(stretch.xreplace({s_: sp.Float(given[s_.name]) for s_ in stretch.free_symbols}))
+    assert at == pytest.approx(given["m"] * given["g"] / given["k"], rel=1e-12)
+
+
 def test_a_chain_of_three_masses_against_numpy():
     masses, springs = (1.0, 2.0, 3.0), (4.0, 5.0, 6.0, 7.0)
     values = [f"m{i + 1} = {m}" for i, m in enumerate(masses)] + [f"k{i + 1} = {k}" for i, k in enumerate(springs)]

@@ -160,7 +160,7 @@ class Analysis:
         self.assembled = _assembled(mechanics, symbolic)  # a big linear system of masses and springs, or None
         self.values = self.problem.values
         self.mode_count: int | None = None  # --modes N: only the N lowest modes
-        self.numbers_only = False  # freq -q: the modes' numbers alone (no closed-form roots where they are numbers)
+        self.numbers_only = False  # freq -q: the modes' numbers alone (no closed-form roots, no springs' stretch)
         self._results: dict[str, Any] = _assembled_stages(self.assembled, mechanics, self.deadline)
         self._last_stage: str | None = None
 
@@ -217,14 +217,14 @@ class Analysis:
 
     def _search(self) -> EquilibriumSearch:
         try:
-            found = find_equilibria(self.forms, self.mech, self.about_override, self.deadline)
+            found = find_equilibria(self.forms, self.mech, self.about_override, self.deadline, not self.numbers_only)
         except VibcalcError as refusal:  # a support moving harmonically: vibrate about its mean position
             from vibcalc.analysis.moving_supports import mean_forms, support_points
 
             mean = mean_forms(self.forms, self.problem) if "depend on time" in refusal.message else None
             if mean is None:
                 raise
-            found = find_equilibria(mean, self.mech, self.about_override, self.deadline)
+            found = find_equilibria(mean, self.mech, self.about_override, self.deadline, not self.numbers_only)
             try:
                 kind = time_variation(self.forms, found, self.problem, self.deadline).kind
             except VibcalcError:  # the mean position does not rest either: the reason below is the first one

@@ -48,7 +48,7 @@ class EquilibriumSearch:
 
     equilibria: tuple[Equilibrium, ...]
     matrices: PointMatrices  # M and K at the chosen equilibrium
-    deflections: tuple[tuple[str, sp.Expr], ...]  # (spring, stretch at the chosen equilibrium)
+    deflections: tuple[tuple[str, sp.Expr], ...]  # (spring, stretch at the chosen equilibrium); () if not asked for
     symbolic_failure: str = ""  # why the symbolic search for every equilibrium failed ("" if it did not)
     none_stable: bool = False  # no equilibrium is stable: the one analysed is not
     numbers_first: bool = False  # every equilibrium was found in numbers; symbols only gave closed forms

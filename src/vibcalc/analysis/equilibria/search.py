@@ -28,7 +28,8 @@ limit of a vanishing mass on the part without inertia (K's eigenvalues decide,
 coordinate singularity (the pole of polar coordinates). The one analysed is
 the one nearest ``about`` when given (angles modulo a turn), else the first
 stable one, and is listed first.
-:func:`find_equilibria` returns an :class:`EquilibriumSearch`.
+:func:`find_equilibria` returns an :class:`EquilibriumSearch`, with the springs' stretch at the one analysed
+(none where the question shows none: ``freq -q``'s numbers, :attr:`~vibcalc.analysis.Analysis.numbers_only`).
 
 This module is the entry point and the choice; the parts live beside it:
 :mod:`~vibcalc.analysis.equilibria.problem` (the results, the context, the start,
@@ -95,8 +96,11 @@ __all__ = [
 ]
 
 
-def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, deadline: Deadline) -> EquilibriumSearch:
-    """The equilibria of the system, classified, one of them chosen for the analysis.
+def find_equilibria(
+    forms: StaticForms, mech: Mechanics, about: dict | None, deadline: Deadline, deflections: bool = True
+) -> EquilibriumSearch:
+    """The equilibria of the system, classified, one of them chosen for the analysis, with the springs' stretch
+    there (``deflections=False``: none, for a question that shows none, such as ``freq -q``'s numbers).
 
     >>> from vibcalc.lang.build import load
     >>> from vibcalc.analysis.forms import static_forms
@@ -134,7 +138,7 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
     return EquilibriumSearch(
         equilibria,
         at_chosen,
-        static_deflections(ctx, equilibria[chosen]),
+        static_deflections(ctx, equilibria[chosen]) if deflections else (),
         failure,
         none_stable,
         numbers_first=mech.problem.fully_numeric,
