@@ -17,6 +17,7 @@ Matrix([
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any
 
 import sympy as sp
@@ -45,27 +46,49 @@ def unit(axis: str) -> sp.Matrix:
 
 def local_rotation(frame: m.Frame) -> sp.Matrix:
     """R₁ R₂ … Rₙ: the frame's axes in its parent's components."""
-    rotation = sp.eye(3)
-    for axis, angle in frame.rotations:
-        rotation = rotation * elementary(axis, angle)
-    return rotation
+    return _local_rotation(tuple(frame.rotations))
 
 
 def orientation(frame: m.Frame) -> sp.Matrix:
-    """R = R_parent R₁ … Rₙ: the columns are the frame's axes x, y, z in ground components."""
-    own = local_rotation(frame)
-    return own if frame.parent is None else orientation(frame.parent) * own
+    """R = R_parent R₁ … Rₙ: the columns are the frame's axes x, y, z in ground components.
+
+    Remembered by the chain's rotations (a pure function of them), a fresh copy each call: every axis a
+    file names (``F.x``, ``dot(F.y, ...)``) asks for its frame's R (a bicycle: 35 products for 5 frames).
+    """
+    return _orientation(rotation_chain(frame)).copy()
+
+
+def rotation_chain(frame: m.Frame) -> tuple:
+    """The rotations of the frame and its parents, the ground's child first: all that R and ω depend on."""
+    return (() if frame.parent is None else rotation_chain(frame.parent)) + (tuple(frame.rotations),)
+
+
+@lru_cache(maxsize=256)
+def _orientation(chain: tuple) -> sp.Matrix:
+    own = _local_rotation(chain[-1])
+    return own if len(chain) == 1 else _orientation(chain[:-1]) * own
+
+
+def _local_rotation(rotations: tuple) -> sp.Matrix:
+    rotation = sp.eye(3)
+    for axis, angle in rotations:
+        rotation = rotation * elementary(axis, angle)
+    return rotation
 
 
 def rate_terms(frame: m.Frame, t: Any) -> list[tuple[Any, sp.Matrix, Any]]:
     """ω in the frame's own components as Σ θ̇ⱼ aⱼ: (θ̇ⱼ, aⱼ, θⱼ) for every rotation of the chain whose
     angle moves; aⱼ is the rotation's axis in the frame (a unit vector)."""
-    inherited = [] if frame.parent is None else rate_terms(frame.parent, t)
-    own = local_rotation(frame)
+    return _rate_terms(rotation_chain(frame), t)
+
+
+def _rate_terms(chain: tuple, t: Any) -> list[tuple[Any, sp.Matrix, Any]]:
+    inherited = [] if len(chain) == 1 else _rate_terms(chain[:-1], t)
+    own = _local_rotation(chain[-1])
     terms = [(rate, own.T * axis, angle) for rate, axis, angle in inherited]
     after = sp.eye(3)  # R_{j+1} … R_n
     own_terms = []
-    for axis, angle in reversed(frame.rotations):
+    for axis, angle in reversed(chain[-1]):
         rate = sp.diff(angle, t)
         if rate != 0:
             own_terms.append((rate, after.T * unit(axis), angle))
@@ -74,9 +97,15 @@ def rate_terms(frame: m.Frame, t: Any) -> list[tuple[Any, sp.Matrix, Any]]:
 
 
 def angular_velocity(frame: m.Frame, t: Any) -> sp.Matrix:
-    """ω = Σ θ̇ⱼ aⱼ in the frame's own components (body components)."""
+    """ω = Σ θ̇ⱼ aⱼ in the frame's own components (body components); remembered by the chain's rotations and
+    t (a pure function of them), a fresh copy each call."""
+    return _angular_velocity(rotation_chain(frame), t).copy()
+
+
+@lru_cache(maxsize=256)
+def _angular_velocity(chain: tuple, t: Any) -> sp.Matrix:
     omega = sp.zeros(3, 1)
-    for rate, axis, _ in rate_terms(frame, t):
+    for rate, axis, _ in _rate_terms(chain, t):
         omega += rate * axis
     return omega.applyfunc(sp.expand)
 
