@@ -146,3 +146,29 @@ def test_the_double_pendulum_against_its_textbook_frequencies():
     expected = [math.sqrt((2 - math.sqrt(2)) * g / l), math.sqrt((2 + math.sqrt(2)) * g / l)]
     assert [md.omega for md in answer.modes] == pytest.approx(expected, rel=1e-12)
     assert all(md.omega_error is not None and md.omega_error < 1e-9 for md in answer.modes)
+
+
+@pytest.mark.parametrize("name", ["heavy-top.txt", "spherical-pendulum-steady.txt"])
+def test_the_light_question_leaves_the_routhian_out_and_prints_the_same(name, monkeypatch):
+    from vibcalc.analysis import steady
+
+    problem = load((ROOT / "problems" / name).read_text())
+    simplified: list = []
+    by_motion = steady._simplified_by_motion
+    monkeypatch.setattr(steady, "_simplified_by_motion", lambda *a: simplified.append(a) or by_motion(*a))
+    light = frequency_numbers(problem)
+    assert simplified == []  # freq -q shows no Routhian: it is not simplified
+    whole = frequencies(problem)
+    assert len(simplified) == 1 and whole.findings.statics is not None
+    assert light.quiet("rad/s") == whole.quiet("rad/s")
+    assert [n.text for n in light.notes] == [n.text for n in whole.notes]
+
+
+def test_the_sleeping_top_against_its_textbook_precession_and_nutation():
+    # Goldstein sec. 5.7: the sleeping top's tilts, I1² s⁴ + (I3² w3² − 2 I1 m g l) s² + (m g l)² = 0, precess
+    # and nutate at ω = (I3 w3 ∓ √(I3² w3² − 4 I1 m g l))/(2 I1); the spin itself is the rigid-body mode 0
+    m, g, l, I1, I3, w3 = 1.0, 9.81, 0.1, 0.02, 0.008, 50.0
+    root = math.sqrt(I3**2 * w3**2 - 4 * I1 * m * g * l)
+    expected = [0.0, (I3 * w3 - root) / (2 * I1), (I3 * w3 + root) / (2 * I1)]
+    answer = frequency_numbers(load((ROOT / "problems" / "heavy-top.txt").read_text()))
+    assert sorted(md.omega for md in answer.modes) == pytest.approx(expected, rel=1e-9, abs=1e-9)

@@ -43,7 +43,7 @@ class SteadyMotion:
     kept: tuple[str, ...]
     momentum_symbol: sp.Symbol  # p_φ
     momentum: sp.Expr  # p_φ = ∂L/∂φ̇ (plain symbols, velocities _v_…)
-    routhian: sp.Expr  # R(q, q̇; p_φ)
+    routhian: sp.Expr | None  # R(q, q̇; p_φ); None for a question that shows none of it (freq -q)
     effective_potential: sp.Expr  # V_R = V + p_φ²/(2C)
     momentum_squared: sp.Expr  # p_φ² at the steady motion
     rate: sp.Expr  # φ̇ of the steady motion
@@ -63,9 +63,16 @@ def _nonzero(expr: sp.Expr, values: dict) -> bool:
 
 
 def steady_motion(
-    forms: StaticForms, problem: Problem, about: dict, source: Source | None, deadline: Deadline
+    forms: StaticForms,
+    problem: Problem,
+    about: dict,
+    source: Source | None,
+    deadline: Deadline,
+    routhian: bool = True,
 ) -> SteadyMotion:
-    """Routh's reduction about the steady motion at ``about`` (the file's values, updated with --about)."""
+    """Routh's reduction about the steady motion at ``about`` (the file's values, updated with --about);
+    ``routhian=False`` (``freq -q``, which shows no working) leaves the Routhian out: its simplification,
+    by monomial, is most of a heavy top's reduction, and nothing else is computed from it."""
     names = forms.names
     if len(problem.steady) != 1:
         raise _refuse("a steady motion about more than one cyclic coordinate is not supported yet", problem)
@@ -118,10 +125,10 @@ def steady_motion(
     if b_phi != 0:
         momentum_value, others = _gyroscopic_momentum(forms, problem, kept, point, p, b_phi, inverse, deadline)
         squared = momentum_value**2
-        return _reduced(forms, problem, about, deadline, c, kept, M, point, p, momentum_value, squared, others)
+        return _reduced(forms, problem, deadline, c, kept, M, point, p, momentum_value, squared, others, routhian)
     if problem.steady_rate is not None:
         momentum_value = _given_rate_momentum(forms, problem, kept, point, p, inverse, deadline)
-        return _reduced(forms, problem, about, deadline, c, kept, M, point, p, momentum_value, momentum_value**2, [])
+        return _reduced(forms, problem, deadline, c, kept, M, point, p, momentum_value, momentum_value**2, [], routhian)
     # the steady condition ∂V_R/∂q = 0 at the given point: gradient + P/2 ∂(1/C)/∂q
     conditions = [(forms.gradient[i].xreplace(point), inverse.diff(forms.q[i]).xreplace(point) / 2) for i in kept]
     solving = next(((g, d) for g, d in conditions if _nonzero(d, values)), None)
@@ -149,7 +156,7 @@ def steady_motion(
             hint="a spherical pendulum, for one, can only circle below its pivot",
         )
     momentum_value = sp.sqrt(squared)
-    return _reduced(forms, problem, about, deadline, c, kept, M, point, p, momentum_value, squared, others)
+    return _reduced(forms, problem, deadline, c, kept, M, point, p, momentum_value, squared, others, routhian)
 
 
 def _given_rate_momentum(
@@ -225,10 +232,11 @@ def _other_rate(rate: sp.Expr, values: dict, deadline: Deadline) -> sp.Expr:
 
 
 def _reduced(
-    forms: StaticForms, problem: Problem, about: dict, deadline: Deadline, c: int, kept: list, M: sp.Matrix,
-    point: dict, p: sp.Symbol, momentum_value: sp.Expr, squared: sp.Expr, others: list,
+    forms: StaticForms, problem: Problem, deadline: Deadline, c: int, kept: list, M: sp.Matrix,
+    point: dict, p: sp.Symbol, momentum_value: sp.Expr, squared: sp.Expr, others: list, with_routhian: bool,
 ) -> SteadyMotion:  # fmt: skip
-    """Routh's reduced system about the steady motion with momentum ``momentum_value``."""
+    """Routh's reduced system about the steady motion with momentum ``momentum_value`` (the Routhian only
+    ``with_routhian``)."""
     names = forms.names
     cyclic = names[c]
     v_phi = forms.v[c]
@@ -302,7 +310,7 @@ def _reduced(
         kept=tuple(names[i] for i in kept),
         momentum_symbol=p,
         momentum=momentum,
-        routhian=_simplified_by_motion(sp.expand(routhian), {*forms.v, p}, deadline),
+        routhian=_simplified_by_motion(sp.expand(routhian), {*forms.v, p}, deadline) if with_routhian else None,
         effective_potential=V_R,
         momentum_squared=squared,
         rate=su.simplified(

@@ -98,6 +98,7 @@ def steady_steps(steady: SteadyMotion, tidy_with: Callable[[Any], Any]) -> list[
     rate = sp.Symbol(f"{name}'")
     kept = ", ".join(steady.kept)
     velocities = {sp.Symbol(f"_v_{n}", real=True): sp.Symbol(f"{n}'") for n in (name, *steady.kept)}
+    assert steady.routhian is not None, "a question that shows the working asks for the Routhian"
     return [
         Step(
             "Conserved momentum",
