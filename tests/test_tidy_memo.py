@@ -240,3 +240,77 @@ def test_the_rigid_problems_products_are_what_trigsimp_leaves(name, monkeypatch)
         assert sp.srepr(remembered.__wrapped__(coefficient)) == sp.srepr(sp.expand(sp.trigsimp(coefficient)))
     if name == "rolling-disc":
         assert taken, f"{name}: no coefficient the shortcut takes"
+
+
+W, x_, y_ = sp.symbols("Omega x y")
+_PAIR_RESTS = (
+    sp.Integer(1), sp.Integer(-1), sp.Rational(1, 2), sp.Rational(-3, 5), m, -m, W * k, -W * k, m / 2, m * k**2,
+    W**2 * m * x_**2 / 2, k**2 * m / W**4, -W * m * y_, m / x_, 7 * W**3 * k * m / 3, x_ * y_,
+)  # fmt: skip
+_PAIR_ANGLES = (
+    W * t,
+    t,
+    x_,
+    a,
+    2 * W * t,
+    W * t / 3,
+    -W * t,
+    x_ * W * t,
+    sp.Symbol("z", positive=True),
+    sp.Rational(3, 5),
+)
+_NOT_PAIRS = (a + b, W * t + x_, sp.sqrt(t), sp.pi * t)
+
+
+@settings(max_examples=150, deadline=None)  # sympy's trigsimp of the example: 30-60 ms
+@given(
+    st.sampled_from(_PAIR_RESTS),
+    st.sampled_from(_PAIR_RESTS + (a.diff(t), sp.sqrt(k), sp.sin(x_))),
+    st.sampled_from(_PAIR_ANGLES),
+    st.sampled_from(_PAIR_ANGLES + _NOT_PAIRS),
+    st.sampled_from(((sp.sin, sp.cos), (sp.cos, sp.sin), (sp.sin, sp.sin))),
+    st.booleans(),
+    st.booleans(),
+)
+def test_a_pythagorean_pair_is_what_trigsimp_makes_of_it(c1, c2, x1, x2, functions, same_c, same_angle):
+    """c·sin²a + c·cos²a (c a product of a rational and powers of symbols, a a plain angle) is taken to c:
+    sympy's trigsimp of it, to the letter; unequal or other coefficients, two angles, a sum, a root or π
+    in the angle, or two sines are not taken (trigsimp's to judge)."""
+    from vibcalc.analysis import support
+
+    f1, f2 = functions
+    c2, x2 = (c1 if same_c else c2), (x1 if same_angle else x2)  # the pair itself, mostly
+    expr = sp.expand(c1 * f1(x1) ** 2 + c2 * f2(x2) ** 2)
+    pair = tidy_module.pythagorean_pair(expr)
+    angles = [(f(x) ** 2).base.args[0] for f, x in ((f1, x1), (f2, x2))]  # sin(−x)² is sin(x)²
+    taken = c1 == c2 and angles[0] == angles[1] and f1 is not f2
+    assert (pair is not None) == taken, expr
+    if pair is not None:
+        assert sp.srepr(pair) == sp.srepr(sp.trigsimp(expr))
+    assert sp.srepr(support._trigsimp_expanded(expr)) == sp.srepr(sp.trigsimp(expr))
+
+
+@pytest.mark.parametrize("name", ["gyroscopic-stabilised", "rotating-hoop", "shaft-stationary-dampers"])
+def test_the_rotating_frames_pairs_are_what_trigsimp_makes_of_them(name, monkeypatch):
+    """Every expression of a rotating frame's file that trig_time simplifies (the forms, M, C, G, K at the
+    equilibrium; freq and derive) and the pair shortcut takes is sympy's trigsimp of it, to the letter."""
+    from conftest import PROBLEMS_DIR, load
+
+    from vibcalc import answers
+    from vibcalc.analysis import limits, support
+
+    seen = []
+    shortcut = support._trigsimp_expanded
+
+    def recording(expr):
+        seen.append(sp.expand(expr))
+        return shortcut(expr)
+
+    monkeypatch.setattr(support, "_trigsimp_expanded", recording)
+    monkeypatch.setattr(limits, "SIMPLIFIED", {})  # every one asked afresh, not remembered from another test
+    answers.derivation(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True)
+    answers.frequencies(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True)
+    taken = [e for e in dict.fromkeys(seen) if tidy_module.pythagorean_pair(e) is not None]
+    assert taken, f"{name}: no expression the shortcut takes"
+    for expr in taken:
+        assert sp.srepr(tidy_module.pythagorean_pair(expr)) == sp.srepr(sp.trigsimp(expr))

@@ -15,6 +15,7 @@ import sympy as sp
 from vibcalc.analysis import limits, rational
 from vibcalc.analysis.tidy import tidy_signs
 from vibcalc.errors import PhysicsError, VibcalcError, codes
+from vibcalc.mechanics.tidy import pythagorean_pair
 from vibcalc.runtime.deadline import Deadline
 
 
@@ -73,8 +74,15 @@ def prettier_angle(value: sp.Expr, values: dict | None, deadline: Deadline) -> s
 def trig_time(expr: Any, t: sp.Symbol, deadline: Deadline) -> Any:
     """Trig functions of the time combined (sin²Ωt + cos²Ωt = 1): steady rotation leaves no t; or unchanged."""
     if hasattr(expr, "has") and expr.has(t):
-        return simplified(expr, deadline, lambda e: sp.trigsimp(sp.expand(e)))
+        return simplified(expr, deadline, _trigsimp_expanded)
     return expr
+
+
+def _trigsimp_expanded(expr: sp.Expr) -> sp.Expr:
+    """``trigsimp(expand(expr))``; c·sin²Ωt + c·cos²Ωt is c without trigsimp (:func:`pythagorean_pair`)."""
+    expanded = sp.expand(expr)
+    pair = pythagorean_pair(expanded)
+    return pair if pair is not None else sp.trigsimp(expanded)
 
 
 def tidy_ratio(k: sp.Expr, mass: sp.Expr) -> sp.Expr:

@@ -366,3 +366,43 @@ def _motion_order(monomial: sp.Expr) -> tuple:
     tidied expression (a 20-link pendulum: 2,970 keys of 232 monomials)."""
     orders = [d.derivative_count for d in monomial.atoms(sp.Derivative)]
     return (-max(orders, default=0), sp.default_sort_key(monomial))
+
+
+def pythagorean_pair(expanded: sp.Expr) -> sp.Expr | None:
+    """c for c·sin²a + c·cos²a, two terms, c a product of a rational and powers of symbols, a a symbol, a
+    coordinate or a rational times a product of them: what ``trigsimp`` returns for it, at 40 ms a call (a
+    rotating frame's m sin²Ωt + m cos²Ωt); None for anything else.
+
+    >>> W, t, c = sp.symbols("Omega t c")
+    >>> pythagorean_pair(-W*c*sp.sin(W*t)**2 - W*c*sp.cos(W*t)**2), pythagorean_pair(sp.sin(t)**2 + sp.cos(W*t)**2)
+    (-Omega*c, None)
+    """
+    pair = _two_terms(expanded)
+    if pair is None:
+        return None
+    split = []
+    for factors in pair:
+        squares = [f for f in factors if f.is_Pow and f.exp == 2 and isinstance(f.base, (sp.sin, sp.cos))]
+        rest = [f for f in factors if f not in squares]
+        if len(squares) != 1 or not all(_plain_factor(f) for f in rest):
+            return None
+        split.append((squares[0].base, sp.Mul(*rest)))
+    (first, c), (second, c2) = split
+    angle = first.args[0]
+    if first.func is second.func or angle != second.args[0] or c != c2 or not _plain_angle(angle):
+        return None
+    return c
+
+
+def _plain_factor(factor: sp.Expr) -> bool:
+    """A rational, a symbol, or a symbol to an integer power."""
+    return bool(
+        factor.is_Rational or factor.is_Symbol or (factor.is_Pow and factor.base.is_Symbol and factor.exp.is_Integer)
+    )
+
+
+def _plain_angle(angle: sp.Expr) -> bool:
+    """A symbol, a coordinate q(t), or a rational times a product of them (Ωt)."""
+    from sympy.core.function import AppliedUndef
+
+    return all(f.is_Rational or f.is_Symbol or isinstance(f, AppliedUndef) for f in sp.Mul.make_args(angle))
