@@ -200,15 +200,12 @@ class Analysis:
 
     @property
     def steady(self) -> SteadyMotion | None:
-        """Routh's steady motion about the 'steady' coordinates (None without them, or under velocity constraints;
-        :attr:`numbers_only`: without its Routhian)."""
+        """Routh's steady motion about the 'steady' coordinates (None without them or under velocity constraints)."""
         if not self.problem.steady or self.problem.velocity_constraints:
             return None
         about = {**self.problem.about, **(self.about_override or {})}
-        source, routhian = self.problem.source, not self.numbers_only  # freq -q shows no Routhian
-        return self._once(
-            "steady", lambda: _steady_motion(self.forms, self.problem, about, source, self.deadline, routhian)
-        )
+        args = (self.forms, self.problem, about, self.problem.source, self.deadline, not self.numbers_only)
+        return self._once("steady", lambda: _steady_motion(*args))  # freq -q (numbers_only) forms no Routhian
 
     @property
     def search(self) -> EquilibriumSearch:
