@@ -118,7 +118,7 @@ def test_a_spring_without_a_length_is_relaxed_in_the_reference_configuration():
     ("text", "line", "reason"),
     [
         ("coordinates: x\nmass 1 at x\ndamper 2 rate x'\n", 3, "'damper rate'"),
-        ("coordinates: x, y\nmass 1 at x\nconstraint x = y\n", 3, "'constraint'"),
+        ("coordinates: x, y\nmass 1 at x\nconstraint x' = y'\n", 3, "Derivative"),
         ("parameters: k\ncoordinates: x\nmass 1 at x\nspring k stretch x\n", 1, "has no value"),
         ("parameters: k = 2 kN/m\ncoordinates: x\nmass 1 at x\nspring k stretch x\n", 1, "WithUnit"),
         ("coordinates: x\nmass 1 at x\nspring 2 stretch asin(x)\n", 3, "asin"),
@@ -132,6 +132,21 @@ def test_what_it_does_not_read_it_refuses_with_the_line(text, line, reason):
         _read(text)
     assert refused.value.span is not None and refused.value.span.line == line
     assert reason in refused.value.reason
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "coordinates: x, theta\nmass 1 at x\nrotor 1 angle theta\nconstraint theta = x\nspring 2 stretch x\n",
+        "coordinates: x\nmass 1 at x\nspring 2 stretch x\ngravity 9.81 along x\n",
+    ],
+    ids=["rotor-constraint", "along"],
+)
+def test_the_energies_refuse_what_the_reader_reads_for_the_linear_rule_alone(text):
+    """Rotors, constraints and gravity along a name are read (vibcalc.numeric.linear uses them), but M(q) and V
+    here know nothing of them: refused rather than M and V without them."""
+    with pytest.raises(OutsideSubset, match="linear rule"):
+        at(_read(text), [0.0])
 
 
 def test_a_set_name_that_is_not_a_parameter_is_left_to_the_general_route():
@@ -219,9 +234,11 @@ def _bundled_in_the_subset() -> list[Path]:
     found = []
     for path in sorted((ROOT / "problems").glob("*.txt")):
         try:
-            _read(path.read_text())
+            problem = _read(path.read_text())
         except OutsideSubset:
             continue
+        if problem.rotors or problem.constraints or problem.gravity_along is not None:
+            continue  # the linear rule's statements, which at() refuses (tests/test_numeric_linear.py reads them)
         found.append(path)
     return found
 

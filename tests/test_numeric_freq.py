@@ -82,9 +82,9 @@ def test_every_bundled_problem_the_reader_reads_prints_the_same(path, monkeypatc
 
 def test_the_route_answers_the_bundled_pendulum_and_not_what_its_rule_leaves_out(monkeypatch):
     answered = {path.name for path in READ if _same(["freq", "-q", str(path)], monkeypatch)}
-    assert "n-link-pendulum.txt" in answered
-    # three links: the general route seeks closed forms (and notes there are none); springs: not the rule's
-    assert not answered & {"triple-pendulum.txt", "double-pendulum.txt", "spring-chain-loop.txt"}
+    assert {"n-link-pendulum.txt", "pulley.txt", "spring-chain-loop.txt"} <= answered  # the pendulum's and linear rules
+    # three links: the general route seeks closed forms (and notes there are none)
+    assert not answered & {"triple-pendulum.txt", "double-pendulum.txt"}
 
 
 @pytest.mark.parametrize("n", range(1, 41))
@@ -176,7 +176,7 @@ def test_a_hostile_family_size_gets_the_general_routes_bound_at_once(tmp_path, m
 
 def test_the_file_is_parsed_once_for_both_routes(tmp_path, monkeypatch):
     """The numeric route reads the parse tree the general route then builds: one parse a file, whichever
-    answers (the 10-link pendulum: the numeric route; the pulley: the general route)."""
+    answers (the 10-link pendulum: the numeric route; the double pendulum: the general route)."""
     from vibcalc.lang import build, syntax
 
     parses = []
@@ -190,10 +190,10 @@ def test_the_file_is_parsed_once_for_both_routes(tmp_path, monkeypatch):
     monkeypatch.setattr(build, "parse", counted)
     path = tmp_path / "p10.txt"
     path.write_text(_pendulum(10))
-    pulley = ROOT / "problems" / "pulley.txt"
+    double = ROOT / "problems" / "double-pendulum.txt"
     assert _run(["freq", "-q", str(path)], True, monkeypatch)[3]
-    assert not _run(["freq", "-q", str(pulley)], True, monkeypatch)[3]
-    assert parses == [str(path), str(pulley)]
+    assert not _run(["freq", "-q", str(double)], True, monkeypatch)[3]
+    assert parses == [str(path), str(double)]
 
 
 def test_a_byte_order_mark_and_a_text_that_does_not_parse_print_as_the_general_route(tmp_path, monkeypatch):

@@ -118,7 +118,10 @@ class _Point:
 
 
 def at(problem: NumericProblem, q: Sequence[float]) -> tuple[Any, Any, Any]:
-    """M(q), ∇V(q) and ∇²V(q) as numpy arrays (n × n, n, n × n)."""
+    """M(q), ∇V(q) and ∇²V(q) as numpy arrays (n × n, n, n × n); rotors, constraints and gravity along a
+    name are not read here (:class:`OutsideSubset`)."""
+    if problem.rotors or problem.constraints or problem.gravity_along is not None:
+        raise OutsideSubset("rotors, constraints and gravity along a name are the linear rule's alone")
     g = problem.gravity
     placed = [(mass, position if is_vector else (position,), is_vector) for mass, position, is_vector in problem.masses]
     roots = [c for _, components, _ in placed for c in components] + [stretch for _, stretch in problem.springs]

@@ -97,8 +97,6 @@ def exact_matrices(problem: NumericProblem, half_turns: tuple[int, ...]) -> tupl
     """M = Σ m JᵀJ and K = ∇²(Σ m g h) at the point whose coordinates are ``half_turns`` × π/2, each entry
     rounded once to a float (as the general route rounds its exact matrices), and whether every entry is
     a float exactly (its ``floats_exact``)."""
-    import numpy as np
-
     n = len(problem.coordinates)
     g = problem.exact_gravity
     assert g is not None  # the rule: gravity given
@@ -113,16 +111,35 @@ def exact_matrices(problem: NumericProblem, half_turns: tuple[int, ...]) -> tupl
                     M[(i, j)] = M.get((i, j), 0) + mass * x * y
         for key, x in jets[-1].hessian.items():  # up: +y in the plane, +z in space
             K[key] = K.get(key, 0) + mass * g * x
+    (Mf, Kf), exact = rounded_matrices(M, K, n=n)
+    return Mf, Kf, exact
+
+
+def rounded_matrices(*matrices: Any, n: int | None = None) -> tuple[list, bool]:
+    """Each matrix (``{(i, j): x}`` of n × n, or its rows) in floats, each entry rounded once (as the general
+    route rounds its exact matrices), and whether every entry is a float exactly (its ``floats_exact``).
+
+    >>> rounded_matrices([[Fraction(1, 2), 0], [0, Fraction(1, 10)]])[1]
+    False
+    """
+    import numpy as np
+
     exact = True
     arrays = []
-    for entries in (M, K):
-        out = np.zeros((n, n))
+    for matrix in matrices:
+        entries = (
+            matrix
+            if isinstance(matrix, dict)
+            else {(i, j): x for i, row in enumerate(matrix) for j, x in enumerate(row) if x}
+        )
+        size = len(matrix) if n is None else n
+        out = np.zeros((size, size))
         for (i, j), x in entries.items():
             x = Fraction(x)
             out[i, j] = int(x.numerator) / int(x.denominator)
             exact = exact and _float_exact(x)
         arrays.append(out)
-    return arrays[0], arrays[1], exact
+    return arrays, exact
 
 
 def _float_exact(x: Fraction) -> bool:

@@ -15,6 +15,10 @@ rule (:func:`~vibcalc.numeric.digits.quiet_number`). Wherever a step meets what 
 that does not snap, an eigenvalue near the threshold of a label, M nearly singular, two roots a whole turn
 apart — it gives None rather than a number that might differ.
 
+A problem that rule leaves goes to the second, :mod:`~vibcalc.numeric.linear`'s: linear lumped problems
+(masses, rotors, springs, gravity, constraints ``q = expression`` linear in the coordinates, every value an
+exact number), 1 to :data:`ROUTE_DOF_LIMIT` coordinates kept, M and K exact in fractions.
+
 >>> from vibcalc.errors import Source
 >>> from vibcalc.lang.syntax import parse
 >>> text = "coordinates: a, b, c, d\\nparameters: l = 1, g = 1\\n" + "".join(
@@ -34,7 +38,7 @@ from typing import Any
 from vibcalc.lang import nodes as syn
 from vibcalc.numeric.digits import quiet_number
 from vibcalc.numeric.exact import Doubt, exact_matrices, linear
-from vibcalc.numeric.reader import Expr, NumericProblem, OutsideSubset, read
+from vibcalc.numeric.reader import Expr, NumericProblem, OutsideSubset, held, read
 
 SYMBOLIC_DOF_LIMIT = 3  # closed forms are sought up to this many DOF when the parameters have values
 ROUTE_DOF_LIMIT = 40  # beyond, the exact matrices in fractions cost more than the general route's
@@ -72,10 +76,19 @@ class NumericFrequencies:
 
 def frequencies(program: syn.Program, overrides: dict, file: str) -> NumericFrequencies | None:
     """The answer of ``freq -q`` by the numeric route, or None where the general route must answer."""
+    from vibcalc.numeric import linear
+
     try:
         problem = read(program, overrides)
+    except (OutsideSubset, ArithmeticError, ValueError):
+        return None
+    try:
         _admitted(problem)
         return _answer(problem, file, program.title or "")
+    except (OutsideSubset, Doubt, ArithmeticError, ValueError):
+        pass
+    try:
+        return linear.frequencies(problem, program, file)
     except (OutsideSubset, Doubt, ArithmeticError, ValueError):
         return None
 
@@ -90,6 +103,8 @@ def _admitted(problem: NumericProblem) -> None:
         raise Doubt("the number of coordinates")
     if problem.springs or problem.gravity is None or problem.unused:
         raise Doubt("springs, no gravity or an unused parameter")
+    if problem.rotors or problem.constraints or problem.gravity_along is not None:
+        raise Doubt("rotors, constraints or gravity along a name")
     given: list[Any] = [*problem.exact_masses, problem.exact_gravity, *(v for _, v in problem.parameters)]
     if not all(isinstance(v, Fraction) for v in given) or not all(v > 0 for v in given[: len(problem.masses) + 1]):
         raise Doubt("a mass or g not an exact positive number")
@@ -100,7 +115,7 @@ def _admitted(problem: NumericProblem) -> None:
         for component in position:
             _check_trigonometric(component, False)
             _terms(component)
-        heights |= _held(position[-1])
+        heights |= held(position[-1])
     if heights != set(range(n)):
         raise Doubt("a coordinate the heights do not hold")
 
@@ -145,17 +160,6 @@ def _terms(e: Expr) -> list[tuple[Fraction, str, dict[int, Fraction]]]:
     raise Doubt("not a sum of sines and cosines")
 
 
-def _held(e: Expr) -> set[int]:
-    kind = e[0]
-    if kind == "q":
-        return {e[1]}
-    if kind in ("+", "*"):
-        return _held(e[1]) | _held(e[2])
-    if kind == "f":
-        return _held(e[2])
-    return set()
-
-
 # ---- the answer ----------------------------------------------------------------------------------
 
 
@@ -172,7 +176,7 @@ def _answer(problem: NumericProblem, file: str, title: str) -> NumericFrequencie
     found = [_snapped(system, u) for u in roots]
     spectra = [system.spectrum(point) for point in found]
     scale = max([1.0] + [float(max(abs(x) for x in lam)) for lam in spectra if len(lam)])
-    labels = [_label(lam, scale) for lam in spectra]
+    labels = [label(lam, scale) for lam in spectra]
     if "stable" not in labels:
         raise Doubt("no stable equilibrium: the general route's notes say why")
     # among equals the equilibrium whose coordinates are not negative (-π/2 is), in the order found
@@ -190,7 +194,7 @@ def _answer(problem: NumericProblem, file: str, title: str) -> NumericFrequencie
     return NumericFrequencies(file, title, tuple(modes), notes)
 
 
-def _label(lam: Any, scale: float) -> str:
+def label(lam: Any, scale: float) -> str:
     """The general route's label (zero within 1e-9 of the scale, a root made exact), or Doubt where an
     eigenvalue is within a thousand times that of the threshold: other rounding could move it across."""
     import numpy as np

@@ -1,11 +1,11 @@
 """A problem's parse tree read straight into numbers: the numeric route's reader, without sympy.
 
-It reads a declared subset of the language, chosen by a rule on the parsed statements alone:
-``parameters`` that all have values (or ``--set`` ones), ``coordinates`` (families ``x[1..N]`` too),
-``point``, ``point P[i]``, ``let``, ``mass m at`` a point or a scalar position, ``spring k between a and b``
-(with or without ``length``), ``spring k stretch s``, ``torsion k angle a``, ``gravity g`` (down, no
-``along``) and ``for`` loops of these; expressions of numbers, names, ``+ - * / ^``, ``pi``, ``O``,
-``sin cos tan exp log sqrt``, indices, vectors and components. Anything else raises
+It reads a declared subset of the language, chosen by a rule on the parsed statements alone: ``parameters``
+that all have values (or ``--set`` ones), ``coordinates`` (families ``x[1..N]`` too), ``point``, ``point
+P[i]``, ``let``, ``mass m at`` a point or a scalar position, ``rotor I angle a``, ``spring k between a and b``
+(with or without ``length``), ``spring k stretch s``, ``torsion k angle a``, ``gravity g`` (down, or ``along``
+a name), ``constraint a = b`` and ``for`` loops of these; expressions of numbers, names, ``+ - * / ^``,
+``pi``, ``O``, ``sin cos tan exp log sqrt``, indices, vectors and components. Anything else raises
 :class:`OutsideSubset` with the reason and its line, and the caller keeps the general (sympy) route: this
 reader never guesses what a statement it does not know means, and it validates nothing the general route
 reports (units, dimensions, names), so an error is always the general route's to give.
@@ -41,8 +41,8 @@ Vector = tuple  # of Expr; () is the origin, which takes the dimension of what i
 
 _FUNCTIONS = {"sin", "cos", "tan", "exp", "log", "sqrt"}
 _STATEMENTS = {
-    "parameters", "coordinates", "point", "point_item", "let", "mass", "spring_between", "spring_stretch",
-    "torsion", "gravity", "for_loop",
+    "parameters", "coordinates", "point", "point_item", "let", "mass", "rotor", "spring_between", "spring_stretch",
+    "torsion", "gravity", "constraint", "for_loop",
 }  # fmt: skip
 
 
@@ -74,6 +74,14 @@ class NumericProblem:
     unused: tuple[str, ...] = ()
     exact_masses: tuple[Fraction | float, ...] = ()
     exact_gravity: Fraction | float | None = None
+    # what the linear rule reads (vibcalc.numeric.linear): each spring's stiffness as given, each rotor's
+    # (inertia as given, angle), each constraint's (lhs, rhs), the name gravity is ``along`` (None: down), and
+    # whether an exact 0 multiplied an expression of the coordinates away (sympy keeps a parameter's product)
+    exact_stiffness: tuple[Fraction | float, ...] = ()
+    rotors: tuple[tuple[Fraction | float, Expr], ...] = ()
+    constraints: tuple[tuple[Expr, Expr], ...] = ()
+    gravity_along: str | None = None
+    annihilated: bool = False
 
 
 def constant(x: Fraction | float) -> Expr:
@@ -158,6 +166,11 @@ class _Reader:
         self.read_names: set[str] = set()
         self.exact_masses: list[Fraction | float] = []
         self.exact_gravity: Fraction | float | None = None
+        self.exact_stiffness: list[Fraction | float] = []
+        self.rotors: list[tuple[Fraction | float, Expr]] = []
+        self.constraints: list[tuple[Expr, Expr]] = []
+        self.gravity_along: str | None = None
+        self.annihilated = False
         self.expanded = 0  # family members and loop passes so far (at most EXPANSION_BOUND)
 
     # ---- statements ------------------------------------------------------------------------------
@@ -181,14 +194,18 @@ class _Reader:
             unused,
             tuple(self.exact_masses),
             self.exact_gravity,
+            tuple(self.exact_stiffness),
+            tuple(self.rotors),
+            tuple(self.constraints),
+            self.gravity_along,
+            self.annihilated,
         )
 
     def statement(self, st: syn.Statement) -> None:
         if st.kind not in _STATEMENTS:
             raise OutsideSubset(f"'{st.kind.replace('_', ' ')}' statements are read by the general route", st.span)
-        for option in ("along",):
-            if getattr(st, option, None) is not None:
-                raise OutsideSubset(f"'{option}' is read by the general route", st.span)
+        if st.kind != "gravity" and getattr(st, "along", None) is not None:
+            raise OutsideSubset("'along' is read by the general route", st.span)
         getattr(self, "_" + st.kind)(st)
 
     def _parameters(self, st: syn.Parameters) -> None:
@@ -246,8 +263,22 @@ class _Reader:
         self.exact_masses.append(given[1])
         self.masses.append((mass, at, _is_vector(at)))
 
+    def _rotor(self, st: syn.Rotor) -> None:
+        given = self.value(st.inertia)
+        value_of(given)
+        self.rotors.append((given[1], self.scalar(st.angle)))
+
+    def _constraint(self, st: syn.Constraint) -> None:
+        self.constraints.append((self.scalar(st.lhs), self.scalar(st.rhs)))
+
+    def stiffness(self, node: syn.Node) -> float:
+        given = self.value(node)
+        k = value_of(given)
+        self.exact_stiffness.append(given[1])
+        return k
+
     def _spring_between(self, st: syn.SpringBetween) -> None:
-        k = value_of(self.value(st.stiffness))
+        k = self.stiffness(st.stiffness)
         a, b = self.value(st.a), self.value(st.b)
         a_vector, b_vector = _is_vector(a), _is_vector(b)
         if a_vector != b_vector:
@@ -270,14 +301,18 @@ class _Reader:
         self.springs.append((k, add(length, mul(constant(Fraction(-1)), natural))))
 
     def _spring_stretch(self, st: syn.SpringStretch) -> None:
-        self.springs.append((value_of(self.value(st.stiffness)), self.scalar(st.stretch)))
+        self.springs.append((self.stiffness(st.stiffness), self.scalar(st.stretch)))
 
     def _torsion(self, st: syn.Torsion) -> None:
-        self.springs.append((value_of(self.value(st.stiffness)), self.scalar(st.angle)))
+        self.springs.append((self.stiffness(st.stiffness), self.scalar(st.angle)))
 
     def _gravity(self, st: syn.Gravity) -> None:
         if self.gravity is not None:
             raise OutsideSubset("gravity given twice", st.span)
+        if st.along is not None:
+            if not isinstance(st.along, syn.Name):
+                raise OutsideSubset("'along' a direction that is not a name is read by the general route", st.span)
+            self.gravity_along = st.along.id
         given = self.value(st.g)
         self.gravity = value_of(given)
         self.exact_gravity = given[1]
@@ -372,6 +407,8 @@ class _Reader:
 
     def binop(self, node: syn.BinOp) -> Any:
         a, b = self.value(node.left), self.value(node.right)
+        if (node.op in "*/" and _zeros(a) and _variable(b)) or (node.op == "*" and _zeros(b) and _variable(a)):
+            self.annihilated = True
         if node.op in "+-":
             if node.op == "-":
                 b = _scaled(b, constant(Fraction(-1)))
@@ -400,6 +437,17 @@ class _Reader:
         raise OutsideSubset(f"the operator {node.op}", node.span)
 
 
+def _zeros(v: Any) -> bool:
+    """Whether ``v`` is 0 or a vector with a 0 component: times an expression of the coordinates, that folds
+    to 0 here, while sympy keeps a parameter's product (``p*x`` with p = 0) and with it the coordinate."""
+    return any(is_constant(x) and x[1] == 0 for x in v) if _is_vector(v) else is_constant(v) and v[1] == 0
+
+
+def _variable(v: Any) -> bool:
+    """Whether ``v`` (an Expr or a Vector) holds a coordinate."""
+    return any(not is_constant(x) for x in v) if _is_vector(v) else not is_constant(v)
+
+
 def _is_vector(v: Any) -> bool:
     return isinstance(v, tuple) and (not v or isinstance(v[0], tuple))
 
@@ -412,6 +460,23 @@ def _scaled(v: Any, c: Expr) -> Any:
     if _is_vector(v):
         return tuple(mul(c, x) for x in v)
     return mul(c, v)
+
+
+def held(e: Expr) -> set[int]:
+    """The coordinates the graph of ``e`` holds (sympy's expression of the same text holds these or fewer:
+    it may cancel ``x - x``; the reader's folding drops one only where an exact 0 multiplies it).
+
+    >>> sorted(held(("+", ("q", 2), ("^", ("q", 0), 2.0))))
+    [0, 2]
+    """
+    kind = e[0]
+    if kind == "q":
+        return {e[1]}
+    if kind in ("+", "*"):
+        return held(e[1]) | held(e[2])
+    if kind in ("^", "f"):
+        return held(e[1] if kind == "^" else e[2])
+    return set()
 
 
 def reference_value(e: Expr) -> float | Fraction:
