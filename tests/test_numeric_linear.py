@@ -22,10 +22,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from test_numeric_freq import _run, _same
 
-from vibcalc.errors import Source
+from vibcalc.errors import Source, VibcalcError
 from vibcalc.lang.syntax import parse
 from vibcalc.numeric import linear
-from vibcalc.numeric.reader import read
+from vibcalc.numeric.reader import OutsideSubset, read
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEMS = ROOT / "problems"
@@ -61,7 +61,7 @@ def test_the_rule_takes_these_bundled_problems_and_prints_the_general_routes_byt
     for path in sorted(PROBLEMS.glob("*.txt")):
         try:
             answer = _answer(path.read_text())
-        except Exception:  # noqa: BLE001  # a file the reader does not read: not the rule's
+        except (OutsideSubset, VibcalcError):  # a file the reader does not read (or parse): not the rule's
             answer = None
         if answer is not None:
             taken.append(path.name)
