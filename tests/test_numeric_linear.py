@@ -125,6 +125,9 @@ DOUBTED = {
     # the second constraint's right side names a coordinate the first eliminates
     "chained": "coordinates: x, y, z\nparameters: m = 1, k = 4\nmass m at x\nmass m at y\nmass m at z\n"
     "spring k stretch x\nconstraint y = x\nconstraint z = 2*y\n",
+    # p*theta with p = 1 folds to theta here, but sympy's side is p*theta: it eliminates x (the other side)
+    "folded": "coordinates: theta, x\nparameters: m = 1, k = 4, I = 1/2, p = 1\nmass m at x\nrotor I angle theta\n"
+    "spring k stretch x\nconstraint p*theta = x\n",
     # a damper: the general route's
     "damper": "coordinates: x\nparameters: m = 1, k = 4, c = 1\nmass m at x\nspring k stretch x\ndamper c rate x'\n",
     # gravity with no direction for a mass on a line: the general route warns

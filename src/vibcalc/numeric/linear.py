@@ -5,8 +5,8 @@ the last digit, and :class:`~vibcalc.numeric.exact.Doubt` (the general route ans
 The rule, on the problem read (:mod:`~vibcalc.numeric.reader`) alone: every parameter an exact number, each
 mass, rotor inertia and stiffness an exact positive one; masses at positions (scalar, or points) and rotor
 angles, spring stretches and torsion angles linear in the coordinates with exact coefficients, each of them
-moving; ``constraint q = expression`` whose left side is a coordinate that no other constraint's right side
-and no right side before it name (so that the general route eliminates that very coordinate, by substitution,
+moving; ``constraint q = expression`` whose left side is a coordinate's name as written, that no
+constraint's right side names (so that the general route eliminates that very coordinate, by substitution,
 as :func:`vibcalc.mechanics.constraints.reduce_constraints` does: its first rule); gravity along a name with
 every mass on a line, or down with every mass at a point (it then moves the equilibrium and no entry of K);
 no exact 0 that multiplied a coordinate away (the reader's ``annihilated``: sympy keeps a zero parameter's

@@ -75,8 +75,9 @@ class NumericProblem:
     exact_masses: tuple[Fraction | float, ...] = ()
     exact_gravity: Fraction | float | None = None
     # what the linear rule reads (vibcalc.numeric.linear): each spring's stiffness as given, each rotor's
-    # (inertia as given, angle), each constraint's (lhs, rhs), the name gravity is ``along`` (None: down), and
-    # whether an exact 0 multiplied an expression of the coordinates away (sympy keeps a parameter's product)
+    # (inertia as given, angle), each constraint's (lhs, rhs; lhs 0 unless a coordinate's name as written),
+    # the name gravity is ``along`` (None: down), and whether an exact 0 multiplied an expression of the
+    # coordinates away (sympy keeps a parameter's product)
     exact_stiffness: tuple[Fraction | float, ...] = ()
     rotors: tuple[tuple[Fraction | float, Expr], ...] = ()
     constraints: tuple[tuple[Expr, Expr], ...] = ()
@@ -269,7 +270,11 @@ class _Reader:
         self.rotors.append((given[1], self.scalar(st.angle)))
 
     def _constraint(self, st: syn.Constraint) -> None:
-        self.constraints.append((self.scalar(st.lhs), self.scalar(st.rhs)))
+        lhs, rhs = self.scalar(st.lhs), self.scalar(st.rhs)
+        # a coordinate as written (``theta``, ``x[2]``): sympy's side is then that coordinate alone, while
+        # ``p*theta`` with p = 1, or a let, may fold to it here and not there
+        written = isinstance(st.lhs, syn.Index) or (isinstance(st.lhs, syn.Name) and st.lhs.id in self.coordinates)
+        self.constraints.append((lhs if written else constant(Fraction(0)), rhs))
 
     def stiffness(self, node: syn.Node) -> float:
         given = self.value(node)
