@@ -166,7 +166,6 @@ def _terms(e: Expr) -> list[tuple[Fraction, str, dict[int, Fraction]]]:
 def _answer(problem: NumericProblem, file: str, title: str) -> NumericFrequencies:
     import numpy as np
 
-    from vibcalc.numeric.eigen import symmetric, undamped_modes, unit_mass
     from vibcalc.numeric.multistart import EQUILIBRIA_LIMIT
     from vibcalc.runtime.blas import one_thread
 
@@ -183,15 +182,24 @@ def _answer(problem: NumericProblem, file: str, title: str) -> NumericFrequencie
     ordered = sorted(range(len(found)), key=lambda i: sum(k < 0 for k in found[i]))
     chosen = next(i for i in ordered if labels[i] == "stable")
     M, K, exact = exact_matrices(problem, found[chosen])
+    modes = oscillating_modes(M, K, exact)
+    del np
+    notes = (Note(_LIMIT_NOTE.format(EQUILIBRIA_LIMIT)),) if len(found) >= EQUILIBRIA_LIMIT else ()
+    return NumericFrequencies(file, title, tuple(modes), notes)
+
+
+def oscillating_modes(M: Any, K: Any, exact: bool) -> list:
+    """The general route's undamped modes of the rounded M and K (``exact``: its ``floats_exact``), or Doubt
+    where K is not symmetric or a mode does not oscillate."""
+    from vibcalc.numeric.eigen import symmetric, undamped_modes, unit_mass
+
     if not symmetric(K):
         raise Doubt("K not symmetric")
     Ms, Ks, exact, _ = unit_mass(M, K, exact)
     modes = undamped_modes(Ms, Ks, None, exact)
     if any(md.kind != "oscillatory" or not md.omega for md in modes):
         raise Doubt("a mode that does not oscillate")
-    del np
-    notes = (Note(_LIMIT_NOTE.format(EQUILIBRIA_LIMIT)),) if len(found) >= EQUILIBRIA_LIMIT else ()
-    return NumericFrequencies(file, title, tuple(modes), notes)
+    return modes
 
 
 def label(lam: Any, scale: float) -> str:

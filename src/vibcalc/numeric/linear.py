@@ -208,18 +208,13 @@ def _modes(M: list, K: list) -> list:
     its threshold (:func:`vibcalc.numeric.freq.label`) or a mode does not oscillate."""
     import numpy as np
 
-    from vibcalc.numeric.eigen import symmetric, undamped_modes, unit_mass
     from vibcalc.numeric.exact import rounded_matrices
-    from vibcalc.numeric.freq import label
+    from vibcalc.numeric.freq import label, oscillating_modes
     from vibcalc.runtime.blas import one_thread
 
     one_thread()  # as the general route's Analysis: the same LAPACK arithmetic
     (Mf, Kf), exact = rounded_matrices(M, K)
     lam = np.linalg.eigvals(np.linalg.solve(Mf, Kf)).real
-    if label(lam, max(1.0, float(np.max(np.abs(lam))))) != "stable" or not symmetric(Kf):
+    if label(lam, max(1.0, float(np.max(np.abs(lam))))) != "stable":
         raise Doubt("not stable by the general route's label")
-    Ms, Ks, exact, _ = unit_mass(Mf, Kf, exact)
-    modes = undamped_modes(Ms, Ks, None, exact)
-    if any(md.kind != "oscillatory" or not md.omega for md in modes):
-        raise Doubt("a mode that does not oscillate")
-    return modes
+    return oscillating_modes(Mf, Kf, exact)
