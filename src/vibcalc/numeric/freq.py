@@ -31,47 +31,18 @@ exact number), 1 to :data:`ROUTE_DOF_LIMIT` coordinates kept, M and K exact in f
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
 from vibcalc.lang import nodes as syn
-from vibcalc.numeric.digits import quiet_number
+from vibcalc.numeric.answer import ROUTE_DOF_LIMIT as ROUTE_DOF_LIMIT
+from vibcalc.numeric.answer import SYMBOLIC_DOF_LIMIT as SYMBOLIC_DOF_LIMIT
+from vibcalc.numeric.answer import Note, NumericFrequencies, label, oscillating_modes
 from vibcalc.numeric.exact import Doubt, exact_matrices, linear
 from vibcalc.numeric.reader import Expr, NumericProblem, OutsideSubset, held, read
 
-SYMBOLIC_DOF_LIMIT = 3  # closed forms are sought up to this many DOF when the parameters have values
-ROUTE_DOF_LIMIT = 40  # beyond, the exact matrices in fractions cost more than the general route's
 _HALF_TURNS = ((0, 0.0), (0, 0.0), (2, math.pi), (1, math.pi / 2), (-1, -math.pi / 2))  # 0, the start (0), π, ±π/2
 _LIMIT_NOTE = "the numeric search for equilibria stops at {} of them: others may exist"
-
-
-@dataclass(frozen=True)
-class Note:
-    """A note on stderr, as the general route's answer notes (``text``)."""
-
-    text: str
-
-
-@dataclass(frozen=True)
-class NumericFrequencies:
-    """``freq``'s answer by the numeric route: the file, the modes' numbers (ModeNumbers, lowest first) and
-    the notes; what ``-q`` prints (:meth:`quiet`). No warnings, no check: the rule admits no problem that has
-    them."""
-
-    file: str
-    title: str
-    modes: tuple
-    notes: tuple[Note, ...] = ()
-    warnings: tuple = ()
-    passed: bool | None = None
-    linear_system: Any = None
-
-    def quiet(self, unit: str) -> list[str]:
-        """``-q``'s lines, one frequency a line (the general route's rule)."""
-        lines = [quiet_number(mode, unit) for mode in self.modes]
-        assert all(line is not None for line in lines)  # numbers only: no closed form
-        return [line for line in lines if line is not None]
 
 
 def frequencies(program: syn.Program, overrides: dict, file: str) -> NumericFrequencies | None:
@@ -186,31 +157,6 @@ def _answer(problem: NumericProblem, file: str, title: str) -> NumericFrequencie
     del np
     notes = (Note(_LIMIT_NOTE.format(EQUILIBRIA_LIMIT)),) if len(found) >= EQUILIBRIA_LIMIT else ()
     return NumericFrequencies(file, title, tuple(modes), notes)
-
-
-def oscillating_modes(M: Any, K: Any, exact: bool) -> list:
-    """The general route's undamped modes of the rounded M and K (``exact``: its ``floats_exact``), or Doubt
-    where K is not symmetric or a mode does not oscillate."""
-    from vibcalc.numeric.eigen import symmetric, undamped_modes, unit_mass
-
-    if not symmetric(K):
-        raise Doubt("K not symmetric")
-    Ms, Ks, exact, _ = unit_mass(M, K, exact)
-    modes = undamped_modes(Ms, Ks, None, exact)
-    if any(md.kind != "oscillatory" or not md.omega for md in modes):
-        raise Doubt("a mode that does not oscillate")
-    return modes
-
-
-def label(lam: Any, scale: float) -> str:
-    """The general route's label (zero within 1e-9 of the scale, a root made exact), or Doubt where an
-    eigenvalue is within a thousand times that of the threshold: other rounding could move it across."""
-    import numpy as np
-
-    zero = 1e-9 * scale
-    if np.any(np.abs(lam) <= 1e3 * zero):
-        raise Doubt("an eigenvalue near zero")
-    return "unstable" if np.any(lam < 0) else "stable"
 
 
 def _snapped(system: _Statics, u: Any) -> tuple[int, ...]:

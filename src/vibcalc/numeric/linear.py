@@ -10,7 +10,7 @@ constraint's right side names (so that the general route eliminates that very co
 as :func:`vibcalc.mechanics.constraints.reduce_constraints` does: its first rule); gravity along a name with
 every mass on a line, or down with every mass at a point (it then moves the equilibrium and no entry of K);
 no exact 0 that multiplied a coordinate away (the reader's ``annihilated``: sympy keeps a zero parameter's
-product, and with it a coordinate); and 1 to :data:`~vibcalc.numeric.freq.ROUTE_DOF_LIMIT` coordinates kept.
+product, and with it a coordinate); and 1 to :data:`~vibcalc.numeric.answer.ROUTE_DOF_LIMIT` coordinates kept.
 
 Then M = Σ m aᵀa (a mass's or a rotor's velocity coefficients in the kept coordinates) and
 K = Σ k aᵀa (a spring's stretch coefficients) are exact in fractions: V is quadratic, so its equilibrium is
@@ -47,8 +47,8 @@ Row = dict[int, Fraction]  # the coefficients of a linear form by kept coordinat
 
 
 def frequencies(problem: NumericProblem, program: syn.Program, file: str) -> Any:
-    """``freq -q``'s answer (:class:`~vibcalc.numeric.freq.NumericFrequencies`) by the linear rule, or Doubt."""
-    from vibcalc.numeric.freq import ROUTE_DOF_LIMIT, NumericFrequencies
+    """``freq -q``'s answer (:class:`~vibcalc.numeric.answer.NumericFrequencies`) by the linear rule, or Doubt."""
+    from vibcalc.numeric.answer import ROUTE_DOF_LIMIT, NumericFrequencies
 
     _check_values(problem)
     rows = _reduction(problem)
@@ -150,7 +150,7 @@ def _check_closed_forms(n: int, *matrices: tuple, program: syn.Program | None = 
     factors) nor for two coordinates whose characteristic polynomial is within its size limit (a quadratic
     in ω² has its roots). Sympy's entry is 0 where no element holds both coordinates, and not 0 where the
     number is not: an element that holds both where the number is 0 is doubted."""
-    from vibcalc.numeric.freq import SYMBOLIC_DOF_LIMIT
+    from vibcalc.numeric.answer import SYMBOLIC_DOF_LIMIT
 
     if n > SYMBOLIC_DOF_LIMIT:
         return
@@ -205,11 +205,11 @@ def _positive_definite(A: list[list[Fraction]]) -> bool:
 
 def _modes(M: list, K: list) -> list:
     """The general route's eigenproblem of M and K, each entry rounded once; Doubt where a label is near
-    its threshold (:func:`vibcalc.numeric.freq.label`) or a mode does not oscillate."""
+    its threshold (:func:`vibcalc.numeric.answer.label`) or a mode does not oscillate."""
     import numpy as np
 
+    from vibcalc.numeric.answer import label, oscillating_modes
     from vibcalc.numeric.exact import rounded_matrices
-    from vibcalc.numeric.freq import label, oscillating_modes
     from vibcalc.runtime.blas import one_thread
 
     one_thread()  # as the general route's Analysis: the same LAPACK arithmetic
