@@ -60,7 +60,7 @@ def test_every_mode_number_is_the_jsons(name):
                 assert getattr(mode, field) is None
             else:
                 _equal(getattr(mode, field), entry[field])
-        for field in ("closed_form", "omega_squared", "zeta_closed_form"):
+        for field in ("closed_form", "growth_rate_closed_form", "omega_squared", "zeta_closed_form"):
             assert (getattr(mode, field) is None) == (entry[field] is None), field
         assert (mode.shape_closed_form is None) == (entry["shape_closed_form"] is None)
         if mode.shape_closed_form is not None:

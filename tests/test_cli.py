@@ -366,9 +366,9 @@ def test_other_equilibria_are_listed_and_classified(runner):
     others = [line for line in result.stdout.splitlines() if line.startswith("# other-equilibrium")]
     assert sorted(others) == sorted(
         [
-            "# other-equilibrium theta1=0 theta2=π unstable",
-            "# other-equilibrium theta1=π theta2=0 unstable",
-            "# other-equilibrium theta1=π theta2=π unstable",
+            "# other-equilibrium theta1=0 theta2=π=3.141592654 unstable",  # π's number beside it
+            "# other-equilibrium theta1=π=3.141592654 theta2=0 unstable",
+            "# other-equilibrium theta1=π=3.141592654 theta2=π=3.141592654 unstable",
         ]
     )
 

@@ -127,21 +127,105 @@ def test_modes_tsv_labels_its_tables(runner):
         assert all(len(row) == len(rows[0]) for row in rows)
 
 
+INVERTED = "coordinates: theta\nparameters: m, l, g\npoint P = (l*sin(theta), -l*cos(theta))\n"
+INVERTED += "mass m at P\ngravity g\nabout theta = pi\n"
+
+
 @pytest.mark.parametrize(
-    "fmt, form",
+    "fmt, label, form",
     [
-        ("table", "i·√(g/l)"),
-        ("plain", "i·√(g/l)"),
-        ("tsv", "I*sqrt(g/l)"),
-        ("markdown", r"i \sqrt{\frac{g}{l}}"),
-        ("latex", r"i \sqrt{\frac{g}{l}}"),
+        ("table", "σ closed form", "√(g/l)"),
+        ("plain", "growth_rate_closed_form", "√(g/l)"),
+        ("tsv", "growth_rate_closed_form", "sqrt(g/l)"),
+        ("markdown", "σ closed form", r"\sqrt{\frac{g}{l}}"),
+        ("latex", r"$\sigma$ closed form", r"\sqrt{\frac{g}{l}}"),
+        ("html", "σ closed form", "<msqrt><mrow><mfrac><mi>g</mi><mi>l</mi></mfrac></mrow></msqrt>"),
     ],
 )
-def test_unstable_closed_form_is_imaginary_everywhere(runner, fmt, form):
-    text = "coordinates: theta\nparameters: m, l, g\npoint P = (l*sin(theta), -l*cos(theta))\n"
-    text += "mass m at P\ngravity g\nabout theta = pi\n"
-    out = runner.invoke(app, ["freq", "-", "--format", fmt], input=text).stdout
-    assert form in out
+def test_unstable_closed_form_is_the_growth_rate_in_every_format(runner, fmt, label, form):
+    """Upright, θ'' = (g/l)θ by hand: s = ±σ with σ = √(g/l), and no real ω. Every format shows σ under a
+    growth rate's label and no ω closed form (until now plain wrote i·√(g/l) as ω, JSON √(g/l))."""
+    out = runner.invoke(app, ["freq", "-", "--format", fmt], input=INVERTED).stdout
+    assert label in out and form in out
+    assert "i·√" not in out and r"i \sqrt" not in out and "I*sqrt" not in out and "<mi>i</mi>" not in out
+
+
+def test_unstable_closed_form_in_json_and_q_is_the_growth_rate(runner):
+    import sympy as sp
+
+    doc = json.loads(runner.invoke(app, ["freq", "-", "--json"], input=INVERTED).stdout)
+    mode = doc["modes"][0]
+    assert mode["kind"] == "unstable" and mode["closed_form"] is None  # ω² = −g/l: no real ω
+    g, l = sp.symbols("g l", positive=True)
+    local = {"g": g, "l": l}
+    sigma = sp.parse_expr(mode["growth_rate_closed_form"]["expr"], local_dict=local)
+    assert sp.simplify(sigma - sp.sqrt(g / l)) == 0  # σ² = g/l, by hand
+    assert sp.simplify(sp.parse_expr(mode["omega_squared"]["expr"], local_dict=local) + g / l) == 0
+    quiet = runner.invoke(app, ["freq", "-", "-q"], input=INVERTED).stdout
+    assert quiet.strip() == "+sqrt(g/l)"  # its real eigenvalue s = +σ, signed as a number's line is
+
+
+def test_unstable_mode_steps_name_the_growth_rate(runner):
+    out = runner.invoke(app, ["derive", "-", "--show-steps", "--format", "plain"], input=INVERTED).stdout
+    assert "σ₁ = √(g/l)" in out and "ω₁ = √(g/l)" not in out
+
+
+DAMPED_TEXT = "coordinates: x\nparameters: m = 1, k = 100, c = 2\nmass m at x\nspring k stretch x\ndamper c rate x'\n"
+
+
+@pytest.mark.parametrize(
+    "fmt, form", [("plain", "c/(2·√(k)·√(m))"), ("table", "c/(2·√(k)·√(m))"), ("tsv", "c/(2*sqrt(k)*sqrt(m))")]
+)
+def test_zeta_closed_form_is_shown_beside_its_number(runner, fmt, form):
+    """With values, the text formats showed ζ's closed form as "-" while JSON had it: ζ = c/(2√(km)) by
+    hand, 0.1 at m = 1, k = 100, c = 2; both are in every format now."""
+    import sympy as sp
+
+    out = runner.invoke(app, ["freq", "-", "--format", fmt], input=DAMPED_TEXT).stdout
+    assert form in out and "0.100000" in out
+    doc = json.loads(runner.invoke(app, ["freq", "-", "--json"], input=DAMPED_TEXT).stdout)
+    m, k, c = sp.symbols("m k c", positive=True)
+    zeta = sp.parse_expr(doc["modes"][0]["zeta_closed_form"]["expr"], local_dict={"m": m, "k": k, "c": c})
+    assert sp.simplify(zeta - c / (2 * sp.sqrt(k * m))) == 0 and doc["modes"][0]["zeta"] == pytest.approx(0.1)
+
+
+HANGING = "coordinates: x\nparameters: m = 2, k = 100, g = 9.81\nmass m at x\nspring k stretch x\ngravity g along x\n"
+
+
+@pytest.mark.parametrize(
+    "fmt, shown",
+    [
+        ("plain", "x=g·m/k={}"),
+        ("table", "x = g·m/k ≈ {}"),
+        ("markdown", "≈ {}"),
+        ("latex", r"\approx {}"),
+        ("html", "≈ {}"),
+    ],
+)
+def test_an_equilibriums_closed_form_has_its_number_beside_it(runner, fmt, shown):
+    """A hanging mass rests at x = mg/k (by hand: 2·9.81/100 = 0.1962); only JSON gave that number, the
+    text formats the closed form alone. An equilibrium that is a number already (θ = 0) gets none."""
+    by_hand = 2 * 9.81 / 100
+    out = runner.invoke(app, ["freq", "-", "--format", fmt], input=HANGING).stdout
+    assert shown.format(f"{by_hand:.4g}") in out
+    doc = json.loads(runner.invoke(app, ["freq", "-", "--json"], input=HANGING).stdout)
+    assert doc["equilibrium"]["values"]["x"]["value"] == pytest.approx(by_hand, rel=1e-15)
+    upright = runner.invoke(
+        app, ["freq", "-", "--format", fmt], input=INVERTED.replace("m, l, g", "m = 1, l = 1, g = 9.81")
+    )
+    assert "3.14159" in upright.stdout and "= 0 ≈" not in upright.stdout and "0=0" not in upright.stdout
+
+
+@pytest.mark.parametrize("fmt", ["plain", "tsv"])
+def test_check_gives_every_parameters_number(runner, fmt):
+    """`m = 3` showed "-" under check's number column, beside π² ≈ 9.8696: every value has its number now,
+    the one JSON gives (3, π² = 9.8696044…, 981/100 = 9.81), and a parameter without a value none."""
+    text = "coordinates: x\nparameters: m = 3, k = pi^2, g = 9.81, c\nmass m at x\nspring k stretch x\n"
+    out = runner.invoke(app, ["check", "-", "--format", fmt], input=text).stdout
+    rows = {r[0]: r for r in (line.split("\t" if fmt == "tsv" else " ") for line in out.splitlines()) if len(r) == 3}
+    assert float(rows["m"][2]) == 3.0 and float(rows["g"][2]) == 9.81
+    assert float(rows["k"][2]) == pytest.approx(math.pi**2, rel=1e-9)
+    assert rows["c"][2] == "-" or rows["c"][2] == ""
 
 
 # ---- item 3: notation ----------------------------------------------------------------------

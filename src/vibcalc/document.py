@@ -50,6 +50,13 @@ class Statement:
     words: str = ""
     muted: bool = False
     subject: str = ""  # what the values are of, for plain output, which shows no label
+    # each formula's right side in numbers at the parameters' values (a float), beside a closed form that is
+    # not a number itself (x = g·m/k ≈ 0.1962); None where there is none or it would repeat the formula
+    numbers: tuple = ()
+
+    def number_of(self, i: int) -> float | None:
+        """The number beside the ``i``-th formula, or None."""
+        return self.numbers[i] if i < len(self.numbers) else None
 
 
 @frozen_record

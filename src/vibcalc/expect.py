@@ -186,6 +186,12 @@ def _proved_equal(a, b, deadline: Deadline) -> bool:
 # ---- frequencies -------------------------------------------------------------------------------
 
 
+def _omega_closed_form(mode) -> Any:
+    """ω of a mode in closed form, or None: an unstable mode's is i·σ (ω² = −σ²), the ω an answer is."""
+    sigma = getattr(mode, "growth_rate_closed_form", None)  # a member's modes have none
+    return sp.Mul(sp.I, sigma, evaluate=False) if mode.kind == "unstable" and sigma is not None else mode.closed_form
+
+
 def _against_mode(
     answer: Answer,
     mode,
@@ -222,7 +228,7 @@ def _against_mode(
     if value is not None and omega is not None and mode.kind != "unstable":
         if abs(value.imag) > NUMERIC_AGREEMENT * abs(value) or not _close(value.real, omega, NUMERIC_AGREEMENT):
             return WRONG, f"at the file's values it is {_shown(value)}, vibcalc's ω = {omega:.10g}"
-    closed = mode.closed_form
+    closed = _omega_closed_form(mode)
     if not expr.free_symbols:  # an exact number (sqrt(200)): only vibcalc's number can be compared with it
         if value is not None and omega is not None and mode.kind != "unstable":
             return RIGHT, f"equal to vibcalc's ω = {omega:.10g}"
@@ -234,8 +240,6 @@ def _against_mode(
         if value is not None and omega is not None:  # one point proves nothing: vibcalc's numbers at others
             return _against_numbers(expr, numbers_at, values, rng)
         return UNDECIDED, "vibcalc has no closed form for this mode and there are no values to compare at"
-    if mode.kind == "unstable":
-        closed = sp.I * closed if not closed.has(sp.I) else closed
     agree = _agree_at_random(expr, closed, rng)
     if agree is False:
         return WRONG, "differs from vibcalc's closed form at random values of the parameters"
@@ -401,7 +405,7 @@ def _frequencies(
             FrequencyCheck(
                 answer,
                 None if mode is None else mode.index,
-                None if mode is None else mode.closed_form,
+                None if mode is None else _omega_closed_form(mode),
                 None if mode is None else mode.omega,
                 value,
                 verdict,

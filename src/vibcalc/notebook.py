@@ -29,6 +29,8 @@ def latex_summary(data: dict) -> str | None:
     for mode in data.get("modes", []):
         if mode["closed_form"]:
             lines.append(f"\\omega_{{{mode['index']}}} = {mode['closed_form']['latex']}")
+        if mode.get("growth_rate_closed_form"):  # an unstable mode's growth rate, never written as ω
+            lines.append(f"\\sigma_{{{mode['index']}}} = {mode['growth_rate_closed_form']['latex']}")
 
     def formulas(formula) -> list[str]:
         if isinstance(formula, list):

@@ -37,7 +37,7 @@ class Mode:
     growth_rate_per_s: float | None
     shape: Any  # numpy array, or None
     shape_mass_normalised: Any  # numpy array, or None
-    closed_form: Any = None  # sympy expression of ω, or None
+    closed_form: Any = None  # sympy expression of ω, or None (an unstable mode has no real ω)
     omega_squared: Any = None  # sympy expression of ω², or None
     eigenvalues: Any = None  # numpy complex array of this mode's s [1/s] (empty for a massless direction)
     time_constant_s: float | None = None  # τ = −1/s of a real decaying root
@@ -47,6 +47,7 @@ class Mode:
     zeta_closed_form: Any = None  # sympy expression of ζ, or None
     shape_closed_form: Any = None  # sympy column Matrix: the null vector of K − ω²M (first nonzero entry 1), or None
     shape_phase_deg: Any = None  # numpy array: the phases [deg] of a shape not in phase (φ = shape·e^(i·phase))
+    growth_rate_closed_form: Any = None  # sympy expression of σ of an unstable mode (s = ±σ), or None
 
     @property
     def shape_complex(self) -> Any:
@@ -367,6 +368,7 @@ def _mode(mode) -> Mode:
         if mode.shape_mass_normalised is None
         else frozen(np.array([float(x) for x in mode.shape_mass_normalised])),
         closed_form=mode.closed_form,
+        growth_rate_closed_form=mode.growth_rate_closed_form,
         omega_squared=mode.omega_squared,
         eigenvalues=frozen(np.array(mode.eigenvalues, dtype=complex)),
         time_constant_s=finite(mode.time_constant),

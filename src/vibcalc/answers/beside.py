@@ -46,7 +46,10 @@ class BesideTheLinear:
 
     def blocks(self, unit: str) -> list:
         """The equilibria, the modes table, the working (when asked), the result's blocks."""
-        out: list = [*b.equilibria(self.findings.statics), b.modes_table(self.findings.modes, unit)]
+        out: list = [
+            *b.equilibria(self.findings.statics, self.problem.values),
+            b.modes_table(self.findings.modes, unit),
+        ]
         if self.steps is not None:
             out += b.step_blocks(self.steps)
         return out + self.result_blocks(unit)

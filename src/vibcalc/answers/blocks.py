@@ -132,9 +132,12 @@ def summary(problem, reduced) -> Summary:
     )
 
 
-def equilibria(statics) -> list[Statement]:
-    """The chosen equilibrium first, then the others (muted)."""
+def equilibria(statics, values: dict | None = None) -> list[Statement]:
+    """The chosen equilibrium first, then the others (muted); each closed form that is not a number itself
+    with its number at the parameters' ``values`` beside it (what JSON's ``value`` is)."""
     import sympy as sp
+
+    from vibcalc.render import json as js
 
     if statics is None:
         return []
@@ -147,15 +150,20 @@ def equilibria(statics) -> list[Statement]:
             sp.Eq(sp.Symbol(str(q)), _supported(value, eq.errors.get(q)), evaluate=False)
             for q, value in eq.values.items()
         )
+        numbers = tuple(
+            None if values is None or getattr(f.rhs, "is_Number", True) else js.number(f.rhs, values) for f in formulas
+        )
         if eq.chosen:
             words = eq.stability
             if eq.stability == "conditional" and eq.condition is not None:  # the condition, where it is known
                 from vibcalc.working.statics import condition_words
 
                 words = f"conditional: stable if {condition_words(eq.condition)}"
-            out.append(Statement("equilibrium", "equilibrium", formulas, words))
+            out.append(Statement("equilibrium", "equilibrium", formulas, words, numbers=numbers))
         else:
-            out.append(Statement("other-equilibrium", "other equilibrium", formulas, eq.stability, muted=True))
+            out.append(
+                Statement("other-equilibrium", "other equilibrium", formulas, eq.stability, muted=True, numbers=numbers)
+            )
     return out
 
 
@@ -174,17 +182,6 @@ def _supported(value, error: float | None):
         return value  # no digit is sure: the number as found (the search's own tolerance)
     digits = shown_digits(abs(x), error, most=15)
     return sp.Float(f"{x:.{digits}g}", digits)
-
-
-def unstable_closed_form(mode) -> Any:
-    """ω of an unstable mode is imaginary: i·√(…), the same in every format."""
-    import sympy as sp
-
-    if mode.closed_form is None:
-        return None
-    if mode.kind == "unstable":
-        return sp.Mul(sp.I, mode.closed_form, evaluate=False) if not mode.closed_form.has(sp.I) else mode.closed_form
-    return mode.closed_form
 
 
 def kind_text(mode) -> str:
@@ -234,7 +231,8 @@ def _rounded_real(s: complex, error: float):
 def modes_table(modes, unit: str) -> Table:
     """One row a mode: the kind, its frequency (|s| of a damped pair) in the chosen unit, f, period,
     ζ and ω_d of the same eigenvalue, the growth rate, a real eigenvalue s and its time constant, the
-    closed forms. The undamped system's frequencies are not here (:func:`undamped_table`)."""
+    closed forms: ω's, ζ's, an unstable mode's growth rate σ's (in a column of its own, never as an ω).
+    The undamped system's frequencies are not here (:func:`undamped_table`)."""
     key, label, unit_text = UNIT_COLUMNS[unit]
     columns = [
         Column("mode", "mode", kind="text"),
@@ -252,6 +250,8 @@ def modes_table(modes, unit: str) -> Table:
         Column("time_constant_s", "τ", "s", kind="number", sparse=True),
         Column("closed_form", "ω closed form", kind="expr", sparse=True),
         Column("zeta_closed_form", "ζ closed form", kind="expr", sparse=True),
+        # last, so that the columns before it keep their places in plain and tsv
+        Column("growth_rate_closed_form", "σ closed form", kind="expr", sparse=True),
     ]
     rows = []
     for mode in modes:
@@ -261,9 +261,8 @@ def modes_table(modes, unit: str) -> Table:
         if unit == "rad/s":
             row.append(bound(mode.frequency_hz, in_unit(error, "hz")))
         period = None if error is None or not mode.omega else 2 * math.pi * error / (mode.omega * (mode.omega - error))
-        zeta_closed = mode.zeta_closed_form if mode.zeta is None else None
         row += [bound(mode.period, period), *_rates(mode)]
-        row += [unstable_closed_form(mode), zeta_closed]
+        row += [mode.closed_form, mode.zeta_closed_form, mode.growth_rate_closed_form]
         rows.append(tuple(row))
     return Table("modes", "natural frequencies", tuple(columns), tuple(rows))
 

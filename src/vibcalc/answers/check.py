@@ -35,12 +35,9 @@ class ProblemCheck(Answer):
                 (
                     Column("name", "name", kind="expr"),
                     Column("value", "value", kind="expr"),
-                    Column("number", "≈", kind="number", sparse=True),
+                    Column("number", "number", kind="number", sparse=True),
                 ),
-                tuple(
-                    (sp.Symbol(name), _parameter_value(value), _approximate(value))
-                    for name, value in problem.parameters
-                ),
+                tuple((sp.Symbol(name), _parameter_value(value), _number(value)) for name, value in problem.parameters),
             ),
             Table(
                 "elements",
@@ -97,9 +94,10 @@ def _parameter_value(value):
     return value
 
 
-def _approximate(value) -> float | None:
-    """The number of an exact form that is not already a number as written (π/6 ≈ 0.5236)."""
-    if value is None or value.is_Rational or value.is_Float or not value.is_number:
+def _number(value) -> float | None:
+    """A parameter's value as a number (π/6: 0.5236; 3: 3), the same for every parameter that has one, so
+    that the column is one a script can read; None without a value."""
+    if value is None or not value.is_number:
         return None
     return float(value)
 

@@ -46,7 +46,7 @@ class Frequencies(Answer):
         working = b.step_blocks(self.steps) if self.steps is not None else []
         return [
             *working,
-            *b.equilibria(self.findings.statics),
+            *b.equilibria(self.findings.statics, self.problem.values),
             *b.modal_blocks(self.findings, unit),
             *self.more_blocks(),
         ]

@@ -280,7 +280,10 @@ class Modal:
         for mode in self.modes:
             line = quiet_number(mode, unit)
             if line is None:  # known only in closed form
-                line = ("+" if mode.kind == "unstable" else "") + quiet_expression(mode.closed_form)
+                unstable = mode.kind == "unstable"  # its real eigenvalue s = +σ, signed as a number's line
+                line = ("+" if unstable else "") + quiet_expression(
+                    mode.growth_rate_closed_form if unstable else mode.closed_form
+                )
             lines.append(line)
         return lines
 

@@ -57,7 +57,7 @@ class ForcedResponse(Answer):
 
     def blocks(self, unit: str) -> list:
         return [
-            *b.equilibria(self.findings.statics),
+            *b.equilibria(self.findings.statics, self.problem.values),
             b.modes_table(self.findings.modes, unit),
             *response_blocks(self.response),
         ]

@@ -47,7 +47,7 @@ class SimulatedMotion(Answer):
         }
 
     def blocks(self, unit: str) -> list:
-        out: list = b.equilibria(self.findings.statics)
+        out: list = b.equilibria(self.findings.statics, self.problem.values)
         if self.modes:  # the linearized modes: what to expect, and what a default start displaces along
             out += [b.modes_table(self.modes, unit), *b.mode_notes(self.modes)]
         return out + simulation_blocks(self.time_response)

@@ -74,7 +74,7 @@ class Verification(Answer):
 
         findings = self.frequencies.findings
         return [
-            *b.equilibria(findings.statics),
+            *b.equilibria(findings.statics, self.problem.values),
             # a member's finite-element ω to the digits its convergence supports, as freq prints them
             *(supported(block, getattr(self.frequencies, "member", None)) for block in b.modal_blocks(findings, unit)),
             self._table(),

@@ -115,7 +115,9 @@ def quiet_number(mode: Any, unit: str) -> str | None:
         return signed(float(f"{in_unit(mode.growth_rate, unit) or 0.0:.12g}"))
     if value is None and len(mode.eigenvalues) == 1:  # a real root s < 0 (overdamped): s itself
         return signed(-float(f"{in_unit(abs(mode.eigenvalues[0].real), unit) or 0.0:.12g}"))
-    if value is None and getattr(mode, "closed_form", None) is not None:
+    if value is None and any(
+        getattr(mode, name, None) is not None for name in ("closed_form", "growth_rate_closed_form")
+    ):
         return None
     if value is None:
         return "nan"

@@ -286,7 +286,7 @@ def render_html(doc: d.Document, options: RenderOptions, pictures: tuple = (), f
                 f'<p><span class="file">{_text(block.file)}</span> — {_text(block.sentence)}.</p>',
             ]
         elif isinstance(block, d.Statement):
-            values = ", ".join(mathml(f) for f in block.formulas)
+            values = ", ".join(mathml(f) + tx.beside(block.number_of(i)) for i, f in enumerate(block.formulas))
             label = _text(block.label[0].upper() + block.label[1:])
             words = f" ({_text(block.words)})" if block.words else ""
             body.append(f'<p class="statement">{label}: {values}{words}.</p>')

@@ -94,7 +94,7 @@ def equilibrium(eq, values) -> dict:
 
 def mode(mode, unit: str) -> dict:
     """One mode: ω in every unit (``frequency`` in ``unit``), ζ, growth, its eigenvalues s, closed forms
-    and shapes."""
+    (``closed_form`` is ω's, never a growth rate: an unstable mode's σ is ``growth_rate_closed_form``) and shapes."""
     return {
         "index": mode.index,
         "kind": mode.kind,
@@ -112,6 +112,7 @@ def mode(mode, unit: str) -> dict:
         "eigenvalues_per_s": [complex_number(s) for s in mode.eigenvalues],
         "time_constant_s": finite(mode.time_constant),
         "closed_form": expression(mode.closed_form),
+        "growth_rate_closed_form": expression(mode.growth_rate_closed_form),
         "omega_squared": expression(mode.omega_squared),
         "zeta_closed_form": expression(mode.zeta_closed_form),
         "shape": None if mode.shape is None else [finite(x) for x in mode.shape],

@@ -380,7 +380,10 @@ def render_latex(doc: d.Document, options: RenderOptions) -> str:
             lines += [rf"\section*{{\raggedright {escape(block.title)}}}", math_text(block.sentence + "."), ""]
         elif isinstance(block, d.Statement):
             label = math_text(block.label[0].upper() + block.label[1:])
-            values = r",\ ".join(f"{tx.latex(f.lhs)} = {tx.latex(f.rhs)}" for f in block.formulas)
+            values = r",\ ".join(
+                f"{tx.latex(f.lhs)} = {tx.latex(f.rhs)}" + tx.beside(block.number_of(i), r" \approx ")
+                for i, f in enumerate(block.formulas)
+            )
             words = f" ({escape(block.words)})" if block.words else ""
             lines += [rf"\par\noindent {label}: ${values}${words}.", ""]
         elif isinstance(block, d.Table):

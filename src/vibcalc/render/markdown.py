@@ -52,7 +52,7 @@ def render_markdown(doc: d.Document, options: RenderOptions) -> str:
         if isinstance(block, d.Summary):
             lines += [f"# {block.title}", "", f"`{block.file}` — {block.sentence}.", ""]
         elif isinstance(block, d.Statement):
-            values = ", ".join(_math(f) for f in block.formulas)
+            values = ", ".join(_math(f) + tx.beside(block.number_of(i)) for i, f in enumerate(block.formulas))
             label = block.label[0].upper() + block.label[1:]
             lines += [f"{label}: {values}" + (f" ({block.words})." if block.words else "."), ""]
         elif isinstance(block, d.Table):

@@ -59,7 +59,10 @@ def render_plain(doc: d.Document, options: RenderOptions, tsv: bool = False) -> 
                 )
             )
         elif isinstance(block, d.Statement):
-            values = " ".join(f"{_expr(f.lhs)}={field(f.rhs)}" for f in block.formulas)  # names stay keys
+            values = " ".join(  # names stay keys; a closed form's number after a second '='
+                f"{_expr(f.lhs)}={field(f.rhs)}" + tx.beside(block.number_of(i), "=", 10)
+                for i, f in enumerate(block.formulas)
+            )
             subject = f" of {block.subject}" if block.subject else ""  # two springs' lines tell which is which
             comment(f"{block.key} {values}" + (f" {block.words}" if block.words else "") + subject)
         elif isinstance(block, d.Table):

@@ -125,7 +125,10 @@ def render_table(doc: d.Document, options: RenderOptions) -> str:
         elif isinstance(block, d.Statement):
             style = "dim" if block.muted else ""
             line = Text(f"{block.label}: ", style=style)
-            line.append(", ".join(tx.compact(f) for f in block.formulas), style=style)
+            line.append(
+                ", ".join(tx.compact(f) + tx.beside(block.number_of(i)) for i, f in enumerate(block.formulas)),
+                style=style,
+            )
             if block.words:
                 line.append(f" ({block.words})", style=style)
             console.print(line)

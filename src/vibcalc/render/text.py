@@ -424,3 +424,12 @@ def cell_text(column, value, expr_fmt=compact, digits: int | None = None) -> str
             return number(value, 12)
         return expr_fmt(value)
     return str(value)
+
+
+def beside(value: float | None, sign: str = " ≈ ", digits: int = 6) -> str:
+    """A closed form's number after it, to the tables' digits (`` ≈ 0.1962``), or nothing.
+
+    >>> beside(0.19619999999999999)
+    ' ≈ 0.1962'
+    """
+    return "" if value is None else f"{sign}{number(value, digits)}"

@@ -55,6 +55,8 @@ def frequency_steps(modes: Iterable[Mode]) -> list[Step]:
         symbol = sp.Symbol(f"omega_{mode.index}")
         if mode.closed_form is not None:
             formulas.append(sp.Eq(symbol, mode.closed_form))
+        elif mode.growth_rate_closed_form is not None:  # a divergence s = ±σ: its growth rate, named σ
+            formulas.append(sp.Eq(sp.Symbol(f"sigma_{mode.index}"), mode.growth_rate_closed_form))
         elif mode.omega is not None:
             formulas.append(sp.Eq(symbol, sp.Float(mode.omega, 6)))
     words = []
@@ -62,7 +64,7 @@ def frequency_steps(modes: Iterable[Mode]) -> list[Step]:
         if mode.kind == "rigid-body":
             words.append(f"mode {mode.index} is a rigid-body mode (ω = 0): the system moves freely along it")
         elif mode.kind == "unstable":
-            words.append(f"mode {mode.index} is unstable (ω² < 0): small motions grow")
+            words.append(f"mode {mode.index} is unstable (ω² < 0): small motions grow as e^(σ·t), σ = √(−ω²)")
     return [
         Step(
             "Natural frequencies",

@@ -68,7 +68,8 @@ class Mode:
     kind: str  # oscillatory, rigid-body, unstable (divergence), flutter(-decaying), overdamped, critically-damped
     omega: float | None = None  # the mode's frequency [rad/s]: ω undamped, |s| of a damped pair
     omega_squared: sp.Expr | None = None  # closed form of ω² (undamped)
-    closed_form: sp.Expr | None = None  # closed form of ω
+    closed_form: sp.Expr | None = None  # closed form of ω (None for an unstable mode: ω² < 0, no real ω)
+    growth_rate_closed_form: sp.Expr | None = None  # closed form of σ of an unstable mode (s = ±σ, ω² = −σ²)
     zeta: float | None = None
     zeta_closed_form: sp.Expr | None = None
     omega_d: float | None = None
@@ -272,9 +273,11 @@ def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Dea
 def _symbolic_mode(index: int, w2: sp.Expr) -> Mode:
     if w2 == 0:
         return Mode(index + 1, "rigid-body", omega=0.0, omega_squared=w2, closed_form=sp.Integer(0))
-    kind = "unstable" if w2.is_negative else "oscillatory"
-    omega = sp.sqrt(w2, evaluate=False) if not w2.is_negative else sp.sqrt(su.negated(w2), evaluate=False)
-    return Mode(index + 1, kind, omega_squared=w2, closed_form=omega)
+    if w2.is_negative:  # s = ±σ, σ = √(−ω²): a growth rate, never written as ω
+        return Mode(
+            index + 1, "unstable", omega_squared=w2, growth_rate_closed_form=sp.sqrt(su.negated(w2), evaluate=False)
+        )
+    return Mode(index + 1, "oscillatory", omega_squared=w2, closed_form=sp.sqrt(w2, evaluate=False))
 
 
 def _denested(mode: Mode) -> Mode:
@@ -301,13 +304,11 @@ def _attach_closed_forms(found: list[Mode], roots: list, values: dict) -> list[M
     out = list(found)
     by_kind = sorted(range(len(found)), key=lambda i: _signed_w2(found[i]))
     for i, (number, w2) in zip(by_kind, numbers):
-        if w2 == 0:
-            closed_form = sp.Integer(0)
-        elif number < 0:
-            closed_form = sp.sqrt(su.negated(w2), evaluate=False)
+        if number < 0:  # a divergence: σ = √(−ω²) is its growth rate, not an ω
+            out[i] = replace(out[i], omega_squared=w2, growth_rate_closed_form=sp.sqrt(su.negated(w2), evaluate=False))
         else:
-            closed_form = sp.sqrt(w2, evaluate=False)
-        out[i] = replace(out[i], omega_squared=w2, closed_form=closed_form)
+            closed_form = sp.Integer(0) if w2 == 0 else sp.sqrt(w2, evaluate=False)
+            out[i] = replace(out[i], omega_squared=w2, closed_form=closed_form)
     return out
 
 
