@@ -314,3 +314,30 @@ def test_the_dependent_coordinates_have_their_amplitudes(disc):
     for mode in doc["modes"]:
         if mode["kind"] == "rigid-body":
             assert dict(zip(names, mode["shape"]))["x"] is None
+
+
+@pytest.mark.parametrize("steady", ["", "steady phi' = 0\n"])
+def test_an_integrable_velocity_constraint_is_refused_with_its_position_form(tmp_path, steady):
+    """Rolling written as x' = R*phi' (a new user's): refused, at its line, as integrable, with the position
+    constraint to write; written so, the cylinder rolling on a spring has ω² = k/(m + J/R²) = 2k/(3m) by
+    hand (J = mR²/2), the same as the bundled file that writes x = R*phi."""
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    original = (PROBLEMS_DIR / "rolling-cylinder-spring.txt").read_text(encoding="utf-8")
+    assert "constraint x = R*phi" in original
+    path = tmp_path / "cylinder.txt"
+    path.write_text(original.replace("constraint x = R*phi", "constraint x' = R*phi'") + steady, encoding="utf-8")
+    line = next(i for i, text in enumerate(path.read_text().splitlines(), 1) if text.startswith("constraint"))
+    result = CliRunner().invoke(app, ["freq", str(path)])
+    assert result.exit_code == 1 and result.stdout == ""
+    assert f"{path}:{line}:1: error" in result.stderr and "integrable" in result.stderr
+    assert "x = R*phi + a constant" in result.stderr and "Traceback" not in result.stderr
+    hint = result.stderr.split("hint:", 1)[1]
+    form = hint.split("it is: ", 1)[1].split(" (", 1)[0]
+    assert form == "constraint x = R*phi"
+    m, k = 3.0, 300.0  # the file's values
+    for text in (original.replace("constraint x = R*phi", form), original):
+        omega = vibcalc.parse(text).freq().frequencies
+        assert list(omega) == pytest.approx([math.sqrt(2 * k / (3 * m))], rel=1e-12)

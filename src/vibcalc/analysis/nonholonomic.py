@@ -30,6 +30,7 @@ from vibcalc.analysis.equilibria.search import Equilibrium, EquilibriumSearch
 from vibcalc.analysis.linear.linearize import Linearization, PointMatrices
 from vibcalc.analysis.modal.dependent import linearized_rows
 from vibcalc.errors import PhysicsError
+from vibcalc.lang.velocity import velocity_refusal
 from vibcalc.mechanics import Mechanics
 from vibcalc.runtime.deadline import Deadline
 
@@ -53,8 +54,7 @@ class ConstrainedMotion:
 
 
 def _refuse(message: str, mech: Mechanics, hint: str = "") -> PhysicsError:
-    first = mech.problem.velocity_constraints[0]
-    return PhysicsError(message, first.span, hint=hint, source=mech.problem.source)
+    return velocity_refusal(mech.problem, message, hint)
 
 
 def _expr(e) -> sp.Basic:

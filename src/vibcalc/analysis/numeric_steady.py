@@ -80,8 +80,9 @@ class NumericSteady:
 
 
 def _refuse(mech: Mechanics, message: str, span: Any = None, hint: str = "") -> PhysicsError:
-    span = span or mech.problem.velocity_constraints[0].span
-    return PhysicsError(message, span, hint=hint, source=mech.problem.source)
+    from vibcalc.lang.velocity import velocity_refusal
+
+    return velocity_refusal(mech.problem, message, hint, span)
 
 
 class NumericSystem:

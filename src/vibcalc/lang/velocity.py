@@ -18,7 +18,7 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc import rotations
-from vibcalc.errors import ModelError, codes
+from vibcalc.errors import ModelError, PhysicsError, codes
 from vibcalc.lang import nodes as syn
 from vibcalc.lang import velocity_nodes as vsyn
 from vibcalc.lang.draft import Draft
@@ -326,3 +326,62 @@ class VelocityStatements(Draft):
                 wheel=(frame, axis, radius, tuple(body.position.components)),
             )
         )
+
+
+def position_form(constraint: m.VelocityConstraint) -> str | None:
+    """The position constraint a written velocity constraint integrates to, as it would be written, or None:
+    a row Σ cᵢ qᵢ' whose coefficients hold no coordinate and no t is d/dt(Σ cᵢ qᵢ) = 0, so Σ cᵢ qᵢ is
+    constant (rolling written as x' = R·phi' is x = R·phi + a constant).
+
+    >>> x, phi = sp.Function("x")(TIME), sp.Function("phi")(TIME)
+    >>> row = sp.Derivative(x, TIME) - sp.Symbol("R") * sp.Derivative(phi, TIME)
+    >>> position_form(m.VelocityConstraint("velocity", (row,), ("lhs − rhs",), None, "constraint x' = R*phi'"))
+    'x = R*phi'
+    """
+    if constraint.kind != "velocity" or len(constraint.rows) != 1:
+        return None
+    row = sp.expand(constraint.rows[0])
+    velocities = sorted(row.atoms(sp.Derivative), key=str)
+    if not velocities or any(v.derivative_count != 1 or v.variables != (TIME,) for v in velocities):
+        return None
+    coefficients = [row.diff(v) for v in velocities]
+    if any(c.has(sp.Derivative) or c.has(TIME) or c.atoms(sp.core.function.AppliedUndef) for c in coefficients):
+        return None  # a coefficient that moves: not this exact differential
+    names = {v: sp.Symbol(v.expr.func.__name__) for v in velocities}
+    # solved for a coordinate with a number for coefficient where there is one (x' = R·phi': x, not phi)
+    first, c0 = min(zip(velocities, coefficients), key=lambda vc: (not vc[1].is_Number, not vc[1].is_positive))
+    rest = sp.expand(-(row - c0 * first) / c0).xreplace(names)
+    return f"{names[first]} = {sp.sstr(rest)}"
+
+
+def all_integrable(problem: m.Problem) -> list[tuple[m.VelocityConstraint, str]]:
+    """Each velocity constraint with its position form, when every one of them is integrable
+    (:func:`position_form`); else empty: written as positions, they need no steady motion."""
+    forms = [(c, position_form(c)) for c in problem.velocity_constraints]
+    return [(c, form) for c, form in forms if form is not None] if all(f for _, f in forms) and forms else []
+
+
+def integrable_instead(problem: m.Problem, message: str, span, hint: str) -> tuple[str, object, str]:
+    """A refusal's message, line and hint; when every velocity constraint is integrable (x' = R·phi' is
+    x = R·phi + a constant), at the first one's line, saying so and showing the position form to write,
+    which needs no steady motion (:func:`position_form`)."""
+    forms = all_integrable(problem)
+    if not forms:
+        return message, span, hint
+    constraint, form = forms[0]
+    rows = ", ".join(f"constraint {f}" for _, f in forms)
+    written = constraint.text.removeprefix("constraint ").strip()
+    return (
+        f"{message}. But {written} is integrable: it says {form} + a constant, a position constraint "
+        "written on the velocities",
+        constraint.span,
+        f"write it as the position constraint it is: {rows} (with its constant where the start is not 0); "
+        "then no steady motion is needed",
+    )
+
+
+def velocity_refusal(problem: m.Problem, message: str, hint: str = "", span=None) -> PhysicsError:
+    """The analysis's refusal of a problem with velocity constraints, at ``span`` (else the first one's
+    line), or at an integrable one's with its position form (:func:`integrable_instead`)."""
+    message, span, hint = integrable_instead(problem, message, span or problem.velocity_constraints[0].span, hint)
+    return PhysicsError(message, span, hint=hint, source=problem.source)
