@@ -36,8 +36,7 @@ def _general(problem, monkeypatch, count=None):
     """The modes by the general path (the assembled one switched off for this analysis)."""
     with monkeypatch.context() as patch:
         patch.setattr(analysis_module, "assembled_system", lambda mech: None)
-        a = Analysis(Mechanics(problem))
-        a.mode_count = count
+        a = Analysis(Mechanics(problem), mode_count=count)
         return a, a.modes
 
 

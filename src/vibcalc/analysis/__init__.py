@@ -51,13 +51,7 @@ from vibcalc.analysis.modal.modes import (
     modes,
     stability,
 )
-from vibcalc.analysis.periodic import (
-    Floquet,
-    TimeVariation,
-    check_time_free,
-    time_variation,
-    with_floquet_stability,
-)
+from vibcalc.analysis.periodic import Floquet, TimeVariation, check_time_free, time_variation, with_floquet_stability
 from vibcalc.analysis.support import symbolic_power_of_coordinate, to_numpy
 from vibcalc.errors import VibcalcError, codes
 from vibcalc.mechanics import Mechanics
@@ -144,6 +138,8 @@ class Analysis:
         about: dict | None = None,
         symbolic: bool | None = None,
         deadline: Deadline | None = None,
+        mode_count: int | None = None,  # --modes N and freq -q, fixed here: an analysis is never changed after
+        numbers_only: bool = False,
     ):
         one_blas_thread()  # numbers come next: one BLAS thread, whatever the entry point
         self.mech = mechanics
@@ -159,8 +155,8 @@ class Analysis:
         self.symbolic = symbolic
         self.assembled = _assembled(mechanics, symbolic)  # a big linear system of masses and springs, or None
         self.values = self.problem.values
-        self.mode_count: int | None = None  # --modes N: only the N lowest modes
-        self.numbers_only = False  # freq -q: the modes' numbers alone (no closed-form roots where they are numbers)
+        self.mode_count = mode_count  # --modes N: only the N lowest modes
+        self.numbers_only = numbers_only  # freq -q: the modes' numbers alone, no closed-form roots where numbers
         self._results: dict[str, Any] = _assembled_stages(self.assembled, mechanics, self.deadline)
         self._last_stage: str | None = None
 

@@ -78,8 +78,7 @@ def numbers_analysed(
     modes: int | None = None,
 ) -> FrequencyNumbers:
     """:func:`frequency_numbers`' answer of a lumped system: the analysis asked for its modes only."""
-    analysis = analysis_of(problem, about, run_deadline(timeout, deadline), modes)
-    analysis.numbers_only = True
+    analysis = analysis_of(problem, about, run_deadline(timeout, deadline), modes, numbers_only=True)
     found = modal(analysis)
     return FrequencyNumbers(**_heading(problem, analysis), findings=Findings(modal=found))
 

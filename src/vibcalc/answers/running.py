@@ -73,15 +73,20 @@ def check_mode_count(modes: Any) -> int | None:
     return modes
 
 
-def analysis_of(problem: m.Problem, about: dict | None, deadline: Deadline, modes: int | None = None) -> Analysis:
-    """The lazy analysis of a problem (each stage computed when first asked for)."""
+def analysis_of(
+    problem: m.Problem,
+    about: dict | None,
+    deadline: Deadline,
+    modes: int | None = None,
+    numbers_only: bool = False,
+) -> Analysis:
+    """The lazy analysis of a problem (each stage computed when first asked for); ``numbers_only``: freq -q's
+    modes' numbers alone."""
     from vibcalc.analysis import Analysis
     from vibcalc.mechanics import Mechanics
 
     refuse_member(problem)
-    analysis = Analysis(Mechanics(problem, deadline), about)
-    analysis.mode_count = check_mode_count(modes)
-    return analysis
+    return Analysis(Mechanics(problem, deadline), about, mode_count=check_mode_count(modes), numbers_only=numbers_only)
 
 
 def refuse_member(problem: m.Problem) -> None:
