@@ -39,6 +39,8 @@ def evaluated(expr):
     some forms unevaluated for display, such as sqrt(2*k/m))."""
     if isinstance(expr, sp.MatrixBase):
         return sp.ImmutableMatrix(expr.rows, expr.cols, [evaluated(x) for x in expr])
+    if isinstance(expr, sp.Float) and type(expr) is not sp.Float:  # a number printed to its digits: the Float
+        return sp.Float._new(expr._mpf_, expr._prec, zero=False)
     if not isinstance(expr, sp.Basic) or not expr.args or isinstance(expr, AppliedUndef):
         return expr
     args = [evaluated(a) for a in expr.args]

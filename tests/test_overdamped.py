@@ -60,7 +60,8 @@ def test_one_dof_overdamped_json_and_notes():
         assert mode["zeta"] == pytest.approx(2.5, rel=1e-12)
         assert mode["omega_n_rad_s"] == pytest.approx(2.0, rel=1e-12)
     text = render(result, "plain", RenderOptions(unit="rad/s", quiet=False, color=False, width=100))
-    assert "ζ = 2.5" in text and "ω_n = 2 rad/s" in text
+    # the note's numbers to the digits the roots' bounds support, trailing zeros kept (as the table's ζ)
+    assert "ω_n = 2.000000000 rad/s, ζ = 2.500000000 > 1" in text
 
 
 def _chain(c_matrix):

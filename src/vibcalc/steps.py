@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 from typing import Any
 
@@ -111,22 +112,32 @@ def _shown_class() -> type:
     from sympy.printing.pretty.stringpict import prettyForm
 
     class ShownFloat(sp.Float):
-        """A Float of full precision printed with at most 10 significant digits."""
+        """A Float of full precision printed with at most 10 significant digits, or as ``shown`` where that is
+        set (:func:`bounded_number`: the digits its bound supports)."""
+
+        shown: str | None = None
 
         def _text(self) -> str:
-            return f"{float(self):.10g}"
+            return self.shown or f"{float(self):.10g}"
 
         def _sympystr(self, printer):
             return self._text()
 
         def _latex(self, printer):
-            mantissa, _, exponent = self._text().partition("e")
-            return mantissa + (rf" \cdot 10^{{{int(exponent)}}}" if exponent else "")
+            number, _, bound = self._text().partition(" (± ")  # 2e-12 (± 1e-09): no digit of it is known
+            text = _power_of_ten(number)
+            return text + rf" \; (\pm {_power_of_ten(bound[:-1])})" if bound else text
 
         def _pretty(self, printer):
             return prettyForm(self._text())
 
     return ShownFloat
+
+
+def _power_of_ten(text: str) -> str:
+    """1.5e-07 as LaTeX writes it, 1.5 \\cdot 10^{-7}."""
+    mantissa, _, exponent = text.partition("e")
+    return mantissa + (rf" \cdot 10^{{{int(exponent)}}}" if exponent else "")
 
 
 _PAIR: list = []
@@ -145,6 +156,87 @@ def eigenvalue_text(value: float, error: float | None) -> str:
         return number(value, 10)
     shown = rounded(value, error)
     return f"{value:.1g} (± {error:.1g})" if shown is None else number(shown, 10)
+
+
+def subscript(n: int) -> str:
+    """An index as a subscript: 12 → ₁₂."""
+    return str(n).translate(str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉"))
+
+
+def supported_number(value: Any, error: float | None) -> Any:
+    """A numeric root's ``value`` (a Float: an equilibrium's coordinate, a spring's stretch there) printed to
+    the digits its ``error`` bound supports (at most 15), never the double rounded again to sympy's 15: the
+    root 0.9176537565060614947… (the double 0.91765375650606151) is 0.91765375650606, not 0.917653756506062.
+    Anything else as it is.
+
+    >>> print(supported_number(__import__("sympy").Float(0.9176537565060615, 15), 2.2e-16))
+    0.91765375650606
+    """
+    import sympy as sp
+
+    from vibcalc.numeric.digits import Shown, number, shown_digits
+
+    if error is None or not isinstance(value, sp.Float) or value == 0:
+        return value
+    x = float(value)
+    if not math.isfinite(error) or error >= abs(x):
+        return value  # no digit is sure: the number as found (the search's own tolerance)
+    digits = shown_digits(abs(x), error, most=15)
+    return _displayed(x, number(Shown(float(f"{x:.{digits}g}"), digits), 15))
+
+
+def _displayed(value: float, text: str) -> Any:
+    """The double ``value`` as a sympy number every printer writes as ``text`` (LaTeX too, trailing zeros
+    kept); read back (the JSON's ``expr``) the double. Zero is sympy's own 0.0 (a subclass of its zero
+    does not read back as one)."""
+    import sympy as sp
+
+    if value == 0:
+        return sp.Float(0.0, 10)
+    if not _SHOWN:
+        _SHOWN.append(_shown_class())
+    shown = _SHOWN[0](value, 15)
+    shown.shown = text
+    return shown
+
+
+def bounded_number(value: float, error: float | None) -> Any:
+    """A real number (a lone real eigenvalue, a Floquet multiplier) as one value of the working, printed as
+    :func:`eigenvalue_text` writes it, to the digits its bound ``error`` supports; read back (the JSON's
+    ``expr``) the double it is.
+
+    >>> print(bounded_number(-0.45861873485089, 1e-9)), print(bounded_number(2e-12, 1e-9))
+    -0.4586187
+    2e-12 (± 1e-09)
+    (None, None)
+    """
+    return _displayed(value, eigenvalue_text(value, error))
+
+
+def eigenvalue_texts(values: tuple[complex, ...], errors: tuple[float, ...]) -> list[str]:
+    """Eigenvalues (Floquet multipliers) as words write them, each to the digits its bound supports: a pair
+    μ, μ̄ one ``a ± bi`` (as :func:`conjugate_pair`), a real one alone.
+
+    >>> eigenvalue_texts((0.95496314 + 0.29672445j, 0.95496314 - 0.29672445j, -0.5), (1e-9, 1e-9, 1e-9))
+    ['0.95496314 ± 0.29672445i', '-0.50000000']
+    """
+    texts = []
+    rest = list(zip(values, errors, strict=True))
+    while rest:
+        z, error = rest.pop(0)
+        partner = next((r for r in rest if z.imag and r[0] == z.conjugate()), None)
+        if partner is not None:
+            rest.remove(partner)
+            error = max(error, partner[1])
+            real = eigenvalue_text(z.real, error) if z.real else ""
+            imaginary = eigenvalue_text(abs(z.imag), error) + "i"
+            texts.append(f"{real} ± {imaginary}" if real else f"±{imaginary}")
+        elif z.imag:
+            sign = "+" if z.imag > 0 else "−"
+            texts.append(f"{eigenvalue_text(z.real, error)} {sign} {eigenvalue_text(abs(z.imag), error)}i")
+        else:
+            texts.append(eigenvalue_text(z.real, error))
+    return texts
 
 
 def conjugate_pair(s: complex, error: float | None) -> Any:

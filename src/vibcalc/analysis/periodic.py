@@ -43,6 +43,7 @@ from vibcalc.runtime.deadline import Deadline
 
 SAMPLE_TIMES = (0.0, 0.3183099, 0.7071068, 1.4142136, 2.7182818, 4.1231056)
 MULTIPLIER_TOLERANCE = 1e-6  # |μ| above 1 + this: a growing solution
+LOOSER = 100.0  # the second monodromy, which bounds the multipliers' error: its tolerances this many times looser
 MAX_PERIOD_RATIO = 200  # a common period longer than this many of the shortest: quasi-periodic
 
 
@@ -54,11 +55,28 @@ class Floquet:
     multipliers: tuple[complex, ...]  # eigenvalues of the monodromy matrix Φ(T)
     exponents: tuple[complex, ...]  # ln(μ)/T (imaginary parts modulo 2π/T)
     stability: str  # stable, unstable
+    multiplier_errors: tuple[float, ...] = ()  # a bound on |μ − exact μ| of each multiplier
 
     @property
     def growth_rate(self) -> float:
         """The largest real part of the characteristic exponents, 1/s."""
         return max(e.real for e in self.exponents)
+
+    @property
+    def exponent_errors(self) -> tuple[float, ...]:
+        """A bound on each exponent's error, |δ ln μ|/T ≤ δμ/((|μ| − δμ)·T); inf where δμ ≥ |μ|."""
+        return tuple(
+            e / ((abs(mu) - e) * self.period) if abs(mu) > e else math.inf
+            for mu, e in zip(self.multipliers, self.multiplier_errors, strict=True)
+        )
+
+    @property
+    def growth_rate_error(self) -> float | None:
+        """The bound on :attr:`growth_rate`: the largest bound among the exponents of that real part."""
+        if not self.multiplier_errors:
+            return None
+        top = self.growth_rate
+        return max(d for e, d in zip(self.exponents, self.exponent_errors, strict=True) if e.real == top)
 
     @property
     def largest_multiplier(self) -> float:
@@ -269,9 +287,16 @@ STIFF_SAMPLES = 16
 
 
 def monodromy(
-    M: sp.Matrix, C: sp.Matrix, K: sp.Matrix, t: sp.Symbol, period: float, deadline: Deadline | None = None
+    M: sp.Matrix,
+    C: sp.Matrix,
+    K: sp.Matrix,
+    t: sp.Symbol,
+    period: float,
+    deadline: Deadline | None = None,
+    looser: float = 1.0,
 ) -> Any:
-    """Φ(T) of x' = A(t) x, x = (q, q̇), A = [[0, I], [−M⁻¹K, −M⁻¹C]], integrated over one period.
+    """Φ(T) of x' = A(t) x, x = (q, q̇), A = [[0, I], [−M⁻¹K, −M⁻¹C]], integrated over one period (the
+    tolerances ``looser`` times the usual: the second integration :func:`floquet` bounds the first by).
 
     The run's ``deadline`` is checked at every evaluation of A (the integration stops with
     :class:`~vibcalc.runtime.deadline.DeadlineExpired`, which the run reports as E301).
@@ -301,14 +326,16 @@ def monodromy(
         def jacobian(time, y):
             return np.kron(A(time), np.eye(2 * n))  # y is Φ row by row: d(AΦ)/dΦ
 
-        solution = solve_ivp(flow, (0.0, period), start, method="Radau", jac=jacobian, rtol=1e-10, atol=1e-12)
+        solution = solve_ivp(
+            flow, (0.0, period), start, method="Radau", jac=jacobian, rtol=1e-10 * looser, atol=1e-12 * looser
+        )
         if not solution.success:
             raise VibcalcError(f"the Floquet monodromy could not be integrated ({solution.message})")
         return solution.y[:, -1].reshape(2 * n, 2 * n)
     # solve_ivp's DOP853 step for step, without importing scipy.integrate (≈ 0.3 s with scipy.optimize)
     from vibcalc.dop853 import integrate
 
-    run = integrate(flow, period, start, 1e-11, 1e-13)
+    run = integrate(flow, period, start, 1e-11 * looser, 1e-13 * looser)
     if run.status != 0:
         raise VibcalcError(f"the Floquet monodromy could not be integrated ({run.message})")
     return run.y.reshape(2 * n, 2 * n)
@@ -317,10 +344,14 @@ def monodromy(
 def floquet(
     M: sp.Matrix, C: sp.Matrix, K: sp.Matrix, t: sp.Symbol, period: float, deadline: Deadline | None = None
 ) -> Floquet:
-    """Multipliers, characteristic exponents and stability of the periodic linearization."""
+    """Multipliers, characteristic exponents and stability of the periodic linearization, each multiplier
+    with a bound on its error (:func:`multiplier_errors`)."""
     import numpy as np
 
-    multipliers = tuple(complex(mu) for mu in np.linalg.eigvals(monodromy(M, C, K, t, period, deadline)))
+    phi = monodromy(M, C, K, t, period, deadline)
+    multipliers = tuple(complex(mu) for mu in np.linalg.eigvals(phi))
+    coarse = tuple(complex(mu) for mu in np.linalg.eigvals(monodromy(M, C, K, t, period, deadline, LOOSER)))
+    errors = multiplier_errors(multipliers, coarse, float(np.linalg.norm(phi, 2)))
     exponents = tuple(cmath.log(mu) / period if mu != 0 else complex(-math.inf) for mu in multipliers)
     unstable = max(abs(mu) for mu in multipliers) > 1 + MULTIPLIER_TOLERANCE
     order = sorted(range(len(multipliers)), key=lambda i: -abs(multipliers[i]))
@@ -329,7 +360,21 @@ def floquet(
         tuple(multipliers[i] for i in order),
         tuple(exponents[i] for i in order),
         "unstable" if unstable else "stable",
+        tuple(errors[i] for i in order),
     )
+
+
+def multiplier_errors(fine: tuple[complex, ...], coarse: tuple[complex, ...], size: float) -> tuple[float, ...]:
+    """A bound on each multiplier's error: its distance to the nearest multiplier of Φ(T) integrated with
+    tolerances :data:`LOOSER` times looser (that one's error is the larger by about that factor, so the
+    distance bounds the finer one's; a double multiplier's √ sensitivity shows in both), and never below
+    the eigenvalue solver's round-off, 1e-13·‖Φ(T)‖.
+
+    >>> [float(f"{e:.3g}") for e in multiplier_errors((2.0, 0.5), (2.000001, 0.5), 2.0)]
+    [1e-06, 2e-13]
+    """
+    floor = 1e-13 * max(1.0, size)
+    return tuple(max(floor, min(abs(mu - other) for other in coarse)) for mu in fine)
 
 
 def time_variation(

@@ -14,7 +14,7 @@ from typing import Any
 
 from vibcalc.document import Column, Equations, Matrix, Note, Statement, Summary, Table
 from vibcalc.numeric.digits import number, rounded
-from vibcalc.steps import symbol_text
+from vibcalc.steps import supported_number, symbol_text
 
 UNIT_COLUMNS = {  # unit → (plain key, label, unit)
     "rad/s": ("omega_rad_s", "ω", "rad/s"),
@@ -144,7 +144,7 @@ def equilibria(statics) -> list[Statement]:
         # a statement, not a question: Eq's check whether a name equals its value (≈ 0.2 ms each, 320 of them for a
         # 10-link pendulum's 32 equilibria) could only ever turn one into True or False
         formulas = tuple(
-            sp.Eq(sp.Symbol(str(q)), _supported(value, eq.errors.get(q)), evaluate=False)
+            sp.Eq(sp.Symbol(str(q)), supported_number(value, eq.errors.get(q)), evaluate=False)
             for q, value in eq.values.items()
         )
         if eq.chosen:
@@ -157,23 +157,6 @@ def equilibria(statics) -> list[Statement]:
         else:
             out.append(Statement("other-equilibrium", "other equilibrium", formulas, eq.stability, muted=True))
     return out
-
-
-def _supported(value, error: float | None):
-    """A numeric root's ``value`` (a float) printed to the digits its ``error`` bound supports (at most 15),
-    never the double rounded again to sympy's 15: the root 0.9176537565060614947… (the double
-    0.91765375650606151) is 0.91765375650606, not 0.917653756506062. Anything else as it is."""
-    import sympy as sp
-
-    from vibcalc.numeric.digits import shown_digits
-
-    if error is None or not isinstance(value, sp.Float) or value == 0:
-        return value
-    x = float(value)
-    if not math.isfinite(error) or error >= abs(x):
-        return value  # no digit is sure: the number as found (the search's own tolerance)
-    digits = shown_digits(abs(x), error, most=15)
-    return sp.Float(f"{x:.{digits}g}", digits)
 
 
 def unstable_closed_form(mode) -> Any:
@@ -336,21 +319,34 @@ def mode_notes(modes) -> list[Note]:
     """What a rigid-body, unstable, overdamped... mode means, in words; the two real roots of one overdamped
     mode with its ω_n and ζ."""
     notes = [Note(f"mode {md.index} is {MODE_WORDS[md.kind]}") for md in modes if md.kind in MODE_WORDS]
-    pairs: dict[tuple[float, float], list[int]] = {}
+    pairs: dict[tuple[float, float], list] = {}
     for md in modes:
         if md.kind == "overdamped" and md.zeta is not None and md.omega_n is not None:
-            pairs.setdefault((md.omega_n, md.zeta), []).append(md.index)
+            pairs.setdefault((md.omega_n, md.zeta), []).append(md)
     for (omega_n, zeta), found in pairs.items():
         if len(found) != 2:
             continue
-        i, j = found
+        omega_text, zeta_text = _overdamped_numbers(omega_n, zeta, found)
         notes.append(
             Note(
-                f"modes {i} and {j} are the two real roots s = −ζω_n ± ω_n√(ζ² − 1) of one mode: "
-                f"ω_n = {omega_n:.10g} rad/s, ζ = {zeta:.10g} > 1 (overdamped)"
+                f"modes {found[0].index} and {found[1].index} are the two real roots s = −ζω_n ± ω_n√(ζ² − 1) of "
+                f"one mode: ω_n = {omega_text} rad/s, ζ = {zeta_text} > 1 (overdamped)"
             )
         )
     return notes
+
+
+def _overdamped_numbers(omega_n: float, zeta: float, pair: list) -> tuple[str, str]:
+    """ω_n = √(s₁s₂) and ζ of an overdamped mode's two roots, each to the digits its bound supports where the
+    roots have one (|δω_n| ≤ ω_n/2·(e₁/|s₁| + e₂/|s₂|); ζ's own bound), else to 10."""
+    errors = [getattr(md, "eigenvalue_error", None) for md in pair]
+    sizes = [abs(md.eigenvalues[0]) for md in pair]
+    if None in errors or 0 in sizes:
+        return number(omega_n, 10), number(zeta, 10)
+    omega_error = omega_n / 2 * sum(e / s for e, s in zip(errors, sizes, strict=True))
+    zeta_error = getattr(pair[0], "zeta_error", None)
+    shown_zeta = rounded(zeta, zeta_error) if zeta_error is not None else zeta
+    return number(rounded(omega_n, omega_error), 10), number(shown_zeta, 10)
 
 
 # the steps whose equations a reader cites, numbered in LaTeX: the equations of motion, the characteristic
@@ -387,10 +383,10 @@ def deflections(statics) -> list[Statement]:
         Statement(
             "static-stretch",
             f"static stretch of {text}",
-            (sp.Eq(sp.Symbol("delta_st"), value, evaluate=False),),
+            (sp.Eq(sp.Symbol("delta_st"), supported_number(value, error), evaluate=False),),
             subject=text,
         )
-        for text, value in statics.deflections
+        for (text, value), error in zip(statics.deflections, statics.deflection_errors(), strict=True)
     ]
 
 

@@ -169,6 +169,11 @@ class Statics:
 
     equilibria: tuple[Any, ...]  # analysis.Equilibrium
     deflections: tuple[tuple[str, Any], ...]  # (element text, static stretch)
+    stretch_errors: tuple[float | None, ...] = ()  # a bound on each stretch (an equilibrium found in numbers)
+
+    def deflection_errors(self) -> tuple[float | None, ...]:
+        """The bound on each stretch, None where there is none (an exact equilibrium)."""
+        return self.stretch_errors or (None,) * len(self.deflections)
 
     @property
     def equilibrium(self) -> Any:
@@ -185,7 +190,8 @@ class Statics:
             "equilibrium": js.equilibrium(self.equilibrium, values),
             "equilibria": [js.equilibrium(eq, values) for eq in self.equilibria],
             "static_deflections": [
-                {"element": text, **(js.expression(value, values) or {})} for text, value in self.deflections
+                {"element": text, **(js.supported(value, values, error) or {})}
+                for (text, value), error in zip(self.deflections, self.deflection_errors(), strict=True)
             ],
         }
 
@@ -322,7 +328,7 @@ def gather(analysis: Analysis, found: dict) -> None:
     stages run: a stage that refuses leaves the parts before it (see :func:`findings`)."""
     equilibria = tuple(analysis.equilibria)
     found["statics"] = Statics(equilibria, ())
-    found["statics"] = Statics(equilibria, tuple(analysis.search.deflections))
+    found["statics"] = Statics(equilibria, tuple(analysis.search.deflections), analysis.search.deflection_errors)
     modes = tuple(analysis.modes)
     found["modal"] = Modal(modes, ())
     variation = analysis.time_variation.kind

@@ -111,10 +111,11 @@ def quiet_number(mode: Any, unit: str) -> str | None:
     '+2.0'
     """
     value = in_unit(mode.omega, unit)
+    error = getattr(mode, "eigenvalue_error", None)  # a real root's bound: its digits
     if value is None and mode.kind == "unstable" and mode.growth_rate is not None:
-        return signed(float(f"{in_unit(mode.growth_rate, unit) or 0.0:.12g}"))
+        return signed(in_unit(mode.growth_rate, unit) or 0.0, in_unit(error, unit))
     if value is None and len(mode.eigenvalues) == 1:  # a real root s < 0 (overdamped): s itself
-        return signed(-float(f"{in_unit(abs(mode.eigenvalues[0].real), unit) or 0.0:.12g}"))
+        return signed(-(in_unit(abs(mode.eigenvalues[0].real), unit) or 0.0), in_unit(error, unit))
     if value is None and getattr(mode, "closed_form", None) is not None:
         return None
     if value is None:
@@ -125,14 +126,22 @@ def quiet_number(mode: Any, unit: str) -> str | None:
     return repr(float(f"{value:.12g}"))
 
 
-def signed(rate: float) -> str:
+def signed(rate: float, error: float | None = None) -> str:
     """A real eigenvalue s as ``-q`` writes it: with its sign always, so that no line of a mode that does not
-    oscillate reads as a frequency.
+    oscillate reads as a frequency; to 12 digits, or to those its bound ``error`` supports (trailing zeros
+    too), nan where not even the first is.
 
-    >>> signed(1.5), signed(-0.25)
-    ('+1.5', '-0.25')
+    >>> signed(1.5), signed(-0.25), signed(-0.4586187348508908, 1.2e-14), signed(-0.999683822230, 2e-10)
+    ('+1.5', '-0.25', '-0.458618734851', '-0.99968382')
     """
-    return ("+" if rate >= 0 else "") + repr(rate)
+    if error is None or rate == 0:
+        shown = repr(float(f"{rate:.12g}"))
+    else:
+        bounded = rounded(rate, error, most=12)
+        if bounded is None:
+            return "nan"
+        shown = number(bounded, 12)
+    return ("+" if rate >= 0 else "") + shown
 
 
 class _Mode:  # the doctest's mode

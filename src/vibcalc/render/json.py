@@ -15,7 +15,7 @@ import sympy as sp
 
 from vibcalc.render import text as tx
 from vibcalc.render.options import RenderOptions
-from vibcalc.steps import Labelled
+from vibcalc.steps import Labelled, supported_number
 
 SCHEMA = "vibcalc/3"
 
@@ -42,6 +42,15 @@ def expression(expr, values=None) -> dict | None:
     out: dict[str, Any] = {"expr": tx.sympy_string(expr), "latex": tx.latex(expr)}
     if values is not None:
         out["value"] = number(expr, values)
+    return out
+
+
+def supported(value, values, error: float | None) -> dict | None:
+    """:func:`expression` of a numeric root (an equilibrium's coordinate, a stretch there): ``expr`` and
+    ``value`` the double, ``latex`` the digits its bound ``error`` supports, as the text prints them."""
+    out = expression(value, values)
+    if out is not None and error is not None:
+        out["latex"] = tx.latex(supported_number(value, error))
     return out
 
 
@@ -82,9 +91,10 @@ def formula(item):
 
 def equilibrium(eq, values) -> dict:
     """One equilibrium: values, multipliers, stability (and its condition), whether it is the one analysed."""
+    errors = getattr(eq, "errors", {})
     return {
-        "values": {name: expression(v, values) for name, v in eq.named().items()},
-        "multipliers": {str(k): expression(v, values) for k, v in eq.multipliers.items()},
+        "values": {str(q): supported(v, values, errors.get(q)) for q, v in eq.values.items()},
+        "multipliers": {str(k): supported(v, values, errors.get(k)) for k, v in eq.multipliers.items()},
         "stability": eq.stability,
         # stable exactly when this holds (stability "conditional")
         **({"condition": expression(eq.condition)} if getattr(eq, "condition", None) is not None else {}),
@@ -131,11 +141,13 @@ def complex_number(z) -> dict:
 
 
 def floquet(result) -> dict:
-    """The Floquet analysis of periodic coefficients: multipliers, exponents, growth, stability."""
+    """The Floquet analysis of periodic coefficients: multipliers (and their bounds), exponents, growth,
+    stability."""
     return {
         "period_s": finite(result.period),
         "multipliers": [complex_number(mu) for mu in result.multipliers],
         "multiplier_moduli": [finite(abs(mu)) for mu in result.multipliers],
+        "multiplier_errors": [finite(e) for e in result.multiplier_errors],
         "exponents_per_s": [complex_number(e) for e in result.exponents],
         "growth_rate_per_s": finite(result.growth_rate),
         "stability": result.stability,

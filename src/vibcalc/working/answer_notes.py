@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 import sympy as sp
 
 from vibcalc.records import frozen_record
+from vibcalc.steps import eigenvalue_text, eigenvalue_texts
 
 if TYPE_CHECKING:
     from vibcalc.analysis import (
@@ -246,9 +247,9 @@ def time_notes(analysis: Analysis) -> list[str]:
     result = analysis.floquet
     if result is None:
         return []
-    multipliers = ", ".join(_complex(mu) for mu in result.multipliers)
-    exponents = ", ".join(_complex(e) for e in result.exponents)
-    growth = f"{result.growth_rate:.6g}"
+    multipliers = ", ".join(eigenvalue_texts(result.multipliers, result.multiplier_errors))
+    exponents = ", ".join(_complex(e, d) for e, d in zip(result.exponents, result.exponent_errors, strict=True))
+    growth = eigenvalue_text(result.growth_rate, result.growth_rate_error)
     verdict = (
         f"unstable: small motions grow like exp({growth} t)"
         if result.stability == "unstable"
@@ -261,10 +262,11 @@ def time_notes(analysis: Analysis) -> list[str]:
     ]
 
 
-def _complex(z: complex) -> str:
-    if abs(z.real) <= 1e-9 * max(1.0, abs(z)):
-        z = complex(0.0, z.imag)  # round-off of an undamped system
+def _complex(z: complex, error: float) -> str:
+    """A characteristic exponent a + bi, each part to the digits its bound supports; a real part within the
+    bound of 0 is 0 (an undamped system's |μ| = 1)."""
+    real = "0" if abs(z.real) <= error or abs(z.real) <= 1e-9 * max(1.0, abs(z)) else eigenvalue_text(z.real, error)
     if abs(z.imag) <= 1e-12 * max(1.0, abs(z)):
-        return f"{z.real:.6g}"
+        return real
     sign = "+" if z.imag >= 0 else "−"
-    return f"{z.real:.6g} {sign} {abs(z.imag):.6g}i"
+    return f"{real} {sign} {eigenvalue_text(abs(z.imag), error)}i"

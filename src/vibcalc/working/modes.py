@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.steps import Labelled, Step, conjugate_pair, with_values
+from vibcalc.steps import Labelled, Step, bounded_number, conjugate_pair, subscript, with_values
 
 if TYPE_CHECKING:
     from vibcalc.analysis import (
@@ -79,11 +79,6 @@ def frequency_steps(modes: Iterable[Mode]) -> list[Step]:
     ]
 
 
-def _sub(n: int) -> str:
-    """An index as a subscript: 12 → ₁₂."""
-    return str(n).translate(str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉"))
-
-
 def eigenvalue_steps(modes: list[Mode]) -> list[Step]:
     """The eigenvalues s₁, s₂, … of the state matrix, each once, mode by mode in the table's order, when the
     modes come from it (damped, gyroscopic or circulatory systems)."""
@@ -99,15 +94,15 @@ def eigenvalue_steps(modes: list[Mode]) -> list[Step]:
             partner = next((r for r in roots if s.imag and r == s.conjugate()), None)
             if partner is not None:  # s and s̄ of one mode: one line, s₁,₂ = −ζω ± iω_d
                 roots.remove(partner)
-                names = (f"s{_sub(count + 1)},{_sub(count + 2)}", rf"s_{{{count + 1},{count + 2}}}")  # s₁,₂
+                names = (f"s{subscript(count + 1)},{subscript(count + 2)}", rf"s_{{{count + 1},{count + 2}}}")  # s₁,₂
                 formulas.append(Labelled(names[0], conjugate_pair(s, error), names[1]))
                 count += 2
                 continue
             count += 1
-            if s.imag:  # ±iω without its partner: a sign in front, not i·-ω
-                value = sp.Mul(sp.Float(s.imag, 10), sp.I, evaluate=False)
+            if s.imag:  # ±iω without its partner: a sign in front, not i·-ω; to the digits its bound supports
+                value = sp.Mul(bounded_number(s.imag, error), sp.I, evaluate=False)
             else:
-                value = sp.Float(s.real, 10)
+                value = bounded_number(s.real, error)
             formulas.append(sp.Eq(sp.Symbol(f"s_{count}"), value, evaluate=False))
     return [
         Step(

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.steps import Labelled, Step, partial, symbol_text
+from vibcalc.steps import Labelled, Step, partial, supported_number, symbol_text
 from vibcalc.working.lagrange import labelled
 
 if TYPE_CHECKING:
@@ -61,7 +61,10 @@ def equilibrium_steps(
             "equilibrium",
         )
     ]
-    formulas = [[sp.Eq(q, v) for q, v in eq.values.items()] for eq in search.equilibria]
+    # a root found in numbers to the digits its bound supports, as the answer's equilibria print it
+    formulas = [
+        [sp.Eq(q, supported_number(v, eq.errors.get(q))) for q, v in eq.values.items()] for eq in search.equilibria
+    ]
 
     def stability(eq: Any) -> str:
         if eq.stability == "conditional" and eq.condition is not None:
@@ -78,7 +81,12 @@ def equilibrium_steps(
         steps.append(
             Step(
                 "Static deflection",
-                [Labelled(f"stretch of {_element_name(text)}", value) for text, value in search.deflections],
+                [
+                    Labelled(f"stretch of {_element_name(text)}", supported_number(value, error))
+                    for (text, value), error in zip(
+                        search.deflections, search.deflection_errors or (None,) * len(search.deflections), strict=True
+                    )
+                ],
                 "how far each spring is stretched at the equilibrium",
                 "equilibrium",
             )
@@ -134,10 +142,7 @@ def floquet_steps(analysis: Analysis) -> list[Step]:
     result = analysis.floquet
     if result is None:
         return []
-    formulas = [
-        Labelled(f"μ_{i + 1}", sp.Float(mu.real, 10) + sp.I * sp.Float(mu.imag, 10), rf"\mu_{i + 1}")
-        for i, mu in enumerate(result.multipliers)
-    ]
+    formulas = multiplier_formulas(result.multipliers, result.multiplier_errors)
     return [
         Step(
             "Floquet multipliers",
@@ -148,3 +153,30 @@ def floquet_steps(analysis: Analysis) -> list[Step]:
             "equilibrium",
         )
     ]
+
+
+def multiplier_formulas(multipliers: tuple[complex, ...], errors: tuple[float, ...]) -> list[Labelled]:
+    """μ₁ = −1.0816815519, or a pair μ₁,₂ = a ± bi (as the state matrix's s₁,₂), each part to the digits its
+    bound supports (:func:`~vibcalc.steps.bounded_number`, :func:`~vibcalc.steps.conjugate_pair`)."""
+    from vibcalc.steps import bounded_number, conjugate_pair, subscript
+
+    out: list[Labelled] = []
+    bounds: tuple[float | None, ...] = errors or (None,) * len(multipliers)
+    rest = list(zip(multipliers, bounds, strict=True))
+    count = 0
+    while rest:
+        mu, error = rest.pop(0)
+        partner = next((r for r in rest if mu.imag and r[0] == mu.conjugate()), None)
+        if partner is not None:  # μ and μ̄: one line
+            rest.remove(partner)
+            bound = None if error is None or partner[1] is None else max(error, partner[1])
+            label = (f"μ{subscript(count + 1)},{subscript(count + 2)}", rf"\mu_{{{count + 1},{count + 2}}}")
+            out.append(Labelled(label[0], conjugate_pair(mu, bound), label[1]))
+            count += 2
+            continue
+        count += 1
+        value = bounded_number(mu.real, error)
+        if mu.imag:  # no partner (a real Φ(T) always has one): both parts
+            value = value + sp.I * bounded_number(mu.imag, error)
+        out.append(Labelled(f"μ{subscript(count)}", value, rf"\mu_{{{count}}}"))
+    return out

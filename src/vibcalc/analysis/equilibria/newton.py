@@ -217,6 +217,7 @@ def snap_root(ctx: EquilibriumContext, system: NumericStatics, u: Any, start: di
         lam = {l_: sp.Float(float(x), 15) for l_, x in zip(forms.lam, u[system.n :])}
         errors = root_errors(system, u)
         bounds = {q: errors[i] for i, q in enumerate(forms.q) if isinstance(values[q], sp.Float)}
+        bounds |= {l_: errors[system.n + j] for j, l_ in enumerate(forms.lam)}  # the multipliers' too
         return Equilibrium(values, lam, how="numeric", errors=bounds)
     if forms.lam:
         multipliers = multipliers_at(ctx, values)

@@ -54,6 +54,7 @@ class EquilibriumSearch:
     numbers_first: bool = False  # every equilibrium was found in numbers; symbols only gave closed forms
     search_limit: int = 0  # the numeric search stopped at this many equilibria: others may exist (0: it did not)
     complete: bool = False  # the search proves these are all the equilibria (linear statics, a finished solve)
+    deflection_errors: tuple[float | None, ...] = ()  # a bound on each stretch, at an equilibrium found in numbers
 
     @property
     def chosen(self) -> Equilibrium:

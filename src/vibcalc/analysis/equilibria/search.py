@@ -39,6 +39,7 @@ time), :mod:`~vibcalc.analysis.equilibria.newton` (the search in numbers),
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import sympy as sp
@@ -137,6 +138,7 @@ def find_equilibria(forms: StaticForms, mech: Mechanics, about: dict | None, dea
         static_deflections(ctx, equilibria[chosen]),
         failure,
         none_stable,
+        deflection_errors=stretch_errors(ctx.mech, ctx.forms.symbolic, equilibria[chosen]),
         numbers_first=mech.problem.fully_numeric,
         search_limit=limited,
         complete=complete and not limited,
@@ -296,6 +298,30 @@ def spring_deflections(
     return _deflections(
         mech, lambda stretch: to_static(mech, stretch, symbolic).xreplace(eq.values).xreplace(numbers), deadline
     )
+
+
+def stretch_errors(mech: Mechanics, symbolic: bool, eq: Equilibrium) -> tuple[float | None, ...]:
+    """A bound on each stretch of :func:`spring_deflections` at an equilibrium found in numbers, from its
+    coordinates' bounds δq: Σ |∂s/∂q| δq plus four units in the last place of s (None for one not a number);
+    () at an exact equilibrium.
+
+    The bead on a circle's spring: s = 0.652989581035212… ± 3e-16 (its roots' bounds 2e-16)."""
+    if not eq.errors:
+        return ()
+    numbers = dict(mech.problem.values)
+    out: list[float | None] = []
+    for element in mech.problem.elements_of(m.Spring):
+        stretch = to_static(mech, mech.substitute(mech.spring_stretch(element)), symbolic).xreplace(numbers)
+        if stretch.xreplace(eq.values).has(mech.t):
+            continue
+        try:
+            value = float(stretch.xreplace(eq.values))
+            slope = sum(abs(float(sp.diff(stretch, q).xreplace(eq.values))) * e for q, e in eq.errors.items())
+        except TypeError:  # a symbol without a value
+            out.append(None)
+            continue
+        out.append(slope + 4 * math.ulp(value))
+    return tuple(out)
 
 
 def _values_beside_numbers(mech: Mechanics, eq: Equilibrium) -> dict:
