@@ -250,3 +250,56 @@ def test_sweep_undamped_flutter_is_not_a_hopf_onset():
     result = vibcalc.load(PROBLEMS / "ziegler-follower.txt").sweep("P0=0:40:1")
     (change,) = result.sweep.crossings
     assert change.how == "flutter" and not change.hopf and change.omega is None
+
+
+# ---- the second multiplier below round-off (cyclefix): against the Liouville integral at rtol 1e-13 ------
+
+
+def _vdp_liouville(mu: float) -> tuple[float, float]:
+    """ln ρ = ∮ mu(1 − x²) dt over one period of van der Pol's settled cycle, and the period: solve_ivp at
+    rtol 1e-13, settled from x = 2 at rest, then one period from a maximum to the next with the integral
+    carried as a third state (ρ = exp of it: the nontrivial multiplier of one coordinate, the other is 1)."""
+
+    def rhs(_t, y):
+        return [y[1], mu * (1 - y[0] ** 2) * y[1] - y[0], mu * (1 - y[0] ** 2)]
+
+    def maximum(_t, y):
+        return y[1]
+
+    maximum.direction = -1.0
+    out = solve_ivp(rhs, (0, 20 * (1.6 * mu + 2 * math.pi)), [2.0, 0.0, 0.0], method="DOP853", rtol=1e-13,
+                    atol=1e-15, events=maximum)  # fmt: skip
+    start = [float(out.y_events[0][-1][0]), 0.0, 0.0]
+    one = solve_ivp(rhs, (0, 2 * (1.6 * mu + 2 * math.pi)), start, method="DOP853", rtol=1e-13, atol=1e-15,
+                    events=maximum)  # fmt: skip
+    after = next(i for i, t in enumerate(one.t_events[0]) if t > 1.0)  # not the start's own v = 0
+    return float(one.y_events[0][after][2]), float(one.t_events[0][after])
+
+
+def _last_digit(text: str) -> float:
+    """The unit of the last digit printed in ``text`` (a number such as 6.98948e-16)."""
+    mantissa, _, power = text.lower().partition("e")
+    decimals = len(mantissa.partition(".")[2])
+    return 10.0 ** (int(power or 0) - decimals)
+
+
+@pytest.mark.parametrize("mu", [2.0, 2.5, 3.0, 5.0, 8.0])
+def test_second_multiplier_below_round_off_against_the_liouville_integral(mu, capsys):
+    log_rho, period = _vdp_liouville(mu)
+    assert main(["cycle", str(PROBLEMS / "van-der-pol.txt"), "--set", f"mu={mu!r}", "-f", "tsv"]) == 0
+    out = capsys.readouterr().out
+    header, row = out.split("[cycle]\n")[1].splitlines()[:2]
+    cells = dict(zip(header.split("\t"), row.split("\t")))
+    rho, exponent = cells["multiplier"], cells["exponent"]
+    assert float(rho) > 0  # exp∮div f dt: never negative, never zero
+    assert len(rho.lower().partition("e")[0].replace(".", "").lstrip("0")) >= 6  # digits a bound supports
+    assert abs(float(rho) - math.exp(log_rho)) <= _last_digit(rho)  # every digit printed is right
+    assert abs(float(exponent) - log_rho / period) <= _last_digit(exponent)
+    assert main(["cycle", str(PROBLEMS / "van-der-pol.txt"), "--set", f"mu={mu!r}", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)["cycle"]
+    second = data["multipliers"][1]
+    assert second["im"] == 0 and second["re"] == pytest.approx(math.exp(log_rho), rel=1e-8)
+    assert abs(second["re"] - math.exp(log_rho)) <= 2 * data["multiplier_error"]  # the bound holds
+    assert data["exponent_per_s"] == pytest.approx(log_rho / period, rel=1e-9)
+    assert abs(data["exponent_per_s"] - log_rho / period) <= 2 * data["exponent_error_per_s"]
+    assert data["stability"] == "stable"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -74,6 +75,13 @@ def _complex(z: complex) -> dict:
     return {"re": z.real, "im": z.imag, "modulus": abs(z)}
 
 
+def _second(rho: float) -> dict:
+    """ρ = exp∮div f dt as ``{re, im, modulus}``; null where it underflows (below 2.2e-308 a float is no longer
+    ρ to its digits, and 0 is not ρ: log_multiplier holds ln ρ then)."""
+    value = rho if rho >= sys.float_info.min else None
+    return {"re": value, "im": 0.0, "modulus": value}
+
+
 def cycle_object(found, unit: str) -> dict:
     """The ``cycle`` object: the cycle by shooting, its multipliers, the averaging's first approximation."""
     from vibcalc.render import json as js
@@ -92,9 +100,13 @@ def cycle_object(found, unit: str) -> dict:
         "period_s": js.finite(found.period),
         "omega_rad_s": js.finite(found.omega),
         "omega": js.finite(tx.in_unit(found.omega, unit)),
-        "multipliers": [_complex(z) for z in found.multipliers],
-        "liouville_multiplier": js.finite(shot.divergence_multiplier),
+        "multipliers": [_complex(found.multipliers[0]), _second(found.multiplier)],
+        "multiplier_error": _second(found.multiplier_error)["re"],
+        "log_multiplier": js.finite(shot.divergence_integral),
+        "log_multiplier_error": js.finite(shot.divergence_error),
+        "liouville_multiplier": _second(found.multiplier)["re"],
         "exponent_per_s": js.finite(found.exponent),
+        "exponent_error_per_s": js.finite(found.exponent_error),
         "stability": found.stability,
         "bracket": list(shot.bracket),
         "turns_integrated": shot.evaluations,
@@ -150,7 +162,7 @@ def cycle_blocks(found, unit: str) -> list:
         Column("period_s", "T", "s", kind="number", digits=10),
         Column(key, label, unit_text, kind="number", digits=10),
         Column("multiplier", "Floquet ρ", kind="number", digits=6),
-        Column("exponent", "ln|ρ|/T", "1/s", kind="number", digits=6),
+        Column("exponent", "ln ρ/T", "1/s", kind="number", digits=6),
         Column("stability", "stability"),
     )
     q0 = found.equilibrium
@@ -160,8 +172,8 @@ def cycle_blocks(found, unit: str) -> list:
         q0 + found.amplitude,
         found.period,
         tx.in_unit(found.omega, unit),
-        found.multiplier,
-        found.exponent,
+        _shown(found.multiplier, found.multiplier_error),
+        _shown(found.exponent, found.exponent_error),
         found.stability,
     )
     blocks.append(Table("cycle", "limit cycle (shooting)", columns, (row,)))
@@ -182,13 +194,24 @@ def cycle_blocks(found, unit: str) -> list:
         Note(
             f"shooting: released from rest at {name}₀ + A (on the Poincaré section {name}′ = 0, the maxima), one turn "
             "gives the next maximum P(A); A doubled from 0.001 until P(A) < A, then P(A) = A by Brent's method "
-            f"(integration DOP853, rtol 1e-12). Floquet multipliers of the monodromy matrix: {trivial.real:.9f} "
-            f"(along the cycle, 1 in exact arithmetic) and {found.multiplier:.6g} "
-            f"(Liouville's exp∮div f dt: {found.shot.divergence_multiplier:.6g})",
+            f"(integration DOP853, rtol 1e-12). Floquet multipliers: {trivial.real:.9f}, the monodromy matrix's "
+            "(along the cycle, 1 in exact arithmetic), and ρ = exp∮div f dt by Liouville's formula, "
+            f"∮div f dt = {tx.number(_shown(found.shot.divergence_integral, found.shot.divergence_error), 10)} "
+            "(its bound: the whole cycle again at rtol 1e-10; ρ and ln ρ/T are printed to the digits it supports; "
+            "an eigenvalue of the monodromy matrix would carry a round-off of about 1e-14 times its norm)",
             "note",
         )
     )
     return blocks
+
+
+def _shown(value: float, error: float) -> Any:
+    """``value`` to the digits ``error`` supports (None, "-", where not one digit is, or ρ underflows)."""
+    from vibcalc.numeric.digits import rounded
+
+    if value == 0.0 or (0 < abs(value) < sys.float_info.min):
+        return None
+    return rounded(value, error, most=10)
 
 
 def cycle_figure(answer: SelfExcitedOscillation) -> Any:

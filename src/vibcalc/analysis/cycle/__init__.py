@@ -6,8 +6,9 @@ Two answers, independent of each other:
   u'' + ω₀²u = h(u, u') with h small, the amplitude a* where the averaged a' = G(a) vanishes and
   ω ≈ ω₀ + H(a*) (van der Pol: a* = 2, ω = 1 as μ → 0);
 * the **cycle in numbers** (:func:`shoot`): shooting on the return map of the Poincaré section u' = 0,
-  the period as the return time, the Floquet multipliers of the monodromy matrix (one is 1; the other
-  says whether nearby motions are drawn onto the cycle).
+  the period as the return time, the Floquet multipliers (one is 1, the monodromy matrix's; the other,
+  exp∮div f dt by Liouville's formula with a bound on its error, says whether nearby motions are drawn
+  onto the cycle).
 
 The system must be autonomous and its equilibrium must repel (an unstable focus or node: a negative
 linear damping); refused with the reason otherwise (a stable focus, a centre, time, several degrees of
@@ -85,21 +86,33 @@ class LimitCycle:
 
     @property
     def multiplier(self) -> float:
-        """The nontrivial multiplier (real for one degree of freedom)."""
+        """The nontrivial multiplier ρ = exp(∮ div f dt) (Liouville): positive, 0.0 only where it underflows."""
         return self.shot.multipliers[1].real
 
     @property
+    def multiplier_error(self) -> float:
+        """A bound on |ρ − the exact ρ|: ρ(e^δ − 1), δ the integral's bound."""
+        return self.multiplier * math.expm1(self.shot.divergence_error)
+
+    @property
     def exponent(self) -> float:
-        """ln|μ|/T, 1/s: negative when nearby motions are drawn onto the cycle."""
-        return math.log(abs(self.multiplier)) / self.period
+        """ln ρ / T = ∮ div f dt / T, 1/s: negative when nearby motions are drawn onto the cycle."""
+        return self.shot.divergence_integral / self.period
+
+    @property
+    def exponent_error(self) -> float:
+        """A bound on the exponent's error: the integral's and the period's bounds carried through I/T."""
+        shot = self.shot
+        return shot.divergence_error / self.period + abs(shot.divergence_integral) * shot.period_error / self.period**2
 
     @property
     def stability(self) -> str:
-        """``stable`` (|μ| < 1: the cycle attracts), ``unstable`` (|μ| > 1) or ``neutral``."""
-        size = abs(self.multiplier)
-        if size < 1 - MULTIPLIER_TOLERANCE:
-            return "stable"
-        return "unstable" if size > 1 + MULTIPLIER_TOLERANCE else "neutral"
+        """``stable`` (ρ < 1: the cycle attracts), ``unstable`` (ρ > 1) or ``neutral`` (ln ρ within its bound,
+        or within MULTIPLIER_TOLERANCE, of 0)."""
+        integral = self.shot.divergence_integral
+        if abs(integral) <= max(MULTIPLIER_TOLERANCE, self.shot.divergence_error):
+            return "neutral"
+        return "stable" if integral < 0 else "unstable"
 
     @property
     def omega0(self) -> float:

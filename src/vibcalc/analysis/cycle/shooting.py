@@ -5,8 +5,11 @@ Released from rest at u = A (on the section), the motion runs to its minimum (u'
 to its next maximum P(A). A cycle is a fixed point P(A) = A. Near an unstable focus P(A) > A (the
 motion grows); A is doubled from a small start until P(A) < A, and Brent's method finds the root in
 between: the innermost cycle that attracts from inside. The monodromy matrix Φ(T) of
-Φ' = J(u(t), v(t)) Φ over one period gives the multipliers: one is 1 (the motion along the cycle),
-the other exp(∮ div f dt) (Liouville) decides the stability.
+Φ' = J(u(t), v(t)) Φ over one period gives the trivial multiplier (1: the motion along the cycle);
+the other is det Φ(T) = exp(∮ div f dt) by Liouville's formula, taken from the integral itself: as an
+eigenvalue of Φ it would carry an absolute round-off of about ε‖Φ‖ (1e-14 for van der Pol at μ = 3,
+where the multiplier is 7e-16). The integral's error is bounded by the whole computation (fixed point,
+period, integral) repeated at a looser tolerance.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ from vibcalc.errors import PhysicsError, codes
 
 RTOL, ATOL = 1e-12, 1e-14  # the integration's tolerances (ATOL relative to the amplitude's scale)
 SEARCH_RTOL = 1e-8  # the bracket's search (only the signs of P(A) − A matter there)
+LOOSE_RTOL = 1e-10  # the cycle again at this tolerance: the difference bounds the error at RTOL
 START = 1e-3  # the first amplitude tried, relative to the scale
 MAX_DOUBLINGS = 40  # 0.001 × 2⁴⁰ ≈ 10⁹ times the scale
 MAX_HALVINGS = 30
@@ -47,8 +51,10 @@ class Shot:
 
     orbit: Orbit
     monodromy: tuple[tuple[float, float], tuple[float, float]]
-    multipliers: tuple[complex, complex]
-    divergence_multiplier: float  # exp(∮ div f dt), the nontrivial multiplier by Liouville's formula
+    multipliers: tuple[complex, complex]  # the trivial one (Φ's eigenvalue nearest 1), exp(∮ div f dt)
+    divergence_integral: float  # ∮ div f dt = ln ρ, ρ the nontrivial multiplier (Liouville's formula)
+    divergence_error: float  # a bound on its error: the difference to the cycle at LOOSE_RTOL
+    period_error: float  # a bound on T's error, the same way
     times: tuple[float, ...]
     positions: tuple[float, ...]  # u(t) over one period
     velocities: tuple[float, ...]
@@ -184,37 +190,57 @@ def shoot(system: Autonomous, scale: float = 1.0, deadline: Any = None) -> Shot:
                 source,
             )
     bracket = (low, high)
-    flow.rtol = RTOL  # the bracket's signs at SEARCH_RTOL; the fixed point at RTOL
-    if gap(low) <= 0 or gap(high) > 0:  # a sign that the tighter integration does not confirm
-        raise _refuse(
-            f"the return map's growth changes sign between {low:.6g} and {high:.6g} only within round-off",
-            "'vibcalc simulate' shows the motion",
-            source,
-        )
-    fixed = brentq(gap, low, high, xtol=1e-14 * high, rtol=4 * 2.0**-52, maxiter=200)
-    orbit = flow.turn(fixed)
-    assert orbit is not None
-    return _monodromy(flow, orbit, bracket)
+
+    def fixed_point(rtol: float) -> Orbit:
+        """The cycle P(A) = A by Brent's method, the turns integrated at ``rtol``."""
+        flow.rtol = rtol
+        if gap(low) <= 0 or gap(high) > 0:  # a sign that the tighter integration does not confirm
+            raise _refuse(
+                f"the return map's growth changes sign between {low:.6g} and {high:.6g} only within round-off",
+                "'vibcalc simulate' shows the motion",
+                source,
+            )
+        orbit = flow.turn(brentq(gap, low, high, xtol=1e-14 * high, rtol=4 * 2.0**-52, maxiter=200))
+        assert orbit is not None
+        return orbit
+
+    orbit = fixed_point(RTOL)  # the bracket's signs at SEARCH_RTOL; the fixed point at RTOL
+    loose = fixed_point(LOOSE_RTOL)  # the whole cycle again, looser: how far its integral and period move
+    loose_integral = float(_variational(flow, loose, LOOSE_RTOL, None).y[6, -1])
+    flow.rtol = RTOL
+    return _monodromy(flow, orbit, bracket, loose, loose_integral)
 
 
-def _monodromy(flow: _Flow, orbit: Orbit, bracket: tuple[float, float]) -> Shot:
-    import numpy as np
+def _variational(flow: _Flow, orbit: Orbit, rtol: float, times: Any) -> Any:
+    """The motion, Φ and ∫div f dt over one period of ``orbit`` at ``rtol`` (at ``times`` if given)."""
     from scipy.integrate import solve_ivp
 
-    times = np.linspace(0.0, orbit.period, SAMPLES)
     y0 = [orbit.start, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0]
-    out = solve_ivp(
-        flow.variational, (0.0, orbit.period), y0, method="DOP853", rtol=RTOL, atol=ATOL * abs(orbit.start),
+    return solve_ivp(
+        flow.variational, (0.0, orbit.period), y0, method="DOP853", rtol=rtol, atol=ATOL * abs(orbit.start),
         t_eval=times,
     )  # fmt: skip
+
+
+def _monodromy(flow: _Flow, orbit: Orbit, bracket: tuple[float, float], loose: Orbit, loose_integral: float) -> Shot:
+    """The Shot of ``orbit``: Φ(T)'s trivial multiplier, ρ = exp(∮ div f dt), and the bounds on the integral
+    and the period from the cycle at the looser tolerance (``loose``, ``loose_integral``), at least RTOL of each."""
+    import numpy as np
+
+    out = _variational(flow, orbit, RTOL, np.linspace(0.0, orbit.period, SAMPLES))
     end = out.y[:, -1]
     phi = np.array([[end[2], end[3]], [end[4], end[5]]])
-    mu = sorted((complex(x) for x in np.linalg.eigvals(phi)), key=lambda z: abs(z - 1))  # the trivial one first
+    trivial = min((complex(x) for x in np.linalg.eigvals(phi)), key=lambda z: abs(z - 1))
+    integral = float(end[6])
+    error = max(abs(integral - loose_integral), RTOL * abs(integral))
+    period_error = max(abs(orbit.period - loose.period), RTOL * orbit.period)
     return Shot(
         orbit,
         ((float(phi[0, 0]), float(phi[0, 1])), (float(phi[1, 0]), float(phi[1, 1]))),
-        (mu[0], mu[1]),
-        float(math.exp(end[6])),
+        (trivial, complex(math.exp(integral))),
+        integral,
+        error,
+        period_error,
         tuple(float(t) for t in out.t),
         tuple(float(x) for x in out.y[0]),
         tuple(float(x) for x in out.y[1]),
