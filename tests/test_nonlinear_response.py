@@ -369,3 +369,15 @@ def test_api():
     assert [round(f.omega, 3) for f in result.nonlinear_response.folds] == [2.212, 1.439]
     with pytest.raises(UsageError):
         vibcalc.parse(HARDENING).response(harmonics=3)
+
+
+def test_the_tables_piece_is_the_jsons(capsys):
+    # docs/json.md: `piece` is 0, and 1 for the part traced from the high end; the text tables number them alike
+    args = ["response", str(PROBLEMS / "duffing-forced-softening.txt"), "--nonlinear"]
+    assert main([*args, "--json"]) == 0
+    pieces = [point["piece"] for point in json.loads(capsys.readouterr().out)["nonlinear_response"]["points"]]
+    assert set(pieces) == {0, 1}
+    assert main([*args, "-f", "tsv"]) == 0
+    table = capsys.readouterr().out.split("[nonlinear_response]\n")[1].splitlines()
+    column = table[0].split("\t").index("piece")
+    assert [int(row.split("\t")[column]) for row in table[1 : 1 + len(pieces)]] == pieces

@@ -257,7 +257,7 @@ def nonlinear_blocks(result) -> list:
     rows = []
     bounds = result.bounds
     for k, w in enumerate(result.omega):  # ω is where the point was solved; the rest to their bounds' digits
-        row = [w, w / two_pi] + ([str(result.piece[k] + 1)] if several else [])
+        row = [w, w / two_pi] + ([str(result.piece[k])] if several else [])
         for j in range(len(names)):
             row += [
                 rounded(result.amplitude[j][k], bounds.amplitude[j][k]),
@@ -274,7 +274,8 @@ def nonlinear_blocks(result) -> list:
     if several:
         blocks.append(
             Note(
-                "the curve leaves the range at its low end again: the rest is traced from the high end as piece 2",
+                "the curve leaves the range at its low end again: the rest is traced from the high end as piece 1 "
+                "(piece 0: traced from the low end; the JSON's `piece` numbers them the same)",
                 "note",
             )
         )
