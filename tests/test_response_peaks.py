@@ -195,3 +195,52 @@ def test_the_json_lists_the_minima_with_bounds_that_hold_the_truth():
         omega, amplitude, _ = exact_peak(*newfound_matrices(3), ("x1", "x2").index(p["coordinate"]), p["omega_rad_s"])
         assert 0 < p["omega_error_rad_s"] < 1e-9 * omega and abs(p["omega_rad_s"] - omega) <= p["omega_error_rad_s"]
         assert 0 < p["amplitude_error"] < 1e-9 * amplitude and abs(p["amplitude"] - amplitude) <= p["amplitude_error"]
+
+
+SYMMETRIC = """title: Two equal masses, three equal springs, a damper between the masses
+coordinates: x1, x2
+parameters: m = 1, k = 100, c = 2, F0 = 1, w = 5
+mass m at x1
+mass m at x2
+spring k stretch x1
+spring k stretch x2 - x1
+spring k stretch -x2
+damper c rate x2' - x1'
+force F0*cos(w*t) on x1
+"""
+
+
+def symmetric_matrices():
+    m, k, c = 1, 100, 2
+    return [[m, 0], [0, m]], [[c, -c], [-c, c]], [[2 * k, -k], [-k, 2 * k]], [1, 0]
+
+
+def test_a_mode_the_damper_does_not_move_is_an_unbounded_resonance():
+    # the in-phase mode x1 = x2 never stretches the damper: its resonance at √(k/m) = 10 has no damping, so
+    # its peak is unbounded (once left out of the table because the system as a whole is damped)
+    import numpy as np
+
+    M, C, K, F = (np.array(A, dtype=float) for A in symmetric_matrices())
+    omega_n = math.sqrt(100.0)  # √(k/m), the in-phase mode's closed form
+
+    def X(w: float):
+        return np.linalg.solve(K - w**2 * M + 1j * w * C, F)
+
+    for j in (0, 1):  # the hand-built receptance grows without bound at √(k/m): |X| ∝ 1/|ω − ω_n|
+        assert abs(X(omega_n * (1 + 1e-8))[j]) > 1e6 * abs(X(0.9 * omega_n)[j])
+    peaks = answer(SYMMETRIC).sections("rad/s")["response"]["peaks"]
+    unbounded = [(p["coordinate"], p["omega_rad_s"]) for p in peaks if p["unbounded"]]
+    assert [name for name, _ in unbounded] == ["x1", "x2"], peaks
+    assert all(abs(w - omega_n) <= 1e-12 * omega_n for _, w in unbounded), unbounded
+    # no finite maximum stands in for the pole, and the damped mode's resonances hold the mpmath truth
+    finite = [p for p in peaks if p["kind"] == "resonance" and not p["unbounded"]]
+    assert finite and all(abs(p["omega_rad_s"] - omega_n) > 0.05 * omega_n for p in finite), finite
+    for p in finite:
+        j = ("x1", "x2").index(p["coordinate"])
+        omega, amplitude, _ = exact_peak(*symmetric_matrices(), j, p["omega_rad_s"])
+        assert abs(p["omega_rad_s"] - omega) <= p["omega_error_rad_s"], (p, omega)
+        assert abs(p["amplitude"] - amplitude) <= p["amplitude_error"], (p, amplitude)
+    rows = peak_rows(SYMMETRIC)
+    assert [(r[0], r[1], r[-1]) for r in rows if r[-1]] == [("x1", "resonance", "unbounded (undamped)")] + [
+        ("x2", "resonance", "unbounded (undamped)")
+    ], rows

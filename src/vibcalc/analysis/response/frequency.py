@@ -264,10 +264,13 @@ def extremum_near(system: Any, j: int, omega: float, sign: float, reach: float =
     return None if min(w - lo, hi - w) < 1e-3 * reach * omega else w
 
 
-def _located(system: ForcedSystem, omega: Any, amplitude: Any, natural: tuple, damped: bool) -> list[Peak]:
+def _located(
+    system: ForcedSystem, omega: Any, amplitude: Any, natural: tuple, damped: bool, poles: tuple = ()
+) -> list[Peak]:
     """Each coordinate's extrema where the slope of |Xⱼ|² changes sign on the grid or beside a natural
     frequency, located to full precision with their bounds (:mod:`vibcalc.analysis.response.peaks`): the
-    maxima when damped, and every minimum (an anti-resonance where the amplitude is 0 within its bound)."""
+    maxima when damped (but for a sign change across one of the undamped ``poles``), and every minimum (an
+    anti-resonance where the amplitude is 0 within its bound)."""
     import numpy as np
 
     from vibcalc.analysis.response.peaks import brackets, locate
@@ -278,8 +281,8 @@ def _located(system: ForcedSystem, omega: Any, amplitude: Any, natural: tuple, d
         if float(np.max(a[np.isfinite(a)], initial=0.0)) == 0.0:
             continue
         for lo, hi, maximum in found:
-            if maximum and not damped:
-                continue  # undamped, the slope changes sign across ω_n's pole: the natural frequency is the caller's
+            if maximum and (not damped or any(lo <= w <= hi for w in poles)):
+                continue  # the slope changes sign across an undamped ω_n's pole: that resonance is the caller's
             at = locate(system, j, lo, hi, maximum)
             # a minimum of amplitude 0 within its bound is an anti-resonance (the coordinate stands still),
             # any other a minimum (damped, or between two poles undamped)
@@ -293,7 +296,10 @@ def _peaks(system: ForcedSystem, omega: Any, amplitude: Any, natural: tuple, dam
     import numpy as np
 
     lumped = getattr(system, "forcing_slope", None) is not None  # a lumped system: the analytic slope
-    peaks: list[Peak] = _located(system, omega, amplitude, natural, damped) if lumped else []
+    lo, hi = float(omega[0]), float(omega[-1])
+    # the undamped natural frequencies: all of them undamped; damped, those whose mode no damper moves
+    poles = tuple(w for w in natural if lo <= w <= hi and (not damped or (lumped and _pole(system, w))))
+    peaks: list[Peak] = _located(system, omega, amplitude, natural, damped, poles) if lumped else []
     for j, name in enumerate(() if lumped else system.coordinates):
         a = amplitude[:, j]
         scale = float(np.max(a[np.isfinite(a)], initial=0.0))
@@ -308,18 +314,25 @@ def _peaks(system: ForcedSystem, omega: Any, amplitude: Any, natural: tuple, dam
                 w = _refine(system, j, float(omega[k - 1]), float(omega[k + 1]), 1.0)
                 s = system.steady_state(w)
                 peaks.append(Peak(name, "anti-resonance", w, s.amplitude[j], s.phase[j]))
-    if not damped:  # undamped: the resonances are the natural frequencies, unbounded where excited
-        lo, hi = float(omega[0]), float(omega[-1])
-        for w in natural:
-            if not lo <= w <= hi:
-                continue
-            near = np.abs(system.amplitudes([w * (1 - 1e-7), w * (1 + 1e-7)]))
-            far = np.abs(system.amplitudes([w * 0.9, w * 1.1]))
-            for j, name in enumerate(system.coordinates):
-                if np.min(near[:, j]) > 1e4 * max(float(np.max(far[:, j])), 1e-300):
-                    peaks.append(Peak(name, "resonance", float(w), math.inf, None))
+    for w in poles:  # an undamped mode's resonance is its natural frequency, unbounded where excited
+        near = np.abs(system.amplitudes([w * (1 - 1e-7), w * (1 + 1e-7)]))
+        far = np.abs(system.amplitudes([w * 0.9, w * 1.1]))
+        for j, name in enumerate(system.coordinates):
+            if np.min(near[:, j]) > 1e4 * max(float(np.max(far[:, j])), 1e-300):
+                peaks.append(Peak(name, "resonance", float(w), math.inf, None))
     order = {name: i for i, name in enumerate(system.coordinates)}
     return sorted(peaks, key=lambda p: (order[p.coordinate], p.omega))
+
+
+def _pole(system: ForcedSystem, w: float) -> bool:
+    """Z = K − ω²M + iω(C + G) is singular at ``w`` within its rounding: a mode there that the damping
+    does not move (Cφ = 0, an in-phase mode beside a damper between equal masses) has no finite peak."""
+    import numpy as np
+
+    Z = system.stiffness - w**2 * system.mass + 1j * w * system.damping  # on the tangent space already
+    size = np.linalg.norm(system.stiffness) + w**2 * np.linalg.norm(system.mass) + w * np.linalg.norm(system.damping)
+    smallest = float(np.linalg.svd(Z, compute_uv=False)[-1]) if Z.shape[0] else math.inf
+    return smallest <= 64 * max(1, Z.shape[0]) * np.finfo(float).eps * size
 
 
 def damped_peaks(system: Any, omega: Any, amplitude: Any, damped: bool) -> list[Peak]:
