@@ -251,3 +251,32 @@ def test_no_bundled_problem_switches_verify_off():
         for item in match.group(1).split(","):
             name = item.split("=")[0].strip()
             assert given.get(name) is None, f"{path.name}: 'verify with' overrides {name}, which has a value"
+
+
+@pytest.mark.parametrize(
+    ("text", "omega"),
+    [
+        (SIDEWAYS.replace("a = 0.05, W = 7", "a, W"), math.sqrt(9.81 / 1.0)),  # √(g/l): a and W only move S
+        (HANGING.replace(", w = 15", ", w"), math.sqrt(100.0 / 1.0)),  # √(k/m): w only in the motion
+    ],
+)
+def test_a_moving_supports_frequency_and_amplitude_need_no_value_when_held_still(text, omega):
+    # the free vibration holds the support at its mean: what only its motion holds needs no value (session 15
+    # did this for a force's w and F0); verify once asked for them
+    report = _verify(text)
+    assert report.passed
+    (check,) = report.checks
+    assert check.simulated == pytest.approx(omega, rel=1e-6)
+
+
+def test_the_base_excited_oscillator_needs_no_w_but_its_rest_position_needs_y():
+    from vibcalc.errors import VibcalcError
+
+    text = (PROBLEMS_DIR / "base-excited-oscillator.txt").read_text()
+    report = _verify(text.replace(", w = 15", ", w"))
+    (check,) = report.checks
+    zeta = 2.0 / (2 * math.sqrt(100.0))
+    assert report.passed and check.simulated == pytest.approx(10.0 * math.sqrt(1 - zeta**2), rel=1e-6)
+    # the spring is unstretched at t = 0 with S at Y: the held system rests at x = -Y, so Y is needed (not w)
+    with pytest.raises(VibcalcError, match=r"missing: Y \["):
+        _verify(text.replace(", Y = 0.01, w = 15", ", Y, w"))

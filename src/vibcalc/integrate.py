@@ -62,18 +62,31 @@ def free_vibration_equations(mech: Mechanics) -> list:
     return eqs
 
 
-def free_parameters(mech: Mechanics) -> frozenset:
+def free_parameters(mech: Mechanics, moving: Mechanics | None = None, rest: dict | None = None) -> frozenset:
     """The symbols the free vibration's equations (:func:`free_vibration_equations`) and the implicit
-    constraints hold: what a simulation of the free vibration needs the values of."""
+    constraints hold: what a simulation of the free vibration needs the values of. ``moving``: the file's
+    system when ``mech`` holds its supports still, whose M, C, K at ``rest`` (coordinate -> its equilibrium)
+    :func:`free_linearization` compares with the held ones: their symbols count too (not a moving support's
+    w and Y, which only its motion holds)."""
     expressions = [*free_vibration_equations(mech), *(g for g, _ in mech.reduction.implicit)]
-    return frozenset().union(*(e.free_symbols for e in expressions))
+    if moving is not None:
+        t = moving.t
+        n = len(moving.q)
+        q, v, a = (sp.symbols(f"_{x}0:{n}", real=True) for x in "qva")
+        replace = {**{qt.diff(t, 2): x for qt, x in zip(moving.q, a)}, **{qt.diff(t): x for qt, x in zip(moving.q, v)}}
+        at = {**{x: (rest or {}).get(qt, x) for qt, x in zip(moving.q, q)}, **{x: 0 for x in (*v, *a)}}
+        for e in free_vibration_equations(moving):
+            e = e.xreplace(replace).xreplace(dict(zip(moving.q, q)))
+            expressions += [e.diff(x).xreplace(at) for x in (*a, *v, *q)]
+    return frozenset().union(*(e.free_symbols for e in expressions)) - {mech.t}
 
 
-def free_linearization(mech: Mechanics, point: Any, multipliers: Any, times: Any) -> list:
+def free_linearization(mech: Mechanics, point: Any, multipliers: Any, times: Any, residual: bool = True) -> list:
     """The free vibration's equations (:func:`free_vibration_equations`) at rest at ``point`` (the
     coordinates' numbers; ``multipliers`` the λ's there) at each of ``times``: (r, M, C, K) as numpy
     arrays, r the residual and M, C, K the derivatives by the accelerations, velocities and coordinates.
-    What the simulation starts from: r = 0 means the point rests in the simulated system."""
+    What the simulation starts from: r = 0 means the point rests in the simulated system. Without
+    ``residual``, r is 0: M, C, K alone, which need no value of what only the residual holds."""
     import numpy as np
 
     t = mech.t
@@ -93,7 +106,7 @@ def free_linearization(mech: Mechanics, point: Any, multipliers: Any, times: Any
         rows.append(e.doit() if e.has(sp.Derivative) else e)
     rest = {**dict(zip(q, [sp.Float(float(x)) for x in point])), **{s: 0 for s in (*v, *a)}}
     parts = [
-        sp.Matrix(rows).xreplace(rest),
+        sp.Matrix(rows).xreplace(rest) if residual else sp.zeros(n, 1),
         *(sp.Matrix(n, n, lambda i, j, x=x: rows[i].diff(x[j])).xreplace(rest) for x in (a, v, q)),
     ]
     functions = [lambdify_numeric([t], part, modules=numeric_modules()) for part in parts]

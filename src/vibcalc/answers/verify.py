@@ -158,7 +158,7 @@ def verification(
 
     ``timeout`` (or a ``deadline``) bounds the symbolic analysis; the simulation is numbers only."""
     from vibcalc.integrate import free_parameters, require_values
-    from vibcalc.verify import check_options, simulated_checks
+    from vibcalc.verify import check_options, held_mechanics, simulated_checks
 
     check_options(problem, amplitude, periods, tolerance)
     refuse_no_freedom(problem, "verify")
@@ -172,7 +172,10 @@ def verification(
     if problem.fully_numeric or problem.velocity_constraints:
         needed = None
     else:
-        needed = free_parameters(analysis.mech)
+        held, arguments = held_mechanics(analysis)  # a moving support held still: its w needs no value
+        chosen = analysis.search.chosen.values  # by the forms' symbols: the mechanics' q(t) in the same order
+        rest = {qt: chosen[q] for qt, q in zip(analysis.mech.q, analysis.forms.q) if q in chosen}
+        needed = free_parameters(held, analysis.mech if arguments else None, rest)
     require_values(problem, "verify simulates", needed)
     checks: list = []
     said: tuple = ()

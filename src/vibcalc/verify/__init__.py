@@ -452,17 +452,16 @@ def free_system(analysis: Any, q_eq: Any) -> tuple[Any, Note | None]:
     a Floquet problem (periodic) are the system itself and stay. Refuses when the system so simulated
     is not the one the prediction is of: the equilibrium does not rest in it at every t, or holding the
     supports changes the linearized M, C, K."""
-    from vibcalc.analysis.moving_supports import held_still, support_arguments, support_points
+    from vibcalc.analysis.moving_supports import support_points
     from vibcalc.integrate import free_linearization
 
     problem = analysis.problem
     kind = analysis.time_variation.kind
-    mech, note = analysis.mech, None
+    note = None
     if kind not in ("forced", "periodic", "steady"):
-        return mech, None
-    arguments = support_arguments(problem) if kind == "forced" else frozenset()
+        return analysis.mech, None
+    mech, arguments = held_mechanics(analysis)
     if arguments:
-        mech = mech.held(lambda expr: held_still(expr, arguments))
         names = ", ".join(point.name for point, _ in support_points(problem, problem.time))
         what = f"the moving support {names}" if names else "the prescribed motion"
         note = Note(
@@ -472,7 +471,8 @@ def free_system(analysis: Any, q_eq: Any) -> tuple[Any, Note | None]:
         )
     multipliers = [float(sp.N(x.xreplace(problem.values))) for x in analysis.search.chosen.multipliers.values()]
     held = free_linearization(mech, q_eq, multipliers, SAMPLE_TIMES)
-    moving = free_linearization(analysis.mech, q_eq, multipliers, SAMPLE_TIMES) if arguments else held
+    # the moving system's M, C, K alone: its residual holds the support's motion (its w and Y need no value)
+    moving = free_linearization(analysis.mech, q_eq, multipliers, SAMPLE_TIMES, False) if arguments else held
     reason = _not_the_same(held, moving, q_eq)
     if reason:
         points = support_points(problem, problem.time)
@@ -484,6 +484,20 @@ def free_system(analysis: Any, q_eq: Any) -> tuple[Any, Note | None]:
             source=problem.source,
         )
     return mech, note
+
+
+def held_mechanics(analysis: Any) -> tuple[Any, frozenset]:
+    """The mechanics ``verify`` simulates and the arguments Ωt of the supports it holds still: under a
+    prescribed motion that only forces the system, each moving support at its mean position (its sin and
+    cos at 0, :func:`~vibcalc.analysis.moving_supports.held_still`); else the file's own."""
+    from vibcalc.analysis.moving_supports import held_still, support_arguments
+
+    if analysis.time_variation.kind != "forced":
+        return analysis.mech, frozenset()
+    arguments = support_arguments(analysis.problem)
+    if not arguments:
+        return analysis.mech, arguments
+    return analysis.mech.held(lambda expr: held_still(expr, arguments)), arguments
 
 
 def _not_the_same(held: list, moving: list, q_eq: Any) -> str:
@@ -582,5 +596,6 @@ __all__ = [
     "build_simulation",
     "check_options",
     "free_system",
+    "held_mechanics",
     "simulated_checks",
 ]
