@@ -163,3 +163,51 @@ def test_an_equilibrium_found_in_numbers_and_its_stretch_print_their_bounds_digi
     (deflection,) = data["static_deflections"]
     assert (chosen["x"]["latex"], chosen["y"]["latex"], deflection["latex"]) == (x, y, stretch)
     assert abs(deflection["value"] - float(truth["stretch"])) < 1e-15  # the value keeps the double
+
+
+HEAVILY_DAMPED_MATHIEU = """coordinates: x
+parameters: m = 1, k = 1, eps = 0.1, W = 2, c = 20
+mass m at x
+spring k*(1 + eps*cos(W*t)) stretch x
+damper c rate x'
+"""
+
+
+def test_a_multiplier_below_its_bound_gives_its_exponent_only_from_above(tmp_path):
+    """x'' + 20 x' + (1 + 0.1 cos 2t) x = 0: Liouville's formula gives μ₁μ₂ = exp(−c/m·T) = e^(−20π) exactly,
+    so the small multiplier (≈ 6e-28) lies far below the monodromy's round-off (≈ 1e-13). Its exponent,
+    −c/m − Re(λ₁) ≈ −19.95, must not be printed as a number (it was −13.24, and 0 in the note); the note gives
+    the true upper bound ``≤ …`` and JSON a null real part and error."""
+    import json
+    import math
+
+    problem = tmp_path / "damped-mathieu.txt"
+    problem.write_text(HEAVILY_DAMPED_MATHIEU, encoding="utf-8")
+    runner = CliRunner()
+    result = runner.invoke(app, ["freq", "--json", str(problem)])
+    assert result.exit_code == 0, result.output
+    floquet = json.loads(result.stdout)["floquet"]
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    period = math.pi
+
+    def rhs(t, y):
+        return [y[1], -20.0 * y[1] - (1 + 0.1 * math.cos(2 * t)) * y[0]]
+
+    columns = [
+        solve_ivp(rhs, (0, period), start, method="DOP853", rtol=1e-12, atol=1e-14).y[:, -1]
+        for start in ([1, 0], [0, 1])
+    ]
+    big = float(max(abs(np.linalg.eigvals(np.column_stack(columns)))))  # the large multiplier, well above round-off
+    assert abs(floquet["multipliers"][0]["re"] - big) <= floquet["multiplier_errors"][0] + 1e-10
+    exponents = floquet["exponents_per_s"]
+    truth_small = -20.0 - math.log(big) / period  # ln(μ₂)/T from μ₁μ₂ = e^(−20T)
+    assert truth_small < -19.9
+    assert exponents[1]["re"] is None and floquet["exponent_errors_per_s"][1] is None
+    assert abs(exponents[0]["re"] - math.log(big) / period) <= floquet["exponent_errors_per_s"][0]
+    note = runner.invoke(app, ["freq", str(problem)]).stderr
+    shown = re.search(r"ln\(μ\)/T = (\S+), ≤ (" + NUMBER + r") 1/s", note)
+    assert shown is not None, note
+    assert truth_small <= float(shown.group(2))  # a bound that holds
+    assert float(shown.group(2)) < -9  # and says something: below the round-off's ln(1e-13)/T ≈ −9.5

@@ -71,6 +71,17 @@ class Floquet:
         )
 
     @property
+    def exponent_upper_bounds(self) -> tuple[float | None, ...]:
+        """Where a multiplier's bound covers 0 (δμ ≥ |μ|), its exponent's real part is known only from above,
+        Re ≤ ln(|μ| + δμ)/T; None where :attr:`exponent_errors` bounds it (or no bound was found)."""
+        if not self.multiplier_errors:
+            return (None,) * len(self.multipliers)
+        return tuple(
+            math.log(abs(mu) + e) / self.period if abs(mu) <= e else None
+            for mu, e in zip(self.multipliers, self.multiplier_errors, strict=True)
+        )
+
+    @property
     def growth_rate_error(self) -> float | None:
         """The bound on :attr:`growth_rate`: the largest bound among the exponents of that real part."""
         if not self.multiplier_errors:

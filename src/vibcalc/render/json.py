@@ -149,7 +149,11 @@ def floquet(result) -> dict:
         "multipliers": [complex_number(mu) for mu in result.multipliers],
         "multiplier_moduli": [finite(abs(mu)) for mu in result.multipliers],
         "multiplier_errors": [finite(e) for e in result.multiplier_errors],
-        "exponents_per_s": [complex_number(e) for e in result.exponents],
+        "exponents_per_s": [  # re null where the multiplier's bound covers 0: only ln(|μ| + δμ)/T bounds it
+            complex_number(complex(math.nan, e.imag) if upper is not None else e)
+            for e, upper in zip(result.exponents, result.exponent_upper_bounds, strict=True)
+        ],
+        "exponent_errors_per_s": [finite(d) for d in result.exponent_errors] if result.multiplier_errors else [],
         "growth_rate_per_s": finite(result.growth_rate),
         "stability": result.stability,
     }

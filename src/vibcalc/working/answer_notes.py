@@ -248,7 +248,10 @@ def time_notes(analysis: Analysis) -> list[str]:
     if result is None:
         return []
     multipliers = ", ".join(eigenvalue_texts(result.multipliers, result.multiplier_errors))
-    exponents = ", ".join(_complex(e, d) for e, d in zip(result.exponents, result.exponent_errors, strict=True))
+    exponents = ", ".join(
+        _complex(e, d) if upper is None else f"≤ {_upward(upper)}"  # δμ ≥ |μ|: Re ln(μ)/T known from above only
+        for e, d, upper in zip(result.exponents, result.exponent_errors, result.exponent_upper_bounds, strict=True)
+    )
     growth = eigenvalue_text(result.growth_rate, result.growth_rate_error)
     verdict = (
         f"unstable: small motions grow like exp({growth} t)"
@@ -260,6 +263,18 @@ def time_notes(analysis: Analysis) -> list[str]:
         "so there are no natural frequencies; "
         f"multipliers μ = {multipliers}; characteristic exponents ln(μ)/T = {exponents} 1/s; {verdict}"
     ]
+
+
+def _upward(x: float) -> str:
+    """``x`` to 3 significant figures, rounded toward +∞ (an upper bound stays one).
+
+    >>> _upward(-9.5331), _upward(2.0001)
+    ('-9.53', '2.01')
+    """
+    from decimal import ROUND_CEILING, Decimal
+
+    exponent = Decimal(repr(x)).adjusted() - 2
+    return str(Decimal(repr(x)).quantize(Decimal(1).scaleb(exponent), rounding=ROUND_CEILING).normalize())
 
 
 def _complex(z: complex, error: float) -> str:
