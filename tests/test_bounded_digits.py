@@ -9,6 +9,7 @@ from pathlib import Path
 
 import mpmath as mp
 import pytest
+from test_equilibrium_numbers import BEAD  # the bead on a circle whose equilibrium is found in numbers
 from typer.testing import CliRunner
 
 from vibcalc.cli import app
@@ -120,15 +121,6 @@ def test_a_lone_real_eigenvalue_prints_the_digits_its_bound_supports(c, tmp_path
     note = re.search(rf"ω_n = ({NUMBER}) rad/s, ζ = ({NUMBER}) > 1", _run("freq", str(path))).groups()
     _right(note[0], 1.0)
     _right(note[1], zeta)
-
-
-BEAD = """coordinates: x, y
-parameters: m = 1, R = 1, g = 9.81, k = 20, l0 = 0.5
-mass m at (x, y)
-spring k between (2, 0) and (x, y) length l0
-gravity g
-constraint x^2 + y^2 = R^2
-"""
 
 
 def test_an_equilibrium_found_in_numbers_and_its_stretch_print_their_bounds_digits_everywhere(tmp_path):
