@@ -442,6 +442,7 @@ def test_timeout_is_documented_with_its_default(runner, command):
 def test_timeout_reaches_a_core_that_takes_it(runner, monkeypatch, question, options):
     """The file's one deadline reaches the core, whichever question the command asks (-q: its own)."""
     from vibcalc import answers as core
+    from vibcalc.cli.commands import modal
 
     seen = {}
     original = getattr(core, question)
@@ -451,6 +452,7 @@ def test_timeout_reaches_a_core_that_takes_it(runner, monkeypatch, question, opt
         return original(problem, deadline=deadline)
 
     monkeypatch.setattr(core, question, asked)
+    monkeypatch.setattr(modal, "_numeric_frequencies", lambda job, given: None)  # the pulley's -q: the core's
     result = runner.invoke(app, ["freq", PULLEY, *options, "--timeout", "7.5"])
     assert result.exit_code == 0
     assert seen == {"seconds": 7.5}
@@ -459,6 +461,7 @@ def test_timeout_reaches_a_core_that_takes_it(runner, monkeypatch, question, opt
 
 def test_every_error_in_a_batch_names_its_file(runner, monkeypatch, tmp_path):
     from vibcalc import answers as core
+    from vibcalc.cli.commands import modal
     from vibcalc.errors import VibcalcError
 
     def frequencies(problem, **kw):  # the core raises some errors without knowing the file
@@ -468,6 +471,7 @@ def test_every_error_in_a_batch_names_its_file(runner, monkeypatch, tmp_path):
     second.write_text(open(PULLEY, encoding="utf-8").read(), encoding="utf-8")
     monkeypatch.setattr(core, "frequencies", frequencies)
     monkeypatch.setattr(core, "frequency_numbers", frequencies)  # -q's own question
+    monkeypatch.setattr(modal, "_numeric_frequencies", lambda job, given: None)  # not the sympy-free route
     result = runner.invoke(app, ["freq", PULLEY, str(second), "-q"])
     assert result.exit_code == 1
     errors = [line for line in result.stderr.splitlines() if "error:" in line]
