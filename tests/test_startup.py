@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import json
 import subprocess
 import sys
@@ -30,12 +31,18 @@ RUN_AND_LIST = (
 
 
 def test_a_plain_run_loads_no_units_tensors_scipy_rich_vector_or_combinatorics_package_nor_other_answers():
-    done = subprocess.run(
-        [sys.executable, "-c", RUN_AND_LIST.format(path=PULLEY)], capture_output=True, text=True, timeout=300
+    # the general route's start-up: the pulley's -q takes the sympy-free route otherwise (it loads no sympy)
+    general = RUN_AND_LIST.format(path=PULLEY).replace(
+        "main()\n",
+        "import vibcalc.cli.commands.modal as modal\nmodal._numeric_frequencies = lambda job, given: None\nmain()\n",
     )
+    done = subprocess.run([sys.executable, "-c", general], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0
-    # both stand-ins were asked (simplify, Add.flatten) and nothing else; the collector runs again
-    assert done.stderr.strip().endswith("('_NotLoaded', '_NotLoaded', [], True)"), done.stderr
+    # neither package is loaded for real (a stand-in where sympy asked: Add.flatten; simplify, if it ran), nothing
+    # else is, and the collector runs again
+    units, tensor, loaded, collecting = ast.literal_eval(done.stderr.strip().splitlines()[-1])
+    assert units in ("NoneType", "_NotLoaded") and tensor == "_NotLoaded", done.stderr
+    assert loaded == [] and collecting, done.stderr
 
 
 def test_the_quick_exit_keeps_the_exit_code_and_every_output(tmp_path):
