@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from decimal import Decimal
 from fractions import Fraction
 from pathlib import Path
 
@@ -212,7 +213,14 @@ def test_random_chains_print_the_general_routes_bytes_and_numpys_numbers(chain, 
     _same(["freq", "-q", str(path)], monkeypatch)
     answer = _answer(text)
     if answer is not None:
-        assert [float(x) for x in answer.quiet("rad/s")] == pytest.approx(_omegas(M, K), rel=1e-10)
+        lines = answer.quiet("rad/s")
+        truths = _omegas(M, K)
+        assert len(lines) == len(truths)
+        for line, truth in zip(lines, truths, strict=True):  # every printed digit right: within half its last unit
+            shown = Decimal(line)
+            assert len(shown.as_tuple().digits) >= 6, line  # and enough of them to say something
+            last = float(Decimal(1).scaleb(shown.as_tuple().exponent))
+            assert abs(float(shown) - truth) <= last / 2 + 1e-13 * abs(truth), (line, truth)
 
 
 def test_a_chain_of_two_is_taken_and_a_chain_of_three_is_not():
