@@ -73,9 +73,7 @@ class Floquet:
     @property
     def exponent_upper_bounds(self) -> tuple[float | None, ...]:
         """Where a multiplier's bound covers 0 (δμ ≥ |μ|), its exponent's real part is known only from above,
-        Re ≤ ln(|μ| + δμ)/T; None where :attr:`exponent_errors` bounds it (or no bound was found)."""
-        if not self.multiplier_errors:
-            return (None,) * len(self.multipliers)
+        Re ≤ ln(|μ| + δμ)/T; None where :attr:`exponent_errors` bounds it."""
         return tuple(
             math.log(abs(mu) + e) / self.period if abs(mu) <= e else None
             for mu, e in zip(self.multipliers, self.multiplier_errors, strict=True)

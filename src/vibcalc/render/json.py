@@ -153,7 +153,7 @@ def floquet(result) -> dict:
             complex_number(complex(math.nan, e.imag) if upper is not None else e)
             for e, upper in zip(result.exponents, result.exponent_upper_bounds, strict=True)
         ],
-        "exponent_errors_per_s": [finite(d) for d in result.exponent_errors] if result.multiplier_errors else [],
+        "exponent_errors_per_s": [finite(d) for d in result.exponent_errors],
         "growth_rate_per_s": finite(result.growth_rate),
         "stability": result.stability,
     }
