@@ -194,7 +194,7 @@ CASES = [
     ),
     pytest.param(
         "coordinates: x\nparameters: m✓ = 1",
-        "p.txt:2:14: error: unexpected character '✓' (U+2713 CHECK MARK) [E102]\n  2 | parameters: m✓ = 1\n    |              ^\n  hint: names use letters (Latin or Greek), digits and '_'",
+        "p.txt:2:14: error: unexpected character '✓' (U+2713 CHECK MARK) [E102]\n  2 | parameters: m✓ = 1\n    |              ^\n  hint: names use the letters a-z and A-Z, Greek letters, the digits 0-9 and '_'",
         id="bad-greek-char",
     ),
     pytest.param(

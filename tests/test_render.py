@@ -408,3 +408,42 @@ def test_a_lumped_problems_multi_letter_name_is_one_word_too():
     tex = render(rp.derivation(load(PROBLEMS_DIR / "nnm-two-dof.txt"), show_steps=True), "latex", RenderOptions())
     assert r"\frac{\mathit{knl} \cdot x_{1}^{4}}{4}" in tex
     assert "knl x_" not in tex
+
+
+def test_a_name_of_several_letters_before_its_subscript_is_one_word(runner, tmp_path):
+    """th1, th2 (a student's double pendulum): \\dot{\\mathit{th}}_{1}, the rate of the word th with subscript 1,
+    as docs/steps.md promises for zs, not \\dot{th}_{1}, which reads as t times the rate of h; and --ascii writes
+    the rate x1' on both sides of ∂L/∂ẋ₁ = m₁·ẋ₁ (not dL/dx'1 = m1*x1')."""
+    problem = tmp_path / "th.txt"
+    problem.write_text(
+        "coordinates: th1, th2\nparameters: m = 1, l = 1, g = 9.81\npoint P1 = (l*sin(th1), -l*cos(th1))\n"
+        "point P2 = P1 + (l*sin(th2), -l*cos(th2))\nmass m at P1\nmass m at P2\ngravity g\n",
+        encoding="utf-8",
+    )
+    tex = runner.invoke(app, ["derive", str(problem), "--show-steps", "--format", "latex"]).stdout
+    assert r"\ddot{\mathit{th}}_{1}" in tex and r"\sin{\left(\mathit{th}_{1} \right)}" in tex
+    assert r"\dot{th}" not in tex and r"\ddot{th}" not in tex and "{th}_" not in tex.replace(r"\mathit{th}_", "")
+    chain = tmp_path / "chain.txt"
+    chain.write_text(
+        "coordinates: x1\nparameters: m1 = 1, k = 4\nmass m1 at x1\nspring k stretch x1\n", encoding="utf-8"
+    )
+    ascii_out = runner.invoke(app, ["derive", str(chain), "--show-steps", "--format", "plain", "--ascii"]).stdout
+    assert "dL/dx1' = m1*x1'" in ascii_out and "x'1" not in ascii_out
+
+
+def test_every_equilibriums_stability_condition_is_written_as_the_tables_write_formulas(runner, tmp_path):
+    """A bead on a hoop turning at W, every value a symbol: by hand V_eff = −mgR cos θ − mR²W² sin²θ/2, so θ = 0
+    is stable iff g > R·W², and the off-axis θ = ±acos(g/(RW²)) (real only where RW² ≥ g) are stable iff
+    R²W⁴ > g². Each equilibrium's line says its condition, in the tables' one-line form (R·W², not R*W**2)."""
+    problem = tmp_path / "hoop.txt"
+    problem.write_text(
+        "coordinates: theta\nparameters: m, R, g, W\n"
+        "point P = (R*sin(theta)*cos(W*t), R*sin(theta)*sin(W*t), -R*cos(theta))\nmass m at P\ngravity g\n",
+        encoding="utf-8",
+    )
+    out = runner.invoke(app, ["freq", str(problem), "--format", "plain"]).stdout
+    assert "# equilibrium theta=0 conditional: stable if g > R·W²" in out
+    assert out.count("conditional: stable if R²·W⁴ > g²") == 2
+    assert "**" not in out and "R*W" not in out
+    steps = runner.invoke(app, ["derive", str(problem), "--show-steps", "--format", "plain"]).stdout
+    assert "1: stable if g > R·W² (analysed)" in steps

@@ -1,8 +1,14 @@
-"""Steps of the working: plain data built by :mod:`vibcalc.working`, drawn by the renderers."""
+r"""Steps of the working: plain data built by :mod:`vibcalc.working`, drawn by the renderers.
+
+Why it is over 400 lines: besides the steps themselves it holds how a name and a number are written
+(θ̇, l₀, ``\mathit{th}_{1}``, R·W², digits to their bound), which the working and every renderer share; this
+is the one layer below both.
+"""
 
 from __future__ import annotations
 
 import math
+import re
 from functools import lru_cache
 from typing import Any
 
@@ -368,19 +374,23 @@ def dotted(name: str, order: int = 1) -> str:
 
 def latex_word(name: str) -> str:
     r"""A name's LaTeX as the renderers write it in formulas: a word of several letters that LaTeX does not
-    know (``zs``, ``kGA``) as one italic word, ``\mathit{zs}``, not the product z·s; a name starting with
-    ``_`` escaped.
+    know (``zs``, ``kGA``) as one italic word, ``\mathit{zs}``, not the product z·s, also before a subscript
+    (``th1``: ``\mathit{th}_{1}``); a name starting with ``_`` escaped.
 
-    >>> print(latex_word("zs"), latex_word("theta"), latex_word("x1"))
-    \mathit{zs} \theta x_{1}
+    >>> print(latex_word("zs"), latex_word("theta"), latex_word("x1"), latex_word("th1"))
+    \mathit{zs} \theta x_{1} \mathit{th}_{1}
     """
     import sympy as sp
+    from sympy.printing.conventions import split_super_sub
     from sympy.printing.latex import translate
 
     if name.startswith("_"):  # it would start a subscript in LaTeX
         return r"\_" + sp.latex(sp.Symbol(name[1:]))
     if len(name) > 1 and name.isalpha() and name.isascii() and translate(name) == name:
         return rf"\mathit{{{name}}}"
+    base, supers, subs = split_super_sub(name)
+    if subs and not supers and len(base) > 1 and base.isalpha() and base.isascii() and translate(base) == base:
+        return rf"\mathit{{{base}}}_{{{' '.join(translate(sub) for sub in subs)}}}"
     return sp.latex(sp.Symbol(name))
 
 
@@ -400,3 +410,35 @@ def partial(of: str, wrt: str, velocity: bool = False, time_derivative: bool = F
         text = f"d/dt({text})"
         latex = rf"\frac{{d}}{{dt}} {latex}"
     return text, latex
+
+
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*('*)")
+_FUNCTIONS = {"sqrt", "sin", "cos", "tan", "exp", "log", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "Abs"}
+_SUPERSCRIPTS = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
+
+
+def _name(match: re.Match) -> str:
+    word = match.group(0)
+    primes = len(match.group(1))
+    name = word[: len(word) - primes]
+    if name in _FUNCTIONS:
+        return word
+    if primes in (1, 2):
+        return dotted(name, primes)
+    return symbol_text(name) + "'" * primes
+
+
+def one_line_text(text: str) -> str:
+    """sympy's one-line string as the tables write it: powers as superscripts, products with ·, √, and names
+    as symbols (θ̇ for theta').
+
+    >>> one_line_text("g > R*W**2") == "g > R·W²"
+    True
+    """
+    import unicodedata
+
+    text = re.sub(r"\*\*(-?\d+)\b", lambda mm: mm.group(1).translate(_SUPERSCRIPTS), text)
+    text = text.replace("**", "^").replace("*", "·")
+    text = text.replace("sqrt(", "√(")
+    text = _NAME.sub(_name, text)
+    return unicodedata.normalize("NFC", text)  # ṙ as one character where Unicode has one

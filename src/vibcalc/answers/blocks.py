@@ -153,16 +153,16 @@ def equilibria(statics, values: dict | None = None) -> list[Statement]:
         numbers = tuple(
             None if values is None or getattr(f.rhs, "is_Number", True) else js.number(f.rhs, values) for f in formulas
         )
-        if eq.chosen:
-            words = eq.stability
-            if eq.stability == "conditional" and eq.condition is not None:  # the condition, where it is known
-                from vibcalc.working.statics import condition_words
+        words = eq.stability
+        if eq.stability == "conditional" and eq.condition is not None:  # the condition, where it is known
+            from vibcalc.working.statics import condition_words
 
-                words = f"conditional: stable if {condition_words(eq.condition)}"
+            words = f"conditional: stable if {condition_words(eq.condition)}"
+        if eq.chosen:
             out.append(Statement("equilibrium", "equilibrium", formulas, words, numbers=numbers))
         else:
             out.append(
-                Statement("other-equilibrium", "other equilibrium", formulas, eq.stability, muted=True, numbers=numbers)
+                Statement("other-equilibrium", "other equilibrium", formulas, words, muted=True, numbers=numbers)
             )
     return out
 

@@ -98,6 +98,8 @@ def ascii_text(text: str) -> str:
     '# omega1 = sqrt(k/m), T = Sigma 1/2 m v^2, M^-1K'
     >>> ascii_text("a multiplier λ, Λ")  # the word the formulas use, not Unicode's LAMDA
     'a multiplier lambda, Lambda'
+    >>> ascii_text("∂L/∂ẋ₁ = m₁·ẋ₁")  # the rate of x1 is x1', on the left as on the right
+    "dL/dx1' = m1*x1'"
     """
     return fit(text, _ASCII_STREAM)
 
@@ -116,6 +118,21 @@ def takes_unicode(stream) -> bool:
     except (UnicodeEncodeError, LookupError):
         return False
     return True
+
+
+_DOT_BEFORE_SUBSCRIPT = re.compile("([\u0307\u0308]+)([\u2080-\u2089\u2090-\u209c\u1d62-\u1d65\u2c7c]+)")
+
+
+def _primes_after_subscripts(text: str, takes) -> str:
+    """ẋ₁ -> x₁ with its dot after the subscript, where the stream cannot take the dot: its ASCII form is then
+    x1', as the formulas write the rate of x1 (not x'1)."""
+    import unicodedata
+
+    if takes("\u0307") and takes("\u0308"):
+        return text
+    split = unicodedata.normalize("NFD", text)
+    moved = _DOT_BEFORE_SUBSCRIPT.sub(lambda m: m.group(2) + m.group(1), split)
+    return text if moved == split else unicodedata.normalize("NFC", moved)
 
 
 def fit(text: str, stream, json: bool = False) -> str:
@@ -140,6 +157,7 @@ def fit(text: str, stream, json: bool = False) -> str:
 
     if not json:  # a run of superscripts is one exponent: M⁻¹ -> M^-1, not M^-^1
         text = _SUPERSCRIPTS.sub(lambda run: _exponent(run.group(), takes), text)
+        text = _primes_after_subscripts(text, takes)
     out = []
     for char in text:
         if takes(char):

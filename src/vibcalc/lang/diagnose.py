@@ -182,8 +182,10 @@ def _character_hint(char: str) -> str | None:
         return "only + - * / ^ ( ) , . and ' are operators here"
     if not char.isascii() and unicodedata.category(char) == "Nd":
         return "numbers are written with the digits 0-9 only: this character only looks like one"
+    if not char.isascii() and char.isalpha():  # é, ß, ж: a letter, but not one a name may hold
+        return "names use the letters a-z and A-Z, Greek letters (θ or theta), the digits 0-9 and '_'"
     if not char.isascii():
-        return "names use letters (Latin or Greek), digits and '_'"
+        return "names use the letters a-z and A-Z, Greek letters, the digits 0-9 and '_'"
     return None
 
 

@@ -7,8 +7,6 @@ prints an expression the same way.
 
 from __future__ import annotations
 
-import re
-import unicodedata
 from pathlib import Path
 from typing import Any
 
@@ -323,23 +321,6 @@ def pretty(expr) -> str:
         pretty_use_unicode(previous)
 
 
-_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*('*)")
-_FUNCTIONS = {"sqrt", "sin", "cos", "tan", "exp", "log", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "Abs"}
-
-
-def _name(match: re.Match) -> str:
-    word = match.group(0)
-    primes = len(match.group(1))
-    name = word[: len(word) - primes]
-    if name in _FUNCTIONS:
-        return word
-    from vibcalc.steps import dotted, symbol_text
-
-    if primes in (1, 2):
-        return dotted(name, primes)
-    return symbol_text(name) + "'" * primes
-
-
 def compact(expr) -> str:
     """A one-line Unicode form for tables: √(k/(m + I_c/a²)), θ̇, 2·m, l₀."""
     if isinstance(expr, sp.Equality):
@@ -347,12 +328,9 @@ def compact(expr) -> str:
     if isinstance(expr, sp.Mul) and sp.I in expr.args:
         rest = sp.Mul(*[a for a in expr.args if a != sp.I])
         return "i·" + compact(rest)
-    text = _one_line(expr, ascii=False)
-    text = re.sub(r"\*\*(-?\d+)\b", lambda mm: mm.group(1).translate(SUPERSCRIPTS), text)
-    text = text.replace("**", "^").replace("*", "·")
-    text = text.replace("sqrt(", "√(")
-    text = _NAME.sub(_name, text)
-    return unicodedata.normalize("NFC", text)  # ṙ as one character where Unicode has one
+    from vibcalc.steps import one_line_text
+
+    return one_line_text(_one_line(expr, ascii=False))
 
 
 def ascii_plain(expr) -> str:

@@ -115,8 +115,8 @@ def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
             detail = search.symbolic_failure.removeprefix(NOT_SOUGHT).lstrip(": ")
             add(
                 NoteKind.EQUILIBRIA,
-                "the equilibria's closed forms were not sought: sympy's solve gives none in time for "
-                f"{detail}; they are given in numbers",
+                f"the equilibria's closed forms were not sought for {detail}: sympy's solve takes seconds on "
+                "such equations or finds none (decided by their form, not by a clock); they are given in numbers",
             )
         elif search.symbolic_failure and search.numbers_first:
             failure = search.symbolic_failure

@@ -95,9 +95,11 @@ def equilibrium_steps(
 
 
 def condition_words(expr: Any) -> str:
-    """A short condition as a sentence writes it (g·m > k·l₀), on one line."""
+    """A short condition as a sentence writes it (g·m > k·l₀, g > R·W²), on one line."""
+    from vibcalc.steps import one_line_text
+
     text = sp.pretty(expr, use_unicode=True)
-    return text.replace("⋅", "·") if "\n" not in text else sp.sstr(expr)
+    return text.replace("⋅", "·") if "\n" not in text else one_line_text(sp.sstr(expr))
 
 
 def steady_steps(steady: SteadyMotion, tidy_with: Callable[[Any], Any]) -> list[Step]:
