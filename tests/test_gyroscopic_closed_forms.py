@@ -15,6 +15,8 @@ import numpy as np
 import pytest
 import sympy as sp
 from conftest import PROBLEMS_DIR, load
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from vibcalc import answers
 from vibcalc import expect as ex
@@ -207,3 +209,37 @@ def test_the_bundled_top_keeps_its_numbers_and_gains_the_formula():
     values = analysis.problem.values
     assert [float(md.closed_form.xreplace(values)) for md in found] == pytest.approx([w.real for w in want], rel=1e-12)
     assert analysis.equilibrium.stability == "neutral"  # the numbers decide: the free spin γ
+
+
+_W2 = sp.Symbol("w2")
+_COEFFICIENTS = (
+    sp.Integer(0),
+    sp.Integer(1),
+    sp.Integer(-3),
+    sp.Rational(1, 2),
+    sp.Symbol("m", positive=True),
+    sp.Symbol("k", positive=True) * sp.Symbol("l", positive=True),
+    sp.Symbol("Omega", positive=True) ** 2 * sp.Symbol("m", positive=True) - sp.Symbol("k", positive=True),
+    sp.Symbol("I3", positive=True) ** 2 * sp.Symbol("w3") ** 2,
+)
+
+
+@settings(max_examples=150, deadline=None)  # sympy's roots of a quadratic with symbols: 5-50 ms
+@given(st.lists(st.sampled_from(_COEFFICIENTS), min_size=1, max_size=3), st.integers(0, 2))
+def test_the_count_of_closed_roots_of_a_quadratic_is_sympys(coefficients, zeros):
+    """``closed_roots(..., roots=False)`` of a polynomial of degree ≤ 2 in ω² (with a power of ω² taken out: a
+    rigid-body ω² = 0) counts what ``sympy.roots`` (factors and quadratics only) finds: as many as the
+    degree, each with its multiplicity; higher degrees go to sympy's roots either way."""
+    from vibcalc.analysis.modal.closed_forms import closed_roots
+
+    char = sp.expand(sum(c * _W2**i for i, c in enumerate(coefficients)) * _W2**zeros)
+    assume(char.has(_W2))
+    polynomial = sp.Poly(char, _W2)
+    sympys = sp.roots(polynomial, cubics=False, quartics=False)
+    counted = closed_roots(char, _W2, roots=False)
+    assert sum(counted.values()) == sum(sympys.values())
+    assert closed_roots(char, _W2) == sympys
+    if polynomial.degree() <= 2:
+        assert sum(sympys.values()) == polynomial.degree()
+    else:
+        assert counted == sympys  # a cubic or more: sympy's roots themselves

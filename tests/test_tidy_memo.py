@@ -12,9 +12,11 @@ import sympy as sp
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+import vibcalc.analysis.support  # noqa: F401
 import vibcalc.mechanics.tidy  # noqa: F401  (the module; the package exports its function under the same name)
 
 tidy_module = sys.modules["vibcalc.mechanics.tidy"]
+support_module = sys.modules["vibcalc.analysis.support"]
 t = sp.Symbol("t")
 m, k = sp.symbols("m k", positive=True)
 a, b, c = (sp.Function(n)(t) for n in ("a", "b", "c"))
@@ -314,3 +316,124 @@ def test_the_rotating_frames_pairs_are_what_trigsimp_makes_of_them(name, monkeyp
     assert taken, f"{name}: no expression the shortcut takes"
     for expr in taken:
         assert sp.srepr(tidy_module.pythagorean_pair(expr)) == sp.srepr(sp.trigsimp(expr))
+
+
+_MONOMIAL_SYMBOLS = (
+    sp.Symbol("m", positive=True),
+    sp.Symbol("Omega", positive=True),
+    sp.Symbol("k"),
+    sp.Symbol("r", real=True),
+    sp.Symbol("g", nonnegative=True),
+    sp.Symbol("n", nonzero=True),
+    sp.Symbol("j", integer=True),
+)
+
+
+@settings(max_examples=200, deadline=None)  # sympy's simplify of the example: 5-20 ms
+@given(
+    st.fractions(min_value=-60, max_value=60, max_denominator=12),
+    st.lists(st.tuples(st.sampled_from(_MONOMIAL_SYMBOLS), st.integers(-4, 5)), max_size=4),
+)
+def test_a_plain_monomial_is_what_simplify_and_trigsimp_leave(coefficient, powers):
+    """A rational times symbols to integer powers (``plain_monomial``) is sympy's ``simplify`` of itself, to the
+    letter (srepr), and so ``limits.plain_simplify`` and ``support.simplify_trig`` return it without simplify;
+    a monomial with a sine, a sum or a float is not plain and still goes to simplify."""
+    from vibcalc.analysis.limits import plain_simplify
+    from vibcalc.analysis.support import simplify_trig
+
+    expr = sp.Rational(coefficient.numerator, coefficient.denominator) * sp.Mul(*[s**p for s, p in powers])
+    assert tidy_module.plain_monomial(expr)
+    assert sp.srepr(sp.simplify(expr)) == sp.srepr(expr)
+    assert sp.srepr(sp.trigsimp(expr)) == sp.srepr(expr)
+    assert sp.srepr(simplify_trig(expr)) == sp.srepr(plain_simplify(expr)) == sp.srepr(sp.simplify(expr))
+    if expr != 0:  # near misses: a sine, a sum
+        assert not tidy_module.plain_monomial(expr * sp.sin(t))
+        assert not tidy_module.plain_monomial(expr + sp.Symbol("q"))
+    assert not tidy_module.plain_monomial(sp.Float(0.5) * m)
+
+
+@pytest.mark.parametrize(
+    "name", ["rolling-disc", "chaplygin-sleigh", "heavy-top", "point-on-circle", "spring-pendulum", "cylinder-on-wedge"]
+)
+def test_the_problems_monomials_are_what_simplify_leaves(name, monkeypatch):
+    """Every expression ``limits.plain_simplify`` (the equilibrium tests' and ``support.simplify_trig``'s simplify)
+    takes as a plain monomial in the ``freq`` and ``derive`` answers (with the working) of these files is sympy's
+    simplify of itself (srepr); each file has such expressions (Routh's reduced M and K, the equilibria's
+    second derivatives)."""
+    from conftest import PROBLEMS_DIR, load
+
+    from vibcalc import answers
+    from vibcalc.analysis import limits
+
+    taken = []
+
+    def recording(expr):
+        plain = tidy_module.plain_monomial(expr)
+        if plain:
+            taken.append(expr)
+        return plain
+
+    monkeypatch.setattr(limits, "plain_monomial", recording)
+    monkeypatch.setattr(limits, "SIMPLIFIED", {})  # each asked afresh, not remembered from another test
+    answers.derivation(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True)
+    answers.frequencies(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True)
+    assert taken, f"{name}: no expression the shortcut takes"
+    for expr in dict.fromkeys(taken):
+        assert sp.srepr(sp.simplify(expr)) == sp.srepr(expr)
+
+
+_TRIG_ANGLES = (W * t, t, x_, a, 2 * W * t, W * t / 3, -W * t, x_ * W * t, sp.Symbol("z", positive=True), b)
+
+
+@settings(max_examples=200, deadline=None)  # sympy's trigsimp of the example: 15-60 ms
+@given(
+    st.sampled_from(_PAIR_RESTS),
+    st.lists(
+        st.tuples(st.sampled_from((sp.sin, sp.cos)), st.sampled_from(_TRIG_ANGLES), st.integers(1, 3)),
+        min_size=1,
+        max_size=3,
+    ),
+)
+def test_one_term_trigsimp_leaves_is_found(rest, factors):
+    """``left_by_trigsimp`` holds only where sympy's trigsimp of the (expanded) term is the term itself, to the
+    letter: one sine or cosine (or its square) of an angle, or several of unrelated angles to the first power,
+    times a plain monomial; the rest (an angle twice, 2Ωt beside Ωt, a cube, a product of squares) is left
+    to trigsimp, and some of those it changes."""
+    term = sp.expand(rest * sp.Mul(*[f(angle) ** p for f, angle, p in factors]))
+    if tidy_module.left_by_trigsimp(term):
+        assert sp.srepr(sp.trigsimp(term)) == sp.srepr(term)
+        assert sp.srepr(support_module._trigsimp_expanded(term)) == sp.srepr(sp.trigsimp(term))
+
+
+def test_left_by_trigsimp_refuses_what_trigsimp_changes():
+    """Near misses that trigsimp rewrites are refused: a sine times a cosine of one angle (sin 2a/2), of Ωt
+    and 2Ωt, a cube."""
+    for term in (m * sp.sin(x_) * sp.cos(x_), m * sp.sin(W * t) * sp.cos(2 * W * t), m * sp.sin(x_) ** 3):
+        assert not tidy_module.left_by_trigsimp(term)
+    assert sp.srepr(sp.trigsimp(m * sp.sin(x_) * sp.cos(x_))) != sp.srepr(m * sp.sin(x_) * sp.cos(x_))
+
+
+@pytest.mark.parametrize("name", ["kapitza-stable", "kapitza-unstable", "base-excited-oscillator"])
+def test_the_shaken_problems_terms_are_what_trigsimp_leaves(name, monkeypatch):
+    """Every expression ``trig_time`` simplifies in the ``freq`` and ``derive`` answers of the shaken and
+    base-excited files that ``left_by_trigsimp`` takes is sympy's trigsimp of it (srepr); each has one."""
+    from conftest import PROBLEMS_DIR, load
+
+    from vibcalc import answers
+    from vibcalc.analysis import limits
+
+    taken = []
+
+    def recording(expanded):
+        left = tidy_module.left_by_trigsimp(expanded)
+        if left:
+            taken.append(expanded)
+        return left
+
+    monkeypatch.setattr(support_module, "left_by_trigsimp", recording)
+    monkeypatch.setattr(limits, "SIMPLIFIED", {})
+    answers.derivation(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True)
+    answers.frequencies(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True)
+    assert taken, f"{name}: no expression the shortcut takes"
+    for expr in dict.fromkeys(taken):
+        assert sp.srepr(sp.trigsimp(expr)) == sp.srepr(expr)

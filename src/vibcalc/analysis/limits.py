@@ -8,6 +8,7 @@ from typing import Any
 
 import sympy as sp
 
+from vibcalc.mechanics.tidy import plain_monomial
 from vibcalc.runtime.deadline import Deadline, Outcome
 
 
@@ -43,6 +44,7 @@ def attempt_simplify(deadline: Deadline, expr: Any, fn: Any = sp.simplify) -> Ou
     A simplification that finished is kept (:func:`remembered`, :func:`remember`) and given again for the same
     simplifier and expression within the limit: a simplifier is a function of its expression alone, and the
     stages ask for the same ones again (a Mathieu file's stiffness k(1 + ε cos Ωt) in each equilibrium test).
+    ``sympy.simplify`` itself is :func:`plain_simplify`, the same result.
 
     >>> x = sp.Symbol("x"); attempt_simplify(Deadline(), sp.sin(x)**2 + sp.cos(x)**2)
     (1, True)
@@ -53,10 +55,20 @@ def attempt_simplify(deadline: Deadline, expr: Any, fn: Any = sp.simplify) -> Ou
     key = simplified_key(fn, expr)
     if key is not None and key in SIMPLIFIED:
         return Outcome(SIMPLIFIED[key], True)
-    outcome = deadline.attempt(fn, expr)
+    outcome = deadline.attempt(plain_simplify if fn is sp.simplify else fn, expr)
     if outcome.ok and key is not None:
         remember(key, outcome.value)
     return outcome
+
+
+def plain_simplify(expr: Any) -> Any:
+    """``sympy.simplify(expr)``; a rational times symbols to integer powers (−g·m/R, 3a²m/2) is its own
+    simplification (:func:`~vibcalc.mechanics.tidy.plain_monomial`), returned without simplify's 5-15 ms.
+
+    >>> m, R = sp.symbols("m R"); plain_simplify(-3 * m / R), plain_simplify(m / (m * R + m))
+    (-3*m/R, 1/(R + 1))
+    """
+    return expr if plain_monomial(expr) else sp.simplify(expr)
 
 
 SIMPLIFIED: dict = {}  # (simplifier, expression) -> its result, for every simplification that finished

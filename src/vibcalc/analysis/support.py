@@ -15,17 +15,20 @@ import sympy as sp
 from vibcalc.analysis import limits, rational
 from vibcalc.analysis.tidy import tidy_signs
 from vibcalc.errors import PhysicsError, VibcalcError, codes
-from vibcalc.mechanics.tidy import pythagorean_pair
+from vibcalc.mechanics.tidy import left_by_trigsimp, pythagorean_pair
 from vibcalc.runtime.deadline import Deadline
 
 
 def simplify_trig(expr: sp.Expr) -> sp.Expr:
-    """simplify, after expanding trig functions of sums and multiples (cos(2·atan(u)) becomes rational in u)."""
+    """simplify, after expanding trig functions of sums and multiples (cos(2·atan(u)) becomes rational in u).
+
+    A rational times symbols to integer powers (a Routh reduction's −Ωmr²/2, a mass l²m) is simplify's own
+    result: returned as it is, without simplify's ~10 ms (:func:`~vibcalc.analysis.limits.plain_simplify`)."""
     if expr.has(sp.sin, sp.cos, sp.tan):
         candidate = sp.simplify(expanded := sp.expand_trig(expr))
         plain_simplified = candidate if expanded == expr else sp.simplify(expr)  # nothing expanded: one simplify
         return min((candidate, plain_simplified), key=sp.count_ops)
-    return sp.simplify(expr)
+    return limits.plain_simplify(expr)
 
 
 def simplified(expr: Any, deadline: Deadline, fn: Any = sp.simplify) -> Any:
@@ -79,8 +82,12 @@ def trig_time(expr: Any, t: sp.Symbol, deadline: Deadline) -> Any:
 
 
 def _trigsimp_expanded(expr: sp.Expr) -> sp.Expr:
-    """``trigsimp(expand(expr))``; c·sin²Ωt + c·cos²Ωt is c without trigsimp (:func:`pythagorean_pair`)."""
+    """``trigsimp(expand(expr))``; c·sin²Ωt + c·cos²Ωt is c, and one term trigsimp leaves as it is is itself,
+    without trigsimp (:func:`~vibcalc.mechanics.tidy.pythagorean_pair`,
+    :func:`~vibcalc.mechanics.tidy.left_by_trigsimp`)."""
     expanded = sp.expand(expr)
+    if left_by_trigsimp(expanded):
+        return expanded
     pair = pythagorean_pair(expanded)
     return pair if pair is not None else sp.trigsimp(expanded)
 

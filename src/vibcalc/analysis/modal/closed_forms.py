@@ -92,7 +92,7 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline, roots: 
         return ClosedForms(None, None, False, polynomial_failure=outcome.reason)
     characteristic = sp.Eq(char.xreplace(shown), 0, evaluate=False)  # ω > 0 must not decide it
     # factors and quadratics only: Cardano's formulas are no textbook closed form
-    solved, ok = deadline.attempt(lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False))
+    solved, ok = deadline.attempt(closed_roots, char, w2, roots)
     if not ok or solved is None or sum(solved.values()) != n:
         return ClosedForms(None, characteristic, False, no_closed_roots=True)
     if not roots:
@@ -107,6 +107,24 @@ def closed_forms(lin: Linearization, symbolic: bool, deadline: Deadline, roots: 
         out = list(quadratic)  # the discriminant as the textbook writes it, where that is the shorter form
     ordered, decided = order_roots(tuple(out), deadline)
     return ClosedForms(ordered, characteristic, False, ordered=decided)
+
+
+def closed_roots(char: sp.Expr, w2: sp.Symbol, roots: bool = True) -> dict:
+    """``sympy.roots`` of ``char`` in ``w2`` by factors and quadratics only (no Cardano): {root: multiplicity}.
+
+    ``roots`` False asks only how many roots that finds (the count is all :func:`closed_forms` reads then): a
+    polynomial of degree d ≤ 2 has all d, by the linear and the quadratic formula, so the answer is {w2: d},
+    the roots left unformed (the quadratic formula's square root and its simplification: ~0.1 s of a heavy
+    top's ``freq -q``); of a higher degree, sympy's roots as with ``roots`` True.
+
+    >>> w2, k, m = sp.symbols("w2 k m")
+    >>> closed_roots(m * w2 - k, w2), closed_roots(m * w2**2 - k * w2, w2, roots=False)
+    ({k/m: 1}, {w2: 2})
+    """
+    polynomial = sp.Poly(char, w2)
+    if not roots and polynomial.degree() <= 2:
+        return {w2: polynomial.degree()} if polynomial.degree() > 0 else {}
+    return sp.roots(polynomial, cubics=False, quartics=False)
 
 
 def _collected(expr: sp.Expr) -> sp.Expr:
@@ -170,7 +188,7 @@ def even_closed_forms(lin: Linearization, deadline: Deadline, roots: bool = True
     shown = {w2: sp.Symbol("omega", positive=True) ** 2}
     characteristic = sp.Eq(char.xreplace(shown), 0, evaluate=False)
     n = M.shape[0]
-    solved, ok = deadline.attempt(lambda: sp.roots(sp.Poly(char, w2), cubics=False, quartics=False))
+    solved, ok = deadline.attempt(closed_roots, char, w2, roots)
     if not ok or solved is None or sum(solved.values()) != n:
         return ClosedForms(None, characteristic, False, no_closed_roots=True, gyroscopic=True)
     if not roots:
