@@ -110,7 +110,9 @@ class NumericSystem:
         t = mech.t
         self.q = list(mech.q)
         self.names = [str(q.func.__name__) for q in self.q]
-        self.translations = [(p.weight, [sp.diff(c, t) for c in p.components]) for p in mech.inertial_parts]
+        from vibcalc.lang.velocity import time_derivative  # sympy's diff, the same tree (its docstring)
+
+        self.translations = [(p.weight, [time_derivative(c, t) for c in p.components]) for p in mech.inertial_parts]
         self.rotations = [
             (body.inertia, [mech.substitute(w) for w in rotations.angular_velocity(body.frame, t)])
             for body in problem.elements_of(m.RigidBody)
