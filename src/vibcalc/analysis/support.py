@@ -152,6 +152,12 @@ def lambdify_numeric(args: Any, expr: Any, modules: Any = None, **options: Any) 
         expr = type(expr)(floats_for_numpy(e) for e in expr)
     else:
         expr = floats_for_numpy(expr)
+    from vibcalc.analysis.lambdify_names import plain_arguments
+
+    plain = plain_arguments(args, expr, options)
+    if plain is not None:
+        args, expr = plain
+        options = {**options, "dummify": False}
     return sp.lambdify(args, expr, modules=numpy_modules() if modules is None else modules, **options)
 
 
