@@ -303,3 +303,24 @@ def test_second_multiplier_below_round_off_against_the_liouville_integral(mu, ca
     assert data["exponent_per_s"] == pytest.approx(log_rho / period, rel=1e-9)
     assert abs(data["exponent_per_s"] - log_rho / period) <= 2 * data["exponent_error_per_s"]
     assert data["stability"] == "stable"
+
+
+@pytest.mark.parametrize("mu", [1.0, 5.0])
+def test_the_period_is_printed_to_the_digits_its_bound_supports(mu, capsys):
+    """T in the table and in the note against one period of the settled cycle by solve_ivp at rtol 1e-13: every
+    digit printed right (before, the note printed 10 figures and the table 10 whatever the bound)."""
+    import re
+
+    _, period = _vdp_liouville(mu)
+    assert main(["cycle", str(PROBLEMS / "van-der-pol.txt"), "--set", f"mu={mu!r}", "-f", "tsv"]) == 0
+    out = capsys.readouterr().out
+    header, row = out.split("[cycle]\n")[1].splitlines()[:2]
+    cells = dict(zip(header.split("\t"), row.split("\t")))
+    assert main(["cycle", str(PROBLEMS / "van-der-pol.txt"), "--set", f"mu={mu!r}", "-f", "plain"]) == 0
+    noted = re.search(r"the limit cycle: .*T = ([0-9.]+) s", capsys.readouterr().out)
+    assert noted is not None
+    for text in (cells["period_s"], noted.group(1)):
+        assert abs(float(text) - period) <= _last_digit(text) / 2 + 1e-12
+        assert len(text.replace(".", "")) >= 6
+    omega = cells["omega_rad_s"]
+    assert abs(float(omega) - 2 * math.pi / period) <= _last_digit(omega) / 2 + 1e-12

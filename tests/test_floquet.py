@@ -187,3 +187,94 @@ def test_an_asymmetric_rotor_has_the_shortest_period_and_its_multipliers():
     assert sorted(got, key=lambda z: (round(z.real, 6), z.imag)) == pytest.approx(
         sorted(rotating, key=lambda z: (round(z.real, 6), z.imag)), abs=1e-8
     )
+
+
+# ---- digits2: what the bounds support (the growth rate known from above, max |μ| and T to their digits) ----
+
+
+def _mathieu_multipliers(a: float, q: float, period: float) -> tuple[complex, complex]:
+    """The multipliers of y'' + (a + q cos(2π t/T)) y = 0 over one period T: Φ(T) by solve_ivp at rtol 1e-13."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    w = 2 * math.pi / period
+
+    def rhs(t, y):
+        k = a + q * math.cos(w * t)
+        return [y[1], -k * y[0], y[3], -k * y[2]]
+
+    out = solve_ivp(rhs, (0.0, period), [1.0, 0.0, 0.0, 1.0], method="DOP853", rtol=1e-13, atol=1e-15)
+    phi = out.y[:, -1].reshape(2, 2).T
+    mu = np.linalg.eigvals(phi)
+    return complex(mu[0]), complex(mu[1])
+
+
+HEAVY = """title: heavily damped parametric oscillator
+coordinates: x
+parameters: m = 1, c = 30, k = 225, eps = 0.1, W = 2
+mass m at x
+damper c rate x'
+spring k*(1 + eps*cos(W*t)) stretch x
+"""
+
+
+def test_every_multiplier_below_its_bound_gives_the_growth_rate_only_from_above(capsys, tmp_path):
+    """x'' + 30x' + 225(1 + 0.1 cos 2t)x = 0 with x = e^{-15t} y is y'' + 22.5 cos(2t) y = 0: its multipliers are
+    e^{-15π} times Mathieu's (both about 1e-20, below the 1e-13 bound), so the largest real part of the exponents
+    is −15 + ln max|ν|/π, and their product e^{−30π} (Liouville)."""
+    import json
+    from importlib import resources
+
+    from jsonschema import validate
+
+    from vibcalc.cli import main
+
+    nu = _mathieu_multipliers(0.0, 22.5, math.pi)
+    assert abs(nu[0] * nu[1] - 1) < 1e-10  # Liouville: y'' + k(t) y has no damping
+    truth = -15 + max(math.log(abs(v)) for v in nu) / math.pi
+    result = analysis(HEAVY).floquet
+    assert all(abs(mu) <= e for mu, e in zip(result.multipliers, result.multiplier_errors, strict=True))
+    upper = result.growth_rate_upper_bound
+    assert upper is not None and truth <= upper
+    assert upper < 0  # still says it decays
+    path = tmp_path / "heavy.txt"
+    path.write_text(HEAVY, encoding="utf-8")
+    assert main(["freq", str(path), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    validate(data, json.loads((resources.files("vibcalc") / "schema.json").read_text(encoding="utf-8")))
+    assert data["floquet"]["growth_rate_per_s"] is None
+    assert data["floquet"]["growth_rate_upper_bound_per_s"] >= truth
+
+
+def test_a_known_growth_rate_has_no_upper_bound_and_matches_mathieus():
+    result = analysis(mathieu(0.25, 0.1)).floquet
+    nu = _mathieu_multipliers(0.25, 0.1, 2 * math.pi)
+    truth = max(math.log(abs(v)) for v in nu) / (2 * math.pi)
+    assert result.growth_rate_upper_bound is None
+    assert abs(result.growth_rate - truth) <= result.growth_rate_error + 1e-12
+
+
+def _last_unit(text: str) -> float:
+    mantissa, _, power = text.lower().partition("e")
+    return 10.0 ** (int(power or 0) - len(mantissa.partition(".")[2]))
+
+
+def test_the_working_prints_largest_multiplier_and_period_to_their_bounds(capsys):
+    """derive --show-steps on problems/mathieu.txt (x'' + (1 + 0.1 cos 2t) x = 0): largest |μ| against Φ(T) by
+    solve_ivp, every printed digit right and more than the six figures it printed whatever its bound; T = π."""
+    import re
+    from pathlib import Path
+
+    from vibcalc.cli import main
+
+    problem = Path(__file__).resolve().parent.parent / "problems" / "mathieu.txt"
+    assert main(["derive", str(problem), "--show-steps", "-f", "plain"]) == 0
+    out = capsys.readouterr().out
+    found = re.search(r"period T = ([0-9.]+) s.*largest \|μ\| = ([0-9.]+)", out)
+    assert found is not None
+    period, largest = found.group(1), found.group(2)
+    truth = max(abs(v) for v in _mathieu_multipliers(1.0, 0.1, math.pi))
+    assert abs(float(largest) - truth) <= _last_unit(largest) / 2 + 1e-12
+    assert len(largest.replace(".", "").lstrip("0")) > 6
+    assert abs(float(period) - math.pi) <= _last_unit(period) / 2
+    assert len(period.replace(".", "")) > 6

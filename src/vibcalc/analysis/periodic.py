@@ -88,9 +88,36 @@ class Floquet:
         return max(d for e, d in zip(self.exponents, self.exponent_errors, strict=True) if e.real == top)
 
     @property
+    def growth_rate_upper_bound(self) -> float | None:
+        """Where the bounds leave the largest real part known only from above (every multiplier's bound covers
+        0, or one that does may be the largest), Re ≤ this: the largest of ln(|μ| + δμ)/T and of the known
+        parts plus their bounds; None where :attr:`growth_rate` ± :attr:`growth_rate_error` holds.
+
+        >>> Floquet(1.0, (1e-20, 1e-21), (0j, 0j), "stable", (1e-13, 1e-13)).growth_rate_upper_bound
+        -29.9336061089226
+        """
+        uppers = [u for u in self.exponent_upper_bounds if u is not None]
+        if not uppers:
+            return None
+        known = [
+            (e.real, d)
+            for e, d, u in zip(self.exponents, self.exponent_errors, self.exponent_upper_bounds, strict=True)
+            if u is None
+        ]
+        if known and max(x - d for x, d in known) >= max(uppers):
+            return None
+        return max([*uppers, *(x + d for x, d in known)])
+
+    @property
     def largest_multiplier(self) -> float:
         """max |μ|."""
         return max(abs(mu) for mu in self.multipliers)
+
+    @property
+    def largest_multiplier_error(self) -> float | None:
+        """A bound on max |μ|'s error: the largest δμ (| |μ| − |μ'| | ≤ |μ − μ'| for each, and the max of
+        numbers each within δ moves by at most δ); None without bounds."""
+        return max(self.multiplier_errors) if self.multiplier_errors else None
 
 
 @frozen_record

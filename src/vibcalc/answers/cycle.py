@@ -166,12 +166,13 @@ def cycle_blocks(found, unit: str) -> list:
         Column("stability", "stability"),
     )
     q0 = found.equilibrium
+    omega = float(tx.in_unit(found.omega, unit) or 0.0)
     row = (
         found.amplitude,
         q0 + found.lower,
         q0 + found.amplitude,
-        found.period,
-        tx.in_unit(found.omega, unit),
+        _shown(found.period, found.shot.period_error),
+        _shown(omega, omega * found.shot.period_error / found.period),  # δω = ω δT/T
         _shown(found.multiplier, found.multiplier_error),
         _shown(found.exponent, found.exponent_error),
         found.stability,
@@ -186,7 +187,7 @@ def cycle_blocks(found, unit: str) -> list:
     blocks.append(
         Note(
             f"the limit cycle: A = {found.amplitude:.9g} (the largest deviation from {name}₀), "
-            f"T = {found.period:.10g} s; "
+            f"T = {tx.number(_shown(found.period, found.shot.period_error), 10)} s; "
             f"{found.stability}: {words[found.stability]}",
         )
     )

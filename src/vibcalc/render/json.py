@@ -154,7 +154,9 @@ def floquet(result) -> dict:
             for e, upper in zip(result.exponents, result.exponent_upper_bounds, strict=True)
         ],
         "exponent_errors_per_s": [finite(d) for d in result.exponent_errors],
-        "growth_rate_per_s": finite(result.growth_rate),
+        # null where the bounds know the largest real part only from above: then the upper bound holds it
+        "growth_rate_per_s": finite(result.growth_rate) if result.growth_rate_upper_bound is None else None,
+        "growth_rate_upper_bound_per_s": finite(result.growth_rate_upper_bound),
         "stability": result.stability,
     }
 

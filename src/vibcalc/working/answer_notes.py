@@ -252,14 +252,16 @@ def time_notes(analysis: Analysis) -> list[str]:
         _complex(e, d) if upper is None else f"≤ {_upward(upper)}"  # δμ ≥ |μ|: Re ln(μ)/T known from above only
         for e, d, upper in zip(result.exponents, result.exponent_errors, result.exponent_upper_bounds, strict=True)
     )
-    growth = eigenvalue_text(result.growth_rate, result.growth_rate_error)
+    upper = result.growth_rate_upper_bound
+    growth = eigenvalue_text(result.growth_rate, result.growth_rate_error) if upper is None else f"≤ {_upward(upper)}"
     verdict = (
         f"unstable: small motions grow like exp({growth} t)"
         if result.stability == "unstable"
         else "stable: every |μ| ≤ 1"
     )
+    period = eigenvalue_text(result.period, None)  # T from the parameters: exact but for round-off
     return [
-        f"Floquet analysis: the linearized coefficients are periodic in t (period T = {result.period:.6g} s), "
+        f"Floquet analysis: the linearized coefficients are periodic in t (period T = {period} s), "
         "so there are no natural frequencies; "
         f"multipliers μ = {multipliers}; characteristic exponents ln(μ)/T = {exponents} 1/s; {verdict}"
     ]

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.steps import Labelled, Step, partial, supported_number, symbol_text
+from vibcalc.steps import Labelled, Step, eigenvalue_text, partial, supported_number, symbol_text
 from vibcalc.working.lagrange import labelled
 
 if TYPE_CHECKING:
@@ -148,9 +148,10 @@ def floquet_steps(analysis: Analysis) -> list[Step]:
         Step(
             "Floquet multipliers",
             formulas,
-            f"the linearized equations have coefficients of period T = {result.period:.6g} s: the eigenvalues μ of "
-            f"the monodromy matrix (x' = A(t) x integrated over one period) decide stability; "
-            f"largest |μ| = {result.largest_multiplier:.6g}, {result.stability}",
+            f"the linearized equations have coefficients of period T = {eigenvalue_text(result.period, None)} s: "
+            f"the eigenvalues μ of the monodromy matrix (x' = A(t) x integrated over one period) decide stability; "
+            f"largest |μ| = {eigenvalue_text(result.largest_multiplier, result.largest_multiplier_error)}, "
+            f"{result.stability}",
             "equilibrium",
         )
     ]
