@@ -120,3 +120,25 @@ def test_the_bounds_hold_and_are_in_the_json() -> None:
         assert len(bounds) == len(mine)
         assert all(abs(a - b) <= e for a, b, e in zip(mine, harmonics, bounds, strict=False))
         assert math.isfinite(point["largest_multiplier_error"])
+
+
+@pytest.mark.parametrize(("F0", "guess"), [(0.1, (0.9155, 0.903, 0.4262)), (0.14, (0.8902, 0.9973, 0.3227))])
+def test_softening_fold_against_an_exact_fold_condition_in_mpmath(F0: float, guess) -> None:
+    """The softening spring's up fold (the bundled file, and at F0 = 0.14 where the fold's amplitude ≈ 0.997 is
+    nearest a user's 0.9939) against a harmonic balance of the harmonics 1 … 7 at 25 digits with det ∂R/∂a = 0
+    solved exactly (tests/reference/duffing.balance_fold; harmonics 1 … 9 change it by 1.2e-15): each printed
+    digit of ω and of the amplitude right, at least eight of the amplitude."""
+    name = "duffing-forced-softening.txt"
+    m, k, k3, c, _ = CASES[name]
+    text = (PROBLEMS / name).read_text(encoding="utf-8").replace("F0 = 0.1,", f"F0 = {F0!r},")
+    answer = nonlinear_forced_response(load(text, name), start=0.8)
+    folds, _ = _tables(answer)
+    up = [(f, row) for f, row in zip(answer.nonlinear.folds, folds.rows, strict=True) if f.sweep == "up"]
+    assert len(up) == 1
+    _, row = up[0]
+    omega, amplitude = duffing.balance_fold(*guess, m, k, k3, c, F0)
+    fw, fa = (_column(folds, key) for key in ("omega_rad_s", "amplitude_x"))
+    printed_omega, printed_amplitude = _printed(folds.columns[fw], row[fw]), _printed(folds.columns[fa], row[fa])
+    assert _rounded_from(printed_omega, omega), (printed_omega, omega)
+    assert _rounded_from(printed_amplitude, amplitude), (printed_amplitude, amplitude)
+    assert _significant(printed_amplitude) >= 8

@@ -157,3 +157,67 @@ def periodic_orbit(
     for h in range(1, harmonics + 1):
         out += [float(2 * np.mean(x * np.cos(h * w * t))), float(2 * np.mean(x * np.sin(h * w * t)))]
     return math.hypot(out[1], out[2]), math.degrees(math.atan2(out[2], out[1])), out
+
+
+def balance_fold(
+    w_guess: float, A_guess: float, phase_guess: float, m: float, k: float, k3: float, c: float, F: float, odd: int = 4
+) -> tuple[float, float]:
+    """The fold (ω, first-harmonic amplitude) of m x'' + c x' + k x + k3 x³ = F cos ωt by a harmonic balance
+    of the odd harmonics 1, 3, …, 2·odd − 1 in mpmath at 25 digits, with the exact fold condition det ∂R/∂a = 0
+    (the Jacobian in the coefficients at fixed ω, the cubic's part built analytically) solved with R = 0 by
+    Newton (mpmath.findroot): independent of vibcalc's continuation, refinement and sampling. The Galerkin
+    projections are exact: 16·odd samples a period keep the cubic's aliases above the balanced harmonics."""
+    import mpmath as mp
+
+    with mp.workdps(25):
+        ks = [2 * i + 1 for i in range(odd)]
+        M = 16 * odd
+        th = [2 * mp.pi * j / M for j in range(M)]
+        basis = [[mp.cos(h * t) for t in th] for h in ks], [[mp.sin(h * t) for t in th] for h in ks]
+
+        def x_of(a):
+            return [
+                mp.fsum(a[2 * i] * basis[0][i][j] + a[2 * i + 1] * basis[1][i][j] for i in range(odd)) for j in range(M)
+            ]
+
+        def project(g):
+            out = []
+            for i in range(odd):
+                out += [2 * mp.fsum(g[j] * basis[p][i][j] for j in range(M)) / M for p in (0, 1)]
+            return out
+
+        def residual(a, w):
+            cubic = project([k3 * v**3 for v in x_of(a)])
+            R = []
+            for i, h in enumerate(ks):
+                ca, sa = a[2 * i], a[2 * i + 1]
+                R.append((k - m * (h * w) ** 2) * ca + c * h * w * sa + cubic[2 * i] - (F if h == 1 else 0))
+                R.append((k - m * (h * w) ** 2) * sa - c * h * w * ca + cubic[2 * i + 1])
+            return R
+
+        def jacobian_det(a, w):
+            square = [3 * k3 * v**2 for v in x_of(a)]
+            J = mp.zeros(2 * odd, 2 * odd)
+            for col in range(2 * odd):
+                i, p = divmod(col, 2)
+                column = project([square[j] * basis[p][i][j] for j in range(M)])
+                h = ks[i]
+                column[col] += k - m * (h * w) ** 2
+                column[2 * i + 1 - p] += c * h * w if p else -c * h * w
+                for r in range(2 * odd):
+                    J[r, col] = column[r]
+            return mp.det(J)
+
+        w0 = mp.mpf(w_guess)
+        start = [mp.mpf(0)] * (2 * odd)
+        start[0], start[1] = A_guess * mp.cos(phase_guess), A_guess * mp.sin(phase_guess)
+        a = list(mp.findroot(lambda *v: residual(list(v), w0), start, tol=mp.mpf(10) ** -22, maxsteps=60))
+        found = list(
+            mp.findroot(
+                lambda *v: [*residual(list(v[:-1]), v[-1]), jacobian_det(list(v[:-1]), v[-1])],
+                [*a, w0],
+                tol=mp.mpf(10) ** -22,
+                maxsteps=60,
+            )
+        )
+        return float(found[-1]), float(mp.sqrt(found[0] ** 2 + found[1] ** 2))
