@@ -324,3 +324,54 @@ def test_the_period_is_printed_to_the_digits_its_bound_supports(mu, capsys):
         assert len(text.replace(".", "")) >= 6
     omega = cells["omega_rad_s"]
     assert abs(float(omega) - 2 * math.pi / period) <= _last_digit(omega) / 2 + 1e-12
+
+
+CIRCLE = """title: a self-excited oscillator whose cycle is the unit circle
+coordinates: x
+parameters: eps = 1
+mass 1 at x
+spring 1 stretch x
+force eps*(1 - x^2 - x'^2)*x' on x
+"""
+
+
+def _circle_file(tmp_path, eps: float) -> str:
+    """x'' + x = eps(1 − x² − x'²)x': x = cos t is its cycle exactly (x² + x'² = 1 makes the force vanish), so
+    A = 1, T = 2π, and ∮div f dt = ∮eps(1 − x² − 3x'²) dt = −2π·eps along it (Liouville)."""
+    path = tmp_path / "circle.txt"
+    path.write_text(CIRCLE.replace("eps = 1", f"eps = {eps!r}"), encoding="utf-8")
+    return str(path)
+
+
+def test_a_multiplier_that_underflows_is_null_and_its_logarithm_exact(tmp_path, capsys):
+    """eps = 120: ρ = e^{−240π} ≈ 1e-328 underflows a float; ln ρ and ln ρ/T = −eps still print."""
+    path = _circle_file(tmp_path, 120.0)
+    assert main(["cycle", path, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)["cycle"]
+    assert data["multipliers"][1]["re"] is None and data["multipliers"][1]["modulus"] is None
+    assert data["liouville_multiplier"] is None and data["multiplier_error"] is None
+    assert abs(data["log_multiplier"] - (-240 * math.pi)) <= 2 * data["log_multiplier_error"] + 1e-9
+    assert data["exponent_per_s"] == pytest.approx(-120.0, rel=1e-9)
+    assert data["stability"] == "stable"
+    assert main(["cycle", path, "-f", "tsv"]) == 0
+    header, row = capsys.readouterr().out.split("[cycle]\n")[1].splitlines()[:2]
+    cells = dict(zip(header.split("\t"), row.split("\t")))
+    assert cells["multiplier"] == "-"  # no digit of ρ survives the underflow
+    assert abs(float(cells["exponent"]) + 120) <= _last_digit(cells["exponent"]) / 2
+    assert abs(float(cells["amplitude"]) - 1) <= _last_digit(cells["amplitude"]) / 2
+
+
+def test_a_weakly_attracting_cycle_prints_only_the_amplitudes_sure_digits(tmp_path, capsys):
+    """eps = 1e-6: P(A) − A is flat near A = 1, so the fixed point is known to about 4e-7 only (it printed
+    0.9999997099, ten figures of which four are wrong); every digit printed now is right, and the bound holds."""
+    path = _circle_file(tmp_path, 1e-6)
+    assert main(["cycle", path, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)["cycle"]
+    assert abs(data["amplitude"] - 1) <= data["amplitude_error"]
+    assert abs(data["lower"] + 1) <= data["amplitude_error"]
+    assert main(["cycle", path, "-f", "tsv"]) == 0
+    header, row = capsys.readouterr().out.split("[cycle]\n")[1].splitlines()[:2]
+    cells = dict(zip(header.split("\t"), row.split("\t")))
+    for key, exact in (("amplitude", 1.0), ("lower", -1.0), ("upper", 1.0), ("period_s", 2 * math.pi)):
+        assert abs(float(cells[key]) - exact) <= _last_digit(cells[key]) / 2, (key, cells[key])
+    assert abs(float(cells["exponent"]) + 1e-6) <= _last_digit(cells["exponent"]) / 2

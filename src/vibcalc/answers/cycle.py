@@ -95,6 +95,7 @@ def cycle_object(found, unit: str) -> dict:
         "omega0_rad_s": js.finite(found.omega0),
         "linear_eigenvalues": [_complex(z) for z in found.eigenvalues],
         "amplitude": js.finite(found.amplitude),
+        "amplitude_error": js.finite(shot.amplitude_error),
         "lower": js.finite(found.lower),
         "turning_points": [js.finite(found.equilibrium + found.lower), js.finite(found.equilibrium + found.amplitude)],
         "period_s": js.finite(found.period),
@@ -167,10 +168,11 @@ def cycle_blocks(found, unit: str) -> list:
     )
     q0 = found.equilibrium
     omega = float(tx.in_unit(found.omega, unit) or 0.0)
+    spread = found.shot.amplitude_error  # the fixed point's bound: a weakly attracting cycle's A is known loosely
     row = (
-        found.amplitude,
-        q0 + found.lower,
-        q0 + found.amplitude,
+        _shown(found.amplitude, spread),
+        _shown(q0 + found.lower, spread),
+        _shown(q0 + found.amplitude, spread),
         _shown(found.period, found.shot.period_error),
         _shown(omega, omega * found.shot.period_error / found.period),  # δω = ω δT/T
         _shown(found.multiplier, found.multiplier_error),
@@ -186,7 +188,8 @@ def cycle_blocks(found, unit: str) -> list:
     trivial = found.multipliers[0]
     blocks.append(
         Note(
-            f"the limit cycle: A = {found.amplitude:.9g} (the largest deviation from {name}₀), "
+            f"the limit cycle: A = {tx.number(_shown(found.amplitude, spread), 10)} (the largest deviation from "
+            f"{name}₀), "
             f"T = {tx.number(_shown(found.period, found.shot.period_error), 10)} s; "
             f"{found.stability}: {words[found.stability]}",
         )

@@ -55,6 +55,7 @@ class Shot:
     divergence_integral: float  # ∮ div f dt = ln ρ, ρ the nontrivial multiplier (Liouville's formula)
     divergence_error: float  # a bound on its error: the difference to the cycle at LOOSE_RTOL
     period_error: float  # a bound on T's error, the same way
+    amplitude_error: float  # a bound on the fixed point's (A's) error, the same way; and on the minimum's
     times: tuple[float, ...]
     positions: tuple[float, ...]  # u(t) over one period
     velocities: tuple[float, ...]
@@ -234,6 +235,7 @@ def _monodromy(flow: _Flow, orbit: Orbit, bracket: tuple[float, float], loose: O
     integral = float(end[6])
     error = max(abs(integral - loose_integral), RTOL * abs(integral))
     period_error = max(abs(orbit.period - loose.period), RTOL * orbit.period)
+    amplitude_error = max(abs(orbit.start - loose.start), abs(orbit.lower - loose.lower), RTOL * orbit.start)
     return Shot(
         orbit,
         ((float(phi[0, 0]), float(phi[0, 1])), (float(phi[1, 0]), float(phi[1, 1]))),
@@ -241,6 +243,7 @@ def _monodromy(flow: _Flow, orbit: Orbit, bracket: tuple[float, float], loose: O
         integral,
         error,
         period_error,
+        amplitude_error,
         tuple(float(t) for t in out.t),
         tuple(float(x) for x in out.y[0]),
         tuple(float(x) for x in out.y[1]),
