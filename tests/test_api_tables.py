@@ -136,6 +136,10 @@ def test_simulate_arrays_are_the_jsons():
     _equal(t.energy, data["energy"])
     _equal(t.initial_positions, [data["initial_positions"][q] for q in t.coordinates])
     assert t.energy_drift == data["energy_drift"] and t.evaluations == data["evaluations"]
+    for errors, name in ((t.position_errors, "positions"), (t.velocity_errors, "velocities")):
+        assert errors.shape == (5, 2)
+        for row, expected in zip(errors, data["error_bounds"][name], strict=True):
+            _equal(row, expected)
 
 
 # ---- the damp table and the state space --------------------------------------------------------

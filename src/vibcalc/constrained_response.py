@@ -14,6 +14,7 @@ from typing import Any
 import sympy as sp
 
 from vibcalc import model as m
+from vibcalc.bounded_integration import error_bounds, integrate_twice
 from vibcalc.errors import UsageError, codes
 from vibcalc.runtime.deadline import Deadline
 from vibcalc.time_response import (
@@ -22,7 +23,6 @@ from vibcalc.time_response import (
     check_cycles,
     default_until,
     has_time_forcing,
-    integrate,
     jacobi_integral,
     nice_step,
     output_times,
@@ -111,10 +111,12 @@ def constrained_time_response(
     n = len(names)
     energy, conservative = (numbers.energy, True) if numbers.energy is not None else jacobi_integral(mech)
     y0 = np.concatenate([q0, u0])
-    solution, calls = integrate(numbers.rates, y0, until, times, deadline, progress, problem.source)
+    solution, coarse, calls = integrate_twice(numbers.rates, y0, until, times, deadline, progress, problem.source)
     ys = solution.y
     qs = [numbers.placed(ys[:n, i]) for i in range(ys.shape[1])]
     qdots = [numbers.velocities(ys[:n, i], ys[n:, i]) for i in range(ys.shape[1])]
+    coarse_qs = [numbers.placed(coarse[:n, i]) for i in range(coarse.shape[1])]
+    coarse_qdots = [numbers.velocities(coarse[:n, i], coarse[n:, i]) for i in range(coarse.shape[1])]
     drift = max(float(np.max(np.abs(numbers.residual(q, v)), initial=0.0)) for q, v in zip(qs, qdots))
     h = h_drift = h_relative = None
     if energy is not None:
@@ -141,4 +143,6 @@ def constrained_time_response(
         energy_relative_drift=h_relative,
         steps=calls,
         constraint_drift=drift,
+        position_errors=error_bounds(qs, coarse_qs),
+        velocity_errors=error_bounds(qdots, coarse_qdots),
     )

@@ -179,7 +179,9 @@ class TimeHistory:
     ``positions`` and ``velocities`` (rows, coordinates), ``energy`` (rows,) or None when it is not
     conserved; the start (``initial_positions``, ``initial_velocities``, ``equilibrium``, per coordinate),
     ``until_s``, ``every_s``, the integrator's ``method``, ``rtol``, ``atol`` and ``evaluations``; with
-    velocity constraints ``constraint_drift`` (the largest |A(q) q̇| along the run; else None)."""
+    velocity constraints ``constraint_drift`` (the largest |A(q) q̇| along the run; else None); a lumped
+    system's ``position_errors`` and ``velocity_errors`` (rows, coordinates), a bound on each number (the JSON's
+    ``error_bounds``; None for a continuous member, whose bounds are in its ``member`` object)."""
 
     coordinates: tuple[str, ...]
     start: str
@@ -201,6 +203,8 @@ class TimeHistory:
     atol: float
     evaluations: int
     constraint_drift: float | None = None  # max |A(q) q̇| with velocity constraints, else None
+    position_errors: Any = None  # a bound on each of positions (a lumped system's integration), else None
+    velocity_errors: Any = None
 
     @classmethod
     def of(cls, motion: Any) -> TimeHistory:
@@ -231,6 +235,8 @@ class TimeHistory:
             atol=motion.atol,
             evaluations=motion.steps,
             constraint_drift=finite(motion.constraint_drift),
+            position_errors=None if motion.position_errors is None else rows(motion.position_errors),
+            velocity_errors=None if motion.velocity_errors is None else rows(motion.velocity_errors),
         )
 
     @property

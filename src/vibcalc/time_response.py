@@ -8,6 +8,10 @@ unless the caller gives coordinates (``--initial theta=0.1``) or velocities
 Jacobi integral h = Σ q̇ ∂L/∂q̇ − L (T + V when T is quadratic in the
 velocities) is conserved by the exact motion, and its drift along the
 computed one is reported: a measure of the integration's error.
+
+Each number is bounded (:mod:`vibcalc.bounded_integration`): the motion is integrated a second time with
+tolerances 100 times looser, and the difference of the two runs bounds the first's error; the tables print the
+digits that bound supports.
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ import sympy as sp
 
 from vibcalc import model as m
 from vibcalc.analysis.support import floats_for_numpy, lambdify_numeric, numeric_modules
+from vibcalc.bounded_integration import ATOL, RTOL, error_bounds, integrate_twice, out_of_time
 from vibcalc.errors import PhysicsError, UsageError, codes
 from vibcalc.figure import Figure, Panel, Series
 from vibcalc.runtime.deadline import Deadline, DeadlineExpired
@@ -31,8 +36,6 @@ DEFAULT_AMPLITUDE = 0.01  # the first mode's displacement by default (shape with
 DEFAULT_UNTIL = 10.0  # seconds, without --until and without an oscillating mode
 PERIODS = 20  # without --until: this many periods of the slowest oscillation
 MAX_CYCLES = 5000.0  # of the fastest mode: beyond, an explicit integrator takes too long
-RTOL = 1e-10
-ATOL = 1e-12
 
 
 @dataclass(frozen=True)
@@ -59,6 +62,8 @@ class TimeResponse:
     atol: float = ATOL
     steps: int = 0  # right-hand side evaluations
     constraint_drift: float | None = None  # max |A(q) q̇| over the run, with velocity constraints (else None)
+    position_errors: tuple[tuple[float, ...], ...] | None = None  # a bound on each number of positions (None: none)
+    velocity_errors: tuple[tuple[float, ...], ...] | None = None  # and of velocities
 
 
 def nice_step(until: float, rows: int = DEFAULT_ROWS) -> float:
@@ -310,9 +315,13 @@ def time_response(
             energy, conservative = jacobi_integral(mech)
     except DeadlineExpired as exc:
         raise out_of_time(deadline, problem.source, exc) from None
-    solution, calls = integrate(sim.rhs, np.concatenate([q0, v0]), until, times, deadline, progress, problem.source)
+    solution, coarse, calls = integrate_twice(
+        sim.rhs, np.concatenate([q0, v0]), until, times, deadline, progress, problem.source
+    )
     n = len(names)
     ys = solution.y
+    position_errors = error_bounds(ys[:n].T, coarse[:n].T)
+    velocity_errors = error_bounds(ys[n:].T, coarse[n:].T)
     h = h_drift = h_relative = None
     if energy is not None:
         h_values = np.array([float(energy(ys[:n, i], ys[n:, i])) for i in range(ys.shape[1])])
@@ -337,62 +346,9 @@ def time_response(
         energy_drift=h_drift,
         energy_relative_drift=h_relative,
         steps=calls,
+        position_errors=position_errors,
+        velocity_errors=velocity_errors,
     )
-
-
-def out_of_time(deadline: Deadline, source: Any, expiry: DeadlineExpired) -> PhysicsError:
-    """The refusal of a simulation past the run's time budget (E301), in the words of its ``expiry`` (the
-    step it names, the CPU seconds used)."""
-    return PhysicsError(
-        str(expiry),
-        hint=f"simulate a shorter time (--until), {deadline.more_time()}, or a smaller system",
-        source=source,
-        code=codes.OUT_OF_TIME,
-    )
-
-
-def integrate(
-    rhs: Callable, y0: Any, until: float, times: Any, deadline: Deadline, progress: Callable | None, source: Any
-) -> tuple[Any, int]:
-    """solve_ivp's solution of y' = rhs(t, y) from y0 over [0, until] at ``times`` (DOP853 at RTOL, ATOL
-    scaled by |y0|), every call under ``deadline`` and reported to ``progress``, and the number of calls; a run
-    past the deadline or an integration that stops early is a located PhysicsError."""
-    import numpy as np
-    from scipy.integrate import solve_ivp
-
-    calls = [0]
-    last = [0.0]
-
-    def bounded(time, y):
-        deadline.check()
-        calls[0] += 1
-        if progress is not None and time > last[0]:
-            last[0] = time
-            progress(min(1.0, time / until))
-        return rhs(time, y)
-
-    try:
-        with deadline.step(f"the simulation (solve_ivp from t = 0 to {until:g} s)"):
-            solution = solve_ivp(
-                bounded,
-                (0.0, until),
-                y0,
-                method="DOP853",
-                t_eval=times,
-                rtol=RTOL,
-                atol=ATOL * max(1.0, float(np.max(np.abs(y0)))),
-            )
-    except DeadlineExpired as exc:
-        raise out_of_time(deadline, source, exc) from None
-    if solution.status != 0 or solution.y.shape[1] != len(times) or not np.all(np.isfinite(solution.y)):
-        raise PhysicsError(
-            f"the integration stopped at t = {solution.t[-1] if solution.t.size else 0.0:.6g} s: {solution.message}",
-            hint="the motion may leave every bound (an unstable system), or the equations be too stiff",
-            source=source,
-        )
-    if progress is not None:
-        progress(1.0)
-    return solution, calls[0]
 
 
 def time_response_figure(result: TimeResponse, title: str = "") -> Figure:

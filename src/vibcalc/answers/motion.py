@@ -9,10 +9,16 @@ from vibcalc.steps import symbol_text
 
 def simulation_object(r) -> dict:
     """The ``simulation`` object: the start, the table of q(t) and q̇(t), the energy and its drift (and with
-    velocity constraints the largest |A(q) q̇| along the run)."""
+    velocity constraints the largest |A(q) q̇| along the run; with the integration's bounds, ``error_bounds``
+    on each position and velocity)."""
     from vibcalc.render import json as js
 
-    drift = {} if r.constraint_drift is None else {"constraint_drift": js.finite(r.constraint_drift)}
+    drift: dict = {} if r.constraint_drift is None else {"constraint_drift": js.finite(r.constraint_drift)}
+    if r.position_errors is not None and r.velocity_errors is not None:
+        drift["error_bounds"] = {
+            "positions": [[js.finite(e) for e in row] for row in r.position_errors],
+            "velocities": [[js.finite(e) for e in row] for row in r.velocity_errors],
+        }
     return {
         "coordinates": list(r.coordinates),
         "start": r.start,
@@ -38,7 +44,8 @@ def simulation_object(r) -> dict:
 
 
 def motion_tables(r) -> list:
-    """Where the motion starts (in words and as a table of q(0), q̇(0)) and the table of t and every coordinate."""
+    """Where the motion starts (in words and as a table of q(0), q̇(0)) and the table of t and every coordinate
+    (with the integration's bounds, each number to the digits its bound supports: "-" where not one is)."""
     import sympy as sp
 
     start = Table(
@@ -59,5 +66,12 @@ def motion_tables(r) -> list:
         Column(name, symbol_text(name), kind="number", digits=6) for name in r.coordinates
     )
     rows = tuple((t, *row) for t, row in zip(r.times, r.positions))
+    if r.position_errors is not None:  # each number to the digits its bound supports
+        from vibcalc.answers.blocks import rounded
+
+        rows = tuple(
+            (t, *(rounded(x, e) for x, e in zip(row, errors, strict=True)))
+            for t, row, errors in zip(r.times, r.positions, r.position_errors, strict=True)
+        )
     table = Table("time-response", f"time response (every {r.every:g} s up to {r.until:g} s)", columns, rows)
     return [Note(f"start: {r.start}"), start, table]

@@ -95,6 +95,8 @@ def simulation(
 
 def simulation_blocks(r) -> list:
     """simulate: where it starts, the table of t and every coordinate, and the energy's drift."""
+    from vibcalc.bounded_integration import LOOSER
+
     blocks = motion_tables(r)
     if r.conservative and r.energy_drift is not None:
         relative = (
@@ -120,7 +122,13 @@ def simulation_blocks(r) -> list:
     blocks.append(
         Note(
             f"integrated with {r.method} (scipy's solve_ivp), rtol {r.rtol:g}, atol {r.atol:g}, "
-            f"{r.steps} evaluations of the equations",
+            f"{r.steps} evaluations of the equations"
+            + (
+                "; each number's bound: its largest difference so far from a second run at tolerances "
+                f"{LOOSER:g} times looser, and the table prints the digits it supports"
+                if r.position_errors is not None
+                else ""
+            ),
             "note",
         )
     )
