@@ -86,6 +86,23 @@ def _check(rows: list[list[str]], truth, finest: float | None = None) -> None:
         assert units and min(units) <= finest, min(units)
 
 
+def _within_bounds(simulation: dict, truth, own) -> None:
+    """Every position and velocity of the JSON ``simulation`` within its bound (plus the truth's ``own``
+    round-off) of ``truth(t)``: (the positions, the velocities)."""
+    bounds = simulation["error_bounds"]
+    for t, q, v, eq, ev in zip(
+        simulation["times_s"],
+        simulation["positions"],
+        simulation["velocities"],
+        bounds["positions"],
+        bounds["velocities"],
+        strict=True,
+    ):
+        exact_q, exact_v = truth(t)
+        for value, exact, e in (*zip(q, exact_q, eq, strict=True), *zip(v, exact_v, ev, strict=True)):
+            assert abs(value - exact) <= e + own, (t, value, exact, e)
+
+
 def _pendulum(theta0: str, g: str = "9.81", length: str = "1"):
     """θ(t) and θ'(t) of the simple pendulum released from rest at θ₀ (Jacobi's sn and cn)."""
     k = mp.sin(mp.mpf(theta0) / 2)
@@ -123,18 +140,8 @@ def test_the_pendulums_json_is_within_its_bounds_of_the_exact_motion(theta0):
     bounds = simulation["error_bounds"]
     with mp.workdps(40):
         theta, rate = _pendulum(theta0)
-        for t, q, v, eq, ev in zip(
-            simulation["times_s"],
-            simulation["positions"],
-            simulation["velocities"],
-            bounds["positions"],
-            bounds["velocities"],
-            strict=True,
-        ):
-            exact_q, exact_v = theta(mp.mpf(t)), rate(mp.mpf(t))
-            own = mp.mpf("1e-30")  # the truth's own round-off at 40 digits (θ'(0) = cn(K) is 1e-42, not 0)
-            assert abs(q[0] - exact_q) <= eq[0] + own, (t, q[0], mp.nstr(exact_q, 15), eq[0])
-            assert abs(v[0] - exact_v) <= ev[0] + own, (t, v[0], mp.nstr(exact_v, 15), ev[0])
+        own = mp.mpf("1e-30")  # the truth's own round-off at 40 digits (θ'(0) = cn(K) is 1e-42, not 0)
+        _within_bounds(simulation, lambda t: ([theta(mp.mpf(t))], [rate(mp.mpf(t))]), own)
         assert max(e[0] for e in bounds["positions"]) < 1e-3  # a bound, not a shrug
 
 
@@ -175,16 +182,5 @@ def test_a_damped_two_dof_chain_is_the_matrix_exponential_to_its_digits():
     document = json.loads(_run(*args, "--json"))
     jsonschema.validate(document, json.loads((resources.files("vibcalc") / "schema.json").read_text("utf-8")))
     simulation = document["simulation"]
-    bounds = simulation["error_bounds"]
-    for t, q, v, eq, ev in zip(
-        simulation["times_s"],
-        simulation["positions"],
-        simulation["velocities"],
-        bounds["positions"],
-        bounds["velocities"],
-        strict=True,
-    ):
-        exact = state(t)
-        floor = 1e-14  # the matrix exponential's own round-off at these sizes
-        assert np.all(np.abs(np.array(q) - exact[:2]) <= np.array(eq) + floor), (t, q, exact[:2], eq)
-        assert np.all(np.abs(np.array(v) - exact[2:]) <= np.array(ev) + floor), (t, v, exact[2:], ev)
+    floor = 1e-14  # the matrix exponential's own round-off at these sizes
+    _within_bounds(simulation, lambda t: (state(t)[:2], state(t)[2:]), floor)
