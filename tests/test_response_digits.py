@@ -74,7 +74,7 @@ def test_the_peaks_print_only_right_digits(printed):
     names = answer.response.coordinates
     for name, kind, omega, f, amplitude, phase, _ in tables["peaks"].rows:
         x = answer.forced.stations[names.index(name)]
-        sign = 1.0 if kind == "anti-resonance" else -1.0  # a resonance or a peak: a maximum
+        sign = 1.0 if kind in ("anti-resonance", "minimum") else -1.0  # a resonance or a peak: a maximum
         # about the printed ω, wider than its last digit (±0.5 % of a printed 250 missed the peak at 247.0)
         unit = 10.0 ** (math.floor(math.log10(omega)) - len(repr(omega).replace(".", "").strip("0")) + 1)
         reach = max(5e-3 * omega, unit)

@@ -111,7 +111,7 @@ def test_the_peaks_print_only_right_digits(printed):
     assert len(rows) > 20
     for name, kind, omega, f, amplitude, phase, _ in rows:
         j = names.index(name)
-        sign = 1.0 if kind == "anti-resonance" else -1.0
+        sign = 1.0 if kind in ("anti-resonance", "minimum") else -1.0
         unit = 10.0 ** (math.floor(math.log10(omega)) - len(repr(omega).replace(".", "").strip("0")) + 1)
         reach = max(1e-3 * omega, unit)  # about the printed ω, wider than its last digit
         found = minimize_scalar(

@@ -104,14 +104,16 @@ def test_the_peaks_print_only_right_digits(printed, modes):
     xs = answer.forced.stations
     rows = tables["peaks"].rows
     assert all(r[2] is not None for r in rows)  # every row has its digits (the anti-resonance at 1194.8 had none)
-    for name, kind, omega, f, amplitude, phase, _ in rows:
+    peaks, bounds = answer.response.peaks, answer.forced.bounds.peaks
+    for (name, kind, omega, f, amplitude, phase, _), peak, (error, _, _) in zip(rows, peaks, bounds, strict=True):
         j = names.index(name)
-        sign = 1.0 if kind == "anti-resonance" else -1.0
-        unit = 10.0 ** (math.floor(math.log10(omega)) - len(repr(omega).replace(".", "").strip("0")) + 1)
-        reach = max(1e-3 * omega, unit)
+        sign = 1.0 if kind in ("anti-resonance", "minimum") else -1.0
+        # the truth's extremum about vibcalc's own ω, within twice its bound: a number printed to one digit
+        # (2000 for 1717 ± 11) has other minima within its last digit's reach
+        reach = max(1e-3 * peak.omega, 2 * error)
         found = minimize_scalar(
             lambda w, j=j, sign=sign: sign * abs(exact(modes, w, xs)[j]),
-            bounds=(omega - reach, omega + reach),
+            bounds=(peak.omega - reach, peak.omega + reach),
             method="bounded",
             options={"xatol": 1e-11 * omega},
         )

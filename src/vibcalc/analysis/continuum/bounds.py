@@ -11,6 +11,8 @@ from typing import Any
 
 from vibcalc.analysis.continuum import EXACT, MemberAnalysis
 
+MINIMA = ("minimum", "anti-resonance")  # a peak's kinds that are a minimum of the amplitude
+
 
 def signed(matrix: Any, signs: Any) -> Any:
     """``matrix`` (sparse) with each entry's magnitude and a sign drawn from ``signs``: the pattern of an
@@ -36,11 +38,12 @@ class ResponseBounds:
 
 @dataclass(frozen=True)
 class Half:
-    """The model with half the elements: its system, its amplitudes on the grid, its ωₙ."""
+    """The model with half the elements: its system, its amplitudes on the grid, its ωₙ, the undamped ones."""
 
     system: Any
     amplitudes: Any
     omegas: Any
+    poles: tuple[float, ...] = ()  # its undamped modes' ωₙ in the range (their resonances are unbounded)
 
 
 def _turn(degrees: Any) -> Any:
@@ -124,7 +127,7 @@ def response_bounds(
         )
         for j in range(amplitude.shape[1])
     )
-    theirs = damped_peaks(half.system, omega, coarse, damped)
+    theirs = damped_peaks(half.system, omega, coarse, damped, half.poles, tuple(half.omegas))
     names = list(half.system.coordinates)
     listed = {md.omega: (md.index, how) for md, how in zip(result.modes, result.methods, strict=True)}
     table = result.convergence
@@ -146,7 +149,7 @@ def response_bounds(
         match = min(same, key=lambda q: abs(q.omega - p.omega), default=None)
         if match is None or abs(match.omega - p.omega) > 0.01 * p.omega:  # not on the half mesh's grid (a
             # shallow minimum its grid's test passes by): the half mesh's own extremum within 1 %
-            found = extremum_near(half.system, j, p.omega, 1.0 if p.kind == "anti-resonance" else -1.0)
+            found = extremum_near(half.system, j, p.omega, 1.0 if p.kind in MINIMA else -1.0)
             if found is None:
                 out.append((math.inf, math.inf, math.inf))  # the half mesh has no such peak: nothing is supported
                 continue
@@ -157,7 +160,7 @@ def response_bounds(
         moved, slope, speed, bend = flat(p, e)
         where = bound(match.omega - p.omega, p.omega) + moved
         # the amplitude at the true extremum's ω: a maximum is flat there, a near-zero minimum is a V
-        shift = speed * where if p.kind == "anti-resonance" else 0.5 * bend * where**2
+        shift = speed * where if p.kind in MINIMA else 0.5 * bend * where**2
         out.append(
             (
                 where,

@@ -13,6 +13,10 @@ cₙ the modal damping of the file's ``zeta=`` (every mode's ratio) and Rayleigh
 (C = αM + βK). Its convergence is measured against the model with half the elements: the largest change
 of the amplitude anywhere on the grid, relative to that station's largest amplitude.
 
+Why it is over 400 lines: the two systems (the modal sum and the direct solution), which modes they leave
+undamped, and the one response computed from them are one answer; split, each piece would reach into the
+others' matrices.
+
 >>> from vibcalc.lang.build import load
 >>> from vibcalc.analysis.continuum import analyse
 >>> p = load("parameters: w = 1\\nstring s length 1 T=1 rho=1 ends fixed fixed with force cos(w*t) at 1/2")
@@ -24,7 +28,7 @@ of the amplitude anywhere on the grid, relative to that station's largest amplit
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Any
 
@@ -219,7 +223,7 @@ def response_stations(kind: str, ends: tuple[str, str], length: float, forces: l
 
 def _system(result: MemberAnalysis, points, elements, loads, names, given):
     """The ``elements``-element model's response system (direct without ``zeta``, else modal over all the
-    model's modes) and its ωₙ. Beside lumped elements the model is the coupled one
+    model's modes) and the model (its ωₙ and Φ). Beside lumped elements the model is the coupled one
     (:func:`~vibcalc.analysis.continuum.discrete.discretised`): the stations, then each lumped coordinate;
     Rayleigh's damping is the member's own, C = αM + βK of its elements, plus the lumped dampers' C,
     and ``zeta`` gives each mode of the coupled model the ratio ζ (C = MΦ diag(2ζωₙ) ΦᵀM)."""
@@ -237,12 +241,42 @@ def _system(result: MemberAnalysis, points, elements, loads, names, given):
     if coupling is not None and coupling.forces:  # the lumped coordinates' own forces
         force[model.size - model.lumped :] += np.array(coupling.forces)
     if "zeta" not in given:
-        return DirectSystem(coordinates, K, M, model.damping(alpha, beta), force, stations), model.omegas
+        return DirectSystem(coordinates, K, M, model.damping(alpha, beta), force, stations), model
     vecs, omegas = model.vectors, model.omegas
     shapes = vecs[stations, :]
     participation = vecs.T @ force
     c = 2 * given["zeta"] * omegas + alpha + beta * omegas**2
-    return ModalSystem(coordinates, omegas, c, shapes, participation, vecs, K, M, force, stations), omegas
+    return ModalSystem(coordinates, omegas, c, shapes, participation, vecs, K, M, force, stations), model
+
+
+CLUSTER = 1e-8  # natural frequencies this close (relative) are one eigenspace to the test of their damping
+
+
+def undamped_modes(system: Any, model: Any, damped: bool, lo: float, hi: float) -> tuple[float, ...]:
+    """The natural frequencies in [lo, hi] (> 0) whose mode no damping moves, where the resonance is
+    unbounded: all of them undamped; with a modal damping, those whose cₙ is 0; else (the direct solution's
+    C) those on whose vectors (an orthonormal basis Q of a cluster of equal ωₙ) C vanishes within its
+    rounding, σ_min(CQ) ≤ 64 N ε ‖C‖_F: there Z(ωₙ) = K − ωₙ²M + iωₙC is singular (an antisymmetric
+    mode of a pinned beam with a damper at mid-span). The lumped answer's test, σ_min(Z) ≤ 64 N ε ‖Z‖, is
+    not used: the elements' ‖K‖ (≈ EI N³/L³) makes ε‖Z‖ as large as a damped mode's ωₙ‖Cφₙ‖."""
+    import numpy as np
+    from scipy.sparse.linalg import norm
+
+    omegas = np.asarray(model.omegas, dtype=float)
+    inside = [i for i, w in enumerate(omegas) if lo <= w <= hi and w > 0]
+    if not damped:
+        return tuple(float(omegas[i]) for i in inside)
+    if isinstance(system, ModalSystem):
+        return tuple(float(omegas[i]) for i in inside if system.damping[i] == 0.0)
+    C = system.damping.tocsr()
+    floor = 64 * C.shape[0] * 2.2e-16 * float(norm(C))
+    out = []
+    for i in inside:
+        cluster = np.flatnonzero(np.abs(omegas - omegas[i]) <= CLUSTER * omegas[i])
+        Q = np.linalg.qr(model.vectors[:, cluster])[0]
+        if float(np.linalg.svd(np.asarray(C @ Q), compute_uv=False)[-1]) <= floor:
+            out.append(float(omegas[i]))
+    return tuple(out)
 
 
 def coupled_damping(member: m.Member, given: dict, source: Source | None, coupling) -> None:
@@ -346,8 +380,9 @@ def member_response(
     letter = SYMBOL[member.kind]
     names = tuple(f"{letter}({name})" for _, name in stations)
     fine = member_mesh(result, BEAM_ELEMENTS, WAVE_ELEMENTS)
-    system, natural_fe = _system(result, xs, fine, loads, names, given)
-    coarse, natural_coarse = _system(result, xs, fine // 2, loads, names, given)
+    system, model = _system(result, xs, fine, loads, names, given)
+    coarse, coarse_model = _system(result, xs, fine // 2, loads, names, given)
+    natural_fe, natural_coarse = model.omegas, coarse_model.omegas
     names = system.coordinates  # beside lumped elements: the stations, then the lumped coordinates
     natural = tuple(md.omega for md in result.modes if md.omega and md.omega > 0)
     own = values.get(symbol)
@@ -368,28 +403,43 @@ def member_response(
     change = 0.0
     if damped:  # undamped, the grid's amplitudes near a resonance compare the two meshes' poles
         scale = np.max(amplitude, axis=0)
-        change = float(np.max(np.abs(X - coarse.amplitudes(omega)) / np.where(scale > 0, scale, 1.0)))
-    peaks = list(damped_peaks(system, omega, amplitude, damped))
-    if not damped:  # unbounded at a natural frequency where the mode is excited and moves the station
-        from vibcalc.analysis.response.frequency import Peak
-
-        for w in natural_fe:
-            if not (lo <= w <= hi and w > 0):
-                continue
-            near = np.abs(system.amplitudes([w * (1 - 1e-7), w * (1 + 1e-7)]))
-            far = np.abs(system.amplitudes([w * (1 - 1e-2), w * (1 + 1e-2)]))
-            shown = next((v for v in natural if abs(v - w) <= 1e-4 * w), float(w))
-            for j, name in enumerate(names):
-                if np.min(near[:, j]) > 1e4 * max(float(np.max(far[:, j])), 1e-300):
-                    peaks.append(Peak(name, "resonance", shown, math.inf, None))
-        order = {name: i for i, name in enumerate(names)}
-        peaks.sort(key=lambda p: (order[p.coordinate], p.omega))
+        finite = np.isfinite(amplitude)  # an undamped mode's pole on the grid: no number to compare
+        change = float(
+            np.max(np.where(finite, np.abs(X - coarse.amplitudes(omega)) / np.where(scale > 0, scale, 1.0), 0.0))
+        )
+    poles = undamped_modes(system, model, damped, lo, hi)
+    found = damped_peaks(system, omega, amplitude, damped, poles, tuple(natural_fe))
+    # an unbounded resonance at the frequency freq lists (the frequency equation's root), where it is that mode
+    peaks = [
+        replace(p, omega=next((v for v in natural if abs(v - p.omega) <= 1e-4 * p.omega), p.omega))
+        if not math.isfinite(p.amplitude)
+        else p
+        for p in found
+    ]
     forcing = steady_state_of(system.amplitudes([own_omega])[0], own_omega) if own_omega else None
     phase = -np.degrees(np.angle(X))
     phase = np.where(phase <= -180.0, 180.0, phase) + 0.0
     lines = tuple(f"{f.kind} {f.value}·{'sin' if f.sine else 'cos'}({symbol}·t) at x = {f.position}" for f in forces)
     if lumped_forces:
         lines += coupling.force_lines  # type: ignore[union-attr]
+    element = element_name(member.kind, bool(member.shear))
+    lumped = result.coupling.coordinates if result.coupling is not None else ()
+    dampers = coupling.damper_lines if coupling is not None and coupling.damping else ()
+    from vibcalc.analysis.continuum.bounds import Half, response_bounds
+
+    half = Half(coarse, coarse.amplitudes(omega), natural_coarse, undamped_modes(coarse, coarse_model, damped, lo, hi))
+    modal = "zeta" in given
+    rate = element_order(member.kind, bool(member.shear))
+    # the model's round-off, which no change between the meshes shows (it grows with the elements): each
+    # system bounds its own at each frequency (solved: the direct solution's 2e-10 relative on the tuned-mass
+    # damper at 128 elements, 5e-9 at 256; the modal sum's refined on its residual)
+    bounds = response_bounds(result, rate, fine, X, omega, peaks, forcing, half, damped, 0.0, roundoff, system)
+    # a minimum whose amplitude is 0 within its bound is an anti-resonance (the station stands still), any
+    # other a minimum: the lumped answer's rule (its number and bound kept: printed "-", never a 0 it can't show)
+    peaks = [
+        replace(p, kind="anti-resonance") if p.kind == "minimum" and p.amplitude <= bound[1] else p
+        for p, bound in zip(peaks, bounds.peaks, strict=True)
+    ]
     response = Response(
         coordinates=names,
         frequency=str(symbol),
@@ -403,18 +453,6 @@ def member_response(
         peaks=tuple(labelled(peaks, natural_fe, system)),
         forcing=forcing,
     )
-    element = element_name(member.kind, bool(member.shear))
-    lumped = result.coupling.coordinates if result.coupling is not None else ()
-    dampers = coupling.damper_lines if coupling is not None and coupling.damping else ()
-    from vibcalc.analysis.continuum.bounds import Half, response_bounds
-
-    half = Half(coarse, coarse.amplitudes(omega), natural_coarse)
-    modal = "zeta" in given
-    rate = element_order(member.kind, bool(member.shear))
-    # the model's round-off, which no change between the meshes shows (it grows with the elements): each
-    # system bounds its own at each frequency (solved: the direct solution's 2e-10 relative on the tuned-mass
-    # damper at 128 elements, 5e-9 at 256; the modal sum's refined on its residual)
-    bounds = response_bounds(result, rate, fine, X, omega, peaks, forcing, half, damped, 0.0, roundoff, system)
     return MemberResponse(
         response, fine, len(natural_fe), change, damping, tuple(xs), element, modal, lumped, dampers, bounds
     )

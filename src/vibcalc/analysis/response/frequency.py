@@ -292,13 +292,15 @@ def _located(
     return out
 
 
-def _peaks(system: ForcedSystem, omega: Any, amplitude: Any, natural: tuple, damped: bool) -> list[Peak]:
+def _peaks(
+    system: ForcedSystem, omega: Any, amplitude: Any, natural: tuple, damped: bool, poles: tuple | None = None
+) -> list[Peak]:
     import numpy as np
 
     lumped = getattr(system, "forcing_slope", None) is not None  # a lumped system: the analytic slope
     lo, hi = float(omega[0]), float(omega[-1])
-    # the undamped natural frequencies: all of them undamped; damped, those whose mode no damper moves
-    poles = tuple(w for w in natural if lo <= w <= hi and (not damped or (lumped and _pole(system, w))))
+    if poles is None:  # the undamped natural frequencies: all of them undamped; damped, those no damper moves
+        poles = tuple(w for w in natural if lo <= w <= hi and (not damped or (lumped and _pole(system, w))))
     peaks: list[Peak] = _located(system, omega, amplitude, natural, damped, poles) if lumped else []
     for j, name in enumerate(() if lumped else system.coordinates):
         a = amplitude[:, j]
@@ -306,22 +308,39 @@ def _peaks(system: ForcedSystem, omega: Any, amplitude: Any, natural: tuple, dam
         if scale == 0.0:
             continue
         for k in range(1, len(a) - 1):
-            if damped and a[k] > a[k - 1] and a[k] >= a[k + 1]:
-                w = _refine(system, j, float(omega[k - 1]), float(omega[k + 1]), -1.0)
+            left, right = float(omega[k - 1]), float(omega[k + 1])
+            if damped and a[k] > a[k - 1] and a[k] >= a[k + 1] and not any(left <= w <= right for w in poles):
+                w = _refine(system, j, left, right, -1.0)
                 s = system.steady_state(w)
                 peaks.append(Peak(name, "resonance", w, s.amplitude[j], s.phase[j]))
-            elif a[k] < a[k - 1] and a[k] <= a[k + 1] and a[k] < 0.5 * max(a[k - 1], a[k + 1]):
-                w = _refine(system, j, float(omega[k - 1]), float(omega[k + 1]), 1.0)
+            elif a[k] < a[k - 1] and a[k] <= a[k + 1]:  # every local minimum (the caller tells an anti-resonance)
+                w = _refine(system, j, left, right, 1.0)
                 s = system.steady_state(w)
-                peaks.append(Peak(name, "anti-resonance", w, s.amplitude[j], s.phase[j]))
-    for w in poles:  # an undamped mode's resonance is its natural frequency, unbounded where excited
-        near = np.abs(system.amplitudes([w * (1 - 1e-7), w * (1 + 1e-7)]))
-        far = np.abs(system.amplitudes([w * 0.9, w * 1.1]))
-        for j, name in enumerate(system.coordinates):
-            if np.min(near[:, j]) > 1e4 * max(float(np.max(far[:, j])), 1e-300):
-                peaks.append(Peak(name, "resonance", float(w), math.inf, None))
+                peaks.append(Peak(name, "minimum", w, s.amplitude[j], s.phase[j]))
+    peaks += unbounded(system, poles, natural or poles)
     order = {name: i for i, name in enumerate(system.coordinates)}
     return sorted(peaks, key=lambda p: (order[p.coordinate], p.omega))
+
+
+REACH = 0.1  # an unbounded resonance is told from |X̂| this far off its pole (relative), ...
+
+
+def unbounded(system: Any, poles: tuple, natural: tuple) -> list[Peak]:
+    """An undamped mode's resonance at each of the ``poles``: unbounded for each coordinate whose |X̂| 1e-7
+    off it is 10⁴ times that :data:`REACH` off (nearer where another of the ``natural`` frequencies is within
+    three times that: a third of the way to it), i.e. where the mode is excited and moves the coordinate."""
+    import numpy as np
+
+    out = []
+    for w in poles:
+        others = [abs(v - w) / w for v in natural if abs(v - w) > 1e-9 * w]
+        reach = min([REACH, *(gap / 3 for gap in others)])
+        near = np.abs(system.amplitudes([w * (1 - 1e-7), w * (1 + 1e-7)]))
+        far = np.abs(system.amplitudes([w * (1 - reach), w * (1 + reach)]))
+        for j, name in enumerate(system.coordinates):
+            if np.min(near[:, j]) > 1e4 * max(float(np.max(far[:, j])), 1e-300):
+                out.append(Peak(name, "resonance", float(w), math.inf, None))
+    return out
 
 
 def _pole(system: ForcedSystem, w: float) -> bool:
@@ -335,11 +354,15 @@ def _pole(system: ForcedSystem, w: float) -> bool:
     return smallest <= 64 * max(1, Z.shape[0]) * np.finfo(float).eps * size
 
 
-def damped_peaks(system: Any, omega: Any, amplitude: Any, damped: bool) -> list[Peak]:
-    """The refined resonances (when ``damped``) and anti-resonances of the ``amplitude`` grid (ω, coordinate)
-    of ``system``: anything with :class:`ForcedSystem`'s ``coordinates``, ``amplitudes`` and
-    ``steady_state`` (a continuous member's modal sum, too). Undamped resonances are the caller's."""
-    return _peaks(system, omega, amplitude, (), damped)
+def damped_peaks(
+    system: Any, omega: Any, amplitude: Any, damped: bool, poles: tuple = (), natural: tuple = ()
+) -> list[Peak]:
+    """The refined resonances (when ``damped``) and every local minimum (kind ``minimum``: the caller, who
+    knows its bound, tells an anti-resonance) of the ``amplitude`` grid (ω, coordinate) of ``system``:
+    anything with :class:`ForcedSystem`'s ``coordinates``, ``amplitudes`` and ``steady_state`` (a continuous
+    member's modal sum, too); and the unbounded resonances at the undamped ``poles`` (no finite maximum is
+    refined across one; ``natural``, all the natural frequencies, keep the test of each off its neighbours)."""
+    return _peaks(system, omega, amplitude, tuple(natural), damped, tuple(poles))
 
 
 def _closed_form(analysis: Analysis, found: Excitation) -> tuple[sp.Expr, sp.Expr | None] | None:
