@@ -9,6 +9,8 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from vibcalc.errors import UsageError, WriteError
 from vibcalc.figure import Band, Figure, Marker, Panel, Series
@@ -217,3 +219,48 @@ def test_close_vertical_lines_share_one_label_and_every_line_is_drawn():
     # the close labels sit on different rows
     rows = [t.xyann[1] for t in ax.texts[1:]]
     assert rows[0] != rows[1] and rows[0] == rows[2]
+
+
+def test_line_labels_never_overlap_and_stay_inside_the_axes():
+    # three resonances 5 % apart (each label wider than the gap on a 3-decade log axis), one at the right edge
+    xs = (10.0, 10.5, 11.0, 11.6, 500.0, 990.0)
+    markers = tuple(Marker(x, f"resonance x{i}") for i, x in enumerate(xs))
+    w = tuple(float(v) for v in np.geomspace(1, 1000, 50))
+    figure = Figure(
+        "f", (Panel("p", "ω", "|X|", (Series("x", w, (1.0,) * 50),), logx=True, logy=True, markers=markers),)
+    )
+    mpl = matplotlib_figure(figure)
+    mpl.draw_without_rendering()
+    ax = mpl.axes[0]
+    renderer = mpl.canvas.get_renderer()
+    boxes = [t.get_window_extent(renderer) for t in ax.texts]
+    assert len(boxes) == len(xs)
+    frame = ax.get_window_extent(renderer)
+    for i, a in enumerate(boxes):
+        assert frame.x0 <= a.x0 and a.x1 <= frame.x1 and frame.y0 <= a.y0 and a.y1 <= frame.y1, ax.texts[i].get_text()
+        for j in range(i + 1, len(boxes)):
+            assert not a.overlaps(boxes[j]), (ax.texts[i].get_text(), ax.texts[j].get_text())
+    # each label beside its own line: its near edge within a few points of the line's x
+    for text, box, x in zip(ax.texts, boxes, xs, strict=True):
+        line = ax.transData.transform((x, 1.0))[0]
+        assert min(abs(box.x0 - line), abs(box.x1 - line)) <= 4 * mpl.dpi / 72, text.get_text()
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.lists(st.tuples(st.floats(0, 100), st.floats(0.5, 30)), min_size=1, max_size=12),
+    st.floats(0, 3),
+)
+def test_label_rows_put_no_two_labels_of_a_row_within_the_gap(spans, gap):
+    spans = sorted(spans)
+    right = 140.0
+    placed = plot.label_rows(spans, right, gap)
+    boxes = []
+    for (x, width), (row, left) in zip(spans, placed, strict=True):
+        start = x - gap - width if left else x + gap
+        boxes.append((row, start, start + width))
+        assert left == (x + gap + width > right)
+    for i, (row, a, b) in enumerate(boxes):
+        for other, c, d in boxes[i + 1 :]:
+            if other == row:
+                assert b + gap <= c or d + gap <= a

@@ -155,6 +155,53 @@ def _line_labels(markers) -> list[tuple[float, str]]:
     return out
 
 
+LABEL_GAP = 2.0  # points between a vertical line and its label, and between two labels in a row
+LABEL_ROW = 10.0  # points from one row of line labels to the next (8-point text)
+
+
+def label_rows(spans: list[tuple[float, float]], right: float, gap: float) -> list[tuple[int, bool]]:
+    """Where each line's label goes: ``spans`` are (x of its line, the label's width) in increasing x, in
+    one unit; each label takes the first row (0 at the top) where it clears every label already there by
+    ``gap``, on the right of its line, or on the left where it would pass ``right`` (the axes' edge).
+    (row, on the left) per label.
+
+    >>> label_rows([(0, 5), (1, 5), (10, 5), (98, 5)], right=100, gap=1)
+    [(0, False), (1, False), (0, False), (0, True)]
+    """
+    rows: list[list[tuple[float, float]]] = []
+    out = []
+    for x, width in spans:
+        left = x + gap + width > right
+        start, stop = (x - gap - width, x - gap) if left else (x + gap, x + gap + width)
+        row = next(
+            (k for k, taken in enumerate(rows) if all(stop + gap <= a or start >= b + gap for a, b in taken)),
+            len(rows),
+        )
+        if row == len(rows):
+            rows.append([])
+        rows[row].append((start, stop))
+        out.append((row, left))
+    return out
+
+
+def place_line_labels(ax: Any) -> None:
+    """Put the vertical lines' labels of ``ax`` (drawn by :func:`draw_panel`) in rows and sides so that no
+    two overlap and none passes the axes' right edge (:func:`label_rows`), measured on the axes as they
+    are now: call it again after the figure's layout has settled."""
+    texts = [t for t in ax.texts if t.get_gid() == "line-label"]
+    if not texts:
+        return
+    figure = ax.figure
+    renderer = figure.canvas.get_renderer()
+    scale = figure.dpi / 72.0  # pixels per point
+    xs = [float(ax.transData.transform((t.xy[0], 1.0))[0]) for t in texts]
+    widths = [t.get_window_extent(renderer).width for t in texts]
+    edge = float(ax.get_window_extent(renderer).x1)
+    for text, (row, left) in zip(texts, label_rows(list(zip(xs, widths)), edge, LABEL_GAP * scale), strict=True):
+        text.set_horizontalalignment("right" if left else "left")
+        text.xyann = (-LABEL_GAP if left else LABEL_GAP, -LABEL_GAP - LABEL_ROW * row)
+
+
 def draw_panel(ax: Any, panel: Panel) -> None:
     """One panel on matplotlib axes, as every file picture draws it (its series, bands, markers, labels)."""
     for index, series in enumerate(panel.series):
@@ -170,17 +217,17 @@ def draw_panel(ax: Any, panel: Panel) -> None:
         else:
             ax.plot([marker.x], [marker.y], "k.", gid="marker")
             ax.annotate(marker.label, (marker.x, marker.y), xytext=(3, 3), textcoords="offset points", fontsize=8)
-    for row, (x, label) in enumerate(_line_labels(panel.markers)):
-        # successive labels alternate between two rows, so that close lines (two resonances) stay readable
+    for x, label in _line_labels(panel.markers):
         ax.annotate(
             label,
             (x, 1.0),
             xycoords=("data", "axes fraction"),
-            xytext=(2, -2 - 10 * (row % 2)),
+            xytext=(LABEL_GAP, -LABEL_GAP),
             textcoords="offset points",
             va="top",
             fontsize=8,
-        )
+            gid="line-label",
+        ).set_in_layout(False)  # inside the axes: the layout is the panel's, the labels are placed on it
     if panel.logx:
         ax.set_xscale("log")
     if panel.logy:
@@ -195,6 +242,7 @@ def draw_panel(ax: Any, panel: Panel) -> None:
     ax.grid(True, which="major", alpha=0.3)
     if any(s.label for s in panel.series) or panel.bands:
         ax.legend(fontsize=8, loc="best")
+    place_line_labels(ax)
 
 
 def matplotlib_figure(figure: Figure) -> Any:
@@ -212,6 +260,9 @@ def matplotlib_figure(figure: Figure) -> Any:
         draw_panel(ax, panel)
     if figure.title:
         mpl.suptitle(figure.title, fontsize=11)
+    mpl.draw_without_rendering()  # the constrained layout settles the axes: the line labels go on them
+    for ax in axes:
+        place_line_labels(ax)
     return mpl
 
 
