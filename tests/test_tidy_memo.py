@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 
 import vibcalc.analysis.support  # noqa: F401
 import vibcalc.mechanics.tidy  # noqa: F401  (the module; the package exports its function under the same name)
+from vibcalc.mechanics import left_as_is
 
 tidy_module = sys.modules["vibcalc.mechanics.tidy"]
 support_module = sys.modules["vibcalc.analysis.support"]
@@ -342,14 +343,14 @@ def test_a_plain_monomial_is_what_simplify_and_trigsimp_leave(coefficient, power
     from vibcalc.analysis.support import simplify_trig
 
     expr = sp.Rational(coefficient.numerator, coefficient.denominator) * sp.Mul(*[s**p for s, p in powers])
-    assert tidy_module.plain_monomial(expr)
+    assert left_as_is.plain_monomial(expr)
     assert sp.srepr(sp.simplify(expr)) == sp.srepr(expr)
     assert sp.srepr(sp.trigsimp(expr)) == sp.srepr(expr)
     assert sp.srepr(simplify_trig(expr)) == sp.srepr(plain_simplify(expr)) == sp.srepr(sp.simplify(expr))
     if expr != 0:  # near misses: a sine, a sum
-        assert not tidy_module.plain_monomial(expr * sp.sin(t))
-        assert not tidy_module.plain_monomial(expr + sp.Symbol("q"))
-    assert not tidy_module.plain_monomial(sp.Float(0.5) * m)
+        assert not left_as_is.plain_monomial(expr * sp.sin(t))
+        assert not left_as_is.plain_monomial(expr + sp.Symbol("q"))
+    assert not left_as_is.plain_monomial(sp.Float(0.5) * m)
 
 
 @pytest.mark.parametrize(
@@ -368,7 +369,7 @@ def test_the_problems_monomials_are_what_simplify_leaves(name, monkeypatch):
     taken = []
 
     def recording(expr):
-        plain = tidy_module.plain_monomial(expr)
+        plain = left_as_is.plain_monomial(expr)
         if plain:
             taken.append(expr)
         return plain
@@ -400,7 +401,7 @@ def test_one_term_trigsimp_leaves_is_found(rest, factors):
     times a plain monomial; the rest (an angle twice, 2Ωt beside Ωt, a cube, a product of squares) is left
     to trigsimp, and some of those it changes."""
     term = sp.expand(rest * sp.Mul(*[f(angle) ** p for f, angle, p in factors]))
-    if tidy_module.left_by_trigsimp(term):
+    if left_as_is.left_by_trigsimp(term):
         assert sp.srepr(sp.trigsimp(term)) == sp.srepr(term)
         assert sp.srepr(support_module._trigsimp_expanded(term)) == sp.srepr(sp.trigsimp(term))
 
@@ -409,7 +410,7 @@ def test_left_by_trigsimp_refuses_what_trigsimp_changes():
     """Near misses that trigsimp rewrites are refused: a sine times a cosine of one angle (sin 2a/2), of Ωt
     and 2Ωt, a cube."""
     for term in (m * sp.sin(x_) * sp.cos(x_), m * sp.sin(W * t) * sp.cos(2 * W * t), m * sp.sin(x_) ** 3):
-        assert not tidy_module.left_by_trigsimp(term)
+        assert not left_as_is.left_by_trigsimp(term)
     assert sp.srepr(sp.trigsimp(m * sp.sin(x_) * sp.cos(x_))) != sp.srepr(m * sp.sin(x_) * sp.cos(x_))
 
 
@@ -425,7 +426,7 @@ def test_the_shaken_problems_terms_are_what_trigsimp_leaves(name, monkeypatch):
     taken = []
 
     def recording(expanded):
-        left = tidy_module.left_by_trigsimp(expanded)
+        left = left_as_is.left_by_trigsimp(expanded)
         if left:
             taken.append(expanded)
         return left

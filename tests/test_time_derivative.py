@@ -1,4 +1,4 @@
-"""lang/velocity.time_derivative: sympy's ``diff`` in t, the same tree (srepr), by hypothesis over the shapes a
+"""lang/derivative.time_derivative: sympy's ``diff`` in t, the same tree (srepr), by hypothesis over the shapes a
 position takes and on every position of the bundled problems with velocity constraints."""
 
 from __future__ import annotations
@@ -12,7 +12,8 @@ from hypothesis import strategies as st
 from vibcalc import model as m
 from vibcalc.lang import velocity
 from vibcalc.lang.build import load
-from vibcalc.lang.velocity import TIME, time_derivative
+from vibcalc.lang.derivative import time_derivative
+from vibcalc.lang.evaluate import TIME
 from vibcalc.mechanics import Mechanics
 
 PROBLEMS = Path(__file__).resolve().parent.parent / "problems"

@@ -51,7 +51,8 @@ from vibcalc.analysis.modal.modes import (
     modes,
     stability,
 )
-from vibcalc.analysis.periodic import Floquet, TimeVariation, check_time_free, time_variation, with_floquet_stability
+from vibcalc.analysis.multipliers import Floquet
+from vibcalc.analysis.periodic import TimeVariation, check_time_free, time_variation, with_floquet_stability
 from vibcalc.analysis.support import symbolic_power_of_coordinate, to_numpy
 from vibcalc.errors import VibcalcError, codes
 from vibcalc.mechanics import Mechanics

@@ -110,7 +110,7 @@ class NumericSystem:
         t = mech.t
         self.q = list(mech.q)
         self.names = [str(q.func.__name__) for q in self.q]
-        from vibcalc.lang.velocity import time_derivative  # sympy's diff, the same tree (its docstring)
+        from vibcalc.lang.derivative import time_derivative  # sympy's diff, the same tree (its docstring)
 
         self.translations = [(p.weight, [time_derivative(c, t) for c in p.components]) for p in mech.inertial_parts]
         self.rotations = [
