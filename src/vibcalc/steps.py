@@ -308,7 +308,22 @@ def shown_numbers(expr: Any, values: dict) -> Any:
     done = with_values(expr, values)
     if done is None:
         return None
-    return done.xreplace({n: shown_number(n) for n in done.atoms(sp.Number) if not n.is_Integer})
+    done = done.xreplace({n: shown_number(n) for n in done.atoms(sp.Number) if not n.is_Integer})
+    return shown_floats(done)  # sin(0.3)² + cos(0.3)²: a new Float from the shown ones, shown in turn
+
+
+def shown_floats(expr: Any) -> Any:
+    """``expr`` (a number, a matrix) with each Float written as :func:`shown_number` writes it (a matrix at an
+    equilibrium found in numbers: ``48.6231028``, not ``48.6231027981693``); exact numbers as they are. A
+    product built from it afterwards holds a plain Float again.
+
+    >>> print(shown_floats(__import__("sympy").Matrix([[48.6231027981693, 2]])))
+    Matrix([[48.6231028, 2]])
+    """
+    import sympy as sp
+
+    floats = {n for n in expr.atoms(sp.Float) if not isinstance(n, _SHOWN[0] if _SHOWN else ())}
+    return expr.xreplace({n: shown_number(n) for n in floats}) if floats else expr
 
 
 @lru_cache(maxsize=4096)

@@ -6,7 +6,8 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.steps import Labelled, Step, ordered_sum, shown_numbers, symbol_text
+from vibcalc.steps import Labelled, Step, ordered_sum, shown_floats, shown_numbers, symbol_text
+from vibcalc.working.shown import shown_form, shown_matrix
 
 if TYPE_CHECKING:
     from vibcalc.analysis import (
@@ -63,6 +64,15 @@ def _divided(c: Any, common: Any) -> Any:
     return min((quotient, sp.expand(quotient)), key=sp.count_ops)
 
 
+def _term(c: Any, x: Any) -> Any:
+    """c·x, a float c as the working writes it (:func:`~vibcalc.steps.shown_floats`; a product would make
+    it a plain Float again)."""
+    if not isinstance(c, sp.Float):
+        return c * x
+    shown = shown_floats(c)
+    return x if shown == 1 else sp.Mul(shown, x, evaluate=False)
+
+
 def linear_equation_steps(lin: Linearization, equilibrium: Any) -> list[Step]:
     """M q̈ + C q̇ + K q = 0 written out, one equation a row, in the deviations."""
     t = sp.Symbol("t")
@@ -71,13 +81,17 @@ def linear_equation_steps(lin: Linearization, equilibrium: Any) -> list[Step]:
     velocity = lin.damping_matrix + lin.gyroscopic_matrix
     n = len(q)
     formulas = []
+    divided: list[str] = []  # the rows divided by the factor their terms share, and by what
     for i in range(n):
         row = [(lin.mass_matrix[i, j], q[j].diff(t, 2)) for j in range(n) if lin.mass_matrix[i, j] != 0]
         row += [(velocity[i, j], q[j].diff(t)) for j in range(n) if velocity[i, j] != 0]
         row += [(lin.stiffness_matrix[i, j], q[j]) for j in range(n) if lin.stiffness_matrix[i, j] != 0]
+        row = [(c if c.is_Number else shown_form(c), x) for c, x in row]
         if row:
             common = _common_factor([c for c, _ in row])
-            terms = [(c if common == 1 else _divided(c, common)) * x for c, x in row]
+            if common != 1:
+                divided.append(f"{i + 1} by {sp.sstr(common)}")
+            terms = [_term(c if common == 1 else _divided(c, common), x) for c, x in row]
             formulas.append(sp.Eq(ordered_sum(terms), 0, evaluate=False))
     velocity_names = [
         name for name, X in (("C", lin.damping_matrix), ("G", lin.gyroscopic_matrix)) if any(e != 0 for e in X.values())
@@ -87,14 +101,21 @@ def linear_equation_steps(lin: Linearization, equilibrium: Any) -> list[Step]:
         Step(
             "Linearized equations of motion",
             formulas,
-            f"M q̈{velocity_term} + K q = 0: Lagrange's equations to first order in the deviations",
+            f"M q̈{velocity_term} + K q = 0: Lagrange's equations to first order in the deviations"
+            + (
+                f"; each row is M's and K's row divided by the factor its terms share (row {', row '.join(divided)})"
+                if divided
+                else ""
+            ),
             "linearization",
         )
     ]
 
 
 def _with_numbers(name: str, matrix: sp.Matrix, values: dict) -> Any:
-    """``M = [...]``, and beside it ``M = [numbers]`` when the file gives every symbol a value."""
+    """``M = [...]`` (each entry as :func:`~vibcalc.working.shown.shown_form` writes it), and beside it
+    ``M = [numbers]`` when the file gives every symbol a value."""
+    matrix = shown_floats(shown_matrix(matrix))  # one found in numbers: its floats as the working writes them
     shown = sp.Eq(sp.Symbol(name), matrix, evaluate=False)
     numbers = shown_numbers(matrix, values)
     return shown if numbers is None else [shown, sp.Eq(sp.Symbol(name), numbers, evaluate=False)]

@@ -9,6 +9,7 @@ import sympy as sp
 
 from vibcalc.mechanics import Energies, Mechanics, Reduction, tidy
 from vibcalc.steps import Labelled, Step, dotted, symbol_text
+from vibcalc.working.shown import shown_energy
 
 if TYPE_CHECKING:
     from vibcalc import model as m
@@ -194,7 +195,7 @@ def element_steps(mech: Mechanics) -> list[Step]:
         )
         for term in mech.kinetic_terms
     ]
-    potential = [Labelled(_potential_label(term), term.expr) for term in mech.potential_terms]
+    potential = [Labelled(_potential_label(term), shown_energy(term.expr)) for term in mech.potential_terms]
     steps = []
     if len(kinetic) > 1:
         steps.append(Step("Kinetic energy of each element", kinetic, "then summed: T = Σ T_i", "energies"))
@@ -229,13 +230,13 @@ def energy_steps(energies: Energies, coordinates: Iterable[str]) -> list[Step]:
     steps = [
         Step(
             "Kinetic energy",
-            sp.Eq(T, energies.kinetic_energy),
+            sp.Eq(T, shown_energy(energies.kinetic_energy)),
             "T = Σ ½ m v² + Σ ½ I φ̇² (+ terms written out)",
             "energies",
         ),
         Step(
             "Potential energy",
-            sp.Eq(V, energies.potential_energy),
+            sp.Eq(V, shown_energy(energies.potential_energy)),
             "gravity, springs, torsion springs, cables and written-out terms",
             "energies",
         ),
@@ -255,5 +256,5 @@ def energy_steps(energies: Energies, coordinates: Iterable[str]) -> list[Step]:
                 "energies",
             )
         )
-    steps.append(Step("Lagrangian", sp.Eq(sp.Symbol("L"), energies.lagrangian), "L = T − V", "energies"))
+    steps.append(Step("Lagrangian", sp.Eq(sp.Symbol("L"), shown_energy(energies.lagrangian)), "L = T − V", "energies"))
     return steps
