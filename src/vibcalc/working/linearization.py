@@ -81,7 +81,7 @@ def linear_equation_steps(lin: Linearization, equilibrium: Any) -> list[Step]:
     velocity = lin.damping_matrix + lin.gyroscopic_matrix
     n = len(q)
     formulas = []
-    divided: list[str] = []  # the rows divided by the factor their terms share, and by what
+    divided: list[str] = []  # the rows divided by the factor their terms share
     for i in range(n):
         row = [(lin.mass_matrix[i, j], q[j].diff(t, 2)) for j in range(n) if lin.mass_matrix[i, j] != 0]
         row += [(velocity[i, j], q[j].diff(t)) for j in range(n) if velocity[i, j] != 0]
@@ -90,7 +90,7 @@ def linear_equation_steps(lin: Linearization, equilibrium: Any) -> list[Step]:
         if row:
             common = _common_factor([c for c, _ in row])
             if common != 1:
-                divided.append(f"{i + 1} by {sp.sstr(common)}")
+                divided.append(str(i + 1))
             terms = [_term(c if common == 1 else _divided(c, common), x) for c, x in row]
             formulas.append(sp.Eq(ordered_sum(terms), 0, evaluate=False))
     velocity_names = [
@@ -103,7 +103,8 @@ def linear_equation_steps(lin: Linearization, equilibrium: Any) -> list[Step]:
             formulas,
             f"M q̈{velocity_term} + K q = 0: Lagrange's equations to first order in the deviations"
             + (
-                f"; each row is M's and K's row divided by the factor its terms share (row {', row '.join(divided)})"
+                f"; {'rows' if len(divided) > 1 else 'row'} {', '.join(divided)}: M's and K's row divided by the "
+                "factor its terms share"
                 if divided
                 else ""
             ),
