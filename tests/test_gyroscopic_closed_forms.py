@@ -120,10 +120,10 @@ def test_freq_and_derive_show_the_top_condition(tmp_path):
     path.write_text(TOP, encoding="utf-8")
     freq = CliRunner().invoke(app, ["freq", str(path)])
     assert freq.exit_code == 0, freq.output
-    assert "conditional: stable if I3**2*w3**2 > 4*I1*g*l*m" in freq.stdout
+    assert "conditional: stable if I₃²·w₃² > 4·I₁·g·l·m" in freq.stdout
     derive = CliRunner().invoke(app, ["derive", str(path), "--show-steps"])
     assert derive.exit_code == 0, derive.output
-    assert "Characteristic equation in ω²" in derive.stdout and "stable if I3**2*w3**2 > 4*I1*g*l*m" in derive.stdout
+    assert "Characteristic equation in ω²" in derive.stdout and "stable if I₃²·w₃² > 4·I₁·g·l·m" in derive.stdout
 
 
 def test_the_rolling_disc_has_the_published_lean_frequency():

@@ -143,5 +143,9 @@ def test_a_resonance_is_the_maximum_a_mode_climbs_to(printed, modes):
     maxima = grid[inner[(curve[inner] > curve[inner - 1]) & (curve[inner] > curve[inner + 1])]]
     minima = grid[inner[(curve[inner] < curve[inner - 1]) & (curve[inner] < curve[inner + 1])]]
     assert maxima == pytest.approx([60.81, 67.62], abs=0.01) and GURGOZE[3] < minima[-1] < maxima[-1]
-    kinds = {round(r[2]): r[1] for r in tables["peaks"].rows if r[0] == "w(L/2)" and 55 < r[2] < 70}
+    rows = [r for r in tables["peaks"].rows if r[0] == "w(L/2)" and 55 < r[2] < 70]
+    kinds = {round(r[2]): r[1] for r in rows if r[1] not in ("minimum", "anti-resonance")}
     assert kinds == {61: "resonance", 68: "peak"}
+    # and every local minimum of the exact curve is listed (a member lists them all, as lumped systems do), each
+    # within half a unit of the last digit the table prints (58.5 for 58.535)
+    assert sorted(r[2] for r in rows if r[1] in ("minimum", "anti-resonance")) == pytest.approx(list(minima), abs=0.05)

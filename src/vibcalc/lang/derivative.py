@@ -61,4 +61,6 @@ def time_derivative(expr, t=TIME):
 
     from sympy.ntheory.multinomial import multinomial_coefficients_iterator
 
-    return d(sp.sympify(expr))
+    if not isinstance(expr, sp.Basic):  # a plain 0 or 1.5 among a position's components (never user text)
+        expr = sp.Integer(expr) if isinstance(expr, int) else sp.Float(expr)
+    return d(expr)

@@ -30,7 +30,7 @@ def left_by_trigsimp(expanded: sp.Expr) -> bool:
     if not all(isinstance(b, (sp.sin, sp.cos)) and b.args[0].free_symbols and plain_angle(b.args[0]) for b in bases):
         return False
     if len(trig) == 1:
-        return powers[0] in (sp.S.One, sp.S(2))
+        return powers[0] in (sp.S.One, sp.Integer(2))
     parts = [b.args[0].as_coeff_Mul()[1] for b in bases]
     return all(p is sp.S.One for p in powers) and len(set(parts)) == len(parts)
 
