@@ -361,23 +361,9 @@ def test_the_problems_monomials_are_what_simplify_leaves(name, monkeypatch):
     takes as a plain monomial in the ``freq`` and ``derive`` answers (with the working) of these files is sympy's
     simplify of itself (srepr); each file has such expressions (Routh's reduced M and K, the equilibria's
     second derivatives)."""
-    from conftest import PROBLEMS_DIR, load
-
-    from vibcalc import answers
     from vibcalc.analysis import limits
 
-    taken = []
-
-    def recording(expr):
-        plain = left_as_is.plain_monomial(expr)
-        if plain:
-            taken.append(expr)
-        return plain
-
-    monkeypatch.setattr(limits, "plain_monomial", recording)
-    monkeypatch.setattr(limits, "SIMPLIFIED", {})  # each asked afresh, not remembered from another test
-    answers.derivation(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True)
-    answers.frequencies(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True)
+    taken = _taken_by(monkeypatch, limits, "plain_monomial", left_as_is.plain_monomial, name)
     assert taken, f"{name}: no expression the shortcut takes"
     for expr in dict.fromkeys(taken):
         assert sp.srepr(sp.simplify(expr)) == sp.srepr(expr)
@@ -418,6 +404,15 @@ def test_left_by_trigsimp_refuses_what_trigsimp_changes():
 def test_the_shaken_problems_terms_are_what_trigsimp_leaves(name, monkeypatch):
     """Every expression ``trig_time`` simplifies in the ``freq`` and ``derive`` answers of the shaken and
     base-excited files that ``left_by_trigsimp`` takes is sympy's trigsimp of it (srepr); each has one."""
+    taken = _taken_by(monkeypatch, support_module, "left_by_trigsimp", left_as_is.left_by_trigsimp, name)
+    assert taken, f"{name}: no expression the shortcut takes"
+    for expr in dict.fromkeys(taken):
+        assert sp.srepr(sp.trigsimp(expr)) == sp.srepr(expr)
+
+
+def _taken_by(monkeypatch, module, attribute: str, shortcut, name: str) -> list:
+    """Every expression ``shortcut`` (as ``module.attribute``) takes in the derive and freq answers, with the
+    working, of the bundled problem ``name``; each asked afresh, not remembered from another test."""
     from conftest import PROBLEMS_DIR, load
 
     from vibcalc import answers
@@ -425,16 +420,14 @@ def test_the_shaken_problems_terms_are_what_trigsimp_leaves(name, monkeypatch):
 
     taken = []
 
-    def recording(expanded):
-        left = left_as_is.left_by_trigsimp(expanded)
-        if left:
-            taken.append(expanded)
-        return left
+    def recording(expr):
+        took = shortcut(expr)
+        if took:
+            taken.append(expr)
+        return took
 
-    monkeypatch.setattr(support_module, "left_by_trigsimp", recording)
+    monkeypatch.setattr(module, attribute, recording)
     monkeypatch.setattr(limits, "SIMPLIFIED", {})
     answers.derivation(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True)
     answers.frequencies(load(PROBLEMS_DIR / f"{name}.txt"), show_steps=True)
-    assert taken, f"{name}: no expression the shortcut takes"
-    for expr in dict.fromkeys(taken):
-        assert sp.srepr(sp.trigsimp(expr)) == sp.srepr(expr)
+    return taken
