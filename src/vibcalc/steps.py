@@ -56,7 +56,11 @@ def _ordered_class() -> type:
 
     def split(term):
         coeff, _ = term.as_coeff_Mul()
-        return (" - ", -term) if coeff.is_negative else (" + ", term)
+        if not coeff.is_negative:
+            return (" + ", term)
+        if isinstance(term, sp.Float) and hasattr(term, "_text"):  # a number shown to its digits keeps them
+            return (" - ", _displayed(-float(term), term._text().removeprefix("-")))
+        return (" - ", -term)
 
     class OrderedSum(sp.Expr):
         def doit(self, **hints):

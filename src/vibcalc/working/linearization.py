@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from vibcalc.steps import Labelled, Step, ordered_sum, shown_floats, shown_numbers, symbol_text
+from vibcalc.steps import Labelled, Step, ordered_sum, shown_floats, shown_numbers, supported_number, symbol_text
 from vibcalc.working.shown import shown_form, shown_matrix
 
 if TYPE_CHECKING:
@@ -22,11 +22,14 @@ def deviation_steps(lin: Linearization, equilibrium: Any) -> list[Step]:
     if lin.tangent_basis is not None or equilibrium is None:
         return []
     values = equilibrium.named()
+    errors = {str(q): e for q, e in equilibrium.errors.items()}
     formulas = []
     for name in lin.coordinates:
         value = values.get(name, 0)
         if value != 0:
-            deviation = ordered_sum([sp.Symbol(name), *sp.Add(-value).as_ordered_terms()])  # r − l₀ − mg/k
+            # a root found in numbers to the digits its bound supports, as the equilibria's lines print it
+            terms = [supported_number(-value, errors.get(name))] if isinstance(value, sp.Float) else None
+            deviation = ordered_sum([sp.Symbol(name), *(terms or sp.Add(-value).as_ordered_terms())])  # r − l₀ − mg/k
             formulas.append(sp.Eq(sp.Symbol(f"delta_{name}"), deviation, evaluate=False))
     if not formulas:
         return []
