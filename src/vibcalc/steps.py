@@ -58,7 +58,7 @@ def _ordered_class() -> type:
         coeff, _ = term.as_coeff_Mul()
         if not coeff.is_negative:
             return (" + ", term)
-        if isinstance(term, sp.Float) and hasattr(term, "_text"):  # a number shown to its digits keeps them
+        if _SHOWN and isinstance(term, _SHOWN[0]):  # a number shown to its digits keeps them
             return (" - ", _displayed(-float(term), term._text().removeprefix("-")))
         return (" - ", -term)
 

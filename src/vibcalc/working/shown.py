@@ -47,7 +47,7 @@ def shown_form(expr: Any) -> Any:
         expr = expr.xreplace({p: _root(shown_form(p.base), p.exp) for p in roots})
     if not _has_sum(expr) or count_operations(expr) > SHOWN_FORM_OPS or len(_functions(expr)) > SHOWN_FORM_FUNCTIONS:
         return expr  # a product of powers and functions: nothing to factor, cancel or add up
-    candidates = [expr]
+    candidates = []  # the expression itself first: it is kept on a tie
     for form in (expr, *_pythagorean(expr)):
         candidates += [form, sp.factor(form), sp.cancel(form)]
     return min(candidates, key=count_operations)
