@@ -1,8 +1,8 @@
 """A step in a forked child process (:func:`in_child`): how :meth:`~vibcalc.runtime.deadline.Deadline.attempt`
 bounds a step where no alarm can (a worker thread, a system without ``SIGALRM``).
 
-The parent waits until the run's time is up (the child's CPU counts on the run's clock while it runs:
-:func:`~vibcalc.runtime.cpu_clock.forked_child`), kills the child if it overruns, and unpickles the
+The parent waits until the run's time is up (the child's CPU counts on the run's clock while it runs and
+once reaped: :func:`~vibcalc.runtime.cpu_clock.forked_child`), kills the child if it overruns, and unpickles the
 result otherwise. A result that cannot be pickled counts as a failure.
 
 >>> in_child(lambda: False, lambda: 1.0, sum, ([1, 2],), {})
@@ -46,24 +46,24 @@ def in_child(
             os._exit(0)
     os.close(write_end)
     chunks = []
-    try:
-        with forked_child(pid), os.fdopen(read_end, "rb") as pipe:  # its CPU is the run's: the clock counts it
-            while True:
-                if expired():
-                    return ("over",)
-                ready, _, _ = select.select([pipe], [], [], wake())
-                if not ready:
-                    continue
-                chunk = os.read(pipe.fileno(), 1 << 16)
-                if not chunk:
-                    break
-                chunks.append(chunk)
-    finally:
+    with forked_child(pid):  # its CPU is the run's: the clock counts it, and the block reaps it at its end
         try:
-            os.kill(pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        os.waitpid(pid, 0)
+            with os.fdopen(read_end, "rb") as pipe:
+                while True:
+                    if expired():
+                        return ("over",)
+                    ready, _, _ = select.select([pipe], [], [], wake())
+                    if not ready:
+                        continue
+                    chunk = os.read(pipe.fileno(), 1 << 16)
+                    if not chunk:
+                        break
+                    chunks.append(chunk)
+        finally:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
     try:
         return tuple(pickle.loads(b"".join(chunks)))
     except Exception:  # the child died, or its result does not pickle

@@ -23,6 +23,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from vibcalc.errors import UsageError
+from vibcalc.runtime.cpu_clock import pool_of_run
 from vibcalc.runtime.streams import release_stdout
 
 Mapper = Callable[[Callable[..., Any], Sequence[tuple]], list]
@@ -106,7 +107,10 @@ def process_mapper(jobs: int, progress: Progress | None = None) -> Mapper:
 
         results: list[Any] = [None] * len(tasks)
         # leaving the block terminates the pool's workers: on an error or Ctrl-C nothing queued runs on
-        with multiprocessing.Pool(min(jobs, len(tasks)), initializer=start_worker, initargs=(os.getpid(),)) as pool:
+        with (
+            pool_of_run(),  # the workers' CPU is the run's (its --timeout)
+            multiprocessing.Pool(min(jobs, len(tasks)), initializer=start_worker, initargs=(os.getpid(),)) as pool,
+        ):
             if progress is not None:
                 progress(0.0)
             indexed = [(index, fn, task) for index, task in enumerate(tasks)]
