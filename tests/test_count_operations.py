@@ -1,4 +1,4 @@
-"""tidy's operation count (mechanics/tidy.count_operations) is sympy.count_ops' number: over random expressions of
+"""The operation count (lang/operations.count_operations) is sympy.count_ops' number: over random expressions of
 every shape count_ops treats apart (signs, quotients, rationals, powers, e, functions, derivatives, Min/Max), and
 over every coefficient tidy counts in the equations of random pendulums and spring chains."""
 
@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 
 import vibcalc.mechanics.tidy  # noqa: F401  (the module; the package exports its function under the same name)
 from vibcalc.lang.build import load
+from vibcalc.lang.operations import count_operations
 from vibcalc.mechanics import Mechanics
-from vibcalc.mechanics.tidy import count_operations
 
 tidy_module = sys.modules["vibcalc.mechanics.tidy"]
 
@@ -63,6 +63,17 @@ EXPRESSIONS = st.recursive(st.sampled_from(LEAVES), _combine, max_leaves=10)
 def test_the_count_is_sympys(expr):
     assert count_operations(expr) == sp.count_ops(expr)
     assert count_operations(sp.expand(expr)) == sp.count_ops(sp.expand(expr))
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(EXPRESSIONS, st.integers(0, 30))
+def test_a_count_stopped_above_a_bound_decides_as_sympys(expr, bound):
+    """With ``above``, the count is sympy's where sympy's is at most the bound, and over the bound where
+    sympy's is: the decision ``count_ops(expr) > bound`` is sympy's either way."""
+    found, whole = count_operations(expr, above=bound), sp.count_ops(expr)
+    assert (found > bound) == (whole > bound)
+    if whole <= bound:
+        assert found == whole
 
 
 def test_a_relation_or_a_list_is_sympys_own_count():

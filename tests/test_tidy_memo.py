@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 import vibcalc.analysis.support  # noqa: F401
 import vibcalc.mechanics.tidy  # noqa: F401  (the module; the package exports its function under the same name)
-from vibcalc.mechanics import left_as_is
+from vibcalc.lang import left_as_is
 
 tidy_module = sys.modules["vibcalc.mechanics.tidy"]
 support_module = sys.modules["vibcalc.analysis.support"]

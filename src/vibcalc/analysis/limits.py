@@ -8,7 +8,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.mechanics.left_as_is import plain_monomial
+from vibcalc.lang.left_as_is import plain_monomial
 from vibcalc.runtime.deadline import Deadline, Outcome
 
 
@@ -63,7 +63,7 @@ def attempt_simplify(deadline: Deadline, expr: Any, fn: Any = sp.simplify) -> Ou
 
 def plain_simplify(expr: Any) -> Any:
     """``sympy.simplify(expr)``; a rational times symbols to integer powers (−g·m/R, 3a²m/2) is its own
-    simplification (:func:`~vibcalc.mechanics.left_as_is.plain_monomial`), returned without simplify's 5-15 ms.
+    simplification (:func:`~vibcalc.lang.left_as_is.plain_monomial`), returned without simplify's 5-15 ms.
 
     >>> m, R = sp.symbols("m R"); plain_simplify(-3 * m / R), plain_simplify(m / (m * R + m))
     (-3*m/R, 1/(R + 1))

@@ -15,7 +15,7 @@ import sympy as sp
 from vibcalc.analysis import limits, rational
 from vibcalc.analysis.tidy import tidy_signs
 from vibcalc.errors import PhysicsError, VibcalcError, codes
-from vibcalc.mechanics.left_as_is import left_by_trigsimp
+from vibcalc.lang.left_as_is import left_by_trigsimp
 from vibcalc.mechanics.tidy import pythagorean_pair
 from vibcalc.runtime.deadline import Deadline
 
@@ -85,7 +85,7 @@ def trig_time(expr: Any, t: sp.Symbol, deadline: Deadline) -> Any:
 def _trigsimp_expanded(expr: sp.Expr) -> sp.Expr:
     """``trigsimp(expand(expr))``; c·sin²Ωt + c·cos²Ωt is c, and one term trigsimp leaves as it is is itself,
     without trigsimp (:func:`~vibcalc.mechanics.tidy.pythagorean_pair`,
-    :func:`~vibcalc.mechanics.left_as_is.left_by_trigsimp`)."""
+    :func:`~vibcalc.lang.left_as_is.left_by_trigsimp`)."""
     expanded = sp.expand(expr)
     if left_by_trigsimp(expanded):
         return expanded

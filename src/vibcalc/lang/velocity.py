@@ -24,6 +24,9 @@ from vibcalc.lang import velocity_nodes as vsyn
 from vibcalc.lang.derivative import time_derivative
 from vibcalc.lang.draft import Draft
 from vibcalc.lang.evaluate import TIME
+from vibcalc.lang.left_as_is import left_by_trigsimp
+from vibcalc.lang.operations import count_operations
+from vibcalc.lang.substitution import each_velocity_alone
 
 _TOLERANCE = 1e-9
 # fixed small offsets (never random) from the configuration studied, and generic rates, for the checks
@@ -52,11 +55,11 @@ def _collected(row):
 
 
 def _collected_now(row):
-    if sp.count_ops(row) > _EXPANDED_OPERATIONS:  # linear in the velocities: each coefficient by substitution
+    if count_operations(row, above=_EXPANDED_OPERATIONS) > _EXPANDED_OPERATIONS:
+        # linear in the velocities: each coefficient by substitution
         velocities = sorted(row.atoms(sp.Derivative), key=str)
-        at_rest = {v: sp.Integer(0) for v in velocities}
-        rest = row.xreplace(at_rest)
-        return sum((((row.xreplace({**at_rest, v: sp.Integer(1)}) - rest) * v for v in velocities)), sp.expand(rest))
+        rest, moving = each_velocity_alone(row, velocities)
+        return sum((((alone - rest) * v for v, alone in zip(velocities, moving, strict=True))), sp.expand(rest))
     row = sp.expand(row)
     velocities = sorted(row.atoms(sp.Derivative), key=str)
     rest = row - sum((row.coeff(v) * v for v in velocities), sp.Integer(0))
@@ -64,11 +67,14 @@ def _collected_now(row):
 
 
 def _tidied(coefficient):
-    if sp.count_ops(coefficient) > _TRIGSIMP_OPERATIONS:
+    if count_operations(coefficient, above=_TRIGSIMP_OPERATIONS) > _TRIGSIMP_OPERATIONS:
         return coefficient
     if pythagorean_zero(coefficient):
         return sp.Integer(0)  # what trigsimp makes of it, in milliseconds instead of 0.05-0.2 s
-    return sp.trigsimp(sp.factor_terms(coefficient))
+    factored = sp.factor_terms(coefficient)
+    if left_by_trigsimp(factored):  # -r cos ψ cos θ: trigsimp returns it as it is, at 3-25 ms a call
+        return factored
+    return sp.trigsimp(factored)
 
 
 def pythagorean_zero(expr) -> bool:

@@ -17,7 +17,7 @@ from typing import Any
 
 import sympy as sp
 
-from vibcalc.mechanics.tidy import count_operations
+from vibcalc.lang.operations import count_operations
 
 SHOWN_FORM_OPS = 60
 """The largest expression (sympy's operation count) whose rewritings are tried: factor and cancel of one
