@@ -353,3 +353,27 @@ def test_softening_spring_near_its_separatrix_every_printed_digit_is_the_period_
     out, _ = capsys.readouterr()
     assert code == 0
     assert _digits_right(out.strip(), truth) >= 8
+
+
+def _duffing_omega(amplitude: str) -> mpmath.mpf:
+    """ω of x'' + x + x³ = 0 released at rest at A: T = 4K(m)/√(1 + A²), m = A²/(2(1 + A²)) (the cn solution),
+    mpmath at 30 digits."""
+    with mpmath.workdps(30):
+        a2 = mpmath.mpf(amplitude) ** 2
+        return 2 * mpmath.pi * mpmath.sqrt(1 + a2) / (4 * mpmath.ellipk(a2 / (2 * (1 + a2))))
+
+
+def test_every_number_of_the_duffing_table_is_the_elliptic_integrals(capsys):
+    """Each cell of the plain table (the exact ω, ω/ω₀, T/T₀, the first correction ω₀(1 + 3A²/8) and its
+    relative error) against the cn solution's period: every printed digit right."""
+    assert main(["backbone", str(PROBLEMS / "duffing-hardening.txt"), "--up-to", "2", "--points", "4"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    rows = lines[lines.index(next(x for x in lines if x.startswith("# backbone amplitude"))) + 1 :][:4]
+    for row, amplitude in zip(rows, ("0.5", "1", "1.5", "2"), strict=True):
+        cells = row.split()
+        omega = _duffing_omega(amplitude)
+        first = 1 + 3 * mpmath.mpf(amplitude) ** 2 / 8
+        assert cells[:3] == [amplitude, f"-{amplitude}", amplitude]
+        truths = (omega, omega, 1 / omega, first, abs(first - omega) / omega)
+        digits = [_digits_right(text, truth) for text, truth in zip(cells[3:], truths, strict=True)]
+        assert min(digits[:3]) >= 9 and digits[4] >= 9  # the first correction is exact: 1.375 has 4

@@ -17,6 +17,7 @@ import math
 from importlib import resources
 
 import jsonschema
+import mpmath
 import numpy as np
 import pytest
 from conftest import PROBLEMS_DIR
@@ -121,3 +122,61 @@ def test_an_internal_resonance_stops_the_continuation_with_the_reason():
     # the other linear frequency, from the stiffness matrix by hand (M = I), is named as ≈ 3 × mode 1's
     omega2 = math.sqrt(max(np.linalg.eigvalsh([[1.3, -0.3], [-0.3, 12.8]])))
     assert f"a linear frequency {omega2:.3g} ≈ 3.0" in caught.value.hint
+
+
+def _shot(amplitude: float, guess: tuple[float, float]) -> tuple[mpmath.mpf, mpmath.mpf]:
+    """The truth of one point, by a shooting of our own: x2(0) and T/2 with ẋ(T/2) = 0 from rest at x1 = A,
+    scipy's root on solve_ivp (DOP853, rtol 1e-13: ten times finer than vibcalc's); (ω = π/(T/2), x2(0))."""
+    from scipy.optimize import root
+
+    def residual(z):
+        solution = solve_ivp(rhs, (0, z[1]), [amplitude, z[0], 0, 0], method="DOP853", rtol=1e-13, atol=1e-15)
+        return solution.y[2:, -1]
+
+    z = root(residual, guess, method="hybr", options={"xtol": 1e-13}).x
+    assert np.max(np.abs(residual(z))) < 1e-12
+    return mpmath.pi / mpmath.mpf(float(z[1])), mpmath.mpf(float(z[0]))
+
+
+def _digits_right(printed: str, truth: mpmath.mpf, slack: float) -> int:
+    """The printed number's significant digits, each checked: within half its last unit of the truth
+    (plus ``slack``, the truth's own uncertainty)."""
+    mantissa = printed.lower().split("e")[0].lstrip("-").replace(".", "").lstrip("0")
+    value = mpmath.mpf(printed)
+    unit = mpmath.mpf(10) ** (mpmath.floor(mpmath.log10(abs(value))) - len(mantissa) + 1)
+    assert abs(value - truth) <= unit / 2 + slack, f"{printed} against {mpmath.nstr(truth, 16)}"
+    return len(mantissa)
+
+
+def test_every_printed_number_of_the_modes_is_our_shootings_to_the_digits_its_bound_supports():
+    # -q printed 12 digits of every ω with no bound (1.74582714335 of mode 2 at A = 0.5: its bound, the
+    # Newton step left and the change with 100x looser tolerances, supports 10); JSON had no bound at all
+    from vibcalc.answers import backbone_curve
+    from vibcalc.lang.build import load
+    from vibcalc.render import RenderOptions, render
+
+    answer = backbone_curve(load(PROBLEM.read_text(encoding="utf-8"), PROBLEM.name), up_to=2, points=4)
+    data = json.loads(render(answer, "json", RenderOptions()))
+    jsonschema.validate(data, SCHEMA)
+    quiet = render(answer, "plain", RenderOptions(quiet=True)).split()
+    plain = render(answer, "plain", RenderOptions()).splitlines()
+    rows = plain[plain.index("# backbone mode amplitude omega_rad_s ratio release_x1 release_x2") + 1 :][:8]
+    omega0 = {1: 1.0, 2: math.sqrt(3)}
+    slack = 1e-12  # the truth's: rtol 1e-13 against 1e-14 moves ω by 3e-15 and x2(0) by 1e-13 here
+    points = [(m["mode"], p) for m in data["backbone"]["modes"] for p in m["points"]]
+    assert len(points) == len(quiet) == len(rows) == 8
+    for (mode, p), line, row in zip(points, quiet, rows, strict=True):
+        omega, x2 = _shot(p["amplitude"], (p["release"]["x2"], p["period_s"] / 2))
+        # the bounds are honest: the truth lies within them
+        assert abs(p["omega_rad_s"] - omega) <= p["omega_error_rad_s"]
+        assert abs(p["release"]["x2"] - x2) <= p["release_error"]["x2"]
+        assert p["release_error"]["x1"] == 0 and p["release"]["x1"] == p["amplitude"]
+        # and small: a bound of 1e-7 (the periodicity certificate) would say nothing about 12 digits
+        assert p["omega_error_rad_s"] < 1e-10 and p["release_error"]["x2"] < 1e-9
+        # every digit printed is right: -q, and the table's ω, ω/ω₀ and x2(0)
+        assert _digits_right(line, omega, slack) >= 9
+        cells = row.split()
+        assert cells[:2] == [str(mode), f"{p['amplitude']:g}"]
+        assert _digits_right(cells[2], omega, slack) >= 9
+        assert _digits_right(cells[3], omega / omega0[mode], slack) >= 9
+        assert _digits_right(cells[5], x2, slack) >= 8

@@ -55,7 +55,11 @@ class BackboneCurve(BesideTheLinear, Answer):
 
         found = self.backbone
         if self.several:
-            return [repr(float(f"{tx.in_unit(p.omega, unit):.12g}")) for md in found.modes for p in md.points]
+            return [
+                b.quiet_value(tx.in_unit(p.omega, unit), tx.in_unit(p.omega_error, unit) or 0.0)
+                for md in found.modes
+                for p in md.points
+            ]
         if not found.points:
             return [quiet_expression(found.first.omega0 * (1 + found.correction))]
         return [b.quiet_value(tx.in_unit(p.omega, unit), tx.in_unit(p.error, unit) or 0.0) for p in found.points]
@@ -256,9 +260,11 @@ def backbone_blocks(found, unit: str) -> list:
     rows = []
     for p in found.points:
         ratio = p.omega / found.omega0
-        error = abs(p.omega_first - p.omega) / p.omega if p.omega_first is not None else None
         first_value = tx.in_unit(p.omega_first, unit)
         relative = p.error / p.omega  # the digits ω's error bound supports, in ω, ω/ω₀ and T/T₀ alike
+        error = None  # |ω₁ − ω|/ω, known to (ω₁/ω)·δω/ω (ω₁ is a formula's value: exact to round-off)
+        if p.omega_first is not None:
+            error = b.rounded(abs(p.omega_first - p.omega) / p.omega, relative * p.omega_first / p.omega)
         omega = b.rounded(tx.in_unit(p.omega, unit), tx.in_unit(p.error, unit) or 0.0)
         shown = (b.rounded(ratio, relative * ratio), b.rounded(1 / ratio, relative / ratio))
         rows.append((p.amplitude, p.lower, p.upper, omega, *shown, first_value, error))
@@ -279,6 +285,7 @@ def backbone_blocks(found, unit: str) -> list:
 
 def normal_modes_object(found, unit: str) -> dict:
     """The ``backbone`` object of several degrees of freedom: per mode its nonlinear normal mode's points."""
+    from vibcalc.render import json as js
     from vibcalc.render import text as tx
 
     return {
@@ -295,9 +302,11 @@ def normal_modes_object(found, unit: str) -> dict:
                     {
                         "amplitude": p.amplitude,
                         "omega_rad_s": p.omega,
+                        "omega_error_rad_s": js.finite(p.omega_error),
                         "omega": tx.in_unit(p.omega, unit),
                         "period_s": p.period,
                         "release": dict(zip(found.coordinates, p.release)),
+                        "release_error": {q: js.finite(e) for q, e in zip(found.coordinates, p.release_error)},
                         "returned": p.returned,
                     }
                     for p in md.points
@@ -324,7 +333,13 @@ def normal_modes_blocks(found, unit: str) -> list:
         ),  # fmt: skip
     )
     rows = tuple(
-        (str(md.index), p.amplitude, tx.in_unit(p.omega, unit), p.omega / md.omega0, *p.release)
+        (
+            str(md.index),
+            p.amplitude,
+            b.rounded(tx.in_unit(p.omega, unit), tx.in_unit(p.omega_error, unit) or 0.0),
+            b.rounded(p.omega / md.omega0, p.omega_error / md.omega0),  # ω₀, the linear mode's: to round-off
+            *(x if e == 0 else b.rounded(x, e) for x, e in zip(p.release, p.release_error, strict=True)),
+        )
         for md in found.modes
         for p in md.points
     )
@@ -338,7 +353,8 @@ def normal_modes_blocks(found, unit: str) -> list:
             f"A: the deviation at release of each mode's reference coordinate ({references}), every velocity "
             "zero; the motion is found by shooting (q̇(T/2) = 0 by Newton's method on the integrated motion, "
             "DOP853 rtol 1e-12, continued in A from the linear mode) and checked to return to its start after "
-            "one period",
+            "one period; each number to the digits its bound supports (the Newton step left and the change "
+            "with 100× looser tolerances)",
             "note",
         ),
     ]

@@ -9,6 +9,14 @@ q̇(T/2) = 0 (n equations, n unknowns), solved by Newton's method (scipy's hybri
 (DOP853, rtol 1e-12), continued in A from the linear mode shape and period at small amplitude. Each point is then
 certified: the whole period integrated from it returns to the start, to :data:`RETURN`, or it is refused.
 
+Each point carries a bound on its period and on the other coordinates' release (:func:`_bounds`): the step
+Newton's method would still take, J⁻¹r (J the Jacobian of q̇(T/2) by finite differences and q̈(T/2), r the
+residual left), plus the step to the solution of the same equations integrated with tolerances :data:`LOOSER`
+times looser, J⁻¹(r' − r) — that one's integration error is the larger by about that factor, so it bounds this
+one's (as the Floquet multipliers' bound, :mod:`vibcalc.analysis.multipliers`). The certificate itself
+(:data:`RETURN`) supports far fewer digits than the point has; the tables and ``-q`` print the ones the bound
+supports.
+
 Near an internal resonance (3ω₁ ≈ ω₂, say) the amplitude has several periodic motions of nearly the same
 period, and a step of the continuation can land on another family (a tongue) without Newton noticing. So a
 step whose solution moves the shape (the other coordinates over the amplitude) by more than :data:`JUMP`, or
@@ -22,10 +30,14 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from vibcalc.analysis.multipliers import LOOSER
 from vibcalc.errors import PhysicsError, codes
 
 #: |y(T) − y(0)| over max(|q(0) − q₀|, ω|·|) below this: the motion is periodic (the certificate of a point).
 RETURN = 1e-7
+
+#: The integration of the shooting (DOP853); the bound's second one is :data:`LOOSER` times looser.
+RTOL, ATOL = 1e-12, 1e-14
 
 #: The amplitude steps of the continuation between two points of the table (more where Newton struggles).
 SUBSTEPS = 1
@@ -49,6 +61,8 @@ class NormalModePoint:
     period: float  # T [s]
     release: tuple[float, ...]  # q(0) − q₀ per coordinate (the velocities are zero)
     returned: float  # |y(T) − y(0)|, relative: the periodicity certificate
+    omega_error: float = math.inf  # a bound on |ω − the exact ω of the amplitude| [rad/s] (:func:`_bounds`)
+    release_error: tuple[float, ...] = ()  # a bound on each release's error (the reference's is 0: it is given)
 
 
 @dataclass(frozen=True)
@@ -62,8 +76,11 @@ class NormalMode:
     points: tuple[NormalModePoint, ...]
 
 
-def _half_period_residual(sim: Any, q0: Any, k: int, amplitude: float, z: Any, deadline: Any) -> Any:
-    """q̇(T/2) of the motion released from rest at q₀ + (deviations with the k-th = amplitude), T/2 = z[-1]."""
+def _half_period_residual(
+    sim: Any, q0: Any, k: int, amplitude: float, z: Any, deadline: Any, looser: float = 1.0, end: bool = False
+) -> Any:
+    """q̇(T/2) of the motion released from rest at q₀ + (deviations with the k-th = amplitude), T/2 = z[-1]
+    (integrated with tolerances ``looser`` times :data:`RTOL`, :data:`ATOL`); ``end``: the state y(T/2) too."""
     import numpy as np
     from scipy.integrate import solve_ivp
 
@@ -75,10 +92,37 @@ def _half_period_residual(sim: Any, q0: Any, k: int, amplitude: float, z: Any, d
     if deadline is not None:
         deadline.check()
     y0 = np.concatenate([q0 + deviation, np.zeros(n)])
-    solution = solve_ivp(sim.rhs, (0.0, half), y0, method="DOP853", rtol=1e-12, atol=1e-14)
+    solution = solve_ivp(sim.rhs, (0.0, half), y0, method="DOP853", rtol=RTOL * looser, atol=ATOL * looser)
     if not solution.success:
-        return np.full(n, 1e3)
-    return solution.y[n:, -1]
+        return (np.full(n, 1e3), None) if end else np.full(n, 1e3)
+    return (solution.y[n:, -1], solution.y[:, -1]) if end else solution.y[n:, -1]
+
+
+def _bounds(sim: Any, q0: Any, k: int, amplitude: float, z: Any, deadline: Any) -> Any:
+    """A bound on each unknown's error (the other coordinates' deviations, then T/2): |J⁻¹r| + |J⁻¹(r' − r)|,
+    r the residual q̇(T/2) left at z, r' that of tolerances :data:`LOOSER` times looser, J = ∂q̇(T/2)/∂z by
+    forward differences in the deviations and exactly in T/2 (q̈(T/2)); inf where J is singular."""
+    import numpy as np
+
+    n = len(q0)
+    residual, state = _half_period_residual(sim, q0, k, amplitude, z, deadline, end=True)
+    if state is None:
+        return np.full(n, math.inf)
+    loose = _half_period_residual(sim, q0, k, amplitude, z, deadline, looser=LOOSER)
+    jacobian = np.empty((n, n))
+    for j in range(n - 1):
+        step = 1e-7 * max(abs(amplitude), abs(float(z[j])))
+        moved = np.array(z, dtype=float)
+        moved[j] += step
+        jacobian[:, j] = (_half_period_residual(sim, q0, k, amplitude, moved, deadline) - residual) / step
+    jacobian[:, -1] = np.asarray(sim.rhs(float(z[-1]), state), dtype=float)[n:]
+    try:
+        newton = np.linalg.solve(jacobian, residual)
+        integration = np.linalg.solve(jacobian, loose - residual)
+    except np.linalg.LinAlgError:
+        return np.full(n, math.inf)
+    bound = np.abs(newton) + np.abs(integration)
+    return np.where(np.isfinite(bound), bound, math.inf)
 
 
 def _returned(sim: Any, q0: Any, deviation: Any, period: float, omega: float) -> float:
@@ -87,7 +131,7 @@ def _returned(sim: Any, q0: Any, deviation: Any, period: float, omega: float) ->
 
     n = len(q0)
     y0 = np.concatenate([q0 + deviation, np.zeros(n)])
-    solution = solve_ivp(sim.rhs, (0.0, period), y0, method="DOP853", rtol=1e-12, atol=1e-14)
+    solution = solve_ivp(sim.rhs, (0.0, period), y0, method="DOP853", rtol=RTOL, atol=ATOL)
     gap = solution.y[:, -1] - y0
     scale = max(float(np.max(np.abs(deviation))), 1e-300)
     return float(max(np.max(np.abs(gap[:n])), np.max(np.abs(gap[n:])) / omega) / scale)
@@ -195,7 +239,12 @@ def normal_mode(
                 source=source,
                 code=codes.PHYSICS,
             )
-        found.append(NormalModePoint(float(target), omega, period, tuple(float(x) for x in deviation), returned))
+        bound = _bounds(sim, q0, k, float(target), z, deadline)
+        # ω = π/(T/2): its error (T/2)'s relative one, and the rounding of 2π/T
+        omega_error = omega * float(bound[-1]) / float(z[-1]) + 4 * math.ulp(omega)
+        release_error = tuple(float(x) for x in np.insert(bound[:-1], k, 0.0))
+        release = tuple(float(x) for x in deviation)
+        found.append(NormalModePoint(float(target), omega, period, release, returned, omega_error, release_error))
     return NormalMode(index, float(omega0), tuple(float(x) for x in phi), coordinates[k], tuple(found))
 
 
