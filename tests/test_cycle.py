@@ -375,3 +375,37 @@ def test_a_weakly_attracting_cycle_prints_only_the_amplitudes_sure_digits(tmp_pa
     for key, exact in (("amplitude", 1.0), ("lower", -1.0), ("upper", 1.0), ("period_s", 2 * math.pi)):
         assert abs(float(cells[key]) - exact) <= _last_digit(cells[key]) / 2, (key, cells[key])
     assert abs(float(cells["exponent"]) + 1e-6) <= _last_digit(cells["exponent"]) / 2
+
+
+SHIFTED = CIRCLE.replace("spring 1 stretch x", "spring 1 stretch x - 1").replace("(1 - x^2", "(1 - (x - 1)^2")
+
+
+def test_a_turning_point_at_zero_that_the_bound_covers_is_printed_as_no_sure_digit(tmp_path, capsys):
+    """The circle about x = 1, eps = 1e-6: the cycle is x = 1 + cos t exactly, so x₋ = 0. The fixed point is
+    known to about 4e-7 only, so x₋ comes out as 3e-7 ± 4e-7: not even its first digit is sure, and the
+    table prints "-" (no sure digit), while A = 1 and x₊ = 2 keep the digits their bound supports."""
+    path = tmp_path / "shifted.txt"
+    path.write_text(SHIFTED.replace("eps = 1", "eps = 1e-06"), encoding="utf-8")
+    assert main(["cycle", str(path), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)["cycle"]
+    lower = data["equilibrium"] + data["lower"]
+    assert abs(lower - 0.0) <= data["amplitude_error"]  # the bound holds at the truth, 0
+    assert abs(lower) < data["amplitude_error"]  # and it covers the number itself: no digit of it is sure
+    assert main(["cycle", str(path), "-f", "tsv"]) == 0
+    header, row = capsys.readouterr().out.split("[cycle]\n")[1].splitlines()[:2]
+    cells = dict(zip(header.split("\t"), row.split("\t")))
+    assert cells["lower"] == "-"
+    for key, exact in (("amplitude", 1.0), ("upper", 2.0), ("period_s", 2 * math.pi)):
+        assert abs(float(cells[key]) - exact) <= _last_digit(cells[key]) / 2, (key, cells[key])
+
+
+def test_quiet_prints_only_the_digits_the_bounds_support(tmp_path, capsys):
+    """-q of the weakly attracting circle (A = 1, T = 2π, ω = 1 exactly): it printed A = 0.999999709932, twelve
+    figures of which the last six are wrong; each line now to the digits its bound supports, as the table."""
+    path = _circle_file(tmp_path, 1e-6)
+    assert main(["cycle", path, "-q"]) == 0
+    lines = capsys.readouterr().out.split()
+    assert len(lines) == 3
+    for text, exact in zip(lines, (1.0, 2 * math.pi, 1.0), strict=True):
+        assert abs(float(text) - exact) <= _last_digit(text) / 2, (text, exact)
+    assert len(lines[1].replace(".", "")) >= 9  # T's bound is tight: its digits stay

@@ -40,7 +40,12 @@ class SelfExcitedOscillation(BesideTheLinear, Answer):
         from vibcalc.render import text as tx
 
         found = self.cycle
-        return [repr(float(f"{x:.12g}")) for x in (found.amplitude, found.period, tx.in_unit(found.omega, unit))]
+        omega = float(tx.in_unit(found.omega, unit) or 0.0)
+        return [  # each to the digits its bound supports, as the table
+            b.quiet_value(found.amplitude, found.shot.amplitude_error),
+            b.quiet_value(found.period, found.shot.period_error),
+            b.quiet_value(omega, omega * found.shot.period_error / found.period),  # δω = ω δT/T
+        ]
 
 
 @one_run
