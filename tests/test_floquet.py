@@ -278,3 +278,32 @@ def test_the_working_prints_largest_multiplier_and_period_to_their_bounds(capsys
     assert len(largest.replace(".", "").lstrip("0")) > 6
     assert abs(float(period) - math.pi) <= _last_unit(period) / 2
     assert len(period.replace(".", "")) > 6
+
+
+def _damped_on_the_circle(c: float) -> str:
+    """x'' + c x' + (k + cos 2t) x = 0 with k = c²/4 + 2.5: x = e^{−ct/2} y gives y'' + (2.5 + cos 2t) y = 0,
+    a stable Hill equation (between Mathieu's first two tongues), whose multipliers lie on the unit circle;
+    so both of x's have |μ| = e^{−cT/2} exactly, T = π, and every exponent's real part is −c/2."""
+    k = c * c / 4 + 2.5
+    return HEAVY.replace("c = 30, k = 225, eps = 0.1", f"c = {c!r}, k = {k!r}, eps = {1 / k!r}")
+
+
+@pytest.mark.parametrize("c", [10.0, 20.0, 25.0, 30.0])
+def test_the_multipliers_bound_holds_where_the_monodromy_is_far_below_one(c):
+    """‖Φ(T)‖ from 2e-6 down to 2e-15: the integration's error does not shrink with ‖Φ(T)‖ (each column of Φ
+    starts at unit size; DOP853's atol is absolute), so the floor of the bound must not either. At c = 25 the
+    multipliers come out as 3.8e-17 against the exact 8.8e-18, and the 100× looser run differs by only
+    2.8e-17: a floor relative to ‖Φ(T)‖ (1e-13·1.5e-15) would leave a bound the truth lies outside."""
+    hill = _mathieu_multipliers(2.5, 1.0, math.pi)
+    assert all(abs(abs(v) - 1) < 1e-10 for v in hill)  # the Hill equation is stable: |ν| = 1
+    exact = math.exp(-c * math.pi / 2)
+    result = analysis(_damped_on_the_circle(c)).floquet
+    assert result.period == pytest.approx(math.pi, rel=1e-12)
+    for mu, error in zip(result.multipliers, result.multiplier_errors, strict=True):
+        assert abs(abs(mu) - exact) <= error  # | |μ| − |μ exact| | ≤ |μ − μ exact| ≤ δμ
+    if result.growth_rate_upper_bound is None:  # the exponent is known: to within its bound
+        assert abs(result.growth_rate - (-c / 2)) <= result.growth_rate_error
+    else:  # known only from above: and the truth is below
+        assert -c / 2 <= result.growth_rate_upper_bound < 0
+    if c == 10.0:  # |μ| = 1.5e-7 lies far above the floor: the exponent has its digits
+        assert result.growth_rate_upper_bound is None and result.growth_rate_error < 1e-6

@@ -87,7 +87,15 @@ def multiplier_errors(fine: tuple[complex, ...], coarse: tuple[complex, ...], si
     """A bound on each multiplier's error: its distance to the nearest multiplier of Φ(T) integrated with
     tolerances :data:`LOOSER` times looser (that one's error is the larger by about that factor, so the
     distance bounds the finer one's; a double multiplier's √ sensitivity shows in both), and never below
-    the eigenvalue solver's round-off, 1e-13·‖Φ(T)‖.
+    1e-13·max(1, ‖Φ(T)‖).
+
+    The floor is absolute below ‖Φ(T)‖ = 1, on purpose. The eigen-solve's round-off is relative to ‖Φ(T)‖
+    (a backward-stable solve: the eigenvalues of Φ + E, ‖E‖ ≈ nε‖Φ‖), but Φ(T)'s own error is the
+    integration's, and that is not: every column starts at unit size and DOP853 holds each step to
+    atol + rtol·|y| with atol = 1e-13 absolute, so once the motion has decayed below atol/rtol its error stops
+    shrinking with it, and the looser run need not be 100 times worse. A damped Mathieu equation whose
+    multipliers are exactly e^{−12.5π} = 8.8e-18 (tests/test_floquet.py) gives 3.8e-17, and the looser run
+    differs by 2.8e-17 only: a floor of 1e-13·‖Φ(T)‖ = 1.5e-28 would leave the truth outside the bound.
 
     >>> [float(f"{e:.3g}") for e in multiplier_errors((2.0, 0.5), (2.000001, 0.5), 2.0)]
     [1e-06, 2e-13]
