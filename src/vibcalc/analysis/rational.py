@@ -5,6 +5,9 @@ sympy holds a matrix whose entries are all integers or rationals over the domain
 320-link pendulum's exact M has 102,400 of them, and the stages that only ask whether it holds a symbol,
 or want it in floats, walked it a dozen times. :func:`rational_rows` reads such a matrix's entries as
 Python numbers once; anything else gets None and takes the general way.
+
+Rational functions of symbols over Q (:func:`is_rational_function`) are shown nonzero by their value at one
+fixed point (:func:`nonzero_rational_function`), without a simplification.
 """
 
 from __future__ import annotations
@@ -104,3 +107,40 @@ def floats_exact(values: dict | None, *matrices: Any) -> bool:
             if not number.is_Rational or not exact(Fraction(int(number.p), int(number.q))):
                 return False
     return True
+
+
+def is_rational_function(expr: Any) -> bool:
+    """Whether ``expr`` is built from symbols and rational numbers by sums, products and integer powers
+    alone: a rational function over Q (no √2, no sin, no float).
+
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x"); is_rational_function(x**2 / 3 - 1 / x), is_rational_function(x + sp.sqrt(2))
+    (True, False)
+    """
+    import sympy as sp
+
+    return all(
+        node.is_Symbol or node.is_Rational or node.is_Add or node.is_Mul or (node.is_Pow and node.exp.is_Integer)
+        for node in sp.preorder_traversal(expr)
+    )
+
+
+def nonzero_rational_function(expr: Any) -> bool:
+    """Whether a rational function of symbols is shown not to be identically 0: it is a nonzero rational
+    number at one point fixed by the expression alone (its i-th symbol in sympy's sort order at
+    pᵢ₊₁/pᵢ, p the primes 2, 3, 5, ...). False says only that it was not shown (a zero there, a pole, or
+    no rational function).
+
+    >>> import sympy as sp
+    >>> m, k = sp.symbols("m k", positive=True)
+    >>> nonzero_rational_function(m * (1 - k / m) + k), nonzero_rational_function(m * (1 - k / m) + k - m)
+    (True, False)
+    """
+    import sympy as sp
+
+    if not is_rational_function(expr):
+        return False
+    symbols = sorted(expr.free_symbols, key=sp.default_sort_key)
+    point = {s: sp.Rational(sp.prime(i + 2), sp.prime(i + 1)) for i, s in enumerate(symbols)}
+    value = expr.xreplace(point)
+    return bool(value.is_Rational and value != 0)

@@ -21,7 +21,7 @@ from vibcalc.analysis import support as su
 from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext
 from vibcalc.analysis.linear.condense import massless_limit, model_geometry
 from vibcalc.analysis.linear.linearize import PointMatrices
-from vibcalc.analysis.rational import is_rational
+from vibcalc.analysis.rational import is_rational, nonzero_rational_function
 from vibcalc.analysis.stacked import point_function
 from vibcalc.numeric.eigen import BANDED_FROM, banded_eigh
 
@@ -195,10 +195,22 @@ def singular_mass(ctx: EquilibriumContext, M: sp.Matrix) -> bool:
             return bool(np.count_nonzero(np.abs(d / scale) > 1e-12) < Mn.shape[0])
         return bool(np.linalg.matrix_rank(Mn / scale, tol=1e-12) < Mn.shape[0])
     det, ok = lim.attempt_on_matrix(ctx.deadline, M, M.det)
-    if not ok:
+    return bool(ok) and simplifies_to_zero(det, ctx.simplify)
+
+
+def simplifies_to_zero(det: sp.Expr, simplify: Any) -> bool:
+    """Whether ``simplify`` (an outcome's value and ok) makes ``det`` 0. A rational function of symbols
+    that is a nonzero number at a point is not identically 0, and a simplification keeps its value: not
+    asked of it (a spring pendulum's det M = m²(l0 + gm/k)²).
+
+    >>> m, k = sp.symbols("m k", positive=True)
+    >>> simplifies_to_zero(m**2 * (1 + k / m) ** 2, lambda e: (sp.simplify(e), True))
+    False
+    """
+    if nonzero_rational_function(det):
         return False
-    det, ok = ctx.simplify(det)
-    return bool(ok and det == 0)
+    value, ok = simplify(det)
+    return bool(ok and value == 0)
 
 
 # ---- many equilibria in numbers -------------------------------------------------------------------
