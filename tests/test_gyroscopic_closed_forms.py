@@ -242,4 +242,56 @@ def test_the_count_of_closed_roots_of_a_quadratic_is_sympys(coefficients, zeros)
     if polynomial.degree() <= 2:
         assert sum(sympys.values()) == polynomial.degree()
     else:
-        assert counted == sympys  # a cubic or more: sympy's roots themselves
+        assert sum(counted.values()) == sum(sympys.values())  # a cubic or more: the count of sympy's roots
+
+
+_FACTOR_COEFFICIENTS = (
+    sp.Integer(1),
+    sp.Integer(-2),
+    sp.Rational(3, 2),
+    sp.Symbol("m", positive=True),
+    sp.Symbol("k", positive=True),
+    sp.Symbol("g", positive=True) * sp.Symbol("l", positive=True),
+    sp.Symbol("k", positive=True) - sp.Symbol("m", positive=True) * sp.Symbol("g", positive=True),
+    1 / sp.Symbol("m", positive=True),
+)
+
+
+@settings(max_examples=80, deadline=None)  # sympy's roots of a cubic or quartic with symbols: 10-200 ms
+@given(
+    st.lists(
+        st.tuples(st.lists(st.sampled_from(_FACTOR_COEFFICIENTS), min_size=2, max_size=4), st.integers(1, 2)),
+        min_size=1,
+        max_size=3,
+    ),
+    st.booleans(),
+)
+def test_the_count_of_closed_roots_of_a_product_is_sympys(factors, refactored):
+    """``closed_roots(..., roots=False)`` of det(K − ω²M) written as a product (as ``sympy.factor`` gives it):
+    where no factor is of degree above 2 in ω² it counts every root without ``sympy.roots``; the count is
+    sympy's own (factors and quadratics only), for products of linear, quadratic and cubic factors with
+    symbols, powers of them, and their ``sympy.factor``."""
+    from vibcalc.analysis.modal.closed_forms import closed_roots, factors_of_degree_two
+
+    char = sp.Mul(*[sum(c * _W2**i for i, c in enumerate(cs)) ** k for cs, k in factors])
+    if refactored:
+        char = sp.factor(char)
+    assume(char.has(_W2))
+    polynomial = sp.Poly(char, _W2)
+    sympys = sp.roots(polynomial, cubics=False, quartics=False)
+    counted = closed_roots(char, _W2, roots=False)
+    assert sum(counted.values()) == sum(sympys.values())
+    if factors_of_degree_two(char, _W2):
+        assert sum(sympys.values()) == polynomial.degree()  # every root found: the count is the degree
+
+
+def test_a_product_with_a_cubic_or_an_algebraic_number_goes_to_sympys_roots():
+    """A factor of degree 3 (Cardano is no closed form here), or √2 among the coefficients (a ring where
+    √2² = 2), is left to ``sympy.roots``: the shortcut does not apply."""
+    from vibcalc.analysis.modal.closed_forms import factors_of_degree_two
+
+    k, m = sp.Symbol("k", positive=True), sp.Symbol("m", positive=True)
+    assert not factors_of_degree_two(k * (m * _W2**3 - k), _W2)
+    assert not factors_of_degree_two((_W2 - sp.sqrt(2)) * (_W2**2 + sp.sqrt(2) * _W2 + 2), _W2)
+    assert not factors_of_degree_two((_W2 - sp.cos(sp.Rational(1, 2))) * (_W2 - k), _W2)
+    assert factors_of_degree_two((m * _W2 - k) ** 2 * (_W2**2 - 3 * k * _W2 / m + k**2), _W2)

@@ -18,6 +18,7 @@ from vibcalc.analysis import limits as lim
 from vibcalc.analysis import support as su
 from vibcalc.analysis.linear.linearize import Linearization
 from vibcalc.analysis.modal.ordering import order_roots
+from vibcalc.analysis.rational import is_rational_function
 from vibcalc.analysis.tidy import tidy_signs
 from vibcalc.numeric.freq import SYMBOLIC_DOF_LIMIT as SYMBOLIC_DOF_LIMIT  # read by the numeric route too
 from vibcalc.records import frozen_record
@@ -115,16 +116,42 @@ def closed_roots(char: sp.Expr, w2: sp.Symbol, roots: bool = True) -> dict:
     ``roots`` False asks only how many roots that finds (the count is all :func:`closed_forms` reads then): a
     polynomial of degree d ≤ 2 has all d, by the linear and the quadratic formula, so the answer is {w2: d},
     the roots left unformed (the quadratic formula's square root and its simplification: ~0.1 s of a heavy
-    top's ``freq -q``); of a higher degree, sympy's roots as with ``roots`` True.
+    top's ``freq -q``), and so has a product of such factors (:func:`factors_of_degree_two`: a cubic
+    det(K − ω²M) = 0 that factors, ~0.1 s of a double pendulum on a cart); else sympy's roots as with
+    ``roots`` True.
 
     >>> w2, k, m = sp.symbols("w2 k m")
     >>> closed_roots(m * w2 - k, w2), closed_roots(m * w2**2 - k * w2, w2, roots=False)
     ({k/m: 1}, {w2: 2})
     """
     polynomial = sp.Poly(char, w2)
-    if not roots and polynomial.degree() <= 2:
+    if not roots and (polynomial.degree() <= 2 or factors_of_degree_two(char, w2)):
         return {w2: polynomial.degree()} if polynomial.degree() > 0 else {}
     return sp.roots(polynomial, cubics=False, quartics=False)
+
+
+def factors_of_degree_two(char: sp.Expr, w2: sp.Symbol) -> bool:
+    """Whether ``char``, a rational function of symbols written as a product (det(K − ω²M) factored), has
+    no factor of degree above 2 in ``w2``: then ``sympy.roots`` (factors and quadratics only) finds every root.
+
+    Each irreducible factor sympy's roots finds over Q(symbols)[w2] divides one of these (unique
+    factorization), so it is of degree ≤ 2 too and solved by the linear or quadratic formula. Only symbols
+    and rationals with integer powers (no √2, no cos(1/2): a ring where t² = 2 is not a free generator's);
+    a factor of degree 3 or more: sympy's roots decide (a decomposition, Cardano over EX).
+
+    >>> w2, k, m = sp.symbols("w2 k m")
+    >>> factors_of_degree_two(w2 * (m * w2 - k) * (m**2 * w2**2 - 3 * k * m * w2 + k**2), w2)
+    True
+    """
+    if not is_rational_function(char):
+        return False
+    for factor in sp.Mul.make_args(char):
+        base, exp = factor.as_base_exp()
+        if not base.has(w2):
+            continue
+        if not (exp.is_Integer and exp > 0 and sp.Poly(base, w2).degree() <= 2):
+            return False
+    return True
 
 
 def _collected(expr: sp.Expr) -> sp.Expr:
