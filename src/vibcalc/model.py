@@ -141,13 +141,54 @@ class Vec:
 Position = Vec | Expr  # a point, or a scalar position along one line
 
 
+@frozen_record
+class CoordinateRange:
+    """The side of a number a coordinate is declared to stay on: ``r > 0`` in the coordinates line.
+
+    >>> from sympy import Integer
+    >>> CoordinateRange("r", ">", Integer(0), Span(1, 14, 19)).text
+    'r > 0'
+    """
+
+    name: str
+    relation: str  # > >= < <=
+    bound: Expr  # a real number (sympy), free of symbols
+    span: Span  # the declaration as written
+
+    @property
+    def text(self) -> str:
+        return f"{self.name} {self.relation} {_number(self.bound)}"
+
+    @property
+    def assumptions(self) -> dict[str, bool]:
+        """sympy's sign for the coordinate: ``r > 0`` (or r > 1, r ≥ 2) positive, so that √(r²) = |r| = r;
+        r ≥ 0 nonnegative; r < 0 negative; r > −1 only real."""
+        bound, relation = self.bound, self.relation
+        if relation in (">", ">=") and (bound.is_positive or (relation == ">" and bound.is_zero)):
+            return {"positive": True}
+        if relation == ">=" and bound.is_zero:
+            return {"nonnegative": True}
+        if relation in ("<", "<=") and (bound.is_negative or (relation == "<" and bound.is_zero)):
+            return {"negative": True}
+        if relation == "<=" and bound.is_zero:
+            return {"nonpositive": True}
+        return {"real": True}
+
+
 @record
 class Coordinate:
-    """A coordinate q(t) of the problem."""
+    """A coordinate q(t) of the problem; ``range`` the side of a number it is declared to stay on, if any
+    (then q(t) carries sympy's sign: positive for ``r > 0``, so that √(r²) = r)."""
 
     name: str
     symbol: Expr  # q(t)
     span: Span
+    range: CoordinateRange | None = None
+
+    @property
+    def assumptions(self) -> dict[str, bool]:
+        """sympy's sign of q(t) and of its plain symbol in the statics: its range's, or none."""
+        return self.range.assumptions if self.range is not None else {}
 
 
 @record

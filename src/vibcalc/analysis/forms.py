@@ -234,10 +234,11 @@ _REWRITERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def static_symbols(mech: Mechanics) -> tuple[tuple, tuple]:
-    """The generalized coordinates and velocities as plain real symbols."""
+    """The generalized coordinates and velocities as plain real symbols (a coordinate declared ``r > 0``
+    positive)."""
     generalized = mech.reduction.generalized
     return (
-        tuple(sp.Symbol(c.name, real=True) for c in generalized),
+        tuple(sp.Symbol(c.name, **{"real": True, **c.assumptions}) for c in generalized),
         tuple(sp.Symbol(f"_v_{c.name}", real=True) for c in generalized),
     )
 

@@ -170,6 +170,7 @@ class Statics:
     equilibria: tuple[Any, ...]  # analysis.Equilibrium
     deflections: tuple[tuple[str, Any], ...]  # (element text, static stretch)
     stretch_errors: tuple[float | None, ...] = ()  # a bound on each stretch (an equilibrium found in numbers)
+    excluded: tuple[Any, ...] = ()  # analysis.ExcludedEquilibrium: roots outside a declared range (r > 0)
 
     def deflection_errors(self) -> tuple[float | None, ...]:
         """The bound on each stretch, None where there is none (an exact equilibrium)."""
@@ -193,6 +194,11 @@ class Statics:
                 {"element": text, **(js.supported(value, values, error) or {})}
                 for (text, value), error in zip(self.deflections, self.deflection_errors(), strict=True)
             ],
+            **(
+                {"excluded_equilibria": [js.excluded_equilibrium(x, values) for x in self.excluded]}
+                if self.excluded
+                else {}
+            ),
         }
 
 
@@ -331,7 +337,8 @@ def gather(analysis: Analysis, found: dict) -> None:
     stages run: a stage that refuses leaves the parts before it (see :func:`findings`)."""
     equilibria = tuple(analysis.equilibria)
     found["statics"] = Statics(equilibria, ())
-    found["statics"] = Statics(equilibria, tuple(analysis.search.deflections), analysis.search.deflection_errors)
+    search = analysis.search
+    found["statics"] = Statics(equilibria, tuple(search.deflections), search.deflection_errors, search.excluded)
     modes = tuple(analysis.modes)
     found["modal"] = Modal(modes, ())
     variation = analysis.time_variation.kind
@@ -381,7 +388,8 @@ def findings(found: dict) -> Findings:
 ORDER = (
     "schema command file title coordinates generalized_coordinates constraints dof motion_dof velocity_constraints "
     "parameters elements notes "
-    "warnings equilibrium equilibria static_deflections matrices floquet response nonlinear_response steady condensed "
+    "warnings equilibrium equilibria excluded_equilibria static_deflections matrices floquet response "
+    "nonlinear_response steady condensed "
     "mode_coordinates modes mode_selection continuum structure verification sweep simulation backbone cycle "
     "characteristic expectation equations steps"
 ).split()

@@ -27,6 +27,7 @@ from vibcalc.lang.bodies import BodyStatements
 from vibcalc.lang.elements import ElementStatements
 from vibcalc.lang.evaluate import TIME, parameter_symbol
 from vibcalc.lang.members import MemberStatements
+from vibcalc.lang.signs import coordinate_range
 from vibcalc.lang.syntax import parse
 from vibcalc.lang.velocity import VelocityStatements
 
@@ -143,6 +144,8 @@ class Builder(VelocityStatements, BodyStatements, ElementStatements, MemberState
             for ident in statement.names:
                 if isinstance(ident, syn.Ident):
                     yield ident.id, ident.span
+                elif isinstance(ident, syn.Ranged):
+                    yield ident.id, ident.id_span
         elif isinstance(statement, syn.Parameters) and not isinstance(statement, syn.About):
             for binding in statement.bindings:
                 yield binding.name, binding.span
@@ -156,17 +159,20 @@ class Builder(VelocityStatements, BodyStatements, ElementStatements, MemberState
             if isinstance(item, syn.Family):
                 self.coordinate_family(item)
                 continue
+            span = item.id_span if isinstance(item, syn.Ranged) else item.span
             if item.id in printed_as_sympys_own():
                 raise self.error(
                     f"'{item.id}' names a kind of expression of sympy, the algebra vibcalc computes with: a "
                     "coordinate of that name would be printed as one",
-                    item.span,
+                    span,
                     hint=f"choose another name, e.g. '{item.id.lower()}1'",
                     code=codes.NAME,
                 )
-            symbol = sp.Function(item.id)(TIME)
-            self.declare(item.id, item.span, "coordinate", symbol)
-            self.coordinates.append(m.Coordinate(item.id, symbol, item.span))
+            listed = {i.id for i in st.names}
+            declared = coordinate_range(self, item, listed) if isinstance(item, syn.Ranged) else None
+            symbol = sp.Function(item.id, **(declared.assumptions if declared else {}))(TIME)
+            self.declare(item.id, span, "coordinate", symbol)
+            self.coordinates.append(m.Coordinate(item.id, symbol, span, declared))
 
     # ------------------------------------------------------------ families and loops
     def coordinate_family(self, family: syn.Family) -> None:
@@ -299,6 +305,13 @@ class Builder(VelocityStatements, BodyStatements, ElementStatements, MemberState
             )
         self.steady_span = st.span
         for ident in st.names:
+            if isinstance(ident, syn.Ranged):
+                raise self.error(
+                    f"'steady' names cyclic coordinates; the sign of '{ident.id}' is declared in the coordinates line",
+                    ident.span,
+                    hint=f"coordinates: {ident.id} {ident.relation} ..., then 'steady {ident.id}'",
+                    code=codes.WRONG_KIND,
+                )
             entry = self.names.get(ident.id)
             if entry is None or entry.kind != "coordinate":
                 if entry is None and ident.id not in self.declared_later:

@@ -16,6 +16,7 @@ _TERMINAL_WORDS = {
     "NUMBER": "a number",
     "PRIME": "'",
     "POW": "'^'",
+    "RELATION": "'>' or '<' (a coordinate's sign: r > 0)",
     "$END": "end of line",
 }
 
@@ -124,7 +125,8 @@ STATEMENT_FORMS = {
     "cyclic coordinate and its rate: steady gamma' = w3",
     "point": "a point is written 'point P = (x, y)'",
     "let": "a definition is written 'let name = expression'",
-    "coordinates": "coordinates are listed as 'coordinates: x, theta'",
+    "coordinates": "coordinates are listed as 'coordinates: x, theta'; a sign or a bound follows a name: "
+    "'coordinates: r > 0, theta'",
     "parameters": "parameters are listed as 'parameters: m = 1.5, k, g = 9.81'",
 }
 _OPERATORS = {"PLUS", "MINUS", "STAR", "SLASH", "POW", "PRIME", "DOT"}
@@ -140,6 +142,9 @@ def describe_expected(expected: set[str], parser) -> str:
     # an index bracket (x[i]) may follow any name: noise next to other words
     if "LSQB" in expected and len(expected) > 1:
         expected.discard("LSQB")
+    # so may a coordinate's sign (r > 0): noise next to ',' or the end of the line
+    if "RELATION" in expected and len(expected) > 1:
+        expected.discard("RELATION")
     # operators that may continue an expression are noise next to other words
     has_ops = bool(expected & _OPERATORS) and len(expected - _OPERATORS) > 0
     if has_ops:
@@ -253,7 +258,18 @@ def _property_after_ends(token, text: str) -> str | None:
 
 def _form_hint(text: str) -> str | None:
     """At the end of a line: an unclosed bracket, else how the statement is written."""
-    return _unclosed_bracket(text) or _ends_hint(text) or STATEMENT_FORMS.get(text.split()[0] if text.split() else "")
+    keyword = text.split()[0].rstrip(":") if text.split() else ""
+    return _unclosed_bracket(text) or _ends_hint(text) or STATEMENT_FORMS.get(keyword)
+
+
+def _relation_hint(keyword: str) -> str:
+    """A comparison where none is read: only a coordinate is declared with a sign, in its own line."""
+    said = "a sign or a bound is declared for a coordinate, in the coordinates line: 'coordinates: r > 0, theta'"
+    if keyword.rstrip(":") == "parameters":
+        return said + "; parameters without values are taken positive"
+    if keyword.rstrip(":") == "coordinates":
+        return "one comparison per coordinate, with a number after it: 'coordinates: r > 0'"
+    return said
 
 
 def _token_hint(token, expected: set[str], text: str) -> str | None:
@@ -288,6 +304,10 @@ def _token_hint(token, expected: set[str], text: str) -> str | None:
         return "separate the items of a list with ','"
     if token.type == "LPAR" and previous and previous[-1].isdigit():
         return "write multiplication with '*': 2*(x + y)"
+    if token.type == "RELATION":
+        return _relation_hint(keyword)
+    if keyword.rstrip(":") == "coordinates" and before.endswith(("<", ">", "=", "\u2264", "\u2265")):
+        return "a number follows the comparison: 'coordinates: r > 0, theta'"
     if token.type == "PRIME":
         return "vibcalc has no strings; ' after a name is a time derivative (x')"
     if token.type != "$END" and _ends_hint(before):

@@ -135,6 +135,17 @@ class Family:
 
 
 @node
+class Ranged:
+    """``r > 0`` in a ``coordinates:`` list: a coordinate and the side of a number it stays on."""
+
+    id: str
+    span: Span  # the whole item, name to bound
+    id_span: Span
+    relation: str  # one of > >= < <= (≥ and ≤ as written are read as >= and <=)
+    bound: Node
+
+
+@node
 class Binding:
     """``name = expr`` (or a bare name) in parameters and about lists."""
 
@@ -189,7 +200,7 @@ class _ListStatement(_Statement, AsList):
 @node
 class Coordinates(_ListStatement):
     span: Span
-    names: list[Ident | Family]
+    names: list[Ident | Family | Ranged]
 
     @classmethod
     def from_children(cls, span, children):

@@ -32,6 +32,7 @@ from vibcalc.lang.nodes import (
     Number,
     Option,
     Program,
+    Ranged,
     Statement,
     UnitName,
     UnitPower,
@@ -187,6 +188,12 @@ class ToSyntax(Transformer_NonRecursive):
     def rotation(self, meta, children):
         axis, angle = children
         return nodes.Rotation(self.span(meta), axis, angle)
+
+    @v_args(meta=True)
+    def ranged(self, meta, children):
+        ident, relation, bound = children
+        written = {"\u2265": ">=", "\u2264": "<="}.get(str(relation), str(relation))
+        return Ranged(ident.id, self.span(meta), ident.span, written, bound)
 
     def name_list(self, children):
         return list(children)

@@ -229,6 +229,8 @@ class _Reader:
 
     def _coordinates(self, st: syn.Coordinates) -> None:
         for item in st.names:
+            if isinstance(item, syn.Ranged):  # its equilibria outside the range are left out: the general route's
+                raise OutsideSubset("a coordinate declared with a sign", item.span)
             if isinstance(item, syn.Family):
                 first, last = self.whole(item.first), self.whole(item.last)
                 self.expand(last - first + 1, st.span)

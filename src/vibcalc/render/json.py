@@ -102,6 +102,16 @@ def equilibrium(eq, values) -> dict:
     }
 
 
+def excluded_equilibrium(excluded, values) -> dict:
+    """A root of the static equations outside a declared range: its values, the declaration, its line."""
+    eq = excluded.equilibrium
+    return {
+        "values": {str(q): supported(v, values, eq.errors.get(q)) for q, v in eq.values.items()},
+        "outside": excluded.range.text,
+        "line": excluded.range.span.line,
+    }
+
+
 def mode(mode, unit: str) -> dict:
     """One mode: ω in every unit (``frequency`` in ``unit``), ζ, growth, its eigenvalues s, closed forms
     (``closed_form`` is ω's, never a growth rate: an unstable mode's σ is ``growth_rate_closed_form``) and shapes."""

@@ -18,6 +18,7 @@ if TYPE_CHECKING:
     from vibcalc.analysis import (
         Analysis,
     )
+    from vibcalc.analysis.equilibria.problem import ExcludedEquilibrium
 
 
 class NoteKind(enum.Enum):
@@ -138,6 +139,15 @@ def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
                     f"the symbolic search for every equilibrium failed ({search.symbolic_failure}); "
                     f"one was found {how}",
                 )
+        for excluded in search.excluded:
+            add(NoteKind.EQUILIBRIA, excluded_text(excluded, analysis.forms.values))
+        for name in search.undeclared:
+            add(
+                NoteKind.EQUILIBRIA,
+                f"{name} is negative at an equilibrium listed, and enters the potential as |{name}| (a length's "
+                f"√({name}²)): if {name} cannot be negative, declare it, 'coordinates: {name} > 0', and the roots at "
+                f"{name} < 0 are left out",
+            )
         if search.search_limit:
             add(
                 NoteKind.EQUILIBRIA,
@@ -210,6 +220,14 @@ def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
     if analysis.has("modes") and (whirl := _whirl(analysis)) is not None:
         add(NoteKind.WHIRL, whirl)
     return out
+
+
+def excluded_text(excluded: ExcludedEquilibrium, values: dict) -> str:
+    """A root of the static equations outside a declared range, named with the reason it is left out."""
+    from vibcalc.analysis.equilibria.ranges import outside_text, value_text
+
+    point = ", ".join(f"{q} = {value_text(v, values)}" for q, v in excluded.equilibrium.values.items())
+    return f"{point} is not listed as an equilibrium: {outside_text(excluded, values)}"
 
 
 def dependent_text(analysis: Analysis) -> str:

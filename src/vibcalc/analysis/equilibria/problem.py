@@ -43,6 +43,14 @@ class Equilibrium:
 
 
 @frozen_record
+class ExcludedEquilibrium:
+    """A root of the static equations outside a coordinate's declared range (``r > 0``): no equilibrium."""
+
+    equilibrium: Equilibrium
+    range: m.CoordinateRange  # the declaration it breaks
+
+
+@frozen_record
 class EquilibriumSearch:
     """Every equilibrium found, classified, with the chosen one's matrices and spring deflections."""
 
@@ -55,6 +63,8 @@ class EquilibriumSearch:
     search_limit: int = 0  # the numeric search stopped at this many equilibria: others may exist (0: it did not)
     complete: bool = False  # the search proves these are all the equilibria (linear statics, a finished solve)
     deflection_errors: tuple[float | None, ...] = ()  # a bound on each stretch, at an equilibrium found in numbers
+    excluded: tuple[ExcludedEquilibrium, ...] = ()  # roots outside a declared range (r > 0), left out
+    undeclared: tuple[str, ...] = ()  # coordinates negative at an equilibrium that enter V as |q|: declare r > 0?
 
     @property
     def chosen(self) -> Equilibrium:

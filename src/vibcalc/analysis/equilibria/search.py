@@ -78,6 +78,7 @@ from vibcalc.analysis.equilibria.problem import (
     starting_point,
     time_symbols,
 )
+from vibcalc.analysis.equilibria.ranges import undeclared_signs, within_ranges
 from vibcalc.analysis.forms import StaticForms, to_static
 from vibcalc.analysis.linear.assembled import AssembledSystem
 from vibcalc.analysis.linear.linearize import PointMatrices, matrices_at
@@ -131,6 +132,7 @@ def find_equilibria(
         if not found:
             refuse_time_dependent(EquilibriumContext(forms, mech, merged, deadline))
         ctx = EquilibriumContext(forms, mech, merged, deadline)
+    found, excluded = within_ranges(mech.problem, found, forms.values)
     classified, chosen, none_stable, at_chosen = _classified(ctx, found, timed)
     # the analysed equilibrium first, the others in the order found
     order = [chosen] + [i for i in range(len(classified)) if i != chosen]
@@ -146,6 +148,8 @@ def find_equilibria(
         numbers_first=mech.problem.fully_numeric,
         search_limit=limited,
         complete=complete and not limited,
+        excluded=excluded,
+        undeclared=undeclared_signs(mech.problem, forms, equilibria),
     )
 
 
