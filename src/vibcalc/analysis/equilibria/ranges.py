@@ -100,9 +100,10 @@ def outside_text(excluded: ExcludedEquilibrium, values: dict | None = None) -> s
     )
 
 
-def enters_as_magnitude(expr: sp.Expr, q: sp.Symbol) -> bool:
-    """Whether ``q`` enters ``expr`` through \\|q\\|: an ``Abs(q)``, or a root √(q²·…) whose radicand over q² is
-    free of q (a distance r·√(sin²θ + cos²θ) in polar coordinates).
+def enters_as_magnitude(expr: sp.Expr, q: sp.Symbol, roots: list | None = None) -> bool:
+    """Whether ``q`` enters ``expr`` through |q|: an ``Abs(q)``, or a root √(q²·…) whose radicand over q² is
+    free of q (a distance r·√(sin²θ + cos²θ) in polar coordinates). ``roots``: :func:`magnitudes` of ``expr``,
+    when asked for several coordinates.
 
     >>> r, theta = sp.symbols("r theta", real=True)
     >>> enters_as_magnitude((sp.sqrt(r**2 * sp.sin(theta) ** 2 + r**2 * sp.cos(theta) ** 2) - 1) ** 2, r)
@@ -110,30 +111,35 @@ def enters_as_magnitude(expr: sp.Expr, q: sp.Symbol) -> bool:
     >>> enters_as_magnitude(sp.sqrt(r**2 + 1), r)
     False
     """
-    if any(a.args[0] == q for a in expr.atoms(sp.Abs)):
-        return True
-    for power in expr.atoms(sp.Pow):
-        if power.exp.is_Rational and power.exp.q == 2 and power.base.has(q):
-            if not sp.expand(power.base / q**2).has(q):
+    for atom in magnitudes(expr) if roots is None else roots:
+        if isinstance(atom, sp.Abs):
+            if atom.args[0] == q:
                 return True
+        elif atom.base.has(q) and not sp.expand(atom.base / q**2).has(q):
+            return True
     return False
+
+
+def magnitudes(expr: sp.Expr) -> list:
+    """The ``Abs`` and the square roots (any power with a half-integer exponent) in ``expr``."""
+    return [a for a in expr.atoms(sp.Abs, sp.Pow) if isinstance(a, sp.Abs) or (a.exp.is_Rational and a.exp.q == 2)]
 
 
 def undeclared_signs(problem: m.Problem, forms, equilibria) -> tuple[str, ...]:
     """The coordinates without a declared range that are negative at an equilibrium listed and enter the
-    potential as \\|q\\|: a length written in polar coordinates, whose negative roots a declaration
+    potential as |q|: a length written in polar coordinates, whose negative roots a declaration
     ``r > 0`` would leave out (the answers suggest it)."""
-    out = []
+    negative = []
     for q in forms.q:
         coordinate = problem.coordinate(str(q))
         if coordinate is None or coordinate.range is not None:
             continue
-        negative = False
         for eq in equilibria:
             value = eq.values.get(q, sp.Integer(0)).xreplace(forms.values)
             if value.is_Number and value < 0:
-                negative = True
+                negative.append(q)
                 break
-        if negative and enters_as_magnitude(forms.potential, q):
-            out.append(str(q))
-    return tuple(out)
+    if not negative:
+        return ()
+    roots = magnitudes(forms.potential)  # once: a long V is walked once, not once per coordinate
+    return tuple(str(q) for q in negative if enters_as_magnitude(forms.potential, q, roots))
