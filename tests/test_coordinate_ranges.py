@@ -236,7 +236,7 @@ def test_the_excluded_equilibria_are_in_the_text_on_stderr_and_in_the_json_on_st
     path.write_text(problem(True), encoding="utf-8")
     text = runner.invoke(app, ["freq", str(path)])
     assert text.exit_code == 0
-    assert "r = -0.5981, theta = pi is not listed as an equilibrium" in text.stderr
+    assert "the root r = -0.5981, theta = pi of the static equations is not listed as an equilibrium" in text.stderr
     assert "-0.5981" not in text.stdout
     out = runner.invoke(app, ["freq", str(path), "--json"])
     data = json.loads(out.stdout)

@@ -61,6 +61,14 @@ def test_latex_keeps_an_options_two_hyphens_and_an_en_dash_its_own():
     assert "--modes" not in escape("the 2 lowest of 3 modes (--modes 2)")
 
 
+def test_latex_sets_comparisons_in_text_as_math():
+    from vibcalc.render.latex import escape, math_text
+
+    # without T1 font encoding (the page loads none) TeX's text font has ¡ and ¿ where < and > are
+    assert escape("r > 0, x < 1, y ≥ 2") == r"r $>$ 0, x $<$ 1, y $\ge$ 2"
+    assert math_text("stable if g·m > k·l₀").startswith(r"stable if $g \cdot m > k \cdot l")  # one formula
+
+
 def test_markdown_shapes_table(runner):
     result = runner.invoke(app, ["modes", TWO, "--format", "markdown"])
     assert "**Mode shapes (largest component 1)**" in result.stdout

@@ -29,6 +29,9 @@ _SPECIAL = {
     "_": r"\_",
     "%": r"\%",
     "~": r"\~{}",
+    # without T1 font encoding TeX's text font sets < and > as ¡ and ¿: math, as ≤ is
+    "<": r"$<$",
+    ">": r"$>$",
 }
 _UNICODE = {
     "θ": r"$\theta$",
@@ -53,6 +56,7 @@ _UNICODE = {
     "→": r"$\to$",
     "·": r"$\cdot$",
     "≤": r"$\le$",
+    "≥": r"$\ge$",
     "ẋ": r"$\dot{x}$",
     "–": "--",
     "—": "---",

@@ -144,9 +144,9 @@ def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
         for name in search.undeclared:
             add(
                 NoteKind.EQUILIBRIA,
-                f"{name} is negative at an equilibrium listed, and enters the potential as |{name}| (a length's "
-                f"√({name}²)): if {name} cannot be negative, declare it, 'coordinates: {name} > 0', and the roots at "
-                f"{name} < 0 are left out",
+                f"the coordinate {name} is negative at an equilibrium listed, and enters the potential as |{name}| "
+                f"(a length's √({name}²)): if {name} cannot be negative, declare it, 'coordinates: {name} > 0', and "
+                f"the roots at {name} < 0 are left out",
             )
         if search.search_limit:
             add(
@@ -227,7 +227,7 @@ def excluded_text(excluded: ExcludedEquilibrium, values: dict) -> str:
     from vibcalc.analysis.equilibria.ranges import outside_text, value_text
 
     point = ", ".join(f"{q} = {value_text(v, values)}" for q, v in excluded.equilibrium.values.items())
-    return f"{point} is not listed as an equilibrium: {outside_text(excluded, values)}"
+    return f"the root {point} of the static equations is not listed as an equilibrium: {outside_text(excluded, values)}"
 
 
 def dependent_text(analysis: Analysis) -> str:

@@ -66,10 +66,32 @@ def constraint_steps(problem: m.Problem, reduction: Reduction) -> list[Step]:
         )
     else:
         explanation = _independent(problem, reduction)
+    explanation += _declared_signs(reduction.generalized)
     steps.append(
         Step("Generalized coordinates", [sp.Symbol(c.name) for c in reduction.generalized], explanation, "constraints")
     )
     return steps
+
+
+_SIGN_WORDS = {
+    "positive": "positive",
+    "nonnegative": "not negative",
+    "negative": "negative",
+    "nonpositive": "not positive",
+}
+
+
+def _declared_signs(coordinates) -> str:
+    """ "; r > 0 as declared on line 2: r is taken positive in the algebra" for each coordinate declared with a
+    sign (its equilibria outside the range are left out); "" for none."""
+    said = ""
+    for c in coordinates:
+        if c.range is None:
+            continue
+        sign = next((_SIGN_WORDS[a] for a in c.assumptions if a in _SIGN_WORDS), None)
+        taken = f": {c.name} is taken {sign} in the algebra" if sign else ""
+        said += f"; {c.range.text} as declared on line {c.range.span.line}{taken}"
+    return said
 
 
 def _circle(g, coordinates) -> tuple | None:
