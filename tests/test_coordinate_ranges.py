@@ -104,6 +104,7 @@ def test_a_positive_coordinate_takes_roots_and_magnitudes_of_itself_as_itself():
         ("coordinates: r > theta, theta", 18, "'theta' is a coordinate"),
         ("coordinates: r > (1, 2), theta", 18, "is a point or vector, not a number"),
         ("coordinates: r > sqrt(-1), theta", 18, "must be a real number"),
+        ("coordinates: x[1..2] > 0, r, theta", 22, "a family x[1..N] takes no sign"),
         ("parameters: m > 0", 15, "parameters without values are taken positive"),
         ("about r > 0", 9, "declared for a coordinate, in the coordinates line"),
         ("steady r > 0", 8, "the sign of 'r' is declared in the coordinates line"),

@@ -304,6 +304,8 @@ def _token_hint(token, expected: set[str], text: str) -> str | None:
         return "separate the items of a list with ','"
     if token.type == "LPAR" and previous and previous[-1].isdigit():
         return "write multiplication with '*': 2*(x + y)"
+    if token.type == "RELATION" and keyword.rstrip(":") == "coordinates" and before.endswith("]"):
+        return "a family x[1..N] takes no sign: list its coordinates one by one to declare one (x1 > 0, x2 > 0)"
     if token.type == "RELATION":
         return _relation_hint(keyword)
     if keyword.rstrip(":") == "coordinates" and before.endswith(("<", ">", "=", "\u2264", "\u2265")):
