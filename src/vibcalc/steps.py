@@ -351,9 +351,31 @@ def symbol_text(name: str) -> str:
 
     previous = pretty_use_unicode(True)  # whatever sympy decided from stdout at import time
     try:
-        return sp.pretty(sp.Symbol(name), use_unicode=True)
+        return _greek_subscript(name) or sp.pretty(sp.Symbol(name), use_unicode=True)
     finally:
         pretty_use_unicode(previous)
+
+
+def _greek_subscript(name: str) -> str | None:
+    """A name whose subscript is a Greek letter that Unicode has no subscript for, written with the letter after
+    an underscore, ``delta_theta`` → δ_θ, ``delta_theta1`` → δ_θ₁, as LaTeX's δ_{θ} reads (sympy spells the
+    letter's name in subscript letters, δₜₕₑₜₐ); None for any other name (ω₁, δᵣ, φᵦ: sympy's own form)."""
+    from sympy.printing.conventions import split_super_sub
+    from sympy.printing.pretty.pretty_symbology import greek_unicode, pretty_symbol, sub
+
+    base, supers, subs = split_super_sub(name)
+    letters_digits = [re.fullmatch(r"([A-Za-z]*)(\d*)", s) for s in subs]
+    split = [(m[1], m[2]) for m in letters_digits if m is not None]
+    if supers or len(split) < len(subs) or not any(a in greek_unicode and a not in sub for a, _ in split):
+        return None
+    out = pretty_symbol(base)
+    for i, (letters, digits) in enumerate(split):
+        out += ("_" if letters or i == 0 else "") + (pretty_symbol(letters) if letters else "")
+        out += digits.translate(_SUBSCRIPT_DIGITS)
+    return out
+
+
+_SUBSCRIPT_DIGITS = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
 
 
 def _base(name: str) -> str:
@@ -447,15 +469,31 @@ def _name(match: re.Match) -> str:
     return symbol_text(name) + "'" * primes
 
 
-def one_line_text(text: str) -> str:
-    """sympy's one-line string as the tables write it: powers as superscripts, products with ·, √, and names
-    as symbols (θ̇ for theta').
+def _bars(text: str) -> str:
+    """``Abs(…)`` written ``|…|`` (the brackets matched: Abs(sin(x)) is |sin(x)|)."""
+    start = text.find("Abs(")
+    while start >= 0:
+        if start == 0 or not (text[start - 1].isalnum() or text[start - 1] == "_"):  # not a name ending in Abs
+            depth = 0
+            for end in range(start + 3, len(text)):
+                depth += {"(": 1, ")": -1}.get(text[end], 0)
+                if depth == 0:
+                    text = f"{text[:start]}|{text[start + 4 : end]}|{text[end + 1 :]}"
+                    break
+        start = text.find("Abs(", start + 1)
+    return text
 
-    >>> one_line_text("g > R*W**2") == "g > R·W²"
-    True
+
+def one_line_text(text: str) -> str:
+    """sympy's one-line string as the tables write it: powers as superscripts, products with ·, √, |r| for
+    Abs(r), and names as symbols (θ̇ for theta').
+
+    >>> one_line_text("g > R*W**2") == "g > R·W²", one_line_text("k*Abs(x - 1)")
+    (True, 'k·|x - 1|')
     """
     import unicodedata
 
+    text = _bars(text)
     text = re.sub(r"\*\*(-?\d+)\b", lambda mm: mm.group(1).translate(_SUPERSCRIPTS), text)
     text = text.replace("**", "^").replace("*", "·")
     text = text.replace("sqrt(", "√(")

@@ -29,6 +29,9 @@ _SPECIAL = {
     "_": r"\_",
     "%": r"\%",
     "~": r"\~{}",
+    ">": r"$>$",  # text mode's > < | are other glyphs (¿ ¡ —) in TeX's standard font encoding
+    "<": r"$<$",
+    "|": r"$|$",
 }
 _UNICODE = {
     "θ": r"$\theta$",
@@ -47,12 +50,15 @@ _UNICODE = {
     "ᵀ": r"$^{T}$",
     "⁻": r"$^{-}$",
     "¹": r"$^{1}$",
+    **{c: f"$^{{{d}}}$" for c, d in zip("⁰³⁴⁵⁶⁷⁸⁹", "03456789")},  # Ω⁴ of a condition
     "½": r"$\tfrac{1}{2}$",
     "₀": r"$_{0}$",
     "−": "-",
     "→": r"$\to$",
     "·": r"$\cdot$",
     "≤": r"$\le$",
+    "≥": r"$\ge$",
+    "≠": r"$\neq$",
     "ẋ": r"$\dot{x}$",
     "–": "--",
     "—": "---",
@@ -126,7 +132,7 @@ def _bracket(text: str, start: int) -> tuple[str, int]:
 
 def math_text(text: str) -> str:
     """Escape a caption, typesetting its symbols as math: θ̇ → $\\dot{\\theta}$, V_eff → $V_{\\mathrm{eff}}$."""
-    text = unicodedata.normalize("NFD", text)
+    text = unicodedata.normalize("NFD", text).replace("=\u0338", "≠")  # NFD writes ≠ as = and a stroke
     out: list[str] = []
     i = 0
     while i < len(text):
@@ -384,7 +390,7 @@ def render_latex(doc: d.Document, options: RenderOptions) -> str:
                 f"{tx.latex(f.lhs)} = {tx.latex(f.rhs)}" + tx.beside(block.number_of(i), r" \approx ")
                 for i, f in enumerate(block.formulas)
             )
-            words = f" ({escape(block.words)})" if block.words else ""
+            words = f" ({math_text(block.words)})" if block.words else ""  # a condition's symbols as math
             lines += [rf"\par\noindent {label}: ${values}${words}.", ""]
         elif isinstance(block, d.Table):
             lines += _table(block) + [""]

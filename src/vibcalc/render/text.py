@@ -114,8 +114,8 @@ _STR_PRINTERS: dict[bool, Any] = {}
 
 
 def _str_printer(ascii: bool) -> Any:
-    """sympy's vector string printer (x' for d/dt) that writes a field's derivative in space as a person
-    does: ``∂⁴w/∂x⁴``, ``∂²w/∂x∂t``, ``∂(EA(x)·∂u/∂x)/∂x`` (``ascii``: ``d^4w/dx^4``), not
+    """sympy's vector string printer (x' for d/dt) that writes an absolute value as |r| and a field's derivative
+    in space as a person does: ``∂⁴w/∂x⁴``, ``∂²w/∂x∂t``, ``∂(EA(x)·∂u/∂x)/∂x`` (``ascii``: ``d^4w/dx^4``), not
     ``Derivative(w(x, t), (x, 4))``."""
     if ascii in _STR_PRINTERS:
         return _STR_PRINTERS[ascii]
@@ -125,6 +125,9 @@ def _str_printer(ascii: bool) -> Any:
     class Printer(base):  # type: ignore[misc, valid-type]
         def _as_ordered_terms(self, expr, order=None):
             return ordered_terms(expr) if (order or self.order) is None else super()._as_ordered_terms(expr, order)
+
+        def _print_Abs(self, e):  # |r|, as LaTeX and HTML write it (--ascii too: | is ASCII), not Abs(r)
+            return f"|{self._print(e.args[0])}|"
 
         def _print_Derivative(self, e):
             field = e.expr
@@ -194,7 +197,8 @@ _LATEX_PRINTER: list = []
 
 
 def _latex_printer() -> Any:
-    r"""sympy's vector LaTeX printer, with two changes: a name of several letters that sympy does not read
+    r"""sympy's vector LaTeX printer, with three changes: a condition's "and" ("or") in words, not ∧ (∨); a name
+    of several letters that sympy does not read
     (``kGA``, ``rhoA``, ``knl``; not ``theta``, ``x_1``, ``xdot``) is one italic word, ``\mathit{kGA}``,
     not the product of juxtaposed letters, and a product holding one is written with ``\cdot``; and the
     dots of a time derivative of a field ``w(x, t)`` go over its name, ``\ddot{w}{\left(x,t \right)}``
@@ -226,6 +230,16 @@ def _latex_printer() -> Any:
                 return super()._print_Mul(expr)
             finally:
                 self._settings["mul_symbol_latex"] = separator
+
+        def _print_And(self, expr):
+            return self._joined(expr, r" \text{ and } ")
+
+        def _print_Or(self, expr):
+            return self._joined(expr, r" \text{ or } ")
+
+        def _joined(self, expr, word):  # a condition in words, as the text formats write it (not ∧, ∨)
+            nested = [a for a in expr.args if isinstance(a, (sp.And, sp.Or)) and type(a) is not type(expr)]
+            return word.join(rf"\left({self._print(a)}\right)" if a in nested else self._print(a) for a in expr.args)
 
         def _print_Derivative(self, der_expr):
             field = der_expr.expr
@@ -280,26 +294,33 @@ _PRETTY_PRINTER: list = []
 
 
 def _pretty_printer() -> type:
-    """sympy's vector pretty printer, with the rate of a name of several letters in primes, ``zs'``, as
-    :func:`~vibcalc.steps.dotted` writes it (sympy puts the dot over its last letter: ``zṡ``)."""
+    """sympy's vector pretty printer, with a name as :func:`~vibcalc.steps.symbol_text` writes it (δ_θ) and a rate
+    as :func:`~vibcalc.steps.dotted` does: the dot over the letter, before a subscript (ẋ₁, δ̇_θ; sympy puts it
+    over the middle character, x₁̇), and a name of several letters in primes, ``zs'`` (not ``zṡ``)."""
     if _PRETTY_PRINTER:
         return _PRETTY_PRINTER[0]
     from sympy.printing.pretty.stringpict import prettyForm
 
-    from vibcalc.steps import dotted, several_letters
+    from vibcalc.steps import dotted, several_letters, symbol_text
 
     time = sp.Symbol("t")
 
     class Printer(_vector_printing().VectorPrettyPrinter):  # type: ignore[misc, name-defined]
+        def _print_Symbol(self, e, bold_name=False):
+            return super()._print_Symbol(e, bold_name) if bold_name else prettyForm(symbol_text(e.name))
+
         def _print_Derivative(self, deriv):
             rate = deriv.expr
             if (
                 isinstance(rate, sp.core.function.AppliedUndef)
                 and rate.args == (time,)
                 and all(v == time for v in deriv.variables)
-                and several_letters(rate.func.__name__)
+                and (
+                    several_letters(name := rate.func.__name__)
+                    or (len(deriv.variables) <= 2 and len(symbol_text(name)) > 1)  # ẋ₁, δ̇_θ; sympy: x₁̇
+                )
             ):
-                return prettyForm(dotted(rate.func.__name__, len(deriv.variables)))
+                return prettyForm(dotted(name, len(deriv.variables)))
             return super()._print_Derivative(deriv)
 
     _PRETTY_PRINTER.append(Printer)

@@ -95,11 +95,40 @@ def equilibrium_steps(
 
 
 def condition_words(expr: Any) -> str:
-    """A short condition as a sentence writes it (g·m > k·l₀, g > R·W²), on one line."""
+    """A condition as a sentence writes it, on one line: a relation with its sign between its sides
+    (g·m > k·l₀, Ω²·m ≠ k; not sympy's ``Ne(Ω²·m, k)``), several joined by "and" ("or"), a negation as "not".
+
+    >>> k, m, W, a = sp.symbols("k m Omega a", positive=True)
+    >>> condition_words(sp.And(sp.Ne(m * W**2, k), a > 1, evaluate=False))
+    'a > 1 and Ω²·m ≠ k'
+    """
+    if isinstance(expr, (sp.And, sp.Or)):
+        word = " and " if isinstance(expr, sp.And) else " or "
+        return word.join(_bracketed(condition_words(arg), arg, type(expr)) for arg in expr.args)
+    if isinstance(expr, sp.Not):
+        return f"not ({condition_words(expr.args[0])})"
+    if isinstance(expr, sp.Rel) and expr.rel_op in _RELATION_SIGNS:
+        return f"{_one_line(expr.lhs)} {_RELATION_SIGNS[expr.rel_op]} {_one_line(expr.rhs)}"
+    return _one_line(expr)
+
+
+_RELATION_SIGNS = {">": ">", "<": "<", ">=": "≥", "<=": "≤", "!=": "≠", "==": "="}
+
+
+def _bracketed(text: str, arg: Any, joined: type) -> str:
+    """An And inside an Or (an Or inside an And) in brackets, so that the words keep the tree."""
+    return f"({text})" if isinstance(arg, (sp.And, sp.Or)) and not isinstance(arg, joined) else text
+
+
+def _one_line(expr: Any) -> str:
+    """A side of a relation as the sentence writes it (g·m, R·W², |x|): sympy's pretty form where it is one line,
+    else its string form with superscripts and symbols."""
     from vibcalc.steps import one_line_text
 
     text = sp.pretty(expr, use_unicode=True)
-    return text.replace("⋅", "·") if "\n" not in text else one_line_text(sp.sstr(expr))
+    if "\n" in text:
+        return one_line_text(sp.sstr(expr))
+    return text.replace("⋅", "·").replace("│", "|")
 
 
 def steady_steps(steady: SteadyMotion, tidy_with: Callable[[Any], Any]) -> list[Step]:
