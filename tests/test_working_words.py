@@ -160,3 +160,28 @@ def test_names_with_a_greek_subscript_read_as_the_letter():
     assert symbol_text("k_theta") == "k_θ" and symbol_text("delta_alpha") == "δ_α"
     # the names Unicode has subscripts for stay as sympy writes them
     assert symbol_text("delta_r") == "δᵣ" and symbol_text("omega_1") == "ω₁" and symbol_text("theta1") == "θ₁"
+
+
+def test_the_characteristic_equation_is_written_with_the_shown_K(runner, tmp_path):
+    """The Cartesian spring pendulum, every value a symbol: by hand, at an equilibrium (0, y₀) the spring's length
+    is r₀ = |y₀|, K = diag(k(1 − L/r₀), k), M = diag(m, m), so det(K − ω²M) = (k(1 − L/r₀) − mω²)(k − mω²). The
+    working writes its second factor k − m·ω², as its K shows K₂₂ = k, not the Hessian's three terms."""
+    text = (PROBLEMS_DIR / "cartesian-spring-pendulum.txt").read_text(encoding="utf-8")
+    text = text.replace("parameters: m = 1, k = 100, L = 1, g = 9.81", "parameters: m, k, L, g")
+    plain = _run(runner, tmp_path, text, "derive", "--show-steps", "--format", "plain")
+    lines = plain.splitlines()
+    equation = lines[lines.index(next(x for x in lines if x.startswith("# Characteristic equation"))) + 1]
+    assert "(k - m·ω²)" in equation and ")²" not in equation
+    doc = json.loads(_run(runner, tmp_path, text, "derive", "--show-steps", "--json"))
+    step = next(s for s in doc["steps"] if s["title"] == "Characteristic equation")["formula"]
+    lhs = read_back(step["expr"], doc["symbols"]).lhs
+    names = {x.name: x for x in lhs.free_symbols}
+    y0 = read_back(doc["equilibrium"]["values"]["y"]["expr"], doc["symbols"])
+    y0 = y0.xreplace({x: names[x.name] for x in y0.free_symbols if x.name in names})
+    m, k, L, w = (names[n] for n in ("m", "k", "L", "omega"))
+    r0 = sp.Abs(y0)
+    hand = (k * (1 - L / r0) - m * w**2) * (k - m * w**2)
+    rng = random.Random(11)
+    for _ in range(10):
+        point = {s: rng.uniform(0.2, 3.0) for s in lhs.free_symbols | y0.free_symbols}
+        assert float(lhs.xreplace(point)) == pytest.approx(float(hand.xreplace(point)), rel=1e-9, abs=1e-9)

@@ -36,8 +36,8 @@ def characteristic_steps(closed: ClosedForms, values: dict | None = None) -> lis
             explanation += f": stable if {condition_words(closed.condition)}, unstable otherwise"
     if closed.diagonal:
         explanation += "; M and K are diagonal, so the coordinates are already modal"
-    formula: Any = closed.characteristic
     omega = [x for x in closed.characteristic.free_symbols if x.name == "omega"]
+    formula: Any = shown_characteristic(closed.characteristic, omega[0]) if omega else closed.characteristic
     numbers = with_values(closed.characteristic.lhs, values or {}, omega)
     if numbers is not None and omega and numbers.free_symbols == set(omega):
         from vibcalc.working.damping import in_powers
@@ -45,6 +45,40 @@ def characteristic_steps(closed: ClosedForms, values: dict | None = None) -> lis
         formula = [closed.characteristic, sp.Eq(in_powers(sp.expand(numbers), omega[0]), 0, evaluate=False)]
     title = "Characteristic equation in ω²" if closed.gyroscopic else "Characteristic equation"
     return [Step(title, formula, explanation, "modes")]
+
+
+def shown_characteristic(characteristic: sp.Eq, omega: sp.Symbol) -> sp.Eq:
+    """det(K − ω²M) = 0 with each factor's coefficient of each power of ω in the working's shortest form
+    (:func:`~vibcalc.working.shown.shown_form`, as the matrices M and K above it are shown): a factor reads
+    k − m·ω², not the Hessian's three terms of k. Equal to it.
+
+    >>> k, m, l = sp.symbols("k m l", positive=True); w = sp.Symbol("omega", positive=True)
+    >>> print(shown_characteristic(sp.Eq(k * (l + k) / (l + k) - m * w**2, 0, evaluate=False), w).lhs)
+    k - m*omega**2
+    """
+    from vibcalc.steps import ordered_sum
+    from vibcalc.working.shown import shown_form
+
+    def shown(factor: Any, alone: bool = False) -> Any:
+        if factor.is_Pow and factor.exp.is_Integer:
+            return sp.Pow(shown(factor.base), factor.exp, evaluate=False)
+        if not factor.is_Add or not factor.has(omega):
+            return factor
+        powers: dict = {}
+        for term in factor.args:
+            coefficient, power = term.as_coeff_exponent(omega)
+            powers.setdefault(power, []).append(coefficient)
+        if not all(p.is_Integer for p in powers):
+            return factor
+        terms = [shown_form(sp.Add(*powers[p])) * omega**p for p in sorted(powers)]
+        # alone, in rising powers (K's part first: l·(g·m + k·l) − l²·m·ω²); a factor of a product is an Add,
+        # which its printer brackets
+        return ordered_sum([t for t in terms if t != 0]) if alone else sp.Add(*terms)
+
+    lhs = characteristic.lhs
+    if not lhs.is_Mul:
+        return sp.Eq(shown(lhs, alone=True), 0, evaluate=False)
+    return sp.Eq(sp.Mul(*[shown(f) for f in lhs.args], evaluate=False), 0, evaluate=False)
 
 
 def frequency_steps(modes: Iterable[Mode]) -> list[Step]:
