@@ -59,3 +59,34 @@ def test_motion_commands_refuse_at_the_last_constraint(args, fixed, runner):
     assert f"{fixed}:8:1: error: nothing to {args[0]}" in result.stderr
     assert "lines 7 and 8 leave no degree of freedom" in result.stderr
     assert "Traceback" not in result.stderr
+
+
+# every coordinate fixed by a constraint of its own, by hand x = 0 and y = 1: no generalized coordinate is left
+EXPLICIT = """title: a mass held at a point
+coordinates: x, y
+parameters: m = 1, k = 10, g = 9.81
+mass m at (x, y)
+spring k stretch x
+gravity g
+constraint x = 0
+constraint y = 1
+"""
+
+
+@pytest.mark.parametrize(
+    "args", [["freq"], ["modes"], ["derive"], ["derive", "--show-steps"], ["modes", "--show-steps"]]
+)
+def test_a_system_that_cannot_move_says_so_in_place_of_an_empty_equilibrium(args, runner, tmp_path):
+    path = tmp_path / "held.txt"
+    path.write_text(EXPLICIT, encoding="utf-8")
+    table = runner.invoke(app, [*args, str(path), "--format", "table"])
+    assert table.exit_code == 0, table.output
+    words = " ".join(table.stdout.split())  # the table's lines wrap at the terminal's width
+    assert "x = 0" in words and "y = 1" in words and "no motion to analyse" in words
+    assert "(stable)" not in words and "natural frequencies" not in words
+    assert "Lagrange's equations" not in words and "Equilibria" not in words
+    plain = runner.invoke(app, [*args, str(path), "--format", "plain"]).stdout
+    assert "x=0 y=1" in plain or "x = 0" in plain
+    assert "# equilibrium" not in plain and "# mode kind" not in plain
+    tex = runner.invoke(app, [*args, str(path), "--format", "latex"]).stdout
+    assert "no motion to analyse" in " ".join(tex.split())

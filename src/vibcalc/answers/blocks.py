@@ -167,6 +167,20 @@ def equilibria(statics, values: dict | None = None) -> list[Statement]:
     return out
 
 
+def no_motion(reduced) -> list[Statement]:
+    """Where the constraints fix every coordinate (a :class:`~vibcalc.answers.parts.Reduced` with no generalized
+    coordinate left): their values and that there is no motion to analyse, in place of an empty equilibrium and
+    modes table; nothing otherwise."""
+    import sympy as sp
+
+    from vibcalc.working.model import NO_MOTION
+
+    if reduced.generalized or not reduced.eliminated:
+        return []
+    fixed = tuple(sp.Eq(sp.Symbol(name), value, evaluate=False) for name, value in reduced.eliminated)
+    return [Statement("no-motion", "no motion", fixed, NO_MOTION)]
+
+
 def kind_text(mode) -> str:
     """'oscillatory', or 'unstable (grows as e^(3.13·t))' with the growth rate."""
     if mode.kind == "unstable" and mode.growth_rate is not None:

@@ -44,7 +44,7 @@ class Derivation(Answer):
         from vibcalc.document import Equations
 
         if self.steps is None:
-            return [Equations("Equations of motion", tuple(self.equations))]
+            return b.no_motion(self.reduced) or [Equations("Equations of motion", tuple(self.equations))]
         out: list = b.step_blocks(self.steps)
         if self.modes:
             table = b.modes_table(self.modes, unit)

@@ -44,6 +44,8 @@ class Frequencies(Answer):
 
     def blocks(self, unit: str) -> list:
         working = b.step_blocks(self.steps) if self.steps is not None else []
+        if fixed := b.no_motion(self.reduced):  # the constraints fix every coordinate: no equilibrium, no mode
+            return [*working, *fixed, *self.more_blocks()]
         return [
             *working,
             *b.equilibria(self.findings.statics, self.problem.values),

@@ -37,7 +37,15 @@ from vibcalc.working.linearization import (
     linearization_steps,
     tangent_steps,
 )
-from vibcalc.working.model import constraint_name, constraint_steps, element_steps, energies_by_element, energy_steps
+from vibcalc.working.model import (
+    constraint_name,
+    constraint_steps,
+    element_steps,
+    energies_by_element,
+    energy_steps,
+    no_motion,
+    no_motion_steps,
+)
 from vibcalc.working.modes import characteristic_steps, frequency_steps
 from vibcalc.working.nonholonomic import (
     constrained_linear_steps,
@@ -176,13 +184,16 @@ def working(mech: Mechanics, analysis: Analysis | None = None, stages: Iterable[
     """
     wanted = set(stages)
     steps: list[Step] = []
+    fixed = no_motion(mech.reduction)
     for stage, build in ORDER:
-        if stage not in wanted:
+        if stage not in wanted or (fixed and stage not in ("constraints", "energies")):
             continue
         try:
             steps.extend(build(mech, analysis))
         except VibcalcError:
             break
+    if fixed and wanted - {"constraints", "energies"}:
+        steps += no_motion_steps(mech.reduction)  # the equations, statics and modes of nothing: said once
     return steps
 
 

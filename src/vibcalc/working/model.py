@@ -72,6 +72,23 @@ def constraint_steps(problem: m.Problem, reduction: Reduction) -> list[Step]:
     return steps
 
 
+def no_motion(reduction: Reduction) -> bool:
+    """Whether the constraints fix every coordinate: no generalized coordinate is left, nothing can move."""
+    return not reduction.generalized and bool(reduction.eliminated)
+
+
+NO_MOTION = (
+    "the constraints fix every coordinate: 0 degrees of freedom, so there is no motion to analyse: no equation "
+    "of motion, no equilibrium to classify, no natural frequency or mode"
+)
+
+
+def no_motion_steps(reduction: Reduction) -> list[Step]:
+    """Where the constraints fix every coordinate: their values, and that nothing is left to analyse."""
+    fixed = [sp.Eq(sp.Symbol(q.func.__name__), value, evaluate=False) for q, value in reduction.eliminated.items()]
+    return [Step("No motion", fixed, NO_MOTION, "constraints")]
+
+
 def _circle(g, coordinates) -> tuple | None:
     """(x, y, a, b, R) when g = (x − a)² + (y − b)² − R² in two coordinates x, y, else None."""
     from vibcalc.mechanics import applied_functions
