@@ -197,6 +197,19 @@ def test_refusals_point_at_the_line_they_are_about():
         assert at in text.splitlines()[caught.value.span.line - 1], words
 
 
+def test_a_forced_damped_file_points_at_the_force_not_the_damper():
+    """Damped and forced: the time refusal comes first, so its caret is on the force (the statement that
+    brings t in), not on the damper before it, whose x' is a rate, not time."""
+    text = (
+        "coordinates: x\nparameters: m = 2, k = 8, k3 = 3, c = 0.4, F0 = 1, w = 1.5\nmass m at x\n"
+        "potential k*x^2/2 + k3*x^4/4\ndamper c rate x'\nforce F0*cos(w*t) on x\n"
+    )
+    with pytest.raises(PhysicsError, match="depends on time") as caught:
+        _answer(text)
+    assert (caught.value.span.line, caught.value.span.col) == (6, 1)
+    assert text.splitlines()[5] == "force F0*cos(w*t) on x"
+
+
 def test_amplitude_option_names_the_coordinate():
     assert _answer(PENDULUM, amplitude="theta=1").points[0].amplitude == 1.0
     assert _answer(PENDULUM, amplitude={"theta": -1.0}).points[0].amplitude == -1.0

@@ -166,11 +166,19 @@ def _nonzero(r: sp.Matrix, t: sp.Symbol, values: dict, scale: sp.Matrix) -> bool
 
 
 def has_explicit_time(expr: Any, t: sp.Symbol) -> bool:
-    """Whether ``expr`` contains t other than through the coordinates q(t)."""
+    """Whether ``expr`` contains t other than through the coordinates q(t) and their rates q'(t) (a damper's
+    ``x'`` is not time).
+
+    >>> t = sp.Symbol("t"); x = sp.Function("x")(t)
+    >>> has_explicit_time(x.diff(t), t), has_explicit_time(x * sp.cos(t), t)
+    (False, True)
+    """
     if not hasattr(expr, "has") or not expr.has(t):
         return False
+    rates = {d: sp.Dummy() for d in expr.atoms(sp.Derivative)}
+    expr = expr.xreplace(rates) if rates else expr
     moving = {f: sp.Dummy() for f in expr.atoms(sp.core.function.AppliedUndef)}
-    return expr.subs(moving).has(t) if moving else True
+    return expr.xreplace(moving).has(t) if moving else expr.has(t)
 
 
 def time_line(problem: m.Problem, t: sp.Symbol) -> Any:

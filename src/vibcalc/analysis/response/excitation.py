@@ -98,7 +98,7 @@ def excitation(analysis: Analysis) -> Excitation:
     force = -r
     rates = _rates(force, t) if force.has(t) else set()
     moving = support_points(problem, t)
-    lines = tuple(e.text for e in problem.elements if any(_timed(v, t) for v in _element_values(e))) + tuple(
+    lines = tuple(e.text for e in problem.elements if any(has_explicit_time(v, t) for v in _element_values(e))) + tuple(
         f"point {p.name}" for p, _ in moving
     )
     if not rates:
@@ -213,14 +213,6 @@ def as_sympy(value: Any) -> Any:
     if isinstance(value, sp.Basic):
         return value
     return sp.Integer(value) if isinstance(value, int) else sp.Float(value)
-
-
-def _timed(expr: Any, t: sp.Symbol) -> bool:
-    """Whether ``expr`` contains t other than through the coordinates and their rates."""
-    if not hasattr(expr, "has") or not expr.has(t):
-        return False
-    rates = {d: sp.Dummy() for d in expr.atoms(sp.Derivative)}
-    return has_explicit_time(expr.xreplace(rates), t)
 
 
 def _force_types() -> tuple:
