@@ -298,6 +298,41 @@ CASES = [
         "  hint: values are in SI units; no physical value is this large",
         id="huge-number-in-place",
     ),
+    pytest.param(
+        "parameters: rhoA = 10, L = 3\nbeam b length L EI=2000 N*m^2 rhoA=rhoA ends pinned pinned",
+        "p.txt:2:26: error: unexpected '*'; expected '=' [E101]\n"
+        "  2 | beam b length L EI=2000 N*m^2 rhoA=rhoA ends pinned pinned\n    |                          ^\n"
+        "  hint: units go on the values of parameters: 'parameters: EI = 2000 N*m^2', then 'EI=EI' on the beam's "
+        "line (a bare number there is in SI units)",
+        id="unit-on-a-member-line",
+    ),
+    pytest.param(
+        "parameters: T = 1, L = 3\nstring s length L T=70 N rho=0.01 ends fixed fixed",
+        "p.txt:2:26: error: unexpected 'rho'; expected '=' [E101]\n"
+        "  2 | string s length L T=70 N rho=0.01 ends fixed fixed\n    |                          ^^^\n"
+        "  hint: units go on the values of parameters: 'parameters: T = 70 N', then 'T=T' on the string's line "
+        "(a bare number there is in SI units)",
+        id="unit-name-on-a-member-line",
+    ),
+    pytest.param(
+        "parameters: EI = 2000, rhoA = 10, L = 3\nbeam b length L EI=EI rhoA=rhoA",
+        "p.txt:2:32: error: unexpected end of line; expected 'ends' or a name [E101]\n"
+        "  2 | beam b length L EI=EI rhoA=rhoA\n    |                                ^\n"
+        "  hint: a beam's line ends with the conditions at its two ends (at x = 0, then at x = L), e.g. "
+        "'... ends clamped free'; an end is one of: clamped, fixed, pinned, sliding, free",
+        id="member-without-ends",
+    ),
+    pytest.param(
+        "parameters: EI = 2000 N*m^2, rhoA = 10 kg/m, L = 3000 mm, M = 15 kg\n"
+        "beam b length L EI=EI rhoA=rhoA ends pinned pinned with mass M at 1500",
+        "p.txt:2:67: error: the mass is at 1500 m, off the member (0 to 3 m) [E204]\n"
+        "  2 | beam b length L EI=EI rhoA=rhoA ends pinned pinned with mass M at 1500\n"
+        "    |                                                                   ^^^^\n"
+        "  hint: a position is the distance from the member's first end in metres, as every value is once its unit "
+        "is converted (a length of 3000 mm is 3 m): write L/2, or give the position a unit in 'parameters:' "
+        "(a = 1500 mm)",
+        id="member-position-in-metres",
+    ),
 ]
 
 

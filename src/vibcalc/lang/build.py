@@ -118,8 +118,7 @@ class Builder(VelocityStatements, BodyStatements, ElementStatements, MemberState
             overrides.apply_about_overrides(self)
             validate.check_coordinates_used(self)
         validate.check_parameters_used(self)
-        if lumped:
-            dimensions.check(self)
+        dimensions.check(self)
         return m.Problem(
             source=self.source,
             title=self.program.title,

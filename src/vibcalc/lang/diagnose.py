@@ -218,10 +218,13 @@ def _after_value(before: str) -> bool:
     return bool(re.fullmatch(r"\s*[\d.]+(?:[eE][+-]?\d+)?\s+[A-Za-z_]\w*", tail))
 
 
+_MEMBER_KINDS = ("string", "rod", "shaft", "beam")
+
+
 def _ends_hint(before: str) -> str | None:
     """``beam b ... ends clamped`` so far: a member's ``ends`` stopped short of its two conditions."""
     words = before.split("#")[0].split()
-    if not words or words[0] not in ("string", "rod", "shaft", "beam") or "ends" not in words:
+    if not words or words[0] not in _MEMBER_KINDS or "ends" not in words:
         return None
     conditions = words[words.index("ends") + 1 :]
     if len(conditions[: conditions.index("with")] if "with" in conditions else conditions) >= 2:
@@ -234,10 +237,41 @@ def _ends_hint(before: str) -> str | None:
     )
 
 
+def _no_ends_hint(text: str) -> str | None:
+    """``beam b length L EI=EI rhoA=rhoA`` so far: a member's line without its ``ends``."""
+    words = text.split("#")[0].split()
+    if not words or words[0] not in _MEMBER_KINDS or "ends" in words:
+        return None
+    from vibcalc.model import END_CONDITIONS
+
+    return (
+        f"a {words[0]}'s line ends with the conditions at its two ends (at x = 0, then at x = L), "
+        f"e.g. '... ends clamped free'; an end is one of: " + ", ".join(END_CONDITIONS)
+    )
+
+
+def _unit_on_member_line(token, text: str) -> str | None:
+    """``beam b length L EI=2000 N*m^2 ...``: a unit on a member's line, read as the next property's name."""
+    before = text[: (token.column or 1) - 1].rstrip()
+    words = before.split()
+    if not words or words[0] not in _MEMBER_KINDS or token.type == "EQUAL" or not _after_value(before):
+        return None
+    name = re.search(r"([A-Za-z_]\w*)\s*=\s*[\d.]+(?:[eE][+-]?\d+)?\s+[A-Za-z_]\w*$", before)
+    if name is None:  # pragma: no cover - _after_value found a number and a name after the last '='
+        return None
+    written = re.compile(r"([A-Za-z_]\w*)\s*=\s*(\S+)\s+(\S+)").match(text, name.start())
+    assert written is not None  # the text before the token already matched
+    prop, value, unit = written.groups()
+    return (
+        f"units go on the values of parameters: 'parameters: {prop} = {value} {unit}', then '{prop}={prop}' on "
+        f"the {words[0]}'s line (a bare number there is in SI units)"
+    )
+
+
 def _property_after_ends(token, text: str) -> str | None:
     """``beam b ... ends pinned pinned zeta=0.02``: a member's property (``name=value``) after its ends."""
     words = text[: (token.column or 1) - 1].split("#")[0].split()
-    if not words or words[0] not in ("string", "rod", "shaft", "beam") or "ends" not in words:
+    if not words or words[0] not in _MEMBER_KINDS or "ends" not in words:
         return None
     after = text[(token.column or 1) - 1 :]
     name = re.match(r"([A-Za-z_]\w*)\s*=", after) if token.type == "NAME" else None
@@ -253,7 +287,12 @@ def _property_after_ends(token, text: str) -> str | None:
 
 def _form_hint(text: str) -> str | None:
     """At the end of a line: an unclosed bracket, else how the statement is written."""
-    return _unclosed_bracket(text) or _ends_hint(text) or STATEMENT_FORMS.get(text.split()[0] if text.split() else "")
+    return (
+        _unclosed_bracket(text)
+        or _ends_hint(text)
+        or _no_ends_hint(text)
+        or STATEMENT_FORMS.get(text.split()[0] if text.split() else "")
+    )
 
 
 def _token_hint(token, expected: set[str], text: str) -> str | None:
@@ -267,6 +306,8 @@ def _token_hint(token, expected: set[str], text: str) -> str | None:
             "units go on the values of parameters: 'parameters: m = 2 kg', then write the name here "
             "(a bare number in a statement is in SI units)"
         )
+    if _unit_on_member_line(token, text):
+        return _unit_on_member_line(token, text)
     if keyword in ("parameters:", "parameters", "about") and token.type == "EQUAL" and _after_value(before):
         # 'm = 1 k = 1': k was read as a unit of 1 until its '='
         item = before[len(keyword) : -len(last_word)].rsplit(",", 1)[-1].lstrip(" :").strip()

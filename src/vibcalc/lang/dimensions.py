@@ -12,6 +12,10 @@ arguments of sin, cos, exp... dimensionless. A mismatch is an error at its
 statement (E208); names that have no unit make the check partial (a warning,
 W205). A file without any unit is not checked.
 
+A continuous member's properties are checked the same way (:data:`MEMBER_UNITS`: a beam's EI in N·m², its ρA
+in kg/m...), as are its length, what it carries and where (lengths), and a point of it named in a lumped
+element, ``b(a)``: a displacement (a shaft's: an angle) at the length a.
+
 Angles are dimensionless, as in SI (rad·m is m); they are kept apart only to
 say "an angle" in messages. A bare number added to a quantity (``x - 0.3``) is
 a number in that quantity's SI unit, so it agrees with anything.
@@ -27,12 +31,31 @@ from sympy.core.function import AppliedUndef
 
 from vibcalc import model as m
 from vibcalc.errors import ProblemWarning, codes
+from vibcalc.lang import nodes as syn
+from vibcalc.lang.members import MEANING, POSITION
 from vibcalc.model import ANGLE, DURATION, ENERGY, LENGTH, MASS, NONE, POWER, Dimension
 
 if TYPE_CHECKING:  # pragma: no cover
     from vibcalc.lang.draft import Draft
 
 _NUMBER = "number"  # a bare number: dimensionless in a product, any dimension in a sum
+FORCE = ENERGY / LENGTH
+MEMBER_UNITS: dict[str, tuple[Dimension, str]] = {
+    "T": (FORCE, "N"),
+    "rho": (MASS / LENGTH, "kg/m"),
+    "EA": (FORCE, "N"),
+    "rhoA": (MASS / LENGTH, "kg/m"),
+    "GJ": (FORCE * LENGTH**2, "N*m^2/rad"),
+    "rhoJ": (MASS * LENGTH, "kg*m"),
+    "EI": (FORCE * LENGTH**2, "N*m^2"),
+    "kGA": (FORCE, "N"),
+    "rhoI": (MASS * LENGTH, "kg*m"),
+    "zeta": (NONE, "1 (dimensionless)"),
+    "alpha": (DURATION**-1, "1/s"),
+    "beta": (DURATION, "s"),
+}
+"""The dimension of each property of a continuous member, and its SI unit as people write it."""
+_TWISTED = ("shaft",)  # a shaft's displacement is its twist, an angle: its springs are torsional
 _DIMENSIONLESS_ARGUMENT = (sp.sin, sp.cos, sp.tan, sp.sinh, sp.cosh, sp.tanh, sp.exp, sp.log)
 _TRIG = (sp.sin, sp.cos, sp.tan)
 _ANGLE_VALUED = (sp.asin, sp.acos, sp.atan)
@@ -258,6 +281,8 @@ def check(builder: Draft) -> None:
         if quantity is not None:
             dims.of[c.symbol] = quantity.dimension
     dims.unknown_parameters.clear()
+    if builder.members:
+        _check_members(builder, dims)
 
     elements = builder.elements
     # the strongest evidence first: angles, then positions, then what each statement needs
@@ -280,6 +305,9 @@ def check(builder: Draft) -> None:
         _run(builder, constraint, lambda c=constraint: dims._sum(c.lhs - c.rhs, (c.lhs, c.rhs)), dims)
 
     used = set()
+    for member in builder.members:
+        for value in (member.length, *_member_values(member)):
+            used |= value.free_symbols
     for element in elements:
         for value in vars(element).values():
             if isinstance(value, sp.Basic):
@@ -413,3 +441,104 @@ def _check_element(builder: Draft, dims: Dimensions, element, solve: bool) -> No
             _require(dims, element.moment, ENERGY, f"the moment {_show(element.moment)}", solve, ", not a moment (N*m)")
 
     _run(builder, element, body, dims)
+
+
+# ------------------------------------------------------------------ continuous members
+
+
+def _member_values(member: m.Member) -> list:
+    """Every expression of a member: its properties, then what it carries, where, and a force's frequency."""
+    out = [value for _, value in (*member.properties, *member.shear, *member.damping)]
+    for attachment in member.attachments:
+        out += [attachment.value, attachment.position]
+        if attachment.frequency is not None:
+            out.append(attachment.frequency)
+    return out
+
+
+def _statement_of(builder: Draft, member: m.Member) -> syn.Member | None:
+    return next(
+        (st for st in builder.program.statements if isinstance(st, syn.Member) and st.span == member.span), None
+    )
+
+
+def _carried_units(kind: str, what: str) -> tuple[Dimension, str]:
+    """The dimension and SI unit of the value of what a ``kind`` of member carries (``with mass M at L``)."""
+    twisted = kind in _TWISTED
+    return {
+        "mass": (MASS, "kg"),
+        "disc": (MASS * LENGTH**2, "kg*m^2"),
+        "spring": (ENERGY, "N*m/rad") if twisted else (FORCE / LENGTH, "N/m"),
+        "force": (FORCE, "N"),
+        "torque": (ENERGY, "N*m"),
+    }[what]
+
+
+def _check_members(builder: Draft, dims: Dimensions) -> None:
+    """Each member's properties, length, carried values and positions, in the units of :data:`MEMBER_UNITS`
+    (E208 at the value); then the member points ``b(a)`` of lumped elements (a at a length) get their
+    dimension, a displacement (a shaft's twist: an angle), for the lumped statements' check."""
+    if not any(p.symbol == POSITION for p in builder.parameters):  # a parameter x of the file's own is not it
+        dims.of[POSITION] = LENGTH  # x along a tapered member
+        dims.names[POSITION] = "x"
+    for member in builder.members:
+        st = _statement_of(builder, member)
+        if st is None:  # pragma: no cover - every member comes from a statement
+            continue
+
+        def require(value, target: Dimension, unit: str, what: str, span, member: m.Member = member) -> None:
+            _member_require(builder, dims, member, value, target, unit, what, span)
+
+        written = {binding.name: binding.value.span for binding in st.properties if binding.value is not None}
+        for name, value in (*member.properties, *member.shear, *member.damping):
+            require(value, *MEMBER_UNITS[name], MEANING[name], written[name])
+        require(member.length, LENGTH, "m", "its length", st.length.span)
+        for attachment, node in zip(member.attachments, st.carries, strict=True):
+            what = attachment.kind
+            require(attachment.value, *_carried_units(member.kind, what), f"the {what}'s value", node.value.span)
+            if attachment.frequency is not None:
+                frequency = f"the frequency {attachment.frequency} of the {what}"
+                require(attachment.frequency, DURATION**-1, "rad/s", frequency, node.value.span)
+            require(attachment.position, LENGTH, "m", f"the position of the {what}", node.at.span)
+    for point in builder.member_points:
+        member = next(mb for mb in builder.members if mb.name == point.member)
+        on = f"the position on the {member.kind} '{member.name}'"
+        _member_require(builder, dims, member, point.position, LENGTH, "m", on, point.span)
+        dims.names[point.symbol] = str(point.symbol.func)
+        dims.of[point.symbol] = ANGLE if member.kind in _TWISTED else LENGTH
+
+
+def _member_require(
+    builder: Draft, dims: Dimensions, member: m.Member, value, target: Dimension, unit: str, what: str, span
+) -> None:
+    """``value`` of ``member`` must be of ``target`` (``unit`` in SI), or E208 at ``span`` with the units of
+    its kind of member, and the value that came from ``--set`` when one did."""
+    try:
+        d = dims.dim(value)
+    except Mismatch as exc:
+        raise builder.error(f"{what}: {exc.message}", span, code=codes.DIMENSIONS) from None
+    if d in (None, _NUMBER) or d.same(target):
+        return
+    names = sorted(dims.names.get(s, str(s)) for s in value.free_symbols)
+    found = f"{_show(value)} is {d.describe()}"
+    hint = _member_hint(member.kind)
+    set_here = [n for n in names if n in builder.overrides]
+    if set_here:
+        hint = ", ".join(f"{n} = {builder.overrides[n]} comes from --set" for n in set_here) + "; " + hint
+    raise builder.error(
+        f"the {member.kind} '{member.name}': {what} must be in {unit}, and {found}",
+        span,
+        hint=hint,
+        code=codes.DIMENSIONS,
+    )
+
+
+def _member_hint(kind: str) -> str:
+    """What a ``kind`` of member's values are in: 'a beam's EI is in N*m^2, rhoA in kg/m, ...'."""
+    names = [*m.MEMBER_PROPERTIES[kind], *(m.TIMOSHENKO if kind == "beam" else ())]
+    said = ", ".join(f"{name} in {MEMBER_UNITS[name][1]}" for name in names)
+    carried = ", ".join(f"a {what} in {_carried_units(kind, what)[1]}" for what in m.ATTACHMENTS[kind])
+    return (
+        f"a {kind}'s {said}; it carries {carried}; its length and positions are in m; "
+        f"write these units in 'parameters:' (e.g. {names[1]} = 3.9 {MEMBER_UNITS[names[1]][1]})"
+    )

@@ -14,7 +14,7 @@ from vibcalc.lang.evaluate import TIME
 POSITION = sp.Symbol("x", real=True)
 """The position along a member, from its first end, in a tapered member's properties (``EI=EI0*(1-x/L)``)."""
 
-_MEANING = {
+MEANING = {
     "T": "the tension of a string",
     "rho": "the mass per length of a string",
     "EA": "the axial stiffness EA of a rod",
@@ -28,6 +28,14 @@ _MEANING = {
     "alpha": "Rayleigh's mass factor α (C = αM + βK)",
     "beta": "Rayleigh's stiffness factor β (C = αM + βK)",
 }
+"""What each property of a member is, in words, for messages (its unit:
+:data:`vibcalc.lang.dimensions.MEMBER_UNITS`)."""
+
+
+_POSITION_HINT = (
+    "a position is the distance from the member's first end in metres, as every value is once its unit is "
+    "converted (a length of 3000 mm is 3 m): write L/2, or give the position a unit in 'parameters:' (a = 1500 mm)"
+)
 
 
 class MemberStatements(Draft):
@@ -52,7 +60,7 @@ class MemberStatements(Draft):
         missing = [p for p in wanted if p not in given]
         if missing:
             raise self.error(
-                f"the {kind} '{name}' has no {missing[0]} ({_MEANING[missing[0]]})",
+                f"the {kind} '{name}' has no {missing[0]} ({MEANING[missing[0]]})",
                 st.span,
                 hint=f"write it on the line: {missing[0]}=...",
                 code=codes.INCOMPLETE,
@@ -98,7 +106,7 @@ class MemberStatements(Draft):
         if len(have) == 1:
             other = next(p for p in m.TIMOSHENKO if p not in given)
             raise self.error(
-                f"the Timoshenko beam '{name}' has {have[0]} but no {other} ({_MEANING[other]})",
+                f"the Timoshenko beam '{name}' has {have[0]} but no {other} ({MEANING[other]})",
                 spans[have[0]],
                 hint="a Timoshenko beam takes both: kGA= (κ·G·A, the shear stiffness) and rhoI= (ρ·I, the rotary "
                 "inertia per length); leave both out for an Euler–Bernoulli beam",
@@ -113,7 +121,7 @@ class MemberStatements(Draft):
             if binding.name in m.MEMBER_DAMPING:
                 if binding.name in given:
                     raise self.error(f"'{binding.name}' is given twice", binding.span, code=codes.GIVEN_TWICE)
-                given[binding.name] = self._positive(binding.value, _MEANING[binding.name])
+                given[binding.name] = self._positive(binding.value, MEANING[binding.name])
                 spans[binding.name] = binding.value.span
                 continue
             if binding.name not in wanted and not (kind == "beam" and binding.name in m.TIMOSHENKO):
@@ -128,7 +136,7 @@ class MemberStatements(Draft):
                 )
             if binding.name in given:
                 raise self.error(f"'{binding.name}' is given twice", binding.span, code=codes.GIVEN_TWICE)
-            given[binding.name] = self._positive(binding.value, _MEANING.get(binding.name, binding.name))
+            given[binding.name] = self._positive(binding.value, MEANING.get(binding.name, binding.name))
             spans[binding.name] = binding.value.span
 
     def _positive(self, node, what: str) -> sp.Expr:
@@ -138,12 +146,18 @@ class MemberStatements(Draft):
         number = self.real_number(value, node, what)
         if number is not None and number <= 0:
             raise self.error(
-                f"{what} must be positive, not {number:g}",
+                f"{what} must be positive, not {number:g}{self.from_set(value)}",
                 node.span,
                 hint="a member's length, stiffness and mass per length are positive numbers",
                 code=codes.NOT_REAL,
             )
         return value
+
+    def from_set(self, value: sp.Expr) -> str:
+        """' (L = -1 from --set)' when names in ``value`` take their values from ``--set``, else ''."""
+        names = sorted(p.name for p in self.parameters if p.symbol in value.free_symbols and p.name in self.overrides)
+        given = ", ".join(f"{name} = {self.overrides[name]}" for name in names)
+        return f" ({given} from --set)" if given else ""
 
     def _attachment(self, kind: str, node: syn.Attachment, length: sp.Expr) -> m.Attachment:
         allowed = m.ATTACHMENTS[kind]
@@ -165,9 +179,9 @@ class MemberStatements(Draft):
         span_length = self.real_number(length, node.at, "the member's length")
         if at is not None and span_length is not None and not (0 <= at <= span_length):
             raise self.error(
-                f"the {what} is at {at:g}, off the member (0 to {span_length:g})",
+                f"the {what} is at {at:g} m, off the member (0 to {span_length:g} m){self.from_set(position + length)}",
                 node.at.span,
-                hint="a position is the distance from the member's first end",
+                hint=_POSITION_HINT,
                 code=codes.NOT_REAL,
             )
         return m.Attachment(what, value, position, node.kind.span, frequency, sine)
@@ -211,9 +225,10 @@ class MemberStatements(Draft):
         span_length = self.real_number(member.length, at, "the member's length")
         if number is not None and span_length is not None and not (0 <= number <= span_length):
             raise self.error(
-                f"{member.name}({number:g}) is off the {member.kind} (0 to {span_length:g})",
+                f"{member.name}({number:g}) is off the {member.kind} (0 to {span_length:g} m)"
+                f"{self.from_set(position + member.length)}",
                 at.span,
-                hint="a position is the distance from the member's first end",
+                hint=_POSITION_HINT,
                 code=codes.NOT_REAL,
             )
         for known in self.member_points:
