@@ -35,6 +35,13 @@ def test_a_linear_spring_on_an_angle_is_an_error_at_its_line():
     assert "torsion" in text  # the hint says what was meant
 
 
+def test_a_spring_in_the_wrong_unit_says_what_its_stiffness_is_in():
+    text = error("coordinates: x\nparameters: m = 2 kg, k = 800 kg\nmass m at x\nspring k stretch x\n")
+    assert "hint: k is in kg, x is a length (m); a spring's stiffness is in N/m on a stretch that is a length" in text
+    text = error(SLIDER.replace("c = 4 N*s/m", "c = 4 N") + "damper c rate x'\n")
+    assert "a damper's coefficient is in N*s/m on a rate that is a speed" in text
+
+
 def test_a_torsion_spring_on_an_angle_is_right():
     problem = load(PENDULUM + "torsion kt angle theta\n", "p.txt")
     assert not any(w.code == "W205" for w in problem.warnings)

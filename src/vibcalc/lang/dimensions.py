@@ -346,7 +346,17 @@ def _run(builder: Draft, element, fn, dims: Dimensions | None = None) -> None:
             )
         elif dims is not None:
             hint = _names_hint(dims, element)
+            expected = _EXPECTED_COEFFICIENT.get(type(element))
+            if expected is not None and getattr(element, "stretch", getattr(element, "rate", None)) is not None:
+                hint = f"{hint}; {expected}" if hint else expected
         raise builder.error(f"{element.text}: {exc.message}", element.span, hint=hint, code=codes.DIMENSIONS) from None
+
+
+_EXPECTED_COEFFICIENT = {
+    m.Spring: "a spring's stiffness is in N/m on a stretch that is a length",
+    m.Damper: "a damper's coefficient is in N*s/m on a rate that is a speed",
+}
+"""What a lumped spring's or damper's coefficient is in, said beside the names when its stretch or rate is wrong."""
 
 
 def _names_hint(dims: Dimensions, element) -> str | None:
