@@ -110,8 +110,7 @@ def _member_derivation(problem: m.Problem, show_steps: bool) -> Derivation:
     """``derive`` of a continuous member: its equation of motion (a partial differential equation);
     with ``show_steps`` the working to the frequencies (the frequency equation, its roots, the elements)."""
     from vibcalc.analysis.continuum.coupled import analyse_problem
-    from vibcalc.answers.member import member_notes
-    from vibcalc.answers.parts import Modal
+    from vibcalc.answers.member import member_modal, member_notes
     from vibcalc.working.continuum import member_steps
 
     result = analyse_problem(problem, None, convergence=show_steps)
@@ -122,7 +121,7 @@ def _member_derivation(problem: m.Problem, show_steps: bool) -> Derivation:
     reduced = Reduced((), (), 0)
     if not show_steps:
         return Derivation(summary, reduced, tuple(summary.unit_notes), equations)
-    modal = Modal(tuple(result.modes), ())
+    modal = member_modal(result)
     return Derivation(
         summary, reduced, member_notes(summary, result), equations, Findings(None, modal=modal), tuple(steps), result
     )
@@ -139,10 +138,10 @@ def _structure_derivation(problem: m.Problem, show_steps: bool) -> Derivation:
     if not show_steps:
         return Derivation(summary, reduced, tuple(summary.unit_notes), equations)
     from vibcalc.analysis.continuum.structure import analyse_structure
-    from vibcalc.answers.parts import Modal
+    from vibcalc.answers.member import member_modal
 
     result = analyse_structure(problem)
-    modal = Modal(tuple(result.modes), ())
+    modal = member_modal(result)
     steps = tuple(structure_steps(result))
     notes = tuple(summary.unit_notes)
     return Derivation(summary, reduced, notes, equations, Findings(None, modal=modal), steps, result)

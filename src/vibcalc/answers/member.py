@@ -123,6 +123,13 @@ def element_bounds(result) -> dict[int, float]:
     }
 
 
+def member_modal(result) -> Modal:
+    """The :class:`~vibcalc.answers.parts.Modal` of a member's (or several members') modes, with each
+    finite-element ω's convergence bound (:func:`element_bounds`), so that ``-q`` prints the digits it supports."""
+    errors = element_bounds(result)
+    return Modal(tuple(result.modes), (), bounds=tuple(errors.get(mode.index) for mode in result.modes))
+
+
 def supported_response(block, bounds):
     """A member's peaks, steady-state and response tables with each number rounded to the digits its error
     bound supports (:class:`~vibcalc.analysis.continuum.forced.ResponseBounds`, freq's rule); other blocks
@@ -348,7 +355,7 @@ def member_answer(problem: m.Problem, result, steps: tuple | None = None) -> Mem
         problem=summary,
         reduced=Reduced((), (), 0),
         notes=member_notes(summary, result),
-        findings=Findings(None, modal=Modal(tuple(result.modes), ())),
+        findings=Findings(None, modal=member_modal(result)),
         steps=steps,
         member=result,
     )

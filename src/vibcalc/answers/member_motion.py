@@ -13,8 +13,15 @@ from typing import Any
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
-from vibcalc.answers.member import continuum_section, member_damping, member_notes, method_notes, supported
-from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced
+from vibcalc.answers.member import (
+    continuum_section,
+    member_damping,
+    member_modal,
+    member_notes,
+    method_notes,
+    supported,
+)
+from vibcalc.answers.parts import Findings, ProblemSummary, Reduced
 from vibcalc.working.answer_notes import Note, NoteKind
 
 
@@ -199,7 +206,7 @@ def member_simulation(
         problem=summary,
         reduced=Reduced((), (), 0),
         notes=notes,
-        findings=Findings(None, modal=Modal(tuple(result.modes), ())),
+        findings=Findings(None, modal=member_modal(result)),
         member=result,
         motion=motion,
     )

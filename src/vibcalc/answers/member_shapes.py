@@ -8,8 +8,8 @@ from typing import Any
 
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
-from vibcalc.answers.member import MemberFrequencies, member_notes
-from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced
+from vibcalc.answers.member import MemberFrequencies, member_modal, member_notes
+from vibcalc.answers.parts import Findings, ProblemSummary, Reduced
 from vibcalc.answers.running import check_mode_count, one_run
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
@@ -263,7 +263,7 @@ def member_mode_shapes(
         problem=summary,
         reduced=Reduced((), (), 0),
         notes=member_notes(summary, result),
-        findings=Findings(None, modal=Modal(tuple(result.modes), ())),
+        findings=Findings(None, modal=member_modal(result)),
         steps=(*member_steps(result), *shape_steps(shapes)) if show_steps else None,
         member=result,
         shapes=shapes,

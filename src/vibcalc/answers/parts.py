@@ -255,6 +255,7 @@ class Modal:
     coordinates: tuple[str, ...] = ()
     selection: tuple[int, int] | None = None
     characteristic: Any = None  # det(K − ω²M) = 0, factored
+    bounds: tuple[float | None, ...] = ()  # per mode, an ω bound it does not carry (a member's finite elements)
 
     @property
     def damped(self) -> bool:
@@ -278,13 +279,14 @@ class Modal:
 
     def quiet(self, unit: str) -> list[str]:
         """``-q``: one frequency a line in the unit (|s| of a damped pair), to the digits its bound supports
-        where it has one (as the modes table); a mode that does not oscillate prints its real eigenvalue s
+        where it has one (its own, or the one in ``bounds``: a member's finite-element ω by its convergence
+        table), as the modes table; a mode that does not oscillate prints its real eigenvalue s
         signed (:func:`~vibcalc.numeric.digits.quiet_number`: ``+σ`` grows, ``-|s|`` decays); nan without a value."""
         from vibcalc.numeric.digits import quiet_number
 
         lines = []
-        for mode in self.modes:
-            line = quiet_number(mode, unit)
+        for k, mode in enumerate(self.modes):
+            line = quiet_number(mode, unit, self.bounds[k] if k < len(self.bounds) else None)
             if line is None:  # known only in closed form
                 unstable = mode.kind == "unstable"  # its real eigenvalue s = +σ, signed as a number's line
                 line = ("+" if unstable else "") + quiet_expression(

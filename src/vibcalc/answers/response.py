@@ -15,13 +15,14 @@ from vibcalc.answers.member import (
     bounds_object,
     continuum_section,
     member_damping,
+    member_modal,
     member_notes,
     method_notes,
     rounded_angle,
     supported,
     supported_response,
 )
-from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced, findings, gather
+from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, findings, gather
 from vibcalc.answers.running import (
     analysis_of,
     one_run,
@@ -399,7 +400,7 @@ def member_forced_response(
         problem=summary,
         reduced=Reduced((), (), 0),
         notes=member_notes(summary, result, forced=True),
-        findings=Findings(None, modal=Modal(tuple(result.modes), ())),
+        findings=Findings(None, modal=member_modal(result)),
         member=result,
         forced=forced,
     )

@@ -9,8 +9,8 @@ from typing import Any
 from vibcalc import model as m
 from vibcalc.answers import blocks as b
 from vibcalc.answers.answer import Answer
-from vibcalc.answers.member import convergence_table, supported
-from vibcalc.answers.parts import Findings, Modal, ProblemSummary, Reduced, step_section
+from vibcalc.answers.member import convergence_table, member_modal, supported
+from vibcalc.answers.parts import Findings, ProblemSummary, Reduced, step_section
 from vibcalc.answers.running import check_mode_count, one_run
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
 
@@ -119,7 +119,7 @@ def structure_frequencies(
         problem=summary,
         reduced=Reduced((), (), 0),
         notes=summary.unit_notes,
-        findings=Findings(None, modal=Modal(tuple(result.modes), ())),
+        findings=Findings(None, modal=member_modal(result)),
         steps=tuple(structure_steps(result)) if show_steps else None,
         structure=result,
     )

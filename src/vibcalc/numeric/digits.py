@@ -101,9 +101,10 @@ def number(value: float | None, digits: int = 6) -> str:
     return f"{value:.{digits}g}"
 
 
-def quiet_number(mode: Any, unit: str) -> str | None:
+def quiet_number(mode: Any, unit: str, bound: float | None = None) -> str | None:
     """``-q``'s line of one mode: its frequency in the unit (|s| of a damped pair) to the digits its bound
-    supports where it has one, unsigned; a mode that does not oscillate its real eigenvalue s, always signed:
+    supports where it has one (its own ``omega_error``, else ``bound``: a member's finite-element ω's, by its
+    convergence table), unsigned; a mode that does not oscillate its real eigenvalue s, always signed:
     ``+σ`` an unstable one (divergence, e^(σt) grows), ``-|s|`` a real decaying root; nan without a value.
     None for a mode known only in closed form (the caller writes it).
 
@@ -122,8 +123,11 @@ def quiet_number(mode: Any, unit: str) -> str | None:
         return None
     if value is None:
         return "nan"
-    if mode.omega and getattr(mode, "omega_error", None) is not None:  # the digits its bound supports
-        shown = rounded(value, in_unit(mode.omega_error, unit) or 0.0, most=12)
+    omega_error = getattr(mode, "omega_error", None)
+    if omega_error is None:
+        omega_error = bound
+    if mode.omega and omega_error is not None:  # the digits its bound supports
+        shown = rounded(value, in_unit(omega_error, unit) or 0.0, most=12)
         return "nan" if shown is None else number(shown, 12)  # its digits, trailing zeros too
     return repr(float(f"{value:.12g}"))
 
