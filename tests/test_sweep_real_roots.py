@@ -95,3 +95,51 @@ def test_the_table_shows_the_real_roots_not_an_omega():
     assert fields["omega1"] == "-" and fields["zeta1"] == "-"  # ζ = 1.25: no oscillation
     assert float(fields["s_a1"]) == pytest.approx(-1.0, rel=1e-12)  # −ζω ± ω√(ζ² − 1) = −2.5 ± 1.5
     assert float(fields["s_b1"]) == pytest.approx(-4.0, rel=1e-12)
+
+
+COIN = """title: Coin rolling
+coordinates: psi, theta, phi, x, y
+parameters: m = 0.01, r = 0.012, g = 9.81, Omega = 20
+frame L rotations z psi, x theta
+frame D in L rotations y phi
+point G = (x, y, 0) + r*L.z
+body m at G frame D inertia (m*r^2/4, m*r^2/2, m*r^2/4)
+gravity g along (0, 0, -1)
+rolling D axis y radius r on ground
+about theta = 0
+steady phi' = Omega
+"""
+
+
+@pytest.mark.parametrize(
+    ("text", "axis", "g_over_r"),
+    [
+        (COIN, "Omega=16.4:16.6:0.02", 9.81 / 0.012),  # a newcomer's coin: 2.43e-21, 1.05e-15 printed as roots
+        ((PROBLEMS_DIR / "rolling-disc.txt").read_text(), "Omega=0.5:0.7:0.02", 1.0),
+    ],
+)
+def test_a_rolling_discs_free_directions_are_swept_as_zero(text, axis, g_over_r, tmp_path):
+    """The upright thin disc (Neimark & Fufaev ch. III): the heading, the spin angle and the spin rate are free,
+    four eigenvalues exactly 0; the lean's two are s² = (4/5)(g/r) − (12/5)Ω². Every real root the sweep prints
+    is one of these (0 printed as 0, as freq prints the rigid-body modes), and its ω the lean's when s² < 0."""
+    path = tmp_path / "disc.txt"
+    path.write_text(text)
+    result = CliRunner().invoke(app, ["sweep", str(path), axis, "--json"])
+    assert result.exit_code == 0, result.stderr
+    points = json.loads(result.stdout)["sweep"]["points"]
+    for omega, roots, rows in zip(
+        points["parameters"]["Omega"], points["real_roots_per_s"], points["omega_rad_s"], strict=True
+    ):
+        lean = 0.8 * g_over_r - 2.4 * omega**2
+        expected = sorted([0.0] * 4 + ([np.sqrt(lean), -np.sqrt(lean)] if lean > 0 else []))
+        real = sorted(s for pair in roots if pair is not None for s in pair)
+        assert len(real) == len(expected), (omega, roots)
+        for s, truth in zip(real, expected, strict=True):
+            if truth == 0.0:
+                assert s == 0.0, (omega, roots)  # exactly: a free direction, not round-off printed as a rate
+            else:
+                assert abs(s - truth) <= 1e-8 * abs(truth), (omega, s, truth)
+        frequencies = [w for w in rows if w is not None]
+        assert len(frequencies) == (0 if lean > 0 else 1), (omega, rows)
+        if lean < 0:
+            assert abs(frequencies[0] - np.sqrt(-lean)) <= 1e-8 * np.sqrt(-lean), (omega, frequencies)

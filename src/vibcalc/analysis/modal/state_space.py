@@ -149,7 +149,7 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
         mode.initial_state = real_state(vectors[:, j], n)
         out.append(mode)
     real = sorted((j for j in range(len(s)) if not used[j]), key=lambda j: s[j].real)
-    zeros = _zeros(A, [complex(s[j]) for j in real], tol, scale)
+    zeros = zero_roots(A, [complex(s[j]) for j in real], tol, scale)
     out += _free_directions(A, n, len(zeros))
     rest = [j for i, j in enumerate(real) if i not in zeros]
     # each real root is a mode of its own, but for a double root −ω split by rounding (critical damping)
@@ -201,9 +201,10 @@ def _nullity(A) -> tuple[int, Any]:
     return int(np.sum(sigma <= 1e-9 * top)) if top > 0 else len(sigma), vh
 
 
-def _zeros(A, roots: list[complex], tol: float, scale: float) -> list[int]:
+def zero_roots(A, roots: list[complex], tol: float, scale: float) -> list[int]:
     """Which of the real ``roots`` are s = 0: those within ``tol``, and — as many as the free directions
-    can hold, two each — those a rounding has moved off zero (a double zero splits by √ε)."""
+    can hold, two each — those a rounding has moved off zero (a double zero splits by √ε). ``freq``'s rule,
+    and the sweep's (:mod:`vibcalc.analysis.sweep.numbers`)."""
     near = sorted((i for i, r in enumerate(roots) if abs(r) <= 1e-7 * scale), key=lambda i: abs(roots[i]))
     if not near:
         return []

@@ -90,11 +90,36 @@ def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw
     omega = np.where(real_pair, np.nan, omega)
     zeta = np.where(real_pair, np.nan, zeta)
     both = np.stack([np.maximum(a.real, b.real), np.minimum(a.real, b.real)], axis=-1)
+    if not raw:  # a free direction's roots are 0, by freq's rule: never round-off printed as a rate
+        both = _zeroed(A, both, real_pair, scale)
+        growth = np.where(real_pair, both[..., 0], growth)
     roots = np.where(real_pair[..., None], both, np.nan)
     rank = np.argsort(np.where(np.isnan(omega), -1.0, omega), axis=1, kind="stable")
     pick = lambda x: np.take_along_axis(x, rank, axis=1)  # noqa: E731
     roots = np.take_along_axis(roots, rank[..., None], axis=1)
     return Chunk(pick(omega), pick(zeta), pick(growth), np.full((count, n), np.nan), roots)
+
+
+def _zeroed(A: np.ndarray, both: np.ndarray, real_pair: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """The real roots ``both`` (points, modes, 2) with those ``freq`` calls s = 0 set to 0
+    (:func:`~vibcalc.analysis.modal.state_space.zero_roots`: within ZERO_TOLERANCE of the fastest rate, or a
+    free direction's split by rounding); A's null space is asked only where a root is between the two."""
+    import numpy as np
+
+    from vibcalc.analysis.modal.state_space import zero_roots
+    from vibcalc.numeric.mode_numbers import ZERO_TOLERANCE
+
+    tol = ZERO_TOLERANCE * scale[..., None]  # (points, 1, 1)
+    size = np.where(real_pair[..., None], np.abs(both), np.inf)
+    both = np.where(size <= tol, 0.0, both)
+    unsure = np.any((size > tol) & (size <= 1e-7 * scale[..., None]), axis=(1, 2))
+    for k in np.flatnonzero(unsure):
+        pairs = both[k][real_pair[k]]  # (pairs, 2)
+        roots = [complex(s) for s in pairs.ravel()]
+        for i in zero_roots(A[k], roots, float(tol[k, 0, 0]), float(scale[k, 0])):
+            pairs.flat[i] = 0.0
+        both[k][real_pair[k]] = pairs
+    return both
 
 
 def evaluate_chunk(system: SweepSystem, qs: np.ndarray, ps: np.ndarray, raw: bool = False) -> Chunk:
