@@ -375,3 +375,42 @@ def test_a_weakly_attracting_cycle_prints_only_the_amplitudes_sure_digits(tmp_pa
     for key, exact in (("amplitude", 1.0), ("lower", -1.0), ("upper", 1.0), ("period_s", 2 * math.pi)):
         assert abs(float(cells[key]) - exact) <= _last_digit(cells[key]) / 2, (key, cells[key])
     assert abs(float(cells["exponent"]) + 1e-6) <= _last_digit(cells["exponent"]) / 2
+
+
+def _shot(mu: float) -> tuple[float, float]:
+    """The cycle by shooting, written here: released from rest at x = A, the next maximum P(A) (DOP853, rtol
+    1e-13); A = P(A) by Brent's method; T the time of that turn."""
+    from scipy.optimize import brentq
+
+    def turn(amplitude: float) -> tuple[float, float]:
+        def maximum(t, y):
+            return y[1] if t > 1.0 else -1.0
+
+        maximum.direction = -1.0
+        out = solve_ivp(lambda t, y: _vdp_rhs(mu)(y), (0, 20.0), [amplitude, 0.0], method="DOP853", rtol=1e-13,
+                        atol=1e-14, events=maximum)  # fmt: skip
+        return float(out.y_events[0][0][0]), float(out.t_events[0][0])
+
+    amplitude = brentq(lambda a: turn(a)[0] - a, 1.9, 2.1, xtol=1e-15, rtol=1e-15)
+    return amplitude, turn(amplitude)[1]
+
+
+@pytest.mark.parametrize("mu", [1.0, 0.1])
+def test_quiet_prints_the_digits_the_bounds_support_each_right(mu, tmp_path, capsys):
+    """-q's A, T and ω, each right against a shooting written here, and A with no digit past what its JSON
+    bound supports (A ± bound share every digit printed: -q printed the double's 12 whatever the bound)."""
+    path = tmp_path / "vdp.txt"
+    path.write_text(_vdp(mu))
+    assert main(["cycle", str(path), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)["cycle"]
+    assert main(["cycle", str(path), "-q"]) == 0
+    lines = capsys.readouterr().out.split()
+    amplitude, period = _shot(mu)
+    for text, truth in zip(lines, (amplitude, period, 2 * math.pi / period), strict=True):
+        digits = len(text.replace(".", "").lstrip("0"))
+        assert digits >= 6, text
+        unit = 10.0 ** (math.floor(math.log10(abs(truth))) - digits + 1)
+        assert abs(float(text) - truth) <= unit, (text, truth)
+    value, error = data["amplitude"], data["amplitude_error"]
+    digits = len(lines[0].replace(".", "").lstrip("0"))
+    assert f"{value - error:.{digits}g}" == f"{value + error:.{digits}g}", (lines[0], value, error)

@@ -37,10 +37,17 @@ class SelfExcitedOscillation(BesideTheLinear, Answer):
         return cycle_blocks(self.cycle, unit)
 
     def quiet(self, unit: str) -> list[str]:
+        """A, T and ω (in the unit), one a line, each to the digits its bound supports (as the table)."""
         from vibcalc.render import text as tx
 
         found = self.cycle
-        return [repr(float(f"{x:.12g}")) for x in (found.amplitude, found.period, tx.in_unit(found.omega, unit))]
+        period_error = found.shot.period_error
+        omega = float(tx.in_unit(found.omega, unit) or 0.0)
+        return [
+            b.quiet_value(found.amplitude, found.shot.amplitude_error),
+            b.quiet_value(found.period, period_error),
+            b.quiet_value(omega, omega * period_error / found.period),  # δω = ω δT/T
+        ]
 
 
 @one_run

@@ -81,7 +81,8 @@ QuietOpt = Annotated[
     typer.Option(
         "--quiet",
         "-q",
-        help="Only the numbers: one frequency a line, unsigned (|s| of a damped pair). A mode that does not "
+        help="Only the numbers: one frequency a line, unsigned (|s| of a damped pair), each to the digits its error "
+        "bound supports where it has one (as the tables). A mode that does not "
         "oscillate prints its real eigenvalue s with its sign always written: +σ grows (unstable), -|s| decays "
         "(overdamped); a mode known only in closed form (no values) prints its formula, sqrt(k/m); a mode without "
         "a number or a formula prints nan. With several files, each file's numbers follow a "
