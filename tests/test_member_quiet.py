@@ -5,6 +5,7 @@ one right against a frequency equation solved here by mpmath (a newcomer found `
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import mpmath as mp
 import pytest
@@ -12,6 +13,7 @@ from typer.testing import CliRunner
 
 from vibcalc.cli import app
 
+PROBLEMS = Path(__file__).resolve().parent.parent / "problems"
 PINNED_MIDMASS = """title: Pinned-pinned beam, point mass at mid-span
 parameters: EI = 2000, rhoA = 10, L = 3, M = 15
 beam b length L EI=EI rhoA=rhoA ends pinned pinned with mass M at L/2
@@ -114,9 +116,12 @@ def test_quiet_in_hertz_prints_only_right_digits(tmp_path):
         _right(line, truth / (2 * math.pi))
 
 
-def test_quiet_digits_are_the_tables(tmp_path):
-    """-q and the plain table print a finite-element ω with the same digits (one rule, numeric.digits)."""
-    lines = _quiet(["freq"], tmp_path, PINNED_MIDMASS)
+@pytest.mark.parametrize("name", ["pinned-midmass", "two-cantilevers-spring", "cantilever-tmd"])
+def test_quiet_digits_are_the_tables(name, tmp_path):
+    """-q and the plain table print a finite-element ω with the same digits (one rule, numeric.digits): a
+    member with a mass, several members coupled by a spring (a structure), a member beside lumped masses."""
+    text = PINNED_MIDMASS if name == "pinned-midmass" else (PROBLEMS / f"{name}.txt").read_text(encoding="utf-8")
+    lines = _quiet(["freq"], tmp_path, text)
     table = CliRunner().invoke(app, ["freq", str(tmp_path / "member.txt"), "-f", "plain"]).stdout.splitlines()
     omegas = [row.split()[2] for row in table if row.split()[1:2] == ["oscillatory"]]
     assert lines == omegas
