@@ -12,6 +12,7 @@ import json
 import numpy as np
 import pytest
 from conftest import PROBLEMS_DIR
+from test_gyroscopic_closed_forms import DISC  # the upright thin disc, its parameters symbols
 from typer.testing import CliRunner
 
 from vibcalc.cli import app
@@ -97,18 +98,8 @@ def test_the_table_shows_the_real_roots_not_an_omega():
     assert float(fields["s_b1"]) == pytest.approx(-4.0, rel=1e-12)
 
 
-COIN = """title: Coin rolling
-coordinates: psi, theta, phi, x, y
-parameters: m = 0.01, r = 0.012, g = 9.81, Omega = 20
-frame L rotations z psi, x theta
-frame D in L rotations y phi
-point G = (x, y, 0) + r*L.z
-body m at G frame D inertia (m*r^2/4, m*r^2/2, m*r^2/4)
-gravity g along (0, 0, -1)
-rolling D axis y radius r on ground
-about theta = 0
-steady phi' = Omega
-"""
+COIN = DISC.replace("parameters: m, r, g, Omega", "parameters: m = 0.01, r = 0.012, g = 9.81, Omega = 20")
+assert COIN != DISC  # the newcomer's coin: r = 12 mm
 
 
 @pytest.mark.parametrize(
