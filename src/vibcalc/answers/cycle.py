@@ -37,6 +37,7 @@ class SelfExcitedOscillation(BesideTheLinear, Answer):
         return cycle_blocks(self.cycle, unit)
 
     def quiet(self, unit: str) -> list[str]:
+        """A, T and ω (in the unit), one a line, each to the digits its bound supports (as the table)."""
         from vibcalc.render import text as tx
 
         found = self.cycle
