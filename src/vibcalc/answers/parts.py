@@ -3,6 +3,8 @@ the modes, each a small frozen class with its part of the JSON object (docs/json
 
 An answer (:mod:`vibcalc.answers`) composes the parts it has; :func:`json_object` puts their
 sections in the schema's one order, so that every command writes its keys in the same order.
+
+Why it is over 400 lines: the parts are small and many, and they are one thing, the shared JSON object.
 """
 
 from __future__ import annotations

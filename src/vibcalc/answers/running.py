@@ -13,6 +13,7 @@ from vibcalc import model as m
 from vibcalc.errors import PhysicsError, codes
 from vibcalc.runtime.deadline import Deadline
 from vibcalc.runtime.expiry import in_time
+from vibcalc.runtime.randomness import seeded
 
 if TYPE_CHECKING:
     from vibcalc.analysis import Analysis
@@ -32,7 +33,8 @@ def one_run(fn: F) -> F:
     """A question's whole run under its one deadline (``deadline``, else ``timeout`` seconds from now, both
     parameters of ``fn``): every stage, guarded step or not, stops when it passes, and the expiry is said
     as an error for people (E301). Inside a run already under that deadline (the CLI's, which also
-    times the parse and the rendering), only the deadline is filled in."""
+    times the parse and the rendering), only the deadline is filled in. sympy's random numbers start from
+    one seed in each run (:func:`~vibcalc.runtime.randomness.seeded`)."""
     signature = inspect.signature(fn)
     assert "deadline" in signature.parameters and "timeout" in signature.parameters, fn
 
@@ -43,7 +45,8 @@ def one_run(fn: F) -> F:
         deadline = run_deadline(bound.arguments["timeout"], bound.arguments["deadline"])
         bound.arguments["deadline"] = deadline
         problem = next((a for a in bound.arguments.values() if isinstance(a, m.Problem)), None)
-        with deadline.step(QUESTION_WORDS.get(fn.__name__, f"the {fn.__name__.replace('_', ' ')}")):
+        words = QUESTION_WORDS.get(fn.__name__, f"the {fn.__name__.replace('_', ' ')}")
+        with deadline.step(words), seeded():  # sympy's random draws the same in every run (runtime/randomness)
             return in_time(deadline, fn, *bound.args, problem=problem, **bound.kwargs)
 
     return run  # type: ignore[return-value]

@@ -2,6 +2,8 @@
 
 The hints come from the mistakes people make (checked in tests/test_errors.py);
 lark's own sets of allowed terminals are translated into words.
+
+Why it is over 400 lines: one table of mistakes and their hints, one entry for each mistake people make.
 """
 
 from __future__ import annotations

@@ -12,13 +12,14 @@ arguments of sin, cos, exp... dimensionless. A mismatch is an error at its
 statement (E208); names that have no unit make the check partial (a warning,
 W205). A file without any unit is not checked.
 
-A continuous member's properties are checked the same way (:data:`MEMBER_UNITS`: a beam's EI in N·m², its ρA
-in kg/m...), as are its length, what it carries and where (lengths), and a point of it named in a lumped
-element, ``b(a)``: a displacement (a shaft's: an angle) at the length a.
+A continuous member's properties are checked the same way (a beam's EI in N·m², its ρA in kg/m: lang/member_units),
+its length, what it carries and where, and a point of it in a lumped element, ``b(a)``: a displacement at a.
 
 Angles are dimensionless, as in SI (rad·m is m); they are kept apart only to
 say "an angle" in messages. A bare number added to a quantity (``x - 0.3``) is
 a number in that quantity's SI unit, so it agrees with anything.
+
+Why it is over 400 lines: one inference, every name's dimension, and the check of every statement by it.
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from sympy.core.function import AppliedUndef
 
 from vibcalc import model as m
 from vibcalc.errors import ProblemWarning, codes
-from vibcalc.lang import nodes as syn
+from vibcalc.lang.member_units import MEMBER_UNITS, TWISTED, carried_units, member_hint, member_statement, member_values
 from vibcalc.lang.members import MEANING, POSITION
 from vibcalc.model import ANGLE, DURATION, ENERGY, LENGTH, MASS, NONE, POWER, Dimension
 
@@ -39,23 +40,6 @@ if TYPE_CHECKING:  # pragma: no cover
     from vibcalc.lang.draft import Draft
 
 _NUMBER = "number"  # a bare number: dimensionless in a product, any dimension in a sum
-FORCE = ENERGY / LENGTH
-MEMBER_UNITS: dict[str, tuple[Dimension, str]] = {
-    "T": (FORCE, "N"),
-    "rho": (MASS / LENGTH, "kg/m"),
-    "EA": (FORCE, "N"),
-    "rhoA": (MASS / LENGTH, "kg/m"),
-    "GJ": (FORCE * LENGTH**2, "N*m^2/rad"),
-    "rhoJ": (MASS * LENGTH, "kg*m"),
-    "EI": (FORCE * LENGTH**2, "N*m^2"),
-    "kGA": (FORCE, "N"),
-    "rhoI": (MASS * LENGTH, "kg*m"),
-    "zeta": (NONE, "1 (dimensionless)"),
-    "alpha": (DURATION**-1, "1/s"),
-    "beta": (DURATION, "s"),
-}
-"""The dimension of each property of a continuous member, and its SI unit as people write it."""
-_TWISTED = ("shaft",)  # a shaft's displacement is its twist, an angle: its springs are torsional
 _DIMENSIONLESS_ARGUMENT = (sp.sin, sp.cos, sp.tan, sp.sinh, sp.cosh, sp.tanh, sp.exp, sp.log)
 _TRIG = (sp.sin, sp.cos, sp.tan)
 _ANGLE_VALUED = (sp.asin, sp.acos, sp.atan)
@@ -306,7 +290,7 @@ def check(builder: Draft) -> None:
 
     used = set()
     for member in builder.members:
-        for value in (member.length, *_member_values(member)):
+        for value in (member.length, *member_values(member)):
             used |= value.free_symbols
     for element in elements:
         for value in vars(element).values():
@@ -456,34 +440,6 @@ def _check_element(builder: Draft, dims: Dimensions, element, solve: bool) -> No
 # ------------------------------------------------------------------ continuous members
 
 
-def _member_values(member: m.Member) -> list:
-    """Every expression of a member: its properties, then what it carries, where, and a force's frequency."""
-    out = [value for _, value in (*member.properties, *member.shear, *member.damping)]
-    for attachment in member.attachments:
-        out += [attachment.value, attachment.position]
-        if attachment.frequency is not None:
-            out.append(attachment.frequency)
-    return out
-
-
-def _statement_of(builder: Draft, member: m.Member) -> syn.Member | None:
-    return next(
-        (st for st in builder.program.statements if isinstance(st, syn.Member) and st.span == member.span), None
-    )
-
-
-def _carried_units(kind: str, what: str) -> tuple[Dimension, str]:
-    """The dimension and SI unit of the value of what a ``kind`` of member carries (``with mass M at L``)."""
-    twisted = kind in _TWISTED
-    return {
-        "mass": (MASS, "kg"),
-        "disc": (MASS * LENGTH**2, "kg*m^2"),
-        "spring": (ENERGY, "N*m/rad") if twisted else (FORCE / LENGTH, "N/m"),
-        "force": (FORCE, "N"),
-        "torque": (ENERGY, "N*m"),
-    }[what]
-
-
 def _check_members(builder: Draft, dims: Dimensions) -> None:
     """Each member's properties, length, carried values and positions, in the units of :data:`MEMBER_UNITS`
     (E208 at the value); then the member points ``b(a)`` of lumped elements (a at a length) get their
@@ -492,7 +448,7 @@ def _check_members(builder: Draft, dims: Dimensions) -> None:
         dims.of[POSITION] = LENGTH  # x along a tapered member
         dims.names[POSITION] = "x"
     for member in builder.members:
-        st = _statement_of(builder, member)
+        st = member_statement(builder, member)
         if st is None:  # pragma: no cover - every member comes from a statement
             continue
 
@@ -505,7 +461,7 @@ def _check_members(builder: Draft, dims: Dimensions) -> None:
         require(member.length, LENGTH, "m", "its length", st.length.span)
         for attachment, node in zip(member.attachments, st.carries, strict=True):
             what = attachment.kind
-            require(attachment.value, *_carried_units(member.kind, what), f"the {what}'s value", node.value.span)
+            require(attachment.value, *carried_units(member.kind, what), f"the {what}'s value", node.value.span)
             if attachment.frequency is not None:
                 frequency = f"the frequency {attachment.frequency} of the {what}"
                 require(attachment.frequency, DURATION**-1, "rad/s", frequency, node.value.span)
@@ -515,7 +471,7 @@ def _check_members(builder: Draft, dims: Dimensions) -> None:
         on = f"the position on the {member.kind} '{member.name}'"
         _member_require(builder, dims, member, point.position, LENGTH, "m", on, point.span)
         dims.names[point.symbol] = str(point.symbol.func)
-        dims.of[point.symbol] = ANGLE if member.kind in _TWISTED else LENGTH
+        dims.of[point.symbol] = ANGLE if member.kind in TWISTED else LENGTH
 
 
 def _member_require(
@@ -531,7 +487,7 @@ def _member_require(
         return
     names = sorted(dims.names.get(s, str(s)) for s in value.free_symbols)
     found = f"{_show(value)} is {d.describe()}"
-    hint = _member_hint(member.kind)
+    hint = member_hint(member.kind)
     set_here = [n for n in names if n in builder.overrides]
     if set_here:
         hint = ", ".join(f"{n} = {builder.overrides[n]} comes from --set" for n in set_here) + "; " + hint
@@ -540,15 +496,4 @@ def _member_require(
         span,
         hint=hint,
         code=codes.DIMENSIONS,
-    )
-
-
-def _member_hint(kind: str) -> str:
-    """What a ``kind`` of member's values are in: 'a beam's EI is in N*m^2, rhoA in kg/m, ...'."""
-    names = [*m.MEMBER_PROPERTIES[kind], *(m.TIMOSHENKO if kind == "beam" else ())]
-    said = ", ".join(f"{name} in {MEMBER_UNITS[name][1]}" for name in names)
-    carried = ", ".join(f"a {what} in {_carried_units(kind, what)[1]}" for what in m.ATTACHMENTS[kind])
-    return (
-        f"a {kind}'s {said}; it carries {carried}; its length and positions are in m; "
-        f"write these units in 'parameters:' (e.g. {names[1]} = 3.9 {MEMBER_UNITS[names[1]][1]})"
     )
