@@ -78,3 +78,21 @@ def test_greek_coordinate_names_in_a_table_are_latex_commands(runner):
     assert r"${\psi}(L/4)$" in out.stdout
     body = out.stdout.split(r"\begin{document}")[1]
     assert not any(ord(c) > 127 for c in body), sorted({c for c in body if ord(c) > 127})
+
+
+def test_units_in_a_caption_are_upright_text_and_symbols_stay_math():
+    """A note's "rad/s" was set rad/$s$ (the unit's s a math-italic symbol); the column headings write
+    [rad/s] as text: every unit the same way, while a ratio of symbols (k/m) stays math."""
+    from vibcalc.render.latex import math_text
+
+    assert math_text("within about 0.14 rad/s of the limit") == "within about 0.14 rad/s of the limit"
+    assert math_text("grows at 0.3 1/s") == "grows at 0.3 1/s"
+    assert math_text("α in rad/s² here") == r"$\alpha$ in rad/s$^{2}$ here"
+    assert "$" in math_text("k/m") and "rad/s" not in math_text("k/m")
+    assert math_text("of T") == "of $T$"  # a lone letter is still a symbol
+
+
+def test_a_member_note_writes_rad_per_second_upright():
+    """a member carrying a spring and a mass notes the frequency's reach "within about … rad/s": no rad/$s$."""
+    page = _latex(rp.frequencies(load(PROBLEMS_DIR / "cantilever-spring-mass.txt")))
+    assert "rad/$s$" not in page and "1/$s$" not in page

@@ -119,3 +119,37 @@ def test_non_classical_damping_names_no_zeta_for_real_roots():
     over = [md for md in result.modes if md.kind == "overdamped"]
     assert over, [md.kind for md in result.modes]
     assert all(md.zeta is None and md.omega_n is None for md in over)
+
+
+def test_a_real_pair_of_a_gyroscopic_system_is_a_divergence_pair_not_overdamped():
+    """M = I, G = [[0, 1], [−1, 0]], K = diag(−4, 1): det(s²I + sG + K) = s⁴ − 2s² − 4, so s² = 1 ± √5 (numpy's
+    roots): a real pair ±1.7989 and an oscillation. Nothing dissipates (G is skew): the decaying root is the
+    partner of the growing one, never "overdamped"; with a damper added it is overdamped again."""
+    from vibcalc.analysis.modal.modes import modal_analysis
+
+    M, G, K = np.eye(2), np.array([[0.0, 1.0], [-1.0, 0.0]]), np.diag([-4.0, 1.0])
+    s2 = np.roots([1.0, -2.0, -4.0])
+    a = math.sqrt(max(s2.real))
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-K, -G]])  # the state matrix, built by hand
+    assert sorted(np.linalg.eigvals(A).real)[-1] == pytest.approx(a, rel=1e-12)
+    modes = modal_analysis(M, K, G)
+    by_kind = {md.kind: md for md in modes}
+    assert sorted(by_kind) == ["divergence-decaying", "oscillatory", "unstable"]
+    assert by_kind["unstable"].growth_rate == pytest.approx(a, rel=1e-12)
+    assert by_kind["divergence-decaying"].eigenvalues[0].real == pytest.approx(-a, rel=1e-12)
+    assert by_kind["divergence-decaying"].zeta is None
+    damped = modal_analysis(M, K, G + np.diag([0.1, 0.0]))  # a damper: the decaying root is damped now
+    assert "divergence-decaying" not in {md.kind for md in damped}
+    assert "overdamped" in {md.kind for md in damped}
+
+
+def test_a_damped_system_with_mirrored_real_roots_stays_overdamped():
+    """Two separate coordinates, ẍ + 2ẋ − 3x = 0 (s = 1, −3) and ÿ − 2ẏ − 3y = 0 (s = 3, −1):
+    the roots ±1 and ±3 mirror each other, but x and y are damped (one positively, one negatively), so the
+    decaying roots are not a lossless system's partners: they stay "overdamped"."""
+    from vibcalc.analysis.modal.modes import modal_analysis
+
+    modes = modal_analysis(np.eye(2), np.diag([-3.0, -3.0]), np.diag([2.0, -2.0]))
+    decaying = sorted(md.eigenvalues[0].real for md in modes if md.kind == "overdamped")
+    assert decaying == pytest.approx(sorted(r for r in [*np.roots([1, 2, -3]), *np.roots([1, -2, -3])] if r < 0))
+    assert "divergence-decaying" not in {md.kind for md in modes}

@@ -341,3 +341,31 @@ def test_an_integrable_velocity_constraint_is_refused_with_its_position_form(tmp
     for text in (original.replace("constraint x = R*phi", form), original):
         omega = vibcalc.parse(text).freq().frequencies
         assert list(omega) == pytest.approx([math.sqrt(2 * k / (3 * m))], rel=1e-12)
+
+
+@pytest.mark.parametrize("Omega", [0.3, 0.5])
+def test_disc_below_the_threshold_has_a_divergence_pair_not_an_overdamped_mode(disc, kane_disc, Omega):
+    """Below Ω = 1/√3 the lean's roots are a real pair ±a (sympy's KanesMethod, linearized): the rolling
+    constraint does no work and nothing else dissipates, so the decaying root is the growing one's partner,
+    in every renderer, never "overdamped" (its symmetric velocity terms are not damping)."""
+    from typer.testing import CliRunner
+
+    kane = np.linalg.eigvals(np.array(kane_disc(Omega, 1.0, 1.0, 1.0), dtype=float))
+    a = max(kane.real)
+    assert a > 0.1
+    result = disc.freq(set={"Omega": Omega})
+    kinds = {md.kind: md for md in result.modes}
+    assert "overdamped" not in kinds
+    assert kinds["unstable"].growth_rate_per_s == pytest.approx(a, rel=1e-9)
+    assert kinds["divergence-decaying"].eigenvalues[0].real == pytest.approx(-a, rel=1e-9)
+    assert kinds["divergence-decaying"].time_constant_s == pytest.approx(1 / a, rel=1e-9)
+    from vibcalc.cli import app
+
+    runner = CliRunner()
+    for option in ([], ["--json"], ["--format", "table"]):
+        out = runner.invoke(app, ["freq", str(DISC), "--set", f"Omega={Omega}", *option]).output
+        assert "overdamped" not in out and "divergence" in out
+    text = runner.invoke(app, ["freq", str(DISC), "--set", f"Omega={Omega}"]).output
+    assert "divergence pair: nothing dissipates here" in text
+    kinds_json = [md["kind"] for md in result.to_dict()["modes"]]
+    assert "divergence-decaying" in kinds_json and "overdamped" not in kinds_json

@@ -28,7 +28,9 @@ class Mode:
     null), closed forms as sympy expressions, sequences as read-only numpy arrays."""
 
     index: int
-    kind: str  # oscillatory, rigid-body, unstable, flutter, flutter-decaying, overdamped, critically-damped, massless
+    # oscillatory, rigid-body, unstable, flutter(-decaying), divergence-decaying, overdamped, critically-damped,
+    # massless
+    kind: str
     omega_rad_s: float | None
     f_hz: float | None
     period_s: float | None

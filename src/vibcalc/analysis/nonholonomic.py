@@ -53,6 +53,13 @@ class ConstrainedMotion:
     numeric: Any = None  # the numeric linearization's NumericSteady (analysis.numeric_steady), if it was made so
 
 
+def lossless(mech: Mechanics) -> bool:
+    """Whether nothing in ``mech`` dissipates: no damper (D = 0) and no force that depends on a velocity. The
+    rolling constraints do no work, so the symmetric part of the linearized velocity terms is not damping."""
+    forces = [amplitude for amplitude, _, _ in mech.virtual_work]
+    return mech.dissipation == 0 and not any(sp.sympify(f).has(sp.Derivative) for f in forces)
+
+
 def _refuse(message: str, mech: Mechanics, hint: str = "") -> PhysicsError:
     return velocity_refusal(mech.problem, message, hint)
 
@@ -395,6 +402,7 @@ def constrained_motion(mech: Mechanics, about: dict, deadline: Deadline) -> Cons
         with_multipliers=False,
         undetermined=tuple(i for i in range(n) if i not in independent),
         kinematics=linearized_rows(A, rates, qs, point),
+        lossless=lossless(mech),
     )
     shown = {qs[i]: point[qs[i]] for i in independent if i not in moving}
     steady = Equilibrium(

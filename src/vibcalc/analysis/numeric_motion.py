@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from vibcalc.analysis.nonholonomic import ConstrainedMotion, MaggiRates, constrained_motion, maggi_rates
+from vibcalc.analysis.nonholonomic import ConstrainedMotion, MaggiRates, constrained_motion, lossless, maggi_rates
 from vibcalc.analysis.numeric_steady import numeric_route, numeric_steady
 from vibcalc.mechanics import Mechanics
 from vibcalc.runtime.deadline import Deadline
@@ -79,6 +79,7 @@ def numeric_constrained_motion(mech: Mechanics, about: dict, swept: bool = False
         with_multipliers=False,
         undetermined=tuple(i for i, name in enumerate(names) if name not in found.independent),
         kinematics=_kinematics(found),
+        lossless=lossless(mech),
     )
     moving = {n for n, e in zip(names, found.unit_rates) if abs(e) > 0}
     shown = {

@@ -33,6 +33,9 @@ MODE_WORDS = {
     "flutter": "flutter (complex s with Re s > 0): a small disturbance oscillates with a growing amplitude",
     "flutter-decaying": "the decaying member (s = −a ± ib) of a flutter pair: nothing dissipates here, its "
     "partner s = a ± ib grows, and the system is unstable (no damping ratio: neither member is damped)",
+    "divergence-decaying": "the decaying member (s = −a) of a divergence pair: nothing dissipates here, its "
+    "partner s = +a grows, and the system is unstable (it decays as e^(s·t) with τ = −1/s, but no damping "
+    "does it)",
 }
 
 

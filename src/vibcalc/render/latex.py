@@ -110,6 +110,7 @@ def _merged_superscripts(text: str) -> str:
 
 _SUBSCRIPTS = dict(zip("₀₁₂₃₄₅₆₇₈₉ₐₑₒₓₕₖₗₘₙₚₛₜᵢⱼᵣᵤᵥ", "0123456789aeoxhklmnpstijruv"))
 _IDENT = re.compile(r"([A-Za-zα-ωΑ-Ω])_([A-Za-z0-9]+)\b")
+_UNIT = re.compile(r"(?:rad|1)/s(?:²)?(?![A-Za-z0-9])")  # a unit in a caption: upright text, as in the headings
 
 
 def _bracket(text: str, start: int) -> tuple[str, int]:
@@ -125,7 +126,12 @@ def _bracket(text: str, start: int) -> tuple[str, int]:
 
 
 def math_text(text: str) -> str:
-    """Escape a caption, typesetting its symbols as math: θ̇ → $\\dot{\\theta}$, V_eff → $V_{\\mathrm{eff}}$."""
+    """Escape a caption, typesetting its symbols as math: θ̇ → $\\dot{\\theta}$, V_eff → $V_{\\mathrm{eff}}$; units
+    (rad/s, 1/s) stay upright text.
+
+    >>> math_text("within 0.1 rad/s of T")
+    'within 0.1 rad/s of $T$'
+    """
     text = unicodedata.normalize("NFD", text)
     out: list[str] = []
     i = 0
@@ -139,6 +145,11 @@ def math_text(text: str) -> str:
             inner, end = _bracket(text, i + 3)
             out.append(f"$\\det({math_text(inner).replace('$', '')})$")  # det(K − ω²M) as math, not words
             i = end
+            continue
+        unit = _UNIT.match(text, i)
+        if unit and not (before.isascii() and before.isalnum()):
+            out.append(escape(unit.group(0)))  # rad/s, not rad/$s$: a unit is text
+            i = unit.end()
             continue
         ident = _IDENT.match(text, i)
         if ident and not (before.isascii() and before.isalnum()):

@@ -100,7 +100,7 @@ def _plan(sim, mode, q_eq, amplitude, periods, tolerance, growing: float = 0.0, 
     y0 = np.concatenate([q0, v0])
     k = int(np.argmax(np.abs(state[:n])))
 
-    if mode.kind == "overdamped" and len(mode.eigenvalues) == 1:
+    if mode.kind in ("overdamped", "divergence-decaying") and len(mode.eigenvalues) == 1:
         return _check_decay(sim, mode, q_eq, amplitude, state, k, tolerance)
     if mode.kind == "flutter-decaying":  # its partner grows from the same start and swamps it
         return ModeCheck(

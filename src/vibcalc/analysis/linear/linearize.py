@@ -68,6 +68,9 @@ class Linearization:
     # velocity constraints: their linearization over every coordinate, (P, R) with P δq + R δq̇ = 0 (the
     # position constraints' Φ_q rows with R = 0 beside them), from which a mode's dependent entries follow
     kinematics: tuple[sp.Matrix, sp.Matrix] | None = None
+    # nothing dissipates though the damping matrix has a symmetric part (a velocity constraint's terms, not a
+    # damper's): a real pair ±a is then a divergence pair, a complex pair off the axis a flutter pair
+    lossless: bool = False
 
     @property
     def damped(self) -> bool:

@@ -322,7 +322,9 @@ def numeric_modes(lin: Linearization, values: dict, source: Source | None, count
     G = su.to_numpy(lin.gyroscopic_matrix, values)
     try:
         exact = not lin.damped and floats_exact(values, lin.mass_matrix, lin.stiffness_matrix)
-        results: list = modal_analysis(M, K, C + G if lin.damped else None, count=count, exact=exact)
+        results: list = modal_analysis(
+            M, K, C + G if lin.damped else None, count=count, exact=exact, lossless=lin.lossless
+        )
     except ValueError as exc:
         negative = "negative" in str(exc)
         raise VibcalcError(
@@ -430,7 +432,9 @@ def _state_floats(state, shape, shape_list: Any) -> list:
 # ---- numbers: numpy, the undamped path ----------------------------------------------------------
 
 
-def modal_analysis(M, K, C=None, count: int | None = None, exact: bool = False) -> list[ModeNumbers]:
+def modal_analysis(
+    M, K, C=None, count: int | None = None, exact: bool = False, lossless: bool = False
+) -> list[ModeNumbers]:
     """Modes of M q̈ + C q̇ + K q = 0 sorted by natural frequency (unstable ones first, by growth).
 
     ``C`` holds damping and gyroscopic terms; ``K`` may be non-symmetric
@@ -440,6 +444,7 @@ def modal_analysis(M, K, C=None, count: int | None = None, exact: bool = False) 
     ``count``: the first ``count`` modes of that order only. A symmetric undamped system of
     :data:`BANDED_FROM` coordinates or more solves for those alone (the lowest ω², which is the same
     order); every other system is solved whole and cut. ``exact``: M, K hold the entries unrounded (floats_exact).
+    ``lossless``: nothing dissipates though C has a symmetric part (:func:`state_space_modes`).
 
     >>> [round(md.omega, 6) for md in modal_analysis([[1.0]], [[4.0]])]
     [2.0]
@@ -456,7 +461,7 @@ def modal_analysis(M, K, C=None, count: int | None = None, exact: bool = False) 
     if Cn is None or not np.any(Cn):
         out = undamped_modes(M, K, count, exact) if symmetric(K) else circulatory_modes(M, K)
     else:
-        out = state_space_modes(M, K, Cn)
+        out = state_space_modes(M, K, Cn, lossless)
         if symmetric(K) and not np.any(Cn - Cn.T):  # no gyroscopic coupling: ω_n from det(K − ω²M)
             attach_undamped(out, undamped_modes(M, K), M, K, Cn)
     out = out[:count] if count is not None else out

@@ -4,8 +4,10 @@ flutter from the eigenvalues of M⁻¹K) and damped or gyroscopic systems (the f
 Every eigenvalue s of the state matrix belongs to exactly one mode (``ModeNumbers.eigenvalues``): a complex
 pair s, s̄ is one mode with ω = |s|, ζ = −Re(s)/|s| and ω_d = |Im(s)| (so ω_d = ω√(1 − ζ²)); a real s is a
 mode of its own (``overdamped`` for s < 0, time constant −1/s; ``unstable`` for s > 0, growth rate s);
-without damping (C gyroscopic alone, or circulatory K) a pair off the imaginary axis is one of a flutter
-pair s = ±a ± ib: ``flutter`` (a > 0 grows) and ``flutter-decaying`` (its mirror), neither with a ζ;
+without damping (C gyroscopic alone, or circulatory K, or nothing dissipating though C has a symmetric part:
+``lossless``) a pair off the imaginary axis is one of a flutter pair s = ±a ± ib: ``flutter`` (a > 0 grows)
+and ``flutter-decaying`` (its mirror), neither with a ζ; and a real s = −a < 0 whose mirror +a is a root too
+is the decaying member of a divergence pair (``divergence-decaying``), never ``overdamped``;
 s = 0 is a rigid-body mode, one for each free direction (K v = 0) with the zeros that belong to it."""
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ from vibcalc.numeric.mode_numbers import (
 )
 
 FLUTTER_DECAYING = "flutter-decaying"  # the decaying member s = −a ± ib of a flutter pair without damping
+DIVERGENCE_DECAYING = "divergence-decaying"  # the decaying member s = −a of a divergence pair ±a without damping
 
 
 def circulatory_modes(M, K) -> list[ModeNumbers]:
@@ -102,10 +105,11 @@ def _pair(s: complex) -> tuple[complex, complex]:
     return (upper, upper.conjugate())
 
 
-def state_space_modes(M, K, C) -> list[ModeNumbers]:
+def state_space_modes(M, K, C, lossless: bool = False) -> list[ModeNumbers]:
     """The modes of the first-order form x' = A x, A = [[0, I], [−M⁻¹K, −M⁻¹C]]: one a complex pair, one a
     real eigenvalue, one a free direction (see the module's docstring); every eigenvalue of A in one of them.
-    The tolerances are relative to the fastest rate max |s|."""
+    ``lossless``: nothing dissipates though C may have a symmetric part (a rolling constraint's velocity
+    terms). The tolerances are relative to the fastest rate max |s|."""
     import numpy as np
 
     n = M.shape[0]
@@ -114,7 +118,7 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
     s, vectors = np.linalg.eig(A)
     perturbation = state_perturbation(M, A)
     bounds = eigenvalue_bounds(A, vectors, perturbation)
-    undamped = not np.any(C + C.T)  # C is gyroscopic alone (skew): nothing dissipates
+    undamped = lossless or not np.any(C + C.T)  # C is gyroscopic alone (skew), or lossless: nothing dissipates
     scale = float(np.max(np.abs(s)))
     tol = ZERO_TOLERANCE * scale
     used = np.zeros(len(s), dtype=bool)
@@ -168,6 +172,8 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
         shape = unit_largest(vectors[:n, j].real)
         if s1 > 0:
             mode = ModeNumbers("unstable", None, growth_rate=s1, modulus=s1)
+        elif undamped and _mirrored(s1, [float(s[r].real) for r in rest], float(bounds[j])):
+            mode = ModeNumbers(DIVERGENCE_DECAYING, None, modulus=-s1)  # its partner +a grows: nothing damps it
         else:
             mode = ModeNumbers("overdamped", None, modulus=-s1)
         mode.eigenvalues = (complex(s1),)
@@ -178,6 +184,16 @@ def state_space_modes(M, K, C) -> list[ModeNumbers]:
         i += 1
     out.sort(key=mode_order)
     return out
+
+
+def _mirrored(root: float, roots: list[float], bound: float) -> bool:
+    """Whether −``root`` is among the real ``roots`` (within ``bound`` and rounding): a divergence pair ±a.
+
+    >>> _mirrored(-0.5, [0.5, -0.5], 1e-15), _mirrored(-0.5, [-0.5, -2.0], 1e-15)
+    (True, False)
+    """
+    reach = max(bound, 1e-9 * abs(root))
+    return any(abs(other + root) <= 2 * reach for other in roots if other > 0)
 
 
 def _critical(wn: float, vector, error: float) -> ModeNumbers:
