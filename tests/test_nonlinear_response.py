@@ -381,3 +381,26 @@ def test_the_tables_piece_is_the_jsons(capsys):
     table = capsys.readouterr().out.split("[nonlinear_response]\n")[1].splitlines()
     column = table[0].split("\t").index("piece")
     assert [int(row.split("\t")[column]) for row in table[1 : 1 + len(pieces)]] == pieces
+
+
+def test_the_files_own_frequency_gets_a_note_with_nonlinear_and_the_help_says_so():
+    """`response --help` promises the steady state at the file's own w; --nonlinear traces a curve by
+    continuation and does not solve at that w (one w may have several steady states), so a note says why
+    it is not given, on stderr and in the JSON's notes; a file whose w has no value gets no such note."""
+    from typer.testing import CliRunner
+
+    from vibcalc.answers import nonlinear_forced_response
+    from vibcalc.cli import app
+    from vibcalc.lang.build import load
+
+    text = (
+        "coordinates: x\nparameters: m = 1, k = 1, k3 = 1, c = 0.1, F0 = 0.5, w{}\nmass m at x\n"
+        "potential k*x^2/2 + k3*x^4/4\ndamper c rate x'\nforce F0*cos(w*t) on x"
+    )
+    valued = nonlinear_forced_response(load(text.format(" = 1.5")), points=60)
+    said = [note.text for note in valued.notes]
+    assert any("no steady state is given at the file's own w = 1.5 rad/s" in t for t in said)
+    unvalued = nonlinear_forced_response(load(text.format("")), points=60)
+    assert not any("file's own" in note.text for note in unvalued.notes)
+    help_text = " ".join(CliRunner().invoke(app, ["response", "--help"], env={"COLUMNS": "200"}).output.split())
+    assert "with --nonlinear a note says why not" in help_text

@@ -15,6 +15,7 @@ from vibcalc.answers.parts import Findings, Reduced, findings
 from vibcalc.answers.running import one_run, run_deadline
 from vibcalc.document import Column, Note, Table
 from vibcalc.runtime.deadline import DEFAULT_SECONDS, Deadline
+from vibcalc.working.answer_notes import Note as AnswerNote
 from vibcalc.working.answer_notes import NoteKind
 
 RESIDUAL_WARNING = 1e-2  # above this largest residual the answer says to raise the harmonic count
@@ -85,15 +86,38 @@ def nonlinear_forced_response(
         subharmonic,
         superharmonic,
     )
+    from vibcalc.analysis.response import excitation
+
+    forcing = excitation(analysis)
     steps = None
     if show_steps:
-        from vibcalc.analysis.response import excitation
         from vibcalc.working.harmonic import harmonic_steps
 
-        forcing = excitation(analysis)
         steps = tuple(harmonic_steps(result, forcing.symbol, forcing.scale))
-    kept = tuple(note for note in said if note.kind is not NoteKind.EXCITATION)
+    kept = tuple(note for note in said if note.kind is not NoteKind.EXCITATION) + own_frequency_note(
+        analysis.values.get(forcing.symbol), forcing
+    )
     return NonlinearForcedResponse(summary, Reduced.of(analysis.mech.reduction), kept, findings(found), result, steps)
+
+
+def own_frequency_note(own, forcing) -> tuple[AnswerNote, ...]:
+    """Why the nonlinear answer gives no steady state at the file's own forcing frequency (the linear one does):
+    at one frequency the nonlinear curve may hold several steady states, and the continuation's points are
+    not placed at it. None when the file gives the frequency no value."""
+    from vibcalc.analysis.response.excitation import as_sympy
+
+    if own is None or as_sympy(own).free_symbols:
+        return ()
+    omega = float(own * forcing.scale)
+    return (
+        AnswerNote(
+            NoteKind.OWN_FREQUENCY,
+            f"no steady state is given at the file's own {forcing.symbol} = {omega:g} rad/s: with --nonlinear "
+            "one frequency may have several (between two folds), and the curve is traced by continuation, not "
+            "solved at that frequency; read the amplitudes there from the curve's points and folds (without "
+            "--nonlinear, the linear steady state at it is given)",
+        ),
+    )
 
 
 def nonlinear_object(result) -> dict:

@@ -36,6 +36,7 @@ class NoteKind(enum.Enum):
     SWEEP = "sweep"  # how a sweep computed its grid
     RIGID = "rigid"  # a continuous member that nothing holds: its rigid-body modes
     WHIRL = "whirl"  # which gyroscopic modes whirl forward (with the spin), which backward
+    OWN_FREQUENCY = "own-frequency"  # response --nonlinear: why the file's own forcing frequency has no steady state
 
 
 @frozen_record

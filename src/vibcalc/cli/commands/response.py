@@ -152,7 +152,8 @@ def response(
     moving as 'point S = (Y*cos(w*t), 0)' (base excitation, with the transmissibility). w, the parameter
     multiplying t, is swept; each resonance, anti-resonance (amplitude 0) and other minimum is located to
     full precision (whatever --points, which only decides which are found) and printed to the digits its
-    error bound supports, and the steady state at the file's own w is given when w has a value.
+    error bound supports, and the steady state at the file's own w is given when w has a value (with
+    --nonlinear a note says why not: one w may have several steady states there; the curve and its folds give them).
     """
     if start is not None and stop is not None and start >= stop:
         raise typer.BadParameter(f"--from {start:g} must be below --to {stop:g}", param_hint="--from/--to")
