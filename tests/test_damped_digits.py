@@ -88,12 +88,13 @@ def _right(printed: str, truth) -> bool:
 
 
 def _check_pair(row: list[str], s) -> None:
-    """A damped pair's row: ω, f, period, ζ, ω_d of s (Im s > 0)."""
+    """A damped pair's row: ω, f, period (of the motion, 2π/ω_d), ζ, ω_d of s (Im s > 0)."""
     with mpmath.workdps(40):
         omega = abs(s)
-        truths = [omega, omega / (2 * mpmath.pi), 2 * mpmath.pi / omega, -s.real / omega, abs(s.imag)]
+        truths = [omega, omega / (2 * mpmath.pi), 2 * mpmath.pi / abs(s.imag), -s.real / omega, abs(s.imag)]
     for printed, truth in zip(row[2:7], truths):
-        assert printed == "-" and truth < 1e-4 or _right(printed, truth), (row, printed, truth)  # "-": unknown
+        unknown = truth < 1e-4 or truth > 1e4  # "-": not one digit known (a tiny ω_d, its huge period)
+        assert printed == "-" and unknown or _right(printed, truth), (row, printed, truth)
 
 
 @pytest.mark.parametrize("c", ["20.00001", "20.0001", "20.001"])
@@ -122,8 +123,9 @@ def test_just_underdamped_is_an_oscillation_to_every_printed_digit(c):
 def test_exactly_critical_is_one_double_root_and_its_digits_are_right():
     (row,) = _rows(SDOF.format(c="20"))
     assert row[1] == "critically-damped"
-    for printed, truth in zip(row[2:6], [10, 10 / (2 * mpmath.pi), 2 * mpmath.pi / 10, 1]):
+    for printed, truth in zip([*row[2:4], row[5]], [10, 10 / (2 * mpmath.pi), 1]):
         assert _right(printed, mpmath.mpf(truth)), (row, printed)
+    assert row[4] == "-"  # it does not oscillate: no period
     assert all(_right(part, mpmath.mpf(-10)) for part in row[8].split(","))
 
 
@@ -197,7 +199,7 @@ def test_circulatory_frequencies_are_right_to_every_printed_digit(P):
         for row, lam in zip(rows, sorted(lambdas, key=lambda v: v.real)):
             s = mpmath.sqrt(-lam)
             omega = abs(s)
-            truths = [omega, omega / (2 * mpmath.pi), 2 * mpmath.pi / omega, None, abs(s.imag)]
+            truths = [omega, omega / (2 * mpmath.pi), 2 * mpmath.pi / abs(s.imag), None, abs(s.imag)]  # T = 2π/ω_d
             truths.append(abs(s.real) if row[1] == "flutter" else None)
             for printed, truth in zip(row[2:8], truths):
                 if printed != "-":
@@ -210,11 +212,13 @@ def test_circulatory_frequencies_are_right_to_every_printed_digit(P):
 
 def _check_real_roots(row: list[str], roots: list) -> None:
     """A critically damped row against the exact roots (two real, a double one or a close complex pair): ω,
-    f and the period of each root's |s|, and each printed part of the double root s = −ω near a root."""
+    f of each root's |s| (no period: it does not oscillate), and each printed part of the double root s = −ω
+    near a root."""
+    assert row[4] == "-", row
     with mpmath.workdps(40):
         for s in roots:
             omega = abs(s)
-            for printed, truth in zip(row[2:5], [omega, omega / (2 * mpmath.pi), 2 * mpmath.pi / omega]):
+            for printed, truth in zip(row[2:4], [omega, omega / (2 * mpmath.pi)]):
                 assert _right(printed, truth), (row, printed, truth)
         parts = row[8].split(",")
         assert len(parts) == 2

@@ -153,3 +153,31 @@ def test_a_damped_system_with_mirrored_real_roots_stays_overdamped():
     decaying = sorted(md.eigenvalues[0].real for md in modes if md.kind == "overdamped")
     assert decaying == pytest.approx(sorted(r for r in [*np.roots([1, 2, -3]), *np.roots([1, -2, -3])] if r < 0))
     assert "divergence-decaying" not in {md.kind for md in modes}
+
+
+def test_period_is_the_period_of_the_motion_two_pi_over_omega_d():
+    """A damped oscillator m ẍ + c ẋ + k x = 0 oscillates at ω_d = ω_n√(1 − ζ²) (ω_n = √(k/m), ζ = c/(2√(km))):
+    period_s is 2π/ω_d (it was 2π/|s| = 2π/ω_n); an undamped mode keeps 2π/ω, an overdamped one has none."""
+    import json
+
+    from vibcalc.answers import frequencies
+    from vibcalc.render import RenderOptions, render
+
+    m, k, c = 2.0, 50.0, 4.0
+    text = (
+        f"coordinates: x\nparameters: m = {m}, k = {k}, c = {c}\nmass m at (x, 0)\nspring k stretch x\n"
+        "damper c rate x'\n"
+    )
+    wn, zeta = math.sqrt(k / m), c / (2 * math.sqrt(k * m))
+    wd = wn * math.sqrt(1 - zeta**2)
+    result = frequencies(load(text))
+    (mode,) = result.modes
+    assert mode.period == pytest.approx(2 * math.pi / wd, rel=1e-12)
+    assert abs(mode.period - 2 * math.pi / wn) > 1e-3  # the two differ at ζ = 0.2
+    doc = json.loads(render(result, "json", RenderOptions()))
+    assert doc["modes"][0]["period_s"] == pytest.approx(2 * math.pi / wd, rel=1e-12)
+    table = render(result, "table", RenderOptions())
+    assert f"{2 * math.pi / wd:.5f}" in table and f"{2 * math.pi / wn:.5f}" not in table
+    undamped = frequencies(load(text.replace("damper c rate x'\n", ""))).modes[0]
+    assert undamped.period == pytest.approx(2 * math.pi / wn, rel=1e-12)
+    assert all(md.period is None for md in frequencies(load(ONE_DOF)).modes)

@@ -246,7 +246,9 @@ def modes_table(modes, unit: str) -> Table:
         row: list[Any] = [str(mode.index), mode.kind, bound(in_unit(mode.omega, unit), in_unit(error, unit))]
         if unit == "rad/s":
             row.append(bound(mode.frequency_hz, in_unit(error, "hz")))
-        period = None if error is None or not mode.omega else 2 * math.pi * error / (mode.omega * (mode.omega - error))
+        # T = 2π/w (w = ω_d, or ω undamped) is known to 2π e/(w(w − e)) when |δw| ≤ e (the eigenvalue's bound)
+        w = None if mode.period is None else 2 * math.pi / mode.period
+        period = None if error is None or w is None or error >= w else 2 * math.pi * error / (w * (w - error))
         row += [bound(mode.period, period), *_rates(mode)]
         row += [mode.closed_form, mode.zeta_closed_form, mode.growth_rate_closed_form]
         rows.append(tuple(row))

@@ -104,10 +104,14 @@ class Mode:
 
     @property
     def period(self) -> float | None:
-        """T = 2π/ω [s] (None for ω = 0)."""
-        if self.omega is None or self.omega <= 0:
+        """T = 2π/ω_d [s], the period of the motion: ω_d of a damped or flutter pair, ω of an undamped mode
+        (where ω_d = ω); None where the mode does not oscillate (ω = 0, real roots, critical damping)."""
+        if self.kind == "critically-damped":
             return None
-        return 2 * math.pi / self.omega
+        frequency = self.omega_d if self.omega_d is not None else self.omega
+        if frequency is None or frequency <= 0:
+            return None
+        return 2 * math.pi / frequency
 
 
 def modes(
