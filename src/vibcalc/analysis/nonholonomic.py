@@ -13,6 +13,8 @@ Kane's with the dependent speeds eliminated. About a steady motion (the coordina
 obey M δü + D δu̇ + K δq_I = 0 with M = ∂F/∂u̇, D = ∂F/∂u, K = ∂F/∂q_I, the independent coordinates'
 deviations the unknowns. The dependent coordinates must not appear in F (like a disc's contact point
 (x, y)), and M, D, K must be the same all along the steady motion; else the case is refused.
+
+Why it is over 400 lines: one derivation, Maggi's equations and their linearization about the steady motion.
 """
 
 from __future__ import annotations
@@ -57,7 +59,7 @@ def lossless(mech: Mechanics) -> bool:
     """Whether nothing in ``mech`` dissipates: no damper (D = 0) and no force that depends on a velocity. The
     rolling constraints do no work, so the symmetric part of the linearized velocity terms is not damping."""
     forces = [amplitude for amplitude, _, _ in mech.virtual_work]
-    return mech.dissipation == 0 and not any(sp.sympify(f).has(sp.Derivative) for f in forces)
+    return mech.dissipation == 0 and not any(isinstance(f, sp.Basic) and f.has(sp.Derivative) for f in forces)
 
 
 def _refuse(message: str, mech: Mechanics, hint: str = "") -> PhysicsError:

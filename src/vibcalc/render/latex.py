@@ -2,6 +2,8 @@
 
 Equations are numbered (``align``); text is escaped, and the symbols of the
 captions (θ̇, ω², V_eff, √) are typeset as math.
+
+Why it is over 400 lines: one renderer, whose caption escaping (symbols as math, units upright) is its own.
 """
 
 from __future__ import annotations
