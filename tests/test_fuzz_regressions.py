@@ -279,9 +279,12 @@ def test_statics_singular_only_at_the_values_are_solved_at_the_values():
 
 
 # Fifth session, inputs 219813 and 243301: sympy's solve gave a Piecewise whose condition compares zoo, and
-# choosing its branch at the file's values raised TypeError; once that was fixed the equilibrium it analyses
-# sits on the kink of |α|, where K holds δ(0): the refusal says so, not "numbers need values for: " and
-# no name. (Off the kink V = ¾(|α| − 1.5)² + ¾α² rests at α = ±0.75, but nothing there has inertia.)
+# choosing its branch at the file's values raised TypeError; once that was fixed the equilibrium it analysed
+# sat on the kink of |α|, where K holds δ(0), and was refused by name. Since session 18 the kink is left out
+# (V is not differentiable there: no equilibrium to linearize about) and the smooth rests are analysed:
+# V = ¾(|α| − 1.5)² + ¾α² rests at α = ±0.75, where nothing has inertia (a clean refusal saying so); the
+# second rests at x = ±k₁L₂/(k₁ + 1) = ±0.5 (V' = k₁(|x| − L₂)sign x + x = 0 by hand), s = 1, with
+# ω² = (k₁ + 1)/2 = 1 and 1/m₃ = 1/2 (K = diag(k₁ + 1, 1), M = diag(2, m₃)).
 KINK_PIECEWISE = (
     "coordinates: alpha1\nparameters: k1 = 1.5\nspring k1 stretch abs(alpha1) - (1.5)\nspring 1.5 stretch alpha1\n"
 )
@@ -292,11 +295,20 @@ KINK_GRAVITY = (
 )
 
 
-@pytest.mark.parametrize("text", [KINK_PIECEWISE, KINK_GRAVITY])
 @pytest.mark.parametrize("command", ["freq", "modes"])
-def test_an_equilibrium_on_a_kink_is_refused_by_name(text, command):
-    [outcome] = runner.run(text, (command,), seconds=ANSWER_SECONDS)
-    assert outcome.kind == "clean" and "kink" in outcome.message, outcome
+def test_rests_off_a_kink_without_inertia_are_refused_for_that(command):
+    [outcome] = runner.run(KINK_PIECEWISE, (command,), seconds=ANSWER_SECONDS)
+    assert outcome.kind == "clean" and "inertia" in outcome.message, outcome
+
+
+def test_the_kink_is_left_out_and_the_rests_beside_it_analysed():
+    import vibcalc
+
+    d = vibcalc.parse(KINK_GRAVITY).freq().to_dict()
+    assert sorted(e["values"]["x"]["value"] for e in d["equilibria"]) == pytest.approx([-0.5, 0.5], rel=1e-12)
+    assert all(e["values"]["s"]["value"] == pytest.approx(1.0, rel=1e-12) for e in d["equilibria"])
+    assert sorted(md["omega_rad_s"] ** 2 for md in d["modes"]) == pytest.approx([0.5, 1.0], rel=1e-12)
+    assert any("kink" in note for note in d["notes"])
 
 
 # Fifth session, input 234325: a force F3 on u, whose only spring has k6 = 0. The statics are linear and

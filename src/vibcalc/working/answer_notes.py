@@ -138,6 +138,13 @@ def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
                     f"the symbolic search for every equilibrium failed ({search.symbolic_failure}); "
                     f"one was found {how}",
                 )
+        if search.kinks:
+            points = "a point" if search.kinks == 1 else f"{search.kinks} points"
+            add(
+                NoteKind.EQUILIBRIA,
+                f"{points} where the potential energy has a kink (|x| at 0, a spring whose two ends meet) "
+                "left out: it is not differentiable there, so no equilibrium to linearize about",
+            )
         if search.search_limit:
             add(
                 NoteKind.EQUILIBRIA,

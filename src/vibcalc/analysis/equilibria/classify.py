@@ -22,6 +22,7 @@ from vibcalc.analysis.equilibria.problem import Equilibrium, EquilibriumContext
 from vibcalc.analysis.linear.condense import massless_limit, model_geometry
 from vibcalc.analysis.linear.linearize import PointMatrices
 from vibcalc.analysis.rational import is_rational
+from vibcalc.analysis.signs import real_roots_positive
 from vibcalc.analysis.stacked import point_function
 from vibcalc.numeric.eigen import BANDED_FROM, banded_eigh
 
@@ -98,11 +99,18 @@ def classify_equilibrium(
         return replace(eq, stability=_from_eigenvalues(eq, lam, scale), numeric=numeric_values(eq, values))
     signs = []
     minors = []
+    existence: list = []  # the B > 0 of a minor positive once its √B is (where the equilibrium exists)
     for k in range(1, K.shape[0] + 1):
         minor, ok = lim.attempt_on_matrix(ctx.deadline, K[:k, :k], K[:k, :k].det)
         minors.append(minor if ok else None)
         simplified, ok = ctx.simplify(minor) if ok else (None, False)
-        signs.append(simplified.is_positive if ok and simplified is not None else None)
+        sign = simplified.is_positive if ok and simplified is not None else None
+        if sign is None and ok and simplified is not None:
+            rooted, bases = real_roots_positive(simplified)
+            if bases and rooted.is_positive:
+                sign = True
+                existence.extend(b for b in bases if b not in existence)
+        signs.append(sign)
 
     def last_simplified() -> Any:
         if not minors or minors[-1] is None:
@@ -110,23 +118,31 @@ def classify_equilibrium(
         value, ok = ctx.simplify(minors[-1])
         return value if ok else None
 
+    def negative(value: Any) -> bool:
+        # √B of a real equilibrium's K is real: B ≥ 0 there (π − asin(M0/(m g l)) has −m g l √(1 − …))
+        return bool(value.is_negative or real_roots_positive(value)[0].is_negative)
+
     def negative_diagonal() -> bool:
         for i in range(K.shape[0]):
             value, ok = ctx.simplify(K[i, i])
-            if ok and value.is_negative:
+            if ok and negative(value):
                 return True
         return False
 
     condition = None
-    if all(s is True for s in signs):
+    if all(s is True for s in signs) and not existence:
         stability = "stable"
-    elif minors and ((last := last_simplified()) is not None and last.is_negative or negative_diagonal()):
+    elif all(s is True for s in signs):  # stable wherever the equilibrium exists: say where that is
+        condition = positive_conditions(ctx, existence)
+        stability = "conditional" if condition is not None else "stable"
+    elif minors and ((last := last_simplified()) is not None and negative(last) or negative_diagonal()):
         stability = "unstable"
     elif minors and last is not None and last == 0:
         stability = "neutral"
     elif M.is_diagonal() and all(m_.is_nonnegative for m_ in M.diagonal()) and None not in minors:
         # Sylvester: stable exactly when every leading minor of K is positive
-        condition = positive_conditions(ctx, [mi for mi, sign in zip(minors, signs) if sign is not True])
+        unproven = [mi for mi, sign in zip(minors, signs) if sign is not True]
+        condition = positive_conditions(ctx, unproven + existence)
         stability = "conditional" if condition is not None else "unknown"
     else:
         stability = "unknown"

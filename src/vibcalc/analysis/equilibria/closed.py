@@ -375,3 +375,36 @@ def from_solutions(ctx: EquilibriumContext, solutions: list, start: dict) -> lis
         seen.add(key)
         out.append(Equilibrium(point, lam, how="symbolic"))
     return out
+
+
+def on_each_side_of_kinks(ctx: EquilibriumContext, equations: list, unknowns: list) -> list | None:
+    """``sympy.solve``'s solutions of static equations with |q| or sign(q) of a coordinate (a spring of free
+    length from the origin along a line: V = k(|x| − l₀)²/2), solved on each side of q = 0, where they are
+    smooth (q = ±p, p > 0): x = ±l₀. None where no coordinate has such a kink (or more than two do).
+
+    The kink q = 0 itself is no root here: V is not differentiable there (δ(0) in K)."""
+    import itertools
+
+    kinked = sorted(
+        {q for e in equations for f in e.atoms(sp.Abs, sp.sign) for q in ctx.forms.q if f.args[0] in (q, -q)},
+        key=str,
+    )
+    if not kinked or len(kinked) > 2:
+        return None
+    others = [u for u in unknowns if u not in kinked]
+    out: list = []
+    for signs in itertools.product((1, -1), repeat=len(kinked)):
+        sizes = [sp.Dummy(f"{q}_size", positive=True) for q in kinked]
+        side = {q: s_ * p for q, s_, p in zip(kinked, signs, sizes)}
+        smooth = [e.xreplace(side) for e in equations]
+        solutions, ok = ctx.solve(smooth, sizes + others)
+        if not ok:
+            return None
+        for solution in solutions:
+            if any(solution.get(p, p).is_positive is False for p in sizes):
+                continue
+            back = {q: s_ * solution.get(p, p) for q, s_, p in zip(kinked, signs, sizes)}
+            if any(v.has(*sizes) for v in back.values()):
+                continue  # a size left free: a continuum of rests, not a point
+            out.append({**back, **{u: v for u, v in solution.items() if u in others}})
+    return out

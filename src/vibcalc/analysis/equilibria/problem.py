@@ -55,6 +55,7 @@ class EquilibriumSearch:
     search_limit: int = 0  # the numeric search stopped at this many equilibria: others may exist (0: it did not)
     complete: bool = False  # the search proves these are all the equilibria (linear statics, a finished solve)
     deflection_errors: tuple[float | None, ...] = ()  # a bound on each stretch, at an equilibrium found in numbers
+    kinks: int = 0  # points left out where V has a kink (|x| at 0: δ(0) in K), other equilibria being found
 
     @property
     def chosen(self) -> Equilibrium:

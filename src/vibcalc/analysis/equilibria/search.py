@@ -59,6 +59,7 @@ from vibcalc.analysis.equilibria.closed import (
     from_solutions,
     half_turn_equilibria,
     linear_equilibrium,
+    on_each_side_of_kinks,
     start_or_numeric_equilibrium,
 )
 from vibcalc.analysis.equilibria.newton import (
@@ -131,6 +132,8 @@ def find_equilibria(
         if not found:
             refuse_time_dependent(EquilibriumContext(forms, mech, merged, deadline))
         ctx = EquilibriumContext(forms, mech, merged, deadline)
+    kinks = sum(1 for eq in found if on_a_kink(ctx, eq))
+    found = [eq for eq in found if not on_a_kink(ctx, eq)] if kinks < len(found) else found
     classified, chosen, none_stable, at_chosen = _classified(ctx, found, timed)
     # the analysed equilibrium first, the others in the order found
     order = [chosen] + [i for i in range(len(classified)) if i != chosen]
@@ -146,7 +149,17 @@ def find_equilibria(
         numbers_first=mech.problem.fully_numeric,
         search_limit=limited,
         complete=complete and not limited,
+        kinks=kinks,
     )
+
+
+def on_a_kink(ctx: EquilibriumContext, eq: Equilibrium) -> bool:
+    """Whether ``eq`` sits on a kink of V (|x| at x = 0: V is not differentiable there, its K holds δ(0)),
+    so that it is no equilibrium of the smooth statics. Asked of the second derivatives, not of K."""
+    if not any(h.has(sp.sign, sp.Abs, sp.DiracDelta, sp.Heaviside) for h in ctx.forms.hessian.values()):
+        return False
+    point = {**eq.values, **eq.multipliers}
+    return any(h.xreplace(point).has(sp.DiracDelta) for h in ctx.forms.hessian.values())
 
 
 def _classified(
@@ -165,6 +178,8 @@ def _classified(
 
     def all_exactly() -> tuple[list[Equilibrium], int, bool, PointMatrices]:
         matrices = [exact(eq) for eq in found]
+        if any(at.stiffness.has(sp.DiracDelta) for at in matrices):  # every one on a kink (the rest are left out)
+            raise su.not_a_number(matrices[0].stiffness)
         spectra = [tangent_eigenvalues(ctx, at) for at in matrices]
         scale = _scale(spectra)
         classified = [classify_equilibrium(ctx, eq, at, lam, scale) for eq, at, lam in zip(found, matrices, spectra)]
@@ -229,6 +244,10 @@ def _search(ctx: EquilibriumContext) -> tuple[list[Equilibrium], str, bool]:
                 polynomial = all(e.is_polynomial(*unknowns) for e in equations)
                 return result + half_turn_equilibria(ctx, result), "", polynomial
         why = "" if ok else outcome.reason
+        sides = on_each_side_of_kinks(ctx, equations, unknowns)  # |x|: smooth on each side of x = 0
+        result = from_solutions(ctx, sides, start) if sides else []
+        if result:
+            return result + half_turn_equilibria(ctx, result), "", False
     return [start_or_numeric_equilibrium(ctx, start)], why, False
 
 

@@ -42,6 +42,7 @@ from vibcalc.analysis.linear.linearize import Linearization
 from vibcalc.analysis.modal.closed_forms import SYMBOLIC_DOF_LIMIT, ClosedForms, closed_forms, gyroscopic_omega
 from vibcalc.analysis.modal.state_space import attach_undamped, circulatory_modes, state_space_modes
 from vibcalc.analysis.rational import floats_exact
+from vibcalc.analysis.signs import real_roots_positive
 from vibcalc.errors import Source, UsageError, VibcalcError
 from vibcalc.numeric.eigen import symmetric, undamped_modes, unit_mass
 from vibcalc.numeric.mode_numbers import (
@@ -273,7 +274,8 @@ def _attach_symbolic_shapes(found: list[Mode], lin: Linearization, deadline: Dea
 def _symbolic_mode(index: int, w2: sp.Expr) -> Mode:
     if w2 == 0:
         return Mode(index + 1, "rigid-body", omega=0.0, omega_squared=w2, closed_form=sp.Integer(0))
-    if w2.is_negative:  # s = ±σ, σ = √(−ω²): a growth rate, never written as ω
+    # s = ±σ, σ = √(−ω²): a growth rate, never written as ω; a √B in ω² is real at a real equilibrium
+    if w2.is_negative or real_roots_positive(w2)[0].is_negative:
         return Mode(
             index + 1, "unstable", omega_squared=w2, growth_rate_closed_form=sp.sqrt(su.negated(w2), evaluate=False)
         )
