@@ -11,6 +11,8 @@ from pathlib import Path
 
 import pytest
 import sympy as sp
+from hypothesis import assume, given
+from hypothesis import strategies as st
 
 import vibcalc
 from vibcalc.errors import VibcalcError
@@ -164,3 +166,35 @@ def test_a_rest_only_on_a_kink_is_refused_with_symbols_as_with_values():
     with pytest.raises(VibcalcError) as refused:
         vibcalc.parse(text).freq()
     assert refused.value.code == "E302" and "kink" in str(refused.value)
+
+
+@given(
+    st.integers(-3, 3).filter(bool),
+    st.integers(0, 2),
+    st.floats(0.1, 10),
+    st.floats(0.1, 10),
+    st.floats(0.1, 10),
+)
+def test_a_sign_decided_with_its_root_positive_is_the_sign_of_the_number(c, p, a, b, k):
+    """Where the root's base is positive (the equilibrium exists), the decided sign is the float's."""
+    from vibcalc.analysis.signs import real_roots_positive
+
+    A, B, K = sp.symbols("A B K", positive=True)
+    expr = c * K ** (p - 1) * sp.sqrt(A - B) + (K if p == 2 else 0) * sp.sqrt(A - B) ** 3
+    rooted, bases = real_roots_positive(expr)
+    assert bases == (A - B,)
+    assume(a > b)
+    number = float(expr.xreplace({A: a, B: b, K: k}))
+    if rooted.is_positive:
+        assert number > 0
+    if rooted.is_negative:
+        assert number < 0
+
+
+def test_two_different_roots_are_left_undecided():
+    """√B₁·√B₂ is real and positive with both B < 0 (√−1·√−1 = −1 is not): nothing is assumed."""
+    from vibcalc.analysis.signs import real_roots_positive
+
+    A, B = sp.symbols("A B", positive=True)
+    expr = sp.sqrt(A - B) * sp.sqrt(B - 2 * A)
+    assert real_roots_positive(expr) == (expr, ())
