@@ -132,8 +132,9 @@ def find_equilibria(
         if not found:
             refuse_time_dependent(EquilibriumContext(forms, mech, merged, deadline))
         ctx = EquilibriumContext(forms, mech, merged, deadline)
-    kinks = sum(1 for eq in found if on_a_kink(ctx, eq))
-    found = [eq for eq in found if not on_a_kink(ctx, eq)] if kinks < len(found) else found
+    smooth = [eq for eq in found if not on_a_kink(ctx, eq)] if has_kinks(ctx.forms) else found
+    kinks = len(found) - len(smooth) if smooth else 0  # every one on a kink: refused where it is linearized
+    found = smooth or found
     classified, chosen, none_stable, at_chosen = _classified(ctx, found, timed)
     # the analysed equilibrium first, the others in the order found
     order = [chosen] + [i for i in range(len(classified)) if i != chosen]
@@ -153,11 +154,14 @@ def find_equilibria(
     )
 
 
+def has_kinks(forms: StaticForms) -> bool:
+    """Whether V's second derivatives hold a kink's functions anywhere (|x|, sign x, δ(x))."""
+    return any(h.has(sp.sign, sp.Abs, sp.DiracDelta, sp.Heaviside) for h in forms.hessian.values())
+
+
 def on_a_kink(ctx: EquilibriumContext, eq: Equilibrium) -> bool:
     """Whether ``eq`` sits on a kink of V (|x| at x = 0: V is not differentiable there, its K holds δ(0)),
     so that it is no equilibrium of the smooth statics. Asked of the second derivatives, not of K."""
-    if not any(h.has(sp.sign, sp.Abs, sp.DiracDelta, sp.Heaviside) for h in ctx.forms.hessian.values()):
-        return False
     point = {**eq.values, **eq.multipliers}
     return any(h.xreplace(point).has(sp.DiracDelta) for h in ctx.forms.hessian.values())
 
