@@ -149,6 +149,13 @@ def _notes(analysis: Analysis) -> list[tuple[NoteKind, str]]:
                 f"(a length's √({name}²)): if {name} cannot be negative, declare it, 'coordinates: {name} > 0', and "
                 f"the roots at {name} < 0 are left out",
             )
+        if search.kinks:
+            points = "a point" if search.kinks == 1 else f"{search.kinks} points"
+            add(
+                NoteKind.EQUILIBRIA,
+                f"{points} where the potential energy has a kink (|x| at 0, a spring whose two ends meet) "
+                "left out: it is not differentiable there, so no equilibrium to linearize about",
+            )
         if search.search_limit:
             add(
                 NoteKind.EQUILIBRIA,

@@ -65,6 +65,7 @@ class EquilibriumSearch:
     deflection_errors: tuple[float | None, ...] = ()  # a bound on each stretch, at an equilibrium found in numbers
     excluded: tuple[ExcludedEquilibrium, ...] = ()  # roots outside a declared range (r > 0), left out
     undeclared: tuple[str, ...] = ()  # coordinates negative at an equilibrium that enter V as |q|: declare r > 0?
+    kinks: int = 0  # points left out where V has a kink (|x| at 0: δ(0) in K), other equilibria being found
 
     @property
     def chosen(self) -> Equilibrium:
