@@ -103,6 +103,11 @@ def sweep_object(result) -> dict:
             "zeta": [js.column(row) for row in result.zeta],
             "growth_rate_per_s": [js.column(row) for row in result.growth],
             **({} if result.roots is None else {"real_roots_per_s": [[_pair(s) for s in row] for row in result.roots]}),
+            **(
+                {}
+                if result.eigenvalue_errors is None
+                else {"eigenvalue_error_per_s": [js.column(row) for row in result.eigenvalue_errors]}
+            ),
             "stable": [bool(x) for x in result.stable],
         },
         "crossings": [
@@ -158,13 +163,14 @@ def sweep_tables(result, unit: str = "rad/s") -> list:
     for k in range(result.grid.shape[0]):
         row: list[Any] = [float(v) for v in result.grid[k]]
         for i in range(result.modes):
-            row.append(in_unit(_supported(result, k, i), unit))
+            error = None if result.eigenvalue_errors is None else float(result.eigenvalue_errors[k, i])
+            row.append(_supported(result, k, i, unit))
             if not result.undamped:
-                row.append(finite(result.zeta[k, i]))
+                row.append(_bounded(result.zeta[k, i], _zeta_error(result, k, i, error)))
             growth = float(result.growth[k, i])
-            row.append(growth if growth > 0 else None)
+            row.append(_bounded(growth, error) if growth > 0 else None)
             if result.roots is not None and not result.undamped:
-                row.extend(finite(x) for x in result.roots[k, i])
+                row.extend(_bounded(x, error) for x in result.roots[k, i])
         row.append("yes" if result.stable[k] else "no")
         rows.append(tuple(row))
     axes = "; ".join(
@@ -229,17 +235,38 @@ def sweep_tables(result, unit: str = "rad/s") -> list:
     return blocks
 
 
-def _supported(result, k: int, i: int) -> float | None:
-    """ω of mode i at grid point k, a member's finite-element number rounded to the digits its convergence
-    bound supports (as ``freq``'s modes table shows it)."""
+def _supported(result, k: int, i: int, unit: str) -> float | None:
+    """ω of mode i at grid point k in ``unit``, rounded to the digits its bound supports (as ``freq``'s modes
+    table shows it): a member's finite-element convergence bound, a lumped system's eigenvalue bound."""
     omega = finite(result.omega[k, i])
-    if result.errors is None or omega is None or not result.errors[k, i]:
-        return omega
-    from vibcalc.answers.member import shown_digits
-    from vibcalc.document import Shown
+    if omega is None:
+        return None
+    if result.errors is not None:
+        error = float(result.errors[k, i])
+        if not error:
+            return in_unit(omega, unit)
+    elif result.eigenvalue_errors is not None:
+        error = float(result.eigenvalue_errors[k, i])
+    else:
+        return in_unit(omega, unit)
+    return _bounded(in_unit(omega, unit), in_unit(error, unit))
 
-    digits = shown_digits(omega, float(result.errors[k, i]))
-    return Shown(float(f"{omega:.{digits}g}"), digits)
+
+def _zeta_error(result, k: int, i: int, error: float | None) -> float | None:
+    """freq's bound on ζ = −Re s/|s| from the eigenvalue's e: 2e/|s|."""
+    omega = finite(result.omega[k, i])
+    return None if error is None or not omega else 2 * error / omega
+
+
+def _bounded(value, error: float | None):
+    """A number of the table, rounded to the digits ``error`` supports (``rounded``: "-" where not even the
+    first is known); as it is without a bound (an exact 0 stays 0)."""
+    value = finite(value)
+    if value is None or error is None:
+        return value
+    from vibcalc.numeric.digits import rounded
+
+    return rounded(float(value), float(error))
 
 
 def _swept(result) -> Note:

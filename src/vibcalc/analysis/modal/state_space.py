@@ -118,7 +118,7 @@ def state_space_modes(M, K, C, lossless: bool = False) -> list[ModeNumbers]:
     s, vectors = np.linalg.eig(A)
     perturbation = state_perturbation(M, A)
     bounds = eigenvalue_bounds(A, vectors, perturbation)
-    undamped = lossless or not np.any(C + C.T)  # C is gyroscopic alone (skew), or lossless: nothing dissipates
+    undamped = bool(nothing_dissipates(C, lossless))
     scale = float(np.max(np.abs(s)))
     tol = ZERO_TOLERANCE * scale
     used = np.zeros(len(s), dtype=bool)
@@ -184,6 +184,22 @@ def state_space_modes(M, K, C, lossless: bool = False) -> list[ModeNumbers]:
         i += 1
     out.sort(key=mode_order)
     return out
+
+
+def nothing_dissipates(C, lossless: bool = False):
+    """Whether nothing dissipates in M q̈ + C q̇ + K q = 0: C is gyroscopic alone (skew), or ``lossless`` (a
+    rolling constraint's symmetric velocity terms do no work). Then a pair off the imaginary axis is a
+    flutter pair (no ζ) and a real pair ±a a divergence pair, never ``overdamped``: freq's rule, and the
+    sweep's, point by point (C stacked, (points, n, n): one answer per point).
+
+    >>> import numpy as np
+    >>> bool(nothing_dissipates(np.array([[0.0, 2.0], [-2.0, 0.0]]))), bool(nothing_dissipates(np.eye(2)))
+    (True, False)
+    """
+    import numpy as np
+
+    C = np.asarray(C)
+    return lossless | ~np.any(C + np.swapaxes(C, -1, -2), axis=(-2, -1))
 
 
 def _mirrored(root: float, roots: list[float], bound: float) -> bool:

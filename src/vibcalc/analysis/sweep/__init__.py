@@ -134,10 +134,11 @@ def sweep(
     if not system.undamped:
         notes.append("ω is |s|, the modulus of each eigenvalue pair s of the state-space form; ζ = −Re s/|s|")
         if bool(np.any(np.isnan(chunk.omega) & (chunk.growth <= 0))):
+            notes.append(_real_roots_note(system))
+        if system.lossless and bool(np.any(np.isnan(chunk.zeta) & ~np.isnan(chunk.omega))):
             notes.append(
-                "where a column has no ω, its eigenvalues are two real roots s (no oscillation: overdamped, or "
-                "with several degrees of freedom roots of different modes): s_a the larger, s_b the other, each "
-                "a motion e^(s·t) (τ = −1/s where s < 0); the growth column shows the larger when it is positive"
+                "nothing dissipates (the rolling constraints do no work): where a pair has no ζ it is one of a "
+                "flutter pair s = ±a ± ib, and the system is unstable there"
             )
     return SweepResult(
         problem=base.name,
@@ -149,6 +150,7 @@ def sweep(
         zeta=chunk.zeta,
         growth=chunk.growth,
         roots=chunk.roots,
+        eigenvalue_errors=chunk.error,
         stable=stable,
         crossings=tuple(crossings),
         undamped=system.undamped,
@@ -156,4 +158,19 @@ def sweep(
         campbell=rate,
         orders=tuple(orders) if rate else (),
         notes=tuple(notes),
+    )
+
+
+def _real_roots_note(system: SweepSystem) -> str:
+    """What a column of two real roots is: ``overdamped`` only where something dissipates (freq's rule,
+    :func:`~vibcalc.analysis.modal.state_space.nothing_dissipates`); otherwise a divergence pair ±a."""
+    what = (
+        "a divergence pair ±a or a free direction's zeros, since nothing dissipates"
+        if system.lossless
+        else "overdamped, or with several degrees of freedom roots of different modes"
+    )
+    return (
+        f"where a column has no ω, its eigenvalues are two real roots s (no oscillation: {what}): s_a the "
+        "larger, s_b the other, each a motion e^(s·t) (τ = −1/s where s < 0); the growth column shows the "
+        "larger when it is positive"
     )

@@ -43,6 +43,8 @@ class SweepSystem:
     equilibrium: tuple[float, ...]  # the equilibrium chosen at the first grid point
     undamped: bool  # C = G = 0 and K symmetric: eigh on (K, M)
     key: str = ""  # a digest of the expressions (a cache key for the lambdified functions)
+    # nothing dissipates though C has a symmetric part (rolling constraints: Linearization.lossless, freq's)
+    lossless: bool = False
 
 
 def _digest(*parts: Any) -> str:
@@ -172,6 +174,7 @@ def build_system(base: m.Problem, axes: list[Axis], deadline: Deadline | None = 
         equilibrium=eq,
         undamped=undamped,
         key=_digest(M, C, G, K, sp.Matrix(gradient), sp.Tuple(*p)),
+        lossless=bool(analysis.linearization.lossless),
     )
 
 
@@ -240,6 +243,7 @@ def _fixed_motion_system(base: m.Problem, free: m.Problem, names: list[str], lin
         equilibrium=tuple(0.0 for _ in range(k)),
         undamped=False,
         key=_digest(M, C, G, K, sp.Tuple(*p)),
+        lossless=bool(lin.lossless),
     )
 
 

@@ -130,7 +130,7 @@ def refined_crossings(
     axis = names.index(rate) if rate else 0
     out: list[Crossing] = []
     growing: list[float] = []
-    undamped = bool(system.damping.is_zero_matrix)  # then a pair off the imaginary axis is a flutter pair
+    undamped = _nothing_dissipates(system)  # then a pair off the imaginary axis is a flutter pair
     for rows in grid_lines(axes, ps, axis):
         fixed_p = ps[rows[0]].copy()
         line = _Line(system, axis, fixed_p, moving)
@@ -175,6 +175,12 @@ def refined_crossings(
     # per line of the other parameter: the stability changes, then the critical speeds, each in increasing order
     out.sort(key=lambda c: (c.fixed, c.kind == "critical speed", c.value))
     return out, sorted(set(growing))
+
+
+def _nothing_dissipates(system: SweepSystem) -> bool:
+    """freq's rule (:func:`~vibcalc.analysis.modal.state_space.nothing_dissipates`) for the whole sweep: no
+    damping matrix at all, or a lossless one (rolling constraints)."""
+    return system.lossless or bool(system.damping.is_zero_matrix)
 
 
 _LOWEST: dict[str, Any] = {}
@@ -258,7 +264,7 @@ def _refine_stability(line: _Line, a: float, b: float, q_near: np.ndarray) -> tu
     # the scale and the real part crosses zero linearly: 1e-13 places the crossing to ~1e-13. Without
     # damping the real part grows from zero as a square root where two frequencies meet (a nearly
     # defective eigenvalue, whose round-off is larger, ~1e-13): 1e-10 costs nothing there.
-    damped = any(e != 0 for e in line.system.damping.values())
+    damped = not _nothing_dissipates(line.system)
     threshold = 1e-13 if damped else 1e-10
 
     def found(x: float) -> tuple[float, str, float | None]:

@@ -37,6 +37,7 @@ class Chunk:
     growth: np.ndarray  # the largest real part of the mode's eigenvalues [1/s] (> 0: unstable)
     omega_squared: np.ndarray  # λ of K φ = λ M φ (undamped systems; NaN otherwise)
     roots: np.ndarray  # (points, modes, 2): a column's two real eigenvalues s, the larger first; NaN for a pair
+    error: np.ndarray  # (points, modes): a bound on |s − the exact s| of the column's eigenvalues (freq's), inf unknown
 
 
 def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw: bool = False) -> Chunk:
@@ -46,7 +47,7 @@ def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw
     count, n = M.shape[0], M.shape[1]
     if n == 0:
         empty = np.zeros((count, 0))
-        return Chunk(empty, empty, empty, empty, np.zeros((count, 0, 2)))
+        return Chunk(empty, empty, empty, empty, np.zeros((count, 0, 2)), empty)
     try:
         L = np.linalg.cholesky((M + np.swapaxes(M, 1, 2)) / 2)
     except np.linalg.LinAlgError:
@@ -63,17 +64,26 @@ def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw
             omega = np.where(lam >= 0, np.sqrt(np.abs(lam)), np.nan)
         growth = np.where(lam < 0, np.sqrt(np.abs(lam)), 0.0)
         roots = np.where((lam < 0)[..., None], np.stack([growth, -growth], axis=-1), np.nan)  # s = ±σ
-        return Chunk(omega, np.where(np.isnan(omega), np.nan, 0.0), growth, lam, roots)
+        error = _symmetric_bounds(L, Linv, A, lam)
+        return Chunk(omega, np.where(np.isnan(omega), np.nan, 0.0), growth, lam, roots, error)
+    from vibcalc.analysis.modal.state_space import nothing_dissipates
+
     Minv = np.linalg.inv(M)
     A = np.zeros((count, 2 * n, 2 * n))
     A[:, :n, n:] = np.eye(n)
     A[:, n:, :n] = -Minv @ K
     A[:, n:, n:] = -Minv @ D
-    s = np.linalg.eigvals(A).astype(complex)
+    if raw:  # root finding asks for the numbers alone
+        s = np.linalg.eigvals(A).astype(complex)
+        bounds = np.full(s.shape, np.inf)
+    else:
+        s, bounds = _state_bounds(M, Minv, A)
     scale = np.maximum(np.max(np.abs(s), axis=1, keepdims=True), 1e-300)
     is_complex = np.abs(s.imag) > ZERO * scale
     order = np.lexsort((s.real, np.abs(s.imag), np.abs(s), is_complex), axis=-1)
     s = np.take_along_axis(s, order, axis=1)
+    bounds = np.take_along_axis(bounds, order, axis=1)
+    error = np.maximum(bounds[:, 0::2], bounds[:, 1::2])  # a column's two eigenvalues: the larger bound
     a, b = s[:, 0::2], s[:, 1::2]
     with np.errstate(invalid="ignore", divide="ignore"):
         omega = np.sqrt(np.abs(a) * np.abs(b))
@@ -82,6 +92,9 @@ def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw
     if not raw:
         growth = np.where(np.abs(growth) <= ZERO * scale, 0.0, growth)
     zeta = np.where(np.abs(zeta) <= ZERO, 0.0, zeta)
+    # where nothing dissipates (freq's rule) a pair off the axis is a flutter pair: its ζ would read as damping
+    quiet = nothing_dissipates(D, system.lossless)[:, None]
+    zeta = np.where(quiet & (zeta != 0), np.nan, zeta)
     real_pair = ~np.take_along_axis(is_complex, order, axis=1)[:, 0::2]
     # a column of two real roots does not oscillate: √(s₁s₂) and −(s₁+s₂)/(2√(s₁s₂)) are no frequency and no
     # damping ratio of a motion (overdamped, ζ > 1, or a divergence; with several degrees of freedom the roots
@@ -97,7 +110,66 @@ def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw
     rank = np.argsort(np.where(np.isnan(omega), -1.0, omega), axis=1, kind="stable")
     pick = lambda x: np.take_along_axis(x, rank, axis=1)  # noqa: E731
     roots = np.take_along_axis(roots, rank[..., None], axis=1)
-    return Chunk(pick(omega), pick(zeta), pick(growth), np.full((count, n), np.nan), roots)
+    return Chunk(pick(omega), pick(zeta), pick(growth), np.full((count, n), np.nan), roots, pick(error))
+
+
+def _symmetric_bounds(L: np.ndarray, Linv: np.ndarray, A: np.ndarray, lam: np.ndarray) -> np.ndarray:
+    """Bounds on |s − the exact s| (s = ±i√λ, or ±√−λ) of the eigenvalues λ of A = L⁻¹KL⁻ᵀ (M = LLᵀ) at every
+    point: :func:`~vibcalc.analysis.modal.root_bounds.eigenvalue_bounds`'s 2κ‖E‖ with κ = 1 (A symmetric) and
+    ‖E‖ :func:`~vibcalc.analysis.modal.root_bounds.state_perturbation`'s ε(2‖A‖ + n·κ(M)‖A‖), κ(M) ≤
+    ‖L‖²‖L⁻¹‖² (Frobenius: from what is at hand, never below κ₂); then to s as freq's ``omega_bound``, with
+    the square root's rounding; inf where λ is within its bound of 0."""
+    import numpy as np
+
+    n = A.shape[1]
+    eps = float(np.finfo(float).eps)
+    size = np.linalg.norm(A, axis=(1, 2))
+    condition = (np.linalg.norm(L, axis=(1, 2)) * np.linalg.norm(Linv, axis=(1, 2))) ** 2
+    e = (2 * eps * size * (2 + n * condition))[:, None]
+    a = np.abs(lam)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = e / (np.sqrt(a) + np.sqrt(np.maximum(a - e, 0.0))) + 2 * eps * np.sqrt(a)
+    return np.where(a - e > 0, out, np.inf)
+
+
+def _state_bounds(M: np.ndarray, Minv: np.ndarray, A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The eigenvalues of the state matrices A at every point and freq's bounds on them
+    (:func:`~vibcalc.analysis.modal.root_bounds.eigenvalue_bounds` with
+    :func:`~vibcalc.analysis.modal.root_bounds.state_perturbation`'s ‖E‖, κ(M) ≤ ‖M‖_F‖M⁻¹‖_F); a root
+    closer to another (not a zero) than four times its bound (a double root split by rounding) gets freq's
+    :func:`~vibcalc.analysis.modal.root_bounds.double_root_bound` plus the split, unless it is within
+    1e-7 of the fastest rate of 0 (a free direction's zero, which freq's rule makes exactly 0)."""
+    import numpy as np
+
+    from vibcalc.analysis.modal.root_bounds import double_root_bound, eigenvalue_bounds
+
+    n = M.shape[1]
+    eps = float(np.finfo(float).eps)
+    s, V = np.linalg.eig(A)
+    s = s.astype(complex)
+    condition = np.linalg.norm(M, axis=(1, 2)) * np.linalg.norm(Minv, axis=(1, 2))
+    condition = np.where(np.isfinite(condition), condition, 1e300)
+    perturbation = eps * (2 * np.linalg.norm(A, axis=(1, 2)) + n * condition * np.linalg.norm(A[:, n:], axis=(1, 2)))
+    try:
+        left = np.linalg.inv(V)
+        with np.errstate(over="ignore", invalid="ignore"):
+            bounds = 2 * np.linalg.norm(left, axis=2) * np.linalg.norm(V, axis=1) * perturbation[:, None]
+    except np.linalg.LinAlgError:  # some point's V is singular: point by point, as freq
+        bounds = np.stack([eigenvalue_bounds(A[k], V[k], float(perturbation[k])) for k in range(len(s))])
+    bounds = np.where(np.isfinite(bounds), bounds, np.inf)
+    scale = np.max(np.abs(s), axis=1, keepdims=True)
+    zero = np.abs(s) <= 1e-7 * scale  # a free direction's zero, maybe: no partner of a double root
+    gaps = np.abs(s[:, :, None] - s[:, None, :])
+    gaps[:, np.arange(2 * n), np.arange(2 * n)] = np.inf
+    gaps = np.where(zero[:, None, :], np.inf, gaps)
+    nearest = np.argmin(gaps, axis=2)
+    split = np.take_along_axis(gaps, nearest[..., None], axis=2)[..., 0]
+    reach = np.maximum(bounds, np.take_along_axis(bounds, nearest, axis=1))
+    unsure = ~(4 * reach < split) & ~zero & np.isfinite(split)
+    for k, j in zip(*np.nonzero(unsure)):
+        pair = (int(j), int(nearest[k, j]))
+        bounds[k, j] = double_root_bound(A[k], s[k], pair, float(perturbation[k])) + float(split[k, j])
+    return s, bounds
 
 
 def _zeroed(A: np.ndarray, both: np.ndarray, real_pair: np.ndarray, scale: np.ndarray) -> np.ndarray:
@@ -206,7 +278,7 @@ def evaluate_grid(system: SweepSystem, qs: np.ndarray, ps: np.ndarray, mapper: M
 
     tasks = [(system, qs[i : i + CHUNK], ps[i : i + CHUNK]) for i in range(0, ps.shape[0], CHUNK)]
     chunks = (mapper or _serial)(evaluate_chunk, tasks)
-    fields = ("omega", "zeta", "growth", "omega_squared", "roots")
+    fields = ("omega", "zeta", "growth", "omega_squared", "roots", "error")
     return Chunk(*(np.concatenate([getattr(c, f) for c in chunks]) for f in fields))
 
 

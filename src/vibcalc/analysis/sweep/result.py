@@ -52,6 +52,10 @@ class SweepResult:
     floquet: FloquetGrid | None = None  # periodic coefficients: omega and zeta have no columns, growth one
     errors: np.ndarray | None = None  # (points, modes) a member's finite-element ω bounds (0: exact), else None
     roots: np.ndarray | None = None  # (points, modes, 2) a column's two real eigenvalues s (larger first), NaN else
+    # (points, modes) a lumped sweep's bound on |s − the exact s| of each column's eigenvalues (freq's: their
+    # condition numbers, a double root's Jordan-chain bound), inf where none is known; it bounds ω, σ and the
+    # real roots, and ζ by 2e/|s|
+    eigenvalue_errors: np.ndarray | None = None
 
     @property
     def periodic(self) -> bool:
