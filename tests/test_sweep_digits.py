@@ -105,6 +105,12 @@ def test_the_coins_lean_roots_carry_a_bound_that_holds_and_print_only_its_digits
                 _digits_right(rows[k][f"{name}{i + 1}"], exact)
             checked += 1
     assert checked == 5
+    path = tmp_path / "coin.txt"
+    path.write_text(COIN)
+    quiet = CliRunner().invoke(app, ["freq", str(path), "--set", "Omega=16.42", "-q"])
+    assert quiet.exit_code == 0, quiet.stderr
+    lean = next(line for line in quiet.stdout.split() if line.startswith("+"))  # the growing root, s = +a
+    assert rows[points["parameters"]["Omega"].index(16.42)]["s_a3"] == lean[1:]  # freq's digits, no more
 
 
 def test_a_damped_two_dof_systems_numbers_hold_to_their_bounds_against_30_digit_eigenvalues(tmp_path):
@@ -188,3 +194,28 @@ def test_a_lossless_sweep_says_nothing_dissipates_in_its_crossings(problem, tmp_
     stable = [c for c in crossings if c["kind"] == "stable"]
     assert len(stable) == 1 and not stable[0]["hopf"]
     assert abs(stable[0]["value"] - math.sqrt(9.81 / 0.012 / 3)) <= 1e-8 * stable[0]["value"]
+
+
+def test_a_flutter_pair_where_nothing_dissipates_has_no_zeta_as_in_freq():
+    """Ziegler's follower-force pendulum (K ≠ Kᵀ, no damper) beyond P_cr = (7/2 − √2) k/l = 20.86: a flutter
+    pair s = ±a ± ib. freq gives neither member a ζ (it would read as damping that is not there); the sweep's
+    ζ is null there too, and its ω is |s| of the pair freq lists."""
+    from conftest import PROBLEMS_DIR
+
+    path = str(PROBLEMS_DIR / "ziegler-follower.txt")
+    runner = CliRunner()
+    swept = runner.invoke(app, ["sweep", path, "P0=25:26:2n", "--json"])
+    assert swept.exit_code == 0, swept.stderr
+    points = json.loads(swept.stdout)["sweep"]["points"]
+    freq = json.loads(runner.invoke(app, ["freq", path, "--set", "P0=25", "--json"]).stdout)
+    flutter = [md for md in freq["modes"] if md["kind"] in ("flutter", "flutter-decaying")]
+    assert flutter and all(md["zeta"] is None for md in flutter)
+    k = points["parameters"]["P0"].index(25.0)
+    growing = [i for i, g in enumerate(points["growth_rate_per_s"][k]) if g is not None and g > 0]
+    assert growing
+    for i in growing:
+        assert points["zeta"][k][i] is None
+        assert (
+            abs(points["omega_rad_s"][k][i] - flutter[0]["eigenvalue_modulus_rad_s"])
+            <= 1e-9 * points["omega_rad_s"][k][i]
+        )

@@ -135,7 +135,7 @@ def _symmetric_bounds(L: np.ndarray, Linv: np.ndarray, A: np.ndarray, lam: np.nd
 def _state_bounds(M: np.ndarray, Minv: np.ndarray, A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The eigenvalues of the state matrices A at every point and freq's bounds on them
     (:func:`~vibcalc.analysis.modal.root_bounds.eigenvalue_bounds` with
-    :func:`~vibcalc.analysis.modal.root_bounds.state_perturbation`'s ‖E‖, κ(M) ≤ ‖M‖_F‖M⁻¹‖_F); a root
+    :func:`~vibcalc.analysis.modal.root_bounds.state_perturbation`'s ‖E‖, κ₂(M) as there); a root
     closer to another (not a zero) than four times its bound (a double root split by rounding) gets freq's
     :func:`~vibcalc.analysis.modal.root_bounds.double_root_bound` plus the split, unless it is within
     1e-7 of the fastest rate of 0 (a free direction's zero, which freq's rule makes exactly 0)."""
@@ -147,7 +147,9 @@ def _state_bounds(M: np.ndarray, Minv: np.ndarray, A: np.ndarray) -> tuple[np.nd
     eps = float(np.finfo(float).eps)
     s, V = np.linalg.eig(A)
     s = s.astype(complex)
-    condition = np.linalg.norm(M, axis=(1, 2)) * np.linalg.norm(Minv, axis=(1, 2))
+    mu = np.linalg.eigvalsh((M + np.swapaxes(M, 1, 2)) / 2)  # κ₂(M) = μ_max/μ_min, M positive definite
+    with np.errstate(all="ignore"):
+        condition = np.where(mu[:, 0] > 0, mu[:, -1] / mu[:, 0], 1e300)
     condition = np.where(np.isfinite(condition), condition, 1e300)
     perturbation = eps * (2 * np.linalg.norm(A, axis=(1, 2)) + n * condition * np.linalg.norm(A[:, n:], axis=(1, 2)))
     try:

@@ -90,7 +90,8 @@ def sweep(
 
     M, C, G and K are built once in symbols and evaluated for the whole grid in numpy. Where the
     system changes stability between grid points (ω² through zero, or flutter), the point is found
-    by root finding; with a rotation rate swept, so are the critical speeds where ω = nΩ.
+    by root finding; with a rotation rate swept, so are the critical speeds where ω = nΩ. The table
+    prints each number to the digits its bound (freq's, per grid point) supports; --json keeps them all.
     """
     if jobs is not None and dask is not None:
         raise typer.BadParameter("give --jobs or --dask, not both", param_hint="--dask")
