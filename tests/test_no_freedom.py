@@ -90,3 +90,60 @@ def test_a_system_that_cannot_move_says_so_in_place_of_an_empty_equilibrium(args
     assert "# equilibrium" not in plain and "# mode kind" not in plain
     tex = runner.invoke(app, [*args, str(path), "--format", "latex"]).stdout
     assert "no motion to analyse" in " ".join(tex.split())
+
+
+# FIXED by hand: x = 1 is eliminated, y is kept with x² + y² = 5, which is y² − 4 = 0 once x = 1: two
+# coordinates less two constraints leave s = 0, and the point is held at (1, ±2), where nothing can move
+@pytest.mark.parametrize(
+    "args", [["freq"], ["modes"], ["derive"], ["derive", "--show-steps"], ["modes", "--show-steps"]]
+)
+def test_coordinates_tied_by_as_many_implicit_constraints_cannot_move(args, fixed, runner):
+    table = runner.invoke(app, [*args, fixed, "--format", "table"])
+    assert table.exit_code == 0, table.output
+    words = " ".join(table.stdout.split())
+    assert "x = 1" in words and "no motion to analyse" in words
+    assert "(stable)" not in words and "natural frequencies" not in words and "equilibrium: y" not in words
+    assert "Lagrange's equations" not in words and "Equations of motion" not in words
+    plain = runner.invoke(app, [*args, fixed, "--format", "plain"]).stdout
+    assert "# no-motion" in plain or "# No motion" in plain
+    assert "# equilibrium" not in plain and "# mode kind" not in plain
+
+
+@pytest.mark.parametrize("command", ["freq", "modes", "derive", "check"])
+def test_json_of_a_system_that_cannot_move_says_no_motion(command, fixed, runner):
+    from importlib import resources
+
+    import jsonschema
+    import sympy as sp
+    from test_json_exact import read_back
+
+    result = runner.invoke(app, [command, fixed, "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    jsonschema.validate(data, json.loads((resources.files("vibcalc") / "schema.json").read_text(encoding="utf-8")))
+    assert data["dof"] == 2 - 2  # by hand: n − m
+    for key in ("equilibrium", "equilibria", "matrices", "modes", "equations"):
+        assert key not in data, key
+    assert "stable" not in result.stdout
+    # the equations it gives, read back by docs/json.md's recipe, hold exactly the hand's points (1, ±2) of
+    # x = 1, x² + y² = 5
+    held = [read_back(f["expr"], data["symbols"]) for f in data["no_motion"]["fixed"]]
+    x, y = sorted(set().union(*(eq.free_symbols for eq in held)), key=str)
+    assert (x.name, y.name) == ("x", "y")
+    points = {(p[x], p[y]) for p in sp.solve(held, [x, y], dict=True)}
+    assert points == {(sp.Integer(1), sp.Integer(2)), (sp.Integer(1), sp.Integer(-2))}
+
+
+def test_one_implicit_constraint_on_two_coordinates_still_moves(runner, tmp_path):
+    # by hand: 2 coordinates, 1 constraint (a circle of radius √5): s = 1, a pendulum of length √5, ω² = g/√5
+    path = tmp_path / "circle.txt"
+    path.write_text(
+        "coordinates: x, y\nparameters: m = 1, g = 9.81\nmass m at (x, y)\ngravity g\nconstraint x^2 + y^2 = 5\n"
+        "about x = 0, y = -2.2\n",
+        encoding="utf-8",
+    )
+    result = runner.invoke(app, ["freq", str(path), "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["dof"] == 1 and "no_motion" not in data and data["equilibrium"]["stability"] == "stable"
+    assert [md["omega_rad_s"] for md in data["modes"]] == pytest.approx([(9.81 / 5**0.5) ** 0.5], rel=1e-9)

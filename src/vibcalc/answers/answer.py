@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from vibcalc.answers.parts import ProblemSummary, Reduced, json_object
+from vibcalc.answers.parts import ProblemSummary, Reduced, json_object, without_motion
 from vibcalc.errors import codes
 from vibcalc.records import frozen_record
 from vibcalc.working.answer_notes import Note
@@ -79,7 +79,7 @@ class Answer:
 
             raise UsageError(f"unit: expected one of {', '.join(UNITS)}, got {unit!r}", code=codes.BAD_VALUE)
         # the head too is built inside: its parameters' expressions are keyed in the symbols table
-        return with_symbols(lambda: json_object(self.head(), self.sections(unit)))
+        return with_symbols(lambda: json_object(self.head(), without_motion(self.reduced, self.sections(unit))))
 
     def document(self, unit: str = "rad/s") -> Document:
         """The blocks in reading order: the summary, this answer's blocks, the notes."""

@@ -171,17 +171,14 @@ def equilibria(statics, values: dict | None = None) -> list[Statement]:
 
 
 def no_motion(reduced) -> list[Statement]:
-    """Where the constraints fix every coordinate (a :class:`~vibcalc.answers.parts.Reduced` with no generalized
-    coordinate left): their values and that there is no motion to analyse, in place of an empty equilibrium and
+    """Where the constraints fix every coordinate (a :class:`~vibcalc.answers.parts.Reduced` with 0 degrees of
+    freedom): their values and that there is no motion to analyse, in place of an empty equilibrium and
     modes table; nothing otherwise."""
-    import sympy as sp
-
     from vibcalc.working.model import NO_MOTION
 
-    if reduced.generalized or not reduced.eliminated:
+    if not reduced.fixed:
         return []
-    fixed = tuple(sp.Eq(sp.Symbol(name), value, evaluate=False) for name, value in reduced.eliminated)
-    return [Statement("no-motion", "no motion", fixed, NO_MOTION)]
+    return [Statement("no-motion", "no motion", reduced.fixed, NO_MOTION)]
 
 
 def kind_text(mode) -> str:

@@ -136,15 +136,21 @@ class Reduced:
     independent: tuple[str, ...] = ()
     dependent: tuple[str, ...] = ()
     by_position: tuple[str, ...] = ()
+    # where the constraints fix every coordinate (0 degrees of freedom): the equations that hold it
+    # (:func:`~vibcalc.working.model.fixed_equations`); empty for a system that can move
+    fixed: tuple[Any, ...] = ()
 
     @classmethod
     def of(cls, reduction: Reduction) -> Reduced:
         """The names of a :class:`~vibcalc.mechanics.Reduction`."""
+        from vibcalc.working.model import fixed_equations, no_motion
+
         return cls(
             tuple(c.name for c in reduction.generalized),
             tuple((str(k.func.__name__), v) for k, v in reduction.eliminated.items()),
             len(reduction.implicit),
             tuple(reduction.warnings),
+            fixed=fixed_equations(reduction) if no_motion(reduction) else (),
         )
 
     def split(self, motion: Any) -> Reduced:
@@ -392,12 +398,32 @@ def findings(found: dict) -> Findings:
 ORDER = (
     "schema command file title coordinates generalized_coordinates constraints dof motion_dof velocity_constraints "
     "parameters elements notes "
-    "warnings equilibrium equilibria excluded_equilibria static_deflections matrices floquet response "
+    "warnings no_motion equilibrium equilibria excluded_equilibria static_deflections matrices floquet response "
     "nonlinear_response steady condensed "
     "mode_coordinates modes mode_selection continuum structure verification sweep simulation backbone cycle "
     "characteristic expectation equations steps"
 ).split()
 """The keys of the JSON object, in the one order every command writes them."""
+
+
+MOTION_KEYS = frozenset(
+    "equilibrium equilibria excluded_equilibria matrices modes mode_coordinates mode_selection characteristic "
+    "equations".split()
+)
+"""The keys that describe motion: a system that cannot move has none of them (:func:`without_motion`)."""
+
+
+def without_motion(reduced: Reduced, sections: dict) -> dict:
+    """``sections`` as they are for a system that can move; for one whose constraints fix every coordinate,
+    without the equilibria, matrices and modes (of nothing) and with ``no_motion``: the equations that hold it
+    and why nothing is analysed."""
+    if not reduced.fixed:
+        return sections
+    from vibcalc.render import json as js
+    from vibcalc.working.model import NO_MOTION
+
+    kept = {key: value for key, value in sections.items() if key not in MOTION_KEYS}
+    return {**kept, "no_motion": {"fixed": [js.expression(eq) for eq in reduced.fixed], "reason": NO_MOTION}}
 
 
 def json_object(*sections: dict) -> dict:

@@ -95,8 +95,9 @@ def _declared_signs(coordinates) -> str:
 
 
 def no_motion(reduction: Reduction) -> bool:
-    """Whether the constraints fix every coordinate: no generalized coordinate is left, nothing can move."""
-    return not reduction.generalized and bool(reduction.eliminated)
+    """Whether the constraints fix every coordinate: they eliminate them, or tie those kept by as many implicit
+    constraints as there are of them (s = n − m = 0), so nothing can move."""
+    return bool(reduction.coordinates) and reduction.degrees_of_freedom == 0
 
 
 NO_MOTION = (
@@ -107,8 +108,21 @@ NO_MOTION = (
 
 def no_motion_steps(reduction: Reduction) -> list[Step]:
     """Where the constraints fix every coordinate: their values, and that nothing is left to analyse."""
-    fixed = [sp.Eq(sp.Symbol(q.func.__name__), value, evaluate=False) for q, value in reduction.eliminated.items()]
-    return [Step("No motion", fixed, NO_MOTION, "constraints")]
+    return [Step("No motion", list(fixed_equations(reduction)), NO_MOTION, "constraints")]
+
+
+def fixed_equations(reduction: Reduction) -> tuple:
+    """Where a system that cannot move is held: each eliminated coordinate's value, then each implicit
+    constraint in the coordinates kept (y² − 4 = 0 once x = 1 is put into x² + y² = 5)."""
+    names = {q: sp.Symbol(q.func.__name__) for q in (*reduction.eliminated, *_kept(reduction))}
+    fixed = [sp.Eq(names[q], value.xreplace(names), evaluate=False) for q, value in reduction.eliminated.items()]
+    return (*fixed, *(sp.Eq(g.xreplace(names), 0) for g, _ in reduction.implicit))
+
+
+def _kept(reduction: Reduction) -> set:
+    from vibcalc.mechanics import applied_functions
+
+    return set().union(*(applied_functions(g) for g, _ in reduction.implicit))
 
 
 def _circle(g, coordinates) -> tuple | None:
