@@ -295,3 +295,56 @@ def test_a_product_with_a_cubic_or_an_algebraic_number_goes_to_sympys_roots():
     assert not factors_of_degree_two((_W2 - sp.sqrt(2)) * (_W2**2 + sp.sqrt(2) * _W2 + 2), _W2)
     assert not factors_of_degree_two((_W2 - sp.cos(sp.Rational(1, 2))) * (_W2 - k), _W2)
     assert factors_of_degree_two((m * _W2 - k) ** 2 * (_W2**2 - 3 * k * _W2 / m + k**2), _W2)
+
+
+def _said(runner, path, *options) -> tuple[str, str]:
+    """(the working's word for the analysed equilibrium or steady motion, the answer's word)."""
+    from vibcalc.cli import app
+
+    result = runner.invoke(app, ["modes", str(path), "--show-steps", "--format", "plain", *options])
+    assert result.exit_code == 0, result.output
+    lines = result.stdout.splitlines()
+    step = next(line for line in lines if line.startswith(("# Equilibria:", "# Steady motion:")))
+    answer = next(line for line in lines if line.startswith("# equilibrium "))
+    return step, answer
+
+
+@pytest.mark.parametrize("Omega", [0.5, 1.2, 3.0])
+def test_the_working_gives_the_turning_oscillators_stability_as_the_answer_does(Omega, runner, tmp_path):
+    # the truth: the hand-built state matrix's eigenvalues (m = 1, kx = 1, ky = 2): at Ω = 3 K is negative
+    # definite (kx, ky < mΩ²) yet every eigenvalue is imaginary; at Ω = 1.2 K is indefinite and one grows;
+    # at Ω = 0.5 K is positive definite
+    s = np.linalg.eigvals(_turning_state_matrix(1.0, 1.0, 2.0, Omega))
+    truth = "stable" if np.all(np.abs(s.real) < 1e-9 * np.max(np.abs(s))) else "unstable"
+    K_definite = 1.0 - Omega**2 > 0 and 2.0 - Omega**2 > 0
+    path = tmp_path / "turning.txt"
+    path.write_text(
+        TURNING.replace("parameters: m, kx, ky, Omega", f"parameters: m = 1, kx = 1, ky = 2, Omega = {Omega}")
+    )
+    step, answer = _said(runner, path)
+    assert answer.endswith(f" {truth}")
+    assert f"1: {truth} (analysed)" in step
+    # where K alone would say otherwise (Ω = 3), the step says that it does not decide
+    assert ("K alone (Sylvester's test) would give unstable" in step) == (truth == "stable" and not K_definite)
+
+
+def test_the_working_gives_the_turning_oscillators_condition_as_the_answer_does(runner, tmp_path):
+    path = tmp_path / "turning.txt"
+    path.write_text(TURNING)
+    step, answer = _said(runner, path)
+    condition = answer.split(" conditional: ")[1]  # the answer's condition, checked against numpy above
+    assert f"1: {condition} (analysed)" in step and "would give stable if" in step
+
+
+@pytest.mark.parametrize("w3", [20, 50])
+def test_the_tops_steady_motion_step_says_the_answers_word(w3, runner, tmp_path):
+    # by hand (Goldstein sec. 5.7): the sleeping top's tilts are stable for I3²w3² > 4 I1 m g l, here
+    # w3 > √(4·0.02·1·9.81·0.1)/0.008 = 35.02 rad/s; at 20 they grow
+    text = (PROBLEMS_DIR / "heavy-top.txt").read_text(encoding="utf-8").replace("w3 = 50", f"w3 = {w3}")
+    path = tmp_path / "top.txt"
+    path.write_text(text)
+    step, answer = _said(runner, path)
+    word = answer.rsplit(" ", 1)[1]
+    assert step.endswith(f"held fixed ({word})")
+    sleeps = 0.008**2 * w3**2 > 4 * 0.02 * 1 * 9.81 * 0.1
+    assert (word == "unstable") == (not sleeps) and word != "unknown"

@@ -55,7 +55,7 @@ from vibcalc.working.nonholonomic import (
 )
 from vibcalc.working.numeric_steady import numeric_steady_steps
 from vibcalc.working.shapes import constrained_shape_steps, shape_steps
-from vibcalc.working.statics import equilibrium_steps, floquet_steps, steady_steps
+from vibcalc.working.statics import condition_words, equilibrium_steps, floquet_steps, steady_steps
 
 # ---- the order --------------------------------------------------------------------------------
 
@@ -93,12 +93,28 @@ def _statics(analysis: Analysis) -> list[Step]:
     constraints the dependent speeds eliminated)."""
     if (constrained := analysis.constrained) is not None:
         return constrained_steady_steps(constrained) if constrained.numeric is None else []
+    answered = _answered(analysis)
     steady = analysis.steady
     if steady is not None:
-        return steady_steps(steady, lambda g: tidy(g, analysis.deadline))
+        chosen = next(eq for eq in answered if eq.chosen)
+        word = f"stable if {condition_words(chosen.condition)}" if chosen.condition is not None else chosen.stability
+        return steady_steps(steady, lambda g: tidy(g, analysis.deadline), word)
     return equilibrium_steps(
-        analysis.forms, analysis.search, lambda g: tidy(g, analysis.deadline), constraint_name(analysis.problem)
+        analysis.forms,
+        analysis.search,
+        lambda g: tidy(g, analysis.deadline),
+        constraint_name(analysis.problem),
+        answered,
     )
+
+
+def _answered(analysis: Analysis) -> list:
+    """The equilibria as the answer gives them (the analysed one's word from the full linear system, gyroscopic
+    terms included); K's, the search's, where the modes cannot be found."""
+    try:
+        return list(analysis.equilibria)
+    except VibcalcError:
+        return list(analysis.search.equilibria)
 
 
 def _lagrange(mech: Mechanics) -> list[Step]:

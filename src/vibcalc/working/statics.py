@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
 import sympy as sp
@@ -25,10 +25,19 @@ def _element_name(text: str) -> str:
 
 
 def equilibrium_steps(
-    forms: StaticForms, search: EquilibriumSearch, tidy_with: Callable[[Any], Any], constraint: str = "g"
+    forms: StaticForms,
+    search: EquilibriumSearch,
+    tidy_with: Callable[[Any], Any],
+    constraint: str = "g",
+    equilibria: Sequence[Any] | None = None,
 ) -> list[Step]:
     """The static equations, every equilibrium with its stability, the static deflections (``constraint``:
-    the constraint function's letter, :func:`~vibcalc.working.model.constraint_name`)."""
+    the constraint function's letter, :func:`~vibcalc.working.model.constraint_name`).
+
+    ``equilibria`` are the answer's (:attr:`~vibcalc.analysis.Analysis.equilibria`: the analysed one's word from
+    the full linear system, gyroscopic terms included), so that the step says what the answer says; where that
+    word is not K's (Sylvester's test on K is sufficient for stability, not necessary), the step says so."""
+    answered = list(search.equilibria if equilibria is None else equilibria)
     V = sp.Symbol("V_eff") if forms.T0 != 0 else sp.Symbol("V")
     if forms.lam:  # the gradient holds the constraint's force: ∂(V − λ·g)/∂q, not ∂V/∂q
         letter, letter_latex = symbol_text(constraint), sp.latex(sp.Symbol(constraint))
@@ -62,9 +71,7 @@ def equilibrium_steps(
         )
     ]
     # a root found in numbers to the digits its bound supports, as the answer's equilibria print it
-    formulas = [
-        [sp.Eq(q, supported_number(v, eq.errors.get(q))) for q, v in eq.values.items()] for eq in search.equilibria
-    ]
+    formulas = [[sp.Eq(q, supported_number(v, eq.errors.get(q))) for q, v in eq.values.items()] for eq in answered]
 
     def stability(eq: Any) -> str:
         if eq.stability == "conditional" and eq.condition is not None:
@@ -73,8 +80,18 @@ def equilibrium_steps(
             return "at a coordinate singularity (the mass matrix is singular there)"
         return eq.stability
 
+    def from_k(eq: Any, by_k: Any) -> str:
+        """Where the answer's word is not K's: what K alone says, and that the full system decides."""
+        if (eq.stability, eq.condition) == (by_k.stability, by_k.condition):
+            return ""
+        return (
+            " — from the eigenvalues of M·s² + (C + G)·s + K, as the answer gives it; K alone (Sylvester's test) "
+            f"would give {stability(by_k)}, which the velocity terms C and G overrule"
+        )
+
     explanation = "; ".join(
-        f"{i + 1}: {stability(eq)}{' (analysed)' if eq.chosen else ''}" for i, eq in enumerate(search.equilibria)
+        f"{i + 1}: {stability(eq)}{' (analysed)' if eq.chosen else ''}{from_k(eq, by_k)}"
+        for i, (eq, by_k) in enumerate(zip(answered, search.equilibria, strict=True))
     )
     steps.append(Step("Equilibria", formulas, explanation, "equilibrium"))
     if search.deflections:
@@ -131,8 +148,9 @@ def _one_line(expr: Any) -> str:
     return text.replace("⋅", "·").replace("│", "|")
 
 
-def steady_steps(steady: SteadyMotion, tidy_with: Callable[[Any], Any]) -> list[Step]:
-    """Routh's procedure: the conserved momentum, the Routhian, the steady motion it allows."""
+def steady_steps(steady: SteadyMotion, tidy_with: Callable[[Any], Any], word: str | None = None) -> list[Step]:
+    """Routh's procedure: the conserved momentum, the Routhian, the steady motion it allows; ``word`` is the
+    answer's stability of it (from the full linear system), where it is known, else V_R's."""
     p, name = steady.momentum_symbol, steady.cyclic
     rate = sp.Symbol(f"{name}'")
     kept = ", ".join(steady.kept)
@@ -163,7 +181,7 @@ def steady_steps(steady: SteadyMotion, tidy_with: Callable[[Any], Any]) -> list[
                 sp.Eq(rate, steady.rate),
             ],
             f"V_R is stationary at the given {kept}: that fixes p_{name}², and {name} turns at a steady rate; "
-            f"{kept} then oscillate with p_{name} held fixed ({steady.search.chosen.stability})",
+            f"{kept} then oscillate with p_{name} held fixed ({word or steady.search.chosen.stability})",
             "equilibrium",
         ),
     ]
