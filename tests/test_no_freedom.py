@@ -147,3 +147,19 @@ def test_one_implicit_constraint_on_two_coordinates_still_moves(runner, tmp_path
     data = json.loads(result.stdout)
     assert data["dof"] == 1 and "no_motion" not in data and data["equilibrium"]["stability"] == "stable"
     assert [md["omega_rad_s"] for md in data["modes"]] == pytest.approx([(9.81 / 5**0.5) ** 0.5], rel=1e-9)
+
+
+def test_a_prescribed_coordinate_is_not_said_to_stand_still(runner, tmp_path):
+    # by hand: x = sin(t) moves (ẋ = cos t ≠ 0) but nothing is free: 1 coordinate, 1 constraint, s = 0
+    path = tmp_path / "driven.txt"
+    path.write_text(
+        "coordinates: x\nparameters: m = 1, k = 1\nmass m at x\nspring k stretch x\nconstraint x = sin(t)\n"
+    )
+    result = runner.invoke(app, ["freq", str(path), "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["dof"] == 0 and "modes" not in data
+    reason = data["no_motion"]["reason"]
+    assert "prescribe every coordinate as a function of time" in reason and "fix every coordinate" not in reason
+    warning = next(w["message"] for w in data["warnings"] if w["code"] == "W208")
+    assert "the motion is prescribed" in warning and "nothing can move" not in warning

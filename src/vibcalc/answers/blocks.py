@@ -174,11 +174,11 @@ def no_motion(reduced) -> list[Statement]:
     """Where the constraints fix every coordinate (a :class:`~vibcalc.answers.parts.Reduced` with 0 degrees of
     freedom): their values and that there is no motion to analyse, in place of an empty equilibrium and
     modes table; nothing otherwise."""
-    from vibcalc.working.model import NO_MOTION
+    from vibcalc.working.model import no_motion_reason
 
     if not reduced.fixed:
         return []
-    return [Statement("no-motion", "no motion", reduced.fixed, NO_MOTION)]
+    return [Statement("no-motion", "no motion", reduced.fixed, no_motion_reason(reduced.fixed))]
 
 
 def kind_text(mode) -> str:

@@ -420,10 +420,13 @@ def without_motion(reduced: Reduced, sections: dict) -> dict:
     if not reduced.fixed:
         return sections
     from vibcalc.render import json as js
-    from vibcalc.working.model import NO_MOTION
+    from vibcalc.working.model import no_motion_reason
 
     kept = {key: value for key, value in sections.items() if key not in MOTION_KEYS}
-    return {**kept, "no_motion": {"fixed": [js.expression(eq) for eq in reduced.fixed], "reason": NO_MOTION}}
+    return {
+        **kept,
+        "no_motion": {"fixed": [js.expression(eq) for eq in reduced.fixed], "reason": no_motion_reason(reduced.fixed)},
+    }
 
 
 def json_object(*sections: dict) -> dict:

@@ -150,18 +150,21 @@ def reduce_constraints(problem: m.Problem, deadline: Deadline | None = None) -> 
     refuse_unsatisfiable(problem, implicit, deadline)
     warnings = _fixed_angles(problem, eliminated, eliminated_by)
     if problem.coordinates and len(kept) == len(implicit):
-        warnings += (_no_freedom(problem),)
+        warnings += (_no_freedom(problem, eliminated),)
     return Reduction(tuple(problem.coordinates), kept, eliminated, eliminated_by, tuple(implicit), warnings)
 
 
-def _no_freedom(problem: m.Problem) -> ProblemWarning:
+def _no_freedom(problem: m.Problem, eliminated: dict) -> ProblemWarning:
     """The constraints fix every coordinate (W208): the answers that describe the system say so, and those
-    that need motion refuse (:func:`vibcalc.answers.running.refuse_no_freedom`)."""
+    that need motion refuse (:func:`vibcalc.answers.running.refuse_no_freedom`). Where they prescribe one as
+    a function of time (``constraint x = sin(t)``) it moves, but nothing is left free."""
     n, c = len(problem.coordinates), len(problem.constraints)
+    timed = any(s.name == "t" for value in eliminated.values() for s in getattr(value, "free_symbols", ()))
     return ProblemWarning(
         f"the constraints on {lines_of(problem.constraints)} leave no degree of freedom ({n} coordinate"
-        f"{'' if n == 1 else 's'}, {c} constraint{'' if c == 1 else 's'}): nothing can move, so there is no "
-        "natural frequency or mode",
+        f"{'' if n == 1 else 's'}, {c} constraint{'' if c == 1 else 's'}): "
+        + ("the motion is prescribed, nothing is free" if timed else "nothing can move")
+        + ", so there is no natural frequency or mode",
         problem.constraints[-1].span,
         hint="remove a constraint to let the system move; verify, response, sweep, simulate, backbone and cycle "
         "refuse a system that cannot move",

@@ -104,11 +104,28 @@ NO_MOTION = (
     "the constraints fix every coordinate: 0 degrees of freedom, so there is no motion to analyse: no equation "
     "of motion, no equilibrium to classify, no natural frequency or mode"
 )
+PRESCRIBED = (
+    "the constraints prescribe every coordinate as a function of time: 0 degrees of freedom, so there is no free "
+    "motion to analyse: no equation of motion, no equilibrium to classify, no natural frequency or mode"
+)
+
+
+def no_motion_reason(fixed) -> str:
+    """Why a system that cannot move is not analysed: :data:`NO_MOTION`, or :data:`PRESCRIBED` where the
+    equations that hold it (:func:`fixed_equations`) depend on time (``constraint x = sin(t)``: it moves, but
+    as written, with nothing left free).
+
+    >>> no_motion_reason([sp.Eq(sp.Symbol("x"), sp.sin(sp.Symbol("t")))]) == PRESCRIBED
+    True
+    """
+    moving = any(s.name == "t" for eq in fixed for s in eq.free_symbols)
+    return PRESCRIBED if moving else NO_MOTION
 
 
 def no_motion_steps(reduction: Reduction) -> list[Step]:
     """Where the constraints fix every coordinate: their values, and that nothing is left to analyse."""
-    return [Step("No motion", list(fixed_equations(reduction)), NO_MOTION, "constraints")]
+    fixed = list(fixed_equations(reduction))
+    return [Step("No motion", fixed, no_motion_reason(fixed), "constraints")]
 
 
 def fixed_equations(reduction: Reduction) -> tuple:
