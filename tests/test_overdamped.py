@@ -7,6 +7,7 @@ no one undamped mode)."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -181,3 +182,23 @@ def test_period_is_the_period_of_the_motion_two_pi_over_omega_d():
     undamped = frequencies(load(text.replace("damper c rate x'\n", ""))).modes[0]
     assert undamped.period == pytest.approx(2 * math.pi / wn, rel=1e-12)
     assert all(md.period is None for md in frequencies(load(ONE_DOF)).modes)
+
+
+def test_a_rolling_systems_decaying_weave_is_no_flutter_pair():
+    """The Whipple bicycle at 5 m/s (problems/whipple-bicycle.txt): no damper, but its weave decays with nothing
+    growing beside it, s = −0.77534188 ± 4.46486771i (Meijaard et al. 2007, Table 2): a rolling system's lossless
+    velocity terms promise no mirror of the roots, so the weave is oscillatory with ζ = −Re s/|s|, not the decaying
+    member of a flutter pair (which said the system is unstable)."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from vibcalc.cli import app
+
+    bicycle = Path(__file__).resolve().parent.parent / "problems" / "whipple-bicycle.txt"
+    out = CliRunner().invoke(app, ["freq", str(bicycle), "--set", "v=5", "--json"])
+    assert out.exit_code == 0, out.output
+    weave = next(md for md in json.loads(out.stdout)["modes"] if md.get("omega_d_rad_s"))
+    s = complex(-0.77534188219585, 4.46486771378823)
+    assert weave["kind"] == "oscillatory"
+    assert abs(weave["zeta"] - (-s.real / abs(s))) < 1e-6 and abs(weave["omega_d_rad_s"] - s.imag) < 1e-6

@@ -119,6 +119,7 @@ def state_space_modes(M, K, C, lossless: bool = False) -> list[ModeNumbers]:
     perturbation = state_perturbation(M, A)
     bounds = eigenvalue_bounds(A, vectors, perturbation)
     undamped = bool(nothing_dissipates(C, lossless))
+    skew = bool(nothing_dissipates(C))  # C gyroscopic alone: s and −s̄ are roots together (Hamiltonian)
     scale = float(np.max(np.abs(s)))
     tol = ZERO_TOLERANCE * scale
     used = np.zeros(len(s), dtype=bool)
@@ -134,16 +135,17 @@ def state_space_modes(M, K, C, lossless: bool = False) -> list[ModeNumbers]:
         if abs(zeta) <= ROUND_OFF_ZETA:
             zeta = 0.0  # round-off: the mode neither grows nor decays
         kind = "flutter" if zeta < 0 else "oscillatory"
-        if undamped and zeta != 0.0:  # gyroscopic without damping: s and −s̄ come in pairs, one grows
-            kind = "flutter" if zeta < 0 else FLUTTER_DECAYING
         bound = float(bounds[j])
+        # without damping s and −s̄ come in pairs, one grows; a rolling system's lossless terms promise no such
+        # mirror (a bicycle's weave decays, nothing growing beside it): there the mirror must be a root
+        flutter_pair = undamped and zeta != 0.0 and (skew or _mirrored_pair(s, int(j), bound))
+        if flutter_pair:
+            kind = "flutter" if zeta < 0 else FLUTTER_DECAYING
         if kind == "oscillatory" and not resolved(2 * abs(s[j].imag), bound):  # a double real root split
             reach = double_root_bound(A, s, (int(j), k), perturbation)
             out.append(_critical(wn, vectors[:n, j].real, 2 * abs(s[j].imag) + reach))
             continue
-        mode = ModeNumbers(
-            kind, wn, zeta=None if undamped and zeta != 0.0 else zeta, omega_d=float(abs(s[j].imag)), modulus=wn
-        )
+        mode = ModeNumbers(kind, wn, zeta=None if flutter_pair else zeta, omega_d=float(abs(s[j].imag)), modulus=wn)
         mode.omega_error = mode.eigenvalue_error = bound
         mode.eigenvalues = _pair(complex(-zeta * wn, abs(s[j].imag)) if zeta == 0.0 else complex(s[j]))
         if kind == "flutter":
@@ -200,6 +202,20 @@ def nothing_dissipates(C, lossless: bool = False):
 
     C = np.asarray(C)
     return lossless | ~np.any(C + np.swapaxes(C, -1, -2), axis=(-2, -1))
+
+
+def _mirrored_pair(s, j: int, bound: float) -> bool:
+    """Whether −s̄ⱼ is a root too (within ``bound`` and rounding): −a ± ib beside a ± ib, a flutter pair.
+
+    >>> import numpy as np
+    >>> both, alone = np.array([-1 + 2j, -1 - 2j, 1 + 2j, 1 - 2j]), np.array([-1 + 2j, -1 - 2j])
+    >>> _mirrored_pair(both, 0, 1e-15), _mirrored_pair(alone, 0, 1e-15)
+    (True, False)
+    """
+    import numpy as np
+
+    reach = max(bound, 1e-9 * abs(s[j]))
+    return bool(np.min(np.abs(s + np.conj(s[j]))) <= 2 * reach)
 
 
 def _mirrored(root: float, roots: list[float], bound: float) -> bool:

@@ -178,9 +178,10 @@ def refined_crossings(
 
 
 def _nothing_dissipates(system: SweepSystem) -> bool:
-    """freq's rule (:func:`~vibcalc.analysis.modal.state_space.nothing_dissipates`) for the whole sweep: no
-    damping matrix at all, or a lossless one (rolling constraints)."""
-    return system.lossless or bool(system.damping.is_zero_matrix)
+    """Whether the sweep's system has no damping matrix at all: then a pair off the imaginary axis is a flutter
+    pair (its roots mirrored). A lossless one (rolling constraints) is not: a bicycle's weave crosses as a Hopf
+    onset, nothing mirrored beside it."""
+    return bool(system.damping.is_zero_matrix)  # lossless rolling terms promise no mirror of the roots
 
 
 _LOWEST: dict[str, Any] = {}

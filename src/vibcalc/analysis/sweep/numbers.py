@@ -93,7 +93,10 @@ def _eigen(system: SweepSystem, M: np.ndarray, D: np.ndarray, K: np.ndarray, raw
         growth = np.where(np.abs(growth) <= ZERO * scale, 0.0, growth)
     zeta = np.where(np.abs(zeta) <= ZERO, 0.0, zeta)
     # where nothing dissipates (freq's rule) a pair off the axis is a flutter pair: its ζ would read as damping
-    quiet = nothing_dissipates(D, system.lossless)[:, None]
+    quiet = nothing_dissipates(D)[:, None]  # C skew: the roots are mirrored, s beside −s̄
+    if system.lossless:  # rolling constraints promise no mirror: a pair is a flutter pair where −s̄ is a root
+        reach = 2 * np.maximum(error, 1e-9 * np.abs(a))
+        quiet = quiet | (np.min(np.abs(s[:, None, :] + np.conj(a)[:, :, None]), axis=2) <= reach)
     zeta = np.where(quiet & (zeta != 0), np.nan, zeta)
     real_pair = ~np.take_along_axis(is_complex, order, axis=1)[:, 0::2]
     # a column of two real roots does not oscillate: √(s₁s₂) and −(s₁+s₂)/(2√(s₁s₂)) are no frequency and no
